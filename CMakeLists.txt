@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(chiaro VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CHIARO_WERROR "Treat warnings as errors (CI)" OFF)
+option(CHIARO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CHIARO_BUILD_TESTS "Build the tests" ON)
+option(CHIARO_BUILD_BENCH "Build the benchmarks" ON)
+
+# OpenImageIO's CMake package on Debian 12 names OpenCV's include folder, which only
+# exists with libopencv-dev installed; its pkg-config file has no such problem.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(TBB CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+
+# Options every target of ours gets.
+add_library(chiaro_options INTERFACE)
+target_compile_options(chiaro_options INTERFACE -Wall -Wextra -Wpedantic
+  # Without it sqrt/log loops do not vectorise (errno is a side effect).
+  -fno-math-errno
+  $<$<CONFIG:Release>:-O3>)
+if(CHIARO_WERROR)
+  target_compile_options(chiaro_options INTERFACE -Werror)
+endif()
+if(CHIARO_SANITIZE)
+  target_compile_options(chiaro_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(chiaro_options INTERFACE -fsanitize=address,undefined)
+endif()
+target_compile_definitions(chiaro_options INTERFACE GLM_FORCE_XYZW_ONLY)
+
+if(CHIARO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+add_subdirectory(src/chiaro)
+add_subdirectory(apps/chiaro)
+if(CHIARO_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,40 @@
+# chiaro — the two commands are `make demo` and `make test`; everything else is optional.
+# Each target first runs scripts/install-deps.sh (quiet when all is present).
+
+PRESET ?= release
+BUILD  := build/$(PRESET)
+JOBS   ?= $(shell nproc)
+# CI turns warnings into errors.
+CMAKE_FLAGS := $(if $(CI),-DCHIARO_WERROR=ON,)
+
+.PHONY: all deps configure build demo test bench asan clean format
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake --preset $(PRESET) $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@scripts/demo.sh $(BUILD)
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	@cmake --preset release >/dev/null && cmake --build build/release -j $(JOBS) --target chiaro_bench
+	@build/release/bench/chiaro_bench --benchmark_counters_tabular=true
+
+asan:
+	@$(MAKE) --no-print-directory test PRESET=asan
+
+clean:
+	rm -rf build out
+
+format:
+	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

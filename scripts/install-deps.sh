@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs every Debian package chiaro needs to build, test and run its demo.
+# Idempotent and quiet: when everything is present it prints nothing and makes
+# no network access. `make` calls it before every target.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libopenimageio-dev openimageio-tools # image I/O (.hdr .exr .pfm .png .jpg .tif)
+  libtbb-dev                           # parallel_for
+  libglm-dev                           # GLSL-mirroring maths for shared headers
+  libcli11-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  fonts-dejavu-core                    # labels on contact sheets
+  pfstools pfstmo                      # reference tone mappers the tests compare against
+  blender-data                         # CC0 HDR environment maps used by `make demo`
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+((${#missing[@]} == 0)) && exit 0
+
+echo "install-deps: installing ${missing[*]}" >&2
+if [[ $(id -u) -ne 0 ]]; then sudo=sudo; else sudo=; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,30 @@
+# The chiaro library, one static library per module; tests beside the code.
+
+add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
+target_include_directories(chiaro_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(chiaro_core PUBLIC chiaro_options fmt::fmt TBB::tbb glm::glm)
+
+add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp)
+target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO)
+
+add_library(chiaro_tonemap STATIC
+  tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
+  tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp)
+target_link_libraries(chiaro_tonemap PUBLIC chiaro_core nlohmann_json::nlohmann_json)
+
+if(CHIARO_BUILD_TESTS)
+  # One test binary per module; each test file sits beside the code it tests.
+  function(chiaro_module_tests name)
+    add_executable(${name}_test ${ARGN})
+    target_link_libraries(${name}_test PRIVATE chiaro_${name} chiaro_io GTest::gtest_main)
+    target_compile_definitions(${name}_test PRIVATE
+      CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+      CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endfunction()
+  chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp)
+  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp)
+  chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
+    tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
+    tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
+endif()

@@ -1,0 +1,38 @@
+#pragma once
+// Errors at chiaro's edges. Library code throws; `main` catches once and turns the
+// exception into a one-line message and an exit code (0 ok, 1 usage, 2 input/output).
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace chiaro {
+
+/// Exit codes of the command-line tools.
+enum class ExitCode : int { Ok = 0, Usage = 1, InputOutput = 2 };
+
+/// Base of every error chiaro throws on purpose.
+class Error : public std::runtime_error {
+  public:
+    explicit Error(const std::string& message, ExitCode code = ExitCode::InputOutput)
+        : std::runtime_error(message), m_code(code) {}
+    ExitCode code() const { return m_code; }
+
+  private:
+    ExitCode m_code;
+};
+
+/// A wrong argument or option: the caller asked for something that cannot be done.
+class UsageError : public Error {
+  public:
+    explicit UsageError(const std::string& message) : Error(message, ExitCode::Usage) {}
+};
+
+/// A file that cannot be read or written, or whose content is invalid.
+class IoError : public Error {
+  public:
+    IoError(const std::string& path, const std::string& problem)
+        : Error(fmt::format("{}: {}", path, problem), ExitCode::InputOutput) {}
+};
+
+} // namespace chiaro

@@ -1,0 +1,36 @@
+#include "chiaro/core/image.h"
+
+#include "chiaro/core/error.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace chiaro {
+
+Image::Image(int width, int height, int channels, bool zero)
+    : m_width(width), m_height(height), m_channels(channels) {
+    if (width < 0 || height < 0 || channels < 1 || channels > 4)
+        throw UsageError(fmt::format("invalid image shape {}x{}x{}", width, height, channels));
+    if (std::size_t(width) * std::size_t(height) >
+        std::numeric_limits<std::size_t>::max() / 16 / std::size_t(channels))
+        throw UsageError(fmt::format("image {}x{} is too large", width, height));
+    m_stride = std::size_t(width) * std::size_t(channels);
+    const std::size_t n = m_stride * std::size_t(height);
+    if (n == 0) return;
+    m_data = std::make_unique_for_overwrite<float[]>(n);
+    if (zero) std::fill_n(m_data.get(), n, 0.0f);
+}
+
+Image::Image(int width, int height, int channels) : Image(width, height, channels, true) {}
+
+Image Image::uninitialised(int width, int height, int channels) {
+    return Image(width, height, channels, false);
+}
+
+Image Image::clone() const {
+    Image copy = uninitialised(m_width, m_height, m_channels);
+    if (!empty()) std::copy_n(m_data.get(), m_stride * std::size_t(m_height), copy.m_data.get());
+    return copy;
+}
+
+} // namespace chiaro

@@ -1,0 +1,73 @@
+#pragma once
+// Image files through OpenImageIO: .hdr (Radiance RGBE), .exr (any compression incl.
+// DWAA/DWAB, scanline or tiled), .pfm, .png, .jpg, .tif (8/16-bit, float TIFF too).
+//
+// Reading always yields linear float RGB (grey is replicated, alpha and extra channels are
+// dropped and reported in ImageInfo). Radiance files may carry `EXPOSURE=` lines: the
+// pixel values were multiplied by their product, so we divide by it, as Radiance's tools
+// and pfstools do, to keep absolute units (watts/sr/m^2).
+//
+// Writing never leaves a partial file: it writes a temporary file in the target folder
+// and renames it over the target. 8/16-bit formats are display-encoded (see encode.h);
+// float formats (.exr .pfm .hdr .tif with float) keep linear values unless
+// `encodeFloat` asks for the transfer function there too.
+#include "chiaro/core/image.h"
+#include "chiaro/io/encode.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace chiaro {
+
+struct ImageInfo {
+    std::string format;         ///< OpenImageIO format name: "hdr", "openexr", "png", ...
+    int width = 0, height = 0;
+    int fileChannels = 0;       ///< channels in the file
+    std::string pixelType;      ///< "half", "float", "uint8", ...
+    std::string compression;    ///< EXR/TIFF compression, if any
+    bool tiled = false;
+    double exposureHeader = 1;  ///< product of Radiance EXPOSURE= values (divided out)
+    bool droppedAlpha = false;
+};
+
+struct ReadOptions {
+    /// Refuse images with more pixels than this before allocating (2^28 = 268M).
+    std::uint64_t maxPixels = std::uint64_t(1) << 28;
+    /// Divide Radiance pixels by their EXPOSURE= header.
+    bool applyExposureHeader = true;
+};
+
+/// Reads an image as linear float RGB. Throws IoError naming the file and the problem.
+Image readImage(const std::filesystem::path& path, const ReadOptions& options = {},
+                ImageInfo* info = nullptr);
+
+/// Reads only the header (size, channels, format) without decoding pixels.
+ImageInfo readImageInfo(const std::filesystem::path& path);
+
+struct WriteOptions {
+    EncodeOptions encode;          ///< for 8/16-bit outputs
+    bool encodeFloat = false;      ///< apply the transfer function to float outputs too
+    int pngCompression = 6;        ///< zlib level 0..9 (zlib dominates PNG write time)
+    std::string exrCompression = "zip";
+    bool exrHalf = false;          ///< write half instead of float EXR
+    int jpegQuality = 95;
+};
+
+/// Which kind of pixels a file name's extension takes.
+enum class FileKind { Float, Integer, Unsupported };
+FileKind fileKindOf(const std::filesystem::path& path);
+
+/// Writes a display-linear (or scene-linear, for float formats) image. The folder must
+/// exist. Atomic: a temporary file, then rename. Throws IoError on failure.
+void writeImage(const std::filesystem::path& path, const Image& image,
+                const WriteOptions& options = {});
+
+/// Writes an already encoded 8/16-bit raster (PNG/JPEG/TIFF). Atomic like writeImage.
+void writeEncoded(const std::filesystem::path& path, const EncodedImage& image,
+                  const WriteOptions& options = {});
+
+/// Portable float map writer (OpenImageIO 2.4 reads PFM but cannot write it).
+void writePfm(const std::filesystem::path& path, const Image& image);
+
+} // namespace chiaro

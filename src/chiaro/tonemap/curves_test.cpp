@@ -1,0 +1,61 @@
+// Properties every tone curve must have (f(0) = 0, monotone, output in [0,1], responds to
+// exposure, white maps to 1 where defined) and a few known values.
+#include "chiaro/core/color.h"
+#include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/operators.h"
+#include "chiaro/tonemap/tone_curves.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace chiaro;
+
+TEST(ToneCurves, KnownValues) {
+    // Narkowicz: f(1) = (2.51 + 0.03) / (2.43 + 0.59 + 0.14).
+    EXPECT_NEAR(acesNarkowicz(glm::vec3(1)).x, 2.54 / 3.16, 1e-6);
+    EXPECT_NEAR(hable(glm::vec3(glsl::kHableWhite / 2)).x, 1.0, 1e-5);
+    EXPECT_NEAR(pbrNeutral(glm::vec3(0.5f)).x, 0.46f, 1e-6); // identity minus the 0.04 toe
+    EXPECT_NEAR(reinhardExtended(3.0f, 9.0f), 1.0f, 1e-6);    // L = Lwhite -> 1
+    EXPECT_NEAR(reinhardExtended(1.0f, 1e30f), 0.5f, 1e-6);   // L / (1 + L)
+    EXPECT_NEAR(wardContrastScale(50.0f, 100.0f), 1.0f, 1e-6); // adapted to Ldmax/2: m = 1
+}
+
+TEST(ToneCurves, PropertiesOfEveryOperator) {
+    // A grey ramp over 24 stops; each operator's display luminance along it.
+    const Image ramp = chiaro::testing::makeRamp(512, 1, 1e-4, 24);
+    for (Operator op : allOperators()) {
+        SCOPED_TRACE(std::string(operatorName(op)));
+        ToneMapSettings s;
+        const auto r = toneMap(ramp, op, s);
+        float prev = -1;
+        for (int x = 0; x < 512; ++x) {
+            const float v = r.display.at(x, 0, 1);
+            ASSERT_GE(v, 0.0f);
+            ASSERT_LE(v, 1.0f);
+            if (op != Operator::ReinhardLocal) {
+                ASSERT_GE(v, prev - 1e-6f) << x; // monotone
+            }
+            prev = v;
+        }
+        // f(0) = 0: a black pixel stays black.
+        Image black(2, 1, 3);
+        black.setRgb(1, 0, glm::vec3(1.0f));
+        EXPECT_EQ(toneMap(black, op, s).display.at(0, 0, 0), 0.0f);
+        // Responds to exposure: one stop up brightens the mid-tones.
+        ToneMapSettings up = s;
+        up.exposureEv = 1;
+        const auto r2 = toneMap(ramp, op, up);
+        EXPECT_GT(r2.display.at(200, 0, 1), r.display.at(200, 0, 1));
+    }
+}
+
+TEST(ToneCurves, WhitePointMapsToOne) {
+    EXPECT_NEAR(luminance(hable(glm::vec3(11.2f / 2))), 1.0f, 1e-5); // W after the 2x bias
+    const Image ramp = chiaro::testing::makeRamp(64, 1, 1e-2, 10);
+    ToneMapSettings s;
+    s.reinhard.white = ReinhardParams::White::Max;
+    EXPECT_NEAR(toneMap(ramp, Operator::Reinhard, s).display.at(63, 0, 1), 1.0f, 1e-5);
+    const auto d = toneMap(ramp, Operator::Drago, s); // Ldmax = 100: Lwmax -> 1
+    EXPECT_NEAR(d.display.at(63, 0, 1), 1.0f, 1e-4);
+}

@@ -1,0 +1,22 @@
+#pragma once
+// Separable Gaussian blur of a one-channel image with mirrored borders (half-sample
+// symmetric: the row ... 2 1 0 | 0 1 2 ...), so a constant image stays constant up to the
+// border — zero padding, as in pfstmo's Reinhard 2002, darkens the edges.
+//
+// Kernels are the sampled, normalised Gaussian truncated at 3 sigma. Both passes run with
+// the pixel index innermost (the vertical pass over whole rows, the horizontal pass over
+// a mirrored copy of the row), so they vectorise; rows are split over threads.
+#include "chiaro/core/image.h"
+
+#include <vector>
+
+namespace chiaro {
+
+/// Normalised taps w[-r..r] (stored from index 0), r = ceil(3 sigma), sigma > 0.
+std::vector<float> gaussianKernel(float sigma);
+
+/// dst = src (1 channel) blurred with standard deviation sigma (pixels). dst is (re)used
+/// when it already has src's shape. `scratch` is an intermediate buffer, likewise reused.
+void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch);
+
+} // namespace chiaro

@@ -1,0 +1,60 @@
+#include "chiaro/tonemap/gaussian.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace chiaro;
+
+namespace {
+// Direct 2-D convolution with the same mirrored border: the reference.
+float directAt(const Image& src, int x, int y, float sigma) {
+    const int r = int(std::ceil(3 * sigma));
+    auto mirror = [](int i, int n) { return i < 0 ? -i - 1 : (i >= n ? 2 * n - 1 - i : i); };
+    double sum = 0, wsum = 0;
+    for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+            const double w = std::exp(-0.5 * (dx * dx + dy * dy) / (sigma * sigma));
+            sum += w * src.at(mirror(x + dx, src.width()), mirror(y + dy, src.height()));
+            wsum += w;
+        }
+    return float(sum / wsum);
+}
+} // namespace
+
+TEST(Gaussian, MatchesDirectConvolutionWithMirroredBorders) {
+    Image src(61, 47, 1);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int y = 0; y < 47; ++y)
+        for (int x = 0; x < 61; ++x) src.at(x, y) = u(rng);
+    Image dst, scratch;
+    for (float sigma : {0.25f, 1.0f, 2.6f, 6.7f}) {
+        gaussianBlur(src, sigma, dst, scratch);
+        double worst = 0;
+        for (int y = 0; y < 47; y += 3)
+            for (int x = 0; x < 61; x += 3)
+                worst = std::max(worst, double(std::fabs(dst.at(x, y) - directAt(src, x, y, sigma))));
+        EXPECT_LT(worst, 1e-5) << "sigma " << sigma;
+    }
+}
+
+TEST(Gaussian, ConstantStaysConstantUpToTheBorder) {
+    Image src(40, 30, 1);
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 40; ++x) src.at(x, y) = 3.0f;
+    Image dst, scratch;
+    gaussianBlur(src, 10.7f, dst, scratch); // the largest Reinhard scale, wider than the image
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 40; ++x) ASSERT_NEAR(dst.at(x, y), 3.0f, 1e-5f);
+}
+
+TEST(Gaussian, KernelIsNormalisedWithTheRightVariance) {
+    const auto w = gaussianKernel(4.0f);
+    double sum = 0, var = 0;
+    const int r = int(w.size() / 2);
+    for (int i = -r; i <= r; ++i) sum += w[std::size_t(i + r)], var += w[std::size_t(i + r)] * i * i;
+    EXPECT_NEAR(sum, 1.0, 1e-6);
+    EXPECT_NEAR(var, 16.0, 16.0 * 0.03); // truncation at 3 sigma loses ~3% of the variance
+}

@@ -1,0 +1,92 @@
+#include "chiaro/tonemap/luminance_stats.h"
+
+#include "chiaro/testing/test_util.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace chiaro;
+using chiaro::testing::makeImage;
+
+TEST(LuminanceStats, LogAverageIsTheGeometricMean) {
+    // Two pixels, luminance 1 and 100: geometric mean 10 (the paper's form, not (1/N) exp).
+    Image img = makeImage(2, 1, [](int x, int) { return glm::vec3(x ? 100.0f : 1.0f); });
+    StatsOptions o;
+    o.delta = 1e-12;
+    const LuminanceStats s = computeLuminanceStats(img, o);
+    EXPECT_NEAR(s.logAverage, 10.0, 1e-6);
+    EXPECT_DOUBLE_EQ(s.min, 1.0);
+    EXPECT_DOUBLE_EQ(s.max, 100.0);
+    EXPECT_NEAR(s.mean, 50.5, 1e-9);
+    EXPECT_NEAR(s.dynamicRangeStops(), std::log2(100.0), 1e-9);
+    EXPECT_NEAR(s.dynamicRangeDecades(), 2.0, 1e-9);
+}
+
+TEST(LuminanceStats, PercentilesWithinHistogramResolution) {
+    // Luminance 1..10000: p percent of the pixels lie at or below 100 p.
+    Image img = makeImage(10000, 1, [](int x, int) { return glm::vec3(float(x + 1)); });
+    const LuminanceStats s = computeLuminanceStats(img);
+    for (double p : {1.0, 10.0, 50.0, 99.0}) {
+        const double expected = 100 * p;
+        EXPECT_NEAR(s.percentile(p), expected, expected * 0.004) << p;
+    }
+    EXPECT_NEAR(s.low, 100, 100 * 0.004);
+    EXPECT_NEAR(s.high, 9900, 9900 * 0.004);
+}
+
+TEST(LuminanceStats, BadPixelsAreCountedAndLeftOut) {
+    Image img = makeImage(4, 1, [](int x, int) {
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        const float inf = std::numeric_limits<float>::infinity();
+        switch (x) {
+        case 0: return glm::vec3(nan, 1, 1);
+        case 1: return glm::vec3(1, inf, 1);
+        case 2: return glm::vec3(1, 1, -2);
+        default: return glm::vec3(2.0f);
+        }
+    });
+    const LuminanceStats s = computeLuminanceStats(img);
+    EXPECT_EQ(s.bad.nan, 1u);
+    EXPECT_EQ(s.bad.inf, 1u);
+    EXPECT_EQ(s.bad.negative, 1u);
+    EXPECT_EQ(s.positive, 1u);
+    EXPECT_DOUBLE_EQ(s.max, 2.0);
+    const BadPixelCounts fixed = sanitize(img);
+    EXPECT_EQ(fixed.total(), 3u);
+    EXPECT_EQ(img.at(0, 0, 0), 0.0f);
+    EXPECT_EQ(img.at(1, 0, 1), 2.0f); // +Inf -> the largest finite value
+    EXPECT_EQ(img.at(2, 0, 2), 0.0f);
+    EXPECT_EQ(computeLuminanceStats(img).bad.total(), 0u);
+}
+
+TEST(LuminanceStats, BlackImageHasAFiniteLogAverage) {
+    Image img(8, 8, 3);
+    const LuminanceStats s = computeLuminanceStats(img);
+    EXPECT_TRUE(std::isfinite(std::log(s.logAverage)));
+    EXPECT_NEAR(s.logAverage, s.delta, 1e-12);
+    EXPECT_EQ(s.zero, 64u);
+    EXPECT_EQ(s.positive, 0u);
+    EXPECT_EQ(s.dynamicRangeStops(), 0.0);
+}
+
+TEST(LuminanceStats, SameResultForOneAndTwoThreads) {
+    Image img = makeImage(333, 257, [](int x, int y) {
+        return glm::vec3(std::exp2(float((x * 7 + y * 13) % 97) / 5.0f - 8.0f));
+    });
+    LuminanceStats a, b;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        a = computeLuminanceStats(img);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        b = computeLuminanceStats(img);
+    }
+    EXPECT_EQ(a.logAverage, b.logAverage);
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.low, b.low);
+    EXPECT_EQ(a.high, b.high);
+}

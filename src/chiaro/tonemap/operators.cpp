@@ -1,0 +1,209 @@
+#include "chiaro/tonemap/operators.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/tone_curves.h"
+
+#include <cmath>
+
+namespace chiaro {
+
+namespace {
+struct NamedOperator {
+    Operator op;
+    std::string_view name;
+};
+constexpr NamedOperator kOperators[] = {
+    {Operator::Reinhard, "reinhard"},           {Operator::ReinhardLocal, "reinhard-local"},
+    {Operator::WardHistogram, "ward-histogram"}, {Operator::WardContrast, "ward-contrast"},
+    {Operator::Drago, "drago"},                  {Operator::Aces, "aces"},
+    {Operator::AcesHill, "aces-hill"},           {Operator::Hable, "hable"},
+    {Operator::PbrNeutral, "pbr-neutral"},       {Operator::Agx, "agx"},
+    {Operator::Linear, "linear"},
+};
+} // namespace
+
+std::string_view operatorName(Operator op) {
+    for (const auto& n : kOperators)
+        if (n.op == op) return n.name;
+    return "?";
+}
+
+Operator parseOperator(std::string_view name) {
+    for (const auto& n : kOperators)
+        if (n.name == name) return n.op;
+    std::string list;
+    for (const auto& n : kOperators) list += (list.empty() ? "" : ", ") + std::string(n.name);
+    throw UsageError(fmt::format("unknown operator '{}' (one of: {})", name, list));
+}
+
+const std::vector<Operator>& allOperators() {
+    static const std::vector<Operator> ops = [] {
+        std::vector<Operator> v;
+        for (const auto& n : kOperators) v.push_back(n.op);
+        return v;
+    }();
+    return ops;
+}
+
+namespace {
+
+// World luminances to tabulate a global curve at: log-spaced over the image's range.
+std::vector<double> curveSamples(const LuminanceStats& s) {
+    std::vector<double> xs;
+    if (s.positive == 0) return xs;
+    const double lo = s.min, hi = std::max(s.max, s.min * 2);
+    constexpr int kSamples = 256;
+    for (int i = 0; i < kSamples; ++i) xs.push_back(lo * std::pow(hi / lo, double(i) / (kSamples - 1)));
+    return xs;
+}
+
+template <class LumCurve>
+void tabulate(ToneMapResult& r, const LumCurve& curve) {
+    for (double Lw : curveSamples(r.stats)) r.curve.push_back({Lw, curve(Lw), 0.0});
+}
+
+} // namespace
+
+ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& settings) {
+    if (input.empty()) throw UsageError("cannot tone-map an empty image");
+    if (!(settings.saturation > 0 && settings.saturation <= 2))
+        throw UsageError(fmt::format("--saturation {} out of range (0, 2]", settings.saturation));
+    if (!std::isfinite(settings.exposureEv) || std::fabs(settings.exposureEv) > 64)
+        throw UsageError(fmt::format("--exposure {} out of range [-64, 64]", settings.exposureEv));
+    if (settings.key && !(*settings.key > 0 && *settings.key <= 1))
+        throw UsageError(fmt::format("--key {} out of range (0, 1]", *settings.key));
+
+    ToneMapResult r;
+    r.stats = computeLuminanceStats(input, settings.stats);
+    const Image* scene = &input;
+    Image cleaned;
+    if (r.stats.bad.total() > 0) {
+        cleaned = input.clone();
+        sanitize(cleaned);
+        scene = &cleaned;
+        r.warnings.push_back(fmt::format("{} NaN, {} Inf and {} negative pixels clamped",
+                                         r.stats.bad.nan, r.stats.bad.inf, r.stats.bad.negative));
+        // Infinite pixels now hold the brightest finite value; re-measure.
+        if (r.stats.bad.inf > 0) {
+            const BadPixelCounts bad = r.stats.bad;
+            r.stats = computeLuminanceStats(cleaned, settings.stats);
+            r.stats.bad = bad;
+        }
+    }
+    if (r.stats.positive == 0) r.warnings.push_back("image is black: output is black");
+
+    const float exposure = float(std::exp2(settings.exposureEv));
+    const float sat = float(settings.saturation);
+    const double logAvg = r.stats.logAverage > 0 ? r.stats.logAverage : 1.0;
+    const double key = settings.key.value_or(0.18);
+    const float keyScale = float(key / logAvg);
+    auto& P = r.parameters;
+    P["operator"] = operatorName(op);
+    P["exposure_ev"] = settings.exposureEv;
+    P["saturation"] = settings.saturation;
+
+    switch (op) {
+    case Operator::Linear: {
+        P["key"] = key;
+        r.display = mapLuminance(*scene, exposure * keyScale, sat, [](float L) { return L; });
+        tabulate(r, [&](double Lw) { return std::min(1.0, Lw * exposure * keyScale); });
+        break;
+    }
+    case Operator::Reinhard: {
+        const ReinhardResolved rp = resolveReinhard(settings.reinhard, r.stats);
+        P["key"] = rp.key;
+        P["white"] = rp.white;
+        P["key_estimated"] = rp.keyEstimated;
+        P["white_estimated"] = rp.whiteEstimated;
+        r.display = reinhardGlobal(*scene, rp, exposure, sat);
+        const double s = rp.scale() * exposure, w2 = rp.white * rp.white;
+        tabulate(r, [&](double Lw) { return std::min(1.0, double(reinhardExtended(float(Lw * s), float(w2)))); });
+        break;
+    }
+    case Operator::ReinhardLocal: {
+        ReinhardLocalReport rep;
+        r.display = reinhardLocal(*scene, settings.reinhardLocal, r.stats, exposure, sat, &rep);
+        P["key"] = rep.resolved.key;
+        P["key_estimated"] = rep.resolved.keyEstimated;
+        P["phi"] = settings.reinhardLocal.phi;
+        P["epsilon"] = settings.reinhardLocal.epsilon;
+        P["scales"] = settings.reinhardLocal.scales;
+        P["scale_histogram"] = rep.scaleHistogram;
+        break; // local: no global curve
+    }
+    case Operator::WardHistogram: {
+        WardHistogramReport rep;
+        r.display = wardHistogram(*scene, settings.ward, exposure, sat, &rep);
+        const auto& w = settings.ward;
+        P["nits_per_unit"] = w.nitsPerUnit;
+        P["ldmax"] = w.ldmax;
+        P["contrast"] = w.contrast;
+        P["fov"] = w.fovDegrees;
+        P["sensitivity"] = w.sensitivity;
+        P["veil"] = w.veil;
+        P["acuity"] = w.acuity;
+        P["scotopic"] = w.scotopic;
+        P["linear_fallback"] = rep.linear;
+        P["iterations"] = rep.iterations;
+        P["trimmed_fraction"] = rep.trimmedFraction;
+        P["foveal_size"] = {rep.fovealWidth, rep.fovealHeight};
+        P["adaptation_cd_m2"] = rep.adaptation;
+        r.curve = rep.curve;
+        break;
+    }
+    case Operator::WardContrast: {
+        const auto& w = settings.wardContrast;
+        if (!(w.nitsPerUnit > 0 && w.ldmax > 0)) throw UsageError("--nits-per-unit and --ldmax must be positive");
+        const double Lwa = logAvg * w.nitsPerUnit;
+        const double m = wardContrastScale(float(Lwa), float(w.ldmax));
+        const float scale = float(m * w.nitsPerUnit / w.ldmax) * exposure;
+        P["adaptation_cd_m2"] = Lwa;
+        P["scale_factor"] = m;
+        P["ldmax"] = w.ldmax;
+        P["nits_per_unit"] = w.nitsPerUnit;
+        r.display = mapLuminance(*scene, scale, sat, [](float L) { return std::min(L, 1.0f); });
+        tabulate(r, [&](double Lw) { return std::min(1.0, Lw * scale); });
+        break;
+    }
+    case Operator::Drago: {
+        const auto& d = settings.drago;
+        if (!(d.bias >= 0.5 && d.bias <= 1)) throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
+        if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
+        // Luminance relative to the world adaptation (log-average), as pfstmo_drago03.
+        const float inv = float(1.0 / logAvg) * exposure;
+        const float lwMax = std::max(float(r.stats.max / logAvg) * exposure, 1e-6f);
+        const float bias = float(d.bias), ldScale = float(d.ldmax / 100.0);
+        P["bias"] = d.bias;
+        P["ldmax"] = d.ldmax;
+        P["adaptation"] = logAvg;
+        auto curve = [=](float L) { return std::min(1.0f, drago2003(L, lwMax, bias, ldScale)); };
+        r.display = mapLuminance(*scene, inv, sat, curve);
+        tabulate(r, [&](double Lw) { return double(curve(float(Lw) * inv)); });
+        break;
+    }
+    case Operator::Aces:
+    case Operator::AcesHill:
+    case Operator::Hable:
+    case Operator::PbrNeutral:
+    case Operator::Agx: {
+        P["key"] = key;
+        const float k = keyScale * exposure;
+        auto run = [&](auto curve) {
+            r.display = mapChannels(*scene, k, curve);
+            tabulate(r, [&](double Lw) {
+                return double(luminance(curve(glm::vec3(float(Lw) * k))));
+            });
+        };
+        if (op == Operator::Aces) run([](glm::vec3 c) { return acesNarkowicz(c); });
+        if (op == Operator::AcesHill) run([](glm::vec3 c) { return acesHill(c); });
+        if (op == Operator::Hable) run([](glm::vec3 c) { return hable(c); });
+        if (op == Operator::PbrNeutral) run([](glm::vec3 c) { return pbrNeutral(c); });
+        if (op == Operator::Agx) run([](glm::vec3 c) { return agx(c); });
+        break;
+    }
+    }
+    return r;
+}
+
+} // namespace chiaro

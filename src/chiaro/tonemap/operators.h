@@ -1,0 +1,68 @@
+#pragma once
+// Every tone-mapping operator of chiaro behind one entry point, for the CLI, the contact
+// sheet and the benchmarks. Each operator also has its own header with its parameters
+// (reinhard.h, reinhard_local.h, ward_histogram.h) or lives here when it is one formula:
+//  - linear:        display = clamp(2^EV * a / Lw_avg * C)   (Reinhard's scaling, no curve)
+//  - ward-contrast: Ward 1994 contrast-based scale factor, Lw_avg = log-average in cd/m^2
+//  - drago:         Drago et al. 2003 adaptive logarithmic mapping
+//  - aces, aces-hill, hable, pbr-neutral, agx: filmic curves of tone_curves.glsl, fed with
+//    a / Lw_avg * C (so mid grey lands where the curve expects it) times 2^EV.
+#include "chiaro/core/image.h"
+#include "chiaro/tonemap/luminance_stats.h"
+#include "chiaro/tonemap/reinhard.h"
+#include "chiaro/tonemap/reinhard_local.h"
+#include "chiaro/tonemap/ward_histogram.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace chiaro {
+
+enum class Operator {
+    Linear, Reinhard, ReinhardLocal, WardHistogram, WardContrast, Drago,
+    Aces, AcesHill, Hable, PbrNeutral, Agx
+};
+
+std::string_view operatorName(Operator op);
+Operator parseOperator(std::string_view name); ///< throws UsageError listing the names
+const std::vector<Operator>& allOperators();
+
+struct DragoParams {
+    double bias = 0.85;  ///< [0.5, 1]
+    double ldmax = 100;  ///< display maximum, cd/m^2
+};
+
+struct WardContrastParams {
+    double nitsPerUnit = 179.0;
+    double ldmax = 100.0;
+};
+
+struct ToneMapSettings {
+    double exposureEv = 0;   ///< 2^EV multiplies the (scaled) world luminance
+    double saturation = 1;   ///< s in C_d = (C_w / L_w)^s L_d, (0, 2]
+    std::optional<double> key; ///< a for linear and the filmic curves (default 0.18)
+    StatsOptions stats;
+    ReinhardParams reinhard;
+    ReinhardLocalParams reinhardLocal;
+    WardHistogramParams ward;
+    WardContrastParams wardContrast;
+    DragoParams drago;
+};
+
+struct ToneMapResult {
+    Image display;             ///< linear display RGB in [0,1]
+    LuminanceStats stats;      ///< of the input (bad pixels counted, then clamped)
+    nlohmann::json parameters; ///< what the operator used, after automatic estimation
+    /// The global tone curve where there is one: {world, display [0,1], display cd/m^2 (Ward)}.
+    std::vector<std::array<double, 3>> curve;
+    std::vector<std::string> warnings;
+};
+
+/// Tone-maps a scene-referred RGB image. Bad pixels are counted and clamped (see
+/// sanitize()); an all-black image maps to black with a warning.
+ToneMapResult toneMap(const Image& scene, Operator op, const ToneMapSettings& settings);
+
+} // namespace chiaro

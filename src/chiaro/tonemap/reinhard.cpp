@@ -1,0 +1,59 @@
+#include "chiaro/tonemap/reinhard.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/tone_curves.h"
+
+#include <cmath>
+#include <limits>
+
+namespace chiaro {
+
+double reinhardAutoKey(double logAverage, double lmin, double lmax) {
+    const double l2min = std::log2(lmin), l2max = std::log2(lmax);
+    return 0.18 * std::pow(4.0, (2.0 * std::log2(logAverage) - l2min - l2max) / (l2max - l2min));
+}
+
+double reinhardAutoWhite(double lmin, double lmax) {
+    return 1.5 * std::exp2(std::log2(lmax) - std::log2(lmin) - 5.0);
+}
+
+ReinhardResolved resolveReinhard(const ReinhardParams& params, const LuminanceStats& stats) {
+    if (params.key && !(*params.key > 0 && *params.key <= 1))
+        throw UsageError(fmt::format("--key {} out of range (0, 1]", *params.key));
+    if (params.white == ReinhardParams::White::Value && !(params.whiteValue > 0))
+        throw UsageError(fmt::format("--white {} must be positive", params.whiteValue));
+    ReinhardResolved r;
+    r.logAverage = stats.logAverage > 0 ? stats.logAverage : 1.0;
+    const bool haveRange = stats.positive > 0 && stats.low > 0 && stats.high > stats.low;
+    if (params.key) {
+        r.key = *params.key;
+    } else if (haveRange) {
+        r.key = reinhardAutoKey(r.logAverage, stats.low, stats.high);
+        r.keyEstimated = true;
+    }
+    const double maxScaled = stats.max * r.scale();
+    switch (params.white) {
+    case ReinhardParams::White::Auto:
+        if (haveRange) {
+            r.white = reinhardAutoWhite(stats.low, stats.high);
+            r.whiteEstimated = true;
+        } else {
+            r.white = maxScaled > 0 ? maxScaled : 1.0;
+        }
+        break;
+    case ReinhardParams::White::Max: r.white = maxScaled > 0 ? maxScaled : 1.0; break;
+    case ReinhardParams::White::Value: r.white = params.whiteValue; break;
+    }
+    return r;
+}
+
+Image reinhardGlobal(const Image& scene, const ReinhardResolved& params, float exposure,
+                     float saturation) {
+    const float scale = float(params.scale());
+    const float whiteSq = float(params.white * params.white);
+    return mapLuminance(scene, exposure * scale, saturation,
+                        [whiteSq](float L) { return reinhardExtended(L, whiteSq); });
+}
+
+} // namespace chiaro
