@@ -12,7 +12,7 @@ TEST(Color, Rec709LuminanceWeightsSumToOne) {
 TEST(Color, SrgbKnownValues) {
     EXPECT_FLOAT_EQ(srgbOetf(0.0f), 0.0f);
     EXPECT_NEAR(srgbOetf(1.0f), 1.0f, 1e-6f);
-    EXPECT_NEAR(srgbOetf(0.18f), 0.4614f, 1e-4f); // mid grey encodes to ~118/255
+    EXPECT_NEAR(srgbOetf(0.18f), 0.4614f, 1e-4f);   // mid grey encodes to ~118/255
     EXPECT_NEAR(srgbOetf(0.002f), 0.02584f, 1e-6f); // linear toe: 12.92 x
     for (float v = 0; v <= 1.0f; v += 0.01f) EXPECT_NEAR(srgbEotf(srgbOetf(v)), v, 2e-6f);
 }

@@ -2,7 +2,6 @@
 // Errors at chiaro's edges. Library code throws; `main` catches once and turns the
 // exception into a one-line message and an exit code (0 ok, 1 usage, 2 input/output).
 #include <fmt/format.h>
-
 #include <stdexcept>
 #include <string>
 

@@ -3,6 +3,7 @@
 // built-ins the same way (vec3, mat3, dot, clamp, mix, log2), so one formula serves both
 // the CPU reference and the GPU pass. Include a shared header through this file, inside
 // namespace chiaro::glsl, and never include glm's GLSL names into other namespaces.
+#include <cmath>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
@@ -10,8 +11,6 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
-
-#include <cmath>
 
 // In GLSL the shader loader defines CHIARO_FN as nothing; in C++ functions must be inline.
 #define CHIARO_FN inline
@@ -32,5 +31,7 @@ using glm::pow;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
-inline float log10(float x) { return std::log10(x); }
+inline float log10(float x) {
+    return std::log10(x);
+}
 } // namespace chiaro::glsl

@@ -2,10 +2,9 @@
 // Image: a CPU raster of 32-bit floats, interleaved channels, row-major, top row first.
 // Values are linear scene- or display-referred RGB (Rec.709 primaries) unless a caller
 // says otherwise. No per-pixel virtual calls: hot loops take `row(y)` and index it.
-#include <glm/vec3.hpp>
-
 #include <cstddef>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <memory>
 
 namespace chiaro {

@@ -1,6 +1,5 @@
-#include "chiaro/core/image.h"
-
 #include "chiaro/core/error.h"
+#include "chiaro/core/image.h"
 
 #include <gtest/gtest.h>
 

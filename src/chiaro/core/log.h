@@ -2,9 +2,8 @@
 // Minimal leveled logging to stderr for the command-line tools. Library code does not
 // log: it returns what it noticed (warnings, counts) in its result structs, and the
 // caller decides what to print.
-#include <fmt/format.h>
-
 #include <cstdio>
+#include <fmt/format.h>
 
 namespace chiaro {
 

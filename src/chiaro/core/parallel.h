@@ -2,11 +2,10 @@
 // Parallel loops over image rows (oneTBB). Work is split into fixed row blocks so that
 // any per-block partial result (a sum, a histogram) is the same whatever the thread
 // count: combine partials in block order to stay deterministic.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cstddef>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <vector>
 
 namespace chiaro {

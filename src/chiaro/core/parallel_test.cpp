@@ -1,9 +1,8 @@
 #include "chiaro/core/parallel.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
-
-#include <cmath>
 
 using namespace chiaro;
 

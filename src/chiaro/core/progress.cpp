@@ -1,9 +1,8 @@
 #include "chiaro/core/progress.h"
 
+#include <cstdio>
 #include <fmt/format.h>
 #include <unistd.h>
-
-#include <cstdio>
 
 namespace chiaro {
 
@@ -13,7 +12,9 @@ ProgressBar::ProgressBar(std::string label, std::uint64_t total, ProgressMode mo
                 (mode == ProgressMode::Auto && isatty(STDERR_FILENO))),
       m_start(std::chrono::steady_clock::now()), m_lastDraw(m_start) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+    finish();
+}
 
 void ProgressBar::add(std::uint64_t n) {
     const std::uint64_t done = m_done.fetch_add(n) + n;

@@ -2,9 +2,8 @@
 
 #include "chiaro/core/error.h"
 
-#include <unistd.h>
-
 #include <atomic>
+#include <unistd.h>
 
 namespace chiaro {
 

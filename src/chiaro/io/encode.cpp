@@ -14,9 +14,12 @@ namespace chiaro {
 float encodeTransfer(float linear, Transfer transfer, float gamma) {
     const float x = std::clamp(linear, 0.0f, 1.0f);
     switch (transfer) {
-    case Transfer::Srgb: return srgbOetf(x);
-    case Transfer::Gamma: return std::pow(x, 1.0f / gamma);
-    case Transfer::Linear: return x;
+    case Transfer::Srgb:
+        return srgbOetf(x);
+    case Transfer::Gamma:
+        return std::pow(x, 1.0f / gamma);
+    case Transfer::Linear:
+        return x;
     }
     return x;
 }
@@ -46,7 +49,8 @@ std::array<float, 64 * 64> makeBlueNoise() {
     for (int dy = 0; dy < N; ++dy)
         for (int dx = 0; dx < N; ++dx) {
             const int ddx = std::min(dx, N - dx), ddy = std::min(dy, N - dy);
-            kernel[std::size_t(dy * N + dx)] = std::exp(-float(ddx * ddx + ddy * ddy) / (2 * 2.25f));
+            kernel[std::size_t(dy * N + dx)] =
+                std::exp(-float(ddx * ddx + ddy * ddy) / (2 * 2.25f));
         }
     std::vector<std::uint8_t> on(kCount, 0);
     std::vector<float> energy(kCount, 0.0f);
@@ -146,9 +150,8 @@ EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
         });
     }
     auto codeOf = [&](float v) {
-        return options.bits == 8
-                   ? lut[std::size_t(v * float(kLut - 1) + 0.5f)]
-                   : encodeTransfer(v, options.transfer, options.gamma) * maxCode;
+        return options.bits == 8 ? lut[std::size_t(v * float(kLut - 1) + 0.5f)]
+                                 : encodeTransfer(v, options.transfer, options.gamma) * maxCode;
     };
     const float* thresholds = nullptr;
     int tile = 1;
@@ -169,7 +172,8 @@ EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
                         v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN -> 0
                         const float code = codeOf(v) + offset;
                         d[std::size_t(x) * ch + c] =
-                            static_cast<std::remove_pointer_t<decltype(dst)>>(std::min(code, maxCode));
+                            static_cast<std::remove_pointer_t<decltype(dst)>>(
+                                std::min(code, maxCode));
                     }
                 }
             }

@@ -1,10 +1,8 @@
+#include "chiaro/core/color.h"
 #include "chiaro/io/encode.h"
 
-#include "chiaro/core/color.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <numeric>
 
 using namespace chiaro;

@@ -5,7 +5,6 @@
 #include "chiaro/io/atomic_file.h"
 
 #include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -161,7 +160,8 @@ void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::Ty
         throw IoError(target.string(), "cannot write: " + oiioError("open failed"));
     const bool ok = out->write_image(dataType, data);
     const bool closed = out->close();
-    if (!ok || !closed) throw IoError(target.string(), "cannot write: " + oiioError("write failed"));
+    if (!ok || !closed)
+        throw IoError(target.string(), "cannot write: " + oiioError("write failed"));
     file.commit();
 }
 
@@ -190,11 +190,13 @@ void writePfm(const fs::path& target, const Image& image) {
 
 void writeEncoded(const fs::path& target, const EncodedImage& image, const WriteOptions& options) {
     if (fileKindOf(target) != FileKind::Integer)
-        throw UsageError(fmt::format("{}: not an 8/16-bit format (png, jpg, tif)", target.string()));
+        throw UsageError(
+            fmt::format("{}: not an 8/16-bit format (png, jpg, tif)", target.string()));
     OIIO::ImageSpec spec(image.width, image.height, image.channels,
                          image.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
     const std::string ext = lowerExtension(target);
-    if (ext == ".png") spec.attribute("png:compressionLevel", std::clamp(options.pngCompression, 0, 9));
+    if (ext == ".png")
+        spec.attribute("png:compressionLevel", std::clamp(options.pngCompression, 0, 9));
     if (ext == ".jpg" || ext == ".jpeg") {
         if (image.bits != 8) throw UsageError(target.string() + ": JPEG is 8-bit only");
         spec.attribute("CompressionQuality", std::clamp(options.jpegQuality, 1, 100));

@@ -21,13 +21,13 @@
 namespace chiaro {
 
 struct ImageInfo {
-    std::string format;         ///< OpenImageIO format name: "hdr", "openexr", "png", ...
+    std::string format; ///< OpenImageIO format name: "hdr", "openexr", "png", ...
     int width = 0, height = 0;
-    int fileChannels = 0;       ///< channels in the file
-    std::string pixelType;      ///< "half", "float", "uint8", ...
-    std::string compression;    ///< EXR/TIFF compression, if any
+    int fileChannels = 0;    ///< channels in the file
+    std::string pixelType;   ///< "half", "float", "uint8", ...
+    std::string compression; ///< EXR/TIFF compression, if any
     bool tiled = false;
-    double exposureHeader = 1;  ///< product of Radiance EXPOSURE= values (divided out)
+    double exposureHeader = 1; ///< product of Radiance EXPOSURE= values (divided out)
     bool droppedAlpha = false;
 };
 
@@ -46,11 +46,11 @@ Image readImage(const std::filesystem::path& path, const ReadOptions& options = 
 ImageInfo readImageInfo(const std::filesystem::path& path);
 
 struct WriteOptions {
-    EncodeOptions encode;          ///< for 8/16-bit outputs
-    bool encodeFloat = false;      ///< apply the transfer function to float outputs too
-    int pngCompression = 6;        ///< zlib level 0..9 (zlib dominates PNG write time)
+    EncodeOptions encode;     ///< for 8/16-bit outputs
+    bool encodeFloat = false; ///< apply the transfer function to float outputs too
+    int pngCompression = 6;   ///< zlib level 0..9 (zlib dominates PNG write time)
     std::string exrCompression = "zip";
-    bool exrHalf = false;          ///< write half instead of float EXR
+    bool exrHalf = false; ///< write half instead of float EXR
     int jpegQuality = 95;
 };
 

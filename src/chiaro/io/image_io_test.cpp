@@ -1,11 +1,9 @@
-#include "chiaro/io/image_io.h"
-
 #include "chiaro/core/error.h"
+#include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 using chiaro::testing::makeImage;
@@ -30,7 +28,10 @@ std::string readBytes(const fs::path& p) {
 TEST(ImageIo, FloatFormatsRoundTrip) {
     const auto dir = tempDir("io_roundtrip");
     const Image img = sample();
-    struct Case { const char* name; double relTol; };
+    struct Case {
+        const char* name;
+        double relTol;
+    };
     for (Case c : {Case{"a.exr", 1e-7}, Case{"a.pfm", 0.0}, Case{"a.hdr", 1.0 / 128}}) {
         writeImage(dir / c.name, img);
         ImageInfo info;
@@ -42,8 +43,10 @@ TEST(ImageIo, FloatFormatsRoundTrip) {
                 for (int k = 0; k < 3; ++k) {
                     const float v = img.at(x, y, k);
                     // RGBE shares one exponent: small channels next to big ones lose bits.
-                    const float tol = float(c.relTol) * std::max({img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)});
-                    EXPECT_NEAR(back.at(x, y, k), v, tol + 1e-30f) << c.name << " " << x << "," << y;
+                    const float tol = float(c.relTol) *
+                                      std::max({img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)});
+                    EXPECT_NEAR(back.at(x, y, k), v, tol + 1e-30f)
+                        << c.name << " " << x << "," << y;
                 }
     }
 }

@@ -2,11 +2,10 @@
 // Helpers shared by the tests: synthetic images and the path of the shared test data.
 #include "chiaro/core/image.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <gtest/gtest.h>
 
 namespace chiaro::testing {
 

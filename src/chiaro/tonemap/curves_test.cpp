@@ -5,9 +5,8 @@
 #include "chiaro/tonemap/operators.h"
 #include "chiaro/tonemap/tone_curves.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 
@@ -15,9 +14,9 @@ TEST(ToneCurves, KnownValues) {
     // Narkowicz: f(1) = (2.51 + 0.03) / (2.43 + 0.59 + 0.14).
     EXPECT_NEAR(acesNarkowicz(glm::vec3(1)).x, 2.54 / 3.16, 1e-6);
     EXPECT_NEAR(hable(glm::vec3(glsl::kHableWhite / 2)).x, 1.0, 1e-5);
-    EXPECT_NEAR(pbrNeutral(glm::vec3(0.5f)).x, 0.46f, 1e-6); // identity minus the 0.04 toe
-    EXPECT_NEAR(reinhardExtended(3.0f, 9.0f), 1.0f, 1e-6);    // L = Lwhite -> 1
-    EXPECT_NEAR(reinhardExtended(1.0f, 1e30f), 0.5f, 1e-6);   // L / (1 + L)
+    EXPECT_NEAR(pbrNeutral(glm::vec3(0.5f)).x, 0.46f, 1e-6);   // identity minus the 0.04 toe
+    EXPECT_NEAR(reinhardExtended(3.0f, 9.0f), 1.0f, 1e-6);     // L = Lwhite -> 1
+    EXPECT_NEAR(reinhardExtended(1.0f, 1e30f), 0.5f, 1e-6);    // L / (1 + L)
     EXPECT_NEAR(wardContrastScale(50.0f, 100.0f), 1.0f, 1e-6); // adapted to Ldmax/2: m = 1
 }
 

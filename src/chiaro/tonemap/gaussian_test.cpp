@@ -1,8 +1,7 @@
 #include "chiaro/tonemap/gaussian.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <random>
 
 using namespace chiaro;
@@ -35,7 +34,8 @@ TEST(Gaussian, MatchesDirectConvolutionWithMirroredBorders) {
         double worst = 0;
         for (int y = 0; y < 47; y += 3)
             for (int x = 0; x < 61; x += 3)
-                worst = std::max(worst, double(std::fabs(dst.at(x, y) - directAt(src, x, y, sigma))));
+                worst =
+                    std::max(worst, double(std::fabs(dst.at(x, y) - directAt(src, x, y, sigma))));
         EXPECT_LT(worst, 1e-5) << "sigma " << sigma;
     }
 }
@@ -54,7 +54,8 @@ TEST(Gaussian, KernelIsNormalisedWithTheRightVariance) {
     const auto w = gaussianKernel(4.0f);
     double sum = 0, var = 0;
     const int r = int(w.size() / 2);
-    for (int i = -r; i <= r; ++i) sum += w[std::size_t(i + r)], var += w[std::size_t(i + r)] * i * i;
+    for (int i = -r; i <= r; ++i)
+        sum += w[std::size_t(i + r)], var += w[std::size_t(i + r)] * i * i;
     EXPECT_NEAR(sum, 1.0, 1e-6);
     EXPECT_NEAR(var, 16.0, 16.0 * 0.03); // truncation at 3 sigma loses ~3% of the variance
 }

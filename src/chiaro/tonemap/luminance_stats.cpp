@@ -4,16 +4,17 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
 
-#include <tbb/enumerable_thread_specific.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <tbb/enumerable_thread_specific.h>
 
 namespace chiaro {
 
-int LuminanceHistogram::binOf(float v) { return int(std::bit_cast<std::uint32_t>(v) >> kShift); }
+int LuminanceHistogram::binOf(float v) {
+    return int(std::bit_cast<std::uint32_t>(v) >> kShift);
+}
 
 double LuminanceHistogram::percentile(double p) const {
     if (total == 0) return 0;
@@ -65,8 +66,9 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     if (image.channels() < 3) throw UsageError("luminance statistics need an RGB image");
     if (!(options.lowPercentile >= 0 && options.highPercentile <= 100 &&
           options.lowPercentile < options.highPercentile))
-        throw UsageError(fmt::format("percentiles must satisfy 0 <= low < high <= 100 (got {} and {})",
-                                     options.lowPercentile, options.highPercentile));
+        throw UsageError(
+            fmt::format("percentiles must satisfy 0 <= low < high <= 100 (got {} and {})",
+                        options.lowPercentile, options.highPercentile));
     if (!(options.delta > 0)) throw UsageError("delta must be positive");
 
     struct Local {
@@ -151,9 +153,12 @@ BadPixelCounts sanitize(Image& image) {
             float* p = row + std::size_t(x) * ch;
             classify(p, bad);
             for (int c = 0; c < std::min(ch, 3); ++c) {
-                if (std::isnan(p[c])) p[c] = 0;
-                else if (std::isinf(p[c])) p[c] = p[c] > 0 ? largest : 0;
-                else if (p[c] < 0) p[c] = 0;
+                if (std::isnan(p[c]))
+                    p[c] = 0;
+                else if (std::isinf(p[c]))
+                    p[c] = p[c] > 0 ? largest : 0;
+                else if (p[c] < 0)
+                    p[c] = 0;
             }
         }
     }

@@ -46,19 +46,19 @@ class LuminanceHistogram {
 
 struct LuminanceStats {
     std::uint64_t pixels = 0;
-    std::uint64_t zero = 0;      ///< luminance exactly 0 (after ignoring bad pixels)
-    std::uint64_t positive = 0;  ///< luminance > 0 and finite
+    std::uint64_t zero = 0;     ///< luminance exactly 0 (after ignoring bad pixels)
+    std::uint64_t positive = 0; ///< luminance > 0 and finite
     BadPixelCounts bad;
-    double min = 0, max = 0;     ///< of positive luminance (0 when there is none)
-    double mean = 0;             ///< arithmetic mean over finite, non-negative pixels
-    double logAverage = 0;       ///< exp(mean(ln(delta + L)))
+    double min = 0, max = 0; ///< of positive luminance (0 when there is none)
+    double mean = 0;         ///< arithmetic mean over finite, non-negative pixels
+    double logAverage = 0;   ///< exp(mean(ln(delta + L)))
     double delta = 0;
     double lowPercentile = 1, highPercentile = 99;
-    double low = 0, high = 0;    ///< the luminance at those percentiles
+    double low = 0, high = 0; ///< the luminance at those percentiles
     LuminanceHistogram histogram;
 
-    double dynamicRangeStops() const;        ///< log2(max / min), 0 without positive pixels
-    double robustDynamicRangeStops() const;  ///< log2(high / low)
+    double dynamicRangeStops() const;       ///< log2(max / min), 0 without positive pixels
+    double robustDynamicRangeStops() const; ///< log2(high / low)
     double dynamicRangeDecades() const { return dynamicRangeStops() * 0.30102999566398120; }
     double percentile(double p) const { return histogram.percentile(p); }
 };

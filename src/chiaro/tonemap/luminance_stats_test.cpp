@@ -1,12 +1,10 @@
+#include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/luminance_stats.h"
 
-#include "chiaro/testing/test_util.h"
-
-#include <gtest/gtest.h>
-#include <tbb/global_control.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <limits>
+#include <tbb/global_control.h>
 
 using namespace chiaro;
 using chiaro::testing::makeImage;
@@ -42,10 +40,14 @@ TEST(LuminanceStats, BadPixelsAreCountedAndLeftOut) {
         const float nan = std::numeric_limits<float>::quiet_NaN();
         const float inf = std::numeric_limits<float>::infinity();
         switch (x) {
-        case 0: return glm::vec3(nan, 1, 1);
-        case 1: return glm::vec3(1, inf, 1);
-        case 2: return glm::vec3(1, 1, -2);
-        default: return glm::vec3(2.0f);
+        case 0:
+            return glm::vec3(nan, 1, 1);
+        case 1:
+            return glm::vec3(1, inf, 1);
+        case 2:
+            return glm::vec3(1, 1, -2);
+        default:
+            return glm::vec3(2.0f);
         }
     });
     const LuminanceStats s = computeLuminanceStats(img);

@@ -14,11 +14,16 @@ struct NamedOperator {
     std::string_view name;
 };
 constexpr NamedOperator kOperators[] = {
-    {Operator::Reinhard, "reinhard"},           {Operator::ReinhardLocal, "reinhard-local"},
-    {Operator::WardHistogram, "ward-histogram"}, {Operator::WardContrast, "ward-contrast"},
-    {Operator::Drago, "drago"},                  {Operator::Aces, "aces"},
-    {Operator::AcesHill, "aces-hill"},           {Operator::Hable, "hable"},
-    {Operator::PbrNeutral, "pbr-neutral"},       {Operator::Agx, "agx"},
+    {Operator::Reinhard, "reinhard"},
+    {Operator::ReinhardLocal, "reinhard-local"},
+    {Operator::WardHistogram, "ward-histogram"},
+    {Operator::WardContrast, "ward-contrast"},
+    {Operator::Drago, "drago"},
+    {Operator::Aces, "aces"},
+    {Operator::AcesHill, "aces-hill"},
+    {Operator::Hable, "hable"},
+    {Operator::PbrNeutral, "pbr-neutral"},
+    {Operator::Agx, "agx"},
     {Operator::Linear, "linear"},
 };
 } // namespace
@@ -54,7 +59,8 @@ std::vector<double> curveSamples(const LuminanceStats& s) {
     if (s.positive == 0) return xs;
     const double lo = s.min, hi = std::max(s.max, s.min * 2);
     constexpr int kSamples = 256;
-    for (int i = 0; i < kSamples; ++i) xs.push_back(lo * std::pow(hi / lo, double(i) / (kSamples - 1)));
+    for (int i = 0; i < kSamples; ++i)
+        xs.push_back(lo * std::pow(hi / lo, double(i) / (kSamples - 1)));
     return xs;
 }
 
@@ -118,7 +124,9 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["white_estimated"] = rp.whiteEstimated;
         r.display = reinhardGlobal(*scene, rp, exposure, sat);
         const double s = rp.scale() * exposure, w2 = rp.white * rp.white;
-        tabulate(r, [&](double Lw) { return std::min(1.0, double(reinhardExtended(float(Lw * s), float(w2)))); });
+        tabulate(r, [&](double Lw) {
+            return std::min(1.0, double(reinhardExtended(float(Lw * s), float(w2))));
+        });
         break;
     }
     case Operator::ReinhardLocal: {
@@ -154,7 +162,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     }
     case Operator::WardContrast: {
         const auto& w = settings.wardContrast;
-        if (!(w.nitsPerUnit > 0 && w.ldmax > 0)) throw UsageError("--nits-per-unit and --ldmax must be positive");
+        if (!(w.nitsPerUnit > 0 && w.ldmax > 0))
+            throw UsageError("--nits-per-unit and --ldmax must be positive");
         const double Lwa = logAvg * w.nitsPerUnit;
         const double m = wardContrastScale(float(Lwa), float(w.ldmax));
         const float scale = float(m * w.nitsPerUnit / w.ldmax) * exposure;
@@ -168,7 +177,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     }
     case Operator::Drago: {
         const auto& d = settings.drago;
-        if (!(d.bias >= 0.5 && d.bias <= 1)) throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
+        if (!(d.bias >= 0.5 && d.bias <= 1))
+            throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
         if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
         // Luminance relative to the world adaptation (log-average), as pfstmo_drago03.
         const float inv = float(1.0 / logAvg) * exposure;
@@ -191,9 +201,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         const float k = keyScale * exposure;
         auto run = [&](auto curve) {
             r.display = mapChannels(*scene, k, curve);
-            tabulate(r, [&](double Lw) {
-                return double(luminance(curve(glm::vec3(float(Lw) * k))));
-            });
+            tabulate(r,
+                     [&](double Lw) { return double(luminance(curve(glm::vec3(float(Lw) * k)))); });
         };
         if (op == Operator::Aces) run([](glm::vec3 c) { return acesNarkowicz(c); });
         if (op == Operator::AcesHill) run([](glm::vec3 c) { return acesHill(c); });

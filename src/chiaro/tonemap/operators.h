@@ -14,7 +14,6 @@
 #include "chiaro/tonemap/ward_histogram.h"
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,8 +21,17 @@
 namespace chiaro {
 
 enum class Operator {
-    Linear, Reinhard, ReinhardLocal, WardHistogram, WardContrast, Drago,
-    Aces, AcesHill, Hable, PbrNeutral, Agx
+    Linear,
+    Reinhard,
+    ReinhardLocal,
+    WardHistogram,
+    WardContrast,
+    Drago,
+    Aces,
+    AcesHill,
+    Hable,
+    PbrNeutral,
+    Agx
 };
 
 std::string_view operatorName(Operator op);
@@ -31,8 +39,8 @@ Operator parseOperator(std::string_view name); ///< throws UsageError listing th
 const std::vector<Operator>& allOperators();
 
 struct DragoParams {
-    double bias = 0.85;  ///< [0.5, 1]
-    double ldmax = 100;  ///< display maximum, cd/m^2
+    double bias = 0.85; ///< [0.5, 1]
+    double ldmax = 100; ///< display maximum, cd/m^2
 };
 
 struct WardContrastParams {
@@ -41,8 +49,8 @@ struct WardContrastParams {
 };
 
 struct ToneMapSettings {
-    double exposureEv = 0;   ///< 2^EV multiplies the (scaled) world luminance
-    double saturation = 1;   ///< s in C_d = (C_w / L_w)^s L_d, (0, 2]
+    double exposureEv = 0;     ///< 2^EV multiplies the (scaled) world luminance
+    double saturation = 1;     ///< s in C_d = (C_w / L_w)^s L_d, (0, 2]
     std::optional<double> key; ///< a for linear and the filmic curves (default 0.18)
     StatsOptions stats;
     ReinhardParams reinhard;

@@ -7,10 +7,9 @@
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 
@@ -27,8 +26,9 @@ TEST(Pfstmo, ReinhardGlobalMatchesPfstmoReinhard02) {
     if (!havePfstools()) GTEST_SKIP() << "pfstools/pfstmo not installed: skipped";
     const auto dir = chiaro::testing::tempDir("pfstmo");
     const auto ref = dir / "pfstmo.pfm";
-    const std::string cmd = "pfsin '" + input.string() + "' | pfstmo_reinhard02 --key 0.18 | pfsoutpfm '" +
-                            ref.string() + "' 2>/dev/null";
+    const std::string cmd = "pfsin '" + input.string() +
+                            "' | pfstmo_reinhard02 --key 0.18 | pfsoutpfm '" + ref.string() +
+                            "' 2>/dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     const Image expected = readImage(ref);
     const Image scene = readImage(input);
@@ -45,7 +45,8 @@ TEST(Pfstmo, ReinhardGlobalMatchesPfstmoReinhard02) {
         for (int x = 0; x < scene.width(); ++x)
             for (int c = 0; c < 3; ++c) {
                 const double e = expected.at(x, y, c), o = ours.display.at(x, y, c);
-                if (e < 1e-4 || e >= 1.0) continue; // relative error is meaningless near 0; 1 is clamped
+                if (e < 1e-4 || e >= 1.0)
+                    continue; // relative error is meaningless near 0; 1 is clamped
                 const double rel = std::fabs(o - e) / e;
                 worst = std::max(worst, rel);
                 sumSq += rel * rel, ++n;

@@ -42,8 +42,12 @@ ReinhardResolved resolveReinhard(const ReinhardParams& params, const LuminanceSt
             r.white = maxScaled > 0 ? maxScaled : 1.0;
         }
         break;
-    case ReinhardParams::White::Max: r.white = maxScaled > 0 ? maxScaled : 1.0; break;
-    case ReinhardParams::White::Value: r.white = params.whiteValue; break;
+    case ReinhardParams::White::Max:
+        r.white = maxScaled > 0 ? maxScaled : 1.0;
+        break;
+    case ReinhardParams::White::Value:
+        r.white = params.whiteValue;
+        break;
     }
     return r;
 }

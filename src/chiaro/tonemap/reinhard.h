@@ -21,9 +21,9 @@
 namespace chiaro {
 
 struct ReinhardParams {
-    std::optional<double> key;   ///< a in (0, 1]; empty = automatic (default)
+    std::optional<double> key; ///< a in (0, 1]; empty = automatic (default)
     enum class White { Auto, Max, Value } white = White::Auto;
-    double whiteValue = 1.0;     ///< Lwhite when white == Value, scaled units, > 0
+    double whiteValue = 1.0; ///< Lwhite when white == Value, scaled units, > 0
 };
 
 /// The parameters after estimation.

@@ -89,7 +89,8 @@ Image reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         report->resolved = resolved;
         report->scaleHistogram.assign(std::size_t(params.scales), 0.0);
         for (auto s : scaleOf) report->scaleHistogram[s] += 1.0;
-        for (double& f : report->scaleHistogram) f /= double(std::max<std::size_t>(1, scaleOf.size()));
+        for (double& f : report->scaleHistogram)
+            f /= double(std::max<std::size_t>(1, scaleOf.size()));
     }
     return out;
 }

@@ -27,7 +27,7 @@ struct ReinhardLocalParams {
 };
 
 struct ReinhardLocalReport {
-    ReinhardResolved resolved;    ///< key and log-average used
+    ReinhardResolved resolved;          ///< key and log-average used
     std::vector<double> scaleHistogram; ///< fraction of pixels that chose each scale
 };
 

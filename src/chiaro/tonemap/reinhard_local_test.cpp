@@ -1,8 +1,7 @@
-#include "chiaro/tonemap/reinhard_local.h"
-
 #include "chiaro/core/error.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
+#include "chiaro/tonemap/reinhard_local.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +17,8 @@ TEST(ReinhardLocal, UniformImageMapsToLOverOnePlusL) {
     const auto r = toneMap(img, Operator::ReinhardLocal, s);
     const double L = 0.18; // the log-average is the pixel value itself
     for (int y = 0; y < 40; ++y)
-        for (int x = 0; x < 50; ++x) ASSERT_NEAR(r.display.at(x, y), L / (1 + L), 1e-5) << x << "," << y;
+        for (int x = 0; x < 50; ++x)
+            ASSERT_NEAR(r.display.at(x, y), L / (1 + L), 1e-5) << x << "," << y;
 }
 
 TEST(ReinhardLocal, DodgesAndBurnsAtAnEdge) {

@@ -1,12 +1,10 @@
-#include "chiaro/tonemap/reinhard.h"
-
 #include "chiaro/core/color.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
-
-#include <gtest/gtest.h>
+#include "chiaro/tonemap/reinhard.h"
 
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 using chiaro::testing::makeImage;
@@ -43,9 +41,8 @@ TEST(Reinhard, FixedParametersKnownValue) {
 TEST(Reinhard, AutoKeyFollowsTheImageKey) {
     // A low-key image (most pixels dark, a few bright) gets a lower key than a high-key one.
     auto image = [](float darkShare) {
-        return makeImage(100, 10, [=](int x, int) {
-            return glm::vec3(x < darkShare * 100 ? 0.01f : 10.0f);
-        });
+        return makeImage(
+            100, 10, [=](int x, int) { return glm::vec3(x < darkShare * 100 ? 0.01f : 10.0f); });
     };
     ToneMapSettings s;
     const auto low = toneMap(image(0.9f), Operator::Reinhard, s);

@@ -13,10 +13,10 @@
 namespace chiaro {
 
 namespace {
-constexpr double kMinNits = 1e-6;           // below this a sample is treated as black
-constexpr double kVeilFraction = 0.08;      // Ward et al. 1997: 8% of adaptation is veil
-constexpr double kBottomMesopic = 0.0056;   // cd/m^2, fully scotopic below
-constexpr double kTopMesopic = 5.62;        // cd/m^2, fully photopic above
+constexpr double kMinNits = 1e-6;         // below this a sample is treated as black
+constexpr double kVeilFraction = 0.08;    // Ward et al. 1997: 8% of adaptation is veil
+constexpr double kBottomMesopic = 0.0056; // cd/m^2, fully scotopic below
+constexpr double kTopMesopic = 5.62;      // cd/m^2, fully photopic above
 } // namespace
 
 double thresholdVersusIntensity(double La) {
@@ -24,10 +24,14 @@ double thresholdVersusIntensity(double La) {
     if (La < 1.148e-4) return 1.38e-3;
     const double l = std::log10(La);
     double dl;
-    if (l < -1.44) dl = std::pow(0.405 * l + 1.6, 2.18) - 2.86; // rods
-    else if (l < -0.0184) dl = l - 0.395;
-    else if (l < 1.9) dl = std::pow(0.249 * l + 0.65, 2.7) - 0.72; // cones
-    else dl = l - 1.255;
+    if (l < -1.44)
+        dl = std::pow(0.405 * l + 1.6, 2.18) - 2.86; // rods
+    else if (l < -0.0184)
+        dl = l - 0.395;
+    else if (l < 1.9)
+        dl = std::pow(0.249 * l + 0.65, 2.7) - 0.72; // cones
+    else
+        dl = l - 1.255;
     return std::pow(10.0, dl);
 }
 
@@ -65,10 +69,12 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
     double lo = std::numeric_limits<double>::infinity(), hi = 0, logSum = 0;
     std::size_t n = 0;
     for (float v : foveal)
-        if (v > kMinNits) lo = std::min(lo, double(v)), hi = std::max(hi, double(v)),
-                          logSum += std::log(double(v)), ++n;
+        if (v > kMinNits)
+            lo = std::min(lo, double(v)), hi = std::max(hi, double(v)),
+            logSum += std::log(double(v)), ++n;
     const double adaptation = n ? std::exp(logSum / double(n)) : 0.0;
-    if (report) report->worldMin = n ? lo : 0, report->worldMax = hi, report->adaptation = adaptation;
+    if (report)
+        report->worldMin = n ? lo : 0, report->worldMax = hi, report->adaptation = adaptation;
     auto fallBackToLinear = [&] {
         m.linear = true;
         // pcond: with human sensitivity, Ward 1994's visibility-preserving scale factor;
@@ -87,7 +93,8 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
     std::vector<double> hist(std::size_t(bins), 0.0);
     for (float v : foveal)
         if (v > kMinNits)
-            hist[std::size_t(std::clamp(int((std::log(double(v)) - m.bmin) / db), 0, bins - 1))] += 1;
+            hist[std::size_t(std::clamp(int((std::log(double(v)) - m.bmin) / db), 0, bins - 1))] +=
+                1;
     const double originalTotal = double(n);
     const double lnRange = std::log(m.ldmax) - std::log(m.ldmin);
     m.cumulative.assign(std::size_t(bins + 1), 0.0);
@@ -199,7 +206,8 @@ Image veilImage(const Image& fov) {
                     for (int i = 0; i < fw; ++i) {
                         if (i == x && j == y) continue;
                         const double theta2 = double((i - x) * (i - x) + (j - y) * (j - y));
-                        const double w = std::cos(std::sqrt(theta2) * std::numbers::pi / 180) / theta2;
+                        const double w =
+                            std::cos(std::sqrt(theta2) * std::numbers::pi / 180) / theta2;
                         sum += w * fov.at(i, j);
                         weight += w;
                     }
@@ -245,7 +253,8 @@ void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
                 const int l0 = int(level), l1 = std::min(l0 + 1, maxLevel);
                 auto at = [&](int l) {
                     const float s = 1.0f / float(1 << l);
-                    return sampleBilinearRgb(pyramid[std::size_t(l)], (x + 0.5f) * s, (y + 0.5f) * s);
+                    return sampleBilinearRgb(pyramid[std::size_t(l)], (x + 0.5f) * s,
+                                             (y + 0.5f) * s);
                 };
                 nits.setRgb(x, y, glm::mix(at(l0), at(l1), float(level - l0)));
             }
@@ -295,8 +304,10 @@ Image wardHistogram(const Image& scene, const WardHistogramParams& params, float
                     const glm::vec3 xyz = rec709ToXyz(c);
                     // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
                     const float scot =
-                        xyz.x > 0 ? std::max(0.0f, xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) - 1.68f))
-                                  : 0.0f;
+                        xyz.x > 0
+                            ? std::max(0.0f,
+                                       xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) - 1.68f))
+                            : 0.0f;
                     const float inColour =
                         Lw <= kBottomMesopic
                             ? 0.0f
@@ -311,7 +322,8 @@ Image wardHistogram(const Image& scene, const WardHistogramParams& params, float
         report->fovealWidth = fov.width();
         report->fovealHeight = fov.height();
         report->curve.clear();
-        const double lo = std::max(report->worldMin, kMinNits), hi = std::max(report->worldMax, lo * 2);
+        const double lo = std::max(report->worldMin, kMinNits),
+                     hi = std::max(report->worldMax, lo * 2);
         constexpr int kSamples = 256;
         for (int i = 0; i < kSamples; ++i) {
             const double Lw = lo * std::pow(hi / lo, double(i) / (kSamples - 1));

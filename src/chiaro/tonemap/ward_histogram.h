@@ -46,12 +46,12 @@ struct WardHistogramParams {
 };
 
 struct WardHistogramReport {
-    bool linear = false;        ///< fell back to linear scaling (the range fits)
+    bool linear = false; ///< fell back to linear scaling (the range fits)
     int iterations = 0;
     double trimmedFraction = 0; ///< of the original histogram total
     int fovealWidth = 0, fovealHeight = 0;
-    double worldMin = 0, worldMax = 0;      ///< foveal luminance range, cd/m^2
-    double adaptation = 0;                  ///< log-average foveal luminance, cd/m^2
+    double worldMin = 0, worldMax = 0; ///< foveal luminance range, cd/m^2
+    double adaptation = 0;             ///< log-average foveal luminance, cd/m^2
     /// The tone curve: {world cd/m^2, display [0,1], display cd/m^2}.
     std::vector<std::array<double, 3>> curve;
 };
@@ -65,7 +65,7 @@ class WardMapping {
     bool linear = false;
     double linearScale = 1; ///< Ld = linearScale * Lw when linear
     double ldmin = 1, ldmax = 100;
-    double bmin = 0, bmax = 0;  ///< ln of the foveal luminance range
+    double bmin = 0, bmax = 0;      ///< ln of the foveal luminance range
     std::vector<double> cumulative; ///< at bin edges, 0..1
 };
 

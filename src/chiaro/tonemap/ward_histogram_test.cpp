@@ -1,12 +1,10 @@
-#include "chiaro/tonemap/ward_histogram.h"
-
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
-
-#include <gtest/gtest.h>
+#include "chiaro/tonemap/ward_histogram.h"
 
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 using chiaro::testing::makeImage;
@@ -65,9 +63,10 @@ TEST(WardHistogram, MemorialCurveIsMonotoneAndSpansTheDisplay) {
         s.ward.sensitivity = s.ward.veil = s.ward.acuity = s.ward.scotopic = human;
         const auto r = toneMap(img, Operator::WardHistogram, s);
         ASSERT_FALSE(r.curve.empty());
-        for (std::size_t i = 1; i < r.curve.size(); ++i) ASSERT_GE(r.curve[i][2], r.curve[i - 1][2]);
-        EXPECT_NEAR(r.curve.front()[2], 1.0, 1e-6);   // Ldmin = 100 / 100
-        EXPECT_NEAR(r.curve.back()[2], 100.0, 1e-6);  // Ldmax
+        for (std::size_t i = 1; i < r.curve.size(); ++i)
+            ASSERT_GE(r.curve[i][2], r.curve[i - 1][2]);
+        EXPECT_NEAR(r.curve.front()[2], 1.0, 1e-6);  // Ldmin = 100 / 100
+        EXPECT_NEAR(r.curve.back()[2], 100.0, 1e-6); // Ldmax
         EXPECT_FALSE(r.parameters["linear_fallback"].get<bool>());
         std::cout << "[ memorial ] ward-histogram human=" << human
                   << " iterations=" << r.parameters["iterations"]
