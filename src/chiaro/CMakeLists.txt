@@ -4,13 +4,14 @@ add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
 target_include_directories(chiaro_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(chiaro_core PUBLIC chiaro_options fmt::fmt TBB::tbb glm::glm)
 
-add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp)
+add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp io/canvas.cpp)
 target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO)
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
-  tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp)
-target_link_libraries(chiaro_tonemap PUBLIC chiaro_core nlohmann_json::nlohmann_json)
+  tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
+  tonemap/contact_sheet.cpp)
+target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.

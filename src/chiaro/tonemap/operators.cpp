@@ -158,6 +158,7 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["foveal_size"] = {rep.fovealWidth, rep.fovealHeight};
         P["adaptation_cd_m2"] = rep.adaptation;
         r.curve = rep.curve;
+        r.curveWorldPerInputUnit = w.nitsPerUnit;
         break;
     }
     case Operator::WardContrast: {

@@ -66,6 +66,7 @@ struct ToneMapResult {
     nlohmann::json parameters; ///< what the operator used, after automatic estimation
     /// The global tone curve where there is one: {world, display [0,1], display cd/m^2 (Ward)}.
     std::vector<std::array<double, 3>> curve;
+    double curveWorldPerInputUnit = 1; ///< curve's world units per input unit (Ward: cd/m^2)
     std::vector<std::string> warnings;
 };
 
