@@ -1,2 +1,12 @@
 add_executable(chiaro main.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_io CLI11::CLI11)
+
+if(CHIARO_BUILD_TESTS)
+  add_executable(cli_test cli_test.cpp)
+  target_link_libraries(cli_test PRIVATE chiaro_io nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
+    CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  add_dependencies(cli_test chiaro)
+  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

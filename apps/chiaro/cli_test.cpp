@@ -1,0 +1,232 @@
+// End-to-end tests of the chiaro command line: exit codes, one-line errors that name
+// the file, no partial output, inputs never touched.
+#include "chiaro/io/image_io.h"
+#include "chiaro/testing/test_util.h"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+using namespace chiaro;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+CliRun runChiaro(const std::string& args, const fs::path& dir) {
+    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+    const std::string cmd = std::string("'") + CHIARO_EXE + "' " + args + " >'" + out.string() +
+                            "' 2>'" + err.string() + "' </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+}
+
+std::size_t countFiles(const fs::path& dir) {
+    std::size_t n = 0;
+    for (auto& e : fs::directory_iterator(dir)) n += e.is_regular_file();
+    return n;
+}
+
+std::string q(const fs::path& p) {
+    return fmt::format("'{}'", p.string());
+}
+
+Image smallScene() {
+    return chiaro::testing::makeImage(32, 16, [](int x, int y) {
+        return glm::vec3(0.01f * float(x + 1), 0.02f * float(y + 1),
+                         5.0f * float(x * y + 1) / 512.0f);
+    });
+}
+
+// Expects an error exit with a single line naming `name`, and no new files in `dir`.
+void expectFailure(const std::string& args, const fs::path& dir, int code, const std::string& name,
+                   const std::string& words = "") {
+    const std::size_t before = countFiles(dir);
+    const CliRun r = runChiaro(args, dir);
+    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    if (!words.empty()) {
+        EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
+    EXPECT_EQ(countFiles(dir), before) << "partial output left by: " << args;
+}
+
+} // namespace
+
+TEST(Cli, HelpExplainsAndExitsZero) {
+    const auto dir = chiaro::testing::tempDir("cli_help");
+    CliRun r = runChiaro("--help", dir);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("tonemap"), std::string::npos);
+    r = runChiaro("tonemap --help", dir);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("--key"), std::string::npos);
+    EXPECT_NE(r.out.find("ward-histogram"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitOne) {
+    const auto dir = chiaro::testing::tempDir("cli_usage");
+    writeImage(dir / "in.exr", smallScene());
+    EXPECT_EQ(runChiaro("", dir).code, 1);
+    EXPECT_EQ(
+        runChiaro("tonemap --no-such-flag " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir).code,
+        1);
+    expectFailure("tonemap --op nope " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1, "nope",
+                  "reinhard");
+    expectFailure("tonemap --key 7 " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1, "--key");
+    expectFailure("tonemap --key abc " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1, "abc");
+    expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.bmpx"), dir, 1, "o.bmpx");
+}
+
+TEST(Cli, BadInputsAreClearErrors) {
+    const auto dir = chiaro::testing::tempDir("cli_bad");
+    const fs::path out = dir / "out.png";
+    expectFailure("tonemap " + q(dir / "missing.hdr") + " " + q(out), dir, 2, "missing.hdr",
+                  "no such file");
+    fs::create_directories(dir / "folder.hdr");
+    expectFailure("tonemap " + q(dir / "folder.hdr") + " " + q(out), dir, 2, "folder.hdr",
+                  "folder");
+    std::ofstream(dir / "zero.exr").close();
+    expectFailure("tonemap " + q(dir / "zero.exr") + " " + q(out), dir, 2, "zero.exr", "empty");
+    std::ofstream(dir / "notes.txt") << "hello\n";
+    expectFailure("info " + q(dir / "notes.txt"), dir, 2, "notes.txt");
+    // Truncated .hdr and .exr.
+    const Image big = chiaro::testing::makeImage(
+        128, 128, [](int x, int y) { return glm::vec3(float(x * y) + 1); });
+    for (const char* name : {"full.hdr", "full.exr"}) {
+        writeImage(dir / name, big);
+        const std::string bytes = slurp(dir / name);
+        const fs::path cut = dir / (std::string("cut_") + name);
+        std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+        fs::remove(dir / name);
+        expectFailure("tonemap " + q(cut) + " " + q(out), dir, 2, cut.filename().string());
+    }
+    // A header claiming 100000 x 100000 pixels: refused before any allocation.
+    std::ofstream(dir / "huge.hdr", std::ios::binary)
+        << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n";
+    expectFailure("tonemap " + q(dir / "huge.hdr") + " " + q(out), dir, 2, "huge.hdr",
+                  "exceeds the limit");
+    writeImage(dir / "ok.exr", smallScene());
+    expectFailure("tonemap --max-pixels 100 " + q(dir / "ok.exr") + " " + q(out), dir, 2, "ok.exr",
+                  "--max-pixels");
+}
+
+TEST(Cli, OutputsAreCheckedAndInputsNeverTouched) {
+    const auto dir = chiaro::testing::tempDir("cli_out");
+    const fs::path in = dir / "in.exr";
+    writeImage(in, smallScene());
+    const std::string before = slurp(in);
+    expectFailure("tonemap " + q(in) + " " + q(dir / "no" / "out.png"), dir, 2, "out.png",
+                  "folder");
+    expectFailure("tonemap " + q(in) + " " + q(in), dir, 1, "in.exr", "overwrite the input");
+    expectFailure("tonemap " + q(in) + " " + q(dir / "." / "in.exr"), dir, 1, "in.exr",
+                  "overwrite");
+    EXPECT_EQ(slurp(in), before);
+    // --force allows it, deliberately.
+    EXPECT_EQ(runChiaro("tonemap --force " + q(in) + " " + q(in), dir).code, 0);
+}
+
+TEST(Cli, BlackImageGivesBlackOutputAndAWarning) {
+    const auto dir = chiaro::testing::tempDir("cli_black");
+    writeImage(dir / "black.exr", Image(16, 8, 3));
+    for (const char* op : {"reinhard", "reinhard-local", "ward-histogram", "drago", "agx"}) {
+        const CliRun r =
+            runChiaro(std::string("tonemap --op ") + op + " " + q(dir / "black.exr") + " " +
+                          q(dir / "out.pfm") + " --stats-json " + q(dir / "s.json"),
+                      dir);
+        ASSERT_EQ(r.code, 0) << op << r.err;
+        EXPECT_NE(r.err.find("black"), std::string::npos) << r.err;
+        const Image out = readImage(dir / "out.pfm");
+        for (int y = 0; y < out.height(); ++y)
+            for (int x = 0; x < out.width(); ++x) ASSERT_EQ(out.at(x, y, 1), 0.0f) << op;
+        const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+        EXPECT_TRUE(std::isfinite(j["log_average"].get<double>())) << op;
+    }
+}
+
+TEST(Cli, BadPixelsAreCountedClampedAndReported) {
+    const auto dir = chiaro::testing::tempDir("cli_nan");
+    Image img = smallScene();
+    img.at(0, 0, 0) = std::numeric_limits<float>::quiet_NaN();
+    img.at(1, 0, 1) = std::numeric_limits<float>::infinity();
+    img.at(2, 0, 2) = -3.0f;
+    img.at(3, 0, 0) = -1.0f;
+    writeImage(dir / "bad.exr", img);
+    const CliRun r = runChiaro("tonemap " + q(dir / "bad.exr") + " " + q(dir / "out.exr") +
+                                   " --stats-json " + q(dir / "s.json"),
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("1 NaN, 1 Inf and 2 negative"), std::string::npos) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["nan"], 1);
+    EXPECT_EQ(j["inf"], 1);
+    EXPECT_EQ(j["negative"], 2);
+    const Image out = readImage(dir / "out.exr");
+    for (int y = 0; y < out.height(); ++y)
+        for (std::size_t i = 0; i < out.stride(); ++i) {
+            ASSERT_TRUE(std::isfinite(out.row(y)[i]));
+            ASSERT_GE(out.row(y)[i], 0.0f);
+            ASSERT_LE(out.row(y)[i], 1.0f);
+        }
+}
+
+TEST(Cli, StatsJsonAndCurveCsv) {
+    const auto dir = chiaro::testing::tempDir("cli_json");
+    writeImage(dir / "in.exr", chiaro::testing::makeRamp(256, 4, 1e-3, 16));
+    CliRun r =
+        runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.png") + " --stats-json " +
+                      q(dir / "s.json") + " --curve-csv " + q(dir / "c.csv"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    for (const char* k : {"log_average", "min", "max", "nan", "inf", "negative", "key", "white"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_TRUE(j["key_estimated"].get<bool>());
+    EXPECT_NEAR(j["max"].get<double>(), 65.536, 0.01);
+    const std::string csv = slurp(dir / "c.csv");
+    EXPECT_EQ(csv.rfind("world,display\n", 0), 0u);
+    r = runChiaro("tonemap --op ward-histogram " + q(dir / "in.exr") + " " + q(dir / "w.png") +
+                      " --curve-csv " + q(dir / "w.csv"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(dir / "w.csv").rfind("world,display,display_cd_m2\n", 0), 0u);
+}
+
+TEST(Cli, InfoJsonAndCompareSheet) {
+    const auto dir = chiaro::testing::tempDir("cli_info");
+    writeImage(dir / "in.hdr", smallScene());
+    CliRun r = runChiaro("info --json " + q(dir / "in.hdr"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["width"], 32);
+    EXPECT_EQ(j["format"], "hdr");
+    EXPECT_TRUE(j["luminance"].contains("dynamic_range_stops"));
+    r = runChiaro("compare " + q(dir / "in.hdr") + " -o " + q(dir / "sheet.png") +
+                      " --ops reinhard,drago,agx --plot " + q(dir / "plot.png"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ImageInfo info;
+    readImage(dir / "sheet.png", {}, &info);
+    EXPECT_GT(info.width, 300);
+    EXPECT_TRUE(fs::exists(dir / "plot.png"));
+}
