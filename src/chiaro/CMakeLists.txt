@@ -23,7 +23,8 @@ if(CHIARO_BUILD_TESTS)
       CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endfunction()
-  chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp)
+  chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
+    core/fast_math_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp

@@ -2,6 +2,7 @@
 
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
+#include "chiaro/core/fast_math.h"
 #include "chiaro/core/parallel.h"
 
 #include <algorithm>
@@ -60,6 +61,64 @@ struct Partial {
     std::uint64_t counted = 0;
 };
 
+// Luminance of a row and a flag byte per pixel (bit 0 NaN, 1 Inf, 2 negative), written
+// branch-free so it vectorises.
+__attribute__((target_clones("avx2", "default"))) void
+rowLuminance(const float* row, int width, int ch, float* L, std::uint8_t* flags) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    for (int x = 0; x < width; ++x) {
+        const float r = row[x * ch], g = row[x * ch + 1], b = row[x * ch + 2];
+        const int nan = (r != r) | (g != g) | (b != b);
+        const int inf = (std::fabs(r) == kInf) | (std::fabs(g) == kInf) | (std::fabs(b) == kInf);
+        const int neg = (r < 0.0f) | (g < 0.0f) | (b < 0.0f);
+        flags[x] = std::uint8_t(nan | (inf << 1) | (neg << 2));
+        L[x] = luminance(glsl::vec3(r, g, b));
+    }
+}
+
+// For valid pixels: ln(delta + L), and the histogram bin of L (kBins, a dummy bin, for
+// black or invalid pixels); L of invalid pixels is zeroed. A map: vectorises.
+__attribute__((target_clones("avx2", "default"))) void
+rowLogsAndBins(float* L, const std::uint8_t* flags, int width, float delta, float* logs,
+               std::uint32_t* bins) {
+    for (int x = 0; x < width; ++x) {
+        const bool ok = flags[x] == 0;
+        const float l = ok ? L[x] : 0.0f;
+        L[x] = l;
+        const float v = fastLog(delta + l);
+        logs[x] = ok ? v : 0.0f;
+        const std::uint32_t bin = std::bit_cast<std::uint32_t>(l) >> LuminanceHistogram::kShift;
+        bins[x] = l > 0.0f ? bin : std::uint32_t(LuminanceHistogram::kBins);
+    }
+}
+
+// Sum with eight independent lanes: vectorises without reassociating one float sum, and
+// the order is fixed, so the result does not depend on threads.
+__attribute__((target_clones("avx2", "default"))) double laneSum(const float* v, int n) {
+    constexpr int kLanes = 8;
+    float acc[kLanes] = {};
+    int x = 0;
+    for (; x + kLanes <= n; x += kLanes)
+        for (int k = 0; k < kLanes; ++k) acc[k] += v[x + k];
+    double sum = 0;
+    for (; x < n; ++x) sum += v[x];
+    for (int k = 0; k < kLanes; ++k) sum += acc[k];
+    return sum;
+}
+
+// Range of the positive values (zeros are skipped).
+__attribute__((target_clones("avx2", "default"))) void
+positiveRange(const float* v, int n, float& lo, float& hi) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    float mn = lo, mx = hi;
+    for (int x = 0; x < n; ++x) {
+        const float a = v[x] > 0.0f ? v[x] : kInf;
+        mn = a < mn ? a : mn;
+        mx = v[x] > mx ? v[x] : mx;
+    }
+    lo = mn, hi = mx;
+}
+
 } // namespace
 
 LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options) {
@@ -69,42 +128,49 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
         throw UsageError(
             fmt::format("percentiles must satisfy 0 <= low < high <= 100 (got {} and {})",
                         options.lowPercentile, options.highPercentile));
-    if (!(options.delta > 0)) throw UsageError("delta must be positive");
+    if (!(options.delta >= 1e-30)) throw UsageError("delta must be at least 1e-30");
 
+    // Per thread: two interleaved histograms (even and odd pixels), so runs of equal bins
+    // do not serialise on one counter; a trailing dummy bin takes black and bad pixels.
     struct Local {
-        LuminanceHistogram hist;
+        std::vector<std::uint32_t> hist[2] = {
+            std::vector<std::uint32_t>(LuminanceHistogram::kBins + 1, 0),
+            std::vector<std::uint32_t>(LuminanceHistogram::kBins + 1, 0)};
         BadPixelCounts bad;
         float min = std::numeric_limits<float>::infinity(), max = 0;
-        std::uint64_t zero = 0;
     };
     tbb::enumerable_thread_specific<Local> locals;
     const float delta = float(options.delta);
     const int ch = image.channels();
+    const int W = image.width();
     // Sums are reduced per fixed row block, in order: the same result for any thread count.
     const Partial total = deterministicReduceRows(
         image.height(), Partial{},
         [&](int y0, int y1) {
             Local& local = locals.local();
+            const auto n = static_cast<std::size_t>(W);
+            std::vector<float> L(n), logs(n);
+            std::vector<std::uint8_t> flags(n);
+            std::vector<std::uint32_t> bins(n);
             Partial part;
             for (int y = y0; y < y1; ++y) {
-                const float* row = image.row(y);
-                double rowLog = 0, rowSum = 0;
-                for (int x = 0; x < image.width(); ++x) {
-                    const float* p = row + std::size_t(x) * ch;
-                    if (!classify(p, local.bad)) continue;
-                    const float L = luminanceOf(p);
-                    ++part.counted;
-                    rowLog += std::log(double(delta + L));
-                    rowSum += L;
-                    if (L > 0.0f) {
-                        ++local.hist.counts[std::size_t(LuminanceHistogram::binOf(L))];
-                        local.min = std::min(local.min, L);
-                        local.max = std::max(local.max, L);
-                    } else {
-                        ++local.zero;
-                    }
+                rowLuminance(image.row(y), W, ch, L.data(), flags.data());
+                rowLogsAndBins(L.data(), flags.data(), W, delta, logs.data(), bins.data());
+                part.logSum += laneSum(logs.data(), W);
+                part.sum += laneSum(L.data(), W);
+                positiveRange(L.data(), W, local.min, local.max);
+                std::uint64_t nan = 0, inf = 0, neg = 0, bad = 0;
+                for (int x = 0; x < W; ++x) {
+                    const unsigned f = flags[std::size_t(x)];
+                    nan += f & 1u, inf += (f >> 1) & 1u, neg += (f & 5u) == 4u, bad += f != 0;
                 }
-                part.logSum += rowLog, part.sum += rowSum;
+                local.bad.nan += nan, local.bad.inf += inf, local.bad.negative += neg;
+                part.counted += std::uint64_t(W) - bad;
+                std::uint32_t* h0 = local.hist[0].data();
+                std::uint32_t* h1 = local.hist[1].data();
+                int x = 0;
+                for (; x + 1 < W; x += 2) ++h0[bins[std::size_t(x)]], ++h1[bins[std::size_t(x + 1)]];
+                if (x < W) ++h0[bins[std::size_t(x)]];
             }
             return part;
         },
@@ -119,14 +185,18 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     s.lowPercentile = options.lowPercentile;
     s.highPercentile = options.highPercentile;
     float mn = std::numeric_limits<float>::infinity(), mx = 0;
+    std::uint64_t positive = 0;
     for (const Local& l : locals) {
-        for (int b = 0; b < LuminanceHistogram::kBins; ++b)
-            s.histogram.counts[std::size_t(b)] += l.hist.counts[std::size_t(b)];
+        for (int b = 0; b < LuminanceHistogram::kBins; ++b) {
+            const std::uint64_t c = std::uint64_t(l.hist[0][std::size_t(b)]) + l.hist[1][std::size_t(b)];
+            s.histogram.counts[std::size_t(b)] += c;
+            positive += c;
+        }
         s.bad.nan += l.bad.nan, s.bad.inf += l.bad.inf, s.bad.negative += l.bad.negative;
-        s.zero += l.zero;
         mn = std::min(mn, l.min), mx = std::max(mx, l.max);
     }
-    s.positive = total.counted - s.zero;
+    s.positive = positive;
+    s.zero = total.counted - positive;
     s.histogram.total = s.positive;
     s.min = s.positive ? mn : 0;
     s.max = s.positive ? mx : 0;

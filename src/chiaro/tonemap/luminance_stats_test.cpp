@@ -68,7 +68,7 @@ TEST(LuminanceStats, BlackImageHasAFiniteLogAverage) {
     Image img(8, 8, 3);
     const LuminanceStats s = computeLuminanceStats(img);
     EXPECT_TRUE(std::isfinite(std::log(s.logAverage)));
-    EXPECT_NEAR(s.logAverage, s.delta, 1e-12);
+    EXPECT_NEAR(s.logAverage, s.delta, s.delta * 1e-5);
     EXPECT_EQ(s.zero, 64u);
     EXPECT_EQ(s.positive, 0u);
     EXPECT_EQ(s.dynamicRangeStops(), 0.0);

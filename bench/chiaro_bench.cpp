@@ -1,0 +1,181 @@
+// Throughput of the tone-mapping operators on a 3840x2160 float RGB image in memory,
+// against bounds measured in the same run:
+//   - memcpy of the float image (the machine's streaming bandwidth), and
+//   - the streaming bound: one parallel pass that reads the float image and writes
+//     8-bit RGB (clamp, scale, round) — the least any "float in, 8-bit out" operator costs.
+// Each operator row reports ms, Mpixel/s and `x_bound` = its time / the streaming bound.
+// Goals (issue 2): global operators (statistics + apply + 8-bit sRGB) <= 2x the bound;
+// Ward histogram with -h <= 3x a global operator; Reinhard local <= 150 ms on 2 cores.
+#include "chiaro/core/parallel.h"
+#include "chiaro/io/encode.h"
+#include "chiaro/tonemap/operators.h"
+
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace chiaro;
+
+namespace {
+
+constexpr int kWidth = 3840, kHeight = 2160;
+
+// A synthetic HDR frame with ~20 stops: a smooth log-luminance field, coloured, with a
+// few very bright patches (a sky, lamps) and deterministic noise.
+const Image& scene() {
+    static const Image img = [] {
+        Image im = Image::uninitialised(kWidth, kHeight, 3);
+        parallelRows(kHeight, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                std::mt19937 rng{std::uint32_t(y)}; // per row: the same image for any split
+                std::normal_distribution<float> n(0.0f, 0.3f);
+                for (int x = 0; x < kWidth; ++x) {
+                    const float u = float(x) / kWidth, v = float(y) / kHeight;
+                    float stops = -6.0f + 8.0f * u + 3.0f * std::sin(9.0f * v) + n(rng);
+                    if ((x / 240 + y / 240) % 7 == 0) stops += 9.0f;
+                    const float L = std::exp2(stops);
+                    im.setRgb(x, y, L * glm::vec3(1.0f + 0.3f * v, 1.0f, 1.2f - 0.4f * u));
+                }
+            }
+        });
+        return im;
+    }();
+    return img;
+}
+
+std::vector<std::uint8_t>& byteBuffer() {
+    static std::vector<std::uint8_t> buf(std::size_t(kWidth) * kHeight * 3);
+    return buf;
+}
+
+void streamingPass(const Image& in, std::uint8_t* out) {
+    parallelRows(in.height(), [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* s = in.row(y);
+            std::uint8_t* d = out + std::size_t(y) * std::size_t(in.width()) * 3;
+            for (int i = 0; i < in.width() * 3; ++i)
+                d[i] = std::uint8_t(std::min(std::max(s[i], 0.0f), 1.0f) * 255.0f + 0.5f);
+        }
+    });
+}
+
+double medianMs(int reps, const std::function<void()>& f) {
+    std::vector<double> t;
+    for (int i = 0; i < reps; ++i) {
+        const auto a = std::chrono::steady_clock::now();
+        f();
+        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+}
+
+// The bound, measured once per run (median of 15) so every row can report its ratio.
+double boundMs() {
+    static const double ms = [] {
+        streamingPass(scene(), byteBuffer().data()); // warm pages
+        return medianMs(15, [] { streamingPass(scene(), byteBuffer().data()); });
+    }();
+    return ms;
+}
+
+void report(benchmark::State& state) {
+    const double pixels = double(kWidth) * kHeight;
+    state.counters["Mpix/s"] = benchmark::Counter(pixels * 1e-6 * double(state.iterations()),
+                                                  benchmark::Counter::kIsRate);
+    state.counters["bound_ms"] = boundMs();
+}
+
+void BM_Memcpy(benchmark::State& state) {
+    const Image& in = scene();
+    static std::vector<float> dst(in.stride() * std::size_t(in.height()));
+    std::memcpy(dst.data(), in.data(), dst.size() * sizeof(float));
+    for (auto _ : state) {
+        std::memcpy(dst.data(), in.data(), dst.size() * sizeof(float));
+        benchmark::ClobberMemory();
+    }
+    state.counters["GB/s"] = benchmark::Counter(2.0 * double(dst.size() * sizeof(float)) * 1e-9 *
+                                                    double(state.iterations()),
+                                                benchmark::Counter::kIsRate);
+}
+
+void BM_StreamingBound(benchmark::State& state) {
+    for (auto _ : state) {
+        streamingPass(scene(), byteBuffer().data());
+        benchmark::ClobberMemory();
+    }
+    report(state);
+}
+
+void BM_LuminanceStats(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(computeLuminanceStats(scene()));
+    report(state);
+}
+
+void BM_Encode8Srgb(benchmark::State& state) {
+    const Image display = toneMap(scene(), Operator::Reinhard, {}).display;
+    for (auto _ : state) benchmark::DoNotOptimize(encodeImage(display, {}));
+    report(state);
+}
+
+// Statistics + operator + 8-bit sRGB encoding: what `chiaro tonemap` does between read and write.
+void BM_Operator(benchmark::State& state, Operator op, ToneMapSettings settings) {
+    {
+        const auto warm = encodeImage(toneMap(scene(), op, settings).display, {});
+        benchmark::DoNotOptimize(warm);
+    }
+    double seconds = 0;
+    for (auto _ : state) {
+        const auto a = std::chrono::steady_clock::now();
+        const ToneMapResult r = toneMap(scene(), op, settings);
+        const EncodedImage e = encodeImage(r.display, {});
+        benchmark::DoNotOptimize(e.bytes8.get());
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    }
+    report(state);
+    state.counters["x_bound"] = seconds * 1e3 / double(state.iterations()) / boundMs();
+}
+
+void registerOperators() {
+    for (Operator op : allOperators()) {
+        ToneMapSettings s;
+        benchmark::RegisterBenchmark(("BM_Operator/" + std::string(operatorName(op))).c_str(),
+                                     [op, s](benchmark::State& st) { BM_Operator(st, op, s); })
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->MinTime(1.0);
+    }
+    ToneMapSettings human;
+    human.ward.sensitivity = human.ward.veil = human.ward.acuity = human.ward.scotopic = true;
+    benchmark::RegisterBenchmark("BM_Operator/ward-histogram-h",
+                                 [human](benchmark::State& st) { BM_Operator(st, Operator::WardHistogram, human); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->MinTime(1.0);
+}
+
+} // namespace
+
+BENCHMARK(BM_Memcpy)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_StreamingBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_LuminanceStats)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_Encode8Srgb)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+
+int main(int argc, char** argv) {
+    // Keep freed frames in the heap instead of returning them to the kernel: fresh pages
+    // cost ~10 us per 4 KiB on this VM, which would otherwise dominate every frame.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    registerOperators();
+    benchmark::Initialize(&argc, argv);
+    benchmark::AddCustomContext("image", "3840x2160 float RGB, synthetic, ~20 stops");
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
