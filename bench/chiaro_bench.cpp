@@ -126,16 +126,13 @@ void BM_Encode8Srgb(benchmark::State& state) {
 
 // Statistics + operator + 8-bit sRGB encoding: what `chiaro tonemap` does between read and write.
 void BM_Operator(benchmark::State& state, Operator op, ToneMapSettings settings) {
-    {
-        const auto warm = encodeImage(toneMap(scene(), op, settings).display, {});
-        benchmark::DoNotOptimize(warm);
-    }
+    const EncodeOptions srgb8; // sRGB OETF, 8 bits, no dither
+    benchmark::DoNotOptimize(toneMap(scene(), op, settings, &srgb8).encoded.bytes8.get()); // warm
     double seconds = 0;
     for (auto _ : state) {
         const auto a = std::chrono::steady_clock::now();
-        const ToneMapResult r = toneMap(scene(), op, settings);
-        const EncodedImage e = encodeImage(r.display, {});
-        benchmark::DoNotOptimize(e.bytes8.get());
+        const ToneMapResult r = toneMap(scene(), op, settings, &srgb8);
+        benchmark::DoNotOptimize(r.encoded.bytes8.get());
         seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
     }
     report(state);
@@ -170,7 +167,7 @@ BENCHMARK(BM_Encode8Srgb)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime
 int main(int argc, char** argv) {
     // Keep freed frames in the heap instead of returning them to the kernel: fresh pages
     // cost ~10 us per 4 KiB on this VM, which would otherwise dominate every frame.
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc caps the threshold at 32 MiB
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     registerOperators();
     benchmark::Initialize(&argc, argv);

@@ -324,9 +324,12 @@ int main(int argc, char** argv) {
             if (!curvePath.empty()) checkOutput(curvePath, {tmIn}, force);
 
             const Image scene = readInput(tmIn, tmOpts.maxPixels);
-            const ToneMapResult r = toneMap(scene, op, settings);
+            // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.
+            const bool integerOut = fileKindOf(tmOut) == FileKind::Integer;
+            const ToneMapResult r = toneMap(scene, op, settings, integerOut ? &wo.encode : nullptr);
             for (const auto& w : r.warnings) log.warn("{}: {}", tmIn, w);
-            writeImage(tmOut, r.display, wo);
+            if (integerOut) writeEncoded(tmOut, r.encoded, wo);
+            else writeImage(tmOut, r.display, wo);
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!statsPath.empty()) {

@@ -29,15 +29,18 @@ inline float fastLog(float x) {
 
 inline float fastLog2(float x) { return fastLog(x) * 1.44269504089f; }
 
-/// 2^y: y = i + f with f in [-1/2, 1/2]; 2^f by its Taylor series to degree 6.
+/// 2^y for y in [-126, 127] (outside, the exponent saturates and the result is only a
+/// bound): y = i + f with f in [-1/2, 1/2]; 2^f by its Taylor series to degree 6.
+/// Clamping is done on the integer part: float selects before the conversion make GCC 12
+/// emit a branch and give up vectorising the caller's loop.
 inline float fastExp2(float y) {
-    y = y < -126.0f ? -126.0f : (y > 127.0f ? 127.0f : y);
-    const float i = float(int(y + (y >= 0 ? 0.5f : -0.5f))); // round to nearest
-    const float f = (y - i) * 0.69314718056f;
+    int i = int(y + 1000.5f) - 1000; // round to nearest (valid for y > -1000)
+    const float f = (y - float(i)) * 0.69314718056f;
+    i = i > 127 ? 127 : i;
+    i = i < -126 ? -126 : i;
     const float p =
         1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 + f * (1.0f / 720))))));
-    const float scale = std::bit_cast<float>(std::int32_t(int(i) + 127) << 23);
-    return p * scale;
+    return p * std::bit_cast<float>(std::int32_t(i + 127) << 23);
 }
 
 inline float fastPow(float x, float p) { return fastExp2(p * fastLog2(x)); }

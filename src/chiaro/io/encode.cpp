@@ -2,6 +2,7 @@
 
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
+#include "chiaro/core/fast_math.h"
 #include "chiaro/core/parallel.h"
 
 #include <algorithm>
@@ -123,69 +124,123 @@ Dither parseDither(std::string_view name) {
     throw UsageError(fmt::format("unknown dither '{}' (none, ordered, blue-noise)", name));
 }
 
-EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
+namespace {
+
+// The row encoder runs in three small loops over a chunk held in L1, each written so
+// GCC 12 vectorises it: a select feeding the transfer function, or an expensive value
+// needed in one arm of a select, makes it emit a branch and give up.
+constexpr int kChunkPixels = 256;
+
+// 1. Gather the RGB channels and clamp to [0,1] (NaN -> 0).
+__attribute__((target_clones("avx2", "default"))) void
+gatherClamped(const float* src, int pixels, int stride, float* out) {
+    for (int x = 0; x < pixels; ++x)
+        for (int c = 0; c < 3; ++c) {
+            const float v = src[x * stride + c];
+            out[3 * x + c] = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+        }
+}
+
+// 2. Transfer function in place, both arms computed and blended arithmetically.
+template <Transfer kTransfer>
+__attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, int count, float invGamma) {
+    for (int i = 0; i < count; ++i) {
+        const float x = v[i];
+        if constexpr (kTransfer == Transfer::Srgb) {
+            // 1.055 x^(1/2.4) - 0.055 as a polynomial in u = x^(1/4) (two square roots):
+            // a least-squares fit of degree 6 over [0.0031308, 1] (bench/fit_srgb.py), max
+            // error 4.4e-4 of an 8-bit code and 0.12 of a 16-bit code.
+            const float u = std::sqrt(std::sqrt(x));
+            const float curve =
+                -0.05964174829f +
+                u * (0.1407767627f +
+                     u * (1.360225677f +
+                          u * (-0.8389655447f +
+                               u * (0.6387697314f + u * (-0.3060371627f + u * 0.06487336761f)))));
+            const float linear = float(x <= 0.0031308f);
+            v[i] = curve + linear * (12.92f * x - curve); // IEC 61966-2-1 toe
+        } else if constexpr (kTransfer == Transfer::Gamma) {
+            v[i] = fastPow(x + 1e-30f, invGamma);
+        }
+    }
+}
+
+// 3. Quantise with a rounding offset per pixel (0.5, or a dither threshold).
+template <class T>
+__attribute__((target_clones("avx2", "default"))) void
+quantise(const float* v, int pixels, float maxCode, const float* offsets, int offsetMask, int x0, T* dst) {
+    for (int x = 0; x < pixels; ++x) {
+        const float offset = offsets[(x0 + x) & offsetMask];
+        for (int c = 0; c < 3; ++c) {
+            const float code = v[3 * x + c] * maxCode + offset;
+            dst[3 * x + c] = T(code < maxCode ? code : maxCode);
+        }
+    }
+}
+
+} // namespace
+
+DisplayEncoder::DisplayEncoder(const EncodeOptions& options) : m_options(options) {
     if (options.bits != 8 && options.bits != 16)
         throw UsageError(fmt::format("unsupported bit depth {} (8 or 16)", options.bits));
     if (options.transfer == Transfer::Gamma && !(options.gamma > 0.0f && options.gamma <= 10.0f))
         throw UsageError(fmt::format("gamma {} out of range (0, 10]", options.gamma));
+    m_maxCode = options.bits == 8 ? 255.0f : 65535.0f;
+    if (options.dither == Dither::Ordered) m_thresholds = bayer8().data(), m_tile = 8;
+    if (options.dither == Dither::BlueNoise) m_thresholds = blueNoise64().data(), m_tile = 64;
+}
+
+template <class T>
+void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, int y, T* dst) const {
+    static const float kHalf[1] = {0.5f}; // no dither: round to nearest
+    const float* offsets = m_thresholds ? m_thresholds + (y % m_tile) * m_tile : kHalf;
+    const int mask = m_thresholds ? m_tile - 1 : 0;
+    const float invGamma = 1.0f / m_options.gamma;
+    float chunk[3 * kChunkPixels];
+    for (int x0 = 0; x0 < width; x0 += kChunkPixels) {
+        const int n = std::min(kChunkPixels, width - x0);
+        gatherClamped(src + std::size_t(x0) * channels, n, channels, chunk);
+        switch (m_options.transfer) {
+        case Transfer::Srgb: applyTransfer<Transfer::Srgb>(chunk, 3 * n, invGamma); break;
+        case Transfer::Gamma: applyTransfer<Transfer::Gamma>(chunk, 3 * n, invGamma); break;
+        case Transfer::Linear: break;
+        }
+        quantise(chunk, n, m_maxCode, offsets, mask, x0, dst + std::size_t(x0) * 3);
+    }
+}
+
+void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y, std::uint8_t* dst) const {
+    encodeRowImpl(src, width, channels, y, dst);
+}
+void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y, std::uint16_t* dst) const {
+    encodeRowImpl(src, width, channels, y, dst);
+}
+
+EncodedImage DisplayEncoder::allocate(int width, int height) const {
     EncodedImage out;
-    out.width = in.width();
-    out.height = in.height();
-    out.channels = in.channels() == 1 ? 1 : 3;
-    out.bits = options.bits;
-    const std::size_t n = in.pixelCount() * std::size_t(out.channels);
-    const float maxCode = options.bits == 8 ? 255.0f : 65535.0f;
+    out.width = width;
+    out.height = height;
+    out.channels = 3;
+    out.bits = m_options.bits;
+    const std::size_t n = std::size_t(width) * std::size_t(height) * 3;
+    if (out.bits == 8) out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+    else out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+    return out;
+}
 
-    // 8-bit: the encoded value x 255 is tabulated over [0,1] in 65536 steps, so the transfer
-    // function costs one lookup per channel instead of a pow (which would dominate the
-    // pass); the table's input step moves a code by at most 0.05. 16-bit codes are finer
-    // than that step near black, so they are computed exactly.
-    constexpr int kLut = 65536;
-    std::vector<float> lut;
-    if (options.bits == 8) {
-        lut.resize(kLut);
-        parallelFor(kLut, [&](std::size_t i) {
-            lut[i] = encodeTransfer(float(i) / float(kLut - 1), options.transfer, options.gamma) *
-                     maxCode;
-        });
-    }
-    auto codeOf = [&](float v) {
-        return options.bits == 8 ? lut[std::size_t(v * float(kLut - 1) + 0.5f)]
-                                 : encodeTransfer(v, options.transfer, options.gamma) * maxCode;
-    };
-    const float* thresholds = nullptr;
-    int tile = 1;
-    if (options.dither == Dither::Ordered) thresholds = bayer8().data(), tile = 8;
-    if (options.dither == Dither::BlueNoise) thresholds = blueNoise64().data(), tile = 64;
+void DisplayEncoder::encodeRowInto(const float* src, int width, int channels, int y, EncodedImage& out) const {
+    const std::size_t offset = std::size_t(y) * std::size_t(out.width) * 3;
+    if (out.bits == 8) encodeRow(src, width, channels, y, out.bytes8.get() + offset);
+    else encodeRow(src, width, channels, y, out.bytes16.get() + offset);
+}
 
-    auto quantise = [&](auto* dst) {
-        const int ch = out.channels, inCh = in.channels();
-        parallelRows(in.height(), [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) {
-                const float* src = in.row(y);
-                auto* d = dst + std::size_t(y) * std::size_t(in.width()) * std::size_t(ch);
-                const float* trow = thresholds ? thresholds + (y % tile) * tile : nullptr;
-                for (int x = 0; x < in.width(); ++x) {
-                    const float offset = trow ? trow[x % tile] : 0.5f;
-                    for (int c = 0; c < ch; ++c) {
-                        float v = src[std::size_t(x) * inCh + c];
-                        v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; // NaN -> 0
-                        const float code = codeOf(v) + offset;
-                        d[std::size_t(x) * ch + c] =
-                            static_cast<std::remove_pointer_t<decltype(dst)>>(
-                                std::min(code, maxCode));
-                    }
-                }
-            }
-        });
-    };
-    if (options.bits == 8) {
-        out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
-        quantise(out.bytes8.get());
-    } else {
-        out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
-        quantise(out.bytes16.get());
-    }
+EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
+    if (in.channels() < 3) throw UsageError("display encoding needs an RGB image");
+    const DisplayEncoder encoder(options);
+    EncodedImage out = encoder.allocate(in.width(), in.height());
+    parallelRows(in.height(), [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) encoder.encodeRowInto(in.row(y), in.width(), in.channels(), y, out);
+    });
     return out;
 }
 

@@ -7,6 +7,7 @@
 #include "chiaro/core/image.h"
 
 #include <array>
+#include <cstdint>
 #include <string_view>
 
 namespace chiaro {
@@ -24,7 +25,29 @@ struct EncodeOptions {
 /// Encoded value in [0,1] of a linear display value (clamped to [0,1] first).
 float encodeTransfer(float linear, Transfer transfer, float gamma);
 
-/// Encodes the first 3 channels (or 1 for grey images) of a display-linear image.
+/// Encodes rows of display-linear RGB; one object per image, shared by threads. Rows are
+/// independent (dither thresholds are keyed by the pixel position), so an operator can
+/// encode each row as soon as it is mapped and never store the float display image.
+class DisplayEncoder {
+  public:
+    explicit DisplayEncoder(const EncodeOptions& options); ///< validates the options
+    const EncodeOptions& options() const { return m_options; }
+    EncodedImage allocate(int width, int height) const;
+    /// src: `width` pixels of `channels` floats (the first 3 are used); row index y.
+    void encodeRow(const float* src, int width, int channels, int y, std::uint8_t* dst) const;
+    void encodeRow(const float* src, int width, int channels, int y, std::uint16_t* dst) const;
+    void encodeRowInto(const float* src, int width, int channels, int y, EncodedImage& out) const;
+
+  private:
+    template <class T>
+    void encodeRowImpl(const float* src, int width, int channels, int y, T* dst) const;
+    EncodeOptions m_options;
+    float m_maxCode = 255;
+    const float* m_thresholds = nullptr;
+    int m_tile = 1;
+};
+
+/// Encodes the first 3 channels of a display-linear image.
 EncodedImage encodeImage(const Image& displayLinear, const EncodeOptions& options);
 
 /// Dither thresholds in (0,1), mean 1/2: 8x8 Bayer and a 64x64 blue-noise tile.

@@ -54,3 +54,15 @@ TEST(Encode, BlueNoiseIsAPermutationWithLittleLowFrequencyEnergy) {
         }
     EXPECT_LT(worst, 0.03);
 }
+
+TEST(Encode, SixteenBitMatchesExactOetfWithinOneCode) {
+    Image img(8192, 1, 3);
+    for (int x = 0; x < 8192; ++x) img.setRgb(x, 0, glm::vec3(std::pow(float(x) / 8191.0f, 2.0f)));
+    EncodeOptions o;
+    o.bits = 16;
+    const EncodedImage e = encodeImage(img, o);
+    for (int x = 0; x < 8192; ++x) {
+        const double exact = srgbOetf(std::pow(float(x) / 8191.0f, 2.0f)) * 65535.0;
+        ASSERT_LE(std::fabs(double(e.bytes16[std::size_t(3 * x)]) - exact), 0.5 + 0.13) << x;
+    }
+}

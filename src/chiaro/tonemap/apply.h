@@ -5,14 +5,46 @@
 // colour with it; with a saturation exponent s (Schlick 1994, as used by Reinhard and
 // pfstmo): C_d = (C_w / L_w)^s * L_d. s = 1 keeps the world chromaticity; s < 1
 // desaturates. Channel-based operators (the filmic curves) map each channel.
-// Output: linear display RGB clamped to [0,1].
+// Output: linear display RGB clamped to [0,1] — either a float image, or, with a
+// DisplayEncoder, straight to 8/16-bit codes row by row, so the float display image is
+// never written to memory (the streaming path of `chiaro tonemap` to PNG).
 #include "chiaro/core/color.h"
 #include "chiaro/core/image.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/io/encode.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace chiaro {
+
+/// The mapped frame: `display` (float), or `encoded` when an encoder was given.
+struct DisplayOutput {
+    Image display;
+    EncodedImage encoded;
+};
+
+/// Calls rowFn(y, float* rgbRow) for every row and routes the rows to `out`.
+template <class RowFn>
+void produceRows(int width, int height, const DisplayEncoder* encoder, DisplayOutput& out,
+                 RowFn&& rowFn) {
+    if (!encoder) {
+        out.display = Image::uninitialised(width, height, 3);
+        parallelRows(height, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) rowFn(y, out.display.row(y));
+        });
+        return;
+    }
+    out.encoded = encoder->allocate(width, height);
+    parallelRows(height, [&](int y0, int y1) {
+        std::vector<float> row(std::size_t(width) * 3);
+        for (int y = y0; y < y1; ++y) {
+            rowFn(y, row.data());
+            encoder->encodeRowInto(row.data(), width, 3, y, out.encoded);
+        }
+    });
+}
 
 /// Writes C_d = (C_w / L_w)^s * L_d for one pixel, clamped to [0,1].
 inline void scaleColour(const float* p, float Lw, float Ld, float saturation, float* dst) {
@@ -24,43 +56,72 @@ inline void scaleColour(const float* p, float Lw, float Ld, float saturation, fl
     }
 }
 
+namespace detail {
+// One row of a luminance curve with s = 1, in three loops over chunks that GCC
+// vectorises (a select feeding the curve would make it branch and give up): luminance,
+// scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
+template <class Curve>
+void mapLuminanceRowPlain(const float* src, int width, int ch, float exposure, const Curve& curve,
+                          float* dst) {
+    constexpr int kChunk = 256;
+    float scale[kChunk];
+    for (int x0 = 0; x0 < width; x0 += kChunk) {
+        const int n = std::min(kChunk, width - x0);
+        const float* s = src + std::size_t(x0) * ch;
+        for (int x = 0; x < n; ++x) scale[x] = luminanceOf(s + std::size_t(x) * ch);
+        for (int x = 0; x < n; ++x) {
+            const float L = scale[x] + 1e-30f; // input is sanitised: L >= 0
+            scale[x] = float(scale[x] > 0.0f) * curve(L * exposure) / L;
+        }
+        float* d = dst + std::size_t(x0) * 3;
+        for (int x = 0; x < n; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const float v = s[std::size_t(x) * ch + c] * scale[x];
+                d[3 * x + c] = v < 1.0f ? (v > 0.0f ? v : 0.0f) : 1.0f;
+            }
+    }
+}
+} // namespace detail
+
 /// curve(exposedLw) -> Ld in [0,1]; `exposure` multiplies Lw before the curve.
 template <class Curve>
-Image mapLuminance(const Image& in, float exposure, float saturation, const Curve& curve) {
-    Image out = Image::uninitialised(in.width(), in.height(), 3);
-    const int ch = in.channels();
-    parallelRows(in.height(), [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-            const float* src = in.row(y);
-            float* dst = out.row(y);
-            for (int x = 0; x < in.width(); ++x) {
-                const float* p = src + std::size_t(x) * ch;
-                const float L = luminanceOf(p);
-                const float Ld = L > 0.0f ? curve(L * exposure) : 0.0f;
-                scaleColour(p, L, Ld, saturation, dst + 3 * x);
-            }
+void mapLuminance(const Image& in, float exposure, float saturation, const Curve& curve,
+                  const DisplayEncoder* encoder, DisplayOutput& out) {
+    const int ch = in.channels(), W = in.width();
+    produceRows(W, in.height(), encoder, out, [&](int y, float* dst) {
+        const float* src = in.row(y);
+        if (saturation == 1.0f) {
+            detail::mapLuminanceRowPlain(src, W, ch, exposure, curve, dst);
+            return;
+        }
+        for (int x = 0; x < W; ++x) {
+            const float* p = src + std::size_t(x) * ch;
+            const float L = luminanceOf(p);
+            scaleColour(p, L, L > 0.0f ? curve(L * exposure) : 0.0f, saturation, dst + 3 * x);
         }
     });
-    return out;
+}
+
+template <class Curve>
+Image mapLuminance(const Image& in, float exposure, float saturation, const Curve& curve) {
+    DisplayOutput out;
+    mapLuminance(in, exposure, saturation, curve, nullptr, out);
+    return std::move(out.display);
 }
 
 /// curve(vec3 exposed scene RGB) -> vec3 display RGB.
 template <class Curve>
-Image mapChannels(const Image& in, float exposure, const Curve& curve) {
-    Image out = Image::uninitialised(in.width(), in.height(), 3);
-    const int ch = in.channels();
-    parallelRows(in.height(), [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-            const float* src = in.row(y);
-            float* dst = out.row(y);
-            for (int x = 0; x < in.width(); ++x) {
-                const float* p = src + std::size_t(x) * ch;
-                const glm::vec3 c = curve(glm::vec3(p[0], p[1], p[2]) * exposure);
-                dst[3 * x + 0] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
-            }
+void mapChannels(const Image& in, float exposure, const Curve& curve, const DisplayEncoder* encoder,
+                 DisplayOutput& out) {
+    const int ch = in.channels(), W = in.width();
+    produceRows(W, in.height(), encoder, out, [&](int y, float* dst) {
+        const float* src = in.row(y);
+        for (int x = 0; x < W; ++x) {
+            const float* p = src + std::size_t(x) * ch;
+            const glm::vec3 c = curve(glm::vec3(p[0], p[1], p[2]) * exposure);
+            dst[3 * x + 0] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
         }
     });
-    return out;
 }
 
 } // namespace chiaro

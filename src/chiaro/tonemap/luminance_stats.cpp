@@ -61,19 +61,22 @@ struct Partial {
     std::uint64_t counted = 0;
 };
 
-// Luminance of a row and a flag byte per pixel (bit 0 NaN, 1 Inf, 2 negative), written
-// branch-free so it vectorises.
-__attribute__((target_clones("avx2", "default"))) void
+// Luminance of a row and a flag per pixel: 0 when all channels are finite and >= 0.
+// Branch-free so it vectorises; which kind of bad pixel it was is sorted out afterwards,
+// only on the (rare) rows that have one.
+__attribute__((target_clones("avx2", "default"))) int
 rowLuminance(const float* row, int width, int ch, float* L, std::uint8_t* flags) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
+    int bad = 0;
     for (int x = 0; x < width; ++x) {
         const float r = row[x * ch], g = row[x * ch + 1], b = row[x * ch + 2];
-        const int nan = (r != r) | (g != g) | (b != b);
-        const int inf = (std::fabs(r) == kInf) | (std::fabs(g) == kInf) | (std::fabs(b) == kInf);
-        const int neg = (r < 0.0f) | (g < 0.0f) | (b < 0.0f);
-        flags[x] = std::uint8_t(nan | (inf << 1) | (neg << 2));
+        // Comparisons with NaN are false, so NaN fails the test as well.
+        const bool ok = (r >= 0.0f) & (g >= 0.0f) & (b >= 0.0f) & (r < kInf) & (g < kInf) & (b < kInf);
+        flags[x] = std::uint8_t(!ok);
+        bad += !ok;
         L[x] = luminance(glsl::vec3(r, g, b));
     }
+    return bad;
 }
 
 // For valid pixels: ln(delta + L), and the histogram bin of L (kBins, a dummy bin, for
@@ -154,18 +157,15 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
             std::vector<std::uint32_t> bins(n);
             Partial part;
             for (int y = y0; y < y1; ++y) {
-                rowLuminance(image.row(y), W, ch, L.data(), flags.data());
+                const int badInRow = rowLuminance(image.row(y), W, ch, L.data(), flags.data());
                 rowLogsAndBins(L.data(), flags.data(), W, delta, logs.data(), bins.data());
                 part.logSum += laneSum(logs.data(), W);
                 part.sum += laneSum(L.data(), W);
                 positiveRange(L.data(), W, local.min, local.max);
-                std::uint64_t nan = 0, inf = 0, neg = 0, bad = 0;
-                for (int x = 0; x < W; ++x) {
-                    const unsigned f = flags[std::size_t(x)];
-                    nan += f & 1u, inf += (f >> 1) & 1u, neg += (f & 5u) == 4u, bad += f != 0;
-                }
-                local.bad.nan += nan, local.bad.inf += inf, local.bad.negative += neg;
-                part.counted += std::uint64_t(W) - bad;
+                part.counted += std::uint64_t(W - badInRow);
+                if (badInRow)
+                    for (int x = 0; x < W; ++x)
+                        if (flags[std::size_t(x)]) classify(image.row(y) + std::size_t(x) * ch, local.bad);
                 std::uint32_t* h0 = local.hist[0].data();
                 std::uint32_t* h1 = local.hist[1].data();
                 int x = 0;

@@ -71,7 +71,8 @@ void tabulate(ToneMapResult& r, const LumCurve& curve) {
 
 } // namespace
 
-ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& settings) {
+ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& settings,
+                      const EncodeOptions* encode) {
     if (input.empty()) throw UsageError("cannot tone-map an empty image");
     if (!(settings.saturation > 0 && settings.saturation <= 2))
         throw UsageError(fmt::format("--saturation {} out of range (0, 2]", settings.saturation));
@@ -104,6 +105,15 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     const double logAvg = r.stats.logAverage > 0 ? r.stats.logAverage : 1.0;
     const double key = settings.key.value_or(0.18);
     const float keyScale = float(key / logAvg);
+    std::optional<DisplayEncoder> encoder;
+    if (encode) encoder.emplace(*encode);
+    const DisplayEncoder* enc = encoder ? &*encoder : nullptr;
+    DisplayOutput out; // global operators stream into it (encoded or float)
+    bool streamed = false;
+    auto lumCurve = [&](float scale, auto curve) {
+        mapLuminance(*scene, scale, sat, curve, enc, out);
+        streamed = true;
+    };
     auto& P = r.parameters;
     P["operator"] = operatorName(op);
     P["exposure_ev"] = settings.exposureEv;
@@ -112,7 +122,7 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     switch (op) {
     case Operator::Linear: {
         P["key"] = key;
-        r.display = mapLuminance(*scene, exposure * keyScale, sat, [](float L) { return L; });
+        lumCurve(exposure * keyScale, [](float L) { return L; });
         tabulate(r, [&](double Lw) { return std::min(1.0, Lw * exposure * keyScale); });
         break;
     }
@@ -122,8 +132,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["white"] = rp.white;
         P["key_estimated"] = rp.keyEstimated;
         P["white_estimated"] = rp.whiteEstimated;
-        r.display = reinhardGlobal(*scene, rp, exposure, sat);
         const double s = rp.scale() * exposure, w2 = rp.white * rp.white;
+        lumCurve(float(s), ReinhardCurve{float(w2)});
         tabulate(r, [&](double Lw) {
             return std::min(1.0, double(reinhardExtended(float(Lw * s), float(w2))));
         });
@@ -172,7 +182,7 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["scale_factor"] = m;
         P["ldmax"] = w.ldmax;
         P["nits_per_unit"] = w.nitsPerUnit;
-        r.display = mapLuminance(*scene, scale, sat, [](float L) { return std::min(L, 1.0f); });
+        lumCurve(scale, [](float L) { return std::min(L, 1.0f); });
         tabulate(r, [&](double Lw) { return std::min(1.0, Lw * scale); });
         break;
     }
@@ -189,7 +199,7 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["ldmax"] = d.ldmax;
         P["adaptation"] = logAvg;
         auto curve = [=](float L) { return std::min(1.0f, drago2003(L, lwMax, bias, ldScale)); };
-        r.display = mapLuminance(*scene, inv, sat, curve);
+        lumCurve(inv, curve);
         tabulate(r, [&](double Lw) { return double(curve(float(Lw) * inv)); });
         break;
     }
@@ -201,7 +211,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         P["key"] = key;
         const float k = keyScale * exposure;
         auto run = [&](auto curve) {
-            r.display = mapChannels(*scene, k, curve);
+            mapChannels(*scene, k, curve, enc, out);
+            streamed = true;
             tabulate(r,
                      [&](double Lw) { return double(luminance(curve(glm::vec3(float(Lw) * k)))); });
         };
@@ -212,6 +223,12 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
         if (op == Operator::Agx) run([](glm::vec3 c) { return agx(c); });
         break;
     }
+    }
+    if (streamed) {
+        r.display = std::move(out.display);
+        r.encoded = std::move(out.encoded);
+    } else if (enc) {
+        r.encoded = encodeImage(r.display, *encode);
     }
     return r;
 }

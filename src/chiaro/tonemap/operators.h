@@ -8,6 +8,7 @@
 //  - aces, aces-hill, hable, pbr-neutral, agx: filmic curves of tone_curves.glsl, fed with
 //    a / Lw_avg * C (so mid grey lands where the curve expects it) times 2^EV.
 #include "chiaro/core/image.h"
+#include "chiaro/io/encode.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/reinhard.h"
 #include "chiaro/tonemap/reinhard_local.h"
@@ -61,7 +62,9 @@ struct ToneMapSettings {
 };
 
 struct ToneMapResult {
-    Image display;             ///< linear display RGB in [0,1]
+    Image display;             ///< linear display RGB in [0,1] (empty when `encoded` is filled
+                               ///< by the streaming path of a global operator)
+    EncodedImage encoded;      ///< display-encoded result, when encode options were given
     LuminanceStats stats;      ///< of the input (bad pixels counted, then clamped)
     nlohmann::json parameters; ///< what the operator used, after automatic estimation
     /// The global tone curve where there is one: {world, display [0,1], display cd/m^2 (Ward)}.
@@ -71,7 +74,10 @@ struct ToneMapResult {
 };
 
 /// Tone-maps a scene-referred RGB image. Bad pixels are counted and clamped (see
-/// sanitize()); an all-black image maps to black with a warning.
-ToneMapResult toneMap(const Image& scene, Operator op, const ToneMapSettings& settings);
+/// sanitize()); an all-black image maps to black with a warning. With `encode`, the
+/// result is also display-encoded into `encoded`; global operators then stream each row
+/// straight into the encoder and leave `display` empty.
+ToneMapResult toneMap(const Image& scene, Operator op, const ToneMapSettings& settings,
+                      const EncodeOptions* encode = nullptr);
 
 } // namespace chiaro

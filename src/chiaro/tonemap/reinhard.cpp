@@ -56,8 +56,7 @@ Image reinhardGlobal(const Image& scene, const ReinhardResolved& params, float e
                      float saturation) {
     const float scale = float(params.scale());
     const float whiteSq = float(params.white * params.white);
-    return mapLuminance(scene, exposure * scale, saturation,
-                        [whiteSq](float L) { return reinhardExtended(L, whiteSq); });
+    return mapLuminance(scene, exposure * scale, saturation, ReinhardCurve{whiteSq});
 }
 
 } // namespace chiaro

@@ -15,6 +15,7 @@
 // max(L) are used instead.
 #include "chiaro/core/image.h"
 #include "chiaro/tonemap/luminance_stats.h"
+#include "chiaro/tonemap/tone_curves.h"
 
 #include <optional>
 
@@ -40,6 +41,13 @@ double reinhardAutoKey(double logAverage, double lmin, double lmax);
 double reinhardAutoWhite(double lmin, double lmax);
 
 ReinhardResolved resolveReinhard(const ReinhardParams& params, const LuminanceStats& stats);
+
+/// Eq. 4 as a functor on scaled luminance L (for mapLuminance, whose input scale is
+/// exposure * a / Lw_avg).
+struct ReinhardCurve {
+    float whiteSq;
+    float operator()(float L) const { return reinhardExtended(L, whiteSq); }
+};
 
 /// Display-linear RGB in [0,1]. `exposure` multiplies the scaled luminance.
 Image reinhardGlobal(const Image& scene, const ReinhardResolved& params, float exposure = 1,
