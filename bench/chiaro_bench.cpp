@@ -6,17 +6,18 @@
 // Each operator row reports ms, Mpixel/s and `x_bound` = its time / the streaming bound.
 // Goals (issue 2): global operators (statistics + apply + 8-bit sRGB) <= 2x the bound;
 // Ward histogram with -h <= 3x a global operator; Reinhard local <= 150 ms on 2 cores.
+#include "chiaro/core/color.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/tonemap/gaussian.h"
 #include "chiaro/tonemap/operators.h"
 
-#include <benchmark/benchmark.h>
-#include <malloc.h>
-
 #include <algorithm>
+#include <benchmark/benchmark.h>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <malloc.h>
 #include <random>
 #include <vector>
 
@@ -70,7 +71,8 @@ double medianMs(int reps, const std::function<void()>& f) {
     for (int i = 0; i < reps; ++i) {
         const auto a = std::chrono::steady_clock::now();
         f();
-        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a)
+                        .count());
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -87,8 +89,8 @@ double boundMs() {
 
 void report(benchmark::State& state) {
     const double pixels = double(kWidth) * kHeight;
-    state.counters["Mpix/s"] = benchmark::Counter(pixels * 1e-6 * double(state.iterations()),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["Mpix/s"] =
+        benchmark::Counter(pixels * 1e-6 * double(state.iterations()), benchmark::Counter::kIsRate);
     state.counters["bound_ms"] = boundMs();
 }
 
@@ -150,8 +152,9 @@ void registerOperators() {
     }
     ToneMapSettings human;
     human.ward.sensitivity = human.ward.veil = human.ward.acuity = human.ward.scotopic = true;
-    benchmark::RegisterBenchmark("BM_Operator/ward-histogram-h",
-                                 [human](benchmark::State& st) { BM_Operator(st, Operator::WardHistogram, human); })
+    benchmark::RegisterBenchmark(
+        "BM_Operator/ward-histogram-h",
+        [human](benchmark::State& st) { BM_Operator(st, Operator::WardHistogram, human); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->MinTime(1.0);
@@ -176,3 +179,24 @@ int main(int argc, char** argv) {
     benchmark::Shutdown();
     return 0;
 }
+
+namespace {
+// One Gaussian blur of the 4K luminance plane at a Reinhard-local scale (sigma in pixels).
+void BM_GaussianBlur(benchmark::State& state) {
+    const float sigma = float(state.range(0)) / 100.0f;
+    Image lum = Image::uninitialised(kWidth, kHeight, 1), dst, scratch;
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) lum.at(x, y) = luminance(scene().rgb(x, y));
+    gaussianBlur(lum, sigma, dst, scratch);
+    for (auto _ : state) gaussianBlur(lum, sigma, dst, scratch);
+    report(state);
+}
+} // namespace
+BENCHMARK(BM_GaussianBlur)
+    ->Arg(25)
+    ->Arg(102)
+    ->Arg(262)
+    ->Arg(671)
+    ->Arg(1074)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();

@@ -3,6 +3,8 @@
 // built-ins the same way (vec3, mat3, dot, clamp, mix, log2), so one formula serves both
 // the CPU reference and the GPU pass. Include a shared header through this file, inside
 // namespace chiaro::glsl, and never include glm's GLSL names into other namespaces.
+#include "chiaro/core/fast_math.h"
+
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>

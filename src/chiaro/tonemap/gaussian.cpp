@@ -22,10 +22,7 @@ std::vector<float> gaussianKernel(float sigma) {
     return w;
 }
 
-namespace {
-
-// Half-sample symmetric index into [0, n): reflects as often as needed (tiny images).
-inline int mirror(int i, int n) {
+int mirrorIndex(int i, int n) {
     if (n == 1) return 0;
     const int period = 2 * n;
     i %= period;
@@ -33,52 +30,51 @@ inline int mirror(int i, int n) {
     return i < n ? i : period - 1 - i;
 }
 
+namespace {
+
+__attribute__((target_clones("avx2", "default"))) void
+verticalKernel(const float* const* rows, const float* w, int r, int width, float* out) {
+    const float* centre = rows[r];
+    for (int x = 0; x < width; ++x) out[x] = w[r] * centre[x];
+    for (int k = 0; k < r; ++k) { // symmetric taps, paired
+        const float wk = w[k];
+        const float* a = rows[k];
+        const float* b = rows[2 * r - k];
+        for (int x = 0; x < width; ++x) out[x] += wk * (a[x] + b[x]);
+    }
+}
+
+__attribute__((target_clones("avx2", "default"))) void
+horizontalKernel(const float* p, const float* w, int r, int width, float* out) {
+    for (int x = 0; x < width; ++x) out[x] = w[r] * p[x];
+    for (int k = 0; k < r; ++k) {
+        const float wk = w[k];
+        const int off = r - k;
+        for (int x = 0; x < width; ++x) out[x] += wk * (p[x - off] + p[x + off]);
+    }
+}
+
 void ensureShape(Image& img, const Image& like) {
     if (img.width() != like.width() || img.height() != like.height() || img.channels() != 1)
         img = Image::uninitialised(like.width(), like.height(), 1);
 }
 
-__attribute__((target_clones("avx2", "default"))) void
-verticalPass(const Image& src, const std::vector<float>& w, Image& dst) {
-    const int r = int(w.size() / 2), W = src.width(), H = src.height();
-    parallelRows(H, [&](int y0, int y1) {
-        std::vector<const float*> rows(w.size());
-        for (int y = y0; y < y1; ++y) {
-            for (int k = -r; k <= r; ++k) rows[std::size_t(k + r)] = src.row(mirror(y + k, H));
-            float* out = dst.row(y);
-            const float* centre = rows[std::size_t(r)];
-            for (int x = 0; x < W; ++x) out[x] = w[std::size_t(r)] * centre[x];
-            for (int k = 0; k < r; ++k) { // symmetric taps, paired
-                const float wk = w[std::size_t(k)];
-                const float* a = rows[std::size_t(k)];
-                const float* b = rows[std::size_t(2 * r - k)];
-                for (int x = 0; x < W; ++x) out[x] += wk * (a[x] + b[x]);
-            }
-        }
-    });
-}
-
-__attribute__((target_clones("avx2", "default"))) void
-horizontalPass(const Image& src, const std::vector<float>& w, Image& dst) {
-    const int r = int(w.size() / 2), W = src.width();
-    parallelRows(src.height(), [&](int y0, int y1) {
-        std::vector<float> padded(std::size_t(W + 2 * r));
-        for (int y = y0; y < y1; ++y) {
-            const float* in = src.row(y);
-            for (int i = -r; i < W + r; ++i) padded[std::size_t(i + r)] = in[mirror(i, W)];
-            const float* p = padded.data() + r;
-            float* out = dst.row(y);
-            for (int x = 0; x < W; ++x) out[x] = w[std::size_t(r)] * p[x];
-            for (int k = 0; k < r; ++k) {
-                const float wk = w[std::size_t(k)];
-                const int off = r - k;
-                for (int x = 0; x < W; ++x) out[x] += wk * (p[x - off] + p[x + off]);
-            }
-        }
-    });
-}
-
 } // namespace
+
+void convolveVertical(const float* const* rows, const std::vector<float>& w, int width,
+                      float* out) {
+    verticalKernel(rows, w.data(), int(w.size() / 2), width, out);
+}
+
+void convolveHorizontal(const float* in, const std::vector<float>& w, int width, float* padded,
+                        float* out) {
+    const int r = int(w.size() / 2);
+    // Only the 2r border samples need the (slow, modulo) mirror; the rest is a copy.
+    for (int i = -r; i < 0; ++i) padded[i + r] = in[mirrorIndex(i, width)];
+    std::copy_n(in, width, padded + r);
+    for (int i = width; i < width + r; ++i) padded[i + r] = in[mirrorIndex(i, width)];
+    horizontalKernel(padded + r, w.data(), r, width, out);
+}
 
 void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch) {
     if (src.channels() != 1) throw UsageError("gaussianBlur expects a one-channel image");
@@ -88,8 +84,19 @@ void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch) {
     ensureShape(scratch, src);
     if (src.empty()) return;
     const std::vector<float> w = gaussianKernel(sigma);
-    verticalPass(src, w, scratch);
-    horizontalPass(scratch, w, dst);
+    const int r = int(w.size() / 2), W = src.width(), H = src.height();
+    parallelRows(H, [&](int y0, int y1) {
+        std::vector<const float*> rows(w.size());
+        for (int y = y0; y < y1; ++y) {
+            for (int k = -r; k <= r; ++k) rows[std::size_t(k + r)] = src.row(mirrorIndex(y + k, H));
+            convolveVertical(rows.data(), w, W, scratch.row(y));
+        }
+    });
+    parallelRows(H, [&](int y0, int y1) {
+        std::vector<float> padded(std::size_t(W + 2 * r));
+        for (int y = y0; y < y1; ++y)
+            convolveHorizontal(scratch.row(y), w, W, padded.data(), dst.row(y));
+    });
 }
 
 } // namespace chiaro

@@ -5,15 +5,26 @@
 //
 // Kernels are the sampled, normalised Gaussian truncated at 3 sigma. Both passes run with
 // the pixel index innermost (the vertical pass over whole rows, the horizontal pass over
-// a mirrored copy of the row), so they vectorise; rows are split over threads.
+// a mirrored copy of the row), so they vectorise. The row kernels are public so that
+// operators can blur strips of an image while they stay in cache (reinhard_local.cpp).
 #include "chiaro/core/image.h"
 
 #include <vector>
 
 namespace chiaro {
 
-/// Normalised taps w[-r..r] (stored from index 0), r = ceil(3 sigma), sigma > 0.
+/// Normalised taps w[-r..r] (stored from index 0), r = max(1, ceil(3 sigma)), sigma > 0.
 std::vector<float> gaussianKernel(float sigma);
+
+/// Half-sample symmetric index into [0, n): reflects as often as needed (tiny images).
+int mirrorIndex(int i, int n);
+
+/// out[x] = sum_k w[k] rows[k][x] for the 2r+1 row pointers `rows` (row y-r .. y+r).
+void convolveVertical(const float* const* rows, const std::vector<float>& w, int width, float* out);
+
+/// out = in (*) w along the row, mirrored at both ends. `padded` holds width + 2r floats.
+void convolveHorizontal(const float* in, const std::vector<float>& w, int width, float* padded,
+                        float* out);
 
 /// dst = src (1 channel) blurred with standard deviation sigma (pixels). dst is (re)used
 /// when it already has src's shape. `scratch` is an intermediate buffer, likewise reused.

@@ -141,7 +141,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     }
     case Operator::ReinhardLocal: {
         ReinhardLocalReport rep;
-        r.display = reinhardLocal(*scene, settings.reinhardLocal, r.stats, exposure, sat, &rep);
+        reinhardLocal(*scene, settings.reinhardLocal, r.stats, exposure, sat, &rep, enc, out);
+        streamed = true;
         P["key"] = rep.resolved.key;
         P["key_estimated"] = rep.resolved.keyEstimated;
         P["phi"] = settings.reinhardLocal.phi;

@@ -15,6 +15,7 @@
 // Because alpha_2 / alpha_1 equals the scale ratio, V2 at scale i is V1 at scale i+1:
 // scales+1 blurs in all. Borders are mirrored (see gaussian.h).
 #include "chiaro/core/image.h"
+#include "chiaro/tonemap/apply.h"
 #include "chiaro/tonemap/reinhard.h"
 
 namespace chiaro {
@@ -34,5 +35,10 @@ struct ReinhardLocalReport {
 Image reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                     const LuminanceStats& stats, float exposure = 1, float saturation = 1,
                     ReinhardLocalReport* report = nullptr);
+
+/// Same, writing to `out.display`, or straight to `out.encoded` row by row with an encoder.
+void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
+                   const LuminanceStats& stats, float exposure, float saturation,
+                   ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out);
 
 } // namespace chiaro
