@@ -71,7 +71,8 @@ rowLuminance(const float* row, int width, int ch, float* L, std::uint8_t* flags)
     for (int x = 0; x < width; ++x) {
         const float r = row[x * ch], g = row[x * ch + 1], b = row[x * ch + 2];
         // Comparisons with NaN are false, so NaN fails the test as well.
-        const bool ok = (r >= 0.0f) & (g >= 0.0f) & (b >= 0.0f) & (r < kInf) & (g < kInf) & (b < kInf);
+        const bool ok =
+            (r >= 0.0f) & (g >= 0.0f) & (b >= 0.0f) & (r < kInf) & (g < kInf) & (b < kInf);
         flags[x] = std::uint8_t(!ok);
         bad += !ok;
         L[x] = luminance(glsl::vec3(r, g, b));
@@ -110,8 +111,8 @@ __attribute__((target_clones("avx2", "default"))) double laneSum(const float* v,
 }
 
 // Range of the positive values (zeros are skipped).
-__attribute__((target_clones("avx2", "default"))) void
-positiveRange(const float* v, int n, float& lo, float& hi) {
+__attribute__((target_clones("avx2", "default"))) void positiveRange(const float* v, int n,
+                                                                     float& lo, float& hi) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     float mn = lo, mx = hi;
     for (int x = 0; x < n; ++x) {
@@ -165,11 +166,13 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
                 part.counted += std::uint64_t(W - badInRow);
                 if (badInRow)
                     for (int x = 0; x < W; ++x)
-                        if (flags[std::size_t(x)]) classify(image.row(y) + std::size_t(x) * ch, local.bad);
+                        if (flags[std::size_t(x)])
+                            classify(image.row(y) + std::size_t(x) * ch, local.bad);
                 std::uint32_t* h0 = local.hist[0].data();
                 std::uint32_t* h1 = local.hist[1].data();
                 int x = 0;
-                for (; x + 1 < W; x += 2) ++h0[bins[std::size_t(x)]], ++h1[bins[std::size_t(x + 1)]];
+                for (; x + 1 < W; x += 2)
+                    ++h0[bins[std::size_t(x)]], ++h1[bins[std::size_t(x + 1)]];
                 if (x < W) ++h0[bins[std::size_t(x)]];
             }
             return part;
@@ -188,7 +191,8 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     std::uint64_t positive = 0;
     for (const Local& l : locals) {
         for (int b = 0; b < LuminanceHistogram::kBins; ++b) {
-            const std::uint64_t c = std::uint64_t(l.hist[0][std::size_t(b)]) + l.hist[1][std::size_t(b)];
+            const std::uint64_t c =
+                std::uint64_t(l.hist[0][std::size_t(b)]) + l.hist[1][std::size_t(b)];
             s.histogram.counts[std::size_t(b)] += c;
             positive += c;
         }

@@ -153,7 +153,8 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     }
     case Operator::WardHistogram: {
         WardHistogramReport rep;
-        r.display = wardHistogram(*scene, settings.ward, exposure, sat, &rep);
+        wardHistogram(*scene, settings.ward, exposure, sat, &rep, enc, out);
+        streamed = true;
         const auto& w = settings.ward;
         P["nits_per_unit"] = w.nitsPerUnit;
         P["ldmax"] = w.ldmax;

@@ -1,14 +1,13 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/io/image_io.h"
-#include "chiaro/tonemap/gaussian.h"
 #include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/gaussian.h"
 #include "chiaro/tonemap/operators.h"
 #include "chiaro/tonemap/reinhard_local.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <iostream>
 
 using namespace chiaro;
@@ -58,7 +57,8 @@ TEST(ReinhardLocal, RejectsOutOfRangeParameters) {
 namespace {
 // The paper's algorithm written the plain way: every scale blurred exactly at full
 // resolution (gaussian.h), the first scale with |V| > epsilon chosen.
-Image referenceLocal(const Image& scene, double key, double logAverage, const ReinhardLocalParams& p) {
+Image referenceLocal(const Image& scene, double key, double logAverage,
+                     const ReinhardLocalParams& p) {
     const int W = scene.width(), H = scene.height();
     Image L(W, H, 1);
     const float scale = float(key / logAverage);
@@ -67,13 +67,15 @@ Image referenceLocal(const Image& scene, double key, double logAverage, const Re
     std::vector<Image> blurs(std::size_t(p.scales + 1));
     Image scratch;
     for (int i = 0; i <= p.scales; ++i)
-        gaussianBlur(L, float(0.35355339059327373 * std::pow(1.6, i) / std::sqrt(2.0)), blurs[std::size_t(i)], scratch);
+        gaussianBlur(L, float(0.35355339059327373 * std::pow(1.6, i) / std::sqrt(2.0)),
+                     blurs[std::size_t(i)], scratch);
     Image out(W, H, 3);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             float v1 = blurs[std::size_t(p.scales - 1)].at(x, y);
             for (int i = 0; i < p.scales; ++i) {
-                const float a = blurs[std::size_t(i)].at(x, y), b = blurs[std::size_t(i + 1)].at(x, y);
+                const float a = blurs[std::size_t(i)].at(x, y),
+                            b = blurs[std::size_t(i + 1)].at(x, y);
                 const double s = std::pow(1.6, i);
                 if (std::fabs((a - b) / (std::exp2(p.phi) * key / (s * s) + a)) > p.epsilon) {
                     v1 = a;
@@ -81,7 +83,8 @@ Image referenceLocal(const Image& scene, double key, double logAverage, const Re
                 }
             }
             const float Lw = luminance(scene.rgb(x, y));
-            out.setRgb(x, y, glm::clamp(scene.rgb(x, y) * (L.at(x, y) / (1 + v1)) / Lw, 0.0f, 1.0f));
+            out.setRgb(x, y,
+                       glm::clamp(scene.rgb(x, y) * (L.at(x, y) / (1 + v1)) / Lw, 0.0f, 1.0f));
         }
     return out;
 }

@@ -148,31 +148,8 @@ void validate(const WardHistogramParams& p) {
     if (!(p.tolerance > 0 && p.tolerance < 1)) throw UsageError("tolerance must be in (0, 1)");
 }
 
-// Bilinear lookup of a one-channel image at continuous pixel coordinates (centres at +0.5).
-float sampleBilinear(const Image& img, float u, float v) {
-    u = std::clamp(u - 0.5f, 0.0f, float(img.width() - 1));
-    v = std::clamp(v - 0.5f, 0.0f, float(img.height() - 1));
-    const int x0 = int(u), y0 = int(v);
-    const int x1 = std::min(x0 + 1, img.width() - 1), y1 = std::min(y0 + 1, img.height() - 1);
-    const float fx = u - x0, fy = v - y0;
-    const float a = img.at(x0, y0) + fx * (img.at(x1, y0) - img.at(x0, y0));
-    const float b = img.at(x0, y1) + fx * (img.at(x1, y1) - img.at(x0, y1));
-    return a + fy * (b - a);
-}
-
-glm::vec3 sampleBilinearRgb(const Image& img, float u, float v) {
-    u = std::clamp(u - 0.5f, 0.0f, float(img.width() - 1));
-    v = std::clamp(v - 0.5f, 0.0f, float(img.height() - 1));
-    const int x0 = int(u), y0 = int(v);
-    const int x1 = std::min(x0 + 1, img.width() - 1), y1 = std::min(y0 + 1, img.height() - 1);
-    const float fx = u - x0, fy = v - y0;
-    const glm::vec3 a = glm::mix(img.rgb(x0, y0), img.rgb(x1, y0), fx);
-    const glm::vec3 b = glm::mix(img.rgb(x0, y1), img.rgb(x1, y1), fx);
-    return glm::mix(a, b, fy);
-}
-
-// Box average of the luminance over blocks of about one degree.
-Image fovealImage(const Image& nits, double pixelsPerDegree) {
+// Box average of the luminance (times `toNits`) over blocks of about one degree.
+Image fovealImage(const Image& nits, double pixelsPerDegree, float toNits) {
     const int fw = std::max(1, int(std::lround(nits.width() / pixelsPerDegree)));
     const int fh = std::max(1, int(std::lround(nits.height() / pixelsPerDegree)));
     Image fov(fw, fh, 1);
@@ -184,10 +161,14 @@ Image fovealImage(const Image& nits, double pixelsPerDegree) {
                 const int ya = int(std::int64_t(fy) * nits.height() / fh);
                 const int yb = std::max(ya + 1, int(std::int64_t(fy + 1) * nits.height() / fh));
                 double sum = 0;
-                for (int y = ya; y < yb; ++y)
+                for (int y = ya; y < yb; ++y) {
+                    float rowSum = 0;
+                    const float* row = nits.row(y);
                     for (int x = xa; x < xb; ++x)
-                        sum += luminanceOf(nits.row(y) + std::size_t(x) * 3);
-                fov.at(fx, fy) = float(sum / double((xb - xa) * (yb - ya)));
+                        rowSum += luminanceOf(row + std::size_t(x) * nits.channels());
+                    sum += rowSum;
+                }
+                fov.at(fx, fy) = float(toNits * sum / double((xb - xa) * (yb - ya)));
             }
     });
     return fov;
@@ -219,12 +200,55 @@ Image veilImage(const Image& fov) {
 
 // Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
 // cycle of the finest frequency resolvable at its adaptation luminance.
+// Bilinear upsampling of a small image (foveal samples, a pyramid level) to W x H, one
+// output row at a time: the row pair is blended once, then each output pixel blends two
+// precomputed neighbours. Pixel centres are aligned: x_low = (x + 0.5) w / W - 0.5.
+class RowUpsampler {
+  public:
+    RowUpsampler(const Image& low, int width, int height)
+        : m_low(low), m_height(height), m_x0(std::size_t(width)), m_x1(std::size_t(width)),
+          m_t(std::size_t(width)), m_blend(std::size_t(low.width()) * std::size_t(low.channels())) {
+        const float sx = float(low.width()) / float(width);
+        for (int x = 0; x < width; ++x) {
+            const float u = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.0f, float(low.width() - 1));
+            m_x0[std::size_t(x)] = int(u);
+            m_x1[std::size_t(x)] = std::min(int(u) + 1, low.width() - 1);
+            m_t[std::size_t(x)] = u - float(int(u));
+        }
+    }
+    /// Row y, `channels` floats per pixel, into out. Not thread-safe: one per thread.
+    void row(int y, float* out) {
+        const float v =
+            std::clamp((float(y) + 0.5f) * float(m_low.height()) / float(m_height) - 0.5f, 0.0f,
+                       float(m_low.height() - 1));
+        const int y0 = int(v), y1 = std::min(y0 + 1, m_low.height() - 1);
+        const float ty = v - float(y0);
+        const float* a = m_low.row(y0);
+        const float* b = m_low.row(y1);
+        for (std::size_t i = 0; i < m_blend.size(); ++i) m_blend[i] = a[i] + ty * (b[i] - a[i]);
+        const int ch = m_low.channels();
+        for (std::size_t x = 0; x < m_x0.size(); ++x) {
+            const float* p = m_blend.data() + std::size_t(m_x0[x]) * ch;
+            const float* q = m_blend.data() + std::size_t(m_x1[x]) * ch;
+            for (int c = 0; c < ch; ++c) out[x * ch + c] = p[c] + m_t[x] * (q[c] - p[c]);
+        }
+    }
+
+  private:
+    const Image& m_low;
+    int m_height;
+    std::vector<int> m_x0, m_x1;
+    std::vector<float> m_t, m_blend;
+};
+
+// Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
+// cycle of the finest frequency resolvable at its adaptation luminance. Level 0 is the
+// image itself (sampled at a pixel's own centre, so the in-place update is safe).
 void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
-    std::vector<Image> pyramid;
-    pyramid.push_back(nits.clone());
-    while (pyramid.back().width() > 1 || pyramid.back().height() > 1) {
-        const Image& prev = pyramid.back();
-        const int w = std::max(1, prev.width() / 2), h = std::max(1, prev.height() / 2);
+    const int W = nits.width(), H = nits.height();
+    std::vector<Image> pyramid; // levels 1, 2, ...
+    for (const Image* prev = &nits; prev->width() > 1 || prev->height() > 1;) {
+        const int w = std::max(1, prev->width() / 2), h = std::max(1, prev->height() / 2);
         Image next(w, h, 3);
         parallelRows(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
@@ -232,63 +256,136 @@ void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
                     glm::vec3 s(0);
                     for (int dy = 0; dy < 2; ++dy)
                         for (int dx = 0; dx < 2; ++dx)
-                            s += prev.rgb(std::min(2 * x + dx, prev.width() - 1),
-                                          std::min(2 * y + dy, prev.height() - 1));
+                            s += prev->rgb(std::min(2 * x + dx, prev->width() - 1),
+                                           std::min(2 * y + dy, prev->height() - 1));
                     next.setRgb(x, y, s * 0.25f);
                 }
         });
         pyramid.push_back(std::move(next));
+        prev = &pyramid.back();
     }
-    const int maxLevel = int(pyramid.size()) - 1;
-    const float fx = float(fov.width()) / float(nits.width());
-    const float fy = float(fov.height()) / float(nits.height());
-    parallelRows(nits.height(), [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < nits.width(); ++x) {
-                const float La = sampleBilinear(fov, (x + 0.5f) * fx, (y + 0.5f) * fy);
-                const double cycles = std::max(0.5, visualAcuity(La));
-                const double level =
-                    std::clamp(std::log2(pixelsPerDegree / (2 * cycles)), 0.0, double(maxLevel));
-                if (level <= 0) continue;
-                const int l0 = int(level), l1 = std::min(l0 + 1, maxLevel);
-                auto at = [&](int l) {
-                    const float s = 1.0f / float(1 << l);
-                    return sampleBilinearRgb(pyramid[std::size_t(l)], (x + 0.5f) * s,
-                                             (y + 0.5f) * s);
-                };
-                nits.setRgb(x, y, glm::mix(at(l0), at(l1), float(level - l0)));
+    const int maxLevel = int(pyramid.size());
+    // The pyramid level is a function of the adaptation luminance, which is a foveal
+    // quantity: evaluate it per foveal sample and interpolate the level per pixel.
+    Image levels(fov.width(), fov.height(), 1);
+    for (int y = 0; y < fov.height(); ++y)
+        for (int x = 0; x < fov.width(); ++x) {
+            const double cycles = std::max(0.5, visualAcuity(fov.at(x, y)));
+            levels.at(x, y) =
+                float(std::clamp(std::log2(pixelsPerDegree / (2 * cycles)), 0.0, double(maxLevel)));
+        }
+    parallelRows(H, [&](int r0, int r1) {
+        RowUpsampler levelRows(levels, W, H);
+        std::vector<RowUpsampler> levelImages;
+        for (const Image& p : pyramid) levelImages.emplace_back(p, W, H);
+        std::vector<float> level(static_cast<std::size_t>(W));
+        std::vector<std::vector<float>> rgb(pyramid.size() + 1,
+                                            std::vector<float>(std::size_t(W) * 3));
+        for (int y = r0; y < r1; ++y) {
+            levelRows.row(y, level.data());
+            float top = 0;
+            for (float l : level) top = std::max(top, l);
+            const int needed = std::min(maxLevel, int(top) + 1);
+            for (int l = 1; l <= needed; ++l)
+                levelImages[std::size_t(l - 1)].row(y, rgb[std::size_t(l)].data());
+            float* row = nits.row(y);
+            std::copy_n(row, std::size_t(W) * 3, rgb[0].data());
+            for (int x = 0; x < W; ++x) {
+                const float lv = level[std::size_t(x)];
+                if (lv <= 0) continue;
+                const int l0 = int(lv), l1 = std::min(l0 + 1, maxLevel);
+                const float t = lv - float(l0);
+                for (int c = 0; c < 3; ++c) {
+                    const float a = rgb[std::size_t(l0)][std::size_t(3 * x + c)];
+                    const float b = rgb[std::size_t(l1)][std::size_t(3 * x + c)];
+                    row[3 * x + c] = a + t * (b - a);
+                }
             }
+        }
     });
+}
+
+} // namespace
+
+namespace {
+
+// The fitted mapping tabulated against log2 of world luminance (4096 steps over the foveal
+// range and two stops either side), so a pixel costs a fast log2 and a lookup instead of
+// a log and an exp. Below the table the value scales proportionally (0 in histogram mode;
+// linear mode stays linear); above it, the last value (white).
+struct WardCurve {
+    std::vector<float> table;
+    float u0 = 0, perStep = 1; // table index = (log2 Lw - u0) * perStep
+    float operator()(float worldNits) const {
+        const float t = (fastLog2(worldNits) - u0) * perStep;
+        const int last = int(table.size()) - 1;
+        if (t <= 0.0f) return table[0] * fastExp2(t / perStep);
+        if (t >= float(last)) return table[std::size_t(last)];
+        const int i = int(t);
+        const float f = t - float(i);
+        return table[std::size_t(i)] + f * (table[std::size_t(i + 1)] - table[std::size_t(i)]);
+    }
+};
+
+WardCurve tabulate(const WardMapping& mapping, double lo, double hi) {
+    constexpr int kSteps = 4096;
+    WardCurve c;
+    c.u0 = float(std::log2(lo) - 2);
+    const float u1 = float(std::log2(hi) + 2);
+    c.perStep = float(kSteps - 1) / (u1 - c.u0);
+    c.table.resize(kSteps);
+    for (int i = 0; i < kSteps; ++i)
+        c.table[std::size_t(i)] =
+            float(mapping.displayValue(std::exp2(c.u0 + double(i) / c.perStep)));
+    return c;
 }
 
 } // namespace
 
 Image wardHistogram(const Image& scene, const WardHistogramParams& params, float exposure,
                     float saturation, WardHistogramReport* report) {
+    DisplayOutput out;
+    wardHistogram(scene, params, exposure, saturation, report, nullptr, out);
+    return std::move(out.display);
+}
+
+void wardHistogram(const Image& scene, const WardHistogramParams& params, float exposure,
+                   float saturation, WardHistogramReport* report, const DisplayEncoder* encoder,
+                   DisplayOutput& out) {
     validate(params);
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
-    // Working copy in cd/m^2: the human-vision options change it before mapping.
-    Image nits = Image::uninitialised(W, H, 3);
     const float toNits = float(params.nitsPerUnit);
-    parallelRows(H, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < W; ++x)
-                for (int c = 0; c < 3; ++c)
-                    nits.row(y)[3 * x + c] = scene.row(y)[std::size_t(x) * ch + c] * toNits;
-    });
     const double ppd = double(W) / params.fovDegrees;
-    Image fov = fovealImage(nits, ppd);
+    const bool modifiesImage = params.acuity || params.veil || params.scotopic;
+    // The human-vision options change the image before mapping, so they work on a copy
+    // in cd/m^2; without them the scene is mapped as it is, scaled on the fly.
+    Image nits;
+    if (modifiesImage) {
+        nits = Image::uninitialised(W, H, 3);
+        parallelRows(H, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < W; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        nits.row(y)[3 * x + c] = scene.row(y)[std::size_t(x) * ch + c] * toNits;
+        });
+    }
+    const Image& work = modifiesImage ? nits : scene;
+    const float workToNits = modifiesImage ? 1.0f : toNits;
+    Image fov = fovealImage(work, ppd, workToNits);
     if (params.acuity) applyAcuity(nits, fov, ppd);
     if (params.veil) {
         const Image veil = veilImage(fov);
         const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
-        const float fx = float(fov.width()) / float(W), fy = float(fov.height()) / float(H);
         parallelRows(H, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < W; ++x) {
-                    const float v = sampleBilinear(veil, (x + 0.5f) * fx, (y + 0.5f) * fy);
-                    nits.setRgb(x, y, nits.rgb(x, y) * keep + glm::vec3(v * add));
-                }
+            RowUpsampler veilRows(veil, W, H);
+            std::vector<float> v(static_cast<std::size_t>(W));
+            for (int y = y0; y < y1; ++y) {
+                veilRows.row(y, v.data());
+                float* row = nits.row(y);
+                for (int x = 0; x < W; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        row[3 * x + c] = row[3 * x + c] * keep + v[std::size_t(x)] * add;
+            }
         });
         for (int y = 0; y < fov.height(); ++y)
             for (int x = 0; x < fov.width(); ++x)
@@ -330,21 +427,15 @@ Image wardHistogram(const Image& scene, const WardHistogramParams& params, float
             report->curve.push_back({Lw, mapping.displayValue(Lw), mapping.displayLuminance(Lw)});
         }
     }
-    Image out = Image::uninitialised(W, H, 3);
-    parallelRows(H, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-            const float* src = nits.row(y);
-            float* dst = out.row(y);
-            for (int x = 0; x < W; ++x) {
-                // Exposure is applied to the fitted mapping's input: the curve is fitted on
-                // the scene as it is, and a brighter exposure pushes it up that curve.
-                const float Lw = luminanceOf(src + 3 * x);
-                const float Ld = Lw > 0 ? float(mapping.displayValue(Lw * exposure)) : 0.0f;
-                scaleColour(src + 3 * x, Lw, Ld, saturation, dst + 3 * x);
-            }
-        }
-    });
-    return out;
+    // Exposure is applied to the fitted mapping's input: the curve is fitted on the scene
+    // as it is, and a brighter exposure pushes it up that curve.
+    const double lo = std::max(report ? report->worldMin : 0.0, kMinNits);
+    double hi = 0;
+    for (float v : samples) hi = std::max(hi, double(v));
+    const double tableLo = mapping.linear ? kMinNits : std::exp(mapping.bmin);
+    const double tableHi = std::max({hi, lo * 2, tableLo * 2});
+    const WardCurve curve = tabulate(mapping, tableLo, tableHi);
+    mapLuminance(work, workToNits * exposure, saturation, curve, encoder, out);
 }
 
 } // namespace chiaro

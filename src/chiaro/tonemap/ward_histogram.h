@@ -26,6 +26,7 @@
 //  - scotopic: below 5.62 cd/m^2 colour fades linearly to the grey of the scotopic
 //    luminance, fully grey below 0.0056 cd/m^2 (mesopic range).
 #include "chiaro/core/image.h"
+#include "chiaro/tonemap/apply.h"
 
 #include <array>
 #include <vector>
@@ -82,5 +83,10 @@ double visualAcuity(double La);
 
 Image wardHistogram(const Image& scene, const WardHistogramParams& params, float exposure = 1,
                     float saturation = 1, WardHistogramReport* report = nullptr);
+
+/// Same, writing to `out.display`, or straight to `out.encoded` row by row with an encoder.
+void wardHistogram(const Image& scene, const WardHistogramParams& params, float exposure,
+                   float saturation, WardHistogramReport* report, const DisplayEncoder* encoder,
+                   DisplayOutput& out);
 
 } // namespace chiaro
