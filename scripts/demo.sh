@@ -1,2 +1,49 @@
 #!/usr/bin/env bash
-echo "demo: not yet"
+# `make demo`: tone-maps the bundled default HDR images with every operator and draws the
+# contact sheets. Writes out/tonemap/. Usage: scripts/demo.sh BUILD_DIR
+set -euo pipefail
+build=${1:-build/release}
+chiaro="$build/apps/chiaro/chiaro"
+# Default data: CC0 HDR environment maps from Debian's blender-data (installed by
+# scripts/install-deps.sh); see data/README.md.
+worlds=/usr/share/blender/datafiles/studiolights/world
+main="$worlds/interior.exr"
+[[ -x $chiaro ]] || { echo "demo: $chiaro not built" >&2; exit 2; }
+[[ -f $main ]] || { echo "demo: $main missing (is blender-data installed? run scripts/install-deps.sh)" >&2; exit 2; }
+
+out=out/tonemap
+rm -rf "$out"
+mkdir -p "$out"
+ops="reinhard reinhard-local ward-histogram ward-contrast drago aces aces-hill hable pbr-neutral agx linear"
+
+"$chiaro" info --json "$main" >"$out/interior-info.json"
+for op in $ops; do
+  curve=()
+  [[ $op != reinhard-local ]] && curve=(--curve-csv "$out/interior-$op-curve.csv")
+  "$chiaro" -q tonemap "$main" "$out/interior-$op.png" --op "$op" \
+    --stats-json "$out/interior-$op.json" "${curve[@]}"
+done
+# Ward 1997 with every human-vision option (pcond -h), and a 16-bit blue-noise-dithered
+# Reinhard for comparison of encodings.
+"$chiaro" -q tonemap "$main" "$out/interior-ward-histogram-human.png" --op ward-histogram --human \
+  --stats-json "$out/interior-ward-histogram-human.json" --curve-csv "$out/interior-ward-histogram-human-curve.csv"
+"$chiaro" -q tonemap "$main" "$out/interior-reinhard-16bit.png" --bits 16 --dither blue-noise
+"$chiaro" -q compare "$main" -o "$out/interior-sheet.png" --plot "$out/interior-curves.png" --columns 3 --tile-width 400
+for w in sunset night city; do
+  [[ -f $worlds/$w.exr ]] && "$chiaro" -q compare "$worlds/$w.exr" -o "$out/$w-sheet.png" --columns 3 --tile-width 400
+done
+
+echo "demo: wrote $(ls "$out" | wc -l) files to $out/"
+echo "  contact sheet: $out/interior-sheet.png   curves: $out/interior-curves.png"
+python3 - "$out" <<'PY' 2>/dev/null || true
+import json, sys, glob, os
+rows = []
+for f in sorted(glob.glob(os.path.join(sys.argv[1], "interior-*.json"))):
+    if f.endswith("-info.json"): continue
+    j = json.load(open(f))
+    extra = f"key {j['key']:.3f}, white {j['white']:.3g}" if "white" in j else ""
+    t = j["timings_ms"]
+    name = os.path.basename(f)[len("interior-"):-len(".json")]
+    rows.append(f"  {name:<22} read {t['read']:6.1f} ms  tone-map {t['tonemap']:6.1f} ms  write {t['write']:6.1f} ms  {extra}")
+print("\n".join(rows))
+PY

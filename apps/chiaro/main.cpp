@@ -228,6 +228,7 @@ int main(int argc, char** argv) {
                  "Tone-maps HDR images (.hdr .exr .pfm .tif) with the classic operators, "
                  "reports luminance statistics, and draws comparison sheets."};
     app.require_subcommand(1);
+    app.fallthrough(); // global options (-q) also after the subcommand
     app.set_version_flag("--version", "chiaro 0.1.0");
     bool quiet = false;
     app.add_flag("-q,--quiet", quiet, "Print nothing but errors");
@@ -323,13 +324,24 @@ int main(int argc, char** argv) {
             if (!statsPath.empty()) checkOutput(statsPath, {tmIn}, force);
             if (!curvePath.empty()) checkOutput(curvePath, {tmIn}, force);
 
-            const Image scene = readInput(tmIn, tmOpts.maxPixels);
+            using Clock = std::chrono::steady_clock;
+            auto ms = [](Clock::time_point a, Clock::time_point b) {
+                return std::chrono::duration<double, std::milli>(b - a).count();
+            };
+            Image scene = readInput(tmIn, tmOpts.maxPixels);
+            const int width = scene.width(), height = scene.height();
+            const auto readDone = Clock::now();
             // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.
             const bool integerOut = fileKindOf(tmOut) == FileKind::Integer;
-            const ToneMapResult r = toneMap(scene, op, settings, integerOut ? &wo.encode : nullptr);
+            const ToneMapResult r =
+                toneMap(std::move(scene), op, settings, integerOut ? &wo.encode : nullptr);
+            const auto mapDone = Clock::now();
             for (const auto& w : r.warnings) log.warn("{}: {}", tmIn, w);
-            if (integerOut) writeEncoded(tmOut, r.encoded, wo);
-            else writeImage(tmOut, r.display, wo);
+            if (integerOut)
+                writeEncoded(tmOut, r.encoded, wo);
+            else
+                writeImage(tmOut, r.display, wo);
+            const auto writeDone = Clock::now();
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!statsPath.empty()) {
@@ -338,9 +350,12 @@ int main(int argc, char** argv) {
                 j["parameters"] = r.parameters;
                 j["input"] = tmIn;
                 j["output"] = tmOut;
-                j["width"] = scene.width();
-                j["height"] = scene.height();
+                j["width"] = width;
+                j["height"] = height;
                 j["seconds"] = seconds;
+                j["timings_ms"] = {{"read", ms(start, readDone)},
+                                   {"tonemap", ms(readDone, mapDone)},
+                                   {"write", ms(mapDone, writeDone)}};
                 writeText(statsPath, j.dump(2) + "\n");
             }
             if (!curvePath.empty()) {
@@ -350,8 +365,8 @@ int main(int argc, char** argv) {
                 else
                     writeText(curvePath, curveCsv(r, op == Operator::WardHistogram));
             }
-            log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", tmIn, tmOut, tmOp, scene.width(),
-                     scene.height(), seconds * 1000);
+            log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", tmIn, tmOut, tmOp, width, height,
+                     seconds * 1000);
             return 0;
         }
 

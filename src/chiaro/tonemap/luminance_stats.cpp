@@ -214,29 +214,55 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
 BadPixelCounts sanitize(Image& image) {
     const int ch = image.channels();
     // Largest finite value, to stand in for +Inf (a clipped sun should stay the brightest).
-    float largest = 0;
-    for (int y = 0; y < image.height(); ++y) {
-        const float* p = image.row(y);
-        for (std::size_t i = 0; i < image.stride(); ++i)
-            if (std::isfinite(p[i])) largest = std::max(largest, p[i]);
-    }
-    BadPixelCounts bad;
-    for (int y = 0; y < image.height(); ++y) {
-        float* row = image.row(y);
-        for (int x = 0; x < image.width(); ++x) {
-            float* p = row + std::size_t(x) * ch;
-            classify(p, bad);
-            for (int c = 0; c < std::min(ch, 3); ++c) {
-                if (std::isnan(p[c]))
-                    p[c] = 0;
-                else if (std::isinf(p[c]))
-                    p[c] = p[c] > 0 ? largest : 0;
-                else if (p[c] < 0)
-                    p[c] = 0;
+    // Only needed when there is an Inf, which the first pass finds out too.
+    struct Scan {
+        float largest = 0;
+        bool inf = false;
+    };
+    const Scan scan = deterministicReduceRows(
+        image.height(), Scan{},
+        [&](int y0, int y1) {
+            Scan s;
+            for (int y = y0; y < y1; ++y) {
+                const float* p = image.row(y);
+                for (std::size_t i = 0; i < image.stride(); ++i) {
+                    const bool finite = std::isfinite(p[i]);
+                    s.inf |= std::isinf(p[i]);
+                    s.largest = finite && p[i] > s.largest ? p[i] : s.largest;
+                }
             }
-        }
-    }
-    return bad;
+            return s;
+        },
+        [](Scan a, const Scan& b) {
+            return Scan{std::max(a.largest, b.largest), a.inf || b.inf};
+        });
+    return deterministicReduceRows(
+        image.height(), BadPixelCounts{},
+        [&](int y0, int y1) {
+            BadPixelCounts bad;
+            for (int y = y0; y < y1; ++y) {
+                float* row = image.row(y);
+                for (int x = 0; x < image.width(); ++x) {
+                    float* p = row + std::size_t(x) * ch;
+                    if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
+                        continue; // the common case
+                    classify(p, bad);
+                    for (int c = 0; c < 3; ++c) {
+                        if (std::isnan(p[c]))
+                            p[c] = 0;
+                        else if (std::isinf(p[c]))
+                            p[c] = p[c] > 0 ? scan.largest : 0;
+                        else if (p[c] < 0)
+                            p[c] = 0;
+                    }
+                }
+            }
+            return bad;
+        },
+        [](BadPixelCounts a, const BadPixelCounts& b) {
+            a.nan += b.nan, a.inf += b.inf, a.negative += b.negative;
+            return a;
+        });
 }
 
 } // namespace chiaro

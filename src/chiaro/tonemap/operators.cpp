@@ -71,8 +71,24 @@ void tabulate(ToneMapResult& r, const LumCurve& curve) {
 
 } // namespace
 
-ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& settings,
+namespace {
+ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
+                          const ToneMapSettings& settings, const EncodeOptions* encode);
+} // namespace
+
+ToneMapResult toneMap(const Image& scene, Operator op, const ToneMapSettings& settings,
                       const EncodeOptions* encode) {
+    return toneMapImpl(scene, nullptr, op, settings, encode);
+}
+
+ToneMapResult toneMap(Image&& scene, Operator op, const ToneMapSettings& settings,
+                      const EncodeOptions* encode) {
+    return toneMapImpl(scene, &scene, op, settings, encode);
+}
+
+namespace {
+ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
+                          const ToneMapSettings& settings, const EncodeOptions* encode) {
     if (input.empty()) throw UsageError("cannot tone-map an empty image");
     if (!(settings.saturation > 0 && settings.saturation <= 2))
         throw UsageError(fmt::format("--saturation {} out of range (0, 2]", settings.saturation));
@@ -86,15 +102,19 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     const Image* scene = &input;
     Image cleaned;
     if (r.stats.bad.total() > 0) {
-        cleaned = input.clone();
-        sanitize(cleaned);
-        scene = &cleaned;
+        if (mutableInput) {
+            sanitize(*mutableInput);
+        } else {
+            cleaned = input.clone();
+            sanitize(cleaned);
+            scene = &cleaned;
+        }
         r.warnings.push_back(fmt::format("{} NaN, {} Inf and {} negative pixels clamped",
                                          r.stats.bad.nan, r.stats.bad.inf, r.stats.bad.negative));
         // Infinite pixels now hold the brightest finite value; re-measure.
         if (r.stats.bad.inf > 0) {
             const BadPixelCounts bad = r.stats.bad;
-            r.stats = computeLuminanceStats(cleaned, settings.stats);
+            r.stats = computeLuminanceStats(*scene, settings.stats);
             r.stats.bad = bad;
         }
     }
@@ -234,5 +254,6 @@ ToneMapResult toneMap(const Image& input, Operator op, const ToneMapSettings& se
     }
     return r;
 }
+} // namespace
 
 } // namespace chiaro

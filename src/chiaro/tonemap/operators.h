@@ -80,4 +80,9 @@ struct ToneMapResult {
 ToneMapResult toneMap(const Image& scene, Operator op, const ToneMapSettings& settings,
                       const EncodeOptions* encode = nullptr);
 
+/// Same, but the caller gives up the image: bad pixels are clamped in place instead of
+/// in a copy (the CLI's path: saves a frame's worth of memory and time).
+ToneMapResult toneMap(Image&& scene, Operator op, const ToneMapSettings& settings,
+                      const EncodeOptions* encode = nullptr);
+
 } // namespace chiaro
