@@ -2,6 +2,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 
+#include <cstdlib>
 #include <fstream>
 #include <gtest/gtest.h>
 
@@ -132,4 +133,24 @@ TEST(ImageIo, WriteIsAtomicAndChecksTheFolder) {
     size_t files = 0;
     for (auto& e : fs::directory_iterator(dir)) ++files, (void)e;
     EXPECT_EQ(files, 1u); // no temporary left behind
+}
+
+TEST(ImageIo, TiledAndDwabExrAreRead) {
+    const auto dir = tempDir("io_tiled");
+    const Image img = sample();
+    writeImage(dir / "scan.exr", img);
+    // oiiotool (openimageio-tools) re-encodes it tiled and DWAB-compressed.
+    const std::string cmd = "oiiotool '" + (dir / "scan.exr").string() +
+                            "' --tile 16 16 --compression dwab -o '" +
+                            (dir / "tiled.exr").string() + "' 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "oiiotool not available: skipped";
+    ImageInfo info;
+    const Image back = readImage(dir / "tiled.exr", {}, &info);
+    EXPECT_TRUE(info.tiled);
+    EXPECT_EQ(info.compression, "dwab");
+    ASSERT_EQ(back.width(), img.width());
+    // DWAB is lossy (a DCT on half floats): compare with a relative tolerance.
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            EXPECT_NEAR(back.at(x, y, 2), img.at(x, y, 2), 0.02 * img.at(x, y, 2) + 1e-3);
 }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 using namespace chiaro;
 
@@ -57,4 +58,27 @@ TEST(ToneCurves, WhitePointMapsToOne) {
     EXPECT_NEAR(toneMap(ramp, Operator::Reinhard, s).display.at(63, 0, 1), 1.0f, 1e-5);
     const auto d = toneMap(ramp, Operator::Drago, s); // Ldmax = 100: Lwmax -> 1
     EXPECT_NEAR(d.display.at(63, 0, 1), 1.0f, 1e-4);
+}
+
+TEST(ToneCurves, SameOutputForOneAndTwoThreads) {
+    const Image img = chiaro::testing::makeImage(203, 117, [](int x, int y) {
+        return glm::vec3(std::exp2(float((x * 13 + y * 7) % 61) / 4.0f - 8.0f), 0.3f,
+                         0.02f * float(y));
+    });
+    for (Operator op : allOperators()) {
+        ToneMapSettings s;
+        s.ward.sensitivity = s.ward.veil = s.ward.acuity = s.ward.scotopic = true;
+        ToneMapResult a, b;
+        {
+            tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+            a = toneMap(img, op, s);
+        }
+        {
+            tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+            b = toneMap(img, op, s);
+        }
+        for (int y = 0; y < img.height(); ++y)
+            for (std::size_t i = 0; i < a.display.stride(); ++i)
+                ASSERT_EQ(a.display.row(y)[i], b.display.row(y)[i]) << operatorName(op);
+    }
 }

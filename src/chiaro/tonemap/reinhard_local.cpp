@@ -200,7 +200,9 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                                    dst.data() + std::size_t(y) * W);
             }
         };
+        // chosen starts at 0, so chosen += 1 * (V1 - chosen) stores V1 exactly.
         std::fill_n(ws.done.begin(), std::size_t(rows) * W, 0.0f);
+        std::fill_n(ws.chosen.begin(), std::size_t(rows) * W, 0.0f);
         blurStrip(0, ws.v1);
         for (int i = 0; i < params.scales; ++i) {
             blurStrip(i + 1, ws.v2);
