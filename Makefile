@@ -28,7 +28,8 @@ test: build
 
 bench: deps
 	@cmake --preset release >/dev/null && cmake --build build/release -j $(JOBS) --target chiaro_bench
-	@build/release/bench/chiaro_bench --benchmark_counters_tabular=true
+	@build/release/bench/chiaro_bench --benchmark_counters_tabular=true --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true --benchmark_display_aggregates_only=true
 
 asan:
 	@$(MAKE) --no-print-directory test PRESET=asan

@@ -132,8 +132,8 @@ namespace {
 constexpr int kChunkPixels = 256;
 
 // 1. Gather the RGB channels and clamp to [0,1] (NaN -> 0).
-__attribute__((target_clones("avx2", "default"))) void
-gatherClamped(const float* src, int pixels, int stride, float* out) {
+__attribute__((target_clones("avx2", "default"))) void gatherClamped(const float* src, int pixels,
+                                                                     int stride, float* out) {
     for (int x = 0; x < pixels; ++x)
         for (int c = 0; c < 3; ++c) {
             const float v = src[x * stride + c];
@@ -143,7 +143,8 @@ gatherClamped(const float* src, int pixels, int stride, float* out) {
 
 // 2. Transfer function in place, both arms computed and blended arithmetically.
 template <Transfer kTransfer>
-__attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, int count, float invGamma) {
+__attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, int count,
+                                                                     float invGamma) {
     for (int i = 0; i < count; ++i) {
         const float x = v[i];
         if constexpr (kTransfer == Transfer::Srgb) {
@@ -167,8 +168,9 @@ __attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, i
 
 // 3. Quantise with a rounding offset per pixel (0.5, or a dither threshold).
 template <class T>
-__attribute__((target_clones("avx2", "default"))) void
-quantise(const float* v, int pixels, float maxCode, const float* offsets, int offsetMask, int x0, T* dst) {
+__attribute__((target_clones("avx2", "default"))) void quantise(const float* v, int pixels,
+                                                                float maxCode, const float* offsets,
+                                                                int offsetMask, int x0, T* dst) {
     for (int x = 0; x < pixels; ++x) {
         const float offset = offsets[(x0 + x) & offsetMask];
         for (int c = 0; c < 3; ++c) {
@@ -191,7 +193,8 @@ DisplayEncoder::DisplayEncoder(const EncodeOptions& options) : m_options(options
 }
 
 template <class T>
-void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, int y, T* dst) const {
+void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, int xStart, int y,
+                                   T* dst) const {
     static const float kHalf[1] = {0.5f}; // no dither: round to nearest
     const float* offsets = m_thresholds ? m_thresholds + (y % m_tile) * m_tile : kHalf;
     const int mask = m_thresholds ? m_tile - 1 : 0;
@@ -201,19 +204,26 @@ void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, in
         const int n = std::min(kChunkPixels, width - x0);
         gatherClamped(src + std::size_t(x0) * channels, n, channels, chunk);
         switch (m_options.transfer) {
-        case Transfer::Srgb: applyTransfer<Transfer::Srgb>(chunk, 3 * n, invGamma); break;
-        case Transfer::Gamma: applyTransfer<Transfer::Gamma>(chunk, 3 * n, invGamma); break;
-        case Transfer::Linear: break;
+        case Transfer::Srgb:
+            applyTransfer<Transfer::Srgb>(chunk, 3 * n, invGamma);
+            break;
+        case Transfer::Gamma:
+            applyTransfer<Transfer::Gamma>(chunk, 3 * n, invGamma);
+            break;
+        case Transfer::Linear:
+            break;
         }
-        quantise(chunk, n, m_maxCode, offsets, mask, x0, dst + std::size_t(x0) * 3);
+        quantise(chunk, n, m_maxCode, offsets, mask, xStart + x0, dst + std::size_t(x0) * 3);
     }
 }
 
-void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y, std::uint8_t* dst) const {
-    encodeRowImpl(src, width, channels, y, dst);
+void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y,
+                               std::uint8_t* dst) const {
+    encodeRowImpl(src, width, channels, 0, y, dst);
 }
-void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y, std::uint16_t* dst) const {
-    encodeRowImpl(src, width, channels, y, dst);
+void DisplayEncoder::encodeRow(const float* src, int width, int channels, int y,
+                               std::uint16_t* dst) const {
+    encodeRowImpl(src, width, channels, 0, y, dst);
 }
 
 EncodedImage DisplayEncoder::allocate(int width, int height) const {
@@ -223,15 +233,29 @@ EncodedImage DisplayEncoder::allocate(int width, int height) const {
     out.channels = 3;
     out.bits = m_options.bits;
     const std::size_t n = std::size_t(width) * std::size_t(height) * 3;
-    if (out.bits == 8) out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
-    else out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+    if (out.bits == 8)
+        out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+    else
+        out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
     return out;
 }
 
-void DisplayEncoder::encodeRowInto(const float* src, int width, int channels, int y, EncodedImage& out) const {
+void DisplayEncoder::encodeSpan(const float* src, int count, int channels, int x0, int y,
+                                EncodedImage& out) const {
+    const std::size_t offset = (std::size_t(y) * std::size_t(out.width) + std::size_t(x0)) * 3;
+    if (out.bits == 8)
+        encodeRowImpl(src, count, channels, x0, y, out.bytes8.get() + offset);
+    else
+        encodeRowImpl(src, count, channels, x0, y, out.bytes16.get() + offset);
+}
+
+void DisplayEncoder::encodeRowInto(const float* src, int width, int channels, int y,
+                                   EncodedImage& out) const {
     const std::size_t offset = std::size_t(y) * std::size_t(out.width) * 3;
-    if (out.bits == 8) encodeRow(src, width, channels, y, out.bytes8.get() + offset);
-    else encodeRow(src, width, channels, y, out.bytes16.get() + offset);
+    if (out.bits == 8)
+        encodeRow(src, width, channels, y, out.bytes8.get() + offset);
+    else
+        encodeRow(src, width, channels, y, out.bytes16.get() + offset);
 }
 
 EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
@@ -239,7 +263,8 @@ EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
     const DisplayEncoder encoder(options);
     EncodedImage out = encoder.allocate(in.width(), in.height());
     parallelRows(in.height(), [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) encoder.encodeRowInto(in.row(y), in.width(), in.channels(), y, out);
+        for (int y = y0; y < y1; ++y)
+            encoder.encodeRowInto(in.row(y), in.width(), in.channels(), y, out);
     });
     return out;
 }

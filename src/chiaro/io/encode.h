@@ -37,10 +37,13 @@ class DisplayEncoder {
     void encodeRow(const float* src, int width, int channels, int y, std::uint8_t* dst) const;
     void encodeRow(const float* src, int width, int channels, int y, std::uint16_t* dst) const;
     void encodeRowInto(const float* src, int width, int channels, int y, EncodedImage& out) const;
+    /// `count` pixels of row y starting at column x0 (a span of a row still in cache).
+    void encodeSpan(const float* src, int count, int channels, int x0, int y,
+                    EncodedImage& out) const;
 
   private:
     template <class T>
-    void encodeRowImpl(const float* src, int width, int channels, int y, T* dst) const;
+    void encodeRowImpl(const float* src, int width, int channels, int xStart, int y, T* dst) const;
     EncodeOptions m_options;
     float m_maxCode = 255;
     const float* m_thresholds = nullptr;

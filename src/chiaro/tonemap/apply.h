@@ -25,24 +25,29 @@ struct DisplayOutput {
     EncodedImage encoded;
 };
 
-/// Calls rowFn(y, float* rgbRow) for every row and routes the rows to `out`.
-template <class RowFn>
+/// Calls spanFn(y, x0, count, float* rgb) to map `count` pixels of row y from column x0,
+/// and routes them to `out`: whole rows into the float image, or spans of 256 pixels
+/// that the encoder takes while they are still in L1.
+template <class SpanFn>
 void produceRows(int width, int height, const DisplayEncoder* encoder, DisplayOutput& out,
-                 RowFn&& rowFn) {
+                 SpanFn&& spanFn) {
     if (!encoder) {
         out.display = Image::uninitialised(width, height, 3);
         parallelRows(height, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) rowFn(y, out.display.row(y));
+            for (int y = y0; y < y1; ++y) spanFn(y, 0, width, out.display.row(y));
         });
         return;
     }
+    constexpr int kSpan = 256;
     out.encoded = encoder->allocate(width, height);
     parallelRows(height, [&](int y0, int y1) {
-        std::vector<float> row(std::size_t(width) * 3);
-        for (int y = y0; y < y1; ++y) {
-            rowFn(y, row.data());
-            encoder->encodeRowInto(row.data(), width, 3, y, out.encoded);
-        }
+        float span[3 * kSpan];
+        for (int y = y0; y < y1; ++y)
+            for (int x0 = 0; x0 < width; x0 += kSpan) {
+                const int n = std::min(kSpan, width - x0);
+                spanFn(y, x0, n, span);
+                encoder->encodeSpan(span, n, 3, x0, y, out.encoded);
+            }
     });
 }
 
@@ -61,8 +66,9 @@ namespace detail {
 // vectorises (a select feeding the curve would make it branch and give up): luminance,
 // scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
 template <class Curve>
-void mapLuminanceRowPlain(const float* src, int width, int ch, float exposure, const Curve& curve,
-                          float* dst) {
+__attribute__((target_clones("avx2", "default"))) void
+mapLuminanceRowPlain(const float* src, int width, int ch, float exposure, const Curve& curve,
+                     float* dst) {
     constexpr int kChunk = 256;
     float scale[kChunk];
     for (int x0 = 0; x0 < width; x0 += kChunk) {
@@ -88,13 +94,13 @@ template <class Curve>
 void mapLuminance(const Image& in, float exposure, float saturation, const Curve& curve,
                   const DisplayEncoder* encoder, DisplayOutput& out) {
     const int ch = in.channels(), W = in.width();
-    produceRows(W, in.height(), encoder, out, [&](int y, float* dst) {
-        const float* src = in.row(y);
+    produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
+        const float* src = in.row(y) + std::size_t(x0) * ch;
         if (saturation == 1.0f) {
-            detail::mapLuminanceRowPlain(src, W, ch, exposure, curve, dst);
+            detail::mapLuminanceRowPlain(src, n, ch, exposure, curve, dst);
             return;
         }
-        for (int x = 0; x < W; ++x) {
+        for (int x = 0; x < n; ++x) {
             const float* p = src + std::size_t(x) * ch;
             const float L = luminanceOf(p);
             scaleColour(p, L, L > 0.0f ? curve(L * exposure) : 0.0f, saturation, dst + 3 * x);
@@ -114,9 +120,9 @@ template <class Curve>
 void mapChannels(const Image& in, float exposure, const Curve& curve, const DisplayEncoder* encoder,
                  DisplayOutput& out) {
     const int ch = in.channels(), W = in.width();
-    produceRows(W, in.height(), encoder, out, [&](int y, float* dst) {
-        const float* src = in.row(y);
-        for (int x = 0; x < W; ++x) {
+    produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
+        const float* src = in.row(y) + std::size_t(x0) * ch;
+        for (int x = 0; x < n; ++x) {
             const float* p = src + std::size_t(x) * ch;
             const glm::vec3 c = curve(glm::vec3(p[0], p[1], p[2]) * exposure);
             dst[3 * x + 0] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;

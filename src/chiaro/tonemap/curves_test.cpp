@@ -82,3 +82,23 @@ TEST(ToneCurves, SameOutputForOneAndTwoThreads) {
                 ASSERT_EQ(a.display.row(y)[i], b.display.row(y)[i]) << operatorName(op);
     }
 }
+
+TEST(ToneCurves, StreamedEncodingEqualsEncodingTheFloatResult) {
+    // The streaming path (rows mapped and encoded in cache) must give the same codes as
+    // mapping to a float image and encoding that, dither included.
+    const Image img = chiaro::testing::makeImage(301, 67, [](int x, int y) {
+        return glm::vec3(std::exp2(float((x * 5 + y * 3) % 53) / 3.0f - 9.0f), 0.2f,
+                         0.01f * float(x));
+    });
+    EncodeOptions enc;
+    enc.dither = Dither::Ordered;
+    for (Operator op : allOperators()) {
+        const ToneMapSettings s;
+        const ToneMapResult streamed = toneMap(img, op, s, &enc);
+        const EncodedImage reference = encodeImage(toneMap(img, op, s).display, enc);
+        ASSERT_EQ(streamed.encoded.width, reference.width);
+        for (std::size_t i = 0; i < std::size_t(img.width()) * img.height() * 3; ++i)
+            ASSERT_EQ(streamed.encoded.bytes8[i], reference.bytes8[i])
+                << operatorName(op) << " at " << i;
+    }
+}
