@@ -272,6 +272,15 @@ int main(int argc, char** argv) {
     tm->add_option("--stats-json", statsPath, "Write statistics and the parameters used as JSON");
     tm->add_option("--curve-csv", curvePath, "Write the global tone curve as CSV");
     tm->add_flag("--force", force, "Allow the output to overwrite the input");
+    tm->footer(
+        "\nExamples:\n"
+        "  chiaro tonemap in.hdr out.png                         Reinhard 2002, automatic "
+        "key/white\n"
+        "  chiaro tonemap in.exr out.png --op ward-histogram --human   visibility matching (pcond "
+        "-h)\n"
+        "  chiaro tonemap in.hdr out.exr --op reinhard-local      linear display values in [0,1]\n"
+        "  chiaro tonemap in.hdr out.png --bits 16 --dither blue-noise --stats-json s.json\n"
+        "Exit codes: 0 ok, 1 usage error, 2 input/output error.");
 
     // compare
     auto* cmp =
@@ -290,6 +299,8 @@ int main(int argc, char** argv) {
     cmp->add_flag("--progress", progress, "Show progress even when stderr is not a terminal");
     cmp->add_flag("--force", cmpForce, "Allow the output to overwrite the input");
     addOperatorOptions(cmp, cmpOpts);
+    cmp->footer("\nExample:\n  chiaro compare in.exr -o sheet.png --ops reinhard,drago,agx --plot "
+                "curves.png");
 
     try {
         app.parse(argc, argv);
