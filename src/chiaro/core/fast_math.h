@@ -13,7 +13,7 @@ namespace chiaro {
 
 /// Natural logarithm. Reduces x = 2^e m with m in [sqrt(1/2), sqrt 2), then
 /// ln m = 2 atanh(t), t = (m-1)/(m+1), |t| <= 0.1716: the series to t^9 is exact in float.
-inline float fastLog(float x) {
+[[gnu::always_inline]] inline float fastLog(float x) {
     std::int32_t bits = std::bit_cast<std::int32_t>(x);
     // Subtracting the bits of sqrt(1/2) centres the mantissa range on 1.
     const std::int32_t offset = bits - 0x3f3504f3;
@@ -27,22 +27,28 @@ inline float fastLog(float x) {
     return float(e) * 0.69314718056f + 2.0f * t * series;
 }
 
-inline float fastLog2(float x) { return fastLog(x) * 1.44269504089f; }
+[[gnu::always_inline]] inline float fastLog2(float x) {
+    return fastLog(x) * 1.44269504089f;
+}
 
 /// 2^y for y in [-126, 127] (outside, the exponent saturates and the result is only a
 /// bound): y = i + f with f in [-1/2, 1/2]; 2^f by its Taylor series to degree 6.
 /// Clamping is done on the integer part: float selects before the conversion make GCC 12
 /// emit a branch and give up vectorising the caller's loop.
-inline float fastExp2(float y) {
+[[gnu::always_inline]] inline float fastExp2(float y) {
     int i = int(y + 1000.5f) - 1000; // round to nearest (valid for y > -1000)
     const float f = (y - float(i)) * 0.69314718056f;
     i = i > 127 ? 127 : i;
     i = i < -126 ? -126 : i;
     const float p =
-        1.0f + f * (1.0f + f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 + f * (1.0f / 720))))));
+        1.0f +
+        f * (1.0f +
+             f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 + f * (1.0f / 720))))));
     return p * std::bit_cast<float>(std::int32_t(i + 127) << 23);
 }
 
-inline float fastPow(float x, float p) { return fastExp2(p * fastLog2(x)); }
+[[gnu::always_inline]] inline float fastPow(float x, float p) {
+    return fastExp2(p * fastLog2(x));
+}
 
 } // namespace chiaro

@@ -14,26 +14,63 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-// In GLSL the shader loader defines CHIARO_FN as nothing; in C++ functions must be inline.
-#define CHIARO_FN inline
+// In GLSL the shader loader defines CHIARO_FN as nothing; in C++ functions must be inline,
+// and are forced inline so that per-pixel span loops over them can vectorise.
+#define CHIARO_FN [[gnu::always_inline]] inline
 #define CHIARO_CONST inline constexpr
 
 namespace chiaro::glsl {
-using glm::clamp;
 using glm::dot;
-using glm::exp;
-using glm::exp2;
-using glm::log;
-using glm::log2;
 using glm::mat3;
-using glm::max;
-using glm::min;
 using glm::mix;
-using glm::pow;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
-inline float log10(float x) {
-    return std::log10(x);
+
+// Transcendentals go to chiaro's vectorisable versions (fast_math.h, relative error
+// ~1e-7, finer than a GPU's built-ins), so CPU span loops over the shared curves
+// vectorise. As in GLSL, results are undefined for x <= 0 in log, log2 and pow.
+[[gnu::always_inline]] inline float log(float x) {
+    return fastLog(x);
+}
+[[gnu::always_inline]] inline float log2(float x) {
+    return fastLog2(x);
+}
+[[gnu::always_inline]] inline float log10(float x) {
+    return fastLog(x) * 0.4342944819f;
+}
+[[gnu::always_inline]] inline float exp2(float x) {
+    return fastExp2(x);
+}
+[[gnu::always_inline]] inline float pow(float x, float y) {
+    return fastPow(x, y);
+}
+[[gnu::always_inline]] inline vec3 log2(vec3 v) {
+    return vec3(fastLog2(v.x), fastLog2(v.y), fastLog2(v.z));
+}
+[[gnu::always_inline]] inline vec3 pow(vec3 x, vec3 y) {
+    return vec3(fastPow(x.x, y.x), fastPow(x.y, y.y), fastPow(x.z, y.z));
+}
+
+// min/max/clamp written arithmetically: max(a, b) = (a + b + |a - b|) / 2 is exact up to
+// one rounding for finite values and, unlike a select, does not make GCC 12 turn the
+// caller's loop into branches (a select feeding bit tricks or divisions does).
+[[gnu::always_inline]] inline float max(float a, float b) {
+    return 0.5f * (a + b + std::fabs(a - b));
+}
+[[gnu::always_inline]] inline float min(float a, float b) {
+    return 0.5f * (a + b - std::fabs(a - b));
+}
+[[gnu::always_inline]] inline float clamp(float x, float lo, float hi) {
+    return min(max(x, lo), hi);
+}
+[[gnu::always_inline]] inline vec3 max(vec3 a, vec3 b) {
+    return vec3(max(a.x, b.x), max(a.y, b.y), max(a.z, b.z));
+}
+[[gnu::always_inline]] inline vec3 min(vec3 a, vec3 b) {
+    return vec3(min(a.x, b.x), min(a.y, b.y), min(a.z, b.z));
+}
+[[gnu::always_inline]] inline vec3 clamp(vec3 x, float lo, float hi) {
+    return min(max(x, vec3(lo)), vec3(hi));
 }
 } // namespace chiaro::glsl

@@ -115,6 +115,19 @@ Image mapLuminance(const Image& in, float exposure, float saturation, const Curv
     return std::move(out.display);
 }
 
+namespace detail {
+// A span of packed RGB through a per-channel curve: constant stride, no selects, so GCC
+// vectorises it when the curve is built from glsl.h's arithmetic (see glsl.h).
+template <class Curve>
+__attribute__((target_clones("avx2", "default"))) void
+mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve, float* dst) {
+    for (int x = 0; x < n; ++x) {
+        const glm::vec3 c = curve(glm::vec3(rgb[3 * x], rgb[3 * x + 1], rgb[3 * x + 2]) * exposure);
+        dst[3 * x] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
+    }
+}
+} // namespace detail
+
 /// curve(vec3 exposed scene RGB) -> vec3 display RGB.
 template <class Curve>
 void mapChannels(const Image& in, float exposure, const Curve& curve, const DisplayEncoder* encoder,
@@ -122,10 +135,16 @@ void mapChannels(const Image& in, float exposure, const Curve& curve, const Disp
     const int ch = in.channels(), W = in.width();
     produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
         const float* src = in.row(y) + std::size_t(x0) * ch;
-        for (int x = 0; x < n; ++x) {
-            const float* p = src + std::size_t(x) * ch;
-            const glm::vec3 c = curve(glm::vec3(p[0], p[1], p[2]) * exposure);
-            dst[3 * x + 0] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
+        if (ch == 3) {
+            detail::mapChannelsSpan(src, n, exposure, curve, dst);
+            return;
+        }
+        for (int x0s = 0; x0s < n; x0s += 256) { // repack RGBA into RGB first
+            float packed[3 * 256];
+            const int m = std::min(256, n - x0s);
+            for (int x = 0; x < m; ++x)
+                for (int c = 0; c < 3; ++c) packed[3 * x + c] = src[std::size_t(x0s + x) * ch + c];
+            detail::mapChannelsSpan(packed, m, exposure, curve, dst + 3 * x0s);
         }
     });
 }

@@ -220,7 +220,9 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         P["bias"] = d.bias;
         P["ldmax"] = d.ldmax;
         P["adaptation"] = logAvg;
-        auto curve = [=](float L) { return std::min(1.0f, drago2003(L, lwMax, bias, ldScale)); };
+        auto curve = [=](float L) __attribute__((always_inline)) {
+            return glsl::min(1.0f, drago2003(L, lwMax, bias, ldScale));
+        };
         lumCurve(inv, curve);
         tabulate(r, [&](double Lw) { return double(curve(float(Lw) * inv)); });
         break;
@@ -238,11 +240,16 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
             tabulate(r,
                      [&](double Lw) { return double(luminance(curve(glm::vec3(float(Lw) * k)))); });
         };
-        if (op == Operator::Aces) run([](glm::vec3 c) { return acesNarkowicz(c); });
-        if (op == Operator::AcesHill) run([](glm::vec3 c) { return acesHill(c); });
-        if (op == Operator::Hable) run([](glm::vec3 c) { return hable(c); });
-        if (op == Operator::PbrNeutral) run([](glm::vec3 c) { return pbrNeutral(c); });
-        if (op == Operator::Agx) run([](glm::vec3 c) { return agx(c); });
+        if (op == Operator::Aces)
+            run([](glm::vec3 c) __attribute__((always_inline)) { return acesNarkowicz(c); });
+        if (op == Operator::AcesHill)
+            run([](glm::vec3 c) __attribute__((always_inline)) { return acesHill(c); });
+        if (op == Operator::Hable)
+            run([](glm::vec3 c) __attribute__((always_inline)) { return hable(c); });
+        if (op == Operator::PbrNeutral)
+            run([](glm::vec3 c) __attribute__((always_inline)) { return pbrNeutral(c); });
+        if (op == Operator::Agx)
+            run([](glm::vec3 c) __attribute__((always_inline)) { return agx(c); });
         break;
     }
     }
