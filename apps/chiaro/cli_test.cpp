@@ -96,6 +96,12 @@ TEST(Cli, UsageErrorsExitOne) {
     expectFailure("tonemap --key 7 " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1, "--key");
     expectFailure("tonemap --key abc " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1, "abc");
     expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.bmpx"), dir, 1, "o.bmpx");
+    expectFailure("tonemap --bits 16 " + q(dir / "in.exr") + " " + q(dir / "o.jpg"), dir, 1,
+                  "o.jpg", "8-bit");
+    expectFailure("tonemap --dither sparkle " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1,
+                  "sparkle");
+    expectFailure("tonemap --gamma 0 " + q(dir / "in.exr") + " " + q(dir / "o.png"), dir, 1,
+                  "--gamma");
 }
 
 TEST(Cli, BadInputsAreClearErrors) {

@@ -331,6 +331,13 @@ int main(int argc, char** argv) {
             if (fileKindOf(tmOut) == FileKind::Unsupported)
                 throw UsageError(
                     fmt::format("{}: unsupported output format (png jpg tif exr hdr pfm)", tmOut));
+            {
+                std::string ext = fs::path(tmOut).extension().string();
+                for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+                if ((ext == ".jpg" || ext == ".jpeg") && bits != 8)
+                    throw UsageError(fmt::format(
+                        "{}: JPEG is 8-bit only (use .png or .tif for --bits 16)", tmOut));
+            }
             checkOutput(tmOut, {tmIn}, force);
             if (!statsPath.empty()) checkOutput(statsPath, {tmIn}, force);
             if (!curvePath.empty()) checkOutput(curvePath, {tmIn}, force);
