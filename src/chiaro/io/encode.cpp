@@ -166,7 +166,17 @@ __attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, i
     }
 }
 
-// 3. Quantise with a rounding offset per pixel (0.5, or a dither threshold).
+// 3. Quantise, rounding to nearest (no dither) ...
+template <class T>
+__attribute__((target_clones("avx2", "default"))) void
+quantiseNearest(const float* v, int count, float maxCode, T* dst) {
+    for (int i = 0; i < count; ++i) {
+        const float code = v[i] * maxCode + 0.5f;
+        dst[i] = T(code < maxCode ? code : maxCode);
+    }
+}
+
+// ... or with a dither threshold per pixel.
 template <class T>
 __attribute__((target_clones("avx2", "default"))) void quantise(const float* v, int pixels,
                                                                 float maxCode, const float* offsets,
@@ -213,7 +223,10 @@ void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, in
         case Transfer::Linear:
             break;
         }
-        quantise(chunk, n, m_maxCode, offsets, mask, xStart + x0, dst + std::size_t(x0) * 3);
+        if (m_thresholds)
+            quantise(chunk, n, m_maxCode, offsets, mask, xStart + x0, dst + std::size_t(x0) * 3);
+        else
+            quantiseNearest(chunk, 3 * n, m_maxCode, dst + std::size_t(x0) * 3);
     }
 }
 

@@ -114,13 +114,22 @@ __attribute__((target_clones("avx2", "default"))) double laneSum(const float* v,
 __attribute__((target_clones("avx2", "default"))) void positiveRange(const float* v, int n,
                                                                      float& lo, float& hi) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
-    float mn = lo, mx = hi;
-    for (int x = 0; x < n; ++x) {
+    constexpr int kLanes = 8; // independent lanes: a min/max reduction GCC vectorises
+    float mn[kLanes], mx[kLanes];
+    for (int k = 0; k < kLanes; ++k) mn[k] = lo, mx[k] = hi;
+    int x = 0;
+    for (; x + kLanes <= n; x += kLanes)
+        for (int k = 0; k < kLanes; ++k) {
+            const float a = v[x + k] > 0.0f ? v[x + k] : kInf;
+            mn[k] = a < mn[k] ? a : mn[k];
+            mx[k] = v[x + k] > mx[k] ? v[x + k] : mx[k];
+        }
+    for (; x < n; ++x) {
         const float a = v[x] > 0.0f ? v[x] : kInf;
-        mn = a < mn ? a : mn;
-        mx = v[x] > mx ? v[x] : mx;
+        mn[0] = a < mn[0] ? a : mn[0];
+        mx[0] = v[x] > mx[0] ? v[x] : mx[0];
     }
-    lo = mn, hi = mx;
+    for (int k = 0; k < kLanes; ++k) lo = std::min(lo, mn[k]), hi = std::max(hi, mx[k]);
 }
 
 } // namespace
