@@ -64,21 +64,20 @@ void upsampleRow(const Image& half, int y, int width, float* line, float* out) {
 }
 
 // Eq. 7 and the scale choice for pixels not yet decided (done[k] = 0), branch-free and
-// all in float so it vectorises; returns how many pixels chose this scale.
-__attribute__((target_clones("avx2", "default"))) std::uint64_t
+// all in float so it vectorises (no reduction in the loop: the chosen scale index is
+// recorded per pixel and counted once per strip).
+__attribute__((target_clones("avx2", "default"))) void
 selectScale(const float* v1, const float* v2, std::size_t n, float bias, float eps, bool last,
-            float* chosen, float* done) {
+            float scaleIndex, float* chosen, float* done, float* chosenScale) {
     const float force = last ? 1.0f : 0.0f;
-    float count = 0; // exact: n < 2^24
     for (std::size_t k = 0; k < n; ++k) {
         // |V| > eps without the division: bias + V1 > 0.
         const float contrast = std::fabs(v1[k] - v2[k]) > eps * (bias + v1[k]) ? 1.0f : force;
         const float take = (1.0f - done[k]) * contrast;
         chosen[k] += take * (v1[k] - chosen[k]);
+        chosenScale[k] += take * scaleIndex;
         done[k] += take;
-        count += take;
     }
-    return std::uint64_t(count);
 }
 
 // dst = clamp(src * scale / (1 + v1)) per pixel, for saturation 1.
@@ -150,10 +149,10 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
     // The image is processed in strips of rows, every scale of a strip while it is in
     // cache: the scaled luminance of the strip and its halo, the current and next blur,
     // and the chosen V1. Nothing of the scale space is ever stored full-size.
-    constexpr int kStrip = 64;
+    constexpr int kStrip = 16;
     struct Workspace {
         std::vector<float> lum, tmp, v1, v2, chosen, padded;
-        std::vector<float> done, line, rowOut;
+        std::vector<float> done, line, rowOut, chosenScale;
         std::vector<std::uint64_t> scaleCounts;
         std::vector<const float*> rowPtrs;
     };
@@ -171,7 +170,7 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         if (ws.v1.size() != n) {
             ws.lum.resize(std::size_t(kStrip + 2 * rmax) * std::size_t(W));
             ws.tmp.resize(std::size_t(W)), ws.v1.resize(n), ws.v2.resize(n), ws.chosen.resize(n);
-            ws.done.resize(n), ws.line.resize(std::size_t(W / 2 + 2));
+            ws.done.resize(n), ws.line.resize(std::size_t(W / 2 + 2)), ws.chosenScale.resize(n);
             ws.padded.resize(std::size_t(W + 2 * rmax));
             ws.scaleCounts.assign(std::size_t(params.scales), 0);
             ws.rowPtrs.resize(std::size_t(2 * rmax + 1));
@@ -203,17 +202,20 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         // chosen starts at 0, so chosen += 1 * (V1 - chosen) stores V1 exactly.
         std::fill_n(ws.done.begin(), std::size_t(rows) * W, 0.0f);
         std::fill_n(ws.chosen.begin(), std::size_t(rows) * W, 0.0f);
+        std::fill_n(ws.chosenScale.begin(), std::size_t(rows) * W, 0.0f);
         blurStrip(0, ws.v1);
         for (int i = 0; i < params.scales; ++i) {
             blurStrip(i + 1, ws.v2);
             const double s = std::pow(kRatio, i);
             const float bias = float(numerator / (s * s));
             const bool last = i == params.scales - 1;
-            ws.scaleCounts[std::size_t(i)] +=
-                selectScale(ws.v1.data(), ws.v2.data(), std::size_t(rows) * W, bias, eps, last,
-                            ws.chosen.data(), ws.done.data());
+            selectScale(ws.v1.data(), ws.v2.data(), std::size_t(rows) * W, bias, eps, last,
+                        float(i), ws.chosen.data(), ws.done.data(), ws.chosenScale.data());
             std::swap(ws.v1, ws.v2);
         }
+        if (report)
+            for (std::size_t k = 0; k < std::size_t(rows) * W; ++k)
+                ++ws.scaleCounts[std::size_t(ws.chosenScale[k])];
         for (int y = 0; y < rows; ++y) {
             const float* src = scene.row(y0 + y);
             const float* l = ws.lum.data() + std::size_t(y + rmax) * W;
