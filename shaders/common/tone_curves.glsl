@@ -69,20 +69,23 @@ CHIARO_FN vec3 hable(vec3 x) {
 
 // Khronos PBR Neutral (2024): identity below 0.76 apart from a small toe offset,
 // highlights compressed towards white with a little desaturation.
+// Written without branches (both arms computed, then blended with 0/1 weights) so that
+// CPU loops over it vectorise; the result is the reference's.
 CHIARO_FN vec3 pbrNeutral(vec3 color) {
     const float startCompression = 0.8f - 0.04f;
     const float desaturation = 0.15f;
     color = max(color, vec3(0.0f));
     float x = min(color.x, min(color.y, color.z));
-    float offset = x < 0.08f ? x - 6.25f * x * x : 0.04f;
+    float toe = 1.0f - step(0.08f, x);
+    float offset = toe * (x - 6.25f * x * x) + (1.0f - toe) * 0.04f;
     color -= offset;
     float peak = max(color.x, max(color.y, color.z));
-    if (peak < startCompression) return color;
     const float d = 1.0f - startCompression;
     float newPeak = 1.0f - d * d / (peak + d - startCompression);
-    color *= newPeak / peak;
+    vec3 compressed = color * (newPeak / max(peak, 1e-6f));
     float g = 1.0f - 1.0f / (desaturation * (peak - newPeak) + 1.0f);
-    return mix(color, vec3(newPeak), g);
+    compressed = mix(compressed, vec3(newPeak), g);
+    return mix(compressed, color, 1.0f - step(startCompression, peak));
 }
 
 // AgX base (Troy Sobotka, 2022; polynomial fit and matrices by Benjamin Wrensch):

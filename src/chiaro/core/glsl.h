@@ -73,4 +73,8 @@ using glm::vec4;
 [[gnu::always_inline]] inline vec3 clamp(vec3 x, float lo, float hi) {
     return min(max(x, vec3(lo)), vec3(hi));
 }
+// GLSL step(edge, x) = x < edge ? 0 : 1, from the sign bit rather than a select.
+[[gnu::always_inline]] inline float step(float edge, float x) {
+    return 0.5f + std::copysign(0.5f, x - edge);
+}
 } // namespace chiaro::glsl

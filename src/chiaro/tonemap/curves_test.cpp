@@ -102,3 +102,32 @@ TEST(ToneCurves, StreamedEncodingEqualsEncodingTheFloatResult) {
                 << operatorName(op) << " at " << i;
     }
 }
+
+namespace {
+// Khronos PBR Neutral as the specification writes it, with its branches.
+glm::vec3 pbrNeutralReference(glm::vec3 color) {
+    const float startCompression = 0.8f - 0.04f, desaturation = 0.15f;
+    const float x = std::min(color.x, std::min(color.y, color.z));
+    const float offset = x < 0.08f ? x - 6.25f * x * x : 0.04f;
+    color -= offset;
+    const float peak = std::max(color.x, std::max(color.y, color.z));
+    if (peak < startCompression) return color;
+    const float d = 1.0f - startCompression;
+    const float newPeak = 1.0f - d * d / (peak + d - startCompression);
+    color *= newPeak / peak;
+    const float g = 1.0f - 1.0f / (desaturation * (peak - newPeak) + 1.0f);
+    return glm::mix(color, glm::vec3(newPeak), g);
+}
+} // namespace
+
+TEST(ToneCurves, BranchFreePbrNeutralEqualsTheSpecification) {
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const glm::vec3 c(std::exp2(float(i % 97) / 8.0f - 8.0f),
+                          std::exp2(float(i % 89) / 7.0f - 8.0f), float(i % 13) * 0.1f);
+        const glm::vec3 a = pbrNeutral(c), b = pbrNeutralReference(c);
+        worst = std::max({worst, double(std::fabs(a.x - b.x)), double(std::fabs(a.y - b.y)),
+                          double(std::fabs(a.z - b.z))});
+    }
+    EXPECT_LT(worst, 2e-6);
+}

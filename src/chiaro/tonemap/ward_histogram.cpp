@@ -316,14 +316,15 @@ namespace {
 struct WardCurve {
     std::vector<float> table;
     float u0 = 0, perStep = 1; // table index = (log2 Lw - u0) * perStep
-    float operator()(float worldNits) const {
+    // Branch-free (arithmetic clamps, a gather), so mapLuminance's span loop vectorises.
+    [[gnu::always_inline]] float operator()(float worldNits) const {
         const float t = (fastLog2(worldNits) - u0) * perStep;
-        const int last = int(table.size()) - 1;
-        if (t <= 0.0f) return table[0] * fastExp2(t / perStep);
-        if (t >= float(last)) return table[std::size_t(last)];
-        const int i = int(t);
-        const float f = t - float(i);
-        return table[std::size_t(i)] + f * (table[std::size_t(i + 1)] - table[std::size_t(i)]);
+        const float tc = glsl::min(glsl::max(t, 0.0f), float(table.size()) - 1.001f);
+        const int i = int(tc);
+        const float f = tc - float(i);
+        const float* p = table.data();
+        const float v = p[i] + f * (p[i + 1] - p[i]);
+        return v * fastExp2(glsl::min(t, 0.0f) / perStep); // proportional below the table
     }
 };
 
