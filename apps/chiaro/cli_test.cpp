@@ -227,12 +227,17 @@ TEST(Cli, InfoJsonAndCompareSheet) {
     EXPECT_EQ(j["width"], 32);
     EXPECT_EQ(j["format"], "hdr");
     EXPECT_TRUE(j["luminance"].contains("dynamic_range_stops"));
-    r = runChiaro("compare " + q(dir / "in.hdr") + " -o " + q(dir / "sheet.png") +
-                      " --ops reinhard,drago,agx --plot " + q(dir / "plot.png"),
+    r = runChiaro("compare --json " + q(dir / "cmp.json") + " " + q(dir / "in.hdr") + " -o " +
+                      q(dir / "sheet.png") + " --ops reinhard,drago,agx --plot " +
+                      q(dir / "plot.png"),
                   dir);
     ASSERT_EQ(r.code, 0) << r.err;
     ImageInfo info;
     readImage(dir / "sheet.png", {}, &info);
     EXPECT_GT(info.width, 300);
     EXPECT_TRUE(fs::exists(dir / "plot.png"));
+    const auto cmp = nlohmann::json::parse(slurp(dir / "cmp.json"));
+    ASSERT_EQ(cmp["operators"].size(), 3u);
+    EXPECT_EQ(cmp["operators"][1]["operator"], "drago");
+    EXPECT_GT(cmp["statistics"]["max"].get<double>(), 0.0);
 }

@@ -293,6 +293,9 @@ int main(int argc, char** argv) {
     cmp->add_option("-o,--output", cmpOut, "Contact sheet PNG")->required();
     cmp->add_option("--ops", cmpOps, "Comma-separated operators (default: all)");
     cmp->add_option("--plot", plotPath, "Also write the histogram + curves plot alone (PNG)");
+    std::string cmpJson;
+    cmp->add_option("--json", cmpJson,
+                    "Write the statistics and, per operator, the parameters used and the time");
     cmp->add_option("--tile-width", tileWidth, "Width of each tile in pixels")
         ->capture_default_str();
     cmp->add_option("--columns", columns, "Tiles per row")->capture_default_str();
@@ -404,13 +407,18 @@ int main(int argc, char** argv) {
                     fmt::format("{}: the contact sheet must be .png, .jpg or .tif", cmpOut));
             checkOutput(cmpOut, {cmpIn}, cmpForce);
             if (!plotPath.empty()) checkOutput(plotPath, {cmpIn}, cmpForce);
+            if (!cmpJson.empty()) checkOutput(cmpJson, {cmpIn}, cmpForce);
             const Image scene = readInput(cmpIn, cmpOpts.maxPixels);
             std::vector<ToneMapResult> results;
             ProgressBar bar("compare", ops.size(),
                             quiet ? ProgressMode::Never
                                   : (progress ? ProgressMode::Always : ProgressMode::Auto));
             for (Operator op : ops) {
+                const auto t0 = std::chrono::steady_clock::now();
                 results.push_back(toneMap(scene, op, settings));
+                results.back().parameters["tonemap_ms"] =
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count();
                 bar.add();
             }
             bar.finish();
@@ -424,6 +432,11 @@ int main(int argc, char** argv) {
                 entries, stats, fs::path(cmpIn).filename().string(), tileWidth, columns);
             writeImage(cmpOut, sheet);
             if (!plotPath.empty()) writeImage(plotPath, makeCurvePlot(entries, stats));
+            if (!cmpJson.empty()) {
+                json j = {{"input", cmpIn}, {"output", cmpOut}, {"statistics", statsJson(stats)}};
+                for (const auto& r : results) j["operators"].push_back(r.parameters);
+                writeText(cmpJson, j.dump(2) + "\n");
+            }
             log.info("{} -> {} ({} operators)", cmpIn, cmpOut, ops.size());
             return 0;
         }
