@@ -1,8 +1,7 @@
 #include "chiaro/core/fast_math.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 

@@ -168,8 +168,8 @@ __attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, i
 
 // 3. Quantise, rounding to nearest (no dither) ...
 template <class T>
-__attribute__((target_clones("avx2", "default"))) void
-quantiseNearest(const float* v, int count, float maxCode, T* dst) {
+__attribute__((target_clones("avx2", "default"))) void quantiseNearest(const float* v, int count,
+                                                                       float maxCode, T* dst) {
     for (int i = 0; i < count; ++i) {
         const float code = v[i] * maxCode + 0.5f;
         dst[i] = T(code < maxCode ? code : maxCode);
