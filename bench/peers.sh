@@ -46,8 +46,8 @@ peer_r=$(t "pfsin '$work/in.pfm' | pfstmo_reinhard02 --key 0.18 | pfsoutpfm '$wo
 ours_d=$(t "'$chiaro' -q tonemap --op drago '$work/in.pfm' '$work/o3.pfm'")
 peer_d=$(t "pfsin '$work/in.pfm' | pfstmo_drago03 | pfsoutpfm '$work/o4.pfm'")
 printf '%-44s %8s %8s %7s\n' "command (PFM in -> PFM out)" "chiaro" "peer" "ratio"
-printf '%-44s %6d ms %6d ms %6.1fx\n' "reinhard global vs pfstmo_reinhard02" "$ours_r" "$peer_r" "$(echo "$peer_r / $ours_r" | bc -l)"
-printf '%-44s %6d ms %6d ms %6.1fx\n' "drago vs pfstmo_drago03" "$ours_d" "$peer_d" "$(echo "$peer_d / $ours_d" | bc -l)"
+printf '%-44s %6d ms %6d ms %6.1fx\n' "reinhard global vs pfstmo_reinhard02" "$ours_r" "$peer_r" "$(awk "BEGIN{print $peer_r / $ours_r}")"
+printf '%-44s %6d ms %6d ms %6.1fx\n' "drago vs pfstmo_drago03" "$ours_d" "$peer_d" "$(awk "BEGIN{print $peer_d / $ours_d}")"
 cv_ms=$($py - "$work" <<'PY'
 import sys, time, cv2, numpy as np
 img = np.load(sys.argv[1] + "/in.npy")
@@ -61,5 +61,5 @@ PY
 )
 ours_mem=$("$bench" --benchmark_filter='BM_Operator/drago/' --benchmark_format=json 2>/dev/null |
   $py -c 'import json,sys; b=json.load(sys.stdin)["benchmarks"][0]; print("%.1f" % b["real_time"])')
-printf '%-44s %6s ms %6s ms %6.1fx\n' "drago in memory vs OpenCV createTonemapDrago" "$ours_mem" "$cv_ms" "$(echo "$cv_ms / $ours_mem" | bc -l)"
+printf '%-44s %6s ms %6s ms %6.1fx\n' "drago in memory vs OpenCV createTonemapDrago" "$ours_mem" "$cv_ms" "$(awk "BEGIN{print $cv_ms / $ours_mem}")"
 echo "(chiaro in memory: statistics + operator + 8-bit sRGB; OpenCV: process() to float)"
