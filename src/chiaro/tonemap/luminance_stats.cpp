@@ -61,11 +61,11 @@ struct Partial {
     std::uint64_t counted = 0;
 };
 
-// Luminance of a row and a flag per pixel: 0 when all channels are finite and >= 0.
-// Branch-free so it vectorises; which kind of bad pixel it was is sorted out afterwards,
-// only on the (rare) rows that have one.
+// Luminance of a row and a mask per pixel: all ones when every channel is finite and
+// >= 0, else 0. Branch-free so it vectorises; which kind of bad pixel it was is sorted out
+// afterwards, only on the (rare) rows that have one.
 __attribute__((target_clones("avx2", "default"))) int
-rowLuminance(const float* row, int width, int ch, float* L, std::uint8_t* flags) {
+rowLuminance(const float* row, int width, int ch, float* L, std::uint32_t* good) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     int bad = 0;
     for (int x = 0; x < width; ++x) {
@@ -73,26 +73,27 @@ rowLuminance(const float* row, int width, int ch, float* L, std::uint8_t* flags)
         // Comparisons with NaN are false, so NaN fails the test as well.
         const bool ok =
             (r >= 0.0f) & (g >= 0.0f) & (b >= 0.0f) & (r < kInf) & (g < kInf) & (b < kInf);
-        flags[x] = std::uint8_t(!ok);
+        good[x] = 0u - std::uint32_t(ok);
         bad += !ok;
-        L[x] = luminance(glsl::vec3(r, g, b));
+        L[x] = luminance(glsl::vec3(r, g, b)); // cleared for bad pixels by rowLogsAndBins
     }
     return bad;
 }
 
-// For valid pixels: ln(delta + L), and the histogram bin of L (kBins, a dummy bin, for
-// black or invalid pixels); L of invalid pixels is zeroed. A map: vectorises.
+// Clears L of bad pixels by masking its bits (a NaN times 0 is still NaN), then
+// ln(delta + L) (0 for bad pixels) and the histogram bin of L (kBins, a dummy bin, for
+// black and bad pixels). Masks instead of selects: GCC 12 will not vectorise a select that
+// feeds fastLog's bit manipulation.
 __attribute__((target_clones("avx2", "default"))) void
-rowLogsAndBins(float* L, const std::uint8_t* flags, int width, float delta, float* logs,
+rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta, float* logs,
                std::uint32_t* bins) {
     for (int x = 0; x < width; ++x) {
-        const bool ok = flags[x] == 0;
-        const float l = ok ? L[x] : 0.0f;
+        const float l = std::bit_cast<float>(std::bit_cast<std::uint32_t>(L[x]) & good[x]);
         L[x] = l;
-        const float v = fastLog(delta + l);
-        logs[x] = ok ? v : 0.0f;
+        logs[x] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(fastLog(delta + l)) & good[x]);
+        const std::uint32_t positive = l > 0.0f;
         const std::uint32_t bin = std::bit_cast<std::uint32_t>(l) >> LuminanceHistogram::kShift;
-        bins[x] = l > 0.0f ? bin : std::uint32_t(LuminanceHistogram::kBins);
+        bins[x] = positive * bin + (1u - positive) * std::uint32_t(LuminanceHistogram::kBins);
     }
 }
 
@@ -163,19 +164,19 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
             Local& local = locals.local();
             const auto n = static_cast<std::size_t>(W);
             std::vector<float> L(n), logs(n);
-            std::vector<std::uint8_t> flags(n);
+            std::vector<std::uint32_t> good(n); // all ones for a good pixel, 0 for a bad one
             std::vector<std::uint32_t> bins(n);
             Partial part;
             for (int y = y0; y < y1; ++y) {
-                const int badInRow = rowLuminance(image.row(y), W, ch, L.data(), flags.data());
-                rowLogsAndBins(L.data(), flags.data(), W, delta, logs.data(), bins.data());
+                const int badInRow = rowLuminance(image.row(y), W, ch, L.data(), good.data());
+                rowLogsAndBins(L.data(), good.data(), W, delta, logs.data(), bins.data());
                 part.logSum += laneSum(logs.data(), W);
                 part.sum += laneSum(L.data(), W);
                 positiveRange(L.data(), W, local.min, local.max);
                 part.counted += std::uint64_t(W - badInRow);
                 if (badInRow)
                     for (int x = 0; x < W; ++x)
-                        if (flags[std::size_t(x)])
+                        if (good[std::size_t(x)] == 0)
                             classify(image.row(y) + std::size_t(x) * ch, local.bad);
                 std::uint32_t* h0 = local.hist[0].data();
                 std::uint32_t* h1 = local.hist[1].data();
