@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace chiaro {
 
@@ -198,6 +199,15 @@ Image veilImage(const Image& fov) {
     return veil;
 }
 
+// row += max(0, 1 - |level - l|) * rgb, per pixel (3 channels).
+__attribute__((target_clones("avx2", "default"))) void
+accumulateLevel(const float* rgb, const float* level, float l, int width, float* row) {
+    for (int x = 0; x < width; ++x) {
+        const float w = std::max(0.0f, 1.0f - std::fabs(level[x] - l));
+        for (int c = 0; c < 3; ++c) row[3 * x + c] += w * rgb[3 * x + c];
+    }
+}
+
 // Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
 // cycle of the finest frequency resolvable at its adaptation luminance.
 // Bilinear upsampling of a small image (foveal samples, a pyramid level) to W x H, one
@@ -274,35 +284,33 @@ void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
             levels.at(x, y) =
                 float(std::clamp(std::log2(pixelsPerDegree / (2 * cycles)), 0.0, double(maxLevel)));
         }
-    parallelRows(H, [&](int r0, int r1) {
-        RowUpsampler levelRows(levels, W, H);
-        std::vector<RowUpsampler> levelImages;
-        for (const Image& p : pyramid) levelImages.emplace_back(p, W, H);
-        std::vector<float> level(static_cast<std::size_t>(W));
-        std::vector<std::vector<float>> rgb(pyramid.size() + 1,
-                                            std::vector<float>(std::size_t(W) * 3));
-        for (int y = r0; y < r1; ++y) {
-            levelRows.row(y, level.data());
-            float top = 0;
-            for (float l : level) top = std::max(top, l);
-            const int needed = std::min(maxLevel, int(top) + 1);
-            for (int l = 1; l <= needed; ++l)
-                levelImages[std::size_t(l - 1)].row(y, rgb[std::size_t(l)].data());
-            float* row = nits.row(y);
-            std::copy_n(row, std::size_t(W) * 3, rgb[0].data());
-            for (int x = 0; x < W; ++x) {
-                const float lv = level[std::size_t(x)];
-                if (lv <= 0) continue;
-                const int l0 = int(lv), l1 = std::min(l0 + 1, maxLevel);
-                const float t = lv - float(l0);
-                for (int c = 0; c < 3; ++c) {
-                    const float a = rgb[std::size_t(l0)][std::size_t(3 * x + c)];
-                    const float b = rgb[std::size_t(l1)][std::size_t(3 * x + c)];
-                    row[3 * x + c] = a + t * (b - a);
-                }
+    parallelRows(
+        H,
+        [&](int r0, int r1) {
+            RowUpsampler levelRows(levels, W, H);
+            std::vector<RowUpsampler> levelImages;
+            for (const Image& p : pyramid) levelImages.emplace_back(p, W, H);
+            std::vector<float> level(static_cast<std::size_t>(W));
+            std::vector<std::vector<float>> rgb(pyramid.size() + 1,
+                                                std::vector<float>(std::size_t(W) * 3));
+            for (int y = r0; y < r1; ++y) {
+                levelRows.row(y, level.data());
+                float top = 0;
+                for (float l : level) top = std::max(top, l);
+                if (top <= 0.0f) continue; // the whole row is resolved at full resolution
+                const int needed = std::min(maxLevel, int(top) + 1);
+                for (int l = 1; l <= needed; ++l)
+                    levelImages[std::size_t(l - 1)].row(y, rgb[std::size_t(l)].data());
+                // Linear interpolation between levels as a sum over levels with tent weights
+                // max(0, 1 - |level - l|): unit-stride arithmetic, no per-pixel indexing.
+                float* row = nits.row(y);
+                std::copy_n(row, std::size_t(W) * 3, rgb[0].data());
+                std::fill_n(row, std::size_t(W) * 3, 0.0f);
+                for (int l = 0; l <= needed; ++l)
+                    accumulateLevel(rgb[std::size_t(l)].data(), level.data(), float(l), W, row);
             }
-        }
-    });
+        },
+        64);
 }
 
 } // namespace
@@ -374,46 +382,51 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     const float workToNits = modifiesImage ? 1.0f : toNits;
     Image fov = fovealImage(work, ppd, workToNits);
     if (params.acuity) applyAcuity(nits, fov, ppd);
-    if (params.veil) {
-        const Image veil = veilImage(fov);
-        const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
-        parallelRows(H, [&](int y0, int y1) {
-            RowUpsampler veilRows(veil, W, H);
-            std::vector<float> v(static_cast<std::size_t>(W));
-            for (int y = y0; y < y1; ++y) {
-                veilRows.row(y, v.data());
-                float* row = nits.row(y);
-                for (int x = 0; x < W; ++x)
-                    for (int c = 0; c < 3; ++c)
-                        row[3 * x + c] = row[3 * x + c] * keep + v[std::size_t(x)] * add;
-            }
-        });
+    // Veil and scotopic colour loss in one pass over the image (pcond's order: veil first).
+    const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
+    const Image veil = params.veil ? veilImage(fov) : Image();
+    if (params.veil || params.scotopic) {
+        parallelRows(
+            H,
+            [&](int y0, int y1) {
+                std::optional<RowUpsampler> veilRows; // per block of 64 rows: its set-up is O(W)
+                if (params.veil) veilRows.emplace(veil, W, H);
+                std::vector<float> v(static_cast<std::size_t>(W));
+                for (int y = y0; y < y1; ++y) {
+                    float* row = nits.row(y);
+                    if (params.veil) {
+                        veilRows->row(y, v.data());
+                        for (int x = 0; x < W; ++x)
+                            for (int c = 0; c < 3; ++c)
+                                row[3 * x + c] = row[3 * x + c] * keep + v[std::size_t(x)] * add;
+                    }
+                    if (!params.scotopic) continue;
+                    for (int x = 0; x < W; ++x) {
+                        const glm::vec3 c(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+                        const float Lw = luminance(c);
+                        if (Lw >= kTopMesopic) continue;
+                        const glm::vec3 xyz = rec709ToXyz(c);
+                        // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
+                        const float scot =
+                            xyz.x > 0
+                                ? std::max(0.0f, xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) -
+                                                          1.68f))
+                                : 0.0f;
+                        const float inColour =
+                            Lw <= kBottomMesopic
+                                ? 0.0f
+                                : float((Lw - kBottomMesopic) / (kTopMesopic - kBottomMesopic));
+                        const glm::vec3 out = c * inColour + glm::vec3((1 - inColour) * scot);
+                        row[3 * x] = out.x, row[3 * x + 1] = out.y, row[3 * x + 2] = out.z;
+                    }
+                }
+            },
+            64);
+    }
+    if (params.veil)
         for (int y = 0; y < fov.height(); ++y)
             for (int x = 0; x < fov.width(); ++x)
                 fov.at(x, y) = keep * fov.at(x, y) + add * veil.at(x, y);
-    }
-    if (params.scotopic) {
-        parallelRows(H, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < W; ++x) {
-                    const glm::vec3 c = nits.rgb(x, y);
-                    const float Lw = luminance(c);
-                    if (Lw >= kTopMesopic) continue;
-                    const glm::vec3 xyz = rec709ToXyz(c);
-                    // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
-                    const float scot =
-                        xyz.x > 0
-                            ? std::max(0.0f,
-                                       xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) - 1.68f))
-                            : 0.0f;
-                    const float inColour =
-                        Lw <= kBottomMesopic
-                            ? 0.0f
-                            : float((Lw - kBottomMesopic) / (kTopMesopic - kBottomMesopic));
-                    nits.setRgb(x, y, c * inColour + glm::vec3((1 - inColour) * scot));
-                }
-        });
-    }
     std::vector<float> samples(fov.data(), fov.data() + fov.pixelCount());
     const WardMapping mapping = fitWardMapping(samples, params, report);
     if (report) {
