@@ -37,5 +37,5 @@ asan:
 clean:
 	rm -rf build out
 
-format:
+format: deps
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -13,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                    # labels on contact sheets
   pfstools pfstmo                      # reference tone mappers the tests compare against
+  glslang-tools                        # checks that shaders/common/ is valid GLSL
+  clang-format                         # `make format`
   blender-data                         # CC0 HDR environment maps used by `make demo`
 )
 

@@ -26,7 +26,8 @@ CHIARO_FN float wardContrastScale(float Lwa, float ldmax) {
 CHIARO_FN float drago2003(float Lw, float LwMax, float bias, float ldmaxScale) {
     float biasPower = log(bias) / log(0.5f);
     float denominator = log(2.0f + 8.0f * pow(Lw / LwMax, biasPower));
-    return ldmaxScale / log10(LwMax + 1.0f) * log(Lw + 1.0f) / denominator;
+    // GLSL has no log10: log10(y) = ln(y) / ln(10).
+    return ldmaxScale / (log(LwMax + 1.0f) * 0.4342944819f) * log(Lw + 1.0f) / denominator;
 }
 
 // ACES filmic fit by Krzysztof Narkowicz (2015), per channel. The fit includes the

@@ -14,7 +14,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-// In GLSL the shader loader defines CHIARO_FN as nothing; in C++ functions must be inline,
+// In GLSL the shader loader defines CHIARO_FN as nothing and CHIARO_CONST as `const`
+// (shaders/check_glsl.sh does so); in C++ functions must be inline,
 // and are forced inline so that per-pixel span loops over them can vectorise.
 #define CHIARO_FN [[gnu::always_inline]] inline
 #define CHIARO_CONST inline constexpr
@@ -35,9 +36,6 @@ using glm::vec4;
 }
 [[gnu::always_inline]] inline float log2(float x) {
     return fastLog2(x);
-}
-[[gnu::always_inline]] inline float log10(float x) {
-    return fastLog(x) * 0.4342944819f;
 }
 [[gnu::always_inline]] inline float exp2(float x) {
     return fastExp2(x);
