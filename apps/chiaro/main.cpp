@@ -331,16 +331,7 @@ int main(int argc, char** argv) {
             wo.pngCompression = pngLevel;
             wo.exrHalf = half;
             if (bits != 8 && bits != 16) throw UsageError("--bits must be 8 or 16");
-            if (fileKindOf(tmOut) == FileKind::Unsupported)
-                throw UsageError(
-                    fmt::format("{}: unsupported output format (png jpg tif exr hdr pfm)", tmOut));
-            {
-                std::string ext = fs::path(tmOut).extension().string();
-                for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-                if ((ext == ".jpg" || ext == ".jpeg") && bits != 8)
-                    throw UsageError(fmt::format(
-                        "{}: JPEG is 8-bit only (use .png or .tif for --bits 16)", tmOut));
-            }
+            checkOutputFormat(tmOut, wo);
             checkOutput(tmOut, {tmIn}, force);
             if (!statsPath.empty()) checkOutput(statsPath, {tmIn}, force);
             if (!curvePath.empty()) checkOutput(curvePath, {tmIn}, force);

@@ -264,11 +264,7 @@ void DisplayEncoder::encodeSpan(const float* src, int count, int channels, int x
 
 void DisplayEncoder::encodeRowInto(const float* src, int width, int channels, int y,
                                    EncodedImage& out) const {
-    const std::size_t offset = std::size_t(y) * std::size_t(out.width) * 3;
-    if (out.bits == 8)
-        encodeRow(src, width, channels, y, out.bytes8.get() + offset);
-    else
-        encodeRow(src, width, channels, y, out.bytes16.get() + offset);
+    encodeSpan(src, width, channels, 0, y, out);
 }
 
 EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {

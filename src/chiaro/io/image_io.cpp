@@ -188,6 +188,15 @@ void writePfm(const fs::path& target, const Image& image) {
     file.commit();
 }
 
+void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
+    if (fileKindOf(path) == FileKind::Unsupported)
+        throw UsageError(fmt::format("{}: unsupported output format '{}' (png jpg tif exr hdr pfm)",
+                                     path.string(), path.extension().string()));
+    const std::string ext = lowerExtension(path);
+    if ((ext == ".jpg" || ext == ".jpeg") && options.encode.bits != 8)
+        throw UsageError(path.string() + ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
+}
+
 void writeEncoded(const fs::path& target, const EncodedImage& image, const WriteOptions& options) {
     if (fileKindOf(target) != FileKind::Integer)
         throw UsageError(
@@ -198,7 +207,9 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
     if (ext == ".png")
         spec.attribute("png:compressionLevel", std::clamp(options.pngCompression, 0, 9));
     if (ext == ".jpg" || ext == ".jpeg") {
-        if (image.bits != 8) throw UsageError(target.string() + ": JPEG is 8-bit only");
+        if (image.bits != 8)
+            throw UsageError(target.string() +
+                             ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
         spec.attribute("CompressionQuality", std::clamp(options.jpegQuality, 1, 100));
     }
     spec.attribute("oiio:ColorSpace",
@@ -207,10 +218,8 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
 }
 
 void writeImage(const fs::path& target, const Image& image, const WriteOptions& options) {
+    checkOutputFormat(target, options);
     const FileKind kind = fileKindOf(target);
-    if (kind == FileKind::Unsupported)
-        throw UsageError(fmt::format("{}: unsupported output format '{}' (png jpg tif exr hdr pfm)",
-                                     target.string(), target.extension().string()));
     if (image.empty()) throw UsageError(target.string() + ": cannot write an empty image");
     if (kind == FileKind::Integer) {
         writeEncoded(target, encodeImage(image, options.encode), options);

@@ -64,6 +64,7 @@ double WardMapping::displayValue(double Lw) const {
 
 WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogramParams& p,
                            WardHistogramReport* report) {
+    if (report) *report = WardHistogramReport{}; // nothing left over from a previous fit
     WardMapping m;
     m.ldmax = p.ldmax;
     m.ldmin = p.ldmax / p.contrast;

@@ -74,14 +74,29 @@ TEST(WardHistogram, MemorialCurveIsMonotoneAndSpansTheDisplay) {
     }
 }
 
-TEST(WardHistogram, HumanCeilingIsBelowTheLinearOneInTheDark) {
-    // In a scotopic scene contrast sensitivity is poor, so the human ceiling compresses
-    // the dark end further than the linear ceiling (the mapping is steeper nowhere).
-    const Image img = makeRamp(300, 20, 1e-5 / 179, 18);
+TEST(WardHistogram, HumanCeilingMatchesVisibility) {
+    // 18-stop ramps, the same shape at two absolute levels. Above ~80 cd/m^2 the TVI is
+    // Weber's law (dLt proportional to L), so the human ceiling equals the linear one and
+    // the outputs are identical. In a scotopic scene (1e-5 .. 2.6 cd/m^2) contrast
+    // sensitivity is poor: the human ceiling trims the histogram below the tolerance, the
+    // mapping falls back to Ward 1994's visibility scale, and the image is shown dim, as it
+    // is seen — darker on average than the linear ceiling's histogram-equalised result.
+    auto meanDisplay = [](const Image& out) {
+        double m = 0;
+        for (int x = 0; x < out.width(); ++x) m += out.at(x, 10, 1);
+        return m / out.width();
+    };
     WardHistogramParams lin, hum;
     hum.sensitivity = true;
     WardHistogramReport rl, rh;
-    wardHistogram(img, lin, 1, 1, &rl);
-    wardHistogram(img, hum, 1, 1, &rh);
-    EXPECT_GE(rh.trimmedFraction, rl.trimmedFraction);
+    const Image night = makeRamp(300, 20, 1e-5 / 179, 18);
+    const double nightLinear = meanDisplay(wardHistogram(night, lin, 1, 1, &rl));
+    const double nightHuman = meanDisplay(wardHistogram(night, hum, 1, 1, &rh));
+    EXPECT_FALSE(rl.linear);
+    EXPECT_TRUE(rh.linear);
+    EXPECT_LT(nightHuman, 0.6 * nightLinear);
+    const Image day = makeRamp(300, 20, 1e3 / 179, 18); // 1000 cd/m^2 and up: photopic
+    const Image a = wardHistogram(day, lin, 1, 1, &rl), b = wardHistogram(day, hum, 1, 1, &rh);
+    EXPECT_FALSE(rh.linear); // the report is refreshed by every call
+    for (int x = 0; x < 300; x += 13) EXPECT_NEAR(a.at(x, 10, 1), b.at(x, 10, 1), 1e-3) << x;
 }
