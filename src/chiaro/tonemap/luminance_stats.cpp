@@ -13,10 +13,6 @@
 
 namespace chiaro {
 
-int LuminanceHistogram::binOf(float v) {
-    return int(std::bit_cast<std::uint32_t>(v) >> kShift);
-}
-
 double LuminanceHistogram::percentile(double p) const {
     if (total == 0) return 0;
     const double rank = std::clamp(p, 0.0, 100.0) / 100.0 * double(total);
@@ -92,7 +88,7 @@ rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta, floa
         L[x] = l;
         logs[x] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(fastLog(delta + l)) & good[x]);
         const std::uint32_t positive = l > 0.0f;
-        const std::uint32_t bin = std::bit_cast<std::uint32_t>(l) >> LuminanceHistogram::kShift;
+        const std::uint32_t bin = LuminanceHistogram::binOf(l);
         bins[x] = positive * bin + (1u - positive) * std::uint32_t(LuminanceHistogram::kBins);
     }
 }

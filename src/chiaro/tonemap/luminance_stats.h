@@ -12,6 +12,7 @@
 // pass, no sort, identical for any thread count.
 #include "chiaro/core/image.h"
 
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -37,7 +38,9 @@ class LuminanceHistogram {
   public:
     static constexpr int kShift = 15; // keep exponent + 8 mantissa bits
     static constexpr int kBins = (0x7f800000 >> kShift);
-    static int binOf(float positiveFinite);
+    static std::uint32_t binOf(float positiveFinite) {
+        return std::bit_cast<std::uint32_t>(positiveFinite) >> kShift;
+    }
     std::vector<std::uint64_t> counts = std::vector<std::uint64_t>(kBins, 0);
     std::uint64_t total = 0;
     /// Value below which p percent of the counted luminances lie (p in [0,100]).

@@ -78,3 +78,12 @@ TEST(Reinhard, SaturationExponent) {
     // (C/L)^s: the red/blue ratio 4 becomes 4^0.5 = 2.
     EXPECT_NEAR(ratio, 2.0, 1e-4);
 }
+
+TEST(Reinhard, LibraryFunctionEqualsTheToneMapPath) {
+    const Image img = makeRamp(97, 3, 1e-3, 14);
+    ToneMapSettings s;
+    const ToneMapResult r = toneMap(img, Operator::Reinhard, s);
+    const ReinhardResolved rp = resolveReinhard(s.reinhard, r.stats);
+    const Image direct = reinhardGlobal(img, rp);
+    for (int x = 0; x < img.width(); ++x) ASSERT_EQ(direct.at(x, 1, 1), r.display.at(x, 1, 1)) << x;
+}
