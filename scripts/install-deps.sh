@@ -9,6 +9,9 @@ packages=(
   libopenimageio-dev openimageio-tools # image I/O (.hdr .exr .pfm .png .jpg .tif)
   libtbb-dev                           # parallel_for
   libglm-dev                           # GLSL-mirroring maths for shared headers
+  libembree-dev                        # ray-traced AO (Embree 3)
+  libassimp-dev                        # mesh import: OBJ, PLY, glTF 2.0, FBX
+  libtinygltf-dev                      # glTF writing (baked AO textures and attributes)
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                    # labels on contact sheets

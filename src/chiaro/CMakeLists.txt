@@ -13,6 +13,13 @@ add_library(chiaro_tonemap STATIC
   tonemap/contact_sheet.cpp)
 target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
+add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
+  scene/procedural.cpp)
+target_link_libraries(chiaro_scene PUBLIC chiaro_core PRIVATE assimp::assimp)
+
+add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp)
+target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
+
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.
   function(chiaro_module_tests name)
@@ -29,4 +36,7 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
+  chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
+  chiaro_module_tests(ao ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
+    ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()

@@ -6,9 +6,11 @@
 #include "chiaro/core/fast_math.h"
 
 #include <cmath>
+#include <cstdint>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
+#include <glm/integer.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -27,6 +29,13 @@ using glm::mix;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
+using uint = std::uint32_t;
+using glm::bitfieldReverse;
+using glm::uvec2;
+using std::abs;
+using std::cos;
+using std::sin;
+using std::sqrt;
 
 // Transcendentals go to chiaro's vectorisable versions (fast_math.h, relative error
 // ~1e-7, finer than a GPU's built-ins), so CPU span loops over the shared curves

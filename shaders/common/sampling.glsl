@@ -1,0 +1,108 @@
+// Sampling sequences and hemisphere mappings shared by the ray-traced AO (C++, through
+// chiaro/ao/sampling.h) and the GPU AO passes (GLSL). 32-bit unsigned arithmetic wraps the
+// same way in both languages, so a sequence is bit-identical on CPU and GPU.
+#ifndef CHIARO_SAMPLING_GLSL
+#define CHIARO_SAMPLING_GLSL
+
+// PCG-based 32-bit hash (Jarzynski & Olano 2020, "Hash Functions for GPU Rendering"):
+// full avalanche, cheap; used to derive per-point seeds.
+CHIARO_FN uint hashPcg(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// Two values hashed into one seed.
+CHIARO_FN uint hashCombine(uint a, uint b) {
+    return hashPcg(a ^ (hashPcg(b) + 0x9e3779b9u + (a << 6u) + (a >> 2u)));
+}
+
+// Sobol's (0,2)-sequence, 32-bit fractions. Dimension 0 is the van der Corput radical
+// inverse (the bits of i reversed); dimension 1 multiplies i by the generator matrix
+// with direction numbers v_k = v_{k-1} ^ (v_{k-1} >> 1) (Kollig & Keller 2002).
+CHIARO_FN uint sobolDim0(uint i) {
+    return bitfieldReverse(i);
+}
+CHIARO_FN uint sobolDim1(uint i) {
+    uint r = 0u;
+    uint v = 0x80000000u;
+    for (int k = 0; k < 32; ++k) {
+        if ((i & 1u) != 0u) r ^= v;
+        i >>= 1u;
+        v ^= v >> 1u;
+    }
+    return r;
+}
+
+// Owen scrambling by hashing (Burley 2020, "Practical Hash-based Owen Scrambling"): the
+// Laine-Karras permutation acts on bit-reversed values, so each bit of the fraction is
+// flipped depending only on the bits above it — a nested uniform scramble. Keeps the
+// sequence's stratification (every power-of-two prefix is still a (0,m,2)-net) while
+// decorrelating points that use different seeds.
+CHIARO_FN uint laineKarrasPermutation(uint x, uint seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+CHIARO_FN uint owenScramble(uint x, uint seed) {
+    return bitfieldReverse(laineKarrasPermutation(bitfieldReverse(x), seed));
+}
+
+// A 32-bit fraction as a float in [0, 1): the top 24 bits, so 1.0 is never produced.
+CHIARO_FN float uintToUnitFloat(uint x) {
+    return float(x >> 8u) * (1.0f / 16777216.0f);
+}
+
+// Sample i of the Owen-scrambled Sobol sequence for one point's seed, in [0,1)^2.
+CHIARO_FN vec2 scrambledSobol2(uint i, uint seed) {
+    return vec2(uintToUnitFloat(owenScramble(sobolDim0(i), hashCombine(seed, 0x68bc21ebu))),
+                uintToUnitFloat(owenScramble(sobolDim1(i), hashCombine(seed, 0x02e5be93u))));
+}
+
+// Independent uniform sample i for one seed (the baseline the tests compare against).
+CHIARO_FN vec2 random2(uint i, uint seed) {
+    uint a = hashCombine(seed, 2u * i);
+    uint b = hashCombine(seed, 2u * i + 1u);
+    return vec2(uintToUnitFloat(a), uintToUnitFloat(b));
+}
+
+// Shirley & Chiu 1997 concentric map of the unit square onto the unit disk: keeps
+// strata compact, unlike the polar map, so low-discrepancy points stay well spread.
+CHIARO_FN vec2 concentricDisk(vec2 u) {
+    float a = 2.0f * u.x - 1.0f;
+    float b = 2.0f * u.y - 1.0f;
+    if (a == 0.0f && b == 0.0f) return vec2(0.0f, 0.0f);
+    float r;
+    float phi;
+    if (abs(a) > abs(b)) {
+        r = a;
+        phi = 0.785398163f * (b / a);
+    } else {
+        r = b;
+        phi = 1.570796327f - 0.785398163f * (a / b);
+    }
+    return vec2(r * cos(phi), r * sin(phi));
+}
+
+// Malley's method: a point of the disk lifted to the hemisphere around +z is distributed
+// with density cos(theta)/pi. Each such direction carries the same weight in the AO
+// integral A = (1/pi) * integral of V(w) cos(theta) dw.
+CHIARO_FN vec3 cosineHemisphere(vec2 u) {
+    vec2 d = concentricDisk(u);
+    float z = sqrt(max(0.0f, 1.0f - d.x * d.x - d.y * d.y));
+    return vec3(d.x, d.y, z);
+}
+
+// Orthonormal frame whose third column is the unit vector n, without a branch on a
+// "not parallel" helper axis (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+CHIARO_FN mat3 frameAround(vec3 n) {
+    float s = n.z >= 0.0f ? 1.0f : -1.0f;
+    float a = -1.0f / (s + n.z);
+    float b = n.x * n.y * a;
+    return mat3(vec3(1.0f + s * n.x * n.x * a, s * b, -s * n.x), vec3(b, s + n.y * n.y * a, -n.y), n);
+}
+
+#endif

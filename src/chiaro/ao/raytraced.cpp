@@ -1,0 +1,172 @@
+#include "chiaro/ao/raytraced.h"
+
+#include "chiaro/ao/ray_offset.h"
+#include "chiaro/ao/sampling.h"
+#include "chiaro/core/error.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+namespace chiaro {
+
+void AoParams::validate() const {
+    if (samples < 1 || samples > 65536)
+        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", samples));
+    if (!(maxDistance > 0.0f)) throw UsageError("--max-distance must be positive (or 'inf')");
+    if (falloff != AoFalloff::None && !std::isfinite(maxDistance))
+        throw UsageError("a distance falloff needs a finite --max-distance");
+}
+
+float localAoDistance(const Bounds& bounds) {
+    return 0.1f * bounds.radius();
+}
+
+AoTracer::AoTracer(const EmbreeScene& scene, const AoParams& params)
+    : m_scene(scene), m_params(params) {
+    m_params.validate();
+}
+
+namespace {
+
+// Rays per rtcOccluded1M call: enough for Embree's stream path to regroup them, few
+// enough to stay in L1/L2.
+constexpr int kRaysPerBatch = 1024;
+
+struct Workspace {
+    std::vector<RTCRay> rays;
+    std::vector<RTCRayHit> hits;
+    std::vector<glm::vec3> directions;
+};
+
+} // namespace
+
+AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> ao,
+                        std::span<glm::vec3> bent, std::span<const std::uint32_t> seeds,
+                        ProgressBar* progress) const {
+    const auto start = std::chrono::steady_clock::now();
+    const int n = m_params.samples;
+    const bool wantBent = !bent.empty();
+    const bool needDistance = m_params.falloff != AoFalloff::None;
+    const float tFar = m_params.maxDistance;
+    const float invR = std::isfinite(tFar) ? 1.0f / tFar : 0.0f;
+    const std::size_t pointsPerBatch = std::size_t(std::max(1, kRaysPerBatch / n));
+    const std::size_t batches = (points.size() + pointsPerBatch - 1) / pointsPerBatch;
+    RTCScene scene = m_scene.get();
+
+    tbb::enumerable_thread_specific<Workspace> workspaces;
+    tbb::parallel_for(std::size_t(0), batches, [&](std::size_t b) {
+        Workspace& ws = workspaces.local();
+        const std::size_t p0 = b * pointsPerBatch,
+                          p1 = std::min(points.size(), p0 + pointsPerBatch);
+        const std::size_t count = (p1 - p0) * std::size_t(n);
+        if (needDistance)
+            ws.hits.resize(count);
+        else
+            ws.rays.resize(count);
+        if (wantBent) ws.directions.resize(count);
+
+        std::size_t r = 0;
+        for (std::size_t i = p0; i < p1; ++i) {
+            const SurfacePoint& sp = points[i];
+            const glm::mat3 frame = frameAround(sp.normal);
+            const glm::vec3 origin = offsetRayOrigin(sp.position, sp.geometricNormal);
+            const std::uint32_t seed =
+                hashCombine(m_params.seed, seeds.empty() ? std::uint32_t(i) : seeds[i]);
+            for (int s = 0; s < n; ++s, ++r) {
+                const glm::vec2 u = m_params.sampler == AoSampler::Sobol
+                                        ? scrambledSobol2(std::uint32_t(s), seed)
+                                        : random2(std::uint32_t(s), seed);
+                glm::vec3 d = frame * cosineHemisphere(u);
+                const float below = glm::dot(d, sp.geometricNormal);
+                if (below < 0.0f) d -= 2.0f * below * sp.geometricNormal;
+                if (wantBent) ws.directions[r] = d;
+                RTCRay& ray = needDistance ? ws.hits[r].ray : ws.rays[r];
+                ray.org_x = origin.x;
+                ray.org_y = origin.y;
+                ray.org_z = origin.z;
+                ray.tnear = 0.0f;
+                ray.dir_x = d.x;
+                ray.dir_y = d.y;
+                ray.dir_z = d.z;
+                ray.time = 0.0f;
+                ray.tfar = tFar;
+                ray.mask = 0xFFFFFFFFu;
+                ray.id = unsigned(r);
+                ray.flags = 0;
+                if (needDistance) {
+                    ws.hits[r].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                    ws.hits[r].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                }
+            }
+        }
+
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context); // incoherent: hemisphere rays scatter
+        if (needDistance)
+            rtcIntersect1M(scene, &context, ws.hits.data(), unsigned(count), sizeof(RTCRayHit));
+        else
+            rtcOccluded1M(scene, &context, ws.rays.data(), unsigned(count), sizeof(RTCRay));
+
+        r = 0;
+        for (std::size_t i = p0; i < p1; ++i) {
+            float occlusion = 0.0f;
+            glm::vec3 open(0.0f);
+            for (int s = 0; s < n; ++s, ++r) {
+                float w; // this ray's occlusion in [0, 1]
+                if (!needDistance) {
+                    w = ws.rays[r].tfar < 0.0f ? 1.0f : 0.0f; // Embree sets tfar = −inf on a hit
+                } else if (ws.hits[r].hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                    w = 0.0f;
+                } else {
+                    const float x = std::min(1.0f, ws.hits[r].ray.tfar * invR);
+                    w = m_params.falloff == AoFalloff::Linear ? 1.0f - x : 1.0f - x * x;
+                }
+                occlusion += w;
+                if (wantBent) open += (1.0f - w) * ws.directions[r];
+            }
+            ao[i] = 1.0f - occlusion / float(n);
+            if (wantBent) {
+                const float l = glm::length(open);
+                bent[i] = l > 0.0f ? open / l : points[i].normal;
+            }
+        }
+        if (progress) progress->add(p1 - p0);
+    });
+
+    AoStats stats;
+    stats.rays = std::uint64_t(points.size()) * std::uint64_t(n);
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+}
+
+VertexAo bakeVertexAo(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
+                      bool bentNormals, ProgressBar* progress) {
+    if (!mesh.hasNormals()) throw Error("vertex AO needs vertex normals");
+    std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
+    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+    std::vector<SurfacePoint> points;
+    std::vector<std::uint32_t> ids;
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+        if (used[v]) {
+            points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
+            ids.push_back(std::uint32_t(v));
+        }
+    std::vector<float> ao(points.size());
+    std::vector<glm::vec3> bent(bentNormals ? points.size() : 0);
+    VertexAo out;
+    out.stats = AoTracer(scene, params).trace(points, ao, bent, ids, progress);
+    out.ao.assign(mesh.vertexCount(), 1.0f);
+    out.bent = mesh.normals;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        out.ao[ids[i]] = ao[i];
+        if (bentNormals) out.bent[ids[i]] = bent[i];
+    }
+    if (!bentNormals) out.bent.clear();
+    return out;
+}
+
+} // namespace chiaro

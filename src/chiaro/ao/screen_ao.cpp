@@ -1,0 +1,107 @@
+#include "chiaro/ao/screen_ao.h"
+
+#include "chiaro/core/parallel.h"
+
+#include <chrono>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace chiaro {
+
+ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
+                        const AoParams& params, bool bentNormals, ProgressBar* progress) {
+    camera.validate();
+    params.validate();
+    const auto start = std::chrono::steady_clock::now();
+    const int W = camera.width, H = camera.height;
+    const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    ScreenAo out;
+    out.ao = Image(W, H, 1);
+    out.normal = Image(W, H, 3);
+    out.depth = Image(W, H, 1);
+
+    // Primary rays, one row per Embree stream call.
+    std::vector<SurfacePoint> hitPoints(pixels);
+    std::vector<std::uint8_t> hit(pixels, 0);
+    const glm::mat4 view = camera.view();
+    const glm::mat3 viewRot(view);
+    parallelRows(H, [&](int y0, int y1) {
+        std::vector<RTCRayHit> rays(static_cast<std::size_t>(W));
+        for (int y = y0; y < y1; ++y) {
+            for (int x = 0; x < W; ++x) {
+                const Ray r = camera.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+                RTCRayHit& rh = rays[std::size_t(x)];
+                rh.ray = {r.origin.x,
+                          r.origin.y,
+                          r.origin.z,
+                          0.0f,
+                          r.direction.x,
+                          r.direction.y,
+                          r.direction.z,
+                          0.0f,
+                          std::numeric_limits<float>::infinity(),
+                          0xFFFFFFFFu,
+                          0u,
+                          0u};
+                rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            }
+            RTCIntersectContext context;
+            rtcInitIntersectContext(&context);
+            context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT; // camera rays are coherent
+            rtcIntersect1M(scene.get(), &context, rays.data(), unsigned(W), sizeof(RTCRayHit));
+            for (int x = 0; x < W; ++x) {
+                const RTCRayHit& rh = rays[std::size_t(x)];
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                    out.ao.at(x, y) = 1.0f;
+                    continue;
+                }
+                const glm::uvec3 tri = mesh.triangles[rh.hit.primID];
+                const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+                // The point from barycentrics, not origin + t·dir: its rounding error is
+                // relative to the surface, which is what the ray offset assumes.
+                const glm::vec3 p0 = mesh.positions[tri.x];
+                const glm::vec3 p =
+                    p0 + u * (mesh.positions[tri.y] - p0) + v * (mesh.positions[tri.z] - p0);
+                const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+                glm::vec3 ng = faceNormal(mesh, rh.hit.primID);
+                if (glm::dot(ng, dir) > 0.0f) ng = -ng; // two-sided: face the camera
+                glm::vec3 n =
+                    w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z];
+                const float ln = glm::length(n);
+                n = ln > 0.0f ? n / ln : ng;
+                if (glm::dot(n, ng) < 0.0f) n = -n;
+                const std::size_t i = std::size_t(y) * std::size_t(W) + std::size_t(x);
+                hitPoints[i] = {p, n, ng};
+                hit[i] = 1;
+                out.normal.setRgb(x, y, glm::normalize(viewRot * n));
+                out.depth.at(x, y) = -(view * glm::vec4(p, 1.0f)).z;
+            }
+        }
+    });
+
+    std::vector<SurfacePoint> points;
+    std::vector<std::uint32_t> ids;
+    for (std::size_t i = 0; i < pixels; ++i)
+        if (hit[i]) {
+            points.push_back(hitPoints[i]);
+            ids.push_back(std::uint32_t(i));
+        }
+    out.coveredPixels = points.size();
+    if (progress) progress->add(pixels - points.size()); // the background is done
+    std::vector<float> ao(points.size());
+    std::vector<glm::vec3> bent(bentNormals ? points.size() : 0);
+    AoTracer(scene, params).trace(points, ao, bent, ids, progress);
+    for (std::size_t k = 0; k < ids.size(); ++k) out.ao.data()[ids[k]] = ao[k];
+    if (bentNormals) {
+        out.bent = Image(W, H, 3);
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            out.bent.setRgb(int(ids[k] % std::uint32_t(W)), int(ids[k] / std::uint32_t(W)),
+                            glm::normalize(viewRot * bent[k]));
+    }
+    out.stats.rays = pixels + std::uint64_t(points.size()) * std::uint64_t(params.samples);
+    out.stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+} // namespace chiaro

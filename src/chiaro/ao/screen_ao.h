@@ -1,0 +1,28 @@
+#pragma once
+// Per-pixel ray-traced AO for a camera: the ground truth the screen-space methods (SSAO,
+// HBAO, GTAO) are compared with, pixel by pixel. Same camera convention as the renderer
+// (chiaro/scene/camera.h): row 0 is the top row, view space looks down −Z.
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/core/image.h"
+#include "chiaro/scene/camera.h"
+
+namespace chiaro {
+
+struct ScreenAo {
+    Image ao;     ///< 1 channel; 1 where no geometry
+    Image normal; ///< 3 channels: view-space unit normal of the first hit, facing the camera; 0
+                  ///< where none
+    Image depth;  ///< 1 channel: linear view depth −z_view (> 0); 0 where no geometry
+    Image bent;   ///< 3 channels, view-space bent normal; empty unless asked for
+    std::size_t coveredPixels = 0;
+    AoStats stats; ///< primary and AO rays together
+};
+
+/// Traces one primary ray through each pixel centre, then AO at the first hit with the
+/// shading normal turned towards the camera (surfaces are two-sided). Pixel (x, y) is
+/// seeded by y·width + x.
+ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
+                        const AoParams& params, bool bentNormals = false,
+                        ProgressBar* progress = nullptr);
+
+} // namespace chiaro

@@ -1,0 +1,100 @@
+#include "chiaro/scene/mesh_import.h"
+
+#include "chiaro/core/error.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+namespace chiaro {
+
+namespace {
+
+glm::mat4 toGlm(const aiMatrix4x4& m) {
+    // assimp is row-major (a1..a4 is the first row); glm is column-major.
+    return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4,
+                     m.b4, m.c4, m.d4);
+}
+
+void appendNode(const aiScene& scene, const aiNode& node, const glm::mat4& parent, Mesh& out,
+                bool& allHaveUvs, bool& allHaveNormals, std::size_t maxTriangles,
+                const std::string& source) {
+    const glm::mat4 world = parent * toGlm(node.mTransformation);
+    const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(world)));
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+        const aiMesh& m = *scene.mMeshes[node.mMeshes[i]];
+        if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        if (out.triangles.size() + m.mNumFaces > maxTriangles)
+            throw IoError(source, fmt::format("more than {} triangles (the limit)", maxTriangles));
+        const auto base = std::uint32_t(out.positions.size());
+        const bool uvs = m.HasTextureCoords(0), normals = m.HasNormals();
+        allHaveUvs = allHaveUvs && uvs;
+        allHaveNormals = allHaveNormals && normals;
+        for (unsigned v = 0; v < m.mNumVertices; ++v) {
+            const aiVector3D p = m.mVertices[v];
+            out.positions.push_back(glm::vec3(world * glm::vec4(p.x, p.y, p.z, 1.0f)));
+            if (normals) {
+                const aiVector3D n = m.mNormals[v];
+                const glm::vec3 wn = normalMatrix * glm::vec3(n.x, n.y, n.z);
+                const float l = glm::length(wn);
+                out.normals.push_back(l > 0.0f ? wn / l : glm::vec3(0.0f));
+            } else {
+                out.normals.push_back(glm::vec3(0.0f));
+            }
+            out.uvs.push_back(uvs ? glm::vec2(m.mTextureCoords[0][v].x, m.mTextureCoords[0][v].y)
+                                  : glm::vec2(0.0f));
+        }
+        for (unsigned f = 0; f < m.mNumFaces; ++f) {
+            const aiFace& face = m.mFaces[f];
+            if (face.mNumIndices != 3) continue; // points and lines of a mixed mesh
+            out.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1],
+                                       base + face.mIndices[2]);
+        }
+    }
+    for (unsigned c = 0; c < node.mNumChildren; ++c)
+        appendNode(scene, *node.mChildren[c], world, out, allHaveUvs, allHaveNormals, maxTriangles,
+                   source);
+}
+
+} // namespace
+
+Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
+                MeshReport* reportOut) {
+    const std::string source = path.string();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw IoError(source, "no such file");
+    if (std::filesystem::is_directory(path, ec)) throw IoError(source, "is a folder");
+    if (std::filesystem::file_size(path, ec) == 0) throw IoError(source, "empty file");
+
+    Assimp::Importer importer;
+    // Keep what we need and nothing else; points and lines are sorted out and dropped.
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    const unsigned flags =
+        aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+    const aiScene* scene = importer.ReadFile(source, flags);
+    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
+        throw IoError(source, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+
+    Mesh mesh;
+    bool allHaveUvs = true, allHaveNormals = true;
+    appendNode(*scene, *scene->mRootNode, glm::mat4(1.0f), mesh, allHaveUvs, allHaveNormals,
+               options.maxTriangles, source);
+    if (!allHaveUvs) mesh.uvs.clear();
+    if (!allHaveNormals || options.recomputeNormals) mesh.normals.clear();
+
+    MeshReport report;
+    cleanMesh(mesh, report, source);
+    if (!mesh.hasNormals()) {
+        computeNormals(mesh, options.creaseDegrees);
+        report.normalsComputed = true;
+    }
+    if (reportOut) *reportOut = report;
+    return mesh;
+}
+
+} // namespace chiaro

@@ -1,0 +1,25 @@
+#pragma once
+// Mesh import through assimp: OBJ, PLY, glTF 2.0 (.gltf/.glb), FBX and the other formats
+// assimp reads. Every node transform is applied and all meshes are merged into one, so the
+// result is what the file shows, in the file's units.
+#include "chiaro/scene/mesh.h"
+
+#include <filesystem>
+
+namespace chiaro {
+
+struct ImportOptions {
+    /// Normals are computed (area-weighted) when the file has none, or always when set.
+    bool recomputeNormals = false;
+    float creaseDegrees = 180.0f; ///< see computeNormals; 180 = smooth everywhere
+    /// Refuse files with more triangles than this (the file is checked before any large
+    /// allocation of ours).
+    std::size_t maxTriangles = std::size_t(1) << 27;
+};
+
+/// Reads, merges and cleans a mesh. Throws IoError naming the file: missing, unreadable,
+/// not a mesh, no triangles, all triangles degenerate.
+Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
+                MeshReport* report = nullptr);
+
+} // namespace chiaro
