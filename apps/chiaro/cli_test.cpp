@@ -14,61 +14,17 @@
 using namespace chiaro;
 namespace fs = std::filesystem;
 
+#include "cli_test_util.h"
+
+using namespace chiaro::clitest;
+
 namespace {
-
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-CliRun runChiaro(const std::string& args, const fs::path& dir) {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = std::string("'") + CHIARO_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-}
-
-std::size_t countFiles(const fs::path& dir) {
-    std::size_t n = 0;
-    for (auto& e : fs::directory_iterator(dir)) n += e.is_regular_file();
-    return n;
-}
-
-std::string q(const fs::path& p) {
-    return fmt::format("'{}'", p.string());
-}
 
 Image smallScene() {
     return chiaro::testing::makeImage(32, 16, [](int x, int y) {
         return glm::vec3(0.01f * float(x + 1), 0.02f * float(y + 1),
                          5.0f * float(x * y + 1) / 512.0f);
     });
-}
-
-// Expects an error exit with a single line naming `name`, and no new files in `dir`.
-void expectFailure(const std::string& args, const fs::path& dir, int code, const std::string& name,
-                   const std::string& words = "") {
-    const std::size_t before = countFiles(dir);
-    const CliRun r = runChiaro(args, dir);
-    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
-    if (!words.empty()) {
-        EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
-    }
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
-    EXPECT_EQ(countFiles(dir), before) << "partial output left by: " << args;
 }
 
 } // namespace

@@ -1,5 +1,6 @@
 // chiaro — command-line tool. Thin: parses options, calls the library, reports.
 // Exit codes: 0 ok, 1 usage, 2 input/output error. Errors are one line naming the file.
+#include "ao_command.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/log.h"
 #include "chiaro/core/progress.h"
@@ -7,6 +8,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/tonemap/contact_sheet.h"
 #include "chiaro/tonemap/operators.h"
+#include "cli_util.h"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -21,6 +23,9 @@
 using namespace chiaro;
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using cli::checkOutput;
+using cli::parseNumber;
+using cli::writeText;
 
 namespace {
 
@@ -80,16 +85,6 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
         ->capture_default_str();
 }
 
-double parseNumber(const std::string& option, const std::string& s) {
-    try {
-        std::size_t used = 0;
-        const double v = std::stod(s, &used);
-        if (used == s.size() && std::isfinite(v)) return v;
-    } catch (const std::exception&) {
-    }
-    throw UsageError(fmt::format("{} expects a number, got '{}'", option, s));
-}
-
 ToneMapSettings toSettings(const OperatorOptions& o) {
     ToneMapSettings s;
     s.exposureEv = o.exposure;
@@ -142,29 +137,6 @@ json statsJson(const LuminanceStats& s) {
             {"inf", s.bad.inf},
             {"negative", s.bad.negative},
             {"zero", s.zero}};
-}
-
-// Writes a text file atomically (temporary file, then rename).
-void writeText(const fs::path& path, const std::string& text) {
-    AtomicFile file(path);
-    {
-        std::ofstream out(file.tempPath(), std::ios::binary);
-        out << text;
-        if (!out.flush()) throw IoError(path.string(), "cannot write");
-    }
-    file.commit();
-}
-
-// Refuses to overwrite an input and checks output folders before any work is done.
-void checkOutput(const fs::path& out, const std::vector<fs::path>& inputs, bool force) {
-    std::error_code ec;
-    for (const auto& in : inputs)
-        if (fs::exists(out, ec) && fs::equivalent(in, out, ec) && !force)
-            throw UsageError(
-                fmt::format("{}: output would overwrite the input (use --force)", out.string()));
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, ec)) throw IoError(out.string(), "output folder does not exist");
-    if (fs::is_directory(out, ec)) throw IoError(out.string(), "is a folder");
 }
 
 Image readInput(const fs::path& path, std::uint64_t maxPixels, ImageInfo* info = nullptr) {
@@ -226,7 +198,8 @@ int runInfo(const fs::path& path, bool asJson, std::uint64_t maxPixels) {
 int main(int argc, char** argv) {
     CLI::App app{"chiaro — HDR tone mapping and ambient occlusion toolkit.\n"
                  "Tone-maps HDR images (.hdr .exr .pfm .tif) with the classic operators, "
-                 "reports luminance statistics, and draws comparison sheets."};
+                 "reports luminance statistics, draws comparison sheets, and bakes or renders "
+                 "ray-traced ambient occlusion."};
     app.require_subcommand(1);
     app.fallthrough(); // global options (-q) also after the subcommand
     app.set_version_flag("--version", "chiaro 0.1.0");
@@ -305,6 +278,8 @@ int main(int argc, char** argv) {
     cmp->footer("\nExample:\n  chiaro compare in.exr -o sheet.png --ops reinhard,drago,agx --plot "
                 "curves.png");
 
+    cli::AoCommand aoCommand(app);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -314,6 +289,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*info) return runInfo(infoPath, infoJson, infoMaxPixels);
+        if (aoCommand.selected()) return aoCommand.run(log, quiet);
 
         if (*tm) {
             const auto start = std::chrono::steady_clock::now();

@@ -4,8 +4,9 @@ add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
 target_include_directories(chiaro_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(chiaro_core PUBLIC chiaro_options fmt::fmt TBB::tbb glm::glm)
 
-add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp io/canvas.cpp)
-target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO)
+add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp io/canvas.cpp
+  io/mesh_export.cpp)
+target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF)
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
@@ -32,7 +33,8 @@ if(CHIARO_BUILD_TESTS)
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/fast_math_test.cpp)
-  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp)
+  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/mesh_export_test.cpp)
+  target_link_libraries(io_test PRIVATE TinyGLTF::TinyGLTF)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)

@@ -56,6 +56,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
     const std::size_t pointsPerBatch = std::size_t(std::max(1, kRaysPerBatch / n));
     const std::size_t batches = (points.size() + pointsPerBatch - 1) / pointsPerBatch;
     RTCScene scene = m_scene.get();
+    if (progress) progress->setTotal(points.size());
 
     tbb::enumerable_thread_specific<Workspace> workspaces;
     tbb::parallel_for(std::size_t(0), batches, [&](std::size_t b) {

@@ -70,7 +70,7 @@ class AoTracer {
 
     /// AO of each point into `ao`, and the bent normal into `bent` unless it is empty.
     /// Point i is seeded by `seeds[i]` (or by i when `seeds` is empty). Parallel (oneTBB)
-    /// and deterministic. `progress`, if given, advances by one per point.
+    /// and deterministic. `progress`, if given, gets the point count as its total and advances by one per point.
     AoStats trace(std::span<const SurfacePoint> points, std::span<float> ao,
                   std::span<glm::vec3> bent = {}, std::span<const std::uint32_t> seeds = {},
                   ProgressBar* progress = nullptr) const;

@@ -87,7 +87,6 @@ ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera
             ids.push_back(std::uint32_t(i));
         }
     out.coveredPixels = points.size();
-    if (progress) progress->add(pixels - points.size()); // the background is done
     std::vector<float> ao(points.size());
     std::vector<glm::vec3> bent(bentNormals ? points.size() : 0);
     AoTracer(scene, params).trace(points, ao, bent, ids, progress);

@@ -19,6 +19,8 @@ class ProgressBar {
     ProgressBar& operator=(const ProgressBar&) = delete;
 
     void add(std::uint64_t n = 1);
+    /// Sets the total when it is known only once work starts; call before any add().
+    void setTotal(std::uint64_t total) { m_total = total == 0 ? 1 : total; }
     void finish();
     bool enabled() const { return m_enabled; }
 

@@ -267,9 +267,51 @@ void DisplayEncoder::encodeRowInto(const float* src, int width, int channels, in
     encodeSpan(src, width, channels, 0, y, out);
 }
 
+namespace {
+// One-channel images (AO maps, masks): each row goes through the RGB path as grey and
+// keeps one channel, so grey and colour codes are the same function of the value.
+EncodedImage encodeGrey(const DisplayEncoder& encoder, const Image& in) {
+    const int w = in.width();
+    EncodedImage rgb = encoder.allocate(w, 1);
+    EncodedImage out;
+    out.width = w;
+    out.height = in.height();
+    out.channels = 1;
+    out.bits = rgb.bits;
+    const std::size_t n = std::size_t(w) * std::size_t(in.height());
+    if (out.bits == 8)
+        out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+    else
+        out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+    parallelRows(in.height(), [&](int y0, int y1) {
+        std::vector<float> grey(3 * static_cast<std::size_t>(w));
+        std::vector<std::uint16_t> codes(3 * static_cast<std::size_t>(w));
+        std::vector<std::uint8_t> codes8(3 * static_cast<std::size_t>(w));
+        for (int y = y0; y < y1; ++y) {
+            const float* src = in.row(y);
+            for (int x = 0; x < w; ++x)
+                grey[3 * std::size_t(x)] = grey[3 * std::size_t(x) + 1] =
+                    grey[3 * std::size_t(x) + 2] = src[x];
+            const std::size_t row = std::size_t(y) * std::size_t(w);
+            if (out.bits == 8) {
+                encoder.encodeRow(grey.data(), w, 3, y, codes8.data());
+                for (int x = 0; x < w; ++x)
+                    out.bytes8[row + std::size_t(x)] = codes8[3 * std::size_t(x)];
+            } else {
+                encoder.encodeRow(grey.data(), w, 3, y, codes.data());
+                for (int x = 0; x < w; ++x)
+                    out.bytes16[row + std::size_t(x)] = codes[3 * std::size_t(x)];
+            }
+        }
+    });
+    return out;
+}
+} // namespace
+
 EncodedImage encodeImage(const Image& in, const EncodeOptions& options) {
-    if (in.channels() < 3) throw UsageError("display encoding needs an RGB image");
     const DisplayEncoder encoder(options);
+    if (in.channels() == 1) return encodeGrey(encoder, in);
+    if (in.channels() < 3) throw UsageError("display encoding needs a grey or RGB image");
     EncodedImage out = encoder.allocate(in.width(), in.height());
     parallelRows(in.height(), [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)

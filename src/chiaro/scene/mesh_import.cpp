@@ -77,8 +77,13 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
     const unsigned flags =
         aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
     const aiScene* scene = importer.ReadFile(source, flags);
-    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-        throw IoError(source, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+        const std::string why = importer.GetErrorString();
+        // SortByPType removed every mesh: the file had only points or lines.
+        if (why.find("No meshes remaining") != std::string::npos)
+            throw IoError(source, "the mesh has no triangles (only points or lines)");
+        throw IoError(source, fmt::format("cannot read mesh: {}", why));
+    }
 
     Mesh mesh;
     bool allHaveUvs = true, allHaveNormals = true;

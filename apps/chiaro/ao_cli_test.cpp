@@ -1,0 +1,150 @@
+// End-to-end tests of `chiaro ao bake` and `chiaro ao render`: outputs, statistics, and
+// every bad input of the issue (clear one-line error, non-zero exit, no partial output).
+#include "chiaro/io/image_io.h"
+#include "chiaro/testing/test_util.h"
+#include "cli_test_util.h"
+
+#include <nlohmann/json.hpp>
+
+using namespace chiaro;
+using namespace chiaro::clitest;
+
+namespace {
+
+// A 4×4 floor with a unit cube standing on it, with UVs (floor: left half of the atlas,
+// cube faces: small squares on the right).
+std::string cubeOnFloorObj() {
+    std::string s = "v -2 0 2\nv 2 0 2\nv 2 0 -2\nv -2 0 -2\nvt 0.01 0.01\nvt 0.49 0.01\nvt 0.49 "
+                    "0.49\nvt 0.01 0.49\nf 1/1 2/2 3/3 4/4\n";
+    const char* corners[] = {"-0.5 0 0.5", "0.5 0 0.5", "0.5 0 -0.5", "-0.5 0 -0.5",
+                             "-0.5 1 0.5", "0.5 1 0.5", "0.5 1 -0.5", "-0.5 1 -0.5"};
+    for (const char* c : corners) s += fmt::format("v {}\n", c);
+    const int faces[6][4] = {{5, 6, 7, 8}, {1, 2, 6, 5}, {2, 3, 7, 6},
+                             {3, 4, 8, 7}, {4, 1, 5, 8}, {4, 3, 2, 1}};
+    for (int f = 0; f < 6; ++f) {
+        const float u0 = 0.51f + 0.16f * float(f % 3), v0 = 0.01f + 0.16f * float(f / 3);
+        s += fmt::format("vt {} {}\nvt {} {}\nvt {} {}\nvt {} {}\n", u0, v0, u0 + 0.15f, v0,
+                         u0 + 0.15f, v0 + 0.15f, u0, v0 + 0.15f);
+        const int t = 5 + 4 * f;
+        s += fmt::format("f {}/{} {}/{} {}/{} {}/{}\n", faces[f][0] + 4, t, faces[f][1] + 4, t + 1,
+                         faces[f][2] + 4, t + 2, faces[f][3] + 4, t + 3);
+    }
+    return s;
+}
+
+void write(const fs::path& p, const std::string& text) {
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+} // namespace
+
+TEST(AoCli, HelpExplainsTheOptions) {
+    const auto dir = chiaro::testing::tempDir("ao_cli_help");
+    CliRun r = runChiaro("ao bake --help", dir);
+    EXPECT_EQ(r.code, 0);
+    for (const char* w : {"--samples", "--max-distance", "--resolution", "--padding",
+                          "--bent-normals", "--gltf", "vertex", "texel"})
+        EXPECT_NE(r.out.find(w), std::string::npos) << w;
+    r = runChiaro("ao render --help", dir);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("--eye"), std::string::npos);
+    EXPECT_NE(runChiaro("--help", dir).out.find("ao"), std::string::npos);
+}
+
+TEST(AoCli, BakesVertexTexelAndRendersWithStatistics) {
+    const auto dir = chiaro::testing::tempDir("ao_cli_ok");
+    const fs::path mesh = dir / "cube.obj";
+    write(mesh, cubeOnFloorObj());
+    const std::string before = slurp(mesh);
+
+    CliRun r = runChiaro("ao bake " + q(mesh) + " -o " + q(dir / "v.ply") +
+                             " --samples 32 --stats-json " + q(dir / "v.json"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("Mrays/s"), std::string::npos) << r.err; // the final statistics line
+    const std::string ply = slurp(dir / "v.ply");
+    EXPECT_NE(ply.find("property float ao\nproperty float bnx"), std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(dir / "v.json"));
+    for (const char* k : {"rays", "seconds", "mrays_per_s", "bvh_build_seconds"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_GT(j["rays"].get<double>(), 0);
+
+    r = runChiaro("ao bake " + q(mesh) + " -o " + q(dir / "t.png") + " --resolution 64 " +
+                      "--samples 16 --bent-normals --gltf " + q(dir / "t.glb") +
+                      " --max-distance local",
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image map = readImage(dir / "t.png");
+    EXPECT_EQ(map.width(), 64);
+    EXPECT_TRUE(fs::exists(dir / "t_bent.png"));
+    EXPECT_GT(fs::file_size(dir / "t.glb"), 1000u);
+    // The floor's chart is darker next to the cube than at its rim.
+    float lo = 1, hi = 0;
+    for (int x = 2; x < 31; ++x) {
+        lo = std::min(lo, map.at(x, 48, 0));
+        hi = std::max(hi, map.at(x, 48, 0));
+    }
+    EXPECT_LT(lo, hi);
+
+    r = runChiaro("ao render " + q(mesh) + " -o " + q(dir / "r.png") +
+                      " --size 64x48 --samples 16 --exr --eye 3,3,3 --target 0,0.5,0",
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"r.png", "r.exr", "r_normal.exr", "r_depth.exr"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const Image depth = readImage(dir / "r_depth.exr");
+    EXPECT_GT(depth.at(32, 24, 0), 3.0f); // the eye is 4.9 from the target
+    EXPECT_EQ(slurp(mesh), before);       // the input is never touched
+}
+
+TEST(AoCli, BadMeshesAreClearErrors) {
+    const auto dir = chiaro::testing::tempDir("ao_cli_bad");
+    const fs::path out = dir / "out.ply";
+    expectFailure("ao bake " + q(dir / "missing.obj") + " -o " + q(out), dir, 2, "missing.obj",
+                  "no such file");
+    write(dir / "empty.obj", "");
+    expectFailure("ao bake " + q(dir / "empty.obj") + " -o " + q(out), dir, 2, "empty.obj");
+    write(dir / "corrupt.glb", std::string("glTF\x02\0\0\0\x40\0\0\0garbage", 19));
+    expectFailure("ao bake " + q(dir / "corrupt.glb") + " -o " + q(out), dir, 2, "corrupt.glb");
+    write(dir / "points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    expectFailure("ao bake " + q(dir / "points.obj") + " -o " + q(out), dir, 2, "points.obj",
+                  "no triangles");
+    write(dir / "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n");
+    expectFailure("ao bake " + q(dir / "nan.obj") + " -o " + q(out), dir, 2, "nan.obj", "NaN");
+    write(dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n");
+    expectFailure("ao bake " + q(dir / "flat.obj") + " -o " + q(out), dir, 2, "flat.obj",
+                  "degenerate");
+    // Truncated: the first third of a valid mesh file.
+    const std::string full = cubeOnFloorObj();
+    write(dir / "cut.obj", full.substr(0, 30));
+    expectFailure("ao bake " + q(dir / "cut.obj") + " -o " + q(out), dir, 2, "cut.obj");
+}
+
+TEST(AoCli, BadOptionsAreUsageErrors) {
+    const auto dir = chiaro::testing::tempDir("ao_cli_usage");
+    const fs::path mesh = dir / "cube.obj";
+    write(mesh, cubeOnFloorObj());
+    write(dir / "nouv.obj", "v 0 0 0\nv 1 0 0\nv 0 0 -1\nf 1 2 3\n");
+    const std::string m = q(mesh);
+    expectFailure("ao bake " + q(dir / "nouv.obj") + " -o " + q(dir / "m.png"), dir, 1, "nouv.obj",
+                  "no texture coordinates");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --resolution 0", dir, 1,
+                  "--resolution");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --resolution 100000", dir, 1,
+                  "--resolution", "16384");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --samples 0", dir, 1, "--samples");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --samples 10000000", dir, 1,
+                  "--samples");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --max-distance -1", dir, 1,
+                  "--max-distance");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --falloff smooth", dir, 1,
+                  "falloff");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --mode vertex", dir, 1, "m.png");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.xyz"), dir, 1, "m.xyz");
+    expectFailure("ao bake " + m + " -o " + q(dir / "missing/m.ply"), dir, 2, "m.ply", "folder");
+    expectFailure("ao bake " + m + " -o " + m + " --mode vertex", dir, 1, "cube.obj");
+    expectFailure("ao render " + m + " -o " + q(dir / "r.png") + " --size 0x10", dir, 1, "--size");
+    expectFailure("ao render " + m + " -o " + q(dir / "r.png") + " --eye 1,2", dir, 1, "--eye");
+    expectFailure("ao render " + m + " -o " + q(dir / "r.png") + " --eye 0,5,0 --target 0,0,0", dir,
+                  1, "up vector");
+}

@@ -1,0 +1,419 @@
+#include "ao_command.h"
+
+#include "chiaro/ao/screen_ao.h"
+#include "chiaro/ao/texel_bake.h"
+#include "chiaro/core/error.h"
+#include "chiaro/core/progress.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/io/mesh_export.h"
+#include "chiaro/scene/mesh_import.h"
+#include "cli_util.h"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace chiaro::cli {
+
+struct AoCommand::Options {
+    CLI::App* ao = nullptr;
+    CLI::App* bake = nullptr;
+    CLI::App* render = nullptr;
+    // shared
+    std::string mesh, output, maxDistance = "inf", falloff = "none", sampler = "sobol", statsJson;
+    int samples = 64;
+    std::uint32_t seed = 0;
+    float crease = 180.0f;
+    bool recomputeNormals = false, bentNormals = false, progress = false, force = false;
+    int bits = 8;
+    // bake
+    std::string mode, gltf;
+    int resolution = 1024, padding = 4;
+    bool ascii = false;
+    // render
+    std::string eye, target, up = "0,1,0", size = "1280x720";
+    float fov = 40.0f;
+    bool exr = false;
+    mutable bool needUvs = false; ///< set by bake in texel mode
+};
+
+namespace {
+
+void addShared(CLI::App* c, AoCommand::Options& o) {
+    c->add_option("MESH", o.mesh, "Mesh: .obj .ply .gltf .glb .fbx (anything assimp reads)")
+        ->required();
+    c->add_option("--samples", o.samples, "Rays per point (1..65536)")->capture_default_str();
+    c->add_option("--max-distance", o.maxDistance,
+                  "Ray length in scene units: 'inf' (true AO), 'local' (10% of the bounding "
+                  "radius, as real-time AO) or a number")
+        ->capture_default_str();
+    c->add_option("--falloff", o.falloff,
+                  "Occlusion by hit distance t: none (binary), linear (1 - t/R), smooth "
+                  "(1 - (t/R)^2); needs a finite --max-distance")
+        ->capture_default_str();
+    c->add_option("--sampler", o.sampler, "Directions: sobol (Owen-scrambled) or random")
+        ->capture_default_str();
+    c->add_option("--seed", o.seed, "Seed of the per-point scrambles")->capture_default_str();
+    c->add_option("--crease", o.crease,
+                  "Crease angle in degrees for computed normals (180 = smooth)")
+        ->capture_default_str();
+    c->add_flag("--recompute-normals", o.recomputeNormals,
+                "Compute normals even when the file has them");
+    c->add_flag("--bent-normals", o.bentNormals, "Also write bent normals");
+    c->add_option("--bits", o.bits, "Bits per channel of PNG/TIFF output: 8 or 16")
+        ->capture_default_str();
+    c->add_option("--stats-json", o.statsJson,
+                  "Write {rays, seconds, mrays_per_s, bvh_build_seconds, ...} as JSON");
+    c->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    c->add_flag("--force", o.force, "Allow an output to overwrite the input");
+}
+
+// `bounds` is null when checking the options before the mesh is read.
+AoParams toParams(const AoCommand::Options& o, const Bounds* bounds) {
+    AoParams p;
+    p.samples = o.samples;
+    p.seed = o.seed;
+    if (o.maxDistance == "inf")
+        p.maxDistance = std::numeric_limits<float>::infinity();
+    else if (o.maxDistance == "local")
+        p.maxDistance = bounds ? localAoDistance(*bounds) : 1.0f;
+    else
+        p.maxDistance = float(parseNumber("--max-distance", o.maxDistance));
+    if (o.falloff == "none")
+        p.falloff = AoFalloff::None;
+    else if (o.falloff == "linear")
+        p.falloff = AoFalloff::Linear;
+    else if (o.falloff == "smooth")
+        p.falloff = AoFalloff::Smooth;
+    else
+        throw UsageError(fmt::format("--falloff: unknown '{}' (none, linear, smooth)", o.falloff));
+    if (o.sampler == "sobol")
+        p.sampler = AoSampler::Sobol;
+    else if (o.sampler == "random")
+        p.sampler = AoSampler::Random;
+    else
+        throw UsageError(fmt::format("--sampler: unknown '{}' (sobol, random)", o.sampler));
+    p.validate();
+    return p;
+}
+
+glm::vec3 parseVec3(const std::string& option, const std::string& s) {
+    std::stringstream ss(s);
+    std::string part;
+    std::vector<float> v;
+    while (std::getline(ss, part, ',')) v.push_back(float(parseNumber(option, part)));
+    if (v.size() != 3) throw UsageError(fmt::format("{} expects x,y,z, got '{}'", option, s));
+    return {v[0], v[1], v[2]};
+}
+
+std::pair<int, int> parseSize(const std::string& s) {
+    const auto x = s.find('x');
+    if (x == std::string::npos) throw UsageError(fmt::format("--size expects WxH, got '{}'", s));
+    const double w = parseNumber("--size", s.substr(0, x)),
+                 h = parseNumber("--size", s.substr(x + 1));
+    if (w < 1 || h < 1 || w > 16384 || h > 16384 || w != std::floor(w) || h != std::floor(h))
+        throw UsageError(fmt::format("--size must be whole pixels within 1..16384, got '{}'", s));
+    return {int(w), int(h)};
+}
+
+// `dir/stem_suffix.ext` beside `path`.
+fs::path sibling(const fs::path& path, const std::string& suffix, const std::string& ext) {
+    return path.parent_path() / (path.stem().string() + suffix + ext);
+}
+
+// Bent normals (unit vectors) as colours: 0.5 n + 0.5 for 8/16-bit files, raw for float.
+Image encodeNormals(const Image& n, bool integerFile) {
+    Image out = n.clone();
+    if (integerFile)
+        for (std::size_t i = 0; i < out.pixelCount() * 3; ++i)
+            out.data()[i] = 0.5f * out.data()[i] + 0.5f;
+    return out;
+}
+
+WriteOptions dataWriteOptions(int bits) {
+    WriteOptions wo;
+    wo.encode.transfer = Transfer::Linear; // AO and normals are data, not colour
+    wo.encode.bits = bits;
+    return wo;
+}
+
+Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
+    ImportOptions io;
+    io.creaseDegrees = o.crease;
+    io.recomputeNormals = o.recomputeNormals;
+    if (!(o.crease >= 0.0f && o.crease <= 180.0f))
+        throw UsageError("--crease must be within 0..180 degrees");
+    MeshReport report;
+    Mesh mesh = importMesh(o.mesh, io, &report);
+    for (const auto& w : report.warnings()) log.warn("{}: {}", o.mesh, w);
+    if (o.needUvs && !mesh.hasUvs())
+        throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
+                                     "needs them (use --mode vertex)",
+                                     o.mesh));
+    log.info("{}: {} triangles, {} vertices{}", o.mesh, mesh.triangleCount(), mesh.vertexCount(),
+             report.normalsComputed ? " (normals computed)" : "");
+    return mesh;
+}
+
+json statsJson(const AoStats& stats, double bvhSeconds, const AoParams& p) {
+    return {{"rays", stats.rays},
+            {"seconds", stats.seconds},
+            {"mrays_per_s", stats.mraysPerSecond()},
+            {"bvh_build_seconds", bvhSeconds},
+            {"samples", p.samples},
+            {"max_distance", std::isfinite(p.maxDistance) ? json(p.maxDistance) : json("inf")}};
+}
+
+void report(const Logger& log, const char* what, const AoStats& stats, double bvhSeconds) {
+    log.info("{}: {:.3g} M rays in {:.2f} s ({:.2f} Mrays/s); BVH build {:.0f} ms", what,
+             double(stats.rays) * 1e-6, stats.seconds, stats.mraysPerSecond(), bvhSeconds * 1e3);
+}
+
+ProgressMode progressMode(const AoCommand::Options& o, bool quiet) {
+    return quiet ? ProgressMode::Never : (o.progress ? ProgressMode::Always : ProgressMode::Auto);
+}
+
+int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
+    const std::string ext = extensionOf(o.output);
+    const bool meshOut = ext == ".ply" || ext == ".gltf" || ext == ".glb";
+    std::string mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
+    if (mode != "vertex" && mode != "texel")
+        throw UsageError(fmt::format("--mode: unknown '{}' (vertex, texel)", mode));
+    if (mode == "vertex" && !meshOut)
+        throw UsageError(fmt::format("{}: vertex mode writes .ply, .gltf or .glb", o.output));
+    if (mode == "texel" && meshOut)
+        throw UsageError(fmt::format("{}: texel mode writes an AO map (.png .exr .tif); add "
+                                     "--gltf FILE for the mesh with it",
+                                     o.output));
+    if (o.bits != 8 && o.bits != 16) throw UsageError("--bits must be 8 or 16");
+    if (o.resolution < 1 || o.resolution > kMaxAoMapResolution)
+        throw UsageError(fmt::format("--resolution must be within 1..{} (got {})",
+                                     kMaxAoMapResolution, o.resolution));
+    if (o.padding < 0 || o.padding > 256) throw UsageError("--padding must be within 0..256");
+    if (o.samples < 1 || o.samples > 65536)
+        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", o.samples));
+    const WriteOptions wo = dataWriteOptions(o.bits);
+    std::vector<fs::path> outputs = {o.output};
+    if (mode == "texel") {
+        checkOutputFormat(o.output, wo);
+        if (o.bentNormals) outputs.push_back(sibling(o.output, "_bent", ext));
+        if (!o.gltf.empty()) {
+            const std::string g = extensionOf(o.gltf);
+            if (g != ".gltf" && g != ".glb")
+                throw UsageError(fmt::format("{}: --gltf must end in .gltf or .glb", o.gltf));
+            outputs.push_back(o.gltf);
+        }
+    } else if (!o.gltf.empty()) {
+        throw UsageError("--gltf is for texel mode; in vertex mode give -o FILE.glb");
+    }
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    for (const auto& out : outputs) checkOutput(out, {o.mesh}, o.force);
+    toParams(o, nullptr); // every option is checked before the mesh is read
+
+    o.needUvs = mode == "texel";
+    const Mesh mesh = loadMesh(o, log);
+    const Bounds bounds = mesh.bounds();
+    const AoParams params = toParams(o, &bounds);
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    ProgressBar bar("ao bake", 0, progressMode(o, quiet));
+    AoStats stats;
+    json extra;
+    if (mode == "vertex") {
+        const VertexAo v = bakeVertexAo(scene, mesh, params, /*bentNormals=*/true, &bar);
+        bar.finish();
+        stats = v.stats;
+        const MeshExport view{mesh.positions,
+                              mesh.normals,
+                              mesh.uvs,
+                              mesh.triangles,
+                              v.ao,
+                              o.bentNormals || ext == ".ply" ? std::span<const glm::vec3>(v.bent)
+                                                             : std::span<const glm::vec3>(),
+                              nullptr};
+        if (ext == ".ply")
+            writePly(o.output, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
+        else
+            writeGltf(o.output, view);
+        extra = {{"mode", "vertex"}, {"points", mesh.vertexCount()}};
+    } else {
+        TexelBakeParams tp;
+        tp.resolution = o.resolution;
+        tp.padding = o.padding;
+        tp.bentNormals = o.bentNormals;
+        const AoMaps maps = bakeAoMaps(scene, mesh, params, tp, &bar);
+        bar.finish();
+        stats = maps.stats;
+        writeImage(o.output, maps.ao, wo);
+        if (o.bentNormals)
+            writeImage(outputs[1],
+                       encodeNormals(maps.bent, fileKindOf(o.output) == FileKind::Integer), wo);
+        if (!o.gltf.empty()) {
+            const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
+                                  &maps.ao};
+            writeGltf(o.gltf, view);
+        }
+        extra = {{"mode", "texel"},
+                 {"points", maps.coveredTexels},
+                 {"resolution", o.resolution},
+                 {"padding", o.padding}};
+    }
+    report(log, "ao bake", stats, scene.buildSeconds());
+    if (!o.statsJson.empty()) {
+        json j = statsJson(stats, scene.buildSeconds(), params);
+        j.update(extra);
+        j["mesh"] = o.mesh;
+        j["triangles"] = mesh.triangleCount();
+        writeText(o.statsJson, j.dump(2) + "\n");
+    }
+    for (const auto& out : outputs) log.info("wrote {}", out.string());
+    return 0;
+}
+
+int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
+    const std::string ext = extensionOf(o.output);
+    if (o.bits != 8 && o.bits != 16) throw UsageError("--bits must be 8 or 16");
+    const WriteOptions wo = dataWriteOptions(o.bits);
+    checkOutputFormat(o.output, wo);
+    const auto [width, height] = parseSize(o.size);
+    if (o.samples < 1 || o.samples > 65536)
+        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", o.samples));
+    const bool exr = o.exr || ext == ".exr";
+    std::vector<fs::path> outputs = {o.output};
+    if (exr) {
+        if (ext != ".exr") outputs.push_back(sibling(o.output, "", ".exr"));
+        outputs.push_back(sibling(o.output, "_normal", ".exr"));
+        outputs.push_back(sibling(o.output, "_depth", ".exr"));
+    }
+    if (o.bentNormals) outputs.push_back(sibling(o.output, "_bent", exr ? ".exr" : ext));
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    for (const auto& out : outputs) checkOutput(out, {o.mesh}, o.force);
+    toParams(o, nullptr);
+    const glm::vec3 up = parseVec3("--up", o.up);
+    std::optional<glm::vec3> eye, target;
+    if (!o.eye.empty()) eye = parseVec3("--eye", o.eye);
+    if (!o.target.empty()) target = parseVec3("--target", o.target);
+    if (eye && target) { // checkable before reading the mesh
+        Camera c;
+        c.eye = *eye;
+        c.target = *target;
+        c.up = up;
+        c.fovYDegrees = o.fov;
+        c.width = width;
+        c.height = height;
+        c.validate();
+    }
+
+    const Mesh mesh = loadMesh(o, log);
+    const Bounds bounds = mesh.bounds();
+    Camera camera = frameSphere(bounds.centre(), bounds.radius(), width, height, o.fov);
+    if (eye) camera.eye = *eye;
+    if (target) camera.target = *target;
+    camera.up = up;
+    camera.validate();
+    const AoParams params = toParams(o, &bounds);
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    ProgressBar bar("ao render", 0, progressMode(o, quiet));
+    const ScreenAo s = renderScreenAo(scene, mesh, camera, params, o.bentNormals, &bar);
+    bar.finish();
+    std::size_t k = 0;
+    writeImage(outputs[k++], s.ao, wo);
+    if (exr) {
+        const WriteOptions f = dataWriteOptions(8);
+        if (ext != ".exr") writeImage(outputs[k++], s.ao, f);
+        writeImage(outputs[k++], s.normal, f);
+        writeImage(outputs[k++], s.depth, f);
+    }
+    if (o.bentNormals) writeImage(outputs[k++], encodeNormals(s.bent, !exr), wo);
+    report(log, "ao render", s.stats, scene.buildSeconds());
+    if (!o.statsJson.empty()) {
+        json j = statsJson(s.stats, scene.buildSeconds(), params);
+        j["mesh"] = o.mesh;
+        j["width"] = width;
+        j["height"] = height;
+        j["covered_pixels"] = s.coveredPixels;
+        j["camera"] = {{"eye", {camera.eye.x, camera.eye.y, camera.eye.z}},
+                       {"target", {camera.target.x, camera.target.y, camera.target.z}},
+                       {"up", {camera.up.x, camera.up.y, camera.up.z}},
+                       {"fov_y_degrees", camera.fovYDegrees}};
+        writeText(o.statsJson, j.dump(2) + "\n");
+    }
+    for (const auto& out : outputs) log.info("wrote {}", out.string());
+    return 0;
+}
+
+} // namespace
+
+AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
+    Options& o = *m;
+    o.ao = app.add_subcommand("ao", "Ray-traced ambient occlusion (Embree): bake AO maps and "
+                                    "per-vertex AO, render per-pixel ground truth");
+    o.ao->require_subcommand(1);
+
+    o.bake = o.ao->add_subcommand("bake", "Bake AO (and bent normals) per vertex or per texel");
+    addShared(o.bake, o);
+    o.bake
+        ->add_option("-o,--output", o.output,
+                     "Vertex mode: .ply or .gltf/.glb; texel mode: the AO map .png .exr .tif")
+        ->required();
+    o.bake->add_option("--mode", o.mode, "vertex or texel (default: from the output's extension)");
+    o.bake
+        ->add_option("--resolution", o.resolution,
+                     fmt::format("Texel mode: AO map size (1..{})", kMaxAoMapResolution))
+        ->capture_default_str();
+    o.bake
+        ->add_option("--padding", o.padding,
+                     "Texel mode: texels of dilation around UV islands (0..256)")
+        ->capture_default_str();
+    o.bake->add_option("--gltf", o.gltf,
+                       "Texel mode: also write the mesh as .gltf/.glb with the map as its "
+                       "occlusionTexture");
+    o.bake->add_flag("--ascii", o.ascii, "Write ASCII PLY instead of binary");
+    o.bake->footer("\nOutputs:\n"
+                   "  vertex .ply   properties x y z nx ny nz ao bnx bny bnz (float)\n"
+                   "  vertex .glb   COLOR_0 = AO (grey), _BENT_NORMAL with --bent-normals\n"
+                   "  texel  .png   AO map (linear, 1 = open); --bent-normals adds NAME_bent.png "
+                   "(object space, 0.5n+0.5)\n"
+                   "Examples:\n"
+                   "  chiaro ao bake bunny.obj -o bunny_ao.ply --samples 256\n"
+                   "  chiaro ao bake spot.obj -o spot_ao.png --resolution 2048 --gltf spot_ao.glb\n"
+                   "  chiaro ao bake scene.glb -o ao.exr --max-distance local --falloff smooth");
+
+    o.render = o.ao->add_subcommand(
+        "render", "Per-pixel AO for a camera (the screen-space ground truth), with view-space "
+                  "normal and linear depth");
+    addShared(o.render, o);
+    o.render->add_option("-o,--output", o.output, "AO image: .png .tif (8/16-bit) or .exr")
+        ->required();
+    o.render->add_option("--eye", o.eye, "Camera position x,y,z (default: framing the mesh)");
+    o.render->add_option("--target", o.target, "Point looked at x,y,z (default: mesh centre)");
+    o.render->add_option("--up", o.up, "Up vector x,y,z")->capture_default_str();
+    o.render->add_option("--fov", o.fov, "Vertical field of view, degrees")->capture_default_str();
+    o.render->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.render->add_flag("--exr", o.exr,
+                       "Also write NAME.exr (AO), NAME_normal.exr (view space) and "
+                       "NAME_depth.exr (linear depth, 0 = background)");
+    o.render->footer("\nCamera: right-handed, looks down -Z, OpenGL clip space; row 0 of the "
+                     "image is the top.\nExample:\n  chiaro ao render scene.glb -o ao.png --eye "
+                     "4,3,6 --target 0,0.5,0 --max-distance local --exr");
+}
+
+AoCommand::~AoCommand() = default;
+
+bool AoCommand::selected() const {
+    return bool(*m->ao);
+}
+
+int AoCommand::run(const Logger& log, bool quiet) const {
+    if (*m->bake) return runBake(*m, log, quiet);
+    return runRender(*m, log, quiet);
+}
+
+} // namespace chiaro::cli

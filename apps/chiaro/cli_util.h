@@ -1,0 +1,20 @@
+#pragma once
+// Helpers shared by the subcommands of the chiaro tool.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace chiaro::cli {
+
+/// Parses a finite number or throws UsageError naming the option.
+double parseNumber(const std::string& option, const std::string& s);
+/// Writes a text file atomically (temporary file, then rename).
+void writeText(const std::filesystem::path& path, const std::string& text);
+/// Refuses to overwrite an input (unless `force`) and checks the output's folder exists
+/// and that the output is not a folder, before any work is done.
+void checkOutput(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
+                 bool force);
+/// Lower-case extension with the dot (".png").
+std::string extensionOf(const std::filesystem::path& path);
+
+} // namespace chiaro::cli
