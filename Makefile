@@ -7,7 +7,7 @@ JOBS   ?= $(shell nproc)
 # CI turns warnings into errors.
 CMAKE_FLAGS := $(if $(CI),-DCHIARO_WERROR=ON,)
 
-.PHONY: all deps configure build demo test bench asan clean format
+.PHONY: bench-ao all deps configure build demo test bench asan clean format
 
 all: build
 
@@ -27,8 +27,15 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: deps
-	@cmake --preset release >/dev/null && cmake --build build/release -j $(JOBS) --target chiaro_bench
+	@cmake --preset release >/dev/null && cmake --build build/release -j $(JOBS) --target chiaro_bench ao_bench
 	@build/release/bench/chiaro_bench --benchmark_counters_tabular=true --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true --benchmark_display_aggregates_only=true
+	@build/release/bench/ao_bench --benchmark_counters_tabular=true --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true --benchmark_display_aggregates_only=true
+
+bench-ao: deps
+	@cmake --preset release >/dev/null && cmake --build build/release -j $(JOBS) --target ao_bench
+	@build/release/bench/ao_bench --benchmark_counters_tabular=true --benchmark_repetitions=3 \
 	  --benchmark_report_aggregates_only=true --benchmark_display_aggregates_only=true
 
 asan:

@@ -21,7 +21,7 @@ void main() {
                 drago2003(1.0, 10.0, 0.85, 1.0), luminance(c));
     v[2] = vec4(srgbOetf(c), srgbEotf(0.5));
     v[3] = vec4(rec709ToXyz(c) + xyzToRec709(c), 1.0);
-    vec2 u = scrambledSobol2(3u, hashPcg(7u)) + random2(1u, 2u);
+    vec2 u = scrambledSobol2(3u, sobolSeeds(hashPcg(7u))) + random2(1u, 2u);
     v[4] = vec4(frameAround(normalize(c)) * cosineHemisphere(u), float(owenScramble(5u, 9u)));
 }
 GLSL

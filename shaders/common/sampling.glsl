@@ -25,10 +25,8 @@ CHIARO_FN uint sobolDim0(uint i) {
 }
 CHIARO_FN uint sobolDim1(uint i) {
     uint r = 0u;
-    uint v = 0x80000000u;
-    for (int k = 0; k < 32; ++k) {
+    for (uint v = 0x80000000u; i != 0u; i >>= 1u) { // as many steps as i has bits
         if ((i & 1u) != 0u) r ^= v;
-        i >>= 1u;
         v ^= v >> 1u;
     }
     return r;
@@ -56,10 +54,16 @@ CHIARO_FN float uintToUnitFloat(uint x) {
     return float(x >> 8u) * (1.0f / 16777216.0f);
 }
 
-// Sample i of the Owen-scrambled Sobol sequence for one point's seed, in [0,1)^2.
-CHIARO_FN vec2 scrambledSobol2(uint i, uint seed) {
-    return vec2(uintToUnitFloat(owenScramble(sobolDim0(i), hashCombine(seed, 0x68bc21ebu))),
-                uintToUnitFloat(owenScramble(sobolDim1(i), hashCombine(seed, 0x02e5be93u))));
+// Per-dimension scramble seeds of one point: computed once per point, not per sample.
+CHIARO_FN uvec2 sobolSeeds(uint seed) {
+    return uvec2(hashCombine(seed, 0x68bc21ebu), hashCombine(seed, 0x02e5be93u));
+}
+
+// Sample i of the Owen-scrambled Sobol sequence for one point, in [0,1)^2. Dimension 0 is
+// the radical inverse, whose Owen scramble reduces to one Laine-Karras permutation of i.
+CHIARO_FN vec2 scrambledSobol2(uint i, uvec2 seeds) {
+    return vec2(uintToUnitFloat(bitfieldReverse(laineKarrasPermutation(i, seeds.x))),
+                uintToUnitFloat(owenScramble(sobolDim1(i), seeds.y)));
 }
 
 // Independent uniform sample i for one seed (the baseline the tests compare against).
@@ -69,22 +73,32 @@ CHIARO_FN vec2 random2(uint i, uint seed) {
     return vec2(uintToUnitFloat(a), uintToUnitFloat(b));
 }
 
+// sin and cos on [-pi/4, pi/4] by their Taylor series to x^7 and x^8 (errors below 3.2e-7
+// and 2.5e-8): the concentric map below needs no other range, and unlike a libm call the
+// polynomial keeps the caller's sample loop free of calls.
+CHIARO_FN float sinQuarterPi(float x) {
+    float x2 = x * x;
+    return x * (1.0f + x2 * (-1.0f / 6.0f + x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f))));
+}
+CHIARO_FN float cosQuarterPi(float x) {
+    float x2 = x * x;
+    return 1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
+}
+
 // Shirley & Chiu 1997 concentric map of the unit square onto the unit disk: keeps
 // strata compact, unlike the polar map, so low-discrepancy points stay well spread.
+// With t = b/a (|a| > |b|) the angle is (pi/4) t; otherwise it is pi/2 - (pi/4)(a/b),
+// whose cosine and sine are the sine and cosine of (pi/4)(a/b).
 CHIARO_FN vec2 concentricDisk(vec2 u) {
     float a = 2.0f * u.x - 1.0f;
     float b = 2.0f * u.y - 1.0f;
     if (a == 0.0f && b == 0.0f) return vec2(0.0f, 0.0f);
-    float r;
-    float phi;
-    if (abs(a) > abs(b)) {
-        r = a;
-        phi = 0.785398163f * (b / a);
-    } else {
-        r = b;
-        phi = 1.570796327f - 0.785398163f * (a / b);
-    }
-    return vec2(r * cos(phi), r * sin(phi));
+    bool major = abs(a) > abs(b);
+    float r = major ? a : b;
+    float x = 0.785398163f * (major ? b : a) / r;
+    float c = cosQuarterPi(x);
+    float s = sinQuarterPi(x);
+    return major ? vec2(r * c, r * s) : vec2(r * s, r * c);
 }
 
 // Malley's method: a point of the disk lifted to the hemisphere around +z is distributed

@@ -64,44 +64,27 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
         const std::size_t p0 = b * pointsPerBatch,
                           p1 = std::min(points.size(), p0 + pointsPerBatch);
         const std::size_t count = (p1 - p0) * std::size_t(n);
-        if (needDistance)
-            ws.hits.resize(count);
-        else
-            ws.rays.resize(count);
+        // With a falloff, rays are made in `rays` (one point at a time) and copied into
+        // the ray-hit records rtcIntersect1M needs.
+        ws.rays.resize(needDistance ? std::size_t(n) : count);
+        if (needDistance) ws.hits.resize(count);
         if (wantBent) ws.directions.resize(count);
 
-        std::size_t r = 0;
         for (std::size_t i = p0; i < p1; ++i) {
-            const SurfacePoint& sp = points[i];
-            const glm::mat3 frame = frameAround(sp.normal);
-            const glm::vec3 origin = offsetRayOrigin(sp.position, sp.geometricNormal);
+            const std::size_t r = (i - p0) * std::size_t(n);
             const std::uint32_t seed =
-                hashCombine(m_params.seed, seeds.empty() ? std::uint32_t(i) : seeds[i]);
-            for (int s = 0; s < n; ++s, ++r) {
-                const glm::vec2 u = m_params.sampler == AoSampler::Sobol
-                                        ? scrambledSobol2(std::uint32_t(s), seed)
-                                        : random2(std::uint32_t(s), seed);
-                glm::vec3 d = frame * cosineHemisphere(u);
-                const float below = glm::dot(d, sp.geometricNormal);
-                if (below < 0.0f) d -= 2.0f * below * sp.geometricNormal;
-                if (wantBent) ws.directions[r] = d;
-                RTCRay& ray = needDistance ? ws.hits[r].ray : ws.rays[r];
-                ray.org_x = origin.x;
-                ray.org_y = origin.y;
-                ray.org_z = origin.z;
-                ray.tnear = 0.0f;
-                ray.dir_x = d.x;
-                ray.dir_y = d.y;
-                ray.dir_z = d.z;
-                ray.time = 0.0f;
-                ray.tfar = tFar;
-                ray.mask = 0xFFFFFFFFu;
-                ray.id = unsigned(r);
-                ray.flags = 0;
-                if (needDistance) {
-                    ws.hits[r].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    ws.hits[r].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                aoPointSeed(m_params, seeds.empty() ? std::uint32_t(i) : seeds[i]);
+            if (needDistance) {
+                makeAoRays(points[i], seed, m_params, ws.rays.data(),
+                           wantBent ? ws.directions.data() + r : nullptr);
+                for (int s = 0; s < n; ++s) {
+                    ws.hits[r + std::size_t(s)].ray = ws.rays[std::size_t(s)];
+                    ws.hits[r + std::size_t(s)].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                    ws.hits[r + std::size_t(s)].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
                 }
+            } else {
+                makeAoRays(points[i], seed, m_params, ws.rays.data() + r,
+                           wantBent ? ws.directions.data() + r : nullptr);
             }
         }
 
@@ -112,7 +95,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
         else
             rtcOccluded1M(scene, &context, ws.rays.data(), unsigned(count), sizeof(RTCRay));
 
-        r = 0;
+        std::size_t r = 0;
         for (std::size_t i = p0; i < p1; ++i) {
             float occlusion = 0.0f;
             glm::vec3 open(0.0f);
@@ -142,6 +125,39 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
     stats.rays = std::uint64_t(points.size()) * std::uint64_t(n);
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return stats;
+}
+
+std::uint32_t aoPointSeed(const AoParams& params, std::uint32_t index) {
+    return hashCombine(params.seed, index);
+}
+
+void makeAoRays(const SurfacePoint& sp, std::uint32_t seed, const AoParams& params, RTCRay* rays,
+                glm::vec3* directions) {
+    const glm::mat3 frame = frameAround(sp.normal);
+    const glm::vec3 origin = offsetRayOrigin(sp.position, sp.geometricNormal);
+    const glm::uvec2 sobol = glsl::sobolSeeds(seed);
+    for (int s = 0; s < params.samples; ++s) {
+        const glm::vec2 u = params.sampler == AoSampler::Sobol
+                                ? scrambledSobol2(std::uint32_t(s), sobol)
+                                : random2(std::uint32_t(s), seed);
+        glm::vec3 d = frame * cosineHemisphere(u);
+        const float below = glm::dot(d, sp.geometricNormal);
+        if (below < 0.0f) d -= 2.0f * below * sp.geometricNormal; // mirror above the surface
+        if (directions) directions[s] = d;
+        RTCRay& ray = rays[s];
+        ray.org_x = origin.x;
+        ray.org_y = origin.y;
+        ray.org_z = origin.z;
+        ray.tnear = 0.0f;
+        ray.dir_x = d.x;
+        ray.dir_y = d.y;
+        ray.dir_z = d.z;
+        ray.time = 0.0f;
+        ray.tfar = params.maxDistance;
+        ray.mask = 0xFFFFFFFFu;
+        ray.id = unsigned(s);
+        ray.flags = 0;
+    }
 }
 
 VertexAo bakeVertexAo(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,

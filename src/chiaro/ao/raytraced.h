@@ -80,6 +80,14 @@ class AoTracer {
     AoParams m_params;
 };
 
+/// The `params.samples` rays of one point (seed as in AoTracer::trace, already combined
+/// with params.seed by aoPointSeed), with their directions. AoTracer traces exactly these;
+/// the benchmark traces them with a bare Embree loop for comparison.
+void makeAoRays(const SurfacePoint& point, std::uint32_t seed, const AoParams& params, RTCRay* rays,
+                glm::vec3* directions = nullptr);
+/// The seed of the point with index `index`.
+std::uint32_t aoPointSeed(const AoParams& params, std::uint32_t index);
+
 /// Per-vertex AO and bent normals of a mesh with normals. Vertices no triangle uses get
 /// AO 1 and their own normal.
 struct VertexAo {

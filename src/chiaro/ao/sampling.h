@@ -18,4 +18,5 @@ using glsl::hashPcg;
 using glsl::owenScramble;
 using glsl::random2;
 using glsl::scrambledSobol2;
+using glsl::sobolSeeds;
 } // namespace chiaro

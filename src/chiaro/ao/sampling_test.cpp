@@ -25,7 +25,7 @@ TEST(Sampling, ScrambledSobolPrefixesAreNets) {
                 const std::uint32_t nx = 1u << k, ny = n >> k;
                 std::set<std::uint32_t> cells;
                 for (std::uint32_t i = 0; i < n; ++i) {
-                    const glm::vec2 u = scrambledSobol2(i, seed);
+                    const glm::vec2 u = scrambledSobol2(i, glsl::sobolSeeds(seed));
                     ASSERT_GE(u.x, 0.0f);
                     ASSERT_LT(u.x, 1.0f);
                     cells.insert(std::uint32_t(u.x * float(nx)) * ny +
@@ -35,7 +35,7 @@ TEST(Sampling, ScrambledSobolPrefixesAreNets) {
             }
         }
     // Different seeds give different point sets.
-    EXPECT_NE(scrambledSobol2(1, 1).x, scrambledSobol2(1, 2).x);
+    EXPECT_NE(scrambledSobol2(1, glsl::sobolSeeds(1)).x, scrambledSobol2(1, glsl::sobolSeeds(2)).x);
 }
 
 TEST(Sampling, CosineHemisphereHasTheCosineDensity) {
@@ -43,7 +43,8 @@ TEST(Sampling, CosineHemisphereHasTheCosineDensity) {
     double m1 = 0, m2 = 0;
     const int n = 1 << 14;
     for (int i = 0; i < n; ++i) {
-        const glm::vec3 d = cosineHemisphere(scrambledSobol2(std::uint32_t(i), 7u));
+        const glm::vec3 d =
+            cosineHemisphere(scrambledSobol2(std::uint32_t(i), glsl::sobolSeeds(7u)));
         ASSERT_NEAR(glm::length(d), 1.0f, 1e-5f);
         ASSERT_GE(d.z, 0.0f);
         m1 += d.z;

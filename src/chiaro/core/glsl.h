@@ -10,7 +10,6 @@
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
-#include <glm/integer.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -30,7 +29,13 @@ using glm::vec2;
 using glm::vec3;
 using glm::vec4;
 using uint = std::uint32_t;
-using glm::bitfieldReverse;
+// GLSL's bitfieldReverse; glm's generic version is several times slower than this.
+[[gnu::always_inline]] inline uint bitfieldReverse(uint x) {
+    x = ((x >> 1u) & 0x55555555u) | ((x & 0x55555555u) << 1u);
+    x = ((x >> 2u) & 0x33333333u) | ((x & 0x33333333u) << 2u);
+    x = ((x >> 4u) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4u);
+    return __builtin_bswap32(x);
+}
 using glm::uvec2;
 using std::abs;
 using std::cos;

@@ -1,0 +1,128 @@
+// Ray-traced AO throughput against raw Embree, in the same run.
+//
+// Mesh: a displaced sphere on a plane, ≥ 1M triangles (generated). Points: every 4th
+// vertex; 16 rays each, max distance 0.5 scene units. Each iteration traces the same rays
+// twice, interleaved so both see the same machine state:
+//   bare   — the rays made once up front, copied into a batch buffer and traced with
+//            rtcOccluded1M in parallel batches: Embree's cost and nothing else;
+//   chiaro — AoTracer::trace: ray generation (scrambled Sobol, frames, offsets),
+//            tracing and accumulation of AO and bent normals.
+// Reported: Mrays/s of each, chiaro / bare, and for the thread-count rows the speed-up
+// over one thread. BVH build time (MEDIUM quality, both threads) is its own row.
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/scene/procedural.h"
+
+#include <benchmark/benchmark.h>
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+using namespace chiaro;
+
+namespace {
+
+constexpr std::size_t kTriangles = std::size_t(1) << 20; // ≥ 1M
+constexpr int kSamples = 16;
+constexpr float kRadius = 0.5f;
+
+struct Fixture {
+    Mesh mesh = makeBumpySphereOnPlane(kTriangles);
+    EmbreeDevice device;
+    EmbreeScene scene{device, mesh};
+    AoParams params;
+    std::vector<SurfacePoint> points;
+    std::vector<RTCRay> rays; // the rays chiaro traces, made once
+    Fixture() {
+        params.samples = kSamples;
+        params.maxDistance = kRadius;
+        for (std::size_t v = 0; v < mesh.vertexCount(); v += 4)
+            points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
+        rays.resize(points.size() * kSamples);
+        for (std::size_t i = 0; i < points.size(); ++i)
+            makeAoRays(points[i], aoPointSeed(params, std::uint32_t(i)), params,
+                       rays.data() + i * kSamples);
+    }
+};
+
+Fixture& fixture() {
+    static Fixture f;
+    return f;
+}
+
+double bareLoop(const Fixture& f) {
+    constexpr std::size_t kBatch = 1024;
+    const std::size_t n = f.rays.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(std::size_t(0), (n + kBatch - 1) / kBatch, [&](std::size_t b) {
+        RTCRay batch[kBatch];
+        const std::size_t r0 = b * kBatch, count = std::min(kBatch, n - r0);
+        std::memcpy(batch, f.rays.data() + r0, count * sizeof(RTCRay)); // tfar is overwritten
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        rtcOccluded1M(f.scene.get(), &context, batch, unsigned(count), sizeof(RTCRay));
+        benchmark::DoNotOptimize(batch[0].tfar);
+    });
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double chiaroTrace(const Fixture& f, std::vector<float>& ao, std::vector<glm::vec3>& bent) {
+    const auto t0 = std::chrono::steady_clock::now();
+    AoTracer(f.scene, f.params).trace(f.points, ao, bent);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::map<int, double> g_chiaroMrays; // per thread count, for the speed-up column
+
+void BM_AoVersusBareEmbree(benchmark::State& state) {
+    const int threads = int(state.range(0));
+    Fixture& f = fixture();
+    std::vector<float> ao(f.points.size());
+    std::vector<glm::vec3> bent(f.points.size());
+    tbb::task_arena arena(threads);
+    double bare = 0, ours = 0;
+    arena.execute([&] {
+        bareLoop(f); // warm caches and pages
+        chiaroTrace(f, ao, bent);
+    });
+    for (auto _ : state) {
+        double b = 0, c = 0;
+        arena.execute([&] {
+            b = bareLoop(f);
+            c = chiaroTrace(f, ao, bent);
+        });
+        bare += b;
+        ours += c;
+        state.SetIterationTime(c);
+    }
+    const double rays = double(f.rays.size()) * double(state.iterations());
+    const double oursMrays = rays / ours * 1e-6;
+    state.counters["bare_Mrays/s"] = rays / bare * 1e-6;
+    state.counters["chiaro_Mrays/s"] = oursMrays;
+    state.counters["chiaro/bare"] = bare / ours;
+    g_chiaroMrays[threads] = oursMrays;
+    if (g_chiaroMrays.count(1)) state.counters["speedup_vs_1"] = oursMrays / g_chiaroMrays[1];
+    state.counters["rays"] = double(f.rays.size());
+    state.counters["triangles"] = double(f.mesh.triangleCount());
+}
+BENCHMARK(BM_AoVersusBareEmbree)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(1.0);
+
+void BM_BvhBuild(benchmark::State& state) {
+    Fixture& f = fixture();
+    for (auto _ : state) {
+        EmbreeScene scene(f.device, f.mesh);
+        benchmark::DoNotOptimize(scene.get());
+    }
+    state.counters["triangles"] = double(f.mesh.triangleCount());
+}
+BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+} // namespace
+
+BENCHMARK_MAIN();
