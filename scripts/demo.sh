@@ -47,3 +47,20 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "interior-*.json"))):
     rows.append(f"  {name:<22} read {t['read']:6.1f} ms  tone-map {t['tonemap']:6.1f} ms  write {t['write']:6.1f} ms  {extra}")
 print("\n".join(rows))
 PY
+
+# Ray-traced ambient occlusion of the generated demo scene (a floor with a sphere, a torus,
+# a box and a small sphere in the box's corner): the AO map and a glTF that uses it, per-
+# vertex AO, and the per-pixel ground truth from the default camera. Writes out/ao/.
+ao=out/ao
+rm -rf "$ao"
+mkdir -p "$ao"
+"$chiaro" ao bake builtin:demo -o "$ao/demo_ao.png" --resolution 1024 --samples 128 --bent-normals \
+  --gltf "$ao/demo_ao.glb" --stats-json "$ao/bake-texel.json"
+"$chiaro" ao bake builtin:demo -o "$ao/demo_vertex_ao.ply" --samples 64 --stats-json "$ao/bake-vertex.json"
+cam=(--eye 4.2,3.4,5.6 --target 0.1,0.4,-0.3 --fov 38)
+"$chiaro" ao render builtin:demo -o "$ao/demo_render.png" --size 960x540 --samples 128 --exr "${cam[@]}" \
+  --stats-json "$ao/render.json"
+"$chiaro" ao render builtin:demo -o "$ao/demo_render_local.png" --size 960x540 --samples 128 "${cam[@]}" \
+  --max-distance local --falloff smooth
+echo "demo: wrote $(ls "$ao" | wc -l) files to $ao/"
+echo "  AO map: $ao/demo_ao.png (glTF with it: $ao/demo_ao.glb)   per-pixel AO: $ao/demo_render.png"

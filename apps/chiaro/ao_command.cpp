@@ -7,6 +7,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
 #include "chiaro/scene/mesh_import.h"
+#include "chiaro/scene/procedural.h"
 #include "cli_util.h"
 
 #include <chrono>
@@ -46,7 +47,9 @@ struct AoCommand::Options {
 namespace {
 
 void addShared(CLI::App* c, AoCommand::Options& o) {
-    c->add_option("MESH", o.mesh, "Mesh: .obj .ply .gltf .glb .fbx (anything assimp reads)")
+    c->add_option("MESH", o.mesh,
+                  "Mesh: .obj .ply .gltf .glb .fbx (anything assimp reads), or a generated "
+                  "one: builtin:demo, builtin:bumpy-sphere")
         ->required();
     c->add_option("--samples", o.samples, "Rays per point (1..65536)")->capture_default_str();
     c->add_option("--max-distance", o.maxDistance,
@@ -150,7 +153,9 @@ Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
     if (!(o.crease >= 0.0f && o.crease <= 180.0f))
         throw UsageError("--crease must be within 0..180 degrees");
     MeshReport report;
-    Mesh mesh = importMesh(o.mesh, io, &report);
+    std::string_view builtin;
+    Mesh mesh =
+        isBuiltinMesh(o.mesh, &builtin) ? builtinMesh(builtin) : importMesh(o.mesh, io, &report);
     for (const auto& w : report.warnings()) log.warn("{}: {}", o.mesh, w);
     if (o.needUvs && !mesh.hasUvs())
         throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
@@ -312,7 +317,7 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
 
     const Mesh mesh = loadMesh(o, log);
     const Bounds bounds = mesh.bounds();
-    Camera camera = frameSphere(bounds.centre(), bounds.radius(), width, height, o.fov);
+    Camera camera = frameBounds(bounds, width, height, o.fov);
     if (eye) camera.eye = *eye;
     if (target) camera.target = *target;
     camera.up = up;

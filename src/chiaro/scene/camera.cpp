@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -39,16 +40,30 @@ void Camera::validate() const {
         throw UsageError("camera: the image size must be within 1..16384 pixels per side");
 }
 
-Camera frameSphere(glm::vec3 centre, float radius, int width, int height, float fovYDegrees) {
+Camera frameBounds(const Bounds& bounds, int width, int height, float fovYDegrees,
+                   glm::vec3 direction) {
     Camera c;
     c.width = width;
     c.height = height;
     c.fovYDegrees = fovYDegrees;
-    c.target = centre;
-    const float r = radius > 0.0f ? radius : 1.0f;
-    const float fovMin = glm::radians(fovYDegrees) * std::min(1.0f, float(width) / float(height));
-    const float distance = 1.05f * r / std::sin(0.5f * fovMin);
-    c.eye = centre + distance * glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+    c.target = bounds.empty() ? glm::vec3(0.0f) : bounds.centre();
+    const glm::vec3 back = glm::normalize(direction); // from the target towards the eye
+    const glm::vec3 f = -back;
+    const glm::vec3 s = glm::normalize(glm::cross(f, c.up)), u = glm::cross(s, f);
+    const float tanV = std::tan(glm::radians(fovYDegrees) * 0.5f), tanH = tanV * c.aspect();
+    // A corner at (x, y, z) in the camera basis around the target is in view from
+    // distance d when |x| <= tanH (d + z) and |y| <= tanV (d + z).
+    float d = 1e-3f;
+    if (!bounds.empty())
+        for (int k = 0; k < 8; ++k) {
+            const glm::vec3 p =
+                glm::vec3(k & 1 ? bounds.hi.x : bounds.lo.x, k & 2 ? bounds.hi.y : bounds.lo.y,
+                          k & 4 ? bounds.hi.z : bounds.lo.z) -
+                c.target;
+            const float x = glm::dot(p, s), y = glm::dot(p, u), z = glm::dot(p, f);
+            d = std::max({d, 1.05f * std::fabs(x) / tanH - z, 1.05f * std::fabs(y) / tanV - z});
+        }
+    c.eye = c.target + d * back;
     return c;
 }
 

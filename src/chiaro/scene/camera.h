@@ -4,6 +4,8 @@
 // OpenGL clip space (NDC z in [−1, 1]). Image row 0 is the *top* row, as in PNG files; an
 // OpenGL framebuffer read back with glReadPixels has row 0 at the bottom and must be
 // flipped before comparing.
+#include "chiaro/scene/mesh.h"
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -33,9 +35,10 @@ struct Camera {
     void validate() const;
 };
 
-/// A camera framing a bounding sphere: looks at `centre` from a direction up and to the
-/// side, far enough that the sphere fills the vertical field of view.
-Camera frameSphere(glm::vec3 centre, float radius, int width, int height,
-                   float fovYDegrees = 40.0f);
+/// A camera framing a bounding box: looks at its centre from `direction` (default: up,
+/// right and in front), just far enough that all eight corners are in view with a 5%
+/// margin.
+Camera frameBounds(const Bounds& bounds, int width, int height, float fovYDegrees = 40.0f,
+                   glm::vec3 direction = glm::vec3(0.55f, 0.45f, 1.0f));
 
 } // namespace chiaro

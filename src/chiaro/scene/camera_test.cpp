@@ -40,3 +40,21 @@ TEST(Camera, ValidateRefusesBadCameras) {
     EXPECT_THROW(c.validate(), UsageError);
     EXPECT_NO_THROW(Camera().validate());
 }
+
+TEST(Camera, FrameBoundsKeepsEveryCornerInView) {
+    Bounds b;
+    b.lo = {-3, 0, -1};
+    b.hi = {3, 2, 5};
+    const Camera c = frameBounds(b, 320, 180, 40.0f);
+    const glm::mat4 vp = c.projection(0.01f, 1000.0f) * c.view();
+    float extent = 0;
+    for (int k = 0; k < 8; ++k) {
+        const glm::vec4 clip = vp * glm::vec4(k & 1 ? b.hi.x : b.lo.x, k & 2 ? b.hi.y : b.lo.y,
+                                              k & 4 ? b.hi.z : b.lo.z, 1.0f);
+        const float nx = std::abs(clip.x / clip.w), ny = std::abs(clip.y / clip.w);
+        EXPECT_LE(nx, 1.0f);
+        EXPECT_LE(ny, 1.0f);
+        extent = std::max({extent, nx, ny});
+    }
+    EXPECT_GT(extent, 0.9f); // and tight: some corner is near the border
+}

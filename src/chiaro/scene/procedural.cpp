@@ -1,6 +1,9 @@
 #include "chiaro/scene/procedural.h"
 
+#include "chiaro/core/error.h"
+
 #include <cmath>
+#include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <numbers>
 
@@ -125,6 +128,20 @@ Mesh makeDemoScene() {
     m.append(makeBox({0.2f, 0.0f, -2.2f}, {1.8f, 1.6f, -0.8f}, {0.01f, 0.51f, 0.49f, 0.99f}));
     m.append(makeSphere({0.0f, 0.35f, -0.45f}, 0.35f, 48, {0.51f, 0.51f, 0.74f, 0.74f}));
     return m;
+}
+
+Mesh builtinMesh(std::string_view name) {
+    if (name == "demo") return makeDemoScene();
+    if (name == "bumpy-sphere") return makeBumpySphereOnPlane(std::size_t(1) << 20);
+    throw UsageError(fmt::format(
+        "unknown built-in mesh 'builtin:{}' (builtin:demo, builtin:bumpy-sphere)", name));
+}
+
+bool isBuiltinMesh(std::string_view argument, std::string_view* name) {
+    constexpr std::string_view kPrefix = "builtin:";
+    if (!argument.starts_with(kPrefix)) return false;
+    if (name) *name = argument.substr(kPrefix.size());
+    return true;
 }
 
 } // namespace chiaro

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <glm/vec4.hpp>
+#include <string_view>
 
 namespace chiaro {
 
@@ -38,5 +39,12 @@ Mesh makeBumpySphereOnPlane(std::size_t triangles);
 /// box's corner, every part in its own atlas chart (so texel bakes have no overlaps).
 /// About 1 unit = 1 metre; the scene spans 6 units.
 Mesh makeDemoScene();
+
+/// The generated meshes the CLI accepts as `builtin:NAME`: "demo" (makeDemoScene) and
+/// "bumpy-sphere" (the 1M-triangle benchmark mesh). Throws UsageError for another name.
+Mesh builtinMesh(std::string_view name);
+/// Whether a mesh argument names a built-in mesh ("builtin:..."); `name` gets the part
+/// after the colon.
+bool isBuiltinMesh(std::string_view argument, std::string_view* name = nullptr);
 
 } // namespace chiaro
