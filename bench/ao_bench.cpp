@@ -40,9 +40,10 @@ struct Fixture {
         for (std::size_t v = 0; v < mesh.vertexCount(); v += 4)
             points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
         rays.resize(points.size() * kSamples);
+        const AoRayGenerator generator(params);
         for (std::size_t i = 0; i < points.size(); ++i)
-            makeAoRays(points[i], aoPointSeed(params, std::uint32_t(i)), params,
-                       rays.data() + i * kSamples);
+            generator.make(points[i], generator.seedOf(std::uint32_t(i)),
+                           rays.data() + i * kSamples);
     }
 };
 

@@ -59,11 +59,16 @@ CHIARO_FN uvec2 sobolSeeds(uint seed) {
     return uvec2(hashCombine(seed, 0x68bc21ebu), hashCombine(seed, 0x02e5be93u));
 }
 
-// Sample i of the Owen-scrambled Sobol sequence for one point, in [0,1)^2. Dimension 0 is
-// the radical inverse, whose Owen scramble reduces to one Laine-Karras permutation of i.
-CHIARO_FN vec2 scrambledSobol2(uint i, uvec2 seeds) {
+// Sample i of the Owen-scrambled Sobol sequence for one point, in [0,1)^2, given
+// bitfieldReverse(sobolDim1(i)) (the same for every point, so callers may tabulate it).
+// Dimension 0 is the radical inverse, whose Owen scramble reduces to one Laine-Karras
+// permutation of i.
+CHIARO_FN vec2 scrambledSobol2Reversed(uint i, uint reversedDim1, uvec2 seeds) {
     return vec2(uintToUnitFloat(bitfieldReverse(laineKarrasPermutation(i, seeds.x))),
-                uintToUnitFloat(owenScramble(sobolDim1(i), seeds.y)));
+                uintToUnitFloat(bitfieldReverse(laineKarrasPermutation(reversedDim1, seeds.y))));
+}
+CHIARO_FN vec2 scrambledSobol2(uint i, uvec2 seeds) {
+    return scrambledSobol2Reversed(i, bitfieldReverse(sobolDim1(i)), seeds);
 }
 
 // Independent uniform sample i for one seed (the baseline the tests compare against).

@@ -58,6 +58,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
     RTCScene scene = m_scene.get();
     if (progress) progress->setTotal(points.size());
 
+    const AoRayGenerator generator(m_params);
     tbb::enumerable_thread_specific<Workspace> workspaces;
     tbb::parallel_for(std::size_t(0), batches, [&](std::size_t b) {
         Workspace& ws = workspaces.local();
@@ -73,18 +74,18 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
         for (std::size_t i = p0; i < p1; ++i) {
             const std::size_t r = (i - p0) * std::size_t(n);
             const std::uint32_t seed =
-                aoPointSeed(m_params, seeds.empty() ? std::uint32_t(i) : seeds[i]);
+                generator.seedOf(seeds.empty() ? std::uint32_t(i) : seeds[i]);
             if (needDistance) {
-                makeAoRays(points[i], seed, m_params, ws.rays.data(),
-                           wantBent ? ws.directions.data() + r : nullptr);
+                generator.make(points[i], seed, ws.rays.data(),
+                               wantBent ? ws.directions.data() + r : nullptr);
                 for (int s = 0; s < n; ++s) {
                     ws.hits[r + std::size_t(s)].ray = ws.rays[std::size_t(s)];
                     ws.hits[r + std::size_t(s)].hit.geomID = RTC_INVALID_GEOMETRY_ID;
                     ws.hits[r + std::size_t(s)].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
                 }
             } else {
-                makeAoRays(points[i], seed, m_params, ws.rays.data() + r,
-                           wantBent ? ws.directions.data() + r : nullptr);
+                generator.make(points[i], seed, ws.rays.data() + r,
+                               wantBent ? ws.directions.data() + r : nullptr);
             }
         }
 
@@ -127,19 +128,26 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
     return stats;
 }
 
-std::uint32_t aoPointSeed(const AoParams& params, std::uint32_t index) {
-    return hashCombine(params.seed, index);
+AoRayGenerator::AoRayGenerator(const AoParams& params) : m_params(params) {
+    m_reversedSobol1.resize(std::size_t(std::max(params.samples, 0)));
+    for (std::size_t s = 0; s < m_reversedSobol1.size(); ++s)
+        m_reversedSobol1[s] = glsl::bitfieldReverse(glsl::sobolDim1(std::uint32_t(s)));
 }
 
-void makeAoRays(const SurfacePoint& sp, std::uint32_t seed, const AoParams& params, RTCRay* rays,
-                glm::vec3* directions) {
+std::uint32_t AoRayGenerator::seedOf(std::uint32_t index) const {
+    return hashCombine(m_params.seed, index);
+}
+
+void AoRayGenerator::make(const SurfacePoint& sp, std::uint32_t seed, RTCRay* rays,
+                          glm::vec3* directions) const {
     const glm::mat3 frame = frameAround(sp.normal);
     const glm::vec3 origin = offsetRayOrigin(sp.position, sp.geometricNormal);
     const glm::uvec2 sobol = glsl::sobolSeeds(seed);
-    for (int s = 0; s < params.samples; ++s) {
-        const glm::vec2 u = params.sampler == AoSampler::Sobol
-                                ? scrambledSobol2(std::uint32_t(s), sobol)
-                                : random2(std::uint32_t(s), seed);
+    const bool useSobol = m_params.sampler == AoSampler::Sobol;
+    for (int s = 0; s < m_params.samples; ++s) {
+        const auto i = std::uint32_t(s);
+        const glm::vec2 u = useSobol ? glsl::scrambledSobol2Reversed(i, m_reversedSobol1[i], sobol)
+                                     : random2(i, seed);
         glm::vec3 d = frame * cosineHemisphere(u);
         const float below = glm::dot(d, sp.geometricNormal);
         if (below < 0.0f) d -= 2.0f * below * sp.geometricNormal; // mirror above the surface
@@ -153,7 +161,7 @@ void makeAoRays(const SurfacePoint& sp, std::uint32_t seed, const AoParams& para
         ray.dir_y = d.y;
         ray.dir_z = d.z;
         ray.time = 0.0f;
-        ray.tfar = params.maxDistance;
+        ray.tfar = m_params.maxDistance;
         ray.mask = 0xFFFFFFFFu;
         ray.id = unsigned(s);
         ray.flags = 0;

@@ -70,7 +70,8 @@ class AoTracer {
 
     /// AO of each point into `ao`, and the bent normal into `bent` unless it is empty.
     /// Point i is seeded by `seeds[i]` (or by i when `seeds` is empty). Parallel (oneTBB)
-    /// and deterministic. `progress`, if given, gets the point count as its total and advances by one per point.
+    /// and deterministic. `progress`, if given, gets the point count as its total and advances by
+    /// one per point.
     AoStats trace(std::span<const SurfacePoint> points, std::span<float> ao,
                   std::span<glm::vec3> bent = {}, std::span<const std::uint32_t> seeds = {},
                   ProgressBar* progress = nullptr) const;
@@ -80,13 +81,21 @@ class AoTracer {
     AoParams m_params;
 };
 
-/// The `params.samples` rays of one point (seed as in AoTracer::trace, already combined
-/// with params.seed by aoPointSeed), with their directions. AoTracer traces exactly these;
-/// the benchmark traces them with a bare Embree loop for comparison.
-void makeAoRays(const SurfacePoint& point, std::uint32_t seed, const AoParams& params, RTCRay* rays,
-                glm::vec3* directions = nullptr);
-/// The seed of the point with index `index`.
-std::uint32_t aoPointSeed(const AoParams& params, std::uint32_t index);
+/// Makes the `params.samples` rays of a point: AoTracer traces exactly these, and the
+/// benchmark traces them with a bare Embree loop for comparison.
+class AoRayGenerator {
+  public:
+    explicit AoRayGenerator(const AoParams& params);
+    /// The seed of the point with index `index`.
+    std::uint32_t seedOf(std::uint32_t index) const;
+    /// Rays (and, if not null, their directions) of one point.
+    void make(const SurfacePoint& point, std::uint32_t seed, RTCRay* rays,
+              glm::vec3* directions = nullptr) const;
+
+  private:
+    AoParams m_params;
+    std::vector<std::uint32_t> m_reversedSobol1; ///< bit-reversed Sobol dimension 1, per sample
+};
 
 /// Per-vertex AO and bent normals of a mesh with normals. Vertices no triangle uses get
 /// AO 1 and their own normal.
