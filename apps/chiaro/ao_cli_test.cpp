@@ -131,7 +131,7 @@ TEST(AoCli, BadOptionsAreUsageErrors) {
     expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --resolution 0", dir, 1,
                   "--resolution");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --resolution 100000", dir, 1,
-                  "--resolution", "16384");
+                  "--resolution", "8192");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --samples 0", dir, 1, "--samples");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --samples 10000000", dir, 1,
                   "--samples");

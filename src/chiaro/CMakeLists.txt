@@ -39,6 +39,7 @@ if(CHIARO_BUILD_TESTS)
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
+  target_link_libraries(scene_test PRIVATE assimp::assimp)
   chiaro_module_tests(ao ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()

@@ -65,30 +65,37 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Mesh& mesh, BvhQualit
     const auto start = std::chrono::steady_clock::now();
     m_scene = rtcNewScene(device.get());
     device.check("rtcNewScene");
-    rtcSetSceneFlags(m_scene, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(m_scene, quality == BvhQuality::Low    ? RTC_BUILD_QUALITY_LOW
-                                     : quality == BvhQuality::High ? RTC_BUILD_QUALITY_HIGH
-                                                                   : RTC_BUILD_QUALITY_MEDIUM);
-    RTCGeometry geom = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    device.check("rtcNewGeometry");
-    // Embree allocates these with the padding its SSE loads need.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertexCount()));
-    auto* indices = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(unsigned), mesh.triangleCount()));
-    if (!vertices || !indices) {
-        rtcReleaseGeometry(geom);
+    // The destructor does not run when the constructor throws: release by hand.
+    RTCGeometry geom = nullptr;
+    try {
+        rtcSetSceneFlags(m_scene, RTC_SCENE_FLAG_ROBUST);
+        rtcSetSceneBuildQuality(m_scene, quality == BvhQuality::Low    ? RTC_BUILD_QUALITY_LOW
+                                         : quality == BvhQuality::High ? RTC_BUILD_QUALITY_HIGH
+                                                                       : RTC_BUILD_QUALITY_MEDIUM);
+        geom = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        device.check("rtcNewGeometry");
+        // Embree allocates these with the padding its SSE loads need.
+        auto* vertices = static_cast<float*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                    3 * sizeof(float), mesh.vertexCount()));
+        auto* indices = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), mesh.triangleCount()));
         device.check("allocating the geometry buffers");
-        throw Error("Embree: cannot allocate the geometry buffers");
+        if (!vertices || !indices) throw Error("Embree: cannot allocate the geometry buffers");
+        std::memcpy(vertices, mesh.positions.data(), mesh.vertexCount() * sizeof(glm::vec3));
+        std::memcpy(indices, mesh.triangles.data(), mesh.triangleCount() * sizeof(glm::uvec3));
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(m_scene, geom);
+        rtcReleaseGeometry(geom);
+        geom = nullptr;
+        rtcCommitScene(m_scene);
+        device.check("building the BVH");
+    } catch (...) {
+        if (geom) rtcReleaseGeometry(geom);
+        rtcReleaseScene(m_scene);
+        throw;
     }
-    std::memcpy(vertices, mesh.positions.data(), mesh.vertexCount() * sizeof(glm::vec3));
-    std::memcpy(indices, mesh.triangles.data(), mesh.triangleCount() * sizeof(glm::uvec3));
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(m_scene, geom);
-    rtcReleaseGeometry(geom);
-    rtcCommitScene(m_scene);
-    device.check("building the BVH");
     m_buildSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <stdexcept>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -47,6 +48,9 @@ struct Workspace {
 AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> ao,
                         std::span<glm::vec3> bent, std::span<const std::uint32_t> seeds,
                         ProgressBar* progress) const {
+    if (ao.size() != points.size() || (!bent.empty() && bent.size() != points.size()) ||
+        (!seeds.empty() && seeds.size() != points.size()))
+        throw std::invalid_argument("AoTracer::trace: output and seed spans must match the points");
     const auto start = std::chrono::steady_clock::now();
     const int n = m_params.samples;
     const bool wantBent = !bent.empty();

@@ -7,8 +7,8 @@
 
 namespace chiaro {
 
-/// The largest AO map side chiaro bakes (a 16384² map is 268M texels).
-inline constexpr int kMaxAoMapResolution = 16384;
+/// The largest AO map side chiaro bakes: 8192² is 67M texels, a few GB of bake state.
+inline constexpr int kMaxAoMapResolution = 8192;
 
 /// The texels a mesh covers in its UV atlas. Row 0 is the top of the image, i.e. v = 1
 /// (UVs have (0,0) at the bottom-left). A texel whose centre lies in a triangle takes the

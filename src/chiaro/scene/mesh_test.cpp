@@ -1,10 +1,15 @@
 #include "chiaro/core/error.h"
+#include "chiaro/io/mesh_export.h"
 #include "chiaro/scene/mesh.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
 #include "chiaro/testing/test_util.h"
 
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 #include <fstream>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 using namespace chiaro;
@@ -135,4 +140,42 @@ TEST(MeshImport, SponzaNeedsNormalsAndHasADegenerateTriangle) {
     EXPECT_GT(m.triangleCount(), 187000u);
     std::cout << "sponza: " << m.triangleCount() << " triangles, " << r.degenerate
               << " degenerate dropped\n";
+}
+
+// The formats of the issue all come in through assimp: our own PLY and glTF writers make
+// the files (so this is also a round trip of the exporters), and assimp's exporter makes
+// the FBX (ASCII: assimp 5.2 cannot read back its own binary FBX export).
+TEST(MeshImport, PlyGltfAndFbxRoundTrips) {
+    const auto dir = chiaro::testing::tempDir("mesh_import_formats");
+    const Mesh source = makeBox({0, 0, 0}, {1, 2, 3});
+    const MeshExport view{source.positions, source.normals, source.uvs, source.triangles, {}, {},
+                          nullptr};
+    writePly(dir / "box.ply", view);
+    writeGltf(dir / "box.glb", view);
+    writeGltf(dir / "box.gltf", view);
+    {
+        Assimp::Importer importer;
+        const aiScene* scene = importer.ReadFile((dir / "box.ply").string(), 0);
+        ASSERT_TRUE(scene);
+        Assimp::Exporter exporter;
+        ASSERT_EQ(exporter.Export(scene, "fbxa", (dir / "box.fbx").string()), AI_SUCCESS)
+            << exporter.GetErrorString();
+    }
+    for (const char* name : {"box.ply", "box.glb", "box.gltf", "box.fbx"}) {
+        const Mesh m = importMesh(dir / name, {});
+        EXPECT_EQ(m.triangleCount(), source.triangleCount()) << name;
+        const Bounds b = m.bounds();
+        EXPECT_NEAR(glm::length(b.hi - glm::vec3(1, 2, 3)), 0.0f, 1e-4f) << name;
+        EXPECT_NEAR(glm::length(b.lo), 0.0f, 1e-4f) << name;
+    }
+    // glTF flips v on the way out and assimp flips it back on the way in.
+    const Mesh g = importMesh(dir / "box.glb", {});
+    ASSERT_TRUE(g.hasUvs());
+    glm::vec2 lo(1), hi(0);
+    for (const auto& uv : g.uvs) {
+        lo = glm::min(lo, uv);
+        hi = glm::max(hi, uv);
+    }
+    EXPECT_NEAR(lo.y, 0.01f, 1e-5f); // the box's charts span v in [0.01, 0.99]
+    EXPECT_NEAR(hi.y, 0.99f, 1e-5f);
 }
