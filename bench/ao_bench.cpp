@@ -114,6 +114,24 @@ BENCHMARK(BM_AoVersusBareEmbree)
     ->UseManualTime()
     ->MinTime(1.0);
 
+// Ray generation alone (one thread): what chiaro adds per ray before Embree sees it.
+void BM_RayGeneration(benchmark::State& state) {
+    Fixture& f = fixture();
+    const AoRayGenerator generator(f.params);
+    std::vector<RTCRay> rays(kSamples);
+    std::vector<glm::vec3> directions(kSamples);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        generator.make(f.points[i], generator.seedOf(std::uint32_t(i)), rays.data(),
+                       directions.data());
+        benchmark::DoNotOptimize(rays.data());
+        i = (i + 1) % f.points.size();
+    }
+    state.counters["s/ray"] = benchmark::Counter(
+        kSamples, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_RayGeneration)->Unit(benchmark::kNanosecond)->MinTime(0.5);
+
 void BM_BvhBuild(benchmark::State& state) {
     Fixture& f = fixture();
     for (auto _ : state) {

@@ -50,8 +50,10 @@ CHIARO_FN uint owenScramble(uint x, uint seed) {
 }
 
 // A 32-bit fraction as a float in [0, 1): the top 24 bits, so 1.0 is never produced.
+// Converted through int (the 24 bits fit): x86 has no vector unsigned-to-float before
+// AVX-512, and GCC will not vectorise a loop that needs one.
 CHIARO_FN float uintToUnitFloat(uint x) {
-    return float(x >> 8u) * (1.0f / 16777216.0f);
+    return float(int(x >> 8u)) * (1.0f / 16777216.0f);
 }
 
 // Per-dimension scramble seeds of one point: computed once per point, not per sample.
@@ -97,10 +99,10 @@ CHIARO_FN float cosQuarterPi(float x) {
 CHIARO_FN vec2 concentricDisk(vec2 u) {
     float a = 2.0f * u.x - 1.0f;
     float b = 2.0f * u.y - 1.0f;
-    if (a == 0.0f && b == 0.0f) return vec2(0.0f, 0.0f);
     bool major = abs(a) > abs(b);
     float r = major ? a : b;
-    float x = 0.785398163f * (major ? b : a) / r;
+    // The centre (r = 0) maps to 0 without a branch, so loops over samples vectorise.
+    float x = 0.785398163f * (major ? b : a) / (r == 0.0f ? 1.0f : r);
     float c = cosQuarterPi(x);
     float s = sinQuarterPi(x);
     return major ? vec2(r * c, r * s) : vec2(r * s, r * c);
