@@ -64,6 +64,11 @@ TEST(AoCli, BakesVertexTexelAndRendersWithStatistics) {
     EXPECT_NE(r.err.find("Mrays/s"), std::string::npos) << r.err; // the final statistics line
     const std::string ply = slurp(dir / "v.ply");
     EXPECT_NE(ply.find("property float ao\nproperty float bnx"), std::string::npos);
+    // One thread gives the same bytes as all of them.
+    r = runChiaro("ao bake " + q(mesh) + " -o " + q(dir / "v1.ply") + " --samples 32 --threads 1",
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(dir / "v1.ply"), ply);
     const auto j = nlohmann::json::parse(slurp(dir / "v.json"));
     for (const char* k : {"rays", "seconds", "mrays_per_s", "bvh_build_seconds"})
         EXPECT_TRUE(j.contains(k)) << k;

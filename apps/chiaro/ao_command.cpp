@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <tbb/global_control.h>
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -33,6 +34,7 @@ struct AoCommand::Options {
     float crease = 180.0f;
     bool recomputeNormals = false, bentNormals = false, progress = false, force = false;
     int bits = 8;
+    int threads = 0;
     // bake
     std::string mode, gltf;
     int resolution = 1024, padding = 4;
@@ -74,6 +76,9 @@ void addShared(CLI::App* c, AoCommand::Options& o) {
     c->add_option("--stats-json", o.statsJson,
                   "Write {rays, seconds, mrays_per_s, bvh_build_seconds, ...} as JSON");
     c->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    c->add_option("--threads", o.threads,
+                  "Worker threads (0 = all cores); results are identical for any count")
+        ->capture_default_str();
     c->add_flag("--force", o.force, "Allow an output to overwrite the input");
 }
 
@@ -417,6 +422,10 @@ bool AoCommand::selected() const {
 }
 
 int AoCommand::run(const Logger& log, bool quiet) const {
+    if (m->threads < 0 || m->threads > 1024) throw UsageError("--threads must be within 0..1024");
+    std::optional<tbb::global_control> limit;
+    if (m->threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
     if (*m->bake) return runBake(*m, log, quiet);
     return runRender(*m, log, quiet);
 }
