@@ -40,6 +40,6 @@ if(CHIARO_BUILD_TESTS)
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)
-  chiaro_module_tests(ao ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
+  chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()
