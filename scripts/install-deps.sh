@@ -12,6 +12,8 @@ packages=(
   libembree-dev                        # ray-traced AO (Embree 3)
   libassimp-dev                        # mesh import: OBJ, PLY, glTF 2.0, FBX
   libtinygltf-dev                      # glTF writing (baked AO textures and attributes)
+  libepoxy-dev libegl-dev libgl-dev    # OpenGL 4.5 function loading, EGL headless contexts
+  libegl-mesa0 libgl1-mesa-dri         # Mesa's EGL and llvmpipe: GL without a GPU or display
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                    # labels on contact sheets

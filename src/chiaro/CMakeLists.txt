@@ -21,6 +21,23 @@ target_link_libraries(chiaro_scene PUBLIC chiaro_core PRIVATE assimp::assimp)
 add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 
+# GPU: shaders under shaders/ are embedded into the library at build time.
+file(GLOB_RECURSE chiaro_shader_files RELATIVE ${PROJECT_SOURCE_DIR}/shaders CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.comp
+  ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+list(TRANSFORM chiaro_shader_files PREPEND ${PROJECT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE chiaro_shader_paths)
+string(JOIN "|" chiaro_shader_list ${chiaro_shader_files})
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/shaders "-DFILES=${chiaro_shader_list}"
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${chiaro_shader_paths} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders" VERBATIM)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
+add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp gpu/program.cpp
+  gpu/tonemap_pass.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
+
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.
   function(chiaro_module_tests name)
@@ -38,6 +55,7 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
+  chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp

@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/tone_curves.h"
 
 #include <cmath>
@@ -71,6 +72,67 @@ void tabulate(ToneMapResult& r, const LumCurve& curve) {
 
 } // namespace
 
+std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSettings& settings,
+                                                  const LuminanceStats& stats) {
+    const float exposure = float(std::exp2(settings.exposureEv));
+    const double logAvg = stats.logAverage > 0 ? stats.logAverage : 1.0;
+    const double key = settings.key.value_or(0.18);
+    GlobalToneCurve c;
+    c.saturation = float(settings.saturation);
+    switch (op) {
+    case Operator::Linear:
+        c.shaderOp = glsl::kToneLinear;
+        c.scale = exposure * float(key / logAvg);
+        return c;
+    case Operator::Reinhard: {
+        const ReinhardResolved rp = resolveReinhard(settings.reinhard, stats);
+        c.shaderOp = glsl::kToneReinhard;
+        c.scale = float(rp.scale() * exposure);
+        c.whiteSq = float(rp.white * rp.white);
+        return c;
+    }
+    case Operator::WardContrast: {
+        const auto& w = settings.wardContrast;
+        if (!(w.nitsPerUnit > 0 && w.ldmax > 0))
+            throw UsageError("--nits-per-unit and --ldmax must be positive");
+        const double m = wardContrastScale(float(logAvg * w.nitsPerUnit), float(w.ldmax));
+        c.shaderOp = glsl::kToneWardContrast;
+        c.scale = float(m * w.nitsPerUnit / w.ldmax) * exposure;
+        return c;
+    }
+    case Operator::Drago: {
+        const auto& d = settings.drago;
+        if (!(d.bias >= 0.5 && d.bias <= 1))
+            throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
+        if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
+        // Luminance relative to the world adaptation (log-average), as pfstmo_drago03.
+        c.shaderOp = glsl::kToneDrago;
+        c.scale = float(1.0 / logAvg) * exposure;
+        c.lwMax = std::max(float(stats.max / logAvg) * exposure, 1e-6f);
+        c.bias = float(d.bias);
+        c.ldScale = float(d.ldmax / 100.0);
+        return c;
+    }
+    case Operator::Aces:
+    case Operator::AcesHill:
+    case Operator::Hable:
+    case Operator::PbrNeutral:
+    case Operator::Agx:
+        c.perChannel = true;
+        c.scale = float(key / logAvg) * exposure;
+        c.shaderOp = op == Operator::Aces         ? glsl::kToneAces
+                     : op == Operator::AcesHill   ? glsl::kToneAcesHill
+                     : op == Operator::Hable      ? glsl::kToneHable
+                     : op == Operator::PbrNeutral ? glsl::kTonePbrNeutral
+                                                  : glsl::kToneAgx;
+        return c;
+    case Operator::ReinhardLocal:
+    case Operator::WardHistogram:
+        return std::nullopt;
+    }
+    return std::nullopt;
+}
+
 namespace {
 ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
                           const ToneMapSettings& settings, const EncodeOptions* encode);
@@ -124,7 +186,6 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     const float sat = float(settings.saturation);
     const double logAvg = r.stats.logAverage > 0 ? r.stats.logAverage : 1.0;
     const double key = settings.key.value_or(0.18);
-    const float keyScale = float(key / logAvg);
     std::optional<DisplayEncoder> encoder;
     if (encode) encoder.emplace(*encode);
     const DisplayEncoder* enc = encoder ? &*encoder : nullptr;
@@ -134,6 +195,7 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         mapLuminance(*scene, scale, sat, curve, enc, out);
         streamed = true;
     };
+    const std::optional<GlobalToneCurve> global = resolveGlobalCurve(op, settings, r.stats);
     auto& P = r.parameters;
     P["operator"] = operatorName(op);
     P["exposure_ev"] = settings.exposureEv;
@@ -142,8 +204,9 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     switch (op) {
     case Operator::Linear: {
         P["key"] = key;
-        lumCurve(exposure * keyScale, [](float L) { return L; });
-        tabulate(r, [&](double Lw) { return std::min(1.0, Lw * exposure * keyScale); });
+        const float s = global->scale;
+        lumCurve(s, [](float L) { return L; });
+        tabulate(r, [&](double Lw) { return std::min(1.0, Lw * s); });
         break;
     }
     case Operator::Reinhard: {
@@ -152,10 +215,11 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         P["white"] = rp.white;
         P["key_estimated"] = rp.keyEstimated;
         P["white_estimated"] = rp.whiteEstimated;
-        const double s = rp.scale() * exposure, w2 = rp.white * rp.white;
-        lumCurve(float(s), ReinhardCurve{float(w2)});
+        const double s = global->scale;
+        const float w2 = global->whiteSq;
+        lumCurve(float(s), ReinhardCurve{w2});
         tabulate(r, [&](double Lw) {
-            return std::min(1.0, double(reinhardExtended(float(Lw * s), float(w2))));
+            return std::min(1.0, double(reinhardExtended(float(Lw * s), w2)));
         });
         break;
     }
@@ -195,11 +259,9 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     }
     case Operator::WardContrast: {
         const auto& w = settings.wardContrast;
-        if (!(w.nitsPerUnit > 0 && w.ldmax > 0))
-            throw UsageError("--nits-per-unit and --ldmax must be positive");
         const double Lwa = logAvg * w.nitsPerUnit;
         const double m = wardContrastScale(float(Lwa), float(w.ldmax));
-        const float scale = float(m * w.nitsPerUnit / w.ldmax) * exposure;
+        const float scale = global->scale;
         P["adaptation_cd_m2"] = Lwa;
         P["scale_factor"] = m;
         P["ldmax"] = w.ldmax;
@@ -210,13 +272,8 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     }
     case Operator::Drago: {
         const auto& d = settings.drago;
-        if (!(d.bias >= 0.5 && d.bias <= 1))
-            throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
-        if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
-        // Luminance relative to the world adaptation (log-average), as pfstmo_drago03.
-        const float inv = float(1.0 / logAvg) * exposure;
-        const float lwMax = std::max(float(r.stats.max / logAvg) * exposure, 1e-6f);
-        const float bias = float(d.bias), ldScale = float(d.ldmax / 100.0);
+        const float inv = global->scale, lwMax = global->lwMax;
+        const float bias = global->bias, ldScale = global->ldScale;
         P["bias"] = d.bias;
         P["ldmax"] = d.ldmax;
         P["adaptation"] = logAvg;
@@ -233,7 +290,7 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     case Operator::PbrNeutral:
     case Operator::Agx: {
         P["key"] = key;
-        const float k = keyScale * exposure;
+        const float k = global->scale;
         auto run = [&](auto curve) {
             mapChannels(*scene, k, curve, enc, out);
             streamed = true;

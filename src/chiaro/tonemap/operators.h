@@ -14,7 +14,9 @@
 #include "chiaro/tonemap/reinhard_local.h"
 #include "chiaro/tonemap/ward_histogram.h"
 
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,6 +74,24 @@ struct ToneMapResult {
     double curveWorldPerInputUnit = 1; ///< curve's world units per input unit (Ward: cd/m^2)
     std::vector<std::string> warnings;
 };
+
+/// The per-pixel mapping of a global operator after automatic estimation: what the CPU
+/// path applies and what the GPU tone-mapping pass (shaders/common/global_tone_map.glsl)
+/// takes as uniforms, resolved in one place.
+struct GlobalToneCurve {
+    int shaderOp = 0;        ///< kTone* id of global_tone_map.glsl
+    bool perChannel = false; ///< curve(rgb · scale) instead of a luminance curve
+    float scale = 1;         ///< multiplies world luminance (or each channel)
+    float saturation = 1;
+    float whiteSq = std::numeric_limits<float>::infinity(); ///< Reinhard Lwhite²
+    float lwMax = 1, bias = 0.85f, ldScale = 1;             ///< Drago
+};
+
+/// Resolves a global operator's curve from the image statistics; nothing for the local
+/// and histogram operators (reinhard-local, ward-histogram). Throws UsageError for
+/// parameters out of range.
+std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSettings& settings,
+                                                  const LuminanceStats& stats);
 
 /// Tone-maps a scene-referred RGB image. Bad pixels are counted and clamped (see
 /// sanitize()); an all-black image maps to black with a warning. With `encode`, the

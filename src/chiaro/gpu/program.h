@@ -1,0 +1,42 @@
+#pragma once
+// Linked GLSL programs from embedded sources. Compile and link errors become
+// chiaro::Error with the driver's log rewritten to name the original file and line.
+#include "chiaro/gpu/gl.h"
+#include "chiaro/gpu/shader_source.h"
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace chiaro::gpu {
+
+class Program : public GlName<detail::DeleteProgram> {
+  public:
+    Program() = default;
+    /// A compute program.
+    static Program compute(const ShaderSource& source);
+    /// A vertex + fragment program.
+    static Program graphics(const ShaderSource& vertex, const ShaderSource& fragment);
+
+    /// Uniform location by name (-1 when the compiler removed it).
+    GLint uniform(const char* name) const;
+    void set(const char* name, int v) const;
+    void set(const char* name, unsigned v) const;
+    void set(const char* name, float v) const;
+    void set(const char* name, glm::vec2 v) const;
+    void set(const char* name, glm::vec3 v) const;
+    void set(const char* name, glm::vec4 v) const;
+    void set(const char* name, const glm::mat4& v) const;
+
+    /// Work-group size of a compute program.
+    glm::ivec3 workGroupSize() const;
+
+  private:
+    explicit Program(GLuint id) : GlName(id) {}
+};
+
+/// glDispatchCompute with enough groups to cover width × height invocations.
+void dispatch2D(const Program& program, int width, int height);
+
+} // namespace chiaro::gpu

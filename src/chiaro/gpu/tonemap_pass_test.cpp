@@ -1,0 +1,58 @@
+// The GPU tone-mapping pass against the CPU operators of the tone-mapping module: the same
+// float image through both, 8-bit sRGB codes within one code (1/255) for every global
+// curve.
+#include "chiaro/gpu/context.h"
+#include "chiaro/gpu/tonemap_pass.h"
+#include "chiaro/testing/test_util.h"
+
+#include <cmath>
+
+using namespace chiaro;
+using namespace chiaro::gpu;
+
+namespace {
+// ~20 stops of coloured HDR with a few black pixels.
+Image testScene() {
+    return chiaro::testing::makeImage(96, 64, [](int x, int y) {
+        if (x == 5 && y % 7 == 0) return glm::vec3(0.0f);
+        const float L = 1e-3f * std::exp2(20.0f * float(x) / 95.0f);
+        return L * glm::vec3(0.6f + 0.4f * std::sin(0.3f * float(y)), 1.0f,
+                             0.5f + 0.5f * std::cos(0.2f * float(y)));
+    });
+}
+} // namespace
+
+TEST(GpuToneMap, EqualsTheCpuOperatorWithinOneCodeForEveryGlobalCurve) {
+    EglContext context;
+    const Image scene = testScene();
+    const ToneMapPass pass;
+    const Texture2D hdr = uploadImage(scene);
+    const Texture2D out(GL_RGBA8, scene.width(), scene.height());
+    EncodeOptions encode; // 8-bit sRGB, no dither
+    for (Operator op : allOperators()) {
+        for (double saturation : {1.0, 0.7}) {
+            ToneMapSettings settings;
+            settings.saturation = saturation;
+            settings.exposureEv = 0.5;
+            const ToneMapResult cpu = toneMap(scene, op, settings, &encode);
+            const auto curve = resolveGlobalCurve(op, settings, cpu.stats);
+            if (!curve) continue; // local and histogram operators stay on the CPU
+            pass.run(hdr, out, *curve);
+            context.check("tone-mapping pass");
+            const std::vector<std::uint8_t> gpu = readRgba8(out);
+            int worst = 0;
+            for (int y = 0; y < scene.height(); ++y)
+                for (int x = 0; x < scene.width(); ++x)
+                    for (int c = 0; c < 3; ++c) {
+                        const std::size_t p =
+                            std::size_t(y) * std::size_t(scene.width()) + std::size_t(x);
+                        const int a = cpu.encoded.bytes8[3 * p + std::size_t(c)];
+                        const int b = gpu[4 * p + std::size_t(c)];
+                        worst = std::max(worst, std::abs(a - b));
+                    }
+            EXPECT_LE(worst, 1) << operatorName(op) << " saturation " << saturation;
+            if (saturation == 1.0)
+                std::cout << operatorName(op) << ": max |GPU - CPU| = " << worst << " code(s)\n";
+        }
+    }
+}
