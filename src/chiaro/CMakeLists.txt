@@ -35,7 +35,7 @@ add_custom_command(
   COMMENT "Embedding shaders" VERBATIM)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp gpu/program.cpp
-  gpu/tonemap_pass.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+  gpu/tonemap_pass.cpp gpu/exposure_passes.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
 
 if(CHIARO_BUILD_TESTS)
@@ -55,7 +55,8 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
-  chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp)
+  chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp
+    gpu/exposure_passes_test.cpp)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp

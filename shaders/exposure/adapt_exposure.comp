@@ -1,0 +1,39 @@
+// Eye adaptation with inertia, one invocation per frame, state kept on the GPU (no
+// read-back stall): the adapted luminance approaches the measured trimmed average
+// exponentially in log2 L, faster towards light than towards dark,
+//     log2 La += (log2 Lt − log2 La) · (1 − exp(−dt / τ)),  τ = τ_light if Lt > La else τ_dark,
+// then is clamped to the allowed range. A reset (camera cut, first frame) jumps to Lt.
+#include "exposure/luminance_layout.glsl"
+
+layout(local_size_x = 1) in;
+layout(std430, binding = 2) buffer Adaptation {
+    float adaptedLuminance;
+    float targetLuminance;
+    float ev100;     // of the adapted luminance, with the reflected-light meter constant K
+    float exposure;  // scale that maps the adapted luminance to middle grey
+};
+uniform float uDt;          // seconds since the previous frame
+uniform float uTauLight;    // s, adapting to brighter
+uniform float uTauDark;     // s, adapting to darker
+uniform float uMinLuminance;
+uniform float uMaxLuminance;
+uniform float uKey;         // middle grey the adapted luminance maps to (0.18)
+uniform int uReset;
+
+void main() {
+    float target = clamp(trimmedAverage > 0.0f ? trimmedAverage : uMinLuminance, uMinLuminance,
+                         uMaxLuminance);
+    float current = adaptedLuminance;
+    if (uReset != 0 || !(current > 0.0f)) {
+        current = target;
+    } else {
+        float tau = target > current ? uTauLight : uTauDark;
+        float k = 1.0f - exp(-uDt / max(tau, 1e-6f));
+        current = exp2(mix(log2(current), log2(target), k));
+    }
+    current = clamp(current, uMinLuminance, uMaxLuminance);
+    adaptedLuminance = current;
+    targetLuminance = target;
+    ev100 = log2(current * 100.0f / 12.5f); // K = 12.5 (ISO 2720 reflected-light meters)
+    exposure = uKey / current;
+}
