@@ -22,9 +22,12 @@
 #define CHIARO_CONST inline constexpr
 
 namespace chiaro::glsl {
+using glm::cross;
 using glm::dot;
+using glm::length;
 using glm::mat3;
 using glm::mix;
+using glm::normalize;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;

@@ -18,6 +18,11 @@ GLuint newFramebuffer() {
     glCreateFramebuffers(1, &id);
     return id;
 }
+GLuint newVertexArray() {
+    GLuint id = 0;
+    glCreateVertexArrays(1, &id);
+    return id;
+}
 GLuint newSampler() {
     GLuint id = 0;
     glCreateSamplers(1, &id);
@@ -51,6 +56,66 @@ Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)
 }
 
 Framebuffer::Framebuffer() : GlName(newFramebuffer()) {}
+
+VertexArray::VertexArray() : GlName(newVertexArray()) {}
+
+void GpuTimers::begin(const std::string& pass) {
+    int index = -1;
+    for (std::size_t i = 0; i < m_passes.size(); ++i)
+        if (m_passes[i].name == pass) index = int(i);
+    if (index < 0) {
+        Pass p;
+        p.name = pass;
+        glCreateQueries(GL_TIME_ELAPSED, kLatency, p.queries);
+        m_passes.push_back(std::move(p));
+        index = int(m_passes.size()) - 1;
+    }
+    Pass& p = m_passes[std::size_t(index)];
+    if (p.pending[p.next]) collect(p, true); // the ring is full: oldest must be done
+    glBeginQuery(GL_TIME_ELAPSED, p.queries[p.next]);
+    m_open = index;
+}
+
+void GpuTimers::end() {
+    if (m_open < 0) return;
+    Pass& p = m_passes[std::size_t(m_open)];
+    glEndQuery(GL_TIME_ELAPSED);
+    p.pending[p.next] = true;
+    p.next = (p.next + 1) % kLatency;
+    m_open = -1;
+}
+
+void GpuTimers::collect(Pass& p, bool wait) {
+    for (int k = 1; k <= kLatency; ++k) { // oldest first
+        const int i = (p.next + k) % kLatency;
+        if (!p.pending[i]) continue;
+        GLint available = 0;
+        if (!wait) glGetQueryObjectiv(p.queries[i], GL_QUERY_RESULT_AVAILABLE, &available);
+        if (!wait && !available) continue;
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(p.queries[i], GL_QUERY_RESULT, &ns);
+        p.lastMs = double(ns) * 1e-6;
+        p.pending[i] = false;
+    }
+}
+
+void GpuTimers::endFrame() {
+    for (Pass& p : m_passes) collect(p, false);
+}
+
+void GpuTimers::finish() {
+    for (Pass& p : m_passes) collect(p, true);
+}
+
+std::vector<std::pair<std::string, double>> GpuTimers::milliseconds() const {
+    std::vector<std::pair<std::string, double>> out;
+    for (const Pass& p : m_passes) out.emplace_back(p.name, p.lastMs);
+    return out;
+}
+
+GpuTimers::~GpuTimers() {
+    for (Pass& p : m_passes) glDeleteQueries(kLatency, p.queries);
+}
 
 Sampler::Sampler(GLenum filter, GLenum wrap) : GlName(newSampler()) {
     glSamplerParameteri(id(), GL_TEXTURE_MIN_FILTER, GLint(filter));

@@ -6,6 +6,7 @@
 #include <epoxy/gl.h>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace chiaro::gpu {
 
@@ -51,6 +52,9 @@ struct DeleteProgram {
 struct DeleteQuery {
     static void destroy(GLuint id) { glDeleteQueries(1, &id); }
 };
+struct DeleteVertexArray {
+    static void destroy(GLuint id) { glDeleteVertexArrays(1, &id); }
+};
 struct DeleteSampler {
     static void destroy(GLuint id) { glDeleteSamplers(1, &id); }
 };
@@ -88,6 +92,39 @@ class Texture2D : public GlName<detail::DeleteTexture> {
 class Framebuffer : public GlName<detail::DeleteFramebuffer> {
   public:
     Framebuffer();
+};
+
+class VertexArray : public GlName<detail::DeleteVertexArray> {
+  public:
+    VertexArray();
+};
+
+/// GL_TIME_ELAPSED timers for named passes, with a ring of query objects per pass so that
+/// results are read a few frames later without ever waiting on the GPU.
+class GpuTimers {
+  public:
+    static constexpr int kLatency = 3; ///< frames between a measurement and its read-back
+    void begin(const std::string& pass);
+    void end();
+    /// Ends the frame: collects every result that is available.
+    void endFrame();
+    /// Last available time of each pass in ms, in the order the passes first ran.
+    std::vector<std::pair<std::string, double>> milliseconds() const;
+    /// Waits for every query in flight (reports at exit, tests).
+    void finish();
+    ~GpuTimers();
+
+  private:
+    struct Pass {
+        std::string name;
+        GLuint queries[kLatency] = {0, 0, 0};
+        bool pending[kLatency] = {false, false, false};
+        int next = 0;
+        double lastMs = 0;
+    };
+    std::vector<Pass> m_passes;
+    int m_open = -1;
+    void collect(Pass& p, bool wait);
 };
 
 class Sampler : public GlName<detail::DeleteSampler> {

@@ -4,33 +4,6 @@
 
 namespace chiaro::gpu {
 
-Texture2D uploadImage(const Image& image) {
-    if (image.channels() < 3) throw Error("uploadImage: needs an RGB or RGBA image");
-    Texture2D t(GL_RGBA32F, image.width(), image.height());
-    std::vector<float> rgba(std::size_t(image.width()) * 4);
-    for (int y = 0; y < image.height(); ++y) {
-        const float* row = image.row(y);
-        for (int x = 0; x < image.width(); ++x) {
-            const std::size_t i = std::size_t(x);
-            for (int c = 0; c < 3; ++c)
-                rgba[4 * i + std::size_t(c)] =
-                    row[i * std::size_t(image.channels()) + std::size_t(c)];
-            rgba[4 * i + 3] = 1.0f;
-        }
-        glTextureSubImage2D(t.id(), 0, 0, y, image.width(), 1, GL_RGBA, GL_FLOAT, rgba.data());
-    }
-    return t;
-}
-
-std::vector<std::uint8_t> readRgba8(const Texture2D& texture) {
-    std::vector<std::uint8_t> bytes(std::size_t(texture.width()) * std::size_t(texture.height()) *
-                                    4);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glGetTextureImage(texture.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(bytes.size()),
-                      bytes.data());
-    return bytes;
-}
-
 ToneMapPass::ToneMapPass()
     : m_program(Program::compute(loadShader("tonemap/global_tonemap.comp"))) {}
 

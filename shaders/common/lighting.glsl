@@ -1,0 +1,90 @@
+// Photometric lighting shared by the deferred lighting pass (GLSL) and its CPU reference
+// (C++). Units: luminous intensity in candela, illuminance in lux, luminance in cd/m^2.
+// A Lambertian surface of albedo rho under illuminance E has luminance rho * E / pi.
+#ifndef CHIARO_LIGHTING_GLSL
+#define CHIARO_LIGHTING_GLSL
+
+CHIARO_CONST float kPi = 3.14159265f;
+
+// Octahedral encoding of unit normals into [-1,1]^2 (Cigolle et al. 2014, "A Survey of
+// Efficient Representations for Independent Unit Vectors"), stored in RG16_SNORM.
+CHIARO_FN vec2 octWrap(vec2 v) {
+    return vec2((1.0f - abs(v.y)) * (v.x >= 0.0f ? 1.0f : -1.0f),
+                (1.0f - abs(v.x)) * (v.y >= 0.0f ? 1.0f : -1.0f));
+}
+CHIARO_FN vec2 octEncode(vec3 n) {
+    n = n / (abs(n.x) + abs(n.y) + abs(n.z));
+    vec2 e = vec2(n.x, n.y);
+    return n.z >= 0.0f ? e : octWrap(e);
+}
+CHIARO_FN vec3 octDecode(vec2 e) {
+    vec3 n = vec3(e.x, e.y, 1.0f - abs(e.x) - abs(e.y));
+    float t = max(-n.z, 0.0f);
+    n.x += n.x >= 0.0f ? -t : t;
+    n.y += n.y >= 0.0f ? -t : t;
+    return normalize(n);
+}
+
+// Smooth cut-off of a punctual light at its range (the window of Karis 2013, "Real
+// Shading in Unreal Engine 4"): 1 well inside, 0 at the range; range <= 0 means none.
+CHIARO_FN float rangeWindow(float distance, float range) {
+    if (range <= 0.0f) return 1.0f;
+    float x = distance / range;
+    float x4 = x * x * x * x;
+    float w = clamp(1.0f - x4, 0.0f, 1.0f);
+    return w * w;
+}
+
+// Illuminance (lux) at a surface with normal n from a point light of intensity I (cd) at
+// offset toLight (surface to light): E = I cos(theta) / r^2, windowed by the range.
+CHIARO_FN float pointIlluminance(float intensity, vec3 toLight, vec3 n, float range) {
+    float r2 = dot(toLight, toLight);
+    float r = sqrt(r2);
+    float cosTheta = max(dot(n, toLight / r), 0.0f);
+    return intensity * cosTheta / max(r2, 1e-8f) * rangeWindow(r, range);
+}
+
+// Spot cone (KHR_lights_punctual): full inside the inner cone, zero outside the outer,
+// smooth in between. `spotDir` points from the light into the scene.
+CHIARO_FN float spotFactor(vec3 toLight, vec3 spotDir, float cosInner, float cosOuter) {
+    float c = dot(-normalize(toLight), spotDir);
+    float t = clamp((c - cosOuter) / max(cosInner - cosOuter, 1e-4f), 0.0f, 1.0f);
+    return t * t;
+}
+
+// GGX / Trowbridge-Reitz specular with Smith height-correlated visibility and Schlick
+// Fresnel (Filament's formulation). alpha = roughness^2. Returns the BRDF's specular
+// lobe for unit vectors n, v (to the eye), l (to the light).
+CHIARO_FN vec3 ggxSpecular(vec3 n, vec3 v, vec3 l, float roughness, vec3 f0, float f90) {
+    vec3 h = normalize(v + l);
+    float nv = max(dot(n, v), 1e-4f);
+    float nl = max(dot(n, l), 0.0f);
+    float nh = max(dot(n, h), 0.0f);
+    float lh = max(dot(l, h), 0.0f);
+    float a = max(roughness * roughness, 2e-3f);
+    float a2 = a * a;
+    float d = nh * nh * (a2 - 1.0f) + 1.0f;
+    float D = a2 / (kPi * d * d);
+    float gv = nl * sqrt(nv * nv * (1.0f - a2) + a2);
+    float gl = nv * sqrt(nl * nl * (1.0f - a2) + a2);
+    float V = 0.5f / max(gv + gl, 1e-6f);
+    float fc = pow(1.0f - lh, 5.0f);
+    vec3 F = f0 + (vec3(f90, f90, f90) - f0) * fc;
+    return D * V * F;
+}
+
+// Outgoing luminance (cd/m^2) of a surface lit with illuminance E (lux, already including
+// cos theta) from direction l. Diffuse: base * (1 - metallic) / pi. Specular: GGX with
+// F0 = mix(0.04 * specular, base, metallic) and F90 = specular (KHR_materials_specular),
+// so specular = 0 gives a pure Lambertian surface.
+CHIARO_FN vec3 shadeLight(vec3 base, float metallic, float roughness, float specular, vec3 n,
+                          vec3 v, vec3 l, float E) {
+    vec3 diffuse = base * ((1.0f - metallic) / kPi);
+    vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
+    float f90 = mix(specular, 1.0f, metallic);
+    float nl = max(dot(n, l), 0.0f);
+    vec3 spec = nl > 0.0f ? ggxSpecular(n, v, l, roughness, f0, f90) : vec3(0.0f);
+    return (diffuse + spec) * E;
+}
+
+#endif

@@ -1,0 +1,128 @@
+// Deferred lighting in physical units with tiled light culling. One 16×16 work-group per
+// screen tile: the tile's depth bounds and side planes cull the light list into shared
+// memory, then each pixel shades with only its tile's lights. View space throughout; the
+// position comes from depth through the inverse projection.
+#include "common/lighting.glsl"
+
+layout(local_size_x = 16, local_size_y = 16) in;
+
+layout(binding = 0) uniform sampler2D uDepth;
+layout(binding = 1) uniform sampler2D uNormal;
+layout(binding = 2) uniform sampler2D uBaseColor;
+layout(binding = 3) uniform sampler2D uMaterial;
+layout(binding = 4) uniform sampler2D uEmissive;
+layout(binding = 5) uniform sampler2D uAo;
+layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
+
+struct Light {
+    vec4 positionRange;   // view space; range (0 = unbounded)
+    vec4 directionType;   // view space, from the light into the scene; type: 0 point, 1 spot, 2 directional
+    vec4 colorIntensity;  // linear colour (luminance 1), intensity: cd (point/spot) or lux (directional)
+    vec4 spot;            // cos inner, cos outer
+};
+layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
+
+uniform int uLightCount;
+uniform int uCulling;          // 0: every light at every pixel (the reference)
+uniform mat4 uInvProjection;
+uniform vec3 uAmbient;         // uniform sky ambient, cd/m^2 (times albedo and AO)
+uniform vec3 uBackground;      // where there is no geometry, cd/m^2
+
+const int kMaxTileLights = 1024;
+shared uint sMinZ;
+shared uint sMaxZ;
+shared int sCount;
+shared int sLights[kMaxTileLights];
+
+vec3 viewPosition(vec2 uv, float depth) {
+    vec4 p = uInvProjection * vec4(uv * 2.0f - 1.0f, depth * 2.0f - 1.0f, 1.0f);
+    return p.xyz / p.w;
+}
+
+void main() {
+    ivec2 size = textureSize(uDepth, 0);
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    bool inside = p.x < size.x && p.y < size.y;
+    uint lid = gl_LocalInvocationIndex;
+    if (lid == 0u) {
+        sMinZ = 0x7f7fffffu;
+        sMaxZ = 0u;
+        sCount = 0;
+    }
+    barrier();
+
+    float depth = inside ? texelFetch(uDepth, p, 0).r : 1.0f;
+    bool geometry = inside && depth < 1.0f;
+    vec2 uv = (vec2(p) + 0.5f) / vec2(size);
+    vec3 pos = viewPosition(uv, depth);
+    if (geometry) { // distances along -z, as positive floats: their bits order like them
+        atomicMin(sMinZ, floatBitsToUint(-pos.z));
+        atomicMax(sMaxZ, floatBitsToUint(-pos.z));
+    }
+    barrier();
+
+    if (uCulling != 0) {
+        // Tile frustum in view space: side planes through the eye and the tile's edges.
+        vec2 tile0 = vec2(gl_WorkGroupID.xy * 16u) / vec2(size);
+        vec2 tile1 = vec2((gl_WorkGroupID.xy + 1u) * 16u) / vec2(size);
+        vec3 c00 = viewPosition(tile0, 1.0f);
+        vec3 c10 = viewPosition(vec2(tile1.x, tile0.y), 1.0f);
+        vec3 c01 = viewPosition(vec2(tile0.x, tile1.y), 1.0f);
+        vec3 c11 = viewPosition(tile1, 1.0f);
+        vec3 planes[4]; // normals point into the tile's frustum
+        planes[0] = normalize(cross(c00, c01)); // left
+        planes[1] = normalize(cross(c11, c10)); // right
+        planes[2] = normalize(cross(c10, c00)); // bottom
+        planes[3] = normalize(cross(c01, c11)); // top
+        float zNear = uintBitsToFloat(sMinZ);
+        float zFar = uintBitsToFloat(sMaxZ);
+        bool empty = sMaxZ == 0u;
+        for (int i = int(lid); i < uLightCount; i += 256) {
+            Light L = lights[i];
+            bool keep = true;
+            float range = L.positionRange.w;
+            if (L.directionType.w < 1.5f && range > 0.0f && !empty) {
+                vec3 c = L.positionRange.xyz;
+                keep = -c.z + range >= zNear && -c.z - range <= zFar;
+                for (int k = 0; k < 4 && keep; ++k) keep = dot(planes[k], c) > -range;
+            }
+            if (empty) keep = false;
+            if (keep) {
+                int slot = atomicAdd(sCount, 1);
+                if (slot < kMaxTileLights) sLights[slot] = i;
+            }
+        }
+    }
+    barrier();
+    if (!inside) return;
+    if (!geometry) {
+        imageStore(uOut, p, vec4(uBackground, 1.0f));
+        return;
+    }
+
+    vec3 n = octDecode(texelFetch(uNormal, p, 0).rg);
+    vec3 base = texelFetch(uBaseColor, p, 0).rgb;
+    vec4 m = texelFetch(uMaterial, p, 0);
+    vec3 v = normalize(-pos);
+    float ao = textureLod(uAo, uv, 0.0f).r; // normalised: a 1×1 white texture means "no AO"
+    vec3 color = texelFetch(uEmissive, p, 0).rgb + base * uAmbient * ao;
+    int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
+    for (int k = 0; k < count; ++k) {
+        Light L = lights[uCulling != 0 ? sLights[k] : k];
+        vec3 toLight;
+        float E;
+        if (L.directionType.w > 1.5f) { // directional: illuminance in lux
+            toLight = -L.directionType.xyz;
+            E = L.colorIntensity.w * max(dot(n, toLight), 0.0f);
+        } else {
+            toLight = L.positionRange.xyz - pos;
+            E = pointIlluminance(L.colorIntensity.w, toLight, n, L.positionRange.w);
+            if (L.directionType.w > 0.5f)
+                E *= spotFactor(toLight, L.directionType.xyz, L.spot.x, L.spot.y);
+            toLight = normalize(toLight);
+        }
+        if (E <= 0.0f) continue;
+        color += L.colorIntensity.rgb * shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
+    }
+    imageStore(uOut, p, vec4(color, 1.0f));
+}

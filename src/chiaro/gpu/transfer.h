@@ -1,0 +1,23 @@
+#pragma once
+// Moving pixels between chiaro::Image and GL textures (tests, read-back of final frames).
+// Uploads keep image row 0 as texture row 0. Textures a rasteriser drew have row 0 at the
+// bottom: read those with flipRows so the image's row 0 is the top.
+#include "chiaro/core/image.h"
+#include "chiaro/gpu/gl.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace chiaro::gpu {
+
+/// Uploads an RGB(A) image to an RGBA32F texture; texture row 0 is image row 0.
+Texture2D uploadImage(const Image& image);
+/// Reads an RGBA8 texture back as packed RGBA bytes, texture row 0 first.
+std::vector<std::uint8_t> readRgba8(const Texture2D& texture);
+/// Reads `components` floats per texel in `format` (GL_RGBA, GL_RED, GL_DEPTH_COMPONENT),
+/// texture row 0 first.
+std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components);
+/// A float texture as an RGB image; `flipRows` for rasterised targets.
+Image readImage(const Texture2D& texture, bool flipRows);
+
+} // namespace chiaro::gpu

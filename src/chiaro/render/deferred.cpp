@@ -1,0 +1,131 @@
+#include "chiaro/render/deferred.h"
+
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
+#include <vector>
+
+namespace chiaro::render {
+
+GBuffer::GBuffer(int width, int height)
+    : depth(GL_DEPTH_COMPONENT32F, width, height), normal(GL_RG16_SNORM, width, height),
+      baseColor(GL_RGBA16F, width, height), material(GL_RGBA8, width, height),
+      emissive(GL_RGBA16F, width, height), m_width(width), m_height(height) {
+    const GLuint fbo = m_fbo.id();
+    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth.id(), 0);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, normal.id(), 0);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT1, baseColor.id(), 0);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT2, material.id(), 0);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT3, emissive.id(), 0);
+    const GLenum buffers[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                               GL_COLOR_ATTACHMENT3};
+    glNamedFramebufferDrawBuffers(fbo, 4, buffers);
+    if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("G-buffer: framebuffer incomplete");
+}
+
+GBufferPass::GBufferPass()
+    : m_program(gpu::Program::graphics(gpu::loadShader("render/gbuffer.vert"),
+                                       gpu::loadShader("render/gbuffer.frag"))) {}
+
+void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
+                      const glm::mat4& projection) const {
+    const GLuint fbo = target.framebuffer().id();
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, target.width(), target.height());
+    const float zero[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE); // surfaces are two-sided
+    const gpu::Program& p = m_program;
+    glUseProgram(p.id());
+    p.set("uView", view);
+    p.set("uProjection", projection);
+    for (const DrawItem& item : items) {
+        if (!item.mesh) continue;
+        const glm::mat3 normalToView = glm::transpose(glm::inverse(glm::mat3(view * item.model)));
+        p.set("uModel", item.model);
+        glProgramUniformMatrix3fv(p.id(), p.uniform("uNormalToView"), 1, GL_FALSE,
+                                  &normalToView[0][0]);
+        const Material& m = item.material;
+        p.set("uBaseColor", m.baseColor);
+        p.set("uMetallic", m.metallic);
+        p.set("uRoughness", m.roughness);
+        p.set("uSpecular", m.specular);
+        p.set("uShadingModel", m.shadingModel);
+        p.set("uEmissive", m.emissive);
+        item.mesh->draw();
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+namespace {
+struct GpuLight {
+    glm::vec4 positionRange, directionType, colorIntensity, spot;
+};
+} // namespace
+
+DeferredLightingPass::DeferredLightingPass()
+    : m_program(gpu::Program::compute(gpu::loadShader("render/deferred_lighting.comp"))) {}
+
+void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
+                               std::span<const Light> lights, const glm::mat4& view,
+                               const glm::mat4& projection, const gpu::Texture2D& out,
+                               const Params& params) {
+    if (out.width() != g.width() || out.height() != g.height())
+        throw Error("deferred lighting: the output must have the G-buffer's size");
+    std::vector<GpuLight> packed;
+    packed.reserve(lights.size());
+    const glm::mat3 rot(view);
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& l = lights[i];
+        l.validate(fmt::format("light {}", i));
+        const float lum = luminance(l.colour);
+        const glm::vec3 colour = lum > 0 ? l.colour / lum : glm::vec3(0.0f);
+        const float type = l.type == Light::Type::Point  ? 0.0f
+                           : l.type == Light::Type::Spot ? 1.0f
+                                                         : 2.0f;
+        const glm::vec3 dir =
+            l.type == Light::Type::Point ? glm::vec3(0, 0, -1) : glm::normalize(rot * l.direction);
+        packed.push_back({glm::vec4(glm::vec3(view * glm::vec4(l.position, 1.0f)), l.range),
+                          glm::vec4(dir, type), glm::vec4(colour, l.intensity),
+                          glm::vec4(std::cos(glm::radians(l.innerConeDegrees)),
+                                    std::cos(glm::radians(l.outerConeDegrees)), 0, 0)});
+    }
+    if (packed.size() > m_capacity || !m_lights) { // grows, never shrinks: no per-frame allocation
+        m_capacity = std::max<std::size_t>(packed.size(), 16);
+        m_lights = gpu::Buffer(m_capacity * sizeof(GpuLight));
+    }
+    if (!packed.empty()) m_lights.upload(packed.data(), packed.size() * sizeof(GpuLight));
+    const gpu::Program& p = m_program;
+    p.set("uLightCount", int(packed.size()));
+    p.set("uCulling", params.tiledCulling ? 1 : 0);
+    p.set("uInvProjection", glm::inverse(projection));
+    p.set("uAmbient", params.ambient);
+    p.set("uBackground", params.background);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_lights.id());
+    const GLuint textures[6] = {g.depth.id(),    g.normal.id(),   g.baseColor.id(),
+                                g.material.id(), g.emissive.id(), ao.id()};
+    glBindTextures(0, 6, textures);
+    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+    gpu::dispatch2D(p, g.width(), g.height());
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
+                    GL_TEXTURE_UPDATE_BARRIER_BIT);
+}
+
+gpu::Texture2D whiteAoTexture() {
+    gpu::Texture2D t(GL_R8, 1, 1);
+    const std::uint8_t one = 255;
+    glTextureSubImage2D(t.id(), 0, 0, 0, 1, 1, GL_RED, GL_UNSIGNED_BYTE, &one);
+    return t;
+}
+
+} // namespace chiaro::render

@@ -1,0 +1,76 @@
+#pragma once
+// The deferred passes: a G-buffer of the scene's surfaces, then lighting in physical units
+// (cd/m²) computed per pixel from it, with tiled light culling.
+#include "chiaro/gpu/program.h"
+#include "chiaro/render/gpu_mesh.h"
+#include "chiaro/render/lights.h"
+
+#include <glm/mat4x4.hpp>
+#include <span>
+
+namespace chiaro::render {
+
+/// glTF metallic-roughness (shadingModel 0); `specular` is KHR_materials_specular's factor
+/// (0 = a pure Lambertian surface).
+struct Material {
+    glm::vec3 baseColor{0.8f}; ///< linear albedo
+    float metallic = 0.0f, roughness = 0.5f, specular = 1.0f;
+    int shadingModel = 0;
+    glm::vec3 emissive{0.0f}; ///< luminance, cd/m²
+};
+
+struct DrawItem {
+    const GpuMesh* mesh = nullptr;
+    Material material;
+    glm::mat4 model{1.0f};
+};
+
+/// Render targets of the geometry pass. See shaders/render/gbuffer.frag for the layout.
+/// Texture row 0 is the bottom of the image (OpenGL); read-backs flip.
+class GBuffer {
+  public:
+    GBuffer(int width, int height);
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    gpu::Texture2D depth, normal, baseColor, material, emissive;
+    const gpu::Framebuffer& framebuffer() const { return m_fbo; }
+
+  private:
+    int m_width, m_height;
+    gpu::Framebuffer m_fbo;
+};
+
+class GBufferPass {
+  public:
+    GBufferPass();
+    void run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
+             const glm::mat4& projection) const;
+
+  private:
+    gpu::Program m_program;
+};
+
+class DeferredLightingPass {
+  public:
+    struct Params {
+        glm::vec3 ambient{0.0f};    ///< uniform sky luminance (cd/m²) reflected by albedo × AO
+        glm::vec3 background{0.0f}; ///< cd/m² where there is no geometry
+        bool tiledCulling = true;   ///< false: every light at every pixel (the reference)
+    };
+    DeferredLightingPass();
+    /// `ao`: a 1-channel AO texture (a 1×1 texture of 1 when there is none). `out`: RGBA16F
+    /// or RGBA32F of the G-buffer's size. Lights are validated here.
+    void run(const GBuffer& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
+             const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
+             const Params& params);
+
+  private:
+    gpu::Program m_program;
+    gpu::Buffer m_lights;
+    std::size_t m_capacity = 0;
+};
+
+/// A 1×1 R8 texture holding 1: "no ambient occlusion".
+gpu::Texture2D whiteAoTexture();
+
+} // namespace chiaro::render

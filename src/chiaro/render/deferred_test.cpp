@@ -1,0 +1,185 @@
+// The deferred passes against photometry: a Lambertian plane under a point light has
+// luminance rho/pi · I cosθ / r², under a directional light rho E cosθ / pi. Also the
+// depth → position reconstruction, and tiled light culling against brute force.
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/gpu/transfer.h"
+#include "chiaro/render/deferred.h"
+#include "chiaro/scene/camera.h"
+#include "chiaro/scene/procedural.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+
+constexpr float kNear = 0.1f, kFar = 100.0f;
+
+struct Fixture {
+    gpu::EglContext context;
+    Camera camera;
+    GBufferPass gbufferPass;
+    DeferredLightingPass lighting;
+    gpu::Texture2D ao = whiteAoTexture();
+    Fixture() {
+        camera.eye = {0.0f, 6.0f, 6.0f};
+        camera.target = {0.0f, 0.0f, 0.0f};
+        camera.width = 96;
+        camera.height = 64;
+        camera.fovYDegrees = 50.0f;
+    }
+    // Renders `items` with `lights`; returns the HDR frame with row 0 at the top.
+    Image render(std::span<const DrawItem> items, std::span<const Light> lights, bool culling,
+                 GBuffer* keep = nullptr) {
+        GBuffer g(camera.width, camera.height);
+        const gpu::Texture2D out(GL_RGBA16F, camera.width, camera.height);
+        const glm::mat4 view = camera.view(), proj = camera.projection(kNear, kFar);
+        gbufferPass.run(g, items, view, proj);
+        DeferredLightingPass::Params params;
+        params.tiledCulling = culling;
+        lighting.run(g, ao, lights, view, proj, out, params);
+        context.check("deferred frame");
+        Image img = gpu::readImage(out, /*flipRows=*/true);
+        if (keep) *keep = std::move(g);
+        return img;
+    }
+    // Where the ray of image pixel (x, y) meets the plane y = 0.
+    glm::vec3 floorHit(int x, int y) const {
+        const Ray r = camera.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+        return r.origin + (-r.origin.y / r.direction.y) * r.direction;
+    }
+};
+
+Mesh floorMesh() {
+    return makeQuad({-20, 0, 20}, {40, 0, 0}, {0, 0, -40}, 8);
+}
+
+Material lambert(float rho) {
+    Material m;
+    m.baseColor = glm::vec3(rho);
+    m.specular = 0.0f; // no specular lobe: a pure Lambertian surface
+    m.roughness = 1.0f;
+    return m;
+}
+
+} // namespace
+
+TEST(Deferred, PointLightOnALambertianPlaneIsPhotometric) {
+    Fixture f;
+    const GpuMesh floor(floorMesh());
+    const float rho = 0.5f, I = 1000.0f;
+    const glm::vec3 lightPos(0.3f, 2.0f, -0.5f);
+    const DrawItem items[] = {{&floor, lambert(rho), glm::mat4(1.0f)}};
+    Light light;
+    light.position = lightPos;
+    light.intensity = I;
+    const Image img = f.render(items, {&light, 1}, true);
+    int checked = 0;
+    for (int y = 8; y < f.camera.height; y += 9)
+        for (int x = 5; x < f.camera.width; x += 13) {
+            const glm::vec3 p = f.floorHit(x, y);
+            const glm::vec3 toLight = lightPos - p;
+            const float r2 = glm::dot(toLight, toLight);
+            const float expected = rho / 3.14159265f * I * (toLight.y / std::sqrt(r2)) / r2;
+            EXPECT_NEAR(luminance(img.rgb(x, y)) / expected, 1.0f, 0.01f) << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 30);
+}
+
+TEST(Deferred, DirectionalLightGivesRhoECosThetaOverPi) {
+    Fixture f;
+    const GpuMesh floor(floorMesh());
+    const float rho = 0.3f, E = 100000.0f; // sunlight
+    const DrawItem items[] = {{&floor, lambert(rho), glm::mat4(1.0f)}};
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f));
+    sun.intensity = E;
+    const Image img = f.render(items, {&sun, 1}, true);
+    const float expected = rho * E * -sun.direction.y / 3.14159265f;
+    for (int y = 0; y < f.camera.height; y += 7)
+        for (int x = 0; x < f.camera.width; x += 7)
+            EXPECT_NEAR(luminance(img.rgb(x, y)) / expected, 1.0f, 0.01f) << x << "," << y;
+}
+
+// Depth → view position through the inverse projection, as the lighting pass does,
+// against the analytic hit of each pixel's ray: error below 1e-4 of the distance.
+TEST(Deferred, DepthReconstructsViewPositionsAcrossTheFrustum) {
+    Fixture f;
+    const GpuMesh floor(floorMesh());
+    const DrawItem items[] = {{&floor, lambert(0.5f), glm::mat4(1.0f)}};
+    GBuffer g(1, 1);
+    f.render(items, {}, true, &g);
+    const std::vector<float> depth = gpu::readFloats(g.depth, GL_DEPTH_COMPONENT, 1);
+    const glm::mat4 inv = glm::inverse(f.camera.projection(kNear, kFar)), view = f.camera.view();
+    double worst = 0;
+    const int W = f.camera.width, H = f.camera.height;
+    for (int row = 0; row < H; ++row) // texture rows: 0 = bottom
+        for (int x = 0; x < W; ++x) {
+            const float d = depth[std::size_t(row) * std::size_t(W) + std::size_t(x)];
+            if (d >= 1.0f) continue;
+            const glm::vec2 uv((float(x) + 0.5f) / float(W), (float(row) + 0.5f) / float(H));
+            glm::vec4 p = inv * glm::vec4(uv * 2.0f - 1.0f, d * 2.0f - 1.0f, 1.0f);
+            const glm::vec3 reconstructed = glm::vec3(p) / p.w;
+            const glm::vec3 truth = glm::vec3(view * glm::vec4(f.floorHit(x, H - 1 - row), 1.0f));
+            worst =
+                std::max(worst, double(glm::length(reconstructed - truth) / glm::length(truth)));
+        }
+    std::cout << "depth reconstruction: worst relative error " << worst << "\n";
+    EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Deferred, TiledCullingEqualsBruteForceWith1024Lights) {
+    Fixture f;
+    f.camera.width = 160;
+    f.camera.height = 96;
+    const GpuMesh floor(floorMesh()), sphere(makeSphere({0, 1, 0}, 1.0f, 32)),
+        box(makeBox({1.5f, 0, -2}, {3, 1.5f, -0.5f}));
+    Material shiny;
+    shiny.baseColor = {0.7f, 0.5f, 0.3f};
+    shiny.roughness = 0.3f;
+    const DrawItem items[] = {{&floor, lambert(0.5f), glm::mat4(1.0f)},
+                              {&sphere, shiny, glm::mat4(1.0f)},
+                              {&box, lambert(0.8f), glm::mat4(1.0f)}};
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Light> lights(1024);
+    for (auto& l : lights) {
+        l.position = {-8 + 16 * u(rng), 0.1f + 2 * u(rng), -8 + 16 * u(rng)};
+        l.colour = {u(rng), u(rng), u(rng)};
+        l.colour += glm::vec3(0.05f);
+        l.intensity = 5 + 50 * u(rng);
+        l.range = 0.5f + 2.5f * u(rng);
+    }
+    const Image tiled = f.render(items, lights, true), brute = f.render(items, lights, false);
+    float worst = 0, peak = 0;
+    for (int y = 0; y < tiled.height(); ++y)
+        for (int x = 0; x < tiled.width(); ++x) {
+            const glm::vec3 a = tiled.rgb(x, y), b = brute.rgb(x, y);
+            peak = std::max(peak, luminance(b));
+            worst = std::max(worst, glm::length(a - b) / (1e-3f + luminance(b)));
+        }
+    std::cout << "tiled vs brute force: worst relative difference " << worst << ", peak " << peak
+              << " cd/m2\n";
+    EXPECT_GT(peak, 1.0f);
+    EXPECT_LT(worst, 2e-3f); // half-float storage and summation order
+}
+
+TEST(Deferred, BadLightsAreRefused) {
+    Fixture f;
+    const GpuMesh floor(floorMesh());
+    const DrawItem items[] = {{&floor, lambert(0.5f), glm::mat4(1.0f)}};
+    Light l;
+    l.intensity = -1;
+    EXPECT_THROW(f.render(items, {&l, 1}, true), UsageError);
+    l.intensity = NAN;
+    EXPECT_THROW(f.render(items, {&l, 1}, true), UsageError);
+}
