@@ -12,6 +12,7 @@ layout(binding = 2) uniform sampler2D uBaseColor;
 layout(binding = 3) uniform sampler2D uMaterial;
 layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
+layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
 layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
 
 struct Light {
@@ -27,6 +28,22 @@ uniform int uCulling;          // 0: every light at every pixel (the reference)
 uniform mat4 uInvProjection;
 uniform vec3 uAmbient;         // uniform sky ambient, cd/m^2 (times albedo and AO)
 uniform vec3 uBackground;      // where there is no geometry, cd/m^2
+uniform int uShadowLight;      // index of the light the shadow map belongs to, or -1
+uniform mat4 uViewToShadow;    // view space -> shadow map clip space
+uniform float uShadowNormalOffset; // view-space offset along the normal against acne
+uniform float uShadowTexel;    // 1 / shadow map size
+
+// 3×3 percentage-closer filtering of the shadow map: 1 = lit.
+float shadowFactor(vec3 pos, vec3 n) {
+    vec4 c = uViewToShadow * vec4(pos + n * uShadowNormalOffset, 1.0f);
+    vec3 s = c.xyz / c.w * 0.5f + 0.5f;
+    if (s.x < 0.0f || s.x > 1.0f || s.y < 0.0f || s.y > 1.0f || s.z > 1.0f) return 1.0f;
+    float lit = 0.0f;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            lit += texture(uShadow, vec3(s.xy + vec2(dx, dy) * uShadowTexel, s.z));
+    return lit / 9.0f;
+}
 
 const int kMaxTileLights = 1024;
 shared uint sMinZ;
@@ -122,6 +139,7 @@ void main() {
             toLight = normalize(toLight);
         }
         if (E <= 0.0f) continue;
+        if ((uCulling != 0 ? sLights[k] : k) == uShadowLight) E *= shadowFactor(pos, n);
         color += L.colorIntensity.rgb * shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
     }
     imageStore(uOut, p, vec4(color, 1.0f));

@@ -9,6 +9,19 @@ ToneMapPass::ToneMapPass()
 
 void ToneMapPass::run(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& c,
                       bool srgb) const {
+    dispatch(hdr, out, c, srgb, false, false);
+}
+
+void ToneMapPass::runAuto(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& curve,
+                          const Buffer& luminanceResult, const Buffer& adaptation, bool autoWhite,
+                          bool srgb) const {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminanceResult.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, adaptation.id());
+    dispatch(hdr, out, curve, srgb, true, autoWhite);
+}
+
+void ToneMapPass::dispatch(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& c,
+                           bool srgb, bool autoExposure, bool autoWhite) const {
     if (out.format() != GL_RGBA8 || out.width() != hdr.width() || out.height() != hdr.height())
         throw Error("ToneMapPass: the output must be an RGBA8 texture of the input's size");
     const Program& p = m_program;
@@ -20,6 +33,8 @@ void ToneMapPass::run(const Texture2D& hdr, const Texture2D& out, const GlobalTo
     p.set("uBias", c.bias);
     p.set("uLdScale", c.ldScale);
     p.set("uSrgb", srgb ? 1 : 0);
+    p.set("uAutoExposure", autoExposure ? 1 : 0);
+    p.set("uAutoWhite", autoWhite ? 1 : 0);
     glBindTextureUnit(0, hdr.id());
     glBindImageTexture(1, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
     dispatch2D(p, hdr.width(), hdr.height());

@@ -18,8 +18,16 @@ class ToneMapPass {
     /// Maps `hdr` into `out` (RGBA8, same size). `srgb` applies the sRGB OETF.
     void run(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& curve,
              bool srgb = true) const;
+    /// The same with auto exposure from the GPU: `curve.scale` is multiplied by the
+    /// adaptation buffer's exposure, and with `autoWhite` Reinhard's Lwhite is the
+    /// luminance buffer's high percentile (scaled). Nothing is read back.
+    void runAuto(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& curve,
+                 const Buffer& luminanceResult, const Buffer& adaptation, bool autoWhite,
+                 bool srgb = true) const;
 
   private:
+    void dispatch(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& curve,
+                  bool srgb, bool autoExposure, bool autoWhite) const;
     Program m_program;
 };
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
@@ -111,6 +112,17 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
     p.set("uInvProjection", glm::inverse(projection));
     p.set("uAmbient", params.ambient);
     p.set("uBackground", params.background);
+    if (params.shadow && params.shadowLight >= 0 &&
+        std::size_t(params.shadowLight) < lights.size()) {
+        const ShadowPass& sh = *params.shadow;
+        p.set("uShadowLight", params.shadowLight);
+        p.set("uViewToShadow", sh.lightViewProjection() * glm::inverse(view));
+        p.set("uShadowNormalOffset", 1.5f * sh.texelWorld());
+        p.set("uShadowTexel", 1.0f / float(sh.size()));
+        glBindTextureUnit(6, sh.map().id());
+    } else {
+        p.set("uShadowLight", -1);
+    }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_lights.id());
     const GLuint textures[6] = {g.depth.id(),    g.normal.id(),   g.baseColor.id(),
                                 g.material.id(), g.emissive.id(), ao.id()};
@@ -119,6 +131,43 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
     gpu::dispatch2D(p, g.width(), g.height());
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_TEXTURE_UPDATE_BARRIER_BIT);
+}
+
+ShadowPass::ShadowPass(int size)
+    : m_size(size), m_map(GL_DEPTH_COMPONENT32F, size, size),
+      m_program(gpu::Program::graphics(gpu::loadShader("render/shadow.vert"),
+                                       gpu::loadShader("render/empty.frag"))) {
+    glTextureParameteri(m_map.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(m_map.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glNamedFramebufferTexture(m_fbo.id(), GL_DEPTH_ATTACHMENT, m_map.id(), 0);
+    glNamedFramebufferDrawBuffer(m_fbo.id(), GL_NONE);
+    if (glCheckNamedFramebufferStatus(m_fbo.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("shadow map: framebuffer incomplete");
+}
+
+void ShadowPass::run(std::span<const DrawItem> items, glm::vec3 direction, glm::vec3 centre,
+                     float radius) {
+    const glm::vec3 d = glm::normalize(direction);
+    const glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::mat4 view = glm::lookAt(centre - d * (2.0f * radius), centre, up);
+    const glm::mat4 proj =
+        glm::ortho(-radius, radius, -radius, radius, radius * 0.5f, radius * 3.5f);
+    m_viewProjection = proj * view;
+    m_texelWorld = 2.0f * radius / float(m_size);
+    glBindFramebuffer(GL_FRAMEBUFFER, m_fbo.id());
+    glViewport(0, 0, m_size, m_size);
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(m_fbo.id(), GL_DEPTH, 0, &one);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(m_program.id());
+    m_program.set("uLightViewProjection", m_viewProjection);
+    for (const DrawItem& item : items) {
+        if (!item.mesh) continue;
+        m_program.set("uModel", item.model);
+        item.mesh->draw();
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 gpu::Texture2D whiteAoTexture() {

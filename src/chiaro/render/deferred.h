@@ -50,12 +50,36 @@ class GBufferPass {
     gpu::Program m_program;
 };
 
+/// A shadow map for one directional light: depth from an orthographic view that covers
+/// the scene's bounds, sampled with 3×3 PCF by the lighting pass ("deferred shadowing").
+class ShadowPass {
+  public:
+    explicit ShadowPass(int size = 2048);
+    /// Renders the map for `direction` (world, into the scene) over the sphere
+    /// (centre, radius) that bounds the scene.
+    void run(std::span<const DrawItem> items, glm::vec3 direction, glm::vec3 centre, float radius);
+    const gpu::Texture2D& map() const { return m_map; }
+    const glm::mat4& lightViewProjection() const { return m_viewProjection; }
+    int size() const { return m_size; }
+    float texelWorld() const { return m_texelWorld; } ///< world size of one texel
+
+  private:
+    int m_size;
+    gpu::Texture2D m_map;
+    gpu::Framebuffer m_fbo;
+    gpu::Program m_program;
+    glm::mat4 m_viewProjection{1.0f};
+    float m_texelWorld = 0;
+};
+
 class DeferredLightingPass {
   public:
     struct Params {
         glm::vec3 ambient{0.0f};    ///< uniform sky luminance (cd/m²) reflected by albedo × AO
         glm::vec3 background{0.0f}; ///< cd/m² where there is no geometry
         bool tiledCulling = true;   ///< false: every light at every pixel (the reference)
+        const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
+        int shadowLight = -1;
     };
     DeferredLightingPass();
     /// `ao`: a 1-channel AO texture (a 1×1 texture of 1 when there is none). `out`: RGBA16F

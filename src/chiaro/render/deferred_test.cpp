@@ -183,3 +183,63 @@ TEST(Deferred, BadLightsAreRefused) {
     l.intensity = NAN;
     EXPECT_THROW(f.render(items, {&l, 1}, true), UsageError);
 }
+
+// Sun straight down onto the floor with a box above it: the floor under the box is in
+// shadow (0 cd/m²), the rest gets rho E / pi.
+TEST(Deferred, DirectionalShadowMapShadowsTheFloorUnderABox) {
+    Fixture f;
+    f.camera.eye = {0.0f, 10.0f, 0.01f};
+    f.camera.target = {0.0f, 0.0f, 0.0f};
+    const GpuMesh floor(floorMesh()), box(makeBox({-1, 1, -1}, {1, 1.5f, 1}));
+    const DrawItem items[] = {{&floor, lambert(0.5f), glm::mat4(1.0f)},
+                              {&box, lambert(0.5f), glm::mat4(1.0f)}};
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = {0.0f, -1.0f, 0.0f};
+    sun.intensity = 1000.0f;
+    ShadowPass shadow(1024);
+    shadow.run(items, sun.direction, {0, 0, 0}, 20.0f);
+    GBuffer g(f.camera.width, f.camera.height);
+    const gpu::Texture2D out(GL_RGBA16F, f.camera.width, f.camera.height);
+    const glm::mat4 view = f.camera.view(), proj = f.camera.projection(kNear, kFar);
+    f.gbufferPass.run(g, items, view, proj);
+    DeferredLightingPass::Params params;
+    params.shadow = &shadow;
+    params.shadowLight = 0;
+    f.lighting.run(g, f.ao, {&sun, 1}, view, proj, out, params);
+    f.context.check("shadowed frame");
+    const Image img = gpu::readImage(out, true);
+    const float lit = 0.5f * 1000.0f / 3.14159265f;
+    int shadowed = 0, open = 0;
+    for (int y = 0; y < f.camera.height; ++y)
+        for (int x = 0; x < f.camera.width; ++x) {
+            const glm::vec3 p = f.floorHit(x, y);
+            const float L = luminance(img.rgb(x, y));
+            const float ax = std::abs(p.x), az = std::abs(p.z);
+            if (ax < 0.85f && az < 0.85f) continue; // seen: the box's top, not the floor
+            if (ax < 1.15f && az < 1.15f) continue; // penumbra of the 3×3 filter
+            EXPECT_NEAR(L / lit, 1.0f, 0.01f) << x << "," << y;
+            ++open;
+        }
+    // The box top is lit; the floor right under it cannot be seen from above, so look at
+    // the shadow from an oblique camera instead.
+    f.camera.eye = {6.0f, 4.0f, 0.0f};
+    f.gbufferPass.run(g, items, f.camera.view(), proj);
+    f.lighting.run(g, f.ao, {&sun, 1}, f.camera.view(), proj, out, params);
+    const Image side = gpu::readImage(out, true);
+    for (int y = 0; y < f.camera.height; ++y)
+        for (int x = 0; x < f.camera.width; ++x) {
+            const glm::vec3 p = f.floorHit(x, y);
+            const Ray r = f.camera.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+            // Floor points under the box that the camera sees below the box's bottom.
+            const float tBottom = (1.0f - r.origin.y) / r.direction.y;
+            const glm::vec3 b = r.origin + tBottom * r.direction;
+            const bool behindBox = tBottom > 0 && std::abs(b.x) < 1 && std::abs(b.z) < 1;
+            if (!behindBox && std::abs(p.x) < 0.8f && std::abs(p.z) < 0.8f) {
+                EXPECT_LT(luminance(side.rgb(x, y)), 0.02f * lit) << x << "," << y;
+                ++shadowed;
+            }
+        }
+    EXPECT_GT(open, 100);
+    EXPECT_GT(shadowed, 20);
+}
