@@ -153,3 +153,35 @@ TEST(AoCli, BadOptionsAreUsageErrors) {
     expectFailure("ao render " + m + " -o " + q(dir / "r.png") + " --eye 0,5,0 --target 0,0,0", dir,
                   1, "up vector");
 }
+
+TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
+    const auto dir = chiaro::testing::tempDir("render_cli");
+    CliRun r =
+        runChiaro("render -o " + q(dir / "f.png") + " --size 96x54 --frames 3 --profile " +
+                      "--hdr-out " + q(dir / "last.exr") + " --stats-json " + q(dir / "s.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png", "last.exr", "s.json"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    for (const char* pass : {"gbuffer", "lighting", "luminance", "adaptation", "tonemap", "frame"})
+        EXPECT_NE(r.out.find(pass), std::string::npos) << pass;
+    const Image hdr = readImage(dir / "last.exr");
+    float peak = 0;
+    for (std::size_t i = 0; i < hdr.pixelCount() * 3; ++i) peak = std::max(peak, hdr.data()[i]);
+    EXPECT_GT(peak, 1000.0f); // cd/m²: the sky and the sunlit ground
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["frames"].size(), 3u);
+}
+
+TEST(RenderCli, BadOptionsAreUsageErrors) {
+    const auto dir = chiaro::testing::tempDir("render_cli_bad");
+    const std::string o = " -o " + q(dir / "f.png");
+    expectFailure("render" + o + " --size 0x10", dir, 1, "--size");
+    expectFailure("render" + o + " --size 20000x20000", dir, 1, "--size", "16384");
+    expectFailure("render" + o + " --op ward-histogram", dir, 1, "ward-histogram");
+    expectFailure("render" + o + " --frames 0", dir, 1, "--frames");
+    expectFailure("render " + q(dir / "scene.glb") + o, dir, 1, "scene.glb");
+    expectFailure("render -o " + q(dir / "f.jpg"), dir, 1, "f.jpg");
+    expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
+    expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");
+}

@@ -9,6 +9,7 @@
 #include "chiaro/tonemap/contact_sheet.h"
 #include "chiaro/tonemap/operators.h"
 #include "cli_util.h"
+#include "render_command.h"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -279,6 +280,7 @@ int main(int argc, char** argv) {
                 "curves.png");
 
     cli::AoCommand aoCommand(app);
+    cli::RenderCommand renderCommand(app);
 
     try {
         app.parse(argc, argv);
@@ -290,6 +292,7 @@ int main(int argc, char** argv) {
     try {
         if (*info) return runInfo(infoPath, infoJson, infoMaxPixels);
         if (aoCommand.selected()) return aoCommand.run(log, quiet);
+        if (renderCommand.selected()) return renderCommand.run(log, quiet);
 
         if (*tm) {
             const auto start = std::chrono::steady_clock::now();

@@ -66,20 +66,20 @@ void GpuTimers::begin(const std::string& pass) {
     if (index < 0) {
         Pass p;
         p.name = pass;
-        glCreateQueries(GL_TIME_ELAPSED, kLatency, p.queries);
+        glCreateQueries(GL_TIMESTAMP, 2 * kLatency, p.queries);
         m_passes.push_back(std::move(p));
         index = int(m_passes.size()) - 1;
     }
     Pass& p = m_passes[std::size_t(index)];
     if (p.pending[p.next]) collect(p, true); // the ring is full: oldest must be done
-    glBeginQuery(GL_TIME_ELAPSED, p.queries[p.next]);
+    glQueryCounter(p.queries[2 * p.next], GL_TIMESTAMP);
     m_open = index;
 }
 
 void GpuTimers::end() {
     if (m_open < 0) return;
     Pass& p = m_passes[std::size_t(m_open)];
-    glEndQuery(GL_TIME_ELAPSED);
+    glQueryCounter(p.queries[2 * p.next + 1], GL_TIMESTAMP);
     p.pending[p.next] = true;
     p.next = (p.next + 1) % kLatency;
     m_open = -1;
@@ -90,11 +90,12 @@ void GpuTimers::collect(Pass& p, bool wait) {
         const int i = (p.next + k) % kLatency;
         if (!p.pending[i]) continue;
         GLint available = 0;
-        if (!wait) glGetQueryObjectiv(p.queries[i], GL_QUERY_RESULT_AVAILABLE, &available);
+        if (!wait) glGetQueryObjectiv(p.queries[2 * i + 1], GL_QUERY_RESULT_AVAILABLE, &available);
         if (!wait && !available) continue;
-        GLuint64 ns = 0;
-        glGetQueryObjectui64v(p.queries[i], GL_QUERY_RESULT, &ns);
-        p.lastMs = double(ns) * 1e-6;
+        GLuint64 t0 = 0, t1 = 0;
+        glGetQueryObjectui64v(p.queries[2 * i], GL_QUERY_RESULT, &t0);
+        glGetQueryObjectui64v(p.queries[2 * i + 1], GL_QUERY_RESULT, &t1);
+        p.lastMs = t1 > t0 ? double(t1 - t0) * 1e-6 : 0.0;
         p.pending[i] = false;
     }
 }
@@ -114,7 +115,7 @@ std::vector<std::pair<std::string, double>> GpuTimers::milliseconds() const {
 }
 
 GpuTimers::~GpuTimers() {
-    for (Pass& p : m_passes) glDeleteQueries(kLatency, p.queries);
+    for (Pass& p : m_passes) glDeleteQueries(2 * kLatency, p.queries);
 }
 
 Sampler::Sampler(GLenum filter, GLenum wrap) : GlName(newSampler()) {

@@ -99,8 +99,10 @@ class VertexArray : public GlName<detail::DeleteVertexArray> {
     VertexArray();
 };
 
-/// GL_TIME_ELAPSED timers for named passes, with a ring of query objects per pass so that
-/// results are read a few frames later without ever waiting on the GPU.
+/// GPU timers for named passes: a pair of GL_TIMESTAMP queries around each pass (Mesa's
+/// llvmpipe returns nonsense for GL_TIME_ELAPSED around its first pass of a frame; the
+/// timestamp pair measures the same interval everywhere), in a ring per pass so results
+/// are read a few frames later without waiting on the GPU.
 class GpuTimers {
   public:
     static constexpr int kLatency = 3; ///< frames between a measurement and its read-back
@@ -117,7 +119,7 @@ class GpuTimers {
   private:
     struct Pass {
         std::string name;
-        GLuint queries[kLatency] = {0, 0, 0};
+        GLuint queries[2 * kLatency] = {0, 0, 0, 0, 0, 0}; // begin/end per slot
         bool pending[kLatency] = {false, false, false};
         int next = 0;
         double lastMs = 0;

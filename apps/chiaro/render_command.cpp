@@ -1,0 +1,202 @@
+#include "render_command.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/core/progress.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/render/renderer.h"
+#include "cli_util.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace chiaro::cli {
+
+struct RenderCommand::Options {
+    CLI::App* cmd = nullptr;
+    std::string scene = "builtin", output, size = "1280x720", camera, op = "reinhard",
+                exposure = "auto", hdrOut, statsJson;
+    double ev100 = 0;
+    int frames = 1;
+    double fps = 30;
+    bool profile = false, progress = false, noAdaptation = false, force = false;
+};
+
+namespace {
+
+std::vector<float> parseList(const std::string& option, const std::string& s) {
+    std::vector<float> v;
+    std::stringstream ss(s);
+    for (std::string part; std::getline(ss, part, ',');)
+        v.push_back(float(parseNumber(option, part)));
+    return v;
+}
+
+fs::path frameName(const fs::path& out, int frame, int frames) {
+    if (frames == 1) return out;
+    return out.parent_path() /
+           fmt::format("{}_{:04d}{}", out.stem().string(), frame, out.extension().string());
+}
+
+} // namespace
+
+RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
+    Options& o = *m;
+    o.cmd = app.add_subcommand(
+        "render", "Render a scene on the GPU (headless OpenGL 4.5): deferred shading in cd/m², "
+                  "auto exposure with eye adaptation, tone mapping");
+    o.cmd->add_option("SCENE", o.scene, "Scene: 'builtin' (a dim room opening onto a sunlit yard)")
+        ->capture_default_str();
+    o.cmd
+        ->add_option("-o,--output", o.output,
+                     "Display image (.png); sequences get _0000 … suffixes")
+        ->required();
+    o.cmd->add_option("--size", o.size, "Image size WxH (at most 16384 per side)")
+        ->capture_default_str();
+    o.cmd->add_option("--camera", o.camera,
+                      "ex,ey,ez,tx,ty,tz,ux,uy,uz,fovy: eye, target, up, vertical FOV (degrees); "
+                      "default: the scene's camera");
+    o.cmd
+        ->add_option("--op", o.op,
+                     "Tone curve: reinhard, linear, aces, aces-hill, hable, "
+                     "pbr-neutral, agx")
+        ->capture_default_str();
+    auto* ev = o.cmd->add_option("--ev100", o.ev100,
+                                 "Manual exposure: EV100 of the luminance mapped to middle grey");
+    o.cmd->add_option("--exposure", o.exposure, "'auto' (default): measured, with eye adaptation")
+        ->excludes(ev);
+    o.cmd->add_option("--hdr-out", o.hdrOut, "Also write the last frame's HDR (cd/m², .exr)");
+    o.cmd->add_option("--frames", o.frames, "Frames along the scene's camera path (1..10000)")
+        ->capture_default_str();
+    o.cmd->add_option("--fps", o.fps, "Frames per second of a sequence (adaptation time)")
+        ->capture_default_str();
+    o.cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
+    o.cmd->add_flag("--profile", o.profile, "Print the GPU time of every pass");
+    o.cmd->add_option("--stats-json", o.statsJson,
+                      "Write exposure, luminance and pass times as JSON");
+    o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    o.cmd->add_flag("--force", o.force, "Overwrite outputs named like inputs");
+    o.cmd->footer("\nExamples:\n  chiaro render -o room.png --size 1920x1080 --profile\n"
+                  "  chiaro render -o walk.png --frames 120 --fps 30 --hdr-out last.exr   # eye "
+                  "adaptation, dim room to sunlit yard\n"
+                  "Units: lights in candela / lux, the HDR frame in cd/m².");
+}
+
+RenderCommand::~RenderCommand() = default;
+
+bool RenderCommand::selected() const {
+    return bool(*m->cmd);
+}
+
+int RenderCommand::run(const Logger& log, bool quiet) const {
+    const Options& o = *m;
+    render::RenderOptions ro;
+    const auto x = o.size.find('x');
+    if (x == std::string::npos)
+        throw UsageError(fmt::format("--size expects WxH, got '{}'", o.size));
+    const double w = parseNumber("--size", o.size.substr(0, x)),
+                 h = parseNumber("--size", o.size.substr(x + 1));
+    if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 16384 || h > 16384)
+        throw UsageError(
+            fmt::format("--size must be whole pixels within 1..16384, got '{}'", o.size));
+    ro.width = int(w);
+    ro.height = int(h);
+    ro.op = parseOperator(o.op);
+    if (o.exposure != "auto") throw UsageError("--exposure takes 'auto' (use --ev100 for manual)");
+    if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
+    ro.adaptation = !o.noAdaptation;
+    ro.validate();
+    if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
+    if (!(o.fps > 0 && o.fps <= 1000)) throw UsageError("--fps must be within (0, 1000]");
+    if (extensionOf(o.output) != ".png")
+        throw UsageError(fmt::format("{}: the display image must be .png", o.output));
+    if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
+        throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
+    if (o.scene != "builtin")
+        throw UsageError(fmt::format("{}: scene files are not supported yet; the renderer draws "
+                                     "the built-in scene ('builtin')",
+                                     o.scene));
+    for (int f = 0; f < o.frames; ++f) checkOutput(frameName(o.output, f, o.frames), {}, o.force);
+    if (!o.hdrOut.empty()) checkOutput(o.hdrOut, {}, o.force);
+    if (!o.statsJson.empty()) checkOutput(o.statsJson, {}, o.force);
+
+    const render::RenderScene scene = render::builtinScene();
+    std::optional<Camera> fixed;
+    if (!o.camera.empty()) {
+        const std::vector<float> c = parseList("--camera", o.camera);
+        if (c.size() != 10) throw UsageError("--camera expects 10 numbers: eye, target, up, fovy");
+        Camera cam;
+        cam.eye = {c[0], c[1], c[2]};
+        cam.target = {c[3], c[4], c[5]};
+        cam.up = {c[6], c[7], c[8]};
+        cam.fovYDegrees = c[9];
+        cam.width = ro.width;
+        cam.height = ro.height;
+        cam.validate();
+        fixed = cam;
+    }
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+    log.info("GPU: {} ({}), EGL {}", context.info().renderer, context.info().version,
+             context.info().platform);
+    render::Renderer renderer(scene, ro);
+    ProgressBar bar("render", std::uint64_t(o.frames),
+                    quiet ? ProgressMode::Never
+                          : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
+    json frames = json::array();
+    const float dt = float(1.0 / o.fps);
+    for (int f = 0; f < o.frames; ++f) {
+        const float t = o.frames == 1 ? 0.0f : float(f) / float(o.frames - 1);
+        Camera cam = fixed ? *fixed : render::cameraOnPath(scene, t, ro.width, ro.height);
+        cam.width = ro.width;
+        cam.height = ro.height;
+        renderer.render(cam, dt, f == 0);
+        context.check("rendering a frame");
+        writeEncoded(frameName(o.output, f, o.frames), renderer.readDisplay());
+        const gpu::AdaptationState a = renderer.adaptation();
+        frames.push_back({{"frame", f},
+                          {"adapted_cd_m2", a.adaptedLuminance},
+                          {"target_cd_m2", a.targetLuminance},
+                          {"ev100", a.ev100}});
+        bar.add();
+    }
+    bar.finish();
+    if (!o.hdrOut.empty()) writeImage(o.hdrOut, renderer.readHdr());
+    const auto times = renderer.passTimes();
+    double total = 0;
+    for (const auto& [name, ms] : times) total += ms;
+    if (o.profile) {
+        std::printf("%-12s %10s %8s\n", "pass", "GPU ms", "share");
+        for (const auto& [name, ms] : times)
+            std::printf("%-12s %10.3f %7.1f%%\n", name.c_str(), ms,
+                        total > 0 ? 100 * ms / total : 0.0);
+        std::printf("%-12s %10.3f\n", "frame", total);
+    }
+    const gpu::LuminanceResult lum = renderer.luminance();
+    const gpu::AdaptationState a = renderer.adaptation();
+    if (!o.statsJson.empty()) {
+        json passes = json::object();
+        for (const auto& [name, ms] : times) passes[name] = ms;
+        json j = {{"gpu", context.info().renderer},
+                  {"width", ro.width},
+                  {"height", ro.height},
+                  {"operator", o.op},
+                  {"pass_ms", passes},
+                  {"frame_ms", total},
+                  {"log_average_cd_m2", lum.logAverage},
+                  {"min_cd_m2", lum.minLuminance},
+                  {"max_cd_m2", lum.maxLuminance},
+                  {"frames", frames}};
+        writeText(o.statsJson, j.dump(2) + "\n");
+    }
+    log.info("rendered {} frame(s) {}x{}: adapted {:.3g} cd/m² (EV100 {:.1f}), scene "
+             "{:.3g}..{:.3g} cd/m², GPU {:.2f} ms/frame",
+             o.frames, ro.width, ro.height, a.adaptedLuminance, a.ev100, lum.minLuminance,
+             lum.maxLuminance, total);
+    return 0;
+}
+
+} // namespace chiaro::cli

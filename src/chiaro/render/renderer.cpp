@@ -1,0 +1,167 @@
+#include "chiaro/render/renderer.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/transfer.h"
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+namespace chiaro::render {
+
+void RenderOptions::validate() const {
+    if (width < 1 || height < 1 || width > 16384 || height > 16384)
+        throw UsageError(
+            fmt::format("--size must be within 1..16384 per side (got {}x{})", width, height));
+    if (op == Operator::ReinhardLocal || op == Operator::WardHistogram ||
+        op == Operator::WardContrast || op == Operator::Drago)
+        throw UsageError(fmt::format("--op {}: the GPU renderer has reinhard, linear, aces, "
+                                     "aces-hill, hable, pbr-neutral and agx",
+                                     operatorName(op)));
+    if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
+        throw UsageError("--ev100 must be a finite value within ±40");
+    if (shadowMapSize < 16 || shadowMapSize > 8192)
+        throw UsageError("shadow map size out of range");
+}
+
+struct Renderer::Impl {
+    RenderOptions options;
+    std::vector<std::unique_ptr<GpuMesh>> meshes;
+    std::vector<DrawItem> items;
+    std::vector<Light> lights;
+    glm::vec3 ambient, background;
+    glm::vec3 centre;
+    float radius;
+    int sunLight = -1;
+    GBuffer gbuffer;
+    gpu::Texture2D hdr, display, ao;
+    GBufferPass gbufferPass;
+    DeferredLightingPass lighting;
+    std::optional<ShadowPass> shadow;
+    gpu::LuminancePass luminance;
+    gpu::AdaptationPass adaptation;
+    gpu::ToneMapPass tonemap;
+    gpu::GpuTimers timers;
+
+    Impl(const RenderScene& scene, const RenderOptions& o)
+        : options(o), gbuffer(o.width, o.height), hdr(GL_RGBA16F, o.width, o.height),
+          display(GL_RGBA8, o.width, o.height), ao(whiteAoTexture()) {
+        for (std::size_t i = 0; i < scene.lights.size(); ++i)
+            scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
+        for (const auto& obj : scene.objects) {
+            if (obj.mesh.triangleCount() == 0) continue;
+            meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
+            items.push_back({meshes.back().get(), obj.material, obj.model});
+        }
+        if (items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
+        lights = scene.lights;
+        ambient = scene.ambient;
+        background = scene.background;
+        const Bounds b = scene.bounds();
+        centre = b.centre();
+        radius = std::max(b.radius(), 1e-3f);
+        for (std::size_t i = 0; i < lights.size(); ++i)
+            if (lights[i].type == Light::Type::Directional) {
+                sunLight = int(i);
+                break;
+            }
+        if (sunLight >= 0) shadow.emplace(o.shadowMapSize);
+    }
+};
+
+Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
+    options.validate();
+    m = std::make_unique<Impl>(scene, options);
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::render(const Camera& camera, float dt, bool cut) {
+    Impl& r = *m;
+    camera.validate();
+    const float zFar = glm::length(camera.eye - r.centre) + 2.0f * r.radius;
+    const float zNear = std::max(zFar * 1e-4f, 0.01f);
+    const glm::mat4 view = camera.view(), proj = camera.projection(zNear, zFar);
+    if (r.shadow) {
+        r.timers.begin("shadow");
+        r.shadow->run(r.items, r.lights[std::size_t(r.sunLight)].direction, r.centre, r.radius);
+        r.timers.end();
+    }
+    r.timers.begin("gbuffer");
+    r.gbufferPass.run(r.gbuffer, r.items, view, proj);
+    r.timers.end();
+    r.timers.begin("lighting");
+    DeferredLightingPass::Params lp;
+    lp.ambient = r.ambient;
+    lp.background = r.background;
+    lp.shadow = r.shadow ? &*r.shadow : nullptr;
+    lp.shadowLight = r.sunLight;
+    r.lighting.run(r.gbuffer, r.ao, r.lights, view, proj, r.hdr, lp);
+    r.timers.end();
+    r.timers.begin("luminance");
+    r.luminance.run(r.hdr, r.options.luminanceParams);
+    r.timers.end();
+    r.timers.begin("adaptation");
+    gpu::AdaptationPass::Params ap = r.options.adaptationParams;
+    if (r.options.ev100) { // manual: pin the adapted luminance
+        const float L = std::exp2(*r.options.ev100) * 12.5f / 100.0f;
+        ap.minLuminance = L;
+        ap.maxLuminance = L * (1.0f + 1e-6f);
+    }
+    r.adaptation.run(r.luminance, dt, ap, cut || !r.options.adaptation);
+    r.timers.end();
+    r.timers.begin("tonemap");
+    // The curve's scale comes from the GPU exposure (key / adapted luminance), and
+    // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
+    ToneMapSettings ts;
+    ts.key = 0.18;
+    ts.reinhard.key = 0.18;
+    ts.reinhard.white = ReinhardParams::White::Value;
+    ts.reinhard.whiteValue = 1e30;
+    LuminanceStats unit;
+    unit.logAverage = 0.18;
+    unit.min = unit.low = unit.max = unit.high = 1;
+    GlobalToneCurve curve = *resolveGlobalCurve(r.options.op, ts, unit);
+    curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
+    r.tonemap.runAuto(r.hdr, r.display, curve, r.luminance.result(), r.adaptation.state(),
+                      r.options.op == Operator::Reinhard);
+    r.timers.end();
+    r.timers.endFrame();
+}
+
+EncodedImage Renderer::readDisplay() const {
+    const std::vector<std::uint8_t> rgba = gpu::readRgba8(m->display);
+    const int W = m->display.width(), H = m->display.height();
+    EncodedImage out;
+    out.width = W;
+    out.height = H;
+    out.channels = 3;
+    out.bits = 8;
+    out.bytes8 = std::make_unique<std::uint8_t[]>(std::size_t(W) * std::size_t(H) * 3);
+    for (int y = 0; y < H; ++y) {
+        const std::size_t src = std::size_t(H - 1 - y) * std::size_t(W) * 4;
+        for (int x = 0; x < W; ++x)
+            for (int c = 0; c < 3; ++c)
+                out.bytes8[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 3 +
+                           std::size_t(c)] = rgba[src + std::size_t(x) * 4 + std::size_t(c)];
+    }
+    return out;
+}
+
+Image Renderer::readHdr() const {
+    return gpu::readImage(m->hdr, /*flipRows=*/true);
+}
+
+gpu::AdaptationState Renderer::adaptation() const {
+    return m->adaptation.read();
+}
+
+gpu::LuminanceResult Renderer::luminance() const {
+    return m->luminance.read();
+}
+
+std::vector<std::pair<std::string, double>> Renderer::passTimes() {
+    m->timers.finish();
+    return m->timers.milliseconds();
+}
+
+} // namespace chiaro::render

@@ -1,0 +1,57 @@
+#pragma once
+// The frame: a list of passes over named resources, each timed with GPU queries.
+//   shadow      sun depth map                      → shadowMap
+//   gbuffer     meshes                             → depth, normal, baseColor, material, emissive
+//   lighting    G-buffer, AO (white), shadowMap    → hdr (RGBA16F, cd/m²; sky where empty)
+//   luminance   hdr                                → log-average, percentiles, trimmed mean
+//   adaptation  luminance                          → adapted luminance, exposure (GPU state)
+//   tonemap     hdr, exposure                      → display (RGBA8, sRGB)
+// Resources are allocated once; a frame allocates nothing.
+#include "chiaro/core/image.h"
+#include "chiaro/gpu/exposure_passes.h"
+#include "chiaro/gpu/tonemap_pass.h"
+#include "chiaro/render/scene.h"
+#include "chiaro/tonemap/operators.h"
+
+#include <memory>
+#include <optional>
+
+namespace chiaro::render {
+
+struct RenderOptions {
+    int width = 1280, height = 720;
+    Operator op = Operator::Reinhard; ///< a global operator (reinhard, linear, filmic curves)
+    /// Manual exposure: EV100 of the luminance mapped to the key (middle grey) —
+    /// L = 2^EV100 · 12.5 / 100 cd/m². Unset: auto exposure.
+    std::optional<float> ev100;
+    bool adaptation = true; ///< eye adaptation across frames; false: jump to the target
+    gpu::AdaptationPass::Params adaptationParams;
+    gpu::LuminancePass::Params luminanceParams;
+    int shadowMapSize = 2048;
+    /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
+    void validate() const;
+};
+
+class Renderer {
+  public:
+    /// Uploads the scene; needs a current GL context.
+    Renderer(const RenderScene& scene, const RenderOptions& options);
+    ~Renderer();
+    /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
+    /// reset adaptation (first frame, camera cut).
+    void render(const Camera& camera, float dt, bool cut);
+    /// The display image of the last frame (RGB 8-bit, sRGB, row 0 at the top).
+    EncodedImage readDisplay() const;
+    /// The HDR frame before exposure and tone mapping: RGB cd/m², row 0 at the top.
+    Image readHdr() const;
+    gpu::AdaptationState adaptation() const;
+    gpu::LuminanceResult luminance() const;
+    /// Per-pass GPU times (ms) as last measured.
+    std::vector<std::pair<std::string, double>> passTimes();
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> m;
+};
+
+} // namespace chiaro::render

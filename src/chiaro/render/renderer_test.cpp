@@ -1,0 +1,125 @@
+// The whole frame on llvmpipe: the built-in scene against a golden image, eye adaptation
+// walking from the dim room into the sunlit yard, and the refusals.
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/testing/test_util.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+Image toImage(const EncodedImage& e) {
+    Image img(e.width, e.height, 3);
+    for (std::size_t i = 0; i < img.pixelCount() * 3; ++i)
+        img.data()[i] = float(e.bytes8[i]) / 255.0f;
+    return img;
+}
+} // namespace
+
+// Golden image of the built-in scene at 320×180 (Mesa llvmpipe, Debian 12). Tolerance in
+// two parts: a pixel fails when a channel differs by more than 5/255, and at most 0.1% of
+// the pixels may fail. On failure actual/expected/diff PNGs are written beside the test
+// output. Regenerate only on purpose (CHIARO_UPDATE_GOLDEN=1), saying why in the commit.
+TEST(Renderer, BuiltinSceneMatchesTheGoldenImage) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 320;
+    o.height = 180;
+    o.adaptation = false;
+    const RenderScene scene = builtinScene();
+    Renderer r(scene, o);
+    r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+    context.check("frame");
+    const EncodedImage actual = r.readDisplay();
+    const std::filesystem::path golden =
+        std::filesystem::path(CHIARO_SOURCE_DIR) / "src/chiaro/render/golden/builtin_320x180.png";
+    if (std::getenv("CHIARO_UPDATE_GOLDEN")) {
+        writeEncoded(golden, actual);
+        GTEST_SKIP() << "golden image regenerated: " << golden;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden;
+    ReadOptions ro;
+    const Image expected = readImage(golden, ro);
+    ASSERT_EQ(expected.width(), o.width);
+    const Image got = toImage(actual);
+    Image diff(o.width, o.height, 3);
+    std::size_t failing = 0;
+    float worst = 0;
+    for (std::size_t i = 0; i < got.pixelCount(); ++i) {
+        float d = 0;
+        for (int c = 0; c < 3; ++c)
+            d = std::max(d, std::abs(got.data()[3 * i + std::size_t(c)] -
+                                     expected.data()[3 * i + std::size_t(c)]));
+        worst = std::max(worst, d);
+        failing += d > 5.0f / 255.0f;
+        for (int c = 0; c < 3; ++c) diff.data()[3 * i + std::size_t(c)] = std::min(1.0f, 10.0f * d);
+    }
+    std::cout << "golden: " << failing << " pixels over 5/255, worst " << worst * 255 << "/255\n";
+    if (failing > got.pixelCount() / 1000) {
+        const auto dir = chiaro::testing::tempDir("golden_builtin");
+        writeEncoded(dir / "actual.png", actual);
+        writeImage(dir / "expected.png", expected);
+        writeImage(dir / "diff.png", diff);
+        ADD_FAILURE() << failing << " pixels differ by more than 5/255; see " << dir;
+    }
+}
+
+TEST(Renderer, EyeAdaptsWalkingFromTheRoomIntoTheSun) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 96;
+    o.height = 54;
+    const RenderScene scene = builtinScene();
+    Renderer r(scene, o);
+    std::vector<float> ev;
+    const int frames = 30;
+    for (int f = 0; f < frames; ++f) {
+        r.render(cameraOnPath(scene, float(f) / float(frames - 1), o.width, o.height), 0.1f,
+                 f == 0);
+        ev.push_back(r.adaptation().ev100);
+    }
+    context.check("sequence");
+    EXPECT_GT(ev.back() - ev.front(), 3.0f) << "outdoors is several stops brighter";
+    // Inertia: adapting to light takes time constants, not one frame.
+    const gpu::AdaptationState last = r.adaptation();
+    EXPECT_GT(last.adaptedLuminance, 0.0f);
+    EXPECT_NEAR(last.exposure, 0.18f / last.adaptedLuminance, 1e-6f);
+}
+
+TEST(Renderer, ManualEv100PinsTheExposure) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 64;
+    o.height = 36;
+    o.ev100 = 10.0f;
+    const RenderScene scene = builtinScene();
+    Renderer r(scene, o);
+    r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+    EXPECT_NEAR(r.adaptation().ev100, 10.0f, 1e-4f);
+}
+
+TEST(Renderer, RefusesBadOptionsAndScenes) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 0;
+    EXPECT_THROW(o.validate(), UsageError);
+    o.width = 20000;
+    EXPECT_THROW(o.validate(), UsageError);
+    o = RenderOptions();
+    o.op = Operator::WardHistogram;
+    EXPECT_THROW(o.validate(), UsageError);
+    RenderOptions small;
+    small.width = 64;
+    small.height = 36;
+    RenderScene empty;
+    empty.name = "empty";
+    EXPECT_THROW(Renderer(empty, small), Error);
+    RenderScene bad = builtinScene();
+    bad.lights[1].intensity = -5;
+    EXPECT_THROW(Renderer(bad, small), UsageError);
+}

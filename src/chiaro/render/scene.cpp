@@ -1,0 +1,110 @@
+#include "chiaro/render/scene.h"
+
+#include "chiaro/scene/procedural.h"
+
+#include <glm/geometric.hpp>
+
+namespace chiaro::render {
+
+Bounds RenderScene::bounds() const {
+    Bounds b;
+    for (const auto& o : objects) {
+        const Bounds m = o.mesh.bounds();
+        if (m.empty()) continue;
+        for (int k = 0; k < 8; ++k) {
+            const glm::vec3 p(k & 1 ? m.hi.x : m.lo.x, k & 2 ? m.hi.y : m.lo.y,
+                              k & 4 ? m.hi.z : m.lo.z);
+            const glm::vec3 w = glm::vec3(o.model * glm::vec4(p, 1.0f));
+            b.lo = glm::min(b.lo, w);
+            b.hi = glm::max(b.hi, w);
+        }
+    }
+    return b;
+}
+
+namespace {
+Material matte(glm::vec3 albedo) {
+    Material m;
+    m.baseColor = albedo;
+    m.roughness = 0.8f;
+    return m;
+}
+void add(RenderScene& s, Mesh mesh, Material m) {
+    s.objects.push_back({std::move(mesh), m, glm::mat4(1.0f)});
+}
+} // namespace
+
+RenderScene builtinScene() {
+    RenderScene s;
+    s.name = "builtin";
+    // Room: x in [-4, 4], y in [0, 3], z in [-3, 3]; walls 0.2 thick so shadows do not leak.
+    // The front wall (z = -3) has two windows, x in [-2.5, -0.5] and [0.5, 2.5], y in [0.8, 2.2].
+    const glm::vec3 wall(0.75f, 0.72f, 0.68f), floorColour(0.45f, 0.35f, 0.28f);
+    add(s, makeQuad({-30, 0, 30}, {60, 0, 0}, {0, 0, -60}, 30),
+        matte({0.3f, 0.32f, 0.25f}));                                    // ground
+    add(s, makeBox({-4, 0, -3}, {4, 0.01f, 3}), matte(floorColour));     // room floor
+    add(s, makeBox({-4.2f, 3, -3.2f}, {4.2f, 3.2f, 3.2f}), matte(wall)); // ceiling
+    add(s, makeBox({-4.2f, 0, 3}, {4.2f, 3, 3.2f}), matte(wall));        // back
+    add(s, makeBox({-4.2f, 0, -3.2f}, {-4, 3, 3.2f}), matte(wall));      // left
+    add(s, makeBox({4, 0, -3.2f}, {4.2f, 3, 3.2f}), matte(wall));        // right
+    add(s, makeBox({-4, 0, -3.2f}, {4, 0.8f, -3}), matte(wall));         // sill
+    add(s, makeBox({-4, 2.2f, -3.2f}, {4, 3, -3}), matte(wall));         // lintel
+    add(s, makeBox({-4, 0.8f, -3.2f}, {-2.5f, 2.2f, -3}), matte(wall));  // piers
+    add(s, makeBox({-0.5f, 0.8f, -3.2f}, {0.5f, 2.2f, -3}), matte(wall));
+    add(s, makeBox({2.5f, 0.8f, -3.2f}, {4, 2.2f, -3}), matte(wall));
+    // Furniture and objects inside.
+    add(s, makeBox({-3.2f, 0, 1.2f}, {-1.8f, 0.8f, 2.6f}), matte({0.6f, 0.2f, 0.15f}));
+    Material metal;
+    metal.baseColor = {0.95f, 0.8f, 0.5f};
+    metal.metallic = 1.0f;
+    metal.roughness = 0.3f;
+    add(s, makeSphere({-2.5f, 1.2f, 1.9f}, 0.4f, 48), metal);
+    add(s, makeSphere({-0.6f, 0.5f, 0.2f}, 0.5f, 48), matte({0.2f, 0.4f, 0.7f}));
+    add(s, makeBox({2.6f, 0, 1.5f}, {3.0f, 2.5f, 1.9f}), matte({0.85f, 0.85f, 0.85f})); // column
+    // Outside: columns and a sphere in the sun.
+    for (int i = 0; i < 4; ++i) {
+        const float x = -6.0f + 4.0f * float(i);
+        add(s, makeBox({x - 0.3f, 0, -9.3f}, {x + 0.3f, 3.5f, -8.7f}), matte({0.8f, 0.78f, 0.7f}));
+    }
+    add(s, makeSphere({1.0f, 1.0f, -6.0f}, 1.0f, 64), matte({0.7f, 0.7f, 0.7f}));
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(0.25f, -0.55f, 0.8f)); // into the room
+    sun.colour = {1.0f, 0.96f, 0.9f};
+    sun.intensity = 100000.0f;
+    s.lights.push_back(sun);
+    for (float x : {-2.0f, 0.0f, 2.0f}) {
+        Light lamp;
+        lamp.position = {x, 2.7f, 0.8f};
+        lamp.colour = {1.0f, 0.85f, 0.65f};
+        lamp.intensity = 150.0f; // a ~1900 lm bulb
+        lamp.range = 12.0f;
+        s.lights.push_back(lamp);
+    }
+    s.background = glm::vec3(0.8f, 0.9f, 1.1f) * 8000.0f;
+    Camera cam;
+    cam.eye = {1.5f, 1.6f, 2.5f};
+    cam.target = {1.5f, 1.4f, -3.0f};
+    cam.fovYDegrees = 60.0f;
+    s.camera = cam;
+    // From the back of the room out through the right-hand window into the yard.
+    s.path = {{{1.5f, 1.6f, 2.5f}, {1.5f, 1.4f, -3.0f}},
+              {{1.5f, 1.5f, -2.0f}, {1.5f, 1.4f, -6.0f}},
+              {{1.5f, 1.5f, -4.5f}, {0.5f, 1.2f, -9.0f}}};
+    return s;
+}
+
+Camera cameraOnPath(const RenderScene& scene, float t, int width, int height) {
+    Camera c = scene.camera.value_or(Camera());
+    c.width = width;
+    c.height = height;
+    if (scene.path.size() < 2) return c;
+    t = std::min(std::max(t, 0.0f), 1.0f) * float(scene.path.size() - 1);
+    const std::size_t i = std::min(std::size_t(t), scene.path.size() - 2);
+    const float u = t - float(i);
+    c.eye = glm::mix(scene.path[i].first, scene.path[i + 1].first, u);
+    c.target = glm::mix(scene.path[i].second, scene.path[i + 1].second, u);
+    return c;
+}
+
+} // namespace chiaro::render
