@@ -64,3 +64,15 @@ cam=(--eye 4.2,3.4,5.6 --target 0.1,0.4,-0.3 --fov 38)
   --max-distance local --falloff smooth
 echo "demo: wrote $(ls "$ao" | wc -l) files to $ao/"
 echo "  AO map: $ao/demo_ao.png (glTF with it: $ao/demo_ao.glb)   per-pixel AO: $ao/demo_render.png"
+
+# The GPU renderer (headless EGL; llvmpipe here): the built-in scene as a still with its HDR
+# frame, and a short walk from the dim room into the sunlit yard that shows the eye adapting.
+# Writes out/render/.
+rd=out/render
+rm -rf "$rd"
+mkdir -p "$rd"
+"$chiaro" -q render -o "$rd/room.png" --size 1280x720 --hdr-out "$rd/room_hdr.exr" \
+  --stats-json "$rd/room.json" --profile >"$rd/room-profile.txt"
+"$chiaro" -q render -o "$rd/walk.png" --size 480x270 --frames 48 --fps 12 --stats-json "$rd/walk.json"
+"$chiaro" -q tonemap "$rd/room_hdr.exr" "$rd/room_cpu_reinhard.png" # the CPU operator on the same frame
+echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt)"

@@ -66,7 +66,7 @@ RenderScene builtinScene() {
         const float x = -6.0f + 4.0f * float(i);
         add(s, makeBox({x - 0.3f, 0, -9.3f}, {x + 0.3f, 3.5f, -8.7f}), matte({0.8f, 0.78f, 0.7f}));
     }
-    add(s, makeSphere({1.0f, 1.0f, -6.0f}, 1.0f, 64), matte({0.7f, 0.7f, 0.7f}));
+    add(s, makeSphere({-2.2f, 1.0f, -6.5f}, 1.0f, 64), matte({0.7f, 0.7f, 0.7f}));
     Light sun;
     sun.type = Light::Type::Directional;
     sun.direction = glm::normalize(glm::vec3(0.25f, -0.55f, 0.8f)); // into the room

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# One short script for a machine with an NVIDIA GPU (the `device` tool): builds, checks that
+# EGL's device platform finds the GPU (not llvmpipe), runs the GPU tests on it and prints
+# the per-pass times of the built-in scene at 1920x1080. Needs the NVIDIA EGL vendor library
+# (libnvidia-egl / glvnd's 10_nvidia.json) besides scripts/install-deps.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build build/release -j "$(nproc)" --target chiaro gpu_test render_test
+echo "== EGL devices"
+build/release/src/chiaro/gpu_test --gtest_filter='GpuContext.*' 2>&1 | grep -E 'EGL|hardware|OK|FAILED'
+echo "== GPU tests"
+build/release/src/chiaro/gpu_test && build/release/src/chiaro/render_test
+echo "== 1080p frame"
+bash bench/render.sh build/release 30
