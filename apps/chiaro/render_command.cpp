@@ -23,7 +23,8 @@ struct RenderCommand::Options {
     double ev100 = 0;
     int frames = 1;
     double fps = 30;
-    bool profile = false, progress = false, noAdaptation = false, force = false;
+    bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
+    float bloomStrength = 0.04f;
 };
 
 namespace {
@@ -75,6 +76,11 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--fps", o.fps, "Frames per second of a sequence (adaptation time)")
         ->capture_default_str();
     o.cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
+    o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
+    o.cmd
+        ->add_option("--bloom-strength", o.bloomStrength,
+                     "Fraction of the energy above 4× the adapted luminance that bloom spreads")
+        ->capture_default_str();
     o.cmd->add_flag("--profile", o.profile, "Print the GPU time of every pass");
     o.cmd->add_option("--stats-json", o.statsJson,
                       "Write exposure, luminance and pass times as JSON");
@@ -109,6 +115,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.exposure != "auto") throw UsageError("--exposure takes 'auto' (use --ev100 for manual)");
     if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
     ro.adaptation = !o.noAdaptation;
+    ro.bloom = !o.noBloom;
+    ro.bloomParams.strength = o.bloomStrength;
+    if (!(o.bloomStrength >= 0 && o.bloomStrength <= 1))
+        throw UsageError("--bloom-strength must be within 0..1");
     ro.validate();
     if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
     if (!(o.fps > 0 && o.fps <= 1000)) throw UsageError("--fps must be within (0, 1000]");

@@ -39,7 +39,7 @@ add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp g
 target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
 
 add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
-  render/scene.cpp render/renderer.cpp)
+  render/scene.cpp render/renderer.cpp render/bloom.cpp)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene)
 
 if(CHIARO_BUILD_TESTS)
@@ -61,7 +61,8 @@ if(CHIARO_BUILD_TESTS)
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp
     gpu/exposure_passes_test.cpp)
-  chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp)
+  chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
+    render/bloom_test.cpp)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)

@@ -33,10 +33,11 @@ struct Renderer::Impl {
     float radius;
     int sunLight = -1;
     GBuffer gbuffer;
-    gpu::Texture2D hdr, display, ao;
+    gpu::Texture2D hdr, bloomed, display, ao;
     GBufferPass gbufferPass;
     DeferredLightingPass lighting;
     std::optional<ShadowPass> shadow;
+    std::optional<BloomPass> bloom;
     gpu::LuminancePass luminance;
     gpu::AdaptationPass adaptation;
     gpu::ToneMapPass tonemap;
@@ -44,7 +45,9 @@ struct Renderer::Impl {
 
     Impl(const RenderScene& scene, const RenderOptions& o)
         : options(o), gbuffer(o.width, o.height), hdr(GL_RGBA16F, o.width, o.height),
-          display(GL_RGBA8, o.width, o.height), ao(whiteAoTexture()) {
+          bloomed(GL_RGBA16F, o.width, o.height), display(GL_RGBA8, o.width, o.height),
+          ao(whiteAoTexture()) {
+        if (o.bloom) bloom.emplace(o.width, o.height);
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
         for (const auto& obj : scene.objects) {
@@ -109,6 +112,13 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     }
     r.adaptation.run(r.luminance, dt, ap, cut || !r.options.adaptation);
     r.timers.end();
+    const gpu::Texture2D* toneInput = &r.hdr;
+    if (r.bloom) {
+        r.timers.begin("bloom");
+        r.bloom->run(r.hdr, r.bloomed, r.options.bloomParams, &r.adaptation.state());
+        r.timers.end();
+        toneInput = &r.bloomed;
+    }
     r.timers.begin("tonemap");
     // The curve's scale comes from the GPU exposure (key / adapted luminance), and
     // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
@@ -122,7 +132,7 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     unit.min = unit.low = unit.max = unit.high = 1;
     GlobalToneCurve curve = *resolveGlobalCurve(r.options.op, ts, unit);
     curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
-    r.tonemap.runAuto(r.hdr, r.display, curve, r.luminance.result(), r.adaptation.state(),
+    r.tonemap.runAuto(*toneInput, r.display, curve, r.luminance.result(), r.adaptation.state(),
                       r.options.op == Operator::Reinhard);
     r.timers.end();
     r.timers.endFrame();

@@ -5,11 +5,13 @@
 //   lighting    G-buffer, AO (white), shadowMap    → hdr (RGBA16F, cd/m²; sky where empty)
 //   luminance   hdr                                → log-average, percentiles, trimmed mean
 //   adaptation  luminance                          → adapted luminance, exposure (GPU state)
-//   tonemap     hdr, exposure                      → display (RGBA8, sRGB)
+//   bloom       hdr, adapted luminance             → bloomed (RGBA16F, cd/m², energy kept)
+//   tonemap     bloomed, exposure                  → display (RGBA8, sRGB)
 // Resources are allocated once; a frame allocates nothing.
 #include "chiaro/core/image.h"
 #include "chiaro/gpu/exposure_passes.h"
 #include "chiaro/gpu/tonemap_pass.h"
+#include "chiaro/render/bloom.h"
 #include "chiaro/render/scene.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -28,6 +30,8 @@ struct RenderOptions {
     gpu::AdaptationPass::Params adaptationParams;
     gpu::LuminancePass::Params luminanceParams;
     int shadowMapSize = 2048;
+    bool bloom = true;
+    BloomPass::Params bloomParams;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
     void validate() const;
 };
@@ -42,7 +46,7 @@ class Renderer {
     void render(const Camera& camera, float dt, bool cut);
     /// The display image of the last frame (RGB 8-bit, sRGB, row 0 at the top).
     EncodedImage readDisplay() const;
-    /// The HDR frame before exposure and tone mapping: RGB cd/m², row 0 at the top.
+    /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top.
     Image readHdr() const;
     gpu::AdaptationState adaptation() const;
     gpu::LuminanceResult luminance() const;

@@ -1,0 +1,32 @@
+#pragma once
+// Bloom in cd/m²: the bright part of the frame (above a threshold, soft knee) is spread
+// by a mip chain — down with 4-tap box filters, up with 3×3 tents — and composited as
+//     out = hdr + strength · (spread − bright),
+// which moves energy instead of adding it: the frame's total luminance is unchanged
+// (Jimenez 2014's chain; the glare and star filters of the lecture come later).
+#include "chiaro/gpu/program.h"
+
+namespace chiaro::render {
+
+class BloomPass {
+  public:
+    struct Params {
+        float strength = 0.04f; ///< fraction of the bright energy that is spread
+        float threshold = 4.0f; ///< × the adapted luminance (relative) or cd/m² (absolute)
+        bool relative = true;   ///< threshold relative to the GPU's adapted luminance
+        float knee = 0.5f;      ///< soft knee, a fraction of the threshold
+    };
+    /// Chain of up to `levels` half-resolution steps for frames of width × height.
+    BloomPass(int width, int height, int levels = 6);
+    /// `adaptation`: the adaptation state buffer (needed when params.relative).
+    void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& params,
+             const gpu::Buffer* adaptation) const;
+    int levels() const { return m_levels; }
+
+  private:
+    int m_levels;
+    gpu::Texture2D m_chain;
+    gpu::Program m_prefilter, m_down, m_up, m_composite;
+};
+
+} // namespace chiaro::render
