@@ -24,7 +24,6 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
-find_package(TinyGLTF CONFIG REQUIRED)
 
 # Options every target of ours gets.
 add_library(chiaro_options INTERFACE)

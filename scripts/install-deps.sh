@@ -11,7 +11,7 @@ packages=(
   libglm-dev                           # GLSL-mirroring maths for shared headers
   libembree-dev                        # ray-traced AO (Embree 3)
   libassimp-dev                        # mesh import: OBJ, PLY, glTF 2.0, FBX
-  libtinygltf-dev                      # glTF writing (baked AO textures and attributes)
+  libtinygltf-dev libstb-dev           # glTF reading and writing (tinygltf, compiled here with stb)
   libepoxy-dev libegl-dev libgl-dev    # OpenGL 4.5 function loading, EGL headless contexts
   libegl-mesa0 libgl1-mesa-dri         # Mesa's EGL and llvmpipe: GL without a GPU or display
   libcli11-dev nlohmann-json3-dev libfmt-dev

@@ -180,7 +180,9 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render" + o + " --size 20000x20000", dir, 1, "--size", "16384");
     expectFailure("render" + o + " --op ward-histogram", dir, 1, "ward-histogram");
     expectFailure("render" + o + " --frames 0", dir, 1, "--frames");
-    expectFailure("render " + q(dir / "scene.glb") + o, dir, 1, "scene.glb");
+    expectFailure("render " + q(dir / "scene.glb") + o, dir, 2, "scene.glb", "no such file");
+    expectFailure("render " + q(dir / "scene.obj") + o, dir, 1, "scene.obj", "glTF");
+    expectFailure("render" + o + " --sky -1", dir, 1, "--sky");
     expectFailure("render -o " + q(dir / "f.jpg"), dir, 1, "f.jpg");
     expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
     expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");

@@ -4,6 +4,7 @@
 #include "chiaro/core/progress.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/render/gltf_scene.h"
 #include "chiaro/render/renderer.h"
 #include "cli_util.h"
 
@@ -25,6 +26,7 @@ struct RenderCommand::Options {
     double fps = 30;
     bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
     float bloomStrength = 0.04f;
+    double sky = -1, ambient = -1;
 };
 
 namespace {
@@ -50,8 +52,14 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd = app.add_subcommand(
         "render", "Render a scene on the GPU (headless OpenGL 4.5): deferred shading in cd/m², "
                   "auto exposure with eye adaptation, tone mapping");
-    o.cmd->add_option("SCENE", o.scene, "Scene: 'builtin' (a dim room opening onto a sunlit yard)")
+    o.cmd
+        ->add_option("SCENE", o.scene,
+                     "Scene: 'builtin' (a dim room opening onto a sunlit yard) or a glTF 2.0 "
+                     "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
         ->capture_default_str();
+    o.cmd->add_option("--sky", o.sky, "Sky luminance seen behind the scene, cd/m² (glTF: 0)");
+    o.cmd->add_option("--ambient", o.ambient,
+                      "Uniform ambient luminance reflected by every surface, cd/m² (glTF: 0)");
     o.cmd
         ->add_option("-o,--output", o.output,
                      "Display image (.png); sequences get _0000 … suffixes")
@@ -126,15 +134,38 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: the display image must be .png", o.output));
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
-    if (o.scene != "builtin")
-        throw UsageError(fmt::format("{}: scene files are not supported yet; the renderer draws "
-                                     "the built-in scene ('builtin')",
-                                     o.scene));
-    for (int f = 0; f < o.frames; ++f) checkOutput(frameName(o.output, f, o.frames), {}, o.force);
+    const bool builtin = o.scene == "builtin";
+    if (!builtin && extensionOf(o.scene) != ".gltf" && extensionOf(o.scene) != ".glb")
+        throw UsageError(
+            fmt::format("{}: scenes are 'builtin' or glTF 2.0 (.gltf, .glb)", o.scene));
+    if (o.cmd->count("--sky") && !(std::isfinite(o.sky) && o.sky >= 0))
+        throw UsageError("--sky must be >= 0 cd/m²");
+    if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
+        throw UsageError("--ambient must be >= 0 cd/m²");
+    const std::vector<fs::path> inputs =
+        builtin ? std::vector<fs::path>{} : std::vector<fs::path>{o.scene};
+    for (int f = 0; f < o.frames; ++f)
+        checkOutput(frameName(o.output, f, o.frames), inputs, o.force);
     if (!o.hdrOut.empty()) checkOutput(o.hdrOut, {}, o.force);
     if (!o.statsJson.empty()) checkOutput(o.statsJson, {}, o.force);
 
-    const render::RenderScene scene = render::builtinScene();
+    render::RenderScene scene;
+    if (builtin) {
+        scene = render::builtinScene();
+    } else {
+        render::GltfReport report;
+        scene = render::loadGltfScene(o.scene, &report);
+        for (const auto& w : report.warnings) log.warn("{}: {}", o.scene, w);
+        log.info("{}: {} primitive(s), {} triangles, {} light(s){}", o.scene, report.primitives,
+                 report.triangles, report.lights, report.camera ? ", camera" : "");
+        if (report.lights == 0 && !o.cmd->count("--sky") && !o.cmd->count("--ambient"))
+            log.warn("{}: the scene defines no lights and no --sky/--ambient was given: it will be "
+                     "black",
+                     o.scene);
+        if (!scene.camera) scene.camera = frameBounds(scene.bounds(), ro.width, ro.height, 45.0f);
+    }
+    if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
+    if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     std::optional<Camera> fixed;
     if (!o.camera.empty()) {
         const std::vector<float> c = parseList("--camera", o.camera);

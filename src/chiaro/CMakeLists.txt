@@ -4,9 +4,16 @@ add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
 target_include_directories(chiaro_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(chiaro_core PUBLIC chiaro_options fmt::fmt TBB::tbb glm::glm)
 
+# tinygltf, compiled here (see io/tinygltf_impl.cpp); third-party code, so without our
+# warning flags.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+add_library(chiaro_tinygltf STATIC io/tinygltf_impl.cpp)
+target_compile_options(chiaro_tinygltf PRIVATE -w)
+target_link_libraries(chiaro_tinygltf PUBLIC PkgConfig::STB nlohmann_json::nlohmann_json)
+
 add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp io/canvas.cpp
   io/mesh_export.cpp)
-target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF)
+target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO chiaro_tinygltf)
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
@@ -39,7 +46,8 @@ add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp g
 target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
 
 add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
-  render/scene.cpp render/renderer.cpp render/bloom.cpp)
+  render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp)
+target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene)
 
 if(CHIARO_BUILD_TESTS)
@@ -55,14 +63,15 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/fast_math_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/mesh_export_test.cpp)
-  target_link_libraries(io_test PRIVATE TinyGLTF::TinyGLTF)
+  target_link_libraries(io_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp
     gpu/exposure_passes_test.cpp)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
-    render/bloom_test.cpp)
+    render/bloom_test.cpp render/gltf_scene_test.cpp)
+  target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)

@@ -1,0 +1,165 @@
+// glTF scenes: the loader's meshes, camera and KHR_lights_punctual lights, then the
+// photometry of the rendered file (a 1000 cd light over a ρ = 0.5 plane).
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/gltf_scene.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/testing/test_util.h"
+
+#include <cmath>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <tiny_gltf.h>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+
+// A 40×40 plane at y = 0 (ρ = 0.5, Lambertian: KHR_materials_specular with factor 0), a
+// point light and a camera.
+void writeTestScene(const std::filesystem::path& path, double intensity) {
+    tinygltf::Model m;
+    m.asset.version = "2.0";
+    const float pos[] = {-20, 0, 20, 20, 0, 20, 20, 0, -20, -20, 0, -20};
+    const float nrm[] = {0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0};
+    const std::uint32_t idx[] = {0, 1, 2, 0, 2, 3};
+    tinygltf::Buffer buf;
+    auto append = [&](const void* p, std::size_t n) {
+        const auto* c = static_cast<const unsigned char*>(p);
+        const std::size_t off = buf.data.size();
+        buf.data.insert(buf.data.end(), c, c + n);
+        tinygltf::BufferView v;
+        v.buffer = 0;
+        v.byteOffset = off;
+        v.byteLength = n;
+        m.bufferViews.push_back(v);
+        return int(m.bufferViews.size() - 1);
+    };
+    auto accessor = [&](int view, int count, int type, int ctype) {
+        tinygltf::Accessor a;
+        a.bufferView = view;
+        a.count = std::size_t(count);
+        a.type = type;
+        a.componentType = ctype;
+        if (type == TINYGLTF_TYPE_VEC3 && view == 0) {
+            a.minValues = {-20, 0, -20};
+            a.maxValues = {20, 0, 20};
+        }
+        m.accessors.push_back(a);
+        return int(m.accessors.size() - 1);
+    };
+    const int pa =
+        accessor(append(pos, sizeof(pos)), 4, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+    const int na =
+        accessor(append(nrm, sizeof(nrm)), 4, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+    const int ia = accessor(append(idx, sizeof(idx)), 6, TINYGLTF_TYPE_SCALAR,
+                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+    m.buffers.push_back(buf);
+    tinygltf::Material mat;
+    mat.pbrMetallicRoughness.baseColorFactor = {0.5, 0.5, 0.5, 1};
+    mat.pbrMetallicRoughness.metallicFactor = 0;
+    mat.pbrMetallicRoughness.roughnessFactor = 1;
+    tinygltf::Value::Object spec;
+    spec["specularFactor"] = tinygltf::Value(0.0);
+    mat.extensions["KHR_materials_specular"] = tinygltf::Value(spec);
+    m.materials.push_back(mat);
+    tinygltf::Primitive prim;
+    prim.attributes = {{"POSITION", pa}, {"NORMAL", na}};
+    prim.indices = ia;
+    prim.material = 0;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    tinygltf::Mesh mesh;
+    mesh.primitives.push_back(prim);
+    m.meshes.push_back(mesh);
+    tinygltf::Light light;
+    light.type = "point";
+    light.color = {1, 1, 1};
+    light.intensity = intensity;
+    m.lights.push_back(light);
+    tinygltf::Camera cam;
+    cam.type = "perspective";
+    cam.perspective.yfov = 50.0 * 3.14159265358979 / 180.0;
+    cam.perspective.aspectRatio = 1.5;
+    cam.perspective.znear = 0.1;
+    cam.perspective.zfar = 100;
+    m.cameras.push_back(cam);
+    tinygltf::Node plane, lamp, eye;
+    plane.mesh = 0;
+    lamp.translation = {0.3, 2.0, -0.5};
+    tinygltf::Value::Object ext;
+    ext["light"] = tinygltf::Value(0);
+    lamp.extensions["KHR_lights_punctual"] = tinygltf::Value(ext);
+    eye.camera = 0;
+    eye.translation = {0, 6, 6};
+    const double s = std::sin(-3.14159265358979 / 8), c = std::cos(-3.14159265358979 / 8);
+    eye.rotation = {s, 0, 0, c}; // look down 45°: towards the origin
+    m.nodes = {plane, lamp, eye};
+    tinygltf::Scene scene;
+    scene.nodes = {0, 1, 2};
+    m.scenes.push_back(scene);
+    m.defaultScene = 0;
+    tinygltf::TinyGLTF writer;
+    ASSERT_TRUE(writer.WriteGltfSceneToFile(&m, path.string(), true, true, true, false));
+}
+
+} // namespace
+
+TEST(GltfScene, LightsCameraAndPhotometryFromTheFile) {
+    const auto dir = chiaro::testing::tempDir("gltf_scene");
+    writeTestScene(dir / "plane.gltf", 1000.0);
+    GltfReport report;
+    const RenderScene scene = loadGltfScene(dir / "plane.gltf", &report);
+    ASSERT_EQ(scene.lights.size(), 1u);
+    EXPECT_EQ(scene.lights[0].intensity, 1000.0f);
+    EXPECT_NEAR(glm::length(scene.lights[0].position - glm::vec3(0.3f, 2.0f, -0.5f)), 0.0f, 1e-6f);
+    ASSERT_TRUE(scene.camera);
+    EXPECT_NEAR(glm::dot(glm::normalize(scene.camera->target - scene.camera->eye),
+                         glm::normalize(glm::vec3(0, -6, -6))),
+                1.0f, 1e-5f);
+    EXPECT_EQ(report.triangles, 2u);
+
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 96;
+    o.height = 64;
+    o.bloom = false;
+    Renderer r(scene, o);
+    Camera cam = *scene.camera;
+    cam.width = o.width;
+    cam.height = o.height;
+    r.render(cam, 0.0f, true);
+    const Image hdr = r.readHdr();
+    for (int y = 10; y < o.height; y += 12)
+        for (int x = 8; x < o.width; x += 16) {
+            const Ray ray = cam.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+            const glm::vec3 p = ray.origin + (-ray.origin.y / ray.direction.y) * ray.direction;
+            const glm::vec3 toLight = scene.lights[0].position - p;
+            const float r2 = glm::dot(toLight, toLight);
+            const float lambert = 0.5f / 3.14159265f * 1000.0f * (toLight.y / std::sqrt(r2)) / r2;
+            EXPECT_NEAR(luminance(hdr.rgb(x, y)) / lambert, 1.0f, 0.01f) << x << "," << y;
+        }
+}
+
+TEST(GltfScene, BadFilesAreClearErrors) {
+    const auto dir = chiaro::testing::tempDir("gltf_scene_bad");
+    EXPECT_THROW(loadGltfScene(dir / "missing.gltf"), IoError);
+    std::ofstream(dir / "garbage.gltf") << "{ not json";
+    try {
+        loadGltfScene(dir / "garbage.gltf");
+        FAIL();
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("garbage.gltf"), std::string::npos) << e.what();
+    }
+    std::ofstream(dir / "empty.gltf")
+        << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": []}]})";
+    try {
+        loadGltfScene(dir / "empty.gltf");
+        FAIL();
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("no meshes"), std::string::npos) << e.what();
+    }
+    writeTestScene(dir / "negative.gltf", -5.0);
+    EXPECT_THROW(loadGltfScene(dir / "negative.gltf"), UsageError);
+}
