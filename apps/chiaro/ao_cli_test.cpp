@@ -183,6 +183,7 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render " + q(dir / "scene.glb") + o, dir, 2, "scene.glb", "no such file");
     expectFailure("render " + q(dir / "scene.obj") + o, dir, 1, "scene.obj", "glTF");
     expectFailure("render" + o + " --sky -1", dir, 1, "--sky");
+    expectFailure("render" + o + " --hdr-format rgb8", dir, 1, "rgb8");
     expectFailure("render -o " + q(dir / "f.jpg"), dir, 1, "f.jpg");
     expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
     expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");

@@ -27,6 +27,7 @@ struct RenderCommand::Options {
     bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
     float bloomStrength = 0.04f;
     double sky = -1, ambient = -1;
+    std::string hdrFormat = "rgba16f";
 };
 
 namespace {
@@ -84,6 +85,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--fps", o.fps, "Frames per second of a sequence (adaptation time)")
         ->capture_default_str();
     o.cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
+    o.cmd
+        ->add_option("--hdr-format", o.hdrFormat, "HDR render target: rgba16f, rgba32f, r11g11b10f")
+        ->capture_default_str();
     o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
     o.cmd
         ->add_option("--bloom-strength", o.bloomStrength,
@@ -124,6 +128,15 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
     ro.adaptation = !o.noAdaptation;
     ro.bloom = !o.noBloom;
+    if (o.hdrFormat == "rgba16f")
+        ro.hdrFormat = GL_RGBA16F;
+    else if (o.hdrFormat == "rgba32f")
+        ro.hdrFormat = GL_RGBA32F;
+    else if (o.hdrFormat == "r11g11b10f")
+        ro.hdrFormat = GL_R11F_G11F_B10F;
+    else
+        throw UsageError(
+            fmt::format("--hdr-format: unknown '{}' (rgba16f, rgba32f, r11g11b10f)", o.hdrFormat));
     ro.bloomParams.strength = o.bloomStrength;
     if (!(o.bloomStrength >= 0 && o.bloomStrength <= 1))
         throw UsageError("--bloom-strength must be within 0..1");

@@ -13,7 +13,11 @@ layout(binding = 3) uniform sampler2D uMaterial;
 layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
 layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
-layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
+// The HDR target's format (RenderOptions::hdrFormat): rgba16f, rgba32f or r11f_g11f_b10f.
+#ifndef CHIARO_HDR_FORMAT
+#define CHIARO_HDR_FORMAT rgba16f
+#endif
+layout(binding = 0, CHIARO_HDR_FORMAT) uniform writeonly image2D uOut;
 
 struct Light {
     vec4 positionRange;   // view space; range (0 = unbounded)

@@ -74,15 +74,34 @@ struct GpuLight {
 };
 } // namespace
 
-DeferredLightingPass::DeferredLightingPass()
-    : m_program(gpu::Program::compute(gpu::loadShader("render/deferred_lighting.comp"))) {}
+namespace {
+const char* imageFormatName(GLenum f) {
+    switch (f) {
+    case GL_RGBA16F:
+        return "rgba16f";
+    case GL_RGBA32F:
+        return "rgba32f";
+    case GL_R11F_G11F_B10F:
+        return "r11f_g11f_b10f";
+    default:
+        throw Error("deferred lighting: the HDR target must be RGBA16F, RGBA32F or R11F_G11F_B10F");
+    }
+}
+} // namespace
+
+DeferredLightingPass::DeferredLightingPass(GLenum outFormat)
+    : m_format(outFormat),
+      m_program(gpu::Program::compute(
+          gpu::loadShader("render/deferred_lighting.comp",
+                          {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))) {}
 
 void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
                                std::span<const Light> lights, const glm::mat4& view,
                                const glm::mat4& projection, const gpu::Texture2D& out,
                                const Params& params) {
-    if (out.width() != g.width() || out.height() != g.height())
-        throw Error("deferred lighting: the output must have the G-buffer's size");
+    if (out.width() != g.width() || out.height() != g.height() || out.format() != m_format)
+        throw Error(
+            "deferred lighting: the output must have the G-buffer's size and the pass's format");
     std::vector<GpuLight> packed;
     packed.reserve(lights.size());
     const glm::mat3 rot(view);
@@ -127,7 +146,7 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
     const GLuint textures[6] = {g.depth.id(),    g.normal.id(),   g.baseColor.id(),
                                 g.material.id(), g.emissive.id(), ao.id()};
     glBindTextures(0, 6, textures);
-    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_format);
     gpu::dispatch2D(p, g.width(), g.height());
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_TEXTURE_UPDATE_BARRIER_BIT);

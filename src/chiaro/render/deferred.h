@@ -81,14 +81,16 @@ class DeferredLightingPass {
         const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
         int shadowLight = -1;
     };
-    DeferredLightingPass();
-    /// `ao`: a 1-channel AO texture (a 1×1 texture of 1 when there is none). `out`: RGBA16F
-    /// or RGBA32F of the G-buffer's size. Lights are validated here.
+    /// `outFormat`: GL_RGBA16F (default), GL_RGBA32F or GL_R11F_G11F_B10F.
+    explicit DeferredLightingPass(GLenum outFormat = GL_RGBA16F);
+    /// `ao`: a 1-channel AO texture (a 1×1 texture of 1 when there is none). `out`: a
+    /// texture of the pass's format and the G-buffer's size. Lights are validated here.
     void run(const GBuffer& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
              const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
              const Params& params);
 
   private:
+    GLenum m_format;
     gpu::Program m_program;
     gpu::Buffer m_lights;
     std::size_t m_capacity = 0;

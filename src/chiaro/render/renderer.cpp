@@ -44,9 +44,9 @@ struct Renderer::Impl {
     gpu::GpuTimers timers;
 
     Impl(const RenderScene& scene, const RenderOptions& o)
-        : options(o), gbuffer(o.width, o.height), hdr(GL_RGBA16F, o.width, o.height),
+        : options(o), gbuffer(o.width, o.height), hdr(o.hdrFormat, o.width, o.height),
           bloomed(GL_RGBA16F, o.width, o.height), display(GL_RGBA8, o.width, o.height),
-          ao(whiteAoTexture()) {
+          ao(whiteAoTexture()), lighting(o.hdrFormat) {
         if (o.bloom) bloom.emplace(o.width, o.height);
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));

@@ -30,6 +30,8 @@ struct RenderOptions {
     gpu::AdaptationPass::Params adaptationParams;
     gpu::LuminancePass::Params luminanceParams;
     int shadowMapSize = 2048;
+    /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F.
+    GLenum hdrFormat = GL_RGBA16F;
     bool bloom = true;
     BloomPass::Params bloomParams;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.

@@ -123,3 +123,32 @@ TEST(Renderer, RefusesBadOptionsAndScenes) {
     bad.lights[1].intensity = -5;
     EXPECT_THROW(Renderer(bad, small), UsageError);
 }
+
+// The HDR target's formats: RGBA32F is the reference; RGBA16F keeps 11 bits of mantissa
+// (≈ 0.05%), R11F_G11F_B10F 6/6/5 bits (≈ 1.6% red/green, 3% blue).
+TEST(Renderer, HdrTargetFormatsAgreeToTheirPrecision) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    auto renderWith = [&](GLenum format) {
+        RenderOptions o;
+        o.width = 96;
+        o.height = 54;
+        o.hdrFormat = format;
+        o.bloom = false;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        return r.readHdr();
+    };
+    const Image f32 = renderWith(GL_RGBA32F), f16 = renderWith(GL_RGBA16F),
+                f11 = renderWith(GL_R11F_G11F_B10F);
+    double worst16 = 0, worst11 = 0;
+    for (std::size_t i = 0; i < f32.pixelCount() * 3; ++i) {
+        const double ref = f32.data()[i];
+        if (ref < 1e-3) continue;
+        worst16 = std::max(worst16, std::abs(f16.data()[i] - ref) / ref);
+        worst11 = std::max(worst11, std::abs(f11.data()[i] - ref) / ref);
+    }
+    std::cout << "HDR target vs RGBA32F: RGBA16F " << worst16 << ", R11G11B10F " << worst11 << "\n";
+    EXPECT_LT(worst16, 1e-3);
+    EXPECT_LT(worst11, 0.035);
+}
