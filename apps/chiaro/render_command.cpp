@@ -26,7 +26,8 @@ struct RenderCommand::Options {
     double fps = 30;
     bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
     float bloomStrength = 0.04f;
-    double sky = -1, ambient = -1;
+    double sky = -1, ambient = -1, sun = -1;
+    std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string hdrFormat = "rgba16f";
 };
 
@@ -59,6 +60,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                      "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
         ->capture_default_str();
     o.cmd->add_option("--sky", o.sky, "Sky luminance seen behind the scene, cd/m² (glTF: 0)");
+    o.cmd->add_option("--sun", o.sun, "Add a shadowed directional light of this illuminance, lux");
+    o.cmd->add_option("--sun-direction", o.sunDirection, "Direction the added sun shines in, x,y,z")
+        ->capture_default_str();
     o.cmd->add_option("--ambient", o.ambient,
                       "Uniform ambient luminance reflected by every surface, cd/m² (glTF: 0)");
     o.cmd
@@ -176,6 +180,16 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                      "black",
                      o.scene);
         if (!scene.camera) scene.camera = frameBounds(scene.bounds(), ro.width, ro.height, 45.0f);
+    }
+    if (o.cmd->count("--sun")) {
+        const std::vector<float> d = parseList("--sun-direction", o.sunDirection);
+        if (d.size() != 3) throw UsageError("--sun-direction expects x,y,z");
+        render::Light sun;
+        sun.type = render::Light::Type::Directional;
+        sun.direction = {d[0], d[1], d[2]};
+        sun.intensity = float(o.sun);
+        sun.validate("--sun");
+        scene.lights.insert(scene.lights.begin(), sun); // the first directional light is shadowed
     }
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));

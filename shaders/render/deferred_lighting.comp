@@ -122,11 +122,12 @@ void main() {
     }
 
     vec3 n = octDecode(texelFetch(uNormal, p, 0).rg);
-    vec3 base = texelFetch(uBaseColor, p, 0).rgb;
+    vec4 baseOcclusion = texelFetch(uBaseColor, p, 0);
+    vec3 base = baseOcclusion.rgb;
     vec4 m = texelFetch(uMaterial, p, 0);
     vec3 v = normalize(-pos);
     float ao = textureLod(uAo, uv, 0.0f).r; // normalised: a 1×1 white texture means "no AO"
-    vec3 color = texelFetch(uEmissive, p, 0).rgb + base * uAmbient * ao;
+    vec3 color = texelFetch(uEmissive, p, 0).rgb + base * uAmbient * ao * baseOcclusion.a;
     int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
     for (int k = 0; k < count; ++k) {
         Light L = lights[uCulling != 0 ? sLights[k] : k];

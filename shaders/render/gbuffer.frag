@@ -1,13 +1,42 @@
 // G-buffer layout (render targets of chiaro::render::GBuffer):
 //   0 RG16_SNORM  octahedral view-space normal (two-sided: turned towards the camera)
-//   1 RGBA16F     base colour (linear), alpha unused
+//   1 RGBA16F     base colour (linear), alpha = material occlusion (ambient only)
 //   2 RGBA8       metallic, roughness, specular, shading model / 255
 //   3 RGBA16F     emissive luminance, cd/m^2
 //   depth D32F
 #include "common/lighting.glsl"
 
 in vec3 vNormal;
+in vec3 vViewPosition;
 in vec2 vUv;
+
+layout(binding = 0) uniform sampler2D uBaseColorTex;         // sRGB texture: reads linear
+layout(binding = 1) uniform sampler2D uMetallicRoughnessTex; // G roughness, B metallic
+layout(binding = 2) uniform sampler2D uNormalTex;            // tangent space
+layout(binding = 3) uniform sampler2D uEmissiveTex;          // sRGB
+layout(binding = 4) uniform sampler2D uOcclusionTex;         // R
+uniform int uHasBaseColorTex;
+uniform int uHasMetallicRoughnessTex;
+uniform int uHasNormalTex;
+uniform int uHasEmissiveTex;
+uniform int uHasOcclusionTex;
+uniform float uNormalScale;
+uniform float uOcclusionStrength;
+
+// Tangent frame from screen-space derivatives (Schüler 2013, "Followup: Normal Mapping
+// Without Precomputed Tangents"): no tangent attribute is needed.
+mat3 cotangentFrame(vec3 n, vec3 p, vec2 uv) {
+    vec3 dp1 = dFdx(p);
+    vec3 dp2 = dFdy(p);
+    vec2 duv1 = dFdx(uv);
+    vec2 duv2 = dFdy(uv);
+    vec3 dp2perp = cross(dp2, n);
+    vec3 dp1perp = cross(n, dp1);
+    vec3 t = dp2perp * duv1.x + dp1perp * duv2.x;
+    vec3 b = dp2perp * duv1.y + dp1perp * duv2.y;
+    float invmax = inversesqrt(max(max(dot(t, t), dot(b, b)), 1e-20f));
+    return mat3(t * invmax, b * invmax, n);
+}
 
 uniform vec3 uBaseColor;
 uniform float uMetallic;
@@ -24,8 +53,28 @@ layout(location = 3) out vec4 oEmissive;
 void main() {
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;
+    if (uHasNormalTex != 0) {
+        vec3 t = texture(uNormalTex, vUv).xyz * 2.0f - 1.0f;
+        t.xy *= uNormalScale;
+        // glTF's tangent space has +Y along increasing image rows upwards, i.e. along -t.
+        t.y = -t.y;
+        n = normalize(cotangentFrame(n, vViewPosition, vUv) * t);
+    }
+    vec3 base = uBaseColor;
+    if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, vUv).rgb;
+    float metallic = uMetallic;
+    float roughness = uRoughness;
+    if (uHasMetallicRoughnessTex != 0) {
+        vec4 mr = texture(uMetallicRoughnessTex, vUv);
+        roughness *= mr.g;
+        metallic *= mr.b;
+    }
+    vec3 emissive = uEmissive;
+    if (uHasEmissiveTex != 0) emissive *= texture(uEmissiveTex, vUv).rgb;
+    float occlusion = 1.0f;
+    if (uHasOcclusionTex != 0) occlusion = 1.0f + uOcclusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
     oNormal = octEncode(n);
-    oBaseColor = vec4(uBaseColor, 1.0f);
-    oMaterial = vec4(uMetallic, uRoughness, uSpecular, float(uShadingModel) / 255.0f);
-    oEmissive = vec4(uEmissive, 1.0f);
+    oBaseColor = vec4(base, occlusion);
+    oMaterial = vec4(metallic, roughness, uSpecular, float(uShadingModel) / 255.0f);
+    oEmissive = vec4(emissive, 1.0f);
 }

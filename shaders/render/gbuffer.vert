@@ -9,10 +9,15 @@ uniform mat4 uProjection;
 uniform mat3 uNormalToView; // inverse-transpose of mat3(uView * uModel)
 
 out vec3 vNormal;
+out vec3 vViewPosition;
 out vec2 vUv;
 
 void main() {
     vNormal = uNormalToView * aNormal;
-    vUv = aUv;
-    gl_Position = uProjection * (uView * (uModel * vec4(aPosition, 1.0f)));
+    // chiaro's meshes keep UVs with the origin at the bottom-left; glTF images have row 0 at
+    // the top and were uploaded that way, so they are sampled at t = 1 - v.
+    vUv = vec2(aUv.x, 1.0f - aUv.y);
+    vec4 view = uView * (uModel * vec4(aPosition, 1.0f));
+    vViewPosition = view.xyz;
+    gl_Position = uProjection * view;
 }

@@ -63,6 +63,15 @@ void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, co
         p.set("uSpecular", m.specular);
         p.set("uShadingModel", m.shadingModel);
         p.set("uEmissive", m.emissive);
+        p.set("uNormalScale", m.normalScale);
+        p.set("uOcclusionStrength", m.occlusionStrength);
+        static const char* kHas[kTextureSlots] = {"uHasBaseColorTex", "uHasMetallicRoughnessTex",
+                                                  "uHasNormalTex", "uHasEmissiveTex",
+                                                  "uHasOcclusionTex"};
+        for (int t = 0; t < kTextureSlots; ++t) {
+            p.set(kHas[t], item.textures[t] ? 1 : 0);
+            glBindTextureUnit(GLuint(t), item.textures[t] ? item.textures[t]->id() : 0);
+        }
         item.mesh->draw();
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -17,12 +17,29 @@ struct Material {
     float metallic = 0.0f, roughness = 0.5f, specular = 1.0f;
     int shadingModel = 0;
     glm::vec3 emissive{0.0f}; ///< luminance, cd/m²
+    /// glTF textures, as indices into RenderScene::textures (-1: none). Each multiplies its
+    /// factor, as in glTF: base colour (sRGB), metallic-roughness (B, G), tangent-space
+    /// normal, emissive (sRGB), occlusion (R; applied to the ambient term).
+    int baseColorTexture = -1, metallicRoughnessTexture = -1, normalTexture = -1,
+        emissiveTexture = -1, occlusionTexture = -1;
+    float normalScale = 1.0f, occlusionStrength = 1.0f;
+};
+
+/// Texture slots of a draw, in the order of the Material fields.
+enum TextureSlot {
+    kBaseColorSlot,
+    kMetallicRoughnessSlot,
+    kNormalSlot,
+    kEmissiveSlot,
+    kOcclusionSlot,
+    kTextureSlots
 };
 
 struct DrawItem {
     const GpuMesh* mesh = nullptr;
     Material material;
     glm::mat4 model{1.0f};
+    const gpu::Texture2D* textures[kTextureSlots] = {nullptr, nullptr, nullptr, nullptr, nullptr};
 };
 
 /// Render targets of the geometry pass. See shaders/render/gbuffer.frag for the layout.

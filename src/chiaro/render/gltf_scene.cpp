@@ -127,7 +127,29 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
     GltfReport report;
     RenderScene scene;
     scene.name = source;
-    bool texturesIgnored = false;
+    // glTF texture index → RenderScene::textures index (-1: missing or undecodable).
+    std::vector<int> textureMap(model.textures.size(), -2);
+    auto texture = [&](int gltfTexture) -> int {
+        if (gltfTexture < 0 || std::size_t(gltfTexture) >= model.textures.size()) return -1;
+        int& slot = textureMap[std::size_t(gltfTexture)];
+        if (slot != -2) return slot;
+        slot = -1;
+        const int source = model.textures[std::size_t(gltfTexture)].source;
+        if (source < 0 || std::size_t(source) >= model.images.size()) return slot;
+        const tinygltf::Image& img = model.images[std::size_t(source)];
+        const std::string name = img.uri.empty() ? img.name : img.uri;
+        if (img.width <= 0 || img.height <= 0 || img.component != 4 || img.bits != 8 ||
+            img.image.size() != std::size_t(img.width) * std::size_t(img.height) * 4) {
+            report.warnings.push_back(
+                fmt::format("texture '{}' is missing or cannot be decoded: its "
+                            "factor is used alone (flat)",
+                            name));
+            return slot;
+        }
+        scene.textures.push_back({img.width, img.height, img.image, name});
+        slot = int(scene.textures.size()) - 1;
+        return slot;
+    };
 
     auto visit = [&](auto&& self, int nodeIndex, const glm::mat4& parent) -> void {
         if (nodeIndex < 0 || std::size_t(nodeIndex) >= model.nodes.size()) return;
@@ -192,10 +214,13 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                         m.emissive = strength * glm::vec3(float(gm.emissiveFactor[0]),
                                                           float(gm.emissiveFactor[1]),
                                                           float(gm.emissiveFactor[2]));
-                    texturesIgnored =
-                        texturesIgnored || pbr.baseColorTexture.index >= 0 ||
-                        pbr.metallicRoughnessTexture.index >= 0 || gm.normalTexture.index >= 0 ||
-                        gm.emissiveTexture.index >= 0 || gm.occlusionTexture.index >= 0;
+                    m.baseColorTexture = texture(pbr.baseColorTexture.index);
+                    m.metallicRoughnessTexture = texture(pbr.metallicRoughnessTexture.index);
+                    m.normalTexture = texture(gm.normalTexture.index);
+                    m.normalScale = float(gm.normalTexture.scale);
+                    m.emissiveTexture = texture(gm.emissiveTexture.index);
+                    m.occlusionTexture = texture(gm.occlusionTexture.index);
+                    m.occlusionStrength = float(gm.occlusionTexture.strength);
                 }
                 ++report.primitives;
                 report.triangles += mesh.triangleCount();
@@ -243,9 +268,6 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
     if (std::size_t(sceneIndex) < model.scenes.size())
         for (int n : model.scenes[std::size_t(sceneIndex)].nodes) visit(visit, n, glm::mat4(1.0f));
     if (scene.objects.empty()) throw IoError(source, "the scene has no meshes with triangles");
-    if (texturesIgnored)
-        report.warnings.push_back(
-            "material textures are not applied yet: their factors are used (flat)");
     if (reportOut) *reportOut = report;
     return scene;
 }

@@ -163,3 +163,44 @@ TEST(GltfScene, BadFilesAreClearErrors) {
     writeTestScene(dir / "negative.gltf", -5.0);
     EXPECT_THROW(loadGltfScene(dir / "negative.gltf"), UsageError);
 }
+
+// A texture whose file is missing: a warning, and the factor alone (flat), not an error.
+TEST(GltfScene, MissingTexturesWarnAndFallBackToTheFactor) {
+    const auto dir = chiaro::testing::tempDir("gltf_scene_texture");
+    writeTestScene(dir / "plane.gltf", 100.0);
+    // Point the plane's material at an image file that does not exist.
+    tinygltf::TinyGLTF io;
+    tinygltf::Model m;
+    std::string err, warn;
+    ASSERT_TRUE(io.LoadASCIIFromFile(&m, &err, &warn, (dir / "plane.gltf").string())) << err;
+    tinygltf::Image img;
+    img.uri = "missing.png";
+    m.images.push_back(img);
+    tinygltf::Texture tex;
+    tex.source = 0;
+    m.textures.push_back(tex);
+    m.materials[0].pbrMetallicRoughness.baseColorTexture.index = 0;
+    ASSERT_TRUE(
+        io.WriteGltfSceneToFile(&m, (dir / "textured.gltf").string(), false, true, true, false));
+    GltfReport report;
+    const RenderScene scene = loadGltfScene(dir / "textured.gltf", &report);
+    EXPECT_TRUE(scene.textures.empty());
+    ASSERT_FALSE(report.warnings.empty());
+    EXPECT_NE(report.warnings.front().find("missing"), std::string::npos)
+        << report.warnings.front();
+    EXPECT_EQ(scene.objects.at(0).material.baseColorTexture, -1);
+    EXPECT_EQ(scene.objects.at(0).material.baseColor, glm::vec3(0.5f));
+}
+
+TEST(GltfScene, TexturesOfTheDamagedHelmetLoad) {
+    const auto path = chiaro::testing::sharedData("mesh/DamagedHelmet/DamagedHelmet.gltf");
+    CHIARO_SKIP_WITHOUT(path);
+    GltfReport report;
+    const RenderScene scene = loadGltfScene(path, &report);
+    EXPECT_EQ(scene.textures.size(), 5u); // albedo, metal-roughness, normal, emissive, AO
+    const Material& m = scene.objects.at(0).material;
+    EXPECT_GE(m.baseColorTexture, 0);
+    EXPECT_GE(m.normalTexture, 0);
+    EXPECT_GE(m.occlusionTexture, 0);
+    EXPECT_TRUE(report.warnings.empty());
+}

@@ -3,8 +3,10 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/transfer.h"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <map>
 
 namespace chiaro::render {
 
@@ -26,6 +28,7 @@ void RenderOptions::validate() const {
 struct Renderer::Impl {
     RenderOptions options;
     std::vector<std::unique_ptr<GpuMesh>> meshes;
+    std::map<std::pair<int, bool>, gpu::Texture2D> textures; // (scene texture, sRGB)
     std::vector<DrawItem> items;
     std::vector<Light> lights;
     glm::vec3 ambient, background;
@@ -50,10 +53,35 @@ struct Renderer::Impl {
         if (o.bloom) bloom.emplace(o.width, o.height);
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
+        // Each texture is uploaded once per colour space it is used in (sRGB for base colour
+        // and emissive, linear for data), with mip-maps.
+        auto upload = [&](int index, bool srgb) -> const gpu::Texture2D* {
+            if (index < 0 || std::size_t(index) >= scene.textures.size()) return nullptr;
+            auto key = std::make_pair(index, srgb);
+            if (auto it = textures.find(key); it != textures.end()) return &it->second;
+            const TextureImage& img = scene.textures[std::size_t(index)];
+            const int levels =
+                1 + int(std::floor(std::log2(double(std::max(img.width, img.height)))));
+            gpu::Texture2D t(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, levels);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            glTextureSubImage2D(t.id(), 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                                img.rgba.data());
+            glGenerateTextureMipmap(t.id());
+            glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+            glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+            return &textures.emplace(key, std::move(t)).first->second;
+        };
         for (const auto& obj : scene.objects) {
             if (obj.mesh.triangleCount() == 0) continue;
             meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
-            items.push_back({meshes.back().get(), obj.material, obj.model});
+            DrawItem item{meshes.back().get(), obj.material, obj.model};
+            const Material& m = obj.material;
+            item.textures[kBaseColorSlot] = upload(m.baseColorTexture, true);
+            item.textures[kMetallicRoughnessSlot] = upload(m.metallicRoughnessTexture, false);
+            item.textures[kNormalSlot] = upload(m.normalTexture, false);
+            item.textures[kEmissiveSlot] = upload(m.emissiveTexture, true);
+            item.textures[kOcclusionSlot] = upload(m.occlusionTexture, false);
+            items.push_back(item);
         }
         if (items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
         lights = scene.lights;

@@ -17,9 +17,17 @@ struct SceneObject {
     glm::mat4 model{1.0f};
 };
 
+/// An 8-bit RGBA image for a material texture; row 0 is the top (as glTF images).
+struct TextureImage {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;
+    std::string name;
+};
+
 struct RenderScene {
     std::string name;
     std::vector<SceneObject> objects;
+    std::vector<TextureImage> textures; ///< referenced by Material::*Texture indices
     std::vector<Light> lights;
     glm::vec3 ambient{0.0f};    ///< uniform sky ambient, cd/m² (0: lit only by its lights)
     glm::vec3 background{0.0f}; ///< sky luminance seen where there is no geometry, cd/m²
