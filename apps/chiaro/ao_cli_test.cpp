@@ -171,6 +171,13 @@ TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
     EXPECT_GT(peak, 1000.0f); // cd/m²: the sky and the sunlit ground
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     EXPECT_EQ(j["frames"].size(), 3u);
+    std::ofstream(dir / "path.json") << R"([{"eye": [1.5, 1.6, 2.5], "target": [1.5, 1.4, -3]},
+                                            {"eye": [0, 1.6, 0], "target": [-3, 1.4, 0]}])";
+    r = runChiaro("render -o " + q(dir / "p.png") + " --size 64x36 --frames 2 --shading phong " +
+                      "--camera-path " + q(dir / "path.json"),
+                  dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "p_0001.png"));
 }
 
 TEST(RenderCli, BadOptionsAreUsageErrors) {
@@ -184,6 +191,10 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render " + q(dir / "scene.obj") + o, dir, 1, "scene.obj", "glTF");
     expectFailure("render" + o + " --sky -1", dir, 1, "--sky");
     expectFailure("render" + o + " --hdr-format rgb8", dir, 1, "rgb8");
+    expectFailure("render" + o + " --shading toon", dir, 1, "toon");
+    std::ofstream(dir / "path.json") << "[{\"eye\": [0, 1, 2]}]";
+    expectFailure("render" + o + " --frames 2 --camera-path " + q(dir / "path.json"), dir, 2,
+                  "path.json");
     expectFailure("render -o " + q(dir / "f.jpg"), dir, 1, "f.jpg");
     expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
     expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");

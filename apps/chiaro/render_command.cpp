@@ -9,6 +9,7 @@
 #include "cli_util.h"
 
 #include <fmt/format.h>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -28,6 +29,7 @@ struct RenderCommand::Options {
     float bloomStrength = 0.04f;
     double sky = -1, ambient = -1, sun = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
+    std::string shading = "scene", cameraPath;
     std::string hdrFormat = "rgba16f";
 };
 
@@ -92,6 +94,13 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd
         ->add_option("--hdr-format", o.hdrFormat, "HDR render target: rgba16f, rgba32f, r11g11b10f")
         ->capture_default_str();
+    o.cmd
+        ->add_option("--shading", o.shading,
+                     "Shading model for every material: scene (as defined), pbr, phong")
+        ->capture_default_str();
+    o.cmd->add_option(
+        "--camera-path", o.cameraPath,
+        "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
     o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
     o.cmd
         ->add_option("--bloom-strength", o.bloomStrength,
@@ -190,6 +199,36 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         sun.intensity = float(o.sun);
         sun.validate("--sun");
         scene.lights.insert(scene.lights.begin(), sun); // the first directional light is shadowed
+    }
+    if (o.shading != "scene") {
+        if (o.shading != "pbr" && o.shading != "phong")
+            throw UsageError(fmt::format("--shading: unknown '{}' (scene, pbr, phong)", o.shading));
+        for (auto& obj : scene.objects) obj.material.shadingModel = o.shading == "phong" ? 1 : 0;
+    }
+    if (!o.cameraPath.empty()) {
+        std::ifstream in(o.cameraPath);
+        if (!in) throw IoError(o.cameraPath, "cannot open the camera path");
+        json j;
+        try {
+            in >> j;
+        } catch (const std::exception& e) {
+            throw IoError(o.cameraPath, fmt::format("not JSON: {}", e.what()));
+        }
+        scene.path.clear();
+        auto vec = [&](const json& v) {
+            if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+                !v[2].is_number())
+                throw IoError(o.cameraPath,
+                              "each key point needs \"eye\" and \"target\" as [x, y, z]");
+            return glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+        };
+        if (!j.is_array() || j.size() < 2)
+            throw IoError(o.cameraPath, "a camera path needs at least two key points");
+        for (const auto& k : j) {
+            if (!k.is_object() || !k.contains("eye") || !k.contains("target"))
+                throw IoError(o.cameraPath, "each key point needs \"eye\" and \"target\"");
+            scene.path.emplace_back(vec(k["eye"]), vec(k["target"]));
+        }
     }
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));

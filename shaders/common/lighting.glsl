@@ -87,4 +87,17 @@ CHIARO_FN vec3 shadeLight(vec3 base, float metallic, float roughness, float spec
     return (diffuse + spec) * E;
 }
 
+// The lecture's Phong model, energy-normalised so it is photometric: diffuse rho / pi plus
+// a specular lobe ks (s + 2) / (2 pi) (r . v)^s, with r the mirror of l about n. The
+// exponent comes from the roughness as for Blinn-Phong vs Beckmann: s = 2 / alpha^2 - 2,
+// alpha = roughness^2. The ambient term is added by the caller (base * ambient * AO).
+CHIARO_FN vec3 shadePhong(vec3 base, float ks, float roughness, vec3 n, vec3 v, vec3 l, float E) {
+    float a = max(roughness * roughness, 2e-2f);
+    float s = 2.0f / (a * a) - 2.0f;
+    vec3 r = 2.0f * dot(n, l) * n - l;
+    float rv = max(dot(r, v), 0.0f);
+    float spec = ks * (s + 2.0f) / (2.0f * kPi) * pow(rv, s);
+    return (base / kPi + vec3(spec, spec, spec)) * E;
+}
+
 #endif

@@ -145,7 +145,10 @@ void main() {
         }
         if (E <= 0.0f) continue;
         if ((uCulling != 0 ? sLights[k] : k) == uShadowLight) E *= shadowFactor(pos, n);
-        color += L.colorIntensity.rgb * shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
+        // Shading model from the material (gbuffer.frag): 0 metallic-roughness, 1 Phong.
+        vec3 shaded = m.a * 255.0f > 0.5f ? shadePhong(base, m.b, m.g, n, v, toLight, E)
+                                          : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
+        color += L.colorIntensity.rgb * shaded;
     }
     imageStore(uOut, p, vec4(color, 1.0f));
 }

@@ -10,8 +10,9 @@
 
 namespace chiaro::render {
 
-/// glTF metallic-roughness (shadingModel 0); `specular` is KHR_materials_specular's factor
-/// (0 = a pure Lambertian surface).
+/// glTF metallic-roughness (shadingModel 0; `specular` is KHR_materials_specular's factor,
+/// 0 = a pure Lambertian surface) or the lecture's Phong model (shadingModel 1: ambient +
+/// diffuse + specular, with `specular` as ks and the exponent from the roughness).
 struct Material {
     glm::vec3 baseColor{0.8f}; ///< linear albedo
     float metallic = 0.0f, roughness = 0.5f, specular = 1.0f;

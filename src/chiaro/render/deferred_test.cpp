@@ -243,3 +243,44 @@ TEST(Deferred, DirectionalShadowMapShadowsTheFloorUnderABox) {
     EXPECT_GT(open, 100);
     EXPECT_GT(shadowed, 20);
 }
+
+// Phong: with ks = 0 the same photometry as Lambert; with ks > 0 a highlight where the
+// light's mirror image is, and nothing added far from it.
+TEST(Deferred, PhongModelIsLambertPlusAMirrorLobe) {
+    Fixture f;
+    const GpuMesh floor(floorMesh());
+    const glm::vec3 lightPos(0.0f, 2.0f, 0.0f);
+    Light light;
+    light.position = lightPos;
+    light.intensity = 1000.0f;
+    Material phong = lambert(0.5f);
+    phong.shadingModel = 1;
+    phong.specular = 0.0f;
+    const DrawItem plain[] = {{&floor, phong, glm::mat4(1.0f)}};
+    const Image a = f.render(plain, {&light, 1}, true);
+    phong.specular = 0.5f;
+    phong.roughness = 0.4f;
+    const DrawItem shiny[] = {{&floor, phong, glm::mat4(1.0f)}};
+    const Image b = f.render(shiny, {&light, 1}, true);
+    // The mirror point of the light for the eye on the plane y = 0.
+    const glm::vec3 e = f.camera.eye;
+    const float t = e.y / (e.y + lightPos.y);
+    const glm::vec3 mirror = e + t * (glm::vec3(lightPos.x, -lightPos.y, lightPos.z) - e);
+    int mx = -1, my = -1;
+    float best = 1e9f;
+    for (int y = 0; y < f.camera.height; ++y)
+        for (int x = 0; x < f.camera.width; ++x) {
+            const glm::vec3 p = f.floorHit(x, y);
+            const glm::vec3 toLight = lightPos - p;
+            const float r2 = glm::dot(toLight, toLight);
+            const float expected = 0.5f / 3.14159265f * 1000.0f * (toLight.y / std::sqrt(r2)) / r2;
+            EXPECT_NEAR(luminance(a.rgb(x, y)) / expected, 1.0f, 0.01f);
+            const float d = glm::length(p - mirror);
+            if (d < best) best = d, mx = x, my = y;
+        }
+    ASSERT_GE(mx, 0);
+    EXPECT_GT(luminance(b.rgb(mx, my)), 2.0f * luminance(a.rgb(mx, my)))
+        << "highlight at the mirror point";
+    EXPECT_NEAR(luminance(b.rgb(2, 2)) / luminance(a.rgb(2, 2)), 1.0f, 0.02f)
+        << "far from it, Lambert";
+}
