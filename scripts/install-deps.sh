@@ -14,6 +14,7 @@ packages=(
   libtinygltf-dev libstb-dev           # glTF reading and writing (tinygltf, compiled here with stb)
   libepoxy-dev libegl-dev libgl-dev    # OpenGL 4.5 function loading, EGL headless contexts
   libegl-mesa0 libgl1-mesa-dri         # Mesa's EGL and llvmpipe: GL without a GPU or display
+  libglfw3-dev xvfb xauth              # window contexts (viewer); Xvfb gives their tests a display
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                    # labels on contact sheets

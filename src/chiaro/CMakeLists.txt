@@ -44,6 +44,10 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp gpu/program.cpp
   gpu/tonemap_pass.cpp gpu/exposure_passes.cpp gpu/transfer.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
+# The window context (viewer) is its own library: headless tools do not link GLFW.
+find_package(glfw3 CONFIG REQUIRED)
+add_library(chiaro_gpu_window STATIC gpu/glfw_context.cpp)
+target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 
 add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
   render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp)
@@ -69,6 +73,13 @@ if(CHIARO_BUILD_TESTS)
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp
     gpu/exposure_passes_test.cpp)
+  add_executable(gpu_window_test gpu/glfw_context_test.cpp)
+  target_link_libraries(gpu_window_test PRIVATE chiaro_gpu_window chiaro_io GTest::gtest_main)
+  target_compile_definitions(gpu_window_test PRIVATE
+    CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data" CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  add_test(NAME GlfwContext.WindowContextRunsTheSamePasses
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
+  set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
     render/bloom_test.cpp render/gltf_scene_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
