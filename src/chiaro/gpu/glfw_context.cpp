@@ -1,3 +1,5 @@
+// GLFW must not include a GL header of its own: epoxy provides GL.
+#define GLFW_INCLUDE_NONE
 #include "chiaro/gpu/glfw_context.h"
 
 #include "chiaro/core/error.h"
