@@ -178,6 +178,12 @@ TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
                   dir);
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir / "p_0001.png"));
+    write(dir / "cube.obj", cubeOnFloorObj()); // a mesh file, lit by an explicit sun
+    r = runChiaro("render " + q(dir / "cube.obj") + " -o " + q(dir / "m.png") +
+                      " --size 64x36 --sun 10000",
+                  dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "m.png"));
 }
 
 TEST(RenderCli, BadOptionsAreUsageErrors) {
@@ -188,7 +194,7 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render" + o + " --op ward-histogram", dir, 1, "ward-histogram");
     expectFailure("render" + o + " --frames 0", dir, 1, "--frames");
     expectFailure("render " + q(dir / "scene.glb") + o, dir, 2, "scene.glb", "no such file");
-    expectFailure("render " + q(dir / "scene.obj") + o, dir, 1, "scene.obj", "glTF");
+    expectFailure("render " + q(dir / "scene.obj") + o, dir, 2, "scene.obj", "no such file");
     expectFailure("render" + o + " --sky -1", dir, 1, "--sky");
     expectFailure("render" + o + " --hdr-format rgb8", dir, 1, "rgb8");
     expectFailure("render" + o + " --shading toon", dir, 1, "toon");

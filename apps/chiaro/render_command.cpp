@@ -6,6 +6,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/gltf_scene.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/scene/mesh_import.h"
 #include "cli_util.h"
 
 #include <fmt/format.h>
@@ -29,7 +30,7 @@ struct RenderCommand::Options {
     float bloomStrength = 0.04f;
     double sky = -1, ambient = -1, sun = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
-    std::string shading = "scene", cameraPath;
+    std::string shading = "scene", cameraPath, dither = "ordered";
     std::string hdrFormat = "rgba16f";
 };
 
@@ -101,6 +102,10 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option(
         "--camera-path", o.cameraPath,
         "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
+    o.cmd
+        ->add_option("--dither", o.dither,
+                     "Before 8-bit quantisation: ordered (Bayer 8×8), noise, none")
+        ->capture_default_str();
     o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
     o.cmd
         ->add_option("--bloom-strength", o.bloomStrength,
@@ -141,6 +146,14 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
     ro.adaptation = !o.noAdaptation;
     ro.bloom = !o.noBloom;
+    if (o.dither == "ordered")
+        ro.dither = gpu::ToneMapPass::Dither::Ordered;
+    else if (o.dither == "noise")
+        ro.dither = gpu::ToneMapPass::Dither::Noise;
+    else if (o.dither == "none")
+        ro.dither = gpu::ToneMapPass::Dither::None;
+    else
+        throw UsageError(fmt::format("--dither: unknown '{}' (ordered, noise, none)", o.dither));
     if (o.hdrFormat == "rgba16f")
         ro.hdrFormat = GL_RGBA16F;
     else if (o.hdrFormat == "rgba32f")
@@ -161,9 +174,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
     const bool builtin = o.scene == "builtin";
-    if (!builtin && extensionOf(o.scene) != ".gltf" && extensionOf(o.scene) != ".glb")
-        throw UsageError(
-            fmt::format("{}: scenes are 'builtin' or glTF 2.0 (.gltf, .glb)", o.scene));
+    const bool gltf = extensionOf(o.scene) == ".gltf" || extensionOf(o.scene) == ".glb";
     if (o.cmd->count("--sky") && !(std::isfinite(o.sky) && o.sky >= 0))
         throw UsageError("--sky must be >= 0 cd/m²");
     if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
@@ -178,6 +189,19 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     render::RenderScene scene;
     if (builtin) {
         scene = render::builtinScene();
+    } else if (!gltf) { // any other mesh through the AO importer (assimp): no lights, no camera
+        MeshReport mr;
+        Mesh mesh = importMesh(o.scene, ImportOptions{}, &mr);
+        for (const auto& w : mr.warnings()) log.warn("{}: {}", o.scene, w);
+        log.info("{}: {} triangles (a mesh file: lit only by --sun/--sky/--ambient)", o.scene,
+                 mesh.triangleCount());
+        scene.name = o.scene;
+        scene.objects.push_back({std::move(mesh), render::Material{}, glm::mat4(1.0f)});
+        scene.camera = frameBounds(scene.bounds(), ro.width, ro.height, 45.0f);
+        if (!o.cmd->count("--sun") && !o.cmd->count("--sky") && !o.cmd->count("--ambient"))
+            log.warn("{}: a mesh file has no lights and no --sun/--sky/--ambient was given: it "
+                     "will be black",
+                     o.scene);
     } else {
         render::GltfReport report;
         scene = render::loadGltfScene(o.scene, &report);

@@ -18,6 +18,21 @@ uniform float uLwMax;
 uniform float uBias;
 uniform float uLdScale;
 uniform int uSrgb; // 1: sRGB OETF before quantisation; 0: linear
+uniform int uDither; // 0 none, 1 ordered (Bayer 8×8), 2 interleaved gradient noise
+
+// Threshold in [0, 1) for dithering before 8-bit quantisation.
+float ditherThreshold(ivec2 p) {
+    if (uDither == 1) { // Bayer 8×8 from the bit-interleaved, bit-reversed coordinates
+        uint x = uint(p.x) & 7u;
+        uint y = uint(p.y) & 7u;
+        uint v = x ^ y;
+        uint b = ((v & 1u) << 5u) | ((y & 1u) << 4u) | ((v & 2u) << 2u) | ((y & 2u) << 1u) |
+                 ((v & 4u) >> 1u) | ((y & 4u) >> 2u);
+        return (float(b) + 0.5f) / 64.0f;
+    }
+    // Jimenez 2014's interleaved gradient noise.
+    return fract(52.9829189f * fract(0.06711056f * float(p.x) + 0.00583715f * float(p.y)));
+}
 // Auto exposure: multiply uScale by the adapted exposure kept on the GPU (no read-back),
 // and for Reinhard take Lwhite from the measured high percentile.
 uniform int uAutoExposure;
@@ -44,5 +59,7 @@ void main() {
     }
     vec3 d = globalToneMap(uOp, c, scale, uSaturation, whiteSq, uLwMax, uBias, uLdScale);
     if (uSrgb != 0) d = srgbOetf(d);
+    // The store rounds to the nearest code; a threshold offset of ±½ code dithers it.
+    if (uDither != 0) d = clamp(d + (ditherThreshold(p) - 0.5f) / 255.0f, 0.0f, 1.0f);
     imageStore(uOut, p, vec4(d, 1.0f));
 }

@@ -33,6 +33,7 @@ void ToneMapPass::dispatch(const Texture2D& hdr, const Texture2D& out, const Glo
     p.set("uBias", c.bias);
     p.set("uLdScale", c.ldScale);
     p.set("uSrgb", srgb ? 1 : 0);
+    p.set("uDither", dither == Dither::Ordered ? 1 : dither == Dither::Noise ? 2 : 0);
     p.set("uAutoExposure", autoExposure ? 1 : 0);
     p.set("uAutoWhite", autoWhite ? 1 : 0);
     glBindTextureUnit(0, hdr.id());

@@ -14,7 +14,9 @@ namespace chiaro::gpu {
 
 class ToneMapPass {
   public:
-    ToneMapPass(); ///< compiles its program: needs a current context
+    enum class Dither { None, Ordered, Noise };
+    Dither dither = Dither::None; ///< before 8-bit quantisation (Bayer 8×8 or gradient noise)
+    ToneMapPass();                ///< compiles its program: needs a current context
     /// Maps `hdr` into `out` (RGBA8, same size). `srgb` applies the sRGB OETF.
     void run(const Texture2D& hdr, const Texture2D& out, const GlobalToneCurve& curve,
              bool srgb = true) const;

@@ -56,3 +56,31 @@ TEST(GpuToneMap, EqualsTheCpuOperatorWithinOneCodeForEveryGlobalCurve) {
         }
     }
 }
+
+// Dithering: a flat field between two codes comes out as a mix of the two whose mean is
+// the true value (to a fraction of a code), for both dither patterns.
+TEST(GpuToneMap, DitheredFlatFieldAveragesToTheTrueValue) {
+    EglContext context;
+    const float value = 100.3f / 255.0f; // linear output (no sRGB), 0.3 of the way up
+    const Image flat =
+        chiaro::testing::makeImage(64, 64, [&](int, int) { return glm::vec3(value); });
+    const Texture2D hdr = uploadImage(flat), out(GL_RGBA8, 64, 64);
+    ToneMapPass pass;
+    GlobalToneCurve linear; // kToneLinear, scale 1: display = scene
+    for (auto d : {ToneMapPass::Dither::Ordered, ToneMapPass::Dither::Noise}) {
+        pass.dither = d;
+        pass.run(hdr, out, linear, /*srgb=*/false);
+        const auto codes = readRgba8(out);
+        double mean = 0;
+        int lo = 255, hi = 0;
+        for (std::size_t i = 0; i < codes.size(); i += 4) {
+            mean += codes[i];
+            lo = std::min(lo, int(codes[i]));
+            hi = std::max(hi, int(codes[i]));
+        }
+        mean /= double(codes.size() / 4);
+        EXPECT_NEAR(mean, 100.3, 0.05) << int(d);
+        EXPECT_EQ(lo, 100);
+        EXPECT_EQ(hi, 101);
+    }
+}

@@ -51,6 +51,7 @@ struct Renderer::Impl {
           bloomed(GL_RGBA16F, o.width, o.height), display(GL_RGBA8, o.width, o.height),
           ao(whiteAoTexture()), lighting(o.hdrFormat) {
         if (o.bloom) bloom.emplace(o.width, o.height);
+        tonemap.dither = o.dither;
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
         // Each texture is uploaded once per colour space it is used in (sRGB for base colour

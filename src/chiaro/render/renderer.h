@@ -33,6 +33,7 @@ struct RenderOptions {
     /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F.
     GLenum hdrFormat = GL_RGBA16F;
     bool bloom = true;
+    gpu::ToneMapPass::Dither dither = gpu::ToneMapPass::Dither::Ordered; ///< before 8 bits
     BloomPass::Params bloomParams;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
     void validate() const;
