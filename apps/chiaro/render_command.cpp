@@ -79,7 +79,7 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "default: the scene's camera");
     o.cmd
         ->add_option("--op", o.op,
-                     "Tone curve: reinhard, linear, aces, aces-hill, hable, "
+                     "Tone curve: reinhard, linear, ward-contrast, drago, aces, aces-hill, hable, "
                      "pbr-neutral, agx")
         ->capture_default_str();
     auto* ev = o.cmd->add_option("--ev100", o.ev100,

@@ -37,6 +37,7 @@ float ditherThreshold(ivec2 p) {
 // and for Reinhard take Lwhite from the measured high percentile.
 uniform int uAutoExposure;
 uniform int uAutoWhite;
+uniform float uLdmax; // display maximum, cd/m² (Ward 1994, Drago)
 layout(std430, binding = 2) readonly buffer Adaptation {
     float adaptedLuminance;
     float targetLuminance;
@@ -52,12 +53,23 @@ void main() {
     // The buffers are read only when their flag is set (they may be unbound otherwise).
     float scale = uScale;
     float whiteSq = uWhiteSq;
-    if (uAutoExposure != 0) scale *= exposure;
+    float lwMax = uLwMax;
+    if (uAutoExposure != 0) {
+        // The curves that want the world adaptation luminance itself (the frame is in cd/m²).
+        if (uOp == kToneWardContrast) {
+            scale = wardContrastScale(adaptedLuminance, uLdmax) / uLdmax;
+        } else if (uOp == kToneDrago) {
+            scale = 1.0f / adaptedLuminance;
+            lwMax = max(maxLuminance / adaptedLuminance, 1e-6f);
+        } else {
+            scale *= exposure;
+        }
+    }
     if (uAutoWhite != 0) {
         float white = highLuminance * scale;
         whiteSq = max(white * white, 1.0f);
     }
-    vec3 d = globalToneMap(uOp, c, scale, uSaturation, whiteSq, uLwMax, uBias, uLdScale);
+    vec3 d = globalToneMap(uOp, c, scale, uSaturation, whiteSq, lwMax, uBias, uLdScale);
     if (uSrgb != 0) d = srgbOetf(d);
     // The store rounds to the nearest code; a threshold offset of ±½ code dithers it.
     if (uDither != 0) d = clamp(d + (ditherThreshold(p) - 0.5f) / 255.0f, 0.0f, 1.0f);

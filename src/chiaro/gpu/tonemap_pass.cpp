@@ -32,6 +32,7 @@ void ToneMapPass::dispatch(const Texture2D& hdr, const Texture2D& out, const Glo
     p.set("uLwMax", c.lwMax);
     p.set("uBias", c.bias);
     p.set("uLdScale", c.ldScale);
+    p.set("uLdmax", c.ldScale * 100.0f); // Drago's ldScale is Ldmax / 100
     p.set("uSrgb", srgb ? 1 : 0);
     p.set("uDither", dither == Dither::Ordered ? 1 : dither == Dither::Noise ? 2 : 0);
     p.set("uAutoExposure", autoExposure ? 1 : 0);

@@ -14,10 +14,9 @@ void RenderOptions::validate() const {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw UsageError(
             fmt::format("--size must be within 1..16384 per side (got {}x{})", width, height));
-    if (op == Operator::ReinhardLocal || op == Operator::WardHistogram ||
-        op == Operator::WardContrast || op == Operator::Drago)
-        throw UsageError(fmt::format("--op {}: the GPU renderer has reinhard, linear, aces, "
-                                     "aces-hill, hable, pbr-neutral and agx",
+    if (op == Operator::ReinhardLocal || op == Operator::WardHistogram)
+        throw UsageError(fmt::format("--op {}: a local/histogram operator, CPU only (chiaro "
+                                     "tonemap); the renderer has the global curves",
                                      operatorName(op)));
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
         throw UsageError("--ev100 must be a finite value within ±40");

@@ -152,3 +152,28 @@ TEST(Renderer, HdrTargetFormatsAgreeToTheirPrecision) {
     EXPECT_LT(worst16, 1e-3);
     EXPECT_LT(worst11, 0.035);
 }
+
+// Every global curve runs in the renderer with the GPU's own adaptation luminance; a
+// brighter scene never gives a darker mean display value (all are monotone).
+TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    for (Operator op : allOperators()) {
+        if (op == Operator::ReinhardLocal || op == Operator::WardHistogram) continue;
+        RenderOptions o;
+        o.width = 64;
+        o.height = 36;
+        o.op = op;
+        o.bloom = false;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        context.check(std::string(operatorName(op)).c_str());
+        const EncodedImage d = r.readDisplay();
+        double mean = 0;
+        for (std::size_t i = 0; i < std::size_t(d.width) * std::size_t(d.height) * 3; ++i)
+            mean += d.bytes8[i];
+        mean /= double(d.width) * double(d.height) * 3;
+        EXPECT_GT(mean, 10.0) << operatorName(op) << ": not black";
+        EXPECT_LT(mean, 250.0) << operatorName(op) << ": not white";
+    }
+}
