@@ -8,5 +8,13 @@ if(CHIARO_BUILD_TESTS)
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   add_dependencies(cli_test chiaro)
-  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # `chiaro render` runs on Mesa's llvmpipe: no leak checking under ASan there (see
+  # src/chiaro/CMakeLists.txt); every other CLI test keeps it.
+  if(CHIARO_SANITIZE)
+    gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-RenderCli.*" PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 TEST_FILTER "RenderCli.*"
+      PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  else()
+    gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endif()

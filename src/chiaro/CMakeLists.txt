@@ -62,7 +62,14 @@ if(CHIARO_BUILD_TESTS)
     target_compile_definitions(${name}_test PRIVATE
       CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
       CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # Mesa's llvmpipe leaks ~112 bytes inside its driver, which eglTerminate unloads, so
+    # LeakSanitizer cannot even name the library; the GPU modules' tests run without leak
+    # checking under ASan (every other module keeps it).
+    set(env "")
+    if(CHIARO_SANITIZE AND name MATCHES "^(gpu|render)$")
+      set(env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/fast_math_test.cpp)

@@ -284,3 +284,18 @@ TEST(Deferred, PhongModelIsLambertPlusAMirrorLobe) {
     EXPECT_NEAR(luminance(b.rgb(2, 2)) / luminance(a.rgb(2, 2)), 1.0f, 0.02f)
         << "far from it, Lambert";
 }
+
+TEST(Lights, LumensToCandelaAndValidation) {
+    EXPECT_NEAR(candelaFromLumens(4.0f * 3.14159265f * 150.0f), 150.0f, 1e-3f); // Φ = 4π I
+    Light spot;
+    spot.type = Light::Type::Spot;
+    spot.innerConeDegrees = 30;
+    spot.outerConeDegrees = 20; // inner > outer
+    EXPECT_THROW(spot.validate("spot"), UsageError);
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::vec3(0.0f);
+    EXPECT_THROW(sun.validate("sun"), UsageError);
+    Light ok;
+    EXPECT_NO_THROW(ok.validate("ok"));
+}
