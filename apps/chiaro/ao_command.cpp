@@ -111,23 +111,8 @@ AoParams toParams(const AoCommand::Options& o, const Bounds* bounds) {
     return p;
 }
 
-glm::vec3 parseVec3(const std::string& option, const std::string& s) {
-    std::stringstream ss(s);
-    std::string part;
-    std::vector<float> v;
-    while (std::getline(ss, part, ',')) v.push_back(float(parseNumber(option, part)));
-    if (v.size() != 3) throw UsageError(fmt::format("{} expects x,y,z, got '{}'", option, s));
+glm::vec3 toVec3(const std::array<float, 3>& v) {
     return {v[0], v[1], v[2]};
-}
-
-std::pair<int, int> parseSize(const std::string& s) {
-    const auto x = s.find('x');
-    if (x == std::string::npos) throw UsageError(fmt::format("--size expects WxH, got '{}'", s));
-    const double w = parseNumber("--size", s.substr(0, x)),
-                 h = parseNumber("--size", s.substr(x + 1));
-    if (w < 1 || h < 1 || w > 16384 || h > 16384 || w != std::floor(w) || h != std::floor(h))
-        throw UsageError(fmt::format("--size must be whole pixels within 1..16384, got '{}'", s));
-    return {int(w), int(h)};
 }
 
 // `dir/stem_suffix.ext` beside `path`.
@@ -291,7 +276,7 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     if (o.bits != 8 && o.bits != 16) throw UsageError("--bits must be 8 or 16");
     const WriteOptions wo = dataWriteOptions(o.bits);
     checkOutputFormat(o.output, wo);
-    const auto [width, height] = parseSize(o.size);
+    const auto [width, height] = parseSize("--size", o.size);
     if (o.samples < 1 || o.samples > 65536)
         throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", o.samples));
     const bool exr = o.exr || ext == ".exr";
@@ -305,10 +290,10 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
     for (const auto& out : outputs) checkOutput(out, {o.mesh}, o.force);
     toParams(o, nullptr);
-    const glm::vec3 up = parseVec3("--up", o.up);
+    const glm::vec3 up = toVec3(parseVec3("--up", o.up));
     std::optional<glm::vec3> eye, target;
-    if (!o.eye.empty()) eye = parseVec3("--eye", o.eye);
-    if (!o.target.empty()) target = parseVec3("--target", o.target);
+    if (!o.eye.empty()) eye = toVec3(parseVec3("--eye", o.eye));
+    if (!o.target.empty()) target = toVec3(parseVec3("--target", o.target));
     if (eye && target) { // checkable before reading the mesh
         Camera c;
         c.eye = *eye;

@@ -22,6 +22,36 @@ double parseNumber(const std::string& option, const std::string& s) {
     throw UsageError(fmt::format("{} expects a number, got '{}'", option, s));
 }
 
+std::vector<float> parseList(const std::string& option, const std::string& s) {
+    std::vector<float> v;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+        const std::size_t comma = s.find(',', start);
+        const std::size_t end = comma == std::string::npos ? s.size() : comma;
+        v.push_back(float(parseNumber(option, s.substr(start, end - start))));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return v;
+}
+
+std::array<float, 3> parseVec3(const std::string& option, const std::string& s) {
+    const std::vector<float> v = parseList(option, s);
+    if (v.size() != 3) throw UsageError(fmt::format("{} expects x,y,z, got '{}'", option, s));
+    return {v[0], v[1], v[2]};
+}
+
+std::pair<int, int> parseSize(const std::string& option, const std::string& s) {
+    const auto x = s.find('x');
+    if (x == std::string::npos)
+        throw UsageError(fmt::format("{} expects WxH, got '{}'", option, s));
+    const double w = parseNumber(option, s.substr(0, x)), h = parseNumber(option, s.substr(x + 1));
+    if (w < 1 || h < 1 || w > 16384 || h > 16384 || w != std::floor(w) || h != std::floor(h))
+        throw UsageError(
+            fmt::format("{} must be whole pixels within 1..16384 per side, got '{}'", option, s));
+    return {int(w), int(h)};
+}
+
 void writeText(const fs::path& path, const std::string& text) {
     AtomicFile file(path);
     {

@@ -1,13 +1,21 @@
 #pragma once
 // Helpers shared by the subcommands of the chiaro tool.
+#include <array>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace chiaro::cli {
 
 /// Parses a finite number or throws UsageError naming the option.
 double parseNumber(const std::string& option, const std::string& s);
+/// Comma-separated numbers ("1,2.5,-3"); UsageError naming the option otherwise.
+std::vector<float> parseList(const std::string& option, const std::string& s);
+/// Exactly three comma-separated numbers.
+std::array<float, 3> parseVec3(const std::string& option, const std::string& s);
+/// "WxH" with whole sides within 1..16384.
+std::pair<int, int> parseSize(const std::string& option, const std::string& s);
 /// Writes a text file atomically (temporary file, then rename).
 void writeText(const std::filesystem::path& path, const std::string& text);
 /// Refuses to overwrite an input (unless `force`) and checks the output's folder exists

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -35,14 +36,6 @@ struct RenderCommand::Options {
 };
 
 namespace {
-
-std::vector<float> parseList(const std::string& option, const std::string& s) {
-    std::vector<float> v;
-    std::stringstream ss(s);
-    for (std::string part; std::getline(ss, part, ',');)
-        v.push_back(float(parseNumber(option, part)));
-    return v;
-}
 
 fs::path frameName(const fs::path& out, int frame, int frames) {
     if (frames == 1) return out;
@@ -131,16 +124,7 @@ bool RenderCommand::selected() const {
 int RenderCommand::run(const Logger& log, bool quiet) const {
     const Options& o = *m;
     render::RenderOptions ro;
-    const auto x = o.size.find('x');
-    if (x == std::string::npos)
-        throw UsageError(fmt::format("--size expects WxH, got '{}'", o.size));
-    const double w = parseNumber("--size", o.size.substr(0, x)),
-                 h = parseNumber("--size", o.size.substr(x + 1));
-    if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 16384 || h > 16384)
-        throw UsageError(
-            fmt::format("--size must be whole pixels within 1..16384, got '{}'", o.size));
-    ro.width = int(w);
-    ro.height = int(h);
+    std::tie(ro.width, ro.height) = parseSize("--size", o.size);
     ro.op = parseOperator(o.op);
     if (o.exposure != "auto") throw UsageError("--exposure takes 'auto' (use --ev100 for manual)");
     if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);

@@ -131,11 +131,7 @@ EglContext::EglContext(const ContextOptions& options) {
     m_info.version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     m_info.software = m_info.renderer.find("llvmpipe") != std::string::npos ||
                       m_info.renderer.find("softpipe") != std::string::npos;
-    if (options.debug) {
-        glEnable(GL_DEBUG_OUTPUT);
-        glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS); // messages arrive in the call that caused them
-        glDebugMessageCallback(reinterpret_cast<GLDEBUGPROC>(&EglContext::debugCallback), this);
-    }
+    if (options.debug) m_debug.install();
 }
 
 EglContext::~EglContext() {
@@ -151,15 +147,25 @@ void EglContext::makeCurrent() {
         throw Error(fmt::format("EGL: eglMakeCurrent failed (0x{:x})", eglGetError()));
 }
 
-void EglContext::debugCallback(unsigned, unsigned type, unsigned, unsigned severity, int length,
-                               const char* message, const void* user) {
+void EglContext::check(const char* what) {
+    m_debug.check(what);
+}
+
+void GlDebugLog::install() {
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS); // messages arrive in the call that caused them
+    glDebugMessageCallback(reinterpret_cast<GLDEBUGPROC>(&GlDebugLog::callback), this);
+}
+
+void GlDebugLog::callback(unsigned, unsigned type, unsigned, unsigned severity, int length,
+                          const char* message, const void* user) {
     if (severity != GL_DEBUG_SEVERITY_HIGH && type != GL_DEBUG_TYPE_ERROR) return;
-    auto* self = static_cast<EglContext*>(const_cast<void*>(user));
+    auto* self = static_cast<GlDebugLog*>(const_cast<void*>(user));
     std::lock_guard lock(self->m_mutex);
     self->m_errors.emplace_back(message, length >= 0 ? std::size_t(length) : std::strlen(message));
 }
 
-void EglContext::check(const char* what) {
+void GlDebugLog::check(const char* what) {
     const GLenum e = glGetError();
     std::vector<std::string> errors;
     {

@@ -40,6 +40,22 @@ class Context {
     virtual void check(const char* what) = 0;
 };
 
+/// Collects the current context's KHR_debug messages of high severity (and errors) from
+/// the driver's callback, and turns them — or a pending glGetError — into chiaro::Error on
+/// check(). Shared by every Context implementation.
+class GlDebugLog {
+  public:
+    /// Enables synchronous debug output on the current context and installs the callback.
+    void install();
+    void check(const char* what);
+
+  private:
+    static void callback(unsigned source, unsigned type, unsigned id, unsigned severity, int length,
+                         const char* message, const void* user);
+    std::mutex m_mutex;
+    std::vector<std::string> m_errors;
+};
+
 class EglContext final : public Context {
   public:
     /// Throws chiaro::Error naming what is missing (no EGL display, no GL 4.5 core).
@@ -53,13 +69,10 @@ class EglContext final : public Context {
     void check(const char* what) override;
 
   private:
-    static void debugCallback(unsigned source, unsigned type, unsigned id, unsigned severity,
-                              int length, const char* message, const void* user);
     void* m_display = nullptr;
     void* m_context = nullptr;
     ContextInfo m_info;
-    std::mutex m_mutex;
-    std::vector<std::string> m_errors;
+    GlDebugLog m_debug;
 };
 
 } // namespace chiaro::gpu

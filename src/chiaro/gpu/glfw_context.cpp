@@ -38,11 +38,7 @@ GlfwContext::GlfwContext(int width, int height, const std::string& title, bool v
     m_info.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     m_info.version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     m_info.software = m_info.renderer.find("llvmpipe") != std::string::npos;
-    if (debug) {
-        glEnable(GL_DEBUG_OUTPUT);
-        glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
-        glDebugMessageCallback(reinterpret_cast<GLDEBUGPROC>(&GlfwContext::debugCallback), this);
-    }
+    if (debug) m_debug.install();
 }
 
 GlfwContext::~GlfwContext() {
@@ -62,24 +58,8 @@ bool GlfwContext::shouldClose() const {
     return glfwWindowShouldClose(m_window);
 }
 
-void GlfwContext::debugCallback(unsigned, unsigned type, unsigned, unsigned severity, int length,
-                                const char* message, const void* user) {
-    if (severity != GL_DEBUG_SEVERITY_HIGH && type != GL_DEBUG_TYPE_ERROR) return;
-    auto* self = static_cast<GlfwContext*>(const_cast<void*>(user));
-    std::lock_guard lock(self->m_mutex);
-    self->m_errors.emplace_back(message, length >= 0 ? std::size_t(length) : std::strlen(message));
-}
-
 void GlfwContext::check(const char* what) {
-    const GLenum e = glGetError();
-    std::vector<std::string> errors;
-    {
-        std::lock_guard lock(m_mutex);
-        errors.swap(m_errors);
-    }
-    if (e == GL_NO_ERROR && errors.empty()) return;
-    throw Error(fmt::format("OpenGL: {} failed: {}", what,
-                            errors.empty() ? fmt::format("error 0x{:x}", e) : errors.front()));
+    m_debug.check(what);
 }
 
 } // namespace chiaro::gpu

@@ -24,12 +24,9 @@ class GlfwContext final : public Context {
     bool shouldClose() const;
 
   private:
-    static void debugCallback(unsigned source, unsigned type, unsigned id, unsigned severity,
-                              int length, const char* message, const void* user);
     GLFWwindow* m_window = nullptr;
     ContextInfo m_info;
-    std::mutex m_mutex;
-    std::vector<std::string> m_errors;
+    GlDebugLog m_debug;
 };
 
 } // namespace chiaro::gpu
