@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -22,6 +22,7 @@ void main() {
     v[2] = vec4(srgbOetf(c), srgbEotf(0.5));
     v[3] = vec4(rec709ToXyz(c) + xyzToRec709(c), 1.0);
     vec2 u = scrambledSobol2(3u, sobolSeeds(hashPcg(7u))) + random2(1u, 2u);
+    v[6] = vec4(ev100FromLuminance(2.0), luminanceFromEv100(3.0), 0.0, 1.0);
     v[5] = vec4(globalToneMap(kToneReinhard, c, 1.0, 1.0, 4.0, 1.0, 0.85, 1.0), 1.0);
     v[4] = vec4(frameAround(normalize(c)) * cosineHemisphere(u), float(owenScramble(5u, 9u)));
 }

@@ -191,8 +191,6 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
         throw UsageError(fmt::format("--resolution must be within 1..{} (got {})",
                                      kMaxAoMapResolution, o.resolution));
     if (o.padding < 0 || o.padding > 256) throw UsageError("--padding must be within 0..256");
-    if (o.samples < 1 || o.samples > 65536)
-        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", o.samples));
     const WriteOptions wo = dataWriteOptions(o.bits);
     std::vector<fs::path> outputs = {o.output};
     if (mode == "texel") {
@@ -277,8 +275,6 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     const WriteOptions wo = dataWriteOptions(o.bits);
     checkOutputFormat(o.output, wo);
     const auto [width, height] = parseSize("--size", o.size);
-    if (o.samples < 1 || o.samples > 65536)
-        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", o.samples));
     const bool exr = o.exr || ext == ".exr";
     std::vector<fs::path> outputs = {o.output};
     if (exr) {

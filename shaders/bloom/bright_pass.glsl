@@ -4,6 +4,8 @@
 #ifndef CHIARO_BRIGHT_PASS_GLSL
 #define CHIARO_BRIGHT_PASS_GLSL
 
+#include "exposure/luminance_layout.glsl"
+
 vec3 brightPart(vec3 c, float threshold, float kneeFraction) {
     float L = max(max(c.r, c.g), c.b);
     float knee = threshold * kneeFraction + 1e-6f;
@@ -14,12 +16,6 @@ vec3 brightPart(vec3 c, float threshold, float kneeFraction) {
 }
 
 // The threshold: absolute, or a multiple of the adapted luminance kept on the GPU.
-layout(std430, binding = 2) readonly buffer Adaptation {
-    float adaptedLuminance;
-    float targetLuminance;
-    float ev100;
-    float exposure;
-};
 uniform float uThreshold;     // cd/m², or a multiple of the adapted luminance
 uniform int uRelative;        // 1: uThreshold × adaptedLuminance
 uniform float uKnee;

@@ -3,15 +3,10 @@
 // exponentially in log2 L, faster towards light than towards dark,
 //     log2 La += (log2 Lt − log2 La) · (1 − exp(−dt / τ)),  τ = τ_light if Lt > La else τ_dark,
 // then is clamped to the allowed range. A reset (camera cut, first frame) jumps to Lt.
+#include "common/exposure.glsl"
 #include "exposure/luminance_layout.glsl"
 
 layout(local_size_x = 1) in;
-layout(std430, binding = 2) buffer Adaptation {
-    float adaptedLuminance;
-    float targetLuminance;
-    float ev100;     // of the adapted luminance, with the reflected-light meter constant K
-    float exposure;  // scale that maps the adapted luminance to middle grey
-};
 uniform float uDt;          // seconds since the previous frame
 uniform float uTauLight;    // s, adapting to brighter
 uniform float uTauDark;     // s, adapting to darker
@@ -34,6 +29,6 @@ void main() {
     current = clamp(current, uMinLuminance, uMaxLuminance);
     adaptedLuminance = current;
     targetLuminance = target;
-    ev100 = log2(current * 100.0f / 12.5f); // K = 12.5 (ISO 2720 reflected-light meters)
+    ev100 = ev100FromLuminance(current);
     exposure = uKey / current;
 }

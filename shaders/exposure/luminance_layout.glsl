@@ -1,4 +1,5 @@
-// Buffers and constants shared by the luminance measurement and eye adaptation passes,
+// Buffers and constants shared by the luminance measurement, eye adaptation, tone mapping
+// and bloom passes,
 // and mirrored by chiaro::gpu::LuminanceResult (src/chiaro/gpu/luminance_pass.h).
 #ifndef CHIARO_LUMINANCE_LAYOUT_GLSL
 #define CHIARO_LUMINANCE_LAYOUT_GLSL
@@ -28,6 +29,14 @@ layout(std430, binding = 1) buffer Result {
     float trimmedAverage; // exp2(mean log2 L) of the pixels between the two percentiles
     float pixelCount;
     float positivePixels;
+};
+
+// Eye adaptation state (written by adapt_exposure.comp, read by tone mapping and bloom).
+layout(std430, binding = 2) buffer Adaptation {
+    float adaptedLuminance;
+    float targetLuminance;
+    float ev100;     // of the adapted luminance (common/exposure.glsl)
+    float exposure;  // scale that maps the adapted luminance to middle grey
 };
 
 int luminanceBin(float L) {

@@ -130,7 +130,8 @@ void main() {
     vec3 color = texelFetch(uEmissive, p, 0).rgb + base * uAmbient * ao * baseOcclusion.a;
     int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
     for (int k = 0; k < count; ++k) {
-        Light L = lights[uCulling != 0 ? sLights[k] : k];
+        int index = uCulling != 0 ? sLights[k] : k;
+        Light L = lights[index];
         vec3 toLight;
         float E;
         if (L.directionType.w > 1.5f) { // directional: illuminance in lux
@@ -144,7 +145,7 @@ void main() {
             toLight = normalize(toLight);
         }
         if (E <= 0.0f) continue;
-        if ((uCulling != 0 ? sLights[k] : k) == uShadowLight) E *= shadowFactor(pos, n);
+        if (index == uShadowLight) E *= shadowFactor(pos, n);
         // Shading model from the material (gbuffer.frag): 0 metallic-roughness, 1 Phong.
         vec3 shaded = m.a * 255.0f > 0.5f ? shadePhong(base, m.b, m.g, n, v, toLight, E)
                                           : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);

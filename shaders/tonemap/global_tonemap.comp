@@ -38,12 +38,6 @@ float ditherThreshold(ivec2 p) {
 uniform int uAutoExposure;
 uniform int uAutoWhite;
 uniform float uLdmax; // display maximum, cd/m² (Ward 1994, Drago)
-layout(std430, binding = 2) readonly buffer Adaptation {
-    float adaptedLuminance;
-    float targetLuminance;
-    float ev100;
-    float exposure;
-};
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);

@@ -3,7 +3,12 @@
 // log-average (Reinhard eq. 1), min/max, percentiles and a percentile-trimmed average;
 // adaptation moves an adapted luminance towards that trimmed average with separate time
 // constants for light and dark, all in GPU buffers (read back only by tests and --profile).
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
+
+namespace chiaro::glsl {
+#include "common/exposure.glsl"
+} // namespace chiaro::glsl
 
 namespace chiaro::gpu {
 
@@ -13,7 +18,10 @@ struct LuminanceResult {
         pixelCount, positivePixels;
 };
 
-/// Mirrors the `Adaptation` buffer of shaders/exposure/adapt_exposure.comp.
+using glsl::ev100FromLuminance;
+using glsl::luminanceFromEv100;
+
+/// Mirrors the `Adaptation` buffer of shaders/exposure/luminance_layout.glsl.
 struct AdaptationState {
     float adaptedLuminance, targetLuminance, ev100, exposure;
 };

@@ -34,6 +34,8 @@ struct Renderer::Impl {
     glm::vec3 centre;
     float radius;
     int sunLight = -1;
+    bool shadowReady = false; // the scene and its sun are fixed: one shadow map serves every frame
+    GlobalToneCurve curve;    // resolved once; exposure and Reinhard's white come from the GPU
     GBuffer gbuffer;
     gpu::Texture2D hdr, bloomed, display, ao;
     GBufferPass gbufferPass;
@@ -96,6 +98,18 @@ struct Renderer::Impl {
                 break;
             }
         if (sunLight >= 0) shadow.emplace(o.shadowMapSize);
+        // The curve's scale comes from the GPU exposure (key / adapted luminance), and
+        // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
+        ToneMapSettings ts;
+        ts.key = 0.18;
+        ts.reinhard.key = 0.18;
+        ts.reinhard.white = ReinhardParams::White::Value;
+        ts.reinhard.whiteValue = 1e30;
+        LuminanceStats unit;
+        unit.logAverage = 0.18;
+        unit.min = unit.low = unit.max = unit.high = 1;
+        curve = *resolveGlobalCurve(o.op, ts, unit);
+        curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
     }
 };
 
@@ -112,10 +126,11 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     const float zFar = glm::length(camera.eye - r.centre) + 2.0f * r.radius;
     const float zNear = std::max(zFar * 1e-4f, 0.01f);
     const glm::mat4 view = camera.view(), proj = camera.projection(zNear, zFar);
-    if (r.shadow) {
+    if (r.shadow && !r.shadowReady) {
         r.timers.begin("shadow");
         r.shadow->run(r.items, r.lights[std::size_t(r.sunLight)].direction, r.centre, r.radius);
         r.timers.end();
+        r.shadowReady = true;
     }
     r.timers.begin("gbuffer");
     r.gbufferPass.run(r.gbuffer, r.items, view, proj);
@@ -134,7 +149,7 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     r.timers.begin("adaptation");
     gpu::AdaptationPass::Params ap = r.options.adaptationParams;
     if (r.options.ev100) { // manual: pin the adapted luminance
-        const float L = std::exp2(*r.options.ev100) * 12.5f / 100.0f;
+        const float L = gpu::luminanceFromEv100(*r.options.ev100);
         ap.minLuminance = L;
         ap.maxLuminance = L * (1.0f + 1e-6f);
     }
@@ -148,19 +163,7 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
         toneInput = &r.bloomed;
     }
     r.timers.begin("tonemap");
-    // The curve's scale comes from the GPU exposure (key / adapted luminance), and
-    // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
-    ToneMapSettings ts;
-    ts.key = 0.18;
-    ts.reinhard.key = 0.18;
-    ts.reinhard.white = ReinhardParams::White::Value;
-    ts.reinhard.whiteValue = 1e30;
-    LuminanceStats unit;
-    unit.logAverage = 0.18;
-    unit.min = unit.low = unit.max = unit.high = 1;
-    GlobalToneCurve curve = *resolveGlobalCurve(r.options.op, ts, unit);
-    curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
-    r.tonemap.runAuto(*toneInput, r.display, curve, r.luminance.result(), r.adaptation.state(),
+    r.tonemap.runAuto(*toneInput, r.display, r.curve, r.luminance.result(), r.adaptation.state(),
                       r.options.op == Operator::Reinhard);
     r.timers.end();
     r.timers.endFrame();

@@ -1,6 +1,6 @@
 #pragma once
 // The frame: a list of passes over named resources, each timed with GPU queries.
-//   shadow      sun depth map                      → shadowMap
+//   shadow      sun depth map (first frame only)   → shadowMap
 //   gbuffer     meshes                             → depth, normal, baseColor, material, emissive
 //   lighting    G-buffer, AO (white), shadowMap    → hdr (RGBA16F, cd/m²; sky where empty)
 //   luminance   hdr                                → log-average, percentiles, trimmed mean
