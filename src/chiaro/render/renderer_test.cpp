@@ -5,6 +5,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/global_tone_map.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -153,8 +154,10 @@ TEST(Renderer, HdrTargetFormatsAgreeToTheirPrecision) {
     EXPECT_LT(worst11, 0.035);
 }
 
-// Every global curve runs in the renderer with the GPU's own adaptation luminance; a
-// brighter scene never gives a darker mean display value (all are monotone).
+// Every global curve runs in the renderer on the GPU's own measurement: the display equals
+// the shared per-pixel function applied on the CPU to the read-back HDR frame with the
+// read-back adapted luminance (scale key/La; Ward 1994 and Drago from La itself; Reinhard's
+// white from the high percentile), within one 8-bit code.
 TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
     gpu::EglContext context;
     const RenderScene scene = builtinScene();
@@ -165,14 +168,50 @@ TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
         o.height = 36;
         o.op = op;
         o.bloom = false;
+        o.dither = gpu::ToneMapPass::Dither::None;
         Renderer r(scene, o);
         r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
         context.check(std::string(operatorName(op)).c_str());
         const EncodedImage d = r.readDisplay();
+        const Image hdr = r.readHdr();
+        const gpu::AdaptationState a = r.adaptation();
+        const gpu::LuminanceResult lum = r.luminance();
+        // The renderer's curve: the operator's fixed parameters, scale from the GPU.
+        ToneMapSettings ts;
+        ts.key = 0.18;
+        ts.reinhard.key = 0.18;
+        ts.reinhard.white = ReinhardParams::White::Value;
+        ts.reinhard.whiteValue = 1e30;
+        LuminanceStats unit;
+        unit.logAverage = 0.18;
+        unit.min = unit.low = unit.max = unit.high = 1;
+        const GlobalToneCurve c = *resolveGlobalCurve(op, ts, unit);
+        float scale = a.exposure, whiteSq = c.whiteSq, lwMax = c.lwMax;
+        if (op == Operator::WardContrast)
+            scale = glsl::wardContrastScale(a.adaptedLuminance, 100.0f) / 100.0f;
+        if (op == Operator::Drago) {
+            scale = 1.0f / a.adaptedLuminance;
+            lwMax = std::max(lum.maxLuminance / a.adaptedLuminance, 1e-6f);
+        }
+        if (op == Operator::Reinhard)
+            whiteSq = std::max(std::pow(lum.highLuminance * scale, 2.0f), 1.0f);
+        int worst = 0;
         double mean = 0;
-        for (std::size_t i = 0; i < std::size_t(d.width) * std::size_t(d.height) * 3; ++i)
-            mean += d.bytes8[i];
-        mean /= double(d.width) * double(d.height) * 3;
+        for (int y = 0; y < o.height; ++y)
+            for (int x = 0; x < o.width; ++x) {
+                const glm::vec3 disp = glsl::srgbOetf(
+                    glsl::globalToneMap(c.shaderOp, glm::max(hdr.rgb(x, y), glm::vec3(0.0f)), scale,
+                                        c.saturation, whiteSq, lwMax, c.bias, c.ldScale));
+                for (int k = 0; k < 3; ++k) {
+                    const int code =
+                        d.bytes8[(std::size_t(y) * std::size_t(o.width) + std::size_t(x)) * 3 +
+                                 std::size_t(k)];
+                    worst = std::max(worst, std::abs(code - int(std::lround(255.0f * disp[k]))));
+                    mean += code;
+                }
+            }
+        mean /= double(o.width) * double(o.height) * 3;
+        EXPECT_LE(worst, 1) << operatorName(op);
         EXPECT_GT(mean, 10.0) << operatorName(op) << ": not black";
         EXPECT_LT(mean, 250.0) << operatorName(op) << ": not white";
     }
