@@ -63,17 +63,18 @@ TexelPoints rasteriseUvAtlas(const Mesh& mesh, int resolution) {
         auto slack = [](glm::vec2 p, glm::vec2 q) {
             return 0.5f * (std::fabs(q.x - p.x) + std::fabs(q.y - p.y));
         };
-        const float s0 = slack(b, c), s1 = slack(c, a), s2 = slack(a, b);
+        // In normalised (barycentric) units, as the edge functions below.
+        const float ia = std::fabs(inv);
+        const float s0 = slack(b, c) * ia, s1 = slack(c, a) * ia, s2 = slack(a, b) * ia;
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
                 const glm::vec2 p(float(x) + 0.5f, float(y) + 0.5f);
                 // Oriented so that inside is positive whatever the UV winding.
                 float e0 = edge(b, c, p) * inv, e1 = edge(c, a, p) * inv, e2 = edge(a, b, p) * inv;
-                const float ia = std::fabs(inv);
                 std::uint8_t cover;
                 if (e0 >= 0.0f && e1 >= 0.0f && e2 >= 0.0f)
                     cover = 2;
-                else if (e0 >= -s0 * ia && e1 >= -s1 * ia && e2 >= -s2 * ia)
+                else if (e0 >= -s0 && e1 >= -s1 && e2 >= -s2)
                     cover = 1;
                 else
                     continue;
