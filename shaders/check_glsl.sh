@@ -10,7 +10,13 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl"
+  cat <<'GLSL'
+#define SsaoDepthSource int
+float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }
+float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
+GLSL
+  sed '/#include/d' "$here/common/ssao.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -24,6 +30,11 @@ void main() {
     vec2 u = scrambledSobol2(3u, sobolSeeds(hashPcg(7u))) + random2(1u, 2u);
     v[6] = vec4(ev100FromLuminance(2.0), luminanceFromEv100(3.0), 0.0, 1.0);
     v[5] = vec4(globalToneMap(kToneReinhard, c, 1.0, 1.0, 4.0, 1.0, 0.85, 1.0), 1.0);
+    SsaoSettings s = SsaoSettings(0.5, 4, 3, 0.1, 0.1, 0.0, 1, 0, 1, 64.0);
+    SsaoCamera cam = SsaoCamera(vec2(64.0), vec2(0.5));
+    v[7] = ssaoEstimate(kSsaoGtao, 0, cam, s, vec2(3.5), 2.0, c, kNoiseBlue, uvec2(3u), u, 0, 1) +
+           ssaoEstimate(kSsaoHbao, 0, cam, s, vec2(3.5), 2.0, c, kNoiseTile4x4, uvec2(3u), u, 0, 1) +
+           vec4(gtaoMultiBounce(0.5, c), octDecode(octEncode(c)).x);
     v[4] = vec4(frameAround(normalize(c)) * cosineHemisphere(u), float(owenScramble(5u, 9u)));
 }
 GLSL

@@ -100,4 +100,14 @@ CHIARO_FN vec3 shadePhong(vec3 base, float ks, float roughness, vec3 n, vec3 v, 
     return (base / kPi + vec3(spec, spec, spec)) * E;
 }
 
+// Ambient occlusion's multi-bounce approximation, GTAO's fit (Jimenez et al. 2016, eq. 10): the visibility a surface of
+// albedo rho effectively shows once light bounces between it and its occluders.
+CHIARO_FN vec3 gtaoMultiBounce(float visibility, vec3 albedo) {
+    vec3 a = 2.0404f * albedo - vec3(0.3324f);
+    vec3 b = -4.7951f * albedo + vec3(0.6417f);
+    vec3 c = 2.7552f * albedo + vec3(0.6903f);
+    float x = visibility;
+    return max(vec3(x), ((x * a + b) * x + c) * x);
+}
+
 #endif

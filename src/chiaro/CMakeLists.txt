@@ -50,9 +50,10 @@ add_library(chiaro_gpu_window STATIC gpu/glfw_context.cpp)
 target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 
 add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
-  render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp)
+  render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp render/ssao.cpp
+  render/ssao_cpu.cpp render/ao_frame.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
-target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene)
+target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene chiaro_io chiaro_ao)
 
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.
@@ -88,7 +89,7 @@ if(CHIARO_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
-    render/bloom_test.cpp render/gltf_scene_test.cpp)
+    render/bloom_test.cpp render/gltf_scene_test.cpp render/ssao_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)

@@ -39,11 +39,23 @@ using uint = std::uint32_t;
     x = ((x >> 4u) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4u);
     return __builtin_bswap32(x);
 }
+using glm::floor;
 using glm::uvec2;
 using std::abs;
+using std::acos;
 using std::cos;
+using std::floor;
 using std::sin;
 using std::sqrt;
+[[gnu::always_inline]] inline float fract(float x) {
+    return x - std::floor(x);
+}
+[[gnu::always_inline]] inline vec2 fract(vec2 v) {
+    return vec2(fract(v.x), fract(v.y));
+}
+[[gnu::always_inline]] inline float sign(float x) {
+    return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : 0.0f);
+}
 
 // Transcendentals go to chiaro's vectorisable versions (fast_math.h, relative error
 // ~1e-7, finer than a GPU's built-ins), so CPU span loops over the shared curves

@@ -80,6 +80,9 @@ void Program::set(const char* name, unsigned v) const {
 void Program::set(const char* name, float v) const {
     glProgramUniform1f(id(), uniform(name), v);
 }
+void Program::set(const char* name, glm::ivec2 v) const {
+    glProgramUniform2i(id(), uniform(name), v.x, v.y);
+}
 void Program::set(const char* name, glm::vec2 v) const {
     glProgramUniform2f(id(), uniform(name), v.x, v.y);
 }

@@ -25,6 +25,7 @@ class Program : public GlName<detail::DeleteProgram> {
     void set(const char* name, unsigned v) const;
     void set(const char* name, float v) const;
     void set(const char* name, glm::vec2 v) const;
+    void set(const char* name, glm::ivec2 v) const;
     void set(const char* name, glm::vec3 v) const;
     void set(const char* name, glm::vec4 v) const;
     void set(const char* name, const glm::mat4& v) const;

@@ -2,6 +2,8 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
+
 namespace chiaro::gpu {
 
 Texture2D uploadImage(const Image& image) {
@@ -31,11 +33,11 @@ std::vector<std::uint8_t> readRgba8(const Texture2D& texture) {
     return bytes;
 }
 
-std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components) {
-    std::vector<float> v(std::size_t(texture.width()) * std::size_t(texture.height()) *
-                         std::size_t(components));
+std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components, int level) {
+    const int w = std::max(1, texture.width() >> level), h = std::max(1, texture.height() >> level);
+    std::vector<float> v(std::size_t(w) * std::size_t(h) * std::size_t(components));
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glGetTextureImage(texture.id(), 0, format, GL_FLOAT, GLsizei(v.size() * sizeof(float)),
+    glGetTextureImage(texture.id(), level, format, GL_FLOAT, GLsizei(v.size() * sizeof(float)),
                       v.data());
     return v;
 }

@@ -14,9 +14,10 @@ namespace chiaro::gpu {
 Texture2D uploadImage(const Image& image);
 /// Reads an RGBA8 texture back as packed RGBA bytes, texture row 0 first.
 std::vector<std::uint8_t> readRgba8(const Texture2D& texture);
-/// Reads `components` floats per texel in `format` (GL_RGBA, GL_RED, GL_DEPTH_COMPONENT),
-/// texture row 0 first.
-std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components);
+/// Reads `components` floats per texel in `format` (GL_RGBA, GL_RG, GL_RED,
+/// GL_DEPTH_COMPONENT) of MIP `level` (max(1, size >> level) per side), texture row 0 first.
+std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components,
+                              int level = 0);
 /// A float texture as an RGB image; `flipRows` for rasterised targets.
 Image readImage(const Texture2D& texture, bool flipRows);
 

@@ -1,0 +1,50 @@
+#pragma once
+// A scene's G-buffer and screen-space AO for one camera, without lighting: what the AO
+// tests and the evaluation harness (`chiaro ao eval`) need, with the renderer's own
+// passes and depth range. Also the scene flattened to one world-space mesh, for the
+// ray-traced reference of the same view.
+#include "chiaro/core/image.h"
+#include "chiaro/render/scene.h"
+#include "chiaro/render/ssao.h"
+
+#include <memory>
+#include <utility>
+
+namespace chiaro::render {
+
+/// Near and far planes the renderer uses for a scene of bounding sphere (centre, radius).
+std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius);
+
+/// Every object's mesh in world space (its model matrix applied), merged, with normals.
+Mesh flattenScene(const RenderScene& scene);
+
+class AoFrame {
+  public:
+    /// Uploads the scene's meshes (materials and textures are not needed: AO is geometry).
+    /// Needs a current GL context.
+    explicit AoFrame(const RenderScene& scene);
+    ~AoFrame();
+    /// Renders the G-buffer for `camera` widened by `guardBand` pixels on every side.
+    void renderGBuffer(const Camera& camera, int guardBand = 0);
+    const GBuffer& gbuffer() const { return *m_gbuffer; }
+    const glm::mat4& view() const { return m_view; }
+    const glm::mat4& projection() const { return m_projection; }
+    int guardBand() const { return m_guard; }
+    /// Runs `pass` (made for gbuffer()'s size) and returns its AO cropped to the camera's
+    /// size, row 0 at the top, as the ray-traced reference.
+    Image runAo(ScreenSpaceAoPass& pass, bool cut = true, gpu::GpuTimers* timers = nullptr);
+    /// One channel (red) of a G-buffer-sized texture, cropped and flipped likewise.
+    Image readCropped(const gpu::Texture2D& texture) const;
+
+  private:
+    std::vector<std::unique_ptr<GpuMesh>> m_meshes;
+    std::vector<DrawItem> m_items;
+    glm::vec3 m_centre{0.0f};
+    float m_radius = 1.0f;
+    std::unique_ptr<GBuffer> m_gbuffer;
+    GBufferPass m_gbufferPass;
+    glm::mat4 m_view{1.0f}, m_projection{1.0f};
+    int m_guard = 0, m_width = 0, m_height = 0;
+};
+
+} // namespace chiaro::render
