@@ -36,6 +36,8 @@ uniform int uShadowLight;      // index of the light the shadow map belongs to, 
 uniform mat4 uViewToShadow;    // view space -> shadow map clip space
 uniform float uShadowNormalOffset; // view-space offset along the normal against acne
 uniform float uShadowTexel;    // 1 / shadow map size
+uniform ivec2 uGuard;          // G-buffer border (guard band) around the output, pixels
+uniform int uMultiBounce;      // 1: GTAO's multi-bounce fit on the AO, per albedo channel
 
 // 3×3 percentage-closer filtering of the shadow map: 1 = lit.
 float shadowFactor(vec3 pos, vec3 n) {
@@ -61,9 +63,13 @@ vec3 viewPosition(vec2 uv, float depth) {
 }
 
 void main() {
+    // p: the output pixel; q: the same pixel in the G-buffer, which may be larger by a guard
+    // band (screen-space AO wants neighbours beyond the screen's edge).
     ivec2 size = textureSize(uDepth, 0);
+    ivec2 outSize = imageSize(uOut);
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-    bool inside = p.x < size.x && p.y < size.y;
+    ivec2 q = p + uGuard;
+    bool inside = p.x < outSize.x && p.y < outSize.y;
     uint lid = gl_LocalInvocationIndex;
     if (lid == 0u) {
         sMinZ = 0x7f7fffffu;
@@ -72,9 +78,9 @@ void main() {
     }
     barrier();
 
-    float depth = inside ? texelFetch(uDepth, p, 0).r : 1.0f;
+    float depth = inside ? texelFetch(uDepth, q, 0).r : 1.0f;
     bool geometry = inside && depth < 1.0f;
-    vec2 uv = (vec2(p) + 0.5f) / vec2(size);
+    vec2 uv = (vec2(q) + 0.5f) / vec2(size);
     vec3 pos = viewPosition(uv, depth);
     if (geometry) { // distances along -z, as positive floats: their bits order like them
         atomicMin(sMinZ, floatBitsToUint(-pos.z));
@@ -84,8 +90,8 @@ void main() {
 
     if (uCulling != 0) {
         // Tile frustum in view space: side planes through the eye and the tile's edges.
-        vec2 tile0 = vec2(gl_WorkGroupID.xy * 16u) / vec2(size);
-        vec2 tile1 = vec2((gl_WorkGroupID.xy + 1u) * 16u) / vec2(size);
+        vec2 tile0 = (vec2(gl_WorkGroupID.xy * 16u) + vec2(uGuard)) / vec2(size);
+        vec2 tile1 = (vec2((gl_WorkGroupID.xy + 1u) * 16u) + vec2(uGuard)) / vec2(size);
         vec3 c00 = viewPosition(tile0, 1.0f);
         vec3 c10 = viewPosition(vec2(tile1.x, tile0.y), 1.0f);
         vec3 c01 = viewPosition(vec2(tile0.x, tile1.y), 1.0f);
@@ -121,13 +127,17 @@ void main() {
         return;
     }
 
-    vec3 n = octDecode(texelFetch(uNormal, p, 0).rg);
-    vec4 baseOcclusion = texelFetch(uBaseColor, p, 0);
+    vec3 n = octDecode(texelFetch(uNormal, q, 0).rg);
+    vec4 baseOcclusion = texelFetch(uBaseColor, q, 0);
     vec3 base = baseOcclusion.rgb;
-    vec4 m = texelFetch(uMaterial, p, 0);
+    vec4 m = texelFetch(uMaterial, q, 0);
     vec3 v = normalize(-pos);
-    float ao = textureLod(uAo, uv, 0.0f).r; // normalised: a 1×1 white texture means "no AO"
-    vec3 color = texelFetch(uEmissive, p, 0).rgb + base * uAmbient * ao * baseOcclusion.a;
+    // AO has the G-buffer's size, or is a 1×1 white texture: "no AO". It and the material's
+    // occlusion multiply only the ambient term (C = C_ambient·AO + C_diffuse + C_specular).
+    float ao = textureSize(uAo, 0).x == 1 ? 1.0f : texelFetch(uAo, q, 0).r;
+    vec3 occlusion = uMultiBounce != 0 ? gtaoMultiBounce(ao * baseOcclusion.a, base)
+                                       : vec3(ao * baseOcclusion.a);
+    vec3 color = texelFetch(uEmissive, q, 0).rgb + base * uAmbient * occlusion;
     int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
     for (int k = 0; k < count; ++k) {
         int index = uCulling != 0 ? sLights[k] : k;

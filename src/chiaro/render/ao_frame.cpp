@@ -66,16 +66,21 @@ Image AoFrame::runAo(ScreenSpaceAoPass& pass, bool cut, gpu::GpuTimers* timers) 
     return readCropped(pass.ao());
 }
 
-Image AoFrame::readCropped(const gpu::Texture2D& texture) const {
+Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height) {
+    if (texture.width() != width + 2 * border || texture.height() != height + 2 * border)
+        throw Error("readCroppedRed: the texture's size does not match the crop");
     const std::vector<float> v = gpu::readFloats(texture, GL_RED, 1);
-    const int W = texture.width();
-    Image out(m_width, m_height, 1);
-    for (int y = 0; y < m_height; ++y) {
-        const int src = texture.height() - 1 - (y + m_guard); // GL rows are bottom-up
-        for (int x = 0; x < m_width; ++x)
-            out.at(x, y) = v[std::size_t(src) * std::size_t(W) + std::size_t(x + m_guard)];
+    const std::size_t W = std::size_t(texture.width());
+    Image out(width, height, 1);
+    for (int y = 0; y < height; ++y) {
+        const std::size_t src = std::size_t(texture.height() - 1 - (y + border)); // GL rows
+        for (int x = 0; x < width; ++x) out.at(x, y) = v[src * W + std::size_t(x + border)];
     }
     return out;
+}
+
+Image AoFrame::readCropped(const gpu::Texture2D& texture) const {
+    return readCroppedRed(texture, m_guard, m_width, m_height);
 }
 
 } // namespace chiaro::render

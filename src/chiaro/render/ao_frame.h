@@ -18,6 +18,10 @@ std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, 
 /// Every object's mesh in world space (its model matrix applied), merged, with normals.
 Mesh flattenScene(const RenderScene& scene);
 
+/// The red channel of a rasterised texture (GL rows), cropped by `border` pixels on every
+/// side to width × height, row 0 at the top.
+Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height);
+
 class AoFrame {
   public:
     /// Uploads the scene's meshes (materials and textures are not needed: AO is geometry).

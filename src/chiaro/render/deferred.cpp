@@ -108,9 +108,13 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
                                std::span<const Light> lights, const glm::mat4& view,
                                const glm::mat4& projection, const gpu::Texture2D& out,
                                const Params& params) {
-    if (out.width() != g.width() || out.height() != g.height() || out.format() != m_format)
-        throw Error(
-            "deferred lighting: the output must have the G-buffer's size and the pass's format");
+    const int guard = params.guardBand;
+    if (out.width() != g.width() - 2 * guard || out.height() != g.height() - 2 * guard ||
+        out.format() != m_format)
+        throw Error("deferred lighting: the output must have the G-buffer's size less the guard "
+                    "band, and the pass's format");
+    if (ao.width() != 1 && (ao.width() != g.width() || ao.height() != g.height()))
+        throw Error("deferred lighting: the AO texture must have the G-buffer's size (or be 1×1)");
     std::vector<GpuLight> packed;
     packed.reserve(lights.size());
     const glm::mat3 rot(view);
@@ -140,6 +144,8 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
     p.set("uInvProjection", glm::inverse(projection));
     p.set("uAmbient", params.ambient);
     p.set("uBackground", params.background);
+    p.set("uGuard", glm::ivec2(guard));
+    p.set("uMultiBounce", params.multiBounce ? 1 : 0);
     if (params.shadow && params.shadowLight >= 0 &&
         std::size_t(params.shadowLight) < lights.size()) {
         const ShadowPass& sh = *params.shadow;
@@ -156,7 +162,7 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
                                 g.material.id(), g.emissive.id(), ao.id()};
     glBindTextures(0, 6, textures);
     glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_format);
-    gpu::dispatch2D(p, g.width(), g.height());
+    gpu::dispatch2D(p, out.width(), out.height());
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_TEXTURE_UPDATE_BARRIER_BIT);
 }

@@ -98,11 +98,16 @@ class DeferredLightingPass {
         bool tiledCulling = true;   ///< false: every light at every pixel (the reference)
         const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
         int shadowLight = -1;
+        /// The G-buffer's border around the output on every side (a guard band for
+        /// screen-space AO): the output is the G-buffer's inner part.
+        int guardBand = 0;
+        bool multiBounce = false; ///< GTAO's multi-bounce fit applied to the AO
     };
     /// `outFormat`: GL_RGBA16F (default), GL_RGBA32F or GL_R11F_G11F_B10F.
     explicit DeferredLightingPass(GLenum outFormat = GL_RGBA16F);
-    /// `ao`: a 1-channel AO texture (a 1×1 texture of 1 when there is none). `out`: a
-    /// texture of the pass's format and the G-buffer's size. Lights are validated here.
+    /// `ao`: a 1-channel AO texture of the G-buffer's size (a 1×1 texture of 1 when there is
+    /// none); it multiplies only the ambient term. `out`: a texture of the pass's format and
+    /// the G-buffer's size less the guard band. Lights are validated here.
     void run(const GBuffer& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
              const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
              const Params& params);

@@ -2,7 +2,9 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/transfer.h"
+#include "chiaro/render/ao_frame.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -22,6 +24,11 @@ void RenderOptions::validate() const {
         throw UsageError("--ev100 must be a finite value within ±40");
     if (shadowMapSize < 16 || shadowMapSize > 8192)
         throw UsageError("shadow map size out of range");
+    if (aoGuardBand < 0 || aoGuardBand > 512)
+        throw UsageError("--ao-guard-band must be within 0..512 pixels");
+    if (aoGuardBand > 0 && !ssao)
+        throw UsageError("--ao-guard-band needs screen-space AO (--ao METHOD)");
+    if (ssao) ssao->validate();
 }
 
 struct Renderer::Impl {
@@ -39,6 +46,7 @@ struct Renderer::Impl {
     GBuffer gbuffer;
     gpu::Texture2D hdr, bloomed, display, ao;
     GBufferPass gbufferPass;
+    std::optional<ScreenSpaceAoPass> ssao;
     DeferredLightingPass lighting;
     std::optional<ShadowPass> shadow;
     std::optional<BloomPass> bloom;
@@ -48,10 +56,11 @@ struct Renderer::Impl {
     gpu::GpuTimers timers;
 
     Impl(const RenderScene& scene, const RenderOptions& o)
-        : options(o), gbuffer(o.width, o.height), hdr(o.hdrFormat, o.width, o.height),
-          bloomed(GL_RGBA16F, o.width, o.height), display(GL_RGBA8, o.width, o.height),
-          ao(whiteAoTexture()), lighting(o.hdrFormat) {
+        : options(o), gbuffer(o.width + 2 * o.aoGuardBand, o.height + 2 * o.aoGuardBand),
+          hdr(o.hdrFormat, o.width, o.height), bloomed(GL_RGBA16F, o.width, o.height),
+          display(GL_RGBA8, o.width, o.height), ao(whiteAoTexture()), lighting(o.hdrFormat) {
         if (o.bloom) bloom.emplace(o.width, o.height);
+        if (o.ssao) ssao.emplace(gbuffer.width(), gbuffer.height(), *o.ssao);
         tonemap.dither = o.dither;
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
@@ -123,9 +132,11 @@ Renderer::~Renderer() = default;
 void Renderer::render(const Camera& camera, float dt, bool cut) {
     Impl& r = *m;
     camera.validate();
-    const float zFar = glm::length(camera.eye - r.centre) + 2.0f * r.radius;
-    const float zNear = std::max(zFar * 1e-4f, 0.01f);
-    const glm::mat4 view = camera.view(), proj = camera.projection(zNear, zFar);
+    if (camera.width != r.options.width || camera.height != r.options.height)
+        throw Error("renderer: the camera's size differs from the renderer's");
+    const auto [zNear, zFar] = sceneDepthRange(camera, r.centre, r.radius);
+    const Camera wide = guardBandCamera(camera, r.options.aoGuardBand);
+    const glm::mat4 view = wide.view(), proj = wide.projection(zNear, zFar);
     if (r.shadow && !r.shadowReady) {
         r.timers.begin("shadow");
         r.shadow->run(r.items, r.lights[std::size_t(r.sunLight)].direction, r.centre, r.radius);
@@ -135,13 +146,16 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     r.timers.begin("gbuffer");
     r.gbufferPass.run(r.gbuffer, r.items, view, proj);
     r.timers.end();
+    if (r.ssao) r.ssao->run(r.gbuffer, view, proj, cut, &r.timers);
     r.timers.begin("lighting");
     DeferredLightingPass::Params lp;
+    lp.guardBand = r.options.aoGuardBand;
+    lp.multiBounce = r.ssao && r.options.ssao->gtao.multiBounce;
     lp.ambient = r.ambient;
     lp.background = r.background;
     lp.shadow = r.shadow ? &*r.shadow : nullptr;
     lp.shadowLight = r.sunLight;
-    r.lighting.run(r.gbuffer, r.ao, r.lights, view, proj, r.hdr, lp);
+    r.lighting.run(r.gbuffer, r.ssao ? r.ssao->ao() : r.ao, r.lights, view, proj, r.hdr, lp);
     r.timers.end();
     r.timers.begin("luminance");
     r.luminance.run(r.hdr, r.options.luminanceParams);
@@ -190,6 +204,16 @@ EncodedImage Renderer::readDisplay() const {
 
 Image Renderer::readHdr() const {
     return gpu::readImage(m->hdr, /*flipRows=*/true);
+}
+
+Image Renderer::readAo() const {
+    const int W = m->options.width, H = m->options.height, g = m->options.aoGuardBand;
+    Image out(W, H, 1);
+    if (!m->ssao) {
+        std::fill(out.data(), out.data() + out.pixelCount(), 1.0f);
+        return out;
+    }
+    return readCroppedRed(m->ssao->ao(), g, W, H);
 }
 
 gpu::AdaptationState Renderer::adaptation() const {

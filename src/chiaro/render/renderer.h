@@ -2,7 +2,9 @@
 // The frame: a list of passes over named resources, each timed with GPU queries.
 //   shadow      sun depth map (first frame only)   → shadowMap
 //   gbuffer     meshes                             → depth, normal, baseColor, material, emissive
-//   lighting    G-buffer, AO (white), shadowMap    → hdr (RGBA16F, cd/m²; sky where empty)
+//               (larger by the AO guard band on every side when one is set)
+//   ao.*        G-buffer                           → AO (screen-space, when enabled; ssao.h)
+//   lighting    G-buffer, AO (or white), shadowMap → hdr (RGBA16F, cd/m²; sky where empty)
 //   luminance   hdr                                → log-average, percentiles, trimmed mean
 //   adaptation  luminance                          → adapted luminance, exposure (GPU state)
 //   bloom       hdr, adapted luminance             → bloomed (RGBA16F, cd/m², energy kept)
@@ -13,6 +15,7 @@
 #include "chiaro/gpu/tonemap_pass.h"
 #include "chiaro/render/bloom.h"
 #include "chiaro/render/scene.h"
+#include "chiaro/render/ssao.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <memory>
@@ -35,6 +38,10 @@ struct RenderOptions {
     bool bloom = true;
     gpu::ToneMapPass::Dither dither = gpu::ToneMapPass::Dither::Ordered; ///< before 8 bits
     BloomPass::Params bloomParams;
+    /// Screen-space AO on the ambient term; unset: none.
+    std::optional<SsaoParams> ssao;
+    /// Extra G-buffer pixels on every side for screen-space AO (the guard band), 0..512.
+    int aoGuardBand = 0;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
     void validate() const;
 };
@@ -51,6 +58,8 @@ class Renderer {
     EncodedImage readDisplay() const;
     /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top.
     Image readHdr() const;
+    /// The screen-space AO of the last frame (1 channel, row 0 at the top); all 1 without AO.
+    Image readAo() const;
     gpu::AdaptationState adaptation() const;
     gpu::LuminanceResult luminance() const;
     /// Per-pass GPU times (ms) as last measured.

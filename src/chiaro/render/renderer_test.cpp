@@ -4,11 +4,13 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/scene/procedural.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/global_tone_map.h"
 
 #include <cstdlib>
 #include <filesystem>
+#include <glm/geometric.hpp>
 
 using namespace chiaro;
 using namespace chiaro::render;
@@ -215,4 +217,85 @@ TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
         EXPECT_GT(mean, 10.0) << operatorName(op) << ": not black";
         EXPECT_LT(mean, 250.0) << operatorName(op) << ": not white";
     }
+}
+
+namespace {
+// Floor and wall meeting along the x axis, lit by a uniform ambient of 1000 cd/m² and,
+// optionally, a sun.
+RenderScene creaseScene(bool sun) {
+    RenderScene s;
+    s.name = "crease";
+    s.objects.push_back(
+        {makeQuad({-4, 0, 4}, {8, 0, 0}, {0, 0, -4}, 4), Material{}, glm::mat4(1.0f)});
+    s.objects.push_back(
+        {makeQuad({-4, 0, 0}, {8, 0, 0}, {0, 4, 0}, 4), Material{}, glm::mat4(1.0f)});
+    s.ambient = glm::vec3(sun ? 0.0f : 1000.0f);
+    if (sun) {
+        Light l;
+        l.type = Light::Type::Directional;
+        l.direction = glm::normalize(glm::vec3(0.3f, -1.0f, -0.5f));
+        l.intensity = 5000;
+        s.lights.push_back(l);
+    }
+    Camera c;
+    c.eye = {0.3f, 1.6f, 2.6f};
+    c.target = {0, 0.35f, 0};
+    c.fovYDegrees = 50;
+    s.camera = c;
+    return s;
+}
+} // namespace
+
+// AO multiplies the ambient term and nothing else: with only ambient light the HDR frame
+// is the AO-free frame times the AO buffer; with only a sun it is unchanged. The guard
+// band enlarges the G-buffer and crops: the sun-lit frame is the same with and without.
+TEST(Renderer, ScreenSpaceAoDarkensOnlyTheAmbientTermAndTheGuardBandCrops) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 160;
+    o.height = 120;
+    o.adaptation = false;
+    o.bloom = false;
+    auto hdrOf = [&](const RenderScene& scene, bool ao, int guard, Image* aoOut = nullptr) {
+        RenderOptions oo = o;
+        if (ao) {
+            oo.ssao = SsaoParams{};
+            oo.ssao->radius = 0.5f;
+        }
+        oo.aoGuardBand = guard;
+        Renderer r(scene, oo);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        context.check("frame");
+        if (aoOut) *aoOut = r.readAo();
+        return r.readHdr();
+    };
+    const RenderScene ambient = creaseScene(false);
+    Image ao;
+    const Image plain = hdrOf(ambient, false, 0), occluded = hdrOf(ambient, true, 16, &ao);
+    double darkest = 1;
+    for (int y = 0; y < o.height; ++y)
+        for (int x = 0; x < o.width; ++x) {
+            const float expected = plain.at(x, y, 1) * ao.at(x, y);
+            ASSERT_NEAR(occluded.at(x, y, 1), expected, 2e-3f * plain.at(x, y, 1) + 1e-3f)
+                << x << "," << y;
+            darkest = std::min(darkest, double(ao.at(x, y)));
+        }
+    EXPECT_LT(darkest, 0.75); // the crease is occluded: the test can fail
+    const RenderScene sun = creaseScene(true);
+    const Image lit = hdrOf(sun, false, 0), litAo = hdrOf(sun, true, 0),
+                litBand = hdrOf(sun, true, 24);
+    double worst = 0, mean = 0;
+    int differing = 0;
+    for (int y = 0; y < o.height; ++y)
+        for (int x = 0; x < o.width; ++x) {
+            const float l = lit.at(x, y, 1);
+            worst = std::max(worst, double(std::abs(litAo.at(x, y, 1) - l)));
+            // The wider projection rasterises the crease's edge pixels and the shadow's
+            // PCF edge a little differently: count the pixels that differ by over 1%.
+            differing += std::abs(litBand.at(x, y, 1) - l) > 0.01f * l + 0.01f;
+            mean += l / double(o.width * o.height);
+        }
+    EXPECT_EQ(worst, 0.0);
+    EXPECT_LE(differing, o.width * o.height / 200);
+    EXPECT_GT(mean, 100.0);
 }
