@@ -1,4 +1,5 @@
-add_executable(chiaro main.cpp cli_util.cpp ao_command.cpp render_command.cpp)
+add_executable(chiaro main.cpp cli_util.cpp ao_command.cpp render_command.cpp ssao_options.cpp
+  ao_eval_command.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_render chiaro_io CLI11::CLI11)
 
 if(CHIARO_BUILD_TESTS)

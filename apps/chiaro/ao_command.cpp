@@ -1,5 +1,6 @@
 #include "ao_command.h"
 
+#include "ao_eval_command.h"
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/error.h"
@@ -27,6 +28,7 @@ struct AoCommand::Options {
     CLI::App* ao = nullptr;
     CLI::App* bake = nullptr;
     CLI::App* render = nullptr;
+    std::unique_ptr<AoEvalCommand> eval;
     // shared
     std::string mesh, output, maxDistance = "inf", falloff = "none", sampler = "sobol", statsJson;
     int samples = 64;
@@ -344,8 +346,9 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
 
 AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     Options& o = *m;
-    o.ao = app.add_subcommand("ao", "Ray-traced ambient occlusion (Embree): bake AO maps and "
-                                    "per-vertex AO, render per-pixel ground truth");
+    o.ao = app.add_subcommand(
+        "ao", "Ambient occlusion: bake ray-traced (Embree) AO maps and "
+              "per-vertex AO, render per-pixel ground truth, evaluate screen-space AO");
     o.ao->require_subcommand(1);
 
     o.bake = o.ao->add_subcommand("bake", "Bake AO (and bent normals) per vertex or per texel");
@@ -377,6 +380,8 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                    "  chiaro ao bake spot.obj -o spot_ao.png --resolution 2048 --gltf spot_ao.glb\n"
                    "  chiaro ao bake scene.glb -o ao.exr --max-distance local --falloff smooth");
 
+    o.eval = std::make_unique<AoEvalCommand>(*o.ao);
+
     o.render = o.ao->add_subcommand(
         "render", "Per-pixel AO for a camera (the screen-space ground truth), with view-space "
                   "normal and linear depth");
@@ -407,6 +412,7 @@ int AoCommand::run(const Logger& log, bool quiet) const {
     std::optional<tbb::global_control> limit;
     if (m->threads > 0)
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
+    if (m->eval->selected()) return m->eval->run(log, quiet);
     if (*m->bake) return runBake(*m, log, quiet);
     return runRender(*m, log, quiet);
 }

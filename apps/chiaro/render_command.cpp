@@ -1,5 +1,6 @@
 #include "render_command.h"
 
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/gpu/context.h"
@@ -8,6 +9,7 @@
 #include "chiaro/render/renderer.h"
 #include "chiaro/scene/mesh_import.h"
 #include "cli_util.h"
+#include "ssao_options.h"
 
 #include <fmt/format.h>
 #include <fstream>
@@ -33,6 +35,9 @@ struct RenderCommand::Options {
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
     std::string hdrFormat = "rgba16f";
+    std::string ao = "none", aoOut;
+    int aoGuardBand = 0;
+    SsaoOptions ssao;
 };
 
 namespace {
@@ -104,6 +109,16 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->add_option("--bloom-strength", o.bloomStrength,
                      "Fraction of the energy above 4× the adapted luminance that bloom spreads")
         ->capture_default_str();
+    o.cmd
+        ->add_option("--ao", o.ao,
+                     "Screen-space AO on the ambient term: none, crytek, hemisphere, hbao, gtao")
+        ->capture_default_str();
+    o.cmd
+        ->add_option("--ao-guard-band", o.aoGuardBand,
+                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
+        ->capture_default_str();
+    o.cmd->add_option("--ao-out", o.aoOut, "Also write the last frame's AO buffer (grey .png)");
+    addSsaoOptions(o.cmd, o.ssao);
     o.cmd->add_flag("--profile", o.profile, "Print the GPU time of every pass");
     o.cmd->add_option("--stats-json", o.statsJson,
                       "Write exposure, luminance and pass times as JSON");
@@ -150,7 +165,17 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     ro.bloomParams.strength = o.bloomStrength;
     if (!(o.bloomStrength >= 0 && o.bloomStrength <= 1))
         throw UsageError("--bloom-strength must be within 0..1");
-    ro.validate();
+    if (o.ao != "none") {
+        render::parseSsaoMethod(o.ao); // refuse a bad name before any work
+        ro.aoGuardBand = o.aoGuardBand;
+    } else if (o.aoGuardBand != 0 || !o.aoOut.empty()) {
+        throw UsageError("--ao-guard-band and --ao-out need --ao METHOD");
+    }
+    if (o.aoGuardBand < 0 || o.aoGuardBand > 512)
+        throw UsageError("--ao-guard-band must be within 0..512 pixels");
+    if (!o.aoOut.empty() && extensionOf(o.aoOut) != ".png")
+        throw UsageError(fmt::format("{}: --ao-out must be .png", o.aoOut));
+    if (o.ao == "none") ro.validate();
     if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
     if (!(o.fps > 0 && o.fps <= 1000)) throw UsageError("--fps must be within (0, 1000]");
     if (extensionOf(o.output) != ".png")
@@ -158,7 +183,6 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
     const bool builtin = o.scene == "builtin";
-    const bool gltf = extensionOf(o.scene) == ".gltf" || extensionOf(o.scene) == ".glb";
     if (o.cmd->count("--sky") && !(std::isfinite(o.sky) && o.sky >= 0))
         throw UsageError("--sky must be >= 0 cd/m²");
     if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
@@ -168,36 +192,16 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     for (int f = 0; f < o.frames; ++f)
         checkOutput(frameName(o.output, f, o.frames), inputs, o.force);
     if (!o.hdrOut.empty()) checkOutput(o.hdrOut, {}, o.force);
+    if (!o.aoOut.empty()) checkOutput(o.aoOut, inputs, o.force);
     if (!o.statsJson.empty()) checkOutput(o.statsJson, {}, o.force);
 
-    render::RenderScene scene;
-    if (builtin) {
-        scene = render::builtinScene();
-    } else if (!gltf) { // any other mesh through the AO importer (assimp): no lights, no camera
-        MeshReport mr;
-        Mesh mesh = importMesh(o.scene, ImportOptions{}, &mr);
-        for (const auto& w : mr.warnings()) log.warn("{}: {}", o.scene, w);
-        log.info("{}: {} triangles (a mesh file: lit only by --sun/--sky/--ambient)", o.scene,
-                 mesh.triangleCount());
-        scene.name = o.scene;
-        scene.objects.push_back({std::move(mesh), render::Material{}, glm::mat4(1.0f)});
-        scene.camera = frameBounds(scene.bounds(), ro.width, ro.height, 45.0f);
-        if (!o.cmd->count("--sun") && !o.cmd->count("--sky") && !o.cmd->count("--ambient"))
-            log.warn("{}: a mesh file has no lights and no --sun/--sky/--ambient was given: it "
-                     "will be black",
-                     o.scene);
-    } else {
-        render::GltfReport report;
-        scene = render::loadGltfScene(o.scene, &report);
-        for (const auto& w : report.warnings) log.warn("{}: {}", o.scene, w);
-        log.info("{}: {} primitive(s), {} triangles, {} light(s){}", o.scene, report.primitives,
-                 report.triangles, report.lights, report.camera ? ", camera" : "");
-        if (report.lights == 0 && !o.cmd->count("--sky") && !o.cmd->count("--ambient"))
-            log.warn("{}: the scene defines no lights and no --sky/--ambient was given: it will be "
-                     "black",
-                     o.scene);
-        if (!scene.camera) scene.camera = frameBounds(scene.bounds(), ro.width, ro.height, 45.0f);
-    }
+    render::RenderScene scene = loadSceneArgument(o.scene, ro.width, ro.height, false, log);
+    const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
+                       !o.cmd->count("--ambient") && !builtin;
+    if (unlit)
+        log.warn("{}: the scene defines no lights and no --sun/--sky/--ambient was given: it will "
+                 "be black",
+                 o.scene);
     if (o.cmd->count("--sun")) {
         const std::vector<float> d = parseList("--sun-direction", o.sunDirection);
         if (d.size() != 3) throw UsageError("--sun-direction expects x,y,z");
@@ -240,6 +244,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     }
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
+    if (o.ao != "none") {
+        ro.ssao =
+            ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), localAoDistance(scene.bounds()), log);
+        log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
+        ro.validate();
+    }
     std::optional<Camera> fixed;
     if (!o.camera.empty()) {
         const std::vector<float> c = parseList("--camera", o.camera);
@@ -280,6 +290,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     }
     bar.finish();
     if (!o.hdrOut.empty()) writeImage(o.hdrOut, renderer.readHdr());
+    if (!o.aoOut.empty()) {
+        WriteOptions wo;
+        wo.encode.transfer = Transfer::Linear; // AO is data, not colour
+        writeImage(o.aoOut, renderer.readAo(), wo);
+    }
     const auto times = renderer.passTimes();
     double total = 0;
     for (const auto& [name, ms] : times) total += ms;

@@ -122,9 +122,15 @@ CHIARO_FN float hemisphereAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s
         float t = fract(fi * kGolden + noise.x + noise.y);
         vec3 S = P + (s.radius * max(t, 0.05f)) * (frame * cosineHemisphere(u));
         if (-S.z <= 1e-6f) continue;
-        float zScene = ssaoOccluderDepth(src, s, ssaoProject(cam, S));
+        vec2 q = ssaoProject(cam, S);
+        float zScene = ssaoOccluderDepth(src, s, q);
         float range = clamp(2.0f - abs(zP - zScene) / s.radius, 0.0f, 1.0f);
-        if (zScene < -S.z - s.bias * s.radius) occlusion += range;
+        // The occluder must rise above P's tangent plane: S is above it, so P's own
+        // surface can only seem to be in front of S through the depth fetch's pixel
+        // snapping, which on a slanted floor is worth many times the bias.
+        vec3 X = ssaoViewPosition(cam, floor(q) + 0.5f, zScene) - P;
+        bool above = dot(X, n) > 1e-4f * length(X);
+        if (above && zScene < -S.z - s.bias * s.radius) occlusion += range;
     }
     return 1.0f - occlusion / count;
 }
@@ -163,7 +169,10 @@ CHIARO_FN float hbaoAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s, vec2
             float l2 = dot(delta, delta);
             if (l2 >= r2 || l2 < 1e-12f) continue;
             float sinE = dot(delta, V) / sqrt(l2);
-            if (sinE > sinH) {
+            // On or under the tangent plane a sample cannot raise the horizon; without the
+            // test it could, as a sample at a whole pixel lies off the direction's plane
+            // (the same as GTAO's, below).
+            if (sinE > sinH && dot(delta, n) > 1e-4f * sqrt(l2)) {
                 float w = s.falloff > 0.0f ? 1.0f - l2 / r2 : 1.0f;
                 directionOcclusion += w * (sinE - sinH);
                 sinH = sinE;
@@ -210,7 +219,7 @@ CHIARO_FN GtaoResult gtaoAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s,
     float falloffMul = -1.0f / falloffRange;
     float falloffAdd = s.radius / falloffRange;
     float minS = 1.3f / radiusPx; // the first sample at least 1.3 px away (XeGTAO)
-    float visibility = 0.0f;
+    float visibility = 0.0f, openness = 0.0f;
     vec3 bent = vec3(0.0f, 0.0f, 0.0f);
     for (int slice = 0; slice < s.samples; ++slice) {
         float phi = kSsaoPi * (float(slice) + noise.x) / float(s.samples);
@@ -238,11 +247,24 @@ CHIARO_FN GtaoResult gtaoAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s,
             if (s.depthMips != 0 && offsetLength > 0.0f)
                 lod = int(clamp(floor(log2(offsetLength) - 3.3f), 0.0f, 4.0f));
             vec2 q0 = pixel + offset, q1 = pixel - offset;
-            vec3 d0 = ssaoViewPosition(cam, q0, ssaoFetchDepth(src, q0, lod)) - P;
-            vec3 d1 = ssaoViewPosition(cam, q1, ssaoFetchDepth(src, q1, lod)) - P;
+            float z0 = ssaoFetchDepth(src, q0, lod), z1 = ssaoFetchDepth(src, q1, lod);
+            if (lod > 0) { // a MIP texel's depth belongs at its block's centre, not at q
+                float block = float(1 << lod);
+                q0 = (floor(q0 / block) + 0.5f) * block;
+                q1 = (floor(q1 / block) + 0.5f) * block;
+            }
+            vec3 d0 = ssaoViewPosition(cam, q0, z0) - P;
+            vec3 d1 = ssaoViewPosition(cam, q1, z1) - P;
             float l0 = max(length(d0), 1e-12f), l1 = max(length(d1), 1e-12f);
             float w0 = clamp(l0 * falloffMul + falloffAdd, 0.0f, 1.0f);
             float w1 = clamp(l1 * falloffMul + falloffAdd, 0.0f, 1.0f);
+            // A sample on or under the tangent plane cannot raise the horizon. Without this
+            // test it could: the offsets are whole pixels, so a sample lies a little off the
+            // slice plane, and on a surface seen at a slant an off-slice point of the surface
+            // itself makes a smaller angle with V than the slice's tangent horizon (measured:
+            // an open floor at 0.995 on average, 0.92 near its horizon).
+            w0 = dot(d0, n) > 1e-4f * l0 ? w0 : 0.0f;
+            w1 = dot(d1, n) > 1e-4f * l1 ? w1 : 0.0f;
             float c0 = mix(lowCos0, dot(d0, V) / l0, w0);
             float c1 = mix(lowCos1, dot(d1, V) / l1, w1);
             horizonCos0 = c0 > horizonCos0 ? c0 : mix(horizonCos0, c0, s.thickness);
@@ -254,6 +276,8 @@ CHIARO_FN GtaoResult gtaoAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s,
         h0 = gamma + clamp(h0 - gamma, -kSsaoHalfPi, kSsaoHalfPi);
         h1 = gamma + clamp(h1 - gamma, -kSsaoHalfPi, kSsaoHalfPi);
         visibility += projectedLength * (gtaoArc(h0, gamma) + gtaoArc(h1, gamma));
+        // The same slice with nothing above the tangent plane (h = gamma +- pi/2).
+        openness += projectedLength * (cos(gamma) + gamma * sin(gamma));
         // Bent normal: the cosine-weighted mean direction of the visible arc, in the slice
         // frame (ortho, V) (XeGTAO's closed form).
         float t0 = (6.0f * sin(h0 - gamma) - sin(3.0f * h0 - gamma) + 6.0f * sin(h1 - gamma) -
@@ -265,7 +289,12 @@ CHIARO_FN GtaoResult gtaoAo(SsaoDepthSource src, SsaoCamera cam, SsaoSettings s,
                    12.0f;
         bent += projectedLength * (ortho * t0 + V * t1);
     }
-    result.visibility = clamp(visibility / float(s.samples), 0.0f, 1.0f);
+    // A ratio estimator: the slices' visibility over what the same slices give an open
+    // surface. Over all slice angles the open value integrates to exactly 1, but one slice
+    // gives 0.26 .. 1.52 on a surface seen at 75 degrees, so a few slices would scatter an
+    // open floor around 1 and the clamp would darken it; the ratio is 1 for any count, and
+    // tends to the plain mean as slices are added.
+    result.visibility = openness > 1e-6f ? clamp(visibility / openness, 0.0f, 1.0f) : 1.0f;
     float lb = length(bent);
     result.bent = lb > 1e-6f ? bent / lb : n;
     return result;

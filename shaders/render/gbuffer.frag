@@ -3,6 +3,7 @@
 //   1 RGBA16F     base colour (linear), alpha = material occlusion (ambient only)
 //   2 RGBA8       metallic, roughness, specular, shading model / 255
 //   3 RGBA16F     emissive luminance, cd/m^2
+//   4 R32F        linear view depth -z_view (0 = no geometry)
 //   depth D32F
 #include "common/lighting.glsl"
 
@@ -49,6 +50,7 @@ layout(location = 0) out vec2 oNormal;
 layout(location = 1) out vec4 oBaseColor;
 layout(location = 2) out vec4 oMaterial;
 layout(location = 3) out vec4 oEmissive;
+layout(location = 4) out float oViewDepth;
 
 void main() {
     vec3 n = normalize(vNormal);
@@ -77,4 +79,5 @@ void main() {
     oBaseColor = vec4(base, occlusion);
     oMaterial = vec4(metallic, roughness, uSpecular, float(uShadingModel) / 255.0f);
     oEmissive = vec4(emissive, 1.0f);
+    oViewDepth = -vViewPosition.z;
 }

@@ -51,7 +51,7 @@ target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 
 add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
   render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp render/ssao.cpp
-  render/ssao_cpu.cpp render/ao_frame.cpp)
+  render/ssao_cpu.cpp render/ao_frame.cpp render/ao_eval.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene chiaro_io chiaro_ao)
 

@@ -16,16 +16,18 @@ namespace chiaro::render {
 GBuffer::GBuffer(int width, int height)
     : depth(GL_DEPTH_COMPONENT32F, width, height), normal(GL_RG16_SNORM, width, height),
       baseColor(GL_RGBA16F, width, height), material(GL_RGBA8, width, height),
-      emissive(GL_RGBA16F, width, height), m_width(width), m_height(height) {
+      emissive(GL_RGBA16F, width, height), viewDepth(GL_R32F, width, height), m_width(width),
+      m_height(height) {
     const GLuint fbo = m_fbo.id();
     glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth.id(), 0);
     glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, normal.id(), 0);
     glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT1, baseColor.id(), 0);
     glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT2, material.id(), 0);
     glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT3, emissive.id(), 0);
-    const GLenum buffers[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                               GL_COLOR_ATTACHMENT3};
-    glNamedFramebufferDrawBuffers(fbo, 4, buffers);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT4, viewDepth.id(), 0);
+    const GLenum buffers[5] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                               GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
+    glNamedFramebufferDrawBuffers(fbo, 5, buffers);
     if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw Error("G-buffer: framebuffer incomplete");
 }
@@ -40,7 +42,7 @@ void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, co
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, target.width(), target.height());
     const float zero[4] = {0, 0, 0, 0};
-    for (int i = 0; i < 4; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
+    for (int i = 0; i < 5; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
     const float one = 1.0f;
     glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
     glEnable(GL_DEPTH_TEST);

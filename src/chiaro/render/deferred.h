@@ -51,6 +51,9 @@ class GBuffer {
     int width() const { return m_width; }
     int height() const { return m_height; }
     gpu::Texture2D depth, normal, baseColor, material, emissive;
+    /// Linear view depth (−z_view, R32F; 0 where empty), interpolated from the vertices:
+    /// exact where the hyperbolic depth buffer loses precision (screen-space AO reads it).
+    gpu::Texture2D viewDepth;
     const gpu::Framebuffer& framebuffer() const { return m_fbo; }
 
   private:

@@ -235,8 +235,8 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
     const glm::vec2 ndcToView(1.0f / projection[0][0], 1.0f / projection[1][1]);
     {
         Timed t(timers, "ao.prepare");
-        m_linear.set("uDepthParams", depthParams);
-        glBindTextureUnit(0, g.depth.id());
+        m_linear.set("uFar", far);
+        glBindTextureUnit(0, g.viewDepth.id());
         glBindImageTexture(0, m_depth.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
         gpu::dispatch2D(m_linear, m_width, m_height);
         glMemoryBarrier(kBarrier);
@@ -244,6 +244,7 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
         glGetTextureParameteriv(m_depth.id(), GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
         for (int level = 1; level < levels; ++level) {
             m_mip.set("uSrcLevel", level - 1);
+            m_mip.set("uRadius", p.radius);
             glBindTextureUnit(0, m_depth.id());
             glBindImageTexture(0, m_depth.id(), level, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
             gpu::dispatch2D(m_mip, std::max(1, m_width >> level), std::max(1, m_height >> level));

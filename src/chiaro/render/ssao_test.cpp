@@ -162,45 +162,56 @@ TEST(Ssao, EveryMethodIsNearTheRayTracedReferenceAtAWallAndASphere) {
 // shadow it (depth precision, tangent bias). Crytek's depth-only sphere has about half its
 // points below the floor: raw it reads ~0.5-0.7 (A(dz) < 1 lets some through), and the
 // normalisation min(1, 2A) puts it at 1.
+// The whole floor out to its horizon, seen from two heights: no self-occlusion from depth
+// precision or from the pixel snapping of the samples (which, before the tangent-plane test
+// of the three normal-aware estimators, put a slanted open floor at 0.97 on average and as
+// low as 0.76).
 TEST(Ssao, FlatFloorIsOpenForNormalAwareMethodsAndCrytekHasItsKnownBias) {
     gpu::EglContext context;
     const RenderScene floor = sceneOf({makeQuad({-50, 0, 50}, {100, 0, 0}, {0, 0, -100}, 4)});
-    const Camera c = camera({0, 1.0f, 4}, {0, 0, -6});
-    AoFrame frame(floor);
-    frame.renderGBuffer(c);
-    auto stats = [&](const Image& ao, double& mean, float& lo) {
-        double s = 0;
-        lo = 1;
-        int n = 0;
-        for (int y = c.height / 2 + 12; y < c.height; ++y) // the floor up to ~12 units away
-            for (int x = 0; x < c.width; ++x) {
-                s += ao.at(x, y);
-                lo = std::min(lo, ao.at(x, y));
-                ++n;
-            }
-        mean = s / n;
-    };
-    for (SsaoMethod m : {SsaoMethod::Hemisphere, SsaoMethod::Hbao, SsaoMethod::Gtao}) {
-        SsaoParams p = methodParams(m, 0.5f);
-        p.iterations = 1;
-        ScreenSpaceAoPass pass(c.width, c.height, p);
+    for (const Camera& c :
+         {camera({0, 1.0f, 4}, {0, 0, -6}), camera({0, 1.6f, 4}, {0, 0.6f, -2})}) {
+        AoFrame frame(floor);
+        frame.renderGBuffer(c);
+        const Image depth = frame.readCropped(frame.gbuffer().viewDepth);
+        auto stats = [&](const Image& ao, double& mean, float& lo) {
+            double s = 0;
+            lo = 1;
+            int n = 0;
+            for (int y = 0; y < c.height; ++y)
+                for (int x = 0; x < c.width; ++x) {
+                    if (depth.at(x, y) <= 0) continue; // the sky
+                    s += ao.at(x, y);
+                    lo = std::min(lo, ao.at(x, y));
+                    ++n;
+                }
+            ASSERT_GT(n, c.width * c.height / 3);
+            mean = s / n;
+        };
+        for (SsaoMethod m : {SsaoMethod::Hemisphere, SsaoMethod::Hbao, SsaoMethod::Gtao}) {
+            SsaoParams p = methodParams(m, 0.5f);
+            p.iterations = 1;
+            ScreenSpaceAoPass pass(c.width, c.height, p);
+            double mean;
+            float lo;
+            stats(frame.runAo(pass), mean, lo);
+            EXPECT_GT(mean, 0.998) << ssaoMethodName(m);
+            EXPECT_GT(lo, 0.995f) << ssaoMethodName(m);
+        }
+        // Crytek's sphere is half under the floor: the raw estimate is about 1/2 (a little
+        // more, as A(dz) < 1), which min(1, 2 A) maps to 1.
+        SsaoParams raw = methodParams(SsaoMethod::Crytek, 0.5f);
+        raw.crytek.normalise = false;
+        ScreenSpaceAoPass rawPass(c.width, c.height, raw);
         double mean;
         float lo;
-        stats(frame.runAo(pass), mean, lo);
-        EXPECT_GT(mean, 0.99) << ssaoMethodName(m);
-        EXPECT_GT(lo, 0.97f) << ssaoMethodName(m);
+        stats(frame.runAo(rawPass), mean, lo);
+        EXPECT_GT(mean, 0.45);
+        EXPECT_LT(mean, 0.75);
+        ScreenSpaceAoPass normalised(c.width, c.height, methodParams(SsaoMethod::Crytek, 0.5f));
+        stats(frame.runAo(normalised), mean, lo);
+        EXPECT_GT(mean, 0.97);
     }
-    SsaoParams raw = methodParams(SsaoMethod::Crytek, 0.5f);
-    raw.crytek.normalise = false;
-    ScreenSpaceAoPass rawPass(c.width, c.height, raw);
-    double mean;
-    float lo;
-    stats(frame.runAo(rawPass), mean, lo);
-    EXPECT_GT(mean, 0.45);
-    EXPECT_LT(mean, 0.75);
-    ScreenSpaceAoPass normalised(c.width, c.height, methodParams(SsaoMethod::Crytek, 0.5f));
-    stats(frame.runAo(normalised), mean, lo);
-    EXPECT_GT(mean, 0.97);
 }
 
 TEST(Ssao, BilateralBlurDoesNotCrossADepthStep) {

@@ -1,0 +1,247 @@
+#include "ao_eval_command.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/render/ao_eval.h"
+#include "cli_util.h"
+#include "ssao_options.h"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace chiaro::cli {
+
+struct AoEvalCommand::Options {
+    CLI::App* cmd = nullptr;
+    std::string scene = "builtin", output, size = "640x360", timeSize = "1920x1080",
+                maxDistance = "local";
+    std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
+                          "gtao+converged,crytek+halofix,hbao+guardband";
+    int views = 4, gtSamples = 256, guardBand = 32, edge = 32;
+    bool inside = false, ground = false, progress = false, noTiming = false, images = false;
+    SsaoOptions ssao;
+};
+
+namespace {
+
+// "gtao+guardband+noblur" → the variant: the base method with the options, then each
+// suffix applied in order.
+render::AoEvalVariant parseVariant(const std::string& name, const AoEvalCommand::Options& o,
+                                   float radius, const Logger& log) {
+    std::vector<std::string> parts;
+    std::stringstream ss(name);
+    for (std::string p; std::getline(ss, p, '+');) parts.push_back(p);
+    if (parts.empty() || parts[0].empty())
+        throw UsageError(fmt::format("--methods: empty method name in '{}'", name));
+    render::AoEvalVariant v;
+    v.name = name;
+    v.params = ssaoParams(o.ssao, render::parseSsaoMethod(parts[0]), radius, log);
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+        const std::string& s = parts[i];
+        if (s == "guardband")
+            v.guardBand = o.guardBand;
+        else if (s == "noblur")
+            v.params.blur = false;
+        else if (s == "halfres")
+            v.params.halfResolution = true;
+        else if (s == "converged")
+            v.params.iterations = 16;
+        else if (s == "halofix")
+            v.params.haloFix = true;
+        else if (s == "raw")
+            v.params.crytek.normalise = false;
+        else if (s == "ign")
+            v.params.noise = render::SsaoNoise::InterleavedGradient;
+        else if (s == "bluenoise")
+            v.params.noise = render::SsaoNoise::BlueNoise;
+        else if (s == "tile4x4")
+            v.params.noise = render::SsaoNoise::Tile4x4;
+        else if (s == "low" || s == "medium" || s == "high" || s == "ultra")
+            v.params.applyQuality(render::parseSsaoQuality(s));
+        else
+            throw UsageError(fmt::format(
+                "--methods: unknown suffix '+{}' in '{}' (guardband, noblur, halfres, converged, "
+                "halofix, raw, ign, bluenoise, tile4x4, low, medium, high, ultra)",
+                s, name));
+    }
+    return v;
+}
+
+std::string markdownTable(const render::AoEvalResult& r,
+                          const std::vector<render::AoEvalVariant>& variants, const json& meta) {
+    std::string md = fmt::format(
+        "Scene `{}`, {} view(s) at {}, max distance R = {:.4g}, reference {} rays/pixel; "
+        "GPU times at {} on {}.\n\n",
+        meta["scene"].get<std::string>(), r.views.size(), meta["size"].get<std::string>(),
+        meta["radius"].get<double>(), meta["gt_samples"].get<int>(),
+        meta["time_size"].get<std::string>(), meta["gpu"].get<std::string>());
+    md += "| method | RMSE | bias | edge RMSE | noise | GPU ms |\n|---|---:|---:|---:|---:|---:|\n";
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        const auto& m = r.methods[i].metrics;
+        md += fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:.4f} | {:.2f} |\n",
+                          variants[i].name, m.rmse, m.bias, m.edgeRmse, m.noise, r.methods[i].ms);
+    }
+    return md;
+}
+
+} // namespace
+
+AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
+    Options& o = *m;
+    o.cmd = ao.add_subcommand(
+        "eval", "Screen-space AO (crytek, hemisphere, hbao, gtao) against ray-traced ground "
+                "truth: RMSE, bias, edge RMSE, noise and GPU time per method, a contact sheet");
+    o.cmd->add_option("SCENE", o.scene, "'builtin', a glTF 2.0 file, or any mesh (see --ground)")
+        ->capture_default_str();
+    o.cmd
+        ->add_option("-o,--output", o.output,
+                     "Folder for sheet.png, results.md and results.json (created)")
+        ->required();
+    o.cmd->add_option("--views", o.views, "Number of views (1..64)")->capture_default_str();
+    o.cmd
+        ->add_option("--methods", o.methods,
+                     "Comma-separated methods, each crytek|hemisphere|hbao|gtao with optional "
+                     "suffixes +guardband +noblur +halfres +converged +halofix +raw +ign "
+                     "+bluenoise +tile4x4 +low +medium +high +ultra")
+        ->capture_default_str();
+    o.cmd
+        ->add_option("--max-distance", o.maxDistance,
+                     "AO radius R, scene units, or 'local' (10% of the bounding radius)")
+        ->capture_default_str();
+    o.cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.cmd->add_option("--gt-samples", o.gtSamples, "Reference rays per pixel (1..65536)")
+        ->capture_default_str();
+    o.cmd->add_option("--time-size", o.timeSize, "Size WxH at which GPU times are measured")
+        ->capture_default_str();
+    o.cmd->add_flag("--no-timing", o.noTiming, "Skip the GPU timing runs");
+    o.cmd->add_option("--guard-band", o.guardBand, "Pixels per side for +guardband (1..512)")
+        ->capture_default_str();
+    o.cmd->add_option("--edge", o.edge, "Width of the edge region of edge RMSE, pixels")
+        ->capture_default_str();
+    o.cmd->add_flag("--inside", o.inside, "Views from inside the bounds (interiors: Sponza)");
+    o.cmd->add_flag("--ground", o.ground, "Put a ground plane under the scene (a lone mesh)");
+    o.cmd->add_flag("--images", o.images,
+                    "Also write every view's AO images (viewK_reference.png, viewK_METHOD.png)");
+    o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    addSsaoOptions(o.cmd, o.ssao);
+    o.cmd->footer("\nExamples:\n  chiaro ao eval builtin -o out/ao-eval --views 4\n"
+                  "  chiaro ao eval sponza.glb --inside -o eval-sponza\n"
+                  "  chiaro ao eval bunny.obj --ground --methods gtao,gtao+ultra -o eval-bunny");
+}
+
+AoEvalCommand::~AoEvalCommand() = default;
+
+bool AoEvalCommand::selected() const {
+    return bool(*m->cmd);
+}
+
+int AoEvalCommand::run(const Logger& log, bool quiet) const {
+    const Options& o = *m;
+    const auto [w, h] = parseSize("--size", o.size);
+    std::pair<int, int> ts{0, 0};
+    if (!o.noTiming) ts = parseSize("--time-size", o.timeSize);
+    if (o.views < 1 || o.views > 64) throw UsageError("--views must be within 1..64");
+    if (o.guardBand < 1 || o.guardBand > 512)
+        throw UsageError("--guard-band must be within 1..512");
+    if (o.edge < 1 || 2 * o.edge >= std::min(w, h))
+        throw UsageError("--edge must be at least 1 and less than half the image");
+    if (o.gtSamples < 1 || o.gtSamples > 65536)
+        throw UsageError("--gt-samples must be within 1..65536");
+    const fs::path dir = o.output;
+    if (fs::exists(dir) && !fs::is_directory(dir))
+        throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
+    if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
+
+    const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log);
+    const Bounds bounds = scene.bounds();
+    float radius = localAoDistance(bounds);
+    if (o.maxDistance != "local") radius = float(parseNumber("--max-distance", o.maxDistance));
+    if (!(radius > 0)) throw UsageError("--max-distance must be > 0");
+    std::vector<render::AoEvalVariant> variants;
+    std::stringstream ss(o.methods);
+    for (std::string name; std::getline(ss, name, ',');)
+        variants.push_back(parseVariant(name, o, radius, log));
+    if (variants.empty()) throw UsageError("--methods: no methods");
+
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+    log.info("GPU: {} ({}); scene {}: {} object(s), R = {:.4g}", context.info().renderer,
+             context.info().version, scene.name, scene.objects.size(), radius);
+    const std::vector<Camera> views = render::aoEvalViews(scene, o.views, w, h, o.inside);
+    render::AoEvalSettings s;
+    s.width = w;
+    s.height = h;
+    s.radius = radius;
+    s.referenceSamples = o.gtSamples;
+    s.edge = o.edge;
+    s.timeWidth = ts.first;
+    s.timeHeight = ts.second;
+    ProgressBar bar("ao eval", std::uint64_t(views.size() + variants.size()),
+                    quiet ? ProgressMode::Never
+                          : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
+    const render::AoEvalResult r = render::evaluateAo(scene, views, variants, s, &bar);
+    bar.finish();
+    context.check("AO evaluation");
+
+    fs::create_directories(dir);
+    json meta = {{"scene", o.scene},
+                 {"views", views.size()},
+                 {"size", fmt::format("{}x{}", w, h)},
+                 {"radius", radius},
+                 {"gt_samples", o.gtSamples},
+                 {"time_size", o.noTiming ? "none" : fmt::format("{}x{}", ts.first, ts.second)},
+                 {"gpu", context.info().renderer},
+                 {"reference_seconds", r.referenceSeconds},
+                 {"reference_mrays_per_s", r.referenceSeconds > 0
+                                               ? double(r.referenceRays) / r.referenceSeconds * 1e-6
+                                               : 0}};
+    json methods = json::object();
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        const auto& v = variants[i];
+        const auto& mr = r.methods[i];
+        json passes = json::object();
+        for (const auto& [name, ms] : mr.passMs) passes[name] = ms;
+        const render::SsaoShaderSettings st = render::shaderSettings(v.params);
+        methods[v.name] = {{"rmse", mr.metrics.rmse},
+                           {"bias", mr.metrics.bias},
+                           {"edge_rmse", mr.metrics.edgeRmse},
+                           {"noise", mr.metrics.noise},
+                           {"ms", mr.ms},
+                           {"passes_ms", passes},
+                           {"pixels", mr.metrics.pixels},
+                           {"samples", st.samples},
+                           {"steps", st.steps},
+                           {"guard_band", v.guardBand},
+                           {"blur", v.params.blur},
+                           {"half_resolution", v.params.halfResolution},
+                           {"iterations", v.params.iterations}};
+    }
+    json results = meta;
+    results["methods"] = methods;
+    writeText(dir / "results.json", results.dump(2) + "\n");
+    const std::string md = markdownTable(r, variants, meta);
+    writeText(dir / "results.md", md);
+    writeImage(dir / "sheet.png", render::aoEvalSheet(r, variants));
+    if (o.images) { // every AO image as linear 16-bit PNG (1 = open)
+        WriteOptions wo;
+        wo.encode.transfer = Transfer::Linear;
+        wo.encode.bits = 16;
+        for (std::size_t k = 0; k < views.size(); ++k) {
+            writeImage(dir / fmt::format("view{}_reference.png", k), r.references[k], wo);
+            for (std::size_t i = 0; i < variants.size(); ++i)
+                writeImage(dir / fmt::format("view{}_{}.png", k, variants[i].name),
+                           r.methods[i].images[k], wo);
+        }
+    }
+    if (!quiet) std::fputs(md.c_str(), stdout);
+    log.info("wrote {}/sheet.png, results.md, results.json (reference: {:.1f} s, {:.2f} Mrays/s)",
+             dir.string(), r.referenceSeconds, meta["reference_mrays_per_s"].get<double>());
+    return 0;
+}
+
+} // namespace chiaro::cli

@@ -1,0 +1,37 @@
+#pragma once
+// Command-line options of screen-space AO, shared by `chiaro render --ao` and
+// `chiaro ao eval`, and the scene argument both take (builtin, glTF or any mesh).
+#include "chiaro/core/log.h"
+#include "chiaro/render/scene.h"
+#include "chiaro/render/ssao.h"
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace chiaro::cli {
+
+struct SsaoOptions {
+    std::string quality = "high", noise = "tile4x4";
+    double radius = -1;                         ///< < 0: the scene's local AO distance
+    int samples = 0, steps = 0, iterations = 1; ///< 0: the quality preset's
+    bool noBlur = false, halfRes = false, temporal = false, haloFix = false, multiBounce = false;
+    double thickness = 0, falloff = 0.1;
+};
+
+/// Adds --ao-quality, --ao-radius, --ao-samples, --ao-steps, --ao-noise, --ao-no-blur,
+/// --ao-half-res, --ao-temporal, --ao-halo-fix, --ao-iterations, --ao-multibounce,
+/// --ao-thickness, --ao-falloff.
+void addSsaoOptions(CLI::App* cmd, SsaoOptions& o);
+
+/// The parameters for `method`, with `defaultRadius` where --ao-radius is not given.
+/// Throws UsageError for bad values; sample counts out of range are clamped with a warning.
+render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, float defaultRadius,
+                              const Logger& log);
+
+/// 'builtin', a glTF 2.0 file, or any mesh assimp reads (then with a ground plane under it
+/// when `ground`, and lit by nothing). Sets the camera (the file's, or framing the bounds)
+/// for width × height. Throws IoError naming the file.
+render::RenderScene loadSceneArgument(const std::string& scene, int width, int height, bool ground,
+                                      const Logger& log);
+
+} // namespace chiaro::cli

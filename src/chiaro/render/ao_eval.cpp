@@ -1,0 +1,234 @@
+#include "chiaro/render/ao_eval.h"
+
+#include "chiaro/ao/screen_ao.h"
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+#include "chiaro/io/canvas.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <glm/trigonometric.hpp>
+
+namespace chiaro::render {
+
+void AoMetricsAccumulator::add(const Image& ao, const Image& ref, const Image& depth) {
+    const int W = ref.width(), H = ref.height();
+    if (ao.width() != W || ao.height() != H || depth.width() != W || depth.height() != H)
+        throw Error("AO metrics: images of different sizes");
+    auto covered = [&](int x, int y) { return depth.at(x, y) > 0.0f; };
+    auto err = [&](int x, int y) { return double(ao.at(x, y)) - double(ref.at(x, y)); };
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            if (!covered(x, y)) continue;
+            const double e = err(x, y);
+            m_se += e * e;
+            m_sum += e;
+            ++m_n;
+            if (x < m_edge || y < m_edge || x >= W - m_edge || y >= H - m_edge) {
+                m_edgeSe += e * e;
+                ++m_edgeN;
+            }
+            // High-pass of the error where the whole 3×3 neighbourhood is geometry: what the
+            // reference does not have, i.e. banding and noise (not smooth bias).
+            if (x == 0 || y == 0 || x == W - 1 || y == H - 1) continue;
+            double mean = 0;
+            bool full = true;
+            for (int dy = -1; dy <= 1 && full; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    if (!covered(x + dx, y + dy)) {
+                        full = false;
+                        break;
+                    }
+                    mean += err(x + dx, y + dy);
+                }
+            if (!full) continue;
+            const double hp = e - mean / 9.0;
+            m_hp += hp * hp;
+            ++m_hpN;
+        }
+}
+
+AoMetrics AoMetricsAccumulator::finish() const {
+    AoMetrics m;
+    m.pixels = m_n;
+    m.edgePixels = m_edgeN;
+    if (m_n) {
+        m.rmse = std::sqrt(m_se / double(m_n));
+        m.bias = m_sum / double(m_n);
+    }
+    if (m_edgeN) m.edgeRmse = std::sqrt(m_edgeSe / double(m_edgeN));
+    if (m_hpN) m.noise = std::sqrt(m_hp / double(m_hpN));
+    return m;
+}
+
+std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
+                                bool inside) {
+    if (count < 1 || count > 64) throw UsageError("--views must be within 1..64");
+    std::vector<Camera> views;
+    const Bounds b = scene.bounds();
+    const glm::vec3 c = b.centre(), e = b.hi - b.lo;
+    for (int k = 0; k < count; ++k) {
+        Camera cam;
+        const float t = (float(k) + 0.5f) / float(count);
+        const float a = 2.0f * 3.14159265f * t + 0.6f;
+        if (!scene.path.empty()) {
+            cam = cameraOnPath(scene, t, width, height);
+        } else if (k == 0 && scene.camera && !inside) {
+            cam = *scene.camera;
+        } else if (inside) { // from one side of the interior across to the other, at eye level
+            const glm::vec3 dir(std::cos(a), 0.0f, std::sin(a));
+            cam.eye = glm::vec3(c.x, b.lo.y + 0.12f * e.y, c.z) + 0.32f * e * dir;
+            cam.target = glm::vec3(c.x, b.lo.y + 0.22f * e.y, c.z) - 0.32f * e * dir;
+            cam.fovYDegrees = 60;
+        } else {
+            cam = frameBounds(b, width, height, 45.0f, glm::vec3(std::cos(a), 0.55f, std::sin(a)));
+        }
+        cam.width = width;
+        cam.height = height;
+        cam.validate();
+        views.push_back(cam);
+    }
+    return views;
+}
+
+namespace {
+double sumAoPasses(const std::vector<std::pair<std::string, double>>& times,
+                   std::vector<std::pair<std::string, double>>* passes) {
+    double total = 0;
+    for (const auto& [name, ms] : times)
+        if (name.rfind("ao.", 0) == 0) {
+            total += ms;
+            if (passes) passes->emplace_back(name, ms);
+        }
+    return total;
+}
+} // namespace
+
+AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& views,
+                        const std::vector<AoEvalVariant>& variants, const AoEvalSettings& s,
+                        ProgressBar* progress) {
+    if (variants.empty()) throw UsageError("no AO methods to evaluate");
+    AoEvalResult result;
+    result.views = views;
+    const Mesh mesh = flattenScene(scene);
+    if (mesh.triangleCount() == 0) throw Error(fmt::format("{}: no triangles", scene.name));
+    EmbreeDevice device;
+    EmbreeScene rt(device, mesh);
+    AoParams ap;
+    ap.samples = s.referenceSamples;
+    ap.maxDistance = s.radius;
+    ap.validate();
+    std::vector<Image> depths;
+    for (const Camera& cam : views) {
+        ScreenAo gt = renderScreenAo(rt, mesh, cam, ap);
+        result.references.push_back(std::move(gt.ao));
+        depths.push_back(std::move(gt.depth));
+        result.referenceSeconds += gt.stats.seconds;
+        result.referenceRays += gt.stats.rays;
+        if (progress) progress->add();
+    }
+    AoFrame frame(scene);
+    for (const AoEvalVariant& v : variants) {
+        AoEvalMethodResult mr;
+        AoMetricsAccumulator acc(s.edge);
+        std::optional<ScreenSpaceAoPass> pass;
+        for (std::size_t k = 0; k < views.size(); ++k) {
+            frame.renderGBuffer(views[k], v.guardBand);
+            if (!pass) pass.emplace(frame.gbuffer().width(), frame.gbuffer().height(), v.params);
+            mr.images.push_back(frame.runAo(*pass));
+            acc.add(mr.images.back(), result.references[k], depths[k]);
+        }
+        mr.metrics = acc.finish();
+        if (s.timeWidth > 0 && s.timeHeight > 0) { // GPU time at the timing size, view 0
+            Camera big = views[0];
+            big.width = s.timeWidth;
+            big.height = s.timeHeight;
+            frame.renderGBuffer(big, v.guardBand);
+            ScreenSpaceAoPass timed(frame.gbuffer().width(), frame.gbuffer().height(), v.params);
+            gpu::GpuTimers timers;
+            for (int i = 0; i < 3; ++i) { // the first run compiles and warms caches
+                timed.run(frame.gbuffer(), frame.view(), frame.projection(), i == 0, &timers);
+                timers.endFrame();
+            }
+            timers.finish();
+            mr.ms = sumAoPasses(timers.milliseconds(), &mr.passMs);
+        }
+        result.methods.push_back(std::move(mr));
+        if (progress) progress->add();
+    }
+    return result;
+}
+
+namespace {
+// |error| on 0..0.5 to a black-red-yellow-white ramp.
+glm::vec3 heat(float e) {
+    const float t = std::clamp(e / 0.5f, 0.0f, 1.0f) * 3.0f;
+    if (t < 1) return {t, 0, 0};
+    if (t < 2) return {1, t - 1, 0};
+    return {1, 1, t - 2};
+}
+
+Image toDisplay(const Image& ao) { // AO values shown as codes: display-linear = EOTF(ao)
+    Image out(ao.width(), ao.height(), 3);
+    for (int y = 0; y < ao.height(); ++y)
+        for (int x = 0; x < ao.width(); ++x)
+            out.setRgb(x, y, glm::vec3(srgbEotf(std::clamp(ao.at(x, y), 0.0f, 1.0f))));
+    return out;
+}
+
+Image heatMap(const Image& ao, const Image& ref) {
+    Image out(ao.width(), ao.height(), 3);
+    for (int y = 0; y < ao.height(); ++y)
+        for (int x = 0; x < ao.width(); ++x) {
+            const glm::vec3 h = heat(std::abs(ao.at(x, y) - ref.at(x, y)));
+            out.setRgb(x, y, glm::vec3(srgbEotf(h.x), srgbEotf(h.y), srgbEotf(h.z)));
+        }
+    return out;
+}
+} // namespace
+
+Image aoEvalSheet(const AoEvalResult& r, const std::vector<AoEvalVariant>& variants,
+                  int tileWidth) {
+    if (r.views.empty()) throw Error("AO sheet: no views");
+    const int cols = 1 + int(variants.size());
+    const int tileHeight =
+        std::max(1, int(std::lround(double(tileWidth) * r.views[0].height / r.views[0].width)));
+    const int label = 22, gap = 4;
+    const int W = cols * (tileWidth + gap) + gap;
+    const int rowH = label + tileHeight + gap;
+    const int H = int(r.views.size()) * 2 * rowH + 40 + gap;
+    Canvas canvas(W, H, glm::vec3(0.02f));
+    const glm::vec3 white(0.9f);
+    for (std::size_t k = 0; k < r.views.size(); ++k) {
+        const int y0 = int(k) * 2 * rowH + gap;
+        for (int c = 0; c < cols; ++c) {
+            const int x0 = gap + c * (tileWidth + gap);
+            if (c == 0) {
+                canvas.text(x0 + 2, y0 + 16, fmt::format("view {}: ray-traced", k), white, 14);
+                canvas.paste(toDisplay(r.references[k]), x0, y0 + label, tileWidth, tileHeight);
+                canvas.text(x0 + 2, y0 + rowH + 16, "|method - reference|", white, 14);
+                continue;
+            }
+            const auto& m = r.methods[std::size_t(c - 1)];
+            canvas.text(
+                x0 + 2, y0 + 16,
+                fmt::format("{}  RMSE {:.3f}", variants[std::size_t(c - 1)].name, m.metrics.rmse),
+                white, 14);
+            canvas.paste(toDisplay(m.images[k]), x0, y0 + label, tileWidth, tileHeight);
+            canvas.paste(heatMap(m.images[k], r.references[k]), x0, y0 + rowH + label, tileWidth,
+                         tileHeight);
+        }
+    }
+    // Legend of the heat map.
+    const int ly = H - 30;
+    for (int i = 0; i < 200; ++i) {
+        const glm::vec3 h = heat(0.5f * float(i) / 199.0f);
+        canvas.fillRect(gap + 160 + i, ly, 1, 14,
+                        glm::vec3(srgbEotf(h.x), srgbEotf(h.y), srgbEotf(h.z)));
+    }
+    canvas.text(gap, ly + 12, "|error| 0 .. 0.5:", white, 14);
+    return std::move(canvas.image());
+}
+
+} // namespace chiaro::render

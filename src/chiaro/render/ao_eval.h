@@ -1,0 +1,85 @@
+#pragma once
+// The evaluation harness of the screen-space AO methods (`chiaro ao eval`): for each view,
+// the G-buffer on the GPU, each method's AO, and the Embree ray-traced AO of the same
+// pixels with the same max distance; then error statistics per method, GPU times, and a
+// contact sheet (reference, each method, absolute-difference heat map).
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/core/progress.h"
+#include "chiaro/render/ao_frame.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace chiaro::render {
+
+/// One method in the comparison: a name (`gtao`, `gtao+guardband`, ...) and its settings.
+struct AoEvalVariant {
+    std::string name;
+    SsaoParams params;
+    int guardBand = 0;
+};
+
+/// Error of an AO image against the reference over the pixels with geometry.
+struct AoMetrics {
+    double rmse = 0, bias = 0; ///< bias: mean(method − reference); > 0 is too open
+    double edgeRmse = 0;       ///< within `edge` pixels of the image border
+    double noise = 0; ///< RMS of the error's high-pass (error − its 3×3 mean): banding and noise
+    std::size_t pixels = 0, edgePixels = 0;
+};
+
+/// Accumulates squared errors over several views; `finish` turns sums into metrics.
+class AoMetricsAccumulator {
+  public:
+    explicit AoMetricsAccumulator(int edge = 32) : m_edge(edge) {}
+    /// `covered`: 1 where the reference saw geometry (its depth > 0).
+    void add(const Image& ao, const Image& reference, const Image& referenceDepth);
+    AoMetrics finish() const;
+
+  private:
+    int m_edge;
+    double m_se = 0, m_sum = 0, m_edgeSe = 0, m_hp = 0;
+    std::size_t m_n = 0, m_edgeN = 0, m_hpN = 0;
+};
+
+/// `count` views of a scene: along its camera path (the built-in scene), around its bounds
+/// from outside (`inside` false), or from within them looking across (interiors such as
+/// Sponza). View 0 is the scene's own camera when it has one and no path.
+std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
+                                bool inside);
+
+struct AoEvalSettings {
+    int width = 640, height = 360;
+    float radius = 0.5f; ///< the methods' radius and the reference's max distance
+    int referenceSamples = 256;
+    int edge = 32;                           ///< the edge region of edge_rmse
+    int timeWidth = 1920, timeHeight = 1080; ///< GPU times are measured at this size (0: skip)
+};
+
+struct AoEvalMethodResult {
+    AoMetrics metrics;
+    double ms = 0; ///< GPU time of the AO passes at the timing size
+    std::vector<std::pair<std::string, double>> passMs;
+    std::vector<Image> images; ///< one AO image per view
+};
+
+struct AoEvalResult {
+    std::vector<Camera> views;
+    std::vector<Image> references;           ///< ray-traced AO per view
+    std::vector<AoEvalMethodResult> methods; ///< in the order of the variants
+    double referenceSeconds = 0;
+    std::uint64_t referenceRays = 0;
+};
+
+/// Runs the comparison; needs a current GL context. `progress` advances by one per view and
+/// per method.
+AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& views,
+                        const std::vector<AoEvalVariant>& variants, const AoEvalSettings& settings,
+                        ProgressBar* progress = nullptr);
+
+/// The contact sheet: one row pair per view (reference and methods; blank and heat maps of
+/// |method − reference| on 0..0.5), labelled, display-linear RGB.
+Image aoEvalSheet(const AoEvalResult& result, const std::vector<AoEvalVariant>& variants,
+                  int tileWidth = 320);
+
+} // namespace chiaro::render
