@@ -205,3 +205,84 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
     expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");
 }
+
+TEST(RenderCli, ScreenSpaceAoInTheRendererAndItsAoImage) {
+    const auto dir = chiaro::testing::tempDir("render_cli_ssao");
+    CliRun r = runChiaro("render -o " + q(dir / "f.png") + " --size 96x54 --ao gtao " +
+                             "--ao-guard-band 8 --ao-out " + q(dir / "ao.png") + " --profile",
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("ao.estimate"), std::string::npos) << r.out;
+    const Image ao = readImage(dir / "ao.png");
+    ASSERT_EQ(ao.width(), 96);
+    float lo = 1, hi = 0;
+    for (int y = 0; y < ao.height(); ++y)
+        for (int x = 0; x < ao.width(); ++x) {
+            lo = std::min(lo, ao.at(x, y, 0));
+            hi = std::max(hi, ao.at(x, y, 0));
+        }
+    EXPECT_LT(lo, 0.8f);  // the room's corners
+    EXPECT_GT(hi, 0.99f); // open floor and sky
+    for (const char* method : {"crytek", "hemisphere", "hbao"}) {
+        r = runChiaro("render -o " + q(dir / "m.png") + " --size 64x36 --ao " + method, dir);
+        EXPECT_EQ(r.code, 0) << method << r.err;
+    }
+    const std::string o = " -o " + q(dir / "bad.png") + " --size 64x36";
+    expectFailure("render" + o + " --ao ssdo", dir, 1, "ssdo");
+    expectFailure("render" + o + " --ao gtao --ao-radius 0", dir, 1, "--ao-radius");
+    expectFailure("render" + o + " --ao gtao --ao-radius -2", dir, 1, "--ao-radius");
+    expectFailure("render" + o + " --ao gtao --ao-quality extreme", dir, 1, "extreme");
+    expectFailure("render" + o + " --ao gtao --ao-noise white", dir, 1, "white");
+    expectFailure("render" + o + " --ao-out " + q(dir / "a.png"), dir, 1, "--ao-out");
+    // Absurd counts are clamped with a warning, not refused.
+    r = runChiaro("render" + o + " --ao gtao --ao-samples 100000 --ao-steps 1000", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("clamped to 64"), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, AoEvalWritesTheTableTheSheetAndJson) {
+    const auto dir = chiaro::testing::tempDir("ao_eval_cli");
+    const fs::path out = dir / "eval";
+    CliRun r = runChiaro("ao eval builtin -o " + q(out) +
+                             " --views 2 --size 128x72 --gt-samples 32 --max-distance 0.5 " +
+                             "--methods crytek,hemisphere,hbao,gtao,gtao+guardband+noblur " +
+                             "--edge 8 --guard-band 12 --time-size 96x54",
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"results.json", "results.md", "sheet.png"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+    EXPECT_EQ(j["views"].get<int>(), 2);
+    EXPECT_DOUBLE_EQ(j["radius"].get<double>(), 0.5);
+    for (const char* m : {"crytek", "hemisphere", "hbao", "gtao", "gtao+guardband+noblur"}) {
+        ASSERT_TRUE(j["methods"].contains(m)) << m;
+        const auto& e = j["methods"][m];
+        for (const char* k : {"rmse", "bias", "edge_rmse", "interior_rmse", "noise", "ms"})
+            EXPECT_TRUE(e[k].is_number()) << m << " " << k;
+        EXPECT_GT(e["rmse"].get<double>(), 0.0) << m;
+        EXPECT_LT(e["rmse"].get<double>(), 0.3) << m;
+        EXPECT_GT(e["ms"].get<double>(), 0.0) << m;
+    }
+    EXPECT_EQ(j["methods"]["gtao+guardband+noblur"]["guard_band"].get<int>(), 12);
+    EXPECT_FALSE(j["methods"]["gtao+guardband+noblur"]["blur"].get<bool>());
+    EXPECT_LT(j["methods"]["gtao"]["rmse"].get<double>(),
+              j["methods"]["crytek"]["rmse"].get<double>());
+    EXPECT_NE(slurp(out / "results.md").find("| gtao |"), std::string::npos);
+    EXPECT_NE(r.out.find("| hbao |"), std::string::npos); // the table on stdout too
+
+    const std::string base = "ao eval builtin -o " + q(dir / "bad") + " --size 128x72 --edge 8 ";
+    expectFailure(base + "--methods gtao,ssdo", dir, 1, "ssdo");
+    expectFailure(base + "--methods gtao+sharp", dir, 1, "+sharp");
+    expectFailure(base + "--methods ,", dir, 1, "--methods");
+    expectFailure(base + "--max-distance 0", dir, 1, "--max-distance");
+    expectFailure(base + "--max-distance far", dir, 1, "--max-distance");
+    expectFailure(base + "--views 0", dir, 1, "--views");
+    expectFailure(base + "--gt-samples 0", dir, 1, "--gt-samples");
+    expectFailure("ao eval builtin -o " + q(dir / "bad") + " --size 64x36", dir, 1, "--edge");
+    expectFailure(base + "--ao-radius -1", dir, 1, "--ao-radius");
+    expectFailure("ao eval " + q(dir / "none.obj") + " -o " + q(dir / "bad"), dir, 2, "none.obj",
+                  "no such file");
+    write(dir / "empty.obj", "# no faces\n");
+    expectFailure("ao eval " + q(dir / "empty.obj") + " -o " + q(dir / "bad"), dir, 2, "empty.obj");
+    EXPECT_FALSE(fs::exists(dir / "bad")); // no partial output
+}

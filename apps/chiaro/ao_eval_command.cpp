@@ -22,7 +22,7 @@ struct AoEvalCommand::Options {
     std::string scene = "builtin", output, size = "640x360", timeSize = "1920x1080",
                 maxDistance = "local";
     std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
-                          "gtao+converged,crytek+halofix,hbao+guardband";
+                          "gtao+ultra,gtao+converged,crytek+halofix,hbao+guardband";
     int views = 4, gtSamples = 256, guardBand = 32, edge = 32;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false;
     SsaoOptions ssao;
@@ -81,11 +81,13 @@ std::string markdownTable(const render::AoEvalResult& r,
         meta["scene"].get<std::string>(), r.views.size(), meta["size"].get<std::string>(),
         meta["radius"].get<double>(), meta["gt_samples"].get<int>(),
         meta["time_size"].get<std::string>(), meta["gpu"].get<std::string>());
-    md += "| method | RMSE | bias | edge RMSE | noise | GPU ms |\n|---|---:|---:|---:|---:|---:|\n";
+    md += "| method | RMSE | bias | edge RMSE | interior RMSE | noise | GPU ms |\n"
+          "|---|---:|---:|---:|---:|---:|---:|\n";
     for (std::size_t i = 0; i < variants.size(); ++i) {
         const auto& m = r.methods[i].metrics;
-        md += fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:.4f} | {:.2f} |\n",
-                          variants[i].name, m.rmse, m.bias, m.edgeRmse, m.noise, r.methods[i].ms);
+        md += fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:.4f} | {:.4f} | {:.2f} |\n",
+                          variants[i].name, m.rmse, m.bias, m.edgeRmse, m.interiorRmse, m.noise,
+                          r.methods[i].ms);
     }
     return md;
 }
@@ -151,6 +153,9 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         throw UsageError("--guard-band must be within 1..512");
     if (o.edge < 1 || 2 * o.edge >= std::min(w, h))
         throw UsageError("--edge must be at least 1 and less than half the image");
+    if (o.ssao.radius)
+        throw UsageError("--ao-radius: ao eval gives the methods and the reference one radius, "
+                         "--max-distance");
     if (o.gtSamples < 1 || o.gtSamples > 65536)
         throw UsageError("--gt-samples must be within 1..65536");
     const fs::path dir = o.output;
@@ -210,6 +215,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         methods[v.name] = {{"rmse", mr.metrics.rmse},
                            {"bias", mr.metrics.bias},
                            {"edge_rmse", mr.metrics.edgeRmse},
+                           {"interior_rmse", mr.metrics.interiorRmse},
                            {"noise", mr.metrics.noise},
                            {"ms", mr.ms},
                            {"passes_ms", passes},

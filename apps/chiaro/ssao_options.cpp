@@ -14,7 +14,7 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
     cmd->add_option("--ao-quality", o.quality,
                     "Sample-count preset: low, medium, high, ultra (crytek/hemisphere points "
                     "8/16/32/64; hbao directions x steps 4x3/6x4/8x6/16x8; gtao slices x steps "
-                    "1x2/2x2/3x3/9x3)")
+                    "1x4/2x4/2x6/4x10)")
         ->capture_default_str();
     cmd->add_option("--ao-radius", o.radius,
                     "AO radius in scene units (default: 10% of the scene's bounding radius)");
@@ -46,9 +46,9 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
     render::SsaoParams p;
     p.method = method;
     p.applyQuality(render::parseSsaoQuality(o.quality));
-    p.radius = o.radius < 0 ? defaultRadius : float(o.radius);
-    if (o.radius >= 0 && !(o.radius > 0))
-        throw UsageError(fmt::format("--ao-radius must be > 0 (got {})", o.radius));
+    p.radius = o.radius ? float(*o.radius) : defaultRadius;
+    if (o.radius && !(std::isfinite(*o.radius) && *o.radius > 0))
+        throw UsageError(fmt::format("--ao-radius must be a positive number (got {})", *o.radius));
     if (o.samples != 0)
         p.crytek.samples = p.hemisphere.samples = p.hbao.directions = p.gtao.slices = o.samples;
     if (o.steps != 0) p.hbao.steps = p.gtao.steps = o.steps;

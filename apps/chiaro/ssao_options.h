@@ -6,13 +6,14 @@
 #include "chiaro/render/ssao.h"
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 namespace chiaro::cli {
 
 struct SsaoOptions {
     std::string quality = "high", noise = "tile4x4";
-    double radius = -1;                         ///< < 0: the scene's local AO distance
+    std::optional<double> radius; ///< unset: the caller's default (the scene's local distance)
     int samples = 0, steps = 0, iterations = 1; ///< 0: the quality preset's
     bool noBlur = false, halfRes = false, temporal = false, haloFix = false, multiBounce = false;
     double thickness = 0, falloff = 0.1;

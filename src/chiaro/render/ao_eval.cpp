@@ -58,6 +58,7 @@ AoMetrics AoMetricsAccumulator::finish() const {
         m.bias = m_sum / double(m_n);
     }
     if (m_edgeN) m.edgeRmse = std::sqrt(m_edgeSe / double(m_edgeN));
+    if (m_n > m_edgeN) m.interiorRmse = std::sqrt((m_se - m_edgeSe) / double(m_n - m_edgeN));
     if (m_hpN) m.noise = std::sqrt(m_hp / double(m_hpN));
     return m;
 }

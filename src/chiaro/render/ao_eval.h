@@ -24,6 +24,7 @@ struct AoEvalVariant {
 struct AoMetrics {
     double rmse = 0, bias = 0; ///< bias: mean(method − reference); > 0 is too open
     double edgeRmse = 0;       ///< within `edge` pixels of the image border
+    double interiorRmse = 0;   ///< the other pixels: what the edge region is compared with
     double noise = 0; ///< RMS of the error's high-pass (error − its 3×3 mean): banding and noise
     std::size_t pixels = 0, edgePixels = 0;
 };
@@ -38,7 +39,7 @@ class AoMetricsAccumulator {
 
   private:
     int m_edge;
-    double m_se = 0, m_sum = 0, m_edgeSe = 0, m_hp = 0;
+    double m_se = 0, m_sum = 0, m_edgeSe = 0, m_hp = 0; // m_se - m_edgeSe: the interior's
     std::size_t m_n = 0, m_edgeN = 0, m_hpN = 0;
 };
 

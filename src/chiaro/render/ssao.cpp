@@ -51,7 +51,7 @@ void SsaoParams::applyQuality(SsaoQuality q) {
     const int i = int(q);
     static constexpr int kPoints[4] = {8, 16, 32, 64};
     static constexpr int kHbao[4][2] = {{4, 3}, {6, 4}, {8, 6}, {16, 8}};
-    static constexpr int kGtao[4][2] = {{1, 2}, {2, 2}, {3, 3}, {9, 3}};
+    static constexpr int kGtao[4][2] = {{1, 4}, {2, 4}, {2, 6}, {4, 10}};
     crytek.samples = hemisphere.samples = kPoints[i];
     hbao.directions = kHbao[i][0];
     hbao.steps = kHbao[i][1];

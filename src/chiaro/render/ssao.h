@@ -54,10 +54,13 @@ struct HbaoParams {
     float tangentBiasDegrees = 10.0f;
     bool attenuation = true; ///< W(r) = 1 − r²/R²
 };
-/// GTAO (Jimenez et al. 2016). Presets (slices × steps per side), as XeGTAO's: low 1×2,
-/// medium 2×2, high 3×3, ultra 9×3.
+/// GTAO (Jimenez et al. 2016). Presets (slices × steps per side): low 1×4, medium 2×4,
+/// high 2×6, ultra 4×10. Not XeGTAO's (1×2 … 9×3): with the blur averaging the slices'
+/// noise, the bias of too few steps dominates (the horizon is a maximum, which few samples
+/// underestimate). On the built-in scene (`chiaro ao eval`, R = 0.5) 2×6 has RMSE 0.049 at
+/// the cost of 3×3, whose RMSE is 0.065; see docs/ao.md.
 struct GtaoParams {
-    int slices = 3, steps = 3;
+    int slices = 2, steps = 6;
     float falloff = 0.1f;     ///< width of the distance falloff, a fraction of the radius
     float thickness = 0.0f;   ///< thin-occluder heuristic: horizon relaxation 0 (off) .. 1
     bool depthMips = true;    ///< far samples from the depth MIP chain

@@ -158,10 +158,6 @@ TEST(Ssao, EveryMethodIsNearTheRayTracedReferenceAtAWallAndASphere) {
     EXPECT_LT(patchMean(gtSphere.ao, pixelOf(cs, kContactProbe[0].point)), 0.45f); // it is dark
 }
 
-// A flat, unoccluded floor seen at a grazing angle: the normal-aware methods must not
-// shadow it (depth precision, tangent bias). Crytek's depth-only sphere has about half its
-// points below the floor: raw it reads ~0.5-0.7 (A(dz) < 1 lets some through), and the
-// normalisation min(1, 2A) puts it at 1.
 // The whole floor out to its horizon, seen from two heights: no self-occlusion from depth
 // precision or from the pixel snapping of the samples (which, before the tangent-plane test
 // of the three normal-aware estimators, put a slanted open floor at 0.97 on average and as
