@@ -23,7 +23,7 @@ struct AoEvalCommand::Options {
                 maxDistance = "local";
     std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
                           "gtao+ultra,gtao+converged,crytek+halofix,hbao+guardband";
-    int views = 4, gtSamples = 256, guardBand = 32, edge = 32;
+    int views = 4, gtSamples = 256, guardBand = 32, edge = 32, tile = 320;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false;
     SsaoOptions ssao;
 };
@@ -126,6 +126,8 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd->add_option("--edge", o.edge, "Width of the edge region of edge RMSE, pixels")
         ->capture_default_str();
+    o.cmd->add_option("--tile", o.tile, "Width of one picture in sheet.png, pixels (32..1024)")
+        ->capture_default_str();
     o.cmd->add_flag("--inside", o.inside, "Views from inside the bounds (interiors: Sponza)");
     o.cmd->add_flag("--ground", o.ground, "Put a ground plane under the scene (a lone mesh)");
     o.cmd->add_flag("--images", o.images,
@@ -156,6 +158,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     if (o.ssao.radius)
         throw UsageError("--ao-radius: ao eval gives the methods and the reference one radius, "
                          "--max-distance");
+    if (o.tile < 32 || o.tile > 1024) throw UsageError("--tile must be within 32..1024");
     if (o.gtSamples < 1 || o.gtSamples > 65536)
         throw UsageError("--gt-samples must be within 1..65536");
     const fs::path dir = o.output;
@@ -163,9 +166,9 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
     if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
 
-    const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log);
-    const Bounds bounds = scene.bounds();
-    float radius = localAoDistance(bounds);
+    Bounds subject;
+    const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
+    float radius = localAoDistance(subject);
     if (o.maxDistance != "local") radius = float(parseNumber("--max-distance", o.maxDistance));
     if (!(radius > 0)) throw UsageError("--max-distance must be > 0");
     std::vector<render::AoEvalVariant> variants;
@@ -177,7 +180,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
     log.info("GPU: {} ({}); scene {}: {} object(s), R = {:.4g}", context.info().renderer,
              context.info().version, scene.name, scene.objects.size(), radius);
-    const std::vector<Camera> views = render::aoEvalViews(scene, o.views, w, h, o.inside);
+    const std::vector<Camera> views = render::aoEvalViews(scene, o.views, w, h, o.inside, subject);
     render::AoEvalSettings s;
     s.width = w;
     s.height = h;
@@ -232,7 +235,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     writeText(dir / "results.json", results.dump(2) + "\n");
     const std::string md = markdownTable(r, variants, meta);
     writeText(dir / "results.md", md);
-    writeImage(dir / "sheet.png", render::aoEvalSheet(r, variants));
+    writeImage(dir / "sheet.png", render::aoEvalSheet(r, variants, o.tile));
     if (o.images) { // every AO image as linear 16-bit PNG (1 = open)
         WriteOptions wo;
         wo.encode.transfer = Transfer::Linear;

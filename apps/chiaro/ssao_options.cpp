@@ -67,7 +67,7 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
 }
 
 render::RenderScene loadSceneArgument(const std::string& arg, int width, int height, bool ground,
-                                      const Logger& log) {
+                                      const Logger& log, Bounds* subject) {
     render::RenderScene scene;
     const std::string ext = extensionOf(arg);
     if (arg == "builtin") {
@@ -86,15 +86,16 @@ render::RenderScene loadSceneArgument(const std::string& arg, int width, int hei
         scene.name = arg;
         scene.objects.push_back({std::move(mesh), render::Material{}, glm::mat4(1.0f)});
     }
+    const Bounds b = scene.bounds();
+    if (subject) *subject = b;
+    if (!scene.camera) scene.camera = frameBounds(b, width, height, 45.0f);
     if (ground) { // a plane under the bounds, 3x their horizontal extent
-        const Bounds b = scene.bounds();
         const glm::vec3 c = b.centre(), e = b.hi - b.lo;
         const float s = 1.5f * std::max(e.x, e.z);
         scene.objects.push_back(
             {makeQuad({c.x - s, b.lo.y, c.z + s}, {2 * s, 0, 0}, {0, 0, -2 * s}, 8),
              render::Material{}, glm::mat4(1.0f)});
     }
-    if (!scene.camera) scene.camera = frameBounds(scene.bounds(), width, height, 45.0f);
     return scene;
 }
 

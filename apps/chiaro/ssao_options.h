@@ -30,9 +30,10 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
                               const Logger& log);
 
 /// 'builtin', a glTF 2.0 file, or any mesh assimp reads (then with a ground plane under it
-/// when `ground`, and lit by nothing). Sets the camera (the file's, or framing the bounds)
-/// for width × height. Throws IoError naming the file.
+/// when `ground`, and lit by nothing). Sets the camera (the file's, or framing the mesh)
+/// for width × height) and `subject` (when given) to the bounds without the ground plane.
+/// Throws IoError naming the file.
 render::RenderScene loadSceneArgument(const std::string& scene, int width, int height, bool ground,
-                                      const Logger& log);
+                                      const Logger& log, Bounds* subject = nullptr);
 
 } // namespace chiaro::cli

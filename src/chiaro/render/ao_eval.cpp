@@ -64,10 +64,10 @@ AoMetrics AoMetricsAccumulator::finish() const {
 }
 
 std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
-                                bool inside) {
+                                bool inside, std::optional<Bounds> focus) {
     if (count < 1 || count > 64) throw UsageError("--views must be within 1..64");
     std::vector<Camera> views;
-    const Bounds b = scene.bounds();
+    const Bounds b = focus ? *focus : scene.bounds();
     const glm::vec3 c = b.centre(), e = b.hi - b.lo;
     for (int k = 0; k < count; ++k) {
         Camera cam;

@@ -8,6 +8,7 @@
 #include "chiaro/render/ao_frame.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,10 @@ class AoMetricsAccumulator {
 
 /// `count` views of a scene: along its camera path (the built-in scene), around its bounds
 /// from outside (`inside` false), or from within them looking across (interiors such as
-/// Sponza). View 0 is the scene's own camera when it has one and no path.
+/// Sponza). View 0 is the scene's own camera when it has one and no path. `focus`: the
+/// bounds to frame (default: the scene's; a lone mesh on a ground plane passes the mesh's).
 std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
-                                bool inside);
+                                bool inside, std::optional<Bounds> focus = std::nullopt);
 
 struct AoEvalSettings {
     int width = 640, height = 360;

@@ -127,6 +127,7 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
     GltfReport report;
     RenderScene scene;
     scene.name = source;
+    int flatNormalPrimitives = 0;
     // glTF texture index → RenderScene::textures index (-1: missing or undecodable).
     std::vector<int> textureMap(model.textures.size(), -2);
     auto texture = [&](int gltfTexture) -> int {
@@ -192,7 +193,13 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                     report.warnings.push_back("a primitive without valid triangles was skipped");
                     continue;
                 }
-                if (!mesh.hasNormals()) computeNormals(mesh);
+                // Without NORMAL the glTF 2.0 specification asks for flat normals (crease 0):
+                // smoothing across a model's hard edges (Sponza's steps and plinths) would
+                // bend the shading hemisphere into the geometry.
+                if (!mesh.hasNormals()) {
+                    computeNormals(mesh, 0.0f);
+                    ++flatNormalPrimitives;
+                }
                 Material m;
                 if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
                     const auto& gm = model.materials[std::size_t(prim.material)];
@@ -268,6 +275,9 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
     if (std::size_t(sceneIndex) < model.scenes.size())
         for (int n : model.scenes[std::size_t(sceneIndex)].nodes) visit(visit, n, glm::mat4(1.0f));
     if (scene.objects.empty()) throw IoError(source, "the scene has no meshes with triangles");
+    if (flatNormalPrimitives > 0)
+        report.warnings.push_back(fmt::format(
+            "{} primitive(s) without normals: flat normals computed", flatNormalPrimitives));
     if (reportOut) *reportOut = report;
     return scene;
 }
