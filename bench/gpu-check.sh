@@ -14,3 +14,8 @@ echo "== GPU tests"
 build/release/src/chiaro/gpu_test && build/release/src/chiaro/render_test
 echo "== 1080p frame"
 bash bench/render.sh build/release 30
+echo "== 1080p frame with GTAO (high), and the SSAO methods' pass times at 1080p"
+bash bench/render.sh build/release 30 --ao gtao
+build/release/apps/chiaro/chiaro ao eval builtin -o "${OUT:-/tmp}/ao-eval-gpu" --views 1 \
+  --size 320x180 --gt-samples 16 --max-distance 0.5 --time-size 1920x1080 \
+  --methods crytek,hemisphere,hbao,gtao+low,gtao+medium,gtao,gtao+ultra,gtao+halfres,gtao+noblur

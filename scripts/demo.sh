@@ -75,4 +75,16 @@ mkdir -p "$rd"
   --stats-json "$rd/room.json" --profile >"$rd/room-profile.txt"
 "$chiaro" -q render -o "$rd/walk.png" --size 480x270 --frames 48 --fps 12 --stats-json "$rd/walk.json"
 "$chiaro" -q tonemap "$rd/room_hdr.exr" "$rd/room_cpu_reinhard.png" # the CPU operator on the same frame
-echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt)"
+# Screen-space AO (GTAO) in the renderer, with its AO buffer.
+"$chiaro" -q render -o "$rd/room_gtao.png" --size 1280x720 --ao gtao --ao-guard-band 64 \
+  --ao-out "$rd/room_gtao_ao.png" --profile >"$rd/room-gtao-profile.txt"
+echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt, with GTAO: $rd/room-gtao-profile.txt)"
+
+# The screen-space AO methods against the ray-traced reference, small (the full comparison
+# of docs/ao.md is scripts/ao-eval.sh). Writes out/ao-eval/.
+ae=out/ao-eval
+rm -rf "$ae"
+"$chiaro" -q ao eval builtin -o "$ae" --views 2 --size 480x270 --gt-samples 128 --max-distance 0.5 \
+  --time-size 960x540 --tile 240 --methods crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur
+echo "demo: wrote $ae/ (sheet.png, results.md, results.json)"
+cat "$ae/results.md"

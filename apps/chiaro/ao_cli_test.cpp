@@ -257,7 +257,8 @@ TEST(RenderCli, AoEvalWritesTheTableTheSheetAndJson) {
     for (const char* m : {"crytek", "hemisphere", "hbao", "gtao", "gtao+guardband+noblur"}) {
         ASSERT_TRUE(j["methods"].contains(m)) << m;
         const auto& e = j["methods"][m];
-        for (const char* k : {"rmse", "bias", "edge_rmse", "interior_rmse", "noise", "ms"})
+        for (const char* k :
+             {"rmse", "bias", "edge_rmse", "interior_rmse", "edge_excess", "noise", "ms"})
             EXPECT_TRUE(e[k].is_number()) << m << " " << k;
         EXPECT_GT(e["rmse"].get<double>(), 0.0) << m;
         EXPECT_LT(e["rmse"].get<double>(), 0.3) << m;

@@ -20,10 +20,10 @@ namespace chiaro::cli {
 struct AoEvalCommand::Options {
     CLI::App* cmd = nullptr;
     std::string scene = "builtin", output, size = "640x360", timeSize = "1920x1080",
-                maxDistance = "local";
+                maxDistance = "auto";
     std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
                           "gtao+ultra,gtao+converged,crytek+halofix,hbao+guardband";
-    int views = 4, gtSamples = 256, guardBand = 32, edge = 32, tile = 320;
+    int views = 4, gtSamples = 256, guardBand = 64, edge = 32, tile = 320;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false;
     SsaoOptions ssao;
 };
@@ -81,13 +81,14 @@ std::string markdownTable(const render::AoEvalResult& r,
         meta["scene"].get<std::string>(), r.views.size(), meta["size"].get<std::string>(),
         meta["radius"].get<double>(), meta["gt_samples"].get<int>(),
         meta["time_size"].get<std::string>(), meta["gpu"].get<std::string>());
-    md += "| method | RMSE | bias | edge RMSE | interior RMSE | noise | GPU ms |\n"
-          "|---|---:|---:|---:|---:|---:|---:|\n";
+    md += "| method | RMSE | bias | edge RMSE | interior RMSE | edge excess | noise | GPU ms |\n"
+          "|---|---:|---:|---:|---:|---:|---:|---:|\n";
     for (std::size_t i = 0; i < variants.size(); ++i) {
         const auto& m = r.methods[i].metrics;
-        md += fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:.4f} | {:.4f} | {:.2f} |\n",
-                          variants[i].name, m.rmse, m.bias, m.edgeRmse, m.interiorRmse, m.noise,
-                          r.methods[i].ms);
+        md +=
+            fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.2f} |\n",
+                        variants[i].name, m.rmse, m.bias, m.edgeRmse, m.interiorRmse, m.edgeExcess,
+                        m.noise, r.methods[i].ms);
     }
     return md;
 }
@@ -114,7 +115,9 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd
         ->add_option("--max-distance", o.maxDistance,
-                     "AO radius R, scene units, or 'local' (10% of the bounding radius)")
+                     "AO radius R (the methods' and the reference's max distance), scene units; "
+                     "'auto': min(0.5, local), the renderer's default; 'local': 10% of the "
+                     "bounding radius")
         ->capture_default_str();
     o.cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
     o.cmd->add_option("--gt-samples", o.gtSamples, "Reference rays per pixel (1..65536)")
@@ -168,8 +171,11 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
 
     Bounds subject;
     const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
-    float radius = localAoDistance(subject);
-    if (o.maxDistance != "local") radius = float(parseNumber("--max-distance", o.maxDistance));
+    float radius = render::defaultSsaoRadius(subject);
+    if (o.maxDistance == "local")
+        radius = localAoDistance(subject);
+    else if (o.maxDistance != "auto")
+        radius = float(parseNumber("--max-distance", o.maxDistance));
     if (!(radius > 0)) throw UsageError("--max-distance must be > 0");
     std::vector<render::AoEvalVariant> variants;
     std::stringstream ss(o.methods);
@@ -219,6 +225,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
                            {"bias", mr.metrics.bias},
                            {"edge_rmse", mr.metrics.edgeRmse},
                            {"interior_rmse", mr.metrics.interiorRmse},
+                           {"edge_excess", mr.metrics.edgeExcess},
                            {"noise", mr.metrics.noise},
                            {"ms", mr.ms},
                            {"passes_ms", passes},

@@ -245,8 +245,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.ao != "none") {
-        ro.ssao =
-            ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), localAoDistance(scene.bounds()), log);
+        ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
+                             render::defaultSsaoRadius(scene.bounds()), log);
         log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
         ro.validate();
     }

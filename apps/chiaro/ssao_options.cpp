@@ -16,8 +16,10 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
                     "8/16/32/64; hbao directions x steps 4x3/6x4/8x6/16x8; gtao slices x steps "
                     "1x4/2x4/2x6/4x10)")
         ->capture_default_str();
-    cmd->add_option("--ao-radius", o.radius,
-                    "AO radius in scene units (default: 10% of the scene's bounding radius)");
+    cmd->add_option(
+        "--ao-radius", o.radius,
+        "AO radius in scene units (default: 0.5, or 10% of the scene's bounding radius when "
+        "that is less)");
     cmd->add_option("--ao-samples", o.samples,
                     "Override the preset: points (crytek, hemisphere), directions (hbao), "
                     "slices (gtao); 1..256");

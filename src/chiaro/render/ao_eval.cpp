@@ -59,6 +59,8 @@ AoMetrics AoMetricsAccumulator::finish() const {
     }
     if (m_edgeN) m.edgeRmse = std::sqrt(m_edgeSe / double(m_edgeN));
     if (m_n > m_edgeN) m.interiorRmse = std::sqrt((m_se - m_edgeSe) / double(m_n - m_edgeN));
+    m.edgeExcess =
+        std::sqrt(std::max(0.0, m.edgeRmse * m.edgeRmse - m.interiorRmse * m.interiorRmse));
     if (m_hpN) m.noise = std::sqrt(m_hp / double(m_hpN));
     return m;
 }

@@ -26,6 +26,10 @@ struct AoMetrics {
     double rmse = 0, bias = 0; ///< bias: mean(method − reference); > 0 is too open
     double edgeRmse = 0;       ///< within `edge` pixels of the image border
     double interiorRmse = 0;   ///< the other pixels: what the edge region is compared with
+    /// sqrt(max(0, edge² − interior²)): the part of the edge region's error that the
+    /// interior does not have, i.e. what missing off-screen neighbours cost (the guard
+    /// band's target; the edge RMSE itself also holds the method's everyday error).
+    double edgeExcess = 0;
     double noise = 0; ///< RMS of the error's high-pass (error − its 3×3 mean): banding and noise
     std::size_t pixels = 0, edgePixels = 0;
 };

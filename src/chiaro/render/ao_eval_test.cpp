@@ -43,6 +43,7 @@ TEST(AoEval, MetricsOfKnownErrors) {
     EXPECT_EQ(m.edgePixels, edgePixels);
     EXPECT_NEAR(m.edgeRmse, 0.4, 1e-6);
     EXPECT_NEAR(m.interiorRmse, 0.1, 1e-6);
+    EXPECT_NEAR(m.edgeExcess, std::sqrt(0.16 - 0.01), 1e-6);
     const double mse = (0.16 * double(edgePixels) + 0.01 * double(inner)) / double(n);
     EXPECT_NEAR(m.rmse, std::sqrt(mse), 1e-6);
     EXPECT_NEAR(m.bias, (0.4 * double(edgePixels) + 0.1 * double(inner)) / double(n), 1e-6);

@@ -1,5 +1,6 @@
 #include "chiaro/render/ssao.h"
 
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/io/encode.h"
 
@@ -45,6 +46,10 @@ SsaoNoise parseSsaoNoise(std::string_view name) {
     if (name == "ign") return SsaoNoise::InterleavedGradient;
     if (name == "blue-noise") return SsaoNoise::BlueNoise;
     throw UsageError(fmt::format("unknown AO noise '{}' (tile4x4, ign, blue-noise)", name));
+}
+
+float defaultSsaoRadius(const Bounds& bounds) {
+    return std::min(0.5f, localAoDistance(bounds));
 }
 
 void SsaoParams::applyQuality(SsaoQuality q) {
