@@ -31,7 +31,7 @@ struct RenderCommand::Options {
     double fps = 30;
     bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
     float bloomStrength = 0.04f;
-    double sky = -1, ambient = -1, sun = -1;
+    double sky = -1, ambient = -1, sun = -1, groundAmbient = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
     std::string hdrFormat = "rgba16f";
@@ -66,6 +66,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd->add_option("--ambient", o.ambient,
                       "Uniform ambient luminance reflected by every surface, cd/m² (glTF: 0)");
+    o.cmd->add_option("--ambient-ground", o.groundAmbient,
+                      "Ambient luminance from below the horizon, cd/m² (default: --ambient, "
+                      "uniform); with --ao gtao the lookup uses the bent normal");
     o.cmd
         ->add_option("-o,--output", o.output,
                      "Display image (.png); sequences get _0000 … suffixes")
@@ -187,6 +190,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         throw UsageError("--sky must be >= 0 cd/m²");
     if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
         throw UsageError("--ambient must be >= 0 cd/m²");
+    if (o.cmd->count("--ambient-ground") &&
+        !(std::isfinite(o.groundAmbient) && o.groundAmbient >= 0))
+        throw UsageError("--ambient-ground must be >= 0 cd/m²");
     const std::vector<fs::path> inputs =
         builtin ? std::vector<fs::path>{} : std::vector<fs::path>{o.scene};
     for (int f = 0; f < o.frames; ++f)
@@ -244,6 +250,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     }
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
+    if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
     if (o.ao != "none") {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
                              render::defaultSsaoRadius(scene.bounds()), log);

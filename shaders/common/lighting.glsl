@@ -100,6 +100,16 @@ CHIARO_FN vec3 shadePhong(vec3 base, float ks, float roughness, vec3 n, vec3 v, 
     return (base / kPi + vec3(spec, spec, spec)) * E;
 }
 
+// The ambient luminance a Lambertian surface reflects (per unit albedo) under a sky of
+// luminance `sky` over the upper hemisphere and `ground` over the lower one: E/pi =
+// sky (1 + cosUp)/2 + ground (1 - cosUp)/2 with cosUp = n.up, exact (the view factors of
+// a tilted plane). sky = ground is the uniform ambient. With screen-space AO, n is GTAO's
+// bent normal: the mean open direction, which leans away from what occludes.
+CHIARO_FN vec3 hemisphereAmbient(vec3 sky, vec3 ground, float cosUp) {
+    float t = clamp(0.5f + 0.5f * cosUp, 0.0f, 1.0f);
+    return sky * t + ground * (1.0f - t);
+}
+
 // Ambient occlusion's multi-bounce approximation, GTAO's fit (Jimenez et al. 2016, eq. 10): the visibility a surface of
 // albedo rho effectively shows once light bounces between it and its occluders.
 CHIARO_FN vec3 gtaoMultiBounce(float visibility, vec3 albedo) {

@@ -13,6 +13,7 @@ layout(binding = 3) uniform sampler2D uMaterial;
 layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
 layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
+layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uBentScale > 0)
 // The HDR target's format (RenderOptions::hdrFormat): rgba16f, rgba32f or r11f_g11f_b10f.
 #ifndef CHIARO_HDR_FORMAT
 #define CHIARO_HDR_FORMAT rgba16f
@@ -30,7 +31,10 @@ layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
 uniform int uLightCount;
 uniform int uCulling;          // 0: every light at every pixel (the reference)
 uniform mat4 uInvProjection;
-uniform vec3 uAmbient;         // uniform sky ambient, cd/m^2 (times albedo and AO)
+uniform vec3 uAmbient;         // sky ambient, cd/m^2 (times albedo and AO)
+uniform vec3 uAmbientGround;   // ambient from below the horizon, cd/m^2 (= uAmbient: uniform)
+uniform vec3 uUpView;          // the world's up, view space
+uniform int uBentScale;        // 0: no bent normals; else G-buffer pixels per bent texel
 uniform vec3 uBackground;      // where there is no geometry, cd/m^2
 uniform int uShadowLight;      // index of the light the shadow map belongs to, or -1
 uniform mat4 uViewToShadow;    // view space -> shadow map clip space
@@ -137,7 +141,13 @@ void main() {
     float ao = textureSize(uAo, 0).x == 1 ? 1.0f : texelFetch(uAo, q, 0).r;
     vec3 occlusion = uMultiBounce != 0 ? gtaoMultiBounce(ao * baseOcclusion.a, base)
                                        : vec3(ao * baseOcclusion.a);
-    vec3 color = texelFetch(uEmissive, q, 0).rgb + base * uAmbient * occlusion;
+    vec3 nAmbient = n;
+    if (uBentScale > 0) {
+        vec3 b = texelFetch(uBent, q / uBentScale, 0).xyz;
+        if (dot(b, b) > 0.25f) nAmbient = normalize(b);
+    }
+    vec3 ambient = hemisphereAmbient(uAmbient, uAmbientGround, dot(nAmbient, uUpView));
+    vec3 color = texelFetch(uEmissive, q, 0).rgb + base * ambient * occlusion;
     int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
     for (int k = 0; k < count; ++k) {
         int index = uCulling != 0 ? sLights[k] : k;

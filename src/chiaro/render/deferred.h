@@ -6,6 +6,7 @@
 #include "chiaro/render/lights.h"
 
 #include <glm/mat4x4.hpp>
+#include <optional>
 #include <span>
 
 namespace chiaro::render {
@@ -96,9 +97,16 @@ class ShadowPass {
 class DeferredLightingPass {
   public:
     struct Params {
-        glm::vec3 ambient{0.0f};    ///< uniform sky luminance (cd/m²) reflected by albedo × AO
-        glm::vec3 background{0.0f}; ///< cd/m² where there is no geometry
-        bool tiledCulling = true;   ///< false: every light at every pixel (the reference)
+        glm::vec3 ambient{0.0f}; ///< sky luminance (cd/m²) reflected by albedo × AO
+        /// Luminance from below the horizon (cd/m²); unset: `ambient` (a uniform ambient).
+        std::optional<glm::vec3> groundAmbient;
+        glm::vec3 up{0.0f, 1.0f, 0.0f}; ///< the world's up, for the sky/ground split
+        /// GTAO's bent normals (view space), looked up instead of the normal for the
+        /// ambient, at 1/bentScale of the G-buffer's resolution; nullptr: the normal.
+        const gpu::Texture2D* bentNormals = nullptr;
+        int bentScale = 1;
+        glm::vec3 background{0.0f};         ///< cd/m² where there is no geometry
+        bool tiledCulling = true;           ///< false: every light at every pixel (the reference)
         const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
         int shadowLight = -1;
         /// The G-buffer's border around the output on every side (a guard band for

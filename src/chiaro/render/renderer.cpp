@@ -38,6 +38,7 @@ struct Renderer::Impl {
     std::vector<DrawItem> items;
     std::vector<Light> lights;
     glm::vec3 ambient, background;
+    std::optional<glm::vec3> groundAmbient;
     glm::vec3 centre;
     float radius;
     int sunLight = -1;
@@ -97,6 +98,7 @@ struct Renderer::Impl {
         if (items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
         lights = scene.lights;
         ambient = scene.ambient;
+        groundAmbient = scene.groundAmbient;
         background = scene.background;
         const Bounds b = scene.bounds();
         centre = b.centre();
@@ -152,6 +154,11 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     lp.guardBand = r.options.aoGuardBand;
     lp.multiBounce = r.ssao && r.options.ssao->gtao.multiBounce;
     lp.ambient = r.ambient;
+    lp.groundAmbient = r.groundAmbient;
+    if (r.ssao && r.options.ssao->method == SsaoMethod::Gtao) {
+        lp.bentNormals = &r.ssao->bentNormals();
+        lp.bentScale = r.options.ssao->halfResolution ? 2 : 1;
+    }
     lp.background = r.background;
     lp.shadow = r.shadow ? &*r.shadow : nullptr;
     lp.shadowLight = r.sunLight;

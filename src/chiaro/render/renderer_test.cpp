@@ -299,3 +299,58 @@ TEST(Renderer, ScreenSpaceAoDarkensOnlyTheAmbientTermAndTheGuardBandCrops) {
     EXPECT_LE(differing, o.width * o.height / 200);
     EXPECT_GT(mean, 100.0);
 }
+
+// A sky of 1000 cd/m² over a black ground: a Lambertian surface reflects the sky's view
+// factor (1 + n·up)/2 of it, 1 on the floor and exactly 1/2 on the wall. With GTAO the
+// lookup takes the bent normal: the foot of the wall, whose lower directions the floor
+// blocks, sees mostly sky (above 1/2), and the floor in front of the wall leans away from
+// it (below 1).
+TEST(Renderer, SkyGroundAmbientUsesTheBentNormal) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 160;
+    o.height = 120;
+    o.adaptation = false;
+    o.bloom = false;
+    RenderScene uniform = creaseScene(false), split = creaseScene(false);
+    split.groundAmbient = glm::vec3(0.0f);
+    const Camera cam = *uniform.camera;
+    auto render = [&](const RenderScene& scene, bool ao, Image* aoOut = nullptr) {
+        RenderOptions oo = o;
+        if (ao) {
+            oo.ssao = SsaoParams{};
+            oo.ssao->radius = 0.5f;
+            oo.ssao->iterations = 8;
+        }
+        Renderer r(scene, oo);
+        Camera c = cam;
+        c.width = o.width;
+        c.height = o.height;
+        r.render(c, 0.0f, true);
+        if (aoOut) *aoOut = r.readAo();
+        return r.readHdr();
+    };
+    const Image full = render(uniform, false), half = render(split, false);
+    Image ao;
+    const Image fullAo = render(uniform, true, &ao), bent = render(split, true);
+    Camera c = cam;
+    c.width = o.width;
+    c.height = o.height;
+    auto ratio = [&](const Image& a, const Image& b, glm::vec3 p) {
+        const glm::ivec2 px(glm::floor(c.project(p)));
+        EXPECT_TRUE(px.x >= 0 && px.y >= 0 && px.x < c.width && px.y < c.height);
+        return a.at(px.x, px.y, 1) / b.at(px.x, px.y, 1);
+    };
+    // Without AO: the shared formula with the geometric normal.
+    EXPECT_NEAR(ratio(half, full, {0, 0, 0.9f}), 1.0f, 3e-3f); // RGBA16F
+    EXPECT_NEAR(ratio(half, full, {0, 1.0f, 0}), 0.5f, 3e-3f);
+    // With GTAO: the same occlusion, the bent normal's view factor.
+    const float wallFoot = ratio(bent, fullAo, {0, 0.06f, 0});
+    const float floorFront = ratio(bent, fullAo, {0, 0, 0.08f});
+    const float openFloor = ratio(bent, fullAo, {0, 0, 0.9f});
+    EXPECT_GT(wallFoot, 0.6f);
+    EXPECT_LT(wallFoot, 1.0f);
+    EXPECT_LT(floorFront, 0.97f); // GTAO's lean here is ~28°: (1 + cos 28°)/2 = 0.94
+    EXPECT_GT(floorFront, 0.85f);
+    EXPECT_NEAR(openFloor, 1.0f, 0.01f);
+}

@@ -29,7 +29,10 @@ struct RenderScene {
     std::vector<SceneObject> objects;
     std::vector<TextureImage> textures; ///< referenced by Material::*Texture indices
     std::vector<Light> lights;
-    glm::vec3 ambient{0.0f};    ///< uniform sky ambient, cd/m² (0: lit only by its lights)
+    glm::vec3 ambient{0.0f}; ///< sky ambient, cd/m² (0: lit only by its lights)
+    /// Ambient from below the horizon, cd/m²; unset: `ambient` (uniform). With GTAO the
+    /// split makes the bent normal matter (see hemisphereAmbient in lighting.glsl).
+    std::optional<glm::vec3> groundAmbient;
     glm::vec3 background{0.0f}; ///< sky luminance seen where there is no geometry, cd/m²
     std::optional<Camera> camera;
     /// Camera path for sequences: eye/target key points walked at constant speed.

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 #include <span>
 
@@ -49,10 +50,7 @@ Camera camera(glm::vec3 eye, glm::vec3 target, int w = 160, int h = 120) {
 
 // Pixel (row 0 at the top) where a world point projects.
 glm::ivec2 pixelOf(const Camera& c, glm::vec3 p) {
-    const glm::vec4 clip = c.projection(0.1f, 100.0f) * c.view() * glm::vec4(p, 1.0f);
-    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
-    return {int((ndc.x * 0.5f + 0.5f) * float(c.width)),
-            int((0.5f - 0.5f * ndc.y) * float(c.height))};
+    return glm::ivec2(glm::floor(c.project(p)));
 }
 
 float patchMean(const Image& img, glm::ivec2 p, int r = 2) {
@@ -391,5 +389,45 @@ TEST(Ssao, BadInputIsRefusedOrClampedAndEmptyViewsAreOpen) {
             EXPECT_GE(inside.data()[i], 0.0f);
             EXPECT_LE(inside.data()[i], 1.0f);
         }
+    }
+}
+
+// GTAO's bent normal (the cosine-weighted mean open direction, from the same horizons) on
+// the floor in front of the wall: it leans away from the wall as the ray-traced one does
+// (32.5° at the wall's foot for unbounded rays; less farther out and with R).
+TEST(Ssao, GtaoBentNormalLeansAwayFromTheWallAsTheReference) {
+    gpu::EglContext context;
+    const float R = 0.5f;
+    const RenderScene wall = floorAndWall();
+    const Camera c = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
+    const Mesh mesh = flattenScene(wall);
+    EmbreeDevice device;
+    EmbreeScene rt(device, mesh);
+    AoParams ap;
+    ap.samples = 1024;
+    ap.maxDistance = R;
+    const ScreenAo gt = renderScreenAo(rt, mesh, c, ap, true);
+    AoFrame frame(wall);
+    frame.renderGBuffer(c);
+    SsaoParams p = convergedGtao(R);
+    ScreenSpaceAoPass pass(c.width, c.height, p);
+    frame.runAo(pass);
+    const std::vector<float> bent = gpu::readFloats(pass.bentNormals(), GL_RGBA, 4);
+    const glm::mat3 toView(c.view());
+    for (float x : {0.05f, 0.15f, 0.3f}) {
+        const glm::ivec2 px = pixelOf(c, {0, 0, x});
+        const std::size_t i = std::size_t(c.height - 1 - px.y) * std::size_t(c.width) + px.x;
+        const glm::vec3 b =
+            glm::normalize(glm::vec3(bent[4 * i], bent[4 * i + 1], bent[4 * i + 2]));
+        const glm::vec3 ref = glm::normalize(gt.bent.rgb(px.x, px.y));
+        const glm::vec3 n = toView * glm::vec3(0, 1, 0);
+        const float lean = glm::degrees(std::acos(std::clamp(glm::dot(b, n), -1.0f, 1.0f)));
+        const float refLean = glm::degrees(std::acos(std::clamp(glm::dot(ref, n), -1.0f, 1.0f)));
+        const float apart = glm::degrees(std::acos(std::clamp(glm::dot(b, ref), -1.0f, 1.0f)));
+        EXPECT_GT(refLean, 3.0f) << x;                   // there is a lean to find
+        EXPECT_NEAR(lean, refLean, 2.0f) << "x = " << x; // measured: 0.4, 0.9, 1.6
+        EXPECT_LT(apart, 2.5f) << "x = " << x;
+        // Away from the wall (+z), not towards it.
+        EXPECT_GT(glm::dot(b, toView * glm::vec3(0, 0, 1)), 0.0f) << x;
     }
 }

@@ -17,6 +17,14 @@ glm::mat4 Camera::projection(float zNear, float zFar) const {
     return glm::perspective(glm::radians(fovYDegrees), aspect(), zNear, zFar);
 }
 
+glm::vec2 Camera::project(glm::vec3 p) const {
+    const glm::vec3 v(view() * glm::vec4(p, 1.0f));
+    const float tanHalf = std::tan(glm::radians(fovYDegrees) * 0.5f);
+    const float w = -v.z;
+    const glm::vec2 ndc(v.x / (w * tanHalf * aspect()), v.y / (w * tanHalf));
+    return {(ndc.x * 0.5f + 0.5f) * float(width), (0.5f - 0.5f * ndc.y) * float(height)};
+}
+
 Ray Camera::primaryRay(float px, float py) const {
     const float tanHalf = std::tan(glm::radians(fovYDegrees) * 0.5f);
     const float ndcX = 2.0f * px / float(width) - 1.0f;

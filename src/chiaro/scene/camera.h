@@ -30,6 +30,9 @@ struct Camera {
     /// The ray through image position (px, py) in pixels, (0, 0) the top-left corner of the
     /// top-left pixel: its centre is (0.5, 0.5). World space, from the eye.
     Ray primaryRay(float px, float py) const;
+    /// The inverse: the image position (same convention) where world point `p` projects;
+    /// its pixel is the floor of each coordinate. Points behind the eye have no position.
+    glm::vec2 project(glm::vec3 p) const;
     /// Throws UsageError for a zero view direction, an up vector parallel to it, a field of
     /// view outside (0, 180) degrees, or a size outside [1, 16384].
     void validate() const;

@@ -22,7 +22,10 @@ TEST(Camera, PrimaryRaysMatchTheOpenGlProjection) {
             const glm::vec4 clip = vp * glm::vec4(r.origin + 7.0f * r.direction, 1.0f);
             const glm::vec3 ndc = glm::vec3(clip) / clip.w;
             EXPECT_NEAR((ndc.x * 0.5f + 0.5f) * c.width, px, 1e-3f);
-            EXPECT_NEAR((0.5f - ndc.y * 0.5f) * c.height, py, 1e-3f); // row 0 on top
+            EXPECT_NEAR((0.5f - ndc.y * 0.5f) * c.height, py, 1e-3f);        // row 0 on top
+            const glm::vec2 back = c.project(r.origin + 7.0f * r.direction); // the inverse
+            EXPECT_NEAR(back.x, px, 1e-3f);
+            EXPECT_NEAR(back.y, py, 1e-3f);
         }
     EXPECT_NEAR(glm::dot(c.primaryRay(32, 24).direction, glm::normalize(c.target - c.eye)), 1.0f,
                 1e-6f);
