@@ -204,3 +204,25 @@ TEST(GltfScene, TexturesOfTheDamagedHelmetLoad) {
     EXPECT_GE(m.occlusionTexture, 0);
     EXPECT_TRUE(report.warnings.empty());
 }
+
+// Sponza (decimated) has no NORMAL attribute: as the glTF specification asks, it gets flat
+// normals, each corner the normal of its own face, and a warning says so.
+TEST(GltfScene, PrimitivesWithoutNormalsGetFlatNormals) {
+    const auto path = chiaro::testing::sharedData("mesh/sponza_decimated_187k.glb");
+    CHIARO_SKIP_WITHOUT(path);
+    GltfReport report;
+    const RenderScene scene = loadGltfScene(path, &report);
+    ASSERT_FALSE(report.warnings.empty());
+    EXPECT_NE(report.warnings.back().find("flat normals"), std::string::npos)
+        << report.warnings.back();
+    const Mesh& mesh = scene.objects.at(0).mesh;
+    ASSERT_TRUE(mesh.hasNormals());
+    std::size_t bent = 0, checked = 0;
+    for (std::size_t t = 0; t < mesh.triangleCount(); t += 37, ++checked) {
+        const glm::vec3 f = faceNormal(mesh, t);
+        for (int k = 0; k < 3; ++k)
+            bent += glm::dot(mesh.normals[mesh.triangles[t][k]], f) < 0.9999f;
+    }
+    EXPECT_GT(checked, 1000u);
+    EXPECT_EQ(bent, 0u);
+}
