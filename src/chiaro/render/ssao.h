@@ -2,7 +2,7 @@
 // Screen-space ambient occlusion on the GPU: the lecture's family from Crytek's SSAO to
 // GTAO, as one pass over the G-buffer with switchable shared machinery.
 //
-//   prepare    G-buffer depth          → linear depth + MIP chain (+ blurred depth: halo fix)
+//   prepare    G-buffer view depth     → linear depth + MIP chain (+ blurred depth: halo fix)
 //   estimate   depth, normal, noise    → raw AO (full or half resolution), GTAO bent normal
 //   upsample   half-res AO, depth      → full-resolution AO (depth-aware)       [half-res]
 //   temporal   AO, depth, history      → accumulated AO (reprojected)          [sequences]
