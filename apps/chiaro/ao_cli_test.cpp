@@ -224,7 +224,9 @@ TEST(RenderCli, ScreenSpaceAoInTheRendererAndItsAoImage) {
     EXPECT_LT(lo, 0.8f);  // the room's corners
     EXPECT_GT(hi, 0.99f); // open floor and sky
     for (const char* method : {"crytek", "hemisphere", "hbao"}) {
-        r = runChiaro("render -o " + q(dir / "m.png") + " --size 64x36 --ao " + method, dir);
+        r = runChiaro("render -o " + q(dir / "m.png") + " --size 64x36 --ambient-specular " +
+                          "--ambient-ground 50 --ao " + method,
+                      dir);
         EXPECT_EQ(r.code, 0) << method << r.err;
     }
     const std::string o = " -o " + q(dir / "bad.png") + " --size 64x36";
@@ -234,6 +236,7 @@ TEST(RenderCli, ScreenSpaceAoInTheRendererAndItsAoImage) {
     expectFailure("render" + o + " --ao gtao --ao-quality extreme", dir, 1, "extreme");
     expectFailure("render" + o + " --ao gtao --ao-noise white", dir, 1, "white");
     expectFailure("render" + o + " --ao-out " + q(dir / "a.png"), dir, 1, "--ao-out");
+    expectFailure("render" + o + " --ambient-ground -1", dir, 1, "--ambient-ground");
     // Absurd counts are clamped with a warning, not refused.
     r = runChiaro("render" + o + " --ao gtao --ao-samples 100000 --ao-steps 1000", dir);
     EXPECT_EQ(r.code, 0) << r.err;

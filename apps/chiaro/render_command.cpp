@@ -29,7 +29,8 @@ struct RenderCommand::Options {
     double ev100 = 0;
     int frames = 1;
     double fps = 30;
-    bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false;
+    bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false,
+         ambientSpecular = false;
     float bloomStrength = 0.04f;
     double sky = -1, ambient = -1, sun = -1, groundAmbient = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
@@ -108,6 +109,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                      "Before 8-bit quantisation: ordered (Bayer 8×8), noise, none")
         ->capture_default_str();
     o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
+    o.cmd->add_flag("--ambient-specular", o.ambientSpecular,
+                    "Add the ambient's GGX specular (metallic-roughness materials), with "
+                    "specular occlusion from GTAO's bent normal (other --ao methods: from the AO)");
     o.cmd
         ->add_option("--bloom-strength", o.bloomStrength,
                      "Fraction of the energy above 4× the adapted luminance that bloom spreads")
@@ -148,6 +152,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
     ro.adaptation = !o.noAdaptation;
     ro.bloom = !o.noBloom;
+    ro.ambientSpecular = o.ambientSpecular;
     if (o.dither == "ordered")
         ro.dither = gpu::ToneMapPass::Dither::Ordered;
     else if (o.dither == "noise")

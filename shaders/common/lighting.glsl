@@ -110,6 +110,51 @@ CHIARO_FN vec3 hemisphereAmbient(vec3 sky, vec3 ground, float cosUp) {
     return sky * t + ground * (1.0f - t);
 }
 
+// The ambient's specular part: the GGX lobe integrated against a uniform environment, in
+// the analytic fit of Karis 2014 ("Physically Based Shading on Mobile", after Lazarov
+// 2013): f0 A + f90 B with (A, B) functions of the roughness and n.v.
+CHIARO_FN vec3 envBrdfApprox(vec3 f0, float f90, float roughness, float nv) {
+    vec4 r = roughness * vec4(-1.0f, -0.0275f, -0.572f, 0.022f) + vec4(1.0f, 0.0425f, 1.04f, -0.04f);
+    float a004 = min(r.x * r.x, exp2(-9.28f * nv)) * r.x + r.y;
+    float A = -1.04f * a004 + r.z;
+    float B = 1.04f * a004 + r.w;
+    return f0 * A + vec3(f90 * B, f90 * B, f90 * B);
+}
+
+// The solid angle shared by two spherical caps with cosines of their half-angles cos1,
+// cos2 and axes cosD apart, over 2 pi: Oat & Sander 2007's smooth approximation of the
+// exact lens (full overlap and disjoint caps are exact).
+CHIARO_FN float sphericalCapsOverlap(float cos1, float cos2, float cosD) {
+    float r1 = acos(clamp(cos1, -1.0f, 1.0f));
+    float r2 = acos(clamp(cos2, -1.0f, 1.0f));
+    float d = acos(clamp(cosD, -1.0f, 1.0f));
+    float smaller = 1.0f - max(cos1, cos2); // the smaller cap's area / (2 pi)
+    if (min(r1, r2) <= max(r1, r2) - d) return smaller; // one inside the other
+    if (r1 + r2 <= d) return 0.0f;
+    float delta = abs(r1 - r2);
+    float x = 1.0f - clamp((d - delta) / max(r1 + r2 - delta, 1e-4f), 0.0f, 1.0f);
+    return smaller * x * x * (3.0f - 2.0f * x);
+}
+
+// Specular occlusion from a bent normal (Jimenez et al. 2016, sec. 6): the fraction of the
+// specular cone (around the mirror direction, aperture from the roughness: cos = 10^-(r^2),
+// as Filament) inside the visibility cone (around the bent normal, aperture cos =
+// sqrt(1 - visibility): a cone of half-angle a holds the cosine-weighted fraction sin^2 a).
+CHIARO_FN float specularOcclusionCones(vec3 bent, vec3 mirror, float visibility,
+                                       float roughness) {
+    float cosV = sqrt(max(1.0f - visibility, 0.0f));
+    float cosS = exp2(-3.321928f * roughness * roughness);
+    float so = sphericalCapsOverlap(cosV, cosS, dot(bent, mirror)) / max(1.0f - cosS, 1e-4f);
+    return clamp(so, 0.0f, 1.0f);
+}
+
+// Specular occlusion from the AO alone (Lagarde & de Rousiers 2014, "Moving Frostbite to
+// PBR"): for methods without a bent normal.
+CHIARO_FN float specularOcclusionLagarde(float nv, float visibility, float roughness) {
+    float so = pow(nv + visibility, exp2(-16.0f * roughness - 1.0f)) - 1.0f + visibility;
+    return clamp(so, 0.0f, 1.0f);
+}
+
 // Ambient occlusion's multi-bounce approximation, GTAO's fit (Jimenez et al. 2016, eq. 10): the visibility a surface of
 // albedo rho effectively shows once light bounces between it and its occluders.
 CHIARO_FN vec3 gtaoMultiBounce(float visibility, vec3 albedo) {

@@ -35,6 +35,7 @@ uniform vec3 uAmbient;         // sky ambient, cd/m^2 (times albedo and AO)
 uniform vec3 uAmbientGround;   // ambient from below the horizon, cd/m^2 (= uAmbient: uniform)
 uniform vec3 uUpView;          // the world's up, view space
 uniform int uBentScale;        // 0: no bent normals; else G-buffer pixels per bent texel
+uniform int uAmbientSpecular;  // 1: the ambient's GGX specular (metallic-roughness model)
 uniform vec3 uBackground;      // where there is no geometry, cd/m^2
 uniform int uShadowLight;      // index of the light the shadow map belongs to, or -1
 uniform mat4 uViewToShadow;    // view space -> shadow map clip space
@@ -147,7 +148,28 @@ void main() {
         if (dot(b, b) > 0.25f) nAmbient = normalize(b);
     }
     vec3 ambient = hemisphereAmbient(uAmbient, uAmbientGround, dot(nAmbient, uUpView));
-    vec3 color = texelFetch(uEmissive, q, 0).rgb + base * ambient * occlusion;
+    vec3 color = texelFetch(uEmissive, q, 0).rgb;
+    bool phong = m.a * 255.0f > 0.5f;
+    if (uAmbientSpecular != 0 && !phong) {
+        // Metallic-roughness: diffuse base (1 - metallic), and the specular lobe against
+        // the ambient seen along the lobe's dominant direction (the mirror direction bent
+        // towards n with the roughness), occluded by the bent-normal cones (GTAO) or by
+        // Lagarde's fit of the AO.
+        float metallic = m.r, roughness = m.g, specular = m.b;
+        vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
+        float f90 = mix(specular, 1.0f, metallic);
+        float nv = max(dot(n, v), 1e-4f);
+        vec3 mirror = 2.0f * dot(n, v) * n - v;
+        vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
+        vec3 lobe = hemisphereAmbient(uAmbient, uAmbientGround, dot(dominant, uUpView));
+        float visibility = ao * baseOcclusion.a;
+        float so = uBentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
+                                  : specularOcclusionLagarde(nv, visibility, roughness);
+        color += base * (1.0f - metallic) * ambient * occlusion +
+                 envBrdfApprox(f0, f90, roughness, nv) * lobe * so;
+    } else {
+        color += base * ambient * occlusion;
+    }
     int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
     for (int k = 0; k < count; ++k) {
         int index = uCulling != 0 ? sLights[k] : k;
@@ -167,7 +189,7 @@ void main() {
         if (E <= 0.0f) continue;
         if (index == uShadowLight) E *= shadowFactor(pos, n);
         // Shading model from the material (gbuffer.frag): 0 metallic-roughness, 1 Phong.
-        vec3 shaded = m.a * 255.0f > 0.5f ? shadePhong(base, m.b, m.g, n, v, toLight, E)
+        vec3 shaded = phong ? shadePhong(base, m.b, m.g, n, v, toLight, E)
                                           : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
         color += L.colorIntensity.rgb * shaded;
     }

@@ -89,7 +89,7 @@ if(CHIARO_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
-    render/bloom_test.cpp render/gltf_scene_test.cpp render/ssao_test.cpp render/ao_eval_test.cpp)
+    render/bloom_test.cpp render/gltf_scene_test.cpp render/ssao_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)

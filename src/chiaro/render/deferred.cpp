@@ -148,6 +148,7 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
     p.set("uAmbientGround", params.groundAmbient.value_or(params.ambient));
     p.set("uUpView", glm::normalize(rot * params.up));
     p.set("uBentScale", params.bentNormals ? std::max(params.bentScale, 1) : 0);
+    p.set("uAmbientSpecular", params.ambientSpecular ? 1 : 0);
     if (params.bentNormals) glBindTextureUnit(7, params.bentNormals->id());
     p.set("uBackground", params.background);
     p.set("uGuard", glm::ivec2(guard));

@@ -105,6 +105,10 @@ class DeferredLightingPass {
         /// ambient, at 1/bentScale of the G-buffer's resolution; nullptr: the normal.
         const gpu::Texture2D* bentNormals = nullptr;
         int bentScale = 1;
+        /// The ambient's GGX specular for the metallic-roughness model (Karis's fit of the
+        /// lobe against the ambient), with specular occlusion from the bent normal (or from
+        /// the AO: Lagarde); false: the ambient is diffuse only, base × ambient × AO.
+        bool ambientSpecular = false;
         glm::vec3 background{0.0f};         ///< cd/m² where there is no geometry
         bool tiledCulling = true;           ///< false: every light at every pixel (the reference)
         const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`

@@ -155,6 +155,7 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     lp.multiBounce = r.ssao && r.options.ssao->gtao.multiBounce;
     lp.ambient = r.ambient;
     lp.groundAmbient = r.groundAmbient;
+    lp.ambientSpecular = r.options.ambientSpecular;
     if (r.ssao && r.options.ssao->method == SsaoMethod::Gtao) {
         lp.bentNormals = &r.ssao->bentNormals();
         lp.bentScale = r.options.ssao->halfResolution ? 2 : 1;

@@ -40,6 +40,9 @@ struct RenderOptions {
     BloomPass::Params bloomParams;
     /// Screen-space AO on the ambient term; unset: none.
     std::optional<SsaoParams> ssao;
+    /// The ambient's specular part (metallic-roughness materials), occluded by the AO's
+    /// bent normal; off: the ambient is diffuse only (see DeferredLightingPass::Params).
+    bool ambientSpecular = false;
     /// Extra G-buffer pixels on every side for screen-space AO (the guard band), 0..512.
     int aoGuardBand = 0;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
