@@ -48,9 +48,10 @@ TEST(Ambient, SpecularOcclusionIsOneWhenOpenAndFallsWithTheAo) {
         // Nearly closed (visibility 0.1, an 18° cone) inside a wider lobe: exactly the
         // visibility cone's share of the lobe.
         const float cosS = std::pow(10.0f, -r * r), cosV = std::sqrt(0.9f);
-        if (cosS < cosV)
+        if (cosS < cosV) {
             EXPECT_NEAR(glsl::specularOcclusionCones(n, n, 0.1f, r), (1 - cosV) / (1 - cosS),
                         1e-4f);
+        }
         EXPECT_LT(last, 0.6f) << r;
         // A lobe that points away from the open directions is more occluded.
         const glm::vec3 away = glm::normalize(glm::vec3(0.8f, 0, 0.6f));
