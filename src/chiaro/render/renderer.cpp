@@ -61,7 +61,14 @@ struct Renderer::Impl {
           hdr(o.hdrFormat, o.width, o.height), bloomed(GL_RGBA16F, o.width, o.height),
           display(GL_RGBA8, o.width, o.height), ao(whiteAoTexture()), lighting(o.hdrFormat) {
         if (o.bloom) bloom.emplace(o.width, o.height);
-        if (o.ssao) ssao.emplace(gbuffer.width(), gbuffer.height(), *o.ssao);
+        if (o.ssao) {
+            // The bent normals are denoised only where the ambient looks them up: a sky
+            // over a different ground, or the ambient specular.
+            SsaoParams p = *o.ssao;
+            p.blurBentNormals = o.ambientSpecular ||
+                                (scene.groundAmbient && *scene.groundAmbient != scene.ambient);
+            ssao.emplace(gbuffer.width(), gbuffer.height(), p);
+        }
         tonemap.dither = o.dither;
         for (std::size_t i = 0; i < scene.lights.size(); ++i)
             scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));

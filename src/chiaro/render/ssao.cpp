@@ -182,21 +182,26 @@ struct Timed { // begins a timer on construction, ends it on destruction
 };
 } // namespace
 
-BilateralBlurPass::BilateralBlurPass()
-    : m_program(gpu::Program::compute(gpu::loadShader("ssao/bilateral_blur.comp"))) {}
+BilateralBlurPass::BilateralBlurPass(bool rgba)
+    : m_rgba(rgba),
+      m_program(gpu::Program::compute(gpu::loadShader(
+          "ssao/bilateral_blur.comp",
+          rgba ? std::vector<std::string>{"CHIARO_BLUR_RGBA 1"} : std::vector<std::string>{}))) {}
 
 void BilateralBlurPass::run(const gpu::Texture2D& in, const gpu::Texture2D& linearDepth,
                             const gpu::Texture2D& tmp, const gpu::Texture2D& out, int radius,
-                            float depthSigma) const {
+                            float depthSigma, int depthLevel) const {
     m_program.set("uRadius", radius);
     m_program.set("uDepthSigma", depthSigma);
+    m_program.set("uDepthLevel", depthLevel);
     const gpu::Texture2D* src[2] = {&in, &tmp};
     const gpu::Texture2D* dst[2] = {&tmp, &out};
     for (int pass = 0; pass < 2; ++pass) {
         m_program.set("uDirection", glm::ivec2(pass == 0, pass == 1));
         glBindTextureUnit(0, src[pass]->id());
         glBindTextureUnit(1, linearDepth.id());
-        glBindImageTexture(0, dst[pass]->id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16F);
+        glBindImageTexture(0, dst[pass]->id(), 0, GL_FALSE, 0, GL_WRITE_ONLY,
+                           m_rgba ? GL_RGBA16F : GL_R16F);
         gpu::dispatch2D(m_program, out.width(), out.height());
         glMemoryBarrier(kBarrier);
     }
@@ -221,6 +226,12 @@ ScreenSpaceAoPass::ScreenSpaceAoPass(int width, int height, const SsaoParams& pa
     m_blueNoise = blueNoiseTexture();
     m_raw = gpu::Texture2D(GL_R16F, ew, eh);
     m_bent = gpu::Texture2D(GL_RGBA16F, ew, eh);
+    if (params.blurBentNormals && params.method == SsaoMethod::Gtao && params.blur &&
+        params.blurRadius > 0) {
+        m_blurRgba.emplace(true);
+        m_bentTmp = gpu::Texture2D(GL_RGBA16F, ew, eh);
+        m_bentBlurred = gpu::Texture2D(GL_RGBA16F, ew, eh);
+    }
     m_full = gpu::Texture2D(GL_R16F, width, height);
     m_temporalOut = gpu::Texture2D(GL_R16F, width, height);
     m_blurTmp = gpu::Texture2D(GL_R16F, width, height);
@@ -336,6 +347,9 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
         Timed t(timers, "ao.blur");
         m_blur.run(*current, m_depth, m_blurTmp, m_blurOut, p.blurRadius, p.blurDepthSigma);
         current = &m_blurOut;
+        if (m_blurRgba)
+            m_blurRgba->run(m_bent, m_depth, m_bentTmp, m_bentBlurred, p.blurRadius,
+                           p.blurDepthSigma, p.halfResolution ? 1 : 0);
     }
     m_result = current;
 }

@@ -88,6 +88,9 @@ struct SsaoParams {
     bool temporal = false;   ///< accumulate across frames (sequences)
     int temporalFrames = 16; ///< history length cap
     int iterations = 1;      ///< > 1: converged still mode, the mean of that many patterns
+    /// GTAO: denoise the bent normals with the AO's blur too (its cost is that of the AO's
+    /// blur; the renderer turns it on when its ambient uses the bent normal).
+    bool blurBentNormals = false;
     float maxPixelRadius = 256.0f;
 
     /// Sets the sample counts of every method to the preset's.
@@ -105,15 +108,16 @@ struct SsaoParams {
 Camera guardBandCamera(const Camera& camera, int pixels);
 
 /// The depth-aware bilateral blur (shaders/ssao/bilateral_blur.comp), separable: `in` →
-/// `tmp` along x, `tmp` → `out` along y. All R16F-writable (out, tmp) and of one size;
-/// `linearDepth` is linear view depth (red).
+/// `tmp` along x, `tmp` → `out` along y. All R16F-writable (RGBA16F with `rgba`) and of
+/// one size; `linearDepth` is linear view depth (red) at MIP level `depthLevel`.
 class BilateralBlurPass {
   public:
-    BilateralBlurPass();
+    explicit BilateralBlurPass(bool rgba = false);
     void run(const gpu::Texture2D& in, const gpu::Texture2D& linearDepth, const gpu::Texture2D& tmp,
-             const gpu::Texture2D& out, int radius, float depthSigma) const;
+             const gpu::Texture2D& out, int radius, float depthSigma, int depthLevel = 0) const;
 
   private:
+    bool m_rgba;
     gpu::Program m_program;
 };
 
@@ -127,8 +131,9 @@ class ScreenSpaceAoPass {
              gpu::GpuTimers* timers = nullptr);
     /// The result (R16F, the G-buffer's size and rows).
     const gpu::Texture2D& ao() const { return *m_result; }
-    /// GTAO's bent normals (RGBA16F, view space, at the estimate's resolution).
-    const gpu::Texture2D& bentNormals() const { return m_bent; }
+    /// GTAO's bent normals (RGBA16F, view space, not unit length once blurred, at the
+    /// estimate's resolution), denoised when `blurBentNormals`.
+    const gpu::Texture2D& bentNormals() const { return m_blurRgba ? m_bentBlurred : m_bent; }
     /// The raw estimate before upsampling, temporal accumulation and blur.
     const gpu::Texture2D& rawAo() const { return m_raw; }
     const gpu::Texture2D& linearDepth() const { return m_depth; }
@@ -141,8 +146,10 @@ class ScreenSpaceAoPass {
     SsaoParams m_params;
     gpu::Program m_linear, m_mip, m_depthBlur, m_estimate, m_upsample, m_temporal;
     BilateralBlurPass m_blur;
+    std::optional<BilateralBlurPass> m_blurRgba; // the bent normals' blur, when it runs
     gpu::Texture2D m_depth, m_blurredDepth, m_tmpDepth, m_blueNoise;
     gpu::Texture2D m_raw, m_bent, m_full, m_temporalOut, m_blurTmp, m_blurOut;
+    gpu::Texture2D m_bentTmp, m_bentBlurred; // when blurBentNormals
     std::array<gpu::Texture2D, 2> m_history, m_historyDepth;
     int m_historyIndex = 0, m_frame = 0;
     bool m_haveHistory = false;

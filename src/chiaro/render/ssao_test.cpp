@@ -431,3 +431,59 @@ TEST(Ssao, GtaoBentNormalLeansAwayFromTheWallAsTheReference) {
         EXPECT_GT(glm::dot(b, toView * glm::vec3(0, 0, 1)), 0.0f) << x;
     }
 }
+
+// The bent normals' blur (blurBentNormals: the AO's bilateral filter on four channels):
+// one noisy frame's bent normals on the floor before the wall become smooth and keep the
+// converged lean.
+TEST(Ssao, BlurredBentNormalsAreSmoothAndKeepTheirLean) {
+    gpu::EglContext context;
+    const RenderScene wall = floorAndWall();
+    const Camera c = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
+    AoFrame frame(wall);
+    frame.renderGBuffer(c);
+    auto bentOf = [&](const SsaoParams& p) {
+        ScreenSpaceAoPass pass(c.width, c.height, p);
+        frame.runAo(pass);
+        const std::vector<float> v = gpu::readFloats(pass.bentNormals(), GL_RGBA, 4);
+        std::vector<glm::vec3> out(v.size() / 4);
+        for (std::size_t i = 0; i < out.size(); ++i)
+            out[i] = glm::normalize(glm::vec3(v[4 * i], v[4 * i + 1], v[4 * i + 2]));
+        return out;
+    };
+    SsaoParams noisy = methodParams(SsaoMethod::Gtao, 0.5f);
+    noisy.iterations = 1;
+    SsaoParams smooth = noisy;
+    smooth.blurBentNormals = true;
+    const auto raw = bentOf(noisy), blurred = bentOf(smooth),
+               converged = bentOf(convergedGtao(0.5f));
+    auto index = [&](glm::ivec2 px) {
+        return std::size_t(c.height - 1 - px.y) * std::size_t(c.width) + std::size_t(px.x);
+    };
+    // Neighbour-to-neighbour angle over the floor in front of the wall.
+    auto roughness = [&](const std::vector<glm::vec3>& b) {
+        double sum = 0;
+        int n = 0;
+        for (float z = 0.02f; z < 0.4f; z += 0.02f)
+            for (float x = -0.5f; x <= 0.5f; x += 0.1f) {
+                const std::size_t i = index(pixelOf(c, {x, 0, z}));
+                sum += std::acos(std::clamp(glm::dot(b[i], b[i + 1]), -1.0f, 1.0f));
+                ++n;
+            }
+        return glm::degrees(sum / n);
+    };
+    const double before = roughness(raw), after = roughness(blurred);
+    EXPECT_GT(before, 1.0); // there is noise to remove
+    EXPECT_LT(after, 0.5 * before) << before;
+    for (float z : {0.05f, 0.15f}) {
+        glm::vec3 mean(0.0f), ref(0.0f);
+        const glm::ivec2 centre = pixelOf(c, {0, 0, z});
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+                mean += blurred[index(centre + glm::ivec2(dx, dy))];
+                ref += converged[index(centre + glm::ivec2(dx, dy))];
+            }
+        const float apart = glm::degrees(std::acos(
+            std::clamp(glm::dot(glm::normalize(mean), glm::normalize(ref)), -1.0f, 1.0f)));
+        EXPECT_LT(apart, 3.0f) << "z = " << z;
+    }
+}
