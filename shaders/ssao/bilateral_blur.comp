@@ -27,17 +27,23 @@ void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(uDst);
     if (p.x >= size.x || p.y >= size.y) return;
-    float zc = texelFetch(uDepth, p, uDepthLevel).r;
+    // The depth level can be a texel smaller than the image (odd sizes at half
+    // resolution): clamp into it. Its size from level 0, as llvmpipe's textureSize() with a
+    // non-constant level is wrong (see estimate.comp).
+    ivec2 depthMax = max(textureSize(uDepth, 0) >> uDepthLevel, ivec2(1)) - 1;
+    float zc = texelFetch(uDepth, min(p, depthMax), uDepthLevel).r;
     float sigma = max(float(uRadius) * 0.5f, 0.5f);
     BlurValue sum = BlurValue(0.0f);
     float weight = 0.0f;
     for (int i = -uRadius; i <= uRadius; ++i) {
         ivec2 q = p + i * uDirection;
         if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) continue;
-        float dz = abs(texelFetch(uDepth, q, uDepthLevel).r - zc) / (uDepthSigma * zc);
+        float dz = abs(texelFetch(uDepth, min(q, depthMax), uDepthLevel).r - zc) /
+                   max(uDepthSigma * zc, 1e-20f);
         float w = exp(-0.5f * float(i * i) / (sigma * sigma)) * max(1.0f - dz, 0.0f);
         sum += w * blurFetch(q);
         weight += w;
     }
-    blurStore(p, sum / weight);
+    // The centre's own weight is 1 unless its depth is 0 or not finite: keep it then.
+    blurStore(p, weight > 0.0f ? sum / weight : blurFetch(p));
 }

@@ -486,4 +486,15 @@ TEST(Ssao, BlurredBentNormalsAreSmoothAndKeepTheirLean) {
             std::clamp(glm::dot(glm::normalize(mean), glm::normalize(ref)), -1.0f, 1.0f)));
         EXPECT_LT(apart, 3.0f) << "z = " << z;
     }
+    // Half resolution at an odd size: the half-size bent normals are blurred with the depth
+    // chain's level 1, a texel narrower; still finite everywhere.
+    const Camera odd = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0}, 161, 121);
+    AoFrame oddFrame(wall);
+    oddFrame.renderGBuffer(odd);
+    SsaoParams half = smooth;
+    half.halfResolution = true;
+    ScreenSpaceAoPass pass(odd.width, odd.height, half);
+    oddFrame.runAo(pass);
+    ASSERT_EQ(pass.bentNormals().width(), 81);
+    for (float v : gpu::readFloats(pass.bentNormals(), GL_RGBA, 4)) ASSERT_TRUE(std::isfinite(v));
 }
