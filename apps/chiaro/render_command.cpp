@@ -1,6 +1,5 @@
 #include "render_command.h"
 
-#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/gpu/context.h"

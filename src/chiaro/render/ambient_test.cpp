@@ -5,7 +5,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/renderer.h"
-#include "chiaro/scene/procedural.h"
+#include "chiaro/render/test_scenes.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -81,22 +81,13 @@ namespace {
 // A metal floor (base 0.8, roughness 0.4) meeting a wall, a uniform ambient of 1000 cd/m²
 // and nothing else.
 RenderScene metalCrease() {
-    RenderScene s;
-    s.name = "metal crease";
     Material metal;
     metal.baseColor = glm::vec3(0.8f);
     metal.metallic = 1.0f;
     metal.roughness = 0.4f;
-    s.objects.push_back({makeQuad({-4, 0, 4}, {8, 0, 0}, {0, 0, -4}, 4), metal, glm::mat4(1.0f)});
-    s.objects.push_back({makeQuad({-4, 0, 0}, {8, 0, 0}, {0, 4, 0}, 4), metal, glm::mat4(1.0f)});
+    RenderScene s = test_scenes::floorMeetingWall(metal, 4);
     s.ambient = glm::vec3(1000.0f);
-    Camera c;
-    c.eye = {0.3f, 1.6f, 2.6f};
-    c.target = {0, 0.35f, 0};
-    c.fovYDegrees = 50;
-    c.width = 160;
-    c.height = 120;
-    s.camera = c;
+    s.camera = test_scenes::creaseCamera(160, 120);
     return s;
 }
 } // namespace
@@ -108,11 +99,7 @@ TEST(Ambient, RendererAmbientSpecularIsTheFitAndTheConesOccludeIt) {
     const RenderScene scene = metalCrease();
     const Camera c = *scene.camera;
     auto render = [&](bool ao) {
-        RenderOptions o;
-        o.width = c.width;
-        o.height = c.height;
-        o.adaptation = false;
-        o.bloom = false;
+        RenderOptions o = test_scenes::measuredFrame(c.width, c.height);
         o.ambientSpecular = true;
         if (ao) {
             o.ssao = SsaoParams{};

@@ -164,12 +164,14 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
 }
 
 namespace {
-// |error| on 0..0.5 to a black-red-yellow-white ramp.
+// |error| on 0..0.5 to a black-red-yellow-white ramp whose codes rise linearly (returned
+// display-linear, as the canvas takes it).
 glm::vec3 heat(float e) {
     const float t = std::clamp(e / 0.5f, 0.0f, 1.0f) * 3.0f;
-    if (t < 1) return {t, 0, 0};
-    if (t < 2) return {1, t - 1, 0};
-    return {1, 1, t - 2};
+    const glm::vec3 code = t < 1   ? glm::vec3(t, 0, 0)
+                           : t < 2 ? glm::vec3(1, t - 1, 0)
+                                   : glm::vec3(1, 1, t - 2);
+    return {srgbEotf(code.x), srgbEotf(code.y), srgbEotf(code.z)};
 }
 
 Image toDisplay(const Image& ao) { // AO values shown as codes: display-linear = EOTF(ao)
@@ -183,10 +185,8 @@ Image toDisplay(const Image& ao) { // AO values shown as codes: display-linear =
 Image heatMap(const Image& ao, const Image& ref) {
     Image out(ao.width(), ao.height(), 3);
     for (int y = 0; y < ao.height(); ++y)
-        for (int x = 0; x < ao.width(); ++x) {
-            const glm::vec3 h = heat(std::abs(ao.at(x, y) - ref.at(x, y)));
-            out.setRgb(x, y, glm::vec3(srgbEotf(h.x), srgbEotf(h.y), srgbEotf(h.z)));
-        }
+        for (int x = 0; x < ao.width(); ++x)
+            out.setRgb(x, y, heat(std::abs(ao.at(x, y) - ref.at(x, y))));
     return out;
 }
 } // namespace
@@ -225,11 +225,8 @@ Image aoEvalSheet(const AoEvalResult& r, const std::vector<AoEvalVariant>& varia
     }
     // Legend of the heat map.
     const int ly = H - 30;
-    for (int i = 0; i < 200; ++i) {
-        const glm::vec3 h = heat(0.5f * float(i) / 199.0f);
-        canvas.fillRect(gap + 160 + i, ly, 1, 14,
-                        glm::vec3(srgbEotf(h.x), srgbEotf(h.y), srgbEotf(h.z)));
-    }
+    for (int i = 0; i < 200; ++i)
+        canvas.fillRect(gap + 160 + i, ly, 1, 14, heat(0.5f * float(i) / 199.0f));
     canvas.text(gap, ly + 12, "|error| 0 .. 0.5:", white, 14);
     return std::move(canvas.image());
 }

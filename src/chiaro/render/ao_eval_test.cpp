@@ -3,6 +3,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/ao_eval.h"
+#include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
@@ -86,14 +87,11 @@ TEST(AoEval, ViewsLookAtTheSceneFromOutsideAndInside) {
 }
 
 // A floor meeting a wall, seen so that the wall runs out of the right side of the frame:
-// GTAO's error against the reference is small, the noise-free converged variant's smaller,
-// and the guard band lowers the edge error.
+// GTAO's error against the reference is small and below Crytek's, and the guard band
+// lowers the edge error.
 TEST(AoEval, EvaluatesMethodsAgainstTheReference) {
     gpu::EglContext context;
-    RenderScene s;
-    s.name = "crease";
-    s.objects.push_back({makeQuad({-4, 0, 4}, {8, 0, 0}, {0, 0, -4}, 8), Material{}, glm::mat4(1)});
-    s.objects.push_back({makeQuad({-4, 0, 0}, {8, 0, 0}, {0, 4, 0}, 8), Material{}, glm::mat4(1)});
+    const RenderScene s = test_scenes::floorMeetingWall();
     Camera c;
     c.eye = {-1.2f, 1.2f, 2.2f};
     c.target = {1.0f, 0.3f, 0.0f};

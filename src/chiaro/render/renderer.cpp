@@ -65,8 +65,8 @@ struct Renderer::Impl {
             // The bent normals are denoised only where the ambient looks them up: a sky
             // over a different ground, or the ambient specular.
             SsaoParams p = *o.ssao;
-            p.blurBentNormals = o.ambientSpecular ||
-                                (scene.groundAmbient && *scene.groundAmbient != scene.ambient);
+            p.blurBentNormals =
+                o.ambientSpecular || (scene.groundAmbient && *scene.groundAmbient != scene.ambient);
             ssao.emplace(gbuffer.width(), gbuffer.height(), p);
         }
         tonemap.dither = o.dither;

@@ -4,6 +4,7 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/global_tone_map.h"
@@ -223,12 +224,7 @@ namespace {
 // Floor and wall meeting along the x axis, lit by a uniform ambient of 1000 cd/m² and,
 // optionally, a sun.
 RenderScene creaseScene(bool sun) {
-    RenderScene s;
-    s.name = "crease";
-    s.objects.push_back(
-        {makeQuad({-4, 0, 4}, {8, 0, 0}, {0, 0, -4}, 4), Material{}, glm::mat4(1.0f)});
-    s.objects.push_back(
-        {makeQuad({-4, 0, 0}, {8, 0, 0}, {0, 4, 0}, 4), Material{}, glm::mat4(1.0f)});
+    RenderScene s = test_scenes::floorMeetingWall(Material{}, 4);
     s.ambient = glm::vec3(sun ? 0.0f : 1000.0f);
     if (sun) {
         Light l;
@@ -237,11 +233,7 @@ RenderScene creaseScene(bool sun) {
         l.intensity = 5000;
         s.lights.push_back(l);
     }
-    Camera c;
-    c.eye = {0.3f, 1.6f, 2.6f};
-    c.target = {0, 0.35f, 0};
-    c.fovYDegrees = 50;
-    s.camera = c;
+    s.camera = test_scenes::creaseCamera();
     return s;
 }
 } // namespace
@@ -251,11 +243,7 @@ RenderScene creaseScene(bool sun) {
 // band enlarges the G-buffer and crops: the sun-lit frame is the same with and without.
 TEST(Renderer, ScreenSpaceAoDarkensOnlyTheAmbientTermAndTheGuardBandCrops) {
     gpu::EglContext context;
-    RenderOptions o;
-    o.width = 160;
-    o.height = 120;
-    o.adaptation = false;
-    o.bloom = false;
+    const RenderOptions o = test_scenes::measuredFrame(160, 120);
     auto hdrOf = [&](const RenderScene& scene, bool ao, int guard, Image* aoOut = nullptr) {
         RenderOptions oo = o;
         if (ao) {
@@ -307,11 +295,7 @@ TEST(Renderer, ScreenSpaceAoDarkensOnlyTheAmbientTermAndTheGuardBandCrops) {
 // it (below 1).
 TEST(Renderer, SkyGroundAmbientUsesTheBentNormal) {
     gpu::EglContext context;
-    RenderOptions o;
-    o.width = 160;
-    o.height = 120;
-    o.adaptation = false;
-    o.bloom = false;
+    const RenderOptions o = test_scenes::measuredFrame(160, 120);
     RenderScene uniform = creaseScene(false), split = creaseScene(false);
     split.groundAmbient = glm::vec3(0.0f);
     const Camera cam = *uniform.camera;

@@ -258,9 +258,9 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
         glMemoryBarrier(kBarrier);
         GLint levels = 1;
         glGetTextureParameteriv(m_depth.id(), GL_TEXTURE_IMMUTABLE_LEVELS, &levels);
+        m_mip.set("uRadius", p.radius);
         for (int level = 1; level < levels; ++level) {
             m_mip.set("uSrcLevel", level - 1);
-            m_mip.set("uRadius", p.radius);
             glBindTextureUnit(0, m_depth.id());
             glBindImageTexture(0, m_depth.id(), level, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
             gpu::dispatch2D(m_mip, std::max(1, m_width >> level), std::max(1, m_height >> level));
@@ -349,7 +349,7 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
         current = &m_blurOut;
         if (m_blurRgba)
             m_blurRgba->run(m_bent, m_depth, m_bentTmp, m_bentBlurred, p.blurRadius,
-                           p.blurDepthSigma, p.halfResolution ? 1 : 0);
+                            p.blurDepthSigma, p.halfResolution ? 1 : 0);
     }
     m_result = current;
 }

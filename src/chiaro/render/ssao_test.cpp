@@ -7,6 +7,7 @@
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/ao_frame.h"
 #include "chiaro/render/ssao_cpu.h"
+#include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
@@ -27,11 +28,6 @@ RenderScene sceneOf(std::vector<Mesh> meshes) {
     return s;
 }
 
-// Floor y = 0 meeting the wall z = 0 along the x axis.
-RenderScene floorAndWall() {
-    return sceneOf({makeQuad({-4, 0, 4}, {8, 0, 0}, {0, 0, -4}, 8),
-                    makeQuad({-4, 0, 0}, {8, 0, 0}, {0, 4, 0}, 8)});
-}
 // A unit sphere resting on the floor at the origin.
 RenderScene sphereOnPlane() {
     return sceneOf(
@@ -131,7 +127,7 @@ const Probe kContactProbe[] = {{{0, 0.2f, 0.6f}, "sphere 0.2 above the floor"}};
 TEST(Ssao, EveryMethodIsNearTheRayTracedReferenceAtAWallAndASphere) {
     gpu::EglContext context;
     const float R = 0.5f;
-    const RenderScene wall = floorAndWall(), sphere = sphereOnPlane();
+    const RenderScene wall = test_scenes::floorMeetingWall(), sphere = sphereOnPlane();
     const Camera cw = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
     const Camera cs = camera({0, 2.2f, 4.2f}, {0, 0.6f, 0});
     const ScreenAo gtWall = reference(wall, cw, R), gtSphere = reference(sphere, cs, R);
@@ -293,7 +289,7 @@ TEST(Ssao, GuardBandCameraKeepsThePixelsAndWidensTheView) {
 TEST(Ssao, GuardBandHalvesTheErrorAtTheScreenEdge) {
     gpu::EglContext context;
     const float R = 0.5f;
-    const RenderScene wall = floorAndWall();
+    const RenderScene wall = test_scenes::floorMeetingWall();
     // Looking down at 65°: the top edge of the image is the floor 0.05 in front of the wall,
     // so the wall that shadows the top rows is outside the image (inside the guard band).
     const Camera c = camera({0.0f, 1.5f, 1.84f}, {0, 0.594f, 1.417f});
@@ -398,7 +394,7 @@ TEST(Ssao, BadInputIsRefusedOrClampedAndEmptyViewsAreOpen) {
 TEST(Ssao, GtaoBentNormalLeansAwayFromTheWallAsTheReference) {
     gpu::EglContext context;
     const float R = 0.5f;
-    const RenderScene wall = floorAndWall();
+    const RenderScene wall = test_scenes::floorMeetingWall();
     const Camera c = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
     const Mesh mesh = flattenScene(wall);
     EmbreeDevice device;
@@ -437,7 +433,7 @@ TEST(Ssao, GtaoBentNormalLeansAwayFromTheWallAsTheReference) {
 // converged lean.
 TEST(Ssao, BlurredBentNormalsAreSmoothAndKeepTheirLean) {
     gpu::EglContext context;
-    const RenderScene wall = floorAndWall();
+    const RenderScene wall = test_scenes::floorMeetingWall();
     const Camera c = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
     AoFrame frame(wall);
     frame.renderGBuffer(c);
