@@ -28,9 +28,8 @@ void main() {
     ivec2 size = imageSize(uDst);
     if (p.x >= size.x || p.y >= size.y) return;
     // The depth level can be a texel smaller than the image (odd sizes at half
-    // resolution): clamp into it. Its size from level 0, as llvmpipe's textureSize() with a
-    // non-constant level is wrong (see estimate.comp).
-    ivec2 depthMax = max(textureSize(uDepth, 0) >> uDepthLevel, ivec2(1)) - 1;
+    // resolution): clamp into it.
+    ivec2 depthMax = textureSize(uDepth, uDepthLevel) - 1;
     float zc = texelFetch(uDepth, min(p, depthMax), uDepthLevel).r;
     float sigma = max(float(uRadius) * 0.5f, 0.5f);
     BlurValue sum = BlurValue(0.0f);

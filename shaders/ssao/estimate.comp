@@ -13,8 +13,9 @@ layout(binding = 1, rgba16f) uniform writeonly image2D uBent;
 
 #define SsaoDepthSource int
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) {
-    // Level sizes from level 0: llvmpipe's textureSize() with a non-constant lod returned
-    // sizes that let fetches run past the level's edge (measured; reads came back as 0).
+    // Level sizes from level 0: llvmpipe's textureSize() with a lod that varies from pixel to
+    // pixel returned sizes that let fetches run past the level's edge (measured; reads came
+    // back as 0). A uniform lod is fine (the blur and bloom use one).
     ivec2 size = max(textureSize(uDepthMips, 0) >> lod, ivec2(1));
     // Clamp below before shifting: a negative coordinate must not depend on how the
     // driver shifts signed integers.
