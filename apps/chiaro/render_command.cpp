@@ -153,11 +153,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     ro.bloom = !o.noBloom;
     ro.ambientSpecular = o.ambientSpecular;
     if (o.dither == "ordered")
-        ro.dither = gpu::ToneMapPass::Dither::Ordered;
+        ro.dither = render::ToneMapPass::Dither::Ordered;
     else if (o.dither == "noise")
-        ro.dither = gpu::ToneMapPass::Dither::Noise;
+        ro.dither = render::ToneMapPass::Dither::Noise;
     else if (o.dither == "none")
-        ro.dither = gpu::ToneMapPass::Dither::None;
+        ro.dither = render::ToneMapPass::Dither::None;
     else
         throw UsageError(fmt::format("--dither: unknown '{}' (ordered, noise, none)", o.dither));
     if (o.hdrFormat == "rgba16f")
@@ -292,7 +292,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         renderer.render(cam, dt, f == 0);
         context.check("rendering a frame");
         writeEncoded(frameName(o.output, f, o.frames), renderer.readDisplay());
-        const gpu::AdaptationState a = renderer.adaptation();
+        const render::AdaptationState a = renderer.adaptation();
         frames.push_back({{"frame", f},
                           {"adapted_cd_m2", a.adaptedLuminance},
                           {"target_cd_m2", a.targetLuminance},
@@ -316,8 +316,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                         total > 0 ? 100 * ms / total : 0.0);
         std::printf("%-12s %10.3f\n", "frame", total);
     }
-    const gpu::LuminanceResult lum = renderer.luminance();
-    const gpu::AdaptationState a = renderer.adaptation();
+    const render::LuminanceResult lum = renderer.luminance();
+    const render::AdaptationState a = renderer.adaptation();
     if (!o.statsJson.empty()) {
         json passes = json::object();
         for (const auto& [name, ms] : times) passes[name] = ms;

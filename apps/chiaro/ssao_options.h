@@ -2,8 +2,8 @@
 // Command-line options of screen-space AO, shared by `chiaro render --ao` and
 // `chiaro ao eval`, and the scene argument both take (builtin, glTF or any mesh).
 #include "chiaro/core/log.h"
+#include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/scene.h"
-#include "chiaro/render/ssao.h"
 
 #include <CLI/CLI.hpp>
 #include <optional>

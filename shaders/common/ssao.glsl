@@ -1,5 +1,5 @@
-// Screen-space ambient occlusion estimators, shared by the GPU pass (shaders/ssao/
-// estimate.comp) and its CPU execution on a read-back G-buffer (chiaro/render/ssao_cpu.h).
+// Screen-space ambient occlusion estimators, shared by the GPU pass (shaders/passes/ssao/
+// estimate.comp) and its CPU execution on a read-back G-buffer (chiaro/render/passes/ssao/ssao_cpu.h).
 // Each returns accessibility as chiaro defines it (1 open, 0 occluded), for the pixel
 // centre `pixel` (level-0 pixels, OpenGL rows: y grows upwards) whose view-space position
 // is P (the camera looks down -Z) and unit view-space normal n.
@@ -12,7 +12,7 @@
 //       screen-edge error the guard band removes)
 //   float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel)
 //       the same from a Gaussian-blurred depth (the lecture's halo fix)
-// Per-pixel noise comes in as two numbers in [0, 1) (see shaders/ssao/noise.glsl); the
+// Per-pixel noise comes in as two numbers in [0, 1) (see shaders/common/ssao_noise.glsl); the
 // estimators themselves are deterministic.
 #ifndef CHIARO_SSAO_GLSL
 #define CHIARO_SSAO_GLSL

@@ -42,18 +42,25 @@ add_custom_command(
   COMMENT "Embedding shaders" VERBATIM)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 add_library(chiaro_gpu STATIC gpu/context.cpp gpu/gl.cpp gpu/shader_source.cpp gpu/program.cpp
-  gpu/tonemap_pass.cpp gpu/exposure_passes.cpp gpu/transfer.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
-target_link_libraries(chiaro_gpu PUBLIC chiaro_tonemap chiaro_core PkgConfig::EPOXY)
+  gpu/transfer.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+target_link_libraries(chiaro_gpu PUBLIC chiaro_core PkgConfig::EPOXY)
 # The window context (viewer) is its own library: headless tools do not link GLFW.
 find_package(glfw3 CONFIG REQUIRED)
 add_library(chiaro_gpu_window STATIC gpu/glfw_context.cpp)
 target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 
-add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/deferred.cpp
-  render/scene.cpp render/renderer.cpp render/bloom.cpp render/gltf_scene.cpp render/ssao.cpp
-  render/ssao_cpu.cpp render/ao_frame.cpp render/ao_eval.cpp)
+# The renderer: the frame graph and its passes (render/passes/<name>/<name>_pass.*, shaders
+# under shaders/passes/<name>/), the scene upload, and the frames built from them.
+add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/gpu_scene.cpp
+  render/graph.cpp render/scene.cpp render/renderer.cpp render/gltf_scene.cpp render/ao_frame.cpp
+  render/ao_eval.cpp
+  render/passes/gbuffer/gbuffer_pass.cpp render/passes/shadow/shadow_pass.cpp
+  render/passes/lighting/lighting_pass.cpp render/passes/ssao/ssao_pass.cpp
+  render/passes/ssao/ssao_cpu.cpp render/passes/luminance/luminance_pass.cpp
+  render/passes/adaptation/adaptation_pass.cpp render/passes/bloom/bloom_pass.cpp
+  render/passes/tonemap/tonemap_pass.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
-target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_scene chiaro_io chiaro_ao)
+target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_scene chiaro_io chiaro_ao)
 
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.
@@ -79,17 +86,18 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp)
-  chiaro_module_tests(gpu gpu/context_test.cpp gpu/tonemap_pass_test.cpp
-    gpu/exposure_passes_test.cpp)
+  chiaro_module_tests(gpu gpu/context_test.cpp)
   add_executable(gpu_window_test gpu/glfw_context_test.cpp)
-  target_link_libraries(gpu_window_test PRIVATE chiaro_gpu_window chiaro_io GTest::gtest_main)
+  target_link_libraries(gpu_window_test PRIVATE chiaro_gpu_window chiaro_render chiaro_io GTest::gtest_main)
   target_compile_definitions(gpu_window_test PRIVATE
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data" CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   add_test(NAME GlfwContext.WindowContextRunsTheSamePasses
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
-    render/bloom_test.cpp render/gltf_scene_test.cpp render/ssao_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp)
+    render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
+    render/passes/bloom/bloom_pass_test.cpp render/passes/ssao/ssao_pass_test.cpp
+    render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)

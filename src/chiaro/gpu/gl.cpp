@@ -1,31 +1,41 @@
 #include "chiaro/gpu/gl.h"
 
+#include <atomic>
+
 namespace chiaro::gpu {
 
 namespace {
+// Relaxed: a statistic read by tests on the thread that renders.
+std::atomic<std::uint64_t> g_created{0};
+
 GLuint newBuffer() {
     GLuint id = 0;
     glCreateBuffers(1, &id);
+    g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
 GLuint newTexture() {
     GLuint id = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &id);
+    g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
 GLuint newFramebuffer() {
     GLuint id = 0;
     glCreateFramebuffers(1, &id);
+    g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
 GLuint newVertexArray() {
     GLuint id = 0;
     glCreateVertexArrays(1, &id);
+    g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
 GLuint newSampler() {
     GLuint id = 0;
     glCreateSamplers(1, &id);
+    g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
 } // namespace
@@ -59,6 +69,33 @@ Framebuffer::Framebuffer() : GlName(newFramebuffer()) {}
 
 VertexArray::VertexArray() : GlName(newVertexArray()) {}
 
+std::uint64_t glObjectsCreated() {
+    return g_created.load(std::memory_order_relaxed);
+}
+
+namespace detail {
+void countGlObjectCreated() {
+    g_created.fetch_add(1, std::memory_order_relaxed);
+}
+} // namespace detail
+
+GpuTimers::GpuTimers(GpuTimers&& other) noexcept
+    : m_passes(std::move(other.m_passes)), m_open(std::move(other.m_open)) {
+    other.m_passes.clear();
+    other.m_open.clear();
+}
+
+GpuTimers& GpuTimers::operator=(GpuTimers&& other) noexcept {
+    if (this != &other) {
+        release();
+        m_passes = std::move(other.m_passes);
+        m_open = std::move(other.m_open);
+        other.m_passes.clear();
+        other.m_open.clear();
+    }
+    return *this;
+}
+
 void GpuTimers::begin(const std::string& pass) {
     int index = -1;
     for (std::size_t i = 0; i < m_passes.size(); ++i)
@@ -66,23 +103,25 @@ void GpuTimers::begin(const std::string& pass) {
     if (index < 0) {
         Pass p;
         p.name = pass;
+        p.depth = int(m_open.size());
         glCreateQueries(GL_TIMESTAMP, 2 * kLatency, p.queries);
+        g_created.fetch_add(2 * kLatency, std::memory_order_relaxed);
         m_passes.push_back(std::move(p));
         index = int(m_passes.size()) - 1;
     }
     Pass& p = m_passes[std::size_t(index)];
     if (p.pending[p.next]) collect(p, true); // the ring is full: oldest must be done
     glQueryCounter(p.queries[2 * p.next], GL_TIMESTAMP);
-    m_open = index;
+    m_open.push_back(index);
 }
 
 void GpuTimers::end() {
-    if (m_open < 0) return;
-    Pass& p = m_passes[std::size_t(m_open)];
+    if (m_open.empty()) return;
+    Pass& p = m_passes[std::size_t(m_open.back())];
+    m_open.pop_back();
     glQueryCounter(p.queries[2 * p.next + 1], GL_TIMESTAMP);
     p.pending[p.next] = true;
     p.next = (p.next + 1) % kLatency;
-    m_open = -1;
 }
 
 void GpuTimers::collect(Pass& p, bool wait) {
@@ -108,14 +147,27 @@ void GpuTimers::finish() {
     for (Pass& p : m_passes) collect(p, true);
 }
 
-std::vector<std::pair<std::string, double>> GpuTimers::milliseconds() const {
-    std::vector<std::pair<std::string, double>> out;
-    for (const Pass& p : m_passes) out.emplace_back(p.name, p.lastMs);
+std::vector<GpuTimers::Entry> GpuTimers::entries() const {
+    std::vector<Entry> out;
+    for (const Pass& p : m_passes) out.push_back({p.name, p.lastMs, p.depth});
     return out;
 }
 
-GpuTimers::~GpuTimers() {
+std::vector<std::pair<std::string, double>> GpuTimers::milliseconds() const {
+    std::vector<std::pair<std::string, double>> out;
+    for (const Pass& p : m_passes)
+        if (p.depth == 0) out.emplace_back(p.name, p.lastMs);
+    return out;
+}
+
+void GpuTimers::release() {
     for (Pass& p : m_passes) glDeleteQueries(2 * kLatency, p.queries);
+    m_passes.clear();
+    m_open.clear();
+}
+
+GpuTimers::~GpuTimers() {
+    release();
 }
 
 Sampler::Sampler(GLenum filter, GLenum wrap) : GlName(newSampler()) {

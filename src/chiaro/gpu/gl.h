@@ -3,6 +3,7 @@
 // and deletes it on destruction; a moved-from object owns nothing. They need a current
 // context for their whole life.
 #include <cstddef>
+#include <cstdint>
 #include <epoxy/gl.h>
 #include <string>
 #include <utility>
@@ -102,32 +103,70 @@ class VertexArray : public GlName<detail::DeleteVertexArray> {
 /// GPU timers for named passes: a pair of GL_TIMESTAMP queries around each pass (Mesa's
 /// llvmpipe returns nonsense for GL_TIME_ELAPSED around its first pass of a frame; the
 /// timestamp pair measures the same interval everywhere), in a ring per pass so results
-/// are read a few frames later without waiting on the GPU.
+/// are read a few frames later without waiting on the GPU. Timers nest: a pass's stages
+/// are timed inside the pass ("ao.estimate" inside "ao"). Move-only: it owns its queries.
 class GpuTimers {
   public:
     static constexpr int kLatency = 3; ///< frames between a measurement and its read-back
+    struct Entry {
+        std::string name;
+        double ms = 0; ///< last available time
+        int depth = 0; ///< 0 for a pass, 1 for a stage inside it …
+    };
+    GpuTimers() = default;
+    GpuTimers(GpuTimers&& other) noexcept;
+    GpuTimers& operator=(GpuTimers&& other) noexcept;
+    GpuTimers(const GpuTimers&) = delete;
+    GpuTimers& operator=(const GpuTimers&) = delete;
+    ~GpuTimers();
+
     void begin(const std::string& pass);
-    void end();
+    void end(); ///< ends the innermost open timer
     /// Ends the frame: collects every result that is available.
     void endFrame();
-    /// Last available time of each pass in ms, in the order the passes first ran.
+    /// Every timer in the order it first ran, with its nesting depth.
+    std::vector<Entry> entries() const;
+    /// Last available time of each top-level pass in ms, in the order the passes first ran.
     std::vector<std::pair<std::string, double>> milliseconds() const;
     /// Waits for every query in flight (reports at exit, tests).
     void finish();
-    ~GpuTimers();
 
   private:
     struct Pass {
         std::string name;
+        int depth = 0;
         GLuint queries[2 * kLatency] = {0, 0, 0, 0, 0, 0}; // begin/end per slot
         bool pending[kLatency] = {false, false, false};
         int next = 0;
         double lastMs = 0;
     };
     std::vector<Pass> m_passes;
-    int m_open = -1;
+    std::vector<int> m_open; // the stack of open timers
     void collect(Pass& p, bool wait);
+    void release();
 };
+
+/// Times the enclosing scope as one named pass of `timers`.
+class ScopedGpuTimer {
+  public:
+    ScopedGpuTimer(GpuTimers& timers, const std::string& name) : m_timers(timers) {
+        m_timers.begin(name);
+    }
+    ~ScopedGpuTimer() { m_timers.end(); }
+    ScopedGpuTimer(const ScopedGpuTimer&) = delete;
+    ScopedGpuTimer& operator=(const ScopedGpuTimer&) = delete;
+
+  private:
+    GpuTimers& m_timers;
+};
+
+/// GL objects (buffers, textures, framebuffers, vertex arrays, samplers, queries, programs)
+/// created by this process so far: a statistic for tests that check that a frame allocates
+/// nothing, not state anything depends on.
+std::uint64_t glObjectsCreated();
+namespace detail {
+void countGlObjectCreated(); ///< for creators outside gl.cpp (programs)
+} // namespace detail
 
 class Sampler : public GlName<detail::DeleteSampler> {
   public:

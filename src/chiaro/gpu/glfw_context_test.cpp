@@ -2,13 +2,14 @@
 // starts one through scripts/with-xvfb.sh), so it needs no real display.
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/glfw_context.h"
-#include "chiaro/gpu/tonemap_pass.h"
+#include "chiaro/render/passes/tonemap/tonemap_pass.h"
 #include "chiaro/testing/test_util.h"
 
 #include <cstdlib>
 
 using namespace chiaro;
 using namespace chiaro::gpu;
+using namespace chiaro::render;
 
 TEST(GlfwContext, WindowContextRunsTheSamePasses) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through scripts/with-xvfb.sh";

@@ -34,6 +34,7 @@ GLuint compileStage(GLenum stage, const ShaderSource& source) {
 
 GLuint link(const std::vector<GLuint>& shaders, const std::string& name) {
     const GLuint program = glCreateProgram();
+    detail::countGlObjectCreated();
     for (GLuint s : shaders) glAttachShader(program, s);
     glLinkProgram(program);
     for (GLuint s : shaders) glDeleteShader(s);

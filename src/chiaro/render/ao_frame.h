@@ -4,8 +4,8 @@
 // passes and depth range. Also the scene flattened to one world-space mesh, for the
 // ray-traced reference of the same view.
 #include "chiaro/core/image.h"
+#include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/scene.h"
-#include "chiaro/render/ssao.h"
 
 #include <memory>
 #include <utility>

@@ -5,7 +5,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/gpu/transfer.h"
-#include "chiaro/render/deferred.h"
+#include "chiaro/render/passes/lighting/lighting_pass.h"
 #include "chiaro/scene/camera.h"
 #include "chiaro/scene/procedural.h"
 

@@ -51,9 +51,9 @@ struct Renderer::Impl {
     DeferredLightingPass lighting;
     std::optional<ShadowPass> shadow;
     std::optional<BloomPass> bloom;
-    gpu::LuminancePass luminance;
-    gpu::AdaptationPass adaptation;
-    gpu::ToneMapPass tonemap;
+    render::LuminancePass luminance;
+    render::AdaptationPass adaptation;
+    render::ToneMapPass tonemap;
     gpu::GpuTimers timers;
 
     Impl(const RenderScene& scene, const RenderOptions& o)
@@ -176,9 +176,9 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     r.luminance.run(r.hdr, r.options.luminanceParams);
     r.timers.end();
     r.timers.begin("adaptation");
-    gpu::AdaptationPass::Params ap = r.options.adaptationParams;
+    render::AdaptationPass::Params ap = r.options.adaptationParams;
     if (r.options.ev100) { // manual: pin the adapted luminance
-        const float L = gpu::luminanceFromEv100(*r.options.ev100);
+        const float L = render::luminanceFromEv100(*r.options.ev100);
         ap.minLuminance = L;
         ap.maxLuminance = L * (1.0f + 1e-6f);
     }
@@ -231,11 +231,11 @@ Image Renderer::readAo() const {
     return readCroppedRed(m->ssao->ao(), g, W, H);
 }
 
-gpu::AdaptationState Renderer::adaptation() const {
+render::AdaptationState Renderer::adaptation() const {
     return m->adaptation.read();
 }
 
-gpu::LuminanceResult Renderer::luminance() const {
+render::LuminanceResult Renderer::luminance() const {
     return m->luminance.read();
 }
 

@@ -11,11 +11,12 @@
 //   tonemap     bloomed, exposure                  → display (RGBA8, sRGB)
 // Resources are allocated once; a frame allocates nothing.
 #include "chiaro/core/image.h"
-#include "chiaro/gpu/exposure_passes.h"
-#include "chiaro/gpu/tonemap_pass.h"
-#include "chiaro/render/bloom.h"
+#include "chiaro/render/passes/adaptation/adaptation_pass.h"
+#include "chiaro/render/passes/bloom/bloom_pass.h"
+#include "chiaro/render/passes/luminance/luminance_pass.h"
+#include "chiaro/render/passes/ssao/ssao_pass.h"
+#include "chiaro/render/passes/tonemap/tonemap_pass.h"
 #include "chiaro/render/scene.h"
-#include "chiaro/render/ssao.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <memory>
@@ -30,13 +31,13 @@ struct RenderOptions {
     /// L = 2^EV100 · 12.5 / 100 cd/m². Unset: auto exposure.
     std::optional<float> ev100;
     bool adaptation = true; ///< eye adaptation across frames; false: jump to the target
-    gpu::AdaptationPass::Params adaptationParams;
-    gpu::LuminancePass::Params luminanceParams;
+    render::AdaptationPass::Params adaptationParams;
+    render::LuminancePass::Params luminanceParams;
     int shadowMapSize = 2048;
     /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F.
     GLenum hdrFormat = GL_RGBA16F;
     bool bloom = true;
-    gpu::ToneMapPass::Dither dither = gpu::ToneMapPass::Dither::Ordered; ///< before 8 bits
+    render::ToneMapPass::Dither dither = render::ToneMapPass::Dither::Ordered; ///< before 8 bits
     BloomPass::Params bloomParams;
     /// Screen-space AO on the ambient term; unset: none.
     std::optional<SsaoParams> ssao;
@@ -63,8 +64,8 @@ class Renderer {
     Image readHdr() const;
     /// The screen-space AO of the last frame (1 channel, row 0 at the top); all 1 without AO.
     Image readAo() const;
-    gpu::AdaptationState adaptation() const;
-    gpu::LuminanceResult luminance() const;
+    render::AdaptationState adaptation() const;
+    render::LuminanceResult luminance() const;
     /// Per-pass GPU times (ms) as last measured.
     std::vector<std::pair<std::string, double>> passTimes();
 

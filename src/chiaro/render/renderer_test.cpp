@@ -90,7 +90,7 @@ TEST(Renderer, EyeAdaptsWalkingFromTheRoomIntoTheSun) {
     context.check("sequence");
     EXPECT_GT(ev.back() - ev.front(), 3.0f) << "outdoors is several stops brighter";
     // Inertia: adapting to light takes time constants, not one frame.
-    const gpu::AdaptationState last = r.adaptation();
+    const render::AdaptationState last = r.adaptation();
     EXPECT_GT(last.adaptedLuminance, 0.0f);
     EXPECT_NEAR(last.exposure, 0.18f / last.adaptedLuminance, 1e-6f);
 }
@@ -171,14 +171,14 @@ TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
         o.height = 36;
         o.op = op;
         o.bloom = false;
-        o.dither = gpu::ToneMapPass::Dither::None;
+        o.dither = render::ToneMapPass::Dither::None;
         Renderer r(scene, o);
         r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
         context.check(std::string(operatorName(op)).c_str());
         const EncodedImage d = r.readDisplay();
         const Image hdr = r.readHdr();
-        const gpu::AdaptationState a = r.adaptation();
-        const gpu::LuminanceResult lum = r.luminance();
+        const render::AdaptationState a = r.adaptation();
+        const render::LuminanceResult lum = r.luminance();
         // The renderer's curve: the operator's fixed parameters, scale from the GPU.
         ToneMapSettings ts;
         ts.key = 0.18;

@@ -2,7 +2,7 @@
 // What the renderer draws: meshes with materials, photometric lights, a camera, and the
 // sky. The built-in scene exists to exercise HDR: a dim room lit by a few lamps, with
 // window openings onto a sunlit (100 000 lux) yard under a bright sky.
-#include "chiaro/render/deferred.h"
+#include "chiaro/render/passes/lighting/lighting_pass.h"
 #include "chiaro/scene/camera.h"
 
 #include <optional>

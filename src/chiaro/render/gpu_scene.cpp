@@ -1,0 +1,54 @@
+#include "chiaro/render/gpu_scene.h"
+
+#include "chiaro/core/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+namespace chiaro::render {
+
+GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name) {
+    // Each texture is uploaded once per colour space it is used in (sRGB for base colour
+    // and emissive, linear for data), with mip-maps.
+    auto upload = [&](int index, bool srgb) -> const gpu::Texture2D* {
+        if (!materials || index < 0 || std::size_t(index) >= scene.textures.size()) return nullptr;
+        auto key = std::make_pair(index, srgb);
+        if (auto it = m_textures.find(key); it != m_textures.end()) return &it->second;
+        const TextureImage& img = scene.textures[std::size_t(index)];
+        const int levels = 1 + int(std::floor(std::log2(double(std::max(img.width, img.height)))));
+        gpu::Texture2D t(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, levels);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTextureSubImage2D(t.id(), 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                            img.rgba.data());
+        glGenerateTextureMipmap(t.id());
+        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+        return &m_textures.emplace(key, std::move(t)).first->second;
+    };
+    for (const auto& obj : scene.objects) {
+        if (obj.mesh.triangleCount() == 0) continue;
+        m_meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
+        DrawItem item{m_meshes.back().get(), materials ? obj.material : Material{}, obj.model};
+        const Material& m = obj.material;
+        item.textures[kBaseColorSlot] = upload(m.baseColorTexture, true);
+        item.textures[kMetallicRoughnessSlot] = upload(m.metallicRoughnessTexture, false);
+        item.textures[kNormalSlot] = upload(m.normalTexture, false);
+        item.textures[kEmissiveSlot] = upload(m.emissiveTexture, true);
+        item.textures[kOcclusionSlot] = upload(m.occlusionTexture, false);
+        m_items.push_back(item);
+    }
+    if (m_items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
+    const Bounds b = scene.bounds();
+    m_centre = b.centre();
+    m_radius = std::max(b.radius(), 1e-3f);
+}
+
+std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius) {
+    const float zFar = glm::length(camera.eye - centre) + 2.0f * radius;
+    const float zNear = std::max(zFar * 1e-4f, 0.01f);
+    return {zNear, zFar};
+}
+
+} // namespace chiaro::render

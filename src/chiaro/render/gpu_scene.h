@@ -1,0 +1,39 @@
+#pragma once
+// A RenderScene uploaded once for rasterisation: its meshes, its material textures (each in
+// the colour space it is used in, with mip-maps) and the draw list, with the bounds the
+// depth range and the shadow map are fitted to. The renderer and the AO evaluation frame
+// draw the same GpuScene through the same passes.
+#include "chiaro/render/scene.h"
+
+#include <map>
+#include <memory>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace chiaro::render {
+
+class GpuScene {
+  public:
+    /// Uploads `scene` (needs a current GL context). `materials` false: geometry only, every
+    /// draw with the default material and no textures (what AO needs). Throws chiaro::Error
+    /// when the scene has no triangles, naming it.
+    explicit GpuScene(const RenderScene& scene, bool materials = true);
+    std::span<const DrawItem> items() const { return m_items; }
+    glm::vec3 centre() const { return m_centre; }
+    float radius() const { return m_radius; } ///< of the bounding sphere, at least 1e-3
+    const std::string& name() const { return m_name; }
+
+  private:
+    std::string m_name;
+    std::vector<std::unique_ptr<GpuMesh>> m_meshes;
+    std::map<std::pair<int, bool>, gpu::Texture2D> m_textures; // (scene texture, sRGB)
+    std::vector<DrawItem> m_items;
+    glm::vec3 m_centre{0.0f};
+    float m_radius = 1.0f;
+};
+
+/// Near and far planes for a camera looking at a scene of bounding sphere (centre, radius).
+std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius);
+
+} // namespace chiaro::render

@@ -1,0 +1,38 @@
+#include "chiaro/render/passes/adaptation/adaptation_pass.h"
+
+#include "chiaro/core/error.h"
+
+namespace chiaro::render {
+
+AdaptationPass::AdaptationPass()
+    : m_program(gpu::Program::compute(gpu::loadShader("passes/adaptation/adapt_exposure.comp"))),
+      m_state(sizeof(AdaptationState)) {
+    const AdaptationState zero{};
+    m_state.upload(&zero, sizeof(zero));
+}
+
+void AdaptationPass::run(const LuminancePass& luminance, float dt, const Params& p, bool reset) {
+    if (!(dt >= 0) || !(p.tauLight > 0) || !(p.tauDark > 0) || !(p.minLuminance > 0) ||
+        !(p.maxLuminance > p.minLuminance))
+        throw Error("adaptation: dt >= 0, positive time constants and 0 < min < max needed");
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminance.result().id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_state.id());
+    m_program.set("uDt", dt);
+    m_program.set("uTauLight", p.tauLight);
+    m_program.set("uTauDark", p.tauDark);
+    m_program.set("uMinLuminance", p.minLuminance);
+    m_program.set("uMaxLuminance", p.maxLuminance);
+    m_program.set("uKey", p.key);
+    m_program.set("uReset", reset ? 1 : 0);
+    glUseProgram(m_program.id());
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+}
+
+AdaptationState AdaptationPass::read() const {
+    AdaptationState s{};
+    m_state.download(&s, sizeof(s));
+    return s;
+}
+
+} // namespace chiaro::render

@@ -1,0 +1,44 @@
+#pragma once
+// Eye adaptation on the GPU: an adapted luminance moves towards the measured frame's trimmed
+// average with separate time constants for light and dark, and gives the exposure, all in a
+// GPU buffer (read back only by tests and --profile).
+#include "chiaro/core/glsl.h"
+#include "chiaro/gpu/program.h"
+#include "chiaro/render/passes/luminance/luminance_pass.h"
+
+namespace chiaro::glsl {
+#include "common/exposure.glsl"
+} // namespace chiaro::glsl
+
+namespace chiaro::render {
+
+using glsl::ev100FromLuminance;
+using glsl::luminanceFromEv100;
+
+/// Mirrors the `Adaptation` buffer of shaders/common/luminance_layout.glsl.
+struct AdaptationState {
+    float adaptedLuminance, targetLuminance, ev100, exposure;
+};
+
+class AdaptationPass {
+  public:
+    /// Defaults: towards light τ = 0.4 s (photopic adaptation to brighter takes a fraction
+    /// of a second), towards dark τ = 4 s (dark adaptation takes seconds to minutes; engines
+    /// use 1–5 s so that walking into a room stays watchable).
+    struct Params {
+        float tauLight = 0.4f, tauDark = 4.0f;
+        float minLuminance = 1e-3f, maxLuminance = 1e6f; ///< clamp of the adapted luminance
+        float key = 0.18f;
+    };
+    AdaptationPass();
+    /// One frame: `dt` seconds since the last; `reset` jumps to the target (camera cut).
+    void run(const LuminancePass& luminance, float dt, const Params& params, bool reset);
+    AdaptationState read() const;
+    const gpu::Buffer& state() const { return m_state; }
+
+  private:
+    gpu::Program m_program;
+    gpu::Buffer m_state;
+};
+
+} // namespace chiaro::render

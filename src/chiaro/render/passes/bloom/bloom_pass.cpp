@@ -1,0 +1,77 @@
+#include "chiaro/render/passes/bloom/bloom_pass.h"
+
+#include "chiaro/core/error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chiaro::render {
+
+namespace {
+int chainLevels(int width, int height, int wanted) {
+    int levels = 1, w = std::max(1, width / 2), h = std::max(1, height / 2);
+    while (levels < wanted && w > 4 && h > 4) {
+        w /= 2;
+        h /= 2;
+        ++levels;
+    }
+    return levels;
+}
+} // namespace
+
+BloomPass::BloomPass(int width, int height, int levels)
+    : m_levels(chainLevels(width, height, levels)),
+      m_chain(GL_RGBA16F, std::max(1, width / 2), std::max(1, height / 2), m_levels),
+      m_prefilter(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_prefilter.comp"))),
+      m_down(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_down.comp"))),
+      m_up(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_up.comp"))),
+      m_composite(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_composite.comp"))) {
+    glTextureParameteri(m_chain.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+}
+
+void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& p,
+                    const gpu::Buffer* adaptation) const {
+    if (!(p.strength >= 0 && p.strength <= 1) || !(p.threshold >= 0) ||
+        !(p.knee >= 0 && p.knee <= 1))
+        throw UsageError("bloom: strength in [0,1], threshold >= 0 and knee in [0,1]");
+    if (p.relative && !adaptation)
+        throw Error("bloom: a relative threshold needs the adaptation state");
+    if (adaptation) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, adaptation->id());
+    const auto barrier = [] {
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    };
+    auto levelSize = [&](int level) {
+        return glm::ivec2(std::max(1, m_chain.width() >> level),
+                          std::max(1, m_chain.height() >> level));
+    };
+    for (const gpu::Program* prog : {&m_prefilter, &m_composite}) {
+        prog->set("uThreshold", p.threshold);
+        prog->set("uRelative", p.relative ? 1 : 0);
+        prog->set("uKnee", p.knee);
+    }
+    glBindTextureUnit(0, hdr.id());
+    glBindImageTexture(0, m_chain.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+    gpu::dispatch2D(m_prefilter, levelSize(0).x, levelSize(0).y);
+    barrier();
+    glBindTextureUnit(0, m_chain.id());
+    for (int level = 1; level < m_levels; ++level) {
+        m_down.set("uSrcLevel", level - 1);
+        glBindImageTexture(0, m_chain.id(), level, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+        gpu::dispatch2D(m_down, levelSize(level).x, levelSize(level).y);
+        barrier();
+    }
+    for (int level = m_levels - 2; level >= 0; --level) {
+        m_up.set("uDstLevel", level);
+        glBindImageTexture(0, m_chain.id(), level, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA16F);
+        gpu::dispatch2D(m_up, levelSize(level).x, levelSize(level).y);
+        barrier();
+    }
+    m_composite.set("uStrength", p.strength);
+    glBindTextureUnit(0, hdr.id());
+    glBindTextureUnit(1, m_chain.id());
+    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+    gpu::dispatch2D(m_composite, hdr.width(), hdr.height());
+    barrier();
+}
+
+} // namespace chiaro::render

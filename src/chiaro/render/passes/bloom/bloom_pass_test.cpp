@@ -1,0 +1,60 @@
+// Bloom moves energy, it does not make it: the frame's total luminance is the same after
+// it; a frame under the threshold is unchanged; a bright dot spreads symmetrically.
+#include "chiaro/gpu/context.h"
+#include "chiaro/gpu/transfer.h"
+#include "chiaro/render/passes/bloom/bloom_pass.h"
+#include "chiaro/testing/test_util.h"
+
+#include <cmath>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+double total(const Image& img) {
+    double s = 0;
+    for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) s += img.data()[i];
+    return s;
+}
+} // namespace
+
+TEST(Bloom, ConservesEnergyAndSpreadsABrightDotSymmetrically) {
+    gpu::EglContext context;
+    const int W = 128, H = 96;
+    Image img = chiaro::testing::makeImage(W, H, [](int, int) { return glm::vec3(1.0f); });
+    for (int y = 46; y < 50; ++y)
+        for (int x = 62; x < 66; ++x) img.setRgb(x, y, glm::vec3(1000.0f)); // a 4×4 lamp, centred
+    const gpu::Texture2D hdr = gpu::uploadImage(img), out(GL_RGBA16F, W, H);
+    BloomPass bloom(W, H, 5);
+    BloomPass::Params p;
+    p.relative = false;
+    p.threshold = 10.0f;
+    p.strength = 0.5f;
+    bloom.run(hdr, out, p, nullptr);
+    context.check("bloom");
+    const Image result = gpu::readImage(out, false);
+    EXPECT_NEAR(total(result) / total(img), 1.0, 0.01) << "energy is moved, not added";
+    // Around the lamp the glow rises and is the same left/right and up/down.
+    const float left = result.rgb(64 - 10, 48).x, right = result.rgb(64 + 9, 48).x;
+    const float up = result.rgb(64, 48 - 10).x, down = result.rgb(64, 48 + 9).x;
+    EXPECT_GT(left, 1.05f);
+    EXPECT_NEAR(left / right, 1.0f, 0.1f);
+    EXPECT_NEAR(up / down, 1.0f, 0.1f);
+    EXPECT_LT(result.rgb(64, 48).x, 1000.0f);     // the lamp gave some of its energy away
+    EXPECT_NEAR(result.rgb(5, 5).x, 1.0f, 0.02f); // far away: almost nothing arrives
+}
+
+TEST(Bloom, FramesBelowTheThresholdAreUnchanged) {
+    gpu::EglContext context;
+    const Image img = chiaro::testing::makeRamp(64, 32, 0.01, 8); // 0.01 .. 2.56
+    const gpu::Texture2D hdr = gpu::uploadImage(img), out(GL_RGBA16F, 64, 32);
+    BloomPass bloom(64, 32);
+    BloomPass::Params p;
+    p.relative = false;
+    p.threshold = 100.0f;
+    p.knee = 0.1f;
+    bloom.run(hdr, out, p, nullptr);
+    const Image result = gpu::readImage(out, false);
+    for (std::size_t i = 0; i < img.pixelCount() * 3; ++i)
+        ASSERT_NEAR(result.data()[i], img.data()[i], 2e-3f * img.data()[i] + 1e-4f); // half float
+}

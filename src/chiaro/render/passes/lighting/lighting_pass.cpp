@@ -1,0 +1,116 @@
+#include "chiaro/render/passes/lighting/lighting_pass.h"
+
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace chiaro::render {
+
+namespace {
+struct GpuLight {
+    glm::vec4 positionRange, directionType, colorIntensity, spot;
+};
+} // namespace
+
+namespace {
+const char* imageFormatName(GLenum f) {
+    switch (f) {
+    case GL_RGBA16F:
+        return "rgba16f";
+    case GL_RGBA32F:
+        return "rgba32f";
+    case GL_R11F_G11F_B10F:
+        return "r11f_g11f_b10f";
+    default:
+        throw Error("deferred lighting: the HDR target must be RGBA16F, RGBA32F or R11F_G11F_B10F");
+    }
+}
+} // namespace
+
+DeferredLightingPass::DeferredLightingPass(GLenum outFormat)
+    : m_format(outFormat),
+      m_program(gpu::Program::compute(
+          gpu::loadShader("passes/lighting/deferred_lighting.comp",
+                          {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))) {}
+
+void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
+                               std::span<const Light> lights, const glm::mat4& view,
+                               const glm::mat4& projection, const gpu::Texture2D& out,
+                               const Params& params) {
+    const int guard = params.guardBand;
+    if (out.width() != g.width() - 2 * guard || out.height() != g.height() - 2 * guard ||
+        out.format() != m_format)
+        throw Error("deferred lighting: the output must have the G-buffer's size less the guard "
+                    "band, and the pass's format");
+    if (ao.width() != 1 && (ao.width() != g.width() || ao.height() != g.height()))
+        throw Error("deferred lighting: the AO texture must have the G-buffer's size (or be 1×1)");
+    std::vector<GpuLight> packed;
+    packed.reserve(lights.size());
+    const glm::mat3 rot(view);
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& l = lights[i];
+        l.validate(fmt::format("light {}", i));
+        const float lum = luminance(l.colour);
+        const glm::vec3 colour = lum > 0 ? l.colour / lum : glm::vec3(0.0f);
+        const float type = l.type == Light::Type::Point  ? 0.0f
+                           : l.type == Light::Type::Spot ? 1.0f
+                                                         : 2.0f;
+        const glm::vec3 dir =
+            l.type == Light::Type::Point ? glm::vec3(0, 0, -1) : glm::normalize(rot * l.direction);
+        packed.push_back({glm::vec4(glm::vec3(view * glm::vec4(l.position, 1.0f)), l.range),
+                          glm::vec4(dir, type), glm::vec4(colour, l.intensity),
+                          glm::vec4(std::cos(glm::radians(l.innerConeDegrees)),
+                                    std::cos(glm::radians(l.outerConeDegrees)), 0, 0)});
+    }
+    if (packed.size() > m_capacity || !m_lights) { // grows, never shrinks: no per-frame allocation
+        m_capacity = std::max<std::size_t>(packed.size(), 16);
+        m_lights = gpu::Buffer(m_capacity * sizeof(GpuLight));
+    }
+    if (!packed.empty()) m_lights.upload(packed.data(), packed.size() * sizeof(GpuLight));
+    const gpu::Program& p = m_program;
+    p.set("uLightCount", int(packed.size()));
+    p.set("uCulling", params.tiledCulling ? 1 : 0);
+    p.set("uInvProjection", glm::inverse(projection));
+    p.set("uAmbient", params.ambient);
+    p.set("uAmbientGround", params.groundAmbient.value_or(params.ambient));
+    p.set("uUpView", glm::normalize(rot * params.up));
+    p.set("uBentScale", params.bentNormals ? std::max(params.bentScale, 1) : 0);
+    p.set("uAmbientSpecular", params.ambientSpecular ? 1 : 0);
+    if (params.bentNormals) glBindTextureUnit(7, params.bentNormals->id());
+    p.set("uBackground", params.background);
+    p.set("uGuard", glm::ivec2(guard));
+    p.set("uMultiBounce", params.multiBounce ? 1 : 0);
+    if (params.shadow && params.shadowLight >= 0 &&
+        std::size_t(params.shadowLight) < lights.size()) {
+        const ShadowPass& sh = *params.shadow;
+        p.set("uShadowLight", params.shadowLight);
+        p.set("uViewToShadow", sh.lightViewProjection() * glm::inverse(view));
+        p.set("uShadowNormalOffset", 1.5f * sh.texelWorld());
+        p.set("uShadowTexel", 1.0f / float(sh.size()));
+        glBindTextureUnit(6, sh.map().id());
+    } else {
+        p.set("uShadowLight", -1);
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_lights.id());
+    const GLuint textures[6] = {g.depth.id(),    g.normal.id(),   g.baseColor.id(),
+                                g.material.id(), g.emissive.id(), ao.id()};
+    glBindTextures(0, 6, textures);
+    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_format);
+    gpu::dispatch2D(p, out.width(), out.height());
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
+                    GL_TEXTURE_UPDATE_BARRIER_BIT);
+}
+
+gpu::Texture2D whiteAoTexture() {
+    gpu::Texture2D t(GL_R8, 1, 1);
+    const std::uint8_t one = 255;
+    glTextureSubImage2D(t.id(), 0, 0, 0, 1, 1, GL_RED, GL_UNSIGNED_BYTE, &one);
+    return t;
+}
+
+} // namespace chiaro::render

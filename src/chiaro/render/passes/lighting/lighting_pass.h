@@ -1,0 +1,60 @@
+#pragma once
+// The lighting pass of deferred shading: physical units (cd/m²) per pixel from the
+// G-buffer, with tiled light culling, the sun's shadow map and the ambient term (occluded by
+// screen-space AO).
+#include "chiaro/gpu/program.h"
+#include "chiaro/render/lights.h"
+#include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
+#include "chiaro/render/passes/shadow/shadow_pass.h"
+
+#include <glm/mat4x4.hpp>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace chiaro::render {
+
+class DeferredLightingPass {
+  public:
+    struct Params {
+        glm::vec3 ambient{0.0f}; ///< sky luminance (cd/m²) reflected by albedo × AO
+        /// Luminance from below the horizon (cd/m²); unset: `ambient` (a uniform ambient).
+        std::optional<glm::vec3> groundAmbient;
+        glm::vec3 up{0.0f, 1.0f, 0.0f}; ///< the world's up, for the sky/ground split
+        /// GTAO's bent normals (view space), looked up instead of the normal for the
+        /// ambient, at 1/bentScale of the G-buffer's resolution; nullptr: the normal.
+        const gpu::Texture2D* bentNormals = nullptr;
+        int bentScale = 1;
+        /// The ambient's GGX specular for the metallic-roughness model (Karis's fit of the
+        /// lobe against the ambient), with specular occlusion from the bent normal (or from
+        /// the AO: Lagarde); false: the ambient is diffuse only, base × ambient × AO.
+        bool ambientSpecular = false;
+        glm::vec3 background{0.0f};         ///< cd/m² where there is no geometry
+        bool tiledCulling = true;           ///< false: every light at every pixel (the reference)
+        const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
+        int shadowLight = -1;
+        /// The G-buffer's border around the output on every side (a guard band for
+        /// screen-space AO): the output is the G-buffer's inner part.
+        int guardBand = 0;
+        bool multiBounce = false; ///< GTAO's multi-bounce fit applied to the AO
+    };
+    /// `outFormat`: GL_RGBA16F (default), GL_RGBA32F or GL_R11F_G11F_B10F.
+    explicit DeferredLightingPass(GLenum outFormat = GL_RGBA16F);
+    /// `ao`: a 1-channel AO texture of the G-buffer's size (a 1×1 texture of 1 when there is
+    /// none); it multiplies only the ambient term. `out`: a texture of the pass's format and
+    /// the G-buffer's size less the guard band. Lights are validated here.
+    void run(const GBuffer& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
+             const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
+             const Params& params);
+
+  private:
+    GLenum m_format;
+    gpu::Program m_program;
+    gpu::Buffer m_lights;
+    std::size_t m_capacity = 0;
+};
+
+/// A 1×1 R8 texture holding 1: "no ambient occlusion".
+gpu::Texture2D whiteAoTexture();
+
+} // namespace chiaro::render

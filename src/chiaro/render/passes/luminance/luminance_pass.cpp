@@ -1,0 +1,58 @@
+#include "chiaro/render/passes/luminance/luminance_pass.h"
+
+#include "chiaro/core/error.h"
+
+#include <array>
+#include <cstring>
+
+namespace chiaro::render {
+
+namespace {
+constexpr int kGroups = 32; // measurement work-groups (≤ 64, the partials' size)
+constexpr int kBins = 256;
+struct MeasureBlock {
+    std::uint32_t minBits, maxBits, positive, groups;
+    float partials[64];
+    std::uint32_t bins[kBins];
+};
+} // namespace
+
+LuminancePass::LuminancePass()
+    : m_measure(gpu::Program::compute(gpu::loadShader("passes/luminance/measure_luminance.comp"))),
+      m_resolve(gpu::Program::compute(gpu::loadShader("passes/luminance/resolve_luminance.comp"))),
+      m_measureBuffer(sizeof(MeasureBlock)), m_result(sizeof(LuminanceResult)) {}
+
+void LuminancePass::run(const gpu::Texture2D& hdr, const Params& params) {
+    if (!(params.lowPercentile >= 0 && params.lowPercentile < params.highPercentile &&
+          params.highPercentile <= 100))
+        throw Error("luminance: percentiles must satisfy 0 <= low < high <= 100");
+    static const MeasureBlock kReset = [] {
+        MeasureBlock b{};
+        b.minBits = 0x7f800000u;
+        b.groups = kGroups;
+        return b;
+    }();
+    m_measureBuffer.upload(&kReset, sizeof(kReset));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_measureBuffer.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_result.id());
+    glBindTextureUnit(0, hdr.id());
+    m_measure.set("uDelta", params.delta);
+    glUseProgram(m_measure.id());
+    glDispatchCompute(kGroups, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    m_resolve.set("uDelta", params.delta);
+    m_resolve.set("uLowPercentile", params.lowPercentile);
+    m_resolve.set("uHighPercentile", params.highPercentile);
+    m_resolve.set("uPixelCount", float(hdr.width()) * float(hdr.height()));
+    glUseProgram(m_resolve.id());
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+}
+
+LuminanceResult LuminancePass::read() const {
+    LuminanceResult r{};
+    m_result.download(&r, sizeof(r));
+    return r;
+}
+
+} // namespace chiaro::render

@@ -1,0 +1,35 @@
+#pragma once
+// Luminance measurement on the GPU: the log-average (Reinhard eq. 1), min/max, percentiles
+// and a percentile-trimmed average of an HDR frame, in a GPU buffer (read back only by tests
+// and --profile).
+#include "chiaro/gpu/program.h"
+
+namespace chiaro::render {
+
+/// Mirrors the `Result` buffer of shaders/common/luminance_layout.glsl.
+struct LuminanceResult {
+    float logAverage, minLuminance, maxLuminance, lowLuminance, highLuminance, trimmedAverage,
+        pixelCount, positivePixels;
+};
+
+/// Width of one histogram bin in stops (log2 L), for tolerances.
+inline constexpr float kLuminanceBinStops = 40.0f / 256.0f;
+
+class LuminancePass {
+  public:
+    struct Params {
+        float delta = 1e-5f;        ///< inside the log-average
+        float lowPercentile = 1.0f; ///< of positive luminance
+        float highPercentile = 99.0f;
+    };
+    LuminancePass(); ///< compiles; allocates its buffers once
+    void run(const gpu::Texture2D& hdr, const Params& params);
+    LuminanceResult read() const; ///< read-back (stalls): tests and reports only
+    const gpu::Buffer& result() const { return m_result; }
+
+  private:
+    gpu::Program m_measure, m_resolve;
+    gpu::Buffer m_measureBuffer, m_result;
+};
+
+} // namespace chiaro::render
