@@ -22,6 +22,7 @@ packages=(
   glslang-tools                        # checks that shaders/common/ is valid GLSL
   clang-format                         # `make format`
   blender-data                         # CC0 HDR environment maps used by `make demo`
+  graphviz                             # `chiaro render --graph FILE.png`: the frame graph drawn
 )
 
 missing=()

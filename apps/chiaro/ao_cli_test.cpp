@@ -186,6 +186,24 @@ TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
     EXPECT_TRUE(fs::exists(dir / "m.png"));
 }
 
+// `--graph` draws the frame graph the render ran: every pass and resource, in order, with the
+// bloom target sharing the G-buffer's albedo memory (their lifetimes do not overlap).
+TEST(RenderCli, DrawsItsFrameGraph) {
+    const auto dir = chiaro::testing::tempDir("render_graph");
+    CliRun r = runChiaro("render -o " + q(dir / "f.png") + " --size 64x36 --ao gtao --graph " +
+                             q(dir / "g.dot"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string dot = slurp(dir / "g.dot");
+    for (const char* node :
+         {"1. gbuffer", "3. ao", "4. lighting", "8. tonemap", "gbuffer.normal", "ao.bentNormals",
+          "shadow.map", "RGBA8 64x36", "shares gbuffer.baseColor"})
+        EXPECT_NE(dot.find(node), std::string::npos) << node << "\n" << dot;
+    expectFailure("render -o " + q(dir / "f.png") + " --graph " + q(dir / "g.txt"), dir, 1,
+                  "--graph");
+    EXPECT_FALSE(fs::exists(dir / "g.txt"));
+}
+
 TEST(RenderCli, BadOptionsAreUsageErrors) {
     const auto dir = chiaro::testing::tempDir("render_cli_bad");
     const std::string o = " -o " + q(dir / "f.png");

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -59,6 +62,40 @@ void writeText(const fs::path& path, const std::string& text) {
         out << text;
         if (!out.flush()) throw IoError(path.string(), "cannot write");
     }
+    file.commit();
+}
+
+void writeGraph(const fs::path& path, const std::string& dot) {
+    const std::string ext = extensionOf(path);
+    if (ext == ".dot") return writeText(path, dot);
+    AtomicFile file(path);
+    const fs::path source = file.tempPath().string() + ".dot";
+    {
+        std::ofstream out(source, std::ios::binary);
+        out << dot;
+        if (!out.flush()) throw IoError(path.string(), "cannot write");
+    }
+    const std::string format = ext.substr(1), input = source.string(),
+                      output = file.tempPath().string();
+    int status = -1;
+    if (const pid_t pid = fork(); pid == 0) {
+        const int devnull = open("/dev/null", O_WRONLY);
+        if (devnull >= 0) dup2(devnull, STDERR_FILENO);
+        const std::string t = "-T" + format;
+        execlp("dot", "dot", t.c_str(), input.c_str(), "-o", output.c_str(),
+               static_cast<char*>(nullptr));
+        _exit(127);
+    } else if (pid > 0) {
+        waitpid(pid, &status, 0);
+    }
+    std::error_code ec;
+    fs::remove(source, ec);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw IoError(path.string(),
+                      WIFEXITED(status) && WEXITSTATUS(status) == 127
+                          ? "drawing the graph needs Graphviz's dot (apt install graphviz); "
+                            "write .dot instead"
+                          : "Graphviz's dot failed to draw the graph");
     file.commit();
 }
 

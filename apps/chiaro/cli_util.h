@@ -18,6 +18,9 @@ std::array<float, 3> parseVec3(const std::string& option, const std::string& s);
 std::pair<int, int> parseSize(const std::string& option, const std::string& s);
 /// Writes a text file atomically (temporary file, then rename).
 void writeText(const std::filesystem::path& path, const std::string& text);
+/// Writes a Graphviz diagram: the text itself for .dot, else drawn by Graphviz's `dot`
+/// (.png, .svg); IoError naming the file when dot is missing or fails.
+void writeGraph(const std::filesystem::path& path, const std::string& dot);
 /// Refuses to overwrite an input (unless `force`) and checks the output's folder exists
 /// and that the output is not a folder, before any work is done.
 void checkOutput(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,

@@ -24,7 +24,7 @@ namespace chiaro::cli {
 struct RenderCommand::Options {
     CLI::App* cmd = nullptr;
     std::string scene = "builtin", output, size = "1280x720", camera, op = "reinhard",
-                exposure = "auto", hdrOut, statsJson;
+                exposure = "auto", hdrOut, statsJson, graph;
     double ev100 = 0;
     int frames = 1;
     double fps = 30;
@@ -126,6 +126,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--ao-out", o.aoOut, "Also write the last frame's AO buffer (grey .png)");
     addSsaoOptions(o.cmd, o.ssao);
     o.cmd->add_flag("--profile", o.profile, "Print the GPU time of every pass");
+    o.cmd->add_option("--graph", o.graph,
+                      "Write the frame graph (passes, resources, formats, sizes) as a diagram: "
+                      ".dot (Graphviz text), .png or .svg (drawn by Graphviz's dot)");
     o.cmd->add_option("--stats-json", o.statsJson,
                       "Write exposure, luminance and pass times as JSON");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
@@ -204,6 +207,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (!o.hdrOut.empty()) checkOutput(o.hdrOut, {}, o.force);
     if (!o.aoOut.empty()) checkOutput(o.aoOut, inputs, o.force);
     if (!o.statsJson.empty()) checkOutput(o.statsJson, {}, o.force);
+    if (!o.graph.empty()) {
+        const std::string ext = extensionOf(o.graph);
+        if (ext != ".dot" && ext != ".png" && ext != ".svg")
+            throw UsageError(fmt::format("{}: --graph must be .dot, .png or .svg", o.graph));
+        checkOutput(o.graph, inputs, o.force);
+    }
 
     render::RenderScene scene = loadSceneArgument(o.scene, ro.width, ro.height, false, log);
     const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
@@ -306,21 +315,23 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         wo.encode.transfer = Transfer::Linear; // AO is data, not colour
         writeImage(o.aoOut, renderer.readAo(), wo);
     }
+    if (!o.graph.empty()) writeGraph(o.graph, renderer.graph().dot());
     const auto times = renderer.passTimes();
-    double total = 0;
-    for (const auto& [name, ms] : times) total += ms;
+    double total = 0; // the passes; their stages are inside them
+    for (const auto& t : times)
+        if (t.depth == 0) total += t.ms;
     if (o.profile) {
-        std::printf("%-12s %10s %8s\n", "pass", "GPU ms", "share");
-        for (const auto& [name, ms] : times)
-            std::printf("%-12s %10.3f %7.1f%%\n", name.c_str(), ms,
-                        total > 0 ? 100 * ms / total : 0.0);
-        std::printf("%-12s %10.3f\n", "frame", total);
+        std::printf("%-14s %10s %8s\n", "pass", "GPU ms", "share");
+        for (const auto& t : times)
+            std::printf("%*s%-*s %10.3f %7.1f%%\n", 2 * t.depth, "", 14 - 2 * t.depth,
+                        t.name.c_str(), t.ms, total > 0 ? 100 * t.ms / total : 0.0);
+        std::printf("%-14s %10.3f\n", "frame", total);
     }
     const render::LuminanceResult lum = renderer.luminance();
     const render::AdaptationState a = renderer.adaptation();
     if (!o.statsJson.empty()) {
         json passes = json::object();
-        for (const auto& [name, ms] : times) passes[name] = ms;
+        for (const auto& t : times) passes[t.name] = t.ms;
         json j = {{"gpu", context.info().renderer},
                   {"width", ro.width},
                   {"height", ro.height},

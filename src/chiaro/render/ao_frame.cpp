@@ -10,12 +10,6 @@
 
 namespace chiaro::render {
 
-std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius) {
-    const float zFar = glm::length(camera.eye - centre) + 2.0f * radius;
-    const float zNear = std::max(zFar * 1e-4f, 0.01f);
-    return {zNear, zFar};
-}
-
 Mesh flattenScene(const RenderScene& scene) {
     Mesh out;
     for (const SceneObject& obj : scene.objects) {
@@ -31,16 +25,12 @@ Mesh flattenScene(const RenderScene& scene) {
     return out;
 }
 
-AoFrame::AoFrame(const RenderScene& scene) {
-    for (const SceneObject& obj : scene.objects) {
-        if (obj.mesh.triangleCount() == 0) continue;
-        m_meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
-        m_items.push_back(DrawItem{m_meshes.back().get(), Material{}, obj.model});
-    }
-    if (m_items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
-    const Bounds b = scene.bounds();
-    m_centre = b.centre();
-    m_radius = std::max(b.radius(), 1e-3f);
+AoFrame::AoFrame(const RenderScene& scene) : m_scene(scene, /*materials=*/false) {
+    m_graph.add(std::make_unique<GBufferPass>(m_scene.items()));
+    // Every G-buffer target is read after the frame, by the SSAO passes under test.
+    for (const char* name : {"gbuffer.depth", "gbuffer.normal", "gbuffer.baseColor",
+                             "gbuffer.material", "gbuffer.emissive", "gbuffer.viewDepth"})
+        m_graph.keep(name);
 }
 
 AoFrame::~AoFrame() = default;
@@ -48,21 +38,24 @@ AoFrame::~AoFrame() = default;
 void AoFrame::renderGBuffer(const Camera& camera, int guardBand) {
     camera.validate();
     if (guardBand < 0 || guardBand > 512) throw UsageError("guard band must be within 0..512 px");
-    const Camera wide = guardBandCamera(camera, guardBand);
-    if (!m_gbuffer || m_gbuffer->width() != wide.width || m_gbuffer->height() != wide.height)
-        m_gbuffer = std::make_unique<GBuffer>(wide.width, wide.height);
-    const auto [zNear, zFar] = sceneDepthRange(camera, m_centre, m_radius);
-    m_view = wide.view();
-    m_projection = wide.projection(zNear, zFar);
-    m_gbufferPass.run(*m_gbuffer, m_items, m_view, m_projection);
+    m_graph.compile({camera.width, camera.height, guardBand}); // nothing when the size is the same
+    const FrameContext f = frameContext(camera, guardBand, m_scene, 0.0f, true);
+    m_graph.execute(f);
+    m_view = f.view;
+    m_projection = f.projection;
     m_guard = guardBand;
     m_width = camera.width;
     m_height = camera.height;
+    m_rendered = true;
+}
+
+GBufferView AoFrame::gbuffer() const {
+    if (!m_rendered) throw Error("AoFrame: render the G-buffer first");
+    return GBufferPass::view(m_graph);
 }
 
 Image AoFrame::runAo(ScreenSpaceAoPass& pass, bool cut, gpu::GpuTimers* timers) {
-    if (!m_gbuffer) throw Error("AoFrame: render the G-buffer first");
-    pass.run(*m_gbuffer, m_view, m_projection, cut, timers);
+    pass.run(gbuffer(), m_view, m_projection, cut, timers);
     return readCropped(pass.ao());
 }
 

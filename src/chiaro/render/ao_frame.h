@@ -1,9 +1,12 @@
 #pragma once
 // A scene's G-buffer and screen-space AO for one camera, without lighting: what the AO
-// tests and the evaluation harness (`chiaro ao eval`) need, with the renderer's own
-// passes and depth range. Also the scene flattened to one world-space mesh, for the
-// ray-traced reference of the same view.
+// tests and the evaluation harness (`chiaro ao eval`) need. A frame graph of the renderer's
+// own G-buffer pass over the same GpuScene, camera widening and depth range; the SSAO passes
+// being compared then run on its G-buffer, one after another. Also the scene flattened to
+// one world-space mesh, for the ray-traced reference of the same view.
 #include "chiaro/core/image.h"
+#include "chiaro/render/gpu_scene.h"
+#include "chiaro/render/graph.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/scene.h"
 
@@ -11,9 +14,6 @@
 #include <utility>
 
 namespace chiaro::render {
-
-/// Near and far planes the renderer uses for a scene of bounding sphere (centre, radius).
-std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius);
 
 /// Every object's mesh in world space (its model matrix applied), merged, with normals.
 Mesh flattenScene(const RenderScene& scene);
@@ -30,7 +30,7 @@ class AoFrame {
     ~AoFrame();
     /// Renders the G-buffer for `camera` widened by `guardBand` pixels on every side.
     void renderGBuffer(const Camera& camera, int guardBand = 0);
-    const GBuffer& gbuffer() const { return *m_gbuffer; }
+    GBufferView gbuffer() const;
     const glm::mat4& view() const { return m_view; }
     const glm::mat4& projection() const { return m_projection; }
     int guardBand() const { return m_guard; }
@@ -41,12 +41,9 @@ class AoFrame {
     Image readCropped(const gpu::Texture2D& texture) const;
 
   private:
-    std::vector<std::unique_ptr<GpuMesh>> m_meshes;
-    std::vector<DrawItem> m_items;
-    glm::vec3 m_centre{0.0f};
-    float m_radius = 1.0f;
-    std::unique_ptr<GBuffer> m_gbuffer;
-    GBufferPass m_gbufferPass;
+    GpuScene m_scene;
+    FrameGraph m_graph;
+    bool m_rendered = false;
     glm::mat4 m_view{1.0f}, m_projection{1.0f};
     int m_guard = 0, m_width = 0, m_height = 0;
 };

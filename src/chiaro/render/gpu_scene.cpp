@@ -1,11 +1,13 @@
 #include "chiaro/render/gpu_scene.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/render/passes/ssao/ssao_pass.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <tuple>
 
 namespace chiaro::render {
 
@@ -49,6 +51,19 @@ std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, 
     const float zFar = glm::length(camera.eye - centre) + 2.0f * radius;
     const float zNear = std::max(zFar * 1e-4f, 0.01f);
     return {zNear, zFar};
+}
+
+FrameContext frameContext(const Camera& camera, int guardBand, const GpuScene& scene, float dt,
+                          bool cut) {
+    FrameContext f;
+    f.camera = camera;
+    f.paddedCamera = guardBandCamera(camera, guardBand);
+    std::tie(f.zNear, f.zFar) = sceneDepthRange(camera, scene.centre(), scene.radius());
+    f.view = f.paddedCamera.view();
+    f.projection = f.paddedCamera.projection(f.zNear, f.zFar);
+    f.dt = dt;
+    f.cut = cut;
+    return f;
 }
 
 } // namespace chiaro::render

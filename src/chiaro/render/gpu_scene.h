@@ -3,6 +3,7 @@
 // the colour space it is used in, with mip-maps) and the draw list, with the bounds the
 // depth range and the shadow map are fitted to. The renderer and the AO evaluation frame
 // draw the same GpuScene through the same passes.
+#include "chiaro/render/graph.h"
 #include "chiaro/render/scene.h"
 
 #include <map>
@@ -35,5 +36,10 @@ class GpuScene {
 
 /// Near and far planes for a camera looking at a scene of bounding sphere (centre, radius).
 std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius);
+
+/// The frame a graph renders of `scene` for `camera`: the camera widened by `guardBand` pixels
+/// on every side (guardBandCamera), its view and projection with the scene's depth range.
+FrameContext frameContext(const Camera& camera, int guardBand, const GpuScene& scene, float dt,
+                          bool cut);
 
 } // namespace chiaro::render

@@ -20,6 +20,7 @@ struct Resource {
     BufferDesc buffer;
     Lifetime lifetime = Lifetime::Transient;
     const gpu::Texture2D* published = nullptr;
+    const gpu::Buffer* publishedBuffer = nullptr;
     bool kept = false;
     int producer = -1;
     std::vector<int> readers;
@@ -193,7 +194,7 @@ struct FrameGraph::Impl {
             r.physical = slot;
         }
         for (Resource& r : resources)
-            if (r.isBuffer) {
+            if (r.isBuffer && !r.publishedBuffer) {
                 buffers.emplace_back(r.buffer.bytes);
                 // Zeroed, so that state buffers start from a known value.
                 glClearNamedBufferData(buffers.back().id(), GL_R8, GL_RED, GL_UNSIGNED_BYTE,
@@ -237,6 +238,16 @@ ResourceId PassBuilder::publishTexture(std::string name, const gpu::Texture2D& t
     return {index};
 }
 
+ResourceId PassBuilder::publishBuffer(std::string name, const gpu::Buffer& buffer) {
+    const int index = m_graph.m->produce(m_pass, std::move(name));
+    Resource& r = m_graph.m->resources[std::size_t(index)];
+    r.isBuffer = true;
+    r.publishedBuffer = &buffer;
+    r.buffer.bytes = buffer.size();
+    r.lifetime = Lifetime::Persistent;
+    return {index};
+}
+
 ResourceId PassBuilder::read(std::string name) {
     const int index = m_graph.m->resource(name);
     m_graph.m->resources[std::size_t(index)].readers.push_back(m_pass);
@@ -264,7 +275,7 @@ const gpu::Buffer& PassContext::buffer(ResourceId id) const {
     const auto& impl = *m_graph.m;
     const Resource& r = impl.resources.at(std::size_t(id.index));
     if (!r.isBuffer) throw Error(fmt::format("frame graph: '{}' is a texture", r.name));
-    return impl.buffers[std::size_t(r.physical)];
+    return r.publishedBuffer ? *r.publishedBuffer : impl.buffers[std::size_t(r.physical)];
 }
 
 gpu::GpuTimers& PassContext::timers() const {
@@ -336,7 +347,7 @@ const gpu::Buffer& FrameGraph::buffer(std::string_view name) const {
     const Resource& r = m->find(name);
     if (!r.isBuffer) throw Error(fmt::format("frame graph: '{}' is a texture", name));
     if (!m->compiled) throw Error("frame graph: not compiled");
-    return m->buffers[std::size_t(r.physical)];
+    return r.publishedBuffer ? *r.publishedBuffer : m->buffers[std::size_t(r.physical)];
 }
 
 bool FrameGraph::has(std::string_view name) const {
@@ -379,14 +390,20 @@ std::string FrameGraph::dot() const {
             what = fmt::format("{} {}x{}", formatName(r.texture.format), sz.x, sz.y);
             if (r.texture.levels > 1) what += fmt::format(" +mips");
         }
-        const char* life = r.published                          ? "owned by the pass"
+        std::string shares;
+        if (!r.isBuffer && !r.published)
+            for (std::size_t k = 0; k < i; ++k) {
+                const Resource& o = m->resources[k];
+                if (!o.isBuffer && !o.published && o.physical == r.physical)
+                    shares = fmt::format(", shares {}", o.name);
+            }
+        const char* life = r.published || r.publishedBuffer     ? "owned by the pass"
                            : r.lifetime == Lifetime::Persistent ? "persistent"
                            : r.kept                             ? "kept"
                                                                 : "transient";
         s << fmt::format("  r{} [shape=ellipse, style={}, label=\"{}\\n{}\\n{}\"];\n", i,
-                         r.lifetime == Lifetime::Transient && !r.kept && !r.published ? "solid"
-                                                                                      : "bold",
-                         r.name, what, life);
+                         r.lifetime == Lifetime::Transient && !r.kept ? "solid" : "bold", r.name,
+                         what, std::string(life) + shares);
         s << fmt::format("  p{} -> r{};\n", r.producer, i);
         for (int reader : r.readers) s << fmt::format("  r{} -> p{};\n", i, reader);
     }

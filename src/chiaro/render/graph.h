@@ -95,6 +95,8 @@ class PassBuilder {
                             Lifetime lifetime = Lifetime::Persistent);
     /// A texture the pass owns and keeps alive as long as the graph (not allocated by the graph).
     ResourceId publishTexture(std::string name, const gpu::Texture2D& texture);
+    /// A buffer the pass owns (state it carries across frames, read back by tests).
+    ResourceId publishBuffer(std::string name, const gpu::Buffer& buffer);
     ResourceId read(std::string name);
     const FrameSize& frameSize() const;
 

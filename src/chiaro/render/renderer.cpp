@@ -3,6 +3,8 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/ao_frame.h"
+#include "chiaro/render/gpu_scene.h"
+#include "chiaro/render/passes/lighting/lighting_pass.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,89 +35,66 @@ void RenderOptions::validate() const {
 
 struct Renderer::Impl {
     RenderOptions options;
-    std::vector<std::unique_ptr<GpuMesh>> meshes;
-    std::map<std::pair<int, bool>, gpu::Texture2D> textures; // (scene texture, sRGB)
-    std::vector<DrawItem> items;
+    GpuScene scene;
     std::vector<Light> lights;
-    glm::vec3 ambient, background;
-    std::optional<glm::vec3> groundAmbient;
     glm::vec3 centre;
     float radius;
-    int sunLight = -1;
-    bool shadowReady = false; // the scene and its sun are fixed: one shadow map serves every frame
-    GlobalToneCurve curve;    // resolved once; exposure and Reinhard's white come from the GPU
-    GBuffer gbuffer;
-    gpu::Texture2D hdr, bloomed, display, ao;
-    GBufferPass gbufferPass;
-    std::optional<ScreenSpaceAoPass> ssao;
-    DeferredLightingPass lighting;
-    std::optional<ShadowPass> shadow;
-    std::optional<BloomPass> bloom;
-    render::LuminancePass luminance;
-    render::AdaptationPass adaptation;
-    render::ToneMapPass tonemap;
-    gpu::GpuTimers timers;
+    FrameGraph graph;
+    const ScreenSpaceAoPass* ssao = nullptr;
+    const LuminancePass* luminance = nullptr;
+    const AdaptationPass* adaptation = nullptr;
 
-    Impl(const RenderScene& scene, const RenderOptions& o)
-        : options(o), gbuffer(o.width + 2 * o.aoGuardBand, o.height + 2 * o.aoGuardBand),
-          hdr(o.hdrFormat, o.width, o.height), bloomed(GL_RGBA16F, o.width, o.height),
-          display(GL_RGBA8, o.width, o.height), ao(whiteAoTexture()), lighting(o.hdrFormat) {
-        if (o.bloom) bloom.emplace(o.width, o.height);
+    Impl(const RenderScene& s, const RenderOptions& o)
+        : options(o), scene(s), lights(s.lights), centre(scene.centre()), radius(scene.radius()) {
+        for (std::size_t i = 0; i < lights.size(); ++i)
+            lights[i].validate(fmt::format("{}: light {}", s.name, i));
+        const int sunLight = firstDirectionalLight();
+        const FrameSize size{o.width, o.height, o.aoGuardBand};
+
+        graph.add(std::make_unique<GBufferPass>(scene.items()));
+        const ShadowPass* shadow = nullptr;
+        if (sunLight >= 0)
+            shadow = &graph.add(std::make_unique<ShadowPass>(
+                o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction, centre,
+                radius));
         if (o.ssao) {
             // The bent normals are denoised only where the ambient looks them up: a sky
             // over a different ground, or the ambient specular.
             SsaoParams p = *o.ssao;
             p.blurBentNormals =
-                o.ambientSpecular || (scene.groundAmbient && *scene.groundAmbient != scene.ambient);
-            ssao.emplace(gbuffer.width(), gbuffer.height(), p);
+                o.ambientSpecular || (s.groundAmbient && *s.groundAmbient != s.ambient);
+            ssao = &graph.add(
+                std::make_unique<ScreenSpaceAoPass>(size.paddedWidth(), size.paddedHeight(), p));
         }
-        tonemap.dither = o.dither;
-        for (std::size_t i = 0; i < scene.lights.size(); ++i)
-            scene.lights[i].validate(fmt::format("{}: light {}", scene.name, i));
-        // Each texture is uploaded once per colour space it is used in (sRGB for base colour
-        // and emissive, linear for data), with mip-maps.
-        auto upload = [&](int index, bool srgb) -> const gpu::Texture2D* {
-            if (index < 0 || std::size_t(index) >= scene.textures.size()) return nullptr;
-            auto key = std::make_pair(index, srgb);
-            if (auto it = textures.find(key); it != textures.end()) return &it->second;
-            const TextureImage& img = scene.textures[std::size_t(index)];
-            const int levels =
-                1 + int(std::floor(std::log2(double(std::max(img.width, img.height)))));
-            gpu::Texture2D t(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, levels);
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTextureSubImage2D(t.id(), 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE,
-                                img.rgba.data());
-            glGenerateTextureMipmap(t.id());
-            glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-            glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
-            return &textures.emplace(key, std::move(t)).first->second;
-        };
-        for (const auto& obj : scene.objects) {
-            if (obj.mesh.triangleCount() == 0) continue;
-            meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
-            DrawItem item{meshes.back().get(), obj.material, obj.model};
-            const Material& m = obj.material;
-            item.textures[kBaseColorSlot] = upload(m.baseColorTexture, true);
-            item.textures[kMetallicRoughnessSlot] = upload(m.metallicRoughnessTexture, false);
-            item.textures[kNormalSlot] = upload(m.normalTexture, false);
-            item.textures[kEmissiveSlot] = upload(m.emissiveTexture, true);
-            item.textures[kOcclusionSlot] = upload(m.occlusionTexture, false);
-            items.push_back(item);
-        }
-        if (items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
-        lights = scene.lights;
-        ambient = scene.ambient;
-        groundAmbient = scene.groundAmbient;
-        background = scene.background;
-        const Bounds b = scene.bounds();
-        centre = b.centre();
-        radius = std::max(b.radius(), 1e-3f);
+        DeferredLightingPass::Params lp;
+        lp.multiBounce = o.ssao && o.ssao->gtao.multiBounce;
+        lp.ambient = s.ambient;
+        lp.groundAmbient = s.groundAmbient;
+        lp.ambientSpecular = o.ambientSpecular;
+        lp.background = s.background;
+        lp.shadowLight = sunLight;
+        DeferredLightingPass::Inputs in;
+        in.ao = o.ssao.has_value();
+        in.bentNormals = o.ssao && o.ssao->method == SsaoMethod::Gtao;
+        if (in.bentNormals) lp.bentScale = o.ssao->halfResolution ? 2 : 1;
+        in.shadow = shadow;
+        graph.add(std::make_unique<DeferredLightingPass>(o.hdrFormat, lights, lp, in));
+        luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams));
+        adaptation =
+            &graph.add(std::make_unique<AdaptationPass>(o.adaptationParams, o.ev100, o.adaptation));
+        if (o.bloom) graph.add(std::make_unique<BloomPass>(o.width, o.height, o.bloomParams));
+        graph.add(std::make_unique<ToneMapPass>(toneCurve(o.op), o.op == Operator::Reinhard,
+                                                o.dither, o.bloom ? "bloomed" : "hdr"));
+        graph.compile(size);
+    }
+
+    int firstDirectionalLight() const {
         for (std::size_t i = 0; i < lights.size(); ++i)
-            if (lights[i].type == Light::Type::Directional) {
-                sunLight = int(i);
-                break;
-            }
-        if (sunLight >= 0) shadow.emplace(o.shadowMapSize);
+            if (lights[i].type == Light::Type::Directional) return int(i);
+        return -1;
+    }
+
+    static GlobalToneCurve toneCurve(Operator op) {
         // The curve's scale comes from the GPU exposure (key / adapted luminance), and
         // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
         ToneMapSettings ts;
@@ -126,8 +105,9 @@ struct Renderer::Impl {
         LuminanceStats unit;
         unit.logAverage = 0.18;
         unit.min = unit.low = unit.max = unit.high = 1;
-        curve = *resolveGlobalCurve(o.op, ts, unit);
+        GlobalToneCurve curve = *resolveGlobalCurve(op, ts, unit);
         curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
+        return curve;
     }
 };
 
@@ -143,64 +123,13 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     camera.validate();
     if (camera.width != r.options.width || camera.height != r.options.height)
         throw Error("renderer: the camera's size differs from the renderer's");
-    const auto [zNear, zFar] = sceneDepthRange(camera, r.centre, r.radius);
-    const Camera wide = guardBandCamera(camera, r.options.aoGuardBand);
-    const glm::mat4 view = wide.view(), proj = wide.projection(zNear, zFar);
-    if (r.shadow && !r.shadowReady) {
-        r.timers.begin("shadow");
-        r.shadow->run(r.items, r.lights[std::size_t(r.sunLight)].direction, r.centre, r.radius);
-        r.timers.end();
-        r.shadowReady = true;
-    }
-    r.timers.begin("gbuffer");
-    r.gbufferPass.run(r.gbuffer, r.items, view, proj);
-    r.timers.end();
-    if (r.ssao) r.ssao->run(r.gbuffer, view, proj, cut, &r.timers);
-    r.timers.begin("lighting");
-    DeferredLightingPass::Params lp;
-    lp.guardBand = r.options.aoGuardBand;
-    lp.multiBounce = r.ssao && r.options.ssao->gtao.multiBounce;
-    lp.ambient = r.ambient;
-    lp.groundAmbient = r.groundAmbient;
-    lp.ambientSpecular = r.options.ambientSpecular;
-    if (r.ssao && r.options.ssao->method == SsaoMethod::Gtao) {
-        lp.bentNormals = &r.ssao->bentNormals();
-        lp.bentScale = r.options.ssao->halfResolution ? 2 : 1;
-    }
-    lp.background = r.background;
-    lp.shadow = r.shadow ? &*r.shadow : nullptr;
-    lp.shadowLight = r.sunLight;
-    r.lighting.run(r.gbuffer, r.ssao ? r.ssao->ao() : r.ao, r.lights, view, proj, r.hdr, lp);
-    r.timers.end();
-    r.timers.begin("luminance");
-    r.luminance.run(r.hdr, r.options.luminanceParams);
-    r.timers.end();
-    r.timers.begin("adaptation");
-    render::AdaptationPass::Params ap = r.options.adaptationParams;
-    if (r.options.ev100) { // manual: pin the adapted luminance
-        const float L = render::luminanceFromEv100(*r.options.ev100);
-        ap.minLuminance = L;
-        ap.maxLuminance = L * (1.0f + 1e-6f);
-    }
-    r.adaptation.run(r.luminance, dt, ap, cut || !r.options.adaptation);
-    r.timers.end();
-    const gpu::Texture2D* toneInput = &r.hdr;
-    if (r.bloom) {
-        r.timers.begin("bloom");
-        r.bloom->run(r.hdr, r.bloomed, r.options.bloomParams, &r.adaptation.state());
-        r.timers.end();
-        toneInput = &r.bloomed;
-    }
-    r.timers.begin("tonemap");
-    r.tonemap.runAuto(*toneInput, r.display, r.curve, r.luminance.result(), r.adaptation.state(),
-                      r.options.op == Operator::Reinhard);
-    r.timers.end();
-    r.timers.endFrame();
+    r.graph.execute(frameContext(camera, r.options.aoGuardBand, r.scene, dt, cut));
 }
 
 EncodedImage Renderer::readDisplay() const {
-    const std::vector<std::uint8_t> rgba = gpu::readRgba8(m->display);
-    const int W = m->display.width(), H = m->display.height();
+    const gpu::Texture2D& display = m->graph.texture("display");
+    const std::vector<std::uint8_t> rgba = gpu::readRgba8(display);
+    const int W = display.width(), H = display.height();
     EncodedImage out;
     out.width = W;
     out.height = H;
@@ -218,7 +147,7 @@ EncodedImage Renderer::readDisplay() const {
 }
 
 Image Renderer::readHdr() const {
-    return gpu::readImage(m->hdr, /*flipRows=*/true);
+    return gpu::readImage(m->graph.texture("hdr"), /*flipRows=*/true);
 }
 
 Image Renderer::readAo() const {
@@ -231,17 +160,20 @@ Image Renderer::readAo() const {
     return readCroppedRed(m->ssao->ao(), g, W, H);
 }
 
-render::AdaptationState Renderer::adaptation() const {
-    return m->adaptation.read();
+AdaptationState Renderer::adaptation() const {
+    return m->adaptation->read();
 }
 
-render::LuminanceResult Renderer::luminance() const {
-    return m->luminance.read();
+LuminanceResult Renderer::luminance() const {
+    return m->luminance->read();
 }
 
-std::vector<std::pair<std::string, double>> Renderer::passTimes() {
-    m->timers.finish();
-    return m->timers.milliseconds();
+std::vector<gpu::GpuTimers::Entry> Renderer::passTimes() {
+    return m->graph.passTimes();
+}
+
+const FrameGraph& Renderer::graph() const {
+    return m->graph;
 }
 
 } // namespace chiaro::render

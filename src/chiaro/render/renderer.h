@@ -1,16 +1,17 @@
 #pragma once
-// The frame: a list of passes over named resources, each timed with GPU queries.
-//   shadow      sun depth map (first frame only)   → shadowMap
-//   gbuffer     meshes                             → depth, normal, baseColor, material, emissive
-//               (larger by the AO guard band on every side when one is set)
-//   ao.*        G-buffer                           → AO (screen-space, when enabled; ssao.h)
-//   lighting    G-buffer, AO (or white), shadowMap → hdr (RGBA16F, cd/m²; sky where empty)
-//   luminance   hdr                                → log-average, percentiles, trimmed mean
-//   adaptation  luminance                          → adapted luminance, exposure (GPU state)
-//   bloom       hdr, adapted luminance             → bloomed (RGBA16F, cd/m², energy kept)
-//   tonemap     bloomed, exposure                  → display (RGBA8, sRGB)
-// Resources are allocated once; a frame allocates nothing.
+// The frame of `chiaro render`, a frame graph (graph.h) of these passes:
+//   gbuffer     meshes                               → gbuffer.* (the output + the AO guard band)
+//   shadow      sun depth map (first frame only)     → shadow.map
+//   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
+//   lighting    gbuffer.*, ao, shadow.map            → hdr (RGBA16F, cd/m²; sky where empty)
+//   luminance   hdr                                  → luminance (log-average, percentiles …)
+//   adaptation  luminance                            → adaptation (adapted luminance, exposure)
+//   bloom       hdr, adaptation                      → bloomed (RGBA16F, cd/m², energy kept)
+//   tonemap     bloomed (or hdr), luminance, adaptation → display (RGBA8, sRGB)
+// The graph orders them from their declarations and allocates once; a frame allocates
+// nothing (a test counts GL object creations). `chiaro render --graph` draws it.
 #include "chiaro/core/image.h"
+#include "chiaro/render/graph.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
 #include "chiaro/render/passes/bloom/bloom_pass.h"
 #include "chiaro/render/passes/luminance/luminance_pass.h"
@@ -66,8 +67,10 @@ class Renderer {
     Image readAo() const;
     render::AdaptationState adaptation() const;
     render::LuminanceResult luminance() const;
-    /// Per-pass GPU times (ms) as last measured.
-    std::vector<std::pair<std::string, double>> passTimes();
+    /// Per-pass GPU times (ms) as last measured, stages nested after their pass.
+    std::vector<gpu::GpuTimers::Entry> passTimes();
+    /// The frame graph (inspection: resources by name, the diagram).
+    const FrameGraph& graph() const;
 
   private:
     struct Impl;

@@ -338,3 +338,45 @@ TEST(Renderer, SkyGroundAmbientUsesTheBentNormal) {
     EXPECT_GT(floorFront, 0.85f);
     EXPECT_NEAR(openFloor, 1.0f, 0.01f);
 }
+
+// The frame is a graph of the passes, in the order their declarations imply, and once its
+// first frame has run (timers and framebuffers made) no frame creates a GL object: not with
+// every optional pass on (shadow, GTAO with half resolution and temporal accumulation, bloom)
+// and not with the minimal frame.
+TEST(Renderer, FramesAllocateNothingAfterTheFirst) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    for (bool everything : {true, false}) {
+        RenderOptions o;
+        o.width = 96;
+        o.height = 54;
+        o.bloom = everything;
+        if (everything) {
+            SsaoParams ao;
+            ao.radius = 0.5f;
+            ao.halfResolution = true;
+            ao.temporal = true;
+            o.ssao = ao;
+            o.aoGuardBand = 8;
+            o.ambientSpecular = true;
+        }
+        Renderer r(scene, o);
+        const std::vector<std::string> expected =
+            everything ? std::vector<std::string>{"gbuffer",   "shadow",     "ao",    "lighting",
+                                                  "luminance", "adaptation", "bloom", "tonemap"}
+                       : std::vector<std::string>{"gbuffer",   "shadow",     "lighting",
+                                                  "luminance", "adaptation", "tonemap"};
+        EXPECT_EQ(r.graph().passOrder(), expected);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        const std::uint64_t before = gpu::glObjectsCreated();
+        for (int f = 1; f <= 10; ++f)
+            r.render(cameraOnPath(scene, 0.05f * float(f), o.width, o.height), 1.0f / 30, false);
+        context.check("frames");
+        EXPECT_EQ(gpu::glObjectsCreated() - before, 0u) << (everything ? "all passes" : "minimal");
+        // The timers nest the AO stages inside the AO pass.
+        const auto times = r.passTimes();
+        bool nested = false;
+        for (const auto& t : times) nested |= t.name == "ao.estimate" && t.depth == 1;
+        EXPECT_EQ(nested, everything);
+    }
+}

@@ -11,11 +11,38 @@ AdaptationPass::AdaptationPass()
     m_state.upload(&zero, sizeof(zero));
 }
 
+AdaptationPass::AdaptationPass(const Params& params, std::optional<float> ev100, bool adapt)
+    : AdaptationPass() {
+    m_params = params;
+    m_ev100 = ev100;
+    m_adapt = adapt;
+}
+
+void AdaptationPass::declare(PassBuilder& b) {
+    m_luminance = b.read("luminance");
+    b.publishBuffer("adaptation", m_state);
+}
+
+void AdaptationPass::execute(const PassContext& ctx) {
+    Params p = m_params;
+    if (m_ev100) { // manual: pin the adapted luminance
+        const float L = luminanceFromEv100(*m_ev100);
+        p.minLuminance = L;
+        p.maxLuminance = L * (1.0f + 1e-6f);
+    }
+    run(ctx.buffer(m_luminance), ctx.frame().dt, p, ctx.frame().cut || !m_adapt);
+}
+
 void AdaptationPass::run(const LuminancePass& luminance, float dt, const Params& p, bool reset) {
+    run(luminance.result(), dt, p, reset);
+}
+
+void AdaptationPass::run(const gpu::Buffer& luminanceResult, float dt, const Params& p,
+                         bool reset) {
     if (!(dt >= 0) || !(p.tauLight > 0) || !(p.tauDark > 0) || !(p.minLuminance > 0) ||
         !(p.maxLuminance > p.minLuminance))
         throw Error("adaptation: dt >= 0, positive time constants and 0 < min < max needed");
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminance.result().id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminanceResult.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_state.id());
     m_program.set("uDt", dt);
     m_program.set("uTauLight", p.tauLight);

@@ -6,6 +6,8 @@
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/passes/luminance/luminance_pass.h"
 
+#include <optional>
+
 namespace chiaro::glsl {
 #include "common/exposure.glsl"
 } // namespace chiaro::glsl
@@ -20,7 +22,10 @@ struct AdaptationState {
     float adaptedLuminance, targetLuminance, ev100, exposure;
 };
 
-class AdaptationPass {
+/// In a frame graph ("adaptation") it reads `luminance` and publishes its state buffer as
+/// `adaptation`; a manual EV100 pins the adapted luminance, and without adaptation every
+/// frame jumps to its target.
+class AdaptationPass final : public RenderPass {
   public:
     /// Defaults: towards light τ = 0.4 s (photopic adaptation to brighter takes a fraction
     /// of a second), towards dark τ = 4 s (dark adaptation takes seconds to minutes; engines
@@ -31,12 +36,24 @@ class AdaptationPass {
         float key = 0.18f;
     };
     AdaptationPass();
+    /// The pass of a frame graph. `ev100`: manual exposure (unset: automatic); `adapt` false:
+    /// no inertia, every frame is exposed for itself.
+    AdaptationPass(const Params& params, std::optional<float> ev100, bool adapt);
     /// One frame: `dt` seconds since the last; `reset` jumps to the target (camera cut).
     void run(const LuminancePass& luminance, float dt, const Params& params, bool reset);
+    void run(const gpu::Buffer& luminanceResult, float dt, const Params& params, bool reset);
     AdaptationState read() const;
     const gpu::Buffer& state() const { return m_state; }
 
+    std::string name() const override { return "adaptation"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
+
   private:
+    Params m_params;
+    std::optional<float> m_ev100;
+    bool m_adapt = true;
+    ResourceId m_luminance;
     gpu::Program m_program;
     gpu::Buffer m_state;
 };

@@ -29,6 +29,25 @@ BloomPass::BloomPass(int width, int height, int levels)
     glTextureParameteri(m_chain.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
 }
 
+BloomPass::BloomPass(int width, int height, const Params& params, int levels)
+    : BloomPass(width, height, levels) {
+    m_params = params;
+}
+
+void BloomPass::declare(PassBuilder& b) {
+    const FrameSize& s = b.frameSize();
+    if (std::max(1, s.width / 2) != m_chain.width() ||
+        std::max(1, s.height / 2) != m_chain.height())
+        throw Error("bloom: made for another frame size than the graph's");
+    m_hdr = b.read("hdr");
+    m_adaptation = b.read("adaptation");
+    m_out = b.createTexture("bloomed", {GL_RGBA16F, Extent::Output});
+}
+
+void BloomPass::execute(const PassContext& ctx) {
+    run(ctx.texture(m_hdr), ctx.texture(m_out), m_params, &ctx.buffer(m_adaptation));
+}
+
 void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& p,
                     const gpu::Buffer* adaptation) const {
     if (!(p.strength >= 0 && p.strength <= 1) || !(p.threshold >= 0) ||

@@ -5,10 +5,13 @@
 // which moves energy instead of adding it: the frame's total luminance is unchanged
 // (Jimenez 2014's chain; the glare and star filters of the lecture come later).
 #include "chiaro/gpu/program.h"
+#include "chiaro/render/graph.h"
 
 namespace chiaro::render {
 
-class BloomPass {
+/// In a frame graph ("bloom") it reads `hdr` and `adaptation` and produces `bloomed`
+/// (RGBA16F, the output's size).
+class BloomPass final : public RenderPass {
   public:
     struct Params {
         float strength = 0.04f; ///< fraction of the bright energy that is spread
@@ -18,12 +21,20 @@ class BloomPass {
     };
     /// Chain of up to `levels` half-resolution steps for frames of width × height.
     BloomPass(int width, int height, int levels = 6);
+    /// The pass of a frame graph, for frames of width × height.
+    BloomPass(int width, int height, const Params& params, int levels = 6);
     /// `adaptation`: the adaptation state buffer (needed when params.relative).
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& params,
              const gpu::Buffer* adaptation) const;
     int levels() const { return m_levels; }
 
+    std::string name() const override { return "bloom"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
+
   private:
+    Params m_params;
+    ResourceId m_hdr, m_adaptation, m_out;
     int m_levels;
     gpu::Texture2D m_chain;
     gpu::Program m_prefilter, m_down, m_up, m_composite;

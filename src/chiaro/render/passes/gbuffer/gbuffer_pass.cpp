@@ -7,34 +7,73 @@
 
 namespace chiaro::render {
 
-GBuffer::GBuffer(int width, int height)
-    : depth(GL_DEPTH_COMPONENT32F, width, height), normal(GL_RG16_SNORM, width, height),
-      baseColor(GL_RGBA16F, width, height), material(GL_RGBA8, width, height),
-      emissive(GL_RGBA16F, width, height), viewDepth(GL_R32F, width, height), m_width(width),
-      m_height(height) {
-    const GLuint fbo = m_fbo.id();
-    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth.id(), 0);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, normal.id(), 0);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT1, baseColor.id(), 0);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT2, material.id(), 0);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT3, emissive.id(), 0);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT4, viewDepth.id(), 0);
+namespace {
+constexpr GLenum kFormats[6] = {
+    GL_DEPTH_COMPONENT32F, GL_RG16_SNORM, GL_RGBA16F, GL_RGBA8, GL_RGBA16F, GL_R32F};
+constexpr const char* kNames[6] = {"gbuffer.depth",    "gbuffer.normal",   "gbuffer.baseColor",
+                                   "gbuffer.material", "gbuffer.emissive", "gbuffer.viewDepth"};
+
+/// Attaches the six targets (depth first, then the five colour targets) to `fbo`.
+void attach(GLuint fbo, const std::array<GLuint, 6>& textures) {
+    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, textures[0], 0);
+    for (int i = 1; i < 6; ++i)
+        glNamedFramebufferTexture(fbo, GLenum(GL_COLOR_ATTACHMENT0 + i - 1),
+                                  textures[std::size_t(i)], 0);
     const GLenum buffers[5] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
                                GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
     glNamedFramebufferDrawBuffers(fbo, 5, buffers);
     if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw Error("G-buffer: framebuffer incomplete");
 }
+} // namespace
 
-GBufferPass::GBufferPass()
+GBuffer::GBuffer(int width, int height)
+    : depth(kFormats[0], width, height), normal(kFormats[1], width, height),
+      baseColor(kFormats[2], width, height), material(kFormats[3], width, height),
+      emissive(kFormats[4], width, height), viewDepth(kFormats[5], width, height), m_width(width),
+      m_height(height) {
+    attach(m_fbo.id(),
+           {depth.id(), normal.id(), baseColor.id(), material.id(), emissive.id(), viewDepth.id()});
+}
+
+GBufferPass::GBufferPass(std::span<const DrawItem> items)
     : m_program(gpu::Program::graphics(gpu::loadShader("passes/gbuffer/gbuffer.vert"),
-                                       gpu::loadShader("passes/gbuffer/gbuffer.frag"))) {}
+                                       gpu::loadShader("passes/gbuffer/gbuffer.frag"))),
+      m_items(items) {}
+
+void GBufferPass::declare(PassBuilder& b) {
+    for (std::size_t i = 0; i < 6; ++i)
+        m_targets[i] = b.createTexture(kNames[i], {kFormats[i], Extent::Padded});
+    m_attached = {};
+}
+
+void GBufferPass::execute(const PassContext& ctx) {
+    std::array<GLuint, 6> ids;
+    for (std::size_t i = 0; i < 6; ++i) ids[i] = ctx.texture(m_targets[i]).id();
+    if (ids != m_attached) { // after each compile: attaching creates nothing
+        attach(m_fbo.id(), ids);
+        m_attached = ids;
+    }
+    const gpu::Texture2D& t = ctx.texture(m_targets[5]);
+    draw(m_fbo, t.width(), t.height(), m_items, ctx.frame().view, ctx.frame().projection);
+}
+
+GBufferView GBufferPass::view(const FrameGraph& g) {
+    return {&g.texture(kNames[0]), &g.texture(kNames[1]), &g.texture(kNames[2]),
+            &g.texture(kNames[3]), &g.texture(kNames[4]), &g.texture(kNames[5])};
+}
 
 void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
                       const glm::mat4& projection) const {
-    const GLuint fbo = target.framebuffer().id();
+    draw(target.framebuffer(), target.width(), target.height(), items, view, projection);
+}
+
+void GBufferPass::draw(const gpu::Framebuffer& framebuffer, int width, int height,
+                       std::span<const DrawItem> items, const glm::mat4& view,
+                       const glm::mat4& projection) const {
+    const GLuint fbo = framebuffer.id();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glViewport(0, 0, target.width(), target.height());
+    glViewport(0, 0, width, height);
     const float zero[4] = {0, 0, 0, 0};
     for (int i = 0; i < 5; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
     const float one = 1.0f;

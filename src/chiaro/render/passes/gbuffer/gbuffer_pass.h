@@ -1,40 +1,78 @@
 #pragma once
 // The geometry pass of deferred shading: every draw's surface attributes into the G-buffer
 // (layout in shaders/passes/gbuffer/gbuffer.frag).
+//
+// In a frame graph it produces, at the padded extent (output + guard band):
+//   gbuffer.depth      DEPTH32F    hyperbolic depth (the depth test)
+//   gbuffer.normal     RG16_SNORM  view-space normal, octahedral
+//   gbuffer.baseColor  RGBA16F     linear albedo, occlusion texture in alpha
+//   gbuffer.material   RGBA8       metallic, roughness, specular, shading model
+//   gbuffer.emissive   RGBA16F     emitted luminance, cd/m²
+//   gbuffer.viewDepth  R32F        linear view depth (−z_view; 0 where empty)
+// Texture row 0 is the bottom of the image (OpenGL); read-backs flip.
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/draw_item.h"
+#include "chiaro/render/graph.h"
 
+#include <array>
 #include <glm/mat4x4.hpp>
 #include <span>
 
 namespace chiaro::render {
 
-/// Render targets of the geometry pass. See shaders/passes/gbuffer/gbuffer.frag for the layout.
-/// Texture row 0 is the bottom of the image (OpenGL); read-backs flip.
+/// The G-buffer's textures, not owned: what the passes that read it take.
+struct GBufferView {
+    const gpu::Texture2D *depth = nullptr, *normal = nullptr, *baseColor = nullptr,
+                         *material = nullptr, *emissive = nullptr;
+    /// Linear view depth (−z_view, R32F; 0 where empty), interpolated from the vertices:
+    /// exact where the hyperbolic depth buffer loses precision (screen-space AO reads it).
+    const gpu::Texture2D* viewDepth = nullptr;
+    int width() const { return viewDepth->width(); }
+    int height() const { return viewDepth->height(); }
+};
+
+/// A G-buffer that owns its textures and framebuffer (tests and tools that draw without a
+/// graph).
 class GBuffer {
   public:
     GBuffer(int width, int height);
     int width() const { return m_width; }
     int height() const { return m_height; }
-    gpu::Texture2D depth, normal, baseColor, material, emissive;
-    /// Linear view depth (−z_view, R32F; 0 where empty), interpolated from the vertices:
-    /// exact where the hyperbolic depth buffer loses precision (screen-space AO reads it).
-    gpu::Texture2D viewDepth;
+    gpu::Texture2D depth, normal, baseColor, material, emissive, viewDepth;
     const gpu::Framebuffer& framebuffer() const { return m_fbo; }
+    GBufferView view() const {
+        return {&depth, &normal, &baseColor, &material, &emissive, &viewDepth};
+    }
+    operator GBufferView() const { return view(); }
 
   private:
     int m_width, m_height;
     gpu::Framebuffer m_fbo;
 };
 
-class GBufferPass {
+class GBufferPass final : public RenderPass {
   public:
-    GBufferPass();
+    /// The pass of a frame graph: draws `items` (which must outlive the pass) with the frame's
+    /// view and projection.
+    explicit GBufferPass(std::span<const DrawItem> items = {});
+    /// Draws `items` into `target` (without a graph).
     void run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
              const glm::mat4& projection) const;
 
+    std::string name() const override { return "gbuffer"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
+    /// The G-buffer of the graph's last frame.
+    static GBufferView view(const FrameGraph& graph);
+
   private:
+    void draw(const gpu::Framebuffer& fbo, int width, int height, std::span<const DrawItem> items,
+              const glm::mat4& view, const glm::mat4& projection) const;
     gpu::Program m_program;
+    std::span<const DrawItem> m_items;
+    std::array<ResourceId, 6> m_targets;
+    gpu::Framebuffer m_fbo;             // made once, when first declared
+    std::array<GLuint, 6> m_attached{}; // texture names attached to m_fbo
 };
 
 } // namespace chiaro::render

@@ -12,12 +12,6 @@
 namespace chiaro::render {
 
 namespace {
-struct GpuLight {
-    glm::vec4 positionRange, directionType, colorIntensity, spot;
-};
-} // namespace
-
-namespace {
 const char* imageFormatName(GLenum f) {
     switch (f) {
     case GL_RGBA16F:
@@ -38,7 +32,43 @@ DeferredLightingPass::DeferredLightingPass(GLenum outFormat)
           gpu::loadShader("passes/lighting/deferred_lighting.comp",
                           {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))) {}
 
-void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
+DeferredLightingPass::DeferredLightingPass(GLenum outFormat, std::span<const Light> lights,
+                                           const Params& params, const Inputs& inputs)
+    : DeferredLightingPass(outFormat) {
+    m_sceneLights = lights;
+    m_params = params;
+    m_inputs = inputs;
+    m_white = whiteAoTexture();
+}
+
+void DeferredLightingPass::declare(PassBuilder& b) {
+    static constexpr const char* kRead[5] = {"gbuffer.depth", "gbuffer.normal", "gbuffer.baseColor",
+                                             "gbuffer.material", "gbuffer.emissive"};
+    for (std::size_t i = 0; i < 5; ++i) m_gbuffer[i] = b.read(kRead[i]);
+    m_ao = m_inputs.ao ? b.read("ao") : ResourceId{};
+    m_bent = m_inputs.bentNormals ? b.read("ao.bentNormals") : ResourceId{};
+    m_shadowMap = m_inputs.shadow ? b.read("shadow.map") : ResourceId{};
+    m_out = b.createTexture("hdr", {m_format, Extent::Output}, Lifetime::Persistent);
+}
+
+void DeferredLightingPass::execute(const PassContext& ctx) {
+    GBufferView g;
+    g.depth = &ctx.texture(m_gbuffer[0]);
+    g.normal = &ctx.texture(m_gbuffer[1]);
+    g.baseColor = &ctx.texture(m_gbuffer[2]);
+    g.material = &ctx.texture(m_gbuffer[3]);
+    g.emissive = &ctx.texture(m_gbuffer[4]);
+    g.viewDepth = g.depth; // for the size only
+    Params p = m_params;
+    p.bentNormals = m_bent.valid() ? &ctx.texture(m_bent) : nullptr;
+    p.shadow = m_inputs.shadow;
+    if (!p.shadow) p.shadowLight = -1;
+    p.guardBand = ctx.frameSize().guardBand;
+    run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
+        ctx.frame().projection, ctx.texture(m_out), p);
+}
+
+void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
                                std::span<const Light> lights, const glm::mat4& view,
                                const glm::mat4& projection, const gpu::Texture2D& out,
                                const Params& params) {
@@ -49,8 +79,7 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
                     "band, and the pass's format");
     if (ao.width() != 1 && (ao.width() != g.width() || ao.height() != g.height()))
         throw Error("deferred lighting: the AO texture must have the G-buffer's size (or be 1×1)");
-    std::vector<GpuLight> packed;
-    packed.reserve(lights.size());
+    m_packed.clear();
     const glm::mat3 rot(view);
     for (std::size_t i = 0; i < lights.size(); ++i) {
         const Light& l = lights[i];
@@ -62,18 +91,22 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
                                                          : 2.0f;
         const glm::vec3 dir =
             l.type == Light::Type::Point ? glm::vec3(0, 0, -1) : glm::normalize(rot * l.direction);
-        packed.push_back({glm::vec4(glm::vec3(view * glm::vec4(l.position, 1.0f)), l.range),
-                          glm::vec4(dir, type), glm::vec4(colour, l.intensity),
-                          glm::vec4(std::cos(glm::radians(l.innerConeDegrees)),
-                                    std::cos(glm::radians(l.outerConeDegrees)), 0, 0)});
+        // The `Light` struct of deferred_lighting.comp: position & range, direction & type,
+        // colour & intensity, cosines of the cone.
+        m_packed.push_back(glm::vec4(glm::vec3(view * glm::vec4(l.position, 1.0f)), l.range));
+        m_packed.push_back(glm::vec4(dir, type));
+        m_packed.push_back(glm::vec4(colour, l.intensity));
+        m_packed.push_back(glm::vec4(std::cos(glm::radians(l.innerConeDegrees)),
+                                     std::cos(glm::radians(l.outerConeDegrees)), 0, 0));
     }
-    if (packed.size() > m_capacity || !m_lights) { // grows, never shrinks: no per-frame allocation
-        m_capacity = std::max<std::size_t>(packed.size(), 16);
-        m_lights = gpu::Buffer(m_capacity * sizeof(GpuLight));
+    const std::size_t count = m_packed.size() / 4;
+    if (count > m_capacity || !m_lights) { // grows, never shrinks: no per-frame allocation
+        m_capacity = std::max<std::size_t>(count, 16);
+        m_lights = gpu::Buffer(m_capacity * 4 * sizeof(glm::vec4));
     }
-    if (!packed.empty()) m_lights.upload(packed.data(), packed.size() * sizeof(GpuLight));
+    if (count) m_lights.upload(m_packed.data(), m_packed.size() * sizeof(glm::vec4));
     const gpu::Program& p = m_program;
-    p.set("uLightCount", int(packed.size()));
+    p.set("uLightCount", int(count));
     p.set("uCulling", params.tiledCulling ? 1 : 0);
     p.set("uInvProjection", glm::inverse(projection));
     p.set("uAmbient", params.ambient);
@@ -97,8 +130,8 @@ void DeferredLightingPass::run(const GBuffer& g, const gpu::Texture2D& ao,
         p.set("uShadowLight", -1);
     }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_lights.id());
-    const GLuint textures[6] = {g.depth.id(),    g.normal.id(),   g.baseColor.id(),
-                                g.material.id(), g.emissive.id(), ao.id()};
+    const GLuint textures[6] = {g.depth->id(),    g.normal->id(),   g.baseColor->id(),
+                                g.material->id(), g.emissive->id(), ao.id()};
     glBindTextures(0, 6, textures);
     glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_format);
     gpu::dispatch2D(p, out.width(), out.height());

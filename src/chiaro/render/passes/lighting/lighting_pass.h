@@ -7,6 +7,7 @@
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_pass.h"
 
+#include <array>
 #include <glm/mat4x4.hpp>
 #include <optional>
 #include <span>
@@ -14,7 +15,10 @@
 
 namespace chiaro::render {
 
-class DeferredLightingPass {
+/// In a frame graph it reads gbuffer.*, `ao` and `ao.bentNormals` (when screen-space AO
+/// runs) and `shadow.map` (when a light is shadowed), and produces `hdr` (the pass's format,
+/// the output's size, persistent: read back by --hdr-out and tests).
+class DeferredLightingPass final : public RenderPass {
   public:
     struct Params {
         glm::vec3 ambient{0.0f}; ///< sky luminance (cd/m²) reflected by albedo × AO
@@ -43,15 +47,38 @@ class DeferredLightingPass {
     /// `ao`: a 1-channel AO texture of the G-buffer's size (a 1×1 texture of 1 when there is
     /// none); it multiplies only the ambient term. `out`: a texture of the pass's format and
     /// the G-buffer's size less the guard band. Lights are validated here.
-    void run(const GBuffer& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
+    void run(const GBufferView& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
              const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
              const Params& params);
+
+    /// What the graph's pass reads besides the G-buffer.
+    struct Inputs {
+        bool ao = false;          ///< `ao` (else no occlusion)
+        bool bentNormals = false; ///< `ao.bentNormals` for the ambient lookup
+        /// The shadow pass of light `Params::shadowLight` (it publishes `shadow.map`).
+        const ShadowPass* shadow = nullptr;
+    };
+    /// The pass of a frame graph: `lights` must outlive it; `params`' texture pointers are
+    /// ignored (the graph's resources are used, as `inputs` says).
+    DeferredLightingPass(GLenum outFormat, std::span<const Light> lights, const Params& params,
+                         const Inputs& inputs);
+    std::string name() const override { return "lighting"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
 
   private:
     GLenum m_format;
     gpu::Program m_program;
     gpu::Buffer m_lights;
     std::size_t m_capacity = 0;
+    std::vector<glm::vec4> m_packed; // 4 per light; reused, so a frame allocates nothing
+    // Graph mode.
+    std::span<const Light> m_sceneLights;
+    Params m_params;
+    Inputs m_inputs;
+    std::array<ResourceId, 5> m_gbuffer;
+    ResourceId m_ao, m_bent, m_shadowMap, m_out;
+    gpu::Texture2D m_white; // "no occlusion"
 };
 
 /// A 1×1 R8 texture holding 1: "no ambient occlusion".

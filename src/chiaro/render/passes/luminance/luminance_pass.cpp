@@ -17,10 +17,22 @@ struct MeasureBlock {
 };
 } // namespace
 
-LuminancePass::LuminancePass()
-    : m_measure(gpu::Program::compute(gpu::loadShader("passes/luminance/measure_luminance.comp"))),
+LuminancePass::LuminancePass() : LuminancePass(Params{}) {}
+
+LuminancePass::LuminancePass(const Params& params)
+    : m_params(params),
+      m_measure(gpu::Program::compute(gpu::loadShader("passes/luminance/measure_luminance.comp"))),
       m_resolve(gpu::Program::compute(gpu::loadShader("passes/luminance/resolve_luminance.comp"))),
       m_measureBuffer(sizeof(MeasureBlock)), m_result(sizeof(LuminanceResult)) {}
+
+void LuminancePass::declare(PassBuilder& b) {
+    m_hdr = b.read("hdr");
+    b.publishBuffer("luminance", m_result);
+}
+
+void LuminancePass::execute(const PassContext& ctx) {
+    run(ctx.texture(m_hdr), m_params);
+}
 
 void LuminancePass::run(const gpu::Texture2D& hdr, const Params& params) {
     if (!(params.lowPercentile >= 0 && params.lowPercentile < params.highPercentile &&

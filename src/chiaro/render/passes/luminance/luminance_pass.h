@@ -3,6 +3,7 @@
 // and a percentile-trimmed average of an HDR frame, in a GPU buffer (read back only by tests
 // and --profile).
 #include "chiaro/gpu/program.h"
+#include "chiaro/render/graph.h"
 
 namespace chiaro::render {
 
@@ -15,7 +16,9 @@ struct LuminanceResult {
 /// Width of one histogram bin in stops (log2 L), for tolerances.
 inline constexpr float kLuminanceBinStops = 40.0f / 256.0f;
 
-class LuminancePass {
+/// In a frame graph ("luminance") it reads `hdr` and publishes its result buffer as
+/// `luminance`.
+class LuminancePass final : public RenderPass {
   public:
     struct Params {
         float delta = 1e-5f;        ///< inside the log-average
@@ -23,11 +26,18 @@ class LuminancePass {
         float highPercentile = 99.0f;
     };
     LuminancePass(); ///< compiles; allocates its buffers once
+    explicit LuminancePass(const Params& params);
     void run(const gpu::Texture2D& hdr, const Params& params);
     LuminanceResult read() const; ///< read-back (stalls): tests and reports only
     const gpu::Buffer& result() const { return m_result; }
 
+    std::string name() const override { return "luminance"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
+
   private:
+    Params m_params;
+    ResourceId m_hdr;
     gpu::Program m_measure, m_resolve;
     gpu::Buffer m_measureBuffer, m_result;
 };

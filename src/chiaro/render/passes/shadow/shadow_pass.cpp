@@ -19,6 +19,25 @@ ShadowPass::ShadowPass(int size)
         throw Error("shadow map: framebuffer incomplete");
 }
 
+ShadowPass::ShadowPass(int size, std::span<const DrawItem> items, glm::vec3 direction,
+                       glm::vec3 centre, float radius)
+    : ShadowPass(size) {
+    m_items = items;
+    m_direction = direction;
+    m_centre = centre;
+    m_radius = radius;
+}
+
+void ShadowPass::declare(PassBuilder& b) {
+    b.publishTexture("shadow.map", m_map);
+}
+
+void ShadowPass::execute(const PassContext&) {
+    if (m_ready) return;
+    run(m_items, m_direction, m_centre, m_radius);
+    m_ready = true;
+}
+
 void ShadowPass::run(std::span<const DrawItem> items, glm::vec3 direction, glm::vec3 centre,
                      float radius) {
     const glm::vec3 d = glm::normalize(direction);

@@ -31,7 +31,7 @@ inline float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) {
 
 namespace chiaro::render {
 
-SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBuffer& gbuffer) {
+SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBufferView& gbuffer) {
     SsaoInputs in;
     in.width = gbuffer.width();
     in.height = gbuffer.height();
@@ -43,7 +43,7 @@ SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBuffer& gbuffer)
     }
     in.blurredDepth =
         pass.params().haloFix ? gpu::readFloats(pass.blurredDepth(), GL_RED, 1) : in.depthLevels[0];
-    const std::vector<float> n = gpu::readFloats(gbuffer.normal, GL_RG, 2);
+    const std::vector<float> n = gpu::readFloats(*gbuffer.normal, GL_RG, 2);
     in.normals.resize(n.size() / 2);
     for (std::size_t i = 0; i < in.normals.size(); ++i) in.normals[i] = {n[2 * i], n[2 * i + 1]};
     return in;

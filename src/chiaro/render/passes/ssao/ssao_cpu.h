@@ -19,7 +19,7 @@ struct SsaoInputs {
 };
 
 /// Reads the inputs of the last ScreenSpaceAoPass::run back from the GPU.
-SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBuffer& gbuffer);
+SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBufferView& gbuffer);
 
 /// The estimate pass on the CPU at full resolution: per pixel (GL rows) x = accessibility,
 /// yzw = bent normal (GTAO) or the normal; background pixels give (1, n).

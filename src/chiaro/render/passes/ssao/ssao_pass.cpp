@@ -238,11 +238,32 @@ ScreenSpaceAoPass::ScreenSpaceAoPass(int width, int height, const SsaoParams& pa
     m_blurOut = gpu::Texture2D(GL_R16F, width, height);
     for (auto& h : m_history) h = gpu::Texture2D(GL_RG16F, width, height);
     m_historyDepth[0] = gpu::Texture2D(GL_R32F, width, height);
+    // The chain's last stage is known from the parameters: its output is the result.
     m_result = &m_raw;
+    if (params.halfResolution) m_result = &m_full;
+    if (params.temporal) m_result = &m_temporalOut;
+    if (params.blur && params.blurRadius > 0) m_result = &m_blurOut;
 }
 
-void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::mat4& projection,
-                            bool cut, gpu::GpuTimers* timers) {
+void ScreenSpaceAoPass::declare(PassBuilder& b) {
+    const FrameSize& s = b.frameSize();
+    if (s.paddedWidth() != m_width || s.paddedHeight() != m_height)
+        throw Error("screen-space AO: made for another G-buffer size than the graph's");
+    m_viewDepth = b.read("gbuffer.viewDepth");
+    m_normal = b.read("gbuffer.normal");
+    b.publishTexture("ao", *m_result);
+    b.publishTexture("ao.bentNormals", bentNormals());
+}
+
+void ScreenSpaceAoPass::execute(const PassContext& ctx) {
+    GBufferView g;
+    g.viewDepth = &ctx.texture(m_viewDepth);
+    g.normal = &ctx.texture(m_normal);
+    run(g, ctx.frame().view, ctx.frame().projection, ctx.frame().cut, &ctx.timers());
+}
+
+void ScreenSpaceAoPass::run(const GBufferView& g, const glm::mat4& view,
+                            const glm::mat4& projection, bool cut, gpu::GpuTimers* timers) {
     if (g.width() != m_width || g.height() != m_height)
         throw Error("screen-space AO: the G-buffer's size differs from the pass's");
     const SsaoParams& p = m_params;
@@ -252,7 +273,7 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
     {
         Timed t(timers, "ao.prepare");
         m_linear.set("uFar", far);
-        glBindTextureUnit(0, g.viewDepth.id());
+        glBindTextureUnit(0, g.viewDepth->id());
         glBindImageTexture(0, m_depth.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
         gpu::dispatch2D(m_linear, m_width, m_height);
         glMemoryBarrier(kBarrier);
@@ -302,7 +323,7 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
         e.set("uIterations", p.iterations);
         e.set("uWriteBent", p.method == SsaoMethod::Gtao ? 1 : 0);
         const GLuint textures[4] = {m_depth.id(), p.haloFix ? m_blurredDepth.id() : m_depth.id(),
-                                    g.normal.id(), m_blueNoise.id()};
+                                    g.normal->id(), m_blueNoise.id()};
         glBindTextures(0, 4, textures);
         glBindImageTexture(0, m_raw.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16F);
         glBindImageTexture(1, m_bent.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
@@ -351,7 +372,7 @@ void ScreenSpaceAoPass::run(const GBuffer& g, const glm::mat4& view, const glm::
             m_blurRgba->run(m_bent, m_depth, m_bentTmp, m_bentBlurred, p.blurRadius,
                             p.blurDepthSigma, p.halfResolution ? 1 : 0);
     }
-    m_result = current;
+    if (current != m_result) throw Error("screen-space AO: the chain ended elsewhere than planned");
 }
 
 } // namespace chiaro::render

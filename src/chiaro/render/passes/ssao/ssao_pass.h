@@ -13,7 +13,8 @@
 // within `radius` (the ray-traced reference's max distance). The guard band is the
 // caller's: render the G-buffer for guardBandCamera() and crop (see Renderer).
 #include "chiaro/gpu/program.h"
-#include "chiaro/render/passes/lighting/lighting_pass.h"
+#include "chiaro/render/graph.h"
+#include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/scene/camera.h"
 
 #include <array>
@@ -121,14 +122,21 @@ class BilateralBlurPass {
     gpu::Program m_program;
 };
 
-class ScreenSpaceAoPass {
+/// In a frame graph ("ao") it reads gbuffer.viewDepth and gbuffer.normal and publishes its
+/// own chain's result as `ao` and GTAO's bent normals as `ao.bentNormals` (the chain's
+/// textures depend on the parameters and carry the temporal history, so the pass owns them).
+class ScreenSpaceAoPass final : public RenderPass {
   public:
     /// For G-buffers of width × height. Compiles the programs of `params.method`.
     ScreenSpaceAoPass(int width, int height, const SsaoParams& params);
     /// One frame. `cut`: restart the temporal history. Passes are timed into `timers`
     /// when given, as "ao.prepare", "ao.estimate", "ao.upsample", "ao.temporal", "ao.blur".
-    void run(const GBuffer& gbuffer, const glm::mat4& view, const glm::mat4& projection, bool cut,
-             gpu::GpuTimers* timers = nullptr);
+    void run(const GBufferView& gbuffer, const glm::mat4& view, const glm::mat4& projection,
+             bool cut, gpu::GpuTimers* timers = nullptr);
+
+    std::string name() const override { return "ao"; }
+    void declare(PassBuilder& builder) override;
+    void execute(const PassContext& context) override;
     /// The result (R16F, the G-buffer's size and rows).
     const gpu::Texture2D& ao() const { return *m_result; }
     /// GTAO's bent normals (RGBA16F, view space, not unit length once blurred, at the
@@ -154,7 +162,8 @@ class ScreenSpaceAoPass {
     int m_historyIndex = 0, m_frame = 0;
     bool m_haveHistory = false;
     glm::mat4 m_previousView{1.0f};
-    const gpu::Texture2D* m_result = nullptr;
+    const gpu::Texture2D* m_result = nullptr; // the last stage's output (fixed by the params)
+    ResourceId m_viewDepth, m_normal;
 };
 
 /// The uniforms of the estimator as the shared header's settings (GPU and CPU use this).

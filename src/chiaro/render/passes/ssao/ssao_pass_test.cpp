@@ -163,7 +163,7 @@ TEST(Ssao, FlatFloorIsOpenForNormalAwareMethodsAndCrytekHasItsKnownBias) {
          {camera({0, 1.0f, 4}, {0, 0, -6}), camera({0, 1.6f, 4}, {0, 0.6f, -2})}) {
         AoFrame frame(floor);
         frame.renderGBuffer(c);
-        const Image depth = frame.readCropped(frame.gbuffer().viewDepth);
+        const Image depth = frame.readCropped(*frame.gbuffer().viewDepth);
         auto stats = [&](const Image& ao, double& mean, float& lo) {
             double s = 0;
             lo = 1;

@@ -7,6 +7,26 @@ namespace chiaro::render {
 ToneMapPass::ToneMapPass()
     : m_program(gpu::Program::compute(gpu::loadShader("passes/tonemap/global_tonemap.comp"))) {}
 
+ToneMapPass::ToneMapPass(const GlobalToneCurve& curve, bool autoWhite, Dither d, std::string input)
+    : ToneMapPass() {
+    m_curve = curve;
+    m_autoWhite = autoWhite;
+    dither = d;
+    m_inputName = std::move(input);
+}
+
+void ToneMapPass::declare(PassBuilder& b) {
+    m_input = b.read(m_inputName);
+    m_luminance = b.read("luminance");
+    m_adaptation = b.read("adaptation");
+    m_out = b.createTexture("display", {GL_RGBA8, Extent::Output}, Lifetime::Persistent);
+}
+
+void ToneMapPass::execute(const PassContext& ctx) {
+    runAuto(ctx.texture(m_input), ctx.texture(m_out), m_curve, ctx.buffer(m_luminance),
+            ctx.buffer(m_adaptation), m_autoWhite);
+}
+
 void ToneMapPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
                       const GlobalToneCurve& c, bool srgb) const {
     dispatch(hdr, out, c, srgb, false, false);
