@@ -10,8 +10,10 @@ endif()
 
 option(CHIARO_WERROR "Treat warnings as errors (CI)" OFF)
 option(CHIARO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CHIARO_BUILD_TESTS "Build the tests" ON)
-option(CHIARO_BUILD_BENCH "Build the benchmarks" ON)
+# Off for a project that builds chiaro as a dependency; this repository's presets turn
+# them on.
+option(CHIARO_BUILD_TESTS "Build the tests" OFF)
+option(CHIARO_BUILD_BENCH "Build the benchmarks" OFF)
 
 # OpenImageIO's CMake package on Debian 12 names OpenCV's include folder, which only
 # exists with libopencv-dev installed; its pkg-config file has no such problem.
@@ -52,6 +54,15 @@ if(CHIARO_BUILD_TESTS)
   # The shared formulas must stay valid GLSL as well as C++.
   add_test(NAME SharedHeaders.CompileAsGlsl COMMAND bash ${PROJECT_SOURCE_DIR}/shaders/check_glsl.sh)
   set_tests_properties(SharedHeaders.CompileAsGlsl PROPERTIES SKIP_RETURN_CODE 77)
+  # The installed package works for a project outside the tree (examples/consumer). Not in
+  # the sanitizer build: its libraries need -fsanitize at the consumer's link, which the
+  # package does not impose.
+  if(NOT CHIARO_SANITIZE)
+    add_test(NAME Install.ConsumerBuildsAndRunsAgainstThePackage
+      COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-consumer.sh ${CMAKE_BINARY_DIR}
+        ${CMAKE_BINARY_DIR}/test-tmp/consumer)
+    set_tests_properties(Install.ConsumerBuildsAndRunsAgainstThePackage PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 if(CHIARO_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

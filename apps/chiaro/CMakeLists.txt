@@ -1,6 +1,7 @@
 add_executable(chiaro main.cpp cli_util.cpp ao_command.cpp render_command.cpp ssao_options.cpp
   ao_eval_command.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_render chiaro_io CLI11::CLI11)
+install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)
   add_executable(cli_test cli_test.cpp ao_cli_test.cpp)

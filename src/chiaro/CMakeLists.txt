@@ -1,8 +1,15 @@
 # The chiaro library, one static library per module; tests beside the code.
 
+# Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
+# "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
 add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
-target_include_directories(chiaro_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(chiaro_core PUBLIC chiaro_options fmt::fmt TBB::tbb glm::glm)
+target_include_directories(chiaro_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
+  $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)
+# Our warning flags are for our own code, not a consumer's; glm's configuration is part of
+# the headers' meaning, so it travels with them.
+target_compile_definitions(chiaro_core PUBLIC GLM_FORCE_XYZW_ONLY)
+target_link_libraries(chiaro_core PUBLIC $<BUILD_INTERFACE:chiaro_options> fmt::fmt TBB::tbb glm::glm)
 
 # tinygltf, compiled here (see io/tinygltf_impl.cpp); third-party code, so without our
 # warning flags.
@@ -61,6 +68,32 @@ add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/gp
   render/passes/tonemap/tonemap_pass.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_scene chiaro_io chiaro_ao)
+
+# The installed package: find_package(chiaro) gives chiaro::core, chiaro::io, chiaro::tonemap,
+# chiaro::scene, chiaro::ao, chiaro::gpu, chiaro::gpu_window and chiaro::render (the same names
+# work inside this tree). Static libraries: their private dependencies are linked by the
+# consumer, so chiaroConfig.cmake finds them too.
+set(chiaro_modules core io tonemap scene ao gpu gpu_window render tinygltf)
+foreach(module ${chiaro_modules})
+  set_target_properties(chiaro_${module} PROPERTIES EXPORT_NAME ${module})
+  add_library(chiaro::${module} ALIAS chiaro_${module})
+endforeach()
+list(TRANSFORM chiaro_modules PREPEND chiaro_ OUTPUT_VARIABLE chiaro_module_targets)
+include(GNUInstallDirs)
+install(TARGETS ${chiaro_module_targets} EXPORT chiaroTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION include)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/chiaro DESTINATION include
+  FILES_MATCHING PATTERN "*.h" PATTERN "*_test*" EXCLUDE PATTERN "testing" EXCLUDE
+  PATTERN "golden" EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/common DESTINATION include/chiaro/glsl)
+install(EXPORT chiaroTargets NAMESPACE chiaro:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/chiaro)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/chiaroConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/chiaroConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/chiaro)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/chiaroConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/chiaroConfig.cmake ${CMAKE_BINARY_DIR}/chiaroConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/chiaro)
 
 if(CHIARO_BUILD_TESTS)
   # One test binary per module; each test file sits beside the code it tests.
