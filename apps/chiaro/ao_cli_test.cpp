@@ -4,6 +4,7 @@
 #include "chiaro/testing/test_util.h"
 #include "cli_test_util.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 using namespace chiaro;
@@ -184,6 +185,42 @@ TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
                   dir);
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir / "m.png"));
+}
+
+// A frame exposed for itself (--no-adaptation) is the picture `chiaro tonemap` makes of the
+// renderer's --hdr-out with the same operator: the renderer measures the frame as the CPU
+// statistics do and both resolve the curve with the shared exposureScale(). Goal: mean
+// |difference| <= 1/255 and 99th percentile <= 3/255 (the ordered dither alone moves codes
+// by one). Before the two shared one exposure function: 11/255 mean for Reinhard.
+TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
+    const auto dir = chiaro::testing::tempDir("render_vs_tonemap");
+    for (const char* op : {"reinhard", "linear", "ward-contrast", "drago", "aces", "aces-hill",
+                           "hable", "pbr-neutral", "agx"}) {
+        CliRun r = runChiaro(std::string("render -o ") + q(dir / "r.png") +
+                                 " --size 160x90 --no-adaptation --no-bloom --force --op " + op +
+                                 " --hdr-out " + q(dir / "h.exr"),
+                             dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
+                          " --nits-per-unit 1 --force --op " + op,
+                      dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
+        ASSERT_EQ(a.pixelCount(), b.pixelCount());
+        std::vector<float> diff(a.pixelCount() * 3);
+        double mean = 0;
+        for (std::size_t i = 0; i < diff.size(); ++i) {
+            diff[i] = std::abs(a.data()[i] - b.data()[i]) * 255.0f;
+            mean += diff[i];
+        }
+        mean /= double(diff.size());
+        std::nth_element(diff.begin(), diff.begin() + std::ptrdiff_t(diff.size() * 99 / 100),
+                         diff.end());
+        const float p99 = diff[diff.size() * 99 / 100];
+        std::cout << op << ": mean " << mean << "/255, p99 " << p99 << "/255\n";
+        EXPECT_LE(mean, 1.0) << op;
+        EXPECT_LE(p99, 3.0f) << op;
+    }
 }
 
 // `--graph` draws the frame graph the render ran: every pass and resource, in order, with the

@@ -3,6 +3,8 @@
 // exponentially in log2 L, faster towards light than towards dark,
 //     log2 La += (log2 Lt − log2 La) · (1 − exp(−dt / τ)),  τ = τ_light if Lt > La else τ_dark,
 // then is clamped to the allowed range. A reset (camera cut, first frame) jumps to Lt.
+// The target is the measured trimmed average (the eye ignores the extremes), or for a frame
+// exposed for itself the log-average of Reinhard's eq. 1, as `chiaro tonemap` uses.
 #include "common/exposure.glsl"
 #include "common/luminance_layout.glsl"
 
@@ -14,10 +16,11 @@ uniform float uMinLuminance;
 uniform float uMaxLuminance;
 uniform float uKey;         // middle grey the adapted luminance maps to (0.18)
 uniform int uReset;
+uniform int uTargetLogAverage; // 1: the log-average instead of the trimmed average
 
 void main() {
-    float target = clamp(trimmedAverage > 0.0f ? trimmedAverage : uMinLuminance, uMinLuminance,
-                         uMaxLuminance);
+    float measured = uTargetLogAverage != 0 ? logAverage : trimmedAverage;
+    float target = clamp(measured > 0.0f ? measured : uMinLuminance, uMinLuminance, uMaxLuminance);
     float current = adaptedLuminance;
     if (uReset != 0 || !(current > 0.0f)) {
         current = target;

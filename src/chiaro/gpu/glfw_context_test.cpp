@@ -20,11 +20,9 @@ TEST(GlfwContext, WindowContextRunsTheSamePasses) {
     // headless test checks those against the CPU).
     const Image img = chiaro::testing::makeRamp(32, 8, 0.01, 10);
     const Texture2D hdr = uploadImage(img), out(GL_RGBA8, 32, 8);
-    const ToneMapPass pass;
-    GlobalToneCurve curve;
-    curve.shaderOp = 1; // reinhard
-    curve.whiteSq = 1e30f;
-    pass.run(hdr, out, curve);
+    ToneMapPass pass;
+    const glsl::GlobalCurve curve = *globalCurve(Operator::Reinhard, {});
+    pass.run(hdr, out, curve, {1.0f, 0.01f, 10.0f, 10.0f});
     context.check("tone mapping in a window context");
     const auto codes = readRgba8(out);
     EXPECT_LT(codes[0], codes[4 * 31]); // brighter to the right

@@ -83,8 +83,8 @@ struct Renderer::Impl {
         adaptation =
             &graph.add(std::make_unique<AdaptationPass>(o.adaptationParams, o.ev100, o.adaptation));
         if (o.bloom) graph.add(std::make_unique<BloomPass>(o.width, o.height, o.bloomParams));
-        graph.add(std::make_unique<ToneMapPass>(toneCurve(o.op), o.op == Operator::Reinhard,
-                                                o.dither, o.bloom ? "bloomed" : "hdr"));
+        graph.add(std::make_unique<ToneMapPass>(*globalCurve(o.op, toneSettings(o)), o.dither,
+                                                o.bloom ? "bloomed" : "hdr"));
         graph.compile(size);
     }
 
@@ -94,20 +94,15 @@ struct Renderer::Impl {
         return -1;
     }
 
-    static GlobalToneCurve toneCurve(Operator op) {
-        // The curve's scale comes from the GPU exposure (key / adapted luminance), and
-        // Reinhard's white from the GPU's high percentile: resolve the rest with fixed values.
+    /// The renderer's curve: `chiaro tonemap`'s defaults for a frame in cd/m². A frame exposed
+    /// for itself (--no-adaptation) gets their automatic key too, so that it tone-maps like its
+    /// --hdr-out does; a sequence or a manual exposure keeps the adaptation's middle grey (an
+    /// automatic key would move with every frame).
+    static ToneMapSettings toneSettings(const RenderOptions& o) {
         ToneMapSettings ts;
-        ts.key = 0.18;
-        ts.reinhard.key = 0.18;
-        ts.reinhard.white = ReinhardParams::White::Value;
-        ts.reinhard.whiteValue = 1e30;
-        LuminanceStats unit;
-        unit.logAverage = 0.18;
-        unit.min = unit.low = unit.max = unit.high = 1;
-        GlobalToneCurve curve = *resolveGlobalCurve(op, ts, unit);
-        curve.scale = 1.0f; // × exposure = key / adapted luminance, on the GPU
-        return curve;
+        ts.wardContrast.nitsPerUnit = 1;
+        if (o.adaptation || o.ev100) ts.key = ts.reinhard.key = o.adaptationParams.key;
+        return ts;
     }
 };
 
@@ -170,6 +165,10 @@ LuminanceResult Renderer::luminance() const {
 
 std::vector<gpu::GpuTimers::Entry> Renderer::passTimes() {
     return m->graph.passTimes();
+}
+
+ToneMapSettings Renderer::toneMapSettings() const {
+    return Impl::toneSettings(m->options);
 }
 
 const FrameGraph& Renderer::graph() const {

@@ -69,6 +69,10 @@ class Renderer {
     render::LuminanceResult luminance() const;
     /// Per-pass GPU times (ms) as last measured, stages nested after their pass.
     std::vector<gpu::GpuTimers::Entry> passTimes();
+    /// The tone-mapping settings of the renderer's curve (`chiaro tonemap`'s, for a frame in
+    /// cd/m²): with the read-back adaptation state as ToneMapSettings::frame, the CPU operator
+    /// maps readHdr() to readDisplay() (before bloom's and dither's changes).
+    ToneMapSettings toneMapSettings() const;
     /// The frame graph (inspection: resources by name, the diagram).
     const FrameGraph& graph() const;
 

@@ -158,66 +158,44 @@ TEST(Renderer, HdrTargetFormatsAgreeToTheirPrecision) {
 }
 
 // Every global curve runs in the renderer on the GPU's own measurement: the display equals
-// the shared per-pixel function applied on the CPU to the read-back HDR frame with the
-// read-back adapted luminance (scale key/La; Ward 1994 and Drago from La itself; Reinhard's
-// white from the high percentile), within one 8-bit code.
+// the CPU operator (chiaro::toneMap) applied to the read-back HDR frame, exposed for the
+// read-back adaptation state and luminance measurement, within one 8-bit code — for a
+// sequence (adapted, key 0.18) and for a frame exposed for itself (--no-adaptation).
 TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
     gpu::EglContext context;
     const RenderScene scene = builtinScene();
-    for (Operator op : allOperators()) {
-        if (op == Operator::ReinhardLocal || op == Operator::WardHistogram) continue;
-        RenderOptions o;
-        o.width = 64;
-        o.height = 36;
-        o.op = op;
-        o.bloom = false;
-        o.dither = render::ToneMapPass::Dither::None;
-        Renderer r(scene, o);
-        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
-        context.check(std::string(operatorName(op)).c_str());
-        const EncodedImage d = r.readDisplay();
-        const Image hdr = r.readHdr();
-        const render::AdaptationState a = r.adaptation();
-        const render::LuminanceResult lum = r.luminance();
-        // The renderer's curve: the operator's fixed parameters, scale from the GPU.
-        ToneMapSettings ts;
-        ts.key = 0.18;
-        ts.reinhard.key = 0.18;
-        ts.reinhard.white = ReinhardParams::White::Value;
-        ts.reinhard.whiteValue = 1e30;
-        LuminanceStats unit;
-        unit.logAverage = 0.18;
-        unit.min = unit.low = unit.max = unit.high = 1;
-        const GlobalToneCurve c = *resolveGlobalCurve(op, ts, unit);
-        float scale = a.exposure, whiteSq = c.whiteSq, lwMax = c.lwMax;
-        if (op == Operator::WardContrast)
-            scale = glsl::wardContrastScale(a.adaptedLuminance, 100.0f) / 100.0f;
-        if (op == Operator::Drago) {
-            scale = 1.0f / a.adaptedLuminance;
-            lwMax = std::max(lum.maxLuminance / a.adaptedLuminance, 1e-6f);
-        }
-        if (op == Operator::Reinhard)
-            whiteSq = std::max(std::pow(lum.highLuminance * scale, 2.0f), 1.0f);
-        int worst = 0;
-        double mean = 0;
-        for (int y = 0; y < o.height; ++y)
-            for (int x = 0; x < o.width; ++x) {
-                const glm::vec3 disp = glsl::srgbOetf(
-                    glsl::globalToneMap(c.shaderOp, glm::max(hdr.rgb(x, y), glm::vec3(0.0f)), scale,
-                                        c.saturation, whiteSq, lwMax, c.bias, c.ldScale));
-                for (int k = 0; k < 3; ++k) {
-                    const int code =
-                        d.bytes8[(std::size_t(y) * std::size_t(o.width) + std::size_t(x)) * 3 +
-                                 std::size_t(k)];
-                    worst = std::max(worst, std::abs(code - int(std::lround(255.0f * disp[k]))));
-                    mean += code;
-                }
+    for (bool adapt : {true, false})
+        for (Operator op : allOperators()) {
+            if (op == Operator::ReinhardLocal || op == Operator::WardHistogram) continue;
+            RenderOptions o;
+            o.width = 64;
+            o.height = 36;
+            o.op = op;
+            o.bloom = false;
+            o.adaptation = adapt;
+            o.dither = render::ToneMapPass::Dither::None;
+            Renderer r(scene, o);
+            r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+            context.check(std::string(operatorName(op)).c_str());
+            const EncodedImage d = r.readDisplay();
+            const render::AdaptationState a = r.adaptation();
+            const render::LuminanceResult lum = r.luminance();
+            ToneMapSettings ts = r.toneMapSettings();
+            ts.frame = glsl::FrameLuminance{a.adaptedLuminance, lum.lowLuminance, lum.highLuminance,
+                                            lum.maxLuminance};
+            EncodeOptions encode; // 8-bit sRGB, no dither
+            const ToneMapResult cpu = toneMap(r.readHdr(), op, ts, &encode);
+            int worst = 0;
+            double mean = 0;
+            for (std::size_t i = 0; i < std::size_t(o.width) * std::size_t(o.height) * 3; ++i) {
+                worst = std::max(worst, std::abs(int(d.bytes8[i]) - int(cpu.encoded.bytes8[i])));
+                mean += d.bytes8[i];
             }
-        mean /= double(o.width) * double(o.height) * 3;
-        EXPECT_LE(worst, 1) << operatorName(op);
-        EXPECT_GT(mean, 10.0) << operatorName(op) << ": not black";
-        EXPECT_LT(mean, 250.0) << operatorName(op) << ": not white";
-    }
+            mean /= double(o.width) * double(o.height) * 3;
+            EXPECT_LE(worst, 1) << operatorName(op) << (adapt ? " adapted" : " still");
+            EXPECT_GT(mean, 10.0) << operatorName(op) << ": not black";
+            EXPECT_LT(mean, 250.0) << operatorName(op) << ": not white";
+        }
 }
 
 namespace {

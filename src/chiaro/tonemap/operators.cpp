@@ -72,32 +72,41 @@ void tabulate(ToneMapResult& r, const LumCurve& curve) {
 
 } // namespace
 
-std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSettings& settings,
-                                                  const LuminanceStats& stats) {
-    const float exposure = float(std::exp2(settings.exposureEv));
-    const double logAvg = stats.logAverage > 0 ? stats.logAverage : 1.0;
-    const double key = settings.key.value_or(0.18);
-    GlobalToneCurve c;
+std::optional<glsl::GlobalCurve> globalCurve(Operator op, const ToneMapSettings& settings) {
+    glsl::GlobalCurve c{};
+    c.exposure = float(std::exp2(settings.exposureEv));
+    c.key = float(settings.key.value_or(0.18));
+    c.whiteMode = glsl::kWhiteAuto;
+    c.white = 1;
     c.saturation = float(settings.saturation);
+    c.nitsPerUnit = 1;
+    c.ldmax = 100;
+    c.bias = 0.85f;
     switch (op) {
     case Operator::Linear:
-        c.shaderOp = glsl::kToneLinear;
-        c.scale = exposure * float(key / logAvg);
+        c.op = glsl::kToneLinear;
         return c;
     case Operator::Reinhard: {
-        const ReinhardResolved rp = resolveReinhard(settings.reinhard, stats);
-        c.shaderOp = glsl::kToneReinhard;
-        c.scale = float(rp.scale() * exposure);
-        c.whiteSq = float(rp.white * rp.white);
+        const ReinhardParams& rp = settings.reinhard;
+        if (rp.key && !(*rp.key > 0 && *rp.key <= 1))
+            throw UsageError(fmt::format("--key {} out of range (0, 1]", *rp.key));
+        if (rp.white == ReinhardParams::White::Value && !(rp.whiteValue > 0))
+            throw UsageError(fmt::format("--white {} must be positive", rp.whiteValue));
+        c.op = glsl::kToneReinhard;
+        c.key = rp.key ? float(*rp.key) : 0.0f; // 0: automatic (JGT 2002)
+        c.whiteMode = rp.white == ReinhardParams::White::Auto  ? glsl::kWhiteAuto
+                      : rp.white == ReinhardParams::White::Max ? glsl::kWhiteMax
+                                                               : glsl::kWhiteValue;
+        c.white = float(rp.whiteValue);
         return c;
     }
     case Operator::WardContrast: {
         const auto& w = settings.wardContrast;
         if (!(w.nitsPerUnit > 0 && w.ldmax > 0))
             throw UsageError("--nits-per-unit and --ldmax must be positive");
-        const double m = wardContrastScale(float(logAvg * w.nitsPerUnit), float(w.ldmax));
-        c.shaderOp = glsl::kToneWardContrast;
-        c.scale = float(m * w.nitsPerUnit / w.ldmax) * exposure;
+        c.op = glsl::kToneWardContrast;
+        c.nitsPerUnit = float(w.nitsPerUnit);
+        c.ldmax = float(w.ldmax);
         return c;
     }
     case Operator::Drago: {
@@ -105,12 +114,9 @@ std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSett
         if (!(d.bias >= 0.5 && d.bias <= 1))
             throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
         if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
-        // Luminance relative to the world adaptation (log-average), as pfstmo_drago03.
-        c.shaderOp = glsl::kToneDrago;
-        c.scale = float(1.0 / logAvg) * exposure;
-        c.lwMax = std::max(float(stats.max / logAvg) * exposure, 1e-6f);
+        c.op = glsl::kToneDrago;
         c.bias = float(d.bias);
-        c.ldScale = float(d.ldmax / 100.0);
+        c.ldmax = float(d.ldmax);
         return c;
     }
     case Operator::Aces:
@@ -118,19 +124,49 @@ std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSett
     case Operator::Hable:
     case Operator::PbrNeutral:
     case Operator::Agx:
-        c.perChannel = true;
-        c.scale = float(key / logAvg) * exposure;
-        c.shaderOp = op == Operator::Aces         ? glsl::kToneAces
-                     : op == Operator::AcesHill   ? glsl::kToneAcesHill
-                     : op == Operator::Hable      ? glsl::kToneHable
-                     : op == Operator::PbrNeutral ? glsl::kTonePbrNeutral
-                                                  : glsl::kToneAgx;
+        c.op = op == Operator::Aces         ? glsl::kToneAces
+               : op == Operator::AcesHill   ? glsl::kToneAcesHill
+               : op == Operator::Hable      ? glsl::kToneHable
+               : op == Operator::PbrNeutral ? glsl::kTonePbrNeutral
+                                            : glsl::kToneAgx;
         return c;
     case Operator::ReinhardLocal:
     case Operator::WardHistogram:
         return std::nullopt;
     }
     return std::nullopt;
+}
+
+glsl::FrameLuminance frameLuminance(const LuminanceStats& stats) {
+    glsl::FrameLuminance f{};
+    f.adapted = float(stats.logAverage);
+    const bool haveRange = stats.positive > 0;
+    f.low = haveRange ? float(stats.low) : 0.0f;
+    f.high = haveRange ? float(stats.high) : 0.0f;
+    f.maxLuminance = float(stats.max);
+    return f;
+}
+
+GlobalToneCurve resolveGlobalCurve(const glsl::GlobalCurve& curve,
+                                   const glsl::FrameLuminance& frame) {
+    const glsl::GlobalExposure e = glsl::exposureScale(curve, frame);
+    GlobalToneCurve c;
+    c.shaderOp = curve.op;
+    c.perChannel = curve.op >= glsl::kToneAces;
+    c.scale = e.scale;
+    c.saturation = curve.saturation;
+    c.whiteSq = e.whiteSq;
+    c.lwMax = e.lwMax;
+    c.bias = curve.bias;
+    c.ldScale = e.ldScale;
+    return c;
+}
+
+std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSettings& settings,
+                                                  const LuminanceStats& stats) {
+    const std::optional<glsl::GlobalCurve> curve = globalCurve(op, settings);
+    if (!curve) return std::nullopt;
+    return resolveGlobalCurve(*curve, frameLuminance(stats));
 }
 
 namespace {
@@ -195,7 +231,11 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         mapLuminance(*scene, scale, sat, curve, enc, out);
         streamed = true;
     };
-    const std::optional<GlobalToneCurve> global = resolveGlobalCurve(op, settings, r.stats);
+    const std::optional<glsl::GlobalCurve> chosen = globalCurve(op, settings);
+    std::optional<GlobalToneCurve> global;
+    if (chosen)
+        global =
+            resolveGlobalCurve(*chosen, settings.frame ? *settings.frame : frameLuminance(r.stats));
     auto& P = r.parameters;
     P["operator"] = operatorName(op);
     P["exposure_ev"] = settings.exposureEv;

@@ -9,6 +9,7 @@
 //    a / Lw_avg * C (so mid grey lands where the curve expects it) times 2^EV.
 #include "chiaro/core/image.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/reinhard.h"
 #include "chiaro/tonemap/reinhard_local.h"
@@ -61,6 +62,10 @@ struct ToneMapSettings {
     WardHistogramParams ward;
     WardContrastParams wardContrast;
     DragoParams drago;
+    /// The frame luminance a global curve is exposed for; unset: the image's own statistics
+    /// (frameLuminance). The renderer's read-back adaptation state goes here to tone-map its
+    /// HDR frame as the GPU did.
+    std::optional<glsl::FrameLuminance> frame;
 };
 
 struct ToneMapResult {
@@ -87,9 +92,21 @@ struct GlobalToneCurve {
     float lwMax = 1, bias = 0.85f, ldScale = 1;             ///< Drago
 };
 
-/// Resolves a global operator's curve from the image statistics; nothing for the local
-/// and histogram operators (reinhard-local, ward-histogram). Throws UsageError for
-/// parameters out of range.
+/// A global operator as the user chose it, before any frame is seen: what the GPU pass
+/// resolves per frame. Nothing for the local and histogram operators (reinhard-local,
+/// ward-histogram). Throws UsageError for parameters out of range.
+std::optional<glsl::GlobalCurve> globalCurve(Operator op, const ToneMapSettings& settings);
+
+/// The frame's luminance as the CPU statistics give it (the log-average as the adaptation
+/// luminance), in the image's units.
+glsl::FrameLuminance frameLuminance(const LuminanceStats& stats);
+
+/// The curve of `curve` for `frame`, through glsl::exposureScale (the function the GPU
+/// pass calls).
+GlobalToneCurve resolveGlobalCurve(const glsl::GlobalCurve& curve,
+                                   const glsl::FrameLuminance& frame);
+
+/// Both of the above: a global operator's curve from the image statistics.
 std::optional<GlobalToneCurve> resolveGlobalCurve(Operator op, const ToneMapSettings& settings,
                                                   const LuminanceStats& stats);
 

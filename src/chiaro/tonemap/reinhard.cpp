@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/tone_curves.h"
 
 #include <cmath>
@@ -9,13 +10,13 @@
 
 namespace chiaro {
 
+// The formulas are those of shaders/common/global_tone_map.glsl, which the GPU uses too.
 double reinhardAutoKey(double logAverage, double lmin, double lmax) {
-    const double l2min = std::log2(lmin), l2max = std::log2(lmax);
-    return 0.18 * std::pow(4.0, (2.0 * std::log2(logAverage) - l2min - l2max) / (l2max - l2min));
+    return glsl::reinhardAutoKey(float(logAverage), float(lmin), float(lmax));
 }
 
 double reinhardAutoWhite(double lmin, double lmax) {
-    return 1.5 * std::exp2(std::log2(lmax) - std::log2(lmin) - 5.0);
+    return glsl::reinhardAutoWhite(float(lmin), float(lmax));
 }
 
 ReinhardResolved resolveReinhard(const ReinhardParams& params, const LuminanceStats& stats) {

@@ -11,14 +11,15 @@ using chiaro::testing::makeImage;
 using chiaro::testing::makeRamp;
 
 TEST(Reinhard, AutomaticParametersKnownValues) {
+    // The formulas are the float ones the GPU shares (global_tone_map.glsl): float precision.
     // Symmetric range around the log-average: the exponent is 0, so a = 0.18 exactly.
-    EXPECT_NEAR(reinhardAutoKey(1.0, 1.0 / 64, 64.0), 0.18, 1e-12);
+    EXPECT_NEAR(reinhardAutoKey(1.0, 1.0 / 64, 64.0), 0.18, 1e-7);
     // Log-average at the top of the range: (2*6 - (-6) - 6) / 12 = 1 -> a = 0.18 * 4.
-    EXPECT_NEAR(reinhardAutoKey(64.0, 1.0 / 64, 64.0), 0.72, 1e-12);
+    EXPECT_NEAR(reinhardAutoKey(64.0, 1.0 / 64, 64.0), 0.72, 1e-7);
     // ... at the bottom: exponent -1 -> a = 0.045 (a dark, low-key image).
-    EXPECT_NEAR(reinhardAutoKey(1.0 / 64, 1.0 / 64, 64.0), 0.045, 1e-12);
+    EXPECT_NEAR(reinhardAutoKey(1.0 / 64, 1.0 / 64, 64.0), 0.045, 1e-7);
     // Lwhite = 1.5 * 2^(12 - 5) = 192 for a 12-stop range.
-    EXPECT_NEAR(reinhardAutoWhite(1.0 / 64, 64.0), 192.0, 1e-9);
+    EXPECT_NEAR(reinhardAutoWhite(1.0 / 64, 64.0), 192.0, 1e-4);
 }
 
 TEST(Reinhard, FixedParametersKnownValue) {

@@ -16,6 +16,7 @@ AdaptationPass::AdaptationPass(const Params& params, std::optional<float> ev100,
     m_params = params;
     m_ev100 = ev100;
     m_adapt = adapt;
+    if (!adapt && !ev100) m_params.logAverageTarget = true;
 }
 
 void AdaptationPass::declare(PassBuilder& b) {
@@ -51,6 +52,7 @@ void AdaptationPass::run(const gpu::Buffer& luminanceResult, float dt, const Par
     m_program.set("uMaxLuminance", p.maxLuminance);
     m_program.set("uKey", p.key);
     m_program.set("uReset", reset ? 1 : 0);
+    m_program.set("uTargetLogAverage", p.logAverageTarget ? 1 : 0);
     glUseProgram(m_program.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);

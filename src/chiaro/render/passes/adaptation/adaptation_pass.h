@@ -34,10 +34,14 @@ class AdaptationPass final : public RenderPass {
         float tauLight = 0.4f, tauDark = 4.0f;
         float minLuminance = 1e-3f, maxLuminance = 1e6f; ///< clamp of the adapted luminance
         float key = 0.18f;
+        /// Target the frame's log-average (Reinhard eq. 1, as `chiaro tonemap`) instead of
+        /// the trimmed average of the 1st–99th percentiles.
+        bool logAverageTarget = false;
     };
     AdaptationPass();
     /// The pass of a frame graph. `ev100`: manual exposure (unset: automatic); `adapt` false:
-    /// no inertia, every frame is exposed for itself.
+    /// no inertia, every frame is exposed for itself, for its log-average (as a still image
+    /// is by `chiaro tonemap`).
     AdaptationPass(const Params& params, std::optional<float> ev100, bool adapt);
     /// One frame: `dt` seconds since the last; `reset` jumps to the target (camera cut).
     void run(const LuminancePass& luminance, float dt, const Params& params, bool reset);

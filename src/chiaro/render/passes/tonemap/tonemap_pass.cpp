@@ -5,12 +5,12 @@
 namespace chiaro::render {
 
 ToneMapPass::ToneMapPass()
-    : m_program(gpu::Program::compute(gpu::loadShader("passes/tonemap/global_tonemap.comp"))) {}
+    : m_program(gpu::Program::compute(gpu::loadShader("passes/tonemap/global_tonemap.comp"))),
+      m_block(sizeof(ToneMapBlock)) {}
 
-ToneMapPass::ToneMapPass(const GlobalToneCurve& curve, bool autoWhite, Dither d, std::string input)
+ToneMapPass::ToneMapPass(const glsl::GlobalCurve& curve, Dither d, std::string input)
     : ToneMapPass() {
     m_curve = curve;
-    m_autoWhite = autoWhite;
     dither = d;
     m_inputName = std::move(input);
 }
@@ -24,43 +24,47 @@ void ToneMapPass::declare(PassBuilder& b) {
 
 void ToneMapPass::execute(const PassContext& ctx) {
     runAuto(ctx.texture(m_input), ctx.texture(m_out), m_curve, ctx.buffer(m_luminance),
-            ctx.buffer(m_adaptation), m_autoWhite);
+            ctx.buffer(m_adaptation));
 }
 
+namespace {
+int ditherKind(ToneMapPass::Dither d) {
+    return d == ToneMapPass::Dither::Ordered ? glsl::kDitherOrdered
+           : d == ToneMapPass::Dither::Noise ? glsl::kDitherNoise
+                                             : glsl::kDitherNone;
+}
+} // namespace
+
 void ToneMapPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
-                      const GlobalToneCurve& c, bool srgb) const {
-    dispatch(hdr, out, c, srgb, false, false);
+                      const glsl::GlobalCurve& curve, const glsl::FrameLuminance& frame,
+                      bool srgb) {
+    ToneMapBlock block{};
+    block.curve = curve;
+    block.frame = frame;
+    block.output = {srgb ? 1 : 0, ditherKind(dither), glsl::kFrameFromBlock};
+    dispatch(hdr, out, block);
 }
 
 void ToneMapPass::runAuto(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
-                          const GlobalToneCurve& curve, const gpu::Buffer& luminanceResult,
-                          const gpu::Buffer& adaptation, bool autoWhite, bool srgb) const {
+                          const glsl::GlobalCurve& curve, const gpu::Buffer& luminanceResult,
+                          const gpu::Buffer& adaptation, bool srgb) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminanceResult.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, adaptation.id());
-    dispatch(hdr, out, curve, srgb, true, autoWhite);
+    ToneMapBlock block{};
+    block.curve = curve;
+    block.output = {srgb ? 1 : 0, ditherKind(dither), glsl::kFrameFromBuffers};
+    dispatch(hdr, out, block);
 }
 
 void ToneMapPass::dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
-                           const GlobalToneCurve& c, bool srgb, bool autoExposure,
-                           bool autoWhite) const {
+                           const ToneMapBlock& block) {
     if (out.format() != GL_RGBA8 || out.width() != hdr.width() || out.height() != hdr.height())
         throw Error("ToneMapPass: the output must be an RGBA8 texture of the input's size");
-    const gpu::Program& p = m_program;
-    p.set("uOp", c.shaderOp);
-    p.set("uScale", c.scale);
-    p.set("uSaturation", c.saturation);
-    p.set("uWhiteSq", c.whiteSq);
-    p.set("uLwMax", c.lwMax);
-    p.set("uBias", c.bias);
-    p.set("uLdScale", c.ldScale);
-    p.set("uLdmax", c.ldScale * 100.0f); // Drago's ldScale is Ldmax / 100
-    p.set("uSrgb", srgb ? 1 : 0);
-    p.set("uDither", dither == Dither::Ordered ? 1 : dither == Dither::Noise ? 2 : 0);
-    p.set("uAutoExposure", autoExposure ? 1 : 0);
-    p.set("uAutoWhite", autoWhite ? 1 : 0);
+    m_block.upload(&block, sizeof(block));
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     glBindTextureUnit(0, hdr.id());
     glBindImageTexture(1, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
-    gpu::dispatch2D(p, hdr.width(), hdr.height());
+    gpu::dispatch2D(m_program, hdr.width(), hdr.height());
     glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
 }
 

@@ -1,50 +1,68 @@
 #pragma once
-// The tone-mapping pass: HDR float texture → display-encoded RGBA8 texture through a
-// global operator resolved on the CPU (chiaro::resolveGlobalCurve) — the same curve the
-// CPU operators apply. Plus the transfers the tests and the CLI need.
+// The tone-mapping pass: HDR float texture → display-encoded RGBA8 texture through a global
+// operator. The curve is the user's choice (chiaro::globalCurve); its per-frame exposure is
+// resolved on the GPU by glsl::exposureScale — the function the CPU operators call — from a
+// given frame luminance or from the GPU's luminance and adaptation buffers. Its parameters
+// are one std140 uniform block (ToneMapBlock, shaders/common/tonemap_params.glsl).
 #include "chiaro/core/image.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/tonemap/operators.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+namespace chiaro::glsl {
+#include "common/dither.glsl"
+#include "common/tonemap_params.glsl"
+} // namespace chiaro::glsl
+
 namespace chiaro::render {
 
+/// The C++ mirror of the shader's std140 ToneMapBlock: each struct member starts on a
+/// 16-byte boundary, as std140 places structs.
+struct ToneMapBlock {
+    alignas(16) glsl::GlobalCurve curve;
+    alignas(16) glsl::FrameLuminance frame;
+    alignas(16) glsl::ToneMapOutput output;
+};
+
 /// In a frame graph ("tonemap") it reads its input (`bloomed` or `hdr`), `luminance` and
-/// `adaptation`, and produces `display` (RGBA8 sRGB, the output's size, kept for read-back).
+/// `adaptation`, and produces `display` (RGBA8 sRGB, the output's size, persistent: read
+/// back).
 class ToneMapPass final : public RenderPass {
   public:
     enum class Dither { None, Ordered, Noise };
     Dither dither = Dither::None; ///< before 8-bit quantisation (Bayer 8×8 or gradient noise)
     ToneMapPass();                ///< compiles its program: needs a current context
-    /// The pass of a frame graph: `curve` with auto exposure from the GPU (and Reinhard's
-    /// automatic white with `autoWhite`) applied to the resource `input`.
-    ToneMapPass(const GlobalToneCurve& curve, bool autoWhite, Dither dither, std::string input);
-    /// Maps `hdr` into `out` (RGBA8, same size). `srgb` applies the sRGB OETF.
-    void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const GlobalToneCurve& curve,
-             bool srgb = true) const;
-    /// The same with auto exposure from the GPU: `curve.scale` is multiplied by the
-    /// adaptation buffer's exposure, and with `autoWhite` Reinhard's Lwhite is the
-    /// luminance buffer's high percentile (scaled). Nothing is read back.
-    void runAuto(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const GlobalToneCurve& curve,
-                 const gpu::Buffer& luminanceResult, const gpu::Buffer& adaptation, bool autoWhite,
-                 bool srgb = true) const;
+    /// The pass of a frame graph: `curve` exposed for the GPU's measurement and adaptation,
+    /// applied to the resource `input`.
+    ToneMapPass(const glsl::GlobalCurve& curve, Dither dither, std::string input);
+    /// Maps `hdr` into `out` (RGBA8, same size) for a frame of luminance `frame` (e.g.
+    /// chiaro::frameLuminance of the CPU statistics). `srgb` applies the sRGB OETF.
+    void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const glsl::GlobalCurve& curve,
+             const glsl::FrameLuminance& frame, bool srgb = true);
+    /// The same with the frame luminance of the GPU: the adaptation buffer's adapted
+    /// luminance and the luminance buffer's percentiles and maximum. Nothing is read back.
+    void runAuto(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
+                 const glsl::GlobalCurve& curve, const gpu::Buffer& luminanceResult,
+                 const gpu::Buffer& adaptation, bool srgb = true);
+    /// The program (tests check the block's layout against ToneMapBlock).
+    const gpu::Program& program() const { return m_program; }
 
     std::string name() const override { return "tonemap"; }
     void declare(PassBuilder& builder) override;
     void execute(const PassContext& context) override;
 
   private:
-    GlobalToneCurve m_curve;
-    bool m_autoWhite = false;
+    void dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const ToneMapBlock& block);
+    gpu::Program m_program;
+    gpu::Buffer m_block; // the uniform buffer, uploaded per dispatch
+    glsl::GlobalCurve m_curve{};
     std::string m_inputName;
     ResourceId m_input, m_luminance, m_adaptation, m_out;
-    void dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
-                  const GlobalToneCurve& curve, bool srgb, bool autoExposure, bool autoWhite) const;
-    gpu::Program m_program;
 };
 
 } // namespace chiaro::render

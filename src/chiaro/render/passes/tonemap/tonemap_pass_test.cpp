@@ -1,11 +1,13 @@
 // The GPU tone-mapping pass against the CPU operators of the tone-mapping module: the same
-// float image through both, 8-bit sRGB codes within one code (1/255) for every global
-// curve.
+// float image through both — the GPU resolving the exposure from the image's statistics
+// with the shared exposureScale() — 8-bit sRGB codes within one code (1/255) for every
+// global curve; and the pass's parameter block laid out as its C++ mirror.
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
 #include "chiaro/testing/test_util.h"
 
 #include <cmath>
+#include <cstddef>
 
 using namespace chiaro;
 using namespace chiaro::gpu;
@@ -26,7 +28,7 @@ Image testScene() {
 TEST(GpuToneMap, EqualsTheCpuOperatorWithinOneCodeForEveryGlobalCurve) {
     EglContext context;
     const Image scene = testScene();
-    const ToneMapPass pass;
+    ToneMapPass pass;
     const Texture2D hdr = uploadImage(scene);
     const Texture2D out(GL_RGBA8, scene.width(), scene.height());
     EncodeOptions encode; // 8-bit sRGB, no dither
@@ -36,9 +38,9 @@ TEST(GpuToneMap, EqualsTheCpuOperatorWithinOneCodeForEveryGlobalCurve) {
             settings.saturation = saturation;
             settings.exposureEv = 0.5;
             const ToneMapResult cpu = toneMap(scene, op, settings, &encode);
-            const auto curve = resolveGlobalCurve(op, settings, cpu.stats);
+            const auto curve = globalCurve(op, settings);
             if (!curve) continue; // local and histogram operators stay on the CPU
-            pass.run(hdr, out, *curve);
+            pass.run(hdr, out, *curve, frameLuminance(cpu.stats));
             context.check("tone-mapping pass");
             const std::vector<std::uint8_t> gpu = readRgba8(out);
             int worst = 0;
@@ -67,10 +69,11 @@ TEST(GpuToneMap, DitheredFlatFieldAveragesToTheTrueValue) {
         chiaro::testing::makeImage(64, 64, [&](int, int) { return glm::vec3(value); });
     const Texture2D hdr = uploadImage(flat), out(GL_RGBA8, 64, 64);
     ToneMapPass pass;
-    GlobalToneCurve linear; // kToneLinear, scale 1: display = scene
+    glsl::GlobalCurve linear = *globalCurve(Operator::Linear, {});
+    linear.key = 1; // scale = key / adapted = 1: display = scene
     for (auto d : {ToneMapPass::Dither::Ordered, ToneMapPass::Dither::Noise}) {
         pass.dither = d;
-        pass.run(hdr, out, linear, /*srgb=*/false);
+        pass.run(hdr, out, linear, {1.0f, 0.0f, 0.0f, 1.0f}, /*srgb=*/false);
         const auto codes = readRgba8(out);
         double mean = 0;
         int lo = 255, hi = 0;
@@ -84,4 +87,45 @@ TEST(GpuToneMap, DitheredFlatFieldAveragesToTheTrueValue) {
         EXPECT_EQ(lo, 100);
         EXPECT_EQ(hi, 101);
     }
+}
+
+// The parameter block is uploaded as the bytes of ToneMapBlock: every member's std140 offset,
+// as the driver reports it, must be the C++ offset.
+TEST(GpuToneMap, ParameterBlockLayoutMatchesItsCppMirror) {
+    EglContext context;
+    const ToneMapPass pass;
+    const GLuint program = pass.program().id();
+    auto offsetOf = [&](const char* name) {
+        const GLuint index = glGetProgramResourceIndex(program, GL_UNIFORM, name);
+        if (index == GL_INVALID_INDEX) return -1;
+        const GLenum prop = GL_OFFSET;
+        GLint offset = -1;
+        glGetProgramResourceiv(program, GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
+        return int(offset);
+    };
+#define CHIARO_EXPECT_OFFSET(glslName, member)                                                     \
+    EXPECT_EQ(offsetOf(glslName), int(offsetof(ToneMapBlock, member))) << glslName
+    CHIARO_EXPECT_OFFSET("curve.op", curve.op);
+    CHIARO_EXPECT_OFFSET("curve.key", curve.key);
+    CHIARO_EXPECT_OFFSET("curve.whiteMode", curve.whiteMode);
+    CHIARO_EXPECT_OFFSET("curve.white", curve.white);
+    CHIARO_EXPECT_OFFSET("curve.exposure", curve.exposure);
+    CHIARO_EXPECT_OFFSET("curve.nitsPerUnit", curve.nitsPerUnit);
+    CHIARO_EXPECT_OFFSET("curve.ldmax", curve.ldmax);
+    CHIARO_EXPECT_OFFSET("curve.saturation", curve.saturation);
+    CHIARO_EXPECT_OFFSET("curve.bias", curve.bias);
+    CHIARO_EXPECT_OFFSET("frame.adapted", frame.adapted);
+    CHIARO_EXPECT_OFFSET("frame.low", frame.low);
+    CHIARO_EXPECT_OFFSET("frame.high", frame.high);
+    CHIARO_EXPECT_OFFSET("frame.maxLuminance", frame.maxLuminance);
+    CHIARO_EXPECT_OFFSET("tmOutput.srgb", output.srgb);
+    CHIARO_EXPECT_OFFSET("tmOutput.dither", output.dither);
+    CHIARO_EXPECT_OFFSET("tmOutput.frameSource", output.frameSource);
+#undef CHIARO_EXPECT_OFFSET
+    const GLuint block = glGetProgramResourceIndex(program, GL_UNIFORM_BLOCK, "ToneMapBlock");
+    ASSERT_NE(block, GL_INVALID_INDEX);
+    const GLenum prop = GL_BUFFER_DATA_SIZE;
+    GLint size = 0;
+    glGetProgramResourceiv(program, GL_UNIFORM_BLOCK, block, 1, &prop, 1, nullptr, &size);
+    EXPECT_LE(size, int(sizeof(ToneMapBlock)));
 }
