@@ -220,7 +220,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         const auto& mr = r.methods[i];
         json passes = json::object();
         for (const auto& [name, ms] : mr.passMs) passes[name] = ms;
-        const render::SsaoShaderSettings st = render::shaderSettings(v.params);
+        const glsl::SsaoSettings st = render::shaderSettings(v.params);
         methods[v.name] = {{"rmse", mr.metrics.rmse},
                            {"bias", mr.metrics.bias},
                            {"edge_rmse", mr.metrics.edgeRmse},

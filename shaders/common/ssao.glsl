@@ -19,6 +19,7 @@
 
 #include "common/sampling.glsl"
 #include "common/ssao_noise.glsl"
+#include "common/ssao_params.glsl"
 
 CHIARO_CONST float kSsaoPi = 3.14159265f;
 CHIARO_CONST float kSsaoHalfPi = 1.57079633f;
@@ -26,29 +27,6 @@ CHIARO_CONST float kSsaoHalfPi = 1.57079633f;
 CHIARO_CONST float kGolden = 0.618033989f;
 CHIARO_CONST float kR2x = 0.754877666f;
 CHIARO_CONST float kR2y = 0.569840291f;
-
-// The camera as the estimators need it: the image size in pixels and the view-space
-// extent of the NDC square at depth 1 (tan of the half field of view, per axis).
-struct SsaoCamera {
-    vec2 size;
-    vec2 ndcToView;
-};
-
-// One struct for the four methods; each reads the fields its comment names.
-struct SsaoSettings {
-    float radius;       // R: world (= view) units; the reference's max distance
-    int samples;        // crytek, hemisphere: points; hbao: directions; gtao: slices
-    int steps;          // hbao: steps per direction; gtao: steps per side of a slice
-    float bias;         // crytek: epsilon of A(dz), in units of R; hemisphere: depth bias,
-                        // units of R; hbao: tangent bias angle (radians)
-    float falloff;      // hbao: 1 = attenuation W(r) = 1 - r^2/R^2, 0 = none;
-                        // gtao: width of the distance falloff, a fraction of R
-    float thickness;    // gtao: horizon relaxation for thin occluders, 0 (off) .. 1
-    int normalise;      // crytek: 1 = min(1, 2 A) so that a flat floor gives 1
-    int halo;           // crytek, hemisphere: clamp occluder depths with the blurred depth
-    int depthMips;      // gtao: fetch far samples from the depth MIP chain
-    float maxPixelRadius; // the screen radius is clamped to this many pixels
-};
 
 // Pixel (level 0, continuous) and linear depth to a view-space position.
 CHIARO_FN vec3 ssaoViewPosition(SsaoCamera cam, vec2 pixel, float depth) {

@@ -1,6 +1,7 @@
 // Screen-space AO, step 3: one estimator of common/ssao.glsl per pixel (the method is
 // CHIARO_SSAO_METHOD, so each program carries only its own). At half resolution
-// (uScale = 2) output pixel p samples the full-resolution texel 2p.
+// (uFrameParams.scale = 2) output pixel p samples the full-resolution texel 2p. The
+// parameters are one uniform block (common/ssao_params.glsl).
 #include "common/lighting.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -32,42 +33,27 @@ float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) {
 #define CHIARO_SSAO_METHOD 3
 #endif
 
-uniform vec2 uSize;      // level-0 (full-resolution) size, pixels
-uniform vec2 uNdcToView; // tan of the half field of view, x and y
-uniform float uBackgroundDepth; // linear depths at or beyond this are sky
-uniform int uScale;      // 1 full resolution, 2 half
-uniform float uRadius;
-uniform int uSamples;
-uniform int uSteps;
-uniform float uBias;
-uniform float uFalloff;
-uniform float uThickness;
-uniform int uNormalise;
-uniform int uHalo;
-uniform int uUseMips;
-uniform float uMaxPixelRadius;
-uniform int uNoiseKind;
-uniform int uFrame;
-uniform int uIterations;
-uniform int uWriteBent;
+layout(std140, binding = 0) uniform SsaoBlock {
+    SsaoSettings uSettings;
+    SsaoCamera uCamera;
+    SsaoFrame uFrameParams;
+};
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 outSize = imageSize(uAo);
     if (p.x >= outSize.x || p.y >= outSize.y) return;
-    ivec2 t = p * uScale;
+    ivec2 t = p * uFrameParams.scale;
     float depth = texelFetch(uDepthMips, t, 0).r;
     vec3 n = octDecode(texelFetch(uNormal, t, 0).rg);
     vec4 result = vec4(1.0f, n);
-    if (depth < uBackgroundDepth) {
-        SsaoCamera cam = SsaoCamera(uSize, uNdcToView);
-        SsaoSettings s = SsaoSettings(uRadius, uSamples, uSteps, uBias, uFalloff, uThickness,
-                                      uNormalise, uHalo, uUseMips, uMaxPixelRadius);
+    if (depth < uFrameParams.backgroundDepth) {
         vec2 blue = vec2(texelFetch(uBlueNoise, p & 63, 0).r,
                          texelFetch(uBlueNoise, (p + ivec2(32, 17)) & 63, 0).r);
-        result = ssaoEstimate(CHIARO_SSAO_METHOD, 0, cam, s, vec2(t) + 0.5f, depth, n,
-                              uNoiseKind, uvec2(p), blue, uFrame, uIterations);
+        result = ssaoEstimate(CHIARO_SSAO_METHOD, 0, uCamera, uSettings, vec2(t) + 0.5f, depth,
+                              n, uFrameParams.noiseKind, uvec2(p), blue, uFrameParams.frame,
+                              uFrameParams.iterations);
     }
     imageStore(uAo, p, vec4(result.x, 0.0f, 0.0f, 0.0f));
-    if (uWriteBent != 0) imageStore(uBent, p, vec4(result.yzw, 0.0f));
+    if (uFrameParams.writeBent != 0) imageStore(uBent, p, vec4(result.yzw, 0.0f));
 }

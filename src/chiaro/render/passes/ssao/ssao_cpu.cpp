@@ -51,10 +51,7 @@ SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBufferView& gbuf
 
 std::vector<glm::vec4> estimateSsaoOnCpu(const SsaoInputs& in, const SsaoParams& params,
                                          const glm::mat4& projection, int frame) {
-    const SsaoShaderSettings ss = shaderSettings(params);
-    const glsl::SsaoSettings s{ss.radius,    ss.samples,       ss.steps,     ss.bias,
-                               ss.falloff,   ss.thickness,     ss.normalise, ss.halo,
-                               ss.depthMips, ss.maxPixelRadius};
+    const glsl::SsaoSettings s = shaderSettings(params);
     const glsl::SsaoCamera cam{glsl::vec2(float(in.width), float(in.height)),
                                glsl::vec2(1.0f / projection[0][0], 1.0f / projection[1][1])};
     const float far = projection[3][2] / (1.0f + projection[2][2]);

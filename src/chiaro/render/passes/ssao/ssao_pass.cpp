@@ -103,8 +103,8 @@ std::vector<std::string> SsaoParams::clampCounts() {
     return warnings;
 }
 
-SsaoShaderSettings shaderSettings(const SsaoParams& p) {
-    SsaoShaderSettings s{};
+glsl::SsaoSettings shaderSettings(const SsaoParams& p) {
+    glsl::SsaoSettings s{};
     s.radius = p.radius;
     s.maxPixelRadius = p.maxPixelRadius;
     s.halo = p.haloFix ? 1 : 0;
@@ -164,7 +164,7 @@ gpu::Texture2D blueNoiseTexture() {
     return t;
 }
 
-gpu::Program estimateProgram(SsaoMethod m) {
+gpu::Program makeEstimateProgram(SsaoMethod m) {
     return gpu::Program::compute(gpu::loadShader("passes/ssao/estimate.comp",
                                                  {fmt::format("CHIARO_SSAO_METHOD {}", int(m))}));
 }
@@ -212,9 +212,10 @@ ScreenSpaceAoPass::ScreenSpaceAoPass(int width, int height, const SsaoParams& pa
       m_linear(gpu::Program::compute(gpu::loadShader("passes/ssao/linear_depth.comp"))),
       m_mip(gpu::Program::compute(gpu::loadShader("passes/ssao/depth_mip.comp"))),
       m_depthBlur(gpu::Program::compute(gpu::loadShader("passes/ssao/depth_blur.comp"))),
-      m_estimate(estimateProgram(params.method)),
+      m_estimate(makeEstimateProgram(params.method)),
       m_upsample(gpu::Program::compute(gpu::loadShader("passes/ssao/upsample.comp"))),
-      m_temporal(gpu::Program::compute(gpu::loadShader("passes/ssao/temporal.comp"))) {
+      m_temporal(gpu::Program::compute(gpu::loadShader("passes/ssao/temporal.comp"))),
+      m_estimateBlock(sizeof(SsaoEstimateBlock)) {
     m_params.validate();
     if (!m_params.clampCounts().empty())
         throw UsageError("AO sample counts out of range: call SsaoParams::clampCounts first");
@@ -302,26 +303,18 @@ void ScreenSpaceAoPass::run(const GBufferView& g, const glm::mat4& view,
     }
     {
         Timed t(timers, "ao.estimate");
-        const SsaoShaderSettings s = shaderSettings(p);
+        SsaoEstimateBlock block{};
+        block.settings = shaderSettings(p);
+        block.camera = {glm::vec2(m_width, m_height), ndcToView};
+        block.frame.backgroundDepth = far * 0.999f;
+        block.frame.scale = p.halfResolution ? 2 : 1;
+        block.frame.noiseKind = int(p.noise);
+        block.frame.frame = p.temporal ? m_frame : 0;
+        block.frame.iterations = p.iterations;
+        block.frame.writeBent = p.method == SsaoMethod::Gtao ? 1 : 0;
+        m_estimateBlock.upload(&block, sizeof(block));
+        glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_estimateBlock.id());
         const gpu::Program& e = m_estimate;
-        e.set("uSize", glm::vec2(m_width, m_height));
-        e.set("uNdcToView", ndcToView);
-        e.set("uBackgroundDepth", far * 0.999f);
-        e.set("uScale", p.halfResolution ? 2 : 1);
-        e.set("uRadius", s.radius);
-        e.set("uSamples", s.samples);
-        e.set("uSteps", s.steps);
-        e.set("uBias", s.bias);
-        e.set("uFalloff", s.falloff);
-        e.set("uThickness", s.thickness);
-        e.set("uNormalise", s.normalise);
-        e.set("uHalo", s.halo);
-        e.set("uUseMips", s.depthMips);
-        e.set("uMaxPixelRadius", s.maxPixelRadius);
-        e.set("uNoiseKind", int(p.noise));
-        e.set("uFrame", p.temporal ? m_frame : 0);
-        e.set("uIterations", p.iterations);
-        e.set("uWriteBent", p.method == SsaoMethod::Gtao ? 1 : 0);
         const GLuint textures[4] = {m_depth.id(), p.haloFix ? m_blurredDepth.id() : m_depth.id(),
                                     g.normal->id(), m_blueNoise.id()};
         glBindTextures(0, 4, textures);

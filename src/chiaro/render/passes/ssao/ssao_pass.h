@@ -12,6 +12,7 @@
 // ssao_cpu.h. Accessibility as everywhere in chiaro: 1 open, 0 occluded, for occluders
 // within `radius` (the ray-traced reference's max distance). The guard band is the
 // caller's: render the G-buffer for guardBandCamera() and crop (see Renderer).
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
@@ -22,6 +23,10 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+namespace chiaro::glsl {
+#include "common/ssao_params.glsl"
+} // namespace chiaro::glsl
 
 namespace chiaro::render {
 
@@ -147,12 +152,15 @@ class ScreenSpaceAoPass final : public RenderPass {
     const gpu::Texture2D& linearDepth() const { return m_depth; }
     const gpu::Texture2D& blurredDepth() const { return m_blurredDepth; }
     const SsaoParams& params() const { return m_params; }
+    /// The estimate's program (tests check its block's layout against SsaoEstimateBlock).
+    const gpu::Program& estimateProgram() const { return m_estimate; }
     static constexpr int kDepthLevels = 5;
 
   private:
     int m_width, m_height;
     SsaoParams m_params;
     gpu::Program m_linear, m_mip, m_depthBlur, m_estimate, m_upsample, m_temporal;
+    gpu::Buffer m_estimateBlock; // SsaoEstimateBlock, uploaded per frame
     BilateralBlurPass m_blur;
     std::optional<BilateralBlurPass> m_blurRgba; // the bent normals' blur, when it runs
     gpu::Texture2D m_depth, m_blurredDepth, m_tmpDepth, m_blueNoise;
@@ -166,14 +174,16 @@ class ScreenSpaceAoPass final : public RenderPass {
     ResourceId m_viewDepth, m_normal;
 };
 
-/// The uniforms of the estimator as the shared header's settings (GPU and CPU use this).
-struct SsaoShaderSettings {
-    float radius;
-    int samples, steps;
-    float bias, falloff, thickness;
-    int normalise, halo, depthMips;
-    float maxPixelRadius;
+/// The estimators' settings (common/ssao_params.glsl) for `p`'s method: what the GPU pass
+/// uploads and the CPU replay (ssao_cpu.h) passes to the same estimators.
+glsl::SsaoSettings shaderSettings(const SsaoParams& p);
+
+/// The C++ mirror of estimate.comp's std140 SsaoBlock: each struct member starts on a
+/// 16-byte boundary, as std140 places structs.
+struct SsaoEstimateBlock {
+    alignas(16) glsl::SsaoSettings settings;
+    alignas(16) glsl::SsaoCamera camera;
+    alignas(16) glsl::SsaoFrame frame;
 };
-SsaoShaderSettings shaderSettings(const SsaoParams& p);
 
 } // namespace chiaro::render

@@ -11,6 +11,7 @@
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
@@ -493,4 +494,41 @@ TEST(Ssao, BlurredBentNormalsAreSmoothAndKeepTheirLean) {
     oddFrame.runAo(pass);
     ASSERT_EQ(pass.bentNormals().width(), 81);
     for (float v : gpu::readFloats(pass.bentNormals(), GL_RGBA, 4)) ASSERT_TRUE(std::isfinite(v));
+}
+
+// The estimate's parameter block is uploaded as the bytes of SsaoEstimateBlock: every
+// member's std140 offset, as the driver reports it, must be the C++ offset.
+TEST(Ssao, EstimateParameterBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const ScreenSpaceAoPass pass(16, 16, SsaoParams{});
+    const GLuint program = pass.estimateProgram().id();
+    auto offsetOf = [&](const char* name) {
+        const GLuint index = glGetProgramResourceIndex(program, GL_UNIFORM, name);
+        if (index == GL_INVALID_INDEX) return -1;
+        const GLenum prop = GL_OFFSET;
+        GLint offset = -1;
+        glGetProgramResourceiv(program, GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
+        return int(offset);
+    };
+#define CHIARO_EXPECT_OFFSET(glslName, member)                                                     \
+    EXPECT_EQ(offsetOf(glslName), int(offsetof(SsaoEstimateBlock, member))) << glslName
+    CHIARO_EXPECT_OFFSET("uSettings.radius", settings.radius);
+    CHIARO_EXPECT_OFFSET("uSettings.samples", settings.samples);
+    CHIARO_EXPECT_OFFSET("uSettings.steps", settings.steps);
+    CHIARO_EXPECT_OFFSET("uSettings.bias", settings.bias);
+    CHIARO_EXPECT_OFFSET("uSettings.falloff", settings.falloff);
+    CHIARO_EXPECT_OFFSET("uSettings.thickness", settings.thickness);
+    CHIARO_EXPECT_OFFSET("uSettings.normalise", settings.normalise);
+    CHIARO_EXPECT_OFFSET("uSettings.halo", settings.halo);
+    CHIARO_EXPECT_OFFSET("uSettings.depthMips", settings.depthMips);
+    CHIARO_EXPECT_OFFSET("uSettings.maxPixelRadius", settings.maxPixelRadius);
+    CHIARO_EXPECT_OFFSET("uCamera.size", camera.size);
+    CHIARO_EXPECT_OFFSET("uCamera.ndcToView", camera.ndcToView);
+    CHIARO_EXPECT_OFFSET("uFrameParams.backgroundDepth", frame.backgroundDepth);
+    CHIARO_EXPECT_OFFSET("uFrameParams.scale", frame.scale);
+    CHIARO_EXPECT_OFFSET("uFrameParams.noiseKind", frame.noiseKind);
+    CHIARO_EXPECT_OFFSET("uFrameParams.frame", frame.frame);
+    CHIARO_EXPECT_OFFSET("uFrameParams.iterations", frame.iterations);
+    CHIARO_EXPECT_OFFSET("uFrameParams.writeBent", frame.writeBent);
+#undef CHIARO_EXPECT_OFFSET
 }
