@@ -33,7 +33,7 @@ void main() {
     GlobalCurve gc = GlobalCurve(kToneReinhard, 0.0, kWhiteAuto, 1.0, 1.0, 1.0, 100.0, 1.0, 0.85);
     GlobalExposure ge = exposureScale(gc, FrameLuminance(1.0, 0.01, 100.0, 200.0));
     ToneMapOutput to = ToneMapOutput(1, kDitherOrdered, kFrameFromBlock);
-    v[8] = vec4(ge.scale, ge.whiteSq, ditherThreshold(to.dither, 3, 4), float(to.srgb));
+    v[8] = vec4(ge.scale, ge.whiteSq, bayer8(3, 4) + float(to.dither), float(to.srgb));
     SsaoSettings s = SsaoSettings(0.5, 4, 3, 0.1, 0.1, 0.0, 1, 0, 1, 64.0);
     SsaoCamera cam = SsaoCamera(vec2(64.0), vec2(0.5));
     v[7] = ssaoEstimate(kSsaoGtao, 0, cam, s, vec2(3.5), 2.0, c, kNoiseBlue, uvec2(3u), u, 0, 1) +

@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
     tm->add_option("--bits", bits, "Bits per channel of PNG/TIFF output: 8 or 16")
         ->capture_default_str();
     tm->add_option("--dither", dither, "Dithering before quantisation: none, ordered, blue-noise")
+        ->check(CLI::IsMember(ditherNames()))
         ->capture_default_str();
     tm->add_option("--png-compression", pngLevel, "zlib level 0-9 for PNG")->capture_default_str();
     tm->add_flag("--half", half, "Write half-float EXR");
@@ -285,7 +286,10 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : int(ExitCode::Usage);
+        if (e.get_exit_code() == 0) return app.exit(e); // --help, --version
+        // One line, as every other error (CLI11's own exit() adds a "Run with --help" line).
+        std::fprintf(stderr, "chiaro: %s (see --help)\n", e.what());
+        return int(ExitCode::Usage);
     }
     const Logger log(quiet ? LogLevel::Quiet : LogLevel::Info);
 

@@ -105,7 +105,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
     o.cmd
         ->add_option("--dither", o.dither,
-                     "Before 8-bit quantisation: ordered (Bayer 8×8), noise, none")
+                     "Before 8-bit quantisation: ordered (Bayer 8×8), blue-noise (void-and-cluster "
+                     "64×64), none")
+        ->check(CLI::IsMember(ditherNames()))
         ->capture_default_str();
     o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
     o.cmd->add_flag("--ambient-specular", o.ambientSpecular,
@@ -155,14 +157,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     ro.adaptation = !o.noAdaptation;
     ro.bloom = !o.noBloom;
     ro.ambientSpecular = o.ambientSpecular;
-    if (o.dither == "ordered")
-        ro.dither = render::ToneMapPass::Dither::Ordered;
-    else if (o.dither == "noise")
-        ro.dither = render::ToneMapPass::Dither::Noise;
-    else if (o.dither == "none")
-        ro.dither = render::ToneMapPass::Dither::None;
-    else
-        throw UsageError(fmt::format("--dither: unknown '{}' (ordered, noise, none)", o.dither));
+    ro.dither = parseDither(o.dither);
     if (o.hdrFormat == "rgba16f")
         ro.hdrFormat = GL_RGBA16F;
     else if (o.hdrFormat == "rgba32f")
@@ -234,7 +229,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.shading != "scene") {
         if (o.shading != "pbr" && o.shading != "phong")
             throw UsageError(fmt::format("--shading: unknown '{}' (scene, pbr, phong)", o.shading));
-        for (auto& obj : scene.objects) obj.material.shadingModel = o.shading == "phong" ? 1 : 0;
+        for (auto& obj : scene.objects)
+            obj.material.shadingModel = o.shading == "phong"
+                                            ? render::ShadingModel::Phong
+                                            : render::ShadingModel::MetallicRoughness;
     }
     if (!o.cameraPath.empty()) {
         std::ifstream in(o.cameraPath);

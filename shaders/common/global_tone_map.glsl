@@ -1,7 +1,8 @@
-// One pixel through a global tone-mapping operator, as the GPU tone-mapping pass applies
-// it. The CPU operators (src/chiaro/tonemap/operators.cpp) run the same curves in
-// vectorised row loops; GlobalToneCurve (operators.h) resolves the parameters for both,
-// and a test holds the GPU output against the CPU output.
+// A global tone-mapping operator: its exposure for a frame (exposureScale, below) and one
+// pixel through its curve (globalToneMap), as the GPU tone-mapping pass applies them. The
+// CPU operators (src/chiaro/tonemap/operators.cpp) resolve the same exposure with the same
+// function and run the same curves in vectorised row loops; tests hold the GPU output
+// against the CPU output.
 #ifndef CHIARO_GLOBAL_TONE_MAP_GLSL
 #define CHIARO_GLOBAL_TONE_MAP_GLSL
 

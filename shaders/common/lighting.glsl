@@ -6,6 +6,11 @@
 
 CHIARO_CONST float kPi = 3.14159265f;
 
+// Shading models, as the G-buffer stores them (material.a · 255) and chiaro::ShadingModel
+// names them.
+CHIARO_CONST int kShadingMetallicRoughness = 0; // glTF metallic-roughness PBR
+CHIARO_CONST int kShadingPhong = 1;             // the lecture's Phong model
+
 // Octahedral encoding of unit normals into [-1,1]^2 (Cigolle et al. 2014, "A Survey of
 // Efficient Representations for Independent Unit Vectors"), stored in RG16_SNORM.
 CHIARO_FN vec2 octWrap(vec2 v) {

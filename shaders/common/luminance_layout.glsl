@@ -1,6 +1,6 @@
 // Buffers and constants shared by the luminance measurement, eye adaptation, tone mapping
-// and bloom passes,
-// and mirrored by chiaro::gpu::LuminanceResult (src/chiaro/gpu/luminance_pass.h).
+// and bloom passes (GLSL only), mirrored by chiaro::render::LuminanceResult and
+// AdaptationState (src/chiaro/render/passes/luminance/, adaptation/).
 #ifndef CHIARO_LUMINANCE_LAYOUT_GLSL
 #define CHIARO_LUMINANCE_LAYOUT_GLSL
 

@@ -43,7 +43,7 @@ uniform vec3 uBaseColor;
 uniform float uMetallic;
 uniform float uRoughness;
 uniform float uSpecular;
-uniform int uShadingModel; // 0 metallic-roughness PBR, 1 Phong
+uniform int uShadingModel; // kShading* of common/lighting.glsl
 uniform vec3 uEmissive;    // cd/m^2
 
 layout(location = 0) out vec2 oNormal;

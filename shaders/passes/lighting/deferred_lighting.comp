@@ -149,7 +149,7 @@ void main() {
     }
     vec3 ambient = hemisphereAmbient(uAmbient, uAmbientGround, dot(nAmbient, uUpView));
     vec3 color = texelFetch(uEmissive, q, 0).rgb;
-    bool phong = m.a * 255.0f > 0.5f;
+    bool phong = int(m.a * 255.0f + 0.5f) == kShadingPhong;
     if (uAmbientSpecular != 0 && !phong) {
         // Metallic-roughness: diffuse base (1 - metallic), and the specular lobe against
         // the ambient seen along the lobe's dominant direction (the mirror direction bent
@@ -188,7 +188,7 @@ void main() {
         }
         if (E <= 0.0f) continue;
         if (index == uShadowLight) E *= shadowFactor(pos, n);
-        // Shading model from the material (gbuffer.frag): 0 metallic-roughness, 1 Phong.
+        // Shading model from the material (gbuffer.frag): kShading* of common/lighting.glsl.
         vec3 shaded = phong ? shadePhong(base, m.b, m.g, n, v, toLight, E)
                                           : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
         color += L.colorIntensity.rgb * shaded;

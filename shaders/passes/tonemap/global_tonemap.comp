@@ -13,6 +13,7 @@
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uHdr;
 layout(binding = 1, rgba8) uniform writeonly image2D uOut;
+layout(binding = 2) uniform sampler2D uBlueNoise; // R32F 64×64, chiaro::blueNoise64()
 
 layout(std140, binding = 0) uniform ToneMapBlock {
     GlobalCurve curve;
@@ -38,7 +39,10 @@ void main() {
                            e.ldScale);
     if (tmOutput.srgb != 0) d = srgbOetf(d);
     // The store rounds to the nearest code; a threshold offset of ±½ code dithers it.
-    if (tmOutput.dither != kDitherNone)
-        d = clamp(d + (ditherThreshold(tmOutput.dither, p.x, p.y) - 0.5f) / 255.0f, 0.0f, 1.0f);
+    if (tmOutput.dither != kDitherNone) {
+        float t = tmOutput.dither == kDitherOrdered ? bayer8(p.x, p.y)
+                                                    : texelFetch(uBlueNoise, p & 63, 0).r;
+        d = clamp(d + (t - 0.5f) / 255.0f, 0.0f, 1.0f);
+    }
     imageStore(uOut, p, vec4(d, 1.0f));
 }

@@ -3,12 +3,17 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/fast_math.h"
+#include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
+
+namespace chiaro::glsl {
+#include "common/dither.glsl"
+} // namespace chiaro::glsl
 
 namespace chiaro {
 
@@ -26,16 +31,11 @@ float encodeTransfer(float linear, Transfer transfer, float gamma) {
 }
 
 const std::array<float, 64>& bayer8() {
+    // The formula of shaders/common/dither.glsl, which the GPU evaluates per pixel.
     static const std::array<float, 64> table = [] {
         std::array<float, 64> t{};
         for (int y = 0; y < 8; ++y)
-            for (int x = 0; x < 8; ++x) {
-                // Bit-interleaved construction of the 8x8 Bayer index matrix.
-                int v = 0, xc = x ^ y, yc = y;
-                for (int bit = 2; bit >= 0; --bit)
-                    v = (v << 2) | (((xc >> bit) & 1) << 1) | ((yc >> bit) & 1);
-                t[std::size_t(y * 8 + x)] = (float(v) + 0.5f) / 64.0f;
-            }
+            for (int x = 0; x < 8; ++x) t[std::size_t(y * 8 + x)] = glsl::bayer8(x, y);
         return t;
     }();
     return table;
@@ -115,6 +115,11 @@ std::array<float, 64 * 64> makeBlueNoise() {
 const std::array<float, 64 * 64>& blueNoise64() {
     static const std::array<float, 64 * 64> table = makeBlueNoise();
     return table;
+}
+
+const std::vector<std::string>& ditherNames() {
+    static const std::vector<std::string> names = {"none", "ordered", "blue-noise"};
+    return names;
 }
 
 Dither parseDither(std::string_view name) {

@@ -8,7 +8,9 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace chiaro {
 
@@ -58,5 +60,7 @@ const std::array<float, 64>& bayer8();
 const std::array<float, 64 * 64>& blueNoise64();
 
 Dither parseDither(std::string_view name); ///< "none" | "ordered" | "blue-noise"
+/// The names parseDither takes, for a CLI's list of choices.
+const std::vector<std::string>& ditherNames();
 
 } // namespace chiaro

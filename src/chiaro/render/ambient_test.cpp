@@ -14,6 +14,10 @@ namespace chiaro::glsl {
 #include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
+static_assert(int(chiaro::render::ShadingModel::Phong) == chiaro::glsl::kShadingPhong &&
+              int(chiaro::render::ShadingModel::MetallicRoughness) ==
+                  chiaro::glsl::kShadingMetallicRoughness);
+
 using namespace chiaro;
 using namespace chiaro::render;
 

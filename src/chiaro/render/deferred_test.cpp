@@ -254,7 +254,7 @@ TEST(Deferred, PhongModelIsLambertPlusAMirrorLobe) {
     light.position = lightPos;
     light.intensity = 1000.0f;
     Material phong = lambert(0.5f);
-    phong.shadingModel = 1;
+    phong.shadingModel = ShadingModel::Phong;
     phong.specular = 0.0f;
     const DrawItem plain[] = {{&floor, phong, glm::mat4(1.0f)}};
     const Image a = f.render(plain, {&light, 1}, true);

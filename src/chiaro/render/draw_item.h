@@ -9,13 +9,16 @@
 
 namespace chiaro::render {
 
-/// glTF metallic-roughness (shadingModel 0; `specular` is KHR_materials_specular's factor,
-/// 0 = a pure Lambertian surface) or the lecture's Phong model (shadingModel 1: ambient +
+/// How a material is shaded; the values are kShading* of shaders/common/lighting.glsl.
+enum class ShadingModel : int { MetallicRoughness = 0, Phong = 1 };
+
+/// glTF metallic-roughness (`specular` is KHR_materials_specular's factor, 0 = a pure
+/// Lambertian surface) or the lecture's Phong model (ambient +
 /// diffuse + specular, with `specular` as ks and the exponent from the roughness).
 struct Material {
     glm::vec3 baseColor{0.8f}; ///< linear albedo
     float metallic = 0.0f, roughness = 0.5f, specular = 1.0f;
-    int shadingModel = 0;
+    ShadingModel shadingModel = ShadingModel::MetallicRoughness;
     glm::vec3 emissive{0.0f}; ///< luminance, cd/m²
     /// glTF textures, as indices into RenderScene::textures (-1: none). Each multiplies its
     /// factor, as in glTF: base colour (sRGB), metallic-roughness (B, G), tangent-space

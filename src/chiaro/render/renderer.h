@@ -38,7 +38,7 @@ struct RenderOptions {
     /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F.
     GLenum hdrFormat = GL_RGBA16F;
     bool bloom = true;
-    render::ToneMapPass::Dither dither = render::ToneMapPass::Dither::Ordered; ///< before 8 bits
+    Dither dither = Dither::Ordered; ///< before 8 bits
     BloomPass::Params bloomParams;
     /// Screen-space AO on the ambient term; unset: none.
     std::optional<SsaoParams> ssao;

@@ -173,7 +173,7 @@ TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
             o.op = op;
             o.bloom = false;
             o.adaptation = adapt;
-            o.dither = render::ToneMapPass::Dither::None;
+            o.dither = Dither::None;
             Renderer r(scene, o);
             r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
             context.check(std::string(operatorName(op)).c_str());

@@ -96,7 +96,7 @@ void GBufferPass::draw(const gpu::Framebuffer& framebuffer, int width, int heigh
         p.set("uMetallic", m.metallic);
         p.set("uRoughness", m.roughness);
         p.set("uSpecular", m.specular);
-        p.set("uShadingModel", m.shadingModel);
+        p.set("uShadingModel", int(m.shadingModel));
         p.set("uEmissive", m.emissive);
         p.set("uNormalScale", m.normalScale);
         p.set("uOcclusionStrength", m.occlusionStrength);

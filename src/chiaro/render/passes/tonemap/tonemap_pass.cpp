@@ -6,7 +6,10 @@ namespace chiaro::render {
 
 ToneMapPass::ToneMapPass()
     : m_program(gpu::Program::compute(gpu::loadShader("passes/tonemap/global_tonemap.comp"))),
-      m_block(sizeof(ToneMapBlock)) {}
+      m_block(sizeof(ToneMapBlock)), m_blueNoise(GL_R32F, 64, 64) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(m_blueNoise.id(), 0, 0, 0, 64, 64, GL_RED, GL_FLOAT, blueNoise64().data());
+}
 
 ToneMapPass::ToneMapPass(const glsl::GlobalCurve& curve, Dither d, std::string input)
     : ToneMapPass() {
@@ -28,10 +31,10 @@ void ToneMapPass::execute(const PassContext& ctx) {
 }
 
 namespace {
-int ditherKind(ToneMapPass::Dither d) {
-    return d == ToneMapPass::Dither::Ordered ? glsl::kDitherOrdered
-           : d == ToneMapPass::Dither::Noise ? glsl::kDitherNoise
-                                             : glsl::kDitherNone;
+int ditherKind(Dither d) {
+    return d == Dither::Ordered     ? glsl::kDitherOrdered
+           : d == Dither::BlueNoise ? glsl::kDitherBlueNoise
+                                    : glsl::kDitherNone;
 }
 } // namespace
 
@@ -63,6 +66,7 @@ void ToneMapPass::dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
     m_block.upload(&block, sizeof(block));
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     glBindTextureUnit(0, hdr.id());
+    glBindTextureUnit(2, m_blueNoise.id());
     glBindImageTexture(1, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
     gpu::dispatch2D(m_program, hdr.width(), hdr.height());
     glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);

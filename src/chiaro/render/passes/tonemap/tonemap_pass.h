@@ -7,6 +7,7 @@
 #include "chiaro/core/image.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/gpu/transfer.h"
+#include "chiaro/io/encode.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -34,8 +35,7 @@ struct ToneMapBlock {
 /// back).
 class ToneMapPass final : public RenderPass {
   public:
-    enum class Dither { None, Ordered, Noise };
-    Dither dither = Dither::None; ///< before 8-bit quantisation (Bayer 8×8 or gradient noise)
+    Dither dither = Dither::None; ///< before 8-bit quantisation, as the CPU encoder's
     ToneMapPass();                ///< compiles its program: needs a current context
     /// The pass of a frame graph: `curve` exposed for the GPU's measurement and adaptation,
     /// applied to the resource `input`.
@@ -60,6 +60,7 @@ class ToneMapPass final : public RenderPass {
     void dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const ToneMapBlock& block);
     gpu::Program m_program;
     gpu::Buffer m_block; // the uniform buffer, uploaded per dispatch
+    gpu::Texture2D m_blueNoise;
     glsl::GlobalCurve m_curve{};
     std::string m_inputName;
     ResourceId m_input, m_luminance, m_adaptation, m_out;

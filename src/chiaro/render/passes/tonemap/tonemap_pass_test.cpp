@@ -71,7 +71,7 @@ TEST(GpuToneMap, DitheredFlatFieldAveragesToTheTrueValue) {
     ToneMapPass pass;
     glsl::GlobalCurve linear = *globalCurve(Operator::Linear, {});
     linear.key = 1; // scale = key / adapted = 1: display = scene
-    for (auto d : {ToneMapPass::Dither::Ordered, ToneMapPass::Dither::Noise}) {
+    for (auto d : {Dither::Ordered, Dither::BlueNoise}) {
         pass.dither = d;
         pass.run(hdr, out, linear, {1.0f, 0.0f, 0.0f, 1.0f}, /*srgb=*/false);
         const auto codes = readRgba8(out);
