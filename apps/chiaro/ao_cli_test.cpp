@@ -5,7 +5,9 @@
 #include "cli_test_util.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 using namespace chiaro;
 using namespace chiaro::clitest;
@@ -221,6 +223,34 @@ TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
         EXPECT_LE(mean, 1.0) << op;
         EXPECT_LE(p99, 3.0f) << op;
     }
+}
+
+// Scale-aware defaults: the same scene stored in millimetres gets an AO radius relative to
+// its bounds (OBJ has no unit), so the reference is not open everywhere; forcing half a
+// "metre" (0.5 mm here) makes it so, and ao eval says the comparison is weak.
+TEST(AoEvalCli, RadiusFollowsTheBoundsWhereUnitsAreUnknown) {
+    const auto dir = chiaro::testing::tempDir("ao_eval_units");
+    std::string obj;
+    std::istringstream in(cubeOnFloorObj());
+    for (std::string line; std::getline(in, line);) {
+        float x, y, z;
+        if (std::sscanf(line.c_str(), "v %f %f %f", &x, &y, &z) == 3)
+            line = fmt::format("v {} {} {}", 1000 * x, 1000 * y, 1000 * z);
+        obj += line + "\n";
+    }
+    write(dir / "mm.obj", obj);
+    const std::string base =
+        "ao eval " + q(dir / "mm.obj") +
+        " --views 1 --size 96x72 --edge 8 --gt-samples 16 --methods gtao --no-timing ";
+    CliRun r = runChiaro(base + "-o " + q(dir / "auto"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("small for this scene"), std::string::npos) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "auto" / "results.json"));
+    EXPECT_GT(j["radius"].get<double>(), 10.0); // mm: 10% of the bounding radius, not 0.5
+    EXPECT_LT(j["reference_open_fraction"].get<double>(), 0.95);
+    r = runChiaro(base + "--max-distance 0.5 -o " + q(dir / "tiny"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("small for this scene"), std::string::npos) << r.err;
 }
 
 // `--graph` draws the frame graph the render ran: every pass and resource, in order, with the

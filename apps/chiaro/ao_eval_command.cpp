@@ -4,6 +4,7 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/ao_eval.h"
+#include "chiaro/render/scene_loader.h"
 #include "cli_util.h"
 #include "ssao_options.h"
 
@@ -116,8 +117,8 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd
         ->add_option("--max-distance", o.maxDistance,
                      "AO radius R (the methods' and the reference's max distance), scene units; "
-                     "'auto': min(0.5, local), the renderer's default; 'local': 10% of the "
-                     "bounding radius")
+                     "'auto': the renderer's default (glTF and builtin, in metres: min(0.5, "
+                     "local); other formats: local); 'local': 10% of the bounding radius")
         ->capture_default_str();
     o.cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
     o.cmd->add_option("--gt-samples", o.gtSamples, "Reference rays per pixel (1..65536)")
@@ -171,7 +172,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
 
     Bounds subject;
     const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
-    float radius = render::defaultSsaoRadius(subject);
+    float radius = render::defaultAoRadius(scene, subject);
     if (o.maxDistance == "local")
         radius = localAoDistance(subject);
     else if (o.maxDistance != "auto")
@@ -199,6 +200,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
                     quiet ? ProgressMode::Never
                           : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
     const render::AoEvalResult r = render::evaluateAo(scene, views, variants, s, &bar);
+    for (const std::string& w : r.warnings) log.warn("{}: {}", o.scene, w);
     bar.finish();
     context.check("AO evaluation");
 
@@ -207,6 +209,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
                  {"views", views.size()},
                  {"size", fmt::format("{}x{}", w, h)},
                  {"radius", radius},
+                 {"reference_open_fraction", r.referenceOpenFraction},
                  {"gt_samples", o.gtSamples},
                  {"time_size", o.noTiming ? "none" : fmt::format("{}x{}", ts.first, ts.second)},
                  {"gpu", context.info().renderer},

@@ -6,6 +6,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/gltf_scene.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/render/scene_loader.h"
 #include "chiaro/scene/mesh_import.h"
 #include "cli_util.h"
 #include "ssao_options.h"
@@ -209,7 +210,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         checkOutput(o.graph, inputs, o.force);
     }
 
-    render::RenderScene scene = loadSceneArgument(o.scene, ro.width, ro.height, false, log);
+    Bounds subject;
+    render::RenderScene scene =
+        loadSceneArgument(o.scene, ro.width, ro.height, false, log, &subject);
     const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
                        !o.cmd->count("--ambient") && !builtin;
     if (unlit)
@@ -264,7 +267,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
     if (o.ao != "none") {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
-                             render::defaultSsaoRadius(scene.bounds()), log);
+                             render::defaultAoRadius(scene, subject), log);
         log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
         ro.validate();
     }

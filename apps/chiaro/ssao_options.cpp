@@ -1,9 +1,7 @@
 #include "ssao_options.h"
 
 #include "chiaro/core/error.h"
-#include "chiaro/render/gltf_scene.h"
-#include "chiaro/scene/mesh_import.h"
-#include "chiaro/scene/procedural.h"
+#include "chiaro/render/scene_loader.h"
 #include "cli_util.h"
 
 #include <cmath>
@@ -18,8 +16,9 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
         ->capture_default_str();
     cmd->add_option(
         "--ao-radius", o.radius,
-        "AO radius in scene units (default: 0.5, or 10% of the scene's bounding radius when "
-        "that is less)");
+        "AO radius in scene units (default: glTF and builtin, in metres: 0.5, or 10% of the "
+        "scene's bounding radius when that is less; other formats, units unknown: 10% of the "
+        "bounding radius)");
     cmd->add_option("--ao-samples", o.samples,
                     "Override the preset: points (crytek, hemisphere), directions (hbao), "
                     "slices (gtao); 1..256");
@@ -70,34 +69,11 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
 
 render::RenderScene loadSceneArgument(const std::string& arg, int width, int height, bool ground,
                                       const Logger& log, Bounds* subject) {
-    render::RenderScene scene;
-    const std::string ext = extensionOf(arg);
-    if (arg == "builtin") {
-        scene = render::builtinScene();
-    } else if (ext == ".gltf" || ext == ".glb") {
-        render::GltfReport report;
-        scene = render::loadGltfScene(arg, &report);
-        for (const auto& w : report.warnings) log.warn("{}: {}", arg, w);
-        log.info("{}: {} primitive(s), {} triangles, {} light(s){}", arg, report.primitives,
-                 report.triangles, report.lights, report.camera ? ", camera" : "");
-    } else { // any other mesh through assimp: no lights, no camera
-        MeshReport mr;
-        Mesh mesh = importMesh(arg, ImportOptions{}, &mr);
-        for (const auto& w : mr.warnings()) log.warn("{}: {}", arg, w);
-        log.info("{}: {} triangles", arg, mesh.triangleCount());
-        scene.name = arg;
-        scene.objects.push_back({std::move(mesh), render::Material{}, glm::mat4(1.0f)});
-    }
-    const Bounds b = scene.bounds();
-    if (subject) *subject = b;
-    if (!scene.camera) scene.camera = frameBounds(b, width, height, 45.0f);
-    if (ground) { // a plane under the bounds, 3x their horizontal extent
-        const glm::vec3 c = b.centre(), e = b.hi - b.lo;
-        const float s = 1.5f * std::max(e.x, e.z);
-        scene.objects.push_back(
-            {makeQuad({c.x - s, b.lo.y, c.z + s}, {2 * s, 0, 0}, {0, 0, -2 * s}, 8),
-             render::Material{}, glm::mat4(1.0f)});
-    }
+    render::LoadReport report;
+    render::RenderScene scene = render::loadScene(arg, {width, height, ground}, &report);
+    for (const auto& w : report.warnings) log.warn("{}", w);
+    if (arg != "builtin") log.info("{}: {}", arg, report.summary);
+    if (subject) *subject = report.subject;
     return scene;
 }
 

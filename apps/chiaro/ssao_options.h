@@ -13,7 +13,7 @@ namespace chiaro::cli {
 
 struct SsaoOptions {
     std::string quality = "high", noise = "tile4x4";
-    std::optional<double> radius; ///< unset: the caller's default (render: defaultSsaoRadius)
+    std::optional<double> radius; ///< unset: the caller's default (render::defaultAoRadius)
     int samples = 0, steps = 0, iterations = 1; ///< 0: the quality preset's
     bool noBlur = false, halfRes = false, temporal = false, haloFix = false, multiBounce = false;
     double thickness = 0, falloff = 0.1;

@@ -131,6 +131,20 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
         result.referenceRays += gt.stats.rays;
         if (progress) progress->add();
     }
+    std::size_t covered = 0, open = 0;
+    for (std::size_t k = 0; k < views.size(); ++k)
+        for (std::size_t i = 0; i < depths[k].pixelCount(); ++i)
+            if (depths[k].data()[i] > 0) {
+                ++covered;
+                open += result.references[k].data()[i] >= 0.99f;
+            }
+    result.referenceOpenFraction = covered ? double(open) / double(covered) : 0.0;
+    if (result.referenceOpenFraction >= 0.95)
+        result.warnings.push_back(fmt::format(
+            "the reference AO is >= 0.99 at {:.1f}% of the pixels: R = {:.3g} is small for this "
+            "scene (are its units millimetres?), so every method scores alike; pass a larger "
+            "--max-distance",
+            100 * result.referenceOpenFraction, s.radius));
     AoFrame frame(scene);
     for (const AoEvalVariant& v : variants) {
         AoEvalMethodResult mr;

@@ -76,6 +76,11 @@ struct AoEvalResult {
     std::vector<AoEvalMethodResult> methods; ///< in the order of the variants
     double referenceSeconds = 0;
     std::uint64_t referenceRays = 0;
+    /// Fraction of the covered pixels where the reference is >= 0.99 (nearly open).
+    double referenceOpenFraction = 0;
+    /// What makes the comparison weak (a radius so small against the scene that the
+    /// reference is open almost everywhere, so every method scores alike).
+    std::vector<std::string> warnings;
 };
 
 /// Runs the comparison; needs a current GL context. `progress` advances by one per view and

@@ -37,6 +37,7 @@ void add(RenderScene& s, Mesh mesh, Material m) {
 RenderScene builtinScene() {
     RenderScene s;
     s.name = "builtin";
+    s.unitsAreMetres = true; // a room 6 m wide
     // Room: x in [-4, 4], y in [0, 3], z in [-3, 3]; walls 0.2 thick so shadows do not leak.
     // The front wall (z = -3) has two windows, x in [-2.5, -0.5] and [0.5, 2.5], y in [0.8, 2.2].
     const glm::vec3 wall(0.75f, 0.72f, 0.68f), floorColour(0.45f, 0.35f, 0.28f);

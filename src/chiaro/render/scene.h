@@ -37,6 +37,9 @@ struct RenderScene {
     std::optional<Camera> camera;
     /// Camera path for sequences: eye/target key points walked at constant speed.
     std::vector<std::pair<glm::vec3, glm::vec3>> path;
+    /// The format defines its unit as the metre (glTF, the built-in scene); false: unknown
+    /// (OBJ, PLY, FBX), so defaults that are distances follow the bounds instead.
+    bool unitsAreMetres = false;
     Bounds bounds() const;
 };
 

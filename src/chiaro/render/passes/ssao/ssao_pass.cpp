@@ -48,10 +48,6 @@ SsaoNoise parseSsaoNoise(std::string_view name) {
     throw UsageError(fmt::format("unknown AO noise '{}' (tile4x4, ign, blue-noise)", name));
 }
 
-float defaultSsaoRadius(const Bounds& bounds) {
-    return std::min(0.5f, localAoDistance(bounds));
-}
-
 void SsaoParams::applyQuality(SsaoQuality q) {
     const int i = int(q);
     static constexpr int kPoints[4] = {8, 16, 32, 64};

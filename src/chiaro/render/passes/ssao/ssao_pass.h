@@ -73,11 +73,6 @@ struct GtaoParams {
     bool multiBounce = false; ///< the lighting pass applies GTAO's multi-bounce fit
 };
 
-/// The renderer's default AO radius: 0.5 scene units (half a metre, XeGTAO's default
-/// effect radius), but no more than localAoDistance (10% of the bounding radius), so that
-/// a small model is not all inside one radius.
-float defaultSsaoRadius(const Bounds& bounds);
-
 struct SsaoParams {
     SsaoMethod method = SsaoMethod::Gtao;
     float radius = 0.5f; ///< world units; occluders farther away do not count
