@@ -77,8 +77,8 @@ mkdir -p "$rd"
 "$chiaro" -q tonemap "$rd/room_hdr.exr" "$rd/room_cpu_reinhard.png" # the CPU operator on the same frame
 # Screen-space AO (GTAO) in the renderer, with its AO buffer.
 "$chiaro" -q render -o "$rd/room_gtao.png" --size 1280x720 --ao gtao --ao-guard-band 64 \
-  --ao-out "$rd/room_gtao_ao.png" --profile >"$rd/room-gtao-profile.txt"
-echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt, with GTAO: $rd/room-gtao-profile.txt)"
+  --ao-out "$rd/room_gtao_ao.png" --graph "$rd/frame-graph.png" --profile >"$rd/room-gtao-profile.txt"
+echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt, with GTAO: $rd/room-gtao-profile.txt; the frame graph: $rd/frame-graph.png)"
 
 # The screen-space AO methods against the ray-traced reference, small (the full comparison
 # of docs/ao.md is scripts/ao-eval.sh). Writes out/ao-eval/.
