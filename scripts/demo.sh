@@ -14,7 +14,7 @@ main="$worlds/interior.exr"
 out=out/tonemap
 rm -rf "$out"
 mkdir -p "$out"
-ops="reinhard reinhard-local ward-histogram ward-contrast drago aces aces-hill hable pbr-neutral agx linear"
+ops=$("$chiaro" operators --names) # every operator, from the registry
 
 "$chiaro" info --json "$main" >"$out/interior-info.json"
 for op in $ops; do

@@ -197,3 +197,19 @@ TEST(Cli, InfoJsonAndCompareSheet) {
     EXPECT_EQ(cmp["operators"][1]["operator"], "drago");
     EXPECT_GT(cmp["statistics"]["max"].get<double>(), 0.0);
 }
+
+// `chiaro operators` prints the registry: the names scripts use, and JSON with parameters.
+TEST(Cli, OperatorsListsTheRegistry) {
+    const auto dir = chiaro::testing::tempDir("cli_operators");
+    CliRun r = runChiaro("operators --names", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 11);
+    EXPECT_NE(r.out.find("ward-histogram\n"), std::string::npos);
+    r = runChiaro("operators --gpu --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.size(), 9u);
+    EXPECT_EQ(j[0]["name"], "reinhard");
+    EXPECT_EQ(j[0]["parameters"][0]["option"], "--key");
+    expectFailure("render -o " + q(dir / "r.png") + " --op ward-histogram", dir, 1, "--op");
+}

@@ -194,6 +194,41 @@ int runInfo(const fs::path& path, bool asJson, std::uint64_t maxPixels) {
     return 0;
 }
 
+/// `chiaro operators`: the registry as text, names or JSON.
+int runOperators(bool asJson, bool namesOnly, bool gpuOnly) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const OperatorInfo& info : operatorRegistry()) {
+        if (gpuOnly && !info.gpu) continue;
+        if (namesOnly) {
+            std::printf("%s\n", std::string(info.name).c_str());
+            continue;
+        }
+        if (!asJson) {
+            std::printf("%-15s %s%s\n", std::string(info.name).c_str(),
+                        std::string(info.summary).c_str(), info.gpu ? " [GPU]" : "");
+            for (const OperatorParameter& p : info.parameters)
+                std::printf("    %-16s %-10g %s%s%s\n", std::string(p.option).c_str(),
+                            p.defaultValue, std::string(p.help).c_str(), p.unit.empty() ? "" : ", ",
+                            std::string(p.unit).c_str());
+            continue;
+        }
+        nlohmann::json params = nlohmann::json::array();
+        for (const OperatorParameter& p : info.parameters)
+            params.push_back({{"option", p.option},
+                              {"default", p.defaultValue},
+                              {"min", p.min},
+                              {"max", std::isfinite(p.max) ? nlohmann::json(p.max) : "inf"},
+                              {"unit", p.unit},
+                              {"help", p.help}});
+        list.push_back({{"name", info.name},
+                        {"summary", info.summary},
+                        {"gpu", info.gpu},
+                        {"parameters", params}});
+    }
+    if (asJson && !namesOnly) std::printf("%s\n", list.dump(2).c_str());
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -216,6 +251,14 @@ int main(int argc, char** argv) {
     info->add_flag("--json", infoJson, "Print JSON instead of text");
     info->add_option("--max-pixels", infoMaxPixels, "Refuse inputs with more pixels than this");
 
+    // operators
+    auto* opsCmd = app.add_subcommand(
+        "operators", "List the tone-mapping operators: name, paper, GPU curve, parameters");
+    bool opsJson = false, opsNames = false, opsGpu = false;
+    opsCmd->add_flag("--json", opsJson, "Print JSON instead of text");
+    opsCmd->add_flag("--names", opsNames, "Print only the names, one a line (for scripts)");
+    opsCmd->add_flag("--gpu", opsGpu, "Only those the GPU renderer has (global curves)");
+
     // tonemap
     auto* tm = app.add_subcommand("tonemap", "Tone-map an HDR image to a display image");
     std::string tmIn, tmOut, tmOp = "reinhard", statsPath, curvePath, dither = "none";
@@ -227,10 +270,8 @@ int main(int argc, char** argv) {
     tm->add_option("OUT", tmOut,
                    "Output image: .png .jpg .tif (display-encoded) or .exr .pfm .hdr (linear)")
         ->required();
-    tm->add_option(
-          "--op", tmOp,
-          "Operator: reinhard, reinhard-local, ward-histogram, ward-contrast, drago, aces, "
-          "aces-hill, hable, pbr-neutral, agx, linear")
+    tm->add_option("--op", tmOp, "Operator (`chiaro operators` describes each)")
+        ->check(CLI::IsMember(operatorNames()))
         ->capture_default_str();
     addOperatorOptions(tm, tmOpts);
     auto* gammaOpt = tm->add_option("--gamma", gamma,
@@ -295,6 +336,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*info) return runInfo(infoPath, infoJson, infoMaxPixels);
+        if (*opsCmd) return runOperators(opsJson, opsNames, opsGpu);
         if (aoCommand.selected()) return aoCommand.run(log, quiet);
         if (renderCommand.selected()) return renderCommand.run(log, quiet);
 

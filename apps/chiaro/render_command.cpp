@@ -81,8 +81,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "default: the scene's camera");
     o.cmd
         ->add_option("--op", o.op,
-                     "Tone curve: reinhard, linear, ward-contrast, drago, aces, aces-hill, hable, "
-                     "pbr-neutral, agx")
+                     "Tone curve: a global operator (`chiaro operators --gpu`); the local and "
+                     "histogram operators are chiaro tonemap's")
+        ->check(CLI::IsMember(operatorNames(true)))
         ->capture_default_str();
     auto* ev = o.cmd->add_option("--ev100", o.ev100,
                                  "Manual exposure: EV100 of the luminance mapped to middle grey");

@@ -18,7 +18,7 @@ void RenderOptions::validate() const {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw UsageError(
             fmt::format("--size must be within 1..16384 per side (got {}x{})", width, height));
-    if (op == Operator::ReinhardLocal || op == Operator::WardHistogram)
+    if (!operatorInfo(op).gpu)
         throw UsageError(fmt::format("--op {}: a local/histogram operator, CPU only (chiaro "
                                      "tonemap); the renderer has the global curves",
                                      operatorName(op)));

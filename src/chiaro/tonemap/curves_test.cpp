@@ -131,3 +131,21 @@ TEST(ToneCurves, BranchFreePbrNeutralEqualsTheSpecification) {
     }
     EXPECT_LT(worst, 2e-6);
 }
+
+// The registry is the one list of operators: each enum value once, with a name that parses
+// back to it, and the GPU flag exactly where the operator has a global curve.
+TEST(OperatorRegistry, ListsEveryOperatorOnceWithItsGpuCurve) {
+    const auto& reg = chiaro::operatorRegistry();
+    EXPECT_EQ(reg.size(), std::size_t(int(chiaro::Operator::Agx) + 1));
+    for (const auto& info : reg) {
+        EXPECT_EQ(chiaro::parseOperator(info.name), info.op) << info.name;
+        EXPECT_EQ(&chiaro::operatorInfo(info.op), &info);
+        EXPECT_EQ(info.gpu, chiaro::globalCurve(info.op, {}).has_value()) << info.name;
+        EXPECT_FALSE(info.summary.empty());
+        for (const auto& p : info.parameters) {
+            EXPECT_TRUE(p.defaultValue >= p.min && p.defaultValue <= p.max) << p.option;
+            EXPECT_EQ(p.option.substr(0, 2), "--");
+        }
+    }
+    EXPECT_EQ(chiaro::operatorNames(true).size(), 9u);
+}

@@ -6,47 +6,95 @@
 #include "chiaro/tonemap/tone_curves.h"
 
 #include <cmath>
+#include <limits>
 
 namespace chiaro {
 
 namespace {
-struct NamedOperator {
-    Operator op;
-    std::string_view name;
-};
-constexpr NamedOperator kOperators[] = {
-    {Operator::Reinhard, "reinhard"},
-    {Operator::ReinhardLocal, "reinhard-local"},
-    {Operator::WardHistogram, "ward-histogram"},
-    {Operator::WardContrast, "ward-contrast"},
-    {Operator::Drago, "drago"},
-    {Operator::Aces, "aces"},
-    {Operator::AcesHill, "aces-hill"},
-    {Operator::Hable, "hable"},
-    {Operator::PbrNeutral, "pbr-neutral"},
-    {Operator::Agx, "agx"},
-    {Operator::Linear, "linear"},
-};
+constexpr double kInf = std::numeric_limits<double>::infinity();
 } // namespace
 
+const std::vector<OperatorInfo>& operatorRegistry() {
+    static const std::vector<OperatorInfo> registry = {
+        {Operator::Reinhard,
+         "reinhard",
+         "Reinhard et al. 2002 photographic global operator, automatic key and white (JGT 2002)",
+         true,
+         {{"--key", 0, 0, 1, "", "key a (middle grey); 0 or unset: automatic"},
+          {"--white", 0, 0, kInf, "scaled", "Lwhite; unset: automatic, 'max': the brightest"}}},
+        {Operator::ReinhardLocal,
+         "reinhard-local",
+         "Reinhard et al. 2002 dodging-and-burning: a local scale per pixel from 8 Gaussians",
+         false,
+         {{"--key", 0, 0, 1, "", "key a; unset: automatic"},
+          {"--phi", ReinhardLocalParams{}.phi, 1, 20, "", "sharpening"},
+          {"--epsilon", ReinhardLocalParams{}.epsilon, 0, 1, "",
+           "contrast threshold of the scale selection"},
+          {"--scales", double(ReinhardLocalParams{}.scales), 1, 16, "",
+           "number of scales (ratio 1.6)"}}},
+        {Operator::WardHistogram,
+         "ward-histogram",
+         "Ward Larson et al. 1997 histogram adjustment with Radiance pcond's human-vision options",
+         false,
+         {{"--ldmax", WardHistogramParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
+          {"--contrast", WardHistogramParams{}.contrast, 1, kInf, "",
+           "display contrast Ldmax/Ldmin"},
+          {"--fov", WardHistogramParams{}.fovDegrees, 0, 180, "°", "horizontal field of view"},
+          {"--nits-per-unit", WardHistogramParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
+           "input scale (179: Radiance)"},
+          {"--human", 0, 0, 1, "", "sensitivity, veil, acuity and scotopic loss (pcond -h)"}}},
+        {Operator::WardContrast,
+         "ward-contrast",
+         "Ward 1994 contrast-based scale factor: one global scale from the log-average",
+         true,
+         {{"--ldmax", WardContrastParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
+          {"--nits-per-unit", WardContrastParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
+           "input scale (179: Radiance)"}}},
+        {Operator::Drago,
+         "drago",
+         "Drago et al. 2003 adaptive logarithmic mapping",
+         true,
+         {{"--bias", DragoParams{}.bias, 0.5, 1, "", "bias b"},
+          {"--ldmax", DragoParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"}}},
+        {Operator::Aces, "aces", "ACES filmic fit (Narkowicz 2015)", true, {}},
+        {Operator::AcesHill, "aces-hill", "ACES RRT+ODT fit (Hill)", true, {}},
+        {Operator::Hable, "hable", "Hable 2010 (Uncharted 2) filmic curve", true, {}},
+        {Operator::PbrNeutral, "pbr-neutral", "Khronos PBR Neutral tone mapper", true, {}},
+        {Operator::Agx, "agx", "AgX (Sobotka), the Blender 4 default look", true, {}},
+        {Operator::Linear, "linear", "linear scaling a / Lw_avg, each channel clipped", true, {}},
+    };
+    return registry;
+}
+
+const OperatorInfo& operatorInfo(Operator op) {
+    for (const auto& info : operatorRegistry())
+        if (info.op == op) return info;
+    throw Error("operator missing from the registry");
+}
+
+std::vector<std::string> operatorNames(bool gpuOnly) {
+    std::vector<std::string> names;
+    for (const auto& info : operatorRegistry())
+        if (info.gpu || !gpuOnly) names.emplace_back(info.name);
+    return names;
+}
+
 std::string_view operatorName(Operator op) {
-    for (const auto& n : kOperators)
-        if (n.op == op) return n.name;
-    return "?";
+    return operatorInfo(op).name;
 }
 
 Operator parseOperator(std::string_view name) {
-    for (const auto& n : kOperators)
-        if (n.name == name) return n.op;
+    for (const auto& info : operatorRegistry())
+        if (info.name == name) return info.op;
     std::string list;
-    for (const auto& n : kOperators) list += (list.empty() ? "" : ", ") + std::string(n.name);
+    for (const auto& n : operatorNames()) list += (list.empty() ? "" : ", ") + n;
     throw UsageError(fmt::format("unknown operator '{}' (one of: {})", name, list));
 }
 
 const std::vector<Operator>& allOperators() {
     static const std::vector<Operator> ops = [] {
         std::vector<Operator> v;
-        for (const auto& n : kOperators) v.push_back(n.op);
+        for (const auto& info : operatorRegistry()) v.push_back(info.op);
         return v;
     }();
     return ops;

@@ -38,6 +38,30 @@ enum class Operator {
     Agx
 };
 
+/// An operator's parameter as the CLI and the viewer show it: its option, default and
+/// range (an unbounded side is ±infinity; flags have the range [0, 1]), unit and help.
+struct OperatorParameter {
+    std::string_view option; ///< "--key"
+    double defaultValue, min, max;
+    std::string_view unit; ///< "" when none
+    std::string_view help;
+};
+
+/// The operator registry: one entry per operator, in the order the CLI lists them. The CLI's
+/// --op/--ops choices and help, `chiaro operators` (and through it scripts/demo.sh), the
+/// contact sheet and the renderer's --op all read it.
+struct OperatorInfo {
+    Operator op;
+    std::string_view name;                     ///< "reinhard"
+    std::string_view summary;                  ///< one line: the paper and what it does
+    bool gpu;                                  ///< a global curve: the GPU renderer has it too
+    std::vector<OperatorParameter> parameters; ///< its own (exposure and saturation apply to all)
+};
+const std::vector<OperatorInfo>& operatorRegistry();
+const OperatorInfo& operatorInfo(Operator op);
+/// The names, every operator or only those with a GPU curve.
+std::vector<std::string> operatorNames(bool gpuOnly = false);
+
 std::string_view operatorName(Operator op);
 Operator parseOperator(std::string_view name); ///< throws UsageError listing the names
 const std::vector<Operator>& allOperators();
