@@ -253,6 +253,23 @@ TEST(AoEvalCli, RadiusFollowsTheBoundsWhereUnitsAreUnknown) {
     EXPECT_NE(r.err.find("small for this scene"), std::string::npos) << r.err;
 }
 
+// A camera path is checked when it is read, by the library: a key point whose eye is its
+// target, or a field that is not [x, y, z], is a one-line error naming the file and the key
+// point, before any frame is written.
+TEST(RenderCli, CameraPathErrorsNameTheFileAndTheKeyPoint) {
+    const auto dir = chiaro::testing::tempDir("render_path");
+    write(dir / "same.json", R"([{"eye": [0, 1, 2], "target": [0, 1, 0]},
+                                 {"eye": [1, 1, 1], "target": [1, 1, 1]}])");
+    expectFailure("render -o " + q(dir / "f.png") + " --frames 2 --camera-path " +
+                      q(dir / "same.json"),
+                  dir, 2, "key point 1: the eye is the target");
+    write(dir / "bad.json", R"([{"eye": [0, 1], "target": [0, 1, 0]}, {"eye": [1, 1, 1]}])");
+    expectFailure("render -o " + q(dir / "f.png") + " --frames 2 --camera-path " +
+                      q(dir / "bad.json"),
+                  dir, 2, "bad.json");
+    for (const char* f : {"f_0000.png", "f_0001.png"}) EXPECT_FALSE(fs::exists(dir / f)) << f;
+}
+
 // `--graph` draws the frame graph the render ran: every pass and resource, in order, with the
 // bloom target sharing the G-buffer's albedo memory (their lifetimes do not overlap).
 TEST(RenderCli, DrawsItsFrameGraph) {

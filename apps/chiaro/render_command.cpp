@@ -221,14 +221,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                  "be black",
                  o.scene);
     if (o.cmd->count("--sun")) {
-        const std::vector<float> d = parseList("--sun-direction", o.sunDirection);
-        if (d.size() != 3) throw UsageError("--sun-direction expects x,y,z");
-        render::Light sun;
-        sun.type = render::Light::Type::Directional;
-        sun.direction = {d[0], d[1], d[2]};
-        sun.intensity = float(o.sun);
-        sun.validate("--sun");
-        scene.lights.insert(scene.lights.begin(), sun); // the first directional light is shadowed
+        const std::array<float, 3> d = parseVec3("--sun-direction", o.sunDirection);
+        render::addSun(scene, float(o.sun), {d[0], d[1], d[2]});
     }
     if (o.shading != "scene") {
         if (o.shading != "pbr" && o.shading != "phong")
@@ -238,31 +232,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                                             ? render::ShadingModel::Phong
                                             : render::ShadingModel::MetallicRoughness;
     }
-    if (!o.cameraPath.empty()) {
-        std::ifstream in(o.cameraPath);
-        if (!in) throw IoError(o.cameraPath, "cannot open the camera path");
-        json j;
-        try {
-            in >> j;
-        } catch (const std::exception& e) {
-            throw IoError(o.cameraPath, fmt::format("not JSON: {}", e.what()));
-        }
-        scene.path.clear();
-        auto vec = [&](const json& v) {
-            if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-                !v[2].is_number())
-                throw IoError(o.cameraPath,
-                              "each key point needs \"eye\" and \"target\" as [x, y, z]");
-            return glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-        };
-        if (!j.is_array() || j.size() < 2)
-            throw IoError(o.cameraPath, "a camera path needs at least two key points");
-        for (const auto& k : j) {
-            if (!k.is_object() || !k.contains("eye") || !k.contains("target"))
-                throw IoError(o.cameraPath, "each key point needs \"eye\" and \"target\"");
-            scene.path.emplace_back(vec(k["eye"]), vec(k["target"]));
-        }
-    }
+    if (!o.cameraPath.empty()) scene.path = render::loadCameraPath(o.cameraPath);
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));

@@ -26,6 +26,17 @@ struct LoadReport {
 RenderScene loadScene(const std::string& scene, const LoadOptions& options,
                       LoadReport* report = nullptr);
 
+/// A camera path for sequences: a JSON list of at least two {"eye": [x,y,z], "target":
+/// [x,y,z]} key points, walked at constant speed (cameraOnPath). Throws IoError naming the
+/// file and the key point: unreadable, not JSON, a missing or non-numeric field, a key
+/// point whose eye is its target.
+std::vector<std::pair<glm::vec3, glm::vec3>> loadCameraPath(const std::filesystem::path& path);
+
+/// Adds a directional light of `lux` shining along `direction` as the scene's first light
+/// (the renderer shadows the first directional light). UsageError: lux not finite and >= 0,
+/// a zero direction.
+void addSun(RenderScene& scene, float lux, glm::vec3 direction);
+
 /// The default AO radius (the renderer's, `ao eval`'s). Where the format defines its unit
 /// as the metre (glTF, the built-in scene) it is 0.5 m (XeGTAO's default effect radius),
 /// but no more than 10% of the bounding radius (localAoDistance), so a small model is not
