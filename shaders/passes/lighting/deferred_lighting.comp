@@ -3,6 +3,7 @@
 // memory, then each pixel shades with only its tile's lights. View space throughout; the
 // position comes from depth through the inverse projection.
 #include "common/lighting.glsl"
+#include "common/lighting_params.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 
@@ -13,7 +14,7 @@ layout(binding = 3) uniform sampler2D uMaterial;
 layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
 layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
-layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uBentScale > 0)
+layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 // The HDR target's format (RenderOptions::hdrFormat): rgba16f, rgba32f or r11f_g11f_b10f.
 #ifndef CHIARO_HDR_FORMAT
 #define CHIARO_HDR_FORMAT rgba16f
@@ -28,31 +29,19 @@ struct Light {
 };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
 
-uniform int uLightCount;
-uniform int uCulling;          // 0: every light at every pixel (the reference)
-uniform mat4 uInvProjection;
-uniform vec3 uAmbient;         // sky ambient, cd/m^2 (times albedo and AO)
-uniform vec3 uAmbientGround;   // ambient from below the horizon, cd/m^2 (= uAmbient: uniform)
-uniform vec3 uUpView;          // the world's up, view space
-uniform int uBentScale;        // 0: no bent normals; else G-buffer pixels per bent texel
-uniform int uAmbientSpecular;  // 1: the ambient's GGX specular (metallic-roughness model)
-uniform vec3 uBackground;      // where there is no geometry, cd/m^2
-uniform int uShadowLight;      // index of the light the shadow map belongs to, or -1
-uniform mat4 uViewToShadow;    // view space -> shadow map clip space
-uniform float uShadowNormalOffset; // view-space offset along the normal against acne
-uniform float uShadowTexel;    // 1 / shadow map size
-uniform ivec2 uGuard;          // G-buffer border (guard band) around the output, pixels
-uniform int uMultiBounce;      // 1: GTAO's multi-bounce fit on the AO, per albedo channel
+layout(std140, binding = 0) uniform LightingBlock {
+    LightingParams uLighting;
+};
 
 // 3×3 percentage-closer filtering of the shadow map: 1 = lit.
 float shadowFactor(vec3 pos, vec3 n) {
-    vec4 c = uViewToShadow * vec4(pos + n * uShadowNormalOffset, 1.0f);
+    vec4 c = uLighting.viewToShadow * vec4(pos + n * uLighting.shadowNormalOffset, 1.0f);
     vec3 s = c.xyz / c.w * 0.5f + 0.5f;
     if (s.x < 0.0f || s.x > 1.0f || s.y < 0.0f || s.y > 1.0f || s.z > 1.0f) return 1.0f;
     float lit = 0.0f;
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-            lit += texture(uShadow, vec3(s.xy + vec2(dx, dy) * uShadowTexel, s.z));
+            lit += texture(uShadow, vec3(s.xy + vec2(dx, dy) * uLighting.shadowTexel, s.z));
     return lit / 9.0f;
 }
 
@@ -63,7 +52,7 @@ shared int sCount;
 shared int sLights[kMaxTileLights];
 
 vec3 viewPosition(vec2 uv, float depth) {
-    vec4 p = uInvProjection * vec4(uv * 2.0f - 1.0f, depth * 2.0f - 1.0f, 1.0f);
+    vec4 p = uLighting.invProjection * vec4(uv * 2.0f - 1.0f, depth * 2.0f - 1.0f, 1.0f);
     return p.xyz / p.w;
 }
 
@@ -73,7 +62,7 @@ void main() {
     ivec2 size = textureSize(uDepth, 0);
     ivec2 outSize = imageSize(uOut);
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 q = p + uGuard;
+    ivec2 q = p + uLighting.guard;
     bool inside = p.x < outSize.x && p.y < outSize.y;
     uint lid = gl_LocalInvocationIndex;
     if (lid == 0u) {
@@ -93,10 +82,10 @@ void main() {
     }
     barrier();
 
-    if (uCulling != 0) {
+    if (uLighting.culling != 0) {
         // Tile frustum in view space: side planes through the eye and the tile's edges.
-        vec2 tile0 = (vec2(gl_WorkGroupID.xy * 16u) + vec2(uGuard)) / vec2(size);
-        vec2 tile1 = (vec2((gl_WorkGroupID.xy + 1u) * 16u) + vec2(uGuard)) / vec2(size);
+        vec2 tile0 = (vec2(gl_WorkGroupID.xy * 16u) + vec2(uLighting.guard)) / vec2(size);
+        vec2 tile1 = (vec2((gl_WorkGroupID.xy + 1u) * 16u) + vec2(uLighting.guard)) / vec2(size);
         vec3 c00 = viewPosition(tile0, 1.0f);
         vec3 c10 = viewPosition(vec2(tile1.x, tile0.y), 1.0f);
         vec3 c01 = viewPosition(vec2(tile0.x, tile1.y), 1.0f);
@@ -109,7 +98,7 @@ void main() {
         float zNear = uintBitsToFloat(sMinZ);
         float zFar = uintBitsToFloat(sMaxZ);
         bool empty = sMaxZ == 0u;
-        for (int i = int(lid); i < uLightCount; i += 256) {
+        for (int i = int(lid); i < uLighting.lightCount; i += 256) {
             Light L = lights[i];
             bool keep = true;
             float range = L.positionRange.w;
@@ -128,7 +117,7 @@ void main() {
     barrier();
     if (!inside) return;
     if (!geometry) {
-        imageStore(uOut, p, vec4(uBackground, 1.0f));
+        imageStore(uOut, p, vec4(uLighting.background.rgb, 1.0f));
         return;
     }
 
@@ -140,17 +129,18 @@ void main() {
     // AO has the G-buffer's size, or is a 1×1 white texture: "no AO". It and the material's
     // occlusion multiply only the ambient term (C = C_ambient·AO + C_diffuse + C_specular).
     float ao = textureSize(uAo, 0).x == 1 ? 1.0f : texelFetch(uAo, q, 0).r;
-    vec3 occlusion = uMultiBounce != 0 ? gtaoMultiBounce(ao * baseOcclusion.a, base)
+    vec3 occlusion = uLighting.multiBounce != 0 ? gtaoMultiBounce(ao * baseOcclusion.a, base)
                                        : vec3(ao * baseOcclusion.a);
     vec3 nAmbient = n;
-    if (uBentScale > 0) {
-        vec3 b = texelFetch(uBent, q / uBentScale, 0).xyz;
+    if (uLighting.bentScale > 0) {
+        vec3 b = texelFetch(uBent, q / uLighting.bentScale, 0).xyz;
         if (dot(b, b) > 0.25f) nAmbient = normalize(b);
     }
-    vec3 ambient = hemisphereAmbient(uAmbient, uAmbientGround, dot(nAmbient, uUpView));
+    vec3 ambient = hemisphereAmbient(uLighting.ambient.rgb, uLighting.ambientGround.rgb,
+                                     dot(nAmbient, uLighting.upView.xyz));
     vec3 color = texelFetch(uEmissive, q, 0).rgb;
     bool phong = int(m.a * 255.0f + 0.5f) == kShadingPhong;
-    if (uAmbientSpecular != 0 && !phong) {
+    if (uLighting.ambientSpecular != 0 && !phong) {
         // Metallic-roughness: diffuse base (1 - metallic), and the specular lobe against
         // the ambient seen along the lobe's dominant direction (the mirror direction bent
         // towards n with the roughness), occluded by the bent-normal cones (GTAO) or by
@@ -161,18 +151,19 @@ void main() {
         float nv = max(dot(n, v), 1e-4f);
         vec3 mirror = 2.0f * dot(n, v) * n - v;
         vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
-        vec3 lobe = hemisphereAmbient(uAmbient, uAmbientGround, dot(dominant, uUpView));
+        vec3 lobe = hemisphereAmbient(uLighting.ambient.rgb, uLighting.ambientGround.rgb,
+                                      dot(dominant, uLighting.upView.xyz));
         float visibility = ao * baseOcclusion.a;
-        float so = uBentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
+        float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
                                   : specularOcclusionLagarde(nv, visibility, roughness);
         color += base * (1.0f - metallic) * ambient * occlusion +
                  envBrdfApprox(f0, f90, roughness, nv) * lobe * so;
     } else {
         color += base * ambient * occlusion;
     }
-    int count = uCulling != 0 ? min(sCount, kMaxTileLights) : uLightCount;
+    int count = uLighting.culling != 0 ? min(sCount, kMaxTileLights) : uLighting.lightCount;
     for (int k = 0; k < count; ++k) {
-        int index = uCulling != 0 ? sLights[k] : k;
+        int index = uLighting.culling != 0 ? sLights[k] : k;
         Light L = lights[index];
         vec3 toLight;
         float E;
@@ -187,7 +178,7 @@ void main() {
             toLight = normalize(toLight);
         }
         if (E <= 0.0f) continue;
-        if (index == uShadowLight) E *= shadowFactor(pos, n);
+        if (index == uLighting.shadowLight) E *= shadowFactor(pos, n);
         // Shading model from the material (gbuffer.frag): kShading* of common/lighting.glsl.
         vec3 shaded = phong ? shadePhong(base, m.b, m.g, n, v, toLight, E)
                                           : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);

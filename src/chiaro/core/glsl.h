@@ -11,6 +11,7 @@
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -24,8 +25,10 @@
 namespace chiaro::glsl {
 using glm::cross;
 using glm::dot;
+using glm::ivec2;
 using glm::length;
 using glm::mat3;
+using glm::mat4;
 using glm::mix;
 using glm::normalize;
 using glm::vec2;

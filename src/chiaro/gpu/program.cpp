@@ -103,6 +103,15 @@ glm::ivec3 Program::workGroupSize() const {
     return {s[0], s[1], s[2]};
 }
 
+int Program::blockMemberOffset(const char* name) const {
+    const GLuint index = glGetProgramResourceIndex(id(), GL_UNIFORM, name);
+    if (index == GL_INVALID_INDEX) return -1;
+    const GLenum prop = GL_OFFSET;
+    GLint offset = -1;
+    glGetProgramResourceiv(id(), GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
+    return offset;
+}
+
 void dispatch2D(const Program& program, int width, int height) {
     const glm::ivec3 g = program.workGroupSize();
     glUseProgram(program.id());

@@ -32,6 +32,9 @@ class Program : public GlName<detail::DeleteProgram> {
 
     /// Work-group size of a compute program.
     glm::ivec3 workGroupSize() const;
+    /// Byte offset of a uniform-block member ("block.member" as GLSL names it) as the driver
+    /// lays it out, -1 when there is none: tests hold it against the C++ mirror's offsetof.
+    int blockMemberOffset(const char* name) const;
 
   private:
     explicit Program(GLuint id) : GlName(id) {}

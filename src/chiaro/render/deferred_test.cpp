@@ -10,6 +10,7 @@
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
+#include <cstddef>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <gtest/gtest.h>
@@ -298,4 +299,31 @@ TEST(Lights, LumensToCandelaAndValidation) {
     EXPECT_THROW(sun.validate("sun"), UsageError);
     Light ok;
     EXPECT_NO_THROW(ok.validate("ok"));
+}
+
+// The lighting pass's parameter block is uploaded as the bytes of LightingBlock: every
+// member's std140 offset, as the driver reports it, must be the C++ offset.
+TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const DeferredLightingPass pass;
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(pass.program().blockMemberOffset("uLighting." #member),                              \
+              int(offsetof(LightingBlock, params.member)))                                         \
+        << #member
+    CHIARO_EXPECT_OFFSET(invProjection);
+    CHIARO_EXPECT_OFFSET(viewToShadow);
+    CHIARO_EXPECT_OFFSET(ambient);
+    CHIARO_EXPECT_OFFSET(ambientGround);
+    CHIARO_EXPECT_OFFSET(upView);
+    CHIARO_EXPECT_OFFSET(background);
+    CHIARO_EXPECT_OFFSET(lightCount);
+    CHIARO_EXPECT_OFFSET(culling);
+    CHIARO_EXPECT_OFFSET(bentScale);
+    CHIARO_EXPECT_OFFSET(ambientSpecular);
+    CHIARO_EXPECT_OFFSET(shadowLight);
+    CHIARO_EXPECT_OFFSET(multiBounce);
+    CHIARO_EXPECT_OFFSET(shadowNormalOffset);
+    CHIARO_EXPECT_OFFSET(shadowTexel);
+    CHIARO_EXPECT_OFFSET(guard);
+#undef CHIARO_EXPECT_OFFSET
 }

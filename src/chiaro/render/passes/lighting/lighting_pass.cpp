@@ -27,10 +27,10 @@ const char* imageFormatName(GLenum f) {
 } // namespace
 
 DeferredLightingPass::DeferredLightingPass(GLenum outFormat)
-    : m_format(outFormat),
-      m_program(gpu::Program::compute(
-          gpu::loadShader("passes/lighting/deferred_lighting.comp",
-                          {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))) {}
+    : m_format(outFormat), m_program(gpu::Program::compute(gpu::loadShader(
+                               "passes/lighting/deferred_lighting.comp",
+                               {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))),
+      m_block(sizeof(LightingBlock)) {}
 
 DeferredLightingPass::DeferredLightingPass(GLenum outFormat, std::span<const Light> lights,
                                            const Params& params, const Inputs& inputs)
@@ -105,30 +105,34 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
         m_lights = gpu::Buffer(m_capacity * 4 * sizeof(glm::vec4));
     }
     if (count) m_lights.upload(m_packed.data(), m_packed.size() * sizeof(glm::vec4));
-    const gpu::Program& p = m_program;
-    p.set("uLightCount", int(count));
-    p.set("uCulling", params.tiledCulling ? 1 : 0);
-    p.set("uInvProjection", glm::inverse(projection));
-    p.set("uAmbient", params.ambient);
-    p.set("uAmbientGround", params.groundAmbient.value_or(params.ambient));
-    p.set("uUpView", glm::normalize(rot * params.up));
-    p.set("uBentScale", params.bentNormals ? std::max(params.bentScale, 1) : 0);
-    p.set("uAmbientSpecular", params.ambientSpecular ? 1 : 0);
+    LightingBlock block{};
+    glsl::LightingParams& b = block.params;
+    b.lightCount = int(count);
+    b.culling = params.tiledCulling ? 1 : 0;
+    b.invProjection = glm::inverse(projection);
+    b.ambient = glm::vec4(params.ambient, 0.0f);
+    b.ambientGround = glm::vec4(params.groundAmbient.value_or(params.ambient), 0.0f);
+    b.upView = glm::vec4(glm::normalize(rot * params.up), 0.0f);
+    b.bentScale = params.bentNormals ? std::max(params.bentScale, 1) : 0;
+    b.ambientSpecular = params.ambientSpecular ? 1 : 0;
     if (params.bentNormals) glBindTextureUnit(7, params.bentNormals->id());
-    p.set("uBackground", params.background);
-    p.set("uGuard", glm::ivec2(guard));
-    p.set("uMultiBounce", params.multiBounce ? 1 : 0);
+    b.background = glm::vec4(params.background, 0.0f);
+    b.guard = glm::ivec2(guard);
+    b.multiBounce = params.multiBounce ? 1 : 0;
+    b.shadowLight = -1;
+    b.viewToShadow = glm::mat4(1.0f);
     if (params.shadow && params.shadowLight >= 0 &&
         std::size_t(params.shadowLight) < lights.size()) {
         const ShadowPass& sh = *params.shadow;
-        p.set("uShadowLight", params.shadowLight);
-        p.set("uViewToShadow", sh.lightViewProjection() * glm::inverse(view));
-        p.set("uShadowNormalOffset", 1.5f * sh.texelWorld());
-        p.set("uShadowTexel", 1.0f / float(sh.size()));
+        b.shadowLight = params.shadowLight;
+        b.viewToShadow = sh.lightViewProjection() * glm::inverse(view);
+        b.shadowNormalOffset = 1.5f * sh.texelWorld();
+        b.shadowTexel = 1.0f / float(sh.size());
         glBindTextureUnit(6, sh.map().id());
-    } else {
-        p.set("uShadowLight", -1);
     }
+    m_block.upload(&block, sizeof(block));
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
+    const gpu::Program& p = m_program;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_lights.id());
     const GLuint textures[6] = {g.depth->id(),    g.normal->id(),   g.baseColor->id(),
                                 g.material->id(), g.emissive->id(), ao.id()};

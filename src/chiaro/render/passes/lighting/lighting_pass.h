@@ -2,6 +2,7 @@
 // The lighting pass of deferred shading: physical units (cd/m²) per pixel from the
 // G-buffer, with tiled light culling, the sun's shadow map and the ambient term (occluded by
 // screen-space AO).
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/lights.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
@@ -13,7 +14,16 @@
 #include <span>
 #include <vector>
 
+namespace chiaro::glsl {
+#include "common/lighting_params.glsl"
+} // namespace chiaro::glsl
+
 namespace chiaro::render {
+
+/// The C++ mirror of deferred_lighting.comp's std140 LightingBlock.
+struct LightingBlock {
+    alignas(16) glsl::LightingParams params;
+};
 
 /// In a frame graph it reads gbuffer.*, `ao` and `ao.bentNormals` (when screen-space AO
 /// runs) and `shadow.map` (when a light is shadowed), and produces `hdr` (the pass's format,
@@ -63,6 +73,8 @@ class DeferredLightingPass final : public RenderPass {
     DeferredLightingPass(GLenum outFormat, std::span<const Light> lights, const Params& params,
                          const Inputs& inputs);
     std::string name() const override { return "lighting"; }
+    /// The program (tests check its block's layout against LightingBlock).
+    const gpu::Program& program() const { return m_program; }
     void declare(PassBuilder& builder) override;
     void execute(const PassContext& context) override;
 
@@ -72,6 +84,7 @@ class DeferredLightingPass final : public RenderPass {
     gpu::Buffer m_lights;
     std::size_t m_capacity = 0;
     std::vector<glm::vec4> m_packed; // 4 per light; reused, so a frame allocates nothing
+    gpu::Buffer m_block;             // LightingBlock, uploaded per frame
     // Graph mode.
     std::span<const Light> m_sceneLights;
     Params m_params;

@@ -501,17 +501,10 @@ TEST(Ssao, BlurredBentNormalsAreSmoothAndKeepTheirLean) {
 TEST(Ssao, EstimateParameterBlockLayoutMatchesItsCppMirror) {
     gpu::EglContext context;
     const ScreenSpaceAoPass pass(16, 16, SsaoParams{});
-    const GLuint program = pass.estimateProgram().id();
-    auto offsetOf = [&](const char* name) {
-        const GLuint index = glGetProgramResourceIndex(program, GL_UNIFORM, name);
-        if (index == GL_INVALID_INDEX) return -1;
-        const GLenum prop = GL_OFFSET;
-        GLint offset = -1;
-        glGetProgramResourceiv(program, GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
-        return int(offset);
-    };
 #define CHIARO_EXPECT_OFFSET(glslName, member)                                                     \
-    EXPECT_EQ(offsetOf(glslName), int(offsetof(SsaoEstimateBlock, member))) << glslName
+    EXPECT_EQ(pass.estimateProgram().blockMemberOffset(glslName),                                  \
+              int(offsetof(SsaoEstimateBlock, member)))                                            \
+        << glslName
     CHIARO_EXPECT_OFFSET("uSettings.radius", settings.radius);
     CHIARO_EXPECT_OFFSET("uSettings.samples", settings.samples);
     CHIARO_EXPECT_OFFSET("uSettings.steps", settings.steps);

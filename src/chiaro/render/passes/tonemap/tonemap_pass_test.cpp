@@ -95,16 +95,9 @@ TEST(GpuToneMap, ParameterBlockLayoutMatchesItsCppMirror) {
     EglContext context;
     const ToneMapPass pass;
     const GLuint program = pass.program().id();
-    auto offsetOf = [&](const char* name) {
-        const GLuint index = glGetProgramResourceIndex(program, GL_UNIFORM, name);
-        if (index == GL_INVALID_INDEX) return -1;
-        const GLenum prop = GL_OFFSET;
-        GLint offset = -1;
-        glGetProgramResourceiv(program, GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
-        return int(offset);
-    };
 #define CHIARO_EXPECT_OFFSET(glslName, member)                                                     \
-    EXPECT_EQ(offsetOf(glslName), int(offsetof(ToneMapBlock, member))) << glslName
+    EXPECT_EQ(pass.program().blockMemberOffset(glslName), int(offsetof(ToneMapBlock, member)))     \
+        << glslName
     CHIARO_EXPECT_OFFSET("curve.op", curve.op);
     CHIARO_EXPECT_OFFSET("curve.key", curve.key);
     CHIARO_EXPECT_OFFSET("curve.whiteMode", curve.whiteMode);

@@ -1,0 +1,27 @@
+// The deferred lighting pass's parameter block (shaders/passes/lighting/deferred_lighting.comp),
+// shared with its C++ side (chiaro/render/passes/lighting/lighting_pass.h), uploaded once per
+// frame as one std140 uniform buffer: LightingBlock { LightingParams uLighting; }. Colours
+// and directions are vec4 (std140 pads a vec3 to 16 bytes; a vec4 means the same in C++),
+// so the C++ mirror aligned to 16 bytes has the same offsets (a test asks the driver).
+#ifndef CHIARO_LIGHTING_PARAMS_GLSL
+#define CHIARO_LIGHTING_PARAMS_GLSL
+
+struct LightingParams {
+    mat4 invProjection;       // clip -> view space of the G-buffer's camera
+    mat4 viewToShadow;        // view space -> shadow map clip space
+    vec4 ambient;             // rgb: sky ambient, cd/m² (times albedo and AO)
+    vec4 ambientGround;       // rgb: ambient from below the horizon, cd/m² (= ambient: uniform)
+    vec4 upView;              // xyz: the world's up, view space
+    vec4 background;          // rgb: where there is no geometry, cd/m²
+    int lightCount;
+    int culling;              // 0: every light at every pixel (the reference)
+    int bentScale;            // 0: no bent normals; else G-buffer pixels per bent texel
+    int ambientSpecular;      // 1: the ambient's GGX specular (metallic-roughness model)
+    int shadowLight;          // index of the light the shadow map belongs to, or -1
+    int multiBounce;          // 1: GTAO's multi-bounce fit on the AO, per albedo channel
+    float shadowNormalOffset; // view-space offset along the normal against acne
+    float shadowTexel;        // 1 / shadow map size
+    ivec2 guard;              // G-buffer border (guard band) around the output, pixels
+};
+
+#endif
