@@ -104,7 +104,7 @@ struct FrameGraph::Impl {
     }
 
     glm::ivec2 textureSize(const TextureDesc& d) const {
-        glm::ivec2 s;
+        glm::ivec2 s{0, 0};
         switch (d.extent) {
         case Extent::Output:
             s = {size.width, size.height};
