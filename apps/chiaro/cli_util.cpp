@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -65,6 +67,19 @@ void writeText(const fs::path& path, const std::string& text) {
     file.commit();
 }
 
+bool haveExecutable(const std::string& name) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/bin:/bin";
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
+        if (access(candidate.c_str(), X_OK) == 0) return true;
+        start = end + 1;
+    }
+    return false;
+}
+
 void writeGraph(const fs::path& path, const std::string& dot) {
     const std::string ext = extensionOf(path);
     if (ext == ".dot") return writeText(path, dot);
@@ -75,27 +90,28 @@ void writeGraph(const fs::path& path, const std::string& dot) {
         out << dot;
         if (!out.flush()) throw IoError(path.string(), "cannot write");
     }
-    const std::string format = ext.substr(1), input = source.string(),
+    // posix_spawnp, not fork: this process has TBB threads and a GL context, and a forked
+    // child may only call async-signal-safe functions before exec.
+    const std::string format = "-T" + ext.substr(1), input = source.string(),
                       output = file.tempPath().string();
+    std::vector<char*> argv = {const_cast<char*>("dot"),          const_cast<char*>(format.c_str()),
+                               const_cast<char*>(input.c_str()),  const_cast<char*>("-o"),
+                               const_cast<char*>(output.c_str()), nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
     int status = -1;
-    if (const pid_t pid = fork(); pid == 0) {
-        const int devnull = open("/dev/null", O_WRONLY);
-        if (devnull >= 0) dup2(devnull, STDERR_FILENO);
-        const std::string t = "-T" + format;
-        execlp("dot", "dot", t.c_str(), input.c_str(), "-o", output.c_str(),
-               static_cast<char*>(nullptr));
-        _exit(127);
-    } else if (pid > 0) {
-        waitpid(pid, &status, 0);
-    }
+    const int spawned = posix_spawnp(&pid, "dot", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned == 0) waitpid(pid, &status, 0);
     std::error_code ec;
     fs::remove(source, ec);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw IoError(path.string(),
-                      WIFEXITED(status) && WEXITSTATUS(status) == 127
-                          ? "drawing the graph needs Graphviz's dot (apt install graphviz); "
-                            "write .dot instead"
-                          : "Graphviz's dot failed to draw the graph");
+        throw IoError(path.string(), spawned != 0
+                                         ? "drawing the graph needs Graphviz's dot (apt install "
+                                           "graphviz); write .dot instead"
+                                         : "Graphviz's dot failed to draw the graph");
     file.commit();
 }
 

@@ -18,6 +18,8 @@ std::array<float, 3> parseVec3(const std::string& option, const std::string& s);
 std::pair<int, int> parseSize(const std::string& option, const std::string& s);
 /// Writes a text file atomically (temporary file, then rename).
 void writeText(const std::filesystem::path& path, const std::string& text);
+/// Whether an executable of that name is on PATH.
+bool haveExecutable(const std::string& name);
 /// Writes a Graphviz diagram: the text itself for .dot, else drawn by Graphviz's `dot`
 /// (.png, .svg); IoError naming the file when dot is missing or fails.
 void writeGraph(const std::filesystem::path& path, const std::string& dot);

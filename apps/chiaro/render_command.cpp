@@ -208,6 +208,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         const std::string ext = extensionOf(o.graph);
         if (ext != ".dot" && ext != ".png" && ext != ".svg")
             throw UsageError(fmt::format("{}: --graph must be .dot, .png or .svg", o.graph));
+        if (ext != ".dot" && !haveExecutable("dot"))
+            throw IoError(o.graph, "drawing the graph needs Graphviz's dot (apt install graphviz); "
+                                   "write .dot instead");
         checkOutput(o.graph, inputs, o.force);
     }
 

@@ -303,6 +303,7 @@ void FrameGraph::compile(const FrameSize& size) {
     if (m->compiled && size == m->size) return;
     if (size.width < 1 || size.height < 1 || size.guardBand < 0)
         throw Error(fmt::format("frame graph: bad frame size {}x{}", size.width, size.height));
+    m->compiled = false; // until every step below has succeeded
     m->size = size;
     m->resources.clear();
     m->byName.clear();
@@ -340,6 +341,10 @@ const gpu::Texture2D& FrameGraph::texture(std::string_view name) const {
     const Resource& r = m->find(name);
     if (r.isBuffer) throw Error(fmt::format("frame graph: '{}' is a buffer", name));
     if (!m->compiled) throw Error("frame graph: not compiled");
+    if (r.lifetime == Lifetime::Transient && !r.kept && !r.published)
+        throw Error(fmt::format("frame graph: '{}' is transient (its memory is reused within the "
+                                "frame); keep() it to read it after the frame",
+                                name));
     return r.published ? *r.published : m->textures[std::size_t(r.physical)];
 }
 
@@ -365,6 +370,12 @@ std::vector<std::string> FrameGraph::resourceNames() const {
     std::vector<std::string> out;
     for (const Resource& r : m->resources) out.push_back(r.name);
     return out;
+}
+
+bool FrameGraph::shareMemory(std::string_view a, std::string_view b) const {
+    const Resource &ra = m->find(a), &rb = m->find(b);
+    if (ra.isBuffer || rb.isBuffer || ra.published || rb.published) return false;
+    return ra.physical == rb.physical;
 }
 
 int FrameGraph::allocatedTextures() const {

@@ -161,7 +161,9 @@ class FrameGraph {
     /// Marks a transient resource as kept after the frame (read back, inspected); call before
     /// compile().
     void keep(std::string_view name);
-    /// The resource named `name` (throws chiaro::Error when there is none or it is a buffer).
+    /// The resource named `name`: persistent, kept or published (throws chiaro::Error when
+    /// there is none, it is a buffer, or it is transient and not kept: its memory may hold
+    /// another resource by the end of the frame).
     const gpu::Texture2D& texture(std::string_view name) const;
     const gpu::Buffer& buffer(std::string_view name) const;
     bool has(std::string_view name) const;
@@ -170,6 +172,8 @@ class FrameGraph {
     std::vector<std::string> passOrder() const;
     /// Resource names in declaration order.
     std::vector<std::string> resourceNames() const;
+    /// Whether two textures were given the same memory.
+    bool shareMemory(std::string_view a, std::string_view b) const;
     /// Distinct GL textures the graph allocated (less than the texture resources when some
     /// share memory).
     int allocatedTextures() const;

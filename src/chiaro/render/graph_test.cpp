@@ -12,8 +12,9 @@ using namespace chiaro::render;
 
 namespace {
 
-/// A pass that reads some names and creates others; execute() clears each product to a
-/// value one more than the largest value it read, so the order is visible in the data.
+/// A pass that reads some names and creates others; execute() clears each product to one
+/// more than the sum of the values it read, so the order (and any wrong sharing of memory)
+/// is visible in the data.
 class TestPass final : public RenderPass {
   public:
     TestPass(std::string name, std::vector<std::string> reads, std::vector<std::string> writes,
@@ -34,7 +35,7 @@ class TestPass final : public RenderPass {
             float v = 0;
             glGetTextureSubImage(ctx.texture(r).id(), 0, 0, 0, 0, 1, 1, 1, GL_RED, GL_FLOAT,
                                  sizeof(v), &v);
-            value = std::max(value, v + 1);
+            value += v;
         }
         for (ResourceId w : m_writes)
             glClearTexImage(ctx.texture(w).id(), 0, GL_RED, GL_FLOAT, &value);
@@ -119,6 +120,8 @@ TEST(FrameGraph, RefusesMalformedGraphs) {
         EXPECT_THROW(g.execute({}), Error); // not compiled
         g.keep("missing");
         EXPECT_THROW(g.compile({8, 8}), Error); // keep() of a name nobody produces
+        EXPECT_THROW(g.execute({}), Error) << "a failed compile leaves the graph uncompiled";
+        EXPECT_THROW(g.compile({8, 8}), Error) << "and compiling again tries again";
     }
 }
 
@@ -134,11 +137,28 @@ TEST(FrameGraph, TransientTexturesShareMemoryWhenTheirLifetimesDoNotOverlap) {
     g.keep("d.out");
     g.compile({8, 8});
     EXPECT_EQ(g.allocatedTextures(), 3);
-    EXPECT_EQ(g.texture("a.out").id(), g.texture("c.out").id());
-    EXPECT_NE(g.texture("b.out").id(), g.texture("a.out").id());
-    EXPECT_NE(g.texture("d.out").id(), g.texture("b.out").id());
+    EXPECT_TRUE(g.shareMemory("a.out", "c.out"));
+    EXPECT_FALSE(g.shareMemory("b.out", "a.out"));
+    EXPECT_FALSE(g.shareMemory("d.out", "b.out"));
+    EXPECT_THROW(g.texture("a.out"), Error)
+        << "a transient texture is not readable after the frame";
     g.execute({});
-    EXPECT_EQ(firstTexel(g.texture("d.out")), 4.0f); // aliasing did not corrupt the chain
+    EXPECT_EQ(firstTexel(g.texture("d.out")), 4.0f);
+
+    // A diamond: d reads b.out and c.out, so b.out lives until d. Were c.out given b.out's
+    // memory, c would overwrite b.out (2) with its own 3 and d would read 3 + 3 + 1 = 7
+    // instead of 2 + 3 + 1 = 6.
+    FrameGraph diamond;
+    diamond.add(pass("a", {}, {"a.out"}));
+    diamond.add(pass("b", {"a.out"}, {"b.out"}));
+    diamond.add(pass("c", {"b.out"}, {"c.out"}));
+    diamond.add(pass("d", {"c.out", "b.out"}, {"d.out"}));
+    diamond.keep("d.out");
+    diamond.compile({8, 8});
+    EXPECT_TRUE(diamond.shareMemory("a.out", "c.out"));
+    EXPECT_FALSE(diamond.shareMemory("b.out", "c.out"));
+    diamond.execute({});
+    EXPECT_EQ(firstTexel(diamond.texture("d.out")), 6.0f);
 
     // Persistent resources are never shared.
     FrameGraph p;

@@ -149,3 +149,47 @@ TEST(OperatorRegistry, ListsEveryOperatorOnceWithItsGpuCurve) {
     }
     EXPECT_EQ(chiaro::operatorNames(true).size(), 9u);
 }
+
+// exposureScale() — the one place a curve's exposure is derived, by the CPU operators and the
+// GPU pass alike — against values worked out by hand from the papers' formulas.
+TEST(ExposureScale, KnownValuesPerOperator) {
+    using chiaro::glsl::FrameLuminance;
+    auto curve = [](chiaro::Operator op, chiaro::ToneMapSettings s = {}) {
+        return *chiaro::globalCurve(op, s);
+    };
+    // Linear and the filmic curves: a / L_adapted (a = 0.18), times 2^EV.
+    chiaro::ToneMapSettings ev1;
+    ev1.exposureEv = 1;
+    EXPECT_NEAR(exposureScale(curve(chiaro::Operator::Linear), {2, 0.1f, 10, 20}).scale, 0.09,
+                1e-6);
+    EXPECT_NEAR(exposureScale(curve(chiaro::Operator::Aces, ev1), {2, 0.1f, 10, 20}).scale, 0.18,
+                1e-6);
+    // Reinhard, automatic: a range symmetric about the log-average gives a = 0.18 (JGT 2002,
+    // exponent 0), and 12 stops give Lwhite = 1.5 * 2^(12 - 5) = 192.
+    const FrameLuminance symmetric{1, 1.0f / 64, 64, 100};
+    auto e = exposureScale(curve(chiaro::Operator::Reinhard), symmetric);
+    EXPECT_NEAR(e.scale, 0.18, 1e-6);
+    EXPECT_NEAR(std::sqrt(e.whiteSq), 192.0, 1e-3);
+    // ... at the top of the range: a = 0.72; white 'max': the brightest pixel, scaled.
+    chiaro::ToneMapSettings maxWhite;
+    maxWhite.reinhard.white = chiaro::ReinhardParams::White::Max;
+    e = exposureScale(curve(chiaro::Operator::Reinhard, maxWhite), {64, 1.0f / 64, 64, 100});
+    EXPECT_NEAR(e.scale, 0.72 / 64, 1e-7);
+    EXPECT_NEAR(std::sqrt(e.whiteSq), 100 * 0.72 / 64, 1e-5);
+    // No positive range (a flat frame): a = 0.18 and Lwhite = the largest scaled luminance.
+    e = exposureScale(curve(chiaro::Operator::Reinhard), {5, 5, 5, 5});
+    EXPECT_NEAR(e.scale, 0.18 / 5, 1e-7);
+    EXPECT_NEAR(std::sqrt(e.whiteSq), 0.18, 1e-6);
+    // Drago: luminance relative to the adaptation; Lwmax likewise; Ldmax / 100.
+    e = exposureScale(curve(chiaro::Operator::Drago), {4, 0.1f, 50, 100});
+    EXPECT_NEAR(e.scale, 0.25, 1e-7);
+    EXPECT_NEAR(e.lwMax, 25.0, 1e-5);
+    EXPECT_NEAR(e.ldScale, 1.0, 1e-7);
+    // Ward 1994: m = ((1.219 + (Ldmax/2)^0.4) / (1.219 + Lwa^0.4))^2.5, display = m Lw / Ldmax.
+    chiaro::ToneMapSettings nits1;
+    nits1.wardContrast.nitsPerUnit = 1;
+    const double m = std::pow((1.219 + std::pow(50.0, 0.4)) / (1.219 + std::pow(10.0, 0.4)), 2.5);
+    EXPECT_NEAR(
+        exposureScale(curve(chiaro::Operator::WardContrast, nits1), {10, 1, 100, 200}).scale,
+        m / 100, 1e-6 * m);
+}
