@@ -303,6 +303,10 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         P["white"] = rp.white;
         P["key_estimated"] = rp.keyEstimated;
         P["white_estimated"] = rp.whiteEstimated;
+        if (settings.frame) { // exposed for a given frame: report what the curve used
+            P["key"] = global->scale * settings.frame->adapted / exposure;
+            P["white"] = std::sqrt(double(global->whiteSq));
+        }
         const double s = global->scale;
         const float w2 = global->whiteSq;
         lumCurve(float(s), ReinhardCurve{w2});
