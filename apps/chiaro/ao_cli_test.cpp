@@ -227,8 +227,9 @@ TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
 
 // Scale-aware defaults: the same scene stored in millimetres gets an AO radius relative to
 // its bounds (OBJ has no unit), so the reference is not open everywhere; forcing half a
-// "metre" (0.5 mm here) makes it so, and ao eval says the comparison is weak.
-TEST(AoEvalCli, RadiusFollowsTheBoundsWhereUnitsAreUnknown) {
+// "metre" (0.5 mm here) makes it so, and ao eval says the comparison is weak. (A RenderCli
+// test: it uses the GPU, whose driver's leak the ASan build does not check.)
+TEST(RenderCli, AoEvalRadiusFollowsTheBoundsWhereUnitsAreUnknown) {
     const auto dir = chiaro::testing::tempDir("ao_eval_units");
     std::string obj;
     std::istringstream in(cubeOnFloorObj());
