@@ -1,6 +1,7 @@
 #include "cli_util.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/file_name.h"
 #include "chiaro/io/atomic_file.h"
 
 #include <algorithm>
@@ -127,10 +128,7 @@ void checkOutput(const fs::path& out, const std::vector<fs::path>& inputs, bool 
 }
 
 std::string extensionOf(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
+    return lowerExtension(path);
 }
 
 } // namespace chiaro::cli

@@ -21,20 +21,27 @@ layout(std140, binding = 0) uniform ToneMapBlock {
     ToneMapOutput tmOutput;
 };
 
+// The exposure is one value per frame: one invocation per work-group resolves it.
+shared GlobalExposure sExposure;
+
 void main() {
+    if (gl_LocalInvocationIndex == 0u) {
+        FrameLuminance f = frame;
+        // The buffers are read only in that mode (they may be unbound otherwise).
+        if (tmOutput.frameSource == kFrameFromBuffers) {
+            f.adapted = adaptedLuminance;
+            f.low = lowLuminance;
+            f.high = highLuminance;
+            f.maxLuminance = maxLuminance;
+        }
+        sExposure = exposureScale(curve, f);
+    }
+    barrier(); // in uniform control flow: before any invocation returns
+    GlobalExposure e = sExposure;
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = textureSize(uHdr, 0);
     if (p.x >= size.x || p.y >= size.y) return;
     vec3 c = max(texelFetch(uHdr, p, 0).rgb, vec3(0.0f));
-    FrameLuminance f = frame;
-    // The buffers are read only in that mode (they may be unbound otherwise).
-    if (tmOutput.frameSource == kFrameFromBuffers) {
-        f.adapted = adaptedLuminance;
-        f.low = lowLuminance;
-        f.high = highLuminance;
-        f.maxLuminance = maxLuminance;
-    }
-    GlobalExposure e = exposureScale(curve, f);
     vec3 d = globalToneMap(curve.op, c, e.scale, curve.saturation, e.whiteSq, e.lwMax, curve.bias,
                            e.ldScale);
     if (tmOutput.srgb != 0) d = srgbOetf(d);

@@ -1,5 +1,6 @@
 #include "chiaro/gpu/gl.h"
 
+#include <algorithm>
 #include <atomic>
 
 namespace chiaro::gpu {
@@ -51,6 +52,12 @@ void Buffer::upload(const void* data, std::size_t bytes, std::size_t offset) {
 
 void Buffer::download(void* data, std::size_t bytes, std::size_t offset) const {
     glGetNamedBufferSubData(id(), GLintptr(offset), GLsizeiptr(bytes), data);
+}
+
+int fullMipLevels(int width, int height) {
+    int levels = 1;
+    for (int side = std::max({width, height, 1}); side > 1; side >>= 1) ++levels;
+    return levels;
 }
 
 Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)

@@ -76,6 +76,9 @@ class Buffer : public GlName<detail::DeleteBuffer> {
     std::size_t m_size = 0;
 };
 
+/// Levels of a full MIP chain for a width × height texture: 1 + floor(log2(max side)).
+int fullMipLevels(int width, int height);
+
 /// 2D texture with immutable storage (glTextureStorage2D).
 class Texture2D : public GlName<detail::DeleteTexture> {
   public:

@@ -1,6 +1,7 @@
 #include "chiaro/io/image_io.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/file_name.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
 
@@ -19,13 +20,6 @@ namespace chiaro {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lowerExtension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 // Checks the things OpenImageIO reports poorly (or not at all) before it opens the file.
 void checkReadable(const fs::path& path) {

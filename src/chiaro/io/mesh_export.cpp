@@ -1,6 +1,7 @@
 #include "chiaro/io/mesh_export.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/file_name.h"
 #include "chiaro/io/atomic_file.h"
 #include "chiaro/io/image_io.h"
 
@@ -107,9 +108,7 @@ void writePly(const fs::path& path, const MeshExport& m, PlyFormat format) {
 }
 
 void writeGltf(const fs::path& path, const MeshExport& m) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = lowerExtension(path);
     if (ext != ".gltf" && ext != ".glb")
         throw UsageError(fmt::format("{}: a glTF file must end in .gltf or .glb", path.string()));
     checkSizes(m);

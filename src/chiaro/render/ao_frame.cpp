@@ -28,9 +28,7 @@ Mesh flattenScene(const RenderScene& scene) {
 AoFrame::AoFrame(const RenderScene& scene) : m_scene(scene, /*materials=*/false) {
     m_graph.add(std::make_unique<GBufferPass>(m_scene.items()));
     // Every G-buffer target is read after the frame, by the SSAO passes under test.
-    for (const char* name : {"gbuffer.depth", "gbuffer.normal", "gbuffer.baseColor",
-                             "gbuffer.material", "gbuffer.emissive", "gbuffer.viewDepth"})
-        m_graph.keep(name);
+    for (const char* name : kGBufferNames) m_graph.keep(name);
 }
 
 AoFrame::~AoFrame() = default;

@@ -19,8 +19,8 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
         auto key = std::make_pair(index, srgb);
         if (auto it = m_textures.find(key); it != m_textures.end()) return &it->second;
         const TextureImage& img = scene.textures[std::size_t(index)];
-        const int levels = 1 + int(std::floor(std::log2(double(std::max(img.width, img.height)))));
-        gpu::Texture2D t(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, levels);
+        gpu::Texture2D t(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height,
+                         gpu::fullMipLevels(img.width, img.height));
         glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
         glTextureSubImage2D(t.id(), 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE,
                             img.rgba.data());

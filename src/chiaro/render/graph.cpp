@@ -27,10 +27,6 @@ struct Resource {
     int physical = -1; // index into Impl::textures or Impl::buffers
 };
 
-int fullChain(int w, int h) {
-    return 1 + int(std::floor(std::log2(double(std::max({w, h, 1})))));
-}
-
 const char* formatName(GLenum f) {
     switch (f) {
     case GL_RGBA8:
@@ -174,7 +170,7 @@ struct FrameGraph::Impl {
         for (int index : textureOrder) {
             Resource& r = resources[std::size_t(index)];
             const glm::ivec2 s = textureSize(r.texture);
-            const int levels = std::clamp(r.texture.levels, 1, fullChain(s.x, s.y));
+            const int levels = std::clamp(r.texture.levels, 1, gpu::fullMipLevels(s.x, s.y));
             const int first = position[std::size_t(r.producer)];
             int last = first;
             for (int reader : r.readers) last = std::max(last, position[std::size_t(reader)]);

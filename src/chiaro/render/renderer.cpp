@@ -9,8 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <glm/geometric.hpp>
-#include <map>
 
 namespace chiaro::render {
 
@@ -37,15 +35,12 @@ struct Renderer::Impl {
     RenderOptions options;
     GpuScene scene;
     std::vector<Light> lights;
-    glm::vec3 centre;
-    float radius;
     FrameGraph graph;
     const ScreenSpaceAoPass* ssao = nullptr;
     const LuminancePass* luminance = nullptr;
     const AdaptationPass* adaptation = nullptr;
 
-    Impl(const RenderScene& s, const RenderOptions& o)
-        : options(o), scene(s), lights(s.lights), centre(scene.centre()), radius(scene.radius()) {
+    Impl(const RenderScene& s, const RenderOptions& o) : options(o), scene(s), lights(s.lights) {
         for (std::size_t i = 0; i < lights.size(); ++i)
             lights[i].validate(fmt::format("{}: light {}", s.name, i));
         const int sunLight = firstDirectionalLight();
@@ -55,8 +50,8 @@ struct Renderer::Impl {
         const ShadowPass* shadow = nullptr;
         if (sunLight >= 0)
             shadow = &graph.add(std::make_unique<ShadowPass>(
-                o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction, centre,
-                radius));
+                o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
+                scene.centre(), scene.radius()));
         if (o.ssao) {
             // The bent normals are denoised only where the ambient looks them up: a sky
             // over a different ground, or the ambient specular.

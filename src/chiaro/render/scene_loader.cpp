@@ -2,12 +2,12 @@
 
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
+#include "chiaro/core/file_name.h"
 #include "chiaro/render/gltf_scene.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -15,15 +15,6 @@
 #include <nlohmann/json.hpp>
 
 namespace chiaro::render {
-
-namespace {
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-} // namespace
 
 RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadReport* report) {
     LoadReport local;

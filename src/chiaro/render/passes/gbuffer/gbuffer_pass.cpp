@@ -10,9 +10,6 @@ namespace chiaro::render {
 namespace {
 constexpr GLenum kFormats[6] = {
     GL_DEPTH_COMPONENT32F, GL_RG16_SNORM, GL_RGBA16F, GL_RGBA8, GL_RGBA16F, GL_R32F};
-constexpr const char* kNames[6] = {"gbuffer.depth",    "gbuffer.normal",   "gbuffer.baseColor",
-                                   "gbuffer.material", "gbuffer.emissive", "gbuffer.viewDepth"};
-
 /// Attaches the six targets (depth first, then the five colour targets) to `fbo`.
 void attach(GLuint fbo, const std::array<GLuint, 6>& textures) {
     glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, textures[0], 0);
@@ -43,7 +40,7 @@ GBufferPass::GBufferPass(std::span<const DrawItem> items)
 
 void GBufferPass::declare(PassBuilder& b) {
     for (std::size_t i = 0; i < 6; ++i)
-        m_targets[i] = b.createTexture(kNames[i], {kFormats[i], Extent::Padded});
+        m_targets[i] = b.createTexture(kGBufferNames[i], {kFormats[i], Extent::Padded});
     m_attached = {};
 }
 
@@ -59,8 +56,17 @@ void GBufferPass::execute(const PassContext& ctx) {
 }
 
 GBufferView GBufferPass::view(const FrameGraph& g) {
-    return {&g.texture(kNames[0]), &g.texture(kNames[1]), &g.texture(kNames[2]),
-            &g.texture(kNames[3]), &g.texture(kNames[4]), &g.texture(kNames[5])};
+    std::array<const gpu::Texture2D*, kGBufferTargets> t;
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = &g.texture(kGBufferNames[i]);
+    return {t[0], t[1], t[2], t[3], t[4], t[5]};
+}
+
+GBufferView GBufferPass::view(const PassContext& ctx,
+                              const std::array<ResourceId, kGBufferTargets>& reads) {
+    std::array<const gpu::Texture2D*, kGBufferTargets> t{};
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (reads[i].valid()) t[i] = &ctx.texture(reads[i]);
+    return {t[0], t[1], t[2], t[3], t[4], t[5]};
 }
 
 void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,

@@ -20,15 +20,31 @@
 
 namespace chiaro::render {
 
-/// The G-buffer's textures, not owned: what the passes that read it take.
+/// The G-buffer's targets, in attachment order (depth first); their resource names are
+/// kGBufferNames.
+enum GBufferTarget {
+    kGBufferDepth,
+    kGBufferNormal,
+    kGBufferBaseColor,
+    kGBufferMaterial,
+    kGBufferEmissive,
+    kGBufferViewDepth,
+    kGBufferTargets
+};
+inline constexpr const char* kGBufferNames[kGBufferTargets] = {
+    "gbuffer.depth",    "gbuffer.normal",   "gbuffer.baseColor",
+    "gbuffer.material", "gbuffer.emissive", "gbuffer.viewDepth"};
+
+/// The G-buffer's textures, not owned: what the passes that read it take (a pass that reads
+/// only some targets leaves the others null).
 struct GBufferView {
     const gpu::Texture2D *depth = nullptr, *normal = nullptr, *baseColor = nullptr,
                          *material = nullptr, *emissive = nullptr;
     /// Linear view depth (−z_view, R32F; 0 where empty), interpolated from the vertices:
     /// exact where the hyperbolic depth buffer loses precision (screen-space AO reads it).
     const gpu::Texture2D* viewDepth = nullptr;
-    int width() const { return viewDepth->width(); }
-    int height() const { return viewDepth->height(); }
+    int width() const { return (viewDepth ? viewDepth : depth)->width(); }
+    int height() const { return (viewDepth ? viewDepth : depth)->height(); }
 };
 
 /// A G-buffer that owns its textures and framebuffer (tests and tools that draw without a
@@ -62,15 +78,18 @@ class GBufferPass final : public RenderPass {
     std::string name() const override { return "gbuffer"; }
     void declare(PassBuilder& builder) override;
     void execute(const PassContext& context) override;
-    /// The G-buffer of the graph's last frame.
+    /// The G-buffer of the graph's last frame (its targets kept).
     static GBufferView view(const FrameGraph& graph);
+    /// What a reading pass declared (invalid ids: targets it does not read), as a view.
+    static GBufferView view(const PassContext& context,
+                            const std::array<ResourceId, kGBufferTargets>& reads);
 
   private:
     void draw(const gpu::Framebuffer& fbo, int width, int height, std::span<const DrawItem> items,
               const glm::mat4& view, const glm::mat4& projection) const;
     gpu::Program m_program;
     std::span<const DrawItem> m_items;
-    std::array<ResourceId, 6> m_targets;
+    std::array<ResourceId, kGBufferTargets> m_targets;
     gpu::Framebuffer m_fbo;             // made once, when first declared
     std::array<GLuint, 6> m_attached{}; // texture names attached to m_fbo
 };

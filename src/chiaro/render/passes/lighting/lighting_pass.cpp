@@ -42,9 +42,9 @@ DeferredLightingPass::DeferredLightingPass(GLenum outFormat, std::span<const Lig
 }
 
 void DeferredLightingPass::declare(PassBuilder& b) {
-    static constexpr const char* kRead[5] = {"gbuffer.depth", "gbuffer.normal", "gbuffer.baseColor",
-                                             "gbuffer.material", "gbuffer.emissive"};
-    for (std::size_t i = 0; i < 5; ++i) m_gbuffer[i] = b.read(kRead[i]);
+    // Every target but the linear view depth (screen-space AO's).
+    for (int i = kGBufferDepth; i <= kGBufferEmissive; ++i)
+        m_gbuffer[std::size_t(i)] = b.read(kGBufferNames[i]);
     m_ao = m_inputs.ao ? b.read("ao") : ResourceId{};
     m_bent = m_inputs.bentNormals ? b.read("ao.bentNormals") : ResourceId{};
     m_shadowMap = m_inputs.shadow ? b.read("shadow.map") : ResourceId{};
@@ -52,13 +52,7 @@ void DeferredLightingPass::declare(PassBuilder& b) {
 }
 
 void DeferredLightingPass::execute(const PassContext& ctx) {
-    GBufferView g;
-    g.depth = &ctx.texture(m_gbuffer[0]);
-    g.normal = &ctx.texture(m_gbuffer[1]);
-    g.baseColor = &ctx.texture(m_gbuffer[2]);
-    g.material = &ctx.texture(m_gbuffer[3]);
-    g.emissive = &ctx.texture(m_gbuffer[4]);
-    g.viewDepth = g.depth; // for the size only
+    const GBufferView g = GBufferPass::view(ctx, m_gbuffer);
     Params p = m_params;
     p.bentNormals = m_bent.valid() ? &ctx.texture(m_bent) : nullptr;
     p.shadow = m_inputs.shadow;

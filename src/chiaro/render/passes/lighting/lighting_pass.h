@@ -89,7 +89,7 @@ class DeferredLightingPass final : public RenderPass {
     std::span<const Light> m_sceneLights;
     Params m_params;
     Inputs m_inputs;
-    std::array<ResourceId, 5> m_gbuffer;
+    std::array<ResourceId, kGBufferTargets> m_gbuffer;
     ResourceId m_ao, m_bent, m_shadowMap, m_out;
     gpu::Texture2D m_white; // "no occlusion"
 };

@@ -51,10 +51,8 @@ SsaoInputs readSsaoInputs(const ScreenSpaceAoPass& pass, const GBufferView& gbuf
 
 std::vector<glm::vec4> estimateSsaoOnCpu(const SsaoInputs& in, const SsaoParams& params,
                                          const glm::mat4& projection, int frame) {
-    const glsl::SsaoSettings s = shaderSettings(params);
-    const glsl::SsaoCamera cam{glsl::vec2(float(in.width), float(in.height)),
-                               glsl::vec2(1.0f / projection[0][0], 1.0f / projection[1][1])};
-    const float far = projection[3][2] / (1.0f + projection[2][2]);
+    // The GPU pass's block (full resolution: the replay reads the level-0 inputs).
+    const SsaoEstimateBlock block = estimateBlock(params, in.width, in.height, projection, frame);
     const glsl::SsaoDepthSource src{&in};
     const auto& blue = blueNoise64();
     std::vector<glm::vec4> out(std::size_t(in.width) * std::size_t(in.height));
@@ -64,16 +62,17 @@ std::vector<glm::vec4> estimateSsaoOnCpu(const SsaoInputs& in, const SsaoParams&
                 const std::size_t i = std::size_t(y) * std::size_t(in.width) + std::size_t(x);
                 const float depth = in.depthLevels[0][i];
                 const glm::vec3 n = glsl::octDecode(in.normals[i]);
-                if (!(depth < far * 0.999f)) {
+                if (!(depth < block.frame.backgroundDepth)) {
                     out[i] = glm::vec4(1.0f, n);
                     continue;
                 }
                 const glm::vec2 b(blue[std::size_t((y & 63) * 64 + (x & 63))],
                                   blue[std::size_t(((y + 17) & 63) * 64 + ((x + 32) & 63))]);
-                out[i] = glsl::ssaoEstimate(
-                    int(params.method), src, cam, s, glsl::vec2(float(x) + 0.5f, float(y) + 0.5f),
-                    depth, n, int(params.noise), glsl::uvec2(unsigned(x), unsigned(y)), b, frame,
-                    params.iterations);
+                out[i] =
+                    glsl::ssaoEstimate(int(params.method), src, block.camera, block.settings,
+                                       glsl::vec2(float(x) + 0.5f, float(y) + 0.5f), depth, n,
+                                       block.frame.noiseKind, glsl::uvec2(unsigned(x), unsigned(y)),
+                                       b, block.frame.frame, block.frame.iterations);
             }
     });
     return out;

@@ -133,6 +133,22 @@ glsl::SsaoSettings shaderSettings(const SsaoParams& p) {
     return s;
 }
 
+SsaoEstimateBlock estimateBlock(const SsaoParams& p, int width, int height,
+                                const glm::mat4& projection, int frame) {
+    const float far = projection[3][2] / (1.0f + projection[2][2]);
+    SsaoEstimateBlock block{};
+    block.settings = shaderSettings(p);
+    block.camera = {glm::vec2(width, height),
+                    glm::vec2(1.0f / projection[0][0], 1.0f / projection[1][1])};
+    block.frame.backgroundDepth = far * 0.999f; // linear depths at or beyond: sky
+    block.frame.scale = p.halfResolution ? 2 : 1;
+    block.frame.noiseKind = int(p.noise);
+    block.frame.frame = frame;
+    block.frame.iterations = p.iterations;
+    block.frame.writeBent = p.method == SsaoMethod::Gtao ? 1 : 0;
+    return block;
+}
+
 Camera guardBandCamera(const Camera& camera, int pixels) {
     if (pixels <= 0) return camera;
     Camera c = camera;
@@ -246,17 +262,16 @@ void ScreenSpaceAoPass::declare(PassBuilder& b) {
     const FrameSize& s = b.frameSize();
     if (s.paddedWidth() != m_width || s.paddedHeight() != m_height)
         throw Error("screen-space AO: made for another G-buffer size than the graph's");
-    m_viewDepth = b.read("gbuffer.viewDepth");
-    m_normal = b.read("gbuffer.normal");
+    m_gbuffer = {};
+    for (GBufferTarget t : {kGBufferNormal, kGBufferViewDepth})
+        m_gbuffer[std::size_t(t)] = b.read(kGBufferNames[t]);
     b.publishTexture("ao", *m_result);
     b.publishTexture("ao.bentNormals", bentNormals());
 }
 
 void ScreenSpaceAoPass::execute(const PassContext& ctx) {
-    GBufferView g;
-    g.viewDepth = &ctx.texture(m_viewDepth);
-    g.normal = &ctx.texture(m_normal);
-    run(g, ctx.frame().view, ctx.frame().projection, ctx.frame().cut, &ctx.timers());
+    run(GBufferPass::view(ctx, m_gbuffer), ctx.frame().view, ctx.frame().projection,
+        ctx.frame().cut, &ctx.timers());
 }
 
 void ScreenSpaceAoPass::run(const GBufferView& g, const glm::mat4& view,
@@ -299,15 +314,8 @@ void ScreenSpaceAoPass::run(const GBufferView& g, const glm::mat4& view,
     }
     {
         Timed t(timers, "ao.estimate");
-        SsaoEstimateBlock block{};
-        block.settings = shaderSettings(p);
-        block.camera = {glm::vec2(m_width, m_height), ndcToView};
-        block.frame.backgroundDepth = far * 0.999f;
-        block.frame.scale = p.halfResolution ? 2 : 1;
-        block.frame.noiseKind = int(p.noise);
-        block.frame.frame = p.temporal ? m_frame : 0;
-        block.frame.iterations = p.iterations;
-        block.frame.writeBent = p.method == SsaoMethod::Gtao ? 1 : 0;
+        const SsaoEstimateBlock block =
+            estimateBlock(p, m_width, m_height, projection, p.temporal ? m_frame : 0);
         m_estimateBlock.upload(&block, sizeof(block));
         glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_estimateBlock.id());
         const gpu::Program& e = m_estimate;

@@ -166,7 +166,7 @@ class ScreenSpaceAoPass final : public RenderPass {
     bool m_haveHistory = false;
     glm::mat4 m_previousView{1.0f};
     const gpu::Texture2D* m_result = nullptr; // the last stage's output (fixed by the params)
-    ResourceId m_viewDepth, m_normal;
+    std::array<ResourceId, kGBufferTargets> m_gbuffer; // the normal and the view depth
 };
 
 /// The estimators' settings (common/ssao_params.glsl) for `p`'s method: what the GPU pass
@@ -180,5 +180,11 @@ struct SsaoEstimateBlock {
     alignas(16) glsl::SsaoCamera camera;
     alignas(16) glsl::SsaoFrame frame;
 };
+
+/// The estimate's block for `p` over a G-buffer of width × height drawn with `projection`
+/// (the sky's depth, the camera's NDC-to-view scale); `frame`: the temporal frame index. The
+/// GPU pass uploads it; the CPU replay passes its structs to the same estimators.
+SsaoEstimateBlock estimateBlock(const SsaoParams& p, int width, int height,
+                                const glm::mat4& projection, int frame);
 
 } // namespace chiaro::render
