@@ -1,10 +1,11 @@
 #include "ao_eval_command.h"
 
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/ao_eval.h"
-#include "chiaro/render/scene_loader.h"
+#include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
 #include "ssao_options.h"
 
@@ -171,8 +172,8 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
 
     Bounds subject;
-    const render::RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
-    float radius = render::defaultAoRadius(scene, subject);
+    const RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
+    float radius = defaultAoRadius(subject, scene.unitsAreMetres);
     if (o.maxDistance == "local")
         radius = localAoDistance(subject);
     else if (o.maxDistance != "auto")

@@ -1,13 +1,15 @@
 #include "render_command.h"
 
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
-#include "chiaro/render/gltf_scene.h"
 #include "chiaro/render/renderer.h"
-#include "chiaro/render/scene_loader.h"
+#include "chiaro/scene/camera_path.h"
+#include "chiaro/scene/gltf_import.h"
 #include "chiaro/scene/mesh_import.h"
+#include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
 #include "ssao_options.h"
 
@@ -215,8 +217,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     }
 
     Bounds subject;
-    render::RenderScene scene =
-        loadSceneArgument(o.scene, ro.width, ro.height, false, log, &subject);
+    RenderScene scene = loadSceneArgument(o.scene, ro.width, ro.height, false, log, &subject);
     const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
                        !o.cmd->count("--ambient") && !builtin;
     if (unlit)
@@ -225,23 +226,22 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                  o.scene);
     if (o.cmd->count("--sun")) {
         const std::array<float, 3> d = parseVec3("--sun-direction", o.sunDirection);
-        render::addSun(scene, float(o.sun), {d[0], d[1], d[2]});
+        addSun(scene, float(o.sun), {d[0], d[1], d[2]});
     }
     if (o.shading != "scene") {
         if (o.shading != "pbr" && o.shading != "phong")
             throw UsageError(fmt::format("--shading: unknown '{}' (scene, pbr, phong)", o.shading));
         for (auto& obj : scene.objects)
-            obj.material.shadingModel = o.shading == "phong"
-                                            ? render::ShadingModel::Phong
-                                            : render::ShadingModel::MetallicRoughness;
+            obj.material.shadingModel =
+                o.shading == "phong" ? ShadingModel::Phong : ShadingModel::MetallicRoughness;
     }
-    if (!o.cameraPath.empty()) scene.path = render::loadCameraPath(o.cameraPath);
+    if (!o.cameraPath.empty()) scene.path = loadCameraPath(o.cameraPath);
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
     if (o.ao != "none") {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
-                             render::defaultAoRadius(scene, subject), log);
+                             defaultAoRadius(subject, scene.unitsAreMetres), log);
         log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
         ro.validate();
     }
@@ -270,7 +270,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     const float dt = float(1.0 / o.fps);
     for (int f = 0; f < o.frames; ++f) {
         const float t = o.frames == 1 ? 0.0f : float(f) / float(o.frames - 1);
-        Camera cam = fixed ? *fixed : render::cameraOnPath(scene, t, ro.width, ro.height);
+        Camera cam = fixed ? *fixed : cameraOnPath(scene, t, ro.width, ro.height);
         cam.width = ro.width;
         cam.height = ro.height;
         renderer.render(cam, dt, f == 0);

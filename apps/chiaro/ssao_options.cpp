@@ -1,7 +1,7 @@
 #include "ssao_options.h"
 
 #include "chiaro/core/error.h"
-#include "chiaro/render/scene_loader.h"
+#include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
 
 #include <cmath>
@@ -67,10 +67,10 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
     return p;
 }
 
-render::RenderScene loadSceneArgument(const std::string& arg, int width, int height, bool ground,
-                                      const Logger& log, Bounds* subject) {
-    render::LoadReport report;
-    render::RenderScene scene = render::loadScene(arg, {width, height, ground}, &report);
+RenderScene loadSceneArgument(const std::string& arg, int width, int height, bool ground,
+                              const Logger& log, Bounds* subject) {
+    LoadReport report;
+    RenderScene scene = loadScene(arg, {width, height, ground}, &report);
     for (const auto& w : report.warnings) log.warn("{}", w);
     if (arg != "builtin") log.info("{}: {}", arg, report.summary);
     if (subject) *subject = report.subject;

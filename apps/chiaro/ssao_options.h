@@ -3,7 +3,7 @@
 // `chiaro ao eval`, and the scene argument both take (builtin, glTF or any mesh).
 #include "chiaro/core/log.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
-#include "chiaro/render/scene.h"
+#include "chiaro/scene/scene.h"
 
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -13,7 +13,8 @@ namespace chiaro::cli {
 
 struct SsaoOptions {
     std::string quality = "high", noise = "tile4x4";
-    std::optional<double> radius; ///< unset: the caller's default (render::defaultAoRadius)
+    std::optional<double>
+        radius; ///< unset: the caller's default (defaultAoRadius in ao/raytraced.h)
     int samples = 0, steps = 0, iterations = 1; ///< 0: the quality preset's
     bool noBlur = false, halfRes = false, temporal = false, haloFix = false, multiBounce = false;
     double thickness = 0, falloff = 0.1;
@@ -33,7 +34,7 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
 /// when `ground`, and lit by nothing). Sets the camera (the file's, or framing the mesh)
 /// for width × height) and `subject` (when given) to the bounds without the ground plane.
 /// Throws IoError naming the file.
-render::RenderScene loadSceneArgument(const std::string& scene, int width, int height, bool ground,
-                                      const Logger& log, Bounds* subject = nullptr);
+RenderScene loadSceneArgument(const std::string& scene, int width, int height, bool ground,
+                              const Logger& log, Bounds* subject = nullptr);
 
 } // namespace chiaro::cli

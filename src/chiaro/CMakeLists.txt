@@ -28,9 +28,13 @@ add_library(chiaro_tonemap STATIC
   tonemap/contact_sheet.cpp)
 target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
+# The scene model: meshes, materials, photometric lights, cameras and camera paths, and the
+# importers (glTF through tinygltf, every other mesh format through assimp).
 add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
-  scene/procedural.cpp)
-target_link_libraries(chiaro_scene PUBLIC chiaro_core PRIVATE assimp::assimp)
+  scene/procedural.cpp scene/light.cpp scene/scene.cpp scene/builtin_scene.cpp
+  scene/camera_path.cpp scene/gltf_import.cpp scene/scene_loader.cpp)
+target_link_libraries(chiaro_scene PUBLIC chiaro_core
+  PRIVATE assimp::assimp chiaro_tinygltf nlohmann_json::nlohmann_json)
 
 add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
@@ -58,9 +62,8 @@ target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 
 # The renderer: the frame graph and its passes (render/passes/<name>/<name>_pass.*, shaders
 # under shaders/passes/<name>/), the scene upload, and the frames built from them.
-add_library(chiaro_render STATIC render/lights.cpp render/gpu_mesh.cpp render/gpu_scene.cpp
-  render/graph.cpp render/scene.cpp render/scene_loader.cpp render/renderer.cpp render/gltf_scene.cpp render/ao_frame.cpp
-  render/ao_eval.cpp
+add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render/graph.cpp
+  render/renderer.cpp render/ao_frame.cpp render/ao_eval.cpp
   render/passes/gbuffer/gbuffer_pass.cpp render/passes/shadow/shadow_pass.cpp
   render/passes/lighting/lighting_pass.cpp render/passes/ssao/ssao_pass.cpp
   render/passes/ssao/ssao_cpu.cpp render/passes/luminance/luminance_pass.cpp

@@ -26,6 +26,11 @@ float localAoDistance(const Bounds& bounds) {
     return 0.1f * bounds.radius();
 }
 
+float defaultAoRadius(const Bounds& subject, bool unitsAreMetres) {
+    const float local = localAoDistance(subject);
+    return unitsAreMetres ? std::min(0.5f, local) : local;
+}
+
 AoTracer::AoTracer(const EmbreeScene& scene, const AoParams& params)
     : m_scene(scene), m_params(params) {
     m_params.validate();

@@ -49,6 +49,13 @@ struct AoParams {
 /// radius real-time screen-space methods use.
 float localAoDistance(const Bounds& bounds);
 
+/// The default AO radius (the renderer's, `ao eval`'s). Where the format defines its unit
+/// as the metre (glTF, the built-in scene: `unitsAreMetres`) it is 0.5 m (XeGTAO's default
+/// effect radius), but no more than localAoDistance, so a small model is not all inside one
+/// radius; where the unit is unknown (OBJ, PLY, FBX: millimetres as often as metres) it is
+/// localAoDistance of the subject.
+float defaultAoRadius(const Bounds& subject, bool unitsAreMetres);
+
 /// A point where AO is estimated. `geometricNormal` is the normal of the surface the
 /// point lies on, turned to the side of `normal`; rays start offset along it, and
 /// directions of `normal`'s hemisphere that dip below that surface are mirrored above it

@@ -14,8 +14,8 @@ namespace chiaro::glsl {
 #include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
-static_assert(int(chiaro::render::ShadingModel::Phong) == chiaro::glsl::kShadingPhong &&
-              int(chiaro::render::ShadingModel::MetallicRoughness) ==
+static_assert(int(chiaro::ShadingModel::Phong) == chiaro::glsl::kShadingPhong &&
+              int(chiaro::ShadingModel::MetallicRoughness) ==
                   chiaro::glsl::kShadingMetallicRoughness);
 
 using namespace chiaro;

@@ -4,6 +4,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/io/canvas.h"
+#include "chiaro/scene/camera_path.h"
 
 #include <algorithm>
 #include <cmath>
@@ -114,7 +115,7 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
     if (variants.empty()) throw UsageError("no AO methods to evaluate");
     AoEvalResult result;
     result.views = views;
-    const Mesh mesh = flattenScene(scene);
+    const Mesh mesh = scene.worldMesh();
     if (mesh.triangleCount() == 0) throw Error(fmt::format("{}: no triangles", scene.name));
     EmbreeDevice device;
     EmbreeScene rt(device, mesh);

@@ -10,21 +10,6 @@
 
 namespace chiaro::render {
 
-Mesh flattenScene(const RenderScene& scene) {
-    Mesh out;
-    for (const SceneObject& obj : scene.objects) {
-        Mesh m = obj.mesh;
-        m.uvs.clear();
-        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(obj.model)));
-        for (auto& p : m.positions) p = glm::vec3(obj.model * glm::vec4(p, 1.0f));
-        if (m.hasNormals())
-            for (auto& n : m.normals) n = glm::normalize(normalMatrix * n);
-        out.append(m);
-    }
-    if (!out.hasNormals()) computeNormals(out);
-    return out;
-}
-
 AoFrame::AoFrame(const RenderScene& scene) : m_scene(scene, /*materials=*/false) {
     m_graph.add(std::make_unique<GBufferPass>(m_scene.items()));
     // Every G-buffer target is read after the frame, by the SSAO passes under test.

@@ -2,21 +2,17 @@
 // A scene's G-buffer and screen-space AO for one camera, without lighting: what the AO
 // tests and the evaluation harness (`chiaro ao eval`) need. A frame graph of the renderer's
 // own G-buffer pass over the same GpuScene, camera widening and depth range; the SSAO passes
-// being compared then run on its G-buffer, one after another. Also the scene flattened to
-// one world-space mesh, for the ray-traced reference of the same view.
+// being compared then run on its G-buffer, one after another.
 #include "chiaro/core/image.h"
 #include "chiaro/render/gpu_scene.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
-#include "chiaro/render/scene.h"
+#include "chiaro/scene/scene.h"
 
 #include <memory>
 #include <utility>
 
 namespace chiaro::render {
-
-/// Every object's mesh in world space (its model matrix applied), merged, with normals.
-Mesh flattenScene(const RenderScene& scene);
 
 /// The red channel of a rasterised texture (GL rows), cropped by `border` pixels on every
 /// side to width × height, row 0 at the top.

@@ -3,8 +3,8 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
-#include "chiaro/render/gltf_scene.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/scene/gltf_import.h"
 #include "chiaro/testing/test_util.h"
 
 #include <cmath>

@@ -3,8 +3,9 @@
 // the colour space it is used in, with mip-maps) and the draw list, with the bounds the
 // depth range and the shadow map are fitted to. The renderer and the AO evaluation frame
 // draw the same GpuScene through the same passes.
+#include "chiaro/render/draw_item.h"
 #include "chiaro/render/graph.h"
-#include "chiaro/render/scene.h"
+#include "chiaro/scene/scene.h"
 
 #include <map>
 #include <memory>

@@ -17,7 +17,7 @@
 #include "chiaro/render/passes/luminance/luminance_pass.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
-#include "chiaro/render/scene.h"
+#include "chiaro/scene/scene.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <memory>

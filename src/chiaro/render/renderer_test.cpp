@@ -5,6 +5,8 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/render/test_scenes.h"
+#include "chiaro/scene/builtin_scene.h"
+#include "chiaro/scene/camera_path.h"
 #include "chiaro/scene/procedural.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/global_tone_map.h"

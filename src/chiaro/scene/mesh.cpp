@@ -43,7 +43,7 @@ void Mesh::append(const Mesh& other) {
 }
 
 std::vector<std::string> MeshReport::warnings() const {
-    std::vector<std::string> w;
+    std::vector<std::string> w = notes;
     if (nonFinite)
         w.push_back(fmt::format("dropped {} triangle(s) with NaN/Inf vertices", nonFinite));
     if (degenerate)

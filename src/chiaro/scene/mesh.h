@@ -42,6 +42,7 @@ struct MeshReport {
     std::size_t degenerate = 0; ///< zero-area triangles (repeated index or collinear), dropped
     std::size_t badIndex = 0;   ///< indices past the vertex list, dropped
     bool normalsComputed = false;
+    std::vector<std::string> notes; ///< the importer's own warnings, e.g. a skipped primitive
     std::vector<std::string> warnings() const;
 };
 

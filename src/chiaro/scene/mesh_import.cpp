@@ -1,6 +1,8 @@
 #include "chiaro/scene/mesh_import.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/file_name.h"
+#include "chiaro/scene/gltf_import.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -60,6 +62,26 @@ void appendNode(const aiScene& scene, const aiNode& node, const glm::mat4& paren
                    source);
 }
 
+// glTF goes through the one glTF importer the renderer uses (gltf_import.h), so a file
+// without NORMAL gets the flat normals the specification asks for here too.
+Mesh importGltfMesh(const std::filesystem::path& path, const ImportOptions& options,
+                    MeshReport& report) {
+    GltfReport g;
+    const RenderScene scene = loadGltfScene(path, &g);
+    Mesh mesh = scene.worldMesh();
+    if (mesh.triangleCount() > options.maxTriangles)
+        throw IoError(path.string(),
+                      fmt::format("more than {} triangles (the limit)", options.maxTriangles));
+    report = g.cleaning;
+    report.notes = g.warnings;
+    if (options.recomputeNormals) {
+        mesh.normals.clear();
+        computeNormals(mesh, options.creaseDegrees);
+        report.normalsComputed = true;
+    }
+    return mesh;
+}
+
 } // namespace
 
 Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
@@ -69,6 +91,13 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
     if (!std::filesystem::exists(path, ec)) throw IoError(source, "no such file");
     if (std::filesystem::is_directory(path, ec)) throw IoError(source, "is a folder");
     if (std::filesystem::file_size(path, ec) == 0) throw IoError(source, "empty file");
+    const std::string ext = lowerExtension(source);
+    if (ext == ".gltf" || ext == ".glb") {
+        MeshReport report;
+        Mesh mesh = importGltfMesh(path, options, report);
+        if (reportOut) *reportOut = report;
+        return mesh;
+    }
 
     Assimp::Importer importer;
     // Keep what we need and nothing else; points and lines are sorted out and dropped.

@@ -3,6 +3,7 @@
 #include "chiaro/scene/mesh.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
+#include "chiaro/scene/scene_loader.h"
 #include "chiaro/testing/test_util.h"
 
 #include <assimp/Exporter.hpp>
@@ -178,4 +179,38 @@ TEST(MeshImport, PlyGltfAndFbxRoundTrips) {
     }
     EXPECT_NEAR(lo.y, 0.01f, 1e-5f); // the box's charts span v in [0.01, 0.99]
     EXPECT_NEAR(hi.y, 0.99f, 1e-5f);
+}
+
+// One normal policy for every command: a glTF without NORMAL gets flat normals (as its
+// specification asks) whether `ao bake` imports it as a mesh or `render`/`ao eval` load it
+// as a scene; a PLY without normals gets smooth ones.
+TEST(MeshImport, OneNormalPolicyForGltfAndPly) {
+    const auto dir = chiaro::testing::tempDir("normal_policy");
+    const Mesh sphere = makeSphere({0, 0, 0}, 1.0f, 16);
+    MeshExport e;
+    e.positions = sphere.positions;
+    e.triangles = sphere.triangles;
+    writeGltf(dir / "sphere.glb", e);
+    writePly(dir / "sphere.ply", e);
+    auto flatCorners = [](const Mesh& m) {
+        std::size_t flat = 0;
+        for (std::size_t t = 0; t < m.triangleCount(); ++t)
+            for (int k = 0; k < 3; ++k)
+                flat += glm::dot(m.normals[m.triangles[t][k]], faceNormal(m, t)) > 0.9999f;
+        return double(flat) / double(3 * m.triangleCount());
+    };
+    MeshReport report;
+    const Mesh glb = importMesh(dir / "sphere.glb", {}, &report);
+    ASSERT_TRUE(glb.hasNormals());
+    EXPECT_EQ(flatCorners(glb), 1.0);
+    ASSERT_FALSE(report.warnings().empty());
+    EXPECT_NE(report.warnings()[0].find("flat normals"), std::string::npos);
+    const Mesh ply = importMesh(dir / "sphere.ply", {});
+    EXPECT_LT(flatCorners(ply), 0.01); // smooth: no corner has its face's normal
+
+    const RenderScene scene = loadScene((dir / "sphere.glb").string(), {});
+    const Mesh world = scene.worldMesh();
+    ASSERT_EQ(world.vertexCount(), glb.vertexCount());
+    for (std::size_t v = 0; v < world.vertexCount(); ++v)
+        ASSERT_EQ(world.normals[v], glb.normals[v]) << v;
 }

@@ -4,9 +4,9 @@
 // screen-space AO).
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
-#include "chiaro/render/lights.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_pass.h"
+#include "chiaro/scene/light.h"
 
 #include <array>
 #include <glm/mat4x4.hpp>

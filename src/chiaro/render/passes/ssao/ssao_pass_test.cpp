@@ -62,7 +62,7 @@ float patchMean(const Image& img, glm::ivec2 p, int r = 2) {
 }
 
 ScreenAo reference(const RenderScene& scene, const Camera& c, float radius, int samples = 512) {
-    const Mesh mesh = flattenScene(scene);
+    const Mesh mesh = scene.worldMesh();
     EmbreeDevice device;
     EmbreeScene rt(device, mesh);
     AoParams p;
@@ -397,7 +397,7 @@ TEST(Ssao, GtaoBentNormalLeansAwayFromTheWallAsTheReference) {
     const float R = 0.5f;
     const RenderScene wall = test_scenes::floorMeetingWall();
     const Camera c = camera({0.3f, 1.6f, 2.6f}, {0, 0.35f, 0});
-    const Mesh mesh = flattenScene(wall);
+    const Mesh mesh = wall.worldMesh();
     EmbreeDevice device;
     EmbreeScene rt(device, mesh);
     AoParams ap;

@@ -5,7 +5,7 @@
 #include <glm/vec3.hpp>
 #include <string>
 
-namespace chiaro::render {
+namespace chiaro {
 
 struct Light {
     enum class Type { Point, Spot, Directional };
@@ -25,4 +25,4 @@ struct Light {
 /// Luminous intensity (cd) of an isotropic point light of `lumens` (Φ / 4π).
 float candelaFromLumens(float lumens);
 
-} // namespace chiaro::render
+} // namespace chiaro

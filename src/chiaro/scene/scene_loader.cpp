@@ -1,20 +1,18 @@
-#include "chiaro/render/scene_loader.h"
+#include "chiaro/scene/scene_loader.h"
 
-#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/file_name.h"
-#include "chiaro/render/gltf_scene.h"
+#include "chiaro/scene/builtin_scene.h"
+#include "chiaro/scene/gltf_import.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
-namespace chiaro::render {
+namespace chiaro {
 
 RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadReport* report) {
     LoadReport local;
@@ -29,6 +27,8 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
         GltfReport g;
         scene = loadGltfScene(arg, &g);
         for (const auto& w : g.warnings) r.warnings.push_back(fmt::format("{}: {}", arg, w));
+        for (const auto& w : g.cleaning.warnings())
+            r.warnings.push_back(fmt::format("{}: {}", arg, w));
         r.summary = fmt::format("{} primitive(s), {} triangles, {} light(s){}", g.primitives,
                                 g.triangles, g.lights, g.camera ? ", camera" : "");
         scene.unitsAreMetres = true; // glTF 2.0: "the units for all linear distances are meters"
@@ -53,42 +53,6 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
     return scene;
 }
 
-std::vector<std::pair<glm::vec3, glm::vec3>> loadCameraPath(const std::filesystem::path& path) {
-    const std::string name = path.string();
-    std::ifstream in(path);
-    if (!in) throw IoError(name, "cannot open the camera path");
-    nlohmann::json j;
-    try {
-        in >> j;
-    } catch (const std::exception& e) {
-        throw IoError(name, fmt::format("not JSON: {}", e.what()));
-    }
-    if (!j.is_array() || j.size() < 2)
-        throw IoError(name, "a camera path needs at least two key points");
-    std::vector<std::pair<glm::vec3, glm::vec3>> keys;
-    for (std::size_t i = 0; i < j.size(); ++i) {
-        const auto& k = j[i];
-        auto vec = [&](const char* field) {
-            if (!k.is_object() || !k.contains(field))
-                throw IoError(name, fmt::format("key point {} has no \"{}\"", i, field));
-            const auto& v = k[field];
-            if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-                !v[2].is_number())
-                throw IoError(name,
-                              fmt::format("key point {}: \"{}\" must be [x, y, z]", i, field));
-            const glm::vec3 p(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                throw IoError(name, fmt::format("key point {}: \"{}\" is not finite", i, field));
-            return p;
-        };
-        const glm::vec3 eye = vec("eye"), target = vec("target");
-        if (glm::length(target - eye) <= 1e-6f * std::max(1.0f, glm::length(eye)))
-            throw IoError(name, fmt::format("key point {}: the eye is the target", i));
-        keys.emplace_back(eye, target);
-    }
-    return keys;
-}
-
 void addSun(RenderScene& scene, float lux, glm::vec3 direction) {
     if (!(std::isfinite(lux) && lux >= 0))
         throw UsageError("the sun's illuminance must be >= 0 lux");
@@ -101,9 +65,4 @@ void addSun(RenderScene& scene, float lux, glm::vec3 direction) {
     scene.lights.insert(scene.lights.begin(), sun); // the first directional light is shadowed
 }
 
-float defaultAoRadius(const RenderScene& scene, const Bounds& subject) {
-    const float local = localAoDistance(subject);
-    return scene.unitsAreMetres ? std::min(0.5f, local) : local;
-}
-
-} // namespace chiaro::render
+} // namespace chiaro

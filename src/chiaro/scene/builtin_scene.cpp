@@ -1,26 +1,10 @@
-#include "chiaro/render/scene.h"
+#include "chiaro/scene/builtin_scene.h"
 
 #include "chiaro/scene/procedural.h"
 
 #include <glm/geometric.hpp>
 
-namespace chiaro::render {
-
-Bounds RenderScene::bounds() const {
-    Bounds b;
-    for (const auto& o : objects) {
-        const Bounds m = o.mesh.bounds();
-        if (m.empty()) continue;
-        for (int k = 0; k < 8; ++k) {
-            const glm::vec3 p(k & 1 ? m.hi.x : m.lo.x, k & 2 ? m.hi.y : m.lo.y,
-                              k & 4 ? m.hi.z : m.lo.z);
-            const glm::vec3 w = glm::vec3(o.model * glm::vec4(p, 1.0f));
-            b.lo = glm::min(b.lo, w);
-            b.hi = glm::max(b.hi, w);
-        }
-    }
-    return b;
-}
+namespace chiaro {
 
 namespace {
 Material matte(glm::vec3 albedo) {
@@ -95,17 +79,4 @@ RenderScene builtinScene() {
     return s;
 }
 
-Camera cameraOnPath(const RenderScene& scene, float t, int width, int height) {
-    Camera c = scene.camera.value_or(Camera());
-    c.width = width;
-    c.height = height;
-    if (scene.path.size() < 2) return c;
-    t = std::min(std::max(t, 0.0f), 1.0f) * float(scene.path.size() - 1);
-    const std::size_t i = std::min(std::size_t(t), scene.path.size() - 2);
-    const float u = t - float(i);
-    c.eye = glm::mix(scene.path[i].first, scene.path[i + 1].first, u);
-    c.target = glm::mix(scene.path[i].second, scene.path[i + 1].second, u);
-    return c;
-}
-
-} // namespace chiaro::render
+} // namespace chiaro

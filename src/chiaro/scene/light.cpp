@@ -1,4 +1,4 @@
-#include "chiaro/render/lights.h"
+#include "chiaro/scene/light.h"
 
 #include "chiaro/core/error.h"
 
@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
-namespace chiaro::render {
+namespace chiaro {
 
 void Light::validate(const std::string& what) const {
     auto finite = [](glm::vec3 v) {
@@ -31,4 +31,4 @@ float candelaFromLumens(float lumens) {
     return lumens / (4.0f * 3.14159265f);
 }
 
-} // namespace chiaro::render
+} // namespace chiaro

@@ -1,15 +1,18 @@
 #pragma once
-// What the renderer draws: meshes with materials, photometric lights, a camera, and the
-// sky. The built-in scene exists to exercise HDR: a dim room lit by a few lamps, with
-// window openings onto a sunlit (100 000 lux) yard under a bright sky.
-#include "chiaro/render/passes/lighting/lighting_pass.h"
+// The scene model every command shares: meshes with materials and model matrices,
+// photometric lights, a camera and a camera path, and the sky. The renderer draws it, the
+// ray tracer traces its world-space mesh, the AO baker bakes it; loadScene
+// (scene_loader.h) makes one from a file.
 #include "chiaro/scene/camera.h"
+#include "chiaro/scene/light.h"
+#include "chiaro/scene/material.h"
+#include "chiaro/scene/mesh.h"
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace chiaro::render {
+namespace chiaro {
 
 struct SceneObject {
     Mesh mesh;
@@ -41,13 +44,11 @@ struct RenderScene {
     /// (OBJ, PLY, FBX), so defaults that are distances follow the bounds instead.
     bool unitsAreMetres = false;
     Bounds bounds() const;
+    /// Every object's mesh in world space (its model matrix applied to positions, its
+    /// normal matrix to normals), merged into one: what Embree traces and `ao bake` bakes,
+    /// so both see the geometry and normals the renderer draws. UVs are kept where every
+    /// object has them. Every importer gives normals, so none are computed here.
+    Mesh worldMesh() const;
 };
 
-/// The built-in scene (see the file comment). Lights: the sun (directional, 100 000 lux,
-/// light 0, shadowed) and three 150 cd lamps under the ceiling. Sky: 8 000 cd/m².
-RenderScene builtinScene();
-
-/// Camera at `t` in [0, 1] along the scene's path (its own camera when there is none).
-Camera cameraOnPath(const RenderScene& scene, float t, int width, int height);
-
-} // namespace chiaro::render
+} // namespace chiaro

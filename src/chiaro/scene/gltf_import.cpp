@@ -1,4 +1,4 @@
-#include "chiaro/render/gltf_scene.h"
+#include "chiaro/scene/gltf_import.h"
 
 #include "chiaro/core/error.h"
 
@@ -13,7 +13,7 @@
 #include <glm/mat4x4.hpp>
 #include <tiny_gltf.h>
 
-namespace chiaro::render {
+namespace chiaro {
 
 namespace {
 
@@ -193,12 +193,17 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                     report.warnings.push_back("a primitive without valid triangles was skipped");
                     continue;
                 }
+                report.cleaning.inputTriangles += mr.inputTriangles;
+                report.cleaning.nonFinite += mr.nonFinite;
+                report.cleaning.degenerate += mr.degenerate;
+                report.cleaning.badIndex += mr.badIndex;
                 // Without NORMAL the glTF 2.0 specification asks for flat normals (crease 0):
                 // smoothing across a model's hard edges (Sponza's steps and plinths) would
                 // bend the shading hemisphere into the geometry.
                 if (!mesh.hasNormals()) {
                     computeNormals(mesh, 0.0f);
                     ++flatNormalPrimitives;
+                    report.cleaning.normalsComputed = true;
                 }
                 Material m;
                 if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
@@ -282,4 +287,4 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
     return scene;
 }
 
-} // namespace chiaro::render
+} // namespace chiaro
