@@ -1,5 +1,6 @@
-add_executable(chiaro main.cpp cli_util.cpp ao_command.cpp render_command.cpp ssao_options.cpp
-  ao_eval_command.cpp)
+add_executable(chiaro main.cpp cli_util.cpp tonemap_options.cpp info_command.cpp
+  operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
+  render_command.cpp ssao_options.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_render chiaro_io CLI11::CLI11)
 install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

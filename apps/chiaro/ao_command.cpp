@@ -30,7 +30,9 @@ struct AoCommand::Options {
     CLI::App* render = nullptr;
     std::unique_ptr<AoEvalCommand> eval;
     // shared
-    std::string mesh, output, maxDistance = "inf", falloff = "none", sampler = "sobol", statsJson;
+    std::string mesh, output, maxDistance = "inf", statsJson;
+    AoFalloff falloff = AoFalloff::None;
+    AoSampler sampler = AoSampler::Sobol;
     int samples = 64;
     std::uint32_t seed = 0;
     float crease = 180.0f;
@@ -60,11 +62,12 @@ void addShared(CLI::App* c, AoCommand::Options& o) {
                   "Ray length in scene units: 'inf' (true AO), 'local' (10% of the bounding "
                   "radius, as real-time AO) or a number")
         ->capture_default_str();
-    c->add_option("--falloff", o.falloff,
-                  "Occlusion by hit distance t: none (binary), linear (1 - t/R), smooth "
-                  "(1 - (t/R)^2); needs a finite --max-distance")
+    addChoice<AoFalloff>(c, "--falloff", o.falloff, kAoFalloffNames,
+                         "Occlusion by hit distance t: none (binary), linear (1 - t/R), smooth "
+                         "(1 - (t/R)^2); needs a finite --max-distance")
         ->capture_default_str();
-    c->add_option("--sampler", o.sampler, "Directions: sobol (Owen-scrambled) or random")
+    addChoice<AoSampler>(c, "--sampler", o.sampler, kAoSamplerNames,
+                         "Directions: sobol (Owen-scrambled) or random")
         ->capture_default_str();
     c->add_option("--seed", o.seed, "Seed of the per-point scrambles")->capture_default_str();
     c->add_option("--crease", o.crease,
@@ -84,6 +87,14 @@ void addShared(CLI::App* c, AoCommand::Options& o) {
     c->add_flag("--force", o.force, "Allow an output to overwrite the input");
 }
 
+TexelBakeParams texelParams(const AoCommand::Options& o) {
+    TexelBakeParams tp;
+    tp.resolution = o.resolution;
+    tp.padding = o.padding;
+    tp.bentNormals = o.bentNormals;
+    return tp;
+}
+
 // `bounds` is null when checking the options before the mesh is read.
 AoParams toParams(const AoCommand::Options& o, const Bounds* bounds) {
     AoParams p;
@@ -95,20 +106,8 @@ AoParams toParams(const AoCommand::Options& o, const Bounds* bounds) {
         p.maxDistance = bounds ? localAoDistance(*bounds) : 1.0f;
     else
         p.maxDistance = float(parseNumber("--max-distance", o.maxDistance));
-    if (o.falloff == "none")
-        p.falloff = AoFalloff::None;
-    else if (o.falloff == "linear")
-        p.falloff = AoFalloff::Linear;
-    else if (o.falloff == "smooth")
-        p.falloff = AoFalloff::Smooth;
-    else
-        throw UsageError(fmt::format("--falloff: unknown '{}' (none, linear, smooth)", o.falloff));
-    if (o.sampler == "sobol")
-        p.sampler = AoSampler::Sobol;
-    else if (o.sampler == "random")
-        p.sampler = AoSampler::Random;
-    else
-        throw UsageError(fmt::format("--sampler: unknown '{}' (sobol, random)", o.sampler));
+    p.falloff = o.falloff;
+    p.sampler = o.sampler;
     p.validate();
     return p;
 }
@@ -142,8 +141,7 @@ Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
     ImportOptions io;
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
-    if (!(o.crease >= 0.0f && o.crease <= 180.0f))
-        throw UsageError("--crease must be within 0..180 degrees");
+    io.validate(); // before the mesh is read
     MeshReport report;
     std::string_view builtin;
     Mesh mesh =
@@ -180,20 +178,15 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
     const std::string ext = extensionOf(o.output);
     const bool meshOut = ext == ".ply" || ext == ".gltf" || ext == ".glb";
     std::string mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
-    if (mode != "vertex" && mode != "texel")
-        throw UsageError(fmt::format("--mode: unknown '{}' (vertex, texel)", mode));
     if (mode == "vertex" && !meshOut)
         throw UsageError(fmt::format("{}: vertex mode writes .ply, .gltf or .glb", o.output));
     if (mode == "texel" && meshOut)
         throw UsageError(fmt::format("{}: texel mode writes an AO map (.png .exr .tif); add "
                                      "--gltf FILE for the mesh with it",
                                      o.output));
-    if (o.bits != 8 && o.bits != 16) throw UsageError("--bits must be 8 or 16");
-    if (o.resolution < 1 || o.resolution > kMaxAoMapResolution)
-        throw UsageError(fmt::format("--resolution must be within 1..{} (got {})",
-                                     kMaxAoMapResolution, o.resolution));
-    if (o.padding < 0 || o.padding > 256) throw UsageError("--padding must be within 0..256");
     const WriteOptions wo = dataWriteOptions(o.bits);
+    wo.encode.validate();
+    if (mode == "texel") texelParams(o).validate();
     std::vector<fs::path> outputs = {o.output};
     if (mode == "texel") {
         checkOutputFormat(o.output, wo);
@@ -238,11 +231,7 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
             writeGltf(o.output, view);
         extra = {{"mode", "vertex"}, {"points", mesh.vertexCount()}};
     } else {
-        TexelBakeParams tp;
-        tp.resolution = o.resolution;
-        tp.padding = o.padding;
-        tp.bentNormals = o.bentNormals;
-        const AoMaps maps = bakeAoMaps(scene, mesh, params, tp, &bar);
+        const AoMaps maps = bakeAoMaps(scene, mesh, params, texelParams(o), &bar);
         bar.finish();
         stats = maps.stats;
         writeImage(o.output, maps.ao, wo);
@@ -273,7 +262,6 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
 
 int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     const std::string ext = extensionOf(o.output);
-    if (o.bits != 8 && o.bits != 16) throw UsageError("--bits must be 8 or 16");
     const WriteOptions wo = dataWriteOptions(o.bits);
     checkOutputFormat(o.output, wo);
     const auto [width, height] = parseSize("--size", o.size);
@@ -357,7 +345,8 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->add_option("-o,--output", o.output,
                      "Vertex mode: .ply or .gltf/.glb; texel mode: the AO map .png .exr .tif")
         ->required();
-    o.bake->add_option("--mode", o.mode, "vertex or texel (default: from the output's extension)");
+    o.bake->add_option("--mode", o.mode, "vertex or texel (default: from the output's extension)")
+        ->check(CLI::IsMember({"vertex", "texel"}));
     o.bake
         ->add_option("--resolution", o.resolution,
                      fmt::format("Texel mode: AO map size (1..{})", kMaxAoMapResolution))
@@ -402,6 +391,11 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
 }
 
 AoCommand::~AoCommand() = default;
+
+std::string AoCommand::option(const std::string& parameter) const {
+    if (m->eval->selected()) return m->eval->option(parameter);
+    return optionFor(parameter);
+}
 
 bool AoCommand::selected() const {
     return bool(*m->ao);

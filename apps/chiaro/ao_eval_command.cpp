@@ -146,6 +146,13 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
 
 AoEvalCommand::~AoEvalCommand() = default;
 
+std::string AoEvalCommand::option(const std::string& parameter) const {
+    if (parameter == "reference samples" || parameter == "samples") return "--gt-samples";
+    if (parameter == "radius") return "--max-distance"; // the methods' and the reference's
+    if (const auto ao = ssaoOption(parameter)) return *ao;
+    return optionFor(parameter);
+}
+
 bool AoEvalCommand::selected() const {
     return bool(*m->cmd);
 }
@@ -155,17 +162,10 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     const auto [w, h] = parseSize("--size", o.size);
     std::pair<int, int> ts{0, 0};
     if (!o.noTiming) ts = parseSize("--time-size", o.timeSize);
-    if (o.views < 1 || o.views > 64) throw UsageError("--views must be within 1..64");
-    if (o.guardBand < 1 || o.guardBand > 512)
-        throw UsageError("--guard-band must be within 1..512");
-    if (o.edge < 1 || 2 * o.edge >= std::min(w, h))
-        throw UsageError("--edge must be at least 1 and less than half the image");
     if (o.ssao.radius)
         throw UsageError("--ao-radius: ao eval gives the methods and the reference one radius, "
                          "--max-distance");
     if (o.tile < 32 || o.tile > 1024) throw UsageError("--tile must be within 32..1024");
-    if (o.gtSamples < 1 || o.gtSamples > 65536)
-        throw UsageError("--gt-samples must be within 1..65536");
     const fs::path dir = o.output;
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
@@ -178,16 +178,12 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         radius = localAoDistance(subject);
     else if (o.maxDistance != "auto")
         radius = float(parseNumber("--max-distance", o.maxDistance));
-    if (!(radius > 0)) throw UsageError("--max-distance must be > 0");
     std::vector<render::AoEvalVariant> variants;
     std::stringstream ss(o.methods);
     for (std::string name; std::getline(ss, name, ',');)
         variants.push_back(parseVariant(name, o, radius, log));
     if (variants.empty()) throw UsageError("--methods: no methods");
 
-    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
-    log.info("GPU: {} ({}); scene {}: {} object(s), R = {:.4g}", context.info().renderer,
-             context.info().version, scene.name, scene.objects.size(), radius);
     const std::vector<Camera> views = render::aoEvalViews(scene, o.views, w, h, o.inside, subject);
     render::AoEvalSettings s;
     s.width = w;
@@ -197,6 +193,11 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     s.edge = o.edge;
     s.timeWidth = ts.first;
     s.timeHeight = ts.second;
+    s.validate(); // evaluateAo checks again; here a bad option fails before the GPU starts
+    for (const auto& v : variants) v.validate();
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+    log.info("GPU: {} ({}); scene {}: {} object(s), R = {:.4g}", context.info().renderer,
+             context.info().version, scene.name, scene.objects.size(), radius);
     ProgressBar bar("ao eval", std::uint64_t(views.size() + variants.size()),
                     quiet ? ProgressMode::Never
                           : (o.progress ? ProgressMode::Always : ProgressMode::Auto));

@@ -1,19 +1,20 @@
 #pragma once
 // `chiaro ao eval`: the screen-space AO methods against ray-traced ground truth.
-#include "chiaro/core/log.h"
+#include "command.h"
 
 #include <CLI/CLI.hpp>
 #include <memory>
 
 namespace chiaro::cli {
 
-class AoEvalCommand {
+class AoEvalCommand final : public Command {
   public:
     /// Adds `eval` under the `ao` subcommand.
     explicit AoEvalCommand(CLI::App& ao);
     ~AoEvalCommand();
-    bool selected() const;
-    int run(const Logger& log, bool quiet) const;
+    bool selected() const override;
+    int run(const Logger& log, bool quiet) const override;
+    std::string option(const std::string& parameter) const override;
 
     struct Options;
 

@@ -213,3 +213,61 @@ TEST(Cli, OperatorsListsTheRegistry) {
     EXPECT_EQ(j[0]["parameters"][0]["option"], "--key");
     expectFailure("render -o " + q(dir / "r.png") + " --op ward-histogram", dir, 1, "--op");
 }
+
+// Every operator parameter the registry lists is an option of `tonemap` and `compare`, so
+// `chiaro operators` never names an option that does not exist.
+TEST(Cli, RegistryParametersAreOptionsOfTonemapAndCompare) {
+    const auto dir = chiaro::testing::tempDir("cli_registry_options");
+    const CliRun ops = runChiaro("operators --json", dir);
+    ASSERT_EQ(ops.code, 0) << ops.err;
+    const std::string tonemapHelp = runChiaro("tonemap --help", dir).out;
+    const std::string compareHelp = runChiaro("compare --help", dir).out;
+    std::size_t checked = 0;
+    for (const auto& op : nlohmann::json::parse(ops.out))
+        for (const auto& p : op["parameters"]) {
+            const std::string option = p["option"].get<std::string>() + " ";
+            EXPECT_NE(tonemapHelp.find(option), std::string::npos) << option;
+            EXPECT_NE(compareHelp.find(option), std::string::npos) << option;
+            ++checked;
+        }
+    EXPECT_GE(checked, 10u);
+}
+
+// Enumerations list their choices in --help (from the library's tables), and a value
+// outside them is refused by the parser in one line.
+TEST(Cli, EnumerationsListTheirChoices) {
+    const auto dir = chiaro::testing::tempDir("cli_choices");
+    const std::string render = runChiaro("render --help", dir).out;
+    for (const char* choices :
+         {"rgba16f,rgba32f,r11g11b10f", "scene,pbr,phong", "none,crytek,hemisphere,hbao,gtao",
+          "low,medium,high,ultra", "tile4x4,ign,blue-noise", "none,ordered,blue-noise"})
+        EXPECT_NE(render.find(choices), std::string::npos) << choices << "\n" << render;
+    const std::string bake = runChiaro("ao bake --help", dir).out;
+    for (const char* choices : {"none,linear,smooth", "sobol,random", "vertex,texel"})
+        EXPECT_NE(bake.find(choices), std::string::npos) << choices << "\n" << bake;
+    expectFailure("render -o " + q(dir / "r.png") + " --hdr-format rgb8", dir, 1, "--hdr-format");
+    expectFailure("ao bake builtin:demo -o " + q(dir / "a.ply") + " --falloff cubic", dir, 1,
+                  "--falloff");
+}
+
+// The library checks every value once, in its own words ("guard band", "nits per unit");
+// the CLI names the option the user typed.
+TEST(Cli, LibraryChecksNameTheOptionTheUserTyped) {
+    const auto dir = chiaro::testing::tempDir("cli_parameter_errors");
+    const auto hdr = dir / "in.pfm";
+    chiaro::writeImage(hdr, chiaro::testing::makeRamp(16, 8, 0.01, 10));
+    const std::string tm = "tonemap " + q(hdr) + " " + q(dir / "o.png");
+    expectFailure(tm + " --key 2", dir, 1, "--key must be within (0, 1] (got 2)");
+    expectFailure(tm + " --op ward-histogram --nits-per-unit 0", dir, 1,
+                  "--nits-per-unit must be positive");
+    expectFailure(tm + " --bits 12", dir, 1, "--bits must be 8 or 16");
+    expectFailure(tm + " --op drago --bias 2", dir, 1, "--bias must be within [0.5, 1]");
+    expectFailure("render -o " + q(dir / "r.png") + " --ao gtao --ao-guard-band 600", dir, 1,
+                  "--ao-guard-band must be within 0..512");
+    expectFailure("render -o " + q(dir / "r.png") + " --ao-guard-band 8", dir, 1,
+                  "--ao-guard-band needs screen-space AO");
+    expectFailure("render -o " + q(dir / "r.png") + " --bloom-strength 3", dir, 1,
+                  "--bloom-strength must be within 0..1");
+    expectFailure("ao bake builtin:demo -o " + q(dir / "a.png") + " --resolution 0", dir, 1,
+                  "--resolution must be within");
+}

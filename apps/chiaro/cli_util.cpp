@@ -3,8 +3,10 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/file_name.h"
 #include "chiaro/io/atomic_file.h"
+#include "command.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fcntl.h>
@@ -129,6 +131,12 @@ void checkOutput(const fs::path& out, const std::vector<fs::path>& inputs, bool 
 
 std::string extensionOf(const fs::path& path) {
     return lowerExtension(path);
+}
+
+std::string optionFor(std::string_view parameter) {
+    std::string option = "--";
+    for (char c : parameter) option += c == ' ' ? '-' : char(std::tolower(c));
+    return option;
 }
 
 } // namespace chiaro::cli

@@ -1,5 +1,8 @@
 #pragma once
 // Helpers shared by the subcommands of the chiaro tool.
+#include "chiaro/core/enum_names.h"
+
+#include <CLI/CLI.hpp>
 #include <array>
 #include <filesystem>
 #include <string>
@@ -29,5 +32,17 @@ void checkOutput(const std::filesystem::path& out, const std::vector<std::filesy
                  bool force);
 /// Lower-case extension with the dot (".png").
 std::string extensionOf(const std::filesystem::path& path);
+
+/// An option whose value is one of the names of `table` (the library's list, which --help
+/// shows as the choices), stored as the enum it names.
+template <class E>
+CLI::Option* addChoice(CLI::App* app, const std::string& name, E& value,
+                       std::span<const EnumName<E>> table, const std::string& help) {
+    CLI::Option* option = app->add_option_function<std::string>(
+        name, [&value, table](const std::string& s) { value = parseEnum(table, s, s); }, help);
+    option->check(CLI::IsMember(enumNames(table)));
+    option->default_str(std::string(enumName(table, value)));
+    return option;
+}
 
 } // namespace chiaro::cli

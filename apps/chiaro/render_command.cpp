@@ -37,7 +37,7 @@ struct RenderCommand::Options {
     double sky = -1, ambient = -1, sun = -1, groundAmbient = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
-    std::string hdrFormat = "rgba16f";
+    GLenum hdrFormat = GL_RGBA16F;
     std::string ao = "none", aoOut;
     int aoGuardBand = 0;
     SsaoOptions ssao;
@@ -97,12 +97,16 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--fps", o.fps, "Frames per second of a sequence (adaptation time)")
         ->capture_default_str();
     o.cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
-    o.cmd
-        ->add_option("--hdr-format", o.hdrFormat, "HDR render target: rgba16f, rgba32f, r11g11b10f")
+    addChoice<GLenum>(o.cmd, "--hdr-format", o.hdrFormat, render::kHdrFormatNames,
+                      "HDR render target")
         ->capture_default_str();
+    std::vector<std::string> shadings = {"scene"}; // as each material defines it
+    for (const std::string& name : enumNames<ShadingModel>(kShadingModelNames))
+        shadings.push_back(name);
     o.cmd
         ->add_option("--shading", o.shading,
-                     "Shading model for every material: scene (as defined), pbr, phong")
+                     "Shading model for every material ('scene': as each material defines it)")
+        ->check(CLI::IsMember(shadings))
         ->capture_default_str();
     o.cmd->add_option(
         "--camera-path", o.cameraPath,
@@ -121,9 +125,11 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->add_option("--bloom-strength", o.bloomStrength,
                      "Fraction of the energy above 4× the adapted luminance that bloom spreads")
         ->capture_default_str();
-    o.cmd
-        ->add_option("--ao", o.ao,
-                     "Screen-space AO on the ambient term: none, crytek, hemisphere, hbao, gtao")
+    std::vector<std::string> aoMethods = {"none"};
+    for (const std::string& name : enumNames<render::SsaoMethod>(render::kSsaoMethodNames))
+        aoMethods.push_back(name);
+    o.cmd->add_option("--ao", o.ao, "Screen-space AO on the ambient term")
+        ->check(CLI::IsMember(aoMethods))
         ->capture_default_str();
     o.cmd
         ->add_option("--ao-guard-band", o.aoGuardBand,
@@ -147,6 +153,13 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
 
 RenderCommand::~RenderCommand() = default;
 
+std::string RenderCommand::option(const std::string& parameter) const {
+    if (parameter == "operator") return "--op";
+    if (parameter == "guard band") return "--ao-guard-band";
+    if (const auto ao = ssaoOption(parameter)) return *ao;
+    return optionFor(parameter);
+}
+
 bool RenderCommand::selected() const {
     return bool(*m->cmd);
 }
@@ -162,29 +175,20 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     ro.bloom = !o.noBloom;
     ro.ambientSpecular = o.ambientSpecular;
     ro.dither = parseDither(o.dither);
-    if (o.hdrFormat == "rgba16f")
-        ro.hdrFormat = GL_RGBA16F;
-    else if (o.hdrFormat == "rgba32f")
-        ro.hdrFormat = GL_RGBA32F;
-    else if (o.hdrFormat == "r11g11b10f")
-        ro.hdrFormat = GL_R11F_G11F_B10F;
-    else
-        throw UsageError(
-            fmt::format("--hdr-format: unknown '{}' (rgba16f, rgba32f, r11g11b10f)", o.hdrFormat));
+    ro.hdrFormat = o.hdrFormat;
     ro.bloomParams.strength = o.bloomStrength;
-    if (!(o.bloomStrength >= 0 && o.bloomStrength <= 1))
-        throw UsageError("--bloom-strength must be within 0..1");
-    if (o.ao != "none") {
-        render::parseSsaoMethod(o.ao); // refuse a bad name before any work
-        ro.aoGuardBand = o.aoGuardBand;
-    } else if (o.aoGuardBand != 0 || !o.aoOut.empty()) {
-        throw UsageError("--ao-guard-band and --ao-out need --ao METHOD");
-    }
-    if (o.aoGuardBand < 0 || o.aoGuardBand > 512)
-        throw UsageError("--ao-guard-band must be within 0..512 pixels");
+    ro.aoGuardBand = o.aoGuardBand;
+    if (o.ao == "none" && !o.aoOut.empty()) throw UsageError("--ao-out needs --ao METHOD");
     if (!o.aoOut.empty() && extensionOf(o.aoOut) != ".png")
         throw UsageError(fmt::format("{}: --ao-out must be .png", o.aoOut));
-    if (o.ao == "none") ro.validate();
+    { // every option is checked before the scene is read; the AO radius's default needs the
+      // scene, so a stand-in radius lets the rest of the AO options be checked now
+        render::RenderOptions early = ro;
+        if (o.ao != "none")
+            early.ssao =
+                ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), 1.0f, Logger(LogLevel::Quiet));
+        early.validate();
+    }
     if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
     if (!(o.fps > 0 && o.fps <= 1000)) throw UsageError("--fps must be within (0, 1000]");
     if (extensionOf(o.output) != ".png")
@@ -229,11 +233,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         addSun(scene, float(o.sun), {d[0], d[1], d[2]});
     }
     if (o.shading != "scene") {
-        if (o.shading != "pbr" && o.shading != "phong")
-            throw UsageError(fmt::format("--shading: unknown '{}' (scene, pbr, phong)", o.shading));
-        for (auto& obj : scene.objects)
-            obj.material.shadingModel =
-                o.shading == "phong" ? ShadingModel::Phong : ShadingModel::MetallicRoughness;
+        const ShadingModel model =
+            parseEnum<ShadingModel>(kShadingModelNames, o.shading, "shading");
+        for (auto& obj : scene.objects) obj.material.shadingModel = model;
     }
     if (!o.cameraPath.empty()) scene.path = loadCameraPath(o.cameraPath);
     if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));

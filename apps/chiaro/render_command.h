@@ -1,18 +1,19 @@
 #pragma once
 // `chiaro render`: the GPU renderer from the command line (headless EGL).
-#include "chiaro/core/log.h"
+#include "command.h"
 
 #include <CLI/CLI.hpp>
 #include <memory>
 
 namespace chiaro::cli {
 
-class RenderCommand {
+class RenderCommand final : public Command {
   public:
     explicit RenderCommand(CLI::App& app);
     ~RenderCommand();
-    bool selected() const;
-    int run(const Logger& log, bool quiet) const;
+    bool selected() const override;
+    int run(const Logger& log, bool quiet) const override;
+    std::string option(const std::string& parameter) const override;
     struct Options; ///< defined in render_command.cpp
 
   private:

@@ -8,11 +8,21 @@
 
 namespace chiaro::cli {
 
+std::optional<std::string> ssaoOption(const std::string& parameter) {
+    if (parameter == "radius") return "--ao-radius";
+    if (parameter == "GTAO falloff") return "--ao-falloff";
+    if (parameter == "GTAO thickness") return "--ao-thickness";
+    if (parameter == "AO quality") return "--ao-quality";
+    if (parameter == "AO noise") return "--ao-noise";
+    return std::nullopt;
+}
+
 void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
     cmd->add_option("--ao-quality", o.quality,
                     "Sample-count preset: low, medium, high, ultra (crytek/hemisphere points "
                     "8/16/32/64; hbao directions x steps 4x3/6x4/8x6/16x8; gtao slices x steps "
                     "1x4/2x4/2x6/4x10)")
+        ->check(CLI::IsMember(enumNames<render::SsaoQuality>(render::kSsaoQualityNames)))
         ->capture_default_str();
     cmd->add_option(
         "--ao-radius", o.radius,
@@ -23,7 +33,8 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
                     "Override the preset: points (crytek, hemisphere), directions (hbao), "
                     "slices (gtao); 1..256");
     cmd->add_option("--ao-steps", o.steps, "Override the preset: steps (hbao, gtao); 1..64");
-    cmd->add_option("--ao-noise", o.noise, "Per-pixel noise: tile4x4, ign, blue-noise")
+    cmd->add_option("--ao-noise", o.noise, "Per-pixel noise")
+        ->check(CLI::IsMember(enumNames<render::SsaoNoise>(render::kSsaoNoiseNames)))
         ->capture_default_str();
     cmd->add_flag("--ao-no-blur", o.noBlur, "Turn the depth-aware bilateral blur off");
     cmd->add_flag("--ao-half-res", o.halfRes, "Estimate at half resolution, upsample depth-aware");
@@ -48,8 +59,6 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
     p.method = method;
     p.applyQuality(render::parseSsaoQuality(o.quality));
     p.radius = o.radius ? float(*o.radius) : defaultRadius;
-    if (o.radius && !(std::isfinite(*o.radius) && *o.radius > 0))
-        throw UsageError(fmt::format("--ao-radius must be a positive number (got {})", *o.radius));
     if (o.samples != 0)
         p.crytek.samples = p.hemisphere.samples = p.hbao.directions = p.gtao.slices = o.samples;
     if (o.steps != 0) p.hbao.steps = p.gtao.steps = o.steps;

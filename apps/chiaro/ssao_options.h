@@ -20,6 +20,9 @@ struct SsaoOptions {
     double thickness = 0, falloff = 0.1;
 };
 
+/// The --ao-* option that sets an SSAO parameter (ParameterError's name), if there is one.
+std::optional<std::string> ssaoOption(const std::string& parameter);
+
 /// Adds --ao-quality, --ao-radius, --ao-samples, --ao-steps, --ao-noise, --ao-no-blur,
 /// --ao-half-res, --ao-temporal, --ao-halo-fix, --ao-iterations, --ao-multibounce,
 /// --ao-thickness, --ao-falloff.

@@ -16,10 +16,11 @@ namespace chiaro {
 
 void AoParams::validate() const {
     if (samples < 1 || samples > 65536)
-        throw UsageError(fmt::format("--samples must be within 1..65536 (got {})", samples));
-    if (!(maxDistance > 0.0f)) throw UsageError("--max-distance must be positive (or 'inf')");
+        throw ParameterError("samples", fmt::format("must be within 1..65536 (got {})", samples));
+    if (!(maxDistance > 0.0f))
+        throw ParameterError("max distance", "must be positive (or infinite)");
     if (falloff != AoFalloff::None && !std::isfinite(maxDistance))
-        throw UsageError("a distance falloff needs a finite --max-distance");
+        throw ParameterError("falloff", "needs a finite max distance");
 }
 
 float localAoDistance(const Bounds& bounds) {

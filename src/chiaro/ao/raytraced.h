@@ -15,6 +15,7 @@
 // normalised): at the foot of a wall it leans 32.5° away from the wall, not the 45° of
 // the uniform-weighted mean.
 #include "chiaro/ao/embree.h"
+#include "chiaro/core/enum_names.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/scene/mesh.h"
 
@@ -31,6 +32,10 @@ enum class AoFalloff {
     Smooth, ///< a hit at distance t occludes 1 − (t/R)², as in most real-time AO
 };
 enum class AoSampler { Sobol, Random };
+inline constexpr EnumName<AoFalloff> kAoFalloffNames[] = {
+    {AoFalloff::None, "none"}, {AoFalloff::Linear, "linear"}, {AoFalloff::Smooth, "smooth"}};
+inline constexpr EnumName<AoSampler> kAoSamplerNames[] = {{AoSampler::Sobol, "sobol"},
+                                                          {AoSampler::Random, "random"}};
 
 struct AoParams {
     int samples = 64; ///< rays per point; 1..65536

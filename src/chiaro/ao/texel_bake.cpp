@@ -18,13 +18,19 @@ float edge(glm::vec2 a, glm::vec2 b, glm::vec2 p) {
 
 } // namespace
 
+void TexelBakeParams::validate() const {
+    if (resolution < 1 || resolution > kMaxAoMapResolution)
+        throw ParameterError("resolution", fmt::format("must be within 1..{} (got {})",
+                                                       kMaxAoMapResolution, resolution));
+    if (padding < 0 || padding > 256)
+        throw ParameterError("padding", fmt::format("must be within 0..256 (got {})", padding));
+}
+
 TexelPoints rasteriseUvAtlas(const Mesh& mesh, int resolution) {
     if (!mesh.hasUvs())
-        throw UsageError("the mesh has no texture coordinates (UVs): texel mode needs them "
-                         "(use --mode vertex)");
-    if (resolution < 1 || resolution > kMaxAoMapResolution)
-        throw UsageError(fmt::format("--resolution must be within 1..{} (got {})",
-                                     kMaxAoMapResolution, resolution));
+        throw UsageError("the mesh has no texture coordinates (UVs): an AO map needs them "
+                         "(bake per vertex instead)");
+    TexelBakeParams{resolution}.validate();
     const int W = resolution, H = resolution;
     // Per texel: the triangle and barycentrics it takes, and how well it is covered
     // (2: centre inside, 1: partly covered). Earlier triangles win ties, so the result
@@ -148,8 +154,7 @@ void dilate(Image& image, std::vector<std::uint8_t>& covered, int passes) {
 
 AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
                   const TexelBakeParams& texel, ProgressBar* progress) {
-    if (texel.padding < 0 || texel.padding > 256)
-        throw UsageError(fmt::format("--padding must be within 0..256 (got {})", texel.padding));
+    texel.validate();
     params.validate();
     const TexelPoints tp = rasteriseUvAtlas(mesh, texel.resolution);
     if (tp.points.empty())

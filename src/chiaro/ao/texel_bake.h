@@ -40,6 +40,9 @@ struct TexelBakeParams {
     int resolution = 1024;
     int padding = 4; ///< texels of dilation around each UV island
     bool bentNormals = false;
+    /// Throws ParameterError for a resolution outside 1..kMaxAoMapResolution or a padding
+    /// outside 0..256.
+    void validate() const;
 };
 
 AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,

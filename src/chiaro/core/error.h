@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace chiaro {
 
@@ -25,6 +26,23 @@ class Error : public std::runtime_error {
 class UsageError : public Error {
   public:
     explicit UsageError(const std::string& message) : Error(message, ExitCode::Usage) {}
+};
+
+/// A parameter outside its domain, in the library's words: `parameter` is the name the
+/// parameter's struct documents ("key", "max distance", "guard band"), `problem` what is
+/// wrong with the value ("must be within (0, 1] (got 2)"). The message is the two joined;
+/// a front end that spells the parameter otherwise (the CLI's "--max-distance") maps the
+/// name and keeps the problem.
+class ParameterError : public UsageError {
+  public:
+    ParameterError(std::string parameter, std::string problem)
+        : UsageError(parameter + " " + problem), m_parameter(std::move(parameter)),
+          m_problem(std::move(problem)) {}
+    const std::string& parameter() const { return m_parameter; }
+    const std::string& problem() const { return m_problem; }
+
+  private:
+    std::string m_parameter, m_problem;
 };
 
 /// A file that cannot be read or written, or whose content is invalid.

@@ -197,11 +197,15 @@ __attribute__((target_clones("avx2", "default"))) void quantise(const float* v, 
 
 } // namespace
 
+void EncodeOptions::validate() const {
+    if (bits != 8 && bits != 16)
+        throw ParameterError("bits", fmt::format("must be 8 or 16 (got {})", bits));
+    if (transfer == Transfer::Gamma && !(gamma > 0.0f && gamma <= 10.0f))
+        throw ParameterError("gamma", fmt::format("must be within (0, 10] (got {})", gamma));
+}
+
 DisplayEncoder::DisplayEncoder(const EncodeOptions& options) : m_options(options) {
-    if (options.bits != 8 && options.bits != 16)
-        throw UsageError(fmt::format("unsupported bit depth {} (8 or 16)", options.bits));
-    if (options.transfer == Transfer::Gamma && !(options.gamma > 0.0f && options.gamma <= 10.0f))
-        throw UsageError(fmt::format("gamma {} out of range (0, 10]", options.gamma));
+    options.validate();
     m_maxCode = options.bits == 8 ? 255.0f : 65535.0f;
     if (options.dither == Dither::Ordered) m_thresholds = bayer8().data(), m_tile = 8;
     if (options.dither == Dither::BlueNoise) m_thresholds = blueNoise64().data(), m_tile = 64;

@@ -22,6 +22,8 @@ struct EncodeOptions {
     float gamma = 2.2f; ///< used when transfer == Gamma; range (0, 10]
     int bits = 8;       ///< 8 or 16
     Dither dither = Dither::None;
+    /// Throws ParameterError for bits other than 8 and 16, or a gamma outside (0, 10].
+    void validate() const;
 };
 
 /// Encoded value in [0,1] of a linear display value (clamped to [0,1] first).

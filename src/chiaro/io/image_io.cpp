@@ -183,6 +183,7 @@ void writePfm(const fs::path& target, const Image& image) {
 }
 
 void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
+    options.encode.validate();
     if (fileKindOf(path) == FileKind::Unsupported)
         throw UsageError(fmt::format("{}: unsupported output format '{}' (png jpg tif exr hdr pfm)",
                                      path.string(), path.extension().string()));

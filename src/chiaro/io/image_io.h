@@ -59,8 +59,8 @@ enum class FileKind { Float, Integer, Unsupported };
 FileKind fileKindOf(const std::filesystem::path& path);
 
 /// Throws UsageError when `path` cannot take an image written with `options`: an unknown
-/// extension, or more than 8 bits for JPEG. The writers check this too; callers can check
-/// before doing any work.
+/// extension, more than 8 bits for JPEG, or encode options out of range. The writers check this
+/// too; callers can check before doing any work.
 void checkOutputFormat(const std::filesystem::path& path, const WriteOptions& options);
 
 /// Writes a display-linear (or scene-linear, for float formats) image. The folder must

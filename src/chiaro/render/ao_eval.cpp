@@ -68,7 +68,8 @@ AoMetrics AoMetricsAccumulator::finish() const {
 
 std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
                                 bool inside, std::optional<Bounds> focus) {
-    if (count < 1 || count > 64) throw UsageError("--views must be within 1..64");
+    if (count < 1 || count > 64)
+        throw ParameterError("views", fmt::format("must be within 1..64 (got {})", count));
     std::vector<Camera> views;
     const Bounds b = focus ? *focus : scene.bounds();
     const glm::vec3 c = b.centre(), e = b.hi - b.lo;
@@ -109,10 +110,34 @@ double sumAoPasses(const std::vector<std::pair<std::string, double>>& times,
 }
 } // namespace
 
+void AoEvalVariant::validate() const {
+    if (guardBand < 0 || guardBand > 512)
+        throw ParameterError("guard band",
+                             fmt::format("must be within 0..512 (got {})", guardBand));
+    params.validate();
+}
+
+void AoEvalSettings::validate() const {
+    if (width < 1 || height < 1 || width > 16384 || height > 16384)
+        throw ParameterError(
+            "size", fmt::format("must be within 1..16384 per side (got {}x{})", width, height));
+    if (!(std::isfinite(radius) && radius > 0))
+        throw ParameterError("radius", fmt::format("must be positive (got {})", radius));
+    if (referenceSamples < 1 || referenceSamples > 65536)
+        throw ParameterError("reference samples",
+                             fmt::format("must be within 1..65536 (got {})", referenceSamples));
+    if (edge < 1 || 2 * edge >= std::min(width, height))
+        throw ParameterError("edge", "must be at least 1 and less than half the image");
+    if (timeWidth < 0 || timeHeight < 0 || timeWidth > 16384 || timeHeight > 16384)
+        throw ParameterError("time size", "must be within 0..16384 per side");
+}
+
 AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& views,
                         const std::vector<AoEvalVariant>& variants, const AoEvalSettings& s,
                         ProgressBar* progress) {
     if (variants.empty()) throw UsageError("no AO methods to evaluate");
+    s.validate(); // every check before the reference, which takes the longest
+    for (const AoEvalVariant& v : variants) v.validate();
     AoEvalResult result;
     result.views = views;
     const Mesh mesh = scene.worldMesh();
@@ -143,8 +168,8 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
     if (result.referenceOpenFraction >= 0.95)
         result.warnings.push_back(fmt::format(
             "the reference AO is >= 0.99 at {:.1f}% of the pixels: R = {:.3g} is small for this "
-            "scene (are its units millimetres?), so every method scores alike; pass a larger "
-            "--max-distance",
+            "scene (are its units millimetres?), so every method scores alike; give a larger "
+            "radius",
             100 * result.referenceOpenFraction, s.radius));
     AoFrame frame(scene);
     for (const AoEvalVariant& v : variants) {

@@ -18,7 +18,9 @@ namespace chiaro::render {
 struct AoEvalVariant {
     std::string name;
     SsaoParams params;
-    int guardBand = 0;
+    int guardBand = 0; ///< 0..512 pixels per side
+    /// Throws ParameterError for a guard band out of range or SSAO parameters out of range.
+    void validate() const;
 };
 
 /// Error of an AO image against the reference over the pixels with geometry.
@@ -61,6 +63,9 @@ struct AoEvalSettings {
     int referenceSamples = 256;
     int edge = 32;                           ///< the edge region of edge_rmse
     int timeWidth = 1920, timeHeight = 1080; ///< GPU times are measured at this size (0: skip)
+    /// Throws ParameterError: a size outside 1..16384, a radius that is not positive,
+    /// reference samples outside 1..65536, an edge region not within 1..half the image.
+    void validate() const;
 };
 
 struct AoEvalMethodResult {

@@ -20,7 +20,8 @@ AoFrame::~AoFrame() = default;
 
 void AoFrame::renderGBuffer(const Camera& camera, int guardBand) {
     camera.validate();
-    if (guardBand < 0 || guardBand > 512) throw UsageError("guard band must be within 0..512 px");
+    if (guardBand < 0 || guardBand > 512)
+        throw ParameterError("guard band", "must be within 0..512 pixels");
     m_graph.compile({camera.width, camera.height, guardBand}); // nothing when the size is the same
     const FrameContext f = frameContext(camera, guardBand, m_scene, 0.0f, true);
     m_graph.execute(f);

@@ -14,20 +14,24 @@ namespace chiaro::render {
 
 void RenderOptions::validate() const {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
-        throw UsageError(
-            fmt::format("--size must be within 1..16384 per side (got {}x{})", width, height));
+        throw ParameterError(
+            "size", fmt::format("must be within 1..16384 per side (got {}x{})", width, height));
     if (!operatorInfo(op).gpu)
-        throw UsageError(fmt::format("--op {}: a local/histogram operator, CPU only (chiaro "
-                                     "tonemap); the renderer has the global curves",
-                                     operatorName(op)));
+        throw ParameterError("operator",
+                             fmt::format("{} is a local/histogram operator, CPU only (chiaro "
+                                         "tonemap); the renderer has the global curves",
+                                         operatorName(op)));
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
-        throw UsageError("--ev100 must be a finite value within ±40");
+        throw ParameterError("ev100", "must be a finite value within ±40");
     if (shadowMapSize < 16 || shadowMapSize > 8192)
-        throw UsageError("shadow map size out of range");
+        throw ParameterError("shadow map size", "must be within 16..8192");
     if (aoGuardBand < 0 || aoGuardBand > 512)
-        throw UsageError("--ao-guard-band must be within 0..512 pixels");
-    if (aoGuardBand > 0 && !ssao)
-        throw UsageError("--ao-guard-band needs screen-space AO (--ao METHOD)");
+        throw ParameterError("guard band", "must be within 0..512 pixels");
+    if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
+    bool knownFormat = false;
+    for (const auto& f : kHdrFormatNames) knownFormat = knownFormat || f.value == hdrFormat;
+    if (!knownFormat) throw ParameterError("HDR format", "must be one of kHdrFormatNames");
+    if (bloom) bloomParams.validate();
     if (ssao) ssao->validate();
 }
 

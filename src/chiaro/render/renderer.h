@@ -10,6 +10,7 @@
 //   tonemap     bloomed (or hdr), luminance, adaptation → display (RGBA8, sRGB)
 // The graph orders them from their declarations and allocates once; a frame allocates
 // nothing (a test counts GL object creations). `chiaro render --graph` draws it.
+#include "chiaro/core/enum_names.h"
 #include "chiaro/core/image.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
@@ -25,6 +26,9 @@
 
 namespace chiaro::render {
 
+inline constexpr EnumName<GLenum> kHdrFormatNames[] = {
+    {GL_RGBA16F, "rgba16f"}, {GL_RGBA32F, "rgba32f"}, {GL_R11F_G11F_B10F, "r11g11b10f"}};
+
 struct RenderOptions {
     int width = 1280, height = 720;
     Operator op = Operator::Reinhard; ///< any global operator (not reinhard-local, ward-histogram)
@@ -35,7 +39,8 @@ struct RenderOptions {
     render::AdaptationPass::Params adaptationParams;
     render::LuminancePass::Params luminanceParams;
     int shadowMapSize = 2048;
-    /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F.
+    /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F
+    /// (kHdrFormatNames).
     GLenum hdrFormat = GL_RGBA16F;
     bool bloom = true;
     Dither dither = Dither::Ordered; ///< before 8 bits

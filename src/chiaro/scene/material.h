@@ -1,12 +1,16 @@
 #pragma once
 // Surface materials as the renderer shades them: glTF 2.0 metallic-roughness (with
 // KHR_materials_specular's factor) or the lecture's Phong model, with glTF's textures.
+#include "chiaro/core/enum_names.h"
+
 #include <glm/vec3.hpp>
 
 namespace chiaro {
 
 /// How a material is shaded; the values are kShading* of shaders/common/lighting.glsl.
 enum class ShadingModel : int { MetallicRoughness = 0, Phong = 1 };
+inline constexpr EnumName<ShadingModel> kShadingModelNames[] = {
+    {ShadingModel::MetallicRoughness, "pbr"}, {ShadingModel::Phong, "phong"}};
 
 /// glTF metallic-roughness (`specular` is KHR_materials_specular's factor, 0 = a pure
 /// Lambertian surface) or the lecture's Phong model (ambient +

@@ -84,8 +84,15 @@ Mesh importGltfMesh(const std::filesystem::path& path, const ImportOptions& opti
 
 } // namespace
 
+void ImportOptions::validate() const {
+    if (!(creaseDegrees >= 0.0f && creaseDegrees <= 180.0f))
+        throw ParameterError("crease",
+                             fmt::format("must be within 0..180 degrees (got {})", creaseDegrees));
+}
+
 Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
                 MeshReport* reportOut) {
+    options.validate();
     const std::string source = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw IoError(source, "no such file");

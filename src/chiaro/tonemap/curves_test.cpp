@@ -143,8 +143,9 @@ TEST(OperatorRegistry, ListsEveryOperatorOnceWithItsGpuCurve) {
         EXPECT_EQ(info.gpu, chiaro::globalCurve(info.op, {}).has_value()) << info.name;
         EXPECT_FALSE(info.summary.empty());
         for (const auto& p : info.parameters) {
-            EXPECT_TRUE(p.defaultValue >= p.min && p.defaultValue <= p.max) << p.option;
-            EXPECT_EQ(p.option.substr(0, 2), "--");
+            EXPECT_TRUE(p.defaultValue >= p.min && p.defaultValue <= p.max) << p.name;
+            // The library's words (a front end spells its options): no leading dashes.
+            EXPECT_NE(p.name.substr(0, 1), "-") << p.name;
         }
     }
     EXPECT_EQ(chiaro::operatorNames(true).size(), 9u);

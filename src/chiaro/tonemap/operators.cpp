@@ -20,42 +20,41 @@ const std::vector<OperatorInfo>& operatorRegistry() {
          "reinhard",
          "Reinhard et al. 2002 photographic global operator, automatic key and white (JGT 2002)",
          true,
-         {{"--key", 0, 0, 1, "", "key a (middle grey); 0 or unset: automatic"},
-          {"--white", 0, 0, kInf, "scaled", "Lwhite; unset: automatic, 'max': the brightest"}}},
+         {{"key", 0, 0, 1, "", "key a (middle grey); 0 or unset: automatic"},
+          {"white", 0, 0, kInf, "scaled", "Lwhite; unset: automatic, 'max': the brightest"}}},
         {Operator::ReinhardLocal,
          "reinhard-local",
          "Reinhard et al. 2002 dodging-and-burning: a local scale per pixel from 8 Gaussians",
          false,
-         {{"--key", 0, 0, 1, "", "key a; unset: automatic"},
-          {"--phi", ReinhardLocalParams{}.phi, 1, 20, "", "sharpening"},
-          {"--epsilon", ReinhardLocalParams{}.epsilon, 0, 1, "",
+         {{"key", 0, 0, 1, "", "key a; unset: automatic"},
+          {"phi", ReinhardLocalParams{}.phi, 1, 20, "", "sharpening"},
+          {"epsilon", ReinhardLocalParams{}.epsilon, 0, 1, "",
            "contrast threshold of the scale selection"},
-          {"--scales", double(ReinhardLocalParams{}.scales), 1, 16, "",
+          {"scales", double(ReinhardLocalParams{}.scales), 1, 16, "",
            "number of scales (ratio 1.6)"}}},
         {Operator::WardHistogram,
          "ward-histogram",
          "Ward Larson et al. 1997 histogram adjustment with Radiance pcond's human-vision options",
          false,
-         {{"--ldmax", WardHistogramParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
-          {"--contrast", WardHistogramParams{}.contrast, 1, kInf, "",
-           "display contrast Ldmax/Ldmin"},
-          {"--fov", WardHistogramParams{}.fovDegrees, 0, 180, "°", "horizontal field of view"},
-          {"--nits-per-unit", WardHistogramParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
+         {{"ldmax", WardHistogramParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
+          {"contrast", WardHistogramParams{}.contrast, 1, kInf, "", "display contrast Ldmax/Ldmin"},
+          {"fov", WardHistogramParams{}.fovDegrees, 0, 180, "°", "horizontal field of view"},
+          {"nits per unit", WardHistogramParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
            "input scale (179: Radiance)"},
-          {"--human", 0, 0, 1, "", "sensitivity, veil, acuity and scotopic loss (pcond -h)"}}},
+          {"human", 0, 0, 1, "", "sensitivity, veil, acuity and scotopic loss (pcond -h)"}}},
         {Operator::WardContrast,
          "ward-contrast",
          "Ward 1994 contrast-based scale factor: one global scale from the log-average",
          true,
-         {{"--ldmax", WardContrastParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
-          {"--nits-per-unit", WardContrastParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
+         {{"ldmax", WardContrastParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"},
+          {"nits per unit", WardContrastParams{}.nitsPerUnit, 0, kInf, "cd/m² per unit",
            "input scale (179: Radiance)"}}},
         {Operator::Drago,
          "drago",
          "Drago et al. 2003 adaptive logarithmic mapping",
          true,
-         {{"--bias", DragoParams{}.bias, 0.5, 1, "", "bias b"},
-          {"--ldmax", DragoParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"}}},
+         {{"bias", DragoParams{}.bias, 0.5, 1, "", "bias b"},
+          {"ldmax", DragoParams{}.ldmax, 0, kInf, "cd/m²", "display maximum"}}},
         {Operator::Aces, "aces", "ACES filmic fit (Narkowicz 2015)", true, {}},
         {Operator::AcesHill, "aces-hill", "ACES RRT+ODT fit (Hill)", true, {}},
         {Operator::Hable, "hable", "Hable 2010 (Uncharted 2) filmic curve", true, {}},
@@ -81,6 +80,27 @@ std::vector<std::string> operatorNames(bool gpuOnly) {
 
 std::string_view operatorName(Operator op) {
     return operatorInfo(op).name;
+}
+
+void DragoParams::validate() const {
+    if (!(bias >= 0.5 && bias <= 1))
+        throw ParameterError("bias", fmt::format("must be within [0.5, 1] (got {})", bias));
+    if (!(ldmax > 0)) throw ParameterError("ldmax", "must be positive");
+}
+
+void WardContrastParams::validate() const {
+    if (!(nitsPerUnit > 0)) throw ParameterError("nits per unit", "must be positive");
+    if (!(ldmax > 0)) throw ParameterError("ldmax", "must be positive");
+}
+
+void ToneMapSettings::validate() const {
+    if (!(saturation > 0 && saturation <= 2))
+        throw ParameterError("saturation",
+                             fmt::format("must be within (0, 2] (got {})", saturation));
+    if (!std::isfinite(exposureEv) || std::fabs(exposureEv) > 64)
+        throw ParameterError("exposure",
+                             fmt::format("must be within [-64, 64] EV (got {})", exposureEv));
+    validateKey(key);
 }
 
 Operator parseOperator(std::string_view name) {
@@ -136,10 +156,7 @@ std::optional<glsl::GlobalCurve> globalCurve(Operator op, const ToneMapSettings&
         return c;
     case Operator::Reinhard: {
         const ReinhardParams& rp = settings.reinhard;
-        if (rp.key && !(*rp.key > 0 && *rp.key <= 1))
-            throw UsageError(fmt::format("--key {} out of range (0, 1]", *rp.key));
-        if (rp.white == ReinhardParams::White::Value && !(rp.whiteValue > 0))
-            throw UsageError(fmt::format("--white {} must be positive", rp.whiteValue));
+        rp.validate();
         c.op = glsl::kToneReinhard;
         c.key = rp.key ? float(*rp.key) : 0.0f; // 0: automatic (JGT 2002)
         c.whiteMode = rp.white == ReinhardParams::White::Auto  ? glsl::kWhiteAuto
@@ -150,8 +167,7 @@ std::optional<glsl::GlobalCurve> globalCurve(Operator op, const ToneMapSettings&
     }
     case Operator::WardContrast: {
         const auto& w = settings.wardContrast;
-        if (!(w.nitsPerUnit > 0 && w.ldmax > 0))
-            throw UsageError("--nits-per-unit and --ldmax must be positive");
+        w.validate();
         c.op = glsl::kToneWardContrast;
         c.nitsPerUnit = float(w.nitsPerUnit);
         c.ldmax = float(w.ldmax);
@@ -159,9 +175,7 @@ std::optional<glsl::GlobalCurve> globalCurve(Operator op, const ToneMapSettings&
     }
     case Operator::Drago: {
         const auto& d = settings.drago;
-        if (!(d.bias >= 0.5 && d.bias <= 1))
-            throw UsageError(fmt::format("--bias {} out of range [0.5, 1]", d.bias));
-        if (!(d.ldmax > 0)) throw UsageError("--ldmax must be positive");
+        d.validate();
         c.op = glsl::kToneDrago;
         c.bias = float(d.bias);
         c.ldmax = float(d.ldmax);
@@ -236,12 +250,7 @@ namespace {
 ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
                           const ToneMapSettings& settings, const EncodeOptions* encode) {
     if (input.empty()) throw UsageError("cannot tone-map an empty image");
-    if (!(settings.saturation > 0 && settings.saturation <= 2))
-        throw UsageError(fmt::format("--saturation {} out of range (0, 2]", settings.saturation));
-    if (!std::isfinite(settings.exposureEv) || std::fabs(settings.exposureEv) > 64)
-        throw UsageError(fmt::format("--exposure {} out of range [-64, 64]", settings.exposureEv));
-    if (settings.key && !(*settings.key > 0 && *settings.key <= 1))
-        throw UsageError(fmt::format("--key {} out of range (0, 1]", *settings.key));
+    settings.validate();
 
     ToneMapResult r;
     r.stats = computeLuminanceStats(input, settings.stats);

@@ -41,7 +41,9 @@ enum class Operator {
 /// An operator's parameter as the CLI and the viewer show it: its option, default and
 /// range (an unbounded side is ±infinity; flags have the range [0, 1]), unit and help.
 struct OperatorParameter {
-    std::string_view option; ///< "--key"
+    /// The parameter's name, as ParameterError gives it ("key", "nits per unit"); the CLI's
+    /// option is "--" and the name with '-' for spaces.
+    std::string_view name;
     double defaultValue, min, max;
     std::string_view unit; ///< "" when none
     std::string_view help;
@@ -68,12 +70,16 @@ const std::vector<Operator>& allOperators();
 
 struct DragoParams {
     double bias = 0.85; ///< [0.5, 1]
-    double ldmax = 100; ///< display maximum, cd/m^2
+    double ldmax = 100; ///< display maximum, cd/m^2, > 0
+    /// Throws ParameterError naming the parameter that is outside its domain.
+    void validate() const;
 };
 
 struct WardContrastParams {
-    double nitsPerUnit = 179.0;
-    double ldmax = 100.0;
+    double nitsPerUnit = 179.0; ///< cd/m^2 per input unit, > 0
+    double ldmax = 100.0;       ///< display maximum, cd/m^2, > 0
+    /// Throws ParameterError naming the parameter that is outside its domain.
+    void validate() const;
 };
 
 struct ToneMapSettings {
@@ -90,6 +96,9 @@ struct ToneMapSettings {
     /// (frameLuminance). The renderer's read-back adaptation state goes here to tone-map its
     /// HDR frame as the GPU did.
     std::optional<glsl::FrameLuminance> frame;
+    /// The settings every operator shares (exposure, saturation, key); each operator
+    /// validates its own parameters when it runs.
+    void validate() const;
 };
 
 struct ToneMapResult {

@@ -19,11 +19,19 @@ double reinhardAutoWhite(double lmin, double lmax) {
     return glsl::reinhardAutoWhite(float(lmin), float(lmax));
 }
 
+void validateKey(std::optional<double> key) {
+    if (key && !(*key > 0 && *key <= 1))
+        throw ParameterError("key", fmt::format("must be within (0, 1] (got {})", *key));
+}
+
+void ReinhardParams::validate() const {
+    validateKey(key);
+    if (white == White::Value && !(whiteValue > 0))
+        throw ParameterError("white", fmt::format("must be positive (got {})", whiteValue));
+}
+
 ReinhardResolved resolveReinhard(const ReinhardParams& params, const LuminanceStats& stats) {
-    if (params.key && !(*params.key > 0 && *params.key <= 1))
-        throw UsageError(fmt::format("--key {} out of range (0, 1]", *params.key));
-    if (params.white == ReinhardParams::White::Value && !(params.whiteValue > 0))
-        throw UsageError(fmt::format("--white {} must be positive", params.whiteValue));
+    params.validate();
     ReinhardResolved r;
     r.logAverage = stats.logAverage > 0 ? stats.logAverage : 1.0;
     const bool haveRange = stats.positive > 0 && stats.low > 0 && stats.high > stats.low;

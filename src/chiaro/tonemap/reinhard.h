@@ -25,7 +25,12 @@ struct ReinhardParams {
     std::optional<double> key; ///< a in (0, 1]; empty = automatic (default)
     enum class White { Auto, Max, Value } white = White::Auto;
     double whiteValue = 1.0; ///< Lwhite when white == Value, scaled units, > 0
+    /// Throws ParameterError naming the parameter that is outside its domain.
+    void validate() const;
 };
+
+/// Throws ParameterError("key") unless the key is unset or in (0, 1].
+void validateKey(std::optional<double> key);
 
 /// The parameters after estimation.
 struct ReinhardResolved {

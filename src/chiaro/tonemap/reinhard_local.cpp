@@ -102,15 +102,20 @@ Image reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
     return std::move(out.display);
 }
 
+void ReinhardLocalParams::validate() const {
+    if (!(phi >= 1 && phi <= 20))
+        throw ParameterError("phi", fmt::format("must be within [1, 20] (got {})", phi));
+    if (!(epsilon > 0 && epsilon < 1))
+        throw ParameterError("epsilon", fmt::format("must be within (0, 1) (got {})", epsilon));
+    if (scales < 1 || scales > 16)
+        throw ParameterError("scales", fmt::format("must be within [1, 16] (got {})", scales));
+    validateKey(key);
+}
+
 void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                    const LuminanceStats& stats, float exposure, float saturation,
                    ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out) {
-    if (!(params.phi >= 1 && params.phi <= 20))
-        throw UsageError(fmt::format("--phi {} out of range [1, 20]", params.phi));
-    if (!(params.epsilon > 0 && params.epsilon < 1))
-        throw UsageError(fmt::format("--epsilon {} out of range (0, 1)", params.epsilon));
-    if (params.scales < 1 || params.scales > 16)
-        throw UsageError(fmt::format("--scales {} out of range [1, 16]", params.scales));
+    params.validate();
     ReinhardParams global;
     global.key = params.key;
     const ReinhardResolved resolved = resolveReinhard(global, stats);

@@ -25,6 +25,8 @@ struct ReinhardLocalParams {
     double phi = 8.0;          ///< sharpening, [1, 20]
     double epsilon = 0.05;     ///< contrast threshold, (0, 1)
     int scales = 8;            ///< number of scales, [1, 16]
+    /// Throws ParameterError naming the parameter that is outside its domain.
+    void validate() const;
 };
 
 struct ReinhardLocalReport {

@@ -139,16 +139,18 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
     return m;
 }
 
-namespace {
+namespace {} // namespace
 
-void validate(const WardHistogramParams& p) {
-    if (!(p.nitsPerUnit > 0)) throw UsageError("--nits-per-unit must be positive");
-    if (!(p.ldmax > 0)) throw UsageError("--ldmax must be positive");
-    if (!(p.contrast > 1)) throw UsageError("--contrast must be greater than 1");
-    if (!(p.fovDegrees > 0 && p.fovDegrees < 180)) throw UsageError("--fov must be in (0, 180)");
-    if (p.bins < 10 || p.bins > 10000) throw UsageError("histogram bins must be in [10, 10000]");
-    if (!(p.tolerance > 0 && p.tolerance < 1)) throw UsageError("tolerance must be in (0, 1)");
+void WardHistogramParams::validate() const {
+    if (!(nitsPerUnit > 0)) throw ParameterError("nits per unit", "must be positive");
+    if (!(ldmax > 0)) throw ParameterError("ldmax", "must be positive");
+    if (!(contrast > 1)) throw ParameterError("contrast", "must be greater than 1");
+    if (!(fovDegrees > 0 && fovDegrees < 180)) throw ParameterError("fov", "must be in (0, 180)");
+    if (bins < 10 || bins > 10000) throw ParameterError("histogram bins", "must be in [10, 10000]");
+    if (!(tolerance > 0 && tolerance < 1)) throw ParameterError("tolerance", "must be in (0, 1)");
 }
+
+namespace {
 
 // Box average of the luminance (times `toNits`) over blocks of about one degree.
 Image fovealImage(const Image& nits, double pixelsPerDegree, float toNits) {
@@ -362,7 +364,7 @@ Image wardHistogram(const Image& scene, const WardHistogramParams& params, float
 void wardHistogram(const Image& scene, const WardHistogramParams& params, float exposure,
                    float saturation, WardHistogramReport* report, const DisplayEncoder* encoder,
                    DisplayOutput& out) {
-    validate(params);
+    params.validate();
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
     const float toNits = float(params.nitsPerUnit);
     const double ppd = double(W) / params.fovDegrees;

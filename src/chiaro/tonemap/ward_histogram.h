@@ -44,6 +44,8 @@ struct WardHistogramParams {
     bool acuity = false;        ///< acuity loss (-a)
     bool scotopic = false;      ///< scotopic colour loss (-c)
     double tolerance = 0.025;   ///< trimming tolerance, fraction of the total
+    /// Throws ParameterError naming the parameter that is outside its domain.
+    void validate() const;
 };
 
 struct WardHistogramReport {

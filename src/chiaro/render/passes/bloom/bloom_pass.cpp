@@ -48,11 +48,17 @@ void BloomPass::execute(const PassContext& ctx) {
     run(ctx.texture(m_hdr), ctx.texture(m_out), m_params, &ctx.buffer(m_adaptation));
 }
 
+void BloomPass::Params::validate() const {
+    if (!(strength >= 0 && strength <= 1))
+        throw ParameterError("bloom strength",
+                             fmt::format("must be within 0..1 (got {})", strength));
+    if (!(threshold >= 0)) throw ParameterError("bloom threshold", "must be >= 0");
+    if (!(knee >= 0 && knee <= 1)) throw ParameterError("bloom knee", "must be within 0..1");
+}
+
 void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& p,
                     const gpu::Buffer* adaptation) const {
-    if (!(p.strength >= 0 && p.strength <= 1) || !(p.threshold >= 0) ||
-        !(p.knee >= 0 && p.knee <= 1))
-        throw UsageError("bloom: strength in [0,1], threshold >= 0 and knee in [0,1]");
+    p.validate();
     if (p.relative && !adaptation)
         throw Error("bloom: a relative threshold needs the adaptation state");
     if (adaptation) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, adaptation->id());

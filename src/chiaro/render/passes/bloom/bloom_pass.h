@@ -18,6 +18,9 @@ class BloomPass final : public RenderPass {
         float threshold = 4.0f; ///< × the adapted luminance (relative) or cd/m² (absolute)
         bool relative = true;   ///< threshold relative to the GPU's adapted luminance
         float knee = 0.5f;      ///< soft knee, a fraction of the threshold
+        /// Throws ParameterError("bloom strength" …) for a strength outside [0, 1], a
+        /// negative threshold or a knee outside [0, 1].
+        void validate() const;
     };
     /// Chain of up to `levels` half-resolution steps for frames of width × height.
     BloomPass(int width, int height, int levels = 6);

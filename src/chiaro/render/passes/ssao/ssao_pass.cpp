@@ -13,39 +13,19 @@
 namespace chiaro::render {
 
 const char* ssaoMethodName(SsaoMethod m) {
-    switch (m) {
-    case SsaoMethod::Crytek:
-        return "crytek";
-    case SsaoMethod::Hemisphere:
-        return "hemisphere";
-    case SsaoMethod::Hbao:
-        return "hbao";
-    case SsaoMethod::Gtao:
-        return "gtao";
-    }
-    return "?";
+    return enumName<SsaoMethod>(kSsaoMethodNames, m).data(); // the table's literals end in NUL
 }
 
 SsaoMethod parseSsaoMethod(std::string_view name) {
-    for (SsaoMethod m :
-         {SsaoMethod::Crytek, SsaoMethod::Hemisphere, SsaoMethod::Hbao, SsaoMethod::Gtao})
-        if (name == ssaoMethodName(m)) return m;
-    throw UsageError(fmt::format("unknown AO method '{}' (crytek, hemisphere, hbao, gtao)", name));
+    return parseEnum<SsaoMethod>(kSsaoMethodNames, name, "AO method");
 }
 
 SsaoQuality parseSsaoQuality(std::string_view name) {
-    if (name == "low") return SsaoQuality::Low;
-    if (name == "medium") return SsaoQuality::Medium;
-    if (name == "high") return SsaoQuality::High;
-    if (name == "ultra") return SsaoQuality::Ultra;
-    throw UsageError(fmt::format("unknown AO quality '{}' (low, medium, high, ultra)", name));
+    return parseEnum<SsaoQuality>(kSsaoQualityNames, name, "AO quality");
 }
 
 SsaoNoise parseSsaoNoise(std::string_view name) {
-    if (name == "tile4x4") return SsaoNoise::Tile4x4;
-    if (name == "ign") return SsaoNoise::InterleavedGradient;
-    if (name == "blue-noise") return SsaoNoise::BlueNoise;
-    throw UsageError(fmt::format("unknown AO noise '{}' (tile4x4, ign, blue-noise)", name));
+    return parseEnum<SsaoNoise>(kSsaoNoiseNames, name, "AO noise");
 }
 
 void SsaoParams::applyQuality(SsaoQuality q) {
@@ -62,16 +42,16 @@ void SsaoParams::applyQuality(SsaoQuality q) {
 
 void SsaoParams::validate() const {
     if (!(std::isfinite(radius) && radius > 0))
-        throw UsageError(fmt::format("AO radius must be a positive number (got {})", radius));
+        throw ParameterError("radius", fmt::format("must be a positive number (got {})", radius));
     if (!(crytek.epsilon >= 0 && hemisphere.bias >= 0 && std::isfinite(crytek.epsilon) &&
           std::isfinite(hemisphere.bias)))
         throw UsageError("AO bias/epsilon must be >= 0");
     if (!(hbao.tangentBiasDegrees >= 0 && hbao.tangentBiasDegrees < 90))
         throw UsageError("HBAO tangent bias must be within [0, 90) degrees");
     if (!(gtao.falloff > 0 && gtao.falloff <= 1))
-        throw UsageError("GTAO falloff must be within (0, 1] (a fraction of the radius)");
+        throw ParameterError("GTAO falloff", "must be within (0, 1] (a fraction of the radius)");
     if (!(gtao.thickness >= 0 && gtao.thickness <= 1))
-        throw UsageError("GTAO thickness must be within [0, 1]");
+        throw ParameterError("GTAO thickness", "must be within [0, 1]");
     if (!(blurDepthSigma > 0 && std::isfinite(blurDepthSigma)))
         throw UsageError("AO blur depth sigma must be positive");
     if (!(maxPixelRadius >= 1 && std::isfinite(maxPixelRadius)))

@@ -12,6 +12,7 @@
 // ssao_cpu.h. Accessibility as everywhere in chiaro: 1 open, 0 occluded, for occluders
 // within `radius` (the ray-traced reference's max distance). The guard band is the
 // caller's: render the G-buffer for guardBandCamera() and crop (see Renderer).
+#include "chiaro/core/enum_names.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
@@ -35,10 +36,23 @@ enum class SsaoMethod { Crytek, Hemisphere, Hbao, Gtao };
 enum class SsaoQuality { Low, Medium, High, Ultra };
 enum class SsaoNoise { Tile4x4, InterleavedGradient, BlueNoise };
 
+inline constexpr EnumName<SsaoMethod> kSsaoMethodNames[] = {{SsaoMethod::Crytek, "crytek"},
+                                                            {SsaoMethod::Hemisphere, "hemisphere"},
+                                                            {SsaoMethod::Hbao, "hbao"},
+                                                            {SsaoMethod::Gtao, "gtao"}};
+inline constexpr EnumName<SsaoQuality> kSsaoQualityNames[] = {{SsaoQuality::Low, "low"},
+                                                              {SsaoQuality::Medium, "medium"},
+                                                              {SsaoQuality::High, "high"},
+                                                              {SsaoQuality::Ultra, "ultra"}};
+inline constexpr EnumName<SsaoNoise> kSsaoNoiseNames[] = {{SsaoNoise::Tile4x4, "tile4x4"},
+                                                          {SsaoNoise::InterleavedGradient, "ign"},
+                                                          {SsaoNoise::BlueNoise, "blue-noise"}};
+
 const char* ssaoMethodName(SsaoMethod m); ///< "crytek", "hemisphere", "hbao", "gtao"
+/// ParameterError("AO method" / "AO quality" / "AO noise") for a name not in the table.
 SsaoMethod parseSsaoMethod(std::string_view name);
-SsaoQuality parseSsaoQuality(std::string_view name); ///< low, medium, high, ultra
-SsaoNoise parseSsaoNoise(std::string_view name);     ///< tile4x4, ign, blue-noise
+SsaoQuality parseSsaoQuality(std::string_view name);
+SsaoNoise parseSsaoNoise(std::string_view name);
 
 /// Crytek SSAO: depth only, points in a sphere, A(dz) = 1/(1 + dz²) for dz > ε.
 /// Presets (points): low 8, medium 16, high 32, ultra 64.

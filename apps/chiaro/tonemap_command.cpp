@@ -1,0 +1,129 @@
+#include "tonemap_command.h"
+
+#include "chiaro/core/error.h"
+#include "cli_util.h"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <sstream>
+
+namespace chiaro::cli {
+
+using json = nlohmann::json;
+
+namespace {
+std::string curveCsv(const ToneMapResult& r, bool withNits) {
+    std::ostringstream os;
+    os << (withNits ? "world,display,display_cd_m2\n" : "world,display\n");
+    for (const auto& p : r.curve) {
+        os << fmt::format("{:.9g},{:.9g}", p[0], p[1]);
+        if (withNits) os << fmt::format(",{:.9g}", p[2]);
+        os << '\n';
+    }
+    return os.str();
+}
+} // namespace
+
+TonemapCommand::TonemapCommand(CLI::App& app)
+    : m_cmd(app.add_subcommand("tonemap", "Tone-map an HDR image to a display image")) {
+    CLI::App* tm = m_cmd;
+    tm->add_option("IN", m_in, "Input HDR image")->required();
+    tm->add_option("OUT", m_out,
+                   "Output image: .png .jpg .tif (display-encoded) or .exr .pfm .hdr (linear)")
+        ->required();
+    tm->add_option("--op", m_op, "Operator (`chiaro operators` describes each)")
+        ->check(CLI::IsMember(operatorNames()))
+        ->capture_default_str();
+    addOperatorOptions(tm, m_operator);
+    m_gammaOption = tm->add_option("--gamma", m_gamma,
+                                   "Encode 8/16-bit output with a power law 1/G instead of sRGB");
+    tm->add_flag("--srgb", m_srgbFloat,
+                 "Apply the sRGB OETF to float outputs too (default: linear)")
+        ->excludes(m_gammaOption);
+    tm->add_option("--bits", m_bits, "Bits per channel of PNG/TIFF output: 8 or 16")
+        ->capture_default_str();
+    tm->add_option("--dither", m_dither, "Dithering before quantisation")
+        ->check(CLI::IsMember(ditherNames()))
+        ->capture_default_str();
+    tm->add_option("--png-compression", m_pngLevel, "zlib level 0-9 for PNG")
+        ->capture_default_str();
+    tm->add_flag("--half", m_half, "Write half-float EXR");
+    tm->add_option("--stats-json", m_statsPath, "Write statistics and the parameters used as JSON");
+    tm->add_option("--curve-csv", m_curvePath, "Write the global tone curve as CSV");
+    tm->add_flag("--force", m_force, "Allow the output to overwrite the input");
+    tm->footer(
+        "\nExamples:\n"
+        "  chiaro tonemap in.hdr out.png                         Reinhard 2002, automatic "
+        "key/white\n"
+        "  chiaro tonemap in.exr out.png --op ward-histogram --human   visibility matching (pcond "
+        "-h)\n"
+        "  chiaro tonemap in.hdr out.exr --op reinhard-local      linear display values in [0,1]\n"
+        "  chiaro tonemap in.hdr out.png --bits 16 --dither blue-noise --stats-json s.json\n"
+        "Exit codes: 0 ok, 1 usage error, 2 input/output error.");
+}
+
+int TonemapCommand::run(const Logger& log, bool) const {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    const Operator op = parseOperator(m_op);
+    const ToneMapSettings settings = toSettings(m_operator);
+    settings.validate();
+    WriteOptions wo;
+    if (*m_gammaOption) {
+        wo.encode.transfer = Transfer::Gamma;
+        wo.encode.gamma = float(m_gamma);
+    }
+    wo.encodeFloat = m_srgbFloat;
+    wo.encode.bits = m_bits;
+    wo.encode.dither = parseDither(m_dither);
+    wo.pngCompression = m_pngLevel;
+    wo.exrHalf = m_half;
+    checkOutputFormat(m_out, wo); // every check before the input is read
+    checkOutput(m_out, {m_in}, m_force);
+    if (!m_statsPath.empty()) checkOutput(m_statsPath, {m_in}, m_force);
+    if (!m_curvePath.empty()) checkOutput(m_curvePath, {m_in}, m_force);
+
+    auto ms = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double, std::milli>(b - a).count();
+    };
+    Image scene = readInput(m_in, m_operator.maxPixels);
+    const int width = scene.width(), height = scene.height();
+    const auto readDone = Clock::now();
+    // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.
+    const bool integerOut = fileKindOf(m_out) == FileKind::Integer;
+    const ToneMapResult r =
+        toneMap(std::move(scene), op, settings, integerOut ? &wo.encode : nullptr);
+    const auto mapDone = Clock::now();
+    for (const auto& w : r.warnings) log.warn("{}: {}", m_in, w);
+    if (integerOut)
+        writeEncoded(m_out, r.encoded, wo);
+    else
+        writeImage(m_out, r.display, wo);
+    const auto writeDone = Clock::now();
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!m_statsPath.empty()) {
+        json j = statsJson(r.stats);
+        for (auto& [k, v] : r.parameters.items()) j[k] = v;
+        j["parameters"] = r.parameters;
+        j["input"] = m_in;
+        j["output"] = m_out;
+        j["width"] = width;
+        j["height"] = height;
+        j["seconds"] = seconds;
+        j["timings_ms"] = {{"read", ms(start, readDone)},
+                           {"tonemap", ms(readDone, mapDone)},
+                           {"write", ms(mapDone, writeDone)}};
+        writeText(m_statsPath, j.dump(2) + "\n");
+    }
+    if (!m_curvePath.empty()) {
+        if (r.curve.empty())
+            log.warn("{} is a local operator: it has no global curve; {} not written", m_op,
+                     m_curvePath);
+        else
+            writeText(m_curvePath, curveCsv(r, op == Operator::WardHistogram));
+    }
+    log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", m_in, m_out, m_op, width, height, seconds * 1000);
+    return 0;
+}
+
+} // namespace chiaro::cli

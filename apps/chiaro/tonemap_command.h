@@ -1,0 +1,25 @@
+#pragma once
+// `chiaro tonemap IN OUT`: one operator applied to an HDR image, written display-encoded
+// (8/16-bit) or linear (float), with optional statistics JSON and tone-curve CSV.
+#include "command.h"
+#include "tonemap_options.h"
+
+namespace chiaro::cli {
+
+class TonemapCommand final : public Command {
+  public:
+    explicit TonemapCommand(CLI::App& app);
+    bool selected() const override { return bool(*m_cmd); }
+    int run(const Logger& log, bool quiet) const override;
+
+  private:
+    CLI::App* m_cmd;
+    CLI::Option* m_gammaOption = nullptr;
+    std::string m_in, m_out, m_op = "reinhard", m_statsPath, m_curvePath, m_dither = "none";
+    double m_gamma = 0;
+    bool m_srgbFloat = false, m_force = false, m_half = false;
+    int m_bits = 8, m_pngLevel = 6;
+    OperatorOptions m_operator;
+};
+
+} // namespace chiaro::cli

@@ -1,0 +1,111 @@
+#include "tonemap_options.h"
+
+#include "cli_util.h"
+
+namespace chiaro::cli {
+
+void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
+    app->add_option("--exposure", o.exposure, "Exposure in stops (EV) applied before the curve")
+        ->capture_default_str();
+    app->add_option("--saturation", o.saturation,
+                    "Colour saturation exponent s: C_d = (C_w/L_w)^s L_d")
+        ->capture_default_str();
+    app->add_option("--key", o.key,
+                    "Reinhard key a: 'auto' (Reinhard 2002 JGT estimate) or a value in (0,1]")
+        ->capture_default_str();
+    app->add_option("--white", o.white,
+                    "Reinhard Lwhite: 'auto', 'max' (max scaled luminance) or a value")
+        ->capture_default_str();
+    app->add_option("--delta", o.delta, "delta inside the log-average exp(mean ln(delta + L))")
+        ->capture_default_str();
+    app->add_option("--low-percentile", o.lowPercentile,
+                    "Percentile taken as Lmin for automatic parameters")
+        ->capture_default_str();
+    app->add_option("--high-percentile", o.highPercentile,
+                    "Percentile taken as Lmax for automatic parameters")
+        ->capture_default_str();
+    app->add_option("--phi", o.phi, "Reinhard local: sharpening phi")->capture_default_str();
+    app->add_option("--epsilon", o.epsilon, "Reinhard local: contrast threshold epsilon")
+        ->capture_default_str();
+    app->add_option("--scales", o.scales, "Reinhard local: number of scales (ratio 1.6)")
+        ->capture_default_str();
+    app->add_option("--bias", o.bias, "Drago: bias b in [0.5, 1]")->capture_default_str();
+    app->add_option("--ldmax", o.ldmax, "Display maximum luminance, cd/m^2 (Ward, Drago)")
+        ->capture_default_str();
+    app->add_option("--contrast", o.contrast, "Ward histogram: display contrast Ldmax/Ldmin")
+        ->capture_default_str();
+    app->add_option("--fov", o.fov, "Ward histogram: horizontal field of view, degrees")
+        ->capture_default_str();
+    app->add_option("--nits-per-unit", o.nits, "cd/m^2 per input unit (179 for Radiance files)")
+        ->capture_default_str();
+    app->add_flag("--sensitivity", o.sensitivity,
+                  "Ward histogram: human contrast sensitivity (pcond -s)");
+    app->add_flag("--veil", o.veil, "Ward histogram: veiling glare (pcond -v)");
+    app->add_flag("--acuity", o.acuity, "Ward histogram: loss of visual acuity (pcond -a)");
+    app->add_flag("--scotopic", o.scotopic, "Ward histogram: scotopic colour loss (pcond -c)");
+    app->add_flag("--human", o.human, "Ward histogram: all four of the above (pcond -h)");
+    app->add_option("--max-pixels", o.maxPixels, "Refuse inputs with more pixels than this")
+        ->capture_default_str();
+}
+
+ToneMapSettings toSettings(const OperatorOptions& o) {
+    ToneMapSettings s;
+    s.exposureEv = o.exposure;
+    s.saturation = o.saturation;
+    s.stats.delta = o.delta;
+    s.stats.lowPercentile = o.lowPercentile;
+    s.stats.highPercentile = o.highPercentile;
+    if (o.key != "auto") {
+        s.reinhard.key = s.reinhardLocal.key = s.key = parseNumber("--key", o.key);
+    }
+    if (o.white == "auto")
+        s.reinhard.white = ReinhardParams::White::Auto;
+    else if (o.white == "max")
+        s.reinhard.white = ReinhardParams::White::Max;
+    else {
+        s.reinhard.white = ReinhardParams::White::Value;
+        s.reinhard.whiteValue = parseNumber("--white", o.white);
+    }
+    s.reinhardLocal.phi = o.phi;
+    s.reinhardLocal.epsilon = o.epsilon;
+    s.reinhardLocal.scales = o.scales;
+    s.drago.bias = o.bias;
+    s.drago.ldmax = o.ldmax;
+    s.ward.ldmax = s.wardContrast.ldmax = o.ldmax;
+    s.ward.contrast = o.contrast;
+    s.ward.fovDegrees = o.fov;
+    s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = o.nits;
+    s.ward.sensitivity = o.sensitivity || o.human;
+    s.ward.veil = o.veil || o.human;
+    s.ward.acuity = o.acuity || o.human;
+    s.ward.scotopic = o.scotopic || o.human;
+    return s;
+}
+
+nlohmann::json statsJson(const LuminanceStats& s) {
+    return {{"pixels", s.pixels},
+            {"log_average", s.logAverage},
+            {"delta", s.delta},
+            {"min", s.min},
+            {"max", s.max},
+            {"mean", s.mean},
+            {"low_percentile", s.lowPercentile},
+            {"high_percentile", s.highPercentile},
+            {"low", s.low},
+            {"high", s.high},
+            {"dynamic_range_stops", s.dynamicRangeStops()},
+            {"robust_dynamic_range_stops", s.robustDynamicRangeStops()},
+            {"dynamic_range_decades", s.dynamicRangeDecades()},
+            {"nan", s.bad.nan},
+            {"inf", s.bad.inf},
+            {"negative", s.bad.negative},
+            {"zero", s.zero}};
+}
+
+Image readInput(const std::filesystem::path& path, std::uint64_t maxPixels, ImageInfo* info) {
+    ReadOptions ro;
+    ro.maxPixels = maxPixels;
+    return readImage(path, ro, info);
+}
+
+} // namespace chiaro::cli

@@ -1,0 +1,35 @@
+#pragma once
+// What `tonemap`, `compare` and `info` share: the tone-mapping operators' options (one set,
+// spelled as the operator registry names the parameters), reading the input image, and the
+// luminance statistics as JSON.
+#include "chiaro/core/image.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/tonemap/operators.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace chiaro::cli {
+
+struct OperatorOptions {
+    std::string key = "auto", white = "auto";
+    double exposure = 0, saturation = 1;
+    double delta = 1e-5, lowPercentile = 1, highPercentile = 99;
+    double phi = 8, epsilon = 0.05;
+    int scales = 8;
+    double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
+    bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
+    std::uint64_t maxPixels = std::uint64_t(1) << 28;
+};
+
+void addOperatorOptions(CLI::App* app, OperatorOptions& o);
+/// The options as the library's settings; the values are checked where they are used.
+ToneMapSettings toSettings(const OperatorOptions& o);
+nlohmann::json statsJson(const LuminanceStats& s);
+Image readInput(const std::filesystem::path& path, std::uint64_t maxPixels,
+                ImageInfo* info = nullptr);
+
+} // namespace chiaro::cli
