@@ -5,7 +5,10 @@
 //   3 RGBA16F     emissive luminance, cd/m^2
 //   4 R32F        linear view depth -z_view (0 = no geometry)
 //   depth D32F
+#include "common/gbuffer_params.glsl"
 #include "common/lighting.glsl"
+
+layout(std140, binding = 0) uniform GBufferDrawBlock { GBufferDraw uDraw; };
 
 in vec3 vNormal;
 in vec3 vViewPosition;
@@ -16,13 +19,6 @@ layout(binding = 1) uniform sampler2D uMetallicRoughnessTex; // G roughness, B m
 layout(binding = 2) uniform sampler2D uNormalTex;            // tangent space
 layout(binding = 3) uniform sampler2D uEmissiveTex;          // sRGB
 layout(binding = 4) uniform sampler2D uOcclusionTex;         // R
-uniform int uHasBaseColorTex;
-uniform int uHasMetallicRoughnessTex;
-uniform int uHasNormalTex;
-uniform int uHasEmissiveTex;
-uniform int uHasOcclusionTex;
-uniform float uNormalScale;
-uniform float uOcclusionStrength;
 
 // Tangent frame from screen-space derivatives (Schüler 2013, "Followup: Normal Mapping
 // Without Precomputed Tangents"): no tangent attribute is needed.
@@ -39,12 +35,6 @@ mat3 cotangentFrame(vec3 n, vec3 p, vec2 uv) {
     return mat3(t * invmax, b * invmax, n);
 }
 
-uniform vec3 uBaseColor;
-uniform float uMetallic;
-uniform float uRoughness;
-uniform float uSpecular;
-uniform int uShadingModel; // kShading* of common/lighting.glsl
-uniform vec3 uEmissive;    // cd/m^2
 
 layout(location = 0) out vec2 oNormal;
 layout(location = 1) out vec4 oBaseColor;
@@ -55,29 +45,29 @@ layout(location = 4) out float oViewDepth;
 void main() {
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;
-    if (uHasNormalTex != 0) {
+    if ((uDraw.textureMask & 4) != 0) {
         vec3 t = texture(uNormalTex, vUv).xyz * 2.0f - 1.0f;
-        t.xy *= uNormalScale;
+        t.xy *= uDraw.normalScale;
         // glTF's tangent space has +Y along increasing image rows upwards, i.e. along -t.
         t.y = -t.y;
         n = normalize(cotangentFrame(n, vViewPosition, vUv) * t);
     }
-    vec3 base = uBaseColor;
-    if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, vUv).rgb;
-    float metallic = uMetallic;
-    float roughness = uRoughness;
-    if (uHasMetallicRoughnessTex != 0) {
+    vec3 base = uDraw.baseColor.rgb;
+    if ((uDraw.textureMask & 1) != 0) base *= texture(uBaseColorTex, vUv).rgb;
+    float metallic = uDraw.metallic;
+    float roughness = uDraw.roughness;
+    if ((uDraw.textureMask & 2) != 0) {
         vec4 mr = texture(uMetallicRoughnessTex, vUv);
         roughness *= mr.g;
         metallic *= mr.b;
     }
-    vec3 emissive = uEmissive;
-    if (uHasEmissiveTex != 0) emissive *= texture(uEmissiveTex, vUv).rgb;
+    vec3 emissive = uDraw.emissive.rgb;
+    if ((uDraw.textureMask & 8) != 0) emissive *= texture(uEmissiveTex, vUv).rgb;
     float occlusion = 1.0f;
-    if (uHasOcclusionTex != 0) occlusion = 1.0f + uOcclusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
+    if ((uDraw.textureMask & 16) != 0) occlusion = 1.0f + uDraw.occlusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
     oNormal = octEncode(n);
     oBaseColor = vec4(base, occlusion);
-    oMaterial = vec4(metallic, roughness, uSpecular, float(uShadingModel) / 255.0f);
+    oMaterial = vec4(metallic, roughness, uDraw.specular, float(uDraw.shadingModel) / 255.0f);
     oEmissive = vec4(emissive, 1.0f);
     oViewDepth = -vViewPosition.z;
 }

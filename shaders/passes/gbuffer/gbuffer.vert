@@ -3,21 +3,20 @@ layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
 
-uniform mat4 uModel;
-uniform mat4 uView;
-uniform mat4 uProjection;
-uniform mat3 uNormalToView; // inverse-transpose of mat3(uView * uModel)
+#include "common/gbuffer_params.glsl"
+
+layout(std140, binding = 0) uniform GBufferDrawBlock { GBufferDraw uDraw; };
 
 out vec3 vNormal;
 out vec3 vViewPosition;
 out vec2 vUv;
 
 void main() {
-    vNormal = uNormalToView * aNormal;
+    vNormal = mat3(uDraw.normalToView) * aNormal;
     // chiaro's meshes keep UVs with the origin at the bottom-left; glTF images have row 0 at
     // the top and were uploaded that way, so they are sampled at t = 1 - v.
     vUv = vec2(aUv.x, 1.0f - aUv.y);
-    vec4 view = uView * (uModel * vec4(aPosition, 1.0f));
+    vec4 view = uDraw.modelView * vec4(aPosition, 1.0f);
     vViewPosition = view.xyz;
-    gl_Position = uProjection * view;
+    gl_Position = uDraw.projection * view;
 }

@@ -327,3 +327,27 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(guard);
 #undef CHIARO_EXPECT_OFFSET
 }
+
+// The G-buffer pass's per-draw block is uploaded as the bytes of GBufferDrawBlock: every
+// member's std140 offset, as the driver reports it, must be the C++ offset.
+TEST(Deferred, GBufferDrawBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const GBufferPass pass;
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(pass.program().blockMemberOffset("uDraw." #member),                                  \
+              int(offsetof(GBufferDrawBlock, draw.member)))                                        \
+        << #member
+    CHIARO_EXPECT_OFFSET(modelView);
+    CHIARO_EXPECT_OFFSET(projection);
+    CHIARO_EXPECT_OFFSET(normalToView);
+    CHIARO_EXPECT_OFFSET(baseColor);
+    CHIARO_EXPECT_OFFSET(emissive);
+    CHIARO_EXPECT_OFFSET(metallic);
+    CHIARO_EXPECT_OFFSET(roughness);
+    CHIARO_EXPECT_OFFSET(specular);
+    CHIARO_EXPECT_OFFSET(normalScale);
+    CHIARO_EXPECT_OFFSET(occlusionStrength);
+    CHIARO_EXPECT_OFFSET(shadingModel);
+    CHIARO_EXPECT_OFFSET(textureMask);
+#undef CHIARO_EXPECT_OFFSET
+}

@@ -6,7 +6,7 @@ namespace chiaro::render {
 
 AdaptationPass::AdaptationPass()
     : m_program(gpu::Program::compute(gpu::loadShader("passes/adaptation/adapt_exposure.comp"))),
-      m_state(sizeof(AdaptationState)) {
+      m_state(sizeof(AdaptationState)), m_block(sizeof(AdaptationBlock)) {
     const AdaptationState zero{};
     m_state.upload(&zero, sizeof(zero));
 }
@@ -45,14 +45,17 @@ void AdaptationPass::run(const gpu::Buffer& luminanceResult, float dt, const Par
         throw Error("adaptation: dt >= 0, positive time constants and 0 < min < max needed");
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, luminanceResult.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_state.id());
-    m_program.set("uDt", dt);
-    m_program.set("uTauLight", p.tauLight);
-    m_program.set("uTauDark", p.tauDark);
-    m_program.set("uMinLuminance", p.minLuminance);
-    m_program.set("uMaxLuminance", p.maxLuminance);
-    m_program.set("uKey", p.key);
-    m_program.set("uReset", reset ? 1 : 0);
-    m_program.set("uTargetLogAverage", p.logAverageTarget ? 1 : 0);
+    AdaptationBlock block{};
+    block.params = {dt,
+                    p.tauLight,
+                    p.tauDark,
+                    p.minLuminance,
+                    p.maxLuminance,
+                    p.key,
+                    reset ? 1 : 0,
+                    p.logAverageTarget ? 1 : 0};
+    m_block.upload(&block, sizeof(block));
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     glUseProgram(m_program.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);

@@ -9,6 +9,7 @@
 #include <optional>
 
 namespace chiaro::glsl {
+#include "common/adaptation_params.glsl"
 #include "common/exposure.glsl"
 } // namespace chiaro::glsl
 
@@ -20,6 +21,11 @@ using glsl::luminanceFromEv100;
 /// Mirrors the `Adaptation` buffer of shaders/common/luminance_layout.glsl.
 struct AdaptationState {
     float adaptedLuminance, targetLuminance, ev100, exposure;
+};
+
+/// The C++ mirror of adapt_exposure.comp's std140 AdaptationBlock.
+struct AdaptationBlock {
+    alignas(16) glsl::AdaptationParams params;
 };
 
 /// In a frame graph ("adaptation") it reads `luminance` and publishes its state buffer as
@@ -48,6 +54,7 @@ class AdaptationPass final : public RenderPass {
     void run(const gpu::Buffer& luminanceResult, float dt, const Params& params, bool reset);
     AdaptationState read() const;
     const gpu::Buffer& state() const { return m_state; }
+    const gpu::Program& program() const { return m_program; }
 
     std::string name() const override { return "adaptation"; }
     void declare(PassBuilder& builder) override;
@@ -60,6 +67,7 @@ class AdaptationPass final : public RenderPass {
     ResourceId m_luminance;
     gpu::Program m_program;
     gpu::Buffer m_state;
+    gpu::Buffer m_block; // AdaptationBlock, uploaded every frame
 };
 
 } // namespace chiaro::render

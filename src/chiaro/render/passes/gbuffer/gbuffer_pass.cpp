@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
@@ -36,7 +37,33 @@ GBuffer::GBuffer(int width, int height)
 GBufferPass::GBufferPass(std::span<const DrawItem> items)
     : m_program(gpu::Program::graphics(gpu::loadShader("passes/gbuffer/gbuffer.vert"),
                                        gpu::loadShader("passes/gbuffer/gbuffer.frag"))),
-      m_items(items) {}
+      m_items(items) {
+    GLint alignment = 256;
+    glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
+    const std::size_t a = std::size_t(std::max(alignment, 1));
+    m_stride = (sizeof(GBufferDrawBlock) + a - 1) / a * a;
+}
+
+GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
+                           const glm::mat4& projection) {
+    GBufferDrawBlock b{};
+    glsl::GBufferDraw& d = b.draw;
+    d.modelView = view * item.model;
+    d.projection = projection;
+    d.normalToView = glm::mat4(glm::transpose(glm::inverse(glm::mat3(d.modelView))));
+    const Material& m = item.material;
+    d.baseColor = glm::vec4(m.baseColor, 1.0f);
+    d.emissive = glm::vec4(m.emissive, 0.0f);
+    d.metallic = m.metallic;
+    d.roughness = m.roughness;
+    d.specular = m.specular;
+    d.normalScale = m.normalScale;
+    d.occlusionStrength = m.occlusionStrength;
+    d.shadingModel = int(m.shadingModel);
+    for (int t = 0; t < kTextureSlots; ++t)
+        if (item.textures[t]) d.textureMask |= 1 << t;
+    return b;
+}
 
 void GBufferPass::declare(PassBuilder& b) {
     for (std::size_t i = 0; i < 6; ++i)
@@ -87,32 +114,22 @@ void GBufferPass::draw(const gpu::Framebuffer& framebuffer, int width, int heigh
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE); // surfaces are two-sided
-    const gpu::Program& p = m_program;
-    glUseProgram(p.id());
-    p.set("uView", view);
-    p.set("uProjection", projection);
-    for (const DrawItem& item : items) {
+    // One upload for the frame's blocks, at m_stride apart (the driver's offset alignment).
+    const std::size_t slots = m_stride / sizeof(GBufferDrawBlock);
+    m_blocks.assign(items.size() * slots, GBufferDrawBlock{});
+    for (std::size_t i = 0; i < items.size(); ++i)
+        if (items[i].mesh) m_blocks[i * slots] = drawBlock(items[i], view, projection);
+    const std::size_t bytes = m_blocks.size() * sizeof(GBufferDrawBlock);
+    if (bytes > m_drawBuffer.size()) m_drawBuffer = gpu::Buffer(bytes);
+    if (bytes) m_drawBuffer.upload(m_blocks.data(), bytes);
+    glUseProgram(m_program.id());
+    for (std::size_t i = 0; i < items.size(); ++i) {
+        const DrawItem& item = items[i];
         if (!item.mesh) continue;
-        const glm::mat3 normalToView = glm::transpose(glm::inverse(glm::mat3(view * item.model)));
-        p.set("uModel", item.model);
-        glProgramUniformMatrix3fv(p.id(), p.uniform("uNormalToView"), 1, GL_FALSE,
-                                  &normalToView[0][0]);
-        const Material& m = item.material;
-        p.set("uBaseColor", m.baseColor);
-        p.set("uMetallic", m.metallic);
-        p.set("uRoughness", m.roughness);
-        p.set("uSpecular", m.specular);
-        p.set("uShadingModel", int(m.shadingModel));
-        p.set("uEmissive", m.emissive);
-        p.set("uNormalScale", m.normalScale);
-        p.set("uOcclusionStrength", m.occlusionStrength);
-        static const char* kHas[kTextureSlots] = {"uHasBaseColorTex", "uHasMetallicRoughnessTex",
-                                                  "uHasNormalTex", "uHasEmissiveTex",
-                                                  "uHasOcclusionTex"};
-        for (int t = 0; t < kTextureSlots; ++t) {
-            p.set(kHas[t], item.textures[t] ? 1 : 0);
+        glBindBufferRange(GL_UNIFORM_BUFFER, 0, m_drawBuffer.id(), GLintptr(i * m_stride),
+                          GLsizeiptr(sizeof(GBufferDrawBlock)));
+        for (int t = 0; t < kTextureSlots; ++t)
             glBindTextureUnit(GLuint(t), item.textures[t] ? item.textures[t]->id() : 0);
-        }
         item.mesh->draw();
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -10,6 +10,7 @@
 //   gbuffer.emissive   RGBA16F     emitted luminance, cd/m²
 //   gbuffer.viewDepth  R32F        linear view depth (−z_view; 0 where empty)
 // Texture row 0 is the bottom of the image (OpenGL); read-backs flip.
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/draw_item.h"
 #include "chiaro/render/graph.h"
@@ -17,6 +18,11 @@
 #include <array>
 #include <glm/mat4x4.hpp>
 #include <span>
+#include <vector>
+
+namespace chiaro::glsl {
+#include "common/gbuffer_params.glsl"
+} // namespace chiaro::glsl
 
 namespace chiaro::render {
 
@@ -66,6 +72,16 @@ class GBuffer {
     gpu::Framebuffer m_fbo;
 };
 
+/// The C++ mirror of gbuffer.vert/.frag's std140 GBufferDrawBlock: one per draw.
+struct GBufferDrawBlock {
+    alignas(16) glsl::GBufferDraw draw;
+};
+static_assert(sizeof(GBufferDrawBlock) == 256, "a whole number of UBO offset alignments");
+
+/// The block of one draw seen by a camera with `view` and `projection`.
+GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
+                           const glm::mat4& projection);
+
 class GBufferPass final : public RenderPass {
   public:
     /// The pass of a frame graph: draws `items` (which must outlive the pass) with the frame's
@@ -84,11 +100,18 @@ class GBufferPass final : public RenderPass {
     static GBufferView view(const PassContext& context,
                             const std::array<ResourceId, kGBufferTargets>& reads);
 
+    const gpu::Program& program() const { return m_program; }
+
   private:
     void draw(const gpu::Framebuffer& fbo, int width, int height, std::span<const DrawItem> items,
               const glm::mat4& view, const glm::mat4& projection) const;
     gpu::Program m_program;
     std::span<const DrawItem> m_items;
+    // Every draw's block, uploaded once per frame into one buffer that grows only when a
+    // frame has more draws than any before; each draw binds its range.
+    mutable std::vector<GBufferDrawBlock> m_blocks;
+    mutable gpu::Buffer m_drawBuffer;
+    std::size_t m_stride = sizeof(GBufferDrawBlock);
     std::array<ResourceId, kGBufferTargets> m_targets;
     gpu::Framebuffer m_fbo;             // made once, when first declared
     std::array<GLuint, 6> m_attached{}; // texture names attached to m_fbo

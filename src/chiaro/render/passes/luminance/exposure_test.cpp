@@ -96,3 +96,23 @@ TEST(GpuAdaptation, StepResponseIsExponentialWithSeparateTimeConstants) {
     EXPECT_NEAR(s.ev100, std::log2(s.adaptedLuminance * 100.0f / 12.5f), 1e-5f);
     context.check("adaptation");
 }
+
+// The adaptation pass's parameter block is uploaded as the bytes of AdaptationBlock: every
+// member's std140 offset, as the driver reports it, must be the C++ offset.
+TEST(Adaptation, ParameterBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const AdaptationPass pass;
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(pass.program().blockMemberOffset("uAdapt." #member),                                 \
+              int(offsetof(AdaptationBlock, params.member)))                                       \
+        << #member
+    CHIARO_EXPECT_OFFSET(dt);
+    CHIARO_EXPECT_OFFSET(tauLight);
+    CHIARO_EXPECT_OFFSET(tauDark);
+    CHIARO_EXPECT_OFFSET(minLuminance);
+    CHIARO_EXPECT_OFFSET(maxLuminance);
+    CHIARO_EXPECT_OFFSET(key);
+    CHIARO_EXPECT_OFFSET(reset);
+    CHIARO_EXPECT_OFFSET(targetLogAverage);
+#undef CHIARO_EXPECT_OFFSET
+}
