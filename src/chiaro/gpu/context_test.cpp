@@ -78,3 +78,37 @@ TEST(Shaders, ComputeRoundTripThroughAStorageBuffer) {
     for (std::size_t i = 0; i < out.size(); ++i)
         EXPECT_EQ(out[i], 2.0f * float(i) * 0.5f + float(i));
 }
+
+// Uniform locations come from the table read at link time, and match the driver's own
+// answer; a block member or a name the compiler removed has none.
+TEST(Shaders, UniformLocationsAreReadOnceAtLinkTime) {
+    EglContext context;
+    const ShaderSource src = resolveShader(
+        "scale.comp", "layout(local_size_x = 64) in;\nlayout(std430, binding = 0) buffer B { "
+                      "float v[]; };\nlayout(std140, binding = 0) uniform P { float offset; };\n"
+                      "uniform float uScale;\nuniform ivec2 uSize;\nuniform float uUnused;\n"
+                      "void main() { uint i = gl_GlobalInvocationID.x; v[i] = uScale * v[i] + "
+                      "offset + float(uSize.x); }\n");
+    const Program p = Program::compute(src);
+    for (const char* name : {"uScale", "uSize"}) {
+        EXPECT_GE(p.uniform(name), 0) << name;
+        EXPECT_EQ(p.uniform(name), glGetUniformLocation(p.id(), name)) << name;
+    }
+    EXPECT_EQ(p.uniform("uUnused"), -1);
+    EXPECT_EQ(p.uniform("offset"), -1);
+    EXPECT_EQ(p.uniform("uNope"), -1);
+    std::vector<float> data(64, 1.0f);
+    Buffer b(data.size() * sizeof(float), data.data());
+    const float offset = 0.25f;
+    Buffer block(16, &offset);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, b.id());
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, block.id());
+    p.set("uScale", 3.0f);
+    p.set("uSize", glm::ivec2(2, 5));
+    glUseProgram(p.id());
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    b.download(data.data(), data.size() * sizeof(float));
+    context.check("uniforms");
+    EXPECT_EQ(data[7], 3.0f + 0.25f + 2.0f);
+}

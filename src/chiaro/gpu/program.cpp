@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fmt/format.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -69,8 +70,27 @@ Program Program::graphics(const ShaderSource& vertex, const ShaderSource& fragme
     return Program(link({vs, fs}, vertex.files.front() + " + " + fragment.files.front()));
 }
 
+Program::Program(GLuint id) : GlName(id) {
+    GLint count = 0, maxLength = 0;
+    glGetProgramInterfaceiv(id, GL_UNIFORM, GL_ACTIVE_RESOURCES, &count);
+    glGetProgramInterfaceiv(id, GL_UNIFORM, GL_MAX_NAME_LENGTH, &maxLength);
+    std::string name(std::size_t(std::max(maxLength, 1)), '\0');
+    for (GLint i = 0; i < count; ++i) {
+        const GLenum prop = GL_LOCATION;
+        GLint location = -1;
+        glGetProgramResourceiv(id, GL_UNIFORM, GLuint(i), 1, &prop, 1, nullptr, &location);
+        if (location < 0) continue; // a member of a uniform block
+        GLsizei length = 0;
+        glGetProgramResourceName(id, GL_UNIFORM, GLuint(i), GLsizei(name.size()), &length,
+                                 name.data());
+        m_locations.emplace_back(name.substr(0, std::size_t(length)), location);
+    }
+}
+
 GLint Program::uniform(const char* name) const {
-    return glGetUniformLocation(id(), name);
+    for (const auto& [n, location] : m_locations)
+        if (n == name) return location;
+    return -1;
 }
 void Program::set(const char* name, int v) const {
     glProgramUniform1i(id(), uniform(name), v);

@@ -8,6 +8,9 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace chiaro::gpu {
 
@@ -19,7 +22,8 @@ class Program : public GlName<detail::DeleteProgram> {
     /// A vertex + fragment program.
     static Program graphics(const ShaderSource& vertex, const ShaderSource& fragment);
 
-    /// Uniform location by name (-1 when the compiler removed it).
+    /// Uniform location by name (-1 when the compiler removed it), from the table of active
+    /// uniforms read once at link time: setting a uniform asks the driver nothing.
     GLint uniform(const char* name) const;
     void set(const char* name, int v) const;
     void set(const char* name, unsigned v) const;
@@ -37,7 +41,8 @@ class Program : public GlName<detail::DeleteProgram> {
     int blockMemberOffset(const char* name) const;
 
   private:
-    explicit Program(GLuint id) : GlName(id) {}
+    explicit Program(GLuint id);
+    std::vector<std::pair<std::string, GLint>> m_locations; // active default-block uniforms
 };
 
 /// glDispatchCompute with enough groups to cover width × height invocations.
