@@ -166,6 +166,19 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         throw UsageError("--ao-radius: ao eval gives the methods and the reference one radius, "
                          "--max-distance");
     if (o.tile < 32 || o.tile > 1024) throw UsageError("--tile must be within 32..1024");
+    // --guard-band is the width the +guardband methods get: 0 would be no guard band.
+    if (o.guardBand < 1 || o.guardBand > 512)
+        throw UsageError("--guard-band must be within 1..512");
+    render::AoEvalSettings s;
+    s.width = w;
+    s.height = h;
+    s.radius = 1.0f; // a stand-in until the scene gives the default; checked again below
+    s.referenceSamples = o.gtSamples;
+    s.edge = o.edge;
+    s.timeWidth = ts.first;
+    s.timeHeight = ts.second;
+    s.views = o.views;
+    s.validate(); // every option before the scene is read
     const fs::path dir = o.output;
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
@@ -185,15 +198,8 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     if (variants.empty()) throw UsageError("--methods: no methods");
 
     const std::vector<Camera> views = render::aoEvalViews(scene, o.views, w, h, o.inside, subject);
-    render::AoEvalSettings s;
-    s.width = w;
-    s.height = h;
     s.radius = radius;
-    s.referenceSamples = o.gtSamples;
-    s.edge = o.edge;
-    s.timeWidth = ts.first;
-    s.timeHeight = ts.second;
-    s.validate(); // evaluateAo checks again; here a bad option fails before the GPU starts
+    s.validate(); // the radius; evaluateAo checks again, here it fails before the GPU starts
     for (const auto& v : variants) v.validate();
     gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
     log.info("GPU: {} ({}); scene {}: {} object(s), R = {:.4g}", context.info().renderer,

@@ -38,8 +38,13 @@ std::string extensionOf(const std::filesystem::path& path);
 template <class E>
 CLI::Option* addChoice(CLI::App* app, const std::string& name, E& value,
                        std::span<const EnumName<E>> table, const std::string& help) {
+    const std::string parameter = name.rfind("--", 0) == 0 ? name.substr(2) : name;
     CLI::Option* option = app->add_option_function<std::string>(
-        name, [&value, table](const std::string& s) { value = parseEnum(table, s, s); }, help);
+        name,
+        [&value, table, parameter](const std::string& s) {
+            value = parseEnum(table, s, parameter);
+        },
+        help); // IsMember below refuses a wrong name first, as a CLI11 parse error
     option->check(CLI::IsMember(enumNames(table)));
     option->default_str(std::string(enumName(table, value)));
     return option;

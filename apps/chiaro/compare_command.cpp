@@ -40,7 +40,7 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     else
         for (const std::string& name : m_ops) ops.push_back(parseOperator(name));
     const ToneMapSettings settings = toSettings(m_operator);
-    settings.validate();
+    for (Operator op : ops) settings.validate(op); // before the image is read
     if (fileKindOf(m_out) != FileKind::Integer)
         throw UsageError(fmt::format("{}: the contact sheet must be .png, .jpg or .tif", m_out));
     checkOutput(m_out, {m_in}, m_force);

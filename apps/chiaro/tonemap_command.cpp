@@ -67,7 +67,7 @@ int TonemapCommand::run(const Logger& log, bool) const {
     const auto start = Clock::now();
     const Operator op = parseOperator(m_op);
     const ToneMapSettings settings = toSettings(m_operator);
-    settings.validate();
+    settings.validate(op);
     WriteOptions wo;
     if (*m_gammaOption) {
         wo.encode.transfer = Transfer::Gamma;

@@ -99,8 +99,8 @@ TEST(Shaders, UniformLocationsAreReadOnceAtLinkTime) {
     EXPECT_EQ(p.uniform("uNope"), -1);
     std::vector<float> data(64, 1.0f);
     Buffer b(data.size() * sizeof(float), data.data());
-    const float offset = 0.25f;
-    Buffer block(16, &offset);
+    const float offset[4] = {0.25f, 0, 0, 0};
+    Buffer block(sizeof offset, offset);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, b.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, block.id());
     p.set("uScale", 3.0f);

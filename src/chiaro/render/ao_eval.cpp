@@ -66,10 +66,16 @@ AoMetrics AoMetricsAccumulator::finish() const {
     return m;
 }
 
-std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
-                                bool inside, std::optional<Bounds> focus) {
+namespace {
+void checkViewCount(int count) {
     if (count < 1 || count > 64)
         throw ParameterError("views", fmt::format("must be within 1..64 (got {})", count));
+}
+} // namespace
+
+std::vector<Camera> aoEvalViews(const RenderScene& scene, int count, int width, int height,
+                                bool inside, std::optional<Bounds> focus) {
+    checkViewCount(count);
     std::vector<Camera> views;
     const Bounds b = focus ? *focus : scene.bounds();
     const glm::vec3 c = b.centre(), e = b.hi - b.lo;
@@ -128,6 +134,7 @@ void AoEvalSettings::validate() const {
                              fmt::format("must be within 1..65536 (got {})", referenceSamples));
     if (edge < 1 || 2 * edge >= std::min(width, height))
         throw ParameterError("edge", "must be at least 1 and less than half the image");
+    checkViewCount(views);
     if (timeWidth < 0 || timeHeight < 0 || timeWidth > 16384 || timeHeight > 16384)
         throw ParameterError("time size", "must be within 0..16384 per side");
 }

@@ -63,7 +63,9 @@ struct AoEvalSettings {
     int referenceSamples = 256;
     int edge = 32;                           ///< the edge region of edge_rmse
     int timeWidth = 1920, timeHeight = 1080; ///< GPU times are measured at this size (0: skip)
-    /// Throws ParameterError: a size outside 1..16384, a radius that is not positive,
+    int views = 4;                           ///< how many views aoEvalViews makes, 1..64
+    /// Throws ParameterError: a size outside 1..16384, a radius that is not positive, views
+    /// outside 1..64,
     /// reference samples outside 1..65536, an edge region not within 1..half the image.
     void validate() const;
 };

@@ -28,6 +28,7 @@ Mesh RenderScene::worldMesh() const {
     Mesh out;
     for (std::size_t i = 0; i < objects.size(); ++i) {
         const SceneObject& obj = objects[i];
+        if (obj.mesh.vertexCount() == 0) continue; // would drop the merged normals
         if (!obj.mesh.hasNormals() && obj.mesh.vertexCount() > 0)
             throw Error(
                 fmt::format("{}: object {} has no normals (every importer gives them)", name, i));

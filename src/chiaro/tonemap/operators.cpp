@@ -103,6 +103,29 @@ void ToneMapSettings::validate() const {
     validateKey(key);
 }
 
+void ToneMapSettings::validate(Operator op) const {
+    validate();
+    switch (op) {
+    case Operator::Reinhard:
+        reinhard.validate();
+        break;
+    case Operator::ReinhardLocal:
+        reinhardLocal.validate();
+        break;
+    case Operator::WardHistogram:
+        ward.validate();
+        break;
+    case Operator::WardContrast:
+        wardContrast.validate();
+        break;
+    case Operator::Drago:
+        drago.validate();
+        break;
+    default: // the fixed curves have no parameters of their own
+        break;
+    }
+}
+
 Operator parseOperator(std::string_view name) {
     for (const auto& info : operatorRegistry())
         if (info.name == name) return info.op;

@@ -99,6 +99,9 @@ struct ToneMapSettings {
     /// The settings every operator shares (exposure, saturation, key); each operator
     /// validates its own parameters when it runs.
     void validate() const;
+    /// validate() and the parameters of `op` (ReinhardParams for reinhard …), for a caller
+    /// that wants every check done before it reads the image.
+    void validate(Operator op) const;
 };
 
 struct ToneMapResult {
