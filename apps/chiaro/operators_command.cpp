@@ -19,14 +19,14 @@ OperatorsCommand::OperatorsCommand(CLI::App& app)
 int OperatorsCommand::run(const Logger&, bool) const {
     nlohmann::json list = nlohmann::json::array();
     for (const OperatorInfo& info : operatorRegistry()) {
-        if (m_gpu && !info.gpu) continue;
+        if (m_gpu && !info.gpu()) continue;
         if (m_names) {
             std::printf("%s\n", std::string(info.name).c_str());
             continue;
         }
         if (!m_json) {
             std::printf("%-15s %s%s\n", std::string(info.name).c_str(),
-                        std::string(info.summary).c_str(), info.gpu ? " [GPU]" : "");
+                        std::string(info.summary).c_str(), info.gpu() ? " [GPU]" : "");
             for (const OperatorParameter& p : info.parameters)
                 std::printf("    %-16s %-10g %s%s%s\n", optionFor(p.name).c_str(), p.defaultValue,
                             std::string(p.help).c_str(), p.unit.empty() ? "" : ", ",
@@ -44,7 +44,7 @@ int OperatorsCommand::run(const Logger&, bool) const {
                               {"help", p.help}});
         list.push_back({{"name", info.name},
                         {"summary", info.summary},
-                        {"gpu", info.gpu},
+                        {"gpu", info.gpu()},
                         {"parameters", params}});
     }
     if (m_json && !m_names) std::printf("%s\n", list.dump(2).c_str());

@@ -25,7 +25,10 @@ target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO chiar
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
-  tonemap/contact_sheet.cpp)
+  tonemap/contact_sheet.cpp
+  tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
+  tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
+  tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)
 target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
 # The scene model: meshes, materials, photometric lights, cameras and camera paths, and the

@@ -16,7 +16,7 @@ void RenderOptions::validate() const {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw ParameterError(
             "size", fmt::format("must be within 1..16384 per side (got {}x{})", width, height));
-    if (!operatorInfo(op).gpu)
+    if (!operatorInfo(op).gpu())
         throw ParameterError("operator",
                              fmt::format("{} is a local/histogram operator, CPU only (chiaro "
                                          "tonemap); the renderer has the global curves",

@@ -140,7 +140,7 @@ TEST(OperatorRegistry, ListsEveryOperatorOnceWithItsGpuCurve) {
     for (const auto& info : reg) {
         EXPECT_EQ(chiaro::parseOperator(info.name), info.op) << info.name;
         EXPECT_EQ(&chiaro::operatorInfo(info.op), &info);
-        EXPECT_EQ(info.gpu, chiaro::globalCurve(info.op, {}).has_value()) << info.name;
+        EXPECT_EQ(info.gpu(), chiaro::globalCurve(info.op, {}).has_value()) << info.name;
         EXPECT_FALSE(info.summary.empty());
         for (const auto& p : info.parameters) {
             EXPECT_TRUE(p.defaultValue >= p.min && p.defaultValue <= p.max) << p.name;

@@ -1,7 +1,9 @@
 #pragma once
 // Every tone-mapping operator of chiaro behind one entry point, for the CLI, the contact
-// sheet and the benchmarks. Each operator also has its own header with its parameters
-// (reinhard.h, reinhard_local.h, ward_histogram.h) or lives here when it is one formula:
+// sheet and the benchmarks, listed in one registry (operatorRegistry). Each operator is one
+// file under tonemap/operators/ that makes its registry entry; the larger ones also have a
+// header with their parameters and formulas (reinhard.h, reinhard_local.h,
+// ward_histogram.h), the one-formula ones keep their parameters here:
 //  - linear:        display = clamp(2^EV * a / Lw_avg * C)   (Reinhard's scaling, no curve)
 //  - ward-contrast: Ward 1994 contrast-based scale factor, Lw_avg = log-average in cd/m^2
 //  - drago:         Drago et al. 2003 adaptive logarithmic mapping
@@ -49,15 +51,27 @@ struct OperatorParameter {
     std::string_view help;
 };
 
+struct ToneMapSettings;
+struct OperatorRun; // operator_run.h
+
 /// The operator registry: one entry per operator, in the order the CLI lists them. The CLI's
 /// --op/--ops choices and help, `chiaro operators` (and through it scripts/demo.sh), the
-/// contact sheet and the renderer's --op all read it.
+/// contact sheet and the renderer's --op all read it, and toneMap() runs its `apply`. Each
+/// entry is made by its own file under tonemap/operators/.
 struct OperatorInfo {
     Operator op;
     std::string_view name;                     ///< "reinhard"
     std::string_view summary;                  ///< one line: the paper and what it does
-    bool gpu;                                  ///< a global curve: the GPU renderer has it too
     std::vector<OperatorParameter> parameters; ///< its own (exposure and saturation apply to all)
+    /// The global curve as the user chose it (what the GPU pass resolves per frame); null
+    /// for the local and histogram operators, which are CPU only. Throws ParameterError.
+    std::optional<glsl::GlobalCurve> (*curve)(const ToneMapSettings&) = nullptr;
+    /// Checks the operator's own parameters (ParameterError); null when it has none.
+    void (*validate)(const ToneMapSettings&) = nullptr;
+    /// The CPU implementation.
+    void (*apply)(OperatorRun&) = nullptr;
+    /// A global curve: the GPU renderer has it too.
+    bool gpu() const { return curve != nullptr; }
 };
 const std::vector<OperatorInfo>& operatorRegistry();
 const OperatorInfo& operatorInfo(Operator op);

@@ -1,0 +1,78 @@
+#pragma once
+// What an operator's implementation gets from toneMap() and gives back: the image (its bad
+// pixels already clamped), the settings, the statistics and, for a global operator, its
+// curve resolved for this image; the operator maps the pixels (streaming global curves
+// straight into the encoder), fills in the parameters it used and tabulates its curve.
+//
+// Each operator is one file under tonemap/operators/ that returns its registry entry
+// (name, summary, parameters, GPU curve, checks, implementation); operators.cpp lists the
+// entries, one line each.
+#include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/operators.h"
+
+#include <cmath>
+#include <optional>
+
+namespace chiaro {
+
+struct OperatorRun {
+    const Image& scene;
+    const ToneMapSettings& settings;
+    float exposure;   ///< 2^EV
+    float saturation; ///< s of C_d = (C_w / L_w)^s L_d
+    const DisplayEncoder* encoder;
+    DisplayOutput& out;
+    std::optional<GlobalToneCurve> global; ///< the curve for this image (global operators)
+    ToneMapResult& result;
+    bool streamed = false; ///< the operator wrote `out` (else it filled result.display)
+
+    const LuminanceStats& stats() const { return result.stats; }
+    nlohmann::json& parameters() { return result.parameters; }
+    double logAverage() const { return result.stats.logAverage > 0 ? result.stats.logAverage : 1; }
+    double key() const { return settings.key.value_or(0.18); }
+
+    /// A luminance curve L -> Ld applied to every pixel at world-luminance scale `scale`.
+    template <class Curve>
+    void mapLuminanceCurve(float scale, const Curve& curve) {
+        mapLuminance(scene, scale, saturation, curve, encoder, out);
+        streamed = true;
+    }
+    /// A per-channel curve rgb -> rgb applied to every pixel times `scale`.
+    template <class Curve>
+    void mapChannelCurve(float scale, const Curve& curve) {
+        mapChannels(scene, scale, curve, encoder, out);
+        streamed = true;
+    }
+    /// The global curve Lw -> display in [0, 1], at 256 log-spaced world luminances over
+    /// the image's range (the CSV and the contact sheet's plot).
+    template <class LumCurve>
+    void tabulate(const LumCurve& curve) {
+        const LuminanceStats& s = result.stats;
+        if (s.positive == 0) return;
+        const double lo = s.min, hi = std::max(s.max, s.min * 2);
+        constexpr int kSamples = 256;
+        for (int i = 0; i < kSamples; ++i) {
+            const double Lw = lo * std::pow(hi / lo, double(i) / (kSamples - 1));
+            result.curve.push_back({Lw, curve(Lw), 0.0});
+        }
+    }
+};
+
+/// The fields every global curve shares (exposure, key, saturation; the rest at their
+/// neutral values); each operator's curve sets its own.
+glsl::GlobalCurve baseCurve(const ToneMapSettings& settings);
+
+// The registry entries, one per file under tonemap/operators/.
+OperatorInfo reinhardOperator();
+OperatorInfo reinhardLocalOperator();
+OperatorInfo wardHistogramOperator();
+OperatorInfo wardContrastOperator();
+OperatorInfo dragoOperator();
+OperatorInfo acesOperator();
+OperatorInfo acesHillOperator();
+OperatorInfo hableOperator();
+OperatorInfo pbrNeutralOperator();
+OperatorInfo agxOperator();
+OperatorInfo linearOperator();
+
+} // namespace chiaro
