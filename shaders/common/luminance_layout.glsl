@@ -8,8 +8,6 @@ const int kLuminanceBins = 256;
 const float kLog2Min = -20.0f; // the histogram spans 2^-20 .. 2^20 (40 stops)
 const float kLog2Max = 20.0f;
 
-uniform float uDelta; // inside the log-average, as the CPU statistics
-
 layout(std430, binding = 0) buffer Measure {
     uint minBits;
     uint maxBits;

@@ -7,7 +7,6 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler2D uHdr;
 layout(binding = 1) uniform sampler2D uChain; // level 0: spread bright part, half resolution
 layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
-uniform float uStrength;
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -16,5 +15,5 @@ void main() {
     vec3 c = max(texelFetch(uHdr, p, 0).rgb, vec3(0.0f));
     vec2 uv = (vec2(p) + 0.5f) / vec2(size);
     vec3 spread = textureLod(uChain, uv, 0.0f).rgb;
-    imageStore(uOut, p, vec4(c + uStrength * (spread - brightPart(c, bloomThreshold(), uKnee)), 1.0f));
+    imageStore(uOut, p, vec4(c + uBloom.strength * (spread - brightPart(c, bloomThreshold(), uBloom.knee)), 1.0f));
 }

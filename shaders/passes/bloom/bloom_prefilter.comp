@@ -16,6 +16,6 @@ void main() {
     vec3 sum = vec3(0.0f);
     for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx)
-            sum += brightPart(max(texelFetch(uHdr, min(2 * p + ivec2(dx, dy), src), 0).rgb, vec3(0.0f)), threshold, uKnee);
+            sum += brightPart(max(texelFetch(uHdr, min(2 * p + ivec2(dx, dy), src), 0).rgb, vec3(0.0f)), threshold, uBloom.knee);
     imageStore(uOut, p, vec4(sum * 0.25f, 1.0f));
 }

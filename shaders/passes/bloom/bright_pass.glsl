@@ -4,7 +4,10 @@
 #ifndef CHIARO_BRIGHT_PASS_GLSL
 #define CHIARO_BRIGHT_PASS_GLSL
 
+#include "common/bloom_params.glsl"
 #include "common/luminance_layout.glsl"
+
+layout(std140, binding = 0) uniform BloomBlock { BloomParams uBloom; };
 
 vec3 brightPart(vec3 c, float threshold, float kneeFraction) {
     float L = max(max(c.r, c.g), c.b);
@@ -16,12 +19,8 @@ vec3 brightPart(vec3 c, float threshold, float kneeFraction) {
 }
 
 // The threshold: absolute, or a multiple of the adapted luminance kept on the GPU.
-uniform float uThreshold;     // cd/m², or a multiple of the adapted luminance
-uniform int uRelative;        // 1: uThreshold × adaptedLuminance
-uniform float uKnee;
-
 float bloomThreshold() {
-    return uRelative != 0 ? uThreshold * adaptedLuminance : uThreshold;
+    return uBloom.relative != 0 ? uBloom.threshold * adaptedLuminance : uBloom.threshold;
 }
 
 #endif

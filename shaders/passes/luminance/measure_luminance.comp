@@ -4,6 +4,9 @@
 // merged into the global one once per group.
 #include "common/color.glsl"
 #include "common/luminance_layout.glsl"
+#include "common/luminance_params.glsl"
+
+layout(std140, binding = 0) uniform LuminanceBlock { LuminanceParams uLuminance; };
 
 layout(local_size_x = 256) in;
 layout(binding = 0) uniform sampler2D uHdr;
@@ -26,7 +29,7 @@ void main() {
     for (uint i = gl_GlobalInvocationID.x; i < n; i += stride) {
         ivec2 p = ivec2(int(i % uint(size.x)), int(i / uint(size.x)));
         float L = luminance(max(texelFetch(uHdr, p, 0).rgb, vec3(0.0f)));
-        sum += log(uDelta + L);
+        sum += log(uLuminance.delta + L);
         if (L > 0.0f) {
             uint bits = floatBitsToUint(L);
             lo = min(lo, bits);

@@ -2,11 +2,11 @@
 // fixed order, and walks the histogram for the percentiles and the trimmed average the
 // auto exposure adapts to (percentile rejection: one bright pixel cannot swing it).
 #include "common/luminance_layout.glsl"
+#include "common/luminance_params.glsl"
+
+layout(std140, binding = 0) uniform LuminanceBlock { LuminanceParams uLuminance; };
 
 layout(local_size_x = 64) in;
-uniform float uLowPercentile;  // in [0, 100]
-uniform float uHighPercentile;
-uniform float uPixelCount;
 
 shared float sSum[64];
 
@@ -23,14 +23,14 @@ void main() {
         barrier();
     }
     if (lid != 0u) return;
-    pixelCount = uPixelCount;
-    logAverage = exp(sSum[0] / uPixelCount);
+    pixelCount = uLuminance.pixelCount;
+    logAverage = exp(sSum[0] / uLuminance.pixelCount);
     float count = float(positiveCount);
     positivePixels = count;
     minLuminance = count > 0.0f ? uintBitsToFloat(minBits) : 0.0f;
     maxLuminance = count > 0.0f ? uintBitsToFloat(maxBits) : 0.0f;
-    float lowRank = uLowPercentile * 0.01f * count;
-    float highRank = uHighPercentile * 0.01f * count;
+    float lowRank = uLuminance.lowPercentile * 0.01f * count;
+    float highRank = uLuminance.highPercentile * 0.01f * count;
     float below = 0.0f;
     float low = kLog2Min;
     float high = kLog2Min;

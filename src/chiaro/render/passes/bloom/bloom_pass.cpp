@@ -25,7 +25,8 @@ BloomPass::BloomPass(int width, int height, int levels)
       m_prefilter(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_prefilter.comp"))),
       m_down(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_down.comp"))),
       m_up(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_up.comp"))),
-      m_composite(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_composite.comp"))) {
+      m_composite(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_composite.comp"))),
+      m_block(sizeof(BloomBlock)) {
     glTextureParameteri(m_chain.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
 }
 
@@ -69,11 +70,10 @@ void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const 
         return glm::ivec2(std::max(1, m_chain.width() >> level),
                           std::max(1, m_chain.height() >> level));
     };
-    for (const gpu::Program* prog : {&m_prefilter, &m_composite}) {
-        prog->set("uThreshold", p.threshold);
-        prog->set("uRelative", p.relative ? 1 : 0);
-        prog->set("uKnee", p.knee);
-    }
+    BloomBlock block{};
+    block.params = {p.threshold, p.relative ? 1 : 0, p.knee, p.strength};
+    m_block.upload(&block, sizeof(block));
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     glBindTextureUnit(0, hdr.id());
     glBindImageTexture(0, m_chain.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
     gpu::dispatch2D(m_prefilter, levelSize(0).x, levelSize(0).y);
@@ -91,7 +91,6 @@ void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const 
         gpu::dispatch2D(m_up, levelSize(level).x, levelSize(level).y);
         barrier();
     }
-    m_composite.set("uStrength", p.strength);
     glBindTextureUnit(0, hdr.id());
     glBindTextureUnit(1, m_chain.id());
     glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);

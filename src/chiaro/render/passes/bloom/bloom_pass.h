@@ -4,10 +4,20 @@
 //     out = hdr + strength · (spread − bright),
 // which moves energy instead of adding it: the frame's total luminance is unchanged
 // (Jimenez 2014's chain; the glare and star filters of the lecture come later).
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
 
+namespace chiaro::glsl {
+#include "common/bloom_params.glsl"
+} // namespace chiaro::glsl
+
 namespace chiaro::render {
+
+/// The C++ mirror of the bloom shaders' std140 BloomBlock.
+struct BloomBlock {
+    alignas(16) glsl::BloomParams params;
+};
 
 /// In a frame graph ("bloom") it reads `hdr` and `adaptation` and produces `bloomed`
 /// (RGBA16F, the output's size).
@@ -30,6 +40,7 @@ class BloomPass final : public RenderPass {
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& params,
              const gpu::Buffer* adaptation) const;
     int levels() const { return m_levels; }
+    const gpu::Program& compositeProgram() const { return m_composite; }
 
     std::string name() const override { return "bloom"; }
     void declare(PassBuilder& builder) override;
@@ -41,6 +52,7 @@ class BloomPass final : public RenderPass {
     int m_levels;
     gpu::Texture2D m_chain;
     gpu::Program m_prefilter, m_down, m_up, m_composite;
+    mutable gpu::Buffer m_block; // BloomBlock, uploaded every frame
 };
 
 } // namespace chiaro::render

@@ -58,3 +58,19 @@ TEST(Bloom, FramesBelowTheThresholdAreUnchanged) {
     for (std::size_t i = 0; i < img.pixelCount() * 3; ++i)
         ASSERT_NEAR(result.data()[i], img.data()[i], 2e-3f * img.data()[i] + 1e-4f); // half float
 }
+
+// The bloom pass's parameter block is uploaded as the bytes of BloomBlock: every member's
+// std140 offset, as the driver reports it, must be the C++ offset.
+TEST(Bloom, ParameterBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const BloomPass pass(64, 32);
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(pass.compositeProgram().blockMemberOffset("uBloom." #member),                        \
+              int(offsetof(BloomBlock, params.member)))                                            \
+        << #member
+    CHIARO_EXPECT_OFFSET(threshold);
+    CHIARO_EXPECT_OFFSET(relative);
+    CHIARO_EXPECT_OFFSET(knee);
+    CHIARO_EXPECT_OFFSET(strength);
+#undef CHIARO_EXPECT_OFFSET
+}

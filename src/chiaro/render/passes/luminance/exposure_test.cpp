@@ -116,3 +116,18 @@ TEST(Adaptation, ParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(targetLogAverage);
 #undef CHIARO_EXPECT_OFFSET
 }
+
+// The luminance measurement's parameter block is uploaded as the bytes of LuminanceBlock.
+TEST(Luminance, ParameterBlockLayoutMatchesItsCppMirror) {
+    gpu::EglContext context;
+    const LuminancePass pass;
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(pass.resolveProgram().blockMemberOffset("uLuminance." #member),                      \
+              int(offsetof(LuminanceBlock, params.member)))                                        \
+        << #member
+    CHIARO_EXPECT_OFFSET(delta);
+    CHIARO_EXPECT_OFFSET(lowPercentile);
+    CHIARO_EXPECT_OFFSET(highPercentile);
+    CHIARO_EXPECT_OFFSET(pixelCount);
+#undef CHIARO_EXPECT_OFFSET
+}

@@ -23,7 +23,8 @@ LuminancePass::LuminancePass(const Params& params)
     : m_params(params),
       m_measure(gpu::Program::compute(gpu::loadShader("passes/luminance/measure_luminance.comp"))),
       m_resolve(gpu::Program::compute(gpu::loadShader("passes/luminance/resolve_luminance.comp"))),
-      m_measureBuffer(sizeof(MeasureBlock)), m_result(sizeof(LuminanceResult)) {}
+      m_measureBuffer(sizeof(MeasureBlock)), m_result(sizeof(LuminanceResult)),
+      m_block(sizeof(LuminanceBlock)) {}
 
 void LuminancePass::declare(PassBuilder& b) {
     m_hdr = b.read("hdr");
@@ -48,14 +49,14 @@ void LuminancePass::run(const gpu::Texture2D& hdr, const Params& params) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_measureBuffer.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_result.id());
     glBindTextureUnit(0, hdr.id());
-    m_measure.set("uDelta", params.delta);
+    LuminanceBlock block{};
+    block.params = {params.delta, params.lowPercentile, params.highPercentile,
+                    float(hdr.width()) * float(hdr.height())};
+    m_block.upload(&block, sizeof(block));
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     glUseProgram(m_measure.id());
     glDispatchCompute(kGroups, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    m_resolve.set("uDelta", params.delta);
-    m_resolve.set("uLowPercentile", params.lowPercentile);
-    m_resolve.set("uHighPercentile", params.highPercentile);
-    m_resolve.set("uPixelCount", float(hdr.width()) * float(hdr.height()));
     glUseProgram(m_resolve.id());
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);

@@ -2,10 +2,20 @@
 // Luminance measurement on the GPU: the log-average (Reinhard eq. 1), min/max, percentiles
 // and a percentile-trimmed average of an HDR frame, in a GPU buffer (read back only by tests
 // and --profile).
+#include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
 
+namespace chiaro::glsl {
+#include "common/luminance_params.glsl"
+} // namespace chiaro::glsl
+
 namespace chiaro::render {
+
+/// The C++ mirror of the measurement shaders' std140 LuminanceBlock.
+struct LuminanceBlock {
+    alignas(16) glsl::LuminanceParams params;
+};
 
 /// Mirrors the `Result` buffer of shaders/common/luminance_layout.glsl.
 struct LuminanceResult {
@@ -29,6 +39,7 @@ class LuminancePass final : public RenderPass {
     explicit LuminancePass(const Params& params);
     void run(const gpu::Texture2D& hdr, const Params& params);
     LuminanceResult read() const; ///< read-back (stalls): tests and reports only
+    const gpu::Program& resolveProgram() const { return m_resolve; }
     const gpu::Buffer& result() const { return m_result; }
 
     std::string name() const override { return "luminance"; }
@@ -40,6 +51,7 @@ class LuminancePass final : public RenderPass {
     ResourceId m_hdr;
     gpu::Program m_measure, m_resolve;
     gpu::Buffer m_measureBuffer, m_result;
+    gpu::Buffer m_block; // LuminanceBlock, uploaded every frame
 };
 
 } // namespace chiaro::render
