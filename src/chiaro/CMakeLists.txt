@@ -35,7 +35,7 @@ target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json:
 # importers (glTF through tinygltf, every other mesh format through assimp).
 add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
   scene/procedural.cpp scene/light.cpp scene/scene.cpp scene/builtin_scene.cpp
-  scene/camera_path.cpp scene/gltf_import.cpp scene/scene_loader.cpp)
+  scene/camera_path.cpp scene/gltf_import.cpp scene/scene_loader.cpp scene/ply_reader.cpp)
 target_link_libraries(chiaro_scene PUBLIC chiaro_core
   PRIVATE assimp::assimp chiaro_tinygltf nlohmann_json::nlohmann_json)
 
@@ -139,7 +139,7 @@ if(CHIARO_BUILD_TESTS)
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp)
+  chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)

@@ -3,6 +3,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/file_name.h"
 #include "chiaro/scene/gltf_import.h"
+#include "chiaro/scene/ply_reader.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -102,6 +103,22 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
     if (ext == ".gltf" || ext == ".glb") {
         MeshReport report;
         Mesh mesh = importGltfMesh(path, options, report);
+        if (reportOut) *reportOut = report;
+        return mesh;
+    }
+    if (ext == ".ply") { // our own strict reader: assimp's crashes and hangs on bad files
+        PlyReport pr;
+        Mesh mesh = readPly(path, options.maxTriangles, &pr);
+        MeshReport report;
+        if (pr.smallFaces)
+            report.notes.push_back(
+                fmt::format("dropped {} face(s) of fewer than 3 vertices", pr.smallFaces));
+        if (options.recomputeNormals) mesh.normals.clear();
+        cleanMesh(mesh, report, source);
+        if (!mesh.hasNormals()) {
+            computeNormals(mesh, options.creaseDegrees);
+            report.normalsComputed = true;
+        }
         if (reportOut) *reportOut = report;
         return mesh;
     }
