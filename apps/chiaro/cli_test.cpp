@@ -271,3 +271,23 @@ TEST(Cli, LibraryChecksNameTheOptionTheUserTyped) {
     expectFailure("ao bake builtin:demo -o " + q(dir / "a.png") + " --resolution 0", dir, 1,
                   "--resolution must be within");
 }
+
+// `compare` with a repeated operator, and with more operators than the plot's legend had
+// room for (24 aborted inside OpenImageIO), writes its sheet.
+TEST(Cli, CompareTakesRepeatedAndManyOperators) {
+    const auto dir = chiaro::testing::tempDir("cli_compare_many");
+    const auto hdr = dir / "in.pfm";
+    chiaro::writeImage(hdr, chiaro::testing::makeRamp(32, 16, 0.01, 12));
+    std::string ops = "reinhard";
+    for (int i = 1; i < 24; ++i) ops += i % 2 ? ",drago" : ",reinhard";
+    for (const std::string& list : {std::string("reinhard,reinhard,reinhard"), ops}) {
+        const CliRun r = runChiaro("compare " + q(hdr) + " -o " + q(dir / "s.png") + " --ops " +
+                                       list + " --force --plot " + q(dir / "p.png"),
+                                   dir);
+        ASSERT_EQ(r.code, 0) << list << "\n" << r.err;
+        const chiaro::Image sheet = chiaro::readImage(dir / "s.png");
+        EXPECT_GT(sheet.height(), 0);
+        const chiaro::Image plot = chiaro::readImage(dir / "p.png");
+        EXPECT_GE(plot.height(), 30 + 20 * 3 + 50);
+    }
+}

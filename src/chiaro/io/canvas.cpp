@@ -50,6 +50,8 @@ void Canvas::line(float x0, float y0, float x1, float y1, glm::vec3 c, float wid
 
 void Canvas::text(int x, int y, const std::string& s, glm::vec3 c, int size) {
     if (!hasFont() || s.empty()) return;
+    // OpenImageIO asserts (aborts) on text that starts outside the image: clip it here.
+    if (x < 0 || x >= width() || y < 0 || y - size >= height()) return;
     OIIO::ImageBuf buf(OIIO::ImageSpec(width(), height(), 3, OIIO::TypeDesc::FLOAT),
                        m_image.data());
     const float colour[3] = {c.x, c.y, c.z};

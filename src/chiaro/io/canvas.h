@@ -23,7 +23,8 @@ class Canvas {
     void fillRect(int x, int y, int w, int h, glm::vec3 colour);
     /// Line of the given width in pixels, anti-aliased by distance to the segment.
     void line(float x0, float y0, float x1, float y1, glm::vec3 colour, float width = 1.5f);
-    /// Text with its baseline at (x, y), height `size` pixels.
+    /// Text with its baseline at (x, y), height `size` pixels; text that starts outside the
+    /// canvas is not drawn (OpenImageIO would abort).
     void text(int x, int y, const std::string& s, glm::vec3 colour, int size = 16);
     /// Pastes `img` (display-linear RGB) scaled to fit w x h (box/bilinear), keeping its aspect.
     void paste(const Image& img, int x, int y, int w, int h);

@@ -29,8 +29,10 @@ std::string formatLuminance(double v) {
 
 Image makeCurvePlot(const std::vector<SheetEntry>& entries, const LuminanceStats& stats, int width,
                     int height) {
-    Canvas c(width, height, kBackground);
     const int left = 60, right = 190, top = 30, bottom = 50;
+    // Tall enough for the legend: one 20-pixel line per curve.
+    height = std::max(height, top + 20 * int(entries.size()) + bottom);
+    Canvas c(width, height, kBackground);
     const int pw = width - left - right, ph = height - top - bottom;
     c.text(left, 20, "luminance histogram (grey) and tone curves: display value vs world luminance",
            kInk, 14);
