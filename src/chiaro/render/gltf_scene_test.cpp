@@ -160,8 +160,17 @@ TEST(GltfScene, BadFilesAreClearErrors) {
     } catch (const IoError& e) {
         EXPECT_NE(std::string(e.what()).find("no meshes"), std::string::npos) << e.what();
     }
+    // A light with a negative intensity is the file's error (IoError, exit 2), naming it.
     writeTestScene(dir / "negative.gltf", -5.0);
-    EXPECT_THROW(loadGltfScene(dir / "negative.gltf"), UsageError);
+    try {
+        loadGltfScene(dir / "negative.gltf");
+        FAIL();
+    } catch (const UsageError& e) {
+        FAIL() << "a bad file is an input error, not a usage error: " << e.what();
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("negative.gltf"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("light"), std::string::npos) << e.what();
+    }
 }
 
 // A texture whose file is missing: a warning, and the factor alone (flat), not an error.

@@ -269,7 +269,11 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                 l.range = float(gl.range);
                 l.innerConeDegrees = float(gl.spot.innerConeAngle * 180.0 / 3.14159265358979);
                 l.outerConeDegrees = float(gl.spot.outerConeAngle * 180.0 / 3.14159265358979);
-                l.validate(fmt::format("{}: light '{}'", source, gl.name));
+                try { // a bad value in the file is the file's fault: an input error (exit 2)
+                    l.validate(fmt::format("light '{}'", gl.name));
+                } catch (const UsageError& e) {
+                    throw IoError(source, e.what());
+                }
                 scene.lights.push_back(l);
                 ++report.lights;
             }

@@ -18,8 +18,8 @@ struct GltfReport {
     std::vector<std::string> warnings; ///< e.g. textures not applied, non-triangle primitives
 };
 
-/// Throws IoError naming the file: missing, unreadable, invalid glTF, no meshes; UsageError
-/// for lights with negative or NaN intensity.
+/// Throws IoError naming the file: missing, unreadable, invalid glTF, no meshes, a light
+/// with a negative or NaN intensity.
 RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* report = nullptr);
 
 } // namespace chiaro
