@@ -63,6 +63,18 @@ void appendNode(const aiScene& scene, const aiNode& node, const glm::mat4& paren
                    source);
 }
 
+// What every importer but glTF's does last (glTF cleans per primitive and gives flat
+// normals itself): drop the file's normals when asked, clean, and compute the missing ones.
+void finishImport(Mesh& mesh, MeshReport& report, const ImportOptions& options,
+                  const std::string& source) {
+    if (options.recomputeNormals) mesh.normals.clear();
+    cleanMesh(mesh, report, source);
+    if (!mesh.hasNormals()) {
+        computeNormals(mesh, options.creaseDegrees);
+        report.normalsComputed = true;
+    }
+}
+
 // glTF goes through the one glTF importer the renderer uses (gltf_import.h), so a file
 // without NORMAL gets the flat normals the specification asks for here too.
 Mesh importGltfMesh(const std::filesystem::path& path, const ImportOptions& options,
@@ -113,12 +125,7 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
         if (pr.smallFaces)
             report.notes.push_back(
                 fmt::format("dropped {} face(s) of fewer than 3 vertices", pr.smallFaces));
-        if (options.recomputeNormals) mesh.normals.clear();
-        cleanMesh(mesh, report, source);
-        if (!mesh.hasNormals()) {
-            computeNormals(mesh, options.creaseDegrees);
-            report.normalsComputed = true;
-        }
+        finishImport(mesh, report, options, source);
         if (reportOut) *reportOut = report;
         return mesh;
     }
@@ -143,14 +150,10 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
     appendNode(*scene, *scene->mRootNode, glm::mat4(1.0f), mesh, allHaveUvs, allHaveNormals,
                options.maxTriangles, source);
     if (!allHaveUvs) mesh.uvs.clear();
-    if (!allHaveNormals || options.recomputeNormals) mesh.normals.clear();
+    if (!allHaveNormals) mesh.normals.clear();
 
     MeshReport report;
-    cleanMesh(mesh, report, source);
-    if (!mesh.hasNormals()) {
-        computeNormals(mesh, options.creaseDegrees);
-        report.normalsComputed = true;
-    }
+    finishImport(mesh, report, options, source);
     if (reportOut) *reportOut = report;
     return mesh;
 }

@@ -157,13 +157,17 @@ class Body {
     }
 
     double asciiValue(Scalar t, const char* what) {
-        while (m_pos < m_data.size() && std::strchr(" \t\r\n", m_data[m_pos]) &&
-               m_data[m_pos] != '\0') {
+        // A NUL byte is neither space nor part of a token: it ends the token and is then
+        // "not a number", so a binary file read as ASCII fails instead of looping.
+        auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+        while (m_pos < m_data.size() && space(m_data[m_pos])) {
             if (m_data[m_pos] == '\n') ++m_line;
             ++m_pos;
         }
         const std::size_t start = m_pos;
-        while (m_pos < m_data.size() && !std::strchr(" \t\r\n", m_data[m_pos])) ++m_pos;
+        while (m_pos < m_data.size() && !space(m_data[m_pos]) && m_data[m_pos] != '\0') ++m_pos;
+        if (m_pos == start && m_pos < m_data.size())
+            fail(fmt::format("a NUL byte where {} should be", what));
         if (m_pos == start) fail(fmt::format("the file ends before {}", what));
         const char* first = m_data.data() + start;
         const char* last = m_data.data() + m_pos;
