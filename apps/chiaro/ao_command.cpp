@@ -36,7 +36,8 @@ struct AoCommand::Options {
     int samples = 64;
     std::uint32_t seed = 0;
     float crease = 180.0f;
-    bool recomputeNormals = false, bentNormals = false, progress = false, force = false;
+    bool recomputeNormals = false, bentNormals = false, progress = false, force = false,
+         allowExternalFiles = false;
     int bits = 8;
     int threads = 0;
     // bake
@@ -85,6 +86,7 @@ void addShared(CLI::App* c, AoCommand::Options& o) {
                   "Worker threads (0 = all cores); results are identical for any count")
         ->capture_default_str();
     c->add_flag("--force", o.force, "Allow an output to overwrite the input");
+    addAllowExternalFiles(c, o.allowExternalFiles);
 }
 
 TexelBakeParams texelParams(const AoCommand::Options& o) {
@@ -141,6 +143,7 @@ Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
     ImportOptions io;
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
+    io.allowExternalFiles = o.allowExternalFiles;
     io.validate(); // before the mesh is read
     MeshReport report;
     std::string_view builtin;

@@ -26,7 +26,8 @@ struct AoEvalCommand::Options {
     std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
                           "gtao+ultra,gtao+converged,crytek+halofix,hbao+guardband";
     int views = 4, gtSamples = 256, guardBand = 64, edge = 32, tile = 320;
-    bool inside = false, ground = false, progress = false, noTiming = false, images = false;
+    bool inside = false, ground = false, progress = false, noTiming = false, images = false,
+         allowExternalFiles = false;
     SsaoOptions ssao;
 };
 
@@ -135,6 +136,7 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd->add_flag("--inside", o.inside, "Views from inside the bounds (interiors: Sponza)");
     o.cmd->add_flag("--ground", o.ground, "Put a ground plane under the scene (a lone mesh)");
+    addAllowExternalFiles(o.cmd, o.allowExternalFiles);
     o.cmd->add_flag("--images", o.images,
                     "Also write every view's AO images (viewK_reference.png, viewK_METHOD.png)");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
@@ -184,8 +186,14 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
     if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
 
-    Bounds subject;
-    const RenderScene scene = loadSceneArgument(o.scene, w, h, o.ground, log, &subject);
+    LoadOptions lo;
+    lo.width = w;
+    lo.height = h;
+    lo.ground = o.ground;
+    lo.allowExternalFiles = o.allowExternalFiles;
+    LoadReport loaded;
+    const RenderScene scene = loadSceneArgument(o.scene, lo, log, &loaded);
+    const Bounds subject = loaded.subject;
     float radius = defaultAoRadius(subject, scene.unitsAreMetres);
     if (o.maxDistance == "local")
         radius = localAoDistance(subject);

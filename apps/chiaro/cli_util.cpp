@@ -129,6 +129,12 @@ void checkOutput(const fs::path& out, const std::vector<fs::path>& inputs, bool 
     if (fs::is_directory(out, ec)) throw IoError(out.string(), "is a folder");
 }
 
+CLI::Option* addAllowExternalFiles(CLI::App* app, bool& value) {
+    return app->add_flag("--allow-external-files", value,
+                         "Let a glTF read buffers and images outside its folder (absolute "
+                         "paths, '..'); off, such a URI is an error. For files you trust");
+}
+
 std::string extensionOf(const fs::path& path) {
     return lowerExtension(path);
 }

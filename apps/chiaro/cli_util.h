@@ -30,6 +30,8 @@ void writeGraph(const std::filesystem::path& path, const std::string& dot);
 /// and that the output is not a folder, before any work is done.
 void checkOutput(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
                  bool force);
+/// --allow-external-files, the same words for every command that reads scenes.
+CLI::Option* addAllowExternalFiles(CLI::App* app, bool& value);
 /// Lower-case extension with the dot (".png").
 std::string extensionOf(const std::filesystem::path& path);
 

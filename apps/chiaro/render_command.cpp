@@ -31,8 +31,8 @@ struct RenderCommand::Options {
     double ev100 = 0;
     int frames = 1;
     double fps = 30;
-    bool profile = false, progress = false, noAdaptation = false, force = false, noBloom = false,
-         ambientSpecular = false;
+    bool profile = false, progress = false, noAdaptation = false, force = false,
+         allowExternalFiles = false, noBloom = false, ambientSpecular = false;
     float bloomStrength = 0.04f;
     double sky = -1, ambient = -1, sun = -1, groundAmbient = -1;
     std::string sunDirection = "-0.4,-0.8,-0.45";
@@ -145,6 +145,7 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "Write exposure, luminance and pass times as JSON");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
     o.cmd->add_flag("--force", o.force, "Overwrite outputs named like inputs");
+    addAllowExternalFiles(o.cmd, o.allowExternalFiles);
     o.cmd->footer("\nExamples:\n  chiaro render -o room.png --size 1920x1080 --profile\n"
                   "  chiaro render -o walk.png --frames 120 --fps 30 --hdr-out last.exr   # eye "
                   "adaptation, dim room to sunlit yard\n"
@@ -220,8 +221,13 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         checkOutput(o.graph, inputs, o.force);
     }
 
-    Bounds subject;
-    RenderScene scene = loadSceneArgument(o.scene, ro.width, ro.height, false, log, &subject);
+    LoadOptions lo;
+    lo.width = ro.width;
+    lo.height = ro.height;
+    lo.allowExternalFiles = o.allowExternalFiles;
+    LoadReport loaded;
+    RenderScene scene = loadSceneArgument(o.scene, lo, log, &loaded);
+    const Bounds subject = loaded.subject;
     const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
                        !o.cmd->count("--ambient") && !builtin;
     if (unlit)

@@ -76,13 +76,13 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
     return p;
 }
 
-RenderScene loadSceneArgument(const std::string& arg, int width, int height, bool ground,
-                              const Logger& log, Bounds* subject) {
+RenderScene loadSceneArgument(const std::string& arg, const LoadOptions& options, const Logger& log,
+                              LoadReport* reportOut) {
     LoadReport report;
-    RenderScene scene = loadScene(arg, {width, height, ground}, &report);
+    RenderScene scene = loadScene(arg, options, &report);
     for (const auto& w : report.warnings) log.warn("{}", w);
     if (arg != "builtin") log.info("{}: {}", arg, report.summary);
-    if (subject) *subject = report.subject;
+    if (reportOut) *reportOut = std::move(report);
     return scene;
 }
 

@@ -4,6 +4,7 @@
 #include "chiaro/core/log.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/scene/scene.h"
+#include "chiaro/scene/scene_loader.h"
 
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -36,8 +37,8 @@ render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, f
 /// 'builtin', a glTF 2.0 file, or any mesh assimp reads (then with a ground plane under it
 /// when `ground`, and lit by nothing). Sets the camera (the file's, or framing the mesh)
 /// for width × height) and `subject` (when given) to the bounds without the ground plane.
-/// Throws IoError naming the file.
-RenderScene loadSceneArgument(const std::string& scene, int width, int height, bool ground,
-                              const Logger& log, Bounds* subject = nullptr);
+/// Throws IoError naming the file. `report` gets the files the scene was read from.
+RenderScene loadSceneArgument(const std::string& scene, const LoadOptions& options,
+                              const Logger& log, LoadReport* report = nullptr);
 
 } // namespace chiaro::cli

@@ -2,7 +2,7 @@
 
 # Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
 # "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
-add_library(chiaro_core STATIC core/image.cpp core/progress.cpp)
+add_library(chiaro_core STATIC core/image.cpp core/progress.cpp core/input_file.cpp)
 target_include_directories(chiaro_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)
@@ -35,7 +35,8 @@ target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json:
 # importers (glTF through tinygltf, every other mesh format through assimp).
 add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
   scene/procedural.cpp scene/light.cpp scene/scene.cpp scene/builtin_scene.cpp
-  scene/camera_path.cpp scene/gltf_import.cpp scene/scene_loader.cpp scene/ply_reader.cpp)
+  scene/camera_path.cpp scene/gltf_import.cpp scene/gltf_document.cpp scene/gltf_validate.cpp
+  scene/scene_loader.cpp scene/ply_reader.cpp)
 target_link_libraries(chiaro_scene PUBLIC chiaro_core
   PRIVATE assimp::assimp chiaro_tinygltf nlohmann_json::nlohmann_json)
 
@@ -139,8 +140,9 @@ if(CHIARO_BUILD_TESTS)
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp)
-  target_link_libraries(scene_test PRIVATE assimp::assimp)
+  chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
+    scene/gltf_validate_test.cpp)
+  target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()

@@ -110,7 +110,7 @@ TEST(GltfScene, LightsCameraAndPhotometryFromTheFile) {
     const auto dir = chiaro::testing::tempDir("gltf_scene");
     writeTestScene(dir / "plane.gltf", 1000.0);
     GltfReport report;
-    const RenderScene scene = loadGltfScene(dir / "plane.gltf", &report);
+    const RenderScene scene = loadGltfScene(dir / "plane.gltf", {}, &report);
     ASSERT_EQ(scene.lights.size(), 1u);
     EXPECT_EQ(scene.lights[0].intensity, 1000.0f);
     EXPECT_NEAR(glm::length(scene.lights[0].position - glm::vec3(0.3f, 2.0f, -0.5f)), 0.0f, 1e-6f);
@@ -192,7 +192,7 @@ TEST(GltfScene, MissingTexturesWarnAndFallBackToTheFactor) {
     ASSERT_TRUE(
         io.WriteGltfSceneToFile(&m, (dir / "textured.gltf").string(), false, true, true, false));
     GltfReport report;
-    const RenderScene scene = loadGltfScene(dir / "textured.gltf", &report);
+    const RenderScene scene = loadGltfScene(dir / "textured.gltf", {}, &report);
     EXPECT_TRUE(scene.textures.empty());
     ASSERT_FALSE(report.warnings.empty());
     EXPECT_NE(report.warnings.front().find("missing"), std::string::npos)
@@ -205,7 +205,7 @@ TEST(GltfScene, TexturesOfTheDamagedHelmetLoad) {
     const auto path = chiaro::testing::sharedData("mesh/DamagedHelmet/DamagedHelmet.gltf");
     CHIARO_SKIP_WITHOUT(path);
     GltfReport report;
-    const RenderScene scene = loadGltfScene(path, &report);
+    const RenderScene scene = loadGltfScene(path, {}, &report);
     EXPECT_EQ(scene.textures.size(), 5u); // albedo, metal-roughness, normal, emissive, AO
     const Material& m = scene.objects.at(0).material;
     EXPECT_GE(m.baseColorTexture, 0);
@@ -220,7 +220,7 @@ TEST(GltfScene, PrimitivesWithoutNormalsGetFlatNormals) {
     const auto path = chiaro::testing::sharedData("mesh/sponza_decimated_187k.glb");
     CHIARO_SKIP_WITHOUT(path);
     GltfReport report;
-    const RenderScene scene = loadGltfScene(path, &report);
+    const RenderScene scene = loadGltfScene(path, {}, &report);
     ASSERT_FALSE(report.warnings.empty());
     EXPECT_NE(report.warnings.back().find("flat normals"), std::string::npos)
         << report.warnings.back();

@@ -1,6 +1,9 @@
 #include "chiaro/scene/gltf_import.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/input_file.h"
+#include "chiaro/scene/gltf_document.h"
+#include "chiaro/scene/gltf_validate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,96 +38,169 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
     return m;
 }
 
-// Reads accessor `index` as `components` floats per element (normalised integers scaled).
+// Where the bytes of element `i` of accessor `a` start (validated: within its view).
+const unsigned char* element(const tinygltf::Model& model, const tinygltf::Accessor& a,
+                             std::size_t i) {
+    const tinygltf::BufferView& v = model.bufferViews[std::size_t(a.bufferView)];
+    const std::size_t size = gltfElementBytes(a.type, a.componentType);
+    const std::size_t stride = v.byteStride ? v.byteStride : size;
+    return model.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset +
+           i * stride;
+}
+
+// One component as a float, normalised integers scaled (the attribute types validateGltf
+// lets through for the attributes read here: FLOAT, normalised UNSIGNED_BYTE and _SHORT).
+float component(const unsigned char* p, int componentType, int c) {
+    switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return float(p[c]) / 255.0f;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        std::uint16_t u;
+        std::memcpy(&u, p + c * 2, 2);
+        return float(u) / 65535.0f;
+    }
+    default: {
+        float f;
+        std::memcpy(&f, p + c * 4, 4);
+        return f;
+    }
+    }
+}
+
+std::uint32_t unsignedAt(const unsigned char* p, int componentType) {
+    if (componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) return p[0];
+    if (componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        std::uint16_t u;
+        std::memcpy(&u, p, 2);
+        return u;
+    }
+    std::uint32_t u;
+    std::memcpy(&u, p, 4);
+    return u;
+}
+
+// Reads validated accessor `index` as `components` floats per element, sparse
+// substitution applied (an accessor without a bufferView starts as zeros).
 std::vector<float> readFloats(const tinygltf::Model& model, int index, int components,
                               const std::string& source) {
-    if (index < 0 || std::size_t(index) >= model.accessors.size())
-        throw IoError(source, "accessor index out of range");
     const tinygltf::Accessor& a = model.accessors[std::size_t(index)];
-    if (a.bufferView < 0)
-        return std::vector<float>(a.count * std::size_t(components), 0.0f); // sparse-only: zeros
-    const tinygltf::BufferView& v = model.bufferViews[std::size_t(a.bufferView)];
-    const tinygltf::Buffer& b = model.buffers[std::size_t(v.buffer)];
-    const int comps = tinygltf::GetNumComponentsInType(std::uint32_t(a.type));
-    const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
-    if (comps < components || size <= 0) throw IoError(source, "unexpected accessor type");
-    const std::size_t stride = v.byteStride ? v.byteStride : std::size_t(comps * size);
-    const std::size_t start = v.byteOffset + a.byteOffset;
-    if (a.count > 0 && start + (a.count - 1) * stride + std::size_t(comps * size) > b.data.size())
-        throw IoError(source, "accessor runs past its buffer");
-    std::vector<float> out(a.count * std::size_t(components));
-    for (std::size_t i = 0; i < a.count; ++i) {
-        const unsigned char* p = b.data.data() + start + i * stride;
-        for (int c = 0; c < components; ++c) {
-            float f = 0;
-            switch (a.componentType) {
-            case TINYGLTF_COMPONENT_TYPE_FLOAT:
-                std::memcpy(&f, p + c * 4, 4);
-                break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-                f = float(p[c]) / 255.0f;
-                break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-                std::uint16_t u;
-                std::memcpy(&u, p + c * 2, 2);
-                f = float(u) / 65535.0f;
-                break;
-            }
-            default:
-                throw IoError(source, "unsupported accessor component type");
-            }
-            out[i * std::size_t(components) + std::size_t(c)] = f;
+    std::vector<float> out(a.count * std::size_t(components), 0.0f);
+    if (a.bufferView >= 0)
+        for (std::size_t i = 0; i < a.count; ++i) {
+            const unsigned char* p = element(model, a, i);
+            for (int c = 0; c < components; ++c)
+                out[i * std::size_t(components) + std::size_t(c)] =
+                    component(p, a.componentType, c);
         }
+    if (!a.sparse.isSparse) return out;
+    const auto& s = a.sparse;
+    const auto& iv = model.bufferViews[std::size_t(s.indices.bufferView)];
+    const auto& vv = model.bufferViews[std::size_t(s.values.bufferView)];
+    const unsigned char* indices = model.buffers[std::size_t(iv.buffer)].data.data() +
+                                   iv.byteOffset + std::size_t(s.indices.byteOffset);
+    const unsigned char* values = model.buffers[std::size_t(vv.buffer)].data.data() +
+                                  vv.byteOffset + std::size_t(s.values.byteOffset);
+    const std::size_t indexBytes =
+        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+        : s.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                                                                            : 4;
+    const std::size_t valueBytes = gltfElementBytes(a.type, a.componentType);
+    for (std::size_t k = 0; k < std::size_t(s.count); ++k) {
+        const std::uint32_t target = unsignedAt(indices + k * indexBytes, s.indices.componentType);
+        if (target >= a.count)
+            throw IoError(source, fmt::format("accessors[{}].sparse: index {} past its {} elements",
+                                              index, target, a.count));
+        for (int c = 0; c < components; ++c)
+            out[target * std::size_t(components) + std::size_t(c)] =
+                component(values + k * valueBytes, a.componentType, c);
     }
     return out;
 }
 
+// Reads a validated index accessor; every index must name one of `vertices` vertices.
 std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, int index,
+                                       std::size_t vertices, const std::string& where,
                                        const std::string& source) {
-    const tinygltf::Accessor& a = model.accessors.at(std::size_t(index));
-    const tinygltf::BufferView& v = model.bufferViews.at(std::size_t(a.bufferView));
-    const tinygltf::Buffer& b = model.buffers.at(std::size_t(v.buffer));
-    const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
-    const std::size_t stride = v.byteStride ? v.byteStride : std::size_t(size);
-    const std::size_t start = v.byteOffset + a.byteOffset;
-    if (a.count > 0 && start + (a.count - 1) * stride + std::size_t(size) > b.data.size())
-        throw IoError(source, "index accessor runs past its buffer");
+    const tinygltf::Accessor& a = model.accessors[std::size_t(index)];
+    if (a.bufferView < 0 || a.sparse.isSparse)
+        throw IoError(source, where + ": a sparse index accessor is not supported");
     std::vector<std::uint32_t> out(a.count);
     for (std::size_t i = 0; i < a.count; ++i) {
-        const unsigned char* p = b.data.data() + start + i * stride;
-        if (size == 1)
-            out[i] = p[0];
-        else if (size == 2) {
-            std::uint16_t u;
-            std::memcpy(&u, p, 2);
-            out[i] = u;
-        } else
-            std::memcpy(&out[i], p, 4);
+        out[i] = unsignedAt(element(model, a, i), a.componentType);
+        if (out[i] >= vertices)
+            throw IoError(source, fmt::format("{}: index {} names vertex {}, past the {} vertices",
+                                              where, i, out[i], vertices));
     }
     return out;
+}
+
+// The scene's nodes in depth-first order with their world matrices, without recursion
+// (validateGltf has checked that the graph is a forest no deeper than its limit).
+std::vector<std::pair<int, glm::mat4>> sceneNodes(const tinygltf::Model& model) {
+    std::vector<std::pair<int, glm::mat4>> out, stack;
+    const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
+    if (std::size_t(sceneIndex) >= model.scenes.size()) return out;
+    const auto& roots = model.scenes[std::size_t(sceneIndex)].nodes;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, glm::mat4(1));
+    while (!stack.empty()) {
+        auto [index, parent] = stack.back();
+        stack.pop_back();
+        const tinygltf::Node& node = model.nodes[std::size_t(index)];
+        const glm::mat4 world = parent * nodeMatrix(node);
+        out.emplace_back(index, world);
+        for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
+            stack.emplace_back(*it, world);
+    }
+    return out;
+}
+
+// Triangles the scene will have, from the accessors' counts: checked against the limit
+// before any vertex is read.
+std::uint64_t sceneTriangles(const tinygltf::Model& model,
+                             const std::vector<std::pair<int, glm::mat4>>& nodes) {
+    std::uint64_t total = 0;
+    for (const auto& [index, world] : nodes) {
+        const int mesh = model.nodes[std::size_t(index)].mesh;
+        if (mesh < 0) continue;
+        for (const auto& prim : model.meshes[std::size_t(mesh)].primitives) {
+            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;
+            const auto pos = prim.attributes.find("POSITION");
+            if (pos == prim.attributes.end()) continue;
+            const int counted = prim.indices >= 0 ? prim.indices : pos->second;
+            total += model.accessors[std::size_t(counted)].count / 3;
+        }
+    }
+    return total;
 }
 
 } // namespace
 
-RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportOut) {
-    const std::string source = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw IoError(source, "no such file");
-    if (std::filesystem::is_directory(path, ec)) throw IoError(source, "is a folder");
-    if (std::filesystem::file_size(path, ec) == 0) throw IoError(source, "empty file");
-    tinygltf::TinyGLTF loader;
-    tinygltf::Model model;
-    std::string err, warn;
-    const bool binary = path.extension() == ".glb" || path.extension() == ".GLB";
-    const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, source)
-                           : loader.LoadASCIIFromFile(&model, &err, &warn, source);
-    if (!ok) {
-        std::string why = err.empty() ? "invalid glTF" : err;
-        while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
-        std::replace(why.begin(), why.end(), '\n', ' ');
-        throw IoError(source, fmt::format("cannot read glTF: {}", why));
+RenderScene loadGltfScene(const std::filesystem::path& path, const GltfOptions& options,
+                          GltfReport* report) {
+    const std::vector<unsigned char> bytes = readInputFile(path, options.maxFileBytes);
+    const std::filesystem::path folder =
+        path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    RenderScene scene = loadGltfScene(bytes, folder, path.string(), options, report);
+    if (report) {
+        std::error_code ec;
+        report->files.insert(report->files.begin(), std::filesystem::weakly_canonical(path, ec));
     }
+    return scene;
+}
+
+RenderScene loadGltfScene(std::span<const unsigned char> bytes, const std::filesystem::path& folder,
+                          const std::string& source, const GltfOptions& options,
+                          GltfReport* reportOut) {
+    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    std::vector<std::filesystem::path> files;
+    const tinygltf::Model model = parseGltf(bytes, binary, folder, source, options, &files);
+    validateGltf(model, source, options.maxNodeDepth);
+    const auto nodes = sceneNodes(model);
+    if (const std::uint64_t t = sceneTriangles(model, nodes); t > options.maxTriangles)
+        throw IoError(source, fmt::format("{} triangles, more than the limit of {}", t,
+                                          options.maxTriangles));
     GltfReport report;
+    report.files = std::move(files);
     RenderScene scene;
     scene.name = source;
     int flatNormalPrimitives = 0;
@@ -135,9 +211,9 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
         int& slot = textureMap[std::size_t(gltfTexture)];
         if (slot != -2) return slot;
         slot = -1;
-        const int source = model.textures[std::size_t(gltfTexture)].source;
-        if (source < 0 || std::size_t(source) >= model.images.size()) return slot;
-        const tinygltf::Image& img = model.images[std::size_t(source)];
+        const int image = model.textures[std::size_t(gltfTexture)].source;
+        if (image < 0) return slot;
+        const tinygltf::Image& img = model.images[std::size_t(image)];
         const std::string name = img.uri.empty() ? img.name : img.uri;
         if (img.width <= 0 || img.height <= 0 || img.component != 4 || img.bits != 8 ||
             img.image.size() != std::size_t(img.width) * std::size_t(img.height) * 4) {
@@ -152,13 +228,13 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
         return slot;
     };
 
-    auto visit = [&](auto&& self, int nodeIndex, const glm::mat4& parent) -> void {
-        if (nodeIndex < 0 || std::size_t(nodeIndex) >= model.nodes.size()) return;
+    for (const auto& [nodeIndex, world] : nodes) {
         const tinygltf::Node& node = model.nodes[std::size_t(nodeIndex)];
-        const glm::mat4 world = parent * nodeMatrix(node);
-        if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size()) {
+        if (node.mesh >= 0) {
             ++report.meshes;
-            for (const auto& prim : model.meshes[std::size_t(node.mesh)].primitives) {
+            const auto& primitives = model.meshes[std::size_t(node.mesh)].primitives;
+            for (std::size_t primIndex = 0; primIndex < primitives.size(); ++primIndex) {
+                const auto& prim = primitives[primIndex];
                 if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
                     report.warnings.push_back("a non-triangle primitive was skipped");
                     continue;
@@ -181,7 +257,10 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                 }
                 std::vector<std::uint32_t> idx;
                 if (prim.indices >= 0)
-                    idx = readIndices(model, prim.indices, source);
+                    idx = readIndices(
+                        model, prim.indices, mesh.positions.size(),
+                        fmt::format("meshes[{}].primitives[{}].indices", node.mesh, primIndex),
+                        source);
                 else
                     for (std::uint32_t i = 0; i < mesh.positions.size(); ++i) idx.push_back(i);
                 for (std::size_t i = 0; i + 2 < idx.size(); i += 3)
@@ -206,7 +285,7 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                     report.cleaning.normalsComputed = true;
                 }
                 Material m;
-                if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
+                if (prim.material >= 0) {
                     const auto& gm = model.materials[std::size_t(prim.material)];
                     const auto& pbr = gm.pbrMetallicRoughness;
                     if (pbr.baseColorFactor.size() >= 3)
@@ -239,7 +318,7 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                 scene.objects.push_back({std::move(mesh), m, world});
             }
         }
-        if (node.camera >= 0 && !scene.camera && std::size_t(node.camera) < model.cameras.size()) {
+        if (node.camera >= 0 && !scene.camera) {
             const auto& c = model.cameras[std::size_t(node.camera)];
             if (c.type == "perspective") {
                 Camera cam;
@@ -254,7 +333,7 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
         if (auto e = node.extensions.find("KHR_lights_punctual");
             e != node.extensions.end() && e->second.Has("light")) {
             const int li = e->second.Get("light").GetNumberAsInt();
-            if (li >= 0 && std::size_t(li) < model.lights.size()) {
+            {
                 const auto& gl = model.lights[std::size_t(li)];
                 Light l;
                 l.type = gl.type == "directional" ? Light::Type::Directional
@@ -278,11 +357,7 @@ RenderScene loadGltfScene(const std::filesystem::path& path, GltfReport* reportO
                 ++report.lights;
             }
         }
-        for (int child : node.children) self(self, child, world);
-    };
-    const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (std::size_t(sceneIndex) < model.scenes.size())
-        for (int n : model.scenes[std::size_t(sceneIndex)].nodes) visit(visit, n, glm::mat4(1.0f));
+    }
     if (scene.objects.empty()) throw IoError(source, "the scene has no meshes with triangles");
     if (flatNormalPrimitives > 0)
         report.warnings.push_back(fmt::format(

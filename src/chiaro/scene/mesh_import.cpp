@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/core/file_name.h"
+#include "chiaro/core/input_file.h"
 #include "chiaro/scene/gltf_import.h"
 #include "chiaro/scene/ply_reader.h"
 
@@ -80,11 +81,11 @@ void finishImport(Mesh& mesh, MeshReport& report, const ImportOptions& options,
 Mesh importGltfMesh(const std::filesystem::path& path, const ImportOptions& options,
                     MeshReport& report) {
     GltfReport g;
-    const RenderScene scene = loadGltfScene(path, &g);
+    GltfOptions go;
+    go.maxTriangles = options.maxTriangles;
+    go.allowExternalFiles = options.allowExternalFiles;
+    const RenderScene scene = loadGltfScene(path, go, &g);
     Mesh mesh = scene.worldMesh();
-    if (mesh.triangleCount() > options.maxTriangles)
-        throw IoError(path.string(),
-                      fmt::format("more than {} triangles (the limit)", options.maxTriangles));
     report = g.cleaning;
     report.notes = g.warnings;
     if (options.recomputeNormals) {
@@ -107,10 +108,7 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
                 MeshReport* reportOut) {
     options.validate();
     const std::string source = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw IoError(source, "no such file");
-    if (std::filesystem::is_directory(path, ec)) throw IoError(source, "is a folder");
-    if (std::filesystem::file_size(path, ec) == 0) throw IoError(source, "empty file");
+    checkInputFile(path);
     const std::string ext = lowerExtension(source);
     if (ext == ".gltf" || ext == ".glb") {
         MeshReport report;

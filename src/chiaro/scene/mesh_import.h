@@ -19,6 +19,8 @@ struct ImportOptions {
     /// Refuse files with more triangles than this (the file is checked before any large
     /// allocation of ours).
     std::size_t maxTriangles = std::size_t(1) << 27;
+    /// A glTF's buffers outside its folder are read (GltfOptions::allowExternalFiles).
+    bool allowExternalFiles = false;
     /// Throws ParameterError for a crease angle outside 0..180 degrees.
     void validate() const;
 };

@@ -25,7 +25,10 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
             fmt::format("{} object(s), {} light(s)", scene.objects.size(), scene.lights.size());
     } else if (ext == ".gltf" || ext == ".glb") {
         GltfReport g;
-        scene = loadGltfScene(arg, &g);
+        GltfOptions go;
+        go.allowExternalFiles = options.allowExternalFiles;
+        scene = loadGltfScene(arg, go, &g);
+        r.files = g.files;
         for (const auto& w : g.warnings) r.warnings.push_back(fmt::format("{}: {}", arg, w));
         for (const auto& w : g.cleaning.warnings())
             r.warnings.push_back(fmt::format("{}: {}", arg, w));
@@ -38,6 +41,8 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
         for (const auto& w : mr.warnings()) r.warnings.push_back(fmt::format("{}: {}", arg, w));
         r.summary = fmt::format("{} triangles", mesh.triangleCount());
         scene.name = arg;
+        std::error_code ec;
+        r.files.push_back(std::filesystem::weakly_canonical(arg, ec));
         scene.objects.push_back({std::move(mesh), Material{}, glm::mat4(1.0f)});
     }
     const Bounds b = scene.bounds();

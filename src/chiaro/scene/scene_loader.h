@@ -14,12 +14,17 @@ namespace chiaro {
 struct LoadOptions {
     int width = 1280, height = 720; ///< the image the framing camera is made for
     bool ground = false;            ///< add a plane under the bounds, 3× their extent
+    /// glTF buffers and images outside the scene's folder are read (GltfOptions).
+    bool allowExternalFiles = false;
 };
 
 struct LoadReport {
     std::vector<std::string> warnings; ///< each names the file
     std::string summary;               ///< "N primitive(s), M triangles, …"
     Bounds subject;                    ///< bounds of the scene before the ground plane
+    /// Every file the scene was read from (the scene file, a glTF's buffers and images),
+    /// canonical: a command's outputs must not replace any of them.
+    std::vector<std::filesystem::path> files;
 };
 
 /// Throws IoError naming the file (missing, unreadable, no triangles …).
