@@ -61,13 +61,7 @@ std::pair<int, int> parseSize(const std::string& option, const std::string& s) {
 }
 
 void writeText(const fs::path& path, const std::string& text) {
-    AtomicFile file(path);
-    {
-        std::ofstream out(file.tempPath(), std::ios::binary);
-        out << text;
-        if (!out.flush()) throw IoError(path.string(), "cannot write");
-    }
-    file.commit();
+    writeWholeFile(path, text);
 }
 
 bool haveExecutable(const std::string& name) {
@@ -87,12 +81,11 @@ void writeGraph(const fs::path& path, const std::string& dot) {
     const std::string ext = extensionOf(path);
     if (ext == ".dot") return writeText(path, dot);
     AtomicFile file(path);
-    const fs::path source = file.tempPath().string() + ".dot";
-    {
-        std::ofstream out(source, std::ios::binary);
-        out << dot;
-        if (!out.flush()) throw IoError(path.string(), "cannot write");
-    }
+    const AtomicFile dotSource(file.tempPath().string() + ".dot"); // never committed: removed
+    const fs::path& source = dotSource.tempPath();
+    writeFileChecked(source,
+                     std::span(reinterpret_cast<const unsigned char*>(dot.data()), dot.size()),
+                     path.string());
     // posix_spawnp, not fork: this process has TBB threads and a GL context, and a forked
     // child may only call async-signal-safe functions before exec.
     const std::string format = "-T" + ext.substr(1), input = source.string(),
@@ -108,8 +101,6 @@ void writeGraph(const fs::path& path, const std::string& dot) {
     const int spawned = posix_spawnp(&pid, "dot", &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (spawned == 0) waitpid(pid, &status, 0);
-    std::error_code ec;
-    fs::remove(source, ec);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw IoError(path.string(), spawned != 0
                                          ? "drawing the graph needs Graphviz's dot (apt install "

@@ -4,6 +4,7 @@
 #include "ao_command.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/log.h"
+#include "chiaro/io/atomic_file.h"
 #include "compare_command.h"
 #include "info_command.h"
 #include "operators_command.h"
@@ -18,6 +19,7 @@
 using namespace chiaro;
 
 int main(int argc, char** argv) {
+    chiaro::installTemporaryFileCleanup(); // Ctrl-C mid-write leaves no temporary file
     CLI::App app{"chiaro — HDR tone mapping and ambient occlusion toolkit.\n"
                  "Tone-maps HDR images (.hdr .exr .pfm .tif) with the classic operators, "
                  "reports luminance statistics, draws comparison sheets, bakes or renders "

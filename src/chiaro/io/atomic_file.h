@@ -1,27 +1,60 @@
 #pragma once
-// RAII guard for "write a temporary file beside the target, then rename": readers never
-// see a half-written file, and a failure (or an exception) leaves no partial output.
+// Writing files so that readers never see a half-written one: write a temporary file beside
+// the target, check that every byte reached the disk (write, fsync and close results), then
+// rename it over the target. A failure, an exception or a SIGINT/SIGTERM leaves the target
+// as it was and no temporary behind.
+//
+// Targets: a symbolic link is written through (the file it names is replaced, the link
+// stays); a folder, a device, a FIFO or a socket is refused, never replaced (run as root,
+// replacing /dev/null with a regular file would break the system).
 #include <filesystem>
+#include <span>
+#include <string_view>
 
 namespace chiaro {
 
 class AtomicFile {
   public:
-    /// Checks that the target's folder exists and that the target is not a folder.
-    explicit AtomicFile(std::filesystem::path target);
+    /// Checks the target (above) and that its folder exists and is writable; IoError naming
+    /// the target otherwise.
+    explicit AtomicFile(const std::filesystem::path& target);
     ~AtomicFile(); ///< removes the temporary file unless commit() succeeded
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
 
     /// Where to write. Keeps the target's extension (format detection goes by it).
     const std::filesystem::path& tempPath() const { return m_temp; }
+    /// The file that will be replaced: the target, or what the target links to.
     const std::filesystem::path& target() const { return m_target; }
-    /// Renames the temporary file over the target.
+    /// Renames the temporary file over the target; IoError when the temporary is missing
+    /// (its writer failed without saying so) or the rename fails.
     void commit();
 
   private:
     std::filesystem::path m_target, m_temp;
+    int m_slot = -1; ///< in the registry of temporaries removed on a signal
     bool m_committed = false;
 };
+
+/// The file the output `path` will replace: `path` itself, or the file a symbolic link
+/// there names. IoError naming `path` for a folder, a device, a FIFO or a socket, or a
+/// missing or unwritable folder.
+std::filesystem::path resolveOutput(const std::filesystem::path& path);
+
+/// Writes `bytes` to `path` (a new file; no rename) and makes sure they reached the disk:
+/// every write() checked, then fsync() and close(). IoError naming `name` with the
+/// system's reason ("No space left on device", "File too large") otherwise.
+void writeFileChecked(const std::filesystem::path& path, std::span<const unsigned char> bytes,
+                      const std::string& name);
+
+/// writeFileChecked through an AtomicFile: all of `bytes` at `target`, or nothing.
+void writeWholeFile(const std::filesystem::path& target, std::span<const unsigned char> bytes);
+void writeWholeFile(const std::filesystem::path& target, std::string_view text);
+
+/// Installs the handlers that remove every live temporary file on SIGINT, SIGTERM and
+/// SIGHUP before the signal ends the process, and ignores SIGXFSZ, so that a write past
+/// `ulimit -f` fails with EFBIG (reported like a full disk) instead of killing the process
+/// mid-file. For programs' main(); idempotent.
+void installTemporaryFileCleanup();
 
 } // namespace chiaro

@@ -5,6 +5,7 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cctype>
@@ -145,17 +146,23 @@ FileKind fileKindOf(const fs::path& path) {
 
 namespace {
 
+// OpenImageIO encodes into memory and chiaro writes the bytes itself: its PNG writer does
+// not report a failed write (a full disk gave a truncated file and success), and libjpeg's
+// default error handler calls exit(). Memory writes cannot fail that way; ours are checked.
 void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::TypeDesc dataType,
                    const void* data) {
     AtomicFile file(target);
     auto out = OIIO::ImageOutput::create(target.string());
     if (!out) throw IoError(target.string(), "unsupported output format: " + oiioError("?"));
-    if (!out->open(file.tempPath().string(), spec))
-        throw IoError(target.string(), "cannot write: " + oiioError("open failed"));
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    if (!out->set_ioproxy(&memory) || !out->open(target.string(), spec))
+        throw IoError(target.string(), "cannot encode: " + oiioError("open failed"));
     const bool ok = out->write_image(dataType, data);
     const bool closed = out->close();
-    if (!ok || !closed)
-        throw IoError(target.string(), "cannot write: " + oiioError("write failed"));
+    if (!ok || !closed || out->has_error() || bytes.empty())
+        throw IoError(target.string(), "cannot encode: " + oiioError("write failed"));
+    writeFileChecked(file.tempPath(), bytes, target.string());
     file.commit();
 }
 
@@ -163,22 +170,24 @@ void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::Ty
 
 void writePfm(const fs::path& target, const Image& image) {
     AtomicFile file(target);
-    std::FILE* f = std::fopen(file.tempPath().c_str(), "wb");
-    if (!f) throw IoError(target.string(), "cannot create file");
     const int ch = image.channels() == 1 ? 1 : 3;
     // "PF" = RGB, "Pf" = grey; a negative scale means little-endian; rows bottom to top.
-    std::fprintf(f, "%s\n%d %d\n-1.0\n", ch == 3 ? "PF" : "Pf", image.width(), image.height());
-    std::vector<float> row(std::size_t(image.width()) * std::size_t(ch));
-    bool ok = true;
-    for (int y = image.height() - 1; y >= 0 && ok; --y) {
+    const std::string header =
+        fmt::format("{}\n{} {}\n-1.0\n", ch == 3 ? "PF" : "Pf", image.width(), image.height());
+    const std::size_t rowFloats = std::size_t(image.width()) * std::size_t(ch);
+    std::vector<unsigned char> bytes(header.size() +
+                                     rowFloats * std::size_t(image.height()) * sizeof(float));
+    std::memcpy(bytes.data(), header.data(), header.size());
+    std::vector<float> row(rowFloats);
+    for (int y = image.height() - 1, k = 0; y >= 0; --y, ++k) {
         const float* src = image.row(y);
         for (int x = 0; x < image.width(); ++x)
             for (int c = 0; c < ch; ++c)
                 row[std::size_t(x * ch + c)] = src[std::size_t(x) * image.channels() + c];
-        ok = std::fwrite(row.data(), sizeof(float), row.size(), f) == row.size();
+        std::memcpy(bytes.data() + header.size() + std::size_t(k) * rowFloats * sizeof(float),
+                    row.data(), rowFloats * sizeof(float));
     }
-    ok = (std::fclose(f) == 0) && ok;
-    if (!ok) throw IoError(target.string(), "cannot write (disk full?)");
+    writeFileChecked(file.tempPath(), bytes, target.string());
     file.commit();
 }
 

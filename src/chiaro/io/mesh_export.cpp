@@ -37,13 +37,7 @@ void put(std::string& out, const T& v) {
 }
 
 void writeBytes(const fs::path& path, const std::string& bytes) {
-    AtomicFile file(path);
-    {
-        std::ofstream out(file.tempPath(), std::ios::binary);
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        if (!out.flush()) throw IoError(path.string(), "cannot write");
-    }
-    file.commit();
+    writeWholeFile(path, bytes);
 }
 
 // PNG bytes of an 8-bit encoding of `image`, through a temporary file (OpenImageIO
