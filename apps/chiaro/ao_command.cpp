@@ -139,7 +139,8 @@ WriteOptions dataWriteOptions(int bits) {
     return wo;
 }
 
-Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
+// `outputs` learns the files the mesh was read from (a glTF's buffers are inputs too).
+Mesh loadMesh(const AoCommand::Options& o, const Logger& log, OutputSet& outputs) {
     ImportOptions io;
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
@@ -150,6 +151,7 @@ Mesh loadMesh(const AoCommand::Options& o, const Logger& log) {
     Mesh mesh =
         isBuiltinMesh(o.mesh, &builtin) ? builtinMesh(builtin) : importMesh(o.mesh, io, &report);
     for (const auto& w : report.warnings()) log.warn("{}: {}", o.mesh, w);
+    outputs.addInputs(report.files);
     if (o.needUvs && !mesh.hasUvs())
         throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
                                      "needs them (use --mode vertex)",
@@ -204,11 +206,13 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
         throw UsageError("--gltf is for texel mode; in vertex mode give -o FILE.glb");
     }
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
-    for (const auto& out : outputs) checkOutput(out, {o.mesh}, o.force);
+    OutputSet files({o.mesh}, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
     toParams(o, nullptr); // every option is checked before the mesh is read
 
     o.needUvs = mode == "texel";
-    const Mesh mesh = loadMesh(o, log);
+    const Mesh mesh = loadMesh(o, log, files);
     const Bounds bounds = mesh.bounds();
     const AoParams params = toParams(o, &bounds);
     EmbreeDevice device;
@@ -229,22 +233,27 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
                                                              : std::span<const glm::vec3>(),
                               nullptr};
         if (ext == ".ply")
-            writePly(o.output, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
+            files.write(temp[0], [&](const fs::path& p) {
+                writePly(p, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
+            });
         else
-            writeGltf(o.output, view);
+            files.write(temp[0], [&](const fs::path& p) { writeGltf(p, view); });
         extra = {{"mode", "vertex"}, {"points", mesh.vertexCount()}};
     } else {
         const AoMaps maps = bakeAoMaps(scene, mesh, params, texelParams(o), &bar);
         bar.finish();
         stats = maps.stats;
-        writeImage(o.output, maps.ao, wo);
+        std::size_t k = 0;
+        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, maps.ao, wo); });
         if (o.bentNormals)
-            writeImage(outputs[1],
-                       encodeNormals(maps.bent, fileKindOf(o.output) == FileKind::Integer), wo);
+            files.write(temp[k++], [&](const fs::path& p) {
+                writeImage(p, encodeNormals(maps.bent, fileKindOf(o.output) == FileKind::Integer),
+                           wo);
+            });
         if (!o.gltf.empty()) {
             const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
                                   &maps.ao};
-            writeGltf(o.gltf, view);
+            files.write(temp[k++], [&](const fs::path& p) { writeGltf(p, view); });
         }
         extra = {{"mode", "texel"},
                  {"points", maps.coveredTexels},
@@ -257,8 +266,9 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
         j.update(extra);
         j["mesh"] = o.mesh;
         j["triangles"] = mesh.triangleCount();
-        writeText(o.statsJson, j.dump(2) + "\n");
+        files.write(temp.back(), [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
+    files.commit();
     for (const auto& out : outputs) log.info("wrote {}", out.string());
     return 0;
 }
@@ -277,7 +287,9 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     }
     if (o.bentNormals) outputs.push_back(sibling(o.output, "_bent", exr ? ".exr" : ext));
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
-    for (const auto& out : outputs) checkOutput(out, {o.mesh}, o.force);
+    OutputSet files({o.mesh}, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
     toParams(o, nullptr);
     const glm::vec3 up = toVec3(parseVec3("--up", o.up));
     std::optional<glm::vec3> eye, target;
@@ -294,7 +306,7 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
         c.validate();
     }
 
-    const Mesh mesh = loadMesh(o, log);
+    const Mesh mesh = loadMesh(o, log, files);
     const Bounds bounds = mesh.bounds();
     Camera camera = frameBounds(bounds, width, height, o.fov);
     if (eye) camera.eye = *eye;
@@ -308,14 +320,17 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
     const ScreenAo s = renderScreenAo(scene, mesh, camera, params, o.bentNormals, &bar);
     bar.finish();
     std::size_t k = 0;
-    writeImage(outputs[k++], s.ao, wo);
+    files.write(temp[k++], [&](const fs::path& p) { writeImage(p, s.ao, wo); });
     if (exr) {
         const WriteOptions f = dataWriteOptions(8);
-        if (ext != ".exr") writeImage(outputs[k++], s.ao, f);
-        writeImage(outputs[k++], s.normal, f);
-        writeImage(outputs[k++], s.depth, f);
+        if (ext != ".exr")
+            files.write(temp[k++], [&](const fs::path& p) { writeImage(p, s.ao, f); });
+        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, s.normal, f); });
+        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, s.depth, f); });
     }
-    if (o.bentNormals) writeImage(outputs[k++], encodeNormals(s.bent, !exr), wo);
+    if (o.bentNormals)
+        files.write(temp[k++],
+                    [&](const fs::path& p) { writeImage(p, encodeNormals(s.bent, !exr), wo); });
     report(log, "ao render", s.stats, scene.buildSeconds());
     if (!o.statsJson.empty()) {
         json j = statsJson(s.stats, scene.buildSeconds(), params);
@@ -327,8 +342,9 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
                        {"target", {camera.target.x, camera.target.y, camera.target.z}},
                        {"up", {camera.up.x, camera.up.y, camera.up.z}},
                        {"fov_y_degrees", camera.fovYDegrees}};
-        writeText(o.statsJson, j.dump(2) + "\n");
+        files.write(temp.back(), [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
+    files.commit();
     for (const auto& out : outputs) log.info("wrote {}", out.string());
     return 0;
 }

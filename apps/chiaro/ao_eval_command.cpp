@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -185,6 +186,12 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
     if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
+    const bool createDir = !fs::exists(dir);
+    { // the folder's own folder must take it, checked before the work
+        const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+        if (createDir && (!fs::is_directory(parent) || ::access(parent.c_str(), W_OK) != 0))
+            throw IoError(dir.string(), "cannot create the output folder here");
+    }
 
     LoadOptions lo;
     lo.width = w;
@@ -221,6 +228,20 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     context.check("AO evaluation");
 
     fs::create_directories(dir);
+    // All the files or none; a folder made for them goes too when they do.
+    struct RemoveIfEmpty {
+        fs::path dir;
+        bool armed;
+        ~RemoveIfEmpty() {
+            std::error_code ec;
+            if (armed) fs::remove(dir, ec); // only an empty folder is removed
+        }
+    } madeDir{dir, createDir};
+    OutputSet outputs({}, false);
+    outputs.addInputs(loaded.files);
+    auto writeTo = [&](const std::string& name, auto&& writer) {
+        outputs.write(outputs.add(dir / name), writer);
+    };
     json meta = {{"scene", o.scene},
                  {"views", views.size()},
                  {"size", fmt::format("{}x{}", w, h)},
@@ -258,21 +279,25 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     }
     json results = meta;
     results["methods"] = methods;
-    writeText(dir / "results.json", results.dump(2) + "\n");
+    writeTo("results.json", [&](const fs::path& p) { writeText(p, results.dump(2) + "\n"); });
     const std::string md = markdownTable(r, variants, meta);
-    writeText(dir / "results.md", md);
-    writeImage(dir / "sheet.png", render::aoEvalSheet(r, variants, o.tile));
+    writeTo("results.md", [&](const fs::path& p) { writeText(p, md); });
+    writeTo("sheet.png",
+            [&](const fs::path& p) { writeImage(p, render::aoEvalSheet(r, variants, o.tile)); });
     if (o.images) { // every AO image as linear 16-bit PNG (1 = open)
         WriteOptions wo;
         wo.encode.transfer = Transfer::Linear;
         wo.encode.bits = 16;
         for (std::size_t k = 0; k < views.size(); ++k) {
-            writeImage(dir / fmt::format("view{}_reference.png", k), r.references[k], wo);
+            writeTo(fmt::format("view{}_reference.png", k),
+                    [&](const fs::path& p) { writeImage(p, r.references[k], wo); });
             for (std::size_t i = 0; i < variants.size(); ++i)
-                writeImage(dir / fmt::format("view{}_{}.png", k, variants[i].name),
-                           r.methods[i].images[k], wo);
+                writeTo(fmt::format("view{}_{}.png", k, variants[i].name),
+                        [&](const fs::path& p) { writeImage(p, r.methods[i].images[k], wo); });
         }
     }
+    outputs.commit();
+    madeDir.armed = false;
     if (!quiet) std::fputs(md.c_str(), stdout);
     log.info("wrote {}/sheet.png, results.md, results.json (reference: {:.1f} s, {:.2f} Mrays/s)",
              dir.string(), r.referenceSeconds, meta["reference_mrays_per_s"].get<double>());

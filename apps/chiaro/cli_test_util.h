@@ -24,10 +24,14 @@ inline std::string slurp(const fs::path& p) {
     return {std::istreambuf_iterator<char>(in), {}};
 }
 
-inline CliRun runChiaro(const std::string& args, const fs::path& dir) {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = std::string("'") + CHIARO_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "' </dev/null";
+// `prefix` runs in the same shell first ("ulimit -f 4;" for a full disk). The captured
+// output goes to the parent of `dir`, so that `dir` holds only what chiaro wrote.
+inline CliRun runChiaro(const std::string& args, const fs::path& dir,
+                        const std::string& prefix = "") {
+    const fs::path out = dir.parent_path() / (dir.filename().string() + ".stdout"),
+                   err = dir.parent_path() / (dir.filename().string() + ".stderr");
+    const std::string cmd = prefix + std::string("'") + CHIARO_EXE + "' " + args + " >'" +
+                            out.string() + "' 2>'" + err.string() + "' </dev/null";
     const int status = std::system(cmd.c_str());
     CliRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -38,9 +42,10 @@ inline CliRun runChiaro(const std::string& args, const fs::path& dir) {
     return r;
 }
 
+/// Every entry of `dir`, recursively (hidden temporaries and new folders included).
 inline std::size_t countFiles(const fs::path& dir) {
     std::size_t n = 0;
-    for (auto& e : fs::directory_iterator(dir)) n += e.is_regular_file();
+    for ([[maybe_unused]] auto& e : fs::recursive_directory_iterator(dir)) ++n;
     return n;
 }
 
@@ -50,15 +55,17 @@ inline std::string q(const fs::path& p) {
 
 // Expects an error exit with a single line naming `name`, and no new files in `dir`.
 inline void expectFailure(const std::string& args, const fs::path& dir, int code,
-                          const std::string& name, const std::string& words = "") {
+                          const std::string& name, const std::string& words = "",
+                          const std::string& prefix = "") {
     const std::size_t before = countFiles(dir);
-    const CliRun r = runChiaro(args, dir);
+    const CliRun r = runChiaro(args, dir, prefix);
     EXPECT_EQ(r.code, code) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
     if (!words.empty()) {
         EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
     }
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
+    EXPECT_EQ(r.err.find(".tmp"), std::string::npos) << "names a temporary file: " << r.err;
     EXPECT_EQ(countFiles(dir), before) << "partial output left by: " << args;
 }
 

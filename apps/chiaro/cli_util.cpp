@@ -109,17 +109,6 @@ void writeGraph(const fs::path& path, const std::string& dot) {
     file.commit();
 }
 
-void checkOutput(const fs::path& out, const std::vector<fs::path>& inputs, bool force) {
-    std::error_code ec;
-    for (const auto& in : inputs)
-        if (fs::exists(out, ec) && fs::equivalent(in, out, ec) && !force)
-            throw UsageError(
-                fmt::format("{}: output would overwrite the input (use --force)", out.string()));
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, ec)) throw IoError(out.string(), "output folder does not exist");
-    if (fs::is_directory(out, ec)) throw IoError(out.string(), "is a folder");
-}
-
 CLI::Option* addAllowExternalFiles(CLI::App* app, bool& value) {
     return app->add_flag("--allow-external-files", value,
                          "Let a glTF read buffers and images outside its folder (absolute "

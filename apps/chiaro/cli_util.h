@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the subcommands of the chiaro tool.
 #include "chiaro/core/enum_names.h"
+#include "chiaro/io/output_set.h"
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -26,10 +27,6 @@ bool haveExecutable(const std::string& name);
 /// Writes a Graphviz diagram: the text itself for .dot, else drawn by Graphviz's `dot`
 /// (.png, .svg); IoError naming the file when dot is missing or fails.
 void writeGraph(const std::filesystem::path& path, const std::string& dot);
-/// Refuses to overwrite an input (unless `force`) and checks the output's folder exists
-/// and that the output is not a folder, before any work is done.
-void checkOutput(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
-                 bool force);
 /// --allow-external-files, the same words for every command that reads scenes.
 CLI::Option* addAllowExternalFiles(CLI::App* app, bool& value);
 /// Lower-case extension with the dot (".png").

@@ -10,6 +10,8 @@
 
 namespace chiaro::cli {
 
+namespace fs = std::filesystem;
+
 using json = nlohmann::json;
 
 CompareCommand::CompareCommand(CLI::App& app)
@@ -43,9 +45,10 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     for (Operator op : ops) settings.validate(op); // before the image is read
     if (fileKindOf(m_out) != FileKind::Integer)
         throw UsageError(fmt::format("{}: the contact sheet must be .png, .jpg or .tif", m_out));
-    checkOutput(m_out, {m_in}, m_force);
-    if (!m_plotPath.empty()) checkOutput(m_plotPath, {m_in}, m_force);
-    if (!m_json.empty()) checkOutput(m_json, {m_in}, m_force);
+    OutputSet outputs({m_in}, m_force);
+    const fs::path out = outputs.add(m_out);
+    const fs::path plotOut = m_plotPath.empty() ? fs::path() : outputs.add(m_plotPath);
+    const fs::path jsonOut = m_json.empty() ? fs::path() : outputs.add(m_json);
     const Image scene = readInput(m_in, m_operator.maxPixels);
     std::vector<ToneMapResult> results;
     ProgressBar bar("compare", ops.size(),
@@ -68,13 +71,16 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     const LuminanceStats& stats = results.front().stats;
     const Image sheet = makeContactSheet(
         entries, stats, std::filesystem::path(m_in).filename().string(), m_tileWidth, m_columns);
-    writeImage(m_out, sheet);
-    if (!m_plotPath.empty()) writeImage(m_plotPath, makeCurvePlot(entries, stats));
+    outputs.write(out, [&](const fs::path& p) { writeImage(p, sheet); });
+    if (!m_plotPath.empty())
+        outputs.write(plotOut,
+                      [&](const fs::path& p) { writeImage(p, makeCurvePlot(entries, stats)); });
     if (!m_json.empty()) {
         json j = {{"input", m_in}, {"output", m_out}, {"statistics", statsJson(stats)}};
         for (const auto& r : results) j["operators"].push_back(r.parameters);
-        writeText(m_json, j.dump(2) + "\n");
+        outputs.write(jsonOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
+    outputs.commit();
     log.info("{} -> {} ({} operators)", m_in, m_out, ops.size());
     return 0;
 }

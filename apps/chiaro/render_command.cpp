@@ -204,13 +204,19 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--ambient-ground") &&
         !(std::isfinite(o.groundAmbient) && o.groundAmbient >= 0))
         throw UsageError("--ambient-ground must be >= 0 cd/m²");
-    const std::vector<fs::path> inputs =
-        builtin ? std::vector<fs::path>{} : std::vector<fs::path>{o.scene};
+    std::vector<fs::path> inputs;
+    if (!builtin) inputs.push_back(o.scene);
+    if (!o.cameraPath.empty()) inputs.push_back(o.cameraPath);
+    // Every output is declared (and checked) now; all are put in place together at the end,
+    // or none: a failed frame or a failed --stats-json leaves nothing of this run behind.
+    OutputSet outputs(inputs, o.force);
+    std::vector<fs::path> frameFiles;
     for (int f = 0; f < o.frames; ++f)
-        checkOutput(frameName(o.output, f, o.frames), inputs, o.force);
-    if (!o.hdrOut.empty()) checkOutput(o.hdrOut, {}, o.force);
-    if (!o.aoOut.empty()) checkOutput(o.aoOut, inputs, o.force);
-    if (!o.statsJson.empty()) checkOutput(o.statsJson, {}, o.force);
+        frameFiles.push_back(outputs.add(frameName(o.output, f, o.frames)));
+    const fs::path hdrFile = o.hdrOut.empty() ? fs::path() : outputs.add(o.hdrOut);
+    const fs::path aoFile = o.aoOut.empty() ? fs::path() : outputs.add(o.aoOut);
+    const fs::path statsFile = o.statsJson.empty() ? fs::path() : outputs.add(o.statsJson);
+    fs::path graphFile;
     if (!o.graph.empty()) {
         const std::string ext = extensionOf(o.graph);
         if (ext != ".dot" && ext != ".png" && ext != ".svg")
@@ -218,7 +224,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         if (ext != ".dot" && !haveExecutable("dot"))
             throw IoError(o.graph, "drawing the graph needs Graphviz's dot (apt install graphviz); "
                                    "write .dot instead");
-        checkOutput(o.graph, inputs, o.force);
+        graphFile = outputs.add(o.graph);
     }
 
     LoadOptions lo;
@@ -227,6 +233,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     lo.allowExternalFiles = o.allowExternalFiles;
     LoadReport loaded;
     RenderScene scene = loadSceneArgument(o.scene, lo, log, &loaded);
+    outputs.addInputs(loaded.files); // a scene's .bin and textures are inputs too
     const Bounds subject = loaded.subject;
     const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
                        !o.cmd->count("--ambient") && !builtin;
@@ -267,6 +274,23 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         cam.validate();
         fixed = cam;
     }
+    // Every frame's camera is checked before the first is rendered: a path whose eye passes
+    // through its target fails now, naming the file and the frame, not after some frames.
+    auto frameCamera = [&](int f) {
+        const float t = o.frames == 1 ? 0.0f : float(f) / float(o.frames - 1);
+        Camera cam = fixed ? *fixed : cameraOnPath(scene, t, ro.width, ro.height);
+        cam.width = ro.width;
+        cam.height = ro.height;
+        return cam;
+    };
+    for (int f = 0; f < o.frames && !fixed; ++f) {
+        try {
+            frameCamera(f).validate();
+        } catch (const UsageError& e) {
+            const std::string source = o.cameraPath.empty() ? o.scene : o.cameraPath;
+            throw IoError(source, fmt::format("frame {}: {}", f, e.what()));
+        }
+    }
     gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
     log.info("GPU: {} ({}), EGL {}", context.info().renderer, context.info().version,
              context.info().platform);
@@ -277,13 +301,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     json frames = json::array();
     const float dt = float(1.0 / o.fps);
     for (int f = 0; f < o.frames; ++f) {
-        const float t = o.frames == 1 ? 0.0f : float(f) / float(o.frames - 1);
-        Camera cam = fixed ? *fixed : cameraOnPath(scene, t, ro.width, ro.height);
-        cam.width = ro.width;
-        cam.height = ro.height;
-        renderer.render(cam, dt, f == 0);
+        renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");
-        writeEncoded(frameName(o.output, f, o.frames), renderer.readDisplay());
+        outputs.write(frameFiles[std::size_t(f)],
+                      [&](const fs::path& p) { writeEncoded(p, renderer.readDisplay()); });
         const render::AdaptationState a = renderer.adaptation();
         frames.push_back({{"frame", f},
                           {"adapted_cd_m2", a.adaptedLuminance},
@@ -292,13 +313,15 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         bar.add();
     }
     bar.finish();
-    if (!o.hdrOut.empty()) writeImage(o.hdrOut, renderer.readHdr());
+    if (!o.hdrOut.empty())
+        outputs.write(hdrFile, [&](const fs::path& p) { writeImage(p, renderer.readHdr()); });
     if (!o.aoOut.empty()) {
         WriteOptions wo;
         wo.encode.transfer = Transfer::Linear; // AO is data, not colour
-        writeImage(o.aoOut, renderer.readAo(), wo);
+        outputs.write(aoFile, [&](const fs::path& p) { writeImage(p, renderer.readAo(), wo); });
     }
-    if (!o.graph.empty()) writeGraph(o.graph, renderer.graph().dot());
+    if (!o.graph.empty())
+        outputs.write(graphFile, [&](const fs::path& p) { writeGraph(p, renderer.graph().dot()); });
     const auto times = renderer.passTimes();
     double total = 0; // the passes; their stages are inside them
     for (const auto& t : times)
@@ -325,8 +348,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                   {"min_cd_m2", lum.minLuminance},
                   {"max_cd_m2", lum.maxLuminance},
                   {"frames", frames}};
-        writeText(o.statsJson, j.dump(2) + "\n");
+        outputs.write(statsFile, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
+    outputs.commit();
     log.info("rendered {} frame(s) {}x{}: adapted {:.3g} cd/m² (EV100 {:.1f}), scene "
              "{:.3g}..{:.3g} cd/m², GPU {:.2f} ms/frame",
              o.frames, ro.width, ro.height, a.adaptedLuminance, a.ev100, lum.minLuminance,

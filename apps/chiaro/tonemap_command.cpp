@@ -9,6 +9,8 @@
 
 namespace chiaro::cli {
 
+namespace fs = std::filesystem;
+
 using json = nlohmann::json;
 
 namespace {
@@ -79,9 +81,10 @@ int TonemapCommand::run(const Logger& log, bool) const {
     wo.pngCompression = m_pngLevel;
     wo.exrHalf = m_half;
     checkOutputFormat(m_out, wo); // every check before the input is read
-    checkOutput(m_out, {m_in}, m_force);
-    if (!m_statsPath.empty()) checkOutput(m_statsPath, {m_in}, m_force);
-    if (!m_curvePath.empty()) checkOutput(m_curvePath, {m_in}, m_force);
+    OutputSet outputs({m_in}, m_force);
+    const fs::path out = outputs.add(m_out);
+    const fs::path statsOut = m_statsPath.empty() ? fs::path() : outputs.add(m_statsPath);
+    const fs::path curveOut = m_curvePath.empty() ? fs::path() : outputs.add(m_curvePath);
 
     auto ms = [](Clock::time_point a, Clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
@@ -96,9 +99,9 @@ int TonemapCommand::run(const Logger& log, bool) const {
     const auto mapDone = Clock::now();
     for (const auto& w : r.warnings) log.warn("{}: {}", m_in, w);
     if (integerOut)
-        writeEncoded(m_out, r.encoded, wo);
+        outputs.write(out, [&](const fs::path& p) { writeEncoded(p, r.encoded, wo); });
     else
-        writeImage(m_out, r.display, wo);
+        outputs.write(out, [&](const fs::path& p) { writeImage(p, r.display, wo); });
     const auto writeDone = Clock::now();
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     if (!m_statsPath.empty()) {
@@ -113,15 +116,20 @@ int TonemapCommand::run(const Logger& log, bool) const {
         j["timings_ms"] = {{"read", ms(start, readDone)},
                            {"tonemap", ms(readDone, mapDone)},
                            {"write", ms(mapDone, writeDone)}};
-        writeText(m_statsPath, j.dump(2) + "\n");
+        outputs.write(statsOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
     if (!m_curvePath.empty()) {
-        if (r.curve.empty())
+        if (r.curve.empty()) {
             log.warn("{} is a local operator: it has no global curve; {} not written", m_op,
                      m_curvePath);
-        else
-            writeText(m_curvePath, curveCsv(r, op == Operator::WardHistogram));
+            outputs.drop(curveOut);
+        } else {
+            outputs.write(curveOut, [&](const fs::path& p) {
+                writeText(p, curveCsv(r, op == Operator::WardHistogram));
+            });
+        }
     }
+    outputs.commit();
     log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", m_in, m_out, m_op, width, height, seconds * 1000);
     return 0;
 }

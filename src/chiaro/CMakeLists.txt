@@ -121,7 +121,8 @@ if(CHIARO_BUILD_TESTS)
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/fast_math_test.cpp)
-  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/mesh_export_test.cpp)
+  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/mesh_export_test.cpp
+    io/output_set_test.cpp)
   target_link_libraries(io_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp

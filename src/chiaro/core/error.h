@@ -49,7 +49,13 @@ class ParameterError : public UsageError {
 class IoError : public Error {
   public:
     IoError(const std::string& path, const std::string& problem)
-        : Error(fmt::format("{}: {}", path, problem), ExitCode::InputOutput) {}
+        : Error(fmt::format("{}: {}", path, problem), ExitCode::InputOutput), m_path(path),
+          m_problem(problem) {}
+    const std::string& path() const { return m_path; }
+    const std::string& problem() const { return m_problem; }
+
+  private:
+    std::string m_path, m_problem;
 };
 
 } // namespace chiaro

@@ -50,6 +50,21 @@ void OutputSet::addInputs(const std::vector<fs::path>& inputs) {
         checkAgainstInputs(m_given[i], canonicalOf(m_files[i]->target()));
 }
 
+std::string OutputSet::targetOf(const fs::path& temp, const std::string& fallback) const {
+    for (std::size_t i = 0; i < m_files.size(); ++i)
+        if (m_files[i]->tempPath() == temp) return m_given[i].string();
+    return fallback;
+}
+
+void OutputSet::drop(const fs::path& temp) {
+    for (std::size_t i = 0; i < m_files.size(); ++i)
+        if (m_files[i]->tempPath() == temp) {
+            m_files.erase(m_files.begin() + std::ptrdiff_t(i));
+            m_given.erase(m_given.begin() + std::ptrdiff_t(i));
+            return;
+        }
+}
+
 void OutputSet::commit() {
     std::size_t done = 0;
     try {

@@ -4,6 +4,7 @@
 // file already applied. Cleaning (dropping degenerate and non-finite triangles) and
 // normal generation live here so every importer and generator shares them.
 #include <cstdint>
+#include <filesystem>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <limits>
@@ -43,6 +44,9 @@ struct MeshReport {
     std::size_t badIndex = 0;   ///< indices past the vertex list, dropped
     bool normalsComputed = false;
     std::vector<std::string> notes; ///< the importer's own warnings, e.g. a skipped primitive
+    /// The files read: the mesh file and, for glTF, its buffers and images (outputs must not
+    /// replace any of them).
+    std::vector<std::filesystem::path> files;
     std::vector<std::string> warnings() const;
 };
 

@@ -88,6 +88,7 @@ Mesh importGltfMesh(const std::filesystem::path& path, const ImportOptions& opti
     Mesh mesh = scene.worldMesh();
     report = g.cleaning;
     report.notes = g.warnings;
+    report.files = g.files;
     if (options.recomputeNormals) {
         mesh.normals.clear();
         computeNormals(mesh, options.creaseDegrees);
@@ -124,6 +125,7 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
             report.notes.push_back(
                 fmt::format("dropped {} face(s) of fewer than 3 vertices", pr.smallFaces));
         finishImport(mesh, report, options, source);
+        report.files = {path};
         if (reportOut) *reportOut = report;
         return mesh;
     }
@@ -152,6 +154,7 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
 
     MeshReport report;
     finishImport(mesh, report, options, source);
+    report.files = {path}; // OBJ's .mtl is not read: materials are not used
     if (reportOut) *reportOut = report;
     return mesh;
 }
