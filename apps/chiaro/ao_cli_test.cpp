@@ -393,3 +393,21 @@ TEST(RenderCli, AoEvalWritesTheTableTheSheetAndJson) {
     expectFailure("ao eval " + q(dir / "empty.obj") + " -o " + q(dir / "bad"), dir, 2, "empty.obj");
     EXPECT_FALSE(fs::exists(dir / "bad")); // no partial output
 }
+
+// Sizes a file or an option sets are refused before the allocation or the work: a face of
+// more than 10 000 corners (assimp's triangulation is quadratic in them: minutes), a contact
+// sheet tile 20 000 pixels wide.
+TEST(AoCli, AbsurdSizesAreRefusedBeforeTheWork) {
+    const auto dir = chiaro::testing::tempDir("ao_sizes");
+    std::string obj;
+    for (int i = 0; i < 10001; ++i) obj += fmt::format("v {} {} 0\n", i % 100, i / 100);
+    obj += "f";
+    for (int i = 0; i < 10001; ++i) obj += fmt::format(" {}", i + 1);
+    write(dir / "huge_face.obj", obj + "\n");
+    expectFailure("ao bake " + q(dir / "huge_face.obj") + " -o " + q(dir / "o.ply"), dir, 2,
+                  "huge_face.obj", "line 10002: a face of more than 10000 vertices");
+    writeImage(dir / "in.exr",
+               chiaro::testing::makeImage(8, 8, [](int, int) { return glm::vec3(1.0f); }));
+    expectFailure("compare --tile-width 20000 -o " + q(dir / "s.png") + " " + q(dir / "in.exr"),
+                  dir, 1, "--tile-width must be within 16..4096 pixels");
+}

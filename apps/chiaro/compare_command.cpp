@@ -43,6 +43,7 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
         for (const std::string& name : m_ops) ops.push_back(parseOperator(name));
     const ToneMapSettings settings = toSettings(m_operator);
     for (Operator op : ops) settings.validate(op); // before the image is read
+    checkSheetLayout(m_tileWidth, m_columns);
     if (fileKindOf(m_out) != FileKind::Integer)
         throw UsageError(fmt::format("{}: the contact sheet must be .png, .jpg or .tif", m_out));
     OutputSet outputs({m_in}, m_force);

@@ -1,5 +1,6 @@
 #include "chiaro/ao/screen_ao.h"
 
+#include "chiaro/core/memory.h"
 #include "chiaro/core/parallel.h"
 
 #include <chrono>
@@ -15,6 +16,9 @@ ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera
     const auto start = std::chrono::steady_clock::now();
     const int W = camera.width, H = camera.height;
     const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    // AO, normal, depth, the bent normals and the hit buffers of the primary rays.
+    checkMemory(double(pixels) * (4.0 * (1 + 3 + 1 + (bentNormals ? 3 : 0)) + 64.0),
+                fmt::format("a {}x{} AO render", W, H), "render smaller (--size)");
     ScreenAo out;
     out.ao = Image(W, H, 1);
     out.normal = Image(W, H, 3);

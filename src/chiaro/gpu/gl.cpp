@@ -1,5 +1,7 @@
 #include "chiaro/gpu/gl.h"
 
+#include "chiaro/core/memory.h"
+
 #include <algorithm>
 #include <atomic>
 
@@ -58,6 +60,41 @@ int fullMipLevels(int width, int height) {
     int levels = 1;
     for (int side = std::max({width, height, 1}); side > 1; side >>= 1) ++levels;
     return levels;
+}
+
+int texelBytes(GLenum f) {
+    switch (f) {
+    case GL_R8:
+        return 1;
+    case GL_R16F:
+    case GL_RG8:
+        return 2;
+    case GL_RGBA8:
+    case GL_SRGB8_ALPHA8:
+    case GL_R32F:
+    case GL_RG16F:
+    case GL_RG16_SNORM:
+    case GL_R11F_G11F_B10F:
+    case GL_DEPTH_COMPONENT32F:
+    case GL_DEPTH24_STENCIL8:
+        return 4;
+    case GL_RGBA16F:
+    case GL_RG32F:
+        return 8;
+    case GL_RGBA32F:
+        return 16;
+    default:
+        return 0;
+    }
+}
+
+std::uint64_t textureMemoryBudget() {
+    if (epoxy_has_gl_extension("GL_NVX_gpu_memory_info")) {
+        GLint kb = 0; // GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX
+        glGetIntegerv(0x9047, &kb);
+        if (kb > 0) return std::uint64_t(kb) * 1024;
+    }
+    return availableMemoryBytes() / 2;
 }
 
 Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)

@@ -79,6 +79,15 @@ class Buffer : public GlName<detail::DeleteBuffer> {
 /// Levels of a full MIP chain for a width × height texture: 1 + floor(log2(max side)).
 int fullMipLevels(int width, int height);
 
+/// Bytes per texel of an internal format chiaro allocates (0 for one it does not know).
+int texelBytes(GLenum internalFormat);
+
+/// Memory the current context's textures may use, in bytes: the GPU's dedicated memory
+/// where the driver says (GL_NVX_gpu_memory_info), else half the memory available (Mesa's
+/// llvmpipe keeps textures in system memory, beside its own copies, the passes' scratch
+/// textures and the read-backs).
+std::uint64_t textureMemoryBudget();
+
 /// 2D texture with immutable storage (glTextureStorage2D).
 class Texture2D : public GlName<detail::DeleteTexture> {
   public:

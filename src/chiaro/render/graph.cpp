@@ -183,12 +183,23 @@ struct FrameGraph::Impl {
                         slot = int(p);
             if (slot < 0) {
                 physical.push_back({r.texture, s, levels, 0});
-                textures.emplace_back(r.texture.format, s.x, s.y, levels);
                 slot = int(physical.size()) - 1;
             }
             physical[std::size_t(slot)].freeAfter = shareable ? last : INT32_MAX;
             r.physical = slot;
         }
+        // Refused before anything is allocated: a side past the GL limit (the framebuffer
+        // would be incomplete) or more bytes than the GPU (or, for llvmpipe, the machine) has.
+        glm::ivec2 largest(0);
+        double bytes = 0;
+        for (const Physical& p : physical) {
+            largest = glm::max(largest, p.size);
+            bytes += double(gpu::texelBytes(p.desc.format)) * p.size.x * p.size.y *
+                     (p.levels > 1 ? 4.0 / 3.0 : 1.0);
+        }
+        checkFrameFits(size, largest.x, largest.y, bytes);
+        for (const Physical& p : physical)
+            textures.emplace_back(p.desc.format, p.size.x, p.size.y, p.levels);
         for (Resource& r : resources)
             if (r.isBuffer && !r.publishedBuffer) {
                 buffers.emplace_back(r.buffer.bytes);
@@ -331,6 +342,21 @@ void FrameGraph::execute(const FrameContext& frame) {
     }
     m->timers.endFrame();
     ++m->frameIndex;
+}
+
+void checkFrameFits(const FrameSize& size, int width, int height, double bytes) {
+    GLint maxSide = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
+    if (width > maxSide || height > maxSide)
+        throw UsageError(fmt::format("a {}x{} render target is more than this GPU's limit of {} "
+                                     "pixels per side (GL_MAX_TEXTURE_SIZE); render smaller",
+                                     width, height, maxSide));
+    const double budget = double(gpu::textureMemoryBudget());
+    if (bytes > budget)
+        throw UsageError(fmt::format("the {}x{} frame's render targets need {:.1f} GiB, more than "
+                                     "the {:.1f} GiB this GPU can give them; render smaller",
+                                     size.width, size.height, bytes / double(1 << 30),
+                                     budget / double(1 << 30)));
 }
 
 const gpu::Texture2D& FrameGraph::texture(std::string_view name) const {

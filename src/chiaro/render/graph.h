@@ -193,4 +193,10 @@ class FrameGraph {
     std::unique_ptr<Impl> m;
 };
 
+/// Refuses, before anything is allocated, a frame whose render targets cannot be: a target
+/// of width × height past GL_MAX_TEXTURE_SIZE, or `bytes` in all past
+/// gpu::textureMemoryBudget(). UsageError in one line that says the limit. compile() calls
+/// it with the exact sum; the renderer, with an estimate, before its passes allocate.
+void checkFrameFits(const FrameSize& size, int width, int height, double bytes);
+
 } // namespace chiaro::render

@@ -2,6 +2,7 @@
 // allocation once with aliasing of transient textures, inspection, timing and the diagram.
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
+#include "chiaro/gpu/gl.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/graph.h"
 
@@ -206,4 +207,30 @@ TEST(FrameGraph, TimesEveryPassAndDrawsItself) {
     EXPECT_NE(dot.find("first.out"), std::string::npos);
     EXPECT_NE(dot.find("R32F 8x8"), std::string::npos);
     EXPECT_NE(dot.find("1. first"), std::string::npos);
+}
+
+// A frame too large for the GPU is refused in one line before anything is allocated: a side
+// past GL_MAX_TEXTURE_SIZE, or more bytes than the memory budget.
+TEST(FrameGraph, RefusesFramesPastTheGpusLimits) {
+    gpu::EglContext context;
+    GLint maxSide = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
+    const FrameSize size{maxSide + 1, 16, 0};
+    try {
+        checkFrameFits(size, maxSide + 1, 16, 1.0);
+        ADD_FAILURE() << "accepted a side past the limit";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("GL_MAX_TEXTURE_SIZE"), std::string::npos);
+    }
+    const double budget = double(gpu::textureMemoryBudget());
+    EXPECT_GT(budget, double(1 << 26)); // 64 MiB: any machine that runs the tests
+    try {
+        checkFrameFits({1024, 1024, 0}, 1024, 1024, 2 * budget);
+        ADD_FAILURE() << "accepted more bytes than the budget";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("render smaller"), std::string::npos);
+    }
+    EXPECT_NO_THROW(checkFrameFits({1024, 1024, 0}, 1024, 1024, budget / 2));
+    EXPECT_EQ(gpu::texelBytes(GL_RGBA16F), 8);
+    EXPECT_EQ(gpu::texelBytes(GL_R11F_G11F_B10F), 4);
 }

@@ -49,6 +49,11 @@ struct Renderer::Impl {
             lights[i].validate(fmt::format("{}: light {}", s.name, i));
         const int sunLight = firstDirectionalLight();
         const FrameSize size{o.width, o.height, o.aoGuardBand};
+        // Before any pass allocates (the AO and bloom passes own scratch textures): about 64
+        // bytes per padded pixel, which the graph's exact sum (44 for the default passes
+        // with GTAO) plus the passes' own targets stay under.
+        checkFrameFits(size, size.paddedWidth(), size.paddedHeight(),
+                       64.0 * size.paddedWidth() * size.paddedHeight());
 
         graph.add(std::make_unique<GBufferPass>(scene.items()));
         const ShadowPass* shadow = nullptr;

@@ -9,10 +9,12 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <cstdio>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <memory>
 
 namespace chiaro {
 
@@ -62,6 +64,40 @@ void appendNode(const aiScene& scene, const aiNode& node, const glm::mat4& paren
     for (unsigned c = 0; c < node.mNumChildren; ++c)
         appendNode(scene, *node.mChildren[c], world, out, allHaveUvs, allHaveNormals, maxTriangles,
                    source);
+}
+
+// assimp triangulates a polygon in time quadratic in its corners: an OBJ face of a million
+// vertices ran for minutes. Real faces have a handful, so a face of more than kMaxObjFace is
+// refused before assimp sees the file (one pass over its lines, no allocation).
+constexpr std::size_t kMaxObjFace = 10000;
+
+void checkObjFaces(const std::filesystem::path& path) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!f) return; // assimp reports it
+    std::size_t line = 1, corners = 0;
+    bool face = false, atStart = true, inToken = false;
+    for (int c; (c = std::getc(f.get())) != EOF;) {
+        if (c == '\n') {
+            ++line;
+            face = false;
+            atStart = true;
+            inToken = false;
+            continue;
+        }
+        if (atStart) {
+            atStart = false;
+            face = c == 'f';
+            corners = 0;
+            inToken = true; // the 'f' itself
+            continue;
+        }
+        if (!face) continue;
+        const bool space = c == ' ' || c == '\t' || c == '\r';
+        if (!space && !inToken && ++corners > kMaxObjFace)
+            throw IoError(path.string(), fmt::format("line {}: a face of more than {} vertices",
+                                                     line, kMaxObjFace));
+        inToken = !space;
+    }
 }
 
 // What every importer but glTF's does last (glTF cleans per primitive and gives flat
@@ -130,6 +166,7 @@ Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options,
         return mesh;
     }
 
+    if (ext == ".obj") checkObjFaces(path);
     Assimp::Importer importer;
     // Keep what we need and nothing else; points and lines are sorted out and dropped.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,

@@ -1,5 +1,6 @@
 #include "chiaro/tonemap/contact_sheet.h"
 
+#include "chiaro/core/error.h"
 #include "chiaro/io/canvas.h"
 
 #include <algorithm>
@@ -93,11 +94,20 @@ Image makeCurvePlot(const std::vector<SheetEntry>& entries, const LuminanceStats
     return std::move(c.image());
 }
 
+void checkSheetLayout(int tileWidth, int columns) {
+    if (tileWidth < 16 || tileWidth > 4096)
+        throw ParameterError("tile width",
+                             fmt::format("must be within 16..4096 pixels (got {})", tileWidth));
+    if (columns < 1 || columns > 64)
+        throw ParameterError("columns", fmt::format("must be within 1..64 (got {})", columns));
+}
+
 Image makeContactSheet(const std::vector<SheetEntry>& entries, const LuminanceStats& stats,
                        const std::string& title, int tileWidth, int columns) {
     if (entries.empty()) return Image(1, 1, 3);
     const Image* first = entries.front().display;
     const double aspect = double(first->height()) / double(first->width());
+    checkSheetLayout(tileWidth, columns);
     const int tileH = std::max(16, int(tileWidth * aspect));
     const int label = 24, pad = 8, header = 56;
     columns = std::max(1, std::min(columns, int(entries.size())));

@@ -25,6 +25,10 @@ struct SheetEntry {
 Image makeCurvePlot(const std::vector<SheetEntry>& entries, const LuminanceStats& stats,
                     int width = 900, int height = 420);
 
+/// ParameterError unless the tile width is within 16..4096 pixels and the columns 1..64 (a
+/// sheet is at most 64 × 4096 pixels wide).
+void checkSheetLayout(int tileWidth, int columns);
+
 Image makeContactSheet(const std::vector<SheetEntry>& entries, const LuminanceStats& stats,
                        const std::string& title, int tileWidth = 320, int columns = 4);
 
