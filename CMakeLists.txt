@@ -14,6 +14,8 @@ option(CHIARO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 # them on.
 option(CHIARO_BUILD_TESTS "Build the tests" OFF)
 option(CHIARO_BUILD_BENCH "Build the benchmarks" OFF)
+# The `fuzz` preset: clang, libFuzzer, ASan and UBSan on every target (see fuzz/).
+option(CHIARO_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
 
 # OpenImageIO's CMake package on Debian 12 names OpenCV's include folder, which only
 # exists with libopencv-dev installed; its pkg-config file has no such problem.
@@ -63,6 +65,9 @@ if(CHIARO_BUILD_TESTS)
         ${CMAKE_BINARY_DIR}/test-tmp/consumer)
     set_tests_properties(Install.ConsumerBuildsAndRunsAgainstThePackage PROPERTIES TIMEOUT 600)
   endif()
+endif()
+if(CHIARO_BUILD_TESTS OR CHIARO_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(CHIARO_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

@@ -7,7 +7,7 @@ JOBS   ?= $(shell nproc)
 # CI turns warnings into errors.
 CMAKE_FLAGS := $(if $(CI),-DCHIARO_WERROR=ON,)
 
-.PHONY: bench-ao all deps configure build demo test bench asan clean format
+.PHONY: bench-ao all deps configure build demo test bench asan fuzz clean format
 
 all: build
 
@@ -40,6 +40,20 @@ bench-ao: deps
 
 asan:
 	@$(MAKE) --no-print-directory test PRESET=asan
+
+# libFuzzer on every target in fuzz/ for FUZZ_SECONDS each (clang, ASan, UBSan). New inputs
+# go to build/fuzz/corpus/<name>; a crash is written to fuzz/crashes/ — make it a corpus
+# file under fuzz/corpus/<name>/ once fixed, so that `make test` replays it for ever.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := ply gltf pfm hdr camera_path cli_numbers
+fuzz: deps
+	@cmake --preset fuzz >/dev/null && cmake --build build/fuzz -j $(JOBS) --target fuzz_targets
+	@mkdir -p fuzz/crashes
+	@set -e; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p build/fuzz/corpus/$$t; echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
+	  build/fuzz/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=4096 \
+	    -artifact_prefix=fuzz/crashes/$$t- build/fuzz/corpus/$$t fuzz/corpus/$$t; \
+	done
 
 clean:
 	rm -rf build out

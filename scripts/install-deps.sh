@@ -21,6 +21,7 @@ packages=(
   pfstools pfstmo                      # reference tone mappers the tests compare against
   glslang-tools                        # checks that shaders/common/ is valid GLSL
   clang-format                         # `make format`
+  clang libclang-rt-14-dev             # `make fuzz`: libFuzzer with ASan/UBSan
   blender-data                         # CC0 HDR environment maps used by `make demo`
   graphviz                             # `chiaro render --graph FILE.png`: the frame graph drawn
 )

@@ -5,6 +5,7 @@
 #include "chiaro/core/fast_math.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -137,8 +138,7 @@ namespace {
 constexpr int kChunkPixels = 256;
 
 // 1. Gather the RGB channels and clamp to [0,1] (NaN -> 0).
-__attribute__((target_clones("avx2", "default"))) void gatherClamped(const float* src, int pixels,
-                                                                     int stride, float* out) {
+CHIARO_AVX2_CLONES void gatherClamped(const float* src, int pixels, int stride, float* out) {
     for (int x = 0; x < pixels; ++x)
         for (int c = 0; c < 3; ++c) {
             const float v = src[x * stride + c];
@@ -148,8 +148,7 @@ __attribute__((target_clones("avx2", "default"))) void gatherClamped(const float
 
 // 2. Transfer function in place, both arms computed and blended arithmetically.
 template <Transfer kTransfer>
-__attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, int count,
-                                                                     float invGamma) {
+CHIARO_AVX2_CLONES void applyTransfer(float* v, int count, float invGamma) {
     for (int i = 0; i < count; ++i) {
         const float x = v[i];
         if constexpr (kTransfer == Transfer::Srgb) {
@@ -173,8 +172,7 @@ __attribute__((target_clones("avx2", "default"))) void applyTransfer(float* v, i
 
 // 3. Quantise, rounding to nearest (no dither) ...
 template <class T>
-__attribute__((target_clones("avx2", "default"))) void quantiseNearest(const float* v, int count,
-                                                                       float maxCode, T* dst) {
+CHIARO_AVX2_CLONES void quantiseNearest(const float* v, int count, float maxCode, T* dst) {
     for (int i = 0; i < count; ++i) {
         const float code = v[i] * maxCode + 0.5f;
         dst[i] = T(code < maxCode ? code : maxCode);
@@ -183,9 +181,8 @@ __attribute__((target_clones("avx2", "default"))) void quantiseNearest(const flo
 
 // ... or with a dither threshold per pixel.
 template <class T>
-__attribute__((target_clones("avx2", "default"))) void quantise(const float* v, int pixels,
-                                                                float maxCode, const float* offsets,
-                                                                int offsetMask, int x0, T* dst) {
+CHIARO_AVX2_CLONES void quantise(const float* v, int pixels, float maxCode, const float* offsets,
+                                 int offsetMask, int x0, T* dst) {
     for (int x = 0; x < pixels; ++x) {
         const float offset = offsets[(x0 + x) & offsetMask];
         for (int c = 0; c < 3; ++c) {

@@ -1,6 +1,7 @@
 #include "chiaro/scene/camera_path.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/input_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,11 +14,11 @@ namespace chiaro {
 
 std::vector<std::pair<glm::vec3, glm::vec3>> loadCameraPath(const std::filesystem::path& path) {
     const std::string name = path.string();
-    std::ifstream in(path);
-    if (!in) throw IoError(name, "cannot open the camera path");
+    // A regular file of at most 16 MiB (a FIFO or /dev/zero would block or fill memory).
+    const std::vector<unsigned char> bytes = readInputFile(path, std::uint64_t(16) << 20);
     nlohmann::json j;
     try {
-        in >> j;
+        j = nlohmann::json::parse(bytes.begin(), bytes.end());
     } catch (const std::exception& e) {
         throw IoError(name, fmt::format("not JSON: {}", e.what()));
     }

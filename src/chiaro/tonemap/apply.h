@@ -11,6 +11,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/image.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 #include "chiaro/io/encode.h"
 
 #include <algorithm>
@@ -66,9 +67,8 @@ namespace detail {
 // vectorises (a select feeding the curve would make it branch and give up): luminance,
 // scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
 template <class Curve>
-__attribute__((target_clones("avx2", "default"))) void
-mapLuminanceRowPlain(const float* src, int width, int ch, float exposure, const Curve& curve,
-                     float* dst) {
+CHIARO_AVX2_CLONES void mapLuminanceRowPlain(const float* src, int width, int ch, float exposure,
+                                             const Curve& curve, float* dst) {
     constexpr int kChunk = 256;
     float scale[kChunk];
     for (int x0 = 0; x0 < width; x0 += kChunk) {
@@ -119,8 +119,8 @@ namespace detail {
 // A span of packed RGB through a per-channel curve: constant stride, no selects, so GCC
 // vectorises it when the curve is built from glsl.h's arithmetic (see glsl.h).
 template <class Curve>
-__attribute__((target_clones("avx2", "default"))) void
-mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve, float* dst) {
+CHIARO_AVX2_CLONES void mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve,
+                                        float* dst) {
     for (int x = 0; x < n; ++x) {
         const glm::vec3 c = curve(glm::vec3(rgb[3 * x], rgb[3 * x + 1], rgb[3 * x + 2]) * exposure);
         dst[3 * x] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;

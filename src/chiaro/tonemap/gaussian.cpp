@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,8 +33,8 @@ int mirrorIndex(int i, int n) {
 
 namespace {
 
-__attribute__((target_clones("avx2", "default"))) void
-verticalKernel(const float* const* rows, const float* w, int r, int width, float* out) {
+CHIARO_AVX2_CLONES void verticalKernel(const float* const* rows, const float* w, int r, int width,
+                                       float* out) {
     const float* centre = rows[r];
     for (int x = 0; x < width; ++x) out[x] = w[r] * centre[x];
     for (int k = 0; k < r; ++k) { // symmetric taps, paired
@@ -44,8 +45,8 @@ verticalKernel(const float* const* rows, const float* w, int r, int width, float
     }
 }
 
-__attribute__((target_clones("avx2", "default"))) void
-horizontalKernel(const float* p, const float* w, int r, int width, float* out) {
+CHIARO_AVX2_CLONES void horizontalKernel(const float* p, const float* w, int r, int width,
+                                         float* out) {
     for (int x = 0; x < width; ++x) out[x] = w[r] * p[x];
     for (int k = 0; k < r; ++k) {
         const float wk = w[k];

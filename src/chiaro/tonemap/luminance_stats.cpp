@@ -4,6 +4,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/fast_math.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 
 #include <algorithm>
 #include <bit>
@@ -60,8 +61,8 @@ struct Partial {
 // Luminance of a row and a mask per pixel: all ones when every channel is finite and
 // >= 0, else 0. Branch-free so it vectorises; which kind of bad pixel it was is sorted out
 // afterwards, only on the (rare) rows that have one.
-__attribute__((target_clones("avx2", "default"))) int
-rowLuminance(const float* row, int width, int ch, float* L, std::uint32_t* good) {
+CHIARO_AVX2_CLONES int rowLuminance(const float* row, int width, int ch, float* L,
+                                    std::uint32_t* good) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     int bad = 0;
     for (int x = 0; x < width; ++x) {
@@ -80,9 +81,8 @@ rowLuminance(const float* row, int width, int ch, float* L, std::uint32_t* good)
 // ln(delta + L) (0 for bad pixels) and the histogram bin of L (kBins, a dummy bin, for
 // black and bad pixels). Masks instead of selects: GCC 12 will not vectorise a select that
 // feeds fastLog's bit manipulation.
-__attribute__((target_clones("avx2", "default"))) void
-rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta, float* logs,
-               std::uint32_t* bins) {
+CHIARO_AVX2_CLONES void rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta,
+                                       float* logs, std::uint32_t* bins) {
     for (int x = 0; x < width; ++x) {
         const float l = std::bit_cast<float>(std::bit_cast<std::uint32_t>(L[x]) & good[x]);
         L[x] = l;
@@ -95,7 +95,7 @@ rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta, floa
 
 // Sum with eight independent lanes: vectorises without reassociating one float sum, and
 // the order is fixed, so the result does not depend on threads.
-__attribute__((target_clones("avx2", "default"))) double laneSum(const float* v, int n) {
+CHIARO_AVX2_CLONES double laneSum(const float* v, int n) {
     constexpr int kLanes = 8;
     float acc[kLanes] = {};
     int x = 0;
@@ -108,8 +108,7 @@ __attribute__((target_clones("avx2", "default"))) double laneSum(const float* v,
 }
 
 // Range of the positive values (zeros are skipped).
-__attribute__((target_clones("avx2", "default"))) void positiveRange(const float* v, int n,
-                                                                     float& lo, float& hi) {
+CHIARO_AVX2_CLONES void positiveRange(const float* v, int n, float& lo, float& hi) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     constexpr int kLanes = 8; // independent lanes: a min/max reduction GCC vectorises
     float mn[kLanes], mx[kLanes];

@@ -3,6 +3,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 #include "chiaro/tonemap/apply.h"
 #include "chiaro/tonemap/gaussian.h"
 
@@ -37,16 +38,14 @@ Image halfResolutionLuminance(const Image& scene, float scale) {
     return half;
 }
 
-__attribute__((target_clones("avx2", "default"))) void lerpRows(const float* a, const float* b,
-                                                                float t, int n, float* out) {
+CHIARO_AVX2_CLONES void lerpRows(const float* a, const float* b, float t, int n, float* out) {
     for (int x = 0; x < n; ++x) out[x] = a[x] + t * (b[x] - a[x]);
 }
 
 // 2x linear upsampling of a row: full-resolution pixel x sits at (x + 0.5) / 2 - 0.5 in
 // half-resolution pixels, so even pixels take 3/4 of m and 1/4 of m - 1, odd ones 3/4
 // of m and 1/4 of m + 1 (edges repeated).
-__attribute__((target_clones("avx2", "default"))) void upsampleLine(const float* h, int halfWidth,
-                                                                    int width, float* out) {
+CHIARO_AVX2_CLONES void upsampleLine(const float* h, int halfWidth, int width, float* out) {
     out[0] = h[0];
     for (int m = 1; 2 * m < width; ++m) out[2 * m] = 0.75f * h[m] + 0.25f * h[m - 1];
     int m = 0;
@@ -66,9 +65,9 @@ void upsampleRow(const Image& half, int y, int width, float* line, float* out) {
 // Eq. 7 and the scale choice for pixels not yet decided (done[k] = 0), branch-free and
 // all in float so it vectorises (no reduction in the loop: the chosen scale index is
 // recorded per pixel and counted once per strip).
-__attribute__((target_clones("avx2", "default"))) void
-selectScale(const float* v1, const float* v2, std::size_t n, float bias, float eps, bool last,
-            float scaleIndex, float* chosen, float* done, float* chosenScale) {
+CHIARO_AVX2_CLONES void selectScale(const float* v1, const float* v2, std::size_t n, float bias,
+                                    float eps, bool last, float scaleIndex, float* chosen,
+                                    float* done, float* chosenScale) {
     const float force = last ? 1.0f : 0.0f;
     for (std::size_t k = 0; k < n; ++k) {
         // |V| > eps without the division: bias + V1 > 0.
@@ -81,8 +80,8 @@ selectScale(const float* v1, const float* v2, std::size_t n, float bias, float e
 }
 
 // dst = clamp(src * scale / (1 + v1)) per pixel, for saturation 1.
-__attribute__((target_clones("avx2", "default"))) void
-scaleRow(const float* src, int width, int ch, const float* v1, float scale, float* dst) {
+CHIARO_AVX2_CLONES void scaleRow(const float* src, int width, int ch, const float* v1, float scale,
+                                 float* dst) {
     for (int x = 0; x < width; ++x) {
         const float f = scale / (1.0f + v1[x]);
         for (int c = 0; c < 3; ++c) {

@@ -3,6 +3,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 #include "chiaro/tonemap/apply.h"
 #include "chiaro/tonemap/tone_curves.h"
 
@@ -203,8 +204,8 @@ Image veilImage(const Image& fov) {
 }
 
 // row += max(0, 1 - |level - l|) * rgb, per pixel (3 channels).
-__attribute__((target_clones("avx2", "default"))) void
-accumulateLevel(const float* rgb, const float* level, float l, int width, float* row) {
+CHIARO_AVX2_CLONES void accumulateLevel(const float* rgb, const float* level, float l, int width,
+                                        float* row) {
     for (int x = 0; x < width; ++x) {
         const float w = std::max(0.0f, 1.0f - std::fabs(level[x] - l));
         for (int c = 0; c < 3; ++c) row[3 * x + c] += w * rgb[3 * x + c];

@@ -1,0 +1,24 @@
+// glTF reading and validation (scene/gltf_import.h) on arbitrary bytes: a .gltf's JSON or a
+// whole .glb (told apart by the magic), external files looked up in an empty folder.
+#include "chiaro/core/error.h"
+#include "chiaro/scene/gltf_import.h"
+
+#include <filesystem>
+#include <unistd.h>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    static const std::filesystem::path folder = [] {
+        const auto p = std::filesystem::temp_directory_path() /
+                       ("chiaro-fuzz-gltf-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(p);
+        return p;
+    }();
+    chiaro::GltfOptions options;
+    options.maxTriangles = std::size_t(1) << 20;
+    options.maxImagePixels = std::uint64_t(1) << 22;
+    try {
+        chiaro::loadGltfScene({data, size}, folder, "fuzz.gltf", options);
+    } catch (const chiaro::Error&) {
+    }
+    return 0;
+}

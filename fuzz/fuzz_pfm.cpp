@@ -1,0 +1,15 @@
+// Image reading (io/image_io.h: OpenImageIO behind chiaro's checks) of .pfm files.
+#include "chiaro/core/error.h"
+#include "chiaro/io/image_io.h"
+#include "fuzz_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const auto path = chiaro::fuzz::inputFile(data, size, ".pfm");
+    try {
+        chiaro::ReadOptions options;
+        options.maxPixels = std::uint64_t(1) << 22;
+        chiaro::readImage(path, options);
+    } catch (const chiaro::Error&) {
+    }
+    return 0;
+}
