@@ -262,3 +262,23 @@ TEST(RenderCli, ASignalMidSequenceLeavesNothing) {
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
     EXPECT_EQ(countFiles(dir), 0u);
 }
+
+// `ao eval` writes a folder of files: on a full disk none of them is left, nor the folder it
+// made for them; a FIFO where the folder should be is refused before the work.
+TEST(RenderCli, AoEvalWritesAllOrNothing) {
+    const fs::path dir = chiaro::testing::tempDir("ao_eval_outputs");
+    const std::string args =
+        "-q ao eval --views 1 --size 48x27 --edge 4 --gt-samples 4 --no-timing "
+        "--methods crytek -o ";
+    CliRun ok = runChiaro(args + q(dir / "eval"), dir);
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    const std::uintmax_t sheet = fs::file_size(dir / "eval" / "sheet.png");
+    ASSERT_GE(sheet, 2048u);
+    fs::remove_all(dir / "eval");
+    expectFailure(args + q(dir / "eval"), dir, 2, "sheet.png", "File too large",
+                  fmt::format("ulimit -f {}; ", sheet / 1024 - 1));
+    EXPECT_FALSE(fs::exists(dir / "eval"));
+    ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
+    expectFailure(args + q(dir / "pipe"), dir, 1, "pipe", "not a folder");
+    EXPECT_TRUE(fs::is_fifo(dir / "pipe"));
+}
