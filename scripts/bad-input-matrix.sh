@@ -22,7 +22,8 @@ cd "$work"
 "$chiaro" -q ao bake builtin:demo --samples 1 -o seed.glb
 "$chiaro" -q ao bake builtin:demo --samples 1 -o seed.gltf
 {
-  for v in "-1 0 -1" "1 0 -1" "1 0 1" "-1 0 1" "-.5 0 -.5" ".5 0 -.5" ".5 1 -.5" "-.5 1 -.5"; do
+  for v in "-1 0 -1" "1 0 -1" "1 0 1" "-1 0 1" "-0.5 0 -0.5" "0.5 0 -0.5" "0.5 1 -0.5" \
+    "-0.5 1 -0.5"; do
     echo "v $v"
   done
   echo "f 1 2 3 4"; echo "f 5 6 7 8"; echo "f 1 2 6 5"
@@ -54,10 +55,26 @@ run_case() { # mutant file, command label, args…
   fi
 }
 
+commands() { # mutant: the four commands on it
+  run_case "$1" "ao bake" -q ao bake "$1" --samples 2 -o out.ply
+  run_case "$1" "ao render" -q ao render "$1" --samples 1 --size 48x48 -o out.png
+  run_case "$1" "render" -q render "$1" --size 48x27 -o out.png
+  run_case "$1" "ao eval" -q ao eval "$1" --ground --views 1 --size 48x27 --edge 4 \
+    --gt-samples 4 --no-timing --methods crytek -o evaldir
+}
+
 mutants=0
 for seed in seed_bin.ply seed_ascii.ply seed.obj seed.gltf seed.glb; do
   ext=${seed##*.}
   size=$(stat -c %s "$seed")
+  # The command lines must work on the valid file, or every mutant would be "refused".
+  before=${count[ok]}
+  commands "$seed"
+  if ((count[ok] - before != 4)); then
+    echo "bad-input matrix: a command fails on the valid $seed: $(cat err.txt)" >&2
+    exit 1
+  fi
+  count[ok]=$before
   for ((k = 1; k <= T + F; k++)); do
     m="m$k.$ext"
     if ((k <= T)); then
@@ -70,11 +87,7 @@ for seed in seed_bin.ply seed_ascii.ply seed.obj seed.gltf seed.glb; do
       done
     fi
     mutants=$((mutants + 1))
-    run_case "$m" "ao bake" -q ao bake "$m" --samples 2 -o out.ply
-    run_case "$m" "ao render" -q ao render "$m" --samples 1 --size 48x48 -o out.png
-    run_case "$m" "render" -q render "$m" --size 48x27 -o out.png
-    run_case "$m" "ao eval" -q ao eval "$m" --ground --views 1 --size 48x27 --gt-samples 4 \
-      --no-timing --methods crytek -o evaldir
+    commands "$m"
     rm -f "$m"
   done
 done
