@@ -36,7 +36,8 @@ void saveCurrent() {
     char name[64];
     std::snprintf(name, sizeof name, "crash-%016llx", static_cast<unsigned long long>(h));
     std::ofstream(name, std::ios::binary)
-        .write(reinterpret_cast<const char*>(g_current->data()), std::streamsize(g_current->size()));
+        .write(reinterpret_cast<const char*>(g_current->data()),
+               std::streamsize(g_current->size()));
     std::fprintf(stderr, "fuzz: the input that escaped is %s (%zu bytes)\n", name,
                  g_current->size());
 }

@@ -34,20 +34,20 @@ void OutputSet::checkAgainstInputs(const fs::path& given, const fs::path& resolv
 
 const fs::path& OutputSet::add(const fs::path& target) {
     auto file = std::make_unique<AtomicFile>(target);
-    const fs::path resolved = canonicalOf(file->target());
+    fs::path resolved = canonicalOf(file->target());
     checkAgainstInputs(target, resolved);
-    for (const auto& f : m_files)
-        if (canonicalOf(f->target()) == resolved)
-            throw UsageError(fmt::format("{}: named twice as an output", target.string()));
+    // A set, not a scan: a render sequence declares one output per frame (up to 10 000).
+    if (!m_declared.insert(resolved).second)
+        throw UsageError(fmt::format("{}: named twice as an output", target.string()));
     m_files.push_back(std::move(file));
     m_given.push_back(target);
+    m_resolved.push_back(std::move(resolved));
     return m_files.back()->tempPath();
 }
 
 void OutputSet::addInputs(const std::vector<fs::path>& inputs) {
     for (const fs::path& in : inputs) m_inputs.push_back(canonicalOf(in));
-    for (std::size_t i = 0; i < m_files.size(); ++i)
-        checkAgainstInputs(m_given[i], canonicalOf(m_files[i]->target()));
+    for (std::size_t i = 0; i < m_files.size(); ++i) checkAgainstInputs(m_given[i], m_resolved[i]);
 }
 
 std::string OutputSet::targetOf(const fs::path& temp, const std::string& fallback) const {
@@ -59,8 +59,10 @@ std::string OutputSet::targetOf(const fs::path& temp, const std::string& fallbac
 void OutputSet::drop(const fs::path& temp) {
     for (std::size_t i = 0; i < m_files.size(); ++i)
         if (m_files[i]->tempPath() == temp) {
+            m_declared.erase(m_resolved[i]);
             m_files.erase(m_files.begin() + std::ptrdiff_t(i));
             m_given.erase(m_given.begin() + std::ptrdiff_t(i));
+            m_resolved.erase(m_resolved.begin() + std::ptrdiff_t(i));
             return;
         }
 }

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <vector>
 
 namespace chiaro {
@@ -52,7 +53,9 @@ class OutputSet {
                             const std::filesystem::path& resolved) const;
     std::vector<std::filesystem::path> m_inputs; ///< canonical
     bool m_force;
-    std::vector<std::filesystem::path> m_given; ///< as the user wrote them, for messages
+    std::vector<std::filesystem::path> m_given;    ///< as the user wrote them, for messages
+    std::vector<std::filesystem::path> m_resolved; ///< canonical targets, resolved once
+    std::set<std::filesystem::path> m_declared;    ///< the same, for the named-twice check
     std::vector<std::unique_ptr<AtomicFile>> m_files;
 };
 

@@ -100,10 +100,7 @@ std::vector<float> readFloats(const tinygltf::Model& model, int index, int compo
                                    iv.byteOffset + std::size_t(s.indices.byteOffset);
     const unsigned char* values = model.buffers[std::size_t(vv.buffer)].data.data() +
                                   vv.byteOffset + std::size_t(s.values.byteOffset);
-    const std::size_t indexBytes =
-        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
-        : s.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                                                                            : 4;
+    const std::size_t indexBytes = gltfComponentBytes(s.indices.componentType);
     const std::size_t valueBytes = gltfElementBytes(a.type, a.componentType);
     for (std::size_t k = 0; k < std::size_t(s.count); ++k) {
         const std::uint32_t target = unsignedAt(indices + k * indexBytes, s.indices.componentType);

@@ -26,7 +26,9 @@ void checkIndex(const std::string& source, const std::string& where, const char*
              fmt::format("{} {} does not exist (the file has {})", what, index, size));
 }
 
-std::size_t componentBytes(int componentType) {
+} // namespace
+
+std::size_t gltfComponentBytes(int componentType) {
     switch (componentType) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
@@ -41,6 +43,8 @@ std::size_t componentBytes(int componentType) {
         return 0; // DOUBLE and INT are not glTF 2.0 accessor types
     }
 }
+
+namespace {
 
 std::size_t componentsOf(int type) {
     switch (type) {
@@ -98,7 +102,7 @@ void checkAccessors(const tinygltf::Model& m, const std::string& source) {
     for (std::size_t i = 0; i < m.accessors.size(); ++i) {
         const auto& a = m.accessors[i];
         const std::string where = fmt::format("accessors[{}]", i);
-        const std::size_t comp = componentBytes(a.componentType);
+        const std::size_t comp = gltfComponentBytes(a.componentType);
         if (comp == 0)
             fail(source, where,
                  fmt::format("componentType {} is not one of glTF's", a.componentType));
@@ -130,7 +134,7 @@ void checkAccessors(const tinygltf::Model& m, const std::string& source) {
                    m.bufferViews.size(), false);
         checkIndex(source, sw + ".values", "bufferView", s.values.bufferView, m.bufferViews.size(),
                    false);
-        const std::size_t ib = componentBytes(s.indices.componentType);
+        const std::size_t ib = gltfComponentBytes(s.indices.componentType);
         if (ib == 0 || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
             s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT ||
             s.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
@@ -311,7 +315,7 @@ void checkNodes(const tinygltf::Model& m, const std::string& source, int maxDept
 } // namespace
 
 std::size_t gltfElementBytes(int type, int componentType) {
-    return componentsOf(type) * componentBytes(componentType);
+    return componentsOf(type) * gltfComponentBytes(componentType);
 }
 
 void validateGltf(const tinygltf::Model& model, const std::string& source, int maxDepth) {

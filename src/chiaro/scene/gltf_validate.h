@@ -25,6 +25,9 @@ namespace chiaro {
 /// Throws IoError(source, "<where>: <problem>") at the first error found.
 void validateGltf(const tinygltf::Model& model, const std::string& source, int maxDepth);
 
+/// Bytes of one component of an accessor (UNSIGNED_SHORT: 2); 0 for a type glTF 2.0 has not.
+std::size_t gltfComponentBytes(int componentType);
+
 /// Bytes of one element of an accessor ("VEC3" of FLOAT: 12); 0 for an invalid pair.
 std::size_t gltfElementBytes(int type, int componentType);
 

@@ -13,7 +13,6 @@
 #include <functional>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <unistd.h>
 
 using namespace chiaro;
@@ -333,18 +332,12 @@ TEST_F(GltfValidation, TexturesOutsideTheFolderAreRefusedUnlessAllowed) {
 // Truncations at every 1/64 and 100 byte-flip mutants of a .gltf and a .glb: each loads or
 // is refused with an IoError, nothing else escapes (ASan/UBSan run this too).
 TEST_F(GltfValidation, TruncationsAndByteFlipsAreReadOrRefused) {
-    std::mt19937 rng(11);
     std::size_t refused = 0, read = 0;
     const std::vector<std::pair<std::string, std::string>> files = {
         {"m.gltf", quad().dump(1)}, {"m.glb", glb(quad(), quadBin())}};
     for (const auto& [name, good] : files) {
-        std::vector<std::string> mutants;
-        for (int k = 1; k < 64; ++k) mutants.push_back(good.substr(0, good.size() * k / 64));
-        for (int k = 0; k < 100; ++k) {
-            std::string m = good;
-            for (int flips = 0; flips < 1 + k % 4; ++flips) m[rng() % m.size()] = char(rng() % 256);
-            mutants.push_back(m);
-        }
+        const std::vector<std::string> mutants =
+            chiaro::testing::truncationsAndFlips(good, 64, 100, 11);
         for (std::size_t k = 0; k < mutants.size(); ++k) {
             writeFile(dir / name, mutants[k]);
             try {

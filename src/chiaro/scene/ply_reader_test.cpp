@@ -13,7 +13,6 @@
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
-#include <random>
 
 using namespace chiaro;
 
@@ -207,17 +206,11 @@ TEST(PlyReader, TruncationsAndByteFlipsAreReadOrRefused) {
     const MeshExport e{sphere.positions, sphere.normals, {}, sphere.triangles, {}, {}, nullptr};
     writePly(dir / "b.ply", e, PlyFormat::Binary);
     writePly(dir / "a.ply", e, PlyFormat::Ascii);
-    std::mt19937 rng(7);
     std::size_t refused = 0, read = 0;
     for (const char* name : {"b.ply", "a.ply"}) {
         const std::string good = slurp(dir / name);
-        std::vector<std::string> mutants;
-        for (int k = 0; k < 64; ++k) mutants.push_back(good.substr(0, good.size() * k / 64));
-        for (int k = 0; k < 100; ++k) {
-            std::string m = good;
-            for (int flips = 0; flips < 1 + k % 4; ++flips) m[rng() % m.size()] = char(rng() % 256);
-            mutants.push_back(m);
-        }
+        const std::vector<std::string> mutants =
+            chiaro::testing::truncationsAndFlips(good, 64, 100, name[0] == 'b' ? 7 : 8);
         for (std::size_t k = 0; k < mutants.size(); ++k) {
             writeBytes(dir / "m.ply", mutants[k]);
             try {

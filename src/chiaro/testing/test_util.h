@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <functional>
 #include <gtest/gtest.h>
+#include <random>
+#include <string>
+#include <vector>
 
 namespace chiaro::testing {
 
@@ -21,6 +24,22 @@ inline std::filesystem::path tempDir(const std::string& name) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+/// The robustness tests' mutants of a valid file: its prefixes at every 1/`parts` (the
+/// empty one included) and `flips` copies with 1..4 bytes overwritten at random (seeded).
+inline std::vector<std::string> truncationsAndFlips(const std::string& good, int parts, int flips,
+                                                    unsigned seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::string> out;
+    for (int k = 0; k < parts; ++k)
+        out.push_back(good.substr(0, good.size() * std::size_t(k) / std::size_t(parts)));
+    for (int k = 0; k < flips; ++k) {
+        std::string m = good;
+        for (int f = 0; f < 1 + k % 4; ++f) m[rng() % m.size()] = char(rng() % 256);
+        out.push_back(m);
+    }
+    return out;
 }
 
 /// An RGB image whose pixel (x, y) is f(x, y).

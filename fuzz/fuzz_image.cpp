@@ -1,10 +1,12 @@
-// Image reading (io/image_io.h: OpenImageIO behind chiaro's checks) of .pfm files.
+// Image reading (io/image_io.h: OpenImageIO behind chiaro's checks) of one format, chosen
+// by the extension the build gives (CHIARO_FUZZ_EXT: ".pfm" for fuzz_pfm, ".hdr" for
+// fuzz_hdr).
 #include "chiaro/core/error.h"
 #include "chiaro/io/image_io.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const auto path = chiaro::fuzz::inputFile(data, size, ".pfm");
+    const auto path = chiaro::fuzz::inputFile(data, size, CHIARO_FUZZ_EXT);
     try {
         chiaro::ReadOptions options;
         options.maxPixels = std::uint64_t(1) << 22;
