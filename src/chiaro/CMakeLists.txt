@@ -41,6 +41,12 @@ add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camer
 target_link_libraries(chiaro_scene PUBLIC chiaro_core
   PRIVATE assimp::assimp chiaro_tinygltf nlohmann_json::nlohmann_json)
 
+# Environment maps and the sky (CPU): layouts, SH9 irradiance, GGX prefiltering, the DFG
+# table, Preetham's sky; the reference the GPU environment pass is tested against.
+add_library(chiaro_env STATIC env/environment.cpp env/cube_map.cpp env/sh9.cpp
+  env/prefilter.cpp env/sky.cpp)
+target_link_libraries(chiaro_env PUBLIC chiaro_core chiaro_io chiaro_scene)
+
 add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 
@@ -75,13 +81,14 @@ add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render
   render/passes/adaptation/adaptation_pass.cpp render/passes/bloom/bloom_pass.cpp
   render/passes/tonemap/tonemap_pass.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
-target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_scene chiaro_io chiaro_ao)
+target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_scene chiaro_io chiaro_ao
+  chiaro_env)
 
 # The installed package: find_package(chiaro) gives chiaro::core, chiaro::io, chiaro::tonemap,
 # chiaro::scene, chiaro::ao, chiaro::gpu, chiaro::gpu_window and chiaro::render (the same names
 # work inside this tree). Static libraries: their private dependencies are linked by the
 # consumer, so chiaroConfig.cmake finds them too.
-set(chiaro_modules core io tonemap scene ao gpu gpu_window render tinygltf)
+set(chiaro_modules core io tonemap scene env ao gpu gpu_window render tinygltf)
 foreach(module ${chiaro_modules})
   set_target_properties(chiaro_${module} PROPERTIES EXPORT_NAME ${module})
   add_library(chiaro::${module} ALIAS chiaro_${module})
@@ -146,6 +153,7 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+  chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()

@@ -46,6 +46,13 @@ using glm::floor;
 using glm::uvec2;
 using std::abs;
 using std::acos;
+// GLSL's two-argument atan is C's atan2.
+[[gnu::always_inline]] inline float atan(float y, float x) {
+    return std::atan2(y, x);
+}
+using std::atan;
+using std::tan;
+using std::exp;
 using std::cos;
 using std::floor;
 using std::sin;

@@ -64,6 +64,9 @@ ImageInfo infoFromSpec(const OIIO::ImageInput& input, const OIIO::ImageSpec& spe
     info.pixelType = spec.format.c_str();
     info.compression = spec.get_string_attribute("compression");
     info.tiled = spec.tile_width > 0;
+    // OpenEXR's standard attribute: the luminance (cd/m²) of RGB (1, 1, 1).
+    if (const OIIO::ParamValue* w = spec.find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
+        if (const float v = w->get_float(); std::isfinite(v) && v > 0) info.whiteLuminance = v;
     return info;
 }
 
@@ -259,7 +262,10 @@ void writeImage(const fs::path& target, const Image& image, const WriteOptions& 
     if (src->channels() >= 3) spec.channelnames = {"R", "G", "B"};
     if (src->channels() == 4) spec.channelnames.push_back("A");
     if (src->channels() == 1) spec.channelnames = {"Y"};
-    if (ext == ".exr") spec.attribute("compression", options.exrCompression);
+    if (ext == ".exr") {
+        spec.attribute("compression", options.exrCompression);
+        if (options.whiteLuminance) spec.attribute("whiteLuminance", *options.whiteLuminance);
+    }
     writeWithOiio(target, spec, OIIO::TypeDesc::FLOAT, src->data());
 }
 

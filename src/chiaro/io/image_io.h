@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace chiaro {
@@ -29,6 +30,9 @@ struct ImageInfo {
     bool tiled = false;
     double exposureHeader = 1; ///< product of Radiance EXPOSURE= values (divided out)
     bool droppedAlpha = false;
+    /// OpenEXR's whiteLuminance: cd/m² of RGB (1, 1, 1), where the file says (chiaro
+    /// render's --hdr-out writes 1: its values are cd/m²).
+    std::optional<double> whiteLuminance;
 };
 
 struct ReadOptions {
@@ -51,6 +55,8 @@ struct WriteOptions {
     int pngCompression = 6;   ///< zlib level 0..9 (zlib dominates PNG write time)
     std::string exrCompression = "zip";
     bool exrHalf = false; ///< write half instead of float EXR
+    /// EXR only: the whiteLuminance attribute (cd/m² of RGB 1) — 1 for frames in cd/m².
+    std::optional<float> whiteLuminance;
     int jpegQuality = 95;
 };
 

@@ -1,0 +1,127 @@
+#include "chiaro/env/cube_map.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/core/glsl.h"
+#include "chiaro/core/parallel.h"
+#include "chiaro/env/environment.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chiaro::glsl {
+#include "common/lighting.glsl"
+#include "common/ibl.glsl"
+} // namespace chiaro::glsl
+
+namespace chiaro::env {
+
+CubeMap::CubeMap(int size) : m_size(size) {
+    if (size < 1) throw Error("a cube map needs faces of at least 1x1");
+    for (auto& f : m_faces) f = Image(size, size, 3);
+}
+
+glm::vec3 CubeMap::texelDirection(int f, int x, int y) const {
+    const float n = float(m_size);
+    return glm::normalize(glsl::cubeDirection(
+        f, {2.0f * (float(x) + 0.5f) / n - 1.0f, 2.0f * (float(y) + 0.5f) / n - 1.0f}));
+}
+
+double CubeMap::texelSolidAngle(int x, int y) const {
+    const float n = float(m_size);
+    const glm::vec2 st0(2.0f * float(x) / n - 1.0f, 2.0f * float(y) / n - 1.0f);
+    const glm::vec2 st1(2.0f * float(x + 1) / n - 1.0f, 2.0f * float(y + 1) / n - 1.0f);
+    return std::abs(glsl::cubeTexelSolidAngle(st0, st1));
+}
+
+glm::vec3 CubeMap::sample(glm::vec3 d) const {
+    const glm::vec3 a = glm::abs(d);
+    int f;
+    float sc, tc, ma;
+    // GL's table 8.19: the major axis picks the face, (sc, tc) / |ma| the point on it.
+    if (a.x >= a.y && a.x >= a.z) {
+        f = d.x > 0 ? 0 : 1;
+        sc = d.x > 0 ? -d.z : d.z;
+        tc = -d.y;
+        ma = a.x;
+    } else if (a.y >= a.z) {
+        f = d.y > 0 ? 2 : 3;
+        sc = d.x;
+        tc = d.y > 0 ? d.z : -d.z;
+        ma = a.y;
+    } else {
+        f = d.z > 0 ? 4 : 5;
+        sc = d.z > 0 ? d.x : -d.x;
+        tc = -d.y;
+        ma = a.z;
+    }
+    const float n = float(m_size);
+    const float fx = (sc / ma + 1.0f) * 0.5f * n - 0.5f, fy = (tc / ma + 1.0f) * 0.5f * n - 0.5f;
+    const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+    const float ax = fx - float(x0), ay = fy - float(y0);
+    const Image& face = m_faces[std::size_t(f)];
+    auto at = [&](int x, int y) {
+        return face.rgb(std::clamp(x, 0, m_size - 1), std::clamp(y, 0, m_size - 1));
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), ax),
+                    glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), ax), ay);
+}
+
+CubeMap CubeMap::downsampled() const {
+    const int n = std::max(m_size / 2, 1);
+    CubeMap out(n);
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                glm::dvec3 sum(0);
+                double w = 0;
+                for (int j = 0; j < 2; ++j)
+                    for (int i = 0; i < 2; ++i) {
+                        const int sx = std::min(2 * x + i, m_size - 1);
+                        const int sy = std::min(2 * y + j, m_size - 1);
+                        const double a = texelSolidAngle(sx, sy);
+                        sum += a * glm::dvec3(m_faces[std::size_t(f)].rgb(sx, sy));
+                        w += a;
+                    }
+                out.face(f).setRgb(x, y, glm::vec3(sum / w));
+            }
+    return out;
+}
+
+CubeMap equirectToCube(const Image& e, int size) {
+    CubeMap cube(size);
+    const float n = float(size);
+    for (int f = 0; f < 6; ++f)
+        parallelRows(size, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < size; ++x) {
+                    glm::vec3 sum(0);
+                    for (int j = 0; j < 2; ++j)
+                        for (int i = 0; i < 2; ++i) {
+                            const glm::vec2 st(2.0f * (float(x) + 0.25f + 0.5f * float(i)) / n - 1.0f,
+                                               2.0f * (float(y) + 0.25f + 0.5f * float(j)) / n - 1.0f);
+                            sum += sampleEquirect(e, glsl::cubeDirection(f, st));
+                        }
+                    cube.face(f).setRgb(x, y, 0.25f * sum);
+                }
+        });
+    return cube;
+}
+
+Image cubeToEquirect(const CubeMap& cube, int width, int height) {
+    Image out(width, height, 3);
+    parallelRows(height, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < width; ++x) {
+                glm::vec3 sum(0);
+                for (int j = 0; j < 2; ++j)
+                    for (int i = 0; i < 2; ++i)
+                        sum += cube.sample(glsl::equirectDirection(
+                            {(float(x) + 0.25f + 0.5f * float(i)) / float(width),
+                             (float(y) + 0.25f + 0.5f * float(j)) / float(height)}));
+                out.setRgb(x, y, 0.25f * sum);
+            }
+    });
+    return out;
+}
+
+} // namespace chiaro::env
