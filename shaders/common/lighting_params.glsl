@@ -13,6 +13,10 @@ struct LightingParams {
     vec4 ambientGround;       // rgb: ambient from below the horizon, cd/m² (= ambient: uniform)
     vec4 upView;              // xyz: the world's up, view space
     vec4 background;          // rgb: where there is no geometry, cd/m²
+    mat4 viewToEnv;           // view space -> environment space (the map's rotation applied)
+    vec4 sh[9];               // A_l L_lm of the environment (common/sh9.glsl): irradiance, lux
+    vec4 sunDisc;             // xyz: towards the sun's disc (environment space); w: cos radius
+    vec4 sunLuminance;        // rgb: the disc, cd/m², clamped to the HDR format's largest value
     int lightCount;
     int culling;              // 0: every light at every pixel (the reference)
     int bentScale;            // 0: no bent normals; else G-buffer pixels per bent texel
@@ -22,6 +26,10 @@ struct LightingParams {
     float shadowNormalOffset; // view-space offset along the normal against acne
     float shadowTexel;        // 1 / shadow map size
     ivec2 guard;              // G-buffer border (guard band) around the output, pixels
+    int environment;          // 1: image-based lighting from the environment's SH9 and cube
+    int backgroundMode;       // 0: the background colour; 1: the environment
+    float backgroundLevel;    // level of the prefiltered cube drawn behind (0: sharp)
+    float envLevels;          // levels of the prefiltered cube
 };
 
 #endif

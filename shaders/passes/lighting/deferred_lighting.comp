@@ -3,6 +3,8 @@
 // memory, then each pixel shades with only its tile's lights. View space throughout; the
 // position comes from depth through the inverse projection.
 #include "common/lighting.glsl"
+#include "common/ibl.glsl"
+#include "common/sh9.glsl"
 #include "common/lighting_params.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -15,6 +17,8 @@ layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
 layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
+layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
+layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
 // The HDR target's format (RenderOptions::hdrFormat): rgba16f, rgba32f or r11f_g11f_b10f.
 #ifndef CHIARO_HDR_FORMAT
 #define CHIARO_HDR_FORMAT rgba16f
@@ -117,7 +121,13 @@ void main() {
     barrier();
     if (!inside) return;
     if (!geometry) {
-        imageStore(uOut, p, vec4(uLighting.background.rgb, 1.0f));
+        vec3 bg = uLighting.background.rgb;
+        if (uLighting.backgroundMode == 1) {
+            vec3 e = normalize(mat3(uLighting.viewToEnv) * viewPosition(uv, 1.0f));
+            bg = textureLod(uEnvSpecular, e, uLighting.backgroundLevel).rgb;
+            if (dot(e, uLighting.sunDisc.xyz) >= uLighting.sunDisc.w) bg = uLighting.sunLuminance.rgb;
+        }
+        imageStore(uOut, p, vec4(bg, 1.0f));
         return;
     }
 
@@ -160,6 +170,35 @@ void main() {
                  envBrdfApprox(f0, f90, roughness, nv) * lobe * so;
     } else {
         color += base * ambient * occlusion;
+    }
+    if (uLighting.environment != 0) {
+        // Image-based lighting. Diffuse: the SH9 irradiance along the bent normal (GTAO) or
+        // the normal, times the AO. Specular (metallic-roughness): the prefiltered cube
+        // along the lobe's dominant direction times the split-sum DFG with multiple-
+        // scattering compensation, occluded as the ambient specular is; the diffuse keeps
+        // only the energy the specular layer leaves (1 - E_spec), so a white furnace stays
+        // white at every roughness.
+        mat3 toEnv = mat3(uLighting.viewToEnv);
+        vec3 irradiance = sh9Irradiance(uLighting.sh, toEnv * nAmbient);
+        if (phong) {
+            color += base * irradiance / kPi * occlusion;
+        } else {
+            float metallic = m.r, roughness = m.g, specular = m.b;
+            vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
+            float f90 = mix(specular, 1.0f, metallic);
+            float nv = max(dot(n, v), 1e-4f);
+            vec2 dfg = textureLod(uDfg, vec2(nv, roughness), 0.0f).rg;
+            vec3 espec = environmentSpecular(f0, f90, dfg) * multiScatterCompensation(f0, dfg);
+            vec3 mirror = 2.0f * dot(n, v) * n - v;
+            vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
+            vec3 prefiltered = textureLod(uEnvSpecular, toEnv * dominant,
+                                          prefilterLevel(roughness, uLighting.envLevels)).rgb;
+            float visibility = ao * baseOcclusion.a;
+            float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
+                                               : specularOcclusionLagarde(nv, visibility, roughness);
+            color += base * (1.0f - metallic) * (vec3(1.0f) - espec) * irradiance / kPi * occlusion +
+                     espec * prefiltered * so;
+        }
     }
     int count = uLighting.culling != 0 ? min(sCount, kMaxTileLights) : uLighting.lightCount;
     for (int k = 0; k < count; ++k) {

@@ -46,6 +46,11 @@ std::uint64_t sanitizeEnvironment(Image& e, const std::string& what) {
     return bad;
 }
 
+glm::vec3 equirectTexelDirection(int x, int y, int width, int height) {
+    return glsl::equirectDirection(
+        {(float(x) + 0.5f) / float(width), (float(y) + 0.5f) / float(height)});
+}
+
 glm::vec3 sampleEquirect(const Image& e, glm::vec3 d) {
     const glm::vec2 uv = glsl::equirectUv(glm::normalize(d));
     const int W = e.width(), H = e.height();
@@ -93,7 +98,7 @@ Image rotateEquirect(const Image& e, float degrees) {
                 const glm::vec3 d = glsl::equirectDirection(
                     {(float(x) + 0.5f) / float(e.width()), (float(y) + 0.5f) / float(e.height())});
                 // The texel that ends up in direction d came from d turned back by -degrees.
-                const glm::vec3 src(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
+                const glm::vec3 src(c * d.x - s * d.z, d.y, s * d.x + c * d.z);
                 out.setRgb(x, y, sampleEquirect(e, src));
             }
     });

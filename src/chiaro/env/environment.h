@@ -56,9 +56,12 @@ double equirectTexelSolidAngle(int y, int width, int height);
 /// no wider is returned as a copy.
 Image downsampleEquirect(const Image& equirect, int maxWidth);
 
-/// The equirect rotated about +Y by `degrees` (the environment turns to the viewer's left
-/// for positive angles, as a camera turning right would see it), resampled bilinearly.
+/// The equirect turned by `degrees` about +Y (right-handed: +90 takes what was at -Z to -X),
+/// resampled bilinearly; the renderer's --environment-rotation turns it the same way.
 Image rotateEquirect(const Image& equirect, float degrees);
+
+/// The unit direction through the centre of texel (x, y) of a width x height equirect.
+glm::vec3 equirectTexelDirection(int x, int y, int width, int height);
 
 /// Bilinear sample of an equirect along unit direction d (wrapping in azimuth).
 glm::vec3 sampleEquirect(const Image& equirect, glm::vec3 d);

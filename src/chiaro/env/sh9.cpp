@@ -19,7 +19,7 @@ constexpr float kZonal[9] = {3.14159265f, 2.0943951f, 2.0943951f, 2.0943951f, 0.
                              0.78539816f, 0.78539816f, 0.78539816f, 0.78539816f};
 
 glm::vec3 texelDir(int x, int y, int W, int H) {
-    return glsl::equirectDirection({(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+    return equirectTexelDirection(x, y, W, H);
 }
 } // namespace
 

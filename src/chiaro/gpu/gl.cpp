@@ -17,9 +17,9 @@ GLuint newBuffer() {
     g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
-GLuint newTexture() {
+GLuint newTexture(GLenum target = GL_TEXTURE_2D) {
     GLuint id = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &id);
+    glCreateTextures(target, 1, &id);
     g_created.fetch_add(1, std::memory_order_relaxed);
     return id;
 }
@@ -107,6 +107,18 @@ Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)
     glTextureParameteri(id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+TextureCube::TextureCube(GLenum internalFormat, int size, int levels)
+    : GlName(newTexture(GL_TEXTURE_CUBE_MAP)), m_size(size), m_levels(levels),
+      m_format(internalFormat) {
+    glTextureStorage2D(id(), levels, internalFormat, size, size);
+    glTextureParameteri(id(), GL_TEXTURE_MIN_FILTER,
+                        levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTextureParameteri(id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
 }
 
 Framebuffer::Framebuffer() : GlName(newFramebuffer()) {}

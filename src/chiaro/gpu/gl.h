@@ -102,6 +102,22 @@ class Texture2D : public GlName<detail::DeleteTexture> {
     GLenum m_format = 0;
 };
 
+/// Cube map with immutable storage: six square faces in GL's order, `levels` MIP levels.
+/// Sample it with GL_TEXTURE_CUBE_MAP_SEAMLESS on (the context enables it), so that
+/// filtering blends across face edges; compute shaders write it as a layered imageCube.
+class TextureCube : public GlName<detail::DeleteTexture> {
+  public:
+    TextureCube() = default;
+    TextureCube(GLenum internalFormat, int size, int levels = 1);
+    int size() const { return m_size; }
+    int levels() const { return m_levels; }
+    GLenum format() const { return m_format; }
+
+  private:
+    int m_size = 0, m_levels = 0;
+    GLenum m_format = 0;
+};
+
 class Framebuffer : public GlName<detail::DeleteFramebuffer> {
   public:
     Framebuffer();

@@ -325,6 +325,15 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(shadowNormalOffset);
     CHIARO_EXPECT_OFFSET(shadowTexel);
     CHIARO_EXPECT_OFFSET(guard);
+    CHIARO_EXPECT_OFFSET(viewToEnv);
+    CHIARO_EXPECT_OFFSET(sunDisc);
+    CHIARO_EXPECT_OFFSET(sunLuminance);
+    CHIARO_EXPECT_OFFSET(environment);
+    CHIARO_EXPECT_OFFSET(backgroundMode);
+    CHIARO_EXPECT_OFFSET(backgroundLevel);
+    CHIARO_EXPECT_OFFSET(envLevels);
+    EXPECT_EQ(pass.program().blockMemberOffset("uLighting.sh[0]"),
+              int(offsetof(LightingBlock, params.sh)));
 #undef CHIARO_EXPECT_OFFSET
 }
 

@@ -33,6 +33,7 @@ void RenderOptions::validate() const {
     if (!knownFormat) throw ParameterError("HDR format", "must be one of kHdrFormatNames");
     if (bloom) bloomParams.validate();
     if (ssao) ssao->validate();
+    environmentParams.validate();
 }
 
 struct Renderer::Impl {
@@ -65,10 +66,16 @@ struct Renderer::Impl {
             // The bent normals are denoised only where the ambient looks them up: a sky
             // over a different ground, or the ambient specular.
             SsaoParams p = *o.ssao;
-            p.blurBentNormals =
-                o.ambientSpecular || (s.groundAmbient && *s.groundAmbient != s.ambient);
+            p.blurBentNormals = o.ambientSpecular || s.environment ||
+                                (s.groundAmbient && *s.groundAmbient != s.ambient);
             ssao = &graph.add(
                 std::make_unique<ScreenSpaceAoPass>(size.paddedWidth(), size.paddedHeight(), p));
+        }
+        const EnvironmentPass* environment = nullptr;
+        if (s.environment) {
+            if (!s.environment->radiance) throw Error(fmt::format("{}: the environment has no map", s.name));
+            environment = &graph.add(
+                std::make_unique<EnvironmentPass>(*s.environment->radiance, o.environmentParams));
         }
         DeferredLightingPass::Params lp;
         lp.multiBounce = o.ssao && o.ssao->gtao.multiBounce;
@@ -77,11 +84,19 @@ struct Renderer::Impl {
         lp.ambientSpecular = o.ambientSpecular;
         lp.background = s.background;
         lp.shadowLight = sunLight;
+        if (s.environment) {
+            lp.environmentRotationDegrees = s.environment->rotationDegrees;
+            lp.sunDirection = s.environment->sunDirection;
+            lp.sunLuminance = s.environment->sunLuminance;
+            lp.sunRadiusDegrees = s.environment->sunRadiusDegrees;
+            lp.backgroundRoughness = s.environment->backgroundRoughness;
+        }
         DeferredLightingPass::Inputs in;
         in.ao = o.ssao.has_value();
         in.bentNormals = o.ssao && o.ssao->method == SsaoMethod::Gtao;
         if (in.bentNormals) lp.bentScale = o.ssao->halfResolution ? 2 : 1;
         in.shadow = shadow;
+        in.environment = environment;
         graph.add(std::make_unique<DeferredLightingPass>(o.hdrFormat, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams));
         adaptation =

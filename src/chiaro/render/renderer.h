@@ -2,8 +2,9 @@
 // The frame of `chiaro render`, a frame graph (graph.h) of these passes:
 //   gbuffer     meshes                               → gbuffer.* (the output + the AO guard band)
 //   shadow      sun depth map (first frame only)     → shadow.map
+//   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
-//   lighting    gbuffer.*, ao, shadow.map            → hdr (RGBA16F, cd/m²; sky where empty)
+//   lighting    gbuffer.*, ao, shadow.map, env.dfg   → hdr (RGBA16F, cd/m²; sky where empty)
 //   luminance   hdr                                  → luminance (log-average, percentiles …)
 //   adaptation  luminance                            → adaptation (adapted luminance, exposure)
 //   bloom       hdr, adaptation                      → bloomed (RGBA16F, cd/m², energy kept)
@@ -15,6 +16,7 @@
 #include "chiaro/render/graph.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
 #include "chiaro/render/passes/bloom/bloom_pass.h"
+#include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/luminance/luminance_pass.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
@@ -50,6 +52,9 @@ struct RenderOptions {
     /// The ambient's specular part (metallic-roughness materials), occluded by the AO's
     /// bent normal; off: the ambient is diffuse only (see DeferredLightingPass::Params).
     bool ambientSpecular = false;
+    /// The environment's cubes (face size, prefiltered levels, samples), when the scene has
+    /// one (RenderScene::environment).
+    EnvironmentPass::Params environmentParams;
     /// Extra G-buffer pixels on every side for screen-space AO (the guard band), 0..512.
     int aoGuardBand = 0;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.

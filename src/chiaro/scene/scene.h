@@ -3,11 +3,13 @@
 // photometric lights, a camera and a camera path, and the sky. The renderer draws it, the
 // ray tracer traces its world-space mesh, the AO baker bakes it; loadScene
 // (scene_loader.h) makes one from a file.
+#include "chiaro/core/image.h"
 #include "chiaro/scene/camera.h"
 #include "chiaro/scene/light.h"
 #include "chiaro/scene/material.h"
 #include "chiaro/scene/mesh.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,21 @@ struct TextureImage {
     std::string name;
 };
 
+/// Light from every direction, image-based: an environment map and, optionally, the disc of
+/// the sun it stands around (the sun's light itself is one of the scene's directional
+/// lights, which casts the shadows; the disc is only drawn behind the scene).
+struct EnvironmentLight {
+    /// Equirect radiance (chiaro/env's layout: top row +Y, centre -Z), RGB cd/m², 2:1.
+    std::shared_ptr<const Image> radiance;
+    float rotationDegrees = 0; ///< turns the environment about +Y
+    glm::vec3 sunDirection{0, 1, 0}; ///< towards the sun's disc, world space
+    float sunLuminance = 0;          ///< the disc's luminance, cd/m² (0: no disc)
+    float sunRadiusDegrees = 0.265f;
+    /// Drawn where there is no geometry: the environment at this roughness of its prefiltered
+    /// chain (0: sharp); unset: RenderScene::background's colour.
+    std::optional<float> backgroundRoughness = 0.0f;
+};
+
 struct RenderScene {
     std::string name;
     std::vector<SceneObject> objects;
@@ -37,6 +54,8 @@ struct RenderScene {
     /// split makes the bent normal matter (see hemisphereAmbient in lighting.glsl).
     std::optional<glm::vec3> groundAmbient;
     glm::vec3 background{0.0f}; ///< sky luminance seen where there is no geometry, cd/m²
+    /// Image-based lighting (diffuse SH9, prefiltered GGX specular) from an environment.
+    std::optional<EnvironmentLight> environment;
     std::optional<Camera> camera;
     /// Camera path for sequences: eye/target key points walked at constant speed.
     std::vector<std::pair<glm::vec3, glm::vec3>> path;

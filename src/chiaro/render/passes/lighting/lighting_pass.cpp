@@ -3,6 +3,8 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -48,6 +50,7 @@ void DeferredLightingPass::declare(PassBuilder& b) {
     m_ao = m_inputs.ao ? b.read("ao") : ResourceId{};
     m_bent = m_inputs.bentNormals ? b.read("ao.bentNormals") : ResourceId{};
     m_shadowMap = m_inputs.shadow ? b.read("shadow.map") : ResourceId{};
+    m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
     m_out = b.createTexture("hdr", {m_format, Extent::Output}, Lifetime::Persistent);
 }
 
@@ -57,6 +60,7 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
     p.bentNormals = m_bent.valid() ? &ctx.texture(m_bent) : nullptr;
     p.shadow = m_inputs.shadow;
     if (!p.shadow) p.shadowLight = -1;
+    p.environment = m_inputs.environment;
     p.guardBand = ctx.frameSize().guardBand;
     run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
         ctx.frame().projection, ctx.texture(m_out), p);
@@ -123,6 +127,38 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
         b.shadowNormalOffset = 1.5f * sh.texelWorld();
         b.shadowTexel = 1.0f / float(sh.size());
         glBindTextureUnit(6, sh.map().id());
+    }
+    b.environment = 0;
+    b.backgroundMode = 0;
+    if (const EnvironmentPass* env = params.environment) {
+        // View space to the environment's: undo the view's rotation, then turn by -rotation
+        // (the environment turned by +rotation about +Y is sampled at the direction turned back).
+        const glm::mat3 toWorld = glm::transpose(rot);
+        const float a = glm::radians(-params.environmentRotationDegrees);
+        const glm::mat3 turn(glm::vec3(std::cos(a), 0, -std::sin(a)), glm::vec3(0, 1, 0),
+                             glm::vec3(std::sin(a), 0, std::cos(a)));
+        b.viewToEnv = glm::mat4(turn * toWorld);
+        const auto sh = env->sh9().irradianceCoefficients();
+        for (int i = 0; i < 9; ++i) b.sh[i] = sh[std::size_t(i)];
+        b.environment = 1;
+        b.envLevels = float(env->levels());
+        if (params.backgroundRoughness) {
+            b.backgroundMode = 1;
+            b.backgroundLevel =
+                std::clamp(*params.backgroundRoughness, 0.0f, 1.0f) * float(env->levels() - 1);
+        }
+        // The disc (environment space) at its luminance, clamped to what the HDR target holds
+        // (the half float's 65504 cd/m²: the sun's ~1.6e9 would be infinite and poison the
+        // luminance statistics and bloom; RGBA32F keeps it).
+        const float largest = m_format == GL_RGBA16F ? 65504.0f
+                              : m_format == GL_R11F_G11F_B10F ? 64512.0f
+                                                              : 3.0e38f;
+        b.sunDisc = glm::vec4(turn * glm::normalize(params.sunDirection),
+                              params.sunLuminance > 0 ? std::cos(glm::radians(params.sunRadiusDegrees))
+                                                      : 2.0f);
+        b.sunLuminance = glm::vec4(glm::vec3(std::min(params.sunLuminance, largest)), 0.0f);
+        glBindTextureUnit(8, env->specular().id());
+        glBindTextureUnit(9, env->dfg().id());
     }
     m_block.upload(&block, sizeof(block));
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());

@@ -4,6 +4,7 @@
 // screen-space AO).
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
+#include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_pass.h"
 #include "chiaro/scene/light.h"
@@ -51,6 +52,15 @@ class DeferredLightingPass final : public RenderPass {
         /// screen-space AO): the output is the G-buffer's inner part.
         int guardBand = 0;
         bool multiBounce = false; ///< GTAO's multi-bounce fit applied to the AO
+        /// Image-based lighting from this pass's SH9 and prefiltered cube; nullptr: none.
+        const EnvironmentPass* environment = nullptr;
+        float environmentRotationDegrees = 0; ///< about +Y
+        /// The sun's disc behind the scene: towards it (world), cd/m² (0: none), radius.
+        glm::vec3 sunDirection{0, 1, 0};
+        float sunLuminance = 0, sunRadiusDegrees = 0.265f;
+        /// With an environment: draw it behind the scene at this roughness (0: sharp);
+        /// unset: `background`.
+        std::optional<float> backgroundRoughness;
     };
     /// `outFormat`: GL_RGBA16F (default), GL_RGBA32F or GL_R11F_G11F_B10F.
     explicit DeferredLightingPass(GLenum outFormat = GL_RGBA16F);
@@ -67,6 +77,8 @@ class DeferredLightingPass final : public RenderPass {
         bool bentNormals = false; ///< `ao.bentNormals` for the ambient lookup
         /// The shadow pass of light `Params::shadowLight` (it publishes `shadow.map`).
         const ShadowPass* shadow = nullptr;
+        /// The environment pass (it publishes `env.dfg`); nullptr: no image-based lighting.
+        const EnvironmentPass* environment = nullptr;
     };
     /// The pass of a frame graph: `lights` must outlive it; `params`' texture pointers are
     /// ignored (the graph's resources are used, as `inputs` says).
@@ -90,7 +102,7 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMap, m_out;
+    ResourceId m_ao, m_bent, m_shadowMap, m_dfg, m_out;
     gpu::Texture2D m_white; // "no occlusion"
 };
 

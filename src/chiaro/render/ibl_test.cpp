@@ -1,0 +1,179 @@
+// Image-based lighting in the renderer against closed forms and the CPU reference: a white
+// Lambertian sphere under a uniform environment has the environment's radiance, a white
+// furnace stays white for metals and dielectrics at every roughness, the GPU's prefiltered
+// chain is chiaro::env's, and the background is the environment.
+#include "chiaro/core/color.h"
+#include "chiaro/env/cube_map.h"
+#include "chiaro/env/environment.h"
+#include "chiaro/env/prefilter.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/passes/environment/environment_pass.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/render/test_scenes.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+
+std::shared_ptr<const Image> uniformEnvironment(float L, int width = 64) {
+    auto e = std::make_shared<Image>(width, width / 2, 3);
+    for (int y = 0; y < e->height(); ++y)
+        for (int x = 0; x < width; ++x) e->setRgb(x, y, glm::vec3(L));
+    return e;
+}
+
+/// A sphere of radius 1 at the origin seen from +Z, filling the middle of the frame.
+RenderScene sphereScene(const Material& m, std::shared_ptr<const Image> environment) {
+    RenderScene s;
+    s.name = "sphere";
+    s.objects.push_back({makeSphere({0, 0, 0}, 1.0f, 96), m, glm::mat4(1.0f)});
+    EnvironmentLight env;
+    env.radiance = std::move(environment);
+    s.environment = env;
+    Camera c;
+    c.eye = {0, 0, 4};
+    c.target = {0, 0, 0};
+    c.fovYDegrees = 40;
+    c.width = 96;
+    c.height = 96;
+    s.camera = c;
+    return s;
+}
+
+/// The HDR luminance over the sphere's inner disc (pixels within 80% of its radius), min
+/// and max.
+std::pair<float, float> sphereRange(const Image& hdr) {
+    float lo = 1e30f, hi = 0;
+    const float r = 0.8f * 96 / 2 / std::tan(0.349066f) / std::sqrt(15.0f);
+    for (int y = 0; y < hdr.height(); ++y)
+        for (int x = 0; x < hdr.width(); ++x) {
+            const float dx = float(x) + 0.5f - 48, dy = float(y) + 0.5f - 48;
+            if (dx * dx + dy * dy > r * r) continue;
+            const float l = luminance(hdr.rgb(x, y));
+            lo = std::min(lo, l);
+            hi = std::max(hi, l);
+        }
+    return {lo, hi};
+}
+
+Image renderHdr(const RenderScene& s) {
+    RenderOptions o = test_scenes::measuredFrame(s.camera->width, s.camera->height);
+    o.hdrFormat = GL_RGBA32F;
+    o.environmentParams.size = 32;
+    o.environmentParams.levels = 6;
+    o.environmentParams.samples = 64;
+    Renderer r(s, o);
+    r.render(*s.camera, 0.0f, true);
+    return r.readHdr();
+}
+
+TEST(Ibl, AWhiteLambertianSphereUnderAUniformEnvironmentHasItsRadiance) {
+    gpu::EglContext context;
+    Material m;
+    m.baseColor = glm::vec3(1);
+    m.specular = 0; // pure Lambert
+    const Image hdr = renderHdr(sphereScene(m, uniformEnvironment(100)));
+    const auto [lo, hi] = sphereRange(hdr);
+    EXPECT_NEAR(lo, 100.0f, 1.0f);
+    EXPECT_NEAR(hi, 100.0f, 1.0f);
+    // The background is the environment.
+    EXPECT_NEAR(luminance(hdr.rgb(2, 2)), 100.0f, 0.5f);
+}
+
+TEST(Ibl, AWhiteFurnaceStaysWhiteForMetalsAndDielectricsAtEveryRoughness) {
+    gpu::EglContext context;
+    for (const float metallic : {0.0f, 1.0f})
+        for (const float roughness : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
+            Material m;
+            m.baseColor = glm::vec3(1);
+            m.metallic = metallic;
+            m.roughness = roughness;
+            const Image hdr = renderHdr(sphereScene(m, uniformEnvironment(100)));
+            const auto [lo, hi] = sphereRange(hdr);
+            EXPECT_GE(lo, 97.0f) << "metallic " << metallic << " roughness " << roughness;
+            EXPECT_LE(hi, 101.0f) << "metallic " << metallic << " roughness " << roughness;
+        }
+}
+
+TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {
+    gpu::EglContext context;
+    // A map with a hot band and a gradient: every level has structure.
+    auto e = std::make_shared<Image>(128, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 128; ++x)
+            e->setRgb(x, y, glm::vec3(y < 12 && x > 30 && x < 50 ? 500.0f : 10.0f + float(x) * 0.1f,
+                                      5.0f + float(y), 20.0f));
+    EnvironmentPass::Params p;
+    p.size = 32;
+    p.levels = 6;
+    p.samples = 128;
+    EnvironmentPass pass(*e, p);
+    pass.prefilter();
+    const env::CubeMap src = env::equirectToCube(*e, 32);
+    env::PrefilterParams cp;
+    cp.size = 32;
+    cp.levels = 6;
+    cp.samples = 128;
+    const std::vector<env::CubeMap> ref = env::prefilterGgx(src, cp);
+    for (int level = 0; level < 6; ++level) {
+        const int n = 32 >> level;
+        double err = 0, sum = 0;
+        for (int f = 0; f < 6; ++f) {
+            std::vector<float> texels(std::size_t(n * n * 4));
+            glGetTextureSubImage(pass.specular().id(), level, 0, 0, f, n, n, 1, GL_RGBA, GL_FLOAT,
+                                 GLsizei(texels.size() * sizeof(float)), texels.data());
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const float* t = &texels[std::size_t((y * n + x) * 4)];
+                    const glm::vec3 gpu(t[0], t[1], t[2]), cpu = ref[std::size_t(level)].face(f).rgb(x, y);
+                    err += glm::dot(gpu - cpu, gpu - cpu);
+                    sum += glm::dot(cpu, cpu);
+                }
+        }
+        // The GPU filters across face edges (seamless) and the CPU clamps at them: measured
+        // 0.03% at level 0, 0.5-1.7% at levels 1-3, 3-5% on the 2x2 and 1x1 faces of the
+        // last two, where every texel touches an edge.
+        std::printf("level %d: relative RMS GPU vs CPU %.4f\n", level, std::sqrt(err / sum));
+        EXPECT_LT(std::sqrt(err / sum), level < 4 ? 0.025 : 0.08) << "level " << level;
+    }
+    // The irradiance SH is the CPU's projection of the same map.
+    const env::Sh9 sh = env::projectSh9(*e);
+    for (int i = 0; i < 9; ++i)
+        EXPECT_NEAR(glm::distance(pass.sh9().radiance[std::size_t(i)], sh.radiance[std::size_t(i)]),
+                    0.0f, 1e-3f);
+}
+
+TEST(Ibl, TheBackgroundIsTheEnvironmentTurnedByItsRotation) {
+    gpu::EglContext context;
+    // Bright around +X only: a camera looking along -Z sees 1 cd/m²; turned by +90° about
+    // +Y (right-handed, +X goes to -Z) the bright cap is in front of it.
+    auto e = std::make_shared<Image>(64, 32, 3);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x)
+            e->setRgb(x, y, glm::vec3(env::equirectTexelDirection(x, y, 64, 32).x > 0.5f ? 1000.0f : 1.0f));
+    RenderScene s;
+    s.name = "empty";
+    s.objects.push_back({makeQuad({-1, -50, -1}, {2, 0, 0}, {0, 0, 2}), Material{}, glm::mat4(1.0f)});
+    EnvironmentLight env;
+    env.radiance = e;
+    Camera c;
+    c.eye = {0, 0, 0};
+    c.target = {0, 0, -1};
+    c.fovYDegrees = 30;
+    c.width = c.height = 16;
+    s.camera = c;
+    for (const float rotation : {0.0f, 90.0f}) {
+        env.rotationDegrees = rotation;
+        s.environment = env;
+        const Image hdr = renderHdr(s);
+        const float centre = luminance(hdr.rgb(8, 8));
+        if (rotation == 0) EXPECT_NEAR(centre, 1.0f, 0.05f);
+        else EXPECT_NEAR(centre, 1000.0f, 20.0f);
+    }
+}
+
+} // namespace
