@@ -1,7 +1,8 @@
 add_executable(chiaro main.cpp cli_util.cpp tonemap_options.cpp info_command.cpp
   operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
-  render_command.cpp ssao_options.cpp)
-target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_render chiaro_io CLI11::CLI11)
+  render_command.cpp ssao_options.cpp env_command.cpp)
+target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_env chiaro_render chiaro_io
+  CLI11::CLI11)
 install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)

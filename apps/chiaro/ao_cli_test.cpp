@@ -298,7 +298,7 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render" + o + " --frames 0", dir, 1, "--frames");
     expectFailure("render " + q(dir / "scene.glb") + o, dir, 2, "scene.glb", "no such file");
     expectFailure("render " + q(dir / "scene.obj") + o, dir, 2, "scene.obj", "no such file");
-    expectFailure("render" + o + " --sky -1", dir, 1, "--sky");
+    expectFailure("render" + o + " --sky -1", dir, 1, "--background color:");
     expectFailure("render" + o + " --hdr-format rgb8", dir, 1, "rgb8");
     expectFailure("render" + o + " --shading toon", dir, 1, "toon");
     std::ofstream(dir / "path.json") << "[{\"eye\": [0, 1, 2]}]";

@@ -41,7 +41,7 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
         ops = allOperators();
     else
         for (const std::string& name : m_ops) ops.push_back(parseOperator(name));
-    const ToneMapSettings settings = toSettings(m_operator);
+    ToneMapSettings settings = toSettings(m_operator);
     for (Operator op : ops) settings.validate(op); // before the image is read
     checkSheetLayout(m_tileWidth, m_columns);
     if (fileKindOf(m_out) != FileKind::Integer)
@@ -50,7 +50,9 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     const fs::path out = outputs.add(m_out);
     const fs::path plotOut = m_plotPath.empty() ? fs::path() : outputs.add(m_plotPath);
     const fs::path jsonOut = m_json.empty() ? fs::path() : outputs.add(m_json);
-    const Image scene = readInput(m_in, m_operator.maxPixels);
+    ImageInfo inputInfo;
+    const Image scene = readInput(m_in, m_operator.maxPixels, &inputInfo);
+    applyFileUnits(m_operator, inputInfo, settings);
     std::vector<ToneMapResult> results;
     ProgressBar bar("compare", ops.size(),
                     quiet ? ProgressMode::Never

@@ -31,6 +31,7 @@ int InfoCommand::run(const Logger&, bool) const {
               {"compression", info.compression},
               {"tiled", info.tiled},
               {"exposure_header", info.exposureHeader},
+              {"white_luminance_cd_m2", info.whiteLuminance ? json(*info.whiteLuminance) : json()},
               {"luminance", statsJson(s)}};
     if (m_json) {
         std::cout << j.dump(2) << '\n';
@@ -42,6 +43,9 @@ int InfoCommand::run(const Logger&, bool) const {
                              info.tiled ? ", tiled" : "");
     if (info.exposureHeader != 1.0)
         std::cout << fmt::format("  EXPOSURE header {} (divided out)\n", info.exposureHeader);
+    if (info.whiteLuminance)
+        std::cout << fmt::format("  whiteLuminance {} cd/m² (the luminance of RGB 1)\n",
+                                 *info.whiteLuminance);
     std::cout << fmt::format(
         "  luminance: min {:.4g}  max {:.4g}  mean {:.4g}  log-average {:.4g}\n", s.min, s.max,
         s.mean, s.logAverage);

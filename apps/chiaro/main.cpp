@@ -6,6 +6,7 @@
 #include "chiaro/core/log.h"
 #include "chiaro/io/atomic_file.h"
 #include "compare_command.h"
+#include "env_command.h"
 #include "info_command.h"
 #include "operators_command.h"
 #include "render_command.h"
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
     CLI::App app{"chiaro — HDR tone mapping and ambient occlusion toolkit.\n"
                  "Tone-maps HDR images (.hdr .exr .pfm .tif) with the classic operators, "
                  "reports luminance statistics, draws comparison sheets, bakes or renders "
-                 "ray-traced ambient occlusion, and renders scenes in cd/m² on the GPU."};
+                 "ray-traced ambient occlusion, renders scenes in cd/m² on the GPU, and "
+                 "prepares HDR environments and skies for image-based lighting."};
     app.require_subcommand(1);
     app.fallthrough(); // global options (-q) also after the subcommand
     app.set_version_flag("--version", "chiaro 0.1.0");
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::CompareCommand>(app));
     commands.push_back(std::make_unique<cli::AoCommand>(app));
     commands.push_back(std::make_unique<cli::RenderCommand>(app));
+    commands.push_back(std::make_unique<cli::EnvCommand>(app));
 
     try {
         app.parse(argc, argv);

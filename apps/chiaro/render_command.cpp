@@ -3,6 +3,8 @@
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
+#include "chiaro/env/environment.h"
+#include "chiaro/env/sky.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/renderer.h"
@@ -34,7 +36,12 @@ struct RenderCommand::Options {
     bool profile = false, progress = false, noAdaptation = false, force = false,
          allowExternalFiles = false, noBloom = false, ambientSpecular = false;
     float bloomStrength = 0.04f;
-    double sky = -1, ambient = -1, sun = -1, groundAmbient = -1;
+    double ambient = -1, sun = -1, groundAmbient = -1;
+    std::string sky, environment, background;
+    double environmentNits = 0;
+    float environmentRotation = 0, turbidity = 2.5f, sunElevation = 35, sunAzimuth = 135,
+          albedo = 0.2f;
+    int environmentSize = 256;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
     GLenum hdrFormat = GL_RGBA16F;
@@ -63,7 +70,35 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                      "Scene: 'builtin' (a dim room opening onto a sunlit yard) or a glTF 2.0 "
                      "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
         ->capture_default_str();
-    o.cmd->add_option("--sky", o.sky, "Sky luminance seen behind the scene, cd/m² (glTF: 0)");
+    o.cmd->add_option("--sky", o.sky,
+                      "Light the scene with an analytic sky and its sun: 'preetham' (Preetham et "
+                      "al. 1999, in cd/m², the sun a shadowed directional light), or 'none'. "
+                      "Default for a scene file without lights: preetham");
+    o.cmd->add_option("--turbidity", o.turbidity, "--sky: turbidity, 1.7 (clear) .. 10 (hazy)")
+        ->capture_default_str();
+    o.cmd->add_option("--sun-elevation", o.sunElevation, "--sky: the sun above the horizon, °")
+        ->capture_default_str();
+    o.cmd->add_option("--sun-azimuth", o.sunAzimuth,
+                      "--sky: the sun's azimuth, ° (0 towards -Z, 90 towards +X)")
+        ->capture_default_str();
+    o.cmd->add_option("--albedo", o.albedo, "--sky: the ground's albedo below the horizon")
+        ->capture_default_str();
+    o.cmd->add_option("--environment", o.environment,
+                      "Image-based lighting from an HDR environment: a 2:1 equirect (.hdr .exr "
+                      ".pfm, top row the zenith) or a cube cross; diffuse from its SH9 "
+                      "irradiance, specular from its GGX-prefiltered cube");
+    o.cmd->add_option("--environment-nits-per-unit", o.environmentNits,
+                      "cd/m² per environment unit (default: the EXR's whiteLuminance, else 179)");
+    o.cmd->add_option("--environment-rotation", o.environmentRotation,
+                      "Turn the environment (or sky) about +Y, degrees")
+        ->capture_default_str();
+    o.cmd->add_option("--environment-size", o.environmentSize,
+                      "Face size of the environment's cubes (a power of two)")
+        ->capture_default_str();
+    o.cmd->add_option("--background", o.background,
+                      "Behind the scene: 'env' (the environment, sharp; the default with one), "
+                      "'blur:R' (the environment prefiltered at roughness R in 0..1), or "
+                      "'color:L' / 'color:R,G,B' (cd/m²)");
     o.cmd->add_option("--sun", o.sun, "Add a shadowed directional light of this illuminance, lux");
     o.cmd->add_option("--sun-direction", o.sunDirection, "Direction the added sun shines in, x,y,z")
         ->capture_default_str();
@@ -197,8 +232,56 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
     const bool builtin = o.scene == "builtin";
-    if (o.cmd->count("--sky") && !(std::isfinite(o.sky) && o.sky >= 0))
-        throw UsageError("--sky must be >= 0 cd/m²");
+    if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
+        if (o.sky == "hosek")
+            throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "
+                             "are not packaged); use --sky preetham");
+        throw UsageError(fmt::format("--sky takes a sky model, preetham or none (got '{}'); for a "
+                                     "uniform background use --background color:CD_M2",
+                                     o.sky));
+    }
+    if (!o.environment.empty() && o.sky == "preetham")
+        throw UsageError("--environment and --sky preetham are two environments: give one");
+    if (o.cmd->count("--sun") && o.sky == "preetham")
+        throw UsageError("--sky preetham brings its own sun: set it with --sun-elevation, "
+                         "--sun-azimuth and --turbidity instead of --sun");
+    if (!std::isfinite(o.environmentRotation))
+        throw UsageError("--environment-rotation must be a finite angle in degrees");
+    env::SkyParams skyParams;
+    skyParams.turbidity = o.turbidity;
+    skyParams.sunElevationDegrees = o.sunElevation;
+    skyParams.sunAzimuthDegrees = o.sunAzimuth;
+    skyParams.groundAlbedo = o.albedo;
+    skyParams.validate();
+    // --background: env | blur:R | color:L | color:R,G,B.
+    std::optional<float> backgroundRoughness = 0.0f;
+    std::optional<glm::vec3> backgroundColour;
+    if (!o.background.empty()) {
+        if (o.background == "env") {
+        } else if (o.background.rfind("blur:", 0) == 0) {
+            const double r = parseNumber("--background blur:R", o.background.substr(5));
+            if (!(r >= 0 && r <= 1)) throw UsageError("--background blur:R needs R within 0..1");
+            backgroundRoughness = float(r);
+        } else if (o.background.rfind("color:", 0) == 0) {
+            const std::vector<float> c = parseList("--background color:", o.background.substr(6));
+            if (c.size() != 1 && c.size() != 3)
+                throw UsageError("--background color: takes one luminance or R,G,B (cd/m²)");
+            for (float v : c)
+                if (!(std::isfinite(v) && v >= 0))
+                    throw UsageError("--background color: values must be >= 0 cd/m²");
+            backgroundColour = c.size() == 1 ? glm::vec3(c[0]) : glm::vec3(c[0], c[1], c[2]);
+            backgroundRoughness.reset();
+        } else {
+            throw UsageError(fmt::format("--background takes env, blur:R or color:R,G,B (got "
+                                         "'{}')",
+                                         o.background));
+        }
+    }
+    if (o.environmentSize < 8 || o.environmentSize > 2048 ||
+        (o.environmentSize & (o.environmentSize - 1)) != 0)
+        throw UsageError("--environment-size must be a power of two within 8..2048");
+    ro.environmentParams.size = o.environmentSize;
+    ro.environmentParams.levels = std::min(7, int(std::log2(double(o.environmentSize))) + 1);
     if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
         throw UsageError("--ambient must be >= 0 cd/m²");
     if (o.cmd->count("--ambient-ground") &&
@@ -207,6 +290,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     std::vector<fs::path> inputs;
     if (!builtin) inputs.push_back(o.scene);
     if (!o.cameraPath.empty()) inputs.push_back(o.cameraPath);
+    if (!o.environment.empty()) inputs.push_back(o.environment);
     // Every output is declared (and checked) now; all are put in place together at the end,
     // or none: a failed frame or a failed --stats-json leaves nothing of this run behind.
     OutputSet outputs(inputs, o.force);
@@ -235,12 +319,54 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     RenderScene scene = loadSceneArgument(o.scene, lo, log, &loaded);
     outputs.addInputs(loaded.files); // a scene's .bin and textures are inputs too
     const Bounds subject = loaded.subject;
-    const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && !o.cmd->count("--sky") &&
-                       !o.cmd->count("--ambient") && !builtin;
-    if (unlit)
-        log.warn("{}: the scene defines no lights and no --sun/--sky/--ambient was given: it will "
-                 "be black",
+    const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && o.sky.empty() &&
+                       o.environment.empty() && !o.cmd->count("--ambient") && !builtin;
+    bool useSky = o.sky == "preetham";
+    if (unlit) {
+        useSky = true;
+        log.info("{}: the scene has no lights: lit by the default sky (--sky preetham: "
+                 "turbidity {:g}, sun {:g}° up at azimuth {:g}°); --sky none leaves it dark, "
+                 "--environment FILE, --sun or --ambient light it otherwise",
+                 o.scene, skyParams.turbidity, skyParams.sunElevationDegrees,
+                 skyParams.sunAzimuthDegrees);
+    }
+    if (o.sky == "none" && scene.lights.empty() && !o.cmd->count("--sun") &&
+        o.environment.empty() && !o.cmd->count("--ambient") && !builtin)
+        log.warn("{}: the scene defines no lights and --sky none was given: it will be black",
                  o.scene);
+    if (useSky || !o.environment.empty()) {
+        EnvironmentLight light;
+        if (useSky) {
+            // The sky without its disc lights the scene (SH9 + prefiltered cube); the sun's
+            // light is the shadowed directional light, and its disc is drawn behind.
+            light.radiance = std::make_shared<Image>(env::skyEquirect(skyParams, 512, false));
+            const Light sun = env::sunLight(skyParams);
+            addSun(scene, sun.intensity, sun.direction);
+            light.sunDirection = skyParams.sunDirection();
+            light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
+            light.sunRadiusDegrees = 0.5f * env::kSunDiameterDegrees;
+        } else {
+            env::EnvironmentOptions eo;
+            if (o.cmd->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;
+            env::EnvironmentReport er;
+            light.radiance = std::make_shared<Image>(env::loadEnvironment(o.environment, eo, &er));
+            if (er.nonFinite + er.negative)
+                log.warn("{}: {} NaN/infinite and {} negative texel value(s) set to 0",
+                         o.environment, er.nonFinite, er.negative);
+            log.info("{}: {}x{}, {} cd/m² per unit ({})", o.environment, er.fileWidth,
+                     er.fileHeight, er.nitsPerUnit, er.nitsSource);
+        }
+        light.rotationDegrees = o.environmentRotation;
+        light.backgroundRoughness = backgroundRoughness;
+        scene.environment = light;
+        if (!o.cmd->count("--ambient")) { // the environment is the ambient now
+            scene.ambient = glm::vec3(0.0f);
+            scene.groundAmbient.reset();
+        }
+    } else if (backgroundRoughness && !o.background.empty()) {
+        throw UsageError("--background env/blur: needs --environment or --sky preetham");
+    }
+    if (backgroundColour) scene.background = *backgroundColour;
     if (o.cmd->count("--sun")) {
         const std::array<float, 3> d = parseVec3("--sun-direction", o.sunDirection);
         addSun(scene, float(o.sun), {d[0], d[1], d[2]});
@@ -251,7 +377,6 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         for (auto& obj : scene.objects) obj.material.shadingModel = model;
     }
     if (!o.cameraPath.empty()) scene.path = loadCameraPath(o.cameraPath);
-    if (o.cmd->count("--sky")) scene.background = glm::vec3(float(o.sky));
     if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
     if (o.ao != "none") {
@@ -314,7 +439,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     }
     bar.finish();
     if (!o.hdrOut.empty())
-        outputs.write(hdrFile, [&](const fs::path& p) { writeImage(p, renderer.readHdr()); });
+        outputs.write(hdrFile, [&](const fs::path& p) {
+            WriteOptions wo;
+            wo.whiteLuminance = 1.0f; // the values are cd/m²: tonemap and --environment read it
+            writeImage(p, renderer.readHdr(), wo);
+        });
     if (!o.aoOut.empty()) {
         WriteOptions wo;
         wo.encode.transfer = Transfer::Linear; // AO is data, not colour

@@ -68,7 +68,7 @@ int TonemapCommand::run(const Logger& log, bool) const {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     const Operator op = parseOperator(m_op);
-    const ToneMapSettings settings = toSettings(m_operator);
+    ToneMapSettings settings = toSettings(m_operator);
     settings.validate(op);
     WriteOptions wo;
     if (*m_gammaOption) {
@@ -89,7 +89,9 @@ int TonemapCommand::run(const Logger& log, bool) const {
     auto ms = [](Clock::time_point a, Clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
     };
-    Image scene = readInput(m_in, m_operator.maxPixels);
+    ImageInfo inputInfo;
+    Image scene = readInput(m_in, m_operator.maxPixels, &inputInfo);
+    applyFileUnits(m_operator, inputInfo, settings);
     const int width = scene.width(), height = scene.height();
     const auto readDone = Clock::now();
     // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.

@@ -36,8 +36,11 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
         ->capture_default_str();
     app->add_option("--fov", o.fov, "Ward histogram: horizontal field of view, degrees")
         ->capture_default_str();
-    app->add_option("--nits-per-unit", o.nits, "cd/m^2 per input unit (179 for Radiance files)")
-        ->capture_default_str();
+    o.nitsOption = app->add_option("--nits-per-unit", o.nits,
+                                   "cd/m^2 per input unit (default: an EXR's whiteLuminance "
+                                   "attribute, as chiaro render --hdr-out writes, else 179, "
+                                   "Radiance's convention)")
+                       ->capture_default_str();
     app->add_flag("--sensitivity", o.sensitivity,
                   "Ward histogram: human contrast sensitivity (pcond -s)");
     app->add_flag("--veil", o.veil, "Ward histogram: veiling glare (pcond -v)");
@@ -80,6 +83,11 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.ward.acuity = o.acuity || o.human;
     s.ward.scotopic = o.scotopic || o.human;
     return s;
+}
+
+void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSettings& s) {
+    if (o.nitsOption && o.nitsOption->count() == 0 && info.whiteLuminance)
+        s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = *info.whiteLuminance;
 }
 
 nlohmann::json statsJson(const LuminanceStats& s) {

@@ -23,6 +23,7 @@ struct OperatorOptions {
     double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
     bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
     std::uint64_t maxPixels = std::uint64_t(1) << 28;
+    CLI::Option* nitsOption = nullptr; ///< set by addOperatorOptions: was --nits-per-unit given?
 };
 
 void addOperatorOptions(CLI::App* app, OperatorOptions& o);
@@ -31,5 +32,7 @@ ToneMapSettings toSettings(const OperatorOptions& o);
 nlohmann::json statsJson(const LuminanceStats& s);
 Image readInput(const std::filesystem::path& path, std::uint64_t maxPixels,
                 ImageInfo* info = nullptr);
+/// Without --nits-per-unit, a file's EXR whiteLuminance (cd/m² of RGB 1) sets the units.
+void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSettings& s);
 
 } // namespace chiaro::cli

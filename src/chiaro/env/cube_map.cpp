@@ -33,34 +33,44 @@ double CubeMap::texelSolidAngle(int x, int y) const {
     return std::abs(glsl::cubeTexelSolidAngle(st0, st1));
 }
 
-glm::vec3 CubeMap::sample(glm::vec3 d) const {
+namespace {
+/// GL's table 8.19: the face direction d falls on and the point (s, t) in [-1, 1]² on it.
+int faceOf(glm::vec3 d, float& s, float& t) {
     const glm::vec3 a = glm::abs(d);
-    int f;
-    float sc, tc, ma;
-    // GL's table 8.19: the major axis picks the face, (sc, tc) / |ma| the point on it.
     if (a.x >= a.y && a.x >= a.z) {
-        f = d.x > 0 ? 0 : 1;
-        sc = d.x > 0 ? -d.z : d.z;
-        tc = -d.y;
-        ma = a.x;
-    } else if (a.y >= a.z) {
-        f = d.y > 0 ? 2 : 3;
-        sc = d.x;
-        tc = d.y > 0 ? d.z : -d.z;
-        ma = a.y;
-    } else {
-        f = d.z > 0 ? 4 : 5;
-        sc = d.z > 0 ? d.x : -d.x;
-        tc = -d.y;
-        ma = a.z;
+        s = (d.x > 0 ? -d.z : d.z) / a.x;
+        t = -d.y / a.x;
+        return d.x > 0 ? 0 : 1;
     }
+    if (a.y >= a.z) {
+        s = d.x / a.y;
+        t = (d.y > 0 ? d.z : -d.z) / a.y;
+        return d.y > 0 ? 2 : 3;
+    }
+    s = (d.z > 0 ? d.x : -d.x) / a.z;
+    t = -d.y / a.z;
+    return d.z > 0 ? 4 : 5;
+}
+} // namespace
+
+glm::vec3 CubeMap::sample(glm::vec3 d) const {
+    float sc, tc;
+    const int f = faceOf(d, sc, tc);
     const float n = float(m_size);
-    const float fx = (sc / ma + 1.0f) * 0.5f * n - 0.5f, fy = (tc / ma + 1.0f) * 0.5f * n - 0.5f;
+    const float fx = (sc + 1.0f) * 0.5f * n - 0.5f, fy = (tc + 1.0f) * 0.5f * n - 0.5f;
     const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
     const float ax = fx - float(x0), ay = fy - float(y0);
-    const Image& face = m_faces[std::size_t(f)];
+    // A tap past the face's edge is the texel of the neighbouring face in that direction
+    // (nearest), so filtering is seamless as GL_TEXTURE_CUBE_MAP_SEAMLESS makes it.
     auto at = [&](int x, int y) {
-        return face.rgb(std::clamp(x, 0, m_size - 1), std::clamp(y, 0, m_size - 1));
+        if (x >= 0 && y >= 0 && x < m_size && y < m_size) return m_faces[std::size_t(f)].rgb(x, y);
+        const glm::vec3 dir = glsl::cubeDirection(
+            f, {2.0f * (float(x) + 0.5f) / n - 1.0f, 2.0f * (float(y) + 0.5f) / n - 1.0f});
+        float s, t;
+        const int g = faceOf(dir, s, t);
+        const int gx = std::clamp(int((s + 1.0f) * 0.5f * n), 0, m_size - 1);
+        const int gy = std::clamp(int((t + 1.0f) * 0.5f * n), 0, m_size - 1);
+        return m_faces[std::size_t(g)].rgb(gx, gy);
     };
     return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), ax),
                     glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), ax), ay);

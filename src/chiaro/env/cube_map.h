@@ -16,8 +16,9 @@ class CubeMap {
     int size() const { return m_size; }
     Image& face(int f) { return m_faces[std::size_t(f)]; }
     const Image& face(int f) const { return m_faces[std::size_t(f)]; }
-    /// Bilinear within the face that direction d (any length) falls on; at a face's edge the
-    /// texels clamp (GL's seamless filtering blends across; the difference is half a texel).
+    /// Bilinear on the face that direction d (any length) falls on; taps past its edge read
+    /// the neighbouring face (seamless, as GL with GL_TEXTURE_CUBE_MAP_SEAMLESS; at the
+    /// corners, where three faces meet, the two filters differ slightly).
     glm::vec3 sample(glm::vec3 d) const;
     /// The direction through the centre of texel (x, y) of face f, unit length.
     glm::vec3 texelDirection(int f, int x, int y) const;
