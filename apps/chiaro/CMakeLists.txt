@@ -6,7 +6,7 @@ target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_env chiaro_
 install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)
-  add_executable(cli_test cli_test.cpp ao_cli_test.cpp output_cli_test.cpp)
+  add_executable(cli_test cli_test.cpp ao_cli_test.cpp output_cli_test.cpp env_cli_test.cpp)
   target_link_libraries(cli_test PRIVATE chiaro_io nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -197,7 +197,19 @@ int EnvCommand::run(const Logger& log, bool quiet) const {
     const fs::path dir = o.outDir;
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw IoError(o.outDir, "exists and is not a folder");
-    fs::create_directories(dir);
+    // A folder made here is removed again if the run fails (no output at all, not an empty
+    // folder); one that existed is left as it was.
+    struct MadeFolder {
+        fs::path path;
+        bool made = false;
+        ~MadeFolder() {
+            std::error_code ec;
+            if (made) fs::remove(path, ec); // only if still empty: after commit it is not
+        }
+    } folder{dir, !fs::exists(dir)};
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw IoError(o.outDir, fmt::format("cannot create the folder: {}", ec.message()));
     OutputSet outputs({o.input}, o.force);
     const fs::path cubeOut = outputs.add(dir / "cube.exr");
     const fs::path irrOut = outputs.add(dir / "irradiance.exr");
