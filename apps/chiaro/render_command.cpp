@@ -67,7 +67,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                   "auto exposure with eye adaptation, tone mapping");
     o.cmd
         ->add_option("SCENE", o.scene,
-                     "Scene: 'builtin' (a dim room opening onto a sunlit yard) or a glTF 2.0 "
+                     "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
+                     "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
+                     "test card), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
                      "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
         ->capture_default_str();
     o.cmd->add_option("--sky", o.sky,
@@ -231,7 +233,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: the display image must be .png", o.output));
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
-    const bool builtin = o.scene == "builtin";
+    const bool builtin = o.scene == "builtin"; // the room, with its own lights
+    const bool generated = o.scene.rfind("builtin", 0) == 0; // no file to read
     if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
         if (o.sky == "hosek")
             throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "
@@ -288,7 +291,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         !(std::isfinite(o.groundAmbient) && o.groundAmbient >= 0))
         throw UsageError("--ambient-ground must be >= 0 cd/m²");
     std::vector<fs::path> inputs;
-    if (!builtin) inputs.push_back(o.scene);
+    if (!generated) inputs.push_back(o.scene);
     if (!o.cameraPath.empty()) inputs.push_back(o.cameraPath);
     if (!o.environment.empty()) inputs.push_back(o.environment);
     // Every output is declared (and checked) now; all are put in place together at the end,

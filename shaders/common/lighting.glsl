@@ -148,7 +148,9 @@ CHIARO_FN float sphericalCapsOverlap(float cos1, float cos2, float cosD) {
 CHIARO_FN float specularOcclusionCones(vec3 bent, vec3 mirror, float visibility,
                                        float roughness) {
     float cosV = sqrt(max(1.0f - visibility, 0.0f));
-    float cosS = exp2(-3.321928f * roughness * roughness);
+    // A mirror's lobe is a point: kept as a cone of ~1° so that the overlap's ratio stays
+    // defined (inside the visibility cone: 1; outside: 0).
+    float cosS = min(exp2(-3.321928f * roughness * roughness), 0.9998f);
     float so = sphericalCapsOverlap(cosV, cosS, dot(bent, mirror)) / max(1.0f - cosS, 1e-4f);
     return clamp(so, 0.0f, 1.0f);
 }

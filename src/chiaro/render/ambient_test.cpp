@@ -39,6 +39,10 @@ TEST(Ambient, SphericalCapsOverlapAtItsExactLimits) {
 
 TEST(Ambient, SpecularOcclusionIsOneWhenOpenAndFallsWithTheAo) {
     const glm::vec3 n(0, 0, 1);
+    // A mirror (roughness 0) is occluded only when its direction leaves the open cone.
+    EXPECT_NEAR(glsl::specularOcclusionCones(n, n, 0.5f, 0.0f), 1.0f, 1e-4f);
+    EXPECT_NEAR(glsl::specularOcclusionCones(n, glm::normalize(glm::vec3(1, 0, 0.2f)), 0.5f, 0.0f),
+                0.0f, 1e-4f);
     for (float r : {0.2f, 0.5f, 0.9f}) {
         // Open (visibility 1: the hemisphere) and the lobe around n: nothing occluded.
         EXPECT_NEAR(glsl::specularOcclusionCones(n, n, 1.0f, r), 1.0f, 1e-5f) << r;

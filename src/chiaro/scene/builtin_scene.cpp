@@ -79,4 +79,30 @@ RenderScene builtinScene() {
     return s;
 }
 
+RenderScene builtinSpheres() {
+    RenderScene s;
+    s.name = "builtin:spheres";
+    s.unitsAreMetres = true;
+    add(s, makeQuad({-20, 0, 20}, {40, 0, 0}, {0, 0, -40}, 20), matte({0.25f, 0.25f, 0.25f}));
+    for (int row = 0; row < 2; ++row)
+        for (int i = 0; i < 5; ++i) {
+            Material m;
+            m.roughness = float(i) / 4.0f;
+            if (row == 0) {
+                m.metallic = 1;
+                m.baseColor = {0.95f, 0.93f, 0.88f}; // silver-ish
+            } else {
+                m.baseColor = {0.8f, 0.1f, 0.08f};
+            }
+            const glm::vec3 c(-2.0f + float(i), 0.4f, row == 0 ? -0.6f : 0.6f);
+            add(s, makeSphere(c, 0.4f, 64), m);
+        }
+    Camera c;
+    c.eye = {0, 1.5f, 4.6f}; // looking 10° down: the horizon in the top fifth
+    c.target = {0, 0.7f, 0};
+    c.fovYDegrees = 40;
+    s.camera = c;
+    return s;
+}
+
 } // namespace chiaro

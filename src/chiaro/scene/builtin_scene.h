@@ -10,4 +10,10 @@ namespace chiaro {
 /// through the right-hand window into the yard.
 RenderScene builtinScene();
 
+/// `builtin:spheres`, image-based lighting's test card (as the glTF sample viewer's and
+/// Filament's material grids): two rows of five spheres of radius 0.4 m on a grey floor,
+/// white-ish metal (top) and a red dielectric (bottom) at roughness 0, 0.25, 0.5, 0.75, 1
+/// left to right. No lights: an environment or the sky lights it.
+RenderScene builtinSpheres();
+
 } // namespace chiaro

@@ -19,8 +19,8 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
     LoadReport& r = report ? *report : local;
     RenderScene scene;
     const std::string ext = lowerExtension(arg);
-    if (arg == "builtin") {
-        scene = builtinScene();
+    if (arg == "builtin" || arg == "builtin:spheres") {
+        scene = arg == "builtin" ? builtinScene() : builtinSpheres();
         r.summary =
             fmt::format("{} object(s), {} light(s)", scene.objects.size(), scene.lights.size());
     } else if (ext == ".gltf" || ext == ".glb") {

@@ -53,6 +53,11 @@ void ShadowPass::run(std::span<const DrawItem> items, glm::vec3 direction, glm::
     glClearNamedFramebufferfv(m_fbo.id(), GL_DEPTH, 0, &one);
     glEnable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
+    // Slope-scaled depth bias: a surface the sun grazes changes depth by several texels
+    // across one texel, more than the lighting pass's normal offset covers with its 3×3
+    // PCF footprint (acne in bands across a large floor under a low sun).
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(2.0f, 2.0f);
     glUseProgram(m_program.id());
     m_program.set("uLightViewProjection", m_viewProjection);
     for (const DrawItem& item : items) {
@@ -60,6 +65,7 @@ void ShadowPass::run(std::span<const DrawItem> items, glm::vec3 direction, glm::
         m_program.set("uModel", item.model);
         item.mesh->draw();
     }
+    glDisable(GL_POLYGON_OFFSET_FILL);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
