@@ -80,6 +80,49 @@ mkdir -p "$rd"
   --ao-out "$rd/room_gtao_ao.png" --graph "$rd/frame-graph.png" --profile >"$rd/room-gtao-profile.txt"
 echo "demo: wrote $(ls "$rd" | wc -l) files to $rd/ (per-pass GPU times: $rd/room-profile.txt, with GTAO: $rd/room-gtao-profile.txt; the frame graph: $rd/frame-graph.png)"
 
+# Image-based lighting and the sky (docs/rendering.md#image-based-lighting-and-the-sky): a
+# sheet per bundled environment (the map, its SH9 irradiance, metal spheres at three
+# roughnesses), Preetham's sky at three sun elevations, and the spheres test card lit by an
+# environment and by the sky. Writes out/env/.
+ev=out/env
+rm -rf "$ev"
+mkdir -p "$ev"
+for w in city courtyard forest interior night studio sunrise sunset; do
+  [[ -f $worlds/$w.exr ]] || continue
+  "$chiaro" -q env "$worlds/$w.exr" -o "$ev/$w" --size 64 --levels 6 --samples 128 \
+    --irradiance-json "$ev/$w-irradiance.json"
+  cp "$ev/$w/preview.png" "$ev/$w-sheet.png"
+done
+for e in 5 20 60; do
+  "$chiaro" -q env sky --sun-elevation "$e" --sun-azimuth 135 --size 1024x512 -o "$ev/sky-$e.exr"
+  "$chiaro" -q env "$ev/sky-$e.exr" -o "$ev/sky-$e" --size 64 --levels 6 --samples 128 \
+    --irradiance-json "$ev/sky-$e-irradiance.json"
+  cp "$ev/sky-$e/preview.png" "$ev/sky-$e-sheet.png"
+  "$chiaro" -q render builtin:spheres -o "$ev/spheres-sky-$e.png" --size 960x540 --sky preetham \
+    --sun-elevation "$e" --ao gtao --no-adaptation
+done
+"$chiaro" -q render builtin:spheres -o "$ev/spheres-city.png" --size 960x540 --environment "$worlds/city.exr" --ao gtao
+"$chiaro" -q render builtin:spheres -o "$ev/spheres-studio.png" --size 960x540 --environment "$worlds/studio.exr" \
+  --background blur:0.6 --ao gtao
+# The AO demo mesh under the default sky (no lights of its own): AO where the parts meet.
+"$chiaro" -q render builtin:demo -o "$ev/demo-sky.png" --size 960x540 --ao gtao --no-adaptation
+"$chiaro" -q render builtin:demo -o "$ev/demo-sky-noao.png" --size 960x540 --no-adaptation
+# The shared test data, where this machine has it: the helmet in an environment, Sponza
+# under the sky at three sun elevations.
+shared=../shared/data/mesh
+if [[ -f $shared/DamagedHelmet/DamagedHelmet.gltf ]]; then
+  "$chiaro" -q render "$shared/DamagedHelmet/DamagedHelmet.gltf" -o "$ev/helmet-courtyard.png" --size 960x720 \
+    --environment "$worlds/courtyard.exr" --ao gtao
+  "$chiaro" -q render "$shared/DamagedHelmet/DamagedHelmet.gltf" -o "$ev/helmet-sky.png" --size 960x720 --ao gtao
+fi
+if [[ -f $shared/sponza_decimated_187k.glb ]]; then
+  for e in 10 35 70; do
+    "$chiaro" -q render "$shared/sponza_decimated_187k.glb" -o "$ev/sponza-sky-$e.png" --size 960x540 \
+      --sky preetham --sun-elevation "$e" --sun-azimuth 60 --ao gtao
+  done
+fi
+echo "demo: wrote $(ls "$ev" | wc -l) files to $ev/ (sheets: $ev/*-sheet.png; renders: $ev/spheres-*.png)"
+
 # The screen-space AO methods against the ray-traced reference, small (the full comparison
 # of docs/ao.md is scripts/ao-eval.sh). Writes out/ao-eval/.
 ae=out/ao-eval

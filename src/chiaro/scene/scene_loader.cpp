@@ -23,6 +23,12 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
         scene = arg == "builtin" ? builtinScene() : builtinSpheres();
         r.summary =
             fmt::format("{} object(s), {} light(s)", scene.objects.size(), scene.lights.size());
+    } else if (std::string_view name; isBuiltinMesh(arg, &name)) { // builtin:demo, …
+        Mesh mesh = builtinMesh(name);
+        r.summary = fmt::format("{} triangles", mesh.triangleCount());
+        scene.name = arg;
+        scene.unitsAreMetres = true; // the generated meshes are about 1 unit = 1 m
+        scene.objects.push_back({std::move(mesh), Material{}, glm::mat4(1.0f)});
     } else if (ext == ".gltf" || ext == ".glb") {
         GltfReport g;
         GltfOptions go;
