@@ -3,3 +3,6 @@ target_link_libraries(chiaro_bench PRIVATE chiaro_tonemap chiaro_io benchmark::b
 
 add_executable(ao_bench ao_bench.cpp)
 target_link_libraries(ao_bench PRIVATE chiaro_ao benchmark::benchmark)
+
+add_executable(env_bench env_bench.cpp)
+target_link_libraries(env_bench PRIVATE chiaro_env benchmark::benchmark)

@@ -19,3 +19,12 @@ bash bench/render.sh build/release 30 --ao gtao
 build/release/apps/chiaro/chiaro ao eval builtin -o "${OUT:-/tmp}/ao-eval-gpu" --views 1 \
   --size 320x180 --gt-samples 16 --max-distance 0.5 --time-size 1920x1080 \
   --methods crytek,hemisphere,hbao,gtao+low,gtao+medium,gtao,gtao+ultra,gtao+halfres,gtao+noblur
+echo "== image-based lighting at 1080p: the environment pass prefilters a 1k cube (first frame)"
+echo "   and a 256 cube (the default); the lighting pass with IBL; the sky re-prefiltered"
+worlds=/usr/share/blender/datafiles/studiolights/world
+for size in 1024 256; do
+  build/release/apps/chiaro/chiaro render builtin:spheres -o "${OUT:-/tmp}/ibl-$size.png" --size 1920x1080 \
+    --environment "$worlds/city.exr" --environment-size "$size" --profile | grep -E 'environment|lighting|frame'
+done
+build/release/apps/chiaro/chiaro render builtin:spheres -o "${OUT:-/tmp}/sky.png" --size 1920x1080 \
+  --sky preetham --profile | grep -E 'environment|lighting|frame'

@@ -118,7 +118,8 @@ fi
 if [[ -f $shared/sponza_decimated_187k.glb ]]; then
   for e in 10 35 70; do
     "$chiaro" -q render "$shared/sponza_decimated_187k.glb" -o "$ev/sponza-sky-$e.png" --size 960x540 \
-      --sky preetham --sun-elevation "$e" --sun-azimuth 60 --ao gtao
+      --camera 9,1.8,-0.5,-8,4.5,0.5,0,1,0,70 --sky preetham --sun-elevation "$e" --sun-azimuth 60 \
+      --ao gtao --ao-radius 1
   done
 fi
 echo "demo: wrote $(ls "$ev" | wc -l) files to $ev/ (sheets: $ev/*-sheet.png; renders: $ev/spheres-*.png)"

@@ -20,8 +20,9 @@ struct Sh9 {
     glm::vec3 irradiance(glm::vec3 n) const;
 };
 
-/// Projects an equirect onto the basis with each texel's exact solid angle (in double, in
-/// fixed row blocks: the same result for any thread count).
+/// Projects an RGB equirect onto the basis with each texel's exact solid angle (row sums in
+/// float lanes, rows combined in double in fixed blocks: the same result for any thread
+/// count). Runs at 1.2x the time of a memcpy of the map (bench/env_bench).
 Sh9 projectSh9(const Image& equirect);
 
 /// E(n) = sum over texels of L max(n . w, 0) dw: the exact irradiance (lux) of the
