@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::env {
@@ -35,7 +35,7 @@ glm::vec3 texelDir(int x, int y, int W, int H) {
     return glsl::equirectDirection({(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
 }
 
-const glm::vec3 kDirections[] = {{0, 1, 0},  {0, -1, 0},      {1, 0, 0},       {0, 0, -1},
+const glm::vec3 kDirections[] = {{0, 1, 0},  {0, -1, 0},         {1, 0, 0},           {0, 0, -1},
                                  {-1, 0, 0}, {0.3f, 0.5f, 0.8f}, {-0.7f, -0.2f, 0.4f}};
 
 TEST(Environment, TexelSolidAnglesSumToTheSphere) {
@@ -134,8 +134,7 @@ TEST(Sh9, TheIrradianceMapIsTheBruteForceIntegral) {
     for (int y = 0; y < 8; y += 3)
         for (int x = 0; x < 16; x += 5) {
             const glm::dvec3 ref = exactIrradiance(e, texelDir(x, y, 16, 8));
-            for (int c = 0; c < 3; ++c)
-                EXPECT_NEAR(map.at(x, y, c), ref[c], 1e-4 * ref[c] + 1e-3);
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(map.at(x, y, c), ref[c], 1e-4 * ref[c] + 1e-3);
         }
 }
 
@@ -162,7 +161,8 @@ TEST(Dfg, TheTableIsTheBrdfsIntegralAndCompensationMakesAWhiteFurnace) {
         }
     // Against a plain quadrature of the BRDF the direct lights use (lighting.glsl's
     // ggxSpecular) over the hemisphere: the importance-sampled weights are right.
-    for (const auto& [i, j] : {std::pair{8, 8}, std::pair{14, 4}, std::pair{3, 12}}) {
+    for (const auto& [i, j] : {std::pair{8, 8}, std::pair{14, 4}, std::pair{3, 12},
+                               std::pair{15, 15}, std::pair{7, 15}}) {
         const float nv = (float(i) + 0.5f) / 16, r = (float(j) + 0.5f) / 16;
         const glm::vec3 n(0, 0, 1), v(std::sqrt(1 - nv * nv), 0, nv);
         double a = 0, ab = 0;
@@ -172,8 +172,8 @@ TEST(Dfg, TheTableIsTheBrdfsIntegralAndCompensationMakesAWhiteFurnace) {
             const double dw = std::sin(th) * (kPi / 2 / T) * (2 * kPi / P);
             for (int pi = 0; pi < P; ++pi) {
                 const double ph = (pi + 0.5) * 2 * kPi / P;
-                const glm::vec3 l(float(std::sin(th) * std::cos(ph)), float(std::sin(th) * std::sin(ph)),
-                                  float(std::cos(th)));
+                const glm::vec3 l(float(std::sin(th) * std::cos(ph)),
+                                  float(std::sin(th) * std::sin(ph)), float(std::cos(th)));
                 a += glsl::ggxSpecular(n, v, l, r, glm::vec3(1), 0.0f).x * l.z * dw;
                 ab += glsl::ggxSpecular(n, v, l, r, glm::vec3(1), 1.0f).x * l.z * dw;
             }
@@ -181,6 +181,16 @@ TEST(Dfg, TheTableIsTheBrdfsIntegralAndCompensationMakesAWhiteFurnace) {
         EXPECT_NEAR(t.at(i, j, 0), a, 0.01) << "nv " << nv << " roughness " << r;
         EXPECT_NEAR(t.at(i, j, 0) + t.at(i, j, 1), ab, 0.01) << "nv " << nv << " roughness " << r;
     }
+    // Without the compensation a white rough metal loses energy: what the white furnace would
+    // show (docs/rendering.md quotes these).
+    float lowest = 1;
+    for (int i = 0; i < 16; ++i) lowest = std::min(lowest, t.at(i, 15, 0) + t.at(i, 15, 1));
+    const float headOn = t.at(15, 15, 0) + t.at(15, 15, 1), half = t.at(7, 15, 0) + t.at(7, 15, 1);
+    std::printf("single-scattering GGX albedo at roughness 0.97: n.v 0.97 %.3f, n.v 0.47 %.3f, "
+                "lowest %.3f\n",
+                headOn, half, lowest);
+    EXPECT_LT(headOn, 0.85f);
+    EXPECT_LT(lowest, 0.6f);
     // Smooth and head-on: a mirror reflects f0 (B, the Fresnel rise, is ~0).
     EXPECT_NEAR(t.at(15, 0, 0), 1.0f, 0.01f);
     EXPECT_LT(t.at(15, 0, 1), 0.01f);
@@ -207,7 +217,9 @@ TEST(Prefilter, RoughLevelsSpreadAHotSpotAndKeepItsEnergy) {
     Image e(128, 64, 3);
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 128; ++x)
-            e.setRgb(x, y, glm::vec3(glm::dot(texelDir(x, y, 128, 64), {1, 0, 0}) > 0.9f ? 100.0f : 1.0f));
+            e.setRgb(
+                x, y,
+                glm::vec3(glm::dot(texelDir(x, y, 128, 64), {1, 0, 0}) > 0.9f ? 100.0f : 1.0f));
     const CubeMap src = equirectToCube(e, 32);
     PrefilterParams p;
     p.size = 32;

@@ -94,6 +94,8 @@ TEST(Ibl, AWhiteFurnaceStaysWhiteForMetalsAndDielectricsAtEveryRoughness) {
             m.roughness = roughness;
             const Image hdr = renderHdr(sphereScene(m, uniformEnvironment(100)));
             const auto [lo, hi] = sphereRange(hdr);
+            std::printf("furnace: metallic %g roughness %.2f: %.2f..%.2f of 100\n", metallic,
+                        roughness, lo, hi);
             EXPECT_GE(lo, 97.0f) << "metallic " << metallic << " roughness " << roughness;
             EXPECT_LE(hi, 101.0f) << "metallic " << metallic << " roughness " << roughness;
         }
@@ -105,8 +107,9 @@ TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {
     auto e = std::make_shared<Image>(128, 64, 3);
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 128; ++x)
-            e->setRgb(x, y, glm::vec3(y < 12 && x > 30 && x < 50 ? 500.0f : 10.0f + float(x) * 0.1f,
-                                      5.0f + float(y), 20.0f));
+            e->setRgb(x, y,
+                      glm::vec3(y < 12 && x > 30 && x < 50 ? 500.0f : 10.0f + float(x) * 0.1f,
+                                5.0f + float(y), 20.0f));
     EnvironmentPass::Params p;
     p.size = 32;
     p.levels = 6;
@@ -129,7 +132,8 @@ TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {
             for (int y = 0; y < n; ++y)
                 for (int x = 0; x < n; ++x) {
                     const float* t = &texels[std::size_t((y * n + x) * 4)];
-                    const glm::vec3 gpu(t[0], t[1], t[2]), cpu = ref[std::size_t(level)].face(f).rgb(x, y);
+                    const glm::vec3 gpu(t[0], t[1], t[2]),
+                        cpu = ref[std::size_t(level)].face(f).rgb(x, y);
                     err += glm::dot(gpu - cpu, gpu - cpu);
                     sum += glm::dot(cpu, cpu);
                 }
@@ -154,10 +158,13 @@ TEST(Ibl, TheBackgroundIsTheEnvironmentTurnedByItsRotation) {
     auto e = std::make_shared<Image>(64, 32, 3);
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 64; ++x)
-            e->setRgb(x, y, glm::vec3(env::equirectTexelDirection(x, y, 64, 32).x > 0.5f ? 1000.0f : 1.0f));
+            e->setRgb(
+                x, y,
+                glm::vec3(env::equirectTexelDirection(x, y, 64, 32).x > 0.5f ? 1000.0f : 1.0f));
     RenderScene s;
     s.name = "empty";
-    s.objects.push_back({makeQuad({-1, -50, -1}, {2, 0, 0}, {0, 0, 2}), Material{}, glm::mat4(1.0f)});
+    s.objects.push_back(
+        {makeQuad({-1, -50, -1}, {2, 0, 0}, {0, 0, 2}), Material{}, glm::mat4(1.0f)});
     EnvironmentLight env;
     env.radiance = e;
     Camera c;
@@ -171,8 +178,10 @@ TEST(Ibl, TheBackgroundIsTheEnvironmentTurnedByItsRotation) {
         s.environment = env;
         const Image hdr = renderHdr(s);
         const float centre = luminance(hdr.rgb(8, 8));
-        if (rotation == 0) EXPECT_NEAR(centre, 1.0f, 0.05f);
-        else EXPECT_NEAR(centre, 1000.0f, 20.0f);
+        if (rotation == 0)
+            EXPECT_NEAR(centre, 1.0f, 0.05f);
+        else
+            EXPECT_NEAR(centre, 1000.0f, 20.0f);
     }
 }
 
