@@ -27,8 +27,9 @@ const Image& environment() {
         Image img(kW, kH, 3);
         for (int y = 0; y < kH; ++y)
             for (int x = 0; x < kW; ++x)
-                img.setRgb(x, y, glm::vec3(1.0f + float((x * 13 + y * 7) % 97), float(y % 31),
-                                           50.0f + float(x % 17)));
+                img.setRgb(x, y,
+                           glm::vec3(1.0f + float((x * 13 + y * 7) % 97), float(y % 31),
+                                     50.0f + float(x % 17)));
         return img;
     }();
     return e;
@@ -46,14 +47,16 @@ void BM_MemcpyMap(benchmark::State& state) {
         std::memcpy(dst.data(), src, bytes);
         benchmark::DoNotOptimize(dst.data());
     }
-    g_memcpyMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-                 double(state.iterations());
+    g_memcpyMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        double(state.iterations());
     state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(bytes));
 }
 
 void ratio(benchmark::State& state, std::chrono::steady_clock::time_point t0) {
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-                      double(state.iterations());
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        double(state.iterations());
     if (g_memcpyMs > 0) state.counters["x_memcpy"] = ms / g_memcpyMs;
 }
 

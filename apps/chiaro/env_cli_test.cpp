@@ -37,17 +37,18 @@ json readJson(const fs::path& p) {
 TEST(EnvCli, AUniformMapsIrradianceIsPiLAndEveryOutputIsWritten) {
     const fs::path dir = freshDir("env_uniform");
     writeUniform(dir / "white.hdr", 128, 64, 2.0f); // 2 W/sr/m² x 179 = 358 cd/m²
-    const CliRun r = runChiaro("env " + q(dir / "white.hdr") + " -o " + q(dir / "ibl") +
-                                   " --size 16 --levels 4 --samples 32 --irradiance-json " +
-                                   q(dir / "e.json"),
-                               dir);
+    const CliRun r =
+        runChiaro("env " + q(dir / "white.hdr") + " -o " + q(dir / "ibl") +
+                      " --size 16 --levels 4 --samples 32 --irradiance-json " + q(dir / "e.json"),
+                  dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const json j = readJson(dir / "e.json");
     EXPECT_EQ(j["nits_source"], "default");
     for (const char* side : {"+y", "-y"})
         for (const char* kind : {"exact", "sh9"})
             for (int c = 0; c < 3; ++c)
-                EXPECT_NEAR(j["irradiance"][side][kind][c].get<double>() / (kPi * 358), 1.0, 1e-3) // texel-centre directions: 3e-4 at 128 x 64
+                EXPECT_NEAR(j["irradiance"][side][kind][c].get<double>() / (kPi * 358), 1.0,
+                            1e-3) // texel-centre directions: 3e-4 at 128 x 64
                     << side << " " << kind;
     EXPECT_EQ(j["sh9"].size(), 9u);
     for (const char* f : {"cube.exr", "irradiance.exr", "specular_0.exr", "specular_3.exr",
@@ -58,11 +59,12 @@ TEST(EnvCli, AUniformMapsIrradianceIsPiLAndEveryOutputIsWritten) {
     EXPECT_EQ(cube.width, 64); // a horizontal cross of 16² faces
     EXPECT_EQ(cube.height, 48);
     // The cross reads back as an environment of the same radiance.
-    const CliRun again = runChiaro("env " + q(dir / "ibl" / "cube.exr") + " -o " +
-                                       q(dir / "again") + " --size 8 --levels 2 --samples 8 "
-                                       "--environment-nits-per-unit 1 --irradiance-json " +
-                                       q(dir / "again.json"),
-                                   dir);
+    const CliRun again =
+        runChiaro("env " + q(dir / "ibl" / "cube.exr") + " -o " + q(dir / "again") +
+                      " --size 8 --levels 2 --samples 8 "
+                      "--environment-nits-per-unit 1 --irradiance-json " +
+                      q(dir / "again.json"),
+                  dir);
     ASSERT_EQ(again.code, 0) << again.err;
     EXPECT_NEAR(readJson(dir / "again.json")["irradiance"]["+y"]["exact"][0].get<double>() /
                     (kPi * 358),
@@ -71,17 +73,17 @@ TEST(EnvCli, AUniformMapsIrradianceIsPiLAndEveryOutputIsWritten) {
 
 TEST(EnvCli, TheSkyKeepsItsUnitsThroughWhiteLuminance) {
     const fs::path dir = freshDir("env_sky");
-    ASSERT_EQ(runChiaro("env sky --sun-elevation 30 --size 512x256 -o " + q(dir / "sky.exr"), dir)
-                  .code,
-              0);
+    ASSERT_EQ(
+        runChiaro("env sky --sun-elevation 30 --size 512x256 -o " + q(dir / "sky.exr"), dir).code,
+        0);
     const ImageInfo info = readImageInfo(dir / "sky.exr");
     ASSERT_TRUE(info.whiteLuminance.has_value());
     EXPECT_EQ(*info.whiteLuminance, 1.0);
     EXPECT_EQ(info.width, 512);
-    const CliRun r = runChiaro("env " + q(dir / "sky.exr") + " -o " + q(dir / "ibl") +
-                                   " --size 16 --levels 3 --samples 16 --irradiance-json " +
-                                   q(dir / "sky.json"),
-                               dir);
+    const CliRun r =
+        runChiaro("env " + q(dir / "sky.exr") + " -o " + q(dir / "ibl") +
+                      " --size 16 --levels 3 --samples 16 --irradiance-json " + q(dir / "sky.json"),
+                  dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const json j = readJson(dir / "sky.json");
     EXPECT_EQ(j["nits_source"], "whiteLuminance");
@@ -122,12 +124,13 @@ TEST(RenderCli, EnvironmentsAndSkiesLightAScene) {
     EXPECT_EQ(*hdr.whiteLuminance, 1.0);
     r = runChiaro(base + "--sky preetham --sun-elevation 20 -o " + q(dir / "sky.png"), dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    expectFailure(base + "--sky 500 -o " + q(dir / "x.png"), dir, 1, "--sky", "--background color:");
+    expectFailure(base + "--sky 500 -o " + q(dir / "x.png"), dir, 1, "--sky",
+                  "--background color:");
     expectFailure(base + "--sky hosek -o " + q(dir / "x.png"), dir, 1, "--sky", "Hosek");
     expectFailure(base + "--background blur:2 -o " + q(dir / "x.png"), dir, 1, "--background");
     expectFailure(base + "--background env -o " + q(dir / "x.png"), dir, 1, "--background");
-    expectFailure(base + "--environment " + q(dir / "none.hdr") + " -o " + q(dir / "x.png"), dir,
-                  2, "none.hdr");
+    expectFailure(base + "--environment " + q(dir / "none.hdr") + " -o " + q(dir / "x.png"), dir, 2,
+                  "none.hdr");
     expectFailure(base + "--sky preetham --sun 1000 -o " + q(dir / "x.png"), dir, 1, "--sun");
 }
 
@@ -135,10 +138,10 @@ TEST(RenderCli, ASceneFileWithoutLightsGetsTheDefaultSky) {
     const fs::path dir = freshDir("render_default_sky");
     std::ofstream(dir / "box.obj") << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nv 0 1 0\n"
                                       "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 4 3 2\n";
-    const CliRun r = runChiaro("render " + q(dir / "box.obj") +
-                                   " --size 64x48 --no-bloom --no-adaptation -o " +
-                                   q(dir / "box.png") + " --hdr-out " + q(dir / "box.exr"),
-                               dir);
+    const CliRun r =
+        runChiaro("render " + q(dir / "box.obj") + " --size 64x48 --no-bloom --no-adaptation -o " +
+                      q(dir / "box.png") + " --hdr-out " + q(dir / "box.exr"),
+                  dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("default sky"), std::string::npos) << r.err;
     const Image hdr = readImage(dir / "box.exr");

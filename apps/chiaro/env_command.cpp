@@ -73,16 +73,19 @@ EnvCommand::EnvCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.sky = o.cmd->add_subcommand(
         "sky", "An analytic daylight sky in cd/m² as an equirect .exr (top row the zenith), "
                "with the sun's disc carrying its illuminance");
-    o.sky->add_option("--model", o.model, "Sky model (Hosek-Wilkie is not built in: its "
-                                          "dataset is not packaged)")
+    o.sky
+        ->add_option("--model", o.model,
+                     "Sky model (Hosek-Wilkie is not built in: its "
+                     "dataset is not packaged)")
         ->check(CLI::IsMember({"preetham"}))
         ->capture_default_str();
     o.sky->add_option("--turbidity", o.turbidity, "Atmospheric turbidity, 1.7 (clear) .. 10 (hazy)")
         ->capture_default_str();
     o.sky->add_option("--sun-elevation", o.elevation, "Sun above the horizon, degrees (0..90)")
         ->capture_default_str();
-    o.sky->add_option("--sun-azimuth", o.azimuth,
-                      "Sun azimuth, degrees: 0 towards -Z (the map's centre), 90 towards +X")
+    o.sky
+        ->add_option("--sun-azimuth", o.azimuth,
+                     "Sun azimuth, degrees: 0 towards -Z (the map's centre), 90 towards +X")
         ->capture_default_str();
     o.sky->add_option("--albedo", o.albedo, "Ground albedo below the horizon (0..1)")
         ->capture_default_str();
@@ -128,7 +131,8 @@ Image crossOf(const env::CubeMap& c) {
 
 /// A chrome-like sphere (white metal, f0 = 1) of the given roughness, seen from +Z: the
 /// prefiltered level along the reflection, times the split-sum's A + B.
-Image sphereOf(const std::vector<env::CubeMap>& chain, const Image& dfg, float roughness, int size) {
+Image sphereOf(const std::vector<env::CubeMap>& chain, const Image& dfg, float roughness,
+               int size) {
     Image out(size, size, 3);
     const float levels = float(chain.size());
     const float lod = roughness * (levels - 1);
@@ -142,8 +146,8 @@ Image sphereOf(const std::vector<env::CubeMap>& chain, const Image& dfg, float r
             const glm::vec3 n(u, v, std::sqrt(1 - r2)), view(0, 0, 1);
             const glm::vec3 r = 2 * glm::dot(n, view) * n - view;
             // The camera looks along -Z: the sphere's front reflects what is behind the viewer.
-            const glm::vec3 L = glm::mix(chain[std::size_t(l0)].sample(r), chain[std::size_t(l1)].sample(r),
-                                         lod - float(l0));
+            const glm::vec3 L = glm::mix(chain[std::size_t(l0)].sample(r),
+                                         chain[std::size_t(l1)].sample(r), lod - float(l0));
             const int i = std::clamp(int(n.z * float(dfg.width())), 0, dfg.width() - 1);
             const int j = std::clamp(int(roughness * float(dfg.height())), 0, dfg.height() - 1);
             out.setRgb(x, y, L * (dfg.at(i, j, 0) + dfg.at(i, j, 1)));
@@ -214,7 +218,8 @@ int EnvCommand::run(const Logger& log, bool quiet) const {
     const fs::path cubeOut = outputs.add(dir / "cube.exr");
     const fs::path irrOut = outputs.add(dir / "irradiance.exr");
     std::vector<fs::path> specOut;
-    for (int k = 0; k < pp.levels; ++k) specOut.push_back(outputs.add(dir / fmt::format("specular_{}.exr", k)));
+    for (int k = 0; k < pp.levels; ++k)
+        specOut.push_back(outputs.add(dir / fmt::format("specular_{}.exr", k)));
     const fs::path dfgOut = outputs.add(dir / "dfg.exr");
     const fs::path previewOut = outputs.add(dir / "preview.png");
     const fs::path jsonOut = o.irradianceJson.empty() ? fs::path() : outputs.add(o.irradianceJson);
@@ -276,26 +281,29 @@ int EnvCommand::run(const Logger& log, bool quiet) const {
     auto paste = [&](const Image& img, int x0, int y0, int w, int h) {
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                hdr.setRgb(x0 + x, y0 + y,
-                           img.rgb(x * img.width() / w, y * img.height() / h));
+                hdr.setRgb(x0 + x, y0 + y, img.rgb(x * img.width() / w, y * img.height() / h));
     };
     paste(small, pad, label + pad, pw, ph);
     Image shImage(pw, ph, 3);
     for (int y = 0; y < ph; ++y)
         for (int x = 0; x < pw; ++x)
-            shImage.setRgb(x, y, sh.irradiance(env::equirectTexelDirection(x, y, pw, ph)) / 3.14159265f);
+            shImage.setRgb(x, y,
+                           sh.irradiance(env::equirectTexelDirection(x, y, pw, ph)) / 3.14159265f);
     paste(shImage, 2 * pad + pw, label + pad, pw, ph);
     const float roughness[3] = {0.0f, 0.5f, 1.0f};
     for (int i = 0; i < 3; ++i)
-        paste(sphereOf(chain, dfg, roughness[i], s), pad + i * (s + pad), 2 * label + 2 * pad + ph, s, s);
+        paste(sphereOf(chain, dfg, roughness[i], s), pad + i * (s + pad), 2 * label + 2 * pad + ph,
+              s, s);
     ToneMapSettings ts;
     ts.wardContrast.nitsPerUnit = 1;
     const ToneMapResult tm = toneMap(hdr, Operator::Reinhard, ts);
     Canvas canvas(hdr.width(), hdr.height(), glm::vec3(0));
     canvas.paste(tm.display, 0, 0, hdr.width(), hdr.height());
     const glm::vec3 white(0.9f);
-    canvas.text(pad, label - 4, fmt::format("{} ({} cd/m² per unit)", fs::path(o.input).filename().string(),
-                                            report.nitsPerUnit), white);
+    canvas.text(pad, label - 4,
+                fmt::format("{} ({} cd/m² per unit)", fs::path(o.input).filename().string(),
+                            report.nitsPerUnit),
+                white);
     canvas.text(2 * pad + pw, label - 4, "SH9 irradiance / pi (a white Lambertian surface)", white);
     for (int i = 0; i < 3; ++i)
         canvas.text(pad + i * (s + pad), 2 * label + pad + ph - 4,

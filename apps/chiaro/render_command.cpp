@@ -80,8 +80,9 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd->add_option("--sun-elevation", o.sunElevation, "--sky: the sun above the horizon, °")
         ->capture_default_str();
-    o.cmd->add_option("--sun-azimuth", o.sunAzimuth,
-                      "--sky: the sun's azimuth, ° (0 towards -Z, 90 towards +X)")
+    o.cmd
+        ->add_option("--sun-azimuth", o.sunAzimuth,
+                     "--sky: the sun's azimuth, ° (0 towards -Z, 90 towards +X)")
         ->capture_default_str();
     o.cmd->add_option("--albedo", o.albedo, "--sky: the ground's albedo below the horizon")
         ->capture_default_str();
@@ -91,11 +92,13 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "irradiance, specular from its GGX-prefiltered cube");
     o.cmd->add_option("--environment-nits-per-unit", o.environmentNits,
                       "cd/m² per environment unit (default: the EXR's whiteLuminance, else 179)");
-    o.cmd->add_option("--environment-rotation", o.environmentRotation,
-                      "Turn the environment (or sky) about +Y, degrees")
+    o.cmd
+        ->add_option("--environment-rotation", o.environmentRotation,
+                     "Turn the environment (or sky) about +Y, degrees")
         ->capture_default_str();
-    o.cmd->add_option("--environment-size", o.environmentSize,
-                      "Face size of the environment's cubes (a power of two)")
+    o.cmd
+        ->add_option("--environment-size", o.environmentSize,
+                     "Face size of the environment's cubes (a power of two)")
         ->capture_default_str();
     o.cmd->add_option("--background", o.background,
                       "Behind the scene: 'env' (the environment, sharp; the default with one), "
@@ -233,7 +236,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: the display image must be .png", o.output));
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
-    const bool builtin = o.scene == "builtin"; // the room, with its own lights
+    const bool builtin = o.scene == "builtin";               // the room, with its own lights
     const bool generated = o.scene.rfind("builtin", 0) == 0; // no file to read
     if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
         if (o.sky == "hosek")

@@ -51,12 +51,12 @@ using std::acos;
     return std::atan2(y, x);
 }
 using std::atan;
-using std::tan;
-using std::exp;
 using std::cos;
+using std::exp;
 using std::floor;
 using std::sin;
 using std::sqrt;
+using std::tan;
 [[gnu::always_inline]] inline float fract(float x) {
     return x - std::floor(x);
 }

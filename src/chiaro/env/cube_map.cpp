@@ -9,8 +9,8 @@
 #include <cmath>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::env {
@@ -107,8 +107,9 @@ CubeMap equirectToCube(const Image& e, int size) {
                     glm::vec3 sum(0);
                     for (int j = 0; j < 2; ++j)
                         for (int i = 0; i < 2; ++i) {
-                            const glm::vec2 st(2.0f * (float(x) + 0.25f + 0.5f * float(i)) / n - 1.0f,
-                                               2.0f * (float(y) + 0.25f + 0.5f * float(j)) / n - 1.0f);
+                            const glm::vec2 st(
+                                2.0f * (float(x) + 0.25f + 0.5f * float(i)) / n - 1.0f,
+                                2.0f * (float(y) + 0.25f + 0.5f * float(j)) / n - 1.0f);
                             sum += sampleEquirect(e, glsl::cubeDirection(f, st));
                         }
                     cube.face(f).setRgb(x, y, 0.25f * sum);

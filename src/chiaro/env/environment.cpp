@@ -1,8 +1,8 @@
 #include "chiaro/env/environment.h"
 
 #include "chiaro/core/error.h"
-#include "chiaro/core/parallel.h"
 #include "chiaro/core/glsl.h"
+#include "chiaro/core/parallel.h"
 #include "chiaro/env/cube_map.h"
 #include "chiaro/io/image_io.h"
 
@@ -12,8 +12,8 @@
 #include <glm/trigonometric.hpp>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::env {
@@ -68,7 +68,8 @@ glm::vec3 sampleEquirect(const Image& e, glm::vec3 d) {
 
 Image downsampleEquirect(const Image& e, int maxWidth) {
     int k = 1;
-    while (e.width() / k > maxWidth && (e.height() / k) % 2 == 0 && (e.width() / k) % 2 == 0) k *= 2;
+    while (e.width() / k > maxWidth && (e.height() / k) % 2 == 0 && (e.width() / k) % 2 == 0)
+        k *= 2;
     const int W = e.width() / k, H = e.height() / k;
     Image out(W, H, 3);
     parallelRows(H, [&](int y0, int y1) {
@@ -158,14 +159,16 @@ Image loadEnvironment(const fs::path& path, const EnvironmentOptions& options,
                                         W, H));
     }
     if (equirect.width() < 8)
-        throw IoError(name, fmt::format("{}x{} is too small for an environment (at least 8x4)",
-                                        W, H));
+        throw IoError(name,
+                      fmt::format("{}x{} is too small for an environment (at least 8x4)", W, H));
     // Count before scaling, so that a huge but finite value times K is not reported.
     for (int y = 0; y < equirect.height(); ++y) {
         const float* p = equirect.row(y);
         for (std::size_t i = 0; i < std::size_t(equirect.width()) * 3; ++i) {
-            if (!std::isfinite(p[i])) ++r.nonFinite;
-            else if (p[i] < 0) ++r.negative;
+            if (!std::isfinite(p[i]))
+                ++r.nonFinite;
+            else if (p[i] < 0)
+                ++r.negative;
         }
     }
     sanitizeEnvironment(equirect, name);

@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 #include "common/sampling.glsl"
 } // namespace chiaro::glsl
 
@@ -20,7 +20,7 @@ void PrefilterParams::validate() const {
         throw ParameterError("prefilter size", "must be a power of two within 4..2048");
     if (levels < 1 || (size >> (levels - 1)) < 1)
         throw ParameterError("prefilter levels", fmt::format("must be within 1..{} for size {}",
-                                                            int(std::log2(size)) + 1, size));
+                                                             int(std::log2(size)) + 1, size));
     if (samples < 1 || samples > 65536)
         throw ParameterError("prefilter samples", "must be within 1..65536");
 }
@@ -38,7 +38,9 @@ std::vector<CubeMap> prefilterGgx(const CubeMap& source, const PrefilterParams& 
     std::vector<CubeMap> mips; // the source's levels 1, 2, ...
     while ((mips.empty() ? source : mips.back()).size() > 1)
         mips.push_back((mips.empty() ? source : mips.back()).downsampled());
-    auto level = [&](int l) -> const CubeMap& { return l == 0 ? source : mips[std::size_t(l - 1)]; };
+    auto level = [&](int l) -> const CubeMap& {
+        return l == 0 ? source : mips[std::size_t(l - 1)];
+    };
     const int top = int(mips.size());
     auto sampleLod = [&](glm::vec3 d, float lod) {
         const float l = std::min(lod, float(top));
@@ -46,7 +48,8 @@ std::vector<CubeMap> prefilterGgx(const CubeMap& source, const PrefilterParams& 
         const int l1 = std::min(l0 + 1, top);
         return glm::mix(level(l0).sample(d), level(l1).sample(d), l - float(l0));
     };
-    const float texel0 = float(4.0 * 3.14159265358979 / (6.0 * double(source.size()) * source.size()));
+    const float texel0 =
+        float(4.0 * 3.14159265358979 / (6.0 * double(source.size()) * source.size()));
     std::vector<CubeMap> out;
     for (int level = 0; level < p.levels; ++level) {
         const int n = p.size >> level;
@@ -74,7 +77,8 @@ std::vector<CubeMap> prefilterGgx(const CubeMap& source, const PrefilterParams& 
                             if (nl <= 0) continue;
                             // pdf of l: D (n.h) / (4 v.h), with v.h = n.h here.
                             const float pdf = glsl::ggxDistribution(nh, alpha) * 0.25f;
-                            const float lod = glsl::filteredSampleLod(pdf, float(p.samples), texel0);
+                            const float lod =
+                                glsl::filteredSampleLod(pdf, float(p.samples), texel0);
                             sum += sampleLod(l, lod) * nl;
                             weight += nl;
                         }
@@ -88,20 +92,23 @@ std::vector<CubeMap> prefilterGgx(const CubeMap& source, const PrefilterParams& 
 
 Image dfgTable(int size, int samples) {
     Image t(size, size, 2);
-    parallelRows(size, [&](int y0, int y1) {
-        for (int j = y0; j < y1; ++j) {
-            const float roughness = (float(j) + 0.5f) / float(size);
-            const float alpha = roughness * roughness;
-            for (int i = 0; i < size; ++i) {
-                const float nv = (float(i) + 0.5f) / float(size);
-                glm::dvec2 s(0);
-                for (int k = 0; k < samples; ++k)
-                    s += glm::dvec2(glsl::dfgSample(nv, alpha, sobol(std::uint32_t(k))));
-                t.at(i, j, 0) = float(s.x / samples);
-                t.at(i, j, 1) = float(s.y / samples);
+    parallelRows(
+        size,
+        [&](int y0, int y1) {
+            for (int j = y0; j < y1; ++j) {
+                const float roughness = (float(j) + 0.5f) / float(size);
+                const float alpha = roughness * roughness;
+                for (int i = 0; i < size; ++i) {
+                    const float nv = (float(i) + 0.5f) / float(size);
+                    glm::dvec2 s(0);
+                    for (int k = 0; k < samples; ++k)
+                        s += glm::dvec2(glsl::dfgSample(nv, alpha, sobol(std::uint32_t(k))));
+                    t.at(i, j, 0) = float(s.x / samples);
+                    t.at(i, j, 1) = float(s.y / samples);
+                }
             }
-        }
-    }, 1);
+        },
+        1);
     return t;
 }
 

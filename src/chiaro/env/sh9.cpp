@@ -8,15 +8,15 @@
 #include <cmath>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 #include "common/sh9.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::env {
 
 namespace {
-constexpr float kZonal[9] = {3.14159265f, 2.0943951f, 2.0943951f, 2.0943951f, 0.78539816f,
+constexpr float kZonal[9] = {3.14159265f, 2.0943951f,  2.0943951f,  2.0943951f, 0.78539816f,
                              0.78539816f, 0.78539816f, 0.78539816f, 0.78539816f};
 
 glm::vec3 texelDir(int x, int y, int W, int H) {
@@ -26,7 +26,8 @@ glm::vec3 texelDir(int x, int y, int W, int H) {
 
 std::array<glm::vec4, 9> Sh9::irradianceCoefficients() const {
     std::array<glm::vec4, 9> e{};
-    for (int i = 0; i < 9; ++i) e[std::size_t(i)] = glm::vec4(kZonal[i] * radiance[std::size_t(i)], 0.0f);
+    for (int i = 0; i < 9; ++i)
+        e[std::size_t(i)] = glm::vec4(kZonal[i] * radiance[std::size_t(i)], 0.0f);
     return e;
 }
 
@@ -50,7 +51,8 @@ Sh9 projectSh9(const Image& e) {
         const float sx = d.x, cx = -d.z, n = std::sqrt(sx * sx + cx * cx);
         sp[std::size_t(x)] = sx / n;
         cp[std::size_t(x)] = cx / n;
-        c2[std::size_t(x)] = cp[std::size_t(x)] * cp[std::size_t(x)] - sp[std::size_t(x)] * sp[std::size_t(x)];
+        c2[std::size_t(x)] =
+            cp[std::size_t(x)] * cp[std::size_t(x)] - sp[std::size_t(x)] * sp[std::size_t(x)];
         s2[std::size_t(x)] = 2 * sp[std::size_t(x)] * cp[std::size_t(x)];
     }
     // The factors repeated for each channel of a texel: f3[k][3x + c] = factor k of column x.
@@ -103,16 +105,15 @@ Sh9 projectSh9(const Image& e) {
                     const double S0 = r[c][0], Sc = r[c][1], Ss = r[c][2], Sc2 = r[c][3],
                                  Ss2 = r[c][4];
                     // x = st sp, y = ct, z = -st cp; sp² = (1 - cos2)/2, cp² = (1 + cos2)/2.
-                    const double yx[9] = {
-                        0.282095 * S0,
-                        0.488603 * ct * S0,
-                        -0.488603 * st * Sc,
-                        0.488603 * st * Ss,
-                        1.092548 * st * ct * Ss,
-                        -1.092548 * ct * st * Sc,
-                        0.315392 * (3 * st * st * 0.5 * (S0 + Sc2) - S0),
-                        -1.092548 * st * st * 0.5 * Ss2,
-                        0.546274 * (st * st * 0.5 * (S0 - Sc2) - ct * ct * S0)};
+                    const double yx[9] = {0.282095 * S0,
+                                          0.488603 * ct * S0,
+                                          -0.488603 * st * Sc,
+                                          0.488603 * st * Ss,
+                                          1.092548 * st * ct * Ss,
+                                          -1.092548 * ct * st * Sc,
+                                          0.315392 * (3 * st * st * 0.5 * (S0 + Sc2) - S0),
+                                          -1.092548 * st * st * 0.5 * Ss2,
+                                          0.546274 * (st * st * 0.5 * (S0 - Sc2) - ct * ct * S0)};
                     for (int i = 0; i < 9; ++i) s[std::size_t(i)][c] += dw * yx[i];
                 }
             }
@@ -159,16 +160,19 @@ Image irradianceMap(const Image& equirect, int width) {
     }
     const int outW = width, outH = width / 2;
     Image out(outW, outH, 3);
-    parallelRows(outH, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < outW; ++x) {
-                const glm::vec3 n = texelDir(x, y, outW, outH);
-                glm::vec3 s(0);
-                for (std::size_t i = 0; i < dirs.size(); ++i)
-                    s += power[i] * std::max(glm::dot(n, dirs[i]), 0.0f);
-                out.setRgb(x, y, s);
-            }
-    }, 1);
+    parallelRows(
+        outH,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < outW; ++x) {
+                    const glm::vec3 n = texelDir(x, y, outW, outH);
+                    glm::vec3 s(0);
+                    for (std::size_t i = 0; i < dirs.size(); ++i)
+                        s += power[i] * std::max(glm::dot(n, dirs[i]), 0.0f);
+                    out.setRgb(x, y, s);
+                }
+        },
+        1);
     return out;
 }
 

@@ -13,8 +13,8 @@
 #include <glm/trigonometric.hpp>
 
 namespace chiaro::glsl {
-#include "common/lighting.glsl"
 #include "common/ibl.glsl"
+#include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::env {
@@ -91,8 +91,8 @@ glm::vec3 groundRadiance(const SkyParams& p) {
     for (int y = 0; y < H / 2; ++y) {
         const double dw = equirectTexelSolidAngle(y, W, H);
         for (int x = 0; x < W; ++x) {
-            const glm::vec3 d =
-                glsl::equirectDirection({(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+            const glm::vec3 d = glsl::equirectDirection(
+                {(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
             E += glm::dvec3(upperSky(p, d)) * (dw * d.y);
         }
     }
@@ -137,11 +137,11 @@ glm::vec3 skyRadiance(const SkyParams& p, glm::vec3 d) {
 float sunIlluminance(const SkyParams& p) {
     const double h = std::max(double(p.sunElevationDegrees), 0.0);
     // Kasten & Young 1989's relative optical air mass.
-    const double m =
-        1.0 / (std::sin(h * kPiD / 180.0) + 0.50572 * std::pow(h + 6.07995, -1.6364));
+    const double m = 1.0 / (std::sin(h * kPiD / 180.0) + 0.50572 * std::pow(h + 6.07995, -1.6364));
     // Kasten 1996's Rayleigh optical thickness (m <= 20; past it the 1/(10.4 + 0.718 m) form).
-    const double dR = m <= 20.0 ? 1.0 / (6.6296 + m * (1.7513 + m * (-0.1202 + m * (0.0065 - m * 0.00013))))
-                                : 1.0 / (10.4 + 0.718 * m);
+    const double dR =
+        m <= 20.0 ? 1.0 / (6.6296 + m * (1.7513 + m * (-0.1202 + m * (0.0065 - m * 0.00013))))
+                  : 1.0 / (10.4 + 0.718 * m);
     return float(128000.0 * std::exp(-0.8662 * double(p.turbidity) * m * dR));
 }
 
@@ -156,7 +156,8 @@ Light sunLight(const SkyParams& p) {
 
 Image skyEquirect(const SkyParams& p, int width, bool sunDisc) {
     p.validate();
-    if (width < 8 || width % 2 != 0) throw ParameterError("sky size", "must be an even width of at least 8");
+    if (width < 8 || width % 2 != 0)
+        throw ParameterError("sky size", "must be an even width of at least 8");
     const int W = width, H = width / 2;
     Image out(W, H, 3);
     const glm::vec3 ground = groundRadiance(p);

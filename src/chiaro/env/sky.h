@@ -3,7 +3,8 @@
 // Model for Daylight" — the Perez et al. 1993 distribution F(theta, gamma) = (1 + A e^(B /
 // cos theta)) (1 + C e^(D gamma) + E cos² gamma) for the luminance Y and the chromaticities
 // x, y, with coefficients linear in the turbidity T, scaled to the zenith values
-//   Yz = (4.0453 T - 4.9710) tan chi - 0.2155 T + 2.4192 kcd/m², chi = (4/9 - T/120)(pi - 2 theta_s)
+//   Yz = (4.0453 T - 4.9710) tan chi - 0.2155 T + 2.4192 kcd/m², chi = (4/9 - T/120)(pi - 2
+//   theta_s)
 // and the paper's cubic zenith chromaticities. Below the horizon: a Lambertian ground of
 // albedo `groundAlbedo` under this sky and the sun.
 //
@@ -24,10 +25,10 @@ inline constexpr float kSunDiameterDegrees = 0.53f;
 double sunSolidAngle();
 
 struct SkyParams {
-    float turbidity = 2.5f;           ///< 1.7 (very clear) .. 10 (hazy); the model's range
-    float sunElevationDegrees = 35;   ///< above the horizon, 0..90
-    float sunAzimuthDegrees = 0;      ///< 0: towards -Z (the equirect's centre), 90: +X
-    float groundAlbedo = 0.2f;        ///< the ground below the horizon, 0..1
+    float turbidity = 2.5f;         ///< 1.7 (very clear) .. 10 (hazy); the model's range
+    float sunElevationDegrees = 35; ///< above the horizon, 0..90
+    float sunAzimuthDegrees = 0;    ///< 0: towards -Z (the equirect's centre), 90: +X
+    float groundAlbedo = 0.2f;      ///< the ground below the horizon, 0..1
     /// Throws ParameterError outside the ranges above.
     void validate() const;
     /// Unit vector towards the sun (world space, +Y up).

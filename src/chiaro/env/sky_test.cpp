@@ -74,7 +74,8 @@ TEST(Sky, TheSunDiscCarriesTheDirectionalLightsIlluminance) {
         for (int y = 0; y < with.height(); ++y)
             for (int x = 0; x < width; ++x) {
                 const double d = luminance(with.rgb(x, y)) - luminance(without.rgb(x, y));
-                if (d != 0) E += luminance(with.rgb(x, y)) * equirectTexelSolidAngle(y, width, width / 2);
+                if (d != 0)
+                    E += luminance(with.rgb(x, y)) * equirectTexelSolidAngle(y, width, width / 2);
             }
         const Light sun = sunLight(p);
         EXPECT_NEAR(E, sun.intensity, 1e-3 * sun.intensity) << width;

@@ -73,7 +73,8 @@ struct Renderer::Impl {
         }
         const EnvironmentPass* environment = nullptr;
         if (s.environment) {
-            if (!s.environment->radiance) throw Error(fmt::format("{}: the environment has no map", s.name));
+            if (!s.environment->radiance)
+                throw Error(fmt::format("{}: the environment has no map", s.name));
             environment = &graph.add(
                 std::make_unique<EnvironmentPass>(*s.environment->radiance, o.environmentParams));
         }

@@ -35,7 +35,7 @@ struct TextureImage {
 struct EnvironmentLight {
     /// Equirect radiance (chiaro/env's layout: top row +Y, centre -Z), RGB cd/m², 2:1.
     std::shared_ptr<const Image> radiance;
-    float rotationDegrees = 0; ///< turns the environment about +Y
+    float rotationDegrees = 0;       ///< turns the environment about +Y
     glm::vec3 sunDirection{0, 1, 0}; ///< towards the sun's disc, world space
     float sunLuminance = 0;          ///< the disc's luminance, cd/m² (0: no disc)
     float sunRadiusDegrees = 0.265f;

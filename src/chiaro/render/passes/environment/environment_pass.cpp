@@ -48,7 +48,8 @@ EnvironmentPass::EnvironmentPass(const Image& equirect, const Params& params)
 }
 
 void EnvironmentPass::update(const Image& equirect) {
-    if (equirect.width() != 2 * equirect.height() || equirect.width() < 8 || equirect.channels() < 3)
+    if (equirect.width() != 2 * equirect.height() || equirect.width() < 8 ||
+        equirect.channels() < 3)
         throw Error("environment: the radiance must be a 2:1 RGB equirect of at least 8x4");
     m_sh9 = env::projectSh9(equirect);
     const Image reduced = env::downsampleEquirect(equirect, 4 * m_params.size);
