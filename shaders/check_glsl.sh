@@ -16,7 +16,7 @@ trap 'rm -rf "$work"' EXIT
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }
 float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 GLSL
-  sed '/#include/d' "$here/common/ssao.glsl"
+  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -40,6 +40,16 @@ void main() {
            ssaoEstimate(kSsaoHbao, 0, cam, s, vec2(3.5), 2.0, c, kNoiseTile4x4, uvec2(3u), u, 0, 1) +
            vec4(gtaoMultiBounce(0.5, c), octDecode(octEncode(c)).x);
     v[4] = vec4(frameAround(normalize(c)) * cosineHemisphere(u), float(owenScramble(5u, 9u)));
+    vec2 dfg = dfgSample(0.5, 0.25, u);
+    v[9] = vec4(equirectDirection(equirectUv(normalize(c))) + cubeDirection(2, u) +
+                    tangentFrame(normalize(c)) * ggxSampleHalfVector(u, 0.3) +
+                    environmentSpecular(c, 1.0, dfg) * multiScatterCompensation(c, dfg),
+                cubeTexelSolidAngle(u, u + 0.1) + ggxDistribution(0.9, 0.2) +
+                    smithVisibility(0.5, 0.5, 0.2) + prefilterRoughness(2.0, 6.0) +
+                    prefilterLevel(0.5, 6.0) + filteredSampleLod(1.0, 64.0, 1e-4));
+    vec4 sh[9];
+    for (int i = 0; i < 9; ++i) sh[i] = vec4(c, 0.0);
+    v[10] = vec4(sh9Irradiance(sh, normalize(c)), sh9Basis(c).c);
 }
 GLSL
 } >"$work/shared.comp"

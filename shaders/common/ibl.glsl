@@ -1,10 +1,13 @@
 // Image-based lighting shared by the CPU reference (chiaro/env) and the GPU passes
 // (passes/environment, passes/lighting): the environment's two layouts, GGX importance
 // sampling, the prefiltered mip chain's filtered importance sampling, and the split-sum
-// DFG terms with multiple-scattering compensation. Include common/lighting.glsl first (kPi,
-// the GGX conventions). Directions are world (or environment) space with +Y up.
+// DFG terms with multiple-scattering compensation. It follows lighting.glsl's GGX
+// conventions (alpha = roughness², Smith height-correlated). Directions are world (or
+// environment) space with +Y up.
 #ifndef CHIARO_IBL_GLSL
 #define CHIARO_IBL_GLSL
+
+#include "common/lighting.glsl"
 
 // Equirectangular (latitude-longitude) layout: u in [0, 1) is the azimuth phi = pi (2u - 1),
 // v in [0, 1] the polar angle theta = pi v from +Y, so the top row is the zenith and the
