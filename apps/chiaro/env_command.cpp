@@ -117,18 +117,6 @@ json rgb(glm::dvec3 c) {
     return json::array({c.x, c.y, c.z});
 }
 
-/// Lays the six faces of a cube out as a horizontal cross (the layout loadEnvironment reads).
-Image crossOf(const env::CubeMap& c) {
-    const int n = c.size();
-    Image out(4 * n, 3 * n, 3);
-    const int cells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x)
-                out.setRgb(cells[f][0] * n + x, cells[f][1] * n + y, c.face(f).rgb(x, y));
-    return out;
-}
-
 /// A chrome-like sphere (white metal, f0 = 1) of the given roughness, seen from +Z: the
 /// prefiltered level along the reflection, times the split-sum's A + B.
 Image sphereOf(const std::vector<env::CubeMap>& chain, const Image& dfg, float roughness,
@@ -260,11 +248,12 @@ int EnvCommand::run(const Logger& log, bool quiet) const {
     bar.finish();
     const double prefilterSeconds = seconds(t);
 
-    outputs.write(cubeOut, [&](const fs::path& p) { writeImage(p, crossOf(cube)); });
+    outputs.write(cubeOut, [&](const fs::path& p) { writeImage(p, env::cubeToCross(cube)); });
     outputs.write(irrOut, [&](const fs::path& p) { writeImage(p, irradiance); });
     for (int k = 0; k < pp.levels; ++k)
-        outputs.write(specOut[std::size_t(k)],
-                      [&](const fs::path& p) { writeImage(p, crossOf(chain[std::size_t(k)])); });
+        outputs.write(specOut[std::size_t(k)], [&](const fs::path& p) {
+            writeImage(p, env::cubeToCross(chain[std::size_t(k)]));
+        });
     outputs.write(dfgOut, [&](const fs::path& p) {
         Image rgb(dfg.width(), dfg.height(), 3);
         for (int y = 0; y < dfg.height(); ++y)

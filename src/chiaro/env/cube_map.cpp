@@ -97,6 +97,42 @@ CubeMap CubeMap::downsampled() const {
     return out;
 }
 
+namespace {
+// Cell (column, row) of each GL face (+X -X +Y -Y +Z -Z) in the crosses.
+constexpr int kHorizontalCells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
+constexpr int kVerticalCells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {1, 3}};
+} // namespace
+
+Image cubeToCross(const CubeMap& c) {
+    const int n = c.size();
+    Image out(4 * n, 3 * n, 3);
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                out.setRgb(kHorizontalCells[f][0] * n + x, kHorizontalCells[f][1] * n + y,
+                           c.face(f).rgb(x, y));
+    return out;
+}
+
+CubeMap crossToCube(const Image& cross, bool vertical) {
+    const int n = vertical ? cross.width() / 3 : cross.width() / 4;
+    if (n < 1 || cross.width() != (vertical ? 3 : 4) * n ||
+        cross.height() != (vertical ? 4 : 3) * n)
+        throw Error("a cube cross must be 4:3 (horizontal) or 3:4 (vertical) in whole cells");
+    CubeMap cube(n);
+    for (int f = 0; f < 6; ++f) {
+        const int cx = (vertical ? kVerticalCells : kHorizontalCells)[f][0];
+        const int cy = (vertical ? kVerticalCells : kHorizontalCells)[f][1];
+        const bool flip = vertical && f == 5; // -Z hangs below -Y upside down
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const int sx = flip ? n - 1 - x : x, sy = flip ? n - 1 - y : y;
+                cube.face(f).setRgb(x, y, cross.rgb(cx * n + sx, cy * n + sy));
+            }
+    }
+    return cube;
+}
+
 CubeMap equirectToCube(const Image& e, int size) {
     CubeMap cube(size);
     const float n = float(size);

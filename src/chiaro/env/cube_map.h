@@ -32,6 +32,13 @@ class CubeMap {
     std::array<Image, 6> m_faces;
 };
 
+/// The six faces laid out as a horizontal cross (4:3): +Y above, -X +Z +X -Z across, -Y
+/// below, each face as GL stores it (HDRShop's and the DirectX samples' layout).
+Image cubeToCross(const CubeMap& cube);
+/// The inverse, from a horizontal cross (4:3) or a vertical one (3:4, -Z below -Y, turned
+/// upside down). The size must be a multiple of the cells.
+CubeMap crossToCube(const Image& cross, bool vertical);
+
 /// Each face texel the average of a 2x2 grid of bilinear equirect samples.
 CubeMap equirectToCube(const Image& equirect, int size);
 /// Each equirect texel the average of a 2x2 grid of bilinear cube samples.

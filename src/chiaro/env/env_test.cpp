@@ -315,12 +315,16 @@ TEST_F(EnvironmentFiles, ACubeCrossBecomesTheSameEquirect) {
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 128; ++x) e.setRgb(x, y, texelDir(x, y, 128, 64) + 1.0f);
     const CubeMap cube = equirectToCube(e, 16);
+    // The cross by hand: +Y above the second cell, -X +Z +X -Z across, -Y below.
     Image cross(64, 48, 3);
     const int cells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
     for (int f = 0; f < 6; ++f)
         for (int y = 0; y < 16; ++y)
             for (int x = 0; x < 16; ++x)
                 cross.setRgb(cells[f][0] * 16 + x, cells[f][1] * 16 + y, cube.face(f).rgb(x, y));
+    const Image written = cubeToCross(cube);
+    for (int y = 0; y < 48; y += 5)
+        for (int x = 0; x < 64; x += 3) EXPECT_EQ(written.rgb(x, y), cross.rgb(x, y));
     EnvironmentOptions o;
     o.nitsPerUnit = 1;
     EnvironmentReport r;

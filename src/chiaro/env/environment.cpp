@@ -106,31 +106,6 @@ Image rotateEquirect(const Image& e, float degrees) {
     return out;
 }
 
-namespace {
-
-/// Cuts the six GL faces out of a cross (see loadEnvironment) and resamples them.
-Image crossToEquirect(const Image& cross, bool vertical) {
-    const int n = vertical ? cross.width() / 3 : cross.width() / 4;
-    // Cell (column, row) of each GL face, +X -X +Y -Y +Z -Z.
-    const int horizontal[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
-    const int verticalCells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {1, 3}};
-    CubeMap cube(n);
-    for (int f = 0; f < 6; ++f) {
-        const int cx = (vertical ? verticalCells : horizontal)[f][0];
-        const int cy = (vertical ? verticalCells : horizontal)[f][1];
-        const bool flip = vertical && f == 5; // -Z hangs below -Y upside down
-        Image& face = cube.face(f);
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const int sx = flip ? n - 1 - x : x, sy = flip ? n - 1 - y : y;
-                face.setRgb(x, y, cross.rgb(cx * n + sx, cy * n + sy));
-            }
-    }
-    return cubeToEquirect(cube, 4 * n, 2 * n);
-}
-
-} // namespace
-
 Image loadEnvironment(const fs::path& path, const EnvironmentOptions& options,
                       EnvironmentReport* report) {
     EnvironmentReport local;
@@ -149,10 +124,16 @@ Image loadEnvironment(const fs::path& path, const EnvironmentOptions& options,
         equirect = std::move(file);
     } else if (3 * W == 4 * H && W % 4 == 0) {
         r.layout = EnvironmentLayout::HorizontalCross;
-        equirect = crossToEquirect(file, false);
+        {
+            const CubeMap cube = crossToCube(file, false);
+            equirect = cubeToEquirect(cube, 4 * cube.size(), 2 * cube.size());
+        }
     } else if (4 * W == 3 * H && W % 3 == 0) {
         r.layout = EnvironmentLayout::VerticalCross;
-        equirect = crossToEquirect(file, true);
+        {
+            const CubeMap cube = crossToCube(file, true);
+            equirect = cubeToEquirect(cube, 4 * cube.size(), 2 * cube.size());
+        }
     } else {
         throw IoError(name, fmt::format("{}x{} is neither a 2:1 equirect nor a 4:3 or 3:4 cube "
                                         "cross",
