@@ -2,6 +2,7 @@
 
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
+#include "chiaro/env/environment.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/ao_eval.h"
@@ -27,6 +28,8 @@ struct AoEvalCommand::Options {
     std::string methods = "crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur,gtao+halfres,"
                           "gtao+ultra,gtao+converged,crytek+halofix,hbao+guardband";
     int views = 4, gtSamples = 256, guardBand = 64, edge = 32, tile = 320;
+    std::string environment;
+    double environmentNits = 0;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false,
          allowExternalFiles = false;
     SsaoOptions ssao;
@@ -85,6 +88,20 @@ std::string markdownTable(const render::AoEvalResult& r,
         meta["scene"].get<std::string>(), r.views.size(), meta["size"].get<std::string>(),
         meta["radius"].get<double>(), meta["gt_samples"].get<int>(),
         meta["time_size"].get<std::string>(), meta["gpu"].get<std::string>());
+    std::string lighting;
+    if (!r.lighting.empty()) {
+        lighting = fmt::format(
+            "\nDiffuse lighting by the environment `{}` (SH9 irradiance × AO, along the normal or "
+            "the bent normal) against its shadowed irradiance, ray-traced: shadowed by "
+            "everything (no max distance), and by what lies within R (the occlusion AO models). "
+            "Relative RMSE and bias of the luminance.\n\n"
+            "| lighting | rel. RMSE, all occluders | bias | rel. RMSE, within R | bias |\n"
+            "|---|---:|---:|---:|---:|\n",
+            meta["environment"].get<std::string>());
+        for (const auto& l : r.lighting)
+            lighting += fmt::format("| {} | {:.4f} | {:+.4f} | {:.4f} | {:+.4f} |\n", l.name,
+                                    l.relativeRmse, l.bias, l.localRelativeRmse, l.localBias);
+    }
     md += "| method | RMSE | bias | edge RMSE | interior RMSE | edge excess | noise | GPU ms |\n"
           "|---|---:|---:|---:|---:|---:|---:|---:|\n";
     for (std::size_t i = 0; i < variants.size(); ++i) {
@@ -94,7 +111,7 @@ std::string markdownTable(const render::AoEvalResult& r,
                         variants[i].name, m.rmse, m.bias, m.edgeRmse, m.interiorRmse, m.edgeExcess,
                         m.noise, r.methods[i].ms);
     }
-    return md;
+    return md + lighting;
 }
 
 } // namespace
@@ -124,6 +141,12 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
                      "local); other formats: local); 'local': 10% of the bounding radius")
         ->capture_default_str();
     o.cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.cmd->add_option("--environment", o.environment,
+                      "Also score each method's diffuse lighting by this HDR environment (SH9 × "
+                      "AO, along the normal or GTAO's bent normal) against its shadowed "
+                      "irradiance ray-traced with no max distance: relative RMSE in results.md");
+    o.cmd->add_option("--environment-nits-per-unit", o.environmentNits,
+                      "cd/m² per environment unit (default: the EXR's whiteLuminance, else 179)");
     o.cmd->add_option("--gt-samples", o.gtSamples, "Reference rays per pixel (1..65536)")
         ->capture_default_str();
     o.cmd->add_option("--time-size", o.timeSize, "Size WxH at which GPU times are measured")
@@ -182,10 +205,19 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     s.timeHeight = ts.second;
     s.views = o.views;
     s.validate(); // every option before the scene is read
+    if (!o.environment.empty()) {
+        env::EnvironmentOptions eo;
+        if (o.cmd->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;
+        env::EnvironmentReport er;
+        s.environment = std::make_shared<Image>(env::loadEnvironment(o.environment, eo, &er));
+        log.info("{}: {}x{}, {} cd/m² per unit ({})", o.environment, er.fileWidth, er.fileHeight,
+                 er.nitsPerUnit, er.nitsSource);
+    }
     const fs::path dir = o.output;
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
-    if (o.scene != "builtin" && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
+    if (o.scene.rfind("builtin", 0) != 0 && !fs::exists(o.scene))
+        throw IoError(o.scene, "no such file");
     const bool createDir = !fs::exists(dir);
     { // the folder's own folder must take it, checked before the work
         const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
@@ -239,6 +271,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     } madeDir{dir, createDir};
     OutputSet outputs({}, false);
     outputs.addInputs(loaded.files);
+    if (!o.environment.empty()) outputs.addInputs({fs::path(o.environment)});
     auto writeTo = [&](const std::string& name, auto&& writer) {
         outputs.write(outputs.add(dir / name), writer);
     };
@@ -250,6 +283,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
                  {"gt_samples", o.gtSamples},
                  {"time_size", o.noTiming ? "none" : fmt::format("{}x{}", ts.first, ts.second)},
                  {"gpu", context.info().renderer},
+                 {"environment", o.environment},
                  {"reference_seconds", r.referenceSeconds},
                  {"reference_mrays_per_s", r.referenceSeconds > 0
                                                ? double(r.referenceRays) / r.referenceSeconds * 1e-6
@@ -279,6 +313,15 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     }
     json results = meta;
     results["methods"] = methods;
+    if (!r.lighting.empty()) {
+        json lighting = json::object();
+        for (const auto& l : r.lighting)
+            lighting[l.name] = {{"relative_rmse", l.relativeRmse},
+                                {"bias", l.bias},
+                                {"local_relative_rmse", l.localRelativeRmse},
+                                {"local_bias", l.localBias}};
+        results["environment_lighting"] = lighting;
+    }
     writeTo("results.json", [&](const fs::path& p) { writeText(p, results.dump(2) + "\n"); });
     const std::string md = markdownTable(r, variants, meta);
     writeTo("results.md", [&](const fs::path& p) { writeText(p, md); });

@@ -53,13 +53,16 @@ struct Workspace {
 
 AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> ao,
                         std::span<glm::vec3> bent, std::span<const std::uint32_t> seeds,
-                        ProgressBar* progress) const {
+                        ProgressBar* progress, const AoIrradiance* irradiance) const {
     if (ao.size() != points.size() || (!bent.empty() && bent.size() != points.size()) ||
-        (!seeds.empty() && seeds.size() != points.size()))
+        (!seeds.empty() && seeds.size() != points.size()) ||
+        (irradiance && irradiance->out.size() != points.size()))
         throw std::invalid_argument("AoTracer::trace: output and seed spans must match the points");
+    const bool wantLight = irradiance != nullptr;
     const auto start = std::chrono::steady_clock::now();
     const int n = m_params.samples;
     const bool wantBent = !bent.empty();
+    const bool wantDirections = wantBent || irradiance != nullptr;
     const bool needDistance = m_params.falloff != AoFalloff::None;
     const float tFar = m_params.maxDistance;
     const float invR = std::isfinite(tFar) ? 1.0f / tFar : 0.0f;
@@ -79,7 +82,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
         // the ray-hit records rtcIntersect1M needs.
         ws.rays.resize(needDistance ? std::size_t(n) : count);
         if (needDistance) ws.hits.resize(count);
-        if (wantBent) ws.directions.resize(count);
+        if (wantDirections) ws.directions.resize(count);
 
         for (std::size_t i = p0; i < p1; ++i) {
             const std::size_t r = (i - p0) * std::size_t(n);
@@ -87,7 +90,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
                 generator.seedOf(seeds.empty() ? std::uint32_t(i) : seeds[i]);
             if (needDistance) {
                 generator.make(points[i], seed, ws.rays.data(),
-                               wantBent ? ws.directions.data() + r : nullptr);
+                               wantDirections ? ws.directions.data() + r : nullptr);
                 for (int s = 0; s < n; ++s) {
                     ws.hits[r + std::size_t(s)].ray = ws.rays[std::size_t(s)];
                     ws.hits[r + std::size_t(s)].hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -95,7 +98,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
                 }
             } else {
                 generator.make(points[i], seed, ws.rays.data() + r,
-                               wantBent ? ws.directions.data() + r : nullptr);
+                               wantDirections ? ws.directions.data() + r : nullptr);
             }
         }
 
@@ -109,7 +112,7 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
         std::size_t r = 0;
         for (std::size_t i = p0; i < p1; ++i) {
             float occlusion = 0.0f;
-            glm::vec3 open(0.0f);
+            glm::vec3 open(0.0f), light(0.0f);
             for (int s = 0; s < n; ++s, ++r) {
                 float w; // this ray's occlusion in [0, 1]
                 if (!needDistance) {
@@ -122,8 +125,12 @@ AoStats AoTracer::trace(std::span<const SurfacePoint> points, std::span<float> a
                 }
                 occlusion += w;
                 if (wantBent) open += (1.0f - w) * ws.directions[r];
+                if (wantLight && w < 1.0f)
+                    light += (1.0f - w) * irradiance->radiance(ws.directions[r]);
             }
             ao[i] = 1.0f - occlusion / float(n);
+            // Cosine-distributed directions: E = ∫ L V cos dω ≈ (π / N) Σ L V.
+            if (wantLight) irradiance->out[i] = light * (3.14159265f / float(n));
             if (wantBent) {
                 const float l = glm::length(open);
                 bent[i] = l > 0.0f ? open / l : points[i].normal;

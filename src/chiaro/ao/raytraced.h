@@ -20,6 +20,7 @@
 #include "chiaro/scene/mesh.h"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -76,6 +77,15 @@ struct AoStats {
     double mraysPerSecond() const { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
 };
 
+/// What AoTracer::trace also gathers when asked: the diffuse lighting of an environment
+/// through the same rays, E = ∫ L(ω) V(ω) (n·ω) dω ≈ (π / N) Σ L(ω_i) (1 − w_i) with w_i a
+/// ray's occlusion (cosine-distributed rays: no cosine in the sum). The ground truth of
+/// shadowed environment lighting that `ao eval --environment` scores the AO methods against.
+struct AoIrradiance {
+    std::function<glm::vec3(glm::vec3)> radiance; ///< world direction → cd/m²
+    std::span<glm::vec3> out;                     ///< lux, one per point
+};
+
 class AoTracer {
   public:
     AoTracer(const EmbreeScene& scene, const AoParams& params);
@@ -86,7 +96,7 @@ class AoTracer {
     /// one per point.
     AoStats trace(std::span<const SurfacePoint> points, std::span<float> ao,
                   std::span<glm::vec3> bent = {}, std::span<const std::uint32_t> seeds = {},
-                  ProgressBar* progress = nullptr) const;
+                  ProgressBar* progress = nullptr, const AoIrradiance* irradiance = nullptr) const;
 
   private:
     const EmbreeScene& m_scene;

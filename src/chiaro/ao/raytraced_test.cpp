@@ -104,6 +104,33 @@ TEST(RayTracedAo, PointUnderASphereMatchesOneMinusRadiusOverHeightSquared) {
     }
 }
 
+// The environment's shadowed irradiance through the same rays: under a uniform sky of
+// radiance L the point under the sphere receives pi L (1 - (r/h)²), and a sky bright only
+// straight up (L = max(y, 0)^8 L0) gives the open floor its closed form, 2 pi L0 / 10.
+TEST(RayTracedAo, EnvironmentIrradianceIsTheShadowedIntegral) {
+    const float r = 1.0f, h = 2.5f, L = 300.0f;
+    Mesh scene = floorPlane();
+    scene.append(makeSphere({0, h, 0}, r, 512));
+    EmbreeDevice device;
+    EmbreeScene rt(device, scene);
+    const int n = 4096;
+    const std::vector<SurfacePoint> points = {{{0, 0, 0}, kUp, kUp}, {{30, 0, 30}, kUp, kUp}};
+    std::vector<float> ao(2);
+    std::vector<glm::vec3> light(2);
+    AoIrradiance uniform{[&](glm::vec3) { return glm::vec3(L); }, light};
+    AoTracer(rt, withSamples(n)).trace(points, ao, {}, {}, nullptr, &uniform);
+    const double expected = 3.14159265 * L * (1.0 - (r / h) * (r / h));
+    EXPECT_NEAR(light[0].x, expected, 3.14159265 * L * (sigma3(1 - (r / h) * (r / h), n) + 1e-4));
+    EXPECT_NEAR(light[0].x / (3.14159265 * L), ao[0], 1e-5); // uniform: E = pi L A exactly
+    // Far from the sphere: open, pi L up to the sphere's own sliver of sky.
+    EXPECT_NEAR(light[1].x, 3.14159265 * L, 3.14159265 * L * 2e-3);
+    AoIrradiance lobe{
+        [&](glm::vec3 d) { return glm::vec3(L * std::pow(std::max(d.y, 0.0f), 8.0f)); }, light};
+    AoTracer(rt, withSamples(n)).trace(points, ao, {}, {}, nullptr, &lobe);
+    // ∫ cos^8 · cos dω over the hemisphere = 2 pi / 10.
+    EXPECT_NEAR(light[1].x, 2 * 3.14159265 * L / 10, 0.02 * 2 * 3.14159265 * L / 10);
+}
+
 TEST(RayTracedAo, InsideAClosedBoxDependsOnTheMaxDistance) {
     const Mesh box = makeBox({-1, -1, -1}, {1, 1, 1});
     const std::vector<SurfacePoint> points = {

@@ -10,7 +10,8 @@
 namespace chiaro {
 
 ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
-                        const AoParams& params, bool bentNormals, ProgressBar* progress) {
+                        const AoParams& params, bool bentNormals, ProgressBar* progress,
+                        const std::function<glm::vec3(glm::vec3)>* radiance) {
     camera.validate();
     params.validate();
     const auto start = std::chrono::steady_clock::now();
@@ -93,8 +94,17 @@ ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera
     out.coveredPixels = points.size();
     std::vector<float> ao(points.size());
     std::vector<glm::vec3> bent(bentNormals ? points.size() : 0);
-    AoTracer(scene, params).trace(points, ao, bent, ids, progress);
+    std::vector<glm::vec3> light(radiance ? points.size() : 0);
+    AoIrradiance gather;
+    if (radiance) gather = {*radiance, light};
+    AoTracer(scene, params).trace(points, ao, bent, ids, progress, radiance ? &gather : nullptr);
     for (std::size_t k = 0; k < ids.size(); ++k) out.ao.data()[ids[k]] = ao[k];
+    if (radiance) {
+        out.irradiance = Image(W, H, 3);
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            out.irradiance.setRgb(int(ids[k] % std::uint32_t(W)), int(ids[k] / std::uint32_t(W)),
+                                  light[k]);
+    }
     if (bentNormals) {
         out.bent = Image(W, H, 3);
         for (std::size_t k = 0; k < ids.size(); ++k)

@@ -14,6 +14,9 @@ struct ScreenAo {
                   ///< where none
     Image depth;  ///< 1 channel: linear view depth −z_view (> 0); 0 where no geometry
     Image bent;   ///< 3 channels, view-space bent normal; empty unless asked for
+    /// 3 channels, lux: the environment's shadowed irradiance (AoIrradiance) at the hit;
+    /// empty unless a radiance was given.
+    Image irradiance;
     std::size_t coveredPixels = 0;
     AoStats stats; ///< primary and AO rays together
 };
@@ -21,8 +24,11 @@ struct ScreenAo {
 /// Traces one primary ray through each pixel centre, then AO at the first hit with the
 /// shading normal turned towards the camera (surfaces are two-sided). Pixel (x, y) is
 /// seeded by y·width + x.
+/// With `radiance` (world direction → cd/m²), also the environment's shadowed irradiance
+/// through the same rays.
 ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
                         const AoParams& params, bool bentNormals = false,
-                        ProgressBar* progress = nullptr);
+                        ProgressBar* progress = nullptr,
+                        const std::function<glm::vec3(glm::vec3)>* radiance = nullptr);
 
 } // namespace chiaro

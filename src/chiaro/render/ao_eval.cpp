@@ -3,6 +3,9 @@
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
+#include "chiaro/env/environment.h"
+#include "chiaro/env/sh9.h"
+#include "chiaro/gpu/transfer.h"
 #include "chiaro/io/canvas.h"
 #include "chiaro/scene/camera_path.h"
 
@@ -139,6 +142,95 @@ void AoEvalSettings::validate() const {
         throw ParameterError("time size", "must be within 0..16384 per side");
 }
 
+namespace {
+
+/// The truth of the environment's diffuse lighting per view, and what the estimates need.
+struct LightingTruth {
+    env::Sh9 sh;
+    // lux: shadowed by everything (no max distance), and only by what is within R, the
+    // occlusion the AO methods model; then world-space unit vectors.
+    std::vector<Image> irradiance, localIrradiance, normals, bent;
+};
+
+/// View-space vectors (3 channels) of a camera's image to world space, normalised; zero
+/// vectors stay zero.
+Image worldFromView(const Image& v, const Camera& cam) {
+    if (v.empty()) return {};
+    const glm::mat3 toWorld = glm::transpose(glm::mat3(cam.view()));
+    Image out(v.width(), v.height(), 3);
+    for (int y = 0; y < v.height(); ++y)
+        for (int x = 0; x < v.width(); ++x) {
+            const glm::vec3 d = v.rgb(x, y);
+            const float l = glm::length(d);
+            out.setRgb(x, y, l > 0 ? toWorld * (d / l) : glm::vec3(0));
+        }
+    return out;
+}
+
+/// RGB of a rasterised texture, cropped by `border` on every side, row 0 at the top.
+Image readCroppedRgb(const gpu::Texture2D& t, int border, int width, int height) {
+    const std::vector<float> v = gpu::readFloats(t, GL_RGBA, 4);
+    const std::size_t W = std::size_t(t.width());
+    Image out(width, height, 3);
+    for (int y = 0; y < height; ++y) {
+        const std::size_t src = std::size_t(t.height() - 1 - (y + border));
+        for (int x = 0; x < width; ++x) {
+            const float* p = &v[(src * W + std::size_t(x + border)) * 4];
+            out.setRgb(x, y, {p[0], p[1], p[2]});
+        }
+    }
+    return out;
+}
+
+/// Sums of the diffuse-lighting error of one estimate, E = A · SH9(n or bent), over views.
+class LightingScore {
+  public:
+    void add(const LightingTruth& t, std::size_t view, const Image& depth, const Image* ao,
+             const Image* bent) {
+        const Image& ref = t.irradiance[view];
+        const Image& local = t.localIrradiance[view];
+        const Image& n = t.normals[view];
+        for (int y = 0; y < depth.height(); ++y)
+            for (int x = 0; x < depth.width(); ++x) {
+                if (!(depth.at(x, y) > 0)) continue;
+                glm::vec3 dir = n.rgb(x, y);
+                if (bent) {
+                    const glm::vec3 b = bent->rgb(x, y);
+                    if (glm::dot(b, b) > 0.25f) dir = glm::normalize(b);
+                }
+                const float a = ao ? ao->at(x, y) : 1.0f;
+                const double e = luminance(a * t.sh.irradiance(dir));
+                m_full.add(e, luminance(ref.rgb(x, y)));
+                m_local.add(e, luminance(local.rgb(x, y)));
+            }
+    }
+    AoEvalLighting finish(std::string name) const {
+        AoEvalLighting l;
+        l.name = std::move(name);
+        l.relativeRmse = m_full.rmse();
+        l.bias = m_full.bias();
+        l.localRelativeRmse = m_local.rmse();
+        l.localBias = m_local.bias();
+        return l;
+    }
+
+  private:
+    struct Sums {
+        double se = 0, ref2 = 0, diff = 0, ref = 0;
+        void add(double e, double r) {
+            se += (e - r) * (e - r);
+            ref2 += r * r;
+            diff += e - r;
+            ref += r;
+        }
+        double rmse() const { return ref2 > 0 ? std::sqrt(se / ref2) : 0.0; }
+        double bias() const { return ref > 0 ? diff / ref : 0.0; }
+    };
+    Sums m_full, m_local;
+};
+
+} // namespace
+
 AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& views,
                         const std::vector<AoEvalVariant>& variants, const AoEvalSettings& s,
                         ProgressBar* progress) {
@@ -156,13 +248,47 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
     ap.maxDistance = s.radius;
     ap.validate();
     std::vector<Image> depths;
+    // With an environment: the truth of its diffuse lighting (no max distance: every
+    // occluder shadows), the world normals the estimates use, and the SH9 they light with.
+    std::optional<LightingTruth> truth;
+    std::function<glm::vec3(glm::vec3)> radiance;
+    if (s.environment) {
+        truth.emplace();
+        truth->sh = env::projectSh9(*s.environment);
+        radiance = [&](glm::vec3 d) { return env::sampleEquirect(*s.environment, d); };
+    }
     for (const Camera& cam : views) {
-        ScreenAo gt = renderScreenAo(rt, mesh, cam, ap);
+        ScreenAo gt =
+            renderScreenAo(rt, mesh, cam, ap, bool(truth), nullptr, truth ? &radiance : nullptr);
+        if (truth) {
+            truth->localIrradiance.push_back(std::move(gt.irradiance));
+            AoParams open = ap;
+            open.maxDistance = std::numeric_limits<float>::infinity();
+            ScreenAo lit = renderScreenAo(rt, mesh, cam, open, false, nullptr, &radiance);
+            truth->irradiance.push_back(std::move(lit.irradiance));
+            truth->normals.push_back(worldFromView(gt.normal, cam));
+            truth->bent.push_back(worldFromView(gt.bent, cam));
+            result.referenceSeconds += lit.stats.seconds;
+            result.referenceRays += lit.stats.rays;
+        }
         result.references.push_back(std::move(gt.ao));
         depths.push_back(std::move(gt.depth));
         result.referenceSeconds += gt.stats.seconds;
         result.referenceRays += gt.stats.rays;
         if (progress) progress->add();
+    }
+    if (truth) {
+        // The bounds of what screen-space AO could reach: the ray-traced AO (with the same
+        // max distance) along the normal and along its own bent normal.
+        LightingScore none, rtAo, rtBent;
+        for (std::size_t k = 0; k < views.size(); ++k) {
+            none.add(*truth, k, depths[k], nullptr, nullptr);
+            rtAo.add(*truth, k, depths[k], &result.references[k], nullptr);
+            rtBent.add(*truth, k, depths[k], &result.references[k], &truth->bent[k]);
+        }
+        result.lighting.push_back(none.finish("no AO"));
+        result.lighting.push_back(rtAo.finish("ray-traced AO"));
+        result.lighting.push_back(rtBent.finish("ray-traced AO + bent normal"));
     }
     std::size_t covered = 0, open = 0;
     for (std::size_t k = 0; k < views.size(); ++k)
@@ -183,13 +309,36 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
         AoEvalMethodResult mr;
         AoMetricsAccumulator acc(s.edge);
         std::optional<ScreenSpaceAoPass> pass;
+        SsaoParams params = v.params;
+        const bool gtao = params.method == SsaoMethod::Gtao;
+        if (truth && gtao) params.blurBentNormals = true; // as the renderer does when lit by them
+        LightingScore aoOnly, withBent;
+        bool bentMeasured = true;
         for (std::size_t k = 0; k < views.size(); ++k) {
             frame.renderGBuffer(views[k], v.guardBand);
-            if (!pass) pass.emplace(frame.gbuffer().width(), frame.gbuffer().height(), v.params);
+            if (!pass) pass.emplace(frame.gbuffer().width(), frame.gbuffer().height(), params);
             mr.images.push_back(frame.runAo(*pass));
             acc.add(mr.images.back(), result.references[k], depths[k]);
+            if (truth) {
+                aoOnly.add(*truth, k, depths[k], &mr.images.back(), nullptr);
+                const gpu::Texture2D& b = pass->bentNormals();
+                if (gtao && b.width() == frame.gbuffer().width() &&
+                    b.height() == frame.gbuffer().height()) {
+                    const Image bent = worldFromView(
+                        readCroppedRgb(b, frame.guardBand(), views[k].width, views[k].height),
+                        views[k]);
+                    withBent.add(*truth, k, depths[k], &mr.images.back(), &bent);
+                } else {
+                    bentMeasured = false;
+                }
+            }
         }
         mr.metrics = acc.finish();
+        if (truth) {
+            result.lighting.push_back(aoOnly.finish(v.name + ": AO"));
+            if (gtao && bentMeasured)
+                result.lighting.push_back(withBent.finish(v.name + ": AO + bent normal"));
+        }
         if (s.timeWidth > 0 && s.timeHeight > 0) { // GPU time at the timing size, view 0
             Camera big = views[0];
             big.width = s.timeWidth;

@@ -8,6 +8,7 @@
 #include "chiaro/render/ao_frame.h"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,11 @@ struct AoEvalSettings {
     int edge = 32;                           ///< the edge region of edge_rmse
     int timeWidth = 1920, timeHeight = 1080; ///< GPU times are measured at this size (0: skip)
     int views = 4;                           ///< how many views aoEvalViews makes, 1..64
+    /// With an environment (equirect, RGB cd/m², the chiaro/env layout): each method's
+    /// diffuse lighting (SH9 irradiance × AO, along the normal or GTAO's bent normal) is also
+    /// scored against the environment's shadowed irradiance, ray-traced with Embree through
+    /// `referenceSamples` cosine rays per pixel with no max distance.
+    std::shared_ptr<const Image> environment;
     /// Throws ParameterError: a size outside 1..16384, a radius that is not positive, views
     /// outside 1..64,
     /// reference samples outside 1..65536, an edge region not within 1..half the image.
@@ -77,6 +83,18 @@ struct AoEvalMethodResult {
     std::vector<Image> images; ///< one AO image per view
 };
 
+/// One way of lighting with the environment, against the ray-traced shadowed irradiance.
+struct AoEvalLighting {
+    std::string name;        ///< "no AO", "ray-traced AO", "gtao: AO + bent normal", ...
+    double relativeRmse = 0; ///< sqrt(Σ (E − E_ref)² / Σ E_ref²) over the covered pixels, luminance
+    double bias = 0;         ///< Σ (E − E_ref) / Σ E_ref: > 0 too bright
+    /// The same against the irradiance shadowed only by what lies within the max distance:
+    /// the occlusion AO models, so this is the error of the AO approximation itself (how
+    /// well A × E(n) or A × E(bent) stands for ∫ L V cos), without the far occluders no
+    /// screen-space method sees.
+    double localRelativeRmse = 0, localBias = 0;
+};
+
 struct AoEvalResult {
     std::vector<Camera> views;
     std::vector<Image> references;           ///< ray-traced AO per view
@@ -85,6 +103,8 @@ struct AoEvalResult {
     std::uint64_t referenceRays = 0;
     /// Fraction of the covered pixels where the reference is >= 0.99 (nearly open).
     double referenceOpenFraction = 0;
+    /// With AoEvalSettings::environment: the ways of lighting, "no AO" first.
+    std::vector<AoEvalLighting> lighting;
     /// What makes the comparison weak (a radius so small against the scene that the
     /// reference is open almost everywhere, so every method scores alike).
     std::vector<std::string> warnings;

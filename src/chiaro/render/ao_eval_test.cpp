@@ -129,3 +129,68 @@ TEST(AoEval, EvaluatesMethodsAgainstTheReference) {
     const Image sheet = aoEvalSheet(r, variants, 80);
     EXPECT_EQ(sheet.width(), 4 * (80 + 4) + 4);
 }
+
+// With an environment, each method's diffuse lighting is scored against the ray-traced
+// shadowed irradiance. Under a uniform environment the irradiance shadowed within R is
+// pi L A exactly (the same rays), so the ray-traced AO lights it perfectly. Under a sky
+// bright overhead AO still beats no AO; whether the bent normal helps depends on the scene
+// (here, on the floor by the wall, it tilts away from the bright zenith and does not:
+// docs/ao.md has the figures for the built-in scenes, where it does).
+TEST(AoEval, EnvironmentLightingIsScoredAgainstTheShadowedIrradiance) {
+    gpu::EglContext context;
+    const RenderScene s = test_scenes::floorMeetingWall();
+    Camera c;
+    c.eye = {-1.2f, 1.2f, 2.2f};
+    c.target = {1.0f, 0.3f, 0.0f};
+    c.width = 120;
+    c.height = 68;
+    std::vector<AoEvalVariant> variants(1);
+    variants[0].name = "gtao";
+    variants[0].params.method = SsaoMethod::Gtao;
+    variants[0].params.radius = 0.5f;
+    AoEvalSettings settings;
+    settings.width = c.width;
+    settings.height = c.height;
+    settings.radius = 0.5f;
+    settings.referenceSamples = 256;
+    settings.edge = 16;
+    settings.timeWidth = 0;
+    auto find = [](const AoEvalResult& r, const std::string& name) {
+        for (const auto& l : r.lighting)
+            if (l.name == name) return l;
+        ADD_FAILURE() << "no row " << name;
+        return AoEvalLighting{};
+    };
+    auto uniform = std::make_shared<Image>(64, 32, 3);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) uniform->setRgb(x, y, glm::vec3(100));
+    settings.environment = uniform;
+    AoEvalResult r = evaluateAo(s, {c}, variants, settings);
+    ASSERT_EQ(r.lighting.size(), 5u); // none, ray-traced ×2, gtao ×2
+    EXPECT_LT(find(r, "ray-traced AO").localRelativeRmse, 1e-3);
+    EXPECT_GT(find(r, "no AO").localRelativeRmse, 0.05); // the crease is occluded
+    EXPECT_GT(find(r, "no AO").localBias, 0.0);          // and without AO too bright
+    // A sky whose radiance grows towards the zenith (max(y, 0)² · 1000): where the open
+    // directions lean away from the wall, the bent normal finds the bright part.
+    auto sky = std::make_shared<Image>(128, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 128; ++x) {
+            const float up = std::max(std::cos(3.14159265f * (float(y) + 0.5f) / 64), 0.0f);
+            sky->setRgb(x, y, glm::vec3(1000 * up * up + 10));
+        }
+    settings.environment = sky;
+    r = evaluateAo(s, {c}, variants, settings);
+    const double none = find(r, "no AO").localRelativeRmse,
+                 ao = find(r, "ray-traced AO").localRelativeRmse,
+                 bent = find(r, "ray-traced AO + bent normal").localRelativeRmse;
+    std::printf("crease under a zenith sky, relative RMSE within R: no AO %.4f, AO %.4f, AO + "
+                "bent normal %.4f, gtao %.4f, gtao + bent %.4f\n",
+                none, ao, bent, find(r, "gtao: AO").localRelativeRmse,
+                find(r, "gtao: AO + bent normal").localRelativeRmse);
+    EXPECT_LT(ao, 0.6 * none);
+    EXPECT_LT(bent, 0.6 * none);
+    EXPECT_LT(find(r, "gtao: AO").localRelativeRmse, 0.6 * none);
+    // Shadowed by everything, the wall and floor being open otherwise, the two truths agree
+    // within the extra reach: the far reference is never brighter than the local one.
+    EXPECT_GE(find(r, "no AO").bias, find(r, "no AO").localBias - 1e-6);
+}
