@@ -127,8 +127,15 @@ echo "demo: wrote $(ls "$ev" | wc -l) files to $ev/ (sheets: $ev/*-sheet.png; re
 # The screen-space AO methods against the ray-traced reference, small (the full comparison
 # of docs/ao.md is scripts/ao-eval.sh). Writes out/ao-eval/.
 ae=out/ao-eval
-rm -rf "$ae"
+rm -rf "$ae" "$ae-environment"
 "$chiaro" -q ao eval builtin -o "$ae" --views 2 --size 480x270 --gt-samples 128 --max-distance 0.5 \
   --time-size 960x540 --tile 240 --methods crytek,hemisphere,hbao,gtao,gtao+guardband,gtao+noblur
 echo "demo: wrote $ae/ (sheet.png, results.md, results.json)"
 cat "$ae/results.md"
+# Do bent normals improve environment lighting? Each method's diffuse lighting by the sky
+# (its disc left out) against Embree's shadowed irradiance (docs/ao.md).
+"$chiaro" -q env sky --no-sun-disc --sun-elevation 40 --size 512x256 -o "$ev/sky-40-nodisc.exr"
+"$chiaro" -q ao eval builtin -o "$ae-environment" --views 2 --size 480x270 --gt-samples 128 --max-distance 0.5 \
+  --no-timing --methods hbao,gtao --environment "$ev/sky-40-nodisc.exr"
+echo "demo: wrote $ae-environment/ (results.md: diffuse lighting with and without bent normals)"
+sed -n '/Diffuse lighting/,$p' "$ae-environment/results.md"
