@@ -104,6 +104,11 @@ done
 "$chiaro" -q render builtin:spheres -o "$ev/spheres-city.png" --size 960x540 --environment "$worlds/city.exr" --ao gtao
 "$chiaro" -q render builtin:spheres -o "$ev/spheres-studio.png" --size 960x540 --environment "$worlds/studio.exr" \
   --background blur:0.6 --ao gtao
+# The DirectX HDRCubeMap sample's scene: a mirror sphere, a thick glass torus and a thin
+# glass bubble reflecting and refracting the environment.
+"$chiaro" -q render builtin:cubemap -o "$ev/cubemap-courtyard.png" --size 960x540 --environment "$worlds/courtyard.exr" --no-adaptation
+"$chiaro" -q render builtin:cubemap -o "$ev/cubemap-city.png" --size 960x540 --environment "$worlds/city.exr" \
+  --environment-rotation 120 --no-adaptation
 # The AO demo mesh under the default sky (no lights of its own): AO where the parts meet.
 "$chiaro" -q render builtin:demo -o "$ev/demo-sky.png" --size 960x540 --ao gtao --no-adaptation
 "$chiaro" -q render builtin:demo -o "$ev/demo-sky-noao.png" --size 960x540 --no-adaptation

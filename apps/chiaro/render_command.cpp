@@ -69,7 +69,8 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->add_option("SCENE", o.scene,
                      "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
                      "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
-                     "test card), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
+                     "test card), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
+                     "HDRCubeMap sample), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
                      "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
         ->capture_default_str();
     o.cmd->add_option("--sky", o.sky,

@@ -11,8 +11,8 @@ struct GBufferDraw {
     mat4 modelView;         // object -> view space
     mat4 projection;        // view -> clip space
     mat4 normalToView;      // mat3 part: inverse-transpose of mat3(modelView)
-    vec4 baseColor;         // rgb: linear albedo factor
-    vec4 emissive;          // rgb: emitted luminance factor, cd/m²
+    vec4 baseColor;         // rgb: linear albedo factor; a: KHR_materials_transmission's factor
+    vec4 emissive;          // rgb: emitted luminance factor, cd/m²; a: IOR (< 0: a thick body)
     float metallic;         // factors of glTF's metallic-roughness model
     float roughness;
     float specular;         // KHR_materials_specular's factor (Phong: ks)

@@ -67,7 +67,13 @@ void main() {
     if ((uDraw.textureMask & 16) != 0) occlusion = 1.0f + uDraw.occlusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
     oNormal = octEncode(n);
     oBaseColor = vec4(base, occlusion);
-    oMaterial = vec4(metallic, roughness, uDraw.specular, float(uDraw.shadingModel) / 255.0f);
-    oEmissive = vec4(emissive, 1.0f);
+    // The shading model's byte: 0 metallic-roughness, 1 Phong, and 2..255 metallic-roughness
+    // with transmission t = (code - 1) / 254; the emissive target's alpha then holds the IOR.
+    int code = uDraw.shadingModel;
+    float transmission = uDraw.baseColor.a;
+    if (code == kShadingMetallicRoughness && transmission > 0.0f)
+        code = 1 + int(ceil(clamp(transmission, 0.0f, 1.0f) * 254.0f));
+    oMaterial = vec4(metallic, roughness, uDraw.specular, float(code) / 255.0f);
+    oEmissive = vec4(emissive, code >= 2 ? uDraw.emissive.a : 1.0f);
     oViewDepth = -vViewPosition.z;
 }

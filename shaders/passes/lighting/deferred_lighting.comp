@@ -148,8 +148,18 @@ void main() {
     }
     vec3 ambient = hemisphereAmbient(uLighting.ambient.rgb, uLighting.ambientGround.rgb,
                                      dot(nAmbient, uLighting.upView.xyz));
-    vec3 color = texelFetch(uEmissive, q, 0).rgb;
-    bool phong = int(m.a * 255.0f + 0.5f) == kShadingPhong;
+    vec4 emissive = texelFetch(uEmissive, q, 0);
+    vec3 color = emissive.rgb;
+    int code = int(m.a * 255.0f + 0.5f);
+    bool phong = code == kShadingPhong;
+    // Codes 2..255: metallic-roughness with transmission (gbuffer.frag); emissive.a is the
+    // IOR, negative for a thick body. Its F0 follows from the IOR (KHR_materials_ior) and
+    // f90 fades with it, so that an index-matched surface (IOR 1) reflects nothing at all.
+    float transmission = code >= 2 ? float(code - 1) / 254.0f : 0.0f;
+    float ior = max(abs(emissive.a), 1.0f);
+    float f0t = (ior - 1.0f) / (ior + 1.0f);
+    f0t *= f0t;
+    float specularFactor = transmission > 0.0f ? f0t / 0.04f : m.b;
     if (uLighting.ambientSpecular != 0 && !phong) {
         // Metallic-roughness: diffuse base (1 - metallic), and the specular lobe against
         // the ambient seen along the lobe's dominant direction (the mirror direction bent
@@ -183,9 +193,9 @@ void main() {
         if (phong) {
             color += base * irradiance / kPi * occlusion;
         } else {
-            float metallic = m.r, roughness = m.g, specular = m.b;
+            float metallic = m.r, roughness = m.g, specular = specularFactor;
             vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
-            float f90 = mix(specular, 1.0f, metallic);
+            float f90 = mix(transmission > 0.0f ? min(1.0f, 25.0f * f0t) : specular, 1.0f, metallic);
             float nv = max(dot(n, v), 1e-4f);
             vec2 dfg = textureLod(uDfg, vec2(nv, roughness), 0.0f).rg;
             vec3 espec = environmentSpecular(f0, f90, dfg) * multiScatterCompensation(f0, dfg);
@@ -196,8 +206,25 @@ void main() {
             float visibility = ao * baseOcclusion.a;
             float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
                                                : specularOcclusionLagarde(nv, visibility, roughness);
-            color += base * (1.0f - metallic) * (vec3(1.0f) - espec) * irradiance / kPi * occlusion +
-                     espec * prefiltered * so;
+            vec3 body = base * (1.0f - metallic) * (vec3(1.0f) - espec);
+            vec3 diffuse = body * irradiance / kPi * occlusion;
+            if (transmission > 0.0f) {
+                // Environment-only refraction (the HDRCubeMap sample): a thin wall passes
+                // the view ray straight through; a thick body refracts it in and out as a
+                // sphere does (Filament's approximation: the exit normal from the ray
+                // inside). Total internal reflection keeps the inner ray.
+                vec3 through = -v;
+                if (emissive.a < 0.0f) {
+                    vec3 r = refract(-v, n, 1.0f / ior);
+                    vec3 n1 = normalize(dot(n, r) * r - 0.5f * n);
+                    vec3 o = refract(r, n1, ior);
+                    through = dot(o, o) > 0.0f ? o : r;
+                }
+                vec3 seen = textureLod(uEnvSpecular, toEnv * through,
+                                       prefilterLevel(roughness, uLighting.envLevels)).rgb;
+                diffuse = mix(diffuse, body * seen, transmission);
+            }
+            color += diffuse + espec * prefiltered * so;
         }
     }
     int count = uLighting.culling != 0 ? min(sCount, kMaxTileLights) : uLighting.lightCount;
@@ -220,7 +247,8 @@ void main() {
         if (index == uLighting.shadowLight) E *= shadowFactor(pos, n);
         // Shading model from the material (gbuffer.frag): kShading* of common/lighting.glsl.
         vec3 shaded = phong ? shadePhong(base, m.b, m.g, n, v, toLight, E)
-                                          : shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
+                            : shadeLight(base * (1.0f - transmission), m.r, m.g, specularFactor, n,
+                                         v, toLight, E);
         color += L.colorIntensity.rgb * shaded;
     }
     imageStore(uOut, p, vec4(color, 1.0f));

@@ -19,7 +19,8 @@ namespace {
 
 // A 40×40 plane at y = 0 (ρ = 0.5, Lambertian: KHR_materials_specular with factor 0), a
 // point light and a camera.
-void writeTestScene(const std::filesystem::path& path, double intensity) {
+void writeTestScene(const std::filesystem::path& path, double intensity,
+                    const std::function<void(tinygltf::Material&)>& edit = {}) {
     tinygltf::Model m;
     m.asset.version = "2.0";
     const float pos[] = {-20, 0, 20, 20, 0, 20, 20, 0, -20, -20, 0, -20};
@@ -64,6 +65,7 @@ void writeTestScene(const std::filesystem::path& path, double intensity) {
     tinygltf::Value::Object spec;
     spec["specularFactor"] = tinygltf::Value(0.0);
     mat.extensions["KHR_materials_specular"] = tinygltf::Value(spec);
+    if (edit) edit(mat);
     m.materials.push_back(mat);
     tinygltf::Primitive prim;
     prim.attributes = {{"POSITION", pa}, {"NORMAL", na}};
@@ -140,6 +142,32 @@ TEST(GltfScene, LightsCameraAndPhotometryFromTheFile) {
             const float lambert = 0.5f / 3.14159265f * 1000.0f * (toLight.y / std::sqrt(r2)) / r2;
             EXPECT_NEAR(luminance(hdr.rgb(x, y)) / lambert, 1.0f, 0.01f) << x << "," << y;
         }
+}
+
+// KHR_materials_transmission, _ior and _volume come in as the material's transmission, IOR
+// and thickness; absent, a material is opaque glass-free (transmission 0, IOR 1.5, thin).
+TEST(GltfScene, TransmissionIorAndVolumeAreRead) {
+    const auto dir = std::filesystem::path(CHIARO_TEST_TMP) / "gltf_transmission";
+    std::filesystem::create_directories(dir);
+    writeTestScene(dir / "glass.gltf", 10.0, [](tinygltf::Material& mat) {
+        tinygltf::Value::Object t, i, v;
+        t["transmissionFactor"] = tinygltf::Value(0.75);
+        i["ior"] = tinygltf::Value(1.33);
+        v["thicknessFactor"] = tinygltf::Value(0.2);
+        mat.extensions["KHR_materials_transmission"] = tinygltf::Value(t);
+        mat.extensions["KHR_materials_ior"] = tinygltf::Value(i);
+        mat.extensions["KHR_materials_volume"] = tinygltf::Value(v);
+    });
+    const RenderScene glass = loadGltfScene((dir / "glass.gltf").string());
+    ASSERT_EQ(glass.objects.size(), 1u);
+    EXPECT_FLOAT_EQ(glass.objects[0].material.transmission, 0.75f);
+    EXPECT_FLOAT_EQ(glass.objects[0].material.ior, 1.33f);
+    EXPECT_TRUE(glass.objects[0].material.thick);
+    writeTestScene(dir / "plain.gltf", 10.0);
+    const RenderScene plain = loadGltfScene((dir / "plain.gltf").string());
+    EXPECT_EQ(plain.objects[0].material.transmission, 0.0f);
+    EXPECT_EQ(plain.objects[0].material.ior, 1.5f);
+    EXPECT_FALSE(plain.objects[0].material.thick);
 }
 
 TEST(GltfScene, BadFilesAreClearErrors) {

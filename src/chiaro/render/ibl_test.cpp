@@ -12,6 +12,7 @@
 #include "chiaro/render/test_scenes.h"
 
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 using namespace chiaro;
@@ -99,6 +100,42 @@ TEST(Ibl, AWhiteFurnaceStaysWhiteForMetalsAndDielectricsAtEveryRoughness) {
             EXPECT_GE(lo, 97.0f) << "metallic " << metallic << " roughness " << roughness;
             EXPECT_LE(hi, 101.0f) << "metallic " << metallic << " roughness " << roughness;
         }
+}
+
+// Environment-only refraction: a transmissive sphere of IOR 1 (index-matched) and white
+// base colour, thin or thick, shows exactly what is behind it; glass (IOR 1.5) in a uniform
+// environment reflects and transmits it all, so it too stays L.
+TEST(Ibl, AnIndexMatchedSphereIsInvisibleAndGlassKeepsAUniformEnvironment) {
+    gpu::EglContext context;
+    auto e = std::make_shared<Image>(128, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 128; ++x)
+            e->setRgb(x, y,
+                      glm::vec3(20.0f + float(x), 5.0f + 3.0f * float(y),
+                                50.0f + float((x * 7 + y) % 40)));
+    RenderScene empty = sphereScene(Material{}, e);
+    empty.objects[0].model = glm::translate(glm::mat4(1.0f), glm::vec3(0, 100, 0)); // out of view
+    const Image behind = renderHdr(empty);
+    for (const bool thick : {false, true}) {
+        Material m;
+        m.baseColor = glm::vec3(1);
+        m.roughness = 0;
+        m.transmission = 1;
+        m.ior = 1.0f;
+        m.thick = thick;
+        const Image hdr = renderHdr(sphereScene(m, e));
+        double worst = 0;
+        for (int y = 24; y < 72; ++y)
+            for (int x = 24; x < 72; ++x) {
+                const glm::vec3 a = hdr.rgb(x, y), b = behind.rgb(x, y);
+                worst = std::max(worst, double(glm::length(a - b) / glm::length(b)));
+            }
+        EXPECT_LT(worst, 1e-3) << (thick ? "thick" : "thin");
+        m.ior = 1.5f;
+        const auto [lo, hi] = sphereRange(renderHdr(sphereScene(m, uniformEnvironment(100))));
+        EXPECT_GE(lo, 99.0f) << (thick ? "thick" : "thin");
+        EXPECT_LE(hi, 101.0f) << (thick ? "thick" : "thin");
+    }
 }
 
 TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {

@@ -3,6 +3,7 @@
 #include "chiaro/scene/procedural.h"
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace chiaro {
 
@@ -101,6 +102,36 @@ RenderScene builtinSpheres() {
     c.eye = {0, 1.5f, 4.6f}; // looking 10° down: the horizon in the top fifth
     c.target = {0, 0.7f, 0};
     c.fovYDegrees = 40;
+    s.camera = c;
+    return s;
+}
+
+RenderScene builtinCubemap() {
+    RenderScene s;
+    s.name = "builtin:cubemap";
+    s.unitsAreMetres = true;
+    Material mirror;
+    mirror.metallic = 1;
+    mirror.roughness = 0;
+    mirror.baseColor = {0.97f, 0.96f, 0.92f};
+    add(s, makeSphere({-1.3f, 0, 0}, 0.8f, 96), mirror);
+    Material glass;
+    glass.baseColor = glm::vec3(1.0f);
+    glass.roughness = 0;
+    glass.transmission = 1;
+    glass.ior = 1.5f;
+    glass.thick = true;
+    add(s, makeTorus({0, 0, 0}, 0.6f, 0.28f, 128), glass);
+    s.objects.back().model = glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(1.3f, 0, 0)),
+                                         glm::radians(65.0f), glm::vec3(1, 0.3f, 0));
+    Material bubble = glass; // a thin-walled sphere: no bending, only its Fresnel
+    bubble.thick = false;
+    bubble.baseColor = {0.9f, 0.95f, 1.0f};
+    add(s, makeSphere({0, 1.2f, -0.6f}, 0.45f, 64), bubble);
+    Camera c;
+    c.eye = {0, 0.6f, 4.4f};
+    c.target = {0, 0.25f, 0};
+    c.fovYDegrees = 45;
     s.camera = c;
     return s;
 }

@@ -16,4 +16,10 @@ RenderScene builtinScene();
 /// left to right. No lights: an environment or the sky lights it.
 RenderScene builtinSpheres();
 
+/// `builtin:cubemap`, the DirectX 9 HDRCubeMap sample's scene: a mirror sphere and a glass
+/// torus-knot stand-in (a thick glass torus, IOR 1.5) and a thin glass sphere floating in
+/// an HDR environment, which they reflect and refract. No lights, no floor: give it an
+/// environment (or it gets the default sky).
+RenderScene builtinCubemap();
+
 } // namespace chiaro

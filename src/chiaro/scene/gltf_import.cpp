@@ -294,6 +294,19 @@ RenderScene loadGltfScene(std::span<const unsigned char> bytes, const std::files
                     if (auto sp = gm.extensions.find("KHR_materials_specular");
                         sp != gm.extensions.end() && sp->second.Has("specularFactor"))
                         m.specular = float(sp->second.Get("specularFactor").GetNumberAsDouble());
+                    // Transmission, IOR and volume (environment-only refraction; the
+                    // transmission and thickness textures are not read).
+                    auto number = [&](const char* ext, const char* key, float fallback) {
+                        auto e = gm.extensions.find(ext);
+                        if (e == gm.extensions.end() || !e->second.Has(key)) return fallback;
+                        const double v = e->second.Get(key).GetNumberAsDouble();
+                        return std::isfinite(v) ? float(v) : fallback;
+                    };
+                    m.transmission =
+                        std::clamp(number("KHR_materials_transmission", "transmissionFactor", 0.0f),
+                                   0.0f, 1.0f);
+                    m.ior = std::clamp(number("KHR_materials_ior", "ior", 1.5f), 1.0f, 3.0f);
+                    m.thick = number("KHR_materials_volume", "thicknessFactor", 0.0f) > 0.0f;
                     float strength = 1.0f;
                     if (auto e = gm.extensions.find("KHR_materials_emissive_strength");
                         e != gm.extensions.end() && e->second.Has("emissiveStrength"))

@@ -26,6 +26,17 @@ struct Material {
     int baseColorTexture = -1, metallicRoughnessTexture = -1, normalTexture = -1,
         emissiveTexture = -1, occlusionTexture = -1;
     float normalScale = 1.0f, occlusionStrength = 1.0f;
+    /// KHR_materials_transmission's factor: the share of light that passes through a
+    /// dielectric (0: opaque), tinted by the base colour. The renderer refracts the
+    /// environment only (as the DirectX HDRCubeMap sample): what is behind the object in the
+    /// scene is not seen through it.
+    float transmission = 0.0f;
+    /// KHR_materials_ior: the index of refraction; F0 = ((ior − 1)/(ior + 1))² for a
+    /// transmissive material (1.5: glass, F0 = 0.04; 1: index-matched, invisible).
+    float ior = 1.5f;
+    /// KHR_materials_volume with a thickness: refract into a solid body and out again (a
+    /// sphere's two refractions); false: a thin wall (no bending).
+    bool thick = false;
 };
 
 } // namespace chiaro

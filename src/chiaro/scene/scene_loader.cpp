@@ -19,8 +19,10 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
     LoadReport& r = report ? *report : local;
     RenderScene scene;
     const std::string ext = lowerExtension(arg);
-    if (arg == "builtin" || arg == "builtin:spheres") {
-        scene = arg == "builtin" ? builtinScene() : builtinSpheres();
+    if (arg == "builtin" || arg == "builtin:spheres" || arg == "builtin:cubemap") {
+        scene = arg == "builtin"           ? builtinScene()
+                : arg == "builtin:spheres" ? builtinSpheres()
+                                           : builtinCubemap();
         r.summary =
             fmt::format("{} object(s), {} light(s)", scene.objects.size(), scene.lights.size());
     } else if (std::string_view name; isBuiltinMesh(arg, &name)) { // builtin:demo, …

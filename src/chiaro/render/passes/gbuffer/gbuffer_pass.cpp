@@ -52,8 +52,10 @@ GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
     d.projection = projection;
     d.normalToView = glm::mat4(glm::transpose(glm::inverse(glm::mat3(d.modelView))));
     const Material& m = item.material;
-    d.baseColor = glm::vec4(m.baseColor, 1.0f);
-    d.emissive = glm::vec4(m.emissive, 0.0f);
+    // The alpha of these two carries the transmission and the IOR (negative: a thick body),
+    // see gbuffer_params.glsl.
+    d.baseColor = glm::vec4(m.baseColor, std::clamp(m.transmission, 0.0f, 1.0f));
+    d.emissive = glm::vec4(m.emissive, m.thick ? -m.ior : m.ior);
     d.metallic = m.metallic;
     d.roughness = m.roughness;
     d.specular = m.specular;
