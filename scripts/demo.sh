@@ -104,6 +104,10 @@ done
 "$chiaro" -q render builtin:spheres -o "$ev/spheres-city.png" --size 960x540 --environment "$worlds/city.exr" --ao gtao
 "$chiaro" -q render builtin:spheres -o "$ev/spheres-studio.png" --size 960x540 --environment "$worlds/studio.exr" \
   --background blur:0.6 --ao gtao
+# A time of day: the sun rising from 2° to 60° over 8 frames; the sky, its prefiltered cube
+# and the shadow map follow every frame.
+"$chiaro" -q render builtin:spheres -o "$ev/day.png" --size 480x270 --sky preetham --sun-elevation 2 \
+  --sun-elevation-end 60 --frames 8 --fps 2 --ao gtao
 # The DirectX HDRCubeMap sample's scene: a mirror sphere, a thick glass torus and a thin
 # glass bubble reflecting and refracting the environment.
 "$chiaro" -q render builtin:cubemap -o "$ev/cubemap-courtyard.png" --size 960x540 --environment "$worlds/courtyard.exr" --no-adaptation

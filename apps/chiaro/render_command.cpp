@@ -40,7 +40,7 @@ struct RenderCommand::Options {
     std::string sky, environment, background;
     double environmentNits = 0;
     float environmentRotation = 0, turbidity = 2.5f, sunElevation = 35, sunAzimuth = 135,
-          albedo = 0.2f;
+          albedo = 0.2f, sunElevationEnd = 0;
     int environmentSize = 256;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
@@ -87,6 +87,10 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.cmd->add_option("--albedo", o.albedo, "--sky: the ground's albedo below the horizon")
         ->capture_default_str();
+    o.cmd->add_option("--sun-elevation-end", o.sunElevationEnd,
+                      "--sky with --frames: a time of day, the sun rising or setting from "
+                      "--sun-elevation to this elevation over the sequence (the sky, its "
+                      "prefiltered cube and the shadow map follow every frame)");
     o.cmd->add_option("--environment", o.environment,
                       "Image-based lighting from an HDR environment: a 2:1 equirect (.hdr .exr "
                       ".pfm, top row the zenith) or a cube cross; diffuse from its SH9 "
@@ -252,6 +256,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (o.cmd->count("--sun") && o.sky == "preetham")
         throw UsageError("--sky preetham brings its own sun: set it with --sun-elevation, "
                          "--sun-azimuth and --turbidity instead of --sun");
+    const bool timeOfDay = o.cmd->count("--sun-elevation-end") > 0;
+    if (timeOfDay && o.sky != "preetham")
+        throw UsageError(
+            "--sun-elevation-end moves the sun of --sky preetham: give --sky preetham");
+    if (timeOfDay && !(o.sunElevationEnd >= 0 && o.sunElevationEnd <= 90))
+        throw UsageError("--sun-elevation-end must be within 0..90 degrees");
     if (!std::isfinite(o.environmentRotation))
         throw UsageError("--environment-rotation must be a finite angle in degrees");
     env::SkyParams skyParams;
@@ -433,6 +443,17 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     json frames = json::array();
     const float dt = float(1.0 / o.fps);
     for (int f = 0; f < o.frames; ++f) {
+        if (timeOfDay && f > 0) { // the sun moves: the sky, its cube and the shadows follow
+            env::SkyParams p = skyParams;
+            const float t = float(f) / float(std::max(o.frames - 1, 1));
+            p.sunElevationDegrees = o.sunElevation + (o.sunElevationEnd - o.sunElevation) * t;
+            EnvironmentLight light = *scene.environment;
+            light.radiance = std::make_shared<Image>(env::skyEquirect(p, 512, false));
+            const Light sun = env::sunLight(p);
+            light.sunDirection = p.sunDirection();
+            light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
+            renderer.updateSky(light, sun.direction, sun.intensity);
+        }
         renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");
         outputs.write(frameFiles[std::size_t(f)],

@@ -6,10 +6,12 @@
 #include "chiaro/env/cube_map.h"
 #include "chiaro/env/environment.h"
 #include "chiaro/env/prefilter.h"
+#include "chiaro/env/sky.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/render/test_scenes.h"
+#include "chiaro/scene/builtin_scene.h"
 
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -136,6 +138,54 @@ TEST(Ibl, AnIndexMatchedSphereIsInvisibleAndGlassKeepsAUniformEnvironment) {
         EXPECT_GE(lo, 99.0f) << (thick ? "thick" : "thin");
         EXPECT_LE(hi, 101.0f) << (thick ? "thick" : "thin");
     }
+}
+
+// A time-of-day step (updateSky: the new sky re-prefiltered, the sun light turned and its
+// shadow map re-rendered) gives the frame a renderer made for that sky gives.
+TEST(Ibl, UpdatingTheSkyEqualsRenderingTheNewSkyFromScratch) {
+    gpu::EglContext context;
+    auto skyScene = [](float elevation) {
+        env::SkyParams p;
+        p.sunElevationDegrees = elevation;
+        p.sunAzimuthDegrees = 120;
+        RenderScene s = builtinSpheres();
+        EnvironmentLight e;
+        e.radiance = std::make_shared<Image>(env::skyEquirect(p, 128, false));
+        e.sunDirection = p.sunDirection();
+        e.sunLuminance = float(env::sunIlluminance(p) / env::sunSolidAngle());
+        s.environment = e;
+        const Light sun = env::sunLight(p);
+        s.lights.push_back(sun);
+        s.camera->width = 96;
+        s.camera->height = 54;
+        return s;
+    };
+    RenderOptions o = test_scenes::measuredFrame(96, 54);
+    o.hdrFormat = GL_RGBA32F;
+    o.environmentParams.size = 32;
+    o.environmentParams.levels = 6;
+    o.environmentParams.samples = 32;
+    const RenderScene low = skyScene(10), high = skyScene(60);
+    Renderer moved(low, o);
+    moved.render(*low.camera, 0.0f, true);
+    const Image before = moved.readHdr();
+    moved.updateSky(*high.environment, high.lights[0].direction, high.lights[0].intensity);
+    moved.render(*low.camera, 0.0f, true);
+    const Image after = moved.readHdr();
+    Renderer fresh(high, o);
+    fresh.render(*high.camera, 0.0f, true);
+    const Image expected = fresh.readHdr();
+    double worst = 0, changed = 0;
+    for (int y = 0; y < 54; ++y)
+        for (int x = 0; x < 96; ++x) {
+            const float e = luminance(expected.rgb(x, y));
+            worst = std::max(worst,
+                             double(std::abs(luminance(after.rgb(x, y)) - e) / std::max(e, 1.0f)));
+            changed = std::max(
+                changed, double(std::abs(luminance(before.rgb(x, y)) - e) / std::max(e, 1.0f)));
+        }
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_GT(changed, 0.2); // and the sun's move did change the frame
 }
 
 TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {

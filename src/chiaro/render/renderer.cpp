@@ -42,6 +42,9 @@ struct Renderer::Impl {
     std::vector<Light> lights;
     FrameGraph graph;
     const ScreenSpaceAoPass* ssao = nullptr;
+    EnvironmentPass* environment = nullptr;
+    ShadowPass* shadow = nullptr;
+    DeferredLightingPass* lighting = nullptr;
     const LuminancePass* luminance = nullptr;
     const AdaptationPass* adaptation = nullptr;
 
@@ -57,7 +60,6 @@ struct Renderer::Impl {
                        64.0 * size.paddedWidth() * size.paddedHeight());
 
         graph.add(std::make_unique<GBufferPass>(scene.items()));
-        const ShadowPass* shadow = nullptr;
         if (sunLight >= 0)
             shadow = &graph.add(std::make_unique<ShadowPass>(
                 o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
@@ -71,7 +73,6 @@ struct Renderer::Impl {
             ssao = &graph.add(
                 std::make_unique<ScreenSpaceAoPass>(size.paddedWidth(), size.paddedHeight(), p));
         }
-        const EnvironmentPass* environment = nullptr;
         if (s.environment) {
             if (!s.environment->radiance)
                 throw Error(fmt::format("{}: the environment has no map", s.name));
@@ -98,7 +99,7 @@ struct Renderer::Impl {
         if (in.bentNormals) lp.bentScale = o.ssao->halfResolution ? 2 : 1;
         in.shadow = shadow;
         in.environment = environment;
-        graph.add(std::make_unique<DeferredLightingPass>(o.hdrFormat, lights, lp, in));
+        lighting = &graph.add(std::make_unique<DeferredLightingPass>(o.hdrFormat, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams));
         adaptation =
             &graph.add(std::make_unique<AdaptationPass>(o.adaptationParams, o.ev100, o.adaptation));
@@ -132,6 +133,21 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
 }
 
 Renderer::~Renderer() = default;
+
+void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, float sunLux) {
+    Impl& r = *m;
+    if (!r.environment || !e.radiance)
+        throw Error("renderer: updateSky needs a scene rendered with an environment");
+    const int sun = r.firstDirectionalLight();
+    if (sun < 0 || !r.shadow) throw Error("renderer: updateSky needs a scene with a sun");
+    r.environment->update(*e.radiance);
+    Light& l = r.lights[std::size_t(sun)];
+    l.direction = glm::normalize(sunDirection);
+    l.intensity = sunLux;
+    l.validate("the sky's sun");
+    r.shadow->setDirection(l.direction);
+    r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);
+}
 
 void Renderer::render(const Camera& camera, float dt, bool cut) {
     Impl& r = *m;

@@ -66,6 +66,11 @@ class Renderer {
     /// Uploads the scene; needs a current GL context.
     Renderer(const RenderScene& scene, const RenderOptions& options);
     ~Renderer();
+    /// A time-of-day step: the environment's new radiance (same size or not) and its sun's
+    /// disc, and the scene's first directional light (the shadowed sun) along `sunDirection`
+    /// (into the scene) with `sunLux`. The next frame re-prefilters the environment and
+    /// re-renders the shadow map. Throws Error when the scene had no environment or no sun.
+    void updateSky(const EnvironmentLight& environment, glm::vec3 sunDirection, float sunLux);
     /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
     /// reset adaptation (first frame, camera cut).
     void render(const Camera& camera, float dt, bool cut);

@@ -84,6 +84,11 @@ class DeferredLightingPass final : public RenderPass {
     /// ignored (the graph's resources are used, as `inputs` says).
     DeferredLightingPass(GLenum outFormat, std::span<const Light> lights, const Params& params,
                          const Inputs& inputs);
+    /// The graph pass's sun disc (the sky moved): towards it (world) and its luminance.
+    void setSunDisc(glm::vec3 direction, float luminance) {
+        m_params.sunDirection = direction;
+        m_params.sunLuminance = luminance;
+    }
     std::string name() const override { return "lighting"; }
     /// The program (tests check its block's layout against LightingBlock).
     const gpu::Program& program() const { return m_program; }

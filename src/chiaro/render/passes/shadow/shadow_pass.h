@@ -23,6 +23,11 @@ class ShadowPass final : public RenderPass {
     /// Renders the map for `direction` (world, into the scene) over the sphere
     /// (centre, radius) that bounds the scene.
     void run(std::span<const DrawItem> items, glm::vec3 direction, glm::vec3 centre, float radius);
+    /// A new direction for the graph's light (the sun moved): re-rendered on the next frame.
+    void setDirection(glm::vec3 direction) {
+        m_direction = direction;
+        m_ready = false;
+    }
     const gpu::Texture2D& map() const { return m_map; }
     const glm::mat4& lightViewProjection() const { return m_viewProjection; }
     int size() const { return m_size; }
