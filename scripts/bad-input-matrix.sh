@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The bad-input matrix of the hardening issue, run the way a user's files would arrive:
 # truncations at every 1/T of a valid small PLY (binary and ASCII), OBJ, glTF and GLB, and
-# F byte-flip mutants of each, through `ao bake`, `ao render`, `ao eval` and `render`, each
+# F byte-flip mutants of each, through `ao bake`, `ao render`, `ao eval` and `render` (and
+# of an EXR and an RGBE environment through `env`, `render --environment`, `ao eval
+# --environment` and `tonemap`), each
 # run under a 60 s limit and an 8 GB address-space cap. A run passes when it exits 0, 1 or 2,
 # and on failure prints one line and leaves no output. Prints the counts; exits 1 on any
 # crash, hang, partial output or multi-line error.
@@ -28,6 +30,10 @@ cd "$work"
   done
   echo "f 1 2 3 4"; echo "f 5 6 7 8"; echo "f 1 2 6 5"
 } > seed.obj
+# An environment (EXR, and the same as Radiance RGBE) for `env`, `render --environment` and
+# `ao eval --environment`.
+"$chiaro" -q env sky --size 64x32 -o seed_env.exr
+"$chiaro" -q tonemap seed_env.exr seed_env.hdr --op linear
 
 declare -A count=([ok]=0 [refused]=0 [crash]=0 [hang]=0 [partial]=0 [multiline]=0)
 failures=()
@@ -55,6 +61,14 @@ run_case() { # mutant file, command label, args…
   fi
 }
 
+env_commands() { # mutant environment: the four commands that read one
+  run_case "$1" "env" -q env "$1" -o evaldir --size 8 --levels 2 --samples 4
+  run_case "$1" "render --environment" -q render builtin:spheres --environment "$1" --size 48x27 -o out.png
+  run_case "$1" "ao eval --environment" -q ao eval builtin:demo --environment "$1" --views 1 \
+    --size 48x27 --edge 4 --gt-samples 4 --no-timing --methods crytek -o evaldir
+  run_case "$1" "tonemap" -q tonemap "$1" out.png
+}
+
 commands() { # mutant: the four commands on it
   run_case "$1" "ao bake" -q ao bake "$1" --samples 2 -o out.ply
   run_case "$1" "ao render" -q ao render "$1" --samples 1 --size 48x48 -o out.png
@@ -64,12 +78,14 @@ commands() { # mutant: the four commands on it
 }
 
 mutants=0
-for seed in seed_bin.ply seed_ascii.ply seed.obj seed.gltf seed.glb; do
+for seed in seed_bin.ply seed_ascii.ply seed.obj seed.gltf seed.glb seed_env.exr seed_env.hdr; do
   ext=${seed##*.}
   size=$(stat -c %s "$seed")
+  run=commands
+  [[ $seed == seed_env.* ]] && run=env_commands
   # The command lines must work on the valid file, or every mutant would be "refused".
   before=${count[ok]}
-  commands "$seed"
+  $run "$seed"
   if ((count[ok] - before != 4)); then
     echo "bad-input matrix: a command fails on the valid $seed: $(cat err.txt)" >&2
     exit 1
@@ -87,7 +103,7 @@ for seed in seed_bin.ply seed_ascii.ply seed.obj seed.gltf seed.glb; do
       done
     fi
     mutants=$((mutants + 1))
-    commands "$m"
+    $run "$m"
     rm -f "$m"
   done
 done
