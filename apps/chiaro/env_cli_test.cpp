@@ -58,7 +58,8 @@ TEST(EnvCli, AUniformMapsIrradianceIsPiLAndEveryOutputIsWritten) {
     const ImageInfo cube = readImageInfo(dir / "ibl" / "cube.exr");
     EXPECT_EQ(cube.width, 64); // a horizontal cross of 16² faces
     EXPECT_EQ(cube.height, 48);
-    // The cross reads back as an environment of the same radiance.
+    // The cross reads back as an environment of the same radiance, in cd/m² by its
+    // whiteLuminance (no flag).
     const CliRun again =
         runChiaro("env " + q(dir / "ibl" / "cube.exr") + " -o " + q(dir / "again") +
                       " --size 8 --levels 2 --samples 8 "

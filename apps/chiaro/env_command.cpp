@@ -248,11 +248,13 @@ int EnvCommand::run(const Logger& log, bool quiet) const {
     bar.finish();
     const double prefilterSeconds = seconds(t);
 
-    outputs.write(cubeOut, [&](const fs::path& p) { writeImage(p, env::cubeToCross(cube)); });
+    WriteOptions nits; // cd/m²: read back with the right units and no flags
+    nits.whiteLuminance = 1.0f;
+    outputs.write(cubeOut, [&](const fs::path& p) { writeImage(p, env::cubeToCross(cube), nits); });
     outputs.write(irrOut, [&](const fs::path& p) { writeImage(p, irradiance); });
     for (int k = 0; k < pp.levels; ++k)
         outputs.write(specOut[std::size_t(k)], [&](const fs::path& p) {
-            writeImage(p, env::cubeToCross(chain[std::size_t(k)]));
+            writeImage(p, env::cubeToCross(chain[std::size_t(k)]), nits);
         });
     outputs.write(dfgOut, [&](const fs::path& p) {
         Image rgb(dfg.width(), dfg.height(), 3);

@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 #include <fstream>
+#include <glm/trigonometric.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
@@ -51,6 +52,12 @@ struct RenderCommand::Options {
 };
 
 namespace {
+
+/// d turned about +Y by `degrees` (right-handed), as --environment-rotation turns a map.
+glm::vec3 turnY(glm::vec3 d, float degrees) {
+    const float a = glm::radians(degrees), c = std::cos(a), s = std::sin(a);
+    return {c * d.x + s * d.z, d.y, -s * d.x + c * d.z};
+}
 
 fs::path frameName(const fs::path& out, int frame, int frames) {
     if (frames == 1) return out;
@@ -260,6 +267,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     if (timeOfDay && o.sky != "preetham")
         throw UsageError(
             "--sun-elevation-end moves the sun of --sky preetham: give --sky preetham");
+    if (timeOfDay && o.frames < 2)
+        throw UsageError("--sun-elevation-end moves the sun over a sequence: give --frames N");
     if (timeOfDay && !(o.sunElevationEnd >= 0 && o.sunElevationEnd <= 90))
         throw UsageError("--sun-elevation-end must be within 0..90 degrees");
     if (!std::isfinite(o.environmentRotation))
@@ -351,6 +360,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         o.environment.empty() && !o.cmd->count("--ambient") && !builtin)
         log.warn("{}: the scene defines no lights and --sky none was given: it will be black",
                  o.scene);
+    for (const char* opt : {"--turbidity", "--sun-elevation", "--sun-azimuth", "--albedo"})
+        if (!useSky && o.cmd->count(opt))
+            log.warn("{} has no effect without --sky preetham (the scene has its own lights)", opt);
+    if (o.environment.empty() && o.cmd->count("--environment-nits-per-unit"))
+        log.warn("--environment-nits-per-unit has no effect without --environment");
     if (useSky || !o.environment.empty()) {
         EnvironmentLight light;
         if (useSky) {
@@ -358,8 +372,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             // light is the shadowed directional light, and its disc is drawn behind.
             light.radiance = std::make_shared<Image>(env::skyEquirect(skyParams, 512, false));
             const Light sun = env::sunLight(skyParams);
-            addSun(scene, sun.intensity, sun.direction);
-            light.sunDirection = skyParams.sunDirection();
+            // --environment-rotation turns the sky, so its sun turns with it.
+            addSun(scene, sun.intensity, turnY(sun.direction, o.environmentRotation));
+            light.sunDirection = turnY(skyParams.sunDirection(), o.environmentRotation);
             light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
             light.sunRadiusDegrees = 0.5f * env::kSunDiameterDegrees;
         } else {
@@ -450,9 +465,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             EnvironmentLight light = *scene.environment;
             light.radiance = std::make_shared<Image>(env::skyEquirect(p, 512, false));
             const Light sun = env::sunLight(p);
-            light.sunDirection = p.sunDirection();
+            light.sunDirection = turnY(p.sunDirection(), o.environmentRotation);
             light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
-            renderer.updateSky(light, sun.direction, sun.intensity);
+            renderer.updateSky(light, turnY(sun.direction, o.environmentRotation), sun.intensity);
         }
         renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");

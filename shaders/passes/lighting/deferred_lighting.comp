@@ -127,7 +127,7 @@ void main() {
             bg = textureLod(uEnvSpecular, e, uLighting.backgroundLevel).rgb;
             if (dot(e, uLighting.sunDisc.xyz) >= uLighting.sunDisc.w) bg = uLighting.sunLuminance.rgb;
         }
-        imageStore(uOut, p, vec4(bg, 1.0f));
+        imageStore(uOut, p, vec4(min(bg, vec3(uLighting.sunLuminance.w)), 1.0f));
         return;
     }
 
@@ -176,10 +176,10 @@ void main() {
         float visibility = ao * baseOcclusion.a;
         float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
                                   : specularOcclusionLagarde(nv, visibility, roughness);
-        color += base * (1.0f - metallic) * ambient * occlusion +
+        color += base * (1.0f - metallic) * (1.0f - transmission) * ambient * occlusion +
                  envBrdfApprox(f0, f90, roughness, nv) * lobe * so;
     } else {
-        color += base * ambient * occlusion;
+        color += base * (1.0f - transmission) * ambient * occlusion;
     }
     if (uLighting.environment != 0) {
         // Image-based lighting. Diffuse: the SH9 irradiance along the bent normal (GTAO) or
@@ -246,10 +246,23 @@ void main() {
         if (E <= 0.0f) continue;
         if (index == uLighting.shadowLight) E *= shadowFactor(pos, n);
         // Shading model from the material (gbuffer.frag): kShading* of common/lighting.glsl.
-        vec3 shaded = phong ? shadePhong(base, m.b, m.g, n, v, toLight, E)
-                            : shadeLight(base * (1.0f - transmission), m.r, m.g, specularFactor, n,
-                                         v, toLight, E);
+        vec3 shaded;
+        if (phong) {
+            shaded = shadePhong(base, m.b, m.g, n, v, toLight, E);
+        } else if (transmission > 0.0f) {
+            // Glass under a light: F0 from the IOR (f90 at most 1), the diffuse share what
+            // the transmission leaves.
+            vec3 spec = max(dot(n, toLight), 0.0f) > 0.0f
+                            ? ggxSpecular(n, v, toLight, m.g, mix(vec3(f0t), base, m.r),
+                                          mix(min(1.0f, 25.0f * f0t), 1.0f, m.r))
+                            : vec3(0.0f);
+            shaded = (base * ((1.0f - transmission) * (1.0f - m.r) / kPi) + spec) * E;
+        } else {
+            shaded = shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
+        }
         color += L.colorIntensity.rgb * shaded;
     }
-    imageStore(uOut, p, vec4(color, 1.0f));
+    // Nothing past the target's largest finite value (an HDRI's sun in a mirror would be
+    // infinite in half floats): w of sunLuminance holds it for the pass's format.
+    imageStore(uOut, p, vec4(min(color, vec3(uLighting.sunLuminance.w)), 1.0f));
 }

@@ -98,12 +98,26 @@ CubeMap CubeMap::downsampled() const {
 }
 
 namespace {
+/// The cube seen in a mirror x -> -x: +X and -X trade places and every face flips left to
+/// right. GL's faces are laid out for a left-handed view (RenderMan's, DirectX's): a cross
+/// of them, looked at from inside, would show this right-handed world mirrored.
+CubeMap mirroredX(const CubeMap& c) {
+    const int n = c.size();
+    CubeMap out(n);
+    const int partner[6] = {1, 0, 2, 3, 4, 5};
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                out.face(partner[f]).setRgb(n - 1 - x, y, c.face(f).rgb(x, y));
+    return out;
+}
 // Cell (column, row) of each GL face (+X -X +Y -Y +Z -Z) in the crosses.
 constexpr int kHorizontalCells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
 constexpr int kVerticalCells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {1, 3}};
 } // namespace
 
-Image cubeToCross(const CubeMap& c) {
+Image cubeToCross(const CubeMap& cube) {
+    const CubeMap c = mirroredX(cube);
     const int n = c.size();
     Image out(4 * n, 3 * n, 3);
     for (int f = 0; f < 6; ++f)
@@ -130,7 +144,7 @@ CubeMap crossToCube(const Image& cross, bool vertical) {
                 cube.face(f).setRgb(x, y, cross.rgb(cx * n + sx, cy * n + sy));
             }
     }
-    return cube;
+    return mirroredX(cube);
 }
 
 CubeMap equirectToCube(const Image& e, int size) {

@@ -32,8 +32,11 @@ class CubeMap {
     std::array<Image, 6> m_faces;
 };
 
-/// The six faces laid out as a horizontal cross (4:3): +Y above, -X +Z +X -Z across, -Y
-/// below, each face as GL stores it (HDRShop's and the DirectX samples' layout).
+/// The six faces laid out as a horizontal cross (4:3): the up face above, four around the
+/// horizon, the down face below (HDRShop's and the DirectX samples' layout), each cell as
+/// seen from inside the cube: moving right in a cell turns right in this right-handed
+/// world. (GL's faces are left-handed, so the cells are GL's mirrored in x: +Z's cell has
+/// -X to its right.)
 Image cubeToCross(const CubeMap& cube);
 /// The inverse, from a horizontal cross (4:3) or a vertical one (3:4, -Z below -Y, turned
 /// upside down). The size must be a multiple of the cells.

@@ -315,16 +315,19 @@ TEST_F(EnvironmentFiles, ACubeCrossBecomesTheSameEquirect) {
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 128; ++x) e.setRgb(x, y, texelDir(x, y, 128, 64) + 1.0f);
     const CubeMap cube = equirectToCube(e, 16);
-    // The cross by hand: +Y above the second cell, -X +Z +X -Z across, -Y below.
-    Image cross(64, 48, 3);
-    const int cells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < 16; ++y)
-            for (int x = 0; x < 16; ++x)
-                cross.setRgb(cells[f][0] * 16 + x, cells[f][1] * 16 + y, cube.face(f).rgb(x, y));
-    const Image written = cubeToCross(cube);
-    for (int y = 0; y < 48; y += 5)
-        for (int x = 0; x < 64; x += 3) EXPECT_EQ(written.rgb(x, y), cross.rgb(x, y));
+    // Each cell as seen from inside, right-handed: in the middle cell (looking along +Z, up
+    // +Y) the right is -X and the left +X; the top cell is up, the bottom down, and the
+    // cell right of the middle looks along -X.
+    Image cross = cubeToCross(cube);
+    ASSERT_EQ(cross.width(), 64);
+    auto dir = [&](int x, int y) { return cross.rgb(x, y) - 1.0f; };
+    EXPECT_GT(dir(24, 24).z, 0.9f);
+    EXPECT_LT(dir(30, 24).x, -0.3f);
+    EXPECT_GT(dir(17, 24).x, 0.3f);
+    EXPECT_GT(dir(24, 8).y, 0.9f);
+    EXPECT_LT(dir(24, 40).y, -0.9f);
+    EXPECT_LT(dir(40, 24).x, -0.9f);
+    EXPECT_GT(dir(24, 18).y, 0.1f); // up is up inside the middle cell too
     EnvironmentOptions o;
     o.nitsPerUnit = 1;
     EnvironmentReport r;

@@ -111,6 +111,8 @@ Image loadEnvironment(const fs::path& path, const EnvironmentOptions& options,
     EnvironmentReport local;
     EnvironmentReport& r = report ? *report : local;
     const std::string name = path.string();
+    if (options.nitsPerUnit && !(std::isfinite(*options.nitsPerUnit) && *options.nitsPerUnit > 0))
+        throw UsageError("--environment-nits-per-unit must be > 0");
     ReadOptions ro;
     ro.maxPixels = options.maxPixels;
     ImageInfo info;
@@ -169,7 +171,13 @@ Image loadEnvironment(const fs::path& path, const EnvironmentOptions& options,
     if (k != 1.0f)
         for (int y = 0; y < equirect.height(); ++y) {
             float* p = equirect.row(y);
-            for (std::size_t i = 0; i < std::size_t(equirect.width()) * 3; ++i) p[i] *= k;
+            for (std::size_t i = 0; i < std::size_t(equirect.width()) * 3; ++i) {
+                p[i] *= k;
+                if (!std::isfinite(p[i])) { // a finite value times K past float's range
+                    p[i] = 0;
+                    ++r.nonFinite;
+                }
+            }
         }
     return equirect;
 }

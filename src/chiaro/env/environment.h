@@ -35,8 +35,9 @@ struct EnvironmentReport {
 };
 
 /// Reads an environment: an equirect (2:1) or a cube cross (4:3 horizontal, 3:4 vertical, in
-/// the layout of HDRShop and the DirectX samples: +Y above, -Y below, -X +Z +X -Z across; a
-/// vertical cross has -Z below -Y, upside down). Crosses are resampled to an equirect of
+/// the layout of HDRShop and the DirectX samples, each cell seen from inside: +Y above, -Y
+/// below, +X +Z -X -Z across from left to right; a vertical cross has -Z below -Y, upside
+/// down; see cubeToCross). Crosses are resampled to an equirect of
 /// 4 face widths. NaN, infinite and negative values are counted and set to 0. Throws IoError
 /// naming the file for a missing or unreadable file, another aspect ratio, a map under 8x4
 /// texels or over `maxPixels`.

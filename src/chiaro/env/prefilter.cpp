@@ -18,7 +18,7 @@ namespace chiaro::env {
 void PrefilterParams::validate() const {
     if (size < 4 || size > 2048 || (size & (size - 1)) != 0)
         throw ParameterError("prefilter size", "must be a power of two within 4..2048");
-    if (levels < 1 || (size >> (levels - 1)) < 1)
+    if (levels < 1 || levels > int(std::log2(double(size))) + 1)
         throw ParameterError("prefilter levels", fmt::format("must be within 1..{} for size {}",
                                                              int(std::log2(size)) + 1, size));
     if (samples < 1 || samples > 65536)

@@ -225,9 +225,9 @@ TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {
                     sum += glm::dot(cpu, cpu);
                 }
         }
-        // The GPU filters across face edges (seamless) and the CPU clamps at them: measured
-        // 0.03% at level 0, 0.5-1.7% at levels 1-3, 3-5% on the 2x2 and 1x1 faces of the
-        // last two, where every texel touches an edge.
+        // Both filter across face edges, but differ at the corners and in how the source's
+        // MIPs are made (the CPU weights by solid angle): measured 0.03% at level 0,
+        // 0.4-1.6% at levels 1-3, 3-5% on the 2x2 and 1x1 faces of the last two.
         std::printf("level %d: relative RMS GPU vs CPU %.4f\n", level, std::sqrt(err / sum));
         EXPECT_LT(std::sqrt(err / sum), level < 4 ? 0.025 : 0.08) << "level " << level;
     }

@@ -75,7 +75,8 @@ void EnvironmentPass::prefilter() {
     glBindTextureUnit(0, m_equirect.id());
     glBindImageTexture(0, m_radiance.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     glDispatchCompute(groups(n), groups(n), 6);
-    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    // glGenerateTextureMipmap reads the image stores by means no single bit names.
+    glMemoryBarrier(GL_ALL_BARRIER_BITS);
     glGenerateTextureMipmap(m_radiance.id());
 
     glUseProgram(m_prefilter.id());

@@ -130,6 +130,12 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     }
     b.environment = 0;
     b.backgroundMode = 0;
+    // The largest finite value the HDR target holds: every pixel is clamped to it.
+    const float largest = m_format == GL_RGBA16F          ? 65504.0f
+                          : m_format == GL_R11F_G11F_B10F ? 64512.0f
+                                                          : 3.0e38f;
+    b.sunLuminance = glm::vec4(0.0f, 0.0f, 0.0f, largest);
+    b.sunDisc = glm::vec4(0.0f, 1.0f, 0.0f, 2.0f); // cos > 1: no disc
     if (const EnvironmentPass* env = params.environment) {
         // View space to the environment's: undo the view's rotation, then turn by -rotation
         // (the environment turned by +rotation about +Y is sampled at the direction turned back).
@@ -150,13 +156,10 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
         // The disc (environment space) at its luminance, clamped to what the HDR target holds
         // (the half float's 65504 cd/m²: the sun's ~1.6e9 would be infinite and poison the
         // luminance statistics and bloom; RGBA32F keeps it).
-        const float largest = m_format == GL_RGBA16F          ? 65504.0f
-                              : m_format == GL_R11F_G11F_B10F ? 64512.0f
-                                                              : 3.0e38f;
         b.sunDisc = glm::vec4(
             turn * glm::normalize(params.sunDirection),
             params.sunLuminance > 0 ? std::cos(glm::radians(params.sunRadiusDegrees)) : 2.0f);
-        b.sunLuminance = glm::vec4(glm::vec3(std::min(params.sunLuminance, largest)), 0.0f);
+        b.sunLuminance = glm::vec4(glm::vec3(std::min(params.sunLuminance, largest)), largest);
         glBindTextureUnit(8, env->specular().id());
         glBindTextureUnit(9, env->dfg().id());
     }
