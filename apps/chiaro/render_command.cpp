@@ -53,12 +53,6 @@ struct RenderCommand::Options {
 
 namespace {
 
-/// d turned about +Y by `degrees` (right-handed), as --environment-rotation turns a map.
-glm::vec3 turnY(glm::vec3 d, float degrees) {
-    const float a = glm::radians(degrees), c = std::cos(a), s = std::sin(a);
-    return {c * d.x + s * d.z, d.y, -s * d.x + c * d.z};
-}
-
 fs::path frameName(const fs::path& out, int frame, int frames) {
     if (frames == 1) return out;
     return out.parent_path() /
@@ -369,14 +363,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         EnvironmentLight light;
         if (useSky) {
             // The sky without its disc lights the scene (SH9 + prefiltered cube); the sun's
-            // light is the shadowed directional light, and its disc is drawn behind.
-            light.radiance = std::make_shared<Image>(env::skyEquirect(skyParams, 512, false));
-            const Light sun = env::sunLight(skyParams);
-            // --environment-rotation turns the sky, so its sun turns with it.
-            addSun(scene, sun.intensity, turnY(sun.direction, o.environmentRotation));
-            light.sunDirection = turnY(skyParams.sunDirection(), o.environmentRotation);
-            light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
-            light.sunRadiusDegrees = 0.5f * env::kSunDiameterDegrees;
+            // light is the shadowed directional light, and its disc is drawn behind; the
+            // rotation turns both.
+            const env::SkyLighting sky = env::skyLighting(skyParams, o.environmentRotation);
+            light = sky.environment;
+            addSun(scene, sky.sun.intensity, sky.sun.direction);
         } else {
             env::EnvironmentOptions eo;
             if (o.cmd->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;
@@ -462,12 +453,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             env::SkyParams p = skyParams;
             const float t = float(f) / float(std::max(o.frames - 1, 1));
             p.sunElevationDegrees = o.sunElevation + (o.sunElevationEnd - o.sunElevation) * t;
-            EnvironmentLight light = *scene.environment;
-            light.radiance = std::make_shared<Image>(env::skyEquirect(p, 512, false));
-            const Light sun = env::sunLight(p);
-            light.sunDirection = turnY(p.sunDirection(), o.environmentRotation);
-            light.sunLuminance = float(double(sun.intensity) / env::sunSolidAngle());
-            renderer.updateSky(light, turnY(sun.direction, o.environmentRotation), sun.intensity);
+            env::SkyLighting sky = env::skyLighting(p, o.environmentRotation);
+            sky.environment.backgroundRoughness = scene.environment->backgroundRoughness;
+            renderer.updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
         }
         renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");

@@ -198,4 +198,21 @@ Image skyEquirect(const SkyParams& p, int width, bool sunDisc) {
     return out;
 }
 
+glm::vec3 turnAboutY(glm::vec3 d, float degrees) {
+    const float a = glm::radians(degrees), c = std::cos(a), s = std::sin(a);
+    return {c * d.x + s * d.z, d.y, -s * d.x + c * d.z};
+}
+
+SkyLighting skyLighting(const SkyParams& p, float rotationDegrees, int width) {
+    SkyLighting out;
+    out.environment.radiance = std::make_shared<Image>(skyEquirect(p, width, false));
+    out.environment.rotationDegrees = rotationDegrees;
+    out.sun = sunLight(p);
+    out.sun.direction = turnAboutY(out.sun.direction, rotationDegrees);
+    out.environment.sunDirection = turnAboutY(p.sunDirection(), rotationDegrees);
+    out.environment.sunLuminance = float(double(out.sun.intensity) / sunSolidAngle());
+    out.environment.sunRadiusDegrees = 0.5f * kSunDiameterDegrees;
+    return out;
+}
+
 } // namespace chiaro::env

@@ -15,6 +15,7 @@
 // this sun (sunLight()), so the disc in the sky and the light on the ground are one source.
 #include "chiaro/core/image.h"
 #include "chiaro/scene/light.h"
+#include "chiaro/scene/scene.h"
 
 #include <glm/vec3.hpp>
 
@@ -51,5 +52,19 @@ Light sunLight(const SkyParams& params);
 /// so that their solid angles times it give exactly sunIlluminance(): the map's own
 /// integral and the directional light agree whatever the resolution.
 Image skyEquirect(const SkyParams& params, int width, bool sunDisc);
+
+/// The sky as the renderer takes it: the map without its disc (SH9 and the prefiltered cube
+/// light the scene) with the disc drawn behind the scene, and the sun as the shadowed
+/// directional light; one source of truth for both. `rotationDegrees` turns the sky about
+/// +Y (right-handed, as --environment-rotation), and its sun with it.
+struct SkyLighting {
+    EnvironmentLight environment;
+    Light sun;
+};
+SkyLighting skyLighting(const SkyParams& params, float rotationDegrees = 0, int width = 512);
+
+/// d turned about +Y by `degrees` (right-handed: +90 takes -Z to -X), as an environment's
+/// rotation turns it.
+glm::vec3 turnAboutY(glm::vec3 d, float degrees);
 
 } // namespace chiaro::env

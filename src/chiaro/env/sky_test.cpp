@@ -6,6 +6,8 @@
 #include "chiaro/env/sky.h"
 
 #include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 
 namespace chiaro::env {
@@ -96,6 +98,32 @@ TEST(Sky, TheGroundReflectsTheSkyAndTheSun) {
     EXPECT_LT(luminance(g), 0.3 * 1.6 * sunOnGround / kPi);
     p.groundAlbedo = 0;
     EXPECT_EQ(luminance(skyRadiance(p, {0, -1, 0})), 0.0f);
+}
+
+// The renderer's view of the sky: the map without its disc, the disc and the light from one
+// sun, and a rotation that turns the sun with the sky (+90° takes the -Z azimuth to -X).
+TEST(Sky, SkyLightingTurnsItsSunWithTheSky) {
+    SkyParams p;
+    p.sunElevationDegrees = 30;
+    p.sunAzimuthDegrees = 0; // towards -Z
+    const SkyLighting still = skyLighting(p, 0, 64), turned = skyLighting(p, 90, 64);
+    EXPECT_NEAR(glm::distance(still.environment.sunDirection, p.sunDirection()), 0.0f, 1e-6f);
+    EXPECT_NEAR(glm::dot(-still.sun.direction, still.environment.sunDirection), 1.0f, 1e-6f);
+    const glm::vec3 d = turned.environment.sunDirection;
+    EXPECT_NEAR(d.x, -std::cos(glm::radians(30.0f)), 1e-5f);
+    EXPECT_NEAR(d.z, 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(-turned.sun.direction, d), 1.0f, 1e-6f);
+    EXPECT_EQ(turned.environment.rotationDegrees, 90.0f);
+    // The disc's luminance times its solid angle is the light's illuminance, and the map
+    // lighting the scene has no disc (its brightest texel is far below the disc's).
+    EXPECT_NEAR(still.environment.sunLuminance * sunSolidAngle(), still.sun.intensity,
+                1e-3 * still.sun.intensity);
+    float brightest = 0;
+    const Image& map = *still.environment.radiance;
+    for (int y = 0; y < map.height(); ++y)
+        for (int x = 0; x < map.width(); ++x)
+            brightest = std::max(brightest, luminance(map.rgb(x, y)));
+    EXPECT_LT(brightest, 1e-3f * still.environment.sunLuminance);
 }
 
 TEST(Sky, ParametersOutsideTheModelAreRefused) {

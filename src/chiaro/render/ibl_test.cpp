@@ -149,13 +149,9 @@ TEST(Ibl, UpdatingTheSkyEqualsRenderingTheNewSkyFromScratch) {
         p.sunElevationDegrees = elevation;
         p.sunAzimuthDegrees = 120;
         RenderScene s = builtinSpheres();
-        EnvironmentLight e;
-        e.radiance = std::make_shared<Image>(env::skyEquirect(p, 128, false));
-        e.sunDirection = p.sunDirection();
-        e.sunLuminance = float(env::sunIlluminance(p) / env::sunSolidAngle());
-        s.environment = e;
-        const Light sun = env::sunLight(p);
-        s.lights.push_back(sun);
+        const env::SkyLighting sky = env::skyLighting(p, 0, 128);
+        s.environment = sky.environment;
+        s.lights.push_back(sky.sun);
         s.camera->width = 96;
         s.camera->height = 54;
         return s;
