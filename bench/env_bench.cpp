@@ -2,7 +2,10 @@
 // meets most): the SH9 projection against the physical bound of reading the map once
 // (memcpy of its bytes, measured in the same run), the cube resample and GGX prefiltering,
 // the exact irradiance map, the DFG table, and the sky update (Preetham at the renderer's
-// 512x256). Counters: x_memcpy = time / memcpy time of the map's 25 MB.
+// 512x256). Every row's x_memcpy is its time over a memcpy of the map's 25 MB measured in
+// the same run: the bound of the SH9 projection, which reads the map once; the other steps
+// are compute-bound (transcendentals and filtered samples per texel), and the ratio says how
+// far from memory speed they are (the prefilter also counts its GGX samples per second).
 #include "chiaro/env/cube_map.h"
 #include "chiaro/env/environment.h"
 #include "chiaro/env/prefilter.h"
@@ -73,28 +76,40 @@ void BM_CubeAndPrefilter(benchmark::State& state) {
     p.size = int(state.range(0));
     p.levels = 6;
     p.samples = 256;
+    const auto t0 = std::chrono::steady_clock::now();
     for (auto _ : state) {
         const env::CubeMap cube = env::equirectToCube(environment(), p.size);
         benchmark::DoNotOptimize(env::prefilterGgx(cube, p));
     }
+    ratio(state, t0);
+    double texels = 0; // levels 1.. are sampled; level 0 is a copy
+    for (int l = 1; l < p.levels; ++l) texels += 6.0 * double(p.size >> l) * double(p.size >> l);
+    state.counters["samples_per_s"] = benchmark::Counter(
+        texels * p.samples * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_IrradianceMap(benchmark::State& state) {
+    const auto t0 = std::chrono::steady_clock::now();
     for (auto _ : state) benchmark::DoNotOptimize(env::irradianceMap(environment(), 64));
+    ratio(state, t0);
 }
 
 void BM_DfgTable(benchmark::State& state) {
+    const auto t0 = std::chrono::steady_clock::now();
     for (auto _ : state) benchmark::DoNotOptimize(env::dfgTable(32, 1024));
+    ratio(state, t0);
 }
 
 void BM_SkyUpdate(benchmark::State& state) {
     env::SkyParams p;
     float e = 5;
+    const auto t0 = std::chrono::steady_clock::now();
     for (auto _ : state) {
         p.sunElevationDegrees = e;
         e = e >= 85 ? 5 : e + 1;
         benchmark::DoNotOptimize(env::skyEquirect(p, 512, false));
     }
+    ratio(state, t0);
 }
 
 } // namespace

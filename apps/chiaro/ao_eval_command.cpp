@@ -216,8 +216,7 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     const fs::path dir = o.output;
     if (fs::exists(dir) && !fs::is_directory(dir))
         throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
-    if (o.scene.rfind("builtin", 0) != 0 && !fs::exists(o.scene))
-        throw IoError(o.scene, "no such file");
+    if (!isGeneratedScene(o.scene) && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
     const bool createDir = !fs::exists(dir);
     { // the folder's own folder must take it, checked before the work
         const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");

@@ -242,8 +242,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         throw UsageError(fmt::format("{}: the display image must be .png", o.output));
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
-    const bool builtin = o.scene == "builtin";               // the room, with its own lights
-    const bool generated = o.scene.rfind("builtin", 0) == 0; // no file to read
+    const bool builtin = o.scene == "builtin";        // the room, with its own lights
+    const bool generated = isGeneratedScene(o.scene); // no file to read
     if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
         if (o.sky == "hosek")
             throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "

@@ -160,22 +160,28 @@ void main() {
     float f0t = (ior - 1.0f) / (ior + 1.0f);
     f0t *= f0t;
     float specularFactor = transmission > 0.0f ? f0t / 0.04f : m.b;
+    // The metallic-roughness model's specular lobe, shared by the ambient, the environment
+    // and the lights: F0 and F90 (from the IOR for a transmissive surface), n.v, the mirror
+    // direction and the lobe's dominant direction (the mirror bent towards n with the
+    // roughness), and, where an ambient specular is drawn, its occlusion by the bent-normal
+    // cones (GTAO) or by Lagarde's fit of the AO.
+    float metallic = m.r, roughness = m.g;
+    vec3 f0 = mix(vec3(0.04f * specularFactor), base, metallic);
+    float f90 = mix(transmission > 0.0f ? min(1.0f, 25.0f * f0t) : specularFactor, 1.0f, metallic);
+    float nv = max(dot(n, v), 1e-4f);
+    vec3 mirror = 2.0f * dot(n, v) * n - v;
+    vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
+    float so = 1.0f;
+    if (!phong && (uLighting.ambientSpecular != 0 || uLighting.environment != 0)) {
+        float visibility = ao * baseOcclusion.a;
+        so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
+                                     : specularOcclusionLagarde(nv, visibility, roughness);
+    }
     if (uLighting.ambientSpecular != 0 && !phong) {
         // Metallic-roughness: diffuse base (1 - metallic), and the specular lobe against
-        // the ambient seen along the lobe's dominant direction (the mirror direction bent
-        // towards n with the roughness), occluded by the bent-normal cones (GTAO) or by
-        // Lagarde's fit of the AO.
-        float metallic = m.r, roughness = m.g, specular = m.b;
-        vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
-        float f90 = mix(specular, 1.0f, metallic);
-        float nv = max(dot(n, v), 1e-4f);
-        vec3 mirror = 2.0f * dot(n, v) * n - v;
-        vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
+        // the ambient seen along the lobe's dominant direction.
         vec3 lobe = hemisphereAmbient(uLighting.ambient.rgb, uLighting.ambientGround.rgb,
                                       dot(dominant, uLighting.upView.xyz));
-        float visibility = ao * baseOcclusion.a;
-        float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
-                                  : specularOcclusionLagarde(nv, visibility, roughness);
         color += base * (1.0f - metallic) * (1.0f - transmission) * ambient * occlusion +
                  envBrdfApprox(f0, f90, roughness, nv) * lobe * so;
     } else {
@@ -193,19 +199,10 @@ void main() {
         if (phong) {
             color += base * irradiance / kPi * occlusion;
         } else {
-            float metallic = m.r, roughness = m.g, specular = specularFactor;
-            vec3 f0 = mix(vec3(0.04f * specular), base, metallic);
-            float f90 = mix(transmission > 0.0f ? min(1.0f, 25.0f * f0t) : specular, 1.0f, metallic);
-            float nv = max(dot(n, v), 1e-4f);
             vec2 dfg = textureLod(uDfg, vec2(nv, roughness), 0.0f).rg;
             vec3 espec = environmentSpecular(f0, f90, dfg) * multiScatterCompensation(f0, dfg);
-            vec3 mirror = 2.0f * dot(n, v) * n - v;
-            vec3 dominant = normalize(mix(mirror, n, roughness * roughness));
-            vec3 prefiltered = textureLod(uEnvSpecular, toEnv * dominant,
-                                          prefilterLevel(roughness, uLighting.envLevels)).rgb;
-            float visibility = ao * baseOcclusion.a;
-            float so = uLighting.bentScale > 0 ? specularOcclusionCones(nAmbient, mirror, visibility, roughness)
-                                               : specularOcclusionLagarde(nv, visibility, roughness);
+            float level = prefilterLevel(roughness, uLighting.envLevels);
+            vec3 prefiltered = textureLod(uEnvSpecular, toEnv * dominant, level).rgb;
             vec3 body = base * (1.0f - metallic) * (vec3(1.0f) - espec);
             vec3 diffuse = body * irradiance / kPi * occlusion;
             if (transmission > 0.0f) {
@@ -220,8 +217,7 @@ void main() {
                     vec3 o = refract(r, n1, ior);
                     through = dot(o, o) > 0.0f ? o : r;
                 }
-                vec3 seen = textureLod(uEnvSpecular, toEnv * through,
-                                       prefilterLevel(roughness, uLighting.envLevels)).rgb;
+                vec3 seen = textureLod(uEnvSpecular, toEnv * through, level).rgb;
                 diffuse = mix(diffuse, body * seen, transmission);
             }
             color += diffuse + espec * prefiltered * so;
@@ -250,13 +246,11 @@ void main() {
         if (phong) {
             shaded = shadePhong(base, m.b, m.g, n, v, toLight, E);
         } else if (transmission > 0.0f) {
-            // Glass under a light: F0 from the IOR (f90 at most 1), the diffuse share what
-            // the transmission leaves.
-            vec3 spec = max(dot(n, toLight), 0.0f) > 0.0f
-                            ? ggxSpecular(n, v, toLight, m.g, mix(vec3(f0t), base, m.r),
-                                          mix(min(1.0f, 25.0f * f0t), 1.0f, m.r))
-                            : vec3(0.0f);
-            shaded = (base * ((1.0f - transmission) * (1.0f - m.r) / kPi) + spec) * E;
+            // Glass under a light: the lobe's F0 and F90 (from the IOR), the diffuse share
+            // what the transmission leaves.
+            vec3 spec = dot(n, toLight) > 0.0f ? ggxSpecular(n, v, toLight, roughness, f0, f90)
+                                               : vec3(0.0f);
+            shaded = (base * ((1.0f - transmission) * (1.0f - metallic) / kPi) + spec) * E;
         } else {
             shaded = shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
         }

@@ -8,9 +8,11 @@
 #include "chiaro/env/prefilter.h"
 #include "chiaro/env/sh9.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/testing/test_util.h"
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <gtest/gtest.h>
 
 namespace chiaro::glsl {
@@ -24,15 +26,18 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-Image uniform(int W, float L) {
-    Image e(W, W / 2, 3);
-    for (int y = 0; y < e.height(); ++y)
-        for (int x = 0; x < W; ++x) e.setRgb(x, y, glm::vec3(L));
-    return e;
+glm::vec3 texelDir(int x, int y, int W, int H) {
+    return equirectTexelDirection(x, y, W, H);
 }
 
-glm::vec3 texelDir(int x, int y, int W, int H) {
-    return glsl::equirectDirection({(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+/// A W x W/2 equirect whose texels hold `radiance` of their centre's direction.
+Image equirectOf(int W, const std::function<glm::vec3(glm::vec3)>& radiance) {
+    return chiaro::testing::makeImage(
+        W, W / 2, [&](int x, int y) { return radiance(texelDir(x, y, W, W / 2)); });
+}
+
+Image uniform(int W, float L) {
+    return equirectOf(W, [&](glm::vec3) { return glm::vec3(L); });
 }
 
 const glm::vec3 kDirections[] = {{0, 1, 0},  {0, -1, 0},         {1, 0, 0},           {0, 0, -1},
@@ -59,9 +64,7 @@ TEST(Environment, LayoutsFollowTheirDirections) {
         EXPECT_NEAR(glm::distance(back, glm::normalize(d)), 0.0f, 1e-5f);
     }
     // Cube faces: a map whose radiance is (x, y, z) + 1 reads +1 on its own axis's face.
-    Image e(256, 128, 3);
-    for (int y = 0; y < 128; ++y)
-        for (int x = 0; x < 256; ++x) e.setRgb(x, y, texelDir(x, y, 256, 128) + 1.0f);
+    const Image e = equirectOf(256, [](glm::vec3 d) { return d + 1.0f; });
     const CubeMap cube = equirectToCube(e, 32);
     const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     for (int f = 0; f < 6; ++f) {
@@ -73,12 +76,8 @@ TEST(Environment, LayoutsFollowTheirDirections) {
 }
 
 TEST(Environment, EquirectCubeEquirectRoundTripKeepsASmoothMap) {
-    Image e(256, 128, 3);
-    for (int y = 0; y < 128; ++y)
-        for (int x = 0; x < 256; ++x) {
-            const glm::vec3 d = texelDir(x, y, 256, 128);
-            e.setRgb(x, y, glm::vec3(2 + d.x + d.y * d.z, 1.5f + d.y, 2 - d.z * d.x));
-        }
+    const Image e = equirectOf(
+        256, [](glm::vec3 d) { return glm::vec3(2 + d.x + d.y * d.z, 1.5f + d.y, 2 - d.z * d.x); });
     const Image back = cubeToEquirect(equirectToCube(e, 64), 256, 128);
     double err = 0, sum = 0;
     for (int y = 0; y < 128; ++y)
@@ -126,10 +125,9 @@ TEST(Sh9, ASingleBrightTexelGivesTheCosineLobe) {
 }
 
 TEST(Sh9, TheIrradianceMapIsTheBruteForceIntegral) {
-    Image e(64, 32, 3);
-    for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 64; ++x)
-            e.setRgb(x, y, glm::vec3(float((x * 7 + y * 3) % 11), float(y), float(x % 5)));
+    const Image e = chiaro::testing::makeImage(64, 32, [](int x, int y) {
+        return glm::vec3(float((x * 7 + y * 3) % 11), float(y), float(x % 5));
+    });
     const Image map = irradianceMap(e, 16);
     for (int y = 0; y < 8; y += 3)
         for (int x = 0; x < 16; x += 5) {
@@ -214,12 +212,9 @@ TEST(Prefilter, AUniformEnvironmentStaysUniformAtEveryRoughness) {
 
 TEST(Prefilter, RoughLevelsSpreadAHotSpotAndKeepItsEnergy) {
     // A bright patch around +X: the rough level's mean over the sphere keeps the source's.
-    Image e(128, 64, 3);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 128; ++x)
-            e.setRgb(
-                x, y,
-                glm::vec3(glm::dot(texelDir(x, y, 128, 64), {1, 0, 0}) > 0.9f ? 100.0f : 1.0f));
+    const Image e = equirectOf(128, [](glm::vec3 d) {
+        return glm::vec3(glm::dot(d, {1, 0, 0}) > 0.9f ? 100.0f : 1.0f);
+    });
     const CubeMap src = equirectToCube(e, 32);
     PrefilterParams p;
     p.size = 32;
@@ -311,9 +306,7 @@ TEST_F(EnvironmentFiles, BadMapsAreRefusedNamingTheFile) {
 
 TEST_F(EnvironmentFiles, ACubeCrossBecomesTheSameEquirect) {
     // Build a horizontal cross from a known cube, read it, compare with the cube's equirect.
-    Image e(128, 64, 3);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 128; ++x) e.setRgb(x, y, texelDir(x, y, 128, 64) + 1.0f);
+    const Image e = equirectOf(128, [](glm::vec3 d) { return d + 1.0f; });
     const CubeMap cube = equirectToCube(e, 16);
     // Each cell as seen from inside, right-handed: in the middle cell (looking along +Z, up
     // +Y) the right is -X and the left +X; the top cell is up, the bottom down, and the

@@ -96,8 +96,7 @@ Image rotateEquirect(const Image& e, float degrees) {
     parallelRows(e.height(), [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < e.width(); ++x) {
-                const glm::vec3 d = glsl::equirectDirection(
-                    {(float(x) + 0.5f) / float(e.width()), (float(y) + 0.5f) / float(e.height())});
+                const glm::vec3 d = equirectTexelDirection(x, y, e.width(), e.height());
                 // The texel that ends up in direction d came from d turned back by -degrees.
                 const glm::vec3 src(c * d.x - s * d.z, d.y, s * d.x + c * d.z);
                 out.setRgb(x, y, sampleEquirect(e, src));

@@ -2,7 +2,6 @@
 
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
-#include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/env/environment.h"
 #include "chiaro/env/sh9.h"
@@ -11,11 +10,6 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
-
-namespace chiaro::glsl {
-#include "common/ibl.glsl"
-#include "common/lighting.glsl"
-} // namespace chiaro::glsl
 
 namespace chiaro::env {
 
@@ -91,8 +85,7 @@ glm::vec3 groundRadiance(const SkyParams& p) {
     for (int y = 0; y < H / 2; ++y) {
         const double dw = equirectTexelSolidAngle(y, W, H);
         for (int x = 0; x < W; ++x) {
-            const glm::vec3 d = glsl::equirectDirection(
-                {(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+            const glm::vec3 d = equirectTexelDirection(x, y, W, H);
             E += glm::dvec3(upperSky(p, d)) * (dw * d.y);
         }
     }
@@ -164,8 +157,7 @@ Image skyEquirect(const SkyParams& p, int width, bool sunDisc) {
     parallelRows(H, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < W; ++x) {
-                const glm::vec3 d = glsl::equirectDirection(
-                    {(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+                const glm::vec3 d = equirectTexelDirection(x, y, W, H);
                 out.setRgb(x, y, d.y >= 0 ? upperSky(p, d) : ground);
             }
     });
@@ -178,8 +170,7 @@ Image skyEquirect(const SkyParams& p, int width, bool sunDisc) {
     float best = -2;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
-            const glm::vec3 d = glsl::equirectDirection(
-                {(float(x) + 0.5f) / float(W), (float(y) + 0.5f) / float(H)});
+            const glm::vec3 d = equirectTexelDirection(x, y, W, H);
             const float c = glm::dot(d, s);
             if (c > best) best = c, bestX = x, bestY = y;
             if (double(c) >= cosR) {

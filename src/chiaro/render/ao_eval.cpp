@@ -167,21 +167,6 @@ Image worldFromView(const Image& v, const Camera& cam) {
     return out;
 }
 
-/// RGB of a rasterised texture, cropped by `border` on every side, row 0 at the top.
-Image readCroppedRgb(const gpu::Texture2D& t, int border, int width, int height) {
-    const std::vector<float> v = gpu::readFloats(t, GL_RGBA, 4);
-    const std::size_t W = std::size_t(t.width());
-    Image out(width, height, 3);
-    for (int y = 0; y < height; ++y) {
-        const std::size_t src = std::size_t(t.height() - 1 - (y + border));
-        for (int x = 0; x < width; ++x) {
-            const float* p = &v[(src * W + std::size_t(x + border)) * 4];
-            out.setRgb(x, y, {p[0], p[1], p[2]});
-        }
-    }
-    return out;
-}
-
 /// Sums of the diffuse-lighting error of one estimate, E = A · SH9(n or bent), over views.
 class LightingScore {
   public:

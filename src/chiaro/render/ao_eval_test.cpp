@@ -5,6 +5,7 @@
 #include "chiaro/render/ao_eval.h"
 #include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
+#include "chiaro/testing/test_util.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -13,6 +14,28 @@ using namespace chiaro;
 using namespace chiaro::render;
 
 namespace {
+/// The crease of test_scenes::floorMeetingWall seen from above and to the side.
+Camera creaseView(int width, int height) {
+    Camera c;
+    c.eye = {-1.2f, 1.2f, 2.2f};
+    c.target = {1.0f, 0.3f, 0.0f};
+    c.width = width;
+    c.height = height;
+    return c;
+}
+
+/// A comparison at the camera's size, R = 0.5, with no timing runs (a unit test).
+AoEvalSettings settingsFor(const Camera& c, int referenceSamples) {
+    AoEvalSettings settings;
+    settings.width = c.width;
+    settings.height = c.height;
+    settings.radius = 0.5f;
+    settings.referenceSamples = referenceSamples;
+    settings.edge = 16;
+    settings.timeWidth = 0;
+    return settings;
+}
+
 Image filled(int w, int h, float v) {
     Image img(w, h, 1);
     for (int y = 0; y < h; ++y)
@@ -92,11 +115,7 @@ TEST(AoEval, ViewsLookAtTheSceneFromOutsideAndInside) {
 TEST(AoEval, EvaluatesMethodsAgainstTheReference) {
     gpu::EglContext context;
     const RenderScene s = test_scenes::floorMeetingWall();
-    Camera c;
-    c.eye = {-1.2f, 1.2f, 2.2f};
-    c.target = {1.0f, 0.3f, 0.0f};
-    c.width = 160;
-    c.height = 90;
+    const Camera c = creaseView(160, 90);
     std::vector<AoEvalVariant> variants(3);
     for (auto& v : variants) {
         v.params.method = SsaoMethod::Gtao;
@@ -107,13 +126,7 @@ TEST(AoEval, EvaluatesMethodsAgainstTheReference) {
     variants[1].params.method = SsaoMethod::Crytek;
     variants[2].name = "gtao+guardband";
     variants[2].guardBand = 24;
-    AoEvalSettings settings;
-    settings.width = c.width;
-    settings.height = c.height;
-    settings.radius = 0.5f;
-    settings.referenceSamples = 128;
-    settings.edge = 16;
-    settings.timeWidth = 0; // no timing runs in a unit test
+    const AoEvalSettings settings = settingsFor(c, 128);
     const AoEvalResult r = evaluateAo(s, {c}, variants, settings);
     ASSERT_EQ(r.methods.size(), 3u);
     ASSERT_EQ(r.references.size(), 1u);
@@ -139,46 +152,31 @@ TEST(AoEval, EvaluatesMethodsAgainstTheReference) {
 TEST(AoEval, EnvironmentLightingIsScoredAgainstTheShadowedIrradiance) {
     gpu::EglContext context;
     const RenderScene s = test_scenes::floorMeetingWall();
-    Camera c;
-    c.eye = {-1.2f, 1.2f, 2.2f};
-    c.target = {1.0f, 0.3f, 0.0f};
-    c.width = 120;
-    c.height = 68;
+    const Camera c = creaseView(120, 68);
     std::vector<AoEvalVariant> variants(1);
     variants[0].name = "gtao";
     variants[0].params.method = SsaoMethod::Gtao;
     variants[0].params.radius = 0.5f;
-    AoEvalSettings settings;
-    settings.width = c.width;
-    settings.height = c.height;
-    settings.radius = 0.5f;
-    settings.referenceSamples = 256;
-    settings.edge = 16;
-    settings.timeWidth = 0;
+    AoEvalSettings settings = settingsFor(c, 256);
     auto find = [](const AoEvalResult& r, const std::string& name) {
         for (const auto& l : r.lighting)
             if (l.name == name) return l;
         ADD_FAILURE() << "no row " << name;
         return AoEvalLighting{};
     };
-    auto uniform = std::make_shared<Image>(64, 32, 3);
-    for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 64; ++x) uniform->setRgb(x, y, glm::vec3(100));
-    settings.environment = uniform;
+    settings.environment = std::make_shared<Image>(
+        chiaro::testing::makeImage(64, 32, [](int, int) { return glm::vec3(100); }));
     AoEvalResult r = evaluateAo(s, {c}, variants, settings);
     ASSERT_EQ(r.lighting.size(), 5u); // none, ray-traced ×2, gtao ×2
     EXPECT_LT(find(r, "ray-traced AO").localRelativeRmse, 1e-3);
     EXPECT_GT(find(r, "no AO").localRelativeRmse, 0.05); // the crease is occluded
     EXPECT_GT(find(r, "no AO").localBias, 0.0);          // and without AO too bright
-    // A sky whose radiance grows towards the zenith (max(y, 0)² · 1000): where the open
-    // directions lean away from the wall, the bent normal finds the bright part.
-    auto sky = std::make_shared<Image>(128, 64, 3);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 128; ++x) {
+    // A sky whose radiance grows towards the zenith (1000 max(y, 0)² + 10).
+    settings.environment =
+        std::make_shared<Image>(chiaro::testing::makeImage(128, 64, [](int, int y) {
             const float up = std::max(std::cos(3.14159265f * (float(y) + 0.5f) / 64), 0.0f);
-            sky->setRgb(x, y, glm::vec3(1000 * up * up + 10));
-        }
-    settings.environment = sky;
+            return glm::vec3(1000 * up * up + 10);
+        }));
     r = evaluateAo(s, {c}, variants, settings);
     const double none = find(r, "no AO").localRelativeRmse,
                  ao = find(r, "ray-traced AO").localRelativeRmse,

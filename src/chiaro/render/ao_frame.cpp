@@ -43,17 +43,32 @@ Image AoFrame::runAo(ScreenSpaceAoPass& pass, bool cut, gpu::GpuTimers* timers) 
     return readCropped(pass.ao());
 }
 
-Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height) {
+namespace {
+/// `channels` (1: red, 3: RGB) of a rasterised texture, cropped and flipped to row 0 at the top.
+Image readCropped(const gpu::Texture2D& texture, int border, int width, int height, int channels) {
     if (texture.width() != width + 2 * border || texture.height() != height + 2 * border)
-        throw Error("readCroppedRed: the texture's size does not match the crop");
-    const std::vector<float> v = gpu::readFloats(texture, GL_RED, 1);
+        throw Error("readCropped: the texture's size does not match the crop");
+    const int read = channels == 1 ? 1 : 4;
+    const std::vector<float> v = gpu::readFloats(texture, read == 1 ? GL_RED : GL_RGBA, read);
     const std::size_t W = std::size_t(texture.width());
-    Image out(width, height, 1);
+    Image out(width, height, channels);
     for (int y = 0; y < height; ++y) {
         const std::size_t src = std::size_t(texture.height() - 1 - (y + border)); // GL rows
-        for (int x = 0; x < width; ++x) out.at(x, y) = v[src * W + std::size_t(x + border)];
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < channels; ++c)
+                out.at(x, y, c) =
+                    v[(src * W + std::size_t(x + border)) * std::size_t(read) + std::size_t(c)];
     }
     return out;
+}
+} // namespace
+
+Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height) {
+    return readCropped(texture, border, width, height, 1);
+}
+
+Image readCroppedRgb(const gpu::Texture2D& texture, int border, int width, int height) {
+    return readCropped(texture, border, width, height, 3);
 }
 
 Image AoFrame::readCropped(const gpu::Texture2D& texture) const {

@@ -17,6 +17,8 @@ namespace chiaro::render {
 /// The red channel of a rasterised texture (GL rows), cropped by `border` pixels on every
 /// side to width × height, row 0 at the top.
 Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height);
+/// The same for RGB (GTAO's bent normals).
+Image readCroppedRgb(const gpu::Texture2D& texture, int border, int width, int height);
 
 class AoFrame {
   public:

@@ -12,8 +12,10 @@
 #include "chiaro/render/renderer.h"
 #include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/builtin_scene.h"
+#include "chiaro/testing/test_util.h"
 
 #include <cmath>
+#include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
@@ -22,11 +24,14 @@ using namespace chiaro::render;
 
 namespace {
 
+/// A W x H environment whose texel (x, y) holds f(x, y).
+std::shared_ptr<const Image> environmentOf(int W, int H,
+                                           const std::function<glm::vec3(int, int)>& f) {
+    return std::make_shared<Image>(chiaro::testing::makeImage(W, H, f));
+}
+
 std::shared_ptr<const Image> uniformEnvironment(float L, int width = 64) {
-    auto e = std::make_shared<Image>(width, width / 2, 3);
-    for (int y = 0; y < e->height(); ++y)
-        for (int x = 0; x < width; ++x) e->setRgb(x, y, glm::vec3(L));
-    return e;
+    return environmentOf(width, width / 2, [&](int, int) { return glm::vec3(L); });
 }
 
 /// A sphere of radius 1 at the origin seen from +Z, filling the middle of the frame.
@@ -109,12 +114,9 @@ TEST(Ibl, AWhiteFurnaceStaysWhiteForMetalsAndDielectricsAtEveryRoughness) {
 // environment reflects and transmits it all, so it too stays L.
 TEST(Ibl, AnIndexMatchedSphereIsInvisibleAndGlassKeepsAUniformEnvironment) {
     gpu::EglContext context;
-    auto e = std::make_shared<Image>(128, 64, 3);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 128; ++x)
-            e->setRgb(x, y,
-                      glm::vec3(20.0f + float(x), 5.0f + 3.0f * float(y),
-                                50.0f + float((x * 7 + y) % 40)));
+    const auto e = environmentOf(128, 64, [](int x, int y) {
+        return glm::vec3(20.0f + float(x), 5.0f + 3.0f * float(y), 50.0f + float((x * 7 + y) % 40));
+    });
     RenderScene empty = sphereScene(Material{}, e);
     empty.objects[0].model = glm::translate(glm::mat4(1.0f), glm::vec3(0, 100, 0)); // out of view
     const Image behind = renderHdr(empty);
@@ -187,12 +189,10 @@ TEST(Ibl, UpdatingTheSkyEqualsRenderingTheNewSkyFromScratch) {
 TEST(Ibl, TheGpuPrefilteredChainIsTheCpuReference) {
     gpu::EglContext context;
     // A map with a hot band and a gradient: every level has structure.
-    auto e = std::make_shared<Image>(128, 64, 3);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 128; ++x)
-            e->setRgb(x, y,
-                      glm::vec3(y < 12 && x > 30 && x < 50 ? 500.0f : 10.0f + float(x) * 0.1f,
-                                5.0f + float(y), 20.0f));
+    const auto e = environmentOf(128, 64, [](int x, int y) {
+        return glm::vec3(y < 12 && x > 30 && x < 50 ? 500.0f : 10.0f + float(x) * 0.1f,
+                         5.0f + float(y), 20.0f);
+    });
     EnvironmentPass::Params p;
     p.size = 32;
     p.levels = 6;
@@ -238,12 +238,9 @@ TEST(Ibl, TheBackgroundIsTheEnvironmentTurnedByItsRotation) {
     gpu::EglContext context;
     // Bright around +X only: a camera looking along -Z sees 1 cd/m²; turned by +90° about
     // +Y (right-handed, +X goes to -Z) the bright cap is in front of it.
-    auto e = std::make_shared<Image>(64, 32, 3);
-    for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 64; ++x)
-            e->setRgb(
-                x, y,
-                glm::vec3(env::equirectTexelDirection(x, y, 64, 32).x > 0.5f ? 1000.0f : 1.0f));
+    const auto e = environmentOf(64, 32, [](int x, int y) {
+        return glm::vec3(env::equirectTexelDirection(x, y, 64, 32).x > 0.5f ? 1000.0f : 1.0f);
+    });
     RenderScene s;
     s.name = "empty";
     s.objects.push_back(

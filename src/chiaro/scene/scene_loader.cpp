@@ -66,6 +66,10 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
     return scene;
 }
 
+bool isGeneratedScene(const std::string& scene) {
+    return scene == "builtin" || isBuiltinMesh(scene);
+}
+
 void addSun(RenderScene& scene, float lux, glm::vec3 direction) {
     if (!(std::isfinite(lux) && lux >= 0))
         throw UsageError("the sun's illuminance must be >= 0 lux");

@@ -31,6 +31,11 @@ struct LoadReport {
 RenderScene loadScene(const std::string& scene, const LoadOptions& options,
                       LoadReport* report = nullptr);
 
+/// True for the scenes loadScene makes rather than reads: 'builtin', 'builtin:spheres',
+/// 'builtin:cubemap' and the generated meshes ('builtin:demo', …). They have no file to
+/// check or to protect from being overwritten.
+bool isGeneratedScene(const std::string& scene);
+
 /// Adds a directional light of `lux` shining along `direction` as the scene's first light
 /// (the renderer shadows the first directional light). UsageError: lux not finite and >= 0,
 /// a zero direction.
