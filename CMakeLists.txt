@@ -51,6 +51,7 @@ if(CHIARO_BUILD_TESTS)
   include(GoogleTest)
 endif()
 add_subdirectory(src/chiaro)
+add_subdirectory(apps/viewer)
 add_subdirectory(apps/chiaro)
 if(CHIARO_BUILD_TESTS)
   # The shared formulas must stay valid GLSL as well as C++.

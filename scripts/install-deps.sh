@@ -15,6 +15,8 @@ packages=(
   libepoxy-dev libegl-dev libgl-dev    # OpenGL 4.5 function loading, EGL headless contexts
   libegl-mesa0 libgl1-mesa-dri         # Mesa's EGL and llvmpipe: GL without a GPU or display
   libglfw3-dev xvfb xauth              # window contexts (viewer); Xvfb gives their tests a display
+  libimgui-dev                         # the viewer's panels (Dear ImGui; its GLFW/OpenGL3 backends are compiled here)
+  x11-apps                             # xwd: the viewer's tests read back what reached the X screen
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                    # labels on contact sheets

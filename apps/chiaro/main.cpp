@@ -11,6 +11,7 @@
 #include "operators_command.h"
 #include "render_command.h"
 #include "tonemap_command.h"
+#include "view_command.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::AoCommand>(app));
     commands.push_back(std::make_unique<cli::RenderCommand>(app));
     commands.push_back(std::make_unique<cli::EnvCommand>(app));
+    commands.push_back(std::make_unique<cli::ViewCommand>(app));
 
     try {
         app.parse(argc, argv);

@@ -13,7 +13,7 @@
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
-#include "ssao_options.h"
+#include "render_setup.h"
 
 #include <fmt/format.h>
 #include <fstream>
@@ -29,26 +29,13 @@ namespace chiaro::cli {
 
 struct RenderCommand::Options {
     CLI::App* cmd = nullptr;
-    std::string scene = "builtin", output, size = "1280x720", camera, op = "reinhard",
-                exposure = "auto", hdrOut, statsJson, graph;
-    double ev100 = 0;
+    RenderSetupOptions setup;
+    std::string output, hdrOut, statsJson, graph;
     int frames = 1;
     double fps = 30;
-    bool profile = false, progress = false, noAdaptation = false, force = false,
-         allowExternalFiles = false, noBloom = false, ambientSpecular = false;
-    float bloomStrength = 0.04f;
-    double ambient = -1, sun = -1, groundAmbient = -1;
-    std::string sky, environment, background;
-    double environmentNits = 0;
-    float environmentRotation = 0, turbidity = 2.5f, sunElevation = 35, sunAzimuth = 135,
-          albedo = 0.2f, sunElevationEnd = 0;
-    int environmentSize = 256;
-    std::string sunDirection = "-0.4,-0.8,-0.45";
-    std::string shading = "scene", cameraPath, dither = "ordered";
-    GLenum hdrFormat = GL_RGBA16F;
-    std::string ao = "none", aoOut;
-    int aoGuardBand = 0;
-    SsaoOptions ssao;
+    bool profile = false, progress = false, force = false;
+    float sunElevationEnd = 0;
+    std::string aoOut;
 };
 
 namespace {
@@ -66,123 +53,21 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd = app.add_subcommand(
         "render", "Render a scene on the GPU (headless OpenGL 4.5): deferred shading in cd/m², "
                   "auto exposure with eye adaptation, tone mapping");
-    o.cmd
-        ->add_option("SCENE", o.scene,
-                     "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
-                     "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
-                     "test card), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
-                     "HDRCubeMap sample), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
-                     "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights")
-        ->capture_default_str();
-    o.cmd->add_option("--sky", o.sky,
-                      "Light the scene with an analytic sky and its sun: 'preetham' (Preetham et "
-                      "al. 1999, in cd/m², the sun a shadowed directional light), or 'none'. "
-                      "Default for a scene file without lights: preetham");
-    o.cmd->add_option("--turbidity", o.turbidity, "--sky: turbidity, 1.7 (clear) .. 10 (hazy)")
-        ->capture_default_str();
-    o.cmd->add_option("--sun-elevation", o.sunElevation, "--sky: the sun above the horizon, °")
-        ->capture_default_str();
-    o.cmd
-        ->add_option("--sun-azimuth", o.sunAzimuth,
-                     "--sky: the sun's azimuth, ° (0 towards -Z, 90 towards +X)")
-        ->capture_default_str();
-    o.cmd->add_option("--albedo", o.albedo, "--sky: the ground's albedo below the horizon")
-        ->capture_default_str();
+    addRenderSetupOptions(o.cmd, o.setup);
     o.cmd->add_option("--sun-elevation-end", o.sunElevationEnd,
                       "--sky with --frames: a time of day, the sun rising or setting from "
                       "--sun-elevation to this elevation over the sequence (the sky, its "
                       "prefiltered cube and the shadow map follow every frame)");
-    o.cmd->add_option("--environment", o.environment,
-                      "Image-based lighting from an HDR environment: a 2:1 equirect (.hdr .exr "
-                      ".pfm, top row the zenith) or a cube cross; diffuse from its SH9 "
-                      "irradiance, specular from its GGX-prefiltered cube");
-    o.cmd->add_option("--environment-nits-per-unit", o.environmentNits,
-                      "cd/m² per environment unit (default: the EXR's whiteLuminance, else 179)");
-    o.cmd
-        ->add_option("--environment-rotation", o.environmentRotation,
-                     "Turn the environment (or sky) about +Y, degrees")
-        ->capture_default_str();
-    o.cmd
-        ->add_option("--environment-size", o.environmentSize,
-                     "Face size of the environment's cubes (a power of two)")
-        ->capture_default_str();
-    o.cmd->add_option("--background", o.background,
-                      "Behind the scene: 'env' (the environment, sharp; the default with one), "
-                      "'blur:R' (the environment prefiltered at roughness R in 0..1), or "
-                      "'color:L' / 'color:R,G,B' (cd/m²)");
-    o.cmd->add_option("--sun", o.sun, "Add a shadowed directional light of this illuminance, lux");
-    o.cmd->add_option("--sun-direction", o.sunDirection, "Direction the added sun shines in, x,y,z")
-        ->capture_default_str();
-    o.cmd->add_option("--ambient", o.ambient,
-                      "Uniform ambient luminance reflected by every surface, cd/m² (glTF: 0)");
-    o.cmd->add_option("--ambient-ground", o.groundAmbient,
-                      "Ambient luminance from below the horizon, cd/m² (default: --ambient, "
-                      "uniform); with --ao gtao the lookup uses the bent normal");
     o.cmd
         ->add_option("-o,--output", o.output,
                      "Display image (.png); sequences get _0000 … suffixes")
         ->required();
-    o.cmd->add_option("--size", o.size, "Image size WxH (at most 16384 per side)")
-        ->capture_default_str();
-    o.cmd->add_option("--camera", o.camera,
-                      "ex,ey,ez,tx,ty,tz,ux,uy,uz,fovy: eye, target, up, vertical FOV (degrees); "
-                      "default: the scene's camera");
-    o.cmd
-        ->add_option("--op", o.op,
-                     "Tone curve: a global operator (`chiaro operators --gpu`); the local and "
-                     "histogram operators are chiaro tonemap's")
-        ->check(CLI::IsMember(operatorNames(true)))
-        ->capture_default_str();
-    auto* ev = o.cmd->add_option("--ev100", o.ev100,
-                                 "Manual exposure: EV100 of the luminance mapped to middle grey");
-    o.cmd->add_option("--exposure", o.exposure, "'auto' (default): measured, with eye adaptation")
-        ->excludes(ev);
     o.cmd->add_option("--hdr-out", o.hdrOut, "Also write the last frame's HDR (cd/m², .exr)");
     o.cmd->add_option("--frames", o.frames, "Frames along the scene's camera path (1..10000)")
         ->capture_default_str();
     o.cmd->add_option("--fps", o.fps, "Frames per second of a sequence (adaptation time)")
         ->capture_default_str();
-    o.cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
-    addChoice<GLenum>(o.cmd, "--hdr-format", o.hdrFormat, render::kHdrFormatNames,
-                      "HDR render target")
-        ->capture_default_str();
-    std::vector<std::string> shadings = {"scene"}; // as each material defines it
-    for (const std::string& name : enumNames<ShadingModel>(kShadingModelNames))
-        shadings.push_back(name);
-    o.cmd
-        ->add_option("--shading", o.shading,
-                     "Shading model for every material ('scene': as each material defines it)")
-        ->check(CLI::IsMember(shadings))
-        ->capture_default_str();
-    o.cmd->add_option(
-        "--camera-path", o.cameraPath,
-        "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
-    o.cmd
-        ->add_option("--dither", o.dither,
-                     "Before 8-bit quantisation: ordered (Bayer 8×8), blue-noise (void-and-cluster "
-                     "64×64), none")
-        ->check(CLI::IsMember(ditherNames()))
-        ->capture_default_str();
-    o.cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
-    o.cmd->add_flag("--ambient-specular", o.ambientSpecular,
-                    "Add the ambient's GGX specular (metallic-roughness materials), with "
-                    "specular occlusion from GTAO's bent normal (other --ao methods: from the AO)");
-    o.cmd
-        ->add_option("--bloom-strength", o.bloomStrength,
-                     "Fraction of the energy above 4× the adapted luminance that bloom spreads")
-        ->capture_default_str();
-    std::vector<std::string> aoMethods = {"none"};
-    for (const std::string& name : enumNames<render::SsaoMethod>(render::kSsaoMethodNames))
-        aoMethods.push_back(name);
-    o.cmd->add_option("--ao", o.ao, "Screen-space AO on the ambient term")
-        ->check(CLI::IsMember(aoMethods))
-        ->capture_default_str();
-    o.cmd
-        ->add_option("--ao-guard-band", o.aoGuardBand,
-                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
-        ->capture_default_str();
     o.cmd->add_option("--ao-out", o.aoOut, "Also write the last frame's AO buffer (grey .png)");
-    addSsaoOptions(o.cmd, o.ssao);
     o.cmd->add_flag("--profile", o.profile, "Print the GPU time of every pass");
     o.cmd->add_option("--graph", o.graph,
                       "Write the frame graph (passes, resources, formats, sizes) as a diagram: "
@@ -191,7 +76,6 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "Write exposure, luminance and pass times as JSON");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
     o.cmd->add_flag("--force", o.force, "Overwrite outputs named like inputs");
-    addAllowExternalFiles(o.cmd, o.allowExternalFiles);
     o.cmd->footer("\nExamples:\n  chiaro render -o room.png --size 1920x1080 --profile\n"
                   "  chiaro render -o walk.png --frames 120 --fps 30 --hdr-out last.exr   # eye "
                   "adaptation, dim room to sunlit yard\n"
@@ -201,10 +85,7 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
 RenderCommand::~RenderCommand() = default;
 
 std::string RenderCommand::option(const std::string& parameter) const {
-    if (parameter == "operator") return "--op";
-    if (parameter == "guard band") return "--ao-guard-band";
-    if (const auto ao = ssaoOption(parameter)) return *ao;
-    return optionFor(parameter);
+    return renderSetupOption(parameter);
 }
 
 bool RenderCommand::selected() const {
@@ -213,104 +94,26 @@ bool RenderCommand::selected() const {
 
 int RenderCommand::run(const Logger& log, bool quiet) const {
     const Options& o = *m;
-    render::RenderOptions ro;
-    std::tie(ro.width, ro.height) = parseSize("--size", o.size);
-    ro.op = parseOperator(o.op);
-    if (o.exposure != "auto") throw UsageError("--exposure takes 'auto' (use --ev100 for manual)");
-    if (o.cmd->count("--ev100")) ro.ev100 = float(o.ev100);
-    ro.adaptation = !o.noAdaptation;
-    ro.bloom = !o.noBloom;
-    ro.ambientSpecular = o.ambientSpecular;
-    ro.dither = parseDither(o.dither);
-    ro.hdrFormat = o.hdrFormat;
-    ro.bloomParams.strength = o.bloomStrength;
-    ro.aoGuardBand = o.aoGuardBand;
-    if (o.ao == "none" && !o.aoOut.empty()) throw UsageError("--ao-out needs --ao METHOD");
+    const RenderSetupOptions& so = o.setup;
+    render::RenderOptions ro = checkRenderSetup(so);
+    if (so.ao == "none" && !o.aoOut.empty()) throw UsageError("--ao-out needs --ao METHOD");
     if (!o.aoOut.empty() && extensionOf(o.aoOut) != ".png")
         throw UsageError(fmt::format("{}: --ao-out must be .png", o.aoOut));
-    { // every option is checked before the scene is read; the AO radius's default needs the
-      // scene, so a stand-in radius lets the rest of the AO options be checked now
-        render::RenderOptions early = ro;
-        if (o.ao != "none")
-            early.ssao =
-                ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), 1.0f, Logger(LogLevel::Quiet));
-        early.validate();
-    }
     if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
     if (!(o.fps > 0 && o.fps <= 1000)) throw UsageError("--fps must be within (0, 1000]");
     if (extensionOf(o.output) != ".png")
         throw UsageError(fmt::format("{}: the display image must be .png", o.output));
     if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
         throw UsageError(fmt::format("{}: --hdr-out must be .exr", o.hdrOut));
-    const bool builtin = o.scene == "builtin";        // the room, with its own lights
-    const bool generated = isGeneratedScene(o.scene); // no file to read
-    if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
-        if (o.sky == "hosek")
-            throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "
-                             "are not packaged); use --sky preetham");
-        throw UsageError(fmt::format("--sky takes a sky model, preetham or none (got '{}'); for a "
-                                     "uniform background use --background color:CD_M2",
-                                     o.sky));
-    }
-    if (!o.environment.empty() && o.sky == "preetham")
-        throw UsageError("--environment and --sky preetham are two environments: give one");
-    if (o.cmd->count("--sun") && o.sky == "preetham")
-        throw UsageError("--sky preetham brings its own sun: set it with --sun-elevation, "
-                         "--sun-azimuth and --turbidity instead of --sun");
     const bool timeOfDay = o.cmd->count("--sun-elevation-end") > 0;
-    if (timeOfDay && o.sky != "preetham")
+    if (timeOfDay && so.sky != "preetham")
         throw UsageError(
             "--sun-elevation-end moves the sun of --sky preetham: give --sky preetham");
     if (timeOfDay && o.frames < 2)
         throw UsageError("--sun-elevation-end moves the sun over a sequence: give --frames N");
     if (timeOfDay && !(o.sunElevationEnd >= 0 && o.sunElevationEnd <= 90))
         throw UsageError("--sun-elevation-end must be within 0..90 degrees");
-    if (!std::isfinite(o.environmentRotation))
-        throw UsageError("--environment-rotation must be a finite angle in degrees");
-    env::SkyParams skyParams;
-    skyParams.turbidity = o.turbidity;
-    skyParams.sunElevationDegrees = o.sunElevation;
-    skyParams.sunAzimuthDegrees = o.sunAzimuth;
-    skyParams.groundAlbedo = o.albedo;
-    skyParams.validate();
-    // --background: env | blur:R | color:L | color:R,G,B.
-    std::optional<float> backgroundRoughness = 0.0f;
-    std::optional<glm::vec3> backgroundColour;
-    if (!o.background.empty()) {
-        if (o.background == "env") {
-        } else if (o.background.rfind("blur:", 0) == 0) {
-            const double r = parseNumber("--background blur:R", o.background.substr(5));
-            if (!(r >= 0 && r <= 1)) throw UsageError("--background blur:R needs R within 0..1");
-            backgroundRoughness = float(r);
-        } else if (o.background.rfind("color:", 0) == 0) {
-            const std::vector<float> c = parseList("--background color:", o.background.substr(6));
-            if (c.size() != 1 && c.size() != 3)
-                throw UsageError("--background color: takes one luminance or R,G,B (cd/m²)");
-            for (float v : c)
-                if (!(std::isfinite(v) && v >= 0))
-                    throw UsageError("--background color: values must be >= 0 cd/m²");
-            backgroundColour = c.size() == 1 ? glm::vec3(c[0]) : glm::vec3(c[0], c[1], c[2]);
-            backgroundRoughness.reset();
-        } else {
-            throw UsageError(fmt::format("--background takes env, blur:R or color:R,G,B (got "
-                                         "'{}')",
-                                         o.background));
-        }
-    }
-    if (o.environmentSize < 8 || o.environmentSize > 2048 ||
-        (o.environmentSize & (o.environmentSize - 1)) != 0)
-        throw UsageError("--environment-size must be a power of two within 8..2048");
-    ro.environmentParams.size = o.environmentSize;
-    ro.environmentParams.levels = std::min(7, int(std::log2(double(o.environmentSize))) + 1);
-    if (o.cmd->count("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
-        throw UsageError("--ambient must be >= 0 cd/m²");
-    if (o.cmd->count("--ambient-ground") &&
-        !(std::isfinite(o.groundAmbient) && o.groundAmbient >= 0))
-        throw UsageError("--ambient-ground must be >= 0 cd/m²");
-    std::vector<fs::path> inputs;
-    if (!generated) inputs.push_back(o.scene);
-    if (!o.cameraPath.empty()) inputs.push_back(o.cameraPath);
-    if (!o.environment.empty()) inputs.push_back(o.environment);
+    const std::vector<fs::path> inputs = renderSetupInputs(so, so.scene);
     // Every output is declared (and checked) now; all are put in place together at the end,
     // or none: a failed frame or a failed --stats-json leaves nothing of this run behind.
     OutputSet outputs(inputs, o.force);
@@ -331,97 +134,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         graphFile = outputs.add(o.graph);
     }
 
-    LoadOptions lo;
-    lo.width = ro.width;
-    lo.height = ro.height;
-    lo.allowExternalFiles = o.allowExternalFiles;
-    LoadReport loaded;
-    RenderScene scene = loadSceneArgument(o.scene, lo, log, &loaded);
-    outputs.addInputs(loaded.files); // a scene's .bin and textures are inputs too
-    const Bounds subject = loaded.subject;
-    const bool unlit = scene.lights.empty() && !o.cmd->count("--sun") && o.sky.empty() &&
-                       o.environment.empty() && !o.cmd->count("--ambient") && !builtin;
-    bool useSky = o.sky == "preetham";
-    if (unlit) {
-        useSky = true;
-        log.info("{}: the scene has no lights: lit by the default sky (--sky preetham: "
-                 "turbidity {:g}, sun {:g}° up at azimuth {:g}°); --sky none leaves it dark, "
-                 "--environment FILE, --sun or --ambient light it otherwise",
-                 o.scene, skyParams.turbidity, skyParams.sunElevationDegrees,
-                 skyParams.sunAzimuthDegrees);
-    }
-    if (o.sky == "none" && scene.lights.empty() && !o.cmd->count("--sun") &&
-        o.environment.empty() && !o.cmd->count("--ambient") && !builtin)
-        log.warn("{}: the scene defines no lights and --sky none was given: it will be black",
-                 o.scene);
-    for (const char* opt : {"--turbidity", "--sun-elevation", "--sun-azimuth", "--albedo"})
-        if (!useSky && o.cmd->count(opt))
-            log.warn("{} has no effect without --sky preetham (the scene has its own lights)", opt);
-    if (o.environment.empty() && o.cmd->count("--environment-nits-per-unit"))
-        log.warn("--environment-nits-per-unit has no effect without --environment");
-    if (useSky || !o.environment.empty()) {
-        EnvironmentLight light;
-        if (useSky) {
-            // The sky without its disc lights the scene (SH9 + prefiltered cube); the sun's
-            // light is the shadowed directional light, and its disc is drawn behind; the
-            // rotation turns both.
-            const env::SkyLighting sky = env::skyLighting(skyParams, o.environmentRotation);
-            light = sky.environment;
-            addSun(scene, sky.sun.intensity, sky.sun.direction);
-        } else {
-            env::EnvironmentOptions eo;
-            if (o.cmd->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;
-            env::EnvironmentReport er;
-            light.radiance = std::make_shared<Image>(env::loadEnvironment(o.environment, eo, &er));
-            if (er.nonFinite + er.negative)
-                log.warn("{}: {} NaN/infinite and {} negative texel value(s) set to 0",
-                         o.environment, er.nonFinite, er.negative);
-            log.info("{}: {}x{}, {} cd/m² per unit ({})", o.environment, er.fileWidth,
-                     er.fileHeight, er.nitsPerUnit, er.nitsSource);
-        }
-        light.rotationDegrees = o.environmentRotation;
-        light.backgroundRoughness = backgroundRoughness;
-        scene.environment = light;
-        if (!o.cmd->count("--ambient")) { // the environment is the ambient now
-            scene.ambient = glm::vec3(0.0f);
-            scene.groundAmbient.reset();
-        }
-    } else if (backgroundRoughness && !o.background.empty()) {
-        throw UsageError("--background env/blur: needs --environment or --sky preetham");
-    }
-    if (backgroundColour) scene.background = *backgroundColour;
-    if (o.cmd->count("--sun")) {
-        const std::array<float, 3> d = parseVec3("--sun-direction", o.sunDirection);
-        addSun(scene, float(o.sun), {d[0], d[1], d[2]});
-    }
-    if (o.shading != "scene") {
-        const ShadingModel model =
-            parseEnum<ShadingModel>(kShadingModelNames, o.shading, "shading");
-        for (auto& obj : scene.objects) obj.material.shadingModel = model;
-    }
-    if (!o.cameraPath.empty()) scene.path = loadCameraPath(o.cameraPath);
-    if (o.cmd->count("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
-    if (o.cmd->count("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
-    if (o.ao != "none") {
-        ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
-                             defaultAoRadius(subject, scene.unitsAreMetres), log);
-        log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
-        ro.validate();
-    }
-    std::optional<Camera> fixed;
-    if (!o.camera.empty()) {
-        const std::vector<float> c = parseList("--camera", o.camera);
-        if (c.size() != 10) throw UsageError("--camera expects 10 numbers: eye, target, up, fovy");
-        Camera cam;
-        cam.eye = {c[0], c[1], c[2]};
-        cam.target = {c[3], c[4], c[5]};
-        cam.up = {c[6], c[7], c[8]};
-        cam.fovYDegrees = c[9];
-        cam.width = ro.width;
-        cam.height = ro.height;
-        cam.validate();
-        fixed = cam;
-    }
+    RenderSetup setup = loadRenderSetup(so, so.scene, log);
+    outputs.addInputs(setup.files); // a scene's .bin and textures are inputs too
+    RenderScene& scene = setup.scene;
+    ro = setup.options;
+    const std::optional<Camera> fixed = setup.camera;
+    const env::SkyParams& skyParams = setup.skyParams;
     // Every frame's camera is checked before the first is rendered: a path whose eye passes
     // through its target fails now, naming the file and the frame, not after some frames.
     auto frameCamera = [&](int f) {
@@ -435,7 +153,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         try {
             frameCamera(f).validate();
         } catch (const UsageError& e) {
-            const std::string source = o.cameraPath.empty() ? o.scene : o.cameraPath;
+            const std::string source = so.cameraPath.empty() ? so.scene : so.cameraPath;
             throw IoError(source, fmt::format("frame {}: {}", f, e.what()));
         }
     }
@@ -452,8 +170,8 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         if (timeOfDay && f > 0) { // the sun moves: the sky, its cube and the shadows follow
             env::SkyParams p = skyParams;
             const float t = float(f) / float(std::max(o.frames - 1, 1));
-            p.sunElevationDegrees = o.sunElevation + (o.sunElevationEnd - o.sunElevation) * t;
-            env::SkyLighting sky = env::skyLighting(p, o.environmentRotation);
+            p.sunElevationDegrees = so.sunElevation + (o.sunElevationEnd - so.sunElevation) * t;
+            env::SkyLighting sky = env::skyLighting(p, so.environmentRotation);
             sky.environment.backgroundRoughness = scene.environment->backgroundRoughness;
             renderer.updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
         }
@@ -501,7 +219,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         json j = {{"gpu", context.info().renderer},
                   {"width", ro.width},
                   {"height", ro.height},
-                  {"operator", o.op},
+                  {"operator", so.op},
                   {"pass_ms", passes},
                   {"frame_ms", total},
                   {"log_average_cd_m2", lum.logAverage},

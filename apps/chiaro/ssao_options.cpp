@@ -1,34 +1,48 @@
 #include "ssao_options.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/render/render_parameters.h"
 #include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
 
 #include <cmath>
+#include <fmt/format.h>
 
 namespace chiaro::cli {
 
+std::string renderParameterHelp(const render::RenderParameter& p) {
+    std::string h(p.help);
+    h += fmt::format(" ({}{}{:g}..{:g}", p.unit, p.unit.empty() ? "" : "; ", p.min, p.max);
+    if (!std::isnan(p.defaultValue)) h += fmt::format("; default {:g}", p.defaultValue);
+    return h + ")";
+}
+
 std::optional<std::string> ssaoOption(const std::string& parameter) {
     if (parameter == "radius") return "--ao-radius";
-    if (parameter == "GTAO falloff") return "--ao-falloff";
-    if (parameter == "GTAO thickness") return "--ao-thickness";
+    for (const render::RenderParameter& p : render::renderParameters())
+        if (p.name == parameter) return std::string(p.option);
     if (parameter == "AO quality") return "--ao-quality";
     if (parameter == "AO noise") return "--ao-noise";
     return std::nullopt;
 }
 
-void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
+void addSsaoOptions(CLI::App* cmd, SsaoOptions& o, bool tunables) {
     cmd->add_option("--ao-quality", o.quality,
                     "Sample-count preset: low, medium, high, ultra (crytek/hemisphere points "
                     "8/16/32/64; hbao directions x steps 4x3/6x4/8x6/16x8; gtao slices x steps "
                     "1x4/2x4/2x6/4x10)")
         ->check(CLI::IsMember(enumNames<render::SsaoQuality>(render::kSsaoQualityNames)))
         ->capture_default_str();
-    cmd->add_option(
-        "--ao-radius", o.radius,
-        "AO radius in scene units (default: glTF and builtin, in metres: 0.5, or 10% of the "
-        "scene's bounding radius when that is less; other formats, units unknown: 10% of the "
-        "bounding radius)");
+    if (tunables) { // else the caller adds them with the other tunables
+        auto add = [&](const char* name, auto& value) {
+            const render::RenderParameter& p = render::renderParameter(name);
+            cmd->add_option(std::string(p.option), value, renderParameterHelp(p))
+                ->check(CLI::Range(p.min, p.max));
+        };
+        add("AO radius", o.radius);
+        add("GTAO thickness", o.thickness);
+        add("GTAO falloff", o.falloff);
+    }
     cmd->add_option("--ao-samples", o.samples,
                     "Override the preset: points (crytek, hemisphere), directions (hbao), "
                     "slices (gtao); 1..256");
@@ -45,12 +59,6 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o) {
                     "Converged still mode: average this many noise patterns (1..256)")
         ->capture_default_str();
     cmd->add_flag("--ao-multibounce", o.multiBounce, "GTAO's multi-bounce fit on the ambient term");
-    cmd->add_option("--ao-thickness", o.thickness,
-                    "GTAO thin-occluder heuristic, horizon relaxation 0 (off)..1")
-        ->capture_default_str();
-    cmd->add_option("--ao-falloff", o.falloff,
-                    "GTAO distance falloff width, a fraction of the radius (0, 1]")
-        ->capture_default_str();
 }
 
 render::SsaoParams ssaoParams(const SsaoOptions& o, render::SsaoMethod method, float defaultRadius,

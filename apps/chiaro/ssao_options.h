@@ -3,6 +3,7 @@
 // `chiaro ao eval`, and the scene argument both take (builtin, glTF or any mesh).
 #include "chiaro/core/log.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
+#include "chiaro/render/render_parameters.h"
 #include "chiaro/scene/scene.h"
 #include "chiaro/scene/scene_loader.h"
 
@@ -21,13 +22,17 @@ struct SsaoOptions {
     double thickness = 0, falloff = 0.1;
 };
 
+/// A tunable's help for --help: its text, unit, range and default.
+std::string renderParameterHelp(const render::RenderParameter& p);
+
 /// The --ao-* option that sets an SSAO parameter (ParameterError's name), if there is one.
 std::optional<std::string> ssaoOption(const std::string& parameter);
 
 /// Adds --ao-quality, --ao-radius, --ao-samples, --ao-steps, --ao-noise, --ao-no-blur,
 /// --ao-half-res, --ao-temporal, --ao-halo-fix, --ao-iterations, --ao-multibounce,
-/// --ao-thickness, --ao-falloff.
-void addSsaoOptions(CLI::App* cmd, SsaoOptions& o);
+/// and, with `tunables`, --ao-radius, --ao-thickness, --ao-falloff (from
+/// render::renderParameters(); render and view add those with the other tunables).
+void addSsaoOptions(CLI::App* cmd, SsaoOptions& o, bool tunables = true);
 
 /// The parameters for `method`, with `defaultRadius` where --ao-radius is not given.
 /// Throws UsageError for bad values; sample counts out of range are clamped with a warning.

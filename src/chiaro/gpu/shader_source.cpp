@@ -3,6 +3,9 @@
 #include "chiaro/core/error.h"
 
 #include <fmt/format.h>
+#include <fstream>
+#include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -19,7 +22,24 @@ extern const std::size_t kEmbeddedShaderCount;
 
 namespace {
 
-std::string_view findEmbedded(std::string_view path) {
+// The folder of ShaderDirectoryOverride: process-wide, as the embedded table it stands in
+// for (a pass compiles its programs wherever it is constructed, and the viewer's hot
+// reload must reach all of them without a parameter through every constructor).
+std::mutex g_directoryMutex;
+std::optional<std::filesystem::path> g_directory;
+
+std::string findEmbedded(std::string_view path) {
+    {
+        std::lock_guard lock(g_directoryMutex);
+        if (g_directory) {
+            std::ifstream in(*g_directory / std::string(path), std::ios::binary);
+            if (in) {
+                std::ostringstream s;
+                s << in.rdbuf();
+                return s.str();
+            }
+        }
+    }
     for (std::size_t i = 0; i < detail::kEmbeddedShaderCount; ++i)
         if (path == detail::kEmbeddedShaders[i].path) return detail::kEmbeddedShaders[i].text;
     throw Error(fmt::format("shader '{}' is not embedded in this build", path));
@@ -63,6 +83,17 @@ ShaderSource resolveShader(std::string_view name, std::string_view text,
     std::vector<std::string> stack;
     expand(name, text, out, stack);
     return out;
+}
+
+ShaderDirectoryOverride::ShaderDirectoryOverride(const std::filesystem::path& directory) {
+    std::lock_guard lock(g_directoryMutex);
+    if (g_directory) throw Error("shaders: a shader directory override is already active");
+    g_directory = directory;
+}
+
+ShaderDirectoryOverride::~ShaderDirectoryOverride() {
+    std::lock_guard lock(g_directoryMutex);
+    g_directory.reset();
 }
 
 ShaderSource loadShader(std::string_view path, const std::vector<std::string>& defines) {

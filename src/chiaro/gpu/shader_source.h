@@ -3,6 +3,7 @@
 // installed chiaro needs no shader folder. `#include "path"` (paths relative to shaders/)
 // is resolved here, with `#line` markers so compile errors name the original file and
 // line.
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,17 @@ ShaderSource resolveShader(std::string_view name, std::string_view text,
 /// Rewrites a driver's info log so that "0:12(5): error" (Mesa) and "0(12) : error"
 /// (NVIDIA) read "file.glsl:12: error".
 std::string mapShaderLog(const std::string& log, const std::vector<std::string>& files);
+
+/// While alive, shader files are read from `directory` (a source tree's shaders/) where they
+/// exist there, else from the embedded copies: the viewer's hot reload compiles what is on
+/// disk now. Process-wide, as the embedded table is; one at a time (Error otherwise).
+class ShaderDirectoryOverride {
+  public:
+    explicit ShaderDirectoryOverride(const std::filesystem::path& directory);
+    ~ShaderDirectoryOverride();
+    ShaderDirectoryOverride(const ShaderDirectoryOverride&) = delete;
+    ShaderDirectoryOverride& operator=(const ShaderDirectoryOverride&) = delete;
+};
 
 /// Names of all embedded files (for tests and `--help`).
 std::vector<std::string_view> embeddedShaderNames();

@@ -65,6 +65,7 @@ struct FrameGraph::Impl {
     std::vector<gpu::Texture2D> textures;
     std::vector<gpu::Buffer> buffers;
     std::vector<std::string> keepNames;
+    bool keepAll = false;
     FrameSize size;
     bool compiled = false;
     int frameIndex = 0;
@@ -306,6 +307,11 @@ void FrameGraph::keep(std::string_view name) {
     m->compiled = false;
 }
 
+void FrameGraph::keepAll() {
+    m->keepAll = true;
+    m->compiled = false;
+}
+
 void FrameGraph::compile(const FrameSize& size) {
     if (m->compiled && size == m->size) return;
     if (size.width < 1 || size.height < 1 || size.guardBand < 0)
@@ -326,6 +332,8 @@ void FrameGraph::compile(const FrameSize& size) {
         m->find(k); // throws when nothing produces it
         m->resources[std::size_t(m->byName.find(k)->second)].kept = true;
     }
+    if (m->keepAll)
+        for (Resource& r : m->resources) r.kept = true;
     m->sort();
     m->allocate();
     m->compiled = true;

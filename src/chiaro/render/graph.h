@@ -161,6 +161,8 @@ class FrameGraph {
     /// Marks a transient resource as kept after the frame (read back, inspected); call before
     /// compile().
     void keep(std::string_view name);
+    /// keep() for every texture: all of them inspectable after the frame, none sharing memory.
+    void keepAll();
     /// The resource named `name`: persistent, kept or published (throws chiaro::Error when
     /// there is none, it is a buffer, or it is transient and not kept: its memory may hold
     /// another resource by the end of the frame).

@@ -5,6 +5,7 @@
 #include "chiaro/render/ao_frame.h"
 #include "chiaro/render/gpu_scene.h"
 #include "chiaro/render/passes/lighting/lighting_pass.h"
+#include "chiaro/render/render_parameters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +47,9 @@ struct Renderer::Impl {
     ShadowPass* shadow = nullptr;
     DeferredLightingPass* lighting = nullptr;
     const LuminancePass* luminance = nullptr;
-    const AdaptationPass* adaptation = nullptr;
+    AdaptationPass* adaptation = nullptr;
+    BloomPass* bloom = nullptr;
+    ScreenSpaceAoPass* ssaoPass = nullptr;
 
     Impl(const RenderScene& s, const RenderOptions& o) : options(o), scene(s), lights(s.lights) {
         for (std::size_t i = 0; i < lights.size(); ++i)
@@ -70,8 +73,9 @@ struct Renderer::Impl {
             SsaoParams p = *o.ssao;
             p.blurBentNormals = o.ambientSpecular || s.environment ||
                                 (s.groundAmbient && *s.groundAmbient != s.ambient);
-            ssao = &graph.add(
+            ssaoPass = &graph.add(
                 std::make_unique<ScreenSpaceAoPass>(size.paddedWidth(), size.paddedHeight(), p));
+            ssao = ssaoPass;
         }
         if (s.environment) {
             if (!s.environment->radiance)
@@ -103,9 +107,11 @@ struct Renderer::Impl {
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams));
         adaptation =
             &graph.add(std::make_unique<AdaptationPass>(o.adaptationParams, o.ev100, o.adaptation));
-        if (o.bloom) graph.add(std::make_unique<BloomPass>(o.width, o.height, o.bloomParams));
+        if (o.bloom)
+            bloom = &graph.add(std::make_unique<BloomPass>(o.width, o.height, o.bloomParams));
         graph.add(std::make_unique<ToneMapPass>(*globalCurve(o.op, toneSettings(o)), o.dither,
                                                 o.bloom ? "bloomed" : "hdr"));
+        if (o.keepAllResources) graph.keepAll();
         graph.compile(size);
     }
 
@@ -155,6 +161,35 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     if (camera.width != r.options.width || camera.height != r.options.height)
         throw Error("renderer: the camera's size differs from the renderer's");
     r.graph.execute(frameContext(camera, r.options.aoGuardBand, r.scene, dt, cut));
+}
+
+bool Renderer::setTunables(const RenderOptions& next) {
+    Impl& r = *m;
+    RenderOptions same = next; // next, with the current tunables: the rest must not differ
+    RenderOptions current = r.options;
+    for (const RenderParameter& p : renderParameters()) {
+        float* to = p.field(same);
+        float* from = p.field(current);
+        if (to && from) *to = *from;
+    }
+    same.ev100 = current.ev100;
+    if (!(same == current)) return false;
+    next.validate();
+    r.options = next;
+    r.adaptation->setParams(next.adaptationParams, next.ev100);
+    if (r.bloom) r.bloom->setParams(next.bloomParams);
+    if (r.ssaoPass) {
+        SsaoParams p = r.ssaoPass->params(); // keeps the renderer's blurBentNormals
+        p.radius = next.ssao->radius;
+        p.gtao.falloff = next.ssao->gtao.falloff;
+        p.gtao.thickness = next.ssao->gtao.thickness;
+        r.ssaoPass->setParams(p);
+    }
+    return true;
+}
+
+const RenderOptions& Renderer::options() const {
+    return m->options;
 }
 
 EncodedImage Renderer::readDisplay() const {

@@ -57,6 +57,10 @@ struct RenderOptions {
     EnvironmentPass::Params environmentParams;
     /// Extra G-buffer pixels on every side for screen-space AO (the guard band), 0..512.
     int aoGuardBand = 0;
+    /// Keep every texture of the frame graph after the frame, none sharing memory, so that
+    /// any can be inspected by name (the viewer's resource inspector); costs memory.
+    bool keepAllResources = false;
+    bool operator==(const RenderOptions&) const = default;
     /// Throws UsageError: size outside 1..16384, or an operator the GPU does not have.
     void validate() const;
 };
@@ -74,6 +78,12 @@ class Renderer {
     /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
     /// reset adaptation (first frame, camera cut).
     void render(const Camera& camera, float dt, bool cut);
+    /// Applies the tunables of `options` (renderParameters(): bloom, adaptation, the AO's
+    /// radius, falloff and thickness) and the manual exposure to the next frames, keeping
+    /// the frame graph and the eye's state. Returns false, changing nothing, when `options`
+    /// differs in anything else: that needs a new Renderer.
+    bool setTunables(const RenderOptions& options);
+    const RenderOptions& options() const;
     /// The display image of the last frame (RGB 8-bit, sRGB, row 0 at the top).
     EncodedImage readDisplay() const;
     /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top.

@@ -328,7 +328,7 @@ RenderScene loadGltfScene(std::span<const unsigned char> bytes, const std::files
                 scene.objects.push_back({std::move(mesh), m, world});
             }
         }
-        if (node.camera >= 0 && !scene.camera) {
+        if (node.camera >= 0) {
             const auto& c = model.cameras[std::size_t(node.camera)];
             if (c.type == "perspective") {
                 Camera cam;
@@ -336,7 +336,8 @@ RenderScene loadGltfScene(std::span<const unsigned char> bytes, const std::files
                 cam.target = cam.eye + glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
                 cam.up = glm::normalize(glm::vec3(world * glm::vec4(0, 1, 0, 0)));
                 cam.fovYDegrees = float(c.perspective.yfov * 180.0 / 3.14159265358979);
-                scene.camera = cam;
+                scene.cameras.push_back(cam); // every camera, for the viewer to choose
+                if (!scene.camera) scene.camera = cam;
                 report.camera = true;
             }
         }

@@ -56,7 +56,8 @@ struct RenderScene {
     glm::vec3 background{0.0f}; ///< sky luminance seen where there is no geometry, cd/m²
     /// Image-based lighting (diffuse SH9, prefiltered GGX specular) from an environment.
     std::optional<EnvironmentLight> environment;
-    std::optional<Camera> camera;
+    std::optional<Camera> camera; ///< the first of `cameras`, or the generated scene's
+    std::vector<Camera> cameras;  ///< every perspective camera of a glTF, in node order
     /// Camera path for sequences: eye/target key points walked at constant speed.
     std::vector<std::pair<glm::vec3, glm::vec3>> path;
     /// The format defines its unit as the metre (glTF, the built-in scene); false: unknown

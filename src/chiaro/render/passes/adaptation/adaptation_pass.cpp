@@ -61,6 +61,11 @@ void AdaptationPass::run(const gpu::Buffer& luminanceResult, float dt, const Par
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
 }
 
+void AdaptationPass::setParams(const Params& params, std::optional<float> ev100) {
+    m_params = params;
+    m_ev100 = ev100;
+}
+
 AdaptationState AdaptationPass::read() const {
     AdaptationState s{};
     m_state.download(&s, sizeof(s));

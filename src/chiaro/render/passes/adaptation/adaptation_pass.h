@@ -43,6 +43,7 @@ class AdaptationPass final : public RenderPass {
         /// Target the frame's log-average (Reinhard eq. 1, as `chiaro tonemap`) instead of
         /// the trimmed average of the 1st–99th percentiles.
         bool logAverageTarget = false;
+        bool operator==(const Params&) const = default;
     };
     AdaptationPass();
     /// The pass of a frame graph. `ev100`: manual exposure (unset: automatic); `adapt` false:
@@ -53,6 +54,9 @@ class AdaptationPass final : public RenderPass {
     void run(const LuminancePass& luminance, float dt, const Params& params, bool reset);
     void run(const gpu::Buffer& luminanceResult, float dt, const Params& params, bool reset);
     AdaptationState read() const;
+    /// New time constants, key and manual exposure for the next frames; the adapted
+    /// luminance carries on from where it is.
+    void setParams(const Params& params, std::optional<float> ev100);
     const gpu::Buffer& state() const { return m_state; }
     const gpu::Program& program() const { return m_program; }
 

@@ -57,6 +57,11 @@ void BloomPass::Params::validate() const {
     if (!(knee >= 0 && knee <= 1)) throw ParameterError("bloom knee", "must be within 0..1");
 }
 
+void BloomPass::setParams(const Params& params) {
+    params.validate();
+    m_params = params;
+}
+
 void BloomPass::run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& p,
                     const gpu::Buffer* adaptation) const {
     p.validate();

@@ -31,6 +31,7 @@ class BloomPass final : public RenderPass {
         /// Throws ParameterError("bloom strength" …) for a strength outside [0, 1], a
         /// negative threshold or a knee outside [0, 1].
         void validate() const;
+        bool operator==(const Params&) const = default;
     };
     /// Chain of up to `levels` half-resolution steps for frames of width × height.
     BloomPass(int width, int height, int levels = 6);
@@ -40,6 +41,8 @@ class BloomPass final : public RenderPass {
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& params,
              const gpu::Buffer* adaptation) const;
     int levels() const { return m_levels; }
+    /// New parameters for the next frames (validated); the chain stays as it is.
+    void setParams(const Params& params);
     const gpu::Program& compositeProgram() const { return m_composite; }
 
     std::string name() const override { return "bloom"; }

@@ -24,6 +24,7 @@ class EnvironmentPass final : public RenderPass {
         int levels = 7;    ///< prefiltered levels (256 → 4 texels at roughness 1)
         int samples = 128; ///< GGX samples per prefiltered texel
         void validate() const;
+        bool operator==(const Params&) const = default;
     };
     /// `equirect`: RGB cd/m², 2:1 (chiaro::env::sanitizeEnvironment's checks), reduced to
     /// 4 face widths before upload.

@@ -34,6 +34,7 @@ class LuminancePass final : public RenderPass {
         float delta = 1e-5f;        ///< inside the log-average
         float lowPercentile = 1.0f; ///< of positive luminance
         float highPercentile = 99.0f;
+        bool operator==(const Params&) const = default;
     };
     LuminancePass(); ///< compiles; allocates its buffers once
     explicit LuminancePass(const Params& params);

@@ -238,6 +238,17 @@ ScreenSpaceAoPass::ScreenSpaceAoPass(int width, int height, const SsaoParams& pa
     if (params.blur && params.blurRadius > 0) m_result = &m_blurOut;
 }
 
+void ScreenSpaceAoPass::setParams(const SsaoParams& params) {
+    params.validate();
+    SsaoParams same = params; // what may change: the numbers of the estimate's block
+    same.radius = m_params.radius;
+    same.gtao.falloff = m_params.gtao.falloff;
+    same.gtao.thickness = m_params.gtao.thickness;
+    if (!(same == m_params))
+        throw Error("ssao: only the radius, falloff and thickness change without a new pass");
+    m_params = params;
+}
+
 void ScreenSpaceAoPass::declare(PassBuilder& b) {
     const FrameSize& s = b.frameSize();
     if (s.paddedWidth() != m_width || s.paddedHeight() != m_height)

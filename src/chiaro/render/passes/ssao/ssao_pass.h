@@ -60,12 +60,14 @@ struct CrytekParams {
     int samples = 32;
     float epsilon = 0.02f; ///< ε of A(dz), with dz in units of the radius
     bool normalise = true; ///< min(1, 2A): flat = 1 (raw Crytek gives ≈ 0.5 on a flat floor)
+    bool operator==(const CrytekParams&) const = default;
 };
 /// Normal-oriented hemisphere SSAO (the ND-buffer version).
 /// Presets (points): low 8, medium 16, high 32, ultra 64.
 struct HemisphereParams {
     int samples = 32;
     float bias = 0.02f; ///< depth bias, a fraction of the radius
+    bool operator==(const HemisphereParams&) const = default;
 };
 /// HBAO (Bavoil & Sainz 2008). Presets (directions × steps): low 4×3, medium 6×4,
 /// high 8×6, ultra 16×8.
@@ -73,6 +75,7 @@ struct HbaoParams {
     int directions = 8, steps = 6;
     float tangentBiasDegrees = 10.0f;
     bool attenuation = true; ///< W(r) = 1 − r²/R²
+    bool operator==(const HbaoParams&) const = default;
 };
 /// GTAO (Jimenez et al. 2016). Presets (slices × steps per side): low 1×4, medium 2×4,
 /// high 2×6, ultra 4×10. Not XeGTAO's (1×2 … 9×3): with the blur averaging the slices'
@@ -85,6 +88,7 @@ struct GtaoParams {
     float thickness = 0.0f;   ///< thin-occluder heuristic: horizon relaxation 0 (off) .. 1
     bool depthMips = true;    ///< far samples from the depth MIP chain
     bool multiBounce = false; ///< the lighting pass applies GTAO's multi-bounce fit
+    bool operator==(const GtaoParams&) const = default;
 };
 
 struct SsaoParams {
@@ -107,6 +111,7 @@ struct SsaoParams {
     /// blur; the renderer turns it on when its ambient uses the bent normal).
     bool blurBentNormals = false;
     float maxPixelRadius = 256.0f;
+    bool operator==(const SsaoParams&) const = default;
 
     /// Sets the sample counts of every method to the preset's.
     void applyQuality(SsaoQuality q);
@@ -161,6 +166,9 @@ class ScreenSpaceAoPass final : public RenderPass {
     const gpu::Texture2D& linearDepth() const { return m_depth; }
     const gpu::Texture2D& blurredDepth() const { return m_blurredDepth; }
     const SsaoParams& params() const { return m_params; }
+    /// New radius, falloff and thickness (what needs no new targets or programs) for the
+    /// next frames; throws Error when `params` differs from the pass's in anything else.
+    void setParams(const SsaoParams& params);
     /// The estimate's program (tests check its block's layout against SsaoEstimateBlock).
     const gpu::Program& estimateProgram() const { return m_estimate; }
     static constexpr int kDepthLevels = 5;

@@ -1,0 +1,357 @@
+#include "render_setup.h"
+
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/core/error.h"
+#include "chiaro/env/environment.h"
+#include "chiaro/render/render_parameters.h"
+#include "chiaro/scene/camera_path.h"
+#include "cli_util.h"
+#include "command.h"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace fs = std::filesystem;
+
+namespace chiaro::cli {
+
+void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
+    o.cmd = cmd;
+    cmd->add_option("SCENE", o.scene,
+                    "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
+                    "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
+                    "test card), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
+                    "HDRCubeMap sample), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
+                    "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights; OBJ, "
+                    "PLY and FBX through assimp")
+        ->capture_default_str();
+    cmd->add_option("--sky", o.sky,
+                    "Light the scene with an analytic sky and its sun: 'preetham' (Preetham et "
+                    "al. 1999, in cd/m², the sun a shadowed directional light), or 'none'. "
+                    "Default for a scene file without lights: preetham");
+    cmd->add_option("--turbidity", o.turbidity, "--sky: turbidity, 1.7 (clear) .. 10 (hazy)")
+        ->capture_default_str();
+    cmd->add_option("--sun-elevation", o.sunElevation, "--sky: the sun above the horizon, °")
+        ->capture_default_str();
+    cmd->add_option("--sun-azimuth", o.sunAzimuth,
+                    "--sky: the sun's azimuth, ° (0 towards -Z, 90 towards +X)")
+        ->capture_default_str();
+    cmd->add_option("--albedo", o.albedo, "--sky: the ground's albedo below the horizon")
+        ->capture_default_str();
+    cmd->add_option("--environment", o.environment,
+                    "Image-based lighting from an HDR environment: a 2:1 equirect (.hdr .exr "
+                    ".pfm, top row the zenith) or a cube cross; diffuse from its SH9 "
+                    "irradiance, specular from its GGX-prefiltered cube");
+    cmd->add_option("--environment-nits-per-unit", o.environmentNits,
+                    "cd/m² per environment unit (default: the EXR's whiteLuminance, else 179)");
+    cmd->add_option("--environment-rotation", o.environmentRotation,
+                    "Turn the environment (or sky) about +Y, degrees")
+        ->capture_default_str();
+    cmd->add_option("--environment-size", o.environmentSize,
+                    "Face size of the environment's cubes (a power of two)")
+        ->capture_default_str();
+    cmd->add_option("--background", o.background,
+                    "Behind the scene: 'env' (the environment, sharp; the default with one), "
+                    "'blur:R' (the environment prefiltered at roughness R in 0..1), or "
+                    "'color:L' / 'color:R,G,B' (cd/m²)");
+    cmd->add_option("--sun", o.sun, "Add a shadowed directional light of this illuminance, lux");
+    cmd->add_option("--sun-direction", o.sunDirection, "Direction the added sun shines in, x,y,z")
+        ->capture_default_str();
+    cmd->add_option("--ambient", o.ambient,
+                    "Uniform ambient luminance reflected by every surface, cd/m² (glTF: 0)");
+    cmd->add_option("--ambient-ground", o.groundAmbient,
+                    "Ambient luminance from below the horizon, cd/m² (default: --ambient, "
+                    "uniform); with --ao gtao the lookup uses the bent normal");
+    cmd->add_option("--size", o.size, "Image size WxH (at most 16384 per side)")
+        ->capture_default_str();
+    cmd->add_option("--camera", o.camera,
+                    "ex,ey,ez,tx,ty,tz,ux,uy,uz,fovy: eye, target, up, vertical FOV (degrees); "
+                    "default: the scene's camera");
+    cmd->add_option("--op", o.op,
+                    "Tone curve: a global operator (`chiaro operators --gpu`); the local and "
+                    "histogram operators are chiaro tonemap's")
+        ->check(CLI::IsMember(operatorNames(true)))
+        ->capture_default_str();
+    auto* ev = cmd->add_option("--ev100", o.ev100,
+                               "Manual exposure: EV100 of the luminance mapped to middle grey");
+    cmd->add_option("--exposure", o.exposure, "'auto' (default): measured, with eye adaptation")
+        ->excludes(ev);
+    cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
+    addChoice<GLenum>(cmd, "--hdr-format", o.hdrFormat, render::kHdrFormatNames,
+                      "HDR render target")
+        ->capture_default_str();
+    std::vector<std::string> shadings = {"scene"}; // as each material defines it
+    for (const std::string& name : enumNames<ShadingModel>(kShadingModelNames))
+        shadings.push_back(name);
+    cmd->add_option("--shading", o.shading,
+                    "Shading model for every material ('scene': as each material defines it)")
+        ->check(CLI::IsMember(shadings))
+        ->capture_default_str();
+    cmd->add_option(
+        "--camera-path", o.cameraPath,
+        "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
+    cmd->add_option("--dither", o.dither,
+                    "Before 8-bit quantisation: ordered (Bayer 8×8), blue-noise (void-and-cluster "
+                    "64×64), none")
+        ->check(CLI::IsMember(ditherNames()))
+        ->capture_default_str();
+    cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off");
+    cmd->add_flag("--ambient-specular", o.ambientSpecular,
+                  "Add the ambient's GGX specular (metallic-roughness materials), with "
+                  "specular occlusion from GTAO's bent normal (other --ao methods: from the AO)");
+    std::vector<std::string> aoMethods = {"none"};
+    for (const std::string& name : enumNames<render::SsaoMethod>(render::kSsaoMethodNames))
+        aoMethods.push_back(name);
+    cmd->add_option("--ao", o.ao, "Screen-space AO on the ambient term")
+        ->check(CLI::IsMember(aoMethods))
+        ->capture_default_str();
+    cmd->add_option("--ao-guard-band", o.aoGuardBand,
+                    "Render the G-buffer this many pixels wider on every side for AO (0..512)")
+        ->capture_default_str();
+    addSsaoOptions(cmd, o.ssao, /*tunables=*/false);
+    // The passes' tunables, from the one list the viewer's sliders are made of too.
+    for (const render::RenderParameter& p : render::renderParameters()) {
+        const std::string name(p.name);
+        cmd->add_option_function<double>(
+               std::string(p.option), [&o, name](double v) { o.tunables[name] = v; },
+               renderParameterHelp(p))
+            ->check(CLI::Range(p.min, p.max));
+    }
+    addAllowExternalFiles(cmd, o.allowExternalFiles);
+}
+
+std::string renderSetupOption(const std::string& parameter) {
+    if (parameter == "operator") return "--op";
+    if (parameter == "guard band") return "--ao-guard-band";
+    for (const render::RenderParameter& p : render::renderParameters())
+        if (p.name == parameter) return std::string(p.option);
+    if (const auto ao = ssaoOption(parameter)) return *ao;
+    return optionFor(parameter);
+}
+
+namespace {
+
+/// --background: env | blur:R | color:L | color:R,G,B.
+struct Background {
+    std::optional<float> roughness = 0.0f;
+    std::optional<glm::vec3> colour;
+};
+
+Background parseBackground(const std::string& s) {
+    Background b;
+    if (s.empty() || s == "env") return b;
+    if (s.rfind("blur:", 0) == 0) {
+        const double r = parseNumber("--background blur:R", s.substr(5));
+        if (!(r >= 0 && r <= 1)) throw UsageError("--background blur:R needs R within 0..1");
+        b.roughness = float(r);
+        return b;
+    }
+    if (s.rfind("color:", 0) == 0) {
+        const std::vector<float> c = parseList("--background color:", s.substr(6));
+        if (c.size() != 1 && c.size() != 3)
+            throw UsageError("--background color: takes one luminance or R,G,B (cd/m²)");
+        for (float v : c)
+            if (!(std::isfinite(v) && v >= 0))
+                throw UsageError("--background color: values must be >= 0 cd/m²");
+        b.colour = c.size() == 1 ? glm::vec3(c[0]) : glm::vec3(c[0], c[1], c[2]);
+        b.roughness.reset();
+        return b;
+    }
+    throw UsageError(fmt::format("--background takes env, blur:R or color:R,G,B (got '{}')", s));
+}
+
+env::SkyParams skyParamsOf(const RenderSetupOptions& o) {
+    env::SkyParams p;
+    p.turbidity = o.turbidity;
+    p.sunElevationDegrees = o.sunElevation;
+    p.sunAzimuthDegrees = o.sunAzimuth;
+    p.groundAlbedo = o.albedo;
+    p.validate();
+    return p;
+}
+
+void applyTunables(const RenderSetupOptions& o, render::RenderOptions& ro) {
+    for (const auto& [name, value] : o.tunables) {
+        const render::RenderParameter& p = render::renderParameter(name);
+        if (float* f = p.field(ro)) *f = float(value);
+    }
+}
+
+} // namespace
+
+render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
+    render::RenderOptions ro;
+    std::tie(ro.width, ro.height) = parseSize("--size", o.size);
+    ro.op = parseOperator(o.op);
+    if (o.exposure != "auto") throw UsageError("--exposure takes 'auto' (use --ev100 for manual)");
+    if (o.given("--ev100")) ro.ev100 = float(o.ev100);
+    ro.adaptation = !o.noAdaptation;
+    ro.bloom = !o.noBloom;
+    ro.ambientSpecular = o.ambientSpecular;
+    ro.dither = parseDither(o.dither);
+    ro.hdrFormat = o.hdrFormat;
+    ro.aoGuardBand = o.aoGuardBand;
+    applyTunables(o, ro);
+    { // every option is checked before the scene is read; the AO radius's default needs the
+      // scene, so a stand-in radius lets the rest of the AO options be checked now
+        render::RenderOptions early = ro;
+        if (o.ao != "none") {
+            early.ssao =
+                ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), 1.0f, Logger(LogLevel::Quiet));
+            applyTunables(o, early);
+        }
+        early.validate();
+    }
+    for (const auto& [name, value] : o.tunables)
+        if (render::renderParameter(name).pass == "ao" && o.ao == "none")
+            throw UsageError(fmt::format("{} needs --ao METHOD", render::renderParameter(name).option));
+    if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
+        if (o.sky == "hosek")
+            throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "
+                             "are not packaged); use --sky preetham");
+        throw UsageError(fmt::format("--sky takes a sky model, preetham or none (got '{}'); for a "
+                                     "uniform background use --background color:CD_M2",
+                                     o.sky));
+    }
+    if (!o.environment.empty() && o.sky == "preetham")
+        throw UsageError("--environment and --sky preetham are two environments: give one");
+    if (o.given("--sun") && o.sky == "preetham")
+        throw UsageError("--sky preetham brings its own sun: set it with --sun-elevation, "
+                         "--sun-azimuth and --turbidity instead of --sun");
+    if (!std::isfinite(o.environmentRotation))
+        throw UsageError("--environment-rotation must be a finite angle in degrees");
+    skyParamsOf(o);
+    parseBackground(o.background);
+    if (o.environmentSize < 8 || o.environmentSize > 2048 ||
+        (o.environmentSize & (o.environmentSize - 1)) != 0)
+        throw UsageError("--environment-size must be a power of two within 8..2048");
+    ro.environmentParams.size = o.environmentSize;
+    ro.environmentParams.levels = std::min(7, int(std::log2(double(o.environmentSize))) + 1);
+    if (o.given("--ambient") && !(std::isfinite(o.ambient) && o.ambient >= 0))
+        throw UsageError("--ambient must be >= 0 cd/m²");
+    if (o.given("--ambient-ground") && !(std::isfinite(o.groundAmbient) && o.groundAmbient >= 0))
+        throw UsageError("--ambient-ground must be >= 0 cd/m²");
+    if (!o.camera.empty()) {
+        const std::vector<float> c = parseList("--camera", o.camera);
+        if (c.size() != 10) throw UsageError("--camera expects 10 numbers: eye, target, up, fovy");
+    }
+    return ro;
+}
+
+std::vector<fs::path> renderSetupInputs(const RenderSetupOptions& o, const std::string& scene) {
+    std::vector<fs::path> inputs;
+    if (!isGeneratedScene(scene)) inputs.push_back(scene);
+    if (!o.cameraPath.empty()) inputs.push_back(o.cameraPath);
+    if (!o.environment.empty()) inputs.push_back(o.environment);
+    return inputs;
+}
+
+RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& sceneArg,
+                            const Logger& log) {
+    RenderSetup setup;
+    render::RenderOptions& ro = setup.options = checkRenderSetup(o);
+    const bool builtin = sceneArg == "builtin"; // the room, with its own lights
+    const env::SkyParams skyParams = skyParamsOf(o);
+    const Background background = parseBackground(o.background);
+    LoadOptions lo;
+    lo.width = ro.width;
+    lo.height = ro.height;
+    lo.allowExternalFiles = o.allowExternalFiles;
+    LoadReport loaded;
+    setup.scene = loadSceneArgument(sceneArg, lo, log, &loaded);
+    RenderScene& scene = setup.scene;
+    setup.files = loaded.files; // a scene's .bin and textures are inputs too
+    if (!isGeneratedScene(sceneArg)) setup.files.insert(setup.files.begin(), sceneArg);
+    setup.subject = loaded.subject;
+    const bool unlit = scene.lights.empty() && !o.given("--sun") && o.sky.empty() &&
+                       o.environment.empty() && !o.given("--ambient") && !builtin;
+    bool useSky = o.sky == "preetham";
+    if (unlit) {
+        useSky = true;
+        log.info("{}: the scene has no lights: lit by the default sky (--sky preetham: "
+                 "turbidity {:g}, sun {:g}° up at azimuth {:g}°); --sky none leaves it dark, "
+                 "--environment FILE, --sun or --ambient light it otherwise",
+                 sceneArg, skyParams.turbidity, skyParams.sunElevationDegrees,
+                 skyParams.sunAzimuthDegrees);
+    }
+    if (o.sky == "none" && scene.lights.empty() && !o.given("--sun") && o.environment.empty() &&
+        !o.given("--ambient") && !builtin)
+        log.warn("{}: the scene defines no lights and --sky none was given: it will be black",
+                 sceneArg);
+    for (const char* opt : {"--turbidity", "--sun-elevation", "--sun-azimuth", "--albedo"})
+        if (!useSky && o.given(opt))
+            log.warn("{} has no effect without --sky preetham (the scene has its own lights)", opt);
+    if (o.environment.empty() && o.given("--environment-nits-per-unit"))
+        log.warn("--environment-nits-per-unit has no effect without --environment");
+    if (useSky || !o.environment.empty()) {
+        EnvironmentLight light;
+        if (useSky) {
+            // The sky without its disc lights the scene (SH9 + prefiltered cube); the sun's
+            // light is the shadowed directional light, and its disc is drawn behind; the
+            // rotation turns both.
+            const env::SkyLighting sky = env::skyLighting(skyParams, o.environmentRotation);
+            light = sky.environment;
+            addSun(scene, sky.sun.intensity, sky.sun.direction);
+        } else {
+            env::EnvironmentOptions eo;
+            if (o.given("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;
+            env::EnvironmentReport er;
+            light.radiance = std::make_shared<Image>(env::loadEnvironment(o.environment, eo, &er));
+            if (er.nonFinite + er.negative)
+                log.warn("{}: {} NaN/infinite and {} negative texel value(s) set to 0",
+                         o.environment, er.nonFinite, er.negative);
+            log.info("{}: {}x{}, {} cd/m² per unit ({})", o.environment, er.fileWidth,
+                     er.fileHeight, er.nitsPerUnit, er.nitsSource);
+            setup.files.push_back(o.environment);
+        }
+        light.rotationDegrees = o.environmentRotation;
+        light.backgroundRoughness = background.roughness;
+        scene.environment = light;
+        if (!o.given("--ambient")) { // the environment is the ambient now
+            scene.ambient = glm::vec3(0.0f);
+            scene.groundAmbient.reset();
+        }
+    } else if (background.roughness && !o.background.empty()) {
+        throw UsageError("--background env/blur: needs --environment or --sky preetham");
+    }
+    setup.sky = useSky;
+    setup.skyParams = skyParams;
+    if (background.colour) scene.background = *background.colour;
+    if (o.given("--sun")) {
+        const std::array<float, 3> d = parseVec3("--sun-direction", o.sunDirection);
+        addSun(scene, float(o.sun), {d[0], d[1], d[2]});
+    }
+    if (o.shading != "scene") {
+        const ShadingModel model =
+            parseEnum<ShadingModel>(kShadingModelNames, o.shading, "shading");
+        for (auto& obj : scene.objects) obj.material.shadingModel = model;
+    }
+    if (!o.cameraPath.empty()) {
+        scene.path = loadCameraPath(o.cameraPath);
+        setup.files.push_back(o.cameraPath);
+    }
+    if (o.given("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
+    if (o.given("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
+    if (o.ao != "none") {
+        ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
+                             defaultAoRadius(setup.subject, scene.unitsAreMetres), log);
+        applyTunables(o, ro);
+        log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
+        ro.validate();
+    }
+    if (!o.camera.empty()) {
+        const std::vector<float> c = parseList("--camera", o.camera);
+        Camera cam;
+        cam.eye = {c[0], c[1], c[2]};
+        cam.target = {c[3], c[4], c[5]};
+        cam.up = {c[6], c[7], c[8]};
+        cam.fovYDegrees = c[9];
+        cam.width = ro.width;
+        cam.height = ro.height;
+        cam.validate();
+        setup.camera = cam;
+    }
+    return setup;
+}
+
+} // namespace chiaro::cli

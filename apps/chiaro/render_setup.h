@@ -1,0 +1,74 @@
+#pragma once
+// The options `chiaro render` and `chiaro view` share: the scene and how it is lit, the
+// camera, the tone curve and exposure, the AO and the passes' parameters. One list, so the
+// viewer takes every option the renderer does and a frame set up the same way renders the
+// same pixels in both.
+#include "chiaro/core/log.h"
+#include "chiaro/env/sky.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/scene/scene_loader.h"
+#include "ssao_options.h"
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace chiaro::cli {
+
+struct RenderSetupOptions {
+    CLI::App* cmd = nullptr;
+    std::string scene = "builtin", size = "1280x720", camera, op = "reinhard", exposure = "auto";
+    double ev100 = 0;
+    bool noAdaptation = false, allowExternalFiles = false, noBloom = false,
+         ambientSpecular = false;
+    double ambient = -1, sun = -1, groundAmbient = -1;
+    std::string sky, environment, background;
+    double environmentNits = 0;
+    float environmentRotation = 0, turbidity = 2.5f, sunElevation = 35, sunAzimuth = 135,
+          albedo = 0.2f;
+    int environmentSize = 256;
+    std::string sunDirection = "-0.4,-0.8,-0.45";
+    std::string shading = "scene", cameraPath, dither = "ordered";
+    GLenum hdrFormat = GL_RGBA16F;
+    std::string ao = "none";
+    int aoGuardBand = 0;
+    SsaoOptions ssao;
+    /// The passes' tunables (render::renderParameters()), by name, as given.
+    std::map<std::string, double> tunables;
+
+    bool given(const char* option) const { return cmd->count(option) > 0; }
+};
+
+/// Adds the shared options to `cmd` (render's and view's).
+void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o);
+
+/// The option that sets a library parameter of these options, for Command::option.
+std::string renderSetupOption(const std::string& parameter);
+
+/// What the options make of a scene: ready for render::Renderer.
+struct RenderSetup {
+    RenderScene scene;
+    render::RenderOptions options;
+    std::optional<Camera> camera; ///< --camera; unset: the scene's (or its path's)
+    std::vector<std::filesystem::path> files; ///< every file read: scene, .bin, textures, env
+    Bounds subject;
+    bool sky = false;           ///< lit by Preetham's sky (skyParams)
+    env::SkyParams skyParams;
+};
+
+/// Checks every option that needs no file (throws UsageError naming the option); returns
+/// the render options as far as they are known before the scene is read.
+render::RenderOptions checkRenderSetup(const RenderSetupOptions& o);
+/// The files the options name (the scene unless generated, the camera path, the
+/// environment): inputs no output may overwrite.
+std::vector<std::filesystem::path> renderSetupInputs(const RenderSetupOptions& o,
+                                                     const std::string& scene);
+/// Reads `scene` (a path or builtin name; the options' SCENE by default) and its
+/// environment, and lights it as the options say. Throws chiaro::Error naming the file.
+RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scene,
+                            const Logger& log);
+
+} // namespace chiaro::cli
