@@ -23,4 +23,17 @@ if(CHIARO_BUILD_TESTS)
   else()
     gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
+
+  # The viewer's end-to-end tests need an X server: the whole binary runs under a private
+  # Xvfb (scripts/with-xvfb.sh), one CTest test (exit 77: skipped where there is no Xvfb).
+  add_executable(view_cli_test view_cli_test.cpp)
+  target_link_libraries(view_cli_test PRIVATE PkgConfig::OIIO glm::glm
+    nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
+  target_compile_definitions(view_cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
+    CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  add_dependencies(view_cli_test chiaro)
+  add_test(NAME RenderCli.Viewer
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:view_cli_test>)
+  set_tests_properties(RenderCli.Viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

@@ -102,8 +102,8 @@ class Viewer {
     void toggleRecording();
     void writeStats(const fs::path& path);
     void fail(const std::string& what) {
+        if (what != m_error) m_log.warn("{}", what); // once, not every frame it recurs
         m_error = what;
-        m_log.warn("{}", what);
     }
     fs::path capturePath(const char* stem, const char* ext) {
         return m_opt.captureDirectory / fmt::format("{}-{:04d}{}", stem, m_captures++, ext);
@@ -152,6 +152,7 @@ class Viewer {
     std::vector<ScriptEvent> m_script;
     std::size_t m_scriptPos = 0;
     int m_wait = 0;
+    fs::path m_waitFile;
     struct Drag {
         glm::vec2 from, to;
         int button = 0, frames = 1, done = 0;
@@ -421,12 +422,13 @@ void Viewer::pollGroundTruth() {
             now.height == then.height) {
             m_gtError = aoError(m_renderer->readAo(), *m_gtResult);
             // The heat map on 0..0.5, as ao eval's contact sheet; rows bottom first for GL.
-            Image flipped(m_gtError->heat.width(), m_gtError->heat.height(), 1);
-            const int W = flipped.width(), H = flipped.height();
+            const Image& heat = m_gtError->heat;
+            const int W = heat.width(), H = heat.height();
+            if (m_gtHeat.width() != W || m_gtHeat.height() != H)
+                m_gtHeat = gpu::Texture2D(GL_R32F, W, H);
             for (int y = 0; y < H; ++y)
-                std::copy_n(m_gtError->heat.data() + std::size_t(H - 1 - y) * std::size_t(W),
-                            W, flipped.data() + std::size_t(y) * std::size_t(W));
-            m_gtHeat = gpu::uploadImage(flipped);
+                glTextureSubImage2D(m_gtHeat.id(), 0, 0, H - 1 - y, W, 1, GL_RED, GL_FLOAT,
+                                    heat.data() + std::size_t(y) * std::size_t(W));
         } else {
             m_gtError.reset();
         }
@@ -546,6 +548,10 @@ void Viewer::stepScript() {
         --m_wait;
         return;
     }
+    if (!m_waitFile.empty()) {
+        if (!fs::exists(m_waitFile)) return;
+        m_waitFile.clear();
+    }
     while (m_scriptPos < m_script.size()) {
         const ScriptEvent& e = m_script[m_scriptPos++];
         const json& a = e.args;
@@ -605,6 +611,9 @@ void Viewer::stepScript() {
                 m_playScene.path = loadCameraPath(a.get<std::string>());
                 m_playFrames = int(m_playScene.path.size());
                 m_playFrame = 0;
+            } else if (e.type == "wait-file") {
+                m_waitFile = a.get<std::string>();
+                return;
             } else if (e.type == "stats") {
                 writeStats(a.get<std::string>());
             } else if (e.type == "quit") {
@@ -959,8 +968,12 @@ int Viewer::run(const std::string& scene) {
         const float dt = scripted ? 1.0f / 60.0f
                                   : std::min(0.1f, std::chrono::duration<float>(now - last).count());
         last = now;
-        pollGroundTruth();
-        frame(dt);
+        try { // nothing the user does ends the session: the error shows in the window
+            pollGroundTruth();
+            frame(dt);
+        } catch (const std::exception& e) {
+            fail(e.what());
+        }
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -974,7 +987,7 @@ int Viewer::run(const std::string& scene) {
         if (m_quit && !m_opt.screenshot.empty()) screenshot(m_opt.screenshot);
         m_context->swapBuffers();
         if (m_scriptPos >= m_script.size() && !m_script.empty() && !m_drag && m_wait == 0 &&
-            !m_gtWait && m_opt.frames == 0)
+            !m_gtWait && m_waitFile.empty() && m_opt.frames == 0)
             m_quit = true; // a script's end is the end of a scripted session
     }
     return 0;

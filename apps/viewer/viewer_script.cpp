@@ -38,7 +38,7 @@ std::string checkEvent(const std::string& type, const nlohmann::json& a) {
                    ? ""
                    : "[width, height] within 1..16384";
     if (type == "open" || type == "drop" || type == "screenshot" || type == "hdr" ||
-        type == "record" || type == "play" || type == "stats")
+        type == "record" || type == "play" || type == "stats" || type == "wait-file")
         return a.is_string() && !a.get<std::string>().empty() ? "" : "a file name";
     if (type == "ground-truth")
         return a.is_object() || a.is_boolean() ? "" : "{\"samples\": N}";

@@ -21,6 +21,7 @@
 //   {"record": PATH} / {"stop": true}   record the camera path / stop and write it
 //   {"play": PATH}                      play a camera path (render --camera-path's format)
 //   {"stats": PATH}                     write the viewer's state as JSON (for tests)
+//   {"wait-file": PATH}                 wait (drawing frames) until PATH exists: a test's cue
 //   {"quit": true}
 #include <filesystem>
 #include <nlohmann/json.hpp>

@@ -1,0 +1,325 @@
+// End-to-end tests of `chiaro view`, run under a private Xvfb (CTest starts one through
+// scripts/with-xvfb.sh; without X they skip). The viewer is driven by --script, through the
+// same input handlers a person's mouse and keys reach.
+#include "cli_test_util.h"
+
+#include <OpenImageIO/imageio.h>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+using namespace chiaro::clitest;
+using json = nlohmann::json;
+
+namespace {
+
+fs::path testDir(const std::string& name) {
+    const fs::path d = fs::path(CHIARO_TEST_TMP) / ("view_" + name);
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+struct Rgb8 {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> px; // RGB
+};
+
+Rgb8 readPng(const fs::path& p) {
+    Rgb8 img;
+    auto in = OIIO::ImageInput::open(p.string());
+    if (!in) return img;
+    const OIIO::ImageSpec& spec = in->spec();
+    img.width = spec.width;
+    img.height = spec.height;
+    std::vector<std::uint8_t> all(std::size_t(spec.width) * spec.height * spec.nchannels);
+    in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, all.data());
+    img.px.resize(std::size_t(spec.width) * spec.height * 3);
+    for (std::size_t i = 0; i < std::size_t(spec.width) * spec.height; ++i)
+        for (int c = 0; c < 3; ++c) img.px[i * 3 + c] = all[i * spec.nchannels + c];
+    return img;
+}
+
+/// The golden's tolerance: at most 0.1 % of the pixels differ by more than 5/255 anywhere.
+void expectSameFrame(const Rgb8& a, const Rgb8& b, const std::string& what) {
+    ASSERT_EQ(a.width, b.width) << what;
+    ASSERT_EQ(a.height, b.height) << what;
+    ASSERT_GT(a.width, 0) << what;
+    std::size_t over = 0;
+    int worst = 0;
+    for (std::size_t i = 0; i < a.px.size() / 3; ++i) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.px[i * 3 + c]) - b.px[i * 3 + c]));
+        over += d > 5;
+        worst = std::max(worst, d);
+    }
+    EXPECT_LE(double(over), 0.001 * double(a.width) * a.height)
+        << what << ": " << over << " pixels differ by more than 5/255 (worst " << worst << ")";
+}
+
+double meanDifference(const Rgb8& a, const Rgb8& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.px.size(); ++i) s += std::abs(int(a.px[i]) - int(b.px[i]));
+    return s / double(std::max<std::size_t>(a.px.size(), 1));
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+}
+
+json readJson(const fs::path& p) {
+    return json::parse(slurp(p));
+}
+
+bool haveDisplay() {
+    return std::getenv("DISPLAY") != nullptr;
+}
+
+#define REQUIRE_DISPLAY()                                                                          \
+    if (!haveDisplay()) GTEST_SKIP() << "no DISPLAY: run through scripts/with-xvfb.sh"
+
+const char* kSize = "--size 320x180";
+
+} // namespace
+
+TEST(RenderCli, ViewerFrameEqualsTheHeadlessRender) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("parity");
+    const CliRun v = runChiaro(fmt::format("view {} --ao gtao --frames 10 --screenshot {}", kSize,
+                                           q(d / "view.png")),
+                               d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    const CliRun r = runChiaro(fmt::format("render {} --ao gtao -o {} -q", kSize, q(d / "render.png")), d);
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectSameFrame(readPng(d / "view.png"), readPng(d / "render.png"), "view vs render");
+}
+
+TEST(RenderCli, ViewerFrameReachesTheXScreen) {
+    REQUIRE_DISPLAY();
+    if (std::system("command -v xwd >/dev/null") != 0) GTEST_SKIP() << "xwd not installed";
+    const fs::path d = testDir("xwd");
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 5}}, {{"screenshot": "{0}/frame.png"}},
+        {{"stats": "{0}/stats.json"}}, {{"wait-file": "{0}/captured"}}, {{"quit": true}}])",
+                                             d.string()));
+    // The viewer runs in the background while the X server's own capture is taken.
+    const std::string cmd = fmt::format("'{}' view {} --hide-ui --script {} -q >{} 2>&1 &",
+                                        CHIARO_EXE, kSize, q(d / "script.json"), q(d / "log"));
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    for (int i = 0; i < 600 && !fs::exists(d / "stats.json"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(fs::exists(d / "stats.json")) << slurp(d / "log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300)); // the swap after the stats
+    ASSERT_EQ(std::system(fmt::format("xwd -root -silent -out {}", q(d / "root.xwd")).c_str()), 0);
+    writeFile(d / "captured", "");
+    // XWD: a big-endian header (its size first), the window name, the colour map, then
+    // 32-bit pixels in the header's byte order.
+    const std::string x = slurp(d / "root.xwd");
+    ASSERT_GT(x.size(), 100u);
+    auto card = [&](std::size_t field) {
+        const auto* p = reinterpret_cast<const unsigned char*>(x.data()) + 4 * field;
+        return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 | p[3];
+    };
+    const std::uint32_t headerSize = card(0), width = card(4), height = card(5),
+                        byteOrder = card(7), bitsPerPixel = card(11), bytesPerLine = card(12),
+                        colours = card(19);
+    ASSERT_TRUE(bitsPerPixel == 24 || bitsPerPixel == 32) << bitsPerPixel;
+    const std::size_t bytesPerPixel = bitsPerPixel / 8;
+    const std::size_t data = headerSize + 12 * std::size_t(colours);
+    ASSERT_GE(x.size(), data + std::size_t(bytesPerLine) * height);
+    const json stats = readJson(d / "stats.json");
+    const int wx = stats["window"][0], wy = stats["window"][1];
+    const Rgb8 frame = readPng(d / "frame.png");
+    Rgb8 screen;
+    screen.width = frame.width;
+    screen.height = frame.height;
+    screen.px.resize(frame.px.size());
+    for (int y = 0; y < frame.height; ++y)
+        for (int xx = 0; xx < frame.width; ++xx) {
+            ASSERT_LT(std::uint32_t(wx + xx), width);
+            ASSERT_LT(std::uint32_t(wy + y), height);
+            const auto* p = reinterpret_cast<const unsigned char*>(x.data()) + data +
+                            std::size_t(wy + y) * bytesPerLine + std::size_t(wx + xx) * bytesPerPixel;
+            const std::uint32_t v = byteOrder == 0
+                                        ? (p[0] | p[1] << 8 | p[2] << 16)
+                                        : (p[bytesPerPixel - 1] | p[bytesPerPixel - 2] << 8 |
+                                           p[bytesPerPixel - 3] << 16);
+            const std::size_t i = (std::size_t(y) * frame.width + xx) * 3;
+            screen.px[i] = std::uint8_t(v >> 16);
+            screen.px[i + 1] = std::uint8_t(v >> 8);
+            screen.px[i + 2] = std::uint8_t(v);
+        }
+    expectSameFrame(screen, frame, "the X screen vs the viewer's frame");
+    for (int i = 0; i < 100 && std::system("pgrep -f 'view --size 320x180 --hide-ui' >/dev/null") == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+
+TEST(RenderCli, ViewerDragOrbitsByTheExpectedAngle) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("drag");
+    // 120 pixels to the right at 0.25°/pixel: the eye swings 30° about the target, about +Y.
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"stats": "{0}/before.json"}},
+        {{"drag": {{"from": [100, 90], "to": [220, 90], "frames": 6}}}}, {{"wait": 3}},
+        {{"stats": "{0}/after.json"}}, {{"screenshot": "{0}/view.png"}}])",
+                                             d.string()));
+    const CliRun v = runChiaro(fmt::format("view {} --script {}", kSize, q(d / "script.json")), d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    auto vec = [](const json& j) { return glm::vec3(j[0], j[1], j[2]); };
+    const json b = readJson(d / "before.json")["camera"], a = readJson(d / "after.json")["camera"];
+    const glm::vec3 target = vec(b["target"]), e0 = vec(b["eye"]) - target,
+                    e1 = vec(a["eye"]) - vec(a["target"]);
+    EXPECT_NEAR(glm::distance(vec(a["target"]), target), 0.0f, 1e-4f);
+    EXPECT_NEAR(glm::length(e1), glm::length(e0), 1e-3f);
+    EXPECT_NEAR(e1.y, e0.y, 1e-3f); // a horizontal drag keeps the height
+    const float turned = glm::degrees(std::atan2(e0.x * e1.z - e0.z * e1.x, e0.x * e1.x + e0.z * e1.z));
+    EXPECT_NEAR(std::abs(turned), 30.0f, 0.05f);
+    // The same camera in chiaro render gives the same frame.
+    const glm::vec3 eye = vec(a["eye"]), t = vec(a["target"]);
+    const CliRun r = runChiaro(
+        fmt::format("render {} -q -o {} --camera {},{},{},{},{},{},0,1,0,{}", kSize,
+                    q(d / "render.png"), eye.x, eye.y, eye.z, t.x, t.y, t.z, a["fovy"].get<float>()),
+        d);
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectSameFrame(readPng(d / "view.png"), readPng(d / "render.png"), "after the drag");
+}
+
+TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("ao_off");
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"screenshot": "{0}/with.png"}},
+        {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 3}},
+        {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
+        {{"wait": 3}}, {{"screenshot": "{0}/bloom.png"}}])",
+                                             d.string()));
+    const CliRun v =
+        runChiaro(fmt::format("view {} --ambient 40 --ao gtao --script {}", kSize, q(d / "script.json")), d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    // The room's own ambient is dim: a brighter one makes the AO plain to see.
+    const std::string base = fmt::format("render {} -q --ambient 40", kSize);
+    ASSERT_EQ(runChiaro(fmt::format("{} -o {}", base, q(d / "r.png")), d).code, 0);
+    ASSERT_EQ(runChiaro(fmt::format("{} --ao gtao -o {}", base, q(d / "rao.png")), d).code, 0);
+    ASSERT_EQ(runChiaro(fmt::format("{} --bloom-strength 0.2 -o {}", base, q(d / "rb.png")), d).code, 0);
+    const Rgb8 with = readPng(d / "with.png"), without = readPng(d / "without.png");
+    expectSameFrame(with, readPng(d / "rao.png"), "AO on");
+    expectSameFrame(without, readPng(d / "r.png"), "AO switched off");
+    EXPECT_GT(meanDifference(with, without), 0.5) << "switching AO off changed nothing";
+    expectSameFrame(readPng(d / "bloom.png"), readPng(d / "rb.png"), "bloom strength 0.2");
+}
+
+TEST(RenderCli, ViewerResizesAndReloadsWithoutLeakingGlObjects) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("leaks");
+    json script = json::array({{{"wait", 3}}, {{"stats", (d / "s0.json").string()}}});
+    for (int i = 0; i < 20; ++i) {
+        script.push_back({{"resize", {200 + 7 * i, 120 + 5 * i}}});
+        script.push_back({{"wait", 1}});
+    }
+    script.push_back({{"resize", {320, 180}}});
+    script.push_back({{"wait", 3}});
+    script.push_back({{"stats", (d / "s1.json").string()}});
+    for (int i = 0; i < 20; ++i) {
+        script.push_back({{"open", i % 2 ? "builtin" : "builtin:spheres"}});
+        script.push_back({{"wait", 1}});
+    }
+    script.push_back({{"wait", 3}});
+    script.push_back({{"stats", (d / "s2.json").string()}});
+    writeFile(d / "script.json", script.dump());
+    const CliRun v = runChiaro(fmt::format("view {} --ao gtao --script {}", kSize, q(d / "script.json")), d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    const json s0 = readJson(d / "s0.json"), s1 = readJson(d / "s1.json"), s2 = readJson(d / "s2.json");
+    EXPECT_EQ(s1["width"], 320);
+    EXPECT_EQ(s2["scene"], "builtin");
+    EXPECT_EQ(s1["gl_names"], s0["gl_names"]) << "20 resizes leaked GL objects";
+    EXPECT_EQ(s2["gl_names"], s0["gl_names"]) << "20 scene loads leaked GL objects";
+    EXPECT_EQ(s2["error"], "");
+}
+
+TEST(RenderCli, ViewerHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("reload");
+    fs::copy(fs::path(CHIARO_SOURCE_DIR) / "shaders", d / "shaders", fs::copy_options::recursive);
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"screenshot": "{0}/before.png"}},
+        {{"stats": "{0}/ready.json"}}, {{"wait-file": "{0}/broken"}}, {{"reload-shaders": true}},
+        {{"wait": 2}}, {{"stats": "{0}/after.json"}}, {{"screenshot": "{0}/after.png"}}])",
+                                             d.string()));
+    const std::string cmd = fmt::format("'{}' view {} --shader-dir {} --script {} >{} 2>&1",
+                                        CHIARO_EXE, kSize, q(d / "shaders"), q(d / "script.json"),
+                                        q(d / "log"));
+    std::thread viewer([&] { EXPECT_EQ(std::system(cmd.c_str()), 0); });
+    for (int i = 0; i < 600 && !fs::exists(d / "ready.json"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // Line 3 of the tone-mapping shader gets a syntax error.
+    const fs::path shader = d / "shaders/passes/tonemap/global_tonemap.comp";
+    std::string text = slurp(shader);
+    std::size_t pos = 0;
+    for (int l = 0; l < 2; ++l) pos = text.find('\n', pos) + 1;
+    text.insert(pos, "this is not GLSL;\n");
+    writeFile(shader, text);
+    writeFile(d / "broken", "");
+    viewer.join();
+    const json after = readJson(d / "after.json");
+    const std::string error = after["error"];
+    EXPECT_NE(error.find("global_tonemap.comp:3"), std::string::npos) << error;
+    EXPECT_NE(after["shader_status"].get<std::string>().find("last good"), std::string::npos);
+    expectSameFrame(readPng(d / "after.png"), readPng(d / "before.png"), "the last good program");
+}
+
+TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("bad_files");
+    writeFile(d / "corrupt.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [");
+    writeFile(d / "notris.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    writeFile(d / "missing.gltf",
+              R"({"asset": {"version": "2.0"}, "images": [{"uri": "nowhere.png"}],
+                  "textures": [{"source": 0}], "materials": [{"pbrMetallicRoughness":
+                  {"baseColorTexture": {"index": 0}}}], "meshes": [], "nodes": [], "scenes": [{"nodes": []}]})");
+    json script = json::array({{{"wait", 2}}, {{"screenshot", (d / "before.png").string()}}});
+    int k = 0;
+    for (const char* f : {"corrupt.gltf", "notris.obj", "missing.gltf", "absent.glb"}) {
+        script.push_back({{"drop", (d / f).string()}});
+        script.push_back({{"wait", 1}});
+        script.push_back({{"stats", (d / fmt::format("s{}.json", k++)).string()}});
+    }
+    script.push_back({{"screenshot", (d / "after.png").string()}});
+    writeFile(d / "script.json", script.dump());
+    const CliRun v = runChiaro(fmt::format("view {} --script {}", kSize, q(d / "script.json")), d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    k = 0;
+    for (const char* f : {"corrupt.gltf", "notris.obj", "missing.gltf", "absent.glb"}) {
+        const json s = readJson(d / fmt::format("s{}.json", k++));
+        const std::string error = s["error"];
+        EXPECT_NE(error.find(f), std::string::npos) << f << ": " << error;
+        EXPECT_EQ(error.find('\n'), std::string::npos) << "not one line: " << error;
+        EXPECT_EQ(s["scene"], "builtin") << f;
+    }
+    expectSameFrame(readPng(d / "after.png"), readPng(d / "before.png"), "the scene kept");
+}
+
+TEST(RenderCli, ViewerGroundTruthScoresTheSsao) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("ground_truth");
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"ground-truth": {{"samples": 32}}}},
+        {{"stats": "{0}/stats.json"}}])",
+                                             d.string()));
+    const CliRun v = runChiaro(fmt::format("view --size 160x90 --ao gtao --script {}", q(d / "script.json")), d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    const json s = readJson(d / "stats.json");
+    ASSERT_TRUE(s.contains("ground_truth")) << s.dump();
+    EXPECT_EQ(s["ground_truth"]["samples"], 32);
+    // GTAO against 32-ray Embree AO of the same pixels: ao eval's figures for this scene are
+    // RMSE ≈ 0.05; a broken comparison (wrong rows, wrong radius) gives several times that.
+    EXPECT_GT(s["ground_truth"]["rmse"].get<double>(), 0.005);
+    EXPECT_LT(s["ground_truth"]["rmse"].get<double>(), 0.15);
+}
+
+TEST(ViewCli, RefusesBadOptionsBeforeOpeningAWindow) {
+    const fs::path d = testDir("usage");
+    expectFailure("view --exit", d, 1, "--exit");
+    expectFailure(fmt::format("view --frames 2 --screenshot {}", q(d / "x.jpg")), d, 1, "x.jpg");
+    expectFailure(fmt::format("view --script {}", q(d / "none.json")), d, 2, "none.json");
+    expectFailure("view --bloom-strength 3", d, 1, "--bloom-strength");
+}
