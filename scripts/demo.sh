@@ -148,3 +148,25 @@ cat "$ae/results.md"
   --no-timing --methods hbao,gtao --environment "$ev/sky-40-nodisc.exr"
 echo "demo: wrote $ae-environment/ (results.md: diffuse lighting with and without bent normals)"
 sed -n '/Diffuse lighting/,$p' "$ae-environment/results.md"
+
+# The interactive viewer, driven by a script (the same events a person's mouse and keys
+# give): the panels, the resource inspector, an orbit, ray-traced AO on demand and its
+# error map. Under a private Xvfb when there is no display. Writes out/viewer/.
+vw=out/viewer
+rm -rf "$vw"
+mkdir -p "$vw"
+cat >"$vw/session.json" <<JSON
+[{"wait": 8}, {"screenshot": "$vw/panels.png", "ui": true},
+ {"set": {"name": "inspect", "value": "hdr"}}, {"wait": 2},
+ {"screenshot": "$vw/inspector-hdr.png", "ui": true},
+ {"set": {"name": "inspect", "value": "none"}},
+ {"drag": {"from": [700, 360], "to": [820, 330], "frames": 8}}, {"wait": 2},
+ {"screenshot": "$vw/orbit.png"}, {"hdr": "$vw/orbit.exr"},
+ {"ground-truth": {"samples": 64}}, {"wait": 2},
+ {"screenshot": "$vw/ground-truth.png", "ui": true},
+ {"stats": "$vw/stats.json"}]
+JSON
+XVFB_SCREEN=1280x720x24 bash scripts/with-xvfb.sh "$chiaro" -q view builtin --size 1280x720 \
+  --ambient 40 --ao gtao --script "$vw/session.json" --capture-dir "$vw" ||
+  echo "demo: the viewer needs an X server (Xvfb): out/viewer/ skipped" >&2
+echo "demo: wrote $vw/ (panels.png, inspector-hdr.png, orbit.png, ground-truth.png, stats.json)"

@@ -267,7 +267,7 @@ TEST(Cli, LibraryChecksNameTheOptionTheUserTyped) {
     expectFailure("render -o " + q(dir / "r.png") + " --ao-guard-band 8", dir, 1,
                   "--ao-guard-band needs screen-space AO");
     expectFailure("render -o " + q(dir / "r.png") + " --bloom-strength 3", dir, 1,
-                  "--bloom-strength must be within 0..1");
+                  "--bloom-strength", "must be within 0..1 (got 3)");
     expectFailure("ao bake builtin:demo -o " + q(dir / "a.png") + " --resolution 0", dir, 1,
                   "--resolution must be within");
 }

@@ -115,7 +115,7 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         cmd->add_option_function<double>(
                std::string(p.option), [&o, name](double v) { o.tunables[name] = v; },
                renderParameterHelp(p))
-            ->check(CLI::Range(p.min, p.max));
+            ->check(renderParameterRange(p));
     }
     addAllowExternalFiles(cmd, o.allowExternalFiles);
 }

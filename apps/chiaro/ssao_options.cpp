@@ -17,6 +17,24 @@ std::string renderParameterHelp(const render::RenderParameter& p) {
     return h + ")";
 }
 
+CLI::Validator renderParameterRange(const render::RenderParameter& p) {
+    const double lo = p.min, hi = p.max;
+    return CLI::Validator(
+        [lo, hi](std::string& s) -> std::string {
+            double v = 0;
+            try {
+                std::size_t used = 0;
+                v = std::stod(s, &used);
+                if (used != s.size()) return "must be a number (got '" + s + "')";
+            } catch (const std::exception&) {
+                return "must be a number (got '" + s + "')";
+            }
+            if (!(v >= lo && v <= hi)) return fmt::format("must be within {:g}..{:g} (got {})", lo, hi, s);
+            return "";
+        },
+        fmt::format("{:g}..{:g}", lo, hi));
+}
+
 std::optional<std::string> ssaoOption(const std::string& parameter) {
     if (parameter == "radius") return "--ao-radius";
     for (const render::RenderParameter& p : render::renderParameters())
@@ -37,7 +55,7 @@ void addSsaoOptions(CLI::App* cmd, SsaoOptions& o, bool tunables) {
         auto add = [&](const char* name, auto& value) {
             const render::RenderParameter& p = render::renderParameter(name);
             cmd->add_option(std::string(p.option), value, renderParameterHelp(p))
-                ->check(CLI::Range(p.min, p.max));
+                ->check(renderParameterRange(p));
         };
         add("AO radius", o.radius);
         add("GTAO thickness", o.thickness);

@@ -25,6 +25,9 @@ struct SsaoOptions {
 /// A tunable's help for --help: its text, unit, range and default.
 std::string renderParameterHelp(const render::RenderParameter& p);
 
+/// The check of a tunable's value against its range, in the library's words.
+CLI::Validator renderParameterRange(const render::RenderParameter& p);
+
 /// The --ao-* option that sets an SSAO parameter (ParameterError's name), if there is one.
 std::optional<std::string> ssaoOption(const std::string& parameter);
 

@@ -139,8 +139,10 @@ class Viewer {
     std::unique_ptr<Inspector> m_heatInspector;  ///< the ground truth's error map
     const gpu::Texture2D* m_heatShown = nullptr;
     std::optional<gpu::Framebuffer> m_blit; ///< made once the window's context is current
-    // Plots.
+    // Plots and timers.
     std::deque<float> m_adapted, m_target, m_frameMs;
+    gpu::GpuTimers m_overlayTimer; ///< the ImGui overlay's GPU time
+    double m_cpuFrameMs = 0;       ///< the window's frame time, smoothed
     // Ground truth.
     std::unique_ptr<GroundTruthAo> m_gt;
     std::optional<GroundTruthResult> m_gtResult;
@@ -180,6 +182,7 @@ Viewer::~Viewer() {
         m_heatInspector.reset();
         m_gtHeat = {};
         m_blit.reset();
+        m_overlayTimer = {};
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
         ImGui::DestroyContext();
@@ -470,6 +473,11 @@ void Viewer::writeStats(const fs::path& path) {
               {"adapted_cd_m2", a.adaptedLuminance},
               {"pass_ms", passes},
               {"frame_ms", total},
+              {"window_frame_ms", m_cpuFrameMs},
+              {"frames_per_second", m_cpuFrameMs > 0 ? 1000.0 / m_cpuFrameMs : 0.0},
+              {"overlay_ms", m_overlayTimer.milliseconds().empty()
+                                 ? 0.0
+                                 : m_overlayTimer.milliseconds().front().second},
               {"resources", m_renderer->graph().resourceNames()},
               {"probe", m_probe}};
     if (m_gtError)
@@ -818,6 +826,7 @@ void Viewer::drawPanels() {
                              ImVec2(0, 50));
     }
     if (ImGui::CollapsingHeader("Inspector")) inspectorPanel();
+    if (m_gt) ImGui::SetNextItemOpen(true, ImGuiCond_Once); // a trace shows its result
     if (ImGui::CollapsingHeader("Ground truth AO")) groundTruthPanel();
     ImGui::PopItemWidth();
     ImGui::End();
@@ -967,6 +976,8 @@ int Viewer::run(const std::string& scene) {
         // the same eye adaptation on llvmpipe and on a GPU.
         const float dt = scripted ? 1.0f / 60.0f
                                   : std::min(0.1f, std::chrono::duration<float>(now - last).count());
+        const double frameMs = std::chrono::duration<double, std::milli>(now - last).count();
+        m_cpuFrameMs = m_frame < 2 ? frameMs : 0.9 * m_cpuFrameMs + 0.1 * frameMs;
         last = now;
         try { // nothing the user does ends the session: the error shows in the window
             pollGroundTruth();
@@ -979,7 +990,11 @@ int Viewer::run(const std::string& scene) {
         ImGui::NewFrame();
         if (m_ui) drawPanels();
         ImGui::Render();
-        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        {
+            gpu::ScopedGpuTimer t(m_overlayTimer, "overlay");
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        }
+        m_overlayTimer.endFrame();
         ++m_frame;
         stepScript(); // after drawing: a screenshot with "ui" reads this frame's back buffer
         if (m_opt.frames > 0 && m_frame >= std::uint64_t(m_opt.frames) && m_scriptPos >= m_script.size())

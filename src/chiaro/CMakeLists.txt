@@ -146,7 +146,7 @@ if(CHIARO_BUILD_TESTS)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
     render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
-    render/ibl_test.cpp
+    render/ibl_test.cpp render/render_parameters_test.cpp
     render/passes/bloom/bloom_pass_test.cpp render/passes/ssao/ssao_pass_test.cpp
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
