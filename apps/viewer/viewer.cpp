@@ -721,8 +721,7 @@ void Viewer::inspectorPanel() {
 }
 
 void Viewer::groundTruthPanel() {
-    ImGui::SliderInt("rays per pixel", &m_gtSamples, 16, 4096, "%d", ImGuiSliderFlags_Logarithmic);
-    if (ImGui::Button("ray-trace this view (G)")) startGroundTruth(m_gtSamples);
+    if (ImGui::Button("trace again")) startGroundTruth(m_gtSamples);
     if (m_gt && !m_gt->done()) {
         ImGui::SameLine();
         ImGui::Text("tracing … %d/%d rays", m_gtResult ? m_gtResult->samples : 0,
@@ -826,10 +825,28 @@ void Viewer::drawPanels() {
                              ImVec2(0, 50));
     }
     if (ImGui::CollapsingHeader("Inspector")) inspectorPanel();
-    if (m_gt) ImGui::SetNextItemOpen(true, ImGuiCond_Once); // a trace shows its result
-    if (ImGui::CollapsingHeader("Ground truth AO")) groundTruthPanel();
+    if (ImGui::CollapsingHeader("Ground truth AO")) {
+        ImGui::SliderInt("rays per pixel", &m_gtSamples, 16, 4096, "%d",
+                         ImGuiSliderFlags_Logarithmic);
+        if (ImGui::Button("ray-trace this view (G)")) startGroundTruth(m_gtSamples);
+    }
     ImGui::PopItemWidth();
     ImGui::End();
+    if (m_gt) { // its own window, top right, while a trace or its result is there
+        const float w = std::min(420.0f, float(m_width) * 0.35f);
+        ImGui::SetNextWindowPos(ImVec2(float(m_width) - w - 8, 28), ImGuiCond_Always);
+        ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);
+        ImGui::SetNextWindowBgAlpha(0.85f);
+        bool open = true;
+        ImGui::Begin("Ground truth AO", &open, ImGuiWindowFlags_NoSavedSettings);
+        groundTruthPanel();
+        ImGui::End();
+        if (!open) {
+            m_gt.reset();
+            m_gtResult.reset();
+            m_gtError.reset();
+        }
+    }
     // Picture-in-picture of the inspected resource, bottom right.
     if (m_inspect != "none" && !m_inspectFull && m_inspected) {
         const float w = float(m_width) * 0.3f;
