@@ -87,9 +87,8 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "Shading model for every material ('scene': as each material defines it)")
         ->check(CLI::IsMember(shadings))
         ->capture_default_str();
-    cmd->add_option(
-        "--camera-path", o.cameraPath,
-        "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
+    cmd->add_option("--camera-path", o.cameraPath,
+                    "JSON list of {\"eye\": [x,y,z], \"target\": [x,y,z]} key points for --frames");
     cmd->add_option("--dither", o.dither,
                     "Before 8-bit quantisation: ordered (Bayer 8×8), blue-noise (void-and-cluster "
                     "64×64), none")
@@ -204,7 +203,8 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
     }
     for (const auto& [name, value] : o.tunables)
         if (render::renderParameter(name).pass == "ao" && o.ao == "none")
-            throw UsageError(fmt::format("{} needs --ao METHOD", render::renderParameter(name).option));
+            throw UsageError(
+                fmt::format("{} needs --ao METHOD", render::renderParameter(name).option));
     if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
         if (o.sky == "hosek")
             throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "

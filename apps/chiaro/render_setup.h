@@ -22,8 +22,7 @@ struct RenderSetupOptions {
     CLI::App* cmd = nullptr;
     std::string scene = "builtin", size = "1280x720", camera, op = "reinhard", exposure = "auto";
     double ev100 = 0;
-    bool noAdaptation = false, allowExternalFiles = false, noBloom = false,
-         ambientSpecular = false;
+    bool noAdaptation = false, allowExternalFiles = false, noBloom = false, ambientSpecular = false;
     double ambient = -1, sun = -1, groundAmbient = -1;
     std::string sky, environment, background;
     double environmentNits = 0;
@@ -52,10 +51,10 @@ std::string renderSetupOption(const std::string& parameter);
 struct RenderSetup {
     RenderScene scene;
     render::RenderOptions options;
-    std::optional<Camera> camera; ///< --camera; unset: the scene's (or its path's)
+    std::optional<Camera> camera;             ///< --camera; unset: the scene's (or its path's)
     std::vector<std::filesystem::path> files; ///< every file read: scene, .bin, textures, env
     Bounds subject;
-    bool sky = false;           ///< lit by Preetham's sky (skyParams)
+    bool sky = false; ///< lit by Preetham's sky (skyParams)
     env::SkyParams skyParams;
 };
 

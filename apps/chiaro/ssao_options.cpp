@@ -29,7 +29,8 @@ CLI::Validator renderParameterRange(const render::RenderParameter& p) {
             } catch (const std::exception&) {
                 return "must be a number (got '" + s + "')";
             }
-            if (!(v >= lo && v <= hi)) return fmt::format("must be within {:g}..{:g} (got {})", lo, hi, s);
+            if (!(v >= lo && v <= hi))
+                return fmt::format("must be within {:g}..{:g} (got {})", lo, hi, s);
             return "";
         },
         fmt::format("{:g}..{:g}", lo, hi));

@@ -54,7 +54,8 @@ void expectSameFrame(const Rgb8& a, const Rgb8& b, const std::string& what) {
     int worst = 0;
     for (std::size_t i = 0; i < a.px.size() / 3; ++i) {
         int d = 0;
-        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.px[i * 3 + c]) - b.px[i * 3 + c]));
+        for (int c = 0; c < 3; ++c)
+            d = std::max(d, std::abs(int(a.px[i * 3 + c]) - b.px[i * 3 + c]));
         over += d > 5;
         worst = std::max(worst, d);
     }
@@ -90,11 +91,11 @@ const char* kSize = "--size 320x180";
 TEST(RenderCli, ViewerFrameEqualsTheHeadlessRender) {
     REQUIRE_DISPLAY();
     const fs::path d = testDir("parity");
-    const CliRun v = runChiaro(fmt::format("view {} --ao gtao --frames 10 --screenshot {}", kSize,
-                                           q(d / "view.png")),
-                               d);
+    const CliRun v = runChiaro(
+        fmt::format("view {} --ao gtao --frames 10 --screenshot {}", kSize, q(d / "view.png")), d);
     ASSERT_EQ(v.code, 0) << v.err;
-    const CliRun r = runChiaro(fmt::format("render {} --ao gtao -o {} -q", kSize, q(d / "render.png")), d);
+    const CliRun r =
+        runChiaro(fmt::format("render {} --ao gtao -o {} -q", kSize, q(d / "render.png")), d);
     ASSERT_EQ(r.code, 0) << r.err;
     expectSameFrame(readPng(d / "view.png"), readPng(d / "render.png"), "view vs render");
 }
@@ -122,7 +123,8 @@ TEST(RenderCli, ViewerFrameReachesTheXScreen) {
     ASSERT_GT(x.size(), 100u);
     auto card = [&](std::size_t field) {
         const auto* p = reinterpret_cast<const unsigned char*>(x.data()) + 4 * field;
-        return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 | p[3];
+        return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 |
+               p[3];
     };
     const std::uint32_t headerSize = card(0), width = card(4), height = card(5),
                         byteOrder = card(7), bitsPerPixel = card(11), bytesPerLine = card(12),
@@ -143,7 +145,8 @@ TEST(RenderCli, ViewerFrameReachesTheXScreen) {
             ASSERT_LT(std::uint32_t(wx + xx), width);
             ASSERT_LT(std::uint32_t(wy + y), height);
             const auto* p = reinterpret_cast<const unsigned char*>(x.data()) + data +
-                            std::size_t(wy + y) * bytesPerLine + std::size_t(wx + xx) * bytesPerPixel;
+                            std::size_t(wy + y) * bytesPerLine +
+                            std::size_t(wx + xx) * bytesPerPixel;
             const std::uint32_t v = byteOrder == 0
                                         ? (p[0] | p[1] << 8 | p[2] << 16)
                                         : (p[bytesPerPixel - 1] | p[bytesPerPixel - 2] << 8 |
@@ -154,7 +157,8 @@ TEST(RenderCli, ViewerFrameReachesTheXScreen) {
             screen.px[i + 2] = std::uint8_t(v);
         }
     expectSameFrame(screen, frame, "the X screen vs the viewer's frame");
-    for (int i = 0; i < 100 && std::system("pgrep -f 'view --size 320x180 --hide-ui' >/dev/null") == 0; ++i)
+    for (int i = 0;
+         i < 100 && std::system("pgrep -f 'view --size 320x180 --hide-ui' >/dev/null") == 0; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
@@ -175,14 +179,15 @@ TEST(RenderCli, ViewerDragOrbitsByTheExpectedAngle) {
     EXPECT_NEAR(glm::distance(vec(a["target"]), target), 0.0f, 1e-4f);
     EXPECT_NEAR(glm::length(e1), glm::length(e0), 1e-3f);
     EXPECT_NEAR(e1.y, e0.y, 1e-3f); // a horizontal drag keeps the height
-    const float turned = glm::degrees(std::atan2(e0.x * e1.z - e0.z * e1.x, e0.x * e1.x + e0.z * e1.z));
+    const float turned =
+        glm::degrees(std::atan2(e0.x * e1.z - e0.z * e1.x, e0.x * e1.x + e0.z * e1.z));
     EXPECT_NEAR(std::abs(turned), 30.0f, 0.05f);
     // The same camera in chiaro render gives the same frame.
     const glm::vec3 eye = vec(a["eye"]), t = vec(a["target"]);
-    const CliRun r = runChiaro(
-        fmt::format("render {} -q -o {} --camera {},{},{},{},{},{},0,1,0,{}", kSize,
-                    q(d / "render.png"), eye.x, eye.y, eye.z, t.x, t.y, t.z, a["fovy"].get<float>()),
-        d);
+    const CliRun r = runChiaro(fmt::format("render {} -q -o {} --camera {},{},{},{},{},{},0,1,0,{}",
+                                           kSize, q(d / "render.png"), eye.x, eye.y, eye.z, t.x,
+                                           t.y, t.z, a["fovy"].get<float>()),
+                               d);
     ASSERT_EQ(r.code, 0) << r.err;
     expectSameFrame(readPng(d / "view.png"), readPng(d / "render.png"), "after the drag");
 }
@@ -195,14 +200,15 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
         {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
         {{"wait": 3}}, {{"screenshot": "{0}/bloom.png"}}])",
                                              d.string()));
-    const CliRun v =
-        runChiaro(fmt::format("view {} --ambient 40 --ao gtao --script {}", kSize, q(d / "script.json")), d);
+    const CliRun v = runChiaro(
+        fmt::format("view {} --ambient 40 --ao gtao --script {}", kSize, q(d / "script.json")), d);
     ASSERT_EQ(v.code, 0) << v.err;
     // The room's own ambient is dim: a brighter one makes the AO plain to see.
     const std::string base = fmt::format("render {} -q --ambient 40", kSize);
     ASSERT_EQ(runChiaro(fmt::format("{} -o {}", base, q(d / "r.png")), d).code, 0);
     ASSERT_EQ(runChiaro(fmt::format("{} --ao gtao -o {}", base, q(d / "rao.png")), d).code, 0);
-    ASSERT_EQ(runChiaro(fmt::format("{} --bloom-strength 0.2 -o {}", base, q(d / "rb.png")), d).code, 0);
+    ASSERT_EQ(
+        runChiaro(fmt::format("{} --bloom-strength 0.2 -o {}", base, q(d / "rb.png")), d).code, 0);
     const Rgb8 with = readPng(d / "with.png"), without = readPng(d / "without.png");
     expectSameFrame(with, readPng(d / "rao.png"), "AO on");
     expectSameFrame(without, readPng(d / "r.png"), "AO switched off");
@@ -228,9 +234,11 @@ TEST(RenderCli, ViewerResizesAndReloadsWithoutLeakingGlObjects) {
     script.push_back({{"wait", 3}});
     script.push_back({{"stats", (d / "s2.json").string()}});
     writeFile(d / "script.json", script.dump());
-    const CliRun v = runChiaro(fmt::format("view {} --ao gtao --script {}", kSize, q(d / "script.json")), d);
+    const CliRun v =
+        runChiaro(fmt::format("view {} --ao gtao --script {}", kSize, q(d / "script.json")), d);
     ASSERT_EQ(v.code, 0) << v.err;
-    const json s0 = readJson(d / "s0.json"), s1 = readJson(d / "s1.json"), s2 = readJson(d / "s2.json");
+    const json s0 = readJson(d / "s0.json"), s1 = readJson(d / "s1.json"),
+               s2 = readJson(d / "s2.json");
     EXPECT_EQ(s1["width"], 320);
     EXPECT_EQ(s2["scene"], "builtin");
     EXPECT_EQ(s1["gl_names"], s0["gl_names"]) << "20 resizes leaked GL objects";
@@ -246,9 +254,9 @@ TEST(RenderCli, ViewerHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
         {{"stats": "{0}/ready.json"}}, {{"wait-file": "{0}/broken"}}, {{"reload-shaders": true}},
         {{"wait": 2}}, {{"stats": "{0}/after.json"}}, {{"screenshot": "{0}/after.png"}}])",
                                              d.string()));
-    const std::string cmd = fmt::format("'{}' view {} --shader-dir {} --script {} >{} 2>&1",
-                                        CHIARO_EXE, kSize, q(d / "shaders"), q(d / "script.json"),
-                                        q(d / "log"));
+    const std::string cmd =
+        fmt::format("'{}' view {} --shader-dir {} --script {} >{} 2>&1", CHIARO_EXE, kSize,
+                    q(d / "shaders"), q(d / "script.json"), q(d / "log"));
     std::thread viewer([&] { EXPECT_EQ(std::system(cmd.c_str()), 0); });
     for (int i = 0; i < 600 && !fs::exists(d / "ready.json"); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -302,10 +310,12 @@ TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {
 TEST(RenderCli, ViewerGroundTruthScoresTheSsao) {
     REQUIRE_DISPLAY();
     const fs::path d = testDir("ground_truth");
-    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"ground-truth": {{"samples": 32}}}},
+    writeFile(d / "script.json",
+              fmt::format(R"([{{"wait": 2}}, {{"ground-truth": {{"samples": 32}}}},
         {{"stats": "{0}/stats.json"}}])",
-                                             d.string()));
-    const CliRun v = runChiaro(fmt::format("view --size 160x90 --ao gtao --script {}", q(d / "script.json")), d);
+                          d.string()));
+    const CliRun v =
+        runChiaro(fmt::format("view --size 160x90 --ao gtao --script {}", q(d / "script.json")), d);
     ASSERT_EQ(v.code, 0) << v.err;
     const json s = readJson(d / "stats.json");
     ASSERT_TRUE(s.contains("ground_truth")) << s.dump();

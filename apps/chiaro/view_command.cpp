@@ -31,8 +31,9 @@ ViewCommand::ViewCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "Save the last frame (without the panels) as PNG when the viewer stops");
     o.cmd->add_option("--frames", o.frames, "Stop after this many frames (0: when closed)")
         ->capture_default_str();
-    o.cmd->add_flag("--exit", o.exit, "Stop after --frames or at the script's end (the default "
-                                      "when either is given)");
+    o.cmd->add_flag("--exit", o.exit,
+                    "Stop after --frames or at the script's end (the default "
+                    "when either is given)");
     o.cmd->add_flag("--hide-ui", o.hideUi, "Start with the panels hidden (H shows them)");
     o.cmd->add_flag("--no-vsync", o.noVsync, "Do not wait for the display's refresh (V toggles)");
     o.cmd->add_option("--script", o.script,
@@ -41,8 +42,9 @@ ViewCommand::ViewCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--shader-dir", o.shaderDir,
                       "Hot reload (R) compiles the shaders of this folder (default, when run "
                       "from a build folder: the source tree's shaders/)");
-    o.cmd->add_option("--capture-dir", o.captureDir,
-                      "Where P (screenshot), X (HDR capture) and K (camera path) write")
+    o.cmd
+        ->add_option("--capture-dir", o.captureDir,
+                     "Where P (screenshot), X (HDR capture) and K (camera path) write")
         ->capture_default_str();
     o.cmd->footer("\nKeys: H panels · F frame · C scene camera · Tab orbit/fly · WASDQE fly · "
                   "left drag orbit · middle drag pan · wheel dolly · right click orbit here · "

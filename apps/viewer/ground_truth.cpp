@@ -39,7 +39,8 @@ void GroundTruthAo::run(RenderScene scene) {
             r.ao = std::move(s.ao);
             r.depth = std::move(s.depth);
             r.samples = n;
-            r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            r.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             r.mraysPerSecond = s.stats.mraysPerSecond();
             {
                 std::lock_guard lock(m_mutex);

@@ -95,14 +95,14 @@ std::string describeProbe(const std::string& resource, GLenum format, glm::vec4 
                           const InspectView& view) {
     if (view.mode == InspectMode::FalseColour) {
         const float y = 0.2126f * v.x + 0.7152f * v.y + 0.0722f * v.z;
-        return fmt::format("{}: Y {:.4g} cd/m² (R {:.4g} G {:.4g} B {:.4g})", resource, y, v.x,
-                           v.y, v.z);
+        return fmt::format("{}: Y {:.4g} cd/m² (R {:.4g} G {:.4g} B {:.4g})", resource, y, v.x, v.y,
+                           v.z);
     }
     if (isOneChannel(format))
         return fmt::format("{}: {:.5g} {}", resource, v[view.channel], view.unit);
     if (format == GL_RGBA8)
-        return fmt::format("{}: {:.0f} {:.0f} {:.0f} (8-bit codes)", resource, v.x * 255,
-                           v.y * 255, v.z * 255);
+        return fmt::format("{}: {:.0f} {:.0f} {:.0f} (8-bit codes)", resource, v.x * 255, v.y * 255,
+                           v.z * 255);
     return fmt::format("{}: {:.4g} {:.4g} {:.4g} {:.4g} {}", resource, v.x, v.y, v.z, v.w,
                        view.unit);
 }

@@ -42,8 +42,8 @@ void OrbitCamera::drag(float dx, float dy) {
     const glm::vec3 eye = m_centre - forward() * m_distance;
     const float sign = m_fly ? -1.0f : 1.0f;
     m_yaw -= sign * dx * kDegreesPerPixel;
-    m_pitch = std::clamp(m_pitch + sign * dy * kDegreesPerPixel, -kMaxPitchDegrees,
-                         kMaxPitchDegrees);
+    m_pitch =
+        std::clamp(m_pitch + sign * dy * kDegreesPerPixel, -kMaxPitchDegrees, kMaxPitchDegrees);
     if (m_fly) m_centre = eye + forward() * m_distance;
 }
 

@@ -1,8 +1,8 @@
 #include "orbit_camera.h"
 
-#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
 
 using namespace chiaro;
 using namespace chiaro::viewer;

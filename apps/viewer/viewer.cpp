@@ -116,7 +116,7 @@ class Viewer {
     std::optional<gpu::ShaderDirectoryOverride> m_shaderDirectory;
     LoadedScene m_scene;
     std::string m_sceneName;
-    render::RenderOptions m_options; ///< what the panels ask for
+    render::RenderOptions m_options;              ///< what the panels ask for
     std::optional<render::SsaoParams> m_aoWhenOn; ///< the AO to turn back on
     std::unique_ptr<render::Renderer> m_renderer;
     int m_width = 0, m_height = 0; ///< the renderer's size (the framebuffer's)
@@ -199,14 +199,15 @@ void Viewer::open(const std::string& path, bool first) {
         m_sceneName = path;
         m_options = m_scene.options;
         m_options.keepAllResources = true;
-        if (m_options.ssao) m_aoWhenOn = m_options.ssao;
+        if (m_options.ssao)
+            m_aoWhenOn = m_options.ssao;
         else {
             m_aoWhenOn = render::SsaoParams{};
             m_aoWhenOn->radius = defaultAoRadius(m_scene.subject, m_scene.scene.unitsAreMetres);
         }
-        m_exact = m_scene.camera ? m_scene.camera
-                                 : std::optional(cameraOnPath(m_scene.scene, 0.0f, m_width,
-                                                               m_height));
+        m_exact = m_scene.camera
+                      ? m_scene.camera
+                      : std::optional(cameraOnPath(m_scene.scene, 0.0f, m_width, m_height));
         m_orbit = OrbitCamera(*m_exact);
         if (!m_scene.subject.empty()) m_orbit.speed = m_scene.subject.radius() * 0.5f;
         m_cameraIndex = 0;
@@ -254,9 +255,9 @@ void Viewer::applyOptions() {
 }
 
 Camera Viewer::currentCamera() const {
-    if (m_playFrame >= 0) return cameraOnPath(m_playScene, float(m_playFrame) /
-                                                               float(std::max(m_playFrames - 1, 1)),
-                                              m_width, m_height);
+    if (m_playFrame >= 0)
+        return cameraOnPath(m_playScene, float(m_playFrame) / float(std::max(m_playFrames - 1, 1)),
+                            m_width, m_height);
     if (m_exact) {
         Camera c = *m_exact;
         c.width = m_width;
@@ -269,7 +270,9 @@ Camera Viewer::currentCamera() const {
 void Viewer::onKey(int key, int mods) {
     switch (key) {
     case GLFW_KEY_H:
-    case GLFW_KEY_F1: m_ui = !m_ui; break;
+    case GLFW_KEY_F1:
+        m_ui = !m_ui;
+        break;
     case GLFW_KEY_F:
         m_exact.reset();
         m_orbit.frame(m_scene.subject.empty() ? m_scene.scene.bounds() : m_scene.subject,
@@ -284,12 +287,24 @@ void Viewer::onKey(int key, int mods) {
         m_cut = true;
         break;
     }
-    case GLFW_KEY_TAB: m_orbit.setFly(!m_orbit.flying()); break;
-    case GLFW_KEY_P: screenshot(capturePath("chiaro-view", ".png")); break;
-    case GLFW_KEY_X: hdrCapture(capturePath("chiaro-view", ".exr")); break;
-    case GLFW_KEY_K: toggleRecording(); break;
-    case GLFW_KEY_G: startGroundTruth(m_gtSamples); break;
-    case GLFW_KEY_I: m_inspectFull = !m_inspectFull; break;
+    case GLFW_KEY_TAB:
+        m_orbit.setFly(!m_orbit.flying());
+        break;
+    case GLFW_KEY_P:
+        screenshot(capturePath("chiaro-view", ".png"));
+        break;
+    case GLFW_KEY_X:
+        hdrCapture(capturePath("chiaro-view", ".exr"));
+        break;
+    case GLFW_KEY_K:
+        toggleRecording();
+        break;
+    case GLFW_KEY_G:
+        startGroundTruth(m_gtSamples);
+        break;
+    case GLFW_KEY_I:
+        m_inspectFull = !m_inspectFull;
+        break;
     case GLFW_KEY_R:
         if (m_opt.shaderDirectory.empty()) {
             fail("shader reload: no shader folder (run from a build folder, or give "
@@ -297,7 +312,8 @@ void Viewer::onKey(int key, int mods) {
             break;
         }
         if (rebuild()) {
-            m_shaderStatus = fmt::format("shaders reloaded from {}", m_opt.shaderDirectory.string());
+            m_shaderStatus =
+                fmt::format("shaders reloaded from {}", m_opt.shaderDirectory.string());
             m_error.clear();
         } else {
             m_shaderStatus = "the last good shaders are kept";
@@ -307,8 +323,11 @@ void Viewer::onKey(int key, int mods) {
         m_vsync = !m_vsync;
         glfwSwapInterval(m_vsync ? 1 : 0);
         break;
-    case GLFW_KEY_ESCAPE: m_quit = true; break;
-    default: break;
+    case GLFW_KEY_ESCAPE:
+        m_quit = true;
+        break;
+    default:
+        break;
     }
     (void)mods;
 }
@@ -481,9 +500,8 @@ void Viewer::writeStats(const fs::path& path) {
               {"resources", m_renderer->graph().resourceNames()},
               {"probe", m_probe}};
     if (m_gtError)
-        j["ground_truth"] = {{"samples", m_gtResult->samples},
-                             {"rmse", m_gtError->rmse},
-                             {"bias", m_gtError->bias}};
+        j["ground_truth"] = {
+            {"samples", m_gtResult->samples}, {"rmse", m_gtError->rmse}, {"bias", m_gtError->bias}};
     std::ofstream out(path);
     out << j.dump(2) << "\n";
 }
@@ -503,8 +521,10 @@ void Viewer::setControl(const std::string& name, const json& v) {
     } else if (name == "op") {
         m_options.op = parseOperator(v.get<std::string>());
     } else if (name == "exposure") {
-        if (v.is_string() && v.get<std::string>() == "auto") m_options.ev100.reset();
-        else m_options.ev100 = v.get<float>();
+        if (v.is_string() && v.get<std::string>() == "auto")
+            m_options.ev100.reset();
+        else
+            m_options.ev100 = v.get<float>();
     } else if (name == "bloom") {
         m_options.bloom = v.get<bool>();
     } else if (name == "adaptation") {
@@ -601,8 +621,10 @@ void Viewer::stepScript() {
                 onKey(GLFW_KEY_R, 0);
             } else if (e.type == "screenshot") {
                 const fs::path p = a["file"].get<std::string>();
-                if (a["ui"].get<bool>()) saveWindow(p, m_width, m_height); // drawn this frame
-                else screenshot(p);
+                if (a["ui"].get<bool>())
+                    saveWindow(p, m_width, m_height); // drawn this frame
+                else
+                    screenshot(p);
             } else if (e.type == "hdr") {
                 hdrCapture(a.get<std::string>());
             } else if (e.type == "ground-truth") {
@@ -643,7 +665,8 @@ void Viewer::tunablePanel() {
             if (ImGui::Selectable(n.c_str(), n == current)) setControl("op", n);
         ImGui::EndCombo();
     }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", std::string(operatorInfo(m_options.op).summary).c_str());
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", std::string(operatorInfo(m_options.op).summary).c_str());
     bool autoExposure = !m_options.ev100;
     if (ImGui::Checkbox("auto exposure", &autoExposure))
         setControl("exposure", autoExposure ? json("auto") : json(m_renderer->adaptation().ev100));
@@ -735,8 +758,9 @@ void Viewer::groundTruthPanel() {
         const float w = ImGui::GetContentRegionAvail().x;
         const float h = w * float(m_gtHeat.height()) / float(std::max(m_gtHeat.width(), 1));
         ImGui::TextUnformatted("|SSAO - reference| on 0 .. 0.5:");
-        if (m_heatShown) ImGui::Image(ImTextureID(std::intptr_t(m_heatShown->id())), ImVec2(w, h),
-                                      ImVec2(0, 1), ImVec2(1, 0));
+        if (m_heatShown)
+            ImGui::Image(ImTextureID(std::intptr_t(m_heatShown->id())), ImVec2(w, h), ImVec2(0, 1),
+                         ImVec2(1, 0));
     } else if (m_gtResult) {
         ImGui::TextUnformatted("the camera moved: trace again to compare");
     }
@@ -818,8 +842,7 @@ void Viewer::drawPanels() {
             ImGui::EndTable();
         }
         std::vector<float> ms(m_frameMs.begin(), m_frameMs.end());
-        ImGui::Text("GPU %.2f ms/frame, window %.1f frames/s", total,
-                    ImGui::GetIO().Framerate);
+        ImGui::Text("GPU %.2f ms/frame, window %.1f frames/s", total, ImGui::GetIO().Framerate);
         if (!ms.empty())
             ImGui::PlotLines("frame ms", ms.data(), int(ms.size()), 0, nullptr, 0.0f, FLT_MAX,
                              ImVec2(0, 50));
@@ -916,12 +939,14 @@ void Viewer::frame(float dt) {
             m_inspected = &m_inspector->draw(t, m_view);
             // The probe: the texel under the cursor (a padded G-buffer is offset by the band).
             const int band = t.width() == m_width ? 0 : (t.width() - m_width) / 2;
-            const int px = int(float(m_mouseX) * float(t.width() - 2 * band) / float(m_width)) + band;
+            const int px =
+                int(float(m_mouseX) * float(t.width() - 2 * band) / float(m_width)) + band;
             const int py = int(float(m_height - 1 - m_mouseY) * float(t.height() - 2 * band) /
-                               float(m_height)) + band;
-            m_probe = fmt::format("({}, {}) {}", int(m_mouseX), int(m_mouseY),
-                                  describeProbe(m_inspect, t.format(), Inspector::probe(t, px, py),
-                                                m_view));
+                               float(m_height)) +
+                           band;
+            m_probe = fmt::format(
+                "({}, {}) {}", int(m_mouseX), int(m_mouseY),
+                describeProbe(m_inspect, t.format(), Inspector::probe(t, px, py), m_view));
         } catch (const std::exception& e) {
             m_inspect = "none";
             fail(fmt::format("inspector: {}", e.what()));
@@ -962,9 +987,8 @@ int Viewer::run(const std::string& scene) {
         if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
         viewerOf(win)->onButton(button, action == GLFW_PRESS, mods);
     });
-    glfwSetCursorPosCallback(w, [](GLFWwindow* win, double x, double y) {
-        viewerOf(win)->onCursor(x, y);
-    });
+    glfwSetCursorPosCallback(
+        w, [](GLFWwindow* win, double x, double y) { viewerOf(win)->onCursor(x, y); });
     glfwSetScrollCallback(w, [](GLFWwindow* win, double, double dy) {
         if (!ImGui::GetIO().WantCaptureMouse) viewerOf(win)->onScroll(dy);
     });
@@ -991,8 +1015,9 @@ int Viewer::run(const std::string& scene) {
         const auto now = std::chrono::steady_clock::now();
         // Scripted runs advance 1/60 s a frame, whatever the machine: the same script gives
         // the same eye adaptation on llvmpipe and on a GPU.
-        const float dt = scripted ? 1.0f / 60.0f
-                                  : std::min(0.1f, std::chrono::duration<float>(now - last).count());
+        const float dt = scripted
+                             ? 1.0f / 60.0f
+                             : std::min(0.1f, std::chrono::duration<float>(now - last).count());
         const double frameMs = std::chrono::duration<double, std::milli>(now - last).count();
         m_cpuFrameMs = m_frame < 2 ? frameMs : 0.9 * m_cpuFrameMs + 0.1 * frameMs;
         last = now;
@@ -1014,7 +1039,8 @@ int Viewer::run(const std::string& scene) {
         m_overlayTimer.endFrame();
         ++m_frame;
         stepScript(); // after drawing: a screenshot with "ui" reads this frame's back buffer
-        if (m_opt.frames > 0 && m_frame >= std::uint64_t(m_opt.frames) && m_scriptPos >= m_script.size())
+        if (m_opt.frames > 0 && m_frame >= std::uint64_t(m_opt.frames) &&
+            m_scriptPos >= m_script.size())
             m_quit = true;
         if (m_quit && !m_opt.screenshot.empty()) screenshot(m_opt.screenshot);
         m_context->swapBuffers();

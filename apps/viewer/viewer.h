@@ -46,10 +46,10 @@ struct ViewerOptions {
     int width = 1280, height = 720; ///< the window's size at start
     bool vsync = true;
     bool hideUi = false;
-    int frames = 0;                       ///< stop after this many frames (0: when closed)
-    std::filesystem::path screenshot;     ///< the last frame's PNG (without the panels)
-    std::filesystem::path script;         ///< input events to replay (viewer_script.h)
-    std::filesystem::path shaderDirectory; ///< hot reload from here ("": embedded shaders)
+    int frames = 0;                               ///< stop after this many frames (0: when closed)
+    std::filesystem::path screenshot;             ///< the last frame's PNG (without the panels)
+    std::filesystem::path script;                 ///< input events to replay (viewer_script.h)
+    std::filesystem::path shaderDirectory;        ///< hot reload from here ("": embedded shaders)
     std::filesystem::path captureDirectory = "."; ///< where P, X and K write
     bool visible = true;
 };

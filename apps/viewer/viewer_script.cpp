@@ -40,8 +40,7 @@ std::string checkEvent(const std::string& type, const nlohmann::json& a) {
     if (type == "open" || type == "drop" || type == "screenshot" || type == "hdr" ||
         type == "record" || type == "play" || type == "stats" || type == "wait-file")
         return a.is_string() && !a.get<std::string>().empty() ? "" : "a file name";
-    if (type == "ground-truth")
-        return a.is_object() || a.is_boolean() ? "" : "{\"samples\": N}";
+    if (type == "ground-truth") return a.is_object() || a.is_boolean() ? "" : "{\"samples\": N}";
     if (type == "reload-shaders" || type == "stop" || type == "quit") return "";
     return "an unknown event";
 }
@@ -72,7 +71,8 @@ std::vector<ScriptEvent> loadScript(const std::filesystem::path& path) {
                 throw IoError(path, fmt::format("event {}: unexpected key '{}'", i, k.key()));
         if (e.contains("ui")) {
             if (ev.type != "screenshot" || !e["ui"].is_boolean())
-                throw IoError(path, fmt::format("event {}: \"ui\" is a boolean of a screenshot", i));
+                throw IoError(path,
+                              fmt::format("event {}: \"ui\" is a boolean of a screenshot", i));
         }
         const std::string problem = checkEvent(ev.type, ev.args);
         if (!problem.empty())

@@ -1,6 +1,5 @@
-#include "viewer_script.h"
-
 #include "chiaro/core/error.h"
+#include "viewer_script.h"
 
 #include <fstream>
 #include <gtest/gtest.h>

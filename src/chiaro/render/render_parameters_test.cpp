@@ -26,7 +26,8 @@ TEST(RenderParameters, DefaultsAreTheStructsAndNamesAreUnique) {
         float* f = p.field(o);
         ASSERT_NE(f, nullptr) << p.name;
         if (!std::isnan(p.defaultValue)) {
-            EXPECT_NEAR(*f, p.defaultValue, 1e-6) << p.name << ": the table's default is not the struct's";
+            EXPECT_NEAR(*f, p.defaultValue, 1e-6)
+                << p.name << ": the table's default is not the struct's";
             EXPECT_GE(p.defaultValue, p.min) << p.name;
             EXPECT_LE(p.defaultValue, p.max) << p.name;
         }
