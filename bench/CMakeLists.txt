@@ -6,3 +6,7 @@ target_link_libraries(ao_bench PRIVATE chiaro_ao benchmark::benchmark)
 
 add_executable(env_bench env_bench.cpp)
 target_link_libraries(env_bench PRIVATE chiaro_env benchmark::benchmark)
+
+# The viewer's ImGui overlay on a headless context (bench/gpu-check.sh runs it on a GPU).
+add_executable(overlay_bench overlay_bench.cpp)
+target_link_libraries(overlay_bench PRIVATE chiaro_gpu chiaro_imgui_gl)

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release >/dev/null
-cmake --build build/release -j "$(nproc)" --target chiaro gpu_test render_test
+cmake --build build/release -j "$(nproc)" --target chiaro gpu_test render_test overlay_bench
 echo "== EGL devices"
 build/release/src/chiaro/gpu_test --gtest_filter='GpuContext.*' 2>&1 | grep -E 'EGL|hardware|OK|FAILED'
 echo "== GPU tests"
@@ -28,3 +28,5 @@ for size in 1024 256; do
 done
 build/release/apps/chiaro/chiaro render builtin:spheres -o "${OUT:-/tmp}/sky.png" --size 1920x1080 \
   --sky preetham --profile | grep -E 'environment|lighting|frame'
+echo "== the viewer's ImGui overlay at 1080p, windowless (goal: < 1 ms), against a 1080p blit"
+build/release/bench/overlay_bench 300

@@ -263,6 +263,7 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
     setup.files = loaded.files; // a scene's .bin and textures are inputs too
     if (!isGeneratedScene(sceneArg)) setup.files.insert(setup.files.begin(), sceneArg);
     setup.subject = loaded.subject;
+    setup.warnings = loaded.warnings;
     const bool unlit = scene.lights.empty() && !o.given("--sun") && o.sky.empty() &&
                        o.environment.empty() && !o.given("--ambient") && !builtin;
     bool useSky = o.sky == "preetham";

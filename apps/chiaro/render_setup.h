@@ -54,7 +54,8 @@ struct RenderSetup {
     std::optional<Camera> camera;             ///< --camera; unset: the scene's (or its path's)
     std::vector<std::filesystem::path> files; ///< every file read: scene, .bin, textures, env
     Bounds subject;
-    bool sky = false; ///< lit by Preetham's sky (skyParams)
+    std::vector<std::string> warnings; ///< the loader's (also logged): missing textures …
+    bool sky = false;                  ///< lit by Preetham's sky (skyParams)
     env::SkyParams skyParams;
 };
 

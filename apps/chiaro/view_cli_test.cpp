@@ -281,23 +281,36 @@ TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {
     const fs::path d = testDir("bad_files");
     writeFile(d / "corrupt.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [");
     writeFile(d / "notris.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
-    writeFile(d / "missing.gltf",
-              R"({"asset": {"version": "2.0"}, "images": [{"uri": "nowhere.png"}],
-                  "textures": [{"source": 0}], "materials": [{"pbrMetallicRoughness":
-                  {"baseColorTexture": {"index": 0}}}], "meshes": [], "nodes": [], "scenes": [{"nodes": []}]})");
+    writeFile(d / "nomeshes.gltf", R"({"asset": {"version": "2.0"}, "meshes": [], "nodes": [],
+                                       "scenes": [{"nodes": []}]})");
+    // One good triangle whose material's texture is not there.
+    writeFile(d / "missing.gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"byteLength": 36,
+                     "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0]}],
+        "images": [{"uri": "nowhere.png"}], "textures": [{"source": 0}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+        "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
     json script = json::array({{{"wait", 2}}, {{"screenshot", (d / "before.png").string()}}});
     int k = 0;
-    for (const char* f : {"corrupt.gltf", "notris.obj", "missing.gltf", "absent.glb"}) {
+    for (const char* f : {"corrupt.gltf", "notris.obj", "nomeshes.gltf", "absent.glb"}) {
         script.push_back({{"drop", (d / f).string()}});
         script.push_back({{"wait", 1}});
         script.push_back({{"stats", (d / fmt::format("s{}.json", k++)).string()}});
     }
     script.push_back({{"screenshot", (d / "after.png").string()}});
+    // A missing texture is not a failure: the factor stands in, and the window says so.
+    script.push_back({{"drop", (d / "missing.gltf").string()}});
+    script.push_back({{"wait", 1}});
+    script.push_back({{"stats", (d / "missing.json").string()}});
     writeFile(d / "script.json", script.dump());
     const CliRun v = runChiaro(fmt::format("view {} --script {}", kSize, q(d / "script.json")), d);
     ASSERT_EQ(v.code, 0) << v.err;
     k = 0;
-    for (const char* f : {"corrupt.gltf", "notris.obj", "missing.gltf", "absent.glb"}) {
+    for (const char* f : {"corrupt.gltf", "notris.obj", "nomeshes.gltf", "absent.glb"}) {
         const json s = readJson(d / fmt::format("s{}.json", k++));
         const std::string error = s["error"];
         EXPECT_NE(error.find(f), std::string::npos) << f << ": " << error;
@@ -305,6 +318,11 @@ TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {
         EXPECT_EQ(s["scene"], "builtin") << f;
     }
     expectSameFrame(readPng(d / "after.png"), readPng(d / "before.png"), "the scene kept");
+    const json missing = readJson(d / "missing.json");
+    EXPECT_EQ(missing["error"], "");
+    EXPECT_NE(missing["scene"].get<std::string>().find("missing.gltf"), std::string::npos);
+    EXPECT_NE(missing["warning"].get<std::string>().find("nowhere.png"), std::string::npos)
+        << missing["warning"];
 }
 
 TEST(RenderCli, ViewerGroundTruthScoresTheSsao) {

@@ -97,7 +97,8 @@ int ViewCommand::run(const Logger& log, bool quiet) const {
                     "render needs none");
     const viewer::SceneLoader loader = [&](const std::string& scene) {
         RenderSetup s = loadRenderSetup(o.setup, scene, log);
-        return viewer::LoadedScene{std::move(s.scene), s.options, s.camera, s.subject};
+        return viewer::LoadedScene{std::move(s.scene), s.options, s.camera, s.subject,
+                                   std::move(s.warnings)};
     };
     return viewer::runViewer(vo, o.setup.scene, loader, log);
 }

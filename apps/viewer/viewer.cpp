@@ -51,20 +51,7 @@ void saveWindow(const fs::path& path, int w, int h) {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadBuffer(GL_BACK);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    EncodedImage img;
-    img.width = w;
-    img.height = h;
-    img.channels = 3;
-    img.bits = 8;
-    img.bytes8 = std::make_unique<std::uint8_t[]>(std::size_t(w) * std::size_t(h) * 3);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c)
-                img.bytes8[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3 +
-                           std::size_t(c)] =
-                    rgba[(std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) * 4 +
-                         std::size_t(c)];
-    writeEncoded(path, img);
+    writeEncoded(path, rgbFromGlRgba8(rgba.data(), w, h));
 }
 
 class Viewer {
@@ -125,7 +112,8 @@ class Viewer {
     OrbitCamera m_orbit;
     std::optional<Camera> m_exact; ///< the scene's camera, exactly, until the user moves
     int m_cameraIndex = 0;
-    std::string m_error; ///< shown in the window
+    std::string m_error;   ///< shown in the window
+    std::string m_warning; ///< the scene's load warnings, shown too
     std::string m_shaderStatus;
     bool m_buttons[3] = {false, false, false};
     double m_mouseX = 0, m_mouseY = 0;
@@ -214,6 +202,9 @@ void Viewer::open(const std::string& path, bool first) {
         m_renderer.reset(); // the old scene's GPU memory goes before the new one's comes
         if (!rebuild()) throw Error(m_error);
         m_error.clear();
+        m_warning.clear();
+        for (const std::string& w : m_scene.warnings)
+            m_warning += (m_warning.empty() ? "" : "\n") + w;
         m_log.info("view: {}", path);
     } catch (const std::exception& e) {
         if (first) throw;
@@ -487,6 +478,7 @@ void Viewer::writeStats(const fs::path& path) {
               {"pitch", m_orbit.pitchDegrees()},
               {"gl_names", countGlNames()},
               {"error", m_error},
+              {"warning", m_warning},
               {"shader_status", m_shaderStatus},
               {"ao", m_options.ssao ? render::ssaoMethodName(m_options.ssao->method) : "none"},
               {"adapted_cd_m2", a.adaptedLuminance},
@@ -808,6 +800,11 @@ void Viewer::drawPanels() {
         ImGui::TextWrapped("%s", m_error.c_str());
         ImGui::PopStyleColor();
         if (ImGui::SmallButton("dismiss")) m_error.clear();
+    }
+    if (!m_warning.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.3f, 1.0f));
+        ImGui::TextWrapped("%s", m_warning.c_str());
+        ImGui::PopStyleColor();
     }
     if (!m_shaderStatus.empty()) ImGui::TextWrapped("%s", m_shaderStatus.c_str());
     if (ImGui::CollapsingHeader("Tone mapping, exposure, passes", ImGuiTreeNodeFlags_DefaultOpen))

@@ -35,6 +35,7 @@ struct LoadedScene {
     render::RenderOptions options;
     std::optional<Camera> camera; ///< --camera; unset: the scene's
     Bounds subject;
+    std::vector<std::string> warnings; ///< shown in the window (a missing texture …)
 };
 
 /// Loads the scene at a path (or builtin name) with the command's options; throws

@@ -66,4 +66,8 @@ struct EncodedImage {
     }
 };
 
+/// 8-bit RGB from `width` × `height` RGBA8 pixels as OpenGL reads them back (row 0 at the
+/// bottom): row 0 at the top, alpha dropped.
+EncodedImage rgbFromGlRgba8(const std::uint8_t* rgba, int width, int height);
+
 } // namespace chiaro

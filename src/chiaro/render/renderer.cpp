@@ -195,21 +195,7 @@ const RenderOptions& Renderer::options() const {
 EncodedImage Renderer::readDisplay() const {
     const gpu::Texture2D& display = m->graph.texture("display");
     const std::vector<std::uint8_t> rgba = gpu::readRgba8(display);
-    const int W = display.width(), H = display.height();
-    EncodedImage out;
-    out.width = W;
-    out.height = H;
-    out.channels = 3;
-    out.bits = 8;
-    out.bytes8 = std::make_unique<std::uint8_t[]>(std::size_t(W) * std::size_t(H) * 3);
-    for (int y = 0; y < H; ++y) {
-        const std::size_t src = std::size_t(H - 1 - y) * std::size_t(W) * 4;
-        for (int x = 0; x < W; ++x)
-            for (int c = 0; c < 3; ++c)
-                out.bytes8[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 3 +
-                           std::size_t(c)] = rgba[src + std::size_t(x) * 4 + std::size_t(c)];
-    }
-    return out;
+    return rgbFromGlRgba8(rgba.data(), display.width(), display.height());
 }
 
 Image Renderer::readHdr() const {
