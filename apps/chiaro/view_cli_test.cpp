@@ -216,6 +216,35 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     expectSameFrame(readPng(d / "bloom.png"), readPng(d / "rb.png"), "bloom strength 0.2");
 }
 
+TEST(RenderCli, ViewerSkyMovesTheSunAsTheOptionDoes) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("sky");
+    // The spheres are lit by the default sky; the panel lowers its sun to 8°. Without eye
+    // adaptation each frame is exposed for itself, as the still is.
+    writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}},
+        {{"set": {{"name": "sun elevation", "value": 8}}}}, {{"wait": 2}},
+        {{"screenshot": "{0}/view.png"}}, {{"resize": [256, 144]}}, {{"wait": 2}},
+        {{"screenshot": "{0}/resized.png"}}])",
+                                             d.string()));
+    const std::string opts = "builtin:spheres --no-adaptation";
+    ASSERT_EQ(
+        runChiaro(fmt::format("view {} {} --script {}", opts, kSize, q(d / "script.json")), d).code,
+        0);
+    ASSERT_EQ(runChiaro(fmt::format("render {} {} --sun-elevation 8 -q -o {}", opts, kSize,
+                                    q(d / "render.png")),
+                        d)
+                  .code,
+              0);
+    ASSERT_EQ(runChiaro(fmt::format("render {} --size 256x144 --sun-elevation 8 -q -o {}", opts,
+                                    q(d / "render-small.png")),
+                        d)
+                  .code,
+              0);
+    expectSameFrame(readPng(d / "view.png"), readPng(d / "render.png"), "the sun at 8°");
+    expectSameFrame(readPng(d / "resized.png"), readPng(d / "render-small.png"),
+                    "the sun at 8° after a rebuild");
+}
+
 TEST(RenderCli, ViewerResizesAndReloadsWithoutLeakingGlObjects) {
     REQUIRE_DISPLAY();
     const fs::path d = testDir("leaks");

@@ -97,8 +97,11 @@ int ViewCommand::run(const Logger& log, bool quiet) const {
                     "render needs none");
     const viewer::SceneLoader loader = [&](const std::string& scene) {
         RenderSetup s = loadRenderSetup(o.setup, scene, log);
-        return viewer::LoadedScene{std::move(s.scene), s.options, s.camera, s.subject,
-                                   std::move(s.warnings)};
+        viewer::LoadedScene l{std::move(s.scene), s.options, s.camera, s.subject,
+                              std::move(s.warnings)};
+        if (s.sky) l.sky = s.skyParams;
+        l.skyRotationDegrees = o.setup.environmentRotation;
+        return l;
     };
     return viewer::runViewer(vo, o.setup.scene, loader, log);
 }

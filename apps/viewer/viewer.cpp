@@ -77,6 +77,8 @@ class Viewer {
     void frame(float dt);
     void drawPanels();
     void tunablePanel();
+    void skyPanel();
+    void setSky(const env::SkyParams& p); ///< the sun moves: sky, cube, shadows follow
     void inspectorPanel();
     void groundTruthPanel();
     void stepScript();
@@ -534,6 +536,14 @@ void Viewer::setControl(const std::string& name, const json& v) {
     } else if (name == "ui") {
         m_ui = v.get<bool>();
         return;
+    } else if (name == "sun elevation" || name == "sun azimuth" || name == "turbidity") {
+        if (!m_scene.sky) throw Error(fmt::format("{}: the scene is not lit by --sky", name));
+        env::SkyParams p = *m_scene.sky;
+        (name == "sun elevation" ? p.sunElevationDegrees
+         : name == "sun azimuth" ? p.sunAzimuthDegrees
+                                 : p.turbidity) = v.get<float>();
+        setSky(p);
+        return;
     } else {
         const render::RenderParameter& p = render::renderParameter(name);
         float* f = p.field(m_options);
@@ -709,6 +719,44 @@ void Viewer::tunablePanel() {
     }
 }
 
+void Viewer::setSky(const env::SkyParams& p) {
+    p.validate();
+    env::SkyLighting sky = env::skyLighting(p, m_scene.skyRotationDegrees);
+    sky.environment.backgroundRoughness = m_scene.scene.environment->backgroundRoughness;
+    m_renderer->updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
+    // The scene follows too, so that a later rebuild (a resize, an option) keeps this sky.
+    m_scene.scene.environment = sky.environment;
+    for (Light& l : m_scene.scene.lights)
+        if (l.type == Light::Type::Directional) {
+            l.direction = glm::normalize(sky.sun.direction);
+            l.intensity = sky.sun.intensity;
+            break;
+        }
+    m_scene.sky = p;
+}
+
+void Viewer::skyPanel() {
+    env::SkyParams p = *m_scene.sky;
+    bool changed = false;
+    ImGui::SliderFloat("sun elevation", &p.sunElevationDegrees, 0.0f, 90.0f, "%.1f°");
+    changed |= ImGui::IsItemDeactivatedAfterEdit(); // re-prefiltering takes a moment
+    ImGui::SliderFloat("sun azimuth", &p.sunAzimuthDegrees, 0.0f, 360.0f, "%.0f°");
+    changed |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::SliderFloat("turbidity", &p.turbidity, 1.7f, 10.0f, "%.1f");
+    changed |= ImGui::IsItemDeactivatedAfterEdit();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Preetham et al. 1999: 1.7 a clear sky .. 10 haze");
+    if (changed) {
+        try {
+            setSky(p);
+        } catch (const std::exception& e) {
+            fail(e.what());
+        }
+    } else {
+        *m_scene.sky = p; // the slider shows where it is while dragged
+    }
+}
+
 void Viewer::inspectorPanel() {
     const auto& g = m_renderer->graph();
     if (ImGui::BeginCombo("resource", m_inspect.c_str())) {
@@ -809,6 +857,7 @@ void Viewer::drawPanels() {
     if (!m_shaderStatus.empty()) ImGui::TextWrapped("%s", m_shaderStatus.c_str());
     if (ImGui::CollapsingHeader("Tone mapping, exposure, passes", ImGuiTreeNodeFlags_DefaultOpen))
         tunablePanel();
+    if (m_scene.sky && ImGui::CollapsingHeader("Sky (Preetham)")) skyPanel();
     if (ImGui::CollapsingHeader("Eye adaptation", ImGuiTreeNodeFlags_DefaultOpen)) {
         const render::AdaptationState a = m_renderer->adaptation();
         ImGui::Text("adapted %.3g cd/m²  measured %.3g cd/m²  EV100 %.1f", a.adaptedLuminance,

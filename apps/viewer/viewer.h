@@ -18,6 +18,7 @@
 // frame) · X HDR capture (EXR, cd/m²) · K record / stop a camera path · G ground-truth AO
 // · I inspector full window / picture-in-picture · R reload shaders · V v-sync · Esc quit.
 #include "chiaro/core/log.h"
+#include "chiaro/env/sky.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/scene/mesh.h"
 #include "chiaro/scene/scene.h"
@@ -36,6 +37,9 @@ struct LoadedScene {
     std::optional<Camera> camera; ///< --camera; unset: the scene's
     Bounds subject;
     std::vector<std::string> warnings; ///< shown in the window (a missing texture …)
+    /// Lit by an analytic sky: its parameters and rotation (the Sky panel moves its sun).
+    std::optional<env::SkyParams> sky;
+    float skyRotationDegrees = 0.0f;
 };
 
 /// Loads the scene at a path (or builtin name) with the command's options; throws
