@@ -8,6 +8,7 @@
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/render_parameters.h"
 #include "chiaro/scene/camera_path.h"
+#include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/operators.h"
 #include "ground_truth.h"
 #include "inspector.h"
@@ -78,6 +79,7 @@ class Viewer {
     void drawPanels();
     void tunablePanel();
     void skyPanel();
+    void histogramPanel();
     void setSky(const env::SkyParams& p); ///< the sun moves: sky, cube, shadows follow
     void inspectorPanel();
     void groundTruthPanel();
@@ -735,6 +737,50 @@ void Viewer::setSky(const env::SkyParams& p) {
     m_scene.sky = p;
 }
 
+void Viewer::histogramPanel() {
+    const std::vector<std::uint32_t> bins = m_renderer->luminanceHistogram();
+    int lo = -1, hi = -1;
+    for (int i = 0; i < int(bins.size()); ++i)
+        if (bins[std::size_t(i)]) {
+            if (lo < 0) lo = i;
+            hi = i;
+        }
+    if (lo < 0) {
+        ImGui::TextUnformatted("no lit pixels");
+        return;
+    }
+    lo = std::max(0, lo - 4);
+    hi = std::min(int(bins.size()) - 1, hi + 4);
+    const int n = hi - lo + 1;
+    std::vector<float> counts(static_cast<std::size_t>(n)), curve(static_cast<std::size_t>(n));
+    // The curve as the GPU applies it this frame: the renderer's settings, the eye's state.
+    ToneMapSettings ts = m_renderer->toneMapSettings();
+    const render::AdaptationState a = m_renderer->adaptation();
+    const render::LuminanceResult lum = m_renderer->luminance();
+    ts.frame = glsl::FrameLuminance{a.adaptedLuminance, lum.lowLuminance, lum.highLuminance,
+                                    lum.maxLuminance};
+    const glsl::GlobalCurve c = *globalCurve(m_options.op, ts);
+    const glsl::GlobalExposure e = glsl::exposureScale(c, *ts.frame);
+    auto log2L = [&](float bin) {
+        return render::kLuminanceHistogramLog2Min + bin * render::kLuminanceBinStops;
+    };
+    for (int i = 0; i < n; ++i) {
+        counts[std::size_t(i)] = float(bins[std::size_t(lo + i)]);
+        const float L = std::exp2(log2L(float(lo + i) + 0.5f));
+        const glm::vec3 d = glsl::globalToneMap(c.op, glm::vec3(L), e.scale, c.saturation,
+                                                e.whiteSq, e.lwMax, c.bias, e.ldScale);
+        curve[std::size_t(i)] = glsl::srgbOetf(d.y); // the display code, 0..1
+    }
+    ImGui::PlotHistogram("pixels", counts.data(), n, 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 70));
+    ImGui::PlotLines("display", curve.data(), n, 0, nullptr, 0.0f, 1.0f, ImVec2(0, 70));
+    ImGui::Text("%.3g .. %.3g cd/m², %.2f-stop bins", double(std::exp2(log2L(float(lo)))),
+                double(std::exp2(log2L(float(hi + 1)))), double(render::kLuminanceBinStops));
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("The histogram of the frame's log2 luminance (the luminance pass's), "
+                          "and under it the display value the current curve and exposure give "
+                          "each bin");
+}
+
 void Viewer::skyPanel() {
     env::SkyParams p = *m_scene.sky;
     bool changed = false;
@@ -791,10 +837,10 @@ void Viewer::groundTruthPanel() {
                     m_gt->targetSamples());
     }
     if (m_gtResult)
-        ImGui::Text("reference: %d rays/pixel, %.2f s (%.1f Mrays/s)", m_gtResult->samples,
+        ImGui::Text("Embree: %d rays/px, %.2f s, %.1f Mrays/s", m_gtResult->samples,
                     m_gtResult->seconds, m_gtResult->mraysPerSecond);
     if (m_gtError) {
-        ImGui::Text("SSAO vs ray traced: RMSE %.4f, bias %+.4f", m_gtError->rmse, m_gtError->bias);
+        ImGui::Text("SSAO: RMSE %.4f  bias %+.4f", m_gtError->rmse, m_gtError->bias);
         const float w = ImGui::GetContentRegionAvail().x;
         const float h = w * float(m_gtHeat.height()) / float(std::max(m_gtHeat.width(), 1));
         ImGui::TextUnformatted("|SSAO - reference| on 0 .. 0.5:");
@@ -838,10 +884,14 @@ void Viewer::drawPanels() {
         ImGui::Text("  %s  %dx%d", m_sceneName.c_str(), m_width, m_height);
         ImGui::EndMainMenuBar();
     }
+    // The layout: controls on the left, measurements on the right, pictures (ground truth,
+    // the inspected resource) at the bottom between them.
+    constexpr float kLeftWidth = 440.0f;
     ImGui::SetNextWindowPos(ImVec2(8, 28), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(440, float(m_height) * 0.9f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(kLeftWidth, 0),
+                                        ImVec2(kLeftWidth, float(m_height) - 36));
     ImGui::SetNextWindowBgAlpha(0.85f);
-    ImGui::Begin("chiaro");
+    ImGui::Begin("chiaro", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     ImGui::PushItemWidth(-190.0f); // room for the labels
     if (!m_error.empty()) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.35f, 1.0f));
@@ -858,6 +908,22 @@ void Viewer::drawPanels() {
     if (ImGui::CollapsingHeader("Tone mapping, exposure, passes", ImGuiTreeNodeFlags_DefaultOpen))
         tunablePanel();
     if (m_scene.sky && ImGui::CollapsingHeader("Sky (Preetham)")) skyPanel();
+    if (ImGui::CollapsingHeader("Inspector")) inspectorPanel();
+    if (ImGui::CollapsingHeader("Ground truth AO")) {
+        ImGui::SliderInt("rays per pixel", &m_gtSamples, 16, 4096, "%d",
+                         ImGuiSliderFlags_Logarithmic);
+        if (ImGui::Button("ray-trace this view (G)")) startGroundTruth(m_gtSamples);
+    }
+    ImGui::PopItemWidth();
+    ImGui::End();
+    // What the frame measures, in a window of its own on the right: the eye, the histogram
+    // under the curve, the GPU's time.
+    const float mw = std::min(400.0f, float(m_width) * 0.32f);
+    ImGui::SetNextWindowPos(ImVec2(float(m_width) - mw - 8, 28), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(mw, 0), ImVec2(mw, float(m_height) - 36));
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::Begin("frame", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::PushItemWidth(-110.0f);
     if (ImGui::CollapsingHeader("Eye adaptation", ImGuiTreeNodeFlags_DefaultOpen)) {
         const render::AdaptationState a = m_renderer->adaptation();
         ImGui::Text("adapted %.3g cd/m²  measured %.3g cd/m²  EV100 %.1f", a.adaptedLuminance,
@@ -893,17 +959,15 @@ void Viewer::drawPanels() {
             ImGui::PlotLines("frame ms", ms.data(), int(ms.size()), 0, nullptr, 0.0f, FLT_MAX,
                              ImVec2(0, 50));
     }
-    if (ImGui::CollapsingHeader("Inspector")) inspectorPanel();
-    if (ImGui::CollapsingHeader("Ground truth AO")) {
-        ImGui::SliderInt("rays per pixel", &m_gtSamples, 16, 4096, "%d",
-                         ImGuiSliderFlags_Logarithmic);
-        if (ImGui::Button("ray-trace this view (G)")) startGroundTruth(m_gtSamples);
-    }
+    if (ImGui::CollapsingHeader("Histogram and tone curve", ImGuiTreeNodeFlags_DefaultOpen))
+        histogramPanel();
     ImGui::PopItemWidth();
     ImGui::End();
-    if (m_gt) { // its own window, top right, while a trace or its result is there
-        const float w = std::min(420.0f, float(m_width) * 0.35f);
-        ImGui::SetNextWindowPos(ImVec2(float(m_width) - w - 8, 28), ImGuiCond_Always);
+    const float middle = std::max(0.0f, float(m_width) - kLeftWidth - mw - 32);
+    if (m_gt) { // its own window, bottom left of the middle, while a trace or its result is
+        const float w = std::clamp(middle * 0.7f, 300.0f, 420.0f);
+        ImGui::SetNextWindowPos(ImVec2(kLeftWidth + 16, float(m_height) - 8), ImGuiCond_Always,
+                                ImVec2(0, 1));
         ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);
         ImGui::SetNextWindowBgAlpha(0.85f);
         bool open = true;
@@ -916,12 +980,12 @@ void Viewer::drawPanels() {
             m_gtError.reset();
         }
     }
-    // Picture-in-picture of the inspected resource, bottom right.
+    // Picture-in-picture of the inspected resource, bottom right of the middle.
     if (m_inspect != "none" && !m_inspectFull && m_inspected) {
-        const float w = float(m_width) * 0.3f;
+        const float w = std::clamp(middle * 0.5f - 16, 200.0f, float(m_width) * 0.3f);
         const float h = w * float(m_inspected->height()) / float(std::max(m_inspected->width(), 1));
-        ImGui::SetNextWindowPos(ImVec2(float(m_width) - w - 24, float(m_height) - h - 48),
-                                ImGuiCond_Always);
+        ImGui::SetNextWindowPos(ImVec2(float(m_width) - mw - 16, float(m_height) - 8),
+                                ImGuiCond_Always, ImVec2(1, 1));
         ImGui::Begin(m_inspect.c_str(), nullptr,
                      ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
         ImGui::Image(ImTextureID(std::intptr_t(m_inspected->id())), ImVec2(w, h), ImVec2(0, 1),

@@ -220,6 +220,10 @@ LuminanceResult Renderer::luminance() const {
     return m->luminance->read();
 }
 
+std::vector<std::uint32_t> Renderer::luminanceHistogram() const {
+    return m->luminance->histogram();
+}
+
 std::vector<gpu::GpuTimers::Entry> Renderer::passTimes() {
     return m->graph.passTimes();
 }

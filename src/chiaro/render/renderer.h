@@ -92,6 +92,8 @@ class Renderer {
     Image readAo() const;
     render::AdaptationState adaptation() const;
     render::LuminanceResult luminance() const;
+    /// The last frame's luminance histogram (LuminancePass::histogram).
+    std::vector<std::uint32_t> luminanceHistogram() const;
     /// Per-pass GPU times (ms) as last measured, stages nested after their pass.
     std::vector<gpu::GpuTimers::Entry> passTimes();
     /// The tone-mapping settings of the renderer's curve (`chiaro tonemap`'s, for a frame in

@@ -109,6 +109,33 @@ TEST(Renderer, ManualEv100PinsTheExposure) {
     EXPECT_NEAR(r.adaptation().ev100, 10.0f, 1e-4f);
 }
 
+TEST(Renderer, LuminanceHistogramCountsEveryLitPixelInItsBin) {
+    gpu::EglContext context;
+    RenderOptions o;
+    o.width = 64;
+    o.height = 36;
+    const RenderScene scene = builtinScene();
+    Renderer r(scene, o);
+    r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+    const std::vector<std::uint32_t> bins = r.luminanceHistogram();
+    ASSERT_EQ(bins.size(), std::size_t(kLuminanceHistogramBins));
+    double total = 0;
+    int lo = -1, hi = -1;
+    for (int i = 0; i < kLuminanceHistogramBins; ++i) {
+        total += bins[std::size_t(i)];
+        if (bins[std::size_t(i)] && lo < 0) lo = i;
+        if (bins[std::size_t(i)]) hi = i;
+    }
+    const LuminanceResult lum = r.luminance();
+    EXPECT_EQ(total, lum.positivePixels);
+    // The darkest and brightest pixels fall in the first and last occupied bins.
+    auto bin = [](float L) {
+        return int((std::log2(L) - kLuminanceHistogramLog2Min) / kLuminanceBinStops);
+    };
+    EXPECT_NEAR(lo, bin(lum.minLuminance), 1);
+    EXPECT_NEAR(hi, bin(lum.maxLuminance), 1);
+}
+
 TEST(Renderer, RefusesBadOptionsAndScenes) {
     gpu::EglContext context;
     RenderOptions o;

@@ -68,4 +68,12 @@ LuminanceResult LuminancePass::read() const {
     return r;
 }
 
+std::vector<std::uint32_t> LuminancePass::histogram() const {
+    // The Measure buffer: four uints, 64 partial sums, then the bins (std430).
+    constexpr std::size_t kBinsOffset = 4 * sizeof(std::uint32_t) + 64 * sizeof(float);
+    std::vector<std::uint32_t> bins(kLuminanceHistogramBins);
+    m_measureBuffer.download(bins.data(), bins.size() * sizeof(std::uint32_t), kBinsOffset);
+    return bins;
+}
+
 } // namespace chiaro::render

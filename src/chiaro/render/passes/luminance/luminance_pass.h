@@ -25,6 +25,9 @@ struct LuminanceResult {
 
 /// Width of one histogram bin in stops (log2 L), for tolerances.
 inline constexpr float kLuminanceBinStops = 40.0f / 256.0f;
+/// The histogram's bins and the log2 L of its lower edge (luminance_layout.glsl).
+inline constexpr int kLuminanceHistogramBins = 256;
+inline constexpr float kLuminanceHistogramLog2Min = -20.0f;
 
 /// In a frame graph ("luminance") it reads `hdr` and publishes its result buffer as
 /// `luminance`.
@@ -40,6 +43,9 @@ class LuminancePass final : public RenderPass {
     explicit LuminancePass(const Params& params);
     void run(const gpu::Texture2D& hdr, const Params& params);
     LuminanceResult read() const; ///< read-back (stalls): tests and reports only
+    /// The last frame's histogram of positive luminance: kLuminanceHistogramBins bins of
+    /// log2 L, evenly from 2^-20 to 2^20 (luminance_layout.glsl). Read-back (stalls).
+    std::vector<std::uint32_t> histogram() const;
     const gpu::Program& resolveProgram() const { return m_resolve; }
     const gpu::Buffer& result() const { return m_result; }
 
