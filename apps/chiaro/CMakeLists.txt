@@ -4,7 +4,8 @@ add_executable(chiaro main.cpp cli_util.cpp tonemap_options.cpp info_command.cpp
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_ao chiaro_env chiaro_render chiaro_io
   chiaro_viewer CLI11::CLI11)
 # Run from a build folder, the viewer's hot reload reads the source tree's shaders.
-target_compile_definitions(chiaro PRIVATE CHIARO_SOURCE_SHADERS="${PROJECT_SOURCE_DIR}/shaders")
+target_compile_definitions(chiaro PRIVATE CHIARO_SOURCE_SHADERS="${PROJECT_SOURCE_DIR}/shaders"
+  CHIARO_BUILD_DIR="${CMAKE_BINARY_DIR}")
 install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)

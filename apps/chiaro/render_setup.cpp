@@ -201,10 +201,6 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
         }
         early.validate();
     }
-    for (const auto& [name, value] : o.tunables)
-        if (render::renderParameter(name).pass == "ao" && o.ao == "none")
-            throw UsageError(
-                fmt::format("{} needs --ao METHOD", render::renderParameter(name).option));
     if (!o.sky.empty() && o.sky != "preetham" && o.sky != "none") {
         if (o.sky == "hosek")
             throw UsageError("--sky hosek: the Hosek-Wilkie dataset is not built in (its tables "
@@ -279,6 +275,17 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         !o.given("--ambient") && !builtin)
         log.warn("{}: the scene defines no lights and --sky none was given: it will be black",
                  sceneArg);
+    for (const auto& [name, value] : o.tunables) {
+        const render::RenderParameter& p = render::renderParameter(name);
+        if (p.pass == "ao" && o.ao == "none")
+            log.warn("{} has no effect without --ao METHOD", p.option);
+        if (p.pass == "adaptation" && name != "key" && (o.noAdaptation || o.given("--ev100")))
+            log.warn("{} has no effect with {}", p.option,
+                     o.noAdaptation ? "--no-adaptation" : "a manual --ev100");
+        if (name == "key" && o.noAdaptation && !o.given("--ev100"))
+            log.warn("--key has no effect with --no-adaptation: a still exposed for itself gets "
+                     "Reinhard's automatic key, as chiaro tonemap gives it");
+    }
     for (const char* opt : {"--turbidity", "--sun-elevation", "--sun-azimuth", "--albedo"})
         if (!useSky && o.given(opt))
             log.warn("{} has no effect without --sky preetham (the scene has its own lights)", opt);

@@ -198,10 +198,13 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"screenshot": "{0}/with.png"}},
         {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 3}},
         {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
-        {{"wait": 3}}, {{"screenshot": "{0}/bloom.png"}}])",
+        {{"screenshot": "{0}/bloom.png"}}, {{"wait": 2}}])",
                                              d.string()));
-    const CliRun v = runChiaro(
-        fmt::format("view {} --ambient 40 --ao gtao --script {}", kSize, q(d / "script.json")), d);
+    // --screenshot writes the last frame when the script ends by itself.
+    const CliRun v = runChiaro(fmt::format("view {} --ambient 40 --ao gtao --script {} "
+                                           "--screenshot {}",
+                                           kSize, q(d / "script.json"), q(d / "last.png")),
+                               d);
     ASSERT_EQ(v.code, 0) << v.err;
     // The room's own ambient is dim: a brighter one makes the AO plain to see.
     const std::string base = fmt::format("render {} -q --ambient 40", kSize);
@@ -213,7 +216,11 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     expectSameFrame(with, readPng(d / "rao.png"), "AO on");
     expectSameFrame(without, readPng(d / "r.png"), "AO switched off");
     EXPECT_GT(meanDifference(with, without), 0.5) << "switching AO off changed nothing";
-    expectSameFrame(readPng(d / "bloom.png"), readPng(d / "rb.png"), "bloom strength 0.2");
+    // The screenshot right after the change already shows it.
+    const Rgb8 bloom = readPng(d / "bloom.png");
+    expectSameFrame(bloom, readPng(d / "rb.png"), "bloom strength 0.2");
+    EXPECT_GT(meanDifference(bloom, without), 0.2) << "the bloom strength changed nothing";
+    expectSameFrame(readPng(d / "last.png"), bloom, "--screenshot at the script's end");
 }
 
 TEST(RenderCli, ViewerSkyMovesTheSunAsTheOptionDoes) {
@@ -257,8 +264,12 @@ TEST(RenderCli, ViewerResizesAndReloadsWithoutLeakingGlObjects) {
     script.push_back({{"wait", 3}});
     script.push_back({{"stats", (d / "s1.json").string()}});
     for (int i = 0; i < 20; ++i) {
-        script.push_back({{"open", i % 2 ? "builtin" : "builtin:spheres"}});
+        script.push_back({{"open", i % 2 ? "builtin:spheres" : "builtin"}});
         script.push_back({{"wait", 1}});
+        if (i == 1) { // the spheres' own count, once, before 18 more loads
+            script.push_back({{"wait", 2}});
+            script.push_back({{"stats", (d / "spheres.json").string()}});
+        }
     }
     script.push_back({{"wait", 3}});
     script.push_back({{"stats", (d / "s2.json").string()}});
@@ -269,9 +280,10 @@ TEST(RenderCli, ViewerResizesAndReloadsWithoutLeakingGlObjects) {
     const json s0 = readJson(d / "s0.json"), s1 = readJson(d / "s1.json"),
                s2 = readJson(d / "s2.json");
     EXPECT_EQ(s1["width"], 320);
-    EXPECT_EQ(s2["scene"], "builtin");
+    EXPECT_EQ(s2["scene"], "builtin:spheres"); // the opens happened
     EXPECT_EQ(s1["gl_names"], s0["gl_names"]) << "20 resizes leaked GL objects";
-    EXPECT_EQ(s2["gl_names"], s0["gl_names"]) << "20 scene loads leaked GL objects";
+    EXPECT_EQ(s2["gl_names"], readJson(d / "spheres.json")["gl_names"])
+        << "18 more scene loads leaked GL objects";
     EXPECT_EQ(s2["error"], "");
 }
 
@@ -281,7 +293,9 @@ TEST(RenderCli, ViewerHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
     fs::copy(fs::path(CHIARO_SOURCE_DIR) / "shaders", d / "shaders", fs::copy_options::recursive);
     writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"screenshot": "{0}/before.png"}},
         {{"stats": "{0}/ready.json"}}, {{"wait-file": "{0}/broken"}}, {{"reload-shaders": true}},
-        {{"wait": 2}}, {{"stats": "{0}/after.json"}}, {{"screenshot": "{0}/after.png"}}])",
+        {{"wait": 2}}, {{"stats": "{0}/after.json"}}, {{"screenshot": "{0}/after.png"}},
+        {{"drop": "builtin:spheres"}}, {{"wait": 2}}, {{"stats": "{0}/dropped.json"}},
+        {{"screenshot": "{0}/dropped.png"}}])",
                                              d.string()));
     const std::string cmd =
         fmt::format("'{}' view {} --shader-dir {} --script {} >{} 2>&1", CHIARO_EXE, kSize,
@@ -303,6 +317,43 @@ TEST(RenderCli, ViewerHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
     EXPECT_NE(error.find("global_tonemap.comp:3"), std::string::npos) << error;
     EXPECT_NE(after["shader_status"].get<std::string>().find("last good"), std::string::npos);
     expectSameFrame(readPng(d / "after.png"), readPng(d / "before.png"), "the last good program");
+    // A scene that loads but cannot be rendered with the broken shader keeps the old one.
+    const json dropped = readJson(d / "dropped.json");
+    EXPECT_EQ(dropped["scene"], "builtin");
+    EXPECT_NE(dropped["error"].get<std::string>().find("global_tonemap.comp:3"), std::string::npos)
+        << dropped["error"];
+    expectSameFrame(readPng(d / "dropped.png"), readPng(d / "before.png"), "the scene kept");
+}
+
+TEST(RenderCli, ViewerInspectsEveryKindOfTexture) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("inspect");
+    // The spheres under the default sky: a shadow map (a depth texture that compares), the
+    // DFG table (32x32), the padded G-buffer (a guard band), AO at half resolution.
+    const char* names[] = {"shadow.map",        "env.dfg", "gbuffer.depth", "gbuffer.normal",
+                           "gbuffer.viewDepth", "ao",      "hdr",           "display"};
+    json script = json::array({{{"wait", 2}}});
+    for (const char* n : names) {
+        script.push_back({{"set", {{"name", "inspect"}, {"value", n}}}});
+        script.push_back({{"set", {{"name", "inspect-mode"}, {"value", "full"}}}});
+        script.push_back({{"screenshot", (d / (std::string(n) + ".png")).string()}, {"ui", true}});
+        script.push_back({{"stats", (d / (std::string(n) + ".json")).string()}});
+    }
+    writeFile(d / "script.json", script.dump());
+    const CliRun v = runChiaro(fmt::format("view builtin:spheres {} --ao gtao --ao-half-res "
+                                           "--ao-guard-band 16 --hide-ui --script {}",
+                                           kSize, q(d / "script.json")),
+                               d);
+    ASSERT_EQ(v.code, 0) << v.err;
+    for (const char* n : names) {
+        const json s = readJson(d / (std::string(n) + ".json"));
+        EXPECT_EQ(s["error"], "") << n;
+        EXPECT_NE(s["probe"].get<std::string>().find(n), std::string::npos) << n << s["probe"];
+        const Rgb8 shot = readPng(d / (std::string(n) + ".png"));
+        std::size_t lit = 0;
+        for (std::uint8_t c : shot.px) lit += c > 8;
+        EXPECT_GT(lit, shot.px.size() / 20) << n << ": the full-window view is black";
+    }
 }
 
 TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {

@@ -4,7 +4,9 @@
 #include "cli_util.h"
 #include "render_setup.h"
 #include "viewer.h"
+#include "viewer_script.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace fs = std::filesystem;
@@ -83,22 +85,37 @@ int ViewCommand::run(const Logger& log, bool quiet) const {
     vo.screenshot = o.screenshot;
     vo.script = o.script;
     vo.captureDirectory = o.captureDir;
-    if (!o.shaderDir.empty()) vo.shaderDirectory = o.shaderDir;
-#ifdef CHIARO_SOURCE_SHADERS
-    else if (fs::is_directory(CHIARO_SOURCE_SHADERS))
-        vo.shaderDirectory = CHIARO_SOURCE_SHADERS; // run from a build folder
+    if (!o.shaderDir.empty()) {
+        vo.shaderDirectory = o.shaderDir;
+        vo.shaderDirectoryFromStart = true;
+    }
+#if defined(CHIARO_SOURCE_SHADERS) && defined(CHIARO_BUILD_DIR)
+    else {
+        // Run from its build folder (not installed), R reloads the source tree's shaders.
+        std::error_code ec;
+        const fs::path exe = fs::canonical("/proc/self/exe", ec);
+        const fs::path build = fs::weakly_canonical(CHIARO_BUILD_DIR, ec);
+        const auto [b, e] = std::mismatch(build.begin(), build.end(), exe.begin(), exe.end());
+        if (!ec && b == build.end() && fs::is_directory(CHIARO_SOURCE_SHADERS))
+            vo.shaderDirectory = CHIARO_SOURCE_SHADERS;
+    }
 #endif
     if (!vo.shaderDirectory.empty() && !fs::is_directory(vo.shaderDirectory))
         throw IoError(vo.shaderDirectory, "--shader-dir: not a folder");
-    if (!o.script.empty() && !fs::exists(o.script)) throw IoError(o.script, "no such script");
+    if (!o.script.empty()) viewer::loadScript(o.script); // a bad script fails before a window
+
     if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
         throw Error("chiaro view needs a display: none is set (DISPLAY). Over SSH use ssh -X, "
                     "or run it under xvfb-run with --frames N --screenshot FILE; chiaro "
                     "render needs none");
     const viewer::SceneLoader loader = [&](const std::string& scene) {
         RenderSetup s = loadRenderSetup(o.setup, scene, log);
-        viewer::LoadedScene l{std::move(s.scene), s.options, s.camera, s.subject,
-                              std::move(s.warnings)};
+        viewer::LoadedScene l;
+        l.scene = std::move(s.scene);
+        l.options = s.options;
+        l.camera = s.camera;
+        l.subject = s.subject;
+        l.warnings = std::move(s.warnings);
         if (s.sky) l.sky = s.skyParams;
         l.skyRotationDegrees = o.setup.environmentRotation;
         return l;

@@ -36,6 +36,7 @@ class GroundTruthAo {
     std::string error() const;
     const Camera& camera() const { return m_camera; }
     int targetSamples() const { return m_samples; }
+    float radius() const { return m_radius; }
 
   private:
     void run(RenderScene scene);

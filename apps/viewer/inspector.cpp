@@ -62,7 +62,11 @@ InspectView defaultInspectView(const std::string& name, GLenum format) {
     return v;
 }
 
-Inspector::Inspector() : m_program(gpu::Program::compute(gpu::loadShader("viewer/inspect.comp"))) {}
+Inspector::Inspector()
+    : m_program(gpu::Program::compute(gpu::loadShader("viewer/inspect.comp"))),
+      m_sampler(GL_NEAREST, GL_CLAMP_TO_EDGE) {
+    glSamplerParameteri(m_sampler.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
+}
 
 const gpu::Texture2D& Inspector::draw(const gpu::Texture2D& source, const InspectView& view) {
     if (m_target.width() != source.width() || m_target.height() != source.height())
@@ -73,8 +77,12 @@ const gpu::Texture2D& Inspector::draw(const gpu::Texture2D& source, const Inspec
     m_program.set("uLo", view.lo);
     m_program.set("uHi", view.hi);
     glBindTextureUnit(0, source.id());
+    // A sampler object of its own: no depth comparison (the shadow map's texture compares),
+    // plain texel fetches of any format.
+    glBindSampler(0, m_sampler.id());
     glBindImageTexture(0, m_target.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
     gpu::dispatch2D(m_program, source.width(), source.height());
+    glBindSampler(0, 0);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     return m_target;

@@ -34,6 +34,7 @@ class Inspector {
 
   private:
     gpu::Program m_program;
+    gpu::Sampler m_sampler;
     gpu::Texture2D m_target;
 };
 

@@ -10,14 +10,14 @@ namespace chiaro::viewer {
 // Yaw 0 looks along -Z; yaw turns about +Y (counter-clockwise seen from above); pitch > 0
 // looks down on the centre.
 OrbitCamera::OrbitCamera(const Camera& c) {
-    const glm::vec3 d = c.target - c.eye;
-    m_distance = std::max(glm::length(d), 1e-4f);
-    const glm::vec3 f = d / m_distance;
-    m_yaw = glm::degrees(std::atan2(-f.x, -f.z));
-    m_pitch = glm::degrees(std::asin(std::clamp(-f.y, -1.0f, 1.0f)));
+    reset(c);
+    speed = std::max(m_distance, 1e-3f) * 0.5f;
+}
+
+void OrbitCamera::reset(const Camera& c) {
     m_centre = c.target;
     m_fovY = c.fovYDegrees;
-    speed = std::max(m_distance, 1e-3f) * 0.5f;
+    setCentre(c.target, c.eye);
 }
 
 void OrbitCamera::frame(const Bounds& b, float fovYDegrees) {
@@ -67,13 +67,17 @@ void OrbitCamera::fly(float forwardUnits, float rightUnits, float upUnits) {
 }
 
 void OrbitCamera::setCentre(glm::vec3 c) {
-    const glm::vec3 eye = m_centre - forward() * m_distance;
+    setCentre(c, m_centre - forward() * m_distance);
+}
+
+void OrbitCamera::setCentre(glm::vec3 c, glm::vec3 eye) {
     m_centre = c;
     const glm::vec3 d = c - eye;
     m_distance = std::max(glm::length(d), 1e-4f);
     const glm::vec3 f = d / m_distance;
     m_yaw = glm::degrees(std::atan2(-f.x, -f.z));
-    m_pitch = glm::degrees(std::asin(std::clamp(-f.y, -1.0f, 1.0f)));
+    m_pitch = std::clamp(glm::degrees(std::asin(std::clamp(-f.y, -1.0f, 1.0f))), -kMaxPitchDegrees,
+                         kMaxPitchDegrees);
 }
 
 Camera OrbitCamera::camera(int width, int height) const {

@@ -14,8 +14,11 @@ class OrbitCamera {
     static constexpr float kMaxPitchDegrees = 89.0f;
 
     OrbitCamera() = default;
-    /// Takes a camera's eye, target and field of view (orbiting its target).
+    /// Takes a camera's eye, target and field of view (orbiting its target); the pitch is
+    /// clamped to ±kMaxPitchDegrees (a camera looking straight down has no up vector).
     explicit OrbitCamera(const Camera& camera);
+    /// The same, keeping the mode (orbit or fly) and the speed.
+    void reset(const Camera& camera);
     /// Orbits the bounds' centre from the front, at a distance that frames them.
     void frame(const Bounds& bounds, float fovYDegrees);
     /// A left-drag of (dx, dy) pixels: yaw about +Y and pitch, around the centre; in fly mode
@@ -42,6 +45,7 @@ class OrbitCamera {
 
   private:
     glm::vec3 forward() const; ///< from the eye towards the centre
+    void setCentre(glm::vec3 centre, glm::vec3 eye);
     glm::vec3 m_centre{0.0f};
     float m_distance = 5.0f, m_yaw = 0.0f, m_pitch = 0.0f, m_fovY = 45.0f;
     bool m_fly = false;

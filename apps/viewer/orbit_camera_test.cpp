@@ -58,3 +58,22 @@ TEST(OrbitCamera, FramesBoundsWholly) {
     // The bounding sphere fits the vertical field of view.
     EXPECT_GE(glm::distance(c.eye, c.target) * std::sin(glm::radians(22.5f)), b.radius());
 }
+
+TEST(OrbitCamera, ACameraLookingStraightDownStaysValidAndResetKeepsTheMode) {
+    Camera c;
+    c.eye = {0, 5, 0};
+    c.target = {0, 0, 0};
+    c.up = {0, 0, -1}; // valid for the input, not for an orbit with +Y up
+    OrbitCamera o(c);
+    EXPECT_NEAR(o.pitchDegrees(), OrbitCamera::kMaxPitchDegrees, 1e-4f);
+    EXPECT_NO_THROW(o.camera(64, 64).validate());
+    o.setFly(true);
+    o.speed = 7.0f;
+    Camera d;
+    d.eye = {1, 1, 1};
+    d.target = {0, 1, 0};
+    o.reset(d);
+    EXPECT_TRUE(o.flying());
+    EXPECT_EQ(o.speed, 7.0f);
+    EXPECT_NEAR(glm::distance(o.camera(64, 64).eye, d.eye), 0.0f, 1e-5f);
+}

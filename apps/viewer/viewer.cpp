@@ -25,6 +25,7 @@
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <imgui_internal.h> // ErrorCheckEndFrameRecover: a panel that threw leaves no window open
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -68,6 +69,7 @@ class Viewer {
     void onCursor(double x, double y);
     void onScroll(double dy);
     void onDrop(const std::string& path);
+    void showError(const std::string& what) { fail(what); }
 
   private:
     void open(const std::string& path, bool first);
@@ -86,6 +88,8 @@ class Viewer {
     void stepScript();
     void setControl(const std::string& name, const json& value);
     Camera currentCamera() const;
+    /// The part of a texture that is the frame: (x0, y0, x1, y1) in its texels.
+    glm::ivec4 frameRegion(const gpu::Texture2D& t) const;
     void screenshot(const fs::path& path);
     void hdrCapture(const fs::path& path);
     void startGroundTruth(int samples);
@@ -96,8 +100,13 @@ class Viewer {
         if (what != m_error) m_log.warn("{}", what); // once, not every frame it recurs
         m_error = what;
     }
+    /// The next name not taken: captures of earlier sessions are kept.
     fs::path capturePath(const char* stem, const char* ext) {
-        return m_opt.captureDirectory / fmt::format("{}-{:04d}{}", stem, m_captures++, ext);
+        fs::path p;
+        do {
+            p = m_opt.captureDirectory / fmt::format("{}-{:04d}{}", stem, m_captures++, ext);
+        } while (fs::exists(p));
+        return p;
     }
 
     ViewerOptions m_opt;
@@ -109,6 +118,7 @@ class Viewer {
     std::string m_sceneName;
     render::RenderOptions m_options;              ///< what the panels ask for
     std::optional<render::SsaoParams> m_aoWhenOn; ///< the AO to turn back on
+    int m_aoQuality = 2;                          ///< the panel's preset (high)
     std::unique_ptr<render::Renderer> m_renderer;
     int m_width = 0, m_height = 0; ///< the renderer's size (the framebuffer's)
     int m_failedWidth = 0, m_failedHeight = 0;
@@ -165,6 +175,17 @@ Viewer* viewerOf(GLFWwindow* w) {
     return static_cast<Viewer*>(glfwGetWindowUserPointer(w));
 }
 
+/// Runs an input handler from one of GLFW's C callbacks: no exception may unwind through
+/// GLFW's frames, so a failure becomes the window's error line.
+template <class F>
+void guarded(GLFWwindow* w, F&& f) {
+    try {
+        f(*viewerOf(w));
+    } catch (const std::exception& e) {
+        viewerOf(w)->showError(e.what());
+    }
+}
+
 Viewer::~Viewer() {
     m_gt.reset();
     if (m_context) {
@@ -183,32 +204,40 @@ Viewer::~Viewer() {
 
 void Viewer::open(const std::string& path, bool first) {
     try {
+        // Everything is made aside and taken only once the new renderer exists: a scene
+        // that loads but cannot be rendered (a broken shader in the hot-reload folder, a
+        // texture past the GPU's limits) leaves the current one running, untouched.
         LoadedScene s = m_loader(path);
+        render::RenderOptions o = s.options;
+        o.keepAllResources = true;
+        o.width = m_width;
+        o.height = m_height;
+        const Camera camera = s.camera ? *s.camera : cameraOnPath(s.scene, 0.0f, m_width, m_height);
+        auto renderer = std::make_unique<render::Renderer>(s.scene, o);
         m_gt.reset();
         m_gtResult.reset();
         m_gtError.reset();
+        m_renderer = std::move(renderer);
         m_scene = std::move(s);
         m_sceneName = path;
-        m_options = m_scene.options;
-        m_options.keepAllResources = true;
-        if (m_options.ssao)
+        m_options = o;
+        m_aoQuality = 2;
+        if (m_options.ssao) {
             m_aoWhenOn = m_options.ssao;
-        else {
+        } else {
             m_aoWhenOn = render::SsaoParams{};
             m_aoWhenOn->radius = defaultAoRadius(m_scene.subject, m_scene.scene.unitsAreMetres);
         }
-        m_exact = m_scene.camera
-                      ? m_scene.camera
-                      : std::optional(cameraOnPath(m_scene.scene, 0.0f, m_width, m_height));
-        m_orbit = OrbitCamera(*m_exact);
+        m_exact = camera;
+        m_orbit = OrbitCamera(camera);
         if (!m_scene.subject.empty()) m_orbit.speed = m_scene.subject.radius() * 0.5f;
         m_cameraIndex = 0;
-        m_renderer.reset(); // the old scene's GPU memory goes before the new one's comes
-        if (!rebuild()) throw Error(m_error);
+        m_cut = true;
         m_error.clear();
         m_warning.clear();
         for (const std::string& w : m_scene.warnings)
             m_warning += (m_warning.empty() ? "" : "\n") + w;
+        glfwSetWindowTitle(m_context->window(), fmt::format("chiaro view: {}", path).c_str());
         m_log.info("view: {}", path);
     } catch (const std::exception& e) {
         if (first) throw;
@@ -278,7 +307,7 @@ void Viewer::onKey(int key, int mods) {
         if (cams.empty()) break;
         m_cameraIndex = (m_cameraIndex + 1) % int(cams.size());
         m_exact = cams[std::size_t(m_cameraIndex)];
-        m_orbit = OrbitCamera(*m_exact);
+        m_orbit.reset(*m_exact);
         m_cut = true;
         break;
     }
@@ -306,6 +335,7 @@ void Viewer::onKey(int key, int mods) {
                  "--shader-dir)");
             break;
         }
+        if (!m_shaderDirectory) m_shaderDirectory.emplace(m_opt.shaderDirectory); // from now on
         if (rebuild()) {
             m_shaderStatus =
                 fmt::format("shaders reloaded from {}", m_opt.shaderDirectory.string());
@@ -335,7 +365,7 @@ void Viewer::onButton(int button, bool down, int mods) {
         const auto& g = m_renderer->graph();
         if (!g.has("gbuffer.viewDepth")) return;
         const gpu::Texture2D& d = g.texture("gbuffer.viewDepth");
-        const int band = m_options.aoGuardBand;
+        const int band = m_renderer->options().aoGuardBand;
         const int px = int(m_mouseX) + band, py = m_height - 1 - int(m_mouseY) + band;
         const float z = Inspector::probe(d, px, py).x;
         if (z > 0) {
@@ -343,7 +373,7 @@ void Viewer::onButton(int button, bool down, int mods) {
             const Ray ray = c.primaryRay(float(m_mouseX), float(m_mouseY));
             const glm::vec3 forward = glm::normalize(c.target - c.eye);
             m_exact.reset();
-            m_orbit = OrbitCamera(c);
+            m_orbit.reset(c);
             m_orbit.setCentre(c.eye + ray.direction * (z / glm::dot(ray.direction, forward)));
         }
     }
@@ -356,7 +386,7 @@ void Viewer::onCursor(double x, double y) {
     m_mouseY = y;
     if (!m_buttons[0] && !m_buttons[2]) return;
     if (m_exact) {
-        m_orbit = OrbitCamera(currentCamera());
+        m_orbit.reset(currentCamera());
         m_exact.reset();
     }
     if (m_buttons[0]) m_orbit.drag(dx, dy);
@@ -365,7 +395,7 @@ void Viewer::onCursor(double x, double y) {
 
 void Viewer::onScroll(double dy) {
     if (m_exact) {
-        m_orbit = OrbitCamera(currentCamera());
+        m_orbit.reset(currentCamera());
         m_exact.reset();
     }
     m_orbit.dolly(float(dy));
@@ -436,7 +466,8 @@ void Viewer::pollGroundTruth() {
         const Camera now = currentCamera();
         const Camera& then = m_gt->camera();
         if (now.eye == then.eye && now.target == then.target && now.width == then.width &&
-            now.height == then.height) {
+            now.height == then.height && m_options.ssao &&
+            m_options.ssao->radius == m_gt->radius()) {
             m_gtError = aoError(m_renderer->readAo(), *m_gtResult);
             // The heat map on 0..0.5, as ao eval's contact sheet; rows bottom first for GL.
             const Image& heat = m_gtError->heat;
@@ -447,7 +478,7 @@ void Viewer::pollGroundTruth() {
                 glTextureSubImage2D(m_gtHeat.id(), 0, 0, H - 1 - y, W, 1, GL_RED, GL_FLOAT,
                                     heat.data() + std::size_t(y) * std::size_t(W));
         } else {
-            m_gtError.reset();
+            m_gtError.reset(); // another view or radius: "trace again" to compare
         }
     }
     if (!m_gt->error().empty()) {
@@ -616,13 +647,16 @@ void Viewer::stepScript() {
             } else if (e.type == "set") {
                 setControl(a["name"].get<std::string>(), a["value"]);
                 applyOptions();
+                return; // what follows sees a frame rendered with the change
             } else if (e.type == "resize") {
                 glfwSetWindowSize(m_context->window(), a[0].get<int>(), a[1].get<int>());
                 return; // the next frame sees the new size
             } else if (e.type == "open" || e.type == "drop") {
                 onDrop(a.get<std::string>());
+                return;
             } else if (e.type == "reload-shaders") {
                 onKey(GLFW_KEY_R, 0);
+                return;
             } else if (e.type == "screenshot") {
                 const fs::path p = a["file"].get<std::string>();
                 if (a["ui"].get<bool>())
@@ -694,9 +728,8 @@ void Viewer::tunablePanel() {
     }
     if (m_options.ssao) {
         static const char* qualities[] = {"low", "medium", "high", "ultra"};
-        static int quality = 2;
-        if (ImGui::Combo("AO quality", &quality, qualities, 4)) {
-            m_options.ssao->applyQuality(render::SsaoQuality(quality));
+        if (ImGui::Combo("AO quality", &m_aoQuality, qualities, 4)) {
+            m_options.ssao->applyQuality(render::SsaoQuality(m_aoQuality));
             m_optionsChanged = true;
         }
     }
@@ -711,7 +744,9 @@ void Viewer::tunablePanel() {
             ImGui::TextDisabled("%s", std::string(pass).c_str());
         }
         const std::string label(p.name);
-        ImGuiSliderFlags flags = p.logarithmic ? ImGuiSliderFlags_Logarithmic : 0;
+        // Clamped, also when a value is typed (Ctrl+click): the range is the parameter's.
+        ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
+        if (p.logarithmic) flags |= ImGuiSliderFlags_Logarithmic;
         if (ImGui::SliderFloat(label.c_str(), f, float(p.min), float(p.max), "%.3g", flags))
             m_optionsChanged = true;
         if (ImGui::IsItemHovered())
@@ -876,8 +911,9 @@ void Viewer::drawPanels() {
             for (std::size_t i = 0; i < m_scene.scene.cameras.size(); ++i)
                 if (ImGui::MenuItem(fmt::format("scene camera {}", i).c_str())) {
                     m_exact = m_scene.scene.cameras[i];
-                    m_orbit = OrbitCamera(*m_exact);
+                    m_orbit.reset(*m_exact);
                     m_cameraIndex = int(i);
+                    m_cut = true;
                 }
             ImGui::EndMenu();
         }
@@ -1014,7 +1050,7 @@ void Viewer::frame(float dt) {
         const float u = float(glfwGetKey(w, GLFW_KEY_E) - glfwGetKey(w, GLFW_KEY_Q));
         if (f != 0 || r != 0 || u != 0) {
             if (m_exact) {
-                m_orbit = OrbitCamera(currentCamera());
+                m_orbit.reset(currentCamera());
                 m_exact.reset();
             }
             m_orbit.fly(f * step, r * step, u * step);
@@ -1047,13 +1083,12 @@ void Viewer::frame(float dt) {
         try {
             const gpu::Texture2D& t = g.texture(m_inspect);
             m_inspected = &m_inspector->draw(t, m_view);
-            // The probe: the texel under the cursor (a padded G-buffer is offset by the band).
-            const int band = t.width() == m_width ? 0 : (t.width() - m_width) / 2;
-            const int px =
-                int(float(m_mouseX) * float(t.width() - 2 * band) / float(m_width)) + band;
-            const int py = int(float(m_height - 1 - m_mouseY) * float(t.height() - 2 * band) /
-                               float(m_height)) +
-                           band;
+            // The probe: the texel under the cursor, through the same mapping the full-window
+            // view uses (a padded target shows its frame, anything else all of itself).
+            const glm::ivec4 r = frameRegion(t);
+            const int px = r.x + int(float(m_mouseX) * float(r.z - r.x) / float(m_width));
+            const int py =
+                r.y + int(float(m_height - 1 - m_mouseY) * float(r.w - r.y) / float(m_height));
             m_probe = fmt::format(
                 "({}, {}) {}", int(m_mouseX), int(m_mouseY),
                 describeProbe(m_inspect, t.format(), Inspector::probe(t, px, py), m_view));
@@ -1072,13 +1107,31 @@ void Viewer::frame(float dt) {
     const gpu::Texture2D& shown =
         m_inspected && m_inspectFull ? *m_inspected : g.texture("display");
     glNamedFramebufferTexture(m_blit->id(), GL_COLOR_ATTACHMENT0, shown.id(), 0);
-    const int band = shown.width() == m_width ? 0 : (shown.width() - m_width) / 2;
+    const glm::ivec4 r = frameRegion(shown);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, m_width, m_height);
     glDisable(GL_FRAMEBUFFER_SRGB); // the display target holds sRGB codes already
-    glBlitNamedFramebuffer(m_blit->id(), 0, band, band, shown.width() - band, shown.height() - band,
-                           0, 0, m_width, m_height, GL_COLOR_BUFFER_BIT,
-                           shown.width() - 2 * band == m_width ? GL_NEAREST : GL_LINEAR);
+    glBlitNamedFramebuffer(m_blit->id(), 0, r.x, r.y, r.z, r.w, 0, 0, m_width, m_height,
+                           GL_COLOR_BUFFER_BIT,
+                           r.z - r.x == m_width && r.w - r.y == m_height ? GL_NEAREST : GL_LINEAR);
+    // Detached: the framebuffer must not keep a texture alive past a rebuild.
+    glNamedFramebufferTexture(m_blit->id(), GL_COLOR_ATTACHMENT0, 0, 0);
+}
+
+glm::ivec4 Viewer::frameRegion(const gpu::Texture2D& t) const {
+    // A target of the padded G-buffer's size (the frame plus the guard band on every side,
+    // at any divisor) shows the frame's part; any other (the shadow map, a lookup table, a
+    // half-resolution AO of another size) is shown whole.
+    const int g = m_renderer->options().aoGuardBand;
+    const int pw = m_width + 2 * g, ph = m_height + 2 * g;
+    for (int divisor : {1, 2}) {
+        const int w = (pw + divisor - 1) / divisor, h = (ph + divisor - 1) / divisor;
+        if (t.width() == w && t.height() == h) {
+            const int b = g / divisor;
+            return {b, b, t.width() - b, t.height() - b};
+        }
+    }
+    return {0, 0, t.width(), t.height()};
 }
 
 int Viewer::run(const std::string& scene) {
@@ -1091,19 +1144,20 @@ int Viewer::run(const std::string& scene) {
     // Ours first: ImGui's backend chains to them and tells us whether it wants the input.
     glfwSetKeyCallback(w, [](GLFWwindow* win, int key, int, int action, int mods) {
         if (action == GLFW_PRESS && !ImGui::GetIO().WantCaptureKeyboard)
-            viewerOf(win)->onKey(key, mods);
+            guarded(win, [&](Viewer& v) { v.onKey(key, mods); });
     });
     glfwSetMouseButtonCallback(w, [](GLFWwindow* win, int button, int action, int mods) {
         if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
-        viewerOf(win)->onButton(button, action == GLFW_PRESS, mods);
+        guarded(win, [&](Viewer& v) { v.onButton(button, action == GLFW_PRESS, mods); });
     });
-    glfwSetCursorPosCallback(
-        w, [](GLFWwindow* win, double x, double y) { viewerOf(win)->onCursor(x, y); });
+    glfwSetCursorPosCallback(w, [](GLFWwindow* win, double x, double y) {
+        guarded(win, [&](Viewer& v) { v.onCursor(x, y); });
+    });
     glfwSetScrollCallback(w, [](GLFWwindow* win, double, double dy) {
-        if (!ImGui::GetIO().WantCaptureMouse) viewerOf(win)->onScroll(dy);
+        if (!ImGui::GetIO().WantCaptureMouse) guarded(win, [&](Viewer& v) { v.onScroll(dy); });
     });
     glfwSetDropCallback(w, [](GLFWwindow* win, int count, const char** paths) {
-        if (count > 0) viewerOf(win)->onDrop(paths[0]);
+        if (count > 0) guarded(win, [&](Viewer& v) { v.onDrop(paths[0]); });
     });
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -1111,7 +1165,10 @@ int Viewer::run(const std::string& scene) {
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(w, true);
     ImGui_ImplOpenGL3_Init("#version 450 core");
-    if (!m_opt.shaderDirectory.empty()) m_shaderDirectory.emplace(m_opt.shaderDirectory);
+    // An explicit --shader-dir compiles from that folder from the start; otherwise the
+    // embedded shaders run until R asks for the source tree's.
+    if (!m_opt.shaderDirectory.empty() && m_opt.shaderDirectoryFromStart)
+        m_shaderDirectory.emplace(m_opt.shaderDirectory);
     m_inspector = std::make_unique<Inspector>();
     m_blit.emplace();
     m_heatInspector = std::make_unique<Inspector>();
@@ -1140,7 +1197,12 @@ int Viewer::run(const std::string& scene) {
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
-        if (m_ui) drawPanels();
+        try {
+            if (m_ui) drawPanels();
+        } catch (const std::exception& e) {
+            ImGui::ErrorCheckEndFrameRecover(nullptr); // close what the panel left open
+            fail(e.what());
+        }
         ImGui::Render();
         {
             gpu::ScopedGpuTimer t(m_overlayTimer, "overlay");
@@ -1148,15 +1210,27 @@ int Viewer::run(const std::string& scene) {
         }
         m_overlayTimer.endFrame();
         ++m_frame;
-        stepScript(); // after drawing: a screenshot with "ui" reads this frame's back buffer
+        try {
+            stepScript(); // after drawing: a screenshot with "ui" reads this back buffer
+        } catch (const std::exception& e) {
+            fail(e.what());
+        }
         if (m_opt.frames > 0 && m_frame >= std::uint64_t(m_opt.frames) &&
             m_scriptPos >= m_script.size())
             m_quit = true;
-        if (m_quit && !m_opt.screenshot.empty()) screenshot(m_opt.screenshot);
-        m_context->swapBuffers();
         if (m_scriptPos >= m_script.size() && !m_script.empty() && !m_drag && m_wait == 0 &&
             !m_gtWait && m_waitFile.empty() && m_opt.frames == 0)
             m_quit = true; // a script's end is the end of a scripted session
+        m_context->swapBuffers();
+    }
+    // --screenshot: the last frame, however the session ended (frames, script, window).
+    if (!m_opt.screenshot.empty()) {
+        try {
+            writeEncoded(m_opt.screenshot, m_renderer->readDisplay());
+            m_log.info("view: wrote {}", m_opt.screenshot.string());
+        } catch (const std::exception& e) {
+            throw IoError(m_opt.screenshot, e.what());
+        }
     }
     return 0;
 }

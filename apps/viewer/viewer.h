@@ -6,9 +6,10 @@
 //
 // Panels: tone mapping (operator, auto / manual EV100 exposure, adaptation with a live plot
 // of adapted vs measured luminance), every tunable of renderParameters() as a slider (its
-// help as tooltip), AO method and quality with each AO stage's GPU time, the GPU time of
-// every pass and a frame-time graph, the resource inspector (any texture of the frame
-// graph, full-window or picture-in-picture, with a probe of the value under the cursor in
+// help as tooltip), AO method and quality with each AO stage's GPU time, the sky's sun
+// (Preetham, moved live), the GPU time of every pass and a frame-time graph, the frame's
+// luminance histogram under the tone curve applied to it, the resource inspector (any texture of
+// the frame graph, full-window or picture-in-picture, with a probe of the value under the cursor in
 // its units), and ground truth on demand (Embree AO of the view, the SSAO's error map and
 // RMSE).
 //
@@ -51,10 +52,13 @@ struct ViewerOptions {
     int width = 1280, height = 720; ///< the window's size at start
     bool vsync = true;
     bool hideUi = false;
-    int frames = 0;                               ///< stop after this many frames (0: when closed)
-    std::filesystem::path screenshot;             ///< the last frame's PNG (without the panels)
-    std::filesystem::path script;                 ///< input events to replay (viewer_script.h)
-    std::filesystem::path shaderDirectory;        ///< hot reload from here ("": embedded shaders)
+    int frames = 0;                        ///< stop after this many frames (0: when closed)
+    std::filesystem::path screenshot;      ///< the last frame's PNG (without the panels)
+    std::filesystem::path script;          ///< input events to replay (viewer_script.h)
+    std::filesystem::path shaderDirectory; ///< hot reload (R) from here ("": not available)
+    /// Compile from `shaderDirectory` from the start (an explicit --shader-dir), not only
+    /// once R is pressed.
+    bool shaderDirectoryFromStart = false;
     std::filesystem::path captureDirectory = "."; ///< where P, X and K write
     bool visible = true;
 };

@@ -23,14 +23,14 @@ float* gtaoFalloff(RenderOptions& o) {
 
 // Defaults are the structs' own (checked by RenderParameters.DefaultsAreTheStructs).
 const RenderParameter kParameters[] = {
-    {"AO radius", "--ao-radius", "ao", kSceneDefault, 1e-3, 1e4, "scene units",
+    {"AO radius", "--ao-radius", "ao", kSceneDefault, 1e-4, 1e6, "scene units",
      "AO radius: occluders farther away do not count (default: glTF and builtin, in metres: "
      "0.5, or 10% of the scene's bounding radius when that is less; other formats, units "
      "unknown: 10% of the bounding radius)",
      true, aoRadius},
     {"GTAO thickness", "--ao-thickness", "ao", 0.0, 0.0, 1.0, "",
      "GTAO thin-occluder heuristic: horizon relaxation 0 (off) .. 1", false, gtaoThickness},
-    {"GTAO falloff", "--ao-falloff", "ao", 0.1, 0.01, 1.0, "of the radius",
+    {"GTAO falloff", "--ao-falloff", "ao", 0.1, 1e-3, 1.0, "of the radius",
      "GTAO distance falloff width, a fraction of the radius", false, gtaoFalloff},
     {"adaptation light time", "--adaptation-light-time", "adaptation", 0.4, 0.01, 60.0, "s",
      "Eye adaptation towards brighter: time constant tau of the exponential (photopic "

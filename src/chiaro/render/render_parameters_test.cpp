@@ -45,6 +45,7 @@ TEST(RenderParameters, TunedInPlaceEqualsBuiltWithTheValue) {
     o.width = 96;
     o.height = 54;
     o.ssao = SsaoParams{};
+    o.ev100 = 8.0f; // a manual exposure may move (switching to automatic may not)
     Renderer live(scene, o);
     const Camera cam = cameraOnPath(scene, 0.0f, o.width, o.height);
     live.render(cam, 0.0f, true);
@@ -72,8 +73,46 @@ TEST(RenderParameters, TunedInPlaceEqualsBuiltWithTheValue) {
     other = tuned;
     other.ssao->method = SsaoMethod::Hbao;
     EXPECT_FALSE(live.setTunables(other));
+    // The key and a switch between manual and automatic exposure change the tone curve,
+    // which is built with the renderer: a new renderer, not a tune.
+    other = tuned;
+    other.adaptationParams.key = 0.3f;
+    EXPECT_FALSE(live.setTunables(other));
+    other = tuned;
+    other.ev100.reset();
+    EXPECT_FALSE(live.setTunables(other));
     // A tunable out of its range is refused as the constructor refuses it.
     RenderOptions bad = tuned;
     *renderParameter("bloom strength").field(bad) = 2.0f;
+    EXPECT_THROW(live.setTunables(bad), ParameterError);
+}
+
+TEST(RenderParameters, ATuneKeepsAStillExposedForItself) {
+    // Without adaptation and with automatic exposure each frame is exposed for its
+    // log-average (as chiaro tonemap exposes a photograph); a tune must keep that.
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    RenderOptions o;
+    o.width = 96;
+    o.height = 54;
+    o.adaptation = false;
+    Renderer live(scene, o);
+    const Camera cam = cameraOnPath(scene, 0.0f, o.width, o.height);
+    live.render(cam, 0.0f, true);
+    RenderOptions tuned = o;
+    *renderParameter("bloom strength").field(tuned) = 0.25f;
+    ASSERT_TRUE(live.setTunables(tuned));
+    live.render(cam, 0.0f, false);
+    Renderer fresh(scene, tuned);
+    fresh.render(cam, 0.0f, true);
+    EXPECT_NEAR(live.adaptation().adaptedLuminance, fresh.adaptation().adaptedLuminance,
+                1e-3f * fresh.adaptation().adaptedLuminance);
+    const EncodedImage a = live.readDisplay(), b = fresh.readDisplay();
+    int worst = 0;
+    for (std::size_t i = 0; i < std::size_t(a.width) * a.height * 3; ++i)
+        worst = std::max(worst, std::abs(int(a.bytes8[i]) - int(b.bytes8[i])));
+    EXPECT_LE(worst, 1);
+    RenderOptions bad = tuned;
+    bad.adaptationParams.tauLight = 0.0f;
     EXPECT_THROW(live.setTunables(bad), ParameterError);
 }

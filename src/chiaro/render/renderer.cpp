@@ -32,6 +32,7 @@ void RenderOptions::validate() const {
     bool knownFormat = false;
     for (const auto& f : kHdrFormatNames) knownFormat = knownFormat || f.value == hdrFormat;
     if (!knownFormat) throw ParameterError("HDR format", "must be one of kHdrFormatNames");
+    adaptationParams.validate();
     if (bloom) bloomParams.validate();
     if (ssao) ssao->validate();
     environmentParams.validate();
@@ -174,6 +175,11 @@ bool Renderer::setTunables(const RenderOptions& next) {
     }
     same.ev100 = current.ev100;
     if (!(same == current)) return false;
+    // The tone curve is built with its key (and, for a still exposed for itself, Reinhard's
+    // automatic key instead): what changes it needs a new curve, so a new renderer.
+    if (next.adaptationParams.key != current.adaptationParams.key ||
+        next.ev100.has_value() != current.ev100.has_value())
+        return false;
     next.validate();
     r.options = next;
     r.adaptation->setParams(next.adaptationParams, next.ev100);

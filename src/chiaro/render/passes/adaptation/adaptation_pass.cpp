@@ -2,6 +2,8 @@
 
 #include "chiaro/core/error.h"
 
+#include <cmath>
+
 namespace chiaro::render {
 
 AdaptationPass::AdaptationPass()
@@ -62,8 +64,20 @@ void AdaptationPass::run(const gpu::Buffer& luminanceResult, float dt, const Par
 }
 
 void AdaptationPass::setParams(const Params& params, std::optional<float> ev100) {
+    params.validate();
     m_params = params;
     m_ev100 = ev100;
+    if (!m_adapt && !ev100) m_params.logAverageTarget = true; // as the constructor decides
+}
+
+void AdaptationPass::Params::validate() const {
+    if (!(tauLight > 0 && std::isfinite(tauLight)))
+        throw ParameterError("adaptation light time", "must be a positive number of seconds");
+    if (!(tauDark > 0 && std::isfinite(tauDark)))
+        throw ParameterError("adaptation dark time", "must be a positive number of seconds");
+    if (!(key > 0 && key <= 1)) throw ParameterError("key", "must be within (0, 1]");
+    if (!(minLuminance > 0 && maxLuminance > minLuminance))
+        throw ParameterError("adaptation range", "needs 0 < min < max cd/m²");
 }
 
 AdaptationState AdaptationPass::read() const {

@@ -43,6 +43,9 @@ class AdaptationPass final : public RenderPass {
         /// Target the frame's log-average (Reinhard eq. 1, as `chiaro tonemap`) instead of
         /// the trimmed average of the 1st–99th percentiles.
         bool logAverageTarget = false;
+        /// Throws ParameterError: a time constant that is not positive, a key outside
+        /// (0, 1], an empty clamp range.
+        void validate() const;
         bool operator==(const Params&) const = default;
     };
     AdaptationPass();
