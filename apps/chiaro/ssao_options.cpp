@@ -7,14 +7,18 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace chiaro::cli {
 
 std::string renderParameterHelp(const render::RenderParameter& p) {
+    // The range is the option's check, which --help prints beside the type.
+    std::vector<std::string> notes;
+    if (!p.unit.empty()) notes.emplace_back(p.unit);
+    if (!std::isnan(p.defaultValue)) notes.push_back(fmt::format("default {:g}", p.defaultValue));
     std::string h(p.help);
-    h += fmt::format(" ({}{}{:g}..{:g}", p.unit, p.unit.empty() ? "" : "; ", p.min, p.max);
-    if (!std::isnan(p.defaultValue)) h += fmt::format("; default {:g}", p.defaultValue);
-    return h + ")";
+    if (!notes.empty()) h += " (" + fmt::format("{}", fmt::join(notes, "; ")) + ")";
+    return h;
 }
 
 CLI::Validator renderParameterRange(const render::RenderParameter& p) {

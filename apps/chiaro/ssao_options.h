@@ -22,7 +22,7 @@ struct SsaoOptions {
     double thickness = 0, falloff = 0.1;
 };
 
-/// A tunable's help for --help: its text, unit, range and default.
+/// A tunable's help for --help: its text, unit and default (the range is its check's).
 std::string renderParameterHelp(const render::RenderParameter& p);
 
 /// The check of a tunable's value against its range, in the library's words.

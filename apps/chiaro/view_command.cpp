@@ -42,8 +42,9 @@ ViewCommand::ViewCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                       "Replay a JSON list of input events: keys, drags, waits in frames, "
                       "control changes, screenshots (see docs/viewer.md)");
     o.cmd->add_option("--shader-dir", o.shaderDir,
-                      "Hot reload (R) compiles the shaders of this folder (default, when run "
-                      "from a build folder: the source tree's shaders/)");
+                      "Compile the shaders of this folder from the start, and again on R (hot "
+                      "reload). Without it the embedded shaders run, and R in a build folder "
+                      "switches to the source tree's shaders/");
     o.cmd
         ->add_option("--capture-dir", o.captureDir,
                      "Where P (screenshot), X (HDR capture) and K (camera path) write")
