@@ -13,6 +13,16 @@
 using namespace chiaro;
 using namespace chiaro::render;
 
+namespace {
+/// The largest difference of any 8-bit code of two display images of one size.
+int worstDifference(const EncodedImage& a, const EncodedImage& b) {
+    int worst = 0;
+    for (std::size_t i = 0; i < std::size_t(a.width) * std::size_t(a.height) * 3; ++i)
+        worst = std::max(worst, std::abs(int(a.bytes8[i]) - int(b.bytes8[i])));
+    return worst;
+}
+} // namespace
+
 TEST(RenderParameters, DefaultsAreTheStructsAndNamesAreUnique) {
     RenderOptions o;
     o.ssao = SsaoParams{};
@@ -60,9 +70,7 @@ TEST(RenderParameters, TunedInPlaceEqualsBuiltWithTheValue) {
     Renderer fresh(scene, tuned);
     fresh.render(cam, 0.0f, true);
     const EncodedImage a = live.readDisplay(), b = fresh.readDisplay();
-    int worst = 0;
-    for (std::size_t i = 0; i < std::size_t(a.width) * a.height * 3; ++i)
-        worst = std::max(worst, std::abs(int(a.bytes8[i]) - int(b.bytes8[i])));
+    const int worst = worstDifference(a, b);
     EXPECT_EQ(worst, 0) << "a tuned renderer differs from one built with the values";
     EXPECT_NEAR(live.adaptation().ev100, 6.0f, 1e-4f);
     // Anything else needs a new renderer: nothing changes.
@@ -108,9 +116,7 @@ TEST(RenderParameters, ATuneKeepsAStillExposedForItself) {
     EXPECT_NEAR(live.adaptation().adaptedLuminance, fresh.adaptation().adaptedLuminance,
                 1e-3f * fresh.adaptation().adaptedLuminance);
     const EncodedImage a = live.readDisplay(), b = fresh.readDisplay();
-    int worst = 0;
-    for (std::size_t i = 0; i < std::size_t(a.width) * a.height * 3; ++i)
-        worst = std::max(worst, std::abs(int(a.bytes8[i]) - int(b.bytes8[i])));
+    const int worst = worstDifference(a, b);
     EXPECT_LE(worst, 1);
     RenderOptions bad = tuned;
     bad.adaptationParams.tauLight = 0.0f;
