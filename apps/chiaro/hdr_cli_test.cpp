@@ -1,4 +1,5 @@
 // End-to-end tests of the HDR-samples commands: `chiaro formats`.
+#include "chiaro/core/color.h"
 #include "chiaro/hdr/encodings.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
@@ -177,4 +178,42 @@ TEST(RenderCli, DumpWritesEveryStage) {
                       " --dump " + q(dir / "new-folder"),
                   dir, 2, "missing.glb");
     EXPECT_FALSE(fs::exists(dir / "new-folder"));
+}
+
+// `render --hdr-format ENCODING`: the frame stored packed, its traffic in --profile and the
+// stats JSON; --hdr-out writes the decoded frame (cd/m²), close to the default's; the choices
+// are listed; --no-pre-exposure where nothing is pre-exposed is a usage error.
+TEST(RenderCli, PackedHdrTargetsAndTheirTraffic) {
+    const auto dir = chiaro::testing::tempDir("cli_render_hdr_format");
+    const std::string base = "render builtin --size 160x90 --ev100 7 ";
+    CliRun r = runChiaro(base + "-o " + q(dir / "a.png") + " --hdr-out " + q(dir / "a.exr"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = runChiaro(base + "--hdr-format logluv32 --profile -o " + q(dir / "b.png") + " --hdr-out " +
+                      q(dir / "b.exr") + " --stats-json " + q(dir / "b.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("hdr target: logluv32, 32 bits a pixel, pre-exposed"), std::string::npos)
+        << r.out;
+    // luminance + bloom ×2 = 3 reads: 4 × 160 × 90 × 4 bytes = 0.23 MB, half of RGBA16F's.
+    EXPECT_NE(r.out.find("1 write + 3 reads (luminance, bloom ×2) = 0.2 MB a frame; as "
+                         "rgba16f 0.5 MB (-50%)"),
+              std::string::npos)
+        << r.out;
+    const auto j = nlohmann::json::parse(slurp(dir / "b.json"));
+    EXPECT_EQ(j["hdr_target"]["storage"], "logluv32");
+    EXPECT_EQ(j["hdr_target"]["bytes_per_frame"].get<double>(), 4.0 * 160 * 90 * 4);
+    const Image a = readImage(dir / "a.exr"), b = readImage(dir / "b.exr");
+    double worst = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const double la = luminance(a.rgb(x, y)), lb = luminance(b.rgb(x, y));
+            if (la > 1e-2) worst = std::max(worst, std::abs(lb - la) / la);
+        }
+    EXPECT_LT(worst, 3e-3); // LogLuv32's 0.14% steps against half floats' 0.05%
+    r = runChiaro("render --help", dir);
+    EXPECT_NE(r.out.find("logluv24"), std::string::npos);
+    EXPECT_NE(r.out.find("--no-pre-exposure"), std::string::npos);
+    expectFailure(base + "--no-pre-exposure -o " + q(dir / "x.png"), dir, 1, "never pre-exposed");
+    expectFailure(base + "--hdr-format rgbm7 -o " + q(dir / "x.png"), dir, 1, "rgbm7");
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
 }

@@ -248,6 +248,22 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             std::printf("%*s%-*s %10.3f %7.1f%%\n", 2 * t.depth, "", 14 - 2 * t.depth,
                         t.name.c_str(), t.ms, total > 0 ? 100 * t.ms / total : 0.0);
         std::printf("%-14s %10.3f\n", "frame", total);
+        const render::HdrTraffic traffic = renderer.hdrTraffic();
+        const render::HdrTarget& target = renderer.hdrTarget();
+        std::string readers;
+        for (const auto& r : traffic.readers)
+            readers += fmt::format("{}{}{}", readers.empty() ? "" : ", ", r.pass,
+                                   r.reads > 1 ? fmt::format(" ×{}", r.reads) : "");
+        std::printf("hdr target: %s, %d bits a pixel%s\n", std::string(target.name()).c_str(),
+                    target.bitsPerPixel(),
+                    target.preExposed
+                        ? fmt::format(", pre-exposed ×{:.4g}", renderer.preExposure()).c_str()
+                        : "");
+        std::printf("hdr traffic: 1 write + %d reads (%s) = %.1f MB a frame; as rgba16f %.1f "
+                    "MB (%+.0f%%)\n",
+                    traffic.reads, readers.c_str(), traffic.bytesPerFrame / 1e6,
+                    traffic.rgba16fBytesPerFrame / 1e6,
+                    100 * (traffic.bytesPerFrame / traffic.rgba16fBytesPerFrame - 1));
     }
     const render::LuminanceResult lum = renderer.luminance();
     const render::AdaptationState a = renderer.adaptation();
@@ -260,6 +276,13 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                   {"operator", so.op},
                   {"pass_ms", passes},
                   {"frame_ms", total},
+                  {"hdr_target",
+                   {{"storage", renderer.hdrTarget().name()},
+                    {"bits_per_pixel", renderer.hdrTarget().bitsPerPixel()},
+                    {"pre_exposure", renderer.preExposure()},
+                    {"reads", renderer.hdrTraffic().reads},
+                    {"bytes_per_frame", renderer.hdrTraffic().bytesPerFrame},
+                    {"rgba16f_bytes_per_frame", renderer.hdrTraffic().rgba16fBytesPerFrame}}},
                   {"log_average_cd_m2", lum.logAverage},
                   {"min_cd_m2", lum.minLuminance},
                   {"max_cd_m2", lum.maxLuminance},

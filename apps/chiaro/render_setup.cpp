@@ -78,9 +78,18 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("--exposure", o.exposure, "'auto' (default): measured, with eye adaptation")
         ->excludes(ev);
     cmd->add_flag("--no-adaptation", o.noAdaptation, "Jump to the measured exposure every frame");
-    addChoice<GLenum>(cmd, "--hdr-format", o.hdrFormat, render::kHdrFormatNames,
-                      "HDR render target")
+    addChoice<render::HdrStorage>(
+        cmd, "--hdr-format", o.hdrStorage, render::kHdrStorageNames,
+        "How the HDR frame is stored between the lighting and the tone mapping (HDRFormats): "
+        "the float formats rgba16f (64 bits a pixel), rgba32f (128), r11g11b10f (32), or an "
+        "encoding packed in 32 bits, decoded by every pass that reads it (rgbe8, rgbm6, rgbm8, "
+        "rgbd, logluv32, logluv24, rgb9e5; `chiaro formats` gives their errors). All but "
+        "rgba16f/rgba32f are pre-exposed by the previous frame's exposure. --profile shows "
+        "the memory traffic")
         ->capture_default_str();
+    cmd->add_flag("--no-pre-exposure", o.noPreExposure,
+                  "Store the HDR frame in cd/m² even in the formats that are pre-exposed (see "
+                  "what RGBM's 0..6 range or LogLuv24's 2^-12..2^4 does to a lit room)");
     std::vector<std::string> shadings = {"scene"}; // as each material defines it
     for (const std::string& name : enumNames<ShadingModel>(kShadingModelNames))
         shadings.push_back(name);
@@ -223,7 +232,11 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
                                                         : render::BloomPass::Params::Filter::Box;
     ro.ambientSpecular = o.ambientSpecular;
     ro.dither = parseDither(o.dither);
-    ro.hdrFormat = o.hdrFormat;
+    ro.hdrStorage = o.hdrStorage;
+    ro.preExposure = !o.noPreExposure;
+    if (o.noPreExposure && !render::HdrTarget::make(o.hdrStorage, true).preExposed)
+        throw UsageError(fmt::format("--no-pre-exposure: {} is never pre-exposed (it holds cd/m²)",
+                                     render::HdrTarget::make(o.hdrStorage, true).name()));
     ro.aoGuardBand = o.aoGuardBand;
     applyTunables(o, ro);
     { // every option is checked before the scene is read; the AO radius's default needs the

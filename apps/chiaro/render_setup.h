@@ -34,7 +34,8 @@ struct RenderSetupOptions {
     int environmentSize = 256;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
-    GLenum hdrFormat = GL_RGBA16F;
+    render::HdrStorage hdrStorage = render::HdrStorage::Rgba16f;
+    bool noPreExposure = false;
     std::string ao = "none";
     int aoGuardBand = 0;
     SsaoOptions ssao;

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 #include <glm/vec3.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -354,6 +355,33 @@ TEST(RenderCli, ViewerInspectsEveryKindOfTexture) {
         for (std::uint8_t c : shot.px) lit += c > 8;
         EXPECT_GT(lit, shot.px.size() / 20) << n << ": the full-window view is black";
     }
+}
+
+// The inspector decodes a packed, pre-exposed `hdr` as every pass reads it: its false-colour
+// view and its probe match those of the default RGBA16F target.
+TEST(RenderCli, ViewerInspectsAPackedHdrTarget) {
+    REQUIRE_DISPLAY();
+    const fs::path d = testDir("inspect_packed");
+    std::map<std::string, Rgb8> shots;
+    for (const char* format : {"rgba16f", "rgbe8"}) {
+        const std::string stem = std::string("hdr-") + format;
+        const json script = json::array({{{"wait", 2}},
+                                         {{"set", {{"name", "inspect"}, {"value", "hdr"}}}},
+                                         {{"set", {{"name", "inspect-mode"}, {"value", "full"}}}},
+                                         {{"screenshot", (d / (stem + ".png")).string()}},
+                                         {{"stats", (d / (stem + ".json")).string()}}});
+        writeFile(d / "script.json", script.dump());
+        const CliRun v = runChiaro(fmt::format("view builtin {} --ev100 7 --hdr-format {} "
+                                               "--hide-ui --script {}",
+                                               kSize, format, q(d / "script.json")),
+                                   d);
+        ASSERT_EQ(v.code, 0) << v.err;
+        const json st = readJson(d / (stem + ".json"));
+        EXPECT_EQ(st["error"], "") << format;
+        EXPECT_NE(st["probe"].get<std::string>().find("cd/m²"), std::string::npos) << st["probe"];
+        shots[format] = readPng(d / (stem + ".png"));
+    }
+    expectSameFrame(shots["rgbe8"], shots["rgba16f"], "rgbe8 decoded like rgba16f");
 }
 
 TEST(RenderCli, ViewerShowsABadFileAndKeepsItsScene) {

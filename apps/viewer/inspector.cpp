@@ -69,19 +69,37 @@ Inspector::Inspector()
 }
 
 const gpu::Texture2D& Inspector::draw(const gpu::Texture2D& source, const InspectView& view) {
+    return run(m_program, source, view);
+}
+
+const gpu::Texture2D& Inspector::draw(const gpu::Texture2D& source, const InspectView& view,
+                                      const render::HdrTarget& target, const gpu::Buffer& block) {
+    if (!target.needsBlock()) return draw(source, view);
+    if (m_hdrTarget != target) { // compiled for the renderer's storage, once
+        std::vector<std::string> defines = target.defines();
+        defines.push_back("CHIARO_INSPECT_HDR_TARGET 1");
+        m_hdrProgram = gpu::Program::compute(gpu::loadShader("viewer/inspect.comp", defines));
+        m_hdrTarget = target;
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, render::kHdrTargetBlockBinding, block.id());
+    return run(m_hdrProgram, source, view);
+}
+
+const gpu::Texture2D& Inspector::run(const gpu::Program& program, const gpu::Texture2D& source,
+                                     const InspectView& view) {
     if (m_target.width() != source.width() || m_target.height() != source.height())
         m_target = gpu::Texture2D(GL_RGBA8, source.width(), source.height());
-    glUseProgram(m_program.id());
-    m_program.set("uMode", int(view.mode));
-    m_program.set("uChannel", view.channel);
-    m_program.set("uLo", view.lo);
-    m_program.set("uHi", view.hi);
+    glUseProgram(program.id());
+    program.set("uMode", int(view.mode));
+    program.set("uChannel", view.channel);
+    program.set("uLo", view.lo);
+    program.set("uHi", view.hi);
     glBindTextureUnit(0, source.id());
     // A sampler object of its own: no depth comparison (the shadow map's texture compares),
     // plain texel fetches of any format.
     glBindSampler(0, m_sampler.id());
     glBindImageTexture(0, m_target.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
-    gpu::dispatch2D(m_program, source.width(), source.height());
+    gpu::dispatch2D(program, source.width(), source.height());
     glBindSampler(0, 0);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
@@ -97,6 +115,22 @@ glm::vec4 Inspector::probe(const gpu::Texture2D& source, int x, int y) {
     else
         glGetTextureSubImage(source.id(), 0, x, y, 0, 1, 1, 1, GL_RGBA, GL_FLOAT, sizeof(v), &v);
     return v;
+}
+
+glm::vec4 Inspector::probe(const gpu::Texture2D& source, int x, int y,
+                           const render::HdrTarget& target, float preExposure) {
+    if (x < 0 || y < 0 || x >= source.width() || y >= source.height()) return glm::vec4(0.0f);
+    glm::vec3 c;
+    if (const auto encoding = target.encoding()) {
+        std::uint32_t texel = 0;
+        glGetTextureSubImage(source.id(), 0, x, y, 0, 1, 1, 1, GL_RED_INTEGER, GL_UNSIGNED_INT,
+                             sizeof(texel), &texel);
+        c = hdr::decode(*encoding, hdr::Texel(texel, 0u));
+    } else {
+        c = glm::vec3(probe(source, x, y));
+    }
+    if (target.preExposed) c /= preExposure;
+    return glm::vec4(c, 1.0f);
 }
 
 std::string describeProbe(const std::string& resource, GLenum format, glm::vec4 v,

@@ -4,8 +4,10 @@
 // and reads the value under the cursor in the resource's own units.
 #include "chiaro/gpu/gl.h"
 #include "chiaro/gpu/program.h"
+#include "chiaro/render/hdr_target.h"
 
 #include <glm/vec4.hpp>
+#include <optional>
 #include <string>
 
 namespace chiaro::viewer {
@@ -29,11 +31,22 @@ class Inspector {
     Inspector(); ///< compiles its program; needs a current context
     /// Draws `source` into the inspector's RGBA8 target of the source's size; returns it.
     const gpu::Texture2D& draw(const gpu::Texture2D& source, const InspectView& view);
+    /// The renderer's `hdr` stored as `target` says (packed or pre-exposed), decoded to cd/m²
+    /// as every pass reads it, with `block` its HdrTargetBlock (`hdr.block`).
+    const gpu::Texture2D& draw(const gpu::Texture2D& source, const InspectView& view,
+                               const render::HdrTarget& target, const gpu::Buffer& block);
     /// The texel (x, y) of `source` (GL's rows, 0 at the bottom): RGBA, or depth in .x.
     static glm::vec4 probe(const gpu::Texture2D& source, int x, int y);
+    /// The same of the renderer's `hdr` stored as `target` says, in cd/m².
+    static glm::vec4 probe(const gpu::Texture2D& source, int x, int y,
+                           const render::HdrTarget& target, float preExposure);
 
   private:
+    const gpu::Texture2D& run(const gpu::Program& program, const gpu::Texture2D& source,
+                              const InspectView& view);
     gpu::Program m_program;
+    std::optional<render::HdrTarget> m_hdrTarget; // what m_hdrProgram decodes
+    gpu::Program m_hdrProgram;
     gpu::Sampler m_sampler;
     gpu::Texture2D m_target;
 };

@@ -1082,7 +1082,10 @@ void Viewer::frame(float dt) {
     if (m_inspect != "none") {
         try {
             const gpu::Texture2D& t = g.texture(m_inspect);
-            m_inspected = &m_inspector->draw(t, m_view);
+            const render::HdrTarget& hdr = m_renderer->hdrTarget();
+            const bool decode = m_inspect == "hdr" && hdr.needsBlock();
+            m_inspected = decode ? &m_inspector->draw(t, m_view, hdr, g.buffer("hdr.block"))
+                                 : &m_inspector->draw(t, m_view);
             // The probe: the texel under the cursor, through the same mapping the full-window
             // view uses (a padded target shows its frame, anything else all of itself).
             const glm::ivec4 r = frameRegion(t);
@@ -1091,7 +1094,10 @@ void Viewer::frame(float dt) {
                 r.y + int(float(m_height - 1 - m_mouseY) * float(r.w - r.y) / float(m_height));
             m_probe = fmt::format(
                 "({}, {}) {}", int(m_mouseX), int(m_mouseY),
-                describeProbe(m_inspect, t.format(), Inspector::probe(t, px, py), m_view));
+                describeProbe(m_inspect, t.format(),
+                              decode ? Inspector::probe(t, px, py, hdr, m_renderer->preExposure())
+                                     : Inspector::probe(t, px, py),
+                              m_view));
         } catch (const std::exception& e) {
             m_inspect = "none";
             fail(fmt::format("inspector: {}", e.what()));

@@ -16,7 +16,7 @@ struct LightingParams {
     mat4 viewToEnv;           // view space -> environment space (the map's rotation applied)
     vec4 sh[9];               // A_l L_lm of the environment (common/sh9.glsl): irradiance, lux
     vec4 sunDisc;             // xyz: towards the sun's disc (environment space); w: cos radius
-    vec4 sunLuminance;        // rgb: the disc, cd/m²; w: the HDR format's largest value (all clamp to it)
+    vec4 sunLuminance;        // rgb: the disc, cd/m²; w: unused (the HDR target clamps: hdr_target.glsl)
     int lightCount;
     int culling;              // 0: every light at every pixel (the reference)
     int bentScale;            // 0: no bent normals; else G-buffer pixels per bent texel

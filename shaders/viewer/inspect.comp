@@ -8,7 +8,14 @@
 #include "common/lighting.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
+#ifdef CHIARO_INSPECT_HDR_TARGET // the renderer's `hdr`, packed or pre-exposed: in cd/m²
+#include "common/hdr_target.glsl"
+layout(binding = 0) uniform HdrTargetSampler uSrc;
+vec4 fetchSource(ivec2 p) { return vec4(hdrTargetFetch(uSrc, p), 1.0); }
+#else
 layout(binding = 0) uniform sampler2D uSrc;
+vec4 fetchSource(ivec2 p) { return texelFetch(uSrc, p, 0); }
+#endif
 layout(binding = 0, rgba8) uniform writeonly image2D uOut;
 uniform int uMode;
 uniform int uChannel;
@@ -33,7 +40,7 @@ void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(uOut);
     if (p.x >= size.x || p.y >= size.y) return;
-    vec4 v = texelFetch(uSrc, p, 0);
+    vec4 v = fetchSource(p);
     vec3 c;
     if (uMode == 0) {
         c = v.rgb;

@@ -99,6 +99,7 @@ target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 # under shaders/passes/<name>/), the scene upload, and the frames built from them.
 add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render/graph.cpp
   render/renderer.cpp render/render_parameters.cpp render/ao_frame.cpp render/ao_eval.cpp
+  render/hdr_target.cpp
   render/passes/gbuffer/gbuffer_pass.cpp render/passes/shadow/shadow_pass.cpp
   render/passes/lighting/lighting_pass.cpp render/passes/ssao/ssao_pass.cpp
   render/passes/ssao/ssao_cpu.cpp render/passes/luminance/luminance_pass.cpp

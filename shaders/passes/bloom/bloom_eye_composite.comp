@@ -5,8 +5,9 @@
 // (uWeights, from spencerEnergyWithin on the CPU, summing with uCentre to 1):
 //     out = uCentre · hdr + Σ_l uWeights[l] · level_l
 // so the frame's energy is kept.
+#include "common/hdr_target.glsl"
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(binding = 0) uniform sampler2D uHdr;
+layout(binding = 0) uniform HdrTargetSampler uHdr;
 layout(binding = 1) uniform sampler2D uChain; // the down chain, levels 0 .. uLevels-1
 layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
 uniform float uCentre;
@@ -18,7 +19,7 @@ void main() {
     ivec2 size = textureSize(uHdr, 0);
     if (p.x >= size.x || p.y >= size.y) return;
     vec2 uv = (vec2(p) + 0.5f) / vec2(size);
-    vec3 c = uCentre * max(texelFetch(uHdr, p, 0).rgb, vec3(0.0f));
+    vec3 c = uCentre * max(hdrTargetFetch(uHdr, p), vec3(0.0f));
     for (int l = 0; l < uLevels; ++l) c += uWeights[l] * textureLod(uChain, uv, float(l)).rgb;
     imageStore(uOut, p, vec4(c, 1.0f));
 }

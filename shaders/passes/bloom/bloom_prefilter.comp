@@ -9,14 +9,15 @@
 //    luminance, so a single firefly pixel cannot flash a whole bloom level. Box and 13-tap
 //    keep energy; the Karis average gives up some at bright edges, which is its purpose.
 #include "passes/bloom/bright_pass.glsl"
+#include "common/hdr_target.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(binding = 0) uniform sampler2D uHdr;
+layout(binding = 0) uniform HdrTargetSampler uHdr;
 layout(binding = 0, rgba16f) uniform writeonly image2D uOut;
 
 vec3 bright(ivec2 q, float threshold) {
     ivec2 last = textureSize(uHdr, 0) - 1;
-    return brightPart(max(texelFetch(uHdr, clamp(q, ivec2(0), last), 0).rgb, vec3(0.0f)),
+    return brightPart(max(hdrTargetFetch(uHdr, clamp(q, ivec2(0), last)), vec3(0.0f)),
                       threshold, uBloom.knee);
 }
 // The mean of the 2×2 texels whose shared corner is `corner` (texel-edge coordinates).

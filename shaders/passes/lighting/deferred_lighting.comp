@@ -19,11 +19,16 @@ layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; direction
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
 layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
-// The HDR target's format (RenderOptions::hdrFormat): rgba16f, rgba32f or r11f_g11f_b10f.
+// The HDR target (RenderOptions::hdrStorage): a float format or a packed encoding, maybe
+// pre-exposed; hdrTargetStore writes it.
 #ifndef CHIARO_HDR_FORMAT
+#ifndef CHIARO_HDR_ENCODING
 #define CHIARO_HDR_FORMAT rgba16f
+#define CHIARO_HDR_LARGEST 65504.0f
 #endif
-layout(binding = 0, CHIARO_HDR_FORMAT) uniform writeonly image2D uOut;
+#endif
+#define CHIARO_HDR_TARGET_WRITER
+#include "common/hdr_target.glsl"
 
 struct Light {
     vec4 positionRange;   // view space; range (0 = unbounded)
@@ -64,7 +69,7 @@ void main() {
     // p: the output pixel; q: the same pixel in the G-buffer, which may be larger by a guard
     // band (screen-space AO wants neighbours beyond the screen's edge).
     ivec2 size = textureSize(uDepth, 0);
-    ivec2 outSize = imageSize(uOut);
+    ivec2 outSize = imageSize(uHdrOut);
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 q = p + uLighting.guard;
     bool inside = p.x < outSize.x && p.y < outSize.y;
@@ -127,7 +132,7 @@ void main() {
             bg = textureLod(uEnvSpecular, e, uLighting.backgroundLevel).rgb;
             if (dot(e, uLighting.sunDisc.xyz) >= uLighting.sunDisc.w) bg = uLighting.sunLuminance.rgb;
         }
-        imageStore(uOut, p, vec4(min(bg, vec3(uLighting.sunLuminance.w)), 1.0f));
+        hdrTargetStore(p, bg);
         return;
     }
 
@@ -256,7 +261,7 @@ void main() {
         }
         color += L.colorIntensity.rgb * shaded;
     }
-    // Nothing past the target's largest finite value (an HDRI's sun in a mirror would be
-    // infinite in half floats): w of sunLuminance holds it for the pass's format.
-    imageStore(uOut, p, vec4(min(color, vec3(uLighting.sunLuminance.w)), 1.0f));
+    // Clamped to the target's largest finite value (an HDRI's sun in a mirror would be
+    // infinite in half floats), or encoded.
+    hdrTargetStore(p, color);
 }

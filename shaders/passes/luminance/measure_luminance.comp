@@ -3,13 +3,14 @@
 // its own sum of ln(delta + L), min/max and a shared-memory histogram of log2 L that is
 // merged into the global one once per group.
 #include "common/color.glsl"
+#include "common/hdr_target.glsl"
 #include "common/luminance_layout.glsl"
 #include "common/luminance_params.glsl"
 
 layout(std140, binding = 0) uniform LuminanceBlock { LuminanceParams uLuminance; };
 
 layout(local_size_x = 256) in;
-layout(binding = 0) uniform sampler2D uHdr;
+layout(binding = 0) uniform HdrTargetSampler uHdr;
 
 shared float sSum[256];
 shared uint sBins[kLuminanceBins];
@@ -28,7 +29,7 @@ void main() {
     uint positive = 0u;
     for (uint i = gl_GlobalInvocationID.x; i < n; i += stride) {
         ivec2 p = ivec2(int(i % uint(size.x)), int(i / uint(size.x)));
-        float L = luminance(max(texelFetch(uHdr, p, 0).rgb, vec3(0.0f)));
+        float L = luminance(max(hdrTargetFetch(uHdr, p), vec3(0.0f)));
         sum += log(uLuminance.delta + L);
         if (L > 0.0f) {
             uint bits = floatBitsToUint(L);

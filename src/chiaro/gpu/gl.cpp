@@ -75,6 +75,7 @@ int texelBytes(GLenum f) {
     case GL_RG16F:
     case GL_RG16_SNORM:
     case GL_R11F_G11F_B10F:
+    case GL_R32UI:
     case GL_DEPTH_COMPONENT32F:
     case GL_DEPTH24_STENCIL8:
         return 4;
@@ -101,10 +102,15 @@ Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)
     : GlName(newTexture()), m_width(width), m_height(height), m_format(internalFormat) {
     glTextureStorage2D(id(), levels, internalFormat, width, height);
     // GL's default minification filter wants mip-maps: without them the texture would be
-    // incomplete and read as zero.
+    // incomplete and read as zero. So would an integer texture with any linear filter, even
+    // for texelFetch.
+    const bool integer = internalFormat == GL_R32UI || internalFormat == GL_RG32UI ||
+                         internalFormat == GL_RGBA32UI || internalFormat == GL_R32I;
     glTextureParameteri(id(), GL_TEXTURE_MIN_FILTER,
-                        levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
-    glTextureParameteri(id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+                        integer      ? GL_NEAREST
+                        : levels > 1 ? GL_LINEAR_MIPMAP_LINEAR
+                                     : GL_LINEAR);
+    glTextureParameteri(id(), GL_TEXTURE_MAG_FILTER, integer ? GL_NEAREST : GL_LINEAR);
     glTextureParameteri(id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }

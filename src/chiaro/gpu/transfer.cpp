@@ -42,6 +42,15 @@ std::vector<float> readFloats(const Texture2D& texture, GLenum format, int compo
     return v;
 }
 
+std::vector<std::uint32_t> readR32ui(const Texture2D& texture) {
+    if (texture.format() != GL_R32UI) throw Error("readR32ui: the texture is not R32UI");
+    std::vector<std::uint32_t> v(std::size_t(texture.width()) * std::size_t(texture.height()));
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTextureImage(texture.id(), 0, GL_RED_INTEGER, GL_UNSIGNED_INT,
+                      GLsizei(v.size() * sizeof(std::uint32_t)), v.data());
+    return v;
+}
+
 Image readImage(const Texture2D& texture, bool flipRows) {
     const std::vector<float> rgba = readFloats(texture, GL_RGBA, 4);
     const int W = texture.width(), H = texture.height();

@@ -20,5 +20,7 @@ std::vector<float> readFloats(const Texture2D& texture, GLenum format, int compo
                               int level = 0);
 /// A float texture as an RGB image; `flipRows` for rasterised targets.
 Image readImage(const Texture2D& texture, bool flipRows);
+/// The texels of an R32UI texture (level 0), rows bottom first as GL stores them.
+std::vector<std::uint32_t> readR32ui(const Texture2D& texture);
 
 } // namespace chiaro::gpu

@@ -37,6 +37,8 @@ const char* formatName(GLenum f) {
         return "RGBA32F";
     case GL_R11F_G11F_B10F:
         return "R11F_G11F_B10F";
+    case GL_R32UI:
+        return "R32UI";
     case GL_R16F:
         return "R16F";
     case GL_R32F:

@@ -70,7 +70,7 @@ std::pair<float, float> sphereRange(const Image& hdr) {
 
 Image renderHdr(const RenderScene& s) {
     RenderOptions o = test_scenes::measuredFrame(s.camera->width, s.camera->height);
-    o.hdrFormat = GL_RGBA32F;
+    o.hdrStorage = HdrStorage::Rgba32f;
     o.environmentParams.size = 32;
     o.environmentParams.levels = 6;
     o.environmentParams.samples = 64;
@@ -159,7 +159,7 @@ TEST(Ibl, UpdatingTheSkyEqualsRenderingTheNewSkyFromScratch) {
         return s;
     };
     RenderOptions o = test_scenes::measuredFrame(96, 54);
-    o.hdrFormat = GL_RGBA32F;
+    o.hdrStorage = HdrStorage::Rgba32f;
     o.environmentParams.size = 32;
     o.environmentParams.levels = 6;
     o.environmentParams.samples = 32;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <fmt/format.h>
 
 namespace chiaro::render {
@@ -29,9 +30,8 @@ void RenderOptions::validate() const {
     if (aoGuardBand < 0 || aoGuardBand > 512)
         throw ParameterError("guard band", "must be within 0..512 pixels");
     if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
-    bool knownFormat = false;
-    for (const auto& f : kHdrFormatNames) knownFormat = knownFormat || f.value == hdrFormat;
-    if (!knownFormat) throw ParameterError("HDR format", "must be one of kHdrFormatNames");
+    if (enumName<HdrStorage>(kHdrStorageNames, hdrStorage) == "?")
+        throw ParameterError("HDR format", "must be one of kHdrStorageNames");
     adaptationParams.validate();
     if (bloom) bloomParams.validate();
     if (glare) glare->validate();
@@ -41,6 +41,8 @@ void RenderOptions::validate() const {
 
 struct Renderer::Impl {
     RenderOptions options;
+    HdrTarget target;
+    int renders = 0; // of the last render()
     GpuScene scene;
     std::vector<Light> lights;
     FrameGraph graph;
@@ -53,7 +55,9 @@ struct Renderer::Impl {
     BloomPass* bloom = nullptr;
     ScreenSpaceAoPass* ssaoPass = nullptr;
 
-    Impl(const RenderScene& s, const RenderOptions& o) : options(o), scene(s), lights(s.lights) {
+    Impl(const RenderScene& s, const RenderOptions& o)
+        : options(o), target(HdrTarget::make(o.hdrStorage, o.preExposure)), scene(s),
+          lights(s.lights) {
         for (std::size_t i = 0; i < lights.size(); ++i)
             lights[i].validate(fmt::format("{}: light {}", s.name, i));
         const int sunLight = firstDirectionalLight();
@@ -105,24 +109,26 @@ struct Renderer::Impl {
         if (in.bentNormals) lp.bentScale = o.ssao->halfResolution ? 2 : 1;
         in.shadow = shadow;
         in.environment = environment;
-        lighting = &graph.add(std::make_unique<DeferredLightingPass>(o.hdrFormat, lights, lp, in));
-        luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams));
+        lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
+        luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams, target));
         adaptation =
             &graph.add(std::make_unique<AdaptationPass>(o.adaptationParams, o.ev100, o.adaptation));
+        // The lighting runs before these two: it reads the previous frame's results.
+        lighting->setPreExposureSources(&adaptation->state(), &luminance->result());
         if (o.bloom)
             // The eye's glare needs levels out to a tenth of the frame and more.
             bloom = &graph.add(std::make_unique<BloomPass>(o.width, o.height, o.bloomParams,
-                                                           o.bloomParams.eye ? 12 : 6));
+                                                           o.bloomParams.eye ? 12 : 6, target));
         std::string toneInput = o.bloom ? "bloomed" : "hdr";
         if (o.glare) {
             GlarePass::Params g = *o.glare;
             g.key = o.adaptationParams.key;
-            graph.add(std::make_unique<GlarePass>(o.width, o.height, g, toneInput));
+            graph.add(std::make_unique<GlarePass>(o.width, o.height, g, toneInput, target));
             toneInput = "glared";
         }
         graph
             .add(std::make_unique<ToneMapPass>(*globalCurve(o.op, toneSettings(o)), o.dither,
-                                               toneInput))
+                                               toneInput, target))
             .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
         graph.compile(size);
@@ -174,7 +180,58 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
     camera.validate();
     if (camera.width != r.options.width || camera.height != r.options.height)
         throw Error("renderer: the camera's size differs from the renderer's");
-    r.graph.execute(frameContext(camera, r.options.aoGuardBand, r.scene, dt, cut));
+    const FrameContext frame = frameContext(camera, r.options.aoGuardBand, r.scene, dt, cut);
+    r.renders = 1;
+    if (!r.target.preExposed || !cut) {
+        r.lighting->setPreExposure(std::nullopt); // the previous frame's exposure, on the GPU
+        r.graph.execute(frame);
+        return;
+    }
+    // A cut has no previous frame. A wide-range storage with a manual exposure knows its
+    // pre-exposure; otherwise render, read back what the frame gave, and render again with the
+    // pre-exposure it asks for until the two agree within half a stop (each try measures the
+    // frame better: what a weak format clipped at one pre-exposure fits at the next).
+    const bool known = r.options.ev100 && r.target.preExposureTop() == 0;
+    float pre =
+        known ? r.options.adaptationParams.key / luminanceFromEv100(*r.options.ev100) : 1.0f;
+    for (;; ++r.renders) {
+        r.lighting->setPreExposure(pre);
+        r.graph.execute(frame);
+        const AdaptationState a = r.adaptation->read();
+        const float next = r.target.nextPreExposure(a.exposure, a.adaptedLuminance,
+                                                    r.luminance->read().highLuminance, pre);
+        if (known || r.renders == 5 || !(std::isfinite(next) && next > 0) ||
+            std::abs(std::log2(next / pre)) <= 0.5f)
+            break;
+        pre = next;
+    }
+    r.lighting->setPreExposure(std::nullopt);
+}
+
+const HdrTarget& Renderer::hdrTarget() const {
+    return m->target;
+}
+
+float Renderer::preExposure() const {
+    return m->lighting->preExposure();
+}
+
+HdrTraffic Renderer::hdrTraffic() const {
+    const RenderOptions& o = m->options;
+    HdrTraffic t;
+    t.readers.push_back({"luminance", 1});
+    if (o.bloom) t.readers.push_back({"bloom", 2}); // prefilter, composite
+    if (o.glare) t.readers.push_back({"glare", 2}); // bright pass, composite
+    if (!o.bloom && !o.glare) t.readers.push_back({"tonemap", 1});
+    for (const auto& r : t.readers) t.reads += r.reads;
+    const double pixels = double(o.width) * double(o.height);
+    t.bytesPerFrame = (1 + t.reads) * pixels * m->target.bitsPerPixel() / 8;
+    t.rgba16fBytesPerFrame = (1 + t.reads) * pixels * 8;
+    return t;
+}
+
+int Renderer::lastRenderCount() const {
+    return m->renders;
 }
 
 bool Renderer::setTunables(const RenderOptions& next) {
@@ -218,7 +275,7 @@ EncodedImage Renderer::readDisplay() const {
 }
 
 Image Renderer::readHdr() const {
-    return gpu::readImage(m->graph.texture("hdr"), /*flipRows=*/true);
+    return m->lighting->read(m->graph.texture("hdr"));
 }
 
 Image Renderer::readAo() const {

@@ -4,7 +4,8 @@
 //   shadow      sun depth map (first frame only)     → shadow.map
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
-//   lighting    gbuffer.*, ao, shadow.map, env.dfg   → hdr (RGBA16F, cd/m²; sky where empty)
+//   lighting    gbuffer.*, ao, shadow.map, env.dfg   → hdr (RGBA16F, cd/m²; sky where empty;
+//                                                      or any HdrTarget), hdr.block
 //   luminance   hdr                                  → luminance (log-average, percentiles …)
 //   adaptation  luminance                            → adaptation (adapted luminance, exposure)
 //   bloom       hdr, adaptation                      → bloomed (RGBA16F, cd/m², energy kept)
@@ -14,6 +15,7 @@
 #include "chiaro/core/enum_names.h"
 #include "chiaro/core/image.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
 #include "chiaro/render/passes/bloom/bloom_pass.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
@@ -29,9 +31,6 @@
 
 namespace chiaro::render {
 
-inline constexpr EnumName<GLenum> kHdrFormatNames[] = {
-    {GL_RGBA16F, "rgba16f"}, {GL_RGBA32F, "rgba32f"}, {GL_R11F_G11F_B10F, "r11g11b10f"}};
-
 struct RenderOptions {
     int width = 1280, height = 720;
     Operator op = Operator::Reinhard; ///< any global operator (not reinhard-local, ward-histogram)
@@ -42,9 +41,12 @@ struct RenderOptions {
     render::AdaptationPass::Params adaptationParams;
     render::LuminancePass::Params luminanceParams;
     int shadowMapSize = 2048;
-    /// The lighting pass's HDR target: GL_RGBA16F (default), GL_RGBA32F, GL_R11F_G11F_B10F
-    /// (kHdrFormatNames).
-    GLenum hdrFormat = GL_RGBA16F;
+    /// How the HDR frame is stored (hdr_target.h): a float format (RGBA16F by default) or a
+    /// packed encoding of the HDRFormats sample (RGBE8, RGBM, RGBD, LogLuv, RGB9E5).
+    HdrStorage hdrStorage = HdrStorage::Rgba16f;
+    /// Pre-expose the stored frame by the previous frame's exposure (every storage but RGBA16F
+    /// and RGBA32F): what the fixed-range encodings need; false shows them without it.
+    bool preExposure = true;
     bool bloom = true;
     Dither dither = Dither::Ordered; ///< before 8 bits
     /// Blue shift of night vision before the tone curve, from the eye's adapted luminance
@@ -71,6 +73,21 @@ struct RenderOptions {
     void validate() const;
 };
 
+/// The memory traffic of the HDR frame (`hdr`) in one frame: written once by the lighting,
+/// then read in full by each pass that reads it, as many times as it reads it (bloom and glare
+/// twice: their bright pass and their composite). Texture caches and compression are not
+/// modelled: it is the bytes the storage format decides.
+struct HdrTraffic {
+    struct Reader {
+        std::string pass;
+        int reads = 1;
+    };
+    std::vector<Reader> readers;
+    int reads = 0;                   ///< full-frame reads in all
+    double bytesPerFrame = 0;        ///< (1 + reads) × pixels × bits per pixel / 8
+    double rgba16fBytesPerFrame = 0; ///< the same frame stored as RGBA16F (the default)
+};
+
 class Renderer {
   public:
     /// Uploads the scene; needs a current GL context.
@@ -82,7 +99,10 @@ class Renderer {
     /// re-renders the shadow map. Throws Error when the scene had no environment or no sun.
     void updateSky(const EnvironmentLight& environment, glm::vec3 sunDirection, float sunLux);
     /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
-    /// reset adaptation (first frame, camera cut).
+    /// reset adaptation (first frame, camera cut). A pre-exposed target takes its exposure from
+    /// the previous frame; on a cut, which has none, the frame is rendered again (at most 5
+    /// times, reading the results back each time) until its pre-exposure is within half a stop
+    /// of the one it asks for (one render with a manual EV100 in a wide-range storage).
     void render(const Camera& camera, float dt, bool cut);
     /// Applies the tunables of `options` (renderParameters(): bloom, adaptation, the AO's
     /// radius, falloff and thickness) and the manual exposure to the next frames, keeping
@@ -92,8 +112,18 @@ class Renderer {
     const RenderOptions& options() const;
     /// The display image of the last frame (RGB 8-bit, sRGB, row 0 at the top).
     EncodedImage readDisplay() const;
-    /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top.
+    /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top
+    /// (decoded and divided by the pre-exposure as every pass that reads it does).
     Image readHdr() const;
+    /// How the HDR frame is stored, and the pre-exposure the last frame was stored with (1
+    /// when not pre-exposed; a read-back).
+    const HdrTarget& hdrTarget() const;
+    float preExposure() const;
+    /// The HDR frame's memory traffic per frame (HdrTraffic).
+    HdrTraffic hdrTraffic() const;
+    /// Renders of the last call to render() (more than 1 on a cut while the pre-exposure
+    /// settled).
+    int lastRenderCount() const;
     /// The screen-space AO of the last frame (1 channel, row 0 at the top); all 1 without AO.
     Image readAo() const;
     render::AdaptationState adaptation() const;

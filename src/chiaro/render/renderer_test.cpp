@@ -1,5 +1,6 @@
 // The whole frame on llvmpipe: the built-in scene against a golden image, eye adaptation
 // walking from the dim room into the sunlit yard, and the refusals.
+#include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
@@ -14,6 +15,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <limits>
+#include <map>
+#include <memory>
 
 using namespace chiaro;
 using namespace chiaro::render;
@@ -157,33 +161,172 @@ TEST(Renderer, RefusesBadOptionsAndScenes) {
     EXPECT_THROW(Renderer(bad, small), UsageError);
 }
 
-// The HDR target's formats: RGBA32F is the reference; RGBA16F keeps 11 bits of mantissa
-// (≈ 0.05%), R11F_G11F_B10F 6/6/5 bits (≈ 1.6% red/green, 3% blue).
-TEST(Renderer, HdrTargetFormatsAgreeToTheirPrecision) {
+// The HDR target in every storage against RGBA32F, pixel by pixel, over the luminance the
+// display shows (1/64 to 32 × the adapted luminance: 6 stops below middle grey, 5 above).
+// Bounds from each format's quantisation: RGBA16F 11-bit mantissas (2^-11), R11G11B10F 6/5-bit
+// (Mesa truncates: 2^-5 for blue), RGBE8 and RGB9E5 8/9-bit mantissas of the largest channel
+// (a dim channel beside it loses relative precision), RGBM/RGBD 8 bits of the channel times
+// an 8-bit multiplier (5% at the darks the pre-exposure keeps: HdrTarget::preExposureFloor),
+// LogLuv32 15-bit log Y (0.14%) + 8-bit chroma, LogLuv24 10-bit log Y (1.1%) + 14-bit chroma
+// cells. Fixed-range storages are compared where they hold the frame (below their top). `chiaro
+// formats` measures the same on images; here the renderer's encode → decode in every reader is what
+// is tested.
+TEST(Renderer, HdrTargetStoragesAgreeToTheirPrecision) {
     gpu::EglContext context;
     const RenderScene scene = builtinScene();
-    auto renderWith = [&](GLenum format) {
+    auto renderWith = [&](HdrStorage storage, std::optional<float> ev100) {
         RenderOptions o;
         o.width = 96;
         o.height = 54;
-        o.hdrFormat = format;
+        o.hdrStorage = storage;
         o.bloom = false;
+        o.ev100 = ev100;
+        auto r = std::make_unique<Renderer>(scene, o);
+        r->render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        return r;
+    };
+    const auto reference = renderWith(HdrStorage::Rgba32f, std::nullopt);
+    const Image f32 = reference->readHdr();
+    const AdaptationState adaptation = reference->adaptation();
+    const float adapted = adaptation.adaptedLuminance;
+    const EncodedImage display = reference->readDisplay();
+    const std::map<HdrStorage, std::pair<double, double>> bounds = {
+        // mean, max of |ΔY|/Y
+        {HdrStorage::Rgba16f, {5e-4, 1e-3}},    {HdrStorage::R11g11b10f, {0.008, 0.02}},
+        {HdrStorage::Rgbe8, {0.002, 0.008}},    {HdrStorage::Rgbm6, {0.003, 0.05}},
+        {HdrStorage::Rgbm8, {0.003, 0.05}},     {HdrStorage::Rgbd, {0.003, 0.05}},
+        {HdrStorage::LogLuv32, {0.001, 0.002}}, {HdrStorage::LogLuv24, {0.004, 0.008}},
+        {HdrStorage::Rgb9e5, {0.001, 0.004}}};
+    for (const auto& [storage, bound] : bounds) {
+        // The reference's exposure, fixed: the displays compare like for like.
+        const auto r = renderWith(storage, adaptation.ev100);
+        const Image img = r->readHdr();
+        const HdrTarget& target = r->hdrTarget();
+        // What a fixed-range storage holds at this pre-exposure (the window's highlights
+        // beyond clip, which the display shows).
+        const double held = target.preExposureTop() > 0 ? target.preExposureTop() / r->preExposure()
+                                                        : std::numeric_limits<double>::infinity();
+        double sum = 0, worst = 0, codes = 0;
+        int n = 0, shown = 0;
+        for (int y = 0; y < f32.height(); ++y)
+            for (int x = 0; x < f32.width(); ++x) {
+                const glm::vec3 c = f32.rgb(x, y);
+                const double ref = luminance(c);
+                if (std::max({c.x, c.y, c.z}) >= held) continue;
+                for (int k = 0; k < 3; ++k) {
+                    const std::size_t i =
+                        (std::size_t(y) * std::size_t(f32.width()) + std::size_t(x)) * 3 +
+                        std::size_t(k);
+                    codes += std::abs(int(display.bytes8[i]) - int(r->readDisplay().bytes8[i]));
+                }
+                ++shown;
+                if (ref < adapted / 64 || ref > 32 * adapted) continue;
+                const double e = std::abs(luminance(img.rgb(x, y)) - ref) / ref;
+                sum += e;
+                worst = std::max(worst, e);
+                ++n;
+            }
+        ASSERT_GT(n, f32.width() * f32.height() / 2);
+        std::cout << target.name() << ": pre-exposure " << r->preExposure() << " ("
+                  << r->lastRenderCount() << " renders), |dY|/Y mean " << sum / n << " max "
+                  << worst << ", display " << codes / (3.0 * shown) << " codes off\n";
+        EXPECT_LT(sum / n, bound.first) << target.name();
+        EXPECT_LT(worst, bound.second) << target.name();
+        EXPECT_LT(codes / (3.0 * shown), 1.0) << target.name();
+        // Auto exposure measures the decoded frame: the wide-range storages, which clip
+        // nothing here, get the reference's exposure.
+        if (target.preExposureTop() == 0) {
+            EXPECT_NEAR(renderWith(storage, std::nullopt)->adaptation().exposure,
+                        adaptation.exposure, 0.01 * adaptation.exposure)
+                << target.name();
+        }
+    }
+}
+
+// Every reader of `hdr` decodes what the CPU decodes: the GPU's luminance measurement of a
+// packed frame equals the statistics of the CPU-decoded read-back.
+TEST(Renderer, PackedHdrTargetReadersDecodeAsTheCpuDoes) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    for (HdrStorage storage : {HdrStorage::Rgbe8, HdrStorage::LogLuv24, HdrStorage::Rgbm6}) {
+        RenderOptions o;
+        o.width = 80;
+        o.height = 45;
+        o.hdrStorage = storage;
         Renderer r(scene, o);
         r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
-        return r.readHdr();
-    };
-    const Image f32 = renderWith(GL_RGBA32F), f16 = renderWith(GL_RGBA16F),
-                f11 = renderWith(GL_R11F_G11F_B10F);
-    double worst16 = 0, worst11 = 0;
-    for (std::size_t i = 0; i < f32.pixelCount() * 3; ++i) {
-        const double ref = f32.data()[i];
-        if (ref < 1e-3) continue;
-        worst16 = std::max(worst16, std::abs(f16.data()[i] - ref) / ref);
-        worst11 = std::max(worst11, std::abs(f11.data()[i] - ref) / ref);
+        const Image img = r.readHdr();
+        float hi = 0, lo = 1e30f;
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) {
+                const float L = luminance(img.rgb(x, y));
+                hi = std::max(hi, L);
+                if (L > 0) lo = std::min(lo, L);
+            }
+        const LuminanceResult lum = r.luminance();
+        EXPECT_NEAR(lum.maxLuminance, hi, 1e-5 * hi) << r.hdrTarget().name();
+        EXPECT_NEAR(lum.minLuminance, lo, 1e-5 * lo) << r.hdrTarget().name();
     }
-    std::cout << "HDR target vs RGBA32F: RGBA16F " << worst16 << ", R11G11B10F " << worst11 << "\n";
-    EXPECT_LT(worst16, 1e-3);
-    EXPECT_LT(worst11, 0.035);
+}
+
+// Pre-exposure: a cut settles it within half a stop of what the frame asks for; the next frame
+// takes it from the previous one's results on the GPU (HdrTarget::nextPreExposure); a manual
+// EV100 in a wide-range storage needs one render. Without it RGBM6 clips the room at 6 cd/m².
+TEST(Renderer, PreExposureFollowsTheFrame) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    RenderOptions o;
+    o.width = 64;
+    o.height = 36;
+    for (HdrStorage storage : {HdrStorage::Rgbm6, HdrStorage::Rgbe8}) {
+        o.hdrStorage = storage;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        const float pre = r.preExposure();
+        const AdaptationState a = r.adaptation();
+        const float next = r.hdrTarget().nextPreExposure(a.exposure, a.adaptedLuminance,
+                                                         r.luminance().highLuminance, pre);
+        EXPECT_LE(std::abs(std::log2(next / pre)), 0.5f) << r.hdrTarget().name();
+        EXPECT_GE(r.lastRenderCount(), 2); // 1 is neither the room's exposure nor its window
+        EXPECT_LE(r.lastRenderCount(), 5);
+        r.render(cameraOnPath(scene, 0.5f, o.width, o.height), 1 / 30.0f, false);
+        EXPECT_EQ(r.lastRenderCount(), 1);
+        EXPECT_NEAR(r.preExposure(), next, 1e-6f * next) << r.hdrTarget().name();
+    }
+    // Wide range: the adapted luminance is stored at the key. Fixed range: the high
+    // percentile at a quarter of the top.
+    {
+        o.hdrStorage = HdrStorage::Rgbe8;
+        o.ev100 = 6.0f;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        EXPECT_EQ(r.lastRenderCount(), 1);
+        EXPECT_NEAR(r.preExposure(), r.adaptation().exposure, 1e-5f * r.preExposure());
+        o.ev100.reset();
+    }
+    {
+        o.hdrStorage = HdrStorage::Rgbm6;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        const float fit = r.luminance().highLuminance * r.preExposure();
+        const float darks = r.adaptation().adaptedLuminance / 64 * r.preExposure();
+        // Either the highlights fit, or the darks are at RGBM6's floor.
+        EXPECT_TRUE(std::abs(fit - 6.0f / 4) < 0.5f ||
+                    std::abs(darks / r.hdrTarget().preExposureFloor() - 1) < 0.3f)
+            << fit << " " << darks;
+    }
+    {
+        o.hdrStorage = HdrStorage::Rgbm6;
+        o.preExposure = false;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        EXPECT_EQ(r.preExposure(), 1.0f);
+        EXPECT_LE(r.luminance().maxLuminance, 6.0f * 1.0001f); // RGBM6's top
+        o.hdrStorage = HdrStorage::Rgba32f;
+        Renderer ref(scene, o);
+        ref.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        EXPECT_GT(ref.luminance().maxLuminance, 12.0f); // there was more to keep
+    }
 }
 
 // Every global curve runs in the renderer on the GPU's own measurement: the display equals

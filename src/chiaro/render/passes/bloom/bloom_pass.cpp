@@ -24,21 +24,24 @@ int chainLevels(int width, int height, int wanted) {
 }
 } // namespace
 
-BloomPass::BloomPass(int width, int height, int levels)
-    : m_levels(chainLevels(width, height, levels)),
+BloomPass::BloomPass(int width, int height, int levels, const HdrTarget& target)
+    : m_target(target), m_levels(chainLevels(width, height, levels)),
       m_chain(GL_RGBA16F, std::max(1, width / 2), std::max(1, height / 2), m_levels),
-      m_prefilter(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_prefilter.comp"))),
+      m_prefilter(gpu::Program::compute(
+          gpu::loadShader("passes/bloom/bloom_prefilter.comp", target.defines()))),
       m_down(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_down.comp"))),
       m_up(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_up.comp"))),
-      m_composite(gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_composite.comp"))),
-      m_eyeComposite(
-          gpu::Program::compute(gpu::loadShader("passes/bloom/bloom_eye_composite.comp"))),
+      m_composite(gpu::Program::compute(
+          gpu::loadShader("passes/bloom/bloom_composite.comp", target.defines()))),
+      m_eyeComposite(gpu::Program::compute(
+          gpu::loadShader("passes/bloom/bloom_eye_composite.comp", target.defines()))),
       m_block(sizeof(BloomBlock)) {
     glTextureParameteri(m_chain.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
 }
 
-BloomPass::BloomPass(int width, int height, const Params& params, int levels)
-    : BloomPass(width, height, levels) {
+BloomPass::BloomPass(int width, int height, const Params& params, int levels,
+                     const HdrTarget& target)
+    : BloomPass(width, height, levels, target) {
     m_params = params;
 }
 
@@ -47,7 +50,7 @@ void BloomPass::declare(PassBuilder& b) {
     if (std::max(1, s.width / 2) != m_chain.width() ||
         std::max(1, s.height / 2) != m_chain.height())
         throw Error("bloom: made for another frame size than the graph's");
-    m_hdr = b.read("hdr");
+    m_hdr.declare(b, m_target);
     m_adaptation = b.read("adaptation");
     m_out = b.createTexture("bloomed", {GL_RGBA16F, Extent::Output});
     b.publishTexture("bloom.chain", m_chain); // its levels, for the pipeline views
@@ -58,7 +61,7 @@ void BloomPass::execute(const PassContext& ctx) {
     const Camera& cam = ctx.frame().camera;
     const float fovX =
         2.0f * std::atan(std::tan(glm::radians(cam.fovYDegrees) * 0.5f) * cam.aspect());
-    run(ctx.texture(m_hdr), ctx.texture(m_out), m_params, &ctx.buffer(m_adaptation),
+    run(m_hdr.bind(ctx), ctx.texture(m_out), m_params, &ctx.buffer(m_adaptation),
         glm::degrees(fovX) / float(std::max(cam.width, 1)));
 }
 

@@ -7,6 +7,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/hdr_target.h"
 
 #include <vector>
 
@@ -42,10 +43,12 @@ class BloomPass final : public RenderPass {
         void validate() const;
         bool operator==(const Params&) const = default;
     };
-    /// Chain of up to `levels` half-resolution steps for frames of width × height.
-    BloomPass(int width, int height, int levels = 6);
+    /// Chain of up to `levels` half-resolution steps for frames of width × height stored as
+    /// `target` says.
+    BloomPass(int width, int height, int levels = 6, const HdrTarget& target = {});
     /// The pass of a frame graph, for frames of width × height.
-    BloomPass(int width, int height, const Params& params, int levels = 6);
+    BloomPass(int width, int height, const Params& params, int levels = 6,
+              const HdrTarget& target = {});
     /// `adaptation`: the adaptation state buffer (needed when params.relative);
     /// `degreesPerPixel`: the frame's angular pixel size (params.eye).
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const Params& params,
@@ -66,7 +69,9 @@ class BloomPass final : public RenderPass {
 
   private:
     Params m_params;
-    ResourceId m_hdr, m_adaptation, m_out;
+    HdrTarget m_target;
+    HdrTargetInput m_hdr;
+    ResourceId m_adaptation, m_out;
     int m_levels;
     gpu::Texture2D m_chain;
     gpu::Program m_prefilter, m_down, m_up, m_composite, m_eyeComposite;

@@ -92,18 +92,30 @@ void GlarePass::Params::validate() const {
         throw ParameterError("chromatic aberration", "must be within 0..2");
 }
 
-GlarePass::GlarePass(int width, int height, const Params& params, std::string input)
-    : m_params(params), m_inputName(std::move(input)),
+namespace {
+// The composite reads `hdr` itself when it is the input (no bloom): through the target.
+std::vector<std::string> compositeDefines(const HdrTarget& target, const std::string& input) {
+    std::vector<std::string> d = target.defines();
+    if (input == "hdr") d.push_back("CHIARO_GLARE_INPUT_HDR 1");
+    return d;
+}
+} // namespace
+
+GlarePass::GlarePass(int width, int height, const Params& params, std::string input,
+                     const HdrTarget& target)
+    : m_params(params), m_inputName(std::move(input)), m_target(target),
       m_bright(GL_RGBA16F, quarter(width), quarter(height),
                gpu::fullMipLevels(quarter(width), quarter(height))),
       m_lineA(GL_RGBA16F, quarter(width), quarter(height)),
       m_lineB(GL_RGBA16F, quarter(width), quarter(height)),
       m_star(GL_RGBA16F, quarter(width), quarter(height)),
       m_ghost(GL_RGBA16F, quarter(width), quarter(height)),
-      m_brightProgram(gpu::Program::compute(gpu::loadShader("passes/glare/glare_bright.comp"))),
+      m_brightProgram(gpu::Program::compute(
+          gpu::loadShader("passes/glare/glare_bright.comp", target.defines()))),
       m_starProgram(gpu::Program::compute(gpu::loadShader("passes/glare/glare_star.comp"))),
       m_ghostProgram(gpu::Program::compute(gpu::loadShader("passes/glare/glare_ghost.comp"))),
-      m_composite(gpu::Program::compute(gpu::loadShader("passes/glare/glare_composite.comp"))),
+      m_composite(gpu::Program::compute(gpu::loadShader("passes/glare/glare_composite.comp",
+                                                        compositeDefines(target, m_inputName)))),
       m_block(sizeof(GlareBlock)) {
     params.validate();
     for (const gpu::Texture2D* t : {&m_lineA, &m_lineB, &m_star, &m_ghost}) {
@@ -127,7 +139,7 @@ void GlarePass::declare(PassBuilder& b) {
     if (quarter(s.width) != m_star.width() || quarter(s.height) != m_star.height())
         throw Error("glare: made for another frame size than the graph's");
     m_input = b.read(m_inputName);
-    m_hdr = b.read("hdr");
+    m_hdr.declare(b, m_target);
     m_adaptation = b.read("adaptation");
     m_out = b.createTexture("glared", {GL_RGBA16F, Extent::Output});
     b.publishTexture("glare.bright", m_bright);
@@ -136,7 +148,8 @@ void GlarePass::declare(PassBuilder& b) {
 }
 
 void GlarePass::execute(const PassContext& ctx) {
-    run(ctx.texture(m_input), ctx.texture(m_hdr), ctx.texture(m_out), &ctx.buffer(m_adaptation));
+    const gpu::Texture2D& hdr = m_hdr.bind(ctx);
+    run(ctx.texture(m_input), hdr, ctx.texture(m_out), &ctx.buffer(m_adaptation));
 }
 
 void GlarePass::run(const gpu::Texture2D& input, const gpu::Texture2D& hdr,

@@ -8,6 +8,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/hdr_target.h"
 
 #include <array>
 #include <string>
@@ -59,7 +60,8 @@ class GlarePass final : public RenderPass {
     };
     /// For frames of width × height; reads `input` (bloomed or hdr), `hdr` and `adaptation`
     /// and produces `glared` (RGBA16F). Publishes glare.bright, glare.star, glare.ghosts.
-    GlarePass(int width, int height, const Params& params, std::string input);
+    GlarePass(int width, int height, const Params& params, std::string input,
+              const HdrTarget& target = {});
     /// Runs on textures (tests): `adaptation` may be null when params.adapted > 0.
     void run(const gpu::Texture2D& input, const gpu::Texture2D& hdr, const gpu::Texture2D& out,
              const gpu::Buffer* adaptation) const;
@@ -77,7 +79,9 @@ class GlarePass final : public RenderPass {
   private:
     Params m_params;
     std::string m_inputName;
-    ResourceId m_input, m_hdr, m_adaptation, m_out;
+    HdrTarget m_target;
+    HdrTargetInput m_hdr;
+    ResourceId m_input, m_adaptation, m_out;
     gpu::Texture2D m_bright, m_lineA, m_lineB, m_star, m_ghost;
     gpu::Program m_brightProgram, m_starProgram, m_ghostProgram, m_composite;
     mutable gpu::Buffer m_block;

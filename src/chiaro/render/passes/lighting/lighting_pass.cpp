@@ -13,30 +13,19 @@
 
 namespace chiaro::render {
 
-namespace {
-const char* imageFormatName(GLenum f) {
-    switch (f) {
-    case GL_RGBA16F:
-        return "rgba16f";
-    case GL_RGBA32F:
-        return "rgba32f";
-    case GL_R11F_G11F_B10F:
-        return "r11f_g11f_b10f";
-    default:
-        throw Error("deferred lighting: the HDR target must be RGBA16F, RGBA32F or R11F_G11F_B10F");
-    }
+DeferredLightingPass::DeferredLightingPass(const HdrTarget& target)
+    : m_target(target), m_program(gpu::Program::compute(gpu::loadShader(
+                            "passes/lighting/deferred_lighting.comp", target.defines()))),
+      m_hdrBlock(target.block(1.0f).size() * sizeof(std::uint32_t)),
+      m_preExpose(gpu::Program::compute(gpu::loadShader("passes/lighting/pre_expose.comp"))),
+      m_block(sizeof(LightingBlock)) {
+    const std::vector<std::uint32_t> block = target.block(1.0f);
+    m_hdrBlock.upload(block.data(), block.size() * sizeof(std::uint32_t));
 }
-} // namespace
 
-DeferredLightingPass::DeferredLightingPass(GLenum outFormat)
-    : m_format(outFormat), m_program(gpu::Program::compute(gpu::loadShader(
-                               "passes/lighting/deferred_lighting.comp",
-                               {std::string("CHIARO_HDR_FORMAT ") + imageFormatName(outFormat)}))),
-      m_block(sizeof(LightingBlock)) {}
-
-DeferredLightingPass::DeferredLightingPass(GLenum outFormat, std::span<const Light> lights,
+DeferredLightingPass::DeferredLightingPass(const HdrTarget& target, std::span<const Light> lights,
                                            const Params& params, const Inputs& inputs)
-    : DeferredLightingPass(outFormat) {
+    : DeferredLightingPass(target) {
     m_sceneLights = lights;
     m_params = params;
     m_inputs = inputs;
@@ -51,10 +40,47 @@ void DeferredLightingPass::declare(PassBuilder& b) {
     m_bent = m_inputs.bentNormals ? b.read("ao.bentNormals") : ResourceId{};
     m_shadowMap = m_inputs.shadow ? b.read("shadow.map") : ResourceId{};
     m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
-    m_out = b.createTexture("hdr", {m_format, Extent::Output}, Lifetime::Persistent);
+    m_out =
+        b.createTexture("hdr", {m_target.textureFormat(), Extent::Output}, Lifetime::Persistent);
+    m_blockResource =
+        m_target.needsBlock() ? b.publishBuffer("hdr.block", m_hdrBlock) : ResourceId{};
+}
+
+void DeferredLightingPass::setPreExposure(std::optional<float> value) {
+    if (value && !(std::isfinite(*value) && *value > 0))
+        throw Error("deferred lighting: the pre-exposure must be finite and positive");
+    m_fixedPreExposure = value;
+}
+
+void DeferredLightingPass::setPreExposureSources(const gpu::Buffer* adaptationState,
+                                                 const gpu::Buffer* luminanceResult) {
+    m_adaptationSource = adaptationState;
+    m_luminanceSource = luminanceResult;
+}
+
+float DeferredLightingPass::preExposure() const {
+    if (!m_target.preExposed) return 1.0f;
+    float p = 1.0f;
+    m_hdrBlock.download(&p, sizeof(p));
+    return p;
 }
 
 void DeferredLightingPass::execute(const PassContext& ctx) {
+    if (m_target.preExposed) {
+        if (m_fixedPreExposure)
+            m_hdrBlock.upload(&*m_fixedPreExposure, sizeof(float));
+        else if (m_adaptationSource && m_luminanceSource) {
+            // From the previous frame's results, on the GPU: no frame waits for a read-back.
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_luminanceSource->id());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_adaptationSource->id());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, m_hdrBlock.id());
+            glUseProgram(m_preExpose.id());
+            m_preExpose.set("uTop", m_target.preExposureTop());
+            m_preExpose.set("uFloor", m_target.preExposureFloor());
+            glDispatchCompute(1, 1, 1);
+            glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        }
+    }
     const GBufferView g = GBufferPass::view(ctx, m_gbuffer);
     Params p = m_params;
     p.bentNormals = m_bent.valid() ? &ctx.texture(m_bent) : nullptr;
@@ -72,7 +98,7 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
                                const Params& params) {
     const int guard = params.guardBand;
     if (out.width() != g.width() - 2 * guard || out.height() != g.height() - 2 * guard ||
-        out.format() != m_format)
+        out.format() != m_target.textureFormat())
         throw Error("deferred lighting: the output must have the G-buffer's size less the guard "
                     "band, and the pass's format");
     if (ao.width() != 1 && (ao.width() != g.width() || ao.height() != g.height()))
@@ -130,11 +156,7 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     }
     b.environment = 0;
     b.backgroundMode = 0;
-    // The largest finite value the HDR target holds: every pixel is clamped to it.
-    const float largest = m_format == GL_RGBA16F          ? 65504.0f
-                          : m_format == GL_R11F_G11F_B10F ? 64512.0f
-                                                          : 3.0e38f;
-    b.sunLuminance = glm::vec4(0.0f, 0.0f, 0.0f, largest);
+    b.sunLuminance = glm::vec4(0.0f);
     b.sunDisc = glm::vec4(0.0f, 1.0f, 0.0f, 2.0f); // cos > 1: no disc
     if (const EnvironmentPass* env = params.environment) {
         // View space to the environment's: undo the view's rotation, then turn by -rotation
@@ -153,13 +175,12 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
             b.backgroundLevel =
                 std::clamp(*params.backgroundRoughness, 0.0f, 1.0f) * float(env->levels() - 1);
         }
-        // The disc (environment space) at its luminance, clamped to what the HDR target holds
-        // (the half float's 65504 cd/m²: the sun's ~1.6e9 would be infinite and poison the
-        // luminance statistics and bloom; RGBA32F keeps it).
+        // The disc (environment space) at its luminance; the target clamps it to what it
+        // holds (hdr_target.glsl: RGBA32F keeps the sun's ~1.6e9 cd/m², half floats 65504).
         b.sunDisc = glm::vec4(
             turn * glm::normalize(params.sunDirection),
             params.sunLuminance > 0 ? std::cos(glm::radians(params.sunRadiusDegrees)) : 2.0f);
-        b.sunLuminance = glm::vec4(glm::vec3(std::min(params.sunLuminance, largest)), largest);
+        b.sunLuminance = glm::vec4(glm::vec3(params.sunLuminance), 0.0f);
         glBindTextureUnit(8, env->specular().id());
         glBindTextureUnit(9, env->dfg().id());
     }
@@ -170,7 +191,8 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     const GLuint textures[6] = {g.depth->id(),    g.normal->id(),   g.baseColor->id(),
                                 g.material->id(), g.emissive->id(), ao.id()};
     glBindTextures(0, 6, textures);
-    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_format);
+    if (m_target.needsBlock()) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, m_hdrBlock.id());
+    glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_target.textureFormat());
     gpu::dispatch2D(p, out.width(), out.height());
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                     GL_TEXTURE_UPDATE_BARRIER_BIT);

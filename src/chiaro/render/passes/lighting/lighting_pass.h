@@ -4,6 +4,7 @@
 // screen-space AO).
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
+#include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_pass.h"
@@ -27,8 +28,10 @@ struct LightingBlock {
 };
 
 /// In a frame graph it reads gbuffer.*, `ao` and `ao.bentNormals` (when screen-space AO
-/// runs) and `shadow.map` (when a light is shadowed), and produces `hdr` (the pass's format,
-/// the output's size, persistent: read back by --hdr-out and tests).
+/// runs) and `shadow.map` (when a light is shadowed), and produces `hdr` (the pass's
+/// HdrTarget, the output's size, persistent: read back by --hdr-out and tests) and, for a
+/// packed or pre-exposed target, publishes `hdr.block` (hdr_target.glsl's HdrTargetBlock: the
+/// frame's pre-exposure), which every reader of `hdr` binds.
 class DeferredLightingPass final : public RenderPass {
   public:
     struct Params {
@@ -62,11 +65,12 @@ class DeferredLightingPass final : public RenderPass {
         /// unset: `background`.
         std::optional<float> backgroundRoughness;
     };
-    /// `outFormat`: GL_RGBA16F (default), GL_RGBA32F or GL_R11F_G11F_B10F.
-    explicit DeferredLightingPass(GLenum outFormat = GL_RGBA16F);
+    /// `target`: how `hdr` is stored (RGBA16F by default).
+    explicit DeferredLightingPass(const HdrTarget& target = {});
     /// `ao`: a 1-channel AO texture of the G-buffer's size (a 1×1 texture of 1 when there is
-    /// none); it multiplies only the ambient term. `out`: a texture of the pass's format and
-    /// the G-buffer's size less the guard band. Lights are validated here.
+    /// none); it multiplies only the ambient term. `out`: a texture of the target's format and
+    /// the G-buffer's size less the guard band, written × preExposure() when the target is
+    /// pre-exposed. Lights are validated here.
     void run(const GBufferView& gbuffer, const gpu::Texture2D& ao, std::span<const Light> lights,
              const glm::mat4& view, const glm::mat4& projection, const gpu::Texture2D& out,
              const Params& params);
@@ -82,8 +86,20 @@ class DeferredLightingPass final : public RenderPass {
     };
     /// The pass of a frame graph: `lights` must outlive it; `params`' texture pointers are
     /// ignored (the graph's resources are used, as `inputs` says).
-    DeferredLightingPass(GLenum outFormat, std::span<const Light> lights, const Params& params,
-                         const Inputs& inputs);
+    DeferredLightingPass(const HdrTarget& target, std::span<const Light> lights,
+                         const Params& params, const Inputs& inputs);
+    const HdrTarget& target() const { return m_target; }
+    /// The pre-exposure of the next frames: a fixed value (set), or, unset, computed on the
+    /// GPU at the start of the pass from the previous frame's results (HdrTarget::
+    /// nextPreExposure of the adaptation state and the luminance result buffers; no
+    /// read-back). 1 until either is given.
+    void setPreExposure(std::optional<float> value);
+    void setPreExposureSources(const gpu::Buffer* adaptationState,
+                               const gpu::Buffer* luminanceResult);
+    /// The pre-exposure the last frame was written with (reads it back: tests, readHdr).
+    float preExposure() const;
+    /// The HDR frame in cd/m² (HdrTarget::read of `out` with the last pre-exposure).
+    Image read(const gpu::Texture2D& out) const { return m_target.read(out, preExposure()); }
     /// The graph pass's sun disc (the sky moved): towards it (world) and its luminance.
     void setSunDisc(glm::vec3 direction, float luminance) {
         m_params.sunDirection = direction;
@@ -96,8 +112,13 @@ class DeferredLightingPass final : public RenderPass {
     void execute(const PassContext& context) override;
 
   private:
-    GLenum m_format;
+    HdrTarget m_target;
     gpu::Program m_program;
+    gpu::Buffer m_hdrBlock; // HdrTargetBlock: the pre-exposure (+ LogLuv24's rows)
+    std::optional<float> m_fixedPreExposure = 1.0f;
+    const gpu::Buffer* m_adaptationSource = nullptr;
+    const gpu::Buffer* m_luminanceSource = nullptr;
+    gpu::Program m_preExpose; // pre_expose.comp
     gpu::Buffer m_lights;
     std::size_t m_capacity = 0;
     std::vector<glm::vec4> m_packed; // 4 per light; reused, so a frame allocates nothing
@@ -107,7 +128,7 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMap, m_dfg, m_out;
+    ResourceId m_ao, m_bent, m_shadowMap, m_dfg, m_out, m_blockResource;
     gpu::Texture2D m_white; // "no occlusion"
 };
 

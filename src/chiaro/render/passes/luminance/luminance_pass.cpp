@@ -19,20 +19,21 @@ struct MeasureBlock {
 
 LuminancePass::LuminancePass() : LuminancePass(Params{}) {}
 
-LuminancePass::LuminancePass(const Params& params)
-    : m_params(params),
-      m_measure(gpu::Program::compute(gpu::loadShader("passes/luminance/measure_luminance.comp"))),
+LuminancePass::LuminancePass(const Params& params, const HdrTarget& target)
+    : m_params(params), m_target(target),
+      m_measure(gpu::Program::compute(
+          gpu::loadShader("passes/luminance/measure_luminance.comp", target.defines()))),
       m_resolve(gpu::Program::compute(gpu::loadShader("passes/luminance/resolve_luminance.comp"))),
       m_measureBuffer(sizeof(MeasureBlock)), m_result(sizeof(LuminanceResult)),
       m_block(sizeof(LuminanceBlock)) {}
 
 void LuminancePass::declare(PassBuilder& b) {
-    m_hdr = b.read("hdr");
+    m_hdr.declare(b, m_target);
     b.publishBuffer("luminance", m_result);
 }
 
 void LuminancePass::execute(const PassContext& ctx) {
-    run(ctx.texture(m_hdr), m_params);
+    run(m_hdr.bind(ctx), m_params);
 }
 
 void LuminancePass::run(const gpu::Texture2D& hdr, const Params& params) {

@@ -5,6 +5,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/hdr_target.h"
 
 namespace chiaro::glsl {
 #include "common/luminance_params.glsl"
@@ -29,8 +30,8 @@ inline constexpr float kLuminanceBinStops = 40.0f / 256.0f;
 inline constexpr int kLuminanceHistogramBins = 256;
 inline constexpr float kLuminanceHistogramLog2Min = -20.0f;
 
-/// In a frame graph ("luminance") it reads `hdr` and publishes its result buffer as
-/// `luminance`.
+/// In a frame graph ("luminance") it reads `hdr` (in any HdrTarget, decoded to cd/m²) and
+/// publishes its result buffer as `luminance`.
 class LuminancePass final : public RenderPass {
   public:
     struct Params {
@@ -40,7 +41,9 @@ class LuminancePass final : public RenderPass {
         bool operator==(const Params&) const = default;
     };
     LuminancePass(); ///< compiles; allocates its buffers once
-    explicit LuminancePass(const Params& params);
+    /// `target`: how the texture given to run() stores the frame.
+    explicit LuminancePass(const Params& params, const HdrTarget& target = {});
+    /// A packed or pre-exposed target needs its HdrTargetBlock bound (HdrTargetInput).
     void run(const gpu::Texture2D& hdr, const Params& params);
     LuminanceResult read() const; ///< read-back (stalls): tests and reports only
     /// The last frame's histogram of positive luminance: kLuminanceHistogramBins bins of
@@ -55,7 +58,8 @@ class LuminancePass final : public RenderPass {
 
   private:
     Params m_params;
-    ResourceId m_hdr;
+    HdrTarget m_target;
+    HdrTargetInput m_hdr;
     gpu::Program m_measure, m_resolve;
     gpu::Buffer m_measureBuffer, m_result;
     gpu::Buffer m_block; // LuminanceBlock, uploaded every frame

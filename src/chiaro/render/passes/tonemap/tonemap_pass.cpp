@@ -4,30 +4,35 @@
 
 namespace chiaro::render {
 
-ToneMapPass::ToneMapPass()
-    : m_program(gpu::Program::compute(gpu::loadShader("passes/tonemap/global_tonemap.comp"))),
-      m_block(sizeof(ToneMapBlock)), m_blueNoise(GL_R32F, 64, 64) {
+ToneMapPass::ToneMapPass(const HdrTarget& target)
+    : m_program(gpu::Program::compute(
+          gpu::loadShader("passes/tonemap/global_tonemap.comp", target.defines()))),
+      m_block(sizeof(ToneMapBlock)), m_blueNoise(GL_R32F, 64, 64), m_target(target) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(m_blueNoise.id(), 0, 0, 0, 64, 64, GL_RED, GL_FLOAT, blueNoise64().data());
 }
 
-ToneMapPass::ToneMapPass(const glsl::GlobalCurve& curve, Dither d, std::string input)
-    : ToneMapPass() {
+ToneMapPass::ToneMapPass(const glsl::GlobalCurve& curve, Dither d, std::string input,
+                         const HdrTarget& target)
+    : ToneMapPass(input == "hdr" ? target : HdrTarget{}) {
     m_curve = curve;
     dither = d;
     m_inputName = std::move(input);
 }
 
 void ToneMapPass::declare(PassBuilder& b) {
-    m_input = b.read(m_inputName);
+    if (m_inputName == "hdr")
+        m_hdr.declare(b, m_target);
+    else
+        m_input = b.read(m_inputName);
     m_luminance = b.read("luminance");
     m_adaptation = b.read("adaptation");
     m_out = b.createTexture("display", {GL_RGBA8, Extent::Output}, Lifetime::Persistent);
 }
 
 void ToneMapPass::execute(const PassContext& ctx) {
-    runAuto(ctx.texture(m_input), ctx.texture(m_out), m_curve, ctx.buffer(m_luminance),
-            ctx.buffer(m_adaptation));
+    runAuto(m_inputName == "hdr" ? m_hdr.bind(ctx) : ctx.texture(m_input), ctx.texture(m_out),
+            m_curve, ctx.buffer(m_luminance), ctx.buffer(m_adaptation));
 }
 
 namespace {

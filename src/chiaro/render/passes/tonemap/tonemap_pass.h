@@ -9,6 +9,7 @@
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/io/encode.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/hdr_target.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <cstddef>
@@ -40,10 +41,13 @@ class ToneMapPass final : public RenderPass {
     /// × the curve's nitsPerUnit in cd/m² (1 for every curve but Ward 1994's: the renderer's
     /// frames are in cd/m²; common/blue_shift.glsl, as `tonemap --blue-shift`).
     bool blueShift = false;
-    ToneMapPass(); ///< compiles its program: needs a current context
+    /// Compiles its program (needs a current context) for textures stored as `target` says
+    /// (plain float by default; the renderer's `hdr` in any HdrTarget).
+    explicit ToneMapPass(const HdrTarget& target = {});
     /// The pass of a frame graph: `curve` exposed for the GPU's measurement and adaptation,
-    /// applied to the resource `input`.
-    ToneMapPass(const glsl::GlobalCurve& curve, Dither dither, std::string input);
+    /// applied to the resource `input` (`hdr`, stored as `target` says, or a float texture).
+    ToneMapPass(const glsl::GlobalCurve& curve, Dither dither, std::string input,
+                const HdrTarget& target = {});
     /// Maps `hdr` into `out` (RGBA8, same size) for a frame of luminance `frame` (e.g.
     /// chiaro::frameLuminance of the CPU statistics). `srgb` applies the sRGB OETF.
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const glsl::GlobalCurve& curve,
@@ -67,6 +71,8 @@ class ToneMapPass final : public RenderPass {
     gpu::Texture2D m_blueNoise;
     glsl::GlobalCurve m_curve{};
     std::string m_inputName;
+    HdrTarget m_target;
+    HdrTargetInput m_hdr; // when the input is `hdr`
     ResourceId m_input, m_luminance, m_adaptation, m_out;
 };
 
