@@ -17,7 +17,7 @@ float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x 
 float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
-  cat "$here/common/hdr_encodings.glsl"
+  cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl"
   sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
@@ -54,6 +54,7 @@ void main() {
     for (int i = 0; i < 9; ++i) sh[i] = vec4(c, 0.0);
     v[10] = vec4(sh9Irradiance(sh, normalize(c)), sh9Basis(c).c);
     for (int f = kHdrRgbe8; f <= kHdrRgb16; ++f) v[11] += vec4(hdrDecode(f, hdrEncode(f, c, 6.0), 6.0), 1.0);
+    v[12] = vec4(nextPreExposure(0.02, 9.0, 1e4, 1.0, 6.0, 1e-3), 0.0, 0.0, 0.0);
 }
 GLSL
 } >"$work/shared.comp"

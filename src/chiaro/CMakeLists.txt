@@ -174,6 +174,7 @@ if(CHIARO_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
+    render/hdr_target_test.cpp
     render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
     render/ibl_test.cpp render/render_parameters_test.cpp
     render/passes/bloom/bloom_pass_test.cpp render/passes/glare/glare_pass_test.cpp
