@@ -4,7 +4,8 @@
 //   - Wide-range storages (RGBE8, LogLuv32, RGB9E5, R11G11B10F): the exposure, so that the
 //     adapted luminance is stored at the key (0.18), as Frostbite and Unreal pre-expose.
 //   - Fixed-range storages (RGBM: 0..range, RGBD: 0..255, LogLuv24: 2^-12..2^4) hold a window
-//     of values (`top` their largest, `floor` the lowest they keep within 5%). The window is
+//     of values (`top` their largest, `floor` where they stop holding values: RGBM's and
+//     RGBD's rounding error reaches 20% there, LogLuv24 is black below it). The window is
 //     fitted to the frame's highlights — its high percentile (99th by default) stored at a
 //     quarter of the top — unless that would lose the darks the display shows: the adapted
 //     luminance / 64 (6 stops below middle grey, about one 8-bit sRGB code) is kept at or

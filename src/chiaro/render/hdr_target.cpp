@@ -71,16 +71,19 @@ float HdrTarget::preExposureTop() const {
 }
 
 float HdrTarget::preExposureFloor() const {
-    // The lowest value within 5% is where a linear 8-bit code reaches 10: RGBM's multiplier
-    // bottoms out at 1/255, so v = code · range / 255² (range / 6502); RGBD's divisor at 1, so
-    // v = 10/255. LogLuv24's steps are 1.1% everywhere down to its lowest code, 2^-12.
+    // RGBM and RGBD lose precision gradually below their range: their floor is where the
+    // rounding error reaches 20%, a linear 8-bit code of 2.5 (RGBM's multiplier bottoms out at
+    // 1/255, so v = 2.5 · range / 255²; RGBD's divisor at 1, so v = 2.5/255). At the darks'
+    // adapted / 64 that is about ±2 codes of an 8-bit display, and every stop up halves it;
+    // a stricter floor would clip the highlights (sunlit floors, windows) to white instead.
+    // LogLuv24's steps are 1.1% everywhere down to its lowest code, 2^-12, and black below.
     switch (storage) {
     case HdrStorage::Rgbm6:
-        return 6.0f * 10.0f / (255.0f * 255.0f);
+        return 6.0f * 2.5f / (255.0f * 255.0f);
     case HdrStorage::Rgbm8:
-        return 8.0f * 10.0f / (255.0f * 255.0f);
+        return 8.0f * 2.5f / (255.0f * 255.0f);
     case HdrStorage::Rgbd:
-        return 10.0f / 255.0f;
+        return 2.5f / 255.0f;
     case HdrStorage::LogLuv24:
         return 1.0f / 4096.0f;
     default:

@@ -70,8 +70,9 @@ struct HdrTarget {
     /// The largest value a float target holds (cd/m² × pre-exposure); the writer clamps to it.
     float largest() const;
     /// The window of a fixed-range storage (RGBM, RGBD, LogLuv24), which the pre-exposure
-    /// places (common/pre_exposure.glsl): its largest value, and the lowest it keeps within
-    /// 5%; both 0 for the wide-range storages.
+    /// places (common/pre_exposure.glsl): its largest value, and its floor (RGBM, RGBD: the
+    /// rounding error reaches 20%; LogLuv24: its lowest code); both 0 for the wide-range
+    /// storages.
     float preExposureTop() const;
     float preExposureFloor() const;
     /// The pre-exposure for the frame after one stored with `previous` whose adaptation gave

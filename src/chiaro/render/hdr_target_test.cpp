@@ -39,7 +39,7 @@ TEST(HdrTarget, NextPreExposure) {
     EXPECT_EQ(rgbe.nextPreExposure(0.02f, 9.0f, 1e4f, 1.0f), 0.02f);
     const HdrTarget rgbm = HdrTarget::make(HdrStorage::Rgbm6, true);
     EXPECT_EQ(rgbm.preExposureTop(), 6.0f);
-    EXPECT_NEAR(rgbm.preExposureFloor(), 60.0f / 65025.0f, 1e-9f);
+    EXPECT_NEAR(rgbm.preExposureFloor(), 15.0f / 65025.0f, 1e-9f);
     // Highlights 9× the adapted luminance: they fit, the darks stay above the floor.
     EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.006f, 30.0f, 270.0f, 0.005f), 6.0f / (4 * 270.0f));
     // Highlights 1000×: fitting them would lose the darks, which win.

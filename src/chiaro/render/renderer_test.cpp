@@ -166,7 +166,7 @@ TEST(Renderer, RefusesBadOptionsAndScenes) {
 // Bounds from each format's quantisation: RGBA16F 11-bit mantissas (2^-11), R11G11B10F 6/5-bit
 // (Mesa truncates: 2^-5 for blue), RGBE8 and RGB9E5 8/9-bit mantissas of the largest channel
 // (a dim channel beside it loses relative precision), RGBM/RGBD 8 bits of the channel times
-// an 8-bit multiplier (5% at the darks the pre-exposure keeps: HdrTarget::preExposureFloor),
+// an 8-bit multiplier (20% at the darks the pre-exposure keeps: HdrTarget::preExposureFloor),
 // LogLuv32 15-bit log Y (0.14%) + 8-bit chroma, LogLuv24 10-bit log Y (1.1%) + 14-bit chroma
 // cells. Fixed-range storages are compared where they hold the frame (below their top). `chiaro
 // formats` measures the same on images; here the renderer's encode → decode in every reader is what
@@ -193,8 +193,8 @@ TEST(Renderer, HdrTargetStoragesAgreeToTheirPrecision) {
     const std::map<HdrStorage, std::pair<double, double>> bounds = {
         // mean, max of |ΔY|/Y
         {HdrStorage::Rgba16f, {5e-4, 1e-3}},    {HdrStorage::R11g11b10f, {0.008, 0.02}},
-        {HdrStorage::Rgbe8, {0.002, 0.008}},    {HdrStorage::Rgbm6, {0.003, 0.05}},
-        {HdrStorage::Rgbm8, {0.003, 0.05}},     {HdrStorage::Rgbd, {0.003, 0.05}},
+        {HdrStorage::Rgbe8, {0.002, 0.008}},    {HdrStorage::Rgbm6, {0.01, 0.2}},
+        {HdrStorage::Rgbm8, {0.01, 0.2}},       {HdrStorage::Rgbd, {0.01, 0.2}},
         {HdrStorage::LogLuv32, {0.001, 0.002}}, {HdrStorage::LogLuv24, {0.004, 0.008}},
         {HdrStorage::Rgb9e5, {0.001, 0.004}}};
     for (const auto& [storage, bound] : bounds) {
