@@ -36,3 +36,10 @@ for g in camera cross-screen snow-cross sunny-cross cine-vertical; do
   build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/glare-$g.png" --size 1920x1080 \
     --ambient 40 --glare "$g" --profile | grep -E 'bloom|glare|frame'
 done
+echo "== HDRFormats: the HDR frame stored in each format at 1080p (the passes that write and"
+echo "   read it: lighting, luminance, bloom, tonemap; 32-bit storages halve its traffic)"
+for f in rgba16f rgbe8 rgb9e5 r11g11b10f logluv32 logluv24 rgbm6; do
+  echo "-- --hdr-format $f"
+  build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/target-$f.png" --size 1920x1080 \
+    --ambient 40 --hdr-format "$f" --profile | grep -E '^(lighting|luminance|bloom|tonemap|frame|hdr)'
+done
