@@ -215,17 +215,18 @@ label "$hs/night-spencer-scotopic.png" "+ glare of the eye, scotopic: the lentic
 label "$hs/night-blue-shift.png" "+ blue shift at 0.03 cd/m2 (tonemap --blue-shift)"
 oiiotool "$hs/night.png" "$hs/night-spencer-photopic.png" "$hs/night-spencer-scotopic.png" \
   "$hs/night-blue-shift.png" --mosaic:pad=4 2x2 -o "$hs/night-sheet.png"
-# The renderer's own HDR target in each storage (render --hdr-format): the same room, 32 bits
-# a pixel instead of RGBA16F's 64, pre-exposed; RGBM6 without pre-exposure clips at 6 cd/m².
+# The renderer's own HDR target in each storage (render --hdr-format): the same room (its
+# sunlit windows 10 stops over it), 32 bits a pixel instead of RGBA16F's 64, pre-exposed; the
+# fixed-range RGBM6 and RGBD clip the sky, and without pre-exposure RGBM6 clips at 6 cd/m².
 targets=(rgba16f rgbe8 logluv32 logluv24 rgb9e5 r11g11b10f rgbm6 rgbd)
 tiles=()
 for t in "${targets[@]}"; do
-  "$chiaro" -q render builtin --size 480x270 --ambient 40 --hdr-format "$t" -o "$hs/target-$t.png" \
+  "$chiaro" -q render builtin --size 480x270 --hdr-format "$t" -o "$hs/target-$t.png" \
     --stats-json "$hs/target-$t.json"
   label "$hs/target-$t.png" "--hdr-format $t"
   tiles+=("$hs/target-$t.png")
 done
-"$chiaro" -q render builtin --size 480x270 --ambient 40 --hdr-format rgbm6 --no-pre-exposure \
+"$chiaro" -q render builtin --size 480x270 --hdr-format rgbm6 --no-pre-exposure \
   -o "$hs/target-rgbm6-no-pre-exposure.png"
 label "$hs/target-rgbm6-no-pre-exposure.png" "rgbm6 --no-pre-exposure"
 tiles+=("$hs/target-rgbm6-no-pre-exposure.png")
