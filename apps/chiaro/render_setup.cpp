@@ -84,8 +84,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         "the float formats rgba16f (64 bits a pixel), rgba32f (128), r11g11b10f (32), or an "
         "encoding packed in 32 bits, decoded by every pass that reads it (rgbe8, rgbm6, rgbm8, "
         "rgbd, logluv32, logluv24, rgb9e5; `chiaro formats` gives their errors). All but "
-        "rgba16f/rgba32f are pre-exposed by the previous frame's exposure. --profile shows "
-        "the memory traffic")
+        "rgba16f/rgba32f are pre-exposed from the previous frame: by its exposure, or, for "
+        "the fixed-range rgbm/rgbd/logluv24, fitted to its highlights. --profile shows the "
+        "memory traffic")
         ->capture_default_str();
     cmd->add_flag("--no-pre-exposure", o.noPreExposure,
                   "Store the HDR frame in cd/m² even in the formats that are pre-exposed (see "
