@@ -1,5 +1,6 @@
 #include "chiaro/render/hdr_target.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 using namespace chiaro;
@@ -42,9 +43,16 @@ TEST(HdrTarget, NextPreExposure) {
     EXPECT_NEAR(rgbm.preExposureFloor(), 15.0f / 65025.0f, 1e-9f);
     // Highlights 9× the adapted luminance: they fit, the darks stay above the floor.
     EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.006f, 30.0f, 270.0f, 0.005f), 6.0f / (4 * 270.0f));
-    // Highlights 1000×: fitting them would lose the darks, which win.
-    EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.02f, 9.0f, 9000.0f, 0.005f),
+    // Highlights 1000× (not near the top at the previous 1e-4): fitting them would lose
+    // the darks, which win.
+    EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.02f, 9.0f, 9000.0f, 1e-4f),
                     64 * rgbm.preExposureFloor() / 9.0f);
+    // Near the top (0.7 × 6 at the previous pre-exposure) counts as clipped.
+    EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.0018f, 100.0f, 4.3f, 1.0f), 1.0f / 256);
+    EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.0018f, 100.0f, 4.1f, 1.0f), 6.0f / (4 * 4.1f));
+    // Nothing measured yet (zeros, NaN): the previous value stays.
+    EXPECT_EQ(rgbe.nextPreExposure(0.0f, 0.0f, 0.0f, 0.25f), 0.25f);
+    EXPECT_EQ(rgbe.nextPreExposure(std::nanf(""), 1.0f, 1.0f, 0.25f), 0.25f);
     // A clipped frame (its high percentile at the top): 8 stops down, the darks still kept.
     EXPECT_FLOAT_EQ(rgbm.nextPreExposure(0.0018f, 100.0f, 6.0f, 1.0f), 1.0f / 256);
     // A black frame keeps what it had.

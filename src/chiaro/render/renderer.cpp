@@ -42,7 +42,8 @@ void RenderOptions::validate() const {
 struct Renderer::Impl {
     RenderOptions options;
     HdrTarget target;
-    int renders = 0; // of the last render()
+    int renders = 0;       // of the last render()
+    bool rendered = false; // a frame has been rendered (the pre-exposure has a source)
     GpuScene scene;
     std::vector<Light> lights;
     FrameGraph graph;
@@ -182,7 +183,10 @@ void Renderer::render(const Camera& camera, float dt, bool cut) {
         throw Error("renderer: the camera's size differs from the renderer's");
     const FrameContext frame = frameContext(camera, r.options.aoGuardBand, r.scene, dt, cut);
     r.renders = 1;
-    if (!r.target.preExposed || !cut) {
+    // The first frame has no previous one, whatever the caller says.
+    const bool settle = cut || !r.rendered;
+    r.rendered = true;
+    if (!r.target.preExposed || !settle) {
         r.lighting->setPreExposure(std::nullopt); // the previous frame's exposure, on the GPU
         r.graph.execute(frame);
         return;

@@ -99,10 +99,11 @@ class Renderer {
     /// re-renders the shadow map. Throws Error when the scene had no environment or no sun.
     void updateSky(const EnvironmentLight& environment, glm::vec3 sunDirection, float sunLux);
     /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
-    /// reset adaptation (first frame, camera cut). A pre-exposed target takes its exposure from
-    /// the previous frame; on a cut, which has none, the frame is rendered again (at most 5
-    /// times, reading the results back each time) until its pre-exposure is within half a stop
-    /// of the one it asks for (one render with a manual EV100 in a wide-range storage).
+    /// reset adaptation (first frame, camera cut). A pre-exposed target takes its pre-exposure
+    /// from the previous frame; on a cut (and the first frame), which has none, the frame is
+    /// rendered again, reading the results back each time, until its pre-exposure is within
+    /// half a stop of the one it asks for, or 5 renders (one with a manual EV100 in a
+    /// wide-range storage, whose pre-exposure is known).
     void render(const Camera& camera, float dt, bool cut);
     /// Applies the tunables of `options` (renderParameters(): bloom, adaptation, the AO's
     /// radius, falloff and thickness) and the manual exposure to the next frames, keeping

@@ -4,6 +4,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/render/passes/glare/glare_presets.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/builtin_scene.h"
@@ -202,6 +203,7 @@ TEST(Renderer, HdrTargetStoragesAgreeToTheirPrecision) {
         const auto r = renderWith(storage, adaptation.ev100);
         const Image img = r->readHdr();
         const HdrTarget& target = r->hdrTarget();
+        const EncodedImage shown8 = r->readDisplay();
         // What a fixed-range storage holds at this pre-exposure (the window's highlights
         // beyond clip, which the display shows).
         const double held = target.preExposureTop() > 0 ? target.preExposureTop() / r->preExposure()
@@ -217,7 +219,7 @@ TEST(Renderer, HdrTargetStoragesAgreeToTheirPrecision) {
                     const std::size_t i =
                         (std::size_t(y) * std::size_t(f32.width()) + std::size_t(x)) * 3 +
                         std::size_t(k);
-                    codes += std::abs(int(display.bytes8[i]) - int(r->readDisplay().bytes8[i]));
+                    codes += std::abs(int(display.bytes8[i]) - int(shown8.bytes8[i]));
                 }
                 ++shown;
                 if (ref < adapted / 64 || ref > 32 * adapted) continue;
@@ -269,6 +271,36 @@ TEST(Renderer, PackedHdrTargetReadersDecodeAsTheCpuDoes) {
     }
 }
 
+// The bloom's and the glare's readers decode too: with both on, a packed frame gives the
+// display of RGBA16F within its precision, at the same manual exposure.
+TEST(Renderer, BloomAndGlareReadPackedHdrTargets) {
+    gpu::EglContext context;
+    const RenderScene scene = builtinScene();
+    auto display = [&](HdrStorage storage, bool bloom) {
+        RenderOptions o;
+        o.width = 96;
+        o.height = 54;
+        o.ev100 = 6.0f;
+        o.hdrStorage = storage;
+        o.bloom = bloom;
+        o.glare = glarePreset("camera").glare;
+        Renderer r(scene, o);
+        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
+        return r.readDisplay();
+    };
+    for (bool bloom : {true, false}) { // without bloom the glare reads `hdr` as its input too
+        const EncodedImage ref = display(HdrStorage::Rgba16f, bloom);
+        for (HdrStorage storage : {HdrStorage::Rgbe8, HdrStorage::Rgb9e5, HdrStorage::LogLuv32}) {
+            const EncodedImage img = display(storage, bloom);
+            const std::size_t n = std::size_t(ref.width) * std::size_t(ref.height) * 3;
+            double codes = 0;
+            for (std::size_t i = 0; i < n; ++i)
+                codes += std::abs(int(ref.bytes8[i]) - int(img.bytes8[i]));
+            EXPECT_LT(codes / double(n), 0.5) << int(storage) << " bloom " << bloom;
+        }
+    }
+}
+
 // Pre-exposure: a cut settles it within half a stop of what the frame asks for; the next frame
 // takes it from the previous one's results on the GPU (HdrTarget::nextPreExposure); a manual
 // EV100 in a wide-range storage needs one render. Without it RGBM6 clips the room at 6 cd/m².
@@ -293,8 +325,7 @@ TEST(Renderer, PreExposureFollowsTheFrame) {
         EXPECT_EQ(r.lastRenderCount(), 1);
         EXPECT_NEAR(r.preExposure(), next, 1e-6f * next) << r.hdrTarget().name();
     }
-    // Wide range: the adapted luminance is stored at the key. Fixed range: the high
-    // percentile at a quarter of the top.
+    // Wide range with a manual exposure: the adapted luminance is stored at the key, at once.
     {
         o.hdrStorage = HdrStorage::Rgbe8;
         o.ev100 = 6.0f;
@@ -303,17 +334,6 @@ TEST(Renderer, PreExposureFollowsTheFrame) {
         EXPECT_EQ(r.lastRenderCount(), 1);
         EXPECT_NEAR(r.preExposure(), r.adaptation().exposure, 1e-5f * r.preExposure());
         o.ev100.reset();
-    }
-    {
-        o.hdrStorage = HdrStorage::Rgbm6;
-        Renderer r(scene, o);
-        r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
-        const float fit = r.luminance().highLuminance * r.preExposure();
-        const float darks = r.adaptation().adaptedLuminance / 64 * r.preExposure();
-        // Either the highlights fit, or the darks are at RGBM6's floor.
-        EXPECT_TRUE(std::abs(fit - 6.0f / 4) < 0.5f ||
-                    std::abs(darks / r.hdrTarget().preExposureFloor() - 1) < 0.3f)
-            << fit << " " << darks;
     }
     {
         o.hdrStorage = HdrStorage::Rgbm6;

@@ -78,7 +78,8 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
             m_preExpose.set("uTop", m_target.preExposureTop());
             m_preExpose.set("uFloor", m_target.preExposureFloor());
             glDispatchCompute(1, 1, 1);
-            glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+            // For the shaders that read it and for read-backs and uploads of the buffer.
+            glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
         }
     }
     const GBufferView g = GBufferPass::view(ctx, m_gbuffer);
