@@ -2,6 +2,7 @@
 // the file, no partial output, inputs never touched.
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/operators.h"
 
 #include <cstdlib>
 #include <fmt/format.h>
@@ -123,6 +124,45 @@ TEST(Cli, BlackImageGivesBlackOutputAndAWarning) {
             for (int x = 0; x < out.width(); ++x) ASSERT_EQ(out.at(x, y, 1), 0.0f) << op;
         const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
         EXPECT_TRUE(std::isfinite(j["log_average"].get<double>())) << op;
+    }
+}
+
+// Degenerate shapes through every operator, and for the Ward histogram every human-vision
+// option: 1 × 1000, 1000 × 1 and 1 × 1, in EXR, HDR and PFM. Each run is bounded by
+// `timeout`, so a hang (a 1-pixel-wide image with --human once did not finish) fails the
+// test instead of stalling the suite. The output has the input's shape and finite values.
+TEST(Cli, EveryOperatorTakesThinAndSinglePixelImages) {
+    const auto dir = chiaro::testing::tempDir("cli_thin");
+    const std::vector<std::string> ops = chiaro::operatorNames();
+    int k = 0;
+    for (const auto& [w, h] : {std::pair{1, 1000}, {1000, 1}, {1, 1}}) {
+        Image img(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                img.setRgb(x, y, glm::vec3(float(std::pow(10.0, 4.0 * (x + y) / (w + h)))));
+        for (const char* ext : {".exr", ".hdr", ".pfm"}) {
+            const fs::path in = dir / (fmt::format("in{}x{}", w, h) + ext);
+            writeImage(in, img);
+            for (const std::string& op : ops) {
+                // Each operator on every shape in EXR; the other formats with the two
+                // operators that read the whole image's structure.
+                if (std::string(ext) != ".exr" && op != "ward-histogram" && op != "reinhard-local")
+                    continue;
+                const std::string extra = op == "ward-histogram" ? " --human" : "";
+                const fs::path out = dir / fmt::format("out{}.pfm", k++);
+                const std::string args = "tonemap " + q(in) + " " + q(out) + " --op " + op + extra;
+                const CliRun r = runChiaro(args, dir, "timeout 60 ");
+                ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
+                const Image o = readImage(out);
+                ASSERT_EQ(o.width(), w) << args;
+                ASSERT_EQ(o.height(), h) << args;
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x)
+                        for (int c = 0; c < 3; ++c)
+                            ASSERT_TRUE(std::isfinite(o.at(x, y, c))) << args;
+                fs::remove(out);
+            }
+        }
     }
 }
 

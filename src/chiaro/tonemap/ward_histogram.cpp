@@ -153,10 +153,26 @@ void WardHistogramParams::validate() const {
 
 namespace {
 
-// Box average of the luminance (times `toNits`) over blocks of about one degree.
-Image fovealImage(const Image& nits, double pixelsPerDegree, float toNits) {
-    const int fw = std::max(1, int(std::lround(nits.width() / pixelsPerDegree)));
-    const int fh = std::max(1, int(std::lround(nits.height() / pixelsPerDegree)));
+// The foveal grid: about one sample a degree, never finer than the pixels. An image with
+// fewer pixels than degrees along a side (1 × 1000 at a 40° field: 40° a pixel) gets one
+// sample a pixel there; without the clamp it had 40 × 40 000 samples, and the veil, which
+// is quadratic in them, did not finish.
+struct FovealGrid {
+    int width = 1, height = 1;
+    double spacingX = 1, spacingY = 1; ///< degrees between samples (1, or more where clamped)
+};
+FovealGrid fovealGrid(int W, int H, double pixelsPerDegree) {
+    FovealGrid g;
+    g.width = std::clamp(int(std::lround(W / pixelsPerDegree)), 1, W);
+    g.height = std::clamp(int(std::lround(H / pixelsPerDegree)), 1, H);
+    g.spacingX = std::max(1.0, double(W) / g.width / pixelsPerDegree);
+    g.spacingY = std::max(1.0, double(H) / g.height / pixelsPerDegree);
+    return g;
+}
+
+// Box average of the luminance (times `toNits`) over the foveal grid's blocks.
+Image fovealImage(const Image& nits, const FovealGrid& grid, float toNits) {
+    const int fw = grid.width, fh = grid.height;
     Image fov(fw, fh, 1);
     parallelRows(fh, [&](int y0, int y1) {
         for (int fy = y0; fy < y1; ++fy)
@@ -180,18 +196,23 @@ Image fovealImage(const Image& nits, double pixelsPerDegree, float toNits) {
 }
 
 // Veil at each foveal sample: the cos/theta^2-weighted mean of the others (theta in
-// degrees, samples one degree apart on a planar approximation of the view).
-Image veilImage(const Image& fov) {
+// degrees, on a planar approximation of the view, samples the grid's spacing apart), over
+// those within 90°: beyond, cos theta would weigh them negatively. Within 90° the loops
+// also stay short for a long thin grid.
+Image veilImage(const Image& fov, const FovealGrid& grid) {
     const int fw = fov.width(), fh = fov.height();
+    const int reachX = int(90.0 / grid.spacingX), reachY = int(90.0 / grid.spacingY);
     Image veil(fw, fh, 1);
     parallelRows(fh, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < fw; ++x) {
                 double sum = 0, weight = 0;
-                for (int j = 0; j < fh; ++j)
-                    for (int i = 0; i < fw; ++i) {
+                for (int j = std::max(0, y - reachY); j <= std::min(fh - 1, y + reachY); ++j)
+                    for (int i = std::max(0, x - reachX); i <= std::min(fw - 1, x + reachX); ++i) {
                         if (i == x && j == y) continue;
-                        const double theta2 = double((i - x) * (i - x) + (j - y) * (j - y));
+                        const double dx = (i - x) * grid.spacingX, dy = (j - y) * grid.spacingY;
+                        const double theta2 = dx * dx + dy * dy;
+                        if (theta2 >= 90.0 * 90.0) continue;
                         const double w =
                             std::cos(std::sqrt(theta2) * std::numbers::pi / 180) / theta2;
                         sum += w * fov.at(i, j);
@@ -384,11 +405,12 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     }
     const Image& work = modifiesImage ? nits : scene;
     const float workToNits = modifiesImage ? 1.0f : toNits;
-    Image fov = fovealImage(work, ppd, workToNits);
+    const FovealGrid grid = fovealGrid(W, H, ppd);
+    Image fov = fovealImage(work, grid, workToNits);
     if (params.acuity) applyAcuity(nits, fov, ppd);
     // Veil and scotopic colour loss in one pass over the image (pcond's order: veil first).
     const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
-    const Image veil = params.veil ? veilImage(fov) : Image();
+    const Image veil = params.veil ? veilImage(fov, grid) : Image();
     if (params.veil || params.scotopic) {
         parallelRows(
             H,

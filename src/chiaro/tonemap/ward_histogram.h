@@ -4,7 +4,8 @@
 // approach". Reference implementation: Radiance `pcond`; our options mirror its flags.
 //
 //  1. World luminance Lw in cd/m^2 (input units x nitsPerUnit; 179 lm/W for Radiance).
-//  2. Foveal image: box averages of about 1 degree (pixels per degree = width / fov).
+//  2. Foveal image: box averages of about 1 degree (pixels per degree = width / fov), never
+//     finer than the pixels (a side with fewer pixels than degrees gets a sample a pixel).
 //  3. Histogram of brightness B = ln(Lw) of the foveal samples (100 bins), cumulative P.
 //  4. Naive mapping: ln Ld = ln Ldmin + (ln Ldmax - ln Ldmin) P(ln Lw).
 //  5. Ceiling on each bin so the mapping never exaggerates contrast, repeated until the

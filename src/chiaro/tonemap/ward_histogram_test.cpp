@@ -100,3 +100,32 @@ TEST(WardHistogram, HumanCeilingMatchesVisibility) {
     EXPECT_FALSE(rh.linear); // the report is refreshed by every call
     for (int x = 0; x < 300; x += 13) EXPECT_NEAR(a.at(x, 10, 1), b.at(x, 10, 1), 1e-3) << x;
 }
+
+// Thin images with every human-vision option (pcond -h): the foveal grid is never finer
+// than the pixels (a 1 × 1000 image at 40° once got 40 × 40 000 samples and a quadratic veil
+// that did not finish), the result is finite and in [0, 1], and the veil of a uniform
+// image is that image (its weights are a mean, positive within 90°).
+TEST(WardHistogram, ThinAndSinglePixelImagesWithEveryHumanOption) {
+    WardHistogramParams p;
+    p.sensitivity = p.veil = p.acuity = p.scotopic = true;
+    p.nitsPerUnit = 1;
+    for (const auto& [w, h] : {std::pair{1, 1000}, {1000, 1}, {1, 1}, {2, 5000}}) {
+        const Image img = makeImage(w, h, [&](int x, int y) {
+            return glm::vec3(float(std::pow(10.0, 4.0 * (x + y) / double(w + h))));
+        });
+        WardHistogramReport rep;
+        const Image out = wardHistogram(img, p, 1, 1, &rep);
+        EXPECT_LE(rep.fovealWidth, w);
+        EXPECT_LE(rep.fovealHeight, h);
+        ASSERT_EQ(out.width(), w);
+        for (std::size_t i = 0; i < out.pixelCount() * std::size_t(out.channels()); ++i) {
+            ASSERT_TRUE(out.data()[i] >= 0.0f && out.data()[i] <= 1.0f) << w << "x" << h;
+        }
+    }
+    // A uniform thin image: the veil (8% of each sample replaced by the mean of the others)
+    // leaves it uniform, so every pixel maps to the same value.
+    p.acuity = p.scotopic = p.sensitivity = false;
+    const Image flat = makeImage(1, 300, [](int, int) { return glm::vec3(50.0f); });
+    const Image out = wardHistogram(flat, p, 1, 1);
+    for (int y = 1; y < 300; ++y) ASSERT_NEAR(out.at(0, y), out.at(0, 0), 1e-5f) << y;
+}
