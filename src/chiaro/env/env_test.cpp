@@ -240,8 +240,13 @@ TEST(Prefilter, RoughLevelsSpreadAHotSpotAndKeepItsEnergy) {
 
 class EnvironmentFiles : public ::testing::Test {
   protected:
-    fs::path dir = fs::path(CHIARO_TEST_TMP) / "env_files";
+    fs::path dir;
     void SetUp() override {
+        // One folder per test: CTest runs the tests of this fixture in parallel processes, and
+        // one test's set-up emptied a shared folder under another's feet (seen in CI).
+        dir = fs::path(CHIARO_TEST_TMP) /
+              (std::string("env_files_") +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::remove_all(dir);
         fs::create_directories(dir);
     }
