@@ -47,6 +47,12 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
     app->add_flag("--acuity", o.acuity, "Ward histogram: loss of visual acuity (pcond -a)");
     app->add_flag("--scotopic", o.scotopic, "Ward histogram: scotopic colour loss (pcond -c)");
     app->add_flag("--human", o.human, "Ward histogram: all four of the above (pcond -h)");
+    app->add_option("--ward-samples", o.wardSamples,
+                    "Ward histogram's samples: pcond (the foveal samples plus 16x as many point "
+                    "samples of the image, so a sun smaller than a foveal sample reaches the "
+                    "curve: Radiance pcond's histogram) or foveal (the paper's)")
+        ->check(CLI::IsMember({"pcond", "foveal"}))
+        ->capture_default_str();
     app->add_flag("--blue-shift", o.blueShift,
                   "Blue shift of night vision before the operator: none when the eye is adapted "
                   "to >= 3 cd/m² (log-average x --nits-per-unit), full at <= 0.01 cd/m²");
@@ -85,6 +91,7 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.ward.veil = o.veil || o.human;
     s.ward.acuity = o.acuity || o.human;
     s.ward.scotopic = o.scotopic || o.human;
+    s.ward.samples = o.wardSamples == "foveal" ? WardSamples::Foveal : WardSamples::Pcond;
     s.blueShift = o.blueShift;
     return s;
 }

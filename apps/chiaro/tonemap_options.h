@@ -22,6 +22,7 @@ struct OperatorOptions {
     int scales = 8;
     double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
     bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
+    std::string wardSamples = "pcond";
     bool blueShift = false;
     std::uint64_t maxPixels = std::uint64_t(1) << 28;
     CLI::Option* nitsOption = nullptr; ///< set by addOperatorOptions: was --nits-per-unit given?

@@ -63,8 +63,55 @@ double WardMapping::displayValue(double Lw) const {
     return std::clamp(v, 0.0, 1.0);
 }
 
-WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogramParams& p,
-                           WardHistogramReport* report) {
+namespace {
+constexpr double kPcondMin = 1e-7, kPcondMax = 1e7; // pcond.h LMIN, LMAX: visible luminance
+constexpr double kPcondTiny = 1e-6;                 // Radiance's FTINY
+
+// pcond's histogram (WardSamples::Pcond): see the header. Fills m.bmin/bmax and returns the
+// bins' weights; `total` gets the histogram's weight, `adaptation` its weighted log-average.
+std::vector<double> pcondHistogram(const std::vector<float>& foveal,
+                                   const std::vector<float>& points, int bins, WardMapping& m,
+                                   double& lo, double& hi, double& total, double& adaptation) {
+    lo = std::numeric_limits<double>::infinity();
+    hi = 0;
+    for (const auto* set : {&foveal, &points})
+        for (float v : *set) lo = std::min(lo, double(v)), hi = std::max(hi, double(v));
+    double lwmax = std::min(hi * 1.01, kPcondMax), lwmin = lo;
+    m.bmax = std::log(lwmax);
+    if (lwmin < kPcondMin) {
+        lwmin = kPcondMin;
+        m.bmin = std::log(kPcondMin);
+    } else { // the bottom bin duplicated below the minimum
+        m.bmin = m.bmax - (m.bmax - std::log(lwmin)) * bins / (bins - 1);
+        lwmin = std::exp(m.bmin);
+    }
+    std::vector<double> hist(std::size_t(bins), 0.0);
+    total = 0;
+    double logSum = 0;
+    const auto count = [&](float v, double w) {
+        const double l = v;
+        if (l < lwmin + kPcondTiny || l >= lwmax - kPcondTiny) return;
+        const double b = std::log(l);
+        const int i = std::clamp(int(bins * (b - m.bmin) / (m.bmax - m.bmin)), 0, bins - 1);
+        hist[std::size_t(i)] += w;
+        total += w;
+        logSum += w * b;
+    };
+    for (float v : foveal) count(v, 1.0);
+    // Each point sample weighs the foveal total over their count: the two sets count equally.
+    const double w = points.empty() ? 0.0 : total / double(points.size());
+    for (float v : points) count(v, w);
+    adaptation = total > 0 ? std::exp(logSum / total) : 0.0;
+    if (lwmin > kPcondMin + kPcondTiny) { // "false samples" at the bottom
+        hist[1] *= 0.5;
+        hist[0] += hist[1];
+    }
+    return hist;
+}
+} // namespace
+
+WardMapping fitWardMapping(const std::vector<float>& foveal, const std::vector<float>& points,
+                           const WardHistogramParams& p, WardHistogramReport* report) {
     if (report) *report = WardHistogramReport{}; // nothing left over from a previous fit
     WardMapping m;
     m.ldmax = p.ldmax;
@@ -75,7 +122,15 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
         if (v > kMinNits)
             lo = std::min(lo, double(v)), hi = std::max(hi, double(v)),
             logSum += std::log(double(v)), ++n;
-    const double adaptation = n ? std::exp(logSum / double(n)) : 0.0;
+    double adaptation = n ? std::exp(logSum / double(n)) : 0.0;
+    const bool pcond = p.samples == WardSamples::Pcond;
+    const int bins = p.bins;
+    std::vector<double> hist;
+    double originalTotal = double(n);
+    if (pcond) {
+        hist = pcondHistogram(foveal, points, bins, m, lo, hi, originalTotal, adaptation);
+        n = originalTotal > 0 ? 1 : 0;
+    }
     if (report)
         report->worldMin = n ? lo : 0, report->worldMax = hi, report->adaptation = adaptation;
     auto fallBackToLinear = [&] {
@@ -89,16 +144,17 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
         return m;
     };
     if (n == 0 || hi <= lo) return fallBackToLinear();
-    m.bmin = std::log(lo);
-    m.bmax = std::log(hi);
-    const int bins = p.bins;
+    if (!pcond) {
+        m.bmin = std::log(lo);
+        m.bmax = std::log(hi);
+        hist.assign(std::size_t(bins), 0.0);
+        const double step = (m.bmax - m.bmin) / bins;
+        for (float v : foveal)
+            if (v > kMinNits)
+                hist[std::size_t(
+                    std::clamp(int((std::log(double(v)) - m.bmin) / step), 0, bins - 1))] += 1;
+    }
     const double db = (m.bmax - m.bmin) / bins;
-    std::vector<double> hist(std::size_t(bins), 0.0);
-    for (float v : foveal)
-        if (v > kMinNits)
-            hist[std::size_t(std::clamp(int((std::log(double(v)) - m.bmin) / db), 0, bins - 1))] +=
-                1;
-    const double originalTotal = double(n);
     const double lnRange = std::log(m.ldmax) - std::log(m.ldmin);
     m.cumulative.assign(std::size_t(bins + 1), 0.0);
     auto syncCumulative = [&] {
@@ -112,10 +168,10 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
         m.cumulative[std::size_t(bins)] = 1.0;
         return total;
     };
-    double trimmings = 0;
+    double trimmings = 0, total = 0;
     int iterations = 0;
     do {
-        const double total = syncCumulative();
+        total = syncCumulative();
         if (total <= originalTotal * p.tolerance) return fallBackToLinear(); // range fits
         trimmings = 0;
         for (int i = 0; i < bins; ++i) {
@@ -131,7 +187,7 @@ WardMapping fitWardMapping(const std::vector<float>& foveal, const WardHistogram
             }
         }
         ++iterations;
-    } while (trimmings > originalTotal * p.tolerance && iterations < 1000);
+    } while (trimmings > (pcond ? total : originalTotal) * p.tolerance && iterations < 1000);
     double remaining = syncCumulative();
     if (report) {
         report->iterations = iterations;
@@ -168,6 +224,28 @@ FovealGrid fovealGrid(int W, int H, double pixelsPerDegree) {
     g.spacingX = std::max(1.0, double(W) / g.width / pixelsPerDegree);
     g.spacingY = std::max(1.0, double(H) / g.height / pixelsPerDegree);
     return g;
+}
+
+// `count` point luminances (times `toNits`) of the image, at most one a pixel, uniformly
+// without replacement as pcond's getlumsamp draws them: one pixel in each of `count` equal
+// runs of the pixels in scan order, at a jittered place (a fixed hash: the same image gives
+// the same samples).
+std::vector<float> pointSamples(const Image& img, float toNits, std::size_t count) {
+    const std::size_t N = img.pixelCount();
+    count = std::min(count, N);
+    std::vector<float> out(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        std::uint64_t z = (i + 1) * 0x9e3779b97f4a7c15ull; // splitmix64
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        const double u = double(z >> 11) * 0x1.0p-53;
+        const std::size_t k =
+            std::min(N - 1, std::size_t((double(i) + u) * double(N) / double(count)));
+        const int x = int(k % std::size_t(img.width())), y = int(k / std::size_t(img.width()));
+        out[i] = toNits * luminanceOf(img.row(y) + std::size_t(x) * img.channels());
+    }
+    return out;
 }
 
 // Box average of the luminance (times `toNits`) over the foveal grid's blocks.
@@ -407,6 +485,12 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     const float workToNits = modifiesImage ? 1.0f : toNits;
     const FovealGrid grid = fovealGrid(W, H, ppd);
     Image fov = fovealImage(work, grid, workToNits);
+    // pcond's point samples, of the image as it is (before acuity and veil), as pcond reads
+    // them from its input.
+    const std::vector<float> points =
+        params.samples == WardSamples::Pcond
+            ? pointSamples(work, workToNits, 16 * std::size_t(grid.width) * std::size_t(grid.height))
+            : std::vector<float>();
     if (params.acuity) applyAcuity(nits, fov, ppd);
     // Veil and scotopic colour loss in one pass over the image (pcond's order: veil first).
     const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
@@ -454,7 +538,7 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
             for (int x = 0; x < fov.width(); ++x)
                 fov.at(x, y) = keep * fov.at(x, y) + add * veil.at(x, y);
     std::vector<float> samples(fov.data(), fov.data() + fov.pixelCount());
-    const WardMapping mapping = fitWardMapping(samples, params, report);
+    const WardMapping mapping = fitWardMapping(samples, points, params, report);
     if (report) {
         report->fovealWidth = fov.width();
         report->fovealHeight = fov.height();
@@ -473,7 +557,8 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     double hi = 0;
     for (float v : samples) hi = std::max(hi, double(v));
     const double tableLo = mapping.linear ? kMinNits : std::exp(mapping.bmin);
-    const double tableHi = std::max({hi, lo * 2, tableLo * 2});
+    const double tableHi =
+        std::max({hi, lo * 2, tableLo * 2, mapping.linear ? 0.0 : std::exp(mapping.bmax)});
     const WardCurve curve = tabulate(mapping, tableLo, tableHi);
     mapLuminance(work, workToNits * exposure, saturation, curve, encoder, out);
 }

@@ -34,6 +34,21 @@
 
 namespace chiaro {
 
+/// The samples the histogram counts.
+enum class WardSamples {
+    /// Radiance pcond's (pcond3.c `comphist`, `mkbrmap`): the foveal samples plus 16 × as
+    /// many point samples of the full-resolution image (at most one a pixel), the two sets
+    /// weighted equally; the range from the extremes of both (the top × 1.01, within
+    /// 1e-7 … 1e7 cd/m²), the bottom bin duplicated below the minimum and half of the next
+    /// bin's count moved into it (pcond's "false samples"); trimmed until the trimmings are
+    /// under the tolerance of the current total. A sun disc smaller than a foveal sample
+    /// still reaches the curve's range. The default.
+    Pcond,
+    /// The paper's: the foveal samples alone over their own range, trimmed until the
+    /// trimmings are under the tolerance of the original total.
+    Foveal,
+};
+
 struct WardHistogramParams {
     double nitsPerUnit = 179.0; ///< cd/m^2 per input unit, > 0
     double ldmax = 100.0;       ///< display maximum, cd/m^2, > 0
@@ -45,6 +60,7 @@ struct WardHistogramParams {
     bool acuity = false;        ///< acuity loss (-a)
     bool scotopic = false;      ///< scotopic colour loss (-c)
     double tolerance = 0.025;   ///< trimming tolerance, fraction of the total
+    WardSamples samples = WardSamples::Pcond;
     /// Throws ParameterError naming the parameter that is outside its domain.
     void validate() const;
 };
@@ -73,8 +89,10 @@ class WardMapping {
     std::vector<double> cumulative; ///< at bin edges, 0..1
 };
 
-/// Fits the mapping on the foveal luminance samples (cd/m^2). Exposed for tests.
-WardMapping fitWardMapping(const std::vector<float>& fovealNits, const WardHistogramParams& params,
+/// Fits the mapping on the foveal luminance samples and (WardSamples::Pcond) the point
+/// samples of the image (cd/m^2). Exposed for tests.
+WardMapping fitWardMapping(const std::vector<float>& fovealNits,
+                           const std::vector<float>& pointNits, const WardHistogramParams& params,
                            WardHistogramReport* report = nullptr);
 
 /// Ferwerda et al. 1996 threshold-versus-intensity: the just-noticeable luminance

@@ -1,8 +1,10 @@
+#include "chiaro/core/color.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
 #include "chiaro/tonemap/ward_histogram.h"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 
@@ -128,4 +130,52 @@ TEST(WardHistogram, ThinAndSinglePixelImagesWithEveryHumanOption) {
     const Image flat = makeImage(1, 300, [](int, int) { return glm::vec3(50.0f); });
     const Image out = wardHistogram(flat, p, 1, 1);
     for (int y = 1; y < 300; ++y) ASSERT_NEAR(out.at(0, y), out.at(0, 0), 1e-5f) << y;
+}
+
+// pcond's histogram (WardSamples::Pcond) on a sky of 5000 cd/m² with a 0.5° sun disc of
+// 1.6e9: the disc is smaller than a foveal sample, so the paper's foveal histogram never
+// sees it, while pcond's point samples do; its range then runs to pcond's 1e7 cap, and
+// its bottom bin lies below the image's minimum (pcond duplicates it).
+TEST(WardHistogram, PcondSamplesReachASunDiscTheFovealImageAverages) {
+    const int W = 1600, H = 880; // 40° × 22°: 40 px a degree, the disc 20 px across
+    const Image img = makeImage(W, H, [&](int x, int y) {
+        const double dx = x - 1000.5, dy = y - 300.5;
+        const double sky = 5000.0 * (1.0 + 0.5 * y / H); // a gradient: a range to map
+        return glm::vec3(float(dx * dx + dy * dy <= 10.0 * 10.0 ? 1.6e9 : sky));
+    });
+    WardHistogramParams p;
+    p.nitsPerUnit = 1;
+    WardHistogramReport pcond, foveal;
+    wardHistogram(img, p, 1, 1, &pcond);
+    p.samples = WardSamples::Foveal;
+    wardHistogram(img, p, 1, 1, &foveal);
+    EXPECT_GE(pcond.worldMax, 1.6e9 * 0.999); // a point sample hit the disc
+    EXPECT_LT(foveal.worldMax, 1.6e9 * 0.5);  // one foveal sample is 1/5 disc, 4/5 sky
+    EXPECT_LE(pcond.worldMin, foveal.worldMin);
+    ASSERT_FALSE(pcond.linear);
+    // The curve spans the display from the image's minimum to pcond's 1e7 cap.
+    EXPECT_NEAR(pcond.curve.back()[2], p.ldmax, 1e-6 * p.ldmax);
+    EXPECT_GT(pcond.curve.front()[2], p.ldmax / p.contrast); // the bottom bin's false samples
+}
+
+// On an ordinary image the two histograms give nearly the same curve (issue 15: the
+// curves agreed within 0.005 log10 median where no small bright source is present).
+TEST(WardHistogram, PcondAndFovealSamplesAgreeOnAnOrdinaryImage) {
+    const auto path = chiaro::testing::sharedData("hdr/debevec_memorial.hdr");
+    CHIARO_SKIP_WITHOUT(path);
+    const Image img = readImage(path);
+    WardHistogramParams p;
+    WardHistogramReport a, b;
+    const Image pa = wardHistogram(img, p, 1, 1, &a);
+    p.samples = WardSamples::Foveal;
+    const Image pb = wardHistogram(img, p, 1, 1, &b);
+    std::vector<double> d;
+    for (int y = 0; y < img.height(); y += 4)
+        for (int x = 0; x < img.width(); x += 4) {
+            const double la = luminance(pa.rgb(x, y)), lb = luminance(pb.rgb(x, y));
+            if (la > 0.02 && lb > 0.02) d.push_back(std::abs(std::log10(la / lb)));
+        }
+    ASSERT_FALSE(d.empty());
+    std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
+    EXPECT_LT(d[d.size() / 2], 0.05);
 }
