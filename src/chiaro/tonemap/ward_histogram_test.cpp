@@ -30,6 +30,7 @@ TEST(WardHistogram, LinearCeilingNeverExaggeratesContrast) {
     // A 20-stop ramp in cd/m^2: the mapping is monotone and its log-log slope stays <= 1.
     const Image img = makeRamp(400, 30, 1e-3 / 179, 20);
     WardHistogramParams p;
+    p.samples = WardSamples::Foveal; // the paper's form: the curve spans exactly its range
     WardHistogramReport rep;
     wardHistogram(img, p, 1, 1, &rep);
     ASSERT_FALSE(rep.linear);
@@ -63,6 +64,7 @@ TEST(WardHistogram, MemorialCurveIsMonotoneAndSpansTheDisplay) {
     for (bool human : {false, true}) {
         ToneMapSettings s;
         s.ward.sensitivity = s.ward.veil = s.ward.acuity = s.ward.scotopic = human;
+        s.ward.samples = WardSamples::Foveal; // pcond's range is wider: tested below
         const auto r = toneMap(img, Operator::WardHistogram, s);
         ASSERT_FALSE(r.curve.empty());
         for (std::size_t i = 1; i < r.curve.size(); ++i)
@@ -89,6 +91,7 @@ TEST(WardHistogram, HumanCeilingMatchesVisibility) {
         return m / out.width();
     };
     WardHistogramParams lin, hum;
+    lin.samples = hum.samples = WardSamples::Foveal; // 2.6e8 cd/m²: past pcond's 1e7 cap
     hum.sensitivity = true;
     WardHistogramReport rl, rh;
     const Image night = makeRamp(300, 20, 1e-5 / 179, 18);
@@ -132,15 +135,15 @@ TEST(WardHistogram, ThinAndSinglePixelImagesWithEveryHumanOption) {
     for (int y = 1; y < 300; ++y) ASSERT_NEAR(out.at(0, y), out.at(0, 0), 1e-5f) << y;
 }
 
-// pcond's histogram (WardSamples::Pcond) on a sky of 5000 cd/m² with a 0.5° sun disc of
-// 1.6e9: the disc is smaller than a foveal sample, so the paper's foveal histogram never
+// pcond's histogram (WardSamples::Pcond) on a sky of 50…5000 cd/m² with a 0.5° sun disc of
+// 1.6e9 (past pcond's 1e7 cap, so it maps to white and stays out of the histogram): the disc is smaller than a foveal sample, so the paper's foveal histogram never
 // sees it, while pcond's point samples do; its range then runs to pcond's 1e7 cap, and
 // its bottom bin lies below the image's minimum (pcond duplicates it).
 TEST(WardHistogram, PcondSamplesReachASunDiscTheFovealImageAverages) {
     const int W = 1600, H = 880; // 40° × 22°: 40 px a degree, the disc 20 px across
     const Image img = makeImage(W, H, [&](int x, int y) {
         const double dx = x - 1000.5, dy = y - 300.5;
-        const double sky = 5000.0 * (1.0 + 0.5 * y / H); // a gradient: a range to map
+        const double sky = 50.0 * std::pow(100.0, double(y) / H); // 50 … 5000: a range to map
         return glm::vec3(float(dx * dx + dy * dy <= 10.0 * 10.0 ? 1.6e9 : sky));
     });
     WardHistogramParams p;
