@@ -489,7 +489,8 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     // them from its input.
     const std::vector<float> points =
         params.samples == WardSamples::Pcond
-            ? pointSamples(work, workToNits, 16 * std::size_t(grid.width) * std::size_t(grid.height))
+            ? pointSamples(work, workToNits,
+                           16 * std::size_t(grid.width) * std::size_t(grid.height))
             : std::vector<float>();
     if (params.acuity) applyAcuity(nits, fov, ppd);
     // Veil and scotopic colour loss in one pass over the image (pcond's order: veil first).

@@ -136,9 +136,10 @@ TEST(WardHistogram, ThinAndSinglePixelImagesWithEveryHumanOption) {
 }
 
 // pcond's histogram (WardSamples::Pcond) on a sky of 50…5000 cd/m² with a 0.5° sun disc of
-// 1.6e9 (past pcond's 1e7 cap, so it maps to white and stays out of the histogram): the disc is smaller than a foveal sample, so the paper's foveal histogram never
-// sees it, while pcond's point samples do; its range then runs to pcond's 1e7 cap, and
-// its bottom bin lies below the image's minimum (pcond duplicates it).
+// 1.6e9 (past pcond's 1e7 cap, so it maps to white and stays out of the histogram): the disc is
+// smaller than a foveal sample, so the paper's foveal histogram never sees it, while pcond's point
+// samples do; its range then runs to pcond's 1e7 cap, and its bottom bin lies below the image's
+// minimum (pcond duplicates it).
 TEST(WardHistogram, PcondSamplesReachASunDiscTheFovealImageAverages) {
     const int W = 1600, H = 880; // 40° × 22°: 40 px a degree, the disc 20 px across
     const Image img = makeImage(W, H, [&](int x, int y) {
