@@ -20,7 +20,7 @@ DeferredLightingPass::DeferredLightingPass(const HdrTarget& target)
       m_preExpose(gpu::Program::compute(gpu::loadShader("passes/lighting/pre_expose.comp"))),
       m_block(sizeof(LightingBlock)) {
     const std::vector<std::uint32_t> block = target.block(1.0f);
-    m_hdrBlock.upload(block.data(), block.size() * sizeof(std::uint32_t));
+    m_hdrBlock.upload(block.data(), block.size() * sizeof(std::uint32_t)); // 1 until set
 }
 
 DeferredLightingPass::DeferredLightingPass(const HdrTarget& target, std::span<const Light> lights,
@@ -73,7 +73,7 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
             // From the previous frame's results, on the GPU: no frame waits for a read-back.
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_luminanceSource->id());
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_adaptationSource->id());
-            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, m_hdrBlock.id());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHdrTargetBlockBinding, m_hdrBlock.id());
             glUseProgram(m_preExpose.id());
             m_preExpose.set("uTop", m_target.preExposureTop());
             m_preExpose.set("uFloor", m_target.preExposureFloor());
@@ -192,7 +192,8 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     const GLuint textures[6] = {g.depth->id(),    g.normal->id(),   g.baseColor->id(),
                                 g.material->id(), g.emissive->id(), ao.id()};
     glBindTextures(0, 6, textures);
-    if (m_target.needsBlock()) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, m_hdrBlock.id());
+    if (m_target.needsBlock())
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kHdrTargetBlockBinding, m_hdrBlock.id());
     glBindImageTexture(0, out.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, m_target.textureFormat());
     gpu::dispatch2D(p, out.width(), out.height());
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
