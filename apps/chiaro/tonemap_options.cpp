@@ -29,6 +29,20 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
         ->capture_default_str();
     app->add_option("--scales", o.scales, "Reinhard local: number of scales (ratio 1.6)")
         ->capture_default_str();
+    app->add_option("--layers", o.layers,
+                    "Segmented: segmentation layers (bin widths 0.5 to 2 log10 units)")
+        ->capture_default_str();
+    app->add_option("--local-weight", o.localWeight,
+                    "Segmented: weight c of the region's adaptation against the image's "
+                    "(0 global, 1 each region its own)")
+        ->capture_default_str();
+    app->add_option("--min-region", o.minRegion,
+                    "Segmented: groups smaller than this fraction of the image join their most "
+                    "similar neighbour")
+        ->capture_default_str();
+    app->add_option("--analysis-size", o.analysisSize,
+                    "Segmented: long side in pixels of the image the segmentation runs on")
+        ->capture_default_str();
     app->add_option("--bias", o.bias, "Drago: bias b in [0.5, 1]")->capture_default_str();
     app->add_option("--ldmax", o.ldmax, "Display maximum luminance, cd/m^2 (Ward, Drago)")
         ->capture_default_str();
@@ -68,7 +82,8 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.stats.lowPercentile = o.lowPercentile;
     s.stats.highPercentile = o.highPercentile;
     if (o.key != "auto") {
-        s.reinhard.key = s.reinhardLocal.key = s.key = parseNumber("--key", o.key);
+        s.reinhard.key = s.reinhardLocal.key = s.segmented.key = s.key =
+            parseNumber("--key", o.key);
     }
     if (o.white == "auto")
         s.reinhard.white = ReinhardParams::White::Auto;
@@ -81,6 +96,10 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.reinhardLocal.phi = o.phi;
     s.reinhardLocal.epsilon = o.epsilon;
     s.reinhardLocal.scales = o.scales;
+    s.segmented.layers = o.layers;
+    s.segmented.localWeight = o.localWeight;
+    s.segmented.minRegion = o.minRegion;
+    s.segmented.analysisSize = o.analysisSize;
     s.drago.bias = o.bias;
     s.drago.ldmax = o.ldmax;
     s.ward.ldmax = s.wardContrast.ldmax = o.ldmax;

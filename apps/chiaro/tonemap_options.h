@@ -20,6 +20,8 @@ struct OperatorOptions {
     double delta = 1e-5, lowPercentile = 1, highPercentile = 99;
     double phi = 8, epsilon = 0.05;
     int scales = 8;
+    int layers = SegmentedParams{}.layers, analysisSize = SegmentedParams{}.analysisSize;
+    double localWeight = SegmentedParams{}.localWeight, minRegion = SegmentedParams{}.minRegion;
     double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
     bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
     std::string wardSamples = "pcond";

@@ -358,7 +358,7 @@ TEST(Renderer, EveryGlobalCurveRendersFromTheGpuMeasurement) {
     const RenderScene scene = builtinScene();
     for (bool adapt : {true, false})
         for (Operator op : allOperators()) {
-            if (op == Operator::ReinhardLocal || op == Operator::WardHistogram) continue;
+            if (!operatorInfo(op).gpu()) continue; // the local and histogram operators
             RenderOptions o;
             o.width = 64;
             o.height = 36;

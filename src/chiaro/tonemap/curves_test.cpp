@@ -33,8 +33,8 @@ TEST(ToneCurves, PropertiesOfEveryOperator) {
             const float v = r.display.at(x, 0, 1);
             ASSERT_GE(v, 0.0f);
             ASSERT_LE(v, 1.0f);
-            if (op != Operator::ReinhardLocal) {
-                ASSERT_GE(v, prev - 1e-6f) << x; // monotone
+            if (op != Operator::ReinhardLocal && op != Operator::Segmented) {
+                ASSERT_GE(v, prev - 1e-6f) << x; // monotone (the local operators are not)
             }
             prev = v;
         }

@@ -65,6 +65,7 @@ glsl::GlobalCurve baseCurve(const ToneMapSettings& settings);
 // The registry entries, one per file under tonemap/operators/.
 OperatorInfo reinhardOperator();
 OperatorInfo reinhardLocalOperator();
+OperatorInfo segmentedOperator();
 OperatorInfo wardHistogramOperator();
 OperatorInfo wardContrastOperator();
 OperatorInfo dragoOperator();

@@ -2,7 +2,7 @@
 // Every tone-mapping operator of chiaro behind one entry point, for the CLI, the contact
 // sheet and the benchmarks, listed in one registry (operatorRegistry). Each operator is one
 // file under tonemap/operators/ that makes its registry entry; the larger ones also have a
-// header with their parameters and formulas (reinhard.h, reinhard_local.h,
+// header with their parameters and formulas (reinhard.h, reinhard_local.h, segmented.h,
 // ward_histogram.h), the one-formula ones keep their parameters here:
 //  - linear:        display = clamp(2^EV * a / Lw_avg * C)   (Reinhard's scaling, no curve)
 //  - ward-contrast: Ward 1994 contrast-based scale factor, Lw_avg = log-average in cd/m^2
@@ -15,6 +15,7 @@
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/reinhard.h"
 #include "chiaro/tonemap/reinhard_local.h"
+#include "chiaro/tonemap/segmented.h"
 #include "chiaro/tonemap/ward_histogram.h"
 
 #include <limits>
@@ -30,6 +31,7 @@ enum class Operator {
     Linear,
     Reinhard,
     ReinhardLocal,
+    Segmented,
     WardHistogram,
     WardContrast,
     Drago,
@@ -103,6 +105,7 @@ struct ToneMapSettings {
     StatsOptions stats;
     ReinhardParams reinhard;
     ReinhardLocalParams reinhardLocal;
+    SegmentedParams segmented;
     WardHistogramParams ward;
     WardContrastParams wardContrast;
     DragoParams drago;
