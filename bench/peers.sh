@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs chiaro next to peer tone mappers on the same 3840x2160 image and prints the ratios.
-#   pfstmo_reinhard02, pfstmo_drago03 (Debian pfstmo): whole commands, file in -> file out
+#   pfstmo_reinhard02, pfstmo_drago03, pfstmo_durand02 (Debian pfstmo): whole commands,
+#   file in -> file out
 #   OpenCV createTonemapDrago (python3-opencv):      in-memory process() call
 # Optional tooling, not part of `make test`; installs python3-opencv on demand.
 # Usage: bench/peers.sh [BUILD_DIR]   (default build/release)
@@ -45,9 +46,13 @@ ours_r=$(t "'$chiaro' -q tonemap --op reinhard --key 0.18 --white max '$work/in.
 peer_r=$(t "pfsin '$work/in.pfm' | pfstmo_reinhard02 --key 0.18 | pfsoutpfm '$work/o2.pfm'")
 ours_d=$(t "'$chiaro' -q tonemap --op drago '$work/in.pfm' '$work/o3.pfm'")
 peer_d=$(t "pfsin '$work/in.pfm' | pfstmo_drago03 | pfsoutpfm '$work/o4.pfm'")
+# Durand 2002 with pfstmo's sigma_s of 40 px (chiaro's default is 2% of the long side)
+ours_b=$(t "'$chiaro' -q tonemap --op durand02 --sigma-s 40 '$work/in.pfm' '$work/o5.pfm'")
+peer_b=$(t "pfsin '$work/in.pfm' | pfstmo_durand02 --quiet | pfsoutpfm '$work/o6.pfm'")
 printf '%-44s %8s %8s %7s\n' "command (PFM in -> PFM out)" "chiaro" "peer" "ratio"
 printf '%-44s %6d ms %6d ms %6.1fx\n' "reinhard global vs pfstmo_reinhard02" "$ours_r" "$peer_r" "$(awk "BEGIN{print $peer_r / $ours_r}")"
 printf '%-44s %6d ms %6d ms %6.1fx\n' "drago vs pfstmo_drago03" "$ours_d" "$peer_d" "$(awk "BEGIN{print $peer_d / $ours_d}")"
+printf '%-44s %6d ms %6d ms %6.1fx\n' "durand02 vs pfstmo_durand02" "$ours_b" "$peer_b" "$(awk "BEGIN{print $peer_b / $ours_b}")"
 cv_ms=$($py - "$work" <<'PY'
 import sys, time, cv2, numpy as np
 img = np.load(sys.argv[1] + "/in.npy")

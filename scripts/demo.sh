@@ -19,7 +19,7 @@ ops=$("$chiaro" operators --names) # every operator, from the registry
 "$chiaro" info --json "$main" >"$out/interior-info.json"
 for op in $ops; do
   curve=()
-  [[ $op != reinhard-local && $op != segmented ]] && curve=(--curve-csv "$out/interior-$op-curve.csv")
+  [[ $op != reinhard-local && $op != segmented && $op != durand02 ]] && curve=(--curve-csv "$out/interior-$op-curve.csv")
   "$chiaro" -q tonemap "$main" "$out/interior-$op.png" --op "$op" \
     --stats-json "$out/interior-$op.json" "${curve[@]}"
 done

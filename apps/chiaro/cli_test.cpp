@@ -243,7 +243,7 @@ TEST(Cli, OperatorsListsTheRegistry) {
     const auto dir = chiaro::testing::tempDir("cli_operators");
     CliRun r = runChiaro("operators --names", dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12);
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 13);
     EXPECT_NE(r.out.find("ward-histogram\n"), std::string::npos);
     r = runChiaro("operators --gpu --json", dir);
     ASSERT_EQ(r.code, 0) << r.err;

@@ -43,6 +43,16 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
     app->add_option("--analysis-size", o.analysisSize,
                     "Segmented: long side in pixels of the image the segmentation runs on")
         ->capture_default_str();
+    app->add_option("--sigma-s", o.sigmaS,
+                    "Durand 2002: spatial sigma of the bilateral filter, pixels, or 'auto' (2% of "
+                    "the long side)")
+        ->capture_default_str();
+    app->add_option("--sigma-r", o.sigmaR,
+                    "Durand 2002: range sigma of the bilateral filter, ln luminance")
+        ->capture_default_str();
+    app->add_option("--base-contrast", o.baseContrast,
+                    "Durand 2002: range of the compressed base layer, ln units (5 = 148:1)")
+        ->capture_default_str();
     app->add_option("--bias", o.bias, "Drago: bias b in [0.5, 1]")->capture_default_str();
     app->add_option("--ldmax", o.ldmax, "Display maximum luminance, cd/m^2 (Ward, Drago)")
         ->capture_default_str();
@@ -100,6 +110,9 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.segmented.localWeight = o.localWeight;
     s.segmented.minRegion = o.minRegion;
     s.segmented.analysisSize = o.analysisSize;
+    if (o.sigmaS != "auto") s.durand.sigmaS = parseNumber("--sigma-s", o.sigmaS);
+    s.durand.sigmaR = o.sigmaR;
+    s.durand.baseContrast = o.baseContrast;
     s.drago.bias = o.bias;
     s.drago.ldmax = o.ldmax;
     s.ward.ldmax = s.wardContrast.ldmax = o.ldmax;

@@ -22,6 +22,8 @@ struct OperatorOptions {
     int scales = 8;
     int layers = SegmentedParams{}.layers, analysisSize = SegmentedParams{}.analysisSize;
     double localWeight = SegmentedParams{}.localWeight, minRegion = SegmentedParams{}.minRegion;
+    std::string sigmaS = "auto";
+    double sigmaR = DurandParams{}.sigmaR, baseContrast = DurandParams{}.baseContrast;
     double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
     bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
     std::string wardSamples = "pcond";

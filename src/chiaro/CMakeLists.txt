@@ -25,7 +25,8 @@ target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO chiar
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
-  tonemap/segmented.cpp tonemap/operators/segmented.cpp
+  tonemap/segmented.cpp tonemap/operators/segmented.cpp tonemap/durand.cpp
+  tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
@@ -163,7 +164,7 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp
-    tonemap/segmented_test.cpp)
+    tonemap/segmented_test.cpp tonemap/durand_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
   chiaro_module_tests(hdr hdr/encodings_test.cpp hdr/format_error_test.cpp hdr/spencer_glare_test.cpp)
   target_include_directories(hdr_test PRIVATE ${TIFF_INCLUDE_DIRS})

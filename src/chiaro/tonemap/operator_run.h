@@ -66,6 +66,7 @@ glsl::GlobalCurve baseCurve(const ToneMapSettings& settings);
 OperatorInfo reinhardOperator();
 OperatorInfo reinhardLocalOperator();
 OperatorInfo segmentedOperator();
+OperatorInfo durandOperator();
 OperatorInfo wardHistogramOperator();
 OperatorInfo wardContrastOperator();
 OperatorInfo dragoOperator();

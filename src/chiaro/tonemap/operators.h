@@ -3,7 +3,7 @@
 // sheet and the benchmarks, listed in one registry (operatorRegistry). Each operator is one
 // file under tonemap/operators/ that makes its registry entry; the larger ones also have a
 // header with their parameters and formulas (reinhard.h, reinhard_local.h, segmented.h,
-// ward_histogram.h), the one-formula ones keep their parameters here:
+// durand.h, ward_histogram.h), the one-formula ones keep their parameters here:
 //  - linear:        display = clamp(2^EV * a / Lw_avg * C)   (Reinhard's scaling, no curve)
 //  - ward-contrast: Ward 1994 contrast-based scale factor, Lw_avg = log-average in cd/m^2
 //  - drago:         Drago et al. 2003 adaptive logarithmic mapping
@@ -11,6 +11,7 @@
 //    a / Lw_avg * C (so mid grey lands where the curve expects it) times 2^EV.
 #include "chiaro/core/image.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/tonemap/durand.h"
 #include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/reinhard.h"
@@ -32,6 +33,7 @@ enum class Operator {
     Reinhard,
     ReinhardLocal,
     Segmented,
+    Durand02,
     WardHistogram,
     WardContrast,
     Drago,
@@ -106,6 +108,7 @@ struct ToneMapSettings {
     ReinhardParams reinhard;
     ReinhardLocalParams reinhardLocal;
     SegmentedParams segmented;
+    DurandParams durand;
     WardHistogramParams ward;
     WardContrastParams wardContrast;
     DragoParams drago;
