@@ -13,12 +13,14 @@ namespace {
 
 const glm::vec3 kBackground(0.015f), kInk(0.85f), kGrid(0.05f), kBars(0.12f);
 
-// A palette of distinguishable colours (linear values of Tableau-like hues).
+// A palette of distinguishable colours (linear values of Tableau-like hues), one per
+// operator of the registry before it repeats.
 glm::vec3 paletteColour(std::size_t i) {
     static const glm::vec3 kPalette[] = {
         {0.05f, 0.25f, 0.75f}, {0.95f, 0.35f, 0.02f}, {0.05f, 0.55f, 0.05f}, {0.80f, 0.04f, 0.04f},
         {0.35f, 0.18f, 0.60f}, {0.35f, 0.15f, 0.10f}, {0.85f, 0.30f, 0.60f}, {0.45f, 0.45f, 0.45f},
-        {0.55f, 0.55f, 0.02f}, {0.02f, 0.60f, 0.70f}, {0.95f, 0.85f, 0.30f}};
+        {0.55f, 0.55f, 0.02f}, {0.02f, 0.60f, 0.70f}, {0.95f, 0.85f, 0.30f}, {0.60f, 0.90f, 0.45f},
+        {0.95f, 0.55f, 0.45f}, {0.90f, 0.65f, 0.85f}, {0.55f, 0.30f, 0.10f}};
     return kPalette[i % std::size(kPalette)];
 }
 
