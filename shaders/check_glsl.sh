@@ -17,7 +17,7 @@ float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x 
 float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
-  cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl"
+  cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl" "$here/common/hdr_display.glsl"
   sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
@@ -55,6 +55,9 @@ void main() {
     v[10] = vec4(sh9Irradiance(sh, normalize(c)), sh9Basis(c).c);
     for (int f = kHdrRgbe8; f <= kHdrRgb16; ++f) v[11] += vec4(hdrDecode(f, hdrEncode(f, c, 6.0), 6.0), 1.0);
     v[12] = vec4(nextPreExposure(0.02, 9.0, 1e4, 1.0, 6.0, 1e-3), 0.0, 0.0, 0.0);
+    v[13] = vec4(hlgEncodeDisplay(bt709ToBt2020(c) * 100.0, 1000.0) +
+                     hlgDecodeDisplay(c, 1000.0),
+                 pqEncode(100.0) + pqDecode(0.5));
 }
 GLSL
 } >"$work/shared.comp"

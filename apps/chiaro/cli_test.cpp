@@ -1,6 +1,8 @@
 // End-to-end tests of the chiaro command line: exit codes, one-line errors that name
 // the file, no partial output, inputs never touched.
+#include "chiaro/io/hdr_display.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/io/png_chunks.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -8,6 +10,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -330,4 +333,41 @@ TEST(Cli, CompareTakesRepeatedAndManyOperators) {
         const chiaro::Image plot = chiaro::readImage(dir / "p.png");
         EXPECT_GE(plot.height(), 30 + 20 * 3 + 50);
     }
+}
+
+// `--display pq|hlg`: a 16-bit PNG marked BT.2020 PQ/HLG in its cICP chunk; the display
+// range is --peak-nits (display white = the peak: Reinhard's white maps to the PQ code of
+// 1000 cd/m²); other formats are refused before anything is written.
+TEST(Cli, TonemapWritesHdrDisplayPng) {
+    const auto dir = chiaro::testing::tempDir("cli_hdr_display");
+    writeImage(dir / "in.exr", chiaro::testing::makeImage(32, 16, [](int x, int) {
+                   return glm::vec3(x == 31 ? 100.0f : 0.05f * float(x + 1));
+               }));
+    CliRun r = runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "pq.png") +
+                             " --display pq --white max --stats-json " + q(dir / "s.json"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(dir / "pq.png", std::ios::binary);
+    const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_EQ(pngCicp(bytes), kCicpBt2020Pq);
+    ImageInfo info;
+    const Image back = readImage(dir / "pq.png", {}, &info);
+    EXPECT_EQ(info.pixelType, "uint16");
+    EXPECT_NEAR(back.at(31, 0, 1), pqEncode(1000.0f), 1.0 / 65535); // white -> the peak
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["display"]["signal"], "pq");
+    EXPECT_EQ(j["display"]["peak_nits"].get<double>(), 1000.0);
+    r = runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "hlg.png") +
+                      " --display hlg --peak-nits 2000 --op ward-histogram --stats-json " +
+                      q(dir / "w.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "w.json"))["ldmax"].get<double>(), 2000.0);
+    expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.jpg") + " --display pq", dir, 1,
+                  "o.jpg", "PNG");
+    expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.exr") + " --display hlg", dir,
+                  1, "o.exr", "scene-referred");
+    expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.png") +
+                      " --display pq --peak-nits 20000",
+                  dir, 1, "peak");
 }

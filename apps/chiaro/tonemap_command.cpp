@@ -42,7 +42,20 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     tm->add_flag("--srgb", m_srgbFloat,
                  "Apply the sRGB OETF to float outputs too (default: linear)")
         ->excludes(m_gammaOption);
-    tm->add_option("--bits", m_bits, "Bits per channel of PNG/TIFF output: 8 or 16")
+    m_bitsOption = tm->add_option("--bits", m_bits,
+                                  "Bits per channel of PNG/TIFF output: 8 or 16 (16 for --display "
+                                  "pq|hlg)")
+                       ->capture_default_str();
+    tm->add_option("--display", m_display,
+                   "Display: sdr (sRGB), or an HDR display through BT.2100 PQ (SMPTE ST 2084) or "
+                   "HLG, BT.2020 primaries, as a 16-bit PNG marked with its cICP chunk; the "
+                   "operator's display range is --peak-nits")
+        ->check(CLI::IsMember({"sdr", "pq", "hlg"}))
+        ->excludes(m_gammaOption)
+        ->capture_default_str();
+    tm->add_option("--peak-nits", m_peakNits,
+                   "HDR display peak luminance, cd/m^2: display white of the operator, and "
+                   "Ldmax of Ward and Drago")
         ->capture_default_str();
     tm->add_option("--dither", m_dither, "Dithering before quantisation")
         ->check(CLI::IsMember(ditherNames()))
@@ -61,6 +74,8 @@ TonemapCommand::TonemapCommand(CLI::App& app)
         "-h)\n"
         "  chiaro tonemap in.hdr out.exr --op reinhard-local      linear display values in [0,1]\n"
         "  chiaro tonemap in.hdr out.png --bits 16 --dither blue-noise --stats-json s.json\n"
+        "  chiaro tonemap in.exr out.png --display pq --peak-nits 1000   HDR10 still (PQ, "
+        "BT.2020)\n"
         "Exit codes: 0 ok, 1 usage error, 2 input/output error.");
 }
 
@@ -69,6 +84,9 @@ int TonemapCommand::run(const Logger& log, bool) const {
     const auto start = Clock::now();
     const Operator op = parseOperator(m_op);
     ToneMapSettings settings = toSettings(m_operator);
+    const bool hdrDisplay = m_display != "sdr";
+    if (hdrDisplay && m_operator.ldmaxOption->count() == 0)
+        settings.ward.ldmax = settings.wardContrast.ldmax = settings.drago.ldmax = m_peakNits;
     settings.validate(op);
     WriteOptions wo;
     if (*m_gammaOption) {
@@ -77,6 +95,11 @@ int TonemapCommand::run(const Logger& log, bool) const {
     }
     wo.encodeFloat = m_srgbFloat;
     wo.encode.bits = m_bits;
+    if (hdrDisplay) {
+        wo.encode.transfer = m_display == "pq" ? Transfer::Pq : Transfer::Hlg;
+        wo.encode.peakNits = float(m_peakNits);
+        if (m_bitsOption->count() == 0) wo.encode.bits = 16;
+    }
     wo.encode.dither = parseDither(m_dither);
     wo.pngCompression = m_pngLevel;
     wo.exrHalf = m_half;
@@ -115,6 +138,8 @@ int TonemapCommand::run(const Logger& log, bool) const {
         j["width"] = width;
         j["height"] = height;
         j["seconds"] = seconds;
+        j["display"] = {{"signal", m_display}, {"bits", wo.encode.bits}};
+        if (hdrDisplay) j["display"]["peak_nits"] = m_peakNits;
         j["timings_ms"] = {{"read", ms(start, readDone)},
                            {"tonemap", ms(readDone, mapDone)},
                            {"write", ms(mapDone, writeDone)}};

@@ -15,6 +15,9 @@ class TonemapCommand final : public Command {
   private:
     CLI::App* m_cmd;
     CLI::Option* m_gammaOption = nullptr;
+    CLI::Option* m_bitsOption = nullptr;
+    std::string m_display = "sdr";
+    double m_peakNits = 1000;
     std::string m_in, m_out, m_op = "reinhard", m_statsPath, m_curvePath, m_dither = "none";
     double m_gamma = 0;
     bool m_srgbFloat = false, m_force = false, m_half = false;

@@ -54,8 +54,11 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
                     "Durand 2002: range of the compressed base layer, ln units (5 = 148:1)")
         ->capture_default_str();
     app->add_option("--bias", o.bias, "Drago: bias b in [0.5, 1]")->capture_default_str();
-    app->add_option("--ldmax", o.ldmax, "Display maximum luminance, cd/m^2 (Ward, Drago)")
-        ->capture_default_str();
+    o.ldmaxOption =
+        app->add_option("--ldmax", o.ldmax,
+                        "Display maximum luminance, cd/m^2 (Ward, Drago; default: 100, or "
+                        "--peak-nits for an HDR display)")
+            ->capture_default_str();
     app->add_option("--contrast", o.contrast, "Ward histogram: display contrast Ldmax/Ldmin")
         ->capture_default_str();
     app->add_option("--fov", o.fov, "Ward histogram: horizontal field of view, degrees")

@@ -29,7 +29,8 @@ struct OperatorOptions {
     std::string wardSamples = "pcond";
     bool blueShift = false;
     std::uint64_t maxPixels = std::uint64_t(1) << 28;
-    CLI::Option* nitsOption = nullptr; ///< set by addOperatorOptions: was --nits-per-unit given?
+    CLI::Option* nitsOption = nullptr;  ///< set by addOperatorOptions: was --nits-per-unit given?
+    CLI::Option* ldmaxOption = nullptr; ///< likewise for --ldmax
 };
 
 void addOperatorOptions(CLI::App* app, OperatorOptions& o);

@@ -19,7 +19,7 @@ add_library(chiaro_tinygltf STATIC io/tinygltf_impl.cpp)
 target_compile_options(chiaro_tinygltf PRIVATE -w)
 target_link_libraries(chiaro_tinygltf PUBLIC PkgConfig::STB nlohmann_json::nlohmann_json)
 
-add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
+add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/png_chunks.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
   io/mesh_export.cpp)
 target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO chiaro_tinygltf)
 
@@ -158,7 +158,8 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/memory_test.cpp
     core/fast_math_test.cpp)
-  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/mesh_export_test.cpp
+  chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/hdr_display_test.cpp
+    io/mesh_export_test.cpp
     io/output_set_test.cpp)
   target_link_libraries(io_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp

@@ -107,6 +107,13 @@ using std::tan;
 [[gnu::always_inline]] inline vec3 log2(vec3 v) {
     return vec3(fastLog2(v.x), fastLog2(v.y), fastLog2(v.z));
 }
+// pow where the result amplifies the error of the base (PQ's exponent 78.84 turns fastPow's
+// 1e-6 into 2 codes of 16 bits): the C library's, in double. The GLSL side of a header that
+// needs it declares the built-in under this name unless CHIARO_HAVE_POW_ACCURATE is set.
+#define CHIARO_HAVE_POW_ACCURATE 1
+inline float powAccurate(float x, float y) {
+    return float(std::pow(double(x), double(y)));
+}
 [[gnu::always_inline]] inline vec3 pow(vec3 x, vec3 y) {
     return vec3(fastPow(x.x, y.x), fastPow(x.y, y.y), fastPow(x.z, y.z));
 }

@@ -6,6 +6,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
+#include "chiaro/io/hdr_display.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,9 +19,13 @@ namespace chiaro::glsl {
 
 namespace chiaro {
 
-float encodeTransfer(float linear, Transfer transfer, float gamma) {
+float encodeTransfer(float linear, Transfer transfer, float gamma, float peakNits) {
     const float x = std::clamp(linear, 0.0f, 1.0f);
     switch (transfer) {
+    case Transfer::Pq:
+        return glsl::pqEncode(x * peakNits);
+    case Transfer::Hlg:
+        return glsl::hlgEncodeDisplay(glm::vec3(x * peakNits), peakNits).x;
     case Transfer::Srgb:
         return srgbOetf(x);
     case Transfer::Gamma:
@@ -170,6 +175,20 @@ CHIARO_AVX2_CLONES void applyTransfer(float* v, int count, float invGamma) {
     }
 }
 
+// 2b. The HDR display signals, per pixel (BT.2020 mixes the channels; HLG's OOTF needs
+//     the luminance).
+void applyHdrDisplay(float* v, int pixels, Transfer transfer, float peakNits) {
+    for (int x = 0; x < pixels; ++x) {
+        float* p = v + 3 * x;
+        const glm::vec3 nits = glsl::bt709ToBt2020(glm::vec3(p[0], p[1], p[2])) * peakNits;
+        const glm::vec3 e =
+            transfer == Transfer::Pq
+                ? glm::vec3(glsl::pqEncode(nits.x), glsl::pqEncode(nits.y), glsl::pqEncode(nits.z))
+                : glsl::hlgEncodeDisplay(nits, peakNits);
+        p[0] = e.x, p[1] = e.y, p[2] = e.z;
+    }
+}
+
 // 3. Quantise, rounding to nearest (no dither) ...
 template <class T>
 CHIARO_AVX2_CLONES void quantiseNearest(const float* v, int count, float maxCode, T* dst) {
@@ -199,6 +218,9 @@ void EncodeOptions::validate() const {
         throw ParameterError("bits", fmt::format("must be 8 or 16 (got {})", bits));
     if (transfer == Transfer::Gamma && !(gamma > 0.0f && gamma <= 10.0f))
         throw ParameterError("gamma", fmt::format("must be within (0, 10] (got {})", gamma));
+    if (hdr() && !(peakNits > 0.0f && peakNits <= 10000.0f))
+        throw ParameterError("peak nits",
+                             fmt::format("must be within (0, 10000] cd/m² (got {})", peakNits));
 }
 
 DisplayEncoder::DisplayEncoder(const EncodeOptions& options) : m_options(options) {
@@ -227,6 +249,10 @@ void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, in
             applyTransfer<Transfer::Gamma>(chunk, 3 * n, invGamma);
             break;
         case Transfer::Linear:
+            break;
+        case Transfer::Pq:
+        case Transfer::Hlg:
+            applyHdrDisplay(chunk, n, m_options.transfer, m_options.peakNits);
             break;
         }
         if (m_thresholds)

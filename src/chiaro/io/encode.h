@@ -4,6 +4,9 @@
 // `--gamma 2.2`, or linear), with optional dithering before quantisation so smooth
 // gradients do not band: an 8x8 Bayer matrix (ordered) or a 64x64 void-and-cluster
 // blue-noise tile (Ulichney 1993), both tiled over the image.
+// For an HDR display (BT.2100, shaders/common/hdr_display.glsl) the display value v in
+// [0, 1] is v × peakNits cd/m² in BT.709 primaries: converted to BT.2020, then the PQ
+// (SMPTE ST 2084) or HLG (ARIB STD-B67) signal.
 #include "chiaro/core/image.h"
 
 #include <array>
@@ -14,7 +17,7 @@
 
 namespace chiaro {
 
-enum class Transfer { Srgb, Gamma, Linear };
+enum class Transfer { Srgb, Gamma, Linear, Pq, Hlg };
 enum class Dither { None, Ordered, BlueNoise };
 
 struct EncodeOptions {
@@ -22,12 +25,16 @@ struct EncodeOptions {
     float gamma = 2.2f; ///< used when transfer == Gamma; range (0, 10]
     int bits = 8;       ///< 8 or 16
     Dither dither = Dither::None;
-    /// Throws ParameterError for bits other than 8 and 16, or a gamma outside (0, 10].
+    float peakNits = 1000; ///< display peak, cd/m², for Pq and Hlg; (0, 10000]
+    bool hdr() const { return transfer == Transfer::Pq || transfer == Transfer::Hlg; }
+    /// Throws ParameterError for bits other than 8 and 16, a gamma outside (0, 10] or a
+    /// peak outside (0, 10000] cd/m².
     void validate() const;
 };
 
-/// Encoded value in [0,1] of a linear display value (clamped to [0,1] first).
-float encodeTransfer(float linear, Transfer transfer, float gamma);
+/// Encoded value in [0,1] of a linear display value (clamped to [0,1] first); for Pq and
+/// Hlg, of a grey of that value × peakNits cd/m².
+float encodeTransfer(float linear, Transfer transfer, float gamma, float peakNits = 1000);
 
 /// Encodes rows of display-linear RGB; one object per image, shared by threads. Rows are
 /// independent (dither thresholds are keyed by the pixel position), so an operator can

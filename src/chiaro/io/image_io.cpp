@@ -4,6 +4,7 @@
 #include "chiaro/core/file_name.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
+#include "chiaro/io/png_chunks.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -14,6 +15,8 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 namespace chiaro {
@@ -153,7 +156,7 @@ namespace {
 // not report a failed write (a full disk gave a truncated file and success), and libjpeg's
 // default error handler calls exit(). Memory writes cannot fail that way; ours are checked.
 void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::TypeDesc dataType,
-                   const void* data) {
+                   const void* data, std::optional<Cicp> cicp = std::nullopt) {
     AtomicFile file(target);
     auto out = OIIO::ImageOutput::create(target.string());
     if (!out) throw IoError(target.string(), "unsupported output format: " + oiioError("?"));
@@ -165,6 +168,13 @@ void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::Ty
     const bool closed = out->close();
     if (!ok || !closed || out->has_error() || bytes.empty())
         throw IoError(target.string(), "cannot encode: " + oiioError("write failed"));
+    if (cicp) {
+        try {
+            setPngCicp(bytes, *cicp, target.string());
+        } catch (const std::runtime_error& e) {
+            throw IoError(target.string(), e.what());
+        }
+    }
     writeFileChecked(file.tempPath(), bytes, target.string());
     file.commit();
 }
@@ -200,6 +210,10 @@ void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
         throw UsageError(fmt::format("{}: unsupported output format '{}' (png jpg tif exr hdr pfm)",
                                      path.string(), path.extension().string()));
     const std::string ext = lowerExtension(path);
+    if (options.encode.hdr() && ext != ".png")
+        throw UsageError(path.string() +
+                         ": PQ and HLG output is written as PNG, whose cICP chunk tells a viewer "
+                         "how to show it (float formats stay scene-referred)");
     if ((ext == ".jpg" || ext == ".jpeg") && options.encode.bits != 8)
         throw UsageError(path.string() + ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
 }
@@ -221,7 +235,13 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
     }
     spec.attribute("oiio:ColorSpace",
                    options.encode.transfer == Transfer::Srgb ? "sRGB" : "linear");
-    writeWithOiio(target, spec, spec.format, image.data());
+    std::optional<Cicp> cicp;
+    if (options.encode.hdr()) {
+        if (ext != ".png")
+            throw UsageError(target.string() + ": PQ and HLG output is written as PNG (cICP)");
+        cicp = options.encode.transfer == Transfer::Pq ? kCicpBt2020Pq : kCicpBt2020Hlg;
+    }
+    writeWithOiio(target, spec, spec.format, image.data(), cicp);
 }
 
 void writeImage(const fs::path& target, const Image& image, const WriteOptions& options) {
@@ -245,7 +265,8 @@ void writeImage(const fs::path& target, const Image& image, const WriteOptions& 
                 for (std::size_t i = 0; i < adjusted.stride(); ++i) {
                     float v = std::isfinite(p[i]) ? std::max(p[i], 0.0f) : 0.0f;
                     if (options.encodeFloat)
-                        v = encodeTransfer(v, options.encode.transfer, options.encode.gamma);
+                        v = encodeTransfer(v, options.encode.transfer, options.encode.gamma,
+                                           options.encode.peakNits);
                     p[i] = v;
                 }
             }
