@@ -10,6 +10,7 @@ packages=(
   libtbb-dev                           # parallel_for
   libtiff-dev                          # LogLuv24 (u'v') cell table, and the LogLuv reference the tests compare with
   libfftw3-dev                         # FFT convolution for the glare of the eye (chiaro glare)
+  libavif-dev                          # AVIF output (HDR stills: PQ/HLG with their CICP)
   libglm-dev                           # GLSL-mirroring maths for shared headers
   libembree-dev                        # ray-traced AO (Embree 3)
   libassimp-dev                        # mesh import: OBJ, PLY, glTF 2.0, FBX

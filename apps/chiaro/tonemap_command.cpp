@@ -30,8 +30,9 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     : m_cmd(app.add_subcommand("tonemap", "Tone-map an HDR image to a display image")) {
     CLI::App* tm = m_cmd;
     tm->add_option("IN", m_in, "Input HDR image")->required();
-    tm->add_option("OUT", m_out,
-                   "Output image: .png .jpg .tif (display-encoded) or .exr .pfm .hdr (linear)")
+    tm->add_option(
+          "OUT", m_out,
+          "Output image: .png .jpg .tif .avif (display-encoded) or .exr .pfm .hdr (linear)")
         ->required();
     tm->add_option("--op", m_op, "Operator (`chiaro operators` describes each)")
         ->check(CLI::IsMember(operatorNames()))
@@ -61,6 +62,10 @@ TonemapCommand::TonemapCommand(CLI::App& app)
         ->check(CLI::IsMember(ditherNames()))
         ->capture_default_str();
     tm->add_option("--png-compression", m_pngLevel, "zlib level 0-9 for PNG")
+        ->capture_default_str();
+    tm->add_option("--quality", m_quality,
+                   "JPEG and AVIF quality 1-100 (AVIF: 100 is its lossless quantizer)")
+        ->check(CLI::Range(1, 100))
         ->capture_default_str();
     tm->add_flag("--half", m_half, "Write half-float EXR");
     tm->add_option("--stats-json", m_statsPath, "Write statistics and the parameters used as JSON");
@@ -102,6 +107,7 @@ int TonemapCommand::run(const Logger& log, bool) const {
     }
     wo.encode.dither = parseDither(m_dither);
     wo.pngCompression = m_pngLevel;
+    wo.jpegQuality = m_quality;
     wo.exrHalf = m_half;
     checkOutputFormat(m_out, wo); // every check before the input is read
     OutputSet outputs({m_in}, m_force);

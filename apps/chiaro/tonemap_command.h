@@ -21,7 +21,7 @@ class TonemapCommand final : public Command {
     std::string m_in, m_out, m_op = "reinhard", m_statsPath, m_curvePath, m_dither = "none";
     double m_gamma = 0;
     bool m_srgbFloat = false, m_force = false, m_half = false;
-    int m_bits = 8, m_pngLevel = 6;
+    int m_bits = 8, m_pngLevel = 6, m_quality = 95;
     OperatorOptions m_operator;
 };
 

@@ -19,9 +19,10 @@ add_library(chiaro_tinygltf STATIC io/tinygltf_impl.cpp)
 target_compile_options(chiaro_tinygltf PRIVATE -w)
 target_link_libraries(chiaro_tinygltf PUBLIC PkgConfig::STB nlohmann_json::nlohmann_json)
 
-add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/png_chunks.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
+add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
   io/mesh_export.cpp)
-target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO chiaro_tinygltf)
+pkg_check_modules(AVIF REQUIRED IMPORTED_TARGET libavif)
+target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO PkgConfig::AVIF chiaro_tinygltf)
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp

@@ -1,4 +1,5 @@
 #include "chiaro/core/error.h"
+#include "chiaro/io/avif.h"
 #include "chiaro/io/encode.h"
 #include "chiaro/io/hdr_display.h"
 #include "chiaro/io/image_io.h"
@@ -109,4 +110,33 @@ TEST(HdrDisplay, PqPngCarriesItsCicpAndNoSrgbChunks) {
     EXPECT_THROW(setPngCicp(notPng, kCicpBt2020Pq, "x"), std::runtime_error);
     wo.encode.peakNits = 0;
     EXPECT_THROW(wo.encode.validate(), ParameterError);
+}
+
+TEST(HdrDisplay, AvifCarriesItsCicpAndItsSignal) {
+    // A PQ ramp through libavif at quality 100 (quantizer 0): the file says BT.2020 PQ,
+    // 10 bits, and decodes to the signal within 3 codes of 10 bits (4:4:4 YUV rounding).
+    const auto dir = chiaro::testing::tempDir("hdr_display_avif");
+    Image display(64, 16, 3);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 64; ++x)
+            display.setRgb(x, y, glm::vec3(float(x) / 63.0f, 0.5f * float(y) / 15.0f, 0.2f));
+    WriteOptions wo;
+    wo.encode.transfer = Transfer::Pq;
+    wo.encode.bits = 16;
+    wo.jpegQuality = 100;
+    writeImage(dir / "pq.avif", display, wo);
+    const AvifContents c = decodeAvif(slurpBytes(dir / "pq.avif"));
+    EXPECT_EQ(c.cicp, (Cicp{9, 16, 9, 1}));
+    EXPECT_EQ(c.depth, 10);
+    const EncodedImage want = encodeImage(display, wo.encode);
+    double worst = 0;
+    for (std::size_t i = 0; i < std::size_t(64 * 16 * 3); ++i)
+        worst = std::max(worst, std::fabs(double(c.rgb16.bytes16[i]) - want.bytes16[i]) / 65535);
+    EXPECT_LT(worst, 3.0 / 1023) << worst * 1023 << " codes of 10 bits";
+    wo.encode.transfer = Transfer::Srgb;
+    wo.encode.bits = 8;
+    writeImage(dir / "sdr.avif", display, wo);
+    const AvifContents s = decodeAvif(slurpBytes(dir / "sdr.avif"));
+    EXPECT_EQ(s.cicp, (Cicp{1, 13, 6, 1}));
+    EXPECT_EQ(s.depth, 8);
 }

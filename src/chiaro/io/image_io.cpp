@@ -4,6 +4,7 @@
 #include "chiaro/core/file_name.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
+#include "chiaro/io/avif.h"
 #include "chiaro/io/png_chunks.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -145,7 +146,8 @@ Image readImage(const fs::path& path, const ReadOptions& options, ImageInfo* inf
 FileKind fileKindOf(const fs::path& path) {
     const std::string ext = lowerExtension(path);
     if (ext == ".exr" || ext == ".hdr" || ext == ".pfm") return FileKind::Float;
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" || ext == ".tiff")
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" || ext == ".tiff" ||
+        ext == ".avif")
         return FileKind::Integer;
     return FileKind::Unsupported;
 }
@@ -210,9 +212,9 @@ void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
         throw UsageError(fmt::format("{}: unsupported output format '{}' (png jpg tif exr hdr pfm)",
                                      path.string(), path.extension().string()));
     const std::string ext = lowerExtension(path);
-    if (options.encode.hdr() && ext != ".png")
+    if (options.encode.hdr() && ext != ".png" && ext != ".avif")
         throw UsageError(path.string() +
-                         ": PQ and HLG output is written as PNG, whose cICP chunk tells a viewer "
+                         ": PQ and HLG output is written as PNG or AVIF, whose CICP tells a viewer "
                          "how to show it (float formats stay scene-referred)");
     if ((ext == ".jpg" || ext == ".jpeg") && options.encode.bits != 8)
         throw UsageError(path.string() + ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
@@ -221,7 +223,31 @@ void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
 void writeEncoded(const fs::path& target, const EncodedImage& image, const WriteOptions& options) {
     if (fileKindOf(target) != FileKind::Integer)
         throw UsageError(
-            fmt::format("{}: not an 8/16-bit format (png, jpg, tif)", target.string()));
+            fmt::format("{}: not an 8/16-bit format (png, jpg, tif, avif)", target.string()));
+    const std::string extension = lowerExtension(target);
+    if (extension == ".avif") {
+        AvifOptions ao;
+        ao.quality = options.jpegQuality;
+        const Transfer t = options.encode.transfer;
+        if (options.encode.hdr())
+            ao.cicp = {9, std::uint8_t(t == Transfer::Pq ? 16 : 18), 9, 1}; // BT.2020 NCL YUV
+        else
+            ao.cicp = {1,
+                       std::uint8_t(t == Transfer::Srgb     ? 13
+                                    : t == Transfer::Linear ? 8
+                                                            : 2),
+                       6, 1};
+        std::vector<unsigned char> bytes;
+        try {
+            bytes = encodeAvif(image, ao);
+        } catch (const std::runtime_error& e) {
+            throw IoError(target.string(), e.what());
+        }
+        AtomicFile file(target);
+        writeFileChecked(file.tempPath(), bytes, target.string());
+        file.commit();
+        return;
+    }
     OIIO::ImageSpec spec(image.width, image.height, image.channels,
                          image.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
     const std::string ext = lowerExtension(target);
@@ -238,7 +264,7 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
     std::optional<Cicp> cicp;
     if (options.encode.hdr()) {
         if (ext != ".png")
-            throw UsageError(target.string() + ": PQ and HLG output is written as PNG (cICP)");
+            throw UsageError(target.string() + ": PQ and HLG output is written as PNG or AVIF");
         cicp = options.encode.transfer == Transfer::Pq ? kCicpBt2020Pq : kCicpBt2020Hlg;
     }
     writeWithOiio(target, spec, spec.format, image.data(), cicp);
