@@ -34,8 +34,8 @@ void main() {
     v[5] = vec4(globalToneMap(kToneReinhard, c, 1.0, 1.0, 4.0, 1.0, 0.85, 1.0), 1.0);
     GlobalCurve gc = GlobalCurve(kToneReinhard, 0.0, kWhiteAuto, 1.0, 1.0, 1.0, 100.0, 1.0, 0.85);
     GlobalExposure ge = exposureScale(gc, FrameLuminance(1.0, 0.01, 100.0, 200.0));
-    ToneMapOutput to = ToneMapOutput(1, kDitherOrdered, kFrameFromBlock, 1);
-    v[8] = vec4(ge.scale, ge.whiteSq, bayer8(3, 4) + float(to.dither), float(to.srgb));
+    ToneMapOutput to = ToneMapOutput(kSignalPq, kDitherOrdered, kFrameFromBlock, 1, 1000.0, 1.0 / 65535.0, 0, 0);
+    v[8] = vec4(ge.scale, ge.whiteSq, bayer8(3, 4) + float(to.dither), float(to.signal) + to.peakNits);
     v[12] = vec4(blueShift(c, 0.1), rodWeight(0.5));
     SsaoSettings s = SsaoSettings(0.5, 4, 3, 0.1, 0.1, 0.0, 1, 0, 1, 64.0);
     SsaoCamera cam = SsaoCamera(vec2(64.0), vec2(0.5));

@@ -1,11 +1,14 @@
 // End-to-end tests of `chiaro ao bake` and `chiaro ao render`: outputs, statistics, and
 // every bad input of the issue (clear one-line error, non-zero exit, no partial output).
 #include "chiaro/io/image_io.h"
+#include "chiaro/io/png_chunks.h"
 #include "chiaro/testing/test_util.h"
 #include "cli_test_util.h"
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -222,6 +225,44 @@ TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
         std::cout << op << ": mean " << mean << "/255, p99 " << p99 << "/255\n";
         EXPECT_LE(mean, 1.0) << op;
         EXPECT_LE(p99, 3.0f) << op;
+    }
+}
+
+// `render --display pq|hlg`: the GPU pass encodes the HDR display's signal itself
+// (shaders/common/hdr_display.glsl, the CPU encoder's formulas) into a 16-bit PNG marked
+// with its cICP chunk, and it equals `chiaro tonemap --display` of the frame's HDR.
+TEST(RenderCli, HdrDisplaySignalMatchesTonemapOfItsHdr) {
+    const auto dir = chiaro::testing::tempDir("render_hdr_display");
+    for (const char* signal : {"pq", "hlg"}) {
+        CliRun r = runChiaro(std::string("render -o ") + q(dir / "r.png") +
+                                 " --size 160x90 --no-adaptation --no-bloom --force --display " +
+                                 signal + " --peak-nits 1000 --hdr-out " + q(dir / "h.exr"),
+                             dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
+                          " --nits-per-unit 1 --force --dither ordered --display " + signal,
+                      dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        std::ifstream in(dir / "r.png", std::ios::binary);
+        const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), {}};
+        EXPECT_EQ(pngCicp(bytes), std::string(signal) == "pq" ? kCicpBt2020Pq : kCicpBt2020Hlg);
+        ImageInfo info;
+        const Image a = readImage(dir / "r.png", {}, &info), b = readImage(dir / "t.png");
+        EXPECT_EQ(info.pixelType, "uint16");
+        ASSERT_EQ(a.pixelCount(), b.pixelCount());
+        std::vector<float> diff(a.pixelCount() * 3);
+        double mean = 0;
+        for (std::size_t i = 0; i < diff.size(); ++i) {
+            diff[i] = std::abs(a.data()[i] - b.data()[i]) * 65535.0f;
+            mean += diff[i];
+        }
+        mean /= double(diff.size());
+        std::nth_element(diff.begin(), diff.begin() + std::ptrdiff_t(diff.size() * 99 / 100),
+                         diff.end());
+        const float p99 = diff[diff.size() * 99 / 100];
+        std::cout << signal << ": mean " << mean << "/65535, p99 " << p99 << "/65535\n";
+        EXPECT_LE(mean, 4.0) << signal;
+        EXPECT_LE(p99, 8.0f) << signal;
     }
 }
 

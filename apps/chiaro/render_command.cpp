@@ -105,6 +105,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     const Options& o = *m;
     const RenderSetupOptions& so = o.setup;
     render::RenderOptions ro = checkRenderSetup(so);
+    WriteOptions displayWrite; // marks an HDR display's PNG with its cICP chunk
+    displayWrite.encode.transfer = ro.display.transfer;
+    displayWrite.encode.peakNits = ro.display.peakNits;
+    displayWrite.encode.bits = ro.display.hdr() ? 16 : 8;
     if (so.ao == "none" && !o.aoOut.empty()) throw UsageError("--ao-out needs --ao METHOD");
     if (!o.aoOut.empty() && extensionOf(o.aoOut) != ".png")
         throw UsageError(fmt::format("{}: --ao-out must be .png", o.aoOut));
@@ -198,8 +202,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
         }
         renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");
-        outputs.write(frameFiles[std::size_t(f)],
-                      [&](const fs::path& p) { writeEncoded(p, renderer.readDisplay()); });
+        outputs.write(frameFiles[std::size_t(f)], [&](const fs::path& p) {
+            writeEncoded(p, renderer.readDisplay(), displayWrite);
+        });
         const render::AdaptationState a = renderer.adaptation();
         history.push_back({float(f) * dt, a.adaptedLuminance, a.targetLuminance});
         frames.push_back({{"frame", f},

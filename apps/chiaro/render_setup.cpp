@@ -105,6 +105,14 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "64×64), none")
         ->check(CLI::IsMember(ditherNames()))
         ->capture_default_str();
+    cmd->add_option("--display", o.display,
+                    "Display: sdr (8-bit sRGB PNG), or an HDR display's BT.2100 PQ or HLG signal "
+                    "(BT.2020, 16-bit PNG with its cICP chunk; display white = --peak-nits)")
+        ->check(CLI::IsMember({"sdr", "pq", "hlg"}))
+        ->capture_default_str();
+    cmd->add_option("--peak-nits", o.peakNits, "HDR display peak luminance, cd/m^2")
+        ->check(CLI::Range(1.0, 10000.0))
+        ->capture_default_str();
     cmd->add_flag("--no-bloom", o.noBloom, "Turn bloom off (as --glare none)");
     cmd->add_option("--bloom-filter", o.bloomFilter,
                     "Bloom's first downsample: box (2×2), 13-tap (Jimenez 2014), karis (13-tap "
@@ -233,6 +241,10 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
                                                         : render::BloomPass::Params::Filter::Box;
     ro.ambientSpecular = o.ambientSpecular;
     ro.dither = parseDither(o.dither);
+    ro.display.transfer = o.display == "pq"    ? Transfer::Pq
+                          : o.display == "hlg" ? Transfer::Hlg
+                                               : Transfer::Srgb;
+    ro.display.peakNits = float(o.peakNits);
     ro.hdrStorage = o.hdrStorage;
     ro.preExposure = !o.noPreExposure;
     if (o.noPreExposure && !render::HdrTarget::make(o.hdrStorage, true).preExposed)

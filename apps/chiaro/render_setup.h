@@ -34,6 +34,8 @@ struct RenderSetupOptions {
     int environmentSize = 256;
     std::string sunDirection = "-0.4,-0.8,-0.45";
     std::string shading = "scene", cameraPath, dither = "ordered";
+    std::string display = "sdr"; ///< sdr | pq | hlg
+    double peakNits = 1000;
     render::HdrStorage hdrStorage = render::HdrStorage::Rgba16f;
     bool noPreExposure = false;
     std::string ao = "none";

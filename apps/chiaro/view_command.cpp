@@ -72,6 +72,9 @@ int ViewCommand::run(const Logger& log, bool quiet) const {
     (void)quiet;
     const Options& o = *m;
     const render::RenderOptions ro = checkRenderSetup(o.setup);
+    if (ro.display.hdr())
+        throw UsageError("--display " + o.setup.display +
+                         ": the viewer's window is SDR (chiaro render writes PQ/HLG files)");
     if (o.frames < 0 || o.frames > 10000000) throw UsageError("--frames must be within 0..10^7");
     if (!o.screenshot.empty() && extensionOf(o.screenshot) != ".png")
         throw UsageError(fmt::format("{}: --screenshot must be .png", o.screenshot));

@@ -10,11 +10,22 @@
 CHIARO_CONST int kFrameFromBlock = 0;   // `frame` of the block (tests, still images)
 CHIARO_CONST int kFrameFromBuffers = 1; // the GPU's luminance and adaptation buffers
 
+// The display signal written to the output (kSignal*): linear or sRGB into RGBA8, or an HDR
+// display's PQ or HLG (common/hdr_display.glsl, BT.2020, display value 1 = peakNits) into
+// RGBA16.
+CHIARO_CONST int kSignalLinear = 0;
+CHIARO_CONST int kSignalSrgb = 1;
+CHIARO_CONST int kSignalPq = 2;
+CHIARO_CONST int kSignalHlg = 3;
+
 struct ToneMapOutput {
-    int srgb;        // 1: sRGB OETF before quantisation; 0: linear
+    int signal;      // kSignal*
     int dither;      // kDither* of common/dither.glsl
     int frameSource; // kFrameFrom*
     int blueShift;   // 1: blue shift of night vision (common/blue_shift.glsl) before the curve
+    float peakNits;  // cd/m² of display value 1, for kSignalPq and kSignalHlg
+    float codeStep;  // one code of the output (1/255 or 1/65535), for the dither
+    int pad0, pad1;
 };
 
 #endif

@@ -11,10 +11,15 @@
 #include "common/blue_shift.glsl"
 #include "common/luminance_layout.glsl"
 #include "common/hdr_target.glsl"
+#include "common/hdr_display.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform HdrTargetSampler uHdr;
+#ifdef CHIARO_DISPLAY_16 // an HDR display's PQ or HLG signal
+layout(binding = 1, rgba16) uniform writeonly image2D uOut;
+#else
 layout(binding = 1, rgba8) uniform writeonly image2D uOut;
+#endif
 layout(binding = 2) uniform sampler2D uBlueNoise; // R32F 64×64, chiaro::blueNoise64()
 
 layout(std140, binding = 0) uniform ToneMapBlock {
@@ -49,12 +54,18 @@ void main() {
     if (tmOutput.blueShift != 0) c = blueShift(c, sAdaptedNits);
     vec3 d = globalToneMap(curve.op, c, e.scale, curve.saturation, e.whiteSq, e.lwMax, curve.bias,
                            e.ldScale);
-    if (tmOutput.srgb != 0) d = srgbOetf(d);
+    if (tmOutput.signal == kSignalSrgb) d = srgbOetf(d);
+    if (tmOutput.signal >= kSignalPq) {
+        vec3 nits = bt709ToBt2020(clamp(d, 0.0f, 1.0f)) * tmOutput.peakNits;
+        d = tmOutput.signal == kSignalPq
+                ? vec3(pqEncode(nits.x), pqEncode(nits.y), pqEncode(nits.z))
+                : hlgEncodeDisplay(nits, tmOutput.peakNits);
+    }
     // The store rounds to the nearest code; a threshold offset of ±½ code dithers it.
     if (tmOutput.dither != kDitherNone) {
         float t = tmOutput.dither == kDitherOrdered ? bayer8(p.x, p.y)
                                                     : texelFetch(uBlueNoise, p & 63, 0).r;
-        d = clamp(d + (t - 0.5f) / 255.0f, 0.0f, 1.0f);
+        d = clamp(d + (t - 0.5f) * tmOutput.codeStep, 0.0f, 1.0f);
     }
     imageStore(uOut, p, vec4(d, 1.0f));
 }

@@ -4,6 +4,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/io/canvas.h"
+#include "chiaro/io/hdr_display.h"
 #include "chiaro/tonemap/contact_sheet.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/operators.h"
@@ -216,17 +217,33 @@ std::vector<PipelineView> pipelineViews(const Renderer& renderer,
     // The display frame.
     {
         const EncodedImage d = renderer.readDisplay();
+        const DisplaySignal& signal = o.display;
         Image img(d.width, d.height, 3);
         for (int y = 0; y < d.height; ++y)
             for (int x = 0; x < d.width; ++x) {
-                const std::uint8_t* p =
-                    d.bytes8.get() + 3 * (std::size_t(y) * std::size_t(d.width) + std::size_t(x));
-                // sRGB codes back to linear display values for the canvas.
-                const auto lin = [](std::uint8_t v) { return srgbEotf(float(v) / 255.0f); };
-                img.setRgb(x, y, glm::vec3(lin(p[0]), lin(p[1]), lin(p[2])));
+                const std::size_t i = 3 * (std::size_t(y) * std::size_t(d.width) + std::size_t(x));
+                if (!signal.hdr()) { // sRGB codes back to linear display values
+                    const std::uint8_t* p = d.bytes8.get() + i;
+                    const auto lin = [](std::uint8_t v) { return srgbEotf(float(v) / 255.0f); };
+                    img.setRgb(x, y, glm::vec3(lin(p[0]), lin(p[1]), lin(p[2])));
+                    continue;
+                }
+                // PQ/HLG back to display light over the peak (BT.2020 primaries, shown as
+                // they are: a little less saturated than on an HDR display).
+                const std::uint16_t* p = d.bytes16.get() + i;
+                const glm::vec3 s = glm::vec3(p[0], p[1], p[2]) / 65535.0f;
+                const glm::vec3 nits = signal.transfer == Transfer::Pq
+                                           ? glm::vec3(pqDecode(s.x), pqDecode(s.y), pqDecode(s.z))
+                                           : hlgDecodeDisplay(s, signal.peakNits);
+                img.setRgb(x, y, glm::min(nits / signal.peakNits, glm::vec3(1.0f)));
             }
+        const std::string what =
+            !signal.hdr()
+                ? "8-bit sRGB"
+                : fmt::format("16-bit {} at {:.0f} cd/m², shown linear",
+                              signal.transfer == Transfer::Pq ? "PQ" : "HLG", signal.peakNits);
         views.push_back({"display", "the display frame", img.clone(),
-                         captioned(img, "display frame (tone-mapped, 8-bit sRGB)",
+                         captioned(img, "display frame (tone-mapped, " + what + ")",
                                    fmt::format("{}, EV100 {:.1f}", operatorName(o.op), a.ev100))});
     }
     return views;

@@ -49,6 +49,9 @@ struct RenderOptions {
     bool preExposure = true;
     bool bloom = true;
     Dither dither = Dither::Ordered; ///< before 8 bits
+    /// The display: sRGB (SDR), or an HDR display's PQ or HLG signal at peakNits
+    /// (render/passes/tonemap/tonemap_pass.h; readDisplay() then gives 16 bits).
+    DisplaySignal display;
     /// Blue shift of night vision before the tone curve, from the eye's adapted luminance
     /// (common/blue_shift.glsl; `tonemap --blue-shift` on the CPU).
     bool blueShift = false;
@@ -111,7 +114,8 @@ class Renderer {
     /// differs in anything else: that needs a new Renderer.
     bool setTunables(const RenderOptions& options);
     const RenderOptions& options() const;
-    /// The display image of the last frame (RGB 8-bit, sRGB, row 0 at the top).
+    /// The display image of the last frame (RGB, row 0 at the top): 8-bit sRGB, or 16-bit
+    /// PQ/HLG for an HDR display.
     EncodedImage readDisplay() const;
     /// The HDR frame before bloom, exposure and tone mapping: RGB cd/m², row 0 at the top
     /// (decoded and divided by the pre-exposure as every pass that reads it does).

@@ -31,9 +31,20 @@ struct ToneMapBlock {
     alignas(16) glsl::ToneMapOutput output;
 };
 
+/// What the pass writes: an SDR display's sRGB codes in RGBA8 (the default), or an HDR
+/// display's PQ or HLG signal (BT.2020, display value 1 = peakNits cd/m²,
+/// common/hdr_display.glsl, as `tonemap --display`) in RGBA16.
+struct DisplaySignal {
+    Transfer transfer = Transfer::Srgb; ///< Srgb, Pq or Hlg
+    float peakNits = 1000;
+    bool hdr() const { return transfer == Transfer::Pq || transfer == Transfer::Hlg; }
+    GLenum format() const { return hdr() ? GL_RGBA16 : GL_RGBA8; }
+    bool operator==(const DisplaySignal&) const = default;
+};
+
 /// In a frame graph ("tonemap") it reads its input (`bloomed` or `hdr`), `luminance` and
-/// `adaptation`, and produces `display` (RGBA8 sRGB, the output's size, persistent: read
-/// back).
+/// `adaptation`, and produces `display` (RGBA8 sRGB, or RGBA16 PQ/HLG for an HDR display;
+/// the output's size, persistent: read back).
 class ToneMapPass final : public RenderPass {
   public:
     Dither dither = Dither::None; ///< before 8-bit quantisation, as the CPU encoder's
@@ -43,13 +54,14 @@ class ToneMapPass final : public RenderPass {
     bool blueShift = false;
     /// Compiles its program (needs a current context) for textures stored as `target` says
     /// (plain float by default; the renderer's `hdr` in any HdrTarget).
-    explicit ToneMapPass(const HdrTarget& target = {});
+    explicit ToneMapPass(const HdrTarget& target = {}, DisplaySignal signal = {});
     /// The pass of a frame graph: `curve` exposed for the GPU's measurement and adaptation,
     /// applied to the resource `input` (`hdr`, stored as `target` says, or a float texture).
     ToneMapPass(const glsl::GlobalCurve& curve, Dither dither, std::string input,
-                const HdrTarget& target = {});
-    /// Maps `hdr` into `out` (RGBA8, same size) for a frame of luminance `frame` (e.g.
-    /// chiaro::frameLuminance of the CPU statistics). `srgb` applies the sRGB OETF.
+                const HdrTarget& target = {}, DisplaySignal signal = {});
+    /// Maps `hdr` into `out` (RGBA8, or RGBA16 for an HDR signal; same size) for a frame of
+    /// luminance `frame` (e.g. chiaro::frameLuminance of the CPU statistics). `srgb`
+    /// applies the sRGB OETF (SDR only: an HDR signal is always encoded).
     void run(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const glsl::GlobalCurve& curve,
              const glsl::FrameLuminance& frame, bool srgb = true);
     /// The same with the frame luminance of the GPU: the adaptation buffer's adapted
@@ -66,12 +78,14 @@ class ToneMapPass final : public RenderPass {
 
   private:
     void dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const ToneMapBlock& block);
+    glsl::ToneMapOutput output(bool srgb, int frameSource) const;
     gpu::Program m_program;
     gpu::Buffer m_block; // the uniform buffer, uploaded per dispatch
     gpu::Texture2D m_blueNoise;
     glsl::GlobalCurve m_curve{};
     std::string m_inputName;
     HdrTarget m_target;
+    DisplaySignal m_signal;
     HdrTargetInput m_hdr; // when the input is `hdr`
     ResourceId m_input, m_luminance, m_adaptation, m_out;
 };

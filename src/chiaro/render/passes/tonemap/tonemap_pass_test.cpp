@@ -111,7 +111,9 @@ TEST(GpuToneMap, ParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET("frame.low", frame.low);
     CHIARO_EXPECT_OFFSET("frame.high", frame.high);
     CHIARO_EXPECT_OFFSET("frame.maxLuminance", frame.maxLuminance);
-    CHIARO_EXPECT_OFFSET("tmOutput.srgb", output.srgb);
+    CHIARO_EXPECT_OFFSET("tmOutput.signal", output.signal);
+    CHIARO_EXPECT_OFFSET("tmOutput.peakNits", output.peakNits);
+    CHIARO_EXPECT_OFFSET("tmOutput.codeStep", output.codeStep);
     CHIARO_EXPECT_OFFSET("tmOutput.dither", output.dither);
     CHIARO_EXPECT_OFFSET("tmOutput.blueShift", output.blueShift);
     CHIARO_EXPECT_OFFSET("tmOutput.frameSource", output.frameSource);
