@@ -43,3 +43,9 @@ for f in rgba16f rgbe8 rgb9e5 r11g11b10f logluv32 logluv24 rgbm6; do
   build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/target-$f.png" --size 1920x1080 \
     --ambient 40 --hdr-format "$f" --profile | grep -E '^(lighting|luminance|bloom|tonemap|frame|hdr)'
 done
+echo "== HdrDisplay: the tone-mapping pass writing sRGB (RGBA8) vs PQ and HLG (RGBA16) at 1080p"
+for d in sdr pq hlg; do
+  echo "-- --display $d"
+  build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/display-$d.png" --size 1920x1080 \
+    --display "$d" --profile | grep -E '^(tonemap|frame)'
+done

@@ -28,6 +28,9 @@ done
 "$chiaro" -q tonemap "$main" "$out/interior-ward-histogram-human.png" --op ward-histogram --human \
   --stats-json "$out/interior-ward-histogram-human.json" --curve-csv "$out/interior-ward-histogram-human-curve.csv"
 "$chiaro" -q tonemap "$main" "$out/interior-reinhard-16bit.png" --bits 16 --dither blue-noise
+# For an HDR display: BT.2100 PQ at 1000 cd/m² as a 16-bit PNG (cICP) and HLG as a 10-bit AVIF.
+"$chiaro" -q tonemap "$main" "$out/interior-pq.png" --display pq --peak-nits 1000
+"$chiaro" -q tonemap "$main" "$out/interior-hlg.avif" --display hlg --peak-nits 1000
 "$chiaro" -q compare "$main" -o "$out/interior-sheet.png" --plot "$out/interior-curves.png" --columns 3 --tile-width 400
 for w in sunset night city; do
   [[ -f $worlds/$w.exr ]] && "$chiaro" -q compare "$worlds/$w.exr" -o "$out/$w-sheet.png" --columns 3 --tile-width 400
