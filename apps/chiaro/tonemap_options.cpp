@@ -44,8 +44,8 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
                     "Segmented: long side in pixels of the image the segmentation runs on")
         ->capture_default_str();
     app->add_option("--sigma-s", o.sigmaS,
-                    "Durand 2002: spatial sigma of the bilateral filter, pixels, or 'auto' (2% of "
-                    "the long side)")
+                    "Durand 2002: spatial sigma of the bilateral filter, pixels, or 'auto' (or 0: "
+                    "2% of the long side)")
         ->capture_default_str();
     app->add_option("--sigma-r", o.sigmaR,
                     "Durand 2002: range sigma of the bilateral filter, ln luminance")
@@ -113,7 +113,10 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     s.segmented.localWeight = o.localWeight;
     s.segmented.minRegion = o.minRegion;
     s.segmented.analysisSize = o.analysisSize;
-    if (o.sigmaS != "auto") s.durand.sigmaS = parseNumber("--sigma-s", o.sigmaS);
+    if (o.sigmaS != "auto") { // 0, as `chiaro operators` lists the default, is auto too
+        const double sigma = parseNumber("--sigma-s", o.sigmaS);
+        if (sigma != 0) s.durand.sigmaS = sigma;
+    }
     s.durand.sigmaR = o.sigmaR;
     s.durand.baseContrast = o.baseContrast;
     s.drago.bias = o.bias;
