@@ -17,6 +17,24 @@ using namespace chiaro::clitest;
 
 namespace {
 
+/// How far two pictures of the same size are apart, in codes of `codes` per unit: the
+/// mean and the 99th percentile of |a - b| over every channel of every pixel.
+struct CodeDifference {
+    double mean;
+    float p99;
+};
+CodeDifference codeDifference(const Image& a, const Image& b, float codes) {
+    std::vector<float> diff(a.pixelCount() * std::size_t(a.channels()));
+    double mean = 0;
+    for (std::size_t i = 0; i < diff.size(); ++i) {
+        diff[i] = std::abs(a.data()[i] - b.data()[i]) * codes;
+        mean += diff[i];
+    }
+    const auto k = std::ptrdiff_t(diff.size() * 99 / 100);
+    std::nth_element(diff.begin(), diff.begin() + k, diff.end());
+    return {mean / double(diff.size()), diff[std::size_t(k)]};
+}
+
 // A 4×4 floor with a unit cube standing on it, with UVs (floor: left half of the atlas,
 // cube faces: small squares on the right).
 std::string cubeOnFloorObj() {
@@ -212,19 +230,10 @@ TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
         ASSERT_EQ(r.code, 0) << r.err;
         const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
         ASSERT_EQ(a.pixelCount(), b.pixelCount());
-        std::vector<float> diff(a.pixelCount() * 3);
-        double mean = 0;
-        for (std::size_t i = 0; i < diff.size(); ++i) {
-            diff[i] = std::abs(a.data()[i] - b.data()[i]) * 255.0f;
-            mean += diff[i];
-        }
-        mean /= double(diff.size());
-        std::nth_element(diff.begin(), diff.begin() + std::ptrdiff_t(diff.size() * 99 / 100),
-                         diff.end());
-        const float p99 = diff[diff.size() * 99 / 100];
-        std::cout << op << ": mean " << mean << "/255, p99 " << p99 << "/255\n";
-        EXPECT_LE(mean, 1.0) << op;
-        EXPECT_LE(p99, 3.0f) << op;
+        const CodeDifference d = codeDifference(a, b, 255.0f);
+        std::cout << op << ": mean " << d.mean << "/255, p99 " << d.p99 << "/255\n";
+        EXPECT_LE(d.mean, 1.0) << op;
+        EXPECT_LE(d.p99, 3.0f) << op;
     }
 }
 
@@ -250,19 +259,10 @@ TEST(RenderCli, HdrDisplaySignalMatchesTonemapOfItsHdr) {
         const Image a = readImage(dir / "r.png", {}, &info), b = readImage(dir / "t.png");
         EXPECT_EQ(info.pixelType, "uint16");
         ASSERT_EQ(a.pixelCount(), b.pixelCount());
-        std::vector<float> diff(a.pixelCount() * 3);
-        double mean = 0;
-        for (std::size_t i = 0; i < diff.size(); ++i) {
-            diff[i] = std::abs(a.data()[i] - b.data()[i]) * 65535.0f;
-            mean += diff[i];
-        }
-        mean /= double(diff.size());
-        std::nth_element(diff.begin(), diff.begin() + std::ptrdiff_t(diff.size() * 99 / 100),
-                         diff.end());
-        const float p99 = diff[diff.size() * 99 / 100];
-        std::cout << signal << ": mean " << mean << "/65535, p99 " << p99 << "/65535\n";
-        EXPECT_LE(mean, 4.0) << signal;
-        EXPECT_LE(p99, 8.0f) << signal;
+        const CodeDifference d = codeDifference(a, b, 65535.0f);
+        std::cout << signal << ": mean " << d.mean << "/65535, p99 " << d.p99 << "/65535\n";
+        EXPECT_LE(d.mean, 4.0) << signal;
+        EXPECT_LE(d.p99, 8.0f) << signal;
     }
 }
 

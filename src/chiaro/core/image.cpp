@@ -33,6 +33,19 @@ Image Image::clone() const {
     return copy;
 }
 
+namespace {
+// GL's row 0 is the bottom: rows flipped, alpha dropped.
+template <class T>
+void flipRgbaToRgb(const T* rgba, std::size_t W, std::size_t H, T* rgb) {
+    for (std::size_t y = 0; y < H; ++y) {
+        const T* src = rgba + (H - 1 - y) * W * 4;
+        T* dst = rgb + y * W * 3;
+        for (std::size_t x = 0; x < W; ++x)
+            for (std::size_t c = 0; c < 3; ++c) dst[x * 3 + c] = src[x * 4 + c];
+    }
+}
+} // namespace
+
 EncodedImage rgbFromGlRgba8(const std::uint8_t* rgba, int width, int height) {
     EncodedImage out;
     out.width = width;
@@ -41,12 +54,19 @@ EncodedImage rgbFromGlRgba8(const std::uint8_t* rgba, int width, int height) {
     out.bits = 8;
     const std::size_t W = std::size_t(width), H = std::size_t(height);
     out.bytes8 = std::make_unique<std::uint8_t[]>(W * H * 3);
-    for (std::size_t y = 0; y < H; ++y) {
-        const std::uint8_t* src = rgba + (H - 1 - y) * W * 4;
-        std::uint8_t* dst = out.bytes8.get() + y * W * 3;
-        for (std::size_t x = 0; x < W; ++x)
-            for (std::size_t c = 0; c < 3; ++c) dst[x * 3 + c] = src[x * 4 + c];
-    }
+    flipRgbaToRgb(rgba, W, H, out.bytes8.get());
+    return out;
+}
+
+EncodedImage rgbFromGlRgba16(const std::uint16_t* rgba, int width, int height) {
+    EncodedImage out;
+    out.width = width;
+    out.height = height;
+    out.channels = 3;
+    out.bits = 16;
+    const std::size_t W = std::size_t(width), H = std::size_t(height);
+    out.bytes16 = std::make_unique<std::uint16_t[]>(W * H * 3);
+    flipRgbaToRgb(rgba, W, H, out.bytes16.get());
     return out;
 }
 

@@ -69,5 +69,7 @@ struct EncodedImage {
 /// 8-bit RGB from `width` × `height` RGBA8 pixels as OpenGL reads them back (row 0 at the
 /// bottom): row 0 at the top, alpha dropped.
 EncodedImage rgbFromGlRgba8(const std::uint8_t* rgba, int width, int height);
+/// The same for 16-bit RGBA (an RGBA16 texture: the HDR display signal).
+EncodedImage rgbFromGlRgba16(const std::uint16_t* rgba, int width, int height);
 
 } // namespace chiaro

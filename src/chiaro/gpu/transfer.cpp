@@ -33,6 +33,14 @@ std::vector<std::uint8_t> readRgba8(const Texture2D& texture) {
     return bytes;
 }
 
+std::vector<std::uint16_t> readRgba16(const Texture2D& texture) {
+    std::vector<std::uint16_t> v(std::size_t(texture.width()) * std::size_t(texture.height()) * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 2);
+    glGetTextureImage(texture.id(), 0, GL_RGBA, GL_UNSIGNED_SHORT,
+                      GLsizei(v.size() * sizeof(std::uint16_t)), v.data());
+    return v;
+}
+
 std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components, int level) {
     const int w = std::max(1, texture.width() >> level), h = std::max(1, texture.height() >> level);
     std::vector<float> v(std::size_t(w) * std::size_t(h) * std::size_t(components));

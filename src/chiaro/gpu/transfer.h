@@ -14,6 +14,8 @@ namespace chiaro::gpu {
 Texture2D uploadImage(const Image& image);
 /// Reads an RGBA8 texture back as packed RGBA bytes, texture row 0 first.
 std::vector<std::uint8_t> readRgba8(const Texture2D& texture);
+/// The same, 16 bits per channel (an RGBA16 texture).
+std::vector<std::uint16_t> readRgba16(const Texture2D& texture);
 /// Reads `components` floats per texel in `format` (GL_RGBA, GL_RG, GL_RED,
 /// GL_DEPTH_COMPONENT) of MIP `level` (max(1, size >> level) per side), texture row 0 first.
 std::vector<float> readFloats(const Texture2D& texture, GLenum format, int components,

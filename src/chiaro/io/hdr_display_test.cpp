@@ -31,7 +31,8 @@ TEST(HdrDisplay, PqSignalsOfTheStandard) {
         // Through the encoder: a grey of nits / peak display value.
         EXPECT_NEAR(encodeTransfer(nits / 10000.0f, Transfer::Pq, 1, 10000), signal, kCode16);
     }
-    EXPECT_EQ(pqEncode(0.0f), pqEncode(0.0f)); // finite
+    EXPECT_TRUE(std::isfinite(pqEncode(0.0f)));
+    EXPECT_GE(pqEncode(0.0f), 0.0f);
     EXPECT_LT(pqEncode(0.0f), 1e-6f);
 }
 

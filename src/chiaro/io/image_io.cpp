@@ -263,8 +263,7 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
                    options.encode.transfer == Transfer::Srgb ? "sRGB" : "linear");
     std::optional<Cicp> cicp;
     if (options.encode.hdr()) {
-        if (ext != ".png")
-            throw UsageError(target.string() + ": PQ and HLG output is written as PNG or AVIF");
+        checkOutputFormat(target, options); // PQ/HLG: PNG or AVIF only, as for every writer
         cicp = options.encode.transfer == Transfer::Pq ? kCicpBt2020Pq : kCicpBt2020Hlg;
     }
     writeWithOiio(target, spec, spec.format, image.data(), cicp);

@@ -274,20 +274,8 @@ const RenderOptions& Renderer::options() const {
 EncodedImage Renderer::readDisplay() const {
     const gpu::Texture2D& display = m->graph.texture("display");
     if (display.format() == GL_RGBA16) {
-        const std::size_t W = std::size_t(display.width()), H = std::size_t(display.height());
-        std::vector<std::uint16_t> rgba(W * H * 4);
-        glPixelStorei(GL_PACK_ALIGNMENT, 2);
-        glGetTextureImage(display.id(), 0, GL_RGBA, GL_UNSIGNED_SHORT,
-                          GLsizei(rgba.size() * sizeof(std::uint16_t)), rgba.data());
-        EncodedImage out;
-        out.width = display.width(), out.height = display.height(), out.channels = 3;
-        out.bits = 16;
-        out.bytes16 = std::make_unique<std::uint16_t[]>(W * H * 3);
-        for (std::size_t y = 0; y < H; ++y) // GL's row 0 is the bottom (rgbFromGlRgba8)
-            for (std::size_t x = 0; x < W; ++x)
-                for (std::size_t c = 0; c < 3; ++c)
-                    out.bytes16[(y * W + x) * 3 + c] = rgba[((H - 1 - y) * W + x) * 4 + c];
-        return out;
+        const std::vector<std::uint16_t> rgba = gpu::readRgba16(display);
+        return rgbFromGlRgba16(rgba.data(), display.width(), display.height());
     }
     const std::vector<std::uint8_t> rgba = gpu::readRgba8(display);
     return rgbFromGlRgba8(rgba.data(), display.width(), display.height());

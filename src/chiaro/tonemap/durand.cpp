@@ -127,11 +127,9 @@ Between between(int i, float ss, int cells) {
 
 } // namespace
 
-Image durandBase(const Image& scene, const DurandParams& params, const LuminanceStats& stats,
-                 DurandReport* report) {
+Image durandBase(const Image& scene, const DurandParams& params, DurandReport* report) {
     params.validate();
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
-    (void)stats;
     // The intensity's range (its darkest positive value is also the floor for black).
     struct Range {
         float lo = std::numeric_limits<float>::infinity(), hi = 0;
@@ -246,7 +244,7 @@ void durand(const Image& scene, const DurandParams& params, const LuminanceStats
         return;
     }
     DurandReport rep;
-    const Image B = durandBase(scene, params, stats, &rep);
+    const Image B = durandBase(scene, params, &rep);
 
     // B_1 and B_99 from at most about a million samples (every k-th pixel).
     const std::size_t n = scene.pixelCount();

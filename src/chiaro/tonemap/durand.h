@@ -47,8 +47,7 @@ struct DurandReport {
 };
 
 /// The base layer B (ln intensity), one channel; for tests and for pictures of the layers.
-Image durandBase(const Image& scene, const DurandParams& params, const LuminanceStats& stats,
-                 DurandReport* report = nullptr);
+Image durandBase(const Image& scene, const DurandParams& params, DurandReport* report = nullptr);
 
 /// The operator: linear display RGB in [0, 1].
 Image durand(const Image& scene, const DurandParams& params, const LuminanceStats& stats,

@@ -41,11 +41,10 @@ TEST(Durand, BaseLayerStopsAtEdges) {
     // that side alone, up to the edge, at any sigma_s.
     const Image img = makeImage(
         120, 40, [](int x, int) { return glm::vec3(x < 53 ? 1.0f : float(std::exp(7.0))); });
-    const LuminanceStats st = computeLuminanceStats(img);
     for (double sigmaS : {1.5, 6.0, 30.0}) {
         DurandParams p;
         p.sigmaS = sigmaS;
-        const Image B = durandBase(img, p, st);
+        const Image B = durandBase(img, p);
         for (int y = 0; y < 40; ++y)
             for (int x = 0; x < 120; ++x)
                 ASSERT_NEAR(B.at(x, y), x < 53 ? 0.0f : 7.0f, 2e-3)
