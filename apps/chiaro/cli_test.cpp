@@ -6,6 +6,7 @@
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <sys/wait.h>
 
 using namespace chiaro;
@@ -217,6 +219,42 @@ TEST(Cli, StatsJsonAndCurveCsv) {
     EXPECT_EQ(slurp(dir / "w.csv").rfind("world,display,display_cd_m2\n", 0), 0u);
 }
 
+// Mantiuk 2008 on the CLI: its display model, its curve in display cd/m² within the model's
+// range, and a bad model spec refused in one line before anything is written.
+TEST(Cli, Mantiuk08DisplayModelAndCurve) {
+    const auto dir = chiaro::testing::tempDir("cli_mantiuk08");
+    writeImage(dir / "in.exr", chiaro::testing::makeRamp(256, 8, 1e-3, 16));
+    CliRun r = runChiaro("tonemap --op mantiuk08 --display-model lcd_office " + q(dir / "in.exr") +
+                             " " + q(dir / "o.png") + " --stats-json " + q(dir / "s.json") +
+                             " --curve-csv " + q(dir / "c.csv"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["parameters"]["display_model"], "g=2.2:l=100:b=0.8:k=0.01:a=400");
+    EXPECT_TRUE(j["parameters"]["converged"].get<bool>());
+    std::istringstream csv(slurp(dir / "c.csv"));
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "world,display,display_cd_m2");
+    const double black = 0.8 + 0.01 * 400 / 3.14159265358979,
+                 peak = 100 + 0.01 * 400 / 3.14159265358979;
+    double prev = 0;
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        double w, v, nits;
+        ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &w, &v, &nits), 3) << line;
+        EXPECT_GE(nits, black - 1e-6);
+        EXPECT_LE(nits, peak + 1e-6);
+        EXPECT_GE(nits, prev - 1e-9);
+        prev = nits, ++rows;
+    }
+    EXPECT_EQ(rows, 256);
+    expectFailure("tonemap --op mantiuk08 --display-model g=2.2:z=1 " + q(dir / "in.exr") + " " +
+                      q(dir / "bad.png"),
+                  dir, 1, "--display-model");
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
 TEST(Cli, InfoJsonAndCompareSheet) {
     const auto dir = chiaro::testing::tempDir("cli_info");
     writeImage(dir / "in.hdr", smallScene());
@@ -246,8 +284,9 @@ TEST(Cli, OperatorsListsTheRegistry) {
     const auto dir = chiaro::testing::tempDir("cli_operators");
     CliRun r = runChiaro("operators --names", dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 13);
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 14);
     EXPECT_NE(r.out.find("ward-histogram\n"), std::string::npos);
+    EXPECT_NE(r.out.find("mantiuk08\n"), std::string::npos);
     r = runChiaro("operators --gpu --json", dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);

@@ -91,7 +91,8 @@ int TonemapCommand::run(const Logger& log, bool) const {
     ToneMapSettings settings = toSettings(m_operator);
     const bool hdrDisplay = m_display != "sdr";
     if (hdrDisplay && m_operator.ldmaxOption->count() == 0)
-        settings.ward.ldmax = settings.wardContrast.ldmax = settings.drago.ldmax = m_peakNits;
+        settings.ward.ldmax = settings.wardContrast.ldmax = settings.drago.ldmax =
+            settings.mantiuk08.display.peak = m_peakNits;
     settings.validate(op);
     WriteOptions wo;
     if (*m_gammaOption) {
@@ -158,7 +159,8 @@ int TonemapCommand::run(const Logger& log, bool) const {
             outputs.drop(curveOut);
         } else {
             outputs.write(curveOut, [&](const fs::path& p) {
-                writeText(p, curveCsv(r, op == Operator::WardHistogram));
+                writeText(p,
+                          curveCsv(r, op == Operator::WardHistogram || op == Operator::Mantiuk08));
             });
         }
     }

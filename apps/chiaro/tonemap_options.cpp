@@ -53,6 +53,19 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
     app->add_option("--base-contrast", o.baseContrast,
                     "Durand 2002: range of the compressed base layer, ln units (5 = 148:1)")
         ->capture_default_str();
+    app->add_option("--display-model", o.displayModel,
+                    "Mantiuk 2008: the display, a preset (lcd: 200 cd/m², lcd_office, lcd_bright, "
+                    "crt) or gamma-gain-black-ambient as pfstmo spells it, "
+                    "g=2.2:l=200:b=0.8:k=0.01:a=60 (gamma, peak cd/m², black cd/m², screen "
+                    "reflectivity, ambient lux); --ldmax or an HDR --display sets the peak")
+        ->capture_default_str();
+    app->add_option("--contrast-enhancement", o.contrastEnhancement,
+                    "Mantiuk 2008: scale of the scene contrasts the curve preserves (>1 enhances)")
+        ->capture_default_str();
+    app->add_option("--scene-adaptation", o.sceneAdaptation,
+                    "Mantiuk 2008: adaptation luminance of the scene's contrast sensitivity, "
+                    "cd/m², or 'auto' (or 0: each background's own)")
+        ->capture_default_str();
     app->add_option("--bias", o.bias, "Drago: bias b in [0.5, 1]")->capture_default_str();
     o.ldmaxOption =
         app->add_option("--ldmax", o.ldmax,
@@ -119,6 +132,17 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
     }
     s.durand.sigmaR = o.sigmaR;
     s.durand.baseContrast = o.baseContrast;
+    s.mantiuk08.display = DisplayModel::parse(o.displayModel);
+    if (o.ldmaxOption && o.ldmaxOption->count() > 0) s.mantiuk08.display.peak = o.ldmax;
+    s.mantiuk08.contrastEnhancement = o.contrastEnhancement;
+    // 0, as `chiaro operators` lists automatic, is auto too.
+    const double sceneY =
+        o.sceneAdaptation == "auto" ? 0.0 : parseNumber("--scene-adaptation", o.sceneAdaptation);
+    if (sceneY == 0)
+        s.mantiuk08.sceneAdaptation.reset();
+    else
+        s.mantiuk08.sceneAdaptation = sceneY;
+    s.mantiuk08.nitsPerUnit = o.nits;
     s.drago.bias = o.bias;
     s.drago.ldmax = o.ldmax;
     s.ward.ldmax = s.wardContrast.ldmax = o.ldmax;
@@ -136,7 +160,8 @@ ToneMapSettings toSettings(const OperatorOptions& o) {
 
 void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSettings& s) {
     if (o.nitsOption && o.nitsOption->count() == 0 && info.whiteLuminance)
-        s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = *info.whiteLuminance;
+        s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = s.mantiuk08.nitsPerUnit =
+            *info.whiteLuminance;
 }
 
 nlohmann::json statsJson(const LuminanceStats& s) {

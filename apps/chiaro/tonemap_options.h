@@ -24,6 +24,8 @@ struct OperatorOptions {
     double localWeight = SegmentedParams{}.localWeight, minRegion = SegmentedParams{}.minRegion;
     std::string sigmaS = "auto";
     double sigmaR = DurandParams{}.sigmaR, baseContrast = DurandParams{}.baseContrast;
+    std::string displayModel = "lcd", sceneAdaptation = "1000";
+    double contrastEnhancement = Mantiuk08Params{}.contrastEnhancement;
     double bias = 0.85, ldmax = 100, contrast = 100, fov = 40, nits = 179;
     bool sensitivity = false, veil = false, acuity = false, scotopic = false, human = false;
     std::string wardSamples = "pcond";

@@ -3,7 +3,7 @@
 # Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
 # "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
 add_library(chiaro_core STATIC core/image.cpp core/progress.cpp core/input_file.cpp
-  core/memory.cpp)
+  core/memory.cpp core/simplex_qp.cpp)
 target_include_directories(chiaro_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)
@@ -27,6 +27,7 @@ target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO PkgCo
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
   tonemap/segmented.cpp tonemap/operators/segmented.cpp tonemap/durand.cpp
+  tonemap/mantiuk08.cpp tonemap/operators/mantiuk08.cpp
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp
@@ -158,7 +159,7 @@ if(CHIARO_BUILD_TESTS)
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/memory_test.cpp
-    core/fast_math_test.cpp)
+    core/fast_math_test.cpp core/simplex_qp_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/hdr_display_test.cpp
     io/mesh_export_test.cpp
     io/output_set_test.cpp)
@@ -166,7 +167,8 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp
-    tonemap/segmented_test.cpp tonemap/durand_test.cpp)
+    tonemap/segmented_test.cpp tonemap/durand_test.cpp
+    tonemap/mantiuk08_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
   chiaro_module_tests(hdr hdr/encodings_test.cpp hdr/format_error_test.cpp hdr/spencer_glare_test.cpp)
   target_include_directories(hdr_test PRIVATE ${TIFF_INCLUDE_DIRS})

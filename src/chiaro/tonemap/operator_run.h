@@ -68,6 +68,7 @@ OperatorInfo reinhardLocalOperator();
 OperatorInfo segmentedOperator();
 OperatorInfo durandOperator();
 OperatorInfo wardHistogramOperator();
+OperatorInfo mantiuk08Operator();
 OperatorInfo wardContrastOperator();
 OperatorInfo dragoOperator();
 OperatorInfo acesOperator();

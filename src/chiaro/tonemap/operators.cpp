@@ -13,10 +13,11 @@ namespace chiaro {
 
 const std::vector<OperatorInfo>& operatorRegistry() {
     static const std::vector<OperatorInfo> registry = {
-        reinhardOperator(),      reinhardLocalOperator(), segmentedOperator(),  durandOperator(),
-        wardHistogramOperator(), wardContrastOperator(),  dragoOperator(),      acesOperator(),
-        acesHillOperator(),      hableOperator(),         pbrNeutralOperator(), agxOperator(),
-        linearOperator(),
+        reinhardOperator(),     reinhardLocalOperator(), segmentedOperator(),
+        durandOperator(),       wardHistogramOperator(), mantiuk08Operator(),
+        wardContrastOperator(), dragoOperator(),         acesOperator(),
+        acesHillOperator(),     hableOperator(),         pbrNeutralOperator(),
+        agxOperator(),          linearOperator(),
     };
     return registry;
 }

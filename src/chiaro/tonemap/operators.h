@@ -3,7 +3,7 @@
 // sheet and the benchmarks, listed in one registry (operatorRegistry). Each operator is one
 // file under tonemap/operators/ that makes its registry entry; the larger ones also have a
 // header with their parameters and formulas (reinhard.h, reinhard_local.h, segmented.h,
-// durand.h, ward_histogram.h), the one-formula ones keep their parameters here:
+// durand.h, ward_histogram.h, mantiuk08.h), the one-formula ones keep their parameters here:
 //  - linear:        display = clamp(2^EV * a / Lw_avg * C)   (Reinhard's scaling, no curve)
 //  - ward-contrast: Ward 1994 contrast-based scale factor, Lw_avg = log-average in cd/m^2
 //  - drago:         Drago et al. 2003 adaptive logarithmic mapping
@@ -14,6 +14,7 @@
 #include "chiaro/tonemap/durand.h"
 #include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/luminance_stats.h"
+#include "chiaro/tonemap/mantiuk08.h"
 #include "chiaro/tonemap/reinhard.h"
 #include "chiaro/tonemap/reinhard_local.h"
 #include "chiaro/tonemap/segmented.h"
@@ -35,6 +36,7 @@ enum class Operator {
     Segmented,
     Durand02,
     WardHistogram,
+    Mantiuk08,
     WardContrast,
     Drago,
     Aces,
@@ -110,6 +112,7 @@ struct ToneMapSettings {
     SegmentedParams segmented;
     DurandParams durand;
     WardHistogramParams ward;
+    Mantiuk08Params mantiuk08;
     WardContrastParams wardContrast;
     DragoParams drago;
     /// The frame luminance a global curve is exposed for; unset: the image's own statistics
