@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs chiaro next to peer tone mappers on the same 3840x2160 image and prints the ratios.
-#   pfstmo_reinhard02, pfstmo_drago03, pfstmo_durand02 (Debian pfstmo): whole commands,
+#   pfstmo_reinhard02, pfstmo_drago03, pfstmo_durand02, pfstmo_mantiuk08 (Debian pfstmo):
+#   whole commands,
 #   file in -> file out
 #   OpenCV createTonemapDrago (python3-opencv):      in-memory process() call
 # Optional tooling, not part of `make test`; installs python3-opencv on demand.
@@ -49,10 +50,14 @@ peer_d=$(t "pfsin '$work/in.pfm' | pfstmo_drago03 | pfsoutpfm '$work/o4.pfm'")
 # Durand 2002 with pfstmo's sigma_s of 40 px (chiaro's default is 2% of the long side)
 ours_b=$(t "'$chiaro' -q tonemap --op durand02 --sigma-s 40 '$work/in.pfm' '$work/o5.pfm'")
 peer_b=$(t "pfsin '$work/in.pfm' | pfstmo_durand02 --quiet | pfsoutpfm '$work/o6.pfm'")
+# Mantiuk 2008 with pfstmo's units (input in cd/m²) and its default display (lcd)
+ours_m=$(t "'$chiaro' -q tonemap --op mantiuk08 --nits-per-unit 1 '$work/in.pfm' '$work/o7.pfm'")
+peer_m=$(t "pfsin '$work/in.pfm' | pfstmo_mantiuk08 --quiet | pfsoutpfm '$work/o8.pfm'")
 printf '%-44s %8s %8s %7s\n' "command (PFM in -> PFM out)" "chiaro" "peer" "ratio"
 printf '%-44s %6d ms %6d ms %6.1fx\n' "reinhard global vs pfstmo_reinhard02" "$ours_r" "$peer_r" "$(awk "BEGIN{print $peer_r / $ours_r}")"
 printf '%-44s %6d ms %6d ms %6.1fx\n' "drago vs pfstmo_drago03" "$ours_d" "$peer_d" "$(awk "BEGIN{print $peer_d / $ours_d}")"
 printf '%-44s %6d ms %6d ms %6.1fx\n' "durand02 vs pfstmo_durand02" "$ours_b" "$peer_b" "$(awk "BEGIN{print $peer_b / $ours_b}")"
+printf '%-44s %6d ms %6d ms %6.1fx\n' "mantiuk08 vs pfstmo_mantiuk08" "$ours_m" "$peer_m" "$(awk "BEGIN{print $peer_m / $ours_m}")"
 cv_ms=$($py - "$work" <<'PY'
 import sys, time, cv2, numpy as np
 img = np.load(sys.argv[1] + "/in.npy")

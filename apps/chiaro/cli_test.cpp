@@ -255,6 +255,49 @@ TEST(Cli, Mantiuk08DisplayModelAndCurve) {
     EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+// A sequence: the frames in order, the adaptation luminance following a step of brightness
+// over the following frames (not at once), a curve CSV with a frame column; names without a
+// frame field on both sides, or frames missing up to --last, are refused with nothing
+// written.
+TEST(Cli, TonemapSequenceAdaptsAcrossFrames) {
+    const auto dir = chiaro::testing::tempDir("cli_sequence");
+    for (int n = 0; n < 8; ++n)
+        writeImage(dir / fmt::format("in_{:02d}.exr", n),
+                   chiaro::testing::makeRamp(64, 8, n < 3 ? 1e-3 : 3.2e-2, 12));
+    const std::string in = q(dir / "in_%02d.exr"), out = q(dir / "out_%02d.png");
+    CliRun r = runChiaro("tonemap --op reinhard --fps 10 " + in + " " + out + " --stats-json " +
+                             q(dir / "s.json"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (int n = 0; n < 8; ++n)
+        EXPECT_TRUE(std::filesystem::exists(dir / fmt::format("out_{:02d}.png", n))) << n;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    ASSERT_EQ(j["count"], 8);
+    const auto& f = j["frames"];
+    // Before the step: adapted = the frame's own; after: rising towards the 32x brighter
+    // frame's log-average (tau 0.4 s, 0.1 s a frame), but not there yet after 5 frames.
+    EXPECT_NEAR(f[2]["adapted_luminance"].get<double>(), f[2]["frame_log_average"].get<double>(),
+                1e-6);
+    double prev = f[2]["adapted_luminance"].get<double>();
+    for (int n = 3; n < 8; ++n) {
+        const double a = f[n]["adapted_luminance"].get<double>();
+        EXPECT_GT(a, prev * 1.05) << n;
+        EXPECT_LT(a, f[n]["frame_log_average"].get<double>()) << n;
+        prev = a;
+    }
+    r = runChiaro("tonemap --op mantiuk08 " + in + " " + q(dir / "m_%02d.png") + " --curve-csv " +
+                      q(dir / "c.csv"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string csv = slurp(dir / "c.csv");
+    EXPECT_EQ(csv.rfind("frame,world,display,display_cd_m2\n", 0), 0u);
+    EXPECT_NE(csv.find("\n7,"), std::string::npos);
+    expectFailure("tonemap " + in + " " + q(dir / "single.png"), dir, 1, "frame number");
+    expectFailure("tonemap " + q(dir / "nope_%02d.exr") + " " + out, dir, 2, "nope_00.exr");
+    expectFailure("tonemap " + in + " " + q(dir / "x_%02d.png") + " --last 9", dir, 2, "in_08.exr");
+    EXPECT_FALSE(std::filesystem::exists(dir / "x_00.png"));
+}
+
 TEST(Cli, InfoJsonAndCompareSheet) {
     const auto dir = chiaro::testing::tempDir("cli_info");
     writeImage(dir / "in.hdr", smallScene());

@@ -3,8 +3,10 @@
 #include "chiaro/core/error.h"
 #include "cli_util.h"
 
+#include <cctype>
 #include <chrono>
 #include <fmt/format.h>
+#include <optional>
 #include <sstream>
 
 namespace chiaro::cli {
@@ -14,15 +16,55 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-std::string curveCsv(const ToneMapResult& r, bool withNits) {
+/// The curve's rows, after `prefix` (a sequence's "frame," column) on each.
+std::string curveRows(const ToneMapResult& r, bool withNits, const std::string& prefix = "") {
     std::ostringstream os;
-    os << (withNits ? "world,display,display_cd_m2\n" : "world,display\n");
     for (const auto& p : r.curve) {
-        os << fmt::format("{:.9g},{:.9g}", p[0], p[1]);
+        os << prefix << fmt::format("{:.9g},{:.9g}", p[0], p[1]);
         if (withNits) os << fmt::format(",{:.9g}", p[2]);
         os << '\n';
     }
     return os.str();
+}
+std::string curveHeader(bool withNits) {
+    return withNits ? "world,display,display_cd_m2\n" : "world,display\n";
+}
+bool curveHasNits(Operator op) {
+    return op == Operator::WardHistogram || op == Operator::Mantiuk08;
+}
+
+/// A file name with one frame-number field, printf's %d or %0Nd: "shot_%04d.exr".
+struct FramePattern {
+    std::string prefix, suffix;
+    int width = 0;
+    static std::optional<FramePattern> parse(const std::string& name) {
+        const std::size_t at = name.find('%');
+        if (at == std::string::npos) return std::nullopt;
+        std::size_t i = at + 1;
+        int width = 0;
+        if (i < name.size() && name[i] == '0') ++i;
+        while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) && width < 100)
+            width = width * 10 + (name[i++] - '0');
+        if (i >= name.size() || name[i] != 'd' || name.find('%', i) != std::string::npos)
+            throw UsageError(fmt::format("{}: a sequence names its frames with one %d or %0Nd "
+                                         "(e.g. frame_%04d.exr)",
+                                         name));
+        if (width > 9) throw UsageError(fmt::format("{}: frame number width over 9", name));
+        return FramePattern{name.substr(0, at), name.substr(i + 1), width};
+    }
+    std::string at(int n) const { return fmt::format("{}{:0{}d}{}", prefix, n, width, suffix); }
+};
+
+json frameJson(const ToneMapResult& r, const std::string& in, const std::string& out, int width,
+               int height) {
+    json j = statsJson(r.stats);
+    for (auto& [k, v] : r.parameters.items()) j[k] = v;
+    j["parameters"] = r.parameters;
+    j["input"] = in;
+    j["output"] = out;
+    j["width"] = width;
+    j["height"] = height;
+    return j;
 }
 } // namespace
 
@@ -71,6 +113,19 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     tm->add_option("--stats-json", m_statsPath, "Write statistics and the parameters used as JSON");
     tm->add_option("--curve-csv", m_curvePath, "Write the global tone curve as CSV");
     tm->add_flag("--force", m_force, "Allow the output to overwrite the input");
+    tm->add_option("--fps", m_temporal.fps,
+                   "Sequence: frames per second (the adaptation's time step, mantiuk08's filter)")
+        ->capture_default_str();
+    tm->add_option("--tau-light", m_temporal.tauLight,
+                   "Sequence: time constant of adapting to brighter, seconds")
+        ->capture_default_str();
+    tm->add_option("--tau-dark", m_temporal.tauDark,
+                   "Sequence: time constant of adapting to darker, seconds")
+        ->capture_default_str();
+    tm->add_option("--first", m_first,
+                   "Sequence: first frame number (default: 0, or 1 when there is no frame 0)");
+    tm->add_option("--last", m_last,
+                   "Sequence: last frame number (default: up to the first missing one)");
     tm->footer(
         "\nExamples:\n"
         "  chiaro tonemap in.hdr out.png                         Reinhard 2002, automatic "
@@ -81,6 +136,8 @@ TonemapCommand::TonemapCommand(CLI::App& app)
         "  chiaro tonemap in.hdr out.png --bits 16 --dither blue-noise --stats-json s.json\n"
         "  chiaro tonemap in.exr out.png --display pq --peak-nits 1000   HDR10 still (PQ, "
         "BT.2020)\n"
+        "  chiaro tonemap 'f_%04d.exr' 'f_%04d.png' --op mantiuk08 --fps 30   a sequence, the "
+        "eye adapting\n"
         "Exit codes: 0 ok, 1 usage error, 2 input/output error.");
 }
 
@@ -110,6 +167,8 @@ int TonemapCommand::run(const Logger& log, bool) const {
     wo.pngCompression = m_pngLevel;
     wo.jpegQuality = m_quality;
     wo.exrHalf = m_half;
+    if (FramePattern::parse(m_in) || FramePattern::parse(m_out))
+        return runSequence(log, op, std::move(settings), wo);
     checkOutputFormat(m_out, wo); // every check before the input is read
     OutputSet outputs({m_in}, m_force);
     const fs::path out = outputs.add(m_out);
@@ -137,13 +196,7 @@ int TonemapCommand::run(const Logger& log, bool) const {
     const auto writeDone = Clock::now();
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     if (!m_statsPath.empty()) {
-        json j = statsJson(r.stats);
-        for (auto& [k, v] : r.parameters.items()) j[k] = v;
-        j["parameters"] = r.parameters;
-        j["input"] = m_in;
-        j["output"] = m_out;
-        j["width"] = width;
-        j["height"] = height;
+        json j = frameJson(r, m_in, m_out, width, height);
         j["seconds"] = seconds;
         j["display"] = {{"signal", m_display}, {"bits", wo.encode.bits}};
         if (hdrDisplay) j["display"]["peak_nits"] = m_peakNits;
@@ -159,13 +212,98 @@ int TonemapCommand::run(const Logger& log, bool) const {
             outputs.drop(curveOut);
         } else {
             outputs.write(curveOut, [&](const fs::path& p) {
-                writeText(p,
-                          curveCsv(r, op == Operator::WardHistogram || op == Operator::Mantiuk08));
+                writeText(p, curveHeader(curveHasNits(op)) + curveRows(r, curveHasNits(op)));
             });
         }
     }
     outputs.commit();
     log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", m_in, m_out, m_op, width, height, seconds * 1000);
+    return 0;
+}
+
+int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings settings,
+                                const WriteOptions& wo) const {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    const std::optional<FramePattern> in = FramePattern::parse(m_in),
+                                      outName = FramePattern::parse(m_out);
+    if (!in || !outName)
+        throw UsageError(fmt::format("a sequence needs a frame number in both names (IN {}, OUT "
+                                     "{}): e.g. 'f_%04d.exr' 'f_%04d.png'",
+                                     m_in, m_out));
+    ToneMapSequence sequence(m_temporal);
+    settings.sequence = &sequence;
+    checkOutputFormat(outName->at(0), wo);
+    // The frames: from --first (or 0, or 1) up to --last or the first missing number.
+    int first = m_first;
+    if (first < 0) first = fs::exists(in->at(0)) ? 0 : 1;
+    std::vector<fs::path> inputs;
+    for (int n = first; m_last < 0 || n <= m_last; ++n) {
+        if (!fs::exists(in->at(n))) {
+            if (m_last >= 0) throw IoError(in->at(n), "no such file (a frame up to --last)");
+            break;
+        }
+        inputs.emplace_back(in->at(n));
+    }
+    if (inputs.empty()) {
+        if (m_first >= 0) throw IoError(in->at(first), "no such file: the sequence has no frames");
+        throw IoError(in->at(0), fmt::format("no such file, nor {}: the sequence has no frames",
+                                             fs::path(in->at(1)).filename().string()));
+    }
+    OutputSet outputs(inputs, m_force);
+    const fs::path statsOut = m_statsPath.empty() ? fs::path() : outputs.add(m_statsPath);
+    const fs::path curveOut = m_curvePath.empty() ? fs::path() : outputs.add(m_curvePath);
+    const bool integerOut = fileKindOf(outName->at(first)) == FileKind::Integer;
+    json frames = json::array();
+    std::string curves = "frame," + curveHeader(curveHasNits(op));
+    bool anyCurve = false;
+    int width = 0, height = 0;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const int n = first + int(i);
+        const std::string inPath = inputs[i].string(), outPath = outName->at(n);
+        const fs::path out = outputs.add(outPath);
+        ImageInfo info;
+        Image scene = readInput(inPath, m_operator.maxPixels, &info);
+        if (i == 0) applyFileUnits(m_operator, info, settings);
+        width = scene.width(), height = scene.height();
+        const ToneMapResult r =
+            toneMap(std::move(scene), op, settings, integerOut ? &wo.encode : nullptr);
+        for (const auto& w : r.warnings) log.warn("{}: {}", inPath, w);
+        if (integerOut)
+            outputs.write(out, [&](const fs::path& p) { writeEncoded(p, r.encoded, wo); });
+        else
+            outputs.write(out, [&](const fs::path& p) { writeImage(p, r.display, wo); });
+        if (!m_statsPath.empty()) frames.push_back(frameJson(r, inPath, outPath, width, height));
+        if (!r.curve.empty()) {
+            curves += curveRows(r, curveHasNits(op), fmt::format("{},", n));
+            anyCurve = true;
+        }
+        log.info("frame {} ({}/{}): {} -> {}", n, i + 1, inputs.size(), inPath, outPath);
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!m_statsPath.empty()) {
+        const json j = {{"operator", m_op},
+                        {"frames", frames},
+                        {"first", first},
+                        {"count", inputs.size()},
+                        {"fps", m_temporal.fps},
+                        {"tau_light", m_temporal.tauLight},
+                        {"tau_dark", m_temporal.tauDark},
+                        {"seconds", seconds}};
+        outputs.write(statsOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
+    }
+    if (!m_curvePath.empty()) {
+        if (!anyCurve) {
+            log.warn("{} is a local operator: it has no global curve; {} not written", m_op,
+                     m_curvePath);
+            outputs.drop(curveOut);
+        } else {
+            outputs.write(curveOut, [&](const fs::path& p) { writeText(p, curves); });
+        }
+    }
+    outputs.commit();
+    log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms)", inputs.size(), m_in, m_out, m_op, width,
+             height, seconds * 1000);
     return 0;
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 // `chiaro tonemap IN OUT`: one operator applied to an HDR image, written display-encoded
-// (8/16-bit) or linear (float), with optional statistics JSON and tone-curve CSV.
+// (8/16-bit) or linear (float), with optional statistics JSON and tone-curve CSV. With a
+// frame number in both names (`f_%04d.exr f_%04d.png`), a sequence: every frame in order,
+// the eye's adaptation carried from one to the next (chiaro/tonemap/sequence.h).
+#include "chiaro/tonemap/sequence.h"
 #include "command.h"
 #include "tonemap_options.h"
 
@@ -13,6 +16,8 @@ class TonemapCommand final : public Command {
     int run(const Logger& log, bool quiet) const override;
 
   private:
+    int runSequence(const Logger& log, Operator op, ToneMapSettings settings,
+                    const WriteOptions& wo) const;
     CLI::App* m_cmd;
     CLI::Option* m_gammaOption = nullptr;
     CLI::Option* m_bitsOption = nullptr;
@@ -22,6 +27,8 @@ class TonemapCommand final : public Command {
     double m_gamma = 0;
     bool m_srgbFloat = false, m_force = false, m_half = false;
     int m_bits = 8, m_pngLevel = 6, m_quality = 95;
+    TemporalAdaptation m_temporal;
+    int m_first = -1, m_last = -1;
     OperatorOptions m_operator;
 };
 

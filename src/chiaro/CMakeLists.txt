@@ -27,7 +27,7 @@ target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO PkgCo
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp
   tonemap/segmented.cpp tonemap/operators/segmented.cpp tonemap/durand.cpp
-  tonemap/mantiuk08.cpp tonemap/operators/mantiuk08.cpp
+  tonemap/mantiuk08.cpp tonemap/operators/mantiuk08.cpp tonemap/sequence.cpp
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp
@@ -168,7 +168,7 @@ if(CHIARO_BUILD_TESTS)
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp
     tonemap/segmented_test.cpp tonemap/durand_test.cpp
-    tonemap/mantiuk08_test.cpp)
+    tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
   chiaro_module_tests(hdr hdr/encodings_test.cpp hdr/format_error_test.cpp hdr/spencer_glare_test.cpp)
   target_include_directories(hdr_test PRIVATE ${TIFF_INCLUDE_DIRS})

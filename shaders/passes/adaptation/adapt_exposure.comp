@@ -1,10 +1,10 @@
 // Eye adaptation with inertia, one invocation per frame, state kept on the GPU (no
-// read-back stall): the adapted luminance approaches the measured trimmed average
-// exponentially in log2 L, faster towards light than towards dark,
-//     log2 La += (log2 Lt − log2 La) · (1 − exp(−dt / τ)),  τ = τ_light if Lt > La else τ_dark,
-// then is clamped to the allowed range. A reset (camera cut, first frame) jumps to Lt.
+// read-back stall): common/adaptation.glsl's exponential approach in log L towards the
+// measured trimmed average, faster towards light than towards dark, then clamped to the
+// allowed range. A reset (camera cut, first frame) jumps to the target.
 // The target is the measured trimmed average (the eye ignores the extremes), or for a frame
 // exposed for itself the log-average of Reinhard's eq. 1, as `chiaro tonemap` uses.
+#include "common/adaptation.glsl"
 #include "common/adaptation_params.glsl"
 #include "common/exposure.glsl"
 #include "common/luminance_layout.glsl"
@@ -19,9 +19,7 @@ void main() {
     if (uAdapt.reset != 0 || !(current > 0.0f)) {
         current = target;
     } else {
-        float tau = target > current ? uAdapt.tauLight : uAdapt.tauDark;
-        float k = 1.0f - exp(-uAdapt.dt / max(tau, 1e-6f));
-        current = exp2(mix(log2(current), log2(target), k));
+        current = adaptLuminance(current, target, uAdapt.dt, uAdapt.tauLight, uAdapt.tauDark);
     }
     current = clamp(current, uAdapt.minLuminance, uAdapt.maxLuminance);
     adaptedLuminance = current;

@@ -6,6 +6,7 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/simplex_qp.h"
 #include "chiaro/core/target_clones.h"
+#include "chiaro/tonemap/sequence.h"
 
 #include <algorithm>
 #include <charconv>
@@ -627,13 +628,13 @@ CHIARO_AVX2_CLONES void mapRow(const float* src, int n, const ApplyTables& t, fl
 
 void mantiuk08(const Image& scene, const Mantiuk08Params& params, float exposure, float saturation,
                Mantiuk08Report* report, const DisplayEncoder* encoder, DisplayOutput& out,
-               Mantiuk08TemporalFilter* filter) {
+               ToneMapSequence* sequence) {
     params.validate();
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
     const double scale = params.nitsPerUnit * double(exposure);
     const ContrastHistogram h = contrastHistogram(scene, scale, params.pixelsPerDegree);
     Mantiuk08Curve curve = mantiuk08Curve(h, params);
-    if (filter) curve = filter->filter(curve);
+    if (sequence) curve = sequence->filterCurve(curve, params.display);
 
     const DisplayModel& dm = params.display;
     ApplyTables t;

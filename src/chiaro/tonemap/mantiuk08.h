@@ -157,12 +157,14 @@ struct Mantiuk08Report {
     std::vector<std::array<double, 3>> table;
 };
 
+class ToneMapSequence; // sequence.h
+
 /// The operator: linear display RGB in [0, 1], to `out.display`, or straight to
-/// `out.encoded` row by row with an encoder. With `filter`, the curve goes through it (a
-/// sequence's frames, in order).
+/// `out.encoded` row by row with an encoder. In a sequence the curve goes through its
+/// temporal filter (ToneMapSequence::filterCurve).
 void mantiuk08(const Image& scene, const Mantiuk08Params& params, float exposure, float saturation,
                Mantiuk08Report* report, const DisplayEncoder* encoder, DisplayOutput& out,
-               Mantiuk08TemporalFilter* filter = nullptr);
+               ToneMapSequence* sequence = nullptr);
 
 Image mantiuk08(const Image& scene, const Mantiuk08Params& params, float exposure = 1,
                 float saturation = 1, Mantiuk08Report* report = nullptr);

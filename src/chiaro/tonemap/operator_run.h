@@ -23,6 +23,9 @@ struct OperatorRun {
     const DisplayEncoder* encoder;
     DisplayOutput& out;
     std::optional<GlobalToneCurve> global; ///< the curve for this image (global operators)
+    /// The frame luminance the operator is exposed for when it is not the image's own: the
+    /// caller's (ToneMapSettings::frame) or a sequence's adapted one.
+    std::optional<glsl::FrameLuminance> frame;
     ToneMapResult& result;
     bool streamed = false; ///< the operator wrote `out` (else it filled result.display)
 

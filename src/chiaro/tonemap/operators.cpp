@@ -4,6 +4,7 @@
 #include "chiaro/tonemap/blue_shift.h"
 #include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/operator_run.h"
+#include "chiaro/tonemap/sequence.h"
 #include "chiaro/tonemap/tone_curves.h"
 
 #include <cmath>
@@ -165,10 +166,18 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         }
     }
     if (r.stats.positive == 0) r.warnings.push_back("image is black: output is black");
+    std::optional<glsl::FrameLuminance> given = settings.frame;
+    if (settings.sequence && !given) {
+        glsl::FrameLuminance f = frameLuminance(r.stats);
+        r.parameters["frame_log_average"] = f.adapted;
+        f.adapted = float(settings.sequence->beginFrame(double(f.adapted)));
+        r.parameters["adapted_luminance"] = f.adapted;
+        r.parameters["frame"] = settings.sequence->frames() - 1;
+        given = f;
+    }
     Image shifted;
     if (settings.blueShift) {
-        const glsl::FrameLuminance frame =
-            settings.frame ? *settings.frame : frameLuminance(r.stats);
+        const glsl::FrameLuminance frame = given ? *given : frameLuminance(r.stats);
         const float adapted = float(double(frame.adapted) * settings.ward.nitsPerUnit);
         r.parameters["blue_shift"] = {{"adapted_cd_m2", adapted},
                                       {"rod_weight", rodWeight(adapted)}};
@@ -190,10 +199,10 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
                     .encoder = encoder ? &*encoder : nullptr,
                     .out = out,
                     .global = std::nullopt,
+                    .frame = given,
                     .result = r};
     if (const std::optional<glsl::GlobalCurve> chosen = globalCurve(op, settings))
-        run.global =
-            resolveGlobalCurve(*chosen, settings.frame ? *settings.frame : frameLuminance(r.stats));
+        run.global = resolveGlobalCurve(*chosen, given ? *given : frameLuminance(r.stats));
     auto& P = r.parameters;
     P["operator"] = info.name;
     P["exposure_ev"] = settings.exposureEv;

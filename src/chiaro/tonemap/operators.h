@@ -58,7 +58,8 @@ struct OperatorParameter {
 };
 
 struct ToneMapSettings;
-struct OperatorRun; // operator_run.h
+class ToneMapSequence; // sequence.h
+struct OperatorRun;    // operator_run.h
 
 /// The operator registry: one entry per operator, in the order the CLI lists them. The CLI's
 /// --op/--ops choices and help, `chiaro operators` (and through it scripts/demo.sh), the
@@ -123,6 +124,10 @@ struct ToneMapSettings {
     /// adapted to the frame's adaptation luminance (the log-average, or `frame`) times
     /// ward.nitsPerUnit (the same --nits-per-unit).
     bool blueShift = false;
+    /// A sequence's state (sequence.h): the frame's adaptation luminance follows the
+    /// previous frames' (unless `frame` is given), mantiuk08's curve and segmented's
+    /// adaptation map are filtered over time. Null: a still image.
+    ToneMapSequence* sequence = nullptr;
     /// The settings every operator shares (exposure, saturation, key); each operator
     /// validates its own parameters when it runs.
     void validate() const;

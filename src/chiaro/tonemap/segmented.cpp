@@ -5,6 +5,7 @@
 #include "chiaro/core/fast_math.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
+#include "chiaro/tonemap/sequence.h"
 
 #include <algorithm>
 #include <cmath>
@@ -344,11 +345,13 @@ Image segmentedAdaptation(const Image& scene, const SegmentedParams& params,
 
 void segmented(const Image& scene, const SegmentedParams& params, const LuminanceStats& stats,
                float exposure, float saturation, SegmentedReport* report,
-               const DisplayEncoder* encoder, DisplayOutput& out) {
+               const DisplayEncoder* encoder, DisplayOutput& out, ToneMapSequence* sequence) {
     params.validate();
     ReinhardParams global;
     global.key = params.key;
-    const ReinhardResolved resolved = resolveReinhard(global, stats);
+    ReinhardResolved resolved = resolveReinhard(global, stats);
+    if (sequence && sequence->adaptedLogAverage() > 0)
+        resolved.logAverage = sequence->adaptedLogAverage();
     if (report) report->resolved = resolved;
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
     if (stats.positive == 0) { // black in, black out (no log luminance to segment)
@@ -356,7 +359,8 @@ void segmented(const Image& scene, const SegmentedParams& params, const Luminanc
                     [&](int, int, int count, float* rgb) { std::fill_n(rgb, 3 * count, 0.0f); });
         return;
     }
-    const Image A = segmentedAdaptation(scene, params, stats, report);
+    Image A = segmentedAdaptation(scene, params, stats, report);
+    if (sequence) sequence->adaptMap(A);
     const float c = float(params.localWeight);
     const float globalTerm = float((1.0 - params.localWeight) * std::log10(resolved.logAverage));
     const float ak = float(resolved.key) * exposure;

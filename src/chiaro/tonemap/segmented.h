@@ -67,9 +67,14 @@ Image segmentedAdaptation(const Image& scene, const SegmentedParams& params,
 Image segmented(const Image& scene, const SegmentedParams& params, const LuminanceStats& stats,
                 float exposure = 1, float saturation = 1, SegmentedReport* report = nullptr);
 
+class ToneMapSequence; // sequence.h
+
 /// Same, writing to `out.display`, or straight to `out.encoded` row by row with an encoder.
+/// In a sequence, A(x) follows the previous frames' (ToneMapSequence::adaptMap) and the
+/// global term uses the adapted log-average.
 void segmented(const Image& scene, const SegmentedParams& params, const LuminanceStats& stats,
                float exposure, float saturation, SegmentedReport* report,
-               const DisplayEncoder* encoder, DisplayOutput& out);
+               const DisplayEncoder* encoder, DisplayOutput& out,
+               ToneMapSequence* sequence = nullptr);
 
 } // namespace chiaro

@@ -23,7 +23,8 @@ OperatorInfo mantiuk08Operator() {
             [](OperatorRun& run) {
                 const Mantiuk08Params& m = run.settings.mantiuk08;
                 Mantiuk08Report rep;
-                mantiuk08(run.scene, m, run.exposure, run.saturation, &rep, run.encoder, run.out);
+                mantiuk08(run.scene, m, run.exposure, run.saturation, &rep, run.encoder, run.out,
+                          run.settings.sequence);
                 run.streamed = true;
                 auto& P = run.parameters();
                 P["display_model"] = m.display.describe();

@@ -36,8 +36,8 @@ OperatorInfo reinhardOperator() {
                 P["key_estimated"] = rp.keyEstimated;
                 P["white_estimated"] = rp.whiteEstimated;
                 const GlobalToneCurve& g = *run.global;
-                if (run.settings.frame) { // exposed for a given frame: what the curve used
-                    P["key"] = g.scale * run.settings.frame->adapted / run.exposure;
+                if (run.frame) { // exposed for a given frame: what the curve used
+                    P["key"] = g.scale * run.frame->adapted / run.exposure;
                     P["white"] = std::sqrt(double(g.whiteSq));
                 }
                 const double s = g.scale;

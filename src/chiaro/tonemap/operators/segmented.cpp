@@ -27,7 +27,7 @@ OperatorInfo segmentedOperator() {
                 const SegmentedParams& p = run.settings.segmented;
                 SegmentedReport rep;
                 segmented(run.scene, p, run.stats(), run.exposure, run.saturation, &rep,
-                          run.encoder, run.out);
+                          run.encoder, run.out, run.settings.sequence);
                 run.streamed = true;
                 auto& P = run.parameters();
                 P["key"] = rep.resolved.key;

@@ -1,0 +1,98 @@
+// Sequences: the adaptation's closed form, and every temporal operator converging on a
+// step of brightness to what the still image gives.
+#include "chiaro/core/error.h"
+#include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/operators.h"
+#include "chiaro/tonemap/sequence.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace chiaro;
+
+TEST(Sequence, AdaptationFollowsTheExponentialInLogLuminance) {
+    // From S to a constant T: log2 La(n) = log2 T + (log2 S - log2 T) exp(-n dt / tau), tau
+    // the light constant going up, the dark one going down.
+    for (auto [S, T] : {std::pair{1.0, 64.0}, {64.0, 1.0}}) {
+        ToneMapSequence seq({.fps = 25, .tauLight = 0.4, .tauDark = 4.0});
+        EXPECT_DOUBLE_EQ(seq.beginFrame(S), S); // the first frame adapts at once
+        const double tau = T > S ? 0.4 : 4.0;
+        for (int n = 1; n <= 60; ++n) {
+            const double La = seq.beginFrame(T);
+            const double expected =
+                std::log2(T) + (std::log2(S) - std::log2(T)) * std::exp(-n / 25.0 / tau);
+            ASSERT_NEAR(std::log2(La), expected, 1e-4) << S << " -> " << T << " frame " << n;
+        }
+        seq.reset();
+        EXPECT_DOUBLE_EQ(seq.beginFrame(S), S); // a cut
+    }
+    EXPECT_THROW(ToneMapSequence({.fps = 0}), ParameterError);
+    EXPECT_THROW(ToneMapSequence({.fps = 25, .tauLight = -1}), ParameterError);
+}
+
+namespace {
+/// A textured frame whose luminance is `k` times a fixed pattern.
+Image frame(float k) {
+    return chiaro::testing::makeImage(96, 64, [k](int x, int y) {
+        const float v = k * (0.05f + float((x * 7 + y * 3) % 23) / 23.0f) *
+                        (x < 48 ? 1.0f : 20.0f); // a dark and a bright half
+        return glm::vec3(v, 0.9f * v, 0.8f * v);
+    });
+}
+double meanDisplay(const ToneMapResult& r) {
+    double s = 0;
+    for (int y = 0; y < r.display.height(); ++y)
+        for (int x = 0; x < r.display.width(); ++x) s += r.display.at(x, y, 1);
+    return s / double(r.display.width() * r.display.height());
+}
+} // namespace
+
+// The scene turns 16 times brighter at frame 5: a still image of the bright scene looks as
+// the dark one did (the operators expose for each frame), a sequence first shows the glare
+// of the step and then adapts back down to the still's brightness.
+TEST(Sequence, EveryTemporalOperatorAdaptsToAStepAndConvergesToTheStill) {
+    for (Operator op : {Operator::Reinhard, Operator::Drago, Operator::Aces, Operator::Mantiuk08,
+                        Operator::Segmented}) {
+        SCOPED_TRACE(std::string(operatorName(op)));
+        ToneMapSettings still;
+        const double stillBright = meanDisplay(toneMap(frame(16), op, still));
+        ToneMapSequence seq({.fps = 25, .tauLight = 0.4, .tauDark = 4.0});
+        ToneMapSettings s;
+        s.sequence = &seq;
+        double first = 0, prev = 0;
+        for (int n = 0; n < 5; ++n) first = meanDisplay(toneMap(frame(1), op, s));
+        EXPECT_NEAR(first, meanDisplay(toneMap(frame(1), op, still)), 2e-3); // adapted
+        std::vector<double> after;
+        for (int n = 0; n < 40; ++n) after.push_back(meanDisplay(toneMap(frame(16), op, s)));
+        EXPECT_GT(after.front(), stillBright + 0.03) << "the step shows";
+        // mantiuk08's curve filter is pfstmo's Butterworth, whose step response overshoots
+        // (by 8% of the step); the eye-adaptation of the others approaches without.
+        const bool butterworth = op == Operator::Mantiuk08;
+        prev = after.front();
+        for (double v : after) {
+            if (!butterworth) {
+                EXPECT_LE(v, prev + 1e-4); // adapting down, monotonically
+            }
+            EXPECT_GE(v, stillBright - (butterworth ? 0.015 : 2e-3));
+            prev = v;
+        }
+        EXPECT_NEAR(after.back(), stillBright, 0.02) << "adapted after 1.6 s";
+    }
+}
+
+TEST(Sequence, AConstantSequenceIsTheStillImage) {
+    for (Operator op : {Operator::Reinhard, Operator::Mantiuk08, Operator::Segmented}) {
+        SCOPED_TRACE(std::string(operatorName(op)));
+        ToneMapSequence seq;
+        ToneMapSettings s;
+        s.sequence = &seq;
+        const Image f = frame(3);
+        const ToneMapResult still = toneMap(f, op, ToneMapSettings{});
+        for (int n = 0; n < 6; ++n) {
+            const ToneMapResult r = toneMap(f, op, s);
+            for (int y = 0; y < f.height(); y += 7)
+                for (int x = 0; x < f.width(); x += 5)
+                    ASSERT_NEAR(r.display.at(x, y, 1), still.display.at(x, y, 1), 1e-4) << n;
+        }
+    }
+}
