@@ -36,6 +36,10 @@ add_library(chiaro_tonemap STATIC
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)
 target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
+# Image quality metrics: TMQI (tone-mapped against HDR) and FLIP (test against reference).
+add_library(chiaro_metrics STATIC metrics/tmqi.cpp)
+target_link_libraries(chiaro_metrics PUBLIC chiaro_core)
+
 # The scene model: meshes, materials, photometric lights, cameras and camera paths, and the
 # importers (glTF through tinygltf, every other mesh format through assimp).
 add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
@@ -170,6 +174,8 @@ if(CHIARO_BUILD_TESTS)
     tonemap/segmented_test.cpp tonemap/durand_test.cpp
     tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
+  chiaro_module_tests(metrics metrics/tmqi_test.cpp)
+  target_link_libraries(metrics_test PRIVATE chiaro_tonemap)
   chiaro_module_tests(hdr hdr/encodings_test.cpp hdr/format_error_test.cpp hdr/spencer_glare_test.cpp)
   target_include_directories(hdr_test PRIVATE ${TIFF_INCLUDE_DIRS})
   target_link_libraries(hdr_test PRIVATE chiaro_gpu ${chiaro_tiff_static})
