@@ -31,7 +31,8 @@ done
 # For an HDR display: BT.2100 PQ at 1000 cd/m² as a 16-bit PNG (cICP) and HLG as a 10-bit AVIF.
 "$chiaro" -q tonemap "$main" "$out/interior-pq.png" --display pq --peak-nits 1000
 "$chiaro" -q tonemap "$main" "$out/interior-hlg.avif" --display hlg --peak-nits 1000
-"$chiaro" -q compare "$main" -o "$out/interior-sheet.png" --plot "$out/interior-curves.png" --columns 3 --tile-width 400
+"$chiaro" -q compare "$main" -o "$out/interior-sheet.png" --plot "$out/interior-curves.png" --columns 3 --tile-width 400 \
+  --quality --json "$out/interior-sheet.json"
 for w in sunset night city; do
   [[ -f $worlds/$w.exr ]] && "$chiaro" -q compare "$worlds/$w.exr" -o "$out/$w-sheet.png" --columns 3 --tile-width 400
 done

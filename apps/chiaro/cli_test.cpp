@@ -298,6 +298,44 @@ TEST(Cli, TonemapSequenceAdaptsAcrossFrames) {
     EXPECT_FALSE(std::filesystem::exists(dir / "x_00.png"));
 }
 
+// TMQI from the CLI: tonemap --quality-json and compare --quality agree on the same output;
+// an image too small for the metric, HDR display output and sequences are refused up front.
+TEST(Cli, QualityJsonAndCompareQuality) {
+    const auto dir = chiaro::testing::tempDir("cli_quality");
+    writeImage(dir / "in.exr", chiaro::testing::makeImage(200, 180, [](int x, int y) {
+                   const float v = std::pow(10.0f, 3.0f * float(x) / 200) *
+                                   (((x / 9 + y / 9) % 2) ? 1.5f : 0.6f);
+                   return glm::vec3(v, 0.8f * v, 0.6f * v);
+               }));
+    CliRun r = runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.png") +
+                             " --op drago --quality-json " + q(dir / "q.json"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto t = nlohmann::json::parse(slurp(dir / "q.json"))["tmqi"];
+    for (const char* k : {"Q", "S", "N"}) {
+        EXPECT_GT(t[k].get<double>(), 0.0) << k;
+        EXPECT_LE(t[k].get<double>(), 1.0) << k;
+    }
+    EXPECT_EQ(t["scales"].size(), 5u);
+    r = runChiaro("compare " + q(dir / "in.exr") + " -o " + q(dir / "sheet.png") +
+                      " --ops drago,reinhard --quality --json " + q(dir / "c.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto c = nlohmann::json::parse(slurp(dir / "c.json"));
+    // The sheet scores the float output sRGB-encoded, tonemap the 8-bit file: within its
+    // quantisation.
+    EXPECT_NEAR(c["operators"][0]["tmqi"]["Q"].get<double>(), t["Q"].get<double>(), 5e-3);
+    writeImage(dir / "small.exr", chiaro::testing::makeRamp(100, 100, 1e-2, 8));
+    expectFailure("tonemap " + q(dir / "small.exr") + " " + q(dir / "s.png") + " --quality-json " +
+                      q(dir / "s.json"),
+                  dir, 1, "176x176");
+    expectFailure("tonemap " + q(dir / "in.exr") + " " + q(dir / "p.png") +
+                      " --display pq --quality-json " + q(dir / "p.json"),
+                  dir, 1, "--quality-json");
+    expectFailure("compare " + q(dir / "small.exr") + " -o " + q(dir / "s2.png") + " --quality",
+                  dir, 1, "176x176");
+}
+
 TEST(Cli, InfoJsonAndCompareSheet) {
     const auto dir = chiaro::testing::tempDir("cli_info");
     writeImage(dir / "in.hdr", smallScene());

@@ -31,6 +31,9 @@ CompareCommand::CompareCommand(CLI::App& app)
     cmp->add_flag("--progress", m_progress, "Show progress even when stderr is not a terminal");
     cmp->add_flag("--force", m_force, "Allow the output to overwrite the input");
     addOperatorOptions(cmp, m_operator);
+    cmp->add_flag("--quality", m_quality,
+                  "Score each operator with TMQI (Yeganeh & Wang 2013) under its tile and in "
+                  "--json (images of at least 176x176 pixels)");
     cmp->footer("\nExample:\n  chiaro compare in.exr -o sheet.png --ops reinhard,drago,agx --plot "
                 "curves.png");
 }
@@ -52,6 +55,11 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     const fs::path jsonOut = m_json.empty() ? fs::path() : outputs.add(m_json);
     ImageInfo inputInfo;
     const Image scene = readInput(m_in, m_operator.maxPixels, &inputInfo);
+    if (m_quality && (scene.width() < kTmqiMinSide || scene.height() < kTmqiMinSide))
+        throw UsageError(fmt::format("{}: --quality needs at least {}x{} pixels (TMQI's window "
+                                     "at its fifth scale); the image is {}x{}",
+                                     m_in, kTmqiMinSide, kTmqiMinSide, scene.width(),
+                                     scene.height()));
     applyFileUnits(m_operator, inputInfo, settings);
     std::vector<ToneMapResult> results;
     ProgressBar bar("compare", ops.size(),
@@ -68,9 +76,18 @@ int CompareCommand::run(const Logger& log, bool quiet) const {
     bar.finish();
     for (const auto& w : results.front().warnings) log.warn("{}: {}", m_in, w);
     std::vector<SheetEntry> entries;
-    for (std::size_t i = 0; i < ops.size(); ++i)
-        entries.push_back({std::string(operatorName(ops[i])), &results[i].display, results[i].curve,
-                           results[i].curveWorldPerInputUnit});
+    for (std::size_t i = 0; i < ops.size(); ++i) {
+        entries.push_back({std::string(operatorName(ops[i])),
+                           &results[i].display,
+                           results[i].curve,
+                           results[i].curveWorldPerInputUnit,
+                           {}});
+        if (!m_quality) continue;
+        // A witness, not a judge: what the score leaves out is in docs/tonemapping.md.
+        const TmqiResult q = tmqiOfLinearDisplay(scene, results[i].display);
+        results[i].parameters["tmqi"] = tmqiJson(q);
+        entries.back().note = fmt::format("TMQI {:.3f} (S {:.2f} N {:.2f})", q.Q, q.S, q.N);
+    }
     const LuminanceStats& stats = results.front().stats;
     const Image sheet = makeContactSheet(
         entries, stats, std::filesystem::path(m_in).filename().string(), m_tileWidth, m_columns);

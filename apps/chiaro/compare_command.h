@@ -1,6 +1,6 @@
 #pragma once
 // `chiaro compare IN -o SHEET`: a contact sheet of operators over one image, with its
-// histogram and the operators' tone curves.
+// histogram and the operators' tone curves; with --quality, each operator's TMQI.
 #include "command.h"
 #include "tonemap_options.h"
 
@@ -17,7 +17,7 @@ class CompareCommand final : public Command {
     std::string m_in, m_out, m_plotPath, m_json;
     std::vector<std::string> m_ops;
     int m_tileWidth = 320, m_columns = 4;
-    bool m_progress = false, m_force = false;
+    bool m_progress = false, m_force = false, m_quality = false;
     OperatorOptions m_operator;
 };
 

@@ -112,6 +112,10 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     tm->add_flag("--half", m_half, "Write half-float EXR");
     tm->add_option("--stats-json", m_statsPath, "Write statistics and the parameters used as JSON");
     tm->add_option("--curve-csv", m_curvePath, "Write the global tone curve as CSV");
+    tm->add_option("--quality-json", m_qualityPath,
+                   "Write the output's TMQI (Yeganeh & Wang 2013: structural fidelity to the "
+                   "input, statistical naturalness, their combination Q in [0, 1]) as JSON; "
+                   "SDR output of at least 176x176 pixels");
     tm->add_flag("--force", m_force, "Allow the output to overwrite the input");
     tm->add_option("--fps", m_temporal.fps,
                    "Sequence: frames per second (the adaptation's time step, mantiuk08's filter)")
@@ -167,19 +171,31 @@ int TonemapCommand::run(const Logger& log, bool) const {
     wo.pngCompression = m_pngLevel;
     wo.jpegQuality = m_quality;
     wo.exrHalf = m_half;
-    if (FramePattern::parse(m_in) || FramePattern::parse(m_out))
+    if (!m_qualityPath.empty() && hdrDisplay)
+        throw UsageError("--quality-json: TMQI scores SDR images (drop --display " + m_display +
+                         ")");
+    if (FramePattern::parse(m_in) || FramePattern::parse(m_out)) {
+        if (!m_qualityPath.empty())
+            throw UsageError("--quality-json scores one image, not a sequence");
         return runSequence(log, op, std::move(settings), wo);
+    }
     checkOutputFormat(m_out, wo); // every check before the input is read
     OutputSet outputs({m_in}, m_force);
     const fs::path out = outputs.add(m_out);
     const fs::path statsOut = m_statsPath.empty() ? fs::path() : outputs.add(m_statsPath);
     const fs::path curveOut = m_curvePath.empty() ? fs::path() : outputs.add(m_curvePath);
+    const fs::path qualityOut = m_qualityPath.empty() ? fs::path() : outputs.add(m_qualityPath);
 
     auto ms = [](Clock::time_point a, Clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
     };
     ImageInfo inputInfo;
     Image scene = readInput(m_in, m_operator.maxPixels, &inputInfo);
+    if (!m_qualityPath.empty() && (scene.width() < kTmqiMinSide || scene.height() < kTmqiMinSide))
+        throw UsageError(fmt::format("{}: --quality-json needs at least {}x{} pixels (TMQI's "
+                                     "window at its fifth scale); the image is {}x{}",
+                                     m_in, kTmqiMinSide, kTmqiMinSide, scene.width(),
+                                     scene.height()));
     applyFileUnits(m_operator, inputInfo, settings);
     const int width = scene.width(), height = scene.height();
     const auto readDone = Clock::now();
@@ -215,6 +231,15 @@ int TonemapCommand::run(const Logger& log, bool) const {
                 writeText(p, curveHeader(curveHasNits(op)) + curveRows(r, curveHasNits(op)));
             });
         }
+    }
+    if (!m_qualityPath.empty()) {
+        // Scored as the file holds it: its codes, or the float output sRGB-encoded.
+        const TmqiResult q =
+            integerOut ? tmqi(scene, r.encoded) : tmqiOfLinearDisplay(scene, r.display);
+        const json j = {
+            {"input", m_in}, {"output", m_out}, {"operator", m_op}, {"tmqi", tmqiJson(q)}};
+        outputs.write(qualityOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
+        log.info("TMQI {:.4f} (structural fidelity {:.4f}, naturalness {:.4f})", q.Q, q.S, q.N);
     }
     outputs.commit();
     log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", m_in, m_out, m_op, width, height, seconds * 1000);

@@ -23,7 +23,8 @@ class TonemapCommand final : public Command {
     CLI::Option* m_bitsOption = nullptr;
     std::string m_display = "sdr";
     double m_peakNits = 1000;
-    std::string m_in, m_out, m_op = "reinhard", m_statsPath, m_curvePath, m_dither = "none";
+    std::string m_in, m_out, m_op = "reinhard", m_statsPath, m_curvePath, m_qualityPath,
+                             m_dither = "none";
     double m_gamma = 0;
     bool m_srgbFloat = false, m_force = false, m_half = false;
     int m_bits = 8, m_pngLevel = 6, m_quality = 95;

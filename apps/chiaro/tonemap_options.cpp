@@ -184,6 +184,17 @@ nlohmann::json statsJson(const LuminanceStats& s) {
             {"zero", s.zero}};
 }
 
+nlohmann::json tmqiJson(const TmqiResult& t) {
+    return {{"Q", t.Q},
+            {"S", t.S},
+            {"N", t.N},
+            {"scales", t.scales},
+            {"brightness", t.brightness},
+            {"contrast", t.contrast},
+            {"mean_luma", t.meanLuma},
+            {"mean_block_std", t.meanBlockStd}};
+}
+
 Image readInput(const std::filesystem::path& path, std::uint64_t maxPixels, ImageInfo* info) {
     ReadOptions ro;
     ro.maxPixels = maxPixels;

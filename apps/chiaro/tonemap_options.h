@@ -4,6 +4,7 @@
 // luminance statistics as JSON.
 #include "chiaro/core/image.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/metrics/tmqi.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <CLI/CLI.hpp>
@@ -39,6 +40,9 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o);
 /// The options as the library's settings; the values are checked where they are used.
 ToneMapSettings toSettings(const OperatorOptions& o);
 nlohmann::json statsJson(const LuminanceStats& s);
+/// TMQI's scores and statistics: {"Q", "S", "N", "scales", "brightness", "contrast",
+/// "mean_luma", "mean_block_std"}.
+nlohmann::json tmqiJson(const TmqiResult& t);
 Image readInput(const std::filesystem::path& path, std::uint64_t maxPixels,
                 ImageInfo* info = nullptr);
 /// Without --nits-per-unit, a file's EXR whiteLuminance (cd/m² of RGB 1) sets the units.

@@ -119,10 +119,11 @@ target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_hdr 
   chiaro_env)
 
 # The installed package: find_package(chiaro) gives chiaro::core, chiaro::io, chiaro::tonemap,
+# chiaro::metrics,
 # chiaro::scene, chiaro::ao, chiaro::gpu, chiaro::gpu_window and chiaro::render (the same names
 # work inside this tree). Static libraries: their private dependencies are linked by the
 # consumer, so chiaroConfig.cmake finds them too.
-set(chiaro_modules core io tonemap hdr scene env ao gpu gpu_window render tinygltf)
+set(chiaro_modules core io tonemap metrics hdr scene env ao gpu gpu_window render tinygltf)
 foreach(module ${chiaro_modules})
   set_target_properties(chiaro_${module} PROPERTIES EXPORT_NAME ${module})
   add_library(chiaro::${module} ALIAS chiaro_${module})

@@ -170,4 +170,29 @@ TmqiResult tmqi(const Image& hdr, const Image& display) {
     return r;
 }
 
+TmqiResult tmqi(const Image& hdr, const EncodedImage& display) {
+    Image d(display.width, display.height, 3);
+    const float inv = display.bits == 8 ? 1.0f / 255 : 1.0f / 65535;
+    for (int y = 0; y < display.height; ++y)
+        for (int x = 0; x < display.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const std::size_t i =
+                    (std::size_t(y) * std::size_t(display.width) + std::size_t(x)) *
+                        std::size_t(display.channels) +
+                    std::size_t(c);
+                d.at(x, y, c) =
+                    float(display.bits == 8 ? display.bytes8[i] : display.bytes16[i]) * inv;
+            }
+    return tmqi(hdr, d);
+}
+
+TmqiResult tmqiOfLinearDisplay(const Image& hdr, const Image& displayLinear) {
+    Image d(displayLinear.width(), displayLinear.height(), 3);
+    for (int y = 0; y < d.height(); ++y)
+        for (int x = 0; x < d.width(); ++x)
+            for (int c = 0; c < 3; ++c)
+                d.at(x, y, c) = srgbOetf(std::clamp(displayLinear.at(x, y, c), 0.0f, 1.0f));
+    return tmqi(hdr, d);
+}
+
 } // namespace chiaro

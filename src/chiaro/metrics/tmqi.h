@@ -49,6 +49,11 @@ inline constexpr int kTmqiMinSide = 176;
 /// UsageError for mismatched or too small images.
 TmqiResult tmqi(const Image& hdr, const Image& display);
 
+/// Same, for the code values of a file (8 or 16 bits: code / max).
+TmqiResult tmqi(const Image& hdr, const EncodedImage& display);
+/// Same, for linear display RGB in [0, 1] (what the operators give), sRGB-encoded first as
+/// an SDR file would be.
+TmqiResult tmqiOfLinearDisplay(const Image& hdr, const Image& displayLinear);
 /// The naturalness alone, from the display luma statistics (for tests and explanations).
 double tmqiNaturalness(double meanLuma, double meanBlockStd, double* brightness = nullptr,
                        double* contrast = nullptr);

@@ -156,7 +156,7 @@ std::vector<PipelineView> pipelineViews(const Renderer& renderer,
         const ToneMapResult r = toneMap(hdr, o.op, ts);
         const LuminanceStats stats = computeLuminanceStats(hdr);
         std::vector<SheetEntry> entries{
-            {std::string(operatorName(o.op)), &r.display, r.curve, r.curveWorldPerInputUnit}};
+            {std::string(operatorName(o.op)), &r.display, r.curve, r.curveWorldPerInputUnit, {}}};
         Image plot = makeCurvePlot(entries, stats, std::max(480, hdr.width()), 300);
         views.push_back(
             {"histogram", "histogram and tone curve", plot.clone(),

@@ -130,7 +130,10 @@ Image makeContactSheet(const std::vector<SheetEntry>& entries, const LuminanceSt
         const int x = pad + col * (tileWidth + pad), y = header + row * (tileH + label + pad);
         c.paste(*entries[i].display, x, y, tileWidth, tileH);
         c.fillRect(x, y + tileH + 4, 10, 10, paletteColour(i));
-        c.text(x + 16, y + tileH + 15, entries[i].label, kInk, 14);
+        c.text(x + 16, y + tileH + 15,
+               entries[i].note.empty() ? entries[i].label
+                                       : entries[i].label + "  " + entries[i].note,
+               kInk, 14);
     }
     const int plotY = header + rows * (tileH + label + pad) + pad;
     c.paste(plot, pad, plotY, plot.width(), plot.height());

@@ -20,6 +20,7 @@ struct SheetEntry {
     const Image* display = nullptr;           ///< linear display RGB
     std::vector<std::array<double, 3>> curve; ///< {world, display [0,1], ...}; empty = local
     double curveWorldPerInputUnit = 1;        ///< e.g. 179 when the curve's world is cd/m^2
+    std::string note;                         ///< after the label under the tile (a score)
 };
 
 Image makeCurvePlot(const std::vector<SheetEntry>& entries, const LuminanceStats& stats,
