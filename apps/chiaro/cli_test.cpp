@@ -336,6 +336,41 @@ TEST(Cli, QualityJsonAndCompareQuality) {
                   dir, 1, "176x176");
 }
 
+// chiaro flip: identical images score 0, different ones more; the heat map and JSON are
+// written; mixed kinds and sizes are refused with nothing written.
+TEST(Cli, FlipComparesTwoImages) {
+    const auto dir = chiaro::testing::tempDir("cli_flip");
+    writeImage(dir / "in.exr", chiaro::testing::makeRamp(96, 64, 1e-2, 10));
+    ASSERT_EQ(runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "a.png"), dir).code, 0);
+    ASSERT_EQ(
+        runChiaro("tonemap --op drago " + q(dir / "in.exr") + " " + q(dir / "b.png"), dir).code, 0);
+    CliRun r = runChiaro("flip " + q(dir / "a.png") + " " + q(dir / "a.png") + " --json " +
+                             q(dir / "same.json"),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "same.json"))["mean"].get<double>(), 0.0);
+    r = runChiaro("flip " + q(dir / "a.png") + " " + q(dir / "b.png") + " -o " + q(dir / "m.png") +
+                      " --json " + q(dir / "ab.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "ab.json"));
+    EXPECT_EQ(j["mode"], "ldr");
+    EXPECT_GT(j["mean"].get<double>(), 0.01);
+    EXPECT_LE(j["max"].get<double>(), 1.0);
+    EXPECT_EQ(readImage(dir / "m.png").width(), 96);
+    r = runChiaro("flip " + q(dir / "in.exr") + " " + q(dir / "in.exr") + " --json " +
+                      q(dir / "h.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "h.json"))["mode"], "hdr");
+    expectFailure("flip " + q(dir / "a.png") + " " + q(dir / "in.exr"), dir, 1, "not one of each");
+    writeImage(dir / "small.png", chiaro::testing::makeRamp(40, 40, 1e-2, 4));
+    expectFailure("flip " + q(dir / "a.png") + " " + q(dir / "small.png") + " -o " +
+                      q(dir / "x.png"),
+                  dir, 1, "one size");
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
 TEST(Cli, InfoJsonAndCompareSheet) {
     const auto dir = chiaro::testing::tempDir("cli_info");
     writeImage(dir / "in.hdr", smallScene());

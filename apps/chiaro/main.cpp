@@ -7,6 +7,7 @@
 #include "chiaro/io/atomic_file.h"
 #include "compare_command.h"
 #include "env_command.h"
+#include "flip_command.h"
 #include "formats_command.h"
 #include "glare_command.h"
 #include "info_command.h"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::OperatorsCommand>(app));
     commands.push_back(std::make_unique<cli::TonemapCommand>(app));
     commands.push_back(std::make_unique<cli::CompareCommand>(app));
+    commands.push_back(std::make_unique<cli::FlipCommand>(app));
     commands.push_back(std::make_unique<cli::FormatsCommand>(app));
     commands.push_back(std::make_unique<cli::GlareCommand>(app));
     commands.push_back(std::make_unique<cli::AoCommand>(app));

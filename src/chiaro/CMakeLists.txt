@@ -37,7 +37,7 @@ add_library(chiaro_tonemap STATIC
 target_link_libraries(chiaro_tonemap PUBLIC chiaro_core chiaro_io nlohmann_json::nlohmann_json)
 
 # Image quality metrics: TMQI (tone-mapped against HDR) and FLIP (test against reference).
-add_library(chiaro_metrics STATIC metrics/tmqi.cpp)
+add_library(chiaro_metrics STATIC metrics/tmqi.cpp metrics/flip.cpp)
 target_link_libraries(chiaro_metrics PUBLIC chiaro_core)
 
 # The scene model: meshes, materials, photometric lights, cameras and camera paths, and the
@@ -175,7 +175,7 @@ if(CHIARO_BUILD_TESTS)
     tonemap/segmented_test.cpp tonemap/durand_test.cpp
     tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
-  chiaro_module_tests(metrics metrics/tmqi_test.cpp)
+  chiaro_module_tests(metrics metrics/tmqi_test.cpp metrics/flip_test.cpp)
   target_link_libraries(metrics_test PRIVATE chiaro_tonemap)
   chiaro_module_tests(hdr hdr/encodings_test.cpp hdr/format_error_test.cpp hdr/spencer_glare_test.cpp)
   target_include_directories(hdr_test PRIVATE ${TIFF_INCLUDE_DIRS})
