@@ -27,26 +27,13 @@ layout(std140, binding = 0) uniform ToneMapBlock {
     FrameLuminance frame;
     ToneMapOutput tmOutput;
 };
+#include "passes/tonemap/display_output.glsl"
 
 // The exposure is one value per frame: one invocation per work-group resolves it.
-shared GlobalExposure sExposure;
-shared float sAdaptedNits; // the frame's adaptation luminance in cd/m², for the blue shift
+#include "passes/tonemap/frame_exposure.glsl"
 
 void main() {
-    if (gl_LocalInvocationIndex == 0u) {
-        FrameLuminance f = frame;
-        // The buffers are read only in that mode (they may be unbound otherwise).
-        if (tmOutput.frameSource == kFrameFromBuffers) {
-            f.adapted = adaptedLuminance;
-            f.low = lowLuminance;
-            f.high = highLuminance;
-            f.maxLuminance = maxLuminance;
-        }
-        sExposure = exposureScale(curve, f);
-        sAdaptedNits = f.adapted * curve.nitsPerUnit;
-    }
-    barrier(); // in uniform control flow: before any invocation returns
-    GlobalExposure e = sExposure;
+    GlobalExposure e = frameExposure();
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = textureSize(uHdr, 0);
     if (p.x >= size.x || p.y >= size.y) return;
@@ -54,18 +41,6 @@ void main() {
     if (tmOutput.blueShift != 0) c = blueShift(c, sAdaptedNits);
     vec3 d = globalToneMap(curve.op, c, e.scale, curve.saturation, e.whiteSq, e.lwMax, curve.bias,
                            e.ldScale);
-    if (tmOutput.signal == kSignalSrgb) d = srgbOetf(d);
-    if (tmOutput.signal >= kSignalPq) {
-        vec3 nits = bt709ToBt2020(clamp(d, 0.0f, 1.0f)) * tmOutput.peakNits;
-        d = tmOutput.signal == kSignalPq
-                ? vec3(pqEncode(nits.x), pqEncode(nits.y), pqEncode(nits.z))
-                : hlgEncodeDisplay(nits, tmOutput.peakNits);
-    }
-    // The store rounds to the nearest code; a threshold offset of ±½ code dithers it.
-    if (tmOutput.dither != kDitherNone) {
-        float t = tmOutput.dither == kDitherOrdered ? bayer8(p.x, p.y)
-                                                    : texelFetch(uBlueNoise, p & 63, 0).r;
-        d = clamp(d + (t - 0.5f) * tmOutput.codeStep, 0.0f, 1.0f);
-    }
+    d = encodeDisplay(d, p);
     imageStore(uOut, p, vec4(d, 1.0f));
 }

@@ -17,10 +17,11 @@ void RenderOptions::validate() const {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw ParameterError(
             "size", fmt::format("must be within 1..16384 per side (got {}x{})", width, height));
-    if (!operatorInfo(op).gpu())
+    if (!operatorInfo(op).rendered())
         throw ParameterError("operator",
                              fmt::format("{} is a local/histogram operator, CPU only (chiaro "
-                                         "tonemap); the renderer has the global curves",
+                                         "tonemap); the renderer has the global curves and "
+                                         "reinhard-local",
                                          operatorName(op)));
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
         throw ParameterError("ev100", "must be a finite value within ±40");
@@ -126,10 +127,18 @@ struct Renderer::Impl {
             graph.add(std::make_unique<GlarePass>(o.width, o.height, g, toneInput, target));
             toneInput = "glared";
         }
-        graph
-            .add(std::make_unique<ToneMapPass>(*globalCurve(o.op, toneSettings(o)), o.dither,
-                                               toneInput, target, o.display))
-            .blueShift = o.blueShift;
+        const ToneMapSettings ts = toneSettings(o);
+        if (o.op == Operator::ReinhardLocal) // its own passes, exposed as the global Reinhard
+            graph
+                .add(std::make_unique<ToneMapPass>(ts.reinhardLocal,
+                                                   *globalCurve(Operator::Reinhard, ts), o.dither,
+                                                   toneInput, target, o.display))
+                .blueShift = o.blueShift;
+        else
+            graph
+                .add(std::make_unique<ToneMapPass>(*globalCurve(o.op, ts), o.dither, toneInput,
+                                                   target, o.display))
+                .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
         graph.compile(size);
     }
@@ -148,7 +157,8 @@ struct Renderer::Impl {
         ToneMapSettings ts;
         ts.wardContrast.nitsPerUnit = ts.ward.nitsPerUnit = 1;
         ts.blueShift = o.blueShift;
-        if (o.adaptation || o.ev100) ts.key = ts.reinhard.key = o.adaptationParams.key;
+        if (o.adaptation || o.ev100)
+            ts.key = ts.reinhard.key = ts.reinhardLocal.key = o.adaptationParams.key;
         return ts;
     }
 };

@@ -36,6 +36,13 @@ std::vector<std::string> operatorNames(bool gpuOnly) {
     return names;
 }
 
+std::vector<std::string> renderedOperatorNames() {
+    std::vector<std::string> names;
+    for (const auto& info : operatorRegistry())
+        if (info.rendered()) names.emplace_back(info.name);
+    return names;
+}
+
 std::string_view operatorName(Operator op) {
     return operatorInfo(op).name;
 }

@@ -77,13 +77,19 @@ struct OperatorInfo {
     void (*validate)(const ToneMapSettings&) = nullptr;
     /// The CPU implementation.
     void (*apply)(OperatorRun&) = nullptr;
+    /// A local operator the renderer runs as its own GPU passes (reinhard-local).
+    bool gpuLocal = false;
     /// A global curve: the GPU renderer has it too.
     bool gpu() const { return curve != nullptr; }
+    /// The renderer can tone-map with it: a global curve or a GPU local operator.
+    bool rendered() const { return gpu() || gpuLocal; }
 };
 const std::vector<OperatorInfo>& operatorRegistry();
 const OperatorInfo& operatorInfo(Operator op);
 /// The names, every operator or only those with a GPU curve.
 std::vector<std::string> operatorNames(bool gpuOnly = false);
+/// The names of the operators the renderer takes (`render --op`): OperatorInfo::rendered().
+std::vector<std::string> renderedOperatorNames();
 
 std::string_view operatorName(Operator op);
 Operator parseOperator(std::string_view name); ///< throws UsageError listing the names

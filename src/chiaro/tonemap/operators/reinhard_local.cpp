@@ -15,7 +15,7 @@ OperatorInfo reinhardLocalOperator() {
                         "contrast threshold of the scale selection"},
                        {"scales", double(ReinhardLocalParams{}.scales), 1, 16, "",
                         "number of scales (ratio 1.6)"}},
-        .curve = nullptr, // local: no global curve, CPU only
+        .curve = nullptr, // local: no global curve; the renderer has its own GPU passes
         .validate = [](const ToneMapSettings& s) { s.reinhardLocal.validate(); },
         .apply =
             [](OperatorRun& run) {
@@ -32,6 +32,7 @@ OperatorInfo reinhardLocalOperator() {
                 P["scales"] = p.scales;
                 P["scale_histogram"] = rep.scaleHistogram;
             },
+        .gpuLocal = true,
     };
 }
 

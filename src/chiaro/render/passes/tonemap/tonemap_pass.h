@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace chiaro::glsl {
@@ -45,6 +46,14 @@ struct DisplaySignal {
 /// In a frame graph ("tonemap") it reads its input (`bloomed` or `hdr`), `luminance` and
 /// `adaptation`, and produces `display` (RGBA8 sRGB, or RGBA16 PQ/HLG for an HDR display;
 /// the output's size, persistent: read back).
+///
+/// With ReinhardLocalParams it is Reinhard 2002's local operator instead of a global curve
+/// (shaders/passes/tonemap/local_*.comp, the CPU operator's algorithm step for step): the
+/// scaled luminance (the exposure of `curve`, a Reinhard curve, resolved as for the global
+/// operator), its half-resolution copy, scales + 1 separable Gaussian blurs (sigma < 2 px at
+/// full resolution, the wider ones at half resolution with sigma_h^2 = (sigma^2 - 1) / 4 and
+/// read back bilinearly), the scale selection of eq. 7 and eq. 9, then the display encoding.
+/// At most 12 scales (13 blurs in texture units 3..15).
 class ToneMapPass final : public RenderPass {
   public:
     Dither dither = Dither::None; ///< before 8-bit quantisation, as the CPU encoder's
@@ -59,6 +68,11 @@ class ToneMapPass final : public RenderPass {
     /// applied to the resource `input` (`hdr`, stored as `target` says, or a float texture).
     ToneMapPass(const glsl::GlobalCurve& curve, Dither dither, std::string input,
                 const HdrTarget& target = {}, DisplaySignal signal = {});
+    /// The local operator (see above); `curve` is the Reinhard curve whose exposure it takes.
+    ToneMapPass(const ReinhardLocalParams& local, const glsl::GlobalCurve& curve, Dither dither,
+                std::string input, const HdrTarget& target = {}, DisplaySignal signal = {});
+    /// Makes a standalone pass (run/runAuto) the local operator; ParameterError past 12 scales.
+    void setLocal(const ReinhardLocalParams& local);
     /// Maps `hdr` into `out` (RGBA8, or RGBA16 for an HDR signal; same size) for a frame of
     /// luminance `frame` (e.g. chiaro::frameLuminance of the CPU statistics). `srgb`
     /// applies the sRGB OETF (SDR only: an HDR signal is always encoded).
@@ -78,6 +92,19 @@ class ToneMapPass final : public RenderPass {
 
   private:
     void dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out, const ToneMapBlock& block);
+    void dispatchLocal(const gpu::Texture2D& hdr, const gpu::Texture2D& out);
+    /// The local operator's programs, buffers and textures (made on first use, per size).
+    struct Local {
+        ReinhardLocalParams params;
+        gpu::Program luminance, half, blur, select;
+        gpu::Buffer blurBlock, localBlock;
+        std::vector<gpu::Buffer> taps; ///< per blur, for the size last used
+        std::vector<int> radius;
+        std::vector<gpu::Texture2D> blurs;
+        gpu::Texture2D L, halfL, tmpFull, tmpHalf;
+        int width = 0, height = 0, halfMask = 0;
+    };
+    std::unique_ptr<Local> m_local;
     glsl::ToneMapOutput output(bool srgb, int frameSource) const;
     gpu::Program m_program;
     gpu::Buffer m_block; // the uniform buffer, uploaded per dispatch

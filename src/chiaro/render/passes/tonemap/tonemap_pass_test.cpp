@@ -2,10 +2,12 @@
 // float image through both — the GPU resolving the exposure from the image's statistics
 // with the shared exposureScale() — 8-bit sRGB codes within one code (1/255) for every
 // global curve; and the pass's parameter block laid out as its C++ mirror.
+#include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
 #include "chiaro/testing/test_util.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -158,4 +160,59 @@ TEST(GpuToneMap, BlueShiftEqualsTheCpu) {
     }
     EXPECT_LE(worst, 1);
     EXPECT_GT(bluer, 20);
+}
+
+// Reinhard's local operator on the GPU (the pass's local mode) against the CPU operator on
+// the same image and frame luminance: display codes within the stated tolerance (mean at
+// most 1 code of 255, 99th percentile at most 4; llvmpipe measures a mean of 3e-4 codes and
+// at most 1), with and without colour saturation, for sizes even and odd (the
+// half-resolution blurs' edges).
+TEST(GpuToneMap, ReinhardLocalEqualsTheCpuOperator) {
+    EglContext context;
+    for (auto [w, h] : {std::pair{240, 160}, {211, 97}}) {
+        const Image scene = chiaro::testing::makeImage(w, h, [](int x, int y) {
+            // Regions 1000:1 apart with a hashed texture (a separable pattern would put whole
+            // rows exactly at the scale threshold), a bright window, a gradient.
+            const float region = x < 90 ? 0.02f : (y < 40 ? 30.0f : 1.0f);
+            const std::uint32_t hsh =
+                (std::uint32_t(x) * 73856093u) ^ (std::uint32_t(y) * 19349663u);
+            const float tex = 0.7f + 0.6f * float((hsh >> 8) % 1024u) / 1023.0f;
+            return region * tex * glm::vec3(0.9f, 1.0f, 0.8f + 0.002f * float(x));
+        });
+        const Texture2D hdr = uploadImage(scene);
+        const Texture2D out(GL_RGBA8, w, h);
+        EncodeOptions encode;
+        for (double saturation : {1.0, 0.8}) {
+            ToneMapSettings settings;
+            settings.saturation = saturation;
+            const ToneMapResult cpu = toneMap(scene, Operator::ReinhardLocal, settings, &encode);
+            ToneMapPass pass;
+            pass.setLocal(settings.reinhardLocal);
+            pass.run(hdr, out, *globalCurve(Operator::Reinhard, settings),
+                     frameLuminance(cpu.stats));
+            context.check("local tone-mapping pass");
+            const std::vector<std::uint8_t> gpu = readRgba8(out);
+            std::vector<int> diff;
+            double sum = 0;
+            for (std::size_t p = 0; p < std::size_t(w) * std::size_t(h); ++p)
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const int d =
+                        std::abs(int(cpu.encoded.bytes8[3 * p + c]) - int(gpu[4 * p + c]));
+                    diff.push_back(d);
+                    sum += d;
+                }
+            std::sort(diff.begin(), diff.end());
+            const double mean = sum / double(diff.size());
+            const int p99 = diff[diff.size() * 99 / 100];
+            std::cout << "reinhard-local " << w << "x" << h << " saturation " << saturation
+                      << ": GPU vs CPU mean " << mean << " codes, p99 " << p99 << ", max "
+                      << diff.back() << "\n";
+            EXPECT_LE(mean, 1.0);
+            EXPECT_LE(p99, 4);
+        }
+    }
+    ToneMapPass pass;
+    ReinhardLocalParams tooMany;
+    tooMany.scales = 13;
+    EXPECT_THROW(pass.setLocal(tooMany), ParameterError);
 }
