@@ -20,7 +20,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The demo needs the command-line tool only; `make test` builds the rest.
+demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target chiaro
 	@scripts/demo.sh $(BUILD)
 
 test: build
