@@ -1,5 +1,6 @@
 #include "chiaro/metrics/flip.h"
 
+#include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
 
@@ -67,9 +68,6 @@ inline void huntLab(const float* rgb, float* o) {
 inline float hyab(const float* a, const float* b) {
     const float da = a[1] - b[1], db = a[2] - b[2];
     return std::fabs(a[0] - b[0]) + std::sqrt(da * da + db * db);
-}
-inline float srgbToLinear(float c) {
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
 /// A one-dimensional kernel over offsets -r..r.
@@ -304,7 +302,7 @@ Image flipLinear(const Image& reference, const Image& test, const FlipParams& pa
 
 Image flipLdr(const Image& reference, const Image& test, const FlipParams& params) {
     checkPair(reference, test);
-    auto decode = [](float c) { return std::clamp(srgbToLinear(c), 0.0f, 1.0f); };
+    auto decode = [](float c) { return std::clamp(srgbEotf(c), 0.0f, 1.0f); };
     return flipCore(mapped(reference, decode), mapped(test, decode), params);
 }
 
@@ -325,7 +323,7 @@ HdrFlipResult flipHdr(const Image& reference, const Image& test, const FlipParam
         for (int y = 0; y < reference.height(); ++y)
             for (int x = 0; x < reference.width(); ++x) {
                 const float* p = reference.row(y) + std::size_t(x) * reference.channels();
-                const float L = 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+                const float L = luminanceOf(p);
                 lum.push_back(L);
                 ymax = std::max(ymax, L);
             }

@@ -250,22 +250,30 @@ ContrastHistogram contrastHistogram(const Image& scene, double scale, double pix
     Image high = Image::uninitialised(W, H, 1), low = Image::uninitialised(W, H, 1);
     Image tmp = Image::uninitialised(W, H, 1);
     const float fscale = float(scale);
-    const float minPositive = deterministicReduceRows(
-        H, std::numeric_limits<float>::infinity(),
+    struct Range {
+        float lo, hi;
+    };
+    const Range range = deterministicReduceRows(
+        H, Range{std::numeric_limits<float>::infinity(), 0.0f},
         [&](int y0, int y1) {
-            float m = std::numeric_limits<float>::infinity();
+            Range r{std::numeric_limits<float>::infinity(), 0.0f};
             for (int y = y0; y < y1; ++y) {
                 const float* row = scene.row(y);
                 float* dst = high.row(y);
                 for (int x = 0; x < W; ++x) {
                     const float L = luminanceOf(row + std::size_t(x) * ch) * fscale;
                     dst[x] = L;
-                    if (L > 0 && L < m) m = L;
+                    if (L > 0 && L < r.lo) r.lo = L;
+                    if (L > r.hi) r.hi = L;
                 }
             }
-            return m;
+            return r;
         },
-        [](float a, float b) { return std::min(a, b); });
+        [](Range a, const Range& b) {
+            return Range{std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+        });
+    const float minPositive = range.lo;
+    if (range.hi > 0) h.minLuminance = range.lo, h.maxLuminance = range.hi;
     const float floorLog =
         std::isfinite(minPositive) ? std::max(std::log10(minPositive), kLogFloor) : kLogFloor;
     const float floorL = std::pow(10.0f, floorLog), ceilL = std::pow(10.0f, kLogCeil);
@@ -525,7 +533,7 @@ Mantiuk08Curve mantiuk08Curve(const ContrastHistogram& h, const Mantiuk08Params&
 // ---------------------------------------------------------------- temporal filter
 
 Mantiuk08TemporalFilter::Mantiuk08TemporalFilter(double fps, const DisplayModel& display) {
-    if (!(fps >= 1.01 && fps <= 1000))
+    if (!(fps > 1 && fps <= 1000))
         throw ParameterError("fps", fmt::format("must be within (1, 1000] (got {})", fps));
     // Third-order Butterworth, cut-off fc = 0.5 Hz, by the bilinear transform with the
     // cut-off prewarped: K = tan(pi fc / fps). pfstmo's tabulated coefficients for 25, 30
@@ -672,15 +680,9 @@ void mantiuk08(const Image& scene, const Mantiuk08Params& params, float exposure
         report->curve = curve;
         report->display = dm;
         report->outOfRange = h.outOfRange;
-        float lo = std::numeric_limits<float>::infinity(), hi = 0;
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                const float L = luminanceOf(scene.row(y) + std::size_t(x) * ch);
-                if (L > 0) lo = std::min(lo, L), hi = std::max(hi, L);
-            }
         report->table.clear();
-        if (hi > 0) {
-            const double wlo = double(lo) * scale, whi = std::max(double(hi) * scale, wlo * 2);
+        if (h.maxLuminance > 0) { // the range the histogram's pass measured, in cd/m²
+            const double wlo = h.minLuminance, whi = std::max(h.maxLuminance, wlo * 2);
             report->worldMin = std::log10(wlo), report->worldMax = std::log10(whi);
             for (int i = 0; i < 256; ++i) {
                 const double Lw = wlo * std::pow(whi / wlo, i / 255.0);

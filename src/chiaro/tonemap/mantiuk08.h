@@ -82,7 +82,7 @@ struct Mantiuk08Params {
     DisplayModel display;
     double contrastEnhancement = 1; ///< e of step 3, (0, 10]: > 1 exaggerates contrast
     /// Adaptation luminance of the scene's sensitivity S_scene, cd/m²; unset: each
-    /// background's own luminance (pfstmo's --scene-y auto). pfstmo's default is 1000.
+    /// background's own luminance (pfstmo's --scene-y-adapt auto). pfstmo's default is 1000.
     std::optional<double> sceneAdaptation = 1000.0;
     double nitsPerUnit = 179;    ///< cd/m² per input unit, > 0
     double pixelsPerDegree = 30; ///< viewing: pixels per visual degree, (0, 1000]
@@ -99,6 +99,8 @@ struct ContrastHistogram {
     std::vector<double> count;         ///< [band][contrast][node]
     double total = 0;                  ///< cells of non-zero contrast, over all bands
     bool outOfRange = false;           ///< some background fell outside [-8, 8]
+    /// The image's positive luminance range (cd/m², the scale applied); 0 when black.
+    double minLuminance = 0, maxLuminance = 0;
     double& at(int band, int contrast, int node) {
         return count[(std::size_t(band) * kContrasts + std::size_t(contrast)) * kNodes +
                      std::size_t(node)];

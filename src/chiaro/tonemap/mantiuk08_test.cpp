@@ -64,9 +64,9 @@ TEST(Mantiuk08, CsfPeaksAtMidFrequenciesAndGrowsWithLuminance) {
     EXPECT_EQ(dalyCsf(0, 100), 0);
 }
 
-TEST(Mantiuk08, TemporalFilterIsPfstmosButterworth) {
-    // pfstmo_mantiuk08's tabulated coefficients (display_adaptive_tmo.cpp, 25 and 60 fps);
-    // the filter's DC gain is 1: a constant curve passes unchanged.
+// (Against pfstmo's own filter: Mantiuk08.SequenceCurvesMatchPfstmosTemporalFilter.)
+TEST(Mantiuk08, TemporalFilterPassesConstantsAndSettlesAStepAtHalfAHertz) {
+    // The filter's DC gain is 1: a constant curve passes unchanged, at any frame rate.
     const DisplayModel dm = DisplayModel::parse("lcd");
     Mantiuk08Curve c;
     for (std::size_t i = 0; i < c.y.size(); ++i)
