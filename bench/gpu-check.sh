@@ -49,9 +49,10 @@ for d in sdr pq hlg; do
   build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/display-$d.png" --size 1920x1080 \
     --display "$d" --profile | grep -E '^(tonemap|frame)'
 done
-echo "== LocalToneMap: reinhard-local's GPU passes (luminance, 9 blurs, scale selection) against"
+echo "== LocalToneMap: reinhard-local's GPU passes (luminance, 9 blurs, scale selection) and"
+echo "   durand02's bilateral grid (range, splat, 3 blurs, slice, percentiles, output) against"
 echo "   the global reinhard curve at 1080p (goal <= 0.5 ms on an H100-class GPU)"
-for op in reinhard reinhard-local; do
+for op in reinhard reinhard-local durand02; do
   echo "-- --op $op"
   build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/local-$op.png" --size 1920x1080 \
     --op "$op" --profile | grep -E '^(tonemap|frame)'

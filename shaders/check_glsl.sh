@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n#define CHIARO_PRECISE precise\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl"
   cat <<'GLSL'
 #define SsaoDepthSource int
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }
@@ -55,6 +55,12 @@ void main() {
     v[10] = vec4(sh9Irradiance(sh, normalize(c)), sh9Basis(c).c);
     for (int f = kHdrRgbe8; f <= kHdrRgb16; ++f) v[11] += vec4(hdrDecode(f, hdrEncode(f, c, 6.0), 6.0), 1.0);
     v[12] = vec4(nextPreExposure(0.02, 9.0, 1e4, 1.0, 6.0, 1e-3), 0.0, 0.0, 0.0);
+    DurandBetween db = durandBetween(7, 0.1, 4);
+    DurandCompression dc = durandCompression(-2.0, 6.0, 5.0, 1.0);
+    v[14] = vec4(durandIntensity(c.r, c.g, c.b) + float(durandCellOf(9, 0.1, 3) + db.c1 +
+                     durandFirstPixel(2, 40, 10.0, 0.1, 4) + durandDepth(-1.0, 3.0, 5.0) + kDurandBins),
+                 db.f + dc.cf + dc.s, durandLog2Scale(0.5, 0.2, dc.cf, dc.s, 0.1),
+                 float(kDurandAnchorTrimmed));
     v[13] = vec4(hlgEncodeDisplay(bt709ToBt2020(c) * 100.0, 1000.0) +
                      hlgDecodeDisplay(c, 1000.0),
                  pqEncode(100.0) + pqDecode(0.5));

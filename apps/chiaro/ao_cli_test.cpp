@@ -266,30 +266,30 @@ TEST(RenderCli, HdrDisplaySignalMatchesTonemapOfItsHdr) {
     }
 }
 
-// The renderer's reinhard-local (its own GPU passes) against the CPU operator on the frame
-// it renders: with --no-adaptation, render --op reinhard-local --hdr-out h.exr and tonemap
-// h.exr --op reinhard-local --nits-per-unit 1 give the same picture (8-bit codes: mean at
-// most 1, 99th percentile at most 4).
-TEST(RenderCli, ReinhardLocalOnTheGpuMatchesTonemapOfItsHdr) {
-    const auto dir = chiaro::testing::tempDir("render_reinhard_local");
-    CliRun r =
-        runChiaro("render -o " + q(dir / "r.png") +
-                      " --size 160x90 --no-adaptation --no-bloom --force --op reinhard-local "
-                      "--hdr-out " +
-                      q(dir / "h.exr"),
-                  dir);
-    ASSERT_EQ(r.code, 0) << r.err;
-    r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
-                      " --nits-per-unit 1 --force --op reinhard-local",
-                  dir);
-    ASSERT_EQ(r.code, 0) << r.err;
-    const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
-    ASSERT_EQ(a.pixelCount(), b.pixelCount());
-    const CodeDifference d = codeDifference(a, b, 255.0f);
-    std::cout << "reinhard-local: render vs tonemap mean " << d.mean << "/255, p99 " << d.p99
-              << "/255\n";
-    EXPECT_LE(d.mean, 1.0);
-    EXPECT_LE(d.p99, 4.0f);
+// The renderer's local operators (their own GPU passes) against the CPU operators on the
+// frame it renders: with --no-adaptation, render --op OP --hdr-out h.exr and tonemap h.exr
+// --op OP --nits-per-unit 1 give the same picture (8-bit codes: mean at most 1, 99th
+// percentile at most 4), for reinhard-local and durand02.
+TEST(RenderCli, LocalOperatorsOnTheGpuMatchTonemapOfTheirHdr) {
+    const auto dir = chiaro::testing::tempDir("render_local_operators");
+    for (const std::string op : {"reinhard-local", "durand02"}) {
+        CliRun r = runChiaro("render -o " + q(dir / "r.png") +
+                                 " --size 160x90 --no-adaptation --no-bloom --force --op " + op +
+                                 " --hdr-out " + q(dir / "h.exr"),
+                             dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
+                          " --nits-per-unit 1 --force --op " + op,
+                      dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
+        ASSERT_EQ(a.pixelCount(), b.pixelCount());
+        const CodeDifference d = codeDifference(a, b, 255.0f);
+        std::cout << op << ": render vs tonemap mean " << d.mean << "/255, p99 " << d.p99
+                  << "/255\n";
+        EXPECT_LE(d.mean, 1.0) << op;
+        EXPECT_LE(d.p99, 4.0f) << op;
+    }
 }
 
 // Scale-aware defaults: the same scene stored in millimetres gets an AO radius relative to

@@ -406,9 +406,10 @@ TEST(Cli, OperatorsListsTheRegistry) {
     r = runChiaro("operators --gpu --json", dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j.size(), 10u); // the 9 global curves and reinhard-local
+    EXPECT_EQ(j.size(), 11u); // the 9 global curves, reinhard-local and durand02
     EXPECT_EQ(j[0]["name"], "reinhard");
     EXPECT_EQ(j[1]["name"], "reinhard-local");
+    EXPECT_NE(r.out.find("\"durand02\""), std::string::npos);
     EXPECT_EQ(j[0]["parameters"][0]["option"], "--key");
     expectFailure("render -o " + q(dir / "r.png") + " --op ward-histogram", dir, 1, "--op");
 }

@@ -69,9 +69,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "ex,ey,ez,tx,ty,tz,ux,uy,uz,fovy: eye, target, up, vertical FOV (degrees); "
                     "default: the scene's camera");
     cmd->add_option("--op", o.op,
-                    "Tone mapping: a global operator, or reinhard-local on the GPU (`chiaro "
-                    "operators --gpu`); the other local and the histogram operators are chiaro "
-                    "tonemap's")
+                    "Tone mapping: a global operator, or reinhard-local or durand02 on the GPU "
+                    "(`chiaro operators --gpu`); the other local and the histogram operators "
+                    "are chiaro tonemap's")
         ->check(CLI::IsMember(renderedOperatorNames()))
         ->capture_default_str();
     auto* ev = cmd->add_option("--ev100", o.ev100,

@@ -20,8 +20,8 @@ void RenderOptions::validate() const {
     if (!operatorInfo(op).rendered())
         throw ParameterError("operator",
                              fmt::format("{} is a local/histogram operator, CPU only (chiaro "
-                                         "tonemap); the renderer has the global curves and "
-                                         "reinhard-local",
+                                         "tonemap); the renderer has the global curves, "
+                                         "reinhard-local and durand02",
                                          operatorName(op)));
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
         throw ParameterError("ev100", "must be a finite value within ±40");
@@ -133,6 +133,14 @@ struct Renderer::Impl {
                 .add(std::make_unique<ToneMapPass>(ts.reinhardLocal,
                                                    *globalCurve(Operator::Reinhard, ts), o.dither,
                                                    toneInput, target, o.display))
+                .blueShift = o.blueShift;
+        else if (o.op == Operator::Durand02) // anchored at B_99, moved by the adaptation
+            graph
+                .add(std::make_unique<ToneMapPass>(
+                    ts.durand,
+                    o.adaptation || o.ev100 ? glsl::kDurandAnchorTrimmed
+                                            : glsl::kDurandAnchorLogAverage,
+                    *globalCurve(Operator::Linear, ts), o.dither, toneInput, target, o.display))
                 .blueShift = o.blueShift;
         else
             graph

@@ -33,7 +33,8 @@ namespace chiaro::render {
 
 struct RenderOptions {
     int width = 1280, height = 720;
-    Operator op = Operator::Reinhard; ///< any global operator (not reinhard-local, ward-histogram)
+    Operator op = Operator::Reinhard; ///< OperatorInfo::rendered(): the global curves,
+                                      ///< reinhard-local, durand02
     /// Manual exposure: EV100 of the luminance mapped to the key (middle grey) —
     /// L = 2^EV100 · 12.5 / 100 cd/m². Unset: auto exposure.
     std::optional<float> ev100;

@@ -3,6 +3,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/fast_math.h"
+#include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
 #include "chiaro/tonemap/gaussian.h"
@@ -13,6 +14,9 @@
 #include <vector>
 
 namespace chiaro {
+namespace glsl {
+#include "common/durand.glsl"
+} // namespace glsl
 
 void DurandParams::validate() const {
     if (sigmaS && !(*sigmaS > 0 && *sigmaS <= 1e4))
@@ -28,11 +32,10 @@ void DurandParams::validate() const {
 namespace {
 
 constexpr float kLog2E = 1.44269504089f;
-constexpr double kK1 = 1.48, kK2 = 0.82; // Mantiuk et al. 2009's saturation fit
 
 /// Durand's input intensity (20 R + 40 G + B) / 61, as on his web page and in pfstmo.
 inline float intensityOf(const float* p) {
-    return (20.0f * p[0] + 40.0f * p[1] + p[2]) * (1.0f / 61.0f);
+    return glsl::durandIntensity(p[0], p[1], p[2]);
 }
 
 /// dst = ln(max(intensity, floorL)) of a row.
@@ -43,19 +46,19 @@ CHIARO_AVX2_CLONES void lnIntensityRow(const float* src, int width, int ch, floa
 }
 
 /// The output of `n` pixels (n <= 256): ln Id = (cf - 1) B + ln I + offset, then each
-/// channel (C / I)^s Id = 2^(log2 e (s ln C + ln Id - s ln I)), clamped to [0, 1]; a black
+/// channel (C / I)^s Id = 2^(s log2 C + durandLog2Scale), clamped to [0, 1]; a black
 /// channel stays exactly 0. Plain loops over the span, masks as products rather than
 /// selects, so that GCC vectorises them (see apply.h).
 template <int ch>
-CHIARO_AVX2_CLONES void mapRow(const float* src, const float* B, int n, float floorL,
-                               float cfMinus1, float offset, float s, float* rgb) {
+CHIARO_AVX2_CLONES void mapRow(const float* src, const float* B, int n, float floorL, float cf,
+                               float offset, float s, float* rgb) {
     float q[256], planes[3][256];
     for (int i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) planes[c][i] = src[std::size_t(i) * ch + c];
     for (int i = 0; i < n; ++i) {
-        const float I = (20.0f * planes[0][i] + 40.0f * planes[1][i] + planes[2][i]) * (1.0f / 61);
+        const float I = glsl::durandIntensity(planes[0][i], planes[1][i], planes[2][i]);
         const float If = I + float(I < floorL) * (floorL - I); // max(I, floor) without a select
-        q[i] = kLog2E * (cfMinus1 * B[i] + offset + (1.0f - s) * fastLog(If));
+        q[i] = glsl::durandLog2Scale(fastLog(If), B[i], cf, s, offset);
     }
     const float sl = s * kLog2E;
     for (int c = 0; c < 3; ++c)
@@ -68,15 +71,13 @@ CHIARO_AVX2_CLONES void mapRow(const float* src, const float* B, int n, float fl
         for (int c = 0; c < 3; ++c) rgb[3 * i + c] = planes[c][i];
 }
 
-/// The bilateral grid: cells of `ss` pixels by `rs` ln units, [y][x][z] with z fastest,
-/// each holding the splatted sum of ln I and the weight side by side (a trilinear read
-/// touches four pairs of adjacent cells).
+/// The bilateral grid: [y][x][z] with z fastest, each cell holding the splatted sum of ln I
+/// and the weight side by side (a trilinear read touches four pairs of adjacent cells).
 struct Cell {
     float v = 0, w = 0;
 };
 struct Grid {
     int w = 0, h = 0, d = 0;
-    float ss = 1, rs = 1;
     std::vector<Cell> cells;
     std::size_t at(int y, int x, int z) const {
         return (std::size_t(y) * std::size_t(w) + std::size_t(x)) * std::size_t(d) + std::size_t(z);
@@ -113,19 +114,22 @@ void blurGrid(Grid& g, const std::vector<float>& kSpace, const std::vector<float
     blurLines(g.cells, W * D, g.h, W * D, kSpace, [&](std::size_t i) { return i; });
 }
 
-/// Where an image row or column falls between grid cells (their centres): the two cells
-/// and the weight of the second.
-struct Between {
-    int c0, c1;
-    float f;
-};
-Between between(int i, float ss, int cells) {
-    const float u = std::clamp((float(i) + 0.5f) / ss - 0.5f, 0.0f, float(cells - 1));
-    const int c0 = int(u);
-    return {c0, std::min(cells - 1, c0 + 1), u - float(c0)};
-}
-
 } // namespace
+
+DurandGridGeometry durandGridGeometry(int width, int height, const DurandParams& params) {
+    DurandGridGeometry g;
+    g.sigmaS = params.sigmaS.value_or(0.02 * std::max(width, height));
+    g.cell = float(std::max(1.0, g.sigmaS / 2));
+    g.invCell = 1.0f / g.cell;
+    g.width = int(std::ceil(float(width) * g.invCell));
+    g.height = int(std::ceil(float(height) * g.invCell));
+    g.cellRange = float(params.sigmaR / 2);
+    g.invCellRange = 1.0f / g.cellRange;
+    // Sigma of 2 cells in each axis (fewer where sigma_s is under 2 px: the cells are 1 px).
+    g.spatialSigmaCells = float(g.sigmaS / double(g.cell));
+    g.rangeSigmaCells = 2.0f;
+    return g;
+}
 
 Image durandBase(const Image& scene, const DurandParams& params, DurandReport* report) {
     params.validate();
@@ -151,34 +155,30 @@ Image durandBase(const Image& scene, const DurandParams& params, DurandReport* r
             return a;
         });
     const float floorL = std::isfinite(range.lo) ? range.lo : 1.0f;
-    const double sigmaS = params.sigmaS.value_or(0.02 * std::max(W, H));
     const float lmin = fastLog(floorL);
     const float lmax = fastLog(std::max(range.hi, floorL));
 
+    const DurandGridGeometry geo = durandGridGeometry(W, H, params);
     Grid g;
-    g.ss = float(std::max(1.0, sigmaS / 2));
-    g.rs = float(params.sigmaR / 2);
-    g.w = int(std::ceil(float(W) / g.ss)), g.h = int(std::ceil(float(H) / g.ss));
-    g.d = int(std::ceil((lmax - lmin) / g.rs)) + 2;
+    g.w = geo.width, g.h = geo.height;
+    g.d = glsl::durandDepth(lmin, lmax, geo.invCellRange);
     const std::size_t cells = std::size_t(g.w) * std::size_t(g.h) * std::size_t(g.d);
     g.cells.assign(cells, Cell{});
 
     // Splat, in parallel over the grid's rows (each owns a band of image rows).
     Image l = Image::uninitialised(W, H, 1);
-    const float invRs = 1.0f / g.rs;
+    const float invRs = geo.invCellRange;
     parallelFor(std::size_t(g.h), [&](std::size_t gy) {
-        // The image rows whose cell, int(y / ss) as for the columns, is gy.
+        // The image rows whose cell is gy.
         auto firstRow = [&](int cell) {
-            int y = std::max(0, int(float(cell) * g.ss) - 1);
-            while (y < H && int(float(y) / g.ss) < cell) ++y;
-            return std::min(y, H);
+            return glsl::durandFirstPixel(cell, H, geo.cell, geo.invCell, g.h);
         };
         const int y0 = firstRow(int(gy)), y1 = firstRow(int(gy) + 1);
         for (int y = y0; y < y1; ++y) {
             float* lr = l.row(y);
             lnIntensityRow(scene.row(y), W, ch, floorL, lr);
             for (int x = 0; x < W; ++x) {
-                const int gx = std::min(g.w - 1, int(float(x) / g.ss));
+                const int gx = glsl::durandCellOf(x, geo.invCell, g.w);
                 const float z = (lr[x] - lmin) * invRs;
                 const int z0 = std::clamp(int(z), 0, g.d - 2);
                 const float fz = std::clamp(z - float(z0), 0.0f, 1.0f);
@@ -188,23 +188,22 @@ Image durandBase(const Image& scene, const DurandParams& params, DurandReport* r
             }
         }
     });
-    // Sigma of 2 cells in each axis (fewer where sigma_s is under 2 px: the cells are 1 px).
-    blurGrid(g, gaussianKernel(float(sigmaS / g.ss)), gaussianKernel(2.0f));
+    blurGrid(g, gaussianKernel(geo.spatialSigmaCells), gaussianKernel(geo.rangeSigmaCells));
 
     // Slice: trilinear in the grid, value over weight.
     Image base = Image::uninitialised(W, H, 1);
-    std::vector<Between> columns(static_cast<std::size_t>(W));
-    for (int x = 0; x < W; ++x) columns[std::size_t(x)] = between(x, g.ss, g.w);
+    std::vector<glsl::DurandBetween> columns(static_cast<std::size_t>(W));
+    for (int x = 0; x < W; ++x) columns[std::size_t(x)] = glsl::durandBetween(x, geo.invCell, g.w);
     const std::size_t D = std::size_t(g.d);
     parallelRows(H, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            const Between r = between(y, g.ss, g.h);
+            const glsl::DurandBetween r = glsl::durandBetween(y, geo.invCell, g.h);
             const Cell* row0 = &g.cells[g.at(r.c0, 0, 0)];
             const Cell* row1 = &g.cells[g.at(r.c1, 0, 0)];
             const float* lr = l.row(y);
             float* dst = base.row(y);
             for (int x = 0; x < W; ++x) {
-                const Between& c = columns[std::size_t(x)];
+                const glsl::DurandBetween& c = columns[std::size_t(x)];
                 const float z = (lr[x] - lmin) * invRs;
                 const int z0 = std::min(int(z), g.d - 2); // l >= lmin: z >= 0
                 const float fz = std::min(z - float(z0), 1.0f);
@@ -227,7 +226,7 @@ Image durandBase(const Image& scene, const DurandParams& params, DurandReport* r
     });
     if (report) {
         report->intensityFloor = floorL;
-        report->sigmaS = sigmaS;
+        report->sigmaS = geo.sigmaS;
         report->gridWidth = g.w, report->gridHeight = g.h, report->gridDepth = g.d;
     }
     return base;
@@ -235,7 +234,7 @@ Image durandBase(const Image& scene, const DurandParams& params, DurandReport* r
 
 void durand(const Image& scene, const DurandParams& params, const LuminanceStats& stats,
             float exposure, float saturation, DurandReport* report, const DisplayEncoder* encoder,
-            DisplayOutput& out) {
+            DisplayOutput& out, double anchor) {
     params.validate();
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
     if (stats.positive == 0) { // black in, black out
@@ -260,15 +259,15 @@ void durand(const Image& scene, const DurandParams& params, const LuminanceStats
     };
     rep.baseLow = percentile(0.01);
     rep.baseHigh = percentile(0.99);
-    const double range = rep.baseHigh - rep.baseLow;
-    rep.compression = range > params.baseContrast ? params.baseContrast / range : 1.0;
-    const double p = std::pow(rep.compression, kK2);
-    rep.saturation = saturation * (1 + kK1) * p / (1 + kK1 * p);
+    const glsl::DurandCompression dc = glsl::durandCompression(
+        float(rep.baseLow), float(rep.baseHigh), float(params.baseContrast), saturation);
+    rep.compression = dc.cf;
+    rep.saturation = dc.s;
     if (report) *report = rep;
 
-    const float cf = float(rep.compression), s = float(rep.saturation);
-    // ln Ld = cf (B - B99) + (l - B) + ln 2^EV, in log2 for fastExp2.
-    const float offset = float(std::log(double(exposure)) - double(cf) * rep.baseHigh);
+    const float cf = dc.cf, s = dc.s;
+    // ln Ld = cf (B - B99) + (l - B) + ln 2^EV.
+    const float offset = float(std::log(double(exposure)) - double(cf) * (rep.baseHigh + anchor));
     const float floorL = float(rep.intensityFloor);
     produceRows(W, H, encoder, out, [&](int y, int x0, int count, float* rgb) {
         for (int i = 0; i < count; i += 256) { // whole rows without an encoder
@@ -276,9 +275,9 @@ void durand(const Image& scene, const DurandParams& params, const LuminanceStats
             const float* src = scene.row(y) + std::size_t(x0 + i) * ch;
             const float* b = B.row(y) + x0 + i;
             if (ch == 3)
-                mapRow<3>(src, b, n, floorL, cf - 1.0f, offset, s, rgb + 3 * i);
+                mapRow<3>(src, b, n, floorL, cf, offset, s, rgb + 3 * i);
             else
-                mapRow<4>(src, b, n, floorL, cf - 1.0f, offset, s, rgb + 3 * i);
+                mapRow<4>(src, b, n, floorL, cf, offset, s, rgb + 3 * i);
         }
     });
 }

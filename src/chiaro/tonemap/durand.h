@@ -7,7 +7,8 @@
 //           black pixels take the darkest positive value)
 //   B = bilateral(l; sigma_s pixels, sigma_r in ln units),   D = l - B
 //   cf = min(1, C / (B_99 - B_1))      (B_1, B_99: 1st and 99th percentiles of B, as pfstmo)
-//   ln Id = cf (B - B_99) + D + ln 2^EV          (the paper's anchoring: B_99 -> display 1)
+//   ln Id = cf (B - B_99) + D + ln 2^EV          (the paper's anchoring: B_99 -> display 1;
+//           in a sequence B_99 + ln(adapted / frame log-average): the eye's adaptation)
 //   C_d = (C / I)^s Id,  s = saturation · (1 + k1) cf^k2 / (1 + k1 cf^k2), k1 = 1.48, k2 = 0.82
 // The last line is the colour correction of Mantiuk et al. 2009 ("Color correction for tone
 // mapping"), which pfstmo_durand02 applies too. C is pfstmo's --base-contrast: the range of
@@ -20,7 +21,9 @@
 // cell and linearly between two range cells, a separable Gaussian blur of 2 cells in all
 // three axes, and the base read back by trilinear interpolation, value over weight. pfstmo
 // uses Durand's own approximation (piecewise-linear in intensity, FFT convolutions); the
-// two agree to the tolerance of durand_test.cpp.
+// two agree to the tolerance of durand_test.cpp. The cell arithmetic and the formulas above
+// are shaders/common/durand.glsl's, which the renderer's GPU passes share
+// (render/passes/tonemap/durand_gpu.h).
 #include "chiaro/core/image.h"
 #include "chiaro/tonemap/apply.h"
 #include "chiaro/tonemap/luminance_stats.h"
@@ -36,6 +39,18 @@ struct DurandParams {
     /// Throws ParameterError naming the parameter that is outside its domain.
     void validate() const;
 };
+
+/// The bilateral grid's geometry for an image (the range axis's depth depends on the
+/// image's range: durandDepth of common/durand.glsl).
+struct DurandGridGeometry {
+    double sigmaS = 0;                     ///< pixels, as used
+    float cell = 1, invCell = 1;           ///< pixels per spatial cell (sigma_s / 2, at least 1)
+    int width = 0, height = 0;             ///< spatial cells
+    float cellRange = 1, invCellRange = 1; ///< ln units per range cell (sigma_r / 2)
+    float spatialSigmaCells = 2; ///< the blur's sigma in spatial cells (2 unless cells are 1 px)
+    float rangeSigmaCells = 2;   ///< and in range cells
+};
+DurandGridGeometry durandGridGeometry(int width, int height, const DurandParams& params);
 
 struct DurandReport {
     double sigmaS = 0;                ///< pixels, as used
@@ -54,8 +69,11 @@ Image durand(const Image& scene, const DurandParams& params, const LuminanceStat
              float exposure = 1, float saturation = 1, DurandReport* report = nullptr);
 
 /// Same, writing to `out.display`, or straight to `out.encoded` row by row with an encoder.
+/// `anchor` (ln units) moves the anchor to B_99 + anchor: a sequence's ln(adapted / frame
+/// log-average), so that the picture follows the eye's adaptation as the global curves'
+/// exposure does (0: the still image).
 void durand(const Image& scene, const DurandParams& params, const LuminanceStats& stats,
             float exposure, float saturation, DurandReport* report, const DisplayEncoder* encoder,
-            DisplayOutput& out);
+            DisplayOutput& out, double anchor = 0);
 
 } // namespace chiaro

@@ -12,8 +12,9 @@
 //    third-order Butterworth at 0.5 Hz, for any frame rate);
 //  - segmented: the adaptation map A(x), each pixel following its own log luminance at the
 //    rates above, and the global log-average;
-//  - the others (reinhard-local, durand02, ward-histogram, ward-contrast, linear) map each
-//    frame on its own.
+//  - durand02: the anchor B_99 moved by ln(adapted / frame log-average), as the renderer's;
+//  - the others (reinhard-local, ward-histogram, ward-contrast, linear) map each frame on
+//    its own.
 // The first frame (and any frame after a cut the caller signals with reset()) adapts at once.
 #include "chiaro/core/image.h"
 #include "chiaro/tonemap/mantiuk08.h"

@@ -52,7 +52,7 @@ double meanDisplay(const ToneMapResult& r) {
 // of the step and then adapts back down to the still's brightness.
 TEST(Sequence, EveryTemporalOperatorAdaptsToAStepAndConvergesToTheStill) {
     for (Operator op : {Operator::Reinhard, Operator::Drago, Operator::Aces, Operator::Mantiuk08,
-                        Operator::Segmented}) {
+                        Operator::Segmented, Operator::Durand02}) {
         SCOPED_TRACE(std::string(operatorName(op)));
         ToneMapSettings still;
         const double stillBright = meanDisplay(toneMap(frame(16), op, still));
@@ -81,7 +81,8 @@ TEST(Sequence, EveryTemporalOperatorAdaptsToAStepAndConvergesToTheStill) {
 }
 
 TEST(Sequence, AConstantSequenceIsTheStillImage) {
-    for (Operator op : {Operator::Reinhard, Operator::Mantiuk08, Operator::Segmented}) {
+    for (Operator op :
+         {Operator::Reinhard, Operator::Mantiuk08, Operator::Segmented, Operator::Durand02}) {
         SCOPED_TRACE(std::string(operatorName(op)));
         ToneMapSequence seq;
         ToneMapSettings s;

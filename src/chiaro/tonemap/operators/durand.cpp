@@ -14,13 +14,18 @@ OperatorInfo durandOperator() {
                        {"sigma r", d.sigmaR, 0, 100, "ln", "range sigma"},
                        {"base contrast", d.baseContrast, 0, 100, "ln",
                         "range of the compressed base layer"}},
-        .curve = nullptr, // local: no global curve, CPU only
+        .curve = nullptr, // local: no global curve; the renderer has its own GPU passes
         .validate = [](const ToneMapSettings& s) { s.durand.validate(); },
         .apply =
             [](OperatorRun& run) {
                 DurandReport rep;
+                // Exposed for another frame luminance (a sequence's adapted one): the anchor
+                // moves by the ratio, as the renderer's durand02 follows its eye adaptation.
+                const double anchor = run.frame && run.frame->adapted > 0
+                                          ? std::log(double(run.frame->adapted) / run.logAverage())
+                                          : 0.0;
                 durand(run.scene, run.settings.durand, run.stats(), run.exposure, run.saturation,
-                       &rep, run.encoder, run.out);
+                       &rep, run.encoder, run.out, anchor);
                 run.streamed = true;
                 auto& P = run.parameters();
                 P["sigma_s"] = rep.sigmaS;
@@ -28,10 +33,12 @@ OperatorInfo durandOperator() {
                 P["base_contrast"] = run.settings.durand.baseContrast;
                 P["base_low"] = rep.baseLow;
                 P["base_high"] = rep.baseHigh;
+                P["anchor"] = anchor;
                 P["compression"] = rep.compression;
                 P["colour_saturation"] = rep.saturation;
                 P["grid"] = {rep.gridWidth, rep.gridHeight, rep.gridDepth};
             },
+        .gpuLocal = true,
     };
 }
 

@@ -38,6 +38,23 @@ ToneMapPass::ToneMapPass(const ReinhardLocalParams& local, const glsl::GlobalCur
     setLocal(local);
 }
 
+ToneMapPass::ToneMapPass(const DurandParams& durand, int anchor, const glsl::GlobalCurve& curve,
+                         Dither d, std::string input, const HdrTarget& target, DisplaySignal signal)
+    : ToneMapPass(curve, d, std::move(input), target, signal) {
+    setDurand(durand, anchor);
+}
+
+void ToneMapPass::setDurand(const DurandParams& durand, int anchor) {
+    m_local.reset();
+    m_durand =
+        std::make_unique<DurandGpu>(durand, m_target, toneMapDefines(m_target, m_signal), anchor);
+}
+
+std::optional<DurandGpu::Report> ToneMapPass::durandReport() const {
+    if (!m_durand) return std::nullopt;
+    return m_durand->report();
+}
+
 namespace {
 /// The std140 blocks of gaussian_blur.comp and local_select.comp.
 struct BlurBlock {
@@ -57,6 +74,7 @@ void ToneMapPass::setLocal(const ReinhardLocalParams& local) {
     if (local.scales + 1 > kMaxLocalBlurs)
         throw ParameterError("scales", fmt::format("the GPU pass takes at most {} (got {})",
                                                    kMaxLocalBlurs - 1, local.scales));
+    m_durand.reset();
     auto l = std::make_unique<Local>();
     l->params = local;
     // m_target is the input's storage (plain float unless the input is `hdr`).
@@ -206,6 +224,10 @@ void ToneMapPass::dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out,
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
     if (m_local) {
         dispatchLocal(hdr, out);
+        return;
+    }
+    if (m_durand) {
+        m_durand->dispatch(hdr, out, m_signal.format(), m_blueNoise, block.curve.saturation);
         return;
     }
     glBindTextureUnit(0, hdr.id());

@@ -10,11 +10,13 @@
 #include "chiaro/io/encode.h"
 #include "chiaro/render/graph.h"
 #include "chiaro/render/hdr_target.h"
+#include "chiaro/render/passes/tonemap/durand_gpu.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace chiaro::glsl {
@@ -54,6 +56,11 @@ struct DisplaySignal {
 /// full resolution, the wider ones at half resolution with sigma_h^2 = (sigma^2 - 1) / 4 and
 /// read back bilinearly), the scale selection of eq. 7 and eq. 9, then the display encoding.
 /// At most 12 scales (13 blurs in texture units 3..15).
+///
+/// With DurandParams it is Durand & Dorsey 2002's bilateral operator on a bilateral grid
+/// instead (durand_gpu.h): the curve gives only its exposure (2^EV) and saturation; the
+/// operator anchors itself at the frame's B_99, moved by the eye's adaptation as `anchor`
+/// (kDurandAnchor*) says.
 class ToneMapPass final : public RenderPass {
   public:
     Dither dither = Dither::None; ///< before 8-bit quantisation, as the CPU encoder's
@@ -71,8 +78,16 @@ class ToneMapPass final : public RenderPass {
     /// The local operator (see above); `curve` is the Reinhard curve whose exposure it takes.
     ToneMapPass(const ReinhardLocalParams& local, const glsl::GlobalCurve& curve, Dither dither,
                 std::string input, const HdrTarget& target = {}, DisplaySignal signal = {});
+    /// Durand 2002 (see above); `curve` gives the exposure and saturation (a linear curve).
+    ToneMapPass(const DurandParams& durand, int anchor, const glsl::GlobalCurve& curve,
+                Dither dither, std::string input, const HdrTarget& target = {},
+                DisplaySignal signal = {});
     /// Makes a standalone pass (run/runAuto) the local operator; ParameterError past 12 scales.
     void setLocal(const ReinhardLocalParams& local);
+    /// Makes a standalone pass Durand 2002's operator, anchored as `anchor` says.
+    void setDurand(const DurandParams& durand, int anchor = glsl::kDurandAnchorFrame);
+    /// The Durand operator's state after the last frame (a read-back), if it is one.
+    std::optional<DurandGpu::Report> durandReport() const;
     /// Maps `hdr` into `out` (RGBA8, or RGBA16 for an HDR signal; same size) for a frame of
     /// luminance `frame` (e.g. chiaro::frameLuminance of the CPU statistics). `srgb`
     /// applies the sRGB OETF (SDR only: an HDR signal is always encoded).
@@ -105,6 +120,7 @@ class ToneMapPass final : public RenderPass {
         int width = 0, height = 0, halfMask = 0;
     };
     std::unique_ptr<Local> m_local;
+    std::unique_ptr<DurandGpu> m_durand;
     glsl::ToneMapOutput output(bool srgb, int frameSource) const;
     gpu::Program m_program;
     gpu::Buffer m_block; // the uniform buffer, uploaded per dispatch

@@ -216,3 +216,165 @@ TEST(GpuToneMap, ReinhardLocalEqualsTheCpuOperator) {
     tooMany.scales = 13;
     EXPECT_THROW(pass.setLocal(tooMany), ParameterError);
 }
+
+namespace {
+/// Display codes of the GPU output against the CPU's: the mean and 99th percentile of the
+/// absolute differences over every channel, in codes of 255, and the largest.
+struct CodeDiff {
+    double mean = 0;
+    int p99 = 0, max = 0;
+};
+CodeDiff codeDiff(const std::uint8_t* cpuRgb, const std::vector<std::uint8_t>& gpuRgba) {
+    std::vector<int> diff;
+    double sum = 0;
+    for (std::size_t p = 0; p < gpuRgba.size() / 4; ++p)
+        for (std::size_t c = 0; c < 3; ++c) {
+            const int d = std::abs(int(cpuRgb[3 * p + c]) - int(gpuRgba[4 * p + c]));
+            diff.push_back(d);
+            sum += d;
+        }
+    std::sort(diff.begin(), diff.end());
+    return {sum / double(diff.size()), diff[diff.size() * 99 / 100], diff.back()};
+}
+} // namespace
+
+// Durand 2002 on the GPU's bilateral grid against the CPU operator on the same image: display
+// codes within the stated tolerance (mean at most 1 code of 255, 99th percentile at most 4),
+// B_1 and B_99 of the histogram within 0.01 ln units of the CPU's exact selection, for sizes
+// even and odd, with and without colour saturation, a frame of 20 stops with black pixels
+// and one whose cells are single pixels (sigma_s = 1).
+TEST(GpuToneMap, DurandEqualsTheCpuOperator) {
+    EglContext context;
+    // Regions 1000:1 apart with a hashed texture, a bright window; a window of it.
+    auto regions = [](int w, int h, int x0, int y0) {
+        return chiaro::testing::makeImage(w, h, [=](int xi, int yi) {
+            const int x = xi + x0, y = yi + y0;
+            const float region = x < 90 ? 0.02f : (y < 40 ? 30.0f : 1.0f);
+            const std::uint32_t hsh =
+                (std::uint32_t(x) * 73856093u) ^ (std::uint32_t(y) * 19349663u);
+            const float tex = 0.7f + 0.6f * float((hsh >> 8) % 1024u) / 1023.0f;
+            return region * tex * glm::vec3(0.9f, 1.0f, 0.8f + 0.002f * float(x));
+        });
+    };
+    struct Case {
+        const char* name;
+        Image scene;
+        std::optional<double> sigmaS;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"regions 240x160", regions(240, 160, 0, 0), std::nullopt});
+    cases.push_back({"regions 211x97", regions(211, 97, 3, 5), std::nullopt});
+    cases.push_back({"20 stops 96x64", testScene(), std::nullopt});
+    cases.push_back({"sigma_s 1, 61x43", regions(61, 43, 80, 20), 1.0});
+    for (const Case& c : cases) {
+        const Texture2D hdr = uploadImage(c.scene);
+        const Texture2D out(GL_RGBA8, c.scene.width(), c.scene.height());
+        EncodeOptions encode;
+        for (double saturation : {1.0, 0.8}) {
+            ToneMapSettings settings;
+            settings.saturation = saturation;
+            settings.durand.sigmaS = c.sigmaS;
+            const ToneMapResult cpu = toneMap(c.scene, Operator::Durand02, settings, &encode);
+            ToneMapPass pass;
+            pass.setDurand(settings.durand);
+            pass.run(hdr, out, *globalCurve(Operator::Linear, settings), frameLuminance(cpu.stats));
+            context.check("Durand tone-mapping pass");
+            const CodeDiff d = codeDiff(cpu.encoded.bytes8.get(), readRgba8(out));
+            const DurandGpu::Report r = *pass.durandReport();
+            const auto& P = cpu.parameters;
+            std::cout << "durand02 " << c.name << " saturation " << saturation
+                      << ": GPU vs CPU mean " << d.mean << " codes, p99 " << d.p99 << ", max "
+                      << d.max << "; B1 " << r.baseLow << " vs " << P["base_low"] << ", B99 "
+                      << r.baseHigh << " vs " << P["base_high"] << "\n";
+            EXPECT_LE(d.mean, 1.0) << c.name;
+            EXPECT_LE(d.p99, 4) << c.name;
+            EXPECT_NEAR(r.baseLow, P["base_low"].get<double>(), 0.01) << c.name;
+            EXPECT_NEAR(r.baseHigh, P["base_high"].get<double>(), 0.01) << c.name;
+            EXPECT_NEAR(r.compression, P["compression"].get<double>(), 1e-3) << c.name;
+            EXPECT_NEAR(r.saturation, P["colour_saturation"].get<double>(), 1e-3) << c.name;
+        }
+    }
+}
+
+// A black frame comes out black; a grid that would not fit is refused before it is made.
+TEST(GpuToneMap, DurandBlackFrameAndGridLimit) {
+    EglContext context;
+    const Image black(37, 21, 3);
+    const Texture2D hdr = uploadImage(black);
+    const Texture2D out(GL_RGBA8, 37, 21);
+    ToneMapPass pass;
+    pass.setDurand({});
+    ToneMapSettings settings;
+    pass.run(hdr, out, *globalCurve(Operator::Linear, settings), glsl::FrameLuminance{});
+    const std::vector<std::uint8_t> codes = readRgba8(out);
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+        if (i % 4 != 3) ASSERT_EQ(codes[i], 0) << i;
+    }
+    DurandParams tiny;
+    tiny.sigmaS = 1.0;
+    EXPECT_THROW(durandGridParams(8192, 8192, tiny, 1, glsl::kDurandAnchorFrame), ParameterError);
+    EXPECT_NO_THROW(durandGridParams(3840, 2160, DurandParams{}, 1, glsl::kDurandAnchorFrame));
+}
+
+TEST(GpuToneMap, DurandBlockLayoutMatchesItsCppMirror) {
+    EglContext context;
+    const DurandGpu durand(DurandParams{}, HdrTarget{}, {}, glsl::kDurandAnchorFrame);
+    const gpu::Program& program = durand.outputProgram();
+#define CHIARO_EXPECT_OFFSET(member)                                                               \
+    EXPECT_EQ(program.blockMemberOffset("grid." #member), int(offsetof(DurandBlock, grid.member))) \
+        << #member
+    CHIARO_EXPECT_OFFSET(width);
+    CHIARO_EXPECT_OFFSET(height);
+    CHIARO_EXPECT_OFFSET(gridWidth);
+    CHIARO_EXPECT_OFFSET(gridHeight);
+    CHIARO_EXPECT_OFFSET(maxDepth);
+    CHIARO_EXPECT_OFFSET(sampleStride);
+    CHIARO_EXPECT_OFFSET(spatialRadius);
+    CHIARO_EXPECT_OFFSET(rangeRadius);
+    CHIARO_EXPECT_OFFSET(cell);
+    CHIARO_EXPECT_OFFSET(invCell);
+    CHIARO_EXPECT_OFFSET(cellRange);
+    CHIARO_EXPECT_OFFSET(invCellRange);
+    CHIARO_EXPECT_OFFSET(maxRange);
+    CHIARO_EXPECT_OFFSET(fixedScale);
+    CHIARO_EXPECT_OFFSET(baseContrast);
+    CHIARO_EXPECT_OFFSET(saturation);
+    CHIARO_EXPECT_OFFSET(anchor);
+#undef CHIARO_EXPECT_OFFSET
+}
+
+// With the frame from the GPU's buffers, the anchor follows the eye: adapted to a quarter of
+// the measured luminance, the picture is 4^cf brighter (linear display values, away from
+// clipping) than adapted to the frame itself, which is the still image.
+TEST(GpuToneMap, DurandAnchorFollowsTheAdaptation) {
+    EglContext context;
+    const Image scene = testScene();
+    const Texture2D hdr = uploadImage(scene);
+    const Texture2D out(GL_RGBA8, scene.width(), scene.height());
+    ToneMapSettings settings;
+    settings.exposureEv = -3; // the brightened picture stays below 1
+    const glsl::GlobalCurve curve = *globalCurve(Operator::Linear, settings);
+    ToneMapPass pass;
+    pass.setDurand({}, glsl::kDurandAnchorLogAverage);
+    pass.run(hdr, out, curve, glsl::FrameLuminance{}, false);
+    const std::vector<std::uint8_t> still = readRgba8(out);
+    auto meanOf = [](const std::vector<std::uint8_t>& v) {
+        double sum = 0;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            if (i % 4 != 3) sum += v[i];
+        return sum / double(v.size() / 4 * 3);
+    };
+    const float logAverage = 2.5f; // any: only the ratio matters
+    for (float adaptedOverMeasured : {1.0f, 0.25f}) {
+        const float result[8] = {logAverage, 0, 0, 0, 0, logAverage, 0, 0};
+        const float adaptation[4] = {logAverage * adaptedOverMeasured, logAverage, 0, 0};
+        const Buffer luminance(sizeof(result), result), adapt(sizeof(adaptation), adaptation);
+        pass.runAuto(hdr, out, curve, luminance, adapt, false);
+        const std::vector<std::uint8_t> moved = readRgba8(out);
+        const double cf = pass.durandReport()->compression;
+        const double ratio = meanOf(moved) / meanOf(still);
+        std::cout << "adapted/measured " << adaptedOverMeasured << ": cf " << cf
+                  << ", picture brighter by " << ratio << " (4^cf = " << std::pow(4.0, cf) << ")\n";
+        EXPECT_NEAR(ratio, std::pow(1.0 / adaptedOverMeasured, cf), 0.03 * ratio);
+    }
+}
