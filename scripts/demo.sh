@@ -81,6 +81,8 @@ mkdir -p "$rd"
 "$chiaro" -q tonemap "$rd/room_hdr.exr" "$rd/room_cpu_reinhard.png" # the CPU operator on the same frame
 # Reinhard's local operator on the GPU (dodging and burning every frame).
 "$chiaro" -q render -o "$rd/room_reinhard_local.png" --size 960x540 --op reinhard-local
+# Durand's bilateral operator on the GPU's bilateral grid: the window's sky kept, the room darker.
+"$chiaro" -q render -o "$rd/room_durand02.png" --size 960x540 --op durand02
 # Screen-space AO (GTAO) in the renderer, with its AO buffer.
 "$chiaro" -q render -o "$rd/room_gtao.png" --size 1280x720 --ao gtao --ao-guard-band 64 \
   --ao-out "$rd/room_gtao_ao.png" --graph "$rd/frame-graph.png" --profile >"$rd/room-gtao-profile.txt"
