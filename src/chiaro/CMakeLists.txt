@@ -19,10 +19,27 @@ add_library(chiaro_tinygltf STATIC io/tinygltf_impl.cpp)
 target_compile_options(chiaro_tinygltf PRIVATE -w)
 target_link_libraries(chiaro_tinygltf PUBLIC PkgConfig::STB nlohmann_json::nlohmann_json)
 
-add_library(chiaro_io STATIC io/image_io.cpp io/encode.cpp io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
+# OpenImageIO lives in a module that chiaro_io loads on first use (io/oiio_plugin.h says
+# why: linking it costs every process 0.7 s of start-up); it links nothing of chiaro's.
+include(GNUInstallDirs)
+add_library(chiaro_oiio MODULE io/oiio_plugin.cpp)
+target_include_directories(chiaro_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(chiaro_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(chiaro_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+install(TARGETS chiaro_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/chiaro)
+
+add_library(chiaro_io STATIC io/image_io.cpp io/pfm.cpp io/oiio_loader.cpp io/encode.cpp
+  io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
   io/mesh_export.cpp)
 pkg_check_modules(AVIF REQUIRED IMPORTED_TARGET libavif)
-target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::OIIO PkgConfig::AVIF chiaro_tinygltf)
+target_link_libraries(chiaro_io PUBLIC chiaro_core PRIVATE PkgConfig::AVIF chiaro_tinygltf
+  ${CMAKE_DL_LIBS})
+# Where the loader finds the module: the build tree's, then the configured install prefix's.
+target_compile_definitions(chiaro_io PRIVATE
+  CHIARO_OIIO_PLUGIN_BUILD="$<TARGET_FILE:chiaro_oiio>"
+  CHIARO_OIIO_PLUGIN_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/chiaro/$<TARGET_FILE_NAME:chiaro_oiio>")
+add_dependencies(chiaro_io chiaro_oiio)
 
 add_library(chiaro_tonemap STATIC
   tonemap/luminance_stats.cpp tonemap/reinhard.cpp tonemap/reinhard_local.cpp

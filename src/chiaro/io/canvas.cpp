@@ -1,9 +1,8 @@
 #include "chiaro/io/canvas.h"
 
 #include "chiaro/core/parallel.h"
+#include "chiaro/io/oiio_loader.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -52,10 +51,11 @@ void Canvas::text(int x, int y, const std::string& s, glm::vec3 c, int size) {
     if (!hasFont() || s.empty()) return;
     // OpenImageIO asserts (aborts) on text that starts outside the image: clip it here.
     if (x < 0 || x >= width() || y < 0 || y - size >= height()) return;
-    OIIO::ImageBuf buf(OIIO::ImageSpec(width(), height(), 3, OIIO::TypeDesc::FLOAT),
-                       m_image.data());
     const float colour[3] = {c.x, c.y, c.z};
-    OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, kFont, colour);
+    // A glyph that cannot be drawn leaves the figure without it, as a missing font does.
+    std::string ignored;
+    oiioPlugin().renderText(m_image.data(), width(), height(), x, y, s.c_str(), size, kFont, colour,
+                            &ignored);
 }
 
 void Canvas::paste(const Image& img, int x, int y, int w, int h) {

@@ -3,8 +3,9 @@
 // rectangles, anti-aliased lines, text and images pasted in. Colours are linear display
 // RGB in [0,1]; write the canvas with writeImage() to get sRGB PNG.
 //
-// Text is drawn by OpenImageIO (FreeType) with DejaVu Sans, which install-deps.sh
-// installs (fonts-dejavu-core); without the font, text is skipped and `hasFont()` says so.
+// Text is drawn by OpenImageIO's module (FreeType; oiio_plugin.h) with DejaVu Sans, which
+// install-deps.sh installs (fonts-dejavu-core); without the font, text is skipped and `hasFont()`
+// says so.
 #include "chiaro/core/image.h"
 
 #include <glm/vec3.hpp>

@@ -5,10 +5,10 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
 #include "chiaro/io/avif.h"
+#include "chiaro/io/oiio_loader.h"
+#include "chiaro/io/pfm.h"
 #include "chiaro/io/png_chunks.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -36,14 +36,6 @@ void checkReadable(const fs::path& path) {
     if (fs::file_size(path, ec) == 0) throw IoError(path.string(), "file is empty");
 }
 
-std::string oiioError(const std::string& fallback) {
-    std::string e = OIIO::geterror();
-    if (e.empty()) e = fallback;
-    // OpenImageIO messages can span lines; the tools promise one-line errors.
-    std::replace(e.begin(), e.end(), '\n', ' ');
-    return e;
-}
-
 // Product of the EXPOSURE= lines of a Radiance header (Radiance's getheader semantics).
 double radianceExposure(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -59,66 +51,84 @@ double radianceExposure(const fs::path& path) {
     return exposure;
 }
 
-ImageInfo infoFromSpec(const OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
+ImageInfo infoFromHeader(const oiio_plugin::Header& h) {
     ImageInfo info;
-    info.format = input.format_name();
-    info.width = spec.width;
-    info.height = spec.height;
-    info.fileChannels = spec.nchannels;
-    info.pixelType = spec.format.c_str();
-    info.compression = spec.get_string_attribute("compression");
-    info.tiled = spec.tile_width > 0;
+    info.format = h.format;
+    info.width = h.width;
+    info.height = h.height;
+    info.fileChannels = h.channels;
+    info.pixelType = h.pixelType;
+    info.compression = h.compression;
+    info.tiled = h.tiled;
     // OpenEXR's standard attribute: the luminance (cd/m²) of RGB (1, 1, 1).
-    if (const OIIO::ParamValue* w = spec.find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
-        if (const float v = w->get_float(); std::isfinite(v) && v > 0) info.whiteLuminance = v;
+    if (h.whiteLuminance > 0) info.whiteLuminance = h.whiteLuminance;
     return info;
 }
 
-std::unique_ptr<OIIO::ImageInput> openInput(const fs::path& path) {
-    checkReadable(path);
-    auto input = OIIO::ImageInput::open(path.string());
-    if (!input) {
-        const std::string e = oiioError("unknown error");
-        if (e.find("format") != std::string::npos || e.find("not a") != std::string::npos)
-            throw IoError(path.string(), "unsupported or unrecognised image format (" + e + ")");
-        throw IoError(path.string(), "cannot open image: " + e);
+/// An image opened by OpenImageIO's module, closed on scope exit.
+class OiioInput {
+  public:
+    explicit OiioInput(const fs::path& path) : m_api(oiioPlugin()) {
+        std::string error;
+        m_handle = m_api.open(path.c_str(), &m_header, &error);
+        if (!m_handle) {
+            if (error.find("format") != std::string::npos ||
+                error.find("not a") != std::string::npos)
+                throw IoError(path.string(),
+                              "unsupported or unrecognised image format (" + error + ")");
+            throw IoError(path.string(), "cannot open image: " + error);
+        }
     }
-    return input;
-}
+    ~OiioInput() {
+        if (m_handle) m_api.close(m_handle);
+    }
+    OiioInput(const OiioInput&) = delete;
+    OiioInput& operator=(const OiioInput&) = delete;
+    const oiio_plugin::Header& header() const { return m_header; }
+    void read(const fs::path& path, int channels, float* dst, int pixelStride) {
+        std::string error;
+        if (!m_api.read(m_handle, channels, dst, pixelStride, &error))
+            throw IoError(path.string(), "cannot read pixels: " + error);
+    }
+
+  private:
+    const oiio_plugin::Api& m_api;
+    oiio_plugin::Header m_header;
+    void* m_handle = nullptr;
+};
 
 } // namespace
 
 ImageInfo readImageInfo(const fs::path& path) {
-    auto input = openInput(path);
-    ImageInfo info = infoFromSpec(*input, input->spec());
+    checkReadable(path);
+    if (looksLikePfm(path)) return readPfmInfo(path);
+    OiioInput input(path);
+    ImageInfo info = infoFromHeader(input.header());
     if (info.format == "hdr") info.exposureHeader = radianceExposure(path);
     return info;
 }
 
 Image readImage(const fs::path& path, const ReadOptions& options, ImageInfo* infoOut) {
-    auto input = openInput(path);
-    const OIIO::ImageSpec& spec = input->spec();
-    ImageInfo info = infoFromSpec(*input, spec);
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    checkReadable(path);
+    if (looksLikePfm(path)) return readPfm(path, options, infoOut);
+    OiioInput input(path);
+    const oiio_plugin::Header& h = input.header();
+    ImageInfo info = infoFromHeader(h);
+    if (h.width <= 0 || h.height <= 0 || h.channels <= 0)
         throw IoError(path.string(), fmt::format("invalid image size {}x{} with {} channels",
-                                                 spec.width, spec.height, spec.nchannels));
-    if (spec.depth > 1) throw IoError(path.string(), "volume images are not supported");
-    const std::uint64_t pixels = std::uint64_t(spec.width) * std::uint64_t(spec.height);
+                                                 h.width, h.height, h.channels));
+    if (h.depth > 1) throw IoError(path.string(), "volume images are not supported");
+    const std::uint64_t pixels = std::uint64_t(h.width) * std::uint64_t(h.height);
     if (pixels > options.maxPixels)
         throw IoError(path.string(),
                       fmt::format("{}x{} = {} pixels exceeds the limit of {} (--max-pixels)",
-                                  spec.width, spec.height, pixels, options.maxPixels));
+                                  h.width, h.height, pixels, options.maxPixels));
 
     // Read the colour channels straight into the RGB image: no full-file staging copy.
-    const int colourChannels = spec.nchannels >= 3 ? 3 : 1;
-    info.droppedAlpha = spec.nchannels > colourChannels;
-    Image image = Image::uninitialised(spec.width, spec.height, 3);
-    const auto stride = OIIO::stride_t(3 * sizeof(float));
-    if (!input->read_image(0, 0, 0, colourChannels, OIIO::TypeDesc::FLOAT, image.data(), stride))
-        throw IoError(path.string(), "cannot read pixels: " + oiioError("truncated or corrupt"));
-    if (input->has_error())
-        throw IoError(path.string(), "cannot read pixels: " + oiioError("truncated or corrupt"));
-    input->close();
+    const int colourChannels = h.channels >= 3 ? 3 : 1;
+    info.droppedAlpha = h.channels > colourChannels;
+    Image image = Image::uninitialised(h.width, h.height, 3);
+    input.read(path, colourChannels, image.data(), 3);
 
     if (colourChannels == 1)
         parallelRows(image.height(), [&](int y0, int y1) {
@@ -154,22 +164,17 @@ FileKind fileKindOf(const fs::path& path) {
 
 namespace {
 
-// OpenImageIO encodes into memory and chiaro writes the bytes itself: its PNG writer does
-// not report a failed write (a full disk gave a truncated file and success), and libjpeg's
-// default error handler calls exit(). Memory writes cannot fail that way; ours are checked.
-void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::TypeDesc dataType,
-                   const void* data, std::optional<Cicp> cicp = std::nullopt) {
+// OpenImageIO's module encodes into memory and chiaro writes the bytes itself: its PNG
+// writer does not report a failed write (a full disk gave a truncated file and success),
+// and libjpeg's default error handler calls exit(). Ours are checked.
+void writeWithOiio(const fs::path& target, const oiio_plugin::WriteSpec& spec, const void* data,
+                   std::optional<Cicp> cicp = std::nullopt) {
     AtomicFile file(target);
-    auto out = OIIO::ImageOutput::create(target.string());
-    if (!out) throw IoError(target.string(), "unsupported output format: " + oiioError("?"));
     std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    if (!out->set_ioproxy(&memory) || !out->open(target.string(), spec))
-        throw IoError(target.string(), "cannot encode: " + oiioError("open failed"));
-    const bool ok = out->write_image(dataType, data);
-    const bool closed = out->close();
-    if (!ok || !closed || out->has_error() || bytes.empty())
-        throw IoError(target.string(), "cannot encode: " + oiioError("write failed"));
+    std::string error;
+    // The module picks the format by the target name's extension.
+    if (!oiioPlugin().encode(target.c_str(), &spec, data, &bytes, &error))
+        throw IoError(target.string(), error);
     if (cicp) {
         try {
             setPngCicp(bytes, *cicp, target.string());
@@ -182,29 +187,6 @@ void writeWithOiio(const fs::path& target, const OIIO::ImageSpec& spec, OIIO::Ty
 }
 
 } // namespace
-
-void writePfm(const fs::path& target, const Image& image) {
-    AtomicFile file(target);
-    const int ch = image.channels() == 1 ? 1 : 3;
-    // "PF" = RGB, "Pf" = grey; a negative scale means little-endian; rows bottom to top.
-    const std::string header =
-        fmt::format("{}\n{} {}\n-1.0\n", ch == 3 ? "PF" : "Pf", image.width(), image.height());
-    const std::size_t rowFloats = std::size_t(image.width()) * std::size_t(ch);
-    std::vector<unsigned char> bytes(header.size() +
-                                     rowFloats * std::size_t(image.height()) * sizeof(float));
-    std::memcpy(bytes.data(), header.data(), header.size());
-    std::vector<float> row(rowFloats);
-    for (int y = image.height() - 1, k = 0; y >= 0; --y, ++k) {
-        const float* src = image.row(y);
-        for (int x = 0; x < image.width(); ++x)
-            for (int c = 0; c < ch; ++c)
-                row[std::size_t(x * ch + c)] = src[std::size_t(x) * image.channels() + c];
-        std::memcpy(bytes.data() + header.size() + std::size_t(k) * rowFloats * sizeof(float),
-                    row.data(), rowFloats * sizeof(float));
-    }
-    writeFileChecked(file.tempPath(), bytes, target.string());
-    file.commit();
-}
 
 void checkOutputFormat(const fs::path& path, const WriteOptions& options) {
     options.encode.validate();
@@ -248,25 +230,22 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
         file.commit();
         return;
     }
-    OIIO::ImageSpec spec(image.width, image.height, image.channels,
-                         image.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16);
+    oiio_plugin::WriteSpec spec;
+    spec.width = image.width, spec.height = image.height, spec.channels = image.channels;
+    spec.stored = spec.given =
+        image.bits == 8 ? oiio_plugin::PixelType::Uint8 : oiio_plugin::PixelType::Uint16;
     const std::string ext = lowerExtension(target);
-    if (ext == ".png")
-        spec.attribute("png:compressionLevel", std::clamp(options.pngCompression, 0, 9));
-    if (ext == ".jpg" || ext == ".jpeg") {
-        if (image.bits != 8)
-            throw UsageError(target.string() +
-                             ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
-        spec.attribute("CompressionQuality", std::clamp(options.jpegQuality, 1, 100));
-    }
-    spec.attribute("oiio:ColorSpace",
-                   options.encode.transfer == Transfer::Srgb ? "sRGB" : "linear");
+    if ((ext == ".jpg" || ext == ".jpeg") && image.bits != 8)
+        throw UsageError(target.string() + ": JPEG is 8-bit only (use .png or .tif for 16 bits)");
+    spec.pngCompression = options.pngCompression;
+    spec.jpegQuality = options.jpegQuality;
+    spec.srgb = options.encode.transfer == Transfer::Srgb;
     std::optional<Cicp> cicp;
     if (options.encode.hdr()) {
         checkOutputFormat(target, options); // PQ/HLG: PNG or AVIF only, as for every writer
         cicp = options.encode.transfer == Transfer::Pq ? kCicpBt2020Pq : kCicpBt2020Hlg;
     }
-    writeWithOiio(target, spec, spec.format, image.data(), cicp);
+    writeWithOiio(target, spec, image.data(), cicp);
 }
 
 void writeImage(const fs::path& target, const Image& image, const WriteOptions& options) {
@@ -302,17 +281,14 @@ void writeImage(const fs::path& target, const Image& image, const WriteOptions& 
         writePfm(target, *src);
         return;
     }
-    OIIO::ImageSpec spec(src->width(), src->height(), src->channels(),
-                         ext == ".exr" && options.exrHalf ? OIIO::TypeDesc::HALF
-                                                          : OIIO::TypeDesc::FLOAT);
-    if (src->channels() >= 3) spec.channelnames = {"R", "G", "B"};
-    if (src->channels() == 4) spec.channelnames.push_back("A");
-    if (src->channels() == 1) spec.channelnames = {"Y"};
-    if (ext == ".exr") {
-        spec.attribute("compression", options.exrCompression);
-        if (options.whiteLuminance) spec.attribute("whiteLuminance", *options.whiteLuminance);
-    }
-    writeWithOiio(target, spec, OIIO::TypeDesc::FLOAT, src->data());
+    oiio_plugin::WriteSpec spec;
+    spec.width = src->width(), spec.height = src->height(), spec.channels = src->channels();
+    spec.given = oiio_plugin::PixelType::Float;
+    spec.stored = ext == ".exr" && options.exrHalf ? oiio_plugin::PixelType::Half
+                                                   : oiio_plugin::PixelType::Float;
+    spec.exrCompression = options.exrCompression;
+    if (options.whiteLuminance) spec.whiteLuminance = *options.whiteLuminance;
+    writeWithOiio(target, spec, src->data());
 }
 
 } // namespace chiaro

@@ -1,6 +1,9 @@
 #pragma once
-// Image files through OpenImageIO: .hdr (Radiance RGBE), .exr (any compression incl.
-// DWAA/DWAB, scanline or tiled), .pfm, .png, .jpg, .tif (8/16-bit, float TIFF too).
+// Image files: .hdr (Radiance RGBE), .exr (any compression incl. DWAA/DWAB, scanline or
+// tiled), .pfm, .png, .jpg, .tif (8/16-bit, float TIFF too), .avif (written). PFM is
+// chiaro's own (pfm.h), AVIF libavif's (avif.h); the rest go through OpenImageIO, loaded
+// on first use from its module (oiio_plugin.h: a process that links OpenImageIO starts
+// 0.7 s later).
 //
 // Reading always yields linear float RGB (grey is replicated, alpha and extra channels are
 // dropped and reported in ImageInfo). Radiance files may carry `EXPOSURE=` lines: the
@@ -13,6 +16,7 @@
 // `encodeFloat` asks for the transfer function there too.
 #include "chiaro/core/image.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/io/pfm.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -22,7 +26,7 @@
 namespace chiaro {
 
 struct ImageInfo {
-    std::string format; ///< OpenImageIO format name: "hdr", "openexr", "png", ...
+    std::string format; ///< OpenImageIO's format name: "hdr", "openexr", "png", "pfm" ...
     int width = 0, height = 0;
     int fileChannels = 0;    ///< channels in the file
     std::string pixelType;   ///< "half", "float", "uint8", ...
@@ -77,8 +81,5 @@ void writeImage(const std::filesystem::path& path, const Image& image,
 /// Writes an already encoded 8/16-bit raster (PNG/JPEG/TIFF). Atomic like writeImage.
 void writeEncoded(const std::filesystem::path& path, const EncodedImage& image,
                   const WriteOptions& options = {});
-
-/// Portable float map writer (OpenImageIO 2.4 reads PFM but cannot write it).
-void writePfm(const std::filesystem::path& path, const Image& image);
 
 } // namespace chiaro

@@ -1,8 +1,10 @@
 #include "chiaro/core/error.h"
 #include "chiaro/io/image_io.h"
+#include "chiaro/io/oiio_loader.h"
 #include "chiaro/testing/test_util.h"
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <gtest/gtest.h>
 
@@ -153,4 +155,89 @@ TEST(ImageIo, TiledAndDwabExrAreRead) {
     for (int y = 0; y < img.height(); ++y)
         for (int x = 0; x < img.width(); ++x)
             EXPECT_NEAR(back.at(x, y, 2), img.at(x, y, 2), 0.02 * img.at(x, y, 2) + 1e-3);
+}
+
+namespace {
+std::string floatBytes(std::initializer_list<float> values, bool bigEndian) {
+    std::string s;
+    for (float v : values) {
+        std::uint32_t u;
+        std::memcpy(&u, &v, 4);
+        if (bigEndian) u = __builtin_bswap32(u);
+        s.append(reinterpret_cast<const char*>(&u), 4);
+    }
+    return s;
+}
+} // namespace
+
+// PFM is chiaro's own reader (pfm.h): both byte orders, grey and RGB, the header's fields
+// on one line or several, rows bottom to top; the same pixels as OpenImageIO's reader of
+// the same files; and no OpenImageIO module loaded for it.
+TEST(ImageIo, PfmIsReadAsOpenImageIoReadsIt) {
+    const auto dir = tempDir("io_pfm");
+    const bool loadedBefore = oiioPluginLoaded();
+    // 2 x 2 grey, big-endian, rows bottom (3, 4) to top (1, 2).
+    writeBytes(dir / "grey.pfm", "Pf\n2 2\n1.0\n" + floatBytes({3, 4, 1, 2}, true));
+    // 2 x 1 RGB, little-endian, everything on one line.
+    writeBytes(dir / "rgb.pfm", "PF 2 1 -1.0\n" + floatBytes({1, 2, 3, 4, 5, 6}, false));
+    ImageInfo info;
+    const Image grey = readImage(dir / "grey.pfm", {}, &info);
+    EXPECT_EQ(info.format, "pfm");
+    EXPECT_EQ(info.fileChannels, 1);
+    ASSERT_EQ(grey.width(), 2);
+    EXPECT_EQ(grey.rgb(0, 0), glm::vec3(1));
+    EXPECT_EQ(grey.rgb(1, 0), glm::vec3(2));
+    EXPECT_EQ(grey.rgb(0, 1), glm::vec3(3));
+    EXPECT_EQ(grey.rgb(1, 1), glm::vec3(4));
+    const Image rgb = readImage(dir / "rgb.pfm");
+    EXPECT_EQ(rgb.rgb(1, 0), glm::vec3(4, 5, 6));
+    writeImage(dir / "sample.pfm", sample());
+    const Image back = readImage(dir / "sample.pfm");
+    if (!loadedBefore) {
+        EXPECT_FALSE(oiioPluginLoaded()) << "PFM needs no OpenImageIO";
+    }
+    // OpenImageIO's reader of the same files, through the module.
+    for (const char* name : {"grey.pfm", "rgb.pfm", "sample.pfm"}) {
+        const oiio_plugin::Api& api = oiioPlugin();
+        oiio_plugin::Header h;
+        std::string error;
+        void* in = api.open((dir / name).c_str(), &h, &error);
+        ASSERT_NE(in, nullptr) << error;
+        const Image ours = readImage(dir / name);
+        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
+        const int ch = h.channels >= 3 ? 3 : 1;
+        ASSERT_TRUE(api.read(in, ch, theirs.data(), 3, &error)) << error;
+        api.close(in);
+        for (int y = 0; y < h.height; ++y)
+            for (int x = 0; x < h.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_EQ(ours.at(x, y, c),
+                              theirs[(std::size_t(y) * std::size_t(h.width) + std::size_t(x)) * 3 +
+                                     std::size_t(ch == 3 ? c : 0)])
+                        << name << " " << x << "," << y;
+    }
+    EXPECT_EQ(back.rgb(12, 6), sample().rgb(12, 6));
+}
+
+TEST(ImageIo, BadPfmIsAOneLineError) {
+    const auto dir = tempDir("io_pfm_bad");
+    auto expectError = [&](const std::string& name, const std::string& bytes,
+                           const std::string& words) {
+        writeBytes(dir / name, bytes);
+        try {
+            readImage(dir / name);
+            ADD_FAILURE() << "no error for " << name;
+        } catch (const IoError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find(words), std::string::npos) << m;
+            EXPECT_NE(m.find(name), std::string::npos) << m;
+            EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+        }
+    };
+    expectError("cut.pfm", "PF\n4 4\n-1\n" + floatBytes({1, 2, 3}, false), "truncated PFM");
+    expectError("width.pfm", "PF\n-4 4\n-1\n", "bad width");
+    expectError("letters.pfm", "PF\n4x 4\n-1\n", "bad width");
+    expectError("scale.pfm", "PF\n4 4\nnan\n", "bad scale");
+    expectError("header.pfm", "PF\n4", "truncated header");
+    expectError("huge.pfm", "PF\n100000 100000\n-1\n", "exceeds the limit");
 }
