@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <memory>
 #include <mutex>
+#include <sys/uio.h>
 #include <unistd.h>
 #include <vector>
 
@@ -109,18 +110,47 @@ void AtomicFile::commit() {
 
 void writeFileChecked(const fs::path& path, std::span<const unsigned char> bytes,
                       const std::string& name) {
+    const std::span<const unsigned char> one[1] = {bytes};
+    writeFileChecked(path, std::span<const std::span<const unsigned char>>(one), name);
+}
+
+void writeFileChecked(const fs::path& path, std::span<const std::span<const unsigned char>> pieces,
+                      const std::string& name) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) throw IoError(name, "cannot create: " + systemError(errno));
-    std::size_t done = 0;
     int err = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            err = n < 0 ? errno : ENOSPC;
+    std::size_t piece = 0, offset = 0;  // the first byte not yet written
+    constexpr std::size_t kBatch = 256; // iovecs per writev, well under IOV_MAX
+    while (piece < pieces.size() && err == 0) {
+        iovec iov[kBatch];
+        int n = 0;
+        for (std::size_t p = piece; p < pieces.size() && n < int(kBatch); ++p) {
+            const std::size_t skip = p == piece ? offset : 0;
+            if (pieces[p].size() == skip) continue;
+            iov[n].iov_base = const_cast<unsigned char*>(pieces[p].data() + skip);
+            iov[n].iov_len = pieces[p].size() - skip;
+            ++n;
+        }
+        if (n == 0) break;
+        const ssize_t w = ::writev(fd, iov, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            err = w < 0 ? errno : ENOSPC;
             break;
         }
-        done += std::size_t(n);
+        // Advance past what was written (a short write stops anywhere).
+        std::size_t left = std::size_t(w);
+        while (left > 0 && piece < pieces.size()) {
+            const std::size_t rest = pieces[piece].size() - offset;
+            if (left < rest) {
+                offset += left;
+                left = 0;
+            } else {
+                left -= rest;
+                ++piece, offset = 0;
+            }
+        }
+        while (piece < pieces.size() && pieces[piece].size() == offset) ++piece, offset = 0;
     }
     if (err == 0 && ::fsync(fd) != 0 && errno != EINVAL) err = errno; // EINVAL: not syncable
     if (::close(fd) != 0 && err == 0) err = errno;

@@ -47,6 +47,12 @@ std::filesystem::path resolveOutput(const std::filesystem::path& path);
 void writeFileChecked(const std::filesystem::path& path, std::span<const unsigned char> bytes,
                       const std::string& name);
 
+/// The same for bytes in pieces, written in order with writev (no copy into one buffer:
+/// a PFM is its header and the image's rows).
+void writeFileChecked(const std::filesystem::path& path,
+                      std::span<const std::span<const unsigned char>> pieces,
+                      const std::string& name);
+
 /// writeFileChecked through an AtomicFile: all of `bytes` at `target`, or nothing.
 void writeWholeFile(const std::filesystem::path& target, std::span<const unsigned char> bytes);
 void writeWholeFile(const std::filesystem::path& target, std::string_view text);

@@ -217,6 +217,23 @@ TEST(ImageIo, PfmIsReadAsOpenImageIoReadsIt) {
                         << name << " " << x << "," << y;
     }
     EXPECT_EQ(back.rgb(12, 6), sample().rgb(12, 6));
+    // RGBA is written as RGB; grey as grey ("Pf").
+    Image rgba(3, 2, 4), one(3, 2, 1);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) {
+            for (int c = 0; c < 4; ++c) rgba.row(y)[4 * x + c] = float(10 * y + x) + 0.25f * c;
+            one.row(y)[x] = float(y * 3 + x);
+        }
+    writeImage(dir / "rgba.pfm", rgba);
+    writeImage(dir / "one.pfm", one);
+    const Image rgbaBack = readImage(dir / "rgba.pfm"),
+                oneBack = readImage(dir / "one.pfm", {}, &info);
+    EXPECT_EQ(info.fileChannels, 1);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) {
+            EXPECT_EQ(rgbaBack.rgb(x, y), glm::vec3(float(10 * y + x)) + glm::vec3(0, 0.25f, 0.5f));
+            EXPECT_EQ(oneBack.rgb(x, y), glm::vec3(float(y * 3 + x)));
+        }
 }
 
 TEST(ImageIo, BadPfmIsAOneLineError) {

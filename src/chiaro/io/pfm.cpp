@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <span>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -181,28 +182,28 @@ void writePfm(const fs::path& target, const Image& image) {
     // "PF" = RGB, "Pf" = grey; a negative scale means little-endian; rows bottom to top.
     const std::string header =
         fmt::format("{}\n{} {}\n-1.0\n", ch == 3 ? "PF" : "Pf", image.width(), image.height());
-    const std::size_t rowFloats = std::size_t(image.width()) * std::size_t(ch);
-    std::vector<unsigned char> bytes(header.size() +
-                                     rowFloats * std::size_t(image.height()) * sizeof(float));
-    std::memcpy(bytes.data(), header.data(), header.size());
-    const std::size_t rowBytes = rowFloats * sizeof(float);
-    parallelRows(image.height(), [&](int y0, int y1) {
-        std::vector<float> row(image.channels() == ch ? 0 : rowFloats);
-        for (int y = y0; y < y1; ++y) {
-            // Rows land at byte offsets the header's length shifts: copied, not cast.
-            unsigned char* dst =
-                bytes.data() + header.size() + std::size_t(image.height() - 1 - y) * rowBytes;
-            const float* src = image.row(y);
-            if (image.channels() != ch) {
+    const std::size_t rowBytes = std::size_t(image.width()) * std::size_t(ch) * sizeof(float);
+    // The rows are written from the image itself where it holds them as the file does
+    // (RGB or grey): no copy of the whole picture. An RGBA image is copied without alpha.
+    Image packed;
+    const Image* src = &image;
+    if (image.channels() != ch) {
+        packed = Image::uninitialised(image.width(), image.height(), ch);
+        parallelRows(image.height(), [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < image.width(); ++x)
                     for (int c = 0; c < ch; ++c)
-                        row[std::size_t(x * ch + c)] = src[std::size_t(x) * image.channels() + c];
-                src = row.data();
-            }
-            std::memcpy(dst, src, rowBytes);
-        }
-    });
-    writeFileChecked(file.tempPath(), bytes, target.string());
+                        packed.row(y)[std::size_t(x * ch + c)] =
+                            image.row(y)[std::size_t(x) * image.channels() + c];
+        });
+        src = &packed;
+    }
+    std::vector<std::span<const unsigned char>> pieces;
+    pieces.reserve(std::size_t(image.height()) + 1);
+    pieces.emplace_back(reinterpret_cast<const unsigned char*>(header.data()), header.size());
+    for (int y = image.height() - 1; y >= 0; --y)
+        pieces.emplace_back(reinterpret_cast<const unsigned char*>(src->row(y)), rowBytes);
+    writeFileChecked(file.tempPath(), pieces, target.string());
     file.commit();
 }
 
