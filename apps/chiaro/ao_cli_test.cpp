@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 using namespace chiaro;
@@ -215,22 +216,36 @@ TEST(RenderCli, RendersTheBuiltinSceneWithProfileAndHdr) {
 // statistics do and both resolve the curve with the shared exposureScale(). Goal: mean
 // |difference| <= 1/255 and 99th percentile <= 3/255 (the ordered dither alone moves codes
 // by one). Before the two shared one exposure function: 11/255 mean for Reinhard.
+namespace {
+/// `render --op OP --no-adaptation --hdr-out h.exr` against `tonemap h.exr --op OP
+/// --nits-per-unit 1`: the 8-bit codes' difference (fails the test where a command fails).
+std::optional<CodeDifference> renderAgainstTonemap(const std::filesystem::path& dir,
+                                                   const std::string& op) {
+    CliRun r = runChiaro("render -o " + q(dir / "r.png") +
+                             " --size 160x90 --no-adaptation --no-bloom --force --op " + op +
+                             " --hdr-out " + q(dir / "h.exr"),
+                         dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    if (r.code != 0) return std::nullopt;
+    r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
+                      " --nits-per-unit 1 --force --op " + op,
+                  dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    if (r.code != 0) return std::nullopt;
+    const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
+    EXPECT_EQ(a.pixelCount(), b.pixelCount());
+    if (a.pixelCount() != b.pixelCount()) return std::nullopt;
+    return codeDifference(a, b, 255.0f);
+}
+} // namespace
+
 TEST(RenderCli, StillFrameToneMapsLikeChiaroTonemapOfItsHdr) {
     const auto dir = chiaro::testing::tempDir("render_vs_tonemap");
     for (const char* op : {"reinhard", "linear", "ward-contrast", "drago", "aces", "aces-hill",
                            "hable", "pbr-neutral", "agx"}) {
-        CliRun r = runChiaro(std::string("render -o ") + q(dir / "r.png") +
-                                 " --size 160x90 --no-adaptation --no-bloom --force --op " + op +
-                                 " --hdr-out " + q(dir / "h.exr"),
-                             dir);
-        ASSERT_EQ(r.code, 0) << r.err;
-        r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
-                          " --nits-per-unit 1 --force --op " + op,
-                      dir);
-        ASSERT_EQ(r.code, 0) << r.err;
-        const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
-        ASSERT_EQ(a.pixelCount(), b.pixelCount());
-        const CodeDifference d = codeDifference(a, b, 255.0f);
+        const std::optional<CodeDifference> diff = renderAgainstTonemap(dir, op);
+        ASSERT_TRUE(diff) << op;
+        const CodeDifference& d = *diff;
         std::cout << op << ": mean " << d.mean << "/255, p99 " << d.p99 << "/255\n";
         EXPECT_LE(d.mean, 1.0) << op;
         EXPECT_LE(d.p99, 3.0f) << op;
@@ -273,18 +288,9 @@ TEST(RenderCli, HdrDisplaySignalMatchesTonemapOfItsHdr) {
 TEST(RenderCli, LocalOperatorsOnTheGpuMatchTonemapOfTheirHdr) {
     const auto dir = chiaro::testing::tempDir("render_local_operators");
     for (const std::string op : {"reinhard-local", "durand02"}) {
-        CliRun r = runChiaro("render -o " + q(dir / "r.png") +
-                                 " --size 160x90 --no-adaptation --no-bloom --force --op " + op +
-                                 " --hdr-out " + q(dir / "h.exr"),
-                             dir);
-        ASSERT_EQ(r.code, 0) << r.err;
-        r = runChiaro("tonemap " + q(dir / "h.exr") + " " + q(dir / "t.png") +
-                          " --nits-per-unit 1 --force --op " + op,
-                      dir);
-        ASSERT_EQ(r.code, 0) << r.err;
-        const Image a = readImage(dir / "r.png"), b = readImage(dir / "t.png");
-        ASSERT_EQ(a.pixelCount(), b.pixelCount());
-        const CodeDifference d = codeDifference(a, b, 255.0f);
+        const std::optional<CodeDifference> diff = renderAgainstTonemap(dir, op);
+        ASSERT_TRUE(diff) << op;
+        const CodeDifference& d = *diff;
         std::cout << op << ": render vs tonemap mean " << d.mean << "/255, p99 " << d.p99
                   << "/255\n";
         EXPECT_LE(d.mean, 1.0) << op;

@@ -162,6 +162,27 @@ TEST(GpuToneMap, BlueShiftEqualsTheCpu) {
     EXPECT_GT(bluer, 20);
 }
 
+namespace {
+/// Display codes of the GPU output against the CPU's: the mean and 99th percentile of the
+/// absolute differences over every channel, in codes of 255, and the largest.
+struct CodeDiff {
+    double mean = 0;
+    int p99 = 0, max = 0;
+};
+CodeDiff codeDiff(const std::uint8_t* cpuRgb, const std::vector<std::uint8_t>& gpuRgba) {
+    std::vector<int> diff;
+    double sum = 0;
+    for (std::size_t p = 0; p < gpuRgba.size() / 4; ++p)
+        for (std::size_t c = 0; c < 3; ++c) {
+            const int d = std::abs(int(cpuRgb[3 * p + c]) - int(gpuRgba[4 * p + c]));
+            diff.push_back(d);
+            sum += d;
+        }
+    std::sort(diff.begin(), diff.end());
+    return {sum / double(diff.size()), diff[diff.size() * 99 / 100], diff.back()};
+}
+} // namespace
+
 // Reinhard's local operator on the GPU (the pass's local mode) against the CPU operator on
 // the same image and frame luminance: display codes within the stated tolerance (mean at
 // most 1 code of 255, 99th percentile at most 4; llvmpipe measures a mean of 3e-4 codes and
@@ -191,24 +212,12 @@ TEST(GpuToneMap, ReinhardLocalEqualsTheCpuOperator) {
             pass.run(hdr, out, *globalCurve(Operator::Reinhard, settings),
                      frameLuminance(cpu.stats));
             context.check("local tone-mapping pass");
-            const std::vector<std::uint8_t> gpu = readRgba8(out);
-            std::vector<int> diff;
-            double sum = 0;
-            for (std::size_t p = 0; p < std::size_t(w) * std::size_t(h); ++p)
-                for (std::size_t c = 0; c < 3; ++c) {
-                    const int d =
-                        std::abs(int(cpu.encoded.bytes8[3 * p + c]) - int(gpu[4 * p + c]));
-                    diff.push_back(d);
-                    sum += d;
-                }
-            std::sort(diff.begin(), diff.end());
-            const double mean = sum / double(diff.size());
-            const int p99 = diff[diff.size() * 99 / 100];
+            const CodeDiff d = codeDiff(cpu.encoded.bytes8.get(), readRgba8(out));
             std::cout << "reinhard-local " << w << "x" << h << " saturation " << saturation
-                      << ": GPU vs CPU mean " << mean << " codes, p99 " << p99 << ", max "
-                      << diff.back() << "\n";
-            EXPECT_LE(mean, 1.0);
-            EXPECT_LE(p99, 4);
+                      << ": GPU vs CPU mean " << d.mean << " codes, p99 " << d.p99 << ", max "
+                      << d.max << "\n";
+            EXPECT_LE(d.mean, 1.0);
+            EXPECT_LE(d.p99, 4);
         }
     }
     ToneMapPass pass;
@@ -216,27 +225,6 @@ TEST(GpuToneMap, ReinhardLocalEqualsTheCpuOperator) {
     tooMany.scales = 13;
     EXPECT_THROW(pass.setLocal(tooMany), ParameterError);
 }
-
-namespace {
-/// Display codes of the GPU output against the CPU's: the mean and 99th percentile of the
-/// absolute differences over every channel, in codes of 255, and the largest.
-struct CodeDiff {
-    double mean = 0;
-    int p99 = 0, max = 0;
-};
-CodeDiff codeDiff(const std::uint8_t* cpuRgb, const std::vector<std::uint8_t>& gpuRgba) {
-    std::vector<int> diff;
-    double sum = 0;
-    for (std::size_t p = 0; p < gpuRgba.size() / 4; ++p)
-        for (std::size_t c = 0; c < 3; ++c) {
-            const int d = std::abs(int(cpuRgb[3 * p + c]) - int(gpuRgba[4 * p + c]));
-            diff.push_back(d);
-            sum += d;
-        }
-    std::sort(diff.begin(), diff.end());
-    return {sum / double(diff.size()), diff[diff.size() * 99 / 100], diff.back()};
-}
-} // namespace
 
 // Durand 2002 on the GPU's bilateral grid against the CPU operator on the same image: display
 // codes within the stated tolerance (mean at most 1 code of 255, 99th percentile at most 4),
