@@ -296,7 +296,9 @@ TEST(GpuToneMap, DurandBlackFrameAndGridLimit) {
     pass.run(hdr, out, *globalCurve(Operator::Linear, settings), glsl::FrameLuminance{});
     const std::vector<std::uint8_t> codes = readRgba8(out);
     for (std::size_t i = 0; i < codes.size(); ++i) {
-        if (i % 4 != 3) ASSERT_EQ(codes[i], 0) << i;
+        if (i % 4 != 3) {
+            ASSERT_EQ(codes[i], 0) << i;
+        }
     }
     DurandParams tiny;
     tiny.sigmaS = 1.0;
