@@ -59,8 +59,7 @@ void main() {
     DurandCompression dc = durandCompression(-2.0, 6.0, 5.0, 1.0);
     v[14] = vec4(durandIntensity(c.r, c.g, c.b) + float(durandCellOf(9, 0.1, 3) + db.c1 +
                      durandFirstPixel(2, 40, 10.0, 0.1, 4) + durandDepth(-1.0, 3.0, 5.0) + kDurandBins),
-                 db.f + dc.cf + dc.s, durandLog2Scale(0.5, 0.2, dc.cf, dc.s, 0.1),
-                 float(kDurandAnchorTrimmed));
+                 db.f + dc.cf + dc.s, durandLog2Scale(0.5, 0.2, dc.cf, dc.s, 0.1), 1.0);
     v[13] = vec4(hlgEncodeDisplay(bt709ToBt2020(c) * 100.0, 1000.0) +
                      hlgDecodeDisplay(c, 1000.0),
                  pqEncode(100.0) + pqDecode(0.5));

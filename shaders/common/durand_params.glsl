@@ -6,14 +6,6 @@
 #ifndef CHIARO_DURAND_PARAMS_GLSL
 #define CHIARO_DURAND_PARAMS_GLSL
 
-// How the eye's adaptation moves the anchor B_99 (DurandGridParams::anchor): not at all (a
-// still image, as the CPU operator), or by ln(adapted / measured) with the frame measured as
-// the adaptation pass measures it: the log-average of Reinhard's eq. 1, or the trimmed
-// average of an eye adapting over time.
-CHIARO_CONST int kDurandAnchorFrame = 0;
-CHIARO_CONST int kDurandAnchorLogAverage = 1;
-CHIARO_CONST int kDurandAnchorTrimmed = 2;
-
 // Bins of the base layer's histogram, whose percentiles are B_1 and B_99.
 CHIARO_CONST int kDurandBins = 16384;
 
@@ -34,10 +26,10 @@ struct DurandGridParams {
     float fixedScale;   // the splat's integer sums: units per unit of weight
     float baseContrast; // C, ln units
     float saturation;   // the user's, before the compression's share
-    int anchor;         // kDurandAnchor*
     int pad0;
     int pad1;
     int pad2;
+    int pad3;
 };
 
 #endif

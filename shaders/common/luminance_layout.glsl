@@ -35,6 +35,8 @@ layout(std430, binding = 2) buffer Adaptation {
     float targetLuminance;
     float ev100;     // of the adapted luminance (common/exposure.glsl)
     float exposure;  // scale that maps the adapted luminance to middle grey
+    float measuredLuminance; // the frame as the adaptation meters it, before the clamp to
+                             // its range (a manual EV100 pins only the adapted luminance)
 };
 
 int luminanceBin(float L) {

@@ -24,6 +24,7 @@ void main() {
     current = clamp(current, uAdapt.minLuminance, uAdapt.maxLuminance);
     adaptedLuminance = current;
     targetLuminance = target;
+    measuredLuminance = measured;
     ev100 = ev100FromLuminance(current);
     exposure = uAdapt.key / current;
 }

@@ -39,11 +39,11 @@ shared float sOffset; // ln 2^EV - cf B_99'
 void main() {
     frameExposure(); // the adaptation luminance, for the blue shift and the anchor
     if (gl_LocalInvocationIndex == 0u) {
+        // The adaptation pass's own ratio: what the eye is adapted to over what it meters.
         float anchor = 0.0f;
-        if (tmOutput.frameSource == kFrameFromBuffers && grid.anchor != kDurandAnchorFrame) {
-            float measured = grid.anchor == kDurandAnchorLogAverage ? logAverage : trimmedAverage;
-            if (measured > 0.0f && sAdapted > 0.0f) anchor = log(sAdapted / measured);
-        }
+        if (tmOutput.frameSource == kFrameFromBuffers && measuredLuminance > 0.0f &&
+            adaptedLuminance > 0.0f)
+            anchor = log(adaptedLuminance / measuredLuminance);
         sOffset = log(curve.exposure) - compression * (baseHigh + anchor);
     }
     barrier();

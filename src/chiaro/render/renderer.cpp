@@ -136,11 +136,8 @@ struct Renderer::Impl {
                 .blueShift = o.blueShift;
         else if (o.op == Operator::Durand02) // anchored at B_99, moved by the adaptation
             graph
-                .add(std::make_unique<ToneMapPass>(
-                    ts.durand,
-                    o.adaptation || o.ev100 ? glsl::kDurandAnchorTrimmed
-                                            : glsl::kDurandAnchorLogAverage,
-                    *globalCurve(Operator::Linear, ts), o.dither, toneInput, target, o.display))
+                .add(std::make_unique<ToneMapPass>(ts.durand, *globalCurve(Operator::Linear, ts),
+                                                   o.dither, toneInput, target, o.display))
                 .blueShift = o.blueShift;
         else
             graph

@@ -20,7 +20,7 @@ using glsl::luminanceFromEv100;
 
 /// Mirrors the `Adaptation` buffer of shaders/common/luminance_layout.glsl.
 struct AdaptationState {
-    float adaptedLuminance, targetLuminance, ev100, exposure;
+    float adaptedLuminance, targetLuminance, ev100, exposure, measuredLuminance;
 };
 
 /// The C++ mirror of adapt_exposure.comp's std140 AdaptationBlock.

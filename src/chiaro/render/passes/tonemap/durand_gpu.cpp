@@ -20,7 +20,7 @@ int maxDepthFor(float invCellRange) {
 } // namespace
 
 glsl::DurandGridParams durandGridParams(int width, int height, const DurandParams& params,
-                                        float saturation, int anchor) {
+                                        float saturation) {
     params.validate();
     const DurandGridGeometry geo = durandGridGeometry(width, height, params);
     glsl::DurandGridParams g{};
@@ -47,13 +47,12 @@ glsl::DurandGridParams durandGridParams(int width, int height, const DurandParam
     g.fixedScale = float(std::min(double(1 << 24), std::floor(double(1u << 31) / block)));
     g.baseContrast = float(params.baseContrast);
     g.saturation = saturation;
-    g.anchor = anchor;
     return g;
 }
 
 DurandGpu::DurandGpu(const DurandParams& params, const HdrTarget& target,
-                     const std::vector<std::string>& outputDefines, int anchor)
-    : m_params(params), m_anchor(anchor) {
+                     const std::vector<std::string>& outputDefines)
+    : m_params(params) {
     params.validate();
     const int maxDepth = maxDepthFor(durandGridGeometry(1, 1, params).invCellRange);
     m_range = gpu::Program::compute(
@@ -75,7 +74,7 @@ void DurandGpu::dispatch(const gpu::Texture2D& hdr, const gpu::Texture2D& out, G
                          const gpu::Texture2D& blueNoise, float saturation) {
     const int W = hdr.width(), H = hdr.height();
     if (W != m_grid.width || H != m_grid.height || saturation != m_saturation) {
-        const glsl::DurandGridParams g = durandGridParams(W, H, m_params, saturation, m_anchor);
+        const glsl::DurandGridParams g = durandGridParams(W, H, m_params, saturation);
         const bool resized = W != m_grid.width || H != m_grid.height;
         m_grid = g, m_saturation = saturation;
         const DurandBlock block{g};

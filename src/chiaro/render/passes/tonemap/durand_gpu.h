@@ -14,8 +14,8 @@
 // What differs from the CPU: the percentiles come from the histogram rather than an exact
 // selection (the tests bound the effect); the grid spans at most kDurandMaxRange ln units
 // (21 decades) below the brightest pixel, darker pixels sharing its bottom cell; with the
-// renderer's eye adaptation the anchor B_99 moves by ln(adapted / measured)
-// (durand_output.comp). Parameters: DurandGridParams (common/durand_params.glsl).
+// renderer's eye adaptation the anchor B_99 moves by the adaptation buffer's ln(adapted /
+// measured) (durand_output.comp). Parameters: DurandGridParams (common/durand_params.glsl).
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/hdr_target.h"
@@ -46,14 +46,14 @@ inline constexpr std::uint64_t kDurandMaxGridBytes = std::uint64_t(1) << 30;
 /// The block for frames of width × height (throws ParameterError when its grid would take
 /// more than kDurandMaxGridBytes: a sigma_s of a few pixels on a large frame).
 glsl::DurandGridParams durandGridParams(int width, int height, const DurandParams& params,
-                                        float saturation, int anchor);
+                                        float saturation);
 
 class DurandGpu {
   public:
     /// Compiles the programs for input textures stored as `target` says, writing the
     /// display signal the defines `outputDefines` choose (ToneMapPass's).
     DurandGpu(const DurandParams& params, const HdrTarget& target,
-              const std::vector<std::string>& outputDefines, int anchor);
+              const std::vector<std::string>& outputDefines);
     /// Maps `hdr` into `out` (`outFormat`: RGBA8 or RGBA16): the ToneMapBlock at uniform
     /// binding 0 and, for the frame from buffers, the luminance and adaptation buffers at
     /// storage bindings 1 and 2 are the caller's; `saturation` is the curve's.
@@ -69,7 +69,6 @@ class DurandGpu {
 
   private:
     DurandParams m_params;
-    int m_anchor;
     gpu::Program m_range, m_splat, m_blur, m_slice, m_percentiles, m_output;
     gpu::Buffer m_block, m_frame, m_taps, m_gridA, m_gridB;
     gpu::Texture2D m_l, m_base;

@@ -38,16 +38,15 @@ ToneMapPass::ToneMapPass(const ReinhardLocalParams& local, const glsl::GlobalCur
     setLocal(local);
 }
 
-ToneMapPass::ToneMapPass(const DurandParams& durand, int anchor, const glsl::GlobalCurve& curve,
-                         Dither d, std::string input, const HdrTarget& target, DisplaySignal signal)
+ToneMapPass::ToneMapPass(const DurandParams& durand, const glsl::GlobalCurve& curve, Dither d,
+                         std::string input, const HdrTarget& target, DisplaySignal signal)
     : ToneMapPass(curve, d, std::move(input), target, signal) {
-    setDurand(durand, anchor);
+    setDurand(durand);
 }
 
-void ToneMapPass::setDurand(const DurandParams& durand, int anchor) {
+void ToneMapPass::setDurand(const DurandParams& durand) {
     m_local.reset();
-    m_durand =
-        std::make_unique<DurandGpu>(durand, m_target, toneMapDefines(m_target, m_signal), anchor);
+    m_durand = std::make_unique<DurandGpu>(durand, m_target, toneMapDefines(m_target, m_signal));
 }
 
 std::optional<DurandGpu::Report> ToneMapPass::durandReport() const {

@@ -59,8 +59,8 @@ struct DisplaySignal {
 ///
 /// With DurandParams it is Durand & Dorsey 2002's bilateral operator on a bilateral grid
 /// instead (durand_gpu.h): the curve gives only its exposure (2^EV) and saturation; the
-/// operator anchors itself at the frame's B_99, moved by the eye's adaptation as `anchor`
-/// (kDurandAnchor*) says.
+/// operator anchors itself at the frame's B_99, moved (with the frame from the GPU's
+/// buffers) by the adaptation's ln(adapted / measured).
 class ToneMapPass final : public RenderPass {
   public:
     Dither dither = Dither::None; ///< before 8-bit quantisation, as the CPU encoder's
@@ -79,13 +79,12 @@ class ToneMapPass final : public RenderPass {
     ToneMapPass(const ReinhardLocalParams& local, const glsl::GlobalCurve& curve, Dither dither,
                 std::string input, const HdrTarget& target = {}, DisplaySignal signal = {});
     /// Durand 2002 (see above); `curve` gives the exposure and saturation (a linear curve).
-    ToneMapPass(const DurandParams& durand, int anchor, const glsl::GlobalCurve& curve,
-                Dither dither, std::string input, const HdrTarget& target = {},
-                DisplaySignal signal = {});
+    ToneMapPass(const DurandParams& durand, const glsl::GlobalCurve& curve, Dither dither,
+                std::string input, const HdrTarget& target = {}, DisplaySignal signal = {});
     /// Makes a standalone pass (run/runAuto) the local operator; ParameterError past 12 scales.
     void setLocal(const ReinhardLocalParams& local);
-    /// Makes a standalone pass Durand 2002's operator, anchored as `anchor` says.
-    void setDurand(const DurandParams& durand, int anchor = glsl::kDurandAnchorFrame);
+    /// Makes a standalone pass Durand 2002's operator.
+    void setDurand(const DurandParams& durand);
     /// The Durand operator's state after the last frame (a read-back), if it is one.
     std::optional<DurandGpu::Report> durandReport() const;
     /// Maps `hdr` into `out` (RGBA8, or RGBA16 for an HDR signal; same size) for a frame of

@@ -302,13 +302,13 @@ TEST(GpuToneMap, DurandBlackFrameAndGridLimit) {
     }
     DurandParams tiny;
     tiny.sigmaS = 1.0;
-    EXPECT_THROW(durandGridParams(8192, 8192, tiny, 1, glsl::kDurandAnchorFrame), ParameterError);
-    EXPECT_NO_THROW(durandGridParams(3840, 2160, DurandParams{}, 1, glsl::kDurandAnchorFrame));
+    EXPECT_THROW(durandGridParams(8192, 8192, tiny, 1), ParameterError);
+    EXPECT_NO_THROW(durandGridParams(3840, 2160, DurandParams{}, 1));
 }
 
 TEST(GpuToneMap, DurandBlockLayoutMatchesItsCppMirror) {
     EglContext context;
-    const DurandGpu durand(DurandParams{}, HdrTarget{}, {}, glsl::kDurandAnchorFrame);
+    const DurandGpu durand(DurandParams{}, HdrTarget{}, {});
     const gpu::Program& program = durand.outputProgram();
 #define CHIARO_EXPECT_OFFSET(member)                                                               \
     EXPECT_EQ(program.blockMemberOffset("grid." #member), int(offsetof(DurandBlock, grid.member))) \
@@ -329,7 +329,6 @@ TEST(GpuToneMap, DurandBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(fixedScale);
     CHIARO_EXPECT_OFFSET(baseContrast);
     CHIARO_EXPECT_OFFSET(saturation);
-    CHIARO_EXPECT_OFFSET(anchor);
 #undef CHIARO_EXPECT_OFFSET
 }
 
@@ -345,7 +344,7 @@ TEST(GpuToneMap, DurandAnchorFollowsTheAdaptation) {
     settings.exposureEv = -3; // the brightened picture stays below 1
     const glsl::GlobalCurve curve = *globalCurve(Operator::Linear, settings);
     ToneMapPass pass;
-    pass.setDurand({}, glsl::kDurandAnchorLogAverage);
+    pass.setDurand({});
     pass.run(hdr, out, curve, glsl::FrameLuminance{}, false);
     const std::vector<std::uint8_t> still = readRgba8(out);
     auto meanOf = [](const std::vector<std::uint8_t>& v) {
@@ -356,8 +355,11 @@ TEST(GpuToneMap, DurandAnchorFollowsTheAdaptation) {
     };
     const float logAverage = 2.5f; // any: only the ratio matters
     for (float adaptedOverMeasured : {1.0f, 0.25f}) {
-        const float result[8] = {logAverage, 0, 0, 0, 0, logAverage, 0, 0};
-        const float adaptation[4] = {logAverage * adaptedOverMeasured, logAverage, 0, 0};
+        // The ratio is the adaptation buffer's (adapted, target, EV100, exposure, measured);
+        // the luminance result's log-average plays no part.
+        const float result[8] = {9 * logAverage, 0, 0, 0, 0, logAverage, 0, 0};
+        const float adaptation[5] = {logAverage * adaptedOverMeasured, logAverage, 0, 0,
+                                     logAverage};
         const Buffer luminance(sizeof(result), result), adapt(sizeof(adaptation), adaptation);
         pass.runAuto(hdr, out, curve, luminance, adapt, false);
         const std::vector<std::uint8_t> moved = readRgba8(out);
