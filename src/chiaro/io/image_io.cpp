@@ -99,6 +99,14 @@ class OiioInput {
 
 } // namespace
 
+void ReadOptions::checkPixels(const fs::path& path, int width, int height) const {
+    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+    if (pixels > maxPixels)
+        throw IoError(path.string(),
+                      fmt::format("{}x{} = {} pixels exceeds the limit of {} (--max-pixels)", width,
+                                  height, pixels, maxPixels));
+}
+
 ImageInfo readImageInfo(const fs::path& path) {
     checkReadable(path);
     if (looksLikePfm(path)) return readPfmInfo(path);
@@ -118,11 +126,7 @@ Image readImage(const fs::path& path, const ReadOptions& options, ImageInfo* inf
         throw IoError(path.string(), fmt::format("invalid image size {}x{} with {} channels",
                                                  h.width, h.height, h.channels));
     if (h.depth > 1) throw IoError(path.string(), "volume images are not supported");
-    const std::uint64_t pixels = std::uint64_t(h.width) * std::uint64_t(h.height);
-    if (pixels > options.maxPixels)
-        throw IoError(path.string(),
-                      fmt::format("{}x{} = {} pixels exceeds the limit of {} (--max-pixels)",
-                                  h.width, h.height, pixels, options.maxPixels));
+    options.checkPixels(path, h.width, h.height);
 
     // Read the colour channels straight into the RGB image: no full-file staging copy.
     const int colourChannels = h.channels >= 3 ? 3 : 1;

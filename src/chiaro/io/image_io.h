@@ -44,6 +44,9 @@ struct ReadOptions {
     std::uint64_t maxPixels = std::uint64_t(1) << 28;
     /// Divide Radiance pixels by their EXPOSURE= header.
     bool applyExposureHeader = true;
+    /// Throws IoError naming `path` when width × height exceeds maxPixels (every reader
+    /// asks before it allocates).
+    void checkPixels(const std::filesystem::path& path, int width, int height) const;
 };
 
 /// Reads an image as linear float RGB. Throws IoError naming the file and the problem.

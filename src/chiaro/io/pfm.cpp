@@ -124,11 +124,7 @@ Image readPfm(const fs::path& path, const ReadOptions& options, ImageInfo* infoO
     const Fd fd(path);
     if (fd.get() < 0) throw IoError(path.string(), std::strerror(errno));
     const PfmHeader h = parseHeader(path, fd.get());
-    const std::uint64_t pixels = std::uint64_t(h.width) * std::uint64_t(h.height);
-    if (pixels > options.maxPixels)
-        throw IoError(path.string(),
-                      fmt::format("{}x{} = {} pixels exceeds the limit of {} (--max-pixels)",
-                                  h.width, h.height, pixels, options.maxPixels));
+    options.checkPixels(path, h.width, h.height);
     const std::size_t rowBytes = std::size_t(h.width) * std::size_t(h.channels) * sizeof(float);
     const std::uint64_t need = std::uint64_t(rowBytes) * std::uint64_t(h.height);
     if (h.fileSize < h.dataOffset || h.fileSize - h.dataOffset < need)
