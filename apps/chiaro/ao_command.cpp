@@ -3,6 +3,7 @@
 #include "ao_eval_command.h"
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/ao/texel_bake.h"
+#include "chiaro/core/batch.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/io/image_io.h"
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -30,6 +32,7 @@ struct AoCommand::Options {
     CLI::App* render = nullptr;
     std::unique_ptr<AoEvalCommand> eval;
     // shared
+    std::vector<std::string> meshes; ///< bake: one, or a batch's with -o DIR/; render: one
     std::string mesh, output, maxDistance = "inf", statsJson;
     AoFalloff falloff = AoFalloff::None;
     AoSampler sampler = AoSampler::Sobol;
@@ -44,6 +47,10 @@ struct AoCommand::Options {
     std::string mode, gltf;
     int resolution = 1024, padding = 4;
     bool ascii = false;
+    // bake batch
+    std::string suffix, format = "ply";
+    bool skipExisting = false;
+    CLI::Option *suffixOption = nullptr, *formatOption = nullptr, *skipOption = nullptr;
     // render
     std::string eye, target, up = "0,1,0", size = "1280x720";
     float fov = 40.0f;
@@ -54,7 +61,7 @@ struct AoCommand::Options {
 namespace {
 
 void addShared(CLI::App* c, AoCommand::Options& o) {
-    c->add_option("MESH", o.mesh,
+    c->add_option("MESH", o.meshes,
                   "Mesh: .obj .ply .gltf .glb .fbx (anything assimp reads), or a generated "
                   "one: builtin:demo, builtin:bumpy-sphere")
         ->required();
@@ -140,7 +147,8 @@ WriteOptions dataWriteOptions(int bits) {
 }
 
 // `outputs` learns the files the mesh was read from (a glTF's buffers are inputs too).
-Mesh loadMesh(const AoCommand::Options& o, const Logger& log, OutputSet& outputs) {
+Mesh loadMesh(const AoCommand::Options& o, const std::string& path, const Logger& log,
+              OutputSet& outputs) {
     ImportOptions io;
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
@@ -149,8 +157,8 @@ Mesh loadMesh(const AoCommand::Options& o, const Logger& log, OutputSet& outputs
     MeshReport report;
     std::string_view builtin;
     Mesh mesh =
-        isBuiltinMesh(o.mesh, &builtin) ? builtinMesh(builtin) : importMesh(o.mesh, io, &report);
-    for (const auto& w : report.warnings()) log.warn("{}: {}", o.mesh, w);
+        isBuiltinMesh(path, &builtin) ? builtinMesh(builtin) : importMesh(path, io, &report);
+    for (const auto& w : report.warnings()) log.warn("{}: {}", path, w);
     outputs.addInputs(report.files);
     if (o.needUvs && !mesh.hasUvs())
         throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
@@ -179,60 +187,79 @@ ProgressMode progressMode(const AoCommand::Options& o, bool quiet) {
     return quiet ? ProgressMode::Never : (o.progress ? ProgressMode::Always : ProgressMode::Auto);
 }
 
-int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
-    const std::string ext = extensionOf(o.output);
-    const bool meshOut = ext == ".ply" || ext == ".gltf" || ext == ".glb";
-    std::string mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
-    if (mode == "vertex" && !meshOut)
-        throw UsageError(fmt::format("{}: vertex mode writes .ply, .gltf or .glb", o.output));
-    if (mode == "texel" && meshOut)
+/// What bake writes for one mesh: where (the OutputSet's temporaries, in the order of
+/// bakeOutputs()) and how.
+struct BakePlan {
+    std::string mode; ///< "vertex" or "texel"
+    std::string ext;  ///< of the main output
+    WriteOptions wo;
+};
+
+/// The mode and checks for an output named `output`; UsageError before anything is read.
+BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
+    BakePlan plan;
+    plan.ext = extensionOf(output);
+    const bool meshOut = plan.ext == ".ply" || plan.ext == ".gltf" || plan.ext == ".glb";
+    plan.mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
+    if (plan.mode == "vertex" && !meshOut)
+        throw UsageError(
+            fmt::format("{}: vertex mode writes .ply, .gltf or .glb", output.string()));
+    if (plan.mode == "texel" && meshOut)
         throw UsageError(fmt::format("{}: texel mode writes an AO map (.png .exr .tif); add "
                                      "--gltf FILE for the mesh with it",
-                                     o.output));
-    const WriteOptions wo = dataWriteOptions(o.bits);
-    wo.encode.validate();
-    if (mode == "texel") texelParams(o).validate();
-    std::vector<fs::path> outputs = {o.output};
-    if (mode == "texel") {
-        checkOutputFormat(o.output, wo);
-        if (o.bentNormals) outputs.push_back(sibling(o.output, "_bent", ext));
+                                     output.string()));
+    plan.wo = dataWriteOptions(o.bits);
+    plan.wo.encode.validate();
+    if (plan.mode == "texel") {
+        texelParams(o).validate();
+        checkOutputFormat(output, plan.wo);
+    } else if (!o.gltf.empty()) {
+        throw UsageError("--gltf is for texel mode; in vertex mode give -o FILE.glb");
+    }
+    toParams(o, nullptr); // every option is checked before the mesh is read
+    return plan;
+}
+
+/// The files one bake writes: the output, its bent normals (texel mode), --gltf.
+std::vector<fs::path> bakeOutputs(const AoCommand::Options& o, const BakePlan& plan,
+                                  const fs::path& output) {
+    std::vector<fs::path> outputs = {output};
+    if (plan.mode == "texel") {
+        if (o.bentNormals) outputs.push_back(sibling(output, "_bent", plan.ext));
         if (!o.gltf.empty()) {
             const std::string g = extensionOf(o.gltf);
             if (g != ".gltf" && g != ".glb")
                 throw UsageError(fmt::format("{}: --gltf must end in .gltf or .glb", o.gltf));
             outputs.push_back(o.gltf);
         }
-    } else if (!o.gltf.empty()) {
-        throw UsageError("--gltf is for texel mode; in vertex mode give -o FILE.glb");
     }
-    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
-    OutputSet files({o.mesh}, o.force);
-    std::vector<fs::path> temp;
-    for (const auto& out : outputs) temp.push_back(files.add(out));
-    toParams(o, nullptr); // every option is checked before the mesh is read
+    return outputs;
+}
 
-    o.needUvs = mode == "texel";
-    const Mesh mesh = loadMesh(o, log, files);
+/// Bakes `mesh` and writes the outputs' temporaries `temp` (bakeOutputs()' order); returns
+/// the statistics JSON.
+json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh& mesh,
+                  const std::string& meshName, OutputSet& files, const std::vector<fs::path>& temp,
+                  const Logger& log, ProgressBar* bar) {
     const Bounds bounds = mesh.bounds();
     const AoParams params = toParams(o, &bounds);
     EmbreeDevice device;
     const EmbreeScene scene(device, mesh);
-    ProgressBar bar("ao bake", 0, progressMode(o, quiet));
     AoStats stats;
     json extra;
-    if (mode == "vertex") {
-        const VertexAo v = bakeVertexAo(scene, mesh, params, /*bentNormals=*/true, &bar);
-        bar.finish();
+    if (plan.mode == "vertex") {
+        const VertexAo v = bakeVertexAo(scene, mesh, params, /*bentNormals=*/true, bar);
         stats = v.stats;
         const MeshExport view{mesh.positions,
                               mesh.normals,
                               mesh.uvs,
                               mesh.triangles,
                               v.ao,
-                              o.bentNormals || ext == ".ply" ? std::span<const glm::vec3>(v.bent)
-                                                             : std::span<const glm::vec3>(),
+                              o.bentNormals || plan.ext == ".ply"
+                                  ? std::span<const glm::vec3>(v.bent)
+                                  : std::span<const glm::vec3>(),
                               nullptr};
-        if (ext == ".ply")
+        if (plan.ext == ".ply")
             files.write(temp[0], [&](const fs::path& p) {
                 writePly(p, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
             });
@@ -240,15 +267,15 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
             files.write(temp[0], [&](const fs::path& p) { writeGltf(p, view); });
         extra = {{"mode", "vertex"}, {"points", mesh.vertexCount()}};
     } else {
-        const AoMaps maps = bakeAoMaps(scene, mesh, params, texelParams(o), &bar);
-        bar.finish();
+        const AoMaps maps = bakeAoMaps(scene, mesh, params, texelParams(o), bar);
         stats = maps.stats;
         std::size_t k = 0;
-        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, maps.ao, wo); });
+        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, maps.ao, plan.wo); });
         if (o.bentNormals)
             files.write(temp[k++], [&](const fs::path& p) {
-                writeImage(p, encodeNormals(maps.bent, fileKindOf(o.output) == FileKind::Integer),
-                           wo);
+                writeImage(
+                    p, encodeNormals(maps.bent, fileKindOf("x" + plan.ext) == FileKind::Integer),
+                    plan.wo);
             });
         if (!o.gltf.empty()) {
             const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
@@ -260,16 +287,136 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
                  {"resolution", o.resolution},
                  {"padding", o.padding}};
     }
-    report(log, "ao bake", stats, scene.buildSeconds());
-    if (!o.statsJson.empty()) {
-        json j = statsJson(stats, scene.buildSeconds(), params);
-        j.update(extra);
-        j["mesh"] = o.mesh;
-        j["triangles"] = mesh.triangleCount();
+    report(log, fmt::format("ao bake {}", meshName).c_str(), stats, scene.buildSeconds());
+    json j = statsJson(stats, scene.buildSeconds(), params);
+    j.update(extra);
+    j["mesh"] = meshName;
+    j["triangles"] = mesh.triangleCount();
+    return j;
+}
+
+int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
+    const BakePlan plan = planBake(o, o.output);
+    std::vector<fs::path> outputs = bakeOutputs(o, plan, o.output);
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    OutputSet files({o.mesh}, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
+
+    o.needUvs = plan.mode == "texel";
+    const Mesh mesh = loadMesh(o, o.mesh, log, files);
+    ProgressBar bar("ao bake", 0, progressMode(o, quiet));
+    const json j = bakeAndWrite(o, plan, mesh, o.mesh, files, temp, log, &bar);
+    bar.finish();
+    if (!o.statsJson.empty())
         files.write(temp.back(), [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
-    }
     files.commit();
     for (const auto& out : outputs) log.info("wrote {}", out.string());
+    return 0;
+}
+
+/// `ao bake MESH... -o DIR/`: every mesh into DIR/<stem><suffix>.<format>, the next mesh
+/// read while this one bakes (chiaro/core/batch.h).
+int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
+    if (!o.gltf.empty()) throw UsageError("--gltf is for one mesh, not a batch (-o DIR/)");
+    const fs::path dir = o.output;
+    struct Item {
+        std::string mesh;
+        fs::path output;
+    };
+    std::vector<Item> items;
+    std::vector<std::string> skipped;
+    std::map<fs::path, std::string> byOutput;
+    for (const std::string& mesh : o.meshes) {
+        std::string_view builtin;
+        const std::string stem =
+            isBuiltinMesh(mesh, &builtin) ? std::string(builtin) : fs::path(mesh).stem().string();
+        const fs::path out = dir / (stem + o.suffix + "." + o.format);
+        if (auto [at, fresh] = byOutput.emplace(out.lexically_normal(), mesh); !fresh)
+            throw UsageError(fmt::format("{} and {} would both write {} (add --suffix, or batch "
+                                         "them separately)",
+                                         at->second, mesh, out.string()));
+        std::error_code ec;
+        if (o.skipExisting && fs::exists(out, ec))
+            skipped.push_back(mesh);
+        else
+            items.push_back({mesh, out});
+    }
+    const BakePlan plan = planBake(o, dir / ("x." + o.format));
+    o.needUvs = plan.mode == "texel";
+    TemporaryFolder folder(dir);
+
+    struct Loaded {
+        Mesh mesh;
+        std::unique_ptr<OutputSet> files;
+        std::vector<fs::path> temp;
+    };
+    json meshes = json::array(), failures = json::array();
+    std::uint64_t rays = 0;
+    ProgressBar progress("ao bake", items.size(), progressMode(o, quiet));
+    BatchHooks hooks;
+    hooks.describe = [&](std::size_t i, std::exception_ptr e) -> std::string {
+        try {
+            std::rethrow_exception(e);
+        } catch (const IoError& x) {
+            return x.what();
+        } catch (const ParameterError& x) {
+            return fmt::format("{}: {} {}", items[i].mesh, optionFor(x.parameter()), x.problem());
+        } catch (const std::exception& x) {
+            return fmt::format("{}: {}", items[i].mesh, x.what());
+        }
+    };
+    hooks.onFailure = [&](const BatchFailure& f) {
+        progress.print("chiaro: " + f.message);
+        failures.push_back({{"mesh", items[f.index].mesh}, {"error", f.message}});
+    };
+    hooks.onItem = [&](std::size_t, bool) { progress.add(1); };
+    // The log is quiet inside the batch but for warnings: the summary says what was done.
+    const Logger itemLog(quiet ? LogLevel::Quiet : LogLevel::Warning);
+    const BatchReport report = chiaro::runBatch(
+        items.size(),
+        [&](std::size_t i) {
+            Loaded l;
+            l.files = std::make_unique<OutputSet>(std::vector<fs::path>{items[i].mesh}, o.force);
+            for (const auto& out : bakeOutputs(o, plan, items[i].output))
+                l.temp.push_back(l.files->add(out));
+            l.mesh = loadMesh(o, items[i].mesh, itemLog, *l.files);
+            return l;
+        },
+        [&](std::size_t i, Loaded l) {
+            json j =
+                bakeAndWrite(o, plan, l.mesh, items[i].mesh, *l.files, l.temp, itemLog, nullptr);
+            l.files->commit();
+            folder.keep();
+            rays += j["rays"].get<std::uint64_t>();
+            j["output"] = items[i].output.string();
+            meshes.push_back(std::move(j));
+            return 0;
+        },
+        [](std::size_t, int) {}, BatchOverlap::Process, hooks);
+    progress.finish();
+    if (!skipped.empty()) folder.keep();
+    log.info("{} meshes -> {}: {} written, {} skipped, {} failed; {:.3g} M rays in {:.2f} s",
+             o.meshes.size(), dir.string(), report.done, skipped.size(), report.failures.size(),
+             double(rays) * 1e-6, report.seconds);
+    if (!o.statsJson.empty()) {
+        const json j = {{"output_dir", dir.string()},
+                        {"count", o.meshes.size()},
+                        {"written", report.done},
+                        {"skipped", skipped},
+                        {"failures", failures},
+                        {"meshes", meshes},
+                        {"rays", rays},
+                        {"seconds", report.seconds}};
+        writeText(o.statsJson, j.dump(2) + "\n");
+    }
+    if (!report.failures.empty()) {
+        std::string names;
+        for (const BatchFailure& f : report.failures)
+            names += (names.empty() ? "" : ", ") + items[f.index].mesh;
+        throw Error(fmt::format("{} of {} meshes failed: {}", report.failures.size(),
+                                o.meshes.size(), names));
+    }
     return 0;
 }
 
@@ -306,7 +453,7 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
         c.validate();
     }
 
-    const Mesh mesh = loadMesh(o, log, files);
+    const Mesh mesh = loadMesh(o, o.mesh, log, files);
     const Bounds bounds = mesh.bounds();
     Camera camera = frameBounds(bounds, width, height, o.fov);
     if (eye) camera.eye = *eye;
@@ -362,8 +509,17 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     addShared(o.bake, o);
     o.bake
         ->add_option("-o,--output", o.output,
-                     "Vertex mode: .ply or .gltf/.glb; texel mode: the AO map .png .exr .tif")
+                     "Vertex mode: .ply or .gltf/.glb; texel mode: the AO map .png .exr .tif; a "
+                     "folder (DIR/) for a batch of meshes, each written as "
+                     "DIR/<stem><suffix>.<format>")
         ->required();
+    o.suffixOption = o.bake->add_option("--suffix", o.suffix, "Batch: added to each output's stem");
+    o.formatOption =
+        o.bake->add_option("--format", o.format, "Batch: the outputs' format (and so the mode)")
+            ->check(CLI::IsMember({"ply", "glb", "gltf", "png", "exr", "tif"}))
+            ->capture_default_str();
+    o.skipOption = o.bake->add_flag("--skip-existing", o.skipExisting,
+                                    "Batch: leave meshes whose output exists alone (resume)");
     o.bake->add_option("--mode", o.mode, "vertex or texel (default: from the output's extension)")
         ->check(CLI::IsMember({"vertex", "texel"}));
     o.bake
@@ -386,7 +542,9 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                    "Examples:\n"
                    "  chiaro ao bake bunny.obj -o bunny_ao.ply --samples 256\n"
                    "  chiaro ao bake spot.obj -o spot_ao.png --resolution 2048 --gltf spot_ao.glb\n"
-                   "  chiaro ao bake scene.glb -o ao.exr --max-distance local --falloff smooth");
+                   "  chiaro ao bake scene.glb -o ao.exr --max-distance local --falloff smooth\n"
+                   "  chiaro ao bake assets/*.obj -o baked/ --format glb --skip-existing   a "
+                   "batch");
 
     o.eval = std::make_unique<AoEvalCommand>(*o.ao);
 
@@ -426,8 +584,26 @@ int AoCommand::run(const Logger& log, bool quiet) const {
     if (m->threads > 0)
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
     if (m->eval->selected()) return m->eval->run(log, quiet);
-    if (*m->bake) return runBake(*m, log, quiet);
-    return runRender(*m, log, quiet);
+    Options& o = *m;
+    if (*o.bake) {
+        // A batch: -o names a folder (an existing one, or with a trailing /), or many meshes.
+        std::error_code ec;
+        const bool toFolder =
+            !o.output.empty() && (o.output.back() == '/' || fs::is_directory(o.output, ec));
+        if (toFolder) return runBakeBatch(o, log, quiet);
+        for (const CLI::Option* batchOnly : {o.suffixOption, o.formatOption, o.skipOption})
+            if (batchOnly->count() > 0)
+                throw UsageError(batchOnly->get_name() + " is for batches: -o DIR/");
+        if (o.meshes.size() != 1)
+            throw UsageError(fmt::format("{} meshes given: a batch writes into a folder, -o DIR/",
+                                         o.meshes.size()));
+        o.mesh = o.meshes[0];
+        return runBake(o, log, quiet);
+    }
+    if (o.meshes.size() != 1)
+        throw UsageError(fmt::format("ao render takes one MESH ({} given)", o.meshes.size()));
+    o.mesh = o.meshes[0];
+    return runRender(o, log, quiet);
 }
 
 } // namespace chiaro::cli

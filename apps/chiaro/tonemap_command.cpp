@@ -1,11 +1,15 @@
 #include "tonemap_command.h"
 
+#include "chiaro/core/batch.h"
 #include "chiaro/core/error.h"
+#include "chiaro/core/memory.h"
+#include "chiaro/core/progress.h"
 #include "cli_util.h"
 
 #include <cctype>
 #include <chrono>
 #include <fmt/format.h>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -71,11 +75,23 @@ json frameJson(const ToneMapResult& r, const std::string& in, const std::string&
 TonemapCommand::TonemapCommand(CLI::App& app)
     : m_cmd(app.add_subcommand("tonemap", "Tone-map an HDR image to a display image")) {
     CLI::App* tm = m_cmd;
-    tm->add_option("IN", m_in, "Input HDR image")->required();
-    tm->add_option(
-          "OUT", m_out,
-          "Output image: .png .jpg .tif .avif (display-encoded) or .exr .pfm .hdr (linear)")
+    tm->add_option("FILES", m_files,
+                   "IN OUT: the input HDR image and the output image, .png .jpg .tif .avif "
+                   "(display-encoded) or .exr .pfm .hdr (linear); or IN... with -o DIR: a batch")
         ->required();
+    tm->add_option("-o,--output-dir", m_outDir,
+                   "Batch: tone-map every FILE into DIR/<input stem><suffix>.<format> in one "
+                   "process (made if missing); a file that fails is reported and the rest go on "
+                   "(exit code 2 if any failed)");
+    m_suffixOption = tm->add_option("--suffix", m_suffix, "Batch: added to each output's stem");
+    m_formatOption = tm->add_option("--format", m_format, "Batch: the outputs' format")
+                         ->check(CLI::IsMember({"png", "jpg", "tif", "avif", "exr", "pfm", "hdr"}))
+                         ->capture_default_str();
+    m_skipOption =
+        tm->add_flag("--skip-existing", m_skipExisting,
+                     "Batch: leave files whose output exists alone (resume an interrupted batch)");
+    m_progressOption = tm->add_flag("--progress", m_progress,
+                                    "Batch: show progress even when stderr is not a terminal");
     tm->add_option("--op", m_op, "Operator (`chiaro operators` describes each)")
         ->check(CLI::IsMember(operatorNames()))
         ->capture_default_str();
@@ -142,12 +158,12 @@ TonemapCommand::TonemapCommand(CLI::App& app)
         "BT.2020)\n"
         "  chiaro tonemap 'f_%04d.exr' 'f_%04d.png' --op mantiuk08 --fps 30   a sequence, the "
         "eye adapting\n"
+        "  chiaro tonemap shots/*.exr -o previews/ --suffix _rh --skip-existing   a batch in one "
+        "process\n"
         "Exit codes: 0 ok, 1 usage error, 2 input/output error.");
 }
 
-int TonemapCommand::run(const Logger& log, bool) const {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
+int TonemapCommand::run(const Logger& log, bool quiet) const {
     const Operator op = parseOperator(m_op);
     ToneMapSettings settings = toSettings(m_operator);
     const bool hdrDisplay = m_display != "sdr";
@@ -174,14 +190,32 @@ int TonemapCommand::run(const Logger& log, bool) const {
     if (!m_qualityPath.empty() && hdrDisplay)
         throw UsageError("--quality-json: TMQI scores SDR images (drop --display " + m_display +
                          ")");
-    if (FramePattern::parse(m_in) || FramePattern::parse(m_out)) {
+    if (!m_outDir.empty()) return runBatch(log, quiet, op, std::move(settings), wo);
+    for (const CLI::Option* batchOnly :
+         {m_suffixOption, m_formatOption, m_skipOption, m_progressOption})
+        if (batchOnly->count() > 0)
+            throw UsageError(batchOnly->get_name() + " is for batches: add -o DIR");
+    if (m_files.size() != 2)
+        throw UsageError(fmt::format("tonemap takes IN OUT, or IN... -o DIR for a batch ({} "
+                                     "files given)",
+                                     m_files.size()));
+    const std::string &input = m_files[0], &output = m_files[1];
+    if (FramePattern::parse(input) || FramePattern::parse(output)) {
         if (!m_qualityPath.empty())
             throw UsageError("--quality-json scores one image, not a sequence");
-        return runSequence(log, op, std::move(settings), wo);
+        return runSequence(log, op, std::move(settings), wo, input, output);
     }
-    checkOutputFormat(m_out, wo); // every check before the input is read
-    OutputSet outputs({m_in}, m_force);
-    const fs::path out = outputs.add(m_out);
+    return runSingle(log, op, std::move(settings), wo, input, output);
+}
+
+int TonemapCommand::runSingle(const Logger& log, Operator op, ToneMapSettings settings,
+                              const WriteOptions& wo, const std::string& input,
+                              const std::string& output) const {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    checkOutputFormat(output, wo); // every check before the input is read
+    OutputSet outputs({input}, m_force);
+    const fs::path out = outputs.add(output);
     const fs::path statsOut = m_statsPath.empty() ? fs::path() : outputs.add(m_statsPath);
     const fs::path curveOut = m_curvePath.empty() ? fs::path() : outputs.add(m_curvePath);
     const fs::path qualityOut = m_qualityPath.empty() ? fs::path() : outputs.add(m_qualityPath);
@@ -190,21 +224,21 @@ int TonemapCommand::run(const Logger& log, bool) const {
         return std::chrono::duration<double, std::milli>(b - a).count();
     };
     ImageInfo inputInfo;
-    Image scene = readInput(m_in, m_operator.maxPixels, &inputInfo);
+    Image scene = readInput(input, m_operator.maxPixels, &inputInfo);
     if (!m_qualityPath.empty() && (scene.width() < kTmqiMinSide || scene.height() < kTmqiMinSide))
         throw UsageError(fmt::format("{}: --quality-json needs at least {}x{} pixels (TMQI's "
                                      "window at its fifth scale); the image is {}x{}",
-                                     m_in, kTmqiMinSide, kTmqiMinSide, scene.width(),
+                                     input, kTmqiMinSide, kTmqiMinSide, scene.width(),
                                      scene.height()));
     applyFileUnits(m_operator, inputInfo, settings);
     const int width = scene.width(), height = scene.height();
     const auto readDone = Clock::now();
     // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.
-    const bool integerOut = fileKindOf(m_out) == FileKind::Integer;
+    const bool integerOut = fileKindOf(output) == FileKind::Integer;
     const ToneMapResult r =
         toneMap(std::move(scene), op, settings, integerOut ? &wo.encode : nullptr);
     const auto mapDone = Clock::now();
-    for (const auto& w : r.warnings) log.warn("{}: {}", m_in, w);
+    for (const auto& w : r.warnings) log.warn("{}: {}", input, w);
     if (integerOut)
         outputs.write(out, [&](const fs::path& p) { writeEncoded(p, r.encoded, wo); });
     else
@@ -212,10 +246,10 @@ int TonemapCommand::run(const Logger& log, bool) const {
     const auto writeDone = Clock::now();
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     if (!m_statsPath.empty()) {
-        json j = frameJson(r, m_in, m_out, width, height);
+        json j = frameJson(r, input, output, width, height);
         j["seconds"] = seconds;
         j["display"] = {{"signal", m_display}, {"bits", wo.encode.bits}};
-        if (hdrDisplay) j["display"]["peak_nits"] = m_peakNits;
+        if (m_display != "sdr") j["display"]["peak_nits"] = m_peakNits;
         j["timings_ms"] = {{"read", ms(start, readDone)},
                            {"tonemap", ms(readDone, mapDone)},
                            {"write", ms(mapDone, writeDone)}};
@@ -237,25 +271,26 @@ int TonemapCommand::run(const Logger& log, bool) const {
         const TmqiResult q =
             integerOut ? tmqi(scene, r.encoded) : tmqiOfLinearDisplay(scene, r.display);
         const json j = {
-            {"input", m_in}, {"output", m_out}, {"operator", m_op}, {"tmqi", tmqiJson(q)}};
+            {"input", input}, {"output", output}, {"operator", m_op}, {"tmqi", tmqiJson(q)}};
         outputs.write(qualityOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
         log.info("TMQI {:.4f} (structural fidelity {:.4f}, naturalness {:.4f})", q.Q, q.S, q.N);
     }
     outputs.commit();
-    log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", m_in, m_out, m_op, width, height, seconds * 1000);
+    log.info("{} -> {} ({}, {}x{}, {:.0f} ms)", input, output, m_op, width, height, seconds * 1000);
     return 0;
 }
 
 int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings settings,
-                                const WriteOptions& wo) const {
+                                const WriteOptions& wo, const std::string& input,
+                                const std::string& output) const {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
-    const std::optional<FramePattern> in = FramePattern::parse(m_in),
-                                      outName = FramePattern::parse(m_out);
+    const std::optional<FramePattern> in = FramePattern::parse(input),
+                                      outName = FramePattern::parse(output);
     if (!in || !outName)
         throw UsageError(fmt::format("a sequence needs a frame number in both names (IN {}, OUT "
                                      "{}): e.g. 'f_%04d.exr' 'f_%04d.png'",
-                                     m_in, m_out));
+                                     input, output));
     ToneMapSequence sequence(m_temporal);
     settings.sequence = &sequence;
     checkOutputFormat(outName->at(0), wo);
@@ -327,8 +362,138 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
         }
     }
     outputs.commit();
-    log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms)", inputs.size(), m_in, m_out, m_op, width,
+    log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms)", inputs.size(), input, output, m_op, width,
              height, seconds * 1000);
+    return 0;
+}
+
+int TonemapCommand::runBatch(const Logger& log, bool quiet, Operator op,
+                             const ToneMapSettings& settings, const WriteOptions& wo) const {
+    if (!m_qualityPath.empty() || !m_curvePath.empty())
+        throw UsageError(fmt::format("{} is for one image, not a batch (-o {})",
+                                     m_qualityPath.empty() ? "--curve-csv" : "--quality-json",
+                                     m_outDir));
+    const fs::path dir = m_outDir;
+    // Every output named, and checked, before the first file is read.
+    struct Item {
+        std::string input;
+        fs::path output;
+    };
+    std::vector<Item> items;
+    std::vector<std::string> skipped;
+    std::map<fs::path, std::string> byOutput;
+    for (const std::string& in : m_files) {
+        if (FramePattern::parse(in))
+            throw UsageError(fmt::format("{}: a batch takes files, not a sequence pattern (for a "
+                                         "sequence: tonemap 'f_%04d.exr' 'f_%04d.png')",
+                                         in));
+        const fs::path out = dir / (fs::path(in).stem().string() + m_suffix + "." + m_format);
+        if (auto [at, fresh] = byOutput.emplace(out.lexically_normal(), in); !fresh)
+            throw UsageError(fmt::format("{} and {} would both write {} (add --suffix, or batch "
+                                         "them separately)",
+                                         at->second, in, out.string()));
+        std::error_code ec;
+        if (m_skipExisting && fs::exists(out, ec))
+            skipped.push_back(in);
+        else
+            items.push_back({in, out});
+    }
+    checkOutputFormat(dir / ("x." + m_format), wo);
+    TemporaryFolder folder(dir);
+    const bool integerOut = fileKindOf("x." + m_format) == FileKind::Integer;
+
+    struct Loaded {
+        Image scene;
+        ImageInfo info;
+    };
+    struct Mapped {
+        ToneMapResult result;
+        int width = 0, height = 0;
+    };
+    json files = json::array(), failures = json::array();
+    double megapixels = 0;
+    ProgressBar progress("tonemap", items.size(),
+                         quiet ? ProgressMode::Never
+                               : (m_progress ? ProgressMode::Always : ProgressMode::Auto));
+    BatchHooks hooks;
+    hooks.describe = [&](std::size_t i, std::exception_ptr e) -> std::string {
+        try {
+            std::rethrow_exception(e);
+        } catch (const IoError& x) {
+            return x.what(); // names the file: the input, or the output it could not write
+        } catch (const ParameterError& x) {
+            return fmt::format("{}: {} {}", items[i].input, option(x.parameter()), x.problem());
+        } catch (const std::exception& x) {
+            return fmt::format("{}: {}", items[i].input, x.what());
+        }
+    };
+    hooks.onFailure = [&](const BatchFailure& f) {
+        progress.print("chiaro: " + f.message);
+        failures.push_back({{"input", items[f.index].input}, {"error", f.message}});
+    };
+    hooks.onItem = [&](std::size_t, bool) { progress.add(1); };
+    const BatchReport report = chiaro::runBatch(
+        items.size(),
+        [&](std::size_t i) {
+            Loaded l;
+            l.scene = readInput(items[i].input, m_operator.maxPixels, &l.info);
+            return l;
+        },
+        [&](std::size_t i, Loaded l) {
+            ToneMapSettings s = settings;
+            applyFileUnits(m_operator, l.info, s);
+            Mapped m;
+            m.width = l.scene.width();
+            m.height = l.scene.height();
+            m.result = toneMap(std::move(l.scene), op, s, integerOut ? &wo.encode : nullptr);
+            for (const auto& w : m.result.warnings) log.warn("{}: {}", items[i].input, w);
+            return m;
+        },
+        [&](std::size_t i, Mapped m) {
+            OutputSet outputs({items[i].input}, m_force);
+            const fs::path temp = outputs.add(items[i].output);
+            if (integerOut)
+                outputs.write(temp,
+                              [&](const fs::path& p) { writeEncoded(p, m.result.encoded, wo); });
+            else
+                outputs.write(temp,
+                              [&](const fs::path& p) { writeImage(p, m.result.display, wo); });
+            outputs.commit();
+            folder.keep();
+            megapixels += double(m.width) * m.height * 1e-6;
+            if (!m_statsPath.empty())
+                files.push_back(frameJson(m.result, items[i].input, items[i].output.string(),
+                                          m.width, m.height));
+        },
+        BatchOverlap::Write, hooks);
+    progress.finish();
+    if (!skipped.empty()) folder.keep(); // the folder held outputs already
+    const double rate = report.seconds > 0 ? megapixels / report.seconds : 0;
+    log.info("{} files -> {}: {} written, {} skipped, {} failed; {:.3g} Mpixel in {:.2f} s "
+             "({:.3g} Mpixel/s, {})",
+             m_files.size(), dir.string(), report.done, skipped.size(), report.failures.size(),
+             megapixels, report.seconds, rate, m_op);
+    if (!m_statsPath.empty()) {
+        const json j = {{"operator", m_op},
+                        {"output_dir", dir.string()},
+                        {"count", m_files.size()},
+                        {"written", report.done},
+                        {"skipped", skipped},
+                        {"failures", failures},
+                        {"files", files},
+                        {"megapixels", megapixels},
+                        {"seconds", report.seconds},
+                        {"megapixels_per_s", rate},
+                        {"peak_rss_mib", double(peakResidentBytes()) / (1 << 20)}};
+        writeText(m_statsPath, j.dump(2) + "\n");
+    }
+    if (!report.failures.empty()) {
+        std::string names;
+        for (const BatchFailure& f : report.failures)
+            names += (names.empty() ? "" : ", ") + items[f.index].input;
+        throw Error(fmt::format("{} of {} files failed: {}", report.failures.size(), m_files.size(),
+                                names));
+    }
     return 0;
 }
 

@@ -3,7 +3,7 @@
 # Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
 # "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
 add_library(chiaro_core STATIC core/image.cpp core/progress.cpp core/input_file.cpp
-  core/memory.cpp core/simplex_qp.cpp)
+  core/memory.cpp core/simplex_qp.cpp core/batch.cpp)
 target_include_directories(chiaro_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)
@@ -180,7 +180,7 @@ if(CHIARO_BUILD_TESTS)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
-    core/memory_test.cpp
+    core/memory_test.cpp core/batch_test.cpp
     core/fast_math_test.cpp core/simplex_qp_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/hdr_display_test.cpp
     io/mesh_export_test.cpp

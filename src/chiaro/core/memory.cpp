@@ -3,9 +3,16 @@
 #include "chiaro/core/error.h"
 
 #include <cstdio>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace chiaro {
+
+std::uint64_t peakResidentBytes() {
+    rusage u{};
+    if (getrusage(RUSAGE_SELF, &u) != 0) return 0;
+    return std::uint64_t(u.ru_maxrss) * 1024; // Linux reports KiB
+}
 
 std::uint64_t availableMemoryBytes() {
     if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {

@@ -11,6 +11,9 @@ namespace chiaro {
 /// page cache would give back), or the physical memory where that cannot be read.
 std::uint64_t availableMemoryBytes();
 
+/// The peak resident memory of this process so far, bytes (getrusage's ru_maxrss).
+std::uint64_t peakResidentBytes();
+
 /// Throws UsageError("<what> needs X GiB, more than the Y GiB of memory available;
 /// <remedy>") when `bytes` exceed availableMemoryBytes().
 void checkMemory(double bytes, const std::string& what, const std::string& remedy);

@@ -35,6 +35,14 @@ void ProgressBar::finish() {
     std::fputc('\n', stderr);
 }
 
+void ProgressBar::print(const std::string& line) {
+    std::lock_guard lock(m_drawMutex);
+    // "\r" then erase to the end of the line: the message replaces the bar on a terminal.
+    std::fputs(((m_enabled ? "\r\033[K" : "") + line + "\n").c_str(), stderr);
+    if (m_enabled && !m_finished) draw(m_done.load(), false);
+    std::fflush(stderr);
+}
+
 void ProgressBar::draw(std::uint64_t done, bool final) {
     if (done > m_total) done = m_total;
     const double fraction = double(done) / double(m_total);

@@ -22,6 +22,8 @@ class ProgressBar {
     /// Sets the total when it is known only once work starts; call before any add().
     void setTotal(std::uint64_t total) { m_total = total == 0 ? 1 : total; }
     void finish();
+    /// Prints `line` (and a newline) on stderr above the bar, which is drawn again below it.
+    void print(const std::string& line);
     bool enabled() const { return m_enabled; }
 
   private:
