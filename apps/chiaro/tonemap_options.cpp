@@ -4,6 +4,16 @@
 
 namespace chiaro::cli {
 
+namespace {
+/// The library's options, with whether --nits-per-unit and --ldmax were given.
+chiaro::OperatorOptions withGiven(const OperatorOptions& o) {
+    chiaro::OperatorOptions v = o;
+    v.nitsGiven = o.nitsOption && o.nitsOption->count() > 0;
+    v.ldmaxGiven = o.ldmaxOption && o.ldmaxOption->count() > 0;
+    return v;
+}
+} // namespace
+
 void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
     app->add_option("--exposure", o.exposure, "Exposure in stops (EV) applied before the curve")
         ->capture_default_str();
@@ -101,67 +111,11 @@ void addOperatorOptions(CLI::App* app, OperatorOptions& o) {
 }
 
 ToneMapSettings toSettings(const OperatorOptions& o) {
-    ToneMapSettings s;
-    s.exposureEv = o.exposure;
-    s.saturation = o.saturation;
-    s.stats.delta = o.delta;
-    s.stats.lowPercentile = o.lowPercentile;
-    s.stats.highPercentile = o.highPercentile;
-    if (o.key != "auto") {
-        s.reinhard.key = s.reinhardLocal.key = s.segmented.key = s.key =
-            parseNumber("--key", o.key);
-    }
-    if (o.white == "auto")
-        s.reinhard.white = ReinhardParams::White::Auto;
-    else if (o.white == "max")
-        s.reinhard.white = ReinhardParams::White::Max;
-    else {
-        s.reinhard.white = ReinhardParams::White::Value;
-        s.reinhard.whiteValue = parseNumber("--white", o.white);
-    }
-    s.reinhardLocal.phi = o.phi;
-    s.reinhardLocal.epsilon = o.epsilon;
-    s.reinhardLocal.scales = o.scales;
-    s.segmented.layers = o.layers;
-    s.segmented.localWeight = o.localWeight;
-    s.segmented.minRegion = o.minRegion;
-    s.segmented.analysisSize = o.analysisSize;
-    if (o.sigmaS != "auto") { // 0, as `chiaro operators` lists the default, is auto too
-        const double sigma = parseNumber("--sigma-s", o.sigmaS);
-        if (sigma != 0) s.durand.sigmaS = sigma;
-    }
-    s.durand.sigmaR = o.sigmaR;
-    s.durand.baseContrast = o.baseContrast;
-    s.mantiuk08.display = DisplayModel::parse(o.displayModel);
-    if (o.ldmaxOption && o.ldmaxOption->count() > 0) s.mantiuk08.display.peak = o.ldmax;
-    s.mantiuk08.contrastEnhancement = o.contrastEnhancement;
-    // 0, as `chiaro operators` lists automatic, is auto too.
-    const double sceneY =
-        o.sceneAdaptation == "auto" ? 0.0 : parseNumber("--scene-adaptation", o.sceneAdaptation);
-    if (sceneY == 0)
-        s.mantiuk08.sceneAdaptation.reset();
-    else
-        s.mantiuk08.sceneAdaptation = sceneY;
-    s.mantiuk08.nitsPerUnit = o.nits;
-    s.drago.bias = o.bias;
-    s.drago.ldmax = o.ldmax;
-    s.ward.ldmax = s.wardContrast.ldmax = o.ldmax;
-    s.ward.contrast = o.contrast;
-    s.ward.fovDegrees = o.fov;
-    s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = o.nits;
-    s.ward.sensitivity = o.sensitivity || o.human;
-    s.ward.veil = o.veil || o.human;
-    s.ward.acuity = o.acuity || o.human;
-    s.ward.scotopic = o.scotopic || o.human;
-    s.ward.samples = o.wardSamples == "foveal" ? WardSamples::Foveal : WardSamples::Pcond;
-    s.blueShift = o.blueShift;
-    return s;
+    return chiaro::toSettings(withGiven(o));
 }
 
 void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSettings& s) {
-    if (o.nitsOption && o.nitsOption->count() == 0 && info.whiteLuminance)
-        s.ward.nitsPerUnit = s.wardContrast.nitsPerUnit = s.mantiuk08.nitsPerUnit =
-            *info.whiteLuminance;
+    chiaro::applyFileUnits(withGiven(o), info, s);
 }
 
 nlohmann::json statsJson(const LuminanceStats& s) {

@@ -47,7 +47,7 @@ add_library(chiaro_tonemap STATIC
   tonemap/mantiuk08.cpp tonemap/operators/mantiuk08.cpp tonemap/sequence.cpp
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
-  tonemap/contact_sheet.cpp tonemap/blue_shift.cpp
+  tonemap/contact_sheet.cpp tonemap/blue_shift.cpp tonemap/operator_options.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
   tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)
@@ -190,7 +190,7 @@ if(CHIARO_BUILD_TESTS)
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp
     tonemap/segmented_test.cpp tonemap/durand_test.cpp
-    tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp)
+    tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp tonemap/operator_options_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
   chiaro_module_tests(metrics metrics/tmqi_test.cpp metrics/flip_test.cpp)
   target_link_libraries(metrics_test PRIVATE chiaro_tonemap)
