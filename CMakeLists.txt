@@ -14,6 +14,9 @@ option(CHIARO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 # them on.
 option(CHIARO_BUILD_TESTS "Build the tests" OFF)
 option(CHIARO_BUILD_BENCH "Build the benchmarks" OFF)
+# The Python module (pybind11): built by default when pybind11 and Python's headers are
+# there (scripts/install-deps.sh installs them); python/CMakeLists.txt says where it goes.
+option(CHIARO_PYTHON "Build the Python module chiaro (python/)" ON)
 # The `fuzz` preset: clang, libFuzzer, ASan and UBSan on every target (see fuzz/).
 option(CHIARO_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
 
@@ -28,6 +31,24 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
+
+if(CHIARO_PYTHON)
+  # Debian's interpreter, the one python3-numpy and python3-distributed belong to, unless
+  # one is named: a python3 earlier on PATH (pyenv, a venv) may lack them.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND)
+    # The static libraries go into the module: position-independent code everywhere.
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "chiaro: pybind11 not found, the Python module is not built "
+      "(scripts/install-deps.sh installs pybind11-dev)")
+    set(CHIARO_PYTHON OFF)
+  endif()
+endif()
 
 # Options every target of ours gets.
 add_library(chiaro_options INTERFACE)
@@ -53,6 +74,9 @@ endif()
 add_subdirectory(src/chiaro)
 add_subdirectory(apps/viewer)
 add_subdirectory(apps/chiaro)
+if(CHIARO_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CHIARO_BUILD_TESTS)
   # The shared formulas must stay valid GLSL as well as C++.
   add_test(NAME SharedHeaders.CompileAsGlsl COMMAND bash ${PROJECT_SOURCE_DIR}/shaders/check_glsl.sh)

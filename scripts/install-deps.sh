@@ -29,6 +29,9 @@ packages=(
   clang libclang-rt-14-dev             # `make fuzz`: libFuzzer with ASan/UBSan
   blender-data                         # CC0 HDR environment maps used by `make demo`
   graphviz                             # `chiaro render --graph FILE.png`: the frame graph drawn
+  pybind11-dev python3-dev python3-numpy # the Python module (chiaro.read_image, chiaro.tonemap ...)
+  python3-pytest                       # its tests, run by CTest
+  python3-distributed                  # python3 -m chiaro.batch: Dask clusters for batches
 )
 
 missing=()

@@ -119,23 +119,7 @@ void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSett
 }
 
 nlohmann::json statsJson(const LuminanceStats& s) {
-    return {{"pixels", s.pixels},
-            {"log_average", s.logAverage},
-            {"delta", s.delta},
-            {"min", s.min},
-            {"max", s.max},
-            {"mean", s.mean},
-            {"low_percentile", s.lowPercentile},
-            {"high_percentile", s.highPercentile},
-            {"low", s.low},
-            {"high", s.high},
-            {"dynamic_range_stops", s.dynamicRangeStops()},
-            {"robust_dynamic_range_stops", s.robustDynamicRangeStops()},
-            {"dynamic_range_decades", s.dynamicRangeDecades()},
-            {"nan", s.bad.nan},
-            {"inf", s.bad.inf},
-            {"negative", s.bad.negative},
-            {"zero", s.zero}};
+    return luminanceStatsJson(s);
 }
 
 nlohmann::json tmqiJson(const TmqiResult& t) {

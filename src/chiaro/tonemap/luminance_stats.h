@@ -14,6 +14,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace chiaro {
@@ -69,5 +70,11 @@ struct LuminanceStats {
 /// One pass over the image. Bad pixels are counted and left out of every statistic
 /// (treat them with sanitize() before mapping).
 LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options = {});
+
+/// The statistics as JSON, as `tonemap --stats-json` and the Python module report them:
+/// {pixels, log_average, delta, min, max, mean, low_percentile, high_percentile, low, high,
+/// dynamic_range_stops, robust_dynamic_range_stops, dynamic_range_decades, nan, inf,
+/// negative, zero}.
+nlohmann::json luminanceStatsJson(const LuminanceStats& s);
 
 } // namespace chiaro

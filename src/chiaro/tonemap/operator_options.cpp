@@ -52,6 +52,7 @@ int asInt(std::string_view name, const json& v) {
 struct Setter {
     std::string_view name;
     std::function<void(OperatorOptions&, std::string_view, const json&)> set;
+    bool isFlag = false;
 };
 
 template <class T>
@@ -64,9 +65,10 @@ Setter number(std::string_view name, T OperatorOptions::*field) {
             }};
 }
 Setter flag(std::string_view name, bool OperatorOptions::*field) {
-    return {name, [field](OperatorOptions& o, std::string_view n, const json& v) {
-                o.*field = asBool(n, v);
-            }};
+    return {
+        name,
+        [field](OperatorOptions& o, std::string_view n, const json& v) { o.*field = asBool(n, v); },
+        true};
 }
 Setter word(std::string_view name, std::string OperatorOptions::*field, bool numbersToo) {
     return {name, [field, numbersToo](OperatorOptions& o, std::string_view n, const json& v) {
@@ -140,6 +142,13 @@ void setOperatorOption(OperatorOptions& o, std::string_view name, const nlohmann
     for (const Setter& s : setters()) names += (names.empty() ? "" : ", ") + std::string(s.name);
     throw UsageError(
         fmt::format("unknown tone-mapping option '{}' (the options: {})", name, names));
+}
+
+std::vector<std::string> operatorOptionFlags() {
+    std::vector<std::string> names;
+    for (const Setter& s : setters())
+        if (s.isFlag) names.emplace_back(s.name);
+    return names;
 }
 
 std::vector<std::string> operatorOptionNames() {

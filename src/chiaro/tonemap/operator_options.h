@@ -52,5 +52,7 @@ void applyFileUnits(const OperatorOptions& o, const ImageInfo& info, ToneMapSett
 void setOperatorOption(OperatorOptions& o, std::string_view name, const nlohmann::json& value);
 /// Every name setOperatorOption takes, in the table's order.
 std::vector<std::string> operatorOptionNames();
+/// The names among them that are flags (true or false; a command line's value-less option).
+std::vector<std::string> operatorOptionFlags();
 
 } // namespace chiaro

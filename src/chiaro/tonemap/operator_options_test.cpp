@@ -15,6 +15,14 @@ TEST(OperatorOptions, EveryRegistryParameterIsAnOption) {
                 << info.name << ": " << p.name;
 }
 
+TEST(OperatorOptions, FlagsAreTheBooleanOptions) {
+    const std::vector<std::string> flags = operatorOptionFlags();
+    EXPECT_EQ(flags, (std::vector<std::string>{"sensitivity", "veil", "acuity", "scotopic", "human",
+                                               "blue shift"}));
+    OperatorOptions o;
+    for (const std::string& f : flags) EXPECT_NO_THROW(setOperatorOption(o, f, true)) << f;
+}
+
 TEST(OperatorOptions, ValuesReachTheSettings) {
     OperatorOptions o;
     setOperatorOption(o, "key", 0.25);
