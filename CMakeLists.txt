@@ -32,6 +32,11 @@ find_package(glm CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 
+if(CHIARO_PYTHON AND (CHIARO_SANITIZE OR CHIARO_FUZZ))
+  # The sanitizers' runtime would have to be loaded into python3 before anything else.
+  message(STATUS "chiaro: the Python module is not built with sanitizers")
+  set(CHIARO_PYTHON OFF)
+endif()
 if(CHIARO_PYTHON)
   # Debian's interpreter, the one python3-numpy and python3-distributed belong to, unless
   # one is named: a python3 earlier on PATH (pyenv, a venv) may lack them.
