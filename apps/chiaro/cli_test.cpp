@@ -266,13 +266,19 @@ TEST(Cli, TonemapSequenceAdaptsAcrossFrames) {
                    chiaro::testing::makeRamp(64, 8, n < 3 ? 1e-3 : 3.2e-2, 12));
     const std::string in = q(dir / "in_%02d.exr"), out = q(dir / "out_%02d.png");
     CliRun r = runChiaro("tonemap --op reinhard --fps 10 " + in + " " + out + " --stats-json " +
-                             q(dir / "s.json"),
+                             q(dir / "s.json") + " --plot " + q(dir / "plot.png"),
                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     for (int n = 0; n < 8; ++n)
         EXPECT_TRUE(std::filesystem::exists(dir / fmt::format("out_{:02d}.png", n))) << n;
+    EXPECT_EQ(readImage(dir / "plot.png").width(), 960);
+    EXPECT_NE(r.err.find("flicker"), std::string::npos) << r.err;
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     ASSERT_EQ(j["count"], 8);
+    // One step of 5 stops (1e-3 to 3.2e-2) over 7 pairs of frames.
+    EXPECT_NEAR(j["flicker"]["input_stops_per_frame"].get<double>(), 5.0 / 7, 1e-3);
+    EXPECT_GT(j["flicker"]["display_stops_per_frame"].get<double>(), 0);
+    EXPECT_GT(j["frames"][0]["display_mean"].get<double>(), 0.05);
     const auto& f = j["frames"];
     // Before the step: adapted = the frame's own; after: rising towards the 32x brighter
     // frame's log-average (tau 0.4 s, 0.1 s a frame), but not there yet after 5 frames.
@@ -293,6 +299,9 @@ TEST(Cli, TonemapSequenceAdaptsAcrossFrames) {
     EXPECT_EQ(csv.rfind("frame,world,display,display_cd_m2\n", 0), 0u);
     EXPECT_NE(csv.find("\n7,"), std::string::npos);
     expectFailure("tonemap " + in + " " + q(dir / "single.png"), dir, 1, "frame number");
+    expectFailure("tonemap " + q(dir / "in_00.exr") + " " + q(dir / "single.png") + " --plot " +
+                      q(dir / "p.png"),
+                  dir, 1, "--plot");
     expectFailure("tonemap " + q(dir / "nope_%02d.exr") + " " + out, dir, 2, "nope_00.exr");
     expectFailure("tonemap " + in + " " + q(dir / "x_%02d.png") + " --last 9", dir, 2, "in_08.exr");
     EXPECT_FALSE(std::filesystem::exists(dir / "x_00.png"));

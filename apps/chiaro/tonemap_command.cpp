@@ -4,10 +4,12 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/memory.h"
 #include "chiaro/core/progress.h"
+#include "chiaro/tonemap/sequence_report.h"
 #include "cli_util.h"
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 #include <map>
 #include <optional>
@@ -142,6 +144,9 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     tm->add_option("--tau-dark", m_temporal.tauDark,
                    "Sequence: time constant of adapting to darker, seconds")
         ->capture_default_str();
+    m_plotOption = tm->add_option("--plot", m_plotPath,
+                                  "Sequence: a PNG of the world log-average, the adapted "
+                                  "luminance and the display mean over time");
     tm->add_option("--first", m_first,
                    "Sequence: first frame number (default: 0, or 1 when there is no frame 0)");
     tm->add_option("--last", m_last,
@@ -191,6 +196,10 @@ int TonemapCommand::run(const Logger& log, bool quiet) const {
         throw UsageError("--quality-json: TMQI scores SDR images (drop --display " + m_display +
                          ")");
     if (!m_outDir.empty()) return runBatch(log, quiet, op, std::move(settings), wo);
+    if (!m_plotPath.empty() && m_files.size() == 2 && !FramePattern::parse(m_files[0]))
+        throw UsageError("--plot is for sequences ('f_%04d.exr' 'f_%04d.png')");
+    if (!m_plotPath.empty() && !m_outDir.empty())
+        throw UsageError("--plot is for sequences, not batches");
     for (const CLI::Option* batchOnly :
          {m_suffixOption, m_formatOption, m_skipOption, m_progressOption})
         if (batchOnly->count() > 0)
@@ -313,8 +322,12 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
     OutputSet outputs(inputs, m_force);
     const fs::path statsOut = m_statsPath.empty() ? fs::path() : outputs.add(m_statsPath);
     const fs::path curveOut = m_curvePath.empty() ? fs::path() : outputs.add(m_curvePath);
+    const fs::path plotOut = m_plotPath.empty() ? fs::path() : outputs.add(m_plotPath);
+    if (!m_plotPath.empty() && fileKindOf(m_plotPath) != FileKind::Integer)
+        throw UsageError(fmt::format("{}: --plot writes .png, .jpg or .tif", m_plotPath));
     const bool integerOut = fileKindOf(outName->at(first)) == FileKind::Integer;
     json frames = json::array();
+    std::vector<SequenceFrame> timeline;
     std::string curves = "frame," + curveHeader(curveHasNits(op));
     bool anyCurve = false;
     int width = 0, height = 0;
@@ -333,7 +346,16 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
             outputs.write(out, [&](const fs::path& p) { writeEncoded(p, r.encoded, wo); });
         else
             outputs.write(out, [&](const fs::path& p) { writeImage(p, r.display, wo); });
-        if (!m_statsPath.empty()) frames.push_back(frameJson(r, inPath, outPath, width, height));
+        const SequenceFrame f{double(i) / m_temporal.fps,
+                              r.parameters.value("frame_log_average", r.stats.logAverage),
+                              r.parameters.value("adapted_luminance", r.stats.logAverage),
+                              displayMeanLuminance(r, integerOut ? &wo.encode : nullptr)};
+        timeline.push_back(f);
+        if (!m_statsPath.empty()) {
+            json j = frameJson(r, inPath, outPath, width, height);
+            j["display_mean"] = std::isfinite(f.displayMean) ? json(f.displayMean) : json();
+            frames.push_back(std::move(j));
+        }
         if (!r.curve.empty()) {
             curves += curveRows(r, curveHasNits(op), fmt::format("{},", n));
             anyCurve = true;
@@ -341,8 +363,20 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
         log.info("frame {} ({}/{}): {} -> {}", n, i + 1, inputs.size(), inPath, outPath);
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const SequenceFlicker flicker = sequenceFlicker(timeline);
+    if (!m_plotPath.empty()) {
+        const Image plot =
+            makeSequencePlot(timeline, fmt::format("{} frames of {} ({}, {} fps, tau {} s / {} s)",
+                                                   inputs.size(), input, m_op, m_temporal.fps,
+                                                   m_temporal.tauLight, m_temporal.tauDark));
+        outputs.write(plotOut, [&](const fs::path& p) { writeImage(p, plot); });
+    }
     if (!m_statsPath.empty()) {
         const json j = {{"operator", m_op},
+                        {"flicker",
+                         {{"display_stops_per_frame", flicker.display},
+                          {"input_stops_per_frame", flicker.input},
+                          {"pairs", flicker.pairs}}},
                         {"frames", frames},
                         {"first", first},
                         {"count", inputs.size()},
@@ -362,8 +396,10 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
         }
     }
     outputs.commit();
-    log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms)", inputs.size(), input, output, m_op, width,
-             height, seconds * 1000);
+    log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms); flicker (mean |change| of the mean "
+             "between frames): display {:.3f} stops, input {:.3f} stops",
+             inputs.size(), input, output, m_op, width, height, seconds * 1000, flicker.display,
+             flicker.input);
     return 0;
 }
 

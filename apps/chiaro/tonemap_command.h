@@ -29,11 +29,11 @@ class TonemapCommand final : public Command {
     CLI::Option* m_gammaOption = nullptr;
     CLI::Option* m_bitsOption = nullptr;
     CLI::Option *m_suffixOption = nullptr, *m_formatOption = nullptr, *m_skipOption = nullptr,
-                *m_progressOption = nullptr;
+                *m_progressOption = nullptr, *m_plotOption = nullptr;
     std::string m_display = "sdr";
     double m_peakNits = 1000;
     std::vector<std::string> m_files; ///< IN OUT, or a batch's inputs with -o
-    std::string m_outDir, m_suffix, m_format = "png";
+    std::string m_outDir, m_suffix, m_format = "png", m_plotPath;
     bool m_skipExisting = false, m_progress = false;
     std::string m_op = "reinhard", m_statsPath, m_curvePath, m_qualityPath, m_dither = "none";
     double m_gamma = 0;

@@ -48,6 +48,7 @@ add_library(chiaro_tonemap STATIC
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp tonemap/operator_options.cpp
+  tonemap/sequence_report.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
   tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)

@@ -4,6 +4,7 @@
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/operators.h"
 #include "chiaro/tonemap/sequence.h"
+#include "chiaro/tonemap/sequence_report.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -96,4 +97,69 @@ TEST(Sequence, AConstantSequenceIsTheStillImage) {
                     ASSERT_NEAR(r.display.at(x, y, 1), still.display.at(x, y, 1), 1e-4) << n;
         }
     }
+}
+
+TEST(SequenceReport, DisplayMeanFollowsTheAdaptationAndAConstantSequenceHasNoFlicker) {
+    // linear: display = a · 2^EV · C / La, so after a 16x brightening at frame 5 the display
+    // mean is 16 · m0 · L0 / La(n), La(n) the closed-form exponential in log L (tau 0.4 s).
+    const double fps = 25, tau = 0.4;
+    ToneMapSequence seq({.fps = fps, .tauLight = tau, .tauDark = 4.0});
+    ToneMapSettings s;
+    s.key = 0.001; // nothing clips
+    s.sequence = &seq;
+    std::vector<SequenceFrame> frames;
+    for (int n = 0; n < 20; ++n) {
+        const ToneMapResult r = toneMap(frame(n < 5 ? 1.0f : 16.0f), Operator::Linear, s);
+        frames.push_back({n / fps, r.parameters["frame_log_average"].get<double>(),
+                          r.parameters["adapted_luminance"].get<double>(),
+                          displayMeanLuminance(r, nullptr)});
+    }
+    const double m0 = frames[0].displayMean, L0 = frames[0].worldLogAverage,
+                 L1 = frames[5].worldLogAverage;
+    EXPECT_NEAR(L1 / L0, 16.0, 1e-3);
+    std::vector<double> expected(20, m0);
+    for (int n = 5; n < 20; ++n) {
+        const double la = std::exp2(std::log2(L1) + (std::log2(L0) - std::log2(L1)) *
+                                                        std::exp(-(n - 4) / fps / tau));
+        expected[n] = 16.0 * m0 * L0 / la;
+        EXPECT_NEAR(frames[n].displayMean, expected[n], 2e-4 * expected[n]) << n;
+    }
+    // Flicker: the input steps once by 4 stops; the display jumps with it and then comes
+    // back as the eye adapts, the closed form's total change.
+    double total = 0;
+    for (int n = 1; n < 20; ++n) total += std::abs(std::log2(expected[n] / expected[n - 1]));
+    const SequenceFlicker moving = sequenceFlicker(frames);
+    EXPECT_EQ(moving.pairs, 19);
+    EXPECT_NEAR(moving.input, 4.0 / 19, 1e-3);
+    EXPECT_NEAR(moving.display, total / 19, 1e-3);
+
+    // A constant sequence: the same display every frame, 0 flicker, encoded or not.
+    ToneMapSequence still;
+    s.sequence = &still;
+    EncodeOptions e;
+    std::vector<SequenceFrame> flat;
+    for (int n = 0; n < 6; ++n) {
+        const ToneMapResult r = toneMap(frame(3.0f), Operator::Reinhard, s, &e);
+        flat.push_back({n / fps, r.parameters["frame_log_average"].get<double>(),
+                        r.parameters["adapted_luminance"].get<double>(),
+                        displayMeanLuminance(r, &e)});
+    }
+    EXPECT_GT(flat[0].displayMean, 0.05);
+    const SequenceFlicker none = sequenceFlicker(flat);
+    EXPECT_EQ(none.display, 0.0);
+    EXPECT_EQ(none.input, 0.0);
+    const Image plot = makeSequencePlot(frames, "test");
+    EXPECT_EQ(plot.width(), 960);
+    EXPECT_EQ(plot.height(), 560);
+}
+
+TEST(SequenceReport, DecodedCodesGiveTheFloatDisplaysMean) {
+    ToneMapSettings s;
+    EncodeOptions e;
+    e.bits = 16;
+    const ToneMapResult coded = toneMap(frame(2.0f), Operator::Reinhard, s, &e);
+    const ToneMapResult linear = toneMap(frame(2.0f), Operator::Reinhard, s);
+    EXPECT_NEAR(displayMeanLuminance(coded, &e), displayMeanLuminance(linear, nullptr), 1e-4);
+    e.transfer = Transfer::Pq;
+    EXPECT_TRUE(std::isnan(displayMeanLuminance(coded, &e)));
 }
