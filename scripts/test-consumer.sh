@@ -37,4 +37,19 @@ OBJ
 # A convex box: no ray from a vertex into its normal's hemisphere can hit it, so AO is 1.
 "$work/build/bake_ao" "$work/box.obj" 32 | tee "$work/bake.txt"
 grep -q "8 vertices, AO mean 1.000, min 1.000" "$work/bake.txt"
+# The Python module, where it was built: installed under the prefix, it imports from there
+# (not from the build tree) and finds its OpenImageIO module in the prefix.
+if [[ -e "$build/python/chiaro/__init__.py" ]]; then
+  site=$(sed -n 's/^CHIARO_PYTHON_INSTALL_DIR:STRING=//p' "$build/CMakeCache.txt")
+  py=$(sed -n 's/^_Python_EXECUTABLE:INTERNAL=//p' "$build/CMakeCache.txt")
+  PYTHONPATH="$work/prefix/$site" "${py:-python3}" - "$work" <<'PY'
+import sys, chiaro
+work = sys.argv[1]
+assert chiaro.__file__.startswith(work + "/prefix/"), chiaro.__file__
+codes, report = chiaro.tonemap(chiaro.read_image(work + "/frame.exr"), "reinhard")
+chiaro.write_image(work + "/mapped_py.png", codes)
+print(f"consumer: python {codes.shape} log-average {report['log_average']:.3g}")
+PY
+  test -s "$work/mapped_py.png"
+fi
 echo "consumer: built against $work/prefix and ran"
