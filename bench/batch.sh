@@ -20,7 +20,9 @@ export PYTHONPATH="$build/python"
 mkdir -p "$work/in"
 oiiotool "$src" --resize 3840x2160 -d half --compression piz -o "$work/frame.exr"
 for i in $(seq -w 0 19); do ln -s "$work/frame.exr" "$work/in/f$i.exr"; done
-oiiotool "$work/frame.exr" -d float -o "$work/frame.pfm" # pfsin's input (it reads PFM fastest)
+# pfsin's input (it reads PFM fastest; OpenImageIO cannot write PFM, chiaro can)
+$py -c "import sys, chiaro; chiaro.write_image(sys.argv[2], chiaro.read_image(sys.argv[1]))" \
+  "$work/frame.exr" "$work/frame.pfm"
 for i in $(seq -w 0 19); do ln -s "$work/frame.pfm" "$work/in/p$i.pfm"; done
 
 secs() { local a b; a=$(date +%s%N); bash -c "$1" >/dev/null 2>&1; b=$(date +%s%N); awk "BEGIN{printf \"%.2f\", ($b - $a) / 1e9}"; }

@@ -9,7 +9,7 @@ pybind11_add_module(chiaro_python MODULE NO_EXTRAS chiaro_module.cpp)
 set_target_properties(chiaro_python PROPERTIES OUTPUT_NAME _chiaro
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(chiaro_python PRIVATE chiaro_options chiaro_tonemap chiaro_io chiaro_ao
-  chiaro_scene)
+  chiaro_scene chiaro_render)
 
 set(package_files __init__.py batch.py)
 foreach(f ${package_files})

@@ -11,8 +11,12 @@
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/enum_names.h"
 #include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/scene/camera_path.h"
+#include "chiaro/scene/scene_loader.h"
 #include "chiaro/scene/mesh.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
@@ -385,6 +389,78 @@ py::object aoBakeFilePy(const py::object& meshArg, const std::filesystem::path& 
     return toPython(j);
 }
 
+/// The GPU renderer with its own headless EGL context and scene, kept between frames (a
+/// Dask worker renders its frame range with one). The context is made current on the
+/// thread that renders each frame.
+class PyRenderer {
+  public:
+    PyRenderer(const std::string& scenePath, int width, int height, const std::string& op,
+               std::optional<double> ev100, bool adaptation, bool bloom,
+               const std::string& dither) {
+        render::RenderOptions ro;
+        ro.width = width;
+        ro.height = height;
+        ro.op = parseOperator(op);
+        if (!operatorInfo(ro.op).rendered())
+            throw UsageError(fmt::format("op '{}' is CPU only; the renderer takes: {}", op,
+                                         fmt::join(renderedOperatorNames(), ", ")));
+        if (ev100) ro.ev100 = float(*ev100);
+        ro.adaptation = adaptation;
+        ro.bloom = bloom;
+        ro.dither = parseDither(dither);
+        py::gil_scoped_release release;
+        LoadOptions lo;
+        lo.width = width;
+        lo.height = height;
+        m_scene = loadScene(scenePath, lo);
+        m_context = std::make_unique<gpu::EglContext>(gpu::ContextOptions{gpu::Platform::Auto, false});
+        m_renderer = std::make_unique<render::Renderer>(m_scene, ro);
+        m_width = width;
+        m_height = height;
+    }
+    /// One frame at `t` along the scene's camera path; the display codes.
+    py::array render(double t, double dt, bool cut) {
+        if (!(t >= 0 && t <= 1)) throw UsageError(fmt::format("t must be within [0, 1] (got {})", t));
+        if (!(dt > 0)) throw UsageError(fmt::format("dt must be > 0 seconds (got {})", dt));
+        EncodedImage display;
+        {
+            py::gil_scoped_release release;
+            m_context->makeCurrent();
+            Camera cam = cameraOnPath(m_scene, float(t), m_width, m_height);
+            cam.width = m_width;
+            cam.height = m_height;
+            m_renderer->render(cam, float(dt), cut);
+            m_context->check("rendering a frame");
+            display = m_renderer->readDisplay();
+        }
+        return toArray(std::move(display));
+    }
+    py::array readHdr() {
+        Image hdr;
+        {
+            py::gil_scoped_release release;
+            m_context->makeCurrent();
+            hdr = m_renderer->readHdr();
+        }
+        return toArray(std::move(hdr));
+    }
+    py::dict adaptation() const {
+        const render::AdaptationState a = m_renderer->adaptation();
+        py::dict d;
+        d["adapted_cd_m2"] = a.adaptedLuminance;
+        d["target_cd_m2"] = a.targetLuminance;
+        d["ev100"] = a.ev100;
+        return d;
+    }
+    std::string gpu() const { return m_context->info().renderer; }
+
+  private:
+    RenderScene m_scene;
+    std::unique_ptr<gpu::EglContext> m_context;
+    std::unique_ptr<render::Renderer> m_renderer;
+    int m_width = 0, m_height = 0;
+};
+
 /// tonemap's docstring: the keywords, then every operator with its parameters, from the
 /// registry, so `help(chiaro.tonemap)` says what `chiaro operators` says.
 std::string tonemapDoc() {
@@ -520,6 +596,32 @@ PYBIND11_MODULE(_chiaro, m) {
     m.def(
         "tonemap_option_names", [] { return operatorOptionNames(); },
         "Every tone-mapping option's library name (a keyword of tonemap with '_' for ' ')");
+    py::class_<PyRenderer>(m, "Renderer",
+                           "Renderer(scene='builtin', *, width=640, height=360, op='reinhard', "
+                           "ev100=None, adaptation=True, bloom=True, dither='ordered')\n\n"
+                           "chiaro's deferred GPU renderer (OpenGL 4.5 through headless EGL: "
+                           "an NVIDIA GPU, or Mesa's llvmpipe) with its scene, as `chiaro "
+                           "render`: lighting in cd/m², auto exposure with the eye's "
+                           "adaptation (or a manual ev100), bloom, tone mapping. scene: "
+                           "'builtin', a glTF file, or any mesh. It keeps its context and "
+                           "scene between frames.")
+        .def(py::init<const std::string&, int, int, const std::string&, std::optional<double>,
+                      bool, bool, const std::string&>(),
+             py::arg("scene") = "builtin", py::kw_only(), py::arg("width") = 640,
+             py::arg("height") = 360, py::arg("op") = "reinhard", py::arg("ev100") = py::none(),
+             py::arg("adaptation") = true, py::arg("bloom") = true,
+             py::arg("dither") = "ordered")
+        .def("render", &PyRenderer::render, py::arg("t") = 0.0, py::kw_only(),
+             py::arg("dt") = 0.04, py::arg("cut") = false,
+             "render(t=0, *, dt=0.04, cut=False) -> uint8 (height, width, 3)\n\nOne frame "
+             "with the camera at t in [0, 1] along the scene's camera path (its own camera "
+             "when it has none), dt seconds after the previous one (the eye's adaptation); "
+             "cut=True adapts at once (the first frame always does).")
+        .def("read_hdr", &PyRenderer::readHdr,
+             "The last frame before bloom and tone mapping: float32 (height, width, 3), cd/m²")
+        .def("adaptation", &PyRenderer::adaptation,
+             "The eye's state after the last frame: adapted_cd_m2, target_cd_m2, ev100")
+        .def_property_readonly("gpu", &PyRenderer::gpu, "The GL renderer's name");
     m.def("operators", &operatorsPy,
           "operators() -> list of dicts: every tone-mapping operator with its summary and "
           "parameters (name, default, min, max, unit, help), as `chiaro operators --json`");

@@ -2,6 +2,7 @@
 
     python3 -m chiaro.batch tonemap 'in/*.exr' OUTDIR [tonemap options] [--scheduler ADDR]
     python3 -m chiaro.batch ao-bake 'assets/*.obj' OUTDIR [--samples N ...] [--scheduler ADDR]
+    python3 -m chiaro.batch render SCENE OUTDIR --frames N [--chunk K] [--scheduler ADDR]
 
 Each file is one task that calls the chiaro module in the worker's process (no subprocess,
 no start-up per file). By default the tasks run on a dask.distributed LocalCluster on this
@@ -84,6 +85,38 @@ def ao_bake_file(mesh, out, tmpdir, params):
         return {"input": mesh, "error": str(e)}
 
 
+# A worker's renderers, by scene and options: its EGL context and scene stay loaded between
+# the frame ranges it is given.
+_RENDERERS = {}
+
+
+def render_range(scene, start, stop, frames, fps, preroll, options, outdir, tmpdir):
+    """One task: frames [start, stop) of `frames` along the scene's camera path, written as
+    OUTDIR/frame_NNNN.png. With the eye's adaptation on, `preroll` frames before `start`
+    are rendered first (not written), so the range begins adapted as a single process
+    would be after them."""
+    import chiaro
+
+    try:
+        key = (scene, tuple(sorted(options.items())))
+        r = _RENDERERS.get(key)
+        if r is None:
+            r = _RENDERERS[key] = chiaro.Renderer(scene, **options)
+        t = lambda f: 0.0 if frames == 1 else f / (frames - 1)  # noqa: E731
+        first = max(0, start - preroll) if options.get("adaptation", True) else start
+        written = []
+        for f in range(first, stop):
+            codes = r.render(t(f), dt=1.0 / fps, cut=f == first)
+            if f >= start:
+                out = os.path.join(outdir, f"frame_{f:04d}.png")
+                _publish(lambda p: chiaro.write_image(p, codes), out, tmpdir)
+                written.append(out)
+        return {"input": f"{scene} frames {start}-{stop - 1}", "output": written[-1],
+                "frames": len(written), "gpu": r.gpu}
+    except (ValueError, OSError, RuntimeError) as e:
+        return {"input": f"{scene} frames {start}-{stop - 1}", "error": str(e)}
+
+
 class _Parser(argparse.ArgumentParser):
     """Usage errors exit 1, as the CLI's do (argparse's own choice is 2)."""
 
@@ -129,7 +162,7 @@ def _operator_options(argv):
 def _parser():
     p = _Parser(
         prog="python3 -m chiaro.batch",
-        description="Run chiaro's batches (tonemap, ao-bake) as tasks on a Dask cluster: a "
+        description="Run chiaro's batches (tonemap, ao-bake, render) as tasks on a Dask cluster: a "
         "LocalCluster by default, or --scheduler tcp://HOST:PORT.",
         epilog="Exit codes: 0 ok, 1 usage error, 2 a file failed. See docs/distributed.md.",
     )
@@ -180,6 +213,35 @@ def _parser():
     a.add_argument("--crease", type=float, default=180.0)
     a.add_argument("--ascii", action="store_true")
     a.add_argument("--bent-normals", action="store_true")
+
+    r = sub.add_parser(
+        "render", help="render a camera path's frames on the GPU (as `chiaro render`)",
+        description="Render FRAMES frames of SCENE along its camera path into "
+        "OUTDIR/frame_NNNN.png, split into ranges of --chunk frames, one task each; a "
+        "worker keeps its EGL context and scene between its ranges.")
+    r.add_argument("scene", help="'builtin', a glTF file or a mesh")
+    r.add_argument("outdir", help="the folder for the frames (made if missing)")
+    r.add_argument("--frames", type=int, required=True)
+    r.add_argument("--chunk", type=int, default=0,
+                   help="frames per task (default: the frames split in 4 per worker)")
+    r.add_argument("--fps", type=float, default=25.0)
+    r.add_argument("--preroll", type=float, default=2.0,
+                   help="seconds rendered before a range, unsaved, so that the eye's "
+                   "adaptation is carried into it (0: each range starts adapted at once)")
+    r.add_argument("--width", type=int, default=640)
+    r.add_argument("--height", type=int, default=360)
+    r.add_argument("--op", default="reinhard")
+    r.add_argument("--ev100", type=float, help="manual exposure (no auto exposure)")
+    r.add_argument("--no-adaptation", action="store_true",
+                   help="each frame exposed for itself: ranges equal a single process's")
+    r.add_argument("--no-bloom", action="store_true")
+    r.add_argument("--scheduler")
+    r.add_argument("--workers", type=int, default=0)
+    r.add_argument("--retries", type=int, default=2)
+    r.add_argument("--skip-existing", action="store_true",
+                   help="leave ranges whose frames all exist alone")
+    r.add_argument("-q", "--quiet", action="store_true")
+    r.add_argument("--progress", action="store_true")
     return p
 
 
@@ -193,12 +255,84 @@ def _expand(patterns):
     return files
 
 
+def _run(args, task, calls):
+    """Runs task(*call) for every call on the cluster; prints failures as they come.
+    Returns (results, the number of workers)."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    try:
+        if args.scheduler:
+            client = Client(args.scheduler)
+        else:
+            cluster = LocalCluster(n_workers=args.workers or os.cpu_count(),
+                                   threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        verbose = not args.quiet and (args.progress or sys.stderr.isatty())
+        futures = [client.submit(task, *call, pure=False, retries=args.retries,
+                                 key=f"chiaro-{args.command}-{n}-{uuid.uuid4().hex[:8]}")
+                   for n, call in enumerate(calls)]
+        results, done = [], 0
+        for fut in as_completed(futures):
+            r = fut.result()
+            results.append(r)
+            done += 1
+            if "error" in r:
+                print(f"chiaro.batch: {r['error']}", file=sys.stderr)
+            elif verbose:
+                print(f"[{done}/{len(calls)}] {r['input']} -> {r['output']}", file=sys.stderr)
+        workers = len(client.scheduler_info().get("workers", {}))
+        client.close()
+        return results, workers
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def _render(args):
+    if args.frames < 1:
+        print("chiaro.batch: --frames must be at least 1", file=sys.stderr)
+        return 1
+    workers = args.workers or os.cpu_count()
+    chunk = args.chunk or max(1, -(-args.frames // (4 * workers)))
+    ranges = [(a, min(a + chunk, args.frames)) for a in range(0, args.frames, chunk)]
+    if args.skip_existing:
+        ranges = [(a, b) for a, b in ranges if not all(
+            os.path.exists(os.path.join(args.outdir, f"frame_{f:04d}.png")) for f in range(a, b))]
+    options = {"width": args.width, "height": args.height, "op": args.op,
+               "ev100": args.ev100, "adaptation": not args.no_adaptation,
+               "bloom": not args.no_bloom}
+    os.makedirs(args.outdir, exist_ok=True)
+    tmpdir = os.path.join(args.outdir, f".chiaro-batch-{uuid.uuid4().hex[:12]}")
+    os.makedirs(tmpdir)
+    preroll = int(round(args.preroll * args.fps))
+    start = time.perf_counter()
+    try:
+        results, n = _run(args, render_range,
+                          [(args.scene, a, b, args.frames, args.fps, preroll, options,
+                            args.outdir, tmpdir) for a, b in ranges])
+    finally:
+        shutil.rmtree(tmpdir, ignore_errors=True)
+    seconds = time.perf_counter() - start
+    failed = [r["input"] for r in results if "error" in r]
+    frames = sum(r.get("frames", 0) for r in results)
+    if not args.quiet:
+        gpus = sorted({r["gpu"] for r in results if "gpu" in r})
+        print(f"{args.scene}: {frames} frames in {len(ranges)} ranges -> {args.outdir} in "
+              f"{seconds:.2f} s on {n} Dask workers ({', '.join(gpus) or 'no GPU'}); "
+              f"{len(failed)} ranges failed", file=sys.stderr)
+    return 2 if failed else 0
+
+
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     params = {}
     if argv and argv[0] == "tonemap":
         argv, params = _operator_options(argv)
     args = _parser().parse_args(argv)
+    if args.command == "render":
+        return _render(args)
     inputs = _expand(args.inputs)
 
     outputs, by_output = [], {}
@@ -234,36 +368,10 @@ def main(argv=None):
             bake["max_distance"] = args.max_distance
         task, extra = ao_bake_file, (tmpdir, bake)
 
-    from dask.distributed import Client, LocalCluster, as_completed
-
     start = time.perf_counter()
-    cluster = None
     try:
-        if args.scheduler:
-            client = Client(args.scheduler)
-        else:
-            cluster = LocalCluster(n_workers=args.workers or os.cpu_count(),
-                                   threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
-            client = Client(cluster)
-        verbose = not args.quiet and (args.progress or sys.stderr.isatty())
-        futures = [client.submit(task, inp, out, *extra, pure=False, retries=args.retries,
-                                 key=f"chiaro-{args.command}-{n}-{uuid.uuid4().hex[:8]}")
-                   for n, (inp, out) in enumerate(todo)]
-        results, done = [], 0
-        for fut in as_completed(futures):
-            r = fut.result()
-            results.append(r)
-            done += 1
-            if "error" in r:
-                print(f"chiaro.batch: {r['error']}", file=sys.stderr)
-            elif verbose:
-                print(f"[{done}/{len(todo)}] {r['input']} -> {r['output']}", file=sys.stderr)
-        workers = len(client.scheduler_info().get("workers", {}))
-        client.close()
+        results, workers = _run(args, task, [(i, o, *extra) for i, o in todo])
     finally:
-        if cluster is not None:
-            cluster.close()
         shutil.rmtree(tmpdir, ignore_errors=True)
     seconds = time.perf_counter() - start
 
