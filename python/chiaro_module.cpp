@@ -5,8 +5,8 @@
 // same one-line message, IoError → OSError, any other chiaro::Error → RuntimeError).
 //
 // Arrays: images are float32 (height, width, channels), row 0 at the top, C order; results
-// are returned without a copy (the array owns the library's buffer). An input array is
-// copied once into the library's Image (tone mapping works in place on its input).
+// are returned without a copy (the array owns the library's buffer); a float32 C-contiguous
+// input is read in place (Image::view), never written; others are converted once.
 #include "chiaro/ao/embree.h"
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/enum_names.h"
@@ -16,10 +16,10 @@
 #include "chiaro/io/mesh_export.h"
 #include "chiaro/render/renderer.h"
 #include "chiaro/scene/camera_path.h"
-#include "chiaro/scene/scene_loader.h"
 #include "chiaro/scene/mesh.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
+#include "chiaro/scene/scene_loader.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/operator_options.h"
 #include "chiaro/tonemap/operators.h"
@@ -99,8 +99,11 @@ py::array toArray(EncodedImage&& image) {
     return py::array_t<std::uint16_t>({h, w, c}, owned->bytes16.get(), free);
 }
 
-/// A float32 (height, width[, channels]) array copied into an Image; ValueError otherwise.
-Image toImage(const py::array& a, const char* what) {
+/// A float32 (height, width[, channels]) array as an Image: a view of the array's memory
+/// when it is float32 and C-contiguous, else a converted copy (float64, a slice …), which
+/// `keep` holds. ValueError for other shapes.
+Image toImage(const py::array& a, const char* what,
+              py::array_t<float, py::array::c_style | py::array::forcecast>& keep) {
     if (a.ndim() != 2 && a.ndim() != 3)
         throw UsageError(fmt::format("{} must be a (height, width[, channels]) array (got {} "
                                      "dimensions)",
@@ -110,12 +113,10 @@ Image toImage(const py::array& a, const char* what) {
         throw UsageError(fmt::format("{} must have 1 to 4 channels (got {})", what, c));
     if (h < 1 || w < 1 || h > (1 << 20) || w > (1 << 20))
         throw UsageError(fmt::format("{} must be at least 1x1 pixels (got {}x{})", what, w, h));
-    // float32, C-contiguous (converted when it is not: float64 input, a slice …).
-    const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
-    if (!f) throw UsageError(fmt::format("{} must hold numbers", what));
-    Image image = Image::uninitialised(int(w), int(h), int(c));
-    std::memcpy(image.data(), f.data(), std::size_t(h * w * c) * sizeof(float));
-    return image;
+    keep = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!keep) throw UsageError(fmt::format("{} must hold numbers", what));
+    // Read only through the const Image the callers pass on: the array is never written.
+    return Image::view(const_cast<float*>(keep.data()), int(w), int(h), int(c));
 }
 
 /// Display encoding from the keywords tonemap and write_image share.
@@ -204,13 +205,15 @@ void writeImagePy(const std::filesystem::path& path, const py::array& image, int
         writeEncoded(path, e, wo);
         return;
     }
-    const Image img = toImage(image, "image");
+    py::array_t<float, py::array::c_style | py::array::forcecast> keep;
+    const Image img = toImage(image, "image", keep);
     py::gil_scoped_release release;
     writeImage(path, img, wo);
 }
 
 py::object luminanceStatsPy(const py::array& image, double delta, double low, double high) {
-    const Image img = toImage(image, "image");
+    py::array_t<float, py::array::c_style | py::array::forcecast> keep;
+    const Image img = toImage(image, "image", keep);
     StatsOptions so;
     so.delta = delta;
     so.lowPercentile = low;
@@ -223,8 +226,8 @@ py::object luminanceStatsPy(const py::array& image, double delta, double low, do
     return toPython(luminanceStatsJson(s));
 }
 
-py::tuple tonemapPy(const py::array& image, const std::string& opName, bool encode, int bits,
-                    std::optional<double> gamma, const std::string& dither,
+py::tuple tonemapPy(const py::array& image, const std::string& opName, bool encode,
+                    std::optional<int> bits, std::optional<double> gamma, const std::string& dither,
                     const std::string& display, double peakNits, const py::kwargs& params) {
     const Operator op = parseOperator(opName);
     OperatorOptions options;
@@ -237,12 +240,17 @@ py::tuple tonemapPy(const py::array& image, const std::string& opName, bool enco
         settings.ward.ldmax = settings.wardContrast.ldmax = settings.drago.ldmax =
             settings.mantiuk08.display.peak = peakNits;
     settings.validate(op);
-    const EncodeOptions e = encodeOptions(bits, gamma, dither, display, peakNits);
-    Image scene = toImage(image, "image");
+    // 16 bits for an HDR display's signal unless asked, as the CLI does.
+    const EncodeOptions e =
+        encodeOptions(bits.value_or(display == "sdr" ? 8 : 16), gamma, dither, display, peakNits);
+    py::array_t<float, py::array::c_style | py::array::forcecast> keep;
+    const Image scene = toImage(image, "image", keep);
     ToneMapResult r;
     {
         py::gil_scoped_release release;
-        r = toneMap(std::move(scene), op, settings, encode ? &e : nullptr);
+        // The const overload: the array is read, never written (bad pixels are cleaned in a
+        // copy), so no copy of a clean input is made.
+        r = toneMap(scene, op, settings, encode ? &e : nullptr);
     }
     json report = luminanceStatsJson(r.stats);
     report["operator"] = opName;
@@ -413,14 +421,16 @@ class PyRenderer {
         lo.width = width;
         lo.height = height;
         m_scene = loadScene(scenePath, lo);
-        m_context = std::make_unique<gpu::EglContext>(gpu::ContextOptions{gpu::Platform::Auto, false});
+        m_context =
+            std::make_unique<gpu::EglContext>(gpu::ContextOptions{gpu::Platform::Auto, false});
         m_renderer = std::make_unique<render::Renderer>(m_scene, ro);
         m_width = width;
         m_height = height;
     }
     /// One frame at `t` along the scene's camera path; the display codes.
     py::array render(double t, double dt, bool cut) {
-        if (!(t >= 0 && t <= 1)) throw UsageError(fmt::format("t must be within [0, 1] (got {})", t));
+        if (!(t >= 0 && t <= 1))
+            throw UsageError(fmt::format("t must be within [0, 1] (got {})", t));
         if (!(dt > 0)) throw UsageError(fmt::format("dt must be > 0 seconds (got {})", dt));
         EncodedImage display;
         {
@@ -465,12 +475,13 @@ class PyRenderer {
 /// registry, so `help(chiaro.tonemap)` says what `chiaro operators` says.
 std::string tonemapDoc() {
     std::string doc =
-        "tonemap(image, op='reinhard', *, encode=True, bits=8, gamma=None, dither='none', "
+        "tonemap(image, op='reinhard', *, encode=True, bits=None, gamma=None, dither='none', "
         "display='sdr', peak_nits=1000, **params) -> (display, report)\n\n"
         "Tone-maps a float32 (height, width, channels) HDR image with one of chiaro's "
         "operators, as `chiaro tonemap` does.\n"
-        "display: the encoded codes, uint8 (bits=8) or uint16 (bits=16), sRGB unless gamma, "
-        "or PQ/HLG for display='pq'/'hlg' (BT.2020, peak_nits); with encode=False the linear "
+        "display: the encoded codes, uint8 (bits=8, the default for SDR) or uint16 (bits=16, "
+        "the default for display='pq'/'hlg': BT.2100 PQ or HLG, BT.2020, peak_nits), sRGB "
+        "unless gamma; with encode=False the linear "
         "display image, float32 in [0, 1].\n"
         "report: the input's luminance statistics, the parameters the operator used (after "
         "automatic estimation), its warnings and, for a global operator, its curve.\n"
@@ -568,7 +579,7 @@ PYBIND11_MODULE(_chiaro, m) {
           "\nThe statistics of `chiaro info`: log-average (Reinhard eq. 1), min, max, mean, "
           "percentiles, dynamic range, and the NaN/Inf/negative/zero counts.");
     m.def("tonemap", &tonemapPy, py::arg("image"), py::arg("op") = "reinhard", py::kw_only(),
-          py::arg("encode") = true, py::arg("bits") = 8, py::arg("gamma") = py::none(),
+          py::arg("encode") = true, py::arg("bits") = py::none(), py::arg("gamma") = py::none(),
           py::arg("dither") = "none", py::arg("display") = "sdr", py::arg("peak_nits") = 1000.0,
           tonemapDoc().c_str());
     m.def("ao_bake", &aoBakePy, py::arg("vertices"), py::arg("indices"), py::kw_only(),
@@ -605,14 +616,13 @@ PYBIND11_MODULE(_chiaro, m) {
                            "adaptation (or a manual ev100), bloom, tone mapping. scene: "
                            "'builtin', a glTF file, or any mesh. It keeps its context and "
                            "scene between frames.")
-        .def(py::init<const std::string&, int, int, const std::string&, std::optional<double>,
-                      bool, bool, const std::string&>(),
+        .def(py::init<const std::string&, int, int, const std::string&, std::optional<double>, bool,
+                      bool, const std::string&>(),
              py::arg("scene") = "builtin", py::kw_only(), py::arg("width") = 640,
              py::arg("height") = 360, py::arg("op") = "reinhard", py::arg("ev100") = py::none(),
-             py::arg("adaptation") = true, py::arg("bloom") = true,
-             py::arg("dither") = "ordered")
-        .def("render", &PyRenderer::render, py::arg("t") = 0.0, py::kw_only(),
-             py::arg("dt") = 0.04, py::arg("cut") = false,
+             py::arg("adaptation") = true, py::arg("bloom") = true, py::arg("dither") = "ordered")
+        .def("render", &PyRenderer::render, py::arg("t") = 0.0, py::kw_only(), py::arg("dt") = 0.04,
+             py::arg("cut") = false,
              "render(t=0, *, dt=0.04, cut=False) -> uint8 (height, width, 3)\n\nOne frame "
              "with the camera at t in [0, 1] along the scene's camera path (its own camera "
              "when it has none), dt seconds after the previous one (the eye's adaptation); "

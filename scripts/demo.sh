@@ -39,6 +39,10 @@ done
 
 echo "demo: wrote $(ls "$out" | wc -l) files to $out/"
 echo "  contact sheet: $out/interior-sheet.png   curves: $out/interior-curves.png"
+# A batch in one process: every bundled environment map with Drago's operator, the next
+# file read while this one is written (docs/distributed.md). Writes out/batch/.
+rm -rf out/batch
+"$chiaro" tonemap "$worlds"/*.exr -o out/batch/ --op drago --suffix _drago --stats-json out/batch.json
 python3 - "$out" <<'PY' 2>/dev/null || true
 import json, sys, glob, os
 rows = []

@@ -40,6 +40,14 @@ def test_float_output_equals_the_cli(tmp, cli):
     assert sixteen.dtype == np.uint16
 
 
+def test_hdr_display_signals_are_16_bits():
+    codes, _ = chiaro.tonemap(hdr_ramp(), display="pq", peak_nits=1000)
+    assert codes.dtype == np.uint16  # as the CLI: 16 bits for PQ unless bits= says otherwise
+    assert 0 < codes.max() < 65535 * 0.76  # PQ of 1000 cd/m² is 0.7518 of the range
+    eight, _ = chiaro.tonemap(hdr_ramp(), display="hlg", bits=8)
+    assert eight.dtype == np.uint8
+
+
 def test_report_is_the_statistics_and_the_parameters():
     img = hdr_ramp()
     _, report = chiaro.tonemap(img, "reinhard")

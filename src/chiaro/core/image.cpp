@@ -7,7 +7,7 @@
 
 namespace chiaro {
 
-Image::Image(int width, int height, int channels, bool zero)
+Image::Image(int width, int height, int channels, Storage storage)
     : m_width(width), m_height(height), m_channels(channels) {
     if (width < 0 || height < 0 || channels < 1 || channels > 4)
         throw UsageError(fmt::format("invalid image shape {}x{}x{}", width, height, channels));
@@ -16,20 +16,27 @@ Image::Image(int width, int height, int channels, bool zero)
         throw UsageError(fmt::format("image {}x{} is too large", width, height));
     m_stride = std::size_t(width) * std::size_t(channels);
     const std::size_t n = m_stride * std::size_t(height);
-    if (n == 0) return;
+    if (n == 0 || storage == Storage::None) return;
     m_data = std::make_unique_for_overwrite<float[]>(n);
-    if (zero) std::fill_n(m_data.get(), n, 0.0f);
+    if (storage == Storage::Zeroed) std::fill_n(m_data.get(), n, 0.0f);
 }
 
-Image::Image(int width, int height, int channels) : Image(width, height, channels, true) {}
+Image::Image(int width, int height, int channels)
+    : Image(width, height, channels, Storage::Zeroed) {}
 
 Image Image::uninitialised(int width, int height, int channels) {
-    return Image(width, height, channels, false);
+    return Image(width, height, channels, Storage::Uninitialised);
+}
+
+Image Image::view(float* data, int width, int height, int channels) {
+    Image v(width, height, channels, Storage::None); // checks the shape
+    v.m_view = data;
+    return v;
 }
 
 Image Image::clone() const {
     Image copy = uninitialised(m_width, m_height, m_channels);
-    if (!empty()) std::copy_n(m_data.get(), m_stride * std::size_t(m_height), copy.m_data.get());
+    if (!empty()) std::copy_n(data(), m_stride * std::size_t(m_height), copy.m_data.get());
     return copy;
 }
 

@@ -16,6 +16,11 @@ class Image {
     Image(int width, int height, int channels);
     /// Same, but the content is left uninitialised (for buffers about to be overwritten).
     static Image uninitialised(int width, int height, int channels);
+    /// An image over `width` × `height` × `channels` floats it does not own (row-major,
+    /// rows `width · channels` apart): a numpy array's, a mapped file's. The memory must
+    /// outlive the image; clone() makes an owning copy. For readers: an operator that works
+    /// in place on an Image&& it is given would write into that memory.
+    static Image view(float* data, int width, int height, int channels);
 
     Image(Image&&) noexcept = default;
     Image& operator=(Image&&) noexcept = default;
@@ -31,10 +36,12 @@ class Image {
     std::size_t pixelCount() const { return std::size_t(m_width) * std::size_t(m_height); }
     bool empty() const { return pixelCount() == 0; }
 
-    float* row(int y) { return m_data.get() + std::size_t(y) * m_stride; }
-    const float* row(int y) const { return m_data.get() + std::size_t(y) * m_stride; }
-    float* data() { return m_data.get(); }
-    const float* data() const { return m_data.get(); }
+    float* row(int y) { return data() + std::size_t(y) * m_stride; }
+    const float* row(int y) const { return data() + std::size_t(y) * m_stride; }
+    float* data() { return m_view ? m_view : m_data.get(); }
+    const float* data() const { return m_view ? m_view : m_data.get(); }
+    /// False for a view().
+    bool ownsData() const { return m_view == nullptr; }
 
     /// RGB of a pixel of a 3- or 4-channel image (convenience; not for hot loops).
     glm::vec3 rgb(int x, int y) const {
@@ -49,10 +56,12 @@ class Image {
     float at(int x, int y, int c = 0) const { return row(y)[std::size_t(x) * m_channels + c]; }
 
   private:
-    Image(int width, int height, int channels, bool zero);
+    enum class Storage { Zeroed, Uninitialised, None };
+    Image(int width, int height, int channels, Storage storage);
     int m_width = 0, m_height = 0, m_channels = 0;
     std::size_t m_stride = 0;
     std::unique_ptr<float[]> m_data;
+    float* m_view = nullptr; ///< set for a view(): the memory, not ours
 };
 
 /// An 8- or 16-bit display-encoded raster, ready to be written to PNG/JPEG/TIFF.

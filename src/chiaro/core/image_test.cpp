@@ -28,3 +28,20 @@ TEST(Image, RejectsBadShapes) {
     EXPECT_THROW(Image(2, 2, 5), UsageError);
     EXPECT_TRUE(Image(0, 0, 3).empty());
 }
+
+TEST(Image, ViewReadsAndWritesMemoryItDoesNotOwn) {
+    std::vector<float> memory(4 * 3 * 2, 0.5f);
+    Image v = Image::view(memory.data(), 4, 3, 2);
+    EXPECT_FALSE(v.ownsData());
+    EXPECT_EQ(v.data(), memory.data());
+    EXPECT_EQ(v.row(2), memory.data() + 2 * 8);
+    v.at(1, 2, 1) = 7.0f;
+    EXPECT_EQ(memory[2 * 8 + 1 * 2 + 1], 7.0f);
+    Image owned = v.clone(); // an owning copy
+    EXPECT_TRUE(owned.ownsData());
+    EXPECT_NE(owned.data(), memory.data());
+    EXPECT_EQ(owned.at(1, 2, 1), 7.0f);
+    Image moved = std::move(v);
+    EXPECT_EQ(moved.data(), memory.data());
+    EXPECT_THROW(Image::view(memory.data(), 4, 3, 5), UsageError);
+}
