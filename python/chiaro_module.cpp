@@ -24,6 +24,7 @@
 #include "chiaro/tonemap/operator_options.h"
 #include "chiaro/tonemap/operators.h"
 
+#include <cstdint>
 #include <cstring>
 #include <fmt/format.h>
 #include <limits>
@@ -115,6 +116,13 @@ Image toImage(const py::array& a, const char* what,
         throw UsageError(fmt::format("{} must be at least 1x1 pixels (got {}x{})", what, w, h));
     keep = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
     if (!keep) throw UsageError(fmt::format("{} must hold numbers", what));
+    if (reinterpret_cast<std::uintptr_t>(keep.data()) % alignof(float) != 0) {
+        // A misaligned buffer (np.frombuffer at an odd offset): read a copy instead.
+        py::array_t<float, py::array::c_style> copy(
+            std::vector<py::ssize_t>(keep.shape(), keep.shape() + keep.ndim()));
+        std::memcpy(copy.mutable_data(), keep.data(), std::size_t(keep.nbytes()));
+        keep = std::move(copy);
+    }
     // Read only through the const Image the callers pass on: the array is never written.
     return Image::view(const_cast<float*>(keep.data()), int(w), int(h), int(c));
 }
@@ -173,19 +181,31 @@ py::dict readImageInfoPy(const std::filesystem::path& path) {
 
 void writeImagePy(const std::filesystem::path& path, const py::array& image, int pngCompression,
                   int quality, bool half, bool srgb, std::optional<double> gamma, int bits,
-                  const std::string& dither) {
+                  const std::string& dither, const std::string& display, double peakNits) {
     WriteOptions wo;
     wo.pngCompression = pngCompression;
     wo.jpegQuality = quality;
     wo.exrHalf = half;
     wo.encodeFloat = srgb;
-    wo.encode = encodeOptions(bits, gamma, dither, "sdr", 1000);
+    const bool eight = py::isinstance<py::array_t<std::uint8_t>>(image),
+               sixteen = py::isinstance<py::array_t<std::uint16_t>>(image);
+    // The codes' own bits; the file is tagged with the transfer they were encoded with
+    // (sRGB, gamma, or PQ/HLG with a cICP chunk), as `chiaro tonemap` tags it.
+    wo.encode = encodeOptions(eight ? 8 : sixteen ? 16 : bits, gamma, dither, display, peakNits);
+    const char kind = image.dtype().kind();
+    if ((kind == 'u' || kind == 'i' || kind == 'b') && !eight && !sixteen)
+        throw UsageError(fmt::format("image: integer codes must be uint8 or uint16 in the "
+                                     "machine's byte order (got {})",
+                                     std::string(py::str(image.dtype()))));
     // Already encoded codes (tonemap's default result) are written as they are.
-    if (py::isinstance<py::array_t<std::uint8_t>>(image) ||
-        py::isinstance<py::array_t<std::uint16_t>>(image)) {
-        const bool eight = py::isinstance<py::array_t<std::uint8_t>>(image);
+    if (eight || sixteen) {
         if (image.ndim() != 3 || image.shape(2) < 1 || image.shape(2) > 4)
             throw UsageError("an encoded image must be (height, width, channels)");
+        if (image.shape(0) < 1 || image.shape(1) < 1 || image.shape(0) > (1 << 20) ||
+            image.shape(1) > (1 << 20))
+            throw UsageError(fmt::format("image must be at least 1x1 pixels and at most 2^20 "
+                                         "a side (got {}x{})",
+                                         image.shape(1), image.shape(0)));
         EncodedImage e;
         e.height = int(image.shape(0));
         e.width = int(image.shape(1));
@@ -316,10 +336,14 @@ py::tuple aoBakePy(const py::array& vertices, const py::array& indices, py::obje
     {
         py::gil_scoped_release release;
         MeshReport report;
-        cleanMesh(mesh, report, "mesh");
+        try {
+            cleanMesh(mesh, report, "mesh");
+        } catch (const IoError& e) { // arrays, not a file: a bad argument
+            throw UsageError(e.what());
+        }
         if (!mesh.hasNormals()) computeNormals(mesh, 180.0f); // smooth: no vertex is split
-        if (mesh.vertexCount() != n)
-            throw Error("the mesh's vertices changed while computing normals");
+        if (mesh.vertexCount() != n) // smooth normals split no vertex; this would be a bug
+            throw Error("internal error: computing normals changed the vertex count");
         EmbreeDevice device;
         const EmbreeScene scene(device, mesh);
         ao = bakeVertexAo(scene, mesh, p, /*bentNormals=*/true);
@@ -565,11 +589,13 @@ PYBIND11_MODULE(_chiaro, m) {
     m.def("write_image", &writeImagePy, py::arg("path"), py::arg("image"), py::kw_only(),
           py::arg("png_compression") = 6, py::arg("quality") = 95, py::arg("half") = false,
           py::arg("srgb") = false, py::arg("gamma") = py::none(), py::arg("bits") = 8,
-          py::arg("dither") = "none",
+          py::arg("dither") = "none", py::arg("display") = "sdr", py::arg("peak_nits") = 1000.0,
           "write_image(path, image, *, png_compression=6, quality=95, half=False, srgb=False, "
-          "gamma=None, bits=8, dither='none')\n\n"
+          "gamma=None, bits=8, dither='none', display='sdr', peak_nits=1000)\n\n"
           "Writes atomically (a temporary file, then a rename). uint8/uint16 arrays (tonemap's "
-          "result) are written as they are (.png .jpg .tif); float32 arrays go to .exr .pfm "
+          "result) are written as they are (.png .jpg .tif), tagged as encoded: give tonemap's "
+          "gamma, or display='pq'/'hlg' (a 16-bit PNG with its cICP chunk, or .avif) and "
+          "peak_nits; float32 arrays go to .exr .pfm "
           ".hdr linear (srgb=True encodes them), or to .png .jpg .tif display-encoded (sRGB, or "
           "gamma; bits 8 or 16; dither none, ordered, blue-noise).");
     m.def("luminance_stats", &luminanceStatsPy, py::arg("image"), py::kw_only(),
@@ -615,7 +641,8 @@ PYBIND11_MODULE(_chiaro, m) {
                            "render`: lighting in cd/m², auto exposure with the eye's "
                            "adaptation (or a manual ev100), bloom, tone mapping. scene: "
                            "'builtin', a glTF file, or any mesh. It keeps its context and "
-                           "scene between frames.")
+                           "scene between frames. Use it from the thread that made it (its "
+                           "EGL context is current there).")
         .def(py::init<const std::string&, int, int, const std::string&, std::optional<double>, bool,
                       bool, const std::string&>(),
              py::arg("scene") = "builtin", py::kw_only(), py::arg("width") = 640,

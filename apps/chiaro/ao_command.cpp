@@ -344,6 +344,11 @@ int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
     }
     const BakePlan plan = planBake(o, dir / ("x." + o.format));
     o.needUvs = plan.mode == "texel";
+    std::vector<fs::path> declared;
+    for (const Item& item : items)
+        for (const auto& out : bakeOutputs(o, plan, item.output)) declared.push_back(out);
+    if (!o.statsJson.empty()) declared.push_back(o.statsJson);
+    checkBatchOutputs(o.meshes, declared, o.force);
     TemporaryFolder folder(dir);
 
     struct Loaded {

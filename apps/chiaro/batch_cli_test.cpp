@@ -115,6 +115,12 @@ TEST(BatchCli, SuffixFormatAndRefusals) {
     expectFailure("tonemap " + joined(files) + "-o " + q(dir / "o3") + " --curve-csv " +
                       q(dir / "c.csv"),
                   dir, 1, "--curve-csv");
+    // An output that is one of the inputs (its own or another item's), and sequence options.
+    expectFailure("tonemap " + joined(files) + "-o " + q(dir) + " --format exr", dir, 1,
+                  "would overwrite the input");
+    expectFailure("tonemap " + joined(files) + "-o " + q(dir / "o5") + " --plot " +
+                      q(dir / "p.png"),
+                  dir, 1, "--plot is for sequences");
     // Every file bad: no folder is left behind.
     r = runChiaro("tonemap " + q(dir / "none.exr") + " -o " + q(dir / "o4"), dir);
     EXPECT_EQ(r.code, 2);

@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -123,6 +124,24 @@ std::string optionFor(std::string_view parameter) {
     std::string option = "--";
     for (char c : parameter) option += c == ' ' ? '-' : char(std::tolower(c));
     return option;
+}
+
+void checkBatchOutputs(const std::vector<std::string>& inputs,
+                       const std::vector<std::filesystem::path>& outputs, bool force) {
+    if (force) return;
+    std::map<std::filesystem::path, std::string> canonical; // a set: batches of 10 000 files
+    std::error_code ec;
+    for (const std::string& in : inputs) {
+        const auto c = std::filesystem::weakly_canonical(in, ec);
+        if (!ec) canonical.emplace(c, in);
+    }
+    for (const auto& out : outputs) {
+        const auto c = std::filesystem::weakly_canonical(out, ec);
+        if (ec) continue;
+        if (const auto at = canonical.find(c); at != canonical.end())
+            throw UsageError(fmt::format("{}: output would overwrite the input {} (use --force)",
+                                         out.string(), at->second));
+    }
 }
 
 TemporaryFolder::TemporaryFolder(const std::filesystem::path& path) : m_path(path) {

@@ -45,6 +45,11 @@ class TemporaryFolder {
     std::filesystem::path m_path;
     bool m_made = false, m_keep = false;
 };
+/// A batch's outputs (and its --stats-json) checked at once against all its inputs, before
+/// any file is read: UsageError "OUT would overwrite the input IN (use --force)", so that no
+/// item can replace a file another item has still to read.
+void checkBatchOutputs(const std::vector<std::string>& inputs,
+                       const std::vector<std::filesystem::path>& outputs, bool force);
 /// Lower-case extension with the dot (".png").
 std::string extensionOf(const std::filesystem::path& path);
 

@@ -195,11 +195,16 @@ int TonemapCommand::run(const Logger& log, bool quiet) const {
     if (!m_qualityPath.empty() && hdrDisplay)
         throw UsageError("--quality-json: TMQI scores SDR images (drop --display " + m_display +
                          ")");
-    if (!m_outDir.empty()) return runBatch(log, quiet, op, std::move(settings), wo);
+    if (!m_outDir.empty()) {
+        for (const char* sequenceOnly :
+             {"--plot", "--first", "--last", "--fps", "--tau-light", "--tau-dark"})
+            if (m_cmd->count(sequenceOnly) > 0)
+                throw UsageError(fmt::format("{} is for sequences, not batches (-o {})",
+                                             sequenceOnly, m_outDir));
+        return runBatch(log, quiet, op, std::move(settings), wo);
+    }
     if (!m_plotPath.empty() && m_files.size() == 2 && !FramePattern::parse(m_files[0]))
         throw UsageError("--plot is for sequences ('f_%04d.exr' 'f_%04d.png')");
-    if (!m_plotPath.empty() && !m_outDir.empty())
-        throw UsageError("--plot is for sequences, not batches");
     for (const CLI::Option* batchOnly :
          {m_suffixOption, m_formatOption, m_skipOption, m_progressOption})
         if (batchOnly->count() > 0)
@@ -372,18 +377,19 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
         outputs.write(plotOut, [&](const fs::path& p) { writeImage(p, plot); });
     }
     if (!m_statsPath.empty()) {
-        const json j = {{"operator", m_op},
-                        {"flicker",
-                         {{"display_stops_per_frame", flicker.display},
-                          {"input_stops_per_frame", flicker.input},
-                          {"pairs", flicker.pairs}}},
-                        {"frames", frames},
-                        {"first", first},
-                        {"count", inputs.size()},
-                        {"fps", m_temporal.fps},
-                        {"tau_light", m_temporal.tauLight},
-                        {"tau_dark", m_temporal.tauDark},
-                        {"seconds", seconds}};
+        const json j = {
+            {"operator", m_op},
+            {"flicker",
+             {{"display_stops_per_frame", flicker.pairs > 0 ? json(flicker.display) : json()},
+              {"input_stops_per_frame", flicker.pairs > 0 ? json(flicker.input) : json()},
+              {"pairs", flicker.pairs}}},
+            {"frames", frames},
+            {"first", first},
+            {"count", inputs.size()},
+            {"fps", m_temporal.fps},
+            {"tau_light", m_temporal.tauLight},
+            {"tau_dark", m_temporal.tauDark},
+            {"seconds", seconds}};
         outputs.write(statsOut, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
     if (!m_curvePath.empty()) {
@@ -397,9 +403,11 @@ int TonemapCommand::runSequence(const Logger& log, Operator op, ToneMapSettings 
     }
     outputs.commit();
     log.info("{} frames {} -> {} ({}, {}x{}, {:.0f} ms); flicker (mean |change| of the mean "
-             "between frames): display {:.3f} stops, input {:.3f} stops",
-             inputs.size(), input, output, m_op, width, height, seconds * 1000, flicker.display,
-             flicker.input);
+             "between frames): {}",
+             inputs.size(), input, output, m_op, width, height, seconds * 1000,
+             flicker.pairs > 0 ? fmt::format("display {:.3f} stops, input {:.3f} stops",
+                                             flicker.display, flicker.input)
+                               : std::string("n/a (a single frame, or an HDR display signal)"));
     return 0;
 }
 
@@ -435,6 +443,10 @@ int TonemapCommand::runBatch(const Logger& log, bool quiet, Operator op,
             items.push_back({in, out});
     }
     checkOutputFormat(dir / ("x." + m_format), wo);
+    std::vector<fs::path> declared;
+    for (const Item& item : items) declared.push_back(item.output);
+    if (!m_statsPath.empty()) declared.push_back(m_statsPath);
+    checkBatchOutputs(m_files, declared, m_force);
     TemporaryFolder folder(dir);
     const bool integerOut = fileKindOf("x." + m_format) == FileKind::Integer;
 

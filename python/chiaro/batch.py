@@ -55,12 +55,13 @@ def tonemap_file(inp, out, tmpdir, op, params, encode, write):
 
     try:
         params = dict(params)
+        max_pixels = int(params.pop("max_pixels", 1 << 28))
         # As the CLI: without nits_per_unit, an EXR's whiteLuminance sets the units.
         if "nits_per_unit" not in params:
             white = chiaro.read_image_info(inp).get("white_luminance")
             if white:
                 params["nits_per_unit"] = white
-        image = chiaro.read_image(inp)
+        image = chiaro.read_image(inp, max_pixels)
         integer = out.rsplit(".", 1)[-1] in _INTEGER_FORMATS
         display, report = chiaro.tonemap(image, op, encode=integer, **encode, **params)
         _publish(lambda p: chiaro.write_image(p, display, **write), out, tmpdir)
@@ -85,8 +86,8 @@ def ao_bake_file(mesh, out, tmpdir, params):
         return {"input": mesh, "error": str(e)}
 
 
-# A worker's renderers, by scene and options: its EGL context and scene stay loaded between
-# the frame ranges it is given.
+# A worker's renderers, by thread, scene and options: the EGL context and scene stay loaded
+# between the frame ranges it is given (a context is current on the thread that made it).
 _RENDERERS = {}
 
 
@@ -98,7 +99,9 @@ def render_range(scene, start, stop, frames, fps, preroll, options, outdir, tmpd
     import chiaro
 
     try:
-        key = (scene, tuple(sorted(options.items())))
+        import threading
+
+        key = (threading.get_ident(), scene, tuple(sorted(options.items())))
         r = _RENDERERS.get(key)
         if r is None:
             r = _RENDERERS[key] = chiaro.Renderer(scene, **options)
@@ -140,7 +143,10 @@ def _operator_options(argv):
         if key in names:
             name = names[key]
             if name in flags:
-                params[name.replace(" ", "_")] = True
+                value = a.split("=", 1)[1].lower() if "=" in a else "true"
+                if value not in ("true", "false", "1", "0", "yes", "no"):
+                    raise SystemExit(f"chiaro.batch: --{key} takes no value, or =true/=false")
+                params[name.replace(" ", "_")] = value in ("true", "1", "yes")
             else:
                 if "=" in a:
                     value = a.split("=", 1)[1]
@@ -179,7 +185,9 @@ def _parser():
         s.add_argument("--workers", type=int, default=0,
                        help="LocalCluster: worker processes (default: one per core)")
         s.add_argument("--retries", type=int, default=2,
-                       help="times Dask re-runs a task whose worker failed it")
+                       help="times Dask re-runs a task that raised an unexpected error (a task "
+                       "whose worker died is re-run on another by Dask itself, up to its "
+                       "distributed.scheduler.allowed-failures)")
         s.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
         s.add_argument("--progress", action="store_true",
                        help="a line per file even when stderr is not a terminal")
@@ -192,7 +200,8 @@ def _parser():
     common(t)
     t.add_argument("--op", default="reinhard", help="operator (`chiaro operators`)")
     t.add_argument("--format", default="png", choices=_INTEGER_FORMATS + _FLOAT_FORMATS)
-    t.add_argument("--bits", type=int, default=8, help="8 or 16 (PNG, TIFF)")
+    t.add_argument("--bits", type=int, help="8 or 16 (PNG, TIFF; default 8, 16 for --display "
+                   "pq|hlg)")
     t.add_argument("--gamma", type=float, help="a power law 1/G instead of sRGB")
     t.add_argument("--srgb", action="store_true", help="sRGB-encode float outputs too")
     t.add_argument("--dither", default="none", choices=("none", "ordered", "blue-noise"))
@@ -237,7 +246,7 @@ def _parser():
     r.add_argument("--no-bloom", action="store_true")
     r.add_argument("--scheduler")
     r.add_argument("--workers", type=int, default=0)
-    r.add_argument("--retries", type=int, default=2)
+    r.add_argument("--retries", type=int, default=2, help="as for tonemap")
     r.add_argument("--skip-existing", action="store_true",
                    help="leave ranges whose frames all exist alone")
     r.add_argument("-q", "--quiet", action="store_true")
@@ -260,7 +269,7 @@ def _run(args, task, calls):
     Returns (results, the number of workers)."""
     from dask.distributed import Client, LocalCluster, as_completed
 
-    cluster = None
+    cluster = client = None
     try:
         if args.scheduler:
             client = Client(args.scheduler)
@@ -270,12 +279,17 @@ def _run(args, task, calls):
                                    dashboard_address=None)
             client = Client(cluster)
         verbose = not args.quiet and (args.progress or sys.stderr.isatty())
-        futures = [client.submit(task, *call, pure=False, retries=args.retries,
-                                 key=f"chiaro-{args.command}-{n}-{uuid.uuid4().hex[:8]}")
-                   for n, call in enumerate(calls)]
+        futures = {client.submit(task, *call, pure=False, retries=args.retries,
+                                 key=f"chiaro-{args.command}-{n}-{uuid.uuid4().hex[:8]}"): call
+                   for n, call in enumerate(calls)}
         results, done = [], 0
         for fut in as_completed(futures):
-            r = fut.result()
+            try:
+                r = fut.result()
+            except Exception as e:  # noqa: BLE001 (a crash, KilledWorker …: this call only)
+                call = futures[fut]
+                what = call[0] if args.command != "render" else f"{call[0]} frames {call[1]}-{call[2] - 1}"
+                r = {"input": what, "error": f"{what}: {type(e).__name__}: {e}"}
             results.append(r)
             done += 1
             if "error" in r:
@@ -283,9 +297,10 @@ def _run(args, task, calls):
             elif verbose:
                 print(f"[{done}/{len(calls)}] {r['input']} -> {r['output']}", file=sys.stderr)
         workers = len(client.scheduler_info().get("workers", {}))
-        client.close()
         return results, workers
     finally:
+        if client is not None:
+            client.close()
         if cluster is not None:
             cluster.close()
 
@@ -294,6 +309,9 @@ def _render(args):
     if args.frames < 1:
         print("chiaro.batch: --frames must be at least 1", file=sys.stderr)
         return 1
+    args.outdir = os.path.abspath(args.outdir)
+    if not args.scene.startswith("builtin"):
+        args.scene = os.path.abspath(args.scene)
     workers = args.workers or os.cpu_count()
     chunk = args.chunk or max(1, -(-args.frames // (4 * workers)))
     ranges = [(a, min(a + chunk, args.frames)) for a in range(0, args.frames, chunk)]
@@ -333,7 +351,10 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     if args.command == "render":
         return _render(args)
-    inputs = _expand(args.inputs)
+    inputs = [i if i.startswith("builtin:") else os.path.abspath(i)
+              for i in _expand(args.inputs)]
+    args.outdir = os.path.abspath(args.outdir)  # the same path on every worker
+    real_inputs = {os.path.realpath(i): i for i in inputs if not i.startswith("builtin:")}
 
     outputs, by_output = [], {}
     for inp in inputs:
@@ -344,19 +365,34 @@ def main(argv=None):
                   "(add --suffix, or batch them separately)", file=sys.stderr)
             return 1
         by_output[key] = inp
+        if os.path.realpath(out) in real_inputs:
+            print(f"chiaro.batch: {out}: output would overwrite the input "
+                  f"{real_inputs[os.path.realpath(out)]}", file=sys.stderr)
+            return 1
         outputs.append(out)
     todo = [(i, o) for i, o in zip(inputs, outputs)
             if not (args.skip_existing and os.path.exists(o))]
     skipped = len(inputs) - len(todo)
-    os.makedirs(args.outdir, exist_ok=True)
     tmpdir = os.path.join(args.outdir, f".chiaro-batch-{uuid.uuid4().hex[:12]}")
-    os.makedirs(tmpdir)
 
     if args.command == "tonemap":
         encode = {"bits": args.bits, "gamma": args.gamma, "dither": args.dither,
                   "display": args.display, "peak_nits": args.peak_nits}
         write = {"png_compression": args.png_compression, "quality": args.quality,
-                 "half": args.half, "srgb": args.srgb, "bits": args.bits}
+                 "half": args.half, "srgb": args.srgb, "bits": args.bits or 8,
+                 "gamma": args.gamma, "display": args.display, "peak_nits": args.peak_nits}
+        # The operator and its options checked once, here, not in every task.
+        import numpy as np
+
+        import chiaro
+
+        try:
+            probe = {k: v for k, v in params.items() if k != "max_pixels"}
+            chiaro.tonemap(np.ones((1, 1, 3), np.float32), args.op, encode=True, **encode,
+                           **probe)
+        except ValueError as e:
+            print(f"chiaro.batch: {e}", file=sys.stderr)
+            return 1
         task, extra = tonemap_file, (tmpdir, args.op, params, encode, write)
     else:
         bake = {"samples": args.samples, "falloff": args.falloff, "sampler": args.sampler,
@@ -368,6 +404,8 @@ def main(argv=None):
             bake["max_distance"] = args.max_distance
         task, extra = ao_bake_file, (tmpdir, bake)
 
+    os.makedirs(args.outdir, exist_ok=True)
+    os.makedirs(tmpdir)
     start = time.perf_counter()
     try:
         results, workers = _run(args, task, [(i, o, *extra) for i, o in todo])

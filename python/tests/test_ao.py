@@ -70,3 +70,5 @@ def test_bad_meshes_raise_value_error():
         chiaro.ao_bake(v, t, samples=0)
     with pytest.raises(ValueError, match="falloff"):
         chiaro.ao_bake(v, t, falloff="cubic")
+    with pytest.raises(ValueError, match="degenerate|no triangles"):
+        chiaro.ao_bake(np.zeros((3, 3), np.float32), np.array([[0, 1, 2]]))

@@ -63,6 +63,15 @@ def test_usage_errors_exit_one(tmp):
     assert r.returncode != 0 and "no file matches" in r.stderr
     r = batch("tonemap", "--format", "bmp", "a.exr", tmp / "o")
     assert r.returncode == 1
+    files = frames(tmp / "in", 2)
+    # Options checked once in the client: no task runs, no folder is made.
+    r = batch("tonemap", *files, tmp / "o", "--key", "2")
+    assert r.returncode == 1 and "key must be within" in r.stderr, r.stderr
+    assert not (tmp / "o").exists()
+    # An output that would replace an input.
+    r = batch("tonemap", *files, tmp / "in", "--format", "exr")
+    assert r.returncode == 1 and "would overwrite the input" in r.stderr, r.stderr
+    assert chiaro.read_image(files[0]).shape == (96, 128, 3)
 
 
 def test_a_worker_killed_mid_batch_loses_nothing(tmp, cli):

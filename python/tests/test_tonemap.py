@@ -48,6 +48,29 @@ def test_hdr_display_signals_are_16_bits():
     assert eight.dtype == np.uint8
 
 
+def test_pq_codes_are_written_tagged_as_the_cli_writes_them(tmp, cli):
+    chiaro.write_image(tmp / "in.exr", hdr_ramp())
+    cli("tonemap", tmp / "in.exr", tmp / "cli.png", "--display", "pq", "--peak-nits", "1000")
+    codes, _ = chiaro.tonemap(chiaro.read_image(tmp / "in.exr"), display="pq", peak_nits=1000)
+    chiaro.write_image(tmp / "py.png", codes, display="pq", peak_nits=1000)
+    assert (tmp / "py.png").read_bytes() == (tmp / "cli.png").read_bytes()
+
+
+def test_odd_arrays_are_read_or_refused(tmp):
+    img = hdr_ramp()
+    # Misaligned and strided float32 are read (a copy), never written.
+    raw = np.frombuffer(b"\0" + img.tobytes(), np.uint8)[1:].view(np.float32)
+    odd = raw.reshape(img.shape)
+    codes, _ = chiaro.tonemap(odd)
+    np.testing.assert_array_equal(codes, chiaro.tonemap(img)[0])
+    np.testing.assert_array_equal(chiaro.tonemap(img[:, ::2])[0],
+                                  chiaro.tonemap(np.ascontiguousarray(img[:, ::2]))[0])
+    with pytest.raises(ValueError, match="uint8 or uint16"):
+        chiaro.write_image(tmp / "x.png", np.zeros((4, 4, 3), np.int32))
+    with pytest.raises(ValueError, match="uint8 or uint16"):
+        chiaro.write_image(tmp / "x.png", np.zeros((4, 4, 3), ">u2"))
+
+
 def test_report_is_the_statistics_and_the_parameters():
     img = hdr_ramp()
     _, report = chiaro.tonemap(img, "reinhard")
