@@ -1,8 +1,10 @@
 // Throughput of the tone-mapping operators on a 3840x2160 float RGB image in memory,
 // against bounds measured in the same run:
 //   - memcpy of the float image (the machine's streaming bandwidth), and
-//   - the streaming bound: one parallel pass that reads the float image and writes
-//     8-bit RGB (clamp, scale, round) — the least any "float in, 8-bit out" operator costs.
+//   - the streaming bound: one parallel, vectorised (SSE2) pass that reads the float image
+//     and writes 8-bit RGB (clamp, scale, round) — the least any "float in, 8-bit out"
+//     operator costs. (Until issue 18 it was a plain loop, which GCC does not vectorise:
+//     3.5x slower, and no bound; BM_StreamingPlainLoop keeps it for comparison.)
 // Each operator row reports ms, Mpixel/s and `x_bound` = its time / the streaming bound.
 // Goals (issue 2): global operators (statistics + apply + 8-bit sRGB) <= 2x the bound;
 // Ward histogram with -h <= 3x a global operator; Reinhard local <= 150 ms on 2 cores.
@@ -17,6 +19,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <malloc.h>
 #include <random>
 #include <vector>
@@ -55,7 +60,9 @@ std::vector<std::uint8_t>& byteBuffer() {
     return buf;
 }
 
-void streamingPass(const Image& in, std::uint8_t* out) {
+// The same pass as a plain loop: GCC 12 does not vectorise the float -> uint8 conversion
+// (21-24 ms here even for x86-64-v3), so it is a row of its own, not the bound.
+void plainStreamingPass(const Image& in, std::uint8_t* out) {
     parallelRows(in.height(), [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* s = in.row(y);
@@ -64,6 +71,37 @@ void streamingPass(const Image& in, std::uint8_t* out) {
                 d[i] = std::uint8_t(std::min(std::max(s[i], 0.0f), 1.0f) * 255.0f + 0.5f);
         }
     });
+}
+
+// The streaming bound: read float RGB, clamp, scale, round, write 8-bit — vectorised
+// (SSE2, in every x86-64: 16 floats -> 4 cvtps_epi32 -> packs_epi32 -> packus_epi16), so
+// it runs near memory bandwidth. Rounding is the CPU's to-nearest-even, which a bound may
+// use.
+void streamingPass(const Image& in, std::uint8_t* out) {
+#if defined(__SSE2__)
+    parallelRows(in.height(), [&](int y0, int y1) {
+        const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), k = _mm_set1_ps(255.0f);
+        for (int y = y0; y < y1; ++y) {
+            const float* s = in.row(y);
+            std::uint8_t* d = out + std::size_t(y) * std::size_t(in.width()) * 3;
+            const int n = in.width() * 3;
+            int i = 0;
+            for (; i + 16 <= n; i += 16) {
+                __m128i q[4];
+                for (int j = 0; j < 4; ++j) {
+                    const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(s + i + 4 * j), zero), one);
+                    q[j] = _mm_cvtps_epi32(_mm_mul_ps(v, k));
+                }
+                const __m128i lo = _mm_packs_epi32(q[0], q[1]), hi = _mm_packs_epi32(q[2], q[3]);
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(d + i), _mm_packus_epi16(lo, hi));
+            }
+            for (; i < n; ++i)
+                d[i] = std::uint8_t(std::min(std::max(s[i], 0.0f), 1.0f) * 255.0f + 0.5f);
+        }
+    });
+#else
+    plainStreamingPass(in, out);
+#endif
 }
 
 double medianMs(int reps, const std::function<void()>& f) {
@@ -110,6 +148,14 @@ void BM_Memcpy(benchmark::State& state) {
 void BM_StreamingBound(benchmark::State& state) {
     for (auto _ : state) {
         streamingPass(scene(), byteBuffer().data());
+        benchmark::ClobberMemory();
+    }
+    report(state);
+}
+
+void BM_StreamingPlainLoop(benchmark::State& state) {
+    for (auto _ : state) {
+        plainStreamingPass(scene(), byteBuffer().data());
         benchmark::ClobberMemory();
     }
     report(state);
@@ -164,6 +210,7 @@ void registerOperators() {
 
 BENCHMARK(BM_Memcpy)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_StreamingBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_StreamingPlainLoop)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_LuminanceStats)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_Encode8Srgb)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 
