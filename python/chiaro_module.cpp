@@ -214,11 +214,11 @@ void writeImagePy(const std::filesystem::path& path, const py::array& image, int
         const std::size_t n = std::size_t(e.width) * e.height * e.channels;
         if (eight) {
             const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(image);
-            e.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+            e.bytes8 = allocateLarge<std::uint8_t>(n);
             std::memcpy(e.bytes8.get(), a.data(), n);
         } else {
             const auto a = py::array_t<std::uint16_t, py::array::c_style>::ensure(image);
-            e.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+            e.bytes16 = allocateLarge<std::uint16_t>(n);
             std::memcpy(e.bytes16.get(), a.data(), n * 2);
         }
         py::gil_scoped_release release;

@@ -3,7 +3,7 @@
 # Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
 # "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
 add_library(chiaro_core STATIC core/image.cpp core/progress.cpp core/input_file.cpp
-  core/memory.cpp core/simplex_qp.cpp core/batch.cpp)
+  core/memory.cpp core/simplex_qp.cpp core/batch.cpp core/large_buffer.cpp)
 target_include_directories(chiaro_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)

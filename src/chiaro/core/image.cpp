@@ -17,7 +17,7 @@ Image::Image(int width, int height, int channels, Storage storage)
     m_stride = std::size_t(width) * std::size_t(channels);
     const std::size_t n = m_stride * std::size_t(height);
     if (n == 0 || storage == Storage::None) return;
-    m_data = std::make_unique_for_overwrite<float[]>(n);
+    m_data = allocateLarge<float>(n);
     if (storage == Storage::Zeroed) std::fill_n(m_data.get(), n, 0.0f);
 }
 
@@ -60,7 +60,7 @@ EncodedImage rgbFromGlRgba8(const std::uint8_t* rgba, int width, int height) {
     out.channels = 3;
     out.bits = 8;
     const std::size_t W = std::size_t(width), H = std::size_t(height);
-    out.bytes8 = std::make_unique<std::uint8_t[]>(W * H * 3);
+    out.bytes8 = allocateLarge<std::uint8_t>(W * H * 3);
     flipRgbaToRgb(rgba, W, H, out.bytes8.get());
     return out;
 }
@@ -72,7 +72,7 @@ EncodedImage rgbFromGlRgba16(const std::uint16_t* rgba, int width, int height) {
     out.channels = 3;
     out.bits = 16;
     const std::size_t W = std::size_t(width), H = std::size_t(height);
-    out.bytes16 = std::make_unique<std::uint16_t[]>(W * H * 3);
+    out.bytes16 = allocateLarge<std::uint16_t>(W * H * 3);
     flipRgbaToRgb(rgba, W, H, out.bytes16.get());
     return out;
 }

@@ -2,6 +2,8 @@
 // Image: a CPU raster of 32-bit floats, interleaved channels, row-major, top row first.
 // Values are linear scene- or display-referred RGB (Rec.709 primaries) unless a caller
 // says otherwise. No per-pixel virtual calls: hot loops take `row(y)` and index it.
+#include "chiaro/core/large_buffer.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <glm/vec3.hpp>
@@ -60,16 +62,16 @@ class Image {
     Image(int width, int height, int channels, Storage storage);
     int m_width = 0, m_height = 0, m_channels = 0;
     std::size_t m_stride = 0;
-    std::unique_ptr<float[]> m_data;
+    LargeBuffer<float> m_data;
     float* m_view = nullptr; ///< set for a view(): the memory, not ours
 };
 
 /// An 8- or 16-bit display-encoded raster, ready to be written to PNG/JPEG/TIFF.
 struct EncodedImage {
     int width = 0, height = 0, channels = 3;
-    int bits = 8; ///< 8 or 16
-    std::unique_ptr<std::uint8_t[]> bytes8;
-    std::unique_ptr<std::uint16_t[]> bytes16;
+    int bits = 8;                     ///< 8 or 16
+    LargeBuffer<std::uint8_t> bytes8; ///< allocateLarge<std::uint8_t>()
+    LargeBuffer<std::uint16_t> bytes16;
     const void* data() const {
         return bits == 8 ? static_cast<const void*>(bytes8.get()) : bytes16.get();
     }

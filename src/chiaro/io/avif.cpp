@@ -74,7 +74,7 @@ AvifContents decodeAvif(const std::vector<unsigned char>& file) {
     c.rgb16.width = int(image->width), c.rgb16.height = int(image->height);
     c.rgb16.channels = 3, c.rgb16.bits = 16;
     const std::size_t n = std::size_t(image->width) * image->height * 3;
-    c.rgb16.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+    c.rgb16.bytes16 = allocateLarge<std::uint16_t>(n);
     avifRGBImage dst;
     avifRGBImageSetDefaults(&dst, image.get());
     dst.format = AVIF_RGB_FORMAT_RGB;

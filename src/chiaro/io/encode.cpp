@@ -279,9 +279,9 @@ EncodedImage DisplayEncoder::allocate(int width, int height) const {
     out.bits = m_options.bits;
     const std::size_t n = std::size_t(width) * std::size_t(height) * 3;
     if (out.bits == 8)
-        out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+        out.bytes8 = allocateLarge<std::uint8_t>(n);
     else
-        out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+        out.bytes16 = allocateLarge<std::uint16_t>(n);
     return out;
 }
 
@@ -312,9 +312,9 @@ EncodedImage encodeGrey(const DisplayEncoder& encoder, const Image& in) {
     out.bits = rgb.bits;
     const std::size_t n = std::size_t(w) * std::size_t(in.height());
     if (out.bits == 8)
-        out.bytes8 = std::make_unique_for_overwrite<std::uint8_t[]>(n);
+        out.bytes8 = allocateLarge<std::uint8_t>(n);
     else
-        out.bytes16 = std::make_unique_for_overwrite<std::uint16_t[]>(n);
+        out.bytes16 = allocateLarge<std::uint16_t>(n);
     parallelRows(in.height(), [&](int y0, int y1) {
         std::vector<float> grey(3 * static_cast<std::size_t>(w));
         std::vector<std::uint16_t> codes(3 * static_cast<std::size_t>(w));

@@ -1,0 +1,31 @@
+#pragma once
+// Buffers for frames: uninitialised arrays that ask the kernel for transparent huge pages
+// when they are large. Why: first touch of a fresh 4 KiB page costs about 10 µs on the dev
+// VM (DESIGN.md), so a new 100 MB float frame spends 70–140 ms in page faults before any
+// work; backed by 2 MiB pages (Linux's THP in its default `madvise` mode) the same first
+// touch takes 11–12 ms. Small buffers are plain allocations.
+#include <cstddef>
+#include <cstdlib>
+#include <memory>
+
+namespace chiaro {
+
+struct LargeBufferFree {
+    void operator()(void* p) const noexcept { std::free(p); }
+};
+
+/// An owned, uninitialised array of T from allocateLarge().
+template <class T>
+using LargeBuffer = std::unique_ptr<T[], LargeBufferFree>;
+
+/// At least `bytes` bytes; 2 MiB-aligned with MADV_HUGEPAGE from 4 MiB up. Throws
+/// std::bad_alloc.
+void* allocateLargeBytes(std::size_t bytes);
+
+/// `count` uninitialised elements of a trivial type T.
+template <class T>
+LargeBuffer<T> allocateLarge(std::size_t count) {
+    return LargeBuffer<T>(static_cast<T*>(allocateLargeBytes(count * sizeof(T))));
+}
+
+} // namespace chiaro
