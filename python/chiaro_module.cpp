@@ -159,24 +159,13 @@ py::array readImagePy(const std::filesystem::path& path, std::uint64_t maxPixels
     return toArray(std::move(image));
 }
 
-py::dict readImageInfoPy(const std::filesystem::path& path) {
+py::object readImageInfoPy(const std::filesystem::path& path) {
     ImageInfo info;
     {
         py::gil_scoped_release release;
         info = readImageInfo(path);
     }
-    py::dict d;
-    d["format"] = info.format;
-    d["width"] = info.width;
-    d["height"] = info.height;
-    d["channels"] = info.fileChannels;
-    d["pixel_type"] = info.pixelType;
-    d["compression"] = info.compression;
-    d["tiled"] = info.tiled;
-    d["exposure_header"] = info.exposureHeader;
-    d["white_luminance"] =
-        info.whiteLuminance ? py::object(py::float_(*info.whiteLuminance)) : py::object(py::none());
-    return d;
+    return toPython(imageInfoJson(info));
 }
 
 void writeImagePy(const std::filesystem::path& path, const py::array& image, int pngCompression,
@@ -585,7 +574,8 @@ PYBIND11_MODULE(_chiaro, m) {
           "linearised) as chiaro tonemap reads them. OSError naming the file on bad input.");
     m.def("read_image_info", &readImageInfoPy, py::arg("path"),
           "read_image_info(path) -> dict: format, width, height, channels, pixel_type, "
-          "compression, tiled, exposure_header, white_luminance (cd/m² of RGB 1, or None)");
+          "compression, tiled, exposure_header, white_luminance_cd_m2 (cd/m² of RGB 1, or None), "
+          "as `chiaro info --json`");
     m.def("write_image", &writeImagePy, py::arg("path"), py::arg("image"), py::kw_only(),
           py::arg("png_compression") = 6, py::arg("quality") = 95, py::arg("half") = false,
           py::arg("srgb") = false, py::arg("gamma") = py::none(), py::arg("bits") = 8,

@@ -1,4 +1,4 @@
-add_executable(chiaro main.cpp cli_util.cpp tonemap_options.cpp info_command.cpp
+add_executable(chiaro main.cpp cli_util.cpp batch_cli.cpp tonemap_options.cpp info_command.cpp
   operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
   render_command.cpp render_setup.cpp ssao_options.cpp env_command.cpp view_command.cpp
   formats_command.cpp glare_command.cpp flip_command.cpp)

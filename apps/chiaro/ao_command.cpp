@@ -1,9 +1,9 @@
 #include "ao_command.h"
 
 #include "ao_eval_command.h"
+#include "batch_cli.h"
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/ao/texel_bake.h"
-#include "chiaro/core/batch.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/io/image_io.h"
@@ -15,7 +15,6 @@
 #include <chrono>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -320,32 +319,18 @@ int runBake(const AoCommand::Options& o, const Logger& log, bool quiet) {
 int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
     if (!o.gltf.empty()) throw UsageError("--gltf is for one mesh, not a batch (-o DIR/)");
     const fs::path dir = o.output;
-    struct Item {
-        std::string mesh;
-        fs::path output;
-    };
-    std::vector<Item> items;
-    std::vector<std::string> skipped;
-    std::map<fs::path, std::string> byOutput;
-    for (const std::string& mesh : o.meshes) {
-        std::string_view builtin;
-        const std::string stem =
-            isBuiltinMesh(mesh, &builtin) ? std::string(builtin) : fs::path(mesh).stem().string();
-        const fs::path out = dir / (stem + o.suffix + "." + o.format);
-        if (auto [at, fresh] = byOutput.emplace(out.lexically_normal(), mesh); !fresh)
-            throw UsageError(fmt::format("{} and {} would both write {} (add --suffix, or batch "
-                                         "them separately)",
-                                         at->second, mesh, out.string()));
-        std::error_code ec;
-        if (o.skipExisting && fs::exists(out, ec))
-            skipped.push_back(mesh);
-        else
-            items.push_back({mesh, out});
-    }
+    const BatchPlan batch =
+        planBatch(o.meshes, dir, o.suffix, o.format, o.skipExisting, [](const std::string& mesh) {
+            std::string_view builtin;
+            return isBuiltinMesh(mesh, &builtin) ? std::string(builtin)
+                                                 : fs::path(mesh).stem().string();
+        });
+    const std::vector<BatchItem>& items = batch.items;
+    const std::vector<std::string>& skipped = batch.skipped;
     const BakePlan plan = planBake(o, dir / ("x." + o.format));
     o.needUvs = plan.mode == "texel";
     std::vector<fs::path> declared;
-    for (const Item& item : items)
+    for (const BatchItem& item : items)
         for (const auto& out : bakeOutputs(o, plan, item.output)) declared.push_back(out);
     if (!o.statsJson.empty()) declared.push_back(o.statsJson);
     checkBatchOutputs(o.meshes, declared, o.force);
@@ -360,20 +345,13 @@ int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
     std::uint64_t rays = 0;
     ProgressBar progress("ao bake", items.size(), progressMode(o, quiet));
     BatchHooks hooks;
-    hooks.describe = [&](std::size_t i, std::exception_ptr e) -> std::string {
-        try {
-            std::rethrow_exception(e);
-        } catch (const IoError& x) {
-            return x.what();
-        } catch (const ParameterError& x) {
-            return fmt::format("{}: {} {}", items[i].mesh, optionFor(x.parameter()), x.problem());
-        } catch (const std::exception& x) {
-            return fmt::format("{}: {}", items[i].mesh, x.what());
-        }
+    hooks.describe = [&](std::size_t i, std::exception_ptr e) {
+        return batchFailureMessage(items[i].input, e,
+                                   [](const std::string& p) { return optionFor(p); });
     };
     hooks.onFailure = [&](const BatchFailure& f) {
         progress.print("chiaro: " + f.message);
-        failures.push_back({{"mesh", items[f.index].mesh}, {"error", f.message}});
+        failures.push_back({{"mesh", items[f.index].input}, {"error", f.message}});
     };
     hooks.onItem = [&](std::size_t, bool) { progress.add(1); };
     // The log is quiet inside the batch but for warnings: the summary says what was done.
@@ -382,15 +360,15 @@ int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
         items.size(),
         [&](std::size_t i) {
             Loaded l;
-            l.files = std::make_unique<OutputSet>(std::vector<fs::path>{items[i].mesh}, o.force);
+            l.files = std::make_unique<OutputSet>(std::vector<fs::path>{items[i].input}, o.force);
             for (const auto& out : bakeOutputs(o, plan, items[i].output))
                 l.temp.push_back(l.files->add(out));
-            l.mesh = loadMesh(o, items[i].mesh, itemLog, *l.files);
+            l.mesh = loadMesh(o, items[i].input, itemLog, *l.files);
             return l;
         },
         [&](std::size_t i, Loaded l) {
             json j =
-                bakeAndWrite(o, plan, l.mesh, items[i].mesh, *l.files, l.temp, itemLog, nullptr);
+                bakeAndWrite(o, plan, l.mesh, items[i].input, *l.files, l.temp, itemLog, nullptr);
             l.files->commit();
             folder.keep();
             rays += j["rays"].get<std::uint64_t>();
@@ -415,13 +393,7 @@ int runBakeBatch(const AoCommand::Options& o, const Logger& log, bool quiet) {
                         {"seconds", report.seconds}};
         writeText(o.statsJson, j.dump(2) + "\n");
     }
-    if (!report.failures.empty()) {
-        std::string names;
-        for (const BatchFailure& f : report.failures)
-            names += (names.empty() ? "" : ", ") + items[f.index].mesh;
-        throw Error(fmt::format("{} of {} meshes failed: {}", report.failures.size(),
-                                o.meshes.size(), names));
-    }
+    throwIfBatchFailed(report, items, o.meshes.size(), "meshes");
     return 0;
 }
 

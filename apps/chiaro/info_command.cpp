@@ -22,17 +22,9 @@ int InfoCommand::run(const Logger&, bool) const {
     ImageInfo info;
     const Image img = readInput(m_path, m_maxPixels, &info);
     const LuminanceStats s = computeLuminanceStats(img);
-    json j = {{"file", m_path},
-              {"width", info.width},
-              {"height", info.height},
-              {"channels", info.fileChannels},
-              {"format", info.format},
-              {"pixel_type", info.pixelType},
-              {"compression", info.compression},
-              {"tiled", info.tiled},
-              {"exposure_header", info.exposureHeader},
-              {"white_luminance_cd_m2", info.whiteLuminance ? json(*info.whiteLuminance) : json()},
-              {"luminance", statsJson(s)}};
+    json j = {{"file", m_path}};
+    j.update(imageInfoJson(info));
+    j["luminance"] = statsJson(s);
     if (m_json) {
         std::cout << j.dump(2) << '\n';
         return 0;

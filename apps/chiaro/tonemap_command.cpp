@@ -1,6 +1,6 @@
 #include "tonemap_command.h"
 
-#include "chiaro/core/batch.h"
+#include "batch_cli.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/memory.h"
 #include "chiaro/core/progress.h"
@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <map>
 #include <optional>
 #include <sstream>
 
@@ -144,9 +143,9 @@ TonemapCommand::TonemapCommand(CLI::App& app)
     tm->add_option("--tau-dark", m_temporal.tauDark,
                    "Sequence: time constant of adapting to darker, seconds")
         ->capture_default_str();
-    m_plotOption = tm->add_option("--plot", m_plotPath,
-                                  "Sequence: a PNG of the world log-average, the adapted "
-                                  "luminance and the display mean over time");
+    tm->add_option("--plot", m_plotPath,
+                   "Sequence: a PNG of the world log-average, the adapted "
+                   "luminance and the display mean over time");
     tm->add_option("--first", m_first,
                    "Sequence: first frame number (default: 0, or 1 when there is no frame 0)");
     tm->add_option("--last", m_last,
@@ -419,32 +418,19 @@ int TonemapCommand::runBatch(const Logger& log, bool quiet, Operator op,
                                      m_outDir));
     const fs::path dir = m_outDir;
     // Every output named, and checked, before the first file is read.
-    struct Item {
-        std::string input;
-        fs::path output;
-    };
-    std::vector<Item> items;
-    std::vector<std::string> skipped;
-    std::map<fs::path, std::string> byOutput;
-    for (const std::string& in : m_files) {
+    for (const std::string& in : m_files)
         if (FramePattern::parse(in))
             throw UsageError(fmt::format("{}: a batch takes files, not a sequence pattern (for a "
                                          "sequence: tonemap 'f_%04d.exr' 'f_%04d.png')",
                                          in));
-        const fs::path out = dir / (fs::path(in).stem().string() + m_suffix + "." + m_format);
-        if (auto [at, fresh] = byOutput.emplace(out.lexically_normal(), in); !fresh)
-            throw UsageError(fmt::format("{} and {} would both write {} (add --suffix, or batch "
-                                         "them separately)",
-                                         at->second, in, out.string()));
-        std::error_code ec;
-        if (m_skipExisting && fs::exists(out, ec))
-            skipped.push_back(in);
-        else
-            items.push_back({in, out});
-    }
+    const BatchPlan plan =
+        planBatch(m_files, dir, m_suffix, m_format, m_skipExisting,
+                  [](const std::string& in) { return fs::path(in).stem().string(); });
+    const std::vector<BatchItem>& items = plan.items;
+    const std::vector<std::string>& skipped = plan.skipped;
     checkOutputFormat(dir / ("x." + m_format), wo);
     std::vector<fs::path> declared;
-    for (const Item& item : items) declared.push_back(item.output);
+    for (const BatchItem& item : items) declared.push_back(item.output);
     if (!m_statsPath.empty()) declared.push_back(m_statsPath);
     checkBatchOutputs(m_files, declared, m_force);
     TemporaryFolder folder(dir);
@@ -464,16 +450,9 @@ int TonemapCommand::runBatch(const Logger& log, bool quiet, Operator op,
                          quiet ? ProgressMode::Never
                                : (m_progress ? ProgressMode::Always : ProgressMode::Auto));
     BatchHooks hooks;
-    hooks.describe = [&](std::size_t i, std::exception_ptr e) -> std::string {
-        try {
-            std::rethrow_exception(e);
-        } catch (const IoError& x) {
-            return x.what(); // names the file: the input, or the output it could not write
-        } catch (const ParameterError& x) {
-            return fmt::format("{}: {} {}", items[i].input, option(x.parameter()), x.problem());
-        } catch (const std::exception& x) {
-            return fmt::format("{}: {}", items[i].input, x.what());
-        }
+    hooks.describe = [&](std::size_t i, std::exception_ptr e) {
+        return batchFailureMessage(items[i].input, e,
+                                   [this](const std::string& p) { return option(p); });
     };
     hooks.onFailure = [&](const BatchFailure& f) {
         progress.print("chiaro: " + f.message);
@@ -535,13 +514,7 @@ int TonemapCommand::runBatch(const Logger& log, bool quiet, Operator op,
                         {"peak_rss_mib", double(peakResidentBytes()) / (1 << 20)}};
         writeText(m_statsPath, j.dump(2) + "\n");
     }
-    if (!report.failures.empty()) {
-        std::string names;
-        for (const BatchFailure& f : report.failures)
-            names += (names.empty() ? "" : ", ") + items[f.index].input;
-        throw Error(fmt::format("{} of {} files failed: {}", report.failures.size(), m_files.size(),
-                                names));
-    }
+    throwIfBatchFailed(report, items, m_files.size(), "files");
     return 0;
 }
 

@@ -29,7 +29,7 @@ class TonemapCommand final : public Command {
     CLI::Option* m_gammaOption = nullptr;
     CLI::Option* m_bitsOption = nullptr;
     CLI::Option *m_suffixOption = nullptr, *m_formatOption = nullptr, *m_skipOption = nullptr,
-                *m_progressOption = nullptr, *m_plotOption = nullptr;
+                *m_progressOption = nullptr;
     std::string m_display = "sdr";
     double m_peakNits = 1000;
     std::vector<std::string> m_files; ///< IN OUT, or a batch's inputs with -o

@@ -58,7 +58,7 @@ def tonemap_file(inp, out, tmpdir, op, params, encode, write):
         max_pixels = int(params.pop("max_pixels", 1 << 28))
         # As the CLI: without nits_per_unit, an EXR's whiteLuminance sets the units.
         if "nits_per_unit" not in params:
-            white = chiaro.read_image_info(inp).get("white_luminance")
+            white = chiaro.read_image_info(inp).get("white_luminance_cd_m2")
             if white:
                 params["nits_per_unit"] = white
         image = chiaro.read_image(inp, max_pixels)

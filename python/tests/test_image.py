@@ -17,6 +17,7 @@ def test_float_formats_round_trip_exactly(tmp):
     info = chiaro.read_image_info(tmp / "a.exr")
     assert (info["width"], info["height"], info["channels"]) == (96, 64, 3)
     assert info["format"] == "openexr"
+    assert info["white_luminance_cd_m2"] is None  # as `chiaro info --json` names it
 
 
 def test_results_own_the_library_buffer(tmp):

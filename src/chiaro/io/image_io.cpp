@@ -295,4 +295,17 @@ void writeImage(const fs::path& target, const Image& image, const WriteOptions& 
     writeWithOiio(target, spec, src->data());
 }
 
+nlohmann::json imageInfoJson(const ImageInfo& info) {
+    return {{"width", info.width},
+            {"height", info.height},
+            {"channels", info.fileChannels},
+            {"format", info.format},
+            {"pixel_type", info.pixelType},
+            {"compression", info.compression},
+            {"tiled", info.tiled},
+            {"exposure_header", info.exposureHeader},
+            {"white_luminance_cd_m2",
+             info.whiteLuminance ? nlohmann::json(*info.whiteLuminance) : nlohmann::json()}};
+}
+
 } // namespace chiaro

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -38,6 +39,11 @@ struct ImageInfo {
     /// render's --hdr-out writes 1: its values are cd/m²).
     std::optional<double> whiteLuminance;
 };
+
+/// The header as JSON, as `chiaro info --json` and the Python module report it: {width,
+/// height, channels, format, pixel_type, compression, tiled, exposure_header,
+/// white_luminance_cd_m2 (null when the file does not say)}.
+nlohmann::json imageInfoJson(const ImageInfo& info);
 
 struct ReadOptions {
     /// Refuse images with more pixels than this before allocating (2^28 = 268M).

@@ -64,6 +64,14 @@ Setter number(std::string_view name, T OperatorOptions::*field) {
                     o.*field = T(asNumber(n, v));
             }};
 }
+/// A number whose being given matters (OperatorOptions::nitsGiven, ldmaxGiven).
+Setter givenNumber(std::string_view name, double OperatorOptions::*field,
+                   bool OperatorOptions::*given) {
+    return {name, [field, given](OperatorOptions& o, std::string_view n, const json& v) {
+                o.*field = asNumber(n, v);
+                o.*given = true;
+            }};
+}
 Setter flag(std::string_view name, bool OperatorOptions::*field) {
     return {
         name,
@@ -99,18 +107,10 @@ const std::vector<Setter>& setters() {
         number("contrast enhancement", &OperatorOptions::contrastEnhancement),
         word("scene adaptation", &OperatorOptions::sceneAdaptation, true),
         number("bias", &OperatorOptions::bias),
-        {"ldmax",
-         [](OperatorOptions& o, std::string_view n, const json& v) {
-             o.ldmax = asNumber(n, v);
-             o.ldmaxGiven = true;
-         }},
+        givenNumber("ldmax", &OperatorOptions::ldmax, &OperatorOptions::ldmaxGiven),
         number("contrast", &OperatorOptions::contrast),
         number("fov", &OperatorOptions::fov),
-        {"nits per unit",
-         [](OperatorOptions& o, std::string_view n, const json& v) {
-             o.nits = asNumber(n, v);
-             o.nitsGiven = true;
-         }},
+        givenNumber("nits per unit", &OperatorOptions::nits, &OperatorOptions::nitsGiven),
         flag("sensitivity", &OperatorOptions::sensitivity),
         flag("veil", &OperatorOptions::veil),
         flag("acuity", &OperatorOptions::acuity),

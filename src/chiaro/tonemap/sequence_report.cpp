@@ -1,7 +1,6 @@
 #include "chiaro/tonemap/sequence_report.h"
 
 #include "chiaro/core/color.h"
-#include "chiaro/core/parallel.h"
 #include "chiaro/io/canvas.h"
 
 #include <algorithm>
@@ -58,12 +57,11 @@ double displayMeanLuminance(const ToneMapResult& r, const EncodeOptions* encode)
     const int ch = e.channels;
     double sum = 0;
     for (std::size_t i = 0; i < pixels; ++i) {
-        auto code = [&](int c) {
-            return e.bits == 8 ? e.bytes8[i * ch + c] : e.bytes16[i * ch + c];
+        auto value = [&](int c) {
+            return float(linear[e.bits == 8 ? e.bytes8[i * ch + c] : e.bytes16[i * ch + c]]);
         };
-        sum += ch >= 3
-                   ? 0.2126 * linear[code(0)] + 0.7152 * linear[code(1)] + 0.0722 * linear[code(2)]
-                   : linear[code(0)];
+        sum += ch >= 3 ? double(glsl::luminance(glsl::vec3(value(0), value(1), value(2))))
+                       : double(value(0));
     }
     return sum / double(pixels);
 }
