@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopenimageio-dev openimageio-tools # image I/O (.hdr .exr .pfm .png .jpg .tif)
   libtbb-dev                           # parallel_for
+  libhwy-dev                           # SIMD kernels with runtime dispatch (Highway: SSE4, AVX2, AVX-512)
   libtiff-dev                          # LogLuv24 (u'v') cell table, and the LogLuv reference the tests compare with
   libfftw3-dev                         # FFT convolution for the glare of the eye (chiaro glare)
   libavif-dev                          # AVIF output (HDR stills: PQ/HLG with their CICP)

@@ -3,14 +3,19 @@
 # Headers are included as "chiaro/<module>/x.h"; the formulas shared with GLSL as
 # "common/x.glsl" (shaders/common here, include/chiaro/glsl/common once installed).
 add_library(chiaro_core STATIC core/image.cpp core/progress.cpp core/input_file.cpp
-  core/memory.cpp core/simplex_qp.cpp core/batch.cpp core/large_buffer.cpp)
+  core/memory.cpp core/simplex_qp.cpp core/batch.cpp core/large_buffer.cpp core/simd.cpp)
 target_include_directories(chiaro_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders>
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/chiaro/glsl>)
 # Our warning flags are for our own code, not a consumer's; glm's configuration is part of
 # the headers' meaning, so it travels with them.
 target_compile_definitions(chiaro_core PUBLIC GLM_FORCE_XYZW_ONLY)
-target_link_libraries(chiaro_core PUBLIC $<BUILD_INTERFACE:chiaro_options> fmt::fmt TBB::tbb glm::glm)
+target_link_libraries(chiaro_core PUBLIC $<BUILD_INTERFACE:chiaro_options> fmt::fmt TBB::tbb glm::glm
+  hwy::hwy)
+# SIMD kernels (core/simd.h): compiled once per target by Highway. No contraction into FMA,
+# so every target rounds as the portable one and gives the same bits.
+set(CHIARO_SIMD_KERNELS io/encode_kernels.cpp tonemap/luminance_kernels.cpp)
+set_source_files_properties(${CHIARO_SIMD_KERNELS} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # tinygltf, compiled here (see io/tinygltf_impl.cpp); third-party code, so without our
 # warning flags.
@@ -31,7 +36,7 @@ install(TARGETS chiaro_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/chiaro)
 
 add_library(chiaro_io STATIC io/image_io.cpp io/pfm.cpp io/oiio_loader.cpp io/encode.cpp
   io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
-  io/mesh_export.cpp)
+  io/mesh_export.cpp io/encode_kernels.cpp)
 pkg_check_modules(AVIF REQUIRED IMPORTED_TARGET libavif)
 target_link_libraries(chiaro_io PUBLIC chiaro_core nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::AVIF chiaro_tinygltf
@@ -49,7 +54,7 @@ add_library(chiaro_tonemap STATIC
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp tonemap/operator_options.cpp
-  tonemap/sequence_report.cpp
+  tonemap/sequence_report.cpp tonemap/luminance_kernels.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
   tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)
@@ -183,9 +188,9 @@ if(CHIARO_BUILD_TESTS)
   endfunction()
   chiaro_module_tests(core core/image_test.cpp core/color_test.cpp core/parallel_test.cpp
     core/memory_test.cpp core/batch_test.cpp
-    core/fast_math_test.cpp core/simplex_qp_test.cpp)
+    core/fast_math_test.cpp core/simplex_qp_test.cpp core/simd_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/hdr_display_test.cpp
-    io/mesh_export_test.cpp
+    io/mesh_export_test.cpp io/encode_kernels_test.cpp
     io/output_set_test.cpp)
   target_link_libraries(io_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp

@@ -2,10 +2,10 @@
 
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
-#include "chiaro/core/fast_math.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
+#include "chiaro/io/encode_kernels.h"
 #include "chiaro/io/hdr_display.h"
 
 #include <algorithm>
@@ -137,9 +137,8 @@ Dither parseDither(std::string_view name) {
 
 namespace {
 
-// The row encoder runs in three small loops over a chunk held in L1, each written so
-// GCC 12 vectorises it: a select feeding the transfer function, or an expensive value
-// needed in one arm of a select, makes it emit a branch and give up.
+// The HDR signals' row encoder (the SDR transfers go through encode_kernels.h) runs in
+// three small loops over a chunk held in L1, each written so GCC 12 vectorises it.
 constexpr int kChunkPixels = 256;
 
 // 1. Gather the RGB channels and clamp to [0,1] (NaN -> 0).
@@ -149,30 +148,6 @@ CHIARO_AVX2_CLONES void gatherClamped(const float* src, int pixels, int stride, 
             const float v = src[x * stride + c];
             out[3 * x + c] = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
         }
-}
-
-// 2. Transfer function in place, both arms computed and blended arithmetically.
-template <Transfer kTransfer>
-CHIARO_AVX2_CLONES void applyTransfer(float* v, int count, float invGamma) {
-    for (int i = 0; i < count; ++i) {
-        const float x = v[i];
-        if constexpr (kTransfer == Transfer::Srgb) {
-            // 1.055 x^(1/2.4) - 0.055 as a polynomial in u = x^(1/4) (two square roots):
-            // a least-squares fit of degree 6 over [0.0031308, 1] (bench/fit_srgb.py), max
-            // error 4.4e-4 of an 8-bit code and 0.12 of a 16-bit code.
-            const float u = std::sqrt(std::sqrt(x));
-            const float curve =
-                -0.05964174829f +
-                u * (0.1407767627f +
-                     u * (1.360225677f +
-                          u * (-0.8389655447f +
-                               u * (0.6387697314f + u * (-0.3060371627f + u * 0.06487336761f)))));
-            const float linear = float(x <= 0.0031308f);
-            v[i] = curve + linear * (12.92f * x - curve); // IEC 61966-2-1 toe
-        } else if constexpr (kTransfer == Transfer::Gamma) {
-            v[i] = fastPow(x + 1e-30f, invGamma);
-        }
-    }
 }
 
 // 2b. The HDR display signals, per pixel (BT.2020 mixes the channels; HLG's OOTF needs
@@ -228,6 +203,16 @@ DisplayEncoder::DisplayEncoder(const EncodeOptions& options) : m_options(options
     m_maxCode = options.bits == 8 ? 255.0f : 65535.0f;
     if (options.dither == Dither::Ordered) m_thresholds = bayer8().data(), m_tile = 8;
     if (options.dither == Dither::BlueNoise) m_thresholds = blueNoise64().data(), m_tile = 64;
+    if (m_thresholds) {
+        // Per tile row, each threshold less 1/2 three times (R, G, B), for 256 pixels from any
+        // column of the tile: what encodeSpan reads.
+        m_valueOffsets.resize(std::size_t(m_tile * kValueOffsetsRow));
+        for (int ty = 0; ty < m_tile; ++ty)
+            for (int x = 0; x < kValueOffsetsRow / 3; ++x)
+                for (int c = 0; c < 3; ++c)
+                    m_valueOffsets[std::size_t(ty * kValueOffsetsRow + 3 * x + c)] =
+                        m_thresholds[ty * m_tile + (x & (m_tile - 1))] - 0.5f;
+    }
 }
 
 template <class T>
@@ -236,25 +221,24 @@ void DisplayEncoder::encodeRowImpl(const float* src, int width, int channels, in
     static const float kHalf[1] = {0.5f}; // no dither: round to nearest
     const float* offsets = m_thresholds ? m_thresholds + (y % m_tile) * m_tile : kHalf;
     const int mask = m_thresholds ? m_tile - 1 : 0;
-    const float invGamma = 1.0f / m_options.gamma;
+    if (!m_options.hdr()) {
+        kernels::EncodeSpanArgs args;
+        if (m_thresholds)
+            args.valueOffsets = m_valueOffsets.data() +
+                                std::size_t((y % m_tile) * kValueOffsetsRow + 3 * (xStart & mask));
+        args.transfer = m_options.transfer == Transfer::Srgb    ? kernels::EncodeTransfer::Srgb
+                        : m_options.transfer == Transfer::Gamma ? kernels::EncodeTransfer::Gamma
+                                                                : kernels::EncodeTransfer::Linear;
+        args.invGamma = 1.0f / m_options.gamma;
+        args.maxCode = m_maxCode;
+        kernels::encodeSpan(src, width, channels, args, dst);
+        return;
+    }
     float chunk[3 * kChunkPixels];
     for (int x0 = 0; x0 < width; x0 += kChunkPixels) {
         const int n = std::min(kChunkPixels, width - x0);
         gatherClamped(src + std::size_t(x0) * channels, n, channels, chunk);
-        switch (m_options.transfer) {
-        case Transfer::Srgb:
-            applyTransfer<Transfer::Srgb>(chunk, 3 * n, invGamma);
-            break;
-        case Transfer::Gamma:
-            applyTransfer<Transfer::Gamma>(chunk, 3 * n, invGamma);
-            break;
-        case Transfer::Linear:
-            break;
-        case Transfer::Pq:
-        case Transfer::Hlg:
-            applyHdrDisplay(chunk, n, m_options.transfer, m_options.peakNits);
-            break;
-        }
+        applyHdrDisplay(chunk, n, m_options.transfer, m_options.peakNits);
         if (m_thresholds)
             quantise(chunk, n, m_maxCode, offsets, mask, xStart + x0, dst + std::size_t(x0) * 3);
         else

@@ -2,9 +2,8 @@
 
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
-#include "chiaro/core/fast_math.h"
 #include "chiaro/core/parallel.h"
-#include "chiaro/core/target_clones.h"
+#include "chiaro/tonemap/luminance_kernels.h"
 
 #include <algorithm>
 #include <bit>
@@ -58,76 +57,6 @@ struct Partial {
     std::uint64_t counted = 0;
 };
 
-// Luminance of a row and a mask per pixel: all ones when every channel is finite and
-// >= 0, else 0. Branch-free so it vectorises; which kind of bad pixel it was is sorted out
-// afterwards, only on the (rare) rows that have one.
-CHIARO_AVX2_CLONES int rowLuminance(const float* row, int width, int ch, float* L,
-                                    std::uint32_t* good) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    int bad = 0;
-    for (int x = 0; x < width; ++x) {
-        const float r = row[x * ch], g = row[x * ch + 1], b = row[x * ch + 2];
-        // Comparisons with NaN are false, so NaN fails the test as well.
-        const bool ok =
-            (r >= 0.0f) & (g >= 0.0f) & (b >= 0.0f) & (r < kInf) & (g < kInf) & (b < kInf);
-        good[x] = 0u - std::uint32_t(ok);
-        bad += !ok;
-        L[x] = luminance(glsl::vec3(r, g, b)); // cleared for bad pixels by rowLogsAndBins
-    }
-    return bad;
-}
-
-// Clears L of bad pixels by masking its bits (a NaN times 0 is still NaN), then
-// ln(delta + L) (0 for bad pixels) and the histogram bin of L (kBins, a dummy bin, for
-// black and bad pixels). Masks instead of selects: GCC 12 will not vectorise a select that
-// feeds fastLog's bit manipulation.
-CHIARO_AVX2_CLONES void rowLogsAndBins(float* L, const std::uint32_t* good, int width, float delta,
-                                       float* logs, std::uint32_t* bins) {
-    for (int x = 0; x < width; ++x) {
-        const float l = std::bit_cast<float>(std::bit_cast<std::uint32_t>(L[x]) & good[x]);
-        L[x] = l;
-        logs[x] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(fastLog(delta + l)) & good[x]);
-        const std::uint32_t positive = l > 0.0f;
-        const std::uint32_t bin = LuminanceHistogram::binOf(l);
-        bins[x] = positive * bin + (1u - positive) * std::uint32_t(LuminanceHistogram::kBins);
-    }
-}
-
-// Sum with eight independent lanes: vectorises without reassociating one float sum, and
-// the order is fixed, so the result does not depend on threads.
-CHIARO_AVX2_CLONES double laneSum(const float* v, int n) {
-    constexpr int kLanes = 8;
-    float acc[kLanes] = {};
-    int x = 0;
-    for (; x + kLanes <= n; x += kLanes)
-        for (int k = 0; k < kLanes; ++k) acc[k] += v[x + k];
-    double sum = 0;
-    for (; x < n; ++x) sum += v[x];
-    for (int k = 0; k < kLanes; ++k) sum += acc[k];
-    return sum;
-}
-
-// Range of the positive values (zeros are skipped).
-CHIARO_AVX2_CLONES void positiveRange(const float* v, int n, float& lo, float& hi) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    constexpr int kLanes = 8; // independent lanes: a min/max reduction GCC vectorises
-    float mn[kLanes], mx[kLanes];
-    for (int k = 0; k < kLanes; ++k) mn[k] = lo, mx[k] = hi;
-    int x = 0;
-    for (; x + kLanes <= n; x += kLanes)
-        for (int k = 0; k < kLanes; ++k) {
-            const float a = v[x + k] > 0.0f ? v[x + k] : kInf;
-            mn[k] = a < mn[k] ? a : mn[k];
-            mx[k] = v[x + k] > mx[k] ? v[x + k] : mx[k];
-        }
-    for (; x < n; ++x) {
-        const float a = v[x] > 0.0f ? v[x] : kInf;
-        mn[0] = a < mn[0] ? a : mn[0];
-        mx[0] = v[x] > mx[0] ? v[x] : mx[0];
-    }
-    for (int k = 0; k < kLanes; ++k) lo = std::min(lo, mn[k]), hi = std::max(hi, mx[k]);
-}
-
 } // namespace
 
 LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options) {
@@ -157,22 +86,18 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
         image.height(), Partial{},
         [&](int y0, int y1) {
             Local& local = locals.local();
-            const auto n = static_cast<std::size_t>(W);
-            std::vector<float> L(n), logs(n);
-            std::vector<std::uint32_t> good(n); // all ones for a good pixel, 0 for a bad one
-            std::vector<std::uint32_t> bins(n);
+            std::vector<std::uint32_t> bins(static_cast<std::size_t>(W));
             Partial part;
             for (int y = y0; y < y1; ++y) {
-                const int badInRow = rowLuminance(image.row(y), W, ch, L.data(), good.data());
-                rowLogsAndBins(L.data(), good.data(), W, delta, logs.data(), bins.data());
-                part.logSum += laneSum(logs.data(), W);
-                part.sum += laneSum(L.data(), W);
-                positiveRange(L.data(), W, local.min, local.max);
-                part.counted += std::uint64_t(W - badInRow);
-                if (badInRow)
+                const kernels::RowLuminanceStats r = kernels::rowLuminanceStats(
+                    image.row(y), W, ch, delta, LuminanceHistogram::kBins, bins.data());
+                part.logSum += r.logSum;
+                part.sum += r.sum;
+                local.min = std::min(local.min, r.min), local.max = std::max(local.max, r.max);
+                part.counted += std::uint64_t(W - r.bad);
+                if (r.bad) // which kind of bad pixel: only on the (rare) rows that have one
                     for (int x = 0; x < W; ++x)
-                        if (good[std::size_t(x)] == 0)
-                            classify(image.row(y) + std::size_t(x) * ch, local.bad);
+                        classify(image.row(y) + std::size_t(x) * ch, local.bad);
                 std::uint32_t* h0 = local.hist[0].data();
                 std::uint32_t* h1 = local.hist[1].data();
                 int x = 0;

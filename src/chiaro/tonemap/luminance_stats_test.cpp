@@ -1,9 +1,11 @@
+#include "chiaro/core/simd.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/luminance_stats.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
+#include <random>
 #include <tbb/global_control.h>
 
 using namespace chiaro;
@@ -91,4 +93,38 @@ TEST(LuminanceStats, SameResultForOneAndTwoThreads) {
     EXPECT_EQ(a.mean, b.mean);
     EXPECT_EQ(a.low, b.low);
     EXPECT_EQ(a.high, b.high);
+}
+
+TEST(LuminanceStatsKernels, EveryTargetGivesThePortableTargetsBits) {
+    // A 40-stop sweep with bad pixels (NaN, +-Inf, negative), black ones and an odd width,
+    // in RGB and RGBA; every statistic bit for bit, the histogram count for count.
+    for (int channels : {3, 4}) {
+        Image img(1001, 7, channels);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<float> stops(-30.0f, 10.0f);
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x)
+                for (int c = 0; c < channels; ++c) img.at(x, y, c) = std::exp2(stops(rng));
+        img.at(3, 0, 1) = std::numeric_limits<float>::quiet_NaN();
+        img.at(500, 2, 0) = std::numeric_limits<float>::infinity();
+        img.at(1000, 6, 2) = -1.0f;
+        img.setRgb(17, 3, glm::vec3(0.0f));
+        LuminanceStats reference;
+        {
+            const ForceSimdTarget portable(portableSimdTarget());
+            reference = computeLuminanceStats(img);
+        }
+        for (const std::string& target : simdTargets()) {
+            const ForceSimdTarget force(target);
+            const LuminanceStats s = computeLuminanceStats(img);
+            EXPECT_EQ(s.logAverage, reference.logAverage) << target;
+            EXPECT_EQ(s.mean, reference.mean) << target;
+            EXPECT_EQ(s.min, reference.min) << target;
+            EXPECT_EQ(s.max, reference.max) << target;
+            EXPECT_EQ(s.zero, reference.zero) << target;
+            EXPECT_EQ(s.positive, reference.positive) << target;
+            EXPECT_EQ(s.bad.nan + s.bad.inf + s.bad.negative, 3u) << target;
+            EXPECT_EQ(s.histogram.counts, reference.histogram.counts) << target;
+        }
+    }
 }

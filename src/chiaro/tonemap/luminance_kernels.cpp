@@ -1,0 +1,101 @@
+// Per-target luminance statistics (luminance_kernels.h); hwy/foreach_target.h compiles
+// this file once per SIMD target.
+#include "chiaro/tonemap/luminance_kernels.h"
+
+#include "chiaro/tonemap/luminance_stats.h"
+
+#include <cstring>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "chiaro/tonemap/luminance_kernels.cpp"
+// foreach_target.h must come first, then the per-target headers.
+// clang-format off
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+#include <hwy/highway.h>
+#include "chiaro/core/simd_math-inl.h"
+// clang-format on
+
+HWY_BEFORE_NAMESPACE();
+namespace chiaro::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+constexpr int kSumLanes = 16; // the fixed lane layout of the sums (a multiple of every N)
+
+struct Accumulators {
+    HWY_ALIGN float sum[kSumLanes] = {};
+    HWY_ALIGN float logSum[kSumLanes] = {};
+};
+
+// N pixels at `src` into the sums' lanes from `lane`; returns the number of bad pixels.
+template <class D, class V = hn::VFromD<D>>
+HWY_INLINE int Pixels(D d, const float* src, int channels, V delta, std::uint32_t dummyBin,
+                      Accumulators& acc, int lane, V& mn, V& mx, std::uint32_t* bins) {
+    const hn::RebindToUnsigned<D> du;
+    V r, g, b, a;
+    if (channels == 4)
+        hn::LoadInterleaved4(d, src, r, g, b, a);
+    else
+        hn::LoadInterleaved3(d, src, r, g, b);
+    const V zero = hn::Zero(d), inf = hn::Set(d, std::numeric_limits<float>::infinity());
+    // Comparisons with NaN are false, so NaN fails as well.
+    const auto ok = hn::And(hn::And(hn::And(hn::Ge(r, zero), hn::Ge(g, zero)),
+                                    hn::And(hn::Ge(b, zero), hn::Lt(r, inf))),
+                            hn::And(hn::Lt(g, inf), hn::Lt(b, inf)));
+    // glm's dot: (x + y) + z of the products, no FMA.
+    const V lum = hn::Add(hn::Add(hn::Mul(r, hn::Set(d, 0.2126f)), hn::Mul(g, hn::Set(d, 0.7152f))),
+                          hn::Mul(b, hn::Set(d, 0.0722f)));
+    const V l = hn::IfThenElseZero(ok, lum);
+    const V logs = hn::IfThenElseZero(ok, chiaro::HWY_NAMESPACE::FastLog(d, hn::Add(delta, l)));
+    hn::Store(hn::Add(hn::Load(d, acc.sum + lane), l), d, acc.sum + lane);
+    hn::Store(hn::Add(hn::Load(d, acc.logSum + lane), logs), d, acc.logSum + lane);
+    const auto positive = hn::Gt(l, zero);
+    mn = hn::Min(mn, hn::IfThenElse(positive, l, inf));
+    mx = hn::Max(mx, l);
+    const auto bin = hn::ShiftRight<LuminanceHistogram::kShift>(hn::BitCast(du, l));
+    hn::StoreU(hn::IfThenElse(hn::RebindMask(du, positive), bin, hn::Set(du, dummyBin)), du, bins);
+    return int(hn::CountTrue(d, hn::Not(ok)));
+}
+
+RowLuminanceStats RowStats(const float* row, int width, int channels, float delta,
+                           std::uint32_t dummyBin, std::uint32_t* bins) {
+    const hn::ScalableTag<float> d;
+    const int N = int(hn::Lanes(d));
+    constexpr int kMaxLanes = int(HWY_MAX_BYTES / sizeof(float));
+    Accumulators acc;
+    const auto vdelta = hn::Set(d, delta);
+    auto mn = hn::Set(d, std::numeric_limits<float>::infinity());
+    auto mx = hn::Zero(d);
+    RowLuminanceStats s;
+    int x = 0;
+    for (; x + N <= width; x += N)
+        s.bad += Pixels(d, row + std::size_t(x) * channels, channels, vdelta, dummyBin, acc,
+                        x % kSumLanes, mn, mx, bins + x);
+    if (x < width) { // the last pixels in one vector padded with bad (NaN) pixels
+        HWY_ALIGN float tail[4 * kMaxLanes];
+        std::uint32_t tailBins[kMaxLanes];
+        std::fill(tail, tail + 4 * kMaxLanes, std::numeric_limits<float>::quiet_NaN());
+        std::memcpy(tail, row + std::size_t(x) * channels,
+                    sizeof(float) * std::size_t(width - x) * std::size_t(channels));
+        s.bad += Pixels(d, tail, channels, vdelta, dummyBin, acc, x % kSumLanes, mn, mx, tailBins) -
+                 (N - (width - x));
+        std::memcpy(bins + x, tailBins, sizeof(std::uint32_t) * std::size_t(width - x));
+    }
+    for (int k = 0; k < kSumLanes; ++k) s.sum += acc.sum[k], s.logSum += acc.logSum[k];
+    s.min = hn::GetLane(hn::MinOfLanes(d, mn));
+    s.max = hn::GetLane(hn::MaxOfLanes(d, mx));
+    return s;
+}
+
+} // namespace chiaro::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace chiaro::kernels {
+HWY_EXPORT(RowStats);
+
+RowLuminanceStats rowLuminanceStats(const float* row, int width, int channels, float delta,
+                                    std::uint32_t dummyBin, std::uint32_t* bins) {
+    return HWY_DYNAMIC_DISPATCH(RowStats)(row, width, channels, delta, dummyBin, bins);
+}
+} // namespace chiaro::kernels
+#endif
