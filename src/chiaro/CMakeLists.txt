@@ -14,7 +14,8 @@ target_link_libraries(chiaro_core PUBLIC $<BUILD_INTERFACE:chiaro_options> fmt::
   hwy::hwy)
 # SIMD kernels (core/simd.h): compiled once per target by Highway. No contraction into FMA,
 # so every target rounds as the portable one and gives the same bits.
-set(CHIARO_SIMD_KERNELS io/encode_kernels.cpp tonemap/luminance_kernels.cpp)
+set(CHIARO_SIMD_KERNELS io/encode_kernels.cpp tonemap/luminance_kernels.cpp
+  tonemap/global_curve_kernels.cpp)
 set_source_files_properties(${CHIARO_SIMD_KERNELS} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # tinygltf, compiled here (see io/tinygltf_impl.cpp); third-party code, so without our
@@ -54,7 +55,7 @@ add_library(chiaro_tonemap STATIC
   tonemap/operators/durand.cpp
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp tonemap/operator_options.cpp
-  tonemap/sequence_report.cpp tonemap/luminance_kernels.cpp
+  tonemap/sequence_report.cpp tonemap/luminance_kernels.cpp tonemap/global_curve_kernels.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
   tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)
@@ -197,7 +198,8 @@ if(CHIARO_BUILD_TESTS)
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp
     tonemap/segmented_test.cpp tonemap/durand_test.cpp
-    tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp tonemap/operator_options_test.cpp)
+    tonemap/mantiuk08_test.cpp tonemap/sequence_test.cpp tonemap/operator_options_test.cpp
+    tonemap/global_curve_kernels_test.cpp)
   chiaro_module_tests(gpu gpu/context_test.cpp)
   chiaro_module_tests(metrics metrics/tmqi_test.cpp metrics/flip_test.cpp)
   target_link_libraries(metrics_test PRIVATE chiaro_tonemap)

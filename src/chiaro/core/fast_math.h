@@ -3,7 +3,7 @@
 // GCC from vectorising a loop; these are plain arithmetic and bit operations, inlined,
 // with accuracy stated and tested (fast_math_test.cpp):
 //   fastLog(x):  |error| < 4e-7 absolute for normal positive x (about 1 float ulp of ln x)
-//   fastExp2(y): relative error < 3e-7 for y in [-126, 127]
+//   fastExp2(y): relative error < 3e-7 for y in [-126, 127], 0 below
 //   fastPow(x, p) = fastExp2(p log2 x): relative error < 1e-6 for moderate |p log2 x|
 // Zero, negative, denormal, Inf and NaN inputs are the caller's to exclude.
 #include <bit>
@@ -31,8 +31,8 @@ namespace chiaro {
     return fastLog(x) * 1.44269504089f;
 }
 
-/// 2^y for y in [-126, 127] (outside, the exponent saturates and the result is only a
-/// bound): y = i + f with f in [-1/2, 1/2]; 2^f by its Taylor series to degree 6.
+/// 2^y for y in [-126, 127] (above, the exponent saturates and the result is only a
+/// bound; below, 0): y = i + f with f in [-1/2, 1/2]; 2^f by its Taylor series to degree 6.
 /// Clamping is done on the integer part: float selects before the conversion make GCC 12
 /// emit a branch and give up vectorising the caller's loop.
 [[gnu::always_inline]] inline float fastExp2(float y) {
@@ -44,7 +44,11 @@ namespace chiaro {
         1.0f +
         f * (1.0f +
              f * (0.5f + f * (1.0f / 6 + f * (1.0f / 24 + f * (1.0f / 120 + f * (1.0f / 720))))));
-    return p * std::bit_cast<float>(std::int32_t(i + 127) << 23);
+    // Below 2^-126 the result is 0, as for exp2 of a large negative y (fastPow(0, y > 0) = 0,
+    // as GLSL's pow): the comparison as a bit mask, which vectorises (a select does not).
+    const float r = p * std::bit_cast<float>(std::int32_t(i + 127) << 23);
+    return std::bit_cast<float>(std::bit_cast<std::uint32_t>(r) &
+                                (0u - std::uint32_t(y >= -126.0f)));
 }
 
 [[gnu::always_inline]] inline float fastPow(float x, float p) {

@@ -118,14 +118,20 @@ inline float powAccurate(float x, float y) {
     return vec3(fastPow(x.x, y.x), fastPow(x.y, y.y), fastPow(x.z, y.z));
 }
 
-// min/max/clamp written arithmetically: max(a, b) = (a + b + |a - b|) / 2 is exact up to
-// one rounding for finite values and, unlike a select, does not make GCC 12 turn the
-// caller's loop into branches (a select feeding bit tricks or divisions does).
+// min/max/clamp as bit masks: exact, and unlike a select they do not make GCC 12 turn the
+// caller's loop into branches (a select feeding bit tricks or divisions does). (The
+// arithmetic form (a + b - |a - b|) / 2 is not exact: its rounding error is relative to
+// the larger argument, so min(143, 1) came out 1 - 8e-6.) NaN arguments give b.
+[[gnu::always_inline]] inline float maskSelect(bool first, float a, float b) {
+    const std::uint32_t m = 0u - std::uint32_t(first);
+    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) |
+                                (std::bit_cast<std::uint32_t>(b) & ~m));
+}
 [[gnu::always_inline]] inline float max(float a, float b) {
-    return 0.5f * (a + b + std::fabs(a - b));
+    return maskSelect(a > b, a, b);
 }
 [[gnu::always_inline]] inline float min(float a, float b) {
-    return 0.5f * (a + b - std::fabs(a - b));
+    return maskSelect(a < b, a, b);
 }
 [[gnu::always_inline]] inline float clamp(float x, float lo, float hi) {
     return min(max(x, lo), hi);

@@ -34,7 +34,7 @@ HWY_INLINE V FastLog(D d, V x) {
                    hn::Mul(hn::Mul(hn::Set(d, 2.0f), t), series));
 }
 
-/// fastExp2 for y in [-126, 127]: y = i + f, 2^f by its Taylor series to degree 6.
+/// fastExp2 for y in [-126, 127] (0 below): y = i + f, 2^f by its Taylor series to degree 6.
 template <class D, class V = hn::VFromD<D>>
 HWY_INLINE V FastExp2(D d, V y) {
     const hn::RebindToSigned<D> di;
@@ -48,7 +48,9 @@ HWY_INLINE V FastExp2(D d, V y) {
     p = hn::Add(hn::Set(d, 0.5f), hn::Mul(f, p));
     p = hn::Add(hn::Set(d, 1.0f), hn::Mul(f, p));
     p = hn::Add(hn::Set(d, 1.0f), hn::Mul(f, p));
-    return hn::Mul(p, hn::BitCast(d, hn::ShiftLeft<23>(hn::Add(i, hn::Set(di, 127)))));
+    const V scaled = hn::Mul(p, hn::BitCast(d, hn::ShiftLeft<23>(hn::Add(i, hn::Set(di, 127)))));
+    // 0 below the normal range (and for NaN), as the scalar code's mask.
+    return hn::IfThenElseZero(hn::Ge(y, hn::Set(d, -126.0f)), scaled);
 }
 
 template <class D, class V = hn::VFromD<D>>

@@ -66,9 +66,12 @@ namespace detail {
 // One row of a luminance curve with s = 1, in three loops over chunks that GCC
 // vectorises (a select feeding the curve would make it branch and give up): luminance,
 // scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
+// Forced inline, so that it vectorises for the target of its caller (the clones below, or
+// a SIMD kernel compiled per target: global_curve_kernels.cpp).
 template <class Curve>
-CHIARO_AVX2_CLONES void mapLuminanceRowPlain(const float* src, int width, int ch, float exposure,
-                                             const Curve& curve, float* dst) {
+[[gnu::always_inline]] inline void mapLuminanceRowPlainBody(const float* src, int width, int ch,
+                                                            float exposure, const Curve& curve,
+                                                            float* dst) {
     constexpr int kChunk = 256;
     float scale[kChunk];
     for (int x0 = 0; x0 < width; x0 += kChunk) {
@@ -87,6 +90,25 @@ CHIARO_AVX2_CLONES void mapLuminanceRowPlain(const float* src, int width, int ch
             }
     }
 }
+
+template <class Curve>
+CHIARO_AVX2_CLONES void mapLuminanceRowPlain(const float* src, int width, int ch, float exposure,
+                                             const Curve& curve, float* dst) {
+    mapLuminanceRowPlainBody(src, width, ch, exposure, curve, dst);
+}
+
+// A row with a saturation exponent s != 1: C_d = (C_w / L_w)^s L_d per pixel (pow stays
+// scalar).
+template <class Curve>
+[[gnu::always_inline]] inline void mapLuminanceRowSaturated(const float* src, int n, int ch,
+                                                            float exposure, float saturation,
+                                                            const Curve& curve, float* dst) {
+    for (int x = 0; x < n; ++x) {
+        const float* p = src + std::size_t(x) * ch;
+        const float L = luminanceOf(p);
+        scaleColour(p, L, L > 0.0f ? curve(L * exposure) : 0.0f, saturation, dst + 3 * x);
+    }
+}
 } // namespace detail
 
 /// curve(exposedLw) -> Ld in [0,1]; `exposure` multiplies Lw before the curve.
@@ -96,15 +118,10 @@ void mapLuminance(const Image& in, float exposure, float saturation, const Curve
     const int ch = in.channels(), W = in.width();
     produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
         const float* src = in.row(y) + std::size_t(x0) * ch;
-        if (saturation == 1.0f) {
+        if (saturation == 1.0f)
             detail::mapLuminanceRowPlain(src, n, ch, exposure, curve, dst);
-            return;
-        }
-        for (int x = 0; x < n; ++x) {
-            const float* p = src + std::size_t(x) * ch;
-            const float L = luminanceOf(p);
-            scaleColour(p, L, L > 0.0f ? curve(L * exposure) : 0.0f, saturation, dst + 3 * x);
-        }
+        else
+            detail::mapLuminanceRowSaturated(src, n, ch, exposure, saturation, curve, dst);
     });
 }
 
@@ -119,11 +136,35 @@ namespace detail {
 // A span of packed RGB through a per-channel curve: constant stride, no selects, so GCC
 // vectorises it when the curve is built from glsl.h's arithmetic (see glsl.h).
 template <class Curve>
-CHIARO_AVX2_CLONES void mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve,
-                                        float* dst) {
+[[gnu::always_inline]] inline void mapChannelsSpanBody(const float* rgb, int n, float exposure,
+                                                       const Curve& curve, float* dst) {
     for (int x = 0; x < n; ++x) {
         const glm::vec3 c = curve(glm::vec3(rgb[3 * x], rgb[3 * x + 1], rgb[3 * x + 2]) * exposure);
         dst[3 * x] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
+    }
+}
+
+template <class Curve>
+CHIARO_AVX2_CLONES void mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve,
+                                        float* dst) {
+    mapChannelsSpanBody(rgb, n, exposure, curve, dst);
+}
+
+// `n` pixels of `ch` channels through spanFn(packedRgb, count, dst): RGB rows as they are,
+// others repacked to RGB 256 pixels at a time.
+template <class SpanFn>
+[[gnu::always_inline]] inline void forPackedRgb(const float* src, int n, int ch, float* dst,
+                                                SpanFn&& spanFn) {
+    if (ch == 3) {
+        spanFn(src, n, dst);
+        return;
+    }
+    for (int x0s = 0; x0s < n; x0s += 256) {
+        float packed[3 * 256];
+        const int m = std::min(256, n - x0s);
+        for (int x = 0; x < m; ++x)
+            for (int c = 0; c < 3; ++c) packed[3 * x + c] = src[std::size_t(x0s + x) * ch + c];
+        spanFn(packed, m, dst + 3 * x0s);
     }
 }
 } // namespace detail
@@ -134,18 +175,10 @@ void mapChannels(const Image& in, float exposure, const Curve& curve, const Disp
                  DisplayOutput& out) {
     const int ch = in.channels(), W = in.width();
     produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
-        const float* src = in.row(y) + std::size_t(x0) * ch;
-        if (ch == 3) {
-            detail::mapChannelsSpan(src, n, exposure, curve, dst);
-            return;
-        }
-        for (int x0s = 0; x0s < n; x0s += 256) { // repack RGBA into RGB first
-            float packed[3 * 256];
-            const int m = std::min(256, n - x0s);
-            for (int x = 0; x < m; ++x)
-                for (int c = 0; c < 3; ++c) packed[3 * x + c] = src[std::size_t(x0s + x) * ch + c];
-            detail::mapChannelsSpan(packed, m, exposure, curve, dst + 3 * x0s);
-        }
+        detail::forPackedRgb(in.row(y) + std::size_t(x0) * ch, n, ch, dst,
+                             [&](const float* rgb, int m, float* d) {
+                                 detail::mapChannelsSpan(rgb, m, exposure, curve, d);
+                             });
     });
 }
 

@@ -34,6 +34,8 @@ struct OperatorRun {
     double logAverage() const { return result.stats.logAverage > 0 ? result.stats.logAverage : 1; }
     double key() const { return settings.key.value_or(0.18); }
 
+    /// The global curve (`global`) applied to every pixel by its SIMD kernel.
+    void mapGlobal();
     /// A luminance curve L -> Ld applied to every pixel at world-luminance scale `scale`.
     template <class Curve>
     void mapLuminanceCurve(float scale, const Curve& curve) {

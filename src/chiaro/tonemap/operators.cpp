@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/tonemap/blue_shift.h"
+#include "chiaro/tonemap/global_curve_kernels.h"
 #include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/operator_run.h"
 #include "chiaro/tonemap/sequence.h"
@@ -106,6 +107,15 @@ glsl::FrameLuminance frameLuminance(const LuminanceStats& stats) {
     f.high = haveRange ? float(stats.high) : 0.0f;
     f.maxLuminance = float(stats.max);
     return f;
+}
+
+void OperatorRun::mapGlobal() {
+    const GlobalToneCurve& g = *global;
+    const int ch = scene.channels();
+    produceRows(scene.width(), scene.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
+        kernels::mapGlobalSpan(g, scene.row(y) + std::size_t(x0) * ch, n, ch, dst);
+    });
+    streamed = true;
 }
 
 GlobalToneCurve resolveGlobalCurve(const glsl::GlobalCurve& curve,

@@ -42,7 +42,7 @@ OperatorInfo dragoOperator() {
                 auto curve = [=](float L) __attribute__((always_inline)) {
                     return glsl::min(1.0f, drago2003(L, lwMax, bias, ldScale));
                 };
-                run.mapLuminanceCurve(inv, curve);
+                run.mapGlobal();
                 run.tabulate([&](double Lw) { return double(curve(float(Lw) * inv)); });
             },
     };

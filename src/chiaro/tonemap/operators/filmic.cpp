@@ -29,7 +29,7 @@ OperatorInfo filmic(Operator op, std::string_view name, std::string_view summary
                 run.parameters()["key"] = run.key();
                 const float k = run.global->scale;
                 const Curve curve;
-                run.mapChannelCurve(k, curve);
+                run.mapGlobal();
                 run.tabulate(
                     [&](double Lw) { return double(luminance(curve(glm::vec3(float(Lw) * k)))); });
             },

@@ -19,7 +19,7 @@ OperatorInfo linearOperator() {
             [](OperatorRun& run) {
                 run.parameters()["key"] = run.key();
                 const float s = run.global->scale;
-                run.mapLuminanceCurve(s, [](float L) { return L; });
+                run.mapGlobal();
                 run.tabulate([&](double Lw) { return std::min(1.0, Lw * s); });
             },
     };

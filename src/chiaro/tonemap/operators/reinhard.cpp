@@ -42,7 +42,7 @@ OperatorInfo reinhardOperator() {
                 }
                 const double s = g.scale;
                 const float w2 = g.whiteSq;
-                run.mapLuminanceCurve(float(s), ReinhardCurve{w2});
+                run.mapGlobal();
                 run.tabulate([&](double Lw) {
                     return std::min(1.0, double(reinhardExtended(float(Lw * s), w2)));
                 });

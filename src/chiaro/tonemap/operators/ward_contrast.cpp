@@ -41,7 +41,7 @@ OperatorInfo wardContrastOperator() {
                 P["ldmax"] = w.ldmax;
                 P["nits_per_unit"] = w.nitsPerUnit;
                 const float scale = run.global->scale;
-                run.mapLuminanceCurve(scale, [](float L) { return std::min(L, 1.0f); });
+                run.mapGlobal();
                 run.tabulate([&](double Lw) { return std::min(1.0, Lw * scale); });
             },
     };
