@@ -185,10 +185,12 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     if (r.stats.positive == 0) r.warnings.push_back("image is black: output is black");
     std::optional<glsl::FrameLuminance> given = settings.frame;
     if (settings.sequence && !given) {
-        glsl::FrameLuminance f = frameLuminance(r.stats);
-        r.parameters["frame_log_average"] = f.adapted;
-        f.adapted = float(settings.sequence->beginFrame(double(f.adapted)));
+        const glsl::FrameLuminance measured = frameLuminance(r.stats);
+        const glsl::FrameLuminance f = settings.sequence->beginFrame(measured);
+        r.parameters["frame_log_average"] = measured.adapted;
         r.parameters["adapted_luminance"] = f.adapted;
+        r.parameters["adapted_range"] = {f.low, f.high};
+        r.parameters["adapted_max"] = f.maxLuminance;
         r.parameters["frame"] = settings.sequence->frames() - 1;
         given = f;
     }

@@ -49,6 +49,27 @@ double ToneMapSequence::beginFrame(double logAverage) {
     return m_logAverage;
 }
 
+glsl::FrameLuminance ToneMapSequence::beginFrame(const glsl::FrameLuminance& frame) {
+    const bool first = m_reset || !(m_logAverage > 0);
+    const float dt = float(1 / m_adaptation.fps);
+    const auto follow = [&](float& state, float target) {
+        if (!(target > 0) || !std::isfinite(target)) return; // nothing measured: keep
+        state = first || !(state > 0)
+                    ? target
+                    : glsl::adaptLuminance(state, target, dt, float(m_adaptation.tauLight),
+                                           float(m_adaptation.tauDark));
+    };
+    follow(m_range.low, frame.low);
+    follow(m_range.high, frame.high);
+    follow(m_range.maxLuminance, frame.maxLuminance);
+    glsl::FrameLuminance adapted = m_range;
+    adapted.adapted = float(beginFrame(double(frame.adapted)));
+    // The range's ends adapt at their own pace; keep them ordered.
+    adapted.high = std::max(adapted.high, adapted.low);
+    adapted.maxLuminance = std::max(adapted.maxLuminance, adapted.high);
+    return adapted;
+}
+
 void ToneMapSequence::adaptMap(Image& A) {
     if (m_mapReset || m_map.width() != A.width() || m_map.height() != A.height()) {
         m_map = A.clone();

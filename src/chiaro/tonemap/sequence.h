@@ -8,6 +8,9 @@
 //  - the global curves (reinhard, drago, the filmic ones …) and the blue shift: the
 //    adaptation luminance, the frame's log-average followed by common/adaptation.glsl
 //    (the renderer's formula: exponential in log L, τ 0.4 s towards light, 4 s towards dark);
+//    and, at the same rates, the frame's robust range (the 1st and 99th percentiles) and
+//    its maximum, from which Reinhard's automatic key and white and Drago's maximum come:
+//    so they glide too instead of jumping with each frame's highlights;
 //  - mantiuk08: the tone curve's nodes through Mantiuk08TemporalFilter (pfstmo's
 //    third-order Butterworth at 0.5 Hz, for any frame rate);
 //  - segmented: the adaptation map A(x), each pixel following its own log luminance at the
@@ -17,6 +20,7 @@
 //    its own.
 // The first frame (and any frame after a cut the caller signals with reset()) adapts at once.
 #include "chiaro/core/image.h"
+#include "chiaro/tonemap/global_tone_map.h"
 #include "chiaro/tonemap/mantiuk08.h"
 
 #include <memory>
@@ -49,6 +53,10 @@ class ToneMapSequence {
     /// Called once per frame by toneMap(): the adapted luminance after a frame whose own
     /// log-average is `logAverage` (> 0; else the state is kept), in the frame's units.
     double beginFrame(double logAverage);
+    /// The same for the whole frame measurement: each of the log-average, the robust range
+    /// (low, high) and the maximum follows its own value at the adaptation rates (a value
+    /// <= 0, a frame without that measure, keeps its state).
+    glsl::FrameLuminance beginFrame(const glsl::FrameLuminance& frame);
     /// The adapted log-average of the current frame (after beginFrame).
     double adaptedLogAverage() const { return m_logAverage; }
     /// segmented: moves this frame's adaptation map A (log10, one channel) towards the
@@ -64,6 +72,7 @@ class ToneMapSequence {
     int m_frames = 0;
     bool m_reset = true, m_mapReset = true;
     double m_logAverage = 0;
+    glsl::FrameLuminance m_range{}; ///< adapted low, high and maxLuminance
     Image m_map;
     std::unique_ptr<Mantiuk08TemporalFilter> m_filter;
     std::string m_filterDisplay;

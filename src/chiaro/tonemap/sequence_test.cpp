@@ -163,3 +163,44 @@ TEST(SequenceReport, DecodedCodesGiveTheFloatDisplaysMean) {
     e.transfer = Transfer::Pq;
     EXPECT_TRUE(std::isnan(displayMeanLuminance(coded, &e)));
 }
+
+TEST(Sequence, ReinhardsAutomaticWhiteGlidesWithTheAdaptedRange) {
+    // A grey field whose highlights (10% of the pixels) jump from 4x to 256x the grey:
+    // the 99th percentile jumps with them. Reinhard's automatic white,
+    // 1.5 * 2^(log2 high - log2 low - 5), must follow the adapted range, each end going as
+    // the adaptation's closed form: log2 high(n) = log2 H + (log2 H0 - log2 H) exp(-n dt / tau),
+    // with the light constant (the highlights got brighter), and not jump with the frame.
+    auto frame = [](float highlight) {
+        Image img(100, 100, 3);
+        for (int y = 0; y < 100; ++y)
+            for (int x = 0; x < 100; ++x)
+                img.setRgb(x, y, glm::vec3(y < 10 ? highlight : (x % 2 ? 0.5f : 2.0f)));
+        return img;
+    };
+    const Image before = frame(4.0f), after = frame(256.0f);
+    const LuminanceStats s0 = computeLuminanceStats(before), s1 = computeLuminanceStats(after);
+    ASSERT_GT(s1.high, 30 * s0.high); // the step is in the range, not only the maximum
+    const double fps = 25, tau = 0.4;
+    ToneMapSequence seq({.fps = fps, .tauLight = tau, .tauDark = 4.0});
+    ToneMapSettings settings;
+    settings.sequence = &seq;
+    const auto whiteOf = [](double low, double high) {
+        return 1.5 * std::exp2(std::log2(high) - std::log2(low) - 5);
+    };
+    const double w0 = toneMap(before, Operator::Reinhard, settings).parameters["white"];
+    EXPECT_NEAR(w0, whiteOf(s0.low, s0.high), 1e-5 * w0);
+    double previous = w0;
+    for (int n = 1; n <= 10; ++n) {
+        const ToneMapResult r = toneMap(after, Operator::Reinhard, settings);
+        const double decay = std::exp(-n / fps / tau);
+        const double high =
+            std::exp2(std::log2(s1.high) + (std::log2(s0.high) - std::log2(s1.high)) * decay);
+        const double low =
+            std::exp2(std::log2(s1.low) + (std::log2(s0.low) - std::log2(s1.low)) * decay);
+        const double w = r.parameters["white"];
+        EXPECT_NEAR(w, whiteOf(low, high), 1e-4 * w) << "frame " << n;
+        EXPECT_GT(w, previous) << "frame " << n; // rises smoothly, never overshoots
+        EXPECT_LT(w, whiteOf(s1.low, s1.high)) << "frame " << n;
+        previous = w;
+    }
+}
