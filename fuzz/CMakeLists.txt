@@ -4,18 +4,20 @@
 #    ASan and UBSan for a coverage-guided search.
 #  - In every other build they link replay_main.cpp, and CTest replays each corpus and
 #    mutates it for a few seconds (Fuzz.<name>), so `make test` catches regressions.
-set(chiaro_fuzz_targets ply gltf pfm hdr camera_path cli_numbers)
+set(chiaro_fuzz_targets ply gltf pfm hdr exr png camera_path cli_numbers)
 set(chiaro_fuzz_libs_ply chiaro_scene)
 set(chiaro_fuzz_libs_gltf chiaro_scene)
 set(chiaro_fuzz_libs_pfm chiaro_io)
 set(chiaro_fuzz_libs_hdr chiaro_io)
+set(chiaro_fuzz_libs_exr chiaro_io)
+set(chiaro_fuzz_libs_png chiaro_io)
 set(chiaro_fuzz_libs_camera_path chiaro_scene)
 set(chiaro_fuzz_libs_cli_numbers chiaro_io CLI11::CLI11)
 
 set(all "")
 foreach(t ${chiaro_fuzz_targets})
   set(sources fuzz_${t}.cpp)
-  if(t STREQUAL "pfm" OR t STREQUAL "hdr")
+  if(t MATCHES "^(pfm|hdr|exr|png)$")
     set(sources fuzz_image.cpp)
   endif()
   if(t STREQUAL "cli_numbers")
@@ -30,7 +32,7 @@ foreach(t ${chiaro_fuzz_targets})
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/apps/chiaro)
   target_link_libraries(fuzz_${t} PRIVATE chiaro_options ${chiaro_fuzz_libs_${t}})
-  if(t STREQUAL "pfm" OR t STREQUAL "hdr")
+  if(t MATCHES "^(pfm|hdr|exr|png)$")
     target_compile_definitions(fuzz_${t} PRIVATE CHIARO_FUZZ_EXT=".${t}")
   endif()
   list(APPEND all fuzz_${t})

@@ -1,6 +1,6 @@
-// Image reading (io/image_io.h: OpenImageIO behind chiaro's checks) of one format, chosen
-// by the extension the build gives (CHIARO_FUZZ_EXT: ".pfm" for fuzz_pfm, ".hdr" for
-// fuzz_hdr).
+// Image reading (io/image_io.h: chiaro's own PFM, PNG and EXR readers, OpenImageIO for the
+// rest, behind chiaro's checks) of one format, chosen by the extension the build gives
+// (CHIARO_FUZZ_EXT: ".pfm" for fuzz_pfm, ".hdr", ".exr", ".png").
 #include "chiaro/core/error.h"
 #include "chiaro/io/image_io.h"
 #include "fuzz_input.h"

@@ -37,10 +37,10 @@ install(TARGETS chiaro_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/chiaro)
 
 add_library(chiaro_io STATIC io/image_io.cpp io/pfm.cpp io/oiio_loader.cpp io/encode.cpp
   io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
-  io/mesh_export.cpp io/encode_kernels.cpp)
+  io/mesh_export.cpp io/encode_kernels.cpp io/exr.cpp io/png.cpp)
 pkg_check_modules(AVIF REQUIRED IMPORTED_TARGET libavif)
 target_link_libraries(chiaro_io PUBLIC chiaro_core nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::AVIF chiaro_tinygltf
+  PRIVATE PkgConfig::AVIF chiaro_tinygltf OpenEXR::OpenEXR PNG::PNG
   ${CMAKE_DL_LIBS})
 # Where the loader finds the module: the build tree's, then the configured install prefix's.
 target_compile_definitions(chiaro_io PRIVATE

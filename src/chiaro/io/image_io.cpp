@@ -5,8 +5,10 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
 #include "chiaro/io/avif.h"
+#include "chiaro/io/exr.h"
 #include "chiaro/io/oiio_loader.h"
 #include "chiaro/io/pfm.h"
+#include "chiaro/io/png.h"
 #include "chiaro/io/png_chunks.h"
 
 #include <algorithm>
@@ -110,6 +112,9 @@ void ReadOptions::checkPixels(const fs::path& path, int width, int height) const
 ImageInfo readImageInfo(const fs::path& path) {
     checkReadable(path);
     if (looksLikePfm(path)) return readPfmInfo(path);
+    if (looksLikePng(path)) return readPngInfo(path);
+    if (looksLikeExr(path))
+        if (std::optional<ImageInfo> info = readExrInfo(path)) return *info;
     OiioInput input(path);
     ImageInfo info = infoFromHeader(input.header());
     if (info.format == "hdr") info.exposureHeader = radianceExposure(path);
@@ -119,6 +124,9 @@ ImageInfo readImageInfo(const fs::path& path) {
 Image readImage(const fs::path& path, const ReadOptions& options, ImageInfo* infoOut) {
     checkReadable(path);
     if (looksLikePfm(path)) return readPfm(path, options, infoOut);
+    if (looksLikePng(path)) return readPng(path, options, infoOut);
+    if (looksLikeExr(path))
+        if (std::optional<Image> image = readExr(path, options, infoOut)) return std::move(*image);
     OiioInput input(path);
     const oiio_plugin::Header& h = input.header();
     ImageInfo info = infoFromHeader(h);
@@ -230,6 +238,30 @@ void writeEncoded(const fs::path& target, const EncodedImage& image, const Write
             throw IoError(target.string(), e.what());
         }
         AtomicFile file(target);
+        writeFileChecked(file.tempPath(), bytes, target.string());
+        file.commit();
+        return;
+    }
+    if (extension == ".png") { // libpng directly: no OpenImageIO for the common case
+        PngWriteOptions po;
+        po.compression = options.pngCompression;
+        const Transfer t = options.encode.transfer;
+        po.transfer = options.encode.hdr()   ? PngTransfer::Signal
+                      : t == Transfer::Srgb  ? PngTransfer::Srgb
+                      : t == Transfer::Gamma ? PngTransfer::Gamma
+                                             : PngTransfer::Linear;
+        po.gamma = options.encode.gamma;
+        AtomicFile file(target);
+        std::vector<unsigned char> bytes;
+        try {
+            bytes = encodePng(image, po);
+            if (options.encode.hdr())
+                setPngCicp(bytes,
+                           options.encode.transfer == Transfer::Pq ? kCicpBt2020Pq : kCicpBt2020Hlg,
+                           target.string());
+        } catch (const std::runtime_error& e) {
+            throw IoError(target.string(), e.what());
+        }
         writeFileChecked(file.tempPath(), bytes, target.string());
         file.commit();
         return;

@@ -258,3 +258,67 @@ TEST(ImageIo, BadPfmIsAOneLineError) {
     expectError("header.pfm", "PF\n4", "truncated header");
     expectError("huge.pfm", "PF\n100000 100000\n-1\n", "exceeds the limit");
 }
+
+// EXR with R, G and B is chiaro's own reader (exr.h, through OpenEXR): the same pixels and
+// header facts as OpenImageIO's reader, for half and float, scanline and tiled, RGBA and a
+// data window off the origin; no OpenImageIO module loaded for it; a luminance-only file
+// still read (by OpenImageIO); a truncated one a one-line error naming it.
+TEST(ImageIo, ExrIsReadAsOpenImageIoReadsIt) {
+    const auto dir = tempDir("io_exr");
+    const bool loadedBefore = oiioPluginLoaded();
+    // The files come from oiiotool (another process), made from chiaro's own PFM, so that
+    // nothing here loads OpenImageIO before the first read.
+    writeImage(dir / "src.pfm", sample());
+    const auto oiiotool = [&](const std::string& args, const char* out) {
+        const std::string cmd = "oiiotool '" + (dir / "src.pfm").string() + "' " + args + " -o '" +
+                                (dir / out).string() + "' 2>/dev/null";
+        return std::system(cmd.c_str()) == 0;
+    };
+    if (!oiiotool("-d float", "float.exr") || !oiiotool("-d half", "half.exr") ||
+        !oiiotool("-d half --tile 16 16 --compression zip", "tiled.exr") ||
+        !oiiotool("-d half --ch R,G,B,A=0.5", "rgba.exr") ||
+        !oiiotool("-d half --origin +5+7", "window.exr") ||
+        !oiiotool("-d half --ch Y=G", "grey.exr"))
+        GTEST_SKIP() << "oiiotool not available: skipped";
+    if (!loadedBefore) {
+        (void)readImage(dir / "half.exr");
+        EXPECT_FALSE(oiioPluginLoaded()) << "an RGB EXR needs no OpenImageIO";
+    }
+    for (const char* name : {"float.exr", "half.exr", "tiled.exr", "rgba.exr", "window.exr"}) {
+        SCOPED_TRACE(name);
+        ImageInfo info;
+        const Image ours = readImage(dir / name, {}, &info);
+        const oiio_plugin::Api& api = oiioPlugin();
+        oiio_plugin::Header h;
+        std::string error;
+        void* in = api.open((dir / name).c_str(), &h, &error);
+        ASSERT_NE(in, nullptr) << error;
+        EXPECT_EQ(info.width, h.width);
+        EXPECT_EQ(info.fileChannels, h.channels);
+        EXPECT_EQ(info.pixelType, h.pixelType);
+        EXPECT_EQ(info.compression, h.compression);
+        EXPECT_EQ(info.tiled, h.tiled);
+        EXPECT_EQ(info.droppedAlpha, h.channels > 3);
+        EXPECT_EQ(info.pixelType, name == std::string("float.exr") ? "float" : "half");
+        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
+        ASSERT_TRUE(api.read(in, 3, theirs.data(), 3, &error)) << error;
+        api.close(in);
+        ASSERT_EQ(ours.width(), h.width);
+        ASSERT_EQ(ours.height(), h.height);
+        EXPECT_EQ(std::memcmp(ours.data(), theirs.data(), theirs.size() * sizeof(float)), 0);
+    }
+    ImageInfo info;
+    const Image grey = readImage(dir / "grey.exr", {}, &info);
+    EXPECT_EQ(info.fileChannels, 1);
+    EXPECT_EQ(grey.rgb(3, 2), glm::vec3(readImage(dir / "half.exr").at(3, 2, 1)));
+    const std::string bytes = readBytes(dir / "tiled.exr");
+    writeBytes(dir / "cut.exr", bytes.substr(0, bytes.size() * 2 / 3));
+    try {
+        (void)readImage(dir / "cut.exr");
+        ADD_FAILURE() << "no error for a truncated EXR";
+    } catch (const IoError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("cut.exr"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}

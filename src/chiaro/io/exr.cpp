@@ -1,0 +1,155 @@
+#include "chiaro/io/exr.h"
+
+#include "chiaro/core/error.h"
+#include "chiaro/io/image_io.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfThreading.h>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fcntl.h>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace chiaro {
+
+namespace {
+
+// OpenEXR's settings are process-wide; made once: its pool sized to the cores, and
+// headers claiming more than 65536 pixels a side (or tiles over 8192) refused before
+// OpenEXR allocates for them (ReadOptions::maxPixels then bounds the product).
+void configureOpenExr() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+        Imf::Header::setMaxImageSize(65536, 65536);
+        Imf::Header::setMaxTileSize(8192, 8192);
+    });
+}
+
+const char* compressionName(Imf::Compression c) {
+    switch (c) { // OpenImageIO's names, so `chiaro info` says the same whoever reads
+    case Imf::NO_COMPRESSION:
+        return "none";
+    case Imf::RLE_COMPRESSION:
+        return "rle";
+    case Imf::ZIPS_COMPRESSION:
+        return "zips";
+    case Imf::ZIP_COMPRESSION:
+        return "zip";
+    case Imf::PIZ_COMPRESSION:
+        return "piz";
+    case Imf::PXR24_COMPRESSION:
+        return "pxr24";
+    case Imf::B44_COMPRESSION:
+        return "b44";
+    case Imf::B44A_COMPRESSION:
+        return "b44a";
+    case Imf::DWAA_COMPRESSION:
+        return "dwaa";
+    case Imf::DWAB_COMPRESSION:
+        return "dwab";
+    default:
+        return "unknown";
+    }
+}
+
+const char* typeName(Imf::PixelType t) {
+    return t == Imf::HALF ? "half" : t == Imf::FLOAT ? "float" : "uint";
+}
+
+// The header's facts, or nothing when the file is not single RGB.
+std::optional<ImageInfo> infoOf(const Imf::Header& h) {
+    const Imf::ChannelList& channels = h.channels();
+    const Imf::Channel* r = channels.findChannel("R");
+    if (!r || !channels.findChannel("G") || !channels.findChannel("B")) return std::nullopt;
+    for (const char* name : {"R", "G", "B"}) {
+        const Imf::Channel* c = channels.findChannel(name);
+        if (c->xSampling != 1 || c->ySampling != 1) return std::nullopt; // subsampled
+    }
+    const Imath::Box2i dw = h.dataWindow();
+    ImageInfo info;
+    info.format = "openexr";
+    info.width = dw.max.x - dw.min.x + 1;
+    info.height = dw.max.y - dw.min.y + 1;
+    info.fileChannels = 0;
+    for (auto it = channels.begin(); it != channels.end(); ++it) ++info.fileChannels;
+    info.pixelType = typeName(r->type);
+    info.compression = compressionName(h.compression());
+    info.tiled = h.hasTileDescription();
+    info.droppedAlpha = info.fileChannels > 3;
+    if (Imf::hasWhiteLuminance(h))
+        if (const float w = Imf::whiteLuminance(h); std::isfinite(w) && w > 0)
+            info.whiteLuminance = double(w);
+    return info;
+}
+
+// OpenEXR's messages can span lines; chiaro's errors are one.
+std::string oneLine(std::string s) {
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    return s;
+}
+
+} // namespace
+
+bool looksLikeExr(const fs::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    unsigned char b[4] = {};
+    const bool ok = ::pread(fd, b, 4, 0) == 4;
+    ::close(fd);
+    return ok && b[0] == 0x76 && b[1] == 0x2f && b[2] == 0x31 && b[3] == 0x01;
+}
+
+std::optional<ImageInfo> readExrInfo(const fs::path& path) {
+    configureOpenExr();
+    try {
+        const Imf::InputFile file(path.c_str(), 1);
+        return infoOf(file.header());
+    } catch (const std::exception& e) {
+        throw IoError(path.string(), oneLine(e.what()));
+    }
+}
+
+std::optional<Image> readExr(const fs::path& path, const ReadOptions& options, ImageInfo* infoOut) {
+    configureOpenExr();
+    try {
+        Imf::InputFile file(path.c_str());
+        std::optional<ImageInfo> info = infoOf(file.header());
+        if (!info) return std::nullopt;
+        if (info->width <= 0 || info->height <= 0)
+            throw IoError(path.string(),
+                          fmt::format("invalid image size {}x{}", info->width, info->height));
+        options.checkPixels(path, info->width, info->height);
+        Image image = Image::uninitialised(info->width, info->height, 3);
+        // The slices' base is where pixel (0, 0) of the data window's coordinates would be.
+        const Imath::Box2i dw = file.header().dataWindow();
+        const std::size_t xStride = 3 * sizeof(float), yStride = image.stride() * sizeof(float);
+        char* origin = reinterpret_cast<char*>(image.data()) -
+                       std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(xStride) -
+                       std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(yStride);
+        Imf::FrameBuffer fb;
+        const char* names[3] = {"R", "G", "B"};
+        for (int c = 0; c < 3; ++c)
+            fb.insert(names[c],
+                      Imf::Slice(Imf::FLOAT, origin + c * sizeof(float), xStride, yStride));
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        if (infoOut) *infoOut = *info;
+        return image;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw IoError(path.string(), oneLine(e.what()));
+    }
+}
+
+} // namespace chiaro
