@@ -177,7 +177,8 @@ if(CHIARO_BUILD_TESTS)
     target_link_libraries(${name}_test PRIVATE chiaro_${name} chiaro_io GTest::gtest_main)
     target_compile_definitions(${name}_test PRIVATE
       CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-      CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+      CHIARO_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp"
+      CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # Mesa's llvmpipe leaks ~112 bytes inside its driver, which eglTerminate unloads, so
     # LeakSanitizer cannot even name the library; the GPU modules' tests run without leak
     # checking under ASan (every other module keeps it).
@@ -221,7 +222,6 @@ if(CHIARO_BUILD_TESTS)
     render/passes/ssao/ssao_pass_test.cpp
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
-  target_compile_definitions(render_test PRIVATE CHIARO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,8 +1,10 @@
 #include "chiaro/core/error.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/oiio_loader.h"
+#include "chiaro/io/png_chunks.h"
 #include "chiaro/testing/test_util.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -319,6 +321,82 @@ TEST(ImageIo, ExrIsReadAsOpenImageIoReadsIt) {
     } catch (const IoError& e) {
         const std::string what = e.what();
         EXPECT_NE(what.find("cut.exr"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}
+
+// PNG is chiaro's own reader and writer (png.h, through libpng): OpenImageIO's pixels for
+// 8/16-bit, grey and opaque RGBA files; a palette with tRNS, interlaced, gives its colours
+// as stored (OpenImageIO multiplies them by alpha); the chunks say how the codes were
+// encoded; a corrupt file is one IoError line and libpng prints nothing.
+TEST(ImageIo, PngIsReadAsOpenImageIoReadsIt) {
+    const auto dir = tempDir("io_png_own");
+    const fs::path corpus = fs::path(CHIARO_SOURCE_DIR) / "fuzz" / "corpus" / "png";
+    // fuzz/corpus/png/palette_interlaced.png: 4x4 Adam7, pixel (x, y) = palette entry
+    // (x + y) mod 4 of red, green, blue, white, with alphas 255, 128, 0, 255.
+    const Image palette = readImage(corpus / "palette_interlaced.png");
+    const glm::vec3 entries[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            EXPECT_EQ(palette.rgb(x, y), entries[(x + y) % 4]) << x << "," << y;
+    for (const char* name : {"rgb8.png", "grey16.png", "rgba8.png"}) {
+        SCOPED_TRACE(name);
+        ImageInfo info;
+        const Image ours = readImage(corpus / name, {}, &info);
+        const oiio_plugin::Api& api = oiioPlugin();
+        oiio_plugin::Header h;
+        std::string error;
+        void* in = api.open((corpus / name).c_str(), &h, &error);
+        ASSERT_NE(in, nullptr) << error;
+        const int ch = h.channels >= 3 ? 3 : 1;
+        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
+        ASSERT_TRUE(api.read(in, ch, theirs.data(), 3, &error)) << error;
+        api.close(in);
+        EXPECT_EQ(info.width, h.width);
+        EXPECT_EQ(info.pixelType, h.pixelType);
+        ASSERT_EQ(ours.width(), h.width);
+        for (int y = 0; y < h.height; ++y)
+            for (int x = 0; x < h.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_NEAR(
+                        ours.at(x, y, c),
+                        theirs[(std::size_t(y) * std::size_t(h.width) + std::size_t(x)) * 3 +
+                               std::size_t(ch == 3 ? c : 0)],
+                        1e-7)
+                        << x << "," << y;
+    }
+    // Chunks: sRGB for sRGB codes, gAMA 1/2.2 (45455) for a 2.2 power law, gAMA 1 for linear.
+    Image img(3, 2, 3);
+    for (int i = 0; i < 6; ++i) img.row(i / 3)[3 * (i % 3)] = float(i) / 5;
+    const auto chunks = [&](Transfer t) {
+        WriteOptions o;
+        o.encode.transfer = t;
+        writeImage(dir / "c.png", img, o);
+        const std::string bytes = readBytes(dir / "c.png");
+        return pngChunkTypes(
+            std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
+    };
+    const auto has = [](const std::vector<std::string>& v, const char* t) {
+        return std::find(v.begin(), v.end(), t) != v.end();
+    };
+    EXPECT_TRUE(has(chunks(Transfer::Srgb), "sRGB"));
+    const auto gamma = chunks(Transfer::Gamma);
+    EXPECT_TRUE(has(gamma, "gAMA") && !has(gamma, "sRGB"));
+    const std::string g = readBytes(dir / "c.png");
+    const std::size_t at = g.find("gAMA");
+    ASSERT_NE(at, std::string::npos);
+    const auto* p = reinterpret_cast<const unsigned char*>(g.data() + at + 4);
+    EXPECT_EQ((p[0] << 24) | (p[1] << 16) | (p[2] << 8) | p[3], 45455);
+    // A flipped byte in the pixel data: libpng's CRC error, as one line.
+    std::string bad = readBytes(corpus / "rgb8.png");
+    bad[bad.find("IDAT") + 10] ^= 0x5a;
+    writeBytes(dir / "bad.png", bad);
+    try {
+        (void)readImage(dir / "bad.png");
+        ADD_FAILURE() << "no error for a corrupt PNG";
+    } catch (const IoError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("bad.png: "), std::string::npos) << what;
         EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
 }

@@ -5,7 +5,9 @@
 //
 // The values are OpenImageIO's: codes / 255 (or / 65535 for 16-bit files), not decoded
 // (a PNG's sRGB or gamma is the caller's to undo); palettes expanded to RGB, bit depths
-// below 8 to 8 bits, grey kept as one channel (replicated to RGB), alpha dropped.
+// below 8 to 8 bits, grey kept as one channel (replicated to RGB), alpha dropped and the
+// colours left as stored (OpenImageIO multiplied them by alpha first, so a transparent
+// pixel read black).
 #include "chiaro/core/image.h"
 
 #include <filesystem>
