@@ -29,7 +29,10 @@ struct ErrorState {
 
 void onError(png_structp png, png_const_charp message) {
     auto* state = static_cast<ErrorState*>(png_get_error_ptr(png));
-    std::snprintf(state->message, sizeof state->message, "%s", message);
+    // libpng's stdio reader says only "Read Error" when the file ends early.
+    const bool eof = std::strcmp(message, "Read Error") == 0;
+    std::snprintf(state->message, sizeof state->message, "%s",
+                  eof ? "truncated (the file ends before its image data does)" : message);
     std::longjmp(state->jump, 1);
 }
 void onWarning(png_structp, png_const_charp) {} // benign (e.g. an unknown chunk): not printed
