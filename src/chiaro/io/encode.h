@@ -59,8 +59,9 @@ class DisplayEncoder {
     float m_maxCode = 255;
     const float* m_thresholds = nullptr;
     int m_tile = 1;
-    static constexpr int kValueOffsetsRow = 3 * (256 + 64); ///< a span's 256 pixels from any phase
-    std::vector<float> m_valueOffsets;                      ///< see the constructor
+    /// A span's 256 pixels from any phase of a 64-wide tile, and a padded vector more.
+    static constexpr int kValueOffsetsRow = 3 * (256 + 64 + 8);
+    std::vector<float> m_valueOffsets; ///< see the constructor
 };
 
 /// Encodes the first 3 channels of a display-linear image.

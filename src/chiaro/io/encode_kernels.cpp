@@ -81,20 +81,18 @@ HWY_INLINE void EncodeSrgb8Vector(D d, const float* src, const std::uint32_t* ta
 }
 
 // The span is encoded as a flat run of 3 values per pixel (RGB rows are read as they lie
-// in memory, no de-interleaving); rows with other strides are packed to RGB first, and a
-// dither offset is spread to the three values of its pixel.
-// The span is encoded as a flat run of 3 values per pixel (RGB rows are read as they lie
-// in memory, no de-interleaving); rows with other strides are packed to RGB first.
-template <EncodeTransfer kTransfer, class T>
-void EncodeSpanT(const float* src, int count, int channels, const EncodeSpanArgs& args, T* dst) {
+// in memory, no de-interleaving); rows with other strides are packed to RGB first, 256
+// pixels at a time. vectorFn(src, i, dst) encodes the N values from src to dst, i being
+// their index in the chunk; the last values of a chunk go through one zero-padded vector,
+// so they get the same arithmetic.
+template <class T, class VectorFn>
+HWY_INLINE void ForEachVector(const float* src, int count, int channels, T* dst,
+                              VectorFn&& vectorFn) {
     const hn::ScalableTag<float> d;
     const int N = int(hn::Lanes(d));
     constexpr int kMaxLanes = int(HWY_MAX_BYTES / sizeof(float));
     constexpr int kChunk = 256;
     HWY_ALIGN float packed[3 * kChunk];
-    const auto invGamma = hn::Set(d, args.invGamma), maxCode = hn::Set(d, args.maxCode);
-    const float* offsets = args.valueOffsets;
-    const auto offsetAt = [&](int i) { return offsets ? hn::LoadU(d, offsets + i) : hn::Zero(d); };
     for (int c0 = 0; c0 < count; c0 += kChunk) {
         const int n = std::min(kChunk, count - c0), values = 3 * n;
         const float* s = src + std::size_t(c0) * std::size_t(channels);
@@ -105,47 +103,35 @@ void EncodeSpanT(const float* src, int count, int channels, const EncodeSpanArgs
         }
         T* o = dst + std::size_t(c0) * 3;
         int i = 0;
-        for (; i + N <= values; i += N)
-            EncodeVector<kTransfer>(d, s + i, offsetAt(i), invGamma, maxCode, o + i);
-        if (i < values) { // the last values through one padded vector: the same arithmetic
+        for (; i + N <= values; i += N) vectorFn(s + i, i, o + i);
+        if (i < values) {
             HWY_ALIGN float tail[kMaxLanes] = {};
-            HWY_ALIGN float tailOffsets[kMaxLanes] = {};
             T codes[kMaxLanes];
             std::memcpy(tail, s + i, sizeof(float) * std::size_t(values - i));
-            if (offsets)
-                std::memcpy(tailOffsets, offsets + i, sizeof(float) * std::size_t(values - i));
-            EncodeVector<kTransfer>(d, tail, hn::Load(d, tailOffsets), invGamma, maxCode, codes);
+            vectorFn(tail, i, codes);
             std::memcpy(o + i, codes, sizeof(T) * std::size_t(values - i));
         }
     }
 }
 
+template <EncodeTransfer kTransfer, class T>
+void EncodeSpanT(const float* src, int count, int channels, const EncodeSpanArgs& args, T* dst) {
+    const hn::ScalableTag<float> d;
+    const auto invGamma = hn::Set(d, args.invGamma), maxCode = hn::Set(d, args.maxCode);
+    // The offsets cover a chunk and a vector more (EncodeSpanArgs), so the padded last
+    // vector reads them in bounds.
+    const float* offsets = args.valueOffsets;
+    ForEachVector(src, count, channels, dst, [&](const float* s, int i, T* o) {
+        const auto offset = offsets ? hn::LoadU(d, offsets + i) : hn::Zero(d);
+        EncodeVector<kTransfer>(d, s, offset, invGamma, maxCode, o);
+    });
+}
+
 void EncodeSrgb8(const float* src, int count, int channels, std::uint8_t* dst) {
     const hn::ScalableTag<float> d;
-    const int N = int(hn::Lanes(d));
-    constexpr int kMaxLanes = int(HWY_MAX_BYTES / sizeof(float));
-    constexpr int kChunk = 256;
-    HWY_ALIGN float packed[3 * kChunk];
     const std::uint32_t* table = Srgb8Table::get().entries;
-    for (int c0 = 0; c0 < count; c0 += kChunk) {
-        const int n = std::min(kChunk, count - c0), values = 3 * n;
-        const float* s = src + std::size_t(c0) * std::size_t(channels);
-        if (channels != 3) {
-            for (int x = 0; x < n; ++x)
-                for (int c = 0; c < 3; ++c) packed[3 * x + c] = s[std::size_t(x) * channels + c];
-            s = packed;
-        }
-        std::uint8_t* o = dst + std::size_t(c0) * 3;
-        int i = 0;
-        for (; i + N <= values; i += N) EncodeSrgb8Vector(d, s + i, table, o + i);
-        if (i < values) {
-            HWY_ALIGN float tail[kMaxLanes] = {};
-            std::uint8_t codes[kMaxLanes];
-            std::memcpy(tail, s + i, sizeof(float) * std::size_t(values - i));
-            EncodeSrgb8Vector(d, tail, table, codes);
-            std::memcpy(o + i, codes, std::size_t(values - i));
-        }
-    }
+    ForEachVector(src, count, channels, dst,
+                  [&](const float* s, int, std::uint8_t* o) { EncodeSrgb8Vector(d, s, table, o); });
 }
 
 template <class T>

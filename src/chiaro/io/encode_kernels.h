@@ -24,9 +24,9 @@ struct EncodeSpanArgs {
     EncodeTransfer transfer = EncodeTransfer::Srgb;
     float invGamma = 1.0f / 2.2f;
     float maxCode = 255; ///< 255 or 65535
-    /// Dither offsets, one per value (three per pixel), for the span's first 256 pixels;
-    /// the span repeats them every 256 pixels (a multiple of the dither tile). nullptr:
-    /// no dither.
+    /// Dither offsets, one per value (three per pixel), for the span's first 256 pixels
+    /// and 16 more (read by the last, padded vector); the span repeats them every 256
+    /// pixels (a multiple of the dither tile). nullptr: no dither.
     const float* valueOffsets = nullptr;
 };
 

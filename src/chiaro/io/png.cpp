@@ -172,25 +172,30 @@ bool looksLikePng(const fs::path& path) {
     return f.f && std::fread(b, 1, 8, f.f) == 8 && png_sig_cmp(b, 0, 8) == 0;
 }
 
-ImageInfo readPngInfo(const fs::path& path) {
+namespace {
+// A PNG opened and its header read; IoError naming the file otherwise.
+struct OpenedPng {
     File file;
-    file.f = std::fopen(path.c_str(), "rb");
-    if (!file.f) throw IoError(path.string(), std::strerror(errno));
-    Reader reader(file.f);
-    if (!reader.ok()) throw IoError(path.string(), "out of memory");
-    Header h;
-    if (!reader.readHeader(h)) throw IoError(path.string(), reader.message());
-    return infoOf(h);
+    std::unique_ptr<Reader> reader;
+    Header header;
+    explicit OpenedPng(const fs::path& path) {
+        file.f = std::fopen(path.c_str(), "rb");
+        if (!file.f) throw IoError(path.string(), std::strerror(errno));
+        reader = std::make_unique<Reader>(file.f);
+        if (!reader->ok()) throw IoError(path.string(), "out of memory");
+        if (!reader->readHeader(header)) throw IoError(path.string(), reader->message());
+    }
+};
+} // namespace
+
+ImageInfo readPngInfo(const fs::path& path) {
+    return infoOf(OpenedPng(path).header);
 }
 
 Image readPng(const fs::path& path, const ReadOptions& options, ImageInfo* infoOut) {
-    File file;
-    file.f = std::fopen(path.c_str(), "rb");
-    if (!file.f) throw IoError(path.string(), std::strerror(errno));
-    Reader reader(file.f);
-    if (!reader.ok()) throw IoError(path.string(), "out of memory");
-    Header h;
-    if (!reader.readHeader(h)) throw IoError(path.string(), reader.message());
+    OpenedPng png(path);
+    const Header& h = png.header;
+    Reader& reader = *png.reader;
     if (h.width == 0 || h.height == 0 || h.width > (1u << 30) || h.height > (1u << 30))
         throw IoError(path.string(), fmt::format("invalid image size {}x{}", h.width, h.height));
     options.checkPixels(path, int(h.width), int(h.height));
