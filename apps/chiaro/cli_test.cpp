@@ -44,6 +44,10 @@ TEST(Cli, HelpExplainsAndExitsZero) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("--key"), std::string::npos);
     EXPECT_NE(r.out.find("ward-histogram"), std::string::npos);
+    r = runChiaro("--version", dir);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("chiaro 0.1.0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("SIMD kernels: "), std::string::npos) << r.out;
 }
 
 TEST(Cli, UsageErrorsExitOne) {

@@ -4,6 +4,7 @@
 #include "ao_command.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/log.h"
+#include "chiaro/core/simd.h"
 #include "chiaro/io/atomic_file.h"
 #include "compare_command.h"
 #include "env_command.h"
@@ -33,7 +34,13 @@ int main(int argc, char** argv) {
                  "texel encodings and adds the glare of the human eye."};
     app.require_subcommand(1);
     app.fallthrough(); // global options (-q) also after the subcommand
-    app.set_version_flag("--version", "chiaro 0.1.0");
+    // The version, and which SIMD kernels this CPU runs (core/simd.h): what a bug report needs.
+    app.set_version_flag("--version", [] {
+        std::string all;
+        for (const std::string& t : simdTargets()) all += (all.empty() ? "" : " ") + t;
+        return fmt::format("chiaro 0.1.0\nSIMD kernels: {} (this CPU can run: {})", simdTarget(),
+                           all);
+    });
     bool quiet = false;
     app.add_flag("-q,--quiet", quiet, "Print nothing but errors");
 
