@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Fits the sRGB OETF's power segment, 1.055 x^(1/2.4) - 0.055 on [0.0031308, 1], as a
 polynomial in u = x^(1/4) (least squares on Chebyshev nodes), and prints the coefficients
-and the maximum error in 8- and 16-bit codes. The encoder in src/chiaro/io/encode.cpp
-uses the degree-6 fit. Pure Python: no numpy needed."""
+and the maximum error in 8- and 16-bit codes. The encoder in src/chiaro/io/encode_kernels.cpp
+uses the degree-6 fit (for 16-bit and dithered codes; 8-bit undithered is exact). Pure Python: no numpy needed."""
 import math
 
 

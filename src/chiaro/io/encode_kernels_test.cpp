@@ -71,10 +71,19 @@ TEST(EncodeKernels, EveryTargetGivesThePortableTargetsBits) {
         }
 }
 
+namespace {
+double exactSrgbCode(double v, double maxCode) {
+    const double clamped = std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1.0);
+    return (clamped <= 0.0031308 ? 12.92 * clamped : 1.055 * std::pow(clamped, 1 / 2.4) - 0.055) *
+           maxCode;
+}
+} // namespace
+
 TEST(EncodeKernels, SrgbCodesAreTheExactCurvesWithinTheStatedError) {
-    // Stated: the OETF polynomial is within 4.4e-4 of an 8-bit code and 0.12 of a 16-bit
-    // code, so a code differs from the correctly rounded one only within that distance
-    // of a rounding boundary, and never by more than 1.
+    // Stated: 8-bit codes without dither are exact (the bucket table); the OETF polynomial
+    // of the other codes is within 4.4e-4 of an 8-bit code and 0.12 of a 16-bit code, so a
+    // 16-bit code differs from the correctly rounded one only within that distance of a
+    // rounding boundary, and never by more than 1.
     const Image img = sweep(3);
     for (int bits : {8, 16}) {
         EncodeOptions o;
@@ -84,19 +93,43 @@ TEST(EncodeKernels, SrgbCodesAreTheExactCurvesWithinTheStatedError) {
         for (int x = 0; x < e.width; ++x)
             for (int c = 0; c < 3; ++c) {
                 const double v = img.at(x, 0, c);
-                const double clamped = std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1.0);
-                const double exact =
-                    (clamped <= 0.0031308 ? 12.92 * clamped
-                                          : 1.055 * std::pow(clamped, 1 / 2.4) - 0.055) *
-                    maxCode;
+                const double exact = exactSrgbCode(v, maxCode);
                 const double got = bits == 8 ? e.bytes8[std::size_t(3 * x + c)]
                                              : e.bytes16[std::size_t(3 * x + c)];
                 const double rounded = std::floor(exact + 0.5);
+                if (bits == 8) {
+                    EXPECT_EQ(got, rounded) << v;
+                }
                 if (got != rounded) {
                     EXPECT_LE(std::abs(got - rounded), 1) << v;
                     EXPECT_LE(std::abs(exact - std::floor(exact) - 0.5), bound) << v;
                 }
             }
+    }
+}
+
+TEST(EncodeKernels, EightBitSrgbIsExactAtEveryCodeBoundary) {
+    // The code is a step function of v: exact everywhere iff exact on both sides of each
+    // of its 255 steps. The floats nearest each step (v with 255 OETF(v) = k - 1/2), four
+    // ulps either side, on every target.
+    std::vector<float> values;
+    for (int k = 1; k <= 255; ++k) {
+        const double e = (k - 0.5) / 255;
+        const double t = e <= 12.92 * 0.0031308 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+        float f = float(t);
+        for (int i = 0; i < 4; ++i) f = std::nextafter(f, 0.0f);
+        for (int i = 0; i < 9; ++i, f = std::nextafter(f, 2.0f)) values.push_back(f);
+    }
+    Image img(int(values.size()), 1, 1);
+    for (int x = 0; x < img.width(); ++x) img.at(x, 0) = values[std::size_t(x)];
+    for (const std::string& target : simdTargets()) {
+        const ForceSimdTarget force(target);
+        const EncodedImage e = encodeImage(img, {});
+        int wrong = 0;
+        for (int x = 0; x < img.width(); ++x)
+            wrong += e.bytes8[std::size_t(x)] !=
+                     std::floor(exactSrgbCode(values[std::size_t(x)], 255) + 0.5);
+        EXPECT_EQ(wrong, 0) << target << " of " << values.size();
     }
 }
 

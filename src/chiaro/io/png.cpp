@@ -20,8 +20,9 @@ namespace chiaro {
 namespace {
 
 // libpng reports errors through a callback that must not return: it longjmps back to the
-// setjmp in Reader::run with the message kept here, and the C++ error is thrown after
-// libpng's frames are gone. No C++ object with a destructor lives between the two.
+// setjmp of the function that called into libpng (Reader::readHeader, Reader::readRows,
+// writePng) with the message kept here, and the C++ error is thrown after libpng's frames
+// are gone. No C++ object with a destructor lives between the two.
 struct ErrorState {
     std::jmp_buf jump;
     char message[256] = {};
@@ -48,12 +49,12 @@ struct Header {
     png_uint_32 width = 0, height = 0;
     int fileBitDepth = 0;
     bool fileAlpha = false;         // an alpha channel or a tRNS chunk
-    int bitDepth = 0, channels = 0; // after the transforms: 8 or 16; 1 or 3
+    int bitDepth = 0, channels = 0; // after the transforms: 8 or 16; 1 (grey) or 3
 };
 
-// One file through libpng: the header, then (if `rows`) the pixels into 16- or 8-bit rows
-// that the caller allocated after seeing the header. Returns false with state.message on
-// a libpng error.
+// One file through libpng: the header (readHeader), then the pixels into 8- or 16-bit rows
+// that the caller allocated after seeing it (readRows). Each returns false on a libpng
+// error, with its message in message().
 class Reader {
   public:
     explicit Reader(std::FILE* f) {

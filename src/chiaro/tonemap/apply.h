@@ -67,7 +67,8 @@ namespace detail {
 // vectorises (a select feeding the curve would make it branch and give up): luminance,
 // scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
 // Forced inline, so that it vectorises for the target of its caller (the clones below, or
-// a SIMD kernel compiled per target: global_curve_kernels.cpp).
+// a SIMD kernel compiled per target: global_curve_kernels.cpp, which also runs the
+// per-channel curves through mapChannelsSpan).
 template <class Curve>
 [[gnu::always_inline]] inline void mapLuminanceRowPlainBody(const float* src, int width, int ch,
                                                             float exposure, const Curve& curve,
@@ -136,18 +137,12 @@ namespace detail {
 // A span of packed RGB through a per-channel curve: constant stride, no selects, so GCC
 // vectorises it when the curve is built from glsl.h's arithmetic (see glsl.h).
 template <class Curve>
-[[gnu::always_inline]] inline void mapChannelsSpanBody(const float* rgb, int n, float exposure,
-                                                       const Curve& curve, float* dst) {
+[[gnu::always_inline]] inline void mapChannelsSpan(const float* rgb, int n, float exposure,
+                                                   const Curve& curve, float* dst) {
     for (int x = 0; x < n; ++x) {
         const glm::vec3 c = curve(glm::vec3(rgb[3 * x], rgb[3 * x + 1], rgb[3 * x + 2]) * exposure);
         dst[3 * x] = c.x, dst[3 * x + 1] = c.y, dst[3 * x + 2] = c.z;
     }
-}
-
-template <class Curve>
-CHIARO_AVX2_CLONES void mapChannelsSpan(const float* rgb, int n, float exposure, const Curve& curve,
-                                        float* dst) {
-    mapChannelsSpanBody(rgb, n, exposure, curve, dst);
 }
 
 // `n` pixels of `ch` channels through spanFn(packedRgb, count, dst): RGB rows as they are,
@@ -168,18 +163,5 @@ template <class SpanFn>
     }
 }
 } // namespace detail
-
-/// curve(vec3 exposed scene RGB) -> vec3 display RGB.
-template <class Curve>
-void mapChannels(const Image& in, float exposure, const Curve& curve, const DisplayEncoder* encoder,
-                 DisplayOutput& out) {
-    const int ch = in.channels(), W = in.width();
-    produceRows(W, in.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
-        detail::forPackedRgb(in.row(y) + std::size_t(x0) * ch, n, ch, dst,
-                             [&](const float* rgb, int m, float* d) {
-                                 detail::mapChannelsSpan(rgb, m, exposure, curve, d);
-                             });
-    });
-}
 
 } // namespace chiaro

@@ -1,36 +1,10 @@
 // Per-target global curves (global_curve_kernels.h); hwy/foreach_target.h compiles this
-// file once per SIMD target. The loops are apply.h's, forced inline, so the compiler
-// vectorises them for each target's instruction set.
+// file once per SIMD target. The loops are apply.h's and the curves curve_functors.h's,
+// forced inline, so the compiler vectorises them for each target's instruction set.
 #include "chiaro/tonemap/global_curve_kernels.h"
 
 #include "chiaro/tonemap/apply.h"
-#include "chiaro/tonemap/global_tone_map.h"
-
-// The curves as functors, defined once and outside the per-target code: apply.h's loops
-// are templates without a target, and may only inline callees without one (the loops are
-// then inlined into each target's function, and vectorised there).
-#ifndef CHIARO_GLOBAL_CURVE_FUNCTORS
-#define CHIARO_GLOBAL_CURVE_FUNCTORS
-namespace chiaro::kernels::curves {
-template <int kOp>
-struct Luminance {
-    const GlobalToneCurve& g;
-    [[gnu::always_inline]] float operator()(float L) const {
-        return glsl::globalLuminanceCurve(kOp, L, g.whiteSq, g.lwMax, g.bias, g.ldScale);
-    }
-};
-#define CHIARO_CHANNEL_CURVE(Name, fn)                                                             \
-    struct Name {                                                                                  \
-        [[gnu::always_inline]] glm::vec3 operator()(glm::vec3 c) const { return fn(c); }           \
-    };
-CHIARO_CHANNEL_CURVE(Aces, glsl::acesNarkowicz)
-CHIARO_CHANNEL_CURVE(AcesHill, glsl::acesHill)
-CHIARO_CHANNEL_CURVE(Hable, glsl::hable)
-CHIARO_CHANNEL_CURVE(PbrNeutral, glsl::pbrNeutral)
-CHIARO_CHANNEL_CURVE(Agx, glsl::agx)
-#undef CHIARO_CHANNEL_CURVE
-} // namespace chiaro::kernels::curves
-#endif
+#include "chiaro/tonemap/curve_functors.h"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "chiaro/tonemap/global_curve_kernels.cpp"
@@ -55,14 +29,9 @@ template <class Curve>
 void ChannelSpan(const GlobalToneCurve& g, const float* src, int n, int ch, const Curve& curve,
                  float* dst) {
     detail::forPackedRgb(src, n, ch, dst, [&](const float* rgb, int m, float* d) {
-        detail::mapChannelsSpanBody(rgb, m, g.scale, curve, d);
+        detail::mapChannelsSpan(rgb, m, g.scale, curve, d);
     });
 }
-
-#define CHIARO_CHANNEL_CURVE(fn)                                                                   \
-    [](glm::vec3 c) __attribute__((always_inline)) {                                               \
-        return fn(c);                                                                              \
-    }
 
 void MapGlobalSpan(const GlobalToneCurve& g, const float* src, int n, int ch, float* dst) {
     switch (g.shaderOp) {

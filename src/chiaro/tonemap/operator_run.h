@@ -36,18 +36,6 @@ struct OperatorRun {
 
     /// The global curve (`global`) applied to every pixel by its SIMD kernel.
     void mapGlobal();
-    /// A luminance curve L -> Ld applied to every pixel at world-luminance scale `scale`.
-    template <class Curve>
-    void mapLuminanceCurve(float scale, const Curve& curve) {
-        mapLuminance(scene, scale, saturation, curve, encoder, out);
-        streamed = true;
-    }
-    /// A per-channel curve rgb -> rgb applied to every pixel times `scale`.
-    template <class Curve>
-    void mapChannelCurve(float scale, const Curve& curve) {
-        mapChannels(scene, scale, curve, encoder, out);
-        streamed = true;
-    }
     /// The global curve Lw -> display in [0, 1], at 256 log-spaced world luminances over
     /// the image's range (the CSV and the contact sheet's plot).
     template <class LumCurve>

@@ -35,35 +35,26 @@ void ToneMapSequence::reset() {
     m_filter.reset();
 }
 
+double ToneMapSequence::follow(double state, double target) const {
+    if (!(target > 0) || !std::isfinite(target)) return state; // nothing measured: keep
+    if (m_reset || !(state > 0)) return target;                // the first frame, or a cut
+    return double(glsl::adaptLuminance(float(state), float(target), float(1 / m_adaptation.fps),
+                                       float(m_adaptation.tauLight), float(m_adaptation.tauDark)));
+}
+
 double ToneMapSequence::beginFrame(double logAverage) {
     ++m_frames;
-    if (logAverage > 0 && std::isfinite(logAverage)) {
-        if (m_reset || !(m_logAverage > 0))
-            m_logAverage = logAverage;
-        else
-            m_logAverage = double(glsl::adaptLuminance(
-                float(m_logAverage), float(logAverage), float(1 / m_adaptation.fps),
-                float(m_adaptation.tauLight), float(m_adaptation.tauDark)));
-        m_reset = false;
-    }
+    m_logAverage = follow(m_logAverage, logAverage);
+    if (logAverage > 0 && std::isfinite(logAverage)) m_reset = false; // adapted from here on
     return m_logAverage;
 }
 
 glsl::FrameLuminance ToneMapSequence::beginFrame(const glsl::FrameLuminance& frame) {
-    const bool first = m_reset || !(m_logAverage > 0);
-    const float dt = float(1 / m_adaptation.fps);
-    const auto follow = [&](float& state, float target) {
-        if (!(target > 0) || !std::isfinite(target)) return; // nothing measured: keep
-        state = first || !(state > 0)
-                    ? target
-                    : glsl::adaptLuminance(state, target, dt, float(m_adaptation.tauLight),
-                                           float(m_adaptation.tauDark));
-    };
-    follow(m_range.low, frame.low);
-    follow(m_range.high, frame.high);
-    follow(m_range.maxLuminance, frame.maxLuminance);
+    m_range.low = float(follow(m_range.low, frame.low));
+    m_range.high = float(follow(m_range.high, frame.high));
+    m_range.maxLuminance = float(follow(m_range.maxLuminance, frame.maxLuminance));
     glsl::FrameLuminance adapted = m_range;
-    adapted.adapted = float(beginFrame(double(frame.adapted)));
+    adapted.adapted = float(beginFrame(double(frame.adapted))); // clears the reset last
     // The range's ends adapt at their own pace; keep them ordered.
     adapted.high = std::max(adapted.high, adapted.low);
     adapted.maxLuminance = std::max(adapted.maxLuminance, adapted.high);

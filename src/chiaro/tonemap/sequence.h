@@ -68,6 +68,9 @@ class ToneMapSequence {
     Mantiuk08Curve filterCurve(const Mantiuk08Curve& raw, const DisplayModel& display);
 
   private:
+    /// The next adapted value of `state` after a frame measuring `target` (at once on the
+    /// first frame or after a cut; kept when the frame has no such measure).
+    double follow(double state, double target) const;
     TemporalAdaptation m_adaptation;
     int m_frames = 0;
     bool m_reset = true, m_mapReset = true;

@@ -1,9 +1,10 @@
 // The filmic curves of shaders/common/tone_curves.glsl (aces, aces-hill, hable,
 // pbr-neutral, agx), each applied per channel to 2^EV · a / Lw_avg · C so mid grey lands
 // where the curve expects it. A new curve of this kind is a function in tone_curves.glsl,
-// a kTone* id in global_tone_map.glsl and one entry here.
+// a kTone* id in global_tone_map.glsl (and its case there), a functor in curve_functors.h,
+// a case in global_curve_kernels.cpp and one entry here.
+#include "chiaro/tonemap/curve_functors.h"
 #include "chiaro/tonemap/operator_run.h"
-#include "chiaro/tonemap/tone_curves.h"
 
 namespace chiaro {
 
@@ -36,45 +37,27 @@ OperatorInfo filmic(Operator op, std::string_view name, std::string_view summary
     };
 }
 
-struct Aces {
-    glm::vec3 operator()(glm::vec3 c) const __attribute__((always_inline)) {
-        return acesNarkowicz(c);
-    }
-};
-struct AcesHill {
-    glm::vec3 operator()(glm::vec3 c) const __attribute__((always_inline)) { return acesHill(c); }
-};
-struct Hable {
-    glm::vec3 operator()(glm::vec3 c) const __attribute__((always_inline)) { return hable(c); }
-};
-struct PbrNeutral {
-    glm::vec3 operator()(glm::vec3 c) const __attribute__((always_inline)) { return pbrNeutral(c); }
-};
-struct Agx {
-    glm::vec3 operator()(glm::vec3 c) const __attribute__((always_inline)) { return agx(c); }
-};
-
 } // namespace
 
 OperatorInfo acesOperator() {
-    return filmic<Aces, glsl::kToneAces>(Operator::Aces, "aces",
-                                         "ACES filmic fit (Narkowicz 2015)");
+    return filmic<curves::Aces, glsl::kToneAces>(Operator::Aces, "aces",
+                                                 "ACES filmic fit (Narkowicz 2015)");
 }
 OperatorInfo acesHillOperator() {
-    return filmic<AcesHill, glsl::kToneAcesHill>(Operator::AcesHill, "aces-hill",
-                                                 "ACES RRT+ODT fit (Hill)");
+    return filmic<curves::AcesHill, glsl::kToneAcesHill>(Operator::AcesHill, "aces-hill",
+                                                         "ACES RRT+ODT fit (Hill)");
 }
 OperatorInfo hableOperator() {
-    return filmic<Hable, glsl::kToneHable>(Operator::Hable, "hable",
-                                           "Hable 2010 (Uncharted 2) filmic curve");
+    return filmic<curves::Hable, glsl::kToneHable>(Operator::Hable, "hable",
+                                                   "Hable 2010 (Uncharted 2) filmic curve");
 }
 OperatorInfo pbrNeutralOperator() {
-    return filmic<PbrNeutral, glsl::kTonePbrNeutral>(Operator::PbrNeutral, "pbr-neutral",
-                                                     "Khronos PBR Neutral tone mapper");
+    return filmic<curves::PbrNeutral, glsl::kTonePbrNeutral>(Operator::PbrNeutral, "pbr-neutral",
+                                                             "Khronos PBR Neutral tone mapper");
 }
 OperatorInfo agxOperator() {
-    return filmic<Agx, glsl::kToneAgx>(Operator::Agx, "agx",
-                                       "AgX (Sobotka), the Blender 4 default look");
+    return filmic<curves::Agx, glsl::kToneAgx>(Operator::Agx, "agx",
+                                               "AgX (Sobotka), the Blender 4 default look");
 }
 
 } // namespace chiaro
