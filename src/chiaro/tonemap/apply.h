@@ -13,6 +13,7 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/tonemap/luminance_kernels.h"
 
 #include <algorithm>
 #include <cmath>
@@ -63,32 +64,37 @@ inline void scaleColour(const float* p, float Lw, float Ld, float saturation, fl
 }
 
 namespace detail {
-// One row of a luminance curve with s = 1, in three loops over chunks that GCC
-// vectorises (a select feeding the curve would make it branch and give up): luminance,
-// scale Ld / Lw with the curve evaluated for every pixel (black ones masked), colour.
-// Forced inline, so that it vectorises for the target of its caller (the clones below, or
-// a SIMD kernel compiled per target: global_curve_kernels.cpp, which also runs the
-// per-channel curves through mapChannelsSpan).
+// One row of a luminance curve with s = 1, in three loops over chunks: luminance and
+// colour, which read interleaved pixels, are SIMD kernels (luminance_kernels.h); between
+// them the scale Ld / Lw, with the curve evaluated for every pixel (black ones masked),
+// over contiguous floats, a loop GCC vectorises (a select feeding the curve would make it
+// branch and give up). Forced inline, so that the curve vectorises for the target of its
+// caller (the clones below, or a SIMD kernel compiled per target: global_curve_kernels.cpp,
+// which also runs the per-channel curves through mapChannelsSpan).
+// factor[x] = Ld / Lw. `__restrict`: the chunk's buffer is passed to the kernels, so
+// without it GCC must assume that the curve's table (Ward's) may point into it, and the
+// loop stops vectorising (3x slower).
+template <class Curve>
+[[gnu::always_inline]] inline void curveFactors(const float* __restrict lum, int n, float exposure,
+                                                const Curve& curve, float* __restrict factor) {
+    for (int x = 0; x < n; ++x) {
+        const float L = lum[x] + 1e-30f; // input is sanitised: L >= 0
+        factor[x] = float(lum[x] > 0.0f) * curve(L * exposure) / L;
+    }
+}
+
 template <class Curve>
 [[gnu::always_inline]] inline void mapLuminanceRowPlainBody(const float* src, int width, int ch,
                                                             float exposure, const Curve& curve,
                                                             float* dst) {
     constexpr int kChunk = 256;
-    float scale[kChunk];
+    float lum[kChunk], factor[kChunk];
     for (int x0 = 0; x0 < width; x0 += kChunk) {
         const int n = std::min(kChunk, width - x0);
         const float* s = src + std::size_t(x0) * ch;
-        for (int x = 0; x < n; ++x) scale[x] = luminanceOf(s + std::size_t(x) * ch);
-        for (int x = 0; x < n; ++x) {
-            const float L = scale[x] + 1e-30f; // input is sanitised: L >= 0
-            scale[x] = float(scale[x] > 0.0f) * curve(L * exposure) / L;
-        }
-        float* d = dst + std::size_t(x0) * 3;
-        for (int x = 0; x < n; ++x)
-            for (int c = 0; c < 3; ++c) {
-                const float v = s[std::size_t(x) * ch + c] * scale[x];
-                d[3 * x + c] = v < 1.0f ? (v > 0.0f ? v : 0.0f) : 1.0f;
-            }
+        kernels::luminanceSpan(s, n, ch, lum);
+        curveFactors(lum, n, exposure, curve, factor);
+        kernels::scaleColourSpan(s, n, ch, factor, dst + std::size_t(x0) * 3);
     }
 }
 

@@ -2,7 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
-#include "chiaro/core/target_clones.h"
+#include "chiaro/tonemap/gaussian_kernels.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,28 +33,6 @@ int mirrorIndex(int i, int n) {
 
 namespace {
 
-CHIARO_AVX2_CLONES void verticalKernel(const float* const* rows, const float* w, int r, int width,
-                                       float* out) {
-    const float* centre = rows[r];
-    for (int x = 0; x < width; ++x) out[x] = w[r] * centre[x];
-    for (int k = 0; k < r; ++k) { // symmetric taps, paired
-        const float wk = w[k];
-        const float* a = rows[k];
-        const float* b = rows[2 * r - k];
-        for (int x = 0; x < width; ++x) out[x] += wk * (a[x] + b[x]);
-    }
-}
-
-CHIARO_AVX2_CLONES void horizontalKernel(const float* p, const float* w, int r, int width,
-                                         float* out) {
-    for (int x = 0; x < width; ++x) out[x] = w[r] * p[x];
-    for (int k = 0; k < r; ++k) {
-        const float wk = w[k];
-        const int off = r - k;
-        for (int x = 0; x < width; ++x) out[x] += wk * (p[x - off] + p[x + off]);
-    }
-}
-
 void ensureShape(Image& img, const Image& like) {
     if (img.width() != like.width() || img.height() != like.height() || img.channels() != 1)
         img = Image::uninitialised(like.width(), like.height(), 1);
@@ -64,7 +42,7 @@ void ensureShape(Image& img, const Image& like) {
 
 void convolveVertical(const float* const* rows, const std::vector<float>& w, int width,
                       float* out) {
-    verticalKernel(rows, w.data(), int(w.size() / 2), width, out);
+    kernels::convolveVerticalSpan(rows, w.data(), int(w.size() / 2), width, out);
 }
 
 void convolveHorizontal(const float* in, const std::vector<float>& w, int width, float* padded,
@@ -74,7 +52,7 @@ void convolveHorizontal(const float* in, const std::vector<float>& w, int width,
     for (int i = -r; i < 0; ++i) padded[i + r] = in[mirrorIndex(i, width)];
     std::copy_n(in, width, padded + r);
     for (int i = width; i < width + r; ++i) padded[i + r] = in[mirrorIndex(i, width)];
-    horizontalKernel(padded + r, w.data(), r, width, out);
+    kernels::convolveHorizontalSpan(padded + r, w.data(), r, width, out);
 }
 
 void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch) {

@@ -1,6 +1,8 @@
+#include "chiaro/core/simd.h"
 #include "chiaro/tonemap/gaussian.h"
 
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -58,4 +60,32 @@ TEST(Gaussian, KernelIsNormalisedWithTheRightVariance) {
         sum += w[std::size_t(i + r)], var += w[std::size_t(i + r)] * i * i;
     EXPECT_NEAR(sum, 1.0, 1e-6);
     EXPECT_NEAR(var, 16.0, 16.0 * 0.03); // truncation at 3 sigma loses ~3% of the variance
+}
+
+// The row passes are SIMD kernels: every target gives the portable target's bits, for
+// widths around the vector sizes (the 4-vector, 1-vector and scalar tails) and for narrow
+// and wide kernels.
+TEST(Gaussian, EveryTargetGivesThePortableTargetsBits) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> stops(-20.0f, 20.0f);
+    for (int width : {1, 7, 16, 31, 64, 67, 1003})
+        for (float sigma : {0.4f, 2.6f, 10.7f}) {
+            Image src(width, 23, 1);
+            for (int y = 0; y < src.height(); ++y)
+                for (int x = 0; x < width; ++x) src.at(x, y) = std::exp2(stops(rng));
+            Image reference, scratch;
+            {
+                const ForceSimdTarget portable(portableSimdTarget());
+                gaussianBlur(src, sigma, reference, scratch);
+            }
+            for (const std::string& target : simdTargets()) {
+                const ForceSimdTarget force(target);
+                Image dst;
+                gaussianBlur(src, sigma, dst, scratch);
+                EXPECT_EQ(std::memcmp(dst.data(), reference.data(),
+                                      sizeof(float) * dst.stride() * std::size_t(dst.height())),
+                          0)
+                    << target << ", width " << width << ", sigma " << sigma;
+            }
+        }
 }

@@ -86,12 +86,76 @@ RowLuminanceStats RowStats(const float* row, int width, int channels, float delt
     return s;
 }
 
+// Luminance of one vector of pixels (glm's dot: (0.2126 R + 0.7152 G) + 0.0722 B, no FMA).
+template <class D>
+HWY_INLINE hn::VFromD<D> LoadLuminance(D d, const float* p, int ch) {
+    using V = hn::VFromD<D>;
+    V r, g, b, a;
+    if (ch == 4)
+        hn::LoadInterleaved4(d, p, r, g, b, a);
+    else
+        hn::LoadInterleaved3(d, p, r, g, b);
+    return hn::Add(hn::Add(hn::Mul(r, hn::Set(d, 0.2126f)), hn::Mul(g, hn::Set(d, 0.7152f))),
+                   hn::Mul(b, hn::Set(d, 0.0722f)));
+}
+
+void LuminanceSpan(const float* src, int n, int ch, float* out) {
+    const hn::ScalableTag<float> d;
+    const hn::CappedTag<float, 1> d1; // the last pixels: the same operations, one lane
+    const int N = int(hn::Lanes(d));
+    int x = 0;
+    for (; x + N <= n; x += N)
+        hn::StoreU(LoadLuminance(d, src + std::size_t(x) * ch, ch), d, out + x);
+    for (; x < n; ++x) hn::StoreU(LoadLuminance(d1, src + std::size_t(x) * ch, ch), d1, out + x);
+}
+
+// v < 1 ? (v > 0 ? v : 0) : 1, apply.h's clamp (NaN -> 1).
+template <class D, class V>
+HWY_INLINE V ClampUnit(D d, V v) {
+    const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+    return hn::IfThenElse(hn::Lt(v, one), hn::IfThenElse(hn::Gt(v, zero), v, zero), one);
+}
+
+template <class D>
+HWY_INLINE void ScaleColours(D d, const float* p, int ch, const float* factor, float* dst) {
+    using V = hn::VFromD<D>;
+    V r, g, b, a;
+    if (ch == 4)
+        hn::LoadInterleaved4(d, p, r, g, b, a);
+    else
+        hn::LoadInterleaved3(d, p, r, g, b);
+    const V f = hn::LoadU(d, factor);
+    hn::StoreInterleaved3(ClampUnit(d, hn::Mul(r, f)), ClampUnit(d, hn::Mul(g, f)),
+                          ClampUnit(d, hn::Mul(b, f)), d, dst);
+}
+
+void ScaleColourSpan(const float* src, int n, int ch, const float* factor, float* dst) {
+    const hn::ScalableTag<float> d;
+    const hn::CappedTag<float, 1> d1;
+    const int N = int(hn::Lanes(d));
+    int x = 0;
+    for (; x + N <= n; x += N)
+        ScaleColours(d, src + std::size_t(x) * ch, ch, factor + x, dst + 3 * std::size_t(x));
+    for (; x < n; ++x)
+        ScaleColours(d1, src + std::size_t(x) * ch, ch, factor + x, dst + 3 * std::size_t(x));
+}
+
 } // namespace chiaro::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace chiaro::kernels {
 HWY_EXPORT(RowStats);
+HWY_EXPORT(LuminanceSpan);
+HWY_EXPORT(ScaleColourSpan);
+
+void luminanceSpan(const float* src, int count, int channels, float* out) {
+    HWY_DYNAMIC_DISPATCH(LuminanceSpan)(src, count, channels, out);
+}
+
+void scaleColourSpan(const float* src, int count, int channels, const float* factor, float* dst) {
+    HWY_DYNAMIC_DISPATCH(ScaleColourSpan)(src, count, channels, factor, dst);
+}
 
 RowLuminanceStats rowLuminanceStats(const float* row, int width, int channels, float delta,
                                     std::uint32_t dummyBin, std::uint32_t* bins) {

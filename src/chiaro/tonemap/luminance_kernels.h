@@ -1,7 +1,10 @@
 #pragma once
-// The luminance statistics' inner loop as a SIMD kernel (core/simd.h: one per target,
-// chosen at run time, the same bits on each); computeLuminanceStats (luminance_stats.h)
-// calls it per row and adds the histogram.
+// The luminance loops as SIMD kernels (core/simd.h: one per target, chosen at run time, the
+// same bits on each): the statistics' row pass, which computeLuminanceStats
+// (luminance_stats.h) calls per row before it adds the histogram, and the two interleaved
+// loops of a luminance curve (apply.h): luminance in, colour scaled out. Strided loops
+// over RGB(A) pixels are what the compiler vectorises worst; Highway's interleaved loads
+// and stores do them at memory speed.
 #include <cstdint>
 #include <limits>
 
@@ -22,5 +25,13 @@ struct RowLuminanceStats {
 /// in lane order into doubles: the same bits on every target and for any split into rows.
 RowLuminanceStats rowLuminanceStats(const float* row, int width, int channels, float delta,
                                     std::uint32_t dummyBin, std::uint32_t* bins);
+
+/// out[x] = L of pixel x (as above, no validity test) for `count` pixels of `channels`
+/// (3 or 4) floats.
+void luminanceSpan(const float* src, int count, int channels, float* out);
+
+/// dst (packed RGB) = each pixel's R, G, B times factor[x], clamped as
+/// `v < 1 ? (v > 0 ? v : 0) : 1` (NaN gives 1), for `count` pixels of `channels` floats.
+void scaleColourSpan(const float* src, int count, int channels, const float* factor, float* dst);
 
 } // namespace chiaro::kernels

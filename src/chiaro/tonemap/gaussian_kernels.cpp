@@ -1,0 +1,89 @@
+// Per-target Gaussian row passes (gaussian_kernels.h); hwy/foreach_target.h compiles this
+// file once per SIMD target.
+//
+// Why kernels: the compiler's loop (out[x] += w_k (a[x] + b[x]) once per tap) loads and
+// stores `out` for every tap; here four vectors of outputs stay in registers across all
+// taps, so a tap costs its two loads. Four independent sums also hide the add latency.
+#include "chiaro/tonemap/gaussian_kernels.h"
+
+#include <cstddef>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "chiaro/tonemap/gaussian_kernels.cpp"
+// clang-format off
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+#include <hwy/highway.h>
+// clang-format on
+
+HWY_BEFORE_NAMESPACE();
+namespace chiaro::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The sum of gaussian_kernels.h for `blocks` vectors at x, taps through tap(k, offset).
+// centre(offset) and pair(k, offset) return the centre value and a_k + b_k there.
+template <int kBlocks, class D, class Centre, class Pair>
+HWY_INLINE void SumBlocks(D d, const float* w, int r, std::size_t x, float* out,
+                          const Centre& centre, const Pair& pair) {
+    using V = hn::VFromD<D>;
+    const std::size_t N = hn::Lanes(d);
+    V acc[kBlocks];
+    const V wc = hn::Set(d, w[r]);
+    for (int b = 0; b < kBlocks; ++b) acc[b] = hn::Mul(wc, centre(d, x + std::size_t(b) * N));
+    for (int k = 0; k < r; ++k) {
+        const V wk = hn::Set(d, w[k]);
+        for (int b = 0; b < kBlocks; ++b)
+            acc[b] = hn::Add(acc[b], hn::Mul(wk, pair(d, k, x + std::size_t(b) * N)));
+    }
+    for (int b = 0; b < kBlocks; ++b) hn::StoreU(acc[b], d, out + x + std::size_t(b) * N);
+}
+
+// Four vectors at a time, then one, then the last pixels with the scalar tag (the same
+// operations in the same order: the same bits).
+template <class Centre, class Pair>
+HWY_INLINE void Convolve(const float* w, int r, int width, float* out, const Centre& centre,
+                         const Pair& pair) {
+    const hn::ScalableTag<float> d;
+    const std::size_t N = hn::Lanes(d), n = std::size_t(width);
+    std::size_t x = 0;
+    for (; x + 4 * N <= n; x += 4 * N) SumBlocks<4>(d, w, r, x, out, centre, pair);
+    for (; x + N <= n; x += N) SumBlocks<1>(d, w, r, x, out, centre, pair);
+    const hn::CappedTag<float, 1> d1;
+    for (; x < n; ++x) SumBlocks<1>(d1, w, r, x, out, centre, pair);
+}
+
+void ConvolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out) {
+    const float* c = rows[r];
+    Convolve(
+        w, r, width, out, [c](auto d, std::size_t x) { return hn::LoadU(d, c + x); },
+        [rows, r](auto d, int k, std::size_t x) {
+            return hn::Add(hn::LoadU(d, rows[k] + x), hn::LoadU(d, rows[2 * r - k] + x));
+        });
+}
+
+void ConvolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out) {
+    Convolve(
+        w, r, width, out, [p](auto d, std::size_t x) { return hn::LoadU(d, p + x); },
+        [p, r](auto d, int k, std::size_t x) {
+            const std::ptrdiff_t off = r - k;
+            return hn::Add(hn::LoadU(d, p + std::ptrdiff_t(x) - off),
+                           hn::LoadU(d, p + std::ptrdiff_t(x) + off));
+        });
+}
+
+} // namespace chiaro::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace chiaro::kernels {
+HWY_EXPORT(ConvolveVerticalSpan);
+HWY_EXPORT(ConvolveHorizontalSpan);
+
+void convolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out) {
+    HWY_DYNAMIC_DISPATCH(ConvolveVerticalSpan)(rows, w, r, width, out);
+}
+
+void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out) {
+    HWY_DYNAMIC_DISPATCH(ConvolveHorizontalSpan)(p, w, r, width, out);
+}
+} // namespace chiaro::kernels
+#endif

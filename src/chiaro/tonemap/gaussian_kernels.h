@@ -1,0 +1,21 @@
+#pragma once
+// The separable Gaussian's two row passes as SIMD kernels (core/simd.h: one per target,
+// chosen at run time, the same bits on each). gaussian.h's convolveVertical and
+// convolveHorizontal call them.
+//
+// Each output is summed in registers over all taps, in one fixed order: the centre tap
+// first, then the symmetric pairs from the outermost in,
+//   out = w_r c + w_0 (a_0 + b_0) + w_1 (a_1 + b_1) + ... + w_{r-1} (a_{r-1} + b_{r-1}),
+// each product rounded and added left to right (no FMA), so every target and the scalar
+// tail give the same bits.
+namespace chiaro::kernels {
+
+/// out[x] = the sum above with c = rows[r][x], a_k = rows[k][x], b_k = rows[2r - k][x]
+/// for the 2r + 1 row pointers (rows y - r .. y + r) and taps w[0 .. 2r].
+void convolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out);
+
+/// out[x] = the sum above with c = p[x], a_k = p[x - (r - k)], b_k = p[x + (r - k)]: `p`
+/// must be readable from p - r to p + width + r (a padded row).
+void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out);
+
+} // namespace chiaro::kernels
