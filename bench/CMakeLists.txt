@@ -1,5 +1,5 @@
 add_executable(chiaro_bench chiaro_bench.cpp)
-target_link_libraries(chiaro_bench PRIVATE chiaro_tonemap chiaro_io benchmark::benchmark)
+target_link_libraries(chiaro_bench PRIVATE chiaro_tonemap chiaro_io PNG::PNG benchmark::benchmark)
 
 add_executable(ao_bench ao_bench.cpp)
 target_link_libraries(ao_bench PRIVATE chiaro_ao benchmark::benchmark)

@@ -11,6 +11,8 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/encode.h"
+#include "chiaro/io/png.h"
+#include "chiaro/io/png_libpng_reference.h"
 #include "chiaro/tonemap/gaussian.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -172,6 +174,29 @@ void BM_Encode8Srgb(benchmark::State& state) {
     report(state);
 }
 
+// Writing the tone-mapped frame (8-bit sRGB, 24 MiB of samples) as PNG: chiaro's writer,
+// bands of rows on every core, against libpng's own on one (the same filters and zlib
+// level 6). Reports the file's size.
+const EncodedImage& frame8() {
+    static const EncodedImage e = [] {
+        const EncodeOptions srgb8;
+        return std::move(toneMap(scene(), Operator::Reinhard, {}, &srgb8).encoded);
+    }();
+    return e;
+}
+
+void BM_PngWrite(benchmark::State& state, bool libpng) {
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        const std::vector<unsigned char> file =
+            libpng ? encodePngWithLibpng(frame8()) : encodePng(frame8(), {});
+        bytes = file.size();
+        benchmark::DoNotOptimize(file.data());
+    }
+    report(state);
+    state.counters["MiB"] = double(bytes) / double(1 << 20);
+}
+
 // Statistics + operator + 8-bit sRGB encoding: what `chiaro tonemap` does between read and write.
 void BM_Operator(benchmark::State& state, Operator op, ToneMapSettings settings) {
     const EncodeOptions srgb8; // sRGB OETF, 8 bits, no dither
@@ -213,6 +238,8 @@ BENCHMARK(BM_StreamingBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MinT
 BENCHMARK(BM_StreamingPlainLoop)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_LuminanceStats)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_Encode8Srgb)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK_CAPTURE(BM_PngWrite, chiaro, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PngWrite, libpng, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
     // Keep freed frames in the heap instead of returning them to the kernel: fresh pages

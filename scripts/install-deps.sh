@@ -9,6 +9,7 @@ packages=(
   libopenimageio-dev openimageio-tools # image I/O (.hdr .exr .pfm .png .jpg .tif)
   libopenexr-dev                       # EXR read directly (multi-threaded, no OpenImageIO start-up)
   libpng-dev                           # PNG read directly (libpng's errors in chiaro's one line)
+  zlib1g-dev                           # PNG written by chiaro: rows deflated in parallel bands
   libtbb-dev                           # parallel_for
   libhwy-dev                           # SIMD kernels with runtime dispatch (Highway: SSE4, AVX2, AVX-512)
   libtiff-dev                          # LogLuv24 (u'v') cell table, and the LogLuv reference the tests compare with

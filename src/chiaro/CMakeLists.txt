@@ -37,10 +37,10 @@ install(TARGETS chiaro_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/chiaro)
 
 add_library(chiaro_io STATIC io/image_io.cpp io/pfm.cpp io/oiio_loader.cpp io/encode.cpp
   io/png_chunks.cpp io/avif.cpp io/atomic_file.cpp io/output_set.cpp io/canvas.cpp
-  io/mesh_export.cpp io/encode_kernels.cpp io/exr.cpp io/png.cpp)
+  io/mesh_export.cpp io/encode_kernels.cpp io/exr.cpp io/png.cpp io/png_encode.cpp)
 pkg_check_modules(AVIF REQUIRED IMPORTED_TARGET libavif)
 target_link_libraries(chiaro_io PUBLIC chiaro_core nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::AVIF chiaro_tinygltf OpenEXR::OpenEXR PNG::PNG
+  PRIVATE PkgConfig::AVIF chiaro_tinygltf OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB
   ${CMAKE_DL_LIBS})
 # Where the loader finds the module: the build tree's, then the configured install prefix's.
 target_compile_definitions(chiaro_io PRIVATE
@@ -194,8 +194,8 @@ if(CHIARO_BUILD_TESTS)
     core/fast_math_test.cpp core/simplex_qp_test.cpp core/simd_test.cpp)
   chiaro_module_tests(io io/image_io_test.cpp io/encode_test.cpp io/hdr_display_test.cpp
     io/mesh_export_test.cpp io/encode_kernels_test.cpp
-    io/output_set_test.cpp)
-  target_link_libraries(io_test PRIVATE chiaro_tinygltf)
+    io/output_set_test.cpp io/png_encode_test.cpp)
+  target_link_libraries(io_test PRIVATE chiaro_tinygltf PNG::PNG TBB::tbb)
   chiaro_module_tests(tonemap tonemap/luminance_stats_test.cpp tonemap/reinhard_test.cpp
     tonemap/reinhard_local_test.cpp tonemap/gaussian_test.cpp tonemap/ward_histogram_test.cpp
     tonemap/curves_test.cpp tonemap/pfstmo_test.cpp tonemap/blue_shift_test.cpp

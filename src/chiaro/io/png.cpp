@@ -20,9 +20,9 @@ namespace chiaro {
 namespace {
 
 // libpng reports errors through a callback that must not return: it longjmps back to the
-// setjmp of the function that called into libpng (Reader::readHeader, Reader::readRows,
-// writePng) with the message kept here, and the C++ error is thrown after libpng's frames
-// are gone. No C++ object with a destructor lives between the two.
+// setjmp of the function that called into libpng (Reader::readHeader, Reader::readRows) with the
+// message kept here, and the C++ error is thrown after libpng's frames are gone. No C++ object with
+// a destructor lives between the two.
 struct ErrorState {
     std::jmp_buf jump;
     char message[256] = {};
@@ -107,64 +107,7 @@ ImageInfo infoOf(const Header& h) {
     return info;
 }
 
-void onWrite(png_structp png, png_bytep data, png_size_t n) {
-    auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
-    out->insert(out->end(), data, data + n);
-}
-void onFlush(png_structp) {}
-
-// All of libpng's writing between one setjmp and its return; false with `state.message`.
-bool writePng(png_structp png, png_infop info, ErrorState& state, const EncodedImage& image,
-              const PngWriteOptions& o, std::vector<unsigned char>& out,
-              std::vector<png_bytep>& rows) {
-    if (setjmp(state.jump)) return false;
-    png_set_write_fn(png, &out, onWrite, onFlush);
-    const int type = image.channels == 1   ? PNG_COLOR_TYPE_GRAY
-                     : image.channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA
-                                           : PNG_COLOR_TYPE_RGB;
-    png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), image.bits, type,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_set_compression_level(png, std::clamp(o.compression, 0, 9));
-    switch (o.transfer) {
-    case PngTransfer::Srgb:
-        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-        break;
-    case PngTransfer::Gamma:
-        png_set_gAMA(png, info, 1.0 / double(o.gamma));
-        break;
-    case PngTransfer::Linear:
-        png_set_gAMA(png, info, 1.0);
-        break;
-    case PngTransfer::Signal:
-        break;
-    }
-    png_write_info(png, info);
-    if (image.bits == 16) png_set_swap(png); // our samples are little-endian, PNG's big
-    png_write_image(png, rows.data());
-    png_write_end(png, info);
-    return true;
-}
-
 } // namespace
-
-std::vector<unsigned char> encodePng(const EncodedImage& image, const PngWriteOptions& options) {
-    if (image.width <= 0 || image.height <= 0 || (image.bits != 8 && image.bits != 16) ||
-        (image.channels != 1 && image.channels != 3 && image.channels != 4))
-        throw std::runtime_error("cannot write this image as PNG");
-    ErrorState state;
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, onError, onWarning);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    std::vector<unsigned char> out;
-    std::vector<png_bytep> rows(std::size_t(image.height));
-    const std::size_t rowBytes =
-        std::size_t(image.width) * std::size_t(image.channels) * std::size_t(image.bits / 8);
-    auto* base = static_cast<png_bytep>(const_cast<void*>(image.data()));
-    for (int y = 0; y < image.height; ++y) rows[std::size_t(y)] = base + rowBytes * std::size_t(y);
-    const bool ok = png && info && writePng(png, info, state, image, options, out, rows);
-    png_destroy_write_struct(&png, &info);
-    if (!ok) throw std::runtime_error(state.message[0] ? state.message : "cannot encode PNG");
-    return out;
-}
 
 bool looksLikePng(const fs::path& path) {
     File f;

@@ -1,7 +1,8 @@
 #pragma once
-// PNG files read and written by chiaro itself, through libpng: without OpenImageIO's
-// start-up, and with libpng's errors and warnings routed into chiaro's one-line IoError
-// (through OpenImageIO, libpng printed its own "libpng error: ..." lines to stderr first).
+// PNG files read and written by chiaro itself, without OpenImageIO's start-up: read
+// through libpng, with its errors and warnings routed into chiaro's one-line IoError
+// (through OpenImageIO, libpng printed its own "libpng error: ..." lines to stderr first);
+// written by png_encode.cpp, which filters and deflates bands of rows on every core.
 //
 // The values are OpenImageIO's: codes / 255 (or / 65535 for 16-bit files), not decoded
 // (a PNG's sRGB or gamma is the caller's to undo); palettes expanded to RGB, bit depths
@@ -29,8 +30,9 @@ struct PngWriteOptions {
 
 /// The PNG file's bytes of 8- or 16-bit codes (1, 3 or 4 channels). Chunks: sRGB (with its
 /// gAMA and cHRM) for sRGB codes; gAMA 1/gamma for a power law; gAMA 1 for linear codes;
-/// none for a signal (PQ, HLG: the caller adds its cICP). Throws std::runtime_error with
-/// libpng's message.
+/// none for a signal (PQ, HLG: the caller adds its cICP). Filters and zlib settings are
+/// libpng's defaults; the bytes do not depend on the number of threads. Throws
+/// std::runtime_error (zlib out of memory, a size PNG cannot hold).
 std::vector<unsigned char> encodePng(const EncodedImage& image, const PngWriteOptions& options);
 
 /// Whether the file starts with PNG's signature.
