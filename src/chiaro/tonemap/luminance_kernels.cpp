@@ -19,6 +19,23 @@ HWY_BEFORE_NAMESPACE();
 namespace chiaro::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// R, G, B of N pixels of 3 or 4 floats (alpha skipped).
+template <class D, class V = hn::VFromD<D>>
+HWY_INLINE void LoadRgb(D d, const float* p, int channels, V& r, V& g, V& b) {
+    V a;
+    if (channels == 4)
+        hn::LoadInterleaved4(d, p, r, g, b, a);
+    else
+        hn::LoadInterleaved3(d, p, r, g, b);
+}
+
+// glm's dot: (0.2126 R + 0.7152 G) + 0.0722 B of the products, no FMA (core/color.h).
+template <class D, class V = hn::VFromD<D>>
+HWY_INLINE V Luminance(D d, V r, V g, V b) {
+    return hn::Add(hn::Add(hn::Mul(r, hn::Set(d, 0.2126f)), hn::Mul(g, hn::Set(d, 0.7152f))),
+                   hn::Mul(b, hn::Set(d, 0.0722f)));
+}
+
 constexpr int kSumLanes = 16; // the fixed lane layout of the sums (a multiple of every N)
 
 struct Accumulators {
@@ -31,19 +48,14 @@ template <class D, class V = hn::VFromD<D>>
 HWY_INLINE int Pixels(D d, const float* src, int channels, V delta, std::uint32_t dummyBin,
                       Accumulators& acc, int lane, V& mn, V& mx, std::uint32_t* bins) {
     const hn::RebindToUnsigned<D> du;
-    V r, g, b, a;
-    if (channels == 4)
-        hn::LoadInterleaved4(d, src, r, g, b, a);
-    else
-        hn::LoadInterleaved3(d, src, r, g, b);
+    V r, g, b;
+    LoadRgb(d, src, channels, r, g, b);
     const V zero = hn::Zero(d), inf = hn::Set(d, std::numeric_limits<float>::infinity());
     // Comparisons with NaN are false, so NaN fails as well.
     const auto ok = hn::And(hn::And(hn::And(hn::Ge(r, zero), hn::Ge(g, zero)),
                                     hn::And(hn::Ge(b, zero), hn::Lt(r, inf))),
                             hn::And(hn::Lt(g, inf), hn::Lt(b, inf)));
-    // glm's dot: (x + y) + z of the products, no FMA.
-    const V lum = hn::Add(hn::Add(hn::Mul(r, hn::Set(d, 0.2126f)), hn::Mul(g, hn::Set(d, 0.7152f))),
-                          hn::Mul(b, hn::Set(d, 0.0722f)));
+    const V lum = Luminance(d, r, g, b);
     const V l = hn::IfThenElseZero(ok, lum);
     const V logs = hn::IfThenElseZero(ok, chiaro::HWY_NAMESPACE::FastLog(d, hn::Add(delta, l)));
     hn::Store(hn::Add(hn::Load(d, acc.sum + lane), l), d, acc.sum + lane);
@@ -86,17 +98,11 @@ RowLuminanceStats RowStats(const float* row, int width, int channels, float delt
     return s;
 }
 
-// Luminance of one vector of pixels (glm's dot: (0.2126 R + 0.7152 G) + 0.0722 B, no FMA).
 template <class D>
 HWY_INLINE hn::VFromD<D> LoadLuminance(D d, const float* p, int ch) {
-    using V = hn::VFromD<D>;
-    V r, g, b, a;
-    if (ch == 4)
-        hn::LoadInterleaved4(d, p, r, g, b, a);
-    else
-        hn::LoadInterleaved3(d, p, r, g, b);
-    return hn::Add(hn::Add(hn::Mul(r, hn::Set(d, 0.2126f)), hn::Mul(g, hn::Set(d, 0.7152f))),
-                   hn::Mul(b, hn::Set(d, 0.0722f)));
+    hn::VFromD<D> r, g, b;
+    LoadRgb(d, p, ch, r, g, b);
+    return Luminance(d, r, g, b);
 }
 
 void LuminanceSpan(const float* src, int n, int ch, float* out) {
@@ -119,11 +125,8 @@ HWY_INLINE V ClampUnit(D d, V v) {
 template <class D>
 HWY_INLINE void ScaleColours(D d, const float* p, int ch, const float* factor, float* dst) {
     using V = hn::VFromD<D>;
-    V r, g, b, a;
-    if (ch == 4)
-        hn::LoadInterleaved4(d, p, r, g, b, a);
-    else
-        hn::LoadInterleaved3(d, p, r, g, b);
+    V r, g, b;
+    LoadRgb(d, p, ch, r, g, b);
     const V f = hn::LoadU(d, factor);
     hn::StoreInterleaved3(ClampUnit(d, hn::Mul(r, f)), ClampUnit(d, hn::Mul(g, f)),
                           ClampUnit(d, hn::Mul(b, f)), d, dst);
