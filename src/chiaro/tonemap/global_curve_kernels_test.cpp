@@ -1,11 +1,13 @@
 // The global curves' SIMD kernels: every target gives the portable target's bits, for each
 // curve, RGB and RGBA, with and without a saturation exponent.
 #include "chiaro/core/simd.h"
+#include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/operators.h"
 
 #include <cmath>
 #include <cstring>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 
 using namespace chiaro;
@@ -54,4 +56,43 @@ TEST(GlobalCurveKernels, EveryTargetGivesThePortableTargetsBits) {
             }
     }
     EXPECT_EQ(curves, 9); // linear, reinhard, ward-contrast, drago and the five filmic curves
+}
+
+// A read-only input with bad pixels is not copied for a global curve: the rows with bad
+// pixels are cleaned span by span as they are mapped. The result must be the cleaned
+// frame's mapped with the same curve (the statistics leave bad pixels out, so the curve is
+// given as the dirty frame's), for float and 8-bit output, and the in-place path's.
+TEST(GlobalCurveKernels, BadPixelsAreCleanedSpanBySpanAsInACleanCopy) {
+    Image img = sweep(3);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    img.setRgb(5, 1, glm::vec3(-1.0f, 0.5f, 0.5f));
+    img.setRgb(1002, 3, glm::vec3(nan, 1.0f, 2.0f));
+    img.setRgb(300, 3, glm::vec3(0.1f, -0.0f, -3.0f));
+    Image clean = img.clone();
+    const BadPixelCounts bad = sanitize(clean);
+    ASSERT_EQ(bad.total(), 3u);
+    const EncodeOptions srgb8;
+    for (Operator op : allOperators()) {
+        ToneMapSettings settings;
+        if (!globalCurve(op, settings)) continue;
+        const ToneMapResult fromDirty = toneMap(img, op, settings);
+        ToneMapSettings sameCurve = settings;
+        sameCurve.frame = frameLuminance(fromDirty.stats);
+        const ToneMapResult fromClean = toneMap(clean, op, sameCurve);
+        const ToneMapResult inPlace = toneMap(img.clone(), op, settings);
+        EXPECT_EQ(fromDirty.stats.bad.total(), 3u);
+        EXPECT_EQ(fromDirty.warnings.size(), 1u) << operatorName(op);
+        for (const ToneMapResult* r : {&fromDirty, &inPlace})
+            EXPECT_EQ(std::memcmp(r->display.data(), fromClean.display.data(),
+                                  sizeof(float) * fromClean.display.stride() *
+                                      std::size_t(fromClean.display.height())),
+                      0)
+                << operatorName(op);
+        const ToneMapResult codesClean = toneMap(clean, op, sameCurve, &srgb8);
+        const ToneMapResult codesDirty = toneMap(img, op, settings, &srgb8);
+        EXPECT_EQ(std::memcmp(codesDirty.encoded.bytes8.get(), codesClean.encoded.bytes8.get(),
+                              std::size_t(img.width()) * std::size_t(img.height()) * 3),
+                  0)
+            << operatorName(op);
+    }
 }

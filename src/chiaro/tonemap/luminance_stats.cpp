@@ -81,6 +81,7 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     const float delta = float(options.delta);
     const int ch = image.channels();
     const int W = image.width();
+    std::vector<std::uint8_t> badRows(static_cast<std::size_t>(image.height()), 0);
     // Sums are reduced per fixed row block, in order: the same result for any thread count.
     const Partial total = deterministicReduceRows(
         image.height(), Partial{},
@@ -95,9 +96,11 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
                 part.sum += r.sum;
                 local.min = std::min(local.min, r.min), local.max = std::max(local.max, r.max);
                 part.counted += std::uint64_t(W - r.bad);
-                if (r.bad) // which kind of bad pixel: only on the (rare) rows that have one
+                if (r.bad) { // which kind of bad pixel: only on the (rare) rows that have one
+                    badRows[std::size_t(y)] = 1;
                     for (int x = 0; x < W; ++x)
                         classify(image.row(y) + std::size_t(x) * ch, local.bad);
+                }
                 std::uint32_t* h0 = local.hist[0].data();
                 std::uint32_t* h1 = local.hist[1].data();
                 int x = 0;
@@ -138,18 +141,35 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     s.logAverage = total.counted ? std::exp(total.logSum / double(total.counted)) : options.delta;
     s.low = s.histogram.percentile(options.lowPercentile);
     s.high = s.histogram.percentile(options.highPercentile);
+    if (s.bad.total() > 0) s.badRows = std::move(badRows);
     return s;
 }
 
-BadPixelCounts sanitize(Image& image) {
-    const int ch = image.channels();
-    // Largest finite value, to stand in for +Inf (a clipped sun should stay the brightest).
-    // Only needed when there is an Inf, which the first pass finds out too.
-    struct Scan {
-        float largest = 0;
-        bool inf = false;
-    };
-    const Scan scan = deterministicReduceRows(
+void sanitizeSpan(float* pixels, int count, int channels, float largestFinite) {
+    for (int x = 0; x < count; ++x) {
+        float* p = pixels + std::size_t(x) * std::size_t(channels);
+        if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
+            continue; // the common case
+        for (int c = 0; c < 3; ++c) {
+            if (std::isnan(p[c]))
+                p[c] = 0;
+            else if (std::isinf(p[c]))
+                p[c] = p[c] > 0 ? largestFinite : 0;
+            else if (p[c] < 0)
+                p[c] = 0;
+        }
+    }
+}
+
+namespace {
+// Largest finite value of the image, to stand in for +Inf (a clipped sun should stay the
+// brightest), and whether it has an Inf at all.
+struct Scan {
+    float largest = 0;
+    bool inf = false;
+};
+Scan scanLargestFinite(const Image& image) {
+    return deterministicReduceRows(
         image.height(), Scan{},
         [&](int y0, int y1) {
             Scan s;
@@ -166,26 +186,21 @@ BadPixelCounts sanitize(Image& image) {
         [](Scan a, const Scan& b) {
             return Scan{std::max(a.largest, b.largest), a.inf || b.inf};
         });
+}
+
+// Counts and replaces the bad pixels of the rows for which rowIsBad(y) holds.
+template <class RowFilter>
+BadPixelCounts sanitizeRows(Image& image, float largest, const RowFilter& rowIsBad) {
+    const int ch = image.channels();
     return deterministicReduceRows(
         image.height(), BadPixelCounts{},
         [&](int y0, int y1) {
             BadPixelCounts bad;
             for (int y = y0; y < y1; ++y) {
+                if (!rowIsBad(y)) continue;
                 float* row = image.row(y);
-                for (int x = 0; x < image.width(); ++x) {
-                    float* p = row + std::size_t(x) * ch;
-                    if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
-                        continue; // the common case
-                    classify(p, bad);
-                    for (int c = 0; c < 3; ++c) {
-                        if (std::isnan(p[c]))
-                            p[c] = 0;
-                        else if (std::isinf(p[c]))
-                            p[c] = p[c] > 0 ? scan.largest : 0;
-                        else if (p[c] < 0)
-                            p[c] = 0;
-                    }
-                }
+                for (int x = 0; x < image.width(); ++x) classify(row + std::size_t(x) * ch, bad);
+                sanitizeSpan(row, image.width(), ch, largest);
             }
             return bad;
         },
@@ -193,6 +208,17 @@ BadPixelCounts sanitize(Image& image) {
             a.nan += b.nan, a.inf += b.inf, a.negative += b.negative;
             return a;
         });
+}
+} // namespace
+
+BadPixelCounts sanitize(Image& image) {
+    return sanitizeRows(image, scanLargestFinite(image).largest, [](int) { return true; });
+}
+
+BadPixelCounts sanitize(Image& image, const LuminanceStats& stats) {
+    if (stats.badRows.empty()) return {};
+    const float largest = stats.bad.inf > 0 ? scanLargestFinite(image).largest : 0.0f;
+    return sanitizeRows(image, largest, [&](int y) { return stats.badRows[std::size_t(y)] != 0; });
 }
 
 nlohmann::json luminanceStatsJson(const LuminanceStats& s) {

@@ -29,6 +29,15 @@ struct BadPixelCounts {
 /// and negative values by 0. Returns what it found (counted as in BadPixelCounts).
 BadPixelCounts sanitize(Image& image);
 
+struct LuminanceStats;
+/// The same for an image whose statistics are `stats`: only the rows they found bad pixels
+/// in are touched, and the largest finite value is looked for only when there is an Inf.
+BadPixelCounts sanitize(Image& image, const LuminanceStats& stats);
+
+/// sanitize()'s replacement for `count` pixels of `channels` floats (R, G, B; alpha kept),
+/// +Inf by `largestFinite`.
+void sanitizeSpan(float* pixels, int count, int channels, float largestFinite);
+
 struct StatsOptions {
     double delta = 1e-5;          ///< inside the log-average; in the image's units
     double lowPercentile = 1.0;   ///< of positive luminance, in [0,100]
@@ -60,6 +69,8 @@ struct LuminanceStats {
     double lowPercentile = 1, highPercentile = 99;
     double low = 0, high = 0; ///< the luminance at those percentiles
     LuminanceHistogram histogram;
+    /// Per row, 1 where the row has a bad pixel; empty when the image has none.
+    std::vector<std::uint8_t> badRows;
 
     double dynamicRangeStops() const;       ///< log2(max / min), 0 without positive pixels
     double robustDynamicRangeStops() const; ///< log2(high / low)

@@ -11,7 +11,9 @@
 #include "chiaro/tonemap/operators.h"
 
 #include <cmath>
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace chiaro {
 
@@ -28,6 +30,9 @@ struct OperatorRun {
     std::optional<glsl::FrameLuminance> frame;
     ToneMapResult& result;
     bool streamed = false; ///< the operator wrote `out` (else it filled result.display)
+    /// Per row, 1 where `scene` still holds bad pixels (a read-only input: mapGlobal cleans
+    /// those rows span by span instead of toneMap copying the frame); null when clean.
+    const std::vector<std::uint8_t>* dirtyRows = nullptr;
 
     const LuminanceStats& stats() const { return result.stats; }
     nlohmann::json& parameters() { return result.parameters; }

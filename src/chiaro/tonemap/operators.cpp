@@ -8,6 +8,7 @@
 #include "chiaro/tonemap/sequence.h"
 #include "chiaro/tonemap/tone_curves.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -113,7 +114,19 @@ void OperatorRun::mapGlobal() {
     const GlobalToneCurve& g = *global;
     const int ch = scene.channels();
     produceRows(scene.width(), scene.height(), encoder, out, [&](int y, int x0, int n, float* dst) {
-        kernels::mapGlobalSpan(g, scene.row(y) + std::size_t(x0) * ch, n, ch, dst);
+        const float* src = scene.row(y) + std::size_t(x0) * ch;
+        if (!dirtyRows || !(*dirtyRows)[std::size_t(y)]) {
+            kernels::mapGlobalSpan(g, src, n, ch, dst);
+            return;
+        }
+        constexpr int kChunk = 256;
+        float clean[4 * kChunk];
+        for (int i = 0; i < n; i += kChunk) {
+            const int m = std::min(kChunk, n - i);
+            std::copy_n(src + std::size_t(i) * ch, std::size_t(m) * ch, clean);
+            sanitizeSpan(clean, m, ch, 0.0f); // no Inf here (toneMap's condition)
+            kernels::mapGlobalSpan(g, clean, m, ch, dst + std::size_t(i) * 3);
+        }
     });
     streamed = true;
 }
@@ -165,12 +178,16 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     r.stats = computeLuminanceStats(input, settings.stats);
     const Image* scene = &input;
     Image cleaned;
+    const std::optional<glsl::GlobalCurve> chosen = globalCurve(op, settings);
+    // A read-only input with bad pixels: a global curve cleans the spans of its bad rows as
+    // it maps them (no Inf: its stand-in needs the whole image), the others map a clean copy.
+    const bool cleanSpans = !mutableInput && chosen && r.stats.bad.inf == 0 && !settings.blueShift;
     if (r.stats.bad.total() > 0) {
         if (mutableInput) {
-            sanitize(*mutableInput);
-        } else {
+            sanitize(*mutableInput, r.stats);
+        } else if (!cleanSpans) {
             cleaned = input.clone();
-            sanitize(cleaned);
+            sanitize(cleaned, r.stats);
             scene = &cleaned;
         }
         r.warnings.push_back(fmt::format("{} NaN, {} Inf and {} negative pixels clamped",
@@ -220,8 +237,8 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
                     .global = std::nullopt,
                     .frame = given,
                     .result = r};
-    if (const std::optional<glsl::GlobalCurve> chosen = globalCurve(op, settings))
-        run.global = resolveGlobalCurve(*chosen, given ? *given : frameLuminance(r.stats));
+    if (chosen) run.global = resolveGlobalCurve(*chosen, given ? *given : frameLuminance(r.stats));
+    if (cleanSpans && !r.stats.badRows.empty()) run.dirtyRows = &r.stats.badRows;
     auto& P = r.parameters;
     P["operator"] = info.name;
     P["exposure_ev"] = settings.exposureEv;
