@@ -28,13 +28,17 @@ struct DisplayOutput {
 };
 
 /// Calls spanFn(y, x0, count, float* rgb) to map `count` pixels of row y from column x0,
-/// and routes them to `out`: whole rows into the float image, or spans of 256 pixels
-/// that the encoder takes while they are still in L1.
+/// and routes them to `out`: whole rows into the float image (out.display, kept when it
+/// already has the frame's shape), or spans of 256 pixels that the encoder takes while
+/// they are still in L1.
 template <class SpanFn>
 void produceRows(int width, int height, const DisplayEncoder* encoder, DisplayOutput& out,
                  SpanFn&& spanFn) {
     if (!encoder) {
-        out.display = Image::uninitialised(width, height, 3);
+        // A float frame the caller supplied (toneMap's in-place mapping) is written as it is.
+        if (out.display.width() != width || out.display.height() != height ||
+            out.display.channels() != 3)
+            out.display = Image::uninitialised(width, height, 3);
         parallelRows(height, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) spanFn(y, 0, width, out.display.row(y));
         });

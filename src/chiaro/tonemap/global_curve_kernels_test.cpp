@@ -96,3 +96,30 @@ TEST(GlobalCurveKernels, BadPixelsAreCleanedSpanBySpanAsInACleanCopy) {
             << operatorName(op);
     }
 }
+
+// An owned RGB frame mapped to float by a luminance curve is mapped in place (its buffer
+// becomes the result): the same floats as the read-only path, with and without saturation
+// and bad pixels.
+TEST(GlobalCurveKernels, InPlaceMappingGivesTheReadOnlyPathsFloats) {
+    Image img = sweep(3);
+    img.setRgb(7, 2, glm::vec3(-1.0f, 0.5f, std::numeric_limits<float>::quiet_NaN()));
+    int inPlace = 0;
+    for (Operator op : allOperators())
+        for (double saturation : {1.0, 0.7}) {
+            ToneMapSettings settings;
+            settings.saturation = saturation;
+            if (!globalCurve(op, settings)) continue;
+            const ToneMapResult reference = toneMap(img, op, settings);
+            Image owned = img.clone();
+            const float* buffer = owned.data();
+            const ToneMapResult r = toneMap(std::move(owned), op, settings);
+            inPlace += r.display.data() == buffer;
+            ASSERT_EQ(r.display.stride(), reference.display.stride());
+            EXPECT_EQ(
+                std::memcmp(r.display.data(), reference.display.data(),
+                            sizeof(float) * r.display.stride() * std::size_t(r.display.height())),
+                0)
+                << operatorName(op) << ", saturation " << saturation;
+        }
+    EXPECT_EQ(inPlace, 8); // linear, reinhard, ward-contrast and drago, both saturations
+}

@@ -227,6 +227,16 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     std::optional<DisplayEncoder> encoder;
     if (encode) encoder.emplace(*encode);
     DisplayOutput out; // the operators stream into it (encoded or float)
+    // An owned RGB frame mapped by a luminance curve to float is mapped in place: each span
+    // is read before it is written, and the frame's 100 MB (at 4K) of fresh pages are not
+    // paid twice. (The per-channel curves' loops are GCC's, whose alias checks would send
+    // an in-place span down the scalar path.)
+    const bool inPlace = mutableInput && scene == mutableInput && !encode && chosen &&
+                         chosen->op < glsl::kToneAces && mutableInput->channels() == 3 &&
+                         mutableInput->stride() == std::size_t(mutableInput->width()) * 3;
+    if (inPlace)
+        out.display =
+            Image::view(mutableInput->data(), mutableInput->width(), mutableInput->height(), 3);
     const OperatorInfo& info = operatorInfo(op);
     OperatorRun run{.scene = *scene,
                     .settings = settings,
@@ -246,7 +256,9 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     info.apply(run);
     const bool streamed = run.streamed;
     const DisplayEncoder* enc = run.encoder;
-    if (streamed) {
+    if (streamed && inPlace) {
+        r.display = std::move(*mutableInput); // the view's memory, now owned by the result
+    } else if (streamed) {
         r.display = std::move(out.display);
         r.encoded = std::move(out.encoded);
     } else if (enc) {
