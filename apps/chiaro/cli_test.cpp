@@ -338,6 +338,13 @@ TEST(Cli, QualityJsonAndCompareQuality) {
     // The sheet scores the float output sRGB-encoded, tonemap the 8-bit file: within its
     // quantisation.
     EXPECT_NEAR(c["operators"][0]["tmqi"]["Q"].get<double>(), t["Q"].get<double>(), 5e-3);
+    // A float output: the scene must outlive the mapping that would reuse its buffer.
+    r = runChiaro("tonemap " + q(dir / "in.exr") + " " + q(dir / "o.pfm") +
+                      " --op drago --quality-json " + q(dir / "qf.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NEAR(nlohmann::json::parse(slurp(dir / "qf.json"))["tmqi"]["Q"].get<double>(),
+                c["operators"][0]["tmqi"]["Q"].get<double>(), 1e-6);
     writeImage(dir / "small.exr", chiaro::testing::makeRamp(100, 100, 1e-2, 8));
     expectFailure("tonemap " + q(dir / "small.exr") + " " + q(dir / "s.png") + " --quality-json " +
                       q(dir / "s.json"),

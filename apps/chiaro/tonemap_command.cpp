@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 namespace chiaro::cli {
 
@@ -248,8 +249,13 @@ int TonemapCommand::runSingle(const Logger& log, Operator op, ToneMapSettings se
     const auto readDone = Clock::now();
     // 8/16-bit outputs take the streaming path: mapped rows go straight to codes.
     const bool integerOut = fileKindOf(output) == FileKind::Integer;
-    const ToneMapResult r =
-        toneMap(std::move(scene), op, settings, integerOut ? &wo.encode : nullptr);
+    // --quality-json scores the output against the scene, so the scene must survive: the
+    // read-only overload, and the scene's bad pixels cleaned after, as the operator saw them.
+    const EncodeOptions* encode = integerOut ? &wo.encode : nullptr;
+    const bool keepScene = !m_qualityPath.empty();
+    const ToneMapResult r = keepScene ? toneMap(std::as_const(scene), op, settings, encode)
+                                      : toneMap(std::move(scene), op, settings, encode);
+    if (keepScene) sanitize(scene, r.stats);
     const auto mapDone = Clock::now();
     for (const auto& w : r.warnings) log.warn("{}: {}", input, w);
     if (integerOut)

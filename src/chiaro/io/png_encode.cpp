@@ -152,9 +152,11 @@ Band deflateBand(const EncodedImage& image, int y0, int y1, int level, bool last
         z.avail_in = uInt(n + 1);
         const int flush = y + 1 < y1 ? Z_NO_FLUSH : (last ? Z_FINISH : Z_SYNC_FLUSH);
         for (;;) {
-            if (z.avail_out == 0) {
-                const std::size_t used = band.deflated.size();
-                band.deflated.resize(used * 2);
+            // zlib wants more than 6 bytes free for a flush; a flush that ends exactly at
+            // the end of the buffer would be finished by a second, empty stored block.
+            if (z.avail_out < 64) {
+                const std::size_t used = band.deflated.size() - z.avail_out;
+                band.deflated.resize(band.deflated.size() * 2);
                 z.next_out = band.deflated.data() + used;
                 z.avail_out = uInt(band.deflated.size() - used);
             }
@@ -177,6 +179,8 @@ std::vector<unsigned char> encodePng(const EncodedImage& image, const PngWriteOp
         throw std::runtime_error("cannot write this image as PNG");
     if (image.width > 0x7fffffff / 8 || image.height > 0x7fffffff / 2)
         throw std::runtime_error("image too large for PNG");
+    if (options.transfer == PngTransfer::Gamma && !(options.gamma > 0 && options.gamma < 100))
+        throw std::runtime_error("PNG gamma must be within (0, 100)");
     const int level = std::clamp(options.compression, 0, 9);
     const std::size_t rowBytes =
         1 + std::size_t(image.width) * std::size_t(image.channels) * std::size_t(image.bits / 8);

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace chiaro {
@@ -25,20 +26,24 @@ namespace chiaro {
 struct DisplayOutput {
     Image display;
     EncodedImage encoded;
+    /// produceRows writes into `display` as given (it must have the frame's shape) instead
+    /// of a new image: toneMap's in-place mapping, for spans read before they are written.
+    bool reuseDisplay = false;
 };
 
 /// Calls spanFn(y, x0, count, float* rgb) to map `count` pixels of row y from column x0,
-/// and routes them to `out`: whole rows into the float image (out.display, kept when it
-/// already has the frame's shape), or spans of 256 pixels that the encoder takes while
-/// they are still in L1.
+/// and routes them to `out`: whole rows into the float image (a new one, or out.display
+/// with out.reuseDisplay), or spans of 256 pixels that the encoder takes while they are
+/// still in L1.
 template <class SpanFn>
 void produceRows(int width, int height, const DisplayEncoder* encoder, DisplayOutput& out,
                  SpanFn&& spanFn) {
     if (!encoder) {
-        // A float frame the caller supplied (toneMap's in-place mapping) is written as it is.
-        if (out.display.width() != width || out.display.height() != height ||
-            out.display.channels() != 3)
+        if (!out.reuseDisplay)
             out.display = Image::uninitialised(width, height, 3);
+        else if (out.display.width() != width || out.display.height() != height ||
+                 out.display.channels() != 3)
+            throw std::logic_error("produceRows: the display to reuse has another shape");
         parallelRows(height, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) spanFn(y, 0, width, out.display.row(y));
         });

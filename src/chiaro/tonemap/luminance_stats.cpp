@@ -199,8 +199,13 @@ BadPixelCounts sanitizeRows(Image& image, float largest, const RowFilter& rowIsB
             for (int y = y0; y < y1; ++y) {
                 if (!rowIsBad(y)) continue;
                 float* row = image.row(y);
-                for (int x = 0; x < image.width(); ++x) classify(row + std::size_t(x) * ch, bad);
-                sanitizeSpan(row, image.width(), ch, largest);
+                for (int x = 0; x < image.width(); ++x) {
+                    float* p = row + std::size_t(x) * ch;
+                    if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
+                        continue; // the common case
+                    classify(p, bad);
+                    sanitizeSpan(p, 1, ch, largest);
+                }
             }
             return bad;
         },

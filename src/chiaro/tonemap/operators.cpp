@@ -195,8 +195,10 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
         // Infinite pixels now hold the brightest finite value; re-measure.
         if (r.stats.bad.inf > 0) {
             const BadPixelCounts bad = r.stats.bad;
+            std::vector<std::uint8_t> badRows = std::move(r.stats.badRows);
             r.stats = computeLuminanceStats(*scene, settings.stats);
             r.stats.bad = bad;
+            r.stats.badRows = std::move(badRows); // where they were: sanitize(image, stats)
         }
     }
     if (r.stats.positive == 0) r.warnings.push_back("image is black: output is black");
@@ -231,12 +233,14 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     // is read before it is written, and the frame's 100 MB (at 4K) of fresh pages are not
     // paid twice. (The per-channel curves' loops are GCC's, whose alias checks would send
     // an in-place span down the scalar path.)
-    const bool inPlace = mutableInput && scene == mutableInput && !encode && chosen &&
-                         chosen->op < glsl::kToneAces && mutableInput->channels() == 3 &&
-                         mutableInput->stride() == std::size_t(mutableInput->width()) * 3;
-    if (inPlace)
+    const bool inPlace = mutableInput && mutableInput->ownsData() && scene == mutableInput &&
+                         !encode && chosen && chosen->op < glsl::kToneAces &&
+                         mutableInput->channels() == 3;
+    if (inPlace) {
         out.display =
             Image::view(mutableInput->data(), mutableInput->width(), mutableInput->height(), 3);
+        out.reuseDisplay = true;
+    }
     const OperatorInfo& info = operatorInfo(op);
     OperatorRun run{.scene = *scene,
                     .settings = settings,
@@ -258,6 +262,7 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     const DisplayEncoder* enc = run.encoder;
     if (streamed && inPlace) {
         r.display = std::move(*mutableInput); // the view's memory, now owned by the result
+        *mutableInput = Image();              // empty, not a shape without pixels
     } else if (streamed) {
         r.display = std::move(out.display);
         r.encoded = std::move(out.encoded);
