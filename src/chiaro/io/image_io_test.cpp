@@ -28,6 +28,31 @@ std::string readBytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
 }
+
+// OpenImageIO's reading of a file, through the module: the reference chiaro's own readers
+// are held to. Its header, and its pixels as RGB (a grey file's value in all three);
+// `error` is OpenImageIO's message when it failed.
+struct OiioPixels {
+    oiio_plugin::Header header;
+    Image rgb;
+    std::string error;
+};
+OiioPixels readWithOiio(const fs::path& path) {
+    OiioPixels o;
+    const oiio_plugin::Api& api = oiioPlugin();
+    void* in = api.open(path.c_str(), &o.header, &o.error);
+    if (!in) return o;
+    const oiio_plugin::Header& h = o.header;
+    o.rgb = Image(h.width, h.height, 3);
+    const int ch = h.channels >= 3 ? 3 : 1;
+    const bool ok = api.read(in, ch, o.rgb.data(), 3, &o.error);
+    api.close(in);
+    if (!ok) return o;
+    if (ch == 1)
+        for (int y = 0; y < h.height; ++y)
+            for (int x = 0; x < h.width; ++x) o.rgb.setRgb(x, y, glm::vec3(o.rgb.at(x, y, 0)));
+    return o;
+}
 } // namespace
 
 TEST(ImageIo, FloatFormatsRoundTrip) {
@@ -200,22 +225,15 @@ TEST(ImageIo, PfmIsReadAsOpenImageIoReadsIt) {
     }
     // OpenImageIO's reader of the same files, through the module.
     for (const char* name : {"grey.pfm", "rgb.pfm", "sample.pfm"}) {
-        const oiio_plugin::Api& api = oiioPlugin();
-        oiio_plugin::Header h;
-        std::string error;
-        void* in = api.open((dir / name).c_str(), &h, &error);
-        ASSERT_NE(in, nullptr) << error;
+        const OiioPixels theirs = readWithOiio(dir / name);
+        ASSERT_EQ(theirs.error, "");
         const Image ours = readImage(dir / name);
-        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
-        const int ch = h.channels >= 3 ? 3 : 1;
-        ASSERT_TRUE(api.read(in, ch, theirs.data(), 3, &error)) << error;
-        api.close(in);
-        for (int y = 0; y < h.height; ++y)
-            for (int x = 0; x < h.width; ++x)
+        ASSERT_EQ(ours.width(), theirs.rgb.width());
+        ASSERT_EQ(ours.height(), theirs.rgb.height());
+        for (int y = 0; y < ours.height(); ++y)
+            for (int x = 0; x < ours.width(); ++x)
                 for (int c = 0; c < 3; ++c)
-                    EXPECT_EQ(ours.at(x, y, c),
-                              theirs[(std::size_t(y) * std::size_t(h.width) + std::size_t(x)) * 3 +
-                                     std::size_t(ch == 3 ? c : 0)])
+                    EXPECT_EQ(ours.at(x, y, c), theirs.rgb.at(x, y, c))
                         << name << " " << x << "," << y;
     }
     EXPECT_EQ(back.rgb(12, 6), sample().rgb(12, 6));
@@ -290,11 +308,9 @@ TEST(ImageIo, ExrIsReadAsOpenImageIoReadsIt) {
         SCOPED_TRACE(name);
         ImageInfo info;
         const Image ours = readImage(dir / name, {}, &info);
-        const oiio_plugin::Api& api = oiioPlugin();
-        oiio_plugin::Header h;
-        std::string error;
-        void* in = api.open((dir / name).c_str(), &h, &error);
-        ASSERT_NE(in, nullptr) << error;
+        const OiioPixels theirs = readWithOiio(dir / name);
+        ASSERT_EQ(theirs.error, "");
+        const oiio_plugin::Header& h = theirs.header;
         EXPECT_EQ(info.width, h.width);
         EXPECT_EQ(info.fileChannels, h.channels);
         EXPECT_EQ(info.pixelType, h.pixelType);
@@ -302,12 +318,10 @@ TEST(ImageIo, ExrIsReadAsOpenImageIoReadsIt) {
         EXPECT_EQ(info.tiled, h.tiled);
         EXPECT_EQ(info.droppedAlpha, h.channels > 3);
         EXPECT_EQ(info.pixelType, name == std::string("float.exr") ? "float" : "half");
-        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
-        ASSERT_TRUE(api.read(in, 3, theirs.data(), 3, &error)) << error;
-        api.close(in);
         ASSERT_EQ(ours.width(), h.width);
         ASSERT_EQ(ours.height(), h.height);
-        EXPECT_EQ(std::memcmp(ours.data(), theirs.data(), theirs.size() * sizeof(float)), 0);
+        EXPECT_EQ(
+            std::memcmp(ours.data(), theirs.rgb.data(), ours.pixelCount() * 3 * sizeof(float)), 0);
     }
     ImageInfo info;
     const Image grey = readImage(dir / "grey.exr", {}, &info);
@@ -343,27 +357,17 @@ TEST(ImageIo, PngIsReadAsOpenImageIoReadsIt) {
         SCOPED_TRACE(name);
         ImageInfo info;
         const Image ours = readImage(corpus / name, {}, &info);
-        const oiio_plugin::Api& api = oiioPlugin();
-        oiio_plugin::Header h;
-        std::string error;
-        void* in = api.open((corpus / name).c_str(), &h, &error);
-        ASSERT_NE(in, nullptr) << error;
-        const int ch = h.channels >= 3 ? 3 : 1;
-        std::vector<float> theirs(std::size_t(h.width) * std::size_t(h.height) * 3);
-        ASSERT_TRUE(api.read(in, ch, theirs.data(), 3, &error)) << error;
-        api.close(in);
+        const OiioPixels theirs = readWithOiio(corpus / name);
+        ASSERT_EQ(theirs.error, "");
+        const oiio_plugin::Header& h = theirs.header;
         EXPECT_EQ(info.width, h.width);
         EXPECT_EQ(info.pixelType, h.pixelType);
         ASSERT_EQ(ours.width(), h.width);
+        ASSERT_EQ(ours.height(), h.height);
         for (int y = 0; y < h.height; ++y)
             for (int x = 0; x < h.width; ++x)
                 for (int c = 0; c < 3; ++c)
-                    EXPECT_NEAR(
-                        ours.at(x, y, c),
-                        theirs[(std::size_t(y) * std::size_t(h.width) + std::size_t(x)) * 3 +
-                               std::size_t(ch == 3 ? c : 0)],
-                        1e-7)
-                        << x << "," << y;
+                    EXPECT_NEAR(ours.at(x, y, c), theirs.rgb.at(x, y, c), 1e-7) << x << "," << y;
     }
     // Chunks: sRGB for sRGB codes, gAMA 1/2.2 (45455) for a 2.2 power law, gAMA 1 for linear.
     Image img(3, 2, 3);

@@ -145,11 +145,17 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     return s;
 }
 
+namespace {
+// R, G and B finite and >= 0 (the sum is finite only when each is, and none is NaN).
+inline bool isGood(const float* p) {
+    return p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]);
+}
+} // namespace
+
 void sanitizeSpan(float* pixels, int count, int channels, float largestFinite) {
     for (int x = 0; x < count; ++x) {
         float* p = pixels + std::size_t(x) * std::size_t(channels);
-        if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
-            continue; // the common case
+        if (isGood(p)) continue; // the common case
         for (int c = 0; c < 3; ++c) {
             if (std::isnan(p[c]))
                 p[c] = 0;
@@ -201,8 +207,7 @@ BadPixelCounts sanitizeRows(Image& image, float largest, const RowFilter& rowIsB
                 float* row = image.row(y);
                 for (int x = 0; x < image.width(); ++x) {
                     float* p = row + std::size_t(x) * ch;
-                    if (p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && std::isfinite(p[0] + p[1] + p[2]))
-                        continue; // the common case
+                    if (isGood(p)) continue;
                     classify(p, bad);
                     sanitizeSpan(p, 1, ch, largest);
                 }
