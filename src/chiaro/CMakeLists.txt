@@ -15,7 +15,8 @@ target_link_libraries(chiaro_core PUBLIC $<BUILD_INTERFACE:chiaro_options> fmt::
 # SIMD kernels (core/simd.h): compiled once per target by Highway. No contraction into FMA,
 # so every target rounds as the portable one and gives the same bits.
 set(CHIARO_SIMD_KERNELS io/encode_kernels.cpp tonemap/luminance_kernels.cpp
-  tonemap/global_curve_kernels.cpp tonemap/gaussian_kernels.cpp)
+  tonemap/global_curve_kernels.cpp tonemap/gaussian_kernels.cpp
+  tonemap/reinhard_local_kernels.cpp)
 set_source_files_properties(${CHIARO_SIMD_KERNELS} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # tinygltf, compiled here (see io/tinygltf_impl.cpp); third-party code, so without our
@@ -56,7 +57,7 @@ add_library(chiaro_tonemap STATIC
   tonemap/gaussian.cpp tonemap/ward_histogram.cpp tonemap/operators.cpp
   tonemap/contact_sheet.cpp tonemap/blue_shift.cpp tonemap/operator_options.cpp
   tonemap/sequence_report.cpp tonemap/luminance_kernels.cpp tonemap/global_curve_kernels.cpp
-  tonemap/gaussian_kernels.cpp
+  tonemap/gaussian_kernels.cpp tonemap/reinhard_local_kernels.cpp
   tonemap/operators/linear.cpp tonemap/operators/reinhard.cpp tonemap/operators/reinhard_local.cpp
   tonemap/operators/ward_histogram.cpp tonemap/operators/ward_contrast.cpp
   tonemap/operators/drago.cpp tonemap/operators/filmic.cpp)

@@ -70,6 +70,35 @@ void ConvolveHorizontalSpan(const float* p, const float* w, int r, int width, fl
         });
 }
 
+// One pair of outputs (2m, 2m + 1) in the scalar tag, the same operations as the vectors.
+HWY_INLINE void UpsamplePair(const float* h, int halfWidth, int width, int m, float* out) {
+    const hn::CappedTag<float, 1> d1;
+    const auto q = hn::Set(d1, 0.25f), t = hn::Set(d1, 0.75f);
+    const auto c = hn::Mul(t, hn::LoadU(d1, h + m));
+    if (2 * m < width)
+        out[2 * m] = m == 0 ? h[0] : hn::GetLane(hn::Add(c, hn::Mul(q, hn::LoadU(d1, h + m - 1))));
+    if (2 * m + 1 < width)
+        out[2 * m + 1] = m + 1 < halfWidth
+                             ? hn::GetLane(hn::Add(c, hn::Mul(q, hn::LoadU(d1, h + m + 1))))
+                             : h[m];
+}
+
+void Upsample2xSpan(const float* h, int halfWidth, int width, float* out) {
+    const hn::ScalableTag<float> d;
+    const int N = int(hn::Lanes(d));
+    const auto q = hn::Set(d, 0.25f), t = hn::Set(d, 0.75f);
+    UpsamplePair(h, halfWidth, width, 0, out);
+    int m = 1;
+    // Vectors while h[m + N] (the last `next`) exists and both outputs of every lane do.
+    for (; m + N < halfWidth && 2 * (m + N) <= width; m += N) {
+        const auto c = hn::Mul(t, hn::LoadU(d, h + m));
+        const auto even = hn::Add(c, hn::Mul(q, hn::LoadU(d, h + m - 1)));
+        const auto odd = hn::Add(c, hn::Mul(q, hn::LoadU(d, h + m + 1)));
+        hn::StoreInterleaved2(even, odd, d, out + 2 * m);
+    }
+    for (; 2 * m < width; ++m) UpsamplePair(h, halfWidth, width, m, out);
+}
+
 } // namespace chiaro::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -77,6 +106,7 @@ HWY_AFTER_NAMESPACE();
 namespace chiaro::kernels {
 HWY_EXPORT(ConvolveVerticalSpan);
 HWY_EXPORT(ConvolveHorizontalSpan);
+HWY_EXPORT(Upsample2xSpan);
 
 void convolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out) {
     HWY_DYNAMIC_DISPATCH(ConvolveVerticalSpan)(rows, w, r, width, out);
@@ -84,6 +114,10 @@ void convolveVerticalSpan(const float* const* rows, const float* w, int r, int w
 
 void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out) {
     HWY_DYNAMIC_DISPATCH(ConvolveHorizontalSpan)(p, w, r, width, out);
+}
+
+void upsample2xSpan(const float* h, int halfWidth, int width, float* out) {
+    HWY_DYNAMIC_DISPATCH(Upsample2xSpan)(h, halfWidth, width, out);
 }
 } // namespace chiaro::kernels
 #endif

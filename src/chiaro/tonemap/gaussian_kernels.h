@@ -18,4 +18,11 @@ void convolveVerticalSpan(const float* const* rows, const float* w, int r, int w
 /// must be readable from p - r to p + width + r (a padded row).
 void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out);
 
+/// A full-resolution row from a half-resolution one by 2x linear interpolation: pixel x
+/// sits at (x + 0.5) / 2 - 0.5 half-resolution pixels, so
+///   out[2m] = 3/4 h[m] + 1/4 h[m - 1],   out[2m + 1] = 3/4 h[m] + 1/4 h[m + 1],
+/// with the edges repeated (out[0] = h[0]; the last odd pixel of an odd-width half row is
+/// h[m]). `width` is 2 halfWidth or 2 halfWidth - 1. Products rounded, then added (no FMA).
+void upsample2xSpan(const float* h, int halfWidth, int width, float* out);
+
 } // namespace chiaro::kernels

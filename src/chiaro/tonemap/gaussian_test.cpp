@@ -1,10 +1,13 @@
 #include "chiaro/core/simd.h"
 #include "chiaro/tonemap/gaussian.h"
+#include "chiaro/tonemap/gaussian_kernels.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <gtest/gtest.h>
 #include <random>
+#include <vector>
 
 using namespace chiaro;
 
@@ -88,4 +91,43 @@ TEST(Gaussian, EveryTargetGivesThePortableTargetsBits) {
                     << target << ", width " << width << ", sigma " << sigma;
             }
         }
+}
+
+TEST(Gaussian, UpsamplingARampInterpolatesBetweenPixelCentres) {
+    // h[m] = m: full-resolution pixel x sits at (x + 0.5) / 2 - 0.5, so the even pixels
+    // read m - 1/4 and the odd ones m + 1/4 (exact in floats), the edges repeat h.
+    for (int width : {1, 2, 3, 4, 17, 18, 33, 64, 101}) {
+        const int halfWidth = (width + 1) / 2;
+        std::vector<float> h(static_cast<std::size_t>(halfWidth)),
+            out(static_cast<std::size_t>(width), -1.0f);
+        for (int m = 0; m < halfWidth; ++m) h[std::size_t(m)] = float(m);
+        kernels::upsample2xSpan(h.data(), halfWidth, width, out.data());
+        for (int x = 0; x < width; ++x) {
+            const float expected =
+                std::clamp((float(x) + 0.5f) * 0.5f - 0.5f, 0.0f, float(halfWidth - 1));
+            EXPECT_EQ(out[std::size_t(x)], expected) << "width " << width << ", x " << x;
+        }
+    }
+}
+
+TEST(Gaussian, UpsamplingGivesThePortableTargetsBitsOnEveryTarget) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> stops(-20.0f, 20.0f);
+    for (int width : {1, 2, 7, 16, 31, 33, 64, 67, 1003}) {
+        const int halfWidth = (width + 1) / 2;
+        std::vector<float> h(static_cast<std::size_t>(halfWidth)),
+            reference(static_cast<std::size_t>(width));
+        for (float& v : h) v = std::exp2(stops(rng));
+        {
+            const ForceSimdTarget portable(portableSimdTarget());
+            kernels::upsample2xSpan(h.data(), halfWidth, width, reference.data());
+        }
+        for (const std::string& target : simdTargets()) {
+            const ForceSimdTarget force(target);
+            std::vector<float> out(static_cast<std::size_t>(width));
+            kernels::upsample2xSpan(h.data(), halfWidth, width, out.data());
+            EXPECT_EQ(std::memcmp(out.data(), reference.data(), sizeof(float) * out.size()), 0)
+                << target << ", width " << width;
+        }
+    }
 }

@@ -1,14 +1,18 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
+#include "chiaro/core/simd.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 #include "chiaro/tonemap/gaussian.h"
 #include "chiaro/tonemap/operators.h"
 #include "chiaro/tonemap/reinhard_local.h"
+#include "chiaro/tonemap/reinhard_local_kernels.h"
 
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <random>
 
 using namespace chiaro;
 using chiaro::testing::makeImage;
@@ -121,5 +125,58 @@ TEST(ReinhardLocal, MatchesTheFullResolutionReference) {
         // scale; the picture stays the same to well under one 8-bit code on average.
         EXPECT_LT(rmse, 2e-3);
         EXPECT_LT(worst, 0.15); // where the discrete scale choice flips
+    }
+}
+
+TEST(ReinhardLocal, ScaleChoiceIsTheFirstScaleWithContrastOnEveryTarget) {
+    // Blurred rows with contrast at random scales: the kernel's choice is the paper's (the
+    // first i with |(V1 - V2) / (bias_i + V1)| > epsilon, else the last scale), its factor
+    // scale / (1 + V1) there, and every target gives the portable target's bits.
+    constexpr int kScales = 8, kWidth = 1003;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> level(0.01f, 4.0f), jump(0.0f, 1.0f);
+    std::vector<std::vector<float>> rows(kScales + 1, std::vector<float>(kWidth));
+    for (int x = 0; x < kWidth; ++x) {
+        float v = level(rng);
+        for (int i = 0; i <= kScales; ++i) {
+            rows[std::size_t(i)][std::size_t(x)] = v;
+            v *= jump(rng) < 0.15f ? 1.5f : 1.0f + 0.01f * jump(rng); // rare strong steps
+        }
+    }
+    std::vector<const float*> v;
+    for (const auto& r : rows) v.push_back(r.data());
+    std::vector<float> bias(kScales);
+    for (int i = 0; i < kScales; ++i) bias[std::size_t(i)] = 0.5f / float(std::pow(1.6, 2 * i));
+    const float eps = 0.05f, scale = 0.7f;
+    std::vector<float> factor(kWidth), index(kWidth);
+    {
+        const ForceSimdTarget portable(portableSimdTarget());
+        kernels::selectScaleSpan(v.data(), bias.data(), kScales, eps, scale, kWidth, factor.data(),
+                                 index.data());
+    }
+    int picked[kScales] = {};
+    for (int x = 0; x < kWidth; ++x) {
+        int expected = kScales - 1;
+        for (int i = 0; i < kScales; ++i) {
+            const double v1 = rows[std::size_t(i)][std::size_t(x)],
+                         v2 = rows[std::size_t(i + 1)][std::size_t(x)];
+            if (std::fabs((v1 - v2) / (bias[std::size_t(i)] + v1)) > eps) {
+                expected = i;
+                break;
+            }
+        }
+        ++picked[expected];
+        ASSERT_EQ(index[std::size_t(x)], float(expected)) << x;
+        EXPECT_FLOAT_EQ(factor[std::size_t(x)],
+                        scale / (1.0f + rows[std::size_t(expected)][std::size_t(x)]));
+    }
+    for (int i = 0; i < kScales; ++i) EXPECT_GT(picked[i], 0) << "no pixel chose scale " << i;
+    for (const std::string& target : simdTargets()) {
+        const ForceSimdTarget force(target);
+        std::vector<float> f(kWidth), idx(kWidth);
+        kernels::selectScaleSpan(v.data(), bias.data(), kScales, eps, scale, kWidth, f.data(),
+                                 idx.data());
+        EXPECT_EQ(std::memcmp(f.data(), factor.data(), sizeof(float) * f.size()), 0) << target;
+        EXPECT_EQ(std::memcmp(idx.data(), index.data(), sizeof(float) * idx.size()), 0) << target;
     }
 }
