@@ -60,6 +60,36 @@ void ConvolveVerticalSpan(const float* const* rows, const float* w, int r, int w
         });
 }
 
+// Pair sums of the rows at distance 1 .. R from the centre, held for every kernel.
+constexpr int kMaxR = kMaxMultiRadius;
+
+template <class D>
+HWY_INLINE void VerticalMultiBlock(D d, const float* const* rows, int R, const float* const* w,
+                                   const int* r, int count, std::size_t x, float* const* out) {
+    using V = hn::VFromD<D>;
+    V pair[kMaxR + 1];
+    const V c = hn::LoadU(d, rows[R] + x);
+    for (int k = 1; k <= R; ++k)
+        pair[k] = hn::Add(hn::LoadU(d, rows[R - k] + x), hn::LoadU(d, rows[R + k] + x));
+    for (int j = 0; j < count; ++j) {
+        const float* wj = w[j];
+        const int rj = r[j];
+        V acc = hn::Mul(hn::Set(d, wj[rj]), c);
+        for (int k = 0; k < rj; ++k) acc = hn::Add(acc, hn::Mul(hn::Set(d, wj[k]), pair[rj - k]));
+        hn::StoreU(acc, d, out[j] + x);
+    }
+}
+
+void ConvolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
+                               int count, int width, float* const* out) {
+    const hn::ScalableTag<float> d;
+    const hn::CappedTag<float, 1> d1;
+    const std::size_t N = hn::Lanes(d), n = std::size_t(width);
+    std::size_t x = 0;
+    for (; x + N <= n; x += N) VerticalMultiBlock(d, rows, R, w, r, count, x, out);
+    for (; x < n; ++x) VerticalMultiBlock(d1, rows, R, w, r, count, x, out);
+}
+
 void ConvolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out) {
     Convolve(
         w, r, width, out, [p](auto d, std::size_t x) { return hn::LoadU(d, p + x); },
@@ -107,6 +137,7 @@ namespace chiaro::kernels {
 HWY_EXPORT(ConvolveVerticalSpan);
 HWY_EXPORT(ConvolveHorizontalSpan);
 HWY_EXPORT(Upsample2xSpan);
+HWY_EXPORT(ConvolveVerticalMultiSpan);
 
 void convolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out) {
     HWY_DYNAMIC_DISPATCH(ConvolveVerticalSpan)(rows, w, r, width, out);
@@ -114,6 +145,11 @@ void convolveVerticalSpan(const float* const* rows, const float* w, int r, int w
 
 void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out) {
     HWY_DYNAMIC_DISPATCH(ConvolveHorizontalSpan)(p, w, r, width, out);
+}
+
+void convolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
+                               int count, int width, float* const* out) {
+    HWY_DYNAMIC_DISPATCH(ConvolveVerticalMultiSpan)(rows, R, w, r, count, width, out);
 }
 
 void upsample2xSpan(const float* h, int halfWidth, int width, float* out) {

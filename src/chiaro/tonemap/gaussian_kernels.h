@@ -14,6 +14,14 @@ namespace chiaro::kernels {
 /// for the 2r + 1 row pointers (rows y - r .. y + r) and taps w[0 .. 2r].
 void convolveVerticalSpan(const float* const* rows, const float* w, int r, int width, float* out);
 
+/// The vertical pass of `count` kernels at once over the same 2R + 1 rows (rows y - R ..
+/// y + R): out[j] as convolveVerticalSpan with taps w[j] of radius r[j] <= R would give,
+/// bit for bit. The rows are loaded once and their pair sums a_k + b_k shared, instead of
+/// loaded once per kernel. R <= kMaxMultiRadius.
+constexpr int kMaxMultiRadius = 16;
+void convolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
+                               int count, int width, float* const* out);
+
 /// out[x] = the sum above with c = p[x], a_k = p[x - (r - k)], b_k = p[x + (r - k)]: `p`
 /// must be readable from p - r to p + width + r (a padded row).
 void convolveHorizontalSpan(const float* p, const float* w, int r, int width, float* out);

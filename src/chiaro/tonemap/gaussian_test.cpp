@@ -131,3 +131,37 @@ TEST(Gaussian, UpsamplingGivesThePortableTargetsBitsOnEveryTarget) {
         }
     }
 }
+
+TEST(Gaussian, SharedVerticalPassEqualsOnePassPerKernelOnEveryTarget) {
+    // Reinhard local's five full-resolution scales through one shared vertical pass give
+    // the bits of five separate passes, on every target.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> stops(-20.0f, 20.0f);
+    const int width = 1003, R = 5;
+    std::vector<std::vector<float>> rows(2 * R + 1, std::vector<float>(width));
+    for (auto& row : rows)
+        for (float& v : row) v = std::exp2(stops(rng));
+    std::vector<const float*> rowPtrs;
+    for (const auto& row : rows) rowPtrs.push_back(row.data());
+    std::vector<std::vector<float>> taps;
+    for (float sigma : {0.25f, 0.4f, 0.64f, 1.02f, 1.64f}) taps.push_back(gaussianKernel(sigma));
+    std::vector<const float*> w;
+    std::vector<int> r;
+    for (const auto& t : taps) w.push_back(t.data()), r.push_back(int(t.size() / 2));
+    ASSERT_EQ(r.back(), R);
+    for (const std::string& target : simdTargets()) {
+        const ForceSimdTarget force(target);
+        std::vector<std::vector<float>> out(taps.size(), std::vector<float>(width));
+        std::vector<float*> outPtrs;
+        for (auto& o : out) outPtrs.push_back(o.data());
+        kernels::convolveVerticalMultiSpan(rowPtrs.data(), R, w.data(), r.data(), int(w.size()),
+                                           width, outPtrs.data());
+        for (std::size_t j = 0; j < taps.size(); ++j) {
+            std::vector<float> one(width);
+            kernels::convolveVerticalSpan(rowPtrs.data() + (R - r[j]), w[j], r[j], width,
+                                          one.data());
+            EXPECT_EQ(std::memcmp(one.data(), out[j].data(), sizeof(float) * one.size()), 0)
+                << target << ", kernel " << j;
+        }
+    }
+}

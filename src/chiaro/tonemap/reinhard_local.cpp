@@ -116,6 +116,13 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
             rhalf = std::max(rhalf, int(b.kernel.size() / 2));
         }
     }
+    // The full-resolution kernels, for the shared vertical pass (sigma < 2 px: radius <= 6,
+    // except in images too small for half resolution).
+    std::vector<const float*> fullTaps;
+    std::vector<int> fullRadii;
+    for (const Blur& b : blur)
+        if (b.half < 0)
+            fullTaps.push_back(b.kernel.data()), fullRadii.push_back(int(b.kernel.size() / 2));
     const Image halfL = halfCount > 0 ? halfResolutionLuminance(scene, scale) : Image();
     const int hW = halfL.width(), hH = halfL.height();
     const float numerator = float(std::exp2(params.phi) * resolved.key);
@@ -136,6 +143,8 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         std::vector<float> lum, halfRows, tmp, padded, halfTmp, halfPadded, line;
         std::vector<float> blurRows, factor, index, rowOut;
         std::vector<float*> rows; ///< row y of each blur, in blurRows
+        std::vector<float> verticalRows;
+        std::vector<float*> vertical; ///< the full-resolution blurs' vertical pass
         std::vector<std::uint64_t> scaleCounts;
         std::vector<const float*> rowPtrs;
     };
@@ -152,12 +161,15 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         if (ws.factor.size() != w) {
             ws.lum.resize(std::size_t(kStrip + 2 * rmax) * w);
             ws.halfRows.resize(std::size_t(halfCount * halfRowsMax) * hw);
-            ws.tmp.resize(w), ws.padded.resize(w + 2 * std::size_t(rmax));
+            ws.padded.resize(w + 2 * std::size_t(rmax));
             ws.halfTmp.resize(hw), ws.halfPadded.resize(hw + 2 * std::size_t(rhalf));
             ws.line.resize(hw);
             ws.blurRows.resize(blur.size() * w), ws.factor.resize(w), ws.index.resize(w);
             for (std::size_t i = 0; i < blur.size(); ++i)
                 ws.rows.push_back(ws.blurRows.data() + i * w);
+            ws.verticalRows.resize(fullTaps.size() * w);
+            for (std::size_t i = 0; i < fullTaps.size(); ++i)
+                ws.vertical.push_back(ws.verticalRows.data() + i * w);
             ws.rowOut.resize(3 * w);
             ws.scaleCounts.assign(std::size_t(params.scales), 0);
             ws.rowPtrs.resize(std::size_t(2 * std::max(rmax, rhalf) + 1));
@@ -185,22 +197,38 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                                    halfRow(b, hy));
             }
         }
-        // Row y of blur b.
-        auto blurRow = [&](const Blur& b, int y, float* dst) {
-            if (b.half >= 0) {
+        // Row y of every blur: the full-resolution ones share one vertical pass.
+        auto blurRows = [&](int y) {
+            const float* centre = ws.lum.data() + std::size_t(y - y0 + rmax) * w;
+            auto pointRows = [&](int r) {
+                for (int k = -r; k <= r; ++k)
+                    ws.rowPtrs[std::size_t(k + r)] = centre + std::ptrdiff_t(k) * std::ptrdiff_t(w);
+            };
+            if (rmax <= kernels::kMaxMultiRadius) {
+                pointRows(rmax);
+                kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rmax, fullTaps.data(),
+                                                   fullRadii.data(), int(fullTaps.size()), W,
+                                                   ws.vertical.data());
+            } else { // tiny images, every scale at full resolution
+                for (std::size_t j = 0; j < fullTaps.size(); ++j) {
+                    pointRows(fullRadii[j]);
+                    kernels::convolveVerticalSpan(ws.rowPtrs.data(), fullTaps[j], fullRadii[j], W,
+                                                  ws.vertical[j]);
+                }
+            }
+            for (std::size_t i = 0, j = 0; i < blur.size(); ++i) {
+                const Blur& b = blur[i];
+                if (b.half < 0) {
+                    convolveHorizontal(ws.vertical[j++], b.kernel, W, ws.padded.data(), ws.rows[i]);
+                    continue;
+                }
                 const HalfRowPair p = halfRowsOf(y, hH);
                 lerpRows(halfRow(b, p.a), halfRow(b, p.b), p.t, hW, ws.line.data());
-                kernels::upsample2xSpan(ws.line.data(), hW, W, dst);
-                return;
+                kernels::upsample2xSpan(ws.line.data(), hW, W, ws.rows[i]);
             }
-            const int r = int(b.kernel.size() / 2);
-            for (int k = -r; k <= r; ++k)
-                ws.rowPtrs[std::size_t(k + r)] = ws.lum.data() + std::size_t(y - y0 + rmax + k) * w;
-            convolveVertical(ws.rowPtrs.data(), b.kernel, W, ws.tmp.data());
-            convolveHorizontal(ws.tmp.data(), b.kernel, W, ws.padded.data(), dst);
         };
         for (int y = y0; y < y1; ++y) {
-            for (std::size_t i = 0; i < blur.size(); ++i) blurRow(blur[i], y, ws.rows[i]);
+            blurRows(y);
             kernels::selectScaleSpan(ws.rows.data(), bias.data(), params.scales, eps, scale, W,
                                      ws.factor.data(), report ? ws.index.data() : nullptr);
             if (report)
