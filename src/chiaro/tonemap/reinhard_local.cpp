@@ -133,14 +133,17 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         bias[i] = float(numerator / (si * si));
     }
 
-    // The image is processed in strips of rows. A strip holds its scaled luminance with a
-    // halo of rows and the rows of every half-resolution blur that it samples; then each
-    // row goes through all scales while its blurs, V1, V2 and the choice so far are a few
+    // The image is processed in bands of rows, each band top to bottom. A band keeps
+    // rings of rows: the scaled luminance of the rows that the vertical pass at row y
+    // reads (y - rmax .. y + rmax) and the two rows of each half-resolution blur that row
+    // y interpolates. Each row is computed once per band as the band moves down, and each
+    // row goes through all scales while its blurs, V1, V2 and the choice are a few
     // row-sized buffers in L1/L2. Nothing of the scale space is ever stored full-size.
-    constexpr int kStrip = 16;
-    const int halfRowsMax = kStrip / 2 + 3;
+    constexpr int kBand = 64;
+    constexpr int kHalfRing = 3;
+    const int lumRing = 2 * rmax + 1;
     struct Workspace {
-        std::vector<float> lum, halfRows, tmp, padded, halfTmp, halfPadded, line;
+        std::vector<float> lum, halfRows, padded, halfTmp, halfPadded, line;
         std::vector<float> blurRows, factor, index, rowOut;
         std::vector<float*> rows; ///< row y of each blur, in blurRows
         std::vector<float> verticalRows;
@@ -153,14 +156,14 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         out.encoded = encoder->allocate(W, H);
     else
         out.display = Image::uninitialised(W, H, 3);
-    const int strips = (H + kStrip - 1) / kStrip;
-    tbb::parallel_for(0, strips, [&](int strip) {
-        const int y0 = strip * kStrip, y1 = std::min(H, y0 + kStrip), rows = y1 - y0;
+    const int bands = (H + kBand - 1) / kBand;
+    tbb::parallel_for(0, bands, [&](int band) {
+        const int y0 = band * kBand, y1 = std::min(H, y0 + kBand);
         const auto w = std::size_t(W), hw = std::size_t(hW);
         Workspace& ws = workspaces.local();
         if (ws.factor.size() != w) {
-            ws.lum.resize(std::size_t(kStrip + 2 * rmax) * w);
-            ws.halfRows.resize(std::size_t(halfCount * halfRowsMax) * hw);
+            ws.lum.resize(std::size_t(lumRing) * w);
+            ws.halfRows.resize(std::size_t(halfCount * kHalfRing) * hw);
             ws.padded.resize(w + 2 * std::size_t(rmax));
             ws.halfTmp.resize(hw), ws.halfPadded.resize(hw + 2 * std::size_t(rhalf));
             ws.line.resize(hw);
@@ -174,35 +177,41 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
             ws.scaleCounts.assign(std::size_t(params.scales), 0);
             ws.rowPtrs.resize(std::size_t(2 * std::max(rmax, rhalf) + 1));
         }
-        // Scaled luminance L (eq. 2) of the strip and its mirrored halo rows.
-        for (int j = 0; j < rows + 2 * rmax; ++j) {
-            float* dst = ws.lum.data() + std::size_t(j) * w;
-            kernels::luminanceSpan(scene.row(mirrorIndex(y0 - rmax + j, H)), W, ch, dst);
-            for (int x = 0; x < W; ++x) dst[x] *= scale;
-        }
-        // The half-resolution rows [h0, h1) that the strip's rows interpolate, blurred.
-        const int h0 = halfCount ? halfRowsOf(y0, hH).a : 0;
-        const int h1 = halfCount ? halfRowsOf(y1 - 1, hH).b + 1 : 0;
-        auto halfRow = [&](const Blur& b, int hy) {
-            return ws.halfRows.data() + std::size_t(b.half * halfRowsMax + hy - h0) * hw;
+        // Scaled luminance L (eq. 2) of row y (mirrored at the image's edges), in its slot.
+        auto lumRow = [&](int y) {
+            return ws.lum.data() + std::size_t((y - y0 + rmax) % lumRing) * w;
         };
-        for (const Blur& b : blur) {
-            if (b.half < 0) continue;
-            const int r = int(b.kernel.size() / 2);
-            for (int hy = h0; hy < h1; ++hy) {
-                for (int k = -r; k <= r; ++k)
-                    ws.rowPtrs[std::size_t(k + r)] = halfL.row(mirrorIndex(hy + k, hH));
-                convolveVertical(ws.rowPtrs.data(), b.kernel, hW, ws.halfTmp.data());
-                convolveHorizontal(ws.halfTmp.data(), b.kernel, hW, ws.halfPadded.data(),
-                                   halfRow(b, hy));
+        int nextLum = y0 - rmax;
+        auto advanceLum = [&](int upTo) {
+            for (; nextLum <= upTo; ++nextLum) {
+                float* dst = lumRow(nextLum);
+                kernels::luminanceSpan(scene.row(mirrorIndex(nextLum, H)), W, ch, dst);
+                for (int x = 0; x < W; ++x) dst[x] *= scale;
             }
-        }
+        };
+        // Half-resolution row hy of every half-resolution blur, in its slot.
+        auto halfRow = [&](const Blur& b, int hy) {
+            return ws.halfRows.data() + std::size_t(b.half * kHalfRing + hy % kHalfRing) * hw;
+        };
+        int nextHalf = halfCount ? halfRowsOf(y0, hH).a : 0;
+        auto advanceHalf = [&](int upTo) {
+            for (; nextHalf <= upTo; ++nextHalf)
+                for (const Blur& b : blur) {
+                    if (b.half < 0) continue;
+                    const int r = int(b.kernel.size() / 2);
+                    for (int k = -r; k <= r; ++k)
+                        ws.rowPtrs[std::size_t(k + r)] = halfL.row(mirrorIndex(nextHalf + k, hH));
+                    convolveVertical(ws.rowPtrs.data(), b.kernel, hW, ws.halfTmp.data());
+                    convolveHorizontal(ws.halfTmp.data(), b.kernel, hW, ws.halfPadded.data(),
+                                       halfRow(b, nextHalf));
+                }
+        };
         // Row y of every blur: the full-resolution ones share one vertical pass.
         auto blurRows = [&](int y) {
-            const float* centre = ws.lum.data() + std::size_t(y - y0 + rmax) * w;
+            advanceLum(y + rmax);
+            if (halfCount) advanceHalf(halfRowsOf(y, hH).b);
             auto pointRows = [&](int r) {
-                for (int k = -r; k <= r; ++k)
-                    ws.rowPtrs[std::size_t(k + r)] = centre + std::ptrdiff_t(k) * std::ptrdiff_t(w);
+                for (int k = -r; k <= r; ++k) ws.rowPtrs[std::size_t(k + r)] = lumRow(y + k);
             };
             if (rmax <= kernels::kMaxMultiRadius) {
                 pointRows(rmax);
