@@ -46,6 +46,20 @@ CHIARO_AVX2_CLONES void lerpRows(const float* a, const float* b, float t, int n,
     for (int x = 0; x < n; ++x) out[x] = a[x] + t * (b[x] - a[x]);
 }
 
+// counts[i] += the pixels of the row that chose scale i. Four sets of counters take turns:
+// neighbours mostly choose the same scale, and one counter would make every increment
+// wait for the previous one (5x slower).
+void countScales(const float* index, std::size_t n, int scales, std::uint64_t* counts) {
+    constexpr int kMaxScales = 16; // ReinhardLocalParams::validate
+    std::uint32_t c[4][kMaxScales] = {};
+    std::size_t k = 0;
+    for (; k + 4 <= n; k += 4)
+        for (std::size_t j = 0; j < 4; ++j) ++c[j][int(index[k + j])];
+    for (; k < n; ++k) ++c[0][int(index[k])];
+    for (int i = 0; i < scales; ++i)
+        counts[i] += std::uint64_t(c[0][i]) + c[1][i] + c[2][i] + c[3][i];
+}
+
 // The half-resolution rows that 2x linear upsampling reads for full-resolution row y:
 // pixel y sits at (y + 0.5) / 2 - 0.5 (edges repeated).
 struct HalfRowPair {
@@ -240,8 +254,7 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
             blurRows(y);
             kernels::selectScaleSpan(ws.rows.data(), bias.data(), params.scales, eps, scale, W,
                                      ws.factor.data(), report ? ws.index.data() : nullptr);
-            if (report)
-                for (std::size_t k = 0; k < w; ++k) ++ws.scaleCounts[std::size_t(ws.index[k])];
+            if (report) countScales(ws.index.data(), w, params.scales, ws.scaleCounts.data());
             const float* src = scene.row(y);
             float* dst = encoder ? ws.rowOut.data() : out.display.row(y);
             // factor = Ld / Lw = (L / (1 + V1)) / (L / scale) = scale / (1 + V1), eq. 9.
