@@ -6,8 +6,8 @@
 //     operator costs. (Until issue 18 it was a plain loop, which GCC does not vectorise:
 //     3.5x slower, and no bound; BM_StreamingPlainLoop keeps it for comparison.)
 // Each operator row reports ms, Mpixel/s and `x_bound` = its time / the streaming bound.
-// Goals (issue 2): global operators (statistics + apply + 8-bit sRGB) <= 2x the bound;
-// Ward histogram with -h <= 3x a global operator; Reinhard local <= 150 ms on 2 cores.
+// Goals (issue 18): global operators (statistics + apply + 8-bit sRGB) <= 2x the bound;
+// Ward histogram with -h <= 3x a global operator; Reinhard local <= 60 ms on 2 cores.
 #include "chiaro/core/color.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/encode.h"
