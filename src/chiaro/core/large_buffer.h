@@ -3,15 +3,20 @@
 // when they are large. Why: first touch of a fresh 4 KiB page costs about 10 µs on the dev
 // VM (DESIGN.md), so a new 100 MB float frame spends 70–140 ms in page faults before any
 // work; backed by 2 MiB pages (Linux's THP in its default `madvise` mode) the same first
-// touch takes 11–12 ms. Small buffers are plain allocations.
+// touch takes 11–12 ms. Small buffers are plain allocations. Each buffer keeps the
+// allocator's pointer in the 16 bytes below it, so free them with freeLargeBytes (the
+// deleter of LargeBuffer).
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
 
 namespace chiaro {
 
+/// Frees what allocateLargeBytes returned (nullptr is allowed).
+void freeLargeBytes(void* p) noexcept;
+
 struct LargeBufferFree {
-    void operator()(void* p) const noexcept { std::free(p); }
+    void operator()(void* p) const noexcept { freeLargeBytes(p); }
 };
 
 /// An owned, uninitialised array of T from allocateLarge().
