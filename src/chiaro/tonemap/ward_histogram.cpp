@@ -356,13 +356,20 @@ class RowUpsampler {
 
 // Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
 // cycle of the finest frequency resolvable at its adaptation luminance. Level 0 is the
-// image itself (sampled at a pixel's own centre, so the in-place update is safe).
-void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
-    const int W = nits.width(), H = nits.height();
-    std::vector<Image> pyramid; // levels 1, 2, ...
-    for (const Image* prev = &nits; prev->width() > 1 || prev->height() > 1;) {
+// pixel itself; the levels above are the image in cd/m^2 box-filtered.
+struct AcuityPyramid {
+    std::vector<Image> levels; ///< pyramid levels 1, 2, ... (RGB, cd/m^2)
+    Image levelOfSample;       ///< the level to read, per foveal sample
+};
+
+AcuityPyramid acuityPyramid(const Image& scene, float toNits, const Image& fov,
+                            double pixelsPerDegree) {
+    AcuityPyramid a;
+    for (const Image* prev = &scene; prev->width() > 1 || prev->height() > 1;) {
         const int w = std::max(1, prev->width() / 2), h = std::max(1, prev->height() / 2);
-        Image next(w, h, 3);
+        // Level 1 scales the scene's samples to cd/m^2 as it reads them.
+        const float k = prev == &scene ? toNits : 1.0f;
+        Image next = Image::uninitialised(w, h, 3);
         parallelRows(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < w; ++x) {
@@ -370,50 +377,85 @@ void applyAcuity(Image& nits, const Image& fov, double pixelsPerDegree) {
                     for (int dy = 0; dy < 2; ++dy)
                         for (int dx = 0; dx < 2; ++dx)
                             s += prev->rgb(std::min(2 * x + dx, prev->width() - 1),
-                                           std::min(2 * y + dy, prev->height() - 1));
+                                           std::min(2 * y + dy, prev->height() - 1)) *
+                                 k;
                     next.setRgb(x, y, s * 0.25f);
                 }
         });
-        pyramid.push_back(std::move(next));
-        prev = &pyramid.back();
+        a.levels.push_back(std::move(next));
+        prev = &a.levels.back();
     }
-    const int maxLevel = int(pyramid.size());
     // The pyramid level is a function of the adaptation luminance, which is a foveal
     // quantity: evaluate it per foveal sample and interpolate the level per pixel.
-    Image levels(fov.width(), fov.height(), 1);
+    const auto maxLevel = double(a.levels.size());
+    a.levelOfSample = Image(fov.width(), fov.height(), 1);
     for (int y = 0; y < fov.height(); ++y)
         for (int x = 0; x < fov.width(); ++x) {
             const double cycles = std::max(0.5, visualAcuity(fov.at(x, y)));
-            levels.at(x, y) =
-                float(std::clamp(std::log2(pixelsPerDegree / (2 * cycles)), 0.0, double(maxLevel)));
+            a.levelOfSample.at(x, y) =
+                float(std::clamp(std::log2(pixelsPerDegree / (2 * cycles)), 0.0, maxLevel));
         }
-    parallelRows(
-        H,
-        [&](int r0, int r1) {
-            RowUpsampler levelRows(levels, W, H);
-            std::vector<RowUpsampler> levelImages;
-            for (const Image& p : pyramid) levelImages.emplace_back(p, W, H);
-            std::vector<float> level(static_cast<std::size_t>(W));
-            std::vector<std::vector<float>> rgb(pyramid.size() + 1,
-                                                std::vector<float>(std::size_t(W) * 3));
-            for (int y = r0; y < r1; ++y) {
-                levelRows.row(y, level.data());
-                float top = 0;
-                for (float l : level) top = std::max(top, l);
-                if (top <= 0.0f) continue; // the whole row is resolved at full resolution
-                const int needed = std::min(maxLevel, int(top) + 1);
-                for (int l = 1; l <= needed; ++l)
-                    levelImages[std::size_t(l - 1)].row(y, rgb[std::size_t(l)].data());
-                // Linear interpolation between levels as a sum over levels with tent weights
-                // max(0, 1 - |level - l|): unit-stride arithmetic, no per-pixel indexing.
-                float* row = nits.row(y);
-                std::copy_n(row, std::size_t(W) * 3, rgb[0].data());
-                std::fill_n(row, std::size_t(W) * 3, 0.0f);
-                for (int l = 0; l <= needed; ++l)
-                    accumulateLevel(rgb[std::size_t(l)].data(), level.data(), float(l), W, row);
-            }
-        },
-        64);
+    return a;
+}
+
+// Applies the acuity loss to rows of the image in cd/m^2, one thread's rows at a time.
+class AcuityRows {
+  public:
+    AcuityRows(const AcuityPyramid& a, int width, int height)
+        : m_levelRows(a.levelOfSample, width, height), m_level(std::size_t(width)),
+          m_rgb(a.levels.size() + 1, std::vector<float>(std::size_t(width) * 3)) {
+        for (const Image& p : a.levels) m_levelImages.emplace_back(p, width, height);
+    }
+    /// row (packed RGB, cd/m^2, row y) = the pyramid read at each pixel's level.
+    void apply(int y, float* row) {
+        const std::size_t W = m_level.size();
+        m_levelRows.row(y, m_level.data());
+        float top = 0;
+        for (float l : m_level) top = std::max(top, l);
+        if (top <= 0.0f) return; // the whole row is resolved at full resolution
+        const int needed = std::min(int(m_levelImages.size()), int(top) + 1);
+        for (int l = 1; l <= needed; ++l)
+            m_levelImages[std::size_t(l - 1)].row(y, m_rgb[std::size_t(l)].data());
+        // Linear interpolation between levels as a sum over levels with tent weights
+        // max(0, 1 - |level - l|): unit-stride arithmetic, no per-pixel indexing.
+        std::copy_n(row, W * 3, m_rgb[0].data());
+        std::fill_n(row, W * 3, 0.0f);
+        for (int l = 0; l <= needed; ++l)
+            accumulateLevel(m_rgb[std::size_t(l)].data(), m_level.data(), float(l), int(W), row);
+    }
+
+  private:
+    RowUpsampler m_levelRows;
+    std::vector<RowUpsampler> m_levelImages;
+    std::vector<float> m_level;
+    std::vector<std::vector<float>> m_rgb;
+};
+
+// row = keep * row + add * veil, per pixel (3 channels): the veil replaces a fraction of
+// each pixel by the glare of the others.
+CHIARO_AVX2_CLONES void addVeil(float* row, const float* veil, int width, float keep, float add) {
+    for (int x = 0; x < width; ++x)
+        for (int c = 0; c < 3; ++c) row[3 * x + c] = row[3 * x + c] * keep + veil[x] * add;
+}
+
+// Scotopic colour loss (pcond): below the top of the mesopic range the colour fades into
+// the scotopic luminance, completely below its bottom.
+void scotopicColourLoss(float* row, int width) {
+    for (int x = 0; x < width; ++x) {
+        const glm::vec3 c(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+        const float Lw = luminance(c);
+        if (Lw >= kTopMesopic) continue;
+        const glm::vec3 xyz = rec709ToXyz(c);
+        // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
+        const float scot =
+            xyz.x > 0 ? std::max(0.0f, xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) - 1.68f))
+                      : 0.0f;
+        const float inColour = Lw <= kBottomMesopic
+                                   ? 0.0f
+                                   : float((Lw - kBottomMesopic) / (kTopMesopic - kBottomMesopic));
+        const glm::vec3 out = c * inColour + glm::vec3((1 - inColour) * scot);
+        row[3 * x] = out.x, row[3 * x + 1] = out.y, row[3 * x + 2] = out.z;
+    }
 }
 
 } // namespace
@@ -469,71 +511,22 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     const float toNits = float(params.nitsPerUnit);
     const double ppd = double(W) / params.fovDegrees;
     const bool modifiesImage = params.acuity || params.veil || params.scotopic;
-    // The human-vision options change the image before mapping, so they work on a copy
-    // in cd/m^2; without them the scene is mapped as it is, scaled on the fly.
-    Image nits;
-    if (modifiesImage) {
-        nits = Image::uninitialised(W, H, 3);
-        parallelRows(H, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < W; ++x)
-                    for (int c = 0; c < 3; ++c)
-                        nits.row(y)[3 * x + c] = scene.row(y)[std::size_t(x) * ch + c] * toNits;
-        });
-    }
-    const Image& work = modifiesImage ? nits : scene;
-    const float workToNits = modifiesImage ? 1.0f : toNits;
     const FovealGrid grid = fovealGrid(W, H, ppd);
-    Image fov = fovealImage(work, grid, workToNits);
+    Image fov = fovealImage(scene, grid, toNits);
     // pcond's point samples, of the image as it is (before acuity and veil), as pcond reads
     // them from its input.
     const std::vector<float> points =
         params.samples == WardSamples::Pcond
-            ? pointSamples(work, workToNits,
-                           16 * std::size_t(grid.width) * std::size_t(grid.height))
+            ? pointSamples(scene, toNits, 16 * std::size_t(grid.width) * std::size_t(grid.height))
             : std::vector<float>();
-    if (params.acuity) applyAcuity(nits, fov, ppd);
-    // Veil and scotopic colour loss in one pass over the image (pcond's order: veil first).
+    // The human-vision options change the image before it is mapped: acuity, then the veil,
+    // then scotopic colour loss (pcond's order). They are applied row by row as the rows are
+    // mapped, from what they need of the whole image (the pyramid, the veil), which comes
+    // from the foveal samples before the veil is added to them.
+    const AcuityPyramid acuity =
+        params.acuity ? acuityPyramid(scene, toNits, fov, ppd) : AcuityPyramid();
     const float keep = float(1 - kVeilFraction), add = float(kVeilFraction);
     const Image veil = params.veil ? veilImage(fov, grid) : Image();
-    if (params.veil || params.scotopic) {
-        parallelRows(
-            H,
-            [&](int y0, int y1) {
-                std::optional<RowUpsampler> veilRows; // per block of 64 rows: its set-up is O(W)
-                if (params.veil) veilRows.emplace(veil, W, H);
-                std::vector<float> v(static_cast<std::size_t>(W));
-                for (int y = y0; y < y1; ++y) {
-                    float* row = nits.row(y);
-                    if (params.veil) {
-                        veilRows->row(y, v.data());
-                        for (int x = 0; x < W; ++x)
-                            for (int c = 0; c < 3; ++c)
-                                row[3 * x + c] = row[3 * x + c] * keep + v[std::size_t(x)] * add;
-                    }
-                    if (!params.scotopic) continue;
-                    for (int x = 0; x < W; ++x) {
-                        const glm::vec3 c(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
-                        const float Lw = luminance(c);
-                        if (Lw >= kTopMesopic) continue;
-                        const glm::vec3 xyz = rec709ToXyz(c);
-                        // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
-                        const float scot =
-                            xyz.x > 0
-                                ? std::max(0.0f, xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) -
-                                                          1.68f))
-                                : 0.0f;
-                        const float inColour =
-                            Lw <= kBottomMesopic
-                                ? 0.0f
-                                : float((Lw - kBottomMesopic) / (kTopMesopic - kBottomMesopic));
-                        const glm::vec3 out = c * inColour + glm::vec3((1 - inColour) * scot);
-                        row[3 * x] = out.x, row[3 * x + 1] = out.y, row[3 * x + 2] = out.z;
-                    }
-                }
-            },
-            64);
-    }
     if (params.veil)
         for (int y = 0; y < fov.height(); ++y)
             for (int x = 0; x < fov.width(); ++x)
@@ -561,7 +554,42 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
     const double tableHi =
         std::max({hi, lo * 2, tableLo * 2, mapping.linear ? 0.0 : std::exp(mapping.bmax)});
     const WardCurve curve = tabulate(mapping, tableLo, tableHi);
-    mapLuminance(work, workToNits * exposure, saturation, curve, encoder, out);
+    if (!modifiesImage)
+        return mapLuminance(scene, toNits * exposure, saturation, curve, encoder, out);
+    if (encoder)
+        out.encoded = encoder->allocate(W, H);
+    else
+        out.display = Image::uninitialised(W, H, 3);
+    parallelRows(
+        H,
+        [&](int y0, int y1) {
+            // Per block of 64 rows: the upsamplers' set-up is O(W).
+            std::optional<AcuityRows> acuityRows;
+            if (params.acuity) acuityRows.emplace(acuity, W, H);
+            std::optional<RowUpsampler> veilRows;
+            if (params.veil) veilRows.emplace(veil, W, H);
+            const auto w = static_cast<std::size_t>(W);
+            std::vector<float> row(3 * w), v(w), mapped(encoder ? 3 * w : 0);
+            for (int y = y0; y < y1; ++y) {
+                const float* src = scene.row(y);
+                for (int x = 0; x < W; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        row[std::size_t(3 * x + c)] = src[std::size_t(x) * ch + c] * toNits;
+                if (acuityRows) acuityRows->apply(y, row.data());
+                if (veilRows) {
+                    veilRows->row(y, v.data());
+                    addVeil(row.data(), v.data(), W, keep, add);
+                }
+                if (params.scotopic) scotopicColourLoss(row.data(), W);
+                float* dst = encoder ? mapped.data() : out.display.row(y);
+                if (saturation == 1.0f)
+                    detail::mapLuminanceRowPlain(row.data(), W, 3, exposure, curve, dst);
+                else
+                    detail::mapLuminanceRowSaturated(row.data(), W, 3, exposure, saturation, curve,
+                                                     dst);
+                if (encoder) encoder->encodeRowInto(dst, W, 3, y, out.encoded);
+            }
+        },
+        64);
 }
-
 } // namespace chiaro
