@@ -302,15 +302,6 @@ Image veilImage(const Image& fov, const FovealGrid& grid) {
     return veil;
 }
 
-// row += max(0, 1 - |level - l|) * rgb, per pixel (3 channels).
-CHIARO_AVX2_CLONES void accumulateLevel(const float* rgb, const float* level, float l, int width,
-                                        float* row) {
-    for (int x = 0; x < width; ++x) {
-        const float w = std::max(0.0f, 1.0f - std::fabs(level[x] - l));
-        for (int c = 0; c < 3; ++c) row[3 * x + c] += w * rgb[3 * x + c];
-    }
-}
-
 // Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
 // cycle of the finest frequency resolvable at its adaptation luminance.
 // Bilinear upsampling of a small image (foveal samples, a pyramid level) to W x H, one
@@ -331,6 +322,12 @@ class RowUpsampler {
     }
     /// Row y, `channels` floats per pixel, into out. Not thread-safe: one per thread.
     void row(int y, float* out) {
+        blendRows(y);
+        const int ch = m_low.channels();
+        for (std::size_t x = 0; x < m_x0.size(); ++x) sample(x, out + x * ch);
+    }
+    /// Prepares sample() for row y: the two low rows blended.
+    void blendRows(int y) {
         const float v =
             std::clamp((float(y) + 0.5f) * float(m_low.height()) / float(m_height) - 0.5f, 0.0f,
                        float(m_low.height() - 1));
@@ -339,12 +336,13 @@ class RowUpsampler {
         const float* a = m_low.row(y0);
         const float* b = m_low.row(y1);
         for (std::size_t i = 0; i < m_blend.size(); ++i) m_blend[i] = a[i] + ty * (b[i] - a[i]);
+    }
+    /// Pixel x of the row that blendRows prepared, `channels` floats into out.
+    void sample(std::size_t x, float* out) const {
         const int ch = m_low.channels();
-        for (std::size_t x = 0; x < m_x0.size(); ++x) {
-            const float* p = m_blend.data() + std::size_t(m_x0[x]) * ch;
-            const float* q = m_blend.data() + std::size_t(m_x1[x]) * ch;
-            for (int c = 0; c < ch; ++c) out[x * ch + c] = p[c] + m_t[x] * (q[c] - p[c]);
-        }
+        const float* p = m_blend.data() + std::size_t(m_x0[x]) * ch;
+        const float* q = m_blend.data() + std::size_t(m_x1[x]) * ch;
+        for (int c = 0; c < ch; ++c) out[c] = p[c] + m_t[x] * (q[c] - p[c]);
     }
 
   private:
@@ -402,8 +400,7 @@ AcuityPyramid acuityPyramid(const Image& scene, float toNits, const Image& fov,
 class AcuityRows {
   public:
     AcuityRows(const AcuityPyramid& a, int width, int height)
-        : m_levelRows(a.levelOfSample, width, height), m_level(std::size_t(width)),
-          m_rgb(a.levels.size() + 1, std::vector<float>(std::size_t(width) * 3)) {
+        : m_levelRows(a.levelOfSample, width, height), m_level(std::size_t(width)) {
         for (const Image& p : a.levels) m_levelImages.emplace_back(p, width, height);
     }
     /// row (packed RGB, cd/m^2, row y) = the pyramid read at each pixel's level.
@@ -413,22 +410,32 @@ class AcuityRows {
         float top = 0;
         for (float l : m_level) top = std::max(top, l);
         if (top <= 0.0f) return; // the whole row is resolved at full resolution
-        const int needed = std::min(int(m_levelImages.size()), int(top) + 1);
-        for (int l = 1; l <= needed; ++l)
-            m_levelImages[std::size_t(l - 1)].row(y, m_rgb[std::size_t(l)].data());
-        // Linear interpolation between levels as a sum over levels with tent weights
-        // max(0, 1 - |level - l|): unit-stride arithmetic, no per-pixel indexing.
-        std::copy_n(row, W * 3, m_rgb[0].data());
-        std::fill_n(row, W * 3, 0.0f);
-        for (int l = 0; l <= needed; ++l)
-            accumulateLevel(m_rgb[std::size_t(l)].data(), m_level.data(), float(l), int(W), row);
+        const int levels = int(m_levelImages.size());
+        const int needed = std::min(levels, int(top) + 1);
+        for (int l = 1; l <= needed; ++l) m_levelImages[std::size_t(l - 1)].blendRows(y);
+        // Linear interpolation between the two levels around the pixel's, with the tent
+        // weights max(0, 1 - |level - l|); each pixel samples only those two.
+        for (std::size_t x = 0; x < W; ++x) {
+            const float level = m_level[x];
+            const int lo = int(level);
+            if (level <= 0.0f) continue; // level 0: the pixel itself
+            float* px = row + 3 * x;
+            float a[3], b[3] = {0, 0, 0};
+            if (lo == 0)
+                std::copy_n(px, 3, a);
+            else
+                m_levelImages[std::size_t(lo - 1)].sample(x, a);
+            const float wa = std::max(0.0f, 1.0f - std::fabs(level - float(lo)));
+            const float wb = std::max(0.0f, 1.0f - std::fabs(level - float(lo + 1)));
+            if (lo < levels) m_levelImages[std::size_t(lo)].sample(x, b);
+            for (int c = 0; c < 3; ++c) px[c] = wa * a[c] + wb * b[c];
+        }
     }
 
   private:
     RowUpsampler m_levelRows;
     std::vector<RowUpsampler> m_levelImages;
     std::vector<float> m_level;
-    std::vector<std::vector<float>> m_rgb;
 };
 
 // row = keep * row + add * veil, per pixel (3 channels): the veil replaces a fraction of
@@ -439,23 +446,30 @@ CHIARO_AVX2_CLONES void addVeil(float* row, const float* veil, int width, float 
 }
 
 // Scotopic colour loss (pcond): below the top of the mesopic range the colour fades into
-// the scotopic luminance, completely below its bottom.
-void scotopicColourLoss(float* row, int width) {
+// the scotopic luminance, completely below its bottom. Photopic pixels (most of a lit
+// scene) are left as they are; the rest in float, so the loop vectorises.
+CHIARO_AVX2_CLONES void scotopicColourLoss(float* row, int width) {
+    const float bottom = float(kBottomMesopic), top = float(kTopMesopic);
+    const float perNit = float(1 / (kTopMesopic - kBottomMesopic));
     for (int x = 0; x < width; ++x) {
         const glm::vec3 c(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
         const float Lw = luminance(c);
-        if (Lw >= kTopMesopic) continue;
+        if (Lw >= top) continue;
         const glm::vec3 xyz = rec709ToXyz(c);
         // Scotopic luminance from XYZ (Larson's approximation, used by pcond).
         const float scot =
             xyz.x > 0 ? std::max(0.0f, xyz.y * (1.33f * (1.0f + (xyz.y + xyz.z) / xyz.x) - 1.68f))
                       : 0.0f;
-        const float inColour = Lw <= kBottomMesopic
-                                   ? 0.0f
-                                   : float((Lw - kBottomMesopic) / (kTopMesopic - kBottomMesopic));
+        const float inColour = Lw <= bottom ? 0.0f : (Lw - bottom) * perNit;
         const glm::vec3 out = c * inColour + glm::vec3((1 - inColour) * scot);
         row[3 * x] = out.x, row[3 * x + 1] = out.y, row[3 * x + 2] = out.z;
     }
+}
+
+// dst (packed RGB) = the pixels' R, G, B times k.
+CHIARO_AVX2_CLONES void scaleToRgb(const float* src, int width, int ch, float k, float* dst) {
+    for (int x = 0; x < width; ++x)
+        for (int c = 0; c < 3; ++c) dst[3 * x + c] = src[std::size_t(x) * ch + c] * k;
 }
 
 } // namespace
@@ -572,9 +586,7 @@ void wardHistogram(const Image& scene, const WardHistogramParams& params, float 
             std::vector<float> row(3 * w), v(w), mapped(encoder ? 3 * w : 0);
             for (int y = y0; y < y1; ++y) {
                 const float* src = scene.row(y);
-                for (int x = 0; x < W; ++x)
-                    for (int c = 0; c < 3; ++c)
-                        row[std::size_t(3 * x + c)] = src[std::size_t(x) * ch + c] * toNits;
+                scaleToRgb(src, W, ch, toNits, row.data());
                 if (acuityRows) acuityRows->apply(y, row.data());
                 if (veilRows) {
                     veilRows->row(y, v.data());
