@@ -5,6 +5,7 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/core/target_clones.h"
 #include "chiaro/tonemap/apply.h"
+#include "chiaro/tonemap/luminance_kernels.h"
 #include "chiaro/tonemap/tone_curves.h"
 
 #include <algorithm>
@@ -252,23 +253,32 @@ std::vector<float> pointSamples(const Image& img, float toNits, std::size_t coun
 Image fovealImage(const Image& nits, const FovealGrid& grid, float toNits) {
     const int fw = grid.width, fh = grid.height;
     Image fov(fw, fh, 1);
+    const int W = nits.width(), H = nits.height();
     parallelRows(fh, [&](int y0, int y1) {
-        for (int fy = y0; fy < y1; ++fy)
-            for (int fx = 0; fx < fw; ++fx) {
-                const int xa = int(std::int64_t(fx) * nits.width() / fw);
-                const int xb = std::max(xa + 1, int(std::int64_t(fx + 1) * nits.width() / fw));
-                const int ya = int(std::int64_t(fy) * nits.height() / fh);
-                const int yb = std::max(ya + 1, int(std::int64_t(fy + 1) * nits.height() / fh));
-                double sum = 0;
-                for (int y = ya; y < yb; ++y) {
+        // Per image row: its luminance once (a SIMD kernel), then each block's run of it.
+        std::vector<float> lum(static_cast<std::size_t>(W));
+        std::vector<double> sums(static_cast<std::size_t>(fw));
+        for (int fy = y0; fy < y1; ++fy) {
+            const int ya = int(std::int64_t(fy) * H / fh);
+            const int yb = std::max(ya + 1, int(std::int64_t(fy + 1) * H / fh));
+            std::fill(sums.begin(), sums.end(), 0.0);
+            for (int y = ya; y < yb; ++y) {
+                kernels::luminanceSpan(nits.row(y), W, nits.channels(), lum.data());
+                for (int fx = 0; fx < fw; ++fx) {
+                    const int xa = int(std::int64_t(fx) * W / fw);
+                    const int xb = std::max(xa + 1, int(std::int64_t(fx + 1) * W / fw));
                     float rowSum = 0;
-                    const float* row = nits.row(y);
-                    for (int x = xa; x < xb; ++x)
-                        rowSum += luminanceOf(row + std::size_t(x) * nits.channels());
-                    sum += rowSum;
+                    for (int x = xa; x < xb; ++x) rowSum += lum[std::size_t(x)];
+                    sums[std::size_t(fx)] += rowSum;
                 }
-                fov.at(fx, fy) = float(toNits * sum / double((xb - xa) * (yb - ya)));
             }
+            for (int fx = 0; fx < fw; ++fx) {
+                const int xa = int(std::int64_t(fx) * W / fw);
+                const int xb = std::max(xa + 1, int(std::int64_t(fx + 1) * W / fw));
+                fov.at(fx, fy) =
+                    float(toNits * sums[std::size_t(fx)] / double((xb - xa) * (yb - ya)));
+            }
+        }
     });
     return fov;
 }
@@ -352,6 +362,25 @@ class RowUpsampler {
     std::vector<float> m_t, m_blend;
 };
 
+// One row of the next pyramid level: dst (packed RGB, w pixels) = the mean of each 2 x 2
+// block of rows r0 and r1 (`ch` floats a pixel, `width` pixels, the last column repeated
+// where width is odd), each sample times k, summed in the block's reading order.
+CHIARO_AVX2_CLONES void boxDownRow(const float* r0, const float* r1, int width, int ch, float k,
+                                   int w, float* dst) {
+    for (int x = 0; x < w; ++x) {
+        const std::size_t a = std::size_t(2 * x) * ch,
+                          b = std::size_t(std::min(2 * x + 1, width - 1)) * ch;
+        for (int c = 0; c < 3; ++c) {
+            float s = 0;
+            s += r0[a + c] * k;
+            s += r0[b + c] * k;
+            s += r1[a + c] * k;
+            s += r1[b + c] * k;
+            dst[3 * x + c] = s * 0.25f;
+        }
+    }
+}
+
 // Acuity loss: each pixel reads the 2x2-box pyramid at the level whose cell is half a
 // cycle of the finest frequency resolvable at its adaptation luminance. Level 0 is the
 // pixel itself; the levels above are the image in cd/m^2 box-filtered.
@@ -370,15 +399,8 @@ AcuityPyramid acuityPyramid(const Image& scene, float toNits, const Image& fov,
         Image next = Image::uninitialised(w, h, 3);
         parallelRows(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < w; ++x) {
-                    glm::vec3 s(0);
-                    for (int dy = 0; dy < 2; ++dy)
-                        for (int dx = 0; dx < 2; ++dx)
-                            s += prev->rgb(std::min(2 * x + dx, prev->width() - 1),
-                                           std::min(2 * y + dy, prev->height() - 1)) *
-                                 k;
-                    next.setRgb(x, y, s * 0.25f);
-                }
+                boxDownRow(prev->row(2 * y), prev->row(std::min(2 * y + 1, prev->height() - 1)),
+                           prev->width(), prev->channels(), k, w, next.row(y));
         });
         a.levels.push_back(std::move(next));
         prev = &a.levels.back();
