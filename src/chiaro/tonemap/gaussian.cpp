@@ -48,11 +48,16 @@ void convolveVertical(const float* const* rows, const std::vector<float>& w, int
 void convolveHorizontal(const float* in, const std::vector<float>& w, int width, float* padded,
                         float* out) {
     const int r = int(w.size() / 2);
-    // Only the 2r border samples need the (slow, modulo) mirror; the rest is a copy.
-    for (int i = -r; i < 0; ++i) padded[i + r] = in[mirrorIndex(i, width)];
     std::copy_n(in, width, padded + r);
-    for (int i = width; i < width + r; ++i) padded[i + r] = in[mirrorIndex(i, width)];
-    kernels::convolveHorizontalSpan(padded + r, w.data(), r, width, out);
+    convolveHorizontalInPlace(padded + r, w, width, out);
+}
+
+void convolveHorizontalInPlace(float* p, const std::vector<float>& w, int width, float* out) {
+    const int r = int(w.size() / 2);
+    // Only the 2r border samples need the (slow, modulo) mirror.
+    for (int i = -r; i < 0; ++i) p[i] = p[mirrorIndex(i, width)];
+    for (int i = width; i < width + r; ++i) p[i] = p[mirrorIndex(i, width)];
+    kernels::convolveHorizontalSpan(p, w.data(), r, width, out);
 }
 
 void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch) {

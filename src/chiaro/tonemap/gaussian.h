@@ -26,6 +26,11 @@ void convolveVertical(const float* const* rows, const std::vector<float>& w, int
 void convolveHorizontal(const float* in, const std::vector<float>& w, int width, float* padded,
                         float* out);
 
+/// The same for a row that already lies in a padded buffer: p[0 .. width) are the samples
+/// and r floats before and after them are writable; they are filled with the mirrored
+/// samples first (no copy of the row).
+void convolveHorizontalInPlace(float* p, const std::vector<float>& w, int width, float* out);
+
 /// dst = src (1 channel) blurred with standard deviation sigma (pixels). dst is (re)used
 /// when it already has src's shape. `scratch` is an intermediate buffer, likewise reused.
 void gaussianBlur(const Image& src, float sigma, Image& dst, Image& scratch);

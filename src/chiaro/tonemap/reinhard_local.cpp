@@ -157,7 +157,7 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
     constexpr int kHalfRing = 3;
     const int lumRing = 2 * rmax + 1;
     struct Workspace {
-        std::vector<float> lum, halfRows, padded, halfTmp, halfPadded, line;
+        std::vector<float> lum, halfRows, halfTmp, line;
         std::vector<float> blurRows, factor, index, rowOut;
         std::vector<float*> rows; ///< row y of each blur, in blurRows
         std::vector<float> verticalRows;
@@ -178,15 +178,16 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         if (ws.factor.size() != w) {
             ws.lum.resize(std::size_t(lumRing) * w);
             ws.halfRows.resize(std::size_t(halfCount * kHalfRing) * hw);
-            ws.padded.resize(w + 2 * std::size_t(rmax));
-            ws.halfTmp.resize(hw), ws.halfPadded.resize(hw + 2 * std::size_t(rhalf));
+            ws.halfTmp.resize(hw + 2 * std::size_t(rhalf)); // padded for the horizontal pass
             ws.line.resize(hw);
             ws.blurRows.resize(blur.size() * w), ws.factor.resize(w), ws.index.resize(w);
             for (std::size_t i = 0; i < blur.size(); ++i)
                 ws.rows.push_back(ws.blurRows.data() + i * w);
-            ws.verticalRows.resize(fullTaps.size() * w);
+            // Padded by rmax on each side for the horizontal pass.
+            const std::size_t pw = w + 2 * std::size_t(rmax);
+            ws.verticalRows.resize(fullTaps.size() * pw);
             for (std::size_t i = 0; i < fullTaps.size(); ++i)
-                ws.vertical.push_back(ws.verticalRows.data() + i * w);
+                ws.vertical.push_back(ws.verticalRows.data() + i * pw + std::size_t(rmax));
             ws.rowOut.resize(3 * w);
             ws.scaleCounts.assign(std::size_t(params.scales), 0);
             ws.rowPtrs.resize(std::size_t(2 * std::max(rmax, rhalf) + 1));
@@ -215,9 +216,9 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                     const int r = int(b.kernel.size() / 2);
                     for (int k = -r; k <= r; ++k)
                         ws.rowPtrs[std::size_t(k + r)] = halfL.row(mirrorIndex(nextHalf + k, hH));
-                    convolveVertical(ws.rowPtrs.data(), b.kernel, hW, ws.halfTmp.data());
-                    convolveHorizontal(ws.halfTmp.data(), b.kernel, hW, ws.halfPadded.data(),
-                                       halfRow(b, nextHalf));
+                    float* v = ws.halfTmp.data() + rhalf;
+                    convolveVertical(ws.rowPtrs.data(), b.kernel, hW, v);
+                    convolveHorizontalInPlace(v, b.kernel, hW, halfRow(b, nextHalf));
                 }
         };
         // Row y of every blur: the full-resolution ones share one vertical pass.
@@ -242,7 +243,7 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
             for (std::size_t i = 0, j = 0; i < blur.size(); ++i) {
                 const Blur& b = blur[i];
                 if (b.half < 0) {
-                    convolveHorizontal(ws.vertical[j++], b.kernel, W, ws.padded.data(), ws.rows[i]);
+                    convolveHorizontalInPlace(ws.vertical[j++], b.kernel, W, ws.rows[i]);
                     continue;
                 }
                 const HalfRowPair p = halfRowsOf(y, hH);

@@ -13,7 +13,7 @@ namespace chiaro::kernels {
 ///        |V| > eps without the division, as bias[i] + V1 > 0 — or scales - 1 if none;
 ///   factor[x] = scale / (1 + v[i*][x])    (Ld / Lw of eq. 9 for saturation 1);
 ///   index[x]  = i* when `index` is not null.
-/// bias[i] = 2^phi a / s_i^2.
+/// bias[i] = 2^phi a / s_i^2; 1 <= scales <= 16.
 void selectScaleSpan(const float* const* v, const float* bias, int scales, float eps, float scale,
                      int width, float* factor, float* index);
 
