@@ -134,9 +134,13 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
     // except in images too small for half resolution).
     std::vector<const float*> fullTaps;
     std::vector<int> fullRadii;
-    for (const Blur& b : blur)
-        if (b.half < 0)
-            fullTaps.push_back(b.kernel.data()), fullRadii.push_back(int(b.kernel.size() / 2));
+    std::vector<const float*> halfTaps; // and the half-resolution ones, likewise
+    std::vector<int> halfRadii;
+    for (const Blur& b : blur) {
+        auto& taps = b.half < 0 ? fullTaps : halfTaps;
+        auto& radii = b.half < 0 ? fullRadii : halfRadii;
+        taps.push_back(b.kernel.data()), radii.push_back(int(b.kernel.size() / 2));
+    }
     const Image halfL = halfCount > 0 ? halfResolutionLuminance(scene, scale) : Image();
     const int hW = halfL.width(), hH = halfL.height();
     const float numerator = float(std::exp2(params.phi) * resolved.key);
@@ -157,7 +161,8 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
     constexpr int kHalfRing = 3;
     const int lumRing = 2 * rmax + 1;
     struct Workspace {
-        std::vector<float> lum, halfRows, halfTmp, line;
+        std::vector<float> lum, halfRows, halfVerticalRows, line;
+        std::vector<float*> halfVertical; ///< the half-resolution blurs' vertical pass
         std::vector<float> blurRows, factor, index, rowOut;
         std::vector<float*> rows; ///< row y of each blur, in blurRows
         std::vector<float> verticalRows;
@@ -178,7 +183,12 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         if (ws.factor.size() != w) {
             ws.lum.resize(std::size_t(lumRing) * w);
             ws.halfRows.resize(std::size_t(halfCount * kHalfRing) * hw);
-            ws.halfTmp.resize(hw + 2 * std::size_t(rhalf)); // padded for the horizontal pass
+            // Padded by rhalf on each side for the horizontal pass.
+            const std::size_t hpw = hw + 2 * std::size_t(rhalf);
+            ws.halfVerticalRows.resize(halfTaps.size() * hpw);
+            for (std::size_t i = 0; i < halfTaps.size(); ++i)
+                ws.halfVertical.push_back(ws.halfVerticalRows.data() + i * hpw +
+                                          std::size_t(rhalf));
             ws.line.resize(hw);
             ws.blurRows.resize(blur.size() * w), ws.factor.resize(w), ws.index.resize(w);
             for (std::size_t i = 0; i < blur.size(); ++i)
@@ -210,16 +220,28 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         };
         int nextHalf = halfCount ? halfRowsOf(y0, hH).a : 0;
         auto advanceHalf = [&](int upTo) {
-            for (; nextHalf <= upTo; ++nextHalf)
-                for (const Blur& b : blur) {
-                    if (b.half < 0) continue;
-                    const int r = int(b.kernel.size() / 2);
+            for (; nextHalf <= upTo; ++nextHalf) {
+                auto pointRows = [&](int r) {
                     for (int k = -r; k <= r; ++k)
                         ws.rowPtrs[std::size_t(k + r)] = halfL.row(mirrorIndex(nextHalf + k, hH));
-                    float* v = ws.halfTmp.data() + rhalf;
-                    convolveVertical(ws.rowPtrs.data(), b.kernel, hW, v);
-                    convolveHorizontalInPlace(v, b.kernel, hW, halfRow(b, nextHalf));
+                };
+                if (rhalf <= kernels::kMaxMultiRadius) {
+                    pointRows(rhalf);
+                    kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rhalf, halfTaps.data(),
+                                                       halfRadii.data(), int(halfTaps.size()), hW,
+                                                       ws.halfVertical.data());
+                } else { // more than the paper's 8 scales
+                    for (std::size_t j = 0; j < halfTaps.size(); ++j) {
+                        pointRows(halfRadii[j]);
+                        kernels::convolveVerticalSpan(ws.rowPtrs.data(), halfTaps[j], halfRadii[j],
+                                                      hW, ws.halfVertical[j]);
+                    }
                 }
+                for (const Blur& b : blur)
+                    if (b.half >= 0)
+                        convolveHorizontalInPlace(ws.halfVertical[std::size_t(b.half)], b.kernel,
+                                                  hW, halfRow(b, nextHalf));
+            }
         };
         // Row y of every blur: the full-resolution ones share one vertical pass.
         auto blurRows = [&](int y) {
