@@ -19,6 +19,7 @@ void* allocateLargeBytes(std::size_t bytes) {
     // block, small allocations then settle there, and a frame freed next to them no longer
     // merges into one free block; each new frame then grew the heap and met fresh pages
     // (a benchmark's heap grew by one 26 MB frame per Ward --human frame).
+    if (bytes > SIZE_MAX - 2 * kHuge - kHeader) throw std::bad_alloc(); // the sums below wrap
     const bool large = bytes >= kThreshold;
     const std::size_t rounded = large ? (bytes + kHuge - 1) / kHuge * kHuge : bytes;
     void* raw = std::malloc(rounded + kHeader + (large ? kHuge : 0));

@@ -37,3 +37,10 @@ TEST(LargeBuffer, FramesAreHugePageAlignedAndSmallBuffersPlain) {
     LargeBuffer<std::uint16_t> none = allocateLarge<std::uint16_t>(0);
     EXPECT_NE(none.get(), nullptr);
 }
+
+TEST(LargeBuffer, SizesThatWouldWrapAreRefused) {
+    // The block's size adds the alignment slack and the header: near SIZE_MAX that sum
+    // wraps to a few bytes, which malloc grants.
+    EXPECT_THROW(allocateLargeBytes(SIZE_MAX - (std::size_t(3) << 20)), std::bad_alloc);
+    EXPECT_THROW(allocateLargeBytes(SIZE_MAX), std::bad_alloc);
+}

@@ -18,7 +18,8 @@ void convolveVerticalSpan(const float* const* rows, const float* w, int r, int w
 /// y + R): out[j] as convolveVerticalSpan with taps w[j] of radius r[j] <= R would give,
 /// bit for bit. The rows are loaded once and their pair sums a_k + b_k shared, instead of
 /// loaded once per kernel. R <= kMaxMultiRadius.
-constexpr int kMaxMultiRadius = 16;
+/// (Reinhard local's widest half-resolution kernel, sigma_h 5.35 px, has radius 17.)
+constexpr int kMaxMultiRadius = 24;
 void convolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
                                int count, int width, float* const* out);
 
@@ -29,8 +30,9 @@ void convolveHorizontalSpan(const float* p, const float* w, int r, int width, fl
 /// A full-resolution row from a half-resolution one by 2x linear interpolation: pixel x
 /// sits at (x + 0.5) / 2 - 0.5 half-resolution pixels, so
 ///   out[2m] = 3/4 h[m] + 1/4 h[m - 1],   out[2m + 1] = 3/4 h[m] + 1/4 h[m + 1],
-/// with the edges repeated (out[0] = h[0]; the last odd pixel of an odd-width half row is
-/// h[m]). `width` is 2 halfWidth or 2 halfWidth - 1. Products rounded, then added (no FMA).
+/// with the edges repeated (out[0] = h[0]; where width = 2 halfWidth, the last pixel is
+/// h[halfWidth - 1]). `width` is 2 halfWidth or 2 halfWidth - 1. Products rounded, then added (no
+/// FMA).
 void upsample2xSpan(const float* h, int halfWidth, int width, float* out);
 
 } // namespace chiaro::kernels

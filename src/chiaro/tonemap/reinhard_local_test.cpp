@@ -30,6 +30,25 @@ TEST(ReinhardLocal, UniformImageMapsToLOverOnePlusL) {
             ASSERT_NEAR(r.display.at(x, y), L / (1 + L), 1e-5) << x << "," << y;
 }
 
+TEST(ReinhardLocal, TinyAndThinImagesAtEveryScaleCount) {
+    // Every path of the band walk: images too small for half resolution (all scales at
+    // full resolution, kernels wider than the image and than the shared vertical pass),
+    // odd sizes, a band shorter than the kernels, 1 to 16 scales. A uniform image has no
+    // contrast: L / (1 + L) everywhere.
+    for (const auto& [w, h] : {std::pair{1, 1}, {3, 2}, {7, 9}, {8, 8}, {1, 100}, {100, 1},
+                               {9, 70}, {65, 3}})
+        for (int scales : {1, 8, 16}) {
+            const Image img = makeImage(w, h, [](int, int) { return glm::vec3(2.0f); });
+            ReinhardLocalParams p;
+            p.key = 0.18, p.scales = scales;
+            const Image out = reinhardLocal(img, p, computeLuminanceStats(img));
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    ASSERT_NEAR(out.at(x, y), 0.18 / 1.18, 1e-5)
+                        << w << "x" << h << ", " << scales << " scales, at " << x << "," << y;
+        }
+}
+
 TEST(ReinhardLocal, DodgesAndBurnsAtAnEdge) {
     // Bright half next to dark half: near the edge the local average mixes both sides, so
     // the dark side right at the edge is darker than far away (a halo-free local contrast

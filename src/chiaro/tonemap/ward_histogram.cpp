@@ -440,7 +440,7 @@ class AcuityRows {
         for (std::size_t x = 0; x < W; ++x) {
             const float level = m_level[x];
             const int lo = int(level);
-            if (level <= 0.0f) continue; // level 0: the pixel itself
+            if (!(level > 0.0f)) continue; // level 0: the pixel itself (and NaN: no level)
             float* px = row + 3 * x;
             float a[3], b[3] = {0, 0, 0};
             if (lo == 0)
