@@ -46,7 +46,8 @@ struct Accumulators {
 // N pixels at `src` into the sums' lanes from `lane`; returns the number of bad pixels.
 template <class D, class V = hn::VFromD<D>>
 HWY_INLINE int Pixels(D d, const float* src, int channels, V delta, std::uint32_t dummyBin,
-                      Accumulators& acc, int lane, V& mn, V& mx, std::uint32_t* bins) {
+                      Accumulators& acc, int lane, V& mn, V& mx, std::uint32_t* bins,
+                      float* lumOut) {
     const hn::RebindToUnsigned<D> du;
     V r, g, b;
     LoadRgb(d, src, channels, r, g, b);
@@ -57,6 +58,7 @@ HWY_INLINE int Pixels(D d, const float* src, int channels, V delta, std::uint32_
                             hn::And(hn::Lt(g, inf), hn::Lt(b, inf)));
     const V lum = Luminance(d, r, g, b);
     const V l = hn::IfThenElseZero(ok, lum);
+    if (lumOut) hn::StoreU(l, d, lumOut);
     const V logs = hn::IfThenElseZero(ok, chiaro::HWY_NAMESPACE::FastLog(d, hn::Add(delta, l)));
     hn::Store(hn::Add(hn::Load(d, acc.sum + lane), l), d, acc.sum + lane);
     hn::Store(hn::Add(hn::Load(d, acc.logSum + lane), logs), d, acc.logSum + lane);
@@ -69,7 +71,7 @@ HWY_INLINE int Pixels(D d, const float* src, int channels, V delta, std::uint32_
 }
 
 RowLuminanceStats RowStats(const float* row, int width, int channels, float delta,
-                           std::uint32_t dummyBin, std::uint32_t* bins) {
+                           std::uint32_t dummyBin, std::uint32_t* bins, float* lum) {
     const hn::ScalableTag<float> d;
     const int N = int(hn::Lanes(d));
     constexpr int kMaxLanes = int(HWY_MAX_BYTES / sizeof(float));
@@ -81,15 +83,18 @@ RowLuminanceStats RowStats(const float* row, int width, int channels, float delt
     int x = 0;
     for (; x + N <= width; x += N)
         s.bad += Pixels(d, row + std::size_t(x) * channels, channels, vdelta, dummyBin, acc,
-                        x % kSumLanes, mn, mx, bins + x);
+                        x % kSumLanes, mn, mx, bins + x, lum ? lum + x : nullptr);
     if (x < width) { // the last pixels in one vector padded with bad (NaN) pixels
         HWY_ALIGN float tail[4 * kMaxLanes];
         std::uint32_t tailBins[kMaxLanes];
+        HWY_ALIGN float tailLum[kMaxLanes];
         std::fill(tail, tail + 4 * kMaxLanes, std::numeric_limits<float>::quiet_NaN());
         std::memcpy(tail, row + std::size_t(x) * channels,
                     sizeof(float) * std::size_t(width - x) * std::size_t(channels));
-        s.bad += Pixels(d, tail, channels, vdelta, dummyBin, acc, x % kSumLanes, mn, mx, tailBins) -
+        s.bad += Pixels(d, tail, channels, vdelta, dummyBin, acc, x % kSumLanes, mn, mx, tailBins,
+                        tailLum) -
                  (N - (width - x));
+        if (lum) std::memcpy(lum + x, tailLum, sizeof(float) * std::size_t(width - x));
         std::memcpy(bins + x, tailBins, sizeof(std::uint32_t) * std::size_t(width - x));
     }
     for (int k = 0; k < kSumLanes; ++k) s.sum += acc.sum[k], s.logSum += acc.logSum[k];
@@ -161,8 +166,8 @@ void scaleColourSpan(const float* src, int count, int channels, const float* fac
 }
 
 RowLuminanceStats rowLuminanceStats(const float* row, int width, int channels, float delta,
-                                    std::uint32_t dummyBin, std::uint32_t* bins) {
-    return HWY_DYNAMIC_DISPATCH(RowStats)(row, width, channels, delta, dummyBin, bins);
+                                    std::uint32_t dummyBin, std::uint32_t* bins, float* lum) {
+    return HWY_DYNAMIC_DISPATCH(RowStats)(row, width, channels, delta, dummyBin, bins, lum);
 }
 } // namespace chiaro::kernels
 #endif

@@ -23,8 +23,10 @@ struct RowLuminanceStats {
 /// bins[x] = L's histogram bin (LuminanceHistogram::binOf) for L > 0, and `dummyBin` for
 /// black and bad pixels. Sums run in sixteen float lanes, pixel x in lane x mod 16, added
 /// in lane order into doubles: the same bits on every target and for any split into rows.
+/// lum[x] = L of a good pixel (luminanceSpan's bits), 0 of a bad one, when lum is not null.
 RowLuminanceStats rowLuminanceStats(const float* row, int width, int channels, float delta,
-                                    std::uint32_t dummyBin, std::uint32_t* bins);
+                                    std::uint32_t dummyBin, std::uint32_t* bins,
+                                    float* lum = nullptr);
 
 /// out[x] = L of pixel x (as above, no validity test) for `count` pixels of `channels`
 /// (3 or 4) floats.

@@ -3,6 +3,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/parallel.h"
+#include "chiaro/core/target_clones.h"
 #include "chiaro/tonemap/luminance_kernels.h"
 
 #include <algorithm>
@@ -59,7 +60,32 @@ struct Partial {
 
 } // namespace
 
+namespace {
+LuminanceStats measure(const Image& image, const StatsOptions& options, Image* halfLuminance);
+} // namespace
+
 LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options) {
+    return measure(image, options, nullptr);
+}
+
+LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options,
+                                     Image& halfLuminance) {
+    return measure(image, options, &halfLuminance);
+}
+
+CHIARO_AVX2_CLONES void halfResolutionMean(const float* r0, const float* r1, int width,
+                                           float* dst) {
+    const int pairs = width / 2;
+    for (int x = 0; x < pairs; ++x)
+        dst[x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
+    if (width % 2) {
+        const int e = width - 1;
+        dst[pairs] = 0.25f * (r0[e] + r0[e] + r1[e] + r1[e]);
+    }
+}
+
+namespace {
+LuminanceStats measure(const Image& image, const StatsOptions& options, Image* halfLuminance) {
     if (image.channels() < 3) throw UsageError("luminance statistics need an RGB image");
     if (!(options.lowPercentile >= 0 && options.highPercentile <= 100 &&
           options.lowPercentile < options.highPercentile))
@@ -81,17 +107,27 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     const float delta = float(options.delta);
     const int ch = image.channels();
     const int W = image.width();
-    std::vector<std::uint8_t> badRows(static_cast<std::size_t>(image.height()), 0);
+    const int H = image.height();
+    std::vector<std::uint8_t> badRows(static_cast<std::size_t>(H), 0);
+    // The half-resolution luminance pairs rows 2k and 2k + 1; the blocks start at even rows.
+    static_assert(kRowsPerBlock % 2 == 0);
+    if (halfLuminance) *halfLuminance = Image::uninitialised((W + 1) / 2, (H + 1) / 2, 1);
     // Sums are reduced per fixed row block, in order: the same result for any thread count.
     const Partial total = deterministicReduceRows(
         image.height(), Partial{},
         [&](int y0, int y1) {
             Local& local = locals.local();
             std::vector<std::uint32_t> bins(static_cast<std::size_t>(W));
+            std::vector<float> lum[2];
+            if (halfLuminance) lum[0].resize(std::size_t(W)), lum[1].resize(std::size_t(W));
             Partial part;
             for (int y = y0; y < y1; ++y) {
+                float* l = halfLuminance ? lum[y % 2].data() : nullptr;
                 const kernels::RowLuminanceStats r = kernels::rowLuminanceStats(
-                    image.row(y), W, ch, delta, LuminanceHistogram::kBins, bins.data());
+                    image.row(y), W, ch, delta, LuminanceHistogram::kBins, bins.data(), l);
+                if (halfLuminance && (y % 2 == 1 || y == H - 1))
+                    halfResolutionMean(lum[0].data(), lum[y % 2].data(), W,
+                                       halfLuminance->row(y / 2));
                 part.logSum += r.logSum;
                 part.sum += r.sum;
                 local.min = std::min(local.min, r.min), local.max = std::max(local.max, r.max);
@@ -144,6 +180,7 @@ LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& opt
     if (s.bad.total() > 0) s.badRows = std::move(badRows);
     return s;
 }
+} // namespace
 
 namespace {
 // R, G and B finite and >= 0 (the sum is finite only when each is, and none is NaN).

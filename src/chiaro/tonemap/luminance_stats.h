@@ -82,6 +82,18 @@ struct LuminanceStats {
 /// (treat them with sanitize() before mapping).
 LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options = {});
 
+/// The same, and the luminance at half resolution as it passes, for the local operators
+/// that blur it (reinhard_local.h): halfLuminance becomes ceil(W/2) x ceil(H/2), one
+/// channel, each pixel the mean 0.25 (a + b + c + d) of a 2x2 block of L in reading order,
+/// the last column and row repeated where W or H is odd (halfResolutionMean's bits).
+/// Bad pixels count as L = 0 there.
+LuminanceStats computeLuminanceStats(const Image& image, const StatsOptions& options,
+                                     Image& halfLuminance);
+
+/// dst[x] = 0.25 (r0[2x] + r0[2x + 1] + r1[2x] + r1[2x + 1]) for x < ceil(width / 2), the
+/// last column repeated where width is odd: a row of the 2x2 means of two rows.
+void halfResolutionMean(const float* r0, const float* r1, int width, float* dst);
+
 /// The statistics as JSON, as `tonemap --stats-json` and the Python module report them:
 /// {pixels, log_average, delta, min, max, mean, low_percentile, high_percentile, low, high,
 /// dynamic_range_stops, robust_dynamic_range_stops, dynamic_range_decades, nan, inf,

@@ -1,8 +1,10 @@
 #include "chiaro/core/simd.h"
 #include "chiaro/testing/test_util.h"
+#include "chiaro/tonemap/luminance_kernels.h"
 #include "chiaro/tonemap/luminance_stats.h"
 
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <limits>
 #include <random>
@@ -127,4 +129,43 @@ TEST(LuminanceStatsKernels, EveryTargetGivesThePortableTargetsBits) {
             EXPECT_EQ(s.histogram.counts, reference.histogram.counts) << target;
         }
     }
+}
+
+TEST(LuminanceStats, HalfResolutionLuminanceOnTheWayIsThe2x2MeansBitForBit) {
+    // What Reinhard local blurs, measured by the statistics pass: the same statistics, and
+    // each half-resolution pixel the 2x2 mean of the luminance rows (last column and row
+    // repeated at odd sizes), bit for bit, RGB and RGBA.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> stops(-12.0f, 12.0f);
+    for (const auto& [w, h] : {std::pair{1, 1}, {3, 5}, {16, 17}, {33, 32}, {100, 37}})
+        for (int ch : {3, 4}) {
+            Image img(w, h, ch);
+            for (std::size_t i = 0; i < img.pixelCount() * std::size_t(ch); ++i)
+                img.data()[i] = std::exp2(stops(rng));
+            Image half;
+            const LuminanceStats with = computeLuminanceStats(img, {}, half);
+            const LuminanceStats without = computeLuminanceStats(img);
+            EXPECT_EQ(with.logAverage, without.logAverage);
+            EXPECT_EQ(with.min, without.min);
+            EXPECT_EQ(with.max, without.max);
+            EXPECT_EQ(with.histogram.counts, without.histogram.counts);
+            ASSERT_EQ(half.width(), (w + 1) / 2);
+            ASSERT_EQ(half.height(), (h + 1) / 2);
+            std::vector<float> l0(static_cast<std::size_t>(w)), l1(static_cast<std::size_t>(w)),
+                expected(std::size_t(half.width()));
+            for (int y = 0; y < half.height(); ++y) {
+                kernels::luminanceSpan(img.row(2 * y), w, ch, l0.data());
+                kernels::luminanceSpan(img.row(std::min(2 * y + 1, h - 1)), w, ch, l1.data());
+                halfResolutionMean(l0.data(), l1.data(), w, expected.data());
+                EXPECT_EQ(
+                    std::memcmp(half.row(y), expected.data(), sizeof(float) * expected.size()), 0)
+                    << w << "x" << h << ", " << ch << " channels, row " << y;
+            }
+            // The 2x2 mean itself: a constant block stays that constant.
+            const float a[3] = {2, 2, 2}, b[3] = {2, 2, 2};
+            float m[2];
+            halfResolutionMean(a, b, 3, m);
+            EXPECT_EQ(m[0], 2.0f);
+            EXPECT_EQ(m[1], 2.0f);
+        }
 }

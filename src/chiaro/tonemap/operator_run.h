@@ -33,6 +33,10 @@ struct OperatorRun {
     /// Per row, 1 where `scene` still holds bad pixels (a read-only input: mapGlobal cleans
     /// those rows span by span instead of toneMap copying the frame); null when clean.
     const std::vector<std::uint8_t>* dirtyRows = nullptr;
+    /// For an operator with OperatorInfo::halfLuminance: the scene's luminance at half
+    /// resolution from the statistics pass (computeLuminanceStats), its to consume; null
+    /// when the scene is not the image as measured (bad pixels cleaned, blue shift).
+    Image* halfLuminance = nullptr;
 
     const LuminanceStats& stats() const { return result.stats; }
     nlohmann::json& parameters() { return result.parameters; }

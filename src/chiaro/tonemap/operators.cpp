@@ -175,7 +175,11 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
     settings.validate(op);
 
     ToneMapResult r;
-    r.stats = computeLuminanceStats(input, settings.stats);
+    const OperatorInfo& info = operatorInfo(op);
+    Image halfLuminance; // measured with the statistics for the operators that blur it
+    r.stats = info.halfLuminance ? computeLuminanceStats(input, settings.stats, halfLuminance)
+                                 : computeLuminanceStats(input, settings.stats);
+    if (r.stats.bad.total() > 0 || settings.blueShift) halfLuminance = Image(); // not the scene
     const Image* scene = &input;
     Image cleaned;
     const std::optional<glsl::GlobalCurve> chosen = globalCurve(op, settings);
@@ -241,7 +245,6 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
             Image::view(mutableInput->data(), mutableInput->width(), mutableInput->height(), 3);
         out.reuseDisplay = true;
     }
-    const OperatorInfo& info = operatorInfo(op);
     OperatorRun run{.scene = *scene,
                     .settings = settings,
                     .exposure = float(std::exp2(settings.exposureEv)),
@@ -253,6 +256,7 @@ ToneMapResult toneMapImpl(const Image& input, Image* mutableInput, Operator op,
                     .result = r};
     if (chosen) run.global = resolveGlobalCurve(*chosen, given ? *given : frameLuminance(r.stats));
     if (cleanSpans && !r.stats.badRows.empty()) run.dirtyRows = &r.stats.badRows;
+    if (!halfLuminance.empty()) run.halfLuminance = &halfLuminance;
     auto& P = r.parameters;
     P["operator"] = info.name;
     P["exposure_ev"] = settings.exposureEv;

@@ -79,6 +79,9 @@ struct OperatorInfo {
     void (*apply)(OperatorRun&) = nullptr;
     /// A local operator the renderer runs as its own GPU passes (reinhard-local).
     bool gpuLocal = false;
+    /// It blurs the luminance at half resolution: the statistics pass measures that on the
+    /// way (OperatorRun::halfLuminance) instead of the operator reading the scene again.
+    bool halfLuminance = false;
     /// A global curve: the GPU renderer has it too.
     bool gpu() const { return curve != nullptr; }
     /// The renderer can tone-map with it: a global curve or a GPU local operator.

@@ -19,24 +19,24 @@ namespace chiaro {
 
 namespace {
 
-// d[x] = k (r0[2x] + r0[2x+1] + r1[2x] + r1[2x+1]) for the two luminance rows.
-CHIARO_AVX2_CLONES void boxRow(const float* r0, const float* r1, int w, float k, float* d) {
-    for (int x = 0; x < w; ++x) d[x] = k * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-}
-
-// Scaled luminance at half resolution, 2x2 box averages (edge pixels repeated).
-Image halfResolutionLuminance(const Image& scene, float scale) {
+// Scaled luminance at half resolution: 2x2 means (edge pixels repeated), then times
+// scale, as computeLuminanceStats gives them unscaled (the same bits either way).
+Image halfResolutionLuminance(const Image& scene, float scale, Image* measured) {
     const int W = scene.width(), H = scene.height(), ch = scene.channels();
     const int w = (W + 1) / 2, h = (H + 1) / 2;
-    Image half = Image::uninitialised(w, h, 1);
+    const bool given =
+        measured && measured->width() == w && measured->height() == h && measured->channels() == 1;
+    Image half = given ? std::move(*measured) : Image::uninitialised(w, h, 1);
     parallelRows(h, [&](int y0, int y1) {
-        std::vector<float> l0(std::size_t(W) + 1), l1(std::size_t(W) + 1);
+        std::vector<float> l0(static_cast<std::size_t>(W)), l1(static_cast<std::size_t>(W));
         for (int y = y0; y < y1; ++y) {
-            kernels::luminanceSpan(scene.row(2 * y), W, ch, l0.data());
-            kernels::luminanceSpan(scene.row(std::min(2 * y + 1, H - 1)), W, ch, l1.data());
-            l0[std::size_t(W)] = l0[std::size_t(W) - 1],
-            l1[std::size_t(W)] = l1[std::size_t(W) - 1];
-            boxRow(l0.data(), l1.data(), w, 0.25f * scale, half.row(y));
+            float* d = half.row(y);
+            if (!given) {
+                kernels::luminanceSpan(scene.row(2 * y), W, ch, l0.data());
+                kernels::luminanceSpan(scene.row(std::min(2 * y + 1, H - 1)), W, ch, l1.data());
+                halfResolutionMean(l0.data(), l1.data(), W, d);
+            }
+            for (int x = 0; x < w; ++x) d[x] *= scale;
         }
     });
     return half;
@@ -95,7 +95,8 @@ void ReinhardLocalParams::validate() const {
 
 void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                    const LuminanceStats& stats, float exposure, float saturation,
-                   ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out) {
+                   ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out,
+                   Image* halfLuminance) {
     params.validate();
     ReinhardParams global;
     global.key = params.key;
@@ -141,7 +142,8 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         auto& radii = b.half < 0 ? fullRadii : halfRadii;
         taps.push_back(b.kernel.data()), radii.push_back(int(b.kernel.size() / 2));
     }
-    const Image halfL = halfCount > 0 ? halfResolutionLuminance(scene, scale) : Image();
+    const Image halfL =
+        halfCount > 0 ? halfResolutionLuminance(scene, scale, halfLuminance) : Image();
     const int hW = halfL.width(), hH = halfL.height();
     const float numerator = float(std::exp2(params.phi) * resolved.key);
     const float eps = float(params.epsilon);

@@ -39,8 +39,13 @@ Image reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                     ReinhardLocalReport* report = nullptr);
 
 /// Same, writing to `out.display`, or straight to `out.encoded` row by row with an encoder.
+/// `halfLuminance`, when given, is the scene's luminance at half resolution as the
+/// statistics pass measured it (computeLuminanceStats with halfLuminance, a scene without
+/// bad pixels): it saves a pass over the scene, gives the same bits, and is consumed
+/// (scaled in place).
 void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
                    const LuminanceStats& stats, float exposure, float saturation,
-                   ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out);
+                   ReinhardLocalReport* report, const DisplayEncoder* encoder, DisplayOutput& out,
+                   Image* halfLuminance = nullptr);
 
 } // namespace chiaro

@@ -35,8 +35,8 @@ TEST(ReinhardLocal, TinyAndThinImagesAtEveryScaleCount) {
     // full resolution, kernels wider than the image and than the shared vertical pass),
     // odd sizes, a band shorter than the kernels, 1 to 16 scales. A uniform image has no
     // contrast: L / (1 + L) everywhere.
-    for (const auto& [w, h] : {std::pair{1, 1}, {3, 2}, {7, 9}, {8, 8}, {1, 100}, {100, 1},
-                               {9, 70}, {65, 3}})
+    for (const auto& [w, h] :
+         {std::pair{1, 1}, {3, 2}, {7, 9}, {8, 8}, {1, 100}, {100, 1}, {9, 70}, {65, 3}})
         for (int scales : {1, 8, 16}) {
             const Image img = makeImage(w, h, [](int, int) { return glm::vec3(2.0f); });
             ReinhardLocalParams p;
@@ -197,5 +197,33 @@ TEST(ReinhardLocal, ScaleChoiceIsTheFirstScaleWithContrastOnEveryTarget) {
                                  idx.data());
         EXPECT_EQ(std::memcmp(f.data(), factor.data(), sizeof(float) * f.size()), 0) << target;
         EXPECT_EQ(std::memcmp(idx.data(), index.data(), sizeof(float) * idx.size()), 0) << target;
+    }
+}
+
+TEST(ReinhardLocal, ToneMapWithTheStatisticsHalfLuminanceGivesTheSameBytes) {
+    // toneMap hands Reinhard local the half-resolution luminance that the statistics pass
+    // measured; the operator on its own computes it from the scene. The same 8-bit codes,
+    // and with a bad pixel (toneMap cleans a copy, the measured luminance is not used) the
+    // codes of the operator on the cleaned scene with the statistics of the scene as read.
+    Image img = makeImage(301, 203, [](int x, int y) {
+        float v = 0.05f + 0.02f * float(x % 7) + ((x / 40 + y / 40) % 2 ? 0.5f : 0.0f);
+        if ((x - 220) * (x - 220) + (y - 60) * (y - 60) < 200) v = 40.0f;
+        return glm::vec3(v * (1 + 0.002f * y), v, v * (1.2f - 0.001f * x));
+    });
+    const EncodeOptions srgb8;
+    for (int bad = 0; bad < 2; ++bad) {
+        if (bad) img.at(10, 10, 1) = -1.0f;
+        ToneMapSettings s;
+        const ToneMapResult r = toneMap(img, Operator::ReinhardLocal, s, &srgb8);
+        Image clean = img.clone();
+        sanitize(clean);
+        const LuminanceStats st = computeLuminanceStats(img); // as measured, bad pixels out
+        const DisplayEncoder encoder(srgb8);
+        DisplayOutput out;
+        reinhardLocal(clean, s.reinhardLocal, st, 1, 1, nullptr, &encoder, out);
+        const std::size_t n = std::size_t(img.width()) * std::size_t(img.height()) * 3;
+        ASSERT_TRUE(r.encoded.bytes8 && out.encoded.bytes8);
+        EXPECT_EQ(std::memcmp(r.encoded.bytes8.get(), out.encoded.bytes8.get(), n), 0)
+            << (bad ? "with" : "without") << " a bad pixel";
     }
 }

@@ -22,7 +22,7 @@ OperatorInfo reinhardLocalOperator() {
                 const ReinhardLocalParams& p = run.settings.reinhardLocal;
                 ReinhardLocalReport rep;
                 reinhardLocal(run.scene, p, run.stats(), run.exposure, run.saturation, &rep,
-                              run.encoder, run.out);
+                              run.encoder, run.out, run.halfLuminance);
                 run.streamed = true;
                 auto& P = run.parameters();
                 P["key"] = rep.resolved.key;
@@ -33,6 +33,7 @@ OperatorInfo reinhardLocalOperator() {
                 P["scale_histogram"] = rep.scaleHistogram;
             },
         .gpuLocal = true,
+        .halfLuminance = true,
     };
 }
 
