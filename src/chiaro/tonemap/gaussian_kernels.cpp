@@ -149,7 +149,10 @@ void convolveHorizontalSpan(const float* p, const float* w, int r, int width, fl
 
 void convolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
                                int count, int width, float* const* out) {
-    HWY_DYNAMIC_DISPATCH(ConvolveVerticalMultiSpan)(rows, R, w, r, count, width, out);
+    if (R <= kMaxMultiRadius)
+        return HWY_DYNAMIC_DISPATCH(ConvolveVerticalMultiSpan)(rows, R, w, r, count, width, out);
+    for (int j = 0; j < count; ++j) // kernel j's 2 r_j + 1 rows are the middle of the 2R + 1
+        convolveVerticalSpan(rows + (R - r[j]), w[j], r[j], width, out[j]);
 }
 
 void upsample2xSpan(const float* h, int halfWidth, int width, float* out) {

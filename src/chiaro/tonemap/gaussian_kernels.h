@@ -17,8 +17,9 @@ void convolveVerticalSpan(const float* const* rows, const float* w, int r, int w
 /// The vertical pass of `count` kernels at once over the same 2R + 1 rows (rows y - R ..
 /// y + R): out[j] as convolveVerticalSpan with taps w[j] of radius r[j] <= R would give,
 /// bit for bit. The rows are loaded once and their pair sums a_k + b_k shared, instead of
-/// loaded once per kernel. R <= kMaxMultiRadius.
-/// (Reinhard local's widest half-resolution kernel, sigma_h 5.35 px, has radius 17.)
+/// loaded once per kernel. Any R: the pair sums are held for R <= kMaxMultiRadius (Reinhard
+/// local's widest half-resolution kernel at its 8 scales, sigma_h 5.35 px, has radius 17);
+/// wider (more scales, tiny images) it makes one pass per kernel.
 constexpr int kMaxMultiRadius = 24;
 void convolveVerticalMultiSpan(const float* const* rows, int R, const float* const* w, const int* r,
                                int count, int width, float* const* out);

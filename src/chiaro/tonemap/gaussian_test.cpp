@@ -133,35 +133,40 @@ TEST(Gaussian, UpsamplingGivesThePortableTargetsBitsOnEveryTarget) {
 }
 
 TEST(Gaussian, SharedVerticalPassEqualsOnePassPerKernelOnEveryTarget) {
-    // Reinhard local's five full-resolution scales through one shared vertical pass give
-    // the bits of five separate passes, on every target.
+    // Reinhard local's five full-resolution scales and its four half-resolution ones (the
+    // widest of radius 17) through one shared vertical pass give the bits of separate
+    // passes, on every target; so do kernels wider than the pass holds (one pass each).
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> stops(-20.0f, 20.0f);
-    const int width = 1003, R = 5;
-    std::vector<std::vector<float>> rows(2 * R + 1, std::vector<float>(width));
-    for (auto& row : rows)
-        for (float& v : row) v = std::exp2(stops(rng));
-    std::vector<const float*> rowPtrs;
-    for (const auto& row : rows) rowPtrs.push_back(row.data());
-    std::vector<std::vector<float>> taps;
-    for (float sigma : {0.25f, 0.4f, 0.64f, 1.02f, 1.64f}) taps.push_back(gaussianKernel(sigma));
-    std::vector<const float*> w;
-    std::vector<int> r;
-    for (const auto& t : taps) w.push_back(t.data()), r.push_back(int(t.size() / 2));
-    ASSERT_EQ(r.back(), R);
-    for (const std::string& target : simdTargets()) {
-        const ForceSimdTarget force(target);
-        std::vector<std::vector<float>> out(taps.size(), std::vector<float>(width));
-        std::vector<float*> outPtrs;
-        for (auto& o : out) outPtrs.push_back(o.data());
-        kernels::convolveVerticalMultiSpan(rowPtrs.data(), R, w.data(), r.data(), int(w.size()),
-                                           width, outPtrs.data());
-        for (std::size_t j = 0; j < taps.size(); ++j) {
-            std::vector<float> one(width);
-            kernels::convolveVerticalSpan(rowPtrs.data() + (R - r[j]), w[j], r[j], width,
-                                          one.data());
-            EXPECT_EQ(std::memcmp(one.data(), out[j].data(), sizeof(float) * one.size()), 0)
-                << target << ", kernel " << j;
+    const int width = 1003;
+    const std::vector<std::vector<float>> sets = {
+        {0.25f, 0.4f, 0.64f, 1.02f, 1.64f}, {1.1f, 2.0f, 3.3f, 5.35f}, {0.4f, 3.3f, 10.0f}};
+    for (const std::vector<float>& sigmas : sets) {
+        std::vector<std::vector<float>> taps;
+        for (float sigma : sigmas) taps.push_back(gaussianKernel(sigma));
+        std::vector<const float*> w;
+        std::vector<int> r;
+        for (const auto& t : taps) w.push_back(t.data()), r.push_back(int(t.size() / 2));
+        const int R = r.back();
+        std::vector<std::vector<float>> rows(std::size_t(2 * R + 1), std::vector<float>(width));
+        for (auto& row : rows)
+            for (float& v : row) v = std::exp2(stops(rng));
+        std::vector<const float*> rowPtrs;
+        for (const auto& row : rows) rowPtrs.push_back(row.data());
+        for (const std::string& target : simdTargets()) {
+            const ForceSimdTarget force(target);
+            std::vector<std::vector<float>> out(taps.size(), std::vector<float>(width));
+            std::vector<float*> outPtrs;
+            for (auto& o : out) outPtrs.push_back(o.data());
+            kernels::convolveVerticalMultiSpan(rowPtrs.data(), R, w.data(), r.data(), int(w.size()),
+                                               width, outPtrs.data());
+            for (std::size_t j = 0; j < taps.size(); ++j) {
+                std::vector<float> one(width);
+                kernels::convolveVerticalSpan(rowPtrs.data() + (R - r[j]), w[j], r[j], width,
+                                              one.data());
+                EXPECT_EQ(std::memcmp(one.data(), out[j].data(), sizeof(float) * one.size()), 0)
+                    << target << ", radius " << R << ", kernel " << j;
+            }
         }
     }
 }

@@ -161,11 +161,11 @@ TEST(LuminanceStats, HalfResolutionLuminanceOnTheWayIsThe2x2MeansBitForBit) {
                     std::memcmp(half.row(y), expected.data(), sizeof(float) * expected.size()), 0)
                     << w << "x" << h << ", " << ch << " channels, row " << y;
             }
-            // The 2x2 mean itself: a constant block stays that constant.
-            const float a[3] = {2, 2, 2}, b[3] = {2, 2, 2};
-            float m[2];
-            halfResolutionMean(a, b, 3, m);
-            EXPECT_EQ(m[0], 2.0f);
-            EXPECT_EQ(m[1], 2.0f);
         }
+    // The 2x2 mean itself, known values: (1 + 2 + 3 + 4) / 4, the odd column repeated.
+    const float a[3] = {1, 2, 5}, b[3] = {3, 4, 7};
+    float m[2];
+    halfResolutionMean(a, b, 3, m);
+    EXPECT_EQ(m[0], 2.5f);
+    EXPECT_EQ(m[1], 6.0f);
 }

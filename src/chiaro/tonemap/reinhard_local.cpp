@@ -131,8 +131,7 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
             rhalf = std::max(rhalf, int(b.kernel.size() / 2));
         }
     }
-    // The full-resolution kernels, for the shared vertical pass (sigma < 2 px: radius <= 6,
-    // except in images too small for half resolution).
+    // The full-resolution kernels, for the shared vertical pass.
     std::vector<const float*> fullTaps;
     std::vector<int> fullRadii;
     std::vector<const float*> halfTaps; // and the half-resolution ones, likewise
@@ -223,22 +222,11 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         int nextHalf = halfCount ? halfRowsOf(y0, hH).a : 0;
         auto advanceHalf = [&](int upTo) {
             for (; nextHalf <= upTo; ++nextHalf) {
-                auto pointRows = [&](int r) {
-                    for (int k = -r; k <= r; ++k)
-                        ws.rowPtrs[std::size_t(k + r)] = halfL.row(mirrorIndex(nextHalf + k, hH));
-                };
-                if (rhalf <= kernels::kMaxMultiRadius) {
-                    pointRows(rhalf);
-                    kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rhalf, halfTaps.data(),
-                                                       halfRadii.data(), int(halfTaps.size()), hW,
-                                                       ws.halfVertical.data());
-                } else { // more than the paper's 8 scales
-                    for (std::size_t j = 0; j < halfTaps.size(); ++j) {
-                        pointRows(halfRadii[j]);
-                        kernels::convolveVerticalSpan(ws.rowPtrs.data(), halfTaps[j], halfRadii[j],
-                                                      hW, ws.halfVertical[j]);
-                    }
-                }
+                for (int k = -rhalf; k <= rhalf; ++k)
+                    ws.rowPtrs[std::size_t(k + rhalf)] = halfL.row(mirrorIndex(nextHalf + k, hH));
+                kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rhalf, halfTaps.data(),
+                                                   halfRadii.data(), int(halfTaps.size()), hW,
+                                                   ws.halfVertical.data());
                 for (const Blur& b : blur)
                     if (b.half >= 0)
                         convolveHorizontalInPlace(ws.halfVertical[std::size_t(b.half)], b.kernel,
@@ -248,29 +236,18 @@ void reinhardLocal(const Image& scene, const ReinhardLocalParams& params,
         // Row y of every blur: the full-resolution ones share one vertical pass.
         auto blurRows = [&](int y) {
             advanceLum(y + rmax);
-            if (halfCount) advanceHalf(halfRowsOf(y, hH).b);
-            auto pointRows = [&](int r) {
-                for (int k = -r; k <= r; ++k) ws.rowPtrs[std::size_t(k + r)] = lumRow(y + k);
-            };
-            if (rmax <= kernels::kMaxMultiRadius) {
-                pointRows(rmax);
-                kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rmax, fullTaps.data(),
-                                                   fullRadii.data(), int(fullTaps.size()), W,
-                                                   ws.vertical.data());
-            } else { // tiny images, every scale at full resolution
-                for (std::size_t j = 0; j < fullTaps.size(); ++j) {
-                    pointRows(fullRadii[j]);
-                    kernels::convolveVerticalSpan(ws.rowPtrs.data(), fullTaps[j], fullRadii[j], W,
-                                                  ws.vertical[j]);
-                }
-            }
+            const HalfRowPair p = halfCount ? halfRowsOf(y, hH) : HalfRowPair{};
+            if (halfCount) advanceHalf(p.b);
+            for (int k = -rmax; k <= rmax; ++k) ws.rowPtrs[std::size_t(k + rmax)] = lumRow(y + k);
+            kernels::convolveVerticalMultiSpan(ws.rowPtrs.data(), rmax, fullTaps.data(),
+                                               fullRadii.data(), int(fullTaps.size()), W,
+                                               ws.vertical.data());
             for (std::size_t i = 0, j = 0; i < blur.size(); ++i) {
                 const Blur& b = blur[i];
                 if (b.half < 0) {
                     convolveHorizontalInPlace(ws.vertical[j++], b.kernel, W, ws.rows[i]);
                     continue;
                 }
-                const HalfRowPair p = halfRowsOf(y, hH);
                 lerpRows(halfRow(b, p.a), halfRow(b, p.b), p.t, hW, ws.line.data());
                 kernels::upsample2xSpan(ws.line.data(), hW, W, ws.rows[i]);
             }

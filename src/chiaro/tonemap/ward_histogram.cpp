@@ -250,33 +250,42 @@ std::vector<float> pointSamples(const Image& img, float toNits, std::size_t coun
 }
 
 // Box average of the luminance (times `toNits`) over the foveal grid's blocks.
+// The pixels [first, last) of block i of `blocks` equal blocks over n pixels (never empty).
+struct BlockRange {
+    int first, last;
+};
+BlockRange blockRange(int i, int blocks, int n) {
+    const int first = int(std::int64_t(i) * n / blocks);
+    return {first, std::max(first + 1, int(std::int64_t(i + 1) * n / blocks))};
+}
+
 Image fovealImage(const Image& nits, const FovealGrid& grid, float toNits) {
     const int fw = grid.width, fh = grid.height;
     Image fov(fw, fh, 1);
     const int W = nits.width(), H = nits.height();
+    std::vector<BlockRange> columns;
+    for (int fx = 0; fx < fw; ++fx) columns.push_back(blockRange(fx, fw, W));
     parallelRows(fh, [&](int y0, int y1) {
         // Per image row: its luminance once (a SIMD kernel), then each block's run of it.
         std::vector<float> lum(static_cast<std::size_t>(W));
         std::vector<double> sums(static_cast<std::size_t>(fw));
         for (int fy = y0; fy < y1; ++fy) {
-            const int ya = int(std::int64_t(fy) * H / fh);
-            const int yb = std::max(ya + 1, int(std::int64_t(fy + 1) * H / fh));
+            const BlockRange rows = blockRange(fy, fh, H);
             std::fill(sums.begin(), sums.end(), 0.0);
-            for (int y = ya; y < yb; ++y) {
+            for (int y = rows.first; y < rows.last; ++y) {
                 kernels::luminanceSpan(nits.row(y), W, nits.channels(), lum.data());
                 for (int fx = 0; fx < fw; ++fx) {
-                    const int xa = int(std::int64_t(fx) * W / fw);
-                    const int xb = std::max(xa + 1, int(std::int64_t(fx + 1) * W / fw));
                     float rowSum = 0;
-                    for (int x = xa; x < xb; ++x) rowSum += lum[std::size_t(x)];
+                    for (int x = columns[std::size_t(fx)].first; x < columns[std::size_t(fx)].last;
+                         ++x)
+                        rowSum += lum[std::size_t(x)];
                     sums[std::size_t(fx)] += rowSum;
                 }
             }
             for (int fx = 0; fx < fw; ++fx) {
-                const int xa = int(std::int64_t(fx) * W / fw);
-                const int xb = std::max(xa + 1, int(std::int64_t(fx + 1) * W / fw));
-                fov.at(fx, fy) =
-                    float(toNits * sums[std::size_t(fx)] / double((xb - xa) * (yb - ya)));
+                const BlockRange c = columns[std::size_t(fx)];
+                fov.at(fx, fy) = float(toNits * sums[std::size_t(fx)] /
+                                       double((c.last - c.first) * (rows.last - rows.first)));
             }
         }
     });
