@@ -18,7 +18,7 @@ float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
   cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl" "$here/common/hdr_display.glsl"
-  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl"
+  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -65,6 +65,10 @@ void main() {
                  pqEncode(100.0) + pqDecode(0.5));
     v[15] = vec4(diskShadow(c, normalize(c), -normalize(c), 0.1),
                  diskFormFactor(c, normalize(c), -normalize(c), 0.1), 0.0, 1.0);
+    vec4 l16[16];
+    for (int i = 0; i < 16; ++i) l16[i] = vec4(c, 0.0);
+    Sh16Basis y16 = sh16Basis(normalize(c));
+    v[16] = vec4(prtIrradiance(l16, y16.a, y16.b, y16.c, y16.d), y16.d.w);
 }
 GLSL
 } >"$work/shared.comp"

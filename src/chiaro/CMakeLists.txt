@@ -79,7 +79,7 @@ target_link_libraries(chiaro_scene PUBLIC chiaro_core
 # Environment maps and the sky (CPU): layouts, SH9 irradiance, GGX prefiltering, the DFG
 # table, Preetham's sky; the reference the GPU environment pass is tested against.
 add_library(chiaro_env STATIC env/environment.cpp env/cube_map.cpp env/sh9.cpp
-  env/prefilter.cpp env/sky.cpp)
+  env/prefilter.cpp env/sky.cpp env/sh.cpp)
 target_link_libraries(chiaro_env PUBLIC chiaro_core chiaro_io chiaro_scene)
 
 # HDR texel encodings (shaders/common/hdr_encodings.glsl on the CPU), their error
@@ -107,7 +107,7 @@ pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3f)
 target_link_libraries(chiaro_hdr PUBLIC chiaro_core chiaro_io chiaro_tonemap PRIVATE PkgConfig::FFTW)
 
 add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp
-  ao/disks.cpp)
+  ao/disks.cpp ao/prt.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 
 # GPU: shaders under shaders/ are embedded into the library at build time.
@@ -228,8 +228,8 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
-  chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp)
+  chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp env/sh_test.cpp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
-    ao/disks_test.cpp
+    ao/disks_test.cpp ao/prt_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()
