@@ -292,7 +292,7 @@ void writeVertexBake(const AoCommand::Options& o, const BakePlan& plan, const Me
     const MeshExport view{
         mesh.positions, mesh.normals, mesh.uvs,
         mesh.triangles, ao,           withBent ? bent : std::span<const glm::vec3>(),
-        nullptr};
+        nullptr,        {},           {}};
     if (plan.ext == ".ply")
         files.write(temp, [&](const fs::path& p) {
             writePly(p, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
@@ -349,7 +349,7 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
             });
         if (!o.gltf.empty()) {
             const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
-                                  &maps.ao};
+                                  &maps.ao,       {},           {}};
             files.write(temp[k++], [&](const fs::path& p) { writeGltf(p, view); });
         }
         extra = {{"mode", "texel"},

@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
+#include <glm/vec4.hpp>
 #include <iterator>
 #include <sstream>
 #include <tiny_gltf.h>
@@ -28,6 +30,11 @@ void checkSizes(const MeshExport& m) {
     if (!ok(m.normals.size()) || !ok(m.uvs.size()) || !ok(m.ao.size()) || !ok(m.bent.size()))
         throw Error("mesh export: an attribute does not have one value per vertex");
     if (m.occlusionMap && m.uvs.empty()) throw Error("mesh export: an AO map needs UVs");
+    for (const VertexProperty& e : m.extra)
+        if (e.components < 1 || e.values.size() != n * std::size_t(e.components) || e.name.empty())
+            throw Error(fmt::format("mesh export: the attribute '{}' does not have {} values per "
+                                    "vertex",
+                                    e.name, e.components));
 }
 
 template <class T>
@@ -62,29 +69,42 @@ std::vector<unsigned char> pngBytes(const Image& image) {
 void writePly(const fs::path& path, const MeshExport& m, PlyFormat format) {
     checkSizes(m);
     const bool hasAo = !m.ao.empty(), hasBent = !m.bent.empty(), hasN = !m.normals.empty();
-    std::string out = fmt::format(
-        "ply\nformat {} 1.0\ncomment chiaro: ambient occlusion (accessibility, 1 = open) and "
-        "bent normals\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
-        format == PlyFormat::Binary ? "binary_little_endian" : "ascii", m.positions.size());
+    std::string out = fmt::format("ply\nformat {} 1.0\n",
+                                  format == PlyFormat::Binary ? "binary_little_endian" : "ascii");
+    if (m.comments.empty())
+        out += "comment chiaro: ambient occlusion (accessibility, 1 = open) and bent normals\n";
+    for (const std::string& c : m.comments) out += "comment " + c + "\n";
+    out += fmt::format("element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
+                       m.positions.size());
     if (hasN) out += "property float nx\nproperty float ny\nproperty float nz\n";
     if (hasAo) out += "property float ao\n";
     if (hasBent) out += "property float bnx\nproperty float bny\nproperty float bnz\n";
+    std::size_t columns = 3 + (hasN ? 3 : 0) + (hasAo ? 1 : 0) + (hasBent ? 3 : 0);
+    for (const VertexProperty& e : m.extra) {
+        for (int c = 0; c < e.components; ++c)
+            out += fmt::format("property float {}{}\n", e.name, c);
+        columns += std::size_t(e.components);
+    }
     out += fmt::format("element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
                        m.triangles.size());
     static_assert(std::endian::native == std::endian::little, "PLY writer assumes little endian");
+    std::vector<float> row(columns);
     for (std::size_t v = 0; v < m.positions.size(); ++v) {
-        float row[10];
-        int k = 0;
+        std::size_t k = 0;
         for (int c = 0; c < 3; ++c) row[k++] = m.positions[v][c];
         if (hasN)
             for (int c = 0; c < 3; ++c) row[k++] = m.normals[v][c];
         if (hasAo) row[k++] = m.ao[v];
         if (hasBent)
             for (int c = 0; c < 3; ++c) row[k++] = m.bent[v][c];
+        for (const VertexProperty& e : m.extra)
+            for (std::size_t c = 0; c < std::size_t(e.components); ++c)
+                row[k++] = e.values[v * std::size_t(e.components) + c];
         if (format == PlyFormat::Binary) {
-            out.append(reinterpret_cast<const char*>(row), std::size_t(k) * sizeof(float));
+            out.append(reinterpret_cast<const char*>(row.data()), k * sizeof(float));
         } else {
-            for (int i = 0; i < k; ++i) out += fmt::format("{}{:.9g}", i ? " " : "", row[i]);
+            for (std::size_t i = 0; i < k; ++i)
+                out += fmt::format("{}{:.9g}", i ? " " : "", row[i]);
             out += '\n';
         }
     }
@@ -172,6 +192,20 @@ void writeGltf(const fs::path& path, const MeshExport& m) {
         prim.attributes["_BENT_NORMAL"] =
             addAccessor(m.bent.data(), n, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_COMPONENT_TYPE_FLOAT,
                         TINYGLTF_TARGET_ARRAY_BUFFER);
+    for (const VertexProperty& e : m.extra) {
+        std::string name = "_";
+        for (char c : e.name) name += char(std::toupper(static_cast<unsigned char>(c)));
+        const std::size_t comps = std::size_t(e.components);
+        for (std::size_t g = 0; g * 4 < comps; ++g) {
+            std::vector<glm::vec4> packed(n, glm::vec4(0.0f));
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t c = 0; c < 4 && 4 * g + c < comps; ++c)
+                    packed[i][int(c)] = e.values[i * comps + 4 * g + c];
+            prim.attributes[fmt::format("{}_{}", name, g)] =
+                addAccessor(packed.data(), n, TINYGLTF_TYPE_VEC4, 4, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                            TINYGLTF_TARGET_ARRAY_BUFFER);
+        }
+    }
     prim.indices =
         addAccessor(m.triangles.data(), m.triangles.size() * 3, TINYGLTF_TYPE_SCALAR, 1,
                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);

@@ -17,7 +17,7 @@ struct Tri {
     std::vector<glm::uvec3> t = {{0, 1, 2}};
     std::vector<float> ao = {0.25f, 0.5f, 1.0f};
     std::vector<glm::vec3> bent = {{0, 1, 0}, {0.6f, 0.8f, 0}, {0, 0.8f, 0.6f}};
-    MeshExport view() const { return {p, n, uv, t, ao, bent, nullptr}; }
+    MeshExport view() const { return {p, n, uv, t, ao, bent, nullptr, {}, {}}; }
 };
 std::string slurp(const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -89,4 +89,33 @@ TEST(MeshExport, GltfRoundTripsWithColourBentNormalAndOcclusionTexture) {
         EXPECT_EQ(model.images[0].image[0], 128);
     }
     EXPECT_THROW(writeGltf(dir / "m.obj", view), UsageError);
+}
+
+// Extra vertex properties travel in glTF as VEC4 attributes, four values at a time, the last
+// padded with zeros.
+TEST(MeshExport, GltfPacksExtraPropertiesIntoVec4Attributes) {
+    const auto dir = chiaro::testing::tempDir("mesh_export_extra");
+    const Tri tri;
+    std::vector<float> t(3 * 9);
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = float(i);
+    const VertexProperty prop{"prt", 9, t};
+    MeshExport view = tri.view();
+    view.extra = std::span<const VertexProperty>(&prop, 1);
+    writeGltf(dir / "p.glb", view);
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (dir / "p.glb").string())) << err;
+    const auto& prim = model.meshes.at(0).primitives.at(0);
+    for (const char* attr : {"_PRT_0", "_PRT_1", "_PRT_2"})
+        ASSERT_TRUE(prim.attributes.count(attr)) << attr;
+    EXPECT_FALSE(prim.attributes.count("_PRT_3"));
+    const auto& last = model.accessors[std::size_t(prim.attributes.at("_PRT_2"))];
+    EXPECT_EQ(last.type, TINYGLTF_TYPE_VEC4);
+    const auto& bv = model.bufferViews[std::size_t(last.bufferView)];
+    float v[4];
+    std::memcpy(v, model.buffers[0].data.data() + bv.byteOffset + 16, 16); // vertex 1
+    EXPECT_EQ(v[0], 17.0f);                                                // t8 of vertex 1
+    EXPECT_EQ(v[1], 0.0f);
+    EXPECT_EQ(v[3], 0.0f);
 }

@@ -149,8 +149,8 @@ TEST(MeshImport, SponzaNeedsNormalsAndHasADegenerateTriangle) {
 TEST(MeshImport, PlyGltfAndFbxRoundTrips) {
     const auto dir = chiaro::testing::tempDir("mesh_import_formats");
     const Mesh source = makeBox({0, 0, 0}, {1, 2, 3});
-    const MeshExport view{source.positions, source.normals, source.uvs, source.triangles, {}, {},
-                          nullptr};
+    const MeshExport view{
+        source.positions, source.normals, source.uvs, source.triangles, {}, {}, nullptr, {}, {}};
     writePly(dir / "box.ply", view);
     writeGltf(dir / "box.glb", view);
     writeGltf(dir / "box.gltf", view);

@@ -212,7 +212,8 @@ std::string readFile(const std::filesystem::path& path) {
 
 } // namespace
 
-Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyReport* reportOut) {
+Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyReport* reportOut,
+             PlyVertexProperties* extra) {
     const std::string source = path.string();
     auto fail = [&](const std::string& what) { throw IoError(source, what); };
     const std::string data = readFile(path);
@@ -223,6 +224,7 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
     std::optional<Format> format;
     std::vector<Element> elements;
     std::size_t pos = 0, lines = 0, body = std::string::npos;
+    std::vector<std::string> comments;
     while (pos < data.size()) {
         const std::size_t eol = data.find('\n', pos);
         if (eol == std::string::npos) break;
@@ -238,7 +240,14 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
             body = pos;
             break;
         }
-        if (w[0] == "comment" || w[0] == "obj_info") continue;
+        if (w[0] == "comment") {
+            const std::size_t at = line.find("comment") + 7;
+            std::string_view text = line.substr(std::min(line.size(), at + 1));
+            if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+            comments.emplace_back(text);
+            continue;
+        }
+        if (w[0] == "obj_info") continue;
         if (w[0] == "format") {
             if (w.size() != 3 || w[2] != "1.0") bad("expected 'format TYPE 1.0'");
             if (w[1] == "ascii")
@@ -278,6 +287,7 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
 
     PlyReport report;
     report.binary = *format != Format::Ascii;
+    report.comments = std::move(comments);
     Body in(source, data, body, *format, lines);
     Mesh mesh;
     std::vector<std::uint32_t> faceIndices; // triangles, checked against the vertex count below
@@ -296,6 +306,18 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
         const bool isVertex = e.name == "vertex", isFace = e.name == "face";
         if (e.properties.empty() && !isVertex) continue; // entries of nothing: nothing to read
         int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iu = -1, iv = -1, ilist = -1;
+        std::vector<int> iextra; // the positions of extra->prefix 0, 1, ...
+        if (isVertex && extra)
+            for (;;) {
+                const std::string name = extra->prefix + std::to_string(iextra.size());
+                int at = -1;
+                for (int i = 0; i < int(e.properties.size()); ++i)
+                    if (!e.properties[std::size_t(i)].list &&
+                        e.properties[std::size_t(i)].name == name)
+                        at = i;
+                if (at < 0) break;
+                iextra.push_back(at);
+            }
         for (int i = 0; i < int(e.properties.size()); ++i) {
             const Property& p = e.properties[std::size_t(i)];
             const std::string& n = p.name;
@@ -319,6 +341,10 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
             mesh.positions.resize(std::size_t(e.count));
             if (inx >= 0 && iny >= 0 && inz >= 0) mesh.normals.resize(std::size_t(e.count));
             if (iu >= 0 && iv >= 0) mesh.uvs.resize(std::size_t(e.count));
+            if (extra) {
+                extra->count = int(iextra.size());
+                extra->values.assign(std::size_t(e.count) * iextra.size(), 0.0f);
+            }
         }
         if (isFace && ilist < 0) fail("the face element has no vertex_indices list");
         std::vector<double> row(e.properties.size());
@@ -360,6 +386,8 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
                 }
                 if (mesh.hasUvs())
                     mesh.uvs[v] = glm::vec2(row[std::size_t(iu)], row[std::size_t(iv)]);
+                for (std::size_t j = 0; j < iextra.size(); ++j)
+                    extra->values[v * iextra.size() + j] = float(row[std::size_t(iextra[j])]);
             }
             if (isFace) {
                 ++faceNumber;

@@ -14,6 +14,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace chiaro {
 
@@ -22,12 +24,22 @@ struct PlyReport {
     std::size_t smallFaces = 0; ///< faces of fewer than 3 vertices, dropped
     std::size_t polygons = 0;   ///< faces of more than 3 vertices, fan-triangulated
     bool binary = false;
+    std::vector<std::string> comments; ///< the header's comment lines, without "comment "
+};
+
+/// Further vertex properties to read: `prefix`0, `prefix`1, ... as long as the vertex element
+/// has them (e.g. "t" for a PRT bake's t0..t15). Out: `count` of them and the values, `count`
+/// per vertex, vertex-major.
+struct PlyVertexProperties {
+    std::string prefix;
+    int count = 0;
+    std::vector<float> values;
 };
 
 /// Reads `path`. Positions always; normals and UVs when every vertex has them. Throws
 /// IoError naming the file: not PLY, a malformed header, counts the file cannot hold, a
 /// truncated body, a bad number, an index out of range, more than `maxTriangles`.
 Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles,
-             PlyReport* report = nullptr);
+             PlyReport* report = nullptr, PlyVertexProperties* extra = nullptr);
 
 } // namespace chiaro

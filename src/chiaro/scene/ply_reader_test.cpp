@@ -125,7 +125,8 @@ TEST(PlyReader, BinaryBigEndianWithEveryScalarType) {
 TEST(PlyReader, ReadsBackOurWriterThroughImportMesh) {
     const auto dir = chiaro::testing::tempDir("ply_roundtrip");
     const Mesh sphere = makeSphere({1, 2, 3}, 0.5f, 12);
-    const MeshExport e{sphere.positions, sphere.normals, {}, sphere.triangles, {}, {}, nullptr};
+    const MeshExport e{
+        sphere.positions, sphere.normals, {}, sphere.triangles, {}, {}, nullptr, {}, {}};
     writePly(dir / "b.ply", e, PlyFormat::Binary);
     writePly(dir / "a.ply", e, PlyFormat::Ascii);
     for (const char* name : {"b.ply", "a.ply"}) {
@@ -203,7 +204,8 @@ TEST(PlyReader, BadFilesAreOneLineErrors) {
 TEST(PlyReader, TruncationsAndByteFlipsAreReadOrRefused) {
     const auto dir = chiaro::testing::tempDir("ply_fuzz");
     const Mesh sphere = makeSphere({0, 0, 0}, 1.0f, 8);
-    const MeshExport e{sphere.positions, sphere.normals, {}, sphere.triangles, {}, {}, nullptr};
+    const MeshExport e{
+        sphere.positions, sphere.normals, {}, sphere.triangles, {}, {}, nullptr, {}, {}};
     writePly(dir / "b.ply", e, PlyFormat::Binary);
     writePly(dir / "a.ply", e, PlyFormat::Ascii);
     std::size_t refused = 0, read = 0;
@@ -225,4 +227,38 @@ TEST(PlyReader, TruncationsAndByteFlipsAreReadOrRefused) {
     }
     EXPECT_GT(refused, 64u); // every truncation short of the whole file, at least
     EXPECT_GT(read, 0u);
+}
+
+// A PRT bake's file: further vertex properties t0..t8 and header comments written by
+// writePly, read back by name in both encodings; a prefix the file lacks reads as none.
+TEST(PlyReader, ExtraVertexPropertiesAndCommentsRoundTrip) {
+    const auto dir = chiaro::testing::tempDir("ply_extra");
+    const Mesh m = makeBox({0, 0, 0}, {1, 2, 3});
+    std::vector<float> t(m.vertexCount() * 9);
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.25f * float(i) - 3.0f;
+    const VertexProperty prop{"t", 9, t};
+    const std::string comments[] = {"chiaro prt: order 3", "basis: common/sh.glsl"};
+    MeshExport view{m.positions, m.normals, {}, m.triangles, {}, {}, nullptr, {}, {}};
+    view.extra = std::span<const VertexProperty>(&prop, 1);
+    view.comments = comments;
+    for (PlyFormat f : {PlyFormat::Binary, PlyFormat::Ascii}) {
+        writePly(dir / "t.ply", view, f);
+        EXPECT_EQ(slurp(dir / "t.ply").find("comment chiaro: ambient"), std::string::npos);
+        PlyReport report;
+        PlyVertexProperties extra{"t"};
+        const Mesh back = readPly(dir / "t.ply", kLimit, &report, &extra);
+        ASSERT_EQ(back.vertexCount(), m.vertexCount());
+        EXPECT_EQ(extra.count, 9);
+        EXPECT_EQ(extra.values, t);
+        ASSERT_EQ(report.comments.size(), 2u);
+        EXPECT_EQ(report.comments[0], comments[0]);
+        EXPECT_EQ(report.comments[1], comments[1]);
+        PlyVertexProperties none{"q"};
+        readPly(dir / "t.ply", kLimit, nullptr, &none);
+        EXPECT_EQ(none.count, 0);
+        EXPECT_TRUE(none.values.empty());
+    }
+    const VertexProperty wrong{"t", 9, std::span<const float>(t).first(10)};
+    view.extra = std::span<const VertexProperty>(&wrong, 1);
+    EXPECT_THROW(writePly(dir / "w.ply", view), Error);
 }

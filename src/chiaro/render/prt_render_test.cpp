@@ -1,0 +1,107 @@
+// The PRT pass on the GPU against its CPU reference (the same prtIrradiance of
+// common/sh.glsl): a screen-filling quad with one transfer vector gives that vertex's
+// radiance at every pixel; with four different vectors the centre pixel is their bilinear
+// Gouraud blend; the background is uncovered.
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/prt_render.h"
+#include "chiaro/scene/procedural.h"
+
+#include <cmath>
+#include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
+#include <random>
+
+namespace chiaro::render {
+namespace {
+
+Camera frontCamera(int w, int h) {
+    Camera c;
+    c.eye = {0, 0, 3};
+    c.target = {0, 0, 0};
+    c.fovYDegrees = 60;
+    c.width = w;
+    c.height = h;
+    return c;
+}
+
+std::vector<glm::vec3> randomLight(int order, std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(-1, 1);
+    std::vector<glm::vec3> l(std::size_t(order * order));
+    for (auto& x : l) x = glm::vec3(u(rng), u(rng), u(rng)) * 100.0f;
+    l[0] = glm::vec3(900, 800, 700); // keep the sum positive (no clamp)
+    return l;
+}
+
+} // namespace
+
+TEST(PrtRender, GpuEqualsTheCpuReference) {
+    gpu::EglContext context;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+    for (int order : {3, 4}) {
+        const std::size_t n = std::size_t(order * order);
+        // A quad larger than the view, facing the camera: every pixel covered.
+        const Mesh quad = makeQuad({-4, -4, 0}, {8, 0, 0}, {0, 8, 0});
+        std::vector<float> one(n);
+        for (auto& t : one) t = u(rng);
+        one[0] = 1.5f;
+        std::vector<float> transfer;
+        for (std::size_t v = 0; v < quad.vertexCount(); ++v)
+            transfer.insert(transfer.end(), one.begin(), one.end());
+        const std::vector<glm::vec3> light = randomLight(order, rng);
+        const glm::vec3 albedo(0.8f, 0.5f, 0.25f);
+        const PrtRenderer prt(quad, transfer, order);
+        const Image img = prt.render(frontCamera(32, 24), light, albedo, 1);
+        const glm::vec3 want = prtVertexRadiance(one, order, light, albedo)[0];
+        ASSERT_GT(want.z, 1.0f);
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) {
+                const float* p = img.row(y) + 4 * x;
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(p[c], want[c], 1e-5f * want[c]) << x << "," << y;
+                ASSERT_EQ(p[3], 1.0f);
+            }
+    }
+}
+
+TEST(PrtRender, PixelsInterpolateTheVertexRadiance) {
+    gpu::EglContext context;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(0.2f, 1.0f);
+    // A quad exactly filling a square view, its centre at the image centre; four different
+    // transfer vectors (only band 0: radiance proportional to T0).
+    const Mesh quad = makeQuad({-1, -1, 0}, {2, 0, 0}, {0, 2, 0});
+    std::vector<float> transfer(quad.vertexCount() * 9, 0.0f);
+    for (std::size_t v = 0; v < quad.vertexCount(); ++v) transfer[v * 9] = u(rng);
+    std::vector<glm::vec3> light(9, glm::vec3(0.0f));
+    light[0] = glm::vec3(100.0f);
+    const std::vector<glm::vec3> radiance = prtVertexRadiance(transfer, 3, light, glm::vec3(1.0f));
+    // Gouraud shading: the centre lies on the diagonal both triangles share, where the value
+    // is the mean of that edge's two vertices.
+    ASSERT_EQ(quad.triangleCount(), 2u);
+    glm::vec3 mean(0.0f);
+    for (std::uint32_t a : {quad.triangles[0].x, quad.triangles[0].y, quad.triangles[0].z})
+        for (std::uint32_t b : {quad.triangles[1].x, quad.triangles[1].y, quad.triangles[1].z})
+            if (a == b) mean += 0.5f * radiance[a];
+    const PrtRenderer prt(quad, transfer, 3);
+    Camera cam = frontCamera(64, 64);
+    cam.eye = glm::vec3(0, 0, 1.0f / std::tan(glm::radians(30.0f))); // the quad fills the 60° view
+    const Image img = prt.render(cam, light, glm::vec3(1.0f), 2);
+    // The four pixels around the centre: their mean is the centre's value up to the
+    // gradient across a sub-pixel.
+    float centre = 0;
+    for (int y : {31, 32})
+        for (int x : {31, 32}) centre += 0.25f * img.row(y)[4 * x];
+    EXPECT_NEAR(centre, mean.x, 0.02f * mean.x);
+    // Outside the mesh: nothing. Pull the camera back so the border is background.
+    cam.eye *= 3.0f;
+    const Image far = prt.render(cam, light, glm::vec3(1.0f), 2);
+    EXPECT_EQ(far.row(0)[3], 0.0f);
+    EXPECT_EQ(far.row(0)[0], 0.0f);
+    EXPECT_EQ(far.row(32)[4 * 32 + 3], 1.0f);
+    EXPECT_THROW(PrtRenderer(quad, std::vector<float>(5), 3), Error);
+    EXPECT_THROW(prt.render(cam, std::vector<glm::vec3>(16), glm::vec3(1.0f)), Error);
+}
+
+} // namespace chiaro::render
