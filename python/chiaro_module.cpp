@@ -393,7 +393,9 @@ py::object aoBakeFilePy(const py::object& meshArg, const std::filesystem::path& 
                               ao.ao,
                               bentNormals || ext == ".ply" ? std::span<const glm::vec3>(ao.bent)
                                                            : std::span<const glm::vec3>(),
-                              nullptr};
+                              nullptr,
+                              {},
+                              {}};
         if (ext == ".ply")
             writePly(output, view, ascii ? PlyFormat::Ascii : PlyFormat::Binary);
         else

@@ -245,7 +245,8 @@ TEST(PlyReader, ExtraVertexPropertiesAndCommentsRoundTrip) {
         writePly(dir / "t.ply", view, f);
         EXPECT_EQ(slurp(dir / "t.ply").find("comment chiaro: ambient"), std::string::npos);
         PlyReport report;
-        PlyVertexProperties extra{"t"};
+        PlyVertexProperties extra;
+        extra.prefix = "t";
         const Mesh back = readPly(dir / "t.ply", kLimit, &report, &extra);
         ASSERT_EQ(back.vertexCount(), m.vertexCount());
         EXPECT_EQ(extra.count, 9);
@@ -253,7 +254,8 @@ TEST(PlyReader, ExtraVertexPropertiesAndCommentsRoundTrip) {
         ASSERT_EQ(report.comments.size(), 2u);
         EXPECT_EQ(report.comments[0], comments[0]);
         EXPECT_EQ(report.comments[1], comments[1]);
-        PlyVertexProperties none{"q"};
+        PlyVertexProperties none;
+        none.prefix = "q";
         readPly(dir / "t.ply", kLimit, nullptr, &none);
         EXPECT_EQ(none.count, 0);
         EXPECT_TRUE(none.values.empty());
