@@ -1,7 +1,7 @@
 add_executable(chiaro main.cpp cli_util.cpp batch_cli.cpp tonemap_options.cpp info_command.cpp
   operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
   render_command.cpp render_setup.cpp ssao_options.cpp env_command.cpp view_command.cpp
-  formats_command.cpp glare_command.cpp flip_command.cpp)
+  formats_command.cpp glare_command.cpp flip_command.cpp prt_command.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_metrics chiaro_hdr chiaro_ao chiaro_env chiaro_render chiaro_io
   chiaro_viewer CLI11::CLI11)
 # Run from a build folder, the viewer's hot reload reads the source tree's shaders.
@@ -11,7 +11,7 @@ install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)
   add_executable(cli_test cli_test.cpp ao_cli_test.cpp output_cli_test.cpp env_cli_test.cpp
-    hdr_cli_test.cpp batch_cli_test.cpp)
+    hdr_cli_test.cpp batch_cli_test.cpp prt_cli_test.cpp)
   target_link_libraries(cli_test PRIVATE chiaro_io chiaro_hdr nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

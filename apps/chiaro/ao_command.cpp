@@ -159,19 +159,11 @@ Mesh loadMesh(const AoCommand::Options& o, const std::string& path, const Logger
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
     io.allowExternalFiles = o.allowExternalFiles;
-    io.validate(); // before the mesh is read
-    MeshReport report;
-    std::string_view builtin;
-    Mesh mesh =
-        isBuiltinMesh(path, &builtin) ? builtinMesh(builtin) : importMesh(path, io, &report);
-    for (const auto& w : report.warnings()) log.warn("{}: {}", path, w);
-    outputs.addInputs(report.files);
+    Mesh mesh = loadMeshArgument(path, io, log, outputs);
     if (o.needUvs && !mesh.hasUvs())
         throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
                                      "needs them (use --mode vertex)",
                                      o.mesh));
-    log.info("{}: {} triangles, {} vertices{}", o.mesh, mesh.triangleCount(), mesh.vertexCount(),
-             report.normalsComputed ? " (normals computed)" : "");
     return mesh;
 }
 

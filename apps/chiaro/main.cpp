@@ -13,6 +13,7 @@
 #include "glare_command.h"
 #include "info_command.h"
 #include "operators_command.h"
+#include "prt_command.h"
 #include "render_command.h"
 #include "tonemap_command.h"
 #include "view_command.h"
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::FormatsCommand>(app));
     commands.push_back(std::make_unique<cli::GlareCommand>(app));
     commands.push_back(std::make_unique<cli::AoCommand>(app));
+    commands.push_back(std::make_unique<cli::PrtCommand>(app));
     commands.push_back(std::make_unique<cli::RenderCommand>(app));
     commands.push_back(std::make_unique<cli::EnvCommand>(app));
     commands.push_back(std::make_unique<cli::ViewCommand>(app));

@@ -1,0 +1,227 @@
+// End-to-end tests of `chiaro prt bake` and `chiaro prt render`: the PLY layout and its
+// header, band 0 = pi AO Y0 of `ao bake` with the same rays, the white furnace through the
+// whole path (an unshadowed white bake under a uniform environment renders as the
+// environment's radiance everywhere), a turning environment, and bad inputs.
+#include "chiaro/io/image_io.h"
+#include "chiaro/testing/test_util.h"
+#include "cli_test_util.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+using namespace chiaro;
+using namespace chiaro::clitest;
+
+namespace {
+
+void write(const fs::path& p, const std::string& s) {
+    std::ofstream(p, std::ios::binary) << s;
+}
+
+/// An ASCII PLY's vertex property names, header comments and vertex rows.
+struct AsciiPly {
+    std::vector<std::string> properties, comments;
+    std::vector<std::vector<double>> rows;
+    int column(const std::string& name) const {
+        for (std::size_t i = 0; i < properties.size(); ++i)
+            if (properties[i] == name) return int(i);
+        return -1;
+    }
+};
+AsciiPly readAsciiPly(const fs::path& p) {
+    std::istringstream in(slurp(p));
+    AsciiPly ply;
+    std::string line;
+    std::size_t vertices = 0;
+    bool inVertex = false;
+    while (std::getline(in, line) && line != "end_header") {
+        std::istringstream w(line);
+        std::string key;
+        w >> key;
+        if (key == "comment") ply.comments.push_back(line.substr(8));
+        if (key == "element") {
+            std::string name;
+            w >> name;
+            inVertex = name == "vertex";
+            if (inVertex) w >> vertices;
+        }
+        if (key == "property" && inVertex) {
+            std::string type, name;
+            w >> type >> name;
+            ply.properties.push_back(name);
+        }
+    }
+    for (std::size_t v = 0; v < vertices; ++v) {
+        std::vector<double> row(ply.properties.size());
+        for (double& x : row) in >> x;
+        ply.rows.push_back(row);
+    }
+    return ply;
+}
+
+} // namespace
+
+TEST(PrtCli, HelpExplainsTheOptions) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_help");
+    const CliRun bake = runChiaro("prt bake --help", dir);
+    EXPECT_EQ(bake.code, 0);
+    for (const char* word : {"--order", "--bounces", "--unshadowed", "--albedo", "t0..t8", "basis"})
+        EXPECT_NE(bake.out.find(word), std::string::npos) << word;
+    const CliRun render = runChiaro("prt render --help", dir);
+    EXPECT_EQ(render.code, 0);
+    for (const char* word : {"--environment", "--rotate", "--frames", "sky", "--hdr-out"})
+        EXPECT_NE(render.out.find(word), std::string::npos) << word;
+}
+
+TEST(PrtCli, BakeWritesTheTransferWithItsBasisAndBandZeroIsPiAo) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_bake");
+    const CliRun prt = runChiaro("-q prt bake builtin:demo -o " + q(dir / "prt.ply") +
+                                     " --samples 64 --ascii --stats-json " + q(dir / "prt.json"),
+                                 dir);
+    ASSERT_EQ(prt.code, 0) << prt.err;
+    const CliRun ao =
+        runChiaro("-q ao bake builtin:demo -o " + q(dir / "ao.ply") + " --samples 64 --ascii", dir);
+    ASSERT_EQ(ao.code, 0) << ao.err;
+    const AsciiPly p = readAsciiPly(dir / "prt.ply"), a = readAsciiPly(dir / "ao.ply");
+    const std::vector<std::string> want = {"x",  "y",  "z",  "nx", "ny", "nz", "t0", "t1",
+                                           "t2", "t3", "t4", "t5", "t6", "t7", "t8"};
+    EXPECT_EQ(p.properties, want);
+    ASSERT_FALSE(p.comments.empty());
+    EXPECT_EQ(p.comments[0].rfind("chiaro prt order=3 kind=shadowed samples=64", 0), 0u)
+        << p.comments[0];
+    ASSERT_EQ(p.rows.size(), a.rows.size());
+    const int t0 = p.column("t0"), aoColumn = a.column("ao");
+    double lowest = 1;
+    for (std::size_t v = 0; v < p.rows.size(); ++v) {
+        const double piAoY0 = 3.14159265 * 0.282095 * a.rows[v][std::size_t(aoColumn)];
+        ASSERT_NEAR(p.rows[v][std::size_t(t0)], piAoY0, 2e-6) << "vertex " << v;
+        lowest = std::min(lowest, a.rows[v][std::size_t(aoColumn)]);
+    }
+    EXPECT_LT(lowest, 0.5);
+    const auto j = nlohmann::json::parse(slurp(dir / "prt.json"));
+    EXPECT_EQ(j["order"], 3);
+    EXPECT_EQ(j["kind"], "shadowed");
+    EXPECT_EQ(j["rays"].get<std::uint64_t>(), 64u * j["vertices"].get<std::uint64_t>());
+
+    const CliRun four = runChiaro("-q prt bake builtin:demo -o " + q(dir / "four.ply") +
+                                      " --order 4 --samples 16 --bounces 1 --ascii",
+                                  dir);
+    ASSERT_EQ(four.code, 0) << four.err;
+    const AsciiPly f = readAsciiPly(dir / "four.ply");
+    EXPECT_EQ(f.properties.size(), 6u + 16u);
+    EXPECT_EQ(f.properties.back(), "t15");
+    EXPECT_NE(f.comments[0].find("kind=interreflected"), std::string::npos);
+}
+
+// A white (albedo 1) unshadowed bake under a uniform environment of radiance L: every
+// vertex gets E = pi L, radiates L, and the background is L: the HDR frame is L everywhere.
+TEST(PrtCli, WhiteFurnaceThroughBakeAndRender) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_furnace");
+    Image env(256, 128, 3); // fine enough that the projection's quadrature error is < 1e-4
+    for (std::size_t i = 0; i < env.pixelCount() * 3; ++i) env.data()[i] = 250.0f;
+    writeImage(dir / "uniform.exr", env);
+    ASSERT_EQ(runChiaro("-q prt bake builtin:demo -o " + q(dir / "u.ply") +
+                            " --unshadowed --samples 8 --albedo 1",
+                        dir)
+                  .code,
+              0);
+    const CliRun r =
+        runChiaro("-q prt render " + q(dir / "u.ply") + " -o " + q(dir / "u.png") +
+                      " --environment " + q(dir / "uniform.exr") +
+                      " --environment-nits-per-unit 1 --size 96x54 --hdr-out " + q(dir / "u.exr"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image hdr = readImage(dir / "u.exr");
+    float lo = 1e9f, hi = 0;
+    for (std::size_t i = 0; i < hdr.pixelCount() * 3; ++i) {
+        lo = std::min(lo, hdr.data()[i]);
+        hi = std::max(hi, hdr.data()[i]);
+    }
+    EXPECT_NEAR(lo, 250.0f, 0.05f);
+    EXPECT_NEAR(hi, 250.0f, 0.05f);
+    // Shadowed, the same frame darkens where the scene occludes itself, never brightens.
+    ASSERT_EQ(
+        runChiaro("-q prt bake builtin:demo -o " + q(dir / "s.ply") + " --samples 32 --albedo 1",
+                  dir)
+            .code,
+        0);
+    ASSERT_EQ(runChiaro("-q prt render " + q(dir / "s.ply") + " -o " + q(dir / "s.png") +
+                            " --environment " + q(dir / "uniform.exr") +
+                            " --environment-nits-per-unit 1 --size 96x54 --hdr-out " +
+                            q(dir / "s.exr"),
+                        dir)
+                  .code,
+              0);
+    const Image shadowed = readImage(dir / "s.exr");
+    float darkest = 1e9f, brightest = 0;
+    for (std::size_t i = 0; i < shadowed.pixelCount() * 3; ++i) {
+        darkest = std::min(darkest, shadowed.data()[i]);
+        brightest = std::max(brightest, shadowed.data()[i]);
+    }
+    EXPECT_LT(darkest, 200.0f);
+    EXPECT_LT(brightest, 250.05f);
+}
+
+TEST(PrtCli, RenderTurnsTheEnvironmentOverFrames) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_turn");
+    ASSERT_EQ(
+        runChiaro("-q prt bake builtin:demo -o " + q(dir / "b.ply") + " --samples 16", dir).code,
+        0);
+    const CliRun r = runChiaro("-q prt render " + q(dir / "b.ply") + " -o " + q(dir / "t.png") +
+                                   " --frames 3 --size 80x45 --hdr-out " + q(dir / "t.exr") +
+                                   " --stats-json " + q(dir / "t.json"),
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"t_0000.png", "t_0001.png", "t_0002.png", "t_0000.exr", "t_0002.exr"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    EXPECT_FALSE(fs::exists(dir / "t.png"));
+    const auto j = nlohmann::json::parse(slurp(dir / "t.json"));
+    ASSERT_EQ(j["frames"].size(), 3u);
+    EXPECT_EQ(j["frames"][1]["rotation_degrees"], 120.0);
+    // The sky's bright side moves: the frames differ.
+    const Image a = readImage(dir / "t_0000.exr"), b = readImage(dir / "t_0001.exr");
+    double diff = 0;
+    for (std::size_t i = 0; i < a.pixelCount() * 3; ++i)
+        diff += std::abs(a.data()[i] - b.data()[i]);
+    EXPECT_GT(diff / double(a.pixelCount() * 3), 1.0);
+}
+
+TEST(PrtCli, BadInputsAreClearErrors) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_bad");
+    const fs::path out = dir / "out.ply";
+    expectFailure("prt bake builtin:demo -o " + q(out) + " --order 5", dir, 1, "--order");
+    expectFailure("prt bake builtin:demo -o " + q(out) + " --unshadowed --bounces 2", dir, 1,
+                  "--bounces");
+    expectFailure("prt bake builtin:demo -o " + q(out) + " --albedo 1.5", dir, 1, "--albedo");
+    expectFailure("prt bake builtin:demo -o " + q(out) + " --samples 0", dir, 1, "--samples");
+    expectFailure("prt bake builtin:demo -o " + q(dir / "out.png"), dir, 1, "out.png");
+    expectFailure("prt bake " + q(dir / "missing.obj") + " -o " + q(out), dir, 2, "missing.obj");
+    write(dir / "cut.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 1\nproperty list "
+                           "uchar int vertex_indices\nend_header\n0 0 0\n1 0");
+    expectFailure("prt bake " + q(dir / "cut.ply") + " -o " + q(out), dir, 2, "cut.ply");
+    // A bake without transfer vectors (ao bake's), a bake that is not PLY, a missing
+    // environment, a truncated bake.
+    ASSERT_EQ(
+        runChiaro("-q ao bake builtin:demo -o " + q(dir / "ao.ply") + " --samples 4", dir).code, 0);
+    expectFailure("prt render " + q(dir / "ao.ply") + " -o " + q(dir / "r.png"), dir, 2, "ao.ply",
+                  "no PRT transfer");
+    expectFailure("prt render " + q(dir / "x.glb") + " -o " + q(dir / "r.png"), dir, 1, "x.glb");
+    ASSERT_EQ(
+        runChiaro("-q prt bake builtin:demo -o " + q(dir / "b.ply") + " --samples 4", dir).code, 0);
+    const std::string b = q(dir / "b.ply");
+    expectFailure("prt render " + b + " -o " + q(dir / "r.png") + " --environment " +
+                      q(dir / "none.hdr"),
+                  dir, 2, "none.hdr");
+    expectFailure("prt render " + b + " -o " + q(dir / "r.png") + " --frames 0", dir, 1,
+                  "--frames");
+    expectFailure("prt render " + b + " -o " + q(dir / "r.png") + " --albedo 2", dir, 1,
+                  "--albedo");
+    expectFailure("prt render " + b + " -o " + q(dir / "r.png") + " --size 0x10", dir, 1, "--size");
+    expectFailure("prt render " + b + " -o " + q(dir / "r.xyz"), dir, 1, "r.xyz");
+    const std::string full = slurp(dir / "b.ply");
+    write(dir / "cutbake.ply", full.substr(0, full.size() / 2));
+    expectFailure("prt render " + q(dir / "cutbake.ply") + " -o " + q(dir / "r.png"), dir, 2,
+                  "cutbake.ply");
+}

@@ -1,0 +1,454 @@
+#include "prt_command.h"
+
+#include "chiaro/ao/prt.h"
+#include "chiaro/core/error.h"
+#include "chiaro/core/progress.h"
+#include "chiaro/env/environment.h"
+#include "chiaro/env/sh.h"
+#include "chiaro/env/sky.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/io/image_io.h"
+#include "chiaro/io/mesh_export.h"
+#include "chiaro/render/prt_render.h"
+#include "chiaro/scene/ply_reader.h"
+#include "chiaro/tonemap/operators.h"
+#include "cli_util.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <tbb/global_control.h>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace chiaro::cli {
+
+struct PrtCommand::Options {
+    CLI::App* prt = nullptr;
+    CLI::App* bake = nullptr;
+    CLI::App* render = nullptr;
+    std::string input, output, statsJson;
+    bool force = false, progress = false;
+    int threads = 0;
+    // bake
+    PrtParams params;
+    bool unshadowed = false, ascii = false, recomputeNormals = false, allowExternalFiles = false;
+    std::string maxDistance = "inf";
+    float crease = 180.0f;
+    // render
+    std::string environment = "sky", size = "960x540", eye, target, op = "aces", hdrOut, albedo;
+    double nits = 0, exposure = 0;
+    float rotate = 0, fov = 40.0f;
+    int frames = 1;
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+ProgressMode progressMode(const PrtCommand::Options& o, bool quiet) {
+    return quiet ? ProgressMode::Never : (o.progress ? ProgressMode::Always : ProgressMode::Auto);
+}
+
+std::string kindOf(const PrtParams& p) {
+    return !p.shadowed ? "unshadowed" : p.bounces > 0 ? "interreflected" : "shadowed";
+}
+
+/// The header comments of a bake: one machine-readable line (key=value), then the basis.
+std::vector<std::string> bakeComments(const PrtParams& p) {
+    const int n = p.coefficients();
+    return {
+        fmt::format("chiaro prt order={} kind={} samples={} bounces={} albedo={} max_distance={}",
+                    p.order, kindOf(p), p.samples, p.bounces, p.albedo,
+                    std::isfinite(p.maxDistance) ? fmt::format("{}", p.maxDistance) : "inf"),
+        fmt::format("t0..t{}: diffuse transfer T_i = integral of Y_i(w) V(w) max(0, n.w) dw; "
+                    "irradiance E = sum_i L_i t_i for environment radiance coefficients L_i",
+                    n - 1),
+        "basis: real orthonormal spherical harmonics on this file's x y z (+y up), index "
+        "i = l(l+1)+m: Y0 = 0.282095, Y1..Y3 = 0.488603 (y, z, x), Y4..Y8 = 1.092548 xy, "
+        "1.092548 yz, 0.315392 (3z^2-1), 1.092548 xz, 0.546274 (x^2-y^2); band 3 as "
+        "chiaro's shaders/common/sh.glsl",
+    };
+}
+
+/// The key=value pairs of a bake's "chiaro prt" comment (empty when there is none).
+std::map<std::string, std::string> bakeInfo(const std::vector<std::string>& comments) {
+    std::map<std::string, std::string> info;
+    for (const std::string& c : comments) {
+        if (c.rfind("chiaro prt ", 0) != 0) continue;
+        std::istringstream words(c.substr(11));
+        std::string w;
+        while (words >> w)
+            if (const auto eq = w.find('='); eq != std::string::npos)
+                info[w.substr(0, eq)] = w.substr(eq + 1);
+    }
+    return info;
+}
+
+int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
+    const std::string ext = extensionOf(o.output);
+    if (ext != ".ply" && ext != ".gltf" && ext != ".glb")
+        throw UsageError(fmt::format("{}: prt bake writes .ply, .gltf or .glb", o.output));
+    PrtParams p = o.params;
+    p.shadowed = !o.unshadowed;
+    if (o.maxDistance != "inf" && o.maxDistance != "local")
+        p.maxDistance = float(parseNumber("--max-distance", o.maxDistance));
+    p.validate(); // every option checked before the mesh is read
+    std::vector<fs::path> outputs = {o.output};
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    OutputSet files({o.input}, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
+
+    ImportOptions io;
+    io.creaseDegrees = o.crease;
+    io.recomputeNormals = o.recomputeNormals;
+    io.allowExternalFiles = o.allowExternalFiles;
+    const Mesh mesh = loadMeshArgument(o.input, io, log, files);
+    if (o.maxDistance == "local") p.maxDistance = localAoDistance(mesh.bounds());
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    ProgressBar bar("prt bake", 0, progressMode(o, quiet));
+    const PrtBake b = bakePrt(scene, mesh, p, &bar);
+    bar.finish();
+
+    const std::vector<std::string> comments = bakeComments(p);
+    const VertexProperty t{"t", p.coefficients(), b.transfer};
+    MeshExport view{mesh.positions, mesh.normals, {}, mesh.triangles, {}, {}, nullptr, {}, {}};
+    view.extra = std::span<const VertexProperty>(&t, 1);
+    view.comments = comments;
+    files.write(temp[0], [&](const fs::path& path) {
+        if (ext == ".ply")
+            writePly(path, view, o.ascii ? PlyFormat::Ascii : PlyFormat::Binary);
+        else
+            writeGltf(path, view);
+    });
+    log.info("prt bake {}: order {} ({} coefficients), {}, {:.3g} M rays in {:.2f} s ({:.2f} "
+             "Mrays/s); BVH build {:.0f} ms",
+             o.input, p.order, p.coefficients(), kindOf(p), double(b.stats.rays) * 1e-6,
+             b.stats.seconds, b.stats.mraysPerSecond(), scene.buildSeconds() * 1e3);
+    if (!o.statsJson.empty()) {
+        const json j = {
+            {"mesh", o.input},
+            {"order", p.order},
+            {"coefficients", p.coefficients()},
+            {"kind", kindOf(p)},
+            {"samples", p.samples},
+            {"bounces", p.bounces},
+            {"albedo", p.albedo},
+            {"max_distance", std::isfinite(p.maxDistance) ? json(p.maxDistance) : json("inf")},
+            {"vertices", mesh.vertexCount()},
+            {"triangles", mesh.triangleCount()},
+            {"rays", b.stats.rays},
+            {"seconds", b.stats.seconds},
+            {"mrays_per_s", b.stats.mraysPerSecond()},
+            {"bvh_build_seconds", scene.buildSeconds()}};
+        files.write(temp[1], [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
+    }
+    files.commit();
+    for (const auto& out : outputs) log.info("wrote {}", out.string());
+    return 0;
+}
+
+fs::path frameName(const fs::path& out, int frame, int frames) {
+    if (frames == 1) return out;
+    return out.parent_path() /
+           fmt::format("{}_{:04d}{}", out.stem().string(), frame, out.extension().string());
+}
+
+glm::vec3 parseAlbedo(const std::string& s) {
+    const std::vector<float> v = parseList("--albedo", s);
+    if (v.size() != 1 && v.size() != 3)
+        throw UsageError("--albedo takes one value or three (R,G,B)");
+    const glm::vec3 a = v.size() == 1 ? glm::vec3(v[0]) : glm::vec3(v[0], v[1], v[2]);
+    for (int c = 0; c < 3; ++c)
+        if (!(a[c] >= 0.0f && a[c] <= 1.0f)) throw UsageError("--albedo must be within 0..1");
+    return a;
+}
+
+int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
+    // Every option is checked before anything is read.
+    if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
+    if (!std::isfinite(o.rotate)) throw UsageError("--rotate must be a finite angle");
+    const auto [width, height] = parseSize("--size", o.size);
+    const Operator op = parseOperator(o.op);
+    ToneMapSettings settings;
+    settings.exposureEv = o.exposure;
+    settings.validate(op);
+    const WriteOptions wo;
+    checkOutputFormat(o.output, wo);
+    if (!o.hdrOut.empty() && extensionOf(o.hdrOut) != ".exr")
+        throw UsageError(fmt::format("{}: --hdr-out writes .exr", o.hdrOut));
+    std::optional<glm::vec3> eye, target, albedo;
+    if (!o.eye.empty()) {
+        const auto e = parseVec3("--eye", o.eye);
+        eye = glm::vec3(e[0], e[1], e[2]);
+    }
+    if (!o.target.empty()) {
+        const auto t = parseVec3("--target", o.target);
+        target = glm::vec3(t[0], t[1], t[2]);
+    }
+    if (!o.albedo.empty()) albedo = parseAlbedo(o.albedo);
+    std::vector<fs::path> outputs;
+    for (int f = 0; f < o.frames; ++f) outputs.push_back(frameName(o.output, f, o.frames));
+    if (!o.hdrOut.empty())
+        for (int f = 0; f < o.frames; ++f) outputs.push_back(frameName(o.hdrOut, f, o.frames));
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    std::vector<fs::path> inputs = {o.input};
+    if (o.environment != "sky") inputs.push_back(o.environment);
+    OutputSet files(inputs, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
+
+    // The bake: its transfer vectors and, from its header, how it was made.
+    const auto t0 = Clock::now();
+    PlyReport report;
+    PlyVertexProperties transfer;
+    transfer.prefix = "t";
+    if (extensionOf(o.input) != ".ply")
+        throw UsageError(fmt::format("{}: prt render reads a bake in PLY (chiaro prt bake MESH "
+                                     "-o BAKE.ply)",
+                                     o.input));
+    const Mesh mesh = readPly(o.input, ImportOptions{}.maxTriangles, &report, &transfer);
+    if (transfer.count != 9 && transfer.count != 16)
+        throw IoError(o.input, transfer.count == 0
+                                   ? "has no PRT transfer (vertex properties t0..t8 or t0..t15): "
+                                     "make one with chiaro prt bake"
+                                   : fmt::format("has {} transfer properties t0..; a PRT bake has "
+                                                 "9 (order 3) or 16 (order 4)",
+                                                 transfer.count));
+    if (mesh.triangleCount() == 0) throw IoError(o.input, "has no faces");
+    for (float v : transfer.values)
+        if (!std::isfinite(v)) throw IoError(o.input, "has a transfer value that is not finite");
+    const int order = transfer.count == 9 ? 3 : 4;
+    const auto info = bakeInfo(report.comments);
+    if (!albedo) { // the bake's albedo: its interreflections were computed with it
+        const auto a = info.find("albedo");
+        albedo = glm::vec3(a != info.end() ? std::stof(a->second) : 0.8f);
+    }
+    const double readSeconds = seconds(t0);
+
+    // The environment and its coefficients.
+    const auto t1 = Clock::now();
+    Image equirect;
+    if (o.environment == "sky") {
+        equirect = env::skyEquirect(env::SkyParams{}, 512, /*sunDisc=*/false);
+    } else {
+        env::EnvironmentOptions eo;
+        if (o.render->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.nits;
+        equirect = env::loadEnvironment(o.environment, eo);
+    }
+    const std::vector<glm::vec3> light = env::projectSh(equirect, order);
+    // Logged once both inputs are read, so that a bad one is the only line of a failure.
+    log.info("{}: {} vertices, order {} ({}), read in {:.0f} ms", o.input, mesh.vertexCount(),
+             order, info.count("kind") ? info.at("kind") : "transfer", readSeconds * 1e3);
+    log.info("{}: {}x{}, projected onto {} SH coefficients in {:.0f} ms", o.environment,
+             equirect.width(), equirect.height(), order * order, seconds(t1) * 1e3);
+
+    Camera camera = frameBounds(mesh.bounds(), width, height, o.fov);
+    if (eye) camera.eye = *eye;
+    if (target) camera.target = *target;
+    camera.validate();
+
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+    const render::PrtRenderer prt(mesh, transfer.values, order);
+    ProgressBar bar("prt render", std::uint64_t(o.frames), progressMode(o, quiet));
+    json frames = json::array();
+    std::optional<glsl::FrameLuminance> exposure; // the first frame's, held for the others
+    for (int f = 0; f < o.frames; ++f) {
+        const float degrees = o.rotate + 360.0f * float(f) / float(o.frames);
+        const auto tr = Clock::now();
+        const std::vector<glm::vec3> turned =
+            env::ShRotation(env::rotationAboutY(degrees), order).apply(light);
+        const double rotateSeconds = seconds(tr);
+        const auto tg = Clock::now();
+        const Image rgba = prt.render(camera, turned, *albedo);
+        context.check("prt render");
+        const double renderSeconds = seconds(tg);
+        // The environment behind the mesh, turned as its coefficients were.
+        Image hdr(width, height, 3);
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const float* p = rgba.row(y) + 4 * x;
+                glm::vec3 c(p[0], p[1], p[2]);
+                if (p[3] < 1.0f) {
+                    const glm::vec3 d =
+                        camera.primaryRay(float(x) + 0.5f, float(y) + 0.5f).direction;
+                    c +=
+                        (1.0f - p[3]) *
+                        env::sampleEquirect(equirect, env::turnAboutY(glm::normalize(d), -degrees));
+                }
+                hdr.setRgb(x, y, c);
+            }
+        if (exposure) settings.frame = exposure;
+        ToneMapResult r = toneMap(hdr, op, settings);
+        if (!exposure) exposure = frameLuminance(r.stats);
+        files.write(temp[std::size_t(f)],
+                    [&](const fs::path& path) { writeImage(path, r.display, wo); });
+        if (!o.hdrOut.empty()) {
+            WriteOptions h;
+            h.whiteLuminance = 1.0f; // cd/m²
+            files.write(temp[std::size_t(o.frames + f)],
+                        [&](const fs::path& path) { writeImage(path, hdr, h); });
+        }
+        frames.push_back({{"frame", f},
+                          {"rotation_degrees", degrees},
+                          {"rotate_us", rotateSeconds * 1e6},
+                          {"render_ms", renderSeconds * 1e3}});
+        bar.add(1);
+    }
+    bar.finish();
+    if (!o.statsJson.empty()) {
+        const json j = {{"bake", o.input},
+                        {"order", order},
+                        {"vertices", mesh.vertexCount()},
+                        {"environment", o.environment},
+                        {"albedo", {albedo->x, albedo->y, albedo->z}},
+                        {"gpu", context.info().renderer},
+                        {"frames", frames}};
+        files.write(temp.back(), [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
+    }
+    files.commit();
+    log.info("wrote {}{}", outputs[0].string(),
+             o.frames > 1
+                 ? fmt::format(" .. {} ({} frames)",
+                               frameName(o.output, o.frames - 1, o.frames).string(), o.frames)
+                 : "");
+    return 0;
+}
+
+} // namespace
+
+PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
+    Options& o = *m;
+    o.prt = app.add_subcommand(
+        "prt", "Precomputed radiance transfer (Sloan, Kautz & Snyder 2002): bake per-vertex SH "
+               "transfer vectors with Embree, relight them under any environment on the GPU");
+    o.prt->require_subcommand(1);
+    auto shared = [&](CLI::App* c) {
+        c->add_option("--stats-json", o.statsJson, "Write the statistics as JSON");
+        c->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+        c->add_option("--threads", o.threads,
+                      "Worker threads (0 = all cores); results are identical for any count")
+            ->capture_default_str();
+        c->add_flag("--force", o.force, "Allow an output to overwrite an input");
+    };
+
+    o.bake = o.prt->add_subcommand(
+        "bake", "Per-vertex diffuse transfer T_i = ∫ Y_i(ω) V(ω) max(0, n·ω) dω, so that "
+                "E = Σ L_i T_i under an environment with SH coefficients L_i");
+    o.bake
+        ->add_option("MESH", o.input,
+                     "Mesh: .obj .ply .gltf .glb .fbx, or builtin:demo, builtin:bumpy-sphere")
+        ->required();
+    o.bake
+        ->add_option("-o,--output", o.output,
+                     "The bake: .ply (x y z nx ny nz t0..t8 or t0..t15) or .gltf/.glb "
+                     "(VEC4 attributes _T_0.._T_3)")
+        ->required();
+    o.bake
+        ->add_option("--order", o.params.order,
+                     "SH order: 3 (9 coefficients, bands 0-2) or 4 (16, bands 0-3)")
+        ->capture_default_str();
+    o.bake->add_option("--samples", o.params.samples, "Rays per vertex (1..65536)")
+        ->capture_default_str();
+    o.bake
+        ->add_option("--bounces", o.params.bounces,
+                     "Interreflection bounces (0..16): 0 is the shadowed transfer, each bounce "
+                     "adds diffuse light reflected inside the mesh")
+        ->capture_default_str();
+    o.bake
+        ->add_option("--albedo", o.params.albedo,
+                     "Grey diffuse albedo the bounces reflect with (0..1); prt render uses it")
+        ->capture_default_str();
+    o.bake->add_flag("--unshadowed", o.unshadowed,
+                     "The unshadowed transfer (no visibility: the SH irradiance of the normal)");
+    o.bake
+        ->add_option("--max-distance", o.maxDistance,
+                     "Occluders farther than this do not shadow: 'inf', 'local' (10% of the "
+                     "bounding radius) or a number in scene units")
+        ->capture_default_str();
+    o.bake->add_option("--seed", o.params.seed, "Seed of the per-vertex scrambles")
+        ->capture_default_str();
+    o.bake
+        ->add_option("--crease", o.crease,
+                     "Crease angle in degrees for computed normals (180 = smooth)")
+        ->capture_default_str();
+    o.bake->add_flag("--recompute-normals", o.recomputeNormals,
+                     "Compute normals even when the file has them");
+    o.bake->add_flag("--ascii", o.ascii, "Write ASCII PLY");
+    addAllowExternalFiles(o.bake, o.allowExternalFiles);
+    shared(o.bake);
+    o.bake->footer(
+        "\nThe basis: real orthonormal SH on the mesh's axes (+Y up), index l(l+1)+m, the order "
+        "of shaders/common/sh.glsl; the PLY header states it. Rays are the AO baker's (cosine-"
+        "weighted Owen-scrambled Sobol), so band 0 of a shadowed bake is pi AO Y0.\n"
+        "Examples:\n"
+        "  chiaro prt bake bunny.ply -o bunny_prt.ply --order 4 --samples 512\n"
+        "  chiaro prt bake builtin:demo -o demo_prt.ply --bounces 2 --albedo 0.7");
+
+    o.render = o.prt->add_subcommand(
+        "render", "Draw a PRT bake lit by an environment on the GPU (headless EGL), turning "
+                  "the environment by rotating its SH coefficients");
+    o.render->add_option("BAKE", o.input, "A bake from chiaro prt bake (.ply)")->required();
+    o.render
+        ->add_option("-o,--output", o.output,
+                     "Image (.png .jpg .tif ...); with --frames N, NAME_0000.png ...")
+        ->required();
+    o.render
+        ->add_option("--environment", o.environment,
+                     "Equirect or cube cross (.hdr .exr ...), or 'sky' (the Preetham sky "
+                     "without its sun: order 3-4 cannot hold a sun)")
+        ->capture_default_str();
+    o.render->add_option("--environment-nits-per-unit", o.nits,
+                         "cd/m² per unit of the environment file (default: its whiteLuminance, "
+                         "else 179)");
+    o.render->add_option("--rotate", o.rotate, "Turn the environment about +Y, degrees")
+        ->capture_default_str();
+    o.render
+        ->add_option("--frames", o.frames, "Frames of one full turn of the environment (1..10000)")
+        ->capture_default_str();
+    o.render->add_option("--albedo", o.albedo,
+                         "Diffuse albedo A or R,G,B (default: the bake's, from its header)");
+    o.render->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.render->add_option("--eye", o.eye, "Camera position x,y,z (default: framing the mesh)");
+    o.render->add_option("--target", o.target, "Point looked at x,y,z (default: mesh centre)");
+    o.render->add_option("--fov", o.fov, "Vertical field of view, degrees")->capture_default_str();
+    o.render->add_option("--op", o.op, "Tone-mapping operator (chiaro operators lists them)")
+        ->capture_default_str();
+    o.render->add_option("--exposure", o.exposure, "Exposure compensation, EV")
+        ->capture_default_str();
+    o.render->add_option("--hdr-out", o.hdrOut, "Also write the frame in cd/m² (.exr)");
+    shared(o.render);
+    o.render->footer("\nThe exposure of the first frame is held for the others, so a turning "
+                     "environment brightens and darkens the mesh as it would a camera.\n"
+                     "Examples:\n"
+                     "  chiaro prt render bunny_prt.ply -o bunny.png --environment studio.hdr\n"
+                     "  chiaro prt render demo_prt.ply -o turn.png --frames 8   # "
+                     "turn_0000.png .. turn_0007.png");
+}
+
+PrtCommand::~PrtCommand() = default;
+
+bool PrtCommand::selected() const {
+    return bool(*m->prt);
+}
+
+int PrtCommand::run(const Logger& log, bool quiet) const {
+    if (m->threads < 0 || m->threads > 1024) throw UsageError("--threads must be within 0..1024");
+    std::optional<tbb::global_control> limit;
+    if (m->threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
+    return *m->bake ? runBake(*m, log, quiet) : runRender(*m, log, quiet);
+}
+
+} // namespace chiaro::cli
