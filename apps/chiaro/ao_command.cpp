@@ -12,6 +12,7 @@
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
 #include "cli_util.h"
+#include "mesh_argument.h"
 
 #include <chrono>
 #include <fmt/format.h>

@@ -3,7 +3,6 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/file_name.h"
 #include "chiaro/io/atomic_file.h"
-#include "chiaro/scene/procedural.h"
 #include "command.h"
 
 #include <algorithm>
@@ -161,20 +160,6 @@ TemporaryFolder::TemporaryFolder(const std::filesystem::path& path) : m_path(pat
 TemporaryFolder::~TemporaryFolder() {
     std::error_code ec;
     if (m_made && !m_keep) std::filesystem::remove(m_path, ec); // only when empty
-}
-
-Mesh loadMeshArgument(const std::string& path, const ImportOptions& options, const Logger& log,
-                      OutputSet& outputs) {
-    options.validate(); // before the mesh is read
-    MeshReport report;
-    std::string_view builtin;
-    Mesh mesh =
-        isBuiltinMesh(path, &builtin) ? builtinMesh(builtin) : importMesh(path, options, &report);
-    for (const auto& w : report.warnings()) log.warn("{}: {}", path, w);
-    outputs.addInputs(report.files);
-    log.info("{}: {} triangles, {} vertices{}", path, mesh.triangleCount(), mesh.vertexCount(),
-             report.normalsComputed ? " (normals computed)" : "");
-    return mesh;
 }
 
 } // namespace chiaro::cli

@@ -1,9 +1,7 @@
 #pragma once
 // Helpers shared by the subcommands of the chiaro tool.
 #include "chiaro/core/enum_names.h"
-#include "chiaro/core/log.h"
 #include "chiaro/io/output_set.h"
-#include "chiaro/scene/mesh_import.h"
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -52,12 +50,6 @@ class TemporaryFolder {
 /// item can replace a file another item has still to read.
 void checkBatchOutputs(const std::vector<std::string>& inputs,
                        const std::vector<std::filesystem::path>& outputs, bool force);
-/// A MESH argument: a file (importMesh with `options`, its warnings logged, the files it read
-/// made inputs of `outputs`) or a generated one (builtin:demo, builtin:bumpy-sphere, ...).
-/// Logs the triangle and vertex counts.
-Mesh loadMeshArgument(const std::string& path, const ImportOptions& options, const Logger& log,
-                      OutputSet& outputs);
-
 /// Lower-case extension with the dot (".png").
 std::string extensionOf(const std::filesystem::path& path);
 

@@ -13,6 +13,7 @@
 #include "chiaro/scene/ply_reader.h"
 #include "chiaro/tonemap/operators.h"
 #include "cli_util.h"
+#include "mesh_argument.h"
 
 #include <chrono>
 #include <cmath>
