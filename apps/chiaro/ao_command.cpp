@@ -160,12 +160,12 @@ Mesh loadMesh(const AoCommand::Options& o, const std::string& path, const Logger
     io.creaseDegrees = o.crease;
     io.recomputeNormals = o.recomputeNormals;
     io.allowExternalFiles = o.allowExternalFiles;
-    Mesh mesh = loadMeshArgument(path, io, log, outputs);
-    if (o.needUvs && !mesh.hasUvs())
-        throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel mode "
-                                     "needs them (use --mode vertex)",
-                                     o.mesh));
-    return mesh;
+    return loadMeshArgument(path, io, log, outputs, [&](const Mesh& mesh) {
+        if (o.needUvs && !mesh.hasUvs())
+            throw UsageError(fmt::format("{}: the mesh has no texture coordinates (UVs): texel "
+                                         "mode needs them (use --mode vertex)",
+                                         o.mesh));
+    });
 }
 
 json statsJson(const AoStats& stats, double bvhSeconds, const AoParams& p) {
