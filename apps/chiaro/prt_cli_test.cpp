@@ -225,3 +225,21 @@ TEST(PrtCli, BadInputsAreClearErrors) {
     expectFailure("prt render " + q(dir / "cutbake.ply") + " -o " + q(dir / "r.png"), dir, 2,
                   "cutbake.ply");
 }
+
+TEST(PrtCli, EvalWritesTheErrorTable) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_eval");
+    const CliRun r = runChiaro("prt eval builtin:demo --samples 16 --reference-samples 64 "
+                               "--stats-json " +
+                                   q(dir / "e.json"),
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("rel. RMSE"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(slurp(dir / "e.json"));
+    ASSERT_EQ(j["orders"].size(), 2u);
+    EXPECT_EQ(j["orders"][1]["order"], 4);
+    EXPECT_GT(j["orders"][0]["rmse"].get<double>(), 0.0);
+    EXPECT_LT(j["orders"][0]["rmse"].get<double>(), 1.0);
+    EXPECT_GT(j["mean_irradiance_lux"].get<double>(), 1000.0); // the sky: kilolux
+    expectFailure("prt eval builtin:demo --orders 5", dir, 1, "--orders");
+    expectFailure("prt eval builtin:demo --reference-samples 1", dir, 1, "--reference-samples");
+}

@@ -9,6 +9,7 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
+#include "chiaro/render/prt_eval.h"
 #include "chiaro/render/prt_render.h"
 #include "chiaro/scene/ply_reader.h"
 #include "chiaro/tonemap/operators.h"
@@ -34,6 +35,9 @@ struct PrtCommand::Options {
     CLI::App* prt = nullptr;
     CLI::App* bake = nullptr;
     CLI::App* render = nullptr;
+    CLI::App* eval = nullptr;
+    std::string orders = "3,4";
+    int referenceSamples = 4096;
     std::string input, output, statsJson;
     bool force = false, progress = false;
     int threads = 0;
@@ -95,27 +99,40 @@ std::map<std::string, std::string> bakeInfo(const std::vector<std::string>& comm
     return info;
 }
 
-int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
-    const std::string ext = extensionOf(o.output);
-    if (ext != ".ply" && ext != ".gltf" && ext != ".glb")
-        throw UsageError(fmt::format("{}: prt bake writes .ply, .gltf or .glb", o.output));
+/// The bake's parameters from the options, checked; "local" max distance is resolved once
+/// the mesh is read (resolveMaxDistance).
+PrtParams bakeParams(const PrtCommand::Options& o) {
     PrtParams p = o.params;
     p.shadowed = !o.unshadowed;
     if (o.maxDistance != "inf" && o.maxDistance != "local")
         p.maxDistance = float(parseNumber("--max-distance", o.maxDistance));
-    p.validate(); // every option checked before the mesh is read
+    p.validate();
+    return p;
+}
+void resolveMaxDistance(const PrtCommand::Options& o, const Mesh& mesh, PrtParams& p) {
+    if (o.maxDistance == "local") p.maxDistance = localAoDistance(mesh.bounds());
+}
+ImportOptions importOptions(const PrtCommand::Options& o) {
+    ImportOptions io;
+    io.creaseDegrees = o.crease;
+    io.recomputeNormals = o.recomputeNormals;
+    io.allowExternalFiles = o.allowExternalFiles;
+    return io;
+}
+
+int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
+    const std::string ext = extensionOf(o.output);
+    if (ext != ".ply" && ext != ".gltf" && ext != ".glb")
+        throw UsageError(fmt::format("{}: prt bake writes .ply, .gltf or .glb", o.output));
+    PrtParams p = bakeParams(o); // every option checked before the mesh is read
     std::vector<fs::path> outputs = {o.output};
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
     OutputSet files({o.input}, o.force);
     std::vector<fs::path> temp;
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
-    ImportOptions io;
-    io.creaseDegrees = o.crease;
-    io.recomputeNormals = o.recomputeNormals;
-    io.allowExternalFiles = o.allowExternalFiles;
-    const Mesh mesh = loadMeshArgument(o.input, io, log, files);
-    if (o.maxDistance == "local") p.maxDistance = localAoDistance(mesh.bounds());
+    const Mesh mesh = loadMeshArgument(o.input, importOptions(o), log, files);
+    resolveMaxDistance(o, mesh, p);
     EmbreeDevice device;
     const EmbreeScene scene(device, mesh);
     ProgressBar bar("prt bake", 0, progressMode(o, quiet));
@@ -158,6 +175,14 @@ int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     files.commit();
     for (const auto& out : outputs) log.info("wrote {}", out.string());
     return 0;
+}
+
+/// --environment: a file (with --environment-nits-per-unit) or the sky without its sun.
+Image loadEnvironmentArgument(const PrtCommand::Options& o, const CLI::App* command) {
+    if (o.environment == "sky") return env::skyEquirect(env::SkyParams{}, 512, /*sunDisc=*/false);
+    env::EnvironmentOptions eo;
+    if (command->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.nits;
+    return env::loadEnvironment(o.environment, eo);
 }
 
 fs::path frameName(const fs::path& out, int frame, int frames) {
@@ -240,14 +265,7 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
 
     // The environment and its coefficients.
     const auto t1 = Clock::now();
-    Image equirect;
-    if (o.environment == "sky") {
-        equirect = env::skyEquirect(env::SkyParams{}, 512, /*sunDisc=*/false);
-    } else {
-        env::EnvironmentOptions eo;
-        if (o.render->count("--environment-nits-per-unit")) eo.nitsPerUnit = o.nits;
-        equirect = env::loadEnvironment(o.environment, eo);
-    }
+    const Image equirect = loadEnvironmentArgument(o, o.render);
     const std::vector<glm::vec3> light = env::projectSh(equirect, order);
     // Logged once both inputs are read, so that a bad one is the only line of a failure.
     log.info("{}: {} vertices, order {} ({}), read in {:.0f} ms", o.input, mesh.vertexCount(),
@@ -324,6 +342,63 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
                  ? fmt::format(" .. {} ({} frames)",
                                frameName(o.output, o.frames - 1, o.frames).string(), o.frames)
                  : "");
+    return 0;
+}
+
+int runEval(const PrtCommand::Options& o, const Logger& log, bool quiet) {
+    PrtParams p = bakeParams(o);
+    if (o.referenceSamples < 2 || o.referenceSamples > (1 << 20))
+        throw UsageError("--reference-samples must be within 2..1048576");
+    std::vector<int> orders;
+    for (float f : parseList("--orders", o.orders)) {
+        if (f != 3.0f && f != 4.0f) throw UsageError("--orders lists 3 and/or 4 (e.g. 3,4)");
+        orders.push_back(int(f));
+    }
+    std::vector<fs::path> inputs = {o.input};
+    if (o.environment != "sky") inputs.push_back(o.environment);
+    OutputSet files(inputs, o.force);
+    fs::path temp;
+    if (!o.statsJson.empty()) temp = files.add(o.statsJson);
+    const Image equirect = loadEnvironmentArgument(o, o.eval);
+    const Mesh mesh = loadMeshArgument(o.input, importOptions(o), log, files);
+    resolveMaxDistance(o, mesh, p);
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    ProgressBar bar("prt eval", 0, progressMode(o, quiet));
+    const render::PrtEvaluation e =
+        render::evaluatePrt(scene, mesh, equirect, p, orders, o.referenceSamples, &bar);
+    bar.finish();
+    std::string table = fmt::format(
+        "prt eval {} under {}: {} vertices, bakes of {} rays, reference of {} rays (MIS; mean "
+        "E {:.4g} lux, {:.2f} s)\n  order  coefficients  rel. RMSE   bias      max      bake "
+        "s\n",
+        o.input, o.environment, e.vertices, p.samples, o.referenceSamples, e.meanIrradiance,
+        e.referenceSeconds);
+    json rows = json::array();
+    for (const auto& r : e.orders) {
+        table += fmt::format("  {:<5}  {:<12}  {:<9.4f}  {:<+8.4f}  {:<7.4f}  {:.2f}\n", r.order,
+                             r.order * r.order, r.rmse, r.bias, r.maxError, r.bakeSeconds);
+        rows.push_back({{"order", r.order},
+                        {"rmse", r.rmse},
+                        {"bias", r.bias},
+                        {"max_error", r.maxError},
+                        {"bake_seconds", r.bakeSeconds}});
+    }
+    if (!quiet) std::fputs(table.c_str(), stdout);
+    if (!o.statsJson.empty()) {
+        const json j = {{"mesh", o.input},
+                        {"environment", o.environment},
+                        {"vertices", e.vertices},
+                        {"samples", p.samples},
+                        {"reference_samples", o.referenceSamples},
+                        {"mean_irradiance_lux", e.meanIrradiance},
+                        {"reference_seconds", e.referenceSeconds},
+                        {"errors_relative_to", "the reference's mean irradiance (luminance)"},
+                        {"orders", rows}};
+        files.write(temp, [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
+    }
+    files.commit();
+    (void)log;
     return 0;
 }
 
@@ -436,9 +511,44 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                      "  chiaro prt render bunny_prt.ply -o bunny.png --environment studio.hdr\n"
                      "  chiaro prt render demo_prt.ply -o turn.png --frames 8   # "
                      "turn_0000.png .. turn_0007.png");
+    addEval();
 }
 
 PrtCommand::~PrtCommand() = default;
+
+void PrtCommand::addEval() {
+    Options& o = *m;
+    o.eval = o.prt->add_subcommand(
+        "eval", "PRT's error against ray-traced environment lighting: shadowed irradiance of "
+                "order-3 and order-4 bakes vs a converged E = ∫ L V cos dω");
+    o.eval->add_option("MESH", o.input, "Mesh (as prt bake takes it)")->required();
+    o.eval->add_option("--environment", o.environment, "Equirect or cube cross, or 'sky'")
+        ->capture_default_str();
+    o.eval->add_option("--environment-nits-per-unit", o.nits,
+                       "cd/m² per unit of the environment file");
+    o.eval->add_option("--orders", o.orders, "SH orders to bake: 3, 4 or 3,4")
+        ->capture_default_str();
+    o.eval->add_option("--samples", o.params.samples, "Rays per vertex (1..65536)")
+        ->capture_default_str();
+    o.eval
+        ->add_option("--reference-samples", o.referenceSamples,
+                     "Rays per vertex of the reference (cosine + environment, MIS)")
+        ->capture_default_str();
+    o.eval->add_option("--max-distance", o.maxDistance, "'inf', 'local' or a number")
+        ->capture_default_str();
+    o.eval->add_option("--seed", o.params.seed, "Seed of the per-vertex scrambles")
+        ->capture_default_str();
+    o.eval->add_option("--stats-json", o.statsJson, "Write the table as JSON");
+    o.eval->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    o.eval->add_option("--threads", o.threads, "Worker threads (0 = all cores)")
+        ->capture_default_str();
+    o.eval->add_flag("--force", o.force, "Allow an output to overwrite an input");
+    o.eval->footer("\nErrors are of the luminance of E, relative to the reference's mean; the "
+                   "reference is converged (cosine and environment rays, MIS), so they measure "
+                   "what the bake loses: the order-N projection and the bake's own "
+                   "noise.\nExample:\n  chiaro prt eval "
+                   "bunny.ply --environment city.exr --samples 512");
+}
 
 bool PrtCommand::selected() const {
     return bool(*m->prt);
@@ -449,6 +559,7 @@ int PrtCommand::run(const Logger& log, bool quiet) const {
     std::optional<tbb::global_control> limit;
     if (m->threads > 0)
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
+    if (*m->eval) return runEval(*m, log, quiet);
     return *m->bake ? runBake(*m, log, quiet) : runRender(*m, log, quiet);
 }
 

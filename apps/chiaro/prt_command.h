@@ -10,7 +10,7 @@ namespace chiaro::cli {
 
 class PrtCommand final : public Command {
   public:
-    /// Adds the `prt` subcommand (with `bake` and `render`) to `app`.
+    /// Adds the `prt` subcommand (with `bake`, `render` and `eval`) to `app`.
     explicit PrtCommand(CLI::App& app);
     ~PrtCommand();
     bool selected() const override;
@@ -19,6 +19,7 @@ class PrtCommand final : public Command {
     struct Options; ///< defined in prt_command.cpp
 
   private:
+    void addEval();
     std::unique_ptr<Options> m;
 };
 

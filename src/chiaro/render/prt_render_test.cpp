@@ -2,8 +2,11 @@
 // common/sh.glsl): a screen-filling quad with one transfer vector gives that vertex's
 // radiance at every pixel; with four different vectors the centre pixel is their bilinear
 // Gouraud blend; the background is uncovered.
+#include "chiaro/ao/embree.h"
 #include "chiaro/core/error.h"
+#include "chiaro/env/environment.h"
 #include "chiaro/gpu/context.h"
+#include "chiaro/render/prt_eval.h"
 #include "chiaro/render/prt_render.h"
 #include "chiaro/scene/procedural.h"
 
@@ -102,6 +105,44 @@ TEST(PrtRender, PixelsInterpolateTheVertexRadiance) {
     EXPECT_EQ(far.row(32)[4 * 32 + 3], 1.0f);
     EXPECT_THROW(PrtRenderer(quad, std::vector<float>(5), 3), Error);
     EXPECT_THROW(prt.render(cam, std::vector<glm::vec3>(16), glm::vec3(1.0f)), Error);
+}
+
+// evaluatePrt against environments whose SH projection loses nothing (uniform; linear in
+// the direction: bands 0-1), where only the bake's and the reference's noise remain, and one
+// it cannot hold (a small bright patch), where the band limit shows.
+TEST(PrtEval, BandLimitedEnvironmentsAreExactAndASharpOneIsNot) {
+    Mesh scene = makeQuad({-3, 0, -3}, {0, 0, 6}, {6, 0, 0}, 8);
+    scene.append(makeSphere({0, 1.2f, 0}, 1.0f, 24));
+    EmbreeDevice device;
+    const EmbreeScene rt(device, scene);
+    auto envOf = [](auto radiance) {
+        Image e(256, 128, 3);
+        for (int y = 0; y < 128; ++y)
+            for (int x = 0; x < 256; ++x)
+                e.setRgb(x, y, radiance(env::equirectTexelDirection(x, y, 256, 128)));
+        return e;
+    };
+    // Enough rays that the bake's noise (and the reference's) stays under 1%.
+    PrtParams p;
+    p.samples = 1024;
+    const int orders[] = {3, 4};
+    constexpr int kReference = 16384;
+    const auto uniform = evaluatePrt(rt, scene, envOf([](glm::vec3) { return glm::vec3(100.0f); }),
+                                     p, orders, kReference);
+    const auto linear = evaluatePrt(
+        rt, scene, envOf([](glm::vec3 d) { return glm::vec3(100.0f + 60.0f * d.y + 30.0f * d.x); }),
+        p, orders, kReference);
+    const auto sharp = evaluatePrt(
+        rt, scene, envOf([](glm::vec3 d) { return glm::vec3(d.y > 0.95f ? 5000.0f : 20.0f); }), p,
+        orders, kReference);
+    ASSERT_EQ(uniform.orders.size(), 2u);
+    EXPECT_NEAR(uniform.meanIrradiance, 3.14159 * 100 * 0.8, 3.14159 * 100 * 0.2); // AO < 1
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_LT(uniform.orders[std::size_t(k)].rmse, 0.01) << "order " << 3 + k;
+        EXPECT_LT(std::abs(uniform.orders[std::size_t(k)].bias), 0.003) << "order " << 3 + k;
+        EXPECT_LT(linear.orders[std::size_t(k)].rmse, 0.01) << "order " << 3 + k;
+        EXPECT_GT(sharp.orders[std::size_t(k)].rmse, 0.05) << "order " << 3 + k;
+    }
 }
 
 } // namespace chiaro::render
