@@ -10,6 +10,7 @@
 // Reported: Mrays/s of each, chiaro / bare, and for the thread-count rows the speed-up
 // over one thread. BVH build time (MEDIUM quality, both threads) is its own row.
 #include "chiaro/ao/disks.h"
+#include "chiaro/ao/prt.h"
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/scene/procedural.h"
 
@@ -111,6 +112,75 @@ void BM_AoVersusBareEmbree(benchmark::State& state) {
 BENCHMARK(BM_AoVersusBareEmbree)
     ->Arg(1)
     ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->MinTime(1.0);
+
+// The PRT bake (chiaro/ao/prt.h) against bare Embree on the same rays, in the same run: the
+// bake adds the SH basis per ray (9 or 16 terms) and the per-vertex sums to what the AO
+// tracer does. A quarter-size mesh (262k triangles) so that every vertex's rays fit in
+// memory up front for the bare loop; 16 rays per vertex, max distance 0.5.
+struct PrtFixture {
+    Mesh mesh = makeBumpySphereOnPlane(kTriangles / 4);
+    EmbreeDevice device;
+    EmbreeScene scene{device, mesh};
+    std::vector<RTCRay> rays;
+    PrtFixture() {
+        AoParams p;
+        p.samples = kSamples;
+        p.maxDistance = kRadius;
+        const AoRayGenerator generator(p);
+        rays.resize(mesh.vertexCount() * kSamples);
+        for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+            generator.make({mesh.positions[v], mesh.normals[v], mesh.normals[v]},
+                           generator.seedOf(std::uint32_t(v)), rays.data() + v * kSamples);
+    }
+};
+
+void BM_PrtVersusBareEmbree(benchmark::State& state) {
+    static PrtFixture f;
+    PrtParams params;
+    params.order = int(state.range(0));
+    params.samples = kSamples;
+    params.maxDistance = kRadius;
+    auto bareTime = [&] {
+        constexpr std::size_t kBatch = 1024;
+        const auto t0 = std::chrono::steady_clock::now();
+        tbb::parallel_for(std::size_t(0), (f.rays.size() + kBatch - 1) / kBatch,
+                          [&](std::size_t b) {
+                              RTCRay batch[kBatch];
+                              const std::size_t r0 = b * kBatch,
+                                                count = std::min(kBatch, f.rays.size() - r0);
+                              std::memcpy(batch, f.rays.data() + r0, count * sizeof(RTCRay));
+                              RTCIntersectContext context;
+                              rtcInitIntersectContext(&context);
+                              rtcOccluded1M(f.scene.get(), &context, batch, unsigned(count),
+                                            sizeof(RTCRay));
+                              benchmark::DoNotOptimize(batch[0].tfar);
+                          });
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    bakePrt(f.scene, f.mesh, params); // warm
+    double bareSum = 0, ours = 0;
+    for (auto _ : state) {
+        const double b = bareTime();
+        const auto t0 = std::chrono::steady_clock::now();
+        const PrtBake bake = bakePrt(f.scene, f.mesh, params);
+        benchmark::DoNotOptimize(bake.transfer.data());
+        const double c = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        bareSum += b;
+        ours += c;
+        state.SetIterationTime(c);
+    }
+    const double rays = double(f.rays.size()) * double(state.iterations());
+    state.counters["bare_Mrays/s"] = rays / bareSum * 1e-6;
+    state.counters["chiaro_Mrays/s"] = rays / ours * 1e-6;
+    state.counters["chiaro/bare"] = bareSum / ours;
+    state.counters["vertices"] = double(f.mesh.vertexCount());
+}
+BENCHMARK(BM_PrtVersusBareEmbree)
+    ->Arg(3)
+    ->Arg(4)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->MinTime(1.0);
