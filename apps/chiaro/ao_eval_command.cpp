@@ -6,8 +6,10 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/render/ao_eval.h"
+#include "chiaro/render/vertex_ao_eval.h"
 #include "chiaro/scene/scene_loader.h"
 #include "cli_util.h"
+#include "mesh_argument.h"
 #include "ssao_options.h"
 
 #include <filesystem>
@@ -31,7 +33,8 @@ struct AoEvalCommand::Options {
     std::string environment;
     double environmentNits = 0;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false,
-         allowExternalFiles = false;
+         allowExternalFiles = false, vertex = false;
+    int samples = 64; ///< --vertex: rays per vertex of raytraced and prt
     SsaoOptions ssao;
 };
 
@@ -164,10 +167,17 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd->add_flag("--images", o.images,
                     "Also write every view's AO images (viewK_reference.png, viewK_METHOD.png)");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    o.cmd->add_flag("--vertex", o.vertex,
+                    "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
+                    "disks-hier, prt against the ray-traced oracle (--gt-samples, default "
+                    "1024 here; no max distance)");
+    o.cmd->add_option("--samples", o.samples, "--vertex: rays per vertex of raytraced and prt")
+        ->capture_default_str();
     addSsaoOptions(o.cmd, o.ssao);
     o.cmd->footer("\nExamples:\n  chiaro ao eval builtin -o out/ao-eval --views 4\n"
                   "  chiaro ao eval sponza.glb --inside -o eval-sponza\n"
-                  "  chiaro ao eval bunny.obj --ground --methods gtao,gtao+ultra -o eval-bunny");
+                  "  chiaro ao eval bunny.obj --ground --methods gtao,gtao+ultra -o eval-bunny\n"
+                  "  chiaro ao eval --vertex bunny.ply -o eval-bunny-vertex   # object-space AO");
 }
 
 AoEvalCommand::~AoEvalCommand() = default;
@@ -183,8 +193,78 @@ bool AoEvalCommand::selected() const {
     return bool(*m->cmd);
 }
 
+namespace {
+
+/// `ao eval --vertex MESH -o DIR`: the object-space methods per vertex (render/vertex_ao_eval.h).
+int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger& log, bool quiet) {
+    render::VertexAoEvalParams p;
+    if (cmd.count("--methods")) {
+        p.methods.clear();
+        std::stringstream ss(o.methods);
+        for (std::string name; std::getline(ss, name, ',');) p.methods.push_back(name);
+    }
+    p.samples = o.samples;
+    if (cmd.count("--gt-samples")) p.referenceSamples = o.gtSamples;
+    p.validate();
+    const auto [w, h] = parseSize("--size", o.size);
+    if (o.tile < 32 || o.tile > 1024) throw UsageError("--tile must be within 32..1024");
+    const fs::path dir = o.output;
+    if (fs::exists(dir) && !fs::is_directory(dir))
+        throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
+    TemporaryFolder folder(dir); // removed again if nothing is written
+    OutputSet outputs({fs::path(o.scene)}, false);
+    std::vector<fs::path> temp;
+    for (const char* name : {"results.json", "results.md", "sheet.png"})
+        temp.push_back(outputs.add(dir / name));
+    ImportOptions io;
+    io.allowExternalFiles = o.allowExternalFiles;
+    // The default SCENE, the built-in scene, is the demo mesh here.
+    const std::string meshName = o.scene == "builtin" ? "builtin:demo" : o.scene;
+    const Mesh mesh = loadMeshArgument(meshName, io, log, outputs);
+    ProgressBar bar("ao eval", 0,
+                    quiet ? ProgressMode::Never
+                          : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
+    const render::VertexAoEvaluation e = render::evaluateVertexAo(mesh, p, &bar);
+    bar.finish();
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+    const Camera camera = frameBounds(mesh.bounds(), o.tile, std::max(1, o.tile * h / w), 40.0f);
+    const Image sheet = render::vertexAoSheet(mesh, e, camera);
+    context.check("vertex AO sheet");
+
+    std::string md = fmt::format(
+        "ao eval --vertex {}: {} vertices, oracle {} rays per vertex ({:.2f} s), no max "
+        "distance\n\n| method | RMSE | bias | max | seconds |\n|---|---|---|---|---|\n",
+        meshName, e.vertices, p.referenceSamples, e.referenceSeconds);
+    json methods = json::object();
+    for (const auto& m : e.methods) {
+        md += fmt::format("| {} | {:.4f} | {:+.4f} | {:.3f} | {:.3f} |\n", m.name, m.rmse, m.bias,
+                          m.maxError, m.seconds);
+        methods[m.name] = {
+            {"rmse", m.rmse}, {"bias", m.bias}, {"max_error", m.maxError}, {"seconds", m.seconds}};
+    }
+    const json results = {{"mesh", meshName},
+                          {"vertices", e.vertices},
+                          {"samples", p.samples},
+                          {"gt_samples", p.referenceSamples},
+                          {"reference_seconds", e.referenceSeconds},
+                          {"disk_passes", p.disks.passes},
+                          {"epsilon", p.hierarchy.epsilon},
+                          {"methods", methods}};
+    outputs.write(temp[0], [&](const fs::path& f) { writeText(f, results.dump(2) + "\n"); });
+    outputs.write(temp[1], [&](const fs::path& f) { writeText(f, md); });
+    outputs.write(temp[2], [&](const fs::path& f) { writeImage(f, sheet); });
+    outputs.commit();
+    folder.keep();
+    if (!quiet) std::fputs(md.c_str(), stdout);
+    log.info("wrote {}/sheet.png, results.md, results.json", dir.string());
+    return 0;
+}
+
+} // namespace
+
 int AoEvalCommand::run(const Logger& log, bool quiet) const {
     const Options& o = *m;
+    if (o.vertex) return runVertex(o, *o.cmd, log, quiet);
     const auto [w, h] = parseSize("--size", o.size);
     std::pair<int, int> ts{0, 0};
     if (!o.noTiming) ts = parseSize("--time-size", o.timeSize);

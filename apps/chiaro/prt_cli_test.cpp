@@ -243,3 +243,28 @@ TEST(PrtCli, EvalWritesTheErrorTable) {
     expectFailure("prt eval builtin:demo --orders 5", dir, 1, "--orders");
     expectFailure("prt eval builtin:demo --reference-samples 1", dir, 1, "--reference-samples");
 }
+
+// `ao eval --vertex`: the object-space methods against the oracle; PRT's band 0 is the
+// ray-traced AO of the same rays, so their rows agree exactly.
+TEST(PrtCli, VertexAoEvalScoresTheObjectSpaceMethods) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_vertex_eval");
+    const CliRun r =
+        runChiaro("-q ao eval --vertex builtin:demo --methods raytraced,disks-hier,prt "
+                  "--samples 16 --gt-samples 128 --tile 160 -o " +
+                      q(dir / "ev"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "ev" / "results.json"));
+    const auto& m = j["methods"];
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_NEAR(m["prt"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>(), 1e-6);
+    EXPECT_GT(m["raytraced"]["rmse"].get<double>(), 0.005); // 16 rays against 128: noise
+    EXPECT_LT(m["raytraced"]["rmse"].get<double>(), 0.08);
+    EXPECT_GT(m["disks-hier"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>());
+    const Image sheet = readImage(dir / "ev" / "sheet.png");
+    EXPECT_EQ(sheet.width(), 4 * (160 + 4) + 4);
+    expectFailure("ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " +
+                      q(dir / "bad"),
+                  dir, 1, "hemicubes", "known: raytraced, disks, disks-hier, prt");
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+}

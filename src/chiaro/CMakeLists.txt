@@ -142,7 +142,7 @@ add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render
   render/passes/adaptation/adaptation_pass.cpp render/passes/bloom/bloom_pass.cpp
   render/passes/tonemap/tonemap_pass.cpp render/passes/tonemap/durand_gpu.cpp render/passes/environment/environment_pass.cpp
   render/passes/glare/glare_pass.cpp render/passes/glare/glare_presets.cpp render/pipeline_views.cpp
-  render/prt_render.cpp render/prt_eval.cpp)
+  render/prt_render.cpp render/prt_eval.cpp render/vertex_ao_eval.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_hdr chiaro_scene chiaro_io chiaro_ao
   chiaro_env)

@@ -344,16 +344,15 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
     return result;
 }
 
-namespace {
-// |error| on 0..0.5 to a black-red-yellow-white ramp whose codes rise linearly (returned
-// display-linear, as the canvas takes it).
-glm::vec3 heat(float e) {
+glm::vec3 aoErrorHeat(float e) {
     const float t = std::clamp(e / 0.5f, 0.0f, 1.0f) * 3.0f;
     const glm::vec3 code = t < 1   ? glm::vec3(t, 0, 0)
                            : t < 2 ? glm::vec3(1, t - 1, 0)
                                    : glm::vec3(1, 1, t - 2);
     return {srgbEotf(code.x), srgbEotf(code.y), srgbEotf(code.z)};
 }
+
+namespace {
 
 Image toDisplay(const Image& ao) { // AO values shown as codes: display-linear = EOTF(ao)
     Image out(ao.width(), ao.height(), 3);
@@ -367,7 +366,7 @@ Image heatMap(const Image& ao, const Image& ref) {
     Image out(ao.width(), ao.height(), 3);
     for (int y = 0; y < ao.height(); ++y)
         for (int x = 0; x < ao.width(); ++x)
-            out.setRgb(x, y, heat(std::abs(ao.at(x, y) - ref.at(x, y))));
+            out.setRgb(x, y, aoErrorHeat(std::abs(ao.at(x, y) - ref.at(x, y))));
     return out;
 }
 } // namespace
@@ -407,7 +406,7 @@ Image aoEvalSheet(const AoEvalResult& r, const std::vector<AoEvalVariant>& varia
     // Legend of the heat map.
     const int ly = H - 30;
     for (int i = 0; i < 200; ++i)
-        canvas.fillRect(gap + 160 + i, ly, 1, 14, heat(0.5f * float(i) / 199.0f));
+        canvas.fillRect(gap + 160 + i, ly, 1, 14, aoErrorHeat(0.5f * float(i) / 199.0f));
     canvas.text(gap, ly + 12, "|error| 0 .. 0.5:", white, 14);
     return std::move(canvas.image());
 }

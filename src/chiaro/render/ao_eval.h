@@ -116,6 +116,10 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
                         const std::vector<AoEvalVariant>& variants, const AoEvalSettings& settings,
                         ProgressBar* progress = nullptr);
 
+/// |error| on 0..0.5 to a black-red-yellow-white ramp whose codes rise linearly
+/// (display-linear, as Canvas takes it): the heat maps of the AO sheets.
+glm::vec3 aoErrorHeat(float error);
+
 /// The contact sheet: one row pair per view (reference and methods; blank and heat maps of
 /// |method − reference| on 0..0.5), labelled, display-linear RGB.
 Image aoEvalSheet(const AoEvalResult& result, const std::vector<AoEvalVariant>& variants,

@@ -1,0 +1,163 @@
+#include "chiaro/render/vertex_ao_eval.h"
+
+#include "chiaro/ao/embree.h"
+#include "chiaro/ao/prt.h"
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+#include "chiaro/io/canvas.h"
+#include "chiaro/render/ao_eval.h"
+#include "chiaro/render/prt_render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace chiaro::render {
+
+namespace {
+constexpr float kY0 = 0.282095f, kPi = 3.14159265f;
+constexpr std::size_t kMaxBruteForce = 200000; // O(n²): 114 s at 88k vertices on 2 cores
+} // namespace
+
+const std::vector<std::string>& vertexAoMethodNames() {
+    static const std::vector<std::string> names = {"raytraced", "disks", "disks-hier", "prt"};
+    return names;
+}
+
+void VertexAoEvalParams::validate() const {
+    const auto& known = vertexAoMethodNames();
+    if (methods.empty()) throw UsageError("ao eval --vertex: no methods");
+    for (const auto& m : methods)
+        if (std::find(known.begin(), known.end(), m) == known.end())
+            throw UsageError(fmt::format("unknown vertex AO method '{}' (known: {})", m,
+                                         fmt::join(known, ", ")));
+    for (int s : {samples, referenceSamples})
+        if (s < 1 || s > 65536)
+            throw ParameterError("samples", fmt::format("must be within 1..65536 (got {})", s));
+    disks.validate();
+    hierarchy.validate();
+}
+
+VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
+                                    ProgressBar* progress) {
+    using Clock = std::chrono::steady_clock;
+    params.validate();
+    if (!mesh.hasNormals()) throw Error("ao eval --vertex needs vertex normals");
+    const bool bruteForce =
+        std::find(params.methods.begin(), params.methods.end(), "disks") != params.methods.end();
+    if (bruteForce && mesh.vertexCount() > kMaxBruteForce)
+        throw UsageError(fmt::format("ao eval --vertex: {} vertices is more than the brute-force "
+                                     "disks take ({}; O(n^2): hours); leave 'disks' out of "
+                                     "--methods",
+                                     mesh.vertexCount(), kMaxBruteForce));
+    std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
+    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+    VertexAoEvaluation out;
+    out.vertices = std::size_t(std::count(used.begin(), used.end(), std::uint8_t(1)));
+    if (progress) progress->setTotal(1 + params.methods.size());
+
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    AoParams oracle;
+    oracle.samples = params.referenceSamples;
+    auto t0 = Clock::now();
+    out.reference = bakeVertexAo(scene, mesh, oracle, false).ao;
+    out.referenceSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (progress) progress->add();
+
+    for (const std::string& name : params.methods) {
+        VertexAoMethodResult r;
+        r.name = name;
+        t0 = Clock::now();
+        if (name == "raytraced") {
+            AoParams p;
+            p.samples = params.samples;
+            r.ao = bakeVertexAo(scene, mesh, p, false).ao;
+        } else if (name == "disks") {
+            r.ao = diskAoBruteForce(diskElements(mesh), params.disks);
+        } else if (name == "disks-hier") {
+            const DiskElements elements = diskElements(mesh);
+            r.ao =
+                diskAoHierarchy(elements, buildDiskTree(elements), params.disks, params.hierarchy);
+        } else { // prt: band 0 of the shadowed transfer, T0 = pi AO Y0
+            PrtParams p;
+            p.samples = params.samples;
+            const PrtBake bake = bakePrt(scene, mesh, p);
+            r.ao.resize(mesh.vertexCount());
+            for (std::size_t v = 0; v < r.ao.size(); ++v)
+                r.ao[v] = used[v] ? bake.transfer[v * 9] / (kPi * kY0) : 1.0f;
+        }
+        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        double se = 0, bias = 0, worst = 0;
+        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+            if (!used[v]) continue;
+            const double d = double(r.ao[v]) - double(out.reference[v]);
+            se += d * d;
+            bias += d;
+            worst = std::max(worst, std::abs(d));
+        }
+        const double n = double(std::max<std::size_t>(out.vertices, 1));
+        r.rmse = std::sqrt(se / n);
+        r.bias = bias / n;
+        r.maxError = worst;
+        out.methods.push_back(std::move(r));
+        if (progress) progress->add();
+    }
+    return out;
+}
+
+Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& e, const Camera& camera) {
+    const glm::vec3 background(0.02f), white(0.9f);
+    // A per-vertex value drawn by the PRT pass: band 0 only, T0 = value, L0 = 1, albedo pi,
+    // so the pass's radiance is the value itself, interpolated across each triangle.
+    std::vector<float> transfer(mesh.vertexCount() * 9, 0.0f);
+    std::vector<glm::vec3> light(9, glm::vec3(0.0f));
+    light[0] = glm::vec3(1.0f);
+    auto draw = [&](const std::vector<float>& values) {
+        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) transfer[v * 9] = values[v];
+        const PrtRenderer pass(mesh, transfer, 3);
+        return pass.render(camera, light, glm::vec3(kPi), 2);
+    };
+    const Image reference = draw(e.reference);
+    const int w = camera.width, h = camera.height, label = 22, gap = 4;
+    const int cols = 1 + int(e.methods.size());
+    Canvas canvas(cols * (w + gap) + gap, 2 * (label + h + gap) + 36, background);
+    auto tile = [&](const Image& rgba, const Image* against, int x0, int y0) {
+        Image rgb(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float* p = rgba.row(y) + 4 * x;
+                const float a = p[3];
+                glm::vec3 c = background;
+                if (a > 0) {
+                    const float ao = std::clamp(p[0] / a, 0.0f, 1.0f);
+                    c = against ? aoErrorHeat(std::abs(
+                                      ao - std::clamp(against->row(y)[4 * x] / std::max(a, 1e-6f),
+                                                      0.0f, 1.0f)))
+                                : glm::vec3(srgbEotf(ao));
+                    c = a * c + (1 - a) * background;
+                }
+                rgb.setRgb(x, y, c);
+            }
+        canvas.paste(rgb, x0, y0, w, h);
+    };
+    canvas.text(gap, label - 6, fmt::format("ray-traced oracle"), white, 14);
+    tile(reference, nullptr, gap, label);
+    for (std::size_t k = 0; k < e.methods.size(); ++k) {
+        const int x0 = gap + int(k + 1) * (w + gap);
+        const auto& m = e.methods[k];
+        canvas.text(x0, label - 6, fmt::format("{}  RMSE {:.3f}", m.name, m.rmse), white, 14);
+        const Image img = draw(m.ao);
+        tile(img, nullptr, x0, label);
+        tile(img, &reference, x0, 2 * label + h + gap);
+    }
+    const int ly = canvas.image().height() - 26;
+    for (int i = 0; i < 200; ++i)
+        canvas.fillRect(gap + 160 + i, ly, 1, 14, aoErrorHeat(0.5f * float(i) / 199.0f));
+    canvas.text(gap, ly + 12, "|error| 0 .. 0.5:", white, 14);
+    return std::move(canvas.image());
+}
+
+} // namespace chiaro::render

@@ -1,0 +1,57 @@
+#pragma once
+// The evaluation harness of the object-space AO methods (`chiaro ao eval --vertex`): per
+// vertex, each method's AO against the Embree ray-traced oracle at many rays (infinite max
+// distance: the disks see the whole mesh), with RMSE, bias, the worst vertex and the time of
+// each, and a sheet of the mesh drawn with each method's AO beside heat maps of its error.
+// Methods: raytraced (at the bake's rays), disks (Bunnell, brute force), disks-hier (the
+// tree), prt (band 0 of a shadowed PRT bake: T0 / (pi Y0), equal to raytraced by
+// construction, which the table shows).
+#include "chiaro/ao/disks.h"
+#include "chiaro/core/image.h"
+#include "chiaro/core/progress.h"
+#include "chiaro/scene/camera.h"
+#include "chiaro/scene/mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace chiaro::render {
+
+/// The method names, in their order.
+const std::vector<std::string>& vertexAoMethodNames();
+
+struct VertexAoEvalParams {
+    std::vector<std::string> methods = vertexAoMethodNames();
+    int samples = 64;            ///< rays per vertex of raytraced and prt
+    int referenceSamples = 1024; ///< of the oracle
+    DiskAoParams disks;
+    DiskHierarchyParams hierarchy;
+    /// Throws UsageError for an unknown method (listing them), samples outside 1..65536.
+    void validate() const;
+};
+
+struct VertexAoMethodResult {
+    std::string name;
+    std::vector<float> ao; ///< per vertex
+    double seconds = 0;
+    double rmse = 0, bias = 0, maxError = 0; ///< over the vertices in triangles
+};
+
+struct VertexAoEvaluation {
+    std::vector<float> reference;
+    double referenceSeconds = 0;
+    std::size_t vertices = 0; ///< in triangles: those the metrics count
+    std::vector<VertexAoMethodResult> methods;
+};
+
+/// Runs every method on `mesh` (with normals). The brute-force disks refuse more than
+/// 200k vertices (O(n²)); drop them from the methods for larger meshes.
+VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
+                                    ProgressBar* progress = nullptr);
+
+/// One row per method (the reference first): the mesh from `camera` with its AO, and below
+/// it the heat map of |AO − reference| on 0..0.5, labelled; display-linear RGB. Draws on the
+/// GPU (the PRT pass with the AO as band 0): needs a current GL context.
+Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& evaluation, const Camera& camera);
+
+} // namespace chiaro::render
