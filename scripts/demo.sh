@@ -248,3 +248,26 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 3x3 -o "$hs/target-sheet.png"
   -o "$hs/walk.png" --dump "$hs/stages" --dump-sheet "$hs/pipeline-sheet.png"
 rm -f "$hs"/walk_000?.png # keep the stages, not every frame of the walk
 echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipeline-sheet.png, stages/)"
+
+# Object-space AO and precomputed radiance transfer (docs/ao.md#object-space-ao-and-prt):
+# the disk AO and PRT of the demo mesh against the ray-traced oracle per vertex, and the
+# mesh relit by PRT under the courtyard turning about it (8 frames: SH rotation, no rebake).
+# Writes out/object-ao/.
+oa=out/object-ao
+rm -rf "$oa"
+mkdir -p "$oa"
+"$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320
+cat "$oa/vertex-eval/results.md"
+"$chiaro" -q prt bake builtin:demo -o "$oa/demo_prt.ply" --order 4 --samples 512 --bounces 2 \
+  --stats-json "$oa/prt-bake.json"
+"$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
+  --frames 8 --size 480x270 --stats-json "$oa/prt-render.json"
+tiles=()
+for f in 0 1 2 3 4 5 6 7; do
+  label "$oa/prt-courtyard_000$f.png" "environment turned $((f * 45)) degrees"
+  tiles+=("$oa/prt-courtyard_000$f.png")
+done
+oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
+"$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 2048 \
+  --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
+echo "demo: wrote $oa/ (vertex-eval/sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
