@@ -214,7 +214,8 @@ void BM_BvhBuild(benchmark::State& state) {
 BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 // Disk AO (Bunnell) on an evenly tessellated torus: the O(n²) brute force against the tree
-// (epsilon 6, 2 passes; the goal: the tree ≥ 20× the brute force at 100k vertices).
+// (the defaults: epsilon 8, 1 pass; the goal: the tree ≥ 20× the brute force at 100k
+// vertices).
 // No memory bound applies: both are compute-bound (n² or n log n disk terms over data that
 // fits in cache). Time per evaluation for 1k to 351k vertices (the tree's build
 // included). The brute force stops at 22k vertices (7 s there on the 2-core VM; at 88k it

@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n#define CHIARO_PRECISE precise\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl" "$here/common/hemicube.glsl"
   cat <<'GLSL'
 #define SsaoDepthSource int
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }
@@ -69,6 +69,9 @@ void main() {
     for (int i = 0; i < 16; ++i) l16[i] = vec4(c, 0.0);
     Sh16Basis y16 = sh16Basis(normalize(c));
     v[16] = vec4(prtIrradiance(l16, y16.a, y16.b, y16.c, y16.d), y16.d.w);
+    HemicubeTexel ht = hemicubeTexel(70, 8);
+    v[17] = vec4(hemicubeTexelWeight(ht.face, ht.i, ht.j, 8), float(hemicubeOpen(2.0, 1.0)),
+                 vec2(ht.block)) + vec4(hemicubeTexelDirection(ht.face, ht.i, ht.j, 8), 0.0);
 }
 GLSL
 } >"$work/shared.comp"

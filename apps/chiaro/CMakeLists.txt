@@ -11,7 +11,7 @@ install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)
   add_executable(cli_test cli_test.cpp ao_cli_test.cpp output_cli_test.cpp env_cli_test.cpp
-    hdr_cli_test.cpp batch_cli_test.cpp prt_cli_test.cpp)
+    hdr_cli_test.cpp batch_cli_test.cpp object_ao_cli_test.cpp)
   target_link_libraries(cli_test PRIVATE chiaro_io chiaro_hdr nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

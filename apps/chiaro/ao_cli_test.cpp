@@ -172,7 +172,7 @@ TEST(AoCli, DiskBakeWritesWhatTheRayTracedBakeWrites) {
     ASSERT_EQ(a.size(), b.size());
     const auto j = nlohmann::json::parse(slurp(dir / "disks.json"));
     EXPECT_EQ(j["method"], "disks");
-    EXPECT_EQ(j["passes"], 2);
+    EXPECT_EQ(j["passes"], 1); // the default (disks.h says why)
     EXPECT_EQ(j["term"], "form-factor");
     const std::size_t faceStart = a.find("element face");
     ASSERT_NE(faceStart, std::string::npos);

@@ -7,8 +7,10 @@
 #include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
+#include "chiaro/gpu/context.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
+#include "chiaro/render/hemicube_ao.h"
 #include "chiaro/scene/mesh_import.h"
 #include "chiaro/scene/procedural.h"
 #include "cli_util.h"
@@ -49,7 +51,9 @@ struct AoCommand::Options {
     std::string mode, gltf;
     int resolution = 1024, padding = 4;
     bool ascii = false;
-    std::string method = "raytraced"; ///< or "disks"
+    std::string method = "raytraced"; ///< or "disks", "hemicube"
+    HemicubeParams hemicube;
+    CLI::Option* hemicubeOnly = nullptr;
     DiskAoParams disks;
     DiskHierarchyParams hierarchy;
     bool bruteForce = false;
@@ -229,6 +233,16 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
         for (const CLI::Option* d : o.diskOnly)
             if (d->count() > 0) throw UsageError(d->get_name() + " is for --method disks");
     }
+    if (o.method == "hemicube") {
+        if (plan.mode != "vertex")
+            throw UsageError(fmt::format(
+                "{}: --method hemicube bakes per vertex (.ply, .gltf, .glb)", output.string()));
+        if (o.falloff != AoFalloff::None)
+            throw UsageError("--method hemicube has no --falloff (a texel sees a surface or not)");
+        o.hemicube.validate();
+    } else if (o.hemicubeOnly->count() > 0) {
+        throw UsageError("--hemicube-resolution is for --method hemicube");
+    }
     return plan;
 }
 
@@ -317,6 +331,30 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
                 {"epsilon", o.bruteForce ? json() : json(o.hierarchy.epsilon)},
                 {"seconds", d.seconds},
                 {"tree_seconds", d.treeSeconds}};
+    }
+    if (o.method == "hemicube") {
+        const auto start = std::chrono::steady_clock::now();
+        HemicubeParams hp = o.hemicube;
+        const Bounds bounds = mesh.bounds();
+        hp.maxDistance = toParams(o, &bounds).maxDistance;
+        gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
+        const VertexAo v = render::bakeHemicubeAo(mesh, hp, bar);
+        context.check("hemicube AO");
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        writeVertexBake(o, plan, mesh, v.ao, v.bent, files, temp[0]);
+        log.info("ao bake {}: hemicube {}², {} vertices on {}, {:.3f} s", meshName, hp.resolution,
+                 mesh.vertexCount(), context.info().renderer, seconds);
+        return {
+            {"mesh", meshName},
+            {"method", "hemicube"},
+            {"mode", "vertex"},
+            {"points", mesh.vertexCount()},
+            {"triangles", mesh.triangleCount()},
+            {"resolution", hp.resolution},
+            {"max_distance", std::isfinite(hp.maxDistance) ? json(hp.maxDistance) : json("inf")},
+            {"gpu", context.info().renderer},
+            {"seconds", seconds}};
     }
     const Bounds bounds = mesh.bounds();
     const AoParams params = toParams(o, &bounds);
@@ -578,10 +616,17 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.methodOption =
         o.bake
             ->add_option("--method", o.method,
-                         "raytraced (Embree: the reference) or disks (Bunnell's disk AO, GPU "
-                         "Gems 2: one disk per vertex, no rays; vertex mode; no max distance)")
-            ->check(CLI::IsMember({"raytraced", "disks"}))
+                         "raytraced (Embree: the reference), disks (Bunnell's disk AO, GPU "
+                         "Gems 2: one disk per vertex, no rays; vertex mode; no max distance) or "
+                         "hemicube (GPU gathering: the mesh drawn into 5 faces per vertex; vertex "
+                         "mode; slow on llvmpipe, ~15 ms a vertex for 19k triangles)")
+            ->check(CLI::IsMember({"raytraced", "disks", "hemicube"}))
             ->capture_default_str();
+    o.hemicubeOnly = o.bake
+                         ->add_option("--hemicube-resolution", o.hemicube.resolution,
+                                      "Hemicube: the top face's side, texels (a power of two, "
+                                      "16..512)")
+                         ->capture_default_str();
     o.diskOnly[0] = o.bake
                         ->add_option("--passes", o.disks.passes,
                                      "Disks: passes, each emitter weighted by its own previous "
@@ -636,6 +681,7 @@ AoCommand::~AoCommand() = default;
 
 std::string AoCommand::option(const std::string& parameter) const {
     if (m->eval->selected()) return m->eval->option(parameter);
+    if (parameter == "resolution" && m->method == "hemicube") return "--hemicube-resolution";
     return optionFor(parameter);
 }
 

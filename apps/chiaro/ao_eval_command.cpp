@@ -34,7 +34,9 @@ struct AoEvalCommand::Options {
     double environmentNits = 0;
     bool inside = false, ground = false, progress = false, noTiming = false, images = false,
          allowExternalFiles = false, vertex = false;
-    int samples = 64; ///< --vertex: rays per vertex of raytraced and prt
+    int samples = 64;                       ///< --vertex: rays per vertex of raytraced and prt
+    int diskPasses = DiskAoParams{}.passes; ///< --vertex: the disks' passes
+    int hemicubeRes = HemicubeParams{}.resolution; ///< --vertex: the hemicube's top face
     SsaoOptions ssao;
 };
 
@@ -167,11 +169,19 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd->add_flag("--images", o.images,
                     "Also write every view's AO images (viewK_reference.png, viewK_METHOD.png)");
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
-    o.cmd->add_flag("--vertex", o.vertex,
-                    "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
-                    "disks-hier, prt against the ray-traced oracle (--gt-samples, default "
-                    "1024 here; no max distance)");
+    o.cmd->add_flag(
+        "--vertex", o.vertex,
+        "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
+        "disks-hier, hemicube, prt against the ray-traced oracle (--gt-samples, default "
+        "1024 here; no max distance). Default methods: all but hemicube, which draws "
+        "the mesh 5 times per vertex (minutes for 10k vertices on llvmpipe)");
     o.cmd->add_option("--samples", o.samples, "--vertex: rays per vertex of raytraced and prt")
+        ->capture_default_str();
+    o.cmd->add_option("--disk-passes", o.diskPasses, "--vertex: passes of the disk AO (1..8)")
+        ->capture_default_str();
+    o.cmd
+        ->add_option("--hemicube-resolution", o.hemicubeRes,
+                     "--vertex: the hemicube's top face, texels (a power of two, 16..512)")
         ->capture_default_str();
     addSsaoOptions(o.cmd, o.ssao);
     o.cmd->footer("\nExamples:\n  chiaro ao eval builtin -o out/ao-eval --views 4\n"
@@ -183,6 +193,8 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
 AoEvalCommand::~AoEvalCommand() = default;
 
 std::string AoEvalCommand::option(const std::string& parameter) const {
+    if (m->vertex && parameter == "resolution") return "--hemicube-resolution";
+    if (m->vertex && parameter == "passes") return "--disk-passes";
     if (parameter == "reference samples" || parameter == "samples") return "--gt-samples";
     if (parameter == "radius") return "--max-distance"; // the methods' and the reference's
     if (const auto ao = ssaoOption(parameter)) return *ao;
@@ -204,6 +216,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
         for (std::string name; std::getline(ss, name, ',');) p.methods.push_back(name);
     }
     p.samples = o.samples;
+    p.disks.passes = o.diskPasses;
+    p.hemicube.resolution = o.hemicubeRes;
     if (cmd.count("--gt-samples")) p.referenceSamples = o.gtSamples;
     p.validate();
     const auto [w, h] = parseSize("--size", o.size);
@@ -224,9 +238,9 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     ProgressBar bar("ao eval", 0,
                     quiet ? ProgressMode::Never
                           : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
+    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false}); // the hemicube's
     const render::VertexAoEvaluation e = render::evaluateVertexAo(mesh, p, &bar);
     bar.finish();
-    gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
     const Camera camera = frameBounds(mesh.bounds(), o.tile, std::max(1, o.tile * h / w), 40.0f);
     const Image sheet = render::vertexAoSheet(mesh, e, camera);
     context.check("vertex AO sheet");
@@ -249,6 +263,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
                           {"reference_seconds", e.referenceSeconds},
                           {"disk_passes", p.disks.passes},
                           {"epsilon", p.hierarchy.epsilon},
+                          {"hemicube_resolution", p.hemicube.resolution},
+                          {"gpu", context.info().renderer},
                           {"methods", methods}};
     outputs.write(temp[0], [&](const fs::path& f) { writeText(f, results.dump(2) + "\n"); });
     outputs.write(temp[1], [&](const fs::path& f) { writeText(f, md); });

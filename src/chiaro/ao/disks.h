@@ -53,7 +53,12 @@ inline constexpr EnumName<DiskCombine> kDiskCombineNames[] = {
     {DiskCombine::WeightedMinimum, "weighted-minimum"}};
 
 struct DiskAoParams {
-    int passes = 2; ///< 1..8
+    /// 1..8. One by default: with front-facing emitters a closed occluder is counted once,
+    /// and the second pass (which weighs each emitter by its own accessibility) takes away
+    /// more occlusion than it corrects: against the ray-traced oracle (`ao eval --vertex`,
+    /// tree) the RMSE is 0.027 vs 0.037 (bunny), 0.033 vs 0.049 (spot), 0.16 vs 0.23 (a
+    /// sphere over a floor), 0.38 vs 0.42 (DamagedHelmet) for 1 vs 2 passes.
+    int passes = 1;
     /// The form factor by default: it is cosine-weighted, as AO is, so it converges to the
     /// ray tracer's value (a torus of 1430 vertices against 1024 rays per vertex: RMSE 0.006
     /// in pass 1, 0.019 after 2 passes, against 0.026 and 0.034 for the shadow term, which
@@ -98,10 +103,11 @@ DiskTree buildDiskTree(const DiskElements& elements);
 struct DiskHierarchyParams {
     /// A parent stands for its subtree when the receiver is at least `epsilon` of its radii
     /// sqrt(A/π) away (and outside its elements' bounds); nearer, the traversal descends.
-    /// GPU Gems 2 uses 2 and GPU Gems 3 √(8π) ≈ 5; 6 is the least that keeps the RMSE
-    /// against the brute force under 0.01 on the bumpy sphere on its plane (3.3k elements:
-    /// 0.060 at 2, 0.022 at 4, 0.009 at 6, 0.005 at 8; `DiskAo.TheHierarchyConvergesTo...`).
-    float epsilon = 6.0f;
+    /// GPU Gems 2 uses 2 and GPU Gems 3 √(8π) ≈ 5; 8 is the least that keeps the RMSE
+    /// against the brute force under 0.01 in one pass on the bumpy sphere on its plane (3.3k
+    /// elements, shadow term: 0.016 at 6, 0.008 at 8, 0.005 at 10; two passes smooth the
+    /// difference: 0.009 at 6; `DiskAo.TheHierarchyConvergesTo...`).
+    float epsilon = 8.0f;
     /// Around that distance, ±`blendZone` of it, the parent and its children are blended
     /// (Hoberock & Jia), so a receiver moving across it sees no step.
     float blendZone = 0.1f;

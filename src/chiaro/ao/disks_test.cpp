@@ -147,6 +147,7 @@ TEST(DiskAo, PassTwoIsNeverDarkerThanPassOne) {
     const DiskElements e = diskElements(makeBumpySphereOnPlane(3000));
     for (DiskCombine c : {DiskCombine::Mean, DiskCombine::Blend, DiskCombine::WeightedMinimum}) {
         DiskAoParams p;
+        p.passes = 2;
         p.combine = c;
         std::vector<std::vector<float>> passes;
         const std::vector<float> ao = diskAoBruteForce(e, p, &passes);

@@ -7,6 +7,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/io/canvas.h"
 #include "chiaro/render/ao_eval.h"
+#include "chiaro/render/hemicube_ao.h"
 #include "chiaro/render/prt_render.h"
 
 #include <algorithm>
@@ -22,7 +23,8 @@ constexpr std::size_t kMaxBruteForce = 200000; // O(n²): 114 s at 88k vertices 
 } // namespace
 
 const std::vector<std::string>& vertexAoMethodNames() {
-    static const std::vector<std::string> names = {"raytraced", "disks", "disks-hier", "prt"};
+    static const std::vector<std::string> names = {"raytraced", "disks", "disks-hier", "hemicube",
+                                                   "prt"};
     return names;
 }
 
@@ -38,6 +40,7 @@ void VertexAoEvalParams::validate() const {
             throw ParameterError("samples", fmt::format("must be within 1..65536 (got {})", s));
     disks.validate();
     hierarchy.validate();
+    hemicube.validate();
 }
 
 VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
@@ -81,6 +84,8 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
             const DiskElements elements = diskElements(mesh);
             r.ao =
                 diskAoHierarchy(elements, buildDiskTree(elements), params.disks, params.hierarchy);
+        } else if (name == "hemicube") {
+            r.ao = bakeHemicubeAo(mesh, params.hemicube).ao;
         } else { // prt: band 0 of the shadowed transfer, T0 = pi AO Y0
             PrtParams p;
             p.samples = params.samples;

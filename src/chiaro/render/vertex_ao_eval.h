@@ -4,9 +4,10 @@
 // distance: the disks see the whole mesh), with RMSE, bias, the worst vertex and the time of
 // each, and a sheet of the mesh drawn with each method's AO beside heat maps of its error.
 // Methods: raytraced (at the bake's rays), disks (Bunnell, brute force), disks-hier (the
-// tree), prt (band 0 of a shadowed PRT bake: T0 / (pi Y0), equal to raytraced by
-// construction, which the table shows).
+// tree), hemicube (GPU gathering), prt (band 0 of a shadowed PRT bake: T0 / (pi Y0), equal
+// to raytraced by construction, which the table shows).
 #include "chiaro/ao/disks.h"
+#include "chiaro/ao/hemicube.h"
 #include "chiaro/core/image.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/scene/camera.h"
@@ -21,11 +22,14 @@ namespace chiaro::render {
 const std::vector<std::string>& vertexAoMethodNames();
 
 struct VertexAoEvalParams {
-    std::vector<std::string> methods = vertexAoMethodNames();
+    /// Default: all but the hemicube, which draws the mesh five times per vertex (15 ms a
+    /// vertex of the 18.7k-triangle demo mesh on llvmpipe: minutes for 10k vertices).
+    std::vector<std::string> methods = {"raytraced", "disks", "disks-hier", "prt"};
     int samples = 64;            ///< rays per vertex of raytraced and prt
     int referenceSamples = 1024; ///< of the oracle
     DiskAoParams disks;
     DiskHierarchyParams hierarchy;
+    HemicubeParams hemicube;
     /// Throws UsageError for an unknown method (listing them), samples outside 1..65536.
     void validate() const;
 };
@@ -45,7 +49,8 @@ struct VertexAoEvaluation {
 };
 
 /// Runs every method on `mesh` (with normals). The brute-force disks refuse more than
-/// 200k vertices (O(n²)); drop them from the methods for larger meshes.
+/// 200k vertices (O(n²)); drop them from the methods for larger meshes. The hemicube needs
+/// a current GL context.
 VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
                                     ProgressBar* progress = nullptr);
 

@@ -133,8 +133,14 @@ Mesh makeDemoScene() {
 Mesh builtinMesh(std::string_view name) {
     if (name == "demo") return makeDemoScene();
     if (name == "bumpy-sphere") return makeBumpySphereOnPlane(std::size_t(1) << 20);
-    throw UsageError(fmt::format(
-        "unknown built-in mesh 'builtin:{}' (builtin:demo, builtin:bumpy-sphere)", name));
+    if (name == "sphere-on-plane") { // small (1.8k vertices): the slow methods' test mesh
+        Mesh m = makeQuad({-3.0f, 0.0f, 3.0f}, {6.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -6.0f}, 24);
+        m.append(makeSphere({0.0f, 1.05f, 0.0f}, 1.0f, 48));
+        return m;
+    }
+    throw UsageError(fmt::format("unknown built-in mesh 'builtin:{}' (builtin:demo, "
+                                 "builtin:bumpy-sphere, builtin:sphere-on-plane)",
+                                 name));
 }
 
 bool isBuiltinMesh(std::string_view argument, std::string_view* name) {

@@ -40,8 +40,10 @@ Mesh makeBumpySphereOnPlane(std::size_t triangles);
 /// About 1 unit = 1 metre; the scene spans 6 units.
 Mesh makeDemoScene();
 
-/// The generated meshes the CLI accepts as `builtin:NAME`: "demo" (makeDemoScene) and
-/// "bumpy-sphere" (the 1M-triangle benchmark mesh). Throws UsageError for another name.
+/// The generated meshes the CLI accepts as `builtin:NAME`: "demo" (makeDemoScene),
+/// "bumpy-sphere" (the 1M-triangle benchmark mesh) and "sphere-on-plane" (a unit sphere 5
+/// cm above a 6 m floor, 1.8k vertices: small enough for the hemicube on llvmpipe). Throws
+/// UsageError for another name.
 Mesh builtinMesh(std::string_view name);
 /// Whether a mesh argument names a built-in mesh ("builtin:..."); `name` gets the part
 /// after the colon.

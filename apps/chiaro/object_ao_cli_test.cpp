@@ -1,7 +1,8 @@
-// End-to-end tests of `chiaro prt bake` and `chiaro prt render`: the PLY layout and its
-// header, band 0 = pi AO Y0 of `ao bake` with the same rays, the white furnace through the
-// whole path (an unshadowed white bake under a uniform environment renders as the
-// environment's radiance everywhere), a turning environment, and bad inputs.
+// End-to-end tests of the object-space AO commands: `chiaro prt bake`, `prt render` and
+// `prt eval` (the PLY layout and its header, band 0 = pi AO Y0 of `ao bake` with the same
+// rays, the white furnace through the whole path: an unshadowed white bake under a uniform
+// environment renders as the environment's radiance everywhere; a turning environment; bad
+// inputs), `ao eval --vertex` and `ao bake --method hemicube`.
 #include "chiaro/io/image_io.h"
 #include "chiaro/testing/test_util.h"
 #include "cli_test_util.h"
@@ -62,7 +63,7 @@ AsciiPly readAsciiPly(const fs::path& p) {
 
 } // namespace
 
-TEST(PrtCli, HelpExplainsTheOptions) {
+TEST(ObjectAoCli, HelpExplainsTheOptions) {
     const auto dir = chiaro::testing::tempDir("prt_cli_help");
     const CliRun bake = runChiaro("prt bake --help", dir);
     EXPECT_EQ(bake.code, 0);
@@ -74,7 +75,7 @@ TEST(PrtCli, HelpExplainsTheOptions) {
         EXPECT_NE(render.out.find(word), std::string::npos) << word;
 }
 
-TEST(PrtCli, BakeWritesTheTransferWithItsBasisAndBandZeroIsPiAo) {
+TEST(ObjectAoCli, BakeWritesTheTransferWithItsBasisAndBandZeroIsPiAo) {
     const auto dir = chiaro::testing::tempDir("prt_cli_bake");
     const CliRun prt = runChiaro("-q prt bake builtin:demo -o " + q(dir / "prt.ply") +
                                      " --samples 64 --ascii --stats-json " + q(dir / "prt.json"),
@@ -116,7 +117,7 @@ TEST(PrtCli, BakeWritesTheTransferWithItsBasisAndBandZeroIsPiAo) {
 
 // A white (albedo 1) unshadowed bake under a uniform environment of radiance L: every
 // vertex gets E = pi L, radiates L, and the background is L: the HDR frame is L everywhere.
-TEST(PrtCli, WhiteFurnaceThroughBakeAndRender) {
+TEST(ObjectAoCli, WhiteFurnaceThroughBakeAndRender) {
     const auto dir = chiaro::testing::tempDir("prt_cli_furnace");
     Image env(256, 128, 3); // fine enough that the projection's quadrature error is < 1e-4
     for (std::size_t i = 0; i < env.pixelCount() * 3; ++i) env.data()[i] = 250.0f;
@@ -163,7 +164,7 @@ TEST(PrtCli, WhiteFurnaceThroughBakeAndRender) {
     EXPECT_LT(brightest, 250.05f);
 }
 
-TEST(PrtCli, RenderTurnsTheEnvironmentOverFrames) {
+TEST(ObjectAoCli, RenderTurnsTheEnvironmentOverFrames) {
     const auto dir = chiaro::testing::tempDir("prt_cli_turn");
     ASSERT_EQ(
         runChiaro("-q prt bake builtin:demo -o " + q(dir / "b.ply") + " --samples 16", dir).code,
@@ -187,7 +188,7 @@ TEST(PrtCli, RenderTurnsTheEnvironmentOverFrames) {
     EXPECT_GT(diff / double(a.pixelCount() * 3), 1.0);
 }
 
-TEST(PrtCli, BadInputsAreClearErrors) {
+TEST(ObjectAoCli, BadInputsAreClearErrors) {
     const auto dir = chiaro::testing::tempDir("prt_cli_bad");
     const fs::path out = dir / "out.ply";
     expectFailure("prt bake builtin:demo -o " + q(out) + " --order 5", dir, 1, "--order");
@@ -226,7 +227,7 @@ TEST(PrtCli, BadInputsAreClearErrors) {
                   "cutbake.ply");
 }
 
-TEST(PrtCli, EvalWritesTheErrorTable) {
+TEST(ObjectAoCli, EvalWritesTheErrorTable) {
     const auto dir = chiaro::testing::tempDir("prt_cli_eval");
     const CliRun r = runChiaro("prt eval builtin:demo --samples 16 --reference-samples 64 "
                                "--stats-json " +
@@ -246,25 +247,65 @@ TEST(PrtCli, EvalWritesTheErrorTable) {
 
 // `ao eval --vertex`: the object-space methods against the oracle; PRT's band 0 is the
 // ray-traced AO of the same rays, so their rows agree exactly.
-TEST(PrtCli, VertexAoEvalScoresTheObjectSpaceMethods) {
+TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     const auto dir = chiaro::testing::tempDir("prt_cli_vertex_eval");
-    const CliRun r =
-        runChiaro("-q ao eval --vertex builtin:demo --methods raytraced,disks-hier,prt "
-                  "--samples 16 --gt-samples 128 --tile 160 -o " +
-                      q(dir / "ev"),
-                  dir);
+    const CliRun r = runChiaro(
+        "-q ao eval --vertex builtin:sphere-on-plane --methods raytraced,disks-hier,hemicube,prt "
+        "--samples 16 --gt-samples 128 --tile 160 -o " +
+            q(dir / "ev"),
+        dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(slurp(dir / "ev" / "results.json"));
     const auto& m = j["methods"];
-    ASSERT_EQ(m.size(), 3u);
+    ASSERT_EQ(m.size(), 4u);
+    EXPECT_LT(m["hemicube"]["rmse"].get<double>(), 0.1);
     EXPECT_NEAR(m["prt"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>(), 1e-6);
     EXPECT_GT(m["raytraced"]["rmse"].get<double>(), 0.005); // 16 rays against 128: noise
     EXPECT_LT(m["raytraced"]["rmse"].get<double>(), 0.08);
     EXPECT_GT(m["disks-hier"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>());
     const Image sheet = readImage(dir / "ev" / "sheet.png");
-    EXPECT_EQ(sheet.width(), 4 * (160 + 4) + 4);
+    EXPECT_EQ(sheet.width(), 5 * (160 + 4) + 4);
     expectFailure("ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " +
                       q(dir / "bad"),
-                  dir, 1, "hemicubes", "known: raytraced, disks, disks-hier, prt");
+                  dir, 1, "hemicubes", "known: raytraced, disks, disks-hier, hemicube, prt");
     EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+// `ao bake --method hemicube` writes the ray-traced bake's PLY layout, with AO close to it.
+TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_hemicube");
+    for (const char* method : {"raytraced", "hemicube"}) {
+        const CliRun r =
+            runChiaro(std::string("-q ao bake builtin:sphere-on-plane --ascii --samples 256 "
+                                  "--method ") +
+                          method + " -o " + q(dir / (std::string(method) + ".ply")) +
+                          " --stats-json " + q(dir / (std::string(method) + ".json")),
+                      dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    const AsciiPly a = readAsciiPly(dir / "raytraced.ply"), h = readAsciiPly(dir / "hemicube.ply");
+    EXPECT_EQ(a.properties, h.properties);
+    ASSERT_EQ(a.rows.size(), h.rows.size());
+    const int ao = a.column("ao"), bnx = a.column("bnx");
+    double se = 0, bentError = 0;
+    for (std::size_t v = 0; v < a.rows.size(); ++v) {
+        const double d = a.rows[v][std::size_t(ao)] - h.rows[v][std::size_t(ao)];
+        se += d * d;
+        double dot = 0;
+        for (int c = 0; c < 3; ++c)
+            dot += a.rows[v][std::size_t(bnx + c)] * h.rows[v][std::size_t(bnx + c)];
+        bentError += std::acos(std::min(1.0, dot)) / double(a.rows.size());
+    }
+    EXPECT_LT(std::sqrt(se / double(a.rows.size())), 0.03); // 256 rays' noise, mostly
+    EXPECT_LT(bentError, 0.1);                              // radians, on average
+    const auto j = nlohmann::json::parse(slurp(dir / "hemicube.json"));
+    EXPECT_EQ(j["method"], "hemicube");
+    EXPECT_EQ(j["resolution"], 64);
+    expectFailure("ao bake builtin:demo -o " + q(dir / "h.png") + " --method hemicube", dir, 1,
+                  "--method hemicube bakes per vertex");
+    expectFailure("ao bake builtin:demo -o " + q(dir / "h.ply") +
+                      " --method hemicube --hemicube-resolution 100",
+                  dir, 1, "--hemicube-resolution");
+    expectFailure("ao bake builtin:demo -o " + q(dir / "h.ply") + " --hemicube-resolution 32", dir,
+                  1, "--hemicube-resolution is for --method hemicube");
 }

@@ -1,0 +1,129 @@
+// Hemicube AO against closed forms: the delta form factors sum to 1 (0.554 top, 0.111 a
+// side); an open plane is open; a point under a sphere sees 1 - (r/h)²; inside a closed box
+// it sees only back faces (the validity mask's signal) unless the max distance stops short
+// of the walls; and the GPU reduction equals its CPU reference on the same atlas.
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/hemicube_ao.h"
+#include "chiaro/scene/procedural.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+namespace chiaro::render {
+
+TEST(HemicubeAo, DeltaFormFactorsSumToOne) {
+    for (int res : {16, 64, 512}) {
+        const double topFace = hemicubeFaceWeight(0, res);
+        double sides = 0;
+        for (int f = 1; f <= 4; ++f) {
+            const double s = hemicubeFaceWeight(f, res);
+            EXPECT_NEAR(s, 0.1115, 2e-3) << res;
+            sides += s;
+        }
+        EXPECT_NEAR(topFace, 0.5541, 2e-3) << res;
+        EXPECT_NEAR(topFace + sides, 1.0, res >= 512 ? 2e-5 : 3e-3) << res;
+    }
+    HemicubeParams p;
+    p.resolution = 48;
+    EXPECT_THROW(p.validate(), ParameterError);
+    p.resolution = 1024;
+    EXPECT_THROW(p.validate(), ParameterError);
+    p.resolution = 64;
+    p.maxDistance = 0;
+    EXPECT_THROW(p.validate(), ParameterError);
+}
+
+TEST(HemicubeAo, ClosedFormsAndTheCpuReference) {
+    gpu::EglContext context;
+    const float r = 1.0f;
+    Mesh scene = makeQuad({-6, 0, -6}, {0, 0, 12}, {12, 0, 0}, 4);
+    scene.append(makeSphere({0, 2.5f, 0}, r, 256));
+    const glm::vec3 up(0, 1, 0);
+    const std::vector<SurfacePoint> points = {
+        {{0, 0, 0}, up, up},        // under the sphere, h = 2.5
+        {{5, 0, 5}, up, up},        // far from it: open but for the sphere's sliver
+        {{0, 2.5f + r, 0}, up, up}, // the sphere's top: open
+    };
+    HemicubeParams params;
+    params.resolution = 64;
+    const HemicubeAo pass(scene, params);
+    std::vector<float> atlas;
+    const std::vector<HemicubeSample> s = pass.run(points, &atlas);
+    context.check("hemicube");
+    ASSERT_EQ(s.size(), 3u);
+    const float h = 2.5f, want = 1.0f - (r / h) * (r / h);
+    EXPECT_NEAR(s[0].accessibility, want, 0.01f);
+    EXPECT_GT(s[1].accessibility, 0.99f);
+    EXPECT_GT(s[2].accessibility, 0.999f);
+    for (const auto& x : s) EXPECT_LT(x.backFacing, 0.001f);
+
+    // The CPU reference of the reduction on the GPU's own atlas.
+    const int res = params.resolution, width = pass.blocksPerRow() * 3 * res;
+    for (int b = 0; b < 3; ++b) {
+        std::vector<float> block(hemicubeBlockTexels(res));
+        const int bx = (b % pass.blocksPerRow()) * 3 * res, by = (b / pass.blocksPerRow()) * res;
+        for (int y = 0; y < res; ++y)
+            for (int x = 0; x < 3 * res; ++x)
+                block[std::size_t(y * 3 * res + x)] = atlas[std::size_t((by + y) * width + bx + x)];
+        const HemicubeSample cpu = hemicubeReduce(block, res, params.maxDistance);
+        EXPECT_NEAR(cpu.accessibility, s[std::size_t(b)].accessibility, 1e-5f) << b;
+        EXPECT_NEAR(cpu.backFacing, s[std::size_t(b)].backFacing, 1e-5f) << b;
+    }
+}
+
+TEST(HemicubeAo, InsideABoxOnlyBackFacesUnlessTheMaxDistanceStopsShort) {
+    gpu::EglContext context;
+    const Mesh box = makeBox({-1, -1, -1}, {1, 1, 1}); // normals outward
+    const std::vector<SurfacePoint> points = {{{0, 0, 0}, {0, 1, 0}, {0, 1, 0}},
+                                              {{0.2f, -0.3f, 0.1f}, {1, 0, 0}, {1, 0, 0}}};
+    HemicubeParams params;
+    params.resolution = 32;
+    for (const auto& s : HemicubeAo(box, params).run(points)) {
+        EXPECT_EQ(s.accessibility, 0.0f);
+        EXPECT_NEAR(s.backFacing, 1.0f, 1e-5f);
+    }
+    params.maxDistance = 0.5f; // every wall is at least 0.6 away
+    for (const auto& s : HemicubeAo(box, params).run(points))
+        EXPECT_NEAR(s.accessibility, 1.0f, 1e-5f);
+}
+
+} // namespace chiaro::render
+
+namespace chiaro::render {
+
+// At the foot of a wall half the cosine lobe is the wall's; the open quarter-sphere's
+// cosine-weighted mean direction leans atan(2/pi) = 32.48° away from the wall, as the
+// ray-traced baker's bent normal does.
+TEST(HemicubeAo, FootOfAWallHalfOpenBentNormalLeansAway) {
+    gpu::EglContext context;
+    const float H = 50; // "infinite": the wall covers half the hemisphere from any distance
+    Mesh scene = makeQuad({-H, 0, H}, {2 * H, 0, 0}, {0, 0, -2 * H}); // floor, facing +Y
+    scene.append(makeQuad({0, 0, H}, {0, 0, -2 * H}, {0, H, 0}));     // wall x = 0, facing +X
+    const glm::vec3 up(0, 1, 0);
+    // Farther from the wall than the near plane (1e-4 of the bounding radius, 7 mm here):
+    // nearer, the side face's near plane would cut the wall away (the hemicube's leak).
+    const std::vector<SurfacePoint> points = {{{0.05f, 0, 0.0f}, up, up},
+                                              {{0.05f, 0, 1.0f}, up, up}};
+    HemicubeParams params;
+    params.resolution = 128;
+    std::vector<float> atlas;
+    const HemicubeAo pass(scene, params);
+    const std::vector<HemicubeSample> s = pass.run(points, &atlas);
+    for (const auto& x : s) {
+        EXPECT_NEAR(x.accessibility, 0.5f, 0.01f);
+        const glm::vec3 bent = hemicubeBentNormal(up, x);
+        EXPECT_GT(bent.x, 0.0f); // away from the wall
+        EXPECT_NEAR(std::acos(glm::dot(bent, up)), std::atan(2.0 / 3.14159265), 0.01);
+    }
+    // The CPU reference gives the same bent normal.
+    const int res = params.resolution, width = pass.blocksPerRow() * 3 * res;
+    std::vector<float> block(hemicubeBlockTexels(res));
+    for (int y = 0; y < res; ++y)
+        for (int x = 0; x < 3 * res; ++x)
+            block[std::size_t(y * 3 * res + x)] = atlas[std::size_t(y * width + x)];
+    const HemicubeSample cpu = hemicubeReduce(block, res, params.maxDistance);
+    EXPECT_LT(glm::distance(cpu.bentLocal, s[0].bentLocal), 1e-4f);
+}
+
+} // namespace chiaro::render
