@@ -250,14 +250,19 @@ rm -f "$hs"/walk_000?.png # keep the stages, not every frame of the walk
 echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipeline-sheet.png, stages/)"
 
 # Object-space AO and precomputed radiance transfer (docs/ao.md#object-space-ao-and-prt):
-# the disk AO and PRT of the demo mesh against the ray-traced oracle per vertex, and the
-# mesh relit by PRT under the courtyard turning about it (8 frames: SH rotation, no rebake).
+# the disk, hemicube and PRT AO of two meshes against the ray-traced oracle per vertex, and
+# the demo mesh relit by PRT under the courtyard turning about it (8 frames: SH rotation, no
+# rebake), with PRT's error against ray-traced environment lighting.
 # Writes out/object-ao/.
 oa=out/object-ao
 rm -rf "$oa"
 mkdir -p "$oa"
 "$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320
 cat "$oa/vertex-eval/results.md"
+# The hemicube draws the mesh 5 times a vertex (slow on llvmpipe): on the small mesh.
+"$chiaro" -q ao eval --vertex builtin:sphere-on-plane -o "$oa/vertex-eval-hemicube" --tile 320 \
+  --methods raytraced,disks,disks-hier,hemicube,prt
+cat "$oa/vertex-eval-hemicube/results.md"
 "$chiaro" -q prt bake builtin:demo -o "$oa/demo_prt.ply" --order 4 --samples 512 --bounces 2 \
   --stats-json "$oa/prt-bake.json"
 "$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
@@ -270,4 +275,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 2048 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval/sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
