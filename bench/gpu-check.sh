@@ -19,6 +19,9 @@ bash bench/render.sh build/release 30 --ao gtao
 build/release/apps/chiaro/chiaro ao eval builtin -o "${OUT:-/tmp}/ao-eval-gpu" --views 1 \
   --size 320x180 --gt-samples 16 --max-distance 0.5 --time-size 1920x1080 \
   --methods crytek,hemisphere,hbao,gtao+low,gtao+medium,gtao,gtao+ultra,gtao+halfres,gtao+noblur
+echo "== object-space AO per vertex: the disks' brute force on the CPU and the GPU, the hemicube"
+build/release/apps/chiaro/chiaro ao eval --vertex builtin:demo -o "${OUT:-/tmp}/vertex-eval-gpu" \
+  --methods disks,disks-gpu,hemicube --gt-samples 256
 echo "== image-based lighting at 1080p: the environment pass prefilters a 1k cube (first frame)"
 echo "   and a 256 cube (the default); the lighting pass with IBL; the sky re-prefiltered"
 worlds=/usr/share/blender/datafiles/studiolights/world

@@ -172,7 +172,7 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd->add_flag(
         "--vertex", o.vertex,
         "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
-        "disks-hier, hemicube, prt against the ray-traced oracle (--gt-samples, default "
+        "disks-hier, disks-gpu, hemicube, prt against the ray-traced oracle (--gt-samples, default "
         "1024 here; no max distance). Default methods: all but hemicube, which draws "
         "the mesh 5 times per vertex (minutes for 10k vertices on llvmpipe)");
     o.cmd->add_option("--samples", o.samples, "--vertex: rays per vertex of raytraced and prt")

@@ -250,24 +250,26 @@ TEST(ObjectAoCli, EvalWritesTheErrorTable) {
 TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     const auto dir = chiaro::testing::tempDir("prt_cli_vertex_eval");
     const CliRun r = runChiaro(
-        "-q ao eval --vertex builtin:sphere-on-plane --methods raytraced,disks-hier,hemicube,prt "
+        "-q ao eval --vertex builtin:sphere-on-plane --methods raytraced,disks,disks-hier,"
+        "disks-gpu,hemicube,prt "
         "--samples 16 --gt-samples 128 --tile 160 -o " +
             q(dir / "ev"),
         dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(slurp(dir / "ev" / "results.json"));
     const auto& m = j["methods"];
-    ASSERT_EQ(m.size(), 4u);
+    ASSERT_EQ(m.size(), 6u);
+    EXPECT_NEAR(m["disks-gpu"]["rmse"].get<double>(), m["disks"]["rmse"].get<double>(), 1e-5);
     EXPECT_LT(m["hemicube"]["rmse"].get<double>(), 0.1);
     EXPECT_NEAR(m["prt"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>(), 1e-6);
     EXPECT_GT(m["raytraced"]["rmse"].get<double>(), 0.005); // 16 rays against 128: noise
     EXPECT_LT(m["raytraced"]["rmse"].get<double>(), 0.08);
     EXPECT_GT(m["disks-hier"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>());
     const Image sheet = readImage(dir / "ev" / "sheet.png");
-    EXPECT_EQ(sheet.width(), 5 * (160 + 4) + 4);
-    expectFailure("ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " +
-                      q(dir / "bad"),
-                  dir, 1, "hemicubes", "known: raytraced, disks, disks-hier, hemicube, prt");
+    EXPECT_EQ(sheet.width(), 7 * (160 + 4) + 4);
+    expectFailure(
+        "ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " + q(dir / "bad"), dir, 1,
+        "hemicubes", "known: raytraced, disks, disks-hier, disks-gpu, hemicube, prt");
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 

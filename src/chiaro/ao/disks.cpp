@@ -79,9 +79,17 @@ std::vector<float> runPasses(std::size_t n, const DiskAoParams& params, Pass&& p
         if (passes) passes->push_back(current);
     }
     if (params.passes == 1) return current;
-    std::vector<float> out(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const float a = current[i], b = previous[i];
+    return combineDiskPasses(params, previous, current);
+}
+
+} // namespace
+
+std::vector<float> combineDiskPasses(const DiskAoParams& params, std::span<const float> previous,
+                                     std::span<const float> last) {
+    if (previous.size() != last.size()) throw std::logic_error("combineDiskPasses: sizes differ");
+    std::vector<float> out(last.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const float a = last[i], b = previous[i];
         switch (params.combine) {
         case DiskCombine::Mean:
             out[i] = 0.5f * (a + b);
@@ -96,6 +104,8 @@ std::vector<float> runPasses(std::size_t n, const DiskAoParams& params, Pass&& p
     }
     return out;
 }
+
+namespace {
 
 struct Built {
     glm::vec3 normalSum; ///< Σ area × unit normal over the subtree's elements

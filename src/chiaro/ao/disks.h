@@ -18,6 +18,7 @@
 #include "chiaro/scene/mesh.h"
 
 #include <glm/vec3.hpp>
+#include <span>
 #include <vector>
 
 namespace chiaro {
@@ -68,6 +69,11 @@ struct DiskAoParams {
     /// Throws UsageError for passes outside 1..8.
     void validate() const;
 };
+
+/// The result of passes ≥ 2: the last two passes (`previous`, `last`) combined as
+/// `params.combine` says. The CPU passes and the GPU pass (render/disk_ao_pass.h) share it.
+std::vector<float> combineDiskPasses(const DiskAoParams& params, std::span<const float> previous,
+                                     std::span<const float> last);
 
 /// Accessibility (1 − occlusion, in [0, 1]) of every element, every emitter against every
 /// receiver: O(n²), parallel over receivers. `passes` holds each pass's values when given

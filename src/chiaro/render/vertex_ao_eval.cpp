@@ -7,6 +7,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/io/canvas.h"
 #include "chiaro/render/ao_eval.h"
+#include "chiaro/render/disk_ao_pass.h"
 #include "chiaro/render/hemicube_ao.h"
 #include "chiaro/render/prt_render.h"
 
@@ -23,8 +24,8 @@ constexpr std::size_t kMaxBruteForce = 200000; // O(n²): 114 s at 88k vertices 
 } // namespace
 
 const std::vector<std::string>& vertexAoMethodNames() {
-    static const std::vector<std::string> names = {"raytraced", "disks", "disks-hier", "hemicube",
-                                                   "prt"};
+    static const std::vector<std::string> names = {"raytraced", "disks",    "disks-hier",
+                                                   "disks-gpu", "hemicube", "prt"};
     return names;
 }
 
@@ -52,8 +53,8 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
         std::find(params.methods.begin(), params.methods.end(), "disks") != params.methods.end();
     if (bruteForce && mesh.vertexCount() > kMaxBruteForce)
         throw UsageError(fmt::format("ao eval --vertex: {} vertices is more than the brute-force "
-                                     "disks take ({}; O(n^2): hours); leave 'disks' out of "
-                                     "--methods",
+                                     "disks take ({}; O(n^2): hours); leave 'disks' and "
+                                     "'disks-gpu' out of --methods",
                                      mesh.vertexCount(), kMaxBruteForce));
     std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
     for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
@@ -84,6 +85,8 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
             const DiskElements elements = diskElements(mesh);
             r.ao =
                 diskAoHierarchy(elements, buildDiskTree(elements), params.disks, params.hierarchy);
+        } else if (name == "disks-gpu") {
+            r.ao = DiskAoPass().run(diskElements(mesh), params.disks);
         } else if (name == "hemicube") {
             r.ao = bakeHemicubeAo(mesh, params.hemicube).ao;
         } else { // prt: band 0 of the shadowed transfer, T0 = pi AO Y0

@@ -4,8 +4,8 @@
 // distance: the disks see the whole mesh), with RMSE, bias, the worst vertex and the time of
 // each, and a sheet of the mesh drawn with each method's AO beside heat maps of its error.
 // Methods: raytraced (at the bake's rays), disks (Bunnell, brute force), disks-hier (the
-// tree), hemicube (GPU gathering), prt (band 0 of a shadowed PRT bake: T0 / (pi Y0), equal
-// to raytraced by construction, which the table shows).
+// tree), disks-gpu (the brute force on the GPU), hemicube (GPU gathering), prt (band 0 of a
+// shadowed PRT bake: T0 / (pi Y0), equal to raytraced by construction, which the table shows).
 #include "chiaro/ao/disks.h"
 #include "chiaro/ao/hemicube.h"
 #include "chiaro/core/image.h"
@@ -49,8 +49,8 @@ struct VertexAoEvaluation {
 };
 
 /// Runs every method on `mesh` (with normals). The brute-force disks refuse more than
-/// 200k vertices (O(n²)); drop them from the methods for larger meshes. The hemicube needs
-/// a current GL context.
+/// 200k vertices (O(n²)); drop them from the methods for larger meshes. disks-gpu and the
+/// hemicube need a current GL context.
 VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
                                     ProgressBar* progress = nullptr);
 
