@@ -223,6 +223,11 @@ TEST(ObjectAoCli, BadInputsAreClearErrors) {
     expectFailure("prt render " + b + " -o " + q(dir / "r.xyz"), dir, 1, "r.xyz");
     const std::string full = slurp(dir / "b.ply");
     write(dir / "cutbake.ply", full.substr(0, full.size() / 2));
+    std::string badAlbedo = full;
+    badAlbedo.replace(badAlbedo.find("albedo=0.8"), 10, "albedo=abc");
+    write(dir / "albedo.ply", badAlbedo);
+    expectFailure("prt render " + q(dir / "albedo.ply") + " -o " + q(dir / "r.png"), dir, 2,
+                  "albedo.ply", "albedo 'abc'");
     expectFailure("prt render " + q(dir / "cutbake.ply") + " -o " + q(dir / "r.png"), dir, 2,
                   "cutbake.ply");
 }

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <map>
@@ -80,8 +81,9 @@ std::vector<std::string> bakeComments(const PrtParams& p) {
                     n - 1),
         "basis: real orthonormal spherical harmonics on this file's x y z (+y up), index "
         "i = l(l+1)+m: Y0 = 0.282095, Y1..Y3 = 0.488603 (y, z, x), Y4..Y8 = 1.092548 xy, "
-        "1.092548 yz, 0.315392 (3z^2-1), 1.092548 xz, 0.546274 (x^2-y^2); band 3 as "
-        "chiaro's shaders/common/sh.glsl",
+        "1.092548 yz, 0.315392 (3z^2-1), 1.092548 xz, 0.546274 (x^2-y^2); Y9..Y15 = "
+        "0.590044 y (3x^2-y^2), 2.890611 xyz, 0.457046 y (5z^2-1), 0.373176 z (5z^2-3), "
+        "0.457046 x (5z^2-1), 1.445306 z (x^2-y^2), 0.590044 x (x^2-3y^2)",
     };
 }
 
@@ -255,11 +257,23 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     if (mesh.triangleCount() == 0) throw IoError(o.input, "has no faces");
     for (float v : transfer.values)
         if (!std::isfinite(v)) throw IoError(o.input, "has a transfer value that is not finite");
+    for (const glm::vec3& p : mesh.positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw IoError(o.input, "has a vertex position that is not finite");
     const int order = transfer.count == 9 ? 3 : 4;
     const auto info = bakeInfo(report.comments);
     if (!albedo) { // the bake's albedo: its interreflections were computed with it
         const auto a = info.find("albedo");
-        albedo = glm::vec3(a != info.end() ? std::stof(a->second) : 0.8f);
+        float value = 0.8f;
+        if (a != info.end()) {
+            char* end = nullptr;
+            value = std::strtof(a->second.c_str(), &end);
+            if (end == a->second.c_str() || *end != '\0' || !(value >= 0.0f && value <= 1.0f))
+                throw IoError(o.input, fmt::format("its header's albedo '{}' is not a number in "
+                                                   "0..1 (give --albedo)",
+                                                   a->second.substr(0, 32)));
+        }
+        albedo = glm::vec3(value);
     }
     const double readSeconds = seconds(t0);
 
@@ -429,7 +443,8 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.bake
         ->add_option("-o,--output", o.output,
                      "The bake: .ply (x y z nx ny nz t0..t8 or t0..t15) or .gltf/.glb "
-                     "(VEC4 attributes _T_0.._T_3)")
+                     "(VEC4 attributes _T_0.._T_2, or .._T_3 for order 4; the last "
+                     "zero-padded)")
         ->required();
     o.bake
         ->add_option("--order", o.params.order,

@@ -78,8 +78,14 @@ glm::vec3 evaluateSh(std::span<const glm::vec3> c, glm::vec3 d) {
 ShRotation::ShRotation(const glm::mat3& R, int order) : m_order(order) {
     checkOrder(order, "ShRotation");
     const double det = glm::determinant(glm::dmat3(R));
-    if (!(std::abs(det - 1.0) < 1e-3))
-        throw Error(fmt::format("ShRotation: not a rotation (determinant {:.4g})", det));
+    const glm::dmat3 rtr = glm::transpose(glm::dmat3(R)) * glm::dmat3(R);
+    double offIdentity = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            offIdentity = std::max(offIdentity, std::abs(rtr[i][j] - (i == j)));
+    if (!(std::abs(det - 1.0) < 1e-3) || !(offIdentity < 1e-3)) // a shear of determinant 1 too
+        throw Error(fmt::format("ShRotation: not a rotation (determinant {:.4g}, |RᵀR − I| {:.3g})",
+                                det, offIdentity));
     // The fit points: a Fibonacci sphere, and the same points turned back by R.
     constexpr int K = 64;
     const glm::mat3 inverse = glm::transpose(R);

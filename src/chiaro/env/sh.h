@@ -39,8 +39,9 @@ glm::vec3 evaluateSh(std::span<const glm::vec3> c, glm::vec3 d);
 /// at 2l+1 points in general position (the idea of the zonal-harmonic rotation, Sloan's
 /// "Stupid SH tricks" §"Rotation"); here 64 Fibonacci-sphere points are fitted by least
 /// squares in double, which is exact for band-limited functions and well conditioned for
-/// every band (B Bᵀ ≈ (64/4π) I). The map costs ~30 µs to build, then a 16×16 product
-/// per use; it is accurate to float precision (~1e-6), tested against point evaluation.
+/// every band (B Bᵀ ≈ (64/4π) I). Building and applying it costs ~20 µs (`prt render
+/// --stats-json`'s rotate_us); it is accurate to float precision (~1e-6), tested against
+/// point evaluation.
 class ShRotation {
   public:
     /// `rotation` a proper rotation (orthonormal, determinant 1); order 1..4.

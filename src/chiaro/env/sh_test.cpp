@@ -78,6 +78,9 @@ TEST(Sh, RotatedCoefficientsDescribeTheTurnedFunction) {
     for (int i = 0; i < 16; ++i)
         for (int j = 0; j < 16; ++j) EXPECT_NEAR(id.at(i, j), i == j ? 1.0f : 0.0f, 1e-6f);
     EXPECT_THROW(ShRotation(glm::mat3(2.0f), 3), Error);
+    glm::mat3 shear(1.0f);
+    shear[1][0] = 0.5f; // determinant 1, not orthonormal
+    EXPECT_THROW(ShRotation(shear, 3), Error);
     EXPECT_THROW(ShRotation(glm::mat3(1.0f), 3).apply(std::vector<glm::vec3>(16)), Error);
 }
 

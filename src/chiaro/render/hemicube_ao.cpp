@@ -70,7 +70,9 @@ std::vector<HemicubeSample> HemicubeAo::run(std::span<const SurfacePoint> points
     glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, atlas.id(), 0);
     glNamedFramebufferTexture(fbo.id(), GL_DEPTH_ATTACHMENT, depth.id(), 0);
     const gpu::Buffer out(std::max<std::size_t>(1, points.size()) * 2 * sizeof(glm::vec4));
-    const std::size_t perBatch = std::size_t(blocksPerBatch());
+    // At most 2048 points (10k instances of the mesh) per draw, whatever the atlas holds at
+    // a low resolution, so that one draw stays short of a GPU's watchdog.
+    const std::size_t perBatch = std::min<std::size_t>(std::size_t(blocksPerBatch()), 2048);
     gpu::Buffer views(perBatch * 5 * sizeof(View));
     std::vector<View> v(perBatch * 5);
     if (progress) progress->setTotal(points.size());

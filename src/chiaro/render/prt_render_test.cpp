@@ -5,6 +5,7 @@
 #include "chiaro/ao/embree.h"
 #include "chiaro/core/error.h"
 #include "chiaro/env/environment.h"
+#include "chiaro/env/sh9.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/prt_eval.h"
 #include "chiaro/render/prt_render.h"
@@ -143,6 +144,29 @@ TEST(PrtEval, BandLimitedEnvironmentsAreExactAndASharpOneIsNot) {
         EXPECT_LT(linear.orders[std::size_t(k)].rmse, 0.01) << "order " << 3 + k;
         EXPECT_GT(sharp.orders[std::size_t(k)].rmse, 0.05) << "order " << 3 + k;
     }
+}
+
+// The reference itself under a sharp light, where multiple importance sampling matters: an
+// open plane facing up under a small bright cap (5°, 10^4 above a dim sky) receives the
+// texel sum of L cos dω (env::exactIrradiance), which cosine-weighted rays alone would
+// catch ~1 ray in 130 at this sample count.
+TEST(PrtEval, TheReferenceConvergesUnderASmallBrightCap) {
+    const Mesh plane = makeQuad({-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, 4); // facing +Y
+    EmbreeDevice device;
+    const EmbreeScene rt(device, plane);
+    Image env(512, 256, 3);
+    const float cap = std::cos(glm::radians(5.0f));
+    for (int y = 0; y < 256; ++y)
+        for (int x = 0; x < 512; ++x)
+            env.setRgb(
+                x, y, glm::vec3(env::equirectTexelDirection(x, y, 512, 256).y > cap ? 1e4f : 1.0f));
+    PrtParams p;
+    p.samples = 16;
+    const int orders[] = {3};
+    const auto e = evaluatePrt(rt, plane, env, p, orders, 256);
+    const double want = env::exactIrradiance(env, glm::vec3(0, 1, 0)).y;
+    EXPECT_NEAR(e.meanIrradiance, want, 0.01 * want);
+    EXPECT_GT(want, 1e4 * 3.14159 * 0.005); // the cap dominates: pi L sin²(5°) = 0.0076 pi L
 }
 
 } // namespace chiaro::render

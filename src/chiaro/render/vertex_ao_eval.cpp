@@ -66,6 +66,9 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
     const EmbreeScene scene(device, mesh);
     AoParams oracle;
     oracle.samples = params.referenceSamples;
+    // Its own scrambles: with seed 0 the methods' 64 rays would be the oracle's first 64,
+    // and their error would read low (correlated with the reference).
+    oracle.seed = 0x5eed0ac1u;
     auto t0 = Clock::now();
     out.reference = bakeVertexAo(scene, mesh, oracle, false).ao;
     out.referenceSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
