@@ -257,7 +257,8 @@ echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipe
 oa=out/object-ao
 rm -rf "$oa"
 mkdir -p "$oa"
-"$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320
+"$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320 \
+  --methods raytraced,disks,disks-hier,disks-gpu,prt --scaling
 cat "$oa/vertex-eval/results.md"
 # The hemicube draws the mesh 5 times a vertex (slow on llvmpipe): on the small mesh.
 "$chiaro" -q ao eval --vertex builtin:sphere-on-plane -o "$oa/vertex-eval-hemicube" --tile 320 \
@@ -275,4 +276,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 2048 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, vertex-eval/scaling.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"

@@ -37,6 +37,7 @@ struct AoEvalCommand::Options {
     int samples = 64;                       ///< --vertex: rays per vertex of raytraced and prt
     int diskPasses = DiskAoParams{}.passes; ///< --vertex: the disks' passes
     int hemicubeRes = HemicubeParams{}.resolution; ///< --vertex: the hemicube's top face
+    bool scaling = false;                          ///< --vertex: also the time-vs-vertices plot
     SsaoOptions ssao;
 };
 
@@ -177,6 +178,10 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
         "the mesh 5 times per vertex (minutes for 10k vertices on llvmpipe)");
     o.cmd->add_option("--samples", o.samples, "--vertex: rays per vertex of raytraced and prt")
         ->capture_default_str();
+    o.cmd->add_flag("--scaling", o.scaling,
+                    "--vertex: also time each method on tori of 1k to 351k vertices (a method "
+                    "stops where it would pass 20 s) and plot time against vertices "
+                    "(scaling.png, log-log)");
     o.cmd->add_option("--disk-passes", o.diskPasses, "--vertex: passes of the disk AO (1..8)")
         ->capture_default_str();
     o.cmd
@@ -230,6 +235,7 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     std::vector<fs::path> temp;
     for (const char* name : {"results.json", "results.md", "sheet.png"})
         temp.push_back(outputs.add(dir / name));
+    if (o.scaling) temp.push_back(outputs.add(dir / "scaling.png"));
     ImportOptions io;
     io.allowExternalFiles = o.allowExternalFiles;
     // The default SCENE, the built-in scene, is the demo mesh here.
@@ -244,6 +250,15 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     const Camera camera = frameBounds(mesh.bounds(), o.tile, std::max(1, o.tile * h / w), 40.0f);
     const Image sheet = render::vertexAoSheet(mesh, e, camera);
     context.check("vertex AO sheet");
+    std::vector<render::ScalingSeries> scaling;
+    if (o.scaling) {
+        ProgressBar sbar("ao eval --scaling", 0,
+                         quiet ? ProgressMode::Never
+                               : (o.progress ? ProgressMode::Always : ProgressMode::Auto));
+        scaling = render::measureScaling(p.methods, {64, 128, 256, 512, 1024}, p, 20.0, &sbar);
+        sbar.finish();
+        context.check("vertex AO scaling");
+    }
 
     std::string md = fmt::format(
         "ao eval --vertex {}: {} vertices, oracle {} rays per vertex ({:.2f} s), no max "
@@ -256,7 +271,15 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
         methods[m.name] = {
             {"rmse", m.rmse}, {"bias", m.bias}, {"max_error", m.maxError}, {"seconds", m.seconds}};
     }
+    json scalingJson = json::object();
+    for (const auto& series : scaling) {
+        json pts = json::array();
+        for (const auto& pt : series.points)
+            pts.push_back({{"vertices", pt.vertices}, {"seconds", pt.seconds}});
+        scalingJson[series.name] = pts;
+    }
     const json results = {{"mesh", meshName},
+                          {"scaling", scalingJson},
                           {"vertices", e.vertices},
                           {"samples", p.samples},
                           {"gt_samples", p.referenceSamples},
@@ -269,6 +292,9 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     outputs.write(temp[0], [&](const fs::path& f) { writeText(f, results.dump(2) + "\n"); });
     outputs.write(temp[1], [&](const fs::path& f) { writeText(f, md); });
     outputs.write(temp[2], [&](const fs::path& f) { writeImage(f, sheet); });
+    if (o.scaling)
+        outputs.write(temp[3],
+                      [&](const fs::path& f) { writeImage(f, render::scalingPlot(scaling)); });
     outputs.commit();
     folder.keep();
     if (!quiet) std::fputs(md.c_str(), stdout);

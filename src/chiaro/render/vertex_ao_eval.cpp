@@ -10,6 +10,7 @@
 #include "chiaro/render/disk_ao_pass.h"
 #include "chiaro/render/hemicube_ao.h"
 #include "chiaro/render/prt_render.h"
+#include "chiaro/scene/procedural.h"
 
 #include <algorithm>
 #include <chrono>
@@ -169,6 +170,122 @@ Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& e, const Camera&
         canvas.fillRect(gap + 160 + i, ly, 1, 14, aoErrorHeat(0.5f * float(i) / 199.0f));
     canvas.text(gap, ly + 12, "|error| 0 .. 0.5:", white, 14);
     return std::move(canvas.image());
+}
+
+namespace {
+/// One method's AO of `mesh`, timed (the oracle is not needed here).
+double timeMethod(const std::string& name, const Mesh& mesh, const VertexAoEvalParams& params) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (name == "disks") {
+        diskAoBruteForce(diskElements(mesh), params.disks);
+    } else if (name == "disks-hier") {
+        const DiskElements e = diskElements(mesh);
+        diskAoHierarchy(e, buildDiskTree(e), params.disks, params.hierarchy);
+    } else if (name == "disks-gpu") {
+        DiskAoPass().run(diskElements(mesh), params.disks);
+    } else if (name == "hemicube") {
+        bakeHemicubeAo(mesh, params.hemicube);
+    } else {
+        EmbreeDevice device;
+        const EmbreeScene scene(device, mesh);
+        if (name == "raytraced") {
+            AoParams p;
+            p.samples = params.samples;
+            bakeVertexAo(scene, mesh, p, false);
+        } else {
+            PrtParams p;
+            p.samples = params.samples;
+            bakePrt(scene, mesh, p);
+        }
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+std::vector<ScalingSeries> measureScaling(const std::vector<std::string>& methods,
+                                          const std::vector<int>& segments,
+                                          const VertexAoEvalParams& params, double budgetSeconds,
+                                          ProgressBar* progress) {
+    VertexAoEvalParams check = params;
+    check.methods = methods;
+    check.validate();
+    if (progress) progress->setTotal(methods.size() * segments.size());
+    std::vector<ScalingSeries> out;
+    for (const std::string& m : methods) out.push_back({m, {}});
+    for (int seg : segments) {
+        const Mesh torus = makeTorus({0, 0, 0}, 2.0f, 0.7f, seg);
+        for (std::size_t k = 0; k < methods.size(); ++k) {
+            ScalingSeries& s = out[k];
+            const bool over = !s.points.empty() && s.points.back().seconds > budgetSeconds;
+            if (!over)
+                s.points.push_back({torus.vertexCount(), timeMethod(methods[k], torus, params)});
+            if (progress) progress->add();
+        }
+    }
+    return out;
+}
+
+Image scalingPlot(const std::vector<ScalingSeries>& series, int width, int height) {
+    const glm::vec3 background(0.03f), ink(0.85f), grid(0.12f);
+    const glm::vec3 colours[] = {{0.95f, 0.35f, 0.2f}, {0.3f, 0.75f, 0.3f}, {0.3f, 0.5f, 0.95f},
+                                 {0.9f, 0.8f, 0.2f},   {0.8f, 0.4f, 0.9f},  {0.4f, 0.85f, 0.9f}};
+    Canvas c(width, height, background);
+    const int left = 80, right = width - 170, top = 30, bottom = height - 50;
+    double xlo = 1e30, xhi = 0, ylo = 1e30, yhi = 0;
+    for (const auto& s : series)
+        for (const auto& p : s.points) {
+            xlo = std::min(xlo, std::log10(double(p.vertices)));
+            xhi = std::max(xhi, std::log10(double(p.vertices)));
+            const double y = std::log10(std::max(p.seconds, 1e-6));
+            ylo = std::min(ylo, y);
+            yhi = std::max(yhi, y);
+        }
+    if (!(xhi > xlo)) xhi = xlo + 1;
+    if (!(yhi > ylo)) yhi = ylo + 1;
+    xlo = std::floor(xlo), xhi = std::ceil(xhi), ylo = std::floor(ylo), yhi = std::ceil(yhi);
+    auto X = [&](double v) { return float(left + (v - xlo) / (xhi - xlo) * (right - left)); };
+    auto Y = [&](double v) { return float(bottom - (v - ylo) / (yhi - ylo) * (bottom - top)); };
+    for (double d = xlo; d <= xhi + 1e-9; d += 1) {
+        c.line(X(d), float(top), X(d), float(bottom), grid, 1.0f);
+        c.text(int(X(d)) - 14, bottom + 20, fmt::format("1e{}", int(d)), ink, 13);
+    }
+    for (double d = ylo; d <= yhi + 1e-9; d += 1) {
+        c.line(float(left), Y(d), float(right), Y(d), grid, 1.0f);
+        c.text(8, int(Y(d)) + 5,
+               d >= 0 ? fmt::format("{:g} s", std::pow(10.0, d))
+                      : fmt::format("{:g} ms", 1e3 * std::pow(10.0, d)),
+               ink, 13);
+    }
+    c.text(left + (right - left) / 2 - 40, height - 8, "vertices", ink, 14);
+    c.text(left, top - 10, "time per evaluation (log-log; dashed: slopes 1 and 2)", ink, 14);
+    // Guides of slope 1 and 2 through the first point of the first series.
+    if (!series.empty() && !series[0].points.empty()) {
+        const double x0 = std::log10(double(series[0].points[0].vertices)),
+                     y0 = std::log10(std::max(series[0].points[0].seconds, 1e-6));
+        for (int slope : {1, 2}) {
+            const double x1 = std::min(xhi, x0 + (yhi - y0) / slope);
+            for (double t = 0; t < 1; t += 0.08) {
+                const double a = x0 + (x1 - x0) * t, b = x0 + (x1 - x0) * std::min(1.0, t + 0.04);
+                c.line(X(a), Y(y0 + slope * (a - x0)), X(b), Y(y0 + slope * (b - x0)), ink * 0.5f,
+                       1.0f);
+            }
+        }
+    }
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        const glm::vec3 col = colours[k % 6];
+        const auto& pts = series[k].points;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const float x = X(std::log10(double(pts[i].vertices))),
+                        y = Y(std::log10(std::max(pts[i].seconds, 1e-6)));
+            c.fillRect(int(x) - 3, int(y) - 3, 7, 7, col);
+            if (i + 1 < pts.size())
+                c.line(x, y, X(std::log10(double(pts[i + 1].vertices))),
+                       Y(std::log10(std::max(pts[i + 1].seconds, 1e-6))), col, 2.0f);
+        }
+        c.fillRect(right + 16, top + 10 + 24 * int(k), 14, 14, col);
+        c.text(right + 38, top + 22 + 24 * int(k), series[k].name, ink, 14);
+    }
+    return std::move(c.image());
 }
 
 } // namespace chiaro::render

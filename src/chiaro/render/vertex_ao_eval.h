@@ -59,4 +59,25 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
 /// GPU (the PRT pass with the AO as band 0): needs a current GL context.
 Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& evaluation, const Camera& camera);
 
+/// Time per evaluation against vertex count (the scaling question: brute force
+/// O(n²) against the tree), measured on evenly tessellated tori.
+struct ScalingPoint {
+    std::size_t vertices = 0;
+    double seconds = 0;
+};
+struct ScalingSeries {
+    std::string name;
+    std::vector<ScalingPoint> points;
+};
+/// For each method (disks, disks-hier, disks-gpu, raytraced, prt; hemicube too, slowly), one
+/// evaluation per torus of `segments` (vertices ≈ segments² / 3), leaving a method out of the
+/// larger tori once its next evaluation, predicted from the slope of its last two, would
+/// take more than `budgetSeconds`. disks-gpu and hemicube need a GL context.
+std::vector<ScalingSeries> measureScaling(const std::vector<std::string>& methods,
+                                          const std::vector<int>& segments,
+                                          const VertexAoEvalParams& params, double budgetSeconds,
+                                          ProgressBar* progress = nullptr);
+/// The series on log-log axes (seconds against vertices), with O(n) and O(n²) guides.
+Image scalingPlot(const std::vector<ScalingSeries>& series, int width = 900, int height = 560);
+
 } // namespace chiaro::render
