@@ -223,7 +223,7 @@ if(CHIARO_BUILD_TESTS)
     render/hdr_target_test.cpp
     render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
     render/ibl_test.cpp render/render_parameters_test.cpp render/prt_render_test.cpp
-    render/hemicube_ao_test.cpp render/disk_ao_pass_test.cpp
+    render/hemicube_ao_test.cpp render/disk_ao_pass_test.cpp render/vertex_ao_eval_test.cpp
     render/passes/bloom/bloom_pass_test.cpp render/passes/glare/glare_pass_test.cpp
     render/passes/ssao/ssao_pass_test.cpp
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
