@@ -264,6 +264,9 @@ cat "$oa/vertex-eval/results.md"
 "$chiaro" -q ao eval --vertex builtin:sphere-on-plane -o "$oa/vertex-eval-hemicube" --tile 320 \
   --methods raytraced,disks,disks-hier,hemicube,prt
 cat "$oa/vertex-eval-hemicube/results.md"
+# The deforming bar's disk AO, recomputed every frame (elements, tree, one pass) as it bends.
+"$chiaro" -q ao animate -o "$oa/deforming.png" --frames 8 --stats-json "$oa/deforming.json"
+oiiotool "$oa"/deforming_000?.png --mosaic:pad=4 4x2 -o "$oa/deforming-sheet.png"
 "$chiaro" -q prt bake builtin:demo -o "$oa/demo_prt.ply" --order 4 --samples 512 --bounces 2 \
   --stats-json "$oa/prt-bake.json"
 "$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
@@ -276,4 +279,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 2048 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, vertex-eval/scaling.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, vertex-eval/scaling.png, deforming-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"

@@ -1,5 +1,6 @@
 #include "ao_command.h"
 
+#include "ao_animate_command.h"
 #include "ao_eval_command.h"
 #include "batch_cli.h"
 #include "chiaro/ao/disks.h"
@@ -35,6 +36,7 @@ struct AoCommand::Options {
     CLI::App* bake = nullptr;
     CLI::App* render = nullptr;
     std::unique_ptr<AoEvalCommand> eval;
+    std::unique_ptr<AoAnimateCommand> animate;
     // shared
     std::vector<std::string> meshes; ///< bake: one, or a batch's with -o DIR/; render: one
     std::string mesh, output, maxDistance = "inf", statsJson;
@@ -657,6 +659,7 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                    "batch");
 
     o.eval = std::make_unique<AoEvalCommand>(*o.ao);
+    o.animate = std::make_unique<AoAnimateCommand>(*o.ao);
 
     o.render = o.ao->add_subcommand(
         "render", "Per-pixel AO for a camera (the screen-space ground truth), with view-space "
@@ -695,6 +698,7 @@ int AoCommand::run(const Logger& log, bool quiet) const {
     if (m->threads > 0)
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
     if (m->eval->selected()) return m->eval->run(log, quiet);
+    if (m->animate->selected()) return m->animate->run(log, quiet);
     Options& o = *m;
     if (*o.bake) {
         // A batch: -o names a folder (an existing one, or with a trailing /), or many meshes.

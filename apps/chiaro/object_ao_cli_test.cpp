@@ -316,3 +316,28 @@ TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
     expectFailure("ao bake builtin:demo -o " + q(dir / "h.ply") + " --hemicube-resolution 32", dir,
                   1, "--hemicube-resolution is for --method hemicube");
 }
+
+// `ao animate`: the deforming bar's disk AO recomputed per frame; the GPU brute force gives
+// the CPU's values frame by frame, and the bar's own AO changes as it bends.
+TEST(ObjectAoCli, AnimateRecomputesTheDiskAoEveryFrame) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_animate");
+    for (const char* method : {"disks", "disks-gpu"}) {
+        const CliRun r =
+            runChiaro(std::string("-q ao animate -o ") + q(dir / (std::string(method) + ".png")) +
+                          " --frames 3 --size 96x54 --method " + method + " --stats-json " +
+                          q(dir / (std::string(method) + ".json")),
+                      dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    for (const char* f : {"disks_0000.png", "disks_0002.png", "disks-gpu_0001.png"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const auto cpu = nlohmann::json::parse(slurp(dir / "disks.json"));
+    const auto gpu = nlohmann::json::parse(slurp(dir / "disks-gpu.json"));
+    ASSERT_EQ(cpu["frames"].size(), 3u);
+    for (int f = 0; f < 3; ++f)
+        EXPECT_NEAR(cpu["frames"][f]["mean_ao"].get<double>(),
+                    gpu["frames"][f]["mean_ao"].get<double>(), 1e-6);
+    EXPECT_NE(cpu["frames"][0]["mean_ao"].get<double>(), cpu["frames"][2]["mean_ao"].get<double>());
+    expectFailure("ao animate -o " + q(dir / "x.png") + " --frames 1", dir, 1, "--frames");
+    expectFailure("ao animate builtin:demo -o " + q(dir / "x.png"), dir, 1, "builtin:demo");
+}

@@ -120,17 +120,32 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
     return out;
 }
 
-Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& e, const Camera& camera) {
-    const glm::vec3 background(0.02f), white(0.9f);
-    // A per-vertex value drawn by the PRT pass: band 0 only, T0 = value, L0 = 1, albedo pi,
-    // so the pass's radiance is the value itself, interpolated across each triangle.
+Image drawVertexValues(const Mesh& mesh, std::span<const float> values, const Camera& camera) {
+    if (values.size() != mesh.vertexCount()) throw Error("drawVertexValues: one value per vertex");
+    // Band 0 only, T0 = value, L0 = 1, albedo pi: the pass's radiance is the value itself.
     std::vector<float> transfer(mesh.vertexCount() * 9, 0.0f);
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v) transfer[v * 9] = values[v];
     std::vector<glm::vec3> light(9, glm::vec3(0.0f));
     light[0] = glm::vec3(1.0f);
+    return PrtRenderer(mesh, transfer, 3).render(camera, light, glm::vec3(kPi), 2);
+}
+
+Image vertexAoPicture(const Image& drawn, glm::vec3 background) {
+    Image rgb(drawn.width(), drawn.height(), 3);
+    for (int y = 0; y < drawn.height(); ++y)
+        for (int x = 0; x < drawn.width(); ++x) {
+            const float* p = drawn.row(y) + 4 * x;
+            const float a = p[3];
+            const float ao = a > 0 ? std::clamp(p[0] / a, 0.0f, 1.0f) : 0.0f;
+            rgb.setRgb(x, y, a * glm::vec3(srgbEotf(ao)) + (1 - a) * background);
+        }
+    return rgb;
+}
+
+Image vertexAoSheet(const Mesh& mesh, const VertexAoEvaluation& e, const Camera& camera) {
+    const glm::vec3 background(0.02f), white(0.9f);
     auto draw = [&](const std::vector<float>& values) {
-        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) transfer[v * 9] = values[v];
-        const PrtRenderer pass(mesh, transfer, 3);
-        return pass.render(camera, light, glm::vec3(kPi), 2);
+        return drawVertexValues(mesh, values, camera);
     };
     const Image reference = draw(e.reference);
     const int w = camera.width, h = camera.height, label = 22, gap = 4;

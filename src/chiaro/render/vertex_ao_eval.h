@@ -13,6 +13,7 @@
 #include "chiaro/scene/camera.h"
 #include "chiaro/scene/mesh.h"
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,14 @@ struct VertexAoEvaluation {
 /// hemicube need a current GL context.
 VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& params,
                                     ProgressBar* progress = nullptr);
+
+/// `values` (one per vertex, e.g. AO) drawn on the mesh from `camera` by the PRT pass (the
+/// value as band 0), Gouraud-interpolated, 2×2 supersampled: RGBA with rgb = value ×
+/// coverage, alpha = coverage. Needs a current GL context.
+Image drawVertexValues(const Mesh& mesh, std::span<const float> values, const Camera& camera);
+
+/// The AO picture of drawVertexValues on `background`: AO as display codes (sRGB), RGB.
+Image vertexAoPicture(const Image& drawn, glm::vec3 background = glm::vec3(0.02f));
 
 /// One row per method (the reference first): the mesh from `camera` with its AO, and below
 /// it the heat map of |AO − reference| on 0..0.5, labelled; display-linear RGB. Draws on the

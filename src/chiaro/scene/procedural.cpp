@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -130,6 +131,25 @@ Mesh makeDemoScene() {
     return m;
 }
 
+Mesh makeDeformingBar(float phase) {
+    // A tube of length 3 and radius 0.25 along x on a 6 m floor; as `phase` goes 0 → 1 it
+    // bends from lying flat into a half-circle arch standing on its ends.
+    constexpr float kLength = 3.0f, kRadius = 0.25f;
+    const float bend = kPi * std::clamp(phase, 0.0f, 1.0f);
+    Mesh m = makeParametric(48, 16, [&](float u, float t) {
+        const float a = bend * (u - 0.5f), phi = -2.0f * kPi * t; // faces outward
+        glm::vec3 c(kLength * (u - 0.5f), kRadius, 0.0f), n1(0, 1, 0);
+        if (bend > 1e-4f) {
+            const float R = kLength / bend;
+            c = glm::vec3(R * std::sin(a), kRadius + R * (std::cos(a) - std::cos(0.5f * bend)), 0);
+            n1 = glm::vec3(std::sin(a), std::cos(a), 0.0f);
+        }
+        return c + kRadius * (std::cos(phi) * n1 + std::sin(phi) * glm::vec3(0, 0, 1));
+    });
+    m.append(makeQuad({-3.0f, 0.0f, 3.0f}, {6.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -6.0f}, 24));
+    return m;
+}
+
 Mesh builtinMesh(std::string_view name) {
     if (name == "demo") return makeDemoScene();
     if (name == "bumpy-sphere") return makeBumpySphereOnPlane(std::size_t(1) << 20);
@@ -138,8 +158,10 @@ Mesh builtinMesh(std::string_view name) {
         m.append(makeSphere({0.0f, 1.05f, 0.0f}, 1.0f, 48));
         return m;
     }
+    if (name == "deforming") return makeDeformingBar(0.5f);
     throw UsageError(fmt::format("unknown built-in mesh 'builtin:{}' (builtin:demo, "
-                                 "builtin:bumpy-sphere, builtin:sphere-on-plane)",
+                                 "builtin:bumpy-sphere, builtin:sphere-on-plane, "
+                                 "builtin:deforming)",
                                  name));
 }
 

@@ -40,9 +40,15 @@ Mesh makeBumpySphereOnPlane(std::size_t triangles);
 /// About 1 unit = 1 metre; the scene spans 6 units.
 Mesh makeDemoScene();
 
+/// The deforming test mesh: a tube 3 long and 0.25 in radius on a floor, bent by `phase`
+/// (0: lying flat, 1: a half-circle arch on its ends); 1.5k vertices. Per frame, a new mesh
+/// with the same topology, as an animated mesh gives it.
+Mesh makeDeformingBar(float phase);
+
 /// The generated meshes the CLI accepts as `builtin:NAME`: "demo" (makeDemoScene),
 /// "bumpy-sphere" (the 1M-triangle benchmark mesh) and "sphere-on-plane" (a unit sphere 5
-/// cm above a 6 m floor, 1.8k vertices: small enough for the hemicube on llvmpipe). Throws
+/// cm above a 6 m floor, 1.8k vertices: small enough for the hemicube on llvmpipe) and
+/// "deforming" (makeDeformingBar at phase 0.5). Throws
 /// UsageError for another name.
 Mesh builtinMesh(std::string_view name);
 /// Whether a mesh argument names a built-in mesh ("builtin:..."); `name` gets the part
