@@ -257,8 +257,8 @@ echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipe
 oa=out/object-ao
 rm -rf "$oa"
 mkdir -p "$oa"
-"$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320 \
-  --methods raytraced,disks,disks-hier,disks-gpu,prt --scaling
+# (--scaling would add the time-against-vertices plot of docs/ao.md: 40 s more.)
+"$chiaro" -q ao eval --vertex builtin:demo -o "$oa/vertex-eval" --samples 64 --gt-samples 1024 --tile 320
 cat "$oa/vertex-eval/results.md"
 # The hemicube draws the mesh 5 times a vertex (slow on llvmpipe): on the small mesh.
 "$chiaro" -q ao eval --vertex builtin:sphere-on-plane -o "$oa/vertex-eval-hemicube" --tile 320 \
@@ -277,6 +277,6 @@ for f in 0 1 2 3 4 5 6 7; do
   tiles+=("$oa/prt-courtyard_000$f.png")
 done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
-"$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 2048 \
+"$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, vertex-eval/scaling.png, deforming-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
