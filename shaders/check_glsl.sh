@@ -64,7 +64,8 @@ void main() {
                      hlgDecodeDisplay(c, 1000.0),
                  pqEncode(100.0) + pqDecode(0.5));
     v[15] = vec4(diskShadow(c, normalize(c), -normalize(c), 0.1),
-                 diskFormFactor(c, normalize(c), -normalize(c), 0.1), 0.0, 1.0);
+                 diskFormFactor(c, normalize(c), -normalize(c), 0.1),
+                 diskLightTransfer(c, normalize(c), -normalize(c), 0.1, true), 1.0);
     vec4 l16[16];
     for (int i = 0; i < 16; ++i) l16[i] = vec4(c, 0.0);
     Sh16Basis y16 = sh16Basis(normalize(c));

@@ -40,4 +40,21 @@ CHIARO_FN float diskFormFactor(vec3 v, vec3 receiverNormal, vec3 emitterNormal,
     return areaOverPi * cosE * cosR / (d2 + areaOverPi);
 }
 
+// Indirect light (GPU Gems 2 §14.4): the form factor of an emitter that reflects light, the
+// share of its exitance the receiver's irradiance gets: E_R += F ρ_E E_E for an emitter of
+// albedo ρ_E lit by E_E (its radiance ρ_E E_E / π over the cosine-weighted solid angle
+// π F). With `negativeBack`, an emitter the receiver sees from behind counts negatively
+// (cos θE < 0 kept): the chapter's stand-in for the light that element blocks, since the
+// disks have no visibility.
+CHIARO_FN float diskLightTransfer(vec3 v, vec3 receiverNormal, vec3 emitterNormal,
+                                  float areaOverPi, bool negativeBack) {
+    float d2 = dot(v, v);
+    if (d2 <= 1e-6f * areaOverPi) return 0.0f; // the receiver's own point
+    vec3 dir = v * (1.0f / sqrt(d2));
+    float cosE = -dot(emitterNormal, dir);
+    if (!negativeBack) cosE = max(cosE, 0.0f);
+    float cosR = clamp(dot(receiverNormal, dir), 0.0f, 1.0f);
+    return areaOverPi * cosE * cosR / (d2 + areaOverPi);
+}
+
 #endif

@@ -107,7 +107,7 @@ pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3f)
 target_link_libraries(chiaro_hdr PUBLIC chiaro_core chiaro_io chiaro_tonemap PRIVATE PkgConfig::FFTW)
 
 add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp
-  ao/disks.cpp ao/prt.cpp ao/hemicube.cpp)
+  ao/disks.cpp ao/prt.cpp ao/hemicube.cpp ao/disk_light.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 
 # GPU: shaders under shaders/ are embedded into the library at build time.
@@ -233,6 +233,6 @@ if(CHIARO_BUILD_TESTS)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
   chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp env/sh_test.cpp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
-    ao/disks_test.cpp ao/prt_test.cpp
+    ao/disks_test.cpp ao/prt_test.cpp ao/disk_light_test.cpp
     ao/screen_ao_test.cpp ao/real_mesh_test.cpp)
 endif()

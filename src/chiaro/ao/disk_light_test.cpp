@@ -1,0 +1,178 @@
+// Indirect light with the disks against a ray-traced one-bounce reference in a Cornell box
+// (white floor, ceiling and back wall, a red left and a green right wall, a white block on
+// the floor, open in front), lit by a point light under the ceiling: per receiver, Embree's
+// E_ind = (1/N) Σ ρ(hit) E_direct(hit) over cosine-weighted rays, with the direct light at
+// each hit traced by its own shadow ray.
+#include "chiaro/ao/disk_light.h"
+#include "chiaro/ao/embree.h"
+#include "chiaro/ao/ray_offset.h"
+#include "chiaro/ao/raytraced.h"
+#include "chiaro/core/error.h"
+#include "chiaro/scene/procedural.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+namespace chiaro {
+namespace {
+
+struct Box {
+    Mesh mesh;
+    std::vector<glm::vec3> albedo; ///< per vertex (each wall has its own vertices)
+    std::vector<glm::vec3> triangleAlbedo;
+};
+
+Mesh facing(Mesh m, glm::vec3 dir) {
+    if (glm::dot(m.normals[0], dir) < 0) {
+        for (auto& t : m.triangles) std::swap(t.y, t.z);
+        for (auto& n : m.normals) n = -n;
+    }
+    return m;
+}
+
+Box cornellBox() {
+    Box b;
+    const glm::vec3 white(0.73f), red(0.63f, 0.065f, 0.05f), green(0.14f, 0.45f, 0.09f);
+    auto add = [&](Mesh m, glm::vec3 a) {
+        const std::size_t t0 = b.mesh.triangleCount();
+        b.mesh.append(m);
+        b.albedo.resize(b.mesh.vertexCount(), a);
+        b.triangleAlbedo.resize(b.mesh.triangleCount(), a);
+        (void)t0;
+    };
+    const int c = 16;
+    add(facing(makeQuad({-1, 0, -1}, {2, 0, 0}, {0, 0, 2}, c), {0, 1, 0}), white);  // floor
+    add(facing(makeQuad({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, c), {0, -1, 0}), white); // ceiling
+    add(facing(makeQuad({-1, 0, -1}, {2, 0, 0}, {0, 2, 0}, c), {0, 0, 1}), white);  // back
+    add(facing(makeQuad({-1, 0, -1}, {0, 0, 2}, {0, 2, 0}, c), {1, 0, 0}), red);    // left
+    add(facing(makeQuad({1, 0, -1}, {0, 0, 2}, {0, 2, 0}, c), {-1, 0, 0}), green);  // right
+    add(makeBox({-0.35f, 0.0f, -0.35f}, {0.25f, 0.6f, 0.25f}), white);              // block
+    return b;
+}
+
+const glm::vec3 kLight(0.0f, 1.9f, 0.0f);
+constexpr float kIntensity = 100.0f; // cd
+
+/// Direct irradiance from the point light at p (normal n), shadowed.
+glm::vec3 direct(const EmbreeScene& scene, glm::vec3 p, glm::vec3 n) {
+    const glm::vec3 toLight = kLight - p;
+    const float d = glm::length(toLight);
+    const glm::vec3 l = toLight / d;
+    const float c = glm::dot(n, l);
+    if (c <= 0) return glm::vec3(0.0f);
+    RTCRay ray{};
+    const glm::vec3 o = offsetRayOrigin(p, n);
+    ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
+    ray.dir_x = l.x, ray.dir_y = l.y, ray.dir_z = l.z;
+    ray.tnear = 0, ray.tfar = d * 0.999f, ray.mask = 0xFFFFFFFFu;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcOccluded1(scene.get(), &ctx, &ray);
+    return ray.tfar < 0 ? glm::vec3(0.0f) : glm::vec3(kIntensity * c / (d * d));
+}
+
+} // namespace
+
+TEST(DiskLight, CornellBoxAgainstTheRayTracedOneBounce) {
+    const Box box = cornellBox();
+    const Mesh& m = box.mesh;
+    EmbreeDevice device;
+    const EmbreeScene scene(device, m);
+    std::vector<glm::vec3> E(m.vertexCount());
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        E[v] = direct(scene, m.positions[v], m.normals[v]);
+
+    // The reference: 512 cosine-weighted rays per vertex.
+    AoParams ap;
+    ap.samples = 512;
+    const AoRayGenerator gen(ap);
+    std::vector<glm::vec3> reference(m.vertexCount(), glm::vec3(0.0f));
+    std::vector<RTCRay> rays(std::size_t(ap.samples));
+    std::vector<glm::vec3> dirs(std::size_t(ap.samples));
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        gen.make({m.positions[v], m.normals[v], m.normals[v]}, gen.seedOf(std::uint32_t(v)),
+                 rays.data(), dirs.data());
+        glm::vec3 sum(0.0f);
+        for (int k = 0; k < ap.samples; ++k) {
+            RTCRayHit rh{};
+            rh.ray = rays[std::size_t(k)];
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            rtcIntersect1(scene.get(), &ctx, &rh);
+            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+            const glm::vec3 fn = faceNormal(m, rh.hit.primID);
+            if (glm::dot(fn, dirs[std::size_t(k)]) > 0) continue; // a back face
+            const glm::vec3 hit = m.positions[v] + 0.0f * fn + rh.ray.tfar * dirs[std::size_t(k)];
+            sum += box.triangleAlbedo[rh.hit.primID] * direct(scene, hit, fn);
+        }
+        reference[v] = sum / float(ap.samples);
+    }
+
+    const DiskElements e = diskElements(m);
+    double meanRef = 0;
+    for (const auto& r : reference) meanRef += (r.x + r.y + r.z) / 3.0 / double(m.vertexCount());
+    double rmse[2] = {};
+    for (bool negative : {false, true}) {
+        DiskLightParams p;
+        p.negativeBackFaces = negative;
+        const std::vector<glm::vec3> disks = diskIndirectLight(e, box.albedo, E, p);
+        double se = 0, bias = 0;
+        for (std::size_t v = 0; v < m.vertexCount(); ++v)
+            for (int c = 0; c < 3; ++c) {
+                const double d = double(disks[v][c]) - double(reference[v][c]);
+                se += d * d;
+                bias += d;
+            }
+        const double n = 3.0 * double(m.vertexCount());
+        const double rel = std::sqrt(se / n) / meanRef, relBias = bias / n / meanRef;
+        RecordProperty(negative ? "rmse_negative_back" : "rmse_clamped", std::to_string(rel));
+        // Measured (16 cells a wall): RMSE 0.43 and bias +0.15 with back faces clamped, 0.38
+        // and +0.12 with the chapter's negative back faces: the disks have no visibility,
+        // so light reaches the block's shadow; the negative terms take part of it back.
+        EXPECT_LT(rel, negative ? 0.42 : 0.47) << "negative back faces " << negative;
+        EXPECT_GT(relBias, 0.0);
+        EXPECT_LT(relBias, negative ? 0.14 : 0.17);
+        rmse[negative ? 1 : 0] = rel;
+    }
+    EXPECT_LT(rmse[1], rmse[0]); // the negative back faces help
+}
+
+// On the axis of a facing emitter of area A at height h, lit by E and of albedo ρ, the
+// receiver's indirect irradiance is ρ E A / (π h² + A): the form factor, exactly. Seen from
+// behind, the emitter takes light away (clamped at 0), or gives nothing when clamped.
+TEST(DiskLight, AFacingDiskOnItsAxisGivesTheFormFactor) {
+    DiskElements e;
+    const float h = 2.0f, A = 3.0f;
+    e.positions = {{0, 0, 0}, {0, 0, h}};
+    e.normals = {{0, 0, 1}, {0, 0, -1}};
+    e.areas = {1.0f, A};
+    const std::vector<glm::vec3> albedo = {glm::vec3(0.5f), glm::vec3(0.5f, 0.25f, 1.0f)};
+    const std::vector<glm::vec3> direct = {glm::vec3(0.0f), glm::vec3(100.0f)};
+    const std::vector<glm::vec3> E = diskIndirectLight(e, albedo, direct, DiskLightParams{});
+    const float F = A / (3.14159265f * h * h + A);
+    EXPECT_NEAR(E[0].x, 0.5f * 100.0f * F, 1e-4f);
+    EXPECT_NEAR(E[0].y, 0.25f * 100.0f * F, 1e-4f);
+    EXPECT_NEAR(E[0].z, 1.0f * 100.0f * F, 1e-4f);
+    e.normals[1] = {0, 0, 1}; // the receiver sees its back
+    for (bool negative : {true, false}) {
+        DiskLightParams p;
+        p.negativeBackFaces = negative;
+        EXPECT_EQ(diskIndirectLight(e, albedo, direct, p)[0], glm::vec3(0.0f));
+    }
+    // Two bounces: the receiver (albedo 0.5) lights the emitter back, which adds to itself.
+    e.normals[1] = {0, 0, -1};
+    DiskLightParams two;
+    two.bounces = 2;
+    const std::vector<glm::vec3> E2 = diskIndirectLight(e, albedo, direct, two);
+    const float Fback =
+        1.0f / (3.14159265f * h * h + 1.0f); // the receiver's disk as seen from the emitter
+    EXPECT_NEAR(E2[1].x, 0.5f * (0.5f * 100.0f * F) * Fback, 1e-4f);
+    EXPECT_NEAR(E2[0].x, E[0].x, 1e-4f); // bounce 2 reaches the receiver only via itself: nothing
+    DiskLightParams bad;
+    bad.bounces = 0;
+    EXPECT_THROW(bad.validate(), UsageError);
+}
+
+} // namespace chiaro
