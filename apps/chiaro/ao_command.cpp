@@ -582,11 +582,13 @@ int runRender(const AoCommand::Options& o, const Logger& log, bool quiet) {
 AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     Options& o = *m;
     o.ao = app.add_subcommand(
-        "ao", "Ambient occlusion: bake ray-traced (Embree) AO maps and "
-              "per-vertex AO, render per-pixel ground truth, evaluate screen-space AO");
+        "ao", "Ambient occlusion: bake ray-traced (Embree) AO maps and per-vertex AO (per "
+              "vertex also by disks or the hemicube), render per-pixel ground truth, evaluate "
+              "screen-space and object-space AO, animate disk AO");
     o.ao->require_subcommand(1);
 
-    o.bake = o.ao->add_subcommand("bake", "Bake AO (and bent normals) per vertex or per texel");
+    o.bake = o.ao->add_subcommand("bake", "Bake AO (and bent normals) per vertex or per texel "
+                                          "(--method raytraced, disks or hemicube)");
     addShared(o.bake, o);
     o.bake
         ->add_option("-o,--output", o.output,

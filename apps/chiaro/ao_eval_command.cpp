@@ -126,7 +126,8 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     Options& o = *m;
     o.cmd = ao.add_subcommand(
         "eval", "Screen-space AO (crytek, hemisphere, hbao, gtao) against ray-traced ground "
-                "truth: RMSE, bias, edge RMSE, noise and GPU time per method, a contact sheet");
+                "truth: RMSE, bias, edge RMSE, noise and GPU time per method, a contact sheet; "
+                "with --vertex, the object-space methods per vertex of a mesh");
     o.cmd->add_option("SCENE", o.scene, "'builtin', a glTF 2.0 file, or any mesh (see --ground)")
         ->capture_default_str();
     o.cmd
