@@ -145,9 +145,10 @@ int AoAnimateCommand::run(const Logger& log, bool quiet) const {
     }
     files.commit();
     log.info("ao animate: {} frames of {} ({} vertices), {}: {:.2f} ms a frame for the AO "
-             "(elements, tree and passes); wrote {} .. {}",
+             "(elements{} and passes); wrote {} .. {}",
              o.frames, o.mesh, makeDeformingBar(0.0f).vertexCount(), o.method, totalAo / o.frames,
-             outputs.front().string(), outputs[std::size_t(o.frames - 1)].string());
+             o.method == "disks-hier" ? ", tree" : "", outputs.front().string(),
+             outputs[std::size_t(o.frames - 1)].string());
     return 0;
 }
 

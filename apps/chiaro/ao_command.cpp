@@ -76,7 +76,8 @@ namespace {
 void addShared(CLI::App* c, AoCommand::Options& o) {
     c->add_option("MESH", o.meshes,
                   "Mesh: .obj .ply .gltf .glb .fbx (anything assimp reads), or a generated "
-                  "one: builtin:demo, builtin:bumpy-sphere")
+                  "one: builtin:demo, builtin:bumpy-sphere, builtin:sphere-on-plane, "
+                  "builtin:deforming")
         ->required();
     c->add_option("--samples", o.samples, "Rays per point (1..65536)")->capture_default_str();
     c->add_option("--max-distance", o.maxDistance,
@@ -205,6 +206,9 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
     BakePlan plan;
     plan.ext = extensionOf(output);
     const bool meshOut = plan.ext == ".ply" || plan.ext == ".gltf" || plan.ext == ".glb";
+    if (o.method != "raytraced" && !meshOut)
+        throw UsageError(fmt::format("{}: --method {} bakes per vertex (.ply, .gltf, .glb)",
+                                     output.string(), o.method));
     plan.mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
     if (plan.mode == "vertex" && !meshOut)
         throw UsageError(
@@ -241,6 +245,11 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
                 "{}: --method hemicube bakes per vertex (.ply, .gltf, .glb)", output.string()));
         if (o.falloff != AoFalloff::None)
             throw UsageError("--method hemicube has no --falloff (a texel sees a surface or not)");
+        for (const char* rays : {"--samples", "--sampler", "--seed"})
+            if (o.bake->count(rays) > 0)
+                throw UsageError(fmt::format("{} is for ray tracing; --method hemicube "
+                                             "rasterises (--hemicube-resolution)",
+                                             rays));
         o.hemicube.validate();
     } else if (o.hemicubeOnly->count() > 0) {
         throw UsageError("--hemicube-resolution is for --method hemicube");
@@ -318,9 +327,9 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
     if (o.method == "disks") {
         const DiskBake d = bakeDisks(o, mesh, bar);
         writeVertexBake(o, plan, mesh, d.ao, d.bent, files, temp[0]);
-        log.info("ao bake {}: disks, {} vertices, {} passes{}, {:.3f} s", meshName,
-                 mesh.vertexCount(), o.disks.passes, o.bruteForce ? ", brute force" : "",
-                 d.seconds);
+        log.info("ao bake {}: disks, {} vertices, {} pass{}{}, {:.3f} s", meshName,
+                 mesh.vertexCount(), o.disks.passes, o.disks.passes == 1 ? "" : "es",
+                 o.bruteForce ? ", brute force" : "", d.seconds);
         return {{"mesh", meshName},
                 {"method", "disks"},
                 {"mode", "vertex"},

@@ -175,8 +175,9 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
         "--vertex", o.vertex,
         "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
         "disks-hier, disks-gpu, hemicube, prt against the ray-traced oracle (--gt-samples, default "
-        "1024 here; no max distance). Default methods: all but hemicube, which draws "
-        "the mesh 5 times per vertex (minutes for 10k vertices on llvmpipe)");
+        "1024 here; no max distance). Default --methods here: raytraced, disks, disks-hier, "
+        "prt (hemicube draws the mesh 5 times per vertex: minutes for 10k vertices on "
+        "llvmpipe; disks-gpu is slow there too)");
     o.cmd->add_option("--samples", o.samples, "--vertex: rays per vertex of raytraced and prt")
         ->capture_default_str();
     o.cmd->add_flag("--scaling", o.scaling,
@@ -201,6 +202,7 @@ AoEvalCommand::~AoEvalCommand() = default;
 std::string AoEvalCommand::option(const std::string& parameter) const {
     if (m->vertex && parameter == "resolution") return "--hemicube-resolution";
     if (m->vertex && parameter == "passes") return "--disk-passes";
+    if (m->vertex && parameter == "samples") return "--samples";
     if (parameter == "reference samples" || parameter == "samples") return "--gt-samples";
     if (parameter == "radius") return "--max-distance"; // the methods' and the reference's
     if (const auto ao = ssaoOption(parameter)) return *ao;
@@ -215,6 +217,14 @@ namespace {
 
 /// `ao eval --vertex MESH -o DIR`: the object-space methods per vertex (render/vertex_ao_eval.h).
 int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger& log, bool quiet) {
+    // The screen-space evaluation's options mean nothing here: refused, not ignored.
+    for (const char* other : {"--max-distance", "--environment", "--views", "--ground", "--inside",
+                              "--time-size", "--size", "--guard-band", "--edge", "--images"})
+        if (cmd.count(other) > 0)
+            throw UsageError(fmt::format("{} is for the screen-space evaluation, not --vertex "
+                                         "(which has no max distance: the disks see the whole "
+                                         "mesh)",
+                                         other));
     render::VertexAoEvalParams p;
     if (cmd.count("--methods")) {
         p.methods.clear();

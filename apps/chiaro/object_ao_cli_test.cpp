@@ -247,6 +247,19 @@ TEST(ObjectAoCli, EvalWritesTheErrorTable) {
     EXPECT_LT(j["orders"][0]["rmse"].get<double>(), 1.0);
     EXPECT_GT(j["mean_irradiance_lux"].get<double>(), 1000.0); // the sky: kilolux
     expectFailure("prt eval builtin:demo --orders 5", dir, 1, "--orders");
+    // Options that mean nothing for a command are refused, not ignored.
+    expectFailure("ao eval --vertex builtin:demo --max-distance 1 -o " + q(dir / "v"), dir, 1,
+                  "--max-distance is for the screen-space evaluation");
+    expectFailure("ao eval --vertex builtin:demo --samples 0 -o " + q(dir / "v"), dir, 1,
+                  "--samples must");
+    expectFailure("prt bake builtin:demo --unshadowed --max-distance 1 -o " + q(dir / "u.ply"), dir,
+                  1, "--max-distance");
+    expectFailure("prt render " + q(dir / "nothing.ply") + " -o " + q(dir / "r.png") + " --fov 0",
+                  dir, 1, "--fov");
+    expectFailure("ao bake builtin:demo --method hemicube --samples 8 -o " + q(dir / "h.ply"), dir,
+                  1, "--samples is for ray tracing");
+    expectFailure("ao bake builtin:demo --method hemicube -o " + q(dir / "h.txt"), dir, 1,
+                  "--method hemicube bakes per vertex");
     expectFailure("prt eval builtin:demo --reference-samples 1", dir, 1, "--reference-samples");
 }
 
@@ -283,10 +296,10 @@ TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
     const auto dir = chiaro::testing::tempDir("prt_cli_hemicube");
     for (const char* method : {"raytraced", "hemicube"}) {
         const CliRun r =
-            runChiaro(std::string("-q ao bake builtin:sphere-on-plane --ascii --samples 256 "
-                                  "--method ") +
-                          method + " -o " + q(dir / (std::string(method) + ".ply")) +
-                          " --stats-json " + q(dir / (std::string(method) + ".json")),
+            runChiaro(std::string("-q ao bake builtin:sphere-on-plane --ascii --method ") + method +
+                          (std::string(method) == "raytraced" ? " --samples 256" : "") + " -o " +
+                          q(dir / (std::string(method) + ".ply")) + " --stats-json " +
+                          q(dir / (std::string(method) + ".json")),
                       dir);
         ASSERT_EQ(r.code, 0) << r.err;
     }

@@ -16,6 +16,7 @@
 #include "cli_util.h"
 #include "mesh_argument.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -104,6 +105,8 @@ std::map<std::string, std::string> bakeInfo(const std::vector<std::string>& comm
 /// The bake's parameters from the options, checked; "local" max distance is resolved once
 /// the mesh is read (resolveMaxDistance).
 PrtParams bakeParams(const PrtCommand::Options& o) {
+    if (o.unshadowed && o.maxDistance != "inf")
+        throw UsageError("--max-distance limits the occluders: the unshadowed transfer has none");
     PrtParams p = o.params;
     p.shadowed = !o.unshadowed;
     if (o.maxDistance != "inf" && o.maxDistance != "local")
@@ -206,6 +209,8 @@ glm::vec3 parseAlbedo(const std::string& s) {
 int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     // Every option is checked before anything is read.
     if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames must be within 1..10000");
+    if (!(o.fov > 0.0f && o.fov < 180.0f))
+        throw UsageError("--fov must be within (0, 180) degrees");
     if (!std::isfinite(o.rotate)) throw UsageError("--rotate must be a finite angle");
     const auto [width, height] = parseSize("--size", o.size);
     const Operator op = parseOperator(o.op);
@@ -366,7 +371,8 @@ int runEval(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     std::vector<int> orders;
     for (float f : parseList("--orders", o.orders)) {
         if (f != 3.0f && f != 4.0f) throw UsageError("--orders lists 3 and/or 4 (e.g. 3,4)");
-        orders.push_back(int(f));
+        if (std::find(orders.begin(), orders.end(), int(f)) == orders.end())
+            orders.push_back(int(f));
     }
     std::vector<fs::path> inputs = {o.input};
     if (o.environment != "sky") inputs.push_back(o.environment);
@@ -438,7 +444,8 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                 "E = Σ L_i T_i under an environment with SH coefficients L_i");
     o.bake
         ->add_option("MESH", o.input,
-                     "Mesh: .obj .ply .gltf .glb .fbx, or builtin:demo, builtin:bumpy-sphere")
+                     "Mesh: .obj .ply .gltf .glb .fbx, or builtin:demo, builtin:bumpy-sphere, "
+                     "builtin:sphere-on-plane, builtin:deforming")
         ->required();
     o.bake
         ->add_option("-o,--output", o.output,
@@ -490,7 +497,10 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.render = o.prt->add_subcommand(
         "render", "Draw a PRT bake lit by an environment on the GPU (headless EGL), turning "
                   "the environment by rotating its SH coefficients");
-    o.render->add_option("BAKE", o.input, "A bake from chiaro prt bake (.ply)")->required();
+    o.render
+        ->add_option("BAKE", o.input,
+                     "A bake from chiaro prt bake, in PLY (a glTF bake is for other tools)")
+        ->required();
     o.render
         ->add_option("-o,--output", o.output,
                      "Image (.png .jpg .tif ...); with --frames N, NAME_0000.png ...")
@@ -518,7 +528,9 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.render->add_option("--exposure", o.exposure, "Exposure compensation, EV")
         ->capture_default_str();
-    o.render->add_option("--hdr-out", o.hdrOut, "Also write the frame in cd/m² (.exr)");
+    o.render->add_option(
+        "--hdr-out", o.hdrOut,
+        "Also write the frame in cd/m² (.exr; with --frames N, NAME_0000.exr ...)");
     shared(o.render);
     o.render->footer("\nThe exposure of the first frame is held for the others, so a turning "
                      "environment brightens and darkens the mesh as it would a camera.\n"

@@ -24,7 +24,7 @@ void PrtParams::validate() const {
     if (bounces < 0 || bounces > 16)
         throw ParameterError("bounces", fmt::format("must be within 0..16 (got {})", bounces));
     if (bounces > 0 && !shadowed)
-        throw ParameterError("bounces", "need the shadowed transfer (light bounces off what "
+        throw ParameterError("bounces", "needs the shadowed transfer (light bounces off what "
                                         "occludes)");
     if (!(albedo >= 0.0f && albedo <= 1.0f)) throw ParameterError("albedo", "must be within 0..1");
     if (!(maxDistance > 0.0f)) throw ParameterError("max distance", "must be positive");

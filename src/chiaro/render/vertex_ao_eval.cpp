@@ -37,9 +37,11 @@ void VertexAoEvalParams::validate() const {
         if (std::find(known.begin(), known.end(), m) == known.end())
             throw UsageError(fmt::format("unknown vertex AO method '{}' (known: {})", m,
                                          fmt::join(known, ", ")));
-    for (int s : {samples, referenceSamples})
-        if (s < 1 || s > 65536)
-            throw ParameterError("samples", fmt::format("must be within 1..65536 (got {})", s));
+    if (samples < 1 || samples > 65536)
+        throw ParameterError("samples", fmt::format("must be within 1..65536 (got {})", samples));
+    if (referenceSamples < 1 || referenceSamples > 65536)
+        throw ParameterError("reference samples",
+                             fmt::format("must be within 1..65536 (got {})", referenceSamples));
     disks.validate();
     hierarchy.validate();
     hemicube.validate();
