@@ -146,18 +146,16 @@ void BM_PrtVersusBareEmbree(benchmark::State& state) {
     auto bareTime = [&] {
         constexpr std::size_t kBatch = 1024;
         const auto t0 = std::chrono::steady_clock::now();
-        tbb::parallel_for(std::size_t(0), (f.rays.size() + kBatch - 1) / kBatch,
-                          [&](std::size_t b) {
-                              RTCRay batch[kBatch];
-                              const std::size_t r0 = b * kBatch,
-                                                count = std::min(kBatch, f.rays.size() - r0);
-                              std::memcpy(batch, f.rays.data() + r0, count * sizeof(RTCRay));
-                              RTCIntersectContext context;
-                              rtcInitIntersectContext(&context);
-                              rtcOccluded1M(f.scene.get(), &context, batch, unsigned(count),
-                                            sizeof(RTCRay));
-                              benchmark::DoNotOptimize(batch[0].tfar);
-                          });
+        tbb::parallel_for(
+            std::size_t(0), (f.rays.size() + kBatch - 1) / kBatch, [&](std::size_t b) {
+                RTCRay batch[kBatch];
+                const std::size_t r0 = b * kBatch, count = std::min(kBatch, f.rays.size() - r0);
+                std::memcpy(batch, f.rays.data() + r0, count * sizeof(RTCRay));
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                rtcOccluded1M(f.scene.get(), &context, batch, unsigned(count), sizeof(RTCRay));
+                benchmark::DoNotOptimize(batch[0].tfar);
+            });
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     bakePrt(f.scene, f.mesh, params); // warm
@@ -167,7 +165,8 @@ void BM_PrtVersusBareEmbree(benchmark::State& state) {
         const auto t0 = std::chrono::steady_clock::now();
         const PrtBake bake = bakePrt(f.scene, f.mesh, params);
         benchmark::DoNotOptimize(bake.transfer.data());
-        const double c = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double c =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         bareSum += b;
         ours += c;
         state.SetIterationTime(c);

@@ -77,9 +77,7 @@ int AoAnimateCommand::run(const Logger& log, bool quiet) const {
     checkOutputFormat(o.output, wo);
     std::vector<fs::path> outputs;
     const fs::path out = o.output;
-    for (int f = 0; f < o.frames; ++f)
-        outputs.push_back(out.parent_path() / fmt::format("{}_{:04d}{}", out.stem().string(), f,
-                                                          out.extension().string()));
+    for (int f = 0; f < o.frames; ++f) outputs.push_back(frameFileName(out, f, o.frames));
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
     OutputSet files({}, false);
     std::vector<fs::path> temp;

@@ -162,4 +162,10 @@ TemporaryFolder::~TemporaryFolder() {
     if (m_made && !m_keep) std::filesystem::remove(m_path, ec); // only when empty
 }
 
+fs::path frameFileName(const fs::path& out, int frame, int frames) {
+    if (frames == 1) return out;
+    return out.parent_path() /
+           fmt::format("{}_{:04d}{}", out.stem().string(), frame, out.extension().string());
+}
+
 } // namespace chiaro::cli

@@ -50,6 +50,10 @@ class TemporaryFolder {
 /// item can replace a file another item has still to read.
 void checkBatchOutputs(const std::vector<std::string>& inputs,
                        const std::vector<std::filesystem::path>& outputs, bool force);
+/// Frame `frame` of a sequence written as `out`: `out` itself for a single frame, else
+/// NAME_0000.ext, NAME_0001.ext ... beside it.
+std::filesystem::path frameFileName(const std::filesystem::path& out, int frame, int frames);
+
 /// Lower-case extension with the dot (".png").
 std::string extensionOf(const std::filesystem::path& path);
 

@@ -190,12 +190,6 @@ Image loadEnvironmentArgument(const PrtCommand::Options& o, const CLI::App* comm
     return env::loadEnvironment(o.environment, eo);
 }
 
-fs::path frameName(const fs::path& out, int frame, int frames) {
-    if (frames == 1) return out;
-    return out.parent_path() /
-           fmt::format("{}_{:04d}{}", out.stem().string(), frame, out.extension().string());
-}
-
 glm::vec3 parseAlbedo(const std::string& s) {
     const std::vector<float> v = parseList("--albedo", s);
     if (v.size() != 1 && v.size() != 3)
@@ -232,9 +226,9 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     }
     if (!o.albedo.empty()) albedo = parseAlbedo(o.albedo);
     std::vector<fs::path> outputs;
-    for (int f = 0; f < o.frames; ++f) outputs.push_back(frameName(o.output, f, o.frames));
+    for (int f = 0; f < o.frames; ++f) outputs.push_back(frameFileName(o.output, f, o.frames));
     if (!o.hdrOut.empty())
-        for (int f = 0; f < o.frames; ++f) outputs.push_back(frameName(o.hdrOut, f, o.frames));
+        for (int f = 0; f < o.frames; ++f) outputs.push_back(frameFileName(o.hdrOut, f, o.frames));
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
     std::vector<fs::path> inputs = {o.input};
     if (o.environment != "sky") inputs.push_back(o.environment);
@@ -359,7 +353,7 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     log.info("wrote {}{}", outputs[0].string(),
              o.frames > 1
                  ? fmt::format(" .. {} ({} frames)",
-                               frameName(o.output, o.frames - 1, o.frames).string(), o.frames)
+                               frameFileName(o.output, o.frames - 1, o.frames).string(), o.frames)
                  : "");
     return 0;
 }

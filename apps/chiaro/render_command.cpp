@@ -40,16 +40,6 @@ struct RenderCommand::Options {
     std::string aoOut, dump, dumpSheet;
 };
 
-namespace {
-
-fs::path frameName(const fs::path& out, int frame, int frames) {
-    if (frames == 1) return out;
-    return out.parent_path() /
-           fmt::format("{}_{:04d}{}", out.stem().string(), frame, out.extension().string());
-}
-
-} // namespace
-
 RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     Options& o = *m;
     o.cmd = app.add_subcommand(
@@ -135,7 +125,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     OutputSet outputs(inputs, o.force);
     std::vector<fs::path> frameFiles;
     for (int f = 0; f < o.frames; ++f)
-        frameFiles.push_back(outputs.add(frameName(o.output, f, o.frames)));
+        frameFiles.push_back(outputs.add(frameFileName(o.output, f, o.frames)));
     const fs::path hdrFile = o.hdrOut.empty() ? fs::path() : outputs.add(o.hdrOut);
     const fs::path aoFile = o.aoOut.empty() ? fs::path() : outputs.add(o.aoOut);
     const fs::path statsFile = o.statsJson.empty() ? fs::path() : outputs.add(o.statsJson);

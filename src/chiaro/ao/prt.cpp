@@ -59,13 +59,7 @@ PrtBake bakePrt(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& par
     const int n = params.coefficients(), N = params.samples;
     const std::size_t stride = std::size_t(n);
 
-    // The vertices baked: used by a triangle and with a normal.
-    std::vector<std::uint8_t> used(V, 0);
-    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
-    std::vector<std::uint32_t> ids;
-    for (std::size_t v = 0; v < V; ++v)
-        if (used[v] && glm::dot(mesh.normals[v], mesh.normals[v]) > 0.25f)
-            ids.push_back(std::uint32_t(v));
+    const std::vector<std::uint32_t> ids = bakedVertices(mesh);
 
     AoParams rays;
     rays.samples = N;

@@ -185,6 +185,16 @@ void AoRayGenerator::make(const SurfacePoint& sp, std::uint32_t seed, RTCRay* ra
     }
 }
 
+std::vector<std::uint32_t> bakedVertices(const Mesh& mesh) {
+    std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
+    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+    std::vector<std::uint32_t> ids;
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+        if (used[v] && glm::dot(mesh.normals[v], mesh.normals[v]) > 0.25f)
+            ids.push_back(std::uint32_t(v));
+    return ids;
+}
+
 VertexAo bakeVertexAo(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
                       bool bentNormals, ProgressBar* progress) {
     if (!mesh.hasNormals()) throw Error("vertex AO needs vertex normals");

@@ -119,6 +119,11 @@ class AoRayGenerator {
     std::vector<std::uint32_t> m_reversedSobol1; ///< bit-reversed Sobol dimension 1, per sample
 };
 
+/// The vertices the per-vertex bakes without a tracer of their own (PRT, the hemicube, PRT's
+/// evaluation) bake: those in a triangle whose normal is not zero, ascending. The others
+/// keep their defaults.
+std::vector<std::uint32_t> bakedVertices(const Mesh& mesh);
+
 /// Per-vertex AO and bent normals of a mesh with normals. Vertices no triangle uses get
 /// AO 1 and their own normal.
 struct VertexAo {

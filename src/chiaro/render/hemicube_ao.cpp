@@ -155,15 +155,10 @@ std::vector<HemicubeSample> HemicubeAo::run(std::span<const SurfacePoint> points
 
 VertexAo bakeHemicubeAo(const Mesh& mesh, const HemicubeParams& params, ProgressBar* progress) {
     if (!mesh.hasNormals()) throw Error("hemicube AO needs vertex normals");
-    std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
-    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+    const std::vector<std::uint32_t> ids = bakedVertices(mesh);
     std::vector<SurfacePoint> points;
-    std::vector<std::size_t> ids;
-    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
-        if (used[v] && glm::dot(mesh.normals[v], mesh.normals[v]) > 0.25f) {
-            points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
-            ids.push_back(v);
-        }
+    for (std::uint32_t v : ids)
+        points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
     const auto start = std::chrono::steady_clock::now();
     const HemicubeAo pass(mesh, params);
     const std::vector<HemicubeSample> s = pass.run(points, nullptr, progress);

@@ -155,16 +155,10 @@ PrtEvaluation evaluatePrt(const EmbreeScene& scene, const Mesh& mesh, const Imag
     if (!mesh.hasNormals()) throw Error("prt eval needs vertex normals");
     if (referenceSamples < 2 || referenceSamples > 1 << 20)
         throw ParameterError("reference samples", "must be within 2..1048576");
-    // The vertices bakePrt bakes.
-    std::vector<std::uint8_t> used(mesh.vertexCount(), 0);
-    for (const auto& t : mesh.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+    const std::vector<std::uint32_t> ids = bakedVertices(mesh); // bakePrt's
     std::vector<SurfacePoint> points;
-    std::vector<std::uint32_t> ids;
-    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
-        if (used[v] && glm::dot(mesh.normals[v], mesh.normals[v]) > 0.25f) {
-            points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
-            ids.push_back(std::uint32_t(v));
-        }
+    for (std::uint32_t v : ids)
+        points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
     if (points.empty()) throw Error("prt eval: the mesh has no vertex to bake");
     PrtEvaluation out;
     out.vertices = points.size();
