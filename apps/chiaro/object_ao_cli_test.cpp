@@ -354,3 +354,34 @@ TEST(ObjectAoCli, AnimateRecomputesTheDiskAoEveryFrame) {
     expectFailure("ao animate -o " + q(dir / "x.png") + " --frames 1", dir, 1, "--frames");
     expectFailure("ao animate builtin:demo -o " + q(dir / "x.png"), dir, 1, "builtin:demo");
 }
+
+TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
+    const auto dir = chiaro::testing::tempDir("render_disks");
+    const CliRun r =
+        runChiaro("-q render builtin:deforming --ao disks --frames 3 --size 96x54 --sky none "
+                  "--ambient 1000 -o " +
+                      q(dir / "bar.png") + " --ao-out " + q(dir / "ao.png") + " --stats-json " +
+                      q(dir / "s.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"bar_0000.png", "bar_0002.png", "ao.png"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["vertex_ao"]["method"], "disks");
+    EXPECT_EQ(j["vertex_ao"]["computations"], 3); // the mesh moved every frame
+    EXPECT_GT(j["vertex_ao"]["vertices"].get<int>(), 3000);
+    EXPECT_GT(j["frames"][2]["vertex_ao_ms"].get<double>(), 0.0);
+    // The AO picture is the interpolated per-vertex AO: the arch darkens the floor it stands on.
+    const Image ao = readImage(dir / "ao.png");
+    float lowest = 1;
+    for (std::size_t i = 0; i < ao.pixelCount(); ++i)
+        lowest = std::min(lowest, ao.data()[i * ao.channels()]);
+    EXPECT_LT(lowest, 0.5f);
+
+    const std::string out = " --size 32x32 -o " + q(dir / "x.png");
+    expectFailure("render builtin:deforming --disk-passes 2" + out, dir, 1, "--disk-passes");
+    expectFailure("render builtin:deforming --ao disks --disk-passes 9" + out, dir, 1,
+                  "--disk-passes");
+    expectFailure("render builtin:deforming --ao disks --ao-guard-band 8" + out, dir, 1,
+                  "--ao-guard-band");
+}

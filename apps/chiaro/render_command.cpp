@@ -181,6 +181,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     json frames = json::array();
     std::vector<render::AdaptationSample> history;
     const float dt = float(1.0 / o.fps);
+    double vertexAoMs = 0; // the object-space AO's CPU time over the sequence
     for (int f = 0; f < o.frames; ++f) {
         if (timeOfDay && f > 0) { // the sun moves: the sky, its cube and the shadows follow
             env::SkyParams p = skyParams;
@@ -190,6 +191,9 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             sky.environment.backgroundRoughness = scene.environment->backgroundRoughness;
             renderer.updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
         }
+        if (o.frames > 1) // a deforming mesh's pose at this frame (flat → arch: builtin:deforming)
+            for (const ObjectAnimation& anim : scene.animations)
+                renderer.updateMesh(anim.object, anim.pose(float(f) / float(o.frames - 1)));
         renderer.render(frameCamera(f), dt, f == 0);
         context.check("rendering a frame");
         outputs.write(frameFiles[std::size_t(f)], [&](const fs::path& p) {
@@ -201,6 +205,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                           {"adapted_cd_m2", a.adaptedLuminance},
                           {"target_cd_m2", a.targetLuminance},
                           {"ev100", a.ev100}});
+        if (const render::VertexAoPass* v = renderer.vertexAo()) {
+            frames.back()["vertex_ao_ms"] = v->lastMs();
+            vertexAoMs += v->lastMs();
+        }
         bar.add();
     }
     bar.finish();
@@ -243,6 +251,10 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             std::printf("%*s%-*s %10.3f %7.1f%%\n", 2 * t.depth, "", 14 - 2 * t.depth,
                         t.name.c_str(), t.ms, total > 0 ? 100 * t.ms / total : 0.0);
         std::printf("%-14s %10.3f\n", "frame", total);
+        if (const render::VertexAoPass* v = renderer.vertexAo())
+            std::printf("vertex AO: %s over %zu vertices, %.2f ms of CPU a frame (%d "
+                        "computation(s)), before the GPU's vertexAo pass (its upload)\n",
+                        so.ao.c_str(), v->vertexCount(), vertexAoMs / o.frames, v->updates());
         const render::HdrTraffic traffic = renderer.hdrTraffic();
         const render::HdrTarget& target = renderer.hdrTarget();
         std::string readers;
@@ -282,6 +294,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                   {"min_cd_m2", lum.minLuminance},
                   {"max_cd_m2", lum.maxLuminance},
                   {"frames", frames}};
+        if (const render::VertexAoPass* v = renderer.vertexAo())
+            j["vertex_ao"] = {{"method", so.ao},
+                              {"vertices", v->vertexCount()},
+                              {"passes", v->params().disks.passes},
+                              {"computations", v->updates()},
+                              {"cpu_ms_per_frame", vertexAoMs / o.frames}};
         outputs.write(statsFile, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
     outputs.commit();

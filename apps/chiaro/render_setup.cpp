@@ -142,8 +142,19 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     std::vector<std::string> aoMethods = {"none"};
     for (const std::string& name : enumNames<render::SsaoMethod>(render::kSsaoMethodNames))
         aoMethods.push_back(name);
-    cmd->add_option("--ao", o.ao, "Screen-space AO on the ambient term")
+    for (const std::string& name : enumNames<render::VertexAoMethod>(render::kVertexAoMethodNames))
+        aoMethods.push_back(name);
+    cmd->add_option("--ao", o.ao,
+                    "AO on the ambient term: screen-space (crytek, hemisphere, hbao, gtao: the "
+                    "--ao-* options), or object-space per vertex, Bunnell's disks recomputed "
+                    "whenever a mesh moves (disks: the tree on the CPU; disks-gpu: the brute "
+                    "force on the GPU, at most 100k vertices): no halos and nothing lost off "
+                    "screen, but only as fine as the mesh (builtin:deforming animates over "
+                    "--frames)")
         ->check(CLI::IsMember(aoMethods))
+        ->capture_default_str();
+    cmd->add_option("--disk-passes", o.diskPasses,
+                    "--ao disks*: passes (1..8; 2 and more weigh each disk by its own AO)")
         ->capture_default_str();
     cmd->add_option("--ao-guard-band", o.aoGuardBand,
                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
@@ -160,8 +171,16 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     addAllowExternalFiles(cmd, o.allowExternalFiles);
 }
 
+bool RenderSetupOptions::vertexAo() const {
+    for (const std::string& name : enumNames<render::VertexAoMethod>(render::kVertexAoMethodNames))
+        if (ao == name) return true;
+    return false;
+}
+
 std::string renderSetupOption(const std::string& parameter) {
     if (parameter == "operator") return "--op";
+    if (parameter == "passes") return "--disk-passes";
+    if (parameter == "AO") return "--ao";
     if (parameter == "guard band") return "--ao-guard-band";
     for (const render::RenderParameter& p : render::renderParameters())
         if (p.name == parameter) return std::string(p.option);
@@ -252,11 +271,26 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
         throw UsageError(fmt::format("--no-pre-exposure: {} is never pre-exposed (it holds cd/m²)",
                                      render::HdrTarget::make(o.hdrStorage, true).name()));
     ro.aoGuardBand = o.aoGuardBand;
+    if (o.vertexAo()) {
+        render::VertexAoParams v;
+        v.method = parseEnum<render::VertexAoMethod>(render::kVertexAoMethodNames, o.ao, "--ao");
+        if (o.diskPasses < 1 || o.diskPasses > 8)
+            throw UsageError(
+                fmt::format("--disk-passes must be within 1..8 (got {})", o.diskPasses));
+        v.disks.passes = o.diskPasses;
+        ro.vertexAo = v;
+        if (o.aoGuardBand > 0)
+            throw UsageError(fmt::format("--ao-guard-band is for screen-space AO; --ao {} works "
+                                         "on the meshes, off screen too",
+                                         o.ao));
+    } else if (o.given("--disk-passes")) {
+        throw UsageError("--disk-passes is for --ao disks or disks-gpu");
+    }
     applyTunables(o, ro);
     { // every option is checked before the scene is read; the AO radius's default needs the
       // scene, so a stand-in radius lets the rest of the AO options be checked now
         render::RenderOptions early = ro;
-        if (o.ao != "none") {
+        if (o.ao != "none" && !o.vertexAo()) {
             early.ssao =
                 ssaoParams(o.ssao, render::parseSsaoMethod(o.ao), 1.0f, Logger(LogLevel::Quiet));
             applyTunables(o, early);
@@ -339,8 +373,8 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
                  sceneArg);
     for (const auto& [name, value] : o.tunables) {
         const render::RenderParameter& p = render::renderParameter(name);
-        if (p.pass == "ao" && o.ao == "none")
-            log.warn("{} has no effect without --ao METHOD", p.option);
+        if (p.pass == "ao" && (o.ao == "none" || o.vertexAo()))
+            log.warn("{} has no effect without a screen-space --ao METHOD", p.option);
         if (p.pass == "adaptation" && name != "key" && (o.noAdaptation || o.given("--ev100")))
             log.warn("{} has no effect with {}", p.option,
                      o.noAdaptation ? "--no-adaptation" : "a manual --ev100");
@@ -402,7 +436,13 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
     }
     if (o.given("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.given("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
-    if (o.ao != "none") {
+    if (o.vertexAo()) {
+        std::size_t vertices = 0;
+        for (const auto& obj : scene.objects)
+            if (obj.mesh.triangleCount() > 0) vertices += obj.mesh.vertexCount();
+        log.info("AO: {} per vertex, {} pass(es), over {} vertices{}", o.ao, o.diskPasses, vertices,
+                 scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
+    } else if (o.ao != "none") {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
                              defaultAoRadius(setup.subject, scene.unitsAreMetres), log);
         applyTunables(o, ro);

@@ -38,13 +38,16 @@ struct RenderSetupOptions {
     double peakNits = 1000;
     render::HdrStorage hdrStorage = render::HdrStorage::Rgba16f;
     bool noPreExposure = false;
-    std::string ao = "none";
+    std::string ao = "none"; ///< none, an SSAO method, or an object-space one (disks, disks-gpu)
     int aoGuardBand = 0;
+    int diskPasses = 1; ///< --ao disks*: passes (DiskAoParams::passes)
     SsaoOptions ssao;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;
 
     bool given(const char* option) const { return cmd->count(option) > 0; }
+    /// --ao names an object-space method (per vertex: the disks) rather than a screen-space one.
+    bool vertexAo() const;
 };
 
 /// Adds the shared options to `cmd` (render's and view's).

@@ -20,7 +20,7 @@ struct GBufferDraw {
     float occlusionStrength; // glTF occlusionTexture.strength
     int shadingModel;       // kShading* of common/lighting.glsl
     int textureMask;        // bit i: texture slot i is bound (base colour, MR, normal, emissive, occlusion)
-    int pad0;
+    int vertexAoOffset;     // >= 0: the draw's first vertex in the per-vertex AO buffer; -1: none
 };
 
 #endif

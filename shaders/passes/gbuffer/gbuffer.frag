@@ -1,6 +1,7 @@
 // G-buffer layout (render targets of chiaro::render::GBuffer):
 //   0 RG16_SNORM  octahedral view-space normal (two-sided: turned towards the camera)
-//   1 RGBA16F     base colour (linear), alpha = material occlusion (ambient only)
+//   1 RGBA16F     base colour (linear), alpha = occlusion of the ambient: the material's
+//                 occlusion texture × the object-space AO of the vertices (1 without)
 //   2 RGBA8       metallic, roughness, specular, shading model / 255
 //   3 RGBA16F     emissive luminance, cd/m^2
 //   4 R32F        linear view depth -z_view (0 = no geometry)
@@ -13,6 +14,7 @@ layout(std140, binding = 0) uniform GBufferDrawBlock { GBufferDraw uDraw; };
 in vec3 vNormal;
 in vec3 vViewPosition;
 in vec2 vUv;
+in float vVertexAo;
 
 layout(binding = 0) uniform sampler2D uBaseColorTex;         // sRGB texture: reads linear
 layout(binding = 1) uniform sampler2D uMetallicRoughnessTex; // G roughness, B metallic
@@ -65,6 +67,7 @@ void main() {
     if ((uDraw.textureMask & 8) != 0) emissive *= texture(uEmissiveTex, vUv).rgb;
     float occlusion = 1.0f;
     if ((uDraw.textureMask & 16) != 0) occlusion = 1.0f + uDraw.occlusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
+    occlusion *= vVertexAo;
     oNormal = octEncode(n);
     oBaseColor = vec4(base, occlusion);
     // The shading model's byte: 0 metallic-roughness, 1 Phong, and 2..255 metallic-roughness

@@ -6,8 +6,12 @@ layout(location = 2) in vec2 aUv;
 #include "common/gbuffer_params.glsl"
 
 layout(std140, binding = 0) uniform GBufferDrawBlock { GBufferDraw uDraw; };
+// Object-space AO per vertex (VertexAoPass: disks), of every draw's vertices one after
+// another; read only when uDraw.vertexAoOffset >= 0. gl_VertexID is the index drawn.
+layout(std430, binding = 0) readonly buffer VertexAoBuffer { float vertexAo[]; };
 
 out vec3 vNormal;
+out float vVertexAo;
 out vec3 vViewPosition;
 out vec2 vUv;
 
@@ -16,6 +20,7 @@ void main() {
     // chiaro's meshes keep UVs with the origin at the bottom-left; glTF images have row 0 at
     // the top and were uploaded that way, so they are sampled at t = 1 - v.
     vUv = vec2(aUv.x, 1.0f - aUv.y);
+    vVertexAo = uDraw.vertexAoOffset >= 0 ? vertexAo[uDraw.vertexAoOffset + gl_VertexID] : 1.0f;
     vec4 view = uDraw.modelView * vec4(aPosition, 1.0f);
     vViewPosition = view.xyz;
     gl_Position = uDraw.projection * view;

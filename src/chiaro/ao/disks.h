@@ -66,6 +66,7 @@ struct DiskAoParams {
     /// measures solid angle; DiskAo.ATorusAgreesWithTheRayTracer).
     DiskTerm term = DiskTerm::FormFactor;
     DiskCombine combine = DiskCombine::Mean;
+    bool operator==(const DiskAoParams&) const = default;
     /// Throws UsageError for passes outside 1..8.
     void validate() const;
 };
@@ -117,6 +118,7 @@ struct DiskHierarchyParams {
     /// Around that distance, ±`blendZone` of it, the parent and its children are blended
     /// (Hoberock & Jia), so a receiver moving across it sees no step.
     float blendZone = 0.1f;
+    bool operator==(const DiskHierarchyParams&) const = default;
     void validate() const; ///< UsageError for epsilon <= 0 or a zone outside [0, 0.5]
 };
 

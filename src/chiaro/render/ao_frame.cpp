@@ -44,11 +44,13 @@ Image AoFrame::runAo(ScreenSpaceAoPass& pass, bool cut, gpu::GpuTimers* timers) 
 }
 
 namespace {
-/// `channels` (1: red, 3: RGB) of a rasterised texture, cropped and flipped to row 0 at the top.
-Image readCropped(const gpu::Texture2D& texture, int border, int width, int height, int channels) {
+/// `channels` (1: red, 3: RGB) of a rasterised texture from channel `first` on (RGBA), cropped
+/// and flipped to row 0 at the top.
+Image readCropped(const gpu::Texture2D& texture, int border, int width, int height, int channels,
+                  int first = 0) {
     if (texture.width() != width + 2 * border || texture.height() != height + 2 * border)
         throw Error("readCropped: the texture's size does not match the crop");
-    const int read = channels == 1 ? 1 : 4;
+    const int read = channels == 1 && first == 0 ? 1 : 4;
     const std::vector<float> v = gpu::readFloats(texture, read == 1 ? GL_RED : GL_RGBA, read);
     const std::size_t W = std::size_t(texture.width());
     Image out(width, height, channels);
@@ -56,8 +58,8 @@ Image readCropped(const gpu::Texture2D& texture, int border, int width, int heig
         const std::size_t src = std::size_t(texture.height() - 1 - (y + border)); // GL rows
         for (int x = 0; x < width; ++x)
             for (int c = 0; c < channels; ++c)
-                out.at(x, y, c) =
-                    v[(src * W + std::size_t(x + border)) * std::size_t(read) + std::size_t(c)];
+                out.at(x, y, c) = v[(src * W + std::size_t(x + border)) * std::size_t(read) +
+                                    std::size_t(first + c)];
     }
     return out;
 }
@@ -69,6 +71,10 @@ Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int h
 
 Image readCroppedRgb(const gpu::Texture2D& texture, int border, int width, int height) {
     return readCropped(texture, border, width, height, 3);
+}
+
+Image readCroppedAlpha(const gpu::Texture2D& texture, int border, int width, int height) {
+    return readCropped(texture, border, width, height, 1, 3);
 }
 
 Image AoFrame::readCropped(const gpu::Texture2D& texture) const {

@@ -19,6 +19,8 @@ namespace chiaro::render {
 Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int height);
 /// The same for RGB (GTAO's bent normals).
 Image readCroppedRgb(const gpu::Texture2D& texture, int border, int width, int height);
+/// The same for alpha (the G-buffer's occlusion, in gbuffer.baseColor).
+Image readCroppedAlpha(const gpu::Texture2D& texture, int border, int width, int height);
 
 class AoFrame {
   public:

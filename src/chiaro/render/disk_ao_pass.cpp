@@ -22,8 +22,14 @@ std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& pa
         packed[2 * i] = glm::vec4(e.positions[i], e.areas[i] * kInvPi);
         packed[2 * i + 1] = glm::vec4(e.normals[i], 0.0f);
     }
-    const gpu::Buffer elements(packed.size() * sizeof(glm::vec4), packed.data(), 0);
-    gpu::Buffer a(n * sizeof(float)), b(n * sizeof(float));
+    if (n > m_capacity) { // the only allocation: a frame of no more elements makes none
+        m_elements = gpu::Buffer(2 * n * sizeof(glm::vec4));
+        m_a = gpu::Buffer(n * sizeof(float));
+        m_b = gpu::Buffer(n * sizeof(float));
+        m_capacity = n;
+    }
+    m_elements.upload(packed.data(), packed.size() * sizeof(glm::vec4));
+    const gpu::Buffer &elements = m_elements, &a = m_a, &b = m_b;
     glUseProgram(m_program.id());
     m_program.set("uCount", int(n));
     m_program.set("uTerm", params.term == DiskTerm::Shadow ? 0 : 1);

@@ -18,11 +18,15 @@ class DiskAoPass {
     /// Accessibility of every element. `gpuMs`, when given, gets the passes' time: the wall
     /// time from the upload's end to the last dispatch's (glFinish on both sides; llvmpipe's
     /// GL_TIME_ELAPSED cannot be trusted around a first pass).
+    /// Its buffers are kept and grow only: a run of no more elements than one before
+    /// allocates nothing (a deforming mesh, frame after frame).
     std::vector<float> run(const DiskElements& elements, const DiskAoParams& params,
                            double* gpuMs = nullptr) const;
 
   private:
     gpu::Program m_program;
+    mutable gpu::Buffer m_elements, m_a, m_b;
+    mutable std::size_t m_capacity = 0;
 };
 
 } // namespace chiaro::render

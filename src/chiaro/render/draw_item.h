@@ -25,6 +25,9 @@ struct DrawItem {
     Material material;
     glm::mat4 model{1.0f};
     const gpu::Texture2D* textures[kTextureSlots] = {nullptr, nullptr, nullptr, nullptr, nullptr};
+    /// The draw's first vertex in the scene's vertices taken draw after draw: where its
+    /// per-vertex scene data starts (the object-space AO of VertexAoPass).
+    int firstVertex = 0;
 };
 
 } // namespace chiaro::render

@@ -26,10 +26,10 @@ std::vector<Vertex> interleave(const Mesh& m) {
 GpuMesh::GpuMesh(const Mesh& mesh)
     : m_vertices([&] {
           const auto v = interleave(mesh);
-          return gpu::Buffer(v.size() * sizeof(Vertex), v.data(), 0);
+          return gpu::Buffer(v.size() * sizeof(Vertex), v.data(), GL_DYNAMIC_STORAGE_BIT);
       }()),
       m_indices(mesh.triangleCount() * sizeof(glm::uvec3), mesh.triangles.data(), 0),
-      m_indexCount(mesh.triangleCount() * 3) {
+      m_indexCount(mesh.triangleCount() * 3), m_vertexCount(mesh.vertexCount()) {
     const GLuint vao = m_vao.id();
     glVertexArrayVertexBuffer(vao, 0, m_vertices.id(), 0, sizeof(Vertex));
     glVertexArrayElementBuffer(vao, m_indices.id());
@@ -40,6 +40,13 @@ GpuMesh::GpuMesh(const Mesh& mesh)
         glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
         glVertexArrayAttribBinding(vao, a, 0);
     }
+}
+
+void GpuMesh::update(const Mesh& mesh) {
+    if (mesh.vertexCount() != m_vertexCount || mesh.triangleCount() * 3 != m_indexCount)
+        throw Error("GpuMesh::update: the mesh's vertex or triangle count changed");
+    const auto v = interleave(mesh);
+    m_vertices.upload(v.data(), v.size() * sizeof(Vertex));
 }
 
 void GpuMesh::draw() const {

@@ -30,9 +30,14 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
         return &m_textures.emplace(key, std::move(t)).first->second;
     };
     for (const auto& obj : scene.objects) {
+        m_itemOfObject.push_back(obj.mesh.triangleCount() == 0 ? -1 : int(m_items.size()));
         if (obj.mesh.triangleCount() == 0) continue;
         m_meshes.push_back(std::make_unique<GpuMesh>(obj.mesh));
         DrawItem item{m_meshes.back().get(), materials ? obj.material : Material{}, obj.model};
+        item.firstVertex = int(m_vertexCount);
+        m_vertexCount += obj.mesh.vertexCount();
+        if (m_vertexCount > std::size_t(1) << 30)
+            throw Error(fmt::format("{}: more than 2^30 vertices", scene.name));
         const Material& m = obj.material;
         item.textures[kBaseColorSlot] = upload(m.baseColorTexture, true);
         item.textures[kMetallicRoughnessSlot] = upload(m.metallicRoughnessTexture, false);
@@ -45,6 +50,18 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
     const Bounds b = scene.bounds();
     m_centre = b.centre();
     m_radius = std::max(b.radius(), 1e-3f);
+}
+
+int GpuScene::itemOf(std::size_t object) const {
+    return object < m_itemOfObject.size() ? m_itemOfObject[object] : -1;
+}
+
+void GpuScene::updateMesh(std::size_t object, const Mesh& mesh) {
+    const int item = itemOf(object);
+    if (item < 0)
+        throw Error(fmt::format("{}: object {} is not drawn (no such object, or no triangles)",
+                                m_name, object));
+    m_meshes[std::size_t(item)]->update(mesh);
 }
 
 std::pair<float, float> sceneDepthRange(const Camera& camera, glm::vec3 centre, float radius) {

@@ -22,6 +22,14 @@ class GpuScene {
     /// when the scene has no triangles, naming it.
     explicit GpuScene(const RenderScene& scene, bool materials = true);
     std::span<const DrawItem> items() const { return m_items; }
+    /// The draw of scene object `object` (index into RenderScene::objects), or -1 for an
+    /// object without triangles (not drawn).
+    int itemOf(std::size_t object) const;
+    /// Vertices of all draws together (the per-vertex scene data's length).
+    std::size_t vertexCount() const { return m_vertexCount; }
+    /// New vertex positions and normals for scene object `object` (a deforming mesh: same
+    /// vertex and triangle count; chiaro::Error otherwise). The bounds stay the first ones.
+    void updateMesh(std::size_t object, const Mesh& mesh);
     glm::vec3 centre() const { return m_centre; }
     float radius() const { return m_radius; } ///< of the bounding sphere, at least 1e-3
     const std::string& name() const { return m_name; }
@@ -31,6 +39,8 @@ class GpuScene {
     std::vector<std::unique_ptr<GpuMesh>> m_meshes;
     std::map<std::pair<int, bool>, gpu::Texture2D> m_textures; // (scene texture, sRGB)
     std::vector<DrawItem> m_items;
+    std::vector<int> m_itemOfObject;
+    std::size_t m_vertexCount = 0;
     glm::vec3 m_centre{0.0f};
     float m_radius = 1.0f;
 };

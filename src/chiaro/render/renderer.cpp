@@ -30,12 +30,15 @@ void RenderOptions::validate() const {
     if (aoGuardBand < 0 || aoGuardBand > 512)
         throw ParameterError("guard band", "must be within 0..512 pixels");
     if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
+    if (ssao && vertexAo)
+        throw ParameterError("AO", "one at a time: screen-space or object-space (vertex) AO");
     if (enumName<HdrStorage>(kHdrStorageNames, hdrStorage) == "?")
         throw ParameterError("HDR format", "must be one of kHdrStorageNames");
     adaptationParams.validate();
     if (bloom) bloomParams.validate();
     if (glare) glare->validate();
     if (ssao) ssao->validate();
+    if (vertexAo) vertexAo->validate();
     environmentParams.validate();
 }
 
@@ -55,6 +58,7 @@ struct Renderer::Impl {
     AdaptationPass* adaptation = nullptr;
     BloomPass* bloom = nullptr;
     ScreenSpaceAoPass* ssaoPass = nullptr;
+    VertexAoPass* vertexAo = nullptr;
 
     Impl(const RenderScene& s, const RenderOptions& o)
         : options(o), target(HdrTarget::make(o.hdrStorage, o.preExposure)), scene(s),
@@ -69,7 +73,8 @@ struct Renderer::Impl {
         checkFrameFits(size, size.paddedWidth(), size.paddedHeight(),
                        64.0 * size.paddedWidth() * size.paddedHeight());
 
-        graph.add(std::make_unique<GBufferPass>(scene.items()));
+        if (o.vertexAo) vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, *o.vertexAo));
+        graph.add(std::make_unique<GBufferPass>(scene.items(), o.vertexAo.has_value()));
         if (sunLight >= 0)
             shadow = &graph.add(std::make_unique<ShadowPass>(
                 o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
@@ -145,6 +150,7 @@ struct Renderer::Impl {
                                                    target, o.display))
                 .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
+        if (o.vertexAo) graph.keep("gbuffer.baseColor"); // readAo(): its alpha
         graph.compile(size);
     }
 
@@ -188,6 +194,17 @@ void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, floa
     l.validate("the sky's sun");
     r.shadow->setDirection(l.direction);
     r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);
+}
+
+void Renderer::updateMesh(std::size_t object, const Mesh& mesh) {
+    Impl& r = *m;
+    r.scene.updateMesh(object, mesh);
+    if (r.vertexAo) r.vertexAo->updateMesh(object, mesh);
+    if (r.shadow) r.shadow->invalidate();
+}
+
+const VertexAoPass* Renderer::vertexAo() const {
+    return m->vertexAo;
 }
 
 void Renderer::render(const Camera& camera, float dt, bool cut) {
@@ -302,6 +319,7 @@ Image Renderer::readHdr() const {
 
 Image Renderer::readAo() const {
     const int W = m->options.width, H = m->options.height, g = m->options.aoGuardBand;
+    if (m->vertexAo) return readCroppedAlpha(m->graph.texture("gbuffer.baseColor"), g, W, H);
     Image out(W, H, 1);
     if (!m->ssao) {
         std::fill(out.data(), out.data() + out.pixelCount(), 1.0f);

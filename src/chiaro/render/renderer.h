@@ -1,7 +1,9 @@
 #pragma once
 // The frame of `chiaro render`, a frame graph (graph.h) of these passes:
-//   gbuffer     meshes                               → gbuffer.* (the output + the AO guard band)
-//   shadow      sun depth map (first frame only)     → shadow.map
+//   vertexAo    meshes (when they move)              → vertexAo.values (object-space AO per
+//                                                      vertex: --ao disks, disks-gpu)
+//   gbuffer     meshes, vertexAo.values              → gbuffer.* (the output + the AO guard band)
+//   shadow      sun depth map (when the sun or a mesh moves) → shadow.map
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
 //   lighting    gbuffer.*, ao, shadow.map, env.dfg   → hdr (RGBA16F, cd/m²; sky where empty;
@@ -23,6 +25,7 @@
 #include "chiaro/render/passes/luminance/luminance_pass.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
+#include "chiaro/render/passes/vertex_ao/vertex_ao_pass.h"
 #include "chiaro/scene/scene.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -61,6 +64,9 @@ struct RenderOptions {
     std::optional<GlarePass::Params> glare;
     /// Screen-space AO on the ambient term; unset: none.
     std::optional<SsaoParams> ssao;
+    /// Object-space AO per vertex on the ambient term (disk AO, recomputed when a mesh
+    /// moves); unset: none. One AO at a time: not with `ssao`.
+    std::optional<VertexAoParams> vertexAo;
     /// The ambient's specular part (metallic-roughness materials), occluded by the AO's
     /// bent normal; off: the ambient is diffuse only (see DeferredLightingPass::Params).
     bool ambientSpecular = false;
@@ -102,6 +108,11 @@ class Renderer {
     /// (into the scene) with `sunLux`. The next frame re-prefilters the environment and
     /// re-renders the shadow map. Throws Error when the scene had no environment or no sun.
     void updateSky(const EnvironmentLight& environment, glm::vec3 sunDirection, float sunLux);
+    /// A deforming mesh's next pose: new vertices for scene object `object` (same vertex and
+    /// triangle count; chiaro::Error otherwise). The next frame redraws it, re-renders the
+    /// shadow map and recomputes the object-space AO. The depth range and the shadow map stay
+    /// fitted to the first pose's bounds.
+    void updateMesh(std::size_t object, const Mesh& mesh);
     /// Renders one frame. `dt`: seconds since the previous frame (adaptation); `cut`:
     /// reset adaptation (first frame, camera cut). A pre-exposed target takes its pre-exposure
     /// from the previous frame; on a cut (and the first frame), which has none, the frame is
@@ -130,8 +141,13 @@ class Renderer {
     /// Renders of the last call to render() (more than 1 on a cut while the pre-exposure
     /// settled).
     int lastRenderCount() const;
-    /// The screen-space AO of the last frame (1 channel, row 0 at the top); all 1 without AO.
+    /// The AO of the last frame (1 channel, row 0 at the top): the screen-space AO, or the
+    /// object-space AO as the G-buffer interpolated it (times any occlusion texture); all 1
+    /// without AO.
     Image readAo() const;
+    /// The object-space AO pass (nullptr without RenderOptions::vertexAo): its per-vertex
+    /// values and its CPU time.
+    const VertexAoPass* vertexAo() const;
     render::AdaptationState adaptation() const;
     render::LuminanceResult luminance() const;
     /// The last frame's luminance histogram (LuminancePass::histogram).

@@ -146,7 +146,7 @@ Mesh makeDeformingBar(float phase) {
         }
         return c + kRadius * (std::cos(phi) * n1 + std::sin(phi) * glm::vec3(0, 0, 1));
     });
-    m.append(makeQuad({-3.0f, 0.0f, 3.0f}, {6.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -6.0f}, 24));
+    m.append(makeQuad({-3.0f, 0.0f, 3.0f}, {6.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -6.0f}, 48));
     return m;
 }
 

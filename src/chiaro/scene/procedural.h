@@ -41,8 +41,8 @@ Mesh makeBumpySphereOnPlane(std::size_t triangles);
 Mesh makeDemoScene();
 
 /// The deforming test mesh: a tube 3 long and 0.25 in radius on a floor, bent by `phase`
-/// (0: lying flat, 1: a half-circle arch on its ends); 1.5k vertices. Per frame, a new mesh
-/// with the same topology, as an animated mesh gives it.
+/// (0: lying flat, 1: a half-circle arch on its ends) on a floor of 0.125 m quads; 3.2k
+/// vertices. Per frame, a new mesh with the same topology, as an animated mesh gives it.
 Mesh makeDeformingBar(float phase);
 
 /// The generated meshes the CLI accepts as `builtin:NAME`: "demo" (makeDemoScene),

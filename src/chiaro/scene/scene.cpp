@@ -25,6 +25,10 @@ Bounds RenderScene::bounds() const {
 }
 
 Mesh RenderScene::worldMesh() const {
+    return chiaro::worldMesh(objects, name);
+}
+
+Mesh worldMesh(std::span<const SceneObject> objects, const std::string& name) {
     Mesh out;
     for (std::size_t i = 0; i < objects.size(); ++i) {
         const SceneObject& obj = objects[i];

@@ -9,8 +9,10 @@
 #include "chiaro/scene/material.h"
 #include "chiaro/scene/mesh.h"
 
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,13 @@ struct SceneObject {
     Mesh mesh;
     Material material;
     glm::mat4 model{1.0f};
+};
+
+/// A procedural deformation of one object (builtin:deforming): its mesh at time t in [0, 1]
+/// of a sequence, with the object's vertex count and triangles.
+struct ObjectAnimation {
+    std::size_t object = 0; ///< index into RenderScene::objects
+    std::function<Mesh(float t)> pose;
 };
 
 /// An 8-bit RGBA image for a material texture; row 0 is the top (as glTF images).
@@ -60,6 +69,8 @@ struct RenderScene {
     std::vector<Camera> cameras;  ///< every perspective camera of a glTF, in node order
     /// Camera path for sequences: eye/target key points walked at constant speed.
     std::vector<std::pair<glm::vec3, glm::vec3>> path;
+    /// Objects that deform over a sequence (the others are rigid).
+    std::vector<ObjectAnimation> animations;
     /// The format defines its unit as the metre (glTF, the built-in scene); false: unknown
     /// (OBJ, PLY, FBX), so defaults that are distances follow the bounds instead.
     bool unitsAreMetres = false;
@@ -70,5 +81,8 @@ struct RenderScene {
     /// object has them. Every importer gives normals, so none are computed here.
     Mesh worldMesh() const;
 };
+
+/// RenderScene::worldMesh of these objects (`name` for errors).
+Mesh worldMesh(std::span<const SceneObject> objects, const std::string& name);
 
 } // namespace chiaro

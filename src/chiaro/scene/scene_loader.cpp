@@ -31,6 +31,8 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
         scene.name = arg;
         scene.unitsAreMetres = true; // the generated meshes are about 1 unit = 1 m
         scene.objects.push_back({std::move(mesh), Material{}, glm::mat4(1.0f)});
+        if (name == "deforming") // flat at a sequence's first frame, an arch at its last
+            scene.animations.push_back({0, [](float t) { return makeDeformingBar(t); }});
     } else if (ext == ".gltf" || ext == ".glb") {
         GltfReport g;
         GltfOptions go;

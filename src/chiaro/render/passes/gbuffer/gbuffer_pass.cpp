@@ -34,10 +34,17 @@ GBuffer::GBuffer(int width, int height)
            {depth.id(), normal.id(), baseColor.id(), material.id(), emissive.id(), viewDepth.id()});
 }
 
-GBufferPass::GBufferPass(std::span<const DrawItem> items)
+GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo)
     : m_program(gpu::Program::graphics(gpu::loadShader("passes/gbuffer/gbuffer.vert"),
                                        gpu::loadShader("passes/gbuffer/gbuffer.frag"))),
-      m_items(items) {
+      m_items(items), m_readsVertexAo(vertexAo) {
+    if (vertexAo) {
+        GLint blocks = 0;
+        glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &blocks);
+        if (blocks < 1)
+            throw Error("G-buffer: per-vertex AO needs storage buffers in the vertex shader, "
+                        "which this GL driver does not have");
+    }
     GLint alignment = 256;
     glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
     const std::size_t a = std::size_t(std::max(alignment, 1));
@@ -64,12 +71,14 @@ GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
     d.shadingModel = int(m.shadingModel);
     for (int t = 0; t < kTextureSlots; ++t)
         if (item.textures[t]) d.textureMask |= 1 << t;
+    d.vertexAoOffset = -1;
     return b;
 }
 
 void GBufferPass::declare(PassBuilder& b) {
     for (std::size_t i = 0; i < 6; ++i)
         m_targets[i] = b.createTexture(kGBufferNames[i], {kFormats[i], Extent::Padded});
+    m_vertexAo = m_readsVertexAo ? b.read(kVertexAoResource) : ResourceId{};
     m_attached = {};
 }
 
@@ -81,7 +90,8 @@ void GBufferPass::execute(const PassContext& ctx) {
         m_attached = ids;
     }
     const gpu::Texture2D& t = ctx.texture(m_targets[5]);
-    draw(m_fbo, t.width(), t.height(), m_items, ctx.frame().view, ctx.frame().projection);
+    const gpu::Buffer* vertexAo = m_vertexAo.valid() ? &ctx.buffer(m_vertexAo) : nullptr;
+    draw(m_fbo, t.width(), t.height(), m_items, ctx.frame().view, ctx.frame().projection, vertexAo);
 }
 
 GBufferView GBufferPass::view(const FrameGraph& g) {
@@ -105,7 +115,7 @@ void GBufferPass::run(const GBuffer& target, std::span<const DrawItem> items, co
 
 void GBufferPass::draw(const gpu::Framebuffer& framebuffer, int width, int height,
                        std::span<const DrawItem> items, const glm::mat4& view,
-                       const glm::mat4& projection) const {
+                       const glm::mat4& projection, const gpu::Buffer* vertexAo) const {
     const GLuint fbo = framebuffer.id();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, width, height);
@@ -120,11 +130,15 @@ void GBufferPass::draw(const gpu::Framebuffer& framebuffer, int width, int heigh
     const std::size_t slots = m_stride / sizeof(GBufferDrawBlock);
     m_blocks.assign(items.size() * slots, GBufferDrawBlock{});
     for (std::size_t i = 0; i < items.size(); ++i)
-        if (items[i].mesh) m_blocks[i * slots] = drawBlock(items[i], view, projection);
+        if (items[i].mesh) {
+            m_blocks[i * slots] = drawBlock(items[i], view, projection);
+            if (vertexAo) m_blocks[i * slots].draw.vertexAoOffset = items[i].firstVertex;
+        }
     const std::size_t bytes = m_blocks.size() * sizeof(GBufferDrawBlock);
     if (bytes > m_drawBuffer.size()) m_drawBuffer = gpu::Buffer(bytes);
     if (bytes) m_drawBuffer.upload(m_blocks.data(), bytes);
     glUseProgram(m_program.id());
+    if (vertexAo) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, vertexAo->id());
     for (std::size_t i = 0; i < items.size(); ++i) {
         const DrawItem& item = items[i];
         if (!item.mesh) continue;

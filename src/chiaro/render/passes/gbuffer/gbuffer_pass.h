@@ -5,7 +5,8 @@
 // In a frame graph it produces, at the padded extent (output + guard band):
 //   gbuffer.depth      DEPTH32F    hyperbolic depth (the depth test)
 //   gbuffer.normal     RG16_SNORM  view-space normal, octahedral
-//   gbuffer.baseColor  RGBA16F     linear albedo, occlusion texture in alpha
+//   gbuffer.baseColor  RGBA16F     linear albedo; in alpha the ambient's occlusion: the
+//                                  occlusion texture × the per-vertex AO (vertexAo.values)
 //   gbuffer.material   RGBA8       metallic, roughness, specular, shading model
 //   gbuffer.emissive   RGBA16F     emitted luminance, cd/m²
 //   gbuffer.viewDepth  R32F        linear view depth (−z_view; 0 where empty)
@@ -25,6 +26,10 @@ namespace chiaro::glsl {
 } // namespace chiaro::glsl
 
 namespace chiaro::render {
+
+/// The per-vertex AO buffer the G-buffer pass reads when asked (one float per vertex of the
+/// scene's draws, DrawItem::firstVertex; produced by VertexAoPass).
+inline constexpr const char* kVertexAoResource = "vertexAo.values";
 
 /// The G-buffer's targets, in attachment order (depth first); their resource names are
 /// kGBufferNames.
@@ -85,8 +90,9 @@ GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
 class GBufferPass final : public RenderPass {
   public:
     /// The pass of a frame graph: draws `items` (which must outlive the pass) with the frame's
-    /// view and projection.
-    explicit GBufferPass(std::span<const DrawItem> items = {});
+    /// view and projection. `vertexAo`: read the per-vertex AO buffer kVertexAoResource
+    /// (VertexAoPass) at each item's firstVertex into the occlusion (base colour's alpha).
+    explicit GBufferPass(std::span<const DrawItem> items = {}, bool vertexAo = false);
     /// Draws `items` into `target` (without a graph).
     void run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
              const glm::mat4& projection) const;
@@ -104,9 +110,12 @@ class GBufferPass final : public RenderPass {
 
   private:
     void draw(const gpu::Framebuffer& fbo, int width, int height, std::span<const DrawItem> items,
-              const glm::mat4& view, const glm::mat4& projection) const;
+              const glm::mat4& view, const glm::mat4& projection,
+              const gpu::Buffer* vertexAo = nullptr) const;
     gpu::Program m_program;
     std::span<const DrawItem> m_items;
+    bool m_readsVertexAo = false;
+    ResourceId m_vertexAo;
     // Every draw's block, uploaded once per frame into one buffer that grows only when a
     // frame has more draws than any before; each draw binds its range.
     mutable std::vector<GBufferDrawBlock> m_blocks;

@@ -12,7 +12,8 @@ namespace chiaro::render {
 /// A shadow map for one directional light: depth from an orthographic view that covers
 /// the scene's bounds, sampled with 3×3 PCF by the lighting pass ("deferred shadowing").
 /// In a frame graph it publishes `shadow.map` (its own texture: depth compare sampling) and
-/// renders it on the first frame only: the scene and its sun do not move.
+/// renders it on the first frame only, and again when the sun or the geometry moves
+/// (setDirection, invalidate).
 class ShadowPass final : public RenderPass {
   public:
     explicit ShadowPass(int size = 2048);
@@ -28,6 +29,8 @@ class ShadowPass final : public RenderPass {
         m_direction = direction;
         m_ready = false;
     }
+    /// The geometry moved (a deforming mesh): re-rendered on the next frame.
+    void invalidate() { m_ready = false; }
     const gpu::Texture2D& map() const { return m_map; }
     const glm::mat4& lightViewProjection() const { return m_viewProjection; }
     int size() const { return m_size; }
