@@ -267,6 +267,20 @@ cat "$oa/vertex-eval-hemicube/results.md"
 # The deforming bar's disk AO, recomputed every frame (elements, tree, one pass) as it bends.
 "$chiaro" -q ao animate -o "$oa/deforming.png" --frames 8 --stats-json "$oa/deforming.json"
 oiiotool "$oa"/deforming_000?.png --mosaic:pad=4 4x2 -o "$oa/deforming-sheet.png"
+# The same bar in the renderer under the courtyard: the disk AO a pass of the frame, per
+# vertex, recomputed as the mesh bends (top), against no AO (bottom).
+"$chiaro" -q render builtin:deforming --ao disks --frames 4 --size 480x270 \
+  --environment "$worlds/courtyard.exr" -o "$oa/render-disks.png" --stats-json "$oa/render-disks.json"
+"$chiaro" -q render builtin:deforming --frames 4 --size 480x270 \
+  --environment "$worlds/courtyard.exr" -o "$oa/render-no-ao.png"
+tiles=()
+for kind in disks no-ao; do
+  for f in 0 1 2 3; do
+    label "$oa/render-${kind}_000$f.png" "frame $f, $( [ $kind = disks ] && echo 'render --ao disks' || echo 'no AO')"
+    tiles+=("$oa/render-${kind}_000$f.png")
+  done
+done
+oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/render-disks-sheet.png"
 "$chiaro" -q prt bake builtin:demo -o "$oa/demo_prt.ply" --order 4 --samples 512 --bounces 2 \
   --stats-json "$oa/prt-bake.json"
 "$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
@@ -279,4 +293,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
