@@ -199,7 +199,10 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     writeFile(d / "script.json", fmt::format(R"([{{"wait": 2}}, {{"screenshot": "{0}/with.png"}},
         {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 3}},
         {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
-        {{"screenshot": "{0}/bloom.png"}}, {{"wait": 2}}])",
+        {{"screenshot": "{0}/bloom.png"}}, {{"set": {{"name": "bloom strength", "value": 0.04}}}},
+        {{"set": {{"name": "ao", "value": "disks"}}}}, {{"wait": 2}},
+        {{"screenshot": "{0}/disks.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
+        {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 2}}])",
                                              d.string()));
     // --screenshot writes the last frame when the script ends by itself.
     const CliRun v = runChiaro(fmt::format("view {} --ambient 40 --ao gtao --script {} "
@@ -222,6 +225,11 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     expectSameFrame(bloom, readPng(d / "rb.png"), "bloom strength 0.2");
     EXPECT_GT(meanDifference(bloom, without), 0.2) << "the bloom strength changed nothing";
     expectSameFrame(readPng(d / "last.png"), bloom, "--screenshot at the script's end");
+    // The object-space AO is one of the choices too, and gives the renderer's frame.
+    ASSERT_EQ(runChiaro(fmt::format("{} --ao disks -o {}", base, q(d / "rdisks.png")), d).code, 0);
+    const Rgb8 disks = readPng(d / "disks.png");
+    expectSameFrame(disks, readPng(d / "rdisks.png"), "AO switched to disks");
+    EXPECT_GT(meanDifference(disks, without), 0.5) << "switching to the disks changed nothing";
 }
 
 TEST(RenderCli, ViewerSkyMovesTheSunAsTheOptionDoes) {

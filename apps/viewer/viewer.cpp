@@ -118,7 +118,14 @@ class Viewer {
     std::string m_sceneName;
     render::RenderOptions m_options;              ///< what the panels ask for
     std::optional<render::SsaoParams> m_aoWhenOn; ///< the AO to turn back on
-    int m_aoQuality = 2;                          ///< the panel's preset (high)
+    /// The AO shown: none, a screen-space method, or the disks per vertex.
+    std::string aoName() const {
+        if (m_options.vertexAo)
+            return std::string(enumName<render::VertexAoMethod>(render::kVertexAoMethodNames,
+                                                                m_options.vertexAo->method));
+        return m_options.ssao ? render::ssaoMethodName(m_options.ssao->method) : "none";
+    }
+    int m_aoQuality = 2; ///< the panel's preset (high)
     std::unique_ptr<render::Renderer> m_renderer;
     int m_width = 0, m_height = 0; ///< the renderer's size (the framebuffer's)
     int m_failedWidth = 0, m_failedHeight = 0;
@@ -515,7 +522,7 @@ void Viewer::writeStats(const fs::path& path) {
               {"error", m_error},
               {"warning", m_warning},
               {"shader_status", m_shaderStatus},
-              {"ao", m_options.ssao ? render::ssaoMethodName(m_options.ssao->method) : "none"},
+              {"ao", aoName()},
               {"adapted_cd_m2", a.adaptedLuminance},
               {"pass_ms", passes},
               {"frame_ms", total},
@@ -536,14 +543,22 @@ void Viewer::writeStats(const fs::path& path) {
 void Viewer::setControl(const std::string& name, const json& v) {
     if (name == "ao") {
         const std::string method = v.get<std::string>();
-        if (method == "none") {
-            if (m_options.ssao) m_aoWhenOn = m_options.ssao;
+        if (m_options.ssao) m_aoWhenOn = m_options.ssao;
+        if (method == "none" || method == "disks" || method == "disks-gpu") {
             m_options.ssao.reset();
             m_options.aoGuardBand = 0;
+            m_options.vertexAo.reset();
+            if (method != "none") { // object-space: per vertex, one AO at a time
+                render::VertexAoParams v;
+                v.method =
+                    parseEnum<render::VertexAoMethod>(render::kVertexAoMethodNames, method, "ao");
+                m_options.vertexAo = v;
+            }
         } else {
             render::SsaoParams p = m_options.ssao ? *m_options.ssao : *m_aoWhenOn;
             p.method = render::parseSsaoMethod(method);
             m_options.ssao = p;
+            m_options.vertexAo.reset();
         }
     } else if (name == "op") {
         m_options.op = parseOperator(v.get<std::string>());
@@ -719,8 +734,8 @@ void Viewer::tunablePanel() {
     bool bloom = m_options.bloom;
     if (ImGui::Checkbox("bloom", &bloom)) setControl("bloom", bloom);
     // AO method and quality.
-    const char* methods[] = {"none", "crytek", "hemisphere", "hbao", "gtao"};
-    const std::string ao = m_options.ssao ? render::ssaoMethodName(m_options.ssao->method) : "none";
+    const char* methods[] = {"none", "crytek", "hemisphere", "hbao", "gtao", "disks", "disks-gpu"};
+    const std::string ao = aoName();
     if (ImGui::BeginCombo("AO", ao.c_str())) {
         for (const char* m : methods)
             if (ImGui::Selectable(m, ao == m)) setControl("ao", m);
