@@ -309,7 +309,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     outputs.commit();
     folder.keep();
     if (!quiet) std::fputs(md.c_str(), stdout);
-    log.info("wrote {}/sheet.png, results.md, results.json", dir.string());
+    log.info("wrote {}, results.md, results.json{}", (dir / "sheet.png").string(),
+             o.scaling ? ", scaling.png" : "");
     return 0;
 }
 
@@ -474,8 +475,9 @@ int AoEvalCommand::run(const Logger& log, bool quiet) const {
     outputs.commit();
     madeDir.armed = false;
     if (!quiet) std::fputs(md.c_str(), stdout);
-    log.info("wrote {}/sheet.png, results.md, results.json (reference: {:.1f} s, {:.2f} Mrays/s)",
-             dir.string(), r.referenceSeconds, meta["reference_mrays_per_s"].get<double>());
+    log.info("wrote {}, results.md, results.json (reference: {:.1f} s, {:.2f} Mrays/s)",
+             (dir / "sheet.png").string(), r.referenceSeconds,
+             meta["reference_mrays_per_s"].get<double>());
     return 0;
 }
 

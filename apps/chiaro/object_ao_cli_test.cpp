@@ -385,3 +385,41 @@ TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
     expectFailure("render builtin:deforming --ao disks --ao-guard-band 8" + out, dir, 1,
                   "--ao-guard-band");
 }
+
+TEST(ObjectAoCli, RenderMetersTheExposureOnTheMesh) {
+    // A studio: a bright cap overhead lights the mesh, the rest is near black. Metered on the
+    // whole frame (mostly dark background) the lit mesh burns out; metered on the mesh it
+    // does not.
+    const auto dir = chiaro::testing::tempDir("prt_cli_metering");
+    Image env(64, 32, 3);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) env.setRgb(x, y, glm::vec3(y < 6 ? 20.0f : 0.002f));
+    writeImage(dir / "studio.exr", env);
+    ASSERT_EQ(
+        runChiaro("-q prt bake builtin:sphere-on-plane -o " + q(dir / "b.ply") + " --samples 16",
+                  dir)
+            .code,
+        0);
+    auto clipped = [&](const std::string& metering) {
+        const std::string png = metering + ".png";
+        const CliRun r =
+            runChiaro("-q prt render " + q(dir / "b.ply") + " -o " + q(dir / png) +
+                          " --size 160x90 --environment " + q(dir / "studio.exr") + " --metering " +
+                          metering + " --hdr-out " + q(dir / (metering + ".exr")),
+                      dir);
+        EXPECT_EQ(r.code, 0) << r.err;
+        const Image display = readImage(dir / png), hdr = readImage(dir / (metering + ".exr"));
+        int mesh = 0, white = 0; // the mesh's pixels: brighter than the dark environment
+        for (int y = 0; y < 90; ++y)
+            for (int x = 0; x < 160; ++x)
+                if (hdr.rgb(x, y).y > 1.0f) {
+                    ++mesh;
+                    white += display.rgb(x, y).y > 0.98f;
+                }
+        EXPECT_GT(mesh, 2000);
+        return double(white) / std::max(mesh, 1);
+    };
+    const double frame = clipped("frame"), mesh = clipped("mesh");
+    EXPECT_GT(frame, 0.5);
+    EXPECT_LT(mesh, 0.05);
+}

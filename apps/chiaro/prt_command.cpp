@@ -50,6 +50,7 @@ struct PrtCommand::Options {
     float crease = 180.0f;
     // render
     std::string environment = "sky", size = "960x540", eye, target, op = "aces", hdrOut, albedo;
+    std::string metering = "mesh"; ///< prt render: what the exposure is measured on
     double nits = 0, exposure = 0;
     float rotate = 0, fov = 40.0f;
     int frames = 1;
@@ -321,6 +322,19 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
                 }
                 hdr.setRgb(x, y, c);
             }
+        if (!exposure && o.metering == "mesh") {
+            // Spot metering on the subject: its pixels alone, so that a dark environment
+            // around a lit mesh (a studio) does not push it into white.
+            std::vector<glm::vec3> lit;
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x)
+                    if (rgba.row(y)[4 * x + 3] >= 1.0f) lit.push_back(hdr.rgb(x, y));
+            if (!lit.empty()) {
+                Image subject(int(lit.size()), 1, 3);
+                for (std::size_t i = 0; i < lit.size(); ++i) subject.setRgb(int(i), 0, lit[i]);
+                exposure = frameLuminance(toneMap(subject, op, settings).stats);
+            }
+        }
         if (exposure) settings.frame = exposure;
         ToneMapResult r = toneMap(hdr, op, settings);
         if (!exposure) exposure = frameLuminance(r.stats);
@@ -350,11 +364,14 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
         files.write(temp.back(), [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
     }
     files.commit();
-    log.info("wrote {}{}", outputs[0].string(),
-             o.frames > 1
-                 ? fmt::format(" .. {} ({} frames)",
-                               frameFileName(o.output, o.frames - 1, o.frames).string(), o.frames)
-                 : "");
+    auto sequence = [&](const std::string& name) { // "a.png" or "a_0000.png .. a_0007.png"
+        return o.frames > 1 ? fmt::format("{} .. {}", frameFileName(name, 0, o.frames).string(),
+                                          frameFileName(name, o.frames - 1, o.frames).string())
+                            : name;
+    };
+    log.info("wrote {}{}{}", sequence(o.output),
+             o.hdrOut.empty() ? "" : fmt::format(" and {} (cd/m²)", sequence(o.hdrOut)),
+             o.frames > 1 ? fmt::format(" ({} frames)", o.frames) : "");
     return 0;
 }
 
@@ -521,6 +538,13 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.render->add_option("--op", o.op, "Tone-mapping operator (chiaro operators lists them)")
         ->capture_default_str();
     o.render->add_option("--exposure", o.exposure, "Exposure compensation, EV")
+        ->capture_default_str();
+    o.render
+        ->add_option("--metering", o.metering,
+                     "What the automatic exposure is measured on: mesh (its pixels alone, as a "
+                     "spot meter on the subject) or frame (the whole image, environment "
+                     "included)")
+        ->check(CLI::IsMember({"mesh", "frame"}))
         ->capture_default_str();
     o.render->add_option(
         "--hdr-out", o.hdrOut,
