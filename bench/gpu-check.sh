@@ -19,9 +19,14 @@ bash bench/render.sh build/release 30 --ao gtao
 build/release/apps/chiaro/chiaro ao eval builtin -o "${OUT:-/tmp}/ao-eval-gpu" --views 1 \
   --size 320x180 --gt-samples 16 --max-distance 0.5 --time-size 1920x1080 \
   --methods crytek,hemisphere,hbao,gtao+low,gtao+medium,gtao,gtao+ultra,gtao+halfres,gtao+noblur
-echo "== object-space AO per vertex: the disks' brute force on the CPU and the GPU, the hemicube"
+echo "== object-space AO per vertex: the disks' brute force and tree on the CPU and the GPU, the hemicube"
 build/release/apps/chiaro/chiaro ao eval --vertex builtin:demo -o "${OUT:-/tmp}/vertex-eval-gpu" \
-  --methods disks,disks-gpu,hemicube --gt-samples 256
+  --methods disks,disks-gpu,disks-hier,disks-gpu-hier,hemicube --gt-samples 256
+echo "== the disks per frame in the renderer (the deforming bar, 3.2k vertices): CPU tree, GPU tree"
+for m in disks disks-gpu; do
+  build/release/apps/chiaro/chiaro render builtin:deforming --ao "$m" --frames 30 --size 1920x1080 \
+    -o "${OUT:-/tmp}/deforming-$m.png" --profile -q | grep -E '^(vertex|frame)'
+done
 echo "== image-based lighting at 1080p: the environment pass prefilters a 1k cube (first frame)"
 echo "   and a 256 cube (the default); the lighting pass with IBL; the sky re-prefiltered"
 worlds=/usr/share/blender/datafiles/studiolights/world

@@ -44,8 +44,9 @@ AoAnimateCommand::AoAnimateCommand(CLI::App& ao) : m(std::make_unique<Options>()
     o.cmd
         ->add_option("--method", o.method,
                      "disks-hier (the tree, CPU), disks (brute force, "
-                     "CPU) or disks-gpu (brute force, GPU)")
-        ->check(CLI::IsMember({"disks-hier", "disks", "disks-gpu"}))
+                     "CPU), disks-gpu (brute force, GPU) or disks-gpu-hier (the tree built on "
+                     "the CPU, walked on the GPU)")
+        ->check(CLI::IsMember({"disks-hier", "disks", "disks-gpu", "disks-gpu-hier"}))
         ->capture_default_str();
     o.cmd->add_option("--passes", o.disks.passes, "Passes (1..8)")->capture_default_str();
     o.cmd->add_option("--epsilon", o.hierarchy.epsilon, "The tree's opening distance, radii")
@@ -85,7 +86,7 @@ int AoAnimateCommand::run(const Logger& log, bool quiet) const {
 
     gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
     std::optional<render::DiskAoPass> gpuPass;
-    if (o.method == "disks-gpu") gpuPass.emplace();
+    if (o.method == "disks-gpu" || o.method == "disks-gpu-hier") gpuPass.emplace();
     // One camera for all frames, framing the mesh's widest pose.
     Bounds bounds = makeDeformingBar(0.0f).bounds();
     const Bounds arch = makeDeformingBar(1.0f).bounds();
@@ -108,10 +109,11 @@ int AoAnimateCommand::run(const Logger& log, bool quiet) const {
         const auto t1 = Clock::now();
         std::vector<float> ao;
         auto t2 = t1;
-        if (o.method == "disks-hier") {
+        if (o.method == "disks-hier" || o.method == "disks-gpu-hier") {
             const DiskTree tree = buildDiskTree(e);
             t2 = Clock::now();
-            ao = diskAoHierarchy(e, tree, o.disks, o.hierarchy);
+            ao = gpuPass ? gpuPass->runTree(e, tree, o.disks, o.hierarchy)
+                         : diskAoHierarchy(e, tree, o.disks, o.hierarchy);
         } else if (o.method == "disks") {
             ao = diskAoBruteForce(e, o.disks);
         } else {
@@ -145,7 +147,7 @@ int AoAnimateCommand::run(const Logger& log, bool quiet) const {
     log.info("ao animate: {} frames of {} ({} vertices), {}: {:.2f} ms a frame for the AO "
              "(elements{} and passes); wrote {} .. {}",
              o.frames, o.mesh, makeDeformingBar(0.0f).vertexCount(), o.method, totalAo / o.frames,
-             o.method == "disks-hier" ? ", tree" : "", outputs.front().string(),
+             o.method.ends_with("-hier") ? ", tree" : "", outputs.front().string(),
              outputs[std::size_t(o.frames - 1)].string());
     return 0;
 }

@@ -285,9 +285,10 @@ TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     EXPECT_GT(m["disks-hier"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>());
     const Image sheet = readImage(dir / "ev" / "sheet.png");
     EXPECT_EQ(sheet.width(), 7 * (160 + 4) + 4);
-    expectFailure(
-        "ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " + q(dir / "bad"), dir, 1,
-        "hemicubes", "known: raytraced, disks, disks-hier, disks-gpu, hemicube, prt");
+    expectFailure("ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " +
+                      q(dir / "bad"),
+                  dir, 1, "hemicubes",
+                  "known: raytraced, disks, disks-hier, disks-gpu, disks-gpu-hier, hemicube, prt");
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
@@ -334,7 +335,7 @@ TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
 // the CPU's values frame by frame, and the bar's own AO changes as it bends.
 TEST(ObjectAoCli, AnimateRecomputesTheDiskAoEveryFrame) {
     const auto dir = chiaro::testing::tempDir("prt_cli_animate");
-    for (const char* method : {"disks", "disks-gpu"}) {
+    for (const char* method : {"disks", "disks-gpu", "disks-hier", "disks-gpu-hier"}) {
         const CliRun r =
             runChiaro(std::string("-q ao animate -o ") + q(dir / (std::string(method) + ".png")) +
                           " --frames 3 --size 96x54 --method " + method + " --stats-json " +
@@ -351,6 +352,12 @@ TEST(ObjectAoCli, AnimateRecomputesTheDiskAoEveryFrame) {
         EXPECT_NEAR(cpu["frames"][f]["mean_ao"].get<double>(),
                     gpu["frames"][f]["mean_ao"].get<double>(), 1e-6);
     EXPECT_NE(cpu["frames"][0]["mean_ao"].get<double>(), cpu["frames"][2]["mean_ao"].get<double>());
+    // The tree walked on the GPU gives the CPU tree's values frame by frame.
+    const auto tree = nlohmann::json::parse(slurp(dir / "disks-hier.json"));
+    const auto gpuTree = nlohmann::json::parse(slurp(dir / "disks-gpu-hier.json"));
+    for (int f = 0; f < 3; ++f)
+        EXPECT_NEAR(tree["frames"][f]["mean_ao"].get<double>(),
+                    gpuTree["frames"][f]["mean_ao"].get<double>(), 1e-6);
     expectFailure("ao animate -o " + q(dir / "x.png") + " --frames 1", dir, 1, "--frames");
     expectFailure("ao animate builtin:demo -o " + q(dir / "x.png"), dir, 1, "builtin:demo");
 }

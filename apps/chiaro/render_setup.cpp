@@ -147,10 +147,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("--ao", o.ao,
                     "AO on the ambient term: screen-space (crytek, hemisphere, hbao, gtao: the "
                     "--ao-* options), or object-space per vertex, Bunnell's disks recomputed "
-                    "whenever a mesh moves (disks: the tree on the CPU; disks-gpu: the brute "
-                    "force on the GPU, at most 100k vertices): no halos and nothing lost off "
-                    "screen, but only as fine as the mesh (builtin:deforming animates over "
-                    "--frames)")
+                    "whenever a mesh moves (disks: their tree on the CPU; disks-gpu: the tree "
+                    "walked on the GPU): no halos and nothing lost off screen, but only as "
+                    "fine as the mesh (builtin:deforming animates over --frames)")
         ->check(CLI::IsMember(aoMethods))
         ->capture_default_str();
     cmd->add_option("--disk-passes", o.diskPasses,

@@ -201,6 +201,24 @@ std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& p
         passes, bentNormals, progress);
 }
 
+void diskTreeWeights(const DiskTree& tree, std::span<const float> elementWeights,
+                     std::vector<float>& nodeWeights) {
+    const std::vector<DiskTree::Node>& nodes = tree.nodes;
+    nodeWeights.resize(nodes.size());
+    for (std::size_t i = nodes.size(); i-- > 0;) { // children after their parent: bottom up
+        const DiskTree::Node& node = nodes[i];
+        if (node.element >= 0) {
+            nodeWeights[i] = elementWeights[std::size_t(node.element)];
+        } else {
+            const std::size_t left = i + 1, right = std::size_t(nodes[left].skip);
+            const float wa = nodeWeights[left], wb = nodeWeights[right];
+            nodeWeights[i] = node.area > 0.0f
+                                 ? (nodes[left].area * wa + nodes[right].area * wb) / node.area
+                                 : 0.5f * (wa + wb);
+        }
+    }
+}
+
 std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
                                    const DiskAoParams& params, const DiskHierarchyParams& h,
                                    std::vector<std::vector<float>>* passes,
@@ -215,20 +233,7 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
     return runPasses(
         n, params,
         [&](const float* weights, float* out, glm::vec3* bent) {
-            if (weights) // each node: the area-weighted mean of its elements' accessibility
-                for (std::size_t i = nodes.size(); i-- > 0;) {
-                    const DiskTree::Node& node = nodes[i];
-                    if (node.element >= 0) {
-                        nodeWeight[i] = weights[std::size_t(node.element)];
-                    } else {
-                        const std::size_t left = i + 1, right = std::size_t(nodes[left].skip);
-                        const float wa = nodeWeight[left], wb = nodeWeight[right];
-                        nodeWeight[i] =
-                            node.area > 0.0f
-                                ? (nodes[left].area * wa + nodes[right].area * wb) / node.area
-                                : 0.5f * (wa + wb);
-                    }
-                }
+            if (weights) diskTreeWeights(tree, std::span(weights, n), nodeWeight);
             parallelFor(n, [&](std::size_t r) {
                 const glm::vec3 p = e.positions[r], nr = e.normals[r];
                 float occlusion = 0.0f;

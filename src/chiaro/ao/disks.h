@@ -122,6 +122,12 @@ struct DiskHierarchyParams {
     void validate() const; ///< UsageError for epsilon <= 0 or a zone outside [0, 0.5]
 };
 
+/// The weight of every node in a pass k > 1 from its elements' accessibility in pass k − 1
+/// (`elementWeights`, one per element): a leaf's element's, a parent's the area-weighted mean
+/// of its children's. The CPU tree and the GPU's (render/disk_ao_pass.h) share it.
+void diskTreeWeights(const DiskTree& tree, std::span<const float> elementWeights,
+                     std::vector<float>& nodeWeights);
+
 /// diskAoBruteForce's result through the tree: O(n log n) per pass. A parent's weight in
 /// pass k is the area-weighted mean of its elements' accessibility from pass k − 1.
 std::vector<float> diskAoHierarchy(const DiskElements& elements, const DiskTree& tree,

@@ -7,16 +7,22 @@
 
 namespace chiaro::render {
 
-DiskAoPass::DiskAoPass()
-    : m_program(gpu::Program::compute(gpu::loadShader("passes/disks/disk_ao.comp"))) {}
+namespace {
+constexpr float kInvPi = 0.318309886f; // as the CPU's term(): area × 1/π in float
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+    glFinish();
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+} // namespace
 
-std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& params,
-                                   double* gpuMs) const {
-    params.validate();
+DiskAoPass::DiskAoPass()
+    : m_program(gpu::Program::compute(gpu::loadShader("passes/disks/disk_ao.comp"))),
+      m_treeProgram(gpu::Program::compute(gpu::loadShader("passes/disks/disk_ao_tree.comp"))) {}
+
+void DiskAoPass::upload(const DiskElements& e) const {
     const std::size_t n = e.size();
-    if (n == 0) return {};
     if (n > std::size_t(1) << 26) throw Error("disk AO: more than 64M elements");
-    constexpr float kInvPi = 0.318309886f; // as the CPU's term(): area × 1/π in float
     std::vector<glm::vec4> packed(2 * n);
     for (std::size_t i = 0; i < n; ++i) {
         packed[2 * i] = glm::vec4(e.positions[i], e.areas[i] * kInvPi);
@@ -29,12 +35,78 @@ std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& pa
         m_capacity = n;
     }
     m_elements.upload(packed.data(), packed.size() * sizeof(glm::vec4));
+}
+
+std::vector<float> DiskAoPass::runTree(const DiskElements& e, const DiskTree& tree,
+                                       const DiskAoParams& params, const DiskHierarchyParams& h,
+                                       double* gpuMs) const {
+    params.validate();
+    h.validate();
+    const std::size_t n = e.size();
+    if (n == 0) return {};
+    const std::vector<DiskTree::Node>& nodes = tree.nodes;
+    if (nodes.size() != 2 * n - 1)
+        throw std::logic_error("DiskAoPass: the tree is not these elements'");
+    upload(e);
+    const std::size_t m = nodes.size();
+    std::vector<glm::vec4> geometry(2 * m);
+    std::vector<glm::ivec2> links(m);
+    for (std::size_t i = 0; i < m; ++i) {
+        const DiskTree::Node& node = nodes[i];
+        geometry[2 * i] = glm::vec4(node.position, node.area * kInvPi);
+        geometry[2 * i + 1] = glm::vec4(node.normal, node.boundRadius);
+        links[i] = glm::ivec2(node.skip, node.element);
+    }
+    if (m > m_nodeCapacity) {
+        m_nodes = gpu::Buffer(2 * m * sizeof(glm::vec4));
+        m_links = gpu::Buffer(m * sizeof(glm::ivec2));
+        m_weights = gpu::Buffer(m * sizeof(float));
+        m_nodeCapacity = m;
+    }
+    m_nodes.upload(geometry.data(), geometry.size() * sizeof(glm::vec4));
+    m_links.upload(links.data(), links.size() * sizeof(glm::ivec2));
+    std::vector<float> weights(m, 1.0f);
+    m_weights.upload(weights.data(), m * sizeof(float));
+    glUseProgram(m_treeProgram.id());
+    m_treeProgram.set("uCount", int(n));
+    m_treeProgram.set("uTerm", params.term == DiskTerm::Shadow ? 0 : 1);
+    m_treeProgram.set("uEpsilon", h.epsilon);
+    m_treeProgram.set("uBlendZone", h.blendZone);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_elements.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_nodes.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_links.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, m_weights.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, m_a.id());
+    glFinish(); // the uploads done: what is timed is the passes (and the weights between)
+    const auto start = Clock::now();
+    std::vector<float> previous, current(n);
+    for (int k = 0; k < params.passes; ++k) {
+        if (k > 0) { // each node weighed by its elements' accessibility in the pass before
+            diskTreeWeights(tree, current, weights);
+            m_weights.upload(weights.data(), m * sizeof(float));
+            previous = current;
+        }
+        glDispatchCompute(GLuint((n + 63) / 64), 1, 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        m_a.download(current.data(), n * sizeof(float));
+    }
+    if (gpuMs) *gpuMs = msSince(start);
+    if (params.passes == 1) return current;
+    return combineDiskPasses(params, previous, current);
+}
+
+std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& params,
+                                   double* gpuMs) const {
+    params.validate();
+    const std::size_t n = e.size();
+    if (n == 0) return {};
+    upload(e);
     const gpu::Buffer &elements = m_elements, &a = m_a, &b = m_b;
     glUseProgram(m_program.id());
     m_program.set("uCount", int(n));
     m_program.set("uTerm", params.term == DiskTerm::Shadow ? 0 : 1);
     glFinish(); // the upload done: what is timed is the passes alone
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, elements.id());
     const gpu::Buffer* last = nullptr;
     const gpu::Buffer* previous = nullptr;
@@ -48,11 +120,7 @@ std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& pa
         previous = last;
         last = &out;
     }
-    if (gpuMs) {
-        glFinish();
-        *gpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count();
-    }
+    if (gpuMs) *gpuMs = msSince(start);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     std::vector<float> current(n);
     last->download(current.data(), n * sizeof(float));

@@ -22,11 +22,27 @@ namespace chiaro::render {
 namespace {
 constexpr float kY0 = 0.282095f, kPi = 3.14159265f;
 constexpr std::size_t kMaxBruteForce = 200000; // O(n²): 114 s at 88k vertices on 2 cores
+
+bool isDiskMethod(const std::string& name) {
+    return name == "disks" || name == "disks-hier" || name == "disks-gpu" ||
+           name == "disks-gpu-hier";
+}
+
+/// The disk AO of `mesh` by one of the disk methods.
+std::vector<float> diskMethodAo(const std::string& name, const Mesh& mesh,
+                                const VertexAoEvalParams& params) {
+    const DiskElements e = diskElements(mesh);
+    if (name == "disks") return diskAoBruteForce(e, params.disks);
+    if (name == "disks-gpu") return DiskAoPass().run(e, params.disks);
+    const DiskTree tree = buildDiskTree(e);
+    if (name == "disks-hier") return diskAoHierarchy(e, tree, params.disks, params.hierarchy);
+    return DiskAoPass().runTree(e, tree, params.disks, params.hierarchy); // disks-gpu-hier
+}
 } // namespace
 
 const std::vector<std::string>& vertexAoMethodNames() {
-    static const std::vector<std::string> names = {"raytraced", "disks",    "disks-hier",
-                                                   "disks-gpu", "hemicube", "prt"};
+    static const std::vector<std::string> names = {
+        "raytraced", "disks", "disks-hier", "disks-gpu", "disks-gpu-hier", "hemicube", "prt"};
     return names;
 }
 
@@ -53,7 +69,9 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
     params.validate();
     if (!mesh.hasNormals()) throw Error("ao eval --vertex needs vertex normals");
     const bool bruteForce =
-        std::find(params.methods.begin(), params.methods.end(), "disks") != params.methods.end();
+        std::find(params.methods.begin(), params.methods.end(), "disks") != params.methods.end() ||
+        std::find(params.methods.begin(), params.methods.end(), "disks-gpu") !=
+            params.methods.end();
     if (bruteForce && mesh.vertexCount() > kMaxBruteForce)
         throw UsageError(fmt::format("ao eval --vertex: {} vertices is more than the brute-force "
                                      "disks take ({}; O(n^2): hours); leave 'disks' and "
@@ -85,14 +103,8 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
             AoParams p;
             p.samples = params.samples;
             r.ao = bakeVertexAo(scene, mesh, p, false).ao;
-        } else if (name == "disks") {
-            r.ao = diskAoBruteForce(diskElements(mesh), params.disks);
-        } else if (name == "disks-hier") {
-            const DiskElements elements = diskElements(mesh);
-            r.ao =
-                diskAoHierarchy(elements, buildDiskTree(elements), params.disks, params.hierarchy);
-        } else if (name == "disks-gpu") {
-            r.ao = DiskAoPass().run(diskElements(mesh), params.disks);
+        } else if (isDiskMethod(name)) {
+            r.ao = diskMethodAo(name, mesh, params);
         } else if (name == "hemicube") {
             r.ao = bakeHemicubeAo(mesh, params.hemicube).ao;
         } else { // prt: band 0 of the shadowed transfer, T0 = pi AO Y0
@@ -193,13 +205,8 @@ namespace {
 /// One method's AO of `mesh`, timed (the oracle is not needed here).
 double timeMethod(const std::string& name, const Mesh& mesh, const VertexAoEvalParams& params) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (name == "disks") {
-        diskAoBruteForce(diskElements(mesh), params.disks);
-    } else if (name == "disks-hier") {
-        const DiskElements e = diskElements(mesh);
-        diskAoHierarchy(e, buildDiskTree(e), params.disks, params.hierarchy);
-    } else if (name == "disks-gpu") {
-        DiskAoPass().run(diskElements(mesh), params.disks);
+    if (isDiskMethod(name)) {
+        diskMethodAo(name, mesh, params);
     } else if (name == "hemicube") {
         bakeHemicubeAo(mesh, params.hemicube);
     } else {

@@ -4,7 +4,8 @@
 // distance: the disks see the whole mesh), with RMSE, bias, the worst vertex and the time of
 // each, and a sheet of the mesh drawn with each method's AO beside heat maps of its error.
 // Methods: raytraced (at the bake's rays), disks (Bunnell, brute force), disks-hier (the
-// tree), disks-gpu (the brute force on the GPU), hemicube (GPU gathering), prt (band 0 of a
+// tree), disks-gpu (the brute force on the GPU), disks-gpu-hier (the tree walked on the
+// GPU), hemicube (GPU gathering), prt (band 0 of a
 // shadowed PRT bake: T0 / (pi Y0), equal to raytraced by construction, which the table shows).
 #include "chiaro/ao/disks.h"
 #include "chiaro/ao/hemicube.h"
@@ -78,7 +79,8 @@ struct ScalingSeries {
     std::string name;
     std::vector<ScalingPoint> points;
 };
-/// For each method (disks, disks-hier, disks-gpu, raytraced, prt; hemicube too, slowly), one
+/// For each method (disks, disks-hier, disks-gpu, disks-gpu-hier, raytraced, prt; hemicube
+/// too, slowly), one
 /// evaluation per torus of `segments` (vertices ≈ segments² / 3), leaving a method out of the
 /// larger tori once its next evaluation, predicted from the slope of its last two, would
 /// take more than `budgetSeconds`. disks-gpu and hemicube need a GL context.

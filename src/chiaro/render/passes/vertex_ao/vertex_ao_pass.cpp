@@ -23,11 +23,6 @@ VertexAoPass::VertexAoPass(const RenderScene& scene, const VertexAoParams& param
         m_vertexCount += obj.mesh.vertexCount();
     }
     if (m_vertexCount == 0) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
-    if (params.method == VertexAoMethod::DiskGpu && m_vertexCount > kMaxGpuVertices)
-        throw UsageError(fmt::format(
-            "{}: {} vertices is too many for the disks' brute force on the GPU (at most {}: it "
-            "is O(n²)); the tree (--ao disks) takes any number",
-            scene.name, m_vertexCount, kMaxGpuVertices));
     m_values = gpu::Buffer(m_vertexCount * sizeof(float));
     if (params.method == VertexAoMethod::DiskGpu) m_gpu.emplace();
 }
@@ -58,9 +53,10 @@ void VertexAoPass::execute(const PassContext&) {
     if (!m_dirty) return;
     const auto start = std::chrono::steady_clock::now();
     const DiskElements e = diskElements(worldMesh(m_objects, "vertex AO"));
+    const DiskTree tree = buildDiskTree(e);
     const std::vector<float> ao =
-        m_gpu ? m_gpu->run(e, m_params.disks)
-              : diskAoHierarchy(e, buildDiskTree(e), m_params.disks, m_params.hierarchy);
+        m_gpu ? m_gpu->runTree(e, tree, m_params.disks, m_params.hierarchy)
+              : diskAoHierarchy(e, tree, m_params.disks, m_params.hierarchy);
     m_values.upload(ao.data(), ao.size() * sizeof(float));
     m_lastMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -9,9 +9,10 @@
 // of the scene's draws (DrawItem::firstVertex), accessibility in [0, 1]. The disks of all
 // objects occlude one another: the elements are those of the scene's world-space mesh.
 //
-// Two ways, the same disks and terms (GPU = CPU to 1e-5, DiskAoPass):
-//   tree  the hierarchy on the CPU, O(n log n) (the default: 1.5k vertices in ~2 ms)
-//   gpu   the brute force in a compute shader, O(n²) (at most kMaxGpuVertices vertices)
+// Two ways, the same disks, tree and terms (GPU = CPU to 1e-5, DiskAoPass::runTree):
+//   disks      the tree built and walked on the CPU, O(n log n)
+//   disks-gpu  the tree built on the CPU (O(n log n)), walked on the GPU, one invocation per
+//              vertex
 // The work runs on the frames whose geometry changed, and on the first.
 #include "chiaro/ao/disks.h"
 #include "chiaro/core/enum_names.h"
@@ -26,8 +27,8 @@
 namespace chiaro::render {
 
 enum class VertexAoMethod {
-    DiskTree, ///< the disks' hierarchy on the CPU
-    DiskGpu   ///< the disks' brute force on the GPU
+    DiskTree, ///< the disks' tree on the CPU
+    DiskGpu   ///< the disks' tree walked on the GPU
 };
 inline constexpr EnumName<VertexAoMethod> kVertexAoMethodNames[] = {
     {VertexAoMethod::DiskTree, "disks"}, {VertexAoMethod::DiskGpu, "disks-gpu"}};
@@ -43,10 +44,8 @@ struct VertexAoParams {
 
 class VertexAoPass final : public RenderPass {
   public:
-    /// The brute force on the GPU takes at most this many vertices (n² disk pairs per pass).
-    static constexpr std::size_t kMaxGpuVertices = 100000;
     /// For the drawn objects of `scene` (those with triangles, in the order GpuScene draws
-    /// them). Copies their meshes. Throws UsageError for too many vertices on the GPU.
+    /// them). Copies their meshes.
     VertexAoPass(const RenderScene& scene, const VertexAoParams& params);
     /// Scene object `object` (index into RenderScene::objects) has new vertices: the AO is
     /// recomputed on the next frame. Same vertex count (chiaro::Error otherwise).
@@ -54,7 +53,7 @@ class VertexAoPass final : public RenderPass {
     /// The accessibility of every vertex as last computed (a read-back of the buffer).
     std::vector<float> read() const;
     /// CPU milliseconds of the last recomputation: elements, tree and passes (the GPU's
-    /// brute force included, as it waits for it), and the upload.
+    /// included, as it waits for them), and the upload.
     double lastMs() const { return m_lastMs; }
     int updates() const { return m_updates; } ///< recomputations so far
     std::size_t vertexCount() const { return m_vertexCount; }

@@ -162,9 +162,10 @@ TEST(VertexAoPass, FollowsADeformingMeshAndComputesOnlyWhenItMoves) {
     EXPECT_THROW(r.updateMesh(7, arch), Error);
 }
 
-TEST(VertexAoPass, TheGpuBruteForceEqualsTheCpus) {
+TEST(VertexAoPass, TheGpuTreeEqualsTheCpus) {
     gpu::EglContext context;
     const RenderScene scene = sphereOverFloor();
+    const DiskElements e = diskElements(scene.worldMesh());
     for (int passes : {1, 2}) {
         VertexAoParams p;
         p.method = VertexAoMethod::DiskGpu;
@@ -172,7 +173,7 @@ TEST(VertexAoPass, TheGpuBruteForceEqualsTheCpus) {
         Renderer r(scene, options(p));
         r.render(cameraOf(scene, 200, 150), 0.0f, true);
         context.check("render --ao disks-gpu");
-        const std::vector<float> cpu = diskAoBruteForce(diskElements(scene.worldMesh()), p.disks);
+        const std::vector<float> cpu = diskAoHierarchy(e, buildDiskTree(e), p.disks);
         EXPECT_LT(worst(r.vertexAo()->read(), cpu), 1e-5f) << passes << " passes";
     }
 }
@@ -186,13 +187,6 @@ TEST(VertexAoPass, RefusesWhatItCannotDo) {
     VertexAoParams bad;
     bad.disks.passes = 0;
     EXPECT_THROW(Renderer(scene, options(bad)), UsageError);
-    RenderScene big;
-    big.name = "big";
-    big.objects.push_back(
-        {makeQuad({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 320), Material{}, glm::mat4(1.0f)});
-    VertexAoParams gpu;
-    gpu.method = VertexAoMethod::DiskGpu;
-    EXPECT_THROW(Renderer(big, options(gpu)), UsageError); // 103k vertices: O(n²)
 }
 
 } // namespace chiaro::render
