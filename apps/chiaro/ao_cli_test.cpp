@@ -192,6 +192,44 @@ TEST(AoCli, DiskBakeWritesWhatTheRayTracedBakeWrites) {
     }
 }
 
+// The triangle leaves (the high-quality preset) are exact near contact, where vertex disks
+// are not: a sphere resting over a floor, against the ray tracer.
+TEST(AoCli, TriangleLeavesBakeCloserToTheRayTracer) {
+    const auto dir = chiaro::testing::tempDir("ao_cli_triangles");
+    const char* bakes[][2] = {{"raytraced", "--samples 256"},
+                              {"disks", "--method disks"},
+                              {"triangles", "--method disks --triangle-leaves"}};
+    std::vector<std::vector<float>> ao;
+    for (const auto& [name, options] : bakes) {
+        const fs::path ply = dir / (std::string(name) + ".ply");
+        const CliRun r = runChiaro("-q ao bake builtin:sphere-on-plane " + std::string(options) +
+                                       " --ascii -o " + q(ply) + " --stats-json " +
+                                       q(dir / (std::string(name) + ".json")),
+                                   dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        std::istringstream in(slurp(ply));
+        std::string line;
+        std::size_t vertices = 0;
+        while (std::getline(in, line) && line != "end_header")
+            if (line.rfind("element vertex ", 0) == 0) vertices = std::stoul(line.substr(15));
+        std::vector<float> v(vertices);
+        for (float& a : v) {
+            float x[10];
+            for (float& f : x) in >> f;
+            a = x[6];
+        }
+        ao.push_back(std::move(v));
+    }
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "triangles.json"))["triangle_leaves"], true);
+    auto rmse = [&](const std::vector<float>& a) {
+        double e = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) e += std::pow(a[i] - ao[0][i], 2);
+        return std::sqrt(e / double(a.size()));
+    };
+    EXPECT_LT(rmse(ao[2]), 0.03) << "triangle leaves";
+    EXPECT_GT(rmse(ao[1]), 0.1) << "vertex disks";
+}
+
 TEST(AoCli, BadOptionsAreUsageErrors) {
     const auto dir = chiaro::testing::tempDir("ao_cli_usage");
     const fs::path mesh = dir / "cube.obj";
@@ -225,6 +263,11 @@ TEST(AoCli, BadOptionsAreUsageErrors) {
                   "--method disks");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --method disks --epsilon 0", dir,
                   1, "epsilon");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --triangle-leaves", dir, 1,
+                  "--triangle-leaves", "--method disks");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") +
+                      " --method disks --triangle-leaves --brute-force",
+                  dir, 1, "--triangle-leaves");
     expectFailure("-q ao bake builtin:bumpy-sphere --method disks --brute-force -o " +
                       q(dir / "m.ply"),
                   dir, 1, "--brute-force", "200000");

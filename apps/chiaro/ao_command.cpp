@@ -58,8 +58,8 @@ struct AoCommand::Options {
     CLI::Option* hemicubeOnly = nullptr;
     DiskAoParams disks;
     DiskHierarchyParams hierarchy;
-    bool bruteForce = false;
-    CLI::Option *methodOption = nullptr, *diskOnly[4] = {};
+    bool bruteForce = false, triangleLeaves = false;
+    CLI::Option *methodOption = nullptr, *diskOnly[5] = {};
     // bake batch
     std::string suffix, format = "ply";
     bool skipExisting = false;
@@ -233,6 +233,8 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
         if (o.maxDistance != "inf" || o.falloff != AoFalloff::None)
             throw UsageError("--method disks has no --max-distance or --falloff (the disks "
                              "see the whole mesh)");
+        if (o.bruteForce && o.triangleLeaves)
+            throw UsageError("--triangle-leaves is a tree's: drop --brute-force");
         o.disks.validate();
         o.hierarchy.validate();
     } else {
@@ -276,6 +278,8 @@ DiskBake bakeDisks(const AoCommand::Options& o, const Mesh& mesh, ProgressBar* b
                                      elements.size(), kMaxBruteForce));
     if (o.bruteForce) {
         b.ao = diskAoBruteForce(elements, o.disks, nullptr, &b.bent, bar);
+    } else if (o.triangleLeaves) {
+        b.ao = diskAoTriangles(mesh, o.disks, o.hierarchy, nullptr, &b.bent, bar);
     } else {
         const DiskTree tree = buildDiskTree(elements);
         b.treeSeconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -329,7 +333,10 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
         writeVertexBake(o, plan, mesh, d.ao, d.bent, files, temp[0]);
         log.info("ao bake {}: disks, {} vertices, {} pass{}{}, {:.3f} s", meshName,
                  mesh.vertexCount(), o.disks.passes, o.disks.passes == 1 ? "" : "es",
-                 o.bruteForce ? ", brute force" : "", d.seconds);
+                 o.bruteForce       ? ", brute force"
+                 : o.triangleLeaves ? ", triangle leaves"
+                                    : "",
+                 d.seconds);
         return {{"mesh", meshName},
                 {"method", "disks"},
                 {"mode", "vertex"},
@@ -339,6 +346,7 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
                 {"term", std::string(enumName(std::span<const EnumName<DiskTerm>>(kDiskTermNames),
                                               o.disks.term))},
                 {"hierarchy", !o.bruteForce},
+                {"triangle_leaves", o.triangleLeaves},
                 {"epsilon", o.bruteForce ? json() : json(o.hierarchy.epsilon)},
                 {"seconds", d.seconds},
                 {"tree_seconds", d.treeSeconds}};
@@ -652,6 +660,11 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.diskOnly[2] =
         o.bake->add_flag("--brute-force", o.bruteForce,
                          "Disks: every disk against every vertex, O(n^2), instead of the tree");
+    o.diskOnly[4] = o.bake->add_flag(
+        "--triangle-leaves", o.triangleLeaves,
+        "Disks, the high-quality preset (Hoberock & Jia): the tree over the triangles, each leaf "
+        "a triangle with its exact form factor; exact near contact and on coarse meshes, ~3x "
+        "the time");
     o.diskOnly[3] = o.bake
                         ->add_option("--epsilon", o.hierarchy.epsilon,
                                      "Disks: a tree node stands for its disks beyond this many "

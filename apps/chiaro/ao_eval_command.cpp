@@ -174,7 +174,8 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd->add_flag(
         "--vertex", o.vertex,
         "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
-        "disks-hier, disks-gpu, disks-gpu-hier, hemicube, prt against the ray-traced oracle "
+        "disks-hier, disks-tri (triangle leaves), disks-gpu, disks-gpu-hier, hemicube, prt "
+        "against the ray-traced oracle "
         "(--gt-samples, default "
         "1024 here; no max distance). Default --methods here: raytraced, disks, disks-hier, "
         "prt (hemicube draws the mesh 5 times per vertex: minutes for 10k vertices on "

@@ -285,10 +285,10 @@ TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     EXPECT_GT(m["disks-hier"]["rmse"].get<double>(), m["raytraced"]["rmse"].get<double>());
     const Image sheet = readImage(dir / "ev" / "sheet.png");
     EXPECT_EQ(sheet.width(), 7 * (160 + 4) + 4);
-    expectFailure("ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " +
-                      q(dir / "bad"),
-                  dir, 1, "hemicubes",
-                  "known: raytraced, disks, disks-hier, disks-gpu, disks-gpu-hier, hemicube, prt");
+    expectFailure(
+        "ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " + q(dir / "bad"), dir, 1,
+        "hemicubes",
+        "known: raytraced, disks, disks-hier, disks-tri, disks-gpu, disks-gpu-hier, hemicube, prt");
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
@@ -391,6 +391,9 @@ TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
                   "--disk-passes");
     expectFailure("render builtin:deforming --ao disks --ao-guard-band 8" + out, dir, 1,
                   "--ao-guard-band");
+    expectFailure("render builtin:deforming --triangle-leaves" + out, dir, 1, "--triangle-leaves");
+    expectFailure("render builtin:deforming --ao disks-gpu --triangle-leaves" + out, dir, 1,
+                  "--triangle-leaves");
 }
 
 TEST(ObjectAoCli, RenderMetersTheExposureOnTheMesh) {

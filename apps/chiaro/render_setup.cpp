@@ -155,6 +155,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("--disk-passes", o.diskPasses,
                     "--ao disks*: passes (1..8; 2 and more weigh each disk by its own AO)")
         ->capture_default_str();
+    cmd->add_flag("--triangle-leaves", o.triangleLeaves,
+                  "--ao disks: the high-quality preset, the tree's leaves the triangles with "
+                  "their exact form factor (contact lines and coarse meshes right)");
     cmd->add_option("--ao-guard-band", o.aoGuardBand,
                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
         ->capture_default_str();
@@ -277,13 +280,17 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
             throw UsageError(
                 fmt::format("--disk-passes must be within 1..8 (got {})", o.diskPasses));
         v.disks.passes = o.diskPasses;
+        v.triangleLeaves = o.triangleLeaves;
+        if (o.triangleLeaves && v.method == render::VertexAoMethod::DiskGpu)
+            throw UsageError("--triangle-leaves is computed on the CPU: use --ao disks");
         ro.vertexAo = v;
         if (o.aoGuardBand > 0)
             throw UsageError(fmt::format("--ao-guard-band is for screen-space AO; --ao {} works "
                                          "on the meshes, off screen too",
                                          o.ao));
-    } else if (o.given("--disk-passes")) {
-        throw UsageError("--disk-passes is for --ao disks or disks-gpu");
+    } else if (o.given("--disk-passes") || o.triangleLeaves) {
+        throw UsageError(fmt::format("{} is for --ao disks or disks-gpu",
+                                     o.triangleLeaves ? "--triangle-leaves" : "--disk-passes"));
     }
     applyTunables(o, ro);
     { // every option is checked before the scene is read; the AO radius's default needs the
@@ -439,7 +446,8 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         std::size_t vertices = 0;
         for (const auto& obj : scene.objects)
             if (obj.mesh.triangleCount() > 0) vertices += obj.mesh.vertexCount();
-        log.info("AO: {} per vertex, {} pass(es), over {} vertices{}", o.ao, o.diskPasses, vertices,
+        log.info("AO: {} per vertex{}, {} pass(es), over {} vertices{}", o.ao,
+                 o.triangleLeaves ? " with triangle leaves" : "", o.diskPasses, vertices,
                  scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
     } else if (o.ao != "none") {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),

@@ -57,4 +57,50 @@ CHIARO_FN float diskLightTransfer(vec3 v, vec3 receiverNormal, vec3 emitterNorma
     return areaOverPi * cosE * cosR / (d2 + areaOverPi);
 }
 
+// The exact form factor of a triangle (a, b, c) seen from the point p of normal n, unoccluded
+// (Hoberock & Jia 2007's leaves, GPU Gems 3 ch. 12): the part of it above p's tangent plane
+// (the triangle clipped there, at most 4 vertices), then Lambert's polygon formula
+// F = (1/2π) |Σ_i θ_i n·ĝ_i|, θ_i the angle between the directions to consecutive corners
+// and ĝ_i the normal of the plane they span. A triangle touching p (p a corner, or within a
+// thousandth of its size of one) gives 0: at p it lies in the tangent plane.
+CHIARO_FN float triangleFormFactor(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c) {
+    vec3 v[3];
+    v[0] = a - p;
+    v[1] = b - p;
+    v[2] = c - p;
+    // A corner within a thousandth of the triangle's size of p is p (a copy of the vertex at
+    // a seam): the triangle touches p.
+    float touch = 1e-6f * (dot(b - a, b - a) + dot(c - a, c - a));
+    float h[3];
+    for (int i = 0; i < 3; ++i) {
+        if (dot(v[i], v[i]) <= touch) return 0.0f;
+        h[i] = dot(n, v[i]);
+    }
+    vec3 poly[4];
+    int m = 0;
+    for (int i = 0; i < 3; ++i) {
+        int j = i == 2 ? 0 : i + 1;
+        if (h[i] >= 0.0f) {
+            poly[m] = v[i];
+            ++m;
+        }
+        if ((h[i] >= 0.0f) != (h[j] >= 0.0f)) {
+            float t = h[i] / (h[i] - h[j]);
+            poly[m] = v[i] + t * (v[j] - v[i]);
+            ++m;
+        }
+    }
+    if (m < 3) return 0.0f;
+    float sum = 0.0f;
+    for (int i = 0; i < m; ++i) {
+        int j = i + 1 == m ? 0 : i + 1;
+        if (dot(poly[i], poly[i]) <= 1e-14f || dot(poly[j], poly[j]) <= 1e-14f) continue;
+        vec3 ri = normalize(poly[i]), rj = normalize(poly[j]);
+        vec3 g = cross(ri, rj);
+        float len = length(g);
+        if (len > 1e-7f) sum += atan(len, dot(ri, rj)) * dot(n, g) / len;
+    }
+    return abs(sum) * 0.159154943f; // 1 / 2π
+}
+
 #endif

@@ -201,6 +201,20 @@ std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& p
         passes, bentNormals, progress);
 }
 
+namespace {
+/// How much of a parent at distance d stands for its subtree: 1 from ε of its radii on, 0
+/// nearer (its children are visited instead), a ramp within ±blendZone of that distance. A
+/// node holding the receiver (d within the bound of its centres) is always opened.
+float parentShare(float d, const DiskTree::Node& node, const DiskHierarchyParams& h) {
+    if (d <= node.boundRadius) return 0.0f;
+    const float far = h.epsilon * std::sqrt(node.area * kInvPi);
+    if (d >= far * (1.0f + h.blendZone)) return 1.0f;
+    if (d > far * (1.0f - h.blendZone))
+        return (d - far * (1.0f - h.blendZone)) / (2.0f * h.blendZone * far);
+    return 0.0f;
+}
+} // namespace
+
 void diskTreeWeights(const DiskTree& tree, std::span<const float> elementWeights,
                      std::vector<float>& nodeWeights) {
     const std::vector<DiskTree::Node>& nodes = tree.nodes;
@@ -260,16 +274,7 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
                             add(w * term(params.term, v, nr, node.normal, node.area), v);
                         continue;
                     }
-                    const float d = glm::length(v);
-                    const float far = h.epsilon * std::sqrt(node.area * kInvPi);
-                    // A node holding the receiver (d <= its bound) is always opened.
-                    float parent = 0.0f;
-                    if (d > node.boundRadius) {
-                        if (d >= far * (1.0f + h.blendZone))
-                            parent = 1.0f;
-                        else if (d > far * (1.0f - h.blendZone))
-                            parent = (d - far * (1.0f - h.blendZone)) / (2.0f * h.blendZone * far);
-                    }
+                    const float parent = parentShare(glm::length(v), node, h);
                     if (parent > 0.0f)
                         add(parent * w * term(params.term, v, nr, node.normal, node.area), v);
                     if (parent < 1.0f) {
@@ -277,6 +282,89 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
                         const int left = it.node + 1;
                         stack[top++] = {left, child};
                         stack[top++] = {nodes[std::size_t(left)].skip, child}; // the right child
+                    }
+                }
+                out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);
+                if (bent) bent[r] = bentNormal(nr, away);
+                if (progress) progress->add(1);
+            });
+        },
+        passes, bentNormals, progress);
+}
+
+std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
+                                   const DiskHierarchyParams& h,
+                                   std::vector<std::vector<float>>* passes,
+                                   std::vector<glm::vec3>* bentNormals, ProgressBar* progress) {
+    params.validate();
+    h.validate();
+    const DiskElements receivers = diskElements(mesh);
+    const std::size_t n = receivers.size(), m = mesh.triangleCount();
+    DiskElements faces; // one element per triangle: the tree's leaves
+    faces.positions.resize(m);
+    faces.normals.resize(m);
+    faces.areas.resize(m);
+    for (std::size_t t = 0; t < m; ++t) {
+        const glm::uvec3 f = mesh.triangles[t];
+        const glm::vec3 a = mesh.positions[f.x], b = mesh.positions[f.y], c = mesh.positions[f.z];
+        const glm::vec3 cross = glm::cross(b - a, c - a);
+        const float len = glm::length(cross);
+        faces.positions[t] = (a + b + c) / 3.0f;
+        faces.normals[t] = len > 0.0f ? cross / len : glm::vec3(0.0f);
+        faces.areas[t] = 0.5f * len;
+    }
+    const DiskTree tree = buildDiskTree(faces);
+    const std::vector<DiskTree::Node>& nodes = tree.nodes;
+    std::vector<float> nodeWeight(nodes.size(), 1.0f), faceWeight(m, 1.0f);
+    return runPasses(
+        n, params,
+        [&](const float* weights, float* out, glm::vec3* bent) {
+            if (weights) {
+                for (std::size_t t = 0; t < m; ++t) {
+                    const glm::uvec3 f = mesh.triangles[t];
+                    faceWeight[t] = (weights[f.x] + weights[f.y] + weights[f.z]) / 3.0f;
+                }
+                diskTreeWeights(tree, faceWeight, nodeWeight);
+            }
+            parallelFor(n, [&](std::size_t r) {
+                const glm::vec3 p = receivers.positions[r], nr = receivers.normals[r];
+                float occlusion = 0.0f;
+                glm::vec3 away(0.0f); // Σ t v̂
+                auto add = [&](float t, glm::vec3 v) {
+                    occlusion += t;
+                    if (bent && t > 0.0f && glm::dot(v, v) > 0.0f) away += t * glm::normalize(v);
+                };
+                struct Item {
+                    int node;
+                    float weight;
+                };
+                Item stack[128];
+                int top = 0;
+                if (!nodes.empty()) stack[top++] = {0, 1.0f};
+                while (top > 0) {
+                    const Item it = stack[--top];
+                    const DiskTree::Node& node = nodes[std::size_t(it.node)];
+                    if (node.area <= 0.0f) continue;
+                    const glm::vec3 v = node.position - p;
+                    const float w = it.weight * nodeWeight[std::size_t(it.node)];
+                    if (node.element >= 0) { // a triangle: exact, if p is in front of it
+                        const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
+                        if (f.x == r || f.y == r || f.z == r) continue;
+                        const glm::vec3 a = mesh.positions[f.x];
+                        if (glm::dot(node.normal, p - a) <= 0.0f) continue;
+                        add(w * glsl::triangleFormFactor(p, nr, a, mesh.positions[f.y],
+                                                         mesh.positions[f.z]),
+                            v);
+                        continue;
+                    }
+                    const float parent = parentShare(glm::length(v), node, h);
+                    if (parent > 0.0f)
+                        add(parent * w * term(params.term, v, nr, node.normal, node.area), v);
+                    if (parent < 1.0f && top + 2 <= 128) {
+                        const float child = it.weight * (1.0f - parent);
+                        const int left = it.node + 1;
+                        stack[top++] = {left, child};
+                        stack[top++] = {nodes[std::size_t(left)].skip, child};
                     }
                 }
                 out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);

@@ -137,4 +137,22 @@ std::vector<float> diskAoHierarchy(const DiskElements& elements, const DiskTree&
                                    std::vector<glm::vec3>* bentNormals = nullptr,
                                    ProgressBar* progress = nullptr);
 
+/// The high-quality preset (Hoberock & Jia 2007, GPU Gems 3 ch. 12: triangle leaves): the
+/// tree built over the mesh's triangles (centroid, area, unit face normal), its parents
+/// disks as in diskAoHierarchy, its leaves the triangles themselves with their exact form
+/// factor (triangleFormFactor in common/disk_ao.glsl: clipped to the receiver's horizon,
+/// Lambert's polygon formula). Exact in the near field, where vertex disks are worst
+/// (contact lines, coarse meshes: a box face of 4 vertices is 2 exact triangles here). The
+/// receivers are the vertices, with diskElements' normals; a triangle occludes the receivers
+/// in front of its plane, and a vertex's own triangles cast nothing. Pass k > 1 weighs each
+/// triangle by the mean of its vertices' accessibility in pass k − 1. 1.1–1.4× the vertex
+/// tree's time (twice the elements, a costlier leaf term); against the ray-traced oracle
+/// (`ao eval --vertex`, RMSE, vertex tree → triangle leaves): the demo scene 0.334 → 0.097,
+/// a sphere on a floor 0.163 → 0.005, spot 0.032 → 0.026, bunny 0.025 → 0.023.
+std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
+                                   const DiskHierarchyParams& hierarchy = {},
+                                   std::vector<std::vector<float>>* passes = nullptr,
+                                   std::vector<glm::vec3>* bentNormals = nullptr,
+                                   ProgressBar* progress = nullptr);
+
 } // namespace chiaro

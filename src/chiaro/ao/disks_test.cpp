@@ -274,3 +274,108 @@ TEST(DiskAo, ATorusAgreesWithTheRayTracer) {
     p.term = DiskTerm::Shadow;
     EXPECT_LE(rmse(diskAoHierarchy(e, tree, p), reference.ao), 0.05);
 }
+
+namespace {
+/// The cosine-weighted share of the hemisphere over (p, n) that sees the triangle, by a
+/// midpoint quadrature in (cos² θ, φ) (cosine-weighted: uniform cells of equal weight):
+/// an independent reference for the polygon formula.
+double triangleFormFactorByQuadrature(glm::dvec3 p, glm::dvec3 n, glm::dvec3 a, glm::dvec3 b,
+                                      glm::dvec3 c, int cells) {
+    const glm::dvec3 t =
+        glm::normalize(std::abs(n.x) < 0.9 ? glm::cross(n, {1, 0, 0}) : glm::cross(n, {0, 1, 0}));
+    const glm::dvec3 s = glm::cross(n, t);
+    long hits = 0;
+    for (int i = 0; i < cells; ++i)
+        for (int j = 0; j < cells; ++j) {
+            const double u = (i + 0.5) / cells, phi = 2 * std::numbers::pi * (j + 0.5) / cells;
+            const double sinT = std::sqrt(u), cosT = std::sqrt(1 - u); // cosine-weighted
+            const glm::dvec3 d = sinT * std::cos(phi) * t + sinT * std::sin(phi) * s + cosT * n;
+            // Möller–Trumbore
+            const glm::dvec3 e1 = b - a, e2 = c - a, q = glm::cross(d, e2);
+            const double det = glm::dot(e1, q);
+            if (std::abs(det) < 1e-15) continue;
+            const glm::dvec3 o = p - a;
+            const double bu = glm::dot(o, q) / det;
+            const glm::dvec3 r = glm::cross(o, e1);
+            const double bv = glm::dot(d, r) / det, dist = glm::dot(e2, r) / det;
+            hits += bu >= 0 && bv >= 0 && bu + bv <= 1 && dist > 0;
+        }
+    return double(hits) / (double(cells) * cells);
+}
+} // namespace
+
+// Lambert's polygon formula, clipped to the horizon, against the quadrature of the
+// hemisphere and a closed form: the unit square 1 above the receiver (the hemicube's top
+// face, 0.5541), a triangle across the horizon (only its upper part counts), one behind the
+// receiver's plane (0), one with the receiver at a corner (0).
+TEST(DiskAo, TheTriangleFormFactorIsLambertsPolygonFormula) {
+    using glsl::triangleFormFactor;
+    const glm::vec3 p(0.0f), up(0, 1, 0);
+    const float square = triangleFormFactor(p, up, {-1, 1, -1}, {1, 1, -1}, {1, 1, 1}) +
+                         triangleFormFactor(p, up, {-1, 1, -1}, {1, 1, 1}, {-1, 1, 1});
+    const double x = 1 / std::sqrt(2.0);
+    EXPECT_NEAR(square, 4 / std::numbers::pi * x * std::atan(x), 1e-5);
+    struct Case {
+        glm::vec3 n, a, b, c;
+    };
+    const Case cases[] = {
+        {up, {-1, -0.5f, 1}, {1.5f, 0.8f, 1.2f}, {0.2f, 1.0f, 0.7f}},
+        {glm::normalize(glm::vec3(0.3f, 1, -0.2f)), {2, 0.1f, -1}, {0.5f, 1.5f, -0.5f}, {1, -1, 1}},
+        {up, {0.3f, 0.2f, 0.1f}, {0.6f, 0.25f, 0.2f}, {0.4f, 0.3f, 0.5f}}};
+    for (const Case& k : cases) {
+        const double ref = triangleFormFactorByQuadrature(p, k.n, k.a, k.b, k.c, 1500);
+        EXPECT_NEAR(triangleFormFactor(p, k.n, k.a, k.b, k.c), ref, 2e-4);
+        EXPECT_GT(ref, 0.005);
+    }
+    EXPECT_EQ(triangleFormFactor(p, up, {-1, -1, -1}, {1, -1, -1}, {0, -2, 1}), 0.0f);
+    EXPECT_EQ(triangleFormFactor(p, up, {0, 0, 0}, {1, 1, 0}, {0, 1, 1}), 0.0f);
+}
+
+// The triangle leaves are exact where vertex disks are not: under a single quad of 2
+// triangles (4 vertices) the receiver gets the square's closed form with the leaves, and
+// something far off with the disks; under a sphere, 1 − (r/h)².
+TEST(DiskAo, TriangleLeavesAreExactInTheNearField) {
+    Mesh m = makeQuad({-1, 1, 1}, {2, 0, 0}, {0, 0, -2}, 1); // faces +y: turn it down
+    for (auto& t : m.triangles) std::swap(t.y, t.z);
+    for (auto& nrm : m.normals) nrm = -nrm;
+    const std::size_t r = m.vertexCount();
+    Mesh floor; // a tiny triangle with the receiver at its first corner, facing up
+    floor.positions = {{0, 0, 0}, {1e-3f, 0, 0}, {0, 0, -1e-3f}};
+    floor.normals = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+    floor.triangles = {{0, 1, 2}};
+    m.append(floor);
+    const double x = 1 / std::sqrt(2.0), exact = 1 - 4 / std::numbers::pi * x * std::atan(x);
+    const DiskAoParams p;
+    EXPECT_NEAR(diskAoTriangles(m, p)[r], exact, 1e-5);
+    const DiskElements e = diskElements(m);
+    EXPECT_GT(std::abs(diskAoHierarchy(e, buildDiskTree(e), p)[r] - exact), 0.05);
+
+    // Under a sphere the far parts are still disks (the tree's parents): within 0.015 at the
+    // default ε = 8; with ε = 30 nearly every triangle is a leaf, and what is left (0.002) is
+    // the 48-segment polyhedron, inscribed in the sphere.
+    DiskHierarchyParams fine;
+    fine.epsilon = 30.0f;
+    for (float h : {1.5f, 2.0f, 4.0f}) {
+        Mesh s = makeSphere({0, h, 0}, 1.0f, 48);
+        const std::size_t at = s.vertexCount();
+        s.append(floor);
+        const float k = 1.0f / h;
+        EXPECT_NEAR(diskAoTriangles(s, p)[at], 1 - k * k, 0.015) << h;
+        EXPECT_NEAR(diskAoTriangles(s, p, fine)[at], 1 - k * k, 0.004) << h;
+    }
+}
+
+// On a smooth mesh the leaves agree with the ray tracer as well as the disks do, and
+// two passes stay close to it.
+TEST(DiskAo, TriangleLeavesOnATorusAgreeWithTheRayTracer) {
+    const Mesh m = makeTorus({0, 0, 0}, 2.0f, 0.7f, 64);
+    EmbreeDevice device;
+    const EmbreeScene scene(device, m);
+    AoParams rays;
+    rays.samples = 1024;
+    const VertexAo reference = bakeVertexAo(scene, m, rays, false);
+    DiskAoParams p;
+    EXPECT_LE(rmse(diskAoTriangles(m, p), reference.ao), 0.012);
+    p.passes = 2;
+    EXPECT_LE(rmse(diskAoTriangles(m, p), reference.ao), 0.03);
+}

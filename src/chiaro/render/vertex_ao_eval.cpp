@@ -25,12 +25,13 @@ constexpr std::size_t kMaxBruteForce = 200000; // O(n²): 114 s at 88k vertices 
 
 bool isDiskMethod(const std::string& name) {
     return name == "disks" || name == "disks-hier" || name == "disks-gpu" ||
-           name == "disks-gpu-hier";
+           name == "disks-gpu-hier" || name == "disks-tri";
 }
 
 /// The disk AO of `mesh` by one of the disk methods.
 std::vector<float> diskMethodAo(const std::string& name, const Mesh& mesh,
                                 const VertexAoEvalParams& params) {
+    if (name == "disks-tri") return diskAoTriangles(mesh, params.disks, params.hierarchy);
     const DiskElements e = diskElements(mesh);
     if (name == "disks") return diskAoBruteForce(e, params.disks);
     if (name == "disks-gpu") return DiskAoPass().run(e, params.disks);
@@ -41,8 +42,9 @@ std::vector<float> diskMethodAo(const std::string& name, const Mesh& mesh,
 } // namespace
 
 const std::vector<std::string>& vertexAoMethodNames() {
-    static const std::vector<std::string> names = {
-        "raytraced", "disks", "disks-hier", "disks-gpu", "disks-gpu-hier", "hemicube", "prt"};
+    static const std::vector<std::string> names = {"raytraced", "disks",     "disks-hier",
+                                                   "disks-tri", "disks-gpu", "disks-gpu-hier",
+                                                   "hemicube",  "prt"};
     return names;
 }
 

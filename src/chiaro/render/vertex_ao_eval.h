@@ -4,9 +4,10 @@
 // distance: the disks see the whole mesh), with RMSE, bias, the worst vertex and the time of
 // each, and a sheet of the mesh drawn with each method's AO beside heat maps of its error.
 // Methods: raytraced (at the bake's rays), disks (Bunnell, brute force), disks-hier (the
-// tree), disks-gpu (the brute force on the GPU), disks-gpu-hier (the tree walked on the
-// GPU), hemicube (GPU gathering), prt (band 0 of a
-// shadowed PRT bake: T0 / (pi Y0), equal to raytraced by construction, which the table shows).
+// tree), disks-tri (the tree with triangle leaves: the high-quality preset), disks-gpu (the
+// brute force on the GPU), disks-gpu-hier (the tree walked on the GPU), hemicube (GPU gathering),
+// prt (band 0 of a shadowed PRT bake: T0 / (pi Y0), equal to raytraced by construction, which the
+// table shows).
 #include "chiaro/ao/disks.h"
 #include "chiaro/ao/hemicube.h"
 #include "chiaro/core/image.h"

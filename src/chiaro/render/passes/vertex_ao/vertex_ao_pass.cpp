@@ -11,6 +11,8 @@ namespace chiaro::render {
 void VertexAoParams::validate() const {
     disks.validate();
     hierarchy.validate();
+    if (triangleLeaves && method == VertexAoMethod::DiskGpu)
+        throw UsageError("disk AO: triangle leaves are computed on the CPU (disks, not disks-gpu)");
 }
 
 VertexAoPass::VertexAoPass(const RenderScene& scene, const VertexAoParams& params)
@@ -52,11 +54,16 @@ void VertexAoPass::declare(PassBuilder& b) {
 void VertexAoPass::execute(const PassContext&) {
     if (!m_dirty) return;
     const auto start = std::chrono::steady_clock::now();
-    const DiskElements e = diskElements(worldMesh(m_objects, "vertex AO"));
-    const DiskTree tree = buildDiskTree(e);
-    const std::vector<float> ao =
-        m_gpu ? m_gpu->runTree(e, tree, m_params.disks, m_params.hierarchy)
-              : diskAoHierarchy(e, tree, m_params.disks, m_params.hierarchy);
+    const Mesh world = worldMesh(m_objects, "vertex AO");
+    std::vector<float> ao;
+    if (m_params.triangleLeaves) {
+        ao = diskAoTriangles(world, m_params.disks, m_params.hierarchy);
+    } else {
+        const DiskElements e = diskElements(world);
+        const DiskTree tree = buildDiskTree(e);
+        ao = m_gpu ? m_gpu->runTree(e, tree, m_params.disks, m_params.hierarchy)
+                   : diskAoHierarchy(e, tree, m_params.disks, m_params.hierarchy);
+    }
     m_values.upload(ao.data(), ao.size() * sizeof(float));
     m_lastMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -38,8 +38,12 @@ struct VertexAoParams {
     VertexAoMethod method = VertexAoMethod::DiskTree;
     DiskAoParams disks;            ///< passes, term, combination (disks.h's defaults)
     DiskHierarchyParams hierarchy; ///< the tree's ε and blend zone (the tree only)
+    /// The high-quality preset: the tree over the triangles, its leaves exact
+    /// (diskAoTriangles; the CPU only).
+    bool triangleLeaves = false;
     bool operator==(const VertexAoParams&) const = default;
-    void validate() const; ///< UsageError from the disks' and the tree's parameters
+    /// UsageError from the disks' and the tree's parameters, and for triangle leaves on the GPU.
+    void validate() const;
 };
 
 class VertexAoPass final : public RenderPass {

@@ -178,6 +178,23 @@ TEST(VertexAoPass, TheGpuTreeEqualsTheCpus) {
     }
 }
 
+TEST(VertexAoPass, TriangleLeavesAreTheHighQualityPreset) {
+    gpu::EglContext context;
+    const RenderScene scene = sphereOverFloor();
+    VertexAoParams p;
+    p.triangleLeaves = true;
+    Renderer r(scene, options(p));
+    r.render(cameraOf(scene, 200, 150), 0.0f, true);
+    const Mesh world = scene.worldMesh();
+    const std::vector<float> leaves = diskAoTriangles(world, p.disks);
+    EXPECT_LT(worst(r.vertexAo()->read(), leaves), 1e-6f);
+    const DiskElements e = diskElements(world);
+    // Not the vertex disks: the floor's contact with the sphere is exact now.
+    EXPECT_GT(worst(leaves, diskAoHierarchy(e, buildDiskTree(e), p.disks)), 0.05f);
+    p.method = VertexAoMethod::DiskGpu;
+    EXPECT_THROW(Renderer(scene, options(p)), UsageError); // the leaves are the CPU's
+}
+
 TEST(VertexAoPass, RefusesWhatItCannotDo) {
     gpu::EglContext context;
     const RenderScene scene = sphereOverFloor();
