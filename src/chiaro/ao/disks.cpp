@@ -1,4 +1,5 @@
 #include "chiaro/ao/disks.h"
+#include "chiaro/ao/disk_tree_walk.h"
 
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
@@ -201,20 +202,6 @@ std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& p
         passes, bentNormals, progress);
 }
 
-namespace {
-/// How much of a parent at distance d stands for its subtree: 1 from ε of its radii on, 0
-/// nearer (its children are visited instead), a ramp within ±blendZone of that distance. A
-/// node holding the receiver (d within the bound of its centres) is always opened.
-float parentShare(float d, const DiskTree::Node& node, const DiskHierarchyParams& h) {
-    if (d <= node.boundRadius) return 0.0f;
-    const float far = h.epsilon * std::sqrt(node.area * kInvPi);
-    if (d >= far * (1.0f + h.blendZone)) return 1.0f;
-    if (d > far * (1.0f - h.blendZone))
-        return (d - far * (1.0f - h.blendZone)) / (2.0f * h.blendZone * far);
-    return 0.0f;
-}
-} // namespace
-
 void diskTreeWeights(const DiskTree& tree, std::span<const float> elementWeights,
                      std::vector<float>& nodeWeights) {
     const std::vector<DiskTree::Node>& nodes = tree.nodes;
@@ -256,34 +243,14 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
                     occlusion += t;
                     if (bent && t > 0.0f) away += t * glm::normalize(v);
                 };
-                struct Item {
-                    int node;
-                    float weight;
-                };
-                Item stack[128];
-                int top = 0;
-                stack[top++] = {0, 1.0f};
-                while (top > 0) {
-                    const Item it = stack[--top];
-                    const DiskTree::Node& node = nodes[std::size_t(it.node)];
-                    if (node.area <= 0.0f) continue;
+                walkDiskTree(tree, p, h, [&](int i, float share) {
+                    const DiskTree::Node& node = nodes[std::size_t(i)];
+                    if (node.element >= 0 && std::size_t(node.element) == r) return;
                     const glm::vec3 v = node.position - p;
-                    const float w = it.weight * nodeWeight[std::size_t(it.node)];
-                    if (node.element >= 0) {
-                        if (std::size_t(node.element) != r)
-                            add(w * term(params.term, v, nr, node.normal, node.area), v);
-                        continue;
-                    }
-                    const float parent = parentShare(glm::length(v), node, h);
-                    if (parent > 0.0f)
-                        add(parent * w * term(params.term, v, nr, node.normal, node.area), v);
-                    if (parent < 1.0f) {
-                        const float child = it.weight * (1.0f - parent);
-                        const int left = it.node + 1;
-                        stack[top++] = {left, child};
-                        stack[top++] = {nodes[std::size_t(left)].skip, child}; // the right child
-                    }
-                }
+                    add(share * nodeWeight[std::size_t(i)] *
+                            term(params.term, v, nr, node.normal, node.area),
+                        v);
+                });
                 out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);
                 if (bent) bent[r] = bentNormal(nr, away);
                 if (progress) progress->add(1);
@@ -334,39 +301,23 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
                     occlusion += t;
                     if (bent && t > 0.0f && glm::dot(v, v) > 0.0f) away += t * glm::normalize(v);
                 };
-                struct Item {
-                    int node;
-                    float weight;
-                };
-                Item stack[128];
-                int top = 0;
-                if (!nodes.empty()) stack[top++] = {0, 1.0f};
-                while (top > 0) {
-                    const Item it = stack[--top];
-                    const DiskTree::Node& node = nodes[std::size_t(it.node)];
-                    if (node.area <= 0.0f) continue;
+                walkDiskTree(tree, p, h, [&](int i, float share) {
+                    const DiskTree::Node& node = nodes[std::size_t(i)];
                     const glm::vec3 v = node.position - p;
-                    const float w = it.weight * nodeWeight[std::size_t(it.node)];
-                    if (node.element >= 0) { // a triangle: exact, if p is in front of it
-                        const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
-                        if (f.x == r || f.y == r || f.z == r) continue;
-                        const glm::vec3 a = mesh.positions[f.x];
-                        if (glm::dot(node.normal, p - a) <= 0.0f) continue;
-                        add(w * glsl::triangleFormFactor(p, nr, a, mesh.positions[f.y],
-                                                         mesh.positions[f.z]),
-                            v);
-                        continue;
+                    const float w = share * nodeWeight[std::size_t(i)];
+                    if (node.element < 0) {
+                        add(w * term(params.term, v, nr, node.normal, node.area), v);
+                        return;
                     }
-                    const float parent = parentShare(glm::length(v), node, h);
-                    if (parent > 0.0f)
-                        add(parent * w * term(params.term, v, nr, node.normal, node.area), v);
-                    if (parent < 1.0f && top + 2 <= 128) {
-                        const float child = it.weight * (1.0f - parent);
-                        const int left = it.node + 1;
-                        stack[top++] = {left, child};
-                        stack[top++] = {nodes[std::size_t(left)].skip, child};
-                    }
-                }
+                    // A triangle: exact, when p is in front of it and not one of its corners.
+                    const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
+                    if (f.x == r || f.y == r || f.z == r) return;
+                    const glm::vec3 a = mesh.positions[f.x];
+                    if (glm::dot(node.normal, p - a) <= 0.0f) return;
+                    add(w * glsl::triangleFormFactor(p, nr, a, mesh.positions[f.y],
+                                                     mesh.positions[f.z]),
+                        v);
+                });
                 out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);
                 if (bent) bent[r] = bentNormal(nr, away);
                 if (progress) progress->add(1);
