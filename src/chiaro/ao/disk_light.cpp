@@ -1,13 +1,20 @@
 #include "chiaro/ao/disk_light.h"
 
+#include "chiaro/ao/disk_tree_walk.h"
+#include "chiaro/ao/ray_offset.h"
+#include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
 
+#include <cmath>
 #include <fmt/format.h>
+#include <glm/trigonometric.hpp>
+#include <limits>
 
 namespace chiaro::glsl {
 #include "common/disk_ao.glsl"
+#include "common/lighting.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro {
@@ -46,6 +53,100 @@ std::vector<glm::vec3> diskIndirectLight(const DiskElements& e, std::span<const 
         previous.swap(current);
     }
     return total;
+}
+
+std::vector<glm::vec3> diskIndirectLightTree(const DiskElements& e, const DiskTree& tree,
+                                             std::span<const glm::vec3> albedo,
+                                             std::span<const glm::vec3> direct,
+                                             const DiskLightParams& params,
+                                             const DiskHierarchyParams& h) {
+    params.validate();
+    h.validate();
+    const std::size_t n = e.size();
+    if (albedo.size() != n || direct.size() != n)
+        throw Error("disk light: one albedo and one direct irradiance per element");
+    const std::vector<DiskTree::Node>& nodes = tree.nodes;
+    if (nodes.size() != (n == 0 ? 0 : 2 * n - 1))
+        throw std::logic_error("diskIndirectLightTree: the tree is not these elements'");
+    constexpr float kInvPi = 0.31830988618f;
+    std::vector<glm::vec3> total(n, glm::vec3(0.0f)), previous(direct.begin(), direct.end()),
+        current(n), reflected(n), node(nodes.size());
+    for (int b = 0; b < params.bounces; ++b) {
+        for (std::size_t i = 0; i < n; ++i) reflected[i] = albedo[i] * previous[i];
+        // Bottom up: a leaf's element's ρ E, a parent's the area-weighted mean of its children.
+        for (std::size_t i = nodes.size(); i-- > 0;) {
+            const DiskTree::Node& d = nodes[i];
+            if (d.element >= 0) {
+                node[i] = reflected[std::size_t(d.element)];
+            } else {
+                const std::size_t left = i + 1, right = std::size_t(nodes[left].skip);
+                node[i] =
+                    d.area > 0.0f
+                        ? (nodes[left].area * node[left] + nodes[right].area * node[right]) / d.area
+                        : 0.5f * (node[left] + node[right]);
+            }
+        }
+        parallelFor(n, [&](std::size_t r) {
+            const glm::vec3 p = e.positions[r], nr = e.normals[r];
+            glm::vec3 sum(0.0f);
+            walkDiskTree(tree, p, h, [&](int i, float share) {
+                const DiskTree::Node& d = nodes[std::size_t(i)];
+                if (d.element >= 0 && std::size_t(d.element) == r) return;
+                sum += share *
+                       glsl::diskLightTransfer(d.position - p, nr, d.normal, d.area * kInvPi,
+                                               params.negativeBackFaces) *
+                       node[std::size_t(i)];
+            });
+            current[r] = glm::max(sum, glm::vec3(0.0f));
+        });
+        for (std::size_t i = 0; i < n; ++i) total[i] += current[i];
+        previous.swap(current);
+    }
+    return total;
+}
+
+std::vector<glm::vec3> directIrradiance(const EmbreeScene& scene, std::span<const glm::vec3> p,
+                                        std::span<const glm::vec3> n,
+                                        std::span<const Light> lights) {
+    if (p.size() != n.size()) throw Error("direct irradiance: one normal per point");
+    std::vector<glm::vec3> out(p.size(), glm::vec3(0.0f));
+    parallelFor(p.size(), [&](std::size_t i) {
+        const glm::vec3 nrm = n[i];
+        if (glm::dot(nrm, nrm) <= 0.0f) return; // a vertex of no face
+        const glm::vec3 origin = offsetRayOrigin(p[i], nrm);
+        for (const Light& l : lights) {
+            glm::vec3 toLight;
+            float E, distance;
+            if (l.type == Light::Type::Directional) {
+                toLight = -glm::normalize(l.direction);
+                E = l.intensity * std::max(glm::dot(nrm, toLight), 0.0f);
+                distance = std::numeric_limits<float>::infinity();
+            } else {
+                toLight = l.position - p[i];
+                E = glsl::pointIlluminance(l.intensity, toLight, nrm, l.range);
+                if (l.type == Light::Type::Spot)
+                    E *= glsl::spotFactor(toLight, glm::normalize(l.direction),
+                                          std::cos(glm::radians(l.innerConeDegrees)),
+                                          std::cos(glm::radians(l.outerConeDegrees)));
+                distance = glm::length(toLight);
+                toLight /= distance;
+            }
+            if (!(E > 0.0f)) continue;
+            RTCRay ray{};
+            ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
+            ray.dir_x = toLight.x, ray.dir_y = toLight.y, ray.dir_z = toLight.z;
+            ray.tnear = 0.0f;
+            ray.tfar = std::isfinite(distance) ? distance * 0.999f : 1e30f;
+            ray.mask = 0xFFFFFFFFu;
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            rtcOccluded1(scene.get(), &ctx, &ray);
+            if (ray.tfar < 0.0f) continue; // shadowed
+            const float lum = luminance(l.colour);
+            out[i] += E * (lum > 0.0f ? l.colour / lum : glm::vec3(0.0f));
+        }
+    });
+    return out;
 }
 
 } // namespace chiaro

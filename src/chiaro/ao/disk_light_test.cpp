@@ -8,6 +8,7 @@
 #include "chiaro/ao/ray_offset.h"
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
+#include "chiaro/scene/light.h"
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
@@ -137,6 +138,66 @@ TEST(DiskLight, CornellBoxAgainstTheRayTracedOneBounce) {
         rmse[negative ? 1 : 0] = rel;
     }
     EXPECT_LT(rmse[1], rmse[0]); // the negative back faces help
+
+    // The tree (what the renderer uses): the brute force's values as ε grows, and close to
+    // them at the default ε.
+    const DiskTree tree = buildDiskTree(e);
+    for (int bounces : {1, 2}) {
+        DiskLightParams p;
+        p.bounces = bounces;
+        const std::vector<glm::vec3> brute = diskIndirectLight(e, box.albedo, E, p);
+        DiskHierarchyParams all;
+        all.epsilon = 1e6f; // every node opened: the brute force, summed in another order
+        auto relRmse = [&](const std::vector<glm::vec3>& a) {
+            double se = 0;
+            for (std::size_t v = 0; v < a.size(); ++v) {
+                const glm::vec3 d = a[v] - brute[v];
+                se += double(glm::dot(d, d)) / 3.0;
+            }
+            return std::sqrt(se / double(a.size())) / meanRef;
+        };
+        EXPECT_LT(relRmse(diskIndirectLightTree(e, tree, box.albedo, E, p, all)), 1e-5) << bounces;
+        EXPECT_LT(relRmse(diskIndirectLightTree(e, tree, box.albedo, E, p)), 0.05) << bounces;
+    }
+}
+
+// directIrradiance against the closed forms: a point light's I cos θ / r² (and nothing when a
+// blocker is in between or the point faces away), a spot's cone, a directional light's
+// lux × cos θ, each light's colour scaled to luminance 1.
+TEST(DiskLight, DirectIrradianceIsTheRenderersFormulaWithShadows) {
+    // Between (3, 0, 0) and the light (the ray crosses y = 1 at x = 1.5), not (1, 0, 0).
+    Mesh blocker = makeQuad({1.0f, 1.0f, 0.5f}, {1, 0, 0}, {0, 0, -1}, 1);
+    EmbreeDevice device;
+    const EmbreeScene scene(device, blocker);
+    Light point;
+    point.position = {0, 2, 0};
+    point.intensity = 100.0f;
+    point.colour = {2, 2, 2}; // luminance 2: scaled to 1
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(0, -1, -1));
+    sun.intensity = 1000.0f;
+    Light spot = point;
+    spot.type = Light::Type::Spot;
+    spot.direction = {0, -1, 0};
+    spot.innerConeDegrees = 10;
+    spot.outerConeDegrees = 20;
+    const std::vector<glm::vec3> p = {{0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {0, 0, 0}};
+    const std::vector<glm::vec3> n = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, -1, 0}};
+    const std::vector<Light> one = {point};
+    const std::vector<glm::vec3> E = directIrradiance(scene, p, n, one);
+    EXPECT_NEAR(E[0].x, 100.0f / 4.0f, 1e-3f);
+    const float r2 = 5.0f, c = 2.0f / std::sqrt(r2);
+    EXPECT_NEAR(E[1].y, 100.0f * c / r2, 1e-3f);
+    EXPECT_EQ(E[2], glm::vec3(0.0f)); // under the blocker
+    EXPECT_EQ(E[3], glm::vec3(0.0f)); // facing away
+    const std::vector<Light> cone = {spot};
+    const std::vector<glm::vec3> S = directIrradiance(scene, p, n, cone);
+    EXPECT_NEAR(S[0].z, 25.0f, 1e-3f); // on the axis: inside the inner cone
+    EXPECT_EQ(S[1], glm::vec3(0.0f));  // 26.6° off the axis: outside the outer cone
+    const std::vector<Light> sky = {sun};
+    const std::vector<glm::vec3> D = directIrradiance(scene, p, n, sky);
+    EXPECT_NEAR(D[0].x, 1000.0f * std::sqrt(0.5f), 1e-2f);
 }
 
 // On the axis of a facing emitter of area A at height h, lit by E and of albedo ρ, the
