@@ -392,6 +392,10 @@ TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
     expectFailure("render builtin:deforming --ao disks --ao-guard-band 8" + out, dir, 1,
                   "--ao-guard-band");
     expectFailure("render builtin:deforming --triangle-leaves" + out, dir, 1, "--triangle-leaves");
+    expectFailure("render builtin:cornell --indirect-bounces 2" + out, dir, 1,
+                  "--indirect-bounces");
+    expectFailure("render builtin:cornell --indirect disks --indirect-bounces 9" + out, dir, 1,
+                  "--indirect-bounces");
     expectFailure("render builtin:deforming --ao disks-gpu --triangle-leaves" + out, dir, 1,
                   "--triangle-leaves");
 }
@@ -432,4 +436,36 @@ TEST(ObjectAoCli, RenderMetersTheExposureOnTheMesh) {
     const double frame = clipped("frame"), mesh = clipped("mesh");
     EXPECT_GT(frame, 0.5);
     EXPECT_LT(mesh, 0.05);
+}
+
+TEST(ObjectAoCli, RenderBouncesLightInTheCornellBox) {
+    const auto dir = chiaro::testing::tempDir("render_indirect");
+    for (const char* indirect : {"none", "disks"}) {
+        const CliRun r =
+            runChiaro(std::string("-q render builtin:cornell --size 96x72 --ev100 6 "
+                                  "--indirect-bounces 2 --indirect ") +
+                          indirect + " -o " + q(dir / (std::string(indirect) + ".png")) +
+                          " --hdr-out " + q(dir / (std::string(indirect) + ".exr")) +
+                          " --stats-json " + q(dir / (std::string(indirect) + ".json")),
+                      dir);
+        if (std::string(indirect) == "none") {
+            // --indirect-bounces without --indirect disks is refused; render without it.
+            ASSERT_NE(r.code, 0);
+            ASSERT_EQ(runChiaro("-q render builtin:cornell --size 96x72 --ev100 6 -o " +
+                                    q(dir / "none.png") + " --hdr-out " + q(dir / "none.exr"),
+                                dir)
+                          .code,
+                      0);
+            continue;
+        }
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    const auto j = nlohmann::json::parse(slurp(dir / "disks.json"));
+    EXPECT_EQ(j["vertex_ao"]["indirect_bounces"], 2);
+    EXPECT_EQ(j["vertex_ao"]["method"], "none");
+    // The block's front face, lit by nothing but the walls: black without, lit with.
+    const Image a = readImage(dir / "disks.exr"), b = readImage(dir / "none.exr");
+    double added = 0;
+    for (std::size_t i = 0; i < a.pixelCount() * 3; ++i) added += a.data()[i] - b.data()[i];
+    EXPECT_GT(added / double(a.pixelCount() * 3), 0.5); // cd/m² of bounced light on average
 }

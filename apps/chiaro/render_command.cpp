@@ -252,9 +252,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                         t.name.c_str(), t.ms, total > 0 ? 100 * t.ms / total : 0.0);
         std::printf("%-14s %10.3f\n", "frame", total);
         if (const render::VertexAoPass* v = renderer.vertexAo())
-            std::printf("vertex AO: %s over %zu vertices, %.2f ms of CPU a frame (%d "
-                        "computation(s)), before the GPU's vertexAo pass (its upload)\n",
-                        so.ao.c_str(), v->vertexCount(), vertexAoMs / o.frames, v->updates());
+            std::printf("vertex AO%s: %s over %zu vertices, %.2f ms of CPU a frame (%d "
+                        "computation(s)), timed in the vertexAo pass\n",
+                        v->indirect() ? " and indirect light" : "",
+                        v->params() ? so.ao.c_str() : "no AO", v->vertexCount(),
+                        vertexAoMs / o.frames, v->updates());
         const render::HdrTraffic traffic = renderer.hdrTraffic();
         const render::HdrTarget& target = renderer.hdrTarget();
         std::string readers;
@@ -295,11 +297,14 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                   {"max_cd_m2", lum.maxLuminance},
                   {"frames", frames}};
         if (const render::VertexAoPass* v = renderer.vertexAo())
-            j["vertex_ao"] = {{"method", so.ao},
-                              {"vertices", v->vertexCount()},
-                              {"passes", v->params().disks.passes},
-                              {"computations", v->updates()},
-                              {"cpu_ms_per_frame", vertexAoMs / o.frames}};
+            j["vertex_ao"] = {
+                {"method", v->params() ? so.ao : "none"},
+                {"vertices", v->vertexCount()},
+                {"passes", v->params() ? json(v->params()->disks.passes) : json()},
+                {"triangle_leaves", v->params() && v->params()->triangleLeaves},
+                {"indirect_bounces", v->indirect() ? json(v->indirect()->bounces) : json()},
+                {"computations", v->updates()},
+                {"cpu_ms_per_frame", vertexAoMs / o.frames}};
         outputs.write(statsFile, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
     outputs.commit();

@@ -21,7 +21,8 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("SCENE", o.scene,
                     "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
                     "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
-                    "test card), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
+                    "test card), 'builtin:cornell' (a Cornell box lit by one lamp: for "
+                    "--indirect), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
                     "HDRCubeMap sample), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
                     "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights; OBJ, "
                     "PLY and FBX through assimp")
@@ -154,6 +155,14 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         ->capture_default_str();
     cmd->add_option("--disk-passes", o.diskPasses,
                     "--ao disks*: passes (1..8; 2 and more weigh each disk by its own AO)")
+        ->capture_default_str();
+    cmd->add_option("--indirect", o.indirect,
+                    "Indirect light: none, or disks (Bunnell's per-vertex bounces of the "
+                    "scene's lights, every light shadowed by rays, recomputed when a mesh or the "
+                    "sun moves; only as fine as the mesh: try builtin:cornell)")
+        ->check(CLI::IsMember({"none", "disks"}))
+        ->capture_default_str();
+    cmd->add_option("--indirect-bounces", o.indirectBounces, "--indirect disks: bounces (1..8)")
         ->capture_default_str();
     cmd->add_flag("--triangle-leaves", o.triangleLeaves,
                   "--ao disks: the high-quality preset, the tree's leaves the triangles with "
@@ -288,7 +297,18 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
             throw UsageError(fmt::format("--ao-guard-band is for screen-space AO; --ao {} works "
                                          "on the meshes, off screen too",
                                          o.ao));
-    } else if (o.given("--disk-passes") || o.triangleLeaves) {
+    }
+    if (o.indirect == "disks") {
+        if (o.indirectBounces < 1 || o.indirectBounces > 8)
+            throw UsageError(
+                fmt::format("--indirect-bounces must be within 1..8 (got {})", o.indirectBounces));
+        DiskLightParams d;
+        d.bounces = o.indirectBounces;
+        ro.indirect = d;
+    } else if (o.given("--indirect-bounces")) {
+        throw UsageError("--indirect-bounces is for --indirect disks");
+    }
+    if (!o.vertexAo() && (o.given("--disk-passes") || o.triangleLeaves)) {
         throw UsageError(fmt::format("{} is for --ao disks or disks-gpu",
                                      o.triangleLeaves ? "--triangle-leaves" : "--disk-passes"));
     }
@@ -449,7 +469,12 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         log.info("AO: {} per vertex{}, {} pass(es), over {} vertices{}", o.ao,
                  o.triangleLeaves ? " with triangle leaves" : "", o.diskPasses, vertices,
                  scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
-    } else if (o.ao != "none") {
+    }
+    if (ro.indirect)
+        log.info("indirect light: disks per vertex, {} bounce(s), from {} light(s), every one "
+                 "shadowed by rays",
+                 ro.indirect->bounces, scene.lights.size());
+    if (o.ao != "none" && !o.vertexAo()) {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
                              defaultAoRadius(setup.subject, scene.unitsAreMetres), log);
         applyTunables(o, ro);

@@ -40,8 +40,10 @@ struct RenderSetupOptions {
     bool noPreExposure = false;
     std::string ao = "none"; ///< none, an SSAO method, or an object-space one (disks, disks-gpu)
     int aoGuardBand = 0;
-    int diskPasses = 1;          ///< --ao disks*: passes (DiskAoParams::passes)
-    bool triangleLeaves = false; ///< --ao disks: the tree's leaves the triangles, exact
+    int diskPasses = 1;            ///< --ao disks*: passes (DiskAoParams::passes)
+    bool triangleLeaves = false;   ///< --ao disks: the tree's leaves the triangles, exact
+    std::string indirect = "none"; ///< none | disks
+    int indirectBounces = 1;
     SsaoOptions ssao;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;

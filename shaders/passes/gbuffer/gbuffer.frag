@@ -3,7 +3,7 @@
 //   1 RGBA16F     base colour (linear), alpha = occlusion of the ambient: the material's
 //                 occlusion texture × the object-space AO of the vertices (1 without)
 //   2 RGBA8       metallic, roughness, specular, shading model / 255
-//   3 RGBA16F     emissive luminance, cd/m^2
+//   3 RGBA16F     emissive luminance, cd/m^2 (+ the per-vertex indirect light reflected)
 //   4 R32F        linear view depth -z_view (0 = no geometry)
 //   depth D32F
 #include "common/gbuffer_params.glsl"
@@ -15,6 +15,7 @@ in vec3 vNormal;
 in vec3 vViewPosition;
 in vec2 vUv;
 in float vVertexAo;
+in vec3 vIndirect;
 
 layout(binding = 0) uniform sampler2D uBaseColorTex;         // sRGB texture: reads linear
 layout(binding = 1) uniform sampler2D uMetallicRoughnessTex; // G roughness, B metallic
@@ -68,6 +69,11 @@ void main() {
     float occlusion = 1.0f;
     if ((uDraw.textureMask & 16) != 0) occlusion = 1.0f + uDraw.occlusionStrength * (texture(uOcclusionTex, vUv).r - 1.0f);
     occlusion *= vVertexAo;
+    // The per-vertex indirect irradiance (disks) reflected by the pixel's diffuse albedo:
+    // emitted light to the lighting pass, L = ρ E / π (cd/m²).
+    float transmitted = uDraw.shadingModel == kShadingMetallicRoughness ? uDraw.baseColor.a : 0.0f;
+    emissive += base * (1.0f - metallic) * (1.0f - clamp(transmitted, 0.0f, 1.0f)) * vIndirect *
+                0.318309886f;
     oNormal = octEncode(n);
     oBaseColor = vec4(base, occlusion);
     // The shading model's byte: 0 metallic-roughness, 1 Phong, and 2..255 metallic-roughness

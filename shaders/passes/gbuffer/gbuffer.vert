@@ -6,12 +6,14 @@ layout(location = 2) in vec2 aUv;
 #include "common/gbuffer_params.glsl"
 
 layout(std140, binding = 0) uniform GBufferDrawBlock { GBufferDraw uDraw; };
-// Object-space AO per vertex (VertexAoPass: disks), of every draw's vertices one after
-// another; read only when uDraw.vertexAoOffset >= 0. gl_VertexID is the index drawn.
-layout(std430, binding = 0) readonly buffer VertexAoBuffer { float vertexAo[]; };
+// Object-space light per vertex (VertexAoPass: the disks), of every draw's vertices one after
+// another: (AO, indirect irradiance in lux RGB); read only when uDraw.vertexAoOffset >= 0.
+// gl_VertexID is the index drawn.
+layout(std430, binding = 0) readonly buffer VertexAoBuffer { vec4 vertexAo[]; };
 
 out vec3 vNormal;
 out float vVertexAo;
+out vec3 vIndirect; // lux
 out vec3 vViewPosition;
 out vec2 vUv;
 
@@ -20,7 +22,10 @@ void main() {
     // chiaro's meshes keep UVs with the origin at the bottom-left; glTF images have row 0 at
     // the top and were uploaded that way, so they are sampled at t = 1 - v.
     vUv = vec2(aUv.x, 1.0f - aUv.y);
-    vVertexAo = uDraw.vertexAoOffset >= 0 ? vertexAo[uDraw.vertexAoOffset + gl_VertexID] : 1.0f;
+    vec4 light = uDraw.vertexAoOffset >= 0 ? vertexAo[uDraw.vertexAoOffset + gl_VertexID]
+                                           : vec4(1.0f, 0.0f, 0.0f, 0.0f);
+    vVertexAo = light.x;
+    vIndirect = light.yzw;
     vec4 view = uDraw.modelView * vec4(aPosition, 1.0f);
     vViewPosition = view.xyz;
     gl_Position = uDraw.projection * view;

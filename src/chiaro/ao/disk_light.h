@@ -21,7 +21,8 @@ namespace chiaro {
 struct DiskLightParams {
     int bounces = 1;               ///< 1..8
     bool negativeBackFaces = true; ///< GPU Gems 2's negative back-face contributions
-    void validate() const;         ///< UsageError for bounces outside 1..8
+    bool operator==(const DiskLightParams&) const = default;
+    void validate() const; ///< UsageError for bounces outside 1..8
 };
 
 /// Indirect irradiance of every element (lux) from `direct` irradiance (lux) reflected with

@@ -39,6 +39,7 @@ void RenderOptions::validate() const {
     if (glare) glare->validate();
     if (ssao) ssao->validate();
     if (vertexAo) vertexAo->validate();
+    if (indirect) indirect->validate();
     environmentParams.validate();
 }
 
@@ -73,8 +74,10 @@ struct Renderer::Impl {
         checkFrameFits(size, size.paddedWidth(), size.paddedHeight(),
                        64.0 * size.paddedWidth() * size.paddedHeight());
 
-        if (o.vertexAo) vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, *o.vertexAo));
-        graph.add(std::make_unique<GBufferPass>(scene.items(), o.vertexAo.has_value()));
+        const bool perVertex = o.vertexAo || o.indirect;
+        if (perVertex)
+            vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, o.vertexAo, o.indirect));
+        graph.add(std::make_unique<GBufferPass>(scene.items(), perVertex));
         if (sunLight >= 0)
             shadow = &graph.add(std::make_unique<ShadowPass>(
                 o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
@@ -150,7 +153,7 @@ struct Renderer::Impl {
                                                    target, o.display))
                 .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
-        if (o.vertexAo) graph.keep("gbuffer.baseColor"); // readAo(): its alpha
+        if (perVertex) graph.keep("gbuffer.baseColor"); // readAo(): its alpha
         graph.compile(size);
     }
 
@@ -194,6 +197,7 @@ void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, floa
     l.validate("the sky's sun");
     r.shadow->setDirection(l.direction);
     r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);
+    if (r.vertexAo) r.vertexAo->updateLight(std::size_t(sun), l);
 }
 
 void Renderer::updateMesh(std::size_t object, const Mesh& mesh) {

@@ -1,7 +1,8 @@
 #pragma once
 // The frame of `chiaro render`, a frame graph (graph.h) of these passes:
-//   vertexAo    meshes (when they move)              → vertexAo.values (object-space AO per
-//                                                      vertex: --ao disks, disks-gpu)
+//   vertexAo    meshes, lights (when they move)      → vertexAo.values (object-space AO and
+//                                                      indirect light per vertex: --ao disks,
+//                                                      disks-gpu; --indirect disks)
 //   gbuffer     meshes, vertexAo.values              → gbuffer.* (the output + the AO guard band)
 //   shadow      sun depth map (when the sun or a mesh moves) → shadow.map
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
@@ -67,6 +68,9 @@ struct RenderOptions {
     /// Object-space AO per vertex on the ambient term (disk AO, recomputed when a mesh
     /// moves); unset: none. One AO at a time: not with `ssao`.
     std::optional<VertexAoParams> vertexAo;
+    /// Indirect light per vertex from the scene's lights (the disks' bounces, recomputed when
+    /// a mesh or the sun moves), added as reflected light; unset: none.
+    std::optional<DiskLightParams> indirect;
     /// The ambient's specular part (metallic-roughness materials), occluded by the AO's
     /// bent normal; off: the ambient is diffuse only (see DeferredLightingPass::Params).
     bool ambientSpecular = false;
@@ -145,8 +149,8 @@ class Renderer {
     /// object-space AO as the G-buffer interpolated it (times any occlusion texture); all 1
     /// without AO.
     Image readAo() const;
-    /// The object-space AO pass (nullptr without RenderOptions::vertexAo): its per-vertex
-    /// values and its CPU time.
+    /// The object-space AO and light pass (nullptr without RenderOptions::vertexAo and
+    /// indirect): its per-vertex values and its CPU time.
     const VertexAoPass* vertexAo() const;
     render::AdaptationState adaptation() const;
     render::LuminanceResult luminance() const;

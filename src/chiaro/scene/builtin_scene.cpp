@@ -136,4 +136,36 @@ RenderScene builtinCubemap() {
     return s;
 }
 
+RenderScene builtinCornell() {
+    RenderScene s;
+    s.name = "builtin:cornell";
+    s.unitsAreMetres = true;
+    const glm::vec3 white(0.73f), red(0.63f, 0.065f, 0.05f), green(0.14f, 0.45f, 0.09f);
+    // Each wall faces into the box (its quad's winding turned where makeQuad faces out).
+    auto wall = [&](glm::vec3 origin, glm::vec3 u, glm::vec3 v, glm::vec3 inward, glm::vec3 c) {
+        Mesh m = makeQuad(origin, u, v, 16);
+        if (glm::dot(m.normals[0], inward) < 0) {
+            for (auto& t : m.triangles) std::swap(t.y, t.z);
+            for (auto& n : m.normals) n = -n;
+        }
+        add(s, std::move(m), matte(c));
+    };
+    wall({-1, 0, -1}, {2, 0, 0}, {0, 0, 2}, {0, 1, 0}, white);                   // floor
+    wall({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, {0, -1, 0}, white);                  // ceiling
+    wall({-1, 0, -1}, {2, 0, 0}, {0, 2, 0}, {0, 0, 1}, white);                   // back
+    wall({-1, 0, -1}, {0, 0, 2}, {0, 2, 0}, {1, 0, 0}, red);                     // left
+    wall({1, 0, -1}, {0, 0, 2}, {0, 2, 0}, {-1, 0, 0}, green);                   // right
+    add(s, makeBox({-0.35f, 0.0f, -0.35f}, {0.25f, 0.6f, 0.25f}), matte(white)); // block
+    Light lamp;
+    lamp.position = {0.0f, 1.9f, 0.0f};
+    lamp.intensity = 100.0f;
+    s.lights.push_back(lamp);
+    Camera cam;
+    cam.eye = {0.0f, 1.0f, 3.6f};
+    cam.target = {0.0f, 1.0f, 0.0f};
+    cam.fovYDegrees = 40.0f;
+    s.camera = cam;
+    return s;
+}
+
 } // namespace chiaro

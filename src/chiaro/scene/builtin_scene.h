@@ -22,4 +22,12 @@ RenderScene builtinSpheres();
 /// environment (or it gets the default sky).
 RenderScene builtinCubemap();
 
+/// `builtin:cornell`, a Cornell box for indirect light (`render --indirect disks`): a 2 m
+/// box open at the front (+z), white floor, ceiling and back wall, a red left and a green
+/// right wall (the classic albedos 0.73, (0.63, 0.065, 0.05), (0.14, 0.45, 0.09)), a white
+/// block on the floor, lit only by a 100 cd point light under the ceiling (its shadows, no
+/// ambient: whatever lights the ceiling is indirect). Each wall is 16×16 quads, so the
+/// per-vertex light has vertices to live on.
+RenderScene builtinCornell();
+
 } // namespace chiaro

@@ -19,10 +19,12 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
     LoadReport& r = report ? *report : local;
     RenderScene scene;
     const std::string ext = lowerExtension(arg);
-    if (arg == "builtin" || arg == "builtin:spheres" || arg == "builtin:cubemap") {
+    if (arg == "builtin" || arg == "builtin:spheres" || arg == "builtin:cubemap" ||
+        arg == "builtin:cornell") {
         scene = arg == "builtin"           ? builtinScene()
                 : arg == "builtin:spheres" ? builtinSpheres()
-                                           : builtinCubemap();
+                : arg == "builtin:cubemap" ? builtinCubemap()
+                                           : builtinCornell();
         r.summary =
             fmt::format("{} object(s), {} light(s)", scene.objects.size(), scene.lights.size());
     } else if (std::string_view name; isBuiltinMesh(arg, &name)) { // builtin:demo, …
@@ -69,7 +71,7 @@ RenderScene loadScene(const std::string& arg, const LoadOptions& options, LoadRe
 }
 
 bool isGeneratedScene(const std::string& scene) {
-    return scene == "builtin" || isBuiltinMesh(scene);
+    return scene == "builtin" || isBuiltinMesh(scene); // any builtin:NAME
 }
 
 void addSun(RenderScene& scene, float lux, glm::vec3 direction) {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <fmt/format.h>
+#include <glm/vec4.hpp>
 
 namespace chiaro::render {
 
@@ -15,18 +16,26 @@ void VertexAoParams::validate() const {
         throw UsageError("disk AO: triangle leaves are computed on the CPU (disks, not disks-gpu)");
 }
 
-VertexAoPass::VertexAoPass(const RenderScene& scene, const VertexAoParams& params)
-    : m_params(params) {
-    params.validate();
+VertexAoPass::VertexAoPass(const RenderScene& scene, const std::optional<VertexAoParams>& ao,
+                           const std::optional<DiskLightParams>& indirect)
+    : m_ao(ao), m_indirect(indirect), m_lights(scene.lights) {
+    if (!ao && !indirect) throw std::logic_error("VertexAoPass: neither AO nor indirect light");
+    if (ao) ao->validate();
+    if (indirect) indirect->validate();
     for (const SceneObject& obj : scene.objects) {
         m_drawnIndex.push_back(obj.mesh.triangleCount() == 0 ? -1 : int(m_objects.size()));
         if (obj.mesh.triangleCount() == 0) continue;
         m_objects.push_back({obj.mesh, Material{}, obj.model});
         m_vertexCount += obj.mesh.vertexCount();
+        const Material& m = obj.material;
+        m_albedo.resize(m_vertexCount, glm::clamp(m.baseColor, 0.0f, 1.0f) *
+                                           (1.0f - std::clamp(m.metallic, 0.0f, 1.0f)) *
+                                           (1.0f - std::clamp(m.transmission, 0.0f, 1.0f)));
     }
     if (m_vertexCount == 0) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
-    m_values = gpu::Buffer(m_vertexCount * sizeof(float));
-    if (params.method == VertexAoMethod::DiskGpu) m_gpu.emplace();
+    m_values = gpu::Buffer(m_vertexCount * sizeof(glm::vec4));
+    if (ao && ao->method == VertexAoMethod::DiskGpu) m_gpu.emplace();
+    if (indirect) m_device.emplace();
 }
 
 void VertexAoPass::updateMesh(std::size_t object, const Mesh& mesh) {
@@ -40,31 +49,61 @@ void VertexAoPass::updateMesh(std::size_t object, const Mesh& mesh) {
     m_dirty = true;
 }
 
+void VertexAoPass::updateLight(std::size_t index, const Light& light) {
+    if (index >= m_lights.size()) throw Error(fmt::format("vertex AO: no light {}", index));
+    m_lights[index] = light;
+    if (m_indirect) m_dirty = true; // the AO does not see lights
+}
+
 std::vector<float> VertexAoPass::read() const {
-    std::vector<float> v(m_vertexCount);
+    std::vector<glm::vec4> v(m_vertexCount);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    m_values.download(v.data(), v.size() * sizeof(float));
-    return v;
+    m_values.download(v.data(), v.size() * sizeof(glm::vec4));
+    std::vector<float> ao(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) ao[i] = v[i].x;
+    return ao;
+}
+
+std::vector<glm::vec3> VertexAoPass::readIndirect() const {
+    std::vector<glm::vec4> v(m_vertexCount);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    m_values.download(v.data(), v.size() * sizeof(glm::vec4));
+    std::vector<glm::vec3> e(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) e[i] = glm::vec3(v[i].y, v[i].z, v[i].w);
+    return e;
 }
 
 void VertexAoPass::declare(PassBuilder& b) {
     b.publishBuffer(kVertexAoResource, m_values);
 }
 
+std::vector<float> VertexAoPass::computeAo(const Mesh& world) const {
+    if (!m_ao) return std::vector<float>(m_vertexCount, 1.0f);
+    if (m_ao->triangleLeaves) return diskAoTriangles(world, m_ao->disks, m_ao->hierarchy);
+    const DiskElements e = diskElements(world);
+    const DiskTree tree = buildDiskTree(e);
+    return m_gpu ? m_gpu->runTree(e, tree, m_ao->disks, m_ao->hierarchy)
+                 : diskAoHierarchy(e, tree, m_ao->disks, m_ao->hierarchy);
+}
+
+std::vector<glm::vec3> VertexAoPass::computeIndirect(const Mesh& world) const {
+    if (!m_indirect) return std::vector<glm::vec3>(m_vertexCount, glm::vec3(0.0f));
+    const DiskElements e = diskElements(world);
+    const EmbreeScene scene(*m_device, world);
+    const std::vector<glm::vec3> direct = directIrradiance(scene, e.positions, e.normals, m_lights);
+    return diskIndirectLightTree(e, buildDiskTree(e), m_albedo, direct, *m_indirect,
+                                 m_ao ? m_ao->hierarchy : DiskHierarchyParams{});
+}
+
 void VertexAoPass::execute(const PassContext&) {
     if (!m_dirty) return;
     const auto start = std::chrono::steady_clock::now();
     const Mesh world = worldMesh(m_objects, "vertex AO");
-    std::vector<float> ao;
-    if (m_params.triangleLeaves) {
-        ao = diskAoTriangles(world, m_params.disks, m_params.hierarchy);
-    } else {
-        const DiskElements e = diskElements(world);
-        const DiskTree tree = buildDiskTree(e);
-        ao = m_gpu ? m_gpu->runTree(e, tree, m_params.disks, m_params.hierarchy)
-                   : diskAoHierarchy(e, tree, m_params.disks, m_params.hierarchy);
-    }
-    m_values.upload(ao.data(), ao.size() * sizeof(float));
+    const std::vector<float> ao = computeAo(world);
+    const std::vector<glm::vec3> indirect = computeIndirect(world);
+    std::vector<glm::vec4> packed(m_vertexCount);
+    for (std::size_t i = 0; i < m_vertexCount; ++i) packed[i] = glm::vec4(ao[i], indirect[i]);
+    m_values.upload(packed.data(), packed.size() * sizeof(glm::vec4));
     m_lastMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     m_dirty = false;

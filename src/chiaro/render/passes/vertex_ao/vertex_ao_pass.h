@@ -1,20 +1,29 @@
 #pragma once
-// Object-space AO in the frame: Bunnell's disk AO (chiaro/ao/disks.h) of every vertex of the
-// scene, recomputed when the geometry moves (a deforming mesh, Renderer::updateMesh) and
-// read per vertex by the G-buffer pass into the ambient's occlusion, so the AO follows an
-// animated mesh with no screen-space artefacts (no halos, nothing lost off screen or behind
-// the first surface).
+// Object-space AO and indirect light in the frame, per vertex (Bunnell 2005, GPU Gems 2
+// ch. 14): the disk AO (chiaro/ao/disks.h) and the disks' indirect light (disk_light.h) of
+// every vertex of the scene, recomputed when the geometry or a light moves (a deforming mesh,
+// Renderer::updateMesh; the sun, updateSky), and read per vertex by the G-buffer pass: the AO
+// into the ambient's occlusion, the indirect irradiance into the emitted light (ρ/π E, with
+// the pixel's own albedo). So the AO follows an animated mesh with no screen-space artefacts
+// (no halos, nothing lost off screen or behind the first surface), and light bounces.
 //
-// In a frame graph it publishes `vertexAo.values` (kVertexAoResource): one float per vertex
-// of the scene's draws (DrawItem::firstVertex), accessibility in [0, 1]. The disks of all
-// objects occlude one another: the elements are those of the scene's world-space mesh.
+// In a frame graph it publishes `vertexAo.values` (kVertexAoResource): one vec4 per vertex of
+// the scene's draws (DrawItem::firstVertex): accessibility in [0, 1] (1 without AO), then
+// the indirect irradiance, lux RGB (0 without). The disks of all objects occlude and light
+// one another: the elements are those of the scene's world-space mesh.
 //
-// Two ways, the same disks, tree and terms (GPU = CPU to 1e-5, DiskAoPass::runTree):
-//   disks      the tree built and walked on the CPU, O(n log n)
+// The AO two ways, the same disks, tree and terms (GPU = CPU to 1e-5, DiskAoPass::runTree):
+//   disks      the tree built and walked on the CPU, O(n log n) (or with triangle leaves)
 //   disks-gpu  the tree built on the CPU (O(n log n)), walked on the GPU, one invocation per
 //              vertex
-// The work runs on the frames whose geometry changed, and on the first.
+// The indirect light: the direct irradiance of every light at every vertex (shadow rays
+// through Embree: every light casts shadows here), then diskIndirectLightTree's bounces, on
+// the CPU; each element's albedo is its material's base colour × (1 − metallic) (textures are
+// not sampled per vertex; the G-buffer applies the pixel's albedo to what arrives).
+// The work runs on the frames after something moved, and on the first.
+#include "chiaro/ao/disk_light.h"
 #include "chiaro/ao/disks.h"
+#include "chiaro/ao/embree.h"
 #include "chiaro/core/enum_names.h"
 #include "chiaro/render/disk_ao_pass.h"
 #include "chiaro/render/graph.h"
@@ -33,11 +42,11 @@ enum class VertexAoMethod {
 inline constexpr EnumName<VertexAoMethod> kVertexAoMethodNames[] = {
     {VertexAoMethod::DiskTree, "disks"}, {VertexAoMethod::DiskGpu, "disks-gpu"}};
 
-/// The parameters of VertexAoPass (`chiaro render --ao disks|disks-gpu`).
+/// The AO of VertexAoPass (`chiaro render --ao disks|disks-gpu`).
 struct VertexAoParams {
     VertexAoMethod method = VertexAoMethod::DiskTree;
     DiskAoParams disks;            ///< passes, term, combination (disks.h's defaults)
-    DiskHierarchyParams hierarchy; ///< the tree's ε and blend zone (the tree only)
+    DiskHierarchyParams hierarchy; ///< the tree's ε and blend zone
     /// The high-quality preset: the tree over the triangles, its leaves exact
     /// (diskAoTriangles; the CPU only).
     bool triangleLeaves = false;
@@ -49,31 +58,43 @@ struct VertexAoParams {
 class VertexAoPass final : public RenderPass {
   public:
     /// For the drawn objects of `scene` (those with triangles, in the order GpuScene draws
-    /// them). Copies their meshes.
-    VertexAoPass(const RenderScene& scene, const VertexAoParams& params);
-    /// Scene object `object` (index into RenderScene::objects) has new vertices: the AO is
-    /// recomputed on the next frame. Same vertex count (chiaro::Error otherwise).
+    /// them; their meshes are copied) and its lights. At least one of `ao` and `indirect`.
+    VertexAoPass(const RenderScene& scene, const std::optional<VertexAoParams>& ao,
+                 const std::optional<DiskLightParams>& indirect = std::nullopt);
+    /// Scene object `object` (index into RenderScene::objects) has new vertices: recomputed on
+    /// the next frame. Same vertex count (chiaro::Error otherwise).
     void updateMesh(std::size_t object, const Mesh& mesh);
+    /// Light `index` of the scene changed (the sun moved): recomputed on the next frame.
+    void updateLight(std::size_t index, const Light& light);
     /// The accessibility of every vertex as last computed (a read-back of the buffer).
     std::vector<float> read() const;
+    /// The indirect irradiance of every vertex, lux RGB, as last computed.
+    std::vector<glm::vec3> readIndirect() const;
     /// CPU milliseconds of the last recomputation: elements, tree and passes (the GPU's
-    /// included, as it waits for them), and the upload.
+    /// included, as it waits for them), the direct light's rays and the bounces, the upload.
     double lastMs() const { return m_lastMs; }
     int updates() const { return m_updates; } ///< recomputations so far
     std::size_t vertexCount() const { return m_vertexCount; }
-    const VertexAoParams& params() const { return m_params; }
+    const std::optional<VertexAoParams>& params() const { return m_ao; }
+    const std::optional<DiskLightParams>& indirect() const { return m_indirect; }
 
     std::string name() const override { return "vertexAo"; }
     void declare(PassBuilder& builder) override;
     void execute(const PassContext& context) override;
 
   private:
-    VertexAoParams m_params;
+    std::vector<float> computeAo(const Mesh& world) const;
+    std::vector<glm::vec3> computeIndirect(const Mesh& world) const;
+    std::optional<VertexAoParams> m_ao;
+    std::optional<DiskLightParams> m_indirect;
     std::vector<SceneObject> m_objects; // the drawn objects (mesh and model only)
     std::vector<int> m_drawnIndex;      // scene object → index in m_objects, or -1
+    std::vector<glm::vec3> m_albedo;    // per vertex, of the drawn objects in order
+    std::vector<Light> m_lights;
     std::size_t m_vertexCount = 0;
-    gpu::Buffer m_values;
+    gpu::Buffer m_values; // vec4 per vertex
     std::optional<DiskAoPass> m_gpu;
+    std::optional<EmbreeDevice> m_device;
     bool m_dirty = true;
     double m_lastMs = 0;
     int m_updates = 0;
