@@ -281,6 +281,13 @@ for kind in disks no-ao; do
   done
 done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/render-disks-sheet.png"
+# Indirect light from the disks: the Cornell box lit by one lamp, without and with two bounces.
+"$chiaro" -q render builtin:cornell --size 480x360 -o "$oa/cornell-direct.png"
+"$chiaro" -q render builtin:cornell --size 480x360 --indirect disks --indirect-bounces 2 \
+  -o "$oa/cornell-indirect.png" --stats-json "$oa/cornell-indirect.json"
+label "$oa/cornell-direct.png" "direct light only"
+label "$oa/cornell-indirect.png" "--indirect disks --indirect-bounces 2"
+oiiotool "$oa/cornell-direct.png" "$oa/cornell-indirect.png" --mosaic:pad=4 2x1 -o "$oa/cornell-sheet.png"
 "$chiaro" -q prt bake builtin:demo -o "$oa/demo_prt.ply" --order 4 --samples 512 --bounces 2 \
   --stats-json "$oa/prt-bake.json"
 "$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
@@ -293,4 +300,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
