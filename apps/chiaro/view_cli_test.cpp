@@ -201,7 +201,10 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
         {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
         {{"screenshot": "{0}/bloom.png"}}, {{"set": {{"name": "bloom strength", "value": 0.04}}}},
         {{"set": {{"name": "ao", "value": "disks"}}}}, {{"wait": 2}},
-        {{"screenshot": "{0}/disks.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
+        {{"screenshot": "{0}/disks.png"}}, {{"set": {{"name": "indirect", "value": true}}}},
+        {{"wait": 2}}, {{"screenshot": "{0}/indirect.png"}},
+        {{"set": {{"name": "indirect", "value": false}}}},
+        {{"set": {{"name": "bloom strength", "value": 0.2}}}},
         {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 2}}])",
                                              d.string()));
     // --screenshot writes the last frame when the script ends by itself.
@@ -230,6 +233,14 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     const Rgb8 disks = readPng(d / "disks.png");
     expectSameFrame(disks, readPng(d / "rdisks.png"), "AO switched to disks");
     EXPECT_GT(meanDifference(disks, without), 0.5) << "switching to the disks changed nothing";
+    ASSERT_EQ(
+        runChiaro(fmt::format("{} --ao disks --indirect disks -o {}", base, q(d / "rindirect.png")),
+                  d)
+            .code,
+        0);
+    const Rgb8 indirect = readPng(d / "indirect.png");
+    expectSameFrame(indirect, readPng(d / "rindirect.png"), "indirect light switched on");
+    EXPECT_GT(meanDifference(indirect, disks), 0.5) << "the indirect light changed nothing";
 }
 
 TEST(RenderCli, ViewerSkyMovesTheSunAsTheOptionDoes) {

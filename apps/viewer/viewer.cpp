@@ -569,6 +569,11 @@ void Viewer::setControl(const std::string& name, const json& v) {
             m_options.ev100 = v.get<float>();
     } else if (name == "bloom") {
         m_options.bloom = v.get<bool>();
+    } else if (name == "indirect") { // the disks' per-vertex indirect light
+        if (v.get<bool>())
+            m_options.indirect = m_options.indirect.value_or(DiskLightParams{});
+        else
+            m_options.indirect.reset();
     } else if (name == "adaptation") {
         m_options.adaptation = v.get<bool>();
     } else if (name == "inspect") {
@@ -733,6 +738,11 @@ void Viewer::tunablePanel() {
     if (ImGui::Checkbox("eye adaptation", &adapt)) setControl("adaptation", adapt);
     bool bloom = m_options.bloom;
     if (ImGui::Checkbox("bloom", &bloom)) setControl("bloom", bloom);
+    bool indirect = m_options.indirect.has_value();
+    if (ImGui::Checkbox("indirect light (disks)", &indirect)) setControl("indirect", indirect);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Bunnell's per-vertex bounces of the lights, every light shadowed "
+                          "(--indirect disks): only as fine as the mesh");
     // AO method and quality.
     const char* methods[] = {"none", "crytek", "hemisphere", "hbao", "gtao", "disks", "disks-gpu"};
     const std::string ao = aoName();
