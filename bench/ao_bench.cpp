@@ -219,13 +219,17 @@ BENCHMARK(BM_BvhBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.
 // fits in cache). Time per evaluation for 1k to 351k vertices (the tree's build
 // included). The brute force stops at 22k vertices (7 s there on the 2-core VM; at 88k it
 // took 114 s, against 2.9 s for the tree: docs/performance.md).
-void BM_DiskAo(benchmark::State& state, bool hierarchy) {
+enum class DiskBench { Brute, Tree, TriangleLeaves };
+void BM_DiskAo(benchmark::State& state, DiskBench kind) {
     const int segments = int(state.range(0));
     const Mesh mesh = makeTorus({0, 0, 0}, 2.0f, 0.7f, segments);
     const DiskElements e = diskElements(mesh);
     const DiskAoParams params;
+    const bool hierarchy = kind == DiskBench::Tree;
     for (auto _ : state) {
-        if (hierarchy) {
+        if (kind == DiskBench::TriangleLeaves) {
+            benchmark::DoNotOptimize(diskAoTriangles(mesh, params).data());
+        } else if (hierarchy) {
             const DiskTree tree = buildDiskTree(e);
             benchmark::DoNotOptimize(diskAoHierarchy(e, tree, params).data());
         } else {
@@ -237,18 +241,26 @@ void BM_DiskAo(benchmark::State& state, bool hierarchy) {
         benchmark::Counter(double(e.size()) * double(state.iterations()),
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_DiskAo, brute, false)
+BENCHMARK_CAPTURE(BM_DiskAo, brute, DiskBench::Brute)
     ->Arg(64)
     ->Arg(128)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_DiskAo, hierarchy, true)
+BENCHMARK_CAPTURE(BM_DiskAo, hierarchy, DiskBench::Tree)
     ->Arg(64)
     ->Arg(128)
     ->Arg(256)
     ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.5);
+// The high-quality preset: the tree over the triangles (twice the elements), exact leaves.
+BENCHMARK_CAPTURE(BM_DiskAo, triangle_leaves, DiskBench::TriangleLeaves)
+    ->Arg(64)
+    ->Arg(256)
     ->Arg(1024)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
