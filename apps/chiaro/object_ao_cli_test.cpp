@@ -396,6 +396,12 @@ TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
                   "--indirect-bounces");
     expectFailure("render builtin:cornell --indirect disks --indirect-bounces 9" + out, dir, 1,
                   "--indirect-bounces");
+    expectFailure("render builtin:cornell --indirect disks --indirect-samples 8" + out, dir, 1,
+                  "--indirect-samples", "--indirect rays");
+    expectFailure("render builtin:cornell --indirect rays --indirect-samples 0" + out, dir, 1,
+                  "--indirect-samples");
+    expectFailure("render builtin:deforming --ao gtao --triangle-leaves" + out, dir, 1,
+                  "--triangle-leaves is for --ao disks");
     expectFailure("render builtin:deforming --ao disks-gpu --triangle-leaves" + out, dir, 1,
                   "--triangle-leaves");
 }
@@ -440,7 +446,7 @@ TEST(ObjectAoCli, RenderMetersTheExposureOnTheMesh) {
 
 TEST(ObjectAoCli, RenderBouncesLightInTheCornellBox) {
     const auto dir = chiaro::testing::tempDir("render_indirect");
-    for (const char* indirect : {"none", "disks"}) {
+    for (const char* indirect : {"none", "disks", "rays"}) {
         const CliRun r =
             runChiaro(std::string("-q render builtin:cornell --size 96x72 --ev100 6 "
                                   "--indirect-bounces 2 --indirect ") +
@@ -460,12 +466,16 @@ TEST(ObjectAoCli, RenderBouncesLightInTheCornellBox) {
         }
         ASSERT_EQ(r.code, 0) << r.err;
     }
-    const auto j = nlohmann::json::parse(slurp(dir / "disks.json"));
-    EXPECT_EQ(j["vertex_ao"]["indirect_bounces"], 2);
-    EXPECT_EQ(j["vertex_ao"]["method"], "none");
-    // The block's front face, lit by nothing but the walls: black without, lit with.
-    const Image a = readImage(dir / "disks.exr"), b = readImage(dir / "none.exr");
-    double added = 0;
-    for (std::size_t i = 0; i < a.pixelCount() * 3; ++i) added += a.data()[i] - b.data()[i];
-    EXPECT_GT(added / double(a.pixelCount() * 3), 0.5); // cd/m² of bounced light on average
+    for (const char* method : {"disks", "rays"}) {
+        const auto j = nlohmann::json::parse(slurp(dir / (std::string(method) + ".json")));
+        EXPECT_EQ(j["vertex_ao"]["indirect_bounces"], 2);
+        EXPECT_EQ(j["vertex_ao"]["indirect"], method);
+        EXPECT_EQ(j["vertex_ao"]["method"], "none");
+        // The block's front face, lit by nothing but the walls: black without, lit with.
+        const Image a = readImage(dir / (std::string(method) + ".exr")),
+                    b = readImage(dir / "none.exr");
+        double added = 0;
+        for (std::size_t i = 0; i < a.pixelCount() * 3; ++i) added += a.data()[i] - b.data()[i];
+        EXPECT_GT(added / double(a.pixelCount() * 3), 0.5) << method; // cd/m² on average
+    }
 }

@@ -252,11 +252,13 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                         t.name.c_str(), t.ms, total > 0 ? 100 * t.ms / total : 0.0);
         std::printf("%-14s %10.3f\n", "frame", total);
         if (const render::VertexAoPass* v = renderer.vertexAo())
-            std::printf("vertex AO%s: %s over %zu vertices, %.2f ms of CPU a frame (%d "
-                        "computation(s)), timed in the vertexAo pass\n",
-                        v->indirect() ? " and indirect light" : "",
-                        v->params() ? so.ao.c_str() : "no AO", v->vertexCount(),
-                        vertexAoMs / o.frames, v->updates());
+            std::printf("per-vertex %s%s%s over %zu vertices: %.2f ms of CPU a frame (%d "
+                        "computation(s); the vertexAo pass's time above is that CPU work)\n",
+                        v->params() ? so.ao.c_str() : "",
+                        v->params() && v->params()->triangleLeaves ? " with triangle leaves" : "",
+                        v->indirect() ? (v->params() ? " and indirect light" : "indirect light")
+                                      : " AO",
+                        v->vertexCount(), vertexAoMs / o.frames, v->updates());
         const render::HdrTraffic traffic = renderer.hdrTraffic();
         const render::HdrTarget& target = renderer.hdrTarget();
         std::string readers;
@@ -302,7 +304,11 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                 {"vertices", v->vertexCount()},
                 {"passes", v->params() ? json(v->params()->disks.passes) : json()},
                 {"triangle_leaves", v->params() && v->params()->triangleLeaves},
-                {"indirect_bounces", v->indirect() ? json(v->indirect()->bounces) : json()},
+                {"indirect", v->indirect()
+                                 ? json(std::string(enumName<render::IndirectMethod>(
+                                       render::kIndirectMethodNames, v->indirect()->method)))
+                                 : json()},
+                {"indirect_bounces", v->indirect() ? json(v->indirect()->light.bounces) : json()},
                 {"computations", v->updates()},
                 {"cpu_ms_per_frame", vertexAoMs / o.frames}};
         outputs.write(statsFile, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });

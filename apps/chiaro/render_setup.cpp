@@ -157,12 +157,18 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "--ao disks*: passes (1..8; 2 and more weigh each disk by its own AO)")
         ->capture_default_str();
     cmd->add_option("--indirect", o.indirect,
-                    "Indirect light: none, or disks (Bunnell's per-vertex bounces of the "
-                    "scene's lights, every light shadowed by rays, recomputed when a mesh or the "
-                    "sun moves; only as fine as the mesh: try builtin:cornell)")
-        ->check(CLI::IsMember({"none", "disks"}))
+                    "Indirect light per vertex from the scene's lights, every light shadowed by "
+                    "rays, recomputed when a mesh or the sun moves: none; rays (gathered with "
+                    "Embree rays: visibility, a little noise at few --indirect-samples); disks "
+                    "(Bunnell's disks through their tree: no visibility, so light leaks "
+                    "through walls and from outside; for closed scenes such as "
+                    "builtin:cornell). Only as fine as the mesh")
+        ->check(CLI::IsMember({"none", "disks", "rays"}))
         ->capture_default_str();
-    cmd->add_option("--indirect-bounces", o.indirectBounces, "--indirect disks: bounces (1..8)")
+    cmd->add_option("--indirect-bounces", o.indirectBounces, "--indirect: bounces (1..8)")
+        ->capture_default_str();
+    cmd->add_option("--indirect-samples", o.indirectSamples,
+                    "--indirect rays: rays per vertex and bounce (1..65536)")
         ->capture_default_str();
     cmd->add_flag("--triangle-leaves", o.triangleLeaves,
                   "--ao disks: the high-quality preset, the tree's leaves the triangles with "
@@ -298,19 +304,29 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
                                          "on the meshes, off screen too",
                                          o.ao));
     }
-    if (o.indirect == "disks") {
+    if (o.indirect != "none") {
         if (o.indirectBounces < 1 || o.indirectBounces > 8)
             throw UsageError(
                 fmt::format("--indirect-bounces must be within 1..8 (got {})", o.indirectBounces));
-        DiskLightParams d;
-        d.bounces = o.indirectBounces;
+        if (o.indirectSamples < 1 || o.indirectSamples > 65536)
+            throw UsageError(fmt::format("--indirect-samples must be within 1..65536 (got {})",
+                                         o.indirectSamples));
+        if (o.indirect == "disks" && o.given("--indirect-samples"))
+            throw UsageError("--indirect-samples is for --indirect rays (the disks trace none)");
+        render::IndirectParams d;
+        d.method = parseEnum<render::IndirectMethod>(render::kIndirectMethodNames, o.indirect,
+                                                     "--indirect");
+        d.light.bounces = o.indirectBounces;
+        d.samples = o.indirectSamples;
         ro.indirect = d;
-    } else if (o.given("--indirect-bounces")) {
-        throw UsageError("--indirect-bounces is for --indirect disks");
+    } else if (o.given("--indirect-bounces") || o.given("--indirect-samples")) {
+        throw UsageError(fmt::format("{} is for --indirect rays or disks",
+                                     o.given("--indirect-bounces") ? "--indirect-bounces"
+                                                                   : "--indirect-samples"));
     }
     if (!o.vertexAo() && (o.given("--disk-passes") || o.triangleLeaves)) {
-        throw UsageError(fmt::format("{} is for --ao disks or disks-gpu",
-                                     o.triangleLeaves ? "--triangle-leaves" : "--disk-passes"));
+        throw UsageError(o.triangleLeaves ? "--triangle-leaves is for --ao disks"
+                                          : "--disk-passes is for --ao disks or disks-gpu");
     }
     applyTunables(o, ro);
     { // every option is checked before the scene is read; the AO radius's default needs the
@@ -470,10 +486,18 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
                  o.triangleLeaves ? " with triangle leaves" : "", o.diskPasses, vertices,
                  scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
     }
-    if (ro.indirect)
-        log.info("indirect light: disks per vertex, {} bounce(s), from {} light(s), every one "
-                 "shadowed by rays",
-                 ro.indirect->bounces, scene.lights.size());
+    if (ro.indirect) {
+        if (scene.lights.empty())
+            log.warn("--indirect {}: the scene has no lights to bounce (an environment's light "
+                     "is not bounced)",
+                     o.indirect);
+        else
+            log.info("indirect light: {} per vertex{}, {} bounce(s), from {} light(s), every "
+                     "one shadowed by rays",
+                     o.indirect,
+                     o.indirect == "rays" ? fmt::format(" ({} rays)", o.indirectSamples) : "",
+                     ro.indirect->light.bounces, scene.lights.size());
+    }
     if (o.ao != "none" && !o.vertexAo()) {
         ro.ssao = ssaoParams(o.ssao, render::parseSsaoMethod(o.ao),
                              defaultAoRadius(setup.subject, scene.unitsAreMetres), log);

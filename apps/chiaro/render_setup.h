@@ -42,8 +42,8 @@ struct RenderSetupOptions {
     int aoGuardBand = 0;
     int diskPasses = 1;            ///< --ao disks*: passes (DiskAoParams::passes)
     bool triangleLeaves = false;   ///< --ao disks: the tree's leaves the triangles, exact
-    std::string indirect = "none"; ///< none | disks
-    int indirectBounces = 1;
+    std::string indirect = "none"; ///< none | disks | rays
+    int indirectBounces = 1, indirectSamples = 64;
     SsaoOptions ssao;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;

@@ -234,7 +234,7 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     expectSameFrame(disks, readPng(d / "rdisks.png"), "AO switched to disks");
     EXPECT_GT(meanDifference(disks, without), 0.5) << "switching to the disks changed nothing";
     ASSERT_EQ(
-        runChiaro(fmt::format("{} --ao disks --indirect disks -o {}", base, q(d / "rindirect.png")),
+        runChiaro(fmt::format("{} --ao disks --indirect rays -o {}", base, q(d / "rindirect.png")),
                   d)
             .code,
         0);

@@ -569,11 +569,14 @@ void Viewer::setControl(const std::string& name, const json& v) {
             m_options.ev100 = v.get<float>();
     } else if (name == "bloom") {
         m_options.bloom = v.get<bool>();
-    } else if (name == "indirect") { // the disks' per-vertex indirect light
-        if (v.get<bool>())
-            m_options.indirect = m_options.indirect.value_or(DiskLightParams{});
-        else
+    } else if (name == "indirect") { // per-vertex indirect light, gathered with rays
+        if (v.get<bool>()) {
+            render::IndirectParams p;
+            p.method = render::IndirectMethod::Rays;
+            m_options.indirect = m_options.indirect.value_or(p);
+        } else {
             m_options.indirect.reset();
+        }
     } else if (name == "adaptation") {
         m_options.adaptation = v.get<bool>();
     } else if (name == "inspect") {
@@ -739,10 +742,11 @@ void Viewer::tunablePanel() {
     bool bloom = m_options.bloom;
     if (ImGui::Checkbox("bloom", &bloom)) setControl("bloom", bloom);
     bool indirect = m_options.indirect.has_value();
-    if (ImGui::Checkbox("indirect light (disks)", &indirect)) setControl("indirect", indirect);
+    if (ImGui::Checkbox("indirect light", &indirect)) setControl("indirect", indirect);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Bunnell's per-vertex bounces of the lights, every light shadowed "
-                          "(--indirect disks): only as fine as the mesh");
+        ImGui::SetTooltip("One bounce of the lights per vertex, gathered with rays, every "
+                          "light shadowed (--indirect rays; start with --indirect disks for "
+                          "the disks): only as fine as the mesh");
     // AO method and quality.
     const char* methods[] = {"none", "crytek", "hemisphere", "hbao", "gtao", "disks", "disks-gpu"};
     const std::string ao = aoName();

@@ -2,6 +2,7 @@
 
 #include "chiaro/ao/disk_tree_walk.h"
 #include "chiaro/ao/ray_offset.h"
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
@@ -101,6 +102,54 @@ std::vector<glm::vec3> diskIndirectLightTree(const DiskElements& e, const DiskTr
         });
         for (std::size_t i = 0; i < n; ++i) total[i] += current[i];
         previous.swap(current);
+    }
+    return total;
+}
+
+std::vector<glm::vec3> rayIndirectLight(const EmbreeScene& scene, const Mesh& mesh,
+                                        std::span<const glm::vec3> albedo,
+                                        std::span<const glm::vec3> direct,
+                                        const DiskLightParams& params, int samples) {
+    params.validate();
+    if (samples < 1 || samples > 65536)
+        throw UsageError(fmt::format("indirect light: rays must be 1..65536 (got {})", samples));
+    const std::size_t n = mesh.vertexCount();
+    if (albedo.size() != n || direct.size() != n)
+        throw Error("indirect light: one albedo and one direct irradiance per vertex");
+    const std::vector<std::uint32_t> ids = bakedVertices(mesh);
+    AoParams ap;
+    ap.samples = samples;
+    const AoRayGenerator generator(ap);
+    std::vector<glm::vec3> total(n, glm::vec3(0.0f)), reflected(n), current(n, glm::vec3(0.0f));
+    for (std::size_t i = 0; i < n; ++i) reflected[i] = albedo[i] * direct[i];
+    for (int b = 0; b < params.bounces; ++b) {
+        parallelFor(ids.size(), [&](std::size_t k) {
+            const std::uint32_t v = ids[k];
+            std::vector<RTCRay> rays(static_cast<std::size_t>(samples));
+            std::vector<glm::vec3> dirs(static_cast<std::size_t>(samples));
+            generator.make({mesh.positions[v], mesh.normals[v], mesh.normals[v]},
+                           generator.seedOf(v), rays.data(), dirs.data());
+            glm::vec3 sum(0.0f);
+            for (int s = 0; s < samples; ++s) {
+                RTCRayHit rh{};
+                rh.ray = rays[std::size_t(s)];
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                RTCIntersectContext ctx;
+                rtcInitIntersectContext(&ctx);
+                rtcIntersect1(scene.get(), &ctx, &rh);
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+                if (glm::dot(faceNormal(mesh, rh.hit.primID), dirs[std::size_t(s)]) > 0.0f)
+                    continue; // the back of a surface reflects nothing
+                const glm::uvec3 t = mesh.triangles[rh.hit.primID];
+                const float w0 = 1.0f - rh.hit.u - rh.hit.v;
+                sum += w0 * reflected[t.x] + rh.hit.u * reflected[t.y] + rh.hit.v * reflected[t.z];
+            }
+            current[v] = sum / float(samples);
+        });
+        for (std::size_t i = 0; i < n; ++i) {
+            total[i] += current[i];
+            reflected[i] = albedo[i] * current[i]; // what the next bounce gathers
+        }
     }
     return total;
 }

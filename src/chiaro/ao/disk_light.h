@@ -43,6 +43,18 @@ std::vector<glm::vec3> diskIndirectLightTree(const DiskElements& elements, const
                                              const DiskLightParams& params,
                                              const DiskHierarchyParams& hierarchy = {});
 
+/// The same bounces gathered with rays instead of disks, so with visibility (the reference
+/// the disks are measured against, and the renderer's `--indirect rays`): per vertex of
+/// `mesh` (which `scene` traces), `samples` cosine-weighted rays (the AO baker's, seeded by
+/// the vertex), each hit's reflected light ρ E interpolated over its triangle's vertices,
+/// E_ind = (1/N) Σ ρ E (back faces reflect nothing). Bounce k gathers bounce k − 1's. Per
+/// vertex, lux RGB; vertices of no triangle get 0. Throws UsageError for samples outside
+/// 1..65536.
+std::vector<glm::vec3> rayIndirectLight(const EmbreeScene& scene, const Mesh& mesh,
+                                        std::span<const glm::vec3> albedo,
+                                        std::span<const glm::vec3> direct,
+                                        const DiskLightParams& params, int samples = 64);
+
 /// The direct irradiance (lux, linear RGB: each light's colour scaled to luminance 1, as the
 /// renderer does) at the points p with normals n from `lights`, in the renderer's units and
 /// formulas (common/lighting.glsl: E = I cos θ / r² windowed by the range, the spot cone; a

@@ -139,6 +139,19 @@ TEST(DiskLight, CornellBoxAgainstTheRayTracedOneBounce) {
     }
     EXPECT_LT(rmse[1], rmse[0]); // the negative back faces help
 
+    // Gathered with rays (the renderer's --indirect rays): the reference's estimate, but
+    // interpolating the vertices' direct light at the hits; with visibility, so no leak.
+    {
+        const std::vector<glm::vec3> rays =
+            rayIndirectLight(scene, m, box.albedo, E, DiskLightParams{}, 512);
+        double se = 0;
+        for (std::size_t v = 0; v < m.vertexCount(); ++v)
+            for (int c = 0; c < 3; ++c) se += std::pow(double(rays[v][c] - reference[v][c]), 2);
+        const double rel = std::sqrt(se / (3.0 * double(m.vertexCount()))) / meanRef;
+        RecordProperty("rmse_rays", std::to_string(rel));
+        EXPECT_LT(rel, 0.1) << "rays vs the per-hit reference"; // measured 0.063
+    }
+
     // The tree (what the renderer uses): the brute force's values as ε grows, and close to
     // them at the default ε.
     const DiskTree tree = buildDiskTree(e);
@@ -159,6 +172,32 @@ TEST(DiskLight, CornellBoxAgainstTheRayTracedOneBounce) {
         EXPECT_LT(relRmse(diskIndirectLightTree(e, tree, box.albedo, E, p, all)), 1e-5) << bounces;
         EXPECT_LT(relRmse(diskIndirectLightTree(e, tree, box.albedo, E, p)), 0.05) << bounces;
     }
+}
+
+// The ray-gathered bounce: inside a closed sphere lit uniformly, every ray hits a surface of
+// irradiance E and albedo ρ, so bounce 1 is ρE and bounce 2 adds ρ²E, exactly (no noise:
+// every sample is the same); and in the Cornell box it agrees with the per-hit reference
+// above (which traces each hit's own direct light instead of interpolating the vertices').
+TEST(DiskLight, RayGatheredBouncesAreExactInAClosedSphere) {
+    Mesh inside = makeSphere({0, 0, 0}, 1.0f, 24);
+    for (auto& t : inside.triangles) std::swap(t.y, t.z); // facing in
+    for (auto& nrm : inside.normals) nrm = -nrm;
+    EmbreeDevice device;
+    const EmbreeScene scene(device, inside);
+    const std::vector<glm::vec3> albedo(inside.vertexCount(), glm::vec3(0.5f, 0.25f, 0.8f));
+    const std::vector<glm::vec3> E(inside.vertexCount(), glm::vec3(100.0f));
+    DiskLightParams two;
+    two.bounces = 2;
+    const std::vector<glm::vec3> one = rayIndirectLight(scene, inside, albedo, E, {}, 16);
+    const std::vector<glm::vec3> both = rayIndirectLight(scene, inside, albedo, E, two, 16);
+    const std::vector<std::uint32_t> ids = bakedVertices(inside);
+    for (std::uint32_t v : ids) {
+        ASSERT_NEAR(one[v].x, 50.0f, 1e-3f);
+        ASSERT_NEAR(one[v].z, 80.0f, 1e-3f);
+        ASSERT_NEAR(both[v].y, 25.0f + 6.25f, 1e-3f);
+        ASSERT_NEAR(both[v].z, 80.0f + 64.0f, 1e-3f);
+    }
+    EXPECT_THROW(rayIndirectLight(scene, inside, albedo, E, {}, 0), UsageError);
 }
 
 // directIrradiance against the closed forms: a point light's I cos θ / r² (and nothing when a

@@ -68,9 +68,10 @@ struct RenderOptions {
     /// Object-space AO per vertex on the ambient term (disk AO, recomputed when a mesh
     /// moves); unset: none. One AO at a time: not with `ssao`.
     std::optional<VertexAoParams> vertexAo;
-    /// Indirect light per vertex from the scene's lights (the disks' bounces, recomputed when
-    /// a mesh or the sun moves), added as reflected light; unset: none.
-    std::optional<DiskLightParams> indirect;
+    /// Indirect light per vertex from the scene's lights (bounced by the disks or gathered
+    /// with rays, recomputed when a mesh or the sun moves), added as reflected light; unset:
+    /// none.
+    std::optional<IndirectParams> indirect;
     /// The ambient's specular part (metallic-roughness materials), occluded by the AO's
     /// bent normal; off: the ambient is diffuse only (see DeferredLightingPass::Params).
     bool ambientSpecular = false;

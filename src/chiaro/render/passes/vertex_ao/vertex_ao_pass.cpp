@@ -16,8 +16,14 @@ void VertexAoParams::validate() const {
         throw UsageError("disk AO: triangle leaves are computed on the CPU (disks, not disks-gpu)");
 }
 
+void IndirectParams::validate() const {
+    light.validate();
+    if (samples < 1 || samples > 65536)
+        throw UsageError(fmt::format("indirect light: rays must be 1..65536 (got {})", samples));
+}
+
 VertexAoPass::VertexAoPass(const RenderScene& scene, const std::optional<VertexAoParams>& ao,
-                           const std::optional<DiskLightParams>& indirect)
+                           const std::optional<IndirectParams>& indirect)
     : m_ao(ao), m_indirect(indirect), m_lights(scene.lights) {
     if (!ao && !indirect) throw std::logic_error("VertexAoPass: neither AO nor indirect light");
     if (ao) ao->validate();
@@ -91,7 +97,10 @@ std::vector<glm::vec3> VertexAoPass::computeIndirect(const Mesh& world) const {
     const DiskElements e = diskElements(world);
     const EmbreeScene scene(*m_device, world);
     const std::vector<glm::vec3> direct = directIrradiance(scene, e.positions, e.normals, m_lights);
-    return diskIndirectLightTree(e, buildDiskTree(e), m_albedo, direct, *m_indirect,
+    if (m_indirect->method == IndirectMethod::Rays)
+        return rayIndirectLight(scene, world, m_albedo, direct, m_indirect->light,
+                                m_indirect->samples);
+    return diskIndirectLightTree(e, buildDiskTree(e), m_albedo, direct, m_indirect->light,
                                  m_ao ? m_ao->hierarchy : DiskHierarchyParams{});
 }
 

@@ -17,10 +17,11 @@
 //   disks-gpu  the tree built on the CPU (O(n log n)), walked on the GPU, one invocation per
 //              vertex
 // The indirect light: the direct irradiance of every light at every vertex (shadow rays
-// through Embree: every light casts shadows here), then diskIndirectLightTree's bounces, on
-// the CPU; each element's albedo is its material's base colour × (1 − metallic) (textures are
-// not sampled per vertex; the G-buffer applies the pixel's albedo to what arrives).
-// The work runs on the frames after something moved, and on the first.
+// through Embree: every light casts shadows here), then the bounces on the CPU, through the
+// disks' tree (diskIndirectLightTree: no visibility) or gathered with rays
+// (rayIndirectLight: visibility, noise); each element's albedo is its material's base colour × (1 −
+// metallic) (textures are not sampled per vertex; the G-buffer applies the pixel's albedo to what
+// arrives). The work runs on the frames after something moved, and on the first.
 #include "chiaro/ao/disk_light.h"
 #include "chiaro/ao/disks.h"
 #include "chiaro/ao/embree.h"
@@ -55,12 +56,28 @@ struct VertexAoParams {
     void validate() const;
 };
 
+enum class IndirectMethod {
+    Disks, ///< Bunnell's disks through the tree: no visibility (light leaks through walls)
+    Rays   ///< gathered with Embree rays: with visibility, noisy at few rays
+};
+inline constexpr EnumName<IndirectMethod> kIndirectMethodNames[] = {
+    {IndirectMethod::Disks, "disks"}, {IndirectMethod::Rays, "rays"}};
+
+/// The indirect light of VertexAoPass (`chiaro render --indirect disks|rays`).
+struct IndirectParams {
+    IndirectMethod method = IndirectMethod::Disks;
+    DiskLightParams light; ///< bounces (and the disks' negative back faces)
+    int samples = 64;      ///< rays per vertex and bounce (rays)
+    bool operator==(const IndirectParams&) const = default;
+    void validate() const; ///< UsageError: bounces outside 1..8, samples outside 1..65536
+};
+
 class VertexAoPass final : public RenderPass {
   public:
     /// For the drawn objects of `scene` (those with triangles, in the order GpuScene draws
     /// them; their meshes are copied) and its lights. At least one of `ao` and `indirect`.
     VertexAoPass(const RenderScene& scene, const std::optional<VertexAoParams>& ao,
-                 const std::optional<DiskLightParams>& indirect = std::nullopt);
+                 const std::optional<IndirectParams>& indirect = std::nullopt);
     /// Scene object `object` (index into RenderScene::objects) has new vertices: recomputed on
     /// the next frame. Same vertex count (chiaro::Error otherwise).
     void updateMesh(std::size_t object, const Mesh& mesh);
@@ -76,7 +93,7 @@ class VertexAoPass final : public RenderPass {
     int updates() const { return m_updates; } ///< recomputations so far
     std::size_t vertexCount() const { return m_vertexCount; }
     const std::optional<VertexAoParams>& params() const { return m_ao; }
-    const std::optional<DiskLightParams>& indirect() const { return m_indirect; }
+    const std::optional<IndirectParams>& indirect() const { return m_indirect; }
 
     std::string name() const override { return "vertexAo"; }
     void declare(PassBuilder& builder) override;
@@ -86,7 +103,7 @@ class VertexAoPass final : public RenderPass {
     std::vector<float> computeAo(const Mesh& world) const;
     std::vector<glm::vec3> computeIndirect(const Mesh& world) const;
     std::optional<VertexAoParams> m_ao;
-    std::optional<DiskLightParams> m_indirect;
+    std::optional<IndirectParams> m_indirect;
     std::vector<SceneObject> m_objects; // the drawn objects (mesh and model only)
     std::vector<int> m_drawnIndex;      // scene object → index in m_objects, or -1
     std::vector<glm::vec3> m_albedo;    // per vertex, of the drawn objects in order

@@ -217,58 +217,65 @@ namespace chiaro::render {
 TEST(VertexAoPass, IndirectLightBouncesTheShadowedLampOffTheWalls) {
     gpu::EglContext context;
     const RenderScene scene = builtinCornell();
-    RenderOptions o = options(std::nullopt);
-    o.indirect = DiskLightParams{};
-    Renderer with(scene, o);
-    Renderer without(scene, options(std::nullopt));
-    const Camera cam = [&] {
-        Camera c = *scene.camera;
-        c.width = 200;
-        c.height = 150;
-        return c;
-    }();
-    with.render(cam, 0.0f, true);
-    without.render(cam, 0.0f, true);
-    context.check("render --indirect disks");
+    for (IndirectMethod method : {IndirectMethod::Disks, IndirectMethod::Rays}) {
+        SCOPED_TRACE(method == IndirectMethod::Rays ? "rays" : "disks");
+        RenderOptions o = options(std::nullopt);
+        o.indirect = IndirectParams{};
+        o.indirect->method = method;
+        Renderer with(scene, o);
+        Renderer without(scene, options(std::nullopt));
+        const Camera cam = [&] {
+            Camera c = *scene.camera;
+            c.width = 200;
+            c.height = 150;
+            return c;
+        }();
+        with.render(cam, 0.0f, true);
+        without.render(cam, 0.0f, true);
+        context.check("render --indirect disks");
 
-    // The per-vertex values: the library's bounce of the library's direct light.
-    const Mesh world = scene.worldMesh();
-    const DiskElements e = diskElements(world);
-    std::vector<glm::vec3> albedo;
-    for (const SceneObject& obj : scene.objects)
-        albedo.resize(albedo.size() + obj.mesh.vertexCount(), obj.material.baseColor);
-    EmbreeDevice device;
-    const EmbreeScene rays(device, world);
-    const std::vector<glm::vec3> expected = diskIndirectLightTree(
-        e, buildDiskTree(e), albedo, directIrradiance(rays, e.positions, e.normals, scene.lights),
-        DiskLightParams{});
-    const std::vector<glm::vec3> got = with.vertexAo()->readIndirect();
-    ASSERT_EQ(got.size(), expected.size());
-    float scale = 0, worstDiff = 0;
-    for (std::size_t i = 0; i < got.size(); ++i) {
-        scale = std::max(scale, expected[i].x);
-        worstDiff = std::max(worstDiff, glm::length(got[i] - expected[i]));
-    }
-    EXPECT_GT(scale, 1.0f);
-    EXPECT_LT(worstDiff, 1e-5f * scale);
-    EXPECT_EQ(with.vertexAo()->read(), std::vector<float>(got.size(), 1.0f)); // no AO asked
-
-    // In the frame: light is only added, and the walls' colours bleed onto the floor.
-    const Image a = with.readHdr(), b = without.readHdr();
-    glm::dvec3 left(0.0), right(0.0);
-    double lowest = 0;
-    for (int y = a.height() * 3 / 4; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x) {
-            const glm::vec3 d = a.rgb(x, y) - b.rgb(x, y);
-            lowest = std::min(lowest, double(d.x + d.y + d.z) / (1e-3 + b.rgb(x, y).x));
-            if (x < a.width() / 3) left += glm::dvec3(d);
-            if (x > 2 * a.width() / 3) right += glm::dvec3(d);
+        // The per-vertex values: the library's bounce of the library's direct light.
+        const Mesh world = scene.worldMesh();
+        const DiskElements e = diskElements(world);
+        std::vector<glm::vec3> albedo;
+        for (const SceneObject& obj : scene.objects)
+            albedo.resize(albedo.size() + obj.mesh.vertexCount(), obj.material.baseColor);
+        EmbreeDevice device;
+        const EmbreeScene rays(device, world);
+        const std::vector<glm::vec3> direct =
+            directIrradiance(rays, e.positions, e.normals, scene.lights);
+        const std::vector<glm::vec3> expected =
+            method == IndirectMethod::Disks
+                ? diskIndirectLightTree(e, buildDiskTree(e), albedo, direct, DiskLightParams{})
+                : rayIndirectLight(rays, world, albedo, direct, DiskLightParams{}, 64);
+        const std::vector<glm::vec3> got = with.vertexAo()->readIndirect();
+        ASSERT_EQ(got.size(), expected.size());
+        float scale = 0, worstDiff = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            scale = std::max(scale, expected[i].x);
+            worstDiff = std::max(worstDiff, glm::length(got[i] - expected[i]));
         }
-    EXPECT_GT(lowest, -1e-2); // RGBA16F's rounding at most
-    EXPECT_GT(left.x, 1.3 * left.y) << "red bleeds onto the floor by the red wall";
-    EXPECT_GT(right.y, right.x) << "green by the green wall (which reflects less than the red)";
-    EXPECT_GT((right.y / right.x) / (left.y / left.x), 1.5)
-        << "the floor's tint turns red to green";
+        EXPECT_GT(scale, 1.0f);
+        EXPECT_LT(worstDiff, 1e-5f * scale);
+        EXPECT_EQ(with.vertexAo()->read(), std::vector<float>(got.size(), 1.0f)); // no AO asked
+
+        // In the frame: light is only added, and the walls' colours bleed onto the floor.
+        const Image a = with.readHdr(), b = without.readHdr();
+        glm::dvec3 left(0.0), right(0.0);
+        double lowest = 0;
+        for (int y = a.height() * 3 / 4; y < a.height(); ++y)
+            for (int x = 0; x < a.width(); ++x) {
+                const glm::vec3 d = a.rgb(x, y) - b.rgb(x, y);
+                lowest = std::min(lowest, double(d.x + d.y + d.z) / (1e-3 + b.rgb(x, y).x));
+                if (x < a.width() / 3) left += glm::dvec3(d);
+                if (x > 2 * a.width() / 3) right += glm::dvec3(d);
+            }
+        EXPECT_GT(lowest, -1e-2); // RGBA16F's rounding at most
+        EXPECT_GT(left.x, 1.3 * left.y) << "red bleeds onto the floor by the red wall";
+        EXPECT_GT(right.y, right.x) << "green by the green wall (which reflects less than the red)";
+        EXPECT_GT((right.y / right.x) / (left.y / left.x), 1.5)
+            << "the floor's tint turns red to green";
+    }
 }
 
 } // namespace chiaro::render
