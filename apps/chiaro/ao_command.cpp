@@ -349,7 +349,8 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
                 {"triangle_leaves", o.triangleLeaves},
                 {"epsilon", o.bruteForce ? json() : json(o.hierarchy.epsilon)},
                 {"seconds", d.seconds},
-                {"tree_seconds", d.treeSeconds}};
+                // The triangle tree is built inside its pass: no separate time.
+                {"tree_seconds", o.triangleLeaves || o.bruteForce ? json() : json(d.treeSeconds)}};
     }
     if (o.method == "hemicube") {
         const auto start = std::chrono::steady_clock::now();

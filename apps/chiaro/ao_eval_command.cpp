@@ -173,8 +173,9 @@ AoEvalCommand::AoEvalCommand(CLI::App& ao) : m(std::make_unique<Options>()) {
     o.cmd->add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
     o.cmd->add_flag(
         "--vertex", o.vertex,
-        "Object-space AO per vertex of a mesh instead: methods raytraced, disks, "
-        "disks-hier, disks-tri (triangle leaves), disks-gpu, disks-gpu-hier, hemicube, prt "
+        "Object-space AO per vertex of a mesh instead: methods raytraced, disks (brute force), "
+        "disks-hier (the tree), disks-tri (the tree with triangle leaves), disks-gpu (brute "
+        "force on the GPU), disks-gpu-hier (the tree walked on the GPU), hemicube, prt "
         "against the ray-traced oracle "
         "(--gt-samples, default "
         "1024 here; no max distance). Default --methods here: raytraced, disks, disks-hier, "

@@ -22,7 +22,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "Scene: 'builtin' (a dim room opening onto a sunlit yard), "
                     "'builtin:spheres' (metal and dielectric spheres, roughness 0..1: an IBL "
                     "test card), 'builtin:cornell' (a Cornell box lit by one lamp: for "
-                    "--indirect), 'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
+                    "--indirect), 'builtin:deforming' (a bar bending over --frames: for --ao "
+                    "disks), 'builtin:sphere-on-plane', 'builtin:bumpy-sphere', "
+                    "'builtin:cubemap' (a mirror sphere and glass, as the DirectX "
                     "HDRCubeMap sample), 'builtin:demo' (the AO demo mesh), or a glTF 2.0 "
                     "file (.gltf/.glb) with its cameras and KHR_lights_punctual lights; OBJ, "
                     "PLY and FBX through assimp")

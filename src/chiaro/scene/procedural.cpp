@@ -159,8 +159,9 @@ Mesh builtinMesh(std::string_view name) {
         return m;
     }
     if (name == "deforming") return makeDeformingBar(0.5f);
-    throw UsageError(fmt::format("unknown built-in mesh 'builtin:{}' (builtin:demo, "
-                                 "builtin:bumpy-sphere, builtin:sphere-on-plane, "
+    throw UsageError(fmt::format("unknown built-in 'builtin:{}' (scenes: builtin, "
+                                 "builtin:spheres, builtin:cubemap, builtin:cornell; meshes: "
+                                 "builtin:demo, builtin:bumpy-sphere, builtin:sphere-on-plane, "
                                  "builtin:deforming)",
                                  name));
 }
