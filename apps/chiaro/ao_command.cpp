@@ -206,7 +206,7 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
     BakePlan plan;
     plan.ext = extensionOf(output);
     const bool meshOut = plan.ext == ".ply" || plan.ext == ".gltf" || plan.ext == ".glb";
-    if (o.method != "raytraced" && !meshOut)
+    if (o.method == "disks" && !meshOut) // the hemicube bakes maps too
         throw UsageError(fmt::format("{}: --method {} bakes per vertex (.ply, .gltf, .glb)",
                                      output.string(), o.method));
     plan.mode = o.mode.empty() ? (meshOut ? "vertex" : "texel") : o.mode;
@@ -235,6 +235,8 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
                              "see the whole mesh)");
         if (o.bruteForce && o.triangleLeaves)
             throw UsageError("--triangle-leaves is a tree's: drop --brute-force");
+        if (o.disks.passes < 1 || o.disks.passes > 8)
+            throw UsageError(fmt::format("--passes must be within 1..8 (got {})", o.disks.passes));
         o.disks.validate();
         o.hierarchy.validate();
     } else {
@@ -242,9 +244,10 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
             if (d->count() > 0) throw UsageError(d->get_name() + " is for --method disks");
     }
     if (o.method == "hemicube") {
-        if (plan.mode != "vertex")
-            throw UsageError(fmt::format(
-                "{}: --method hemicube bakes per vertex (.ply, .gltf, .glb)", output.string()));
+        if (plan.mode == "texel" && o.resolution > 256)
+            throw UsageError(fmt::format("--resolution {}: the hemicube draws the mesh five "
+                                         "times a texel; at most 256 (or bake per vertex)",
+                                         o.resolution));
         if (o.falloff != AoFalloff::None)
             throw UsageError("--method hemicube has no --falloff (a texel sees a surface or not)");
         for (const char* rays : {"--samples", "--sampler", "--seed"})
@@ -323,6 +326,24 @@ void writeVertexBake(const AoCommand::Options& o, const BakePlan& plan, const Me
         files.write(temp, [&](const fs::path& p) { writeGltf(p, view); });
 }
 
+/// A texel bake's files at `temp` (bakeOutputs()' order): the AO map, its bent normals
+/// (--bent-normals), the glTF with the map (--gltf).
+void writeTexelBake(const AoCommand::Options& o, const BakePlan& plan, const Mesh& mesh,
+                    const AoMaps& maps, OutputSet& files, const std::vector<fs::path>& temp) {
+    std::size_t k = 0;
+    files.write(temp[k++], [&](const fs::path& p) { writeImage(p, maps.ao, plan.wo); });
+    if (o.bentNormals)
+        files.write(temp[k++], [&](const fs::path& p) {
+            writeImage(p, encodeNormals(maps.bent, fileKindOf("x" + plan.ext) == FileKind::Integer),
+                       plan.wo);
+        });
+    if (!o.gltf.empty()) {
+        const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
+                              &maps.ao,       {},           {}};
+        files.write(temp[k++], [&](const fs::path& p) { writeGltf(p, view); });
+    }
+}
+
 /// Bakes `mesh` and writes the outputs' temporaries `temp` (bakeOutputs()' order); returns
 /// the statistics JSON.
 json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh& mesh,
@@ -358,23 +379,41 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
         const Bounds bounds = mesh.bounds();
         hp.maxDistance = toParams(o, &bounds).maxDistance;
         gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
-        const VertexAo v = render::bakeHemicubeAo(mesh, hp, bar);
-        context.check("hemicube AO");
+        json mode;
+        if (plan.mode == "texel") {
+            const TexelBakeParams tp = texelParams(o);
+            const AoMaps maps = render::bakeHemicubeMaps(mesh, hp, tp, 0.9f, bar);
+            context.check("hemicube AO");
+            writeTexelBake(o, plan, mesh, maps, files, temp);
+            log.info("ao bake {}: hemicube {}², {} texels of {}² ({} inside geometry, filled from "
+                     "their neighbours) on {}",
+                     meshName, hp.resolution, maps.coveredTexels, o.resolution, maps.invalidTexels,
+                     context.info().renderer);
+            mode = {{"mode", "texel"},
+                    {"points", maps.coveredTexels},
+                    {"invalid_texels", maps.invalidTexels},
+                    {"map_resolution", o.resolution},
+                    {"padding", o.padding}};
+        } else {
+            const VertexAo v = render::bakeHemicubeAo(mesh, hp, bar);
+            context.check("hemicube AO");
+            writeVertexBake(o, plan, mesh, v.ao, v.bent, files, temp[0]);
+            log.info("ao bake {}: hemicube {}², {} vertices on {}", meshName, hp.resolution,
+                     mesh.vertexCount(), context.info().renderer);
+            mode = {{"mode", "vertex"}, {"points", mesh.vertexCount()}};
+        }
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        writeVertexBake(o, plan, mesh, v.ao, v.bent, files, temp[0]);
-        log.info("ao bake {}: hemicube {}², {} vertices on {}, {:.3f} s", meshName, hp.resolution,
-                 mesh.vertexCount(), context.info().renderer, seconds);
-        return {
+        json j = {
             {"mesh", meshName},
             {"method", "hemicube"},
-            {"mode", "vertex"},
-            {"points", mesh.vertexCount()},
             {"triangles", mesh.triangleCount()},
             {"resolution", hp.resolution},
             {"max_distance", std::isfinite(hp.maxDistance) ? json(hp.maxDistance) : json("inf")},
             {"gpu", context.info().renderer},
             {"seconds", seconds}};
+        j.update(mode);
+        return j;
     }
     const Bounds bounds = mesh.bounds();
     const AoParams params = toParams(o, &bounds);
@@ -390,19 +429,7 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
     } else {
         const AoMaps maps = bakeAoMaps(scene, mesh, params, texelParams(o), bar);
         stats = maps.stats;
-        std::size_t k = 0;
-        files.write(temp[k++], [&](const fs::path& p) { writeImage(p, maps.ao, plan.wo); });
-        if (o.bentNormals)
-            files.write(temp[k++], [&](const fs::path& p) {
-                writeImage(
-                    p, encodeNormals(maps.bent, fileKindOf("x" + plan.ext) == FileKind::Integer),
-                    plan.wo);
-            });
-        if (!o.gltf.empty()) {
-            const MeshExport view{mesh.positions, mesh.normals, mesh.uvs, mesh.triangles, {}, {},
-                                  &maps.ao,       {},           {}};
-            files.write(temp[k++], [&](const fs::path& p) { writeGltf(p, view); });
-        }
+        writeTexelBake(o, plan, mesh, maps, files, temp);
         extra = {{"mode", "texel"},
                  {"points", maps.coveredTexels},
                  {"resolution", o.resolution},
@@ -640,8 +667,9 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
             ->add_option("--method", o.method,
                          "raytraced (Embree: the reference), disks (Bunnell's disk AO, GPU "
                          "Gems 2: one disk per vertex, no rays; vertex mode; no max distance) or "
-                         "hemicube (GPU gathering: the mesh drawn into 5 faces per vertex; vertex "
-                         "mode; slow on llvmpipe, ~15 ms a vertex for 19k triangles)")
+                         "hemicube (GPU gathering: the mesh drawn into 5 faces per point; per "
+                         "vertex, or per texel up to 256² with the lightmappers' validity mask; "
+                         "slow on llvmpipe, ~15 ms a point for 19k triangles)")
             ->check(CLI::IsMember({"raytraced", "disks", "hemicube"}))
             ->capture_default_str();
     o.hemicubeOnly = o.bake

@@ -52,6 +52,11 @@ render::AoEvalVariant parseVariant(const std::string& name, const AoEvalCommand:
     for (std::string p; std::getline(ss, p, '+');) parts.push_back(p);
     if (parts.empty() || parts[0].empty())
         throw UsageError(fmt::format("--methods: empty method name in '{}'", name));
+    const auto& perVertex = render::vertexAoMethodNames();
+    if (std::find(perVertex.begin(), perVertex.end(), parts[0]) != perVertex.end())
+        throw UsageError(fmt::format("--methods: {} is a per-vertex method: add --vertex (the "
+                                     "screen-space methods are crytek, hemisphere, hbao, gtao)",
+                                     parts[0]));
     render::AoEvalVariant v;
     v.name = name;
     v.params = ssaoParams(o.ssao, render::parseSsaoMethod(parts[0]), radius, log);
@@ -224,10 +229,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
     for (const char* other : {"--max-distance", "--environment", "--views", "--ground", "--inside",
                               "--time-size", "--size", "--guard-band", "--edge", "--images"})
         if (cmd.count(other) > 0)
-            throw UsageError(fmt::format("{} is for the screen-space evaluation, not --vertex "
-                                         "(which has no max distance: the disks see the whole "
-                                         "mesh)",
-                                         other));
+            throw UsageError(
+                fmt::format("{} is for the screen-space evaluation, not --vertex", other));
     render::VertexAoEvalParams p;
     if (cmd.count("--methods")) {
         p.methods.clear();
@@ -235,6 +238,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
         for (std::string name; std::getline(ss, name, ',');) p.methods.push_back(name);
     }
     p.samples = o.samples;
+    if (o.diskPasses < 1 || o.diskPasses > 8)
+        throw UsageError(fmt::format("--disk-passes must be within 1..8 (got {})", o.diskPasses));
     p.disks.passes = o.diskPasses;
     p.hemicube.resolution = o.hemicubeRes;
     if (cmd.count("--gt-samples")) p.referenceSamples = o.gtSamples;

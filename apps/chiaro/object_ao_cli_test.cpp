@@ -258,8 +258,7 @@ TEST(ObjectAoCli, EvalWritesTheErrorTable) {
                   dir, 1, "--fov");
     expectFailure("ao bake builtin:demo --method hemicube --samples 8 -o " + q(dir / "h.ply"), dir,
                   1, "--samples is for ray tracing");
-    expectFailure("ao bake builtin:demo --method hemicube -o " + q(dir / "h.txt"), dir, 1,
-                  "--method hemicube bakes per vertex");
+    expectFailure("ao bake builtin:demo --method hemicube -o " + q(dir / "h.txt"), dir, 1, "h.txt");
     expectFailure("prt eval builtin:demo --reference-samples 1", dir, 1, "--reference-samples");
 }
 
@@ -292,7 +291,8 @@ TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
-// `ao bake --method hemicube` writes the ray-traced bake's PLY layout, with AO close to it.
+// `ao bake --method hemicube` writes the ray-traced bake's PLY layout, with AO close to it,
+// and per texel a map.
 TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
     const auto dir = chiaro::testing::tempDir("prt_cli_hemicube");
     for (const char* method : {"raytraced", "hemicube"}) {
@@ -322,8 +322,19 @@ TEST(ObjectAoCli, HemicubeBakeWritesWhatTheRayTracedBakeWrites) {
     const auto j = nlohmann::json::parse(slurp(dir / "hemicube.json"));
     EXPECT_EQ(j["method"], "hemicube");
     EXPECT_EQ(j["resolution"], 64);
+    // Per texel: the map, its stats with the validity mask's count; at most 256².
+    const CliRun t = runChiaro("-q ao bake builtin:demo --method hemicube --resolution 16 "
+                               "--hemicube-resolution 16 -o " +
+                                   q(dir / "map.png") + " --stats-json " + q(dir / "map.json"),
+                               dir);
+    ASSERT_EQ(t.code, 0) << t.err;
+    const auto m = nlohmann::json::parse(slurp(dir / "map.json"));
+    EXPECT_EQ(m["mode"], "texel");
+    EXPECT_GT(m["points"].get<int>(), 50);
+    EXPECT_GE(m["invalid_texels"].get<int>(), 0);
+    EXPECT_EQ(readImage(dir / "map.png").width(), 16);
     expectFailure("ao bake builtin:demo -o " + q(dir / "h.png") + " --method hemicube", dir, 1,
-                  "--method hemicube bakes per vertex");
+                  "--resolution 1024", "at most 256");
     expectFailure("ao bake builtin:demo -o " + q(dir / "h.ply") +
                       " --method hemicube --hemicube-resolution 100",
                   dir, 1, "--hemicube-resolution");

@@ -360,6 +360,9 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
                         {"environment", o.environment},
                         {"albedo", {albedo->x, albedo->y, albedo->z}},
                         {"gpu", context.info().renderer},
+                        {"metering", o.metering},
+                        {"exposure_compensation_ev", o.exposure},
+                        {"metered_cd_m2", exposure ? json(exposure->adapted) : json()},
                         {"frames", frames}};
         files.write(temp.back(), [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
     }

@@ -152,33 +152,31 @@ void dilate(Image& image, std::vector<std::uint8_t>& covered, int passes) {
     }
 }
 
-AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
-                  const TexelBakeParams& texel, ProgressBar* progress) {
-    texel.validate();
-    params.validate();
-    const TexelPoints tp = rasteriseUvAtlas(mesh, texel.resolution);
-    if (tp.points.empty())
-        throw Error("the mesh's UVs cover no texel of the map (all UV triangles are degenerate "
-                    "or outside [0,1])");
-    std::vector<float> ao(tp.points.size());
-    std::vector<glm::vec3> bent(texel.bentNormals ? tp.points.size() : 0);
+AoMaps aoMapsFromPoints(const TexelPoints& tp, std::span<const float> ao,
+                        std::span<const glm::vec3> bent, std::span<const std::uint8_t> valid,
+                        const TexelBakeParams& texel) {
     AoMaps maps;
-    maps.stats = AoTracer(scene, params).trace(tp.points, ao, bent, tp.texels, progress);
     maps.coveredTexels = tp.points.size();
-
     maps.ao = Image(tp.width, tp.height, 1);
-    std::vector<std::uint8_t> covered(std::size_t(tp.width) * std::size_t(tp.height), 0);
+    const std::size_t texels = std::size_t(tp.width) * std::size_t(tp.height);
+    std::vector<std::uint8_t> covered(texels, 0), invalid(texels, 0);
     for (std::size_t i = 0; i < tp.points.size(); ++i) {
+        if (!valid.empty() && !valid[i]) {
+            invalid[tp.texels[i]] = 1;
+            ++maps.invalidTexels;
+            continue;
+        }
         maps.ao.data()[tp.texels[i]] = ao[i];
         covered[tp.texels[i]] = 1;
     }
     std::vector<std::uint8_t> coveredBent = covered;
     dilate(maps.ao, covered, texel.padding);
     for (std::size_t i = 0; i < covered.size(); ++i)
-        if (!covered[i]) maps.ao.data()[i] = 1.0f;
-    if (texel.bentNormals) {
+        if (!covered[i]) maps.ao.data()[i] = invalid[i] ? 0.0f : 1.0f;
+    if (!bent.empty()) {
         maps.bent = Image(tp.width, tp.height, 3);
         for (std::size_t i = 0; i < tp.points.size(); ++i) {
+            if (!valid.empty() && !valid[i]) continue;
             const std::uint32_t t = tp.texels[i];
             maps.bent.setRgb(int(t % std::uint32_t(tp.width)), int(t / std::uint32_t(tp.width)),
                              bent[i]);
@@ -191,6 +189,22 @@ AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& pa
                 maps.bent.setRgb(x, y, l > 0.0f ? v / l : glm::vec3(0.0f));
             }
     }
+    return maps;
+}
+
+AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
+                  const TexelBakeParams& texel, ProgressBar* progress) {
+    texel.validate();
+    params.validate();
+    const TexelPoints tp = rasteriseUvAtlas(mesh, texel.resolution);
+    if (tp.points.empty())
+        throw Error("the mesh's UVs cover no texel of the map (all UV triangles are degenerate "
+                    "or outside [0,1])");
+    std::vector<float> ao(tp.points.size());
+    std::vector<glm::vec3> bent(texel.bentNormals ? tp.points.size() : 0);
+    const AoStats stats = AoTracer(scene, params).trace(tp.points, ao, bent, tp.texels, progress);
+    AoMaps maps = aoMapsFromPoints(tp, ao, bent, {}, texel);
+    maps.stats = stats;
     return maps;
 }
 

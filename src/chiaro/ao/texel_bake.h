@@ -5,6 +5,8 @@
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/image.h"
 
+#include <span>
+
 namespace chiaro {
 
 /// The largest AO map side chiaro bakes: 8192² is 67M texels, a few GB of bake state.
@@ -33,6 +35,10 @@ struct AoMaps {
     Image ao;   ///< 1 channel, 1 where uncovered
     Image bent; ///< 3 channels, object-space unit vectors (0 where uncovered); empty if not asked
     std::size_t coveredTexels = 0;
+    /// Covered texels whose point lies inside geometry (the hemicube's validity mask: they
+    /// see back faces), filled from their valid neighbours by the dilation (0 where none is
+    /// near: hidden under geometry).
+    std::size_t invalidTexels = 0;
     AoStats stats;
 };
 
@@ -47,5 +53,13 @@ struct TexelBakeParams {
 
 AoMaps bakeAoMaps(const EmbreeScene& scene, const Mesh& mesh, const AoParams& params,
                   const TexelBakeParams& texel, ProgressBar* progress = nullptr);
+
+/// The maps of values baked at the points of `tp` (`bent` empty when not asked): each
+/// valid point's texel takes its values (`valid` empty: all are), then the dilation of
+/// `texel.padding` texels fills the invalid texels and the islands' borders from their valid
+/// neighbours; invalid texels left get AO 0, uncovered ones 1.
+AoMaps aoMapsFromPoints(const TexelPoints& tp, std::span<const float> ao,
+                        std::span<const glm::vec3> bent, std::span<const std::uint8_t> valid,
+                        const TexelBakeParams& texel);
 
 } // namespace chiaro

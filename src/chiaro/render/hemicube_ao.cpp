@@ -174,4 +174,34 @@ VertexAo bakeHemicubeAo(const Mesh& mesh, const HemicubeParams& params, Progress
     return out;
 }
 
+AoMaps bakeHemicubeMaps(const Mesh& mesh, const HemicubeParams& params,
+                        const TexelBakeParams& texel, float minFrontFacing, ProgressBar* progress) {
+    texel.validate();
+    if (!(minFrontFacing >= 0.0f && minFrontFacing <= 1.0f))
+        throw ParameterError("front-facing share", "must be within 0..1");
+    const TexelPoints tp = rasteriseUvAtlas(mesh, texel.resolution);
+    if (tp.points.empty())
+        throw Error("the mesh's UVs cover no texel of the map (all UV triangles are degenerate "
+                    "or outside [0,1])");
+    const auto start = std::chrono::steady_clock::now();
+    const HemicubeAo pass(mesh, params);
+    const std::vector<HemicubeSample> s = pass.run(tp.points, nullptr, progress);
+    std::vector<float> ao(s.size());
+    std::vector<glm::vec3> bent(texel.bentNormals ? s.size() : 0);
+    std::vector<std::uint8_t> valid(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        ao[i] = s[i].accessibility;
+        // A point that sees back faces over more than (1 − minFrontFacing) of its hemicube
+        // is inside geometry (under a box resting on the floor, behind a wall): its texel is
+        // filled from its valid neighbours instead (the lightmappers' validity mask).
+        valid[i] = s[i].backFacing <= 1.0f - minFrontFacing;
+        if (texel.bentNormals)
+            bent[i] = hemicubeBentNormal(glm::normalize(tp.points[i].normal), s[i]);
+    }
+    AoMaps maps = aoMapsFromPoints(tp, ao, bent, valid, texel);
+    maps.stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return maps;
+}
+
 } // namespace chiaro::render

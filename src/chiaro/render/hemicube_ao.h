@@ -5,6 +5,7 @@
 // block. The lecture's "awfully slow" method: every point draws the whole mesh five times.
 #include "chiaro/ao/hemicube.h"
 #include "chiaro/ao/raytraced.h"
+#include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/gpu/gl.h"
 #include "chiaro/gpu/program.h"
@@ -44,6 +45,16 @@ glm::vec3 hemicubeBentNormal(glm::vec3 n, const HemicubeSample& sample);
 /// Per-vertex hemicube AO and bent normals of a mesh with normals (vertices in no triangle:
 /// AO 1 and their normal), as bakeVertexAo gives them (`stats.rays` stays 0).
 VertexAo bakeHemicubeAo(const Mesh& mesh, const HemicubeParams& params,
+                        ProgressBar* progress = nullptr);
+
+/// Hemicube AO maps in UV space (`ao bake --method hemicube -o MAP.png`): one hemicube per
+/// covered texel of the atlas (rasteriseUvAtlas: its point and normal), with the
+/// lightmappers' validity mask: a texel whose hemicube sees back faces over more than
+/// 1 − `minFrontFacing` of it lies inside geometry and is filled from its valid neighbours
+/// by the dilation (AoMaps::invalidTexels counts them). Bent normals in object space when
+/// `texel.bentNormals`.
+AoMaps bakeHemicubeMaps(const Mesh& mesh, const HemicubeParams& params,
+                        const TexelBakeParams& texel, float minFrontFacing = 0.9f,
                         ProgressBar* progress = nullptr);
 
 } // namespace chiaro::render

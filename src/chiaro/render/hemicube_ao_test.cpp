@@ -2,6 +2,8 @@
 // side); an open plane is open; a point under a sphere sees 1 - (r/h)²; inside a closed box
 // it sees only back faces (the validity mask's signal) unless the max distance stops short
 // of the walls; and the GPU reduction equals its CPU reference on the same atlas.
+#include "chiaro/ao/embree.h"
+#include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/hemicube_ao.h"
@@ -124,6 +126,57 @@ TEST(HemicubeAo, FootOfAWallHalfOpenBentNormalLeansAway) {
             block[std::size_t(y * 3 * res + x)] = atlas[std::size_t(y * width + x)];
     const HemicubeSample cpu = hemicubeReduce(block, res, params.maxDistance);
     EXPECT_LT(glm::distance(cpu.bentLocal, s[0].bentLocal), 1e-4f);
+}
+
+} // namespace chiaro::render
+
+namespace chiaro::render {
+
+// Hemicube AO maps in UV space against the ray tracer's maps of the same atlas: a box resting
+// on a floor, each in its own chart. The floor's texels under the box see only the box's
+// inside (back faces): the validity mask marks exactly those (the box's bottom, looking
+// down past the floor, sees open sky as the rays do), and the dilation fills them
+// from the visible floor beside (so a texel straddling the box's edge is not the inside's
+// black); everywhere else the hemicube agrees with 256 rays a texel.
+TEST(HemicubeAo, TexelMapsAgreeWithTheRayTracerAndMaskTheInsides) {
+    gpu::EglContext context;
+    Mesh mesh = makeQuad({-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, 8, {0.0f, 0.0f, 0.5f, 1.0f});
+    mesh.append(makeBox({-0.5f, 0.0f, -0.5f}, {0.5f, 1.0f, 0.5f}, {0.5f, 0.0f, 1.0f, 1.0f}));
+    TexelBakeParams texel;
+    texel.resolution = 32;
+    texel.padding = 2;
+    HemicubeParams hp;
+    hp.resolution = 32;
+    const AoMaps hemicube = bakeHemicubeMaps(mesh, hp, texel);
+    context.check("hemicube maps");
+    EmbreeDevice device;
+    const EmbreeScene scene(device, mesh);
+    AoParams rays;
+    rays.samples = 256;
+    const AoMaps traced = bakeAoMaps(scene, mesh, rays, texel);
+    ASSERT_EQ(hemicube.coveredTexels, traced.coveredTexels);
+    const TexelPoints tp = rasteriseUvAtlas(mesh, texel.resolution);
+    double se = 0;
+    std::size_t inside = 0, outside = 0;
+    for (std::size_t i = 0; i < tp.texels.size(); ++i) {
+        const glm::vec3 p = tp.points[i].position;
+        const std::uint32_t t = tp.texels[i];
+        const bool under = p.y < 1e-4f && std::abs(p.x) < 0.5f && std::abs(p.z) < 0.5f;
+        if (under && tp.points[i].normal.y > 0.0f) { // the floor under the box
+            ++inside;
+            EXPECT_GT(hemicube.ao.data()[t], 0.3f) << "filled from the floor beside";
+            EXPECT_LT(traced.ao.data()[t], 0.05f); // the rays see the box's inside
+            continue;
+        }
+        const double d = hemicube.ao.data()[t] - traced.ao.data()[t];
+        se += d * d;
+        ++outside;
+    }
+    EXPECT_EQ(hemicube.invalidTexels, inside);
+    EXPECT_GT(inside, 10u);
+    const double rmse = std::sqrt(se / double(outside));
+    RecordProperty("rmse", std::to_string(rmse));
+    EXPECT_LT(rmse, 0.05);
 }
 
 } // namespace chiaro::render

@@ -161,7 +161,7 @@ RenderScene builtinCornell() {
     lamp.intensity = 100.0f;
     s.lights.push_back(lamp);
     Camera cam;
-    cam.eye = {0.0f, 1.0f, 3.6f};
+    cam.eye = {0.0f, 1.0f, 4.4f}; // the open front, the floor's and the walls' edges in view
     cam.target = {0.0f, 1.0f, 0.0f};
     cam.fovYDegrees = 40.0f;
     s.camera = cam;
