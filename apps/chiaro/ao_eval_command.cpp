@@ -281,7 +281,8 @@ int runVertex(const AoEvalCommand::Options& o, const CLI::App& cmd, const Logger
 
     std::string md = fmt::format(
         "ao eval --vertex {}: {} vertices, oracle {} rays per vertex ({:.2f} s), no max "
-        "distance\n\n| method | RMSE | bias | max | seconds |\n|---|---|---|---|---|\n",
+        "distance; bias = mean (method − oracle): positive is too open, negative too dark\n\n"
+        "| method | RMSE | bias | max | seconds |\n|---|---|---|---|---|\n",
         meshName, e.vertices, p.referenceSamples, e.referenceSeconds);
     json methods = json::object();
     for (const auto& m : e.methods) {

@@ -148,7 +148,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     for (const std::string& name : enumNames<render::VertexAoMethod>(render::kVertexAoMethodNames))
         aoMethods.push_back(name);
     cmd->add_option("--ao", o.ao,
-                    "AO on the ambient term: screen-space (crytek, hemisphere, hbao, gtao: the "
+                    "AO on the ambient term (the sky's or environment's light, not a sun's or a "
+                    "lamp's: under the default sky's sun it is faint; an --environment shows it "
+                    "best): screen-space (crytek, hemisphere, hbao, gtao: the "
                     "--ao-* options), or object-space per vertex, Bunnell's disks recomputed "
                     "whenever a mesh moves (disks: their tree on the CPU; disks-gpu: the tree "
                     "walked on the GPU): no halos and nothing lost off screen, but only as "
