@@ -18,6 +18,8 @@
 // under a uniform environment of radiance L, E = π L AO.
 #include "chiaro/ao/embree.h"
 #include "chiaro/ao/raytraced.h"
+#include "chiaro/ao/texel_bake.h"
+#include "chiaro/core/image.h"
 #include "chiaro/core/progress.h"
 #include "chiaro/scene/mesh.h"
 
@@ -53,9 +55,27 @@ struct PrtBake {
     AoStats stats; ///< rays traced over all passes, and the time
 };
 
+/// The transfer per texel of a UV atlas (texel_bake.h's points: each texel's surface point
+/// and normal), for AO-map resolution instead of the vertices'.
+struct PrtMaps {
+    int order = 3;
+    /// order² maps (1 channel each, rasteriseUvAtlas's layout: row 0 at v = 1), coefficient
+    /// k in maps[k]; dilated by the padding, 0 beyond.
+    std::vector<Image> maps;
+    std::size_t coveredTexels = 0;
+    AoStats stats;
+};
+
 /// Bakes the transfer of every vertex of `mesh` (which `scene` traces; normals needed).
 /// Parallel (oneTBB) and deterministic. `progress` gets vertices × (1 + bounces) as total.
 PrtBake bakePrt(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& params,
                 ProgressBar* progress = nullptr);
+
+/// bakePrt per texel of `mesh`'s UV atlas (UVs needed): each texel's rays as a vertex's
+/// (seeded by the texel index). With B bounces the texels gather the vertices' transfer of
+/// B − 1 bounces at their rays' hits (the last bounce per texel, the ones before per vertex).
+/// Band 0 of a shadowed map is π · AO · Y0 of bakeAoMaps with the same rays and padding.
+PrtMaps bakePrtMaps(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& params,
+                    const TexelBakeParams& texel, ProgressBar* progress = nullptr);
 
 } // namespace chiaro

@@ -4,6 +4,7 @@
 // hemispherical bowl under a uniform sky follows its closed form to the furnace value pi L.
 #include "chiaro/ao/prt.h"
 #include "chiaro/ao/raytraced.h"
+#include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/scene/procedural.h"
@@ -166,6 +167,58 @@ TEST(Prt, ParamsAreValidated) {
     p.maxDistance = 0;
     EXPECT_THROW(p.validate(), ParameterError);
     EXPECT_NO_THROW(params(4, 65536, true, 16).validate());
+}
+
+
+// Per texel: band 0 of a shadowed map is π · AO · Y0 of the ray-traced AO map (the same
+// rays, seeds and padding), texel by texel; beyond the islands the transfer is 0.
+TEST(Prt, ShadowedMapsBandZeroIsPiTimesTheAoMaps) {
+    Mesh scene = makeQuad({-3, 0, -3}, {0, 0, 6}, {6, 0, 0}, 12, {0.0f, 0.0f, 0.45f, 1.0f});
+    scene.append(makeSphere({0, 1.2f, 0}, 1.0f, 32, {0.55f, 0.0f, 1.0f, 1.0f}));
+    EmbreeDevice device;
+    const EmbreeScene rt(device, scene);
+    TexelBakeParams texel;
+    texel.resolution = 32;
+    texel.padding = 0; // the column between the charts stays empty
+    AoParams ao;
+    ao.samples = 64;
+    const AoMaps reference = bakeAoMaps(rt, scene, ao, texel);
+    const PrtMaps maps = bakePrtMaps(rt, scene, params(3, 64), texel);
+    ASSERT_EQ(maps.maps.size(), 9u);
+    EXPECT_EQ(maps.coveredTexels, reference.coveredTexels);
+    const TexelPoints tp = rasteriseUvAtlas(scene, texel.resolution);
+    float lowest = 1;
+    for (std::uint32_t t : tp.texels) {
+        EXPECT_NEAR(std::sqrt(4 * kPi) * maps.maps[0].data()[t], kPi * reference.ao.data()[t],
+                    2e-5f);
+        lowest = std::min(lowest, reference.ao.data()[t]);
+    }
+    EXPECT_LT(lowest, 0.5f); // the floor under the sphere
+    EXPECT_EQ(maps.maps[0].data()[15], 0.0f); // between the charts: in no island
+    EXPECT_EQ(reference.ao.data()[15], 1.0f);
+}
+
+// The maps' bounces (the last per texel, the ones before per vertex) follow the bowl's closed
+// form as the vertices' do.
+TEST(Prt, MapBouncesInABowlFollowTheClosedForm) {
+    const Mesh m = bowl(48);
+    EmbreeDevice device;
+    const EmbreeScene rt(device, m);
+    TexelBakeParams texel;
+    texel.resolution = 32;
+    texel.padding = 0;
+    PrtParams p = params(3, 256);
+    p.albedo = 1.0f;
+    for (int bounces : {0, 1, 2}) {
+        p.bounces = bounces;
+        const PrtMaps maps = bakePrtMaps(rt, m, p, texel);
+        const TexelPoints tp = rasteriseUvAtlas(m, texel.resolution);
+        double want = 0, mean = 0;
+        for (int k = 0; k <= bounces; ++k) want += 0.5 * std::pow(0.5, k);
+        for (std::uint32_t t : tp.texels)
+            mean += std::sqrt(4 * kPi) * maps.maps[0].data()[t] / kPi / double(tp.texels.size());
+        EXPECT_NEAR(mean, want, 0.015) << bounces << " bounces";
+    }
 }
 
 } // namespace chiaro
