@@ -102,6 +102,20 @@ class Texture2D : public GlName<detail::DeleteTexture> {
     GLenum m_format = 0;
 };
 
+/// 2D array texture with immutable storage: `layers` images of width × height, sampled as
+/// sampler2DArray (linear, clamped, MIP-mapped when levels > 1).
+class Texture2DArray : public GlName<detail::DeleteTexture> {
+  public:
+    Texture2DArray() = default;
+    Texture2DArray(GLenum internalFormat, int width, int height, int layers, int levels = 1);
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    int layers() const { return m_layers; }
+
+  private:
+    int m_width = 0, m_height = 0, m_layers = 0;
+};
+
 /// Cube map with immutable storage: six square faces in GL's order, `levels` MIP levels.
 /// Sample it with GL_TEXTURE_CUBE_MAP_SEAMLESS on (the context enables it), so that
 /// filtering blends across face edges; compute shaders write it as a layered imageCube.

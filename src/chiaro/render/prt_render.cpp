@@ -82,6 +82,53 @@ PrtRenderer::PrtRenderer(const Mesh& mesh, std::span<const float> transfer, int 
                                        gpu::loadShader("passes/prt/prt.frag"));
 }
 
+PrtRenderer::PrtRenderer(const Mesh& mesh, const PrtMaps& maps)
+    : m_order(maps.order), m_indexCount(mesh.triangleCount() * 3), m_bounds(mesh.bounds()) {
+    if (m_order != 3 && m_order != 4)
+        throw Error(fmt::format("PRT: the order must be 3 or 4 (got {})", m_order));
+    const std::size_t n = std::size_t(m_order * m_order);
+    if (maps.maps.size() != n) throw Error("PRT: the maps do not match the order");
+    if (!mesh.hasUvs()) throw Error("PRT maps need the mesh's UVs");
+    if (mesh.triangleCount() == 0) throw Error("PRT: the mesh has no triangles");
+    const int W = maps.maps[0].width(), H = maps.maps[0].height();
+    for (const Image& m : maps.maps)
+        if (m.width() != W || m.height() != H || m.channels() != 1)
+            throw Error("PRT: the maps differ in size");
+    struct MapVertex {
+        float p[3], uv[2];
+    };
+    std::vector<MapVertex> v(mesh.vertexCount());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = {{mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z},
+                {mesh.uvs[i].x, mesh.uvs[i].y}};
+    m_vertices = gpu::Buffer(v.size() * sizeof(MapVertex), v.data(), 0);
+    m_indices = gpu::Buffer(mesh.triangleCount() * sizeof(glm::uvec3), mesh.triangles.data(), 0);
+    const GLuint vao = m_vao.id();
+    glVertexArrayVertexBuffer(vao, 0, m_vertices.id(), 0, sizeof(MapVertex));
+    glVertexArrayElementBuffer(vao, m_indices.id());
+    const GLuint offsets[2] = {offsetof(MapVertex, p), offsetof(MapVertex, uv)};
+    const GLint sizes[2] = {3, 2};
+    for (GLuint a = 0; a < 2; ++a) {
+        glEnableVertexArrayAttrib(vao, a);
+        glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
+        glVertexArrayAttribBinding(vao, a, 0);
+    }
+    // Four RGBA layers hold T0..T15 (zeros past the order), row 0 the maps' top (v = 1).
+    m_maps = gpu::Texture2DArray(GL_RGBA32F, W, H, 4, gpu::fullMipLevels(W, H));
+    std::vector<float> layer(std::size_t(W) * std::size_t(H) * 4);
+    for (int l = 0; l < 4; ++l) {
+        for (std::size_t t = 0; t < std::size_t(W) * std::size_t(H); ++t)
+            for (int c = 0; c < 4; ++c) {
+                const std::size_t k = std::size_t(4 * l + c);
+                layer[4 * t + std::size_t(c)] = k < n ? maps.maps[k].data()[t] : 0.0f;
+            }
+        glTextureSubImage3D(m_maps.id(), 0, 0, 0, l, W, H, 1, GL_RGBA, GL_FLOAT, layer.data());
+    }
+    glGenerateTextureMipmap(m_maps.id());
+    m_program = gpu::Program::graphics(gpu::loadShader("passes/prt/prt_map.vert"),
+                                       gpu::loadShader("passes/prt/prt_map.frag"));
+}
+
 Image PrtRenderer::render(const Camera& camera, std::span<const glm::vec3> light, glm::vec3 albedo,
                           int supersample) const {
     const std::size_t n = std::size_t(m_order * m_order);
@@ -115,6 +162,7 @@ Image PrtRenderer::render(const Camera& camera, std::span<const glm::vec3> light
     const glm::vec3 reflectance = albedo * kInvPi;
     glProgramUniform3fv(m_program.id(), 1, 1, &reflectance[0]);
     glProgramUniform4fv(m_program.id(), 2, 16, &l[0][0]);
+    if (m_maps) glBindTextureUnit(0, m_maps.id());
     glBindVertexArray(m_vao.id());
     glDrawElements(GL_TRIANGLES, GLsizei(m_indexCount), GL_UNSIGNED_INT, nullptr);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -1,9 +1,10 @@
 #pragma once
 // Draws a PRT-baked mesh (chiaro/ao/prt.h) lit by an environment's SH coefficients, on the
-// GPU: per vertex L_o = (rho/pi) max(0, Σ L_i T_i) (common/sh.glsl's prtIrradiance, the
+// GPU: per vertex (or per pixel from transfer maps) L_o = (rho/pi) max(0, Σ L_i T_i) (common/sh.glsl's prtIrradiance, the
 // formula prtVertexRadiance evaluates on the CPU), interpolated across each triangle. The
 // environment's coefficients are rotated on the CPU (env::ShRotation) before each frame, so
 // turning the lighting costs a 16×16 product, not a bake.
+#include "chiaro/ao/prt.h"
 #include "chiaro/core/image.h"
 #include "chiaro/gpu/gl.h"
 #include "chiaro/gpu/program.h"
@@ -27,6 +28,11 @@ class PrtRenderer {
     /// GL 4.5 context. Throws Error for an order other than 3 or 4 or a transfer of the
     /// wrong size.
     PrtRenderer(const Mesh& mesh, std::span<const float> transfer, int order);
+    /// Per texel: `mesh`'s positions and UVs, and the transfer maps of bakePrtMaps (order²
+    /// maps of one size) in a 2D array texture of RGBA32F layers, sampled bilinearly with
+    /// MIP-maps, the shading per pixel. Throws Error for a mesh without UVs or maps that do
+    /// not match.
+    PrtRenderer(const Mesh& mesh, const PrtMaps& maps);
     int order() const { return m_order; }
     /// The mesh from `camera` at its size, RGBA averaged over `supersample`² sub-pixels: alpha
     /// the covered share of each pixel (0 background, 1 mesh), rgb the radiance in cd/m²
@@ -42,6 +48,7 @@ class PrtRenderer {
     gpu::Buffer m_vertices, m_indices;
     gpu::VertexArray m_vao;
     gpu::Program m_program;
+    gpu::Texture2DArray m_maps; // per texel only
 };
 
 } // namespace chiaro::render

@@ -111,6 +111,60 @@ TEST(PrtRender, PixelsInterpolateTheVertexRadiance) {
 // evaluatePrt against environments whose SH projection loses nothing (uniform; linear in
 // the direction: bands 0-1), where only the bake's and the reference's noise remain, and one
 // it cannot hold (a small bright patch), where the band limit shows.
+// Per texel: the same random transfer in every texel of the maps gives the CPU reference's
+// radiance at every pixel (the maps sampled and dotted per pixel); a map whose band 0 rises
+// along u gives pixels rising across the quad, as the per-vertex bake cannot with two
+// triangles.
+TEST(PrtRender, TransferMapsShadePerPixel) {
+    gpu::EglContext context;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+    const Mesh quad = makeQuad({-4, -4, 0}, {8, 0, 0}, {0, 8, 0});
+    for (int order : {3, 4}) {
+        const std::size_t n = std::size_t(order * order);
+        std::vector<float> one(n);
+        for (auto& t : one) t = u(rng);
+        one[0] = 1.5f;
+        PrtMaps maps;
+        maps.order = order;
+        for (std::size_t k = 0; k < n; ++k) {
+            Image m(16, 16, 1);
+            std::fill(m.data(), m.data() + m.pixelCount(), one[k]);
+            maps.maps.push_back(std::move(m));
+        }
+        const std::vector<glm::vec3> light = randomLight(order, rng);
+        const glm::vec3 albedo(0.8f, 0.5f, 0.25f);
+        const PrtRenderer prt(quad, maps);
+        const Image img = prt.render(frontCamera(32, 24), light, albedo, 1);
+        const glm::vec3 want = prtVertexRadiance(one, order, light, albedo)[0];
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x)
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(img.row(y)[4 * x + c], want[c], 1e-5f * want[c]) << x << "," << y;
+    }
+    // A ramp along u in band 0: the image's columns follow it (the view spans the middle).
+    PrtMaps ramp;
+    ramp.order = 3;
+    for (int k = 0; k < 9; ++k) {
+        Image m(64, 64, 1);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) m.row(y)[x] = k == 0 ? (x + 0.5f) / 64.0f : 0.0f;
+        ramp.maps.push_back(std::move(m));
+    }
+    std::vector<glm::vec3> light(9, glm::vec3(0.0f));
+    light[0] = glm::vec3(100.0f);
+    const Image img = PrtRenderer(quad, ramp).render(frontCamera(32, 24), light, glm::vec3(1), 1);
+    float previous = -1;
+    for (int x = 0; x < 32; x += 4) {
+        const float v = img.row(12)[4 * x];
+        EXPECT_GT(v, previous) << x;
+        previous = v;
+    }
+    PrtMaps wrong; // order 3 with one map
+    wrong.maps.emplace_back(64, 64, 1);
+    EXPECT_THROW(PrtRenderer(quad, wrong), Error);
+}
+
 TEST(PrtEval, BandLimitedEnvironmentsAreExactAndASharpOneIsNot) {
     Mesh scene = makeQuad({-3, 0, -3}, {0, 0, 6}, {6, 0, 0}, 8);
     scene.append(makeSphere({0, 1.2f, 0}, 1.0f, 24));
