@@ -490,3 +490,49 @@ TEST(ObjectAoCli, RenderBouncesLightInTheCornellBox) {
         EXPECT_GT(added / double(a.pixelCount() * 3), 0.5) << method; // cd/m² on average
     }
 }
+
+// Transfer maps per texel: the EXR holds T00..T08 and the bake's header; the white furnace
+// holds through maps and render (the mesh's pixels are the environment's radiance, bar the
+// few at UV seams where the MIP chain reaches past the padding); a shadowed map darkens.
+TEST(ObjectAoCli, TransferMapsBakeAndRenderPerTexel) {
+    const auto dir = chiaro::testing::tempDir("prt_cli_maps");
+    Image env(256, 128, 3);
+    for (std::size_t i = 0; i < env.pixelCount() * 3; ++i) env.data()[i] = 250.0f;
+    writeImage(dir / "uniform.exr", env);
+    for (const char* kind : {"unshadowed", "shadowed"}) {
+        const std::string maps = std::string(kind) + ".exr";
+        ASSERT_EQ(runChiaro(std::string("-q prt bake builtin:demo -o ") + q(dir / maps) +
+                                " --resolution 64 --samples 16 --albedo 1 --stats-json " +
+                                q(dir / (std::string(kind) + ".json")) +
+                                (std::string(kind) == "unshadowed" ? " --unshadowed" : ""),
+                            dir)
+                      .code,
+                  0);
+        const CliRun r = runChiaro("-q prt render " + q(dir / maps) + " --mesh builtin:demo -o " +
+                                       q(dir / (std::string(kind) + ".png")) + " --environment " +
+                                       q(dir / "uniform.exr") +
+                                       " --environment-nits-per-unit 1 --size 96x54 --hdr-out " +
+                                       q(dir / (std::string(kind) + "_hdr.exr")),
+                                   dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    const auto j = nlohmann::json::parse(slurp(dir / "shadowed.json"));
+    EXPECT_EQ(j["mode"], "texel");
+    EXPECT_EQ(j["resolution"], 64);
+    const Image u = readImage(dir / "unshadowed_hdr.exr"), s = readImage(dir / "shadowed_hdr.exr");
+    int exact = 0, total = 0, darker = 0;
+    for (std::size_t i = 0; i < u.pixelCount(); ++i) {
+        ++total;
+        exact += std::abs(u.data()[3 * i + 1] - 250.0f) < 1.0f;
+        darker += s.data()[3 * i + 1] < 200.0f;
+    }
+    EXPECT_GT(exact, total * 97 / 100) << "the white furnace, per texel";
+    EXPECT_GT(darker, total / 50) << "the shadowed maps darken the contacts";
+    const std::string out = " -o " + q(dir / "x.png");
+    expectFailure("prt render " + q(dir / "shadowed.exr") + out, dir, 1, "--mesh");
+    expectFailure("prt bake builtin:demo -o " + q(dir / "v.ply") + " --resolution 64", dir, 1,
+                  "--resolution");
+    write(dir / "nouv.obj", "v 0 0 0\nv 1 0 0\nv 0 0 -1\nf 1 2 3\n");
+    expectFailure("prt bake " + q(dir / "nouv.obj") + " -o " + q(dir / "m.exr"), dir, 2, "nouv.obj",
+                  "no texture coordinates");
+}

@@ -7,6 +7,7 @@
 #include "chiaro/env/sh.h"
 #include "chiaro/env/sky.h"
 #include "chiaro/gpu/context.h"
+#include "chiaro/io/exr.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
 #include "chiaro/render/prt_eval.h"
@@ -48,6 +49,8 @@ struct PrtCommand::Options {
     bool unshadowed = false, ascii = false, recomputeNormals = false, allowExternalFiles = false;
     std::string maxDistance = "inf";
     float crease = 180.0f;
+    TexelBakeParams texel{512, 4, false}; ///< an .exr bake: the maps' size and padding
+    std::string mesh;                     ///< prt render of maps: the mesh they belong to
     // render
     std::string environment = "sky", size = "960x540", eye, target, op = "aces", hdrOut, albedo;
     std::string metering = "mesh"; ///< prt render: what the exposure is measured on
@@ -126,10 +129,19 @@ ImportOptions importOptions(const PrtCommand::Options& o) {
     return io;
 }
 
+/// The transfer maps' file: channels T0..T15 (float), the bake's header as attributes.
+constexpr const char* kPrtHeaderAttribute = "chiaroPrt";
+
 int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     const std::string ext = extensionOf(o.output);
-    if (ext != ".ply" && ext != ".gltf" && ext != ".glb")
-        throw UsageError(fmt::format("{}: prt bake writes .ply, .gltf or .glb", o.output));
+    if (ext != ".ply" && ext != ".gltf" && ext != ".glb" && ext != ".exr")
+        throw UsageError(fmt::format("{}: prt bake writes .ply, .gltf or .glb (per vertex) or "
+                                     ".exr (transfer maps per texel)",
+                                     o.output));
+    const bool texel = ext == ".exr";
+    if (!texel && (o.bake->count("--resolution") || o.bake->count("--padding")))
+        throw UsageError("--resolution and --padding are for transfer maps (-o MAPS.exr)");
+    if (texel) o.texel.validate();
     PrtParams p = bakeParams(o); // every option checked before the mesh is read
     std::vector<fs::path> outputs = {o.output};
     if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
@@ -137,15 +149,55 @@ int runBake(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     std::vector<fs::path> temp;
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
-    const Mesh mesh = loadMeshArgument(o.input, importOptions(o), log, files);
+    const Mesh mesh = loadMeshArgument(o.input, importOptions(o), log, files, [&](const Mesh& m) {
+        if (texel && !m.hasUvs())
+            throw IoError(o.input, "has no texture coordinates: transfer maps need UVs (bake "
+                                   "per vertex to .ply instead)");
+    });
     resolveMaxDistance(o, mesh, p);
     EmbreeDevice device;
     const EmbreeScene scene(device, mesh);
     ProgressBar bar("prt bake", 0, progressMode(o, quiet));
+    const std::vector<std::string> comments = bakeComments(p);
+    if (texel) {
+        PrtMaps maps = bakePrtMaps(scene, mesh, p, o.texel, &bar);
+        bar.finish();
+        ExrChannels c;
+        for (int k = 0; k < p.coefficients(); ++k) {
+            c.names.push_back(fmt::format("T{:02d}", k)); // sorts in the file as it reads
+            c.channels.push_back(std::move(maps.maps[std::size_t(k)]));
+        }
+        std::string header;
+        for (const auto& line : comments) header += line + "\n";
+        c.attributes[kPrtHeaderAttribute] = header;
+        files.write(temp[0], [&](const fs::path& path) { writeExrChannels(path, c); });
+        log.info("prt bake {}: order {} ({} maps of {}²), {}, {} texels, {:.3g} M rays in "
+                 "{:.2f} s ({:.2f} Mrays/s)",
+                 o.input, p.order, p.coefficients(), o.texel.resolution, kindOf(p),
+                 maps.coveredTexels, double(maps.stats.rays) * 1e-6, maps.stats.seconds,
+                 maps.stats.mraysPerSecond());
+        if (!o.statsJson.empty()) {
+            const json j = {{"mesh", o.input},
+                            {"mode", "texel"},
+                            {"order", p.order},
+                            {"kind", kindOf(p)},
+                            {"samples", p.samples},
+                            {"bounces", p.bounces},
+                            {"albedo", p.albedo},
+                            {"resolution", o.texel.resolution},
+                            {"padding", o.texel.padding},
+                            {"texels", maps.coveredTexels},
+                            {"rays", maps.stats.rays},
+                            {"seconds", maps.stats.seconds}};
+            files.write(temp[1], [&](const fs::path& path) { writeText(path, j.dump(2) + "\n"); });
+        }
+        files.commit();
+        for (const auto& out : outputs) log.info("wrote {}", out.string());
+        return 0;
+    }
     const PrtBake b = bakePrt(scene, mesh, p, &bar);
     bar.finish();
 
-    const std::vector<std::string> comments = bakeComments(p);
     const VertexProperty t{"t", p.coefficients(), b.transfer};
     MeshExport view{mesh.positions, mesh.normals, {}, mesh.triangles, {}, {}, nullptr, {}, {}};
     view.extra = std::span<const VertexProperty>(&t, 1);
@@ -237,16 +289,52 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     std::vector<fs::path> temp;
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
-    // The bake: its transfer vectors and, from its header, how it was made.
+    // The bake: its transfer vectors (or maps) and, from its header, how it was made.
     const auto t0 = Clock::now();
     PlyReport report;
     PlyVertexProperties transfer;
     transfer.prefix = "t";
-    if (extensionOf(o.input) != ".ply")
+    const bool perTexel = extensionOf(o.input) == ".exr";
+    if (!perTexel && extensionOf(o.input) != ".ply")
         throw UsageError(fmt::format("{}: prt render reads a bake in PLY (chiaro prt bake MESH "
-                                     "-o BAKE.ply)",
+                                     "-o BAKE.ply) or transfer maps (-o MAPS.exr, with --mesh)",
                                      o.input));
-    const Mesh mesh = readPly(o.input, ImportOptions{}.maxTriangles, &report, &transfer);
+    if (perTexel && o.mesh.empty())
+        throw UsageError(fmt::format("{}: transfer maps need --mesh, the mesh they were baked "
+                                     "for",
+                                     o.input));
+    if (!perTexel && !o.mesh.empty())
+        throw UsageError("--mesh is for transfer maps (an .exr bake): a PLY bake is the mesh");
+    std::optional<PrtMaps> maps;
+    Mesh mesh;
+    if (perTexel) {
+        ExrChannels c = readExrChannels(o.input);
+        const std::size_t n = c.channels.size();
+        if (n != 9 && n != 16)
+            throw IoError(o.input, fmt::format("has {} channels; transfer maps have 9 (order 3) "
+                                               "or 16 (order 4), T00..",
+                                               n));
+        maps.emplace();
+        maps->order = n == 9 ? 3 : 4;
+        for (std::size_t k = 0; k < n; ++k) {
+            if (c.names[k] != fmt::format("T{:02d}", k))
+                throw IoError(o.input, fmt::format("channel '{}' where T{:02d} was expected",
+                                                   c.names[k].substr(0, 16), k));
+            for (std::size_t i = 0; i < c.channels[k].pixelCount(); ++i)
+                if (!std::isfinite(c.channels[k].data()[i]))
+                    throw IoError(o.input, "has a transfer value that is not finite");
+            maps->maps.push_back(std::move(c.channels[k]));
+        }
+        std::istringstream lines(c.attributes[kPrtHeaderAttribute]);
+        for (std::string line; std::getline(lines, line);) report.comments.push_back(line);
+        OutputSet none({}, false);
+        mesh = loadMeshArgument(o.mesh, ImportOptions{}, log, none, [&](const Mesh& m) {
+            if (!m.hasUvs()) throw IoError(o.mesh, "has no texture coordinates for the maps");
+        });
+        transfer.count = int(n);
+    } else {
+        mesh = readPly(o.input, ImportOptions{}.maxTriangles, &report, &transfer);
+    }
     if (transfer.count != 9 && transfer.count != 16)
         throw IoError(o.input, transfer.count == 0
                                    ? "has no PRT transfer (vertex properties t0..t8 or t0..t15): "
@@ -257,6 +345,7 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     if (mesh.triangleCount() == 0) throw IoError(o.input, "has no faces");
     for (float v : transfer.values)
         if (!std::isfinite(v)) throw IoError(o.input, "has a transfer value that is not finite");
+    if (mesh.triangleCount() == 0) throw IoError(perTexel ? o.mesh : o.input, "has no faces");
     for (const glm::vec3& p : mesh.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw IoError(o.input, "has a vertex position that is not finite");
@@ -282,7 +371,10 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     const Image equirect = loadEnvironmentArgument(o, o.render);
     const std::vector<glm::vec3> light = env::projectSh(equirect, order);
     // Logged once both inputs are read, so that a bad one is the only line of a failure.
-    log.info("{}: {} vertices, order {} ({}), read in {:.0f} ms", o.input, mesh.vertexCount(),
+    log.info("{}: {}, order {} ({}), read in {:.0f} ms", o.input,
+             maps ? fmt::format("{}x{} transfer maps for {}", maps->maps[0].width(),
+                                maps->maps[0].height(), o.mesh)
+                  : fmt::format("{} vertices", mesh.vertexCount()),
              order, info.count("kind") ? info.at("kind") : "transfer", readSeconds * 1e3);
     log.info("{}: {}x{}, projected onto {} SH coefficients in {:.0f} ms", o.environment,
              equirect.width(), equirect.height(), order * order, seconds(t1) * 1e3);
@@ -293,7 +385,8 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
     camera.validate();
 
     gpu::EglContext context(gpu::ContextOptions{gpu::Platform::Auto, false});
-    const render::PrtRenderer prt(mesh, transfer.values, order);
+    const render::PrtRenderer prt =
+        maps ? render::PrtRenderer(mesh, *maps) : render::PrtRenderer(mesh, transfer.values, order);
     ProgressBar bar("prt render", std::uint64_t(o.frames), progressMode(o, quiet));
     json frames = json::array();
     std::optional<glsl::FrameLuminance> exposure; // the first frame's, held for the others
@@ -465,7 +558,8 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->add_option("-o,--output", o.output,
                      "The bake: .ply (x y z nx ny nz t0..t8 or t0..t15) or .gltf/.glb "
                      "(VEC4 attributes _T_0.._T_2, or .._T_3 for order 4; the last "
-                     "zero-padded)")
+                     "zero-padded) per vertex; or .exr, transfer maps per texel of the UV "
+                     "atlas (float channels T00..T08 or ..T15, the header in 'chiaroPrt')")
         ->required();
     o.bake
         ->add_option("--order", o.params.order,
@@ -498,6 +592,14 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.bake->add_flag("--recompute-normals", o.recomputeNormals,
                      "Compute normals even when the file has them");
     o.bake->add_flag("--ascii", o.ascii, "Write ASCII PLY");
+    o.bake
+        ->add_option("--resolution", o.texel.resolution,
+                     "-o MAPS.exr: the transfer maps' side, texels (1..8192; the mesh's UVs)")
+        ->capture_default_str();
+    o.bake
+        ->add_option("--padding", o.texel.padding,
+                     "-o MAPS.exr: texels of dilation around each UV island (0..256)")
+        ->capture_default_str();
     addAllowExternalFiles(o.bake, o.allowExternalFiles);
     shared(o.bake);
     o.bake->footer(
@@ -513,8 +615,11 @@ PrtCommand::PrtCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                   "the environment by rotating its SH coefficients");
     o.render
         ->add_option("BAKE", o.input,
-                     "A bake from chiaro prt bake, in PLY (a glTF bake is for other tools)")
+                     "A bake from chiaro prt bake: a PLY (a glTF bake is for other tools), or "
+                     "transfer maps (.exr) with --mesh")
         ->required();
+    o.render->add_option("--mesh", o.mesh,
+                         "The mesh transfer maps were baked for (its UVs place them)");
     o.render
         ->add_option("-o,--output", o.output,
                      "Image (.png .jpg .tif ...); with --frames N, NAME_0000.png ...")

@@ -1,7 +1,6 @@
 #include "chiaro/ao/prt.h"
 
 #include "chiaro/ao/texel_bake.h"
-
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 
@@ -69,7 +68,8 @@ void prtPass(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& params
     tbb::enumerable_thread_specific<Workspace> workspaces;
     tbb::parallel_for(std::size_t(0), batches, [&](std::size_t b) {
         Workspace& ws = workspaces.local();
-        const std::size_t p0 = b * pointsPerBatch, p1 = std::min(points.size(), p0 + pointsPerBatch);
+        const std::size_t p0 = b * pointsPerBatch,
+                          p1 = std::min(points.size(), p0 + pointsPerBatch);
         const std::size_t count = (p1 - p0) * std::size_t(N);
         ws.rays.resize(count);
         ws.directions.resize(count);
@@ -166,7 +166,8 @@ PrtBake bakePrt(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& par
         for (std::size_t k = 0; k < out.transfer.size(); ++k) out.transfer[k] += current[k];
     }
     const int traced = params.shadowed ? 1 + params.bounces : 0;
-    out.stats.rays = std::uint64_t(ids.size()) * std::uint64_t(params.samples) * std::uint64_t(traced);
+    out.stats.rays =
+        std::uint64_t(ids.size()) * std::uint64_t(params.samples) * std::uint64_t(traced);
     out.stats.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -199,7 +200,8 @@ PrtMaps bakePrtMaps(const EmbreeScene& scene, const Mesh& mesh, const PrtParams&
         v.bounces = params.bounces - 1;
         vertices = bakePrt(scene, mesh, v);
     }
-    if (progress) progress->setTotal(std::uint64_t(tp.points.size()) * (params.bounces > 0 ? 2 : 1));
+    if (progress)
+        progress->setTotal(std::uint64_t(tp.points.size()) * (params.bounces > 0 ? 2 : 1));
     std::vector<float> direct(tp.points.size() * stride), gathered;
     prtPass(scene, mesh, params, generator, tp.points, seeds, nullptr, direct.data(), progress);
     if (params.bounces > 0) {

@@ -169,7 +169,6 @@ TEST(Prt, ParamsAreValidated) {
     EXPECT_NO_THROW(params(4, 65536, true, 16).validate());
 }
 
-
 // Per texel: band 0 of a shadowed map is π · AO · Y0 of the ray-traced AO map (the same
 // rays, seeds and padding), texel by texel; beyond the islands the transfer is 0.
 TEST(Prt, ShadowedMapsBandZeroIsPiTimesTheAoMaps) {
@@ -193,7 +192,7 @@ TEST(Prt, ShadowedMapsBandZeroIsPiTimesTheAoMaps) {
                     2e-5f);
         lowest = std::min(lowest, reference.ao.data()[t]);
     }
-    EXPECT_LT(lowest, 0.5f); // the floor under the sphere
+    EXPECT_LT(lowest, 0.5f);                  // the floor under the sphere
     EXPECT_EQ(maps.maps[0].data()[15], 0.0f); // between the charts: in no island
     EXPECT_EQ(reference.ao.data()[15], 1.0f);
 }

@@ -115,10 +115,8 @@ Texture2D::Texture2D(GLenum internalFormat, int width, int height, int levels)
     glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
-Texture2DArray::Texture2DArray(GLenum internalFormat, int width, int height, int layers,
-                               int levels)
-    : GlName(newTexture(GL_TEXTURE_2D_ARRAY)), m_width(width), m_height(height),
-      m_layers(layers) {
+Texture2DArray::Texture2DArray(GLenum internalFormat, int width, int height, int layers, int levels)
+    : GlName(newTexture(GL_TEXTURE_2D_ARRAY)), m_width(width), m_height(height), m_layers(layers) {
     glTextureStorage3D(id(), levels, internalFormat, width, height, layers);
     glTextureParameteri(id(), GL_TEXTURE_MIN_FILTER,
                         levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);

@@ -7,12 +7,15 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -162,6 +165,65 @@ std::optional<Image> readExr(const fs::path& path, const ReadOptions& options, I
     });
     if (infoOut) *infoOut = *info;
     return image;
+}
+
+void writeExrChannels(const fs::path& path, const ExrChannels& c) {
+    if (c.channels.empty() || c.names.size() != c.channels.size())
+        throw Error("writeExrChannels: one name per channel, at least one");
+    const int W = c.channels[0].width(), H = c.channels[0].height();
+    for (const Image& i : c.channels)
+        if (i.width() != W || i.height() != H || i.channels() != 1)
+            throw Error("writeExrChannels: the channels differ in size");
+    configureOpenExr();
+    try {
+        Imf::Header header(W, H);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        for (const auto& [key, value] : c.attributes)
+            header.insert(key, Imf::StringAttribute(value));
+        Imf::FrameBuffer fb;
+        for (std::size_t k = 0; k < c.channels.size(); ++k) {
+            header.channels().insert(c.names[k], Imf::Channel(Imf::FLOAT));
+            fb.insert(c.names[k], Imf::Slice(Imf::FLOAT, (char*)c.channels[k].data(), sizeof(float),
+                                             sizeof(float) * std::size_t(W)));
+        }
+        Imf::OutputFile file(path.c_str(), header);
+        file.setFrameBuffer(fb);
+        file.writePixels(H);
+    } catch (const std::exception& e) {
+        throw IoError(path.string(), oneLine(e.what()));
+    }
+}
+
+ExrChannels readExrChannels(const fs::path& path, std::size_t maxPixels) {
+    configureOpenExr();
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i dw = file.header().dataWindow();
+        const long w = long(dw.max.x) - dw.min.x + 1, h = long(dw.max.y) - dw.min.y + 1;
+        if (w <= 0 || h <= 0 || std::size_t(w) * std::size_t(h) > maxPixels)
+            throw IoError(path.string(), fmt::format("{}x{}: not a size chiaro reads", w, h));
+        ExrChannels c;
+        for (auto it = file.header().begin(); it != file.header().end(); ++it)
+            if (const auto* a = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                c.attributes[it.name()] = a->value();
+        Imf::FrameBuffer fb;
+        for (auto it = file.header().channels().begin(); it != file.header().channels().end();
+             ++it) {
+            c.names.push_back(it.name());
+            c.channels.emplace_back(int(w), int(h), 1);
+            float* base = c.channels.back().data() -
+                          (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(w));
+            fb.insert(it.name(), Imf::Slice(Imf::FLOAT, (char*)base, sizeof(float),
+                                            sizeof(float) * std::size_t(w)));
+        }
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        return c;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw IoError(path.string(), oneLine(e.what()));
+    }
 }
 
 } // namespace chiaro

@@ -10,7 +10,11 @@
 #include "chiaro/core/image.h"
 
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace chiaro {
 
@@ -29,5 +33,23 @@ std::optional<ImageInfo> readExrInfo(const std::filesystem::path& path);
 /// over options.maxPixels.
 std::optional<Image> readExr(const std::filesystem::path& path, const ReadOptions& options,
                              ImageInfo* info);
+
+/// Named float channels of one size and string attributes: a data file (PRT transfer maps'
+/// T0..T15), not an image.
+struct ExrChannels {
+    std::vector<std::string> names;
+    std::vector<Image> channels; ///< one channel each, row 0 at the top
+    std::map<std::string, std::string> attributes;
+};
+
+/// Writes `c` as one EXR of FLOAT channels (ZIP) with its attributes as string attributes.
+/// Throws IoError naming the file; Error when the channels differ in size or count.
+void writeExrChannels(const std::filesystem::path& path, const ExrChannels& c);
+
+/// Reads every channel of the EXR at `path` (as float), in the file's (alphabetical) order,
+/// and its string attributes. IoError naming the file for a file that is not one, is cut
+/// short, or has more than `maxPixels` pixels.
+ExrChannels readExrChannels(const std::filesystem::path& path,
+                            std::size_t maxPixels = std::size_t(1) << 28);
 
 } // namespace chiaro

@@ -1,9 +1,9 @@
 #pragma once
 // Draws a PRT-baked mesh (chiaro/ao/prt.h) lit by an environment's SH coefficients, on the
-// GPU: per vertex (or per pixel from transfer maps) L_o = (rho/pi) max(0, Σ L_i T_i) (common/sh.glsl's prtIrradiance, the
-// formula prtVertexRadiance evaluates on the CPU), interpolated across each triangle. The
-// environment's coefficients are rotated on the CPU (env::ShRotation) before each frame, so
-// turning the lighting costs a 16×16 product, not a bake.
+// GPU: per vertex (or per pixel from transfer maps) L_o = (rho/pi) max(0, Σ L_i T_i)
+// (common/sh.glsl's prtIrradiance, the formula prtVertexRadiance evaluates on the CPU),
+// interpolated across each triangle. The environment's coefficients are rotated on the CPU
+// (env::ShRotation) before each frame, so turning the lighting costs a 16×16 product, not a bake.
 #include "chiaro/ao/prt.h"
 #include "chiaro/core/image.h"
 #include "chiaro/gpu/gl.h"
