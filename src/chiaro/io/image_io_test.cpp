@@ -1,4 +1,5 @@
 #include "chiaro/core/error.h"
+#include "chiaro/io/exr.h"
 #include "chiaro/io/image_io.h"
 #include "chiaro/io/oiio_loader.h"
 #include "chiaro/io/png_chunks.h"
@@ -472,4 +473,37 @@ TEST(ImageIo, PngIsReadAsOpenImageIoReadsIt) {
         EXPECT_NE(what.find("bad.png: "), std::string::npos) << what;
         EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
+}
+
+// Named float channels (PRT transfer maps): written and read back bit for bit with their
+// names and string attributes; a truncated file or another format is one IoError.
+TEST(ImageIo, NamedExrChannelsRoundTripAndBadFilesAreErrors) {
+    const auto dir = chiaro::testing::tempDir("exr_channels");
+    ExrChannels c;
+    for (int k = 0; k < 3; ++k) {
+        c.names.push_back(fmt::format("T{:02d}", k));
+        Image m(5, 3, 1);
+        for (std::size_t i = 0; i < m.pixelCount(); ++i) m.data()[i] = float(k) + 0.1f * float(i);
+        c.channels.push_back(std::move(m));
+    }
+    c.attributes["chiaroPrt"] = "order=3 kind=shadowed\nline two";
+    const fs::path path = dir / "maps.exr";
+    writeExrChannels(path, c);
+    const ExrChannels back = readExrChannels(path);
+    ASSERT_EQ(back.names, c.names);
+    for (int k = 0; k < 3; ++k)
+        for (std::size_t i = 0; i < 15; ++i)
+            ASSERT_EQ(back.channels[std::size_t(k)].data()[i], c.channels[std::size_t(k)].data()[i]);
+    EXPECT_EQ(back.attributes.at("chiaroPrt"), c.attributes.at("chiaroPrt"));
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    std::ofstream(dir / "cut.exr", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    EXPECT_THROW(readExrChannels(dir / "cut.exr"), IoError);
+    std::ofstream(dir / "text.exr") << "not an exr";
+    EXPECT_THROW(readExrChannels(dir / "text.exr"), IoError);
+    EXPECT_THROW(readExrChannels(dir / "missing.exr"), IoError);
+    EXPECT_THROW(readExrChannels(path, 10), IoError); // more pixels than allowed
 }
