@@ -292,6 +292,14 @@ oiiotool "$oa/cornell-direct.png" "$oa/cornell-indirect.png" --mosaic:pad=4 2x1 
   --stats-json "$oa/prt-bake.json"
 "$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-courtyard.png" --environment "$worlds/courtyard.exr" \
   --frames 8 --size 480x270 --stats-json "$oa/prt-render.json"
+# PRT per texel: transfer maps of the same rays, rendered per pixel beside the per-vertex bake.
+"$chiaro" -q prt bake builtin:demo -o "$oa/demo_maps.exr" --resolution 256 --samples 512 --bounces 2
+"$chiaro" -q prt render "$oa/demo_maps.exr" --mesh builtin:demo -o "$oa/prt-maps.png" \
+  --environment "$worlds/courtyard.exr" --size 480x270
+"$chiaro" -q prt render "$oa/demo_prt.ply" -o "$oa/prt-vertex.png" --environment "$worlds/courtyard.exr" --size 480x270
+label "$oa/prt-vertex.png" "PRT per vertex"
+label "$oa/prt-maps.png" "PRT per texel (256x256 maps)"
+oiiotool "$oa/prt-vertex.png" "$oa/prt-maps.png" --mosaic:pad=4 2x1 -o "$oa/prt-maps-sheet.png"
 tiles=()
 for f in 0 1 2 3 4 5 6 7; do
   label "$oa/prt-courtyard_000$f.png" "environment turned $((f * 45)) degrees"
@@ -300,4 +308,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-maps-sheet.png, prt-eval-courtyard.txt)"
