@@ -342,13 +342,13 @@ int runRender(const PrtCommand::Options& o, const Logger& log, bool quiet) {
                                    : fmt::format("has {} transfer properties t0..; a PRT bake has "
                                                  "9 (order 3) or 16 (order 4)",
                                                  transfer.count));
-    if (mesh.triangleCount() == 0) throw IoError(o.input, "has no faces");
+    const std::string meshFile = perTexel ? o.mesh : o.input;
+    if (mesh.triangleCount() == 0) throw IoError(meshFile, "has no faces");
     for (float v : transfer.values)
         if (!std::isfinite(v)) throw IoError(o.input, "has a transfer value that is not finite");
-    if (mesh.triangleCount() == 0) throw IoError(perTexel ? o.mesh : o.input, "has no faces");
     for (const glm::vec3& p : mesh.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw IoError(o.input, "has a vertex position that is not finite");
+            throw IoError(meshFile, "has a vertex position that is not finite");
     const int order = transfer.count == 9 ? 3 : 4;
     const auto info = bakeInfo(report.comments);
     if (!albedo) { // the bake's albedo: its interreflections were computed with it

@@ -3,6 +3,7 @@
 #include "chiaro/core/error.h"
 
 #include <chrono>
+#include <fmt/format.h>
 #include <glm/vec4.hpp>
 
 namespace chiaro::render {
@@ -23,6 +24,13 @@ DiskAoPass::DiskAoPass()
 void DiskAoPass::upload(const DiskElements& e) const {
     const std::size_t n = e.size();
     if (n > std::size_t(1) << 26) throw Error("disk AO: more than 64M elements");
+    // One invocation per element in groups of 64 (the tree) or 128 (the brute force), along x.
+    GLint groups = 65535;
+    glGetIntegeri_v(GL_MAX_COMPUTE_WORK_GROUP_COUNT, 0, &groups);
+    if ((n + 63) / 64 > std::size_t(groups))
+        throw Error(fmt::format("disk AO on the GPU: {} elements is more than this driver "
+                                "dispatches ({} work groups of 64); use the CPU (--ao disks)",
+                                n, groups));
     std::vector<glm::vec4> packed(2 * n);
     for (std::size_t i = 0; i < n; ++i) {
         packed[2 * i] = glm::vec4(e.positions[i], e.areas[i] * kInvPi);

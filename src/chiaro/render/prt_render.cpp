@@ -125,6 +125,9 @@ PrtRenderer::PrtRenderer(const Mesh& mesh, const PrtMaps& maps)
         glTextureSubImage3D(m_maps.id(), 0, 0, 0, l, W, H, 1, GL_RGBA, GL_FLOAT, layer.data());
     }
     glGenerateTextureMipmap(m_maps.id());
+    // Past level 2 a texel averages more than the default padding (4 texels) holds, and the
+    // zeros beyond the islands would darken their edges when the mesh is seen small.
+    glTextureParameteri(m_maps.id(), GL_TEXTURE_MAX_LEVEL, 2);
     m_program = gpu::Program::graphics(gpu::loadShader("passes/prt/prt_map.vert"),
                                        gpu::loadShader("passes/prt/prt_map.frag"));
 }

@@ -153,7 +153,10 @@ struct Renderer::Impl {
                                                    target, o.display))
                 .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
-        if (perVertex) graph.keep("gbuffer.baseColor"); // readAo(): its alpha
+        if (o.vertexAo) { // readAo(): the occlusion in the base colour's alpha, where covered
+            graph.keep("gbuffer.baseColor");
+            graph.keep("gbuffer.viewDepth");
+        }
         graph.compile(size);
     }
 
@@ -202,6 +205,8 @@ void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, floa
 
 void Renderer::updateMesh(std::size_t object, const Mesh& mesh) {
     Impl& r = *m;
+    // Checked before anything changes (the GPU mesh checks the counts before its upload).
+    if (!mesh.hasNormals()) throw Error("renderer: updateMesh needs the pose's normals");
     r.scene.updateMesh(object, mesh);
     if (r.vertexAo) r.vertexAo->updateMesh(object, mesh);
     if (r.shadow) r.shadow->invalidate();
@@ -323,7 +328,13 @@ Image Renderer::readHdr() const {
 
 Image Renderer::readAo() const {
     const int W = m->options.width, H = m->options.height, g = m->options.aoGuardBand;
-    if (m->vertexAo) return readCroppedAlpha(m->graph.texture("gbuffer.baseColor"), g, W, H);
+    if (m->vertexAo && m->vertexAo->params()) { // the G-buffer's occlusion; 1 where empty
+        Image ao = readCroppedAlpha(m->graph.texture("gbuffer.baseColor"), g, W, H);
+        const Image depth = readCroppedRed(m->graph.texture("gbuffer.viewDepth"), g, W, H);
+        for (std::size_t i = 0; i < ao.pixelCount(); ++i)
+            if (depth.data()[i] <= 0.0f) ao.data()[i] = 1.0f;
+        return ao;
+    }
     Image out(W, H, 1);
     if (!m->ssao) {
         std::fill(out.data(), out.data() + out.pixelCount(), 1.0f);

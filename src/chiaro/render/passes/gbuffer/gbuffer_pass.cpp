@@ -34,10 +34,10 @@ GBuffer::GBuffer(int width, int height)
            {depth.id(), normal.id(), baseColor.id(), material.id(), emissive.id(), viewDepth.id()});
 }
 
-GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo)
-    : m_program(gpu::Program::graphics(gpu::loadShader("passes/gbuffer/gbuffer.vert"),
-                                       gpu::loadShader("passes/gbuffer/gbuffer.frag"))),
-      m_items(items), m_readsVertexAo(vertexAo) {
+namespace {
+/// The G-buffer's program; with the per-vertex buffer only when asked, after checking that
+/// the driver has vertex-shader storage buffers (GL 4.3+ may have none).
+gpu::Program gbufferProgram(bool vertexAo) {
     if (vertexAo) {
         GLint blocks = 0;
         glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &blocks);
@@ -45,6 +45,15 @@ GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo)
             throw Error("G-buffer: per-vertex AO needs storage buffers in the vertex shader, "
                         "which this GL driver does not have");
     }
+    const std::vector<std::string> defines =
+        vertexAo ? std::vector<std::string>{"CHIARO_VERTEX_AO 1"} : std::vector<std::string>{};
+    return gpu::Program::graphics(gpu::loadShader("passes/gbuffer/gbuffer.vert", defines),
+                                  gpu::loadShader("passes/gbuffer/gbuffer.frag"));
+}
+} // namespace
+
+GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo)
+    : m_program(gbufferProgram(vertexAo)), m_items(items), m_readsVertexAo(vertexAo) {
     GLint alignment = 256;
     glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
     const std::size_t a = std::size_t(std::max(alignment, 1));

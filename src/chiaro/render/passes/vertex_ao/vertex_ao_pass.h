@@ -20,8 +20,9 @@
 // through Embree: every light casts shadows here), then the bounces on the CPU, through the
 // disks' tree (diskIndirectLightTree: no visibility) or gathered with rays
 // (rayIndirectLight: visibility, noise); each element's albedo is its material's base colour × (1 −
-// metallic) (textures are not sampled per vertex; the G-buffer applies the pixel's albedo to what
-// arrives). The work runs on the frames after something moved, and on the first.
+// metallic) × (1 − transmission) (textures are not sampled per vertex; the G-buffer applies the
+// pixel's albedo to what arrives). The work runs on the frames after something moved, and on the
+// first.
 #include "chiaro/ao/disk_light.h"
 #include "chiaro/ao/disks.h"
 #include "chiaro/ao/embree.h"

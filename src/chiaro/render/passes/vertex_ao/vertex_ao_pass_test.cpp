@@ -78,8 +78,13 @@ TEST(VertexAoPass, EveryDrawGetsItsVerticesValues) {
     const Image drawn = drawVertexValues(world, cpu, cam);
     double sum = 0, dark = 0;
     int n = 0;
+    int background = 0;
     for (int y = 0; y < ao.height(); ++y)
         for (int x = 0; x < ao.width(); ++x) {
+            if (drawn.at(x, y, 3) == 0.0f) { // nothing there: open, as screen-space AO's
+                EXPECT_EQ(ao.at(x, y, 0), 1.0f) << x << "," << y;
+                ++background;
+            }
             if (drawn.at(x, y, 3) < 1.0f) continue;
             sum += std::abs(ao.at(x, y, 0) - drawn.at(x, y, 0));
             dark += ao.at(x, y, 0) < 0.7f;
@@ -88,6 +93,7 @@ TEST(VertexAoPass, EveryDrawGetsItsVerticesValues) {
     ASSERT_GT(n, 5000);
     EXPECT_LT(sum / n, 3e-3) << "mean |G-buffer − drawn| over " << n << " pixels";
     EXPECT_GT(dark, 200); // the comparison has teeth: occluded pixels are there
+    EXPECT_GT(background, 1000);
 }
 
 TEST(VertexAoPass, MultipliesTheAmbientOnly) {
@@ -160,6 +166,11 @@ TEST(VertexAoPass, FollowsADeformingMeshAndComputesOnlyWhenItMoves) {
     wrong.positions.pop_back();
     wrong.normals.pop_back();
     EXPECT_THROW(r.updateMesh(0, wrong), Error);
+    Mesh bare = scene.animations[0].pose(0.0f); // no normals: refused before anything changes
+    bare.normals.clear();
+    EXPECT_THROW(r.updateMesh(0, bare), Error);
+    r.render(cam, 1.0f / 30, false);
+    EXPECT_EQ(r.vertexAo()->updates(), 2); // still the arch
     EXPECT_THROW(r.updateMesh(7, arch), Error);
 }
 
