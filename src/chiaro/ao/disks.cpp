@@ -1,6 +1,6 @@
 #include "chiaro/ao/disks.h"
-#include "chiaro/ao/disk_tree_walk.h"
 
+#include "chiaro/ao/disk_tree_walk.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"

@@ -122,6 +122,16 @@ void prtPass(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& params
     });
 }
 
+/// The AO baker's rays for a PRT bake: the same samples, max distance and seed, so band 0 of
+/// a shadowed bake is π · AO · Y0 of the AO bake.
+AoParams aoRaysOf(const PrtParams& params) {
+    AoParams rays;
+    rays.samples = params.samples;
+    rays.maxDistance = params.maxDistance;
+    rays.seed = params.seed;
+    return rays;
+}
+
 } // namespace
 
 PrtBake bakePrt(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& params,
@@ -134,11 +144,7 @@ PrtBake bakePrt(const EmbreeScene& scene, const Mesh& mesh, const PrtParams& par
     const std::vector<std::uint32_t> ids = bakedVertices(mesh);
     std::vector<SurfacePoint> points;
     std::vector<std::uint32_t> seeds;
-    AoParams rays;
-    rays.samples = params.samples;
-    rays.maxDistance = params.maxDistance;
-    rays.seed = params.seed;
-    const AoRayGenerator generator(rays);
+    const AoRayGenerator generator(aoRaysOf(params));
     for (std::uint32_t v : ids) {
         points.push_back({mesh.positions[v], mesh.normals[v], mesh.normals[v]});
         seeds.push_back(generator.seedOf(v));
@@ -185,11 +191,7 @@ PrtMaps bakePrtMaps(const EmbreeScene& scene, const Mesh& mesh, const PrtParams&
                     "or outside [0,1])");
     const int n = params.coefficients();
     const std::size_t stride = std::size_t(n);
-    AoParams rays;
-    rays.samples = params.samples;
-    rays.maxDistance = params.maxDistance;
-    rays.seed = params.seed;
-    const AoRayGenerator generator(rays);
+    const AoRayGenerator generator(aoRaysOf(params));
     std::vector<std::uint32_t> seeds(tp.points.size());
     for (std::size_t i = 0; i < seeds.size(); ++i) seeds[i] = generator.seedOf(tp.texels[i]);
     // With B bounces: the texels' direct transfer, plus one gather of the vertices' transfer

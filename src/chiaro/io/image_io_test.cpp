@@ -493,7 +493,8 @@ TEST(ImageIo, NamedExrChannelsRoundTripAndBadFilesAreErrors) {
     ASSERT_EQ(back.names, c.names);
     for (int k = 0; k < 3; ++k)
         for (std::size_t i = 0; i < 15; ++i)
-            ASSERT_EQ(back.channels[std::size_t(k)].data()[i], c.channels[std::size_t(k)].data()[i]);
+            ASSERT_EQ(back.channels[std::size_t(k)].data()[i],
+                      c.channels[std::size_t(k)].data()[i]);
     EXPECT_EQ(back.attributes.at("chiaroPrt"), c.attributes.at("chiaroPrt"));
     std::string bytes;
     {
