@@ -103,4 +103,37 @@ CHIARO_FN float triangleFormFactor(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c) {
     return abs(sum) * 0.159154943f; // 1 / 2π
 }
 
+// A triangle leaf seen from a point on the surface (a pixel of the G-buffer): the triangles
+// the point lies in front of, their exact form factor; those it lies behind or in the plane
+// of (within `tolerance`: its own triangle, whose polygon formula would count the half plane
+// around the point as 1/2, and float noise on coplanar neighbours) cast nothing.
+CHIARO_FN float triangleOcclusion(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c, vec3 faceNormal,
+                                  float tolerance) {
+    if (dot(faceNormal, p - a) <= tolerance) return 0.0f;
+    return triangleFormFactor(p, n, a, b, c);
+}
+
+// The tree's level of detail (chiaro/ao/disk_tree_walk.h on the CPU, disk_tree_walk.glsl on
+// the GPU): how much of a parent at distance d stands for its subtree: 1 from ε of its radii
+// sqrt(A/π) on, 0 nearer (its children are visited instead), a ramp within ±blendZone of that
+// distance (Hoberock & Jia: no popping as a receiver crosses it). A node holding the receiver
+// (d within the bound of its centres) is always opened.
+CHIARO_FN float diskParentShare(float d, float boundRadius, float areaOverPi, float epsilon,
+                                float blendZone) {
+    if (d <= boundRadius) return 0.0f;
+    float far = epsilon * sqrt(areaOverPi);
+    if (d >= far * (1.0f + blendZone)) return 1.0f;
+    if (d > far * (1.0f - blendZone)) return (d - far * (1.0f - blendZone)) / (2.0f * blendZone * far);
+    return 0.0f;
+}
+
+// The result of passes >= 2 from the last two (chiaro/ao/disks.h's DiskCombine, in order):
+// 0 their mean, 1 0.6 last + 0.4 previous (GPU Gems 2's demo), 2 the weighted minimum
+// 0.7 min + 0.3 max (Hoberock & Jia).
+CHIARO_FN float diskCombine(int mode, float previous, float last) {
+    if (mode == 1) return 0.6f * last + 0.4f * previous;
+    if (mode == 2) return 0.7f * min(last, previous) + 0.3f * max(last, previous);
+    return 0.5f * (last + previous);
+}
+
 #endif

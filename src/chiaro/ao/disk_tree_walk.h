@@ -1,25 +1,24 @@
 #pragma once
 // The walk of a disk tree (disks.h's DiskTree) from one receiver, shared by the tree's AO
 // (vertex disks and triangle leaves) and its indirect light (disk_light.h), in the order the
-// GPU's walk (shaders/passes/disks/disk_ao_tree.comp) keeps too. Internal to chiaro/ao.
+// GPU's walk (shaders/common/disk_tree_walk.glsl) keeps too. Internal to chiaro/ao.
 #include "chiaro/ao/disks.h"
+#include "chiaro/core/glsl.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
 
+namespace chiaro::glsl {
+#include "common/disk_ao.glsl"
+} // namespace chiaro::glsl
+
 namespace chiaro {
 
-/// How much of a parent at distance d stands for its subtree: 1 from ε of its radii
-/// sqrt(A/π) on, 0 nearer (its children are visited instead), a ramp within ±blendZone of
-/// that distance. A node holding the receiver (d within the bound of its centres) is always
-/// opened.
+/// How much of a parent at distance d stands for its subtree (common/disk_ao.glsl's
+/// diskParentShare, which the GPU's walk calls too).
 inline float parentShare(float d, const DiskTree::Node& node, const DiskHierarchyParams& h) {
-    if (d <= node.boundRadius) return 0.0f;
-    const float far = h.epsilon * std::sqrt(node.area * 0.31830988618f);
-    if (d >= far * (1.0f + h.blendZone)) return 1.0f;
-    if (d > far * (1.0f - h.blendZone))
-        return (d - far * (1.0f - h.blendZone)) / (2.0f * h.blendZone * far);
-    return 0.0f;
+    return glsl::diskParentShare(d, node.boundRadius, node.area * 0.31830988618f, h.epsilon,
+                                 h.blendZone);
 }
 
 /// Calls `use(node, share)` for every node that stands for part of the scene seen from p:

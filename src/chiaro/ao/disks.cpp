@@ -89,20 +89,8 @@ std::vector<float> combineDiskPasses(const DiskAoParams& params, std::span<const
                                      std::span<const float> last) {
     if (previous.size() != last.size()) throw std::logic_error("combineDiskPasses: sizes differ");
     std::vector<float> out(last.size());
-    for (std::size_t i = 0; i < out.size(); ++i) {
-        const float a = last[i], b = previous[i];
-        switch (params.combine) {
-        case DiskCombine::Mean:
-            out[i] = 0.5f * (a + b);
-            break;
-        case DiskCombine::Blend:
-            out[i] = 0.6f * a + 0.4f * b;
-            break;
-        case DiskCombine::WeightedMinimum:
-            out[i] = 0.7f * std::min(a, b) + 0.3f * std::max(a, b);
-            break;
-        }
-    }
+    for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = glsl::diskCombine(int(params.combine), previous[i], last[i]);
     return out;
 }
 
@@ -259,6 +247,70 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
         passes, bentNormals, progress);
 }
 
+DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh) {
+    const std::size_t m = mesh.triangleCount();
+    DiskTriangleTree t;
+    t.faces.positions.resize(m);
+    t.faces.normals.resize(m);
+    t.faces.areas.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
+        const glm::uvec3 f = mesh.triangles[i];
+        const glm::vec3 a = mesh.positions[f.x], b = mesh.positions[f.y], c = mesh.positions[f.z];
+        const glm::vec3 cross = glm::cross(b - a, c - a);
+        const float len = glm::length(cross);
+        t.faces.positions[i] = (a + b + c) / 3.0f;
+        t.faces.normals[i] = len > 0.0f ? cross / len : glm::vec3(0.0f);
+        t.faces.areas[i] = 0.5f * len;
+    }
+    t.tree = buildDiskTree(t.faces);
+    return t;
+}
+
+void diskTriangleWeights(const Mesh& mesh, const DiskTriangleTree& t,
+                         std::span<const float> vertexWeights, std::vector<float>& nodeWeights) {
+    std::vector<float> faceWeight(mesh.triangleCount());
+    for (std::size_t i = 0; i < faceWeight.size(); ++i) {
+        const glm::uvec3 f = mesh.triangles[i];
+        faceWeight[i] = (vertexWeights[f.x] + vertexWeights[f.y] + vertexWeights[f.z]) / 3.0f;
+    }
+    diskTreeWeights(t.tree, faceWeight, nodeWeights);
+}
+
+namespace {
+
+// The occlusion at p (normal n) through the triangle tree, each node weighted by `weight`
+// (null: 1). `vertex`: p is that vertex, whose own triangles cast nothing; -1: p is a point on
+// the surface, and the triangles whose plane it lies in (within `slack` plus a thousandth of
+// their size) cast nothing. `away` (when given) gets Σ t v̂ for the bent normal.
+float triangleTreeOcclusion(const Mesh& mesh, const DiskTriangleTree& t, const float* weight,
+                            DiskTerm kind, const DiskHierarchyParams& h, glm::vec3 p, glm::vec3 n,
+                            long vertex, float slack, glm::vec3* away) {
+    float occlusion = 0.0f;
+    auto add = [&](float x, glm::vec3 v) {
+        occlusion += x;
+        if (away && x > 0.0f && glm::dot(v, v) > 0.0f) *away += x * glm::normalize(v);
+    };
+    walkDiskTree(t.tree, p, h, [&](int i, float share) {
+        const DiskTree::Node& node = t.tree.nodes[std::size_t(i)];
+        const glm::vec3 v = node.position - p;
+        const float w = weight ? share * weight[std::size_t(i)] : share;
+        if (node.element < 0) {
+            add(w * term(kind, v, n, node.normal, node.area), v);
+            return;
+        }
+        // A triangle: exact, when p is in front of it and not one of its corners.
+        const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
+        if (vertex >= 0 && (f.x == vertex || f.y == vertex || f.z == vertex)) return;
+        const float tolerance = vertex >= 0 ? 0.0f : slack + 1e-3f * std::sqrt(node.area);
+        add(w * glsl::triangleOcclusion(p, n, mesh.positions[f.x], mesh.positions[f.y],
+                                        mesh.positions[f.z], node.normal, tolerance),
+            v);
+    });
+    return occlusion;
+}
+
+} // namespace
+
 std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
                                    const DiskHierarchyParams& h,
                                    std::vector<std::vector<float>>* passes,
@@ -266,64 +318,65 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
     params.validate();
     h.validate();
     const DiskElements receivers = diskElements(mesh);
-    const std::size_t n = receivers.size(), m = mesh.triangleCount();
-    DiskElements faces; // one element per triangle: the tree's leaves
-    faces.positions.resize(m);
-    faces.normals.resize(m);
-    faces.areas.resize(m);
-    for (std::size_t t = 0; t < m; ++t) {
-        const glm::uvec3 f = mesh.triangles[t];
-        const glm::vec3 a = mesh.positions[f.x], b = mesh.positions[f.y], c = mesh.positions[f.z];
-        const glm::vec3 cross = glm::cross(b - a, c - a);
-        const float len = glm::length(cross);
-        faces.positions[t] = (a + b + c) / 3.0f;
-        faces.normals[t] = len > 0.0f ? cross / len : glm::vec3(0.0f);
-        faces.areas[t] = 0.5f * len;
-    }
-    const DiskTree tree = buildDiskTree(faces);
-    const std::vector<DiskTree::Node>& nodes = tree.nodes;
-    std::vector<float> nodeWeight(nodes.size(), 1.0f), faceWeight(m, 1.0f);
+    const std::size_t n = receivers.size();
+    const DiskTriangleTree t = buildDiskTriangleTree(mesh);
+    std::vector<float> nodeWeight(t.tree.nodes.size(), 1.0f);
     return runPasses(
         n, params,
         [&](const float* weights, float* out, glm::vec3* bent) {
-            if (weights) {
-                for (std::size_t t = 0; t < m; ++t) {
-                    const glm::uvec3 f = mesh.triangles[t];
-                    faceWeight[t] = (weights[f.x] + weights[f.y] + weights[f.z]) / 3.0f;
-                }
-                diskTreeWeights(tree, faceWeight, nodeWeight);
-            }
+            if (weights)
+                diskTriangleWeights(mesh, t, std::span<const float>(weights, n), nodeWeight);
             parallelFor(n, [&](std::size_t r) {
-                const glm::vec3 p = receivers.positions[r], nr = receivers.normals[r];
-                float occlusion = 0.0f;
+                const glm::vec3 nr = receivers.normals[r];
                 glm::vec3 away(0.0f); // Σ t v̂
-                auto add = [&](float t, glm::vec3 v) {
-                    occlusion += t;
-                    if (bent && t > 0.0f && glm::dot(v, v) > 0.0f) away += t * glm::normalize(v);
-                };
-                walkDiskTree(tree, p, h, [&](int i, float share) {
-                    const DiskTree::Node& node = nodes[std::size_t(i)];
-                    const glm::vec3 v = node.position - p;
-                    const float w = share * nodeWeight[std::size_t(i)];
-                    if (node.element < 0) {
-                        add(w * term(params.term, v, nr, node.normal, node.area), v);
-                        return;
-                    }
-                    // A triangle: exact, when p is in front of it and not one of its corners.
-                    const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
-                    if (f.x == r || f.y == r || f.z == r) return;
-                    const glm::vec3 a = mesh.positions[f.x];
-                    if (glm::dot(node.normal, p - a) <= 0.0f) return;
-                    add(w * glsl::triangleFormFactor(p, nr, a, mesh.positions[f.y],
-                                                     mesh.positions[f.z]),
-                        v);
-                });
+                const float occlusion = triangleTreeOcclusion(
+                    mesh, t, nodeWeight.data(), params.term, h, receivers.positions[r], nr, long(r),
+                    0.0f, bent ? &away : nullptr);
                 out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);
                 if (bent) bent[r] = bentNormal(nr, away);
                 if (progress) progress->add(1);
             });
         },
         passes, bentNormals, progress);
+}
+
+std::vector<float> diskAoTrianglesAt(const Mesh& mesh, const DiskAoParams& params,
+                                     const DiskHierarchyParams& h,
+                                     std::span<const glm::vec3> points,
+                                     std::span<const glm::vec3> normals, float slack) {
+    params.validate();
+    h.validate();
+    if (points.size() != normals.size())
+        throw std::logic_error("diskAoTrianglesAt: points and normals differ in count");
+    const DiskTriangleTree t = buildDiskTriangleTree(mesh);
+    const std::size_t nodes = t.tree.nodes.size();
+    std::vector<float> last(nodes, 1.0f), previous(nodes, 1.0f);
+    if (params.passes > 1) {
+        // The vertices' passes 1 .. k − 1 weigh the points' pass k (and k − 1).
+        DiskAoParams vertexPasses = params;
+        vertexPasses.passes = params.passes - 1;
+        std::vector<std::vector<float>> values;
+        diskAoTriangles(mesh, vertexPasses, h, &values);
+        diskTriangleWeights(mesh, t, values.back(), last);
+        if (values.size() >= 2) diskTriangleWeights(mesh, t, values[values.size() - 2], previous);
+    }
+    std::vector<float> out(points.size());
+    parallelFor(points.size(), [&](std::size_t i) {
+        const float a =
+            std::clamp(1.0f - triangleTreeOcclusion(mesh, t, last.data(), params.term, h, points[i],
+                                                    normals[i], -1, slack, nullptr),
+                       0.0f, 1.0f);
+        if (params.passes == 1) {
+            out[i] = a;
+            return;
+        }
+        const float b =
+            std::clamp(1.0f - triangleTreeOcclusion(mesh, t, previous.data(), params.term, h,
+                                                    points[i], normals[i], -1, slack, nullptr),
+                       0.0f, 1.0f);
+        out[i] = glsl::diskCombine(int(params.combine), b, a);
+    });
+    return out;
 }
 
 } // namespace chiaro

@@ -155,4 +155,32 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
                                    std::vector<glm::vec3>* bentNormals = nullptr,
                                    ProgressBar* progress = nullptr);
 
+/// The triangles of a mesh as the leaves of a disk tree (diskAoTriangles' tree, and the
+/// per-pixel pass's, render/passes/disk_pixel_ao): one element per triangle (centroid,
+/// area, unit face normal; element i is triangle i).
+struct DiskTriangleTree {
+    DiskElements faces;
+    DiskTree tree;
+};
+DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh);
+
+/// The node weights of a pass k > 1 of the triangle tree from the vertices' accessibility
+/// in pass k − 1: each triangle the mean of its corners', a parent the area-weighted mean
+/// of its children's (diskTreeWeights).
+void diskTriangleWeights(const Mesh& mesh, const DiskTriangleTree& tree,
+                         std::span<const float> vertexWeights, std::vector<float>& nodeWeights);
+
+/// The per-pixel evaluation (Hoberock & Jia 2007, GPU Gems 3 ch. 12): diskAoTriangles'
+/// accessibility at arbitrary points of the surface (`points`, unit `normals`: a G-buffer's
+/// pixels), the CPU reference of the GPU pass (render/passes/disk_pixel_ao). The vertices
+/// run passes 1 .. k − 1 (diskAoTriangles), whose accessibility weighs the triangles seen
+/// from the points in pass k; with k ≥ 2 the points' passes k − 1 and k are combined as
+/// `params.combine` says. A point casts nothing on itself: the triangles whose plane it lies
+/// in, within `slack` (world units: the position's float noise) plus a thousandth of their
+/// size, are skipped, as are those it lies behind.
+std::vector<float> diskAoTrianglesAt(const Mesh& mesh, const DiskAoParams& params,
+                                     const DiskHierarchyParams& hierarchy,
+                                     std::span<const glm::vec3> points,
+                                     std::span<const glm::vec3> normals, float slack = 0.0f);
+
 } // namespace chiaro

@@ -379,3 +379,37 @@ TEST(DiskAo, TriangleLeavesOnATorusAgreeWithTheRayTracer) {
     p.passes = 2;
     EXPECT_LE(rmse(diskAoTriangles(m, p), reference.ao), 0.03);
 }
+
+// The per-pixel evaluation at the vertices is the per-vertex one (the own triangles skipped
+// by their plane instead of their index), in one pass and in two.
+TEST(DiskAo, ThePerPointEvaluationAtTheVerticesIsThePerVertexOne) {
+    Mesh m = makeTorus({0, 0, 0}, 2.0f, 0.7f, 24);
+    m.append(makeQuad({-4, -0.8f, 4}, {8, 0, 0}, {0, 0, -8}, 6));
+    const DiskElements e = diskElements(m);
+    for (int passes : {1, 2, 3}) {
+        DiskAoParams p;
+        p.passes = passes;
+        const std::vector<float> atVertices = diskAoTriangles(m, p);
+        const std::vector<float> atPoints = diskAoTrianglesAt(m, p, {}, e.positions, e.normals);
+        ASSERT_EQ(atPoints.size(), atVertices.size());
+        EXPECT_LE(rmse(atPoints, atVertices), 1e-4) << passes;
+    }
+}
+
+// A point inside a floor triangle (not a vertex) under a sphere: 1 − (r/h)², as for a vertex.
+// Its own triangle, whose polygon formula would count the half plane around it, casts nothing
+// (without the plane test the point would be about 0.5 darker).
+TEST(DiskAo, APointInsideAFloorTriangleUnderASphereGetsTheClosedForm) {
+    for (float h : {1.5f, 2.0f, 4.0f}) {
+        Mesh m = makeSphere({0.31f, h, 0.17f}, 1.0f, 48);
+        m.append(makeQuad({-6, 0, 6}, {12, 0, 0}, {0, 0, -12}, 4));
+        const glm::vec3 point(0.31f, 0, 0.17f), up(0, 1, 0);
+        const float k = 1.0f / h;
+        const std::vector<float> ao = diskAoTrianglesAt(m, {}, {}, {&point, 1}, {&up, 1}, 1e-6f);
+        EXPECT_NEAR(ao[0], 1 - k * k, 0.015) << h;
+    }
+    // Away from the sphere the floor is open.
+    Mesh m = makeQuad({-6, 0, 6}, {12, 0, 0}, {0, 0, -12}, 4);
+    const glm::vec3 point(0.31f, 0, 0.17f), up(0, 1, 0);
+    EXPECT_NEAR(diskAoTrianglesAt(m, {}, {}, {&point, 1}, {&up, 1})[0], 1.0f, 1e-6);
+}
