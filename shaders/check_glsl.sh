@@ -73,6 +73,9 @@ void main() {
     HemicubeTexel ht = hemicubeTexel(70, 8);
     v[17] = vec4(hemicubeTexelWeight(ht.face, ht.i, ht.j, 8), float(hemicubeOpen(2.0, 1.0)),
                  vec2(ht.block)) + vec4(hemicubeTexelDirection(ht.face, ht.i, ht.j, 8), 0.0);
+    v[18] = vec4(triangleOcclusion(c, normalize(c), c + 1.0, c.yzx + 2.0, c.zxy + 3.0, -normalize(c), 1e-4, 2.0),
+                 triangleFormFactor(c, normalize(c), c + 1.0, c.yzx + 2.0, c.zxy + 3.0),
+                 diskParentShare(2.0, 0.5, 0.1, 8.0, 0.1), diskCombine(2, 0.3, 0.6));
 }
 GLSL
 } >"$work/shared.comp"

@@ -16,6 +16,7 @@
 #include "cli_util.h"
 #include "render_setup.h"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <glm/trigonometric.hpp>
@@ -259,6 +260,12 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                         v->indirect() ? (v->params() ? " and indirect light" : "indirect light")
                                       : " AO",
                         v->vertexCount(), vertexAoMs / o.frames, v->updates());
+        if (const render::DiskPixelAoPass* d = renderer.diskPixelAo())
+            std::printf("disks-pixel over %zu triangles, per pixel on the %s: %.2f ms of CPU for "
+                        "the last tree (%d built)%s\n",
+                        d->leaves(), d->onCpu() ? "CPU (a software GL driver)" : "GPU",
+                        d->lastTreeMs(), d->treeUpdates(),
+                        d->onCpu() ? "; the diskPixelAo pass's time above is the CPU's work" : "");
         const render::HdrTraffic traffic = renderer.hdrTraffic();
         const render::HdrTarget& target = renderer.hdrTarget();
         std::string readers;
@@ -311,6 +318,16 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
                 {"indirect_bounces", v->indirect() ? json(v->indirect()->light.bounces) : json()},
                 {"computations", v->updates()},
                 {"cpu_ms_per_frame", vertexAoMs / o.frames}};
+        if (const render::DiskPixelAoPass* d = renderer.diskPixelAo())
+            j["pixel_ao"] = {{"method", "disks-pixel"},
+                             {"triangles", d->leaves()},
+                             {"passes", d->params().passes},
+                             {"max_distance", std::isinf(d->params().maxDistance)
+                                                  ? json()
+                                                  : json(d->params().maxDistance)},
+                             {"on", d->onCpu() ? "cpu" : "gpu"},
+                             {"trees", d->treeUpdates()},
+                             {"last_tree_cpu_ms", d->lastTreeMs()}};
         outputs.write(statsFile, [&](const fs::path& p) { writeText(p, j.dump(2) + "\n"); });
     }
     outputs.commit();

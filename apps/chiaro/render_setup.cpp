@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <glm/vector_relational.hpp>
+#include <limits>
 
 namespace fs = std::filesystem;
 
@@ -154,7 +156,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "--ao-* options), or object-space per vertex, Bunnell's disks recomputed "
                     "whenever a mesh moves (disks: their tree on the CPU; disks-gpu: the tree "
                     "walked on the GPU): no halos and nothing lost off screen, but only as "
-                    "fine as the mesh (builtin:deforming animates over --frames)")
+                    "fine as the mesh (builtin:deforming animates over --frames); or "
+                    "disks-pixel: the same disks per pixel on the GPU, the near triangles "
+                    "exact (Hoberock & Jia's high-quality preset), sharp at contacts")
         ->check(CLI::IsMember(aoMethods))
         ->capture_default_str();
     cmd->add_option("--disk-passes", o.diskPasses,
@@ -174,9 +178,24 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("--indirect-samples", o.indirectSamples,
                     "--indirect rays: rays per vertex and bounce (1..65536)")
         ->capture_default_str();
+    cmd->add_option("--disk-max-distance", o.diskMaxDistance,
+                    "--ao disks*: occluders farther away (world units) cast nothing, as "
+                    "ao bake's --max-distance: a number, inf, or auto: inf when the camera is "
+                    "outside the scene's bounds (a mesh seen from outside), the screen-space "
+                    "AO's default radius inside them (an interior, such as the builtin room, "
+                    "is all occluded at an unlimited distance)")
+        ->capture_default_str();
+    cmd->add_option("--disk-execution", o.diskExecution,
+                    "--ao disks-pixel: where the per-pixel step runs: gpu (a compute shader), "
+                    "cpu (the same formula in C++: the G-buffer read back, the AO uploaded), or "
+                    "auto: the CPU under a software GL driver such as llvmpipe, where it is "
+                    "about 20x faster than the shader")
+        ->check(CLI::IsMember({"auto", "gpu", "cpu"}))
+        ->capture_default_str();
     cmd->add_flag("--triangle-leaves", o.triangleLeaves,
                   "--ao disks: the high-quality preset, the tree's leaves the triangles with "
-                  "their exact form factor (contact lines and coarse meshes right)");
+                  "their exact form factor (contact lines and coarse meshes right; "
+                  "disks-pixel always has them)");
     cmd->add_option("--ao-guard-band", o.aoGuardBand,
                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
         ->capture_default_str();
@@ -299,7 +318,23 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
             throw UsageError(
                 fmt::format("--disk-passes must be within 1..8 (got {})", o.diskPasses));
         v.disks.passes = o.diskPasses;
+        if (o.diskMaxDistance == "inf")
+            v.disks.maxDistance = std::numeric_limits<float>::infinity();
+        else if (o.diskMaxDistance != "auto") {
+            const double d = parseNumber("--disk-max-distance", o.diskMaxDistance);
+            if (!(d > 0) || !std::isfinite(d))
+                throw UsageError(
+                    fmt::format("--disk-max-distance must be positive, inf or auto (got {})",
+                                o.diskMaxDistance));
+            v.disks.maxDistance = float(d);
+        }
         v.triangleLeaves = o.triangleLeaves;
+        v.pixelExecution = o.diskExecution == "gpu"   ? render::DiskPixelExecution::Gpu
+                           : o.diskExecution == "cpu" ? render::DiskPixelExecution::Cpu
+                                                      : render::DiskPixelExecution::Auto;
+        if (o.given("--disk-execution") && v.method != render::VertexAoMethod::DiskPixel)
+            throw UsageError("--disk-execution is for --ao disks-pixel (the per-vertex disks "
+                             "run where --ao says)");
         if (o.triangleLeaves && v.method == render::VertexAoMethod::DiskGpu)
             throw UsageError("--triangle-leaves is computed on the CPU: use --ao disks");
         ro.vertexAo = v;
@@ -328,9 +363,14 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
                                      o.given("--indirect-bounces") ? "--indirect-bounces"
                                                                    : "--indirect-samples"));
     }
-    if (!o.vertexAo() && (o.given("--disk-passes") || o.triangleLeaves)) {
+    if (!o.vertexAo() && (o.given("--disk-passes") || o.triangleLeaves ||
+                          o.given("--disk-max-distance") || o.given("--disk-execution"))) {
         throw UsageError(o.triangleLeaves ? "--triangle-leaves is for --ao disks"
-                                          : "--disk-passes is for --ao disks or disks-gpu");
+                         : o.given("--disk-passes")
+                             ? "--disk-passes is for --ao disks, disks-gpu or disks-pixel"
+                         : o.given("--disk-max-distance")
+                             ? "--disk-max-distance is for --ao disks, disks-gpu or disks-pixel"
+                             : "--disk-execution is for --ao disks-pixel");
     }
     applyTunables(o, ro);
     { // every option is checked before the scene is read; the AO radius's default needs the
@@ -482,13 +522,58 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
     }
     if (o.given("--ambient")) scene.ambient = glm::vec3(float(o.ambient));
     if (o.given("--ambient-ground")) scene.groundAmbient = glm::vec3(float(o.groundAmbient));
+    if (!o.camera.empty()) {
+        const std::vector<float> c = parseList("--camera", o.camera);
+        Camera cam;
+        cam.eye = {c[0], c[1], c[2]};
+        cam.target = {c[3], c[4], c[5]};
+        cam.up = {c[6], c[7], c[8]};
+        cam.fovYDegrees = c[9];
+        cam.width = ro.width;
+        cam.height = ro.height;
+        cam.validate();
+        setup.camera = cam;
+    }
     if (o.vertexAo()) {
-        std::size_t vertices = 0;
+        std::size_t vertices = 0, triangles = 0;
         for (const auto& obj : scene.objects)
-            if (obj.mesh.triangleCount() > 0) vertices += obj.mesh.vertexCount();
-        log.info("AO: {} per vertex{}, {} pass(es), over {} vertices{}", o.ao,
-                 o.triangleLeaves ? " with triangle leaves" : "", o.diskPasses, vertices,
-                 scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
+            if (obj.mesh.triangleCount() > 0) {
+                vertices += obj.mesh.vertexCount();
+                triangles += obj.mesh.triangleCount();
+            }
+        float& maxDistance = ro.vertexAo->disks.maxDistance;
+        std::string why;
+        if (o.diskMaxDistance == "auto") {
+            // An interior is all occluded at an unlimited distance: from inside the scene's
+            // bounds, only what is near occludes, as screen-space AO's radius says.
+            const Bounds b = scene.bounds();
+            const std::optional<Camera> cam = setup.camera ? setup.camera : scene.camera;
+            const glm::vec3 eye =
+                cam ? cam->eye : (scene.path.empty() ? b.hi + 1.0f : scene.path[0].first);
+            const bool inside = !b.empty() && glm::all(glm::greaterThan(eye, b.lo)) &&
+                                glm::all(glm::lessThan(eye, b.hi));
+            maxDistance = inside ? defaultAoRadius(setup.subject, scene.unitsAreMetres)
+                                 : std::numeric_limits<float>::infinity();
+            why = inside ? " (auto: the camera is inside the scene)" : " (auto)";
+        }
+        const std::string reach = std::isinf(maxDistance)
+                                      ? "the whole scene occludes"
+                                      : fmt::format("occluders within {:.3g}", maxDistance);
+        if (ro.vertexAo->method == render::VertexAoMethod::DiskPixel)
+            log.info("AO: disks-pixel, per pixel through the tree of {} triangles (on the {}), "
+                     "{} pass(es), {}{}{}",
+                     triangles,
+                     o.diskExecution == "auto" ? "CPU under a software GL driver, else the GPU"
+                                               : o.diskExecution,
+                     o.diskPasses, reach, why,
+                     scene.animations.empty() ? ""
+                                              : " (the tree rebuilt every frame: the mesh "
+                                                "deforms)");
+        else
+            log.info("AO: {} per vertex{}, {} pass(es), over {} vertices, {}{}{}", o.ao,
+                     o.triangleLeaves ? " with triangle leaves" : "", o.diskPasses, vertices, reach,
+                     why,
+                     scene.animations.empty() ? "" : " (recomputed every frame: the mesh deforms)");
     }
     if (ro.indirect) {
         if (scene.lights.empty())
@@ -508,18 +593,6 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         applyTunables(o, ro);
         log.info("AO: {} radius {:.3g}, guard band {} px", o.ao, ro.ssao->radius, ro.aoGuardBand);
         ro.validate();
-    }
-    if (!o.camera.empty()) {
-        const std::vector<float> c = parseList("--camera", o.camera);
-        Camera cam;
-        cam.eye = {c[0], c[1], c[2]};
-        cam.target = {c[3], c[4], c[5]};
-        cam.up = {c[6], c[7], c[8]};
-        cam.fovYDegrees = c[9];
-        cam.width = ro.width;
-        cam.height = ro.height;
-        cam.validate();
-        setup.camera = cam;
     }
     return setup;
 }

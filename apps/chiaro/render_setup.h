@@ -40,9 +40,13 @@ struct RenderSetupOptions {
     bool noPreExposure = false;
     std::string ao = "none"; ///< none, an SSAO method, or an object-space one (disks, disks-gpu)
     int aoGuardBand = 0;
-    int diskPasses = 1;            ///< --ao disks*: passes (DiskAoParams::passes)
-    bool triangleLeaves = false;   ///< --ao disks: the tree's leaves the triangles, exact
-    std::string indirect = "none"; ///< none | disks | rays
+    int diskPasses = 1;          ///< --ao disks*: passes (DiskAoParams::passes)
+    bool triangleLeaves = false; ///< --ao disks: the tree's leaves the triangles, exact
+    /// --ao disks*: occluders' max distance, "auto" (unlimited from outside the scene, the
+    /// AO radius inside: an interior), "inf" or world units
+    std::string diskMaxDistance = "auto";
+    std::string diskExecution = "auto"; ///< --ao disks-pixel: auto, gpu or cpu
+    std::string indirect = "none";      ///< none | disks | rays
     int indirectBounces = 1, indirectSamples = 64;
     SsaoOptions ssao;
     /// The passes' tunables (render::renderParameters()), by name, as given.

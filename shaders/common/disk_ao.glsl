@@ -57,12 +57,30 @@ CHIARO_FN float diskLightTransfer(vec3 v, vec3 receiverNormal, vec3 emitterNorma
     return areaOverPi * cosE * cosR / (d2 + areaOverPi);
 }
 
+// Lambert's formula for a convex polygon of `m` corners `poly` (relative to the receiver, all
+// on or above its tangent plane): F = (1/2π) |Σ_i θ_i n·ĝ_i|, θ_i the angle between the
+// directions to consecutive corners and ĝ_i the normal of the plane they span. The arrays
+// are as small as each caller can make them: GPUs without real local memory (llvmpipe) pay
+// for every element.
+#define CHIARO_LAMBERT_SUM(poly, m, n, result)                                                   \
+    {                                                                                            \
+        float sum_ = 0.0f;                                                                       \
+        for (int i = 0; i < m; ++i) {                                                            \
+            int j = i + 1 == m ? 0 : i + 1;                                                      \
+            if (dot(poly[i], poly[i]) <= 1e-14f || dot(poly[j], poly[j]) <= 1e-14f) continue;    \
+            vec3 ri = normalize(poly[i]), rj = normalize(poly[j]);                               \
+            vec3 g = cross(ri, rj);                                                              \
+            float len = length(g);                                                               \
+            if (len > 1e-7f) sum_ += atan(len, dot(ri, rj)) * dot(n, g) / len;                   \
+        }                                                                                        \
+        result = abs(sum_) * 0.159154943f; /* 1 / 2π */                                          \
+    }
+
 // The exact form factor of a triangle (a, b, c) seen from the point p of normal n, unoccluded
 // (Hoberock & Jia 2007's leaves, GPU Gems 3 ch. 12): the part of it above p's tangent plane
-// (the triangle clipped there, at most 4 vertices), then Lambert's polygon formula
-// F = (1/2π) |Σ_i θ_i n·ĝ_i|, θ_i the angle between the directions to consecutive corners
-// and ĝ_i the normal of the plane they span. A triangle touching p (p a corner, or within a
-// thousandth of its size of one) gives 0: at p it lies in the tangent plane.
+// (the triangle clipped there, at most 4 vertices), then Lambert's polygon formula. A
+// triangle touching p (p a corner, or within a thousandth of its size of one) gives 0: at p
+// it lies in the tangent plane.
 CHIARO_FN float triangleFormFactor(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c) {
     vec3 v[3];
     v[0] = a - p;
@@ -91,16 +109,83 @@ CHIARO_FN float triangleFormFactor(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c) {
         }
     }
     if (m < 3) return 0.0f;
-    float sum = 0.0f;
+    float f = 0.0f;
+    CHIARO_LAMBERT_SUM(poly, m, n, f)
+    return f;
+}
+
+// The same for the part of the triangle within `maxDistance` of p (the ray tracer's max
+// distance: occluders farther away cast nothing), for p in front of the triangle's plane
+// (unit normal `faceNormal`) at height h: the plane cuts the sphere of radius D about p in a
+// disk of radius sqrt(D² − h²) about p's foot; the triangle is clipped to it (an octagon of
+// the disk's area, Sutherland–Hodgman: at most 11 corners), then to p's horizon, then
+// Lambert's formula. Where cutting by the centre would make a large wall count whole or not
+// at all, this counts the part a ray tracer with that max distance sees.
+CHIARO_CONST int kDiskClipped = 11; // 3 corners + one per side of the octagon
+CHIARO_FN float triangleFormFactorWithin(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c,
+                                         vec3 faceNormal, float maxDistance) {
+    vec3 va = a - p, vb = b - p, vc = c - p;
+    float d2 = maxDistance * maxDistance;
+    if (dot(va, va) <= d2 && dot(vb, vb) <= d2 && dot(vc, vc) <= d2)
+        return triangleFormFactor(p, n, a, b, c);
+    float h = abs(dot(faceNormal, va)); // p's distance to the plane
+    if (h >= maxDistance) return 0.0f;
+    // The plane's 2-D frame about the foot of p.
+    vec3 t1 = abs(faceNormal.x) > 0.9f ? vec3(0.0f, 1.0f, 0.0f) : vec3(1.0f, 0.0f, 0.0f);
+    t1 = normalize(t1 - faceNormal * dot(faceNormal, t1));
+    vec3 t2 = cross(faceNormal, t1);
+    vec3 foot = p + faceNormal * dot(faceNormal, va);
+    vec2 poly[kDiskClipped];
+    poly[0] = vec2(dot(a - foot, t1), dot(a - foot, t2));
+    poly[1] = vec2(dot(b - foot, t1), dot(b - foot, t2));
+    poly[2] = vec2(dot(c - foot, t1), dot(c - foot, t2));
+    int m = 3;
+    // The octagon of the disk's area: apothem r·sqrt(π / (8 tan(π/8))); its sides' outward
+    // normals turn by 45° (u rotated in place).
+    float apothem = sqrt(d2 - h * h) * 0.973683444f;
+    vec2 u = vec2(1.0f, 0.0f);
+    for (int k = 0; k < 8 && m >= 3; ++k) {
+        vec2 clipped[kDiskClipped];
+        int q = 0;
+        for (int i = 0; i < m; ++i) {
+            int j = i + 1 == m ? 0 : i + 1;
+            float si = apothem - dot(u, poly[i]), sj = apothem - dot(u, poly[j]);
+            if (si >= 0.0f && q < kDiskClipped) {
+                clipped[q] = poly[i];
+                ++q;
+            }
+            if ((si >= 0.0f) != (sj >= 0.0f) && q < kDiskClipped) {
+                clipped[q] = poly[i] + (si / (si - sj)) * (poly[j] - poly[i]);
+                ++q;
+            }
+        }
+        m = q;
+        for (int i = 0; i < m; ++i) poly[i] = clipped[i];
+        u = vec2(u.x - u.y, u.x + u.y) * 0.707106781f;
+    }
+    if (m < 3) return 0.0f;
+    // Back to 3-D relative to p, clipped to p's horizon (one corner more at most).
+    vec3 lifted[kDiskClipped + 1];
+    int count = 0;
+    vec3 base = foot - p;
     for (int i = 0; i < m; ++i) {
         int j = i + 1 == m ? 0 : i + 1;
-        if (dot(poly[i], poly[i]) <= 1e-14f || dot(poly[j], poly[j]) <= 1e-14f) continue;
-        vec3 ri = normalize(poly[i]), rj = normalize(poly[j]);
-        vec3 g = cross(ri, rj);
-        float len = length(g);
-        if (len > 1e-7f) sum += atan(len, dot(ri, rj)) * dot(n, g) / len;
+        vec3 vi = base + poly[i].x * t1 + poly[i].y * t2;
+        vec3 vj = base + poly[j].x * t1 + poly[j].y * t2;
+        float hi = dot(n, vi), hj = dot(n, vj);
+        if (hi >= 0.0f) {
+            lifted[count] = vi;
+            ++count;
+        }
+        if ((hi >= 0.0f) != (hj >= 0.0f)) {
+            lifted[count] = vi + (hi / (hi - hj)) * (vj - vi);
+            ++count;
+        }
     }
-    return abs(sum) * 0.159154943f; // 1 / 2π
+    if (count < 3) return 0.0f;
+    float f = 0.0f;
+    CHIARO_LAMBERT_SUM(lifted, count, n, f)
+    return f;
 }
 
 // A triangle leaf seen from a point on the surface (a pixel of the G-buffer): the triangles
@@ -108,9 +193,9 @@ CHIARO_FN float triangleFormFactor(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c) {
 // of (within `tolerance`: its own triangle, whose polygon formula would count the half plane
 // around the point as 1/2, and float noise on coplanar neighbours) cast nothing.
 CHIARO_FN float triangleOcclusion(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c, vec3 faceNormal,
-                                  float tolerance) {
+                                  float tolerance, float maxDistance) {
     if (dot(faceNormal, p - a) <= tolerance) return 0.0f;
-    return triangleFormFactor(p, n, a, b, c);
+    return triangleFormFactorWithin(p, n, a, b, c, faceNormal, maxDistance);
 }
 
 // The tree's level of detail (chiaro/ao/disk_tree_walk.h on the CPU, disk_tree_walk.glsl on

@@ -143,7 +143,8 @@ add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render
   render/passes/tonemap/tonemap_pass.cpp render/passes/tonemap/durand_gpu.cpp render/passes/environment/environment_pass.cpp
   render/passes/glare/glare_pass.cpp render/passes/glare/glare_presets.cpp render/pipeline_views.cpp
   render/prt_render.cpp render/prt_eval.cpp render/vertex_ao_eval.cpp
-  render/hemicube_ao.cpp render/disk_ao_pass.cpp render/passes/vertex_ao/vertex_ao_pass.cpp)
+  render/hemicube_ao.cpp render/disk_ao_pass.cpp render/drawn_meshes.cpp render/passes/vertex_ao/vertex_ao_pass.cpp
+  render/passes/disk_pixel_ao/disk_pixel_ao_pass.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_hdr chiaro_scene chiaro_io chiaro_ao
   chiaro_env)
@@ -226,6 +227,7 @@ if(CHIARO_BUILD_TESTS)
     render/hemicube_ao_test.cpp render/disk_ao_pass_test.cpp render/vertex_ao_eval_test.cpp
     render/passes/bloom/bloom_pass_test.cpp render/passes/glare/glare_pass_test.cpp
     render/passes/ssao/ssao_pass_test.cpp render/passes/vertex_ao/vertex_ao_pass_test.cpp
+    render/passes/disk_pixel_ao/disk_pixel_ao_pass_test.cpp
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp

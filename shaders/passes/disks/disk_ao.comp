@@ -12,6 +12,7 @@ layout(std430, binding = 2) writeonly buffer Out { float uOut[]; };
 uniform int uCount;
 uniform int uTerm;     // 0: the shadow term, 1: the form factor
 uniform int uWeighted; // 0 in pass 1
+uniform float uMaxDistance2; // the max distance squared: farther elements cast nothing
 
 shared vec4 sPosition[128]; // xyz, A / π
 shared vec4 sNormal[128];   // xyz, weight
@@ -39,6 +40,7 @@ void main() {
         for (int k = 0; k < m; ++k) {
             if (base + k == r || sPosition[k].w <= 0.0f) continue;
             const vec3 v = sPosition[k].xyz - p;
+            if (dot(v, v) > uMaxDistance2) continue;
             const float t = uTerm == 0 ? diskShadow(v, n, sNormal[k].xyz, sPosition[k].w)
                                        : diskFormFactor(v, n, sNormal[k].xyz, sPosition[k].w);
             occlusion += t * sNormal[k].w;

@@ -90,14 +90,16 @@ std::vector<glm::vec3> diskIndirectLightTree(const DiskElements& e, const DiskTr
         parallelFor(n, [&](std::size_t r) {
             const glm::vec3 p = e.positions[r], nr = e.normals[r];
             glm::vec3 sum(0.0f);
-            walkDiskTree(tree, p, h, [&](int i, float share) {
-                const DiskTree::Node& d = nodes[std::size_t(i)];
-                if (d.element >= 0 && std::size_t(d.element) == r) return;
-                sum += share *
-                       glsl::diskLightTransfer(d.position - p, nr, d.normal, d.area * kInvPi,
-                                               params.negativeBackFaces) *
-                       node[std::size_t(i)];
-            });
+            walkDiskTree(tree, p, h, std::numeric_limits<float>::infinity(), nullptr,
+                         [&](int i, float share) {
+                             const DiskTree::Node& d = nodes[std::size_t(i)];
+                             if (d.element >= 0 && std::size_t(d.element) == r) return;
+                             sum += share *
+                                    glsl::diskLightTransfer(d.position - p, nr, d.normal,
+                                                            d.area * kInvPi,
+                                                            params.negativeBackFaces) *
+                                    node[std::size_t(i)];
+                         });
             current[r] = glm::max(sum, glm::vec3(0.0f));
         });
         for (std::size_t i = 0; i < n; ++i) total[i] += current[i];

@@ -24,9 +24,14 @@ inline float parentShare(float d, const DiskTree::Node& node, const DiskHierarch
 /// Calls `use(node, share)` for every node that stands for part of the scene seen from p:
 /// each leaf reached, and each parent used whole or within its blend zone, `share` the
 /// product of the blend weights on the way down (1 for a node used whole). Nodes of no
-/// area are skipped.
+/// area are skipped, and so is what lies farther from p than `maxDistance` (the AO's max
+/// distance): a node whose reach (`reach`, per node: how far its elements extend from its
+/// centre; null: the bound of the centres for a parent, 0 for a leaf, as for disks, which are
+/// cut at their centre) lies wholly beyond it; a parent is used whole only when it lies
+/// wholly within it, and opened otherwise.
 template <class Use>
-void walkDiskTree(const DiskTree& tree, glm::vec3 p, const DiskHierarchyParams& h, Use&& use) {
+void walkDiskTree(const DiskTree& tree, glm::vec3 p, const DiskHierarchyParams& h,
+                  float maxDistance, const float* reach, Use&& use) {
     const std::vector<DiskTree::Node>& nodes = tree.nodes;
     if (nodes.empty()) return;
     struct Item {
@@ -40,11 +45,15 @@ void walkDiskTree(const DiskTree& tree, glm::vec3 p, const DiskHierarchyParams& 
         const Item it = stack[--top];
         const DiskTree::Node& node = nodes[std::size_t(it.node)];
         if (node.area <= 0.0f) continue;
-        if (node.element >= 0) {
+        const float d = glm::length(node.position - p);
+        const bool leaf = node.element >= 0;
+        const float r = reach ? reach[it.node] : leaf ? 0.0f : node.boundRadius;
+        if (d - r > maxDistance) continue;
+        if (leaf) {
             use(it.node, it.weight);
             continue;
         }
-        const float parent = parentShare(glm::length(node.position - p), node, h);
+        const float parent = d + r <= maxDistance ? parentShare(d, node, h) : 0.0f;
         if (parent > 0.0f) use(it.node, parent * it.weight);
         if (parent < 1.0f && top + 2 <= 128) {
             const float child = it.weight * (1.0f - parent);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -21,6 +22,8 @@ namespace chiaro {
 void DiskAoParams::validate() const {
     if (passes < 1 || passes > 8)
         throw UsageError("disk AO: passes must be 1..8 (got " + std::to_string(passes) + ")");
+    if (!(maxDistance > 0.0f))
+        throw UsageError("disk AO: the max distance must be positive (or infinite)");
 }
 
 DiskElements diskElements(const Mesh& mesh) {
@@ -167,6 +170,7 @@ std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& p
                                     std::vector<glm::vec3>* bentNormals, ProgressBar* progress) {
     params.validate();
     const std::size_t n = e.size();
+    const float maxDistance2 = params.maxDistance * params.maxDistance; // inf stays inf
     return runPasses(
         n, params,
         [&](const float* weights, float* out, glm::vec3* bent) {
@@ -177,6 +181,7 @@ std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& p
                 for (std::size_t s = 0; s < n; ++s) {
                     if (s == r || e.areas[s] <= 0.0f) continue;
                     const glm::vec3 v = e.positions[s] - p;
+                    if (glm::dot(v, v) > maxDistance2) continue;
                     float t = term(params.term, v, nr, e.normals[s], e.areas[s]);
                     if (weights) t *= weights[s];
                     occlusion += t;
@@ -231,7 +236,7 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
                     occlusion += t;
                     if (bent && t > 0.0f) away += t * glm::normalize(v);
                 };
-                walkDiskTree(tree, p, h, [&](int i, float share) {
+                walkDiskTree(tree, p, h, params.maxDistance, nullptr, [&](int i, float share) {
                     const DiskTree::Node& node = nodes[std::size_t(i)];
                     if (node.element >= 0 && std::size_t(node.element) == r) return;
                     const glm::vec3 v = node.position - p;
@@ -258,11 +263,29 @@ DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh) {
         const glm::vec3 a = mesh.positions[f.x], b = mesh.positions[f.y], c = mesh.positions[f.z];
         const glm::vec3 cross = glm::cross(b - a, c - a);
         const float len = glm::length(cross);
-        t.faces.positions[i] = (a + b + c) / 3.0f;
+        const glm::vec3 centre = (a + b + c) / 3.0f;
+        t.faces.positions[i] = centre;
         t.faces.normals[i] = len > 0.0f ? cross / len : glm::vec3(0.0f);
         t.faces.areas[i] = 0.5f * len;
     }
     t.tree = buildDiskTree(t.faces);
+    // Each node's reach, bottom up (children after their parent): a triangle's farthest
+    // corner from its centre, a parent's farthest reach of its children.
+    const std::vector<DiskTree::Node>& nodes = t.tree.nodes;
+    t.reach.assign(nodes.size(), 0.0f);
+    for (std::size_t i = nodes.size(); i-- > 0;) {
+        const DiskTree::Node& node = nodes[i];
+        if (node.element >= 0) {
+            const glm::uvec3 f = mesh.triangles[std::size_t(node.element)];
+            t.reach[i] = std::max({glm::distance(mesh.positions[f.x], node.position),
+                                   glm::distance(mesh.positions[f.y], node.position),
+                                   glm::distance(mesh.positions[f.z], node.position)});
+            continue;
+        }
+        const std::size_t l = i + 1, r = std::size_t(nodes[l].skip);
+        t.reach[i] = std::max(glm::distance(node.position, nodes[l].position) + t.reach[l],
+                              glm::distance(node.position, nodes[r].position) + t.reach[r]);
+    }
     return t;
 }
 
@@ -281,16 +304,17 @@ namespace {
 // The occlusion at p (normal n) through the triangle tree, each node weighted by `weight`
 // (null: 1). `vertex`: p is that vertex, whose own triangles cast nothing; -1: p is a point on
 // the surface, and the triangles whose plane it lies in (within `slack` plus a thousandth of
-// their size) cast nothing. `away` (when given) gets Σ t v̂ for the bent normal.
+// their size) cast nothing. With a finite max distance a triangle counts by its part within
+// it (triangleFormFactorWithin). `away` (when given) gets Σ t v̂ for the bent normal.
 float triangleTreeOcclusion(const Mesh& mesh, const DiskTriangleTree& t, const float* weight,
-                            DiskTerm kind, const DiskHierarchyParams& h, glm::vec3 p, glm::vec3 n,
-                            long vertex, float slack, glm::vec3* away) {
+                            DiskTerm kind, float maxDistance, const DiskHierarchyParams& h,
+                            glm::vec3 p, glm::vec3 n, long vertex, float slack, glm::vec3* away) {
     float occlusion = 0.0f;
     auto add = [&](float x, glm::vec3 v) {
         occlusion += x;
         if (away && x > 0.0f && glm::dot(v, v) > 0.0f) *away += x * glm::normalize(v);
     };
-    walkDiskTree(t.tree, p, h, [&](int i, float share) {
+    walkDiskTree(t.tree, p, h, maxDistance, t.reach.data(), [&](int i, float share) {
         const DiskTree::Node& node = t.tree.nodes[std::size_t(i)];
         const glm::vec3 v = node.position - p;
         const float w = weight ? share * weight[std::size_t(i)] : share;
@@ -303,7 +327,7 @@ float triangleTreeOcclusion(const Mesh& mesh, const DiskTriangleTree& t, const f
         if (vertex >= 0 && (f.x == vertex || f.y == vertex || f.z == vertex)) return;
         const float tolerance = vertex >= 0 ? 0.0f : slack + 1e-3f * std::sqrt(node.area);
         add(w * glsl::triangleOcclusion(p, n, mesh.positions[f.x], mesh.positions[f.y],
-                                        mesh.positions[f.z], node.normal, tolerance),
+                                        mesh.positions[f.z], node.normal, tolerance, maxDistance),
             v);
     });
     return occlusion;
@@ -330,8 +354,8 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
                 const glm::vec3 nr = receivers.normals[r];
                 glm::vec3 away(0.0f); // Σ t v̂
                 const float occlusion = triangleTreeOcclusion(
-                    mesh, t, nodeWeight.data(), params.term, h, receivers.positions[r], nr, long(r),
-                    0.0f, bent ? &away : nullptr);
+                    mesh, t, nodeWeight.data(), params.term, params.maxDistance, h,
+                    receivers.positions[r], nr, long(r), 0.0f, bent ? &away : nullptr);
                 out[r] = std::clamp(1.0f - occlusion, 0.0f, 1.0f);
                 if (bent) bent[r] = bentNormal(nr, away);
                 if (progress) progress->add(1);
@@ -340,43 +364,65 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
         passes, bentNormals, progress);
 }
 
-std::vector<float> diskAoTrianglesAt(const Mesh& mesh, const DiskAoParams& params,
-                                     const DiskHierarchyParams& h,
-                                     std::span<const glm::vec3> points,
-                                     std::span<const glm::vec3> normals, float slack) {
+DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
+                                const DiskHierarchyParams& h) {
     params.validate();
     h.validate();
-    if (points.size() != normals.size())
-        throw std::logic_error("diskAoTrianglesAt: points and normals differ in count");
-    const DiskTriangleTree t = buildDiskTriangleTree(mesh);
-    const std::size_t nodes = t.tree.nodes.size();
-    std::vector<float> last(nodes, 1.0f), previous(nodes, 1.0f);
+    DiskPointPasses out;
+    out.tree = buildDiskTriangleTree(mesh);
+    const std::size_t nodes = out.tree.tree.nodes.size();
+    out.last.assign(nodes, 1.0f);
+    out.previous.assign(nodes, 1.0f);
     if (params.passes > 1) {
         // The vertices' passes 1 .. k − 1 weigh the points' pass k (and k − 1).
         DiskAoParams vertexPasses = params;
         vertexPasses.passes = params.passes - 1;
         std::vector<std::vector<float>> values;
         diskAoTriangles(mesh, vertexPasses, h, &values);
-        diskTriangleWeights(mesh, t, values.back(), last);
-        if (values.size() >= 2) diskTriangleWeights(mesh, t, values[values.size() - 2], previous);
+        diskTriangleWeights(mesh, out.tree, values.back(), out.last);
+        if (values.size() >= 2)
+            diskTriangleWeights(mesh, out.tree, values[values.size() - 2], out.previous);
     }
+    return out;
+}
+
+std::vector<float> diskAoAtPoints(const Mesh& mesh, const DiskPointPasses& t,
+                                  const DiskAoParams& params, const DiskHierarchyParams& h,
+                                  std::span<const glm::vec3> points,
+                                  std::span<const glm::vec3> normals, float slack,
+                                  std::vector<glm::vec3>* bentNormals) {
+    if (points.size() != normals.size())
+        throw std::logic_error("diskAoAtPoints: points and normals differ in count");
+    if (bentNormals) bentNormals->assign(points.size(), glm::vec3(0.0f));
     std::vector<float> out(points.size());
     parallelFor(points.size(), [&](std::size_t i) {
+        glm::vec3 away(0.0f);
         const float a =
-            std::clamp(1.0f - triangleTreeOcclusion(mesh, t, last.data(), params.term, h, points[i],
-                                                    normals[i], -1, slack, nullptr),
+            std::clamp(1.0f - triangleTreeOcclusion(mesh, t.tree, t.last.data(), params.term,
+                                                    params.maxDistance, h, points[i], normals[i],
+                                                    -1, slack, bentNormals ? &away : nullptr),
                        0.0f, 1.0f);
+        if (bentNormals) (*bentNormals)[i] = bentNormal(normals[i], away);
         if (params.passes == 1) {
             out[i] = a;
             return;
         }
         const float b =
-            std::clamp(1.0f - triangleTreeOcclusion(mesh, t, previous.data(), params.term, h,
-                                                    points[i], normals[i], -1, slack, nullptr),
+            std::clamp(1.0f - triangleTreeOcclusion(mesh, t.tree, t.previous.data(), params.term,
+                                                    params.maxDistance, h, points[i], normals[i],
+                                                    -1, slack, nullptr),
                        0.0f, 1.0f);
         out[i] = glsl::diskCombine(int(params.combine), b, a);
     });
     return out;
+}
+
+std::vector<float> diskAoTrianglesAt(const Mesh& mesh, const DiskAoParams& params,
+                                     const DiskHierarchyParams& h,
+                                     std::span<const glm::vec3> points,
+                                     std::span<const glm::vec3> normals, float slack) {
+    return diskAoAtPoints(mesh, diskPointPasses(mesh, params, h), params, h, points, normals,
+                          slack);
 }
 
 } // namespace chiaro

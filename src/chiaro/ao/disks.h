@@ -17,7 +17,9 @@
 #include "chiaro/core/progress.h"
 #include "chiaro/scene/mesh.h"
 
+#include <cstdint>
 #include <glm/vec3.hpp>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -66,8 +68,13 @@ struct DiskAoParams {
     /// measures solid angle; DiskAo.ATorusAgreesWithTheRayTracer).
     DiskTerm term = DiskTerm::FormFactor;
     DiskCombine combine = DiskCombine::Mean;
+    /// Elements whose centres are farther from the receiver than this (world units) cast
+    /// nothing: the ray tracer's max distance (AoParams::maxDistance), so that an interior
+    /// (a room, which at an unlimited distance is all occluded) gets the local AO.
+    /// Unlimited by default: the disks see the whole mesh.
+    float maxDistance = std::numeric_limits<float>::infinity();
     bool operator==(const DiskAoParams&) const = default;
-    /// Throws UsageError for passes outside 1..8.
+    /// Throws UsageError for passes outside 1..8 and a max distance not positive.
     void validate() const;
 };
 
@@ -157,10 +164,14 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
 
 /// The triangles of a mesh as the leaves of a disk tree (diskAoTriangles' tree, and the
 /// per-pixel pass's, render/passes/disk_pixel_ao): one element per triangle (centroid,
-/// area, unit face normal; element i is triangle i).
+/// area, unit face normal; element i is triangle i). With a max distance a triangle counts by
+/// its part within it (common/disk_ao.glsl's triangleFormFactorWithin), so that a large wall
+/// is neither whole nor nothing where its centre crosses it.
 struct DiskTriangleTree {
     DiskElements faces;
     DiskTree tree;
+    /// Per node, how far its triangles extend from its centre (the max distance's culling).
+    std::vector<float> reach;
 };
 DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh);
 
@@ -171,13 +182,29 @@ void diskTriangleWeights(const Mesh& mesh, const DiskTriangleTree& tree,
                          std::span<const float> vertexWeights, std::vector<float>& nodeWeights);
 
 /// The per-pixel evaluation (Hoberock & Jia 2007, GPU Gems 3 ch. 12): diskAoTriangles'
-/// accessibility at arbitrary points of the surface (`points`, unit `normals`: a G-buffer's
-/// pixels), the CPU reference of the GPU pass (render/passes/disk_pixel_ao). The vertices
-/// run passes 1 .. k − 1 (diskAoTriangles), whose accessibility weighs the triangles seen
-/// from the points in pass k; with k ≥ 2 the points' passes k − 1 and k are combined as
-/// `params.combine` says. A point casts nothing on itself: the triangles whose plane it lies
-/// in, within `slack` (world units: the position's float noise) plus a thousandth of their
-/// size, are skipped, as are those it lies behind.
+/// accessibility at arbitrary points of the surface (a G-buffer's pixels). In two steps, the
+/// first once per pose, the second per frame (the CPU execution and reference of
+/// render/passes/disk_pixel_ao):
+///   diskPointPasses  the triangle tree, and with passes k ≥ 2 the vertices' passes 1 .. k − 1
+///                    (diskAoTriangles), whose accessibility weighs the nodes of the points'
+///                    passes k − 1 (`previous`) and k (`last`); 1 in pass 1
+///   diskAoAtPoints   the points' pass k (combined with k − 1 as `params.combine` says when
+///                    k ≥ 2) at `points` facing unit `normals`
+/// A point casts nothing on itself: the triangles whose plane it lies in, within `slack`
+/// (world units: the position's float noise) plus a thousandth of their size, are skipped, as
+/// are those it lies behind. `bentNormals` (when given) gets pass k's bent normals.
+struct DiskPointPasses {
+    DiskTriangleTree tree;
+    std::vector<float> previous, last; ///< per node
+};
+DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
+                                const DiskHierarchyParams& hierarchy);
+std::vector<float> diskAoAtPoints(const Mesh& mesh, const DiskPointPasses& passes,
+                                  const DiskAoParams& params, const DiskHierarchyParams& hierarchy,
+                                  std::span<const glm::vec3> points,
+                                  std::span<const glm::vec3> normals, float slack = 0.0f,
+                                  std::vector<glm::vec3>* bentNormals = nullptr);
+/// Both steps at once.
 std::vector<float> diskAoTrianglesAt(const Mesh& mesh, const DiskAoParams& params,
                                      const DiskHierarchyParams& hierarchy,
                                      std::span<const glm::vec3> points,

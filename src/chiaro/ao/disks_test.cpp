@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -280,7 +281,8 @@ namespace {
 /// midpoint quadrature in (cos² θ, φ) (cosine-weighted: uniform cells of equal weight):
 /// an independent reference for the polygon formula.
 double triangleFormFactorByQuadrature(glm::dvec3 p, glm::dvec3 n, glm::dvec3 a, glm::dvec3 b,
-                                      glm::dvec3 c, int cells) {
+                                      glm::dvec3 c, int cells,
+                                      double maxDistance = std::numeric_limits<double>::infinity()) {
     const glm::dvec3 t =
         glm::normalize(std::abs(n.x) < 0.9 ? glm::cross(n, {1, 0, 0}) : glm::cross(n, {0, 1, 0}));
     const glm::dvec3 s = glm::cross(n, t);
@@ -298,7 +300,7 @@ double triangleFormFactorByQuadrature(glm::dvec3 p, glm::dvec3 n, glm::dvec3 a, 
             const double bu = glm::dot(o, q) / det;
             const glm::dvec3 r = glm::cross(o, e1);
             const double bv = glm::dot(d, r) / det, dist = glm::dot(e2, r) / det;
-            hits += bu >= 0 && bv >= 0 && bu + bv <= 1 && dist > 0;
+            hits += bu >= 0 && bv >= 0 && bu + bv <= 1 && dist > 0 && dist <= maxDistance;
         }
     return double(hits) / (double(cells) * cells);
 }
@@ -329,6 +331,71 @@ TEST(DiskAo, TheTriangleFormFactorIsLambertsPolygonFormula) {
     }
     EXPECT_EQ(triangleFormFactor(p, up, {-1, -1, -1}, {1, -1, -1}, {0, -2, 1}), 0.0f);
     EXPECT_EQ(triangleFormFactor(p, up, {0, 0, 0}, {1, 1, 0}, {0, 1, 1}), 0.0f);
+}
+
+// With a max distance D a triangle counts by its part within D of the receiver (its plane's
+// disk of radius sqrt(D² − h²), as an octagon of the disk's area): against the quadrature of
+// the hemisphere counting hits within D, for triangles wholly within, straddling (a large
+// wall beside the receiver, a floor under it) and wholly beyond D.
+TEST(DiskAo, TheFormFactorWithinAMaxDistanceCountsThePartWithinIt) {
+    using glsl::triangleFormFactorWithin;
+    const glm::vec3 p(0.0f), up(0, 1, 0);
+    struct Case {
+        glm::vec3 n, a, b, c;
+        float maxDistance;
+    };
+    const Case cases[] = {
+        {up, {-1, -0.5f, 1}, {1.5f, 0.8f, 1.2f}, {0.2f, 1.0f, 0.7f}, 10.0f}, // wholly within
+        {up, {0.3f, -1, -8}, {0.3f, 9, -8}, {0.3f, -1, 12}, 0.5f},           // a wall at 0.3
+        {up, {0.3f, -1, -8}, {0.3f, 9, -8}, {0.3f, -1, 12}, 1.5f},
+        {glm::normalize(glm::vec3(0.3f, 1, -0.2f)), {2, 0.1f, -1}, {0.5f, 1.5f, -0.5f},
+         {1, -1, 1}, 1.2f},
+        {glm::vec3(0, -1, 0), {-9, -0.2f, -9}, {-9, -0.2f, 9}, {9, -0.2f, 0}, 0.6f}}; // a ceiling
+    double teeth = 0;
+    for (const Case& k : cases) {
+        const glm::vec3 face = glm::normalize(glm::cross(k.b - k.a, k.c - k.a));
+        const glm::vec3 faceNormal = glm::dot(face, p - k.a) > 0 ? face : -face;
+        glm::vec3 b = k.b, c = k.c;
+        if (faceNormal != face) std::swap(b, c);
+        const double ref =
+            triangleFormFactorByQuadrature(p, k.n, k.a, b, c, 1500, double(k.maxDistance));
+        const double got = triangleFormFactorWithin(p, k.n, k.a, b, c, faceNormal, k.maxDistance);
+        EXPECT_NEAR(got, ref, 0.004 + 0.01 * ref) << k.maxDistance;
+        EXPECT_GT(ref, 0.005);
+        teeth = std::max(teeth, std::abs(glsl::triangleFormFactor(p, k.n, k.a, b, c) - ref));
+    }
+    EXPECT_GT(teeth, 0.1); // the whole triangles would be far off
+    // Wholly beyond D: nothing; D beyond every corner: the plain form factor.
+    const glm::vec3 a(0.3f, -1, -8), b(0.3f, -1, 12), c(0.3f, 9, -8);
+    const glm::vec3 fn = glm::normalize(glm::cross(b - a, c - a));
+    ASSERT_GT(glm::dot(fn, p - a), 0.0f);
+    EXPECT_EQ(triangleFormFactorWithin(p, up, a, b, c, fn, 0.29f), 0.0f);
+    EXPECT_EQ(triangleFormFactorWithin(p, up, a, b, c, fn, 100.0f),
+              glsl::triangleFormFactor(p, up, a, b, c));
+}
+
+// With a max distance the tree still converges to the brute force as ε grows (the same
+// elements within D, every node opened), and the triangle leaves agree with rays cut at D.
+TEST(DiskAo, TheMaxDistanceIsTheRayTracers) {
+    Mesh m = makeTorus({0, 0, 0}, 2.0f, 0.7f, 40);
+    m.append(makeQuad({-4, -0.75f, 4}, {8, 0, 0}, {0, 0, -8}, 8));
+    const DiskElements e = diskElements(m);
+    DiskAoParams p;
+    p.maxDistance = 0.8f;
+    DiskHierarchyParams exact;
+    exact.epsilon = 1e6f;
+    const std::vector<float> brute = diskAoBruteForce(e, p);
+    EXPECT_LE(rmse(diskAoHierarchy(e, buildDiskTree(e), p, exact), brute), 1e-5);
+    DiskAoParams unlimited;
+    EXPECT_GT(rmse(diskAoBruteForce(e, unlimited), brute), 0.02); // D matters here
+
+    EmbreeDevice device;
+    const EmbreeScene scene(device, m);
+    AoParams rays;
+    rays.samples = 1024;
+    rays.maxDistance = 0.8f;
+    const VertexAo reference = bakeVertexAo(scene, m, rays, false);
+    EXPECT_LE(rmse(diskAoTriangles(m, p), reference.ao), 0.03);
 }
 
 // The triangle leaves are exact where vertex disks are not: under a single quad of 2

@@ -2,20 +2,37 @@
 
 #include "chiaro/core/error.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
 #include <glm/vec4.hpp>
+#include <limits>
 
 namespace chiaro::render {
 
 namespace {
 constexpr float kInvPi = 0.318309886f; // as the CPU's term(): area × 1/π in float
+constexpr float kFloatMax = std::numeric_limits<float>::max(); // the shaders' "unlimited"
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point start) {
     glFinish();
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 } // namespace
+
+PackedDiskTree packDiskTree(const DiskTree& tree) {
+    const std::size_t m = tree.nodes.size();
+    PackedDiskTree p;
+    p.nodes.resize(2 * m);
+    p.links.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
+        const DiskTree::Node& node = tree.nodes[i];
+        p.nodes[2 * i] = glm::vec4(node.position, node.area * kInvPi);
+        p.nodes[2 * i + 1] = glm::vec4(node.normal, node.boundRadius);
+        p.links[i] = glm::ivec2(node.skip, node.element);
+    }
+    return p;
+}
 
 DiskAoPass::DiskAoPass()
     : m_program(gpu::Program::compute(gpu::loadShader("passes/disks/disk_ao.comp"))),
@@ -57,22 +74,15 @@ std::vector<float> DiskAoPass::runTree(const DiskElements& e, const DiskTree& tr
         throw std::logic_error("DiskAoPass: the tree is not these elements'");
     upload(e);
     const std::size_t m = nodes.size();
-    std::vector<glm::vec4> geometry(2 * m);
-    std::vector<glm::ivec2> links(m);
-    for (std::size_t i = 0; i < m; ++i) {
-        const DiskTree::Node& node = nodes[i];
-        geometry[2 * i] = glm::vec4(node.position, node.area * kInvPi);
-        geometry[2 * i + 1] = glm::vec4(node.normal, node.boundRadius);
-        links[i] = glm::ivec2(node.skip, node.element);
-    }
+    const PackedDiskTree packed = packDiskTree(tree);
     if (m > m_nodeCapacity) {
         m_nodes = gpu::Buffer(2 * m * sizeof(glm::vec4));
         m_links = gpu::Buffer(m * sizeof(glm::ivec2));
         m_weights = gpu::Buffer(m * sizeof(float));
         m_nodeCapacity = m;
     }
-    m_nodes.upload(geometry.data(), geometry.size() * sizeof(glm::vec4));
-    m_links.upload(links.data(), links.size() * sizeof(glm::ivec2));
+    m_nodes.upload(packed.nodes.data(), packed.nodes.size() * sizeof(glm::vec4));
+    m_links.upload(packed.links.data(), packed.links.size() * sizeof(glm::ivec2));
     std::vector<float> weights(m, 1.0f);
     m_weights.upload(weights.data(), m * sizeof(float));
     glUseProgram(m_treeProgram.id());
@@ -80,6 +90,7 @@ std::vector<float> DiskAoPass::runTree(const DiskElements& e, const DiskTree& tr
     m_treeProgram.set("uTerm", params.term == DiskTerm::Shadow ? 0 : 1);
     m_treeProgram.set("uEpsilon", h.epsilon);
     m_treeProgram.set("uBlendZone", h.blendZone);
+    m_treeProgram.set("uMaxDistance", std::min(params.maxDistance, kFloatMax));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m_elements.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m_nodes.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_links.id());
@@ -113,6 +124,9 @@ std::vector<float> DiskAoPass::run(const DiskElements& e, const DiskAoParams& pa
     glUseProgram(m_program.id());
     m_program.set("uCount", int(n));
     m_program.set("uTerm", params.term == DiskTerm::Shadow ? 0 : 1);
+    m_program.set("uMaxDistance2", params.maxDistance * params.maxDistance < kFloatMax
+                                       ? params.maxDistance * params.maxDistance
+                                       : kFloatMax);
     glFinish(); // the upload done: what is timed is the passes alone
     const auto start = Clock::now();
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, elements.id());

@@ -10,9 +10,19 @@
 #include "chiaro/gpu/gl.h"
 #include "chiaro/gpu/program.h"
 
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 #include <vector>
 
 namespace chiaro::render {
+
+/// A disk tree as the GPU walks it (shaders/common/disk_tree_walk.glsl): two vec4 per node,
+/// (position, A / π), (normal, bound radius), and one ivec2, (skip, element or −1).
+struct PackedDiskTree {
+    std::vector<glm::vec4> nodes;
+    std::vector<glm::ivec2> links;
+};
+PackedDiskTree packDiskTree(const DiskTree& tree);
 
 class DiskAoPass {
   public:

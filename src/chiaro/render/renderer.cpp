@@ -60,6 +60,7 @@ struct Renderer::Impl {
     BloomPass* bloom = nullptr;
     ScreenSpaceAoPass* ssaoPass = nullptr;
     VertexAoPass* vertexAo = nullptr;
+    DiskPixelAoPass* pixelAo = nullptr;
 
     Impl(const RenderScene& s, const RenderOptions& o)
         : options(o), target(HdrTarget::make(o.hdrStorage, o.preExposure)), scene(s),
@@ -74,10 +75,15 @@ struct Renderer::Impl {
         checkFrameFits(size, size.paddedWidth(), size.paddedHeight(),
                        64.0 * size.paddedWidth() * size.paddedHeight());
 
-        const bool perVertex = o.vertexAo || o.indirect;
+        const bool perPixel = o.vertexAo && o.vertexAo->method == VertexAoMethod::DiskPixel;
+        const std::optional<VertexAoParams> aoPerVertex = perPixel ? std::nullopt : o.vertexAo;
+        const bool perVertex = aoPerVertex || o.indirect;
         if (perVertex)
-            vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, o.vertexAo, o.indirect));
+            vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, aoPerVertex, o.indirect));
         graph.add(std::make_unique<GBufferPass>(scene.items(), perVertex));
+        if (perPixel)
+            pixelAo = &graph.add(std::make_unique<DiskPixelAoPass>(
+                s, o.vertexAo->disks, o.vertexAo->hierarchy, o.vertexAo->pixelExecution));
         if (sunLight >= 0)
             shadow = &graph.add(std::make_unique<ShadowPass>(
                 o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
@@ -113,9 +119,9 @@ struct Renderer::Impl {
             lp.backgroundRoughness = s.environment->backgroundRoughness;
         }
         DeferredLightingPass::Inputs in;
-        in.ao = o.ssao.has_value();
-        in.bentNormals = o.ssao && o.ssao->method == SsaoMethod::Gtao;
-        if (in.bentNormals) lp.bentScale = o.ssao->halfResolution ? 2 : 1;
+        in.ao = o.ssao || pixelAo;
+        in.bentNormals = (o.ssao && o.ssao->method == SsaoMethod::Gtao) || pixelAo;
+        if (in.bentNormals) lp.bentScale = o.ssao && o.ssao->halfResolution ? 2 : 1;
         in.shadow = shadow;
         in.environment = environment;
         lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
@@ -153,7 +159,7 @@ struct Renderer::Impl {
                                                    target, o.display))
                 .blueShift = o.blueShift;
         if (o.keepAllResources) graph.keepAll();
-        if (o.vertexAo) { // readAo(): the occlusion in the base colour's alpha, where covered
+        if (aoPerVertex) { // readAo(): the occlusion in the base colour's alpha, where covered
             graph.keep("gbuffer.baseColor");
             graph.keep("gbuffer.viewDepth");
         }
@@ -209,11 +215,16 @@ void Renderer::updateMesh(std::size_t object, const Mesh& mesh) {
     if (!mesh.hasNormals()) throw Error("renderer: updateMesh needs the pose's normals");
     r.scene.updateMesh(object, mesh);
     if (r.vertexAo) r.vertexAo->updateMesh(object, mesh);
+    if (r.pixelAo) r.pixelAo->updateMesh(object, mesh);
     if (r.shadow) r.shadow->invalidate();
 }
 
 const VertexAoPass* Renderer::vertexAo() const {
     return m->vertexAo;
+}
+
+const DiskPixelAoPass* Renderer::diskPixelAo() const {
+    return m->pixelAo;
 }
 
 void Renderer::render(const Camera& camera, float dt, bool cut) {
@@ -335,6 +346,7 @@ Image Renderer::readAo() const {
             if (depth.data()[i] <= 0.0f) ao.data()[i] = 1.0f;
         return ao;
     }
+    if (m->pixelAo) return readCroppedRed(m->pixelAo->ao(), g, W, H);
     Image out(W, H, 1);
     if (!m->ssao) {
         std::fill(out.data(), out.data() + out.pixelCount(), 1.0f);

@@ -4,6 +4,8 @@
 //                                                      indirect light per vertex: --ao disks,
 //                                                      disks-gpu; --indirect disks)
 //   gbuffer     meshes, vertexAo.values              → gbuffer.* (the output + the AO guard band)
+//   diskPixelAo meshes (when they move), gbuffer.viewDepth, gbuffer.normal → ao,
+//                                                      ao.bentNormals (--ao disks-pixel)
 //   shadow      sun depth map (when the sun or a mesh moves) → shadow.map
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
@@ -21,6 +23,7 @@
 #include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
 #include "chiaro/render/passes/bloom/bloom_pass.h"
+#include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/glare/glare_pass.h"
 #include "chiaro/render/passes/luminance/luminance_pass.h"
@@ -153,6 +156,9 @@ class Renderer {
     /// The object-space AO and light pass (nullptr without RenderOptions::vertexAo and
     /// indirect): its per-vertex values and its CPU time.
     const VertexAoPass* vertexAo() const;
+    /// The per-pixel disk AO pass (nullptr unless RenderOptions::vertexAo's method is
+    /// disks-pixel).
+    const DiskPixelAoPass* diskPixelAo() const;
     render::AdaptationState adaptation() const;
     render::LuminanceResult luminance() const;
     /// The last frame's luminance histogram (LuminancePass::histogram).

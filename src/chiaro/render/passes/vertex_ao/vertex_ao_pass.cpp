@@ -24,34 +24,27 @@ void IndirectParams::validate() const {
 
 VertexAoPass::VertexAoPass(const RenderScene& scene, const std::optional<VertexAoParams>& ao,
                            const std::optional<IndirectParams>& indirect)
-    : m_ao(ao), m_indirect(indirect), m_lights(scene.lights) {
+    : m_ao(ao), m_indirect(indirect), m_meshes(scene), m_lights(scene.lights) {
     if (!ao && !indirect) throw std::logic_error("VertexAoPass: neither AO nor indirect light");
     if (ao) ao->validate();
+    if (ao && ao->method == VertexAoMethod::DiskPixel)
+        throw std::logic_error("VertexAoPass: per-pixel disk AO is DiskPixelAoPass's");
     if (indirect) indirect->validate();
-    for (const SceneObject& obj : scene.objects) {
-        m_drawnIndex.push_back(obj.mesh.triangleCount() == 0 ? -1 : int(m_objects.size()));
-        if (obj.mesh.triangleCount() == 0) continue;
-        m_objects.push_back({obj.mesh, Material{}, obj.model});
-        m_vertexCount += obj.mesh.vertexCount();
+    m_vertexCount = m_meshes.vertexCount();
+    for (const SceneObject& obj : m_meshes.objects()) {
         const Material& m = obj.material;
-        m_albedo.resize(m_vertexCount, glm::clamp(m.baseColor, 0.0f, 1.0f) *
-                                           (1.0f - std::clamp(m.metallic, 0.0f, 1.0f)) *
-                                           (1.0f - std::clamp(m.transmission, 0.0f, 1.0f)));
+        m_albedo.resize(m_albedo.size() + obj.mesh.vertexCount(),
+                        glm::clamp(m.baseColor, 0.0f, 1.0f) *
+                            (1.0f - std::clamp(m.metallic, 0.0f, 1.0f)) *
+                            (1.0f - std::clamp(m.transmission, 0.0f, 1.0f)));
     }
-    if (m_vertexCount == 0) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
     m_values = gpu::Buffer(m_vertexCount * sizeof(glm::vec4));
     if (ao && ao->method == VertexAoMethod::DiskGpu) m_gpu.emplace();
     if (indirect) m_device.emplace();
 }
 
 void VertexAoPass::updateMesh(std::size_t object, const Mesh& mesh) {
-    const int i = object < m_drawnIndex.size() ? m_drawnIndex[object] : -1;
-    if (i < 0) throw Error(fmt::format("vertex AO: object {} is not drawn", object));
-    SceneObject& o = m_objects[std::size_t(i)];
-    if (mesh.vertexCount() != o.mesh.vertexCount() ||
-        mesh.triangleCount() != o.mesh.triangleCount())
-        throw Error(fmt::format("vertex AO: object {}'s vertex or triangle count changed", object));
-    o.mesh = mesh;
+    m_meshes.update(object, mesh, "vertex AO");
     m_dirty = true;
 }
 
@@ -107,7 +100,7 @@ std::vector<glm::vec3> VertexAoPass::computeIndirect(const Mesh& world) const {
 void VertexAoPass::execute(const PassContext&) {
     if (!m_dirty) return;
     const auto start = std::chrono::steady_clock::now();
-    const Mesh world = worldMesh(m_objects, "vertex AO");
+    const Mesh world = m_meshes.world("vertex AO");
     const std::vector<float> ao = computeAo(world);
     const std::vector<glm::vec3> indirect = computeIndirect(world);
     std::vector<glm::vec4> packed(m_vertexCount);

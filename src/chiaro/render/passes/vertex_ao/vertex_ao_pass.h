@@ -28,7 +28,9 @@
 #include "chiaro/ao/embree.h"
 #include "chiaro/core/enum_names.h"
 #include "chiaro/render/disk_ao_pass.h"
+#include "chiaro/render/drawn_meshes.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
 #include "chiaro/scene/scene.h"
 
 #include <optional>
@@ -39,12 +41,18 @@ namespace chiaro::render {
 
 enum class VertexAoMethod {
     DiskTree, ///< the disks' tree on the CPU
-    DiskGpu   ///< the disks' tree walked on the GPU
+    DiskGpu,  ///< the disks' tree walked on the GPU
+    /// Not per vertex: per pixel on the GPU through the triangle tree (the renderer runs
+    /// DiskPixelAoPass instead, render/passes/disk_pixel_ao; triangle leaves always).
+    DiskPixel
 };
 inline constexpr EnumName<VertexAoMethod> kVertexAoMethodNames[] = {
-    {VertexAoMethod::DiskTree, "disks"}, {VertexAoMethod::DiskGpu, "disks-gpu"}};
+    {VertexAoMethod::DiskTree, "disks"},
+    {VertexAoMethod::DiskGpu, "disks-gpu"},
+    {VertexAoMethod::DiskPixel, "disks-pixel"}};
 
-/// The AO of VertexAoPass (`chiaro render --ao disks|disks-gpu`).
+/// The AO of VertexAoPass (`chiaro render --ao disks|disks-gpu`) and of DiskPixelAoPass
+/// (`--ao disks-pixel`).
 struct VertexAoParams {
     VertexAoMethod method = VertexAoMethod::DiskTree;
     DiskAoParams disks;            ///< passes, term, combination (disks.h's defaults)
@@ -52,6 +60,8 @@ struct VertexAoParams {
     /// The high-quality preset: the tree over the triangles, its leaves exact
     /// (diskAoTriangles; the CPU only).
     bool triangleLeaves = false;
+    /// disks-pixel: where the per-pixel step runs (Auto: the CPU under a software GL driver).
+    DiskPixelExecution pixelExecution = DiskPixelExecution::Auto;
     bool operator==(const VertexAoParams&) const = default;
     /// UsageError from the disks' and the tree's parameters, and for triangle leaves on the GPU.
     void validate() const;
@@ -105,9 +115,8 @@ class VertexAoPass final : public RenderPass {
     std::vector<glm::vec3> computeIndirect(const Mesh& world) const;
     std::optional<VertexAoParams> m_ao;
     std::optional<IndirectParams> m_indirect;
-    std::vector<SceneObject> m_objects; // the drawn objects (mesh and model only)
-    std::vector<int> m_drawnIndex;      // scene object → index in m_objects, or -1
-    std::vector<glm::vec3> m_albedo;    // per vertex, of the drawn objects in order
+    DrawnMeshes m_meshes;
+    std::vector<glm::vec3> m_albedo; // per vertex, of the drawn objects in order
     std::vector<Light> m_lights;
     std::size_t m_vertexCount = 0;
     gpu::Buffer m_values; // vec4 per vertex
