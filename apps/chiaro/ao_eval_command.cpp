@@ -59,6 +59,12 @@ render::AoEvalVariant parseVariant(const std::string& name, const AoEvalCommand:
                                      parts[0]));
     render::AoEvalVariant v;
     v.name = name;
+    if (parts[0] == "disks-pixel") { // object-space, per pixel: the reference's max distance
+        if (parts.size() > 1)
+            throw UsageError(fmt::format("--methods: disks-pixel takes no suffixes ('{}')", name));
+        v.disksPixel = true;
+        return v;
+    }
     v.params = ssaoParams(o.ssao, render::parseSsaoMethod(parts[0]), radius, log);
     for (std::size_t i = 1; i < parts.size(); ++i) {
         const std::string& s = parts[i];

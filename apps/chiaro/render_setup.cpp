@@ -544,16 +544,12 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         float& maxDistance = ro.vertexAo->disks.maxDistance;
         std::string why;
         if (o.diskMaxDistance == "auto") {
-            // An interior is all occluded at an unlimited distance: from inside the scene's
-            // bounds, only what is near occludes, as screen-space AO's radius says.
-            const Bounds b = scene.bounds();
             const std::optional<Camera> cam = setup.camera ? setup.camera : scene.camera;
-            const glm::vec3 eye =
-                cam ? cam->eye : (scene.path.empty() ? b.hi + 1.0f : scene.path[0].first);
-            const bool inside = !b.empty() && glm::all(glm::greaterThan(eye, b.lo)) &&
-                                glm::all(glm::lessThan(eye, b.hi));
-            maxDistance = inside ? defaultAoRadius(setup.subject, scene.unitsAreMetres)
-                                 : std::numeric_limits<float>::infinity();
+            const glm::vec3 eye = cam                  ? cam->eye
+                                  : scene.path.empty() ? scene.bounds().hi + 1.0f // framed
+                                                       : scene.path[0].first;
+            maxDistance = render::autoDiskMaxDistance(scene, setup.subject, eye);
+            const bool inside = !std::isinf(maxDistance);
             why = inside ? " (auto: the camera is inside the scene)" : " (auto)";
         }
         const std::string reach = std::isinf(maxDistance)

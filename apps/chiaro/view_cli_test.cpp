@@ -200,7 +200,7 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
         {{"set": {{"name": "ao", "value": "none"}}}}, {{"wait": 3}},
         {{"screenshot": "{0}/without.png"}}, {{"set": {{"name": "bloom strength", "value": 0.2}}}},
         {{"screenshot": "{0}/bloom.png"}}, {{"set": {{"name": "bloom strength", "value": 0.04}}}},
-        {{"set": {{"name": "ao", "value": "disks"}}}}, {{"wait": 2}},
+        {{"set": {{"name": "ao", "value": "disks-pixel"}}}}, {{"wait": 2}},
         {{"screenshot": "{0}/disks.png"}}, {{"set": {{"name": "indirect", "value": true}}}},
         {{"wait": 2}}, {{"screenshot": "{0}/indirect.png"}},
         {{"set": {{"name": "indirect", "value": false}}}},
@@ -228,16 +228,19 @@ TEST(RenderCli, ViewerAoSwitchChangesTheFrameAsTheOptionDoes) {
     expectSameFrame(bloom, readPng(d / "rb.png"), "bloom strength 0.2");
     EXPECT_GT(meanDifference(bloom, without), 0.2) << "the bloom strength changed nothing";
     expectSameFrame(readPng(d / "last.png"), bloom, "--screenshot at the script's end");
-    // The object-space AO is one of the choices too, and gives the renderer's frame.
-    ASSERT_EQ(runChiaro(fmt::format("{} --ao disks -o {}", base, q(d / "rdisks.png")), d).code, 0);
-    const Rgb8 disks = readPng(d / "disks.png");
-    expectSameFrame(disks, readPng(d / "rdisks.png"), "AO switched to disks");
-    EXPECT_GT(meanDifference(disks, without), 0.5) << "switching to the disks changed nothing";
+    // The object-space AO is one of the choices too, and gives the renderer's frame (per
+    // pixel: in the room, whose walls are a few large triangles, per-vertex disks within the
+    // local max distance are faint).
     ASSERT_EQ(
-        runChiaro(fmt::format("{} --ao disks --indirect rays -o {}", base, q(d / "rindirect.png")),
-                  d)
-            .code,
-        0);
+        runChiaro(fmt::format("{} --ao disks-pixel -o {}", base, q(d / "rdisks.png")), d).code, 0);
+    const Rgb8 disks = readPng(d / "disks.png");
+    expectSameFrame(disks, readPng(d / "rdisks.png"), "AO switched to disks-pixel");
+    EXPECT_GT(meanDifference(disks, without), 0.5) << "switching to the disks changed nothing";
+    ASSERT_EQ(runChiaro(fmt::format("{} --ao disks-pixel --indirect rays -o {}", base,
+                                    q(d / "rindirect.png")),
+                        d)
+                  .code,
+              0);
     const Rgb8 indirect = readPng(d / "indirect.png");
     expectSameFrame(indirect, readPng(d / "rindirect.png"), "indirect light switched on");
     EXPECT_GT(meanDifference(indirect, disks), 0.5) << "the indirect light changed nothing";

@@ -544,7 +544,8 @@ void Viewer::setControl(const std::string& name, const json& v) {
     if (name == "ao") {
         const std::string method = v.get<std::string>();
         if (m_options.ssao) m_aoWhenOn = m_options.ssao;
-        if (method == "none" || method == "disks" || method == "disks-gpu") {
+        if (method == "none" || method == "disks" || method == "disks-gpu" ||
+            method == "disks-pixel") {
             m_options.ssao.reset();
             m_options.aoGuardBand = 0;
             m_options.vertexAo.reset();
@@ -552,6 +553,9 @@ void Viewer::setControl(const std::string& name, const json& v) {
                 render::VertexAoParams v;
                 v.method =
                     parseEnum<render::VertexAoMethod>(render::kVertexAoMethodNames, method, "ao");
+                // As `render --disk-max-distance auto`: an interior gets the local AO.
+                v.disks.maxDistance = render::autoDiskMaxDistance(m_scene.scene, m_scene.subject,
+                                                                  currentCamera().eye);
                 m_options.vertexAo = v;
             }
         } else {
@@ -748,7 +752,8 @@ void Viewer::tunablePanel() {
                           "light shadowed (--indirect rays; start with --indirect disks for "
                           "the disks): only as fine as the mesh");
     // AO method and quality.
-    const char* methods[] = {"none", "crytek", "hemisphere", "hbao", "gtao", "disks", "disks-gpu"};
+    const char* methods[] = {"none", "crytek", "hemisphere", "hbao",
+                             "gtao", "disks",  "disks-gpu",  "disks-pixel"};
     const std::string ao = aoName();
     if (ImGui::BeginCombo("AO", ao.c_str())) {
         for (const char* m : methods)

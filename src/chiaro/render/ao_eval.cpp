@@ -1,5 +1,7 @@
 #include "chiaro/render/ao_eval.h"
 
+#include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
+
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
@@ -10,6 +12,7 @@
 #include "chiaro/scene/camera_path.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/trigonometric.hpp>
@@ -216,6 +219,51 @@ class LightingScore {
 
 } // namespace
 
+namespace {
+
+// A disks-pixel variant: the object-space AO of every pixel of each view's G-buffer with
+// the reference's max distance; its time is the wall time of one frame at the timing size
+// (on a software GL driver the per-pixel step is CPU work, which GPU timers do not see).
+AoEvalMethodResult evaluateDisksPixel(const RenderScene& scene, const std::vector<Camera>& views,
+                                      const AoEvalResult& result, const std::vector<Image>& depths,
+                                      const AoEvalSettings& s, AoFrame& frame,
+                                      const LightingTruth* truth,
+                                      std::vector<AoEvalLighting>* lighting,
+                                      const std::string& name) {
+    AoEvalMethodResult mr;
+    AoMetricsAccumulator acc(s.edge);
+    DiskAoParams params;
+    params.maxDistance = s.radius;
+    DiskPixelAoPass pass(scene, params, DiskHierarchyParams{});
+    LightingScore aoOnly;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+        frame.renderGBuffer(views[k], 0);
+        pass.run(frame.gbuffer(), frame.view(), frame.projection());
+        mr.images.push_back(frame.readCropped(pass.ao()));
+        acc.add(mr.images.back(), result.references[k], depths[k]);
+        if (truth) aoOnly.add(*truth, k, depths[k], &mr.images.back(), nullptr);
+    }
+    mr.metrics = acc.finish();
+    if (truth) lighting->push_back(aoOnly.finish(name + ": AO"));
+    if (s.timeWidth > 0 && s.timeHeight > 0) {
+        Camera big = views[0];
+        big.width = s.timeWidth;
+        big.height = s.timeHeight;
+        frame.renderGBuffer(big, 0);
+        pass.run(frame.gbuffer(), frame.view(), frame.projection()); // warm: compiled, sized
+        glFinish();
+        const auto start = std::chrono::steady_clock::now();
+        pass.run(frame.gbuffer(), frame.view(), frame.projection());
+        glFinish();
+        mr.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+        mr.passMs = {{pass.onCpu() ? "diskPixelAo (CPU)" : "diskPixelAo", mr.ms}};
+    }
+    return mr;
+}
+
+} // namespace
+
 AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& views,
                         const std::vector<AoEvalVariant>& variants, const AoEvalSettings& s,
                         ProgressBar* progress) {
@@ -293,6 +341,13 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
     for (const AoEvalVariant& v : variants) {
         AoEvalMethodResult mr;
         AoMetricsAccumulator acc(s.edge);
+        if (v.disksPixel) {
+            result.methods.push_back(evaluateDisksPixel(scene, views, result, depths, s, frame,
+                                                        truth ? &*truth : nullptr,
+                                                        &result.lighting, v.name));
+            if (progress) progress->add();
+            continue;
+        }
         std::optional<ScreenSpaceAoPass> pass;
         SsaoParams params = v.params;
         const bool gtao = params.method == SsaoMethod::Gtao;

@@ -20,6 +20,9 @@ struct AoEvalVariant {
     std::string name;
     SsaoParams params;
     int guardBand = 0; ///< 0..512 pixels per side
+    /// Object-space instead: per-pixel disk AO (DiskPixelAoPass, `disks-pixel`) with the
+    /// reference's max distance; `params` and the guard band unused.
+    bool disksPixel = false;
     /// Throws ParameterError for a guard band out of range or SSAO parameters out of range.
     void validate() const;
 };

@@ -1,11 +1,14 @@
 #include "chiaro/render/passes/vertex_ao/vertex_ao_pass.h"
 
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 
 #include <chrono>
 #include <fmt/format.h>
 #include <glm/vec4.hpp>
+#include <glm/vector_relational.hpp>
+#include <limits>
 
 namespace chiaro::render {
 
@@ -14,6 +17,14 @@ void VertexAoParams::validate() const {
     hierarchy.validate();
     if (triangleLeaves && method == VertexAoMethod::DiskGpu)
         throw UsageError("disk AO: triangle leaves are computed on the CPU (disks, not disks-gpu)");
+}
+
+float autoDiskMaxDistance(const RenderScene& scene, const Bounds& subject, glm::vec3 eye) {
+    const Bounds b = scene.bounds();
+    const bool inside =
+        !b.empty() && glm::all(glm::greaterThan(eye, b.lo)) && glm::all(glm::lessThan(eye, b.hi));
+    return inside ? defaultAoRadius(subject, scene.unitsAreMetres)
+                  : std::numeric_limits<float>::infinity();
 }
 
 void IndirectParams::validate() const {

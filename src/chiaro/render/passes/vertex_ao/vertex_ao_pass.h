@@ -67,6 +67,12 @@ struct VertexAoParams {
     void validate() const;
 };
 
+/// The disks' max distance for `auto` (`render --disk-max-distance auto`, the viewer): from
+/// outside the scene's bounds (a mesh seen from outside) unlimited, the whole scene occluding;
+/// from inside them (an interior such as the builtin room, all occluded at an unlimited
+/// distance) the screen-space AO's default radius, defaultAoRadius(subject, units).
+float autoDiskMaxDistance(const RenderScene& scene, const Bounds& subject, glm::vec3 eye);
+
 enum class IndirectMethod {
     Disks, ///< Bunnell's disks through the tree: no visibility (light leaks through walls)
     Rays   ///< gathered with Embree rays: with visibility, noisy at few rays
