@@ -27,6 +27,12 @@ for m in disks disks-gpu; do
   build/release/apps/chiaro/chiaro render builtin:deforming --ao "$m" --frames 30 --size 1920x1080 \
     -o "${OUT:-/tmp}/deforming-$m.png" --profile -q | grep -E '^(vertex|frame)'
 done
+echo "== disk AO per pixel at 1080p on the GPU (the triangle tree at every pixel; the room, R = 0.5)"
+build/release/apps/chiaro/chiaro render builtin --ao disks-pixel --disk-execution gpu --size 1920x1080 \
+  --frames 3 -o "${OUT:-/tmp}/disks-pixel.png" --profile -q | grep -E '^(diskPixelAo|frame|disks-pixel)'
+build/release/apps/chiaro/chiaro render builtin:deforming --ao disks-pixel --disk-execution gpu \
+  --size 1920x1080 --frames 30 -o "${OUT:-/tmp}/deforming-pixel.png" --profile -q |
+  grep -E '^(diskPixelAo|frame|disks-pixel)'
 echo "== image-based lighting at 1080p: the environment pass prefilters a 1k cube (first frame)"
 echo "   and a 256 cube (the default); the lighting pass with IBL; the sky re-prefiltered"
 worlds=/usr/share/blender/datafiles/studiolights/world

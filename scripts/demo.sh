@@ -281,6 +281,11 @@ for kind in disks no-ao; do
   done
 done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/render-disks-sheet.png"
+# Per-pixel disk AO (the triangle tree at every pixel; on the CPU under llvmpipe) against the
+# ray tracer and GTAO in the built-in room, with the same max distance.
+"$chiaro" -q ao eval builtin --methods gtao,disks-pixel -o "$oa/pixel-eval" --size 480x270 \
+  --views 2 --gt-samples 256 --time-size 960x540
+cat "$oa/pixel-eval/results.md"
 # Indirect light from the disks: the Cornell box lit by one lamp, without and with two bounces.
 "$chiaro" -q render builtin:cornell --size 480x360 -o "$oa/cornell-direct.png"
 "$chiaro" -q render builtin:cornell --size 480x360 --indirect disks --indirect-bounces 2 \
@@ -308,4 +313,4 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
-echo "demo: wrote $oa/ (vertex-eval*/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-maps-sheet.png, prt-eval-courtyard.txt)"
+echo "demo: wrote $oa/ (vertex-eval*/sheet.png, pixel-eval/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-maps-sheet.png, prt-eval-courtyard.txt)"
