@@ -56,6 +56,7 @@ struct AoCommand::Options {
     std::string method = "raytraced"; ///< or "disks", "hemicube"
     HemicubeParams hemicube;
     CLI::Option* hemicubeOnly = nullptr;
+    CLI::Option* hemicubeJitter = nullptr;
     DiskAoParams disks;
     DiskHierarchyParams hierarchy;
     bool bruteForce = false, triangleLeaves = false;
@@ -256,8 +257,10 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
                                              "rasterises (--hemicube-resolution)",
                                              rays));
         o.hemicube.validate();
-    } else if (o.hemicubeOnly->count() > 0) {
-        throw UsageError("--hemicube-resolution is for --method hemicube");
+    } else if (o.hemicubeOnly->count() > 0 || o.hemicubeJitter->count() > 0) {
+        throw UsageError(fmt::format("{} is for --method hemicube", o.hemicubeOnly->count() > 0
+                                                                        ? "--hemicube-resolution"
+                                                                        : "--hemicube-jitter"));
     }
     return plan;
 }
@@ -409,6 +412,7 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
             {"method", "hemicube"},
             {"triangles", mesh.triangleCount()},
             {"resolution", hp.resolution},
+            {"jitter", hp.jitter},
             {"max_distance", std::isfinite(hp.maxDistance) ? json(hp.maxDistance) : json("inf")},
             {"gpu", context.info().renderer},
             {"seconds", seconds}};
@@ -677,6 +681,11 @@ AoCommand::AoCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                                       "Hemicube: the top face's side, texels (a power of two, "
                                       "16..512)")
                          ->capture_default_str();
+    o.hemicubeJitter =
+        o.bake->add_flag("--hemicube-jitter", o.hemicube.jitter,
+                         "Hemicube: turn each point's hemicube about its normal by its own angle "
+                         "(golden-ratio sequence), so that the texel grid's aliasing, the same at "
+                         "neighbouring points (banding), becomes noise");
     o.diskOnly[0] = o.bake
                         ->add_option("--passes", o.disks.passes,
                                      "Disks: passes, each emitter weighted by its own previous "

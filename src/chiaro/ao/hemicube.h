@@ -19,6 +19,12 @@ struct HemicubeParams {
     /// The eye's offset along the normal and the near plane, as a fraction of the mesh's
     /// bounding radius: what keeps a point from seeing its own triangles.
     float offset = 1e-4f;
+    /// Rotation jitter: each point's hemicube turned about its normal by its own angle (the
+    /// golden-ratio sequence over the points, 2π·frac(0.5 + 0.618034 i)), so that the
+    /// aliasing of the texel grid against straight edges, the same at neighbouring points
+    /// (banding across a smooth gradient), becomes uncorrelated noise. Bent normals are
+    /// turned back: they stay in frameAround(n)'s frame.
+    bool jitter = false;
     /// Throws ParameterError for a resolution that is not a power of two in 16..512, a max
     /// distance or an offset that is not positive (or an offset of 1% or more).
     void validate() const;

@@ -18,6 +18,15 @@ namespace chiaro::glsl {
 namespace chiaro::render {
 
 namespace {
+// The rotation jitter's angle of point i: the golden-ratio (R1) sequence, so that
+// neighbouring points (texels, vertices in order) get angles far apart.
+float jitterAngle(std::size_t i) {
+    const double f = 0.5 + 0.6180339887498949 * double(i);
+    return float(6.283185307179586 * (f - std::floor(f)));
+}
+} // namespace
+
+namespace {
 
 constexpr int kAtlas = 4096; // the atlas side, texels
 
@@ -100,7 +109,13 @@ std::vector<HemicubeSample> HemicubeAo::run(std::span<const SurfacePoint> points
         for (std::size_t q = 0; q < count; ++q) {
             const SurfacePoint& p = points[first + q];
             const glm::vec3 n = glm::normalize(p.normal);
-            const glm::mat3 frame = glsl::frameAround(n); // columns: tangent, bitangent, normal
+            glm::mat3 frame = glsl::frameAround(n); // columns: tangent, bitangent, normal
+            if (m_params.jitter) {                  // turned about n by the point's own angle
+                const float a = jitterAngle(first + q);
+                const glm::vec3 t = frame[0], b = frame[1];
+                frame[0] = std::cos(a) * t + std::sin(a) * b;
+                frame[1] = -std::sin(a) * t + std::cos(a) * b;
+            }
             const glm::vec3 eye = p.position + n * nearPlane;
             const glm::vec3 dirs[5] = {n, frame[0], -frame[0], frame[1], -frame[1]};
             for (int f = 0; f < 5; ++f) {
@@ -146,7 +161,12 @@ std::vector<HemicubeSample> HemicubeAo::run(std::span<const SurfacePoint> points
     if (!raw.empty()) out.download(raw.data(), raw.size() * sizeof(glm::vec4));
     std::vector<HemicubeSample> result(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const glm::vec3 b(raw[2 * i + 1]);
+        glm::vec3 b(raw[2 * i + 1]);
+        if (m_params.jitter) { // from the turned frame back to frameAround(n)'s
+            const float a = jitterAngle(i);
+            b = glm::vec3(std::cos(a) * b.x - std::sin(a) * b.y,
+                          std::sin(a) * b.x + std::cos(a) * b.y, b.z);
+        }
         const float l = glm::length(b);
         result[i] = {raw[2 * i].x, raw[2 * i].y, l > 0 ? b / l : glm::vec3(0, 0, 1)};
     }

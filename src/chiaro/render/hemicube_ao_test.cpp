@@ -3,6 +3,7 @@
 // it sees only back faces (the validity mask's signal) unless the max distance stops short
 // of the walls; and the GPU reduction equals its CPU reference on the same atlas.
 #include "chiaro/ao/embree.h"
+#include "chiaro/ao/raytraced.h"
 #include "chiaro/ao/texel_bake.h"
 #include "chiaro/core/error.h"
 #include "chiaro/gpu/context.h"
@@ -88,6 +89,74 @@ TEST(HemicubeAo, InsideABoxOnlyBackFacesUnlessTheMaxDistanceStopsShort) {
     params.maxDistance = 0.5f; // every wall is at least 0.6 away
     for (const auto& s : HemicubeAo(box, params).run(points))
         EXPECT_NEAR(s.accessibility, 1.0f, 1e-5f);
+}
+
+// Rotation jitter: a floor under a box, per vertex of a fine grid, at a coarse hemicube
+// (16²): the error against 4096 rays keeps its size (it even halves), but its pattern, the same at
+// neighbouring points without jitter (the texel grid against the box's straight edges),
+// becomes uncorrelated between neighbours; the bent normals are turned back into
+// frameAround(n)'s frame (the wall's foot: the same as without jitter).
+TEST(HemicubeAo, RotationJitterTurnsBandingIntoNoise) {
+    gpu::EglContext context;
+    const int n = 40;
+    const Mesh floor = makeQuad({-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, n - 1); // the receivers
+    Mesh scene = makeQuad({-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, 1);           // what is drawn
+    scene.append(makeBox({-0.3f, 0.0f, -0.3f}, {0.3f, 0.5f, 0.3f}));
+    std::vector<SurfacePoint> points;
+    for (std::size_t v = 0; v < floor.vertexCount(); ++v)
+        points.push_back({floor.positions[v], {0, 1, 0}, {0, 1, 0}});
+    EmbreeDevice device;
+    const EmbreeScene rt(device, scene);
+    AoParams rays;
+    rays.samples = 4096;
+    rays.maxDistance = 0.6f;
+    const VertexAo truth = bakeVertexAo(rt, floor, rays, false);
+    HemicubeParams params;
+    params.resolution = 16;
+    params.maxDistance = 0.6f;
+    auto errors = [&](bool jitter) {
+        HemicubeParams p = params;
+        p.jitter = jitter;
+        const std::vector<HemicubeSample> s = HemicubeAo(scene, p).run(points);
+        std::vector<double> e(s.size());
+        for (std::size_t i = 0; i < s.size(); ++i) e[i] = s[i].accessibility - truth.ao[i];
+        return e;
+    };
+    // RMSE, and the correlation of the error between horizontal neighbours.
+    auto stats = [&](const std::vector<double>& e) {
+        double se = 0, cross = 0, sq = 0;
+        for (double x : e) se += x * x;
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x + 1 < n; ++x) {
+                const double a = e[std::size_t(y * n + x)], b = e[std::size_t(y * n + x + 1)];
+                cross += a * b;
+                sq += 0.5 * (a * a + b * b);
+            }
+        return std::pair(std::sqrt(se / double(e.size())), cross / sq);
+    };
+    const auto [plainRmse, plainCorrelation] = stats(errors(false));
+    const auto [jitterRmse, jitterCorrelation] = stats(errors(true));
+    // Measured: RMSE 0.0053 → 0.0024, correlation 0.34 → −0.06 (the rays' own noise, σ ≈
+    // 0.005, dilutes the banding's).
+    EXPECT_LT(jitterRmse, 1.3 * plainRmse) << plainRmse;
+    EXPECT_GT(plainCorrelation, 0.25); // banding: neighbours err alike
+    EXPECT_LT(jitterCorrelation, 0.1) << plainCorrelation;
+
+    const float H = 50;
+    Mesh corner = makeQuad({-H, 0, H}, {2 * H, 0, 0}, {0, 0, -2 * H});
+    corner.append(makeQuad({0, 0, H}, {0, 0, -2 * H}, {0, H, 0}));
+    const glm::vec3 up(0, 1, 0);
+    const std::vector<SurfacePoint> foot = {
+        {{0.05f, 0, 0.0f}, up, up}, {{0.05f, 0, 1.0f}, up, up}, {{0.05f, 0, 2.0f}, up, up}};
+    HemicubeParams j;
+    j.resolution = 64;
+    j.jitter = true;
+    for (const HemicubeSample& x : HemicubeAo(corner, j).run(foot)) {
+        const glm::vec3 bent = hemicubeBentNormal(up, x);
+        EXPECT_GT(bent.x, 0.0f); // away from the wall
+        EXPECT_NEAR(std::acos(glm::dot(bent, up)), std::atan(2.0 / 3.14159265), 0.02);
+        EXPECT_NEAR(bent.z, 0.0f, 0.02f);
+    }
 }
 
 } // namespace chiaro::render

@@ -42,9 +42,9 @@ std::vector<float> diskMethodAo(const std::string& name, const Mesh& mesh,
 } // namespace
 
 const std::vector<std::string>& vertexAoMethodNames() {
-    static const std::vector<std::string> names = {"raytraced", "disks",     "disks-hier",
-                                                   "disks-tri", "disks-gpu", "disks-gpu-hier",
-                                                   "hemicube",  "prt"};
+    static const std::vector<std::string> names = {"raytraced", "disks",           "disks-hier",
+                                                   "disks-tri", "disks-gpu",       "disks-gpu-hier",
+                                                   "hemicube",  "hemicube-jitter", "prt"};
     return names;
 }
 
@@ -107,8 +107,10 @@ VertexAoEvaluation evaluateVertexAo(const Mesh& mesh, const VertexAoEvalParams& 
             r.ao = bakeVertexAo(scene, mesh, p, false).ao;
         } else if (isDiskMethod(name)) {
             r.ao = diskMethodAo(name, mesh, params);
-        } else if (name == "hemicube") {
-            r.ao = bakeHemicubeAo(mesh, params.hemicube).ao;
+        } else if (name == "hemicube" || name == "hemicube-jitter") {
+            HemicubeParams hp = params.hemicube;
+            hp.jitter = name == "hemicube-jitter";
+            r.ao = bakeHemicubeAo(mesh, hp).ao;
         } else { // prt: band 0 of the shadowed transfer, T0 = pi AO Y0
             PrtParams p;
             p.samples = params.samples;
@@ -209,8 +211,10 @@ double timeMethod(const std::string& name, const Mesh& mesh, const VertexAoEvalP
     const auto t0 = std::chrono::steady_clock::now();
     if (isDiskMethod(name)) {
         diskMethodAo(name, mesh, params);
-    } else if (name == "hemicube") {
-        bakeHemicubeAo(mesh, params.hemicube);
+    } else if (name == "hemicube" || name == "hemicube-jitter") {
+        HemicubeParams hp = params.hemicube;
+        hp.jitter = name == "hemicube-jitter";
+        bakeHemicubeAo(mesh, hp);
     } else {
         EmbreeDevice device;
         const EmbreeScene scene(device, mesh);
