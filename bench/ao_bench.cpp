@@ -268,4 +268,39 @@ BENCHMARK_CAPTURE(BM_DiskAo, triangle_leaves, DiskBench::TriangleLeaves)
 
 } // namespace
 
+// A deforming mesh's tree per pose: rebuilt (median splits, O(n log n)) or refitted (the
+// same splits, every node recomputed bottom up, O(n)), the elements (diskElements, O(n))
+// included in both: what bounds the frame rate of --ao disks-gpu at 100k vertices, where the
+// GPU walks the tree. The bound here is the elements alone (one pass over the mesh).
+enum class TreeUpdate { Elements, Build, Refit };
+void BM_DiskTreeUpdate(benchmark::State& state, TreeUpdate kind) {
+    const Mesh mesh = makeTorus({0, 0, 0}, 2.0f, 0.7f, int(state.range(0)));
+    DiskTree tree = buildDiskTree(diskElements(mesh));
+    for (auto _ : state) {
+        const DiskElements e = diskElements(mesh);
+        if (kind == TreeUpdate::Build) tree = buildDiskTree(e);
+        if (kind == TreeUpdate::Refit) refitDiskTree(tree, e);
+        benchmark::DoNotOptimize(tree.nodes.data());
+    }
+    state.counters["vertices"] = double(mesh.vertexCount());
+}
+BENCHMARK_CAPTURE(BM_DiskTreeUpdate, elements, TreeUpdate::Elements)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
+BENCHMARK_CAPTURE(BM_DiskTreeUpdate, build, TreeUpdate::Build)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
+BENCHMARK_CAPTURE(BM_DiskTreeUpdate, refit, TreeUpdate::Refit)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
+
 BENCHMARK_MAIN();

@@ -165,6 +165,36 @@ DiskTree buildDiskTree(const DiskElements& elements) {
     return tree;
 }
 
+void refitDiskTree(DiskTree& tree, const DiskElements& e) {
+    std::vector<DiskTree::Node>& nodes = tree.nodes;
+    if (nodes.size() != (e.size() == 0 ? 0 : 2 * e.size() - 1))
+        throw std::logic_error("refitDiskTree: the tree is not of these elements' count");
+    std::vector<glm::vec3> normalSum(nodes.size());
+    for (std::size_t i = nodes.size(); i-- > 0;) { // children after their parent: bottom up
+        DiskTree::Node& node = nodes[i];
+        if (node.element >= 0) {
+            const std::size_t el = std::size_t(node.element);
+            node.position = e.positions[el];
+            node.normal = e.normals[el];
+            node.area = e.areas[el];
+            node.boundRadius = 0;
+            normalSum[i] = node.area * node.normal;
+            continue;
+        }
+        // As buildNode: the area-weighted centre, summed area and area-weighted normal.
+        const std::size_t l = i + 1, r = std::size_t(nodes[l].skip);
+        const DiskTree::Node &a = nodes[l], &b = nodes[r];
+        node.area = a.area + b.area;
+        node.position = node.area > 0.0f ? (a.area * a.position + b.area * b.position) / node.area
+                                         : 0.5f * (a.position + b.position);
+        normalSum[i] = normalSum[l] + normalSum[r];
+        const float len = glm::length(normalSum[i]);
+        node.normal = len > 0.0f ? normalSum[i] / len : glm::vec3(0.0f);
+        node.boundRadius = std::max(glm::distance(node.position, a.position) + a.boundRadius,
+                                    glm::distance(node.position, b.position) + b.boundRadius);
+    }
+}
+
 std::vector<float> diskAoBruteForce(const DiskElements& e, const DiskAoParams& params,
                                     std::vector<std::vector<float>>* passes,
                                     std::vector<glm::vec3>* bentNormals, ProgressBar* progress) {
@@ -252,25 +282,30 @@ std::vector<float> diskAoHierarchy(const DiskElements& e, const DiskTree& tree,
         passes, bentNormals, progress);
 }
 
-DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh) {
+namespace {
+
+// One element per triangle: centroid, area, unit face normal.
+DiskElements triangleElements(const Mesh& mesh) {
     const std::size_t m = mesh.triangleCount();
-    DiskTriangleTree t;
-    t.faces.positions.resize(m);
-    t.faces.normals.resize(m);
-    t.faces.areas.resize(m);
+    DiskElements faces;
+    faces.positions.resize(m);
+    faces.normals.resize(m);
+    faces.areas.resize(m);
     for (std::size_t i = 0; i < m; ++i) {
         const glm::uvec3 f = mesh.triangles[i];
         const glm::vec3 a = mesh.positions[f.x], b = mesh.positions[f.y], c = mesh.positions[f.z];
         const glm::vec3 cross = glm::cross(b - a, c - a);
         const float len = glm::length(cross);
-        const glm::vec3 centre = (a + b + c) / 3.0f;
-        t.faces.positions[i] = centre;
-        t.faces.normals[i] = len > 0.0f ? cross / len : glm::vec3(0.0f);
-        t.faces.areas[i] = 0.5f * len;
+        faces.positions[i] = (a + b + c) / 3.0f;
+        faces.normals[i] = len > 0.0f ? cross / len : glm::vec3(0.0f);
+        faces.areas[i] = 0.5f * len;
     }
-    t.tree = buildDiskTree(t.faces);
-    // Each node's reach, bottom up (children after their parent): a triangle's farthest
-    // corner from its centre, a parent's farthest reach of its children.
+    return faces;
+}
+
+// Each node's reach, bottom up (children after their parent): a triangle's farthest corner
+// from its centre, a parent's farthest reach of its children.
+void computeReach(const Mesh& mesh, DiskTriangleTree& t) {
     const std::vector<DiskTree::Node>& nodes = t.tree.nodes;
     t.reach.assign(nodes.size(), 0.0f);
     for (std::size_t i = nodes.size(); i-- > 0;) {
@@ -286,7 +321,24 @@ DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh) {
         t.reach[i] = std::max(glm::distance(node.position, nodes[l].position) + t.reach[l],
                               glm::distance(node.position, nodes[r].position) + t.reach[r]);
     }
+}
+
+} // namespace
+
+DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh) {
+    DiskTriangleTree t;
+    t.faces = triangleElements(mesh);
+    t.tree = buildDiskTree(t.faces);
+    computeReach(mesh, t);
     return t;
+}
+
+void refitDiskTriangleTree(DiskTriangleTree& t, const Mesh& mesh) {
+    if (mesh.triangleCount() != t.faces.size())
+        throw std::logic_error("refitDiskTriangleTree: the triangle count changed");
+    t.faces = triangleElements(mesh);
+    refitDiskTree(t.tree, t.faces);
+    computeReach(mesh, t);
 }
 
 void diskTriangleWeights(const Mesh& mesh, const DiskTriangleTree& t,
@@ -364,12 +416,14 @@ std::vector<float> diskAoTriangles(const Mesh& mesh, const DiskAoParams& params,
         passes, bentNormals, progress);
 }
 
-DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
-                                const DiskHierarchyParams& h) {
+void updateDiskPointPasses(DiskPointPasses& out, const Mesh& mesh, const DiskAoParams& params,
+                           const DiskHierarchyParams& h) {
     params.validate();
     h.validate();
-    DiskPointPasses out;
-    out.tree = buildDiskTriangleTree(mesh);
+    if (!out.tree.tree.nodes.empty() && out.tree.faces.size() == mesh.triangleCount())
+        refitDiskTriangleTree(out.tree, mesh);
+    else
+        out.tree = buildDiskTriangleTree(mesh);
     const std::size_t nodes = out.tree.tree.nodes.size();
     out.last.assign(nodes, 1.0f);
     out.previous.assign(nodes, 1.0f);
@@ -383,6 +437,12 @@ DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
         if (values.size() >= 2)
             diskTriangleWeights(mesh, out.tree, values[values.size() - 2], out.previous);
     }
+}
+
+DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
+                                const DiskHierarchyParams& h) {
+    DiskPointPasses out;
+    updateDiskPointPasses(out, mesh, params, h);
     return out;
 }
 

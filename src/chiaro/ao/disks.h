@@ -111,8 +111,14 @@ struct DiskTree {
     std::vector<Node> nodes;
 };
 
-/// The tree of `elements` (rebuilt per frame for a deforming mesh: O(n log n)).
+/// The tree of `elements` (O(n log n): the median splits).
 DiskTree buildDiskTree(const DiskElements& elements);
+/// The same tree over the same elements moved (a deforming mesh's next pose, the same count):
+/// each node's disk and bound recomputed bottom up as buildDiskTree makes them, the splits
+/// kept, O(n). On the pose it was built for it gives buildDiskTree's tree exactly; as the
+/// mesh deforms the splits stop being medians, which costs the walk time, not correctness
+/// (the bounds hold). chiaro rebuilds when the vertex count changes, refits otherwise.
+void refitDiskTree(DiskTree& tree, const DiskElements& elements);
 
 struct DiskHierarchyParams {
     /// A parent stands for its subtree when the receiver is at least `epsilon` of its radii
@@ -174,6 +180,8 @@ struct DiskTriangleTree {
     std::vector<float> reach;
 };
 DiskTriangleTree buildDiskTriangleTree(const Mesh& mesh);
+/// refitDiskTree for the triangle tree: `mesh` the same triangles moved.
+void refitDiskTriangleTree(DiskTriangleTree& tree, const Mesh& mesh);
 
 /// The node weights of a pass k > 1 of the triangle tree from the vertices' accessibility
 /// in pass k − 1: each triangle the mean of its corners', a parent the area-weighted mean
@@ -199,6 +207,10 @@ struct DiskPointPasses {
 };
 DiskPointPasses diskPointPasses(const Mesh& mesh, const DiskAoParams& params,
                                 const DiskHierarchyParams& hierarchy);
+/// The same for `passes` made for an earlier pose of the mesh: the tree refitted when the
+/// triangle count is the same (refitDiskTriangleTree), built otherwise.
+void updateDiskPointPasses(DiskPointPasses& passes, const Mesh& mesh, const DiskAoParams& params,
+                           const DiskHierarchyParams& hierarchy);
 std::vector<float> diskAoAtPoints(const Mesh& mesh, const DiskPointPasses& passes,
                                   const DiskAoParams& params, const DiskHierarchyParams& hierarchy,
                                   std::span<const glm::vec3> points,

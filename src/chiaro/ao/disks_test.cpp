@@ -280,9 +280,10 @@ namespace {
 /// The cosine-weighted share of the hemisphere over (p, n) that sees the triangle, by a
 /// midpoint quadrature in (cos² θ, φ) (cosine-weighted: uniform cells of equal weight):
 /// an independent reference for the polygon formula.
-double triangleFormFactorByQuadrature(glm::dvec3 p, glm::dvec3 n, glm::dvec3 a, glm::dvec3 b,
-                                      glm::dvec3 c, int cells,
-                                      double maxDistance = std::numeric_limits<double>::infinity()) {
+double
+triangleFormFactorByQuadrature(glm::dvec3 p, glm::dvec3 n, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+                               int cells,
+                               double maxDistance = std::numeric_limits<double>::infinity()) {
     const glm::dvec3 t =
         glm::normalize(std::abs(n.x) < 0.9 ? glm::cross(n, {1, 0, 0}) : glm::cross(n, {0, 1, 0}));
     const glm::dvec3 s = glm::cross(n, t);
@@ -348,8 +349,11 @@ TEST(DiskAo, TheFormFactorWithinAMaxDistanceCountsThePartWithinIt) {
         {up, {-1, -0.5f, 1}, {1.5f, 0.8f, 1.2f}, {0.2f, 1.0f, 0.7f}, 10.0f}, // wholly within
         {up, {0.3f, -1, -8}, {0.3f, 9, -8}, {0.3f, -1, 12}, 0.5f},           // a wall at 0.3
         {up, {0.3f, -1, -8}, {0.3f, 9, -8}, {0.3f, -1, 12}, 1.5f},
-        {glm::normalize(glm::vec3(0.3f, 1, -0.2f)), {2, 0.1f, -1}, {0.5f, 1.5f, -0.5f},
-         {1, -1, 1}, 1.2f},
+        {glm::normalize(glm::vec3(0.3f, 1, -0.2f)),
+         {2, 0.1f, -1},
+         {0.5f, 1.5f, -0.5f},
+         {1, -1, 1},
+         1.2f},
         {glm::vec3(0, -1, 0), {-9, -0.2f, -9}, {-9, -0.2f, 9}, {9, -0.2f, 0}, 0.6f}}; // a ceiling
     double teeth = 0;
     for (const Case& k : cases) {
@@ -479,4 +483,69 @@ TEST(DiskAo, APointInsideAFloorTriangleUnderASphereGetsTheClosedForm) {
     Mesh m = makeQuad({-6, 0, 6}, {12, 0, 0}, {0, 0, -12}, 4);
     const glm::vec3 point(0.31f, 0, 0.17f), up(0, 1, 0);
     EXPECT_NEAR(diskAoTrianglesAt(m, {}, {}, {&point, 1}, {&up, 1})[0], 1.0f, 1e-6);
+}
+
+namespace {
+// Every node's bound holds its subtree's element centres (and, with `reach`, each reach its
+// triangles' corners).
+void expectBoundsHold(const DiskTree& tree, const DiskElements& e, const Mesh* mesh = nullptr,
+                      const std::vector<float>* reach = nullptr) {
+    const auto& nodes = tree.nodes;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+        for (std::size_t j = i; j < std::size_t(nodes[i].skip); ++j) {
+            if (nodes[j].element < 0) continue;
+            const std::size_t el = std::size_t(nodes[j].element);
+            ASSERT_LE(glm::distance(nodes[i].position, e.positions[el]),
+                      nodes[i].boundRadius * 1.0001f + 1e-6f);
+            if (!reach) continue;
+            const glm::uvec3 f = mesh->triangles[el];
+            for (unsigned v : {f.x, f.y, f.z})
+                ASSERT_LE(glm::distance(nodes[i].position, mesh->positions[v]),
+                          (*reach)[i] * 1.0001f + 1e-6f);
+        }
+}
+} // namespace
+
+// A deforming mesh's tree is refitted, not rebuilt: on the pose it was built for the refit
+// is the build, bit for bit; on a bent pose the bounds still hold and the AO stays within
+// 0.01 of a rebuilt tree's.
+TEST(DiskAo, ARefittedTreeIsTheBuiltOneAndFollowsADeformation) {
+    Mesh m = makeTorus({0, 0, 0}, 2.0f, 0.7f, 48);
+    const DiskElements e = diskElements(m);
+    DiskTree refit = buildDiskTree(e);
+    const DiskTree built = refit;
+    refitDiskTree(refit, e);
+    ASSERT_EQ(refit.nodes.size(), built.nodes.size());
+    for (std::size_t i = 0; i < built.nodes.size(); ++i) {
+        EXPECT_EQ(refit.nodes[i].position, built.nodes[i].position);
+        EXPECT_EQ(refit.nodes[i].normal, built.nodes[i].normal);
+        EXPECT_EQ(refit.nodes[i].area, built.nodes[i].area);
+        EXPECT_EQ(refit.nodes[i].boundRadius, built.nodes[i].boundRadius);
+    }
+    // Bend the torus about the z axis and stretch it along y.
+    Mesh bent = m;
+    for (glm::vec3& p : bent.positions) {
+        const float a = 0.25f * p.x;
+        p = glm::vec3(std::sin(a) * (4.0f + p.y) - 0.0f, 1.5f * std::cos(a) * (4.0f + p.y), p.z);
+    }
+    const DiskElements eb = diskElements(bent);
+    refitDiskTree(refit, eb);
+    expectBoundsHold(refit, eb);
+    const std::vector<float> a = diskAoHierarchy(eb, refit, DiskAoParams{});
+    const std::vector<float> b = diskAoHierarchy(eb, buildDiskTree(eb), DiskAoParams{});
+    EXPECT_LE(rmse(a, b), 0.01);
+    EXPECT_GT(rmse(a, diskAoHierarchy(e, built, DiskAoParams{})), 0.01); // it did move
+    DiskElements fewer = eb;
+    fewer.positions.pop_back();
+    fewer.normals.pop_back();
+    fewer.areas.pop_back();
+    EXPECT_THROW(refitDiskTree(refit, fewer), std::logic_error);
+
+    // The triangle tree too: its reach holds every corner.
+    DiskTriangleTree t = buildDiskTriangleTree(m);
+    const DiskTriangleTree tb = t;
+    refitDiskTriangleTree(t, m);
+    EXPECT_EQ(t.reach, tb.reach);
+    refitDiskTriangleTree(t, bent);
+    expectBoundsHold(t.tree, t.faces, &bent, &t.reach);
 }

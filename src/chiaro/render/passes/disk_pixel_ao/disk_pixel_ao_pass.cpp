@@ -83,7 +83,7 @@ void DiskPixelAoPass::declare(PassBuilder& b) {
 void DiskPixelAoPass::rebuild() {
     const auto start = std::chrono::steady_clock::now();
     m_world = m_meshes.world("per-pixel disk AO");
-    m_passes = diskPointPasses(m_world, m_params, m_hierarchy);
+    updateDiskPointPasses(m_passes, m_world, m_params, m_hierarchy); // refitted after the first
     const Mesh& world = m_world;
     const std::size_t nodes = m_passes.tree.tree.nodes.size(), faces = world.triangleCount();
     m_leaves = faces;

@@ -67,6 +67,8 @@ class DiskPixelAoPass final : public RenderPass {
     /// a few float ulps of the reconstructed positions.
     float slack() const { return m_slack; }
     const DiskAoParams& params() const { return m_params; }
+    /// The triangle tree and node weights of the last rebuild (refitted after the first).
+    const DiskPointPasses& pointPasses() const { return m_passes; }
     const DiskHierarchyParams& hierarchy() const { return m_hierarchy; }
     double lastTreeMs() const { return m_treeMs; } ///< CPU ms of the last tree (and passes)
     int treeUpdates() const { return m_treeUpdates; }

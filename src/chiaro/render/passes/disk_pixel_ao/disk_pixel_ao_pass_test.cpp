@@ -85,9 +85,10 @@ Frame frameOf(const Renderer& r, const Camera& cam) {
 // The CPU reference at the frame's pixels: mean and count of |GPU − CPU| > 2e-3.
 std::pair<double, int> againstTheReference(const Renderer& r, const Frame& f) {
     const DiskPixelAoPass& pass = *r.diskPixelAo();
+    // The pass's tree (after a pose change: refitted), through the CPU's formulas.
     const std::vector<float> cpu =
-        diskAoTrianglesAt(pass.worldMesh(), pass.params(), pass.hierarchy(), f.surface.points,
-                          f.surface.normals, pass.slack());
+        diskAoAtPoints(pass.worldMesh(), pass.pointPasses(), pass.params(), pass.hierarchy(),
+                       f.surface.points, f.surface.normals, pass.slack());
     double sum = 0;
     int off = 0;
     for (std::size_t i = 0; i < cpu.size(); ++i) {
@@ -117,6 +118,15 @@ TEST(DiskPixelAoPass, EveryPixelIsTheCpuReferences) {
         ASSERT_GT(f.surface.points.size(), 3000u);
         const auto [mean, off] = againstTheReference(r, f);
         EXPECT_LT(mean, 5e-4) << passes << " passes";
+        // The first frame's tree is built, not refitted: the library's one-call reference.
+        const DiskPixelAoPass& pass = *r.diskPixelAo();
+        const std::vector<float> fresh =
+            diskAoTrianglesAt(pass.worldMesh(), pass.params(), pass.hierarchy(), f.surface.points,
+                              f.surface.normals, pass.slack());
+        double freshSum = 0;
+        for (std::size_t i = 0; i < fresh.size(); ++i)
+            freshSum += std::abs(f.ao[f.surface.texels[i]] - fresh[i]);
+        EXPECT_LT(freshSum / double(fresh.size()), 5e-4);
         EXPECT_LT(off, int(f.surface.points.size() / 200)) << passes << " passes"; // float order
         int dark = 0;
         for (std::size_t t : f.surface.texels) dark += f.ao[t] < 0.6f;

@@ -87,13 +87,16 @@ void VertexAoPass::declare(PassBuilder& b) {
     b.publishBuffer(kVertexAoResource, m_values);
 }
 
-std::vector<float> VertexAoPass::computeAo(const Mesh& world) const {
+std::vector<float> VertexAoPass::computeAo(const Mesh& world) {
     if (!m_ao) return std::vector<float>(m_vertexCount, 1.0f);
     if (m_ao->triangleLeaves) return diskAoTriangles(world, m_ao->disks, m_ao->hierarchy);
     const DiskElements e = diskElements(world);
-    const DiskTree tree = buildDiskTree(e);
-    return m_gpu ? m_gpu->runTree(e, tree, m_ao->disks, m_ao->hierarchy)
-                 : diskAoHierarchy(e, tree, m_ao->disks, m_ao->hierarchy);
+    if (m_tree.nodes.size() == 2 * e.size() - 1) // a new pose: the same elements moved
+        refitDiskTree(m_tree, e);
+    else
+        m_tree = buildDiskTree(e);
+    return m_gpu ? m_gpu->runTree(e, m_tree, m_ao->disks, m_ao->hierarchy)
+                 : diskAoHierarchy(e, m_tree, m_ao->disks, m_ao->hierarchy);
 }
 
 std::vector<glm::vec3> VertexAoPass::computeIndirect(const Mesh& world) const {

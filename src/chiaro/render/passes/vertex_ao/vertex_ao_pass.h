@@ -117,11 +117,12 @@ class VertexAoPass final : public RenderPass {
     void execute(const PassContext& context) override;
 
   private:
-    std::vector<float> computeAo(const Mesh& world) const;
+    std::vector<float> computeAo(const Mesh& world);
     std::vector<glm::vec3> computeIndirect(const Mesh& world) const;
     std::optional<VertexAoParams> m_ao;
     std::optional<IndirectParams> m_indirect;
     DrawnMeshes m_meshes;
+    DiskTree m_tree;                 // built on the first pose, refitted on the next ones
     std::vector<glm::vec3> m_albedo; // per vertex, of the drawn objects in order
     std::vector<Light> m_lights;
     std::size_t m_vertexCount = 0;

@@ -153,9 +153,13 @@ TEST(VertexAoPass, FollowsADeformingMeshAndComputesOnlyWhenItMoves) {
     r.updateMesh(0, arch);
     r.render(cam, 1.0f / 30, false);
     EXPECT_EQ(r.vertexAo()->updates(), 2);
+    // The tree of the first pose refitted to the arch (a rebuilt one is within 0.03).
     const DiskElements e = diskElements(arch);
+    DiskTree refit = buildDiskTree(diskElements(scene.objects[0].mesh));
+    refitDiskTree(refit, e);
+    EXPECT_LT(worst(r.vertexAo()->read(), diskAoHierarchy(e, refit, DiskAoParams{})), 1e-6f);
     EXPECT_LT(worst(r.vertexAo()->read(), diskAoHierarchy(e, buildDiskTree(e), DiskAoParams{})),
-              1e-6f);
+              0.03f);
     const Image archAo = r.readAo();
     int changed = 0;
     for (std::size_t i = 0; i < archAo.pixelCount(); ++i)
