@@ -83,7 +83,8 @@ void addShared(CLI::App* c, AoCommand::Options& o) {
     c->add_option("--samples", o.samples, "Rays per point (1..65536)")->capture_default_str();
     c->add_option("--max-distance", o.maxDistance,
                   "Ray length in scene units: 'inf' (true AO), 'local' (10% of the bounding "
-                  "radius, as real-time AO) or a number")
+                  "radius, as real-time AO) or a number; for --method disks and hemicube the "
+                  "distance beyond which nothing occludes")
         ->capture_default_str();
     addChoice<AoFalloff>(c, "--falloff", o.falloff, kAoFalloffNames,
                          "Occlusion by hit distance t: none (binary), linear (1 - t/R), smooth "
@@ -231,9 +232,8 @@ BakePlan planBake(const AoCommand::Options& o, const fs::path& output) {
         if (plan.mode != "vertex")
             throw UsageError(fmt::format("{}: --method disks bakes per vertex (.ply, .gltf, .glb)",
                                          output.string()));
-        if (o.maxDistance != "inf" || o.falloff != AoFalloff::None)
-            throw UsageError("--method disks has no --max-distance or --falloff (the disks "
-                             "see the whole mesh)");
+        if (o.falloff != AoFalloff::None)
+            throw UsageError("--method disks has no --falloff (a disk occludes or not)");
         if (o.bruteForce && o.triangleLeaves)
             throw UsageError("--triangle-leaves is a tree's: drop --brute-force");
         if (o.disks.passes < 1 || o.disks.passes > 8)
@@ -270,10 +270,14 @@ struct DiskBake {
     std::vector<float> ao;
     std::vector<glm::vec3> bent;
     double seconds = 0, treeSeconds = 0;
+    float maxDistance = 0;
 };
 DiskBake bakeDisks(const AoCommand::Options& o, const Mesh& mesh, ProgressBar* bar) {
     using Clock = std::chrono::steady_clock;
     DiskBake b;
+    DiskAoParams disks = o.disks; // with the bake's --max-distance (inf, local or a number)
+    const Bounds bounds = mesh.bounds();
+    disks.maxDistance = b.maxDistance = toParams(o, &bounds).maxDistance;
     const auto start = Clock::now();
     const DiskElements elements = diskElements(mesh);
     // O(n²): 114 s for 88k vertices on 2 cores, hours beyond a few hundred thousand.
@@ -283,13 +287,13 @@ DiskBake bakeDisks(const AoCommand::Options& o, const Mesh& mesh, ProgressBar* b
                                      "drop it for the tree",
                                      elements.size(), kMaxBruteForce));
     if (o.bruteForce) {
-        b.ao = diskAoBruteForce(elements, o.disks, nullptr, &b.bent, bar);
+        b.ao = diskAoBruteForce(elements, disks, nullptr, &b.bent, bar);
     } else if (o.triangleLeaves) {
-        b.ao = diskAoTriangles(mesh, o.disks, o.hierarchy, nullptr, &b.bent, bar);
+        b.ao = diskAoTriangles(mesh, disks, o.hierarchy, nullptr, &b.bent, bar);
     } else {
         const DiskTree tree = buildDiskTree(elements);
         b.treeSeconds = std::chrono::duration<double>(Clock::now() - start).count();
-        b.ao = diskAoHierarchy(elements, tree, o.disks, o.hierarchy, nullptr, &b.bent, bar);
+        b.ao = diskAoHierarchy(elements, tree, disks, o.hierarchy, nullptr, &b.bent, bar);
     }
     b.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return b;
@@ -371,6 +375,7 @@ json bakeAndWrite(const AoCommand::Options& o, const BakePlan& plan, const Mesh&
                                               o.disks.term))},
                 {"hierarchy", !o.bruteForce},
                 {"triangle_leaves", o.triangleLeaves},
+                {"max_distance", std::isfinite(d.maxDistance) ? json(d.maxDistance) : json("inf")},
                 {"epsilon", o.bruteForce ? json() : json(o.hierarchy.epsilon)},
                 {"seconds", d.seconds},
                 // The triangle tree is built inside its pass: no separate time.

@@ -417,6 +417,79 @@ TEST(ObjectAoCli, RenderDrawsTheDiskAoOfADeformingMeshEveryFrame) {
                   "--triangle-leaves");
 }
 
+// `render --ao disks-pixel`: in the built-in room the auto max distance is the AO radius (the
+// camera is inside: unlimited, the room would be all occluded), the stats say where it ran,
+// and its options are checked; `ao bake --method disks` takes a max distance too.
+TEST(ObjectAoCli, RenderDrawsPerPixelDiskAoWithALocalDistanceIndoors) {
+    const auto dir = chiaro::testing::tempDir("render_disks_pixel");
+    const CliRun r =
+        runChiaro("render builtin --ao disks-pixel --size 96x54 -o " + q(dir / "room.png") +
+                      " --ao-out " + q(dir / "ao.png") + " --stats-json " + q(dir / "s.json"),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("occluders within 0.5 (auto: the camera is inside the scene)"),
+              std::string::npos)
+        << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    EXPECT_EQ(j["pixel_ao"]["method"], "disks-pixel");
+    EXPECT_NEAR(j["pixel_ao"]["max_distance"].get<double>(), 0.5, 1e-6);
+    EXPECT_EQ(j["pixel_ao"]["on"], "cpu"); // llvmpipe here; a GPU would say gpu
+    EXPECT_EQ(j["pixel_ao"]["trees"], 1);
+    const Image ao = readImage(dir / "ao.png");
+    double mean = 0;
+    float lowest = 1;
+    for (std::size_t i = 0; i < ao.pixelCount(); ++i) {
+        mean += ao.data()[i * ao.channels()];
+        lowest = std::min(lowest, ao.data()[i * ao.channels()]);
+    }
+    mean /= double(ao.pixelCount());
+    EXPECT_GT(mean, 0.8);    // open away from the corners, not the black of an unlimited distance
+    EXPECT_LT(lowest, 0.5f); // the corners are dark
+
+    const std::string out = " --size 32x32 -o " + q(dir / "x.png");
+    expectFailure("render builtin --ao disks-pixel --disk-max-distance -1" + out, dir, 1,
+                  "--disk-max-distance");
+    expectFailure("render builtin --ao gtao --disk-max-distance 2" + out, dir, 1,
+                  "--disk-max-distance is for");
+    expectFailure("render builtin --ao disks --disk-execution gpu" + out, dir, 1,
+                  "--disk-execution is for --ao disks-pixel");
+    expectFailure("render builtin --ao disks-pixel --disk-execution tpu" + out, dir, 1,
+                  "--disk-execution");
+
+    // The bake: a max distance leaves the floor far from the sphere open.
+    ASSERT_EQ(runChiaro("-q ao bake builtin:sphere-on-plane --method disks --ascii -o " +
+                            q(dir / "inf.ply") + " --stats-json " + q(dir / "inf.json"),
+                        dir)
+                  .code,
+              0);
+    ASSERT_EQ(runChiaro("-q ao bake builtin:sphere-on-plane --method disks --ascii "
+                        "--max-distance 0.2 -o " +
+                            q(dir / "near.ply") + " --stats-json " + q(dir / "near.json"),
+                        dir)
+                  .code,
+              0);
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "inf.json"))["max_distance"], "inf");
+    EXPECT_NEAR(nlohmann::json::parse(slurp(dir / "near.json"))["max_distance"].get<double>(), 0.2,
+                1e-6);
+    const AsciiPly inf = readAsciiPly(dir / "inf.ply"), near = readAsciiPly(dir / "near.ply");
+    ASSERT_EQ(inf.rows.size(), near.rows.size());
+    const std::size_t a = std::size_t(
+        std::find(inf.properties.begin(), inf.properties.end(), "ao") - inf.properties.begin());
+    ASSERT_LT(a, inf.properties.size());
+    double sumInf = 0, sumNear = 0, worst = 0;
+    for (std::size_t i = 0; i < inf.rows.size(); ++i) {
+        sumInf += inf.rows[i][a];
+        sumNear += near.rows[i][a];
+        worst = std::max(worst, inf.rows[i][a] - near.rows[i][a]);
+    }
+    EXPECT_GT(sumNear, sumInf + 10); // the far occluders no longer count
+    EXPECT_LE(worst, 1e-6);          // and nothing gets darker
+    expectFailure("ao bake builtin:sphere-on-plane --method disks --falloff linear "
+                  "--max-distance 1 -o " +
+                      q(dir / "y.ply"),
+                  dir, 1, "--falloff");
+}
+
 TEST(ObjectAoCli, RenderMetersTheExposureOnTheMesh) {
     // A studio: a bright cap overhead lights the mesh, the rest is near black. Metered on the
     // whole frame (mostly dark background) the lit mesh burns out; metered on the mesh it

@@ -157,8 +157,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "whenever a mesh moves (disks: their tree on the CPU; disks-gpu: the tree "
                     "walked on the GPU): no halos and nothing lost off screen, but only as "
                     "fine as the mesh (builtin:deforming animates over --frames); or "
-                    "disks-pixel: the same disks per pixel on the GPU, the near triangles "
-                    "exact (Hoberock & Jia's high-quality preset), sharp at contacts")
+                    "disks-pixel: the same disks at every pixel (on the GPU, or the CPU under "
+                    "a software GL driver: --disk-execution), the near triangles exact "
+                    "(Hoberock & Jia's high-quality preset), sharp at contacts")
         ->check(CLI::IsMember(aoMethods))
         ->capture_default_str();
     cmd->add_option("--disk-passes", o.diskPasses,
@@ -178,12 +179,13 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     cmd->add_option("--indirect-samples", o.indirectSamples,
                     "--indirect rays: rays per vertex and bounce (1..65536)")
         ->capture_default_str();
-    cmd->add_option("--disk-max-distance", o.diskMaxDistance,
-                    "--ao disks*: occluders farther away (world units) cast nothing, as "
-                    "ao bake's --max-distance: a number, inf, or auto: inf when the camera is "
-                    "outside the scene's bounds (a mesh seen from outside), the screen-space "
-                    "AO's default radius inside them (an interior, such as the builtin room, "
-                    "is all occluded at an unlimited distance)")
+    cmd->add_option(
+           "--disk-max-distance", o.diskMaxDistance,
+           "--ao disks*: occluders farther away (world units) cast nothing, as "
+           "the ray tracer's --max-distance: a number, inf, or auto: inf when the camera is "
+           "outside the scene's bounds (a mesh seen from outside), the screen-space "
+           "AO's default radius inside them (an interior, such as the builtin room, "
+           "is all occluded at an unlimited distance)")
         ->capture_default_str();
     cmd->add_option("--disk-execution", o.diskExecution,
                     "--ao disks-pixel: where the per-pixel step runs: gpu (a compute shader), "
@@ -544,10 +546,12 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
         float& maxDistance = ro.vertexAo->disks.maxDistance;
         std::string why;
         if (o.diskMaxDistance == "auto") {
-            const std::optional<Camera> cam = setup.camera ? setup.camera : scene.camera;
-            const glm::vec3 eye = cam                  ? cam->eye
-                                  : scene.path.empty() ? scene.bounds().hi + 1.0f // framed
-                                                       : scene.path[0].first;
+            // The first frame's eye: --camera, else the scene's camera or path as the
+            // frames take it; with neither, the render frames the scene from outside.
+            const bool placed = setup.camera || scene.camera || scene.path.size() >= 2;
+            const glm::vec3 eye = setup.camera ? setup.camera->eye
+                                  : placed     ? cameraOnPath(scene, 0.0f, ro.width, ro.height).eye
+                                               : scene.bounds().hi + 1.0f;
             maxDistance = render::autoDiskMaxDistance(scene, setup.subject, eye);
             const bool inside = !std::isinf(maxDistance);
             why = inside ? " (auto: the camera is inside the scene)" : " (auto)";

@@ -73,7 +73,7 @@ CHIARO_FN float diskLightTransfer(vec3 v, vec3 receiverNormal, vec3 emitterNorma
             float len = length(g);                                                               \
             if (len > 1e-7f) sum_ += atan(len, dot(ri, rj)) * dot(n, g) / len;                   \
         }                                                                                        \
-        result = abs(sum_) * 0.159154943f; /* 1 / 2π */                                          \
+        result = abs(sum_) * 0.159154943f; /* 1 / (2 pi) */                                      \
     }
 
 // The exact form factor of a triangle (a, b, c) seen from the point p of normal n, unoccluded
@@ -125,11 +125,14 @@ CHIARO_CONST int kDiskClipped = 11; // 3 corners + one per side of the octagon
 CHIARO_FN float triangleFormFactorWithin(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c,
                                          vec3 faceNormal, float maxDistance) {
     vec3 va = a - p, vb = b - p, vc = c - p;
-    float d2 = maxDistance * maxDistance;
-    if (dot(va, va) <= d2 && dot(vb, vb) <= d2 && dot(vc, vc) <= d2)
-        return triangleFormFactor(p, n, a, b, c);
     float h = abs(dot(faceNormal, va)); // p's distance to the plane
     if (h >= maxDistance) return 0.0f;
+    // The octagon of the disk's area: apothem r·sqrt(π / (8 tan(π/8))). A triangle within its
+    // inscribed circle is not clipped at all (so the result is continuous as a corner moves).
+    float apothem = sqrt(maxDistance * maxDistance - h * h) * 0.973683444f;
+    float inside2 = h * h + apothem * apothem;
+    if (dot(va, va) <= inside2 && dot(vb, vb) <= inside2 && dot(vc, vc) <= inside2)
+        return triangleFormFactor(p, n, a, b, c);
     // The plane's 2-D frame about the foot of p.
     vec3 t1 = abs(faceNormal.x) > 0.9f ? vec3(0.0f, 1.0f, 0.0f) : vec3(1.0f, 0.0f, 0.0f);
     t1 = normalize(t1 - faceNormal * dot(faceNormal, t1));
@@ -140,9 +143,7 @@ CHIARO_FN float triangleFormFactorWithin(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c,
     poly[1] = vec2(dot(b - foot, t1), dot(b - foot, t2));
     poly[2] = vec2(dot(c - foot, t1), dot(c - foot, t2));
     int m = 3;
-    // The octagon of the disk's area: apothem r·sqrt(π / (8 tan(π/8))); its sides' outward
-    // normals turn by 45° (u rotated in place).
-    float apothem = sqrt(d2 - h * h) * 0.973683444f;
+    // The octagon's sides' outward normals turn by 45° (u rotated in place).
     vec2 u = vec2(1.0f, 0.0f);
     for (int k = 0; k < 8 && m >= 3; ++k) {
         vec2 clipped[kDiskClipped];
@@ -173,11 +174,11 @@ CHIARO_FN float triangleFormFactorWithin(vec3 p, vec3 n, vec3 a, vec3 b, vec3 c,
         vec3 vi = base + poly[i].x * t1 + poly[i].y * t2;
         vec3 vj = base + poly[j].x * t1 + poly[j].y * t2;
         float hi = dot(n, vi), hj = dot(n, vj);
-        if (hi >= 0.0f) {
+        if (hi >= 0.0f && count <= kDiskClipped) {
             lifted[count] = vi;
             ++count;
         }
-        if ((hi >= 0.0f) != (hj >= 0.0f)) {
+        if ((hi >= 0.0f) != (hj >= 0.0f) && count <= kDiskClipped) {
             lifted[count] = vi + (hi / (hi - hj)) * (vj - vi);
             ++count;
         }
@@ -211,6 +212,10 @@ CHIARO_FN float diskParentShare(float d, float boundRadius, float areaOverPi, fl
     if (d > far * (1.0f - blendZone)) return (d - far * (1.0f - blendZone)) / (2.0f * blendZone * far);
     return 0.0f;
 }
+
+// The tree walks' stack (disk_tree_walk.glsl and chiaro/ao/disk_tree_walk.h): a median-split
+// tree of n elements is log2(n) + 1 deep, and a walk holds at most depth + 1 entries.
+CHIARO_CONST int kDiskTreeStack = 64;
 
 // The result of passes >= 2 from the last two (chiaro/ao/disks.h's DiskCombine, in order):
 // 0 their mean, 1 0.6 last + 0.4 previous (GPU Gems 2's demo), 2 the weighted minimum

@@ -15,8 +15,6 @@
 #ifndef CHIARO_DISK_TREE_WALK_GLSL
 #define CHIARO_DISK_TREE_WALK_GLSL
 
-const int kDiskTreeStack = 64; // a median-split tree of n elements is log2(n) + 1 deep
-
 void walkDiskTree(vec3 p, float epsilon, float blendZone, float maxDistance) {
     int stackNode[kDiskTreeStack];
     float stackWeight[kDiskTreeStack];

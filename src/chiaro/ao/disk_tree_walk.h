@@ -38,7 +38,7 @@ void walkDiskTree(const DiskTree& tree, glm::vec3 p, const DiskHierarchyParams& 
         int node;
         float weight;
     };
-    Item stack[128]; // a median-split tree of n elements is log2(n) + 1 deep
+    Item stack[glsl::kDiskTreeStack]; // as the GPU's walk
     int top = 0;
     stack[top++] = {0, 1.0f};
     while (top > 0) {
@@ -55,7 +55,7 @@ void walkDiskTree(const DiskTree& tree, glm::vec3 p, const DiskHierarchyParams& 
         }
         const float parent = d + r <= maxDistance ? parentShare(d, node, h) : 0.0f;
         if (parent > 0.0f) use(it.node, parent * it.weight);
-        if (parent < 1.0f && top + 2 <= 128) {
+        if (parent < 1.0f && top + 2 <= glsl::kDiskTreeStack) {
             const float child = it.weight * (1.0f - parent);
             const int left = it.node + 1;
             stack[top++] = {left, child};

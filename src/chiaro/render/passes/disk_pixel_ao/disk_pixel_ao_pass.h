@@ -7,9 +7,10 @@
 // at contacts and on coarse meshes, where per-vertex AO interpolates across a triangle, and
 // still sees everything the scene holds, unlike screen-space AO.
 //
-//   tree     when a mesh moved (Renderer::updateMesh) and on the first frame, on the CPU:
-//            the world-space triangles, their tree, and with passes k ≥ 2 the vertices'
-//            passes 1 .. k − 1 (diskAoTriangles), whose accessibility weighs the nodes
+//   tree     on the first frame built, after a mesh moved (Renderer::updateMesh) refitted,
+//            on the CPU: the world-space triangles, their tree, and with passes k ≥ 2 the
+//            vertices' passes 1 .. k − 1 (diskAoTriangles, which builds its own tree),
+//            whose accessibility weighs the nodes
 //   pixels   every frame, on the GPU (shaders/passes/disks/disk_ao_pixel.comp): one
 //            invocation per pixel walks the tree (common/disk_tree_walk.glsl) from the
 //            pixel's world position and shading normal
@@ -57,8 +58,9 @@ class DiskPixelAoPass final : public RenderPass {
                     DiskPixelExecution execution = DiskPixelExecution::Auto);
     /// Whether the per-pixel step runs on the CPU (Auto resolved).
     bool onCpu() const { return m_cpu; }
-    /// Scene object `object` has new vertices (Renderer::updateMesh): the tree is rebuilt on
-    /// the next frame. Same vertex and triangle count (chiaro::Error otherwise).
+    /// Scene object `object` has new vertices (Renderer::updateMesh): the tree is refitted on
+    /// the next frame (and the vertices' passes, with passes >= 2, recomputed). Same vertex and
+    /// triangle count (chiaro::Error otherwise).
     void updateMesh(std::size_t object, const Mesh& mesh);
     /// The world-space mesh whose triangles the tree holds (the CPU reference's input).
     Mesh worldMesh() const { return m_meshes.world("per-pixel disk AO"); }

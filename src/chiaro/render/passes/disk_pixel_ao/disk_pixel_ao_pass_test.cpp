@@ -213,7 +213,9 @@ TEST(DiskPixelAoPass, MultipliesTheAmbientAndFollowsAMovingMesh) {
     gpu::EglContext context;
     const RenderScene scene = contactScene();
     const Camera cam = cameraOf(scene);
-    Renderer with(scene, options(VertexAoMethod::DiskPixel));
+    RenderOptions gpuOptions = options(VertexAoMethod::DiskPixel);
+    gpuOptions.vertexAo->pixelExecution = DiskPixelExecution::Gpu; // the refitted buffers
+    Renderer with(scene, gpuOptions);
     RenderOptions none = options(VertexAoMethod::DiskPixel);
     none.vertexAo.reset();
     Renderer without(scene, none);
@@ -255,6 +257,7 @@ TEST(DiskPixelAoPass, TheMaxDistanceLimitsTheOccluders) {
     const Camera cam = cameraOf(scene);
     RenderOptions o = options(VertexAoMethod::DiskPixel);
     o.vertexAo->disks.maxDistance = 0.3f;
+    o.vertexAo->pixelExecution = DiskPixelExecution::Gpu; // the shader's clip and culling
     Renderer r(scene, o);
     r.render(cam, 0.0f, true);
     const Frame f = frameOf(r, cam);
