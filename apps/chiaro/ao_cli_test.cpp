@@ -255,8 +255,8 @@ TEST(AoCli, BadOptionsAreUsageErrors) {
     expectFailure("ao bake " + m + " -o " + m + " --mode vertex", dir, 1, "cube.obj");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.png") + " --method disks", dir, 1, "m.png",
                   "per vertex");
-    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --method disks --max-distance 1",
-                  dir, 1, "--max-distance");
+    expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --method disks --falloff linear",
+                  dir, 1, "--falloff");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --method disks --passes 0", dir, 1,
                   "passes");
     expectFailure("ao bake " + m + " -o " + q(dir / "m.ply") + " --passes 3", dir, 1, "--passes",

@@ -287,7 +287,8 @@ TEST(ObjectAoCli, VertexAoEvalScoresTheObjectSpaceMethods) {
     expectFailure(
         "ao eval --vertex builtin:demo --methods raytraced,hemicubes -o " + q(dir / "bad"), dir, 1,
         "hemicubes",
-        "known: raytraced, disks, disks-hier, disks-tri, disks-gpu, disks-gpu-hier, hemicube, prt");
+        "known: raytraced, disks, disks-hier, disks-tri, disks-gpu, disks-gpu-hier, hemicube, "
+        "hemicube-jitter, prt");
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
