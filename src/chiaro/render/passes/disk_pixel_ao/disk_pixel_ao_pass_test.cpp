@@ -134,8 +134,9 @@ TEST(DiskPixelAoPass, EveryPixelIsTheCpuReferences) {
         // Where nothing is drawn the AO is open; readAo() gives the same texture.
         std::vector<bool> covered(f.ao.size(), false);
         for (std::size_t t : f.surface.texels) covered[t] = true;
-        for (std::size_t i = 0; i < f.ao.size(); ++i)
-            if (!covered[i]) EXPECT_EQ(f.ao[i], 1.0f);
+        int closed = 0; // uncovered texels that are not open
+        for (std::size_t i = 0; i < f.ao.size(); ++i) closed += !covered[i] && f.ao[i] != 1.0f;
+        EXPECT_EQ(closed, 0);
         const Image ao = r.readAo();
         EXPECT_EQ(ao.at(10, 0, 0), f.ao[std::size_t(71) * 96 + 10]); // row 0 at the top
     }
