@@ -17,6 +17,7 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <limits>
 
 namespace chiaro::glsl {
 #include "common/lighting.glsl"
@@ -97,6 +98,28 @@ std::pair<double, int> againstTheReference(const Renderer& r, const Frame& f) {
         off += e > 2e-3f; // R16F rounds to 5e-4 near 1
     }
     return {sum / double(cpu.size()), off};
+}
+
+// The RMSE of `ao` against the ray tracer's AO per pixel (Embree, 512 rays, `maxDistance`)
+// over the covered pixels.
+double rmseAgainstRays(const RenderScene& scene, const Camera& cam, const Image& ao,
+                       float maxDistance = std::numeric_limits<float>::infinity()) {
+    const Mesh world = scene.worldMesh();
+    EmbreeDevice device;
+    const EmbreeScene rt(device, world);
+    AoParams ap;
+    ap.samples = 512;
+    ap.maxDistance = maxDistance;
+    const ScreenAo truth = renderScreenAo(rt, world, cam, ap);
+    double se = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ao.pixelCount(); ++i) {
+        if (truth.depth.data()[i] <= 0.0f) continue;
+        const double e = ao.data()[i] - truth.ao.data()[i];
+        se += e * e;
+        ++n;
+    }
+    return std::sqrt(se / double(n));
 }
 
 } // namespace
@@ -182,28 +205,12 @@ TEST(DiskPixelAoPass, IsCloserToTheRayTracerThanPerVertexDisks) {
     gpu::EglContext context;
     const RenderScene scene = contactScene();
     const Camera cam = cameraOf(scene);
-    const Mesh world = scene.worldMesh();
-    EmbreeDevice device;
-    const EmbreeScene rt(device, world);
-    AoParams ap;
-    ap.samples = 512;
-    const ScreenAo truth = renderScreenAo(rt, world, cam, ap);
-    auto rmse = [&](const Image& ao) {
-        double se = 0;
-        std::size_t n = 0;
-        for (std::size_t i = 0; i < ao.pixelCount(); ++i) {
-            if (truth.depth.data()[i] <= 0.0f) continue;
-            const double e = ao.data()[i] - truth.ao.data()[i];
-            se += e * e;
-            ++n;
-        }
-        return std::sqrt(se / double(n));
-    };
     Renderer pixel(scene, options(VertexAoMethod::DiskPixel));
     Renderer vertex(scene, options(VertexAoMethod::DiskTree));
     pixel.render(cam, 0.0f, true);
     vertex.render(cam, 0.0f, true);
-    const double perPixel = rmse(pixel.readAo()), perVertex = rmse(vertex.readAo());
+    const double perPixel = rmseAgainstRays(scene, cam, pixel.readAo()),
+                 perVertex = rmseAgainstRays(scene, cam, vertex.readAo());
     EXPECT_LT(perPixel, 0.05) << "per vertex " << perVertex;
     EXPECT_LT(perPixel, 0.6 * perVertex) << "per pixel " << perPixel;
 }
@@ -268,22 +275,7 @@ TEST(DiskPixelAoPass, TheMaxDistanceLimitsTheOccluders) {
     EXPECT_GT(open / double(f.surface.texels.size()), 0.5); // far from any contact: open
     const Image ao = r.readAo();
     // Against the ray tracer at the same max distance.
-    const Mesh world = scene.worldMesh();
-    EmbreeDevice device;
-    const EmbreeScene rt(device, world);
-    AoParams ap;
-    ap.samples = 512;
-    ap.maxDistance = 0.3f;
-    const ScreenAo truth = renderScreenAo(rt, world, cam, ap);
-    double se = 0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < ao.pixelCount(); ++i) {
-        if (truth.depth.data()[i] <= 0.0f) continue;
-        const double e = ao.data()[i] - truth.ao.data()[i];
-        se += e * e;
-        ++n;
-    }
-    EXPECT_LT(std::sqrt(se / double(n)), 0.06);
+    EXPECT_LT(rmseAgainstRays(scene, cam, ao, 0.3f), 0.06);
 }
 
 } // namespace chiaro::render
