@@ -271,19 +271,36 @@ BENCHMARK_CAPTURE(BM_DiskAo, triangle_leaves, DiskBench::TriangleLeaves)
 // A deforming mesh's tree per pose: rebuilt (median splits, O(n log n)) or refitted (the
 // same splits, every node recomputed bottom up, O(n)), the elements (diskElements, O(n))
 // included in both: what bounds the frame rate of --ao disks-gpu at 100k vertices, where the
-// GPU walks the tree. The bound here is the elements alone (one pass over the mesh).
-enum class TreeUpdate { Elements, Build, Refit };
+// GPU walks the tree. The physical bound, in the same run: memcpy of the bytes a pose's
+// elements read and write (positions and triangles in, positions, normals and areas out).
+enum class TreeUpdate { Memcpy, Elements, Build, Refit };
 void BM_DiskTreeUpdate(benchmark::State& state, TreeUpdate kind) {
     const Mesh mesh = makeTorus({0, 0, 0}, 2.0f, 0.7f, int(state.range(0)));
     DiskTree tree = buildDiskTree(diskElements(mesh));
+    const std::size_t n = mesh.vertexCount();
+    const std::size_t in = n * sizeof(glm::vec3) + mesh.triangleCount() * sizeof(glm::uvec3);
+    const std::size_t bytes = in + n * (2 * sizeof(glm::vec3) + sizeof(float));
+    std::vector<std::uint8_t> src(bytes, 1), dst(bytes);
     for (auto _ : state) {
+        if (kind == TreeUpdate::Memcpy) {
+            std::memcpy(dst.data(), src.data(), bytes);
+            benchmark::DoNotOptimize(dst.data());
+            continue;
+        }
         const DiskElements e = diskElements(mesh);
         if (kind == TreeUpdate::Build) tree = buildDiskTree(e);
         if (kind == TreeUpdate::Refit) refitDiskTree(tree, e);
         benchmark::DoNotOptimize(tree.nodes.data());
     }
-    state.counters["vertices"] = double(mesh.vertexCount());
+    state.counters["vertices"] = double(n);
+    state.counters["bytes"] = double(bytes);
 }
+BENCHMARK_CAPTURE(BM_DiskTreeUpdate, memcpy, TreeUpdate::Memcpy)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
 BENCHMARK_CAPTURE(BM_DiskTreeUpdate, elements, TreeUpdate::Elements)
     ->Arg(512)
     ->Arg(1024)

@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n#define CHIARO_PRECISE precise\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl" "$here/common/hemicube.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl" "$here/common/hemicube.glsl" "$here/common/view_position.glsl"
   cat <<'GLSL'
 #define SsaoDepthSource int
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }

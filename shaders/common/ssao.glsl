@@ -20,6 +20,7 @@
 #include "common/sampling.glsl"
 #include "common/ssao_noise.glsl"
 #include "common/ssao_params.glsl"
+#include "common/view_position.glsl"
 
 CHIARO_CONST float kSsaoPi = 3.14159265f;
 CHIARO_CONST float kSsaoHalfPi = 1.57079633f;
@@ -30,8 +31,7 @@ CHIARO_CONST float kR2y = 0.569840291f;
 
 // Pixel (level 0, continuous) and linear depth to a view-space position.
 CHIARO_FN vec3 ssaoViewPosition(SsaoCamera cam, vec2 pixel, float depth) {
-    vec2 ndc = pixel / cam.size * 2.0f - 1.0f;
-    return vec3(ndc.x * cam.ndcToView.x * depth, ndc.y * cam.ndcToView.y * depth, -depth);
+    return viewPositionFromDepth(pixel, cam.size, cam.ndcToView, depth);
 }
 
 // View-space position to pixel coordinates (level 0).

@@ -10,6 +10,7 @@
 // k − 1 and k come from one walk and are combined as on the CPU (diskCombine).
 #include "common/disk_ao.glsl"
 #include "common/lighting.glsl"
+#include "common/view_position.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -69,8 +70,7 @@ void main() {
         imageStore(uBent, q, vec4(0.0f));
         return;
     }
-    const vec2 ndc = (vec2(q) + 0.5f) / vec2(size) * 2.0f - 1.0f;
-    const vec3 viewPos = vec3(ndc * uNdcToView * depth, -depth);
+    const vec3 viewPos = viewPositionFromDepth(vec2(q) + 0.5f, vec2(size), uNdcToView, depth);
     const vec3 viewNormal = octDecode(texelFetch(uNormal, q, 0).rg);
     gPosition = (uViewToWorld * vec4(viewPos, 1.0f)).xyz;
     gNormal = normalize(mat3(uViewToWorld) * viewNormal);

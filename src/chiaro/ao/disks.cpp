@@ -99,28 +99,20 @@ std::vector<float> combineDiskPasses(const DiskAoParams& params, std::span<const
 
 namespace {
 
-struct Built {
-    glm::vec3 normalSum; ///< Σ area × unit normal over the subtree's elements
-};
-
 glm::vec3 bentNormal(glm::vec3 n, glm::vec3 away) {
     const glm::vec3 b = n - away;
     const float len = glm::length(b);
     return len > 1e-6f ? b / len : n;
 }
 
-Built buildNode(DiskTree& tree, const DiskElements& e, std::vector<int>& idx, int begin, int end) {
+// The tree's topology: each node's median split on the longest axis of its elements'
+// centres, depth first; the leaves' elements and every node's skip. The disks and bounds are
+// refitDiskTree's (one formula for the build and the refit).
+void buildNode(DiskTree& tree, const DiskElements& e, std::vector<int>& idx, int begin, int end) {
     const int me = int(tree.nodes.size());
     tree.nodes.emplace_back();
-    DiskTree::Node node;
-    Built built{};
     if (end - begin == 1) {
-        const int el = idx[std::size_t(begin)];
-        node.element = el;
-        node.position = e.positions[std::size_t(el)];
-        node.normal = e.normals[std::size_t(el)];
-        node.area = e.areas[std::size_t(el)];
-        built.normalSum = node.area * node.normal;
+        tree.nodes[std::size_t(me)].element = idx[std::size_t(begin)];
     } else {
         glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
         for (int i = begin; i < end; ++i) {
@@ -134,24 +126,10 @@ Built buildNode(DiskTree& tree, const DiskElements& e, std::vector<int>& idx, in
             idx.begin() + begin, idx.begin() + mid, idx.begin() + end, [&](int a, int b) {
                 return e.positions[std::size_t(a)][axis] < e.positions[std::size_t(b)][axis];
             });
-        const int left = me + 1;
-        const Built l = buildNode(tree, e, idx, begin, mid);
-        const int right = int(tree.nodes.size());
-        const Built r = buildNode(tree, e, idx, mid, end);
-        const DiskTree::Node &a = tree.nodes[std::size_t(left)],
-                             &b = tree.nodes[std::size_t(right)];
-        node.area = a.area + b.area;
-        node.position = node.area > 0.0f ? (a.area * a.position + b.area * b.position) / node.area
-                                         : 0.5f * (a.position + b.position);
-        built.normalSum = l.normalSum + r.normalSum;
-        const float len = glm::length(built.normalSum);
-        node.normal = len > 0.0f ? built.normalSum / len : glm::vec3(0.0f);
-        node.boundRadius = std::max(glm::distance(node.position, a.position) + a.boundRadius,
-                                    glm::distance(node.position, b.position) + b.boundRadius);
+        buildNode(tree, e, idx, begin, mid);
+        buildNode(tree, e, idx, mid, end);
     }
-    node.skip = int(tree.nodes.size());
-    tree.nodes[std::size_t(me)] = node;
-    return built;
+    tree.nodes[std::size_t(me)].skip = int(tree.nodes.size());
 }
 } // namespace
 
@@ -162,6 +140,7 @@ DiskTree buildDiskTree(const DiskElements& elements) {
     std::vector<int> idx(elements.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = int(i);
     buildNode(tree, elements, idx, 0, int(idx.size()));
+    refitDiskTree(tree, elements);
     return tree;
 }
 
@@ -181,7 +160,7 @@ void refitDiskTree(DiskTree& tree, const DiskElements& e) {
             normalSum[i] = node.area * node.normal;
             continue;
         }
-        // As buildNode: the area-weighted centre, summed area and area-weighted normal.
+        // A parent: the area-weighted centre, summed area and area-weighted normal.
         const std::size_t l = i + 1, r = std::size_t(nodes[l].skip);
         const DiskTree::Node &a = nodes[l], &b = nodes[r];
         node.area = a.area + b.area;

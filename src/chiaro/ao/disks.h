@@ -111,11 +111,12 @@ struct DiskTree {
     std::vector<Node> nodes;
 };
 
-/// The tree of `elements` (O(n log n): the median splits).
+/// The tree of `elements` (O(n log n): the median splits; then its disks and bounds, as
+/// refitDiskTree computes them).
 DiskTree buildDiskTree(const DiskElements& elements);
 /// The same tree over the same elements moved (a deforming mesh's next pose, the same count):
-/// each node's disk and bound recomputed bottom up as buildDiskTree makes them, the splits
-/// kept, O(n). On the pose it was built for it gives buildDiskTree's tree exactly; as the
+/// each node's disk and bound recomputed bottom up, the splits kept, O(n) (buildDiskTree's
+/// second step). On the pose it was built for it gives buildDiskTree's tree exactly; as the
 /// mesh deforms the splits stop being medians, which costs the walk time, not correctness
 /// (the bounds hold). chiaro rebuilds when the vertex count changes, refits otherwise.
 void refitDiskTree(DiskTree& tree, const DiskElements& elements);

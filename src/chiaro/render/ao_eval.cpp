@@ -1,7 +1,5 @@
 #include "chiaro/render/ao_eval.h"
 
-#include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
-
 #include "chiaro/ao/screen_ao.h"
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
@@ -9,6 +7,7 @@
 #include "chiaro/env/sh9.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/io/canvas.h"
+#include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
 #include "chiaro/scene/camera_path.h"
 
 #include <algorithm>
@@ -343,8 +342,8 @@ AoEvalResult evaluateAo(const RenderScene& scene, const std::vector<Camera>& vie
         AoMetricsAccumulator acc(s.edge);
         if (v.disksPixel) {
             result.methods.push_back(evaluateDisksPixel(scene, views, result, depths, s, frame,
-                                                        truth ? &*truth : nullptr,
-                                                        &result.lighting, v.name));
+                                                        truth ? &*truth : nullptr, &result.lighting,
+                                                        v.name));
             if (progress) progress->add();
             continue;
         }

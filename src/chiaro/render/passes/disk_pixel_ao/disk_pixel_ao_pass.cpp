@@ -14,6 +14,7 @@
 
 namespace chiaro::glsl {
 #include "common/lighting.glsl"
+#include "common/view_position.glsl"
 } // namespace chiaro::glsl
 
 namespace chiaro::render {
@@ -33,9 +34,8 @@ PixelSurface pixelSurface(const GBufferView& g, const glm::mat4& view,
             const float d = depth[i];
             if (d <= 0.0f) continue;
             // The pixel's centre, as the G-buffer pass rasterised it and the shader reads it.
-            const glm::vec2 ndc((float(x) + 0.5f) / float(W) * 2.0f - 1.0f,
-                                (float(y) + 0.5f) / float(H) * 2.0f - 1.0f);
-            const glm::vec3 v(ndc * ndcToView * d, -d);
+            const glm::vec3 v = glsl::viewPositionFromDepth({float(x) + 0.5f, float(y) + 0.5f},
+                                                            {float(W), float(H)}, ndcToView, d);
             const glm::vec3 n = glsl::octDecode({normal[2 * i], normal[2 * i + 1]});
             s.points.push_back(glm::vec3(toWorld * glm::vec4(v, 1.0f)));
             s.normals.push_back(glm::normalize(rotate * n));
