@@ -506,9 +506,10 @@ void expectBoundsHold(const DiskTree& tree, const DiskElements& e, const Mesh* m
 }
 } // namespace
 
-// A deforming mesh's tree is refitted, not rebuilt: on the pose it was built for the refit
-// is the build, bit for bit; on a bent pose the bounds still hold and the AO stays within
-// 0.01 of a rebuilt tree's.
+// A deforming mesh's tree is refitted, not rebuilt: refitting on the pose it was built for
+// changes nothing (the build ends with the same refit: it reads no stale state); on a bent
+// pose the bounds still hold and the AO stays within 0.01 of a rebuilt tree's (the splits,
+// not the disks, are what a refit keeps).
 TEST(DiskAo, ARefittedTreeIsTheBuiltOneAndFollowsADeformation) {
     Mesh m = makeTorus({0, 0, 0}, 2.0f, 0.7f, 48);
     const DiskElements e = diskElements(m);
