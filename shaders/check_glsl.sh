@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   printf '#version 450\n#define CHIARO_FN\n#define CHIARO_CONST const\n#define CHIARO_PRECISE precise\n'
-  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl" "$here/common/hemicube.glsl" "$here/common/view_position.glsl"
+  cat "$here/common/color.glsl" "$here/common/tone_curves.glsl" "$here/common/sampling.glsl" "$here/common/global_tone_map.glsl" "$here/common/exposure.glsl" "$here/common/lighting.glsl" "$here/common/ssao_noise.glsl" "$here/common/dither.glsl" "$here/common/tonemap_params.glsl" "$here/common/ssao_params.glsl" "$here/common/lighting_params.glsl" "$here/common/blue_shift.glsl" "$here/common/durand.glsl" "$here/common/durand_params.glsl" "$here/common/disk_ao.glsl" "$here/common/hemicube.glsl" "$here/common/view_position.glsl" "$here/common/shadow_params.glsl"
   cat <<'GLSL'
 #define SsaoDepthSource int
 float ssaoFetchDepth(SsaoDepthSource src, vec2 pixel, int lod) { return pixel.x + float(lod); }
@@ -76,6 +76,7 @@ void main() {
     v[18] = vec4(triangleOcclusion(c, normalize(c), c + 1.0, c.yzx + 2.0, c.zxy + 3.0, -normalize(c), 1e-4, 2.0),
                  triangleFormFactor(c, normalize(c), c + 1.0, c.yzx + 2.0, c.zxy + 3.0),
                  diskParentShare(2.0, 0.5, 0.1, 8.0, 0.1), diskCombine(2, 0.3, 0.6));
+    v[19] = vec4(float(pointShadowFace(c - 0.6)), 0.0, 0.0, 0.0);
 }
 GLSL
 } >"$work/shared.comp"

@@ -2,7 +2,7 @@ add_executable(chiaro main.cpp cli_util.cpp batch_cli.cpp tonemap_options.cpp in
   operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
   render_command.cpp render_setup.cpp ssao_options.cpp env_command.cpp view_command.cpp
   formats_command.cpp glare_command.cpp flip_command.cpp prt_command.cpp mesh_argument.cpp
-  ao_animate_command.cpp)
+  ao_animate_command.cpp shadow_command.cpp)
 target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_metrics chiaro_hdr chiaro_ao chiaro_env chiaro_render chiaro_io
   chiaro_viewer CLI11::CLI11)
 # Run from a build folder, the viewer's hot reload reads the source tree's shaders.

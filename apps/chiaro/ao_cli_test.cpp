@@ -374,8 +374,11 @@ TEST(RenderCli, HdrDisplaySignalMatchesTonemapOfItsHdr) {
         ASSERT_EQ(a.pixelCount(), b.pixelCount());
         const CodeDifference d = codeDifference(a, b, 65535.0f);
         std::cout << signal << ": mean " << d.mean << "/65535, p99 " << d.p99 << "/65535\n";
-        EXPECT_LE(d.mean, 4.0) << signal;
-        EXPECT_LE(d.p99, 8.0f) << signal;
+        // The two measure the frame's exposure each their own way (GPU histogram in half
+        // floats, CPU in floats): about 1e-4 of the signal apart on the built-in room with
+        // its shadows, mostly where it slopes steeply (HLG's knee).
+        EXPECT_LE(d.mean, 12.0) << signal;
+        EXPECT_LE(d.p99, 20.0f) << signal;
     }
 }
 
@@ -452,8 +455,9 @@ TEST(RenderCli, DrawsItsFrameGraph) {
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string dot = slurp(dir / "g.dot");
     for (const char* node :
-         {"1. gbuffer", "3. ao", "4. lighting", "8. tonemap", "gbuffer.normal", "ao.bentNormals",
-          "shadow.map", "RGBA8 64x36", "shares gbuffer.baseColor"})
+         {"1. gbuffer", "2. shadow", "3. shadowMask", "4. ao", "5. lighting", "9. tonemap",
+          "gbuffer.normal", "ao.bentNormals", "shadow.atlas", "shadow.mask", "shadow.mask1",
+          "RGBA8 64x36", "shares gbuffer.baseColor"})
         EXPECT_NE(dot.find(node), std::string::npos) << node << "\n" << dot;
     expectFailure("render -o " + q(dir / "f.png") + " --graph " + q(dir / "g.txt"), dir, 1,
                   "--graph");

@@ -15,6 +15,7 @@
 #include "operators_command.h"
 #include "prt_command.h"
 #include "render_command.h"
+#include "shadow_command.h"
 #include "tonemap_command.h"
 #include "view_command.h"
 
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::AoCommand>(app));
     commands.push_back(std::make_unique<cli::PrtCommand>(app));
     commands.push_back(std::make_unique<cli::RenderCommand>(app));
+    commands.push_back(std::make_unique<cli::ShadowCommand>(app));
     commands.push_back(std::make_unique<cli::EnvCommand>(app));
     commands.push_back(std::make_unique<cli::ViewCommand>(app));
 

@@ -176,6 +176,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
     log.info("GPU: {} ({}), EGL {}", context.info().renderer, context.info().version,
              context.info().platform);
     render::Renderer renderer(scene, ro);
+    for (const std::string& w : renderer.shadowWarnings()) log.warn("{}: {}", scene.name, w);
     ProgressBar bar("render", std::uint64_t(o.frames),
                     quiet ? ProgressMode::Never
                           : (o.progress ? ProgressMode::Always : ProgressMode::Auto));

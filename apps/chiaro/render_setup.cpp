@@ -18,6 +18,43 @@ namespace fs = std::filesystem;
 
 namespace chiaro::cli {
 
+void addShadowOptions(CLI::App* cmd, render::ShadowSettings& sh, bool* noShadows) {
+    if (noShadows)
+        cmd->add_flag("--no-shadows", *noShadows, "No shadow maps: every light unshadowed");
+    addChoice<render::ShadowFilter>(
+        cmd, "--shadow-filter", sh.filter, render::kShadowFilterNames,
+        "How the shadow maps are filtered: hard (one bilinear tap), pcf (16 taps over "
+        "--pcf-radius texels), pcss (percentage-closer soft shadows: penumbrae that widen away "
+        "from the contact, from --light-radius and the sun's disc)");
+    cmd->add_option("--shadow-atlas", sh.atlasSize,
+                    "The shadow atlas's side in texels, a power of two (256..16384): the sun's "
+                    "cascades and each spot light get a quarter of it, a point light's six "
+                    "faces an eighth; lights that do not fit get smaller tiles or no shadow "
+                    "(with a warning)")
+        ->capture_default_str();
+    cmd->add_option("--shadow-cascades", sh.cascades,
+                    "Cascades of the sun's shadow (1..4), split by the practical scheme")
+        ->capture_default_str();
+    cmd->add_option("--shadow-distance", sh.maxDistance,
+                    "How far from the camera the sun's cascades reach, m (0: the whole scene)")
+        ->capture_default_str();
+    cmd->add_option("--shadowed-lights", sh.maxLights,
+                    "How many lights cast shadows (0..8; directional lights first, then the "
+                    "scene's order); the others light unshadowed")
+        ->capture_default_str();
+    cmd->add_option("--pcf-radius", sh.pcfRadius,
+                    "--shadow-filter pcf: the filter's radius in texels (0.5..8; pcss's least)")
+        ->capture_default_str();
+    cmd->add_option("--light-radius", sh.lightRadius,
+                    "--shadow-filter pcss: the radius of point and spot lights, m (the sun's "
+                    "disc is 0.265°)")
+        ->capture_default_str();
+    cmd->add_option("--contact-shadows", sh.contactLength,
+                    "Screen-space contact shadows: a ray march this long (m) towards each "
+                    "shadowed light in the depth buffer, for the contacts the maps miss (0: off)")
+        ->capture_default_str();
+}
+
 void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
     o.cmd = cmd;
     cmd->add_option("SCENE", o.scene,
@@ -202,6 +239,7 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "Render the G-buffer this many pixels wider on every side for AO (0..512)")
         ->capture_default_str();
     addSsaoOptions(cmd, o.ssao, /*tunables=*/false);
+    addShadowOptions(cmd, o.shadows, &o.noShadows);
     // The passes' tunables, from the one list the viewer's sliders are made of too.
     for (const render::RenderParameter& p : render::renderParameters()) {
         const std::string name(p.name);
@@ -224,6 +262,13 @@ std::string renderSetupOption(const std::string& parameter) {
     if (parameter == "passes") return "--disk-passes";
     if (parameter == "AO") return "--ao";
     if (parameter == "guard band") return "--ao-guard-band";
+    if (parameter == "shadow atlas") return "--shadow-atlas";
+    if (parameter == "shadow cascades") return "--shadow-cascades";
+    if (parameter == "shadow distance") return "--shadow-distance";
+    if (parameter == "shadowed lights") return "--shadowed-lights";
+    if (parameter == "PCF radius") return "--pcf-radius";
+    if (parameter == "light radius") return "--light-radius";
+    if (parameter == "contact shadow length") return "--contact-shadows";
     for (const render::RenderParameter& p : render::renderParameters())
         if (p.name == parameter) return std::string(p.option);
     if (const auto ao = ssaoOption(parameter)) return *ao;
@@ -313,6 +358,8 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
         throw UsageError(fmt::format("--no-pre-exposure: {} is never pre-exposed (it holds cd/m²)",
                                      render::HdrTarget::make(o.hdrStorage, true).name()));
     ro.aoGuardBand = o.aoGuardBand;
+    ro.shadows = o.shadows;
+    ro.shadows.enabled = !o.noShadows;
     if (o.vertexAo()) {
         render::VertexAoParams v;
         v.method = parseEnum<render::VertexAoMethod>(render::kVertexAoMethodNames, o.ao, "--ao");

@@ -49,6 +49,9 @@ struct RenderSetupOptions {
     std::string indirect = "none";      ///< none | disks | rays
     int indirectBounces = 1, indirectSamples = 64;
     SsaoOptions ssao;
+    /// --shadow-*, --no-shadows, --contact-shadows, --light-radius (render/shadows.h)
+    render::ShadowSettings shadows;
+    bool noShadows = false;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;
 
@@ -56,6 +59,10 @@ struct RenderSetupOptions {
     /// --ao names an object-space method (per vertex: the disks) rather than a screen-space one.
     bool vertexAo() const;
 };
+
+/// The shadow options (--shadow-*, --pcf-radius, --light-radius, --contact-shadows; and
+/// --no-shadows when `noShadows` is given): render's, view's and `shadow eval`'s.
+void addShadowOptions(CLI::App* cmd, render::ShadowSettings& settings, bool* noShadows);
 
 /// Adds the shared options to `cmd` (render's and view's).
 void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o);

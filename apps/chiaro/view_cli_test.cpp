@@ -351,10 +351,12 @@ TEST(RenderCli, ViewerHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
 TEST(RenderCli, ViewerInspectsEveryKindOfTexture) {
     REQUIRE_DISPLAY();
     const fs::path d = testDir("inspect");
-    // The spheres under the default sky: a shadow map (a depth texture that compares), the
-    // DFG table (32x32), the padded G-buffer (a guard band), AO at half resolution.
-    const char* names[] = {"shadow.map",        "env.dfg", "gbuffer.depth", "gbuffer.normal",
-                           "gbuffer.viewDepth", "ao",      "hdr",           "display"};
+    // The spheres under the default sky: the shadow atlas (a depth texture that compares)
+    // and the mask, the DFG table (32x32), the padded G-buffer (a guard band), AO at half
+    // resolution.
+    const char* names[] = {"shadow.atlas",   "shadow.mask",       "env.dfg", "gbuffer.depth",
+                           "gbuffer.normal", "gbuffer.viewDepth", "ao",      "hdr",
+                           "display"};
     json script = json::array({{{"wait", 2}}});
     for (const char* n : names) {
         script.push_back({{"set", {{"name", "inspect"}, {"value", n}}}});

@@ -8,7 +8,6 @@
 
 struct LightingParams {
     mat4 invProjection;       // clip -> view space of the G-buffer's camera
-    mat4 viewToShadow;        // view space -> shadow map clip space
     vec4 ambient;             // rgb: sky ambient, cd/m² (times albedo and AO)
     vec4 ambientGround;       // rgb: ambient from below the horizon, cd/m² (= ambient: uniform)
     vec4 upView;              // xyz: the world's up, view space
@@ -21,10 +20,8 @@ struct LightingParams {
     int culling;              // 0: every light at every pixel (the reference)
     int bentScale;            // 0: no bent normals; else G-buffer pixels per bent texel
     int ambientSpecular;      // 1: the ambient's GGX specular (metallic-roughness model)
-    int shadowLight;          // index of the light the shadow map belongs to, or -1
+    int shadowMasks;          // shadow-mask textures bound (0..2): Light.spot.z's channels
     int multiBounce;          // 1: GTAO's multi-bounce fit on the AO, per albedo channel
-    float shadowNormalOffset; // view-space offset along the normal against acne
-    float shadowTexel;        // 1 / shadow map size
     ivec2 guard;              // G-buffer border (guard band) around the output, pixels
     int environment;          // 1: image-based lighting from the environment's SH9 and cube
     int backgroundMode;       // 0: the background colour; 1: the environment

@@ -15,7 +15,10 @@ layout(binding = 2) uniform sampler2D uBaseColor;
 layout(binding = 3) uniform sampler2D uMaterial;
 layout(binding = 4) uniform sampler2D uEmissive;
 layout(binding = 5) uniform sampler2D uAo;
-layout(binding = 6) uniform sampler2DShadow uShadow; // depth compare; directional light 0
+// The shadow mask (passes/shadow/shadow_mask.comp): a shadowed light's visibility in channel
+// Light.spot.z of uShadowMask0 (0..3) or uShadowMask1 (4..7).
+layout(binding = 6) uniform sampler2D uShadowMask0;
+layout(binding = 10) uniform sampler2D uShadowMask1;
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
 layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
@@ -34,25 +37,13 @@ struct Light {
     vec4 positionRange;   // view space; range (0 = unbounded)
     vec4 directionType;   // view space, from the light into the scene; type: 0 point, 1 spot, 2 directional
     vec4 colorIntensity;  // linear colour (luminance 1), intensity: cd (point/spot) or lux (directional)
-    vec4 spot;            // cos inner, cos outer
+    vec4 spot;            // cos inner, cos outer, shadow-mask channel (-1: none)
 };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
 
 layout(std140, binding = 0) uniform LightingBlock {
     LightingParams uLighting;
 };
-
-// 3×3 percentage-closer filtering of the shadow map: 1 = lit.
-float shadowFactor(vec3 pos, vec3 n) {
-    vec4 c = uLighting.viewToShadow * vec4(pos + n * uLighting.shadowNormalOffset, 1.0f);
-    vec3 s = c.xyz / c.w * 0.5f + 0.5f;
-    if (s.x < 0.0f || s.x > 1.0f || s.y < 0.0f || s.y > 1.0f || s.z > 1.0f) return 1.0f;
-    float lit = 0.0f;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-            lit += texture(uShadow, vec3(s.xy + vec2(dx, dy) * uLighting.shadowTexel, s.z));
-    return lit / 9.0f;
-}
 
 const int kMaxTileLights = 1024;
 shared uint sMinZ;
@@ -245,7 +236,10 @@ void main() {
             toLight = normalize(toLight);
         }
         if (E <= 0.0f) continue;
-        if (index == uLighting.shadowLight) E *= shadowFactor(pos, n);
+        int channel = int(L.spot.z);
+        if (channel >= 0)
+            E *= channel < 4 ? texelFetch(uShadowMask0, q, 0)[channel]
+                             : texelFetch(uShadowMask1, q, 0)[channel - 4];
         // Shading model from the material (gbuffer.frag): kShading* of common/lighting.glsl.
         vec3 shaded;
         if (phong) {

@@ -30,6 +30,7 @@ namespace chiaro::glsl {
 using glm::cross;
 using glm::dot;
 using glm::ivec2;
+using glm::ivec4;
 using glm::length;
 using glm::mat3;
 using glm::mat4;

@@ -6,6 +6,7 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/passes/lighting/lighting_pass.h"
+#include "chiaro/render/passes/shadow/shadow_mask_pass.h"
 #include "chiaro/scene/camera.h"
 #include "chiaro/scene/procedural.h"
 
@@ -198,15 +199,32 @@ TEST(Deferred, DirectionalShadowMapShadowsTheFloorUnderABox) {
     sun.type = Light::Type::Directional;
     sun.direction = {0.0f, -1.0f, 0.0f};
     sun.intensity = 1000.0f;
-    ShadowPass shadow(1024);
-    shadow.run(items, sun.direction, {0, 0, 0}, 20.0f);
+    ShadowSettings settings;
+    settings.atlasSize = 2048;
+    settings.cascades = 2;
+    ShadowMapsPass maps(settings, items, {&sun, 1}, {0, 0, 0}, 20.0f);
+    ShadowMaskPass maskPass(maps);
     GBuffer g(f.camera.width, f.camera.height);
     const gpu::Texture2D out(GL_RGBA16F, f.camera.width, f.camera.height);
-    const glm::mat4 view = f.camera.view(), proj = f.camera.projection(kNear, kFar);
+    const gpu::Texture2D mask(GL_RGBA8, f.camera.width, f.camera.height);
+    glm::mat4 view = f.camera.view();
+    const glm::mat4 proj = f.camera.projection(kNear, kFar);
+    // The maps for this camera (its cascades), then the mask of its G-buffer.
+    const auto resolveShadows = [&] {
+        FrameContext frame;
+        frame.camera = frame.paddedCamera = f.camera;
+        frame.view = view;
+        frame.projection = proj;
+        frame.zNear = kNear;
+        frame.zFar = kFar;
+        maps.run(frame);
+        maskPass.run(g.depth, g.normal, view, proj, mask, nullptr);
+    };
     f.gbufferPass.run(g, items, view, proj);
+    resolveShadows();
     DeferredLightingPass::Params params;
-    params.shadow = &shadow;
-    params.shadowLight = 0;
+    params.shadowMask[0] = &mask;
+    params.shadowPlan = &maps.plan();
     f.lighting.run(g, f.ao, {&sun, 1}, view, proj, out, params);
     f.context.check("shadowed frame");
     const Image img = gpu::readImage(out, true);
@@ -218,15 +236,17 @@ TEST(Deferred, DirectionalShadowMapShadowsTheFloorUnderABox) {
             const float L = luminance(img.rgb(x, y));
             const float ax = std::abs(p.x), az = std::abs(p.z);
             if (ax < 0.85f && az < 0.85f) continue; // seen: the box's top, not the floor
-            if (ax < 1.15f && az < 1.15f) continue; // penumbra of the 3×3 filter
+            if (ax < 1.15f && az < 1.15f) continue; // the filter's penumbra
             EXPECT_NEAR(L / lit, 1.0f, 0.01f) << x << "," << y;
             ++open;
         }
     // The box top is lit; the floor right under it cannot be seen from above, so look at
     // the shadow from an oblique camera instead.
     f.camera.eye = {6.0f, 4.0f, 0.0f};
-    f.gbufferPass.run(g, items, f.camera.view(), proj);
-    f.lighting.run(g, f.ao, {&sun, 1}, f.camera.view(), proj, out, params);
+    view = f.camera.view();
+    f.gbufferPass.run(g, items, view, proj);
+    resolveShadows();
+    f.lighting.run(g, f.ao, {&sun, 1}, view, proj, out, params);
     const Image side = gpu::readImage(out, true);
     for (int y = 0; y < f.camera.height; ++y)
         for (int x = 0; x < f.camera.width; ++x) {
@@ -311,7 +331,6 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
               int(offsetof(LightingBlock, params.member)))                                         \
         << #member
     CHIARO_EXPECT_OFFSET(invProjection);
-    CHIARO_EXPECT_OFFSET(viewToShadow);
     CHIARO_EXPECT_OFFSET(ambient);
     CHIARO_EXPECT_OFFSET(ambientGround);
     CHIARO_EXPECT_OFFSET(upView);
@@ -320,10 +339,8 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(culling);
     CHIARO_EXPECT_OFFSET(bentScale);
     CHIARO_EXPECT_OFFSET(ambientSpecular);
-    CHIARO_EXPECT_OFFSET(shadowLight);
+    CHIARO_EXPECT_OFFSET(shadowMasks);
     CHIARO_EXPECT_OFFSET(multiBounce);
-    CHIARO_EXPECT_OFFSET(shadowNormalOffset);
-    CHIARO_EXPECT_OFFSET(shadowTexel);
     CHIARO_EXPECT_OFFSET(guard);
     CHIARO_EXPECT_OFFSET(viewToEnv);
     CHIARO_EXPECT_OFFSET(sunDisc);

@@ -5,6 +5,7 @@
 #include "chiaro/render/ao_frame.h"
 #include "chiaro/render/gpu_scene.h"
 #include "chiaro/render/passes/lighting/lighting_pass.h"
+#include "chiaro/render/passes/shadow/shadow_mask_pass.h"
 #include "chiaro/render/render_parameters.h"
 
 #include <algorithm>
@@ -25,8 +26,7 @@ void RenderOptions::validate() const {
                                          operatorName(op)));
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
         throw ParameterError("ev100", "must be a finite value within ±40");
-    if (shadowMapSize < 16 || shadowMapSize > 8192)
-        throw ParameterError("shadow map size", "must be within 16..8192");
+    shadows.validate();
     if (aoGuardBand < 0 || aoGuardBand > 512)
         throw ParameterError("guard band", "must be within 0..512 pixels");
     if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
@@ -53,7 +53,7 @@ struct Renderer::Impl {
     FrameGraph graph;
     const ScreenSpaceAoPass* ssao = nullptr;
     EnvironmentPass* environment = nullptr;
-    ShadowPass* shadow = nullptr;
+    ShadowMapsPass* shadow = nullptr;
     DeferredLightingPass* lighting = nullptr;
     const LuminancePass* luminance = nullptr;
     AdaptationPass* adaptation = nullptr;
@@ -67,7 +67,6 @@ struct Renderer::Impl {
           lights(s.lights) {
         for (std::size_t i = 0; i < lights.size(); ++i)
             lights[i].validate(fmt::format("{}: light {}", s.name, i));
-        const int sunLight = firstDirectionalLight();
         const FrameSize size{o.width, o.height, o.aoGuardBand};
         // Before any pass allocates (the AO and bloom passes own scratch textures): about 64
         // bytes per padded pixel, which the graph's exact sum (44 for the default passes
@@ -84,10 +83,14 @@ struct Renderer::Impl {
         if (perPixel)
             pixelAo = &graph.add(std::make_unique<DiskPixelAoPass>(
                 s, o.vertexAo->disks, o.vertexAo->hierarchy, o.vertexAo->pixelExecution));
-        if (sunLight >= 0)
-            shadow = &graph.add(std::make_unique<ShadowPass>(
-                o.shadowMapSize, scene.items(), lights[std::size_t(sunLight)].direction,
-                scene.centre(), scene.radius()));
+        if (o.shadows.enabled && !lights.empty()) {
+            auto maps = std::make_unique<ShadowMapsPass>(o.shadows, scene.items(), lights,
+                                                         scene.centre(), scene.radius());
+            if (!maps->plan().lights.empty()) {
+                shadow = &graph.add(std::move(maps));
+                graph.add(std::make_unique<ShadowMaskPass>(*shadow));
+            }
+        }
         if (o.ssao) {
             // The bent normals are denoised only where the ambient looks them up: a sky
             // over a different ground, or the ambient specular.
@@ -110,7 +113,6 @@ struct Renderer::Impl {
         lp.groundAmbient = s.groundAmbient;
         lp.ambientSpecular = o.ambientSpecular;
         lp.background = s.background;
-        lp.shadowLight = sunLight;
         if (s.environment) {
             lp.environmentRotationDegrees = s.environment->rotationDegrees;
             lp.sunDirection = s.environment->sunDirection;
@@ -122,7 +124,7 @@ struct Renderer::Impl {
         in.ao = o.ssao || pixelAo;
         in.bentNormals = (o.ssao && o.ssao->method == SsaoMethod::Gtao) || pixelAo;
         if (in.bentNormals) lp.bentScale = o.ssao && o.ssao->halfResolution ? 2 : 1;
-        in.shadow = shadow;
+        in.shadows = shadow;
         in.environment = environment;
         lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams, target));
@@ -198,13 +200,13 @@ void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, floa
     if (!r.environment || !e.radiance)
         throw Error("renderer: updateSky needs a scene rendered with an environment");
     const int sun = r.firstDirectionalLight();
-    if (sun < 0 || !r.shadow) throw Error("renderer: updateSky needs a scene with a sun");
+    if (sun < 0) throw Error("renderer: updateSky needs a scene with a sun");
     r.environment->update(*e.radiance);
     Light& l = r.lights[std::size_t(sun)];
     l.direction = glm::normalize(sunDirection);
     l.intensity = sunLux;
     l.validate("the sky's sun");
-    r.shadow->setDirection(l.direction);
+    if (r.shadow) r.shadow->setLights(r.lights);
     r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);
     if (r.vertexAo) r.vertexAo->updateLight(std::size_t(sun), l);
 }
@@ -373,6 +375,15 @@ std::vector<gpu::GpuTimers::Entry> Renderer::passTimes() {
 
 ToneMapSettings Renderer::toneMapSettings() const {
     return Impl::toneSettings(m->options);
+}
+
+const std::vector<std::string>& Renderer::shadowWarnings() const {
+    static const std::vector<std::string> none;
+    return m->shadow ? m->shadow->plan().warnings : none;
+}
+
+const ShadowMapsPass* Renderer::shadowMaps() const {
+    return m->shadow;
 }
 
 const FrameGraph& Renderer::graph() const {

@@ -6,10 +6,14 @@
 //   gbuffer     meshes, vertexAo.values              → gbuffer.* (the output + the AO guard band)
 //   diskPixelAo meshes (when they move), gbuffer.viewDepth, gbuffer.normal → ao,
 //                                                      ao.bentNormals (--ao disks-pixel)
-//   shadow      sun depth map (when the sun or a mesh moves) → shadow.map
+//   shadow      every shadowed light's depth maps in one atlas (the sun's cascades when the
+//               camera moves; the others when a light or a mesh moves) → shadow.atlas,
+//               shadow.views, shadow.lights
+//   shadowMask  gbuffer.depth, gbuffer.normal, shadow.* → shadow.mask (+ shadow.mask1): each
+//               shadowed light's visibility per pixel, PCF/PCSS and contact shadows
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
-//   lighting    gbuffer.*, ao, shadow.map, env.dfg   → hdr (RGBA16F, cd/m²; sky where empty;
+//   lighting    gbuffer.*, ao, shadow.mask, env.dfg  → hdr (RGBA16F, cd/m²; sky where empty;
 //                                                      or any HdrTarget), hdr.block
 //   luminance   hdr                                  → luminance (log-average, percentiles …)
 //   adaptation  luminance                            → adaptation (adapted luminance, exposure)
@@ -30,6 +34,7 @@
 #include "chiaro/render/passes/ssao/ssao_pass.h"
 #include "chiaro/render/passes/tonemap/tonemap_pass.h"
 #include "chiaro/render/passes/vertex_ao/vertex_ao_pass.h"
+#include "chiaro/render/shadows.h"
 #include "chiaro/scene/scene.h"
 #include "chiaro/tonemap/operators.h"
 
@@ -48,7 +53,8 @@ struct RenderOptions {
     bool adaptation = true; ///< eye adaptation across frames; false: jump to the target
     render::AdaptationPass::Params adaptationParams;
     render::LuminancePass::Params luminanceParams;
-    int shadowMapSize = 2048;
+    /// Shadows of every light: the atlas, cascades, filter and contact shadows (shadows.h).
+    ShadowSettings shadows;
     /// How the HDR frame is stored (hdr_target.h): a float format (RGBA16F by default) or a
     /// packed encoding of the HDRFormats sample (RGBE8, RGBM, RGBD, LogLuv, RGB9E5).
     HdrStorage hdrStorage = HdrStorage::Rgba16f;
@@ -105,6 +111,8 @@ struct HdrTraffic {
     double bytesPerFrame = 0;        ///< (1 + reads) × pixels × bits per pixel / 8
     double rgba16fBytesPerFrame = 0; ///< the same frame stored as RGBA16F (the default)
 };
+
+class ShadowMapsPass;
 
 class Renderer {
   public:
@@ -169,6 +177,10 @@ class Renderer {
     /// cd/m²): with the read-back adaptation state as ToneMapSettings::frame, the CPU operator
     /// maps readHdr() to readDisplay() (before bloom's and dither's changes).
     ToneMapSettings toneMapSettings() const;
+    /// Lights the shadow atlas or mask had no room for, one line each (ShadowPlan::warnings).
+    const std::vector<std::string>& shadowWarnings() const;
+    /// The shadow maps pass (nullptr without shadowed lights): its plan and atlas.
+    const ShadowMapsPass* shadowMaps() const;
     /// The frame graph (inspection: resources by name, the diagram).
     const FrameGraph& graph() const;
 

@@ -532,10 +532,12 @@ TEST(Renderer, FramesAllocateNothingAfterTheFirst) {
         }
         Renderer r(scene, o);
         const std::vector<std::string> expected =
-            everything ? std::vector<std::string>{"gbuffer",   "shadow",     "ao",    "lighting",
-                                                  "luminance", "adaptation", "bloom", "tonemap"}
-                       : std::vector<std::string>{"gbuffer",   "shadow",     "lighting",
-                                                  "luminance", "adaptation", "tonemap"};
+            everything
+                ? std::vector<std::string>{"gbuffer",    "shadow",   "shadowMask",
+                                           "ao",         "lighting", "luminance",
+                                           "adaptation", "bloom",    "tonemap"}
+                : std::vector<std::string>{"gbuffer",   "shadow",     "shadowMask", "lighting",
+                                           "luminance", "adaptation", "tonemap"};
         EXPECT_EQ(r.graph().passOrder(), expected);
         r.render(cameraOnPath(scene, 0.0f, o.width, o.height), 0.0f, true);
         const std::uint64_t before = gpu::glObjectsCreated();

@@ -67,6 +67,24 @@ RenderScene builtinScene() {
         lamp.range = 12.0f;
         s.lights.push_back(lamp);
     }
+    // A desk by the right-hand wall with a desk lamp (a spot light) over a book and a ball:
+    // every light type casts a shadow in the default view.
+    add(s, makeBox({2.5f, 0.72f, -1.7f}, {3.8f, 0.76f, -0.7f}), matte({0.55f, 0.4f, 0.25f}));
+    for (float x : {2.55f, 3.7f})
+        for (float z : {-1.65f, -0.8f})
+            add(s, makeBox({x, 0, z}, {x + 0.05f, 0.72f, z + 0.05f}), matte({0.2f, 0.2f, 0.2f}));
+    add(s, makeBox({2.8f, 0.76f, -1.35f}, {3.1f, 0.82f, -1.0f}), matte({0.15f, 0.3f, 0.5f}));
+    add(s, makeSphere({3.35f, 0.86f, -1.05f}, 0.1f, 32), matte({0.8f, 0.75f, 0.2f}));
+    Light desk;
+    desk.type = Light::Type::Spot;
+    desk.position = {3.5f, 1.45f, -1.4f};
+    desk.direction = glm::normalize(glm::vec3(-0.45f, -1.0f, 0.3f));
+    desk.colour = {1.0f, 0.9f, 0.75f};
+    desk.intensity = 400.0f; // a ~500 lm lamp into a 40° cone
+    desk.innerConeDegrees = 25.0f;
+    desk.outerConeDegrees = 40.0f;
+    desk.range = 8.0f;
+    s.lights.push_back(desk);
     s.background = glm::vec3(0.8f, 0.9f, 1.1f) * 8000.0f;
     Camera cam;
     cam.eye = {1.5f, 1.6f, 2.5f};

@@ -38,7 +38,10 @@ void DeferredLightingPass::declare(PassBuilder& b) {
         m_gbuffer[std::size_t(i)] = b.read(kGBufferNames[i]);
     m_ao = m_inputs.ao ? b.read("ao") : ResourceId{};
     m_bent = m_inputs.bentNormals ? b.read("ao.bentNormals") : ResourceId{};
-    m_shadowMap = m_inputs.shadow ? b.read("shadow.map") : ResourceId{};
+    const bool shadows = m_inputs.shadows && !m_inputs.shadows->plan().lights.empty();
+    m_shadowMask[0] = shadows ? b.read("shadow.mask") : ResourceId{};
+    m_shadowMask[1] = shadows && m_inputs.shadows->plan().lights.size() > 4 ? b.read("shadow.mask1")
+                                                                            : ResourceId{};
     m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
     m_out =
         b.createTexture("hdr", {m_target.textureFormat(), Extent::Output}, Lifetime::Persistent);
@@ -85,8 +88,9 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
     const GBufferView g = GBufferPass::view(ctx, m_gbuffer);
     Params p = m_params;
     p.bentNormals = m_bent.valid() ? &ctx.texture(m_bent) : nullptr;
-    p.shadow = m_inputs.shadow;
-    if (!p.shadow) p.shadowLight = -1;
+    for (int i = 0; i < 2; ++i)
+        p.shadowMask[i] = m_shadowMask[i].valid() ? &ctx.texture(m_shadowMask[i]) : nullptr;
+    p.shadowPlan = m_inputs.shadows ? &m_inputs.shadows->plan() : nullptr;
     p.environment = m_inputs.environment;
     p.guardBand = ctx.frameSize().guardBand;
     run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
@@ -121,8 +125,13 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
         m_packed.push_back(glm::vec4(glm::vec3(view * glm::vec4(l.position, 1.0f)), l.range));
         m_packed.push_back(glm::vec4(dir, type));
         m_packed.push_back(glm::vec4(colour, l.intensity));
+        const int channel =
+            params.shadowMask[0] && params.shadowPlan ? params.shadowPlan->channelOf(int(i)) : -1;
+        if (channel >= 4 && !params.shadowMask[1])
+            throw Error("deferred lighting: a light in the second shadow mask, which is missing");
         m_packed.push_back(glm::vec4(std::cos(glm::radians(l.innerConeDegrees)),
-                                     std::cos(glm::radians(l.outerConeDegrees)), 0, 0));
+                                     std::cos(glm::radians(l.outerConeDegrees)), float(channel),
+                                     0));
     }
     const std::size_t count = m_packed.size() / 4;
     if (count > m_capacity || !m_lights) { // grows, never shrinks: no per-frame allocation
@@ -144,17 +153,15 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     b.background = glm::vec4(params.background, 0.0f);
     b.guard = glm::ivec2(guard);
     b.multiBounce = params.multiBounce ? 1 : 0;
-    b.shadowLight = -1;
-    b.viewToShadow = glm::mat4(1.0f);
-    if (params.shadow && params.shadowLight >= 0 &&
-        std::size_t(params.shadowLight) < lights.size()) {
-        const ShadowPass& sh = *params.shadow;
-        b.shadowLight = params.shadowLight;
-        b.viewToShadow = sh.lightViewProjection() * glm::inverse(view);
-        b.shadowNormalOffset = 1.5f * sh.texelWorld();
-        b.shadowTexel = 1.0f / float(sh.size());
-        glBindTextureUnit(6, sh.map().id());
-    }
+    b.shadowMasks = 0;
+    for (int i = 0; i < 2; ++i)
+        if (params.shadowMask[i]) {
+            const gpu::Texture2D& mask = *params.shadowMask[i];
+            if (mask.width() != g.width() || mask.height() != g.height())
+                throw Error("deferred lighting: the shadow mask must have the G-buffer's size");
+            glBindTextureUnit(i == 0 ? 6 : 10, mask.id());
+            b.shadowMasks = i + 1;
+        }
     b.environment = 0;
     b.backgroundMode = 0;
     b.sunLuminance = glm::vec4(0.0f);

@@ -1,13 +1,13 @@
 #pragma once
 // The lighting pass of deferred shading: physical units (cd/m²) per pixel from the
-// G-buffer, with tiled light culling, the sun's shadow map and the ambient term (occluded by
+// G-buffer, with tiled light culling, the shadow mask and the ambient term (occluded by
 // screen-space AO).
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
-#include "chiaro/render/passes/shadow/shadow_pass.h"
+#include "chiaro/render/passes/shadow/shadow_maps_pass.h"
 #include "chiaro/scene/light.h"
 
 #include <array>
@@ -28,8 +28,8 @@ struct LightingBlock {
 };
 
 /// In a frame graph it reads gbuffer.*, `ao` and `ao.bentNormals` (when screen-space AO
-/// runs) and `shadow.map` (when a light is shadowed), and produces `hdr` (the pass's
-/// HdrTarget, the output's size, persistent: read back by --hdr-out and tests) and, for a
+/// runs) and `shadow.mask`, `shadow.mask1` (when lights are shadowed), and produces `hdr` (the
+/// pass's HdrTarget, the output's size, persistent: read back by --hdr-out and tests) and, for a
 /// packed or pre-exposed target, publishes `hdr.block` (hdr_target.glsl's HdrTargetBlock: the
 /// frame's pre-exposure), which every reader of `hdr` binds.
 class DeferredLightingPass final : public RenderPass {
@@ -47,10 +47,12 @@ class DeferredLightingPass final : public RenderPass {
         /// lobe against the ambient), with specular occlusion from the bent normal (or from
         /// the AO: Lagarde); false: the ambient is diffuse only, base × ambient × AO.
         bool ambientSpecular = false;
-        glm::vec3 background{0.0f};         ///< cd/m² where there is no geometry
-        bool tiledCulling = true;           ///< false: every light at every pixel (the reference)
-        const ShadowPass* shadow = nullptr; ///< shadow map of light `shadowLight`
-        int shadowLight = -1;
+        glm::vec3 background{0.0f}; ///< cd/m² where there is no geometry
+        bool tiledCulling = true;   ///< false: every light at every pixel (the reference)
+        /// The shadow mask (ShadowMaskPass): its textures (the second with more than 4
+        /// shadowed lights), and which channel holds which light; nullptr: no shadows.
+        const gpu::Texture2D* shadowMask[2] = {nullptr, nullptr};
+        const ShadowPlan* shadowPlan = nullptr;
         /// The G-buffer's border around the output on every side (a guard band for
         /// screen-space AO): the output is the G-buffer's inner part.
         int guardBand = 0;
@@ -79,8 +81,9 @@ class DeferredLightingPass final : public RenderPass {
     struct Inputs {
         bool ao = false;          ///< `ao` (else no occlusion)
         bool bentNormals = false; ///< `ao.bentNormals` for the ambient lookup
-        /// The shadow pass of light `Params::shadowLight` (it publishes `shadow.map`).
-        const ShadowPass* shadow = nullptr;
+        /// The shadow maps (their plan: which lights have a channel in `shadow.mask` and
+        /// `shadow.mask1`); nullptr: no shadows.
+        const ShadowMapsPass* shadows = nullptr;
         /// The environment pass (it publishes `env.dfg`); nullptr: no image-based lighting.
         const EnvironmentPass* environment = nullptr;
     };
@@ -128,7 +131,7 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMap, m_dfg, m_out, m_blockResource;
+    ResourceId m_ao, m_bent, m_shadowMask[2], m_dfg, m_out, m_blockResource;
     gpu::Texture2D m_white; // "no occlusion"
 };
 
