@@ -70,7 +70,8 @@ RenderCommand::RenderCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.cmd->add_option("--dump", o.dump,
                       "Write every stage of the last frame into this folder, as EXR (values) and "
                       "labelled PNG (HDRPipeline): scene luminance in false colour with an EV "
-                      "legend, the HDR frame, the glare's bright pass, star and ghosts, each bloom "
+                      "legend, the HDR frame, each shadowed light's shadow mask, the glare's "
+                      "bright pass, star and ghosts, each bloom "
                       "level, the histogram with the tone curve, the adaptation over time, the "
                       "display frame");
     o.cmd->add_option("--dump-sheet", o.dumpSheet, "The same stages on one contact sheet (.png)");

@@ -5,6 +5,8 @@
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/io/canvas.h"
 #include "chiaro/io/hdr_display.h"
+#include "chiaro/render/passes/shadow/shadow_maps_pass.h"
+#include "chiaro/render/shadow_eval.h"
 #include "chiaro/tonemap/contact_sheet.h"
 #include "chiaro/tonemap/luminance_stats.h"
 #include "chiaro/tonemap/operators.h"
@@ -105,6 +107,25 @@ std::vector<PipelineView> pipelineViews(const Renderer& renderer,
         {"hdr", "the HDR frame (lighting, before bloom)", hdr.clone(),
          captioned(display(hdr), "HDR frame, before bloom",
                    fmt::format("{:.3g} .. {:.3g} cd/m²", lum.minLuminance, lum.maxLuminance))});
+
+    // The shadow mask (deferred shadowing): each shadowed light's visibility, white lit.
+    if (const ShadowMapsPass* maps = renderer.shadowMaps(); maps && graph.has("shadow.mask")) {
+        for (const ShadowPlan::Entry& e : maps->plan().lights) {
+            const std::vector<float> mask = readShadowMask(renderer, e.channel);
+            Image img(hdr.width(), hdr.height(), 3);
+            for (std::size_t i = 0; i < mask.size(); ++i)
+                for (int c = 0; c < 3; ++c) img.data()[3 * i + std::size_t(c)] = mask[i];
+            const Light::Type t = renderer.lights()[std::size_t(e.light)].type;
+            const char* type = t == Light::Type::Directional ? "directional"
+                               : t == Light::Type::Spot      ? "spot"
+                                                             : "point";
+            std::string label = fmt::format("shadow mask: light {} ({})", e.light, type);
+            views.push_back({fmt::format("shadow-mask-{}", e.light), label, img.clone(),
+                             captioned(img, label,
+                                       fmt::format("{} view(s) of {}² in the atlas; white lit",
+                                                   e.viewCount, e.tileSize))});
+        }
+    }
 
     // The glare's bright pass and star and ghosts, when the frame has them.
     if (graph.has("glare.bright")) {

@@ -382,6 +382,10 @@ const std::vector<std::string>& Renderer::shadowWarnings() const {
     return m->shadow ? m->shadow->plan().warnings : none;
 }
 
+std::span<const Light> Renderer::lights() const {
+    return m->lights;
+}
+
 const ShadowMapsPass* Renderer::shadowMaps() const {
     return m->shadow;
 }

@@ -40,6 +40,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 namespace chiaro::render {
 
@@ -179,6 +180,8 @@ class Renderer {
     ToneMapSettings toneMapSettings() const;
     /// Lights the shadow atlas or mask had no room for, one line each (ShadowPlan::warnings).
     const std::vector<std::string>& shadowWarnings() const;
+    /// The scene's lights as the renderer holds them (updateSky moves the sun).
+    std::span<const Light> lights() const;
     /// The shadow maps pass (nullptr without shadowed lights): its plan and atlas.
     const ShadowMapsPass* shadowMaps() const;
     /// The frame graph (inspection: resources by name, the diagram).
