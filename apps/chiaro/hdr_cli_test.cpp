@@ -152,8 +152,9 @@ TEST(RenderCli, DumpWritesEveryStage) {
                   dir);
     ASSERT_EQ(r.code, 0) << r.err;
     for (const char* stem :
-         {"00-luminance", "01-hdr", "02-glare-bright", "03-glare-star", "04-glare-ghosts",
-          "05-bloom-level-0", "histogram", "adaptation", "display"}) {
+         {"00-luminance", "01-hdr", "02-shadow-mask-0", "06-shadow-mask-4", "07-glare-bright",
+          "08-glare-star", "09-glare-ghosts", "10-bloom-level-0", "histogram", "adaptation",
+          "display"}) {
         bool found = false;
         for (const auto& e : fs::directory_iterator(dir / "stages"))
             found = found || (e.path().filename().string().find(stem) != std::string::npos &&
