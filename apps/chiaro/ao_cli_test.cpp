@@ -482,6 +482,58 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render -o " + q(dir / "f.jpg"), dir, 1, "f.jpg");
     expectFailure("render -o " + q(dir / "missing/f.png"), dir, 2, "f.png", "folder");
     expectFailure("render" + o + " --camera 1,2,3", dir, 1, "--camera");
+    // Shadows and fog: every value out of range names its option; nothing is written.
+    expectFailure("render" + o + " --shadow-atlas 1000", dir, 1, "--shadow-atlas", "power of two");
+    expectFailure("render" + o + " --shadow-cascades 9", dir, 1, "--shadow-cascades");
+    expectFailure("render" + o + " --shadowed-lights 9", dir, 1, "--shadowed-lights");
+    expectFailure("render" + o + " --shadow-filter soft", dir, 1, "--shadow-filter");
+    expectFailure("render" + o + " --pcf-radius nan", dir, 1, "--pcf-radius");
+    expectFailure("render" + o + " --fog-density -1", dir, 1, "--fog-density");
+    expectFailure("render" + o + " --fog-density nan", dir, 1, "--fog-density");
+    expectFailure("render" + o + " --fog-density 0.1 --fog-albedo 2", dir, 1, "--fog-albedo");
+    expectFailure("render" + o + " --fog-density 0.1 --fog-anisotropy 1", dir, 1,
+                  "--fog-anisotropy");
+    expectFailure("render" + o + " --fog-density 0.1 --fog-grid 10x10", dir, 1, "--fog-grid");
+    expectFailure("render" + o + " --fog-density 0.1 --fog-grid 4096x4096x256", dir, 1,
+                  "--fog-grid");
+    EXPECT_FALSE(fs::exists(dir / "f.png"));
+}
+
+// More shadowed lights than the atlas holds: a warning per light left unshadowed, the frame
+// still rendered; fog through the shadows renders too.
+TEST(RenderCli, ShadowsDegradeWithAWarningAndFogRenders) {
+    const auto dir = chiaro::testing::tempDir("render_shadow_fog");
+    CliRun r = runChiaro("render -o " + q(dir / "f.png") +
+                             " --size 96x54 --shadow-atlas 256 --fog-density 0.05 --fog-grid "
+                             "16x9x16",
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("atlas is full"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "f.png"));
+}
+
+// `shadow eval`: results.json has every light type's mismatch against the rays, the sheet is
+// written, bad values are refused before any work.
+TEST(RenderCli, ShadowEvalWritesResultsForEveryLightType) {
+    const auto dir = chiaro::testing::tempDir("shadow_eval_cli");
+    CliRun r = runChiaro("shadow eval builtin -o " + q(dir / "eval") +
+                             " --size 320x180 --views 2 --time-size 160x90",
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir / "eval" / "results.json"));
+    for (const char* type : {"directional", "spot", "point"}) {
+        ASSERT_TRUE(j["lights"].contains(type)) << type;
+        EXPECT_LE(j["lights"][type]["mismatch"].get<double>(), 0.01) << type;
+        EXPECT_GT(j["lights"][type]["pixels"].get<int>(), 50) << type;
+        EXPECT_EQ(j["lights"][type]["penumbra_band_px"].get<int>(), 3);
+    }
+    EXPECT_GT(j["gpu_ms"]["shadow_mask"].get<double>(), 0);
+    EXPECT_TRUE(fs::exists(dir / "eval" / "sheet.png"));
+    expectFailure("shadow eval builtin -o " + q(dir / "bad") + " --penumbra-band 100", dir, 1,
+                  "--penumbra-band");
+    expectFailure("shadow eval " + q(dir / "none.glb") + " -o " + q(dir / "bad"), dir, 2,
+                  "none.glb");
+    EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
 TEST(RenderCli, ScreenSpaceAoInTheRendererAndItsAoImage) {

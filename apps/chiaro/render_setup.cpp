@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <glm/vector_relational.hpp>
 #include <limits>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -240,6 +241,35 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         ->capture_default_str();
     addSsaoOptions(cmd, o.ssao, /*tunables=*/false);
     addShadowOptions(cmd, o.shadows, &o.noShadows);
+    render::FogSettings& fog = o.fog;
+    cmd->add_option("--fog-density", fog.density,
+                    "Volumetric fog: its extinction per metre (0: none; 0.01 a light haze, 0.1 "
+                    "thick fog), lit by every light through its shadow maps (light shafts) and "
+                    "by the sky; in cd/m² before exposure")
+        ->capture_default_str();
+    cmd->add_option("--fog-albedo", fog.albedo,
+                    "The fog's single-scattering albedo, 0 (smoke: absorbs) .. 1 (water droplets)")
+        ->capture_default_str();
+    cmd->add_option("--fog-anisotropy", fog.anisotropy,
+                    "Henyey-Greenstein g, -0.95..0.95: > 0 scatters forwards (a glow towards "
+                    "the sun), 0 evenly")
+        ->capture_default_str();
+    cmd->add_option("--fog-height", fog.heightY0,
+                    "Height fog: the height (m) below which the density is --fog-density")
+        ->capture_default_str();
+    cmd->add_option("--fog-height-falloff", fog.heightFalloff,
+                    "Height fog: above --fog-height the density falls as exp(-K (y - height)); "
+                    "0: homogeneous fog")
+        ->capture_default_str();
+    cmd->add_option("--fog-grid", o.fogGrid,
+                    "Froxels WxHxD (auto: the frame / 12 across, 64 depth slices: 160x90x64 at "
+                    "1080p)")
+        ->capture_default_str();
+    cmd->add_option("--fog-far", fog.far,
+                    "The fog's last depth slice, m from the camera (0: the scene's far side)")
+        ->capture_default_str();
+    cmd->add_flag("--no-fog-shadows", o.noFogShadows,
+                  "The fog's in-scattered light without the shadow maps (no light shafts)");
     // The passes' tunables, from the one list the viewer's sliders are made of too.
     for (const render::RenderParameter& p : render::renderParameters()) {
         const std::string name(p.name);
@@ -262,6 +292,7 @@ std::string renderSetupOption(const std::string& parameter) {
     if (parameter == "passes") return "--disk-passes";
     if (parameter == "AO") return "--ao";
     if (parameter == "guard band") return "--ao-guard-band";
+    if (parameter == "fog range") return "--fog-far";
     if (parameter == "shadow atlas") return "--shadow-atlas";
     if (parameter == "shadow cascades") return "--shadow-cascades";
     if (parameter == "shadow distance") return "--shadow-distance";
@@ -360,6 +391,19 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
     ro.aoGuardBand = o.aoGuardBand;
     ro.shadows = o.shadows;
     ro.shadows.enabled = !o.noShadows;
+    ro.fog = o.fog;
+    ro.fog.shadows = !o.noFogShadows;
+    if (o.fogGrid != "auto") {
+        int x = 0, y = 0, z = 0;
+        char c1 = 0, c2 = 0;
+        std::istringstream in(o.fogGrid);
+        if (!(in >> x >> c1 >> y >> c2 >> z) || c1 != 'x' || c2 != 'x' || !in.eof())
+            throw UsageError(fmt::format("--fog-grid: '{}' is not WxHxD", o.fogGrid));
+        if (x < 1 || y < 1) throw UsageError("--fog-grid: at least 1 froxel across and down");
+        ro.fog.gridX = x;
+        ro.fog.gridY = y;
+        ro.fog.gridZ = z;
+    }
     if (o.vertexAo()) {
         render::VertexAoParams v;
         v.method = parseEnum<render::VertexAoMethod>(render::kVertexAoMethodNames, o.ao, "--ao");

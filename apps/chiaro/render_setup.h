@@ -52,6 +52,10 @@ struct RenderSetupOptions {
     /// --shadow-*, --no-shadows, --contact-shadows, --light-radius (render/shadows.h)
     render::ShadowSettings shadows;
     bool noShadows = false;
+    /// --fog-* (render/passes/fog/fog_pass.h)
+    render::FogSettings fog;
+    std::string fogGrid = "auto";
+    bool noFogShadows = false;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;
 

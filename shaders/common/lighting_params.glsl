@@ -27,6 +27,10 @@ struct LightingParams {
     int backgroundMode;       // 0: the background colour; 1: the environment
     float backgroundLevel;    // level of the prefiltered cube drawn behind (0: sharp)
     float envLevels;          // levels of the prefiltered cube
+    int fog;                  // 1: apply the integrated froxel fog (uFog, common/fog.glsl)
+    int fogSlices;            // its depth slices
+    float fogNear, fogFar;    // its slicing: the first boundary and the last (view depth, m)
+    ivec2 fogGrid;            // its froxels across and down
 };
 
 #endif

@@ -6,6 +6,7 @@
 #include "common/ibl.glsl"
 #include "common/sh9.glsl"
 #include "common/lighting_params.glsl"
+#include "common/fog.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 
@@ -19,6 +20,9 @@ layout(binding = 5) uniform sampler2D uAo;
 // Light.spot.z of uShadowMask0 (0..3) or uShadowMask1 (4..7).
 layout(binding = 6) uniform sampler2D uShadowMask0;
 layout(binding = 10) uniform sampler2D uShadowMask1;
+// The integrated froxel fog (passes/fog/fog_integrate.comp): layer k holds (the light
+// scattered towards the eye, the transmittance) from the eye to slice boundary k + 1.
+layout(binding = 11) uniform sampler3D uFog;
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
 layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
@@ -50,6 +54,30 @@ shared uint sMinZ;
 shared uint sMaxZ;
 shared int sCount;
 shared int sLights[kMaxTileLights];
+
+vec3 viewPosition(vec2 uv, float depth);
+
+// The fog between the eye and view depth z along the pixel at uv: (scattered cd/m², T),
+// linear between slice boundaries (the optical depth: exact in a homogeneous slice), nothing
+// beyond the fog's far boundary. The optical depth comes per unit of ray length per unit
+// depth (fog_integrate.comp) and is multiplied by this pixel's own ray length per depth; the
+// scattered light, integrated along the froxel columns' rays, is scaled as 1 − T is between
+// the nearest column's ray and this pixel's (both exact in homogeneous fog).
+vec4 fogAt(vec2 uv, float z) {
+    int n = uLighting.fogSlices;
+    float u = fogSliceCoordinate(z, n, uLighting.fogNear, uLighting.fogFar);
+    int k = min(int(floor(u)), n);
+    float f = u - float(k);
+    vec4 a = k == 0 ? vec4(0.0f) : textureLod(uFog, vec3(uv, (float(k) - 0.5f) / float(n)), 0.0f);
+    vec4 b = k >= n ? a : textureLod(uFog, vec3(uv, (float(k) + 0.5f) / float(n)), 0.0f);
+    vec2 cell = 0.5f / vec2(uLighting.fogGrid);
+    vec3 column = viewPosition(clamp(uv, cell, 1.0f - cell), 1.0f), ray = viewPosition(uv, 1.0f);
+    float tauPerDepth = mix(a.a, b.a, f);
+    float T = exp(-tauPerDepth * length(ray) / -ray.z);
+    float T0 = exp(-tauPerDepth * length(column) / -column.z);
+    float grow = 1.0f - T0 > 1e-6f ? (1.0f - T) / (1.0f - T0) : 1.0f;
+    return vec4(mix(a.rgb, b.rgb, f) * grow, T);
+}
 
 vec3 viewPosition(vec2 uv, float depth) {
     vec4 p = uLighting.invProjection * vec4(uv * 2.0f - 1.0f, depth * 2.0f - 1.0f, 1.0f);
@@ -122,6 +150,10 @@ void main() {
             vec3 e = normalize(mat3(uLighting.viewToEnv) * viewPosition(uv, 1.0f));
             bg = textureLod(uEnvSpecular, e, uLighting.backgroundLevel).rgb;
             if (dot(e, uLighting.sunDisc.xyz) >= uLighting.sunDisc.w) bg = uLighting.sunLuminance.rgb;
+        }
+        if (uLighting.fog != 0) {
+            vec4 fog = fogAt(uv, uLighting.fogFar);
+            bg = bg * fog.a + fog.rgb;
         }
         hdrTargetStore(p, bg);
         return;
@@ -254,6 +286,11 @@ void main() {
             shaded = shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
         }
         color += L.colorIntensity.rgb * shaded;
+    }
+    if (uLighting.fog != 0) { // in cd/m², before exposure: what the surface sends, dimmed, plus
+                              // what the fog scatters towards the eye on the way
+        vec4 fog = fogAt(uv, -pos.z);
+        color = color * fog.a + fog.rgb;
     }
     // Clamped to the target's largest finite value (an HDRI's sun in a mirror would be
     // infinite in half floats), or encoded.

@@ -29,6 +29,7 @@ layout(rgba8, binding = 1) uniform writeonly image2D uMask1;
 layout(std430, binding = 0) readonly buffer Views { ShadowViewGpu views[]; };
 layout(std430, binding = 1) readonly buffer Lights { ShadowLightGpu lights[]; };
 layout(std140, binding = 0) uniform ShadowMaskBlock { ShadowMaskParams uMask; };
+#include "common/shadow_lookup.glsl"
 
 const int kFilterHard = 0, kFilterPcf = 1, kFilterPcss = 2;
 const float kGoldenAngle = 2.39996323f;
@@ -45,13 +46,6 @@ vec2 vogel(int i, int n, float turn) {
     return r * vec2(cos(a), sin(a));
 }
 
-// A world point in view v: its atlas uv, window depth and light-space depth.
-vec4 project(ShadowViewGpu v, vec3 p) {
-    vec4 c = v.worldToClip * vec4(p, 1.0f);
-    vec3 s = c.xyz / c.w * 0.5f + 0.5f;
-    return vec4(v.rect.xy + s.xy * v.rect.zw, s.z, c.w);
-}
-
 // Linear light depth of a window depth in view v.
 float linearDepth(ShadowViewGpu v, float z) {
     float n = v.texel.z, f = v.texel.w;
@@ -63,14 +57,12 @@ float linearDepth(ShadowViewGpu v, float z) {
 float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3 l, float turn) {
     float cosT = clamp(dot(n, l), 0.0f, 1.0f);
     float sinT = sqrt(1.0f - cosT * cosT);
-    vec4 c0 = project(v, p);
+    vec4 c0 = shadowProject(v, p);
     float texelW = v.texel.x * (v.texel.y > 0.5f ? c0.w : 1.0f);
     vec3 q = p + n * (texelW * (0.25f + 0.5f * sinT));
-    vec4 c = project(v, q);
+    vec4 c = shadowProject(v, q);
     // Outside the view (past the last cascade, behind a spot light): nothing it holds casts.
-    if (c.z >= 1.0f || c.w <= 0.0f || any(lessThan(c.xy, v.rect.xy)) ||
-        any(greaterThan(c.xy, v.rect.xy + v.rect.zw)))
-        return 1.0f;
+    if (!shadowInside(v, c)) return 1.0f;
     float texelUv = uMask.filtering.z;
     vec2 lo = v.rect.xy + 0.5f * texelUv, hi = v.rect.xy + v.rect.zw - 0.5f * texelUv;
     int filterMode = uMask.counts.y;
@@ -78,12 +70,12 @@ float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3
     // The receiver plane's depth gradient over the atlas's uv.
     vec3 t1 = normalize(abs(n.y) < 0.9f ? cross(n, vec3(0, 1, 0)) : cross(n, vec3(1, 0, 0)));
     vec3 t2 = cross(n, t1);
-    vec4 a = project(v, q + t1 * texelW), b = project(v, q + t2 * texelW);
+    vec4 a = shadowProject(v, q + t1 * texelW), b = shadowProject(v, q + t2 * texelW);
     vec2 du = a.xy - c.xy, dv = b.xy - c.xy;
     float det = du.x * dv.y - du.y * dv.x;
     vec2 grad = vec2(0.0f);
     // Depth per texel along the light: the clamp's unit (tan 80° ≈ 5.7 of it per texel).
-    float zPerTexel = abs(project(v, q + l * texelW).z - c.z);
+    float zPerTexel = abs(shadowProject(v, q + l * texelW).z - c.z);
     if (abs(det) > 1e-20f) {
         float dz1 = a.z - c.z, dz2 = b.z - c.z;
         grad = vec2(dz1 * dv.y - dz2 * du.y, dz2 * du.x - dz1 * dv.x) / det;
@@ -179,18 +171,13 @@ void main() {
                             dot(-l, L.spot.xyz) > L.spot.w);
             if (dot(n, l) > 0.0f && reached) {
                 int first = L.views.x;
-                if (L.views.z == 0) {
-                    vis = viewVisibility(views[first + pointShadowFace(p - L.position.xyz)], L, p, n, l,
-                                         turn);
-                } else if (L.views.y == 1) {
-                    vis = viewVisibility(views[first], L, p, n, l, turn);
-                } else {
-                    // Cascades: the first whose depth range holds the pixel; in the last
-                    // blend band of that range, faded into the next one.
-                    float z = -posV.z;
-                    int c = 0;
-                    while (c < L.views.y - 1 && z > L.cascadeEnd[c]) ++c;
-                    vis = viewVisibility(views[first + c], L, p, n, l, turn);
+                float z = -posV.z;
+                int view = shadowViewOf(L, p, z);
+                vis = viewVisibility(views[view], L, p, n, l, turn);
+                if (L.views.z == 2 && L.views.y > 1) {
+                    // Cascades: in the last blend band of a cascade's range, faded into the
+                    // next one.
+                    int c = view - first;
                     float end = L.cascadeEnd[c];
                     float begin = c == 0 ? 0.0f : L.cascadeEnd[c - 1];
                     float band = uMask.filtering.y * (end - begin);

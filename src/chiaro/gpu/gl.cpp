@@ -125,6 +125,17 @@ Texture2DArray::Texture2DArray(GLenum internalFormat, int width, int height, int
     glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
+Texture3D::Texture3D(GLenum internalFormat, int width, int height, int depth)
+    : GlName(newTexture(GL_TEXTURE_3D)), m_width(width), m_height(height), m_depth(depth),
+      m_format(internalFormat) {
+    glTextureStorage3D(id(), 1, internalFormat, width, height, depth);
+    glTextureParameteri(id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+}
+
 TextureCube::TextureCube(GLenum internalFormat, int size, int levels)
     : GlName(newTexture(GL_TEXTURE_CUBE_MAP)), m_size(size), m_levels(levels),
       m_format(internalFormat) {

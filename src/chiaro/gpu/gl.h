@@ -116,6 +116,22 @@ class Texture2DArray : public GlName<detail::DeleteTexture> {
     int m_width = 0, m_height = 0, m_layers = 0;
 };
 
+/// 3D texture with immutable storage (glTextureStorage3D): width × height × depth texels,
+/// sampled as sampler3D (linear, clamped), written by compute shaders as image3D.
+class Texture3D : public GlName<detail::DeleteTexture> {
+  public:
+    Texture3D() = default;
+    Texture3D(GLenum internalFormat, int width, int height, int depth);
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    int depth() const { return m_depth; }
+    GLenum format() const { return m_format; }
+
+  private:
+    int m_width = 0, m_height = 0, m_depth = 0;
+    GLenum m_format = 0;
+};
+
 /// Cube map with immutable storage: six square faces in GL's order, `levels` MIP levels.
 /// Sample it with GL_TEXTURE_CUBE_MAP_SEAMLESS on (the context enables it), so that
 /// filtering blends across face edges; compute shaders write it as a layered imageCube.

@@ -27,6 +27,7 @@ void RenderOptions::validate() const {
     if (ev100 && !(std::isfinite(*ev100) && std::abs(*ev100) < 40))
         throw ParameterError("ev100", "must be a finite value within ±40");
     shadows.validate();
+    fog.validate();
     if (aoGuardBand < 0 || aoGuardBand > 512)
         throw ParameterError("guard band", "must be within 0..512 pixels");
     if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
@@ -55,6 +56,7 @@ struct Renderer::Impl {
     EnvironmentPass* environment = nullptr;
     ShadowMapsPass* shadow = nullptr;
     DeferredLightingPass* lighting = nullptr;
+    FogPass* fog = nullptr;
     const LuminancePass* luminance = nullptr;
     AdaptationPass* adaptation = nullptr;
     BloomPass* bloom = nullptr;
@@ -107,6 +109,13 @@ struct Renderer::Impl {
             environment = &graph.add(
                 std::make_unique<EnvironmentPass>(*s.environment->radiance, o.environmentParams));
         }
+        if (o.fog.enabled()) {
+            // The ambient the fog scatters: the sky's mean radiance (sky and ground halves),
+            // or the environment's (read from its SH9 every frame).
+            const glm::vec3 ambient = 0.5f * (s.ambient + s.groundAmbient.value_or(s.ambient));
+            fog = &graph.add(std::make_unique<FogPass>(o.fog, lights, shadow, environment, ambient,
+                                                       scene.centre(), scene.radius()));
+        }
         DeferredLightingPass::Params lp;
         lp.multiBounce = o.ssao && o.ssao->gtao.multiBounce;
         lp.ambient = s.ambient;
@@ -125,6 +134,7 @@ struct Renderer::Impl {
         in.bentNormals = (o.ssao && o.ssao->method == SsaoMethod::Gtao) || pixelAo;
         if (in.bentNormals) lp.bentScale = o.ssao && o.ssao->halfResolution ? 2 : 1;
         in.shadows = shadow;
+        in.fog = fog;
         in.environment = environment;
         lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams, target));

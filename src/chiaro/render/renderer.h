@@ -11,9 +11,12 @@
 //               shadow.views, shadow.lights
 //   shadowMask  gbuffer.depth, gbuffer.normal, shadow.* → shadow.mask (+ shadow.mask1): each
 //               shadowed light's visibility per pixel, PCF/PCSS and contact shadows
+//   fog         shadow.* (the lights' in-scattering through the maps) → fog.params and its
+//               froxel volumes (--fog-density): medium + in-scattering, then integrated
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
-//   lighting    gbuffer.*, ao, shadow.mask, env.dfg  → hdr (RGBA16F, cd/m²; sky where empty;
+//   lighting    gbuffer.*, ao, shadow.mask, fog, env.dfg → hdr (fog applied) (RGBA16F, cd/m²; sky
+//   where empty;
 //                                                      or any HdrTarget), hdr.block
 //   luminance   hdr                                  → luminance (log-average, percentiles …)
 //   adaptation  luminance                            → adaptation (adapted luminance, exposure)
@@ -29,6 +32,7 @@
 #include "chiaro/render/passes/bloom/bloom_pass.h"
 #include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
+#include "chiaro/render/passes/fog/fog_pass.h"
 #include "chiaro/render/passes/glare/glare_pass.h"
 #include "chiaro/render/passes/luminance/luminance_pass.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
@@ -56,6 +60,8 @@ struct RenderOptions {
     render::LuminancePass::Params luminanceParams;
     /// Shadows of every light: the atlas, cascades, filter and contact shadows (shadows.h).
     ShadowSettings shadows;
+    /// Volumetric fog in a froxel grid (passes/fog/fog_pass.h); density 0: none.
+    FogSettings fog;
     /// How the HDR frame is stored (hdr_target.h): a float format (RGBA16F by default) or a
     /// packed encoding of the HDRFormats sample (RGBE8, RGBM, RGBD, LogLuv, RGB9E5).
     HdrStorage hdrStorage = HdrStorage::Rgba16f;

@@ -43,6 +43,7 @@ void DeferredLightingPass::declare(PassBuilder& b) {
     m_shadowMask[1] = shadows && m_inputs.shadows->plan().lights.size() > 4 ? b.read("shadow.mask1")
                                                                             : ResourceId{};
     m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
+    m_fog = m_inputs.fog ? b.read("fog.params") : ResourceId{};
     m_out =
         b.createTexture("hdr", {m_target.textureFormat(), Extent::Output}, Lifetime::Persistent);
     m_blockResource =
@@ -91,6 +92,7 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
     for (int i = 0; i < 2; ++i)
         p.shadowMask[i] = m_shadowMask[i].valid() ? &ctx.texture(m_shadowMask[i]) : nullptr;
     p.shadowPlan = m_inputs.shadows ? &m_inputs.shadows->plan() : nullptr;
+    p.fog = m_inputs.fog;
     p.environment = m_inputs.environment;
     p.guardBand = ctx.frameSize().guardBand;
     run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
@@ -162,6 +164,15 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
             glBindTextureUnit(i == 0 ? 6 : 10, mask.id());
             b.shadowMasks = i + 1;
         }
+    b.fog = 0;
+    if (const FogPass* fog = params.fog) {
+        b.fog = 1;
+        b.fogSlices = fog->slices();
+        b.fogNear = fog->near();
+        b.fogFar = fog->far();
+        b.fogGrid = glm::ivec2(fog->grid());
+        glBindTextureUnit(11, fog->integrated().id());
+    }
     b.environment = 0;
     b.backgroundMode = 0;
     b.sunLuminance = glm::vec4(0.0f);

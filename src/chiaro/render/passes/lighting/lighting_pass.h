@@ -6,6 +6,7 @@
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
+#include "chiaro/render/passes/fog/fog_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_maps_pass.h"
 #include "chiaro/scene/light.h"
@@ -53,6 +54,8 @@ class DeferredLightingPass final : public RenderPass {
         /// shadowed lights), and which channel holds which light; nullptr: no shadows.
         const gpu::Texture2D* shadowMask[2] = {nullptr, nullptr};
         const ShadowPlan* shadowPlan = nullptr;
+        /// The froxel fog, applied to surfaces and background (L·T + scattered); nullptr: none.
+        const FogPass* fog = nullptr;
         /// The G-buffer's border around the output on every side (a guard band for
         /// screen-space AO): the output is the G-buffer's inner part.
         int guardBand = 0;
@@ -84,6 +87,8 @@ class DeferredLightingPass final : public RenderPass {
         /// The shadow maps (their plan: which lights have a channel in `shadow.mask` and
         /// `shadow.mask1`); nullptr: no shadows.
         const ShadowMapsPass* shadows = nullptr;
+        /// The fog (it publishes `fog.params`); nullptr: no fog.
+        const FogPass* fog = nullptr;
         /// The environment pass (it publishes `env.dfg`); nullptr: no image-based lighting.
         const EnvironmentPass* environment = nullptr;
     };
@@ -131,7 +136,7 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMask[2], m_dfg, m_out, m_blockResource;
+    ResourceId m_ao, m_bent, m_shadowMask[2], m_fog, m_dfg, m_out, m_blockResource;
     gpu::Texture2D m_white; // "no occlusion"
 };
 

@@ -1,0 +1,68 @@
+// Froxel fog, step 1: each froxel's medium and the light it scatters towards the eye, at its
+// centre: S = sigma_s (Σ_lights p(cos θ) E_light · visibility + L_ambient), sigma_t. E is a
+// light's illuminance at the froxel (lux, perpendicular to its direction), its shadow from
+// the shadow atlas (the froxel's mean over 8 points); the ambient is the sky's mean radiance, scattered isotropically (its
+// phase integrates to 1). Written as (S rgb, sigma_t) into an RGBA32F 3D texture.
+#include "common/lighting.glsl"
+#include "common/shadow_params.glsl"
+#include "common/fog.glsl"
+#include "common/fog_params.glsl"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+
+layout(binding = 2) uniform sampler2DShadow uAtlas;
+layout(rgba32f, binding = 0) uniform writeonly image3D uMedium;
+layout(std430, binding = 0) readonly buffer Views { ShadowViewGpu views[]; };
+layout(std430, binding = 1) readonly buffer Lights { ShadowLightGpu lights[]; };
+layout(std430, binding = 2) readonly buffer FogLights { FogLightGpu fogLights[]; };
+layout(std140, binding = 0) uniform FogBlock { FogParams uFog; };
+#include "common/shadow_lookup.glsl"
+
+void main() {
+    ivec3 g = ivec3(gl_GlobalInvocationID);
+    if (any(greaterThanEqual(g, uFog.grid.xyz))) return;
+    int n = uFog.grid.z;
+    float near = uFog.slicing.x, far = uFog.slicing.y;
+    float z0 = fogSliceBoundary(g.z, n, near, far), z1 = fogSliceBoundary(g.z + 1, n, near, far);
+    float z = 0.5f * (z0 + z1);
+    vec2 ndc = (vec2(g.xy) + 0.5f) / vec2(uFog.grid.xy) * 2.0f - 1.0f;
+    vec3 posV = vec3(ndc * uFog.ndcToView.xy * z, -z);
+    vec3 p = vec3(uFog.viewToWorld * vec4(posV, 1.0f));
+    vec3 toEye = normalize(vec3(uFog.viewToWorld[3]) - p);
+    float sigma = fogExtinction(uFog.medium.x, p.y, uFog.medium.w, uFog.slicing.z);
+    vec3 inscatter = uFog.ambient.rgb;
+    for (int i = 0; i < uFog.grid.w; ++i) {
+        FogLightGpu L = fogLights[i];
+        vec3 travel; // the light's direction of travel at p
+        float E;
+        if (L.directionType.w > 1.5f) {
+            travel = L.directionType.xyz;
+            E = L.colorIntensity.w;
+        } else {
+            vec3 d = p - L.positionRange.xyz;
+            float r2 = max(dot(d, d), 1e-8f);
+            float r = sqrt(r2);
+            travel = d / r;
+            E = L.colorIntensity.w / r2 * rangeWindow(r, L.positionRange.w);
+            if (L.directionType.w > 0.5f)
+                E *= spotFactor(-d, L.directionType.xyz, L.spot.x, L.spot.y);
+        }
+        if (E <= 0.0f) continue;
+        int shadow = int(L.spot.z);
+        if (shadow >= 0 && uFog.slicing.w > 0.5f) {
+            // The froxel's mean visibility, not its centre's: 8 points spread through it (R2
+            // sequence in 3-D), so a shaft's edge crosses froxels as a gradient, not steps.
+            float vis = 0.0f;
+            for (int j = 0; j < 8; ++j) {
+                vec3 r = fract(vec3(0.5f) + float(j) * vec3(0.8191725f, 0.6710436f, 0.5497005f)) - 0.5f;
+                float zj = mix(z0, z1, r.z + 0.5f);
+                vec2 nj = ndc + 2.0f * r.xy / vec2(uFog.grid.xy);
+                vec3 pj = vec3(uFog.viewToWorld * vec4(nj * uFog.ndcToView.xy * zj, -zj, 1.0f));
+                vis += volumeShadow(lights[shadow], pj, zj, 1.5f);
+            }
+            E *= vis / 8.0f;
+        }
+        inscatter += L.colorIntensity.rgb * (E * henyeyGreenstein(dot(travel, toEye), uFog.medium.z));
+    }
+    imageStore(uMedium, g, vec4(inscatter * (sigma * uFog.medium.y), sigma));
+}

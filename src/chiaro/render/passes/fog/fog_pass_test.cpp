@@ -1,0 +1,210 @@
+// The froxel fog against closed forms, through the whole renderer (HDR frame in cd/m²):
+// absorbing fog dims a wall of radiance Le to Le·exp(−σ d); purely scattering fog lit by a
+// directional light adds σ_s p(θ) E (1 − exp(−σ d)) / σ; height fog converges to its closed
+// form as the slices get finer; bad settings are refused.
+#include "chiaro/core/color.h"
+#include "chiaro/core/error.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/passes/fog/fog_pass.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/scene/procedural.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+
+constexpr float kPi = 3.14159265f;
+
+// A wall of radiance `le` (emissive; black otherwise) facing the camera `distance` ahead.
+RenderScene wallScene(float le, float distance) {
+    RenderScene s;
+    s.name = "wall";
+    Material m;
+    m.baseColor = glm::vec3(0.0f);
+    m.specular = 0;
+    m.emissive = glm::vec3(le);
+    s.objects.push_back({makeBox({-40, -40, -distance - 1}, {40, 40, -distance}), m, glm::mat4(1)});
+    Camera c;
+    c.eye = {0, 1.0f, 0};
+    c.target = {0, 1.0f, -1};
+    c.fovYDegrees = 40;
+    c.width = 64;
+    c.height = 36;
+    s.camera = c;
+    return s;
+}
+
+RenderOptions fogOptions(const FogSettings& fog, int w = 64, int h = 36) {
+    RenderOptions o;
+    o.width = w;
+    o.height = h;
+    o.bloom = false;
+    o.adaptation = false;
+    o.fog = fog;
+    return o;
+}
+
+Image renderHdr(const RenderScene& scene, const RenderOptions& o) {
+    Renderer r(scene, o);
+    Camera c = *scene.camera;
+    c.width = o.width;
+    c.height = o.height;
+    r.render(c, 0, true);
+    return r.readHdr();
+}
+
+// The ray distance from the eye to the wall through pixel (x, y).
+float wallDistance(const Camera& c, int x, int y, float distance) {
+    const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+    return distance / -r.direction.z;
+}
+
+} // namespace
+
+TEST(Fog, AbsorbingFogDimsAWallByBeersLaw) {
+    gpu::EglContext context;
+    const float le = 1000, d = 12;
+    const RenderScene scene = wallScene(le, d);
+    for (float sigma : {0.02f, 0.1f, 0.3f}) {
+        FogSettings fog;
+        fog.density = sigma;
+        fog.albedo = 0;
+        const Image hdr = renderHdr(scene, fogOptions(fog));
+        context.check("fog frame");
+        Camera c = *scene.camera;
+        double worst = 0;
+        for (int y = 0; y < hdr.height(); y += 5)
+            for (int x = 0; x < hdr.width(); x += 7) {
+                const float expected = le * std::exp(-sigma * wallDistance(c, x, y, d));
+                worst = std::max(worst, double(std::abs(luminance(hdr.rgb(x, y)) / expected - 1)));
+            }
+        EXPECT_LT(worst, 0.02) << "sigma " << sigma;
+    }
+}
+
+TEST(Fog, ScatteringFogUnderASunAddsTheSingleScatteringClosedForm) {
+    gpu::EglContext context;
+    const float d = 20, E = 10000;
+    RenderScene scene = wallScene(0, d);
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(0.3f, -0.4f, -1.0f)); // away from the camera
+    sun.intensity = E;
+    scene.lights.push_back(sun);
+    for (float g : {0.0f, 0.6f}) {
+        FogSettings fog;
+        fog.density = 0.05f;
+        fog.albedo = 1;
+        fog.anisotropy = g;
+        fog.shadows = false;
+        // Froxels of about 2°: the phase of g = 0.6 changes by a few % across one, where the
+        // default grid's froxels at 1080p span 0.3°; the 64 × 36 test frame's default grid
+        // would be 6 × 3 froxels of 12°.
+        fog.gridX = 32;
+        fog.gridY = 18;
+        RenderOptions o = fogOptions(fog);
+        o.shadows.enabled = false;
+        const Image hdr = renderHdr(scene, o);
+        context.check("fog frame");
+        Camera c = *scene.camera;
+        double worst = 0;
+        for (int y = 2; y < hdr.height(); y += 5)
+            for (int x = 3; x < hdr.width(); x += 7) {
+                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+                const float dist = wallDistance(c, x, y, d);
+                // Light travels along the sun's direction; the scattered light towards the eye
+                // along −r.
+                const float cosTheta = glm::dot(sun.direction, -r.direction);
+                const float phase =
+                    (1 - g * g) / (4 * kPi * std::pow(1 + g * g - 2 * g * cosTheta, 1.5f));
+                const float expected =
+                    fog.density * phase * E * (1 - std::exp(-fog.density * dist)) / fog.density;
+                worst = std::max(worst, double(std::abs(luminance(hdr.rgb(x, y)) / expected - 1)));
+            }
+        EXPECT_LT(worst, 0.03) << "g " << g;
+    }
+}
+
+// Height fog looking up and down a slope: the transmittance's closed form along a ray,
+// σ e^(−k (y_o − y0)) (1 − e^(−k u_y D)) / (k u_y); the error falls as the slices get finer
+// (one froxel per pixel across, so only the depth slicing is being refined).
+TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
+    gpu::EglContext context;
+    // Every ray stays above y0 (where the closed form holds): the bottom one meets the wall
+    // at y ≈ −25.
+    const float le = 1000, d = 30, sigma = 0.5f, k = 0.15f, y0 = -30;
+    RenderScene scene = wallScene(le, d);
+    scene.camera->target = {0, 0.7f, -1}; // looking a little down: rays cross heights
+    scene.camera->fovYDegrees = 60;
+    double previous = 1e9;
+    for (int slices : {8, 32, 128}) {
+        FogSettings fog;
+        fog.density = sigma;
+        fog.albedo = 0;
+        fog.heightY0 = y0;
+        fog.heightFalloff = k;
+        fog.gridX = 64;
+        fog.gridY = 36;
+        fog.gridZ = slices;
+        fog.far = 60;
+        const Image hdr = renderHdr(scene, fogOptions(fog));
+        context.check("fog frame");
+        const Camera c = *scene.camera;
+        double se = 0;
+        int n = 0;
+        for (int y = 0; y < hdr.height(); ++y)
+            for (int x = 0; x < hdr.width(); x += 3) {
+                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+                // Where the ray meets the wall's face z = −d.
+                const float D = d / -r.direction.z;
+                const float uy = r.direction.y;
+                const float tau = std::abs(uy) < 1e-6f
+                                      ? sigma * std::exp(-k * (r.origin.y - y0)) * D
+                                      : sigma * std::exp(-k * (r.origin.y - y0)) *
+                                            (1 - std::exp(-k * uy * D)) / (k * uy);
+                const float expected = le * std::exp(-tau);
+                const double e = luminance(hdr.rgb(x, y)) / expected - 1;
+                se += e * e;
+                ++n;
+            }
+        const double rmse = std::sqrt(se / n);
+        std::cout << slices << " slices: relative RMSE " << rmse << "\n";
+        EXPECT_LT(rmse, previous * 0.8) << slices;
+        previous = rmse;
+        if (slices == 128) {
+            EXPECT_LT(rmse, 0.02);
+        }
+    }
+}
+
+TEST(Fog, BadSettingsAreRefused) {
+    FogSettings f;
+    f.density = -1;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f.density = NAN;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    f.albedo = 1.5f;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    f.anisotropy = 1;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    f.gridX = 100000;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    f.gridX = f.gridY = 512;
+    f.gridZ = 256; // 2^26 froxels: 1 GiB of volumes
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    f.near = 10;
+    f.far = 5;
+    EXPECT_THROW(f.validate(), ParameterError);
+    f = {};
+    EXPECT_NO_THROW(f.validate());
+}
