@@ -249,6 +249,35 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 3x3 -o "$hs/target-sheet.png"
 rm -f "$hs"/walk_000?.png # keep the stages, not every frame of the walk
 echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipeline-sheet.png, stages/)"
 
+# Shadows for every light and volumetric fog (docs/rendering.md#shadows-and-volumetric-fog):
+# the room's shadow masks against Embree's visibility from the same lights (sun, lamps, desk
+# lamp), the three filters side by side, and light shafts through the windows in fog, under
+# the room's sun and under Preetham's sky at three sun elevations. Writes out/shadows/.
+sh=out/shadows
+rm -rf "$sh"
+mkdir -p "$sh"
+"$chiaro" -q shadow eval builtin -o "$sh/eval" --size 480x270 --views 3 --no-timing
+tiles=()
+for f in hard pcf pcss; do
+  "$chiaro" -q render builtin -o "$sh/filter-$f.png" --size 640x360 --shadow-filter "$f" --light-radius 0.15
+  label "$sh/filter-$f.png" "--shadow-filter $f"
+  tiles+=("$sh/filter-$f.png")
+done
+"$chiaro" -q render builtin -o "$sh/fog.png" --size 640x360 --fog-density 0.05
+label "$sh/fog.png" "--fog-density 0.05 (light shafts)"
+tiles+=("$sh/fog.png")
+oiiotool "${tiles[@]}" --mosaic:pad=4 2x2 -o "$sh/shadows-sheet.png"
+"$chiaro" -q render builtin -o "$sh/room-fog.png" --size 1280x720 --fog-density 0.05 --profile >"$sh/room-fog-profile.txt"
+tiles=()
+for e in 10 25 45; do
+  "$chiaro" -q render builtin -o "$sh/fog-sky-$e.png" --size 480x270 --sky preetham --sun-elevation "$e" \
+    --sun-azimuth 0 --fog-density 0.03 --fog-height 1.5 --fog-height-falloff 0.3
+  label "$sh/fog-sky-$e.png" "sun at ${e} degrees, height fog"
+  tiles+=("$sh/fog-sky-$e.png")
+done
+oiiotool "${tiles[@]}" --mosaic:pad=4 3x1 -o "$sh/fog-sky-sheet.png"
+echo "demo: wrote $sh/ (eval/sheet.png and results.json: masks vs rays; shadows-sheet.png; room-fog.png; fog-sky-sheet.png)"
+
 # Object-space AO and precomputed radiance transfer (docs/ao.md#object-space-ao-and-prt):
 # the disk, hemicube and PRT AO of two meshes against the ray-traced oracle per vertex, and
 # the demo mesh relit by PRT under the courtyard turning about it (8 frames: SH rotation, no

@@ -262,7 +262,7 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
                     "0: homogeneous fog")
         ->capture_default_str();
     cmd->add_option("--fog-grid", o.fogGrid,
-                    "Froxels WxHxD (auto: the frame / 12 across, 64 depth slices: 160x90x64 at "
+                    "Froxels WxHxD (auto: the frame / 8 across, 64 depth slices: 240x135x64 at "
                     "1080p)")
         ->capture_default_str();
     cmd->add_option("--fog-far", fog.far,

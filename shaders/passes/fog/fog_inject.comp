@@ -11,6 +11,7 @@
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 
 layout(binding = 2) uniform sampler2DShadow uAtlas;
+layout(binding = 3) uniform sampler2D uViewDepth; // gbuffer.viewDepth: −z of the surface, 0 none
 layout(rgba32f, binding = 0) uniform writeonly image3D uMedium;
 layout(std430, binding = 0) readonly buffer Views { ShadowViewGpu views[]; };
 layout(std430, binding = 1) readonly buffer Lights { ShadowLightGpu lights[]; };
@@ -52,15 +53,22 @@ void main() {
         if (shadow >= 0 && uFog.slicing.w > 0.5f) {
             // The froxel's mean visibility, not its centre's: 8 points spread through it (R2
             // sequence in 3-D), so a shaft's edge crosses froxels as a gradient, not steps.
-            float vis = 0.0f;
+            // Points behind the surface their pixel sees are left out: a froxel that straddles
+            // a wall or a ceiling would otherwise carry the sunlit air beyond it into the room.
+            float vis = 0.0f, count = 0.0f;
+            vec2 depthSize = vec2(textureSize(uViewDepth, 0));
             for (int j = 0; j < 8; ++j) {
                 vec3 r = fract(vec3(0.5f) + float(j) * vec3(0.8191725f, 0.6710436f, 0.5497005f)) - 0.5f;
                 float zj = mix(z0, z1, r.z + 0.5f);
                 vec2 nj = ndc + 2.0f * r.xy / vec2(uFog.grid.xy);
+                ivec2 t = clamp(ivec2((nj * 0.5f + 0.5f) * depthSize), ivec2(0), ivec2(depthSize) - 1);
+                float surface = texelFetch(uViewDepth, t, 0).r;
+                if (surface > 0.0f && zj > surface) continue;
                 vec3 pj = vec3(uFog.viewToWorld * vec4(nj * uFog.ndcToView.xy * zj, -zj, 1.0f));
                 vis += volumeShadow(lights[shadow], pj, zj, 1.5f);
+                count += 1.0f;
             }
-            E *= vis / 8.0f;
+            E *= count > 0.0f ? vis / count : 0.0f;
         }
         inscatter += L.colorIntensity.rgb * (E * henyeyGreenstein(dot(travel, toEye), uFog.medium.z));
     }

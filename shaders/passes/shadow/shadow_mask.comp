@@ -109,6 +109,19 @@ float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3
         float w = sun ? 2.0f * size * (dr - db) : 2.0f * size * (dr - db) / max(db, 1e-4f);
         radius = clamp(0.5f * w / texelW, radius, 16.0f);
     }
+    // Early out: the centre and four taps on the kernel's rim (each a bilinear 2×2 compare)
+    // all lit or all shadowed: no edge under the kernel, the full filter would agree. Most
+    // pixels are away from an edge; only a shadow thinner than a texel and a half between the
+    // taps could be missed, which the map cannot hold anyway.
+    float probe = 0.0f;
+    for (int i = 0; i < 5; ++i) {
+        vec2 d = i == 0 ? vec2(0.0f)
+                        : 0.85f * radius * texelUv *
+                              vec2(i == 1 ? 1.0f : i == 2 ? -1.0f : 0.0f, i == 3 ? 1.0f : i == 4 ? -1.0f : 0.0f);
+        vec2 uv = clamp(c.xy + d, lo, hi);
+        probe += texture(uAtlas, vec3(uv, c.z + dot(grad, uv - c.xy)));
+    }
+    if (probe == 0.0f || probe == 5.0f) return probe / 5.0f;
     int taps = filterMode == kFilterPcss && radius > 3.0f ? 32 : 16;
     float lit = 0.0f;
     for (int i = 0; i < taps; ++i) {

@@ -3,6 +3,7 @@
 #include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
+#include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,8 +44,8 @@ FogPass::FogPass(const FogSettings& settings, std::span<const Light> lights,
       m_dummy(sizeof(glm::vec4) * 16) {}
 
 void FogPass::allocate(int width, int height) {
-    const glm::ivec3 grid(m_settings.gridX > 0 ? m_settings.gridX : (width + 11) / 12,
-                          m_settings.gridY > 0 ? m_settings.gridY : (height + 11) / 12,
+    const glm::ivec3 grid(m_settings.gridX > 0 ? m_settings.gridX : (width + 7) / 8,
+                          m_settings.gridY > 0 ? m_settings.gridY : (height + 7) / 8,
                           m_settings.gridZ);
     if (grid == m_grid) return;
     m_grid = grid;
@@ -53,6 +54,7 @@ void FogPass::allocate(int width, int height) {
 }
 
 void FogPass::declare(PassBuilder& b) {
+    m_viewDepth = b.read(kGBufferNames[kGBufferViewDepth]);
     if (m_maps) {
         b.read("shadow.atlas");
         b.read("shadow.views");
@@ -63,10 +65,12 @@ void FogPass::declare(PassBuilder& b) {
 }
 
 void FogPass::execute(const PassContext& ctx) {
-    run(ctx.frame(), ctx.frameSize().paddedWidth(), ctx.frameSize().paddedHeight());
+    run(ctx.frame(), ctx.frameSize().paddedWidth(), ctx.frameSize().paddedHeight(),
+        ctx.texture(m_viewDepth));
 }
 
-void FogPass::run(const FrameContext& frame, int width, int height) {
+void FogPass::run(const FrameContext& frame, int width, int height,
+                  const gpu::Texture2D& viewDepth) {
     allocate(width, height); // a no-op in a graph (sized when it was compiled)
     // Slicing: out to the scene's far side (or the setting), within the frame's far plane.
     const float sceneFar = glm::length(frame.camera.eye - m_sceneCentre) + m_sceneRadius;
@@ -120,6 +124,7 @@ void FogPass::run(const FrameContext& frame, int width, int height) {
                      m_maps ? m_maps->lightsBuffer().id() : m_dummy.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m_lightsBuffer.id());
     if (m_maps) glBindTextureUnit(2, m_maps->atlas().id());
+    glBindTextureUnit(3, viewDepth.id());
     glBindImageTexture(0, m_medium.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     glUseProgram(m_inject.id());
     glDispatchCompute(GLuint((m_grid.x + 3) / 4), GLuint((m_grid.y + 3) / 4),

@@ -29,8 +29,9 @@ struct FogSettings {
     float anisotropy = 0.3f; ///< Henyey–Greenstein g, −0.95..0.95
     /// Height fog: σ_t below heightY0 (m), σ_t exp(−k (y − y0)) above; k = 0: homogeneous.
     float heightY0 = 0, heightFalloff = 0;
-    /// Froxels across and down (0: the frame's padded size / 12, rounded up: 160 × 90 at
-    /// 1080p), and depth slices.
+    /// Froxels across and down (0: the frame's padded size / 8, rounded up: 240 × 135 at
+    /// 1080p, Frostbite's 8-pixel froxels; 12 shows a light shaft's edge as steps in a still),
+    /// and depth slices.
     int gridX = 0, gridY = 0, gridZ = 64;
     /// The slices' first boundary and the last (view depth, m); far 0: the far side of the
     /// scene's bounding sphere (at most the frame's far plane).
@@ -48,9 +49,9 @@ struct FogBlock {
     alignas(16) glsl::FogParams params;
 };
 
-/// In a frame graph it reads `shadow.atlas`, `shadow.views` and `shadow.lights` (with
-/// `maps`) and publishes `fog.params` (its block; the lighting pass reads it and binds the
-/// integrated volume, integrated()).
+/// In a frame graph it reads gbuffer.viewDepth, `shadow.atlas`, `shadow.views` and
+/// `shadow.lights` (with `maps`) and publishes `fog.params` (its block; the lighting pass reads it
+/// and binds the integrated volume, integrated()).
 class FogPass final : public RenderPass {
   public:
     /// `lights` must outlive the pass; `maps` (the shadows, may be null) and `environment`
@@ -58,8 +59,10 @@ class FogPass final : public RenderPass {
     FogPass(const FogSettings& settings, std::span<const Light> lights, const ShadowMapsPass* maps,
             const EnvironmentPass* environment, glm::vec3 ambient, glm::vec3 sceneCentre,
             float sceneRadius);
-    /// The two steps for `frame` on a `width` × `height` (padded) frame, without a graph.
-    void run(const FrameContext& frame, int width, int height);
+    /// The two steps for `frame` on a `width` × `height` (padded) frame, without a graph;
+    /// `viewDepth`: the G-buffer's linear depth (froxel points behind its surfaces are
+    /// left out of their shadowed light).
+    void run(const FrameContext& frame, int width, int height, const gpu::Texture2D& viewDepth);
     const gpu::Texture3D& integrated() const { return m_integrated; }
     /// The last frame's slicing (the lighting looks its pixels up with it).
     int slices() const { return m_settings.gridZ; }
@@ -86,6 +89,7 @@ class FogPass final : public RenderPass {
     std::vector<glsl::FogLightGpu> m_packed;
     gpu::Texture3D m_medium, m_integrated;
     glm::ivec3 m_grid{0};
+    ResourceId m_viewDepth;
     float m_near = 0.5f, m_far = 100.0f;
 };
 

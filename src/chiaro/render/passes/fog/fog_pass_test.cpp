@@ -103,8 +103,8 @@ TEST(Fog, ScatteringFogUnderASunAddsTheSingleScatteringClosedForm) {
         fog.anisotropy = g;
         fog.shadows = false;
         // Froxels of about 2°: the phase of g = 0.6 changes by a few % across one, where the
-        // default grid's froxels at 1080p span 0.3°; the 64 × 36 test frame's default grid
-        // would be 6 × 3 froxels of 12°.
+        // default grid's froxels at 1080p span 0.2°; the 64 × 36 test frame's default grid
+        // would be 8 × 5 froxels of 9°.
         fog.gridX = 32;
         fog.gridY = 18;
         RenderOptions o = fogOptions(fog);
