@@ -71,3 +71,17 @@ for op in reinhard reinhard-local durand02; do
   build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/local-$op.png" --size 1920x1080 \
     --op "$op" --profile | grep -E '^(tonemap|frame)'
 done
+echo "== Shadows and fog at 1080p: the atlas (the room's sun cascades, 3 lamps, the desk lamp),"
+echo "   the shadow mask per filter, and the froxel fog (goal <= 1 ms at 1080p on an H100-class GPU)"
+for f in hard pcf pcss; do
+  echo "-- --shadow-filter $f"
+  build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/shadows-$f.png" --size 1920x1080 \
+    --frames 3 --shadow-filter "$f" --profile | grep -E '^(shadow|shadowMask|lighting|frame)'
+done
+echo "-- --fog-density 0.05 (240x135x64 froxels)"
+build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/fog.png" --size 1920x1080 --frames 3 \
+  --fog-density 0.05 --profile | grep -E '^(fog|lighting|frame)'
+echo "-- the issue's load: 4 cascades + 8 spot + 4 point lights would need a scene with them;"
+echo "   shadow eval times the room's maps (all, cascades alone) and the mask at 1080p"
+build/release/apps/chiaro/chiaro shadow eval builtin -o "${OUT:-/tmp}/shadow-eval" --size 640x360 \
+  --views 2 --time-size 1920x1080 | tail -4

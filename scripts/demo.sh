@@ -249,7 +249,7 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 3x3 -o "$hs/target-sheet.png"
 rm -f "$hs"/walk_000?.png # keep the stages, not every frame of the walk
 echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipeline-sheet.png, stages/)"
 
-# Shadows for every light and volumetric fog (docs/rendering.md#shadows-and-volumetric-fog):
+# Shadows for every light and volumetric fog (docs/rendering.md, "Shadows and volumetric fog"):
 # the room's shadow masks against Embree's visibility from the same lights (sun, lamps, desk
 # lamp), the three filters side by side, and light shafts through the windows in fog, under
 # the room's sun and under Preetham's sky at three sun elevations. Writes out/shadows/.
