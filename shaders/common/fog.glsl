@@ -1,7 +1,8 @@
 // Volumetric fog in a froxel grid (Wronski 2014, "Volumetric fog", SIGGRAPH; Hillaire 2015,
-// "Physically based and unified volumetric rendering in Frostbite"), shared by the fog passes
-// (shaders/passes/fog/) and their C++ side (chiaro/render/passes/fog/fog_pass.h), which the
-// closed-form tests check against. Units: extinction and scattering in 1/m, phase in 1/sr,
+// "Physically based and unified volumetric rendering in Frostbite"): the formulas of the fog
+// passes (shaders/passes/fog/) and of the lighting pass that applies the fog, written as the
+// shared headers are (CHIARO_FN) so a CPU reference can include them; the tests check the
+// rendered frame against closed forms of their own (render/passes/fog/fog_pass_test.cpp). Units: extinction and scattering in 1/m, phase in 1/sr,
 // illuminance in lux, radiance in cd/m².
 #ifndef CHIARO_FOG_GLSL
 #define CHIARO_FOG_GLSL

@@ -37,7 +37,9 @@ float volumeShadow(ShadowLightGpu L, vec3 p, float z, float texels) {
     vec3 l = L.views.z == 2 ? -L.position.xyz : normalize(L.position.xyz - p);
     float texelW = v.texel.x * (v.texel.y > 0.5f ? c.w : 1.0f);
     vec4 b = shadowProject(v, p + l * (texels * texelW));
-    return texture(uAtlas, vec3(c.xy, b.z));
+    // Half a texel inside the tile: the bilinear compare must not read the next tile.
+    vec2 inset = vec2(0.5f / float(textureSize(uAtlas, 0).x));
+    return texture(uAtlas, vec3(clamp(c.xy, v.rect.xy + inset, v.rect.xy + v.rect.zw - inset), b.z));
 }
 
 #endif

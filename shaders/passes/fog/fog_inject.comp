@@ -41,7 +41,10 @@ void main() {
             E = L.colorIntensity.w;
         } else {
             vec3 d = p - L.positionRange.xyz;
-            float r2 = max(dot(d, d), 1e-8f);
+            // At least the froxel's own size away: one froxel centre beside a lamp would
+            // otherwise take up to 1e8 times its neighbours' light.
+            float froxel = 2.0f * z * uFog.ndcToView.x / float(uFog.grid.x);
+            float r2 = max(dot(d, d), froxel * froxel);
             float r = sqrt(r2);
             travel = d / r;
             E = L.colorIntensity.w / r2 * rangeWindow(r, L.positionRange.w);

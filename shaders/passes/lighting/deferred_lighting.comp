@@ -67,7 +67,10 @@ vec4 fogAt(vec2 uv, float z) {
     int n = uLighting.fogSlices;
     float u = fogSliceCoordinate(z, n, uLighting.fogNear, uLighting.fogFar);
     int k = min(int(floor(u)), n);
-    float f = u - float(k);
+    // Linear in depth between the boundaries: the optical depth of a homogeneous slice is.
+    float zk = fogSliceBoundary(k, n, uLighting.fogNear, uLighting.fogFar);
+    float zk1 = fogSliceBoundary(min(k + 1, n), n, uLighting.fogNear, uLighting.fogFar);
+    float f = k >= n ? 0.0f : clamp((z - zk) / max(zk1 - zk, 1e-6f), 0.0f, 1.0f);
     vec4 a = k == 0 ? vec4(0.0f) : textureLod(uFog, vec3(uv, (float(k) - 0.5f) / float(n)), 0.0f);
     vec4 b = k >= n ? a : textureLod(uFog, vec3(uv, (float(k) + 0.5f) / float(n)), 0.0f);
     vec2 cell = 0.5f / vec2(uLighting.fogGrid);

@@ -89,8 +89,10 @@ float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3
         float dr = linearDepth(v, c.z);
         float size = light.position.w; // m, or tan of the sun's angular radius
         bool sun = light.views.z == 2;
-        float searchW = sun ? 2.0f * size * dr : 2.0f * size * (dr - v.texel.z) / v.texel.z;
-        float search = clamp(searchW / texelW, radius, 16.0f);
+        // The region of the map that can hold a blocker of this receiver, from the nearest a
+        // blocker can be (the view's near plane): its width at the receiver.
+        float searchW = 2.0f * size * (dr - v.texel.z) / (sun ? 1.0f : v.texel.z);
+        float search = clamp(0.5f * searchW / texelW, radius, 16.0f);
         float sum = 0.0f;
         int found = 0;
         for (int i = 0; i < 16; ++i) {
@@ -109,12 +111,13 @@ float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3
         float w = sun ? 2.0f * size * (dr - db) : 2.0f * size * (dr - db) / max(db, 1e-4f);
         radius = clamp(0.5f * w / texelW, radius, 16.0f);
     }
-    // Early out: the centre and four taps on the kernel's rim (each a bilinear 2×2 compare)
-    // all lit or all shadowed: no edge under the kernel, the full filter would agree. Most
-    // pixels are away from an edge; only a shadow thinner than a texel and a half between the
-    // taps could be missed, which the map cannot hold anyway.
-    float probe = 0.0f;
-    for (int i = 0; i < 5; ++i) {
+    // Early out, for kernels of up to 2 texels: the centre and four taps on the rim (each a
+    // bilinear 2×2 compare) all lit or all shadowed: no edge under the kernel, the full filter
+    // would agree. Most pixels are away from an edge; only a shadow under a texel and a half
+    // wide between the taps could be missed. Wider kernels (PCSS, a large --pcf-radius) would
+    // leave gaps that a pole's shadow fits in: they always take every tap.
+    float probe = radius <= 2.0f ? 0.0f : 0.5f;
+    for (int i = 0; i < 5 && radius <= 2.0f; ++i) {
         vec2 d = i == 0 ? vec2(0.0f)
                         : 0.85f * radius * texelUv *
                               vec2(i == 1 ? 1.0f : i == 2 ? -1.0f : 0.0f, i == 3 ? 1.0f : i == 4 ? -1.0f : 0.0f);
@@ -137,8 +140,10 @@ float viewVisibility(ShadowViewGpu v, ShadowLightGpu light, vec3 p, vec3 n, vec3
 // Samples in the pixel the march starts from are skipped: that pixel's depth is its centre's,
 // and on a surface seen at a grazing angle the ray's points within the same pixel lie behind
 // it (every far floor would shadow itself).
-float contactVisibility(vec3 pos, vec3 nView, vec3 lView, vec2 size, float jitter, ivec2 q) {
-    float reach = uMask.contact.x;
+float contactVisibility(vec3 pos, vec3 nView, vec3 lView, vec2 size, float jitter, ivec2 q,
+                        float lightDistance) {
+    // Never past the light: what lies behind a lamp does not shadow it.
+    float reach = min(uMask.contact.x, 0.9f * lightDistance);
     int steps = int(uMask.contact.z);
     vec3 start = pos + nView * (0.002f * -pos.z);
     for (int i = 1; i <= steps; ++i) {
@@ -202,7 +207,8 @@ void main() {
                 if (vis > 0.0f && uMask.contact.x > 0.0f) {
                     vec3 lV = normalize(transpose(mat3(uMask.viewToWorld)) * l);
                     vis = min(vis, contactVisibility(posV, nV, lV, vec2(size),
-                                                     interleavedGradientNoise(pixel + 5.0f), q));
+                                                     interleavedGradientNoise(pixel + 5.0f), q,
+                                                     L.views.z == 2 ? 3.4e38f : distance(p, L.position.xyz)));
                 }
             }
             // Written without dynamic indexing of a local array (slow in software drivers).

@@ -349,6 +349,11 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(backgroundMode);
     CHIARO_EXPECT_OFFSET(backgroundLevel);
     CHIARO_EXPECT_OFFSET(envLevels);
+    CHIARO_EXPECT_OFFSET(fog);
+    CHIARO_EXPECT_OFFSET(fogSlices);
+    CHIARO_EXPECT_OFFSET(fogNear);
+    CHIARO_EXPECT_OFFSET(fogFar);
+    CHIARO_EXPECT_OFFSET(fogGrid);
     EXPECT_EQ(pass.program().blockMemberOffset("uLighting.sh[0]"),
               int(offsetof(LightingBlock, params.sh)));
 #undef CHIARO_EXPECT_OFFSET

@@ -73,8 +73,18 @@ struct Renderer::Impl {
         // Before any pass allocates (the AO and bloom passes own scratch textures): about 64
         // bytes per padded pixel, which the graph's exact sum (44 for the default passes
         // with GTAO) plus the passes' own targets stay under.
-        checkFrameFits(size, size.paddedWidth(), size.paddedHeight(),
-                       64.0 * size.paddedWidth() * size.paddedHeight());
+        // The shadow atlas (32-bit depth) and the fog's two RGBA32F volumes count too.
+        double extra = 0;
+        if (o.shadows.enabled && !lights.empty())
+            extra += 4.0 * double(o.shadows.atlasSize) * double(o.shadows.atlasSize);
+        if (o.fog.enabled()) {
+            const double gx = o.fog.gridX > 0 ? o.fog.gridX : (size.paddedWidth() + 7) / 8;
+            const double gy = o.fog.gridY > 0 ? o.fog.gridY : (size.paddedHeight() + 7) / 8;
+            extra += 2 * 16.0 * gx * gy * o.fog.gridZ;
+        }
+        checkFrameFits(size, std::max(size.paddedWidth(), o.shadows.atlasSize),
+                       std::max(size.paddedHeight(), o.shadows.atlasSize),
+                       64.0 * size.paddedWidth() * size.paddedHeight() + extra);
 
         const bool perPixel = o.vertexAo && o.vertexAo->method == VertexAoMethod::DiskPixel;
         const std::optional<VertexAoParams> aoPerVertex = perPixel ? std::nullopt : o.vertexAo;

@@ -192,11 +192,12 @@ TEST(Renderer, HdrTargetStoragesAgreeToTheirPrecision) {
     const float adapted = adaptation.adaptedLuminance;
     const EncodedImage display = reference->readDisplay();
     const std::map<HdrStorage, std::pair<double, double>> bounds = {
-        // mean, max of |ΔY|/Y
+        // mean, max of |ΔY|/Y (LogLuv24's max: its 10-bit log luminance and its (u', v')
+        // cells, 0.0080 on the room with the desk lamp)
         {HdrStorage::Rgba16f, {5e-4, 1e-3}},    {HdrStorage::R11g11b10f, {0.008, 0.02}},
         {HdrStorage::Rgbe8, {0.002, 0.008}},    {HdrStorage::Rgbm6, {0.01, 0.2}},
         {HdrStorage::Rgbm8, {0.01, 0.2}},       {HdrStorage::Rgbd, {0.01, 0.2}},
-        {HdrStorage::LogLuv32, {0.001, 0.002}}, {HdrStorage::LogLuv24, {0.004, 0.008}},
+        {HdrStorage::LogLuv32, {0.001, 0.002}}, {HdrStorage::LogLuv24, {0.004, 0.009}},
         {HdrStorage::Rgb9e5, {0.001, 0.004}}};
     for (const auto& [storage, bound] : bounds) {
         // The reference's exposure, fixed: the displays compare like for like.

@@ -95,8 +95,8 @@ ShadowView cascadeView(glm::vec3 direction, glm::vec3 centre, float radius, int 
     v.worldToClip = proj * view;
     v.size = size;
     v.texelWorld = texel;
-    v.zNear = zNear;
-    v.zFar = zFar;
+    v.zNear = zNear - 0.01f * sceneRadius; // the projection's own planes: linear depth = these
+    v.zFar = zFar + 0.01f * sceneRadius;
     return v;
 }
 
@@ -131,7 +131,7 @@ float widened(float halfTan, int size, int border) {
 ShadowView spotView(const Light& light, int size, int border, glm::vec3 sceneCentre,
                     float sceneRadius) {
     const glm::vec3 d = glm::normalize(light.direction);
-    const float half = std::min(light.outerConeDegrees, 85.0f);
+    const float half = std::min(light.outerConeDegrees, kWideSpotDegrees);
     return perspectiveView(light.position, d, stableUp(d),
                            widened(std::tan(glm::radians(half)), size, border), size,
                            reach(light, sceneCentre, sceneRadius));
@@ -220,7 +220,11 @@ ShadowPlan planShadows(std::span<const Light> lights, const ShadowSettings& s) {
         }
         int count = 1, size = s.atlasSize / 4;
         if (l.type == Light::Type::Directional && !cascaded) count = s.cascades;
-        if (l.type == Light::Type::Point) count = 6, size = s.atlasSize / 8;
+        // Point lights, and spots wider than one perspective view holds well (kWideSpot),
+        // get six faces.
+        if (l.type == Light::Type::Point ||
+            (l.type == Light::Type::Spot && l.outerConeDegrees > kWideSpotDegrees))
+            count = 6, size = s.atlasSize / 8;
         std::vector<std::array<int, 2>> tiles;
         for (size = std::max(size, kMinTile); size >= kMinTile; size /= 2) {
             // All of a light's views or none: try on a copy of the allocator.

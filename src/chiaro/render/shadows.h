@@ -91,6 +91,10 @@ std::pair<glm::vec3, float> frustumSliceSphere(const Camera& camera, float z0, f
 ShadowView cascadeView(glm::vec3 direction, glm::vec3 centre, float radius, int size,
                        glm::vec3 sceneCentre, float sceneRadius);
 
+/// Spot lights with a wider outer cone get a point light's six faces (a perspective view of
+/// a 160° cone would spread its texels thin, and past 90° it cannot hold the cone at all).
+inline constexpr float kWideSpotDegrees = 60.0f;
+
 /// A spot light's perspective view: its cone plus `border` texels on every side (the
 /// filter's footprint stays inside the tile), out to its range or the far side of the scene.
 ShadowView spotView(const Light& light, int size, int border, glm::vec3 sceneCentre,

@@ -43,6 +43,11 @@ FogPass::FogPass(const FogSettings& settings, std::span<const Light> lights,
       m_lightsBuffer(std::max<std::size_t>(lights.size(), 1) * sizeof(glsl::FogLightGpu)),
       m_dummy(sizeof(glm::vec4) * 16) {}
 
+void FogPass::setLights(std::span<const Light> lights) {
+    if (lights.size() != m_lights.size()) throw Error("fog: the light count changed");
+    m_lights = lights;
+}
+
 void FogPass::allocate(int width, int height) {
     const glm::ivec3 grid(m_settings.gridX > 0 ? m_settings.gridX : (width + 7) / 8,
                           m_settings.gridY > 0 ? m_settings.gridY : (height + 7) / 8,

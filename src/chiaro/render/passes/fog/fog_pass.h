@@ -69,7 +69,11 @@ class FogPass final : public RenderPass {
     float near() const { return m_near; }
     float far() const { return m_far; }
     glm::ivec3 grid() const { return m_grid; }
-    void setLights(std::span<const Light> lights) { m_lights = lights; }
+    /// The lights moved (the same count: chiaro::Error otherwise).
+    void setLights(std::span<const Light> lights);
+
+    /// The inject step's program (tests check its block and buffer against the C++ mirrors).
+    const gpu::Program& injectProgram() const { return m_inject; }
 
     std::string name() const override { return "fog"; }
     void declare(PassBuilder& builder) override;

@@ -130,6 +130,60 @@ TEST(Fog, ScatteringFogUnderASunAddsTheSingleScatteringClosedForm) {
     }
 }
 
+// Fog lit through the shadow maps: a roof over the left half of the world under a sun straight
+// down. Below it the fog scatters nothing (no ambient); in the open it scatters the closed
+// form along each ray, to the black floor or the black wall, whichever comes first.
+TEST(Fog, ShadowedFogScattersNothingUnderARoof) {
+    gpu::EglContext context;
+    RenderScene scene = wallScene(0, 30);
+    Material black;
+    black.baseColor = glm::vec3(0.0f);
+    black.specular = 0;
+    scene.objects.push_back({makeBox({-60, -0.2f, -40}, {60, 0, 40}), black, glm::mat4(1)});
+    scene.objects.push_back({makeBox({-60, 3, -40}, {0, 3.2f, 40}), black, glm::mat4(1)});
+    scene.camera->eye = {0, 1.5f, 0};
+    scene.camera->target = {0, 1.2f, -1};
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = {0, -1, 0};
+    sun.intensity = 10000;
+    scene.lights.push_back(sun);
+    FogSettings fog;
+    fog.density = 0.05f;
+    fog.albedo = 1;
+    fog.anisotropy = 0;
+    fog.gridX = 32;
+    fog.gridY = 18;
+    const Image hdr = renderHdr(scene, fogOptions(fog));
+    context.check("fog frame");
+    const Camera c = *scene.camera;
+    double litError = 0, darkest = 0, litMean = 0;
+    int lit = 0, dark = 0;
+    for (int y = 0; y < hdr.height(); ++y)
+        for (int x = 0; x < hdr.width(); ++x) {
+            const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+            if (r.direction.y > -0.02f || std::abs(r.direction.x) < 0.1f) continue;
+            const float tFloor = -1.5f / r.direction.y, tWall = 30.0f / -r.direction.z;
+            const float dist = std::min(tFloor, tWall);
+            const float L = luminance(hdr.rgb(x, y));
+            if (r.direction.x < 0) { // under the roof all the way
+                darkest = std::max(darkest, double(L));
+                ++dark;
+                continue;
+            }
+            const float phase = 1.0f / (4 * kPi);
+            const float expected = phase * sun.intensity * (1 - std::exp(-fog.density * dist));
+            litError = std::max(litError, double(std::abs(L / expected - 1)));
+            litMean += expected;
+            ++lit;
+        }
+    ASSERT_GT(lit, 100);
+    ASSERT_GT(dark, 100);
+    litMean /= lit;
+    EXPECT_LT(litError, 0.05);
+    EXPECT_LT(darkest, 0.03 * litMean) << "light under the roof";
+}
+
 // Height fog looking up and down a slope: the transmittance's closed form along a ray,
 // σ e^(−k (y_o − y0)) (1 − e^(−k u_y D)) / (k u_y); the error falls as the slices get finer
 // (one froxel per pixel across, so only the depth slicing is being refined).

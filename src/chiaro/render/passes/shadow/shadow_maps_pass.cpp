@@ -10,9 +10,10 @@
 namespace chiaro::render {
 
 namespace {
-// A perspective tile's filter border: PCF's and PCSS's least kernel, plus the bilinear tap.
+// A perspective tile's filter border: the widest kernel (PCF's radius; PCSS's search and
+// filter reach 16 texels), plus the bilinear tap.
 int filterBorder(const ShadowSettings& s) {
-    return int(std::ceil(s.pcfRadius)) + 2;
+    return (s.filter == ShadowFilter::Pcss ? 16 : int(std::ceil(s.pcfRadius))) + 2;
 }
 } // namespace
 
@@ -70,7 +71,12 @@ void ShadowMapsPass::fitViews(const FrameContext& frame, bool cascades, bool oth
                               m_plan.lights[0].viewCount == m_settings.cascades;
         if (cascaded ? !cascades : !others) continue;
         glsl::ShadowLightGpu& g = m_lightsGpu[k];
-        const int type = l.type == Light::Type::Point ? 0 : l.type == Light::Type::Spot ? 1 : 2;
+        // A spot too wide for one perspective view (ShadowPlan: six faces) is looked up as a
+        // point light's cube; its cone still limits what it reaches.
+        const bool cube = e.viewCount == 6;
+        const int type = l.type == Light::Type::Point || cube ? 0
+                         : l.type == Light::Type::Spot        ? 1
+                                                              : 2;
         g.views = glm::ivec4(e.firstView, e.viewCount, type, 0);
         g.cascadeEnd = glm::vec4(3.4e38f);
         g.spot = glm::vec4(0, 0, 0, -2);
@@ -83,11 +89,17 @@ void ShadowMapsPass::fitViews(const FrameContext& frame, bool cascades, bool oth
                 // the previous one's blend band, which fades into it. The output camera's,
                 // not the guard band's wider one: the band's pixels are never lit, and a
                 // guard band must not move the shadows.
+                // The range is quantised, in steps of R/16, and the near plane follows the far
+                // one rather than the frame's: so the splits, the spheres and the texel size
+                // stay fixed while the camera moves within a step, and the snapped edges with
+                // them (a range that followed the eye smoothly would change the texel size
+                // every frame, and every edge would crawl).
                 const Camera& cam = frame.camera;
-                float far = glm::length(cam.eye - m_sceneCentre) + m_sceneRadius;
+                const float step = m_sceneRadius / 16;
+                float far =
+                    std::ceil((glm::length(cam.eye - m_sceneCentre) + m_sceneRadius) / step) * step;
                 if (m_settings.maxDistance > 0) far = std::min(far, m_settings.maxDistance);
-                far = std::min(far, frame.zFar);
-                const float near = std::max(frame.zNear, far * 1e-3f);
+                const float near = far * 1e-3f;
                 const std::vector<float> z =
                     cascadeSplits(near, far, e.viewCount, m_settings.splitLambda);
                 for (int c = 0; c < e.viewCount; ++c) {
@@ -113,7 +125,7 @@ void ShadowMapsPass::fitViews(const FrameContext& frame, bool cascades, bool oth
             if (l.type == Light::Type::Spot)
                 g.spot = glm::vec4(glm::normalize(l.direction),
                                    std::cos(glm::radians(l.outerConeDegrees)));
-            if (l.type == Light::Type::Spot)
+            if (l.type == Light::Type::Spot && !cube)
                 views.push_back(spotView(l, e.tileSize, border, m_sceneCentre, m_sceneRadius));
             else
                 for (const ShadowView& v :

@@ -6,12 +6,14 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/ao_eval.h"
 #include "chiaro/render/ao_frame.h"
-#include "chiaro/render/passes/shadow/shadow_maps_pass.h"
+#include "chiaro/render/passes/fog/fog_pass.h"
+#include "chiaro/render/passes/shadow/shadow_mask_pass.h"
 #include "chiaro/render/shadow_eval.h"
 #include "chiaro/scene/builtin_scene.h"
 #include "chiaro/scene/camera_path.h"
 #include "chiaro/scene/procedural.h"
 
+#include <cstddef>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -84,7 +86,64 @@ void expectAgreement(const ShadowEvalResult& r, double limit) {
     }
 }
 
+// A std430 buffer variable's property (GL_OFFSET, GL_TOP_LEVEL_ARRAY_STRIDE) as the driver
+// lays it out; -1 when the program has no such variable.
+int bufferVariable(const gpu::Program& program, const char* name, GLenum property) {
+    const GLuint index = glGetProgramResourceIndex(program.id(), GL_BUFFER_VARIABLE, name);
+    if (index == GL_INVALID_INDEX) return -1;
+    GLint v = -1;
+    glGetProgramResourceiv(program.id(), GL_BUFFER_VARIABLE, index, 1, &property, 1, nullptr, &v);
+    return v;
+}
+
 } // namespace
+
+// The shadow and fog passes upload the bytes of their C++ mirrors: every member's offset and
+// every array's stride, as the driver reports them, must be the C++ ones.
+TEST(ShadowMask, BlocksAndBuffersMatchTheirCppMirrors) {
+    gpu::EglContext context;
+    const Light sun = sunAlong({0, -1, 0});
+    const ShadowMapsPass maps({}, {}, {&sun, 1}, glm::vec3(0), 1.0f);
+    const ShadowMaskPass mask(maps);
+#define CHIARO_EXPECT_MEMBER(program, block, prefix, member)                                       \
+    EXPECT_EQ((program).blockMemberOffset(prefix #member), int(offsetof(block, params.member)))    \
+        << #member
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", invProjection);
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", viewToWorld);
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", projection);
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", counts);
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", filtering);
+    CHIARO_EXPECT_MEMBER(mask.program(), ShadowMaskBlock, "uMask.", contact);
+    const FogPass fog(FogSettings{}, {&sun, 1}, &maps, nullptr, glm::vec3(0), glm::vec3(0), 1.0f);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", viewToWorld);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", grid);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", medium);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", slicing);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", ndcToView);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", ambient);
+#undef CHIARO_EXPECT_MEMBER
+    const gpu::Program& p = mask.program();
+    EXPECT_EQ(bufferVariable(p, "views[0].worldToClip", GL_TOP_LEVEL_ARRAY_STRIDE),
+              int(sizeof(glsl::ShadowViewGpu)));
+    EXPECT_EQ(bufferVariable(p, "views[0].rect", GL_OFFSET),
+              int(offsetof(glsl::ShadowViewGpu, rect)));
+    EXPECT_EQ(bufferVariable(p, "views[0].texel", GL_OFFSET),
+              int(offsetof(glsl::ShadowViewGpu, texel)));
+    EXPECT_EQ(bufferVariable(p, "lights[0].views", GL_TOP_LEVEL_ARRAY_STRIDE),
+              int(sizeof(glsl::ShadowLightGpu)));
+    EXPECT_EQ(bufferVariable(p, "lights[0].position", GL_OFFSET),
+              int(offsetof(glsl::ShadowLightGpu, position)));
+    EXPECT_EQ(bufferVariable(p, "lights[0].cascadeEnd", GL_OFFSET),
+              int(offsetof(glsl::ShadowLightGpu, cascadeEnd)));
+    EXPECT_EQ(bufferVariable(p, "lights[0].spot", GL_OFFSET),
+              int(offsetof(glsl::ShadowLightGpu, spot)));
+    const gpu::Program& f = fog.injectProgram();
+    EXPECT_EQ(bufferVariable(f, "fogLights[0].positionRange", GL_TOP_LEVEL_ARRAY_STRIDE),
+              int(sizeof(glsl::FogLightGpu)));
+    EXPECT_EQ(bufferVariable(f, "fogLights[0].spot", GL_OFFSET),
+              int(offsetof(glsl::FogLightGpu, spot)));
+    context.check("introspection");
+}
 
 // The bar: every light type agrees with the rays on >= 99% of the pixels outside a
 // 3-pixel penumbra band, in the room (the sun through the windows, the lamps, the desk lamp).
