@@ -202,7 +202,10 @@ TEST(ShadowMask, NoAcneOnConvexSolidsLitFromAnySide) {
                 SCOPED_TRACE(fmt::format("{} lit along {},{},{} by the {} light", scene.name, d.x,
                                          d.y, d.z, l.type));
                 EXPECT_GT(l.pixels, 300u);
-                EXPECT_EQ(l.leaks, 0u); // nothing but itself could block a ray
+                // Nothing but the solid could block a ray, and from its lit side nothing does:
+                // a leak here would be the harness's own fault (a ray's origin under the
+                // surface), which this checks.
+                EXPECT_EQ(l.leaks, 0u);
                 EXPECT_LE(double(l.falseShadow), 5e-3 * double(l.pixels)) << l.falseShadow;
             }
         }
