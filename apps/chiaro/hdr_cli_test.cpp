@@ -151,10 +151,9 @@ TEST(RenderCli, DumpWritesEveryStage) {
                       " --dump-sheet " + q(dir / "sheet.png"),
                   dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* stem :
-         {"00-luminance", "01-hdr", "02-shadow-mask-0", "06-shadow-mask-4", "07-glare-bright",
-          "08-glare-star", "09-glare-ghosts", "10-bloom-level-0", "histogram", "adaptation",
-          "display"}) {
+    for (const char* stem : {"00-luminance", "01-hdr", "02-shadow-mask-0", "06-shadow-mask-4",
+                             "07-glare-bright", "08-glare-star", "09-glare-ghosts",
+                             "10-bloom-level-0", "histogram", "adaptation", "display"}) {
         bool found = false;
         for (const auto& e : fs::directory_iterator(dir / "stages"))
             found = found || (e.path().filename().string().find(stem) != std::string::npos &&

@@ -15,7 +15,6 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -116,16 +115,13 @@ int ShadowCommand::run(const Logger& log, bool quiet) const {
     s.views = o.views;
     if (o.tile < 32 || o.tile > 1024) throw UsageError("--tile must be within 32..1024");
     s.validate();
-    const fs::path dir = o.output;
-    if (fs::exists(dir) && !fs::is_directory(dir))
-        throw UsageError(fmt::format("{}: exists and is not a folder", dir.string()));
     if (!isGeneratedScene(o.scene) && !fs::exists(o.scene)) throw IoError(o.scene, "no such file");
-    const bool createDir = !fs::exists(dir);
-    {
-        const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-        if (createDir && (!fs::is_directory(parent) || ::access(parent.c_str(), W_OK) != 0))
-            throw IoError(dir.string(), "cannot create the output folder here");
-    }
+    // The folder and both outputs before any work; a failed run leaves neither behind.
+    const fs::path dir = o.output;
+    TemporaryFolder folder(dir);
+    OutputSet outputs({}, false);
+    const fs::path resultsTemp = outputs.add(dir / "results.json");
+    const fs::path sheetTemp = outputs.add(dir / "sheet.png");
     LoadOptions lo;
     lo.width = s.width;
     lo.height = s.height;
@@ -195,23 +191,12 @@ int ShadowCommand::run(const Logger& log, bool quiet) const {
                              {"shadow_mask", r.maskMs},
                              {"frame", r.frameMs}};
 
-    fs::create_directories(dir);
-    struct RemoveIfEmpty {
-        fs::path dir;
-        bool armed;
-        ~RemoveIfEmpty() {
-            std::error_code ec;
-            if (armed) fs::remove(dir, ec);
-        }
-    } madeDir{dir, createDir};
-    OutputSet outputs({}, false);
     outputs.addInputs(loaded.files);
-    outputs.write(outputs.add(dir / "results.json"),
-                  [&](const fs::path& p) { writeText(p, results.dump(2) + "\n"); });
-    outputs.write(outputs.add(dir / "sheet.png"),
+    outputs.write(resultsTemp, [&](const fs::path& p) { writeText(p, results.dump(2) + "\n"); });
+    outputs.write(sheetTemp,
                   [&](const fs::path& p) { writeImage(p, render::shadowEvalSheet(r, o.tile)); });
     outputs.commit();
-    madeDir.armed = false;
+    folder.keep();
     if (!quiet) {
         for (const auto& [type, v] : perType.items())
             std::printf("%-12s mismatch %.3f%% (%zu leaks, %zu false shadow of %zu pixels)\n",

@@ -106,7 +106,7 @@ set_source_files_properties(hdr/encodings.cpp PROPERTIES COMPILE_OPTIONS -ffp-co
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3f)
 target_link_libraries(chiaro_hdr PUBLIC chiaro_core chiaro_io chiaro_tonemap PRIVATE PkgConfig::FFTW)
 
-add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp
+add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao/screen_ao.cpp ao/light_ray.cpp
   ao/disks.cpp ao/prt.cpp ao/hemicube.cpp ao/disk_light.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 

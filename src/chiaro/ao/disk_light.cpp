@@ -1,6 +1,7 @@
 #include "chiaro/ao/disk_light.h"
 
 #include "chiaro/ao/disk_tree_walk.h"
+#include "chiaro/ao/light_ray.h"
 #include "chiaro/ao/ray_offset.h"
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/color.h"
@@ -166,33 +167,9 @@ std::vector<glm::vec3> directIrradiance(const EmbreeScene& scene, std::span<cons
         if (glm::dot(nrm, nrm) <= 0.0f) return; // a vertex of no face
         const glm::vec3 origin = offsetRayOrigin(p[i], nrm);
         for (const Light& l : lights) {
-            glm::vec3 toLight;
-            float E, distance;
-            if (l.type == Light::Type::Directional) {
-                toLight = -glm::normalize(l.direction);
-                E = l.intensity * std::max(glm::dot(nrm, toLight), 0.0f);
-                distance = std::numeric_limits<float>::infinity();
-            } else {
-                toLight = l.position - p[i];
-                E = glsl::pointIlluminance(l.intensity, toLight, nrm, l.range);
-                if (l.type == Light::Type::Spot)
-                    E *= glsl::spotFactor(toLight, glm::normalize(l.direction),
-                                          std::cos(glm::radians(l.innerConeDegrees)),
-                                          std::cos(glm::radians(l.outerConeDegrees)));
-                distance = glm::length(toLight);
-                toLight /= distance;
-            }
-            if (!(E > 0.0f)) continue;
-            RTCRay ray{};
-            ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
-            ray.dir_x = toLight.x, ray.dir_y = toLight.y, ray.dir_z = toLight.z;
-            ray.tnear = 0.0f;
-            ray.tfar = std::isfinite(distance) ? distance * 0.999f : 1e30f;
-            ray.mask = 0xFFFFFFFFu;
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            rtcOccluded1(scene.get(), &ctx, &ray);
-            if (ray.tfar < 0.0f) continue; // shadowed
+            const LightRay ray = lightRayAt(l, p[i]);
+            const float E = ray.illuminance * std::max(glm::dot(nrm, ray.toLight), 0.0f);
+            if (!(E > 0.0f) || occluded(scene, origin, ray)) continue;
             const float lum = luminance(l.colour);
             out[i] += E * (lum > 0.0f ? l.colour / lum : glm::vec3(0.0f));
         }

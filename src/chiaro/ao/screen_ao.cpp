@@ -9,27 +9,11 @@
 
 namespace chiaro {
 
-ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
-                        const AoParams& params, bool bentNormals, ProgressBar* progress,
-                        const std::function<glm::vec3(glm::vec3)>* radiance) {
-    camera.validate();
-    params.validate();
-    const auto start = std::chrono::steady_clock::now();
+PrimaryHits tracePrimaryHits(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera) {
     const int W = camera.width, H = camera.height;
     const std::size_t pixels = std::size_t(W) * std::size_t(H);
-    // AO, normal, depth, the bent normals and the hit buffers of the primary rays.
-    checkMemory(double(pixels) * (4.0 * (1 + 3 + 1 + (bentNormals ? 3 : 0)) + 64.0),
-                fmt::format("a {}x{} AO render", W, H), "render smaller (--size)");
-    ScreenAo out;
-    out.ao = Image(W, H, 1);
-    out.normal = Image(W, H, 3);
-    out.depth = Image(W, H, 1);
-
-    // Primary rays, one row per Embree stream call.
-    std::vector<SurfacePoint> hitPoints(pixels);
-    std::vector<std::uint8_t> hit(pixels, 0);
-    const glm::mat4 view = camera.view();
-    const glm::mat3 viewRot(view);
+    PrimaryHits out{std::vector<SurfacePoint>(pixels), std::vector<std::uint8_t>(pixels, 0)};
+    // One row per Embree stream call.
     parallelRows(H, [&](int y0, int y1) {
         std::vector<RTCRayHit> rays(static_cast<std::size_t>(W));
         for (int y = y0; y < y1; ++y) {
@@ -56,10 +40,7 @@ ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera
             rtcIntersect1M(scene.get(), &context, rays.data(), unsigned(W), sizeof(RTCRayHit));
             for (int x = 0; x < W; ++x) {
                 const RTCRayHit& rh = rays[std::size_t(x)];
-                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-                    out.ao.at(x, y) = 1.0f;
-                    continue;
-                }
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
                 const glm::uvec3 tri = mesh.triangles[rh.hit.primID];
                 const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
                 // The point from barycentrics, not origin + t·dir: its rounding error is
@@ -76,13 +57,45 @@ ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera
                 n = ln > 0.0f ? n / ln : ng;
                 if (glm::dot(n, ng) < 0.0f) n = -n;
                 const std::size_t i = std::size_t(y) * std::size_t(W) + std::size_t(x);
-                hitPoints[i] = {p, n, ng};
-                hit[i] = 1;
-                out.normal.setRgb(x, y, glm::normalize(viewRot * n));
-                out.depth.at(x, y) = -(view * glm::vec4(p, 1.0f)).z;
+                out.points[i] = {p, n, ng};
+                out.hit[i] = 1;
             }
         }
     });
+    return out;
+}
+
+ScreenAo renderScreenAo(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera,
+                        const AoParams& params, bool bentNormals, ProgressBar* progress,
+                        const std::function<glm::vec3(glm::vec3)>* radiance) {
+    camera.validate();
+    params.validate();
+    const auto start = std::chrono::steady_clock::now();
+    const int W = camera.width, H = camera.height;
+    const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    // AO, normal, depth, the bent normals and the hit buffers of the primary rays.
+    checkMemory(double(pixels) * (4.0 * (1 + 3 + 1 + (bentNormals ? 3 : 0)) + 64.0),
+                fmt::format("a {}x{} AO render", W, H), "render smaller (--size)");
+    ScreenAo out;
+    out.ao = Image(W, H, 1);
+    out.normal = Image(W, H, 3);
+    out.depth = Image(W, H, 1);
+
+    const PrimaryHits primary = tracePrimaryHits(scene, mesh, camera);
+    const std::vector<SurfacePoint>& hitPoints = primary.points;
+    const std::vector<std::uint8_t>& hit = primary.hit;
+    const glm::mat4 view = camera.view();
+    const glm::mat3 viewRot(view);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(W) + std::size_t(x);
+            if (!hit[i]) {
+                out.ao.at(x, y) = 1.0f;
+                continue;
+            }
+            out.normal.setRgb(x, y, glm::normalize(viewRot * hitPoints[i].normal));
+            out.depth.at(x, y) = -(view * glm::vec4(hitPoints[i].position, 1.0f)).z;
+        }
 
     std::vector<SurfacePoint> points;
     std::vector<std::uint32_t> ids;

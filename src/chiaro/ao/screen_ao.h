@@ -6,6 +6,9 @@
 #include "chiaro/core/image.h"
 #include "chiaro/scene/camera.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace chiaro {
 
 struct ScreenAo {
@@ -20,6 +23,16 @@ struct ScreenAo {
     std::size_t coveredPixels = 0;
     AoStats stats; ///< primary and AO rays together
 };
+
+/// The first hit of the ray through each pixel centre (pixel y·width + x, row 0 at the top):
+/// the point from the hit's barycentrics (so a ray offset from it is relative to the
+/// surface), its shading normal and its face normal, both turned towards the camera
+/// (surfaces are two-sided); `hit` is 0 where the ray escapes.
+struct PrimaryHits {
+    std::vector<SurfacePoint> points;
+    std::vector<std::uint8_t> hit;
+};
+PrimaryHits tracePrimaryHits(const EmbreeScene& scene, const Mesh& mesh, const Camera& camera);
 
 /// Traces one primary ray through each pixel centre, then AO at the first hit with the
 /// shading normal turned towards the camera (surfaces are two-sided). Pixel (x, y) is

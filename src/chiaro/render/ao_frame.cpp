@@ -77,6 +77,12 @@ Image readCroppedAlpha(const gpu::Texture2D& texture, int border, int width, int
     return readCropped(texture, border, width, height, 1, 3);
 }
 
+Image readCroppedChannel(const gpu::Texture2D& texture, int channel, int border, int width,
+                         int height) {
+    if (channel < 0 || channel > 3) throw Error("readCroppedChannel: channel 0..3");
+    return readCropped(texture, border, width, height, 1, channel);
+}
+
 Image AoFrame::readCropped(const gpu::Texture2D& texture) const {
     return readCroppedRed(texture, m_guard, m_width, m_height);
 }

@@ -21,6 +21,9 @@ Image readCroppedRed(const gpu::Texture2D& texture, int border, int width, int h
 Image readCroppedRgb(const gpu::Texture2D& texture, int border, int width, int height);
 /// The same for alpha (the G-buffer's occlusion, in gbuffer.baseColor).
 Image readCroppedAlpha(const gpu::Texture2D& texture, int border, int width, int height);
+/// The same for channel `channel` (0 red .. 3 alpha): one light of the shadow mask.
+Image readCroppedChannel(const gpu::Texture2D& texture, int channel, int border, int width,
+                         int height);
 
 class AoFrame {
   public:

@@ -111,15 +111,14 @@ std::vector<PipelineView> pipelineViews(const Renderer& renderer,
     // The shadow mask (deferred shadowing): each shadowed light's visibility, white lit.
     if (const ShadowMapsPass* maps = renderer.shadowMaps(); maps && graph.has("shadow.mask")) {
         for (const ShadowPlan::Entry& e : maps->plan().lights) {
-            const std::vector<float> mask = readShadowMask(renderer, e.channel);
+            const Image mask = readShadowMask(renderer, e.channel);
             Image img(hdr.width(), hdr.height(), 3);
-            for (std::size_t i = 0; i < mask.size(); ++i)
-                for (int c = 0; c < 3; ++c) img.data()[3 * i + std::size_t(c)] = mask[i];
-            const Light::Type t = renderer.lights()[std::size_t(e.light)].type;
-            const char* type = t == Light::Type::Directional ? "directional"
-                               : t == Light::Type::Spot      ? "spot"
-                                                             : "point";
-            std::string label = fmt::format("shadow mask: light {} ({})", e.light, type);
+            for (std::size_t i = 0; i < mask.pixelCount(); ++i)
+                for (int c = 0; c < 3; ++c) img.data()[3 * i + std::size_t(c)] = mask.data()[i];
+            std::string label =
+                fmt::format("shadow mask: light {} ({})", e.light,
+                            enumName<Light::Type>(kLightTypeNames,
+                                                  renderer.lights()[std::size_t(e.light)].type));
             views.push_back({fmt::format("shadow-mask-{}", e.light), label, img.clone(),
                              captioned(img, label,
                                        fmt::format("{} view(s) of {}² in the atlas; white lit",

@@ -1,7 +1,9 @@
 #include "chiaro/render/shadow_eval.h"
 
 #include "chiaro/ao/embree.h"
+#include "chiaro/ao/light_ray.h"
 #include "chiaro/ao/ray_offset.h"
+#include "chiaro/ao/screen_ao.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/parallel.h"
@@ -20,10 +22,6 @@
 #include <glm/trigonometric.hpp>
 #include <limits>
 
-namespace chiaro::glsl {
-#include "common/lighting.glsl"
-} // namespace chiaro::glsl
-
 namespace chiaro::render {
 
 void ShadowEvalSettings::validate() const {
@@ -40,86 +38,21 @@ void ShadowEvalSettings::validate() const {
 
 namespace {
 
-const char* lightTypeName(Light::Type t) {
-    return t == Light::Type::Directional ? "directional"
-           : t == Light::Type::Spot      ? "spot"
-                                         : "point";
-}
-
-// What Embree sees through each pixel: the hit, its face normal towards the camera, and the
-// view depth (0: nothing).
-struct TracedView {
-    std::vector<glm::vec3> position, normal;
-    std::vector<float> depth;
-};
-
-TracedView tracePrimary(const EmbreeScene& rt, const Mesh& mesh, const Camera& cam) {
-    const std::size_t n = std::size_t(cam.width) * std::size_t(cam.height);
-    TracedView t{std::vector<glm::vec3>(n), std::vector<glm::vec3>(n), std::vector<float>(n, 0)};
-    const glm::vec3 forward = glm::normalize(cam.target - cam.eye);
-    parallelFor(std::size_t(cam.height), [&](std::size_t y) {
-        for (int x = 0; x < cam.width; ++x) {
-            const Ray r = cam.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
-            RTCRayHit rh{};
-            rh.ray.org_x = r.origin.x, rh.ray.org_y = r.origin.y, rh.ray.org_z = r.origin.z;
-            rh.ray.dir_x = r.direction.x, rh.ray.dir_y = r.direction.y,
-            rh.ray.dir_z = r.direction.z;
-            rh.ray.tnear = 0;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            rtcIntersect1(rt.get(), &ctx, &rh);
-            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-            const std::size_t i = y * std::size_t(cam.width) + std::size_t(x);
-            glm::vec3 ng = faceNormal(mesh, rh.hit.primID);
-            if (glm::dot(ng, r.direction) > 0) ng = -ng; // two-sided: the face seen
-            t.position[i] = r.origin + rh.ray.tfar * r.direction;
-            t.normal[i] = ng;
-            t.depth[i] = rh.ray.tfar * glm::dot(r.direction, forward);
-        }
-    });
-    return t;
-}
-
 // Traced visibility of each pixel from `light`: 1 open, 0 blocked, −1 not compared (no hit,
-// a silhouette where raster and rays see different surfaces, outside the light's reach, or
-// grazing).
-std::vector<signed char> traceVisibility(const EmbreeScene& rt, const TracedView& t,
-                                         const std::vector<float>& rasterDepth, const Light& l,
+// a silhouette where raster and rays see different surfaces — their view depths `traced`
+// and `raster` differ —, outside the light's reach, or grazing).
+std::vector<signed char> traceVisibility(const EmbreeScene& rt, const PrimaryHits& hits,
+                                         const std::vector<float>& traced,
+                                         const std::vector<float>& raster, const Light& l,
                                          float grazing) {
-    std::vector<signed char> vis(t.depth.size(), -1);
-    const float cosInner = std::cos(glm::radians(l.innerConeDegrees));
-    const float cosOuter = std::cos(glm::radians(l.outerConeDegrees));
-    parallelFor(t.depth.size(), [&](std::size_t i) {
-        const float d = t.depth[i];
-        if (d <= 0 || !(std::abs(rasterDepth[i] - d) <= 2e-3f * d + 1e-3f)) return;
-        glm::vec3 toLight;
-        float distance = std::numeric_limits<float>::infinity();
-        if (l.type == Light::Type::Directional) {
-            toLight = -glm::normalize(l.direction);
-        } else {
-            const glm::vec3 v = l.position - t.position[i];
-            distance = glm::length(v);
-            toLight = v / distance;
-            if (glsl::rangeWindow(distance, l.range) <= 0) return;
-            if (l.type == Light::Type::Spot &&
-                glsl::spotFactor(v, glm::normalize(l.direction), cosInner, cosOuter) <= 0)
-                return;
-        }
-        if (glm::dot(t.normal[i], toLight) < grazing) return;
-        const glm::vec3 o = offsetRayOrigin(t.position[i], t.normal[i]);
-        RTCRay ray{};
-        ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
-        ray.dir_x = toLight.x, ray.dir_y = toLight.y, ray.dir_z = toLight.z;
-        ray.tnear = 0;
-        ray.tfar = std::isfinite(distance) ? distance * 0.999f : 1e30f;
-        ray.mask = 0xFFFFFFFFu;
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        rtcOccluded1(rt.get(), &ctx, &ray);
-        vis[i] = ray.tfar < 0 ? 0 : 1;
+    std::vector<signed char> vis(traced.size(), -1);
+    parallelFor(traced.size(), [&](std::size_t i) {
+        const float d = traced[i];
+        if (!hits.hit[i] || !(std::abs(raster[i] - d) <= 2e-3f * d + 1e-3f)) return;
+        const SurfacePoint& s = hits.points[i];
+        const LightRay ray = lightRayAt(l, s.position);
+        if (ray.illuminance <= 0 || glm::dot(s.geometricNormal, ray.toLight) < grazing) return;
+        vis[i] = occluded(rt, offsetRayOrigin(s.position, s.geometricNormal), ray) ? 0 : 1;
     });
     return vis;
 }
@@ -168,23 +101,11 @@ double millisecondsOf(const std::function<void()>& f) {
 
 } // namespace
 
-std::vector<float> readShadowMask(const Renderer& renderer, int channel) {
-    const int w = renderer.options().width, h = renderer.options().height;
-    const int guard = renderer.options().aoGuardBand;
-    const gpu::Texture2D& tex =
-        renderer.graph().texture(channel < 4 ? "shadow.mask" : "shadow.mask1");
-    const std::vector<std::uint8_t> rgba = gpu::readRgba8(tex);
-    std::vector<float> out(std::size_t(w) * std::size_t(h));
-    const int c = channel % 4;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const int gy = tex.height() - 1 - (y + guard); // GL rows from the bottom
-            const std::size_t src =
-                (std::size_t(gy) * std::size_t(tex.width()) + std::size_t(x + guard)) * 4 +
-                std::size_t(c);
-            out[std::size_t(y * w + x)] = float(rgba[src]) / 255.0f;
-        }
-    return out;
+Image readShadowMask(const Renderer& renderer, int channel) {
+    const RenderOptions& o = renderer.options();
+    return readCroppedChannel(
+        renderer.graph().texture(channel < 4 ? "shadow.mask" : "shadow.mask1"), channel % 4,
+        o.aoGuardBand, o.width, o.height);
 }
 
 ShadowEvalResult evaluateShadows(const RenderScene& scene, const std::vector<Camera>& views,
@@ -211,7 +132,7 @@ ShadowEvalResult evaluateShadows(const RenderScene& scene, const std::vector<Cam
     for (const ShadowPlan::Entry& e : maps->plan().lights) {
         ShadowLightEval le;
         le.light = e.light;
-        le.type = lightTypeName(scene.lights[std::size_t(e.light)].type);
+        le.type = enumName<Light::Type>(kLightTypeNames, scene.lights[std::size_t(e.light)].type);
         result.lights.push_back(le);
     }
     const std::size_t n = std::size_t(s.width) * std::size_t(s.height);
@@ -228,21 +149,24 @@ ShadowEvalResult evaluateShadows(const RenderScene& scene, const std::vector<Cam
         const Image raster =
             readCroppedRed(renderer.graph().texture("gbuffer.viewDepth"), 0, s.width, s.height);
         const std::vector<float> rasterDepth(raster.data(), raster.data() + n);
-        const TracedView traced = tracePrimary(rt, mesh, cam);
+        const PrimaryHits hits = tracePrimaryHits(rt, mesh, cam);
+        std::vector<float> traced(n, 0.0f);
+        const glm::mat4 camView = cam.view();
+        for (std::size_t i = 0; i < n; ++i)
+            if (hits.hit[i]) traced[i] = -(camView * glm::vec4(hits.points[i].position, 1.0f)).z;
         std::vector<Image> maps_;
         for (std::size_t k = 0; k < result.lights.size(); ++k) {
             ShadowLightEval& le = result.lights[k];
             const Light& l = scene.lights[std::size_t(le.light)];
             const std::vector<signed char> vis =
-                traceVisibility(rt, traced, rasterDepth, l, s.grazing);
+                traceVisibility(rt, hits, traced, rasterDepth, l, s.grazing);
             const std::vector<char> band = penumbraBand(vis, s.width, s.height, s.penumbraBand);
-            const std::vector<float> mask =
-                readShadowMask(renderer, maps->plan().lights[k].channel);
+            const Image mask = readShadowMask(renderer, maps->plan().lights[k].channel);
             Image m(s.width, s.height, 3);
             for (std::size_t i = 0; i < n; ++i) {
                 glm::vec3 c(0.05f); // not compared
                 if (vis[i] >= 0) {
-                    const bool lit = mask[i] > 0.5f;
+                    const bool lit = mask.data()[i] > 0.5f;
                     if (band[i]) {
                         c = glm::vec3(0.25f, 0.22f, 0.05f);
                         ++le.bandPixels;

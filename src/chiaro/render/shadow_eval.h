@@ -60,7 +60,7 @@ struct ShadowEvalResult {
 
 /// Channel `channel` of the last frame's shadow mask (1 lit; ShadowPlan::Entry::channel), row
 /// 0 at the top, the output's size: needs RenderOptions::keepAllResources.
-std::vector<float> readShadowMask(const Renderer& renderer, int channel);
+Image readShadowMask(const Renderer& renderer, int channel);
 
 /// Needs a current GL context. `progress` advances by one per view.
 ShadowEvalResult evaluateShadows(const RenderScene& scene, const std::vector<Camera>& views,

@@ -191,14 +191,6 @@ int ShadowPlan::channelOf(int light) const {
     return -1;
 }
 
-namespace {
-const char* typeName(Light::Type t) {
-    return t == Light::Type::Directional ? "directional"
-           : t == Light::Type::Spot      ? "spot"
-                                         : "point";
-}
-} // namespace
-
 ShadowPlan planShadows(std::span<const Light> lights, const ShadowSettings& s) {
     ShadowPlan plan;
     if (!s.enabled) return plan;
@@ -215,7 +207,7 @@ ShadowPlan planShadows(std::span<const Light> lights, const ShadowSettings& s) {
         if (int(plan.lights.size()) == s.maxLights) {
             plan.warnings.push_back(
                 fmt::format("light {} ({}): no shadow, past the {} shadowed lights the mask holds",
-                            i, typeName(l.type), s.maxLights));
+                            i, enumName<Light::Type>(kLightTypeNames, l.type), s.maxLights));
             continue;
         }
         int count = 1, size = s.atlasSize / 4;
@@ -240,7 +232,7 @@ ShadowPlan planShadows(std::span<const Light> lights, const ShadowSettings& s) {
         if (int(tiles.size()) != count) {
             plan.warnings.push_back(
                 fmt::format("light {} ({}): no shadow, the {}-texel shadow atlas is full", i,
-                            typeName(l.type), s.atlasSize));
+                            enumName<Light::Type>(kLightTypeNames, l.type), s.atlasSize));
             continue;
         }
         if (l.type == Light::Type::Directional) cascaded = true;

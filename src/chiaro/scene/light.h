@@ -2,6 +2,8 @@
 // Lights in photometric units, as KHR_lights_punctual defines them: point and spot
 // intensity in candela (lm/sr), directional illuminance in lux (lm/m²). The renderer
 // carries cd/m² from here to the tone mapper.
+#include "chiaro/core/enum_names.h"
+
 #include <glm/vec3.hpp>
 #include <string>
 
@@ -21,6 +23,11 @@ struct Light {
     /// direction, negative range or cone angles out of order.
     void validate(const std::string& what) const;
 };
+
+inline constexpr EnumName<Light::Type> kLightTypeNames[] = {
+    {Light::Type::Point, "point"},
+    {Light::Type::Spot, "spot"},
+    {Light::Type::Directional, "directional"}};
 
 /// Luminous intensity (cd) of an isotropic point light of `lumens` (Φ / 4π).
 float candelaFromLumens(float lumens);

@@ -265,7 +265,7 @@ TEST(ShadowMask, CascadeBoundariesKeepTheEdgeInPlace) {
     Renderer r(scene, o);
     r.render(cam, 0, true);
     context.check("frame");
-    const std::vector<float> mask = readShadowMask(r, 0);
+    const Image mask = readShadowMask(r, 0);
     const Image depth =
         readCroppedRed(r.graph().texture("gbuffer.viewDepth"), 0, o.width, o.height);
     const ShadowPlan& plan = r.shadowMaps()->plan();
@@ -276,8 +276,7 @@ TEST(ShadowMask, CascadeBoundariesKeepTheEdgeInPlace) {
     for (int y = 0; y < o.height; ++y) {
         // The lit-to-shadow crossing along the row (the floor left of x = -2 is lit).
         for (int x = 0; x + 1 < o.width; ++x) {
-            const float a = mask[std::size_t(y * o.width + x)],
-                        b = mask[std::size_t(y * o.width + x + 1)];
+            const float a = mask.at(x, y), b = mask.at(x + 1, y);
             const float da = depth.at(x, y), db = depth.at(x + 1, y);
             if (!(a >= 0.5f && b < 0.5f) || da <= 0 || db <= 0) continue;
             const float t = (a - 0.5f) / (a - b);
