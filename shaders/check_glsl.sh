@@ -18,7 +18,7 @@ float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
   cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl" "$here/common/hdr_display.glsl"
-  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl"
+  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl" "$here/common/fog.glsl" "$here/common/clouds.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -77,6 +77,14 @@ void main() {
                  triangleFormFactor(c, normalize(c), c + 1.0, c.yzx + 2.0, c.zxy + 3.0),
                  diskParentShare(2.0, 0.5, 0.1, 8.0, 0.1), diskCombine(2, 0.3, 0.6));
     v[19] = vec4(float(pointShadowFace(c - 0.6)), 0.0, 0.0, 0.0);
+    v[20] = vec4(cloudLayerSpan(2.0, 0.5, 1500.0, 4000.0, 3e4), cloudAltitude(c) +
+                     cloudHeightFraction(2000.0, 1500.0, 4000.0) + cloudHeightGradient(0.7, 0.4),
+                 cloudBaseShape(0.8, 0.5, cloudCoverage(0.6, 0.5), 0.7) + cloudErode(0.5, 0.4, 0.3) +
+                     cloudSunScattering(0.2, 1.0, 3) * cloudPowder(1.0, 0.2, 0.5) +
+                     cloudRemap(0.5, 0.0, 1.0, 0.2, 0.8)) +
+            vec4(fogSliceScattering(c, 0.1, 2.0), henyeyGreenstein(0.3, 0.5) +
+                     fogExtinction(0.1, 2.0, 0.0, 0.3) + fogSliceBoundary(3, 64, 0.5, 100.0) +
+                     fogSliceCoordinate(4.0, 64, 0.5, 100.0));
 }
 GLSL
 } >"$work/shared.comp"

@@ -496,16 +496,26 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     expectFailure("render" + o + " --fog-density 0.1 --fog-grid 10x10", dir, 1, "--fog-grid");
     expectFailure("render" + o + " --fog-density 0.1 --fog-grid 4096x4096x256", dir, 1,
                   "--fog-grid");
+    // Clouds likewise.
+    expectFailure("render" + o + " --clouds 1.5", dir, 1, "--clouds");
+    expectFailure("render" + o + " --clouds nan", dir, 1, "--clouds");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-density -1", dir, 1, "--cloud-density");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-layer 5000,1000", dir, 1, "--cloud-layer");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-layer 1000", dir, 1, "--cloud-layer");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-downsample 3", dir, 1,
+                  "--cloud-downsample");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-steps 2", dir, 1, "--cloud-steps");
+    expectFailure("render" + o + " --clouds 0.4 --cloud-wind 1,inf", dir, 1, "--cloud-wind");
     EXPECT_FALSE(fs::exists(dir / "f.png"));
 }
 
 // More shadowed lights than the atlas holds: a warning per light left unshadowed, the frame
-// still rendered; fog through the shadows renders too.
+// still rendered; fog through the shadows and clouds render too.
 TEST(RenderCli, ShadowsDegradeWithAWarningAndFogRenders) {
     const auto dir = chiaro::testing::tempDir("render_shadow_fog");
     CliRun r = runChiaro("render -o " + q(dir / "f.png") +
                              " --size 96x54 --shadow-atlas 256 --fog-density 0.05 --fog-grid "
-                             "16x9x16",
+                             "16x9x16 --clouds 0.5",
                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("atlas is full"), std::string::npos) << r.err;

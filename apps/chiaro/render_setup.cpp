@@ -270,6 +270,35 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         ->capture_default_str();
     cmd->add_flag("--no-fog-shadows", o.noFogShadows,
                   "The fog's in-scattered light without the shadow maps (no light shafts)");
+    render::CloudSettings& cl = o.clouds;
+    cmd->add_option("--clouds", cl.coverage,
+                    "Volumetric clouds: the sky's cover, 0 (none) .. 1 (overcast); 0.4 broken "
+                    "cumulus. Lit by the sun and the sky, in cd/m²; their shadows fall on the "
+                    "scene")
+        ->capture_default_str();
+    cmd->add_option("--cloud-density", cl.density,
+                    "The clouds' extinction at full density, per metre (cumulus 0.02..0.1)")
+        ->capture_default_str();
+    cmd->add_option("--cloud-albedo", cl.albedo,
+                    "Their single-scattering albedo, 0..1 (water droplets: 1)")
+        ->capture_default_str();
+    cmd->add_option("--cloud-layer", o.cloudLayer,
+                    "BOTTOM,TOP: the cloud layer, m above the ground (default 1500,4000)");
+    cmd->add_option("--cloud-powder", cl.powder,
+                    "Schneider's powder term, 0 (physical) .. 1: darker edges away from the sun")
+        ->capture_default_str();
+    cmd->add_option("--cloud-wind", o.cloudWind,
+                    "X,Z: the clouds' drift, m/s along world x and z, over a sequence's frames "
+                    "(default 10,0)");
+    cmd->add_option("--cloud-offset", o.cloudOffset,
+                    "X,Z: the weather's offset, m (another sky; default 0,0)");
+    cmd->add_option("--cloud-steps", cl.steps, "Steps along a view ray through the layer (4..512)")
+        ->capture_default_str();
+    cmd->add_option("--cloud-downsample", cl.downsample,
+                    "Frame pixels per cloud texel across: 1, 2 or 4")
+        ->capture_default_str();
+    cmd->add_flag("--no-cloud-shadows", o.noCloudShadows,
+                  "The sun's light on the scene without the clouds' shadows");
     // The passes' tunables, from the one list the viewer's sliders are made of too.
     for (const render::RenderParameter& p : render::renderParameters()) {
         const std::string name(p.name);
@@ -392,6 +421,19 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
     ro.shadows = o.shadows;
     ro.shadows.enabled = !o.noShadows;
     ro.fog = o.fog;
+    ro.clouds = o.clouds;
+    ro.clouds.shadows = !o.noCloudShadows;
+    const auto pair = [](const char* option, const std::string& text, glm::vec2 fallback) {
+        if (text.empty()) return fallback;
+        const std::vector<float> v = parseList(option, text);
+        if (v.size() != 2) throw UsageError(fmt::format("{} takes two numbers, A,B", option));
+        return glm::vec2(v[0], v[1]);
+    };
+    const glm::vec2 layer = pair("--cloud-layer", o.cloudLayer, {ro.clouds.bottom, ro.clouds.top});
+    ro.clouds.bottom = layer.x;
+    ro.clouds.top = layer.y;
+    ro.clouds.wind = pair("--cloud-wind", o.cloudWind, ro.clouds.wind);
+    ro.clouds.offset = pair("--cloud-offset", o.cloudOffset, ro.clouds.offset);
     ro.fog.shadows = !o.noFogShadows;
     if (o.fogGrid != "auto") {
         int x = 0, y = 0, z = 0;

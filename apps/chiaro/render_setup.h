@@ -56,6 +56,10 @@ struct RenderSetupOptions {
     render::FogSettings fog;
     std::string fogGrid = "auto";
     bool noFogShadows = false;
+    /// --clouds, --cloud-* (render/passes/clouds/cloud_pass.h)
+    render::CloudSettings clouds;
+    std::string cloudLayer, cloudWind, cloudOffset;
+    bool noCloudShadows = false;
     /// The passes' tunables (render::renderParameters()), by name, as given.
     std::map<std::string, double> tunables;
 

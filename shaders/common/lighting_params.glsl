@@ -15,6 +15,7 @@ struct LightingParams {
     mat4 viewToEnv;           // view space -> environment space (the map's rotation applied)
     vec4 sh[9];               // A_l L_lm of the environment (common/sh9.glsl): irradiance, lux
     vec4 sunDisc;             // xyz: towards the sun's disc (environment space); w: cos radius
+    mat4 cloudShadowFromView; // view space -> the cloud-shadow map's texture coordinates (xy)
     vec4 sunLuminance;        // rgb: the disc, cd/m²; w: unused (the HDR target clamps: hdr_target.glsl)
     int lightCount;
     int culling;              // 0: every light at every pixel (the reference)
@@ -31,6 +32,8 @@ struct LightingParams {
     int fogSlices;            // its depth slices
     float fogNear, fogFar;    // its slicing: the first boundary and the last (view depth, m)
     ivec2 fogGrid;            // its froxels across and down
+    int clouds;               // 1: composite the clouds over the background (uClouds)
+    int cloudSun;             // the light the clouds shadow (uCloudShadow), -1: none
 };
 
 #endif

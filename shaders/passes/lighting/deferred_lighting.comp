@@ -23,6 +23,10 @@ layout(binding = 10) uniform sampler2D uShadowMask1;
 // The integrated froxel fog (passes/fog/fog_integrate.comp): layer k holds (the light
 // scattered towards the eye, the transmittance) from the eye to slice boundary k + 1.
 layout(binding = 11) uniform sampler3D uFog;
+// The clouds (passes/clouds/): (scattered cd/m², transmittance) over the padded frame at
+// reduced resolution, and the sun's transmittance through them over the scene's footprint.
+layout(binding = 12) uniform sampler2D uClouds;
+layout(binding = 13) uniform sampler2D uCloudShadow;
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
 layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
@@ -154,6 +158,10 @@ void main() {
             bg = textureLod(uEnvSpecular, e, uLighting.backgroundLevel).rgb;
             if (dot(e, uLighting.sunDisc.xyz) >= uLighting.sunDisc.w) bg = uLighting.sunLuminance.rgb;
         }
+        if (uLighting.clouds != 0) { // in front of the sky, behind the fog
+            vec4 c = textureLod(uClouds, uv, 0.0f);
+            bg = bg * c.a + c.rgb;
+        }
         if (uLighting.fog != 0) {
             vec4 fog = fogAt(uv, uLighting.fogFar);
             bg = bg * fog.a + fog.rgb;
@@ -270,6 +278,8 @@ void main() {
                 E *= spotFactor(toLight, L.directionType.xyz, L.spot.x, L.spot.y);
             toLight = normalize(toLight);
         }
+        if (index == uLighting.cloudSun) // the sun through the clouds
+            E *= textureLod(uCloudShadow, (uLighting.cloudShadowFromView * vec4(pos, 1.0f)).xy, 0.0f).r;
         if (E <= 0.0f) continue;
         int channel = int(L.spot.z);
         if (channel >= 0)

@@ -354,6 +354,9 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(fogNear);
     CHIARO_EXPECT_OFFSET(fogFar);
     CHIARO_EXPECT_OFFSET(fogGrid);
+    CHIARO_EXPECT_OFFSET(cloudShadowFromView);
+    CHIARO_EXPECT_OFFSET(clouds);
+    CHIARO_EXPECT_OFFSET(cloudSun);
     EXPECT_EQ(pass.program().blockMemberOffset("uLighting.sh[0]"),
               int(offsetof(LightingBlock, params.sh)));
 #undef CHIARO_EXPECT_OFFSET

@@ -28,6 +28,7 @@ void RenderOptions::validate() const {
         throw ParameterError("ev100", "must be a finite value within ±40");
     shadows.validate();
     fog.validate();
+    clouds.validate();
     if (aoGuardBand < 0 || aoGuardBand > 512)
         throw ParameterError("guard band", "must be within 0..512 pixels");
     if (aoGuardBand > 0 && !ssao) throw ParameterError("guard band", "needs screen-space AO");
@@ -57,6 +58,7 @@ struct Renderer::Impl {
     ShadowMapsPass* shadow = nullptr;
     DeferredLightingPass* lighting = nullptr;
     FogPass* fog = nullptr;
+    CloudPass* clouds = nullptr;
     const LuminancePass* luminance = nullptr;
     AdaptationPass* adaptation = nullptr;
     BloomPass* bloom = nullptr;
@@ -82,6 +84,9 @@ struct Renderer::Impl {
             const double gy = o.fog.gridY > 0 ? o.fog.gridY : (size.paddedHeight() + 7) / 8;
             extra += 2 * 16.0 * gx * gy * o.fog.gridZ;
         }
+        if (o.clouds.enabled()) // three RGBA32F targets at 1/downsample² of the pixels
+            extra += 3 * 16.0 * size.paddedWidth() * size.paddedHeight() /
+                     double(o.clouds.downsample * o.clouds.downsample);
         checkFrameFits(size, std::max(size.paddedWidth(), o.shadows.atlasSize),
                        std::max(size.paddedHeight(), o.shadows.atlasSize),
                        64.0 * size.paddedWidth() * size.paddedHeight() + extra);
@@ -126,6 +131,12 @@ struct Renderer::Impl {
             fog = &graph.add(std::make_unique<FogPass>(o.fog, lights, shadow, environment, ambient,
                                                        scene.centre(), scene.radius()));
         }
+        if (o.clouds.enabled())
+            // Lit by the sun and the sky: the sky's radiance over the layer (the environment's
+            // irradiance from above, read every frame), the ground's below it.
+            clouds = &graph.add(std::make_unique<CloudPass>(
+                o.clouds, lights, environment, s.ambient, s.groundAmbient.value_or(s.ambient),
+                scene.centre(), scene.radius()));
         DeferredLightingPass::Params lp;
         lp.multiBounce = o.ssao && o.ssao->gtao.multiBounce;
         lp.ambient = s.ambient;
@@ -145,6 +156,7 @@ struct Renderer::Impl {
         if (in.bentNormals) lp.bentScale = o.ssao && o.ssao->halfResolution ? 2 : 1;
         in.shadows = shadow;
         in.fog = fog;
+        in.clouds = clouds;
         in.environment = environment;
         lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams, target));
@@ -408,6 +420,10 @@ std::span<const Light> Renderer::lights() const {
 
 const ShadowMapsPass* Renderer::shadowMaps() const {
     return m->shadow;
+}
+
+const CloudPass* Renderer::clouds() const {
+    return m->clouds;
 }
 
 const FrameGraph& Renderer::graph() const {

@@ -14,9 +14,11 @@
 //   fog         shadow.* (the lights' in-scattering through the maps) → fog.params and its
 //               froxel volumes (--fog-density): medium + in-scattering, then integrated
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
+//   clouds      gbuffer.viewDepth → clouds.params (--clouds): the sun's shadow map through the
+//               clouds, the layer ray-marched at half resolution, blended into its history
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
-//   lighting    gbuffer.*, ao, shadow.mask, fog, env.dfg → hdr (fog applied) (RGBA16F, cd/m²; sky
-//   where empty;
+//   lighting    gbuffer.*, ao, shadow.mask, fog, clouds, env.dfg → hdr (fog applied) (RGBA16F,
+//   cd/m²; sky where empty;
 //                                                      or any HdrTarget), hdr.block
 //   luminance   hdr                                  → luminance (log-average, percentiles …)
 //   adaptation  luminance                            → adaptation (adapted luminance, exposure)
@@ -30,6 +32,7 @@
 #include "chiaro/render/hdr_target.h"
 #include "chiaro/render/passes/adaptation/adaptation_pass.h"
 #include "chiaro/render/passes/bloom/bloom_pass.h"
+#include "chiaro/render/passes/clouds/cloud_pass.h"
 #include "chiaro/render/passes/disk_pixel_ao/disk_pixel_ao_pass.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/fog/fog_pass.h"
@@ -62,6 +65,8 @@ struct RenderOptions {
     ShadowSettings shadows;
     /// Volumetric fog in a froxel grid (passes/fog/fog_pass.h); density 0: none.
     FogSettings fog;
+    /// Volumetric clouds over the scene (passes/clouds/cloud_pass.h); coverage 0: none.
+    CloudSettings clouds;
     /// How the HDR frame is stored (hdr_target.h): a float format (RGBA16F by default) or a
     /// packed encoding of the HDRFormats sample (RGBE8, RGBM, RGBD, LogLuv, RGB9E5).
     HdrStorage hdrStorage = HdrStorage::Rgba16f;
@@ -190,6 +195,8 @@ class Renderer {
     std::span<const Light> lights() const;
     /// The shadow maps pass (nullptr without shadowed lights): its plan and atlas.
     const ShadowMapsPass* shadowMaps() const;
+    /// The clouds pass (nullptr without RenderOptions::clouds): its result and shadow map.
+    const CloudPass* clouds() const;
     /// The frame graph (inspection: resources by name, the diagram).
     const FrameGraph& graph() const;
 

@@ -44,6 +44,7 @@ void DeferredLightingPass::declare(PassBuilder& b) {
                                                                             : ResourceId{};
     m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
     m_fog = m_inputs.fog ? b.read("fog.params") : ResourceId{};
+    m_clouds = m_inputs.clouds ? b.read("clouds.params") : ResourceId{};
     m_out =
         b.createTexture("hdr", {m_target.textureFormat(), Extent::Output}, Lifetime::Persistent);
     m_blockResource =
@@ -93,6 +94,7 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
         p.shadowMask[i] = m_shadowMask[i].valid() ? &ctx.texture(m_shadowMask[i]) : nullptr;
     p.shadowPlan = m_inputs.shadows ? &m_inputs.shadows->plan() : nullptr;
     p.fog = m_inputs.fog;
+    p.clouds = m_inputs.clouds;
     p.environment = m_inputs.environment;
     p.guardBand = ctx.frameSize().guardBand;
     run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
@@ -172,6 +174,18 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
         b.fogFar = fog->far();
         b.fogGrid = glm::ivec2(fog->grid());
         glBindTextureUnit(11, fog->integrated().id());
+    }
+    b.clouds = 0;
+    b.cloudSun = -1;
+    if (const CloudPass* clouds = params.clouds) {
+        b.clouds = 1;
+
+        glBindTextureUnit(12, clouds->result().id());
+        if (clouds->shadows() && clouds->sunLight() < int(lights.size())) {
+            b.cloudSun = clouds->sunLight();
+            b.cloudShadowFromView = clouds->worldToShadowMap() * glm::inverse(view);
+            glBindTextureUnit(13, clouds->shadowMap().id());
+        }
     }
     b.environment = 0;
     b.backgroundMode = 0;

@@ -5,6 +5,7 @@
 #include "chiaro/core/glsl.h"
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/hdr_target.h"
+#include "chiaro/render/passes/clouds/cloud_pass.h"
 #include "chiaro/render/passes/environment/environment_pass.h"
 #include "chiaro/render/passes/fog/fog_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
@@ -56,6 +57,9 @@ class DeferredLightingPass final : public RenderPass {
         const ShadowPlan* shadowPlan = nullptr;
         /// The froxel fog, applied to surfaces and background (L·T + scattered); nullptr: none.
         const FogPass* fog = nullptr;
+        /// The clouds, composited over the background, and their shadow on the sun's light;
+        /// nullptr: none.
+        const CloudPass* clouds = nullptr;
         /// The G-buffer's border around the output on every side (a guard band for
         /// screen-space AO): the output is the G-buffer's inner part.
         int guardBand = 0;
@@ -89,6 +93,8 @@ class DeferredLightingPass final : public RenderPass {
         const ShadowMapsPass* shadows = nullptr;
         /// The fog (it publishes `fog.params`); nullptr: no fog.
         const FogPass* fog = nullptr;
+        /// The clouds (they publish `clouds.params`); nullptr: none.
+        const CloudPass* clouds = nullptr;
         /// The environment pass (it publishes `env.dfg`); nullptr: no image-based lighting.
         const EnvironmentPass* environment = nullptr;
     };
@@ -136,7 +142,7 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMask[2], m_fog, m_dfg, m_out, m_blockResource;
+    ResourceId m_ao, m_bent, m_shadowMask[2], m_fog, m_clouds, m_dfg, m_out, m_blockResource;
     gpu::Texture2D m_white; // "no occlusion"
 };
 

@@ -1,0 +1,36 @@
+// The clouds' density at a world point (GLSL only: it samples the noise), shared by the
+// cloud march and the cloud-shadow map. Needs, before it is included: the CloudBlock
+// uClouds, sampler3D uBase and uDetail (cloud_noise.comp's, wrapping) and sampler2D
+// uWeather. p: world position (m); h: its height fraction in the layer (clouds.glsl).
+#ifndef CHIARO_CLOUD_DENSITY_GLSL
+#define CHIARO_CLOUD_DENSITY_GLSL
+
+// Extinction (1/m) at p: the weather map's coverage and type, the base noise's shape cut to
+// the type's height profile, eroded by the detail noise (`detail` false: the base shape
+// only, for the light march's far steps), times the extinction at full density.
+float cloudExtinction(vec3 p, float h, bool detail) {
+    vec2 w = textureLod(uWeather, (p.xz + uClouds.wind.xy) / uClouds.scales.z, 0.0f).rg;
+    float coverage = cloudCoverage(w.r, uClouds.medium.w);
+    float gradient = cloudHeightGradient(w.g, h);
+    if (coverage <= 0.0f || gradient <= 0.0f) return 0.0f;
+    vec3 q = p + vec3(uClouds.wind.z, 0.0f, uClouds.wind.w);
+    vec4 n = textureLod(uBase, q / uClouds.scales.x, 0.0f);
+    float worley = dot(n.gba, vec3(0.625f, 0.25f, 0.125f));
+    float shape = cloudBaseShape(n.r, worley, gradient, coverage);
+    if (shape <= 0.0f) return 0.0f;
+    if (detail && uClouds.scales.w > 0.0f) {
+        vec3 d = textureLod(uDetail, q / uClouds.scales.y, 0.0f).rgb;
+        float fbm = dot(d, vec3(0.625f, 0.25f, 0.125f));
+        shape = mix(shape, cloudErode(shape, fbm, h), uClouds.scales.w);
+    }
+    return shape * uClouds.medium.x;
+}
+
+// The point's altitude (m) and height fraction, the planet's centre straight below `origin`
+// (its ground point at y = uClouds.eye.w).
+vec2 cloudHeightAt(vec3 p, vec3 origin) {
+    float altitude = cloudAltitude(p - vec3(origin.x, uClouds.eye.w, origin.z));
+    return vec2(altitude, cloudHeightFraction(altitude, uClouds.layer.x, uClouds.layer.y));
+}
+
+#endif

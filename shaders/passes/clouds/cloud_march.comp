@@ -1,0 +1,115 @@
+// Volumetric clouds, step 2 of 3: the cloud layer ray-marched at reduced resolution
+// (Schneider 2015; Hillaire 2016). Per texel, the view ray's stretch through the layer is
+// marched in uClouds.steps.x steps from a jittered start (the jitter changes every frame;
+// the resolve step averages the frames). At each step: extinction σ from the noise, and
+// in-scattering S = σ_s (L_ambient(h) + E_sun Σ_i a^i p_i e^(−b^i τ_sun) · powder), τ_sun
+// from a short march towards the sun; integrated front to back with the energy-conserving
+// step. Written as (the scattered light towards the eye, cd/m²; the transmittance).
+// Texels whose whole bilinear footprint in the frame is geometry are skipped.
+#include "common/clouds.glsl"
+#include "common/cloud_params.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(binding = 0) uniform sampler3D uBase;
+layout(binding = 1) uniform sampler3D uDetail;
+layout(binding = 2) uniform sampler2D uWeather;
+layout(binding = 3) uniform sampler2D uViewDepth; // gbuffer.viewDepth: 0 where no geometry
+layout(rgba32f, binding = 0) uniform writeonly image2D uCurrent;
+layout(std140, binding = 0) uniform CloudBlock { CloudParams uClouds; };
+#include "passes/clouds/cloud_density.glsl"
+
+// The optical depth from p towards the sun, to the layer's top (at most uClouds.layer.z):
+// uClouds.steps.y steps growing as 1, 2, 3, ... (fine near p, where the shading is decided),
+// the detail noise on the first two.
+float sunOpticalDepth(vec3 p, float altitude, vec3 toSun) {
+    vec2 span = cloudLayerSpan(altitude, toSun.y, uClouds.layer.x, uClouds.layer.y,
+                               uClouds.layer.z);
+    float D = span.y - span.x;
+    int n = uClouds.steps.y;
+    if (D <= 0.0f || n <= 0) return 0.0f;
+    float unit = D / float(n * (n + 1) / 2), s = span.x, tau = 0.0f;
+    for (int i = 0; i < n; ++i) {
+        float len = unit * float(i + 1);
+        vec3 q = p + toSun * (s + 0.5f * len);
+        vec2 h = cloudHeightAt(q, uClouds.eye.xyz);
+        tau += cloudExtinction(q, h.y, i < 2) * len;
+        s += len;
+    }
+    return tau;
+}
+
+// Jimenez 2014's interleaved gradient noise: a dither that tiles without a visible pattern.
+float interleavedGradientNoise(vec2 pixel) {
+    return fract(52.9829189f * fract(dot(pixel, vec2(0.06711056f, 0.00583715f))));
+}
+
+void main() {
+    ivec2 g = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = uClouds.frame.zw;
+    if (any(greaterThanEqual(g, size))) return;
+    // The lighting samples this texture bilinearly: at s frame pixels per texel, texel g
+    // reaches the pixels s·g − s/2 .. s·g + 3s/2 − 1 (2g − 1 .. 2g + 2 at half resolution).
+    // Where all of them are geometry, nothing shows it.
+    ivec2 full = textureSize(uViewDepth, 0);
+    int scale = max((full.x + size.x - 1) / size.x, 1);
+    bool sky = false;
+    for (int y = -scale / 2; y < scale + scale / 2 && !sky; ++y)
+        for (int x = -scale / 2; x < scale + scale / 2 && !sky; ++x) {
+            ivec2 q = clamp(g * scale + ivec2(x, y), ivec2(0), full - 1);
+            sky = texelFetch(uViewDepth, q, 0).r <= 0.0f;
+        }
+    if (!sky) {
+        imageStore(uCurrent, g, vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        return;
+    }
+    vec2 ndc = (vec2(g) + 0.5f) / vec2(size) * 2.0f - 1.0f;
+    vec4 far = uClouds.invViewProjection * vec4(ndc, 1.0f, 1.0f);
+    vec3 dir = normalize(far.xyz / far.w);
+    vec3 eye = uClouds.eye.xyz;
+    float height = eye.y - uClouds.eye.w;
+    vec2 span = cloudLayerSpan(height, dir.y, uClouds.layer.x, uClouds.layer.y, uClouds.layer.z);
+    if (span.y <= span.x) {
+        imageStore(uCurrent, g, vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        return;
+    }
+    vec3 toSun = -uClouds.sunDirection.xyz;
+    bool sun = uClouds.sunDirection.w > 0.5f;
+    // θ between the sunlight's travel and the light scattered towards the eye (−dir).
+    float cosTheta = dot(uClouds.sunDirection.xyz, -dir);
+    float albedo = uClouds.medium.y;
+    int n = uClouds.steps.x, marches = max(uClouds.steps.w, 1);
+    float dt = (span.y - span.x) / float(n);
+    vec3 sumL = vec3(0.0f);
+    float sumT = 0.0f;
+    for (int m = 0; m < marches; ++m) {
+        float jitter = fract(interleavedGradientNoise(vec2(g)) +
+                             0.61803399f * float(uClouds.frame.x * marches + m));
+        vec3 L = vec3(0.0f);
+        float T = 1.0f;
+        for (int i = 0; i < n && T > 0.005f; ++i) {
+            float t = span.x + (float(i) + jitter) * dt;
+            vec3 p = eye + dir * t;
+            vec2 h = cloudHeightAt(p, eye);
+            float sigma = cloudExtinction(p, h.y, true);
+            if (sigma <= 0.0f) continue;
+            vec3 inLight = mix(uClouds.ambientBottom.rgb, uClouds.ambientTop.rgb, h.y);
+            if (sun) {
+                float tau = sunOpticalDepth(p, h.x, toSun);
+                inLight += uClouds.sunIlluminance.rgb *
+                           (cloudSunScattering(cosTheta, tau, uClouds.steps.z) *
+                            cloudPowder(tau, cosTheta, uClouds.medium.z));
+            }
+            L += T * fogSliceScattering(albedo * sigma * inLight, sigma, dt);
+            T *= exp(-sigma * dt);
+        }
+        sumL += L;
+        sumT += T;
+    }
+    vec3 L = sumL / float(marches);
+    float T = sumT / float(marches);
+    // Far clouds fade into the sky (no aerial perspective here): what lies past the fade
+    // distance shows less, the sky behind it more.
+    float keep = exp(-span.x / uClouds.layer.w);
+    imageStore(uCurrent, g, vec4(L * keep, mix(1.0f, T, keep)));
+}
