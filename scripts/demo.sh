@@ -252,7 +252,8 @@ echo "demo: wrote $hs/ (glare-sheet.png, night-sheet.png, target-sheet.png, pipe
 # Shadows for every light and volumetric fog (docs/rendering.md, "Shadows and volumetric fog"):
 # the room's shadow masks against Embree's visibility from the same lights (sun, lamps, desk
 # lamp), the three filters side by side, and light shafts through the windows in fog, under
-# the room's sun and under Preetham's sky at three sun elevations. Writes out/shadows/.
+# the room's sun and under Preetham's sky at three sun elevations; volumetric clouds at three
+# times of day. Writes out/shadows/.
 sh=out/shadows
 rm -rf "$sh"
 mkdir -p "$sh"
@@ -276,7 +277,24 @@ for e in 10 25 45; do
   tiles+=("$sh/fog-sky-$e.png")
 done
 oiiotool "${tiles[@]}" --mosaic:pad=4 3x1 -o "$sh/fog-sky-sheet.png"
-echo "demo: wrote $sh/ (eval/sheet.png and results.json: masks vs rays; shadows-sheet.png; room-fog.png; fog-sky-sheet.png)"
+# Volumetric clouds under Preetham's sky at three times of day, looking towards the sun: the
+# low sun's orange light, silver linings, dark bases; then the sun rising from 3° to 50° over
+# 8 frames with the clouds drifting, and the room under a cloudy sky.
+tiles=()
+for e in 4 15 50; do
+  "$chiaro" -q render builtin:spheres -o "$sh/clouds-$e.png" --size 480x270 --sky preetham \
+    --sun-elevation "$e" --sun-azimuth 20 --clouds 0.4 --camera 0,1.5,6,0,3.5,-6,0,1,0,80
+  label "$sh/clouds-$e.png" "--clouds 0.4, sun at ${e} degrees"
+  tiles+=("$sh/clouds-$e.png")
+done
+oiiotool "${tiles[@]}" --mosaic:pad=4 3x1 -o "$sh/clouds-sheet.png"
+"$chiaro" -q render builtin:spheres -o "$sh/clouds-day.png" --size 320x180 --sky preetham --sun-elevation 3 \
+  --sun-elevation-end 50 --sun-azimuth 20 --frames 8 --fps 1 --clouds 0.4 --cloud-wind 60,0 \
+  --camera 0,1.5,6,0,3.5,-6,0,1,0,80
+oiiotool "$sh"/clouds-day_*.png --mosaic:pad=4 4x2 -o "$sh/clouds-day-sheet.png"
+"$chiaro" -q render builtin -o "$sh/room-clouds.png" --size 960x540 --sky preetham --sun-elevation 25 \
+  --clouds 0.4 --profile >"$sh/room-clouds-profile.txt"
+echo "demo: wrote $sh/ (eval/sheet.png and results.json: masks vs rays; shadows-sheet.png; room-fog.png; fog-sky-sheet.png; clouds-sheet.png; clouds-day-sheet.png; room-clouds.png)"
 
 # Object-space AO and precomputed radiance transfer (docs/ao.md#object-space-ao-and-prt):
 # the disk, hemicube and PRT AO of two meshes against the ray-traced oracle per vertex, and

@@ -192,7 +192,7 @@ int RenderCommand::run(const Logger& log, bool quiet) const {
             p.sunElevationDegrees = so.sunElevation + (o.sunElevationEnd - so.sunElevation) * t;
             env::SkyLighting sky = env::skyLighting(p, so.environmentRotation);
             sky.environment.backgroundRoughness = scene.environment->backgroundRoughness;
-            renderer.updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
+            renderer.updateSky(sky.environment, sky.sun);
         }
         if (o.frames > 1) // a deforming mesh's pose at this frame (flat → arch: builtin:deforming)
             for (const ObjectAnimation& anim : scene.animations)

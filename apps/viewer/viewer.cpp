@@ -794,7 +794,7 @@ void Viewer::setSky(const env::SkyParams& p) {
     p.validate();
     env::SkyLighting sky = env::skyLighting(p, m_scene.skyRotationDegrees);
     sky.environment.backgroundRoughness = m_scene.scene.environment->backgroundRoughness;
-    m_renderer->updateSky(sky.environment, sky.sun.direction, sky.sun.intensity);
+    m_renderer->updateSky(sky.environment, sky.sun);
     // The scene follows too, so that a later rebuild (a resize, an option) keeps this sky.
     m_scene.scene.environment = sky.environment;
     for (Light& l : m_scene.scene.lights)

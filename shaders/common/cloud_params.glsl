@@ -14,8 +14,8 @@ struct CloudParams {
     vec4 wind;               // xy weather offset (m, world x and z), zw noise offset
     vec4 sunDirection;       // xyz the sunlight's direction of travel (world); w 1: a sun
     vec4 sunIlluminance;     // rgb lux on a plane facing the sun
-    vec4 ambientTop;         // rgb the sky's radiance seen from the layer's top (cd/m²)
-    vec4 ambientBottom;      // rgb ... from its bottom (the ground's light from below)
+    vec4 ambientTop;         // rgb the ambient radiance scattered at the layer's top (cd/m²)
+    vec4 ambientBottom;      // rgb ... at its bottom (between them: linear in height)
     vec4 shadowMap;          // xy world x, z of the cloud-shadow map's corner, z its side (m), w the ground's height
     ivec4 steps;             // x view steps, y light steps, z octaves, w marches averaged
     ivec4 frame;             // x frame index (jitter), y history valid, zw the traced size

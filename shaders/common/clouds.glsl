@@ -77,7 +77,8 @@ CHIARO_FN float cloudHeightFraction(float altitude, float bottom, float top) {
 
 // The vertical profile of a cloud type (Schneider 2015): 0 stratus (a thin sheet low in the
 // layer), 0.5 stratocumulus, 1 cumulus (a tall tower); between them the profiles blend. A
-// trapezoid over the height fraction h: rising over [a, b], flat, falling over [c, d].
+// trapezoid over the height fraction h: rising over [a, b], flat, falling over [c, d]
+// (smoothly).
 CHIARO_FN float cloudHeightGradient(float type, float h) {
     vec4 stratus = vec4(0.0f, 0.05f, 0.1f, 0.2f);
     vec4 stratocumulus = vec4(0.0f, 0.1f, 0.3f, 0.5f);
@@ -86,7 +87,9 @@ CHIARO_FN float cloudHeightGradient(float type, float h) {
                          : mix(stratocumulus, cumulus, type * 2.0f - 1.0f);
     float rise = clamp((h - p.x) / (p.y - p.x), 0.0f, 1.0f);
     float fall = clamp((p.w - h) / (p.w - p.z), 0.0f, 1.0f);
-    return rise * fall;
+    // Smoothstep ramps: a linear one leaves a crease where it meets the flat part, which
+    // shows as a flat top seen from afar.
+    return rise * rise * (3.0f - 2.0f * rise) * fall * fall * (3.0f - 2.0f * fall);
 }
 
 // The local coverage, 0..1, from the weather map's field w and the user's coverage C (0: a

@@ -6,9 +6,10 @@
 #define CHIARO_CLOUD_DENSITY_GLSL
 
 // Extinction (1/m) at p: the weather map's coverage and type, the base noise's shape cut to
-// the type's height profile, eroded by the detail noise (`detail` false: the base shape
-// only, for the light march's far steps), times the extinction at full density.
-float cloudExtinction(vec3 p, float h, bool detail) {
+// the type's height profile, eroded by the detail noise (by `detail` of its strength, 0..1:
+// 0 for the light march's far steps, less with distance, where the view ray's steps are too
+// long for the detail and would alias it), times the extinction at full density.
+float cloudExtinction(vec3 p, float h, float detail) {
     vec2 w = textureLod(uWeather, (p.xz + uClouds.wind.xy) / uClouds.scales.z, 0.0f).rg;
     float coverage = cloudCoverage(w.r, uClouds.medium.w);
     float gradient = cloudHeightGradient(w.g, h);
@@ -18,10 +19,10 @@ float cloudExtinction(vec3 p, float h, bool detail) {
     float worley = dot(n.gba, vec3(0.625f, 0.25f, 0.125f));
     float shape = cloudBaseShape(n.r, worley, gradient, coverage);
     if (shape <= 0.0f) return 0.0f;
-    if (detail && uClouds.scales.w > 0.0f) {
+    if (detail > 0.0f && uClouds.scales.w > 0.0f) {
         vec3 d = textureLod(uDetail, q / uClouds.scales.y, 0.0f).rgb;
         float fbm = dot(d, vec3(0.625f, 0.25f, 0.125f));
-        shape = mix(shape, cloudErode(shape, fbm, h), uClouds.scales.w);
+        shape = mix(shape, cloudErode(shape, fbm, h), uClouds.scales.w * detail);
     }
     return shape * uClouds.medium.x;
 }

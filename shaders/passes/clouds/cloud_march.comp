@@ -1,6 +1,6 @@
 // Volumetric clouds, step 2 of 3: the cloud layer ray-marched at reduced resolution
 // (Schneider 2015; Hillaire 2016). Per texel, the view ray's stretch through the layer is
-// marched in uClouds.steps.x steps from a jittered start (the jitter changes every frame;
+// marched in steps of 60 m, at most uClouds.steps.x of them, from a jittered start (the jitter changes every frame;
 // the resolve step averages the frames). At each step: extinction σ from the noise, and
 // in-scattering S = σ_s (L_ambient(h) + E_sun Σ_i a^i p_i e^(−b^i τ_sun) · powder), τ_sun
 // from a short march towards the sun; integrated front to back with the energy-conserving
@@ -33,7 +33,7 @@ float sunOpticalDepth(vec3 p, float altitude, vec3 toSun) {
         float len = unit * float(i + 1);
         vec3 q = p + toSun * (s + 0.5f * len);
         vec2 h = cloudHeightAt(q, uClouds.eye.xyz);
-        tau += cloudExtinction(q, h.y, i < 2) * len;
+        tau += cloudExtinction(q, h.y, i < 2 ? 1.0f : 0.0f) * len;
         s += len;
     }
     return tau;
@@ -78,8 +78,11 @@ void main() {
     // θ between the sunlight's travel and the light scattered towards the eye (−dir).
     float cosTheta = dot(uClouds.sunDirection.xyz, -dir);
     float albedo = uClouds.medium.y;
-    int n = uClouds.steps.x, marches = max(uClouds.steps.w, 1);
-    float dt = (span.y - span.x) / float(n);
+    // Steps of 60 m where the stretch is short (looking up: about 40 through the layer), as
+    // many as allowed where it is long (towards the horizon).
+    float len = span.y - span.x;
+    int n = clamp(int(ceil(len / 60.0f)), 8, uClouds.steps.x), marches = max(uClouds.steps.w, 1);
+    float dt = len / float(n);
     vec3 sumL = vec3(0.0f);
     float sumT = 0.0f;
     for (int m = 0; m < marches; ++m) {
@@ -91,7 +94,12 @@ void main() {
             float t = span.x + (float(i) + jitter) * dt;
             vec3 p = eye + dir * t;
             vec2 h = cloudHeightAt(p, eye);
-            float sigma = cloudExtinction(p, h.y, true);
+            // The detail fades out as the steps grow past a quarter of its tile.
+            float sigma = cloudExtinction(p, h.y, clamp(2.0f - 8.0f * dt / uClouds.scales.y, 0.0f, 1.0f));
+            // Far clouds fade into the sky (no aerial perspective here): their extinction, and
+            // with it what they scatter, thins as exp(−t / fade), so the layer has no edge at
+            // the march's far end and a white furnace stays white.
+            sigma *= exp(-t / uClouds.layer.w);
             if (sigma <= 0.0f) continue;
             vec3 inLight = mix(uClouds.ambientBottom.rgb, uClouds.ambientTop.rgb, h.y);
             if (sun) {
@@ -106,10 +114,5 @@ void main() {
         sumL += L;
         sumT += T;
     }
-    vec3 L = sumL / float(marches);
-    float T = sumT / float(marches);
-    // Far clouds fade into the sky (no aerial perspective here): what lies past the fade
-    // distance shows less, the sky behind it more.
-    float keep = exp(-span.x / uClouds.layer.w);
-    imageStore(uCurrent, g, vec4(L * keep, mix(1.0f, T, keep)));
+    imageStore(uCurrent, g, vec4(sumL / float(marches), sumT / float(marches)));
 }

@@ -30,7 +30,7 @@ void main() {
         float dt = (span.y - span.x) / float(n), tau = 0.0f;
         for (int i = 0; i < n; ++i) {
             vec3 p = p0 + toSun * (span.x + (float(i) + 0.5f) * dt);
-            tau += cloudExtinction(p, cloudHeightAt(p, p0).y, true) * dt;
+            tau += cloudExtinction(p, cloudHeightAt(p, p0).y, 1.0f) * dt;
         }
         T = exp(-tau);
     }

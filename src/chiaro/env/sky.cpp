@@ -127,10 +127,30 @@ glm::vec3 skyRadiance(const SkyParams& p, glm::vec3 d) {
     return groundRadiance(p);
 }
 
+namespace {
+
+// Kasten & Young 1989's relative optical air mass at the sun's elevation (degrees).
+double relativeAirMass(double elevationDegrees) {
+    const double h = std::max(elevationDegrees, 0.0);
+    return 1.0 / (std::sin(h * kPiD / 180.0) + 0.50572 * std::pow(h + 6.07995, -1.6364));
+}
+
+} // namespace
+
+glm::vec3 sunColour(const SkyParams& p) {
+    const double m = relativeAirMass(p.sunElevationDegrees);
+    const double beta = 0.04608 * p.turbidity - 0.04586;
+    const double lambda[3] = {0.65, 0.55, 0.45}; // µm
+    glm::vec3 c;
+    for (int i = 0; i < 3; ++i) {
+        const double tau = 0.008735 * std::pow(lambda[i], -4.08) + beta * std::pow(lambda[i], -1.3);
+        c[i] = float(std::exp(-m * tau));
+    }
+    return c / luminance(c);
+}
+
 float sunIlluminance(const SkyParams& p) {
-    const double h = std::max(double(p.sunElevationDegrees), 0.0);
-    // Kasten & Young 1989's relative optical air mass.
-    const double m = 1.0 / (std::sin(h * kPiD / 180.0) + 0.50572 * std::pow(h + 6.07995, -1.6364));
+    const double m = relativeAirMass(p.sunElevationDegrees);
     // Kasten 1996's Rayleigh optical thickness (m <= 20; past it the 1/(10.4 + 0.718 m) form).
     const double dR =
         m <= 20.0 ? 1.0 / (6.6296 + m * (1.7513 + m * (-0.1202 + m * (0.0065 - m * 0.00013))))
@@ -143,7 +163,7 @@ Light sunLight(const SkyParams& p) {
     l.type = Light::Type::Directional;
     l.direction = -p.sunDirection();
     l.intensity = sunIlluminance(p);
-    l.colour = glm::vec3(1.0f);
+    l.colour = sunColour(p);
     return l;
 }
 

@@ -43,8 +43,14 @@ float preethamZenithLuminance(float turbidity, float sunZenith);
 glm::vec3 skyRadiance(const SkyParams& params, glm::vec3 d);
 /// The sun's illuminance, lux, on a plane facing it at the ground.
 float sunIlluminance(const SkyParams& params);
+/// The sun's colour at the ground, linear Rec.709 of luminance 1: the extraterrestrial sun
+/// (taken as white) through the air mass of the path, per channel at 650, 550 and 450 nm:
+/// Rayleigh's optical thickness 0.008735 λ^-4.08 and the aerosols' Ångström law β λ^-1.3
+/// with β = 0.04608 T − 0.04586 (Preetham et al. 1999, appendix), so a low sun is orange and
+/// clouds and surfaces it lights turn with the sky.
+glm::vec3 sunColour(const SkyParams& params);
 /// The directional light of that sun: shining along -sunDirection(), sunIlluminance() lux,
-/// white (the sky's colour at the disc is left to the background).
+/// sunColour() (the disc in the sky is drawn white: it is far past any display's white).
 Light sunLight(const SkyParams& params);
 
 /// The sky as a width x width/2 equirect in cd/m² (top row the zenith). With `sunDisc`, the

@@ -139,5 +139,25 @@ TEST(Sky, ParametersOutsideTheModelAreRefused) {
     EXPECT_THROW(skyEquirect({}, 7, true), ParameterError);
 }
 
+// The sun's colour follows its air mass: nearly white and a little warm overhead, orange near
+// the horizon, redder in hazier air; always of luminance 1 (the light's lux stays the
+// illuminance).
+TEST(Sky, TheSunReddensTowardsTheHorizon) {
+    SkyParams p;
+    p.sunElevationDegrees = 90;
+    const glm::vec3 noon = sunColour(p);
+    EXPECT_NEAR(luminance(noon), 1.0f, 1e-5f);
+    EXPECT_GT(noon.x, noon.y);
+    EXPECT_GT(noon.y, noon.z);
+    EXPECT_GT(noon.z / noon.x, 0.7f); // about 5000 K: white on a D65 display, a little warm
+    p.sunElevationDegrees = 3;
+    const glm::vec3 low = sunColour(p);
+    EXPECT_NEAR(luminance(low), 1.0f, 1e-5f);
+    EXPECT_LT(low.z / low.x, 0.1f);
+    p.turbidity = 6;
+    EXPECT_LT(sunColour(p).z / sunColour(p).x, low.z / low.x);
+    EXPECT_EQ(sunLight(p).colour, sunColour(p));
+}
+
 } // namespace
 } // namespace chiaro::env

@@ -167,7 +167,7 @@ TEST(Ibl, UpdatingTheSkyEqualsRenderingTheNewSkyFromScratch) {
     Renderer moved(low, o);
     moved.render(*low.camera, 0.0f, true);
     const Image before = moved.readHdr();
-    moved.updateSky(*high.environment, high.lights[0].direction, high.lights[0].intensity);
+    moved.updateSky(*high.environment, high.lights[0]);
     moved.render(*low.camera, 0.0f, true);
     const Image after = moved.readHdr();
     Renderer fresh(high, o);

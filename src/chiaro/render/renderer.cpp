@@ -227,7 +227,7 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
 
 Renderer::~Renderer() = default;
 
-void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, float sunLux) {
+void Renderer::updateSky(const EnvironmentLight& e, const Light& sunLight) {
     Impl& r = *m;
     if (!r.environment || !e.radiance)
         throw Error("renderer: updateSky needs a scene rendered with an environment");
@@ -235,8 +235,9 @@ void Renderer::updateSky(const EnvironmentLight& e, glm::vec3 sunDirection, floa
     if (sun < 0) throw Error("renderer: updateSky needs a scene with a sun");
     r.environment->update(*e.radiance);
     Light& l = r.lights[std::size_t(sun)];
-    l.direction = glm::normalize(sunDirection);
-    l.intensity = sunLux;
+    l.direction = glm::normalize(sunLight.direction);
+    l.intensity = sunLight.intensity;
+    l.colour = sunLight.colour;
     l.validate("the sky's sun");
     if (r.shadow) r.shadow->setLights(r.lights);
     r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);

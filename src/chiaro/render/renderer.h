@@ -132,10 +132,11 @@ class Renderer {
     Renderer(const RenderScene& scene, const RenderOptions& options);
     ~Renderer();
     /// A time-of-day step: the environment's new radiance (same size or not) and its sun's
-    /// disc, and the scene's first directional light (the shadowed sun) along `sunDirection`
-    /// (into the scene) with `sunLux`. The next frame re-prefilters the environment and
-    /// re-renders the shadow map. Throws Error when the scene had no environment or no sun.
-    void updateSky(const EnvironmentLight& environment, glm::vec3 sunDirection, float sunLux);
+    /// disc, and the scene's first directional light (the shadowed sun) along `sun`'s
+    /// direction (into the scene) with its illuminance and colour. The next frame
+    /// re-prefilters the environment and re-renders the shadow map. Throws Error when the
+    /// scene had no environment or no sun.
+    void updateSky(const EnvironmentLight& environment, const Light& sun);
     /// A deforming mesh's next pose: new vertices for scene object `object` (same vertex and
     /// triangle count; chiaro::Error otherwise). The next frame redraws it, re-renders the
     /// shadow map and recomputes the object-space AO. The depth range and the shadow map stay

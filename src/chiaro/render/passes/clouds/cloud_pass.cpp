@@ -177,8 +177,12 @@ void CloudPass::run(const FrameContext& frame, int width, int height,
         top = m_environment->sh9().irradiance(glm::vec3(0, 1, 0)) * invPi;
         bottom = m_environment->sh9().irradiance(glm::vec3(0, -1, 0)) * invPi;
     }
+    // The ambient a point in the layer scatters (Hillaire 2016's height gradient): at the top
+    // the sky above, unoccluded; at the bottom the mean of the sky and the ground, the sky's
+    // half standing for the light the cloud above sends down (the octaves give only the
+    // sun's share of it). Uniform surroundings give L at both: the furnace holds.
     p.ambientTop = glm::vec4(top, 0.0f);
-    p.ambientBottom = glm::vec4(bottom, 0.0f);
+    p.ambientBottom = glm::vec4(0.5f * (top + bottom), 0.0f);
     bool sun = false;
     if (m_sun >= 0) {
         const Light& l = m_lights[std::size_t(m_sun)];

@@ -39,14 +39,14 @@ struct CloudSettings {
     glm::vec2 wind{10.0f, 0.0f}, offset{0.0f, 0.0f};
     /// The noise tiles, m: the base shape, the detail, the weather map.
     float baseTile = 4000, detailTile = 600, weatherTile = 30000;
-    /// Steps along the view ray through the layer and towards the sun; multiple-scattering
-    /// octaves (1: single scattering).
+    /// Steps along the view ray through the layer (60 m long, at most `steps` of them) and
+    /// towards the sun; multiple-scattering octaves (1: single scattering).
     int steps = 64, lightSteps = 6, octaves = 3;
     /// The march's resolution: frame pixels per cloud texel across (1, 2 or 4).
     int downsample = 2;
-    /// The view ray's stretch through the layer is cut at maxDistance; clouds fade into the
-    /// sky as exp(−distance / fadeDistance), m.
-    float maxDistance = 30000, fadeDistance = 25000;
+    /// The view ray's stretch through the layer is cut at maxDistance; the clouds' extinction
+    /// fades with distance as exp(−distance / fadeDistance), m (they thin into the sky).
+    float maxDistance = 40000, fadeDistance = 12000;
     bool shadows = true;  ///< the sun's light on the ground through the clouds
     bool temporal = true; ///< blend each frame into the reprojected history
     /// Jittered marches averaged on a frame without history (the first, a cut).
@@ -71,8 +71,9 @@ class CloudPass final : public RenderPass {
   public:
     /// `lights` must outlive the pass; its first directional light is the sun. The ambient:
     /// the environment's irradiance from above and below over π (may be null: then
-    /// `ambientTop` and `ambientBottom`, cd/m²). The shadow map covers the square around
-    /// `sceneCentre` of side 2.5 × `sceneRadius` (at least 64 m).
+    /// `ambientTop` and `ambientBottom`, cd/m², the sky's and the ground's radiance); the
+    /// layer's top scatters the sky's, its bottom their mean. The shadow map covers the square
+    /// around `sceneCentre` of side 2.5 × `sceneRadius` (at least 64 m).
     CloudPass(const CloudSettings& settings, std::span<const Light> lights,
               const EnvironmentPass* environment, glm::vec3 ambientTop, glm::vec3 ambientBottom,
               glm::vec3 sceneCentre, float sceneRadius);
