@@ -81,6 +81,11 @@ done
 echo "-- --fog-density 0.05 (240x135x64 froxels)"
 build/release/apps/chiaro/chiaro render builtin -o "${OUT:-/tmp}/fog.png" --size 1920x1080 --frames 3 \
   --fog-density 0.05 --profile | grep -E '^(fog|lighting|frame)'
+echo "-- --clouds 0.4 at 1080p, looking at the sky (goal <= 1.5 ms on an H100-class GPU; frames 2"
+echo "   and 3 march once, the first frame four times)"
+build/release/apps/chiaro/chiaro render builtin:spheres -o "${OUT:-/tmp}/clouds.png" --size 1920x1080 \
+  --frames 3 --sky preetham --sun-elevation 15 --clouds 0.4 --camera 0,1.5,6,0,3.5,-6,0,1,0,80 \
+  --profile | grep -E '^(clouds|lighting|frame)'
 echo "-- the issue's load: 4 cascades + 8 spot + 4 point lights would need a scene with them;"
 echo "   shadow eval times the room's maps (all, cascades alone) and the mask at 1080p"
 build/release/apps/chiaro/chiaro shadow eval builtin -o "${OUT:-/tmp}/shadow-eval" --size 640x360 \

@@ -279,7 +279,7 @@ done
 oiiotool "${tiles[@]}" --mosaic:pad=4 3x1 -o "$sh/fog-sky-sheet.png"
 # Volumetric clouds under Preetham's sky at three times of day, looking towards the sun: the
 # low sun's orange light, silver linings, dark bases; then the sun rising from 3° to 50° over
-# 8 frames with the clouds drifting, and the room under a cloudy sky.
+# 8 frames with the clouds drifting, and the room without clouds and in a cloud's shadow.
 tiles=()
 for e in 4 15 50; do
   "$chiaro" -q render builtin:spheres -o "$sh/clouds-$e.png" --size 480x270 --sky preetham \
@@ -292,9 +292,12 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 3x1 -o "$sh/clouds-sheet.png"
   --sun-elevation-end 50 --sun-azimuth 20 --frames 8 --fps 1 --clouds 0.4 --cloud-wind 60,0 \
   --camera 0,1.5,6,0,3.5,-6,0,1,0,80
 oiiotool "$sh"/clouds-day_*.png --mosaic:pad=4 4x2 -o "$sh/clouds-day-sheet.png"
-"$chiaro" -q render builtin -o "$sh/room-clouds.png" --size 960x540 --sky preetham --sun-elevation 25 \
-  --clouds 0.4 --profile >"$sh/room-clouds-profile.txt"
-echo "demo: wrote $sh/ (eval/sheet.png and results.json: masks vs rays; shadows-sheet.png; room-fog.png; fog-sky-sheet.png; clouds-sheet.png; clouds-day-sheet.png; room-clouds.png)"
+"$chiaro" -q render builtin -o "$sh/room-clear.png" --size 640x360
+label "$sh/room-clear.png" "no clouds"
+"$chiaro" -q render builtin -o "$sh/room-clouds.png" --size 640x360 --clouds 0.4 --profile >"$sh/room-clouds-profile.txt"
+label "$sh/room-clouds.png" "--clouds 0.4: the room in a cloud's shadow"
+oiiotool "$sh/room-clear.png" "$sh/room-clouds.png" --mosaic:pad=4 2x1 -o "$sh/room-clouds-sheet.png"
+echo "demo: wrote $sh/ (eval/sheet.png and results.json: masks vs rays; shadows-sheet.png; room-fog.png; fog-sky-sheet.png; clouds-sheet.png; clouds-day-sheet.png; room-clouds-sheet.png)"
 
 # Object-space AO and precomputed radiance transfer (docs/ao.md#object-space-ao-and-prt):
 # the disk, hemicube and PRT AO of two meshes against the ray-traced oracle per vertex, and

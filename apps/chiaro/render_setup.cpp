@@ -616,7 +616,7 @@ RenderSetup loadRenderSetup(const RenderSetupOptions& o, const std::string& scen
             // rotation turns both.
             const env::SkyLighting sky = env::skyLighting(skyParams, o.environmentRotation);
             light = sky.environment;
-            addSun(scene, sky.sun.intensity, sky.sun.direction);
+            addSun(scene, sky.sun.intensity, sky.sun.direction, sky.sun.colour);
         } else {
             env::EnvironmentOptions eo;
             if (o.given("--environment-nits-per-unit")) eo.nitsPerUnit = o.environmentNits;

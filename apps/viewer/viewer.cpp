@@ -801,6 +801,7 @@ void Viewer::setSky(const env::SkyParams& p) {
         if (l.type == Light::Type::Directional) {
             l.direction = glm::normalize(sky.sun.direction);
             l.intensity = sky.sun.intensity;
+            l.colour = sky.sun.colour;
             break;
         }
     m_scene.sky = p;

@@ -74,7 +74,7 @@ bool isGeneratedScene(const std::string& scene) {
     return scene == "builtin" || isBuiltinMesh(scene); // any builtin:NAME
 }
 
-void addSun(RenderScene& scene, float lux, glm::vec3 direction) {
+void addSun(RenderScene& scene, float lux, glm::vec3 direction, glm::vec3 colour) {
     if (!(std::isfinite(lux) && lux >= 0))
         throw UsageError("the sun's illuminance must be >= 0 lux");
     if (!(glm::length(direction) > 0)) throw UsageError("the sun's direction must not be zero");
@@ -82,6 +82,7 @@ void addSun(RenderScene& scene, float lux, glm::vec3 direction) {
     sun.type = Light::Type::Directional;
     sun.direction = glm::normalize(direction);
     sun.intensity = lux;
+    sun.colour = colour;
     sun.validate("the added sun");
     scene.lights.insert(scene.lights.begin(), sun); // the first directional light is shadowed
 }

@@ -36,9 +36,9 @@ RenderScene loadScene(const std::string& scene, const LoadOptions& options,
 /// check or to protect from being overwritten.
 bool isGeneratedScene(const std::string& scene);
 
-/// Adds a directional light of `lux` shining along `direction` as the scene's first light
-/// (the renderer shadows the first directional light). UsageError: lux not finite and >= 0,
-/// a zero direction.
-void addSun(RenderScene& scene, float lux, glm::vec3 direction);
+/// Adds a directional light of `lux` and `colour` (luminance 1) shining along `direction` as the
+/// scene's first light (the renderer shadows the first directional light). UsageError: lux not
+/// finite and >= 0, a zero direction.
+void addSun(RenderScene& scene, float lux, glm::vec3 direction, glm::vec3 colour = glm::vec3(1.0f));
 
 } // namespace chiaro
