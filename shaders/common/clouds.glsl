@@ -24,13 +24,18 @@ CHIARO_FN float cloudRemap(float x, float a, float b, float c, float d) {
 // misses it. The planet's centre is straight below the point.
 CHIARO_FN vec2 cloudShellHits(float height, float mu, float shell) {
     float r = kCloudPlanetRadius + height, R = kCloudPlanetRadius + shell;
-    // |o + t d|² = R² with |o| = r, o·d = r mu: t² + 2 r mu t + r² − R² = 0, solved in the
-    // form that keeps its precision when r ≈ R (b² − c loses nothing: c is r² − R²).
+    // |o + t d|² = R² with |o| = r, o·d = r mu: t² + 2 r mu t + r² − R² = 0, with c = r² − R²
+    // formed as (r − R)(r + R) so that it keeps its digits when r ≈ R. The root of the larger
+    // magnitude is −b − sign(b) s, the other c / that (Numerical Recipes' form: −b + s
+    // would cancel to a few metres' error looking straight up).
     float b = r * mu, c = (r - R) * (r + R);
     float disc = b * b - c;
     if (disc < 0.0f) return vec2(-1.0f, -1.0f);
     float s = sqrt(disc);
-    return vec2(-b - s, -b + s);
+    float q = b > 0.0f ? -b - s : -b + s;
+    if (q == 0.0f) return vec2(0.0f, 0.0f);
+    float t0 = q, t1 = c / q;
+    return vec2(min(t0, t1), max(t0, t1));
 }
 
 // The stretch of a ray through the cloud layer [bottom, top] (m above the ground) from a
@@ -106,6 +111,7 @@ CHIARO_FN float cloudCoverage(float w, float coverage) {
 // shape dilated by the Worley fBm, cut to the type's profile, and eroded where the coverage
 // is thin (so that a thin coverage leaves small, thin clouds rather than faint big ones).
 CHIARO_FN float cloudBaseShape(float pw, float worley, float gradient, float coverage) {
+    if (coverage <= 0.0f) return 0.0f;
     float base = cloudRemap(pw, -(1.0f - worley), 1.0f, 0.0f, 1.0f) * gradient;
     return clamp(cloudRemap(base, 1.0f - coverage, 1.0f, 0.0f, 1.0f), 0.0f, 1.0f) * coverage;
 }
@@ -129,8 +135,11 @@ CHIARO_FN float cloudPhase(float cosTheta, float g) {
 // Hillaire 2016): the single-scattering sum repeated for N octaves, octave i with its
 // scattering scaled by a^i, the optical depth to the sun by b^i and the phase's asymmetry
 // by c^i (a, b, c = 0.5): light that scattered several times inside the cloud reaches
-// deeper and is less directional. a <= b keeps it energy conserving (Hillaire). Returns the
-// factor that multiplies σ_s E_sun: Σ a^i p(cosθ, c^i) e^(−b^i τ).
+// deeper and is less directional. Not energy conserving: unshadowed (τ = 0) the octaves
+// scatter Σ a^i = 1.75 times what single scattering does; they stand for the light the
+// march's single scattering misses inside thick cloud (a <= b keeps the added light below
+// what it would be with b = 1; Hillaire 2016), so thin wisps are too bright by up to that.
+// Returns the factor that multiplies σ_s E_sun: Σ a^i p(cosθ, c^i) e^(−b^i τ).
 CHIARO_FN float cloudSunScattering(float cosTheta, float tau, int octaves) {
     float sum = 0.0f, a = 1.0f, b = 1.0f, c = 1.0f;
     for (int i = 0; i < octaves; ++i) {

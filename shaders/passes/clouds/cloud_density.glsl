@@ -11,27 +11,33 @@
 // long for the detail and would alias it), times the extinction at full density.
 float cloudExtinction(vec3 p, float h, float detail) {
     vec2 w = textureLod(uWeather, (p.xz + uClouds.wind.xy) / uClouds.scales.z, 0.0f).rg;
+    const vec3 fbm = vec3(0.625f, 0.25f, 0.125f); // cloud_noise.comp's octave weights
     float coverage = cloudCoverage(w.r, uClouds.medium.w);
     float gradient = cloudHeightGradient(w.g, h);
     if (coverage <= 0.0f || gradient <= 0.0f) return 0.0f;
     vec3 q = p + vec3(uClouds.wind.z, 0.0f, uClouds.wind.w);
     vec4 n = textureLod(uBase, q / uClouds.scales.x, 0.0f);
-    float worley = dot(n.gba, vec3(0.625f, 0.25f, 0.125f));
+    float worley = dot(n.gba, fbm);
     float shape = cloudBaseShape(n.r, worley, gradient, coverage);
     if (shape <= 0.0f) return 0.0f;
     if (detail > 0.0f && uClouds.scales.w > 0.0f) {
         vec3 d = textureLod(uDetail, q / uClouds.scales.y, 0.0f).rgb;
-        float fbm = dot(d, vec3(0.625f, 0.25f, 0.125f));
-        shape = mix(shape, cloudErode(shape, fbm, h), uClouds.scales.w * detail);
+        shape = mix(shape, cloudErode(shape, dot(d, fbm), h), uClouds.scales.w * detail);
     }
     return shape * uClouds.medium.x;
 }
 
-// The point's altitude (m) and height fraction, the planet's centre straight below `origin`
-// (its ground point at y = uClouds.eye.w).
-vec2 cloudHeightAt(vec3 p, vec3 origin) {
-    float altitude = cloudAltitude(p - vec3(origin.x, uClouds.eye.w, origin.z));
+// The point's altitude (m) and height fraction. The planet's centre is R below the world's
+// origin at the ground's height (y = uClouds.eye.w), the same for every pass and every
+// camera position.
+vec2 cloudHeightAt(vec3 p) {
+    float altitude = cloudAltitude(p - vec3(0.0f, uClouds.eye.w, 0.0f));
     return vec2(altitude, cloudHeightFraction(altitude, uClouds.layer.x, uClouds.layer.y));
+}
+
+// The local vertical at p (away from the planet's centre).
+vec3 cloudUp(vec3 p) {
+    return normalize(vec3(p.x, p.y - uClouds.eye.w + kCloudPlanetRadius, p.z));
 }
 
 #endif

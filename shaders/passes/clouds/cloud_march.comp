@@ -5,9 +5,12 @@
 // in-scattering S = σ_s (L_ambient(h) + E_sun Σ_i a^i p_i e^(−b^i τ_sun) · powder), τ_sun
 // from a short march towards the sun; integrated front to back with the energy-conserving
 // step. Written as (the scattered light towards the eye, cd/m²; the transmittance).
-// Texels whose whole bilinear footprint in the frame is geometry are skipped.
+// Texels whose whole bilinear footprint in the frame is geometry are skipped and marked with
+// a transmittance of 2 (the resolve leaves them out; the lighting never reads them, and
+// would read them as a clear sky).
 #include "common/clouds.glsl"
 #include "common/cloud_params.glsl"
+#include "common/ssao_noise.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -19,12 +22,12 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uCurrent;
 layout(std140, binding = 0) uniform CloudBlock { CloudParams uClouds; };
 #include "passes/clouds/cloud_density.glsl"
 
-// The optical depth from p towards the sun, to the layer's top (at most uClouds.layer.z):
-// uClouds.steps.y steps growing as 1, 2, 3, ... (fine near p, where the shading is decided),
-// the detail noise on the first two.
+// The optical depth from p towards the sun, to the layer's top (at most 6 km: past that a
+// low sun's path is opaque anyway): uClouds.steps.y steps growing as 1, 2, 3, ... (fine
+// near p, where the shading is decided), the detail noise on the first two.
 float sunOpticalDepth(vec3 p, float altitude, vec3 toSun) {
-    vec2 span = cloudLayerSpan(altitude, toSun.y, uClouds.layer.x, uClouds.layer.y,
-                               uClouds.layer.z);
+    vec2 span = cloudLayerSpan(altitude, dot(toSun, cloudUp(p)), uClouds.layer.x,
+                               uClouds.layer.y, 6000.0f);
     float D = span.y - span.x;
     int n = uClouds.steps.y;
     if (D <= 0.0f || n <= 0) return 0.0f;
@@ -32,43 +35,37 @@ float sunOpticalDepth(vec3 p, float altitude, vec3 toSun) {
     for (int i = 0; i < n; ++i) {
         float len = unit * float(i + 1);
         vec3 q = p + toSun * (s + 0.5f * len);
-        vec2 h = cloudHeightAt(q, uClouds.eye.xyz);
+        vec2 h = cloudHeightAt(q);
         tau += cloudExtinction(q, h.y, i < 2 ? 1.0f : 0.0f) * len;
         s += len;
     }
     return tau;
 }
 
-// Jimenez 2014's interleaved gradient noise: a dither that tiles without a visible pattern.
-float interleavedGradientNoise(vec2 pixel) {
-    return fract(52.9829189f * fract(dot(pixel, vec2(0.06711056f, 0.00583715f))));
-}
-
 void main() {
     ivec2 g = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = uClouds.frame.zw;
     if (any(greaterThanEqual(g, size))) return;
-    // The lighting samples this texture bilinearly: at s frame pixels per texel, texel g
-    // reaches the pixels s·g − s/2 .. s·g + 3s/2 − 1 (2g − 1 .. 2g + 2 at half resolution).
-    // Where all of them are geometry, nothing shows it.
+    // The lighting samples this texture bilinearly at the frame's pixel centres: pixel q
+    // reads texels floor((q + 1/2) / k − 1/2) and the next, k = pixels per texel, so texel g
+    // serves the pixels from (g − 1/2) k − 1/2 up to, not including, (g + 3/2) k − 1/2
+    // (2g − 1 .. 2g + 2 at half resolution). Where all of them are geometry, nothing shows it.
     ivec2 full = textureSize(uViewDepth, 0);
-    int scale = max((full.x + size.x - 1) / size.x, 1);
+    vec2 perTexel = vec2(full) / vec2(size);
+    ivec2 q0 = max(ivec2(ceil((vec2(g) - 0.5f) * perTexel - 0.5f)), ivec2(0));
+    ivec2 q1 = min(ivec2(ceil((vec2(g) + 1.5f) * perTexel - 0.5f)) - 1, full - 1);
     bool sky = false;
-    for (int y = -scale / 2; y < scale + scale / 2 && !sky; ++y)
-        for (int x = -scale / 2; x < scale + scale / 2 && !sky; ++x) {
-            ivec2 q = clamp(g * scale + ivec2(x, y), ivec2(0), full - 1);
-            sky = texelFetch(uViewDepth, q, 0).r <= 0.0f;
-        }
+    for (int y = q0.y; y <= q1.y && !sky; ++y)
+        for (int x = q0.x; x <= q1.x && !sky; ++x)
+            sky = texelFetch(uViewDepth, ivec2(x, y), 0).r <= 0.0f;
     if (!sky) {
-        imageStore(uCurrent, g, vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        imageStore(uCurrent, g, vec4(0.0f, 0.0f, 0.0f, 2.0f));
         return;
     }
-    vec2 ndc = (vec2(g) + 0.5f) / vec2(size) * 2.0f - 1.0f;
-    vec4 far = uClouds.invViewProjection * vec4(ndc, 1.0f, 1.0f);
-    vec3 dir = normalize(far.xyz / far.w);
+    vec3 dir = cloudTexelDirection(g, size, uClouds.invViewProjection);
     vec3 eye = uClouds.eye.xyz;
-    float height = eye.y - uClouds.eye.w;
-    vec2 span = cloudLayerSpan(height, dir.y, uClouds.layer.x, uClouds.layer.y, uClouds.layer.z);
+    vec2 span = cloudLayerSpan(cloudHeightAt(eye).x, dot(dir, cloudUp(eye)), uClouds.layer.x,
+                               uClouds.layer.y, uClouds.layer.z);
     if (span.y <= span.x) {
         imageStore(uCurrent, g, vec4(0.0f, 0.0f, 0.0f, 1.0f));
         return;
@@ -86,14 +83,14 @@ void main() {
     vec3 sumL = vec3(0.0f);
     float sumT = 0.0f;
     for (int m = 0; m < marches; ++m) {
-        float jitter = fract(interleavedGradientNoise(vec2(g)) +
-                             0.61803399f * float(uClouds.frame.x * marches + m));
+        float jitter = fract(interleavedGradientNoise(vec2(g)) + uClouds.jitter.x +
+                             0.61803399f * float(m));
         vec3 L = vec3(0.0f);
         float T = 1.0f;
         for (int i = 0; i < n && T > 0.005f; ++i) {
             float t = span.x + (float(i) + jitter) * dt;
             vec3 p = eye + dir * t;
-            vec2 h = cloudHeightAt(p, eye);
+            vec2 h = cloudHeightAt(p);
             // The detail fades out as the steps grow past a quarter of its tile.
             float sigma = cloudExtinction(p, h.y, clamp(2.0f - 8.0f * dt / uClouds.scales.y, 0.0f, 1.0f));
             // Far clouds fade into the sky (no aerial perspective here): their extinction, and
@@ -110,6 +107,13 @@ void main() {
             }
             L += T * fogSliceScattering(albedo * sigma * inLight, sigma, dt);
             T *= exp(-sigma * dt);
+        }
+        // Stopped short at T = 0.005: what lies behind is taken to shine as what came before
+        // (L / (1 − T) in all, a white furnace stays white), and nothing shows through, so
+        // the sun's disc (1.6e9 cd/m²) does not glare through a cloud.
+        if (T <= 0.005f) {
+            L /= 1.0f - T;
+            T = 0.0f;
         }
         sumL += L;
         sumT += T;

@@ -24,13 +24,13 @@ void main() {
     vec3 toSun = -uClouds.sunDirection.xyz;
     float T = 1.0f;
     if (uClouds.sunDirection.w > 0.5f && toSun.y > 0.0f) {
-        vec2 span = cloudLayerSpan(p0.y - uClouds.eye.w, toSun.y, uClouds.layer.x,
+        vec2 span = cloudLayerSpan(cloudHeightAt(p0).x, dot(toSun, cloudUp(p0)), uClouds.layer.x,
                                    uClouds.layer.y, uClouds.layer.z);
         const int n = 32;
         float dt = (span.y - span.x) / float(n), tau = 0.0f;
         for (int i = 0; i < n; ++i) {
             vec3 p = p0 + toSun * (span.x + (float(i) + 0.5f) * dt);
-            tau += cloudExtinction(p, cloudHeightAt(p, p0).y, 1.0f) * dt;
+            tau += cloudExtinction(p, cloudHeightAt(p).y, 1.0f) * dt;
         }
         T = exp(-tau);
     }

@@ -25,8 +25,16 @@ void main() {
     int n = uFog.grid.z;
     float near = uFog.slicing.x, far = uFog.slicing.y;
     float z0 = fogSliceBoundary(g.z, n, near, far), z1 = fogSliceBoundary(g.z + 1, n, near, far);
-    float z = 0.5f * (z0 + z1);
     vec2 ndc = (vec2(g.xy) + 0.5f) / vec2(uFog.grid.xy) * 2.0f - 1.0f;
+    // The froxel's sample point: the middle of the part of its slice in front of the surface
+    // its centre pixel sees. A deep slice's centre can lie behind a wall, where the medium
+    // is not what the pixels in front of it look through (height fog there is denser or
+    // thinner): the lighting reads only the part up to each pixel's surface.
+    float z = 0.5f * (z0 + z1);
+    vec2 depthSize = vec2(textureSize(uViewDepth, 0));
+    float centreSurface = texelFetch(uViewDepth, clamp(ivec2((ndc * 0.5f + 0.5f) * depthSize),
+                                                       ivec2(0), ivec2(depthSize) - 1), 0).r;
+    if (centreSurface > z0 && centreSurface < z1) z = 0.5f * (z0 + centreSurface);
     vec3 posV = vec3(ndc * uFog.ndcToView.xy * z, -z);
     vec3 p = vec3(uFog.viewToWorld * vec4(posV, 1.0f));
     vec3 toEye = normalize(vec3(uFog.viewToWorld[3]) - p);
@@ -59,7 +67,6 @@ void main() {
             // Points behind the surface their pixel sees are left out: a froxel that straddles
             // a wall or a ceiling would otherwise carry the sunlit air beyond it into the room.
             float vis = 0.0f, count = 0.0f;
-            vec2 depthSize = vec2(textureSize(uViewDepth, 0));
             for (int j = 0; j < 8; ++j) {
                 vec3 r = fract(vec3(0.5f) + float(j) * vec3(0.8191725f, 0.6710436f, 0.5497005f)) - 0.5f;
                 float zj = mix(z0, z1, r.z + 0.5f);

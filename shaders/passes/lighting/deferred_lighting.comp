@@ -160,7 +160,7 @@ void main() {
         }
         if (uLighting.clouds != 0) { // in front of the sky, behind the fog
             vec4 c = textureLod(uClouds, uv, 0.0f);
-            bg = bg * c.a + c.rgb;
+            bg = bg * min(c.a, 1.0f) + c.rgb; // (a texel hidden by geometry holds T = 2)
         }
         if (uLighting.fog != 0) {
             vec4 fog = fogAt(uv, uLighting.fogFar);

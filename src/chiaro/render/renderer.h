@@ -15,7 +15,7 @@
 //               froxel volumes (--fog-density): medium + in-scattering, then integrated
 //   environment equirect → cubes, prefiltered (when it changes) → env.dfg (+ its cubes, SH9)
 //   clouds      gbuffer.viewDepth → clouds.params (--clouds): the sun's shadow map through the
-//               clouds, the layer ray-marched at half resolution, blended into its history
+//               clouds, the layer ray-marched at reduced resolution, blended into its history
 //   ao          gbuffer.viewDepth, gbuffer.normal    → ao, ao.bentNormals (when --ao is set)
 //   lighting    gbuffer.*, ao, shadow.mask, fog, clouds, env.dfg → hdr (fog applied) (RGBA16F,
 //   cd/m²; sky where empty;

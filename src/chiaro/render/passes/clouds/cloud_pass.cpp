@@ -41,7 +41,8 @@ void generate(const std::vector<std::string>& defines, GLuint texture, bool laye
     program.set("uSeed", 0x9e3779b9u);
     glBindImageTexture(0, texture, 0, layered ? GL_TRUE : GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
     glDispatchCompute(GLuint((size.x + 7) / 8), GLuint((size.y + 7) / 8), GLuint(size.z));
-    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+    // Sampled next, and the weather map also read back (equaliseCoverage).
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
 }
 
 // The weather map's coverage field (R) replaced by its rank, so that it is uniform on 0..1:
@@ -53,9 +54,17 @@ void equaliseCoverage(const gpu::Texture2D& weather) {
                       rgba.data());
     std::vector<std::uint32_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = std::uint32_t(i);
-    // Ties broken by the texel's index: a deterministic order on any standard library.
+    // Ties (256 values, 65536 texels) broken by a hash of the texel's index: a deterministic
+    // order on any standard library, and no gradient in raster order across a plateau.
+    const auto hash = [](std::uint32_t i) {
+        i ^= i >> 16;
+        i *= 0x7feb352du;
+        i ^= i >> 15;
+        i *= 0x846ca68bu;
+        return i ^ (i >> 16);
+    };
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return rgba[a * 4] != rgba[b * 4] ? rgba[a * 4] < rgba[b * 4] : a < b;
+        return rgba[a * 4] != rgba[b * 4] ? rgba[a * 4] < rgba[b * 4] : hash(a) < hash(b);
     });
     for (std::size_t k = 0; k < n; ++k)
         rgba[std::size_t(order[k]) * 4] = std::uint8_t((k * 256) / n);
@@ -83,9 +92,9 @@ void CloudSettings::validate() const {
         throw ParameterError("cloud offset", "must be finite");
     if (!(finitePositive(baseTile) && finitePositive(detailTile) && finitePositive(weatherTile)))
         throw ParameterError("cloud noise tiles", "must be finite and positive");
-    if (steps < 4 || steps > 512 || lightSteps < 0 || lightSteps > 32 || octaves < 1 ||
+    if (steps < 8 || steps > 512 || lightSteps < 0 || lightSteps > 32 || octaves < 1 ||
         octaves > 8 || firstFrameMarches < 1 || firstFrameMarches > 16)
-        throw ParameterError("cloud steps", "view steps 4..512, light steps 0..32, octaves 1..8, "
+        throw ParameterError("cloud steps", "view steps 8..512, light steps 0..32, octaves 1..8, "
                                             "first-frame marches 1..16");
     if (downsample != 1 && downsample != 2 && downsample != 4)
         throw ParameterError("cloud downsample",
@@ -125,10 +134,19 @@ CloudPass::CloudPass(const CloudSettings& settings, std::span<const Light> light
 }
 
 glm::mat4 CloudPass::worldToShadowMap() const {
-    glm::mat4 m(0.0f);
-    m[0][0] = 1.0f / m_shadowSide; // u from x
-    m[2][1] = 1.0f / m_shadowSide; // v from z
-    m[3] = glm::vec4(-m_shadowCorner / m_shadowSide, 0.0f, 1.0f);
+    // The map holds the transmittance down to the height m_shadowHeight; a receiver Δy above
+    // it lies on the ray towards the sun of the map's point Δy · toSun.xz / toSun.y behind.
+    glm::vec2 run(0.0f);
+    if (m_sun >= 0) {
+        const glm::vec3 toSun = -glm::normalize(m_lights[std::size_t(m_sun)].direction);
+        if (toSun.y > 1e-3f) run = glm::vec2(toSun.x, toSun.z) / toSun.y;
+    }
+    const float s = 1.0f / m_shadowSide;
+    glm::mat4 m(0.0f); // columns: x, y, z, 1; rows: u, v
+    m[0][0] = s;
+    m[1] = glm::vec4(-run * s, 0.0f, 0.0f); // back down the ray to the map's height
+    m[2][1] = s;
+    m[3] = glm::vec4((-m_shadowCorner + run * m_shadowHeight) * s, 0.0f, 1.0f);
     return m;
 }
 
@@ -195,6 +213,9 @@ void CloudPass::run(const FrameContext& frame, int width, int height,
     p.shadowMap = glm::vec4(m_shadowCorner, m_shadowSide, m_shadowHeight);
     p.steps = glm::ivec4(s.steps, s.lightSteps, s.octaves, history ? 1 : s.firstFrameMarches);
     p.frame = glm::ivec4(frame.index, history ? 1 : 0, m_size);
+    // The march's start offset moves along the R1 sequence (golden ratio) frame by frame,
+    // formed in double so that it keeps moving after millions of frames.
+    p.jitter = glm::vec4(float(std::fmod(double(frame.index) * 0.6180339887498949, 1.0)), 0, 0, 0);
     m_block.upload(&block, sizeof(block));
     m_previousViewProjection = viewProjection;
 
@@ -203,22 +224,22 @@ void CloudPass::run(const FrameContext& frame, int width, int height,
     glBindTextures(0, 3, noise);
     if (s.shadows && sun) {
         glBindImageTexture(0, m_shadow.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
-        glUseProgram(m_shadowProgram.id());
-        glDispatchCompute(GLuint((kShadowSize + 7) / 8), GLuint((kShadowSize + 7) / 8), 1);
+        gpu::dispatch2D(m_shadowProgram, kShadowSize, kShadowSize);
+    } else if (s.shadows) { // no sun now: no shadow (last frame's map must not linger)
+        const float one = 1.0f;
+        glClearTexImage(m_shadow.id(), 0, GL_RED, GL_FLOAT, &one);
     }
     glBindTextureUnit(3, viewDepth.id());
     glBindImageTexture(0, m_current.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-    glUseProgram(m_march.id());
-    glDispatchCompute(GLuint((m_size.x + 7) / 8), GLuint((m_size.y + 7) / 8), 1);
+    gpu::dispatch2D(m_march, m_size.x, m_size.y);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
 
     const int next = 1 - m_latest;
     glBindTextureUnit(0, m_current.id());
     glBindTextureUnit(1, m_history[m_latest].id());
     glBindImageTexture(0, m_history[next].id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-    glUseProgram(m_resolve.id());
     m_resolve.set("uBlend", kTemporalBlend);
-    glDispatchCompute(GLuint((m_size.x + 7) / 8), GLuint((m_size.y + 7) / 8), 1);
+    gpu::dispatch2D(m_resolve, m_size.x, m_size.y);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     m_latest = next;
     m_hasHistory = true;

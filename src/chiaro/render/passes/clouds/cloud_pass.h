@@ -49,12 +49,13 @@ struct CloudSettings {
     float maxDistance = 40000, fadeDistance = 12000;
     bool shadows = true;  ///< the sun's light on the ground through the clouds
     bool temporal = true; ///< blend each frame into the reprojected history
-    /// Jittered marches averaged on a frame without history (the first, a cut).
+    /// Jittered marches averaged on a frame without history (the first, a cut, and every
+    /// frame when `temporal` is off).
     int firstFrameMarches = 4;
     bool enabled() const { return coverage > 0; }
     bool operator==(const CloudSettings&) const = default;
     /// Throws ParameterError: coverage outside 0..1, a negative or non-finite density, albedo
-    /// outside 0..1, a layer not 0 <= bottom < top <= 20 km, steps outside 4..512 (light
+    /// outside 0..1, a layer not 0 <= bottom < top <= 20 km, steps outside 8..512 (light
     /// 0..32, octaves 1..8), a downsample other than 1, 2, 4, non-positive tiles or
     /// distances.
     void validate() const;
@@ -84,9 +85,19 @@ class CloudPass final : public RenderPass {
     /// padded frame, RGBA32F at 1/downsample of its size.
     const gpu::Texture2D& result() const { return m_history[m_latest]; }
     /// The sun's transmittance through the clouds over the scene's footprint (R32F), and
-    /// the matrix from world positions to its texture coordinates (x, y).
+    /// the matrix from world positions to its texture coordinates (x, y): straight down at
+    /// the map's height, sheared along the ray towards the sun for receivers above or below.
     const gpu::Texture2D& shadowMap() const { return m_shadow; }
     glm::mat4 worldToShadowMap() const;
+    /// Where the map lies: texel (i, j) holds the point (x, z) = corner + (i + 1/2, j + 1/2) ×
+    /// side / size at the height y = height (world, m).
+    struct ShadowFootprint {
+        glm::vec2 corner{0.0f};
+        float side = 0, height = 0;
+    };
+    ShadowFootprint shadowFootprint() const {
+        return {m_shadowCorner, m_shadowSide, m_shadowHeight};
+    }
     /// The light the clouds' shadow falls on (the sun), -1: none.
     int sunLight() const { return m_sun; }
     bool shadows() const { return m_settings.shadows; }

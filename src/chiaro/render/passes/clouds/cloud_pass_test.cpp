@@ -145,7 +145,7 @@ TEST(Clouds, CloudShadowsMoveWithTheSun) {
     clouds.bottom = 2000;
     clouds.top = 2100;
     clouds.density = 0.03f;
-    const glm::vec3 toSunA = glm::normalize(glm::vec3(0.0f, 1.0f, 0.3f));
+    const glm::vec3 toSunA = glm::normalize(glm::vec3(-0.2f, 1.0f, 0.3f));
     const glm::vec3 toSunB = glm::normalize(glm::vec3(0.5f, 1.0f, -0.2f));
     std::vector<float> maps[2];
     float side = 0;
@@ -171,9 +171,25 @@ TEST(Clouds, CloudShadowsMoveWithTheSun) {
             Renderer plain(s, none);
             plain.render(c, 0, true);
             clear = plain.readHdr();
+            // The matrix the lighting looks the map up with sends each texel's point (the
+            // shader's layout, shadowFootprint()) to that texel's centre, and a point 40 m
+            // higher on the same ray towards the sun to the same place.
+            const glm::mat4 toMap = r.clouds()->worldToShadowMap();
+            const CloudPass::ShadowFootprint fp = r.clouds()->shadowFootprint();
+            const int mapSize = r.clouds()->shadowMap().width();
+            for (const glm::ivec2 t :
+                 {glm::ivec2(3, 200), glm::ivec2(128, 17), glm::ivec2(250, 250)}) {
+                const glm::vec2 xz = fp.corner + (glm::vec2(t) + 0.5f) * fp.side / float(mapSize);
+                const glm::vec3 p(xz.x, fp.height, xz.y);
+                const glm::vec3 higher = p + toSunA * (40.0f / toSunA.y);
+                for (const glm::vec3 q : {p, higher}) {
+                    const glm::vec2 uv = glm::vec2(toMap * glm::vec4(q, 1.0f)) * float(mapSize);
+                    EXPECT_NEAR(uv.x, float(t.x) + 0.5f, 1e-2f);
+                    EXPECT_NEAR(uv.y, float(t.y) + 0.5f, 1e-2f);
+                }
+            }
             // The floor under clouds: its luminance over the clear sky's is the map's value
             // at the pixel's ground point.
-            const glm::mat4 toMap = r.clouds()->worldToShadowMap();
             const int size = r.clouds()->shadowMap().width();
             double worst = 0;
             int checked = 0;
@@ -380,6 +396,7 @@ TEST(Clouds, TheBlockMatchesItsCppMirror) {
     CHIARO_EXPECT_MEMBER(shadowMap);
     CHIARO_EXPECT_MEMBER(steps);
     CHIARO_EXPECT_MEMBER(frame);
+    CHIARO_EXPECT_MEMBER(jitter);
 #undef CHIARO_EXPECT_MEMBER
 }
 

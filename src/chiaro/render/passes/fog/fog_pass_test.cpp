@@ -230,9 +230,10 @@ TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
         std::cout << slices << " slices: relative RMSE " << rmse << "\n";
         EXPECT_LT(rmse, previous * 0.8) << slices;
         previous = rmse;
-        if (slices == 128) {
-            EXPECT_LT(rmse, 0.02);
-        }
+        // Each froxel samples the part of its slice in front of the wall (fog_inject.comp):
+        // with the slice's centre instead, 8 slices were 0.41 off and 128 slices 0.004.
+        if (slices == 8) EXPECT_LT(rmse, 0.15);
+        if (slices == 128) EXPECT_LT(rmse, 0.002);
     }
 }
 
