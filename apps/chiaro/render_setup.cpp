@@ -270,6 +270,9 @@ void addRenderSetupOptions(CLI::App* cmd, RenderSetupOptions& o) {
         ->capture_default_str();
     cmd->add_flag("--no-fog-shadows", o.noFogShadows,
                   "The fog's in-scattered light without the shadow maps (no light shafts)");
+    cmd->add_flag("--no-fog-temporal", o.noFogTemporal,
+                  "Over a sequence, sample each froxel's middle every frame (no jitter blended "
+                  "into a reprojected history)");
     render::CloudSettings& cl = o.clouds;
     cmd->add_option("--clouds", cl.coverage,
                     "Volumetric clouds: the sky's cover, 0 (none) .. 1 (overcast); 0.4 broken "
@@ -435,6 +438,7 @@ render::RenderOptions checkRenderSetup(const RenderSetupOptions& o) {
     ro.clouds.wind = pair("--cloud-wind", o.cloudWind, ro.clouds.wind);
     ro.clouds.offset = pair("--cloud-offset", o.cloudOffset, ro.clouds.offset);
     ro.fog.shadows = !o.noFogShadows;
+    ro.fog.temporal = !o.noFogTemporal;
     if (o.fogGrid != "auto") {
         int x = 0, y = 0, z = 0;
         char c1 = 0, c2 = 0;

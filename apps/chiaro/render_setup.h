@@ -55,7 +55,7 @@ struct RenderSetupOptions {
     /// --fog-* (render/passes/fog/fog_pass.h)
     render::FogSettings fog;
     std::string fogGrid = "auto";
-    bool noFogShadows = false;
+    bool noFogShadows = false, noFogTemporal = false;
     /// --clouds, --cloud-* (render/passes/clouds/cloud_pass.h)
     render::CloudSettings clouds;
     std::string cloudLayer, cloudWind, cloudOffset;

@@ -19,6 +19,9 @@ struct FogParams {
     vec4 slicing;      // x near, y far (view depth, m), z height falloff k (1/m), w shadows (1/0)
     vec4 ndcToView;    // xy: view-space extent of the NDC square at depth 1
     vec4 ambient;      // rgb: the sky's mean radiance (cd/m²) scattered isotropically
+    mat4 previousWorldToClip; // the previous frame's camera (temporal reprojection)
+    vec4 jitter;       // xyz: this frame's shift of the froxels' sample points (0 without history)
+    vec4 temporal;     // x history valid (1/0), y this frame's weight, z previous near, w previous far
 };
 
 #endif

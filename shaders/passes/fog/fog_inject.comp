@@ -26,16 +26,19 @@ void main() {
     float near = uFog.slicing.x, far = uFog.slicing.y;
     float z0 = fogSliceBoundary(g.z, n, near, far), z1 = fogSliceBoundary(g.z + 1, n, near, far);
     vec2 ndc = (vec2(g.xy) + 0.5f) / vec2(uFog.grid.xy) * 2.0f - 1.0f;
-    // The froxel's sample point: the middle of the part of its slice in front of the surface
-    // its centre pixel sees. A deep slice's centre can lie behind a wall, where the medium
-    // is not what the pixels in front of it look through (height fog there is denser or
-    // thinner): the lighting reads only the part up to each pixel's surface.
-    float z = 0.5f * (z0 + z1);
+    // The froxel's sample point: in the part of its slice in front of the surface its centre
+    // pixel sees (a deep slice's centre can lie behind a wall, where the medium is not what
+    // the pixels in front of it look through: height fog there is denser or thinner; the
+    // lighting reads only the part up to each pixel's surface). Its middle, or, with a
+    // history to blend into, a point shifted through it every frame (uFog.jitter), so that
+    // the frames together average it.
     vec2 depthSize = vec2(textureSize(uViewDepth, 0));
     float centreSurface = texelFetch(uViewDepth, clamp(ivec2((ndc * 0.5f + 0.5f) * depthSize),
                                                        ivec2(0), ivec2(depthSize) - 1), 0).r;
-    if (centreSurface > z0 && centreSurface < z1) z = 0.5f * (z0 + centreSurface);
-    vec3 posV = vec3(ndc * uFog.ndcToView.xy * z, -z);
+    float zEnd = centreSurface > z0 && centreSurface < z1 ? centreSurface : z1;
+    float z = mix(z0, zEnd, fract(0.5f + uFog.jitter.z));
+    vec2 sampleNdc = ndc + (2.0f * fract(0.5f + uFog.jitter.xy) - 1.0f) / vec2(uFog.grid.xy);
+    vec3 posV = vec3(sampleNdc * uFog.ndcToView.xy * z, -z);
     vec3 p = vec3(uFog.viewToWorld * vec4(posV, 1.0f));
     vec3 toEye = normalize(vec3(uFog.viewToWorld[3]) - p);
     float sigma = fogExtinction(uFog.medium.x, p.y, uFog.medium.w, uFog.slicing.z);
@@ -68,7 +71,8 @@ void main() {
             // a wall or a ceiling would otherwise carry the sunlit air beyond it into the room.
             float vis = 0.0f, count = 0.0f;
             for (int j = 0; j < 8; ++j) {
-                vec3 r = fract(vec3(0.5f) + float(j) * vec3(0.8191725f, 0.6710436f, 0.5497005f)) - 0.5f;
+                vec3 r = fract(vec3(0.5f) + float(j) * vec3(0.8191725f, 0.6710436f, 0.5497005f) +
+                               uFog.jitter.xyz) - 0.5f;
                 float zj = mix(z0, z1, r.z + 0.5f);
                 vec2 nj = ndc + 2.0f * r.xy / vec2(uFog.grid.xy);
                 ivec2 t = clamp(ivec2((nj * 0.5f + 0.5f) * depthSize), ivec2(0), ivec2(depthSize) - 1);

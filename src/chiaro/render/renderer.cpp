@@ -75,14 +75,14 @@ struct Renderer::Impl {
         // Before any pass allocates (the AO and bloom passes own scratch textures): about 64
         // bytes per padded pixel, which the graph's exact sum (44 for the default passes
         // with GTAO) plus the passes' own targets stay under.
-        // The shadow atlas (32-bit depth) and the fog's two RGBA32F volumes count too.
+        // The shadow atlas (32-bit depth) and the fog's four RGBA32F volumes count too.
         double extra = 0;
         if (o.shadows.enabled && !lights.empty())
             extra += 4.0 * double(o.shadows.atlasSize) * double(o.shadows.atlasSize);
         if (o.fog.enabled()) {
             const double gx = o.fog.gridX > 0 ? o.fog.gridX : (size.paddedWidth() + 7) / 8;
             const double gy = o.fog.gridY > 0 ? o.fog.gridY : (size.paddedHeight() + 7) / 8;
-            extra += 2 * 16.0 * gx * gy * o.fog.gridZ;
+            extra += 4 * 16.0 * gx * gy * o.fog.gridZ; // medium, 2 histories, integrated
         }
         if (o.clouds.enabled()) // three RGBA32F targets at 1/downsample² of the pixels
             extra += 3 * 16.0 * size.paddedWidth() * size.paddedHeight() /

@@ -7,11 +7,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 
 namespace chiaro::render {
+
+namespace {
+// This frame's weight in the history: about the last 8 frames' samples averaged.
+constexpr float kTemporalWeight = 0.125f;
+} // namespace
 
 void FogSettings::validate() const {
     if (!(std::isfinite(density) && density >= 0 && density <= 100))
@@ -38,6 +44,7 @@ FogPass::FogPass(const FogSettings& settings, std::span<const Light> lights,
       m_environment(environment), m_ambient(ambient), m_sceneCentre(sceneCentre),
       m_sceneRadius(sceneRadius),
       m_inject(gpu::Program::compute(gpu::loadShader("passes/fog/fog_inject.comp"))),
+      m_temporal(gpu::Program::compute(gpu::loadShader("passes/fog/fog_temporal.comp"))),
       m_integrate(gpu::Program::compute(gpu::loadShader("passes/fog/fog_integrate.comp"))),
       m_block(sizeof(FogBlock)),
       m_lightsBuffer(std::max<std::size_t>(lights.size(), 1) * sizeof(glsl::FogLightGpu)),
@@ -55,6 +62,8 @@ void FogPass::allocate(int width, int height) {
     if (grid == m_grid) return;
     m_grid = grid;
     m_medium = gpu::Texture3D(GL_RGBA32F, grid.x, grid.y, grid.z);
+    for (gpu::Texture3D& h : m_history) h = gpu::Texture3D(GL_RGBA32F, grid.x, grid.y, grid.z);
+    m_hasHistory = false;
     m_integrated = gpu::Texture3D(GL_RGBA32F, grid.x, grid.y, grid.z);
 }
 
@@ -97,6 +106,19 @@ void FogPass::run(const FrameContext& frame, int width, int height,
         ambient = glm::vec3(e0) * (0.28209479f / 3.14159265f);
     }
     p.ambient = glm::vec4(ambient, 0);
+    // Temporal: with a history, this frame's sample points shift through the froxels along
+    // the R3 sequence (Roberts 2018: 3-D low discrepancy); without one, the middles.
+    const bool history = m_settings.temporal && m_hasHistory && !frame.cut;
+    const glm::mat4 worldToClip = frame.projection * frame.view;
+    if (history) {
+        const glm::dvec3 r3(0.8191725133961645, 0.6710436067037893, 0.5497004779019703);
+        p.jitter = glm::vec4(glm::vec3(glm::fract(r3 * double(frame.index))), 0);
+    }
+    p.previousWorldToClip = history ? m_previousWorldToClip : worldToClip;
+    p.temporal = glm::vec4(history ? 1.0f : 0.0f, kTemporalWeight, m_previousNear, m_previousFar);
+    m_previousWorldToClip = worldToClip;
+    m_previousNear = m_near;
+    m_previousFar = m_far;
     m_packed.clear();
     for (std::size_t i = 0; i < m_lights.size(); ++i) {
         const Light& l = m_lights[i];
@@ -135,7 +157,17 @@ void FogPass::run(const FrameContext& frame, int width, int height,
     glDispatchCompute(GLuint((m_grid.x + 3) / 4), GLuint((m_grid.y + 3) / 4),
                       GLuint((m_grid.z + 3) / 4));
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+    const int next = 1 - m_latest;
     glBindTextureUnit(0, m_medium.id());
+    glBindTextureUnit(1, m_history[m_latest].id());
+    glBindImageTexture(0, m_history[next].id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    glUseProgram(m_temporal.id());
+    glDispatchCompute(GLuint((m_grid.x + 3) / 4), GLuint((m_grid.y + 3) / 4),
+                      GLuint((m_grid.z + 3) / 4));
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+    m_latest = next;
+    m_hasHistory = true;
+    glBindTextureUnit(0, m_history[m_latest].id());
     glBindImageTexture(0, m_integrated.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     glUseProgram(m_integrate.id());
     glDispatchCompute(GLuint((m_grid.x + 7) / 8), GLuint((m_grid.y + 7) / 8), 1);

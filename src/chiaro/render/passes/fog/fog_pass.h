@@ -1,7 +1,9 @@
 #pragma once
 // Volumetric fog in a froxel grid, in physical units (common/fog.glsl: the formulas). Two
 // compute steps per frame: each froxel's medium and in-scattered light (the scene's lights
-// through the shadow atlas, the sky's ambient), then every column integrated front to back.
+// through the shadow atlas, the sky's ambient), blended into the reprojected history of the
+// previous frames (their sample points shifted through the froxels), then every column
+// integrated front to back.
 // The lighting pass applies the result to surfaces and the background: L·T + L_scattered,
 // in cd/m² before exposure.
 #include "chiaro/core/glsl.h"
@@ -37,6 +39,10 @@ struct FogSettings {
     /// scene's bounding sphere (at most the frame's far plane).
     float near = 0.5f, far = 0;
     bool shadows = true; ///< in-scattered light through the shadow maps (light shafts)
+    /// Temporal reprojection: each frame's froxel samples shifted through the froxel and
+    /// blended (1/8) into the previous frames' at the same world point; a still's first frame
+    /// (and a cut) samples the middles alone.
+    bool temporal = true;
     bool enabled() const { return density > 0; }
     bool operator==(const FogSettings&) const = default;
     /// Throws ParameterError: a negative or non-finite density, albedo outside 0..1, |g| >= 1,
@@ -88,10 +94,14 @@ class FogPass final : public RenderPass {
     const EnvironmentPass* m_environment;
     glm::vec3 m_ambient, m_sceneCentre;
     float m_sceneRadius;
-    gpu::Program m_inject, m_integrate;
+    gpu::Program m_inject, m_temporal, m_integrate;
     gpu::Buffer m_block, m_lightsBuffer, m_dummy;
     std::vector<glsl::FogLightGpu> m_packed;
-    gpu::Texture3D m_medium, m_integrated;
+    gpu::Texture3D m_medium, m_history[2], m_integrated;
+    int m_latest = 0;
+    bool m_hasHistory = false;
+    glm::mat4 m_previousWorldToClip{1.0f};
+    float m_previousNear = 0.5f, m_previousFar = 100.0f;
     glm::ivec3 m_grid{0};
     ResourceId m_viewDepth;
     float m_near = 0.5f, m_far = 100.0f;

@@ -237,6 +237,78 @@ TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
     }
 }
 
+// Temporal reprojection: with a history, each frame samples its froxels at points shifted
+// through them, so a froxel's extinction becomes its slice's mean along the ray rather than
+// its middle's. Height fog on 8 slices comes 5 times closer to its closed form after 32
+// still frames; a camera that rises 8 m through the fog meanwhile ends no worse than a first
+// frame there (the history is looked up where each froxel was: reusing each froxel's own
+// texel instead, a mutation, ends 5 times worse); without temporal, every frame is the first.
+TEST(Fog, TemporalReprojectionAveragesTheFroxelsAndFollowsTheCamera) {
+    gpu::EglContext context;
+    const float le = 1000, d = 30, sigma = 0.5f, k = 0.15f, y0 = -30;
+    RenderScene scene = wallScene(le, d);
+    scene.camera->target = {0, 0.7f, -1};
+    scene.camera->fovYDegrees = 60;
+    FogSettings fog;
+    fog.density = sigma;
+    fog.albedo = 0;
+    fog.heightY0 = y0;
+    fog.heightFalloff = k;
+    fog.gridX = 64;
+    fog.gridY = 36;
+    fog.gridZ = 8;
+    fog.far = 60;
+    const auto rmse = [&](const Image& hdr, const Camera& c) {
+        double se = 0;
+        int n = 0;
+        for (int y = 0; y < hdr.height(); ++y)
+            for (int x = 0; x < hdr.width(); x += 3) {
+                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+                const float D = (d + r.origin.z) / -r.direction.z;
+                const float uy = r.direction.y;
+                const float tau = sigma * std::exp(-k * (r.origin.y - y0)) *
+                                  (1 - std::exp(-k * uy * D)) / (k * uy);
+                const double e = luminance(hdr.rgb(x, y)) / (le * std::exp(-tau)) - 1;
+                se += e * e;
+                ++n;
+            }
+        return std::sqrt(se / n);
+    };
+    const RenderOptions o = fogOptions(fog);
+    Camera c = *scene.camera;
+    c.width = o.width;
+    c.height = o.height;
+    Renderer still(scene, o);
+    still.render(c, 0, true);
+    const double first = rmse(still.readHdr(), c);
+    for (int f = 0; f < 32; ++f) still.render(c, 1.0f / 30, false);
+    const double later = rmse(still.readHdr(), c);
+    Renderer moving(scene, o);
+    Camera m = c;
+    moving.render(m, 0, true);
+    for (int f = 0; f < 32; ++f) {
+        m.eye.y += 0.25f; // 8 m up through the fog's gradient in all
+        m.target.y += 0.25f;
+        moving.render(m, 1.0f / 30, false);
+    }
+    const double followed = rmse(moving.readHdr(), m);
+    Renderer fresh(scene, o);
+    fresh.render(m, 0, true);
+    const double freshFirst = rmse(fresh.readHdr(), m);
+    context.check("fog frames");
+    std::cout << "8 slices: relative RMSE " << first << " (first frame), " << later
+              << " (32 still frames); risen 8 m: " << followed << " (32 frames), " << freshFirst
+              << " (a first frame there)\n";
+    EXPECT_LT(later, 0.6 * first);
+    EXPECT_LT(followed, freshFirst);
+    FogSettings off = fog;
+    off.temporal = false;
+    Renderer plain(scene, fogOptions(off));
+    plain.render(c, 0, true);
+    for (int f = 0; f < 3; ++f) plain.render(c, 1.0f / 30, false);
+    EXPECT_NEAR(rmse(plain.readHdr(), c), first, 1e-6) << "without temporal: the middles";
+}
+
 TEST(Fog, BadSettingsAreRefused) {
     FogSettings f;
     f.density = -1;

@@ -121,6 +121,8 @@ TEST(ShadowMask, BlocksAndBuffersMatchTheirCppMirrors) {
     CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", slicing);
     CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", ndcToView);
     CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", ambient);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", previousWorldToClip);
+    CHIARO_EXPECT_MEMBER(fog.injectProgram(), FogBlock, "uFog.", jitter);
 #undef CHIARO_EXPECT_MEMBER
     const gpu::Program& p = mask.program();
     EXPECT_EQ(bufferVariable(p, "views[0].worldToClip", GL_TOP_LEVEL_ARRAY_STRIDE),
