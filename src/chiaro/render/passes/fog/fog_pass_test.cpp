@@ -232,8 +232,12 @@ TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
         previous = rmse;
         // Each froxel samples the part of its slice in front of the wall (fog_inject.comp):
         // with the slice's centre instead, 8 slices were 0.41 off and 128 slices 0.004.
-        if (slices == 8) EXPECT_LT(rmse, 0.15);
-        if (slices == 128) EXPECT_LT(rmse, 0.002);
+        if (slices == 8) {
+            EXPECT_LT(rmse, 0.15);
+        }
+        if (slices == 128) {
+            EXPECT_LT(rmse, 0.002);
+        }
     }
 }
 
