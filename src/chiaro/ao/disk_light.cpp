@@ -170,8 +170,7 @@ std::vector<glm::vec3> directIrradiance(const EmbreeScene& scene, std::span<cons
             const LightRay ray = lightRayAt(l, p[i]);
             const float E = ray.illuminance * std::max(glm::dot(nrm, ray.toLight), 0.0f);
             if (!(E > 0.0f) || occluded(scene, origin, ray)) continue;
-            const float lum = luminance(l.colour);
-            out[i] += E * (lum > 0.0f ? l.colour / lum : glm::vec3(0.0f));
+            out[i] += E * l.unitColour();
         }
     });
     return out;

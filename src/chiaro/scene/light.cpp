@@ -1,5 +1,6 @@
 #include "chiaro/scene/light.h"
 
+#include "chiaro/core/color.h"
 #include "chiaro/core/error.h"
 
 #include <cmath>
@@ -7,6 +8,11 @@
 #include <glm/geometric.hpp>
 
 namespace chiaro {
+
+glm::vec3 Light::unitColour() const {
+    const float lum = luminance(colour);
+    return lum > 0.0f ? colour / lum : glm::vec3(0.0f);
+}
 
 void Light::validate(const std::string& what) const {
     auto finite = [](glm::vec3 v) {

@@ -22,6 +22,9 @@ struct Light {
     /// Throws UsageError naming `what` for NaN/Inf or negative intensity, a zero colour or
     /// direction, negative range or cone angles out of order.
     void validate(const std::string& what) const;
+    /// `colour` scaled to luminance 1 (Rec. 709), as every pass uploads it: intensity then
+    /// carries the light's photometric quantity alone. Black for a colour of no luminance.
+    glm::vec3 unitColour() const;
 };
 
 inline constexpr EnumName<Light::Type> kLightTypeNames[] = {

@@ -205,10 +205,10 @@ void CloudPass::run(const FrameContext& frame, int width, int height,
     if (m_sun >= 0) {
         const Light& l = m_lights[std::size_t(m_sun)];
         const glm::vec3 d = glm::normalize(l.direction);
-        const float lum = luminance(l.colour);
-        sun = d.y < 0 && l.intensity > 0 && lum > 0; // above the horizon
+        const glm::vec3 E = l.unitColour() * l.intensity;
+        sun = d.y < 0 && luminance(E) > 0; // above the horizon, and shining
         p.sunDirection = glm::vec4(d, sun ? 1.0f : 0.0f);
-        p.sunIlluminance = glm::vec4(sun ? l.colour / lum * l.intensity : glm::vec3(0.0f), 0.0f);
+        p.sunIlluminance = glm::vec4(sun ? E : glm::vec3(0.0f), 0.0f);
     }
     p.shadowMap = glm::vec4(m_shadowCorner, m_shadowSide, m_shadowHeight);
     p.steps = glm::ivec4(s.steps, s.lightSteps, s.octaves, history ? 1 : s.firstFrameMarches);

@@ -8,6 +8,7 @@
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/passes/clouds/cloud_pass.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
@@ -52,13 +53,16 @@ struct Furnace {
 };
 
 RenderOptions cloudOptions(const CloudSettings& clouds, int w, int h) {
-    RenderOptions o;
-    o.width = w;
-    o.height = h;
-    o.bloom = false;
-    o.adaptation = false;
+    RenderOptions o = test_scenes::measuredFrame(w, h);
     o.clouds = clouds;
     return o;
+}
+
+// A pass outside a renderer, without lights (its noise and its program are what is tested).
+CloudPass standalonePass() {
+    CloudSettings settings;
+    settings.coverage = 0.5f;
+    return CloudPass(settings, {}, nullptr, glm::vec3(1), glm::vec3(1), glm::vec3(0), 10);
 }
 
 Furnace furnace(float albedo, float powder) {
@@ -251,10 +255,7 @@ TEST(Clouds, CloudShadowsMoveWithTheSun) {
 // equalised: each quarter of 0..1 holds a quarter of its texels.
 TEST(Clouds, TheNoiseTilesAndTheCoverageIsEqualised) {
     gpu::EglContext context;
-    CloudSettings settings;
-    settings.coverage = 0.5f;
-    const std::vector<Light> lights;
-    const CloudPass pass(settings, lights, nullptr, glm::vec3(1), glm::vec3(1), glm::vec3(0), 10);
+    const CloudPass pass = standalonePass();
     for (const gpu::Texture3D* volume : {&pass.baseNoise(), &pass.detailNoise()}) {
         const int n = volume->width();
         std::vector<std::uint8_t> v(std::size_t(n) * n * n * 4);
@@ -374,10 +375,7 @@ TEST(Clouds, TemporalReconstructionConverges) {
 // The march uploads the bytes of CloudBlock: every member's offset as the driver reports it.
 TEST(Clouds, TheBlockMatchesItsCppMirror) {
     gpu::EglContext context;
-    CloudSettings settings;
-    settings.coverage = 0.5f;
-    const std::vector<Light> lights;
-    const CloudPass pass(settings, lights, nullptr, glm::vec3(1), glm::vec3(1), glm::vec3(0), 10);
+    const CloudPass pass = standalonePass();
 #define CHIARO_EXPECT_MEMBER(member)                                                               \
     EXPECT_EQ(pass.marchProgram().blockMemberOffset("uClouds." #member),                           \
               int(offsetof(CloudBlock, params.member)))                                            \

@@ -122,7 +122,6 @@ void FogPass::run(const FrameContext& frame, int width, int height,
     m_packed.clear();
     for (std::size_t i = 0; i < m_lights.size(); ++i) {
         const Light& l = m_lights[i];
-        const float lum = luminance(l.colour);
         glsl::FogLightGpu g;
         const float type = l.type == Light::Type::Point  ? 0.0f
                            : l.type == Light::Type::Spot ? 1.0f
@@ -130,7 +129,7 @@ void FogPass::run(const FrameContext& frame, int width, int height,
         g.positionRange = glm::vec4(l.position, l.range);
         g.directionType = glm::vec4(
             l.type == Light::Type::Point ? glm::vec3(0, -1, 0) : glm::normalize(l.direction), type);
-        g.colorIntensity = glm::vec4(lum > 0 ? l.colour / lum : glm::vec3(0), l.intensity);
+        g.colorIntensity = glm::vec4(l.unitColour(), l.intensity);
         int shadow = -1;
         if (m_maps)
             for (std::size_t k = 0; k < m_maps->plan().lights.size(); ++k)

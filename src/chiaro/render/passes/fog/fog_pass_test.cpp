@@ -7,6 +7,7 @@
 #include "chiaro/gpu/context.h"
 #include "chiaro/render/passes/fog/fog_pass.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/render/test_scenes.h"
 #include "chiaro/scene/procedural.h"
 
 #include <cmath>
@@ -40,14 +41,55 @@ RenderScene wallScene(float le, float distance) {
 }
 
 RenderOptions fogOptions(const FogSettings& fog, int w = 64, int h = 36) {
-    RenderOptions o;
-    o.width = w;
-    o.height = h;
-    o.bloom = false;
-    o.adaptation = false;
+    RenderOptions o = test_scenes::measuredFrame(w, h);
     o.fog = fog;
     return o;
 }
+
+// Height fog seen looking a little down a wall's way, so that rays cross heights; every
+// ray stays above y0, where the closed form holds (the bottom one meets the wall at
+// y ≈ −25). One froxel per pixel across, so only the depth slicing is being refined.
+struct HeightFogCase {
+    float le = 1000, d = 30, sigma = 0.5f, k = 0.15f, y0 = -30;
+    RenderScene scene() const {
+        RenderScene s = wallScene(le, d);
+        s.camera->target = {0, 0.7f, -1};
+        s.camera->fovYDegrees = 60;
+        return s;
+    }
+    FogSettings fog(int slices) const {
+        FogSettings f;
+        f.density = sigma;
+        f.albedo = 0;
+        f.heightY0 = y0;
+        f.heightFalloff = k;
+        f.gridX = 64;
+        f.gridY = 36;
+        f.gridZ = slices;
+        f.far = 60;
+        return f;
+    }
+    // The frame's relative RMSE against the transmittance's closed form along each ray,
+    // τ = σ e^(−k (y_o − y0)) (1 − e^(−k u_y D)) / (k u_y), to the wall's face z = −d.
+    double rmse(const Image& hdr, const Camera& c) const {
+        double se = 0;
+        int n = 0;
+        for (int y = 0; y < hdr.height(); ++y)
+            for (int x = 0; x < hdr.width(); x += 3) {
+                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
+                const float D = (d + r.origin.z) / -r.direction.z;
+                const float uy = r.direction.y;
+                const float tau = std::abs(uy) < 1e-6f
+                                      ? sigma * std::exp(-k * (r.origin.y - y0)) * D
+                                      : sigma * std::exp(-k * (r.origin.y - y0)) *
+                                            (1 - std::exp(-k * uy * D)) / (k * uy);
+                const double e = luminance(hdr.rgb(x, y)) / (le * std::exp(-tau)) - 1;
+                se += e * e;
+                ++n;
+            }
+        return std::sqrt(se / n);
+    }
+};
 
 Image renderHdr(const RenderScene& scene, const RenderOptions& o) {
     Renderer r(scene, o);
@@ -189,44 +231,13 @@ TEST(Fog, ShadowedFogScattersNothingUnderARoof) {
 // (one froxel per pixel across, so only the depth slicing is being refined).
 TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
     gpu::EglContext context;
-    // Every ray stays above y0 (where the closed form holds): the bottom one meets the wall
-    // at y ≈ −25.
-    const float le = 1000, d = 30, sigma = 0.5f, k = 0.15f, y0 = -30;
-    RenderScene scene = wallScene(le, d);
-    scene.camera->target = {0, 0.7f, -1}; // looking a little down: rays cross heights
-    scene.camera->fovYDegrees = 60;
+    const HeightFogCase hf;
+    const RenderScene scene = hf.scene();
     double previous = 1e9;
     for (int slices : {8, 32, 128}) {
-        FogSettings fog;
-        fog.density = sigma;
-        fog.albedo = 0;
-        fog.heightY0 = y0;
-        fog.heightFalloff = k;
-        fog.gridX = 64;
-        fog.gridY = 36;
-        fog.gridZ = slices;
-        fog.far = 60;
-        const Image hdr = renderHdr(scene, fogOptions(fog));
+        const Image hdr = renderHdr(scene, fogOptions(hf.fog(slices)));
         context.check("fog frame");
-        const Camera c = *scene.camera;
-        double se = 0;
-        int n = 0;
-        for (int y = 0; y < hdr.height(); ++y)
-            for (int x = 0; x < hdr.width(); x += 3) {
-                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
-                // Where the ray meets the wall's face z = −d.
-                const float D = d / -r.direction.z;
-                const float uy = r.direction.y;
-                const float tau = std::abs(uy) < 1e-6f
-                                      ? sigma * std::exp(-k * (r.origin.y - y0)) * D
-                                      : sigma * std::exp(-k * (r.origin.y - y0)) *
-                                            (1 - std::exp(-k * uy * D)) / (k * uy);
-                const float expected = le * std::exp(-tau);
-                const double e = luminance(hdr.rgb(x, y)) / expected - 1;
-                se += e * e;
-                ++n;
-            }
-        const double rmse = std::sqrt(se / n);
+        const double rmse = hf.rmse(hdr, *scene.camera);
         std::cout << slices << " slices: relative RMSE " << rmse << "\n";
         EXPECT_LT(rmse, previous * 0.8) << slices;
         previous = rmse;
@@ -249,35 +260,10 @@ TEST(Fog, HeightFogConvergesToItsClosedFormWithFinerSlices) {
 // texel instead, a mutation, ends 5 times worse); without temporal, every frame is the first.
 TEST(Fog, TemporalReprojectionAveragesTheFroxelsAndFollowsTheCamera) {
     gpu::EglContext context;
-    const float le = 1000, d = 30, sigma = 0.5f, k = 0.15f, y0 = -30;
-    RenderScene scene = wallScene(le, d);
-    scene.camera->target = {0, 0.7f, -1};
-    scene.camera->fovYDegrees = 60;
-    FogSettings fog;
-    fog.density = sigma;
-    fog.albedo = 0;
-    fog.heightY0 = y0;
-    fog.heightFalloff = k;
-    fog.gridX = 64;
-    fog.gridY = 36;
-    fog.gridZ = 8;
-    fog.far = 60;
-    const auto rmse = [&](const Image& hdr, const Camera& c) {
-        double se = 0;
-        int n = 0;
-        for (int y = 0; y < hdr.height(); ++y)
-            for (int x = 0; x < hdr.width(); x += 3) {
-                const Ray r = c.primaryRay(float(x) + 0.5f, float(y) + 0.5f);
-                const float D = (d + r.origin.z) / -r.direction.z;
-                const float uy = r.direction.y;
-                const float tau = sigma * std::exp(-k * (r.origin.y - y0)) *
-                                  (1 - std::exp(-k * uy * D)) / (k * uy);
-                const double e = luminance(hdr.rgb(x, y)) / (le * std::exp(-tau)) - 1;
-                se += e * e;
-                ++n;
-            }
-        return std::sqrt(se / n);
-    };
+    const HeightFogCase hf;
+    const RenderScene scene = hf.scene();
+    const FogSettings fog = hf.fog(8);
+    const auto rmse = [&](const Image& hdr, const Camera& c) { return hf.rmse(hdr, c); };
     const RenderOptions o = fogOptions(fog);
     Camera c = *scene.camera;
     c.width = o.width;

@@ -117,8 +117,7 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
     for (std::size_t i = 0; i < lights.size(); ++i) {
         const Light& l = lights[i];
         l.validate(fmt::format("light {}", i));
-        const float lum = luminance(l.colour);
-        const glm::vec3 colour = lum > 0 ? l.colour / lum : glm::vec3(0.0f);
+        const glm::vec3 colour = l.unitColour();
         const float type = l.type == Light::Type::Point  ? 0.0f
                            : l.type == Light::Type::Spot ? 1.0f
                                                          : 2.0f;
