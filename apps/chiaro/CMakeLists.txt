@@ -2,8 +2,8 @@ add_executable(chiaro main.cpp cli_util.cpp batch_cli.cpp tonemap_options.cpp in
   operators_command.cpp tonemap_command.cpp compare_command.cpp ao_command.cpp ao_eval_command.cpp
   render_command.cpp render_setup.cpp ssao_options.cpp env_command.cpp view_command.cpp
   formats_command.cpp glare_command.cpp flip_command.cpp prt_command.cpp mesh_argument.cpp
-  ao_animate_command.cpp shadow_command.cpp)
-target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_metrics chiaro_hdr chiaro_ao chiaro_env chiaro_render chiaro_io
+  ao_animate_command.cpp shadow_command.cpp volume_command.cpp)
+target_link_libraries(chiaro PRIVATE chiaro_tonemap chiaro_metrics chiaro_hdr chiaro_ao chiaro_env chiaro_render chiaro_io chiaro_volume
   chiaro_viewer CLI11::CLI11)
 # Run from a build folder, the viewer's hot reload reads the source tree's shaders.
 target_compile_definitions(chiaro PRIVATE CHIARO_SOURCE_SHADERS="${PROJECT_SOURCE_DIR}/shaders"
@@ -12,7 +12,7 @@ install(TARGETS chiaro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CHIARO_BUILD_TESTS)
   add_executable(cli_test cli_test.cpp ao_cli_test.cpp output_cli_test.cpp env_cli_test.cpp
-    hdr_cli_test.cpp batch_cli_test.cpp object_ao_cli_test.cpp)
+    hdr_cli_test.cpp batch_cli_test.cpp object_ao_cli_test.cpp volume_cli_test.cpp)
   target_link_libraries(cli_test PRIVATE chiaro_io chiaro_hdr nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_test PRIVATE CHIARO_EXE="$<TARGET_FILE:chiaro>"
     CHIARO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

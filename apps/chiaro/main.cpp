@@ -18,6 +18,7 @@
 #include "shadow_command.h"
 #include "tonemap_command.h"
 #include "view_command.h"
+#include "volume_command.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
                  "reports luminance statistics, draws comparison sheets, bakes or renders "
                  "ray-traced ambient occlusion, renders scenes in cd/m² on the GPU, "
                  "prepares HDR environments and skies for image-based lighting, measures HDR "
-                 "texel encodings and adds the glare of the human eye."};
+                 "texel encodings, adds the glare of the human eye and extracts isosurfaces "
+                 "of scan and simulation volumes."};
     app.require_subcommand(1);
     app.fallthrough(); // global options (-q) also after the subcommand
     // The version, and which SIMD kernels this CPU runs (core/simd.h): what a bug report needs.
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
     commands.push_back(std::make_unique<cli::ShadowCommand>(app));
     commands.push_back(std::make_unique<cli::EnvCommand>(app));
     commands.push_back(std::make_unique<cli::ViewCommand>(app));
+    commands.push_back(std::make_unique<cli::VolumeCommand>(app));
 
     try {
         app.parse(argc, argv);

@@ -110,6 +110,13 @@ add_library(chiaro_ao STATIC ao/embree.cpp ao/raytraced.cpp ao/texel_bake.cpp ao
   ao/disks.cpp ao/prt.cpp ao/hemicube.cpp ao/disk_light.cpp)
 target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 
+# Volumes (scan and simulation data): the readers (NRRD, raw + JSON sidecar), statistics,
+# isosurfaces by Flying Edges.
+add_library(chiaro_volume STATIC volume/volume.cpp volume/volume_io.cpp volume/cube_cases.cpp
+  volume/isosurface.cpp volume/phantom.cpp)
+target_link_libraries(chiaro_volume PUBLIC chiaro_core chiaro_scene
+  PRIVATE chiaro_io ZLIB::ZLIB nlohmann_json::nlohmann_json)
+
 # GPU: shaders under shaders/ are embedded into the library at build time.
 file(GLOB_RECURSE chiaro_shader_files RELATIVE ${PROJECT_SOURCE_DIR}/shaders CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.comp
@@ -157,7 +164,7 @@ target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_hdr 
 # chiaro::scene, chiaro::ao, chiaro::gpu, chiaro::gpu_window and chiaro::render (the same names
 # work inside this tree). Static libraries: their private dependencies are linked by the
 # consumer, so chiaroConfig.cmake finds them too.
-set(chiaro_modules core io tonemap metrics hdr scene env ao gpu gpu_window render tinygltf)
+set(chiaro_modules core io tonemap metrics hdr scene env ao volume gpu gpu_window render tinygltf)
 foreach(module ${chiaro_modules})
   set_target_properties(chiaro_${module} PROPERTIES EXPORT_NAME ${module})
   add_library(chiaro::${module} ALIAS chiaro_${module})
@@ -237,6 +244,8 @@ if(CHIARO_BUILD_TESTS)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+  chiaro_module_tests(volume volume/volume_io_test.cpp volume/isosurface_test.cpp)
+  target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
   chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp env/sh_test.cpp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/disks_test.cpp ao/prt_test.cpp ao/disk_light_test.cpp

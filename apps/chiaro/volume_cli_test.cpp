@@ -1,0 +1,90 @@
+// `chiaro volume`: info, iso and phantom end to end, and bad input refused in one line
+// with nothing written.
+#include "cli_test_util.h"
+
+#include <nlohmann/json.hpp>
+
+using namespace chiaro::clitest;
+using json = nlohmann::json;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+    const fs::path d = fs::path(CHIARO_TEST_TMP) / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+} // namespace
+
+TEST(VolumeCli, PhantomInfoAndIsoWithAo) {
+    const fs::path dir = freshDir("volume_cli");
+    const fs::path head = dir / "head.nrrd";
+    ASSERT_EQ(runChiaro(fmt::format("volume phantom --size 48 -o {}", q(head)), dir).code, 0);
+    CliRun r = runChiaro(fmt::format("volume info --json {}", q(head)), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json info = json::parse(r.out);
+    EXPECT_EQ(info["sizes"], json::array({48, 48, 48}));
+    EXPECT_EQ(info["units"], "mm");
+    EXPECT_DOUBLE_EQ(info["transform"]["spacing"][0].get<double>(), 5.0); // 240 mm / 48
+    EXPECT_EQ(info["values"]["min"], -1024.0);                            // air, clamped as int16
+    EXPECT_GT(info["values"]["max"].get<double>(), 1000.0);               // bone
+    r = runChiaro(fmt::format("volume info {}", q(head)), dir);
+    EXPECT_NE(r.out.find("48 × 48 × 48 samples of int16"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("spacing 5 × 5 × 5 mm"), std::string::npos) << r.out;
+
+    const fs::path ply = dir / "bone.ply", stats = dir / "bone.json";
+    r = runChiaro(fmt::format("volume iso {} --value 300 --ao 16 -o {} --stats-json {}", q(head),
+                              q(ply), q(stats)),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json s = json::parse(slurp(stats));
+    EXPECT_GT(s["triangles"].get<int>(), 1000);
+    EXPECT_GT(s["ao"]["mean"].get<double>(), 0.3);
+    EXPECT_LT(s["ao"]["mean"].get<double>(), 1.0);
+    const std::string plyText = slurp(ply);
+    EXPECT_NE(plyText.find("property float ao"), std::string::npos);
+    EXPECT_NE(plyText.find(fmt::format("element face {}", s["triangles"].get<int>())),
+              std::string::npos);
+    // A percentile as the value.
+    r = runChiaro(fmt::format("volume iso {} --value p99 -o {} -f", q(head), q(dir / "p99.glb")),
+                  dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(VolumeCli, BadInputIsOneLineAndWritesNothing) {
+    const fs::path dir = freshDir("volume_cli_bad");
+    const fs::path head = dir / "head.nrrd";
+    ASSERT_EQ(runChiaro(fmt::format("volume phantom --size 24 --raw -o {}", q(head)), dir).code, 0);
+    // A truncated file: the data cut in half.
+    const std::string bytes = slurp(head);
+    const fs::path cut = dir / "cut.nrrd";
+    {
+        std::ofstream f(cut, std::ios::binary);
+        f.write(bytes.data(), std::streamsize(bytes.size() / 2));
+    }
+    const fs::path out = dir / "out.ply";
+    expectFailure(fmt::format("volume iso {} --value 300 -o {}", q(cut), q(out)), dir, 2,
+                  cut.string(), "data is");
+    expectFailure(fmt::format("volume info {}", q(cut)), dir, 2, cut.string(), "data is");
+    expectFailure(fmt::format("volume iso {} --value 300 -o {}", q(dir / "none.nrrd"), q(out)), dir,
+                  2, "none.nrrd", "no such file");
+    expectFailure(fmt::format("volume iso {} --value 9000 -o {}", q(head), q(out)), dir, 1,
+                  "--value", "no isosurface");
+    expectFailure(fmt::format("volume iso {} --value nan -o {}", q(head), q(out)), dir, 1,
+                  "--value");
+    expectFailure(fmt::format("volume iso {} --value p42 -o {}", q(head), q(out)), dir, 1,
+                  "--value");
+    expectFailure(fmt::format("volume iso {} --value 300 -o {}", q(head), q(dir / "x.obj")), dir, 1,
+                  "x.obj", ".ply, .gltf or .glb");
+    expectFailure(fmt::format("volume iso {} --value 300 --topology mc33 -o {}", q(head), q(out)),
+                  dir, 1, "--topology");
+    expectFailure(
+        fmt::format("volume iso {} --value 300 -o {} --stats-json {}", q(head), q(out), q(head)),
+        dir, 1, "head.nrrd", "would overwrite the input");
+    expectFailure(fmt::format("volume phantom --size 8 -o {}", q(dir / "p.nrrd")), dir, 1,
+                  "--size");
+    // The input is untouched by all of that.
+    EXPECT_EQ(slurp(head), bytes);
+}

@@ -1,0 +1,28 @@
+#pragma once
+// A CT-like head phantom, made here (no scan is bundled): the demo's, the benchmark's and
+// the command-line tests' volume. Hounsfield units over a 240 mm field of view (LPS: x to
+// the patient's left, y posterior, z superior), as a CT scanner writes them: air −1000,
+// fat −90, soft tissue 40, brain 30–40, cerebrospinal fluid 8, cancellous bone ~400,
+// cortical bone ~1200. The shapes (skin, a skull with eye sockets, nasal cavity and foramen
+// magnum, the jaw and teeth, the brain and its ventricles, the sinuses, seven vertebrae)
+// are smooth implicit solids, anti-aliased over one voxel as a scanner's partial-volume
+// effect blurs them, plus low-frequency texture and white noise of `noise` HU.
+#include "chiaro/volume/volume.h"
+
+#include <cstdint>
+
+namespace chiaro {
+
+struct PhantomParams {
+    int size = 192;         ///< samples along each axis (16..1024)
+    float noise = 12.0f;    ///< standard deviation of the scanner's noise, HU (0..200)
+    std::uint32_t seed = 1; ///< of the noise
+
+    /// Throws ParameterError ("size", "noise").
+    void validate() const;
+};
+
+/// The phantom, sampled at `size`³ (float samples, stored type int16, units mm).
+Volume makeHeadPhantom(const PhantomParams& params = {});
+
+} // namespace chiaro
