@@ -14,3 +14,7 @@ target_link_libraries(overlay_bench PRIVATE chiaro_gpu chiaro_imgui_gl)
 # HDR texel encodings at 4K against memcpy of their bytes.
 add_executable(hdr_bench hdr_bench.cpp)
 target_link_libraries(hdr_bench PRIVATE chiaro_hdr benchmark::benchmark TBB::tbb)
+
+# Flying Edges and the NRRD reader against memcpy and zlib (bench/volume.sh: next to VTK).
+add_executable(volume_bench volume_bench.cpp)
+target_link_libraries(volume_bench PRIVATE chiaro_volume ZLIB::ZLIB nlohmann_json::nlohmann_json TBB::tbb)

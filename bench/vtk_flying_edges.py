@@ -64,6 +64,7 @@ def main():
     if a.threads:
         vtk.vtkSMPTools.Initialize(a.threads)
     times = []
+    out = None
     for _ in range(max(1, a.repeats)):
         f = vtk.vtkFlyingEdges3D()
         f.SetInputData(image)
@@ -72,8 +73,12 @@ def main():
         f.ComputeScalarsOff()
         t = time.perf_counter()
         f.Update()
+        # The previous output is released here, after the clock. Released before Update
+        # (with its filter), this VM's page faults on the memory glibc then hands back cost
+        # VTK 4x (135 ms instead of 33 at 256^3): best-of-N should be the warm case, as it
+        # is for chiaro's in-process repeats.
+        out = f.GetOutput()
         times.append((time.perf_counter() - t) * 1000)
-    out = f.GetOutput()
     mass = vtk.vtkMassProperties()
     mass.SetInputData(out)
     mass.Update()

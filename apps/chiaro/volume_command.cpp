@@ -241,8 +241,9 @@ int runPhantom(const VolumeCommand::Options& o, const Logger& log) {
     const Volume v = makeHeadPhantom(o.phantomParams);
     files.write(temp, [&](const fs::path& t) { writeNrrd(t, v, !o.raw); });
     files.commit();
-    log.info("volume phantom: {}³ samples of a CT head (HU, {:.3g} mm voxels) in {:.1f} s",
-             v.size.x, v.toWorld.spacing().x, seconds(t0));
+    log.info("volume phantom: {}³ samples of a {} (HU, {:.3g} mm voxels) in {:.1f} s", v.size.x,
+             o.phantomParams.kind == PhantomKind::Head ? "CT head" : "gyroid",
+             v.toWorld.spacing().x, seconds(t0));
     return 0;
 }
 
@@ -302,6 +303,8 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         "phantom", "Writes a CT-like head phantom in Hounsfield units (skin, skull, brain, jaw, "
                    "spine; partial volume and scanner noise) as NRRD: test data made here");
     o.phantom->add_option("-o,--output", o.output, "NRRD file to write")->required();
+    addChoice<PhantomKind>(o.phantom, "--kind", o.phantomParams.kind, kPhantomKindNames,
+                           "head (the CT head) or gyroid (a dense test field for benchmarks)");
     o.phantom
         ->add_option("--size", o.phantomParams.size,
                      "Samples along each axis (16..1024) "

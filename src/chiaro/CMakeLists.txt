@@ -113,7 +113,7 @@ target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 # Volumes (scan and simulation data): the readers (NRRD, raw + JSON sidecar), statistics,
 # isosurfaces by Flying Edges.
 add_library(chiaro_volume STATIC volume/volume.cpp volume/volume_io.cpp volume/cube_cases.cpp
-  volume/isosurface.cpp volume/phantom.cpp)
+  volume/isosurface.cpp volume/isosurface_popcnt.cpp volume/phantom.cpp)
 target_link_libraries(chiaro_volume PUBLIC chiaro_core chiaro_scene
   PRIVATE chiaro_io ZLIB::ZLIB nlohmann_json::nlohmann_json)
 

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
+#include <new>
+#include <utility>
 
 namespace chiaro {
 
@@ -32,5 +34,30 @@ template <class T>
 LargeBuffer<T> allocateLarge(std::size_t count) {
     return LargeBuffer<T>(static_cast<T*>(allocateLargeBytes(count * sizeof(T))));
 }
+
+/// A std::allocator for big vectors of trivial samples (a volume's): the memory of
+/// allocateLargeBytes (huge pages from 4 MiB), and elements default-initialised, so that
+/// resize(n) leaves them for their writer instead of zeroing them first.
+template <class T>
+struct LargeAllocator {
+    using value_type = T;
+    LargeAllocator() = default;
+    template <class U>
+    LargeAllocator(const LargeAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocateLargeBytes(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { freeLargeBytes(p); }
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U; // default-initialised: no zeroing
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+    template <class U>
+    bool operator==(const LargeAllocator<U>&) const noexcept {
+        return true;
+    }
+};
 
 } // namespace chiaro

@@ -112,6 +112,7 @@ CubeCase buildCase(unsigned config, unsigned joinMask) {
             c.centreEdges[c.centreCount++] = members;
         }
         for (const auto& t : triangles) c.triangles[c.triangleCount++] = t;
+        for (const int e : loop) c.edges |= std::uint16_t(1u << e);
     }
     return c;
 }
@@ -146,6 +147,10 @@ const CubeCase& cubeCase(unsigned config, unsigned joinMask) {
 
 unsigned ambiguousFaces(unsigned config) {
     return table().ambiguous[config & 255];
+}
+
+CubeCaseTable cubeCaseTable() {
+    return {table().cases.data(), table().ambiguous.data()};
 }
 
 } // namespace chiaro

@@ -42,6 +42,7 @@ struct CubeCase {
     /// then have four triangles. Only with joined faces (the asymptotic decider).
     std::uint8_t centreCount = 0;
     std::array<std::uint16_t, 2> centreEdges{};
+    std::uint16_t edges = 0; ///< the edges the triangles use (bit e for edge e)
 };
 
 /// The cube's faces in the order of `joinMask` bits: −x, +x, −y, +y, −z, +z; each face's
@@ -61,6 +62,13 @@ const CubeCase& cubeCase(unsigned config, unsigned joinMask = 0);
 
 /// The faces of `config` that are ambiguous, as a mask of bits in kCubeFaces' order.
 unsigned ambiguousFaces(unsigned config);
+
+/// The whole table, for inner loops: cases[config · 64 + joinMask], ambiguous[config].
+struct CubeCaseTable {
+    const CubeCase* cases;
+    const std::uint8_t* ambiguous;
+};
+CubeCaseTable cubeCaseTable();
 
 /// The asymptotic decider on a face whose corner values, minus the iso value, are
 /// a, b, c, d in cyclic order with a, c on one diagonal: true when the face's inside

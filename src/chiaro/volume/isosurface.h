@@ -11,7 +11,11 @@
 //   3. prefix sums of those counts: every row's first vertex and first triangle;
 //   4. the vertices (interpolated on their edges, normals from the interpolated central-
 //      difference gradient) and the triangles written straight to their places.
-// Rows run in parallel (oneTBB); the output is the same on any number of threads.
+// Rows run in parallel (oneTBB); the output is the same on any number of threads. Unlike
+// VTK's implementation (which keeps a byte per x-edge and trims each row to its crossings),
+// the classification is kept as bit masks, 64 samples a word, so that counting a row's
+// crossings, finding the cubes a row of cubes crosses and a vertex's index on its line are a
+// few word operations and popcounts (flying_edges_passes.h).
 //
 // The surface is in world coordinates (the volume's voxel-to-world map), wound counter-
 // clockwise seen from outside: "inside" is value ≥ `value` (bone in a CT), and the normals
@@ -52,6 +56,10 @@ struct IsosurfaceStats {
         0;              ///< faces of crossed cubes that were ambiguous (counted twice when inside)
     double area = 0;    ///< world units²
     double seconds = 0; ///< the four passes
+    /// The passes' shares of `seconds`: classification (1), counts (2), the prefix sums and
+    /// the output's allocation (3), vertices and triangles (4).
+    double classifySeconds = 0, countSeconds = 0, allocateSeconds = 0, verticesSeconds = 0,
+           trianglesSeconds = 0;
 };
 
 /// The isosurface of `volume` at `params.value`. An empty mesh when the value is outside

@@ -7,6 +7,8 @@
 //
 // Samples are converted to float32 on reading: 4 bytes a voxel (512 MiB for 512³), exact
 // for every 8- and 16-bit type, and the precision the GPU's 3-D textures filter in.
+#include "chiaro/core/large_buffer.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <glm/mat3x3.hpp>
@@ -37,8 +39,10 @@ struct VoxelToWorld {
 };
 
 struct Volume {
-    glm::ivec3 size{0};                        ///< samples along x, y, z
-    std::vector<float> values;                 ///< size.x · size.y · size.z samples, x fastest
+    glm::ivec3 size{0}; ///< samples along x, y, z
+    /// size.x · size.y · size.z samples, x fastest. Huge pages, and resize() does not zero
+    /// (core/large_buffer.h): a 512³ volume's first touch costs 50 ms, not a second.
+    std::vector<float, LargeAllocator<float>> values;
     VoxelType storedType = VoxelType::Float32; ///< the type in the file
     VoxelToWorld toWorld;
     std::string space; ///< NRRD's `space` ("left-posterior-superior", …); may be empty

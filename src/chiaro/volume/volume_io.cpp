@@ -8,14 +8,18 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <zlib.h>
 
 namespace fs = std::filesystem;
@@ -31,6 +35,8 @@ constexpr std::uint64_t kMaxVoxels = std::uint64_t(1) << 32;
 constexpr std::uint64_t kMaxHeaderBytes = 1 << 20;
 
 enum class Encoding { Raw, Gzip, Ascii, Hex };
+
+using VolumeSamples = decltype(Volume::values);
 
 /// What a header says about the samples: shared by NRRD and the JSON sidecar.
 struct SampleLayout {
@@ -212,6 +218,79 @@ void inflateExactly(const std::string& name, std::span<const unsigned char> in,
                                         out.size()));
 }
 
+/// Inflates the gzip samples of `l` into floats: float32 in the host's byte order straight
+/// into `out`, every other type a slice at a time through a small buffer converted as it
+/// fills (no second copy of the whole volume: memory and page faults are what a reader
+/// spends beside zlib).
+void inflateSamples(const std::string& name, std::span<const unsigned char> in,
+                    const SampleLayout& l, float* out) {
+    const bool swap = l.bigEndian != (std::endian::native == std::endian::big);
+    if (l.type == VoxelType::Float32 && !swap) {
+        inflateExactly(name, in, {reinterpret_cast<unsigned char*>(out), l.bytes()}, l);
+        return;
+    }
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw IoError(name, "zlib cannot start");
+    struct End {
+        z_stream& z;
+        ~End() { inflateEnd(&z); }
+    } end{z};
+    const std::size_t sampleBytes = voxelBytes(l.type);
+    const std::size_t chunkSamples = (std::size_t(1) << 18);
+    std::vector<unsigned char> chunk(chunkSamples * sampleBytes);
+    std::size_t inPos = 0, done = 0; // samples converted
+    const std::size_t total = l.count();
+    int rc = Z_OK;
+    SampleLayout part = l;
+    while (true) {
+        const std::size_t want = std::min(chunkSamples, total - done) * sampleBytes;
+        std::size_t got = 0;
+        while (got < want && rc != Z_STREAM_END) {
+            const std::size_t inChunk = std::min<std::size_t>(in.size() - inPos, 1u << 30);
+            z.next_in = const_cast<unsigned char*>(in.data() + inPos);
+            z.avail_in = uInt(inChunk);
+            z.next_out = chunk.data() + got;
+            z.avail_out = uInt(want - got);
+            rc = inflate(&z, Z_NO_FLUSH);
+            inPos += inChunk - z.avail_in;
+            got = want - z.avail_out;
+            if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT)
+                throw IoError(name, fmt::format("gzip data is corrupt after {} bytes ({})",
+                                                done * sampleBytes + got,
+                                                z.msg ? z.msg : "zlib data error"));
+            if (rc == Z_MEM_ERROR) throw IoError(name, "out of memory inflating the gzip data");
+            if (rc == Z_BUF_ERROR && inPos == in.size())
+                throw IoError(name, fmt::format("gzip stream cut short after {} of {} bytes ({})",
+                                                done * sampleBytes + got, l.bytes(), describe(l)));
+        }
+        if (got < want)
+            throw IoError(name, fmt::format("gzip data holds {} bytes, {} need {}",
+                                            done * sampleBytes + got, describe(l), l.bytes()));
+        part.size = glm::ivec3(int(want / sampleBytes), 1, 1);
+        convertSamples(chunk.data(), part, out + done);
+        done += want / sampleBytes;
+        if (done == total) break;
+    }
+    if (rc != Z_STREAM_END) {
+        // All the samples are in: the stream must end here.
+        unsigned char spare;
+        z.next_in = const_cast<unsigned char*>(in.data() + inPos);
+        z.avail_in = uInt(std::min<std::size_t>(in.size() - inPos, 1u << 30));
+        z.next_out = &spare;
+        z.avail_out = 1;
+        rc = inflate(&z, Z_NO_FLUSH);
+        if (z.avail_out == 0)
+            throw IoError(name, fmt::format("gzip data holds more than the {} bytes of {}",
+                                            l.bytes(), describe(l)));
+        if (rc != Z_STREAM_END && rc != Z_OK && rc != Z_BUF_ERROR)
+            throw IoError(name, fmt::format("gzip data is corrupt after {} bytes ({})", l.bytes(),
+                                            z.msg ? z.msg : "zlib data error"));
+        if (rc != Z_STREAM_END)
+            throw IoError(name, fmt::format("gzip stream cut short after {} of {} bytes ({})",
+                                            l.bytes(), l.bytes(), describe(l)));
+    }
+}
+
 /// Text samples (NRRD's ascii encoding): numbers separated by white space (or commas).
 void parseAscii(const std::string& name, std::string_view text, const SampleLayout& l, float* out) {
     const std::size_t n = l.count();
@@ -271,8 +350,8 @@ std::vector<unsigned char> parseHex(const std::string& name, std::string_view te
 
 /// The samples of `l` from `data` (the whole data file, or what follows an attached
 /// header), after the byte and line skips.
-std::vector<float> decodeSamples(const std::string& name, std::span<const unsigned char> data,
-                                 const SampleLayout& l) {
+VolumeSamples decodeSamples(const std::string& name, std::span<const unsigned char> data,
+                            const SampleLayout& l) {
     std::size_t start = 0;
     for (long long line = 0; line < l.lineSkip; ++line) {
         const auto* nl = static_cast<const unsigned char*>(
@@ -296,7 +375,7 @@ std::vector<float> decodeSamples(const std::string& name, std::span<const unsign
         start += std::size_t(l.byteSkip);
     }
     const auto payload = data.subspan(start);
-    std::vector<float> values(l.count());
+    VolumeSamples values(l.count());
     switch (l.encoding) {
     case Encoding::Raw:
         if (payload.size() != l.bytes())
@@ -304,12 +383,9 @@ std::vector<float> decodeSamples(const std::string& name, std::span<const unsign
                                             describe(l), l.bytes()));
         convertSamples(payload.data(), l, values.data());
         break;
-    case Encoding::Gzip: {
-        std::vector<unsigned char> bytes(l.bytes());
-        inflateExactly(name, payload, bytes, l);
-        convertSamples(bytes.data(), l, values.data());
+    case Encoding::Gzip:
+        inflateSamples(name, payload, l, values.data());
         break;
-    }
     case Encoding::Ascii:
         parseAscii(name,
                    std::string_view(reinterpret_cast<const char*>(payload.data()), payload.size()),
@@ -332,9 +408,34 @@ std::uint64_t maxDataBytes(const SampleLayout& l) {
     return std::uint64_t(l.bytes()) * 64 + (1u << 20) + std::uint64_t(std::max(0LL, l.byteSkip));
 }
 
-std::vector<unsigned char> readData(const fs::path& path, const SampleLayout& l) {
-    return readInputFile(path, maxDataBytes(l));
-}
+/// A file mapped read-only: the reader inflates or converts straight from the page cache,
+/// with no copy of a file that can be gigabytes (and no page faults on a fresh buffer).
+class MappedFile {
+  public:
+    MappedFile(const fs::path& path, std::uint64_t maxBytes) {
+        const std::uint64_t size = checkInputFile(path);
+        if (size > maxBytes)
+            throw IoError(path.string(), fmt::format("is {} bytes, past the {} its header allows",
+                                                     size, maxBytes));
+        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) throw IoError(path.string(), std::strerror(errno));
+        void* p = ::mmap(nullptr, std::size_t(size), PROT_READ, MAP_PRIVATE, fd, 0);
+        const int err = errno;
+        ::close(fd);
+        if (p == MAP_FAILED) throw IoError(path.string(), std::strerror(err));
+        ::madvise(p, std::size_t(size), MADV_SEQUENTIAL);
+        m_data = static_cast<const unsigned char*>(p);
+        m_size = std::size_t(size);
+    }
+    ~MappedFile() { ::munmap(const_cast<unsigned char*>(m_data), m_size); }
+    MappedFile(const MappedFile&) = delete;
+    MappedFile& operator=(const MappedFile&) = delete;
+    std::span<const unsigned char> bytes() const { return {m_data, m_size}; }
+
+  private:
+    const unsigned char* m_data = nullptr;
+    std::size_t m_size = 0;
+};
 
 void checkSizes(const std::string& name, const glm::ivec3& s) {
     if (std::uint64_t(s.x) * std::uint64_t(s.y) * std::uint64_t(s.z) > kMaxVoxels)
@@ -608,8 +709,8 @@ Volume volumeFromNrrd(const fs::path& path, std::span<const unsigned char> file)
                                             *df));
         fs::path data = w[0];
         if (data.is_relative()) data = path.parent_path() / data;
-        const auto bytes = readData(data, l);
-        v.values = decodeSamples(data.string(), bytes, l);
+        const MappedFile bytes(data, maxDataBytes(l));
+        v.values = decodeSamples(data.string(), bytes.bytes(), l);
     } else {
         if (!h.blankLineFound)
             throw IoError(name, "header ends without the blank line before its data (or a "
@@ -737,8 +838,8 @@ Volume volumeFromSidecar(const fs::path& sidecar, std::optional<fs::path> dataPa
         if (extensionLower(*dataPath).empty())
             dataPath = fs::path(s.substr(0, s.size() - 5) + ".raw");
     }
-    const auto bytes = readData(*dataPath, l);
-    v.values = decodeSamples(dataPath->string(), bytes, l);
+    const MappedFile bytes(*dataPath, maxDataBytes(l));
+    v.values = decodeSamples(dataPath->string(), bytes.bytes(), l);
     return v;
 }
 
@@ -748,8 +849,8 @@ Volume readNrrd(const fs::path& path) {
     checkInputFile(path);
     // An attached file is read whole (its data follows the header); a detached header is
     // small. The limit only guards against a device or a huge non-NRRD file.
-    const auto file = readInputFile(path, kMaxVoxels * 8 * 8);
-    return volumeFromNrrd(path, file);
+    const MappedFile file(path, kMaxVoxels * 8 * 8);
+    return volumeFromNrrd(path, file.bytes());
 }
 
 Volume readRawVolume(const fs::path& path) {
