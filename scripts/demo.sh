@@ -364,3 +364,26 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 "$chiaro" prt eval builtin:demo --environment "$worlds/courtyard.exr" --samples 512 --reference-samples 1024 \
   --stats-json "$oa/prt-eval-courtyard.json" | tee "$oa/prt-eval-courtyard.txt"
 echo "demo: wrote $oa/ (vertex-eval*/sheet.png, pixel-eval/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-maps-sheet.png, prt-eval-courtyard.txt)"
+
+# Volumes: a CT head phantom made here (Hounsfield units, int16 NRRD), its bone isosurface
+# by Flying Edges with per-vertex AO, and direct volume rendering on the GPU with two
+# transfer-function presets, lit by a sun and the sky in cd/m². Writes out/volume/.
+vo=out/volume
+rm -rf "$vo"
+mkdir -p "$vo"
+"$chiaro" -q volume phantom --size 192 -o "$vo/head.nrrd"
+"$chiaro" volume info "$vo/head.nrrd" | tee "$vo/head-info.txt"
+"$chiaro" -q volume iso "$vo/head.nrrd" --value 300 --ao 64 --ao-distance 80 -o "$vo/skull.glb" \
+  --stats-json "$vo/skull.json"
+"$chiaro" -q volume iso "$vo/head.nrrd" --value 300 -o "$vo/skull.ply"
+"$chiaro" -q ao render "$vo/skull.ply" -o "$vo/skull-ao.png" --up 0,0,1 --eye 130,-520,110 \
+  --target 0,0,-10 --fov 35 --size 640x640 --samples 64 --max-distance 80
+"$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-bone -o "$vo/dvr-bone.png" --size 640x640 \
+  --stats-json "$vo/dvr-bone.json"
+"$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-skin -o "$vo/dvr-skin.png" --size 640x640
+oiiotool "$vo/skull-ao.png" --ch Y,Y,Y --chnames R,G,B --text:x=8:y=24:size=18:color=0,0,0:font="$font" \
+  "isosurface at 300 HU (Flying Edges): ray-traced AO" -o "$vo/skull-ao.png" 2>/dev/null || true
+label "$vo/dvr-bone.png" "direct volume rendering: ct-bone"
+label "$vo/dvr-skin.png" "direct volume rendering: ct-skin"
+oiiotool "$vo/skull-ao.png" "$vo/dvr-bone.png" "$vo/dvr-skin.png" --mosaic:pad=4 3x1 -o "$vo/volume-sheet.png"
+echo "demo: wrote $vo/ (volume-sheet.png, skull.glb with per-vertex AO, head.nrrd, dvr-*.png)"

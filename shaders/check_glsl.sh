@@ -18,7 +18,7 @@ float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
   cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl" "$here/common/hdr_display.glsl"
-  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl" "$here/common/fog.glsl" "$here/common/clouds.glsl"
+  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl" "$here/common/fog.glsl" "$here/common/clouds.glsl" "$here/common/dvr.glsl" "$here/common/volume_params.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -55,6 +55,12 @@ void main() {
     v[10] = vec4(sh9Irradiance(sh, normalize(c)), sh9Basis(c).c);
     for (int f = kHdrRgbe8; f <= kHdrRgb16; ++f) v[11] += vec4(hdrDecode(f, hdrEncode(f, c, 6.0), 6.0), 1.0);
     v[12] = vec4(nextPreExposure(0.02, 9.0, 1e4, 1.0, 6.0, 1e-3), 0.0, 0.0, 0.0);
+    vec2 dvrSpan = dvrBoxInterval(mat4(1.0), vec3(8.0), c, normalize(c));
+    v[13] = vec4(dvrSampleRadiance(c, normalize(c), dvrSurfaceWeight(0.5, 1.0), c, c, c) +
+                     vec3(dvrStepOpacity(0.1, 2.0) + dvrExtinction(0.5, 1.0)),
+                 dvrSpan.x + dvrTransferCoordinate(0.5, 0.0, 1.0, 256.0) + dvrJitter(ivec2(3), 2) +
+                     dvrBrickExit(mat4(1.0), c, normalize(c), vec3(1.0), 8.0) +
+                     dvrPreintegrated(0.1, 0.2, 0.4, vec4(c, 0.1), vec4(c, 0.3), vec4(c, 1.0), 0.0, 1.0, 0.0, 0.0).w);
     DurandBetween db = durandBetween(7, 0.1, 4);
     DurandCompression dc = durandCompression(-2.0, 6.0, 5.0, 1.0);
     v[14] = vec4(durandIntensity(c.r, c.g, c.b) + float(durandCellOf(9, 0.1, 3) + db.c1 +

@@ -47,6 +47,23 @@ TEST(VolumeCli, PhantomInfoAndIsoWithAo) {
     EXPECT_NE(plyText.find("property float ao"), std::string::npos);
     EXPECT_NE(plyText.find(fmt::format("element face {}", s["triangles"].get<int>())),
               std::string::npos);
+    // Direct volume rendering of it, and a transfer function from a file.
+    const fs::path tf = dir / "tf.json";
+    {
+        std::ofstream f(tf);
+        f << R"({"unit distance": 1, "points": [{"value": 0, "color": [1, 1, 1], "opacity": 0},
+                 {"value": 400, "color": [1, 0.9, 0.8], "opacity": 0.3},
+                 {"value": 2000, "color": [1, 1, 1], "opacity": 0.6}]})";
+    }
+    const fs::path img = dir / "dvr.png", rs = dir / "dvr.json";
+    r = runChiaro(fmt::format("volume render {} --transfer {} --size 64x48 -o {} --stats-json {}",
+                              q(head), q(tf), q(img), q(rs)),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(img));
+    const json rj = json::parse(slurp(rs));
+    EXPECT_EQ(rj["width"], 64);
+    EXPECT_GT(rj["volume_ms"].get<double>(), 0.0);
     // A percentile as the value.
     r = runChiaro(fmt::format("volume iso {} --value p99 -o {} -f", q(head), q(dir / "p99.glb")),
                   dir);
@@ -85,6 +102,20 @@ TEST(VolumeCli, BadInputIsOneLineAndWritesNothing) {
         dir, 1, "head.nrrd", "would overwrite the input");
     expectFailure(fmt::format("volume phantom --size 8 -o {}", q(dir / "p.nrrd")), dir, 1,
                   "--size");
+    expectFailure(
+        fmt::format("volume render {} --transfer ct-liver -o {}", q(head), q(dir / "x.png")), dir,
+        1, "--transfer", "ct-bone");
+    const fs::path badTf = dir / "bad.json";
+    {
+        std::ofstream f(badTf);
+        f << R"({"points": [{"value": 5, "color": [1, 1, 1], "opacity": 0.1},
+                            {"value": 1, "color": [1, 1, 1], "opacity": 1.5}]})";
+    }
+    expectFailure(
+        fmt::format("volume render {} --transfer {} -o {}", q(head), q(badTf), q(dir / "x.png")),
+        dir, 2, "bad.json", "must ascend");
+    expectFailure(fmt::format("volume render {} --step -1 -o {}", q(head), q(dir / "x.png")), dir,
+                  1, "--step");
     // The input is untouched by all of that.
     EXPECT_EQ(slurp(head), bytes);
 }

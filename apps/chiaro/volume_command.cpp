@@ -4,17 +4,24 @@
 #include "chiaro/ao/raytraced.h"
 #include "chiaro/core/error.h"
 #include "chiaro/core/progress.h"
+#include "chiaro/gpu/context.h"
+#include "chiaro/io/image_io.h"
 #include "chiaro/io/mesh_export.h"
+#include "chiaro/render/passes/volume/volume_pass.h"
+#include "chiaro/render/renderer.h"
 #include "chiaro/volume/isosurface.h"
 #include "chiaro/volume/phantom.h"
 #include "chiaro/volume/volume_io.h"
+#include "chiaro/volume/volume_scene.h"
 #include "cli_util.h"
 
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <glm/trigonometric.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <tbb/global_control.h>
 
@@ -28,6 +35,12 @@ struct VolumeCommand::Options {
     CLI::App* info = nullptr;
     CLI::App* iso = nullptr;
     CLI::App* phantom = nullptr;
+    CLI::App* render = nullptr;
+    std::string transfer = "ct-bone", size = "960x720", eye, target, up, hdrOut;
+    float fov = 35, scale = 0.001f, sunLux = 60000, ambient = 600, sunAzimuth = 35,
+          sunElevation = 40;
+    VolumeRenderSettings dvr;
+    std::optional<float> ev100;
     PhantomParams phantomParams;
     bool raw = false;
     std::string input, output, statsJson, value, aoDistance = "local";
@@ -247,6 +260,146 @@ int runPhantom(const VolumeCommand::Options& o, const Logger& log) {
     return 0;
 }
 
+TransferFunction transferOf(const std::string& spec) {
+    for (const auto& n : transferPresetNames())
+        if (spec == n) return transferPreset(n);
+    if (extensionOf(spec) == ".json") return readTransferFunction(spec);
+    std::string names;
+    for (const auto& n : transferPresetNames()) names += (names.empty() ? "" : ", ") + n;
+    throw UsageError(fmt::format("--transfer {}: a preset ({}) or a .json file", spec, names));
+}
+
+int runRender(const VolumeCommand::Options& o, const Logger& log) {
+    const std::string ext = extensionOf(o.output);
+    if (ext != ".png" && ext != ".jpg" && ext != ".tif")
+        throw UsageError(fmt::format("{}: volume render writes .png, .jpg or .tif", o.output));
+    const auto [width, height] = parseSize("--size", o.size);
+    if (!(o.scale > 0 && std::isfinite(o.scale))) throw UsageError("--scale must be positive");
+    if (!(o.fov > 1 && o.fov < 170)) throw UsageError("--fov must be within 1..170 degrees");
+    o.dvr.validate();
+    TransferFunction tf = transferOf(o.transfer); // checked before the volume is read
+    std::vector<fs::path> outputs = {o.output};
+    if (!o.hdrOut.empty()) outputs.push_back(o.hdrOut);
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    std::vector<fs::path> inputs = {o.input};
+    if (extensionOf(o.transfer) == ".json") inputs.push_back(o.transfer);
+    OutputSet files(inputs, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
+
+    auto vs = std::make_shared<VolumeScene>();
+    const auto t0 = Clock::now();
+    vs->volume = readVolume(o.input);
+    const VolumeStats stats = volumeStats(vs->volume);
+    vs->transfer = tf.resolved(stats);
+    vs->worldScale = o.scale;
+    vs->settings = o.dvr;
+    const double readSeconds = seconds(t0);
+
+    // The scene: the volume, a sun and a sky's ambient, a dark background.
+    RenderScene scene;
+    scene.name = fs::path(o.input).filename().string();
+    scene.volume = vs;
+    scene.ambient = glm::vec3(o.ambient);
+    scene.background = glm::vec3(0.02f * o.ambient);
+    // The volume's box in the scene, for the default camera.
+    Bounds box;
+    const Volume& v = vs->volume;
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
+                               (c >> 2) * (v.size.z - 1));
+        const glm::vec3 p(v.toWorld.apply(index) * double(o.scale));
+        box.lo = glm::min(box.lo, p);
+        box.hi = glm::max(box.hi, p);
+    }
+    // Medical volumes (LPS, z superior): seen from the front (−y, anterior), z up.
+    Camera cam;
+    cam.width = width;
+    cam.height = height;
+    cam.fovYDegrees = o.fov;
+    cam.up = o.up.empty() ? glm::vec3(0, 0, 1) : [&] {
+        const auto u = parseVec3("--up", o.up);
+        return glm::vec3(u[0], u[1], u[2]);
+    }();
+    cam.target = box.centre();
+    if (!o.target.empty()) {
+        const auto t = parseVec3("--target", o.target);
+        cam.target = {t[0], t[1], t[2]};
+    }
+    const float distance = box.radius() / std::tan(glm::radians(0.5f * o.fov)) * 1.05f;
+    cam.eye = cam.target + distance * glm::normalize(glm::vec3(0.25f, -1.0f, 0.2f));
+    if (!o.eye.empty()) {
+        const auto e = parseVec3("--eye", o.eye);
+        cam.eye = {e[0], e[1], e[2]};
+    }
+    // The sun: azimuth about the camera's up from the camera's direction, elevation above.
+    {
+        const glm::vec3 up = glm::normalize(cam.up);
+        glm::vec3 fwd = cam.target - cam.eye;
+        fwd = glm::normalize(fwd - up * glm::dot(fwd, up));
+        const glm::vec3 right = glm::cross(fwd, up);
+        const float az = glm::radians(o.sunAzimuth), el = glm::radians(o.sunElevation);
+        const glm::vec3 toSun =
+            std::cos(el) * (-std::cos(az) * fwd - std::sin(az) * right) + std::sin(el) * up;
+        Light sun;
+        sun.type = Light::Type::Directional;
+        sun.direction = -glm::normalize(toSun);
+        sun.intensity = o.sunLux;
+        if (o.sunLux > 0) scene.lights.push_back(sun);
+    }
+    render::RenderOptions ro;
+    ro.width = width;
+    ro.height = height;
+    ro.adaptation = false;
+    ro.bloom = false;
+    ro.shadows.enabled = false;
+    // Exposed for the volume, not the frame (mostly background): middle grey at an eighth
+    // of a white Lambertian surface facing the sun under the sky.
+    ro.ev100 = o.ev100
+                   ? *o.ev100
+                   : std::log2(0.125 * (o.sunLux / std::numbers::pi + o.ambient) * 100.0 / 12.5);
+
+    gpu::EglContext context;
+    render::Renderer renderer(scene, ro);
+    const auto t1 = Clock::now();
+    renderer.render(cam, 0, true);
+    context.check("rendering the volume");
+    files.write(temp[0], [&](const fs::path& t) { writeEncoded(t, renderer.readDisplay(), {}); });
+    const double renderSeconds = seconds(t1);
+    if (!o.hdrOut.empty())
+        files.write(temp[1], [&](const fs::path& t) { writeImage(t, renderer.readHdr()); });
+    double volumeMs = 0, frameMs = 0;
+    if (!o.statsJson.empty()) {
+        // GPU timers answer a few frames late: render until the first frame's are in.
+        for (int f = 0; f < 4; ++f) renderer.render(cam, 0, false);
+        for (const auto& e : renderer.passTimes()) {
+            frameMs += e.depth == 0 ? e.ms : 0.0;
+            if (e.name == "volume") volumeMs = e.ms;
+        }
+    }
+    log.info(
+        "volume render: {} with {} ({} steps of {:.3g} mm at most) in {:.2f} s (read {:.2f} s)",
+        o.output, vs->transfer.name, o.dvr.maxSteps, renderer.volume()->lastParams().step / o.scale,
+        renderSeconds, readSeconds);
+    if (!o.statsJson.empty()) {
+        json j = {{"file", o.input},
+                  {"transfer", vs->transfer.name},
+                  {"width", width},
+                  {"height", height},
+                  {"step", renderer.volume()->lastParams().step},
+                  {"gpu", context.info().renderer},
+                  {"volume_ms", volumeMs},
+                  {"empty_bricks", renderer.volume()->emptyBrickShare()},
+                  {"preintegrated", o.dvr.preintegrate},
+                  {"frame_ms", frameMs},
+                  {"read_seconds", readSeconds},
+                  {"render_seconds", renderSeconds}};
+        files.write(temp.back(), [&](const fs::path& t) { writeText(t, j.dump(2) + "\n"); });
+    }
+    files.commit();
+    return 0;
+}
+
 } // namespace
 
 VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
@@ -319,6 +472,64 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.phantom->add_flag("--raw", o.raw, "Raw encoding instead of gzip");
     o.phantom->add_flag("-f,--force", o.force, "Allow replacing an existing file");
+
+    o.render = o.volume->add_subcommand(
+        "render", "Direct volume rendering on the GPU: the volume ray-marched through a transfer "
+                  "function, lit by a sun and the sky in cd/m², exposed and tone-mapped as "
+                  "`chiaro render` does");
+    o.render->add_option("VOLUME", o.input, "Volume file")->required();
+    o.render
+        ->add_option("--transfer", o.transfer,
+                     "Transfer function: a preset (ct-bone, ct-skin, mri) or a .json file of "
+                     "control points {value, color, opacity per unit distance}")
+        ->capture_default_str();
+    o.render->add_option("-o,--output", o.output, "Image: .png, .jpg or .tif")->required();
+    o.render->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.render->add_option("--eye", o.eye,
+                         "Camera position x,y,z in metres (default: in front, "
+                         "framing the volume)");
+    o.render->add_option("--target", o.target, "Point looked at (default: the volume's centre)");
+    o.render->add_option("--up", o.up, "Up vector (default 0,0,1: a scan's superior axis)");
+    o.render->add_option("--fov", o.fov, "Vertical field of view, degrees")->capture_default_str();
+    o.render
+        ->add_option("--scale", o.scale,
+                     "Metres per unit of the volume's world (0.001: "
+                     "millimetres)")
+        ->capture_default_str();
+    o.render
+        ->add_option("--step", o.dvr.step,
+                     "The march's step in metres (0: half the finest "
+                     "voxel spacing)")
+        ->capture_default_str();
+    o.render->add_option("--max-steps", o.dvr.maxSteps, "Steps a ray at most")
+        ->capture_default_str();
+    o.render->add_flag("!--no-jitter", o.dvr.jitter,
+                       "Start every ray at the box (no per-pixel "
+                       "offset: slab artefacts at coarse steps)");
+    o.render->add_flag("!--no-shading", o.dvr.shading, "Emission only: albedo × the sky's ambient");
+    o.render->add_flag("!--no-preintegration", o.dvr.preintegrate,
+                       "One sample a step (jittered) instead of pre-integrated segments");
+    o.render
+        ->add_option("--brick-size", o.dvr.brickSize,
+                     "Empty-space skipping: cells a brick side (0: off)")
+        ->capture_default_str();
+    o.render->add_option("--sun", o.sunLux, "The sun's illuminance, lux (0: none)")
+        ->capture_default_str();
+    o.render->add_option("--sun-azimuth", o.sunAzimuth, "The sun's azimuth from the view, degrees")
+        ->capture_default_str();
+    o.render->add_option("--sun-elevation", o.sunElevation, "The sun's elevation, degrees")
+        ->capture_default_str();
+    o.render->add_option("--ambient", o.ambient, "The sky's ambient radiance, cd/m²")
+        ->capture_default_str();
+    o.render->add_option("--ev100", o.ev100,
+                         "Exposure (EV at ISO 100); default: middle grey at a "
+                         "quarter of a white surface's luminance in the sun");
+    o.render->add_option("--hdr-out", o.hdrOut, "Also write the frame in cd/m² (.exr, .pfm, .hdr)");
+    o.render->add_option("--stats-json", o.statsJson,
+                         "Write the pass's GPU time and settings as JSON");
+    o.render->add_flag("-f,--force", o.force, "Allow replacing an input file");
+    o.render->footer("Examples:\n  chiaro volume render head.nrrd --transfer ct-skin -o head.png\n"
+                     "  chiaro volume render mri.nrrd --transfer mri --size 1920x1080 -o mri.png");
 }
 
 VolumeCommand::~VolumeCommand() = default;
@@ -334,6 +545,7 @@ int VolumeCommand::run(const Logger& log, bool quiet) const {
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(m->threads));
     if (m->info->parsed()) return runInfo(*m);
     if (m->phantom->parsed()) return runPhantom(*m, log);
+    if (m->render->parsed()) return runRender(*m, log);
     return runIso(*m, log, quiet);
 }
 

@@ -34,6 +34,7 @@ struct LightingParams {
     ivec2 fogGrid;            // its froxels across and down
     int clouds;               // 1: composite the clouds over the background (uClouds)
     int cloudSun;             // the light the clouds shadow (uCloudShadow), -1: none
+    int volume;               // 1: composite the direct volume rendering (uVolume)
 };
 
 #endif

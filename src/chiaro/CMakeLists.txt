@@ -113,7 +113,8 @@ target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 # Volumes (scan and simulation data): the readers (NRRD, raw + JSON sidecar), statistics,
 # isosurfaces by Flying Edges.
 add_library(chiaro_volume STATIC volume/volume.cpp volume/volume_io.cpp volume/cube_cases.cpp
-  volume/isosurface.cpp volume/isosurface_popcnt.cpp volume/phantom.cpp)
+  volume/isosurface.cpp volume/isosurface_popcnt.cpp volume/phantom.cpp
+  volume/transfer_function.cpp volume/dvr_reference.cpp)
 target_link_libraries(chiaro_volume PUBLIC chiaro_core chiaro_scene
   PRIVATE chiaro_io ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
@@ -146,7 +147,7 @@ add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render
   render/passes/gbuffer/gbuffer_pass.cpp render/shadows.cpp
   render/passes/shadow/shadow_maps_pass.cpp render/passes/shadow/shadow_mask_pass.cpp render/shadow_eval.cpp
   render/passes/fog/fog_pass.cpp
-  render/passes/clouds/cloud_pass.cpp
+  render/passes/clouds/cloud_pass.cpp render/passes/volume/volume_pass.cpp
   render/passes/lighting/lighting_pass.cpp render/passes/ssao/ssao_pass.cpp
   render/passes/ssao/ssao_cpu.cpp render/passes/luminance/luminance_pass.cpp
   render/passes/adaptation/adaptation_pass.cpp render/passes/bloom/bloom_pass.cpp
@@ -157,7 +158,7 @@ add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render
   render/passes/disk_pixel_ao/disk_pixel_ao_pass.cpp)
 target_link_libraries(chiaro_render PRIVATE chiaro_tinygltf)
 target_link_libraries(chiaro_render PUBLIC chiaro_gpu chiaro_tonemap chiaro_hdr chiaro_scene chiaro_io chiaro_ao
-  chiaro_env)
+  chiaro_env chiaro_volume)
 
 # The installed package: find_package(chiaro) gives chiaro::core, chiaro::io, chiaro::tonemap,
 # chiaro::metrics,
@@ -231,7 +232,7 @@ if(CHIARO_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh $<TARGET_FILE:gpu_window_test>)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
-    render/shadows_test.cpp render/passes/shadow/shadow_pass_test.cpp render/passes/fog/fog_pass_test.cpp render/passes/clouds/cloud_pass_test.cpp
+    render/shadows_test.cpp render/passes/shadow/shadow_pass_test.cpp render/passes/fog/fog_pass_test.cpp render/passes/clouds/cloud_pass_test.cpp render/passes/volume/volume_pass_test.cpp
     render/hdr_target_test.cpp
     render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
     render/ibl_test.cpp render/render_parameters_test.cpp render/prt_render_test.cpp

@@ -27,6 +27,9 @@ layout(binding = 11) uniform sampler3D uFog;
 // reduced resolution, and the sun's transmittance through them over the scene's footprint.
 layout(binding = 12) uniform sampler2D uClouds;
 layout(binding = 13) uniform sampler2D uCloudShadow;
+// Direct volume rendering (passes/volume/): (scattered cd/m², transmittance) per padded
+// pixel, from the eye to this pixel's surface (or through the volume).
+layout(binding = 14) uniform sampler2D uVolume;
 layout(binding = 7) uniform sampler2D uBent; // GTAO bent normals, view space (uLighting.bentScale > 0)
 layout(binding = 8) uniform samplerCube uEnvSpecular; // GGX-prefiltered environment (uLighting.environment)
 layout(binding = 9) uniform sampler2D uDfg;           // split-sum (A, B) over (n.v, roughness)
@@ -161,6 +164,10 @@ void main() {
         if (uLighting.clouds != 0) { // in front of the sky, behind the fog
             vec4 c = textureLod(uClouds, uv, 0.0f);
             bg = bg * min(c.a, 1.0f) + c.rgb; // (a texel hidden by geometry holds T = 2)
+        }
+        if (uLighting.volume != 0) { // the volume in front of the sky
+            vec4 vol = texelFetch(uVolume, q, 0);
+            bg = bg * vol.a + vol.rgb;
         }
         if (uLighting.fog != 0) {
             vec4 fog = fogAt(uv, uLighting.fogFar);
@@ -299,6 +306,10 @@ void main() {
             shaded = shadeLight(base, m.r, m.g, m.b, n, v, toLight, E);
         }
         color += L.colorIntensity.rgb * shaded;
+    }
+    if (uLighting.volume != 0) { // the volume between the eye and the surface
+        vec4 vol = texelFetch(uVolume, q, 0);
+        color = color * vol.a + vol.rgb;
     }
     if (uLighting.fog != 0) { // in cd/m², before exposure: what the surface sends, dimmed, plus
                               // what the fog scatters towards the eye on the way

@@ -357,6 +357,7 @@ TEST(Deferred, LightingParameterBlockLayoutMatchesItsCppMirror) {
     CHIARO_EXPECT_OFFSET(cloudShadowFromView);
     CHIARO_EXPECT_OFFSET(clouds);
     CHIARO_EXPECT_OFFSET(cloudSun);
+    CHIARO_EXPECT_OFFSET(volume);
     EXPECT_EQ(pass.program().blockMemberOffset("uLighting.sh[0]"),
               int(offsetof(LightingBlock, params.sh)));
 #undef CHIARO_EXPECT_OFFSET

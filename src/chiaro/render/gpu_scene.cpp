@@ -2,6 +2,7 @@
 
 #include "chiaro/core/error.h"
 #include "chiaro/render/passes/ssao/ssao_pass.h"
+#include "chiaro/volume/volume_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,8 +47,19 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
         item.textures[kOcclusionSlot] = upload(m.occlusionTexture, false);
         m_items.push_back(item);
     }
-    if (m_items.empty()) throw Error(fmt::format("{}: the scene has no meshes", scene.name));
-    const Bounds b = scene.bounds();
+    if (m_items.empty() && !scene.volume)
+        throw Error(fmt::format("{}: the scene has no meshes", scene.name));
+    Bounds b = scene.bounds();
+    if (scene.volume) { // the volume's box of sample centres, in the scene's units
+        const Volume& v = scene.volume->volume;
+        for (int c = 0; c < 8; ++c) {
+            const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
+                                   (c >> 2) * (v.size.z - 1));
+            const glm::vec3 p(v.toWorld.apply(index) * double(scene.volume->worldScale));
+            b.lo = glm::min(b.lo, p);
+            b.hi = glm::max(b.hi, p);
+        }
+    }
     m_centre = b.centre();
     m_radius = std::max(b.radius(), 1e-3f);
 }

@@ -59,6 +59,7 @@ struct Renderer::Impl {
     DeferredLightingPass* lighting = nullptr;
     FogPass* fog = nullptr;
     CloudPass* clouds = nullptr;
+    VolumePass* volume = nullptr;
     const LuminancePass* luminance = nullptr;
     AdaptationPass* adaptation = nullptr;
     BloomPass* bloom = nullptr;
@@ -87,6 +88,9 @@ struct Renderer::Impl {
         if (o.clouds.enabled()) // three RGBA32F targets at 1/downsample² of the pixels
             extra += 3 * 16.0 * size.paddedWidth() * size.paddedHeight() /
                      double(o.clouds.downsample * o.clouds.downsample);
+        if (s.volume) // its RGBA32F result; its samples' 3-D texture (R32F)
+            extra += 16.0 * size.paddedWidth() * size.paddedHeight() +
+                     4.0 * double(s.volume->volume.voxelCount());
         checkFrameFits(size, std::max(size.paddedWidth(), o.shadows.atlasSize),
                        std::max(size.paddedHeight(), o.shadows.atlasSize),
                        64.0 * size.paddedWidth() * size.paddedHeight() + extra);
@@ -137,6 +141,9 @@ struct Renderer::Impl {
             clouds = &graph.add(std::make_unique<CloudPass>(
                 o.clouds, lights, environment, s.ambient, s.groundAmbient.value_or(s.ambient),
                 scene.centre(), scene.radius()));
+        if (s.volume)
+            volume = &graph.add(std::make_unique<VolumePass>(
+                *s.volume, lights, 0.5f * (s.ambient + s.groundAmbient.value_or(s.ambient))));
         DeferredLightingPass::Params lp;
         lp.multiBounce = o.ssao && o.ssao->gtao.multiBounce;
         lp.ambient = s.ambient;
@@ -157,6 +164,7 @@ struct Renderer::Impl {
         in.shadows = shadow;
         in.fog = fog;
         in.clouds = clouds;
+        in.volume = volume;
         in.environment = environment;
         lighting = &graph.add(std::make_unique<DeferredLightingPass>(target, lights, lp, in));
         luminance = &graph.add(std::make_unique<LuminancePass>(o.luminanceParams, target));
@@ -421,6 +429,10 @@ std::span<const Light> Renderer::lights() const {
 
 const ShadowMapsPass* Renderer::shadowMaps() const {
     return m->shadow;
+}
+
+const VolumePass* Renderer::volume() const {
+    return m->volume;
 }
 
 const CloudPass* Renderer::clouds() const {

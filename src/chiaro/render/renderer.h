@@ -125,6 +125,7 @@ struct HdrTraffic {
 };
 
 class ShadowMapsPass;
+class VolumePass;
 
 class Renderer {
   public:
@@ -198,6 +199,8 @@ class Renderer {
     const ShadowMapsPass* shadowMaps() const;
     /// The clouds pass (nullptr without RenderOptions::clouds): its result and shadow map.
     const CloudPass* clouds() const;
+    /// The direct volume rendering pass; nullptr without a volume.
+    const VolumePass* volume() const;
     /// The frame graph (inspection: resources by name, the diagram).
     const FrameGraph& graph() const;
 

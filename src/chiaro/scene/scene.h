@@ -53,6 +53,8 @@ struct EnvironmentLight {
     std::optional<float> backgroundRoughness = 0.0f;
 };
 
+struct VolumeScene; // chiaro/volume/volume_scene.h
+
 struct RenderScene {
     std::string name;
     std::vector<SceneObject> objects;
@@ -74,6 +76,8 @@ struct RenderScene {
     /// The format defines its unit as the metre (glTF, the built-in scene); false: unknown
     /// (OBJ, PLY, FBX), so defaults that are distances follow the bounds instead.
     bool unitsAreMetres = false;
+    /// A volume drawn by direct volume rendering (render/passes/volume/); null: none.
+    std::shared_ptr<const VolumeScene> volume;
     Bounds bounds() const;
     /// Every object's mesh in world space (its model matrix applied to positions, its
     /// normal matrix to normals), merged into one: what Embree traces and `ao bake` bakes,

@@ -45,6 +45,7 @@ void DeferredLightingPass::declare(PassBuilder& b) {
     m_dfg = m_inputs.environment ? b.read("env.dfg") : ResourceId{};
     m_fog = m_inputs.fog ? b.read("fog.params") : ResourceId{};
     m_clouds = m_inputs.clouds ? b.read("clouds.params") : ResourceId{};
+    m_volume = m_inputs.volume ? b.read("volume.params") : ResourceId{};
     m_out =
         b.createTexture("hdr", {m_target.textureFormat(), Extent::Output}, Lifetime::Persistent);
     m_blockResource =
@@ -95,6 +96,7 @@ void DeferredLightingPass::execute(const PassContext& ctx) {
     p.shadowPlan = m_inputs.shadows ? &m_inputs.shadows->plan() : nullptr;
     p.fog = m_inputs.fog;
     p.clouds = m_inputs.clouds;
+    p.volume = m_inputs.volume;
     p.environment = m_inputs.environment;
     p.guardBand = ctx.frameSize().guardBand;
     run(g, m_ao.valid() ? ctx.texture(m_ao) : m_white, m_sceneLights, ctx.frame().view,
@@ -185,6 +187,11 @@ void DeferredLightingPass::run(const GBufferView& g, const gpu::Texture2D& ao,
             b.cloudShadowFromView = clouds->worldToShadowMap() * glm::inverse(view);
             glBindTextureUnit(13, clouds->shadowMap().id());
         }
+    }
+    b.volume = 0;
+    if (const VolumePass* volume = params.volume) {
+        b.volume = 1;
+        glBindTextureUnit(14, volume->result().id());
     }
     b.environment = 0;
     b.backgroundMode = 0;

@@ -10,6 +10,7 @@
 #include "chiaro/render/passes/fog/fog_pass.h"
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 #include "chiaro/render/passes/shadow/shadow_maps_pass.h"
+#include "chiaro/render/passes/volume/volume_pass.h"
 #include "chiaro/scene/light.h"
 
 #include <array>
@@ -60,6 +61,9 @@ class DeferredLightingPass final : public RenderPass {
         /// The clouds, composited over the background, and their shadow on the sun's light;
         /// nullptr: none.
         const CloudPass* clouds = nullptr;
+        /// The direct volume rendering, composited over surfaces and background (L·T +
+        /// scattered, before the fog); nullptr: none.
+        const VolumePass* volume = nullptr;
         /// The G-buffer's border around the output on every side (a guard band for
         /// screen-space AO): the output is the G-buffer's inner part.
         int guardBand = 0;
@@ -95,6 +99,8 @@ class DeferredLightingPass final : public RenderPass {
         const FogPass* fog = nullptr;
         /// The clouds (they publish `clouds.params`); nullptr: none.
         const CloudPass* clouds = nullptr;
+        /// The volume (it publishes `volume.params`); nullptr: none.
+        const VolumePass* volume = nullptr;
         /// The environment pass (it publishes `env.dfg`); nullptr: no image-based lighting.
         const EnvironmentPass* environment = nullptr;
     };
@@ -142,7 +148,8 @@ class DeferredLightingPass final : public RenderPass {
     Params m_params;
     Inputs m_inputs;
     std::array<ResourceId, kGBufferTargets> m_gbuffer;
-    ResourceId m_ao, m_bent, m_shadowMask[2], m_fog, m_clouds, m_dfg, m_out, m_blockResource;
+    ResourceId m_ao, m_bent, m_shadowMask[2], m_fog, m_clouds, m_volume, m_dfg, m_out,
+        m_blockResource;
     gpu::Texture2D m_white; // "no occlusion"
 };
 

@@ -1,0 +1,125 @@
+#include "chiaro/volume/dvr_reference.h"
+
+#include "chiaro/core/parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chiaro {
+
+namespace glsl {
+#include "common/dvr.glsl"
+} // namespace glsl
+
+namespace {
+
+/// GL's linear filtering of a 3-D texture at index-space point q (texel centres at
+/// integers), clamped to the edge.
+float trilinear(const Volume& v, glm::vec3 q) {
+    const glm::vec3 c = glm::clamp(q, glm::vec3(0.0f), glm::vec3(v.size - 1));
+    const glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(c)), v.size - 1);
+    const glm::ivec3 i1 = glm::min(i0 + 1, v.size - 1);
+    const glm::vec3 f = c - glm::vec3(i0);
+    const auto at = [&](int x, int y, int z) { return v.at(x, y, z); };
+    const float x00 = glm::mix(at(i0.x, i0.y, i0.z), at(i1.x, i0.y, i0.z), f.x);
+    const float x10 = glm::mix(at(i0.x, i1.y, i0.z), at(i1.x, i1.y, i0.z), f.x);
+    const float x01 = glm::mix(at(i0.x, i0.y, i1.z), at(i1.x, i0.y, i1.z), f.x);
+    const float x11 = glm::mix(at(i0.x, i1.y, i1.z), at(i1.x, i1.y, i1.z), f.x);
+    return glm::mix(glm::mix(x00, x10, f.y), glm::mix(x01, x11, f.y), f.z);
+}
+
+/// GL's linear filtering of the transfer table at coordinate u in [0, 1].
+glm::vec4 transferAt(std::span<const glm::vec4> t, float u) {
+    const float x = std::clamp(u * float(t.size()) - 0.5f, 0.0f, float(t.size() - 1));
+    const auto i = std::min(std::size_t(x), t.size() - 2);
+    return glm::mix(t[i], t[i + 1], x - float(i));
+}
+
+} // namespace
+
+std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::vec4> transfer,
+                                    std::span<const glm::vec4> integral,
+                                    const glsl::VolumeParams& p, int width, int height,
+                                    std::span<const float> viewDepth) {
+    std::vector<glm::vec4> out(std::size_t(width) * height, glm::vec4(0, 0, 0, 1));
+    const glm::vec3 size(p.size);
+    const glm::vec2 ndcToView(p.invProjection[0][0], p.invProjection[1][1]);
+    const glm::vec3 origin(p.viewToWorld[3]);
+    const glm::mat3 toWorld(p.viewToWorld), gradientToWorld(p.gradientToWorld);
+    parallelRows(height, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < width; ++x) {
+                const glm::vec2 ndc =
+                    (glm::vec2(x, y) + 0.5f) / glm::vec2(width, height) * 2.0f - 1.0f;
+                const glm::vec3 dv = glm::normalize(glm::vec3(ndc * ndcToView, -1.0f));
+                const glm::vec3 d = glm::normalize(toWorld * dv);
+                glm::vec2 span = glsl::dvrBoxInterval(p.worldToIndex, size, origin, d);
+                const float z = viewDepth.empty() ? 0.0f : viewDepth[std::size_t(y) * width + x];
+                if (z > 0.0f) span.y = std::min(span.y, z / -dv.z);
+                if (!(span.x < span.y)) continue;
+                int n = int(std::ceil((span.y - span.x) / p.step));
+                float step = p.step;
+                if (n > p.maxSteps) {
+                    n = p.maxSteps;
+                    step = (span.y - span.x) / float(n);
+                }
+                const bool pre = p.preintegrate != 0;
+                const float j =
+                    p.jitter && !pre ? glsl::dvrJitter(glm::ivec2(x, y), p.frame) : 0.5f;
+                const float hi = p.transferLo + 1.0f / p.transferScale;
+                const auto tableAt = [&](float v) {
+                    return glsl::dvrTransferCoordinate(v, p.transferLo, p.transferScale,
+                                                       p.transferEntries);
+                };
+                const auto indexAt = [&](float t) {
+                    return glm::vec3(p.worldToIndex * glm::vec4(origin + t * d, 1.0f));
+                };
+                float vf = pre ? trilinear(volume, indexAt(span.x)) : 0.0f;
+                glm::vec3 C(0.0f);
+                float T = 1.0f;
+                for (int i = 0; i < n && T >= p.terminate; ++i) {
+                    const float a = span.x + float(i) * step,
+                                b = std::min(span.x + float(i + 1) * step, span.y);
+                    const float len = b - a;
+                    const glm::vec3 q = indexAt(pre ? b : a + j * len);
+                    const float value = trilinear(volume, q);
+                    glm::vec4 tf;
+                    if (pre) {
+                        const glm::vec4 mid = transferAt(transfer, tableAt(0.5f * (vf + value)));
+                        const glm::vec4 r = glsl::dvrPreintegrated(
+                            len, vf, value, transferAt(integral, tableAt(vf)),
+                            transferAt(integral, tableAt(value)), mid, p.transferLo, hi, p.sigmaLo,
+                            p.sigmaHi);
+                        tf = glm::vec4(glm::vec3(r), r.w / len);
+                        vf = value;
+                    } else {
+                        tf = transferAt(transfer, tableAt(value));
+                    }
+                    if (tf.w <= 0.0f) continue;
+                    const float alpha = glsl::dvrStepOpacity(tf.w, len);
+                    glm::vec3 L = glm::vec3(tf) * glm::vec3(p.ambient);
+                    if (p.shading) {
+                        const glm::vec3 g(trilinear(volume, q + glm::vec3(1, 0, 0)) -
+                                              trilinear(volume, q - glm::vec3(1, 0, 0)),
+                                          trilinear(volume, q + glm::vec3(0, 1, 0)) -
+                                              trilinear(volume, q - glm::vec3(0, 1, 0)),
+                                          trilinear(volume, q + glm::vec3(0, 0, 1)) -
+                                              trilinear(volume, q - glm::vec3(0, 0, 1)));
+                        const glm::vec3 gw = gradientToWorld * (0.5f * g);
+                        const float m = glm::length(gw);
+                        const glm::vec3 normal = m > 0.0f ? -gw / m : glm::vec3(0.0f);
+                        L = glsl::dvrSampleRadiance(
+                            glm::vec3(tf), normal, glsl::dvrSurfaceWeight(m, p.surfaceGradient),
+                            glm::vec3(p.toSun), glm::vec3(p.sunIlluminance) * p.toSun.w,
+                            glm::vec3(p.ambient));
+                    }
+                    C += T * alpha * L;
+                    T *= 1.0f - alpha;
+                }
+                out[std::size_t(y) * width + x] = glm::vec4(C, T);
+            }
+    });
+    return out;
+}
+
+} // namespace chiaro
