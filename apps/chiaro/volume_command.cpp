@@ -390,6 +390,7 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
                   {"gpu", context.info().renderer},
                   {"volume_ms", volumeMs},
                   {"empty_bricks", renderer.volume()->emptyBrickShare()},
+                  {"light_ms", renderer.volume()->lightMilliseconds()},
                   {"preintegrated", o.dvr.preintegrate},
                   {"frame_ms", frameMs},
                   {"read_seconds", readSeconds},
@@ -503,12 +504,25 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->capture_default_str();
     o.render->add_option("--max-steps", o.dvr.maxSteps, "Steps a ray at most")
         ->capture_default_str();
-    o.render->add_flag("!--no-jitter", o.dvr.jitter,
-                       "Start every ray at the box (no per-pixel "
-                       "offset: slab artefacts at coarse steps)");
-    o.render->add_flag("!--no-shading", o.dvr.shading, "Emission only: albedo × the sky's ambient");
-    o.render->add_flag("!--no-preintegration", o.dvr.preintegrate,
-                       "One sample a step (jittered) instead of pre-integrated segments");
+    o.render->add_flag_callback(
+        "--no-jitter", [&o] { o.dvr.jitter = false; },
+        "Start every ray at the box (no per-pixel "
+        "offset: slab artefacts at coarse steps)");
+    o.render->add_flag_callback(
+        "--no-shading", [&o] { o.dvr.shading = false; },
+        "Emission only: albedo × the sky's ambient");
+    o.render->add_flag_callback(
+        "--no-preintegration", [&o] { o.dvr.preintegrate = false; },
+        "One sample a step (jittered) instead of pre-integrated segments");
+    o.render->add_flag_callback(
+        "--no-shadows", [&o] { o.dvr.shadows = false; }, "No volumetric shadows from the sun");
+    o.render->add_flag_callback(
+        "--no-volume-ao", [&o] { o.dvr.ambientOcclusion = false; },
+        "No local ambient occlusion of the sky's light");
+    o.render
+        ->add_option("--ao-radius", o.dvr.aoRadius,
+                     "Local ambient occlusion's radius, metres (0: 12 voxels)")
+        ->capture_default_str();
     o.render
         ->add_option("--brick-size", o.dvr.brickSize,
                      "Empty-space skipping: cells a brick side (0: off)")

@@ -111,6 +111,23 @@ CHIARO_FN float dvrBrickExit(mat4 worldToIndex, vec3 o, vec3 d, vec3 b, float B)
     return t;
 }
 
+// The light volume's texture coordinate for index-space point q: its samples span the box of
+// sample centres [0, size − 1] with `lightSize` samples, the first and last on the faces.
+CHIARO_FN vec3 dvrLightCoordinate(vec3 q, vec3 size, vec3 lightSize) {
+    return (q / (size - 1.0f) * (lightSize - 1.0f) + 0.5f) / lightSize;
+}
+
+// Where a sample at index-space point q reads the light volume: 1.5 of its cells out along
+// the sample's outward normal (−gradient, index space `g`), so that a surface does not read
+// the shadow of the material just behind it, which the coarse grid's filter blurs into it
+// (banding, as shadow acne on a surface).
+CHIARO_FN vec3 dvrLightPoint(vec3 q, vec3 g, vec3 size, vec3 lightSize) {
+    float len = length(g);
+    if (len <= 0.0f) return q;
+    vec3 cell = (size - 1.0f) / max(lightSize - 1.0f, vec3(1.0f));
+    return q - g / len * (1.5f * max(cell.x, max(cell.y, cell.z)));
+}
+
 // A per-pixel fraction in [0, 1) for the march's start (Jimenez's interleaved gradient
 // noise), moved along the golden ratio's sequence from frame to frame.
 CHIARO_FN float dvrJitter(ivec2 pixel, int frame) {

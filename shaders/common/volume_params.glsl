@@ -17,6 +17,7 @@ struct VolumeParams {
     vec4 ambient;            // rgb: the sky's ambient radiance, cd/m²
     vec4 size;               // xyz: samples along each axis; w: unused
     ivec4 bricks;            // xyz: the occupancy grid's bricks; w: cells a brick (0: no skipping)
+    vec4 lightSize;          // xyz: the light volume's samples (uLight); w: unused
     float step;              // the march's step, world units
     float transferLo;        // the transfer function's first value
     float transferScale;     // 1 / its value span
@@ -30,6 +31,10 @@ struct VolumeParams {
     int shading;             // 1: gradient shading; 0: emission only (albedo · ambient, no sun)
     int preintegrate;        // 1: pre-integrated segments (uIntegral); 0: one sample a step
     float sigmaLo, sigmaHi;  // the transfer function's extinction below and above its range
+    int lightVolume;         // 1: the sun and the sky through uLight (shadow, local AO)
+    float shadowStep;        // the light volume's steps towards the sun, world units
+    float aoRadius;          // its local ambient occlusion's radius, world units
+    int aoSteps;             // steps along each of its 14 directions
 };
 
 #endif

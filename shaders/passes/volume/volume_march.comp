@@ -13,6 +13,7 @@ layout(binding = 1) uniform sampler2D uTransfer;  // the table: rgb albedo, a ex
 layout(binding = 2) uniform sampler2D uViewDepth; // gbuffer.viewDepth: 0 where no geometry
 layout(binding = 3) uniform sampler2D uIntegral;  // the table's running integrals: rgb A, a Σ
 layout(binding = 4) uniform sampler3D uBricks;    // 1 where a brick can absorb, 0 where empty
+layout(binding = 5) uniform sampler3D uLight;     // (T_sun, local AO): volume_light.comp
 layout(rgba32f, binding = 0) uniform writeonly image2D uResult;
 layout(std140, binding = 0) uniform VolumeBlock { VolumeParams uVolume; };
 
@@ -95,10 +96,15 @@ void main() {
                 vec3 gw = gradientToWorld * (0.5f * gi);
                 float m = length(gw);
                 vec3 normal = m > 0.0f ? -gw / m : vec3(0.0f);
+                vec2 light = vec2(1.0f);
+                if (uVolume.lightVolume != 0)
+                    light = textureLod(uLight, dvrLightCoordinate(dvrLightPoint(q, gi, uVolume.size.xyz, uVolume.lightSize.xyz),
+                                                                  uVolume.size.xyz, uVolume.lightSize.xyz),
+                                       0.0f).rg;
                 L = dvrSampleRadiance(tf.rgb, normal, dvrSurfaceWeight(m, uVolume.surfaceGradient),
                                       uVolume.toSun.xyz,
-                                      uVolume.sunIlluminance.rgb * uVolume.toSun.w,
-                                      uVolume.ambient.rgb);
+                                      uVolume.sunIlluminance.rgb * (uVolume.toSun.w * light.r),
+                                      uVolume.ambient.rgb * light.g);
             }
             C += T * alpha * L;
             T *= 1.0f - alpha;

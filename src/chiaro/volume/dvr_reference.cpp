@@ -40,7 +40,24 @@ glm::vec4 transferAt(std::span<const glm::vec4> t, float u) {
 std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::vec4> transfer,
                                     std::span<const glm::vec4> integral,
                                     const glsl::VolumeParams& p, int width, int height,
+                                    std::span<const glm::vec2> light,
                                     std::span<const float> viewDepth) {
+    const glm::ivec3 ls(p.lightSize);
+    // GL's linear filtering of the light volume at texture coordinate u, clamped.
+    const auto lightAt = [&](glm::vec3 u) {
+        const glm::vec3 x =
+            glm::clamp(u * glm::vec3(ls) - 0.5f, glm::vec3(0.0f), glm::vec3(ls - 1));
+        const glm::ivec3 i0 = glm::min(glm::ivec3(x), ls - 1), i1 = glm::min(i0 + 1, ls - 1);
+        const glm::vec3 f = x - glm::vec3(i0);
+        const auto at = [&](int a, int b, int c) {
+            return light[(std::size_t(c) * ls.y + b) * ls.x + a];
+        };
+        const glm::vec2 x00 = glm::mix(at(i0.x, i0.y, i0.z), at(i1.x, i0.y, i0.z), f.x);
+        const glm::vec2 x10 = glm::mix(at(i0.x, i1.y, i0.z), at(i1.x, i1.y, i0.z), f.x);
+        const glm::vec2 x01 = glm::mix(at(i0.x, i0.y, i1.z), at(i1.x, i0.y, i1.z), f.x);
+        const glm::vec2 x11 = glm::mix(at(i0.x, i1.y, i1.z), at(i1.x, i1.y, i1.z), f.x);
+        return glm::mix(glm::mix(x00, x10, f.y), glm::mix(x01, x11, f.y), f.z);
+    };
     std::vector<glm::vec4> out(std::size_t(width) * height, glm::vec4(0, 0, 0, 1));
     const glm::vec3 size(p.size);
     const glm::vec2 ndcToView(p.invProjection[0][0], p.invProjection[1][1]);
@@ -108,10 +125,15 @@ std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::v
                         const glm::vec3 gw = gradientToWorld * (0.5f * g);
                         const float m = glm::length(gw);
                         const glm::vec3 normal = m > 0.0f ? -gw / m : glm::vec3(0.0f);
+                        glm::vec2 lv(1.0f);
+                        if (p.lightVolume && !light.empty())
+                            lv = lightAt(glsl::dvrLightCoordinate(
+                                glsl::dvrLightPoint(q, g, size, glm::vec3(p.lightSize)), size,
+                                glm::vec3(p.lightSize)));
                         L = glsl::dvrSampleRadiance(
                             glm::vec3(tf), normal, glsl::dvrSurfaceWeight(m, p.surfaceGradient),
-                            glm::vec3(p.toSun), glm::vec3(p.sunIlluminance) * p.toSun.w,
-                            glm::vec3(p.ambient));
+                            glm::vec3(p.toSun), glm::vec3(p.sunIlluminance) * (p.toSun.w * lv.x),
+                            glm::vec3(p.ambient) * lv.y);
                     }
                     C += T * alpha * L;
                     T *= 1.0f - alpha;

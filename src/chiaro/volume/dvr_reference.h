@@ -20,10 +20,13 @@ namespace chiaro {
 /// Each pixel's (scattered radiance towards the eye, cd/m²; transmittance) over a
 /// width × height frame (rows bottom to top, as GL's), for the camera and volume of `p`.
 /// `transfer` and `integral` are the tables the pass uploads (TransferFunction::table and
-/// ::integral); `viewDepth` (empty: no geometry) each pixel's linear view depth, 0 where none.
+/// ::integral); `light` the light volume, (T_sun, local AO) at p.lightSize samples, x fastest
+/// (read where p.lightVolume is set); `viewDepth` (empty: no geometry) each pixel's linear
+/// view depth, 0 where none.
 std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::vec4> transfer,
                                     std::span<const glm::vec4> integral,
                                     const glsl::VolumeParams& p, int width, int height,
+                                    std::span<const glm::vec2> light = {},
                                     std::span<const float> viewDepth = {});
 
 } // namespace chiaro

@@ -85,6 +85,10 @@ void VolumeRenderSettings::validate() const {
         throw ParameterError("surface gradient", "must be positive, or 0 for automatic");
     if (transferEntries < 2 || transferEntries > 65536)
         throw ParameterError("transfer entries", "must lie in 2..65536");
+    if (!(aoRadius >= 0 && std::isfinite(aoRadius)))
+        throw ParameterError("ao radius", "must be positive, or 0 for automatic");
+    if (lightResolution < 2 || lightResolution > 512)
+        throw ParameterError("light resolution", "must lie in 2..512");
     if (brickSize < 0 || brickSize > 256)
         throw ParameterError("brick size", "must lie in 0..256 (0: no empty-space skipping)");
 }

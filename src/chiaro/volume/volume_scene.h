@@ -21,6 +21,13 @@ struct VolumeRenderSettings {
     /// marked empty where the transfer function gives no extinction between its samples'
     /// minimum and maximum; rays jump over empty bricks. 0: no skipping.
     int brickSize = 8;
+    /// Volumetric shadows and local ambient occlusion (Hernell, Ljung & Ynnerman 2010): a
+    /// light volume of the sun's transmittance towards each point and the mean transmittance
+    /// over 14 directions out to `aoRadius`, computed once on the GPU and read by the march.
+    bool shadows = true;
+    bool ambientOcclusion = true;
+    float aoRadius = 0;       ///< scene units; 0: 12 of the finest voxel spacings
+    int lightResolution = 96; ///< the light volume's samples along its longest side
     /// The gradient (value units per scene unit) at which a sample shades fully like a
     /// surface (dvrSurfaceWeight); 0: the transfer function's span over 16 voxels.
     float surfaceGradient = 0;

@@ -5,6 +5,7 @@
 #include "chiaro/render/passes/gbuffer/gbuffer_pass.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -16,6 +17,7 @@ namespace chiaro::render {
 VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, glm::vec3 ambient)
     : m_settings(scene.settings), m_size(scene.volume.size),
       m_march(gpu::Program::compute(gpu::loadShader("passes/volume/volume_march.comp"))),
+      m_lightProgram(gpu::Program::compute(gpu::loadShader("passes/volume/volume_light.comp"))),
       m_block(sizeof(VolumeBlock)) {
     m_settings.validate();
     const Volume& v = scene.volume;
@@ -61,6 +63,7 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     m_integral = TransferFunction::integral(m_table, tf.lo(), tf.hi());
     buildBricks(v);
+    m_finest = float(finest);
     for (auto [texture, data] :
          {std::pair{&m_transfer, &m_table}, {&m_integralTexture, &m_integral}}) {
         *texture = gpu::Texture2D(GL_RGBA32F, int(data->size()), 1);
@@ -71,6 +74,7 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
         glTextureParameteri(texture->id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         glTextureParameteri(texture->id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     }
+    computeLight();
 }
 
 void VolumePass::buildBricks(const Volume& v) {
@@ -124,6 +128,40 @@ void VolumePass::buildBricks(const Volume& v) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
 }
 
+void VolumePass::computeLight() {
+    const bool shadows = m_settings.shadows && m_toSun.w > 0;
+    if (!shadows && !m_settings.ambientOcclusion) {
+        m_light = gpu::Texture3D(GL_RG32F, 1, 1, 1);
+        const float one[2] = {1.0f, 1.0f};
+        glTextureSubImage3D(m_light.id(), 0, 0, 0, 0, 1, 1, 1, GL_RG, GL_FLOAT, one);
+        m_lightSize = glm::ivec3(1);
+        return;
+    }
+    // The grid: lightResolution samples along the box's longest side (in samples), at most
+    // the volume's own.
+    const int longest = std::max({m_size.x, m_size.y, m_size.z});
+    const float f = std::min(1.0f, float(m_settings.lightResolution) / float(longest));
+    m_lightSize = glm::max(glm::ivec3(glm::ceil(glm::vec3(m_size) * f)), glm::ivec3(2));
+    m_light = gpu::Texture3D(GL_RG32F, m_lightSize.x, m_lightSize.y, m_lightSize.z);
+    VolumeBlock block{};
+    block.params = params(FrameContext{}, 1, 1);
+    if (!shadows) block.params.toSun.w = 0;
+    m_block.upload(&block, sizeof(block));
+    glFinish();
+    const auto t0 = std::chrono::steady_clock::now();
+    glUseProgram(m_lightProgram.id());
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, m_block.id());
+    glBindTextureUnit(0, m_samples.id());
+    glBindTextureUnit(1, m_transfer.id());
+    glBindImageTexture(0, m_light.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
+    glDispatchCompute(GLuint((m_lightSize.x + 3) / 4), GLuint((m_lightSize.y + 3) / 4),
+                      GLuint((m_lightSize.z + 3) / 4));
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+    glFinish();
+    m_lightMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int height) const {
     glsl::VolumeParams p{};
     p.worldToIndex = m_worldToIndex;
@@ -136,6 +174,11 @@ glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int 
     p.ambient = m_ambient;
     p.size = glm::vec4(glm::vec3(m_size), 0.0f);
     p.bricks = glm::ivec4(m_brickCount, m_settings.brickSize);
+    p.lightSize = glm::vec4(glm::vec3(m_lightSize), 0.0f);
+    p.lightVolume = m_lightSize.x > 1 ? 1 : 0;
+    p.shadowStep = 2.0f * m_finest;
+    p.aoRadius = m_settings.aoRadius > 0 ? m_settings.aoRadius : 12.0f * m_finest;
+    p.aoSteps = m_settings.ambientOcclusion ? 6 : 0;
     p.step = m_step;
     p.transferLo = m_lo;
     p.transferScale = m_scale;
@@ -176,6 +219,7 @@ void VolumePass::execute(const PassContext& ctx) {
     glBindTextureUnit(2, ctx.texture(m_viewDepth).id());
     glBindTextureUnit(3, m_integralTexture.id());
     glBindTextureUnit(4, m_bricks.id());
+    glBindTextureUnit(5, m_light.id());
     glBindImageTexture(0, m_result.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     gpu::dispatch2D(m_march, w, h);
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);

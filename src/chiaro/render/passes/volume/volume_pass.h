@@ -43,6 +43,10 @@ class VolumePass final : public RenderPass {
     /// (scattered cd/m², transmittance) over the padded frame.
     const gpu::Texture2D& result() const { return m_result; }
     const gpu::Program& marchProgram() const { return m_march; }
+    /// The light volume (T_sun, local AO), RG32F; 1×1×1 of (1, 1) without shadows and AO.
+    const gpu::Texture3D& lightVolume() const { return m_light; }
+    /// The light volume's computation at construction, ms (GPU time, glFinish around it).
+    double lightMilliseconds() const { return m_lightMs; }
     /// The share of the bricks empty under the transfer function (0 without skipping).
     float emptyBrickShare() const { return m_emptyShare; }
 
@@ -52,6 +56,7 @@ class VolumePass final : public RenderPass {
 
   private:
     void buildBricks(const Volume& v);
+    void computeLight();
 
     VolumeRenderSettings m_settings;
     glm::ivec3 m_size;
@@ -60,8 +65,11 @@ class VolumePass final : public RenderPass {
     float m_lo = 0, m_scale = 1, m_step = 1, m_surfaceGradient = 1;
     glm::vec4 m_toSun{0.0f}, m_sunIlluminance{0.0f}, m_ambient{0.0f};
     gpu::Program m_march;
-    gpu::Texture3D m_samples, m_bricks;
-    glm::ivec3 m_brickCount{0};
+    gpu::Texture3D m_samples, m_bricks, m_light;
+    gpu::Program m_lightProgram;
+    glm::ivec3 m_brickCount{0}, m_lightSize{1};
+    float m_finest = 1;
+    double m_lightMs = 0;
     float m_emptyShare = 0; ///< of the bricks, empty
     gpu::Texture2D m_transfer, m_integralTexture, m_result;
     gpu::Buffer m_block;

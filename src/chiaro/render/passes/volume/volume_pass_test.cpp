@@ -40,6 +40,14 @@ std::shared_ptr<VolumeScene> slab(int n, float h, float alpha, glm::vec3 albedo,
     return s;
 }
 
+/// The light volume's (T_sun, LAO) samples, x fastest.
+std::vector<glm::vec2> readLight(const gpu::Texture3D& t) {
+    std::vector<glm::vec2> out(std::size_t(t.width()) * t.height() * t.depth());
+    glGetTextureImage(t.id(), 0, GL_RG, GL_FLOAT, GLsizei(out.size() * sizeof(glm::vec2)),
+                      out.data());
+    return out;
+}
+
 Camera frontCamera(int w, int h, float distance) {
     Camera c;
     c.eye = {0, 0, distance};
@@ -135,9 +143,9 @@ TEST(VolumePass, GpuMarchEqualsTheCpuReference) {
         Renderer r(scene, o);
         r.render(cam, 0, true);
         const std::vector<float> gpu = gpu::readFloats(r.volume()->result(), GL_RGBA, 4);
-        const auto cpu =
-            dvrReference(vs->volume, r.volume()->transferTable(), r.volume()->integralTable(),
-                         r.volume()->lastParams(), cam.width, cam.height);
+        const auto cpu = dvrReference(vs->volume, r.volume()->transferTable(),
+                                      r.volume()->integralTable(), r.volume()->lastParams(),
+                                      cam.width, cam.height, readLight(r.volume()->lightVolume()));
         double worstL = 0, worstT = 0, maxL = 0;
         for (std::size_t i = 0; i < cpu.size(); ++i) {
             maxL = std::max(maxL, double(cpu[i].y));
@@ -250,6 +258,42 @@ TEST(VolumePass, EmptySpaceSkippingChangesNothingButTheWork) {
     }
 }
 
+TEST(VolumePass, LightVolumeHasTheSlabsShadowAndLocalOcclusionInClosedForm) {
+    gpu::EglContext context;
+    // A homogeneous cube [−1, 1]³ of extinction σ, the sun straight above (+y): at height y
+    // the sun's transmittance is exp(−σ (1 − y)); deep inside, every AO ray of radius R stays
+    // in the medium: LAO = exp(−σ R).
+    const float alpha = 0.3f, sigma = -std::log(1.0f - alpha);
+    auto vs = slab(33, 1.0f, alpha, glm::vec3(0.8f));
+    vs->settings.lightResolution = 33;
+    vs->settings.aoRadius = 0.5f;
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::vec3(0, -1, 0);
+    sun.intensity = 10000;
+    const VolumePass pass(*vs, std::span<const Light>(&sun, 1), glm::vec3(100.0f));
+    const auto light = readLight(pass.lightVolume());
+    const auto& t = pass.lightVolume();
+    ASSERT_EQ(t.width(), 33);
+    double worstSun = 0, worstAo = 0;
+    for (int k = 0; k < 33; ++k)
+        for (int j = 0; j < 33; ++j)
+            for (int i = 0; i < 33; ++i) {
+                const glm::vec3 p = glm::vec3(i, j, k) / 32.0f * 2.0f - 1.0f;
+                const glm::vec2 l = light[(std::size_t(k) * 33 + j) * 33 + i];
+                worstSun =
+                    std::max(worstSun, std::abs(double(l.x) - std::exp(-sigma * (1.0 - p.y))));
+                if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) < 0.49f)
+                    worstAo = std::max(worstAo, std::abs(double(l.y) - std::exp(-sigma * 0.5)));
+            }
+    std::printf(
+        "light volume: worst |T_sun - exp(-sigma (1 - y))| %.1e, worst |LAO - exp(-sigma R)| "
+        "%.1e inside\n",
+        worstSun, worstAo);
+    EXPECT_LT(worstSun, 1e-3);
+    EXPECT_LT(worstAo, 1e-3);
+}
+
 TEST(VolumePass, GeometryInsideTheVolumeStopsTheMarch) {
     gpu::EglContext context;
     // A wall at z = 0 through the slab's middle: the rays see half the slab in front of it.
@@ -314,5 +358,10 @@ TEST(VolumePass, TheBlockMatchesItsCppMirror) {
     CHIARO_EXPECT_MEMBER(preintegrate);
     CHIARO_EXPECT_MEMBER(sigmaLo);
     CHIARO_EXPECT_MEMBER(sigmaHi);
+    CHIARO_EXPECT_MEMBER(lightSize);
+    CHIARO_EXPECT_MEMBER(lightVolume);
+    CHIARO_EXPECT_MEMBER(shadowStep);
+    CHIARO_EXPECT_MEMBER(aoRadius);
+    CHIARO_EXPECT_MEMBER(aoSteps);
 #undef CHIARO_EXPECT_MEMBER
 }
