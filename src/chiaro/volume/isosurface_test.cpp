@@ -135,6 +135,8 @@ TEST(Isosurface, SphereAt256HasItsAreaAndIsAClosedOrientableSphere) {
     IsosurfaceStats stats;
     const Mesh m = extractIsosurface(v, {0.0f}, &stats);
     const double exact = 4 * std::numbers::pi * r * r;
+    std::printf("sphere SDF at 256^3: %zu triangles, area %.6f vs 4 pi r^2 %.6f (%.3f%%)\n",
+                stats.triangles, stats.area, exact, 100 * (stats.area / exact - 1));
     EXPECT_LT(std::abs(stats.area / exact - 1), 0.005) << stats.area << " vs " << exact;
     EXPECT_GT(stats.triangles, 300000u);
     const Topology t = topologyOf(m);
