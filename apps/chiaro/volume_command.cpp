@@ -361,6 +361,9 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
 
     gpu::EglContext context;
     render::Renderer renderer(scene, ro);
+    if (const std::size_t bad = renderer.volume()->nonFiniteSamples())
+        log.warn("{}: {} NaN or infinite samples drawn as the transfer function's lowest value",
+                 o.input, bad);
     const auto t1 = Clock::now();
     renderer.render(cam, 0, true);
     context.check("rendering the volume");

@@ -55,6 +55,7 @@ void main() {
         for (int i = 0; i < n && T >= uVolume.terminate; ++i) {
             float a = span.x + float(i) * step, b = min(span.x + float(i + 1) * step, span.y);
             float len = b - a;
+            if (len <= 0.0f) break; // rounding: a last step past the end
             if (uVolume.bricks.w > 0) {
                 // Empty-space skipping: in an empty brick, on to the step where the ray
                 // leaves it (what lies between absorbs nothing).
@@ -81,7 +82,7 @@ void main() {
                 vec4 r = dvrPreintegrated(len, vf, value, textureLod(uIntegral, tableAt(vf), 0.0f),
                                           textureLod(uIntegral, tableAt(value), 0.0f), mid,
                                           uVolume.transferLo, hi, uVolume.sigmaLo, uVolume.sigmaHi);
-                tf = vec4(r.rgb, r.a / len);
+                tf = vec4(r.rgb, r.a / len); // len > 0: the optical depth per unit length
                 vf = value;
             } else {
                 tf = textureLod(uTransfer, tableAt(value), 0.0f);

@@ -98,6 +98,7 @@ std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::v
                     const float a = span.x + float(i) * step,
                                 b = std::min(span.x + float(i + 1) * step, span.y);
                     const float len = b - a;
+                    if (len <= 0.0f) break; // rounding: a last step past the end
                     const glm::vec3 q = indexAt(pre ? b : a + j * len);
                     const float value = trilinear(volume, q);
                     glm::vec4 tf;

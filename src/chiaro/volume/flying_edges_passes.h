@@ -359,8 +359,12 @@ class FlyingEdges {
         const float* a = m_v.values.data() + m_v.index(i, j, k);
         const float va = a[0], vb = a[step];
         float t = (m_p.value - va) / (vb - va);
-        if (!(t >= 0.0f)) t = 0.0f; // NaN samples: the vertex at the finite end
-        if (!(t <= 1.0f)) t = 1.0f;
+        if (!std::isfinite(va))
+            t = 1.0f; // a NaN or infinite sample: the vertex at the other end
+        else if (!std::isfinite(vb))
+            t = 0.0f;
+        else
+            t = std::clamp(t, 0.0f, 1.0f);
         glm::vec3 index{float(i), float(j), float(k)};
         index[axis] += t;
         mesh.positions[id] = m_origin + m_axes * index;

@@ -223,9 +223,9 @@ void inflateExactly(const std::string& name, std::span<const unsigned char> in,
 /// fills (no second copy of the whole volume: memory and page faults are what a reader
 /// spends beside zlib).
 void inflateSamples(const std::string& name, std::span<const unsigned char> in,
-                    const SampleLayout& l, float* out) {
+                    const SampleLayout& l, float* out, std::size_t skip) {
     const bool swap = l.bigEndian != (std::endian::native == std::endian::big);
-    if (l.type == VoxelType::Float32 && !swap) {
+    if (l.type == VoxelType::Float32 && !swap && skip == 0) {
         inflateExactly(name, in, {reinterpret_cast<unsigned char*>(out), l.bytes()}, l);
         return;
     }
@@ -242,6 +242,27 @@ void inflateSamples(const std::string& name, std::span<const unsigned char> in,
     const std::size_t total = l.count();
     int rc = Z_OK;
     SampleLayout part = l;
+    // NRRD's byte skip counts bytes of the inflated stream (teem applies it after decoding):
+    // inflate them into the chunk buffer and drop them.
+    for (std::size_t dropped = 0; dropped < skip;) {
+        const std::size_t want = std::min(skip - dropped, chunk.size());
+        const std::size_t inChunk = std::min<std::size_t>(in.size() - inPos, 1u << 30);
+        z.next_in = const_cast<unsigned char*>(in.data() + inPos);
+        z.avail_in = uInt(inChunk);
+        z.next_out = chunk.data();
+        z.avail_out = uInt(want);
+        rc = inflate(&z, Z_NO_FLUSH);
+        inPos += inChunk - z.avail_in;
+        dropped += want - z.avail_out;
+        if (rc == Z_STREAM_END && dropped < skip)
+            throw IoError(
+                name, fmt::format("byte skip {} is past the gzip data's {} bytes", skip, dropped));
+        if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR ||
+            (rc == Z_BUF_ERROR && inPos == in.size()))
+            throw IoError(name, fmt::format("gzip data is corrupt or cut short within its byte "
+                                            "skip ({} of {} bytes)",
+                                            dropped, skip));
+    }
     while (true) {
         const std::size_t want = std::min(chunkSamples, total - done) * sampleBytes;
         std::size_t got = 0;
@@ -303,9 +324,15 @@ void parseAscii(const std::string& name, std::string_view text, const SampleLayo
         if (p == e) break;
         double v;
         const auto r = std::from_chars(p, e, v);
-        if (r.ec != std::errc() && !(r.ec == std::errc::result_out_of_range))
+        if (r.ec != std::errc() && !(r.ec == std::errc::result_out_of_range)) {
+            // The offending word, up to white space (the message stays one line).
+            const char* w = p;
+            while (w < e && w - p < 12 && !separator(*w) &&
+                   std::isprint(static_cast<unsigned char>(*w)))
+                ++w;
             throw IoError(name, fmt::format("ascii sample {} is not a number (\"{}\")", got + 1,
-                                            std::string(p, std::min<std::size_t>(12, e - p))));
+                                            std::string(p, w)));
+        }
         if (got == n)
             throw IoError(name, fmt::format("ascii data holds more than the {} samples of {}", n,
                                             describe(l)));
@@ -330,7 +357,9 @@ std::vector<unsigned char> parseHex(const std::string& name, std::string_view te
                       : (c >= 'a' && c <= 'f')                    ? c - 'a' + 10
                       : (c >= 'A' && c <= 'F')                    ? c - 'A' + 10
                                                                   : -1;
-        if (d < 0) throw IoError(name, fmt::format("hex data holds '{}', not a hex digit", c));
+        if (d < 0)
+            throw IoError(name, fmt::format("hex data holds byte 0x{:02x}, not a hex digit",
+                                            static_cast<unsigned char>(c)));
         value = value * 16 + unsigned(d);
         if (++nibbles == 2) {
             if (bytes.size() == l.bytes())
@@ -368,7 +397,7 @@ VolumeSamples decodeSamples(const std::string& name, std::span<const unsigned ch
             throw IoError(name, fmt::format("data is {} bytes, {} need {}", data.size() - start,
                                             describe(l), l.bytes()));
         start = data.size() - l.bytes();
-    } else {
+    } else if (l.encoding != Encoding::Gzip) { // gzip: the skip is in the inflated stream
         if (std::uint64_t(l.byteSkip) > data.size() - start)
             throw IoError(name, fmt::format("byte skip {} is past the data's {} bytes", l.byteSkip,
                                             data.size() - start));
@@ -384,7 +413,7 @@ VolumeSamples decodeSamples(const std::string& name, std::span<const unsigned ch
         convertSamples(payload.data(), l, values.data());
         break;
     case Encoding::Gzip:
-        inflateSamples(name, payload, l, values.data());
+        inflateSamples(name, payload, l, values.data(), std::size_t(std::max(0LL, l.byteSkip)));
         break;
     case Encoding::Ascii:
         parseAscii(name,
@@ -578,6 +607,8 @@ NrrdHeader parseNrrdHeader(const std::string& name, std::span<const unsigned cha
         std::string field = lower(trim(line.substr(0, colon)));
         if (field == "datafile") field = "data file";
         if (field == "centerings") field = "centers";
+        if (field == "byteskip") field = "byte skip";
+        if (field == "lineskip") field = "line skip";
         if (!h.fields.emplace(field, trim(line.substr(colon + 2))).second)
             throw IoError(name, fmt::format("field \"{}\" is given twice", field));
     }

@@ -9,9 +9,10 @@
 // ascii (txt, text) and hex (bzip2 is refused with the command to convert it);
 // `endian`; `sizes` of a 3-D scalar volume (a 4-D one whose first axis has size 1 too);
 // `space directions` and `space origin`, else `spacings`, as the voxel-to-world map;
-// `space`, `space units`; `byte skip` (−1: the data is the file's last bytes) and
-// `line skip`; `data file` (one file, relative to the header). Other fields (kinds,
-// centers, axis mins, key:=value pairs, comments) are read past.
+// `space`, `space units`; `byte skip` (−1: the data is the file's last bytes; with gzip,
+// bytes of the inflated stream, as teem counts them) and `line skip` (lines of the file); `data
+// file` (one file, relative to the header). Other fields (kinds, centers, axis mins, key:=value
+// pairs, comments) are read past.
 //
 // The raw sidecar, for FILE.raw: FILE.raw.json or FILE.json, e.g.
 //   {"sizes": [256, 256, 128], "type": "uint16", "endian": "little",

@@ -206,6 +206,11 @@ TEST(VolumeIo, DetachedDataSkipsAndA4dScalarFile) {
               "byte skip: -1\ndata file: data.bin\n");
     v = readVolume(dir / "tail.nhdr");
     EXPECT_EQ(v.at(0, 0, 0), -6.0f);
+    // gzip with a byte skip: the skipped bytes are inside the inflated stream.
+    writeFile(dir / "skip.nrrd", header("int16", true, "gzip", "byte skip: 5\n") +
+                                     gzipOf("12345" + samples("int16", true, "raw")));
+    v = readVolume(dir / "skip.nrrd");
+    EXPECT_EQ(v.at(2, 1, 1), float(11 - 6));
     // A 4-D file whose first axis holds one sample.
     const fs::path p = tmpDir() / "four.nrrd";
     writeFile(p, "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 1 3 2 2\nencoding: raw\n"

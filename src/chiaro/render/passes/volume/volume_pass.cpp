@@ -56,13 +56,38 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
         }
     m_ambient = glm::vec4(ambient, 0.0f);
 
+    // The GPU's limits, before anything is allocated: a side past GL_MAX_3D_TEXTURE_SIZE
+    // or samples past the texture budget would fail with only a GL error.
+    GLint maxSide = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSide);
+    if (v.size.x > maxSide || v.size.y > maxSide || v.size.z > maxSide)
+        throw Error(fmt::format("volume: {} × {} × {} samples: this GPU's 3-D textures hold at "
+                                "most {} a side",
+                                v.size.x, v.size.y, v.size.z, maxSide));
+    if (double(v.voxelCount()) * 4.0 > double(gpu::textureMemoryBudget()))
+        throw Error(fmt::format("volume: {} × {} × {} float samples ({:.1f} GiB) exceed this "
+                                "GPU's texture memory",
+                                v.size.x, v.size.y, v.size.z,
+                                double(v.voxelCount()) * 4.0 / double(1u << 30)));
+    // NaN or infinite samples would spread through the linear filter into every neighbour's
+    // extinction, transmittance and light: they are drawn as the transfer function's lowest
+    // value (and counted: nonFiniteSamples()).
+    const float* samples = v.values.data();
+    std::vector<float> finite;
+    for (const float x : v.values) m_nonFinite += !std::isfinite(x);
+    if (m_nonFinite) {
+        finite.assign(v.values.begin(), v.values.end());
+        for (float& x : finite)
+            if (!std::isfinite(x)) x = tf.lo();
+        samples = finite.data();
+    }
     m_samples = gpu::Texture3D(GL_R32F, v.size.x, v.size.y, v.size.z);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage3D(m_samples.id(), 0, 0, 0, 0, v.size.x, v.size.y, v.size.z, GL_RED, GL_FLOAT,
-                        v.values.data());
+                        samples);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     m_integral = TransferFunction::integral(m_table, tf.lo(), tf.hi());
-    buildBricks(v);
+    buildBricks(v, samples);
     m_finest = float(finest);
     for (auto [texture, data] :
          {std::pair{&m_transfer, &m_table}, {&m_integralTexture, &m_integral}}) {
@@ -77,7 +102,7 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
     computeLight();
 }
 
-void VolumePass::buildBricks(const Volume& v) {
+void VolumePass::buildBricks(const Volume& v, const float* samples) {
     const int B = m_settings.brickSize;
     if (B <= 0) {
         m_bricks = gpu::Texture3D(GL_R8, 1, 1, 1);
@@ -106,7 +131,7 @@ void VolumePass::buildBricks(const Volume& v) {
                 for (int k = b0.z; k <= b1.z; ++k)
                     for (int j = b0.y; j <= b1.y; ++j)
                         for (int i = b0.x; i <= b1.x; ++i) {
-                            const float x = v.at(i, j, k);
+                            const float x = samples[v.index(i, j, k)];
                             mn = std::min(mn, x);
                             mx = std::max(mx, x);
                         }

@@ -45,6 +45,8 @@ class VolumePass final : public RenderPass {
     const gpu::Program& marchProgram() const { return m_march; }
     /// The light volume (T_sun, local AO), RG32F; 1×1×1 of (1, 1) without shadows and AO.
     const gpu::Texture3D& lightVolume() const { return m_light; }
+    /// Samples that were NaN or infinite (drawn as the transfer function's lowest value).
+    std::size_t nonFiniteSamples() const { return m_nonFinite; }
     /// The light volume's computation at construction, ms (GPU time, glFinish around it).
     double lightMilliseconds() const { return m_lightMs; }
     /// The share of the bricks empty under the transfer function (0 without skipping).
@@ -55,7 +57,7 @@ class VolumePass final : public RenderPass {
     void execute(const PassContext& context) override;
 
   private:
-    void buildBricks(const Volume& v);
+    void buildBricks(const Volume& v, const float* samples);
     void computeLight();
 
     VolumeRenderSettings m_settings;
@@ -70,6 +72,7 @@ class VolumePass final : public RenderPass {
     glm::ivec3 m_brickCount{0}, m_lightSize{1};
     float m_finest = 1;
     double m_lightMs = 0;
+    std::size_t m_nonFinite = 0;
     float m_emptyShare = 0; ///< of the bricks, empty
     gpu::Texture2D m_transfer, m_integralTexture, m_result;
     gpu::Buffer m_block;

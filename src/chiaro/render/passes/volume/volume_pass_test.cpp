@@ -314,6 +314,27 @@ TEST(VolumePass, GeometryInsideTheVolumeStopsTheMarch) {
     EXPECT_NEAR(t[std::size_t(c * 32 + c) * 4 + 3], std::exp(-sigma * 1.0), 0.01);
 }
 
+TEST(VolumePass, NonFiniteSamplesStayInTheirVoxelAndZeroLengthStepsAddNothing) {
+    gpu::EglContext context;
+    auto vs = slab(9, 1.0f, 0.2f, glm::vec3(0.5f));
+    vs->volume.values[vs->volume.index(4, 4, 4)] = std::nanf("");
+    vs->volume.values[vs->volume.index(4, 4, 5)] = INFINITY;
+    RenderScene scene;
+    scene.name = "nan";
+    scene.ambient = glm::vec3(100.0f);
+    scene.volume = vs;
+    // A step that divides the slab's 2-unit chord along the axis exactly: the rounding of
+    // the step count must not add a zero-length step.
+    vs->settings.step = 0.25f;
+    const Camera cam = frontCamera(32, 32, 6.0f);
+    Renderer r(scene, test_scenes::measuredFrame(cam.width, cam.height));
+    r.render(cam, 0, true);
+    EXPECT_EQ(r.volume()->nonFiniteSamples(), 2u);
+    const std::vector<float> t = gpu::readFloats(r.volume()->result(), GL_RGBA, 4);
+    for (const float x : t) ASSERT_TRUE(std::isfinite(x));
+    for (std::size_t i = 3; i < t.size(); i += 4) ASSERT_LE(t[i], 1.0f);
+}
+
 TEST(VolumePass, BadSettingsAreRefused) {
     gpu::EglContext context;
     auto vs = slab(4, 1.0f, 0.1f, glm::vec3(0.5f));
