@@ -10,6 +10,7 @@ packages=(
   libopenexr-dev                       # EXR read directly (multi-threaded, no OpenImageIO start-up)
   libpng-dev                           # PNG read directly (libpng's errors in chiaro's one line)
   zlib1g-dev                           # PNG written by chiaro: rows deflated in parallel bands
+  libgdcm-dev                          # DICOM series (chiaro volume): GDCM reads every transfer syntax
   libtbb-dev                           # parallel_for
   libhwy-dev                           # SIMD kernels with runtime dispatch (Highway: SSE4, AVX2, AVX-512)
   libtiff-dev                          # LogLuv24 (u'v') cell table, and the LogLuv reference the tests compare with

@@ -413,7 +413,8 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                   "isosurfaces");
     o.volume->require_subcommand(1);
     o.volume->footer("Volumes: NRRD (.nrrd with the data attached, .nhdr with a data file; raw, "
-                     "gzip, ascii or hex encodings; int8 … float64), or raw samples with a JSON "
+                     "gzip, ascii or hex encodings; int8 … float64), a DICOM file or a folder of "
+                     "DICOM slices (one series), or raw samples with a JSON "
                      "sidecar FILE.json: {\"sizes\": [X, Y, Z], \"type\": \"uint16\", "
                      "\"endian\": \"little\", \"spacing\": [SX, SY, SZ]}.");
 

@@ -4,6 +4,7 @@
 #include "chiaro/core/input_file.h"
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
+#include "chiaro/volume/dicom.h"
 
 #include <algorithm>
 #include <array>
@@ -898,7 +899,10 @@ Volume readRawVolume(const fs::path& path) {
 }
 
 Volume readVolume(const fs::path& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) return readDicom(path); // a series of slices
     checkInputFile(path);
+    if (isDicomFile(path)) return readDicom(path);
     const std::string ext = extensionLower(path);
     if (ext == ".json") return readRawVolume(path);
     // By content: the NRRD magic, whatever the extension.
@@ -911,8 +915,8 @@ Volume readVolume(const fs::path& path) {
     if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(path); // names the missing magic
     if (ext == ".raw" || ext == ".vol" || ext == ".bin" || ext == ".dat")
         return readRawVolume(path);
-    throw IoError(path.string(), "is not a volume chiaro reads (NRRD .nrrd/.nhdr, or raw "
-                                 "samples with a .json sidecar)");
+    throw IoError(path.string(), "is not a volume chiaro reads (NRRD .nrrd/.nhdr, raw samples "
+                                 "with a .json sidecar, a DICOM file or a folder of slices)");
 }
 
 void writeNrrd(const fs::path& path, const Volume& v, bool gzip) {

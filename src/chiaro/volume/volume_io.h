@@ -26,8 +26,9 @@
 
 namespace chiaro {
 
-/// Reads `path` by its content: an NRRD header (the NRRD000X magic), a JSON sidecar, or
-/// raw samples with a sidecar beside them. Throws IoError.
+/// Reads `path` by its content: an NRRD header (the NRRD000X magic), a JSON sidecar, raw
+/// samples with a sidecar beside them, a DICOM file, or a folder of DICOM slices
+/// (volume/dicom.h). Throws IoError.
 Volume readVolume(const std::filesystem::path& path);
 
 /// Reads an NRRD file (.nrrd, or a detached .nhdr header). Throws IoError.

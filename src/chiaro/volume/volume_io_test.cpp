@@ -301,7 +301,8 @@ TEST(VolumeIo, MalformedFilesAreOneLineErrorsNamingTheFile) {
         }
     }
     // A folder, or a missing file, is refused like any input.
-    EXPECT_NE(errorOf(tmpDir()).find("is a folder"), std::string::npos);
+    // A folder is read as a DICOM series: this one holds none.
+    EXPECT_NE(errorOf(tmpDir()).find("holds no DICOM files"), std::string::npos);
     EXPECT_NE(errorOf(tmpDir() / "absent.nrrd").find("no such file"), std::string::npos);
 }
 
