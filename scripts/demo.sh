@@ -385,5 +385,11 @@ oiiotool "$vo/skull-ao.png" --ch Y,Y,Y --chnames R,G,B --text:x=8:y=24:size=18:c
   "isosurface at 300 HU (Flying Edges): ray-traced AO" -o "$vo/skull-ao.png" 2>/dev/null || true
 label "$vo/dvr-bone.png" "direct volume rendering: ct-bone"
 label "$vo/dvr-skin.png" "direct volume rendering: ct-skin"
+# The same isosurface as surfels (EWA-style splats of its vertices) beside its mesh.
+"$chiaro" -q volume splat "$vo/head.nrrd" --value 300 -o "$vo/surfels.png" --mesh-out "$vo/mesh.png" \
+  --size 640x640 --stats-json "$vo/surfels.json"
+label "$vo/mesh.png" "the isosurface as triangles"
+label "$vo/surfels.png" "the same as surfels (splatted)"
 oiiotool "$vo/skull-ao.png" "$vo/dvr-bone.png" "$vo/dvr-skin.png" --mosaic:pad=4 3x1 -o "$vo/volume-sheet.png"
-echo "demo: wrote $vo/ (volume-sheet.png, skull.glb with per-vertex AO, head.nrrd, dvr-*.png)"
+oiiotool "$vo/mesh.png" "$vo/surfels.png" --mosaic:pad=4 2x1 -o "$vo/surfels-sheet.png"
+echo "demo: wrote $vo/ (volume-sheet.png, surfels-sheet.png, skull.glb with per-vertex AO, head.nrrd)"

@@ -64,6 +64,17 @@ TEST(VolumeCli, PhantomInfoAndIsoWithAo) {
     const json rj = json::parse(slurp(rs));
     EXPECT_EQ(rj["width"], 64);
     EXPECT_GT(rj["volume_ms"].get<double>(), 0.0);
+    // Surfels of the isosurface beside its mesh.
+    const fs::path sj = dir / "splat.json";
+    r = runChiaro(fmt::format("volume splat {} --value 300 --size 96x96 -o {} --mesh-out {} "
+                              "--stats-json {}",
+                              q(head), q(dir / "splat.png"), q(dir / "mesh.png"), q(sj)),
+                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json sp = json::parse(slurp(sj));
+    EXPECT_GT(sp["surfels"].get<int>(), 100);
+    EXPECT_EQ(sp["mesh_only_pixels"], 0);
+    EXPECT_LT(sp["mean_abs_error"].get<double>(), 0.1);
     // A percentile as the value.
     r = runChiaro(fmt::format("volume iso {} --value p99 -o {} -f", q(head), q(dir / "p99.glb")),
                   dir);

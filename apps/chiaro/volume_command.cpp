@@ -9,6 +9,7 @@
 #include "chiaro/io/mesh_export.h"
 #include "chiaro/render/passes/volume/volume_pass.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/scene/surfel.h"
 #include "chiaro/volume/isosurface.h"
 #include "chiaro/volume/phantom.h"
 #include "chiaro/volume/volume_io.h"
@@ -36,6 +37,9 @@ struct VolumeCommand::Options {
     CLI::App* iso = nullptr;
     CLI::App* phantom = nullptr;
     CLI::App* render = nullptr;
+    CLI::App* splat = nullptr;
+    std::string meshOut;
+    float overlap = 2.0f;
     std::string transfer = "ct-bone", size = "960x720", eye, target, up, hdrOut;
     float fov = 35, scale = 0.001f, sunLux = 60000, ambient = 600, sunAzimuth = 35,
           sunElevation = 40;
@@ -269,6 +273,76 @@ TransferFunction transferOf(const std::string& spec) {
     throw UsageError(fmt::format("--transfer {}: a preset ({}) or a .json file", spec, names));
 }
 
+/// What `volume render` and `volume splat` see the volume with: the camera (in front of a
+/// scan, framing its box), the sun and the options (no adaptation, no bloom, an exposure for
+/// the subject rather than the dark background).
+struct Studio {
+    Camera camera;
+    std::optional<Light> sun;
+    render::RenderOptions options;
+};
+
+Studio studio(const VolumeCommand::Options& o, const Volume& v, int width, int height) {
+    Studio st;
+    // The volume's box in the scene, for the default camera.
+    Bounds box;
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
+                               (c >> 2) * (v.size.z - 1));
+        const glm::vec3 p(v.toWorld.apply(index) * double(o.scale));
+        box.lo = glm::min(box.lo, p);
+        box.hi = glm::max(box.hi, p);
+    }
+    // Medical volumes (LPS, z superior): seen from the front (−y, anterior), z up.
+    Camera& cam = st.camera;
+    cam.width = width;
+    cam.height = height;
+    cam.fovYDegrees = o.fov;
+    cam.up = o.up.empty() ? glm::vec3(0, 0, 1) : [&] {
+        const auto u = parseVec3("--up", o.up);
+        return glm::vec3(u[0], u[1], u[2]);
+    }();
+    cam.target = box.centre();
+    if (!o.target.empty()) {
+        const auto t = parseVec3("--target", o.target);
+        cam.target = {t[0], t[1], t[2]};
+    }
+    const float distance = box.radius() / std::tan(glm::radians(0.5f * o.fov)) * 1.05f;
+    cam.eye = cam.target + distance * glm::normalize(glm::vec3(0.25f, -1.0f, 0.2f));
+    if (!o.eye.empty()) {
+        const auto e = parseVec3("--eye", o.eye);
+        cam.eye = {e[0], e[1], e[2]};
+    }
+    // The sun: azimuth about the camera's up from the camera's direction, elevation above.
+    {
+        const glm::vec3 up = glm::normalize(cam.up);
+        glm::vec3 fwd = cam.target - cam.eye;
+        fwd = glm::normalize(fwd - up * glm::dot(fwd, up));
+        const glm::vec3 right = glm::cross(fwd, up);
+        const float az = glm::radians(o.sunAzimuth), el = glm::radians(o.sunElevation);
+        const glm::vec3 toSun =
+            std::cos(el) * (-std::cos(az) * fwd - std::sin(az) * right) + std::sin(el) * up;
+        Light sun;
+        sun.type = Light::Type::Directional;
+        sun.direction = -glm::normalize(toSun);
+        sun.intensity = o.sunLux;
+        if (o.sunLux > 0) st.sun = sun;
+    }
+    render::RenderOptions& ro = st.options;
+    ro.width = width;
+    ro.height = height;
+    ro.adaptation = false;
+    ro.bloom = false;
+    ro.shadows.enabled = false;
+    // Exposed for the volume, not the frame (mostly background): middle grey at an eighth
+    // of a white Lambertian surface facing the sun under the sky.
+    ro.ev100 = o.ev100
+                   ? *o.ev100
+                   : std::log2(0.125 * (o.sunLux / std::numbers::pi + o.ambient) * 100.0 / 12.5);
+
+    return st;
+}
+
 int runRender(const VolumeCommand::Options& o, const Logger& log) {
     const std::string ext = extensionOf(o.output);
     if (ext != ".png" && ext != ".jpg" && ext != ".tif")
@@ -302,62 +376,10 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
     scene.volume = vs;
     scene.ambient = glm::vec3(o.ambient);
     scene.background = glm::vec3(0.02f * o.ambient);
-    // The volume's box in the scene, for the default camera.
-    Bounds box;
-    const Volume& v = vs->volume;
-    for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
-                               (c >> 2) * (v.size.z - 1));
-        const glm::vec3 p(v.toWorld.apply(index) * double(o.scale));
-        box.lo = glm::min(box.lo, p);
-        box.hi = glm::max(box.hi, p);
-    }
-    // Medical volumes (LPS, z superior): seen from the front (−y, anterior), z up.
-    Camera cam;
-    cam.width = width;
-    cam.height = height;
-    cam.fovYDegrees = o.fov;
-    cam.up = o.up.empty() ? glm::vec3(0, 0, 1) : [&] {
-        const auto u = parseVec3("--up", o.up);
-        return glm::vec3(u[0], u[1], u[2]);
-    }();
-    cam.target = box.centre();
-    if (!o.target.empty()) {
-        const auto t = parseVec3("--target", o.target);
-        cam.target = {t[0], t[1], t[2]};
-    }
-    const float distance = box.radius() / std::tan(glm::radians(0.5f * o.fov)) * 1.05f;
-    cam.eye = cam.target + distance * glm::normalize(glm::vec3(0.25f, -1.0f, 0.2f));
-    if (!o.eye.empty()) {
-        const auto e = parseVec3("--eye", o.eye);
-        cam.eye = {e[0], e[1], e[2]};
-    }
-    // The sun: azimuth about the camera's up from the camera's direction, elevation above.
-    {
-        const glm::vec3 up = glm::normalize(cam.up);
-        glm::vec3 fwd = cam.target - cam.eye;
-        fwd = glm::normalize(fwd - up * glm::dot(fwd, up));
-        const glm::vec3 right = glm::cross(fwd, up);
-        const float az = glm::radians(o.sunAzimuth), el = glm::radians(o.sunElevation);
-        const glm::vec3 toSun =
-            std::cos(el) * (-std::cos(az) * fwd - std::sin(az) * right) + std::sin(el) * up;
-        Light sun;
-        sun.type = Light::Type::Directional;
-        sun.direction = -glm::normalize(toSun);
-        sun.intensity = o.sunLux;
-        if (o.sunLux > 0) scene.lights.push_back(sun);
-    }
-    render::RenderOptions ro;
-    ro.width = width;
-    ro.height = height;
-    ro.adaptation = false;
-    ro.bloom = false;
-    ro.shadows.enabled = false;
-    // Exposed for the volume, not the frame (mostly background): middle grey at an eighth
-    // of a white Lambertian surface facing the sun under the sky.
-    ro.ev100 = o.ev100
-                   ? *o.ev100
-                   : std::log2(0.125 * (o.sunLux / std::numbers::pi + o.ambient) * 100.0 / 12.5);
+    const Studio st = studio(o, vs->volume, width, height);
+    if (st.sun) scene.lights.push_back(*st.sun);
+    const Camera& cam = st.camera;
+    const render::RenderOptions& ro = st.options;
 
     gpu::EglContext context;
     render::Renderer renderer(scene, ro);
@@ -400,6 +422,92 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
                   {"render_seconds", renderSeconds}};
         files.write(temp.back(), [&](const fs::path& t) { writeText(t, j.dump(2) + "\n"); });
     }
+    files.commit();
+    return 0;
+}
+
+int runSplat(const VolumeCommand::Options& o, const Logger& log) {
+    for (const std::string& out : {o.output, o.meshOut}) {
+        if (out.empty()) continue;
+        const std::string ext = extensionOf(out);
+        if (ext != ".png" && ext != ".jpg" && ext != ".tif")
+            throw UsageError(fmt::format("{}: volume splat writes .png, .jpg or .tif", out));
+    }
+    const auto [width, height] = parseSize("--size", o.size);
+    if (!(o.scale > 0 && std::isfinite(o.scale))) throw UsageError("--scale must be positive");
+    if (!(o.overlap > 0 && o.overlap <= 8)) throw UsageError("--overlap must be within (0, 8]");
+    std::vector<fs::path> outputs = {o.output};
+    if (!o.meshOut.empty()) outputs.push_back(o.meshOut);
+    if (!o.statsJson.empty()) outputs.push_back(o.statsJson);
+    OutputSet files({o.input}, o.force);
+    std::vector<fs::path> temp;
+    for (const auto& out : outputs) temp.push_back(files.add(out));
+
+    const Volume v = readVolume(o.input);
+    IsosurfaceParams p;
+    p.value = isoValue(o.value, v, log);
+    Mesh mesh = extractIsosurface(v, p);
+    if (mesh.triangles.empty()) throw UsageError(fmt::format("--value {}: no isosurface", p.value));
+    for (auto& x : mesh.positions) x *= o.scale; // to metres, as the renderer's scene
+    const glm::vec3 albedo(0.92f, 0.86f, 0.74f);
+    const std::vector<Surfel> surfels = surfelsFromMesh(mesh, albedo, o.overlap);
+    const Studio st = studio(o, v, width, height);
+    RenderScene base;
+    base.name = fs::path(o.input).filename().string();
+    base.ambient = glm::vec3(o.ambient);
+    base.background = glm::vec3(0.02f * o.ambient);
+    if (st.sun) base.lights.push_back(*st.sun);
+    gpu::EglContext context;
+    const auto draw = [&](const RenderScene& scene, const fs::path& out) {
+        render::Renderer r(scene, st.options);
+        r.render(st.camera, 0, true);
+        context.check("rendering the surfels");
+        files.write(out, [&](const fs::path& t) { writeEncoded(t, r.readDisplay(), {}); });
+        return r.readHdr();
+    };
+    RenderScene splats = base;
+    splats.surfels = surfels;
+    const Image a = draw(splats, temp[0]);
+    json stats = {{"file", o.input},
+                  {"value", p.value},
+                  {"surfels", surfels.size()},
+                  {"triangles", mesh.triangleCount()},
+                  {"overlap", o.overlap}};
+    if (!o.meshOut.empty()) {
+        RenderScene meshed = base;
+        Material m;
+        m.baseColor = albedo;
+        m.roughness = 0.7f;
+        meshed.objects.push_back({std::move(mesh), m, glm::mat4(1.0f)});
+        const Image b = draw(meshed, temp[1]);
+        // The splats against the mesh where both cover the pixel; holes where only the mesh.
+        double sum = 0, sumSq = 0, sumL = 0;
+        std::size_t both = 0, holes = 0;
+        for (int y = 0; y < a.height(); ++y)
+            for (int x = 0; x < a.width(); ++x) {
+                const float la = a.at(x, y, 1), lb = b.at(x, y, 1);
+                const bool ca = la > base.background.y * 1.001f,
+                           cb = lb > base.background.y * 1.001f;
+                if (cb && !ca) ++holes;
+                if (!(ca && cb)) continue;
+                ++both;
+                sum += std::abs(la - lb);
+                sumSq += double(la - lb) * (la - lb);
+                sumL += lb;
+            }
+        const double meanL = both ? sumL / double(both) : 1.0;
+        stats["compared_pixels"] = both;
+        stats["mesh_only_pixels"] = holes;
+        stats["mean_abs_error"] = both ? sum / double(both) / meanL : 0.0;
+        stats["rms_error"] = both ? std::sqrt(sumSq / double(both)) / meanL : 0.0;
+        log.info("volume splat: {} surfels vs {} triangles: luminance error (of the mesh's "
+                 "mean) {:.4f} mean, {:.4f} RMS over {} pixels; {} pixels only the mesh covers",
+                 surfels.size(), stats["triangles"].get<std::size_t>(),
+                 stats["mean_abs_error"].get<double>(), stats["rms_error"].get<double>(), both,
+                 holes);
+    }
+    if (!o.statsJson.empty())
+        files.write(temp.back(), [&](const fs::path& t) { writeText(t, stats.dump(2) + "\n"); });
     files.commit();
     return 0;
 }
@@ -548,9 +656,35 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     o.render->add_flag("-f,--force", o.force, "Allow replacing an input file");
     o.render->footer("Examples:\n  chiaro volume render head.nrrd --transfer ct-skin -o head.png\n"
                      "  chiaro volume render mri.nrrd --transfer mri --size 1920x1080 -o mri.png");
+    addSplat();
 }
 
 VolumeCommand::~VolumeCommand() = default;
+
+void VolumeCommand::addSplat() {
+    Options& o = *m;
+    o.splat = o.volume->add_subcommand(
+        "splat", "Surfel rendering: the isosurface's vertices as surfels (oriented disks of "
+                 "their area), splatted into the renderer's G-buffer with Gaussian kernels, a "
+                 "visibility pass and normalisation; optionally the mesh beside it, compared");
+    o.splat->add_option("VOLUME", o.input, "Volume file")->required();
+    o.splat->add_option("--value", o.value, "Iso value, or pN for a percentile")->required();
+    o.splat->add_option("-o,--output", o.output, "Image of the surfels: .png, .jpg or .tif")
+        ->required();
+    o.splat->add_option("--mesh-out", o.meshOut,
+                        "Also render the mesh the surfels come from, and compare");
+    o.splat
+        ->add_option("--overlap", o.overlap, "Surfel radius over the radius of its vertex's area")
+        ->capture_default_str();
+    o.splat->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+    o.splat->add_option("--scale", o.scale, "Metres per unit of the volume's world")
+        ->capture_default_str();
+    o.splat->add_option("--sun", o.sunLux, "The sun's illuminance, lux")->capture_default_str();
+    o.splat->add_option("--ambient", o.ambient, "The sky's ambient radiance, cd/m²")
+        ->capture_default_str();
+    o.splat->add_option("--stats-json", o.statsJson, "Write the counts and the comparison as JSON");
+    o.splat->add_flag("-f,--force", o.force, "Allow replacing an input file");
+}
 
 bool VolumeCommand::selected() const {
     return m->volume->parsed();
@@ -564,6 +698,7 @@ int VolumeCommand::run(const Logger& log, bool quiet) const {
     if (m->info->parsed()) return runInfo(*m);
     if (m->phantom->parsed()) return runPhantom(*m, log);
     if (m->render->parsed()) return runRender(*m, log);
+    if (m->splat->parsed()) return runSplat(*m, log);
     return runIso(*m, log, quiet);
 }
 

@@ -19,6 +19,7 @@ class VolumeCommand final : public Command {
     struct Options; ///< defined in volume_command.cpp
 
   private:
+    void addSplat();
     std::unique_ptr<Options> m;
 };
 

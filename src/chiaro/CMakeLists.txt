@@ -72,7 +72,7 @@ target_link_libraries(chiaro_metrics PUBLIC chiaro_core)
 add_library(chiaro_scene STATIC scene/mesh.cpp scene/mesh_import.cpp scene/camera.cpp
   scene/procedural.cpp scene/light.cpp scene/scene.cpp scene/builtin_scene.cpp
   scene/camera_path.cpp scene/gltf_import.cpp scene/gltf_document.cpp scene/gltf_validate.cpp
-  scene/scene_loader.cpp scene/ply_reader.cpp)
+  scene/scene_loader.cpp scene/ply_reader.cpp scene/surfel.cpp)
 target_link_libraries(chiaro_scene PUBLIC chiaro_core
   PRIVATE assimp::assimp chiaro_tinygltf nlohmann_json::nlohmann_json)
 
@@ -152,7 +152,7 @@ target_link_libraries(chiaro_gpu_window PUBLIC chiaro_gpu PRIVATE glfw)
 add_library(chiaro_render STATIC render/gpu_mesh.cpp render/gpu_scene.cpp render/graph.cpp
   render/renderer.cpp render/render_parameters.cpp render/ao_frame.cpp render/ao_eval.cpp
   render/hdr_target.cpp
-  render/passes/gbuffer/gbuffer_pass.cpp render/shadows.cpp
+  render/passes/gbuffer/gbuffer_pass.cpp render/passes/gbuffer/surfel_splatting.cpp render/shadows.cpp
   render/passes/shadow/shadow_maps_pass.cpp render/passes/shadow/shadow_mask_pass.cpp render/shadow_eval.cpp
   render/passes/fog/fog_pass.cpp
   render/passes/clouds/cloud_pass.cpp render/passes/volume/volume_pass.cpp
@@ -241,6 +241,7 @@ if(CHIARO_BUILD_TESTS)
   set_tests_properties(GlfwContext.WindowContextRunsTheSamePasses PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   chiaro_module_tests(render render/deferred_test.cpp render/renderer_test.cpp
     render/shadows_test.cpp render/passes/shadow/shadow_pass_test.cpp render/passes/fog/fog_pass_test.cpp render/passes/clouds/cloud_pass_test.cpp render/passes/volume/volume_pass_test.cpp
+    render/passes/gbuffer/surfel_test.cpp
     render/hdr_target_test.cpp
     render/graph_test.cpp render/gltf_scene_test.cpp render/ao_eval_test.cpp render/ambient_test.cpp
     render/ibl_test.cpp render/render_parameters_test.cpp render/prt_render_test.cpp

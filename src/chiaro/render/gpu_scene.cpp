@@ -47,9 +47,13 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
         item.textures[kOcclusionSlot] = upload(m.occlusionTexture, false);
         m_items.push_back(item);
     }
-    if (m_items.empty() && !scene.volume)
+    if (m_items.empty() && !scene.volume && scene.surfels.empty())
         throw Error(fmt::format("{}: the scene has no meshes", scene.name));
     Bounds b = scene.bounds();
+    for (const Surfel& sf : scene.surfels) {
+        b.lo = glm::min(b.lo, sf.position - sf.radius);
+        b.hi = glm::max(b.hi, sf.position + sf.radius);
+    }
     if (scene.volume) { // the volume's box of sample centres, in the scene's units
         const Volume& v = scene.volume->volume;
         for (int c = 0; c < 8; ++c) {

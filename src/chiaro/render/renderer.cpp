@@ -100,7 +100,7 @@ struct Renderer::Impl {
         const bool perVertex = aoPerVertex || o.indirect;
         if (perVertex)
             vertexAo = &graph.add(std::make_unique<VertexAoPass>(s, aoPerVertex, o.indirect));
-        graph.add(std::make_unique<GBufferPass>(scene.items(), perVertex));
+        graph.add(std::make_unique<GBufferPass>(scene.items(), perVertex, s.surfels));
         if (perPixel)
             pixelAo = &graph.add(std::make_unique<DiskPixelAoPass>(
                 s, o.vertexAo->disks, o.vertexAo->hierarchy, o.vertexAo->pixelExecution));

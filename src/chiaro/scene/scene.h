@@ -8,6 +8,7 @@
 #include "chiaro/scene/light.h"
 #include "chiaro/scene/material.h"
 #include "chiaro/scene/mesh.h"
+#include "chiaro/scene/surfel.h"
 
 #include <functional>
 #include <memory>
@@ -76,6 +77,8 @@ struct RenderScene {
     /// The format defines its unit as the metre (glTF, the built-in scene); false: unknown
     /// (OBJ, PLY, FBX), so defaults that are distances follow the bounds instead.
     bool unitsAreMetres = false;
+    /// Surfels splatted into the G-buffer after the meshes (render/passes/gbuffer/).
+    std::vector<Surfel> surfels;
     /// A volume drawn by direct volume rendering (render/passes/volume/); null: none.
     std::shared_ptr<const VolumeScene> volume;
     Bounds bounds() const;

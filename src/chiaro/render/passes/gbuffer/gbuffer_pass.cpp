@@ -60,6 +60,14 @@ GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo)
     m_stride = (sizeof(GBufferDrawBlock) + a - 1) / a * a;
 }
 
+GBufferPass::GBufferPass(std::span<const DrawItem> items, bool vertexAo,
+                         std::span<const Surfel> surfels)
+    : GBufferPass(items, vertexAo) {
+    if (!surfels.empty()) m_surfels = std::make_unique<SurfelSplatting>(surfels);
+}
+
+GBufferPass::~GBufferPass() = default;
+
 GBufferDrawBlock drawBlock(const DrawItem& item, const glm::mat4& view,
                            const glm::mat4& projection) {
     GBufferDrawBlock b{};
@@ -101,6 +109,11 @@ void GBufferPass::execute(const PassContext& ctx) {
     const gpu::Texture2D& t = ctx.texture(m_targets[5]);
     const gpu::Buffer* vertexAo = m_vertexAo.valid() ? &ctx.buffer(m_vertexAo) : nullptr;
     draw(m_fbo, t.width(), t.height(), m_items, ctx.frame().view, ctx.frame().projection, vertexAo);
+    if (m_surfels) {
+        const GLuint colours[5] = {ids[1], ids[2], ids[3], ids[4], ids[5]};
+        m_surfels->draw(m_fbo.id(), ids[0], colours, t.width(), t.height(), ctx.frame().view,
+                        ctx.frame().projection);
+    }
 }
 
 GBufferView GBufferPass::view(const FrameGraph& g) {

@@ -15,9 +15,11 @@
 #include "chiaro/gpu/program.h"
 #include "chiaro/render/draw_item.h"
 #include "chiaro/render/graph.h"
+#include "chiaro/render/passes/gbuffer/surfel_splatting.h"
 
 #include <array>
 #include <glm/mat4x4.hpp>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -93,6 +95,9 @@ class GBufferPass final : public RenderPass {
     /// view and projection. `vertexAo`: read the per-vertex AO buffer kVertexAoResource
     /// (VertexAoPass) at each item's firstVertex into the occlusion (base colour's alpha).
     explicit GBufferPass(std::span<const DrawItem> items = {}, bool vertexAo = false);
+    /// The same, also splatting `surfels` after the meshes (surfel_splatting.h).
+    GBufferPass(std::span<const DrawItem> items, bool vertexAo, std::span<const Surfel> surfels);
+    ~GBufferPass() override;
     /// Draws `items` into `target` (without a graph).
     void run(const GBuffer& target, std::span<const DrawItem> items, const glm::mat4& view,
              const glm::mat4& projection) const;
@@ -114,6 +119,7 @@ class GBufferPass final : public RenderPass {
               const gpu::Buffer* vertexAo = nullptr) const;
     gpu::Program m_program;
     std::span<const DrawItem> m_items;
+    std::unique_ptr<SurfelSplatting> m_surfels;
     bool m_readsVertexAo = false;
     ResourceId m_vertexAo;
     // Every draw's block, uploaded once per frame into one buffer that grows only when a

@@ -1,0 +1,158 @@
+// Surfel splatting against the mesh it was sampled from: a sphere's isosurface drawn as
+// triangles and as one surfel per vertex, lit alike; the splats cover every pixel the mesh
+// covers (no holes at the stated density) and shade within a stated error of the mesh.
+#include "chiaro/gpu/context.h"
+#include "chiaro/render/renderer.h"
+#include "chiaro/render/test_scenes.h"
+#include "chiaro/scene/procedural.h"
+#include "chiaro/scene/surfel.h"
+#include "chiaro/volume/isosurface.h"
+
+#include <cmath>
+#include <cstdio>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace chiaro;
+using namespace chiaro::render;
+
+namespace {
+
+Mesh sphereIsosurface(int n) {
+    Volume v;
+    v.size = glm::ivec3(n);
+    const double h = 2.0 / (n - 1);
+    v.toWorld.axes = glm::dmat3(h);
+    v.toWorld.origin = glm::dvec3(-1.0);
+    v.values.resize(v.voxelCount());
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                v.values[v.index(i, j, k)] = float(0.7 - glm::length(v.toWorld.apply({i, j, k})));
+    return extractIsosurface(v, {0.0f});
+}
+
+RenderScene litScene() {
+    RenderScene s;
+    s.name = "sphere";
+    s.ambient = glm::vec3(200.0f);
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(-1, -1.5f, -2));
+    sun.intensity = 10000;
+    s.lights.push_back(sun);
+    return s;
+}
+
+} // namespace
+
+TEST(Surfels, SplattedSphereMatchesItsMeshWithoutHoles) {
+    gpu::EglContext context;
+    const Mesh mesh = sphereIsosurface(48);
+    const auto surfels = surfelsFromMesh(mesh, glm::vec3(0.8f)); // overlap 2
+    RenderScene withMesh = litScene(), withSurfels = litScene();
+    Material m;
+    m.baseColor = glm::vec3(0.8f);
+    m.roughness = 0.7f;
+    m.metallic = 0.0f;
+    withMesh.objects.push_back({mesh, m, glm::mat4(1.0f)});
+    withSurfels.surfels = surfels;
+    Camera cam;
+    cam.eye = {0.4f, 0.3f, 2.6f};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 40;
+    cam.width = cam.height = 160;
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    o.ev100 = 10.0f;
+    Renderer a(withMesh, o), b(withSurfels, o);
+    a.render(cam, 0, true);
+    b.render(cam, 0, true);
+    const Image ia = a.readHdr(), ib = b.readHdr();
+    // Pixels covered by the mesh, and those two pixels inside its silhouette.
+    const auto covered = [&](const Image& im, int x, int y) {
+        return x >= 0 && y >= 0 && x < im.width() && y < im.height() && im.at(x, y, 1) > 0.0f;
+    };
+    int inside = 0, holes = 0, coveredMesh = 0, coveredSplats = 0;
+    double sum = 0, sumSq = 0, sumL = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            coveredMesh += covered(ia, x, y);
+            coveredSplats += covered(ib, x, y);
+            bool interior = true;
+            for (int dy = -2; dy <= 2 && interior; ++dy)
+                for (int dx = -2; dx <= 2 && interior; ++dx) interior = covered(ia, x + dx, y + dy);
+            if (!interior) continue;
+            ++inside;
+            if (!covered(ib, x, y)) {
+                ++holes;
+                continue;
+            }
+            const double la = ia.at(x, y, 1), lb = ib.at(x, y, 1);
+            sum += std::abs(lb - la);
+            sumSq += (lb - la) * (lb - la);
+            sumL += la;
+        }
+    // Errors relative to the mesh's mean luminance over the interior.
+    const double meanL = sumL / inside;
+    const double mean = sum / inside / meanL, rms = std::sqrt(sumSq / inside) / meanL;
+    std::printf("surfels (%zu from %zu triangles): %d interior pixels, %d holes; relative "
+                "luminance error vs the mesh (of its mean): mean %.4f, RMS %.4f; coverage %d vs %d "
+                "pixels\n",
+                surfels.size(), mesh.triangleCount(), inside, holes, mean, rms, coveredSplats,
+                coveredMesh);
+    EXPECT_GT(inside, 5000);
+    EXPECT_EQ(holes, 0);
+    EXPECT_LT(mean, 0.02);
+    EXPECT_LT(rms, 0.03);
+    EXPECT_NEAR(double(coveredSplats) / coveredMesh, 1.0, 0.03);
+}
+
+TEST(Surfels, SplatsTooSmallForTheDensityLeaveHoles) {
+    gpu::EglContext context;
+    // The same sphere with disks of 0.6 times the vertices' area radius: the gaps show the
+    // hole test can fail.
+    RenderScene s = litScene();
+    s.surfels = surfelsFromMesh(sphereIsosurface(48), glm::vec3(0.8f), 0.6f);
+    Camera cam;
+    cam.eye = {0.4f, 0.3f, 2.6f};
+    cam.width = cam.height = 160;
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    o.ev100 = 10.0f;
+    Renderer r(s, o);
+    r.render(cam, 0, true);
+    const Image im = r.readHdr();
+    int empty = 0;
+    for (int y = 60; y < 100; ++y)
+        for (int x = 60; x < 100; ++x) empty += im.at(x, y, 1) <= 0.0f;
+    EXPECT_GT(empty, 50);
+}
+
+TEST(Surfels, AMeshInFrontHidesTheSplats) {
+    gpu::EglContext context;
+    // A quad between the camera and the surfel sphere covers the middle of the frame: there,
+    // the frame equals the quad alone.
+    const auto surfels = surfelsFromMesh(sphereIsosurface(32), glm::vec3(0.8f));
+    RenderScene both = litScene(), quadOnly = litScene();
+    const Mesh quad = makeQuad({-0.3f, -0.3f, 1.2f}, {0.6f, 0, 0}, {0, 0.6f, 0}, 1);
+    Material red;
+    red.baseColor = glm::vec3(0.9f, 0.1f, 0.1f);
+    both.objects.push_back({quad, red, glm::mat4(1.0f)});
+    quadOnly.objects.push_back({quad, red, glm::mat4(1.0f)});
+    both.surfels = surfels;
+    Camera cam;
+    cam.eye = {0, 0, 3};
+    cam.width = cam.height = 96;
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    o.ev100 = 10.0f;
+    Renderer a(both, o), b(quadOnly, o);
+    a.render(cam, 0, true);
+    b.render(cam, 0, true);
+    const Image ia = a.readHdr(), ib = b.readHdr();
+    for (int y = 40; y < 56; ++y)
+        for (int x = 40; x < 56; ++x)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(ia.at(x, y, c), ib.at(x, y, c), 1e-3 * ib.at(x, y, c) + 1e-3);
+}
