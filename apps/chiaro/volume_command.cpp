@@ -124,22 +124,15 @@ int runInfo(const VolumeCommand::Options& o) {
 
 /// The iso value: a number, or "pN" for the N-th percentile of the samples.
 float isoValue(const std::string& text, const Volume& v, const Logger& log) {
-    if (!text.empty() && (text[0] == 'p' || text[0] == 'P')) {
-        const double p = parseNumber("--value", text.substr(1));
-        if (!(p >= 0 && p <= 100)) throw UsageError("--value pN needs a percentile within 0..100");
-        const VolumeStats s = volumeStats(v);
-        // Between the listed percentiles, a histogram's order statistic is the same
-        // machinery: compute it from the samples' range directly.
-        const auto& q = s.percentiles;
-        for (const auto& e : q)
-            if (std::abs(e.p - p) < 1e-9) {
-                log.info("volume iso: --value {} is {:.6g}", text, e.value);
-                return e.value;
-            }
-        throw UsageError(
-            fmt::format("--value pN: N must be one of 1 5 25 50 75 95 99 (got {})", p));
-    }
-    return float(parseNumber("--value", text));
+    if (text.empty() || (text[0] != 'p' && text[0] != 'P'))
+        return float(parseNumber("--value", text));
+    const double p = parseNumber("--value", text.substr(1));
+    for (const auto& e : volumeStats(v).percentiles)
+        if (e.p == p) {
+            log.info("--value {} is {:.6g}", text, e.value);
+            return e.value;
+        }
+    throw UsageError(fmt::format("--value pN: N must be one of 1 5 25 50 75 95 99 (got {})", p));
 }
 
 int runIso(const VolumeCommand::Options& o, const Logger& log, bool quiet) {
@@ -285,14 +278,7 @@ struct Studio {
 Studio studio(const VolumeCommand::Options& o, const Volume& v, int width, int height) {
     Studio st;
     // The volume's box in the scene, for the default camera.
-    Bounds box;
-    for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
-                               (c >> 2) * (v.size.z - 1));
-        const glm::vec3 p(v.toWorld.apply(index) * double(o.scale));
-        box.lo = glm::min(box.lo, p);
-        box.hi = glm::max(box.hi, p);
-    }
+    const Bounds box = volumeBounds(v, o.scale);
     // Medical volumes (LPS, z superior): seen from the front (−y, anterior), z up.
     Camera& cam = st.camera;
     cam.width = width;

@@ -55,14 +55,9 @@ GpuScene::GpuScene(const RenderScene& scene, bool materials) : m_name(scene.name
         b.hi = glm::max(b.hi, sf.position + sf.radius);
     }
     if (scene.volume) { // the volume's box of sample centres, in the scene's units
-        const Volume& v = scene.volume->volume;
-        for (int c = 0; c < 8; ++c) {
-            const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
-                                   (c >> 2) * (v.size.z - 1));
-            const glm::vec3 p(v.toWorld.apply(index) * double(scene.volume->worldScale));
-            b.lo = glm::min(b.lo, p);
-            b.hi = glm::max(b.hi, p);
-        }
+        const Bounds v = volumeBounds(scene.volume->volume, scene.volume->worldScale);
+        b.lo = glm::min(b.lo, v.lo);
+        b.hi = glm::max(b.hi, v.hi);
     }
     m_centre = b.centre();
     m_radius = std::max(b.radius(), 1e-3f);

@@ -13,19 +13,24 @@ namespace glsl {
 
 namespace {
 
-/// GL's linear filtering of a 3-D texture at index-space point q (texel centres at
-/// integers), clamped to the edge.
-float trilinear(const Volume& v, glm::vec3 q) {
-    const glm::vec3 c = glm::clamp(q, glm::vec3(0.0f), glm::vec3(v.size - 1));
-    const glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(c)), v.size - 1);
-    const glm::ivec3 i1 = glm::min(i0 + 1, v.size - 1);
+/// GL's linear filtering of a 3-D texture of `size` texels at texel-space point x (texel
+/// centres at integers), clamped to the edge; `at(i, j, k)` reads a texel.
+template <class At>
+auto trilinear(glm::vec3 x, glm::ivec3 size, At&& at) {
+    const glm::vec3 c = glm::clamp(x, glm::vec3(0.0f), glm::vec3(size - 1));
+    const glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(c)), size - 1);
+    const glm::ivec3 i1 = glm::min(i0 + 1, size - 1);
     const glm::vec3 f = c - glm::vec3(i0);
-    const auto at = [&](int x, int y, int z) { return v.at(x, y, z); };
-    const float x00 = glm::mix(at(i0.x, i0.y, i0.z), at(i1.x, i0.y, i0.z), f.x);
-    const float x10 = glm::mix(at(i0.x, i1.y, i0.z), at(i1.x, i1.y, i0.z), f.x);
-    const float x01 = glm::mix(at(i0.x, i0.y, i1.z), at(i1.x, i0.y, i1.z), f.x);
-    const float x11 = glm::mix(at(i0.x, i1.y, i1.z), at(i1.x, i1.y, i1.z), f.x);
+    const auto x00 = glm::mix(at(i0.x, i0.y, i0.z), at(i1.x, i0.y, i0.z), f.x);
+    const auto x10 = glm::mix(at(i0.x, i1.y, i0.z), at(i1.x, i1.y, i0.z), f.x);
+    const auto x01 = glm::mix(at(i0.x, i0.y, i1.z), at(i1.x, i0.y, i1.z), f.x);
+    const auto x11 = glm::mix(at(i0.x, i1.y, i1.z), at(i1.x, i1.y, i1.z), f.x);
     return glm::mix(glm::mix(x00, x10, f.y), glm::mix(x01, x11, f.y), f.z);
+}
+
+/// The volume's samples at index-space point q.
+float trilinear(const Volume& v, glm::vec3 q) {
+    return trilinear(q, v.size, [&](int i, int j, int k) { return v.at(i, j, k); });
 }
 
 /// GL's linear filtering of the transfer table at coordinate u in [0, 1].
@@ -43,20 +48,11 @@ std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::v
                                     std::span<const glm::vec2> light,
                                     std::span<const float> viewDepth) {
     const glm::ivec3 ls(p.lightSize);
-    // GL's linear filtering of the light volume at texture coordinate u, clamped.
+    // The light volume at texture coordinate u (GL's: texel centres at (i + 1/2) / size).
     const auto lightAt = [&](glm::vec3 u) {
-        const glm::vec3 x =
-            glm::clamp(u * glm::vec3(ls) - 0.5f, glm::vec3(0.0f), glm::vec3(ls - 1));
-        const glm::ivec3 i0 = glm::min(glm::ivec3(x), ls - 1), i1 = glm::min(i0 + 1, ls - 1);
-        const glm::vec3 f = x - glm::vec3(i0);
-        const auto at = [&](int a, int b, int c) {
-            return light[(std::size_t(c) * ls.y + b) * ls.x + a];
-        };
-        const glm::vec2 x00 = glm::mix(at(i0.x, i0.y, i0.z), at(i1.x, i0.y, i0.z), f.x);
-        const glm::vec2 x10 = glm::mix(at(i0.x, i1.y, i0.z), at(i1.x, i1.y, i0.z), f.x);
-        const glm::vec2 x01 = glm::mix(at(i0.x, i0.y, i1.z), at(i1.x, i0.y, i1.z), f.x);
-        const glm::vec2 x11 = glm::mix(at(i0.x, i1.y, i1.z), at(i1.x, i1.y, i1.z), f.x);
-        return glm::mix(glm::mix(x00, x10, f.y), glm::mix(x01, x11, f.y), f.z);
+        return trilinear(u * glm::vec3(ls) - 0.5f, ls, [&](int i, int j, int k) {
+            return light[(std::size_t(k) * ls.y + j) * ls.x + i];
+        });
     };
     std::vector<glm::vec4> out(std::size_t(width) * height, glm::vec4(0, 0, 0, 1));
     const glm::vec3 size(p.size);

@@ -3,6 +3,7 @@
 #include "chiaro/core/error.h"
 #include "chiaro/core/glsl.h"
 #include "chiaro/core/input_file.h"
+#include "chiaro/volume/json_problem.h"
 #include "chiaro/volume/volume_scene.h"
 
 #include <algorithm>
@@ -150,9 +151,7 @@ TransferFunction readTransferFunction(const std::filesystem::path& path) {
     try {
         j = nlohmann::json::parse(bytes.begin(), bytes.end());
     } catch (const nlohmann::json::exception& e) {
-        std::string what = e.what();
-        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        throw IoError(name, "is not JSON: " + what);
+        throw IoError(name, "is not JSON: " + jsonProblem(e));
     }
     TransferFunction t;
     t.name = path.stem().string();
@@ -172,9 +171,7 @@ TransferFunction readTransferFunction(const std::filesystem::path& path) {
             t.points.push_back(q);
         }
     } catch (const nlohmann::json::exception& e) {
-        std::string what = e.what();
-        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        throw IoError(name, what);
+        throw IoError(name, jsonProblem(e));
     }
     try {
         t.validate();

@@ -59,6 +59,18 @@ glm::dvec3 VoxelToWorld::spacing() const {
     return {glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])};
 }
 
+Bounds volumeBounds(const Volume& v, double scale) {
+    Bounds b;
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 index((c & 1) * (v.size.x - 1), ((c >> 1) & 1) * (v.size.y - 1),
+                               (c >> 2) * (v.size.z - 1));
+        const glm::vec3 p(v.toWorld.apply(index) * scale);
+        b.lo = glm::min(b.lo, p);
+        b.hi = glm::max(b.hi, p);
+    }
+    return b;
+}
+
 namespace {
 
 struct Partial {

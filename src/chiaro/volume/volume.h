@@ -8,6 +8,7 @@
 // Samples are converted to float32 on reading: 4 bytes a voxel (512 MiB for 512³), exact
 // for every 8- and 16-bit type, and the precision the GPU's 3-D textures filter in.
 #include "chiaro/core/large_buffer.h"
+#include "chiaro/scene/mesh.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -54,6 +55,10 @@ struct Volume {
     }
     float at(int i, int j, int k) const { return values[index(i, j, k)]; }
 };
+
+/// The box of `v`'s sample centres in world space, each coordinate times `scale` (the
+/// corners of index space [0, size − 1] through the voxel-to-world map).
+Bounds volumeBounds(const Volume& v, double scale = 1.0);
 
 /// The value range and the percentiles of a volume's samples, for `volume info` and the
 /// renderer's default window.

@@ -5,6 +5,7 @@
 #include "chiaro/core/parallel.h"
 #include "chiaro/io/atomic_file.h"
 #include "chiaro/volume/dicom.h"
+#include "chiaro/volume/json_problem.h"
 
 #include <algorithm>
 #include <array>
@@ -765,9 +766,7 @@ Volume volumeFromSidecar(const fs::path& sidecar, std::optional<fs::path> dataPa
     try {
         j = nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::exception& e) {
-        std::string what = e.what();
-        if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        throw IoError(name, "is not JSON: " + what);
+        throw IoError(name, "is not JSON: " + jsonProblem(e));
     }
     if (!j.is_object()) throw IoError(name, "is not a JSON object");
     auto need = [&](const char* key) -> const nlohmann::json& {

@@ -44,6 +44,16 @@ RenderScene litScene() {
     return s;
 }
 
+/// The scene's HDR frame from `cam`: no shadows, a fixed exposure, nothing adapted.
+Image hdrFrame(const RenderScene& scene, const Camera& cam) {
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    o.ev100 = 10.0f;
+    Renderer r(scene, o);
+    r.render(cam, 0, true);
+    return r.readHdr();
+}
+
 } // namespace
 
 TEST(Surfels, SplattedSphereMatchesItsMeshWithoutHoles) {
@@ -62,13 +72,7 @@ TEST(Surfels, SplattedSphereMatchesItsMeshWithoutHoles) {
     cam.target = {0, 0, 0};
     cam.fovYDegrees = 40;
     cam.width = cam.height = 160;
-    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
-    o.shadows.enabled = false;
-    o.ev100 = 10.0f;
-    Renderer a(withMesh, o), b(withSurfels, o);
-    a.render(cam, 0, true);
-    b.render(cam, 0, true);
-    const Image ia = a.readHdr(), ib = b.readHdr();
+    const Image ia = hdrFrame(withMesh, cam), ib = hdrFrame(withSurfels, cam);
     // Pixels covered by the mesh, and those two pixels inside its silhouette.
     const auto covered = [&](const Image& im, int x, int y) {
         return x >= 0 && y >= 0 && x < im.width() && y < im.height() && im.at(x, y, 1) > 0.0f;
@@ -117,12 +121,7 @@ TEST(Surfels, SplatsTooSmallForTheDensityLeaveHoles) {
     Camera cam;
     cam.eye = {0.4f, 0.3f, 2.6f};
     cam.width = cam.height = 160;
-    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
-    o.shadows.enabled = false;
-    o.ev100 = 10.0f;
-    Renderer r(s, o);
-    r.render(cam, 0, true);
-    const Image im = r.readHdr();
+    const Image im = hdrFrame(s, cam);
     int empty = 0;
     for (int y = 60; y < 100; ++y)
         for (int x = 60; x < 100; ++x) empty += im.at(x, y, 1) <= 0.0f;
@@ -144,13 +143,10 @@ TEST(Surfels, AMeshInFrontHidesTheSplats) {
     Camera cam;
     cam.eye = {0, 0, 3};
     cam.width = cam.height = 96;
-    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
-    o.shadows.enabled = false;
-    o.ev100 = 10.0f;
-    Renderer a(both, o), b(quadOnly, o);
-    a.render(cam, 0, true);
-    b.render(cam, 0, true);
-    const Image ia = a.readHdr(), ib = b.readHdr();
+    const Image ia = hdrFrame(both, cam), ib = hdrFrame(quadOnly, cam);
+    // Beside the quad the sphere's splats show (so the test sees them drawn at all).
+    EXPECT_GT(ia.at(48, 24, 1), 0.0f);
+    EXPECT_EQ(ib.at(48, 24, 1), 0.0f);
     for (int y = 40; y < 56; ++y)
         for (int x = 40; x < 56; ++x)
             for (int c = 0; c < 3; ++c)
