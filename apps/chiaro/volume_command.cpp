@@ -11,6 +11,7 @@
 #include "chiaro/render/renderer.h"
 #include "chiaro/scene/surfel.h"
 #include "chiaro/volume/isosurface.h"
+#include "chiaro/volume/openvdb_io.h"
 #include "chiaro/volume/phantom.h"
 #include "chiaro/volume/volume_io.h"
 #include "chiaro/volume/volume_scene.h"
@@ -47,7 +48,7 @@ struct VolumeCommand::Options {
     std::optional<float> ev100;
     PhantomParams phantomParams;
     bool raw = false;
-    std::string input, output, statsJson, value, aoDistance = "local";
+    std::string input, output, statsJson, value, aoDistance = "local", grid, inside = "auto";
     bool json = false, force = false, ascii = false, noNormals = false, progress = false;
     int threads = 0, aoSamples = 0;
     IsoTopology topology = IsoTopology::Classic;
@@ -81,7 +82,7 @@ json statsJson(const VolumeStats& s) {
 
 int runInfo(const VolumeCommand::Options& o) {
     const auto t0 = Clock::now();
-    const Volume v = readVolume(o.input);
+    const Volume v = readVolume(o.input, {o.grid});
     const double readSeconds = seconds(t0);
     const VolumeStats s = volumeStats(v);
     const glm::dvec3 sp = v.toWorld.spacing();
@@ -96,6 +97,19 @@ int runInfo(const VolumeCommand::Options& o) {
                   {"extent", {extent.x, extent.y, extent.z}},
                   {"values", statsJson(s)},
                   {"read_seconds", readSeconds}};
+        if (!v.name.empty()) {
+            j["grid"] = v.name;
+            json grids = json::array();
+            for (const auto& g : listVdbGrids(o.input))
+                grids.push_back({{"name", g.name},
+                                 {"value_type", g.valueType},
+                                 {"class", g.gridClass},
+                                 {"active_voxels", g.activeVoxels},
+                                 {"active_min", {g.activeMin.x, g.activeMin.y, g.activeMin.z}},
+                                 {"active_max", {g.activeMax.x, g.activeMax.y, g.activeMax.z}},
+                                 {"readable", g.readable}});
+            j["grids"] = grids;
+        }
         std::cout << j.dump(2) << '\n';
         return 0;
     }
@@ -119,6 +133,18 @@ int runInfo(const VolumeCommand::Options& o) {
     std::string pct;
     for (const auto& q : s.percentiles) pct += fmt::format("  {:g}% {:.6g}", q.p, q.value);
     std::cout << "  percentiles:" << pct << '\n';
+    if (!v.name.empty()) {
+        std::cout << fmt::format("  grid '{}' made dense over its active voxels' box (+1 "
+                                 "voxel each side); the file's grids:\n",
+                                 v.name);
+        for (const auto& g : listVdbGrids(o.input))
+            std::cout << fmt::format("    {:<16} {:<7} {:<11} {} active voxels in [{} {} {}] .. "
+                                     "[{} {} {}]{}\n",
+                                     g.name, g.valueType, g.gridClass, g.activeVoxels,
+                                     g.activeMin.x, g.activeMin.y, g.activeMin.z, g.activeMax.x,
+                                     g.activeMax.y, g.activeMax.z,
+                                     g.readable ? "" : "  (not scalar: not read)");
+    }
     return 0;
 }
 
@@ -133,6 +159,11 @@ float isoValue(const std::string& text, const Volume& v, const Logger& log) {
             return e.value;
         }
     throw UsageError(fmt::format("--value pN: N must be one of 1 5 25 50 75 95 99 (got {})", p));
+}
+
+/// --inside: auto is below for signed distances (OpenVDB level sets), above otherwise.
+bool insideBelow(const std::string& inside, const Volume& v) {
+    return inside == "below" || (inside == "auto" && v.signedDistance);
 }
 
 int runIso(const VolumeCommand::Options& o, const Logger& log, bool quiet) {
@@ -155,12 +186,13 @@ int runIso(const VolumeCommand::Options& o, const Logger& log, bool quiet) {
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
     auto t0 = Clock::now();
-    const Volume v = readVolume(o.input);
+    const Volume v = readVolume(o.input, {o.grid});
     const double readSeconds = seconds(t0);
     IsosurfaceParams p;
     p.value = isoValue(o.value, v, log);
     p.topology = o.topology;
     p.normals = !o.noNormals;
+    p.insideBelow = insideBelow(o.inside, v);
     IsosurfaceStats stats;
     Mesh mesh = extractIsosurface(v, p, &stats);
     if (mesh.triangles.empty()) {
@@ -220,6 +252,7 @@ int runIso(const VolumeCommand::Options& o, const Logger& log, bool quiet) {
         json j = {{"file", o.input},
                   {"value", p.value},
                   {"topology", isoTopologyName(p.topology)},
+                  {"inside", p.insideBelow ? "below" : "above"},
                   {"triangles", stats.triangles},
                   {"vertices", stats.vertices},
                   {"area", stats.area},
@@ -349,7 +382,7 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
 
     auto vs = std::make_shared<VolumeScene>();
     const auto t0 = Clock::now();
-    vs->volume = readVolume(o.input);
+    vs->volume = readVolume(o.input, {o.grid});
     const VolumeStats stats = volumeStats(vs->volume);
     vs->transfer = tf.resolved(stats);
     vs->worldScale = o.scale;
@@ -429,9 +462,10 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
     std::vector<fs::path> temp;
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
-    const Volume v = readVolume(o.input);
+    const Volume v = readVolume(o.input, {o.grid});
     IsosurfaceParams p;
     p.value = isoValue(o.value, v, log);
+    p.insideBelow = v.signedDistance;
     Mesh mesh = extractIsosurface(v, p);
     if (mesh.triangles.empty()) throw UsageError(fmt::format("--value {}: no isosurface", p.value));
     for (auto& x : mesh.positions) x *= o.scale; // to metres, as the renderer's scene
@@ -503,12 +537,13 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
 VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
     Options& o = *m;
     o.volume = app.add_subcommand(
-        "volume", "Scan and simulation volumes: NRRD or raw + JSON sidecar; statistics and "
-                  "isosurfaces");
+        "volume", "Scan and simulation volumes (NRRD, DICOM, OpenVDB, raw + JSON sidecar): "
+                  "statistics, isosurfaces, direct volume rendering, surfels");
     o.volume->require_subcommand(1);
     o.volume->footer("Volumes: NRRD (.nrrd with the data attached, .nhdr with a data file; raw, "
                      "gzip, ascii or hex encodings; int8 … float64), a DICOM file or a folder of "
-                     "DICOM slices (one series), or raw samples with a JSON "
+                     "DICOM slices (one series), an OpenVDB file (.vdb: one scalar grid, made "
+                     "dense; --grid picks it), or raw samples with a JSON "
                      "sidecar FILE.json: {\"sizes\": [X, Y, Z], \"type\": \"uint16\", "
                      "\"endian\": \"little\", \"spacing\": [SX, SY, SZ]}.");
 
@@ -516,15 +551,21 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         "info", "Sizes, spacing, voxel-to-world transform, sample type, value range and "
                 "percentiles of a volume");
     o.info->add_option("VOLUME", o.input, "Volume file")->required();
+    o.info->add_option(
+        "--grid", o.grid,
+        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
     o.info->add_flag("--json", o.json, "Print JSON instead of text");
 
     o.iso = o.volume->add_subcommand(
         "iso", "Isosurface by Flying Edges (marching cubes' surface, parallel over rows), in "
                "world coordinates, to PLY or glTF; optionally with per-vertex ambient occlusion");
     o.iso->add_option("VOLUME", o.input, "Volume file")->required();
+    o.iso->add_option("--grid", o.grid,
+                      "The grid of an OpenVDB file (default: density, else its first scalar grid)");
     o.iso
         ->add_option("--value", o.value,
-                     "Iso value in the volume's units (inside is value ≥ it: bone in a CT), or "
+                     "Iso value in the volume's units (inside is value ≥ it: bone in a CT; see "
+                     "--inside), or "
                      "pN for the N-th percentile (1 5 25 50 75 95 99)")
         ->required();
     o.iso->add_option("-o,--output", o.output, "Mesh file: .ply, .gltf or .glb")->required();
@@ -532,6 +573,13 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                            "Ambiguous faces: classic (marching cubes' separated corners) or "
                            "asymptotic (the asymptotic decider, MC33's face test)");
     o.iso->add_flag("--no-normals", o.noNormals, "Leave out the gradient normals");
+    o.iso
+        ->add_option("--inside", o.inside,
+                     "Which side is inside (the normals point out of it): above the value "
+                     "(densities, CT), below it (signed distances), or auto: below for an "
+                     "OpenVDB level set, else above")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"auto", "above", "below"}));
     o.iso->add_option("--ao", o.aoSamples,
                       "Bake ambient occlusion into the vertices: this many rays each (0 = none; "
                       "64 is a good start)");
@@ -577,6 +625,9 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                   "function, lit by a sun and the sky in cd/m², exposed and tone-mapped as "
                   "`chiaro render` does");
     o.render->add_option("VOLUME", o.input, "Volume file")->required();
+    o.render->add_option(
+        "--grid", o.grid,
+        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
     o.render
         ->add_option("--transfer", o.transfer,
                      "Transfer function: a preset (ct-bone, ct-skin, mri) or a .json file of "
@@ -654,6 +705,9 @@ void VolumeCommand::addSplat() {
                  "their area), splatted into the renderer's G-buffer with Gaussian kernels, a "
                  "visibility pass and normalisation; optionally the mesh beside it, compared");
     o.splat->add_option("VOLUME", o.input, "Volume file")->required();
+    o.splat->add_option(
+        "--grid", o.grid,
+        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
     o.splat->add_option("--value", o.value, "Iso value, or pN for a percentile")->required();
     o.splat->add_option("-o,--output", o.output, "Image of the surfels: .png, .jpg or .tif")
         ->required();

@@ -114,7 +114,7 @@ target_link_libraries(chiaro_ao PUBLIC chiaro_scene chiaro_core embree)
 # isosurfaces by Flying Edges.
 add_library(chiaro_volume STATIC volume/volume.cpp volume/volume_io.cpp volume/cube_cases.cpp
   volume/isosurface.cpp volume/isosurface_popcnt.cpp volume/phantom.cpp
-  volume/transfer_function.cpp volume/dvr_reference.cpp volume/dicom.cpp)
+  volume/transfer_function.cpp volume/dvr_reference.cpp volume/dicom.cpp volume/openvdb_io.cpp)
 # DICOM through GDCM. Debian's GDCMConfig.cmake names the gdcm command-line tools (another
 # package), so the headers and libraries are found directly.
 find_path(CHIARO_GDCM_INCLUDE gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
@@ -122,9 +122,14 @@ find_library(CHIARO_GDCM_MSFF gdcmMSFF REQUIRED)
 find_library(CHIARO_GDCM_DSED gdcmDSED REQUIRED)
 find_library(CHIARO_GDCM_COMMON gdcmCommon REQUIRED)
 target_include_directories(chiaro_volume SYSTEM PRIVATE ${CHIARO_GDCM_INCLUDE})
+# OpenVDB: its library and Imath's (half floats, which its headers use); Debian's
+# FindOpenVDB.cmake would also look for Blosc, Boost's libraries and log4cplus, which
+# libopenvdb.so already links.
+find_library(CHIARO_OPENVDB openvdb REQUIRED)
+find_library(CHIARO_IMATH Imath-3_1 REQUIRED)
 target_link_libraries(chiaro_volume PUBLIC chiaro_core chiaro_scene
   PRIVATE chiaro_io ZLIB::ZLIB nlohmann_json::nlohmann_json
-  ${CHIARO_GDCM_MSFF} ${CHIARO_GDCM_DSED} ${CHIARO_GDCM_COMMON})
+  ${CHIARO_GDCM_MSFF} ${CHIARO_GDCM_DSED} ${CHIARO_GDCM_COMMON} ${CHIARO_OPENVDB} ${CHIARO_IMATH})
 
 # GPU: shaders under shaders/ are embedded into the library at build time.
 file(GLOB_RECURSE chiaro_shader_files RELATIVE ${PROJECT_SOURCE_DIR}/shaders CONFIGURE_DEPENDS
@@ -255,10 +260,10 @@ if(CHIARO_BUILD_TESTS)
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
   chiaro_module_tests(volume volume/volume_io_test.cpp volume/isosurface_test.cpp
-    volume/dicom_test.cpp)
+    volume/dicom_test.cpp volume/openvdb_test.cpp)
   target_include_directories(volume_test SYSTEM PRIVATE ${CHIARO_GDCM_INCLUDE})
   target_link_libraries(volume_test PRIVATE ZLIB::ZLIB ${CHIARO_GDCM_MSFF} ${CHIARO_GDCM_DSED}
-    ${CHIARO_GDCM_COMMON})
+    ${CHIARO_GDCM_COMMON} ${CHIARO_OPENVDB} ${CHIARO_IMATH})
   chiaro_module_tests(env env/env_test.cpp env/sky_test.cpp env/sh_test.cpp)
   chiaro_module_tests(ao ao/embree_test.cpp ao/sampling_test.cpp ao/raytraced_test.cpp ao/texel_bake_test.cpp
     ao/disks_test.cpp ao/prt_test.cpp ao/disk_light_test.cpp

@@ -1,6 +1,7 @@
 #include "chiaro/volume/isosurface.h"
 
 #include "chiaro/core/error.h"
+#include "chiaro/core/parallel.h"
 
 #include <chrono>
 #include <cmath>
@@ -54,6 +55,13 @@ Mesh extractIsosurface(const Volume& volume, const IsosurfaceParams& params,
     IsosurfaceStats s;
     Mesh mesh = cpuHasPopcnt() ? flyingEdgesPopcnt(volume, params, s)
                                : flying_edges_baseline::flyingEdges(volume, params, s);
+    if (params.insideBelow) {
+        // The same surface seen from its other side.
+        parallelFor(mesh.triangles.size(),
+                    [&](std::size_t t) { std::swap(mesh.triangles[t].y, mesh.triangles[t].z); });
+        parallelFor(mesh.normals.size(),
+                    [&](std::size_t i) { mesh.normals[i] = -mesh.normals[i]; });
+    }
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats) {
         s.area = meshArea(mesh);

@@ -19,9 +19,10 @@
 //
 // The surface is in world coordinates (the volume's voxel-to-world map), wound counter-
 // clockwise seen from outside: "inside" is value ≥ `value` (bone in a CT), and the normals
-// point down the gradient, out of it. Vertices on shared edges are shared: the mesh is closed
-// where the surface does not meet the grid's boundary, and every edge is shared by exactly
-// two triangles there (cube_cases.h: with either face rule).
+// point down the gradient, out of it; with `insideBelow`, inside is value < `value` (a level
+// set's negative interior) and winding and normals are turned round. Vertices on shared edges are
+// shared: the mesh is closed where the surface does not meet the grid's boundary, and every edge is
+// shared by exactly two triangles there (cube_cases.h: with either face rule).
 #include "chiaro/core/enum_names.h"
 #include "chiaro/scene/mesh.h"
 #include "chiaro/volume/volume.h"
@@ -44,6 +45,9 @@ struct IsosurfaceParams {
     float value = 0.0f; ///< the iso value, in the volume's units
     IsoTopology topology = IsoTopology::Classic;
     bool normals = true; ///< gradient normals (else the mesh has none)
+    /// Inside is below the value (signed distances, negative inside: OpenVDB's level sets),
+    /// rather than at or above it (densities, CT bone).
+    bool insideBelow = false;
 
     /// Throws ParameterError ("value" not finite).
     void validate() const;

@@ -2,7 +2,7 @@
 // A scalar volume as chiaro's volume tools see it: a regular grid of float samples (x
 // fastest, then y, then z), the type the file stored them in, and the affine map from a
 // sample's index to world space (millimetres for medical data, whatever the file says
-// otherwise). Every reader (NRRD, raw + JSON sidecar) returns one; the isosurface
+// otherwise). Every reader (NRRD, raw + JSON sidecar, DICOM, OpenVDB) returns one; the isosurface
 // extractor and the volume renderer take one.
 //
 // Samples are converted to float32 on reading: 4 bytes a voxel (512 MiB for 512³), exact
@@ -48,6 +48,10 @@ struct Volume {
     VoxelToWorld toWorld;
     std::string space; ///< NRRD's `space` ("left-posterior-superior", …); may be empty
     std::string units; ///< world units ("mm"); empty when the file does not say
+    std::string name;  ///< the grid's name in an OpenVDB file ("density"); empty otherwise
+    /// The samples are signed distances, negative inside (an OpenVDB level set): an
+    /// isosurface's inside is below its value.
+    bool signedDistance = false;
 
     std::size_t voxelCount() const { return std::size_t(size.x) * size.y * size.z; }
     std::size_t index(int i, int j, int k) const {

@@ -6,6 +6,7 @@
 #include "chiaro/io/atomic_file.h"
 #include "chiaro/volume/dicom.h"
 #include "chiaro/volume/json_problem.h"
+#include "chiaro/volume/openvdb_io.h"
 
 #include <algorithm>
 #include <array>
@@ -897,10 +898,21 @@ Volume readRawVolume(const fs::path& path) {
                               besides[0].filename().string(), besides[1].filename().string()));
 }
 
-Volume readVolume(const fs::path& path) {
+Volume readVolume(const fs::path& path, const VolumeReadOptions& options) {
+    const auto noGrid = [&] {
+        if (!options.grid.empty())
+            throw IoError(path.string(), fmt::format("is not an OpenVDB file, so it has no "
+                                                     "grid '{}' to choose",
+                                                     options.grid));
+    };
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return readDicom(path); // a series of slices
+    if (fs::is_directory(path, ec)) {
+        noGrid();
+        return readDicom(path); // a series of slices
+    }
     checkInputFile(path);
+    if (isVdbFile(path)) return readVdb(path, options.grid);
+    noGrid();
     if (isDicomFile(path)) return readDicom(path);
     const std::string ext = extensionLower(path);
     if (ext == ".json") return readRawVolume(path);
@@ -915,7 +927,8 @@ Volume readVolume(const fs::path& path) {
     if (ext == ".raw" || ext == ".vol" || ext == ".bin" || ext == ".dat")
         return readRawVolume(path);
     throw IoError(path.string(), "is not a volume chiaro reads (NRRD .nrrd/.nhdr, raw samples "
-                                 "with a .json sidecar, a DICOM file or a folder of slices)");
+                                 "with a .json sidecar, a DICOM file or a folder of slices, "
+                                 "an OpenVDB .vdb file)");
 }
 
 void writeNrrd(const fs::path& path, const Volume& v, bool gzip) {

@@ -23,13 +23,21 @@
 #include "chiaro/volume/volume.h"
 
 #include <filesystem>
+#include <string>
 
 namespace chiaro {
 
+/// Choices for readVolume that only some formats have.
+struct VolumeReadOptions {
+    /// The grid of an OpenVDB file (volume/openvdb_io.h); empty: "density", else the first
+    /// scalar grid. Naming one for another format is an error.
+    std::string grid;
+};
+
 /// Reads `path` by its content: an NRRD header (the NRRD000X magic), a JSON sidecar, raw
-/// samples with a sidecar beside them, a DICOM file, or a folder of DICOM slices
-/// (volume/dicom.h). Throws IoError.
-Volume readVolume(const std::filesystem::path& path);
+/// samples with a sidecar beside them, a DICOM file, a folder of DICOM slices
+/// (volume/dicom.h), or an OpenVDB file (volume/openvdb_io.h). Throws IoError.
+Volume readVolume(const std::filesystem::path& path, const VolumeReadOptions& options = {});
 
 /// Reads an NRRD file (.nrrd, or a detached .nhdr header). Throws IoError.
 Volume readNrrd(const std::filesystem::path& path);
