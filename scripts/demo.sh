@@ -366,8 +366,8 @@ oiiotool "${tiles[@]}" --mosaic:pad=4 4x2 -o "$oa/prt-courtyard-sheet.png"
 echo "demo: wrote $oa/ (vertex-eval*/sheet.png, pixel-eval/sheet.png, deforming-sheet.png, render-disks-sheet.png, cornell-sheet.png, prt-courtyard-sheet.png, prt-maps-sheet.png, prt-eval-courtyard.txt)"
 
 # Volumes: a CT head phantom made here (Hounsfield units, int16 NRRD), its bone isosurface
-# by Flying Edges with per-vertex AO, and direct volume rendering on the GPU with two
-# transfer-function presets, lit by a sun and the sky in cd/m². Writes out/volume/.
+# by Flying Edges with per-vertex AO, and direct volume rendering on the GPU with three
+# transfer-function presets (one over value × gradient), lit by a sun and the sky in cd/m². Writes out/volume/.
 vo=out/volume
 rm -rf "$vo"
 mkdir -p "$vo"
@@ -381,15 +381,20 @@ mkdir -p "$vo"
 "$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-bone -o "$vo/dvr-bone.png" --size 640x640 \
   --stats-json "$vo/dvr-bone.json"
 "$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-skin -o "$vo/dvr-skin.png" --size 640x640
+# Two-dimensional (value × gradient magnitude): the air-skin boundary as glass over bone.
+"$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-boundaries -o "$vo/dvr-boundaries.png" \
+  --size 640x640
 oiiotool "$vo/skull-ao.png" --ch Y,Y,Y --chnames R,G,B --text:x=8:y=24:size=18:color=0,0,0:font="$font" \
   "isosurface at 300 HU (Flying Edges): ray-traced AO" -o "$vo/skull-ao.png" 2>/dev/null || true
 label "$vo/dvr-bone.png" "direct volume rendering: ct-bone"
 label "$vo/dvr-skin.png" "direct volume rendering: ct-skin"
+label "$vo/dvr-boundaries.png" "2-D transfer function (value x gradient): ct-boundaries"
 # The same isosurface as surfels (EWA-style splats of its vertices) beside its mesh.
 "$chiaro" -q volume splat "$vo/head.nrrd" --value 300 -o "$vo/surfels.png" --mesh-out "$vo/mesh.png" \
   --size 640x640 --stats-json "$vo/surfels.json"
 label "$vo/mesh.png" "the isosurface as triangles"
 label "$vo/surfels.png" "the same as surfels (splatted)"
-oiiotool "$vo/skull-ao.png" "$vo/dvr-bone.png" "$vo/dvr-skin.png" --mosaic:pad=4 3x1 -o "$vo/volume-sheet.png"
+oiiotool "$vo/skull-ao.png" "$vo/dvr-bone.png" "$vo/dvr-skin.png" "$vo/dvr-boundaries.png" \
+  --mosaic:pad=4 2x2 -o "$vo/volume-sheet.png"
 oiiotool "$vo/mesh.png" "$vo/surfels.png" --mosaic:pad=4 2x1 -o "$vo/surfels-sheet.png"
 echo "demo: wrote $vo/ (volume-sheet.png, surfels-sheet.png, skull.glb with per-vertex AO, head.nrrd)"

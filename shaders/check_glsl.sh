@@ -59,6 +59,7 @@ void main() {
     v[13] = vec4(dvrSampleRadiance(c, normalize(c), dvrSurfaceWeight(0.5, 1.0), c, c, c) +
                      vec3(dvrStepOpacity(0.1, 2.0) + dvrExtinction(0.5, 1.0)),
                  dvrSpan.x + dvrTransferCoordinate(0.5, 0.0, 1.0, 256.0) + dvrJitter(ivec2(3), 2) +
+                     dvrGradientCoordinate(2.0, 0.1, 64.0) +
                      dvrBrickExit(mat4(1.0), c, normalize(c), vec3(1.0), 8.0) + dvrLightCoordinate(dvrLightPoint(c, c, vec3(8.0), vec3(4.0)), vec3(8.0), vec3(4.0)).x +
                      dvrPreintegrated(0.1, 0.2, 0.4, vec4(c, 0.1), vec4(c, 0.3), vec4(c, 1.0), 0.0, 1.0, 0.0, 0.0).w);
     DurandBetween db = durandBetween(7, 0.1, 4);

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <glm/trigonometric.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -630,8 +631,11 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         "The grid of an OpenVDB file (default: density, else its first scalar grid)");
     o.render
         ->add_option("--transfer", o.transfer,
-                     "Transfer function: a preset (ct-bone, ct-skin, mri) or a .json file of "
-                     "control points {value, color, opacity per unit distance}")
+                     fmt::format("Transfer function: a preset ({}) or a .json file of control "
+                                 "points {{value, color, opacity per unit distance}}, with an "
+                                 "optional \"gradient opacity\" and triangle \"widgets\" over "
+                                 "value × |∇v| (docs/volume.md)",
+                                 fmt::join(transferPresetNames(), ", ")))
         ->capture_default_str();
     o.render->add_option("-o,--output", o.output, "Image: .png, .jpg or .tif")->required();
     o.render->add_option("--size", o.size, "Image size WxH")->capture_default_str();

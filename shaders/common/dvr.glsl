@@ -51,6 +51,13 @@ CHIARO_FN float dvrTransferCoordinate(float v, float lo, float scale, float entr
     return (t * (entries - 1.0f) + 0.5f) / entries;
 }
 
+// A two-dimensional transfer function's row coordinate for gradient magnitude m (value units
+// per world unit): its `rows` texels span |∇v| in [0, 1/scale]. 0.5 with one row.
+CHIARO_FN float dvrGradientCoordinate(float m, float scale, float rows) {
+    float t = clamp(m * scale, 0.0f, 1.0f);
+    return (t * (rows - 1.0f) + 0.5f) / rows;
+}
+
 // Pre-integration (Engel, Kraus & Ertl 2001, "High-quality pre-integrated volume rendering
 // using hardware-accelerated pixel shading"): a segment of length `len` whose value runs
 // linearly from vf to vb absorbs exp(−len · mean σ over [vf, vb]), and that mean is a
@@ -61,7 +68,8 @@ CHIARO_FN float dvrTransferCoordinate(float v, float lo, float scale, float entr
 // integrals (rgb A, a Σ) at the segment's ends, from the table's range; beyond the range the
 // transfer function is constant (σ = sigmaLo below it, sigmaHi above: added here). `mid`:
 // the transfer function at the mean value, used when the values are too close to divide.
-// Returns (albedo, optical depth).
+// Returns (albedo, optical depth). A two-dimensional function is integrated along value in
+// the row of the segment's |∇v| (the back sample's), held over the segment.
 CHIARO_FN vec4 dvrPreintegrated(float len, float vf, float vb, vec4 sf, vec4 sb, vec4 mid,
                                 float lo, float hi, float sigmaLo, float sigmaHi) {
     float span = hi - lo;

@@ -30,7 +30,8 @@ struct VolumeParams {
     int frame;               // the frame's index (the jitter's sequence)
     int shading;             // 1: gradient shading; 0: emission only (albedo · ambient, no sun)
     int preintegrate;        // 1: pre-integrated segments (uIntegral); 0: one sample a step
-    float sigmaLo, sigmaHi;  // the transfer function's extinction below and above its range
+    float transferRows;      // its table's rows over |∇v| (1: a one-dimensional function)
+    float gradientScale;     // 1 / the |∇v| of its last row, per world unit of the scene
     int lightVolume;         // 1: the sun and the sky through uLight (shadow, local AO)
     float shadowStep;        // the light volume's steps towards the sun, world units
     float aoRadius;          // its local ambient occlusion's radius, world units

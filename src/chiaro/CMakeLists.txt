@@ -260,7 +260,7 @@ if(CHIARO_BUILD_TESTS)
     scene/gltf_validate_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
   chiaro_module_tests(volume volume/volume_io_test.cpp volume/isosurface_test.cpp
-    volume/dicom_test.cpp volume/openvdb_test.cpp)
+    volume/dicom_test.cpp volume/openvdb_test.cpp volume/transfer_function_test.cpp)
   target_include_directories(volume_test SYSTEM PRIVATE ${CHIARO_GDCM_INCLUDE})
   target_link_libraries(volume_test PRIVATE ZLIB::ZLIB ${CHIARO_GDCM_MSFF} ${CHIARO_GDCM_DSED}
     ${CHIARO_GDCM_COMMON} ${CHIARO_OPENVDB} ${CHIARO_IMATH})

@@ -3,7 +3,7 @@
 // transmittance exp(−∫σ) marched towards the sun out of the box (volumetric shadows), and
 // the local ambient occlusion: the mean transmittance over 14 directions (the 6 axes and the
 // 8 diagonals) out to uVolume.aoRadius. Extinction from the transfer function's table, as
-// the march reads it. Written as (T_sun, LAO); the march multiplies the sun by the first and
+// the march reads it (a two-dimensional one at the point's gradient). Written as (T_sun, LAO); the march multiplies the sun by the first and
 // the sky by the second.
 #include "common/dvr.glsl"
 #include "common/volume_params.glsl"
@@ -15,13 +15,24 @@ layout(binding = 1) uniform sampler2D uTransfer;
 layout(rg32f, binding = 0) uniform writeonly image3D uLight;
 layout(std140, binding = 0) uniform VolumeBlock { VolumeParams uVolume; };
 
+float sampleAt(vec3 q) { return textureLod(uSamples, (q + 0.5f) / uVolume.size.xyz, 0.0f).r; }
+
 float sigmaAt(vec3 world) {
     vec3 q = (uVolume.worldToIndex * vec4(world, 1.0f)).xyz;
     // Outside the box the march reads (sample centres [0, size − 1]) nothing absorbs.
     if (any(lessThan(q, vec3(0.0f))) || any(greaterThan(q, uVolume.size.xyz - 1.0f))) return 0.0f;
-    float v = textureLod(uSamples, (q + 0.5f) / uVolume.size.xyz, 0.0f).r;
+    float v = sampleAt(q);
     float u = dvrTransferCoordinate(v, uVolume.transferLo, uVolume.transferScale, uVolume.transferEntries);
-    return textureLod(uTransfer, vec2(u, 0.5f), 0.0f).a;
+    float row = 0.5f;
+    if (uVolume.transferRows > 1.0f) {
+        // A two-dimensional function's row: |∇v| in world units, as the march finds it.
+        vec3 gi = vec3(sampleAt(q + vec3(1, 0, 0)) - sampleAt(q - vec3(1, 0, 0)),
+                       sampleAt(q + vec3(0, 1, 0)) - sampleAt(q - vec3(0, 1, 0)),
+                       sampleAt(q + vec3(0, 0, 1)) - sampleAt(q - vec3(0, 0, 1)));
+        float m = length(mat3(uVolume.gradientToWorld) * (0.5f * gi));
+        row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
+    }
+    return textureLod(uTransfer, vec2(u, row), 0.0f).a;
 }
 
 // The optical depth from p along unit direction d over [0, length], in n midpoint steps.

@@ -18,10 +18,17 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uResult;
 layout(std140, binding = 0) uniform VolumeBlock { VolumeParams uVolume; };
 
 float sampleAt(vec3 q) { return textureLod(uSamples, (q + 0.5f) / uVolume.size.xyz, 0.0f).r; }
-vec2 tableAt(float v) {
+// The table at value v in row coordinate `row` (dvrGradientCoordinate).
+vec2 tableAt(float v, float row) {
     return vec2(dvrTransferCoordinate(v, uVolume.transferLo, uVolume.transferScale,
                                       uVolume.transferEntries),
-                0.5f);
+                row);
+}
+// The index-space gradient at q (central differences of the filtered samples).
+vec3 gradientAt(vec3 q) {
+    return vec3(sampleAt(q + vec3(1, 0, 0)) - sampleAt(q - vec3(1, 0, 0)),
+                sampleAt(q + vec3(0, 1, 0)) - sampleAt(q - vec3(0, 1, 0)),
+                sampleAt(q + vec3(0, 0, 1)) - sampleAt(q - vec3(0, 0, 1)));
 }
 
 void main() {
@@ -52,6 +59,7 @@ void main() {
         float hi = uVolume.transferLo + 1.0f / uVolume.transferScale;
         float vf = pre ? sampleAt((uVolume.worldToIndex * vec4(origin + span.x * d, 1.0f)).xyz) : 0.0f;
         mat3 gradientToWorld = mat3(uVolume.gradientToWorld);
+        bool twoD = uVolume.transferRows > 1.0f;
         for (int i = 0; i < n && T >= uVolume.terminate; ++i) {
             float a = span.x + float(i) * step, b = min(span.x + float(i + 1) * step, span.y);
             float len = b - a;
@@ -76,26 +84,38 @@ void main() {
             }
             vec3 q = (uVolume.worldToIndex * vec4(origin + (pre ? b : a + j * len) * d, 1.0f)).xyz;
             float value = sampleAt(q);
+            // The gradient: a two-dimensional transfer function's row needs it first; the
+            // shading only where something absorbs.
+            vec3 gi = vec3(0.0f), gw = vec3(0.0f);
+            float m = 0.0f;
+            if (twoD) {
+                gi = gradientAt(q);
+                gw = gradientToWorld * (0.5f * gi);
+                m = length(gw);
+            }
+            float row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
             vec4 tf;
             if (pre) {
-                vec4 mid = textureLod(uTransfer, tableAt(0.5f * (vf + value)), 0.0f);
-                vec4 r = dvrPreintegrated(len, vf, value, textureLod(uIntegral, tableAt(vf), 0.0f),
-                                          textureLod(uIntegral, tableAt(value), 0.0f), mid,
-                                          uVolume.transferLo, hi, uVolume.sigmaLo, uVolume.sigmaHi);
+                vec4 mid = textureLod(uTransfer, tableAt(0.5f * (vf + value), row), 0.0f);
+                float sigmaLo = textureLod(uTransfer, vec2(0.0f, row), 0.0f).a;
+                float sigmaHi = textureLod(uTransfer, vec2(1.0f, row), 0.0f).a;
+                vec4 r = dvrPreintegrated(len, vf, value, textureLod(uIntegral, tableAt(vf, row), 0.0f),
+                                          textureLod(uIntegral, tableAt(value, row), 0.0f), mid,
+                                          uVolume.transferLo, hi, sigmaLo, sigmaHi);
                 tf = vec4(r.rgb, r.a / len); // len > 0: the optical depth per unit length
                 vf = value;
             } else {
-                tf = textureLod(uTransfer, tableAt(value), 0.0f);
+                tf = textureLod(uTransfer, tableAt(value, row), 0.0f);
             }
             if (tf.a <= 0.0f) continue;
             float alpha = dvrStepOpacity(tf.a, len);
             vec3 L = tf.rgb * uVolume.ambient.rgb;
             if (uVolume.shading != 0) {
-                vec3 gi = vec3(sampleAt(q + vec3(1, 0, 0)) - sampleAt(q - vec3(1, 0, 0)),
-                               sampleAt(q + vec3(0, 1, 0)) - sampleAt(q - vec3(0, 1, 0)),
-                               sampleAt(q + vec3(0, 0, 1)) - sampleAt(q - vec3(0, 0, 1)));
-                vec3 gw = gradientToWorld * (0.5f * gi);
-                float m = length(gw);
+                if (!twoD) {
+                    gi = gradientAt(q);
+                    gw = gradientToWorld * (0.5f * gi);
+                    m = length(gw);
+                }
                 vec3 normal = m > 0.0f ? -gw / m : vec3(0.0f);
                 vec2 light = vec2(1.0f);
                 if (uVolume.lightVolume != 0)

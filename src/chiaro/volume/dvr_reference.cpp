@@ -33,11 +33,18 @@ float trilinear(const Volume& v, glm::vec3 q) {
     return trilinear(q, v.size, [&](int i, int j, int k) { return v.at(i, j, k); });
 }
 
-/// GL's linear filtering of the transfer table at coordinate u in [0, 1].
-glm::vec4 transferAt(std::span<const glm::vec4> t, float u) {
-    const float x = std::clamp(u * float(t.size()) - 0.5f, 0.0f, float(t.size() - 1));
-    const auto i = std::min(std::size_t(x), t.size() - 2);
-    return glm::mix(t[i], t[i + 1], x - float(i));
+/// GL's linear filtering of the transfer table (`entries` × `rows` texels, row by row) at
+/// coordinate (u, w) in [0, 1]², clamped to the edge.
+glm::vec4 transferAt(std::span<const glm::vec4> t, int entries, int rows, float u, float w) {
+    const float x = std::clamp(u * float(entries) - 0.5f, 0.0f, float(entries - 1));
+    const float y = std::clamp(w * float(rows) - 0.5f, 0.0f, float(rows - 1));
+    const int i = std::min(int(x), entries - 2);
+    const int j0 = std::min(int(y), rows - 1), j1 = std::min(j0 + 1, rows - 1);
+    const auto rowAt = [&](int j) {
+        const glm::vec4* r = t.data() + std::size_t(j) * entries;
+        return glm::mix(r[i], r[i + 1], x - float(i));
+    };
+    return glm::mix(rowAt(j0), rowAt(j1), y - float(j0));
 }
 
 } // namespace
@@ -87,6 +94,19 @@ std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::v
                 const auto indexAt = [&](float t) {
                     return glm::vec3(p.worldToIndex * glm::vec4(origin + t * d, 1.0f));
                 };
+                const int entries = int(p.transferEntries), rows = int(p.transferRows);
+                const bool twoD = rows > 1;
+                const auto tfAt = [&](std::span<const glm::vec4> t, float v, float row) {
+                    return transferAt(t, entries, rows, tableAt(v), row);
+                };
+                const auto gradientAt = [&](glm::vec3 q) {
+                    return glm::vec3(trilinear(volume, q + glm::vec3(1, 0, 0)) -
+                                         trilinear(volume, q - glm::vec3(1, 0, 0)),
+                                     trilinear(volume, q + glm::vec3(0, 1, 0)) -
+                                         trilinear(volume, q - glm::vec3(0, 1, 0)),
+                                     trilinear(volume, q + glm::vec3(0, 0, 1)) -
+                                         trilinear(volume, q - glm::vec3(0, 0, 1)));
+                };
                 float vf = pre ? trilinear(volume, indexAt(span.x)) : 0.0f;
                 glm::vec3 C(0.0f);
                 float T = 1.0f;
@@ -97,30 +117,37 @@ std::vector<glm::vec4> dvrReference(const Volume& volume, std::span<const glm::v
                     if (len <= 0.0f) break; // rounding: a last step past the end
                     const glm::vec3 q = indexAt(pre ? b : a + j * len);
                     const float value = trilinear(volume, q);
+                    glm::vec3 g(0.0f), gw(0.0f);
+                    float m = 0.0f;
+                    if (twoD) {
+                        g = gradientAt(q);
+                        gw = gradientToWorld * (0.5f * g);
+                        m = glm::length(gw);
+                    }
+                    const float row =
+                        glsl::dvrGradientCoordinate(m, p.gradientScale, p.transferRows);
                     glm::vec4 tf;
                     if (pre) {
-                        const glm::vec4 mid = transferAt(transfer, tableAt(0.5f * (vf + value)));
+                        const glm::vec4 mid = tfAt(transfer, 0.5f * (vf + value), row);
+                        const float sigmaLo = transferAt(transfer, entries, rows, 0.0f, row).w;
+                        const float sigmaHi = transferAt(transfer, entries, rows, 1.0f, row).w;
                         const glm::vec4 r = glsl::dvrPreintegrated(
-                            len, vf, value, transferAt(integral, tableAt(vf)),
-                            transferAt(integral, tableAt(value)), mid, p.transferLo, hi, p.sigmaLo,
-                            p.sigmaHi);
+                            len, vf, value, tfAt(integral, vf, row), tfAt(integral, value, row),
+                            mid, p.transferLo, hi, sigmaLo, sigmaHi);
                         tf = glm::vec4(glm::vec3(r), r.w / len);
                         vf = value;
                     } else {
-                        tf = transferAt(transfer, tableAt(value));
+                        tf = tfAt(transfer, value, row);
                     }
                     if (tf.w <= 0.0f) continue;
                     const float alpha = glsl::dvrStepOpacity(tf.w, len);
                     glm::vec3 L = glm::vec3(tf) * glm::vec3(p.ambient);
                     if (p.shading) {
-                        const glm::vec3 g(trilinear(volume, q + glm::vec3(1, 0, 0)) -
-                                              trilinear(volume, q - glm::vec3(1, 0, 0)),
-                                          trilinear(volume, q + glm::vec3(0, 1, 0)) -
-                                              trilinear(volume, q - glm::vec3(0, 1, 0)),
-                                          trilinear(volume, q + glm::vec3(0, 0, 1)) -
-                                              trilinear(volume, q - glm::vec3(0, 0, 1)));
-                        const glm::vec3 gw = gradientToWorld * (0.5f * g);
-                        const float m = glm::length(gw);
+                        if (!twoD) {
+                            g = gradientAt(q);
+                            gw = gradientToWorld * (0.5f * g);
+                            m = glm::length(gw);
+                        }
                         const glm::vec3 normal = m > 0.0f ? -gw / m : glm::vec3(0.0f);
                         glm::vec2 lv(1.0f);
                         if (p.lightVolume && !light.empty())

@@ -40,6 +40,55 @@ void TransferFunction::validate() const {
                 "transfer",
                 fmt::format("point {}: opacity must lie in [0, 1) (got {})", i, p.opacity));
     }
+    for (std::size_t i = 0; i < gradientOpacity.size(); ++i) {
+        const GradientPoint& g = gradientOpacity[i];
+        if (!(g.gradient >= 0 && std::isfinite(g.gradient)))
+            throw ParameterError("transfer", fmt::format("gradient point {}: gradient must be "
+                                                         "a number ≥ 0",
+                                                         i));
+        if (i > 0 && !(g.gradient > gradientOpacity[i - 1].gradient))
+            throw ParameterError("transfer",
+                                 fmt::format("gradient point {}: gradients must ascend", i));
+        if (!(g.scale >= 0 && g.scale <= 1))
+            throw ParameterError("transfer",
+                                 fmt::format("gradient point {}: scale must lie in [0, 1]", i));
+    }
+    for (std::size_t i = 0; i < widgets.size(); ++i) {
+        const TriangleWidget& w = widgets[i];
+        if (!std::isfinite(w.value) || !(w.width > 0 && std::isfinite(w.width)))
+            throw ParameterError("transfer", fmt::format("widget {}: needs a finite value and a "
+                                                         "positive width",
+                                                         i));
+        if (!(w.gradientLo >= 0 && w.gradientHi > w.gradientLo && std::isfinite(w.gradientHi)))
+            throw ParameterError("transfer", fmt::format("widget {}: its gradient range must "
+                                                         "satisfy 0 ≤ lo < hi",
+                                                         i));
+        for (int c = 0; c < 3; ++c)
+            if (!(w.color[c] >= 0 && w.color[c] <= 1))
+                throw ParameterError("transfer",
+                                     fmt::format("widget {}: colour must lie in [0, 1]", i));
+        if (!(w.opacity >= 0 && w.opacity < 1))
+            throw ParameterError("transfer",
+                                 fmt::format("widget {}: opacity must lie in [0, 1)", i));
+    }
+}
+
+float TransferFunction::lo() const {
+    float v = points.front().value;
+    for (const auto& w : widgets) v = std::min(v, w.value - 0.5f * w.width);
+    return v;
+}
+
+float TransferFunction::hi() const {
+    float v = points.back().value;
+    for (const auto& w : widgets) v = std::max(v, w.value + 0.5f * w.width);
+    return v;
+}
+
+float TransferFunction::gradientMax() const {
+    float g = gradientOpacity.empty() ? 0.0f : gradientOpacity.back().gradient;
+    for (const auto& w : widgets) g = std::max(g, w.gradientHi);
+    return g;
 }
 
 TransferFunction TransferFunction::resolved(const VolumeStats& stats) const {
@@ -52,24 +101,79 @@ TransferFunction TransferFunction::resolved(const VolumeStats& stats) const {
     if (!(p99 > p1)) p99 = p1 + 1;
     TransferFunction t = *this;
     t.relative = false;
-    for (auto& p : t.points) p.value = p1 + p.value * (p99 - p1);
+    const float span = p99 - p1;
+    for (auto& p : t.points) p.value = p1 + p.value * span;
+    for (auto& g : t.gradientOpacity) g.gradient *= span;
+    for (auto& w : t.widgets) {
+        w.value = p1 + w.value * span;
+        w.width *= span;
+        w.gradientLo *= span;
+        w.gradientHi *= span;
+    }
     return t;
 }
 
+namespace {
+
+/// The piecewise-linear factor of the gradient opacity at |∇v| = g (1 without points).
+float gradientFactor(const std::vector<GradientPoint>& points, float g) {
+    if (points.empty()) return 1.0f;
+    if (g <= points.front().gradient) return points.front().scale;
+    for (std::size_t i = 1; i < points.size(); ++i)
+        if (g <= points[i].gradient) {
+            const GradientPoint &a = points[i - 1], &b = points[i];
+            return a.scale + (b.scale - a.scale) * (g - a.gradient) / (b.gradient - a.gradient);
+        }
+    return points.back().scale;
+}
+
+/// A triangle widget's opacity at (v, g): the tent across its width at g, zero outside its
+/// gradient range.
+float widgetOpacity(const TriangleWidget& w, float v, float g) {
+    if (g < w.gradientLo || g > w.gradientHi) return 0.0f;
+    const float half = 0.5f * w.width * g / w.gradientHi;
+    if (half <= 0.0f) return 0.0f;
+    return w.opacity * std::max(0.0f, 1.0f - std::abs(v - w.value) / half);
+}
+
+} // namespace
+
 std::vector<glm::vec4> TransferFunction::table(int entries, float worldPerUnit) const {
     validate();
-    std::vector<glm::vec4> out(std::size_t(std::max(entries, 2)));
-    const float lo = this->lo(), hi = this->hi();
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < out.size(); ++i) {
-        const float v = lo + (hi - lo) * float(i) / float(out.size() - 1);
-        while (k + 2 < points.size() && v > points[k + 1].value) ++k;
-        const TransferPoint &a = points[k], &b = points[k + 1];
-        const float t = std::clamp((v - a.value) / (b.value - a.value), 0.0f, 1.0f);
-        // σ per unit distance, then per world unit (a world unit is worldPerUnit of them).
-        const float sa = glsl::dvrExtinction(a.opacity, unitDistance),
-                    sb = glsl::dvrExtinction(b.opacity, unitDistance);
-        out[i] = glm::vec4(glm::mix(a.color, b.color, t), (sa + t * (sb - sa)) * worldPerUnit);
+    const std::size_t n = std::size_t(std::max(entries, 2));
+    const int rows = this->rows();
+    std::vector<glm::vec4> out(n * std::size_t(rows));
+    const float lo = this->lo(), hi = this->hi(), gMax = gradientMax();
+    for (int r = 0; r < rows; ++r) {
+        const float g = rows > 1 ? gMax * float(r) / float(rows - 1) : 0.0f;
+        const float factor = gradientFactor(gradientOpacity, g);
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const float v = lo + (hi - lo) * float(i) / float(n - 1);
+            while (k + 2 < points.size() && v > points[k + 1].value) ++k;
+            const TransferPoint &a = points[k], &b = points[k + 1];
+            const float t = std::clamp((v - a.value) / (b.value - a.value), 0.0f, 1.0f);
+            // σ per unit distance, interpolated; the gradient's factor scales the opacity it
+            // stands for (as VTK's gradient opacity scales the scalar opacity).
+            const float sa = glsl::dvrExtinction(a.opacity, unitDistance),
+                        sb = glsl::dvrExtinction(b.opacity, unitDistance);
+            float sigma = sa + t * (sb - sa);
+            if (factor != 1.0f)
+                sigma = glsl::dvrExtinction(factor * glsl::dvrStepOpacity(sigma, unitDistance),
+                                            unitDistance);
+            const glm::vec3 base = glm::mix(a.color, b.color, t);
+            glm::vec3 weighted = base * sigma;
+            for (const TriangleWidget& w : widgets) {
+                const float alpha = widgetOpacity(w, v, g);
+                if (alpha <= 0.0f) continue;
+                const float sw = glsl::dvrExtinction(alpha, unitDistance);
+                sigma += sw;
+                weighted += w.color * sw;
+            }
+            // Per world unit (a world unit is worldPerUnit of them).
+            out[std::size_t(r) * n + i] =
+                glm::vec4(sigma > 0.0f ? weighted / sigma : base, sigma * worldPerUnit);
+        }
     }
     return out;
 }
@@ -95,21 +199,25 @@ void VolumeRenderSettings::validate() const {
 }
 
 std::vector<glm::vec4> TransferFunction::integral(const std::vector<glm::vec4>& t, float lo,
-                                                  float hi) {
+                                                  float hi, int rows) {
     std::vector<glm::vec4> out(t.size(), glm::vec4(0.0f));
-    const double dv = double(hi - lo) / double(t.size() - 1);
-    glm::dvec4 sum(0.0);
-    for (std::size_t i = 1; i < t.size(); ++i) {
-        const glm::dvec4 a(glm::dvec3(t[i - 1]) * double(t[i - 1].w), t[i - 1].w);
-        const glm::dvec4 b(glm::dvec3(t[i]) * double(t[i].w), t[i].w);
-        sum += 0.5 * (a + b) * dv;
-        out[i] = glm::vec4(sum);
+    const std::size_t n = t.size() / std::size_t(std::max(rows, 1));
+    const double dv = double(hi - lo) / double(n - 1);
+    for (std::size_t r = 0; r < std::size_t(std::max(rows, 1)); ++r) {
+        const glm::vec4* row = t.data() + r * n;
+        glm::dvec4 sum(0.0);
+        for (std::size_t i = 1; i < n; ++i) {
+            const glm::dvec4 a(glm::dvec3(row[i - 1]) * double(row[i - 1].w), row[i - 1].w);
+            const glm::dvec4 b(glm::dvec3(row[i]) * double(row[i].w), row[i].w);
+            sum += 0.5 * (a + b) * dv;
+            out[r * n + i] = glm::vec4(sum);
+        }
     }
     return out;
 }
 
 std::vector<std::string> transferPresetNames() {
-    return {"ct-bone", "ct-skin", "mri"};
+    return {"ct-bone", "ct-skin", "ct-boundaries", "mri"};
 }
 
 TransferFunction transferPreset(std::string_view name) {
@@ -129,6 +237,23 @@ TransferFunction transferPreset(std::string_view name) {
                     {-200, skin, 0.0f},           {20, flesh, 0.0f},  {60, flesh, 0.004f},
                     {150, flesh, 0.0f},           {300, bone, 0.2f},  {1000, bone, 0.6f},
                     {3071, glm::vec3(1.0f), 0.8f}};
+    } else if (name == "ct-boundaries") {
+        // Two-dimensional: the air–skin boundary as a glassy shell (a triangle widget over
+        // the values it passes through, −900 … 0 HU, where |∇v| is that of an edge: from 60
+        // HU/mm, the phantom's and a CT's skin edge 200–500), and bone by its surfaces (its
+        // opacity 0.1 inside, where |∇v| is small, full from 150 HU/mm).
+        t.points = {{-1024, bone, 0.0f},
+                    {150, bone, 0.0f},
+                    {350, bone, 0.25f},
+                    {1000, bone, 0.6f},
+                    {3071, glm::vec3(1.0f), 0.8f}};
+        t.gradientOpacity = {{0.0f, 0.1f}, {150.0f, 1.0f}};
+        t.widgets = {{.value = -450,
+                      .width = 900,
+                      .gradientLo = 60,
+                      .gradientHi = 500,
+                      .color = glm::vec3(0.55f, 0.75f, 0.95f),
+                      .opacity = 0.35f}};
     } else if (name == "mri") {
         t.relative = true;
         t.points = {{0.0f, glm::vec3(0.0f), 0.0f},
@@ -169,6 +294,34 @@ TransferFunction readTransferFunction(const std::filesystem::path& path) {
             q.color = {c[0].get<float>(), c[1].get<float>(), c[2].get<float>()};
             q.opacity = p.at("opacity").get<float>();
             t.points.push_back(q);
+        }
+        if (j.contains("gradient opacity")) {
+            if (!j["gradient opacity"].is_array())
+                throw IoError(name, "\"gradient opacity\" must be an array of {gradient, scale}");
+            for (const auto& g : j["gradient opacity"])
+                t.gradientOpacity.push_back(
+                    {g.at("gradient").get<float>(), g.at("scale").get<float>()});
+        }
+        if (j.contains("widgets")) {
+            if (!j["widgets"].is_array())
+                throw IoError(name, "\"widgets\" must be an array of {value, width, gradient, "
+                                    "color, opacity}");
+            for (const auto& w : j["widgets"]) {
+                TriangleWidget q;
+                q.value = w.at("value").get<float>();
+                q.width = w.at("width").get<float>();
+                const auto g = w.at("gradient");
+                if (!g.is_array() || g.size() != 2)
+                    throw IoError(name, "a widget's \"gradient\" must be [lo, hi]");
+                q.gradientLo = g[0].get<float>();
+                q.gradientHi = g[1].get<float>();
+                const auto c = w.at("color");
+                if (!c.is_array() || c.size() != 3)
+                    throw IoError(name, "a widget's \"color\" must be three numbers");
+                q.color = {c[0].get<float>(), c[1].get<float>(), c[2].get<float>()};
+                q.opacity = w.at("opacity").get<float>();
+                t.widgets.push_back(q);
+            }
         }
     } catch (const nlohmann::json::exception& e) {
         throw IoError(name, jsonProblem(e));

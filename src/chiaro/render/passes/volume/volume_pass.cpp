@@ -43,6 +43,10 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
     m_step = m_settings.step > 0 ? m_settings.step : float(0.5 * finest);
     const TransferFunction& tf = scene.transfer;
     m_table = tf.table(m_settings.transferEntries, 1.0f / scene.worldScale);
+    m_rows = tf.rows();
+    m_entries = int(m_table.size()) / m_rows;
+    // The shader's |∇v| is per world unit of the scene, the function's per volume unit.
+    m_gradientScale = tf.twoDimensional() ? scene.worldScale / tf.gradientMax() : 0.0f;
     m_lo = tf.lo();
     m_scale = 1.0f / (tf.hi() - tf.lo());
     m_surfaceGradient = m_settings.surfaceGradient > 0
@@ -86,13 +90,13 @@ VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, 
     glTextureSubImage3D(m_samples.id(), 0, 0, 0, 0, v.size.x, v.size.y, v.size.z, GL_RED, GL_FLOAT,
                         samples);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    m_integral = TransferFunction::integral(m_table, tf.lo(), tf.hi());
+    m_integral = TransferFunction::integral(m_table, tf.lo(), tf.hi(), m_rows);
     buildBricks(v, samples);
     m_finest = float(finest);
     for (auto [texture, data] :
          {std::pair{&m_transfer, &m_table}, {&m_integralTexture, &m_integral}}) {
-        *texture = gpu::Texture2D(GL_RGBA32F, int(data->size()), 1);
-        glTextureSubImage2D(texture->id(), 0, 0, 0, int(data->size()), 1, GL_RGBA, GL_FLOAT,
+        *texture = gpu::Texture2D(GL_RGBA32F, m_entries, m_rows);
+        glTextureSubImage2D(texture->id(), 0, 0, 0, m_entries, m_rows, GL_RGBA, GL_FLOAT,
                             data->data());
         glTextureParameteri(texture->id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
         glTextureParameteri(texture->id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -118,8 +122,14 @@ void VolumePass::buildBricks(const Volume& v, const float* samples) {
     const std::size_t n = std::size_t(m_brickCount.x) * m_brickCount.y * m_brickCount.z;
     std::vector<std::uint8_t> occupied(n, 0);
     const float lo = m_lo, scale = m_scale;
+    // A two-dimensional function's extinction at a value: its largest over the rows (a
+    // brick's gradients are not known here).
+    std::vector<float> sigma(std::size_t(m_entries), 0.0f);
+    for (int r = 0; r < m_rows; ++r)
+        for (int i = 0; i < m_entries; ++i)
+            sigma[i] = std::max(sigma[i], m_table[std::size_t(r) * m_entries + i].w);
     const auto sigmaAt = [&](float value) {
-        const float t = std::clamp((value - lo) * scale, 0.0f, 1.0f) * float(m_table.size() - 1);
+        const float t = std::clamp((value - lo) * scale, 0.0f, 1.0f) * float(m_entries - 1);
         return std::size_t(t);
     };
     tbb::parallel_for(0, m_brickCount.z, [&](int bz) {
@@ -138,9 +148,9 @@ void VolumePass::buildBricks(const Volume& v, const float* samples) {
                 // Any extinction in the table's texels between them (and one either side:
                 // the linear filter reaches them).
                 const std::size_t t0 = sigmaAt(mn) > 0 ? sigmaAt(mn) - 1 : 0;
-                const std::size_t t1 = std::min(sigmaAt(mx) + 1, m_table.size() - 1);
+                const std::size_t t1 = std::min(sigmaAt(mx) + 1, sigma.size() - 1);
                 bool any = false;
-                for (std::size_t t = t0; t <= t1 && !any; ++t) any = m_table[t].w > 0.0f;
+                for (std::size_t t = t0; t <= t1 && !any; ++t) any = sigma[t] > 0.0f;
                 occupied[(std::size_t(bz) * m_brickCount.y + by) * m_brickCount.x + bx] =
                     any ? 255 : 0;
             }
@@ -207,7 +217,9 @@ glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int 
     p.step = m_step;
     p.transferLo = m_lo;
     p.transferScale = m_scale;
-    p.transferEntries = float(m_table.size());
+    p.transferEntries = float(m_entries);
+    p.transferRows = float(m_rows);
+    p.gradientScale = m_gradientScale;
     p.surfaceGradient = m_surfaceGradient;
     p.terminate = m_settings.terminate;
     p.maxSteps = m_settings.maxSteps;
@@ -216,8 +228,6 @@ glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int 
     p.frame = frame.index;
     p.shading = m_settings.shading ? 1 : 0;
     p.preintegrate = m_settings.preintegrate ? 1 : 0;
-    p.sigmaLo = m_table.front().w;
-    p.sigmaHi = m_table.back().w;
     (void)width;
     (void)height;
     return p;

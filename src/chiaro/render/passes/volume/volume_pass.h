@@ -33,7 +33,7 @@ class VolumePass final : public RenderPass {
     /// The parameter block for a frame `width` × `height` (padded) seen by `frame`'s camera:
     /// what the GPU marches and what dvrReference() takes.
     glsl::VolumeParams params(const FrameContext& frame, int width, int height) const;
-    /// The transfer function's table, as uploaded.
+    /// The transfer function's table, as uploaded (TransferFunction::table: rows over |∇v|).
     const std::vector<glm::vec4>& transferTable() const { return m_table; }
     /// Its running integrals (pre-integration), as uploaded.
     const std::vector<glm::vec4>& integralTable() const { return m_integral; }
@@ -64,7 +64,8 @@ class VolumePass final : public RenderPass {
     glm::ivec3 m_size;
     glm::mat4 m_indexToWorld{1.0f}, m_worldToIndex{1.0f}, m_gradientToWorld{1.0f};
     std::vector<glm::vec4> m_table, m_integral;
-    float m_lo = 0, m_scale = 1, m_step = 1, m_surfaceGradient = 1;
+    float m_lo = 0, m_scale = 1, m_step = 1, m_surfaceGradient = 1, m_gradientScale = 0;
+    int m_entries = 2, m_rows = 1; ///< the transfer table's texels along value, and rows
     glm::vec4 m_toSun{0.0f}, m_sunIlluminance{0.0f}, m_ambient{0.0f};
     gpu::Program m_march;
     gpu::Texture3D m_samples, m_bricks, m_light;

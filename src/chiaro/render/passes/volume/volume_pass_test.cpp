@@ -1,6 +1,7 @@
 // Direct volume rendering against closed forms and its CPU reference: a homogeneous slab's
-// transmittance exp(−σ L) at any step (the opacity correction), the GPU march = the CPU's,
-// the march stopped by geometry inside the volume, and the volume in cd/m² through the
+// transmittance exp(−σ L) at any step (the opacity correction), the GPU march = the CPU's
+// (with one- and two-dimensional transfer functions), a gradient opacity's selection of a
+// ramp by its gradient, the march stopped by geometry inside the volume, and the volume in cd/m² through the
 // renderer (background × T + scattered).
 #include "chiaro/gpu/context.h"
 #include "chiaro/gpu/transfer.h"
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <gtest/gtest.h>
 #include <memory>
 
@@ -23,7 +25,7 @@ namespace {
 /// n³ samples of `value` over [−h, h]³ (spacing 2h/(n−1)); the transfer function of one
 /// albedo and opacity `alpha` per unit length everywhere.
 std::shared_ptr<VolumeScene> slab(int n, float h, float alpha, glm::vec3 albedo,
-                                  float (*field)(glm::vec3) = nullptr) {
+                                  const std::function<float(glm::vec3)>& field = {}) {
     auto s = std::make_shared<VolumeScene>();
     Volume& v = s->volume;
     v.size = glm::ivec3(n);
@@ -58,6 +60,89 @@ Camera frontCamera(int w, int h, float distance) {
     return c;
 }
 
+/// The worst relative error of the transmittance `t` (RGBA of the pass' result) against
+/// `expected(chord)` over the pixels whose ray from the camera on the z axis crosses the
+/// slab [−h, h]³ through its front and back faces and stays within `margin`·h of the axis in
+/// x (0.95 in y): the chord is 2h / |d.z|. `checked` counts them.
+double worstChordError(const std::vector<float>& t, const glsl::VolumeParams& p, const Camera& cam,
+                       float h, float margin, const std::function<double(double)>& expected,
+                       int& checked) {
+    double worst = 0;
+    checked = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const glm::vec2 ndc =
+                (glm::vec2(x, y) + 0.5f) / glm::vec2(cam.width, cam.height) * 2.0f - 1.0f;
+            const glm::vec3 d = glm::normalize(
+                glm::vec3(ndc * glm::vec2(p.invProjection[0][0], p.invProjection[1][1]), -1.0f));
+            // The ray from (0, 0, eye) leaves the back face at eye + h over |d.z|.
+            const float far = (cam.eye.z + h) / -d.z;
+            if (std::abs(d.x * far) > margin * h || std::abs(d.y * far) > 0.95f * h) continue;
+            const double want = expected(2.0 * h / -d.z);
+            const double got = t[std::size_t(y * cam.width + x) * 4 + 3];
+            worst = std::max(worst, std::abs(got / want - 1));
+            ++checked;
+        }
+    return worst;
+}
+
+/// A scene of `vs` lit by a sun and a sky, for the GPU = CPU comparisons.
+RenderScene litScene(const std::shared_ptr<VolumeScene>& vs) {
+    RenderScene scene;
+    scene.name = "blob";
+    scene.ambient = glm::vec3(300.0f);
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = glm::normalize(glm::vec3(-1, -2, -1));
+    sun.intensity = 50000;
+    scene.lights.push_back(sun);
+    scene.volume = vs;
+    return scene;
+}
+
+/// A Gaussian blob with a gradient: 2 exp(−2|p|²) + 0.3 x over [−1, 1]³ at 24³.
+std::shared_ptr<VolumeScene> blob() {
+    auto vs = slab(24, 1.0f, 0.0f, glm::vec3(0.0f), [](glm::vec3 p) {
+        return 2.0f * std::exp(-2.0f * glm::dot(p, p)) + 0.3f * p.x;
+    });
+    vs->transfer.points = {{0.0f, glm::vec3(0.2f, 0.4f, 0.9f), 0.0f},
+                           {0.8f, glm::vec3(0.9f, 0.5f, 0.2f), 0.3f},
+                           {2.0f, glm::vec3(1.0f), 0.6f}};
+    vs->settings.step = 0.07f;
+    return vs;
+}
+
+/// Renders `scene` and compares the GPU's march with dvrReference() of the same block and
+/// tables: prints and checks the worst differences (T absolute, L relative to the brightest
+/// pixel) and that the blob is bright and absorbs.
+void expectGpuEqualsCpu(const RenderScene& scene, const std::string& label) {
+    const Camera cam = frontCamera(48, 40, 5.0f);
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    Renderer r(scene, o);
+    r.render(cam, 0, true);
+    const std::vector<float> gpu = gpu::readFloats(r.volume()->result(), GL_RGBA, 4);
+    const auto cpu = dvrReference(scene.volume->volume, r.volume()->transferTable(),
+                                  r.volume()->integralTable(), r.volume()->lastParams(), cam.width,
+                                  cam.height, readLight(r.volume()->lightVolume()));
+    double worstL = 0, worstT = 0, maxL = 0, minT = 1;
+    for (std::size_t i = 0; i < cpu.size(); ++i) {
+        maxL = std::max(maxL, double(cpu[i].y));
+        minT = std::min(minT, double(cpu[i].w));
+        worstT = std::max(worstT, double(std::abs(gpu[i * 4 + 3] - cpu[i].w)));
+    }
+    for (std::size_t i = 0; i < cpu.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            worstL = std::max(worstL, double(std::abs(gpu[i * 4 + c] - cpu[i][c])) / maxL);
+    std::printf("GPU vs CPU march (%s): worst |dT| %.2e, worst |dL| %.2e of the brightest pixel "
+                "(%.0f cd/m2), least T %.3f\n",
+                label.c_str(), worstT, worstL, maxL, minT);
+    EXPECT_GT(maxL, 10.0) << label;
+    EXPECT_LT(minT, 0.5) << label;
+    EXPECT_LT(worstT, 2e-3) << label;
+    EXPECT_LT(worstL, 5e-3) << label;
+}
+
 } // namespace
 
 TEST(VolumePass, HomogeneousSlabTransmitsExpMinusSigmaLAtAnyStep) {
@@ -68,10 +153,9 @@ TEST(VolumePass, HomogeneousSlabTransmitsExpMinusSigmaLAtAnyStep) {
     double worstOverall = 0;
     for (const float step : {0.05f, 0.13f, 0.5f, 0.9f, 3.0f})
         for (const int mode : {0, 1, 2}) { // sampled, jittered, pre-integrated
-            const bool jitter = mode == 1;
             auto vs = slab(17, h, alpha, glm::vec3(0.0f));
             vs->settings.step = step;
-            vs->settings.jitter = jitter;
+            vs->settings.jitter = mode == 1;
             vs->settings.preintegrate = mode == 2;
             vs->settings.shading = false;
             RenderScene scene;
@@ -81,26 +165,10 @@ TEST(VolumePass, HomogeneousSlabTransmitsExpMinusSigmaLAtAnyStep) {
             Renderer r(scene, test_scenes::measuredFrame(cam.width, cam.height));
             r.render(cam, 0, true);
             const std::vector<float> t = gpu::readFloats(r.volume()->result(), GL_RGBA, 4);
-            const glsl::VolumeParams& p = r.volume()->lastParams();
-            // Pixels whose ray enters the front face z = h and leaves the back z = −h: a chord
-            // of 2h / |d.z| (the closed form), checked where the ray stays inside |x|, |y| ≤ h.
-            double worst = 0;
             int checked = 0;
-            for (int y = 0; y < cam.height; ++y)
-                for (int x = 0; x < cam.width; ++x) {
-                    const glm::vec2 ndc =
-                        (glm::vec2(x, y) + 0.5f) / glm::vec2(cam.width, cam.height) * 2.0f - 1.0f;
-                    const glm::vec3 d = glm::normalize(glm::vec3(
-                        ndc * glm::vec2(p.invProjection[0][0], p.invProjection[1][1]), -1.0f));
-                    // The ray from (0, 0, 6) leaves the back face at x = 6 + h over |d.z|.
-                    const float far = (cam.eye.z + h) / -d.z;
-                    if (std::abs(d.x * far) > 0.95f * h || std::abs(d.y * far) > 0.95f * h)
-                        continue;
-                    const double expected = std::exp(-sigma * 2.0 * h / -d.z);
-                    const double got = t[std::size_t(y * cam.width + x) * 4 + 3];
-                    worst = std::max(worst, std::abs(got / expected - 1));
-                    ++checked;
-                }
+            const double worst = worstChordError(
+                t, r.volume()->lastParams(), cam, h, 0.95f,
+                [&](double chord) { return std::exp(-sigma * chord); }, checked);
             EXPECT_GT(checked, 100);
             EXPECT_LT(worst, 0.01) << "step " << step << " mode " << mode;
             worstOverall = std::max(worstOverall, worst);
@@ -116,53 +184,67 @@ TEST(VolumePass, HomogeneousSlabTransmitsExpMinusSigmaLAtAnyStep) {
 
 TEST(VolumePass, GpuMarchEqualsTheCpuReference) {
     gpu::EglContext context;
-    // A lit, shaded blob: a Gaussian density with a gradient, two-colour transfer function.
-    auto vs = slab(24, 1.0f, 0.0f, glm::vec3(0.0f), [](glm::vec3 p) {
-        return 2.0f * std::exp(-2.0f * glm::dot(p, p)) + 0.3f * p.x;
-    });
-    vs->transfer.points = {{0.0f, glm::vec3(0.2f, 0.4f, 0.9f), 0.0f},
-                           {0.8f, glm::vec3(0.9f, 0.5f, 0.2f), 0.3f},
-                           {2.0f, glm::vec3(1.0f), 0.6f}};
-    vs->settings.step = 0.07f;
-    RenderScene scene;
-    scene.name = "blob";
-    scene.ambient = glm::vec3(300.0f);
-    Light sun;
-    sun.type = Light::Type::Directional;
-    sun.direction = glm::normalize(glm::vec3(-1, -2, -1));
-    sun.intensity = 50000;
-    scene.lights.push_back(sun);
-    scene.volume = vs;
-    const Camera cam = frontCamera(48, 40, 5.0f);
+    // A lit, shaded blob through a two-colour transfer function.
+    auto vs = blob();
+    const RenderScene scene = litScene(vs);
     for (const int mode : {0, 1, 2}) { // sampled, sampled with jitter, pre-integrated
-        const bool jitter = mode == 1;
-        vs->settings.jitter = jitter;
+        vs->settings.jitter = mode == 1;
         vs->settings.preintegrate = mode == 2;
-        RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
-        o.shadows.enabled = false;
-        Renderer r(scene, o);
-        r.render(cam, 0, true);
-        const std::vector<float> gpu = gpu::readFloats(r.volume()->result(), GL_RGBA, 4);
-        const auto cpu = dvrReference(vs->volume, r.volume()->transferTable(),
-                                      r.volume()->integralTable(), r.volume()->lastParams(),
-                                      cam.width, cam.height, readLight(r.volume()->lightVolume()));
-        double worstL = 0, worstT = 0, maxL = 0;
-        for (std::size_t i = 0; i < cpu.size(); ++i) {
-            maxL = std::max(maxL, double(cpu[i].y));
-            worstT = std::max(worstT, double(std::abs(gpu[i * 4 + 3] - cpu[i].w)));
+        expectGpuEqualsCpu(scene, mode == 0   ? "sampled"
+                                  : mode == 1 ? "jittered"
+                                              : "pre-integrated");
+    }
+}
+
+TEST(VolumePass, TwoDimensionalTransferFunctionSelectsByGradient) {
+    gpu::EglContext context;
+    // v = 1 + a x: |∇v| = a everywhere (the central differences of a linear field are exact
+    // away from the box's x faces). Gradient opacity 0 below |∇v| = 0.5, 1 above 0.6: a slab
+    // of a = 0.25 vanishes, one of a = 0.8 absorbs as the one-dimensional function does,
+    // exp(−σ 2h / |d.z|).
+    const float h = 1.0f, alpha = 0.1f, sigma = -std::log(1.0f - alpha);
+    const Camera cam = frontCamera(64, 48, 6.0f);
+    for (const float a : {0.25f, 0.8f})
+        for (const bool pre : {false, true}) {
+            auto vs =
+                slab(17, h, alpha, glm::vec3(0.0f), [a](glm::vec3 p) { return 1.0f + a * p.x; });
+            vs->transfer.gradientOpacity = {{0.5f, 0.0f}, {0.6f, 1.0f}};
+            vs->settings.step = 0.1f;
+            vs->settings.preintegrate = pre;
+            vs->settings.shading = false;
+            RenderScene scene;
+            scene.name = "ramp";
+            scene.volume = vs;
+            Renderer r(scene, test_scenes::measuredFrame(cam.width, cam.height));
+            r.render(cam, 0, true);
+            EXPECT_EQ(r.volume()->lastParams().transferRows, float(kGradientRows));
+            // Two voxels (0.25) clear of the x faces, where the gradient's stencil is clamped.
+            int checked = 0;
+            const double worst = worstChordError(
+                gpu::readFloats(r.volume()->result(), GL_RGBA, 4), r.volume()->lastParams(), cam, h,
+                0.7f, [&](double chord) { return a < 0.5f ? 1.0 : std::exp(-sigma * chord); },
+                checked);
+            EXPECT_GT(checked, 100);
+            EXPECT_LT(worst, 0.01) << "a " << a << (pre ? " pre-integrated" : " sampled");
         }
-        for (std::size_t i = 0; i < cpu.size(); ++i)
-            for (int c = 0; c < 3; ++c)
-                worstL = std::max(worstL, double(std::abs(gpu[i * 4 + c] - cpu[i][c])) / maxL);
-        std::printf("GPU vs CPU march (%s): worst |dT| %.2e, worst |dL| %.2e of the "
-                    "brightest pixel (%.0f cd/m2)\n",
-                    mode == 0   ? "sampled"
-                    : mode == 1 ? "jittered"
-                                : "pre-integrated",
-                    worstT, worstL, maxL);
-        EXPECT_GT(maxL, 10.0);
-        EXPECT_LT(worstT, 2e-3);
-        EXPECT_LT(worstL, 5e-3);
+}
+
+TEST(VolumePass, TwoDimensionalGpuMarchEqualsTheCpuReference) {
+    gpu::EglContext context;
+    // The blob through a function of both value and |∇v|: a gradient opacity and a triangle
+    // widget, lit, with the light volume (whose extinction reads the rows too).
+    auto vs = blob();
+    vs->transfer.gradientOpacity = {{0.0f, 0.2f}, {1.5f, 1.0f}};
+    vs->transfer.widgets = {{.value = 1.2f,
+                             .width = 0.8f,
+                             .gradientLo = 0.5f,
+                             .gradientHi = 2.5f,
+                             .color = glm::vec3(0.9f, 0.1f, 0.1f),
+                             .opacity = 0.5f}};
+    const RenderScene scene = litScene(vs);
+    for (const bool pre : {false, true}) {
+        vs->settings.preintegrate = pre;
+        expectGpuEqualsCpu(scene, pre ? "2-D, pre-integrated" : "2-D, sampled");
     }
 }
 
@@ -377,8 +459,8 @@ TEST(VolumePass, TheBlockMatchesItsCppMirror) {
     CHIARO_EXPECT_MEMBER(shading);
     CHIARO_EXPECT_MEMBER(bricks);
     CHIARO_EXPECT_MEMBER(preintegrate);
-    CHIARO_EXPECT_MEMBER(sigmaLo);
-    CHIARO_EXPECT_MEMBER(sigmaHi);
+    CHIARO_EXPECT_MEMBER(transferRows);
+    CHIARO_EXPECT_MEMBER(gradientScale);
     CHIARO_EXPECT_MEMBER(lightSize);
     CHIARO_EXPECT_MEMBER(lightVolume);
     CHIARO_EXPECT_MEMBER(shadowStep);
