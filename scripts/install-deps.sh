@@ -12,6 +12,7 @@ packages=(
   zlib1g-dev                           # PNG written by chiaro: rows deflated in parallel bands
   libgdcm-dev                          # DICOM series (chiaro volume): GDCM reads every transfer syntax
   libopenvdb-dev libboost1.74-dev      # OpenVDB grids (chiaro volume); its headers include Boost's (headers only)
+  libnanoflann-dev                     # k-nearest neighbours (nanoflann k-d tree): surfel radii of a point cloud
   libtbb-dev                           # parallel_for
   libhwy-dev                           # SIMD kernels with runtime dispatch (Highway: SSE4, AVX2, AVX-512)
   libtiff-dev                          # LogLuv24 (u'v') cell table, and the LogLuv reference the tests compare with

@@ -2,6 +2,8 @@
 // with nothing written.
 #include "cli_test_util.h"
 
+#include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 using namespace chiaro::clitest;
@@ -79,6 +81,63 @@ TEST(VolumeCli, PhantomInfoAndIsoWithAo) {
     r = runChiaro(fmt::format("volume iso {} --value p99 -o {} -f", q(head), q(dir / "p99.glb")),
                   dir);
     EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(VolumeCli, SplatsPlyMeshesAndPointClouds) {
+    const fs::path dir = freshDir("volume_cli_ply");
+    const fs::path head = dir / "head.nrrd", ply = dir / "bone.ply";
+    ASSERT_EQ(runChiaro(fmt::format("volume phantom --size 40 -o {}", q(head)), dir).code, 0);
+    ASSERT_EQ(runChiaro(fmt::format("volume iso {} --value 300 -o {}", q(head), q(ply)), dir).code,
+              0);
+    // A PLY mesh: its vertices as surfels, compared with it.
+    const fs::path mj = dir / "mesh.json";
+    CliRun r = runChiaro(fmt::format("volume splat {} --up 0,0,1 --size 96x96 -o {} --mesh-out {} "
+                                     "--stats-json {}",
+                                     q(ply), q(dir / "a.png"), q(dir / "b.png"), q(mj)),
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json m = json::parse(slurp(mj));
+    EXPECT_EQ(m["source"], "mesh");
+    EXPECT_EQ(m["mesh_only_pixels"], 0);
+    // A point cloud: a Fibonacci sphere with normals and sRGB colours, no radii.
+    const fs::path cloud = dir / "cloud.ply";
+    {
+        std::ofstream f(cloud);
+        const int n = 3000;
+        f << "ply\nformat ascii 1.0\nelement vertex " << n
+          << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\n"
+             "property float ny\nproperty float nz\nproperty uchar red\nproperty uchar green\n"
+             "property uchar blue\nend_header\n";
+        for (int i = 0; i < n; ++i) {
+            const double z = 1 - (2.0 * i + 1) / n, phi = i * 2.39996323, rr = std::sqrt(1 - z * z);
+            const double x = rr * std::cos(phi), y = rr * std::sin(phi);
+            f << fmt::format("{} {} {} {} {} {} 200 120 40\n", 50 * x, 50 * y, 50 * z, x, y, z);
+        }
+    }
+    const fs::path cj = dir / "cloud.json", img = dir / "cloud.png";
+    r = runChiaro(
+        fmt::format("volume splat {} --size 96x96 -o {} --stats-json {}", q(cloud), q(img), q(cj)),
+        dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json c = json::parse(slurp(cj));
+    EXPECT_EQ(c["source"], "point cloud");
+    EXPECT_EQ(c["surfels"], 3000);
+    EXPECT_EQ(c["radii_from_file"], false);
+    EXPECT_EQ(c["colours_from_file"], true);
+    // Refused: a cloud with --mesh-out or --value, and a cloud without normals.
+    expectFailure(fmt::format("volume splat {} -o {} --mesh-out {}", q(cloud), q(dir / "x.png"),
+                              q(dir / "y.png")),
+                  dir, 1, "--mesh-out", "point cloud");
+    expectFailure(fmt::format("volume splat {} --value 3 -o {}", q(cloud), q(dir / "x.png")), dir,
+                  1, "--value");
+    const fs::path bare = dir / "bare.ply";
+    std::ofstream(bare) << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                           "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n";
+    expectFailure(fmt::format("volume splat {} -o {}", q(bare), q(dir / "x.png")), dir, 2,
+                  "bare.ply", "needs normals");
+    expectFailure(fmt::format("volume splat {} -o {}", q(head), q(dir / "x.png")), dir, 1,
+                  "--value");
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
 TEST(VolumeCli, BadInputIsOneLineAndWritesNothing) {

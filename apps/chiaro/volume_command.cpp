@@ -9,6 +9,7 @@
 #include "chiaro/io/mesh_export.h"
 #include "chiaro/render/passes/volume/volume_pass.h"
 #include "chiaro/render/renderer.h"
+#include "chiaro/scene/ply_reader.h"
 #include "chiaro/scene/surfel.h"
 #include "chiaro/volume/isosurface.h"
 #include "chiaro/volume/openvdb_io.h"
@@ -309,26 +310,31 @@ struct Studio {
     render::RenderOptions options;
 };
 
-Studio studio(const VolumeCommand::Options& o, const Volume& v, int width, int height) {
+/// `box` (in the scene's units) framed from the front: medical volumes (LPS, z superior) are
+/// seen from −y (anterior) with z up; with another up (`--up`, or `defaultUp`: y for a PLY
+/// point cloud) from x × up, a little from the right and above.
+Studio studio(const VolumeCommand::Options& o, const Bounds& box, int width, int height,
+              glm::vec3 defaultUp = glm::vec3(0, 0, 1)) {
     Studio st;
-    // The volume's box in the scene, for the default camera.
-    const Bounds box = volumeBounds(v, o.scale);
-    // Medical volumes (LPS, z superior): seen from the front (−y, anterior), z up.
     Camera& cam = st.camera;
     cam.width = width;
     cam.height = height;
     cam.fovYDegrees = o.fov;
-    cam.up = o.up.empty() ? glm::vec3(0, 0, 1) : [&] {
+    cam.up = o.up.empty() ? defaultUp : [&] {
         const auto u = parseVec3("--up", o.up);
         return glm::vec3(u[0], u[1], u[2]);
     }();
+    if (!(glm::length(cam.up) > 0)) throw UsageError("--up must not be zero");
     cam.target = box.centre();
     if (!o.target.empty()) {
         const auto t = parseVec3("--target", o.target);
         cam.target = {t[0], t[1], t[2]};
     }
     const float distance = box.radius() / std::tan(glm::radians(0.5f * o.fov)) * 1.05f;
-    cam.eye = cam.target + distance * glm::normalize(glm::vec3(0.25f, -1.0f, 0.2f));
+    const glm::vec3 up = glm::normalize(cam.up);
+    const glm::vec3 side = std::abs(up.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 front = glm::normalize(glm::cross(side, up)); // −y for z up
+    cam.eye = cam.target + distance * glm::normalize(0.25f * side + front + 0.2f * up);
     if (!o.eye.empty()) {
         const auto e = parseVec3("--eye", o.eye);
         cam.eye = {e[0], e[1], e[2]};
@@ -396,7 +402,7 @@ int runRender(const VolumeCommand::Options& o, const Logger& log) {
     scene.volume = vs;
     scene.ambient = glm::vec3(o.ambient);
     scene.background = glm::vec3(0.02f * o.ambient);
-    const Studio st = studio(o, vs->volume, width, height);
+    const Studio st = studio(o, volumeBounds(vs->volume, o.scale), width, height);
     if (st.sun) scene.lights.push_back(*st.sun);
     const Camera& cam = st.camera;
     const render::RenderOptions& ro = st.options;
@@ -463,16 +469,63 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
     std::vector<fs::path> temp;
     for (const auto& out : outputs) temp.push_back(files.add(out));
 
-    const Volume v = readVolume(o.input, {o.grid});
-    IsosurfaceParams p;
-    p.value = isoValue(o.value, v, log);
-    p.insideBelow = v.signedDistance;
-    Mesh mesh = extractIsosurface(v, p);
-    if (mesh.triangles.empty()) throw UsageError(fmt::format("--value {}: no isosurface", p.value));
-    for (auto& x : mesh.positions) x *= o.scale; // to metres, as the renderer's scene
+    // The surfels: an isosurface's vertices, a PLY mesh's, or a PLY point cloud's points.
+    Mesh mesh;
+    std::vector<Surfel> surfels;
+    json stats = {{"file", o.input}, {"overlap", o.overlap}};
     const glm::vec3 albedo(0.92f, 0.86f, 0.74f);
-    const std::vector<Surfel> surfels = surfelsFromMesh(mesh, albedo, o.overlap);
-    const Studio st = studio(o, v, width, height);
+    const bool ply = extensionOf(o.input) == ".ply";
+    Bounds box;
+    if (ply) {
+        if (!o.value.empty()) throw UsageError("--value: a PLY file is drawn as it is");
+        PlyReport report;
+        mesh = readPly(o.input, std::size_t(1) << 31, &report);
+        if (!mesh.triangles.empty()) {
+            if (!mesh.hasNormals()) computeNormals(mesh);
+            stats["source"] = "mesh";
+        } else {
+            if (!o.meshOut.empty())
+                throw UsageError(fmt::format("--mesh-out: {} is a point cloud, with no faces "
+                                             "to draw",
+                                             o.input));
+            SurfelCloudReport cloud;
+            surfels = readSurfelCloud(o.input, albedo, o.overlap, &cloud);
+            log.info("volume splat: {} of {} points as surfels ({} dropped), radii {}, colours {}",
+                     surfels.size(), cloud.points, cloud.dropped,
+                     cloud.radii ? "from the file" : "from 8 neighbours",
+                     cloud.colours ? "from the file" : "default");
+            stats["source"] = "point cloud";
+            stats["points"] = cloud.points;
+            stats["dropped"] = cloud.dropped;
+            stats["radii_from_file"] = cloud.radii;
+            stats["colours_from_file"] = cloud.colours;
+            for (Surfel& x : surfels) {
+                x.position *= o.scale;
+                x.radius *= o.scale;
+                box.lo = glm::min(box.lo, x.position - x.radius);
+                box.hi = glm::max(box.hi, x.position + x.radius);
+            }
+        }
+    } else {
+        if (o.value.empty()) throw UsageError("--value is required for a volume");
+        const Volume v = readVolume(o.input, {o.grid});
+        IsosurfaceParams p;
+        p.value = isoValue(o.value, v, log);
+        p.insideBelow = v.signedDistance;
+        mesh = extractIsosurface(v, p);
+        if (mesh.triangles.empty())
+            throw UsageError(fmt::format("--value {}: no isosurface", p.value));
+        stats["source"] = "isosurface";
+        stats["value"] = p.value;
+    }
+    if (!mesh.triangles.empty()) {
+        for (auto& x : mesh.positions) x *= o.scale; // to metres, as the renderer's scene
+        surfels = surfelsFromMesh(mesh, albedo, o.overlap);
+        box = mesh.bounds();
+        stats["triangles"] = mesh.triangleCount();
+    }
+    stats["surfels"] = surfels.size();
+    const Studio st = studio(o, box, width, height, ply ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
     RenderScene base;
     base.name = fs::path(o.input).filename().string();
     base.ambient = glm::vec3(o.ambient);
@@ -489,11 +542,6 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
     RenderScene splats = base;
     splats.surfels = surfels;
     const Image a = draw(splats, temp[0]);
-    json stats = {{"file", o.input},
-                  {"value", p.value},
-                  {"surfels", surfels.size()},
-                  {"triangles", mesh.triangleCount()},
-                  {"overlap", o.overlap}};
     if (!o.meshOut.empty()) {
         RenderScene meshed = base;
         Material m;
@@ -705,23 +753,35 @@ VolumeCommand::~VolumeCommand() = default;
 void VolumeCommand::addSplat() {
     Options& o = *m;
     o.splat = o.volume->add_subcommand(
-        "splat", "Surfel rendering: the isosurface's vertices as surfels (oriented disks of "
-                 "their area), splatted into the renderer's G-buffer with Gaussian kernels, a "
-                 "visibility pass and normalisation; optionally the mesh beside it, compared");
-    o.splat->add_option("VOLUME", o.input, "Volume file")->required();
+        "splat", "Surfel rendering: an isosurface's vertices, a PLY mesh's, or a PLY point "
+                 "cloud's points as surfels (oriented disks), splatted into the renderer's "
+                 "G-buffer with Gaussian kernels, a visibility pass and normalisation; "
+                 "optionally the mesh beside them, compared");
+    o.splat
+        ->add_option("INPUT", o.input,
+                     "Volume file (with --value), or a .ply: a mesh (its vertices become "
+                     "surfels) or a point cloud (x y z, nx ny nz; radius and red green blue "
+                     "if it has them, else radii from 8 neighbours)")
+        ->required();
     o.splat->add_option(
         "--grid", o.grid,
         "The grid of an OpenVDB file (default: density, else its first scalar grid)");
-    o.splat->add_option("--value", o.value, "Iso value, or pN for a percentile")->required();
+    o.splat->add_option("--value", o.value,
+                        "Iso value, or pN for a percentile (volumes; required for them)");
+    o.splat->add_option("--up", o.up,
+                        "Up vector (default 0,0,1 for a volume: a scan's superior axis; 0,1,0 "
+                        "for a PLY)");
     o.splat->add_option("-o,--output", o.output, "Image of the surfels: .png, .jpg or .tif")
         ->required();
     o.splat->add_option("--mesh-out", o.meshOut,
                         "Also render the mesh the surfels come from, and compare");
     o.splat
-        ->add_option("--overlap", o.overlap, "Surfel radius over the radius of its vertex's area")
+        ->add_option("--overlap", o.overlap,
+                     "Surfel radius over the radius of its vertex's area (or point's share of "
+                     "its neighbours' disk)")
         ->capture_default_str();
     o.splat->add_option("--size", o.size, "Image size WxH")->capture_default_str();
-    o.splat->add_option("--scale", o.scale, "Metres per unit of the volume's world")
+    o.splat->add_option("--scale", o.scale, "Metres per unit of the volume's (or PLY's) world")
         ->capture_default_str();
     o.splat->add_option("--sun", o.sunLux, "The sun's illuminance, lux")->capture_default_str();
     o.splat->add_option("--ambient", o.ambient, "The sky's ambient radiance, cd/m²")

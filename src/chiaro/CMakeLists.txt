@@ -257,7 +257,7 @@ if(CHIARO_BUILD_TESTS)
     render/passes/tonemap/tonemap_pass_test.cpp render/passes/luminance/exposure_test.cpp)
   target_link_libraries(render_test PRIVATE chiaro_tinygltf)
   chiaro_module_tests(scene scene/mesh_test.cpp scene/camera_test.cpp scene/ply_reader_test.cpp
-    scene/gltf_validate_test.cpp)
+    scene/gltf_validate_test.cpp scene/surfel_cloud_test.cpp)
   target_link_libraries(scene_test PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
   chiaro_module_tests(volume volume/volume_io_test.cpp volume/isosurface_test.cpp
     volume/dicom_test.cpp volume/openvdb_test.cpp volume/transfer_function_test.cpp)

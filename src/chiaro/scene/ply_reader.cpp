@@ -306,18 +306,26 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
         const bool isVertex = e.name == "vertex", isFace = e.name == "face";
         if (e.properties.empty() && !isVertex) continue; // entries of nothing: nothing to read
         int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iu = -1, iv = -1, ilist = -1;
-        std::vector<int> iextra; // the positions of extra->prefix 0, 1, ...
-        if (isVertex && extra)
-            for (;;) {
-                const std::string name = extra->prefix + std::to_string(iextra.size());
-                int at = -1;
-                for (int i = 0; i < int(e.properties.size()); ++i)
-                    if (!e.properties[std::size_t(i)].list &&
-                        e.properties[std::size_t(i)].name == name)
-                        at = i;
-                if (at < 0) break;
-                iextra.push_back(at);
+        // The positions of extra->prefix 0, 1, ..., then of extra->names (−1: absent).
+        std::vector<int> iextra;
+        const auto scalarNamed = [&](const std::string& name) {
+            int at = -1;
+            for (int i = 0; i < int(e.properties.size()); ++i)
+                if (!e.properties[std::size_t(i)].list && e.properties[std::size_t(i)].name == name)
+                    at = i;
+            return at;
+        };
+        if (isVertex && extra) {
+            if (!extra->prefix.empty())
+                for (int at;
+                     (at = scalarNamed(extra->prefix + std::to_string(iextra.size()))) >= 0;)
+                    iextra.push_back(at);
+            extra->present.clear();
+            for (const std::string& name : extra->names) {
+                iextra.push_back(scalarNamed(name));
+                extra->present.push_back(iextra.back() >= 0);
             }
+        }
         for (int i = 0; i < int(e.properties.size()); ++i) {
             const Property& p = e.properties[std::size_t(i)];
             const std::string& n = p.name;
@@ -387,7 +395,8 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
                 if (mesh.hasUvs())
                     mesh.uvs[v] = glm::vec2(row[std::size_t(iu)], row[std::size_t(iv)]);
                 for (std::size_t j = 0; j < iextra.size(); ++j)
-                    extra->values[v * iextra.size() + j] = float(row[std::size_t(iextra[j])]);
+                    if (iextra[j] >= 0)
+                        extra->values[v * iextra.size() + j] = float(row[std::size_t(iextra[j])]);
             }
             if (isFace) {
                 ++faceNumber;

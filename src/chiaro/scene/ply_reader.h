@@ -28,11 +28,14 @@ struct PlyReport {
 };
 
 /// Further vertex properties to read: `prefix`0, `prefix`1, ... as long as the vertex element
-/// has them (e.g. "t" for a PRT bake's t0..t15). Out: `count` of them and the values, `count`
-/// per vertex, vertex-major.
+/// has them (e.g. "t" for a PRT bake's t0..t15), then each of `names` (e.g. "radius", "red").
+/// Out: `count` values per vertex (the prefixed ones found, then one per name: 0 where the
+/// file has not that name, see `present`), vertex-major.
 struct PlyVertexProperties {
     std::string prefix;
+    std::vector<std::string> names;
     int count = 0;
+    std::vector<bool> present; ///< per name: whether the vertex element has it
     std::vector<float> values;
 };
 

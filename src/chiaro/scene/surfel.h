@@ -2,8 +2,11 @@
 // Surface elements (surfels; Pfister et al. 2000): oriented disks of a position, a normal, a
 // radius and an albedo, the point samples a surface splatter draws (render/passes/gbuffer/:
 // EWA-style splatting into the G-buffer). Laid out as std430 vec4s, as the GPU reads them.
+// They come from a mesh's vertices (an isosurface) or from a PLY point cloud.
 #include "chiaro/scene/mesh.h"
 
+#include <cstddef>
+#include <filesystem>
 #include <glm/vec3.hpp>
 #include <vector>
 
@@ -27,5 +30,30 @@ static_assert(sizeof(Surfel) == 48, "three vec4s, as the shaders read them");
 /// Vertices no triangle uses are left out.
 std::vector<Surfel> surfelsFromMesh(const Mesh& mesh, glm::vec3 albedo = glm::vec3(0.8f),
                                     float overlap = 2.0f);
+
+/// Gives each surfel the radius overlap × r_k / √k, r_k the distance to its k-th nearest
+/// neighbour (`neighbours`; a k-d tree, nanoflann): the disk of radius r_k holds about k
+/// points, so each one's share of it has the area π r_k² / k, and `overlap` widens that disk
+/// as surfelsFromMesh's does. On a square grid of spacing s, r_8 = s√2: overlap 2 gives disks
+/// of radius s. A surfel whose k neighbours all sit on it keeps radius 0.
+void estimateSurfelRadii(std::vector<Surfel>& surfels, float overlap = 2.0f, int neighbours = 8);
+
+/// What readSurfelCloud found.
+struct SurfelCloudReport {
+    std::size_t points = 0;  ///< vertices in the file
+    std::size_t dropped = 0; ///< points left out: no normal (zero or not finite), no radius
+    bool radii = false;      ///< radii from the file (else estimated)
+    bool colours = false;    ///< colours from the file (else the default albedo)
+};
+
+/// A PLY point cloud (scene/ply_reader.h; faces, if any, are ignored) as surfels: position
+/// x y z; normal nx ny nz (required); radius `radius` (world units, as Pfister et al.'s
+/// surfels and point-based renderers store it), else estimateSurfelRadii(overlap); albedo
+/// red green blue, sRGB-encoded as scanners and photogrammetry write them (8-bit 0–255, or
+/// 0–1), decoded to linear, else `albedo`. Throws IoError naming the file: the PLY reader's
+/// errors, no normals, no points left.
+std::vector<Surfel> readSurfelCloud(const std::filesystem::path& path,
+                                    glm::vec3 albedo = glm::vec3(0.8f), float overlap = 2.0f,
+                                    SurfelCloudReport* report = nullptr);
 
 } // namespace chiaro

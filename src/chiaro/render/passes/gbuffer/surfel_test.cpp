@@ -8,6 +8,7 @@
 #include "chiaro/scene/surfel.h"
 #include "chiaro/volume/isosurface.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
@@ -54,62 +55,114 @@ Image hdrFrame(const RenderScene& scene, const Camera& cam) {
     return r.readHdr();
 }
 
+/// The splats' frame against the mesh's: pixels two or more pixels inside the mesh's
+/// silhouette, those of them the splats leave empty, and the luminance error there relative
+/// to the mesh's mean.
+struct Comparison {
+    int inside = 0, holes = 0, coveredMesh = 0, coveredSplats = 0;
+    double mean = 0, rms = 0;
+};
+
+Comparison compare(const Image& mesh, const Image& splats) {
+    const auto covered = [](const Image& im, int x, int y) {
+        return x >= 0 && y >= 0 && x < im.width() && y < im.height() && im.at(x, y, 1) > 0.0f;
+    };
+    Comparison c;
+    double sum = 0, sumSq = 0, sumL = 0;
+    for (int y = 0; y < mesh.height(); ++y)
+        for (int x = 0; x < mesh.width(); ++x) {
+            c.coveredMesh += covered(mesh, x, y);
+            c.coveredSplats += covered(splats, x, y);
+            bool interior = true;
+            for (int dy = -2; dy <= 2 && interior; ++dy)
+                for (int dx = -2; dx <= 2 && interior; ++dx)
+                    interior = covered(mesh, x + dx, y + dy);
+            if (!interior) continue;
+            ++c.inside;
+            if (!covered(splats, x, y)) {
+                ++c.holes;
+                continue;
+            }
+            const double la = mesh.at(x, y, 1), lb = splats.at(x, y, 1);
+            sum += std::abs(lb - la);
+            sumSq += (lb - la) * (lb - la);
+            sumL += la;
+        }
+    const double meanL = sumL / std::max(c.inside, 1);
+    c.mean = sum / std::max(c.inside, 1) / meanL;
+    c.rms = std::sqrt(sumSq / std::max(c.inside, 1)) / meanL;
+    return c;
+}
+
+RenderScene meshScene(const Mesh& mesh) {
+    RenderScene s = litScene();
+    Material m;
+    m.baseColor = glm::vec3(0.8f);
+    m.roughness = 0.7f;
+    m.metallic = 0.0f;
+    s.objects.push_back({mesh, m, glm::mat4(1.0f)});
+    return s;
+}
+
+Camera sphereCamera() {
+    Camera cam;
+    cam.eye = {0.4f, 0.3f, 2.6f};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 40;
+    cam.width = cam.height = 160;
+    return cam;
+}
+
 } // namespace
 
 TEST(Surfels, SplattedSphereMatchesItsMeshWithoutHoles) {
     gpu::EglContext context;
     const Mesh mesh = sphereIsosurface(48);
     const auto surfels = surfelsFromMesh(mesh, glm::vec3(0.8f)); // overlap 2
-    RenderScene withMesh = litScene(), withSurfels = litScene();
-    Material m;
-    m.baseColor = glm::vec3(0.8f);
-    m.roughness = 0.7f;
-    m.metallic = 0.0f;
-    withMesh.objects.push_back({mesh, m, glm::mat4(1.0f)});
+    RenderScene withSurfels = litScene();
     withSurfels.surfels = surfels;
-    Camera cam;
-    cam.eye = {0.4f, 0.3f, 2.6f};
-    cam.target = {0, 0, 0};
-    cam.fovYDegrees = 40;
-    cam.width = cam.height = 160;
-    const Image ia = hdrFrame(withMesh, cam), ib = hdrFrame(withSurfels, cam);
-    // Pixels covered by the mesh, and those two pixels inside its silhouette.
-    const auto covered = [&](const Image& im, int x, int y) {
-        return x >= 0 && y >= 0 && x < im.width() && y < im.height() && im.at(x, y, 1) > 0.0f;
-    };
-    int inside = 0, holes = 0, coveredMesh = 0, coveredSplats = 0;
-    double sum = 0, sumSq = 0, sumL = 0;
-    for (int y = 0; y < cam.height; ++y)
-        for (int x = 0; x < cam.width; ++x) {
-            coveredMesh += covered(ia, x, y);
-            coveredSplats += covered(ib, x, y);
-            bool interior = true;
-            for (int dy = -2; dy <= 2 && interior; ++dy)
-                for (int dx = -2; dx <= 2 && interior; ++dx) interior = covered(ia, x + dx, y + dy);
-            if (!interior) continue;
-            ++inside;
-            if (!covered(ib, x, y)) {
-                ++holes;
-                continue;
-            }
-            const double la = ia.at(x, y, 1), lb = ib.at(x, y, 1);
-            sum += std::abs(lb - la);
-            sumSq += (lb - la) * (lb - la);
-            sumL += la;
-        }
-    // Errors relative to the mesh's mean luminance over the interior.
-    const double meanL = sumL / inside;
-    const double mean = sum / inside / meanL, rms = std::sqrt(sumSq / inside) / meanL;
+    const Camera cam = sphereCamera();
+    const Comparison c = compare(hdrFrame(meshScene(mesh), cam), hdrFrame(withSurfels, cam));
     std::printf("surfels (%zu from %zu triangles): %d interior pixels, %d holes; relative "
                 "luminance error vs the mesh (of its mean): mean %.4f, RMS %.4f; coverage %d vs %d "
                 "pixels\n",
-                surfels.size(), mesh.triangleCount(), inside, holes, mean, rms, coveredSplats,
-                coveredMesh);
-    EXPECT_GT(inside, 5000);
-    EXPECT_EQ(holes, 0);
-    EXPECT_LT(mean, 0.02);
-    EXPECT_LT(rms, 0.03);
-    EXPECT_NEAR(double(coveredSplats) / coveredMesh, 1.0, 0.03);
+                surfels.size(), mesh.triangleCount(), c.inside, c.holes, c.mean, c.rms,
+                c.coveredSplats, c.coveredMesh);
+    EXPECT_GT(c.inside, 5000);
+    EXPECT_EQ(c.holes, 0);
+    EXPECT_LT(c.mean, 0.02);
+    EXPECT_LT(c.rms, 0.03);
+    EXPECT_NEAR(double(c.coveredSplats) / c.coveredMesh, 1.0, 0.03);
+}
+
+TEST(Surfels, PointCloudWithEstimatedRadiiCoversItsSphere) {
+    gpu::EglContext context;
+    // 4000 points of a Fibonacci lattice on the sphere of radius 0.7, normals outward, no
+    // radii: estimateSurfelRadii's disks (overlap 2, 8 neighbours) close the surface.
+    const float R = 0.7f;
+    const int n = 4000;
+    std::vector<Surfel> cloud(n);
+    for (int i = 0; i < n; ++i) {
+        const float z = 1.0f - (2.0f * float(i) + 1.0f) / float(n);
+        const float phi = float(i) * 2.39996323f; // the golden angle
+        const float r = std::sqrt(1.0f - z * z);
+        cloud[i].normal = {r * std::cos(phi), r * std::sin(phi), z};
+        cloud[i].position = R * cloud[i].normal;
+        cloud[i].albedo = glm::vec3(0.8f);
+    }
+    estimateSurfelRadii(cloud);
+    RenderScene withSurfels = litScene();
+    withSurfels.surfels = cloud;
+    const Camera cam = sphereCamera();
+    const Comparison c =
+        compare(hdrFrame(meshScene(sphereIsosurface(48)), cam), hdrFrame(withSurfels, cam));
+    std::printf("point cloud (%d points, estimated radii %.4f): %d interior pixels, %d holes; "
+                "luminance error vs the sphere's mesh: mean %.4f, RMS %.4f\n",
+                n, cloud[0].radius, c.inside, c.holes, c.mean, c.rms);
+    EXPECT_GT(c.inside, 5000);
+    EXPECT_EQ(c.holes, 0);
+    EXPECT_LT(c.mean, 0.03);
+    EXPECT_LT(c.rms, 0.04);
 }
 
 TEST(Surfels, SplatsTooSmallForTheDensityLeaveHoles) {
