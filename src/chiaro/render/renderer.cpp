@@ -250,6 +250,7 @@ void Renderer::updateSky(const EnvironmentLight& e, const Light& sunLight) {
     if (r.shadow) r.shadow->setLights(r.lights);
     r.lighting->setSunDisc(e.sunDirection, e.sunLuminance);
     if (r.vertexAo) r.vertexAo->updateLight(std::size_t(sun), l);
+    if (r.volume) r.volume->setSun(l);
 }
 
 void Renderer::updateMesh(std::size_t object, const Mesh& mesh) {

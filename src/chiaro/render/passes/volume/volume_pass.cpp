@@ -197,6 +197,16 @@ void VolumePass::computeLight() {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void VolumePass::setSun(const Light& sun) {
+    if (sun.type != Light::Type::Directional)
+        throw Error("volume: the sun must be a directional light");
+    const glm::vec4 toSun(-glm::normalize(sun.direction), 1.0f);
+    m_sunIlluminance = glm::vec4(sun.unitColour() * sun.intensity, 0.0f);
+    if (toSun == m_toSun) return; // the illuminance is applied as the march reads the light
+    m_toSun = toSun;
+    computeLight();
+}
+
 glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int height) const {
     glsl::VolumeParams p{};
     p.worldToIndex = m_worldToIndex;

@@ -30,6 +30,11 @@ class VolumePass final : public RenderPass {
     /// is the sun, `ambient` the sky's radiance (cd/m²).
     VolumePass(const VolumeScene& scene, std::span<const Light> lights, glm::vec3 ambient);
 
+    /// Moves the sun (the viewer's time of day, Renderer::updateSky): its direction and
+    /// illuminance from now on, and the light volume's shadows recomputed where the direction
+    /// changed (the same as a pass built with this sun). A pass built without a sun gets one.
+    void setSun(const Light& sun);
+
     /// The parameter block for a frame `width` × `height` (padded) seen by `frame`'s camera:
     /// what the GPU marches and what dvrReference() takes.
     glsl::VolumeParams params(const FrameContext& frame, int width, int height) const;

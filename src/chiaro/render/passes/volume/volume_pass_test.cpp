@@ -1,8 +1,9 @@
 // Direct volume rendering against closed forms and its CPU reference: a homogeneous slab's
 // transmittance exp(−σ L) at any step (the opacity correction), the GPU march = the CPU's
 // (with one- and two-dimensional transfer functions), a gradient opacity's selection of a
-// ramp by its gradient, the march stopped by geometry inside the volume, and the volume in cd/m² through the
-// renderer (background × T + scattered).
+// ramp by its gradient, the march stopped by geometry inside the volume, and the volume in cd/m²
+// through the renderer (background × T + scattered).
+#include "chiaro/env/sky.h"
 #include "chiaro/gpu/context.h"
 #include "chiaro/gpu/transfer.h"
 #include "chiaro/render/passes/volume/volume_pass.h"
@@ -246,6 +247,51 @@ TEST(VolumePass, TwoDimensionalGpuMarchEqualsTheCpuReference) {
         vs->settings.preintegrate = pre;
         expectGpuEqualsCpu(scene, pre ? "2-D, pre-integrated" : "2-D, sampled");
     }
+}
+
+TEST(VolumePass, MovingTheSunEqualsBuildingWithIt) {
+    gpu::EglContext context;
+    // A time-of-day step (Renderer::updateSky) turns the volume's sun too: its shadows in the
+    // light volume are recomputed, and the march then gives what a renderer made for the new
+    // sky gives.
+    auto vs = blob();
+    const auto skyScene = [&](float elevation) {
+        env::SkyParams sp;
+        sp.sunElevationDegrees = elevation;
+        sp.sunAzimuthDegrees = 120;
+        const env::SkyLighting sky = env::skyLighting(sp, 0, 64);
+        RenderScene s = litScene(vs);
+        s.lights = {sky.sun};
+        s.environment = sky.environment;
+        return s;
+    };
+    const Camera cam = frontCamera(48, 40, 5.0f);
+    RenderOptions o = test_scenes::measuredFrame(cam.width, cam.height);
+    o.shadows.enabled = false;
+    o.environmentParams.size = 16;
+    o.environmentParams.levels = 5;
+    o.environmentParams.samples = 16;
+    const RenderScene low = skyScene(10), high = skyScene(60);
+    Renderer moved(low, o);
+    moved.render(cam, 0, true);
+    const std::vector<glm::vec2> before = readLight(moved.volume()->lightVolume());
+    moved.updateSky(*high.environment, high.lights[0]);
+    moved.render(cam, 0, true);
+    Renderer fresh(high, o);
+    fresh.render(cam, 0, true);
+    const std::vector<glm::vec2> after = readLight(moved.volume()->lightVolume()),
+                                 expected = readLight(fresh.volume()->lightVolume());
+    ASSERT_EQ(after.size(), expected.size());
+    double changed = 0, worstLight = 0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        changed = std::max(changed, double(std::abs(before[i].x - expected[i].x)));
+        worstLight = std::max(worstLight, double(std::abs(after[i].x - expected[i].x)));
+    }
+    EXPECT_GT(changed, 0.05) << "the sun's move must change the shadows";
+    EXPECT_EQ(worstLight, 0.0);
+    const std::vector<float> a = gpu::readFloats(moved.volume()->result(), GL_RGBA, 4),
+                             b = gpu::readFloats(fresh.volume()->result(), GL_RGBA, 4);
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
 }
 
 TEST(VolumePass, PreintegrationRemovesTheSlabsOfAThinPeak) {
