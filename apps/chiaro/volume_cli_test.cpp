@@ -165,7 +165,7 @@ TEST(VolumeCli, BadInputIsOneLineAndWritesNothing) {
                   "--value");
     expectFailure(fmt::format("volume iso {} --value 300 -o {}", q(head), q(dir / "x.obj")), dir, 1,
                   "x.obj", ".ply, .gltf or .glb");
-    expectFailure(fmt::format("volume iso {} --value 300 --topology mc33 -o {}", q(head), q(out)),
+    expectFailure(fmt::format("volume iso {} --value 300 --topology mc99 -o {}", q(head), q(out)),
                   dir, 1, "--topology");
     expectFailure(
         fmt::format("volume iso {} --value 300 -o {} --stats-json {}", q(head), q(out), q(head)),

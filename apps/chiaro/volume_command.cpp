@@ -619,8 +619,9 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         ->required();
     o.iso->add_option("-o,--output", o.output, "Mesh file: .ply, .gltf or .glb")->required();
     addChoice<IsoTopology>(o.iso, "--topology", o.topology, kIsoTopologyNames,
-                           "Ambiguous faces: classic (marching cubes' separated corners) or "
-                           "asymptotic (the asymptotic decider, MC33's face test)");
+                           "Ambiguous cubes: classic (marching cubes' separated corners), "
+                           "asymptotic (the asymptotic decider, MC33's face test) or mc33 "
+                           "(that and MC33's interior test: tunnels through a cube)");
     o.iso->add_flag("--no-normals", o.noNormals, "Leave out the gradient normals");
     o.iso
         ->add_option("--inside", o.inside,

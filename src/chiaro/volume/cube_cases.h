@@ -23,6 +23,12 @@
 // triangulation (only with joins) is fanned around a centre vertex (CubeCase::centreEdges).
 // Triangles wind counter-clockwise seen from outside (from lower values), so their normals
 // point down the gradient, as the gradient normals do.
+//
+// Interior ambiguity (MC33's interior test): two loops that bound one surface region on their
+// one side may be joined by a tube through the cube, when the trilinear interpolant joins
+// the regions on their other sides inside the cube (interiorJoins). Each such pair has its
+// own case (TunnelCase): the tube replaces the two disks. The choice depends on the cube's
+// eight samples only and changes nothing on its faces, so neighbours need not agree.
 #include <array>
 #include <cstdint>
 
@@ -31,17 +37,21 @@ namespace chiaro {
 /// Triangle corners ≥ kCentreEdge are not on an edge: kCentreEdge + n is the n-th centre
 /// vertex of the case (CubeCase::centreEdges).
 inline constexpr std::uint8_t kCentreEdge = 12;
+/// Centre vertices a case may have: two fanned discs and a tube's waist of three.
+inline constexpr int kMaxCentres = 5;
 
 struct CubeCase {
     std::uint8_t triangleCount = 0;
-    std::array<std::array<std::uint8_t, 3>, 12> triangles{}; ///< edge indices (or centres)
+    /// Edge indices (or centres). 12 suffice for discs; a tube takes up to 18.
+    std::array<std::array<std::uint8_t, 3>, 18> triangles{};
     /// Polygons drawn as a fan around their centre: the mean of the points on the edges
     /// whose bits are set. Needed where every triangulation of a polygon would have a
     /// diagonal between two points of one face (a polygon that touches an ambiguous face
     /// twice), which the cube on that face's other side could draw too: the edge would
     /// then have four triangles. Only with joined faces (the asymptotic decider).
+    /// A tube adds three: its waist (TunnelCase).
     std::uint8_t centreCount = 0;
-    std::array<std::uint16_t, 2> centreEdges{};
+    std::array<std::uint16_t, kMaxCentres> centreEdges{};
     std::uint16_t edges = 0; ///< the edges the triangles use (bit e for edge e)
 };
 
@@ -63,12 +73,42 @@ const CubeCase& cubeCase(unsigned config, unsigned joinMask = 0);
 /// The faces of `config` that are ambiguous, as a mask of bits in kCubeFaces' order.
 unsigned ambiguousFaces(unsigned config);
 
-/// The whole table, for inner loops: cases[config · 64 + joinMask], ambiguous[config].
+/// A case with a tube through the cube's interior (Marching Cubes 33's tunnels): two loops
+/// joined by a tube rather than closed by two disks, joining surface regions `regionA` and
+/// `regionB` (cornerRegion numbering) through the inside of the cube. The tube runs from
+/// one loop to a waist of three centre vertices and on to the other, so no edge of it joins
+/// two points of one face (which the cube beyond the face could draw too).
+struct TunnelCase {
+    std::uint8_t regionA = 0, regionB = 0;
+    CubeCase cube;
+};
+
+/// The whole table, for inner loops: cases[config · 64 + joinMask], ambiguous[config];
+/// interior[config]: 1 when some join mask of it allows a tube; regions[config · 64 +
+/// joinMask]: each corner's region of the cube's surface (4 bits a corner, corner 0 lowest);
+/// the tubes of (config, joinMask): tunnels[tunnelFirst[i] .. tunnelFirst[i + 1]), i =
+/// config · 64 + joinMask.
 struct CubeCaseTable {
     const CubeCase* cases;
     const std::uint8_t* ambiguous;
+    const std::uint8_t* interior;
+    const std::uint32_t* regions;
+    const std::uint16_t* tunnelFirst;
+    const TunnelCase* tunnels;
 };
 CubeCaseTable cubeCaseTable();
+
+/// Marching Cubes 33's interior test (Chernyaev 1995; in the exact form of Custodio et al.
+/// 2013's corrections, for any configuration): the trilinear interpolant of the corner
+/// values `v` (minus the iso value, corner c = x + 2y + 4z) restricted to a plane across
+/// the cube at height t along an axis is bilinear in the other two, with corner values
+/// linear in t. Two corners' regions are joined through the interior when, for some t
+/// strictly inside the cube, that cross-section is ambiguous with those two diagonal edges
+/// of one sign and they are joined (the face decider's rule: their product exceeds the
+/// other diagonal's). The product difference is quadratic in t, so the largest value over
+/// the interval of t where the signs alternate is at its ends or its vertex: exact. Writes
+/// the corner pairs (each the end of its edge that has the sign) and returns their count.
+int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 6>& pairs);
 
 /// The asymptotic decider on a face whose corner values, minus the iso value, are
 /// a, b, c, d in cyclic order with a, c on one diagonal: true when the face's inside

@@ -14,6 +14,7 @@
 #include "chiaro/volume/isosurface.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -248,23 +249,45 @@ class FlyingEdges {
         return unsigned(kSpread[c0]) | unsigned(kSpread[c1]) << 1;
     }
 
-    /// The join mask of the asymptotic decider for the cube at (i, j, k).
-    unsigned joinMask(unsigned config, int i, std::size_t r00) const {
+    /// The case of the cube at (i, j, k) of configuration `config`: with the asymptotic
+    /// decider's joins on its ambiguous faces, and with MC33 its interior test's tube.
+    const CubeCase& caseOf(unsigned config, int i, std::size_t r00) const {
         const unsigned faces = m_table.ambiguous[config];
-        if (!faces || m_p.topology == IsoTopology::Classic) return 0;
+        const bool decide = m_p.topology != IsoTopology::Classic && faces;
+        const bool interior = m_p.topology == IsoTopology::Mc33 && m_table.interior[config];
+        if (!decide && !interior) return m_table.cases[config * 64];
         float value[8];
         for (int c = 0; c < 8; ++c) {
             const std::size_t r = r00 + std::size_t((c >> 1) & 1) + std::size_t(c >> 2) * m_ny;
             value[c] = samples(r)[i + (c & 1)] - m_p.value;
         }
         unsigned mask = 0;
-        for (int f = 0; f < 6; ++f) {
-            if (!((faces >> f) & 1)) continue;
-            const auto& q = kCubeFaces[std::size_t(f)];
-            if (insideCornersJoined(value[q[0]], value[q[1]], value[q[2]], value[q[3]]))
-                mask |= 1u << f;
+        if (decide)
+            for (int f = 0; f < 6; ++f) {
+                if (!((faces >> f) & 1)) continue;
+                const auto& q = kCubeFaces[std::size_t(f)];
+                if (insideCornersJoined(value[q[0]], value[q[1]], value[q[2]], value[q[3]]))
+                    mask |= 1u << f;
+            }
+        const unsigned index = config * 64 + mask;
+        const unsigned first = m_table.tunnelFirst[index], last = m_table.tunnelFirst[index + 1];
+        if (interior && last > first) {
+            std::array<std::array<std::uint8_t, 2>, 6> pairs;
+            const int n = interiorJoins(value, pairs);
+            const std::uint32_t regions = m_table.regions[index];
+            for (int p = 0; p < n; ++p) {
+                const unsigned ra = (regions >> (4 * pairs[std::size_t(p)][0])) & 15,
+                               rb = (regions >> (4 * pairs[std::size_t(p)][1])) & 15;
+                if (ra == rb) continue; // already one region on the cube's faces
+                for (unsigned t = first; t < last; ++t) {
+                    const TunnelCase& tc = m_table.tunnels[t];
+                    if ((tc.regionA == ra && tc.regionB == rb) ||
+                        (tc.regionA == rb && tc.regionB == ra))
+                        return tc.cube;
+                }
+            }
         }
-        return mask;
+        return m_table.cases[index];
     }
 
     // Pass 2: crossings per row (x) and per pair of rows (y, z); triangles per cube row.
@@ -314,10 +337,8 @@ class FlyingEdges {
         std::size_t triangles = 0, ambiguous = 0, centres = 0;
         forEachBit(m.active.data(), m_words, [&](int i) {
             const unsigned config = configuration(rs, i);
-            const unsigned faces = m_table.ambiguous[config];
-            ambiguous += std::size_t(std::popcount(faces));
-            const CubeCase& cc =
-                m_table.cases[config * 64 + (faces ? joinMask(config, i, r00) : 0)];
+            ambiguous += std::size_t(std::popcount(unsigned(m_table.ambiguous[config])));
+            const CubeCase& cc = caseOf(config, i, r00);
             triangles += cc.triangleCount;
             centres += cc.centreCount;
         });
@@ -447,11 +468,9 @@ class FlyingEdges {
         std::size_t t = m_tCount[q];
         std::size_t centre = m_cBase + m_cCount[q];
         forEachBit(m.active.data(), m_words, [&](int i) {
-            const unsigned c = configuration(rs, i);
-            const unsigned faces = m_table.ambiguous[c];
-            const CubeCase& cc = m_table.cases[c * 64 + (faces ? joinMask(c, i, r00) : 0)];
+            const CubeCase& cc = caseOf(configuration(rs, i), i, r00);
             // Only the edges the case uses are looked up (each a rank in its line).
-            std::uint32_t id[kCentreEdge + 2];
+            std::uint32_t id[kCentreEdge + kMaxCentres];
             for (unsigned used = cc.edges; used; used &= used - 1) {
                 const int e = std::countr_zero(used);
                 if (e < 4)

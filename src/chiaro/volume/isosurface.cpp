@@ -34,7 +34,9 @@ void IsosurfaceParams::validate() const {
 }
 
 std::string_view isoTopologyName(IsoTopology t) {
-    return t == IsoTopology::Classic ? "classic" : "asymptotic";
+    return t == IsoTopology::Classic      ? "classic"
+           : t == IsoTopology::Asymptotic ? "asymptotic"
+                                          : "mc33";
 }
 
 double meshArea(const Mesh& mesh) {

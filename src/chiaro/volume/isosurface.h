@@ -32,14 +32,20 @@
 
 namespace chiaro {
 
-/// How the faces that marching cubes finds ambiguous are resolved (cube_cases.h).
+/// How the faces and cubes that marching cubes finds ambiguous are resolved (cube_cases.h).
 enum class IsoTopology {
-    Classic,   ///< inside corners always separated: Lorensen & Cline's shapes
-    Asymptotic ///< the asymptotic decider per face (Marching Cubes 33's face test)
+    Classic,    ///< inside corners always separated: Lorensen & Cline's shapes
+    Asymptotic, ///< the asymptotic decider per face (Marching Cubes 33's face test)
+    /// Marching Cubes 33 (Chernyaev 1995; Custodio et al. 2013): the face test, and the
+    /// interior test's tunnels (cube_cases.h: interiorJoins), so the surface has the
+    /// trilinear interpolant's topology inside each cube too
+    Mc33
 };
 
 inline constexpr EnumName<IsoTopology> kIsoTopologyNames[] = {
-    {IsoTopology::Classic, "classic"}, {IsoTopology::Asymptotic, "asymptotic"}};
+    {IsoTopology::Classic, "classic"},
+    {IsoTopology::Asymptotic, "asymptotic"},
+    {IsoTopology::Mc33, "mc33"}};
 
 struct IsosurfaceParams {
     float value = 0.0f; ///< the iso value, in the volume's units

@@ -254,7 +254,8 @@ TEST(Isosurface, RandomVolumesAreClosedWithEitherFaceRule) {
         for (int k = 1; k < 17; ++k)
             for (int j = 1; j < 17; ++j)
                 for (int i = 1; i < 17; ++i) v.values[v.index(i, j, k)] = u(rng);
-        for (const IsoTopology topo : {IsoTopology::Classic, IsoTopology::Asymptotic}) {
+        for (const IsoTopology topo :
+             {IsoTopology::Classic, IsoTopology::Asymptotic, IsoTopology::Mc33}) {
             IsosurfaceStats s;
             const Mesh m = extractIsosurface(v, {0.0f, topo}, &s);
             const Topology t = topologyOf(m);
@@ -286,6 +287,163 @@ TEST(Isosurface, AsymptoticDeciderJoinsWhereTheSaddleIsInside) {
     v.values[v.index(1, 0, 0)] = v.values[v.index(1, 1, 1)] = 0.1f;
     v.values[v.index(1, 1, 0)] = v.values[v.index(1, 0, 1)] = -0.9f;
     EXPECT_EQ(components(extractIsosurface(v, {0.0f, IsoTopology::Asymptotic})), 2);
+}
+
+TEST(CubeCases, TunnelsKeepTheLoopsAndAreAnnuli) {
+    // Every tube case meets the cube's faces in the same directed segments as the case it
+    // replaces (so its neighbours' triangles still match it), and its two discs (χ = 2)
+    // become an annulus (χ = 0).
+    const CubeCaseTable table = cubeCaseTable();
+    int tunnels = 0;
+    const auto boundary = [](const CubeCase& c) {
+        std::map<std::pair<int, int>, int> directed;
+        for (int t = 0; t < c.triangleCount; ++t)
+            for (int e = 0; e < 3; ++e)
+                ++directed[{c.triangles[std::size_t(t)][std::size_t(e)],
+                            c.triangles[std::size_t(t)][std::size_t((e + 1) % 3)]}];
+        std::set<std::pair<int, int>> out; // directed edges whose reverse is absent
+        for (const auto& [e, n] : directed) {
+            EXPECT_EQ(n, 1) << "a directed edge used twice";
+            if (!directed.count({e.second, e.first})) out.insert(e);
+        }
+        return out;
+    };
+    const auto euler = [](const CubeCase& c) {
+        std::set<int> v;
+        std::set<std::pair<int, int>> e;
+        for (int t = 0; t < c.triangleCount; ++t)
+            for (int k = 0; k < 3; ++k) {
+                const int a = c.triangles[std::size_t(t)][std::size_t(k)],
+                          b = c.triangles[std::size_t(t)][std::size_t((k + 1) % 3)];
+                v.insert(a);
+                e.insert({std::min(a, b), std::max(a, b)});
+            }
+        return int(v.size()) - int(e.size()) + int(c.triangleCount);
+    };
+    for (unsigned i = 0; i < 256 * 64; ++i)
+        for (unsigned t = table.tunnelFirst[i]; t < table.tunnelFirst[i + 1]; ++t) {
+            const CubeCase& base = table.cases[i];
+            const CubeCase& tube = table.tunnels[t].cube;
+            ASSERT_EQ(boundary(tube), boundary(base)) << "config " << i / 64 << " mask " << i % 64;
+            EXPECT_EQ(euler(tube), euler(base) - 2) << "config " << i / 64 << " mask " << i % 64;
+            ++tunnels;
+        }
+    std::printf("%d tube cases\n", tunnels);
+    EXPECT_GT(tunnels, 0);
+}
+
+TEST(Isosurface, Mc33TunnelJoinsCornersThroughTheCube) {
+    // Case 4: corners 0 and 7 of the middle cube inside, its other six slightly outside, all
+    // else far outside. No face is ambiguous; the trilinear interpolant is 0.175 > 0 at the
+    // cube's centre, so the two corners are one inside region through the interior: MC33
+    // draws one closed surface (a tube through the cube), the face rules two.
+    Volume v;
+    v.size = glm::ivec3(4);
+    v.values.assign(v.voxelCount(), -1.0f);
+    for (int c = 0; c < 8; ++c)
+        v.values[v.index(1 + (c & 1), 1 + (c >> 1 & 1), 1 + (c >> 2))] = -0.1f;
+    v.values[v.index(1, 1, 1)] = v.values[v.index(2, 2, 2)] = 1.0f;
+    for (const IsoTopology topo : {IsoTopology::Classic, IsoTopology::Asymptotic})
+        EXPECT_EQ(components(extractIsosurface(v, {0.0f, topo})), 2) << isoTopologyName(topo);
+    const Mesh tube = extractIsosurface(v, {0.0f, IsoTopology::Mc33});
+    const Topology t = topologyOf(tube);
+    EXPECT_EQ(components(tube), 1);
+    EXPECT_EQ(t.boundaryEdges + t.overusedEdges + t.misorientedEdges, 0u);
+    EXPECT_EQ(t.euler, 2); // one sphere
+    // With the six at −0.5 the centre is −0.125 and no plane across the cube joins them.
+    for (int c = 1; c < 7; ++c)
+        v.values[v.index(1 + (c & 1), 1 + (c >> 1 & 1), 1 + (c >> 2))] = -0.5f;
+    EXPECT_EQ(components(extractIsosurface(v, {0.0f, IsoTopology::Mc33})), 2);
+}
+
+namespace {
+
+/// The sign regions (value ≥ 0 and < 0) of the trilinear interpolant of corner values `c`
+/// over the unit cube, counted on an n³ grid of samples with 6-connected flood fill: the
+/// ground truth for the number of surface pieces in the cube (a ball cut by p disjoint
+/// pieces, discs or tubes, falls into p + 1 regions).
+int trilinearRegions(const float c[8], int n) {
+    std::vector<int> label(std::size_t(n) * n * n, -1);
+    std::vector<bool> in(label.size());
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const float x = float(i) / float(n - 1), y = float(j) / float(n - 1),
+                            z = float(k) / float(n - 1);
+                float f = 0;
+                for (int q = 0; q < 8; ++q)
+                    f += c[q] * ((q & 1) ? x : 1 - x) * ((q & 2) ? y : 1 - y) *
+                         ((q & 4) ? z : 1 - z);
+                in[(std::size_t(k) * n + j) * n + i] = f >= 0;
+            }
+    int regions = 0;
+    std::vector<std::size_t> stack;
+    for (std::size_t s = 0; s < label.size(); ++s) {
+        if (label[s] >= 0) continue;
+        label[s] = regions;
+        stack.push_back(s);
+        while (!stack.empty()) {
+            const std::size_t p = stack.back();
+            stack.pop_back();
+            const int i = int(p % n), j = int(p / n % n), k = int(p / n / n);
+            const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k},
+                                  {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+            for (const auto& q : nb) {
+                if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n || q[1] >= n || q[2] >= n)
+                    continue;
+                const std::size_t r = (std::size_t(q[2]) * n + q[1]) * n + q[0];
+                if (label[r] < 0 && in[r] == in[p]) {
+                    label[r] = regions;
+                    stack.push_back(r);
+                }
+            }
+        }
+        ++regions;
+    }
+    return regions;
+}
+
+} // namespace
+
+TEST(Isosurface, Mc33HasTheTrilinearInterpolantsTopologyInEachCube) {
+    // Random single cubes whose configuration has an interior ambiguity (some join mask
+    // allows a tube): the surface's pieces in the cube against the interpolant's sign regions
+    // counted on a 64³ grid. The grid can miss a neck thinner than its spacing, so a few
+    // disagreements near such degenerate cubes are allowed (the one this seed gives is right
+    // at 128³); the face rules alone disagree wherever a tunnel exists.
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const CubeCaseTable table = cubeCaseTable();
+    int tested = 0, tunnels = 0, wrongMc33 = 0, wrongAsymptotic = 0;
+    while (tested < 400) {
+        float c[8];
+        unsigned config = 0;
+        // Cubed magnitudes: a few corners dominate, as around the thin necks and waists
+        // where tunnels open (uniform values rarely make one).
+        for (int q = 0; q < 8; ++q) {
+            const float x = u(rng);
+            c[q] = x * x * x;
+            config |= unsigned(c[q] >= 0) << q;
+        }
+        if (!table.interior[config]) continue;
+        ++tested;
+        Volume v;
+        v.size = glm::ivec3(2);
+        v.values.assign(c, c + 8);
+        const int truth = trilinearRegions(c, 64);
+        const int mc33 = components(extractIsosurface(v, {0.0f, IsoTopology::Mc33}));
+        const int asym = components(extractIsosurface(v, {0.0f, IsoTopology::Asymptotic}));
+        tunnels += mc33 < asym;
+        wrongMc33 += truth != mc33 + 1;
+        wrongAsymptotic += truth != asym + 1;
+    }
+    std::printf("MC33 interior test: %d random cubes with an interior ambiguity, %d tunnels; "
+                "pieces + 1 != the interpolant's regions (64^3 flood fill): MC33 %d, face test "
+                "only %d\n",
+                tested, tunnels, wrongMc33, wrongAsymptotic);
+    EXPECT_GT(tunnels, 10);
+    EXPECT_LE(wrongMc33, 2);
+    EXPECT_GE(wrongAsymptotic, tunnels - 2);
 }
 
 TEST(Isosurface, ValueOutsideTheRangeGivesNothingAndNanIsRefused) {
