@@ -90,10 +90,11 @@ echo "-- the issue's load: 4 cascades + 8 spot + 4 point lights would need a sce
 echo "   shadow eval times the room's maps (all, cascades alone) and the mask at 1080p"
 build/release/apps/chiaro/chiaro shadow eval builtin -o "${OUT:-/tmp}/shadow-eval" --size 640x360 \
   --views 2 --time-size 1920x1080 | tail -4
-echo "== direct volume rendering: a 512^3 CT phantom (int16) at 1080p, ct-bone and ct-skin"
+echo "== direct volume rendering: a 512^3 CT phantom (int16) at 1080p, ct-bone, ct-skin and the"
+echo "   two-dimensional ct-boundaries"
 echo "   (goal <= 4 ms on an H100-class GPU); the volume pass's GPU time and the frame's"
 build/release/apps/chiaro/chiaro volume phantom -q --size 512 -o "${OUT:-/tmp}/head512.nrrd"
-for tf in ct-bone ct-skin; do
+for tf in ct-bone ct-skin ct-boundaries; do
   build/release/apps/chiaro/chiaro volume render "${OUT:-/tmp}/head512.nrrd" --transfer "$tf" \
     --size 1920x1080 -o "${OUT:-/tmp}/dvr-$tf.png" --stats-json "${OUT:-/tmp}/dvr-$tf.json" -q
   grep -E '"(gpu|volume_ms|frame_ms|light_ms)"' "${OUT:-/tmp}/dvr-$tf.json" | tr -d '\n'; echo

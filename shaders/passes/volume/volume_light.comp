@@ -23,15 +23,16 @@ float sigmaAt(vec3 world) {
     if (any(lessThan(q, vec3(0.0f))) || any(greaterThan(q, uVolume.size.xyz - 1.0f))) return 0.0f;
     float v = sampleAt(q);
     float u = dvrTransferCoordinate(v, uVolume.transferLo, uVolume.transferScale, uVolume.transferEntries);
+#ifdef CHIARO_TRANSFER_2D
+    // A two-dimensional function's row: |∇v| in world units, as the march finds it.
+    vec3 gi = vec3(sampleAt(q + vec3(1, 0, 0)) - sampleAt(q - vec3(1, 0, 0)),
+                   sampleAt(q + vec3(0, 1, 0)) - sampleAt(q - vec3(0, 1, 0)),
+                   sampleAt(q + vec3(0, 0, 1)) - sampleAt(q - vec3(0, 0, 1)));
+    float m = length(mat3(uVolume.gradientToWorld) * (0.5f * gi));
+    float row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
+#else
     float row = 0.5f;
-    if (uVolume.transferRows > 1.0f) {
-        // A two-dimensional function's row: |∇v| in world units, as the march finds it.
-        vec3 gi = vec3(sampleAt(q + vec3(1, 0, 0)) - sampleAt(q - vec3(1, 0, 0)),
-                       sampleAt(q + vec3(0, 1, 0)) - sampleAt(q - vec3(0, 1, 0)),
-                       sampleAt(q + vec3(0, 0, 1)) - sampleAt(q - vec3(0, 0, 1)));
-        float m = length(mat3(uVolume.gradientToWorld) * (0.5f * gi));
-        row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
-    }
+#endif
     return textureLod(uTransfer, vec2(u, row), 0.0f).a;
 }
 

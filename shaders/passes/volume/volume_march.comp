@@ -59,7 +59,11 @@ void main() {
         float hi = uVolume.transferLo + 1.0f / uVolume.transferScale;
         float vf = pre ? sampleAt((uVolume.worldToIndex * vec4(origin + span.x * d, 1.0f)).xyz) : 0.0f;
         mat3 gradientToWorld = mat3(uVolume.gradientToWorld);
-        bool twoD = uVolume.transferRows > 1.0f;
+#ifndef CHIARO_TRANSFER_2D
+        // One row: the extinction beyond the table's range is the same for every sample.
+        float sigmaLo = textureLod(uTransfer, vec2(0.0f, 0.5f), 0.0f).a;
+        float sigmaHi = textureLod(uTransfer, vec2(1.0f, 0.5f), 0.0f).a;
+#endif
         for (int i = 0; i < n && T >= uVolume.terminate; ++i) {
             float a = span.x + float(i) * step, b = min(span.x + float(i + 1) * step, span.y);
             float len = b - a;
@@ -85,20 +89,23 @@ void main() {
             vec3 q = (uVolume.worldToIndex * vec4(origin + (pre ? b : a + j * len) * d, 1.0f)).xyz;
             float value = sampleAt(q);
             // The gradient: a two-dimensional transfer function's row needs it first; the
-            // shading only where something absorbs.
+            // shading only where something absorbs. (Compiled apart, CHIARO_TRANSFER_2D: a
+            // run-time branch costs llvmpipe both sides.)
             vec3 gi = vec3(0.0f), gw = vec3(0.0f);
             float m = 0.0f;
-            if (twoD) {
-                gi = gradientAt(q);
-                gw = gradientToWorld * (0.5f * gi);
-                m = length(gw);
-            }
+#ifdef CHIARO_TRANSFER_2D
+            gi = gradientAt(q);
+            gw = gradientToWorld * (0.5f * gi);
+            m = length(gw);
             float row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
+            float sigmaLo = textureLod(uTransfer, vec2(0.0f, row), 0.0f).a;
+            float sigmaHi = textureLod(uTransfer, vec2(1.0f, row), 0.0f).a;
+#else
+            float row = 0.5f;
+#endif
             vec4 tf;
             if (pre) {
                 vec4 mid = textureLod(uTransfer, tableAt(0.5f * (vf + value), row), 0.0f);
-                float sigmaLo = textureLod(uTransfer, vec2(0.0f, row), 0.0f).a;
-                float sigmaHi = textureLod(uTransfer, vec2(1.0f, row), 0.0f).a;
                 vec4 r = dvrPreintegrated(len, vf, value, textureLod(uIntegral, tableAt(vf, row), 0.0f),
                                           textureLod(uIntegral, tableAt(value, row), 0.0f), mid,
                                           uVolume.transferLo, hi, sigmaLo, sigmaHi);
@@ -111,11 +118,11 @@ void main() {
             float alpha = dvrStepOpacity(tf.a, len);
             vec3 L = tf.rgb * uVolume.ambient.rgb;
             if (uVolume.shading != 0) {
-                if (!twoD) {
-                    gi = gradientAt(q);
-                    gw = gradientToWorld * (0.5f * gi);
-                    m = length(gw);
-                }
+#ifndef CHIARO_TRANSFER_2D
+                gi = gradientAt(q);
+                gw = gradientToWorld * (0.5f * gi);
+                m = length(gw);
+#endif
                 vec3 normal = m > 0.0f ? -gw / m : vec3(0.0f);
                 vec2 light = vec2(1.0f);
                 if (uVolume.lightVolume != 0)

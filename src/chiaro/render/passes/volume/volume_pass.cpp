@@ -14,10 +14,23 @@
 
 namespace chiaro::render {
 
+namespace {
+
+std::vector<std::string> transferDefines(const TransferFunction& tf) {
+    if (tf.twoDimensional()) return {"CHIARO_TRANSFER_2D"};
+    return {};
+}
+
+} // namespace
+
 VolumePass::VolumePass(const VolumeScene& scene, std::span<const Light> lights, glm::vec3 ambient)
     : m_settings(scene.settings), m_size(scene.volume.size),
-      m_march(gpu::Program::compute(gpu::loadShader("passes/volume/volume_march.comp"))),
-      m_lightProgram(gpu::Program::compute(gpu::loadShader("passes/volume/volume_light.comp"))),
+      // A two-dimensional transfer function's gradient lookups are compiled in only where
+      // it needs them.
+      m_march(gpu::Program::compute(
+          gpu::loadShader("passes/volume/volume_march.comp", transferDefines(scene.transfer)))),
+      m_lightProgram(gpu::Program::compute(
+          gpu::loadShader("passes/volume/volume_light.comp", transferDefines(scene.transfer)))),
       m_block(sizeof(VolumeBlock)) {
     m_settings.validate();
     const Volume& v = scene.volume;
