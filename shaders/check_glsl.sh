@@ -18,7 +18,7 @@ float ssaoFetchBlurredDepth(SsaoDepthSource src, vec2 pixel) { return pixel.y; }
 uvec2 hdrLogLuvRow(int row) { return uvec2(floatBitsToUint(0.1f), 10u | (uint(row) << 16u)); }
 GLSL
   cat "$here/common/hdr_encodings.glsl" "$here/common/pre_exposure.glsl" "$here/common/hdr_display.glsl"
-  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl" "$here/common/fog.glsl" "$here/common/clouds.glsl" "$here/common/dvr.glsl" "$here/common/volume_params.glsl"
+  sed '/#include/d' "$here/common/ssao.glsl" "$here/common/ibl.glsl" "$here/common/sh9.glsl" "$here/common/sh.glsl" "$here/common/fog.glsl" "$here/common/clouds.glsl" "$here/common/dvr.glsl" "$here/common/volume_params.glsl" "$here/common/surfel.glsl"
   cat <<'GLSL'
 layout(local_size_x = 1) in;
 layout(std430, binding = 0) buffer Out { vec4 v[]; };
@@ -92,6 +92,8 @@ void main() {
             vec4(fogSliceScattering(c, 0.1, 2.0), henyeyGreenstein(0.3, 0.5) +
                      fogExtinction(0.1, 2.0, 0.0, 0.3) + fogSliceBoundary(3, 64, 0.5, 100.0) +
                      fogSliceCoordinate(4.0, 64, 0.5, 100.0));
+    v[21] = vec4(surfelRayHit(normalize(c), c, normalize(c), 0.1),
+                 surfelWeight(surfelDistance2(0.5, c.xy, c.yz)), surfelHalfSide(0.1, 2.0, 0.5, 0.01));
 }
 GLSL
 } >"$work/shared.comp"

@@ -27,6 +27,28 @@ CHIARO_FN float surfelWeight(float d2) {
     return d2 <= 1.0f ? exp(-2.0f * d2) : 0.0f;
 }
 
+// EWA's screen-space low-pass filter, in Botsch et al. 2005's approximation: a pixel's
+// squared distance from a splat is the smaller of the object-space one (in radii) and its
+// distance from the splat's projected centre (in kSurfelLowpassPixels), so no splat covers less
+// than a disk of that radius on screen. Sub-pixel splats (a far or dense cloud) are then
+// filtered over their neighbours rather than aliased or lost between pixel centres; splats
+// larger than that on screen are untouched.
+CHIARO_CONST float kSurfelLowpassPixels = 1.0f;
+
+CHIARO_FN float surfelDistance2(float objectD2, vec2 pixel, vec2 centrePixel) {
+    vec2 d = (pixel - centrePixel) / kSurfelLowpassPixels;
+    return min(objectD2, dot(d, d));
+}
+
+// The half side, in the disk's plane, of the square drawn for a splat of `radius` at view
+// depth `depth` (> 0) whose plane makes cosine `facing` with the view ray, so that it covers
+// the disk and the low-pass filter's disk: `pixelSize` is a pixel's width at depth 1
+// (2 / (projection[1][1] · height)); the square widens as the disk turns away, up to 4×.
+CHIARO_FN float surfelHalfSide(float radius, float depth, float facing, float pixelSize) {
+    float lowpass = kSurfelLowpassPixels * pixelSize * depth / max(abs(facing), 0.25f);
+    return max(radius, lowpass);
+}
+
 // How far behind the nearest splat a splat still blends, in its radii: the visibility pass
 // writes the depth this far back.
 CHIARO_CONST float kSurfelDepthBand = 0.5f;

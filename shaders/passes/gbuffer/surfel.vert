@@ -1,6 +1,6 @@
 // Surfel splatting (common/surfel.glsl): one instance per surfel, four vertices of a square
-// in the surfel's plane that bounds its disk, in view space; the fragment shader intersects
-// each pixel's ray with the disk.
+// in the surfel's plane that bounds its disk and the low-pass filter's, in view space; the
+// fragment shader intersects each pixel's ray with the disk.
 #include "common/surfel.glsl"
 
 struct SurfelData {
@@ -12,12 +12,14 @@ layout(std430, binding = 1) readonly buffer Surfels { SurfelData uSurfels[]; };
 
 uniform mat4 uView;
 uniform mat4 uProjection;
+uniform vec2 uViewport; // pixels
 
 out vec3 vViewPosition;
 flat out vec3 vCentre;
 flat out vec3 vNormal;
 flat out float vRadius;
 flat out vec3 vAlbedo;
+flat out vec2 vCentrePixel;
 
 void main() {
     SurfelData s = uSurfels[gl_InstanceID];
@@ -27,7 +29,12 @@ void main() {
     vec3 b = cross(n, t);
     vec2 corner = vec2((gl_VertexID & 1) != 0 ? 1.0f : -1.0f, (gl_VertexID & 2) != 0 ? 1.0f : -1.0f);
     float r = s.positionRadius.w;
-    vec3 p = c + (corner.x * t + corner.y * b) * r;
+    // Wide enough for the screen-space low-pass filter's disk too (common/surfel.glsl).
+    float facing = dot(n, normalize(c));
+    float side = surfelHalfSide(r, max(-c.z, 1e-6f), facing, 2.0f / (uProjection[1][1] * uViewport.y));
+    vec3 p = c + (corner.x * t + corner.y * b) * side;
+    vec4 cc = uProjection * vec4(c, 1.0f);
+    vCentrePixel = (cc.xy / cc.w * 0.5f + 0.5f) * uViewport;
     vViewPosition = p;
     vCentre = c;
     vNormal = n;

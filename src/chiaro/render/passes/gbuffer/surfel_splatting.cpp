@@ -48,6 +48,7 @@ void SurfelSplatting::draw(GLuint fbo, GLuint depth, const GLuint (&targets)[5],
     glUseProgram(m_visibility.id());
     m_visibility.set("uView", view);
     m_visibility.set("uProjection", projection);
+    m_visibility.set("uViewport", glm::vec2(width, height));
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(m_count));
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     // 2. Accumulation: every splat in front of that depth, weighted, added up.
@@ -62,6 +63,7 @@ void SurfelSplatting::draw(GLuint fbo, GLuint depth, const GLuint (&targets)[5],
     glUseProgram(m_accumulate.id());
     m_accumulate.set("uView", view);
     m_accumulate.set("uProjection", projection);
+    m_accumulate.set("uViewport", glm::vec2(width, height));
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(m_count));
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);

@@ -181,6 +181,27 @@ TEST(Surfels, SplatsTooSmallForTheDensityLeaveHoles) {
     EXPECT_GT(empty, 50);
 }
 
+TEST(Surfels, TheLowPassFilterClosesSubPixelGaps) {
+    gpu::EglContext context;
+    // The sparse disks of SplatsTooSmallForTheDensityLeaveHoles (0.6 of the vertices' area
+    // radius: they cover about a third of the sphere) seen from five times as far: each is
+    // a fifth of a pixel across, so pixel centres would mostly fall between them. EWA's
+    // screen-space filter (common/surfel.glsl) gives each the footprint of a pixel-radius
+    // disk: no holes, and the shading stays that of the mesh.
+    const Mesh mesh = sphereIsosurface(48);
+    RenderScene s = litScene();
+    s.surfels = surfelsFromMesh(mesh, glm::vec3(0.8f), 0.6f);
+    Camera cam = sphereCamera();
+    cam.eye *= 5.0f; // the sphere about 20 pixels across
+    const Comparison c = compare(hdrFrame(meshScene(mesh), cam), hdrFrame(s, cam));
+    std::printf("sparse surfels far away: %d interior pixels, %d holes; luminance vs the mesh: "
+                "mean %.4f, RMS %.4f\n",
+                c.inside, c.holes, c.mean, c.rms);
+    EXPECT_GT(c.inside, 200);
+    EXPECT_EQ(c.holes, 0);
+    EXPECT_LT(c.mean, 0.05);
+}
+
 TEST(Surfels, AMeshInFrontHidesTheSplats) {
     gpu::EglContext context;
     // A quad between the camera and the surfel sphere covers the middle of the frame: there,
