@@ -478,6 +478,7 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
     Bounds box;
     if (ply) {
         if (!o.value.empty()) throw UsageError("--value: a PLY file is drawn as it is");
+        if (!o.grid.empty()) throw UsageError("--grid: a PLY file has no grids");
         PlyReport report;
         mesh = readPly(o.input, std::size_t(1) << 31, &report);
         if (!mesh.triangles.empty()) {

@@ -321,9 +321,12 @@ Mesh readPly(const std::filesystem::path& path, std::size_t maxTriangles, PlyRep
                      (at = scalarNamed(extra->prefix + std::to_string(iextra.size()))) >= 0;)
                     iextra.push_back(at);
             extra->present.clear();
+            extra->integer.clear();
             for (const std::string& name : extra->names) {
                 iextra.push_back(scalarNamed(name));
                 extra->present.push_back(iextra.back() >= 0);
+                extra->integer.push_back(iextra.back() >= 0 &&
+                                         !isFloat(e.properties[std::size_t(iextra.back())].type));
             }
         }
         for (int i = 0; i < int(e.properties.size()); ++i) {

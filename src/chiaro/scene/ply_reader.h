@@ -36,6 +36,7 @@ struct PlyVertexProperties {
     std::vector<std::string> names;
     int count = 0;
     std::vector<bool> present; ///< per name: whether the vertex element has it
+    std::vector<bool> integer; ///< per name: whether its type is an integer one (uchar colours)
     std::vector<float> values;
 };
 

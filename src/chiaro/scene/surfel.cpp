@@ -88,12 +88,8 @@ std::vector<Surfel> readSurfelCloud(const std::filesystem::path& path, glm::vec3
     r.points = points.vertexCount();
     r.radii = extra.present[0];
     r.colours = extra.present[1] && extra.present[2] && extra.present[3];
-    // 8-bit colours (any above 1) or fractions.
-    float colourScale = 1.0f;
-    if (r.colours)
-        for (std::size_t v = 0; v < r.points && colourScale == 1.0f; ++v)
-            for (int c = 1; c <= 3; ++c)
-                if (extra.values[v * 4 + std::size_t(c)] > 1.0f) colourScale = 1.0f / 255.0f;
+    // 8-bit colours (integer properties: 0–255) or fractions (float ones: 0–1).
+    const float colourScale = r.colours && extra.integer[1] ? 1.0f / 255.0f : 1.0f;
     std::vector<Surfel> out;
     out.reserve(r.points);
     for (std::size_t v = 0; v < r.points; ++v) {

@@ -1,6 +1,8 @@
 #include "chiaro/volume/cube_cases.h"
 
 #include <algorithm>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -149,20 +151,57 @@ void zip(CubeCase& c, const std::vector<int>& a, const std::vector<int>& b) {
 /// three centre vertices, the waist (walked the other way) zipped to b. The waist's vertex t
 /// is the mean of the t-th thirds of a and of b (b's walked backwards, as the zip pairs
 /// them), so the tube narrows between the loops rather than pinching to a point.
-void addTube(CubeCase& c, const std::vector<int>& a, const std::vector<int>& b) {
-    const int n1 = int(a.size()), n2 = int(b.size());
+void addTube(CubeCase& c, const std::vector<int>& a, const std::vector<int>& bIn) {
+    const int n2 = int(bIn.size());
+    // Which of b's points faces a's first is geometry, unknown here; the edges' midpoints
+    // stand in for the points: b is turned to the phase whose thirds lie nearest a's (else
+    // a waist vertex could average points from opposite sides of the tube: a pinch).
+    const auto midpoint = [](int e) {
+        const int axis = e / 4, u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
+        glm::vec3 m(0.5f);
+        m[u] = float(e % 4 & 1);
+        m[w] = float(e % 4 >> 1);
+        return m;
+    };
+    const auto third = [](const std::vector<int>& loop, int t, bool backwards) {
+        const int n = int(loop.size());
+        std::vector<int> out;
+        for (int i = t * n / 3; i < (t + 1) * n / 3; ++i)
+            out.push_back(loop[std::size_t(backwards ? ((-i) % n + n) % n : i)]);
+        return out;
+    };
+    const auto centroid = [&](const std::vector<int>& edges) {
+        glm::vec3 sum(0.0f);
+        for (const int e : edges) sum += midpoint(e);
+        return sum / float(edges.size());
+    };
+    std::vector<int> b = bIn;
+    float best = 1e30f;
+    for (int k = 0; k < n2; ++k) {
+        std::vector<int> turned(bIn.size());
+        for (int j = 0; j < n2; ++j) turned[std::size_t(j)] = bIn[std::size_t((j + k) % n2)];
+        float cost = 0;
+        for (int t = 0; t < 3; ++t) {
+            const glm::vec3 d = centroid(third(a, t, false)) - centroid(third(turned, t, true));
+            cost += glm::dot(d, d);
+        }
+        if (cost < best - 1e-6f) {
+            best = cost;
+            b = turned;
+        }
+    }
     std::vector<int> waist;
     for (int t = 0; t < 3; ++t) {
         std::uint16_t members = 0;
-        for (int i = t * n1 / 3; i < (t + 1) * n1 / 3; ++i)
-            members |= std::uint16_t(1u << a[std::size_t(i)]);
-        for (int j = t * n2 / 3; j < (t + 1) * n2 / 3; ++j)
-            members |= std::uint16_t(1u << b[std::size_t(((-j) % n2 + n2) % n2)]);
+        for (const int e : third(a, t, false)) members |= std::uint16_t(1u << e);
+        for (const int e : third(b, t, true)) members |= std::uint16_t(1u << e);
         waist.push_back(kCentreEdge + c.centreCount);
         c.centreEdges[c.centreCount++] = members;
     }
-    zip(c, a, waist);
-    zip(c, {waist.rbegin(), waist.rend()}, b);
+    // zip walks its second cycle backwards: the waist listed the other way round lines its
+    // t-th vertex up with a's t-th third; then the waist, the right way round, with b's.
+    zip(c, a, {waist[0], waist[2], waist[1]});
+    zip(c, waist, b);
     for (const int e : a) c.edges |= std::uint16_t(1u << e);
     for (const int e : b) c.edges |= std::uint16_t(1u << e);
 }
@@ -294,7 +333,7 @@ CubeCaseTable cubeCaseTable() {
             t.regions.data(), t.tunnelFirst.data(), t.tunnels.data()};
 }
 
-int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 6>& pairs) {
+int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 12>& pairs) {
     int n = 0;
     for (int axis = 0; axis < 3; ++axis) {
         const int bit = 1 << axis, u = axis == 0 ? 2 : 1, w = axis == 2 ? 2 : 4;
@@ -339,16 +378,16 @@ int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 6>& 
                     if (tv > t0 && tv < t1) best = std::max(best, Q(tv));
                 }
                 // Inside corners are joined at Q ≥ 0 (the face decider's rule), outside
-                // ones at Q > 0. The slice must lie inside the cube, not on its faces
-                // (those joins the regions already hold).
+                // ones at Q > 0. A join found on a face (t = 0 or 1) is one the regions
+                // already hold, so the caller skips it.
                 const bool joined = s == 0 ? best >= 0.0f : best > 0.0f;
-                if (!joined || t1 <= 0.0f || t0 >= 1.0f) continue;
+                if (!joined) continue;
                 // Each edge's corner on its sign-s stretch (the end where it has sign s).
                 const auto corner = [&](int e) {
                     const bool inside0 = v[lo[e]] >= 0.0f;
                     return std::uint8_t(inside0 == (s == 0) ? lo[e] : lo[e] | bit);
                 };
-                if (n < 6) pairs[std::size_t(n++)] = {corner(e0), corner(e1)};
+                pairs[std::size_t(n++)] = {corner(e0), corner(e1)};
             }
         }
     }

@@ -103,12 +103,14 @@ CubeCaseTable cubeCaseTable();
 /// values `v` (minus the iso value, corner c = x + 2y + 4z) restricted to a plane across
 /// the cube at height t along an axis is bilinear in the other two, with corner values
 /// linear in t. Two corners' regions are joined through the interior when, for some t
-/// strictly inside the cube, that cross-section is ambiguous with those two diagonal edges
+/// across the cube, that cross-section is ambiguous with those two diagonal edges
 /// of one sign and they are joined (the face decider's rule: their product exceeds the
 /// other diagonal's). The product difference is quadratic in t, so the largest value over
 /// the interval of t where the signs alternate is at its ends or its vertex: exact. Writes
-/// the corner pairs (each the end of its edge that has the sign) and returns their count.
-int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 6>& pairs);
+/// the corner pairs (each the end of its edge that has the sign; 3 axes × 2 diagonals × 2
+/// signs at most) and returns their count. Joins on the cube's faces (t = 0, 1) come out too:
+/// their corners already share a region.
+int interiorJoins(const float v[8], std::array<std::array<std::uint8_t, 2>, 12>& pairs);
 
 /// The asymptotic decider on a face whose corner values, minus the iso value, are
 /// a, b, c, d in cyclic order with a, c on one diagonal: true when the face's inside

@@ -272,7 +272,7 @@ class FlyingEdges {
         const unsigned index = config * 64 + mask;
         const unsigned first = m_table.tunnelFirst[index], last = m_table.tunnelFirst[index + 1];
         if (interior && last > first) {
-            std::array<std::array<std::uint8_t, 2>, 6> pairs;
+            std::array<std::array<std::uint8_t, 2>, 12> pairs;
             const int n = interiorJoins(value, pairs);
             const std::uint32_t regions = m_table.regions[index];
             for (int p = 0; p < n; ++p) {

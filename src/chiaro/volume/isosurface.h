@@ -52,7 +52,10 @@ struct IsosurfaceParams {
     IsoTopology topology = IsoTopology::Classic;
     bool normals = true; ///< gradient normals (else the mesh has none)
     /// Inside is below the value (signed distances, negative inside: OpenVDB's level sets),
-    /// rather than at or above it (densities, CT bone).
+    /// rather than at or above it (densities, CT bone): the same surface with its winding and
+    /// normals turned round. (The classic rule still separates the corners at or above the
+    /// value on an ambiguous face, so there it joins the inside ones; the asymptotic and MC33
+    /// rules do not depend on the side.)
     bool insideBelow = false;
 
     /// Throws ParameterError ("value" not finite).

@@ -350,6 +350,13 @@ TEST(Isosurface, Mc33TunnelJoinsCornersThroughTheCube) {
     EXPECT_EQ(components(tube), 1);
     EXPECT_EQ(t.boundaryEdges + t.overusedEdges + t.misorientedEdges, 0u);
     EXPECT_EQ(t.euler, 2); // one sphere
+    // And a tube, not a twisted band: each triangle faces the way its gradient normals do.
+    for (const auto& tri : tube.triangles) {
+        const glm::vec3 a = tube.positions[tri.x], b = tube.positions[tri.y],
+                        c = tube.positions[tri.z];
+        const glm::vec3 n = tube.normals[tri.x] + tube.normals[tri.y] + tube.normals[tri.z];
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), n), 0.0f);
+    }
     // With the six at −0.5 the centre is −0.125 and no plane across the cube joins them.
     for (int c = 1; c < 7; ++c)
         v.values[v.index(1 + (c & 1), 1 + (c >> 1 & 1), 1 + (c >> 2))] = -0.5f;

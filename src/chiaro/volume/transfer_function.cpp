@@ -53,6 +53,8 @@ void TransferFunction::validate() const {
             throw ParameterError("transfer",
                                  fmt::format("gradient point {}: scale must lie in [0, 1]", i));
     }
+    if (twoDimensional() && !(gradientMax() > 0))
+        throw ParameterError("transfer", "a gradient opacity needs a point at a gradient above 0");
     for (std::size_t i = 0; i < widgets.size(); ++i) {
         const TriangleWidget& w = widgets[i];
         if (!std::isfinite(w.value) || !(w.width > 0 && std::isfinite(w.width)))

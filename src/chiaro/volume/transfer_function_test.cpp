@@ -162,6 +162,8 @@ TEST(TransferFunction, JsonFileAndItsOneLineRefusals) {
             {R"("gradient opacity": [{"gradient": 1, "scale": 2}])",
              "gradient point 0: scale must lie in [0, 1]"},
             {R"("gradient opacity": 3)", "must be an array"},
+            {R"("gradient opacity": [{"gradient": 0, "scale": 0.5}])",
+             "needs a point at a gradient above 0"},
             {R"("widgets": [{"value": 1, "width": 0, "gradient": [0, 1], "color": [1, 1, 1], "opacity": 0.1}])",
              "widget 0: needs a finite value and a positive width"},
             {R"("widgets": [{"value": 1, "width": 2, "gradient": [3, 1], "color": [1, 1, 1], "opacity": 0.1}])",

@@ -217,7 +217,8 @@ void VolumePass::setSun(const Light& sun) {
     m_sunIlluminance = glm::vec4(sun.unitColour() * sun.intensity, 0.0f);
     if (toSun == m_toSun) return; // the illuminance is applied as the march reads the light
     m_toSun = toSun;
-    computeLight();
+    // Without shadows the light volume does not depend on the sun (only the local AO).
+    if (m_settings.shadows) computeLight();
 }
 
 glsl::VolumeParams VolumePass::params(const FrameContext& frame, int width, int height) const {

@@ -202,32 +202,39 @@ TEST(VolumePass, TwoDimensionalTransferFunctionSelectsByGradient) {
     // v = 1 + a x: |∇v| = a everywhere (the central differences of a linear field are exact
     // away from the box's x faces). Gradient opacity 0 below |∇v| = 0.5, 1 above 0.6: a slab
     // of a = 0.25 vanishes, one of a = 0.8 absorbs as the one-dimensional function does,
-    // exp(−σ 2h / |d.z|).
+    // exp(−σ 2h / |d.z|). Also placed at twice its size in the scene (worldScale 2, as the CLI
+    // puts millimetres in metres): gradients and opacities stay per volume unit, so the same
+    // slab vanishes or absorbs the same, σ/2 per scene unit over a chord twice as long.
     const float h = 1.0f, alpha = 0.1f, sigma = -std::log(1.0f - alpha);
-    const Camera cam = frontCamera(64, 48, 6.0f);
-    for (const float a : {0.25f, 0.8f})
-        for (const bool pre : {false, true}) {
-            auto vs =
-                slab(17, h, alpha, glm::vec3(0.0f), [a](glm::vec3 p) { return 1.0f + a * p.x; });
-            vs->transfer.gradientOpacity = {{0.5f, 0.0f}, {0.6f, 1.0f}};
-            vs->settings.step = 0.1f;
-            vs->settings.preintegrate = pre;
-            vs->settings.shading = false;
-            RenderScene scene;
-            scene.name = "ramp";
-            scene.volume = vs;
-            Renderer r(scene, test_scenes::measuredFrame(cam.width, cam.height));
-            r.render(cam, 0, true);
-            EXPECT_EQ(r.volume()->lastParams().transferRows, float(kGradientRows));
-            // Two voxels (0.25) clear of the x faces, where the gradient's stencil is clamped.
-            int checked = 0;
-            const double worst = worstChordError(
-                gpu::readFloats(r.volume()->result(), GL_RGBA, 4), r.volume()->lastParams(), cam, h,
-                0.7f, [&](double chord) { return a < 0.5f ? 1.0 : std::exp(-sigma * chord); },
-                checked);
-            EXPECT_GT(checked, 100);
-            EXPECT_LT(worst, 0.01) << "a " << a << (pre ? " pre-integrated" : " sampled");
-        }
+    for (const float scale : {1.0f, 2.0f})
+        for (const float a : {0.25f, 0.8f})
+            for (const bool pre : {false, true}) {
+                const Camera cam = frontCamera(64, 48, 6.0f * scale);
+                auto vs = slab(17, h, alpha, glm::vec3(0.0f),
+                               [a](glm::vec3 p) { return 1.0f + a * p.x; });
+                vs->transfer.gradientOpacity = {{0.5f, 0.0f}, {0.6f, 1.0f}};
+                vs->worldScale = scale;
+                vs->settings.step = 0.1f * scale;
+                vs->settings.preintegrate = pre;
+                vs->settings.shading = false;
+                RenderScene scene;
+                scene.name = "ramp";
+                scene.volume = vs;
+                Renderer r(scene, test_scenes::measuredFrame(cam.width, cam.height));
+                r.render(cam, 0, true);
+                EXPECT_EQ(r.volume()->lastParams().transferRows, float(kGradientRows));
+                // Two voxels (0.25) clear of the x faces, where the gradient's stencil is
+                // clamped.
+                int checked = 0;
+                const double worst = worstChordError(
+                    gpu::readFloats(r.volume()->result(), GL_RGBA, 4), r.volume()->lastParams(),
+                    cam, h * scale, 0.7f,
+                    [&](double chord) { return a < 0.5f ? 1.0 : std::exp(-sigma / scale * chord); },
+                    checked);
+                EXPECT_GT(checked, 100);
+                EXPECT_LT(worst, 0.01)
+                    << "scale " << scale << " a " << a << (pre ? " pre-integrated" : " sampled");
+            }
 }
 
 TEST(VolumePass, TwoDimensionalGpuMarchEqualsTheCpuReference) {
