@@ -377,15 +377,18 @@ mkdir -p "$vo"
   --stats-json "$vo/skull.json"
 "$chiaro" -q volume iso "$vo/head.nrrd" --value 300 -o "$vo/skull.ply"
 "$chiaro" -q ao render "$vo/skull.ply" -o "$vo/skull-ao.png" --up 0,0,1 --eye 130,-520,110 \
-  --target 0,0,-10 --fov 35 --size 640x640 --samples 64 --max-distance 80
+  --target 0,0,-10 --fov 35 --size 640x640 --samples 64 --max-distance 80 --exr
+# The AO (1 = open) on a grey background, where the depth says there is no surface (0), so
+# the skull's open outer surface does not vanish into a white page.
+oiiotool "$vo/skull-ao.png" --subc 0.3 "$vo/skull-ao_depth.exr" --mulc 1e6 --clamp:min=0:max=1 --mul \
+  --addc 0.3 --ch 0,0,0 --chnames R,G,B -d uint8 -o "$vo/skull-ao.png"
 "$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-bone -o "$vo/dvr-bone.png" --size 640x640 \
   --stats-json "$vo/dvr-bone.json"
 "$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-skin -o "$vo/dvr-skin.png" --size 640x640
 # Two-dimensional (value × gradient magnitude): the air-skin boundary as glass over bone.
 "$chiaro" -q volume render "$vo/head.nrrd" --transfer ct-boundaries -o "$vo/dvr-boundaries.png" \
   --size 640x640
-oiiotool "$vo/skull-ao.png" --ch Y,Y,Y --chnames R,G,B --text:x=8:y=24:size=18:color=0,0,0:font="$font" \
-  "isosurface at 300 HU (Flying Edges): ray-traced AO" -o "$vo/skull-ao.png" 2>/dev/null || true
+label "$vo/skull-ao.png" "isosurface at 300 HU (Flying Edges): ray-traced AO"
 label "$vo/dvr-bone.png" "direct volume rendering: ct-bone"
 label "$vo/dvr-skin.png" "direct volume rendering: ct-skin"
 label "$vo/dvr-boundaries.png" "2-D transfer function (value x gradient): ct-boundaries"
