@@ -84,7 +84,8 @@ json statsJson(const VolumeStats& s) {
 
 int runInfo(const VolumeCommand::Options& o) {
     const auto t0 = Clock::now();
-    const Volume v = readVolume(o.input, {o.grid});
+    std::vector<VdbGridInfo> vdbGrids; // an OpenVDB file's, from the same read
+    const Volume v = readVolume(o.input, {.grid = o.grid, .vdbGrids = &vdbGrids});
     const double readSeconds = seconds(t0);
     const VolumeStats s = volumeStats(v);
     const glm::dvec3 sp = v.toWorld.spacing();
@@ -102,7 +103,7 @@ int runInfo(const VolumeCommand::Options& o) {
         if (!v.name.empty()) {
             j["grid"] = v.name;
             json grids = json::array();
-            for (const auto& g : listVdbGrids(o.input))
+            for (const auto& g : vdbGrids)
                 grids.push_back({{"name", g.name},
                                  {"value_type", g.valueType},
                                  {"class", g.gridClass},
@@ -139,7 +140,7 @@ int runInfo(const VolumeCommand::Options& o) {
         std::cout << fmt::format("  grid '{}' made dense over its active voxels' box (+1 "
                                  "voxel each side); the file's grids:\n",
                                  v.name);
-        for (const auto& g : listVdbGrids(o.input))
+        for (const auto& g : vdbGrids)
             std::cout << fmt::format("    {:<16} {:<7} {:<11} {} active voxels in [{} {} {}] .. "
                                      "[{} {} {}]{}\n",
                                      g.name, g.valueType, g.gridClass, g.activeVoxels,

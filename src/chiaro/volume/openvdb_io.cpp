@@ -137,10 +137,11 @@ std::vector<VdbGridInfo> listVdbGrids(const fs::path& path) {
     return catchingVdb(path, [&] { return describeAll(*readGrids(path)); });
 }
 
-Volume readVdb(const fs::path& path, const std::string& grid) {
+Volume readVdb(const fs::path& path, const std::string& grid, std::vector<VdbGridInfo>* gridsOut) {
     return catchingVdb(path, [&] {
         const openvdb::GridPtrVecPtr all = readGrids(path);
         const std::vector<VdbGridInfo> grids = describeAll(*all);
+        if (gridsOut) *gridsOut = grids;
         std::string name = grid;
         if (name.empty()) {
             const auto density = std::find_if(grids.begin(), grids.end(), [](const auto& g) {

@@ -41,6 +41,8 @@ std::vector<VdbGridInfo> listVdbGrids(const std::filesystem::path& path);
 /// scalar grid) as a dense volume; Volume::name is the grid's name. Throws IoError naming the
 /// file and the problem: not a VDB file, no such grid (the message lists the file's grids), a
 /// vector grid, an empty grid, a non-linear transform, an active box over 2³² voxels.
-Volume readVdb(const std::filesystem::path& path, const std::string& grid = {});
+/// `grids`, when given, receives listVdbGrids' answer from the same read.
+Volume readVdb(const std::filesystem::path& path, const std::string& grid = {},
+               std::vector<VdbGridInfo>* grids = nullptr);
 
 } // namespace chiaro

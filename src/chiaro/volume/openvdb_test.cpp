@@ -96,6 +96,11 @@ TEST_F(OpenVdb, FogVolumeValuesBackgroundAndTransform) {
 
     const auto grids = listVdbGrids(p);
     ASSERT_EQ(grids.size(), 1u);
+    std::vector<VdbGridInfo> fromRead; // the same list, from readVolume's one read
+    readVolume(p, {.grid = {}, .vdbGrids = &fromRead});
+    ASSERT_EQ(fromRead.size(), 1u);
+    EXPECT_EQ(fromRead[0].name, grids[0].name);
+    EXPECT_EQ(fromRead[0].activeVoxels, grids[0].activeVoxels);
     EXPECT_EQ(grids[0].gridClass, "fog volume");
     EXPECT_EQ(grids[0].activeVoxels, 4u);
     EXPECT_EQ(grids[0].activeMin, glm::ivec3(-3, 4, 7));

@@ -911,7 +911,7 @@ Volume readVolume(const fs::path& path, const VolumeReadOptions& options) {
         return readDicom(path); // a series of slices
     }
     checkInputFile(path);
-    if (isVdbFile(path)) return readVdb(path, options.grid);
+    if (isVdbFile(path)) return readVdb(path, options.grid, options.vdbGrids);
     noGrid();
     if (isDicomFile(path)) return readDicom(path);
     const std::string ext = extensionLower(path);

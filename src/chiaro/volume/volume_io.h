@@ -20,6 +20,7 @@
 // with optional "encoding" ("raw" or "gzip"), "byte skip", "space directions" (three
 // vectors, instead of "spacing"), "units" and "data file" (default: the sidecar's name
 // without .json, or FILE.raw beside FILE.json).
+#include "chiaro/volume/openvdb_io.h"
 #include "chiaro/volume/volume.h"
 
 #include <filesystem>
@@ -32,6 +33,8 @@ struct VolumeReadOptions {
     /// The grid of an OpenVDB file (volume/openvdb_io.h); empty: "density", else the first
     /// scalar grid. Naming one for another format is an error.
     std::string grid;
+    /// Out, for an OpenVDB file: its grids, from the same read (volume/openvdb_io.h).
+    std::vector<VdbGridInfo>* vdbGrids = nullptr;
 };
 
 /// Reads `path` by its content: an NRRD header (the NRRD000X magic), a JSON sidecar, raw
