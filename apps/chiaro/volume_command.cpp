@@ -583,6 +583,13 @@ int runSplat(const VolumeCommand::Options& o, const Logger& log) {
     return 0;
 }
 
+/// `--grid`, for every subcommand that reads a volume.
+void addGridOption(CLI::App* command, std::string& grid) {
+    command->add_option("--grid", grid,
+                        "The grid of an OpenVDB file (default: density, else its first scalar "
+                        "grid)");
+}
+
 } // namespace
 
 VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
@@ -602,17 +609,14 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
         "info", "Sizes, spacing, voxel-to-world transform, sample type, value range and "
                 "percentiles of a volume");
     o.info->add_option("VOLUME", o.input, "Volume file")->required();
-    o.info->add_option(
-        "--grid", o.grid,
-        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
+    addGridOption(o.info, o.grid);
     o.info->add_flag("--json", o.json, "Print JSON instead of text");
 
     o.iso = o.volume->add_subcommand(
         "iso", "Isosurface by Flying Edges (marching cubes' surface, parallel over rows), in "
                "world coordinates, to PLY or glTF; optionally with per-vertex ambient occlusion");
     o.iso->add_option("VOLUME", o.input, "Volume file")->required();
-    o.iso->add_option("--grid", o.grid,
-                      "The grid of an OpenVDB file (default: density, else its first scalar grid)");
+    addGridOption(o.iso, o.grid);
     o.iso
         ->add_option("--value", o.value,
                      "Iso value in the volume's units (inside is value ≥ it: bone in a CT; see "
@@ -677,9 +681,7 @@ VolumeCommand::VolumeCommand(CLI::App& app) : m(std::make_unique<Options>()) {
                   "function, lit by a sun and the sky in cd/m², exposed and tone-mapped as "
                   "`chiaro render` does");
     o.render->add_option("VOLUME", o.input, "Volume file")->required();
-    o.render->add_option(
-        "--grid", o.grid,
-        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
+    addGridOption(o.render, o.grid);
     o.render
         ->add_option("--transfer", o.transfer,
                      fmt::format("Transfer function: a preset ({}) or a .json file of control "
@@ -766,9 +768,7 @@ void VolumeCommand::addSplat() {
                      "surfels) or a point cloud (x y z, nx ny nz; radius and red green blue "
                      "if it has them, else radii from 8 neighbours)")
         ->required();
-    o.splat->add_option(
-        "--grid", o.grid,
-        "The grid of an OpenVDB file (default: density, else its first scalar grid)");
+    addGridOption(o.splat, o.grid);
     o.splat->add_option("--value", o.value,
                         "Iso value, or pN for a percentile (volumes; required for them)");
     o.splat->add_option("--up", o.up,

@@ -98,14 +98,17 @@ void main() {
             gw = gradientToWorld * (0.5f * gi);
             m = length(gw);
             float row = dvrGradientCoordinate(m, uVolume.gradientScale, uVolume.transferRows);
-            float sigmaLo = textureLod(uTransfer, vec2(0.0f, row), 0.0f).a;
-            float sigmaHi = textureLod(uTransfer, vec2(1.0f, row), 0.0f).a;
 #else
             float row = 0.5f;
 #endif
             vec4 tf;
             if (pre) {
                 vec4 mid = textureLod(uTransfer, tableAt(0.5f * (vf + value), row), 0.0f);
+#ifdef CHIARO_TRANSFER_2D
+                // The row's extinction beyond the table's range.
+                float sigmaLo = textureLod(uTransfer, vec2(0.0f, row), 0.0f).a;
+                float sigmaHi = textureLod(uTransfer, vec2(1.0f, row), 0.0f).a;
+#endif
                 vec4 r = dvrPreintegrated(len, vf, value, textureLod(uIntegral, tableAt(vf, row), 0.0f),
                                           textureLod(uIntegral, tableAt(value, row), 0.0f), mid,
                                           uVolume.transferLo, hi, sigmaLo, sigmaHi);

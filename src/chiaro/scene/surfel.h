@@ -35,7 +35,8 @@ std::vector<Surfel> surfelsFromMesh(const Mesh& mesh, glm::vec3 albedo = glm::ve
 /// neighbour (`neighbours`; a k-d tree, nanoflann): the disk of radius r_k holds about k
 /// points, so each one's share of it has the area π r_k² / k, and `overlap` widens that disk
 /// as surfelsFromMesh's does (the point itself is not counted). On a square grid of spacing
-/// s, r_8 = s√2: overlap 2 gives disks of radius s. A surfel whose k neighbours all sit on it keeps radius 0.
+/// s, r_8 = s√2: overlap 2 gives disks of radius s. A surfel whose k neighbours all sit on it keeps
+/// radius 0.
 void estimateSurfelRadii(std::vector<Surfel>& surfels, float overlap = 2.0f, int neighbours = 8);
 
 /// What readSurfelCloud found.
@@ -50,8 +51,8 @@ struct SurfelCloudReport {
 /// x y z; normal nx ny nz (required); radius `radius` (world units, as Pfister et al.'s
 /// surfels and point-based renderers store it), else estimateSurfelRadii(overlap); albedo
 /// red green blue, sRGB-encoded as scanners and photogrammetry write them (integer
-/// properties 0–255, float ones 0–1), decoded to linear, else `albedo`. Throws IoError naming the file: the PLY reader's
-/// errors, no normals, no points left.
+/// properties 0–255, float ones 0–1), decoded to linear, else `albedo`. Throws IoError naming the
+/// file: the PLY reader's errors, no normals, no points left.
 std::vector<Surfel> readSurfelCloud(const std::filesystem::path& path,
                                     glm::vec3 albedo = glm::vec3(0.8f), float overlap = 2.0f,
                                     SurfelCloudReport* report = nullptr);
