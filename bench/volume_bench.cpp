@@ -2,7 +2,8 @@
 // reads too (bench/volume.sh puts them side by side):
 //   volume_bench iso FILE VALUE [THREADS] [REPEATS]: extraction time (best, median) next to
 //     a memcpy of the samples (a physical floor: every sample is read once) and to the
-//     first pass alone (the classification every marching-cubes variant needs);
+//     first pass alone (the classification every marching-cubes variant needs), and each
+//     ambiguity rule's time (classic, asymptotic, mc33);
 //   volume_bench read FILE.nrrd [REPEATS]: readNrrd of a gzip file next to zlib inflating
 //     the same stream into a buffer (the floor: inflate is serial) and the samples' memcpy.
 // Prints one JSON line.
@@ -46,6 +47,16 @@ int iso(const std::string& file, float value, int threads, int repeats) {
     // Timed without the statistics (their area is a further pass over the triangles);
     // then once with them, for the counts and the passes' times.
     const auto ms = timeIt(repeats, [&] { mesh = extractIsosurface(v, {value}); });
+    // The face and interior rules' cost over the classic table (the same passes).
+    nlohmann::json topologies = nlohmann::json::object();
+    for (const auto& [topology, name] : kIsoTopologyNames) {
+        std::size_t triangles = 0;
+        const auto t = timeIt(repeats, [&] {
+            mesh = extractIsosurface(v, {value, topology});
+            triangles = mesh.triangleCount();
+        });
+        topologies[std::string(name)] = {{"best_ms", t.front()}, {"triangles", triangles}};
+    }
     IsosurfaceStats best;
     for (int r = 0; r < repeats; ++r) {
         mesh = extractIsosurface(v, {value}, &stats);
@@ -81,6 +92,7 @@ int iso(const std::string& file, float value, int threads, int repeats) {
                               {"median_ms", ms[ms.size() / 2]},
                               {"memcpy_ms", memcpyMs.front()},
                               {"classify_ms", classifyMs.front()},
+                              {"topologies", topologies},
                               {"passes_ms",
                                {{"classify", best.classifySeconds * 1e3},
                                 {"count", best.countSeconds * 1e3},
